@@ -1,0 +1,119 @@
+# hydrorotor — one plain Makefile (STYLE B1–B3). Sources are found by wildcard, so a new
+# file in core/, api/, server/ or tests/<layer>/ needs no edit here.
+
+CC      ?= cc
+CSTD     = -std=c11
+WARN     = -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
+           -Wwrite-strings -Wformat=2 -Wvla
+CFLAGS_RELEASE = $(CSTD) $(WARN) -O2 -g -DNDEBUG
+CFLAGS_ASAN    = $(CSTD) $(WARN) -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined \
+                 -fno-sanitize-recover=all -DCORE_FAULT_INJECTION
+CFLAGS_TSAN    = $(CSTD) $(WARN) -O1 -g -fsanitize=thread
+SRV_CPPFLAGS   = -D_POSIX_C_SOURCE=200809L
+CPPFLAGS       = -I.
+LDLIBS         = -lmicrohttpd -lcjson -lsqlite3 -llapacke -llapack -lblas -lm -pthread
+
+CORE_SRC   := $(sort $(wildcard core/*.c))
+API_SRC    := $(sort $(wildcard api/*.c))
+SRV_SRC    := $(sort $(wildcard server/*.c))
+SRV_LIBSRC := $(filter-out server/main.c,$(SRV_SRC))
+TEST_SRC   := $(sort $(wildcard tests/core/test_*.c tests/api/test_*.c tests/server/test_*.c))
+TEST_HELP  := $(sort $(filter-out $(TEST_SRC),$(wildcard tests/core/*.c tests/api/*.c tests/server/*.c)))
+BENCH_SRC  := $(sort $(wildcard bench/*.c))
+ALL_C_H    := $(sort $(wildcard core/*.[ch] api/*.[ch] server/*.[ch] tests/*.[ch] tests/*/*.[ch] bench/*.[ch]))
+
+# $(call objs,VARIANT,SOURCES)
+objs = $(patsubst %.c,build/$(1)/%.o,$(2))
+
+.PHONY: all release asan tsan test tsan-test bench run format format-check check-layers \
+        check-globals clean bootstrap ci
+all: build/hydrorotor
+
+bootstrap:
+	@sh scripts/bootstrap.sh build
+
+# ---- per-variant rules ---------------------------------------------------------------
+define variant
+build/$(1)/core/%.o: core/%.c
+	@mkdir -p $$(@D)
+	$$(CC) $$(CFLAGS_$(2)) $$(CPPFLAGS) -MMD -MP -c $$< -o $$@
+build/$(1)/api/%.o: api/%.c
+	@mkdir -p $$(@D)
+	$$(CC) $$(CFLAGS_$(2)) $$(CPPFLAGS) -MMD -MP -c $$< -o $$@
+build/$(1)/server/%.o: server/%.c
+	@mkdir -p $$(@D)
+	$$(CC) $$(CFLAGS_$(2)) $$(CPPFLAGS) $$(SRV_CPPFLAGS) -MMD -MP -c $$< -o $$@
+build/$(1)/tests/%.o: tests/%.c
+	@mkdir -p $$(@D)
+	$$(CC) $$(CFLAGS_$(2)) $$(CPPFLAGS) $$(SRV_CPPFLAGS) -MMD -MP -c $$< -o $$@
+build/$(1)/bench/%.o: bench/%.c
+	@mkdir -p $$(@D)
+	$$(CC) $$(CFLAGS_$(2)) $$(CPPFLAGS) $$(SRV_CPPFLAGS) -MMD -MP -c $$< -o $$@
+build/$(1)/libcore.a: $(call objs,$(1),$(CORE_SRC))
+	@rm -f $$@
+	ar rcs $$@ $$^
+build/$(1)/libapi.a: $(call objs,$(1),$(API_SRC))
+	@rm -f $$@
+	ar rcs $$@ $$^
+build/$(1)/libsrv.a: $(call objs,$(1),$(SRV_LIBSRC))
+	@rm -f $$@
+	ar rcs $$@ $$^
+build/$(1)/hydrorotor: build/$(1)/server/main.o build/$(1)/libsrv.a build/$(1)/libapi.a build/$(1)/libcore.a
+	$$(CC) $$(CFLAGS_$(2)) -o $$@ $$^ $$(LDLIBS)
+build/$(1)/tests/table.c: $(TEST_SRC) tests/gen_table.sh
+	@mkdir -p $$(@D)
+	sh tests/gen_table.sh $(TEST_SRC) > $$@
+build/$(1)/tests/table.o: build/$(1)/tests/table.c
+	$$(CC) $$(CFLAGS_$(2)) -c $$< -o $$@
+build/$(1)/tests/run: build/$(1)/tests/run.o build/$(1)/tests/table.o $(call objs,$(1),$(TEST_SRC) $(TEST_HELP)) build/$(1)/libsrv.a build/$(1)/libapi.a build/$(1)/libcore.a
+	$$(CC) $$(CFLAGS_$(2)) -o $$@ $$^ $$(LDLIBS)
+-include $(shell find build/$(1) -name '*.d' 2>/dev/null)
+endef
+$(eval $(call variant,release,RELEASE))
+$(eval $(call variant,asan,ASAN))
+$(eval $(call variant,tsan,TSAN))
+
+build/hydrorotor: build/release/hydrorotor
+	cp $< $@
+
+build/release/bench/run: $(call objs,release,$(BENCH_SRC)) build/release/libsrv.a build/release/libapi.a build/release/libcore.a
+	$(CC) $(CFLAGS_RELEASE) -o $@ $^ $(LDLIBS)
+
+# ---- user targets ---------------------------------------------------------------------
+release: build/hydrorotor
+asan: build/asan/hydrorotor build/asan/tests/run
+tsan: build/tsan/hydrorotor build/tsan/tests/run
+	OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 TSAN_OPTIONS=halt_on_error=1 \
+	HYDROROTOR_BIN=build/tsan/hydrorotor build/tsan/tests/run tsan
+
+test:
+	@sh scripts/bootstrap.sh test
+	@$(MAKE) --no-print-directory asan build/hydrorotor
+	@sh scripts/run_tests.sh
+
+bench:
+	@sh scripts/bootstrap.sh bench
+	@$(MAKE) --no-print-directory build/hydrorotor build/release/bench/run
+	@sh scripts/bench.sh
+
+run:
+	@sh scripts/bootstrap.sh build
+	@$(MAKE) --no-print-directory build/hydrorotor
+	@mkdir -p var
+	OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 ./build/hydrorotor serve --db var/hydrorotor.db \
+	    --listen 127.0.0.1:8080 --examples examples
+
+format:
+	clang-format -i $(ALL_C_H)
+
+format-check:
+	clang-format --dry-run -Werror $(ALL_C_H)
+
+check-layers:
+	@sh scripts/check_layers.sh
+
+check-globals: build/release/libcore.a build/release/libapi.a
+	@sh scripts/check_globals.sh build/release/libcore.a build/release/libapi.a
+
+clean:
+	rm -rf build

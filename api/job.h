@@ -1,0 +1,52 @@
+/* api/job.h — one analysis job from JSON in to JSON out: the seam between server/ (and the
+ * CLI) and the numerics. The server never sees core structs.
+ *
+ * Life of a job: api_job_create (parse + validate unit and request; builds the model),
+ * api_job_run_chunk for every chunk k in [0, n_chunks) — concurrently from different threads
+ * for different k — then api_job_finish (merge, track, serialise), api_job_destroy.
+ * Sweep types split their speed list into n_chunks contiguous ranges; the merged result is
+ * identical to a one-chunk run. */
+#ifndef API_JOB_H
+#define API_JOB_H
+
+#include <stddef.h>
+
+#include "api/report.h"
+#include "core/err.h"
+#include "core/progress.h"
+
+typedef struct api_job api_job;
+
+/* Parse and validate unit_json (a unit, API.md) and request_json (an analysis request).
+ * CORE_OK: *out is a new job the caller destroys. Else *out is NULL and rep lists the errors
+ * with JSON Pointers into the document at fault: the unit is checked first and, when it fails,
+ * the request is not examined (*unit_failed = 1; unit_failed may be NULL). rep->code tells
+ * API_E_SYNTAX (400) from API_E_SCHEMA / CORE_E_INVALID / CORE_E_LIMIT (422). */
+core_code api_job_create(const char *unit_json,
+                         size_t unit_len,
+                         const char *request_json,
+                         size_t request_len,
+                         api_job **out,
+                         api_report *rep,
+                         int *unit_failed);
+void api_job_destroy(api_job *job); /* NULL is fine */
+
+/* "modal", "campbell", "unbalance_response", ... (static storage). */
+const char *api_job_type(const api_job *job);
+
+/* Number of chunks worth running in parallel, at most max_chunks (1 for single-speed types). */
+size_t api_job_max_chunks(const api_job *job, size_t max_chunks);
+
+/* Run chunk k of n_chunks (n_chunks the same for every call of this job). progress gets the
+ * fraction of this chunk done; nonzero return cancels with CORE_E_CANCELLED. */
+core_code api_job_run_chunk(
+    api_job *job, size_t k, size_t n_chunks, core_progress_fn progress, void *ctx, core_err *err);
+
+/* After every chunk succeeded: merge and serialise. CORE_OK: *result_json is the result
+ * document (API.md shapes), NUL-terminated; caller frees with api_free. */
+core_code api_job_finish(api_job *job, char **result_json, core_err *err);
+
+/* Free a string returned by api/ (results, SVG, CSV, problem documents). NULL is fine. */
+void api_free(void *p);
+
+#endif

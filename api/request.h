@@ -1,0 +1,48 @@
+/* api/request.h — analysis request JSON (API.md "Analysis requests") -> api_request. */
+#ifndef API_REQUEST_H
+#define API_REQUEST_H
+
+#include <stddef.h>
+
+#include "api/report.h"
+#include "api/unit.h"
+#include "core/err.h"
+
+typedef enum api_analysis {
+    API_ANALYSIS_MODAL = 0,
+    API_ANALYSIS_CAMPBELL,
+    API_ANALYSIS_UNBALANCE_RESPONSE
+} api_analysis;
+
+#define API_MAX_ORDERS 16 /* excitation orders per Campbell request */
+#define API_MAX_POINTS 64 /* reported points per unbalance-response request */
+
+/* A reported point of an unbalance response: a node index, or a component by name. */
+typedef struct api_point {
+    char label[64]; /* the component name, or "node N" */
+    int is_node;    /* 1: node index given; 0: component name (resolved by api_job) */
+    size_t node;
+} api_point;
+
+typedef struct api_request {
+    api_analysis type;
+    size_t n_speeds;    /* 1 for modal */
+    double *omegas;     /* rad/s, ascending for sweeps (owned) */
+    double *speeds_rpm; /* the same in rpm as requested, for output (owned) */
+    size_t n_modes;     /* modal / campbell: modes to report (default 10) */
+    size_t n_orders;    /* campbell: orders (default {1}) */
+    double orders[API_MAX_ORDERS];
+    size_t n_points; /* unbalance_response: 0 = every rigid body and bearing */
+    api_point points[API_MAX_POINTS];
+} api_request;
+
+/* Parse and validate a request against unit (component names, speed limits).
+ * CORE_OK: *out is new, caller destroys. Else NULL and rep as for api_unit_parse. */
+core_code api_request_parse(
+    const char *body, size_t len, const api_unit *unit, api_request **out, api_report *rep);
+void api_request_destroy(api_request *req); /* NULL is fine */
+
+/* "modal", "campbell", "unbalance_response" (static storage). */
+const char *api_analysis_name(api_analysis type);
+
+#endif

@@ -1,0 +1,46 @@
+/* core/err.h — the one error code enum and error struct of hydrorotor (STYLE E1–E3).
+ * core produces only CORE_E_*; api and server add their own ranges. */
+#ifndef CORE_ERR_H
+#define CORE_ERR_H
+
+typedef enum core_code {
+    CORE_OK = 0,
+    CORE_E_NOMEM,
+    CORE_E_INVALID,
+    CORE_E_DIM,
+    CORE_E_LIMIT,
+    CORE_E_SINGULAR,
+    CORE_E_NOCONV,
+    CORE_E_NONFINITE,
+    CORE_E_CANCELLED,
+    CORE_E_INTERNAL,
+    API_E_SYNTAX = 100,
+    API_E_SCHEMA,
+    API_E_MEDIA_TYPE,
+    API_E_TOO_LARGE,
+    SRV_E_NOT_FOUND = 200,
+    SRV_E_METHOD,
+    SRV_E_CONFLICT,
+    SRV_E_QUEUE_FULL,
+    SRV_E_DB,
+    SRV_E_IO
+} core_code;
+
+typedef struct core_err {
+    core_code code;   /* CORE_OK until the first error */
+    char where[96];   /* api: JSON Pointer "/bearings/1/k/0/0"; core: function name */
+    char detail[256]; /* one English sentence, safe to show a client */
+} core_err;
+
+/* Reset err to CORE_OK with empty strings. NULL is fine. */
+void core_err_clear(core_err *err);
+
+/* Record the first error only (later calls keep the first). err may be NULL. Returns code,
+ * so "return core_err_set(err, CORE_E_DIM, __func__, "...");" reads naturally. */
+core_code core_err_set(core_err *err, core_code code, const char *where, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+
+/* Stable name of a code, e.g. "CORE_E_SINGULAR" (static storage). */
+const char *core_code_name(core_code code);
+
+#endif

@@ -1,0 +1,84 @@
+/* core/fe.h — finite-element model of a unit: mesh, element matrices, assembly (MODEL §1–2).
+ *
+ * DOFs per node are [x, y, rx, ry] (core_dof), nodes ordered by z (top first). The mesh has
+ * a node at every section boundary, every element boundary, and every component's z
+ * (rigid bodies, bearings, generator hub, turbine), so each component sits on a node.
+ * The linear equation of motion is  M q'' + (C + omega G) q' + (K - K_M) q = f(t). */
+#ifndef CORE_FE_H
+#define CORE_FE_H
+
+#include <complex.h>
+#include <stddef.h>
+
+#include "core/err.h"
+#include "core/unit.h"
+
+enum { CORE_DOF_X = 0, CORE_DOF_Y = 1, CORE_DOF_RX = 2, CORE_DOF_RY = 3, CORE_DOF_PER_NODE = 4 };
+
+/* Global DOF index of DOF d (CORE_DOF_*) of node. */
+static inline size_t core_dof(size_t node, int d)
+{
+    return node * CORE_DOF_PER_NODE + (size_t)d;
+}
+
+typedef struct core_model core_model; /* opaque, immutable after creation: thread-safe reads */
+
+/* Build the mesh and the speed-independent element matrices from unit (read-only; not kept).
+ * CORE_OK: *out is a new model the caller destroys with core_model_destroy.
+ * Returns CORE_E_INVALID (component off the shaft, bad data; where = component name),
+ * CORE_E_LIMIT (too many nodes), CORE_E_NOMEM. */
+core_code core_model_create(const core_unit *unit, core_model **out, core_err *err);
+void core_model_destroy(core_model *model); /* NULL is fine */
+
+size_t core_model_n_nodes(const core_model *model);
+size_t core_model_n_dof(const core_model *model);               /* 4 * n_nodes */
+double core_model_node_z(const core_model *model, size_t node); /* m */
+double core_model_length(const core_model *model);              /* m, total shaft length */
+
+/* Node index of each component (index into the unit's arrays as given at creation). */
+size_t core_model_body_node(const core_model *model, size_t body);
+size_t core_model_bearing_node(const core_model *model, size_t bearing);
+/* Generator hub / turbine node; returns (size_t)-1 when the unit has none. */
+size_t core_model_generator_node(const core_model *model);
+size_t core_model_turbine_node(const core_model *model);
+
+/* The unit description the model was built from, as copied at creation (borrowed, valid for
+ * the model's lifetime; its arrays are the model's own copies). */
+const core_unit *core_model_unit(const core_model *model);
+
+/* Bearing b's coefficients at spin omega (rad/s): constant, or speed_table interpolated
+ * linearly and clamped at the table's ends. */
+void core_model_bearing_coef(const core_model *model,
+                             size_t bearing,
+                             double omega,
+                             core_bearing_coef *out);
+
+/* Assemble the linear system at spin omega (rad/s) into caller storage, each
+ * n_dof x n_dof column-major with ld = n_dof, fully overwritten:
+ *   M  mass (shaft consistent mass + rotary inertia, rigid bodies, bearing m)
+ *   C  damping: bearings c + a M_struct + b K_struct (K_struct = shaft + bearings at omega)
+ *   G  gyroscopic (skew-symmetric; multiplied by omega in the equation of motion)
+ *   K  stiffness: shaft + bearings(omega) - K_M (linear magnetic pull, MODEL §5)
+ * Any pointer may be NULL to skip that matrix. Returns CORE_OK or CORE_E_NONFINITE. */
+core_code core_model_assemble(const core_model *model,
+                              double omega,
+                              double *M,
+                              double *C,
+                              double *G,
+                              double *K,
+                              core_err *err);
+
+/* The 4x4 linear magnetic-pull stiffness K_M on the hub DOFs [x, y, rx, ry] (MODEL §5),
+ * column-major into km[16]; zero when the unit has no generator or model != LINEAR. */
+void core_model_ump_linear(const core_model *model, double km[16]);
+
+/* Complex amplitudes of the unbalance forces at spin omega: F[i] with f(t) = Re(F e^{i omega t})
+ * (MODEL §4: m e omega^2 e^{i phi} (1, -i) on x, y of each body's node). F has n_dof entries,
+ * overwritten. */
+void core_model_unbalance_force(const core_model *model, double omega, double complex *F);
+
+/* DOF mask of massless DOFs (zero row and column in M at every speed): mask[i] = 1 when DOF i
+ * has no mass. mask has n_dof entries. Returns the number of massless DOFs. */
+size_t core_model_massless_dofs(const core_model *model, unsigned char *mask);
+
+#endif

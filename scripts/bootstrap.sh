@@ -1,0 +1,33 @@
+#!/bin/sh
+# scripts/bootstrap.sh [build|test|bench] — installs the Debian 12 packages hydrorotor needs,
+# only those missing (apt-get update + install once). Harmless when everything is there.
+#   build: compiler and libraries (make, make run)
+#   test:  build + clang-format, Node.js/npm and Chromium for the browser test
+#   bench: test + wrk and nginx for the HTTP benchmark
+set -eu
+set_name=${1:-build}
+
+pkgs="gcc make libc6-dev binutils libmicrohttpd-dev libcjson-dev libsqlite3-dev sqlite3 \
+liblapacke-dev libopenblas-dev curl"
+case "$set_name" in
+build) ;;
+test) pkgs="$pkgs clang-format nodejs npm chromium" ;;
+bench) pkgs="$pkgs clang-format nodejs npm chromium wrk nginx" ;;
+*) echo "bootstrap: unknown set '$set_name' (build, test, bench)" >&2; exit 2 ;;
+esac
+
+missing=""
+for p in $pkgs; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+        missing="$missing $p"
+    fi
+done
+[ -z "$missing" ] && exit 0
+
+echo "bootstrap: installing$missing" >&2
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+# shellcheck disable=SC2086
+$SUDO apt-get install -y -qq --no-install-recommends $missing >/dev/null

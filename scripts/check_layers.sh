@@ -1,0 +1,43 @@
+#!/bin/sh
+# scripts/check_layers.sh — STYLE L1/L2: includes point server -> api -> core only, are
+# path-qualified, and each layer uses only its allowed system headers.
+set -eu
+fail=0
+bad() { echo "check-layers: $1"; fail=1; }
+
+for f in core/*.[ch]; do
+    [ -e "$f" ] || continue
+    grep -n '#include' "$f" | while IFS= read -r line; do
+        case "$line" in
+        *'"core/'*) ;;
+        *'<lapacke.h>'* | *'<cblas.h>'* | *'<complex.h>'*) ;;
+        *'<'*'>'*)
+            h=$(echo "$line" | sed 's/.*<\(.*\)>.*/\1/')
+            case "$h" in
+            assert.h | ctype.h | errno.h | float.h | inttypes.h | limits.h | math.h | stdarg.h | \
+                stdatomic.h | stdbool.h | stddef.h | stdint.h | stdio.h | stdlib.h | string.h) ;;
+            *) echo "check-layers: $f: core may not include <$h>: $line"; echo x >>"${TMPDIR:-/tmp}/cl.$$" ;;
+            esac
+            ;;
+        *) echo "check-layers: $f: include must be path-qualified into core/: $line"; echo x >>"${TMPDIR:-/tmp}/cl.$$" ;;
+        esac
+    done
+done
+for f in api/*.[ch]; do
+    [ -e "$f" ] || continue
+    if grep -nE '#include *"(server)/' "$f"; then bad "$f: api may not include server/"; fi
+    if grep -nE '#include *<(microhttpd|sqlite3|pthread|unistd)\.h>' "$f"; then bad "$f: api may not include server-layer headers"; fi
+    if grep -nE '#include *"[^/"]*"' "$f"; then bad "$f: include must be path-qualified"; fi
+done
+for f in server/*.[ch]; do
+    [ -e "$f" ] || continue
+    if grep -nE '#include *"[^/"]*"' "$f"; then bad "$f: include must be path-qualified"; fi
+done
+# core/api do no I/O (STYLE L3)
+if grep -nE '\b(printf|fprintf|puts|fopen|getenv|clock_gettime|time\(|pthread_)' core/*.c api/*.c 2>/dev/null |
+    grep -v 'snprintf\|vsnprintf' ; then
+    bad "core/ and api/ do no I/O (STYLE L3)"
+fi
+if [ -e "${TMPDIR:-/tmp}/cl.$$" ]; then rm -f "${TMPDIR:-/tmp}/cl.$$"; fail=1; fi
+[ "$fail" -eq 0 ] && echo "check-layers: ok"
+exit "$fail"
