@@ -13,94 +13,101 @@ SRV_CPPFLAGS   = -D_POSIX_C_SOURCE=200809L
 CPPFLAGS       = -I.
 LDLIBS         = -lmicrohttpd -lcjson -lsqlite3 -llapacke -llapack -lblas -lm -pthread
 
+# B: build directory (helpers working side by side use their own, e.g. make B=build-eig).
+# TESTS: restrict the runner to these test sources; TEST_LIBS: layers the runner links.
+B         ?= build
+TEST_LIBS ?= srv api core
+
 CORE_SRC   := $(sort $(wildcard core/*.c))
 API_SRC    := $(sort $(wildcard api/*.c))
 SRV_SRC    := $(sort $(wildcard server/*.c))
 SRV_LIBSRC := $(filter-out server/main.c,$(SRV_SRC))
-TEST_SRC   := $(sort $(wildcard tests/core/test_*.c tests/api/test_*.c tests/server/test_*.c))
-TEST_HELP  := $(sort $(filter-out $(TEST_SRC),$(wildcard tests/core/*.c tests/api/*.c tests/server/*.c)))
+ALL_TESTS  := $(sort $(wildcard tests/core/test_*.c tests/api/test_*.c tests/server/test_*.c))
+TEST_SRC   := $(if $(TESTS),$(TESTS),$(ALL_TESTS))
+TEST_DIRS  := $(sort $(dir $(TEST_SRC)))
+TEST_HELP  := $(sort $(filter-out $(ALL_TESTS),$(wildcard $(addsuffix *.c,$(TEST_DIRS)))))
 BENCH_SRC  := $(sort $(wildcard bench/*.c))
 ALL_C_H    := $(sort $(wildcard core/*.[ch] api/*.[ch] server/*.[ch] tests/*.[ch] tests/*/*.[ch] bench/*.[ch]))
 
 # $(call objs,VARIANT,SOURCES)
-objs = $(patsubst %.c,build/$(1)/%.o,$(2))
+objs = $(patsubst %.c,$(B)/$(1)/%.o,$(2))
 
 .PHONY: all release asan tsan test tsan-test bench run format format-check check-layers \
         check-globals clean bootstrap ci
-all: build/hydrorotor
+all: $(B)/hydrorotor
 
 bootstrap:
 	@sh scripts/bootstrap.sh build
 
 # ---- per-variant rules ---------------------------------------------------------------
 define variant
-build/$(1)/core/%.o: core/%.c
+$(B)/$(1)/core/%.o: core/%.c
 	@mkdir -p $$(@D)
 	$$(CC) $$(CFLAGS_$(2)) $$(CPPFLAGS) -MMD -MP -c $$< -o $$@
-build/$(1)/api/%.o: api/%.c
+$(B)/$(1)/api/%.o: api/%.c
 	@mkdir -p $$(@D)
 	$$(CC) $$(CFLAGS_$(2)) $$(CPPFLAGS) -MMD -MP -c $$< -o $$@
-build/$(1)/server/%.o: server/%.c
+$(B)/$(1)/server/%.o: server/%.c
 	@mkdir -p $$(@D)
 	$$(CC) $$(CFLAGS_$(2)) $$(CPPFLAGS) $$(SRV_CPPFLAGS) -MMD -MP -c $$< -o $$@
-build/$(1)/tests/%.o: tests/%.c
+$(B)/$(1)/tests/%.o: tests/%.c
 	@mkdir -p $$(@D)
 	$$(CC) $$(CFLAGS_$(2)) $$(CPPFLAGS) $$(SRV_CPPFLAGS) -MMD -MP -c $$< -o $$@
-build/$(1)/bench/%.o: bench/%.c
+$(B)/$(1)/bench/%.o: bench/%.c
 	@mkdir -p $$(@D)
 	$$(CC) $$(CFLAGS_$(2)) $$(CPPFLAGS) $$(SRV_CPPFLAGS) -MMD -MP -c $$< -o $$@
-build/$(1)/libcore.a: $(call objs,$(1),$(CORE_SRC))
+$(B)/$(1)/libcore.a: $(call objs,$(1),$(CORE_SRC))
 	@rm -f $$@
 	ar rcs $$@ $$^
-build/$(1)/libapi.a: $(call objs,$(1),$(API_SRC))
+$(B)/$(1)/libapi.a: $(call objs,$(1),$(API_SRC))
 	@rm -f $$@
 	ar rcs $$@ $$^
-build/$(1)/libsrv.a: $(call objs,$(1),$(SRV_LIBSRC))
+$(B)/$(1)/libsrv.a: $(call objs,$(1),$(SRV_LIBSRC))
 	@rm -f $$@
 	ar rcs $$@ $$^
-build/$(1)/hydrorotor: build/$(1)/server/main.o build/$(1)/libsrv.a build/$(1)/libapi.a build/$(1)/libcore.a
+$(B)/$(1)/hydrorotor: $(B)/$(1)/server/main.o $(B)/$(1)/libsrv.a $(B)/$(1)/libapi.a $(B)/$(1)/libcore.a
 	$$(CC) $$(CFLAGS_$(2)) -o $$@ $$^ $$(LDLIBS)
-build/$(1)/tests/table.c: $(TEST_SRC) tests/gen_table.sh
+$(B)/$(1)/tests/table.c: $(TEST_SRC) tests/gen_table.sh
 	@mkdir -p $$(@D)
 	sh tests/gen_table.sh $(TEST_SRC) > $$@
-build/$(1)/tests/table.o: build/$(1)/tests/table.c
+$(B)/$(1)/tests/table.o: $(B)/$(1)/tests/table.c
 	$$(CC) $$(CFLAGS_$(2)) -c $$< -o $$@
-build/$(1)/tests/run: build/$(1)/tests/run.o build/$(1)/tests/table.o $(call objs,$(1),$(TEST_SRC) $(TEST_HELP)) build/$(1)/libsrv.a build/$(1)/libapi.a build/$(1)/libcore.a
+$(B)/$(1)/tests/run: $(B)/$(1)/tests/run.o $(B)/$(1)/tests/table.o $(call objs,$(1),$(TEST_SRC) $(TEST_HELP)) $(patsubst %,$(B)/$(1)/lib%.a,$(TEST_LIBS))
 	$$(CC) $$(CFLAGS_$(2)) -o $$@ $$^ $$(LDLIBS)
--include $(shell find build/$(1) -name '*.d' 2>/dev/null)
+-include $(shell find $(B)/$(1) -name '*.d' 2>/dev/null)
 endef
 $(eval $(call variant,release,RELEASE))
 $(eval $(call variant,asan,ASAN))
 $(eval $(call variant,tsan,TSAN))
 
-build/hydrorotor: build/release/hydrorotor
+$(B)/hydrorotor: $(B)/release/hydrorotor
 	cp $< $@
 
-build/release/bench/run: $(call objs,release,$(BENCH_SRC)) build/release/libsrv.a build/release/libapi.a build/release/libcore.a
+$(B)/release/bench/run: $(call objs,release,$(BENCH_SRC)) $(B)/release/libsrv.a $(B)/release/libapi.a $(B)/release/libcore.a
 	$(CC) $(CFLAGS_RELEASE) -o $@ $^ $(LDLIBS)
 
 # ---- user targets ---------------------------------------------------------------------
-release: build/hydrorotor
-asan: build/asan/hydrorotor build/asan/tests/run
-tsan: build/tsan/hydrorotor build/tsan/tests/run
+release: $(B)/hydrorotor
+asan: $(B)/asan/hydrorotor $(B)/asan/tests/run
+tsan: $(B)/tsan/hydrorotor $(B)/tsan/tests/run
 	OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 TSAN_OPTIONS=halt_on_error=1 \
-	HYDROROTOR_BIN=build/tsan/hydrorotor build/tsan/tests/run tsan
+	HYDROROTOR_BIN=$(B)/tsan/hydrorotor $(B)/tsan/tests/run tsan
 
 test:
 	@sh scripts/bootstrap.sh test
-	@$(MAKE) --no-print-directory asan build/hydrorotor
-	@sh scripts/run_tests.sh
+	@$(MAKE) --no-print-directory asan $(B)/hydrorotor
+	@B=$(B) sh scripts/run_tests.sh $(T)
 
 bench:
 	@sh scripts/bootstrap.sh bench
-	@$(MAKE) --no-print-directory build/hydrorotor build/release/bench/run
+	@$(MAKE) --no-print-directory $(B)/hydrorotor $(B)/release/bench/run
 	@sh scripts/bench.sh
 
 run:
 	@sh scripts/bootstrap.sh build
-	@$(MAKE) --no-print-directory build/hydrorotor
+	@$(MAKE) --no-print-directory $(B)/hydrorotor
 	@mkdir -p var
-	OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 ./build/hydrorotor serve --db var/hydrorotor.db \
+	OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 ./$(B)/hydrorotor serve --db var/hydrorotor.db \
 	    --listen 127.0.0.1:8080 --examples examples
 
 format:
@@ -112,8 +119,8 @@ format-check:
 check-layers:
 	@sh scripts/check_layers.sh
 
-check-globals: build/release/libcore.a build/release/libapi.a
-	@sh scripts/check_globals.sh build/release/libcore.a build/release/libapi.a
+check-globals: $(B)/release/libcore.a $(B)/release/libapi.a
+	@sh scripts/check_globals.sh $(B)/release/libcore.a $(B)/release/libapi.a
 
 clean:
-	rm -rf build
+	rm -rf $(B)

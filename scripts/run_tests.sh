@@ -5,12 +5,12 @@
 set -u
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
 export HYDROROTOR_SRCDIR="$(pwd)"
-export HYDROROTOR_BIN="$(pwd)/build/asan/hydrorotor"
+export HYDROROTOR_BIN="$(pwd)/${B:-build}/asan/hydrorotor"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1}"
 mkdir -p build/test-logs
 
-build/asan/tests/run "$@" >build/test-logs/unit.log 2>&1
+${B:-build}/asan/tests/run "$@" >build/test-logs/unit.log 2>&1
 rc_c=$?
 cat build/test-logs/unit.log
 line=$(grep -E '^[0-9]+ passed, [0-9]+ failed$' build/test-logs/unit.log | tail -n 1)
