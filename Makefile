@@ -32,7 +32,8 @@ ALL_C_H    := $(sort $(wildcard core/*.[ch] api/*.[ch] server/*.[ch] tests/*.[ch
 # $(call objs,VARIANT,SOURCES)
 objs = $(patsubst %.c,$(B)/$(1)/%.o,$(2))
 
-.PHONY: all release asan tsan test tsan-test bench run format format-check check-layers \
+FORCE:
+.PHONY: FORCE all release asan tsan test tsan-test bench run format format-check check-layers \
         check-globals clean bootstrap ci
 all: $(B)/hydrorotor
 
@@ -67,9 +68,10 @@ $(B)/$(1)/libsrv.a: $(call objs,$(1),$(SRV_LIBSRC))
 	ar rcs $$@ $$^
 $(B)/$(1)/hydrorotor: $(B)/$(1)/server/main.o $(B)/$(1)/libsrv.a $(B)/$(1)/libapi.a $(B)/$(1)/libcore.a
 	$$(CC) $$(CFLAGS_$(2)) -o $$@ $$^ $$(LDLIBS)
-$(B)/$(1)/tests/table.c: $(TEST_SRC) tests/gen_table.sh
+$(B)/$(1)/tests/table.c: $(TEST_SRC) tests/gen_table.sh FORCE
 	@mkdir -p $$(@D)
-	sh tests/gen_table.sh $(TEST_SRC) > $$@
+	@sh tests/gen_table.sh $(TEST_SRC) > $$@.tmp
+	@if cmp -s $$@.tmp $$@; then rm -f $$@.tmp; else mv $$@.tmp $$@; fi
 $(B)/$(1)/tests/table.o: $(B)/$(1)/tests/table.c
 	$$(CC) $$(CFLAGS_$(2)) -c $$< -o $$@
 $(B)/$(1)/tests/run: $(B)/$(1)/tests/run.o $(B)/$(1)/tests/table.o $(call objs,$(1),$(TEST_SRC) $(TEST_HELP)) $(patsubst %,$(B)/$(1)/lib%.a,$(TEST_LIBS))

@@ -13,6 +13,9 @@
 #include "core/err.h"
 #include "core/unit.h"
 
+/* Most nodes a mesh may have (core_model_create returns CORE_E_LIMIT beyond it). */
+#define CORE_MAX_NODES 2000
+
 enum { CORE_DOF_X = 0, CORE_DOF_Y = 1, CORE_DOF_RX = 2, CORE_DOF_RY = 3, CORE_DOF_PER_NODE = 4 };
 
 /* Global DOF index of DOF d (CORE_DOF_*) of node. */
@@ -69,7 +72,9 @@ core_code core_model_assemble(const core_model *model,
                               core_err *err);
 
 /* The 4x4 linear magnetic-pull stiffness K_M on the hub DOFs [x, y, rx, ry] (MODEL §5),
- * column-major into km[16]; zero when the unit has no generator or model != LINEAR. */
+ * column-major into km[16]; zero when the unit has no generator or model != LINEAR.
+ * With generator.model == CORE_UMP_NONLINEAR the linear assembly (core_model_assemble) leaves
+ * K_M out: the analyses linearize the nonlinear pull about the stationary point themselves. */
 void core_model_ump_linear(const core_model *model, double km[16]);
 
 /* Complex amplitudes of the unbalance forces at spin omega: F[i] with f(t) = Re(F e^{i omega t})
