@@ -17,6 +17,11 @@
 #include "core/fe.h"
 #include "core/progress.h"
 
+/* Most speed points of one sweep (core_campbell_create returns CORE_E_LIMIT beyond it). The
+ * sweep stores every speed's modes with shapes: n_speeds x (n_modes + 4) x n_dof complex
+ * entries (16 B each), e.g. 10001 x 14 x 400 DOFs = 0.9 GB, so api/ caps n_dof x speeds too. */
+#define CORE_MAX_SPEEDS 10001
+
 typedef struct core_campbell_opts {
     size_t n_modes;       /* modes to report (tracks), >= 1 */
     size_t n_orders;      /* excitation orders for critical speeds (may be 0) */

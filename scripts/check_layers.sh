@@ -33,11 +33,15 @@ for f in server/*.[ch]; do
     [ -e "$f" ] || continue
     if grep -nE '#include *"[^/"]*"' "$f"; then bad "$f: include must be path-qualified"; fi
 done
-# core/api do no I/O (STYLE L3)
-if grep -nE '\b(printf|fprintf|puts|fopen|getenv|clock_gettime|time\(|pthread_)' core/*.c api/*.c 2>/dev/null |
-    grep -v 'snprintf\|vsnprintf' ; then
-    bad "core/ and api/ do no I/O (STYLE L3)"
-fi
+# core/api do no I/O (STYLE L3): look at the code without its comments.
+for f in core/*.c api/*.c; do
+    [ -e "$f" ] || continue
+    if gcc -fpreprocessed -dD -E -P "$f" 2>/dev/null |
+        grep -nE '(^|[^A-Za-z0-9_])(printf|fprintf|puts|fputs|fopen|fwrite|getenv|clock_gettime|time|pthread_[a-z_]+|setlocale|exit|abort) *\(' |
+        grep -vE '(sn|vsn)printf'; then
+        bad "$f: core/ and api/ do no I/O, clocks, threads or exits (STYLE L3, E4)"
+    fi
+done
 if [ -e "${TMPDIR:-/tmp}/cl.$$" ]; then rm -f "${TMPDIR:-/tmp}/cl.$$"; fail=1; fi
 [ "$fail" -eq 0 ] && echo "check-layers: ok"
 exit "$fail"

@@ -1,0 +1,57 @@
+/* api/limits.h — every hard cap on user-controlled sizes (STYLE O6), with the memory it
+ * implies. Requests beyond a cap are refused (body bytes: 413; everything else: 422 with a
+ * JSON Pointer to the offending array), never truncated.
+ * API_MAX_ERRORS lives in api/report.h, API_MAX_ORDERS and API_MAX_POINTS in api/request.h. */
+#ifndef API_LIMITS_H
+#define API_LIMITS_H
+
+/* Request body (unit or analysis request), bytes: the server's default body cap (413 beyond
+ * it); api_json_parse refuses longer input with API_E_TOO_LARGE, so the CLI is capped too.
+ * cJSON spends one 64-byte item per JSON value (LP64) plus a copy of each string: "[0,0,..."
+ * is 2 bytes per value, so an 8 MiB body costs at most ~256 MiB of tree while it is read;
+ * a real unit (every cap below at its maximum, 256-row speed tables) is ~170k values, ~11 MiB.
+ * The per-array caps below are checked before anything of ours is allocated per entry. */
+#define API_MAX_BODY_BYTES (8u * 1024u * 1024u)
+
+/* Finite-element nodes of one model (shaft elements + 1, plus one per component position
+ * that falls between element ends, plus generator and turbine). n_dof = 4 * nodes = 1024;
+ * one dense real n_dof^2 matrix is 8 MiB, the first-order pencil (2 n_dof)^2 is 32 MiB per
+ * matrix, and dggev with A, B, VR and work needs ~4 of them: ~130 MiB per job. */
+#define API_MAX_NODES 256
+
+#define API_MAX_SECTIONS 64 /* shaft sections; core_section is 56 B: 3.5 KiB */
+#define API_MAX_BODIES   32 /* rigid bodies; core_rigid_body is ~110 B: 3.5 KiB */
+#define API_MAX_BEARINGS 32 /* bearings; core_bearing is ~190 B: 6 KiB */
+
+/* Shaft elements of one section and of the whole shaft. The total keeps the node count
+ * within API_MAX_NODES even when every body, bearing, the generator and the turbine add a
+ * node of their own: API_MAX_ELEMENTS + 1 + API_MAX_BODIES + API_MAX_BEARINGS + 2 <=
+ * API_MAX_NODES. */
+#define API_MAX_ELEMENTS_PER_SECTION 100
+#define API_MAX_ELEMENTS             (API_MAX_NODES - 3 - API_MAX_BODIES - API_MAX_BEARINGS)
+
+/* Rows of one bearing's speed_table; core_bearing_coef is 104 B: 26 KiB per bearing, 832 KiB
+ * for API_MAX_BEARINGS tables. */
+#define API_MAX_SPEED_TABLE 256
+
+#define API_MAX_MATERIALS 64 /* entries of "materials" (kept on the stack while parsing) */
+
+/* Speeds of one request (Campbell, unbalance response): two doubles each in the request
+ * (16 KiB), and per speed one eigen-solution of the job (modes x nodes complex shapes, which
+ * the job keeps only for the reported modes): with API_MAX_MODES 100 and 1001 speeds a
+ * Campbell result holds ~5 doubles per mode and speed, ~4 MiB. */
+#define API_MAX_SPEEDS 1001
+
+/* Modes reported per speed (modal, campbell). Each reported modal shape is
+ * API_MAX_NODES * 4 complex values = 16 KiB. */
+#define API_MAX_MODES 100
+
+/* API_MAX_ORDERS (api/request.h, 16): excitation orders are stored inline in api_request
+ * (128 B); each adds one crossing search per tracked mode and speed interval, no memory. */
+
+/* Bytes of a unit's free-text "description" (kept only in the stored JSON). */
+#define API_MAX_DESCRIPTION 4096
+
+#define API_MAX_BLADES 1000 /* turbine blade count (an integer sanity bound, no memory) */
+
+#endif

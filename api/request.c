@@ -1,0 +1,258 @@
+/* api/request.c — analysis request JSON (API.md "Analysis requests") -> api_request, checked
+ * against the unit it runs on (component names of unbalance-response points). */
+#include "api/request.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <cjson/cJSON.h>
+
+#include "api/json_check.h"
+#include "api/limits.h"
+#include "api/units.h"
+#include "core/mem.h"
+
+static const char *const type_names[] = {"modal", "campbell", "unbalance_response"};
+#define N_TYPES (sizeof type_names / sizeof type_names[0])
+
+const char *api_analysis_name(api_analysis type)
+{
+    return (size_t)type < N_TYPES ? type_names[type] : "unknown";
+}
+
+/* Speeds: a number (modal) or a {from, to, steps} range (sweeps). Fills req's arrays. */
+static int parse_speeds(const cJSON *root, api_request *req, api_report *rep)
+{
+    static const char *const range_allowed[] = {"from", "to", "steps"};
+    const cJSON *sp = cJSON_GetObjectItemCaseSensitive(root, "speed_rpm");
+    const char *tname = api_analysis_name(req->type);
+    if (!sp) {
+        api_json_error(rep, "", "speed_rpm", "is required");
+        return 1;
+    }
+    double from = 0, to = 0;
+    long steps = 1;
+    if (req->type == API_ANALYSIS_MODAL) {
+        if (!cJSON_IsNumber(sp)) {
+            api_json_error(rep, "", "speed_rpm", "must be a number for a %s analysis (one speed)",
+                           tname);
+            return 1;
+        }
+        if (api_json_number_value(sp, "/speed_rpm", API_NONNEG, &from, rep) != API_GOT_OK)
+            return 1;
+        to = from;
+    } else {
+        if (!cJSON_IsObject(sp)) {
+            api_json_error(rep, "", "speed_rpm",
+                           "must be a range {\"from\", \"to\", \"steps\"} for a %s analysis",
+                           tname);
+            return 1;
+        }
+        const char *p = "/speed_rpm";
+        api_json_check_members(sp, p, range_allowed, 3, rep);
+        api_got gf = api_json_get_number(sp, p, "from", API_REQUIRED, API_NONNEG, &from, rep);
+        api_got gt = api_json_get_number(sp, p, "to", API_REQUIRED, API_ANY, &to, rep);
+        api_got gs =
+            api_json_get_integer(sp, p, "steps", API_REQUIRED, 2, API_MAX_SPEEDS, &steps, rep);
+        if (gf == API_GOT_OK && gt == API_GOT_OK && !(to > from)) {
+            api_json_error(rep, p, "to", "must be greater than from (%g rpm; got %g rpm)", from,
+                           to);
+            return 1;
+        }
+        if (gf != API_GOT_OK || gt != API_GOT_OK || gs != API_GOT_OK)
+            return 1;
+    }
+    size_t n = (size_t)steps;
+    req->omegas = core_malloc(n * sizeof *req->omegas);
+    req->speeds_rpm = core_malloc(n * sizeof *req->speeds_rpm);
+    if (!req->omegas || !req->speeds_rpm)
+        return -1;
+    for (size_t i = 0; i < n; i++) {
+        /* both ends included; the last is exactly `to`, not from + (n-1) * step */
+        double rpm =
+            n == 1 ? from : (i + 1 == n ? to : from + (to - from) * (double)i / (double)(n - 1));
+        req->speeds_rpm[i] = rpm;
+        req->omegas[i] = api_rpm_to_rad_s(rpm);
+    }
+    req->n_speeds = n;
+    return 0;
+}
+
+static void parse_orders(const cJSON *root, api_request *req, api_report *rep)
+{
+    const cJSON *arr = NULL;
+    size_t n = 0;
+    req->n_orders = 1;
+    req->orders[0] = 1.0;
+    if (api_json_get_array(root, "", "orders", API_OPTIONAL, API_MAX_ORDERS, &arr, &n, rep) !=
+        API_GOT_OK)
+        return;
+    if (n == 0) {
+        api_json_error(rep, "", "orders", "must have at least one order");
+        return;
+    }
+    size_t i = 0;
+    for (const cJSON *e = arr->child; e; e = e->next, i++) {
+        char p[API_PTR_MAX];
+        api_ptr_index(p, "/orders", i);
+        api_json_number_value(e, p, API_POSITIVE, &req->orders[i], rep);
+    }
+    req->n_orders = n;
+}
+
+/* Is name a component of unit that a point may refer to? */
+static int known_component(const core_unit *u, const char *name)
+{
+    for (size_t i = 0; i < u->n_bodies; i++)
+        if (strcmp(u->bodies[i].name, name) == 0)
+            return 1;
+    for (size_t i = 0; i < u->n_bearings; i++)
+        if (strcmp(u->bearings[i].name, name) == 0)
+            return 1;
+    return (u->has_generator && strcmp(name, "generator") == 0) ||
+           (u->has_turbine && strcmp(name, "turbine") == 0);
+}
+
+/* unbalance_response "nodes": component names (checked against unit; with unit NULL they are
+ * taken as given and api_job resolves them) or node indices (checked against API_MAX_NODES
+ * here, against the mesh by api_job). */
+static void parse_points(const cJSON *root, const api_unit *unit, api_request *req, api_report *rep)
+{
+    const cJSON *arr = NULL;
+    size_t n = 0;
+    if (api_json_get_array(root, "", "nodes", API_OPTIONAL, API_MAX_POINTS, &arr, &n, rep) !=
+        API_GOT_OK)
+        return;
+    if (n == 0) {
+        api_json_error(rep, "", "nodes", "must have at least one entry (omit it for all)");
+        return;
+    }
+    const core_unit *u = api_unit_core(unit);
+    size_t i = 0;
+    for (const cJSON *e = arr->child; e; e = e->next, i++) {
+        char p[API_PTR_MAX];
+        api_ptr_index(p, "/nodes", i);
+        api_point *pt = &req->points[i];
+        if (cJSON_IsString(e) && e->valuestring) {
+            const char *name = e->valuestring;
+            if (!e->valuestring[0] || !api_utf8_valid(name) || strlen(name) >= sizeof pt->label ||
+                (u && !known_component(u, name))) {
+                api_json_error(rep, p, NULL,
+                               "unknown component '%.80s' (give the name of a rigid body or "
+                               "bearing, \"generator\", \"turbine\", or a node index)",
+                               api_utf8_valid(name) ? name : "?");
+                continue;
+            }
+            snprintf(pt->label, sizeof pt->label, "%s", name);
+            pt->is_node = 0;
+        } else if (cJSON_IsNumber(e)) {
+            double v;
+            if (api_json_number_value(e, p, API_NONNEG, &v, rep) != API_GOT_OK)
+                continue;
+            /* the mesh is api_job's: it checks the index against the actual node count */
+            if (v >= API_MAX_NODES || v != floor(v)) {
+                api_json_error(rep, p, NULL, "must be a node index, an integer in [0, %d]",
+                               API_MAX_NODES - 1);
+                continue;
+            }
+            pt->is_node = 1;
+            pt->node = (size_t)v;
+            snprintf(pt->label, sizeof pt->label, "node %zu", pt->node);
+        } else {
+            api_json_error(rep, p, NULL, "must be a component name or a node index");
+        }
+    }
+    req->n_points = n;
+}
+
+core_code api_request_parse(
+    const char *body, size_t len, const api_unit *unit, api_request **out, api_report *rep)
+{
+    static const char *const modal_allowed[] = {"type", "speed_rpm", "modes"};
+    static const char *const campbell_allowed[] = {"type", "speed_rpm", "modes", "orders"};
+    static const char *const unb_allowed[] = {"type", "speed_rpm", "nodes"};
+    api_report local;
+    if (!rep)
+        rep = &local;
+    api_report_init(rep);
+    if (!out)
+        return api_report_add(rep, CORE_E_INVALID, "", "no output pointer");
+    *out = NULL;
+    core_code rc = CORE_OK;
+    api_request *req = NULL;
+    cJSON *root = api_json_parse(body, len, rep);
+    if (!root) {
+        rc = rep->code;
+        goto exit;
+    }
+    if (!cJSON_IsObject(root)) {
+        rc = api_report_add(rep, API_E_SCHEMA, "", "an analysis request must be a JSON object");
+        goto exit;
+    }
+    req = core_calloc(1, sizeof *req);
+    if (!req)
+        goto oom;
+    req->n_modes = 10;
+    req->n_orders = 1;
+    req->orders[0] = 1.0;
+    const char *type = NULL;
+    if (api_json_get_string(root, "", "type", API_REQUIRED, 0, &type, rep) != API_GOT_OK) {
+        rc = rep->code;
+        goto exit;
+    }
+    size_t t = 0;
+    while (t < N_TYPES && strcmp(type, type_names[t]) != 0)
+        t++;
+    if (t == N_TYPES) {
+        rc = api_json_error(rep, "", "type",
+                            "unknown analysis type '%.60s'; supported: modal, campbell, "
+                            "unbalance_response",
+                            type);
+        goto exit;
+    }
+    req->type = (api_analysis)t;
+    switch (req->type) {
+    case API_ANALYSIS_MODAL:
+        api_json_check_members(root, "", modal_allowed, 3, rep);
+        break;
+    case API_ANALYSIS_CAMPBELL:
+        api_json_check_members(root, "", campbell_allowed, 4, rep);
+        parse_orders(root, req, rep);
+        break;
+    case API_ANALYSIS_UNBALANCE_RESPONSE:
+        api_json_check_members(root, "", unb_allowed, 3, rep);
+        parse_points(root, unit, req, rep);
+        break;
+    }
+    if (req->type != API_ANALYSIS_UNBALANCE_RESPONSE) {
+        long modes = 10;
+        api_json_get_integer(root, "", "modes", API_OPTIONAL, 1, API_MAX_MODES, &modes, rep);
+        req->n_modes = (size_t)modes;
+    }
+    if (parse_speeds(root, req, rep) < 0)
+        goto oom;
+    if (rep->n > 0 || rep->n_dropped > 0) {
+        rc = rep->code;
+        goto exit;
+    }
+    *out = req;
+    req = NULL;
+    goto exit;
+oom:
+    api_report_init(rep);
+    rc = api_report_add(rep, CORE_E_NOMEM, "", "out of memory while reading the request");
+exit:
+    api_request_destroy(req);
+    cJSON_Delete(root);
+    return rc;
+}
+
+void api_request_destroy(api_request *req)
+{
+    if (!req)
+        return;
+    core_free(req->omegas);
+    core_free(req->speeds_rpm);
+    core_free(req);
+}

@@ -1,0 +1,43 @@
+/* core/eig_int.h — private parts of core/eig.c shared with core/campbell.c (STYLE L4). */
+#ifndef CORE_EIG_INT_H
+#define CORE_EIG_INT_H
+
+#include <complex.h>
+#include <stddef.h>
+
+#include "core/eig.h"
+
+/* Tolerances of the eigen-analysis (STYLE M5: documented, not buried).
+ * CORE_EIG_DEGEN_RTOL: two roots closer than this (relative to |lambda|) form a degenerate pair
+ *   that is split into its circular forward/backward parts (API.md).
+ * CORE_EIG_INF_RTOL: a pencil root with |beta| <= tol |alpha| (pencil scaled to unit norms, see
+ *   eig.c) is infinite (massless DOFs) and discarded.
+ * CORE_EIG_STAB_RTOL, CORE_EIG_STAB_ATOL: a root counts as unstable only when
+ *   Re(lambda) > RTOL |lambda| + ATOL rho, rho = largest |lambda| (the backward error of the
+ *   eigenvalues is of order eps rho, so an undamped system, Re ~ 1e-13 |lambda|, is stable).
+ * CORE_EIG_TILT_RTOL: a mode whose largest translation is below this times its largest rotation
+ *   (m per rad) is a pure tilting mode: it is scaled by its largest rotation and its whirl is
+ *   taken from the slope vectors (ry, -rx) at every node.
+ * CORE_EIG_AMP_FRAC, CORE_EIG_WHIRL_TOL: API.md's 1 % amplitude and 0.01 ratio thresholds. */
+#define CORE_EIG_DEGEN_RTOL 1e-8
+#define CORE_EIG_INF_RTOL   1e-7
+#define CORE_EIG_STAB_RTOL  1e-9
+#define CORE_EIG_STAB_ATOL  1e-12
+#define CORE_EIG_TILT_RTOL  1e-9
+#define CORE_EIG_AMP_FRAC   0.01
+#define CORE_EIG_WHIRL_TOL  0.01
+#define CORE_EIG_ZETA_MAX   0.99
+
+/* Make *m a core_modes over caller storage (no allocation): modes[max_modes],
+ * shapes[max_modes * n_dof], ratios[max_modes * n_nodes], overdamped[2 * n_dof]. The storage
+ * must outlive *m; core_modes_destroy must not be called on it. */
+void core_modes_bind(core_modes *m,
+                     size_t n_dof,
+                     size_t n_nodes,
+                     size_t max_modes,
+                     core_mode *modes,
+                     double complex *shapes,
+                     double *ratios,
+                     double complex *overdamped);
+
+#endif
