@@ -572,15 +572,25 @@ static void parse_pull(pctx *c, const cJSON *mp, core_generator *g, api_got got_
                        "pole_pairs)");
 }
 
+/* The generator and the turbine may carry a display name (API.md: every component has an
+ * optional name); results refer to them as "generator" and "turbine", so it is only checked. */
+static void check_label(pctx *c, const cJSON *obj, const char *ptr)
+{
+    const char *name = NULL;
+    (void)api_json_get_string(obj, ptr, "name", API_OPTIONAL, CORE_NAME_MAX - 1, &name, c->rep);
+}
+
 static void parse_generator(pctx *c, const cJSON *obj)
 {
-    static const char *const allowed[] = {"hub_z",   "rim_height",    "rim_offset",
-                                          "air_gap", "magnetic_pull", "stator_eccentricity"};
+    static const char *const allowed[] = {
+        "name",    "hub_z",         "rim_height",         "rim_offset",
+        "air_gap", "magnetic_pull", "stator_eccentricity"};
     static const char *const xy[] = {"x", "y"};
     const char *ptr = "/generator";
     core_generator *g = &c->unit->u.generator;
     c->unit->u.has_generator = 1;
     api_json_check_members(obj, ptr, allowed, sizeof allowed / sizeof allowed[0], c->rep);
+    check_label(c, obj, ptr);
     if (api_json_get_number(obj, ptr, "hub_z", API_REQUIRED, API_ANY, &g->hub_z, c->rep) ==
         API_GOT_OK)
         check_z(c, ptr, "hub_z", &g->hub_z, "the generator hub");
@@ -614,12 +624,14 @@ static void parse_generator(pctx *c, const cJSON *obj)
 static void parse_turbine(pctx *c, const cJSON *obj)
 {
     static const char *const allowed[] = {
-        "z", "radius", "clearance", "contact_stiffness", "friction", "lateral_force", "blades"};
+        "name",          "z",     "radius", "clearance", "contact_stiffness", "friction",
+        "lateral_force", "blades"};
     static const char *const xy[] = {"x", "y"};
     const char *ptr = "/turbine";
     core_turbine *t = &c->unit->u.turbine;
     c->unit->u.has_turbine = 1;
     api_json_check_members(obj, ptr, allowed, sizeof allowed / sizeof allowed[0], c->rep);
+    check_label(c, obj, ptr);
     if (api_json_get_number(obj, ptr, "z", API_REQUIRED, API_ANY, &t->z, c->rep) == API_GOT_OK)
         check_z(c, ptr, "z", &t->z, "the turbine");
     api_json_get_number(obj, ptr, "radius", API_REQUIRED, API_POSITIVE, &t->radius, c->rep);
@@ -656,8 +668,8 @@ static void parse_damping(pctx *c, const cJSON *obj)
 static void parse_root(pctx *c, const cJSON *root)
 {
     static const char *const allowed[] = {
-        "name",     "rated_speed_rpm", "materials", "shaft",   "rigid_bodies",
-        "bearings", "generator",       "turbine",   "damping", "id",
+        "name",     "rated_speed_rpm", "materials",  "shaft",      "rigid_bodies",
+        "bearings", "generator",       "turbine",    "damping",    "id",
         "revision", "created_at",      "updated_at", "description"};
     core_unit *u = &c->unit->u;
     api_json_check_members(root, "", allowed, sizeof allowed / sizeof allowed[0], c->rep);

@@ -8,16 +8,32 @@ set -eu
 set_name=${1:-build}
 
 pkgs="gcc make libc6-dev binutils libmicrohttpd-dev libcjson-dev libsqlite3-dev sqlite3 \
-liblapacke-dev libopenblas-dev curl"
+liblapacke-dev libopenblas-dev libfftw3-dev curl"
 case "$set_name" in
 build) ;;
 test) pkgs="$pkgs clang-format nodejs npm chromium" ;;
-bench) pkgs="$pkgs clang-format nodejs npm chromium wrk nginx" ;;
+bench) pkgs="$pkgs wrk nginx" ;;
 *) echo "bootstrap: unknown set '$set_name' (build, test, bench)" >&2; exit 2 ;;
 esac
 
+# A package counts as present when dpkg has it, or — for tools that other packagings also
+# provide (NodeSource's nodejs bundles npm, which then conflicts with Debian's npm) — when
+# its command is on PATH.
+command_of() {
+    case "$1" in
+    npm) echo npm ;;
+    nodejs) echo node ;;
+    chromium) echo chromium ;;
+    clang-format) echo clang-format ;;
+    *) echo "" ;;
+    esac
+}
 missing=""
 for p in $pkgs; do
+    c=$(command_of "$p")
+    if [ -n "$c" ] && command -v "$c" >/dev/null 2>&1; then
+        continue
+    fi
     if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
         missing="$missing $p"
     fi

@@ -766,3 +766,19 @@ T_TEST(apiunit_units)
     T_CHECK_REL(api_hz_to_rad_s(2.385), 2 * PI * 2.385, 1e-15);
     T_CHECK_REL(api_hz_to_rpm(2.385), 143.1, 1e-15);
 }
+
+/* Free-text "description" and display names on the generator and turbine are accepted
+ * (examples/ cite their sources there); they are still type- and size-checked. */
+T_TEST(apiunit_description_and_labels)
+{
+    api_unit *u = EXPECT_OK("{" BASE ",\"description\":\"paper F, Table 1; shaft chosen\","
+                            "\"generator\":{\"name\":\"G1\"," GEN "},"
+                            "\"turbine\":{\"name\":\"Kaplan runner\"," TURB "}}");
+    if (u) {
+        T_CHECK(api_unit_core(u)->has_generator);
+        T_CHECK(api_unit_core(u)->has_turbine);
+    }
+    api_unit_destroy(u);
+    EXPECT_ERR("{" BASE ",\"description\":42}", "/description", NULL);
+    EXPECT_ERR("{" BASE ",\"turbine\":{\"name\":7," TURB "}}", "/turbine/name", NULL);
+}
