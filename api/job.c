@@ -1,0 +1,349 @@
+/* api/job.c — one analysis job, JSON in to JSON out (see api/job.h).
+ *
+ * The job owns its unit, request, model and the core objects of its analysis (STYLE O5).
+ * Sweeps are split into n_chunks contiguous speed ranges [k n / N, (k + 1) n / N) — the one
+ * split formula, used by every sweep type — which the core computes independently, so
+ * chunks may run concurrently from different threads; finish merges serially and the
+ * result is identical whatever the split. No globals (STYLE T1). */
+#include "api/job.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "api/request.h"
+#include "api/result.h"
+#include "api/unit.h"
+#include "core/campbell.h"
+#include "core/eig.h"
+#include "core/fe.h"
+#include "core/mem.h"
+#include "core/unbalance.h"
+
+struct api_job {
+    api_unit *unit;
+    api_request *req;
+    core_model *model;
+    /* modal */
+    core_eig_ws *ws; /* made by the (single) chunk */
+    core_modes *modes;
+    int modal_done;
+    /* campbell */
+    core_campbell *cb;
+    int cb_finished;
+    /* unbalance_response */
+    core_unbalance *ub;
+    size_t n_points;
+    api_result_point *points;
+};
+
+void api_job_destroy(api_job *job)
+{
+    if (!job)
+        return;
+    /* Reverse order of creation: core objects before the model they borrow. */
+    core_free(job->points);
+    core_unbalance_destroy(job->ub);
+    core_campbell_destroy(job->cb);
+    core_modes_destroy(job->modes);
+    core_eig_ws_destroy(job->ws);
+    core_model_destroy(job->model);
+    api_request_destroy(job->req);
+    api_unit_destroy(job->unit);
+    core_free(job);
+}
+
+const char *api_job_type(const api_job *job)
+{
+    return job ? api_analysis_name(job->req->type) : "";
+}
+
+/* ---- model errors -> JSON Pointers into the unit ---------------------------------------- */
+
+/* core_model_create names the component at fault in err->where: its name, or "body N",
+ * "bearing N", "section N" (0-based), or a part ("generator", "turbine", "sections",
+ * "damping", "theory"). */
+static void model_pointer(const core_unit *u, const core_err *e, char *out, size_t n)
+{
+    const char *w = e->where;
+    int pos = strstr(e->detail, "position z") != NULL;
+    size_t i = 0;
+    char tail[8] = "";
+    if (pos)
+        snprintf(tail, sizeof tail, "/z");
+    for (i = 0; i < u->n_bodies; i++)
+        if (u->bodies[i].name[0] && strcmp(u->bodies[i].name, w) == 0) {
+            snprintf(out, n, "/rigid_bodies/%zu%s", i, tail);
+            return;
+        }
+    for (i = 0; i < u->n_bearings; i++)
+        if (u->bearings[i].name[0] && strcmp(u->bearings[i].name, w) == 0) {
+            snprintf(out, n, "/bearings/%zu%s", i, tail);
+            return;
+        }
+    if (sscanf(w, "body %zu", &i) == 1)
+        snprintf(out, n, "/rigid_bodies/%zu%s", i, tail);
+    else if (sscanf(w, "bearing %zu", &i) == 1)
+        snprintf(out, n, "/bearings/%zu%s", i, tail);
+    else if (sscanf(w, "section %zu", &i) == 1)
+        snprintf(out, n, "/shaft/sections/%zu", i);
+    else if (strcmp(w, "sections") == 0)
+        snprintf(out, n, "/shaft/sections");
+    else if (strcmp(w, "theory") == 0)
+        snprintf(out, n, "/shaft/theory");
+    else if (strcmp(w, "generator") == 0)
+        snprintf(out, n, pos ? "/generator/hub_z" : "/generator");
+    else if (strcmp(w, "turbine") == 0)
+        snprintf(out, n, pos ? "/turbine/z" : "/turbine");
+    else if (strcmp(w, "damping") == 0)
+        snprintf(out, n, "/damping");
+    else
+        snprintf(out, n, "%s", "");
+}
+
+static core_code report_core(api_report *rep, const core_err *e, const char *pointer)
+{
+    return api_report_add(rep, e->code ? e->code : CORE_E_INTERNAL, pointer, "%s",
+                          e->detail[0] ? e->detail : "the analysis could not be set up");
+}
+
+/* ---- unbalance points ----------------------------------------------------------------- */
+
+static int add_point(api_job *job, const char *name, size_t node, int dedupe)
+{
+    if (dedupe)
+        for (size_t i = 0; i < job->n_points; i++)
+            if (job->points[i].node == node)
+                return 0;
+    api_result_point *p = &job->points[job->n_points++];
+    snprintf(p->name, sizeof p->name, "%s", name);
+    p->node = node;
+    return 1;
+}
+
+/* The requested points (names resolved to nodes), or by default every rigid body, the
+ * generator hub, the turbine and every bearing, each node once (first name wins). */
+static core_code resolve_points(api_job *job, api_report *rep)
+{
+    const core_unit *u = api_unit_core(job->unit);
+    const api_request *req = job->req;
+    size_t n_nodes = core_model_n_nodes(job->model);
+    size_t cap = req->n_points ? req->n_points : u->n_bodies + u->n_bearings + 2;
+    job->points = core_calloc(cap ? cap : 1, sizeof *job->points);
+    if (!job->points)
+        return api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
+    char name[64];
+    if (req->n_points == 0) {
+        for (size_t i = 0; i < u->n_bodies; i++) {
+            api_component_name(name, sizeof name, u->bodies[i].name, "rigid body", i);
+            add_point(job, name, core_model_body_node(job->model, i), 1);
+        }
+        if (u->has_generator)
+            add_point(job, "generator", core_model_generator_node(job->model), 1);
+        if (u->has_turbine)
+            add_point(job, "turbine", core_model_turbine_node(job->model), 1);
+        for (size_t i = 0; i < u->n_bearings; i++) {
+            api_component_name(name, sizeof name, u->bearings[i].name, "bearing", i);
+            add_point(job, name, core_model_bearing_node(job->model, i), 1);
+        }
+        return CORE_OK;
+    }
+    for (size_t k = 0; k < req->n_points; k++) {
+        const api_point *pt = &req->points[k];
+        char ptr[32];
+        snprintf(ptr, sizeof ptr, "/nodes/%zu", k);
+        size_t node = (size_t)-1;
+        if (pt->is_node) {
+            node = pt->node;
+            if (node >= n_nodes) {
+                api_report_add(rep, CORE_E_INVALID, ptr,
+                               "node %zu does not exist: the model has nodes 0 to %zu", node,
+                               n_nodes - 1);
+                continue;
+            }
+        } else {
+            for (size_t i = 0; i < u->n_bodies && node == (size_t)-1; i++)
+                if (strcmp(u->bodies[i].name, pt->label) == 0)
+                    node = core_model_body_node(job->model, i);
+            for (size_t i = 0; i < u->n_bearings && node == (size_t)-1; i++)
+                if (strcmp(u->bearings[i].name, pt->label) == 0)
+                    node = core_model_bearing_node(job->model, i);
+            if (node == (size_t)-1 && u->has_generator && strcmp(pt->label, "generator") == 0)
+                node = core_model_generator_node(job->model);
+            if (node == (size_t)-1 && u->has_turbine && strcmp(pt->label, "turbine") == 0)
+                node = core_model_turbine_node(job->model);
+            if (node == (size_t)-1 || node >= n_nodes) {
+                api_report_add(rep, CORE_E_INVALID, ptr, "unknown component '%.60s'", pt->label);
+                continue;
+            }
+        }
+        add_point(job, pt->label, node, 0);
+    }
+    return rep->n || rep->n_dropped ? rep->code : CORE_OK;
+}
+
+/* ---- create --------------------------------------------------------------------------- */
+
+core_code api_job_create(const char *unit_json,
+                         size_t unit_len,
+                         const char *request_json,
+                         size_t request_len,
+                         api_job **out,
+                         api_report *rep,
+                         int *unit_failed)
+{
+    api_report local;
+    if (!rep)
+        rep = &local;
+    api_report_init(rep);
+    if (unit_failed)
+        *unit_failed = 0;
+    if (!out)
+        return api_report_add(rep, CORE_E_INVALID, "", "no output pointer");
+    *out = NULL;
+    core_err e;
+    core_err_clear(&e);
+    core_code rc = CORE_OK;
+    api_job *job = core_calloc(1, sizeof *job);
+    if (!job)
+        return api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
+
+    /* The unit first: a request is validated against the unit's components. */
+    rc = api_unit_parse(unit_json, unit_len, &job->unit, rep);
+    if (rc != CORE_OK) {
+        if (unit_failed)
+            *unit_failed = 1;
+        goto fail;
+    }
+    const core_unit *u = api_unit_core(job->unit);
+    /* The model is part of the unit's validity (positions on the mesh, sizes). */
+    rc = core_model_create(u, &job->model, &e);
+    if (rc != CORE_OK) {
+        char ptr[96];
+        model_pointer(u, &e, ptr, sizeof ptr);
+        report_core(rep, &e, ptr);
+        if (unit_failed && rc != CORE_E_NOMEM)
+            *unit_failed = 1;
+        goto fail;
+    }
+    rc = api_request_parse(request_json, request_len, job->unit, &job->req, rep);
+    if (rc != CORE_OK)
+        goto fail;
+
+    const api_request *req = job->req;
+    switch (req->type) {
+    case API_ANALYSIS_MODAL:
+        job->modes = core_modes_create(core_model_n_dof(job->model), core_model_n_nodes(job->model),
+                                       req->n_modes, &e);
+        if (!job->modes) {
+            rc = report_core(rep, &e, "");
+            goto fail;
+        }
+        break;
+    case API_ANALYSIS_CAMPBELL: {
+        core_campbell_opts opts = {req->n_modes, req->n_orders, req->orders, 0, 0};
+        rc = core_campbell_create(job->model, req->omegas, req->n_speeds, &opts, &job->cb, &e);
+        if (rc != CORE_OK) {
+            report_core(rep, &e, strstr(e.detail, "n_modes") ? "/modes" : "");
+            goto fail;
+        }
+        break;
+    }
+    case API_ANALYSIS_UNBALANCE_RESPONSE:
+        rc = resolve_points(job, rep);
+        if (rc != CORE_OK)
+            goto fail;
+        rc = core_unbalance_create(job->model, req->omegas, req->n_speeds, &job->ub, &e);
+        if (rc != CORE_OK) {
+            report_core(rep, &e, "");
+            goto fail;
+        }
+        break;
+    default:
+        rc = api_report_add(rep, CORE_E_INVALID, "/type", "unsupported analysis type");
+        goto fail;
+    }
+    *out = job;
+    return CORE_OK;
+fail:
+    api_job_destroy(job);
+    return rc != CORE_OK ? rc : CORE_E_INTERNAL;
+}
+
+/* ---- run ------------------------------------------------------------------------------ */
+
+size_t api_job_max_chunks(const api_job *job, size_t max_chunks)
+{
+    if (!job || max_chunks == 0 || job->req->type == API_ANALYSIS_MODAL)
+        return 1;
+    /* At least two speeds per chunk: a chunk costs a workspace, worth it only with work. */
+    size_t n = job->req->n_speeds / 2;
+    if (n < 1)
+        n = 1;
+    return n < max_chunks ? n : max_chunks;
+}
+
+core_code api_job_run_chunk(
+    api_job *job, size_t k, size_t n_chunks, core_progress_fn progress, void *ctx, core_err *err)
+{
+    if (!job || n_chunks == 0 || k >= n_chunks)
+        return core_err_set(err, CORE_E_INVALID, "api_job_run_chunk",
+                            "chunk %zu of %zu does not exist", k, n_chunks);
+    const api_request *req = job->req;
+    size_t ns = req->n_speeds;
+    size_t i0 = k * ns / n_chunks, i1 = (k + 1) * ns / n_chunks;
+    switch (req->type) {
+    case API_ANALYSIS_MODAL: {
+        if (k != 0) /* a single-speed job: chunk 0 does the work */
+            return CORE_OK;
+        if (progress && progress(ctx, 0.0))
+            return core_err_set(err, CORE_E_CANCELLED, "job", "the job was cancelled");
+        if (!job->ws) {
+            job->ws = core_eig_ws_create(job->model, err);
+            if (!job->ws)
+                return err && err->code ? err->code : CORE_E_NOMEM;
+        }
+        core_code rc = core_eig_modes(job->model, req->omegas[0], job->ws, job->modes, err);
+        if (rc != CORE_OK)
+            return rc;
+        job->modal_done = 1;
+        if (progress && progress(ctx, 1.0))
+            return core_err_set(err, CORE_E_CANCELLED, "job", "the job was cancelled");
+        return CORE_OK;
+    }
+    case API_ANALYSIS_CAMPBELL:
+        return core_campbell_run_range(job->cb, i0, i1, progress, ctx, err);
+    case API_ANALYSIS_UNBALANCE_RESPONSE:
+        return core_unbalance_run_range(job->ub, i0, i1, progress, ctx, err);
+    }
+    return core_err_set(err, CORE_E_INTERNAL, "api_job_run_chunk", "unknown analysis type");
+}
+
+core_code api_job_finish(api_job *job, char **result_json, core_err *err)
+{
+    if (!result_json)
+        return core_err_set(err, CORE_E_INVALID, "api_job_finish", "no output pointer");
+    *result_json = NULL;
+    if (!job)
+        return core_err_set(err, CORE_E_INVALID, "api_job_finish", "no job");
+    const api_request *req = job->req;
+    switch (req->type) {
+    case API_ANALYSIS_MODAL:
+        if (!job->modal_done)
+            return core_err_set(err, CORE_E_INTERNAL, "api_job_finish",
+                                "the modal analysis has not run");
+        return api_result_modal(job->modes, job->model, req->speeds_rpm[0], result_json, err);
+    case API_ANALYSIS_CAMPBELL:
+        if (!job->cb_finished) {
+            core_code rc = core_campbell_finish(job->cb, err);
+            if (rc != CORE_OK)
+                return rc;
+            job->cb_finished = 1;
+        }
+        return api_result_campbell(job->cb, job->model, req->speeds_rpm, req->n_orders, req->orders,
+                                   result_json, err);
+    case API_ANALYSIS_UNBALANCE_RESPONSE:
+        return api_result_unbalance(job->ub, job->model, req->speeds_rpm, job->n_points,
+                                    job->points, result_json, err);
+    }
+    return core_err_set(err, CORE_E_INTERNAL, "api_job_finish", "unknown analysis type");
+}

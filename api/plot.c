@@ -1,0 +1,255 @@
+/* api/plot.c — plot names, dispatch and the shared readers of api/plot.h.
+ *
+ * Plots per analysis type (api_plot_names):
+ *   modal:              "mode-shape" (?mode=N), "root-locus"
+ *   campbell:           "campbell", "stability", "root-locus"
+ *   unbalance_response: "response", "response-log", "bearing-forces"
+ * Every plot renders from the stored result JSON alone; the unit JSON (optional) adds the
+ * unit's name, its rated speed and its components. */
+#include "api/plot.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "api/plot_int.h"
+#include "api/svg.h"
+#include "core/mem.h"
+
+static const char *const modal_plots[] = {"mode-shape", "root-locus", NULL};
+static const char *const campbell_plots[] = {"campbell", "stability", "root-locus", NULL};
+static const char *const unbalance_plots[] = {"response", "response-log", "bearing-forces", NULL};
+
+const char *const *api_plot_names(const char *type)
+{
+    if (!type)
+        return NULL;
+    if (strcmp(type, "modal") == 0)
+        return modal_plots;
+    if (strcmp(type, "campbell") == 0)
+        return campbell_plots;
+    if (strcmp(type, "unbalance_response") == 0)
+        return unbalance_plots;
+    return NULL;
+}
+
+/* ---- JSON readers --------------------------------------------------------------------- */
+
+double api_json_num(const cJSON *obj, const char *key)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
+    return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
+
+const char *api_json_str(const cJSON *obj, const char *key)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
+    return cJSON_IsString(v) ? v->valuestring : NULL;
+}
+
+const cJSON *api_json_arr(const cJSON *obj, const char *key)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
+    return cJSON_IsArray(v) ? v : NULL;
+}
+
+double *api_json_numbers(const cJSON *arr, size_t n, core_err *err)
+{
+    double *v = core_malloc((n ? n : 1) * sizeof *v);
+    if (!v) {
+        core_err_set(err, CORE_E_NOMEM, "plot", "out of memory reading the result");
+        return NULL;
+    }
+    size_t i = 0;
+    const cJSON *e = arr ? arr->child : NULL;
+    for (; i < n && e; i++, e = e->next)
+        v[i] = cJSON_IsNumber(e) ? e->valuedouble : NAN;
+    for (; i < n; i++)
+        v[i] = NAN;
+    return v;
+}
+
+int api_whirl_family(const char *whirl)
+{
+    if (whirl && strcmp(whirl, "forward") == 0)
+        return 0;
+    if (whirl && strcmp(whirl, "backward") == 0)
+        return 1;
+    return 2;
+}
+
+core_code api_plot_bad_result(core_err *err, const char *what)
+{
+    return core_err_set(err, CORE_E_INVALID, "result", "the result document has no valid %s", what);
+}
+
+/* Light red band below zeta = 0, the emphasised zero line, its label. */
+void api_plot_zero_line(api_svg *s, const api_panel *p)
+{
+    double pz = api_panel_py(p, 0);
+    if (isnan(pz))
+        return;
+    if (p->y.lo < 0) {
+        api_style band = {NULL, 0, NULL, "#fbe3e0", 0};
+        api_svg_rect_px(s, p->x0, pz, p->w, p->y0 + p->h - pz, &band);
+        if (p->y0 + p->h - pz >= 16) {
+            api_svg_text_px(s, p->x0 + 6, p->y0 + p->h - 6, 10.5, API_ANCHOR_START, "#b03030", 0, 0,
+                            "unstable (\xCE\xB6 < 0)");
+            api_svg_reserve(s, p->x0 + 4, p->y0 + p->h - 18, p->x0 + 100, p->y0 + p->h);
+        }
+    }
+    api_svg_line_px(s, p->x0, pz, p->x0 + p->w, pz, "#000000", 1.8, NULL);
+}
+
+/* ---- documents ------------------------------------------------------------------------ */
+
+static cJSON *parse(const char *json, size_t len, const char *where, core_err *err)
+{
+    if (!json) {
+        core_err_set(err, CORE_E_INVALID, where, "no %s document", where);
+        return NULL;
+    }
+    const char *end = NULL;
+    /* cJSON_ParseWithLengthOpts with return_parse_end: no global error pointer (STYLE E3). */
+    cJSON *doc = cJSON_ParseWithLengthOpts(json, len, &end, 0);
+    if (!doc)
+        core_err_set(err, CORE_E_INVALID, where, "the %s document is not valid JSON", where);
+    return doc;
+}
+
+static void add_comp(api_plot_unit *u, api_comp_kind kind, const char *name, double z)
+{
+    if (!isfinite(z) || u->n_comp >= API_PLOT_MAX_COMPONENTS)
+        return;
+    api_comp *c = &u->comp[u->n_comp++];
+    c->kind = kind;
+    c->z = z;
+    snprintf(c->name, sizeof c->name, "%s", name);
+}
+
+/* Components as api/result.c names them in results: the given name, else "bearing N",
+ * "rigid body N" (1-based), "generator", "turbine". */
+static void read_unit(const cJSON *doc, api_plot_unit *u)
+{
+    const char *name = api_json_str(doc, "name");
+    snprintf(u->name, sizeof u->name, "%s", name ? name : "");
+    double rated = api_json_num(doc, "rated_speed_rpm");
+    u->rated_rpm = isfinite(rated) && rated > 0 ? rated : 0;
+    char def[64];
+    size_t i = 0;
+    const cJSON *e;
+    const cJSON *arr = api_json_arr(doc, "bearings");
+    cJSON_ArrayForEach(e, arr)
+    {
+        const char *n = api_json_str(e, "name");
+        snprintf(def, sizeof def, "bearing %zu", ++i);
+        add_comp(u, API_COMP_BEARING, n && *n ? n : def, api_json_num(e, "z"));
+    }
+    i = 0;
+    arr = api_json_arr(doc, "rigid_bodies");
+    cJSON_ArrayForEach(e, arr)
+    {
+        const char *n = api_json_str(e, "name");
+        snprintf(def, sizeof def, "rigid body %zu", ++i);
+        add_comp(u, API_COMP_BODY, n && *n ? n : def, api_json_num(e, "z"));
+    }
+    const cJSON *g = cJSON_GetObjectItemCaseSensitive(doc, "generator");
+    if (cJSON_IsObject(g)) {
+        const char *n = api_json_str(g, "name");
+        add_comp(u, API_COMP_GENERATOR, n && *n ? n : "generator", api_json_num(g, "hub_z"));
+    }
+    const cJSON *t = cJSON_GetObjectItemCaseSensitive(doc, "turbine");
+    if (cJSON_IsObject(t)) {
+        const char *n = api_json_str(t, "name");
+        add_comp(u, API_COMP_TURBINE, n && *n ? n : "turbine", api_json_num(t, "z"));
+    }
+}
+
+core_code api_plot_svg(const char *type,
+                       const char *result_json,
+                       size_t result_len,
+                       const char *unit_json,
+                       size_t unit_len,
+                       const char *plot,
+                       size_t mode,
+                       char **svg,
+                       core_err *err)
+{
+    *svg = NULL;
+    const char *const *names = api_plot_names(type);
+    if (!names)
+        return core_err_set(err, CORE_E_INVALID, "type", "no plots for analysis type '%.40s'",
+                            type ? type : "");
+    size_t k = 0;
+    while (names[k] && (!plot || strcmp(names[k], plot) != 0))
+        k++;
+    if (!names[k])
+        return core_err_set(err, CORE_E_INVALID, "plot", "a %s result has no plot '%.40s'", type,
+                            plot ? plot : "");
+
+    core_code rc = CORE_OK;
+    cJSON *res = NULL, *unit_doc = NULL;
+    api_plot_unit *unit = core_calloc(1, sizeof *unit);
+    if (!unit) {
+        rc = core_err_set(err, CORE_E_NOMEM, "plot", "out of memory");
+        goto done;
+    }
+    res = parse(result_json, result_len, "result", err);
+    if (!res) {
+        rc = CORE_E_INVALID;
+        goto done;
+    }
+    if (unit_json && unit_len) {
+        unit_doc = parse(unit_json, unit_len, "unit", err);
+        if (!unit_doc) {
+            rc = CORE_E_INVALID;
+            goto done;
+        }
+        read_unit(unit_doc, unit);
+    }
+    api_plot_in in = {res, unit, mode};
+    if (strcmp(type, "campbell") == 0) {
+        if (strcmp(plot, "campbell") == 0)
+            rc = api_plot_campbell(&in, svg, err);
+        else if (strcmp(plot, "stability") == 0)
+            rc = api_plot_stability(&in, svg, err);
+        else
+            rc = api_plot_campbell_locus(&in, svg, err);
+    } else if (strcmp(type, "modal") == 0) {
+        if (strcmp(plot, "mode-shape") == 0)
+            rc = api_plot_mode_shape(&in, svg, err);
+        else
+            rc = api_plot_modal_locus(&in, svg, err);
+    } else {
+        if (strcmp(plot, "bearing-forces") == 0)
+            rc = api_plot_bearing_forces(&in, svg, err);
+        else
+            rc = api_plot_response(&in, strcmp(plot, "response-log") == 0, svg, err);
+    }
+done:
+    cJSON_Delete(unit_doc);
+    cJSON_Delete(res);
+    core_free(unit);
+    return rc;
+}
+
+core_code api_result_csv(
+    const char *type, const char *result_json, size_t result_len, char **csv, core_err *err)
+{
+    *csv = NULL;
+    if (!api_plot_names(type))
+        return core_err_set(err, CORE_E_INVALID, "type", "no table for analysis type '%.40s'",
+                            type ? type : "");
+    cJSON *res = parse(result_json, result_len, "result", err);
+    if (!res)
+        return CORE_E_INVALID;
+    core_code rc;
+    if (strcmp(type, "campbell") == 0)
+        rc = api_csv_campbell(res, csv, err);
+    else if (strcmp(type, "modal") == 0)
+        rc = api_csv_modal(res, csv, err);
+    else
+        rc = api_csv_unbalance(res, csv, err);
+    cJSON_Delete(res);
+    return rc;
+}

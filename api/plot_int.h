@@ -1,0 +1,79 @@
+/* api/plot_int.h — private parts shared by api/plot*.c (STYLE L4): the parsed documents a
+ * plot renders from, and small JSON readers. Not for use outside api/plot*.c. */
+#ifndef API_PLOT_INT_H
+#define API_PLOT_INT_H
+
+#include <cjson/cJSON.h>
+#include <stddef.h>
+
+#include "api/svg.h"
+#include "core/err.h"
+
+#define API_PLOT_MAX_COMPONENTS 128 /* components drawn on a mode shape */
+
+typedef enum api_comp_kind {
+    API_COMP_BEARING = 0,
+    API_COMP_BODY,
+    API_COMP_GENERATOR,
+    API_COMP_TURBINE
+} api_comp_kind;
+
+typedef struct api_comp {
+    api_comp_kind kind;
+    char name[64];
+    double z; /* m */
+} api_comp;
+
+/* What a plot needs from the unit JSON (all optional). */
+typedef struct api_plot_unit {
+    char name[128];   /* "" when none */
+    double rated_rpm; /* 0 when not given */
+    size_t n_comp;    /* components with a finite z, at most API_PLOT_MAX_COMPONENTS */
+    api_comp comp[API_PLOT_MAX_COMPONENTS];
+} api_plot_unit;
+
+/* Input of one plot: the parsed result (owned by the caller of the renderer) and unit. */
+typedef struct api_plot_in {
+    const cJSON *result;
+    const api_plot_unit *unit;
+    size_t mode; /* 1-based mode for "mode-shape"; 0 = first */
+} api_plot_in;
+
+/* Renderers: CORE_OK and *svg (caller frees with api_free), or an error. */
+core_code api_plot_campbell(const api_plot_in *in, char **svg, core_err *err);
+core_code api_plot_stability(const api_plot_in *in, char **svg, core_err *err);
+core_code api_plot_campbell_locus(const api_plot_in *in, char **svg, core_err *err);
+core_code api_plot_mode_shape(const api_plot_in *in, char **svg, core_err *err);
+core_code api_plot_modal_locus(const api_plot_in *in, char **svg, core_err *err);
+core_code api_plot_response(const api_plot_in *in, int log_y, char **svg, core_err *err);
+core_code api_plot_bearing_forces(const api_plot_in *in, char **svg, core_err *err);
+
+core_code api_csv_campbell(const cJSON *result, char **csv, core_err *err);
+core_code api_csv_modal(const cJSON *result, char **csv, core_err *err);
+core_code api_csv_unbalance(const cJSON *result, char **csv, core_err *err);
+
+/* ---- JSON readers --------------------------------------------------------------------- */
+
+/* Member `key` of obj as a number; NAN when missing, null or not a number. */
+double api_json_num(const cJSON *obj, const char *key);
+/* Member `key` of obj as a string; NULL when missing or not a string. */
+const char *api_json_str(const cJSON *obj, const char *key);
+/* Array member `key` of obj (NULL when missing or not an array). */
+const cJSON *api_json_arr(const cJSON *obj, const char *key);
+
+/* n numbers from array arr into a new array (nulls and non-numbers NAN; missing entries
+ * NAN). NULL + CORE_E_NOMEM on failure; n == 0 gives a valid 1-element allocation. Caller
+ * frees with core_free. */
+double *api_json_numbers(const cJSON *arr, size_t n, core_err *err);
+
+/* Whirl family of a whirl name: 0 forward, 1 backward, 2 mixed/planar/unknown. */
+int api_whirl_family(const char *whirl);
+
+/* Damping-ratio panels: a light red band below zeta = 0 ("unstable") and an emphasised
+ * zero line. */
+void api_plot_zero_line(api_svg *s, const api_panel *p);
+
+/* The result document lacks something it needs: CORE_E_INVALID, where = "result". */
+core_code api_plot_bad_result(core_err *err, const char *what);
+
+#endif

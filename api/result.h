@@ -1,0 +1,54 @@
+/* api/result.h — core results -> result JSON documents in API.md's shapes (the shapes are
+ * written out at the top of api/result.c). Numbers are printed by cJSON (the shortest of
+ * %.15g / %.17g that reads back exactly); a non-finite value is refused with
+ * CORE_E_NONFINITE (cJSON would print it as null, STYLE M4), except the documented nulls of
+ * a Campbell track where a mode does not exist. The text is core_malloc memory: caller frees
+ * with api_free. */
+#ifndef API_RESULT_H
+#define API_RESULT_H
+
+#include <stddef.h>
+
+#include "core/campbell.h"
+#include "core/eig.h"
+#include "core/err.h"
+#include "core/fe.h"
+#include "core/unbalance.h"
+
+/* The name results use for a component: its own name, else "<kind> <index + 1>" (kind
+ * "bearing" or "rigid body"; index 0-based in the unit's array). out has n bytes. */
+void api_component_name(char *out, size_t n, const char *name, const char *kind, size_t index);
+
+/* Modal result of modes (one speed, speed_rpm as requested) on model (node positions).
+ * CORE_OK: *json is new text; else *json NULL and err (CORE_E_NONFINITE, CORE_E_NOMEM). */
+core_code api_result_modal(
+    const core_modes *modes, const core_model *model, double speed_rpm, char **json, core_err *err);
+
+/* Campbell result of a finished sweep cb (core_campbell_finish done). speeds_rpm: the
+ * n_speeds speeds as requested; orders: the n_orders excitation orders requested (echoed as
+ * "orders" so plots can draw every excitation line). */
+core_code api_result_campbell(const core_campbell *cb,
+                              const core_model *model,
+                              const double *speeds_rpm,
+                              size_t n_orders,
+                              const double *orders,
+                              char **json,
+                              core_err *err);
+
+/* A reported point of an unbalance response: its name in the result and its node. */
+typedef struct api_result_point {
+    char name[64];
+    size_t node;
+} api_result_point;
+
+/* Unbalance-response result of a solved ub (every speed run) for n_points points (node
+ * indices < n_nodes, else CORE_E_INVALID) and every bearing of the model's unit. */
+core_code api_result_unbalance(const core_unbalance *ub,
+                               const core_model *model,
+                               const double *speeds_rpm,
+                               size_t n_points,
+                               const api_result_point *points,
+                               char **json,
+                               core_err *err);
+
+#endif
