@@ -10,7 +10,7 @@ for f in core/*.[ch]; do
     grep -n '#include' "$f" | while IFS= read -r line; do
         case "$line" in
         *'"core/'*) ;;
-        *'<lapacke.h>'* | *'<cblas.h>'* | *'<complex.h>'*) ;;
+        *'<lapacke.h>'* | *'<cblas.h>'* | *'<complex.h>'* | *'<fftw3.h>'*) ;;
         *'<'*'>'*)
             h=$(echo "$line" | sed 's/.*<\(.*\)>.*/\1/')
             case "$h" in

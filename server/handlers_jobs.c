@@ -1,0 +1,366 @@
+/* server/handlers_jobs.c — analyses (validate, insert, enqueue, 202), jobs (list, get,
+ * cancel), results (JSON, CSV) and plots (SVG), measurement records. Handlers never compute
+ * beyond validation (STYLE T3): api_job_create checks the request and is destroyed again. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "api/job.h"
+#include "api/plot.h"
+#include "api/problem.h"
+#include "server/db.h"
+#include "server/queue.h"
+#include "server/srv.h"
+#include "server/worker.h"
+
+static int64_t path_id(srv_req *req, srv_resp *resp, const char *s, const char *what)
+{
+    int64_t id = srv_parse_id(s);
+    if (!id) {
+        char detail[64];
+        snprintf(detail, sizeof detail, "no such %s", what);
+        srv_resp_problem(resp, req, 404, SRV_E_NOT_FOUND, detail, NULL);
+    }
+    return id;
+}
+
+static void reply_job(sqlite3 *db, srv_req *req, srv_resp *resp, int64_t jid, int status)
+{
+    srv_job_row row;
+    core_err err;
+    core_err_clear(&err);
+    if (srv_db_job_get(db, jid, &row, &err) != CORE_OK) {
+        srv_resp_err(resp, req, &err);
+        return;
+    }
+    srv_resp_json_take(resp, status, srv_job_row_json(&row));
+    srv_job_row_fini(&row);
+}
+
+void srv_h_analyses_create(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
+{
+    int64_t id = path_id(req, resp, params[0], "unit"), jid = 0;
+    size_t len;
+    const char *body = srv_req_body(req, &len);
+    srv_unit_row unit;
+    api_job *job = NULL;
+    api_report rep;
+    int unit_failed = 0;
+    char type[48];
+    cJSON *doc = NULL;
+    char *request = NULL;
+    core_err err;
+    sqlite3 *db;
+    core_err_clear(&err);
+    memset(&unit, 0, sizeof unit);
+    if (!id)
+        return;
+    if (!(db = srv_ctx_db(ctx, &err)) || srv_db_unit_get(db, id, 0, &unit, &err) != CORE_OK) {
+        srv_resp_err(resp, req, &err);
+        return;
+    }
+    api_report_init(&rep);
+    if (api_job_create(unit.body, strlen(unit.body), body, len, &job, &rep, &unit_failed) !=
+        CORE_OK) {
+        srv_resp_problem(resp, req, api_http_status(rep.code), rep.code,
+                         unit_failed ? "the stored unit does not pass validation any more" : NULL,
+                         &rep);
+        goto out;
+    }
+    snprintf(type, sizeof type, "%s", api_job_type(job));
+    api_job_destroy(job);
+    job = NULL;
+    doc = cJSON_ParseWithLengthOpts(body, len, NULL, 0);
+    if (!doc || !(request = cJSON_PrintUnformatted(doc))) {
+        srv_resp_json_take(resp, 500, NULL);
+        goto out;
+    }
+    /* reserve the queue slot first: a committed job always gets enqueued */
+    if (srv_queue_reserve(ctx->queue, &err) != CORE_OK) {
+        srv_resp_err(resp, req, &err);
+        goto out;
+    }
+    if (srv_db_job_insert(db, id, unit.revision, type, request, &jid, &err) != CORE_OK) {
+        srv_queue_release_reserved(ctx->queue);
+        srv_resp_err(resp, req, &err);
+        goto out;
+    }
+    srv_queue_fill_reserved(ctx->queue, jid);
+    reply_job(db, req, resp, jid, 202);
+    if (resp->status == 202)
+        snprintf(resp->location, sizeof resp->location, "/api/v1/jobs/%lld", (long long)jid);
+out:
+    cJSON_free(request);
+    cJSON_Delete(doc);
+    api_job_destroy(job);
+    srv_unit_row_fini(&unit);
+}
+
+void srv_h_measurements_create(srv_ctx *ctx,
+                               srv_req *req,
+                               const char *const *params,
+                               srv_resp *resp)
+{
+    int64_t id = path_id(req, resp, params[0], "unit"), mid = 0;
+    size_t len;
+    const char *body = srv_req_body(req, &len);
+    const char *end = NULL;
+    cJSON *doc, *title, *time, *o = NULL;
+    api_report rep;
+    char created[40], *meta = NULL;
+    core_err err;
+    sqlite3 *db;
+    core_err_clear(&err);
+    api_report_init(&rep);
+    if (!id)
+        return;
+    doc = cJSON_ParseWithLengthOpts(body, len, &end, 0);
+    if (!doc || !cJSON_IsObject(doc)) {
+        api_report_add(&rep, API_E_SYNTAX, "", "the body must be a JSON object");
+        srv_resp_problem(resp, req, 400, API_E_SYNTAX, "the body is not a JSON object", &rep);
+        goto out;
+    }
+    title = cJSON_GetObjectItemCaseSensitive(doc, "title");
+    time = cJSON_GetObjectItemCaseSensitive(doc, "time");
+    if (!cJSON_IsString(title) || !title->valuestring[0])
+        api_report_add(&rep, API_E_SCHEMA, "/title", "required, a non-empty string");
+    if (time && !cJSON_IsString(time))
+        api_report_add(&rep, API_E_SCHEMA, "/time", "must be an RFC 3339 string");
+    if (rep.n) {
+        srv_resp_problem(resp, req, 422, API_E_SCHEMA, NULL, &rep);
+        goto out;
+    }
+    if (!(meta = cJSON_PrintUnformatted(doc))) {
+        srv_resp_json_take(resp, 500, NULL);
+        goto out;
+    }
+    if (!(db = srv_ctx_db(ctx, &err)) ||
+        srv_db_measurement_insert(db, id, title->valuestring, time ? time->valuestring : NULL, meta,
+                                  &mid, created, &err) != CORE_OK) {
+        srv_resp_err(resp, req, &err);
+        goto out;
+    }
+    o = cJSON_CreateObject();
+    if (o) {
+        cJSON_AddNumberToObject(o, "id", (double)mid);
+        cJSON_AddNumberToObject(o, "unit_id", (double)id);
+        cJSON_AddStringToObject(o, "title", title->valuestring);
+        if (time)
+            cJSON_AddStringToObject(o, "time", time->valuestring);
+        cJSON_AddStringToObject(o, "created_at", created);
+    }
+    srv_resp_json_take(resp, 201, o);
+    snprintf(resp->location, sizeof resp->location, "/api/v1/units/%lld/measurements/%lld",
+             (long long)id, (long long)mid);
+out:
+    cJSON_free(meta);
+    cJSON_Delete(doc);
+}
+
+void srv_h_jobs_list(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
+{
+    const char *unit = srv_req_query(req, "unit"), *status = srv_req_query(req, "status");
+    const char *ls = srv_req_query(req, "limit"), *os = srv_req_query(req, "offset");
+    int64_t unit_id = 0, limit = SRV_LIST_LIMIT_DEF, offset = 0;
+    cJSON *arr = NULL, *o;
+    core_err err;
+    sqlite3 *db;
+    (void)params;
+    core_err_clear(&err);
+    if (unit && !(unit_id = srv_parse_id(unit))) {
+        srv_resp_problem(resp, req, 400, API_E_SYNTAX, "query argument unit must be a unit id",
+                         NULL);
+        return;
+    }
+    if (status) {
+        int ok = 0;
+        for (int i = 0; i < 5; i++)
+            ok |= strcmp(status, srv_job_states[i]) == 0;
+        if (!ok) {
+            srv_resp_problem(resp, req, 400, API_E_SYNTAX,
+                             "query argument status must be one of queued, running, succeeded, "
+                             "failed, cancelled",
+                             NULL);
+            return;
+        }
+    }
+    if ((ls && (!(limit = srv_parse_id(ls)) || limit > SRV_LIST_LIMIT_MAX)) ||
+        (os && strcmp(os, "0") != 0 && !(offset = srv_parse_id(os)))) {
+        srv_resp_problem(resp, req, 400, API_E_SYNTAX,
+                         "limit must be in [1, 1000] and offset a non-negative integer", NULL);
+        return;
+    }
+    if (!(db = srv_ctx_db(ctx, &err)) ||
+        srv_db_job_list(db, unit_id, status, limit, offset, &arr, &err) != CORE_OK) {
+        srv_resp_err(resp, req, &err);
+        return;
+    }
+    o = cJSON_CreateObject();
+    if (!o || !cJSON_AddItemToObject(o, "jobs", arr)) {
+        cJSON_Delete(arr);
+        cJSON_Delete(o);
+        srv_resp_json_take(resp, 500, NULL);
+        return;
+    }
+    cJSON_AddNumberToObject(o, "limit", (double)limit);
+    cJSON_AddNumberToObject(o, "offset", (double)offset);
+    srv_resp_json_take(resp, 200, o);
+}
+
+void srv_h_jobs_get(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
+{
+    int64_t jid = path_id(req, resp, params[0], "job");
+    core_err err;
+    sqlite3 *db;
+    core_err_clear(&err);
+    if (!jid)
+        return;
+    if (!(db = srv_ctx_db(ctx, &err))) {
+        srv_resp_err(resp, req, &err);
+        return;
+    }
+    reply_job(db, req, resp, jid, 200);
+}
+
+void srv_h_jobs_delete(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
+{
+    int64_t jid = path_id(req, resp, params[0], "job");
+    int outcome = 0;
+    core_err err;
+    sqlite3 *db;
+    core_err_clear(&err);
+    if (!jid)
+        return;
+    if (!(db = srv_ctx_db(ctx, &err)) || srv_db_job_cancel(db, jid, &outcome, &err) != CORE_OK) {
+        srv_resp_err(resp, req, &err);
+        return;
+    }
+    if (outcome == 1) {
+        resp->status = 204;
+        return;
+    }
+    if (outcome == 2) {
+        srv_pool_cancel(ctx->pool, jid);
+        reply_job(db, req, resp, jid, 202);
+        return;
+    }
+    srv_resp_problem(resp, req, 409, SRV_E_CONFLICT, "the job has already finished", NULL);
+}
+
+/* The job row and its result text for a finished job; else the reply is filled (404/409). */
+static int finished_job(srv_ctx *ctx,
+                        srv_req *req,
+                        srv_resp *resp,
+                        const char *id_text,
+                        sqlite3 **db,
+                        srv_job_row *row,
+                        char **result,
+                        size_t *len)
+{
+    int64_t jid = path_id(req, resp, id_text, "job");
+    core_err err;
+    core_err_clear(&err);
+    *result = NULL;
+    if (!jid)
+        return 0;
+    if (!(*db = srv_ctx_db(ctx, &err)) || srv_db_job_get(*db, jid, row, &err) != CORE_OK) {
+        srv_resp_err(resp, req, &err);
+        return 0;
+    }
+    if (strcmp(row->status, "succeeded") != 0) {
+        char detail[96];
+        snprintf(detail, sizeof detail, "job %lld is %s: no result", (long long)jid, row->status);
+        srv_resp_problem(resp, req, 409, SRV_E_CONFLICT, detail, NULL);
+        srv_job_row_fini(row);
+        return 0;
+    }
+    if (srv_db_result_get(*db, jid, result, len, &err) != CORE_OK) {
+        srv_resp_err(resp, req, &err);
+        srv_job_row_fini(row);
+        return 0;
+    }
+    return 1;
+}
+
+void srv_h_jobs_result(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
+{
+    const char *format = srv_req_query(req, "format");
+    srv_job_row row;
+    char *result = NULL, *csv = NULL;
+    size_t len = 0;
+    core_err err;
+    sqlite3 *db = NULL;
+    core_err_clear(&err);
+    if (format && strcmp(format, "json") != 0 && strcmp(format, "csv") != 0) {
+        srv_resp_problem(resp, req, 400, API_E_SYNTAX, "format must be json or csv", NULL);
+        return;
+    }
+    if (!finished_job(ctx, req, resp, params[0], &db, &row, &result, &len))
+        return;
+    if (format && strcmp(format, "csv") == 0) {
+        if (api_result_csv(row.type, result, len, &csv, &err) != CORE_OK)
+            srv_resp_err(resp, req, &err);
+        else
+            srv_resp_text(resp, 200, "text/csv; charset=utf-8", csv, strlen(csv));
+        api_free(csv);
+    } else {
+        /* hand the buffer over instead of copying a result of several MiB */
+        resp->status = 200;
+        resp->content_type = "application/json";
+        resp->body = result;
+        resp->len = len;
+        result = NULL;
+    }
+    free(result);
+    srv_job_row_fini(&row);
+}
+
+void srv_h_jobs_plot(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
+{
+    const char *plot = params[1];
+    const char *const *names;
+    const char *ms = srv_req_query(req, "mode");
+    int64_t mode = 0;
+    srv_job_row row;
+    srv_unit_row unit;
+    char *result = NULL, *svg = NULL;
+    size_t len = 0;
+    int known = 0;
+    core_err err;
+    sqlite3 *db = NULL;
+    core_err_clear(&err);
+    memset(&unit, 0, sizeof unit);
+    if (ms && !(mode = srv_parse_id(ms))) {
+        srv_resp_problem(resp, req, 400, API_E_SYNTAX, "mode must be a mode number from 1", NULL);
+        return;
+    }
+    if (!finished_job(ctx, req, resp, params[0], &db, &row, &result, &len))
+        return;
+    names = api_plot_names(row.type);
+    for (size_t i = 0; names && names[i]; i++)
+        known |= strcmp(names[i], plot) == 0;
+    if (!known) {
+        char detail[160];
+        snprintf(detail, sizeof detail, "a %s result has no plot called '%.64s'", row.type, plot);
+        srv_resp_problem(resp, req, 404, SRV_E_NOT_FOUND, detail, NULL);
+        goto out;
+    }
+    if (srv_db_unit_get(db, row.unit_id, row.unit_revision, &unit, &err) != CORE_OK) {
+        srv_resp_err(resp, req, &err);
+        goto out;
+    }
+    if (api_plot_svg(row.type, result, len, unit.body, strlen(unit.body), plot, (size_t)mode, &svg,
+                     &err) != CORE_OK) {
+        if (err.code == CORE_E_INVALID && strcmp(err.where, "plot") == 0)
+            err.code = SRV_E_NOT_FOUND;
+        srv_resp_err(resp, req, &err);
+        goto out;
+    }
+    srv_resp_text(resp, 200, "image/svg+xml", svg, strlen(svg));
+    resp->security_headers = 1;
+out:
+    api_free(svg);
+    free(result);
+    srv_unit_row_fini(&unit);
+    srv_job_row_fini(&row);
+}

@@ -1,0 +1,78 @@
+/* server/handlers_misc.c — /healthz (with a database round trip), /metrics, the OpenAPI
+ * document and the static dashboard files. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "server/db.h"
+#include "server/metrics.h"
+#include "server/srv.h"
+#include "server/static.h"
+
+void srv_h_healthz(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
+{
+    core_err err;
+    sqlite3 *db;
+    (void)params;
+    (void)req;
+    core_err_clear(&err);
+    resp->cache_control = "no-store";
+    if (!(db = srv_ctx_db(ctx, &err)) || srv_db_ping(db, &err) != CORE_OK) {
+        static const char down[] = "{\"status\":\"unavailable\",\"database\":\"error\"}";
+        srv_resp_text(resp, 503, "application/json", down, sizeof down - 1);
+        resp->retry_after = 5;
+        return;
+    }
+    static const char ok[] = "{\"status\":\"ok\",\"database\":\"ok\"}";
+    srv_resp_text(resp, 200, "application/json", ok, sizeof ok - 1);
+}
+
+void srv_h_metrics(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
+{
+    core_err err;
+    sqlite3 *db;
+    char *text = NULL;
+    size_t len = 0;
+    (void)params;
+    core_err_clear(&err);
+    if (!(db = srv_ctx_db(ctx, &err)) || srv_metrics_text(ctx, db, &text, &len, &err) != CORE_OK) {
+        srv_resp_err(resp, req, &err);
+        return;
+    }
+    resp->status = 200;
+    resp->content_type = "text/plain; version=0.0.4; charset=utf-8";
+    resp->body = text;
+    resp->len = len;
+    resp->cache_control = "no-store";
+}
+
+void srv_h_openapi(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
+{
+    (void)params;
+    if (!ctx->openapi_json) {
+        srv_resp_problem(resp, req, 404, SRV_E_NOT_FOUND, "the OpenAPI document is not installed",
+                         NULL);
+        return;
+    }
+    resp->status = 200;
+    resp->content_type = "application/json";
+    resp->body = ctx->openapi_json;
+    resp->len = ctx->openapi_len;
+    resp->body_static = 1;
+}
+
+void srv_h_static(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
+{
+    const char *name = strcmp(srv_req_path(req), "/") == 0 ? "index.html" : params[0];
+    const srv_static_file *f = srv_static_find(ctx->web, name);
+    if (!f) {
+        srv_resp_problem(resp, req, 404, SRV_E_NOT_FOUND, "no such resource", NULL);
+        return;
+    }
+    resp->status = 200;
+    resp->content_type = f->content_type;
+    resp->body = f->data;
+    resp->len = f->len;
+    resp->body_static = 1;
+    resp->security_headers = 1;
+    resp->cache_control = "no-cache";
+}

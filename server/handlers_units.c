@@ -1,0 +1,264 @@
+/* server/handlers_units.c — /api/v1/units: validate with api_unit_parse (nothing stored on
+ * refusal), store revisions, list, get, put, delete (cascading). */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "api/problem.h"
+#include "api/unit.h"
+#include "server/db.h"
+#include "server/srv.h"
+#include "server/worker.h"
+
+/* Members a client may echo back; never stored in the body (the row holds them). */
+static const char *const read_only[] = {"id", "revision", "created_at", "updated_at"};
+
+int64_t srv_parse_id(const char *s)
+{
+    int64_t v = 0;
+    if (!s || !*s || *s == '0')
+        return 0;
+    for (; *s; s++) {
+        if (*s < '0' || *s > '9' || v > (INT64_MAX - 9) / 10)
+            return 0;
+        v = v * 10 + (*s - '0');
+    }
+    return v;
+}
+
+/* Validate the request body as a unit; on success *stored is the text to store (malloc'd)
+ * and *name its name. On refusal the response is filled and 0 returned. */
+static int validated_unit(srv_req *req, srv_resp *resp, char **stored, char **name)
+{
+    size_t len;
+    const char *body = srv_req_body(req, &len);
+    api_unit *u = NULL;
+    api_report rep;
+    cJSON *doc = NULL;
+    char *text = NULL;
+    *stored = *name = NULL;
+    api_report_init(&rep);
+    if (api_unit_parse(body, len, &u, &rep) != CORE_OK) {
+        srv_resp_problem(resp, req, api_http_status(rep.code), rep.code, NULL, &rep);
+        return 0;
+    }
+    doc = cJSON_ParseWithLengthOpts(body, len, NULL, 0);
+    if (!doc || !cJSON_IsObject(doc)) {
+        /* api_unit_parse accepted it, so this is OOM */
+        srv_resp_problem(resp, req, 500, CORE_E_NOMEM, "out of memory", NULL);
+        goto out;
+    }
+    for (size_t i = 0; i < sizeof read_only / sizeof read_only[0]; i++)
+        cJSON_DeleteItemFromObjectCaseSensitive(doc, read_only[i]);
+    text = cJSON_PrintUnformatted(doc);
+    *name = strdup(api_unit_name(u));
+    if (!text || !*name) {
+        srv_resp_problem(resp, req, 500, CORE_E_NOMEM, "out of memory", NULL);
+        goto out;
+    }
+    *stored = strdup(text);
+    if (!*stored)
+        srv_resp_problem(resp, req, 500, CORE_E_NOMEM, "out of memory", NULL);
+out:
+    if (!*stored) {
+        free(*name);
+        *name = NULL;
+    }
+    cJSON_free(text);
+    cJSON_Delete(doc);
+    api_unit_destroy(u);
+    return *stored != NULL;
+}
+
+/* The stored unit as returned by the API: body plus id, revision and timestamps. The stored
+ * body is our own compact cJSON print of an object, so the members are spliced in before its
+ * closing brace instead of parsing and printing the whole document again (GET is the hot
+ * path). Timestamps are our own RFC 3339 text: no escaping needed. malloc'd; NULL on OOM. */
+static char *unit_text(const srv_unit_row *row, size_t *len)
+{
+    size_t n = strlen(row->body);
+    char tail[256], *out;
+    int k;
+    while (n > 0 && row->body[n - 1] != '}')
+        n--;
+    if (n == 0)
+        return NULL;
+    k = snprintf(tail, sizeof tail,
+                 "%s\"id\":%lld,\"revision\":%lld,\"latest_revision\":%lld,\"created_at\":\"%s\","
+                 "\"updated_at\":\"%s\"}",
+                 n > 2 ? "," : "", (long long)row->id, (long long)row->revision,
+                 (long long)row->latest, row->created_at, row->updated_at);
+    if (k < 0 || (size_t)k >= sizeof tail)
+        return NULL;
+    out = malloc(n - 1 + (size_t)k + 1);
+    if (!out)
+        return NULL;
+    memcpy(out, row->body, n - 1);
+    memcpy(out + n - 1, tail, (size_t)k + 1);
+    *len = n - 1 + (size_t)k;
+    return out;
+}
+
+static void
+reply_unit(srv_ctx *ctx, srv_req *req, srv_resp *resp, int64_t id, int64_t revision, int status)
+{
+    core_err err;
+    srv_unit_row row;
+    sqlite3 *db;
+    char *text;
+    size_t len = 0;
+    core_err_clear(&err);
+    if (!(db = srv_ctx_db(ctx, &err)) || srv_db_unit_get(db, id, revision, &row, &err) != CORE_OK) {
+        srv_resp_err(resp, req, &err);
+        return;
+    }
+    text = unit_text(&row, &len);
+    srv_unit_row_fini(&row);
+    if (!text) {
+        srv_resp_json_take(resp, 500, NULL);
+        return;
+    }
+    resp->status = status;
+    resp->content_type = "application/json";
+    resp->body = text;
+    resp->len = len;
+}
+
+static int64_t path_id(srv_req *req, srv_resp *resp, const char *s)
+{
+    int64_t id = srv_parse_id(s);
+    if (!id)
+        srv_resp_problem(resp, req, 404, SRV_E_NOT_FOUND, "no such unit", NULL);
+    return id;
+}
+
+void srv_h_units_create(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
+{
+    char *stored = NULL, *name = NULL;
+    int64_t id = 0;
+    core_err err;
+    sqlite3 *db;
+    (void)params;
+    core_err_clear(&err);
+    if (!validated_unit(req, resp, &stored, &name))
+        return;
+    if (!(db = srv_ctx_db(ctx, &err)) || srv_db_unit_insert(db, name, stored, &id, &err) != CORE_OK)
+        srv_resp_err(resp, req, &err);
+    else {
+        reply_unit(ctx, req, resp, id, 0, 201);
+        if (resp->status == 201)
+            snprintf(resp->location, sizeof resp->location, "/api/v1/units/%lld", (long long)id);
+    }
+    free(stored);
+    free(name);
+}
+
+/* Parse an optional non-negative integer query argument into *v; 0 and a 400 reply when it
+ * is malformed or outside [lo, hi]. */
+static int
+query_int(srv_req *req, srv_resp *resp, const char *key, int64_t lo, int64_t hi, int64_t *v)
+{
+    const char *s = srv_req_query(req, key);
+    char *end;
+    long long x;
+    api_report rep;
+    if (!s)
+        return 1;
+    x = strtoll(s, &end, 10);
+    if (end == s || *end || x < lo || x > hi) {
+        char detail[128];
+        api_report_init(&rep);
+        api_report_add(&rep, API_E_SYNTAX, "",
+                       "query argument %s must be an integer in [%lld, %lld]", key, (long long)lo,
+                       (long long)hi);
+        snprintf(detail, sizeof detail, "query argument %s must be an integer in [%lld, %lld]", key,
+                 (long long)lo, (long long)hi);
+        srv_resp_problem(resp, req, 400, API_E_SYNTAX, detail, &rep);
+        return 0;
+    }
+    *v = x;
+    return 1;
+}
+
+void srv_h_units_list(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
+{
+    int64_t limit = SRV_LIST_LIMIT_DEF, offset = 0, total = 0;
+    cJSON *arr = NULL, *o;
+    core_err err;
+    sqlite3 *db;
+    (void)params;
+    core_err_clear(&err);
+    if (!query_int(req, resp, "limit", 1, SRV_LIST_LIMIT_MAX, &limit) ||
+        !query_int(req, resp, "offset", 0, INT64_MAX / 2, &offset))
+        return;
+    if (!(db = srv_ctx_db(ctx, &err)) ||
+        srv_db_unit_list(db, limit, offset, &arr, &total, &err) != CORE_OK) {
+        srv_resp_err(resp, req, &err);
+        return;
+    }
+    o = cJSON_CreateObject();
+    if (!o || !cJSON_AddItemToObject(o, "units", arr)) {
+        cJSON_Delete(arr);
+        cJSON_Delete(o);
+        srv_resp_json_take(resp, 500, NULL);
+        return;
+    }
+    cJSON_AddNumberToObject(o, "total", (double)total);
+    cJSON_AddNumberToObject(o, "limit", (double)limit);
+    cJSON_AddNumberToObject(o, "offset", (double)offset);
+    srv_resp_json_take(resp, 200, o);
+}
+
+void srv_h_units_get(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
+{
+    int64_t id = path_id(req, resp, params[0]), rev = 0;
+    if (!id)
+        return;
+    if (!query_int(req, resp, "revision", 1, INT64_MAX / 2, &rev))
+        return;
+    reply_unit(ctx, req, resp, id, rev, 200);
+}
+
+void srv_h_units_put(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
+{
+    int64_t id = path_id(req, resp, params[0]), rev = 0;
+    char *stored = NULL, *name = NULL;
+    core_err err;
+    sqlite3 *db;
+    core_err_clear(&err);
+    if (!id)
+        return;
+    if (!validated_unit(req, resp, &stored, &name))
+        return;
+    if (!(db = srv_ctx_db(ctx, &err)) ||
+        srv_db_unit_update(db, id, name, stored, &rev, &err) != CORE_OK)
+        srv_resp_err(resp, req, &err);
+    else
+        reply_unit(ctx, req, resp, id, 0, 200);
+    free(stored);
+    free(name);
+}
+
+void srv_h_units_delete(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
+{
+    int64_t id = path_id(req, resp, params[0]), *running = NULL;
+    size_t n_running = 0;
+    core_err err;
+    sqlite3 *db;
+    core_err_clear(&err);
+    if (!id)
+        return;
+    if (!(db = srv_ctx_db(ctx, &err)) ||
+        srv_db_unit_running_jobs(db, id, &running, &n_running, &err) != CORE_OK ||
+        srv_db_unit_delete(db, id, &err) != CORE_OK) {
+        free(running);
+        srv_resp_err(resp, req, &err);
+        return;
+    }
+    /* their rows are gone: stop the computations at the next step too */
+    for (size_t i = 0; i < n_running; i++)
+        srv_pool_cancel(ctx->pool, running[i]);
+    free(running);
+    resp->status = 204;
+    resp->len = 0;
+}

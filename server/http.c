@@ -1,0 +1,420 @@
+/* server/http.c — libmicrohttpd glue: per-request state created on the first access-handler
+ * call in *req_cls and freed only in the NOTIFY_COMPLETED callback (STYLE O5, as
+ * src/examples/post_example.c); bodies into a buffer capped at cfg.body_max (413, checked
+ * against Content-Length before any upload and again while streaming); one access-log line
+ * and one metrics count per request. */
+#include "server/http.h"
+
+#include <arpa/inet.h>
+#include <microhttpd.h>
+#include <netinet/in.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include "api/job.h"
+#include "api/problem.h"
+#include "server/db.h"
+#include "server/log.h"
+#include "server/metrics.h"
+
+struct srv_http {
+    struct MHD_Daemon *d;
+    unsigned port;
+};
+
+struct srv_req {
+    srv_ctx *ctx;
+    struct MHD_Connection *conn;
+    char id[24];
+    char method[16];
+    char path[1024];
+    double t0;
+    char *body;
+    size_t len, alloc;
+    int too_large;
+    int status;
+    size_t bytes;
+    size_t route;
+};
+
+/* ---- per-thread database connection ------------------------------------------------------ */
+
+sqlite3 *srv_ctx_db(srv_ctx *ctx, core_err *err)
+{
+    sqlite3 *db;
+    if (!ctx->db_key_ok) {
+        core_err_set(err, SRV_E_DB, "srv_ctx_db", "no per-thread connection key");
+        return NULL;
+    }
+    db = pthread_getspecific(ctx->db_key);
+    if (db)
+        return db;
+    db = srv_db_open(ctx->cfg.db_path, err);
+    if (db && pthread_setspecific(ctx->db_key, db) != 0) {
+        srv_db_close(db);
+        core_err_set(err, SRV_E_DB, "srv_ctx_db", "cannot keep the connection");
+        return NULL;
+    }
+    return db;
+}
+
+/* ---- request accessors ------------------------------------------------------------------- */
+
+const char *srv_req_id(const srv_req *req)
+{
+    return req->id;
+}
+
+const char *srv_req_method(const srv_req *req)
+{
+    return req->method;
+}
+
+const char *srv_req_path(const srv_req *req)
+{
+    return req->path;
+}
+
+const char *srv_req_query(const srv_req *req, const char *key)
+{
+    return MHD_lookup_connection_value(req->conn, MHD_GET_ARGUMENT_KIND, key);
+}
+
+const char *srv_req_header(const srv_req *req, const char *name)
+{
+    return MHD_lookup_connection_value(req->conn, MHD_HEADER_KIND, name);
+}
+
+const char *srv_req_body(const srv_req *req, size_t *len)
+{
+    *len = req->len;
+    return req->body ? req->body : "";
+}
+
+/* ---- responses ----------------------------------------------------------------------------- */
+
+static char *dup_mem(const char *s, size_t n)
+{
+    char *d = malloc(n + 1);
+    if (d) {
+        memcpy(d, s, n);
+        d[n] = '\0';
+    }
+    return d;
+}
+
+static void resp_static(srv_resp *resp, int status, const char *type, const char *text)
+{
+    free(resp->body);
+    resp->status = status;
+    resp->content_type = type;
+    resp->body = (char *)(uintptr_t)text; /* body_static: never freed nor written */
+    resp->len = strlen(text);
+    resp->body_static = 1;
+}
+
+void srv_resp_text(
+    srv_resp *resp, int status, const char *content_type, const char *text, size_t len)
+{
+    char *b = dup_mem(text, len);
+    if (!b) {
+        resp_static(
+            resp, 500, "application/problem+json",
+            "{\"type\":\"about:blank\",\"title\":\"Internal Server Error\",\"status\":500}");
+        return;
+    }
+    if (!resp->body_static)
+        free(resp->body);
+    resp->status = status;
+    resp->content_type = content_type;
+    resp->body = b;
+    resp->len = len;
+    resp->body_static = 0;
+}
+
+void srv_resp_json_take(srv_resp *resp, int status, cJSON *json)
+{
+    char *text = json ? cJSON_PrintUnformatted(json) : NULL;
+    cJSON_Delete(json);
+    if (!text) {
+        resp_static(
+            resp, 500, "application/problem+json",
+            "{\"type\":\"about:blank\",\"title\":\"Internal Server Error\",\"status\":500}");
+        return;
+    }
+    srv_resp_text(resp, status, "application/json", text, strlen(text));
+    cJSON_free(text);
+}
+
+void srv_resp_problem(srv_resp *resp,
+                      const srv_req *req,
+                      int status,
+                      core_code code,
+                      const char *detail,
+                      const api_report *rep)
+{
+    char *doc = api_problem_json(status, code, detail, req ? req->path : NULL, rep);
+    if (!doc) {
+        resp_static(
+            resp, 500, "application/problem+json",
+            "{\"type\":\"about:blank\",\"title\":\"Internal Server Error\",\"status\":500}");
+        return;
+    }
+    srv_resp_text(resp, status, "application/problem+json", doc, strlen(doc));
+    api_free(doc);
+    if (status == 503 && resp->retry_after == 0)
+        resp->retry_after = SRV_RETRY_AFTER_S;
+}
+
+void srv_resp_err(srv_resp *resp, const srv_req *req, const core_err *err)
+{
+    int status = api_http_status(err->code);
+    if (status >= 500 && err->code != SRV_E_QUEUE_FULL) {
+        char detail[128];
+        /* the real text (SQL, paths) goes to the log only (STYLE E6) */
+        srv_log_msg("error", "request %s: %s: %s: %s", req ? req->id : "-",
+                    core_code_name(err->code), err->where, err->detail);
+        snprintf(detail, sizeof detail, "internal error; quote request id %s", req ? req->id : "-");
+        srv_resp_problem(resp, req, status, err->code, detail, NULL);
+        return;
+    }
+    if (status == 422 || status == 400) {
+        api_report rep;
+        api_report_init(&rep);
+        api_report_add_err(&rep, err);
+        srv_resp_problem(resp, req, status, err->code, err->detail, &rep);
+        return;
+    }
+    srv_resp_problem(resp, req, status, err->code, err->detail, NULL);
+}
+
+/* ---- libmicrohttpd callbacks ----------------------------------------------------------- */
+
+static int is_json_type(const char *ct)
+{
+    size_t n = strlen("application/json");
+    if (!ct)
+        return 0;
+    while (*ct == ' ')
+        ct++;
+    return strncasecmp(ct, "application/json", n) == 0 &&
+           (ct[n] == '\0' || ct[n] == ';' || ct[n] == ' ');
+}
+
+static enum MHD_Result send_resp(srv_req *r, srv_resp *resp)
+{
+    struct MHD_Response *mr;
+    enum MHD_Result ret;
+    char num[32];
+    if (resp->body_static || !resp->body)
+        mr = MHD_create_response_from_buffer(resp->len, resp->body ? resp->body : (void *)"",
+                                             MHD_RESPMEM_PERSISTENT);
+    else
+        mr = MHD_create_response_from_buffer_with_free_callback(resp->len, resp->body, free);
+    if (!mr) {
+        if (!resp->body_static)
+            free(resp->body);
+        resp->body = NULL;
+        return MHD_NO;
+    }
+    resp->body = NULL; /* owned by the response now */
+    if (resp->content_type && resp->status != 204)
+        MHD_add_response_header(mr, MHD_HTTP_HEADER_CONTENT_TYPE, resp->content_type);
+    MHD_add_response_header(mr, "X-Request-Id", r->id);
+    if (resp->location[0])
+        MHD_add_response_header(mr, MHD_HTTP_HEADER_LOCATION, resp->location);
+    if (resp->allow[0])
+        MHD_add_response_header(mr, MHD_HTTP_HEADER_ALLOW, resp->allow);
+    if (resp->retry_after > 0) {
+        snprintf(num, sizeof num, "%d", resp->retry_after);
+        MHD_add_response_header(mr, MHD_HTTP_HEADER_RETRY_AFTER, num);
+    }
+    if (resp->cache_control)
+        MHD_add_response_header(mr, MHD_HTTP_HEADER_CACHE_CONTROL, resp->cache_control);
+    /* every reply: no sniffing; HTML and static files also get the CSP (STYLE S1) */
+    MHD_add_response_header(mr, "X-Content-Type-Options", "nosniff");
+    if (resp->security_headers)
+        MHD_add_response_header(mr, "Content-Security-Policy", "default-src 'self'");
+    r->status = resp->status;
+    r->bytes = resp->len;
+    ret = MHD_queue_response(r->conn, (unsigned)resp->status, mr);
+    MHD_destroy_response(mr);
+    return ret;
+}
+
+static enum MHD_Result respond_problem(srv_req *r, int status, core_code code, const char *detail)
+{
+    srv_resp resp;
+    memset(&resp, 0, sizeof resp);
+    srv_resp_problem(&resp, r, status, code, detail, NULL);
+    return send_resp(r, &resp);
+}
+
+static enum MHD_Result on_request(void *cls,
+                                  struct MHD_Connection *conn,
+                                  const char *url,
+                                  const char *method,
+                                  const char *version,
+                                  const char *upload_data,
+                                  size_t *upload_data_size,
+                                  void **req_cls)
+{
+    srv_ctx *ctx = cls;
+    srv_req *r = *req_cls;
+    (void)version;
+    if (!r) {
+        const char *cl;
+        r = calloc(1, sizeof *r);
+        if (!r)
+            return MHD_NO;
+        r->ctx = ctx;
+        r->conn = conn;
+        r->t0 = srv_log_mono_ms();
+        r->route = SRV_ROUTES_MAX;
+        snprintf(r->id, sizeof r->id, "r%08lx",
+                 (unsigned long)atomic_fetch_add(&ctx->next_req_id, 1) + 1);
+        snprintf(r->method, sizeof r->method, "%s", method);
+        snprintf(r->path, sizeof r->path, "%s", url);
+        *req_cls = r;
+        cl = MHD_lookup_connection_value(conn, MHD_HEADER_KIND, MHD_HTTP_HEADER_CONTENT_LENGTH);
+        if (cl) {
+            char *end;
+            unsigned long long n = strtoull(cl, &end, 10);
+            if (end != cl && n > ctx->cfg.body_max) {
+                /* refuse before the upload: libmicrohttpd discards the body */
+                r->too_large = 1;
+                return respond_problem(r, 413, API_E_TOO_LARGE, "request body too large");
+            }
+        }
+        return MHD_YES;
+    }
+    if (*upload_data_size > 0) {
+        size_t n = *upload_data_size;
+        *upload_data_size = 0;
+        if (r->too_large)
+            return MHD_YES;
+        if (r->len + n > ctx->cfg.body_max) {
+            r->too_large = 1; /* keep reading to the end, storing nothing */
+            free(r->body);
+            r->body = NULL;
+            r->len = r->alloc = 0;
+            return MHD_YES;
+        }
+        if (r->len + n + 1 > r->alloc) {
+            size_t na = r->alloc ? r->alloc : 4096;
+            while (na < r->len + n + 1)
+                na *= 2;
+            if (na > ctx->cfg.body_max + 1)
+                na = ctx->cfg.body_max + 1;
+            char *nb = realloc(r->body, na);
+            if (!nb)
+                return MHD_NO;
+            r->body = nb;
+            r->alloc = na;
+        }
+        memcpy(r->body + r->len, upload_data, n);
+        r->len += n;
+        r->body[r->len] = '\0';
+        return MHD_YES;
+    }
+    if (r->too_large)
+        return respond_problem(r, 413, API_E_TOO_LARGE, "request body too large");
+    {
+        srv_resp resp;
+        memset(&resp, 0, sizeof resp);
+        if ((strcmp(method, "POST") == 0 || strcmp(method, "PUT") == 0) &&
+            !is_json_type(srv_req_header(r, MHD_HTTP_HEADER_CONTENT_TYPE)) &&
+            srv_routes_accepts_body(ctx, method, url)) {
+            srv_resp_problem(&resp, r, 415, API_E_MEDIA_TYPE,
+                             "Content-Type must be application/json", NULL);
+        } else {
+            srv_routes_dispatch(ctx, r, method, url, &resp, &r->route);
+        }
+        if (resp.status == 0)
+            srv_resp_problem(&resp, r, 500, CORE_E_INTERNAL, "no response", NULL);
+        return send_resp(r, &resp);
+    }
+}
+
+static void on_completed(void *cls,
+                         struct MHD_Connection *conn,
+                         void **req_cls,
+                         enum MHD_RequestTerminationCode toe)
+{
+    srv_ctx *ctx = cls;
+    srv_req *r = *req_cls;
+    (void)conn;
+    (void)toe;
+    if (!r)
+        return;
+    srv_log_access(r->id, r->method, r->path, r->status, r->bytes, srv_log_mono_ms() - r->t0);
+    srv_metrics_count_request(&ctx->metrics, r->route, r->status);
+    free(r->body);
+    free(r);
+    *req_cls = NULL;
+}
+
+static void mhd_log(void *cls, const char *fmt, va_list ap)
+{
+    char msg[512];
+    (void)cls;
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    srv_log_msg("mhd", "%s", msg);
+}
+
+srv_http *srv_http_start(srv_ctx *ctx, core_err *err)
+{
+    srv_http *h = calloc(1, sizeof *h);
+    struct sockaddr_in addr;
+    unsigned int flags = MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_ERROR_LOG;
+    const union MHD_DaemonInfo *info;
+    if (!h) {
+        core_err_set(err, CORE_E_NOMEM, "srv_http_start", "out of memory");
+        return NULL;
+    }
+    memset(&addr, 0, sizeof addr);
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons((uint16_t)ctx->cfg.port);
+    if (inet_pton(AF_INET,
+                  strcmp(ctx->cfg.listen_host, "localhost") == 0 ? "127.0.0.1"
+                                                                 : ctx->cfg.listen_host,
+                  &addr.sin_addr) != 1) {
+        core_err_set(err, CORE_E_INVALID, "--listen", "not an IPv4 address: %s",
+                     ctx->cfg.listen_host);
+        free(h);
+        return NULL;
+    }
+    /* epoll where available (Linux), else poll: never thread-per-connection (STYLE T3) */
+    flags |= MHD_is_feature_supported(MHD_FEATURE_EPOLL) == MHD_YES ? MHD_USE_EPOLL : MHD_USE_POLL;
+    /* the logger first, so every daemon message goes through it */
+    h->d = MHD_start_daemon(
+        flags, (uint16_t)ctx->cfg.port, NULL, NULL, on_request, ctx, MHD_OPTION_EXTERNAL_LOGGER,
+        mhd_log, NULL, MHD_OPTION_SOCK_ADDR, (struct sockaddr *)&addr, MHD_OPTION_THREAD_POOL_SIZE,
+        (unsigned int)ctx->cfg.http_threads, MHD_OPTION_NOTIFY_COMPLETED, on_completed, ctx,
+        MHD_OPTION_CONNECTION_TIMEOUT, (unsigned int)60, MHD_OPTION_END);
+    if (!h->d) {
+        core_err_set(err, SRV_E_IO, "srv_http_start", "cannot listen on %s:%u",
+                     ctx->cfg.listen_host, ctx->cfg.port);
+        free(h);
+        return NULL;
+    }
+    info = MHD_get_daemon_info(h->d, MHD_DAEMON_INFO_BIND_PORT);
+    h->port = info ? info->port : ctx->cfg.port;
+    return h;
+}
+
+unsigned srv_http_port(const srv_http *http)
+{
+    return http->port;
+}
+
+void srv_http_stop(srv_http *http)
+{
+    if (!http)
+        return;
+    MHD_stop_daemon(http->d);
+    free(http);
+}

@@ -1,0 +1,408 @@
+/* server/worker.c — job execution on the pool (see worker.h). No sqlite3 * crosses threads:
+ * every thread that runs a chunk writes progress through its own connection (STYLE T6). */
+#include "server/worker.h"
+
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "api/job.h"
+#include "api/problem.h"
+#include "server/db.h"
+#include "server/log.h"
+#include "server/metrics.h"
+#include "server/queue.h"
+
+enum { CANCEL_NONE = 0, CANCEL_USER = 1, CANCEL_SHUTDOWN = 2 };
+
+typedef struct run run;
+
+typedef struct chunk {
+    run *run;
+    size_t k;
+    _Atomic long frac_ppm; /* fraction done, parts per million */
+    int pushed;            /* in the queue's chunk lane */
+    core_code rc;
+    core_err err;
+} chunk;
+
+struct run {
+    int64_t job_id;
+    api_job *job;
+    _Atomic int cancel;
+    size_t n_chunks;
+    chunk *chunks;
+    pthread_mutex_t mu;
+    pthread_cond_t cv;
+    size_t n_done;
+    _Atomic long long last_write_ms;
+    run *next;
+};
+
+typedef struct worker {
+    srv_pool *pool;
+    pthread_t thread;
+    int started;
+} worker;
+
+struct srv_pool {
+    srv_ctx *ctx;
+    size_t n;
+    worker *workers;
+    pthread_mutex_t reg_mu; /* guards runs and stopping */
+    run *runs;
+    int stopping;
+};
+
+/* ---- registry of running jobs ----------------------------------------------------------- */
+
+static int reg_add(srv_pool *p, run *r)
+{
+    int ok;
+    pthread_mutex_lock(&p->reg_mu);
+    ok = !p->stopping;
+    if (ok) {
+        r->next = p->runs;
+        p->runs = r;
+    }
+    pthread_mutex_unlock(&p->reg_mu);
+    return ok;
+}
+
+static void reg_remove(srv_pool *p, run *r)
+{
+    pthread_mutex_lock(&p->reg_mu);
+    for (run **pp = &p->runs; *pp; pp = &(*pp)->next) {
+        if (*pp == r) {
+            *pp = r->next;
+            break;
+        }
+    }
+    pthread_mutex_unlock(&p->reg_mu);
+}
+
+int srv_pool_cancel(srv_pool *pool, int64_t job_id)
+{
+    int found = 0;
+    if (!pool)
+        return 0;
+    pthread_mutex_lock(&pool->reg_mu);
+    for (run *r = pool->runs; r; r = r->next) {
+        if (r->job_id == job_id) {
+            int expected = CANCEL_NONE;
+            atomic_compare_exchange_strong(&r->cancel, &expected, CANCEL_USER);
+            found = 1;
+        }
+    }
+    pthread_mutex_unlock(&pool->reg_mu);
+    return found;
+}
+
+/* ---- chunks -------------------------------------------------------------------------------- */
+
+typedef struct progress_ctx {
+    chunk *c;
+    sqlite3 *db;
+} progress_ctx;
+
+static int on_progress(void *vctx, double fraction)
+{
+    progress_ctx *pc = vctx;
+    run *r = pc->c->run;
+    double now = srv_log_mono_ms();
+    long long last;
+    if (!(fraction >= 0))
+        fraction = 0;
+    if (fraction > 1)
+        fraction = 1;
+    atomic_store(&pc->c->frac_ppm, (long)(fraction * 1e6));
+    last = atomic_load(&r->last_write_ms);
+    if (now - (double)last >= SRV_PROGRESS_MS &&
+        atomic_compare_exchange_strong(&r->last_write_ms, &last, (long long)now)) {
+        double sum = 0;
+        for (size_t i = 0; i < r->n_chunks; i++)
+            sum += (double)atomic_load(&r->chunks[i].frac_ppm) / 1e6;
+        /* a failed progress write is harmless: the next one or the final state wins */
+        srv_db_job_progress(pc->db, r->job_id, sum / (double)r->n_chunks, NULL);
+    }
+    return atomic_load(&r->cancel) != CANCEL_NONE;
+}
+
+/* Run chunk c on the calling thread, then count it done. After the unlock the owner may free
+ * the run: c is not touched again. */
+static void run_chunk(chunk *c, sqlite3 *db)
+{
+    run *r = c->run;
+    progress_ctx pc = {c, db};
+    core_err_clear(&c->err);
+    c->rc = api_job_run_chunk(r->job, c->k, r->n_chunks, on_progress, &pc, &c->err);
+    if (c->rc == CORE_OK)
+        atomic_store(&c->frac_ppm, 1000000L);
+    pthread_mutex_lock(&r->mu);
+    r->n_done++;
+    pthread_cond_broadcast(&r->cv);
+    pthread_mutex_unlock(&r->mu);
+}
+
+/* ---- one job ------------------------------------------------------------------------------- */
+
+static int numeric_status(core_code code)
+{
+    switch (code) {
+    case CORE_E_NOMEM:
+    case CORE_E_INTERNAL:
+    case SRV_E_DB:
+    case SRV_E_IO:
+        return 500;
+    case CORE_E_SINGULAR:
+    case CORE_E_NOCONV:
+    case CORE_E_NONFINITE:
+    case CORE_E_DIM:
+        return 422;
+    default:
+        return api_http_status(code);
+    }
+}
+
+/* The job's error member: the problem object of a failure (STYLE E6). */
+static char *failure_doc(const core_err *err)
+{
+    api_report rep;
+    api_report_init(&rep);
+    api_report_add_err(&rep, err);
+    return api_problem_json(numeric_status(err->code), err->code,
+                            err->detail[0] ? err->detail : "the analysis failed", NULL, &rep);
+}
+
+static void finish_failed(sqlite3 *db, int64_t id, const char *doc)
+{
+    core_err e;
+    core_err_clear(&e);
+    if (srv_db_job_finish(db, id, "failed", NULL, doc, &e) != CORE_OK && e.code != SRV_E_NOT_FOUND)
+        srv_log_msg("error", "job %lld: cannot store failure: %s", (long long)id, e.detail);
+}
+
+static void run_job(srv_pool *p, sqlite3 *db, int64_t id)
+{
+    srv_ctx *ctx = p->ctx;
+    run r;
+    char *unit = NULL, *request = NULL, *result = NULL, *doc = NULL;
+    char type[48];
+    int claimed = 0, cancel_req = 0, registered = 0, sync_ok = 0;
+    int64_t attempts = 0;
+    core_err err;
+    api_report rep;
+    double t0 = srv_log_mono_ms();
+    core_code rc = CORE_OK;
+
+    memset(&r, 0, sizeof r);
+    r.job_id = id;
+    atomic_init(&r.cancel, CANCEL_NONE);
+    atomic_init(&r.last_write_ms, 0);
+    core_err_clear(&err);
+    if (pthread_mutex_init(&r.mu, NULL) != 0)
+        return;
+    if (pthread_cond_init(&r.cv, NULL) != 0) {
+        pthread_mutex_destroy(&r.mu);
+        return;
+    }
+    sync_ok = 1;
+    /* register before claiming, so a DELETE that sees 'running' always finds the flag */
+    if (!(registered = reg_add(p, &r)))
+        goto out; /* shutting down: the job stays queued in SQLite */
+    if (srv_db_job_claim(db, id, &claimed, &err) != CORE_OK) {
+        srv_log_msg("error", "job %lld: claim failed: %s", (long long)id, err.detail);
+        goto out;
+    }
+    if (!claimed)
+        goto out; /* cancelled while queued, or deleted with its unit */
+    if (srv_db_job_inputs(db, id, &unit, &request, type, sizeof type, &cancel_req, &attempts,
+                          &err) != CORE_OK) {
+        srv_log_msg("error", "job %lld: cannot read inputs: %s", (long long)id, err.detail);
+        goto out;
+    }
+    if (cancel_req)
+        atomic_store(&r.cancel, CANCEL_USER);
+    if (attempts > SRV_MAX_ATTEMPTS) {
+        /* a job that keeps taking the process down must not loop forever */
+        core_err_set(&err, CORE_E_INTERNAL, "attempts",
+                     "the job was interrupted %lld times; giving up", (long long)attempts - 1);
+        doc = failure_doc(&err);
+        finish_failed(db, id, doc);
+        srv_log_msg("error", "job %lld: %s", (long long)id, err.detail);
+        goto out_counted;
+    }
+    srv_log_msg("info", "job %lld: %s started (attempt %lld)", (long long)id, type,
+                (long long)attempts);
+    api_report_init(&rep);
+    if (api_job_create(unit, strlen(unit), request, strlen(request), &r.job, &rep, NULL) !=
+        CORE_OK) {
+        doc = api_problem_json(api_http_status(rep.code), rep.code, NULL, NULL, &rep);
+        finish_failed(db, id, doc);
+        goto out_counted;
+    }
+    r.n_chunks = api_job_max_chunks(r.job, p->n);
+    if (r.n_chunks < 1)
+        r.n_chunks = 1;
+    r.chunks = calloc(r.n_chunks, sizeof *r.chunks);
+    if (!r.chunks) {
+        core_err_set(&err, CORE_E_NOMEM, "run_job", "out of memory");
+        doc = failure_doc(&err);
+        finish_failed(db, id, doc);
+        goto out_counted;
+    }
+    for (size_t k = 0; k < r.n_chunks; k++) {
+        r.chunks[k].run = &r;
+        r.chunks[k].k = k;
+        atomic_init(&r.chunks[k].frac_ppm, 0);
+    }
+    for (size_t k = 1; k < r.n_chunks; k++)
+        r.chunks[k].pushed = srv_queue_push_chunk(ctx->queue, &r.chunks[k], NULL) == CORE_OK;
+    run_chunk(&r.chunks[0], db);
+    /* take back what no idle worker started: the owner never waits on an unclaimed chunk */
+    for (size_t k = 1; k < r.n_chunks; k++)
+        if (!r.chunks[k].pushed || srv_queue_take_chunk(ctx->queue, &r.chunks[k]))
+            run_chunk(&r.chunks[k], db);
+    pthread_mutex_lock(&r.mu);
+    while (r.n_done < r.n_chunks)
+        pthread_cond_wait(&r.cv, &r.mu);
+    pthread_mutex_unlock(&r.mu);
+
+    for (size_t k = 0; k < r.n_chunks && rc == CORE_OK; k++)
+        if (r.chunks[k].rc != CORE_OK) {
+            rc = r.chunks[k].rc;
+            err = r.chunks[k].err;
+        }
+    /* a cancelled chunk (or any chunk failing after a cancel) ends the job by the flag */
+    if (rc != CORE_OK && atomic_load(&r.cancel) == CANCEL_SHUTDOWN) {
+        core_err e;
+        core_err_clear(&e);
+        if (srv_db_job_requeue(db, id, &e) != CORE_OK)
+            srv_log_msg("error", "job %lld: requeue failed: %s", (long long)id, e.detail);
+        srv_log_msg("info", "job %lld: interrupted by shutdown, back to queued", (long long)id);
+        goto out;
+    }
+    if (rc == CORE_E_CANCELLED || (rc != CORE_OK && atomic_load(&r.cancel) == CANCEL_USER)) {
+        core_err e;
+        core_err_clear(&e);
+        if (srv_db_job_finish(db, id, "cancelled", NULL, NULL, &e) != CORE_OK &&
+            e.code != SRV_E_NOT_FOUND)
+            srv_log_msg("error", "job %lld: cannot store cancel: %s", (long long)id, e.detail);
+        srv_log_msg("info", "job %lld: cancelled", (long long)id);
+        goto out_counted;
+    }
+    if (rc == CORE_OK)
+        rc = api_job_finish(r.job, &result, &err);
+    if (rc != CORE_OK) {
+        doc = failure_doc(&err);
+        finish_failed(db, id, doc);
+        srv_log_msg("info", "job %lld: failed: %s", (long long)id, err.detail);
+        goto out_counted;
+    }
+    core_err_clear(&err);
+    if (srv_db_job_finish(db, id, "succeeded", result, NULL, &err) != CORE_OK &&
+        err.code != SRV_E_NOT_FOUND)
+        srv_log_msg("error", "job %lld: cannot store result: %s", (long long)id, err.detail);
+    else
+        srv_log_msg("info", "job %lld: succeeded in %.0f ms", (long long)id,
+                    srv_log_mono_ms() - t0);
+out_counted:
+    srv_metrics_count_job(&ctx->metrics, (srv_log_mono_ms() - t0) / 1e3);
+out:
+    if (registered)
+        reg_remove(p, &r);
+    api_job_destroy(r.job);
+    free(r.chunks);
+    api_free(result);
+    api_free(doc);
+    free(unit);
+    free(request);
+    if (sync_ok) {
+        pthread_cond_destroy(&r.cv);
+        pthread_mutex_destroy(&r.mu);
+    }
+}
+
+/* ---- threads ------------------------------------------------------------------------------ */
+
+static void *worker_main(void *arg)
+{
+    worker *w = arg;
+    srv_pool *p = w->pool;
+    core_err err;
+    srv_task t;
+    sqlite3 *db;
+    core_err_clear(&err);
+    db = srv_db_open(p->ctx->cfg.db_path, &err);
+    if (!db) {
+        srv_log_msg("error", "worker: cannot open the database: %s", err.detail);
+        return NULL;
+    }
+    while (srv_queue_pop(p->ctx->queue, &t)) {
+        if (t.chunk)
+            run_chunk(t.chunk, db);
+        else
+            run_job(p, db, t.job_id);
+    }
+    srv_db_close(db);
+    return NULL;
+}
+
+srv_pool *srv_pool_create(srv_ctx *ctx, size_t n, core_err *err)
+{
+    srv_pool *p = calloc(1, sizeof *p);
+    if (n < 1)
+        n = 1;
+    if (!p || !(p->workers = calloc(n, sizeof *p->workers))) {
+        free(p);
+        core_err_set(err, CORE_E_NOMEM, "srv_pool_create", "out of memory");
+        return NULL;
+    }
+    p->ctx = ctx;
+    p->n = n;
+    if (pthread_mutex_init(&p->reg_mu, NULL) != 0) {
+        free(p->workers);
+        free(p);
+        core_err_set(err, CORE_E_NOMEM, "srv_pool_create", "cannot create a mutex");
+        return NULL;
+    }
+    for (size_t i = 0; i < n; i++) {
+        p->workers[i].pool = p;
+        if (pthread_create(&p->workers[i].thread, NULL, worker_main, &p->workers[i]) != 0) {
+            core_err_set(err, CORE_E_NOMEM, "srv_pool_create", "cannot start worker %zu", i);
+            srv_pool_stop(p);
+            srv_pool_destroy(p);
+            return NULL;
+        }
+        p->workers[i].started = 1;
+    }
+    return p;
+}
+
+void srv_pool_stop(srv_pool *pool)
+{
+    if (!pool)
+        return;
+    pthread_mutex_lock(&pool->reg_mu);
+    pool->stopping = 1;
+    for (run *r = pool->runs; r; r = r->next)
+        atomic_store(&r->cancel, CANCEL_SHUTDOWN);
+    pthread_mutex_unlock(&pool->reg_mu);
+    srv_queue_close(pool->ctx->queue);
+    for (size_t i = 0; i < pool->n; i++) {
+        if (pool->workers[i].started) {
+            pthread_join(pool->workers[i].thread, NULL);
+            pool->workers[i].started = 0;
+        }
+    }
+}
+
+void srv_pool_destroy(srv_pool *pool)
+{
+    if (!pool)
+        return;
+    pthread_mutex_destroy(&pool->reg_mu);
+    free(pool->workers);
+    free(pool);
+}

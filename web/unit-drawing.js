@@ -1,0 +1,228 @@
+// web/unit-drawing.js — schematic SVG of a vertical unit from its JSON (API.md "Unit
+// definition"), built with DOM methods only (CSP: no innerHTML, no inline styles).
+// z runs downwards from the top of the shaft, as in the contract. Axial positions are to
+// scale; radial sizes are schematic (shaft width proportional to diameter, exaggerated), so
+// that slender shafts stay visible.
+
+const NS = 'http://www.w3.org/2000/svg';
+let drawingSerial = 0;
+
+function el(name, attrs, parent) {
+  const e = document.createElementNS(NS, name);
+  if (attrs) {
+    for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, String(v));
+  }
+  if (parent) parent.appendChild(e);
+  return e;
+}
+
+function text(parent, x, y, str, cls, anchor) {
+  const t = el('text', { x, y, class: cls || 'lbl' }, parent);
+  if (anchor) t.setAttribute('text-anchor', anchor);
+  t.textContent = str;
+  return t;
+}
+
+function num(v, fallback) {
+  return typeof v === 'number' && Number.isFinite(v) ? v : fallback;
+}
+
+function niceStep(span) {
+  if (!(span > 0)) return 1;
+  const raw = span / 8;
+  const p = Math.pow(10, Math.floor(Math.log10(raw)));
+  for (const m of [1, 2, 2.5, 5, 10]) {
+    if (m * p >= raw) return m * p;
+  }
+  return 10 * p;
+}
+
+export function fmtLen(m) {
+  const a = Math.abs(m);
+  if (a === 0) return '0 m';
+  if (a < 0.01) return (m * 1000).toPrecision(3).replace(/\.?0+$/, '') + ' mm';
+  return m.toPrecision(4).replace(/(\.\d*?)0+$/, '$1').replace(/\.$/, '') + ' m';
+}
+
+// Shaft geometry: sections stacked from z = 0 downwards.
+export function shaftSections(unit) {
+  const out = [];
+  let z = 0;
+  const secs = (unit && unit.shaft && Array.isArray(unit.shaft.sections)) ? unit.shaft.sections : [];
+  for (const s of secs) {
+    const len = num(s.length, 0);
+    out.push({ z0: z, z1: z + len, od: num(s.outer_diameter, 0), id: num(s.inner_diameter, 0),
+               material: s.material, elements: s.elements, name: s.name });
+    z += len;
+  }
+  return out;
+}
+
+// Masses (kg): shaft from section volumes and material densities, rigid bodies summed.
+export function massSummary(unit) {
+  const mats = (unit && unit.materials) || {};
+  let shaft = 0;
+  for (const s of shaftSections(unit)) {
+    const m = mats[s.material];
+    const rho = m ? num(m.rho, 0) : 0;
+    shaft += rho * Math.PI / 4 * (s.od * s.od - s.id * s.id) * (s.z1 - s.z0);
+  }
+  let bodies = 0;
+  for (const b of (unit.rigid_bodies || [])) bodies += num(b.mass, 0);
+  return { shaft, bodies, total: shaft + bodies };
+}
+
+// Place labels top to bottom without overlap: each wants y, gets y' >= previous + gap.
+function spreadLabels(items, gap, yMin, yMax) {
+  items.sort((a, b) => a.y - b.y);
+  let prev = -Infinity;
+  for (const it of items) {
+    it.ly = Math.max(it.y, prev + gap, yMin);
+    prev = it.ly;
+  }
+  // If the stack ran off the bottom, push it back up.
+  let over = items.length ? items[items.length - 1].ly - yMax : 0;
+  for (let i = items.length - 1; i >= 0 && over > 0; i--) {
+    items[i].ly -= over;
+    const next = i > 0 ? items[i - 1].ly + gap : -Infinity;
+    over = next - items[i].ly;
+  }
+}
+
+export function drawUnit(unit) {
+  const id = 'u' + (++drawingSerial);
+  const secs = shaftSections(unit);
+  const L = secs.length ? secs[secs.length - 1].z1 : 1;
+  const W = 780, top = 34, bottom = 48;
+  const H = 620;
+  const cx = 240;
+  const sy = (H - top - bottom) / (L > 0 ? L : 1);
+  const Y = (z) => top + z * sy;
+  let dmax = 0;
+  for (const s of secs) dmax = Math.max(dmax, s.od);
+  // Widest section at true scale, but at most 24 px; the others in proportion to it.
+  const wmax = Math.min(24, (dmax / 2) * sy);
+  const halfW = (d) => (dmax > 0 ? Math.max(2.5, wmax * d / dmax) : 4);
+  const shaftHalfAt = (z) => {
+    for (const s of secs) if (z >= s.z0 - 1e-12 && z <= s.z1 + 1e-12) return halfW(s.od);
+    return secs.length ? halfW(secs[secs.length - 1].od) : 4;
+  };
+
+  const svg = el('svg', { viewBox: `0 0 ${W} ${H}`, class: 'unit-drawing', role: 'img' });
+  const title = el('title', null, svg);
+  title.textContent = 'Schematic of ' + (unit.name || 'unit') + ' (z downwards, radial sizes not to scale)';
+  const defs = el('defs', null, svg);
+  const hatch = el('pattern', { id: id + '-hatch', width: 6, height: 6, patternUnits: 'userSpaceOnUse',
+                                patternTransform: 'rotate(45)' }, defs);
+  el('rect', { width: 6, height: 6, class: 'hatch-bg' }, hatch);
+  el('line', { x1: 0, y1: 0, x2: 0, y2: 6, class: 'hatch-line' }, hatch);
+
+  // z axis with ticks (m).
+  const ax = el('g', { class: 'axis' }, svg);
+  el('line', { x1: 60, y1: Y(0), x2: 60, y2: Y(L) }, ax);
+  const step = niceStep(L);
+  for (let z = 0; z <= L + step * 1e-6; z += step) {
+    el('line', { x1: 55, y1: Y(z), x2: 60, y2: Y(z) }, ax);
+    text(ax, 50, Y(z) + 4, String(+z.toFixed(6)), 'tick', 'end');
+  }
+  text(ax, 60, 16, 'z (m) \u2193', 'tick', 'middle');
+  el('line', { x1: cx, y1: Y(0) - 14, x2: cx, y2: Y(L) + 14, class: 'centerline' }, svg);
+
+  const labels = [];
+  const want = (z, xFrom, str, cls) => labels.push({ y: Y(z), xFrom, str, cls: cls || 'lbl' });
+
+  // Generator rim (drawn behind the shaft): spans hub_z + rim_offset ± rim_height/2.
+  const gen = unit.generator;
+  if (gen && typeof gen.hub_z === 'number') {
+    const g = el('g', { class: 'generator' }, svg);
+    const hub = gen.hub_z, off = num(gen.rim_offset, 0), h = num(gen.rim_height, 0);
+    const zc = hub + off;
+    const ya = Y(zc - h / 2), yb = Y(zc + h / 2);
+    const rIn = 120, rW = 14, rimH = Math.max(4, yb - ya);
+    for (const sgn of [-1, 1]) {
+      const x0 = sgn > 0 ? cx + rIn : cx - rIn - rW;
+      el('line', { x1: cx, y1: Y(hub), x2: sgn > 0 ? x0 : x0 + rW, y2: Y(zc), class: 'spider' }, g);
+      el('rect', { x: x0, y: Math.min(ya, Y(zc) - 2), width: rW, height: rimH, class: 'rim' }, g);
+      const xs = sgn > 0 ? x0 + rW + 4 : x0 - 4 - 8;
+      el('rect', { x: xs, y: Math.min(ya, Y(zc) - 2) - 6, width: 8, height: rimH + 12, class: 'stator' }, g);
+    }
+    let s = 'generator rim, h ' + fmtLen(h);
+    if (off !== 0) s += ', offset ' + fmtLen(off);
+    if (typeof gen.air_gap === 'number') s += ', air gap ' + fmtLen(gen.air_gap);
+    want(zc, cx + rIn + rW + 16, s, 'lbl gen');
+  }
+
+  // Turbine runner with its discharge ring; the gap stands for the radial clearance.
+  const tur = unit.turbine;
+  if (tur && typeof tur.z === 'number') {
+    const g = el('g', { class: 'turbine' }, svg);
+    const y = Y(tur.z), rT = 78, hw = shaftHalfAt(tur.z);
+    const pts = [[cx - hw, y - 10], [cx + hw, y - 10], [cx + rT, y - 2], [cx + rT - 8, y + 10],
+                 [cx - rT + 8, y + 10], [cx - rT, y - 2]];
+    el('polygon', { points: pts.map((p) => p.join(',')).join(' '), class: 'runner' }, g);
+    for (const sgn of [-1, 1]) {
+      const x = cx + sgn * (rT + 6);
+      el('line', { x1: x, y1: y - 14, x2: x, y2: y + 14, class: 'ring' }, g);
+    }
+    let s = 'turbine';
+    if (typeof tur.radius === 'number') s += ', R ' + fmtLen(tur.radius);
+    if (typeof tur.clearance === 'number') s += ', clearance ' + fmtLen(tur.clearance);
+    want(tur.z, cx + rT + 10, s, 'lbl tur');
+  }
+
+  // Shaft sections to scale along z, width proportional to diameter.
+  const sg = el('g', { class: 'shaft' }, svg);
+  for (const s of secs) {
+    const hw = halfW(s.od);
+    el('rect', { x: cx - hw, y: Y(s.z0), width: 2 * hw, height: Math.max(0.5, Y(s.z1) - Y(s.z0)), class: 'section' }, sg);
+    if (s.id > 0 && dmax > 0) {
+      const hi = Math.max(1, wmax * s.id / dmax);
+      el('rect', { x: cx - hi, y: Y(s.z0), width: 2 * hi, height: Math.max(0.5, Y(s.z1) - Y(s.z0)), class: 'bore' }, sg);
+    }
+  }
+
+  // Rigid bodies: blocks centred at z, width growing with mass.
+  const bodies = Array.isArray(unit.rigid_bodies) ? unit.rigid_bodies : [];
+  let mmax = 0;
+  for (const b of bodies) mmax = Math.max(mmax, num(b.mass, 0));
+  const bg = el('g', { class: 'bodies' }, svg);
+  bodies.forEach((b, i) => {
+    if (typeof b.z !== 'number') return;
+    const hw = shaftHalfAt(b.z) + 10 + (mmax > 0 ? 36 * Math.sqrt(num(b.mass, 0) / mmax) : 10);
+    el('rect', { x: cx - hw, y: Y(b.z) - 7, width: 2 * hw, height: 14, rx: 2, class: 'body' }, bg);
+    const name = b.name || 'rigid body ' + (i + 1);
+    want(b.z, cx + hw + 6, name + ', ' + fmtMass(num(b.mass, 0)), 'lbl body-lbl');
+  });
+
+  // Bearings: pads against the shaft, hatched support behind them, on both sides.
+  const brg = Array.isArray(unit.bearings) ? unit.bearings : [];
+  const gg = el('g', { class: 'bearings' }, svg);
+  brg.forEach((b, i) => {
+    if (typeof b.z !== 'number') return;
+    const y = Y(b.z), hw = shaftHalfAt(b.z);
+    for (const sgn of [-1, 1]) {
+      const xp = sgn > 0 ? cx + hw : cx - hw - 5;
+      el('rect', { x: xp, y: y - 8, width: 5, height: 16, class: 'pad' }, gg);
+      const xs = sgn > 0 ? cx + hw + 5 : cx - hw - 5 - 18;
+      el('rect', { x: xs, y: y - 13, width: 18, height: 26, class: 'support', fill: `url(#${id}-hatch)` }, gg);
+    }
+    const name = b.name || 'bearing ' + (i + 1);
+    want(b.z, cx + hw + 27, name, 'lbl brg-lbl');
+  });
+
+  // Labels in a column on the right, leader lines to their components.
+  const lx = cx + 200;
+  spreadLabels(labels, 15, 14, H - 8);
+  const lg = el('g', { class: 'labels' }, svg);
+  for (const it of labels) {
+    el('polyline', { points: `${it.xFrom},${it.y} ${lx - 20},${it.ly} ${lx - 4},${it.ly}`, class: 'leader' }, lg);
+    text(lg, lx, it.ly + 4, it.str, it.cls);
+  }
+  text(svg, cx, H - 6, 'shaft length ' + fmtLen(L) + ' \u2014 radial sizes schematic', 'tick', 'middle');
+  return svg;
+}
+
+export function fmtMass(kg) {
+  if (kg >= 1000) return (kg / 1000).toPrecision(4).replace(/(\.\d*?)0+$/, '$1').replace(/\.$/, '') + ' t';
+  return kg.toPrecision(3).replace(/(\.\d*?)0+$/, '$1').replace(/\.$/, '') + ' kg';
+}
