@@ -391,8 +391,7 @@ static void zeta_axis(api_axis *a, const cb_data *d)
             hi = fmax(hi, d->zeta[i]);
         }
     }
-    double pad = 0.05 * (hi - lo);
-    api_axis_nice(a, lo < 0 ? lo - pad : 0, hi + pad, 7);
+    api_axis_damping(a, lo, hi);
 }
 
 core_code api_plot_stability(const api_plot_in *in, char **svg, core_err *err)

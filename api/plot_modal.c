@@ -323,8 +323,7 @@ core_code api_plot_modal_locus(const api_plot_in *in, char **svg, core_err *err)
     const double lw = 130; /* three short rows at most */
     api_panel p = {.x0 = M_X0, .y0 = M_Y0, .w = API_SVG_WIDTH - M_X0 - 20 - lw - 6, .h = M_H};
     api_axis_nice(&p.x, 0, fmax_ > 0 ? fmax_ * 1.05 : 1, 7);
-    double pad = 0.06 * (zhi - zlo);
-    api_axis_nice(&p.y, zlo < 0 ? zlo - pad : 0, zhi + pad, 7);
+    api_axis_damping(&p.y, zlo, zhi);
 
     char sub[200];
     double speed = api_json_num(in->result, "speed_rpm");

@@ -1003,3 +1003,18 @@ double api_svg_legend(api_svg *s, const api_legend *l, double x, double y, doubl
     api_buf_puts(&s->buf, "</g>\n");
     return h;
 }
+
+void api_axis_damping(api_axis *a, double lo, double hi)
+{
+    const double roundoff = 1e-9, min_span = 0.01;
+    lo = lo > -roundoff ? 0 : lo;
+    hi = hi < roundoff ? 0 : hi;
+    if (hi - lo < min_span) {
+        if (lo < 0 && hi <= 0)
+            lo = hi - min_span;
+        else
+            hi = lo + min_span;
+    }
+    double pad = 0.05 * (hi - lo);
+    api_axis_nice(a, lo < 0 ? lo - pad : 0, hi + pad, 7);
+}

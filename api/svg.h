@@ -48,6 +48,10 @@ void api_axis_nice(api_axis *a, double lo, double hi, int n_ticks);
 /* Log axis over whole decades covering [lo, hi] (lo, hi > 0; otherwise [1, 10]); at most
  * ~8 labelled decades (a->step > 1 labels every step-th). */
 void api_axis_log(api_axis *a, double lo, double hi);
+/* A damping-ratio axis over data in [lo, hi]: always includes 0, treats |zeta| below 1e-9 as
+ * zero (undamped units give round-off ratios that must not be drawn as a trend) and spans at
+ * least 0.01, with 5 % padding. */
+void api_axis_damping(api_axis *a, double lo, double hi);
 
 /* The labelled tick values of a (ascending, at most max); returns how many. Values within
  * 1e-9 steps of zero are exactly 0, so labels never read "-1.1e-16". */

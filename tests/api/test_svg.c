@@ -358,3 +358,19 @@ T_TEST(svg_oom_each_allocation)
     }
     T_CHECK(failures >= 1);
 }
+
+/* Damping-ratio axes: round-off ratios of an undamped unit (±2.5e-13) give the plain
+ * [0, 0.01] axis, not a ±1e-13 one; real data set the range; negative data are included. */
+T_TEST(svg_damping_axis)
+{
+    api_axis a;
+    api_axis_damping(&a, -2.5e-13, 2.3e-13);
+    T_CHECK_REL(a.lo, 0, 0);
+    T_CHECK(a.hi >= 0.01 && a.hi <= 0.02);
+    api_axis_damping(&a, 0.0342, 0.2689);
+    T_CHECK_REL(a.lo, 0, 0);
+    T_CHECK(a.hi >= 0.2689 && a.hi <= 0.35);
+    api_axis_damping(&a, -0.0173, 0.0521);
+    T_CHECK(a.lo <= -0.0173 && a.lo > -0.05);
+    T_CHECK(a.hi >= 0.0521);
+}
