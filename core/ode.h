@@ -1,0 +1,118 @@
+/* core/ode.h — adaptive Dormand-Prince 5(4) integrator with PI step-size control, dense output
+ * and event location (MODEL §8).
+ *
+ * Method: the Dormand-Prince 5(4) pair (FSAL, 7 stages, 6 new right-hand sides per step),
+ * local extrapolation (the 5th-order solution is propagated), Hairer-Norsett-Wanner's PI
+ * controller (Solving ODEs I, §II.4, "dopri5": exponents 0.2 - 0.75 beta and beta = 0.04),
+ * the 4th-order continuous extension of Shampine (1986) for dense output on the last step.
+ *
+ * Error norm: err = sqrt(1/n sum (e_i / sc_i)^2), sc_i = atol_i + rtol max(|y0_i|, |y1_i|);
+ * a step is accepted when err <= 1.
+ *
+ * Events: g(t, y) = 0 for up to n_events user functions (one callback fills g[n_events]).
+ * After a step is accepted the events are checked by the sign of g at the step's end and at
+ * event_samples interior points of the dense output (so an even number of crossings inside
+ * one step is still seen when the samples catch it). When some g changes sign, the earliest
+ * root t* is located on the dense output by the Illinois (modified regula falsi) method to
+ * |dt| <= event_tol, the step is then CUT: it is recomputed from the same start with h = t* - t
+ * (a true RK step, so the state at t* is 5th-order and the next step starts on the
+ * non-smooth point instead of stepping across it). A root closer than event_tol to the start
+ * of a step is the crossing just handled and is ignored. This way no step straddles a
+ * contact onset or exit r = delta (the force's kink). A REJECTED attempt whose end lies across
+ * an event (most likely rejected because of the kink) is retried with h = the root located on
+ * its own dense output instead of the controller's blind reduction, so the controller does not
+ * have to shrink steps to pass the kink (a bouncing rub rotor: 0.26 instead of 1.0 rejections
+ * per contact crossing, tests/core/test_transient.c).
+ *
+ * Decomposition (STYLE M5): core_ode_create (all memory), core_ode_init (state, first step
+ * size), core_ode_step (one accepted step, repeated by the caller), core_ode_dense (values
+ * inside the last step), counters. No allocation after create; one object per thread. */
+#ifndef CORE_ODE_H
+#define CORE_ODE_H
+
+#include <stddef.h>
+
+#include "core/err.h"
+
+/* Right-hand side y' = f(t, y): y (n, read-only), f (n, overwritten). Return CORE_OK or an
+ * error code (set in err), which ends the step with that code. */
+typedef core_code (*core_ode_rhs_fn)(
+    void *ctx, double t, const double *y, double *f, core_err *err);
+
+/* Event functions: g (n_events, overwritten) at (t, y). Must be continuous in t along the
+ * solution for the root finding to make sense. */
+typedef void (*core_ode_event_fn)(void *ctx, double t, const double *y, double *g);
+
+/* Parameters (STYLE M5); core_ode_params_default fills the documented defaults. */
+typedef struct core_ode_params {
+    double rtol;          /* relative tolerance, default 1e-8 */
+    double atol;          /* absolute tolerance for every component, default 1e-10 */
+    const double *atol_v; /* per-component absolute tolerance (n), or NULL to use atol; copied
+                             by core_ode_init */
+    double h_init;        /* first step, 0 = automatic (Hairer's initial step estimate) */
+    double h_max;         /* largest step, 0 = unlimited */
+    double h_min;         /* below this a rejected step ends with CORE_E_NOCONV, default 0
+                             (then 1e-14 |t| + tiny) */
+    double safety;        /* step-size safety factor, default 0.9 */
+    double fac_min;       /* smallest step ratio h_new / h, default 0.2 */
+    double fac_max;       /* largest step ratio h_new / h, default 10 */
+    double beta;          /* PI controller's integral gain on the previous error, default 0.04 */
+    int max_reject;       /* rejected attempts per step before CORE_E_NOCONV, default 50 */
+    int event_samples;    /* interior dense-output points checked for events, default 3 */
+    double event_tol;     /* absolute time tolerance of event roots, s, default 1e-12 */
+} core_ode_params;
+
+void core_ode_params_default(core_ode_params *p);
+
+typedef struct core_ode core_ode; /* integrator for one system size; one per thread */
+
+/* Integrator for n equations (n >= 1) with up to n_events event functions (may be 0).
+ * CORE_OK: *out is new, destroy with core_ode_destroy. CORE_E_DIM (n = 0), CORE_E_NOMEM. */
+core_code core_ode_create(size_t n, size_t n_events, core_ode **out, core_err *err);
+void core_ode_destroy(core_ode *ode); /* NULL is fine */
+
+/* Start at (t0, y0) (y0: n, copied) with right-hand side rhs and events ev (NULL when
+ * n_events is 0 or no events are wanted); ctx is passed to both and borrowed. par NULL =
+ * defaults (par and atol_v are copied). The direction of integration is t_dir = +1 (t grows).
+ * Evaluates f(t0, y0) (and the initial step estimate when h_init = 0).
+ * Returns CORE_OK, CORE_E_INVALID (bad parameters: rtol < 0, atol <= 0 with rtol = 0, ...),
+ * CORE_E_NONFINITE (y0), or the code of rhs. */
+core_code core_ode_init(core_ode *ode,
+                        double t0,
+                        const double *y0,
+                        core_ode_rhs_fn rhs,
+                        core_ode_event_fn ev,
+                        void *ctx,
+                        const core_ode_params *par,
+                        core_err *err);
+
+/* One accepted step, never beyond t_stop (> current t; the step is shortened to land on it).
+ * *event (may be NULL) receives the index of the event whose root cut the step (the step then
+ * ends at that root), or -1. After CORE_OK, core_ode_t/core_ode_y give the new state and
+ * core_ode_dense interpolates on [core_ode_t_prev, core_ode_t].
+ * Returns CORE_OK, CORE_E_INVALID (t_stop <= t, or before init), CORE_E_NOCONV (step size
+ * underflow or max_reject rejections), CORE_E_NONFINITE (the solution blew up), or the code
+ * of rhs. On error the state stays at the last accepted step. */
+core_code core_ode_step(core_ode *ode, double t_stop, int *event, core_err *err);
+
+/* Dense output of the last accepted step at t (clamped to [t_prev, t]); y (n) overwritten.
+ * Only the first n_comp components when comp is NULL (n_comp <= n), else components comp[j]
+ * into y[j] for j < n_comp. Before the first step: y0. */
+void core_ode_dense(const core_ode *ode, double t, size_t n_comp, const size_t *comp, double *y);
+
+double core_ode_t(const core_ode *ode);        /* current time */
+double core_ode_t_prev(const core_ode *ode);   /* start of the last accepted step */
+const double *core_ode_y(const core_ode *ode); /* current state (n), borrowed */
+const double *core_ode_f(const core_ode *ode); /* f(t, y) at the current state (n), borrowed */
+double core_ode_h(const core_ode *ode);        /* step size proposed for the next step */
+
+/* Counters since init. */
+typedef struct core_ode_stats {
+    size_t steps;    /* accepted steps */
+    size_t rejected; /* rejected attempts */
+    size_t n_rhs;    /* right-hand-side evaluations */
+    size_t events;   /* steps cut at an event root */
+} core_ode_stats;
+void core_ode_get_stats(const core_ode *ode, core_ode_stats *out);
+
+#endif
