@@ -1,0 +1,575 @@
+/* core/bearing_film.c — Reynolds equation on one film region (see bearing_film.h). */
+#include "core/bearing_film.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "core/mem.h"
+
+/* Largest band storage accepted, in doubles (128 MB): keeps the mesh parameters honest. */
+#define FILM_MAX_BAND_DOUBLES ((size_t)1 << 24)
+#define NO_NODE               SIZE_MAX
+#define FILM_PI               3.14159265358979323846
+
+struct core_film_ws {
+    size_t nt, nz; /* intervals along the arc, over the half length */
+    int periodic;
+    size_t ni;         /* free theta lines (periodic: nt, else nt - 1) */
+    size_t n;          /* unknowns ni * nz */
+    size_t kd;         /* half bandwidth of the ordered system */
+    size_t max_active; /* active-set sweeps */
+    size_t *pos;       /* ordering position of line i */
+    double *ab;        /* (kd + 1) x n upper band (LAPACK 'U'), factored after a solve */
+    double *rhs;       /* n, ordered */
+    double *p;         /* n, natural index i * nz + j */
+    unsigned char *act;
+    double *h; /* 2 nt + 1 samples */
+    double dth, dz, arc, half_length;
+    int solved;
+    int pert_ready; /* ab holds the factor of the linearized (sub-grid) matrix */
+};
+
+/* The four faces of a cell: neighbour index (natural) or NO_NODE for a p = 0 boundary, and
+ * for each face which h sample carries its conductance. */
+typedef struct stencil {
+    size_t nb[4];
+    size_t hs[4];  /* h sample index of the face */
+    double geo[4]; /* geometric factor: coefficient = H^3(face) * geo */
+    int exists[4]; /* 0: no face (symmetry plane) */
+    size_t s;      /* h sample of the node */
+    double dzj;    /* cell width in zeta */
+} stencil;
+
+void core_bearing_opts_defaults(core_bearing_opts *opts, int tilt)
+{
+    if (opts->n_theta == 0)
+        opts->n_theta = tilt ? 24 : 120;
+    if (opts->n_z == 0)
+        opts->n_z = tilt ? 8 : 10;
+    if (!(opts->tol > 0))
+        opts->tol = 1e-10;
+    if (opts->max_iter == 0)
+        opts->max_iter = 100;
+    if (opts->max_active == 0)
+        opts->max_active = 200;
+    if (!(opts->min_film > 0))
+        opts->min_film = 1e-3;
+}
+
+core_film_ws *
+core_film_ws_create(size_t n_theta, size_t n_z, int periodic, size_t max_active, core_err *err)
+{
+    core_film_ws *ws = NULL;
+    if (n_theta < 4 || n_z < 2 || max_active < 1) {
+        core_err_set(err, CORE_E_INVALID, __func__,
+                     "film mesh needs n_theta >= 4, n_z >= 2 and max_active >= 1 (got %zu, %zu, "
+                     "%zu)",
+                     n_theta, n_z, max_active);
+        return NULL;
+    }
+    size_t ni = periodic ? n_theta : n_theta - 1;
+    size_t kd = periodic ? 2 * n_z : n_z;
+    if (ni > FILM_MAX_BAND_DOUBLES / n_z || ni * n_z > FILM_MAX_BAND_DOUBLES / (kd + 1) ||
+        n_theta > FILM_MAX_BAND_DOUBLES) {
+        core_err_set(err, CORE_E_LIMIT, __func__,
+                     "film mesh %zu x %zu is too large for the banded solver", n_theta, n_z);
+        return NULL;
+    }
+    ws = core_calloc(1, sizeof *ws);
+    if (!ws)
+        goto oom;
+    ws->nt = n_theta;
+    ws->nz = n_z;
+    ws->periodic = periodic != 0;
+    ws->ni = ni;
+    ws->n = ni * n_z;
+    ws->kd = kd;
+    ws->max_active = max_active;
+    ws->pos = core_malloc(ni * sizeof *ws->pos);
+    if (!ws->pos)
+        goto oom;
+    ws->ab = core_malloc((kd + 1) * ws->n * sizeof *ws->ab);
+    if (!ws->ab)
+        goto oom;
+    ws->rhs = core_malloc(ws->n * sizeof *ws->rhs);
+    if (!ws->rhs)
+        goto oom;
+    ws->p = core_calloc(ws->n, sizeof *ws->p);
+    if (!ws->p)
+        goto oom;
+    ws->act = core_malloc(ws->n);
+    if (!ws->act)
+        goto oom;
+    ws->h = core_malloc((2 * n_theta + 1) * sizeof *ws->h);
+    if (!ws->h)
+        goto oom;
+    memset(ws->act, 1, ws->n); /* first solve starts fully pressurised */
+    if (ws->periodic) {
+        /* ring order 0, N-1, 1, N-2, ...: ring neighbours end up at most 2 positions apart */
+        for (size_t o = 0; o < ni; o++) {
+            size_t line = (o % 2 == 0) ? o / 2 : ni - 1 - (o - 1) / 2;
+            ws->pos[line] = o;
+        }
+    } else {
+        for (size_t i = 0; i < ni; i++)
+            ws->pos[i] = i;
+    }
+    return ws;
+oom:
+    core_film_ws_destroy(ws);
+    core_err_set(err, CORE_E_NOMEM, __func__, "out of memory for a %zu x %zu film mesh", n_theta,
+                 n_z);
+    return NULL;
+}
+
+void core_film_ws_destroy(core_film_ws *ws)
+{
+    if (!ws)
+        return;
+    core_free(ws->h);
+    core_free(ws->act);
+    core_free(ws->p);
+    core_free(ws->rhs);
+    core_free(ws->ab);
+    core_free(ws->pos);
+    core_free(ws);
+}
+
+size_t core_film_n_samples(const core_film_ws *ws)
+{
+    return 2 * ws->nt + 1;
+}
+
+static size_t ordered(const core_film_ws *ws, size_t nat)
+{
+    return ws->pos[nat / ws->nz] * ws->nz + nat % ws->nz;
+}
+
+/* Cell of natural unknown u: faces theta-, theta+, zeta-, zeta+. */
+static void make_stencil(const core_film_ws *ws, size_t u, stencil *st)
+{
+    size_t i = u / ws->nz, j = u % ws->nz;
+    size_t k = ws->periodic ? i : i + 1; /* mesh node along the arc */
+    size_t ns = 2 * ws->nt;              /* periodic sample wrap */
+    st->s = 2 * k;
+    st->dzj = (j == 0) ? 0.5 * ws->dz : ws->dz;
+    /* theta- */
+    st->exists[0] = 1;
+    st->hs[0] = (st->s == 0) ? ns - 1 : st->s - 1;
+    st->geo[0] = st->dzj / ws->dth;
+    if (ws->periodic)
+        st->nb[0] = ((i + ws->ni - 1) % ws->ni) * ws->nz + j;
+    else
+        st->nb[0] = (i == 0) ? NO_NODE : u - ws->nz;
+    /* theta+ */
+    st->exists[1] = 1;
+    st->hs[1] = st->s + 1;
+    st->geo[1] = st->dzj / ws->dth;
+    if (ws->periodic)
+        st->nb[1] = ((i + 1) % ws->ni) * ws->nz + j;
+    else
+        st->nb[1] = (i + 1 == ws->ni) ? NO_NODE : u + ws->nz;
+    /* zeta- (none on the symmetry plane) */
+    st->exists[2] = j > 0;
+    st->hs[2] = st->s;
+    st->geo[2] = ws->dth / ws->dz;
+    st->nb[2] = j > 0 ? u - 1 : NO_NODE;
+    /* zeta+ (p = 0 beyond the last free node) */
+    st->exists[3] = 1;
+    st->hs[3] = st->s;
+    st->geo[3] = ws->dth / ws->dz;
+    st->nb[3] = (j + 1 == ws->nz) ? NO_NODE : u + 1;
+}
+
+static double cube(double x)
+{
+    return x * x * x;
+}
+
+/* Distance (in mesh spacings, 0.02 .. 1) from pressurised node u to the film rupture or
+ * reformation boundary across face f, whose neighbour is dry. The pressure behind u (across
+ * the opposite face) fixes it: near the Reynolds rupture boundary p ~ s^2 (p = dp/dn = 0),
+ * near reformation (face theta-, upstream) p ~ s. Without a usable profile: 1 (the node). */
+static double boundary_fraction(const core_film_ws *ws, const stencil *st, size_t u, int f)
+{
+    static const int opposite[4] = {1, 0, 3, 2};
+    int o = opposite[f];
+    if (!st->exists[o] || st->nb[o] == NO_NODE || !ws->act[st->nb[o]])
+        return 1.0;
+    double pu = ws->p[u], pw = ws->p[st->nb[o]];
+    if (!(pu > 0) || !(pw > pu))
+        return 1.0;
+    double r = (f == 0) ? pu / pw : sqrt(pu / pw);
+    double d = r / (1 - r);
+    return d < 0.02 ? 0.02 : (d > 1 ? 1 : d);
+}
+
+/* Band storage of A over the current active set; inactive rows are identity. With subgrid,
+ * a dry neighbour's p = 0 is imposed at the estimated boundary instead of at the dry node
+ * (a diagonal change only, so A stays symmetric): the linearized problems then see a
+ * boundary that moves continuously with the film instead of node by node. */
+static void assemble(core_film_ws *ws, int subgrid)
+{
+    size_t ldab = ws->kd + 1;
+    memset(ws->ab, 0, ldab * ws->n * sizeof *ws->ab);
+    for (size_t u = 0; u < ws->n; u++) {
+        size_t ou = ordered(ws, u);
+        if (!ws->act[u]) {
+            ws->ab[ws->kd + ou * ldab] = 1.0;
+            continue;
+        }
+        stencil st;
+        make_stencil(ws, u, &st);
+        double diag = 0;
+        for (int f = 0; f < 4; f++) {
+            if (!st.exists[f])
+                continue;
+            double cf = cube(ws->h[st.hs[f]]) * st.geo[f];
+            diag += cf;
+            size_t v = st.nb[f];
+            if (v == NO_NODE)
+                continue;
+            if (!ws->act[v]) {
+                if (subgrid)
+                    diag += cf * (1.0 / boundary_fraction(ws, &st, u, f) - 1.0);
+                continue;
+            }
+            size_t ov = ordered(ws, v);
+            if (ov > ou) /* upper triangle only; the symmetric twin is set from row v */
+                ws->ab[ws->kd + ou - ov + ov * ldab] = -cf;
+        }
+        ws->ab[ws->kd + ou * ldab] = diag;
+    }
+}
+
+/* Static source b of cell u (converging wedge gives b > 0). */
+static double static_source(const core_film_ws *ws, const stencil *st)
+{
+    return -(ws->h[st->s + 1] - ws->h[st->hs[0]]) * st->dzj;
+}
+
+/* Banded Cholesky A = U^T U in LAPACK's upper band layout (ab[kd + i - j + j ldab] = A(i, j),
+ * i <= j), done here rather than by dpbtrf/dpbtrs: with half bandwidths of 8 .. 40 the
+ * LAPACK/OpenBLAS routines spend most of their time in per-column BLAS calls (measured:
+ * ~40 % of a tilting-pad sweep). Column j of U is contiguous, so this up-looking form
+ * streams through memory. Overwrites ab with U. Returns 0, or j + 1 if the pivot of
+ * column j is not positive. */
+static size_t band_cholesky(double *ab, size_t n, size_t kd)
+{
+    size_t ldab = kd + 1;
+    for (size_t j = 0; j < n; j++) {
+        double *cj = ab + j * ldab; /* cj[kd + k - j] = U(k, j) */
+        size_t k0 = j > kd ? j - kd : 0;
+        for (size_t k = k0; k < j; k++) {
+            const double *ck = ab + k * ldab; /* ck[kd + m - k] = U(m, k) */
+            size_t m0 = k > kd ? k - kd : 0;
+            if (m0 < k0)
+                m0 = k0;
+            double sum = cj[kd + k - j];
+            for (size_t m = m0; m < k; m++)
+                sum -= ck[kd + m - k] * cj[kd + m - j];
+            cj[kd + k - j] = sum / ck[kd];
+        }
+        double d = cj[kd];
+        for (size_t k = k0; k < j; k++)
+            d -= cj[kd + k - j] * cj[kd + k - j];
+        if (!(d > 0))
+            return j + 1;
+        cj[kd] = sqrt(d);
+    }
+    return 0;
+}
+
+/* Solve U^T U x = b in place with the factor of band_cholesky. */
+static void band_solve(const double *ab, size_t n, size_t kd, double *b)
+{
+    size_t ldab = kd + 1;
+    for (size_t j = 0; j < n; j++) { /* U^T y = b */
+        const double *cj = ab + j * ldab;
+        size_t k0 = j > kd ? j - kd : 0;
+        double sum = b[j];
+        for (size_t k = k0; k < j; k++)
+            sum -= cj[kd + k - j] * b[k];
+        b[j] = sum / cj[kd];
+    }
+    for (size_t j = n; j-- > 0;) { /* U x = y, column-oriented */
+        const double *cj = ab + j * ldab;
+        size_t k0 = j > kd ? j - kd : 0;
+        b[j] /= cj[kd];
+        double xj = b[j];
+        for (size_t k = k0; k < j; k++)
+            b[k] -= cj[kd + k - j] * xj;
+    }
+}
+
+static core_code factor_solve(core_film_ws *ws, int factor, core_err *err)
+{
+    if (factor) {
+        size_t bad = band_cholesky(ws->ab, ws->n, ws->kd);
+        if (bad != 0)
+            return core_err_set(err, CORE_E_INTERNAL, "core_film_solve",
+                                "Reynolds matrix not positive definite (pivot %zu)", bad);
+    }
+    band_solve(ws->ab, ws->n, ws->kd, ws->rhs);
+    return CORE_OK;
+}
+
+core_code
+core_film_solve(core_film_ws *ws, const double *h, double arc, double half_length, core_err *err)
+{
+    size_t ns = 2 * ws->nt + 1;
+    if (ws->periodic)
+        arc = 2 * FILM_PI;
+    if (!(arc > 0 && arc <= 2 * FILM_PI + 1e-12) || !(half_length > 0) || !isfinite(half_length))
+        return core_err_set(err, CORE_E_INVALID, __func__,
+                            "film arc %g rad and half length %g must be positive", arc,
+                            half_length);
+    for (size_t s = 0; s < ns; s++) {
+        if (!(h[s] > 0) || !isfinite(h[s]))
+            return core_err_set(err, CORE_E_INVALID, __func__,
+                                "film thickness must be positive and finite (sample %zu is %g)", s,
+                                h[s]);
+    }
+    memcpy(ws->h, h, ns * sizeof *h);
+    ws->arc = arc;
+    ws->half_length = half_length;
+    ws->dth = arc / (double)ws->nt;
+    ws->dz = half_length / (double)ws->nz;
+    ws->solved = 0;
+    ws->pert_ready = 0;
+    for (size_t sweep = 0; sweep < ws->max_active; sweep++) {
+        assemble(ws, 0);
+        for (size_t u = 0; u < ws->n; u++) {
+            stencil st;
+            make_stencil(ws, u, &st);
+            ws->rhs[ordered(ws, u)] = ws->act[u] ? static_source(ws, &st) : 0.0;
+        }
+        core_code rc = factor_solve(ws, 1, err);
+        if (rc != CORE_OK)
+            return rc;
+        for (size_t u = 0; u < ws->n; u++)
+            ws->p[u] = ws->act[u] ? ws->rhs[ordered(ws, u)] : 0.0;
+        /* primal–dual active-set update: keep nodes with p > 0, add dry nodes whose
+         * complementarity multiplier w = (A p - b) is negative (they want pressure) */
+        size_t changed = 0;
+        for (size_t u = 0; u < ws->n; u++) {
+            int keep;
+            if (ws->act[u]) {
+                keep = ws->p[u] > 0;
+            } else {
+                stencil st;
+                make_stencil(ws, u, &st);
+                double w = -static_source(ws, &st);
+                for (int f = 0; f < 4; f++)
+                    if (st.exists[f] && st.nb[f] != NO_NODE)
+                        w -= cube(ws->h[st.hs[f]]) * st.geo[f] * ws->p[st.nb[f]];
+                keep = w < 0;
+            }
+            if (keep != ws->act[u]) {
+                changed++;
+            }
+            ws->act[u] = (unsigned char)keep;
+        }
+        if (changed == 0) {
+            for (size_t u = 0; u < ws->n; u++)
+                if (ws->p[u] < 0)
+                    ws->p[u] = 0;
+            ws->solved = 1;
+            return CORE_OK;
+        }
+        /* nodes that left the set carry p = 0 for the multiplier test of the next sweep */
+        for (size_t u = 0; u < ws->n; u++)
+            if (!ws->act[u])
+                ws->p[u] = 0;
+    }
+    memset(ws->act, 1, ws->n); /* no useful warm start after a failure */
+    return core_err_set(err, CORE_E_NOCONV, __func__,
+                        "cavitation active set did not settle within %zu sweeps", ws->max_active);
+}
+
+/* Integration weight of natural unknown u over both halves of the film. */
+static double weight(const core_film_ws *ws, size_t u)
+{
+    return 2.0 * ws->dth * ((u % ws->nz == 0) ? 0.5 * ws->dz : ws->dz);
+}
+
+static double integrate(const core_film_ws *ws, const double *p, const double *g)
+{
+    double sum = 0;
+    for (size_t u = 0; u < ws->n; u++) {
+        if (p[u] == 0)
+            continue;
+        size_t i = u / ws->nz;
+        size_t k = ws->periodic ? i : i + 1;
+        sum += p[u] * g[2 * k] * weight(ws, u);
+    }
+    return sum;
+}
+
+void core_film_forces(
+    const core_film_ws *ws, size_t n_dof, const double *g, size_t ld, double *q_out)
+{
+    for (size_t q = 0; q < n_dof; q++)
+        q_out[q] = ws->solved ? integrate(ws, ws->p, g + q * ld) : 0.0;
+}
+
+/* One linearized solve: kind 0 = displacement of q_r, 1 = velocity of q_r; out[q] receives
+ * -dQ_q/d(.) for the n_dof integrands g. */
+static core_code perturb(core_film_ws *ws,
+                         const double *gr,
+                         int kind,
+                         size_t n_dof,
+                         const double *g,
+                         size_t ld,
+                         double *out,
+                         size_t stride,
+                         core_err *err)
+{
+    if (!ws->pert_ready) {
+        /* factor of the linearized problems, with the sub-grid boundary; made on first use
+         * so that static-only evaluations (pad tilt iterations) skip it */
+        assemble(ws, 1);
+        size_t bad = band_cholesky(ws->ab, ws->n, ws->kd);
+        if (bad != 0)
+            return core_err_set(err, CORE_E_INTERNAL, "core_film_coefficients",
+                                "linearized Reynolds matrix not positive definite (pivot %zu)",
+                                bad);
+        ws->pert_ready = 1;
+    }
+    for (size_t u = 0; u < ws->n; u++) {
+        double b = 0;
+        if (ws->act[u]) {
+            stencil st;
+            make_stencil(ws, u, &st);
+            if (kind == 0) {
+                /* d/dq of the discrete residual at fixed P: conductance change 3 H^2 g on
+                 * every face, and the wedge term's change */
+                for (int f = 0; f < 4; f++) {
+                    if (!st.exists[f])
+                        continue;
+                    double hf = ws->h[st.hs[f]];
+                    double cg = 3.0 * hf * hf * gr[st.hs[f]] * st.geo[f];
+                    double pn = st.nb[f] == NO_NODE ? 0.0 : ws->p[st.nb[f]];
+                    b += cg * (pn - ws->p[u]);
+                }
+                b -= (gr[st.s + 1] - gr[st.hs[0]]) * st.dzj;
+            } else {
+                b = -2.0 * gr[st.s] * ws->dth * st.dzj;
+            }
+        }
+        ws->rhs[ordered(ws, u)] = b;
+    }
+    core_code rc = factor_solve(ws, 0, err);
+    if (rc != CORE_OK)
+        return rc;
+    for (size_t q = 0; q < n_dof; q++) {
+        const double *gq = g + q * ld;
+        double sum = 0;
+        for (size_t u = 0; u < ws->n; u++) {
+            if (!ws->act[u])
+                continue;
+            size_t i = u / ws->nz;
+            size_t kk = ws->periodic ? i : i + 1;
+            sum += ws->rhs[ordered(ws, u)] * gq[2 * kk] * weight(ws, u);
+        }
+        out[q * stride] = -sum;
+    }
+    return CORE_OK;
+}
+
+static core_code check_dof(const core_film_ws *ws, size_t n_dof, size_t ld, core_err *err)
+{
+    if (n_dof == 0 || n_dof > CORE_FILM_MAX_DOF || ld < 2 * ws->nt + 1)
+        return core_err_set(err, CORE_E_DIM, "core_film_coefficients",
+                            "n_dof %zu must be 1..%d and ld %zu >= %zu samples", n_dof,
+                            CORE_FILM_MAX_DOF, ld, 2 * ws->nt + 1);
+    if (!ws->solved)
+        return core_err_set(err, CORE_E_INTERNAL, "core_film_coefficients",
+                            "no static film solution yet");
+    return CORE_OK;
+}
+
+core_code core_film_coefficients(
+    core_film_ws *ws, size_t n_dof, const double *g, size_t ld, double *k, double *c, core_err *err)
+{
+    core_code rc = check_dof(ws, n_dof, ld, err);
+    for (size_t r = 0; rc == CORE_OK && r < n_dof; r++) {
+        rc = perturb(ws, g + r * ld, 0, n_dof, g, ld, k + r * n_dof, 1, err);
+        if (rc == CORE_OK)
+            rc = perturb(ws, g + r * ld, 1, n_dof, g, ld, c + r * n_dof, 1, err);
+    }
+    return rc;
+}
+
+core_code core_film_stiffness_column(core_film_ws *ws,
+                                     size_t n_dof,
+                                     const double *g,
+                                     size_t ld,
+                                     size_t r,
+                                     double *k_col,
+                                     core_err *err)
+{
+    core_code rc = check_dof(ws, n_dof, ld, err);
+    if (rc == CORE_OK && r >= n_dof)
+        rc = core_err_set(err, CORE_E_DIM, __func__, "column %zu of %zu", r, n_dof);
+    if (rc == CORE_OK)
+        rc = perturb(ws, g + r * ld, 0, n_dof, g, ld, k_col, 1, err);
+    return rc;
+}
+
+double core_film_max_pressure(const core_film_ws *ws)
+{
+    double m = 0;
+    if (!ws->solved)
+        return 0;
+    for (size_t u = 0; u < ws->n; u++)
+        if (ws->p[u] > m)
+            m = ws->p[u];
+    return m;
+}
+
+double core_film_petroff(const core_film_ws *ws)
+{
+    size_t ns = 2 * ws->nt; /* intervals of the sample grid */
+    double hs = ws->arc / (double)ns, sum = 0;
+    if (ws->periodic) {
+        for (size_t s = 0; s < ns; s++)
+            sum += 1.0 / ws->h[s];
+        sum *= hs;
+    } else {
+        /* Simpson over an even number of sample intervals */
+        for (size_t s = 0; s <= ns; s++) {
+            double w = (s == 0 || s == ns) ? 1.0 : (s % 2 ? 4.0 : 2.0);
+            sum += w / ws->h[s];
+        }
+        sum *= hs / 3.0;
+    }
+    return sum * 2.0 * ws->half_length;
+}
+
+void core_film_grid(const core_film_ws *ws, size_t *n_theta_nodes, size_t *n_z_nodes)
+{
+    if (n_theta_nodes)
+        *n_theta_nodes = ws->nt + 1;
+    if (n_z_nodes)
+        *n_z_nodes = 2 * ws->nz + 1;
+}
+
+void core_film_pressure(const core_film_ws *ws, double *out, size_t ld)
+{
+    size_t nzn = 2 * ws->nz + 1;
+    for (size_t jz = 0; jz < nzn; jz++) {
+        size_t j = jz > ws->nz ? jz - ws->nz : ws->nz - jz; /* mirror about mid-plane */
+        for (size_t k = 0; k <= ws->nt; k++) {
+            double v = 0;
+            if (ws->solved && j < ws->nz) {
+                if (ws->periodic)
+                    v = ws->p[(k % ws->nt) * ws->nz + j];
+                else if (k > 0 && k < ws->nt)
+                    v = ws->p[(k - 1) * ws->nz + j];
+            }
+            out[k + jz * ld] = v;
+        }
+    }
+}
