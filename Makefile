@@ -34,7 +34,7 @@ objs = $(patsubst %.c,$(B)/$(1)/%.o,$(2))
 
 FORCE:
 .PHONY: FORCE all release asan tsan test tsan-test bench run format format-check check-layers \
-        check-globals clean bootstrap ci
+        check-globals clean bootstrap ci openapi check-openapi
 all: $(B)/hydrorotor
 
 bootstrap:
@@ -120,6 +120,12 @@ format-check:
 
 check-layers:
 	@sh scripts/check_layers.sh
+
+openapi:
+	@sh scripts/openapi.sh
+
+check-openapi:
+	@sh scripts/openapi.sh --check
 
 check-globals: $(B)/release/libcore.a $(B)/release/libapi.a
 	@sh scripts/check_globals.sh $(B)/release/libcore.a $(B)/release/libapi.a

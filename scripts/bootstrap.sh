@@ -11,7 +11,7 @@ pkgs="gcc make libc6-dev binutils libmicrohttpd-dev libcjson-dev libsqlite3-dev 
 liblapacke-dev libopenblas-dev libfftw3-dev curl"
 case "$set_name" in
 build) ;;
-test) pkgs="$pkgs clang-format nodejs npm chromium" ;;
+test) pkgs="$pkgs clang-format nodejs npm chromium python3-yaml" ;;
 bench) pkgs="$pkgs wrk nginx" ;;
 *) echo "bootstrap: unknown set '$set_name' (build, test, bench)" >&2; exit 2 ;;
 esac
