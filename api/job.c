@@ -10,19 +10,32 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "api/bearing_int.h"
+#include "api/meas_int.h"
 #include "api/request.h"
 #include "api/result.h"
+#include "api/rub_int.h"
 #include "api/unit.h"
 #include "core/campbell.h"
 #include "core/eig.h"
 #include "core/fe.h"
+#include "core/linearize.h"
 #include "core/mem.h"
+#include "core/static.h"
 #include "core/unbalance.h"
 
 struct api_job {
     api_unit *unit;
     api_request *req;
     core_model *model;
+    /* nonlinear pull: modal, campbell and unbalance_response run on the linearization about
+     * the stationary point at each speed (MODEL §5), a model with the same mesh */
+    core_linearized *lin;
+    const core_model *an_model; /* lin's model, else model */
+    /* static */
+    core_static_ws *sws; /* made by the (single) chunk */
+    core_static_result *sres;
+    int static_done;
     /* modal */
     core_eig_ws *ws; /* made by the (single) chunk */
     core_modes *modes;
@@ -34,6 +47,15 @@ struct api_job {
     core_unbalance *ub;
     size_t n_points;
     api_result_point *points;
+    /* reduction, transient, bifurcation (api/job_rub.c) */
+    api_rub_job *rub;
+    /* measurement analyses (api/job_meas.c) */
+    api_meas_job *meas;
+    /* geometry bearings: coefficient tables, bearing_coefficients (api/job_bearing.c) */
+    api_bearing_job *brg;
+    /* made by api_job_check*: validated only, nothing prepared to run */
+    int check_only;
+    const char *check_type; /* measurement analyses in check-only jobs */
 };
 
 void api_job_destroy(api_job *job)
@@ -41,11 +63,17 @@ void api_job_destroy(api_job *job)
     if (!job)
         return;
     /* Reverse order of creation: core objects before the model they borrow. */
+    api_bearing_job_destroy(job->brg);
+    api_meas_job_destroy(job->meas);
+    api_rub_job_destroy(job->rub);
     core_free(job->points);
     core_unbalance_destroy(job->ub);
     core_campbell_destroy(job->cb);
     core_modes_destroy(job->modes);
     core_eig_ws_destroy(job->ws);
+    core_static_result_destroy(job->sres);
+    core_static_ws_destroy(job->sws);
+    core_linearized_destroy(job->lin);
     core_model_destroy(job->model);
     api_request_destroy(job->req);
     api_unit_destroy(job->unit);
@@ -54,7 +82,11 @@ void api_job_destroy(api_job *job)
 
 const char *api_job_type(const api_job *job)
 {
-    return job ? api_analysis_name(job->req->type) : "";
+    if (job && job->meas)
+        return api_meas_job_type(job->meas);
+    if (job && job->check_type)
+        return job->check_type;
+    return job && job->req ? api_analysis_name(job->req->type) : "";
 }
 
 /* ---- model errors -> JSON Pointers into the unit ---------------------------------------- */
@@ -191,6 +223,23 @@ core_code api_job_create(const char *unit_json,
                          api_report *rep,
                          int *unit_failed)
 {
+    return api_job_create_with_data(unit_json, unit_len, request_json, request_len, NULL, NULL, out,
+                                    rep, unit_failed);
+}
+
+/* full = 0: validate only (api_job_check_with_data) — everything that computes or allocates
+ * per-speed storage is left out, so an HTTP handler can afford it (STYLE T3). */
+static core_code create_impl(const char *unit_json,
+                             size_t unit_len,
+                             const char *request_json,
+                             size_t request_len,
+                             const struct api_measurement *meas,
+                             const struct api_measurement *ref,
+                             int full,
+                             api_job **out,
+                             api_report *rep,
+                             int *unit_failed)
+{
     api_report local;
     if (!rep)
         rep = &local;
@@ -206,6 +255,7 @@ core_code api_job_create(const char *unit_json,
     api_job *job = core_calloc(1, sizeof *job);
     if (!job)
         return api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
+    job->check_only = !full;
 
     /* The unit first: a request is validated against the unit's components. */
     rc = api_unit_parse(unit_json, unit_len, &job->unit, rep);
@@ -225,12 +275,64 @@ core_code api_job_create(const char *unit_json,
             *unit_failed = 1;
         goto fail;
     }
+    if (api_meas_request_type(request_json, request_len) >= 0) {
+        /* measurement analyses: api/request_meas.c, api/job_meas.c */
+        api_meas_request *mreq = NULL;
+        rc = api_meas_request_parse(request_json, request_len, job->unit, meas, ref, &mreq, rep);
+        if (rc == CORE_OK && !full) {
+            job->check_type = api_meas_type_name(api_meas_request_type(request_json, request_len));
+            api_meas_request_destroy(mreq);
+        } else if (rc == CORE_OK) {
+            rc = api_meas_job_create(job->unit, mreq, &job->meas, rep);
+        }
+        if (rc != CORE_OK)
+            goto fail;
+        *out = job;
+        return CORE_OK;
+    }
     rc = api_request_parse(request_json, request_len, job->unit, &job->req, rep);
+    if (rc != CORE_OK)
+        goto fail;
+    if (!full) {
+        /* checks that need no computation; the rest (coefficients of geometry bearings,
+         * stationary points, sweep storage) waits for the worker */
+        if (job->req->type == API_ANALYSIS_UNBALANCE_RESPONSE)
+            rc = resolve_points(job, rep);
+        /* masters and initial states are checked by building the (cheap) reduction */
+        if (job->req->type == API_ANALYSIS_REDUCTION || job->req->type == API_ANALYSIS_TRANSIENT ||
+            job->req->type == API_ANALYSIS_BIFURCATION)
+            rc = api_rub_job_create(job->model, job->model, job->unit, job->req, &job->rub, rep);
+        if (rc != CORE_OK)
+            goto fail;
+        *out = job;
+        return CORE_OK;
+    }
+    /* geometry bearings: coefficients at the job's speeds become speed tables; the model is
+     * rebuilt with them (api/bearing_int.h) */
+    rc = api_bearing_job_create(job->unit, job->req, &job->model, &job->brg, rep);
     if (rc != CORE_OK)
         goto fail;
 
     const api_request *req = job->req;
+    job->an_model = job->model;
+    if (req->type != API_ANALYSIS_STATIC && req->type != API_ANALYSIS_TRANSIENT &&
+        req->type != API_ANALYSIS_BIFURCATION && u->has_generator &&
+        u->generator.model == CORE_UMP_NONLINEAR) {
+        rc = core_linearized_create(job->model, NULL, &job->lin, &e);
+        if (rc != CORE_OK) {
+            report_core(rep, &e, "/generator");
+            goto fail;
+        }
+        job->an_model = core_linearized_model(job->lin);
+    }
     switch (req->type) {
+    case API_ANALYSIS_STATIC:
+        job->sres = core_static_result_create(job->model, req->n_modes, &e);
+        if (!job->sres) {
+            rc = report_core(rep, &e, "");
+            goto fail;
+        }
+        break;
     case API_ANALYSIS_MODAL:
         job->modes = core_modes_create(core_model_n_dof(job->model), core_model_n_nodes(job->model),
                                        req->n_modes, &e);
@@ -241,7 +343,7 @@ core_code api_job_create(const char *unit_json,
         break;
     case API_ANALYSIS_CAMPBELL: {
         core_campbell_opts opts = {req->n_modes, req->n_orders, req->orders, 0, 0};
-        rc = core_campbell_create(job->model, req->omegas, req->n_speeds, &opts, &job->cb, &e);
+        rc = core_campbell_create(job->an_model, req->omegas, req->n_speeds, &opts, &job->cb, &e);
         if (rc != CORE_OK) {
             report_core(rep, &e, strstr(e.detail, "n_modes") ? "/modes" : "");
             goto fail;
@@ -252,11 +354,20 @@ core_code api_job_create(const char *unit_json,
         rc = resolve_points(job, rep);
         if (rc != CORE_OK)
             goto fail;
-        rc = core_unbalance_create(job->model, req->omegas, req->n_speeds, &job->ub, &e);
+        rc = core_unbalance_create(job->an_model, req->omegas, req->n_speeds, &job->ub, &e);
         if (rc != CORE_OK) {
             report_core(rep, &e, "");
             goto fail;
         }
+        break;
+    case API_ANALYSIS_REDUCTION:
+    case API_ANALYSIS_TRANSIENT:
+    case API_ANALYSIS_BIFURCATION:
+        rc = api_rub_job_create(job->model, job->an_model, job->unit, req, &job->rub, rep);
+        if (rc != CORE_OK)
+            goto fail;
+        break;
+    case API_ANALYSIS_BEARING_COEFFICIENTS:
         break;
     default:
         rc = api_report_add(rep, CORE_E_INVALID, "/type", "unsupported analysis type");
@@ -269,11 +380,44 @@ fail:
     return rc != CORE_OK ? rc : CORE_E_INTERNAL;
 }
 
+core_code api_job_create_with_data(const char *unit_json,
+                                   size_t unit_len,
+                                   const char *request_json,
+                                   size_t request_len,
+                                   const struct api_measurement *meas,
+                                   const struct api_measurement *ref,
+                                   api_job **out,
+                                   api_report *rep,
+                                   int *unit_failed)
+{
+    return create_impl(unit_json, unit_len, request_json, request_len, meas, ref, 1, out, rep,
+                       unit_failed);
+}
+
+core_code api_job_check_with_data(const char *unit_json,
+                                  size_t unit_len,
+                                  const char *request_json,
+                                  size_t request_len,
+                                  const struct api_measurement *meas,
+                                  const struct api_measurement *ref,
+                                  api_job **out,
+                                  api_report *rep,
+                                  int *unit_failed)
+{
+    return create_impl(unit_json, unit_len, request_json, request_len, meas, ref, 0, out, rep,
+                       unit_failed);
+}
+
 /* ---- run ------------------------------------------------------------------------------ */
 
 size_t api_job_max_chunks(const api_job *job, size_t max_chunks)
 {
-    if (!job || max_chunks == 0 || job->req->type == API_ANALYSIS_MODAL)
+    if (job && (job->meas || job->check_only))
+        return 1;
+    if (job && max_chunks > 0 && job->rub)
+        return api_rub_max_chunks(job->rub, max_chunks);
+    if (!job || max_chunks == 0 || job->req->type == API_ANALYSIS_MODAL ||
+        job->req->type == API_ANALYSIS_STATIC)
         return 1;
     /* At least two speeds per chunk: a chunk costs a workspace, worth it only with work. */
     size_t n = job->req->n_speeds / 2;
@@ -282,12 +426,45 @@ size_t api_job_max_chunks(const api_job *job, size_t max_chunks)
     return n < max_chunks ? n : max_chunks;
 }
 
+/* The stationary point at the requested speed (a single-speed job: chunk 0 does the work).
+ * continuation_steps n caps the load step at 1/n (and starts there). */
+static core_code
+run_static(api_job *job, size_t k, core_progress_fn progress, void *ctx, core_err *err)
+{
+    if (k != 0)
+        return CORE_OK;
+    if (!job->sws) {
+        job->sws = core_static_ws_create(job->model, err);
+        if (!job->sws)
+            return err && err->code ? err->code : CORE_E_NOMEM;
+    }
+    core_static_params par;
+    core_static_params_default(&par);
+    if (job->req->continuation_steps > 0) {
+        par.step_max = 1.0 / (double)job->req->continuation_steps;
+        par.step_initial = par.step_max;
+    }
+    core_code rc = core_static_solve(job->model, job->req->omegas[0], NULL, &par, job->sws,
+                                     progress, ctx, job->sres, err);
+    if (rc != CORE_OK)
+        return rc;
+    job->static_done = 1;
+    if (progress && progress(ctx, 1.0))
+        return core_err_set(err, CORE_E_CANCELLED, "job", "the job was cancelled");
+    return CORE_OK;
+}
+
 core_code api_job_run_chunk(
     api_job *job, size_t k, size_t n_chunks, core_progress_fn progress, void *ctx, core_err *err)
 {
     if (!job || n_chunks == 0 || k >= n_chunks)
         return core_err_set(err, CORE_E_INVALID, "api_job_run_chunk",
                             "chunk %zu of %zu does not exist", k, n_chunks);
+    if (job->check_only)
+        return core_err_set(err, CORE_E_INVALID, "api_job_run_chunk",
+                            "a job made by api_job_check_with_data cannot run");
+    if (job->meas)
+        return api_meas_job_run(job->meas, k, progress, ctx, err);
     const api_request *req = job->req;
     size_t ns = req->n_speeds;
     size_t i0 = k * ns / n_chunks, i1 = (k + 1) * ns / n_chunks;
@@ -298,11 +475,11 @@ core_code api_job_run_chunk(
         if (progress && progress(ctx, 0.0))
             return core_err_set(err, CORE_E_CANCELLED, "job", "the job was cancelled");
         if (!job->ws) {
-            job->ws = core_eig_ws_create(job->model, err);
+            job->ws = core_eig_ws_create(job->an_model, err);
             if (!job->ws)
                 return err && err->code ? err->code : CORE_E_NOMEM;
         }
-        core_code rc = core_eig_modes(job->model, req->omegas[0], job->ws, job->modes, err);
+        core_code rc = core_eig_modes(job->an_model, req->omegas[0], job->ws, job->modes, err);
         if (rc != CORE_OK)
             return rc;
         job->modal_done = 1;
@@ -310,12 +487,26 @@ core_code api_job_run_chunk(
             return core_err_set(err, CORE_E_CANCELLED, "job", "the job was cancelled");
         return CORE_OK;
     }
+    case API_ANALYSIS_STATIC:
+        return run_static(job, k, progress, ctx, err);
     case API_ANALYSIS_CAMPBELL:
         return core_campbell_run_range(job->cb, i0, i1, progress, ctx, err);
     case API_ANALYSIS_UNBALANCE_RESPONSE:
         return core_unbalance_run_range(job->ub, i0, i1, progress, ctx, err);
+    case API_ANALYSIS_REDUCTION:
+    case API_ANALYSIS_TRANSIENT:
+    case API_ANALYSIS_BIFURCATION:
+        return api_rub_run_chunk(job->rub, k, n_chunks, progress, ctx, err);
+    case API_ANALYSIS_BEARING_COEFFICIENTS:
+        return api_bearing_job_run(job->brg, k, progress, ctx, err);
     }
     return core_err_set(err, CORE_E_INTERNAL, "api_job_run_chunk", "unknown analysis type");
+}
+
+/* A result of rc == CORE_OK gets the "bearing_coefficients" used (api/job_bearing.c). */
+static core_code with_bearings(const api_job *job, core_code rc, char **result_json, core_err *err)
+{
+    return rc == CORE_OK ? api_bearing_job_annotate(job->brg, result_json, err) : rc;
 }
 
 core_code api_job_finish(api_job *job, char **result_json, core_err *err)
@@ -323,15 +514,24 @@ core_code api_job_finish(api_job *job, char **result_json, core_err *err)
     if (!result_json)
         return core_err_set(err, CORE_E_INVALID, "api_job_finish", "no output pointer");
     *result_json = NULL;
-    if (!job)
-        return core_err_set(err, CORE_E_INVALID, "api_job_finish", "no job");
+    if (!job || job->check_only)
+        return core_err_set(err, CORE_E_INVALID, "api_job_finish", "no job to finish");
+    if (job->meas)
+        return api_meas_job_finish(job->meas, result_json, err);
     const api_request *req = job->req;
     switch (req->type) {
     case API_ANALYSIS_MODAL:
         if (!job->modal_done)
             return core_err_set(err, CORE_E_INTERNAL, "api_job_finish",
                                 "the modal analysis has not run");
-        return api_result_modal(job->modes, job->model, req->speeds_rpm[0], result_json, err);
+        return with_bearings(
+            job, api_result_modal(job->modes, job->model, req->speeds_rpm[0], result_json, err),
+            result_json, err);
+    case API_ANALYSIS_STATIC:
+        if (!job->static_done)
+            return core_err_set(err, CORE_E_INTERNAL, "api_job_finish",
+                                "the static analysis has not run");
+        return api_result_static(job->sres, job->model, req->speeds_rpm[0], result_json, err);
     case API_ANALYSIS_CAMPBELL:
         if (!job->cb_finished) {
             core_code rc = core_campbell_finish(job->cb, err);
@@ -339,11 +539,21 @@ core_code api_job_finish(api_job *job, char **result_json, core_err *err)
                 return rc;
             job->cb_finished = 1;
         }
-        return api_result_campbell(job->cb, job->model, req->speeds_rpm, req->n_orders, req->orders,
-                                   result_json, err);
+        return with_bearings(job,
+                             api_result_campbell(job->cb, job->model, req->speeds_rpm,
+                                                 req->n_orders, req->orders, result_json, err),
+                             result_json, err);
     case API_ANALYSIS_UNBALANCE_RESPONSE:
-        return api_result_unbalance(job->ub, job->model, req->speeds_rpm, job->n_points,
-                                    job->points, result_json, err);
+        return with_bearings(job,
+                             api_result_unbalance(job->ub, job->model, req->speeds_rpm,
+                                                  job->n_points, job->points, result_json, err),
+                             result_json, err);
+    case API_ANALYSIS_REDUCTION:
+    case API_ANALYSIS_TRANSIENT:
+    case API_ANALYSIS_BIFURCATION:
+        return api_rub_finish(job->rub, result_json, err);
+    case API_ANALYSIS_BEARING_COEFFICIENTS:
+        return api_bearing_job_finish(job->brg, result_json, err);
     }
     return core_err_set(err, CORE_E_INTERNAL, "api_job_finish", "unknown analysis type");
 }

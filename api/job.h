@@ -31,6 +31,39 @@ core_code api_job_create(const char *unit_json,
                          int *unit_failed);
 void api_job_destroy(api_job *job); /* NULL is fine */
 
+/* As api_job_create, for measurement analyses (bearing_load, spectrum, shaft_loads,
+ * bearing_identification) whose request names stored records by "measurement_id" /
+ * "reference_measurement_id": meas and ref are those records as the caller loaded them
+ * (api/measurement.h; NULL when the request has none). They are borrowed and must outlive
+ * the job. Other types ignore them. A spectrum job makes its FFTW plan here and frees it in
+ * api_job_destroy: callers running jobs on several threads must serialize those two calls
+ * (core/spectrum.h; the server holds a mutex). */
+struct api_measurement;
+core_code api_job_create_with_data(const char *unit_json,
+                                   size_t unit_len,
+                                   const char *request_json,
+                                   size_t request_len,
+                                   const struct api_measurement *meas,
+                                   const struct api_measurement *ref,
+                                   api_job **out,
+                                   api_report *rep,
+                                   int *unit_failed);
+
+/* As api_job_create_with_data, but validate only: parse and check the unit and the request and
+ * build the mesh, leaving out the work that computes (coefficients of geometry bearings,
+ * stationary points, FFTW plans, per-speed storage). The job can be asked its type and
+ * destroyed, nothing else. For HTTP handlers, which never compute (STYLE T3); what only the
+ * computation can find (a geometry bearing without equilibrium) ends the job failed later. */
+core_code api_job_check_with_data(const char *unit_json,
+                                  size_t unit_len,
+                                  const char *request_json,
+                                  size_t request_len,
+                                  const struct api_measurement *meas,
+                                  const struct api_measurement *ref,
+                                  api_job **out,
+                                  api_report *rep,
+                                  int *unit_failed);
+
 /* "modal", "campbell", "unbalance_response", ... (static storage). */
 const char *api_job_type(const api_job *job);
 

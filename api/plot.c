@@ -4,6 +4,7 @@
  *   modal:              "mode-shape" (?mode=N), "root-locus"
  *   campbell:           "campbell", "stability", "root-locus"
  *   unbalance_response: "response", "response-log", "bearing-forces"
+ *   static:             "static-deflection"
  * Every plot renders from the stored result JSON alone; the unit JSON (optional) adds the
  * unit's name, its rated speed and its components. */
 #include "api/plot.h"
@@ -12,25 +13,35 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "api/bearing_int.h"
+#include "api/meas_int.h"
 #include "api/plot_int.h"
+#include "api/rub_int.h"
 #include "api/svg.h"
 #include "core/mem.h"
 
 static const char *const modal_plots[] = {"mode-shape", "root-locus", NULL};
 static const char *const campbell_plots[] = {"campbell", "stability", "root-locus", NULL};
 static const char *const unbalance_plots[] = {"response", "response-log", "bearing-forces", NULL};
+static const char *const static_plots[] = {"static-deflection", NULL};
 
 const char *const *api_plot_names(const char *type)
 {
     if (!type)
         return NULL;
+    if (api_plot_meas_names(type))
+        return api_plot_meas_names(type);
     if (strcmp(type, "modal") == 0)
         return modal_plots;
     if (strcmp(type, "campbell") == 0)
         return campbell_plots;
     if (strcmp(type, "unbalance_response") == 0)
         return unbalance_plots;
-    return NULL;
+    if (strcmp(type, "static") == 0)
+        return static_plots;
+    if (strcmp(type, "bearing_coefficients") == 0)
+        return api_plot_bearing_names();
+    return api_rub_plot_names(type); /* reduction, transient, bifurcation; else NULL */
 }
 
 /* ---- JSON readers --------------------------------------------------------------------- */
@@ -220,6 +231,14 @@ core_code api_plot_svg(const char *type,
             rc = api_plot_mode_shape(&in, svg, err);
         else
             rc = api_plot_modal_locus(&in, svg, err);
+    } else if (strcmp(type, "static") == 0) {
+        rc = api_plot_static_deflection(&in, svg, err);
+    } else if (strcmp(type, "bearing_coefficients") == 0) {
+        rc = api_plot_bearing(res, plot, mode, svg, err);
+    } else if (api_plot_meas_names(type)) {
+        rc = api_plot_meas_svg(type, res, unit->name, plot, svg, err);
+    } else if (api_rub_plot_names(type)) {
+        rc = api_rub_plot(&in, type, plot, svg, err);
     } else {
         if (strcmp(plot, "bearing-forces") == 0)
             rc = api_plot_bearing_forces(&in, svg, err);
@@ -248,6 +267,14 @@ core_code api_result_csv(
         rc = api_csv_campbell(res, csv, err);
     else if (strcmp(type, "modal") == 0)
         rc = api_csv_modal(res, csv, err);
+    else if (strcmp(type, "static") == 0)
+        rc = api_csv_static(res, csv, err);
+    else if (strcmp(type, "bearing_coefficients") == 0)
+        rc = api_csv_bearing(res, csv, err);
+    else if (api_plot_meas_names(type))
+        rc = api_csv_meas(type, res, csv, err);
+    else if (api_rub_plot_names(type))
+        rc = api_rub_csv(type, res, csv, err);
     else
         rc = api_csv_unbalance(res, csv, err);
     cJSON_Delete(res);

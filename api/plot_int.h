@@ -47,10 +47,12 @@ core_code api_plot_mode_shape(const api_plot_in *in, char **svg, core_err *err);
 core_code api_plot_modal_locus(const api_plot_in *in, char **svg, core_err *err);
 core_code api_plot_response(const api_plot_in *in, int log_y, char **svg, core_err *err);
 core_code api_plot_bearing_forces(const api_plot_in *in, char **svg, core_err *err);
+core_code api_plot_static_deflection(const api_plot_in *in, char **svg, core_err *err);
 
 core_code api_csv_campbell(const cJSON *result, char **csv, core_err *err);
 core_code api_csv_modal(const cJSON *result, char **csv, core_err *err);
 core_code api_csv_unbalance(const cJSON *result, char **csv, core_err *err);
+core_code api_csv_static(const cJSON *result, char **csv, core_err *err); /* node table */
 
 /* ---- JSON readers --------------------------------------------------------------------- */
 

@@ -8,12 +8,16 @@
 
 #include <cjson/cJSON.h>
 
+#include "api/bearing_int.h"
 #include "api/json_check.h"
 #include "api/limits.h"
+#include "api/rub_int.h"
 #include "api/units.h"
 #include "core/mem.h"
 
-static const char *const type_names[] = {"modal", "campbell", "unbalance_response"};
+static const char *const type_names[] = {
+    "modal",     "campbell",  "unbalance_response", "static",
+    "reduction", "transient", "bifurcation",        "bearing_coefficients"};
 #define N_TYPES (sizeof type_names / sizeof type_names[0])
 
 const char *api_analysis_name(api_analysis type)
@@ -33,7 +37,9 @@ static int parse_speeds(const cJSON *root, api_request *req, api_report *rep)
     }
     double from = 0, to = 0;
     long steps = 1;
-    if (req->type == API_ANALYSIS_MODAL) {
+    if (req->type == API_ANALYSIS_MODAL || req->type == API_ANALYSIS_STATIC ||
+        req->type == API_ANALYSIS_TRANSIENT ||
+        (req->type == API_ANALYSIS_BEARING_COEFFICIENTS && cJSON_IsNumber(sp))) {
         if (!cJSON_IsNumber(sp)) {
             api_json_error(rep, "", "speed_rpm", "must be a number for a %s analysis (one speed)",
                            tname);
@@ -172,6 +178,8 @@ core_code api_request_parse(
     static const char *const modal_allowed[] = {"type", "speed_rpm", "modes"};
     static const char *const campbell_allowed[] = {"type", "speed_rpm", "modes", "orders"};
     static const char *const unb_allowed[] = {"type", "speed_rpm", "nodes"};
+    static const char *const static_allowed[] = {"type", "speed_rpm", "modes",
+                                                 "continuation_steps"};
     api_report local;
     if (!rep)
         rep = &local;
@@ -207,7 +215,8 @@ core_code api_request_parse(
     if (t == N_TYPES) {
         rc = api_json_error(rep, "", "type",
                             "unknown analysis type '%.60s'; supported: modal, campbell, "
-                            "unbalance_response",
+                            "unbalance_response, static, reduction, transient, bifurcation, "
+                            "bearing_coefficients",
                             type);
         goto exit;
     }
@@ -223,6 +232,23 @@ core_code api_request_parse(
     case API_ANALYSIS_UNBALANCE_RESPONSE:
         api_json_check_members(root, "", unb_allowed, 3, rep);
         parse_points(root, unit, req, rep);
+        break;
+    case API_ANALYSIS_STATIC: {
+        api_json_check_members(root, "", static_allowed, 4, rep);
+        long steps = 0;
+        if (api_json_get_integer(root, "", "continuation_steps", API_OPTIONAL, 1,
+                                 API_MAX_CONTINUATION_STEPS, &steps, rep) == API_GOT_OK)
+            req->continuation_steps = (size_t)steps;
+        break;
+    }
+    case API_ANALYSIS_REDUCTION:
+    case API_ANALYSIS_TRANSIENT:
+    case API_ANALYSIS_BIFURCATION:
+        if (api_rub_request_parse(root, unit, req, rep) < 0)
+            goto oom;
+        break;
+    case API_ANALYSIS_BEARING_COEFFICIENTS:
+        api_bearing_request_parse(root, unit, req, rep);
         break;
     }
     if (req->type != API_ANALYSIS_UNBALANCE_RESPONSE) {
@@ -254,5 +280,6 @@ void api_request_destroy(api_request *req)
         return;
     core_free(req->omegas);
     core_free(req->speeds_rpm);
+    api_rub_request_destroy(req->rub);
     core_free(req);
 }

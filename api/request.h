@@ -11,11 +11,17 @@
 typedef enum api_analysis {
     API_ANALYSIS_MODAL = 0,
     API_ANALYSIS_CAMPBELL,
-    API_ANALYSIS_UNBALANCE_RESPONSE
+    API_ANALYSIS_UNBALANCE_RESPONSE,
+    API_ANALYSIS_STATIC,      /* stationary point under the magnetic pull and constant loads */
+    API_ANALYSIS_REDUCTION,   /* full vs reduced eigenvalues (api/rub_int.h) */
+    API_ANALYSIS_TRANSIENT,   /* nonlinear time simulation with rub (api/rub_int.h) */
+    API_ANALYSIS_BIFURCATION, /* speed-stepped Poincare sections (api/rub_int.h) */
+    API_ANALYSIS_BEARING_COEFFICIENTS /* fluid-film bearing coefficients (api/bearing_int.h) */
 } api_analysis;
 
-#define API_MAX_ORDERS 16 /* excitation orders per Campbell request */
-#define API_MAX_POINTS 64 /* reported points per unbalance-response request */
+#define API_MAX_ORDERS             16   /* excitation orders per Campbell request */
+#define API_MAX_POINTS             64   /* reported points per unbalance-response request */
+#define API_MAX_CONTINUATION_STEPS 1000 /* static: largest continuation_steps */
 
 /* A reported point of an unbalance response: a node index, or a component by name. */
 typedef struct api_point {
@@ -34,6 +40,13 @@ typedef struct api_request {
     double orders[API_MAX_ORDERS];
     size_t n_points; /* unbalance_response: 0 = every rigid body and bearing */
     api_point points[API_MAX_POINTS];
+    size_t continuation_steps;   /* static: at least this many equal load steps (step_max =
+                                    1 / n); 0 = the solver's adaptive default */
+    struct api_rub_request *rub; /* reduction / transient / bifurcation members (owned;
+                                    api/rub_int.h) */
+    int brg_all;                 /* bearing_coefficients: every geometry bearing (else brg_index) */
+    size_t brg_index;            /* bearing_coefficients: the requested bearing (unit index) */
+    int frequency_dependent;     /* bearing_coefficients: tilting pads' K, C, M fit */
 } api_request;
 
 /* Parse and validate a request against unit (component names, speed limits).
@@ -42,7 +55,7 @@ core_code api_request_parse(
     const char *body, size_t len, const api_unit *unit, api_request **out, api_report *rep);
 void api_request_destroy(api_request *req); /* NULL is fine */
 
-/* "modal", "campbell", "unbalance_response" (static storage). */
+/* "modal", "campbell", "unbalance_response", "static" (static storage). */
 const char *api_analysis_name(api_analysis type);
 
 #endif

@@ -37,7 +37,27 @@
  *                                                       revolution (force orbit major
  *                                                       semi-axis), N
  *   bearing forces are the force the shaft puts on the bearing, K_b u + C_b u' (API.md);
- *   arrays are parallel to speed_rpm. */
+ *   arrays are parallel to speed_rpm.
+ *
+ * static (stationary point under the magnetic pull and the constant loads, MODEL §5):
+ *   {"speed_rpm": s, "found": bool, "stable": bool, "load_factor": lambda,
+ *    "stator_contact": bool,      no stationary point (the rotor is pulled onto the stator)
+ *                                 or an air-gap eccentricity >= 1 at a rim end
+ *    "eccentricity": {"hub", "rim_top", "rim_bottom"},        |q + u_ie| / dR (air gap)
+ *    "rotor_displacement": {"hub", "rim_top", "rim_bottom"},  |q| / dR (paper D's e')
+ *    "magnetic_force": {"fx", "fy" (N), "mx", "my" (N m)},
+ *    "max_real": largest Re(lambda) of the linearization, 1/s (< 0: stable),
+ *    "continuation": {"steps", "rejected", "iterations"},
+ *    "generator": {"node", "hub_z", "rim_height", "rim_offset", "air_gap",
+ *                  "stator_eccentricity": {"x", "y"}},              when the unit has one
+ *    "turbine": {"node", "z", "displacement", "clearance", "contact"}, when the unit has one
+ *    "nodes": [{"index", "z", "x", "y", "rx", "ry"}],                 m and rad
+ *    "bearing_loads": [{"name", "node", "z", "fx", "fy", "magnitude", "direction_deg"}],
+ *    "modes": [...], "overdamped": [...]}                             as in modal
+ *   eccentricities are fractions of the air gap (0 without a generator); "rim_top" is the
+ *   rim's upper end xi = l - h/2, "rim_bottom" xi = l + h/2; bearing loads are the force the
+ *   shaft puts on the bearing, K_b u; direction_deg = atan2(fy, fx). With found = false every
+ *   value is that of the last load factor reached (the state at the fold). */
 #include "api/result.h"
 
 #include <cjson/cJSON.h>
@@ -217,6 +237,47 @@ static core_code finish(jb *b, cJSON *root, char **json)
 
 /* ---- modal ------------------------------------------------------------------------------ */
 
+/* "modes" and "overdamped" of one eigen-analysis (API.md modal shapes) into root. */
+static void modes_json(jb *bp, cJSON *root, const core_modes *modes, const core_model *model)
+{
+    size_t n_nodes = core_model_n_nodes(model);
+    cJSON *ma = arr(bp, root, "modes");
+    for (size_t m = 0; m < modes->n_modes && !bp->rc; m++) {
+        const core_mode *md = &modes->modes[m];
+        snprintf(bp->ctx, sizeof bp->ctx, "mode %zu", m + 1);
+        cJSON *o = push_obj(bp, ma);
+        double f = api_rad_s_to_hz(md->wd);
+        num(bp, o, "index", (double)(m + 1));
+        num(bp, o, "freq_hz", f);
+        num(bp, o, "freq_rpm", api_hz_to_rpm(f));
+        num(bp, o, "natural_freq_hz", api_rad_s_to_hz(md->wn));
+        num(bp, o, "damping_ratio", md->zeta);
+        num(bp, o, "log_decrement", md->logdec);
+        str(bp, o, "whirl", core_whirl_name(md->whirl));
+        num(bp, o, "whirl_ratio", md->whirl_ratio);
+        cJSON *sa = arr(bp, o, "shape");
+        for (size_t i = 0; i < n_nodes && !bp->rc; i++) {
+            cJSON *e = push_obj(bp, sa);
+            num(bp, e, "z", core_model_node_z(model, i));
+            cplx(bp, e, "x", md->shape[core_dof(i, CORE_DOF_X)]);
+            cplx(bp, e, "y", md->shape[core_dof(i, CORE_DOF_Y)]);
+            cplx(bp, e, "rx", md->shape[core_dof(i, CORE_DOF_RX)]);
+            cplx(bp, e, "ry", md->shape[core_dof(i, CORE_DOF_RY)]);
+            num(bp, e, "whirl_ratio", md->node_whirl_ratio[i]);
+        }
+    }
+    cJSON *oa = arr(bp, root, "overdamped");
+    for (size_t j = 0; j < modes->n_overdamped && !bp->rc; j++) {
+        double complex l = modes->overdamped[j];
+        double mag = cabs(l);
+        snprintf(bp->ctx, sizeof bp->ctx, "overdamped root %zu", j + 1);
+        cJSON *o = push_obj(bp, oa);
+        num(bp, o, "sigma", creal(l));
+        num(bp, o, "natural_freq_hz", api_rad_s_to_hz(mag));
+        num(bp, o, "damping_ratio", mag > 0 ? -creal(l) / mag : 1.0);
+    }
+}
+
 core_code api_result_modal(
     const core_modes *modes, const core_model *model, double speed_rpm, char **json, core_err *err)
 {
@@ -232,41 +293,7 @@ core_code api_result_modal(
     num(&b, root, "speed_rpm", speed_rpm);
     boolean(&b, root, "stable", modes->stable);
     nodes(&b, root, model);
-    cJSON *ma = arr(&b, root, "modes");
-    for (size_t m = 0; m < modes->n_modes && !b.rc; m++) {
-        const core_mode *md = &modes->modes[m];
-        snprintf(b.ctx, sizeof b.ctx, "mode %zu", m + 1);
-        cJSON *o = push_obj(&b, ma);
-        double f = api_rad_s_to_hz(md->wd);
-        num(&b, o, "index", (double)(m + 1));
-        num(&b, o, "freq_hz", f);
-        num(&b, o, "freq_rpm", api_hz_to_rpm(f));
-        num(&b, o, "natural_freq_hz", api_rad_s_to_hz(md->wn));
-        num(&b, o, "damping_ratio", md->zeta);
-        num(&b, o, "log_decrement", md->logdec);
-        str(&b, o, "whirl", core_whirl_name(md->whirl));
-        num(&b, o, "whirl_ratio", md->whirl_ratio);
-        cJSON *sa = arr(&b, o, "shape");
-        for (size_t i = 0; i < n_nodes && !b.rc; i++) {
-            cJSON *e = push_obj(&b, sa);
-            num(&b, e, "z", core_model_node_z(model, i));
-            cplx(&b, e, "x", md->shape[core_dof(i, CORE_DOF_X)]);
-            cplx(&b, e, "y", md->shape[core_dof(i, CORE_DOF_Y)]);
-            cplx(&b, e, "rx", md->shape[core_dof(i, CORE_DOF_RX)]);
-            cplx(&b, e, "ry", md->shape[core_dof(i, CORE_DOF_RY)]);
-            num(&b, e, "whirl_ratio", md->node_whirl_ratio[i]);
-        }
-    }
-    cJSON *oa = arr(&b, root, "overdamped");
-    for (size_t j = 0; j < modes->n_overdamped && !b.rc; j++) {
-        double complex l = modes->overdamped[j];
-        double mag = cabs(l);
-        snprintf(b.ctx, sizeof b.ctx, "overdamped root %zu", j + 1);
-        cJSON *o = push_obj(&b, oa);
-        num(&b, o, "sigma", creal(l));
-        num(&b, o, "natural_freq_hz", api_rad_s_to_hz(mag));
-        num(&b, o, "damping_ratio", mag > 0 ? -creal(l) / mag : 1.0);
-    }
+    modes_json(&b, root, modes, model);
     return finish(&b, root, json);
 }
 
@@ -427,5 +454,101 @@ core_code api_result_unbalance(const core_unbalance *ub,
             push_num(&b, mx, a, "max");
         }
     }
+    return finish(&b, root, json);
+}
+
+/* ---- static ----------------------------------------------------------------------------- */
+
+static void rim_triple(jb *b, cJSON *root, const char *key, double hub, double top, double bot)
+{
+    cJSON *o = sub(b, root, key);
+    num(b, o, "hub", hub);
+    num(b, o, "rim_top", top);
+    num(b, o, "rim_bottom", bot);
+}
+
+core_code api_result_static(const core_static_result *r,
+                            const core_model *model,
+                            double speed_rpm,
+                            char **json,
+                            core_err *err)
+{
+    jb b = {CORE_OK, err, ""};
+    *json = NULL;
+    size_t n_nodes = core_model_n_nodes(model);
+    const core_unit *unit = core_model_unit(model);
+    if (r->n_dof != core_model_n_dof(model) || r->n_bearings != unit->n_bearings ||
+        r->modes->n_nodes != n_nodes)
+        return core_err_set(err, CORE_E_INTERNAL, "result",
+                            "the static result does not belong to this model");
+    cJSON *root = cJSON_CreateObject();
+    snprintf(b.ctx, sizeof b.ctx, "the stationary point");
+    num(&b, root, "speed_rpm", speed_rpm);
+    boolean(&b, root, "found", r->found);
+    boolean(&b, root, "stable", r->stable);
+    num(&b, root, "load_factor", r->load_factor);
+    int touch = !r->found || fmax(r->ecc_rim_top, r->ecc_rim_bottom) >= 1.0 || r->ecc_hub >= 1.0;
+    boolean(&b, root, "stator_contact", unit->has_generator && touch);
+    rim_triple(&b, root, "eccentricity", r->ecc_hub, r->ecc_rim_top, r->ecc_rim_bottom);
+    rim_triple(&b, root, "rotor_displacement", r->disp_hub, r->disp_rim_top, r->disp_rim_bottom);
+    cJSON *mf = sub(&b, root, "magnetic_force");
+    num(&b, mf, "fx", r->magnetic[0]);
+    num(&b, mf, "fy", r->magnetic[1]);
+    num(&b, mf, "mx", r->magnetic[2]);
+    num(&b, mf, "my", r->magnetic[3]);
+    num(&b, root, "max_real", r->modes->max_real);
+    cJSON *ct = sub(&b, root, "continuation");
+    num(&b, ct, "steps", (double)r->steps);
+    num(&b, ct, "rejected", (double)r->rejected);
+    num(&b, ct, "iterations", (double)r->iterations);
+    if (unit->has_generator) {
+        const core_generator *g = &unit->generator;
+        cJSON *go = sub(&b, root, "generator");
+        num(&b, go, "node", (double)core_model_generator_node(model));
+        num(&b, go, "hub_z", core_model_node_z(model, core_model_generator_node(model)));
+        num(&b, go, "rim_height", g->rim_height);
+        num(&b, go, "rim_offset", g->rim_offset);
+        num(&b, go, "air_gap", g->air_gap);
+        cJSON *se = sub(&b, go, "stator_eccentricity");
+        num(&b, se, "x", g->stator_ecc_x);
+        num(&b, se, "y", g->stator_ecc_y);
+    }
+    if (unit->has_turbine) {
+        size_t tn = core_model_turbine_node(model);
+        cJSON *to = sub(&b, root, "turbine");
+        num(&b, to, "node", (double)tn);
+        num(&b, to, "z", core_model_node_z(model, tn));
+        num(&b, to, "displacement", r->turbine_radius);
+        num(&b, to, "clearance", unit->turbine.clearance);
+        boolean(&b, to, "contact", r->turbine_contact);
+    }
+    cJSON *na = arr(&b, root, "nodes");
+    for (size_t i = 0; i < n_nodes && !b.rc; i++) {
+        snprintf(b.ctx, sizeof b.ctx, "node %zu", i);
+        cJSON *o = push_obj(&b, na);
+        num(&b, o, "index", (double)i);
+        num(&b, o, "z", core_model_node_z(model, i));
+        num(&b, o, "x", r->q[core_dof(i, CORE_DOF_X)]);
+        num(&b, o, "y", r->q[core_dof(i, CORE_DOF_Y)]);
+        num(&b, o, "rx", r->q[core_dof(i, CORE_DOF_RX)]);
+        num(&b, o, "ry", r->q[core_dof(i, CORE_DOF_RY)]);
+    }
+    cJSON *ba = arr(&b, root, "bearing_loads");
+    for (size_t j = 0; j < unit->n_bearings && !b.rc; j++) {
+        char name[64];
+        api_component_name(name, sizeof name, unit->bearings[j].name, "bearing", j);
+        snprintf(b.ctx, sizeof b.ctx, "bearing '%.40s'", name);
+        size_t node = core_model_bearing_node(model, j);
+        double fx = r->bearing_load[2 * j], fy = r->bearing_load[2 * j + 1];
+        cJSON *o = push_obj(&b, ba);
+        str(&b, o, "name", name);
+        num(&b, o, "node", (double)node);
+        num(&b, o, "z", core_model_node_z(model, node));
+        num(&b, o, "fx", fx);
+        num(&b, o, "fy", fy);
+        num(&b, o, "magnitude", hypot(fx, fy));
+        num(&b, o, "direction_deg", api_rad_to_deg(atan2(fy, fx)));
+    }
+    modes_json(&b, root, r->modes, model);
     return finish(&b, root, json);
 }

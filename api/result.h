@@ -13,6 +13,7 @@
 #include "core/eig.h"
 #include "core/err.h"
 #include "core/fe.h"
+#include "core/static.h"
 #include "core/unbalance.h"
 
 /* The name results use for a component: its own name, else "<kind> <index + 1>" (kind
@@ -50,5 +51,16 @@ core_code api_result_unbalance(const core_unbalance *ub,
                                const api_result_point *points,
                                char **json,
                                core_err *err);
+
+/* Static result (stationary point, api/result.c "static") of r solved on model at speed_rpm
+ * as requested: found or not (a fold is a result), eccentricities, node displacements,
+ * bearing loads, magnetic force, the rim geometry and the modes of the linearization there.
+ * CORE_OK: *json is new text; else *json NULL and err (CORE_E_NONFINITE, CORE_E_NOMEM,
+ * CORE_E_INTERNAL when r belongs to another model). */
+core_code api_result_static(const core_static_result *r,
+                            const core_model *model,
+                            double speed_rpm,
+                            char **json,
+                            core_err *err);
 
 #endif

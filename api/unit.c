@@ -9,6 +9,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "api/bearing_int.h"
 #include "api/json_check.h"
 #include "api/limits.h"
 #include "api/units.h"
@@ -22,6 +23,7 @@ struct api_unit {
     core_rigid_body *bodies;
     core_bearing *bearings;
     core_bearing_coef *tables[API_MAX_BEARINGS]; /* speed tables, owned (u's are const) */
+    core_bearing_geom geoms[API_MAX_BEARINGS];   /* bearing geometries (api/bearing_geom.c) */
 };
 
 typedef struct material {
@@ -383,8 +385,22 @@ static void parse_bearing(
     label(who, sizeof who, "bearing", b->name, ptr);
     if (api_json_get_number(item, ptr, "z", API_REQUIRED, API_ANY, &b->z, c->rep) == API_GOT_OK)
         check_z(c, ptr, "z", &b->z, who);
-    double min_rpm = 0; /* a field of fluid-film bearings (API.md); read by the bearings work */
-    api_json_get_number(item, ptr, "min_speed_rpm", API_OPTIONAL, API_NONNEG, &min_rpm, c->rep);
+    double min_rpm = 0; /* a field of fluid-film bearings (API.md) */
+    api_got got_min =
+        api_json_get_number(item, ptr, "min_speed_rpm", API_OPTIONAL, API_NONNEG, &min_rpm, c->rep);
+    if (has_member(item, "geometry")) {
+        if (has_member(item, "k") || has_member(item, "speed_table"))
+            api_json_error(c->rep, ptr, "geometry",
+                           "give either k, speed_table or geometry, not more than one");
+        if (has_member(item, "c"))
+            api_json_error(c->rep, ptr, "c", "not allowed with geometry (it is computed)");
+        if (has_member(item, "m"))
+            api_json_error(c->rep, ptr, "m", "not allowed with geometry (it is computed)");
+        core_bearing_geom *g = &c->unit->geoms[b - c->unit->bearings];
+        if (api_bearing_geom_parse(item, ptr, c->unit->u.rated_speed, got_min, min_rpm, g, c->rep))
+            b->geometry = g;
+        return;
+    }
 
     int has_k = has_member(item, "k");
     int has_tab = has_member(item, "speed_table");
@@ -422,10 +438,7 @@ static void parse_bearing(
         parse_table(c, arr, n, tp, *table);
         return;
     }
-    if (has_member(item, "geometry"))
-        api_json_error(c->rep, ptr, "geometry", "bearing geometry is not supported yet");
-    else
-        api_json_error(c->rep, ptr, "k", "is required (or give speed_table)");
+    api_json_error(c->rep, ptr, "k", "is required (or give speed_table or geometry)");
 }
 
 /* rigid_bodies or bearings: an optional array of objects. */
@@ -778,4 +791,16 @@ const core_unit *api_unit_core(const api_unit *unit)
 const char *api_unit_name(const api_unit *unit)
 {
     return unit ? unit->u.name : "";
+}
+
+core_code api_unit_set_bearing_table(api_unit *unit, size_t b, core_bearing_coef *rows, size_t n)
+{
+    if (!unit || b >= unit->u.n_bearings || n == 0 || unit->tables[b]) {
+        core_free(rows);
+        return CORE_E_INVALID;
+    }
+    unit->tables[b] = rows;
+    unit->bearings[b].table = rows;
+    unit->bearings[b].n_table = n;
+    return CORE_OK;
 }

@@ -27,9 +27,11 @@ struct core_model {
     double *ge;    /* element gyroscopic */
     size_t *body_node;
     size_t *bearing_node;
-    size_t gen_node;  /* (size_t)-1 without a generator */
-    size_t turb_node; /* (size_t)-1 without a turbine */
-    double km[16];    /* linear K_M on the hub DOFs (zero unless model == LINEAR) */
+    size_t gen_node;        /* (size_t)-1 without a generator */
+    size_t turb_node;       /* (size_t)-1 without a turbine */
+    double km[16];          /* linear K_M on the hub DOFs (zero unless model == LINEAR) */
+    core_model_km_fn km_fn; /* core_model_create_km: K_M(omega) replaces km (NULL otherwise) */
+    void *km_ctx;
 };
 
 static int finite_all(const double *v, size_t n)
@@ -340,6 +342,22 @@ fail:
     return rc;
 }
 
+core_code core_model_create_km(
+    const core_unit *unit, core_model_km_fn km_fn, void *km_ctx, core_model **out, core_err *err)
+{
+    if (out)
+        *out = NULL;
+    if (!km_fn || !unit || !unit->has_generator)
+        return core_err_set(err, CORE_E_INVALID, __func__,
+                            "A magnetic-stiffness function needs a unit with a generator.");
+    core_code rc = core_model_create(unit, out, err);
+    if (rc == CORE_OK) {
+        (*out)->km_fn = km_fn;
+        (*out)->km_ctx = km_ctx;
+    }
+    return rc;
+}
+
 void core_model_destroy(core_model *model)
 {
     if (!model)
@@ -534,7 +552,16 @@ core_code core_model_assemble(const core_model *model,
         }
     }
     /* The magnetic pull is a negative stiffness, never part of K_struct in C. */
-    if (K && model->unit.has_generator && model->unit.generator.model == CORE_UMP_LINEAR) {
+    if (K && model->km_fn) {
+        double km[16];
+        core_code rc = model->km_fn(model->km_ctx, omega, km, err);
+        if (rc != CORE_OK)
+            return rc;
+        size_t d = core_dof(model->gen_node, CORE_DOF_X);
+        for (size_t j = 0; j < 4; j++)
+            for (size_t i = 0; i < 4; i++)
+                K[(d + i) + (d + j) * n] -= km[i + 4 * j];
+    } else if (K && model->unit.has_generator && model->unit.generator.model == CORE_UMP_LINEAR) {
         size_t d = core_dof(model->gen_node, CORE_DOF_X);
         for (size_t j = 0; j < 4; j++)
             for (size_t i = 0; i < 4; i++)

@@ -33,6 +33,20 @@ typedef struct core_model core_model; /* opaque, immutable after creation: threa
 core_code core_model_create(const core_unit *unit, core_model **out, core_err *err);
 void core_model_destroy(core_model *model); /* NULL is fine */
 
+/* Magnetic stiffness of the hub DOFs at spin omega (rad/s) for a model made by
+ * core_model_create_km: km[16] (column-major 4 x 4 on [x, y, rx, ry], overwritten) enters K as
+ * K - km, like K_M. Called from core_model_assemble, possibly from several threads at once with
+ * the same ctx: it must be reentrant. Returns CORE_OK or an error that assemble passes on. */
+typedef core_code (*core_model_km_fn)(void *ctx, double omega, double km[16], core_err *err);
+
+/* Like core_model_create, but core_model_assemble takes the hub block of K_M from
+ * km_fn(km_ctx, omega) at every spin instead of the linear K_M, whatever generator.model says
+ * (used to linearize a nonlinear pull about a speed-dependent stationary point, core/linearize.h).
+ * The unit must have a generator (CORE_E_INVALID otherwise). km_ctx is borrowed and must
+ * outlive the model. Returns as core_model_create. */
+core_code core_model_create_km(
+    const core_unit *unit, core_model_km_fn km_fn, void *km_ctx, core_model **out, core_err *err);
+
 size_t core_model_n_nodes(const core_model *model);
 size_t core_model_n_dof(const core_model *model);               /* 4 * n_nodes */
 double core_model_node_z(const core_model *model, size_t node); /* m */
@@ -62,7 +76,8 @@ void core_model_bearing_coef(const core_model *model,
  *   C  damping: bearings c + a M_struct + b K_struct (K_struct = shaft + bearings at omega)
  *   G  gyroscopic (skew-symmetric; multiplied by omega in the equation of motion)
  *   K  stiffness: shaft + bearings(omega) - K_M (linear magnetic pull, MODEL §5)
- * Any pointer may be NULL to skip that matrix. Returns CORE_OK or CORE_E_NONFINITE. */
+ * Any pointer may be NULL to skip that matrix. Returns CORE_OK or CORE_E_NONFINITE (or the
+ * error of km_fn for a model made by core_model_create_km, e.g. no stationary point). */
 core_code core_model_assemble(const core_model *model,
                               double omega,
                               double *M,

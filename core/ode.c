@@ -333,8 +333,12 @@ locate(core_ode *o, size_t k, double t0, double h, double ta, double ga, double 
     return tb; /* on the far side of the root: the event has happened at the cut */
 }
 
-/* Earliest event root in (t0 + event_tol, t0 + h] of the prepared step; *k = -1 when none. */
-static double find_event(core_ode *o, double t0, double h, int *kout)
+/* Earliest event root in (t0 + tmin, t0 + h] of the prepared step; *k = -1 when none.
+ * tmin (>= event_tol) is the minimum cut: a root closer than that to t0 is the crossing that
+ * ended the previous step (its end state may sit on either side of g = 0 by round-off or by
+ * the RK step's own error) and is ignored, so the same crossing never cuts a second,
+ * near-empty step. */
+static double find_event(core_ode *o, double t0, double h, double tmin, int *kout)
 {
     *kout = -1;
     double best = t0 + h;
@@ -354,7 +358,7 @@ static double find_event(core_ode *o, double t0, double h, int *kout)
             double gb = o->gs[k];
             if (crosses(ga, gb)) {
                 double r = locate(o, k, t0, h, ta, ga, tb, gb);
-                if (r - t0 > o->p.event_tol) {
+                if (r - t0 > tmin) {
                     if (r < best || *kout < 0) {
                         best = r;
                         *kout = (int)k;
@@ -395,6 +399,10 @@ core_code core_ode_step(core_ode *ode, double t_stop, int *event, core_err *err)
     const core_ode_params *p = &o->p;
     double expo1 = 0.2 - p->beta * 0.75;
     double hmin = p->h_min > 0 ? p->h_min : 1e-14 * fabs(o->t) + 1e-300;
+    /* Minimum cut at an event: the root tolerance, but never below hmin, so that a cut step
+     * always moves t by many ulps even late in a long run. */
+    double tmin = fmax(p->event_tol, hmin);
+    int root_retried = 0; /* a rejected attempt has already been retried up to its root */
     for (int tries = 0;; tries++) {
         double h = o->h;
         if (p->h_max > 0 && h > p->h_max)
@@ -436,7 +444,7 @@ core_code core_ode_step(core_ode *ode, double t_stop, int *event, core_err *err)
             dense_prepare(o, h);
             int k = -1;
             if (o->ev) {
-                double tr = find_event(o, o->t, h, &k);
+                double tr = find_event(o, o->t, h, tmin, &k);
                 if (k >= 0 && tr < o->t + h) {
                     /* Cut the step at the root: recompute a true RK step to it. */
                     double hc = tr - o->t, en2;
@@ -463,12 +471,24 @@ core_code core_ode_step(core_ode *ode, double t_stop, int *event, core_err *err)
             return CORE_OK;
         }
         o->st.rejected++;
-        o->h = h / fmin(1.0 / p->fac_min, fac11 / p->safety);
+        double hctl = h / fmin(1.0 / p->fac_min, fac11 / p->safety); /* < h: en > 1 */
+        o->h = hctl;
         o->reject_last = 1;
         if (o->ev) {
             /* A rejected step that crosses an event was most likely rejected because of the
              * kink there: retry up to the root (located on this attempt's dense output), where
-             * the solution is smooth, instead of shrinking blindly across it. */
+             * the solution is smooth, instead of shrinking blindly across it. Two rules keep
+             * this from looping (a stiff contact, kC = 1e11 N/m, chattering at r = delta used
+             * to end in "50 rejected steps in a row", tests/core/test_ode.c):
+             * - the root must lie inside the attempt by more than the minimum cut tmin. An
+             *   attempt that already ends on the root (it was the retry; its end sits just
+             *   past g = 0, as locate leaves it) finds that same root again, and "retrying"
+             *   it would repeat the identical rejected attempt forever. Its error is not the
+             *   kink's, so the controller's reduction is the right answer.
+             * - the full jump to the root is made once per step; a later rejected attempt
+             *   takes min(root, controller), so every retry shrinks h by at least the
+             *   controller's factor (>= 1 / safety) and the loop ends in an accepted step,
+             *   or at hmin / max_reject with CORE_E_NOCONV when the problem really is bad. */
             o->ev(o->ctx, o->t + h, o->ynew, o->g1);
             int any = 0;
             for (size_t k = 0; k < o->n_ev; k++)
@@ -476,9 +496,11 @@ core_code core_ode_step(core_ode *ode, double t_stop, int *event, core_err *err)
             if (any) {
                 int k = -1;
                 dense_prepare(o, h);
-                double tr = find_event(o, o->t, h, &k);
-                if (k >= 0 && tr - o->t > p->event_tol)
-                    o->h = tr - o->t;
+                double hr = find_event(o, o->t, h, tmin, &k) - o->t;
+                if (k >= 0 && hr < h - tmin) {
+                    o->h = root_retried ? fmin(hr, hctl) : hr;
+                    root_retried = 1;
+                }
             }
         }
         if (tries + 1 >= p->max_reject)

@@ -16,13 +16,19 @@
  * root t* is located on the dense output by the Illinois (modified regula falsi) method to
  * |dt| <= event_tol, the step is then CUT: it is recomputed from the same start with h = t* - t
  * (a true RK step, so the state at t* is 5th-order and the next step starts on the
- * non-smooth point instead of stepping across it). A root closer than event_tol to the start
- * of a step is the crossing just handled and is ignored. This way no step straddles a
- * contact onset or exit r = delta (the force's kink). A REJECTED attempt whose end lies across
- * an event (most likely rejected because of the kink) is retried with h = the root located on
- * its own dense output instead of the controller's blind reduction, so the controller does not
- * have to shrink steps to pass the kink (a bouncing rub rotor: 0.26 instead of 1.0 rejections
- * per contact crossing, tests/core/test_transient.c).
+ * non-smooth point instead of stepping across it). Minimum cut: a root closer than
+ * tmin = max(event_tol, h_min) to the start of a step (h_min's default 1e-14 |t| when 0) is
+ * the crossing just handled (the cut step's end may sit on either side of g = 0) and is
+ * ignored for that same crossing, so no near-empty second step is cut at it. This way no step
+ * straddles a contact onset or exit r = delta (the force's kink). A REJECTED attempt whose end
+ * lies across an event (most likely rejected because of the kink) is retried with h = the root
+ * located on its own dense output instead of the controller's blind reduction, so the
+ * controller does not have to shrink steps to pass the kink (tests/core/test_transient.c's
+ * bouncing rub rotor). That jump is taken only when the root lies inside the attempt by more
+ * than tmin (an attempt that already ends on its root, e.g. the rejected retry itself, would
+ * be repeated unchanged: that looped to max_reject on a stiff chattering contact), and in full
+ * once per step; later rejected attempts take min(root, controller's h), so each retry shrinks
+ * h at least by the controller's factor.
  *
  * Decomposition (STYLE M5): core_ode_create (all memory), core_ode_init (state, first step
  * size), core_ode_step (one accepted step, repeated by the caller), core_ode_dense (values

@@ -43,12 +43,19 @@ typedef struct core_bearing_coef {
     double m[2][2]; /* kg */
 } core_bearing_coef;
 
+/* A fluid-film bearing's geometry and load (core/bearing_geom.h). */
+typedef struct core_bearing_geom core_bearing_geom;
+
 typedef struct core_bearing {
     char name[CORE_NAME_MAX];
     double z;                       /* m */
     core_bearing_coef coef;         /* used when n_table == 0 */
     size_t n_table;                 /* speed_table rows, sorted by omega ascending */
     const core_bearing_coef *table; /* linear interpolation in omega, clamped at the ends */
+    /* Coefficients computed from a geometry (NULL: typed k/c or speed_table). Borrowed; the
+     * FE model does not read it: api evaluates the geometry at the job's speeds
+     * (core_bearing_eval) and passes the rows as `table`. */
+    const core_bearing_geom *geometry;
 } core_bearing;
 
 typedef enum core_ump_model {

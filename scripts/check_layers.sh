@@ -36,7 +36,7 @@ done
 # core/api do no I/O (STYLE L3): look at the code without its comments.
 for f in core/*.c api/*.c; do
     [ -e "$f" ] || continue
-    if gcc -fpreprocessed -dD -E -P "$f" 2>/dev/null |
+    if gcc -fpreprocessed -dD -E -P "$f" 2>/dev/null | sed 's/"\([^"\\]\|\\.\)*"/""/g' |
         grep -nE '(^|[^A-Za-z0-9_])(printf|fprintf|puts|fputs|fopen|fwrite|getenv|clock_gettime|time|pthread_[a-z_]+|setlocale|exit|abort) *\(' |
         grep -vE '(sn|vsn)printf'; then
         bad "$f: core/ and api/ do no I/O, clocks, threads or exits (STYLE L3, E4)"

@@ -1,6 +1,7 @@
 /* server/handlers_jobs.c — analyses (validate, insert, enqueue, 202), jobs (list, get,
- * cancel), results (JSON, CSV) and plots (SVG), measurement records. Handlers never compute
- * beyond validation (STYLE T3): api_job_create checks the request and is destroyed again. */
+ * cancel), results (JSON, CSV) and plots (SVG). Measurement records: handlers_measurements.c.
+ * Handlers never compute beyond validation (STYLE T3): api_job_create checks the request and is
+ * destroyed again. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -9,6 +10,7 @@
 #include "api/plot.h"
 #include "api/problem.h"
 #include "server/db.h"
+#include "server/measurements.h"
 #include "server/queue.h"
 #include "server/srv.h"
 #include "server/worker.h"
@@ -51,6 +53,7 @@ void srv_h_analyses_create(srv_ctx *ctx, srv_req *req, const char *const *params
     char *request = NULL;
     core_err err;
     sqlite3 *db;
+    srv_meas_hold hold = {NULL, NULL};
     core_err_clear(&err);
     memset(&unit, 0, sizeof unit);
     if (!id)
@@ -60,15 +63,16 @@ void srv_h_analyses_create(srv_ctx *ctx, srv_req *req, const char *const *params
         return;
     }
     api_report_init(&rep);
-    if (api_job_create(unit.body, strlen(unit.body), body, len, &job, &rep, &unit_failed) !=
-        CORE_OK) {
+    /* measurement_id / reference_measurement_id are resolved (and checked) here too */
+    if (srv_job_create(ctx, db, id, 0, unit.body, strlen(unit.body), body, len, &job, &hold, &rep,
+                       &unit_failed) != CORE_OK) {
         srv_resp_problem(resp, req, api_http_status(rep.code), rep.code,
                          unit_failed ? "the stored unit does not pass validation any more" : NULL,
                          &rep);
         goto out;
     }
     snprintf(type, sizeof type, "%s", api_job_type(job));
-    api_job_destroy(job);
+    srv_job_destroy(ctx, job, &hold);
     job = NULL;
     doc = cJSON_ParseWithLengthOpts(body, len, NULL, 0);
     if (!doc || !(request = cJSON_PrintUnformatted(doc))) {
@@ -92,69 +96,8 @@ void srv_h_analyses_create(srv_ctx *ctx, srv_req *req, const char *const *params
 out:
     cJSON_free(request);
     cJSON_Delete(doc);
-    api_job_destroy(job);
+    srv_job_destroy(ctx, job, &hold);
     srv_unit_row_fini(&unit);
-}
-
-void srv_h_measurements_create(srv_ctx *ctx,
-                               srv_req *req,
-                               const char *const *params,
-                               srv_resp *resp)
-{
-    int64_t id = path_id(req, resp, params[0], "unit"), mid = 0;
-    size_t len;
-    const char *body = srv_req_body(req, &len);
-    const char *end = NULL;
-    cJSON *doc, *title, *time, *o = NULL;
-    api_report rep;
-    char created[40], *meta = NULL;
-    core_err err;
-    sqlite3 *db;
-    core_err_clear(&err);
-    api_report_init(&rep);
-    if (!id)
-        return;
-    doc = cJSON_ParseWithLengthOpts(body, len, &end, 0);
-    if (!doc || !cJSON_IsObject(doc)) {
-        api_report_add(&rep, API_E_SYNTAX, "", "the body must be a JSON object");
-        srv_resp_problem(resp, req, 400, API_E_SYNTAX, "the body is not a JSON object", &rep);
-        goto out;
-    }
-    title = cJSON_GetObjectItemCaseSensitive(doc, "title");
-    time = cJSON_GetObjectItemCaseSensitive(doc, "time");
-    if (!cJSON_IsString(title) || !title->valuestring[0])
-        api_report_add(&rep, API_E_SCHEMA, "/title", "required, a non-empty string");
-    if (time && !cJSON_IsString(time))
-        api_report_add(&rep, API_E_SCHEMA, "/time", "must be an RFC 3339 string");
-    if (rep.n) {
-        srv_resp_problem(resp, req, 422, API_E_SCHEMA, NULL, &rep);
-        goto out;
-    }
-    if (!(meta = cJSON_PrintUnformatted(doc))) {
-        srv_resp_json_take(resp, 500, NULL);
-        goto out;
-    }
-    if (!(db = srv_ctx_db(ctx, &err)) ||
-        srv_db_measurement_insert(db, id, title->valuestring, time ? time->valuestring : NULL, meta,
-                                  &mid, created, &err) != CORE_OK) {
-        srv_resp_err(resp, req, &err);
-        goto out;
-    }
-    o = cJSON_CreateObject();
-    if (o) {
-        cJSON_AddNumberToObject(o, "id", (double)mid);
-        cJSON_AddNumberToObject(o, "unit_id", (double)id);
-        cJSON_AddStringToObject(o, "title", title->valuestring);
-        if (time)
-            cJSON_AddStringToObject(o, "time", time->valuestring);
-        cJSON_AddStringToObject(o, "created_at", created);
-    }
-    srv_resp_json_take(resp, 201, o);
-    snprintf(resp->location, sizeof resp->location, "/api/v1/units/%lld/measurements/%lld",
-             (long long)id, (long long)mid);
-out:
-    cJSON_free(meta);
-    cJSON_Delete(doc);
 }
 
 void srv_h_jobs_list(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)

@@ -18,6 +18,7 @@
 #include "api/problem.h"
 #include "server/db.h"
 #include "server/log.h"
+#include "server/measurements.h"
 #include "server/metrics.h"
 
 struct srv_http {
@@ -283,7 +284,9 @@ static enum MHD_Result on_request(void *cls,
         if (cl) {
             char *end;
             unsigned long long n = strtoull(cl, &end, 10);
-            if (end != cl && n > ctx->cfg.body_max) {
+            const char *ct =
+                MHD_lookup_connection_value(conn, MHD_HEADER_KIND, MHD_HTTP_HEADER_CONTENT_TYPE);
+            if (end != cl && n > srv_body_max(ctx, method, url, ct)) {
                 /* refuse before the upload: libmicrohttpd discards the body */
                 r->too_large = 1;
                 return respond_problem(r, 413, API_E_TOO_LARGE, "request body too large");
@@ -296,7 +299,9 @@ static enum MHD_Result on_request(void *cls,
         *upload_data_size = 0;
         if (r->too_large)
             return MHD_YES;
-        if (r->len + n > ctx->cfg.body_max) {
+        size_t cap =
+            srv_body_max(ctx, r->method, r->path, srv_req_header(r, MHD_HTTP_HEADER_CONTENT_TYPE));
+        if (r->len + n > cap) {
             r->too_large = 1; /* keep reading to the end, storing nothing */
             free(r->body);
             r->body = NULL;
@@ -307,8 +312,8 @@ static enum MHD_Result on_request(void *cls,
             size_t na = r->alloc ? r->alloc : 4096;
             while (na < r->len + n + 1)
                 na *= 2;
-            if (na > ctx->cfg.body_max + 1)
-                na = ctx->cfg.body_max + 1;
+            if (na > cap + 1)
+                na = cap + 1;
             char *nb = realloc(r->body, na);
             if (!nb)
                 return MHD_NO;
@@ -327,6 +332,7 @@ static enum MHD_Result on_request(void *cls,
         memset(&resp, 0, sizeof resp);
         if ((strcmp(method, "POST") == 0 || strcmp(method, "PUT") == 0) &&
             !is_json_type(srv_req_header(r, MHD_HTTP_HEADER_CONTENT_TYPE)) &&
+            !srv_meas_accepts_type(url, srv_req_header(r, MHD_HTTP_HEADER_CONTENT_TYPE)) &&
             srv_routes_accepts_body(ctx, method, url)) {
             srv_resp_problem(&resp, r, 415, API_E_MEDIA_TYPE,
                              "Content-Type must be application/json", NULL);

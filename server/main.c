@@ -237,6 +237,10 @@ static int serve(int argc, char **argv)
     sigaddset(&sigs, SIGTERM);
     pthread_sigmask(SIG_BLOCK, &sigs, NULL); /* inherited by every thread; main sigwaits */
     signal(SIGPIPE, SIG_IGN);
+    if (pthread_mutex_init(&ctx.fft_mu, NULL) != 0) {
+        fprintf(stderr, "hydrorotor: cannot create a mutex\n");
+        return 1;
+    }
     if (pthread_key_create(&ctx.db_key, close_thread_db) != 0)
         return 1;
     ctx.db_key_ok = 1;

@@ -58,6 +58,9 @@ typedef struct srv_ctx {
     int db_key_ok;
     _Atomic unsigned long next_req_id;
     srv_metrics metrics;
+    /* serializes api job creation and destruction, where FFTW plans are made and freed
+     * (core/spectrum.h; server/measurements.h); initialised in main */
+    pthread_mutex_t fft_mu;
 } srv_ctx;
 
 /* The calling thread's database connection, opened on first use and closed when the thread
@@ -141,6 +144,12 @@ void srv_h_measurements_create(srv_ctx *ctx,
                                srv_req *req,
                                const char *const *params,
                                srv_resp *resp);
+void srv_h_measurements_list(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp);
+void srv_h_measurement_get(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp);
+void srv_h_measurement_delete(srv_ctx *ctx,
+                              srv_req *req,
+                              const char *const *params,
+                              srv_resp *resp);
 void srv_h_jobs_list(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp);
 void srv_h_jobs_get(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp);
 void srv_h_jobs_delete(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp);

@@ -11,6 +11,7 @@
 #include "api/problem.h"
 #include "server/db.h"
 #include "server/log.h"
+#include "server/measurements.h"
 #include "server/metrics.h"
 #include "server/queue.h"
 
@@ -193,6 +194,7 @@ static void run_job(srv_pool *p, sqlite3 *db, int64_t id)
     int64_t attempts = 0;
     core_err err;
     api_report rep;
+    srv_meas_hold hold = {NULL, NULL};
     double t0 = srv_log_mono_ms();
     core_code rc = CORE_OK;
 
@@ -236,8 +238,8 @@ static void run_job(srv_pool *p, sqlite3 *db, int64_t id)
     srv_log_msg("info", "job %lld: %s started (attempt %lld)", (long long)id, type,
                 (long long)attempts);
     api_report_init(&rep);
-    if (api_job_create(unit, strlen(unit), request, strlen(request), &r.job, &rep, NULL) !=
-        CORE_OK) {
+    if (srv_job_create(ctx, db, 0, id, unit, strlen(unit), request, strlen(request), &r.job, &hold,
+                       &rep, NULL) != CORE_OK) {
         doc = api_problem_json(api_http_status(rep.code), rep.code, NULL, NULL, &rep);
         finish_failed(db, id, doc);
         goto out_counted;
@@ -312,7 +314,7 @@ out_counted:
 out:
     if (registered)
         reg_remove(p, &r);
-    api_job_destroy(r.job);
+    srv_job_destroy(ctx, r.job, &hold);
     free(r.chunks);
     api_free(result);
     api_free(doc);

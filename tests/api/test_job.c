@@ -411,3 +411,38 @@ T_TEST(job_oom_each_allocation)
         T_CHECK(done);
     }
 }
+
+/* api_job_check_with_data validates like api_job_create (same errors, same pointers) but
+ * prepares nothing: the job knows its type and refuses to run. */
+T_TEST(apijob_check_only_validates_without_running)
+{
+    static const char unit[] =
+        "{\"materials\":{\"s\":{\"E\":2.11e11,\"nu\":0.3,\"rho\":0}},"
+        "\"shaft\":{\"theory\":\"euler-bernoulli\",\"sections\":[{\"length\":0.6,"
+        "\"outer_diameter\":0.02,\"material\":\"s\",\"elements\":2}]},"
+        "\"rigid_bodies\":[{\"name\":\"disk\",\"z\":0.3,\"mass\":5}],"
+        "\"bearings\":[{\"z\":0,\"k\":[[1e9,0],[0,1e9]]},{\"z\":0.6,\"k\":[[1e9,0],[0,1e9]]}]}";
+    static const char good[] =
+        "{\"type\":\"campbell\",\"speed_rpm\":{\"from\":0,\"to\":3000,\"steps\":11},\"modes\":2}";
+    static const char bad[] = "{\"type\":\"unbalance_response\",\"speed_rpm\":{\"from\":0,"
+                              "\"to\":3000,\"steps\":11},\"nodes\":[\"disk\",\"rotor\"]}";
+    api_report rep;
+    api_job *job = NULL;
+    T_CHECK_EQ(api_job_check_with_data(unit, strlen(unit), good, strlen(good), NULL, NULL, &job,
+                                       &rep, NULL),
+               CORE_OK);
+    T_CHECK_STR(api_job_type(job), "campbell");
+    T_CHECK_EQ(api_job_max_chunks(job, 4), 1);
+    core_err e;
+    core_err_clear(&e);
+    T_CHECK_EQ(api_job_run_chunk(job, 0, 1, NULL, NULL, &e), CORE_E_INVALID);
+    char *res = (char *)&e;
+    T_CHECK_EQ(api_job_finish(job, &res, &e), CORE_E_INVALID);
+    T_CHECK(res == NULL);
+    api_job_destroy(job);
+    job = NULL;
+    T_CHECK(api_job_check_with_data(unit, strlen(unit), bad, strlen(bad), NULL, NULL, &job, &rep,
+                                    NULL) != CORE_OK);
+    T_CHECK(job == NULL);
+    T_CHECK(rep.n >= 1 && strcmp(rep.errors[0].where, "/nodes/1") == 0);
+}

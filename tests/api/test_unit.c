@@ -266,10 +266,10 @@ T_TEST(apiunit_defaults)
         T_CHECK_EQ(cu->turbine.blades, 0);
     }
     api_unit_destroy(u);
-    /* geometry next to k is accepted (k is used) */
-    u = EXPECT_OK("{" BASE ",\"bearings\":[{\"z\":1,\"k\":" KMAT
-                  ",\"geometry\":{\"type\":\"plain\"}}]}");
-    api_unit_destroy(u);
+    /* geometry next to k is refused since bearings compute from geometry (issue 6) */
+    EXPECT_ERR("{" BASE ",\"bearings\":[{\"z\":1,\"k\":" KMAT
+               ",\"geometry\":{\"type\":\"plain\"}}]}",
+               "/bearings/0/geometry", "not more than one");
     api_unit_destroy(NULL);
     T_CHECK(api_unit_core(NULL) == NULL);
 }
@@ -461,7 +461,7 @@ T_TEST(apiunit_bearings)
                "2x2");
     EXPECT_ERR("{" BASE ",\"bearings\":[{\"z\":1}]}", "/bearings/0/k", "is required");
     EXPECT_ERR("{" BASE ",\"bearings\":[{\"z\":1,\"geometry\":{\"type\":\"plain\"}}]}",
-               "/bearings/0/geometry", "bearing geometry is not supported yet");
+               "/bearings/0/geometry/diameter", "is required");
     EXPECT_ERR("{" BASE ",\"bearings\":[{\"z\":1,\"k\":" KMAT ",\"speed_table\":[{\"speed_rpm\":0,"
                "\"k\":" KMAT "}]}]}",
                "/bearings/0/speed_table", "not both");

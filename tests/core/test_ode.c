@@ -2,6 +2,7 @@
  * exponential decay, the harmonic oscillator, the order of the method, the dense output and
  * event location. */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "core/mem.h"
@@ -281,5 +282,168 @@ T_TEST(ode_errors)
         }
         T_CHECK_EQ(rc, CORE_E_NOMEM);
         T_CHECK(o == NULL);
+    }
+}
+
+/* g = t - t_ev: an event at a fixed time, so that a step can end exactly on its root. */
+static void ev_time(void *ctx, double t, const double *y, double *g)
+{
+    (void)y;
+    g[0] = t - *(const double *)ctx;
+}
+
+typedef struct decay_ev {
+    double lam, t_ev;
+} decay_ev;
+
+static core_code rhs_decay_ev(void *ctx, double t, const double *y, double *f, core_err *err)
+{
+    return rhs_decay(&((decay_ev *)ctx)->lam, t, y, f, err);
+}
+
+static void ev_decay_ev(void *ctx, double t, const double *y, double *g)
+{
+    ev_time(&((decay_ev *)ctx)->t_ev, t, y, g);
+}
+
+/* Regression (kaplan_45mw bifurcation, 440 rpm: "50 rejected steps in a row"): a rejected
+ * attempt that crosses an event is retried up to the root; when that retry is rejected too
+ * (its error is the smooth solution's, not the kink's) and it ends on the root, the root
+ * located on its dense output is its own end, and the old rule retried the identical attempt
+ * until max_reject. Here it is made deterministic: y' = -lambda y from t = 0 with a first step
+ * h = 0.5 far too long (h lambda = 3.1), the event at t = 0.3125 (0 + 0.3125 is exact, so the
+ * retry ends with g = 0, on the crossing side). The integrator must fall back to the
+ * controller, reach t = 1 and still cut a step at the root; y = y0 exp(-lambda t). */
+T_TEST(ode_event_rejected_retry_at_root)
+{
+    decay_ev c = {6.17, 0.3125};
+    double y0 = 1.385;
+    core_ode *o = NULL;
+    core_err err;
+    core_err_clear(&err);
+    T_CHECK_EQ(core_ode_create(1, 1, &o, &err), CORE_OK);
+    if (!o)
+        return;
+    core_ode_params p;
+    core_ode_params_default(&p);
+    p.rtol = 1e-9;
+    p.atol = 1e-14;
+    p.h_init = 0.5;
+    T_CHECK_EQ(core_ode_init(o, 0.0, &y0, rhs_decay_ev, ev_decay_ev, &c, &p, &err), CORE_OK);
+    int n_ev = 0;
+    double t_cut = -1.0;
+    core_code rc = CORE_OK;
+    while (rc == CORE_OK && core_ode_t(o) < 1.0) {
+        int ev = -1;
+        rc = core_ode_step(o, 1.0, &ev, &err);
+        if (rc == CORE_OK && ev == 0) {
+            n_ev++;
+            t_cut = core_ode_t(o);
+        }
+    }
+    T_CHECK_EQ(rc, CORE_OK);
+    T_CHECK_EQ(n_ev, 1);
+    T_CHECK_ABS(t_cut, 0.3125, 1e-12); /* event_tol */
+    T_CHECK_REL(core_ode_y(o)[0], y0 * exp(-6.17), 1e-7);
+    core_ode_stats st;
+    core_ode_get_stats(o, &st);
+    T_CHECK(st.rejected < 10); /* was 50 on one step before the fix */
+    core_ode_destroy(o);
+}
+
+/* A Jeffcott rotor (x, y, x', y') with paper F's turbine values: m = 65170 kg (runner),
+ * k = 3e8 N/m, unbalance e at omega = s wn, a frictionless discharge-ring contact of stiffness
+ * kC = 1e11 N/m at clearance delta = 1 mm (MODEL §6 with mu = 0): f = -kC (1 - delta / r) (x, y)
+ * for r >= delta. */
+typedef struct rub2 {
+    double m, c, k, kc, d, e, w;
+} rub2;
+
+static core_code rhs_rub2(void *ctx, double t, const double *y, double *f, core_err *err)
+{
+    (void)err;
+    const rub2 *p = ctx;
+    double r = hypot(y[0], y[1]), fu = p->m * p->e * p->w * p->w;
+    double fx = fu * cos(p->w * t), fy = fu * sin(p->w * t);
+    if (r >= p->d) {
+        double a = p->kc * (1.0 - p->d / r);
+        fx -= a * y[0];
+        fy -= a * y[1];
+    }
+    f[0] = y[2];
+    f[1] = y[3];
+    f[2] = (fx - p->c * y[2] - p->k * y[0]) / p->m;
+    f[3] = (fy - p->c * y[3] - p->k * y[1]) / p->m;
+    return CORE_OK;
+}
+
+static void ev_rub2(void *ctx, double t, const double *y, double *g)
+{
+    (void)t;
+    g[0] = hypot(y[0], y[1]) - ((const rub2 *)ctx)->d;
+}
+
+/* Run to tend from rest (core/transient.c's tolerances: rtol 1e-8, atol 1e-12 m and
+ * 1e-12 omega m/s, h_max a quarter revolution); the largest |r - delta| at the end of a step
+ * cut at an event into *gcut, the largest r into *rmax. */
+static core_code
+rub2_run(const rub2 *p, int events, double tend, double *gcut, double *rmax, core_ode_stats *st)
+{
+    core_ode *o = NULL;
+    core_code rc = core_ode_create(4, events ? 1 : 0, &o, NULL);
+    if (rc != CORE_OK)
+        return rc;
+    core_ode_params op;
+    core_ode_params_default(&op);
+    double atol[4] = {1e-12, 1e-12, 1e-12 * p->w, 1e-12 * p->w}, y0[4] = {0, 0, 0, 0};
+    op.rtol = 1e-8;
+    op.atol_v = atol;
+    op.h_max = 0.25 * 2 * PI / p->w;
+    *gcut = *rmax = 0.0;
+    rc = core_ode_init(o, 0.0, y0, rhs_rub2, events ? ev_rub2 : NULL, (void *)p, &op, NULL);
+    while (rc == CORE_OK && core_ode_t(o) < tend) {
+        int ev = -1;
+        rc = core_ode_step(o, tend, &ev, NULL);
+        if (rc != CORE_OK)
+            break;
+        double r = hypot(core_ode_y(o)[0], core_ode_y(o)[1]);
+        *rmax = fmax(*rmax, r);
+        if (ev == 0)
+            *gcut = fmax(*gcut, fabs(r - p->d));
+    }
+    core_ode_get_stats(o, st);
+    core_ode_destroy(o);
+    return rc;
+}
+
+/* Regression (kaplan_45mw bifurcation at 440 rpm): the orbit grazes and chatters on the stiff
+ * ring (r/delta ~ 1.001 - 1.01, ~150 events in 2 s). Before the retry rule was fixed (a
+ * rejected retry that ends on the root was repeated unchanged) the first case ended in "50
+ * rejected steps in a row" at t = 1.12 s (ASan -O1 and release -O2 builds alike; which
+ * grazing case hits the loop depends on round-off, so two more are run). Now: the run completes,
+ * every cut step ends on r = delta (the root to event_tol = 1e-12 s at |r'| < 0.1 m/s, plus the
+ * integrator's 1e-12 m tolerance), and the peak radius agrees with a run that steps across the
+ * kinks without events (an independent integration of the same ODE; 1e-4 of the clearance). */
+T_TEST(ode_event_stiff_contact_chatter)
+{
+    /* s = omega / wn, zeta, e */
+    const double cases[3][3] = {
+        {1.0, 0.04, 86.7e-6}, {1.05, 0.04, 147.39e-6}, {1.0, 0.02, 86.7e-6}};
+    for (int i = 0; i < 3; i++) {
+        rub2 p = {65170.0, 0.0, 3.0e8, 1.0e11, 1.0e-3, cases[i][2], 0.0};
+        double wn = sqrt(p.k / p.m);
+        p.w = cases[i][0] * wn;
+        p.c = 2.0 * cases[i][1] * sqrt(p.k * p.m);
+        double gcut = 0, rmax = 0, g2 = 0, rmax2 = 0;
+        core_ode_stats st, st2;
+        T_CHECK_EQ(rub2_run(&p, 1, 2.0, &gcut, &rmax, &st), CORE_OK);
+        T_CHECK(st.events > 20);
+        T_CHECK(gcut < 1e-10);
+        T_CHECK(rmax > p.d); /* it does reach the ring */
+        T_CHECK_EQ(rub2_run(&p, 0, 2.0, &g2, &rmax2, &st2), CORE_OK);
+        T_CHECK_ABS(rmax / p.d, rmax2 / p.d, 1e-4);
+        printf("note chatter %d: r/delta max %.6f (no events %.6f), %zu steps, %zu rejected, "
+               "%zu events, |r - delta| at cuts <= %.2g m\n",
+               i, rmax / p.d, rmax2 / p.d, st.steps, st.rejected, st.events, gcut);
     }
 }

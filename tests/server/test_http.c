@@ -553,7 +553,8 @@ T_TEST(srv_http_errors)
         snprintf(path, sizeof path, "/api/v1/units/%ld/measurements", id);
         T_CHECK_EQ(tc_json(s.port, "POST", path,
                            "{\"title\":\"run-up 3\",\"time\":\"2026-12-01T10:00:00Z\","
-                           "\"speed_rpm\":150,\"sample_rate_hz\":2048,\"channels\":[]}",
+                           "\"speed_rpm\":150,\"sample_rate_hz\":2048,\"channels\":[{\"name\":"
+                           "\"kp\",\"kind\":\"keyphasor\",\"samples\":[0,1,0]}]}",
                            &r),
                    0);
         T_CHECK_EQ(r.status, 201);

@@ -1,0 +1,102 @@
+/* api/bearing_int.h — fluid-film bearings with a geometry across api/ (API.md "Bearings with
+ * geometry", MODEL §10): unit parsing (api/bearing_geom.c), the per-speed coefficient tables
+ * of a job and the bearing_coefficients analysis (api/job_bearing.c), result members
+ * (api/result_bearing.c) and plots (api/plot_bearing.c). Internal to api/.
+ *
+ * How computed coefficients reach the FE model: before a job runs, every geometry bearing is
+ * solved at each of the job's speeds (ascending, speeds below its min_speed_rpm solved at
+ * min_speed_rpm) and the rows become the bearing's speed table in the unit, from which the
+ * model is rebuilt. So an analysis at one of its own speeds uses exactly the computed
+ * coefficients; anywhere in between (critical-speed refinement of a Campbell diagram) they
+ * are interpolated linearly between the two neighbouring computed speeds, and clamped
+ * outside the job's range. Each bearing and speed is solved once per job; the model stays
+ * immutable, so chunks may run concurrently. */
+#ifndef API_BEARING_INT_H
+#define API_BEARING_INT_H
+
+#include <stddef.h>
+
+#include <cjson/cJSON.h>
+
+#include "api/report.h"
+#include "api/request.h"
+#include "api/unit.h"
+#include "core/bearing_geom.h"
+#include "core/err.h"
+#include "core/fe.h"
+#include "core/progress.h"
+
+/* ---- unit (api/bearing_geom.c) ------------------------------------------------------- */
+
+/* Parse bearing item's "geometry" (and its "min_speed_rpm": min_rpm when got_min is
+ * API_GOT_OK, else the default 5 % of rated_speed (rad/s, 0 = not given), else 1 rpm) into
+ * out; ptr is the bearing's JSON Pointer ("/bearings/1"). Errors go to rep at their
+ * pointers. Returns 1 when valid. */
+int api_bearing_geom_parse(const cJSON *item,
+                           const char *ptr,
+                           double rated_speed,
+                           int got_min,
+                           double min_rpm,
+                           core_bearing_geom *out,
+                           api_report *rep);
+
+/* Install rows (n > 0, core_malloc memory; the unit takes ownership, also on failure) as
+ * bearing b's speed table (api/unit.c). Returns CORE_OK or CORE_E_INVALID (b out of range,
+ * or the bearing has a typed speed table). */
+core_code api_unit_set_bearing_table(api_unit *unit, size_t b, core_bearing_coef *rows, size_t n);
+
+/* ---- request (api/job_bearing.c) ----------------------------------------------------- */
+
+/* Members of a bearing_coefficients request besides type and speed_rpm: "bearing" (name of a
+ * bearing with a geometry; default every one) and "frequency_dependent" (bool). Checks the
+ * member names too. Returns 0 (errors, if any, in rep). */
+int api_bearing_request_parse(const cJSON *root,
+                              const api_unit *unit,
+                              api_request *req,
+                              api_report *rep);
+
+/* ---- job (api/job_bearing.c) --------------------------------------------------------- */
+
+typedef struct api_bearing_job api_bearing_job;
+
+/* For every analysis but bearing_coefficients: solve each geometry bearing of unit at req's
+ * speeds, install the tables (api_unit_set_bearing_table) and rebuild *model from the unit
+ * (the old model is destroyed). bearing_coefficients: only set up (the work is done by
+ * api_bearing_job_run). *out is NULL when the unit has no geometry bearing and the
+ * analysis is not bearing_coefficients. Errors (no equilibrium ...) go to rep at
+ * /bearings/i/geometry. Returns CORE_OK or the error code. */
+core_code api_bearing_job_create(api_unit *unit,
+                                 const api_request *req,
+                                 core_model **model,
+                                 api_bearing_job **out,
+                                 api_report *rep);
+void api_bearing_job_destroy(api_bearing_job *bj); /* NULL is fine */
+
+/* bearing_coefficients: chunk 0 solves every selected bearing at every speed (later chunks
+ * have nothing to do). Returns CORE_OK, CORE_E_CANCELLED, or the solver's error. */
+core_code api_bearing_job_run(
+    api_bearing_job *bj, size_t k, core_progress_fn progress, void *ctx, core_err *err);
+
+/* bearing_coefficients result document (after run). *json: api_free. */
+core_code api_bearing_job_finish(const api_bearing_job *bj, char **json, core_err *err);
+
+/* Add "bearing_coefficients" (the coefficients used, per geometry bearing) to a result
+ * document *json (a JSON object, core_malloc text), replacing *json. bj NULL (or a
+ * bearing_coefficients job): no change. On failure *json is freed and NULL (CORE_E_NOMEM,
+ * CORE_E_NONFINITE, CORE_E_INTERNAL for a document that is not an object). */
+core_code api_bearing_job_annotate(const api_bearing_job *bj, char **json, core_err *err);
+
+/* ---- plots (api/plot_bearing.c) ------------------------------------------------------ */
+
+/* NULL-terminated plot names of a bearing_coefficients result. */
+const char *const *api_plot_bearing_names(void);
+
+/* Render plot ("bearing-coefficients" or "pressure") of a bearing_coefficients result.
+ * which: 1-based bearing for "bearing-coefficients" (0 = first). *svg: api_free. */
+core_code
+api_plot_bearing(const cJSON *result, const char *plot, size_t which, char **svg, core_err *err);
+
+/* CSV table of a bearing_coefficients result: one row per bearing and speed. */
+core_code api_csv_bearing(const cJSON *result, char **csv, core_err *err);
+
+#endif

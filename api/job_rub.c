@@ -1,0 +1,785 @@
+/* api/job_rub.c — running `reduction`, `transient` and `bifurcation` jobs (api/rub_int.h).
+ *
+ * reduction: every chunk makes its own core_reduce (the transformation T is formed from M and
+ *   K assembled at the range's first speed and kept over the range, as paper F reduces once;
+ *   every chunk forms the same T, so the result does not depend on the split), then per speed
+ *   the full model's modes (core_eig_modes) and the reduced system's (core_reduce_assemble +
+ *   core_eig_modes_matrices). Modes are matched in api/result_rub.c.
+ * transient: one simulation (chunk 0), made at job creation so that setup errors (contact on
+ *   a massless turbine node, a singular reduced mass matrix) are refused with 422.
+ * bifurcation: per chunk a contiguous speed segment [k n / N, (k + 1) n / N). Within a segment
+ *   the speed is stepped up with the previous speed's final state (q, q') as the start
+ *   (continuation, core_transient_set_speed + GIVEN); each speed runs transient_revolutions +
+ *   sections revolutions and keeps the Poincare points (turbine x, y at omega t = 2 pi k) and
+ *   the summary of the last `sections` revolutions. The first speed of every segment (the
+ *   first chunk included) starts from the requested initial state and is run twice, the first
+ *   run a warm-up whose final state starts the second. So one-chunk and chunked results are
+ *   the same wherever the attractor at a segment's first speed is unique (to the integrator's
+ *   tolerance); where attractors coexist (jump, hysteresis) a segment start may land on
+ *   another branch than continuation would have. "parallel_segments": false gives one chunk
+ *   (strict continuation over the whole range). */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "api/json_check.h"
+#include "api/result.h"
+#include "api/rub_int.h"
+#include "core/eig.h"
+#include "core/mem.h"
+#include "core/reduce.h"
+#include "core/static.h"
+#include "core/transient.h"
+
+struct api_rub_job {
+    const core_model *model, *an_model;
+    const api_unit *unit;
+    const api_request *req;
+    const api_rub_request *r;
+    size_t n_dof;
+    unsigned char *mask; /* masters (reduction, reduced model), n_dof */
+    size_t n_master;
+    size_t *master; /* n_master DOF indices */
+    /* reduction */
+    size_t cap;
+    size_t *n_full, *n_red;
+    api_rub_mode *full, *red;
+    unsigned char *red_done; /* per speed */
+    /* transient */
+    core_reduce *rd;
+    core_transient *tr;
+    size_t n_pts;
+    api_rub_point pts[API_RUB_MAX_POINTS + 3];
+    size_t out_dofs[2 * (API_RUB_MAX_POINTS + 3)];
+    double *q0, *v0; /* full-length given state (n_dof) */
+    int tr_done;
+    /* bifurcation */
+    size_t turbine_node;
+    double clearance;
+    api_rub_speed *speeds;
+    unsigned char *seg_start;
+};
+
+void api_rub_job_destroy(api_rub_job *job)
+{
+    if (!job)
+        return;
+    if (job->speeds)
+        for (size_t i = 0; i < job->req->n_speeds; i++)
+            core_free(job->speeds[i].sec);
+    core_free(job->speeds);
+    core_free(job->seg_start);
+    core_transient_destroy(job->tr);
+    core_reduce_destroy(job->rd);
+    core_free(job->q0);
+    core_free(job->v0);
+    core_free(job->red_done);
+    core_free(job->red);
+    core_free(job->full);
+    core_free(job->n_red);
+    core_free(job->n_full);
+    core_free(job->master);
+    core_free(job->mask);
+    core_free(job);
+}
+
+static core_code nomem(api_report *rep)
+{
+    return api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
+}
+
+static core_code report_core(api_report *rep, const core_err *e, const char *pointer)
+{
+    return api_report_add(rep, e->code ? e->code : CORE_E_INTERNAL, pointer, "%s",
+                          e->detail[0] ? e->detail : "the analysis could not be set up");
+}
+
+/* Master mask of the requested reduction (base: "" for a reduction analysis, "/reduction"
+ * for a reduced transient / bifurcation). */
+static core_code make_masters(api_rub_job *job, const char *base, api_report *rep)
+{
+    const api_rub_reduction *red = &job->r->red;
+    size_t n = job->n_dof, n_nodes = core_model_n_nodes(job->model);
+    core_err e;
+    core_err_clear(&e);
+    job->mask = core_calloc(n, 1);
+    if (!job->mask)
+        return nomem(rep);
+    char lp[API_PTR_MAX], mp[API_PTR_MAX];
+    api_ptr_key(mp, base, "masters");
+    core_code rc = CORE_OK;
+    if (red->masters == API_RUB_MASTERS_DEFAULT) {
+        rc = core_reduce_masters_default(job->model, job->mask, &e);
+        if (rc != CORE_OK)
+            return api_report_add(rep, CORE_E_INVALID, base[0] ? base : "",
+                                  "the unit has no rigid body and no turbine for the default "
+                                  "masters; give \"masters\"");
+    } else {
+        int nodes = red->masters == API_RUB_MASTERS_NODES;
+        api_ptr_key(lp, mp, nodes ? "nodes" : "dofs");
+        size_t lim = nodes ? n_nodes : n;
+        for (size_t i = 0; i < red->n_list; i++)
+            if (red->list[i] >= lim) {
+                char p[API_PTR_MAX];
+                api_ptr_index(p, lp, i);
+                api_report_add(
+                    rep, CORE_E_INVALID, p, "%s %zu does not exist: the model has %s 0 to %zu",
+                    nodes ? "node" : "DOF", red->list[i], nodes ? "nodes" : "DOFs", lim - 1);
+            }
+        if (rep->n)
+            return rep->code;
+        rc = nodes ? core_reduce_masters_nodes(job->model, red->n_list, red->list, job->mask, &e)
+                   : core_reduce_masters_dofs(n, red->n_list, red->list, job->mask, &e);
+        if (rc != CORE_OK)
+            return report_core(rep, &e, lp);
+    }
+    for (size_t i = 0; i < n; i++)
+        job->n_master += job->mask[i] != 0;
+    if (job->n_master % CORE_DOF_PER_NODE != 0 || job->n_master == n)
+        return api_report_add(rep, CORE_E_INVALID, mp,
+                              job->n_master == n ? "every DOF is a master: nothing to reduce"
+                                                 : "the masters must be a multiple of 4 DOFs "
+                                                   "(duplicate DOFs given?)");
+    job->master = core_malloc(job->n_master * sizeof *job->master);
+    if (!job->master)
+        return nomem(rep);
+    for (size_t i = 0, j = 0; i < n; i++)
+        if (job->mask[i])
+            job->master[j++] = i;
+    return CORE_OK;
+}
+
+/* A reduction computed on model at omega: *out new. */
+static core_code compute_reduction(const core_model *model,
+                                   const unsigned char *mask,
+                                   const api_rub_reduction *red,
+                                   double omega,
+                                   core_reduce **out,
+                                   core_err *err)
+{
+    size_t n = core_model_n_dof(model);
+    core_code rc = CORE_OK;
+    double *M = core_malloc(n * n * sizeof *M), *K = core_malloc(n * n * sizeof *K);
+    *out = NULL;
+    if (!M || !K) {
+        rc = core_err_set(err, CORE_E_NOMEM, "reduction", "out of memory");
+        goto done;
+    }
+    rc = core_model_assemble(model, omega, M, NULL, NULL, K, err);
+    if (rc == CORE_OK)
+        rc = core_reduce_create(n, mask, out, err);
+    if (rc == CORE_OK)
+        rc = core_reduce_compute(*out, M, K, red->method,
+                                 red->method == CORE_REDUCE_GUYAN ? 1 : red->iterations, err);
+done:
+    if (rc != CORE_OK) {
+        core_reduce_destroy(*out);
+        *out = NULL;
+    }
+    core_free(M);
+    core_free(K);
+    return rc;
+}
+
+static void add_pt(api_rub_job *job, const char *name, size_t node, int dedupe)
+{
+    if (dedupe)
+        for (size_t i = 0; i < job->n_pts; i++)
+            if (job->pts[i].node == node)
+                return;
+    api_rub_point *p = &job->pts[job->n_pts++];
+    snprintf(p->name, sizeof p->name, "%s", name);
+    p->node = node;
+    p->z = core_model_node_z(job->model, node);
+}
+
+/* Transient points: requested (names resolved), or turbine, rigid bodies, generator. */
+static core_code resolve_points(api_rub_job *job, api_report *rep)
+{
+    const core_unit *u = api_unit_core(job->unit);
+    const api_rub_request *r = job->r;
+    size_t n_nodes = core_model_n_nodes(job->model);
+    char name[64];
+    if (r->n_points == 0) {
+        if (u->has_turbine)
+            add_pt(job, "turbine", core_model_turbine_node(job->model), 1);
+        for (size_t i = 0; i < u->n_bodies && job->n_pts < API_RUB_MAX_POINTS; i++) {
+            api_component_name(name, sizeof name, u->bodies[i].name, "rigid body", i);
+            add_pt(job, name, core_model_body_node(job->model, i), 1);
+        }
+        if (u->has_generator)
+            add_pt(job, "generator", core_model_generator_node(job->model), 1);
+        if (job->n_pts == 0)
+            add_pt(job, "node 0", 0, 0);
+        return CORE_OK;
+    }
+    for (size_t k = 0; k < r->n_points; k++) {
+        const api_point *pt = &r->points[k];
+        char ptr[API_PTR_MAX];
+        api_ptr_index(ptr, "/points", k);
+        size_t node = (size_t)-1;
+        if (pt->is_node) {
+            node = pt->node;
+            if (node >= n_nodes) {
+                api_report_add(rep, CORE_E_INVALID, ptr,
+                               "node %zu does not exist: the model has nodes 0 to %zu", node,
+                               n_nodes - 1);
+                continue;
+            }
+        } else {
+            for (size_t i = 0; i < u->n_bodies && node == (size_t)-1; i++)
+                if (strcmp(u->bodies[i].name, pt->label) == 0)
+                    node = core_model_body_node(job->model, i);
+            for (size_t i = 0; i < u->n_bearings && node == (size_t)-1; i++)
+                if (strcmp(u->bearings[i].name, pt->label) == 0)
+                    node = core_model_bearing_node(job->model, i);
+            if (node == (size_t)-1 && u->has_generator && strcmp(pt->label, "generator") == 0)
+                node = core_model_generator_node(job->model);
+            if (node == (size_t)-1 && u->has_turbine && strcmp(pt->label, "turbine") == 0)
+                node = core_model_turbine_node(job->model);
+            if (node == (size_t)-1) {
+                api_report_add(rep, CORE_E_INVALID, ptr, "unknown component '%.60s'", pt->label);
+                continue;
+            }
+        }
+        add_pt(job, pt->label, node, 0);
+    }
+    return rep->n || rep->n_dropped ? rep->code : CORE_OK;
+}
+
+/* Pointer of a transient setup error (core_transient_create's where). */
+static const char *transient_pointer(const core_err *e)
+{
+    if (strcmp(e->where, "revolutions") == 0)
+        return "/revolutions";
+    if (strcmp(e->where, "initial") == 0)
+        return "/initial";
+    if (strcmp(e->where, "speed") == 0)
+        return "/speed_rpm";
+    if (strstr(e->detail, "massless") || strstr(e->detail, "contact") ||
+        strstr(e->detail, "turbine"))
+        return "/model";
+    return "";
+}
+
+static void transient_params(const api_rub_job *job, double omega, core_transient_params *p)
+{
+    const api_rub_request *r = job->r;
+    core_transient_params_default(p);
+    p->omega = omega;
+    p->rtol = r->rtol;
+    p->atol_disp = r->atol;
+    p->slip_scale = r->slip_scale;
+    p->events = r->events;
+    p->n_out = 2 * job->n_pts;
+    p->out_dofs = job->out_dofs;
+    p->max_sections = r->sections;
+    p->q0 = job->q0;
+    p->v0 = job->v0;
+}
+
+core_code api_rub_job_create(const core_model *model,
+                             const core_model *an_model,
+                             const api_unit *unit,
+                             const api_request *req,
+                             api_rub_job **out,
+                             api_report *rep)
+{
+    *out = NULL;
+    core_err e;
+    core_err_clear(&e);
+    core_code rc = CORE_OK;
+    api_rub_job *job = core_calloc(1, sizeof *job);
+    if (!job)
+        return nomem(rep);
+    job->model = model;
+    job->an_model = an_model ? an_model : model;
+    job->unit = unit;
+    job->req = req;
+    job->r = req->rub;
+    job->n_dof = core_model_n_dof(model);
+    const api_rub_request *r = job->r;
+    const core_unit *u = api_unit_core(unit);
+    size_t ns = req->n_speeds;
+    if (!r) {
+        rc = api_report_add(rep, CORE_E_INTERNAL, "", "the request was not parsed");
+        goto fail;
+    }
+    if (req->type == API_ANALYSIS_REDUCTION) {
+        rc = make_masters(job, "", rep);
+        if (rc != CORE_OK)
+            goto fail;
+        /* the reduced system has n_master / 2 conjugate pairs at most */
+        job->cap = req->n_modes;
+        job->n_full = core_calloc(ns, sizeof *job->n_full);
+        job->n_red = core_calloc(ns, sizeof *job->n_red);
+        job->full = core_calloc(ns * job->cap, sizeof *job->full);
+        job->red = core_calloc(ns * job->cap, sizeof *job->red);
+        job->red_done = core_calloc(ns, 1);
+        if (!job->n_full || !job->n_red || !job->full || !job->red || !job->red_done) {
+            rc = nomem(rep);
+            goto fail;
+        }
+        /* the reduction must exist: form it once here so that a singular K_ii is a 422 */
+        core_reduce *rd = NULL;
+        rc = compute_reduction(job->an_model, job->mask, &r->red, req->omegas[0], &rd, &e);
+        core_reduce_destroy(rd);
+        if (rc != CORE_OK) {
+            rc = report_core(rep, &e, rc == CORE_E_NOMEM ? "" : "/masters");
+            goto fail;
+        }
+        *out = job;
+        return CORE_OK;
+    }
+    /* transient, bifurcation */
+    if (r->initial == CORE_TRANSIENT_GIVEN && r->n_dof_given != job->n_dof) {
+        rc = api_report_add(rep, CORE_E_INVALID, "/initial/q",
+                            "must have one entry per DOF of the model (%zu = 4 x %zu nodes; got "
+                            "%zu)",
+                            job->n_dof, core_model_n_nodes(model), r->n_dof_given);
+        goto fail;
+    }
+    job->q0 = core_calloc(job->n_dof, sizeof *job->q0);
+    job->v0 = core_calloc(job->n_dof, sizeof *job->v0);
+    if (!job->q0 || !job->v0) {
+        rc = nomem(rep);
+        goto fail;
+    }
+    if (r->initial == CORE_TRANSIENT_GIVEN) {
+        memcpy(job->q0, r->q0, job->n_dof * sizeof *job->q0);
+        if (r->v0)
+            memcpy(job->v0, r->v0, job->n_dof * sizeof *job->v0);
+    }
+    if (req->type == API_ANALYSIS_BIFURCATION) {
+        if (!u->has_turbine) {
+            rc = api_report_add(rep, CORE_E_INVALID, "/type",
+                                "a bifurcation analysis needs a turbine: its Poincare points "
+                                "are the turbine node's, normalised by the clearance");
+            goto fail;
+        }
+        job->turbine_node = core_model_turbine_node(model);
+        job->clearance = u->turbine.clearance;
+        add_pt(job, "turbine", job->turbine_node, 0);
+        job->speeds = core_calloc(ns, sizeof *job->speeds);
+        job->seg_start = core_calloc(ns, 1);
+        if (!job->speeds || !job->seg_start) {
+            rc = nomem(rep);
+            goto fail;
+        }
+    } else {
+        rc = resolve_points(job, rep);
+        if (rc != CORE_OK)
+            goto fail;
+    }
+    for (size_t i = 0; i < job->n_pts; i++) {
+        job->out_dofs[2 * i] = core_dof(job->pts[i].node, CORE_DOF_X);
+        job->out_dofs[2 * i + 1] = core_dof(job->pts[i].node, CORE_DOF_Y);
+    }
+    if (r->reduced) {
+        rc = make_masters(job, "/reduction", rep);
+        if (rc != CORE_OK)
+            goto fail;
+        rc = compute_reduction(model, job->mask, &r->red, req->omegas[0], &job->rd, &e);
+        if (rc != CORE_OK) {
+            rc = report_core(rep, &e, rc == CORE_E_NOMEM ? "" : "/reduction");
+            goto fail;
+        }
+    }
+    /* The simulation itself: setup errors are the request's (422). For a bifurcation this one
+     * serves chunk 0 (other chunks make their own). */
+    core_transient_params p;
+    transient_params(job, req->omegas[0], &p);
+    if (req->type == API_ANALYSIS_TRANSIENT) {
+        p.revolutions = r->revolutions;
+        p.initial = (core_transient_initial)r->initial;
+        p.summary_revolutions = r->summary_revolutions;
+        p.series_revolutions =
+            r->series_revolutions > 0 ? r->series_revolutions : (double)r->summary_revolutions;
+        p.n_samples = r->output_points;
+    } else {
+        p.revolutions = r->transient_revolutions + (double)r->sections;
+        p.initial = CORE_TRANSIENT_GIVEN;
+        p.summary_revolutions = r->sections;
+    }
+    rc = core_transient_create(model, job->rd, &p, &job->tr, &e);
+    if (rc != CORE_OK) {
+        rc = report_core(rep, &e, rc == CORE_E_NOMEM ? "" : transient_pointer(&e));
+        goto fail;
+    }
+    *out = job;
+    return CORE_OK;
+fail:
+    api_rub_job_destroy(job);
+    return rc != CORE_OK ? rc : CORE_E_INTERNAL;
+}
+
+size_t api_rub_max_chunks(const api_rub_job *job, size_t max_chunks)
+{
+    if (!job || max_chunks == 0)
+        return 1;
+    size_t n = 1;
+    switch (job->req->type) {
+    case API_ANALYSIS_REDUCTION:
+        n = job->req->n_speeds / 2;
+        break;
+    case API_ANALYSIS_BIFURCATION:
+        n = job->r->parallel_segments ? job->req->n_speeds / API_RUB_SEGMENT_MIN : 1;
+        break;
+    default:
+        n = 1;
+    }
+    if (n < 1)
+        n = 1;
+    return n < max_chunks ? n : max_chunks;
+}
+
+static core_code cancelled(core_err *err)
+{
+    return core_err_set(err, CORE_E_CANCELLED, "job", "the job was cancelled");
+}
+
+/* ---- reduction ---------------------------------------------------------------------- */
+
+static void keep_modes(const core_modes *m, size_t cap, size_t *n, api_rub_mode *out)
+{
+    *n = m->n_modes < cap ? m->n_modes : cap;
+    for (size_t j = 0; j < *n; j++) {
+        out[j].wd = m->modes[j].wd;
+        out[j].wn = m->modes[j].wn;
+        out[j].zeta = m->modes[j].zeta;
+        out[j].whirl = (int)m->modes[j].whirl;
+    }
+}
+
+static core_code run_reduction(
+    api_rub_job *job, size_t i0, size_t i1, core_progress_fn progress, void *ctx, core_err *err)
+{
+    const api_request *req = job->req;
+    size_t n = job->n_dof, nm = job->n_master;
+    core_reduce *rd = NULL;
+    core_eig_ws *ws = NULL, *wsr = NULL;
+    core_modes *mf = NULL, *mr = NULL;
+    double *scratch = NULL, *Mr = NULL, *Cr = NULL, *Gr = NULL, *Kr = NULL;
+    core_code rc =
+        compute_reduction(job->an_model, job->mask, &job->r->red, req->omegas[0], &rd, err);
+    if (rc != CORE_OK)
+        goto done;
+    ws = core_eig_ws_create(job->an_model, err);
+    wsr = core_eig_ws_create_n(nm, err);
+    mf = core_modes_create(n, n / CORE_DOF_PER_NODE, job->cap, err);
+    mr = core_modes_create(nm, nm / CORE_DOF_PER_NODE, job->cap, err);
+    scratch = core_malloc(n * n * sizeof *scratch);
+    Mr = core_malloc(nm * nm * sizeof *Mr);
+    Cr = core_malloc(nm * nm * sizeof *Cr);
+    Gr = core_malloc(nm * nm * sizeof *Gr);
+    Kr = core_malloc(nm * nm * sizeof *Kr);
+    if (!ws || !wsr || !mf || !mr || !scratch || !Mr || !Cr || !Gr || !Kr) {
+        rc = err && err->code ? err->code
+                              : core_err_set(err, CORE_E_NOMEM, "reduction", "out of memory");
+        goto done;
+    }
+    for (size_t i = i0; i < i1; i++) {
+        if (progress && progress(ctx, (double)(i - i0) / (double)(i1 - i0))) {
+            rc = cancelled(err);
+            goto done;
+        }
+        double w = req->omegas[i];
+        rc = core_eig_modes(job->an_model, w, ws, mf, err);
+        if (rc == CORE_OK)
+            rc = core_reduce_assemble(rd, job->an_model, w, scratch, Mr, Cr, Gr, Kr, err);
+        if (rc == CORE_OK)
+            rc = core_eig_modes_matrices(nm, Mr, Cr, Gr, Kr, w, wsr, mr, err);
+        if (rc != CORE_OK)
+            goto done;
+        keep_modes(mf, job->cap, &job->n_full[i], job->full + i * job->cap);
+        keep_modes(mr, job->cap, &job->n_red[i], job->red + i * job->cap);
+        job->red_done[i] = 1;
+    }
+    if (progress && progress(ctx, 1.0))
+        rc = cancelled(err);
+done:
+    core_free(Kr);
+    core_free(Gr);
+    core_free(Cr);
+    core_free(Mr);
+    core_free(scratch);
+    core_modes_destroy(mr);
+    core_modes_destroy(mf);
+    core_eig_ws_destroy(wsr);
+    core_eig_ws_destroy(ws);
+    core_reduce_destroy(rd);
+    return rc;
+}
+
+/* ---- bifurcation -------------------------------------------------------------------- */
+
+/* Progress of one transient run mapped into the chunk's fraction. */
+typedef struct sub_progress {
+    core_progress_fn fn;
+    void *ctx;
+    double base, scale;
+} sub_progress;
+
+static int sub_cb(void *p, double f)
+{
+    const sub_progress *s = p;
+    return s->fn ? s->fn(s->ctx, s->base + s->scale * f) : 0;
+}
+
+/* The requested start state of a segment into q0 (n_dof) / v0: rest (zero), or the static
+ * equilibrium at omega. */
+static core_code
+segment_start(api_rub_job *job, double omega, double *q0, double *v0, core_err *err)
+{
+    memset(q0, 0, job->n_dof * sizeof *q0);
+    memset(v0, 0, job->n_dof * sizeof *v0);
+    if (job->r->initial != CORE_TRANSIENT_STATIC)
+        return CORE_OK;
+    core_static_ws *ws = core_static_ws_create(job->model, err);
+    core_static_result *sr = core_static_result_create(job->model, 1, err);
+    core_code rc = CORE_OK;
+    if (!ws || !sr) {
+        rc = err && err->code ? err->code : CORE_E_NOMEM;
+        goto done;
+    }
+    rc = core_static_solve(job->model, omega, NULL, NULL, ws, NULL, NULL, sr, err);
+    if (rc == CORE_OK && !sr->found)
+        rc = core_err_set(err, CORE_E_NOCONV, "initial",
+                          "no static equilibrium under the constant loads at %.6g rad/s", omega);
+    if (rc == CORE_OK)
+        memcpy(q0, sr->q, job->n_dof * sizeof *q0);
+done:
+    core_static_result_destroy(sr);
+    core_static_ws_destroy(ws);
+    return rc;
+}
+
+static core_code keep_speed(api_rub_job *job, size_t i, const core_transient_result *res)
+{
+    api_rub_speed *sp = &job->speeds[i];
+    double d = job->clearance, w = job->req->omegas[i];
+    size_t n = res->n_sections;
+    core_free(sp->sec);
+    sp->sec = core_malloc((n ? n : 1) * 2 * sizeof *sp->sec);
+    double *pts = core_malloc((n ? n : 1) * 4 * sizeof *pts);
+    if (!sp->sec || !pts) {
+        core_free(pts);
+        return CORE_E_NOMEM;
+    }
+    /* section rows: x, y (displacements), then x', y' (out DOFs are the turbine's x, y) */
+    for (size_t k = 0; k < n; k++) {
+        const double *s = res->section + k * 4;
+        sp->sec[2 * k] = s[0] / d;
+        sp->sec[2 * k + 1] = s[1] / d;
+        pts[4 * k] = s[0] / d;
+        pts[4 * k + 1] = s[1] / d;
+        pts[4 * k + 2] = s[2] / (w * d);
+        pts[4 * k + 3] = s[3] / (w * d);
+    }
+    sp->n_sec = n;
+    sp->period = api_rub_period(pts, n, 4, API_RUB_MAX_PERIOD, job->r->period_tol);
+    sp->max_contact_force = res->max_contact_force;
+    sp->contact_fraction = res->contact_fraction;
+    sp->backward_fraction = res->backward_fraction;
+    sp->radius_max = res->radius_max;
+    sp->radius_min = res->radius_min;
+    sp->done = 1;
+    core_free(pts);
+    return CORE_OK;
+}
+
+static core_code run_bifurcation(api_rub_job *job,
+                                 size_t k,
+                                 size_t i0,
+                                 size_t i1,
+                                 core_progress_fn progress,
+                                 void *ctx,
+                                 core_err *err)
+{
+    const api_request *req = job->req;
+    core_reduce *rd = NULL;
+    core_transient *own = NULL, *tr = NULL;
+    double *q0 = NULL, *v0 = NULL;
+    core_code rc = CORE_OK;
+    size_t cur = i0; /* the speed being run, for error messages */
+    if (i0 >= i1)
+        return CORE_OK;
+    if (k == 0) {
+        tr = job->tr; /* made at creation, at the first speed */
+        q0 = job->q0;
+        v0 = job->v0;
+    } else {
+        q0 = core_calloc(job->n_dof, sizeof *q0);
+        v0 = core_calloc(job->n_dof, sizeof *v0);
+        if (!q0 || !v0) {
+            rc = core_err_set(err, CORE_E_NOMEM, "bifurcation", "out of memory");
+            goto done;
+        }
+        if (job->r->reduced) {
+            rc = compute_reduction(job->model, job->mask, &job->r->red, req->omegas[0], &rd, err);
+            if (rc != CORE_OK)
+                goto done;
+        }
+        core_transient_params p;
+        transient_params(job, req->omegas[i0], &p);
+        p.q0 = q0;
+        p.v0 = v0;
+        p.revolutions = job->r->transient_revolutions + (double)job->r->sections;
+        p.initial = CORE_TRANSIENT_GIVEN;
+        p.summary_revolutions = job->r->sections;
+        rc = core_transient_create(job->model, rd, &p, &own, err);
+        if (rc != CORE_OK)
+            goto done;
+        tr = own;
+    }
+    job->seg_start[i0] = 1;
+    size_t n = i1 - i0;
+    /* the warm-up counts as one more speed for progress */
+    double scale = 1.0 / (double)(n + 1);
+    for (size_t i = i0; i < i1; i++) {
+        cur = i;
+        if (i == i0) {
+            rc = core_transient_set_speed(tr, req->omegas[i], err);
+            if (rc == CORE_OK)
+                rc = segment_start(job, req->omegas[i], q0, v0, err);
+            if (rc != CORE_OK)
+                goto done;
+            sub_progress sp = {progress, ctx, 0.0, scale};
+            rc = core_transient_run(tr, progress ? sub_cb : NULL, &sp, err);
+            if (rc != CORE_OK)
+                goto done;
+            core_transient_state(tr, q0, v0);
+        } else {
+            rc = core_transient_set_speed(tr, req->omegas[i], err);
+            if (rc != CORE_OK)
+                goto done;
+        }
+        sub_progress sp = {progress, ctx, scale * (double)(i - i0 + 1), scale};
+        rc = core_transient_run(tr, progress ? sub_cb : NULL, &sp, err);
+        if (rc != CORE_OK)
+            goto done;
+        if (keep_speed(job, i, core_transient_result_get(tr)) != CORE_OK) {
+            rc = core_err_set(err, CORE_E_NOMEM, "bifurcation", "out of memory");
+            goto done;
+        }
+        core_transient_state(tr, q0, v0); /* continuation: the next speed starts here */
+    }
+    if (progress && progress(ctx, 1.0))
+        rc = cancelled(err);
+done:
+    if (rc != CORE_OK && rc != CORE_E_CANCELLED && err && cur < i1) {
+        /* say where: a failing speed of a sweep is the first thing a user wants to know */
+        char d[sizeof err->detail];
+        snprintf(d, sizeof d, "at %.6g rpm: %.200s", req->speeds_rpm[cur], err->detail);
+        snprintf(err->detail, sizeof err->detail, "%s", d);
+    }
+    core_transient_destroy(own);
+    core_reduce_destroy(rd);
+    if (k != 0) {
+        core_free(q0);
+        core_free(v0);
+    }
+    return rc;
+}
+
+core_code api_rub_run_chunk(api_rub_job *job,
+                            size_t k,
+                            size_t n_chunks,
+                            core_progress_fn progress,
+                            void *ctx,
+                            core_err *err)
+{
+    if (!job || n_chunks == 0 || k >= n_chunks)
+        return core_err_set(err, CORE_E_INVALID, "api_job_run_chunk",
+                            "chunk %zu of %zu does not exist", k, n_chunks);
+    size_t ns = job->req->n_speeds;
+    size_t i0 = k * ns / n_chunks, i1 = (k + 1) * ns / n_chunks;
+    switch (job->req->type) {
+    case API_ANALYSIS_REDUCTION:
+        if (i0 >= i1)
+            return CORE_OK;
+        return run_reduction(job, i0, i1, progress, ctx, err);
+    case API_ANALYSIS_TRANSIENT: {
+        if (k != 0)
+            return CORE_OK;
+        if (progress && progress(ctx, 0.0))
+            return cancelled(err);
+        core_code rc = core_transient_run(job->tr, progress, ctx, err);
+        if (rc != CORE_OK)
+            return rc;
+        job->tr_done = 1;
+        return CORE_OK;
+    }
+    case API_ANALYSIS_BIFURCATION:
+        return run_bifurcation(job, k, i0, i1, progress, ctx, err);
+    default:
+        return core_err_set(err, CORE_E_INTERNAL, "api_job_run_chunk", "not a rub analysis");
+    }
+}
+
+static const char *initial_name(int initial)
+{
+    return initial == CORE_TRANSIENT_STATIC  ? "static"
+           : initial == CORE_TRANSIENT_GIVEN ? "given"
+                                             : "rest";
+}
+
+core_code api_rub_finish(api_rub_job *job, char **json, core_err *err)
+{
+    const api_request *req = job->req;
+    const api_rub_request *r = job->r;
+    switch (req->type) {
+    case API_ANALYSIS_REDUCTION: {
+        for (size_t i = 0; i < req->n_speeds; i++)
+            if (!job->red_done[i])
+                return core_err_set(err, CORE_E_INTERNAL, "api_job_finish",
+                                    "speed %zu of the reduction has not run", i);
+        api_rub_reduction_out o = {job->model,
+                                   req->n_speeds,
+                                   req->speeds_rpm,
+                                   req->n_modes,
+                                   job->cap,
+                                   job->n_full,
+                                   job->n_red,
+                                   job->full,
+                                   job->red,
+                                   r->red.method == CORE_REDUCE_GUYAN ? "guyan"
+                                   : r->red.iterated                  ? "iterated_irs"
+                                                                      : "irs",
+                                   r->red.method == CORE_REDUCE_GUYAN ? 0 : r->red.iterations,
+                                   job->n_master,
+                                   job->master};
+        return api_rub_result_reduction(&o, json, err);
+    }
+    case API_ANALYSIS_TRANSIENT: {
+        if (!job->tr_done)
+            return core_err_set(err, CORE_E_INTERNAL, "api_job_finish",
+                                "the transient has not run");
+        api_rub_transient_out o = {job->model,
+                                   req->speeds_rpm[0],
+                                   initial_name(r->initial),
+                                   r->reduced,
+                                   job->n_pts,
+                                   job->pts,
+                                   core_transient_result_get(job->tr),
+                                   r->revolutions,
+                                   r->summary_revolutions,
+                                   r->series_revolutions > 0 ? r->series_revolutions
+                                                             : (double)r->summary_revolutions};
+        return api_rub_result_transient(&o, json, err);
+    }
+    case API_ANALYSIS_BIFURCATION: {
+        for (size_t i = 0; i < req->n_speeds; i++)
+            if (!job->speeds[i].done)
+                return core_err_set(err, CORE_E_INTERNAL, "api_job_finish",
+                                    "speed %zu of the bifurcation has not run", i);
+        api_rub_bifurcation_out o = {
+            job->model,     req->n_speeds,  req->speeds_rpm,          job->speeds,
+            job->seg_start, job->clearance, r->transient_revolutions, r->sections,
+            r->period_tol,  r->reduced};
+        return api_rub_result_bifurcation(&o, json, err);
+    }
+    default:
+        return core_err_set(err, CORE_E_INTERNAL, "api_job_finish", "not a rub analysis");
+    }
+}

@@ -1,0 +1,419 @@
+/* api/plot_meas.c — plots and tables of the measurement analyses, from the stored result:
+ *   bearing_load:           "load-orbit" (paper A Fig 3: filtered load orbit per bearing with
+ *                           the static load as an arrow from the origin), "load-time"
+ *   spectrum:               "spectrum" (paper A Fig 4: amplitude spectra, peaks labelled by
+ *                           source)
+ *   bearing_identification: "identification" (paper C Figs 8–9: k and c against angular
+ *                           position, polar, with the medians as circles)
+ *   shaft_loads:            table only */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "api/buf.h"
+#include "api/meas_int.h"
+#include "api/plot_int.h"
+#include "api/svg.h"
+#include "core/mem.h"
+
+static const char *const load_plots[] = {"load-orbit", "load-time", NULL};
+static const char *const spec_plots[] = {"spectrum", NULL};
+static const char *const ident_plots[] = {"identification", NULL};
+static const char *const no_plots[] = {NULL};
+
+const char *const *api_plot_meas_names(const char *type)
+{
+    if (!type)
+        return NULL;
+    if (strcmp(type, "bearing_load") == 0)
+        return load_plots;
+    if (strcmp(type, "spectrum") == 0)
+        return spec_plots;
+    if (strcmp(type, "bearing_identification") == 0)
+        return ident_plots;
+    if (strcmp(type, "shaft_loads") == 0)
+        return no_plots;
+    return NULL;
+}
+
+/* Array member key of obj as numbers (core_malloc, *n its length); NULL when absent. */
+static double *nums(const cJSON *obj, const char *key, size_t *n, core_err *err)
+{
+    const cJSON *a = api_json_arr(obj, key);
+    *n = a ? (size_t)cJSON_GetArraySize(a) : 0;
+    return a ? api_json_numbers(a, *n, err) : NULL;
+}
+
+static void scale(double *v, size_t n, double f)
+{
+    for (size_t i = 0; i < n; i++)
+        v[i] *= f;
+}
+
+#define M_X0 86.0
+#define M_Y0 58.0
+#define M_H  380.0
+
+static core_code
+plot_orbit(const cJSON *res, const char *unit_name, int time, char **svg, core_err *err)
+{
+    const cJSON *bs = api_json_arr(res, "bearings"), *b;
+    if (!bs || cJSON_GetArraySize(bs) == 0)
+        return api_plot_bad_result(err, "bearings array");
+    double amax = 0, tmax = 0;
+    cJSON_ArrayForEach(b, bs)
+    {
+        const cJSON *o = cJSON_GetObjectItemCaseSensitive(b, time ? "time" : "orbit"), *e;
+        const char *keys[2] = {time ? "fx" : "x", time ? "fy" : "y"};
+        for (int k = 0; k < 2; k++)
+            cJSON_ArrayForEach(e, api_json_arr(o, keys[k])) if (cJSON_IsNumber(e)) amax =
+                fmax(amax, fabs(e->valuedouble));
+        cJSON_ArrayForEach(e, api_json_arr(o, "t_s")) if (cJSON_IsNumber(e)) tmax =
+            fmax(tmax, e->valuedouble);
+    }
+    if (!(amax > 0))
+        amax = 1;
+    double fac = 1;
+    const char *pre = "";
+    api_si_prefix(amax, &fac, &pre);
+    char title[200], xt[64], yt[64];
+    snprintf(title, sizeof title, "%s at %.4g rpm",
+             time ? "Bearing load against time" : "Bearing load orbit",
+             api_json_num(res, "speed_rpm"));
+    api_legend lg;
+    api_legend_init(&lg);
+    api_panel p = {.x0 = M_X0, .y0 = M_Y0, .h = M_H};
+    if (time) {
+        p.w = API_SVG_WIDTH - M_X0 - 200;
+        api_axis_nice(&p.x, 0, tmax > 0 ? tmax : 1, 7);
+        api_axis_nice(&p.y, -1.05 * amax * fac, 1.05 * amax * fac, 7);
+        snprintf(xt, sizeof xt, "t (s)");
+        snprintf(yt, sizeof yt, "load (%sN)", pre);
+    } else {
+        p.w = M_H; /* square: equal scales in x and y */
+        api_axis_nice(&p.x, -1.05 * amax * fac, 1.05 * amax * fac, 7);
+        p.y = p.x;
+        snprintf(xt, sizeof xt, "fx (%sN)", pre);
+        snprintf(yt, sizeof yt, "fy (%sN)", pre);
+    }
+    api_svg s;
+    api_svg_begin(&s, API_SVG_WIDTH, API_SVG_HEIGHT, title, unit_name);
+    api_svg_axes(&s, &p, xt, yt);
+    size_t i = 0;
+    core_code rc = CORE_OK;
+    cJSON_ArrayForEach(b, bs)
+    {
+        const char *nm = api_json_str(b, "name");
+        const cJSON *o = cJSON_GetObjectItemCaseSensitive(b, time ? "time" : "orbit");
+        size_t nx = 0, ny = 0, nt = 0;
+        double *x = nums(o, time ? "fx" : "x", &nx, err), *y = nums(o, time ? "fy" : "y", &ny, err);
+        double *t = time ? nums(o, "t_s", &nt, err) : NULL;
+        if (!x || !y || (time && !t)) {
+            core_free(x);
+            core_free(y);
+            core_free(t);
+            rc = api_plot_bad_result(err, time ? "time series" : "orbit");
+            break;
+        }
+        scale(x, nx, fac);
+        scale(y, ny, fac);
+        api_style st = {api_color(API_FAMILY_SERIES, i), 1.6, NULL, NULL, 0};
+        api_style st2 = {api_color(API_FAMILY_SERIES, i), 1.3, "5 3", NULL, 0};
+        char lab[96];
+        api_svg_clip_begin(&s, &p, "bearing", "data-bearing", nm ? nm : "");
+        if (time) {
+            size_t m = nt < nx ? nt : nx;
+            api_svg_polyline(&s, &p, m, t, x, &st, 0);
+            api_svg_polyline(&s, &p, nt < ny ? nt : ny, t, y, &st2, 0);
+            snprintf(lab, sizeof lab, "%.60s fx", nm ? nm : "bearing");
+            api_legend_add(&lg, lab, &st, API_MARKER_NONE, NULL);
+            snprintf(lab, sizeof lab, "%.60s fy", nm ? nm : "bearing");
+            api_legend_add(&lg, lab, &st2, API_MARKER_NONE, NULL);
+        } else {
+            api_svg_polyline(&s, &p, nx < ny ? nx : ny, x, y, &st, 0);
+            const cJSON *mean = cJSON_GetObjectItemCaseSensitive(b, "mean");
+            double mx = api_json_num(mean, "x") * fac, my = api_json_num(mean, "y") * fac;
+            double x0 = api_panel_px(&p, 0), y0 = api_panel_py(&p, 0);
+            double x1 = api_panel_px(&p, mx), y1 = api_panel_py(&p, my);
+            if (isfinite(x1) && isfinite(y1)) {
+                api_svg_line_px(&s, x0, y0, x1, y1, st.stroke, 2.0, NULL);
+                api_svg_arrow_px(&s, x0, y0, x1, y1, 9, st.stroke);
+            }
+            snprintf(lab, sizeof lab, "%.60s (static %.3g %sN at %.0f\xC2\xB0)",
+                     nm ? nm : "bearing", api_json_num(b, "mean_magnitude") * fac, pre,
+                     api_json_num(b, "mean_direction_deg"));
+            api_legend_add(&lg, lab, &st, API_MARKER_NONE, NULL);
+        }
+        api_svg_group_end(&s);
+        core_free(x);
+        core_free(y);
+        core_free(t);
+        i++;
+    }
+    if (rc != CORE_OK) {
+        api_svg_fini(&s);
+        return rc;
+    }
+    double lw = api_legend_width(&lg, 150, API_SVG_WIDTH - (p.x0 + p.w) - 20);
+    api_svg_legend(&s, &lg, API_SVG_WIDTH - 6 - lw, M_Y0, lw, M_H);
+    return api_svg_end(&s, svg, err);
+}
+
+static core_code plot_spectrum(const cJSON *res, const char *unit_name, char **svg, core_err *err)
+{
+    const cJSON *sp = api_json_arr(res, "spectra"), *e;
+    double df = api_json_num(res, "df_hz");
+    if (!sp || cJSON_GetArraySize(sp) == 0 || !(df > 0))
+        return api_plot_bad_result(err, "spectra array");
+    double amax = 0, fmax_ = 0;
+    cJSON_ArrayForEach(e, sp)
+    {
+        size_t n = 0;
+        const cJSON *a = api_json_arr(e, "amp"), *v;
+        cJSON_ArrayForEach(v, a)
+        {
+            if (cJSON_IsNumber(v) && n > 0)
+                amax = fmax(amax, v->valuedouble);
+            n++;
+        }
+        fmax_ = fmax(fmax_, (double)(n ? n - 1 : 0) * df);
+    }
+    if (!(amax > 0))
+        amax = 1;
+    double fac = 1;
+    const char *pre = "";
+    api_si_prefix(amax, &fac, &pre);
+    char title[160], yt[64];
+    snprintf(title, sizeof title, "Amplitude spectrum at %.4g rpm (running speed %.3g Hz)",
+             api_json_num(res, "speed_rpm"), api_json_num(res, "running_hz"));
+    const char *unit = api_json_str(sp->child, "unit");
+    snprintf(yt, sizeof yt, "amplitude (%s%s)", pre, unit ? unit : "");
+    api_panel p = {.x0 = M_X0, .y0 = M_Y0, .h = M_H, .w = API_SVG_WIDTH - M_X0 - 200};
+    api_axis_nice(&p.x, 0, fmax_ > 0 ? fmax_ : 1, 8);
+    api_axis_nice(&p.y, 0, 1.15 * amax * fac, 6);
+    api_svg s;
+    api_svg_begin(&s, API_SVG_WIDTH, API_SVG_HEIGHT, title, unit_name);
+    api_svg_axes(&s, &p, "frequency (Hz)", yt);
+    api_legend lg;
+    api_legend_init(&lg);
+    size_t i = 0;
+    cJSON_ArrayForEach(e, sp)
+    {
+        size_t n = 0;
+        double *a = nums(e, "amp", &n, err);
+        double *f = core_malloc((n ? n : 1) * sizeof *f);
+        if (!a || !f) {
+            core_free(a);
+            core_free(f);
+            api_svg_fini(&s);
+            return core_err_set(err, CORE_E_NOMEM, "plot", "out of memory");
+        }
+        for (size_t k = 0; k < n; k++)
+            f[k] = (double)k * df;
+        scale(a, n, fac);
+        api_style st = {api_color(API_FAMILY_SERIES, i), 1.4, NULL, NULL, 0};
+        const char *nm = api_json_str(e, "name");
+        api_svg_clip_begin(&s, &p, "spectrum", "data-channel", nm ? nm : "");
+        api_svg_polyline(&s, &p, n, f, a, &st, 0);
+        api_svg_group_end(&s);
+        api_legend_add(&lg, nm ? nm : "channel", &st, API_MARKER_NONE, NULL);
+        api_svg_group_begin(&s, "peaks");
+        const cJSON *pk;
+        cJSON_ArrayForEach(pk, api_json_arr(e, "peaks"))
+        {
+            const char *l = api_json_str(pk, "label");
+            double pf = api_json_num(pk, "freq_hz"), pa = api_json_num(pk, "amp") * fac;
+            if (!l || strcmp(l, "unknown") == 0)
+                continue;
+            char lab[64];
+            snprintf(lab, sizeof lab, "%s %.3g Hz", l, pf);
+            double px = api_panel_px(&p, pf), py = api_panel_py(&p, pa);
+            if (isfinite(px) && isfinite(py)) {
+                api_svg_marker_px(&s, px, py, API_MARKER_TRIANGLE, 6, st.stroke, st.stroke);
+                api_svg_label(&s, &p, px, py, 10, "#333333", lab);
+            }
+        }
+        api_svg_group_end(&s);
+        core_free(a);
+        core_free(f);
+        i++;
+    }
+    double lw = api_legend_width(&lg, 150, 190);
+    api_svg_legend(&s, &lg, API_SVG_WIDTH - 6 - lw, M_Y0, lw, M_H);
+    return api_svg_end(&s, svg, err);
+}
+
+/* Polar panels of k(theta) and c(theta). */
+static core_code plot_ident(const cJSON *res, const char *unit_name, char **svg, core_err *err)
+{
+    const cJSON *po = cJSON_GetObjectItemCaseSensitive(res, "polar");
+    size_t na = 0, nk = 0, nc = 0;
+    double *ang = nums(po, "angle_deg", &na, err), *k = nums(po, "k", &nk, err),
+           *c = nums(po, "c", &nc, err);
+    core_code rc = CORE_OK;
+    double *px = core_malloc((na + 1) * 2 * sizeof *px);
+    if (!ang || !k || !c || !px || nk != na || nc != na || na == 0) {
+        rc = px ? api_plot_bad_result(err, "polar data")
+                : core_err_set(err, CORE_E_NOMEM, "plot", "out of memory");
+        goto out;
+    }
+    char title[160];
+    snprintf(title, sizeof title, "Bearing '%.60s': k = %.4g N/m, c = %.4g N s/m (medians)",
+             api_json_str(res, "bearing") ? api_json_str(res, "bearing") : "",
+             api_json_num(res, "k"), api_json_num(res, "c"));
+    api_svg s;
+    api_svg_begin(&s, API_SVG_WIDTH, API_SVG_HEIGHT, title, unit_name);
+    for (int q = 0; q < 2; q++) {
+        double *v = q ? c : k, vmax = 0, med = api_json_num(res, q ? "c" : "k");
+        for (size_t i = 0; i < na; i++)
+            if (isfinite(v[i]))
+                vmax = fmax(vmax, v[i]);
+        if (!(vmax > 0))
+            vmax = 1;
+        double fac = 1;
+        const char *pre = "";
+        api_si_prefix(vmax, &fac, &pre);
+        api_panel p = {.x0 = 60 + q * 390.0, .y0 = M_Y0 + 10, .w = 330, .h = 330};
+        api_axis_nice(&p.x, -1.1 * vmax * fac, 1.1 * vmax * fac, 5);
+        p.y = p.x;
+        char xt[64];
+        snprintf(xt, sizeof xt, q ? "c (%sN s/m)" : "k (%sN/m)", pre);
+        api_svg_axes(&s, &p, xt, NULL);
+        double *x = px, *y = px + na + 1;
+        for (size_t i = 0; i < na; i++) {
+            double th = ang[i] * 3.14159265358979323846 / 180.0;
+            x[i] = v[i] * fac * cos(th);
+            y[i] = v[i] * fac * sin(th);
+        }
+        x[na] = x[0];
+        y[na] = y[0];
+        api_style st = {api_color(API_FAMILY_SERIES, (size_t)q), 1.8, NULL, NULL, 0};
+        api_style ms = {"#555555", 1.0, "4 3", NULL, 0};
+        api_svg_clip_begin(&s, &p, q ? "damping" : "stiffness", NULL, NULL);
+        api_svg_polyline(&s, &p, na + 1, x, y, &st, 0);
+        if (isfinite(med)) {
+            for (size_t i = 0; i <= na; i++) {
+                double th = 2 * 3.14159265358979323846 * (double)i / (double)na;
+                x[i] = med * fac * cos(th);
+                y[i] = med * fac * sin(th);
+            }
+            api_svg_polyline(&s, &p, na + 1, x, y, &ms, 0);
+        }
+        api_svg_group_end(&s);
+    }
+    rc = api_svg_end(&s, svg, err);
+out:
+    core_free(ang);
+    core_free(k);
+    core_free(c);
+    core_free(px);
+    return rc;
+}
+
+core_code api_plot_meas_svg(const char *type,
+                            const cJSON *result,
+                            const char *unit_name,
+                            const char *plot,
+                            char **svg,
+                            core_err *err)
+{
+    *svg = NULL;
+    const char *const *names = api_plot_meas_names(type);
+    size_t k = 0;
+    while (names && names[k] && strcmp(names[k], plot) != 0)
+        k++;
+    if (!names || !names[k])
+        return core_err_set(err, CORE_E_INVALID, "plot", "a %.40s result has no plot '%.40s'",
+                            type ? type : "", plot ? plot : "");
+    if (strcmp(type, "bearing_load") == 0)
+        return plot_orbit(result, unit_name, strcmp(plot, "load-time") == 0, svg, err);
+    if (strcmp(type, "spectrum") == 0)
+        return plot_spectrum(result, unit_name, svg, err);
+    return plot_ident(result, unit_name, svg, err);
+}
+
+/* ---- tables ----------------------------------------------------------------------------- */
+
+static void cell(api_buf *b, double v)
+{
+    api_buf_puts(b, ",");
+    if (isfinite(v))
+        api_buf_exact(b, v);
+}
+
+core_code api_csv_meas(const char *type, const cJSON *res, char **csv, core_err *err)
+{
+    api_buf b;
+    api_buf_init(&b, API_BUF_MAX_DOC);
+    const cJSON *e;
+    if (strcmp(type, "bearing_load") == 0) {
+        api_buf_puts(&b, "bearing,mean_x_N,mean_y_N,std_x_N,std_y_N,mean_magnitude_N,"
+                         "mean_direction_deg\r\n");
+        cJSON_ArrayForEach(e, api_json_arr(res, "bearings"))
+        {
+            const cJSON *m = cJSON_GetObjectItemCaseSensitive(e, "mean");
+            const cJSON *s = cJSON_GetObjectItemCaseSensitive(e, "std");
+            api_buf_csv(&b, api_json_str(e, "name"));
+            cell(&b, api_json_num(m, "x"));
+            cell(&b, api_json_num(m, "y"));
+            cell(&b, api_json_num(s, "x"));
+            cell(&b, api_json_num(s, "y"));
+            cell(&b, api_json_num(e, "mean_magnitude"));
+            cell(&b, api_json_num(e, "mean_direction_deg"));
+            api_buf_puts(&b, "\r\n");
+        }
+    } else if (strcmp(type, "spectrum") == 0) {
+        const cJSON *sp = api_json_arr(res, "spectra");
+        double df = api_json_num(res, "df_hz");
+        size_t n = 0;
+        api_buf_puts(&b, "freq_hz");
+        cJSON_ArrayForEach(e, sp)
+        {
+            api_buf_puts(&b, ",");
+            api_buf_csv(&b, api_json_str(e, "name"));
+            size_t m = (size_t)cJSON_GetArraySize(api_json_arr(e, "amp"));
+            n = m > n ? m : n;
+        }
+        api_buf_puts(&b, "\r\n");
+        for (size_t i = 0; i < n && b.code == CORE_OK; i++) {
+            api_buf_exact(&b, (double)i * df);
+            cJSON_ArrayForEach(e, sp)
+            {
+                const cJSON *v = cJSON_GetArrayItem(api_json_arr(e, "amp"), (int)i);
+                cell(&b, cJSON_IsNumber(v) ? v->valuedouble : NAN);
+            }
+            api_buf_puts(&b, "\r\n");
+        }
+    } else if (strcmp(type, "shaft_loads") == 0) {
+        static const char *const q[] = {"axial_force",      "torque",         "bending_moment_x",
+                                        "bending_moment_y", "bending_stress", "power"};
+        api_buf_puts(&b, "quantity,mean,std,min,max\r\n");
+        for (size_t i = 0; i < 6; i++) {
+            const cJSON *o = cJSON_GetObjectItemCaseSensitive(res, q[i]);
+            if (!o)
+                continue;
+            api_buf_puts(&b, q[i]);
+            cell(&b, api_json_num(o, "mean"));
+            cell(&b, api_json_num(o, "std"));
+            cell(&b, api_json_num(o, "min"));
+            cell(&b, api_json_num(o, "max"));
+            api_buf_puts(&b, "\r\n");
+        }
+    } else {
+        const cJSON *po = cJSON_GetObjectItemCaseSensitive(res, "polar");
+        const cJSON *a = api_json_arr(po, "angle_deg"), *k = api_json_arr(po, "k"),
+                    *c = api_json_arr(po, "c"), *n = api_json_arr(po, "count");
+        api_buf_puts(&b, "angle_deg,k_N_per_m,c_N_s_per_m,count\r\n");
+        int m = a ? cJSON_GetArraySize(a) : 0;
+        for (int i = 0; i < m; i++) {
+            const cJSON *va = cJSON_GetArrayItem(a, i), *vk = cJSON_GetArrayItem(k, i),
+                        *vc = cJSON_GetArrayItem(c, i), *vn = cJSON_GetArrayItem(n, i);
+            api_buf_exact(&b, cJSON_IsNumber(va) ? va->valuedouble : 0);
+            cell(&b, cJSON_IsNumber(vk) ? vk->valuedouble : NAN);
+            cell(&b, cJSON_IsNumber(vc) ? vc->valuedouble : NAN);
+            cell(&b, cJSON_IsNumber(vn) ? vn->valuedouble : NAN);
+            api_buf_puts(&b, "\r\n");
+        }
+    }
+    return api_buf_take(&b, csv, "csv", err);
+}

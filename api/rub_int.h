@@ -1,0 +1,222 @@
+/* api/rub_int.h — private seam of the turbine-rub analyses (issue 5, paper F): `reduction`,
+ * `transient` and `bifurcation`. api/request.c, api/job.c and api/plot.c call these for the
+ * three types; everything else lives in api/request_rub.c, api/job_rub.c, api/result_rub.c
+ * and api/plot_rub.c. Not for use outside api/ (STYLE L4).
+ *
+ * Requests (speeds in rpm as everywhere; defaults in brackets):
+ *   reduction:   {"type", "speed_rpm": {from, to, steps}, "method": "guyan" | "irs" |
+ *                 "iterated_irs" ["iterated_irs"], "iterations" [1 for irs, 5 for iterated],
+ *                 "masters": {"nodes": [...]} | {"dofs": [...]} [rigid bodies + turbine node],
+ *                 "modes" [10]}
+ *                dofs are global indices 4 node + (0 x, 1 y, 2 rx, 3 ry), a multiple of 4 of
+ *                them (the reduced eigen-analysis groups coordinates by node for whirl).
+ *   transient:   {"type", "speed_rpm": N, "revolutions" [300], "initial": "rest" | "static" |
+ *                 {"q": [n_dof], "v"?: [n_dof]} ["rest"], "model": "full" | "reduced"
+ *                 ["full"], "reduction"?: {"method", "iterations", "masters"} (as above,
+ *                 for "reduced"), "summary_revolutions" [20], "series_revolutions"
+ *                 [= summary_revolutions], "points" [turbine, rigid bodies, generator]
+ *                 (component names or node indices), "output_points" [2000], "sections"
+ *                 [200], "rtol" [1e-8], "atol" [1e-12 m], "slip_scale" [1e-3 m/s],
+ *                 "events" [true]}
+ *   bifurcation: {"type", "speed_rpm": {from, to, steps}, "transient_revolutions" [400],
+ *                 "sections" [200], "period_tolerance" [1e-3, fraction of the clearance],
+ *                 "initial": "rest" | "static" ["rest"], "model", "reduction", "rtol",
+ *                 "atol", "slip_scale", "events" (as transient), "parallel_segments" [true]}
+ * A run-up ramp (speed_rpm {from, to} in a transient) is not offered: core_transient_set_speed
+ * restarts the run and its results at every speed change, so a ramp would be a staircase of
+ * restarts; a bifurcation request is the stepped version. */
+#ifndef API_RUB_INT_H
+#define API_RUB_INT_H
+
+#include <stddef.h>
+
+#include <cjson/cJSON.h>
+
+#include "api/plot_int.h"
+#include "api/report.h"
+#include "api/request.h"
+#include "api/unit.h"
+#include "core/err.h"
+#include "core/fe.h"
+#include "core/progress.h"
+#include "core/reduce.h"
+
+#define API_RUB_MAX_POINTS      16     /* transient "points" */
+#define API_RUB_MAX_OUTPUT      100000 /* transient "output_points" */
+#define API_RUB_MAX_SECTIONS    10000  /* "sections" */
+#define API_RUB_MAX_REVOLUTIONS 1.0e6  /* "revolutions", "transient_revolutions" */
+#define API_RUB_MAX_ITERATIONS  100    /* iterated IRS passes */
+#define API_RUB_MAX_MASTERS     1024   /* masters "nodes" / "dofs" entries */
+#define API_RUB_MAX_PERIOD      12     /* period-n classification, n <= 12 */
+#define API_RUB_SEGMENT_MIN     10     /* bifurcation: speeds per parallel segment, at least */
+
+typedef enum api_rub_masters {
+    API_RUB_MASTERS_DEFAULT = 0,
+    API_RUB_MASTERS_NODES,
+    API_RUB_MASTERS_DOFS
+} api_rub_masters;
+
+/* A reduction as requested (reduction analysis, or "model": "reduced"). */
+typedef struct api_rub_reduction {
+    core_reduce_method method;
+    int iterations; /* IRS passes (1 = IRS); 1 for Guyan (ignored) */
+    int iterated;   /* 1 when "iterated_irs" was asked (for the result's "method") */
+    api_rub_masters masters;
+    size_t n_list; /* masters nodes / dofs entries */
+    size_t *list;  /* owned (core_malloc) */
+} api_rub_reduction;
+
+/* The parsed rub request, hung on api_request.rub (owned by it). */
+typedef struct api_rub_request {
+    /* transient + bifurcation */
+    double revolutions;         /* transient: duration */
+    int initial;                /* core_transient_initial */
+    size_t n_dof_given;         /* initial {"q", "v"}: entries given */
+    double *q0, *v0;            /* owned; v0 may be NULL */
+    int reduced;                /* "model": "reduced" */
+    api_rub_reduction red;      /* reduction analysis, or the reduced model */
+    size_t summary_revolutions; /* transient */
+    double series_revolutions;  /* transient */
+    size_t n_points;            /* transient points (0 = default set) */
+    api_point points[API_RUB_MAX_POINTS];
+    size_t output_points;
+    size_t sections;
+    double transient_revolutions; /* bifurcation */
+    double period_tol;
+    double rtol, atol, slip_scale;
+    int events;
+    int parallel_segments;
+} api_rub_request;
+
+/* Parse the members of a reduction / transient / bifurcation request (root, an object whose
+ * "type" was read) into req->rub (new; api_request_destroy frees it via
+ * api_rub_request_destroy). speed_rpm and modes are parsed by api/request.c. Errors go to rep
+ * with JSON Pointers. Returns 0, or -1 when out of memory. */
+int api_rub_request_parse(const cJSON *root,
+                          const api_unit *unit,
+                          api_request *req,
+                          api_report *rep);
+void api_rub_request_destroy(struct api_rub_request *r); /* NULL is fine */
+
+typedef struct api_rub_job api_rub_job;
+
+/* The analysis part of an api_job of one of the three types. model: the unit's model (the
+ * transient integrates the nonlinear pull itself); an_model: the model linear analyses use
+ * (the linearization about the stationary point with a nonlinear pull, else model). Both and
+ * unit, req are borrowed and must outlive the job. Errors (node indices off the mesh,
+ * reduction failures, a bifurcation without a turbine) go to rep with pointers into the
+ * request. CORE_OK: *out is new. */
+core_code api_rub_job_create(const core_model *model,
+                             const core_model *an_model,
+                             const api_unit *unit,
+                             const api_request *req,
+                             api_rub_job **out,
+                             api_report *rep);
+void api_rub_job_destroy(api_rub_job *job); /* NULL is fine */
+
+/* Chunks worth running: reduction as any sweep (two speeds per chunk at least); transient 1;
+ * bifurcation min(max_chunks, n_speeds / API_RUB_SEGMENT_MIN) with parallel_segments, else 1. */
+size_t api_rub_max_chunks(const api_rub_job *job, size_t max_chunks);
+
+/* Chunk k of n_chunks (contiguous speed ranges [k n / N, (k + 1) n / N)). progress gets the
+ * chunk's fraction done; nonzero cancels with CORE_E_CANCELLED. */
+core_code api_rub_run_chunk(api_rub_job *job,
+                            size_t k,
+                            size_t n_chunks,
+                            core_progress_fn progress,
+                            void *ctx,
+                            core_err *err);
+
+/* After every chunk: the result JSON (api/result_rub.c shapes), caller frees with api_free. */
+core_code api_rub_finish(api_rub_job *job, char **json, core_err *err);
+
+/* ---- result documents (api/result_rub.c) --------------------------------------------- */
+
+/* One reported point of a transient: its name, node, z. */
+typedef struct api_rub_point {
+    char name[64];
+    size_t node;
+    double z;
+} api_rub_point;
+
+/* One bifurcation speed. */
+typedef struct api_rub_speed {
+    int done;
+    int period;               /* 1..12, 0 = LoC */
+    double max_contact_force; /* N, over the collected sections */
+    double contact_fraction;
+    double backward_fraction;
+    double radius_max, radius_min; /* m */
+    size_t n_sec;
+    double *sec; /* n_sec x 2: x / delta, y / delta (owned) */
+} api_rub_speed;
+
+/* One eigen-solution, kept small (no shapes) for a reduction sweep. */
+typedef struct api_rub_mode {
+    double wd, wn, zeta; /* rad/s, rad/s, 1 */
+    int whirl;           /* core_whirl */
+} api_rub_mode;
+
+/* Reduction result: per speed i, n_full[i] full-model modes full[i * cap + j] (lowest by wd)
+ * and n_red[i] reduced ones red[i * cap + j]; masters as DOF indices (ascending). */
+typedef struct api_rub_reduction_out {
+    const core_model *model;
+    size_t n_speeds;
+    const double *speeds_rpm;
+    size_t n_modes; /* requested */
+    size_t cap;     /* per-speed capacity of full / red */
+    const size_t *n_full, *n_red;
+    const api_rub_mode *full, *red;
+    const char *method; /* "guyan", "irs", "iterated_irs" */
+    int iterations;
+    size_t n_master;
+    const size_t *master; /* n_master DOF indices */
+} api_rub_reduction_out;
+core_code api_rub_result_reduction(const api_rub_reduction_out *o, char **json, core_err *err);
+
+/* Transient result from the finished simulation's result r. */
+typedef struct api_rub_transient_out {
+    const core_model *model;
+    double speed_rpm;
+    const char *initial; /* "rest", "static", "given" */
+    int reduced;
+    size_t n_points;
+    const api_rub_point *points; /* out DOFs are x, y of each point, in order */
+    const struct core_transient_result *r;
+    double revolutions;
+    size_t summary_revolutions;
+    double series_revolutions;
+} api_rub_transient_out;
+core_code api_rub_result_transient(const api_rub_transient_out *o, char **json, core_err *err);
+
+/* Bifurcation result. */
+typedef struct api_rub_bifurcation_out {
+    const core_model *model;
+    size_t n_speeds;
+    const double *speeds_rpm;
+    const struct api_rub_speed *speeds;
+    const unsigned char *segment_start; /* n_speeds: 1 where a segment (chunk) starts */
+    double clearance;
+    double transient_revolutions;
+    size_t sections;
+    double period_tol;
+    int reduced;
+} api_rub_bifurcation_out;
+core_code api_rub_result_bifurcation(const api_rub_bifurcation_out *o, char **json, core_err *err);
+
+/* Period of the Poincare points pts (n x dim, point-major): the smallest p <= max_p with
+ * |pts[k + p] - pts[k]|_inf <= tol for every k, or 0 (LoC) — also when n <= 2 max_p points
+ * are too few to tell (then the largest p checked is n / 2). */
+int api_rub_period(const double *pts, size_t n, size_t dim, int max_p, double tol);
+
+/* ---- plots and tables (api/plot_rub.c) ------------------------------------------------ */
+
+/* Plot names of the three types (NULL-terminated static arrays), NULL for other types. */
+const char *const *api_rub_plot_names(const char *type);
+/* Render plot of a result of type (one of the three, plot one of its names). */
+core_code
+api_rub_plot(const api_plot_in *in, const char *type, const char *plot, char **svg, core_err *err);
+/* CSV of a result of type. */
+core_code api_rub_csv(const char *type, const cJSON *result, char **csv, core_err *err);
+
+#endif

@@ -1,0 +1,661 @@
+/* server/handlers_measurements.c — measurement records (issue 7): upload as JSON or CSV
+ * (validated by api/measurement.c against the unit; nothing stored on refusal), list, get
+ * (metadata + decimated preview, or ?format=csv raw data), delete; the float32 BLOB store
+ * (migrations/0002); job creation resolving measurement_id under the FFTW mutex. */
+#include "server/measurements.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include "api/problem.h"
+#include "api/unit.h"
+#include "server/db.h"
+#include "server/log.h"
+
+/* ---- store -------------------------------------------------------------------------------- */
+
+static core_code db_fail(sqlite3 *db, core_err *err, const char *where)
+{
+    return core_err_set(err, SRV_E_DB, where, "%s", db ? sqlite3_errmsg(db) : "no database");
+}
+
+static core_code exec_simple(sqlite3 *db, const char *sql, core_err *err)
+{
+    char *msg = NULL;
+    if (sqlite3_exec(db, sql, NULL, NULL, &msg) != SQLITE_OK) {
+        core_err_set(err, SRV_E_DB, "srv_db", "%s", msg ? msg : sqlite3_errmsg(db));
+        sqlite3_free(msg);
+        return SRV_E_DB;
+    }
+    return CORE_OK;
+}
+
+static void rollback(sqlite3 *db)
+{
+    if (!sqlite3_get_autocommit(db))
+        sqlite3_exec(db, "ROLLBACK", NULL, NULL, NULL);
+}
+
+static core_code prep(sqlite3 *db, const char *sql, sqlite3_stmt **st, core_err *err)
+{
+    if (sqlite3_prepare_v2(db, sql, -1, st, NULL) != SQLITE_OK) {
+        *st = NULL;
+        return db_fail(db, err, "sqlite3_prepare_v2");
+    }
+    return CORE_OK;
+}
+
+static int bind_text(sqlite3_stmt *st, int i, const char *s)
+{
+    return s ? sqlite3_bind_text(st, i, s, -1, SQLITE_TRANSIENT) : sqlite3_bind_null(st, i);
+}
+
+/* float32 little-endian, independent of the host's byte order */
+static void put_f32(unsigned char *p, double v)
+{
+    float f = (float)v;
+    uint32_t u;
+    memcpy(&u, &f, 4);
+    p[0] = (unsigned char)u;
+    p[1] = (unsigned char)(u >> 8);
+    p[2] = (unsigned char)(u >> 16);
+    p[3] = (unsigned char)(u >> 24);
+}
+
+static double get_f32(const unsigned char *p)
+{
+    uint32_t u = (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+    float f;
+    memcpy(&f, &u, 4);
+    return (double)f;
+}
+
+core_code srv_db_meas_insert(sqlite3 *db,
+                             int64_t unit_id,
+                             const api_measurement *m,
+                             int64_t *id,
+                             char *created_at,
+                             core_err *err)
+{
+    sqlite3_stmt *st = NULL;
+    char *meta = NULL;
+    unsigned char *blob = NULL;
+    core_code rc = api_measurement_meta_json(m, &meta, err);
+    if (rc != CORE_OK)
+        return rc;
+    if (!(blob = malloc(m->n_samples * 4 + 1))) {
+        api_free(meta);
+        return core_err_set(err, CORE_E_NOMEM, "srv_db_meas_insert", "out of memory");
+    }
+    srv_log_now_rfc3339(created_at, 40);
+    if ((rc = exec_simple(db, "BEGIN IMMEDIATE", err)) != CORE_OK)
+        goto out;
+    if ((rc = prep(db,
+                   "INSERT INTO measurements (unit_id, title, time, meta, created_at, n_channels, "
+                   "n_samples, sample_rate_hz) SELECT ?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8 FROM units "
+                   "WHERE id = ?1",
+                   &st, err)) != CORE_OK)
+        goto out;
+    if (sqlite3_bind_int64(st, 1, unit_id) || bind_text(st, 2, m->title) ||
+        bind_text(st, 3, m->time[0] ? m->time : NULL) || bind_text(st, 4, meta) ||
+        bind_text(st, 5, created_at) || sqlite3_bind_int64(st, 6, (sqlite3_int64)m->n_channels) ||
+        sqlite3_bind_int64(st, 7, (sqlite3_int64)m->n_samples) ||
+        sqlite3_bind_double(st, 8, m->sample_rate_hz)) {
+        rc = db_fail(db, err, "sqlite3_bind");
+        goto out;
+    }
+    if (sqlite3_step(st) != SQLITE_DONE) {
+        rc = db_fail(db, err, "sqlite3_step");
+        goto out;
+    }
+    if (sqlite3_changes(db) == 0) {
+        rc = core_err_set(err, SRV_E_NOT_FOUND, "id", "unit %lld does not exist",
+                          (long long)unit_id);
+        goto out;
+    }
+    *id = sqlite3_last_insert_rowid(db);
+    sqlite3_finalize(st);
+    if ((rc = prep(db,
+                   "INSERT INTO measurement_channels (measurement_id, idx, name, kind, data) "
+                   "VALUES (?1, ?2, ?3, ?4, ?5)",
+                   &st, err)) != CORE_OK)
+        goto out;
+    for (size_t k = 0; k < m->n_channels; k++) {
+        const api_channel *c = &m->channels[k];
+        for (size_t i = 0; i < m->n_samples; i++)
+            put_f32(blob + 4 * i, c->samples[i]);
+        sqlite3_reset(st);
+        if (sqlite3_bind_int64(st, 1, *id) || sqlite3_bind_int64(st, 2, (sqlite3_int64)k) ||
+            bind_text(st, 3, c->name) || bind_text(st, 4, api_channel_kind_name(c->kind)) ||
+            sqlite3_bind_blob(st, 5, blob, (int)(m->n_samples * 4), SQLITE_STATIC)) {
+            rc = db_fail(db, err, "sqlite3_bind");
+            goto out;
+        }
+        if (sqlite3_step(st) != SQLITE_DONE) {
+            rc = db_fail(db, err, "sqlite3_step");
+            goto out;
+        }
+    }
+    rc = exec_simple(db, "COMMIT", err);
+out:
+    sqlite3_finalize(st);
+    if (rc != CORE_OK)
+        rollback(db);
+    free(blob);
+    api_free(meta);
+    return rc;
+}
+
+static core_code unit_exists(sqlite3 *db, int64_t unit_id, core_err *err)
+{
+    sqlite3_stmt *st = NULL;
+    core_code rc = prep(db, "SELECT 1 FROM units WHERE id = ?1", &st, err);
+    if (rc != CORE_OK)
+        return rc;
+    int s = sqlite3_bind_int64(st, 1, unit_id) ? SQLITE_ERROR : sqlite3_step(st);
+    if (s == SQLITE_DONE)
+        rc = core_err_set(err, SRV_E_NOT_FOUND, "id", "unit %lld does not exist",
+                          (long long)unit_id);
+    else if (s != SQLITE_ROW)
+        rc = db_fail(db, err, "sqlite3_step");
+    sqlite3_finalize(st);
+    return rc;
+}
+
+core_code srv_db_meas_list(sqlite3 *db, int64_t unit_id, cJSON **out, core_err *err)
+{
+    sqlite3_stmt *st = NULL;
+    *out = NULL;
+    core_code rc = unit_exists(db, unit_id, err);
+    if (rc != CORE_OK)
+        return rc;
+    if ((rc = prep(db,
+                   "SELECT id, title, time, created_at, n_channels, n_samples, sample_rate_hz, "
+                   "json_extract(meta, '$.speed_rpm') FROM measurements WHERE unit_id = ?1 "
+                   "ORDER BY id",
+                   &st, err)) != CORE_OK)
+        return rc;
+    cJSON *arr = cJSON_CreateArray();
+    int s = SQLITE_ERROR;
+    if (!arr || sqlite3_bind_int64(st, 1, unit_id)) {
+        rc = core_err_set(err, CORE_E_NOMEM, "srv_db_meas_list", "out of memory");
+        goto out;
+    }
+    while ((s = sqlite3_step(st)) == SQLITE_ROW) {
+        cJSON *o = cJSON_CreateObject();
+        if (!o || !cJSON_AddItemToArray(arr, o)) {
+            cJSON_Delete(o);
+            rc = core_err_set(err, CORE_E_NOMEM, "srv_db_meas_list", "out of memory");
+            goto out;
+        }
+        cJSON_AddNumberToObject(o, "id", (double)sqlite3_column_int64(st, 0));
+        cJSON_AddNumberToObject(o, "unit_id", (double)unit_id);
+        cJSON_AddStringToObject(o, "title", (const char *)sqlite3_column_text(st, 1));
+        if (sqlite3_column_type(st, 2) != SQLITE_NULL)
+            cJSON_AddStringToObject(o, "time", (const char *)sqlite3_column_text(st, 2));
+        if (sqlite3_column_type(st, 7) != SQLITE_NULL)
+            cJSON_AddNumberToObject(o, "speed_rpm", sqlite3_column_double(st, 7));
+        if (sqlite3_column_type(st, 6) != SQLITE_NULL)
+            cJSON_AddNumberToObject(o, "sample_rate_hz", sqlite3_column_double(st, 6));
+        cJSON_AddNumberToObject(o, "n_channels", (double)sqlite3_column_int64(st, 4));
+        cJSON_AddNumberToObject(o, "n_samples", (double)sqlite3_column_int64(st, 5));
+        cJSON_AddStringToObject(o, "created_at", (const char *)sqlite3_column_text(st, 3));
+    }
+    if (s != SQLITE_DONE)
+        rc = db_fail(db, err, "sqlite3_step");
+out:
+    sqlite3_finalize(st);
+    if (rc == CORE_OK)
+        *out = arr;
+    else
+        cJSON_Delete(arr);
+    return rc;
+}
+
+core_code srv_db_meas_load(sqlite3 *db,
+                           int64_t mid,
+                           api_measurement **out,
+                           int64_t *unit_id,
+                           char *created_at,
+                           core_err *err)
+{
+    sqlite3_stmt *st = NULL;
+    api_measurement *m = NULL;
+    *out = NULL;
+    core_code rc = prep(db,
+                        "SELECT unit_id, meta, created_at, n_channels FROM measurements WHERE "
+                        "id = ?1",
+                        &st, err);
+    if (rc != CORE_OK)
+        return rc;
+    int s = sqlite3_bind_int64(st, 1, mid) ? SQLITE_ERROR : sqlite3_step(st);
+    if (s == SQLITE_DONE) {
+        rc = core_err_set(err, SRV_E_NOT_FOUND, "id", "measurement %lld does not exist",
+                          (long long)mid);
+        goto out;
+    }
+    if (s != SQLITE_ROW) {
+        rc = db_fail(db, err, "sqlite3_step");
+        goto out;
+    }
+    *unit_id = sqlite3_column_int64(st, 0);
+    if (created_at)
+        snprintf(created_at, 40, "%s", (const char *)sqlite3_column_text(st, 2));
+    if (sqlite3_column_int64(st, 3) == 0) {
+        /* a record of the pre-0002 route: metadata only, no samples */
+        rc = core_err_set(err, SRV_E_NOT_FOUND, "id", "measurement %lld has no stored samples",
+                          (long long)mid);
+        goto out;
+    }
+    const char *meta = (const char *)sqlite3_column_text(st, 1);
+    if ((rc = api_measurement_from_meta(meta ? meta : "", meta ? strlen(meta) : 0, &m, err)) !=
+        CORE_OK) {
+        if (rc != CORE_E_NOMEM)
+            rc = core_err_set(err, SRV_E_DB, "srv_db_meas_load", "measurement %lld: %s",
+                              (long long)mid, err->detail);
+        goto out;
+    }
+    sqlite3_finalize(st);
+    if ((rc = prep(db,
+                   "SELECT idx, data FROM measurement_channels WHERE measurement_id = ?1 "
+                   "ORDER BY idx",
+                   &st, err)) != CORE_OK)
+        goto out;
+    size_t got = 0;
+    if (sqlite3_bind_int64(st, 1, mid)) {
+        rc = db_fail(db, err, "sqlite3_bind");
+        goto out;
+    }
+    while ((s = sqlite3_step(st)) == SQLITE_ROW) {
+        sqlite3_int64 k = sqlite3_column_int64(st, 0);
+        const unsigned char *b = sqlite3_column_blob(st, 1);
+        size_t nb = (size_t)sqlite3_column_bytes(st, 1);
+        if (k < 0 || (size_t)k >= m->n_channels || nb != 4 * m->n_samples || !b) {
+            rc = core_err_set(err, SRV_E_DB, "srv_db_meas_load",
+                              "measurement %lld: channel %lld has %zu bytes, not %zu",
+                              (long long)mid, (long long)k, nb, 4 * m->n_samples);
+            goto out;
+        }
+        for (size_t i = 0; i < m->n_samples; i++)
+            m->channels[k].samples[i] = get_f32(b + 4 * i);
+        got++;
+    }
+    if (s != SQLITE_DONE) {
+        rc = db_fail(db, err, "sqlite3_step");
+        goto out;
+    }
+    if (got != m->n_channels) {
+        rc = core_err_set(err, SRV_E_DB, "srv_db_meas_load",
+                          "measurement %lld: %zu of %zu channels stored", (long long)mid, got,
+                          m->n_channels);
+        goto out;
+    }
+    *out = m;
+    m = NULL;
+out:
+    sqlite3_finalize(st);
+    api_measurement_destroy(m);
+    return rc;
+}
+
+core_code srv_db_meas_delete(sqlite3 *db, int64_t mid, core_err *err)
+{
+    sqlite3_stmt *st = NULL;
+    core_code rc = prep(db, "DELETE FROM measurements WHERE id = ?1", &st, err);
+    if (rc != CORE_OK)
+        return rc;
+    if (sqlite3_bind_int64(st, 1, mid) || sqlite3_step(st) != SQLITE_DONE)
+        rc = db_fail(db, err, "sqlite3_step");
+    else if (sqlite3_changes(db) == 0)
+        rc = core_err_set(err, SRV_E_NOT_FOUND, "id", "measurement %lld does not exist",
+                          (long long)mid);
+    sqlite3_finalize(st);
+    return rc;
+}
+
+/* ---- jobs on stored records --------------------------------------------------------------- */
+
+/* Load the record named by member key of the request, if any, into *out. */
+static core_code resolve(sqlite3 *db,
+                         const cJSON *req,
+                         const char *key,
+                         int64_t unit_id,
+                         api_measurement **out,
+                         api_report *rep)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(req, key);
+    char ptr[64];
+    core_err e;
+    core_err_clear(&e);
+    snprintf(ptr, sizeof ptr, "/%s", key);
+    if (!cJSON_IsNumber(v) || !(v->valuedouble >= 1) || v->valuedouble > 9e15 ||
+        v->valuedouble != floor(v->valuedouble))
+        return CORE_OK; /* absent or malformed: api reports it */
+    int64_t mid = (int64_t)v->valuedouble, owner = 0;
+    core_code rc = srv_db_meas_load(db, mid, out, &owner, NULL, &e);
+    if (rc == SRV_E_NOT_FOUND || (rc == CORE_OK && owner != unit_id)) {
+        api_measurement_destroy(*out);
+        *out = NULL;
+        return api_report_add(rep, API_E_SCHEMA, ptr, "unit %lld has no stored measurement %lld",
+                              (long long)unit_id, (long long)mid);
+    }
+    if (rc != CORE_OK)
+        return api_report_add_err(rep, &e);
+    return CORE_OK;
+}
+
+core_code srv_job_create(srv_ctx *ctx,
+                         sqlite3 *db,
+                         int64_t unit_id,
+                         int64_t job_id,
+                         const char *unit_json,
+                         size_t unit_len,
+                         const char *request_json,
+                         size_t request_len,
+                         api_job **out,
+                         srv_meas_hold *hold,
+                         api_report *rep,
+                         int *unit_failed)
+{
+    const int check = unit_id != 0; /* decided before unit_id is looked up for the worker */
+    hold->meas = hold->ref = NULL;
+    *out = NULL;
+    cJSON *req = cJSON_ParseWithLengthOpts(request_json, request_len, NULL, 0);
+    const cJSON *type = cJSON_GetObjectItemCaseSensitive(req, "type");
+    /* only spectrum jobs plan FFTW (api/job_meas.c); other jobs are made without the lock */
+    int fft = cJSON_IsString(type) && strcmp(type->valuestring, "spectrum") == 0;
+    if (cJSON_IsObject(req) && (cJSON_HasObjectItem(req, "measurement_id") ||
+                                cJSON_HasObjectItem(req, "reference_measurement_id"))) {
+        core_err e;
+        core_err_clear(&e);
+        if (unit_id == 0) {
+            srv_job_row row;
+            if (srv_db_job_get(db, job_id, &row, &e) != CORE_OK) {
+                cJSON_Delete(req);
+                api_report_init(rep);
+                return api_report_add_err(rep, &e);
+            }
+            unit_id = row.unit_id;
+            srv_job_row_fini(&row);
+        }
+        api_report_init(rep);
+        resolve(db, req, "measurement_id", unit_id, &hold->meas, rep);
+        resolve(db, req, "reference_measurement_id", unit_id, &hold->ref, rep);
+        if (rep->n) {
+            cJSON_Delete(req);
+            srv_job_destroy(ctx, NULL, hold);
+            return rep->code;
+        }
+    }
+    cJSON_Delete(req);
+    /* The analyses handler (unit_id given) only validates — api_job_check_with_data computes
+     * nothing and plans no FFT (STYLE T3); the worker (job_id given) makes the job it runs.
+     * FFTW planning happens in the creation of a spectrum job: one thread at a time. */
+    core_code rc;
+    if (check) {
+        rc = api_job_check_with_data(unit_json, unit_len, request_json, request_len, hold->meas,
+                                     hold->ref, out, rep, unit_failed);
+    } else {
+        if (fft)
+            pthread_mutex_lock(&ctx->fft_mu);
+        rc = api_job_create_with_data(unit_json, unit_len, request_json, request_len, hold->meas,
+                                      hold->ref, out, rep, unit_failed);
+        if (fft)
+            pthread_mutex_unlock(&ctx->fft_mu);
+    }
+    if (rc != CORE_OK)
+        srv_job_destroy(ctx, NULL, hold);
+    return rc;
+}
+
+void srv_job_destroy(srv_ctx *ctx, api_job *job, srv_meas_hold *hold)
+{
+    if (job && strcmp(api_job_type(job), "spectrum") == 0) {
+        /* frees the FFTW plan (core/spectrum.h) */
+        pthread_mutex_lock(&ctx->fft_mu);
+        api_job_destroy(job);
+        pthread_mutex_unlock(&ctx->fft_mu);
+    } else {
+        api_job_destroy(job);
+    }
+    if (hold) {
+        api_measurement_destroy(hold->meas);
+        api_measurement_destroy(hold->ref);
+        hold->meas = hold->ref = NULL;
+    }
+}
+
+/* ---- handlers ------------------------------------------------------------------------------ */
+
+int srv_meas_accepts_type(const char *path, const char *ct)
+{
+    const char *tail = "/measurements";
+    size_t n = path ? strlen(path) : 0, t = strlen(tail);
+    if (!ct || n <= t || strncmp(path, "/api/v1/units/", 14) != 0 ||
+        strcmp(path + n - t, tail) != 0)
+        return 0;
+    while (*ct == ' ')
+        ct++;
+    return strncasecmp(ct, "text/csv", 8) == 0 && (ct[8] == '\0' || ct[8] == ';' || ct[8] == ' ');
+}
+
+size_t srv_body_max(const srv_ctx *ctx, const char *method, const char *path, const char *ct)
+{
+    size_t cap = ctx->cfg.body_max;
+    if (method && strcmp(method, "POST") == 0 && srv_meas_accepts_type(path, ct) &&
+        cap < API_MAX_MEAS_CSV_BYTES)
+        cap = API_MAX_MEAS_CSV_BYTES;
+    return cap;
+}
+
+static int64_t path_id(srv_req *req, srv_resp *resp, const char *s, const char *what)
+{
+    int64_t id = srv_parse_id(s);
+    if (!id) {
+        char detail[64];
+        snprintf(detail, sizeof detail, "no such %s", what);
+        srv_resp_problem(resp, req, 404, SRV_E_NOT_FOUND, detail, NULL);
+    }
+    return id;
+}
+
+/* CSV metadata from query parameters: the record's scalar members. NULL when none given;
+ * *bad set (and the reply filled) for a malformed number. */
+static cJSON *query_meta(srv_req *req, srv_resp *resp, int *bad)
+{
+    static const char *const str_keys[] = {"title", "time", "notes"};
+    static const char *const num_keys[] = {"speed_rpm", "power_mw", "excitation", "sample_rate_hz"};
+    cJSON *o = NULL;
+    *bad = 0;
+    for (size_t i = 0; i < 3 + 4; i++) {
+        const char *k = i < 3 ? str_keys[i] : num_keys[i - 3];
+        const char *v = srv_req_query(req, k);
+        if (!v)
+            continue;
+        if (!o && !(o = cJSON_CreateObject()))
+            break;
+        if (i < 3) {
+            cJSON_AddStringToObject(o, k, v);
+            continue;
+        }
+        char *end;
+        double x = strtod(v, &end);
+        if (end == v || *end || !isfinite(x)) {
+            api_report rep;
+            char ptr[48];
+            api_report_init(&rep);
+            snprintf(ptr, sizeof ptr, "/%s", k);
+            api_report_add(&rep, API_E_SCHEMA, ptr, "query parameter %s must be a number", k);
+            srv_resp_problem(resp, req, 422, API_E_SCHEMA, NULL, &rep);
+            *bad = 1;
+            cJSON_Delete(o);
+            return NULL;
+        }
+        cJSON_AddNumberToObject(o, k, x);
+    }
+    return o;
+}
+
+static void reply_meta(srv_resp *resp,
+                       const api_measurement *m,
+                       int64_t mid,
+                       int64_t unit_id,
+                       const char *created,
+                       int status,
+                       int preview)
+{
+    char *text = NULL;
+    core_err e;
+    core_err_clear(&e);
+    if ((preview ? api_measurement_preview_json(m, API_MEAS_PREVIEW, &text, &e)
+                 : api_measurement_meta_json(m, &text, &e)) != CORE_OK) {
+        srv_resp_json_take(resp, 500, NULL);
+        return;
+    }
+    cJSON *o = cJSON_Parse(text);
+    api_free(text);
+    if (o) {
+        cJSON_AddNumberToObject(o, "id", (double)mid);
+        cJSON_AddNumberToObject(o, "unit_id", (double)unit_id);
+        cJSON_AddStringToObject(o, "created_at", created);
+    }
+    srv_resp_json_take(resp, status, o);
+}
+
+void srv_h_measurements_create(srv_ctx *ctx,
+                               srv_req *req,
+                               const char *const *params,
+                               srv_resp *resp)
+{
+    int64_t id = path_id(req, resp, params[0], "unit"), mid = 0;
+    size_t len;
+    const char *body = srv_req_body(req, &len);
+    srv_unit_row unit;
+    api_unit *u = NULL;
+    api_measurement *m = NULL;
+    api_report rep;
+    cJSON *meta = NULL;
+    char *meta_text = NULL, created[40] = "";
+    core_err err;
+    sqlite3 *db;
+    int bad = 0;
+    core_err_clear(&err);
+    memset(&unit, 0, sizeof unit);
+    api_report_init(&rep);
+    if (!id)
+        return;
+    if (!(db = srv_ctx_db(ctx, &err)) || srv_db_unit_get(db, id, 0, &unit, &err) != CORE_OK) {
+        srv_resp_err(resp, req, &err);
+        return;
+    }
+    if (api_unit_parse(unit.body, strlen(unit.body), &u, &rep) != CORE_OK) {
+        srv_resp_problem(resp, req, 422, rep.code,
+                         "the stored unit does not pass validation any more", &rep);
+        goto out;
+    }
+    if (srv_meas_accepts_type(srv_req_path(req), srv_req_header(req, "Content-Type"))) {
+        meta = query_meta(req, resp, &bad);
+        if (bad)
+            goto out;
+        if (meta && !(meta_text = cJSON_PrintUnformatted(meta))) {
+            srv_resp_json_take(resp, 500, NULL);
+            goto out;
+        }
+        api_measurement_parse_csv(body, len, meta_text, meta_text ? strlen(meta_text) : 0, u, &m,
+                                  &rep);
+    } else {
+        api_measurement_parse(body, len, u, &m, &rep);
+    }
+    if (!m) {
+        srv_resp_problem(resp, req, api_http_status(rep.code), rep.code, NULL, &rep);
+        goto out;
+    }
+    if (srv_db_meas_insert(db, id, m, &mid, created, &err) != CORE_OK) {
+        srv_resp_err(resp, req, &err);
+        goto out;
+    }
+    reply_meta(resp, m, mid, id, created, 201, 0);
+    if (resp->status == 201)
+        snprintf(resp->location, sizeof resp->location, "/api/v1/measurements/%lld",
+                 (long long)mid);
+out:
+    cJSON_free(meta_text);
+    cJSON_Delete(meta);
+    api_measurement_destroy(m);
+    api_unit_destroy(u);
+    srv_unit_row_fini(&unit);
+}
+
+void srv_h_measurements_list(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
+{
+    int64_t id = path_id(req, resp, params[0], "unit");
+    cJSON *arr = NULL, *o;
+    core_err err;
+    sqlite3 *db;
+    core_err_clear(&err);
+    if (!id)
+        return;
+    if (!(db = srv_ctx_db(ctx, &err)) || srv_db_meas_list(db, id, &arr, &err) != CORE_OK) {
+        srv_resp_err(resp, req, &err);
+        return;
+    }
+    o = cJSON_CreateObject();
+    if (!o || !cJSON_AddItemToObject(o, "measurements", arr)) {
+        cJSON_Delete(arr);
+        cJSON_Delete(o);
+        srv_resp_json_take(resp, 500, NULL);
+        return;
+    }
+    srv_resp_json_take(resp, 200, o);
+}
+
+void srv_h_measurement_get(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
+{
+    int64_t mid = path_id(req, resp, params[0], "measurement"), unit_id = 0;
+    const char *format = srv_req_query(req, "format");
+    api_measurement *m = NULL;
+    char created[40] = "", *csv = NULL;
+    core_err err;
+    sqlite3 *db;
+    core_err_clear(&err);
+    if (!mid)
+        return;
+    if (format && strcmp(format, "json") != 0 && strcmp(format, "csv") != 0) {
+        srv_resp_problem(resp, req, 400, API_E_SYNTAX, "format must be json or csv", NULL);
+        return;
+    }
+    if (!(db = srv_ctx_db(ctx, &err)) ||
+        srv_db_meas_load(db, mid, &m, &unit_id, created, &err) != CORE_OK) {
+        srv_resp_err(resp, req, &err);
+        return;
+    }
+    if (format && strcmp(format, "csv") == 0) {
+        if (api_measurement_csv(m, &csv, &err) != CORE_OK)
+            srv_resp_err(resp, req, &err);
+        else
+            srv_resp_text(resp, 200, "text/csv; charset=utf-8", csv, strlen(csv));
+        api_free(csv);
+    } else {
+        reply_meta(resp, m, mid, unit_id, created, 200, 1);
+    }
+    api_measurement_destroy(m);
+}
+
+void srv_h_measurement_delete(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
+{
+    int64_t mid = path_id(req, resp, params[0], "measurement");
+    core_err err;
+    sqlite3 *db;
+    core_err_clear(&err);
+    if (!mid)
+        return;
+    if (!(db = srv_ctx_db(ctx, &err)) || srv_db_meas_delete(db, mid, &err) != CORE_OK) {
+        srv_resp_err(resp, req, &err);
+        return;
+    }
+    resp->status = 204;
+    resp->len = 0;
+}
