@@ -8,8 +8,16 @@ info:
     their unit in the name (`*_rpm`, `*_hz`, `*_deg`). Ids of units, jobs and measurements are
     positive integers. Timestamps are RFC 3339 UTC (`2026-12-14T07:18:02.123Z`). Errors are
     `application/problem+json` (RFC 9457) with `errors[]` naming offending fields by JSON
-    Pointer. Request bodies are capped at 8 MiB (413). POST and PUT need
-    `Content-Type: application/json` (415). Every response carries `X-Request-Id`.
+    Pointer. Request bodies are capped at 8 MiB (413; CSV measurement uploads 192 MiB). POST
+    and PUT need `Content-Type: application/json` (415); a measurement upload may also be
+    `text/csv`. Every response carries `X-Request-Id`.
+
+    Analyses: `POST /api/v1/units/{id}/analyses` with one of the request bodies of
+    `AnalysisRequest` (discriminated by `type`) queues a job; its result
+    (`GET /api/v1/jobs/{jid}/result`) has the shape of the matching `*Result` schema, and
+    `GET /api/v1/jobs/{jid}/plots/{plot}.svg` renders the plots listed per type on that route.
+    Lists are envelopes (`{"units": [...], "total", "limit", "offset"}`,
+    `{"jobs": [...], "limit", "offset"}`, `{"measurements": [...]}`).
   license:
     name: proprietary
 servers:
@@ -149,6 +157,13 @@ paths:
     post:
       operationId: startAnalysis
       summary: Queue an analysis on the latest revision
+      description: |
+        The body is one of the request types of AnalysisRequest, chosen by `type`. Members not
+        listed for the type are refused (422). Speeds are `speed_rpm`: one number (modal,
+        static, transient, bearing_coefficients) or a range {from, to, steps} (campbell,
+        unbalance_response, reduction, bifurcation, bearing_coefficients). Measurement analyses
+        (bearing_load, spectrum, shaft_loads, bearing_identification) take no speed: the
+        record's own speed_rpm is used.
       requestBody:
         required: true
         content:
@@ -175,33 +190,82 @@ paths:
       - { $ref: "#/components/parameters/UnitId" }
     post:
       operationId: storeMeasurement
-      summary: Store a measurement record (schema of API.md "Measurements")
+      summary: Store a measurement record (JSON, or CSV with metadata in a first comment line and/or query parameters)
+      parameters:
+        - { name: title, in: query, description: CSV uploads only; wins over the comment line, schema: { type: string } }
+        - { name: time, in: query, schema: { type: string } }
+        - { name: notes, in: query, schema: { type: string } }
+        - { name: speed_rpm, in: query, schema: { type: number, minimum: 0 } }
+        - { name: power_mw, in: query, schema: { type: number } }
+        - { name: excitation, in: query, schema: { type: number, minimum: 0, maximum: 1.5 } }
+        - { name: sample_rate_hz, in: query, schema: { type: number, exclusiveMinimum: 0 } }
       requestBody:
         required: true
         content:
           application/json:
             schema: { $ref: "#/components/schemas/Measurement" }
+          text/csv:
+            schema:
+              type: string
+              description: >
+                Optional first line "# " + the metadata JSON (Measurement without samples;
+                channels must describe every column), a header row of channel names (a first
+                column t_s or time is ignored), then one row of numbers per sample.
       responses:
         "201":
           description: Stored
           headers:
             Location:
-              description: /api/v1/units/{id}/measurements/{mid}
+              description: /api/v1/measurements/{mid}
               schema: { type: string }
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/MeasurementMeta" }
+        "400": { $ref: "#/components/responses/BadRequest" }
+        "404": { $ref: "#/components/responses/NotFound" }
+        "413": { $ref: "#/components/responses/TooLarge" }
+        "415": { $ref: "#/components/responses/MediaType" }
+        "422": { $ref: "#/components/responses/Unprocessable" }
+    get:
+      operationId: listMeasurements
+      summary: The unit's measurement records, oldest first
+      responses:
+        "200":
+          description: List
           content:
             application/json:
               schema:
                 type: object
+                required: [measurements]
                 properties:
-                  id: { type: integer }
-                  unit_id: { type: integer }
-                  title: { type: string }
-                  time: { type: string }
-                  created_at: { type: string, format: date-time }
+                  measurements:
+                    type: array
+                    items: { $ref: "#/components/schemas/MeasurementSummary" }
+        "404": { $ref: "#/components/responses/NotFound" }
+  /api/v1/measurements/{mid}:
+    parameters:
+      - { $ref: "#/components/parameters/MeasurementId" }
+    get:
+      operationId: getMeasurement
+      summary: Metadata with a decimated preview, or ?format=csv the raw data
+      parameters:
+        - { name: format, in: query, schema: { type: string, enum: [json, csv], default: json } }
+      responses:
+        "200":
+          description: The record
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/MeasurementPreview" }
+            text/csv:
+              schema: { type: string, description: "# {metadata}, header t_s,<names>, one row per sample" }
         "400": { $ref: "#/components/responses/BadRequest" }
         "404": { $ref: "#/components/responses/NotFound" }
-        "415": { $ref: "#/components/responses/MediaType" }
-        "422": { $ref: "#/components/responses/Unprocessable" }
+    delete:
+      operationId: deleteMeasurement
+      summary: Delete the record
+      responses:
+        "204": { description: Deleted }
+        "404": { $ref: "#/components/responses/NotFound" }
   /api/v1/jobs:
     get:
       operationId: listJobs
@@ -265,12 +329,27 @@ paths:
           content:
             application/json:
               schema:
-                oneOf:
+                description: the schema of the job's `type` (the job's `type` member says which)
+                anyOf:
                   - { $ref: "#/components/schemas/ModalResult" }
                   - { $ref: "#/components/schemas/CampbellResult" }
-                  - { type: object }
+                  - { $ref: "#/components/schemas/UnbalanceResponseResult" }
+                  - { $ref: "#/components/schemas/StaticResult" }
+                  - { $ref: "#/components/schemas/ReductionResult" }
+                  - { $ref: "#/components/schemas/TransientResult" }
+                  - { $ref: "#/components/schemas/BifurcationResult" }
+                  - { $ref: "#/components/schemas/BearingCoefficientsResult" }
+                  - { $ref: "#/components/schemas/BearingLoadResult" }
+                  - { $ref: "#/components/schemas/SpectrumResult" }
+                  - { $ref: "#/components/schemas/ShaftLoadsResult" }
+                  - { $ref: "#/components/schemas/IdentificationResult" }
             text/csv:
-              schema: { type: string }
+              schema:
+                type: string
+                description: |
+                  ?format=csv: a header row with the unit in each column name (SI, _rpm, _hz,
+                  _deg), one row per speed / mode / sample (bearing_coefficients: per bearing
+                  and speed; shaft_loads: one row per quantity).
         "400": { $ref: "#/components/responses/BadRequest" }
         "404": { $ref: "#/components/responses/NotFound" }
         "409": { $ref: "#/components/responses/Conflict" }
@@ -280,13 +359,35 @@ paths:
       - name: plot
         in: path
         required: true
-        description: campbell, stability, root-locus, mode-shape, response, ... (per analysis type)
-        schema: { type: string }
+        description: |
+          Plot names per analysis type (another name for the job's type is 404):
+          modal: mode-shape (?mode=N), root-locus;
+          campbell: campbell, stability, root-locus;
+          unbalance_response: response, response-log, bearing-forces;
+          static: static-deflection;
+          reduction: frequencies;
+          transient: orbit, time-series, poincare, phase;
+          bifurcation: bifurcation, contact-force;
+          bearing_coefficients: bearing-coefficients (?mode=N: the N-th bearing of the result),
+          pressure;
+          bearing_load: load-orbit, load-time;
+          spectrum: spectrum;
+          bearing_identification: identification;
+          shaft_loads: none (?format=csv table only).
+        schema:
+          type: string
+          enum: [mode-shape, root-locus, campbell, stability, response, response-log,
+                 bearing-forces, static-deflection, frequencies, orbit, time-series, poincare,
+                 phase, bifurcation, contact-force, bearing-coefficients, pressure, load-orbit,
+                 load-time, spectrum, identification]
     get:
       operationId: getPlot
       summary: Server-rendered SVG
       parameters:
-        - { name: mode, in: query, description: "mode-shape: 1-based mode", schema: { type: integer, minimum: 1 } }
+        - name: mode
+          in: query
+          description: "mode-shape: 1-based mode (default 1); bearing-coefficients: 1-based bearing of the result"
+          schema: { type: integer, minimum: 1 }
       responses:
         "200":
           description: SVG 1.1
@@ -319,6 +420,7 @@ components:
   parameters:
     UnitId: { name: id, in: path, required: true, schema: { type: integer, minimum: 1 } }
     JobId: { name: jid, in: path, required: true, schema: { type: integer, minimum: 1 } }
+    MeasurementId: { name: mid, in: path, required: true, schema: { type: integer, minimum: 1 } }
   headers:
     RetryAfter:
       description: Seconds to wait before retrying
@@ -340,12 +442,12 @@ components:
         application/problem+json:
           schema: { $ref: "#/components/schemas/Problem" }
     TooLarge:
-      description: Body larger than 8 MiB
+      description: Body larger than 8 MiB (CSV measurement uploads 192 MiB, 16 Mi samples)
       content:
         application/problem+json:
           schema: { $ref: "#/components/schemas/Problem" }
     MediaType:
-      description: Content-Type is not application/json
+      description: Content-Type is not application/json (nor text/csv for a measurement upload)
       content:
         application/problem+json:
           schema: { $ref: "#/components/schemas/Problem" }
@@ -427,9 +529,10 @@ components:
     Bearing:
       type: object
       required: [z]
+      description: "k, c, m: N/m, N·s/m, kg, acting on the shaft's x, y at z"
       properties:
         name: { type: string }
-        z: { type: number }
+        z: { type: number, description: m from the shaft top }
         k: { $ref: "#/components/schemas/Matrix2" }
         c: { $ref: "#/components/schemas/Matrix2" }
         m: { $ref: "#/components/schemas/Matrix2" }
@@ -443,14 +546,23 @@ components:
               k: { $ref: "#/components/schemas/Matrix2" }
               c: { $ref: "#/components/schemas/Matrix2" }
               m: { $ref: "#/components/schemas/Matrix2" }
-        geometry: { type: object, description: plain or tilting_pad (API.md) }
-        min_speed_rpm: { type: number }
+        geometry:
+          description: |
+            a fluid-film bearing whose k, c (and m) are computed at each analysis speed
+            (MODEL.md §10); give exactly one of k, speed_table, geometry (c and m are refused
+            with geometry and with speed_table)
+          oneOf:
+            - { $ref: "#/components/schemas/PlainBearingGeometry" }
+            - { $ref: "#/components/schemas/TiltingPadGeometry" }
+          discriminator: { propertyName: type }
+        min_speed_rpm: { $ref: "#/components/schemas/BearingMinSpeed" }
     Unit:
       type: object
       required: [materials, shaft]
       properties:
         name: { type: string }
-        rated_speed_rpm: { type: number }
+        description: { type: string, maxLength: 4096, description: free text (data sources); not used by the numerics }
+        rated_speed_rpm: { type: number, exclusiveMinimum: 0 }
         materials:
           type: object
           additionalProperties: { $ref: "#/components/schemas/Material" }
@@ -468,13 +580,60 @@ components:
         bearings:
           type: array
           items: { $ref: "#/components/schemas/Bearing" }
-        generator: { type: object }
-        turbine: { type: object }
+        generator: { $ref: "#/components/schemas/Generator" }
+        turbine: { $ref: "#/components/schemas/Turbine" }
         damping:
           type: object
           properties:
             mass_proportional: { type: number }
             stiffness_proportional: { type: number }
+    Generator:
+      type: object
+      required: [hub_z, air_gap]
+      properties:
+        name: { type: string, description: display name; results call it "generator" }
+        hub_z: { type: number, description: m }
+        rim_height: { type: number, minimum: 0, description: m }
+        rim_offset: { type: number, description: "m, rim centre below the hub" }
+        air_gap: { type: number, exclusiveMinimum: 0, description: m }
+        magnetic_pull: { $ref: "#/components/schemas/MagneticPull" }
+        stator_eccentricity:
+          type: object
+          description: m
+          properties:
+            x: { type: number }
+            y: { type: number }
+    MagneticPull:
+      type: object
+      required: [model]
+      description: |
+        Give k_radial, or the machine data (stator_bore_radius, linear_current_density,
+        pole_pairs; needs rim_height > 0), not both; k_radial is required unless model = none.
+      properties:
+        model: { type: string, enum: [none, linear, nonlinear] }
+        law: { type: string, enum: [radial, componentwise] }
+        k_radial: { type: number, minimum: 0, description: N/m }
+        k_tangential: { type: number, description: N/m }
+        stator_bore_radius: { type: number, exclusiveMinimum: 0, description: m }
+        linear_current_density: { type: number, exclusiveMinimum: 0, description: A/m }
+        pole_pairs: { type: integer, minimum: 1, maximum: 10000 }
+    Turbine:
+      type: object
+      required: [z, radius, clearance, contact_stiffness]
+      properties:
+        name: { type: string, description: display name; results call it "turbine" }
+        z: { type: number, description: m }
+        radius: { type: number, exclusiveMinimum: 0, description: m }
+        clearance: { type: number, exclusiveMinimum: 0, description: "m, radial gap to the discharge ring" }
+        contact_stiffness: { type: number, minimum: 0, description: N/m }
+        friction: { type: number, minimum: 0, description: Coulomb coefficient }
+        lateral_force:
+          type: object
+          description: N
+          properties:
+            x: { type: number }
+            y: { type: number }
+        blades: { type: integer, minimum: 1, maximum: 1000, description: runner blades (blade-passing label of spectra) }
     StoredUnit:
       allOf:
         - { $ref: "#/components/schemas/Unit" }
@@ -497,22 +656,89 @@ components:
     SpeedRange:
       type: object
       required: [from, to, steps]
+      description: rpm; to > from
       properties:
-        from: { type: number }
+        from: { type: number, minimum: 0 }
         to: { type: number }
-        steps: { type: integer, minimum: 1, description: speed points, both ends included }
+        steps: { type: integer, minimum: 2, maximum: 1001, description: speed points, both ends included }
     AnalysisRequest:
+      oneOf:
+        - { $ref: "#/components/schemas/ModalRequest" }
+        - { $ref: "#/components/schemas/CampbellRequest" }
+        - { $ref: "#/components/schemas/UnbalanceResponseRequest" }
+        - { $ref: "#/components/schemas/StaticRequest" }
+        - { $ref: "#/components/schemas/ReductionRequest" }
+        - { $ref: "#/components/schemas/TransientRequest" }
+        - { $ref: "#/components/schemas/BifurcationRequest" }
+        - { $ref: "#/components/schemas/BearingCoefficientsRequest" }
+        - { $ref: "#/components/schemas/MeasBearingLoadRequest" }
+        - { $ref: "#/components/schemas/MeasSpectrumRequest" }
+        - { $ref: "#/components/schemas/MeasShaftLoadsRequest" }
+        - { $ref: "#/components/schemas/MeasIdentificationRequest" }
+      discriminator:
+        propertyName: type
+        mapping:
+          modal: "#/components/schemas/ModalRequest"
+          campbell: "#/components/schemas/CampbellRequest"
+          unbalance_response: "#/components/schemas/UnbalanceResponseRequest"
+          static: "#/components/schemas/StaticRequest"
+          reduction: "#/components/schemas/ReductionRequest"
+          transient: "#/components/schemas/TransientRequest"
+          bifurcation: "#/components/schemas/BifurcationRequest"
+          bearing_coefficients: "#/components/schemas/BearingCoefficientsRequest"
+          bearing_load: "#/components/schemas/MeasBearingLoadRequest"
+          spectrum: "#/components/schemas/MeasSpectrumRequest"
+          shaft_loads: "#/components/schemas/MeasShaftLoadsRequest"
+          bearing_identification: "#/components/schemas/MeasIdentificationRequest"
+    AnalysisType:
+      type: string
+      enum: [modal, campbell, unbalance_response, static, reduction, transient, bifurcation,
+             bearing_coefficients, bearing_load, spectrum, shaft_loads, bearing_identification]
+    ModalRequest:
       type: object
-      required: [type]
+      description: complex modes at one speed (API.md "Result of modal")
+      required: [type, speed_rpm]
+      additionalProperties: false
       properties:
-        type: { type: string, enum: [modal, campbell, unbalance_response] }
-        speed_rpm:
-          oneOf:
-            - { type: number }
-            - { $ref: "#/components/schemas/SpeedRange" }
-        modes: { type: integer, minimum: 1, default: 10 }
-        orders: { type: array, items: { type: number } }
-        points: { type: array, items: {} }
+        type: { const: modal }
+        speed_rpm: { type: number, minimum: 0 }
+        modes: { type: integer, minimum: 1, maximum: 100, default: 10, description: lowest modes by damped frequency }
+    CampbellRequest:
+      type: object
+      description: modes tracked over a speed range, critical speeds where freq = order × speed
+      required: [type, speed_rpm]
+      additionalProperties: false
+      properties:
+        type: { const: campbell }
+        speed_rpm: { $ref: "#/components/schemas/SpeedRange" }
+        modes: { type: integer, minimum: 1, maximum: 100, default: 10 }
+        orders:
+          type: array
+          minItems: 1
+          maxItems: 16
+          default: [1]
+          items: { type: number, exclusiveMinimum: 0 }
+          description: excitation orders (multiples of the running speed)
+    UnbalanceResponseRequest:
+      type: object
+      description: steady-state response to the rigid bodies' unbalance over a speed range
+      required: [type, speed_rpm]
+      additionalProperties: false
+      properties:
+        type: { const: unbalance_response }
+        speed_rpm: { $ref: "#/components/schemas/SpeedRange" }
+        nodes:
+          type: array
+          minItems: 1
+          maxItems: 64
+          description: |
+            points to report: component names (rigid body, bearing, "generator", "turbine")
+            or 0-based node indices; default every rigid body, the generator and turbine
+            (when present) and every bearing
+          items:
+            oneOf:
+              - { type: string }
+              - { type: integer, minimum: 0, maximum: 255 }
     JobStatus:
       type: string
       enum: [queued, running, succeeded, failed, cancelled]
@@ -523,9 +749,9 @@ components:
         id: { type: integer }
         unit_id: { type: integer }
         unit_revision: { type: integer }
-        type: { type: string }
+        type: { $ref: "#/components/schemas/AnalysisType" }
         status: { $ref: "#/components/schemas/JobStatus" }
-        progress: { type: number, minimum: 0, maximum: 1 }
+        progress: { type: number, minimum: 0, maximum: 1, description: rises while the job runs }
         created_at: { type: string, format: date-time }
         started_at: { type: [string, "null"], format: date-time }
         finished_at: { type: [string, "null"], format: date-time }
@@ -541,11 +767,22 @@ components:
       properties:
         re: { type: number }
         im: { type: number }
+    ResultNode:
+      type: object
+      properties:
+        index: { type: integer, description: 0-based node, as in requests }
+        z: { type: number, description: m }
+    BearingCoefficientsUsed:
+      type: array
+      description: present when the unit has a bearing with a geometry - the coefficients the analysis used
+      items: { $ref: "#/components/schemas/BearingCoefficients" }
     ModalResult:
       type: object
       properties:
         speed_rpm: { type: number }
-        stable: { type: boolean }
+        stable: { type: boolean, description: false when any root (overdamped ones too) has Re > 0 }
+        nodes: { type: array, items: { $ref: "#/components/schemas/ResultNode" } }
+        bearing_coefficients: { $ref: "#/components/schemas/BearingCoefficientsUsed" }
         modes:
           type: array
           items:
@@ -575,13 +812,17 @@ components:
           items:
             type: object
             properties:
-              sigma: { type: number }
+              sigma: { type: number, description: "Re(λ), 1/s" }
               natural_freq_hz: { type: number }
               damping_ratio: { type: number }
     CampbellResult:
       type: object
+      description: arrays parallel to speed_rpm; null where a tracked mode is overdamped
       properties:
         speed_rpm: { type: array, items: { type: number } }
+        orders: { type: array, items: { type: number } }
+        nodes: { type: array, items: { $ref: "#/components/schemas/ResultNode" } }
+        bearing_coefficients: { $ref: "#/components/schemas/BearingCoefficientsUsed" }
         modes:
           type: array
           items:
@@ -598,19 +839,876 @@ components:
             type: object
             properties:
               order: { type: number }
-              mode: { type: integer }
-              whirl: { type: string }
+              mode: { type: integer, description: index of the tracked mode }
+              whirl: { type: string, enum: [forward, backward, planar, mixed] }
               speed_rpm: { type: number }
               freq_hz: { type: number }
+    Harmonic:
+      type: object
+      description: "x(t) = A cos(Ωt + φ): amplitude A (m or N) and phase_deg φ per speed; a lag is negative"
+      properties:
+        amplitude: { type: array, items: { type: number } }
+        phase_deg: { type: array, items: { type: number } }
+    UnbalanceResponseResult:
+      type: object
+      description: steady state; arrays parallel to speed_rpm
+      properties:
+        speed_rpm: { type: array, items: { type: number } }
+        nodes: { type: array, items: { $ref: "#/components/schemas/ResultNode" } }
+        points:
+          type: array
+          items:
+            type: object
+            properties:
+              name: { type: string }
+              node: { type: integer }
+              z: { type: number }
+              x: { $ref: "#/components/schemas/Harmonic" }
+              y: { $ref: "#/components/schemas/Harmonic" }
+              major: { type: array, items: { type: number }, description: orbit semi-axis, m }
+              minor: { type: array, items: { type: number }, description: orbit semi-axis, m }
+              whirl: { type: array, items: { type: string, enum: [forward, backward, planar] } }
+        bearings:
+          type: array
+          description: force the shaft puts on the bearing, K_b u + C_b u̇
+          items:
+            type: object
+            properties:
+              name: { type: string }
+              node: { type: integer }
+              z: { type: number }
+              fx: { $ref: "#/components/schemas/Harmonic" }
+              fy: { $ref: "#/components/schemas/Harmonic" }
+              max: { type: array, items: { type: number }, description: "peak force over a revolution (force-orbit major semi-axis), N" }
+        bearing_coefficients: { $ref: "#/components/schemas/BearingCoefficientsUsed" }
+    StaticRequest:
+      type: object
+      description: |
+        Stationary point of the unit at one speed under its constant loads (stator
+        eccentricity, turbine lateral force) and the generator's magnetic pull, by
+        Newton-Raphson with load continuation from q = 0 (MODEL §5). With
+        magnetic_pull.model = nonlinear the exact pull; linear: the linear problem.
+      required: [type, speed_rpm]
+      additionalProperties: false
+      properties:
+        type: { const: static }
+        speed_rpm: { type: number, minimum: 0, description: one speed (a range is refused, 422) }
+        modes:
+          type: integer
+          minimum: 1
+          maximum: 100
+          default: 10
+          description: lowest modes of the linearization at the stationary point to report
+        continuation_steps:
+          type: integer
+          minimum: 1
+          maximum: 1000
+          description: |
+            at least this many equal load steps (the step is capped at 1/n and starts
+            there); omitted = adaptive steps from 0.25
+    RimTriple:
+      type: object
+      required: [hub, rim_top, rim_bottom]
+      description: fractions of the air gap ΔR; rim_top is the rim's upper end ξ = l − h/2, rim_bottom ξ = l + h/2
+      properties:
+        hub: { type: number, minimum: 0 }
+        rim_top: { type: number, minimum: 0 }
+        rim_bottom: { type: number, minimum: 0 }
+    StaticResult:
+      type: object
+      description: |
+        found = false is a result, not an error: there is no stationary point at full load
+        (a fold; the rotor is pulled onto the stator) and every value is that of the last
+        load factor reached. Eccentricities are 0 for a unit without a generator.
+      required: [speed_rpm, found, stable, load_factor, stator_contact, eccentricity,
+                 rotor_displacement, magnetic_force, max_real, continuation, nodes,
+                 bearing_loads, modes, overdamped]
+      properties:
+        speed_rpm: { type: number }
+        found: { type: boolean, description: a stationary point exists at full load }
+        stable: { type: boolean, description: every root of the linearization there has Re < 0 }
+        load_factor: { type: number, minimum: 0, maximum: 1, description: 1 when found }
+        stator_contact:
+          type: boolean
+          description: no stationary point (pulled onto the stator), or an air-gap eccentricity ≥ 1 at a rim end
+        eccentricity:
+          $ref: "#/components/schemas/RimTriple"
+          description: air-gap eccentricity |q + u_ie| / ΔR
+        rotor_displacement:
+          $ref: "#/components/schemas/RimTriple"
+          description: the rotor's own displacement |q| / ΔR (paper D's e′)
+        magnetic_force:
+          type: object
+          required: [fx, fy, mx, my]
+          description: the pull on the hub, N and N·m
+          properties:
+            fx: { type: number }
+            fy: { type: number }
+            mx: { type: number }
+            my: { type: number }
+        max_real: { type: number, description: "largest Re(λ) of the linearization, 1/s" }
+        continuation:
+          type: object
+          properties:
+            steps: { type: integer, description: accepted load steps }
+            rejected: { type: integer }
+            iterations: { type: integer, description: Newton iterations in all }
+        generator:
+          type: object
+          description: present when the unit has a generator (for plots)
+          properties:
+            node: { type: integer }
+            hub_z: { type: number }
+            rim_height: { type: number }
+            rim_offset: { type: number }
+            air_gap: { type: number }
+            stator_eccentricity:
+              type: object
+              properties:
+                x: { type: number }
+                y: { type: number }
+        turbine:
+          type: object
+          description: present when the unit has a turbine; contact only flagged (MODEL §5)
+          properties:
+            node: { type: integer }
+            z: { type: number }
+            displacement: { type: number, description: "|(x, y)| of the turbine node, m" }
+            clearance: { type: number }
+            contact: { type: boolean }
+        nodes:
+          type: array
+          items:
+            type: object
+            required: [index, z, x, y, rx, ry]
+            properties:
+              index: { type: integer }
+              z: { type: number }
+              x: { type: number }
+              y: { type: number }
+              rx: { type: number }
+              ry: { type: number }
+        bearing_loads:
+          type: array
+          description: force the shaft puts on each bearing, K_b u, N
+          items:
+            type: object
+            required: [name, node, z, fx, fy, magnitude, direction_deg]
+            properties:
+              name: { type: string }
+              node: { type: integer }
+              z: { type: number }
+              fx: { type: number }
+              fy: { type: number }
+              magnitude: { type: number }
+              direction_deg: { type: number, description: "atan2(fy, fx)" }
+        modes:
+          description: modes of the linearization at the reported state, as in ModalResult
+          $ref: "#/components/schemas/ModalResult/properties/modes"
+        overdamped:
+          $ref: "#/components/schemas/ModalResult/properties/overdamped"
+    RubMasters:
+      type: object
+      description: |
+        Master DOFs of a reduction: every DOF (x, y, rx, ry) of the listed nodes, or the listed
+        global DOFs 4 node + (0 x, 1 y, 2 rx, 3 ry) — a multiple of 4 of them (the reduced
+        eigen-analysis groups coordinates by node for whirl). Omitted: all DOFs of every rigid
+        body's node and of the turbine node (paper F's generator and turbine nodes).
+      additionalProperties: false
+      minProperties: 1
+      maxProperties: 1
+      properties:
+        nodes: { type: array, minItems: 1, maxItems: 1024, items: { type: integer, minimum: 0 } }
+        dofs: { type: array, minItems: 4, maxItems: 1024, items: { type: integer, minimum: 0 } }
+    RubReduction:
+      type: object
+      additionalProperties: false
+      properties:
+        method: { enum: [guyan, irs, iterated_irs], default: iterated_irs }
+        iterations:
+          type: integer
+          minimum: 1
+          maximum: 100
+          description: IRS passes; 1 for irs (only), default 5 for iterated_irs; not for guyan
+        masters: { $ref: "#/components/schemas/RubMasters" }
+    ReductionRequest:
+      type: object
+      description: |
+        Full vs reduced eigenvalues over a speed range (MODEL §7). The transformation T is formed
+        once from M and K at the range's first speed and kept over the range (as paper F);
+        C and G are reduced with the same T. Modes are matched by eigenvalue and whirl.
+      required: [type, speed_rpm]
+      additionalProperties: false
+      properties:
+        type: { const: reduction }
+        speed_rpm: { $ref: "#/components/schemas/SpeedRange" }
+        method: { enum: [guyan, irs, iterated_irs], default: iterated_irs }
+        iterations: { type: integer, minimum: 1, maximum: 100 }
+        masters: { $ref: "#/components/schemas/RubMasters" }
+        modes: { type: integer, minimum: 1, maximum: 100, default: 10, description: lowest full-model modes compared }
+    RubModeValues:
+      type: object
+      required: [freq_hz, natural_freq_hz, damping_ratio]
+      properties:
+        freq_hz: { type: number, description: damped frequency }
+        natural_freq_hz: { type: number }
+        damping_ratio: { type: number }
+    ReductionResult:
+      type: object
+      required: [speed_rpm, method, iterations, n_dof_full, n_dof_reduced, masters, speeds, max_abs_error]
+      properties:
+        speed_rpm: { type: array, items: { type: number } }
+        method: { enum: [guyan, irs, iterated_irs] }
+        iterations: { type: integer, description: 0 for guyan }
+        n_dof_full: { type: integer }
+        n_dof_reduced: { type: integer }
+        masters:
+          type: array
+          items:
+            type: object
+            required: [dof, node, z, coordinate]
+            properties:
+              dof: { type: integer }
+              node: { type: integer }
+              z: { type: number, description: m }
+              coordinate: { enum: [x, y, rx, ry] }
+        speeds:
+          type: array
+          items:
+            type: object
+            required: [speed_rpm, modes, unmatched_reduced]
+            properties:
+              speed_rpm: { type: number }
+              unmatched_reduced: { type: integer, description: reduced modes no full mode matched }
+              modes:
+                type: array
+                description: the full model's lowest modes by damped frequency
+                items:
+                  type: object
+                  required: [index, whirl, full, reduced, error]
+                  properties:
+                    index: { type: integer, minimum: 1 }
+                    whirl: { enum: [forward, backward, mixed, planar] }
+                    full: { $ref: "#/components/schemas/RubModeValues" }
+                    reduced:
+                      description: the matched reduced mode (same whirl family, nearest eigenvalue, relative distance < 1), or null
+                      oneOf: [{ $ref: "#/components/schemas/RubModeValues" }, { type: "null" }]
+                    error:
+                      description: |
+                        signed relative errors (reduced − full) / full; damping_ratio is the
+                        absolute difference when |ζ_full| ≤ 1e-9
+                      oneOf:
+                        - type: object
+                          required: [natural_freq, damped_freq, damping_ratio]
+                          properties:
+                            natural_freq: { type: number }
+                            damped_freq: { type: number }
+                            damping_ratio: { type: number }
+                        - { type: "null" }
+        max_abs_error:
+          type: object
+          required: [natural_freq, damped_freq, damping_ratio]
+          properties:
+            natural_freq: { type: number }
+            damped_freq: { type: number }
+            damping_ratio: { type: number }
+    RubIntegration:
+      type: object
+      description: members shared by transient and bifurcation requests
+      properties:
+        model: { enum: [full, reduced], default: full }
+        reduction: { $ref: "#/components/schemas/RubReduction", description: only with model = reduced }
+        sections: { type: integer, minimum: 1, maximum: 10000, default: 200, description: Poincaré points kept (the last ones) }
+        rtol: { type: number, minimum: 1.0e-13, maximum: 1.0e-2, default: 1.0e-8 }
+        atol: { type: number, exclusiveMinimum: 0, default: 1.0e-12, description: "absolute tolerance on displacements, m (velocities: atol × Ω)" }
+        slip_scale: { type: number, minimum: 0, default: 1.0e-3, description: "m/s, smoothed friction sign; 0 = exact sign" }
+        events: { type: boolean, default: true, description: locate contact onset / exit r = δ }
+    TransientRequest:
+      type: object
+      description: |
+        Nonlinear time simulation at constant speed (MODEL §6, §8): Dormand–Prince 5(4) with
+        dense output and event location at r = δ. A run-up ramp is not offered (the core's
+        speed change restarts the run).
+      required: [type, speed_rpm]
+      additionalProperties: false
+      allOf: [{ $ref: "#/components/schemas/RubIntegration" }]
+      properties:
+        type: { const: transient }
+        speed_rpm: { type: number, exclusiveMinimum: 0 }
+        revolutions: { type: number, minimum: 1, maximum: 1.0e+6, default: 300 }
+        initial:
+          default: rest
+          oneOf:
+            - { enum: [rest, static] }
+            - type: object
+              required: [q]
+              additionalProperties: false
+              properties:
+                q: { type: array, items: { type: number }, description: "one per model DOF (4 × nodes), m and rad" }
+                v: { type: array, items: { type: number }, description: "as q, m/s and rad/s; default 0" }
+        summary_revolutions: { type: integer, minimum: 1, default: 20, description: "≤ revolutions" }
+        series_revolutions: { type: number, exclusiveMinimum: 0, description: "span of the time series at the end, ≤ revolutions; default summary_revolutions" }
+        points:
+          type: array
+          minItems: 1
+          maxItems: 16
+          description: component names (rigid body, bearing, "generator", "turbine") or node indices; default turbine, rigid bodies, generator
+          items: { oneOf: [{ type: string }, { type: integer, minimum: 0 }] }
+        output_points: { type: integer, minimum: 2, maximum: 100000, default: 2000 }
+        model: {}
+        reduction: {}
+        sections: {}
+        rtol: {}
+        atol: {}
+        slip_scale: {}
+        events: {}
+    TransientResult:
+      type: object
+      required: [speed_rpm, revolutions, initial, model, n_dof_integrated, summary, run, integrator, series, poincare]
+      properties:
+        speed_rpm: { type: number }
+        revolutions: { type: number }
+        initial: { enum: [rest, static, given] }
+        model: { enum: [full, reduced] }
+        n_dof_integrated: { type: integer }
+        summary:
+          type: object
+          description: over the last summary_revolutions
+          required: [revolutions, max_contact_force, radius_max, radius_min, contact_fraction, backward_whirl_fraction]
+          properties:
+            revolutions: { type: integer }
+            max_contact_force: { type: number, description: "N, |normal + friction|" }
+            radius_max: { type: number, description: turbine node orbit radius, m }
+            radius_min: { type: number, description: m }
+            contact_fraction: { type: number, minimum: 0, maximum: 1 }
+            backward_whirl_fraction: { type: number, minimum: 0, maximum: 1, description: "time with x y′ − y x′ < 0" }
+            min_slip_speed: { type: number, description: "m/s, smallest slip speed in contact (only with contact)" }
+        run:
+          type: object
+          required: [duration, max_contact_force, time_in_contact, impacts]
+          properties:
+            duration: { type: number, description: s }
+            max_contact_force: { type: number, description: N, whole run }
+            time_in_contact: { type: number, description: s }
+            impacts: { type: integer, description: contact onsets }
+        integrator:
+          type: object
+          properties:
+            steps: { type: integer }
+            rejected: { type: integer }
+            rhs_evaluations: { type: integer }
+            events: { type: integer }
+        turbine:
+          type: object
+          properties:
+            node: { type: integer }
+            z: { type: number }
+            clearance: { type: number }
+        series:
+          type: object
+          description: |
+            output_points equally spaced dense-output samples over the last series_revolutions;
+            vx, vy are differences of the samples (central inside, 2nd-order one-sided at the ends)
+          properties:
+            revolutions: { type: number }
+            t: { type: array, items: { type: number }, description: s }
+            radius: { type: array, items: { type: number }, description: turbine orbit radius, m }
+            contact_force: { type: array, items: { type: number }, description: N }
+            slip_speed: { type: array, items: { type: number }, description: m/s }
+            whirl: { type: array, items: { type: number }, description: "x y′ − y x′ of the turbine, m²/s, > 0 forward" }
+            points:
+              type: array
+              items:
+                type: object
+                properties:
+                  name: { type: string }
+                  node: { type: integer }
+                  z: { type: number }
+                  x: { type: array, items: { type: number } }
+                  y: { type: array, items: { type: number } }
+                  vx: { type: array, items: { type: number } }
+                  vy: { type: array, items: { type: number } }
+        poincare:
+          type: object
+          description: "sections at Ω t = 2π k (the unbalance phase), the last `sections` of them"
+          properties:
+            t: { type: array, items: { type: number } }
+            points:
+              type: array
+              items:
+                type: object
+                properties:
+                  name: { type: string }
+                  node: { type: integer }
+                  x: { type: array, items: { type: number } }
+                  y: { type: array, items: { type: number } }
+                  vx: { type: array, items: { type: number } }
+                  vy: { type: array, items: { type: number } }
+    BifurcationRequest:
+      type: object
+      description: |
+        Speed stepped up over the range with the previous final state (q, q′) as the next
+        start; per speed transient_revolutions are discarded and `sections` Poincaré points of
+        the turbine collected. With parallel_segments the range is split into contiguous
+        segments (at least 10 speeds each) run in parallel; the first speed of every segment
+        starts from `initial` and is run twice (warm-up). Chunked and one-chunk results agree
+        wherever the attractor at a segment's first speed is unique; where attractors coexist
+        (jump, hysteresis) set parallel_segments false for strict continuation.
+      required: [type, speed_rpm]
+      additionalProperties: false
+      allOf: [{ $ref: "#/components/schemas/RubIntegration" }]
+      properties:
+        type: { const: bifurcation }
+        speed_rpm: { $ref: "#/components/schemas/SpeedRange" }
+        transient_revolutions: { type: number, minimum: 0, maximum: 1.0e+6, default: 400 }
+        period_tolerance:
+          type: number
+          exclusiveMinimum: 0
+          exclusiveMaximum: 1
+          default: 1.0e-3
+          description: |
+            Poincaré points coincide when x/δ, y/δ, x′/(Ωδ), y′/(Ωδ) all differ by at most
+            this; period-n is the smallest n ≤ 12 with P[k+n] ≈ P[k] for every k, else LoC
+        initial: { enum: [rest, static], default: rest }
+        parallel_segments: { type: boolean, default: true }
+        model: {}
+        reduction: {}
+        sections: {}
+        rtol: {}
+        atol: {}
+        slip_scale: {}
+        events: {}
+    BifurcationResult:
+      type: object
+      required: [speed_rpm, clearance, transient_revolutions, sections, period_tolerance, model, first_contact_speed_rpm, segments, speeds]
+      properties:
+        speed_rpm: { type: array, items: { type: number } }
+        clearance: { type: number, description: m }
+        transient_revolutions: { type: number }
+        sections: { type: integer }
+        period_tolerance: { type: number }
+        model: { enum: [full, reduced] }
+        first_contact_speed_rpm: { type: [number, "null"], description: lowest speed with contact in its section window }
+        segments:
+          type: array
+          description: speed index ranges run with continuation (one per chunk)
+          items:
+            type: object
+            properties:
+              first: { type: integer }
+              last: { type: integer }
+        speeds:
+          type: array
+          items:
+            type: object
+            required: [speed_rpm, classification, period, max_contact_force, contact_fraction, backward_whirl, backward_whirl_fraction, radius_max, radius_min, poincare]
+            properties:
+              speed_rpm: { type: number }
+              classification: { type: string, pattern: "^(period-([1-9]|1[0-2])|LoC)$" }
+              period: { type: [integer, "null"], minimum: 1, maximum: 12 }
+              max_contact_force: { type: number, description: N, over the section window }
+              contact_fraction: { type: number }
+              backward_whirl: { type: boolean, description: "rubbing (contact_fraction > 0) and x y′ − y x′ < 0 (about the ring centre) for more than 1 % of the window" }
+              backward_whirl_fraction: { type: number }
+              radius_max: { type: number, description: m }
+              radius_min: { type: number, description: m }
+              poincare:
+                type: object
+                properties:
+                  x: { type: array, items: { type: number }, description: turbine x / clearance }
+                  y: { type: array, items: { type: number }, description: turbine y / clearance }
+    BearingMinSpeed:
+      type: number
+      exclusiveMinimum: 0
+      description: |
+        rpm; a fluid film has no stiffness at standstill: speeds below it use the
+        coefficients at min_speed_rpm (listed in clamped_speeds_rpm). Default 5 % of the
+        unit's rated_speed_rpm, else 1 rpm.
+    BearingLoad:
+      type: object
+      required: [force, direction_deg]
+      additionalProperties: false
+      description: |
+        Static load F(Ω) = force · (Ω / at_speed_rpm)^speed_exponent, the force the journal
+        puts on the bearing, in direction direction_deg (from +x towards +y).
+      properties:
+        force: { type: number, minimum: 0, description: "N (> 0 for the short model)" }
+        direction_deg: { type: number }
+        at_speed_rpm: { type: number, exclusiveMinimum: 0, description: required when speed_exponent is not 0 }
+        speed_exponent: { type: number, default: 0 }
+    PlainBearingGeometry:
+      type: object
+      required: [type, diameter, length, radial_clearance, viscosity, load]
+      additionalProperties: false
+      properties:
+        type: { const: plain }
+        model:
+          type: string
+          enum: [finite, short]
+          default: finite
+          description: finite-difference Reynolds with Swift–Stieber cavitation, or Ocvirk's short-bearing closed form
+        diameter: { type: number, exclusiveMinimum: 0, description: m }
+        length: { type: number, exclusiveMinimum: 0, description: m }
+        radial_clearance: { type: number, exclusiveMinimum: 0, description: "m, < diameter / 2" }
+        viscosity: { type: number, exclusiveMinimum: 0, description: Pa s }
+        grooves:
+          type: object
+          required: [count, arc_deg]
+          additionalProperties: false
+          description: axial supply grooves (p = 0), equally spaced; finite model only; count × arc_deg < 360
+          properties:
+            count: { type: integer, minimum: 1, maximum: 64 }
+            arc_deg: { type: number, minimum: 0 }
+            first_deg: { type: number, default: 0, description: centre of groove 1 from +x towards +y }
+        load: { $ref: "#/components/schemas/BearingLoad" }
+    TiltingPadGeometry:
+      type: object
+      required: [type, diameter, length, radial_clearance, pads, pad_arc_deg, pivot_offset, preload, first_pivot_deg, viscosity, load]
+      additionalProperties: false
+      properties:
+        type: { const: tilting_pad }
+        diameter: { type: number, exclusiveMinimum: 0, description: m }
+        length: { type: number, exclusiveMinimum: 0, description: m }
+        radial_clearance: { type: number, exclusiveMinimum: 0, description: "m, the pad's machined clearance C_p, < diameter / 2" }
+        pads: { type: integer, minimum: 1, maximum: 64 }
+        pad_arc_deg: { type: number, exclusiveMinimum: 0, description: "pads × pad_arc_deg < 360" }
+        pivot_offset: { type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: fraction of the arc from the leading edge (0.5 centred) }
+        preload: { type: number, minimum: 0, exclusiveMaximum: 1 }
+        first_pivot_deg: { type: number, description: pad 1's pivot from +x towards +y }
+        viscosity: { type: number, exclusiveMinimum: 0, description: Pa s }
+        pad_inertia: { type: number, minimum: 0, default: 0, description: kg m² about the pivot }
+        load: { $ref: "#/components/schemas/BearingLoad" }
+    BearingCoefficientsRequest:
+      type: object
+      required: [type, speed_rpm]
+      additionalProperties: false
+      properties:
+        type: { const: bearing_coefficients }
+        speed_rpm:
+          oneOf:
+            - { type: number, minimum: 0 }
+            - { $ref: "#/components/schemas/SpeedRange" }
+        bearing: { type: string, description: name of a bearing with a geometry; default every one }
+        frequency_dependent:
+          type: boolean
+          default: false
+          description: |
+            tilting pads: K, C, M from a least-squares fit of the impedance K + iωC − ω²M
+            over ω = 0.5 … 1.5 × spin (T Fig 4 d); false: synchronous reduction, M = 0.
+            Plain bearings are frequency independent (M = 0 either way).
+    Matrix2Series:
+      type: array
+      description: one 2×2 matrix [[xx, xy], [yx, yy]] per speed
+      items: { $ref: "#/components/schemas/Matrix2" }
+    BearingCoefficients:
+      type: object
+      required: [name, type, min_speed_rpm, clamped_speeds_rpm, speed_rpm, load, eccentricity_ratio, attitude_deg, min_film_thickness, max_pressure, power_loss, k, c, m]
+      description: |
+        One geometry bearing at each speed (sorted ascending, repeats removed). The FE model
+        uses exactly these rows at these speeds; between them (critical-speed refinement of a
+        Campbell diagram) the coefficients are interpolated linearly, outside clamped.
+      properties:
+        name: { type: string }
+        type: { type: string, enum: [plain, tilting_pad] }
+        model: { type: string, enum: [finite, short], description: plain bearings only }
+        min_speed_rpm: { type: number }
+        clamped_speeds_rpm: { type: array, items: { type: number }, description: speeds solved at min_speed_rpm instead }
+        speed_rpm: { type: array, items: { type: number } }
+        load: { type: array, items: { type: array, items: { type: number }, minItems: 2, maxItems: 2 }, description: "N, [x, y] force the journal puts on the bearing" }
+        eccentricity_ratio: { type: array, items: { type: number } }
+        attitude_deg: { type: array, items: { type: number }, description: from the load line to the journal centre's displacement, positive in the spin direction }
+        min_film_thickness: { type: array, items: { type: number }, description: m }
+        max_pressure: { type: array, items: { type: number }, description: Pa }
+        power_loss: { type: array, items: { type: number }, description: W (Petroff shear over the whole film) }
+        k: { $ref: "#/components/schemas/Matrix2Series" }
+        c: { $ref: "#/components/schemas/Matrix2Series" }
+        m: { $ref: "#/components/schemas/Matrix2Series" }
+    BearingPressureFilm:
+      type: object
+      required: [theta0_deg, arc_deg, n_theta, n_z, p]
+      properties:
+        theta0_deg: { type: number, description: start of the film (pad leading edge) }
+        arc_deg: { type: number }
+        n_theta: { type: integer }
+        n_z: { type: integer }
+        p:
+          type: array
+          description: "Pa, n_z rows (z from −L/2 to L/2) of n_theta values (angle from theta0_deg over arc_deg)"
+          items: { type: array, items: { type: number } }
+    BearingCoefficientsResult:
+      type: object
+      required: [speed_rpm, frequency_dependent, bearings]
+      properties:
+        speed_rpm: { type: array, items: { type: number } }
+        frequency_dependent: { type: boolean }
+        bearings: { type: array, items: { $ref: "#/components/schemas/BearingCoefficients" } }
+        pressure:
+          type: object
+          description: the first bearing's film pressure at the highest speed (short model Ocvirk's closed form on a 5° grid)
+          required: [bearing, speed_rpm, length, films]
+          properties:
+            bearing: { type: string }
+            speed_rpm: { type: number }
+            length: { type: number, description: m }
+            films: { type: array, items: { $ref: "#/components/schemas/BearingPressureFilm" } }
     Measurement:
       type: object
-      required: [title]
+      required: [title, sample_rate_hz, channels]
       properties:
+        title: { type: string, minLength: 1, maxLength: 255 }
+        time: { type: string, description: RFC 3339 }
+        speed_rpm: { type: number, minimum: 0, default: 0 }
+        power_mw: { type: number }
+        excitation: { type: number, minimum: 0, maximum: 1.5, description: fraction of rated excitation }
+        notes: { type: string, maxLength: 4096 }
+        sample_rate_hz: { type: number, exclusiveMinimum: 0 }
+        channels:
+          type: array
+          minItems: 1
+          maxItems: 64
+          items: { $ref: "#/components/schemas/MeasurementChannel" }
+    MeasurementChannel:
+      type: object
+      required: [name, kind, samples]
+      properties:
+        name: { type: string, minLength: 1, maxLength: 63, description: unique; no commas, quotes or line breaks }
+        kind:
+          type: string
+          enum: [spoke_strain, temperature_strain, load_cell, displacement, shaft_strain_axial,
+                 shaft_strain_torsion, shaft_strain_bending, keyphasor]
+        bearing: { type: string, description: a bearing of the unit; required for spoke_strain, load_cell, temperature_strain, displacement }
+        angle_deg: { type: number, description: spoke / pin / probe direction from x; required for spoke_strain, load_cell, displacement }
+        inclination_deg: { type: number, exclusiveMinimum: -90, exclusiveMaximum: 90, default: 0 }
+        E: { type: number, exclusiveMinimum: 0, description: "Pa; required for spoke_strain" }
+        area: { type: number, exclusiveMinimum: 0, description: "m^2; required for spoke_strain" }
+        k: { type: number, exclusiveMinimum: 0, description: "N per unit strain; required for load_cell" }
+        samples: { type: array, minItems: 2, items: { type: number }, description: "SI (strain m/m, displacement m); same count in every channel" }
+    MeasurementMeta:
+      type: object
+      description: Measurement without samples, plus n_samples, id, unit_id, created_at
+      properties:
+        id: { type: integer }
+        unit_id: { type: integer }
         title: { type: string }
-        time: { type: string, format: date-time }
+        time: { type: string }
         speed_rpm: { type: number }
         power_mw: { type: number }
-        excitation: { type: string }
+        excitation: { type: number }
         notes: { type: string }
         sample_rate_hz: { type: number }
+        n_samples: { type: integer }
         channels: { type: array, items: { type: object } }
+        created_at: { type: string, format: date-time }
+    MeasurementPreview:
+      allOf:
+        - { $ref: "#/components/schemas/MeasurementMeta" }
+        - type: object
+          properties:
+            preview:
+              type: object
+              properties:
+                step: { type: integer, description: every step-th sample (at most 500 points) }
+                t_s: { type: array, items: { type: number } }
+                channels:
+                  type: array
+                  items:
+                    type: object
+                    properties:
+                      name: { type: string }
+                      min: { type: number }
+                      max: { type: number }
+                      mean: { type: number }
+                      samples: { type: array, items: { type: number } }
+    MeasurementSummary:
+      type: object
+      properties:
+        id: { type: integer }
+        unit_id: { type: integer }
+        title: { type: string }
+        time: { type: string }
+        speed_rpm: { type: number }
+        sample_rate_hz: { type: number }
+        n_channels: { type: integer }
+        n_samples: { type: integer }
+        created_at: { type: string, format: date-time }
+    MeasRecordRef:
+      type: object
+      description: one of measurement_id / measurement, and optionally one of reference_measurement_id / reference
+      properties:
+        measurement_id: { type: integer, minimum: 1, description: a record of the same unit }
+        measurement: { $ref: "#/components/schemas/Measurement" }
+        reference_measurement_id: { type: integer, minimum: 1, description: the standstill record (pre-load) }
+        reference: { $ref: "#/components/schemas/Measurement" }
+    MeasBearingLoadRequest:
+      allOf:
+        - { $ref: "#/components/schemas/MeasRecordRef" }
+        - type: object
+          required: [type]
+          properties:
+            type: { const: bearing_load }
+            bearings: { type: array, items: { type: string }, maxItems: 32 }
+            lowpass_hz: { type: number, minimum: 0, default: 30 }
+            bandpass:
+              type: object
+              required: [from_hz, to_hz]
+              properties: { from_hz: { type: number }, to_hz: { type: number } }
+            filter_order: { type: integer, minimum: 1, maximum: 8, default: 4 }
+            orbit_points: { type: integer, minimum: 16, maximum: 20000, default: 500 }
+            orbit_revolutions: { type: number, exclusiveMinimum: 0, default: 5 }
+    MeasSpectrumRequest:
+      allOf:
+        - { $ref: "#/components/schemas/MeasRecordRef" }
+        - type: object
+          required: [type]
+          properties:
+            type: { const: spectrum }
+            channels: { type: array, items: { type: string } }
+            bearings: { type: array, items: { type: string } }
+            segment: { type: integer, minimum: 8 }
+            overlap: { type: integer, minimum: 0 }
+            mains_hz: { type: number, minimum: 0, default: 50 }
+            max_peaks: { type: integer, minimum: 1, maximum: 100, default: 10 }
+            max_freq_hz: { type: number, exclusiveMinimum: 0 }
+            lowpass_hz: { type: number, minimum: 0, default: 0 }
+            filter_order: { type: integer, minimum: 1, maximum: 8, default: 4 }
+    MeasShaftLoadsRequest:
+      allOf:
+        - { $ref: "#/components/schemas/MeasRecordRef" }
+        - type: object
+          required: [type]
+          properties:
+            type: { const: shaft_loads }
+            section:
+              type: object
+              required: [outer_radius, E, nu]
+              properties:
+                outer_radius: { type: number, exclusiveMinimum: 0 }
+                inner_radius: { type: number, minimum: 0, default: 0 }
+                E: { type: number, exclusiveMinimum: 0 }
+                nu: { type: number, exclusiveMinimum: -1, exclusiveMaximum: 0.5 }
+    MeasIdentificationRequest:
+      allOf:
+        - { $ref: "#/components/schemas/MeasRecordRef" }
+        - type: object
+          required: [type, bearing]
+          properties:
+            type: { const: bearing_identification }
+            bearing: { type: string }
+            lowpass_hz: { type: number, minimum: 0, default: 8 }
+            rows: { type: integer, minimum: 3, maximum: 100, default: 3 }
+            cond_max: { type: number, exclusiveMinimum: 0, default: 1000 }
+            stride: { type: integer, minimum: 1, default: 1 }
+            bins: { type: integer, minimum: 1, maximum: 3600, default: 144 }
+            filter_order: { type: integer, minimum: 1, maximum: 8, default: 4 }
+    XY: { type: object, properties: { x: { type: number }, y: { type: number } } }
+    BearingLoadResult:
+      type: object
+      description: bearing loads (N) from spoke strains / load cells; the force the shaft puts on the bearing
+      properties:
+        measurement: { type: string }
+        speed_rpm: { type: number }
+        sample_rate_hz: { type: number }
+        lowpass_hz: { type: number }
+        notes: { type: array, items: { type: string } }
+        bearings:
+          type: array
+          items:
+            type: object
+            properties:
+              name: { type: string }
+              gauges: { type: integer }
+              preload_compensated: { type: boolean }
+              temperature_compensated: { type: boolean }
+              mean: { $ref: "#/components/schemas/XY" }
+              std: { $ref: "#/components/schemas/XY" }
+              mean_magnitude: { type: number }
+              mean_direction_deg: { type: number }
+              dynamic:
+                type: array
+                items:
+                  type: object
+                  properties:
+                    label: { type: string, enum: [1x, 2x, blade_passing] }
+                    freq_hz: { type: number }
+                    x: { type: object, properties: { amp: { type: number }, phase_deg: { type: number } } }
+                    y: { type: object, properties: { amp: { type: number }, phase_deg: { type: number } } }
+              band:
+                type: object
+                properties: { from_hz: { type: number }, to_hz: { type: number }, std: { $ref: "#/components/schemas/XY" } }
+              orbit: { type: object, properties: { x: { type: array, items: { type: number } }, y: { type: array, items: { type: number } } } }
+              time: { type: object, description: "decimated load time series, s and N", properties: { t_s: { type: array, items: { type: number } }, fx: { type: array, items: { type: number } }, fy: { type: array, items: { type: number } } } }
+    SpectrumResult:
+      type: object
+      description: Welch amplitude spectra with labelled peaks
+      properties:
+        measurement: { type: string, description: the record's title }
+        speed_rpm: { type: number }
+        sample_rate_hz: { type: number }
+        df_hz: { type: number }
+        running_hz: { type: number }
+        segment: { type: integer }
+        spectra:
+          type: array
+          items:
+            type: object
+            properties:
+              name: { type: string }
+              unit: { type: string, description: "unit of the channel: m/m (strain), m (displacement), 1 (keyphasor), N (derived bearing loads)" }
+              segments: { type: integer }
+              amp: { type: array, items: { type: number }, description: "bin k at k * df_hz" }
+              peaks:
+                type: array
+                items:
+                  type: object
+                  properties:
+                    freq_hz: { type: number }
+                    amp: { type: number }
+                    label: { type: string, enum: [1x, 2x, blade_passing, vortex_rope, mains, 2x_mains, unknown] }
+    MeasStats:
+      type: object
+      properties:
+        mean: { type: number }
+        std: { type: number }
+        min: { type: number }
+        max: { type: number }
+    ShaftLoadsResult:
+      type: object
+      description: each quantity {mean, std, min, max}; absent when its gauges are missing
+      properties:
+        measurement: { type: string, description: the record's title }
+        speed_rpm: { type: number }
+        section:
+          type: object
+          properties:
+            outer_radius: { type: number, description: m }
+            inner_radius: { type: number, description: m }
+            E: { type: number, description: Pa }
+            nu: { type: number }
+        axial_force: { $ref: "#/components/schemas/MeasStats", description: N }
+        torque: { $ref: "#/components/schemas/MeasStats", description: N·m }
+        bending_moment_x: { $ref: "#/components/schemas/MeasStats", description: N·m }
+        bending_moment_y: { $ref: "#/components/schemas/MeasStats", description: N·m }
+        bending_stress: { $ref: "#/components/schemas/MeasStats", description: Pa }
+        power: { $ref: "#/components/schemas/MeasStats", description: W }
+    IdentificationResult:
+      type: object
+      description: bearing stiffness and damping identified from loads and displacements (paper C); medians over the accepted sets
+      properties:
+        measurement: { type: string, description: the record's title }
+        bearing: { type: string }
+        k: { type: number, description: N/m }
+        c: { type: number, description: N·s/m }
+        k_iqr: { type: number }
+        c_iqr: { type: number }
+        n_sets: { type: integer }
+        n_accepted: { type: integer }
+        accepted_fraction: { type: number }
+        samples_per_rev: { type: number }
+        cond_max: { type: number }
+        polar:
+          type: object
+          properties:
+            angle_deg: { type: array, items: { type: number } }
+            k: { type: array, items: { type: [number, "null"] } }
+            c: { type: array, items: { type: [number, "null"] } }
+            count: { type: array, items: { type: integer } }
