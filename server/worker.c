@@ -171,7 +171,13 @@ static char *failure_doc(const core_err *err)
 {
     api_report rep;
     api_report_init(&rep);
-    api_report_add_err(&rep, err);
+    /* errors[].pointer must be a JSON Pointer (API.md): a core error names the function at
+     * fault in `where` instead, which is for the log, not the client — then the entry points
+     * at the request document as a whole ("") */
+    core_err entry = *err;
+    if (entry.where[0] != '/')
+        entry.where[0] = '\0';
+    api_report_add_err(&rep, &entry);
     return api_problem_json(numeric_status(err->code), err->code,
                             err->detail[0] ? err->detail : "the analysis failed", NULL, &rep);
 }
@@ -299,7 +305,7 @@ static void run_job(srv_pool *p, sqlite3 *db, int64_t id)
     if (rc != CORE_OK) {
         doc = failure_doc(&err);
         finish_failed(db, id, doc);
-        srv_log_msg("info", "job %lld: failed: %s", (long long)id, err.detail);
+        srv_log_msg("info", "job %lld: failed in %s: %s", (long long)id, err.where, err.detail);
         goto out_counted;
     }
     core_err_clear(&err);

@@ -1178,6 +1178,13 @@ T_TEST(srv_http_failed_job_has_problem)
     T_CHECK_EQ((long)num(e, "status"), 500);
     T_CHECK(str(e, "detail") && strstr(str(e, "detail"), "giving up"));
     T_CHECK_EQ((long)num(o, "attempts"), 6);
+    /* errors[].pointer is a JSON Pointer ("" or "/..."), never a core function name */
+    const cJSON *errs = cJSON_GetObjectItemCaseSensitive(e, "errors"), *it;
+    cJSON_ArrayForEach(it, errs)
+    {
+        const char *p = str(it, "pointer");
+        T_CHECK(p && (p[0] == '\0' || p[0] == '/'));
+    }
     cJSON_Delete(o);
     tc_resp_fini(&r);
     T_CHECK_EQ(tc_get(s.port, "/api/v1/jobs/31/result", &r), 0);
