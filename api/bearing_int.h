@@ -99,4 +99,11 @@ api_plot_bearing(const cJSON *result, const char *plot, size_t which, char **svg
 /* CSV table of a bearing_coefficients result: one row per bearing and speed. */
 core_code api_csv_bearing(const cJSON *result, char **csv, core_err *err);
 
+/* "bearing-layout" of a bearing_coefficients result (api/plot_bearing_layout.c, T Fig 4 a):
+ * bearing `which` (1-based, 0 = first) drawn with its pads, pivots, load direction and the
+ * journal centre at the result's highest speed, the clearance exaggerated. Needs the
+ * bearing's "geometry" member. *svg: api_free. CORE_E_INVALID (where "plot") for a result
+ * without it, CORE_E_NOMEM. */
+core_code api_plot_bearing_layout(const cJSON *result, size_t which, char **svg, core_err *err);
+
 #endif

@@ -11,10 +11,12 @@
 #include <string.h>
 
 #include "api/bearing_int.h"
+#include "api/calib_int.h"
 #include "api/meas_int.h"
 #include "api/request.h"
 #include "api/result.h"
 #include "api/rub_int.h"
+#include "api/sweep_int.h"
 #include "api/unit.h"
 #include "core/campbell.h"
 #include "core/eig.h"
@@ -56,6 +58,10 @@ struct api_job {
     /* made by api_job_check*: validated only, nothing prepared to run */
     int check_only;
     const char *check_type; /* measurement analyses in check-only jobs */
+    /* sweep: a grid of static / modal analyses (api/job_sweep.c) */
+    api_sweep_job *sweep;
+    /* model_comparison, calibrate, pull_separation (api/job_calib.c) */
+    api_calib_job *calib;
 };
 
 void api_job_destroy(api_job *job)
@@ -63,7 +69,9 @@ void api_job_destroy(api_job *job)
     if (!job)
         return;
     /* Reverse order of creation: core objects before the model they borrow. */
+    api_sweep_job_destroy(job->sweep);
     api_bearing_job_destroy(job->brg);
+    api_calib_job_destroy(job->calib);
     api_meas_job_destroy(job->meas);
     api_rub_job_destroy(job->rub);
     core_free(job->points);
@@ -84,6 +92,8 @@ const char *api_job_type(const api_job *job)
 {
     if (job && job->meas)
         return api_meas_job_type(job->meas);
+    if (job && job->calib)
+        return api_calib_job_type(job->calib);
     if (job && job->check_type)
         return job->check_type;
     return job && job->req ? api_analysis_name(job->req->type) : "";
@@ -235,6 +245,8 @@ static core_code create_impl(const char *unit_json,
                              size_t request_len,
                              const struct api_measurement *meas,
                              const struct api_measurement *ref,
+                             const struct api_measurement *const *set,
+                             size_t n_set,
                              int full,
                              api_job **out,
                              api_report *rep,
@@ -275,6 +287,23 @@ static core_code create_impl(const char *unit_json,
             *unit_failed = 1;
         goto fail;
     }
+    if (api_calib_request_type(request_json, request_len) >= 0) {
+        /* model against measurement: api/request_calib.c, api/job_calib.c */
+        api_calib_request *creq = NULL;
+        rc = api_calib_request_parse(request_json, request_len, job->unit, meas, ref, set, n_set,
+                                     &creq, rep);
+        if (rc == CORE_OK)
+            rc = api_calib_job_create(job->unit, creq, &job->calib, rep);
+        if (rc != CORE_OK)
+            goto fail;
+        if (!full) {
+            job->check_type = api_calib_job_type(job->calib);
+            api_calib_job_destroy(job->calib);
+            job->calib = NULL;
+        }
+        *out = job;
+        return CORE_OK;
+    }
     if (api_meas_request_type(request_json, request_len) >= 0) {
         /* measurement analyses: api/request_meas.c, api/job_meas.c */
         api_meas_request *mreq = NULL;
@@ -302,6 +331,8 @@ static core_code create_impl(const char *unit_json,
         if (job->req->type == API_ANALYSIS_REDUCTION || job->req->type == API_ANALYSIS_TRANSIENT ||
             job->req->type == API_ANALYSIS_BIFURCATION)
             rc = api_rub_job_create(job->model, job->model, job->unit, job->req, &job->rub, rep);
+        if (job->req->type == API_ANALYSIS_SWEEP)
+            rc = api_sweep_job_create(unit_json, unit_len, job->req, 0, &job->sweep, rep);
         if (rc != CORE_OK)
             goto fail;
         *out = job;
@@ -369,6 +400,11 @@ static core_code create_impl(const char *unit_json,
         break;
     case API_ANALYSIS_BEARING_COEFFICIENTS:
         break;
+    case API_ANALYSIS_SWEEP:
+        rc = api_sweep_job_create(unit_json, unit_len, req, 1, &job->sweep, rep);
+        if (rc != CORE_OK)
+            goto fail;
+        break;
     default:
         rc = api_report_add(rep, CORE_E_INVALID, "/type", "unsupported analysis type");
         goto fail;
@@ -390,8 +426,8 @@ core_code api_job_create_with_data(const char *unit_json,
                                    api_report *rep,
                                    int *unit_failed)
 {
-    return create_impl(unit_json, unit_len, request_json, request_len, meas, ref, 1, out, rep,
-                       unit_failed);
+    return create_impl(unit_json, unit_len, request_json, request_len, meas, ref, NULL, 0, 1, out,
+                       rep, unit_failed);
 }
 
 core_code api_job_check_with_data(const char *unit_json,
@@ -404,18 +440,36 @@ core_code api_job_check_with_data(const char *unit_json,
                                   api_report *rep,
                                   int *unit_failed)
 {
-    return create_impl(unit_json, unit_len, request_json, request_len, meas, ref, 0, out, rep,
-                       unit_failed);
+    return create_impl(unit_json, unit_len, request_json, request_len, meas, ref, NULL, 0, 0, out,
+                       rep, unit_failed);
+}
+
+core_code api_job_create_with_set(const char *unit_json,
+                                  size_t unit_len,
+                                  const char *request_json,
+                                  size_t request_len,
+                                  const struct api_measurement *const *set,
+                                  size_t n_set,
+                                  const struct api_measurement *ref,
+                                  int check_only,
+                                  api_job **out,
+                                  api_report *rep,
+                                  int *unit_failed)
+{
+    return create_impl(unit_json, unit_len, request_json, request_len, NULL, ref, set, n_set,
+                       !check_only, out, rep, unit_failed);
 }
 
 /* ---- run ------------------------------------------------------------------------------ */
 
 size_t api_job_max_chunks(const api_job *job, size_t max_chunks)
 {
-    if (job && (job->meas || job->check_only))
+    if (job && (job->meas || job->calib || job->check_only))
         return 1;
     if (job && max_chunks > 0 && job->rub)
         return api_rub_max_chunks(job->rub, max_chunks);
+    if (job && job->sweep)
+        return api_sweep_max_chunks(job->sweep, max_chunks);
     if (!job || max_chunks == 0 || job->req->type == API_ANALYSIS_MODAL ||
         job->req->type == API_ANALYSIS_STATIC)
         return 1;
@@ -465,6 +519,8 @@ core_code api_job_run_chunk(
                             "a job made by api_job_check_with_data cannot run");
     if (job->meas)
         return api_meas_job_run(job->meas, k, progress, ctx, err);
+    if (job->calib)
+        return k ? CORE_OK : api_calib_job_run(job->calib, progress, ctx, err);
     const api_request *req = job->req;
     size_t ns = req->n_speeds;
     size_t i0 = k * ns / n_chunks, i1 = (k + 1) * ns / n_chunks;
@@ -499,6 +555,8 @@ core_code api_job_run_chunk(
         return api_rub_run_chunk(job->rub, k, n_chunks, progress, ctx, err);
     case API_ANALYSIS_BEARING_COEFFICIENTS:
         return api_bearing_job_run(job->brg, k, progress, ctx, err);
+    case API_ANALYSIS_SWEEP:
+        return api_sweep_run_chunk(job->sweep, k, n_chunks, progress, ctx, err);
     }
     return core_err_set(err, CORE_E_INTERNAL, "api_job_run_chunk", "unknown analysis type");
 }
@@ -518,6 +576,8 @@ core_code api_job_finish(api_job *job, char **result_json, core_err *err)
         return core_err_set(err, CORE_E_INVALID, "api_job_finish", "no job to finish");
     if (job->meas)
         return api_meas_job_finish(job->meas, result_json, err);
+    if (job->calib)
+        return api_calib_job_finish(job->calib, result_json, err);
     const api_request *req = job->req;
     switch (req->type) {
     case API_ANALYSIS_MODAL:
@@ -554,6 +614,8 @@ core_code api_job_finish(api_job *job, char **result_json, core_err *err)
         return api_rub_finish(job->rub, result_json, err);
     case API_ANALYSIS_BEARING_COEFFICIENTS:
         return api_bearing_job_finish(job->brg, result_json, err);
+    case API_ANALYSIS_SWEEP:
+        return api_sweep_finish(job->sweep, result_json, err);
     }
     return core_err_set(err, CORE_E_INTERNAL, "api_job_finish", "unknown analysis type");
 }

@@ -64,6 +64,22 @@ core_code api_job_check_with_data(const char *unit_json,
                                   api_report *rep,
                                   int *unit_failed);
 
+/* As api_job_create_with_data (check_only 0) or api_job_check_with_data (check_only 1) for
+ * a pull_separation request naming several stored records by "measurement_ids": set holds
+ * the n_set records in the order of the ids (borrowed, outliving the job), ref the record of
+ * "reference_measurement_id" (or NULL). */
+core_code api_job_create_with_set(const char *unit_json,
+                                  size_t unit_len,
+                                  const char *request_json,
+                                  size_t request_len,
+                                  const struct api_measurement *const *set,
+                                  size_t n_set,
+                                  const struct api_measurement *ref,
+                                  int check_only,
+                                  api_job **out,
+                                  api_report *rep,
+                                  int *unit_failed);
+
 /* "modal", "campbell", "unbalance_response", ... (static storage). */
 const char *api_job_type(const api_job *job);
 

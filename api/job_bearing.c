@@ -397,6 +397,30 @@ static void jmat(jw *w, cJSON *arr, const double m[2][2])
     }
 }
 
+/* "geometry": the drawing data of the bearing (api/plot_bearing_layout.c), SI and degrees. */
+static void geometry_json(jw *w, cJSON *o, const core_bearing_geom *g)
+{
+    cJSON *go = cJSON_AddObjectToObject(o, "geometry");
+    if (!go) {
+        w->oom = 1;
+        return;
+    }
+    if (g->kind == CORE_BEARING_KIND_PLAIN) {
+        jnum(w, go, "diameter", g->plain.diameter);
+        jnum(w, go, "length", g->plain.length);
+        jnum(w, go, "radial_clearance", g->plain.clearance);
+        return;
+    }
+    jnum(w, go, "diameter", g->tilt.diameter);
+    jnum(w, go, "length", g->tilt.length);
+    jnum(w, go, "radial_clearance", g->tilt.clearance);
+    jnum(w, go, "pads", (double)g->tilt.pads);
+    jnum(w, go, "pad_arc_deg", api_rad_to_deg(g->tilt.pad_arc));
+    jnum(w, go, "pivot_offset", g->tilt.pivot_offset);
+    jnum(w, go, "preload", g->tilt.preload);
+    jnum(w, go, "first_pivot_deg", api_rad_to_deg(g->tilt.first_pivot));
+}
+
 /* One bearing's coefficients at every speed row. */
 static void entry_json(jw *w, const api_bearing_job *bj, const brg_entry *en, cJSON *arr)
 {
@@ -417,6 +441,7 @@ static void entry_json(jw *w, const api_bearing_job *bj, const brg_entry *en, cJ
                                           g->plain.model == CORE_PLAIN_SHORT ? "short" : "finite"))
         w->oom = 1;
     jnum(w, o, "min_speed_rpm", api_rad_s_to_rpm(g->min_speed));
+    geometry_json(w, o, g);
     cJSON *cl = jarr(w, o, "clamped_speeds_rpm");
     cJSON *sp = jarr(w, o, "speed_rpm");
     cJSON *ld = jarr(w, o, "load");

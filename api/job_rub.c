@@ -25,6 +25,7 @@
 #include "api/json_check.h"
 #include "api/result.h"
 #include "api/rub_int.h"
+#include "api/units.h"
 #include "core/eig.h"
 #include "core/mem.h"
 #include "core/reduce.h"
@@ -390,6 +391,7 @@ core_code api_rub_job_create(const core_model *model,
     core_transient_params p;
     transient_params(job, req->omegas[0], &p);
     if (req->type == API_ANALYSIS_TRANSIENT) {
+        p.omega_end = api_rpm_to_rad_s(r->speed_end_rpm);
         p.revolutions = r->revolutions;
         p.initial = (core_transient_initial)r->initial;
         p.summary_revolutions = r->summary_revolutions;

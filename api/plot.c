@@ -14,10 +14,12 @@
 #include <string.h>
 
 #include "api/bearing_int.h"
+#include "api/calib_int.h"
 #include "api/meas_int.h"
 #include "api/plot_int.h"
 #include "api/rub_int.h"
 #include "api/svg.h"
+#include "api/sweep_int.h"
 #include "core/mem.h"
 
 static const char *const modal_plots[] = {"mode-shape", "root-locus", NULL};
@@ -31,6 +33,8 @@ const char *const *api_plot_names(const char *type)
         return NULL;
     if (api_plot_meas_names(type))
         return api_plot_meas_names(type);
+    if (api_plot_calib_names(type))
+        return api_plot_calib_names(type);
     if (strcmp(type, "modal") == 0)
         return modal_plots;
     if (strcmp(type, "campbell") == 0)
@@ -41,6 +45,8 @@ const char *const *api_plot_names(const char *type)
         return static_plots;
     if (strcmp(type, "bearing_coefficients") == 0)
         return api_plot_bearing_names();
+    if (strcmp(type, "sweep") == 0)
+        return api_sweep_plot_names();
     return api_rub_plot_names(type); /* reduction, transient, bifurcation; else NULL */
 }
 
@@ -233,12 +239,18 @@ core_code api_plot_svg(const char *type,
             rc = api_plot_modal_locus(&in, svg, err);
     } else if (strcmp(type, "static") == 0) {
         rc = api_plot_static_deflection(&in, svg, err);
+    } else if (strcmp(type, "bearing_coefficients") == 0 && strcmp(plot, "bearing-layout") == 0) {
+        rc = api_plot_bearing_layout(res, mode, svg, err);
     } else if (strcmp(type, "bearing_coefficients") == 0) {
         rc = api_plot_bearing(res, plot, mode, svg, err);
     } else if (api_plot_meas_names(type)) {
         rc = api_plot_meas_svg(type, res, unit->name, plot, svg, err);
+    } else if (api_plot_calib_names(type)) {
+        rc = api_plot_calib_svg(type, res, unit->name, plot, svg, err);
     } else if (api_rub_plot_names(type)) {
         rc = api_rub_plot(&in, type, plot, svg, err);
+    } else if (strcmp(type, "sweep") == 0) {
+        rc = api_sweep_plot(&in, plot, svg, err);
     } else {
         if (strcmp(plot, "bearing-forces") == 0)
             rc = api_plot_bearing_forces(&in, svg, err);
@@ -273,8 +285,12 @@ core_code api_result_csv(
         rc = api_csv_bearing(res, csv, err);
     else if (api_plot_meas_names(type))
         rc = api_csv_meas(type, res, csv, err);
+    else if (api_plot_calib_names(type))
+        rc = api_csv_calib(type, res, csv, err);
     else if (api_rub_plot_names(type))
         rc = api_rub_csv(type, res, csv, err);
+    else if (strcmp(type, "sweep") == 0)
+        rc = api_sweep_csv(res, csv, err);
     else
         rc = api_csv_unbalance(res, csv, err);
     cJSON_Delete(res);

@@ -14,7 +14,8 @@
 #include "api/svg.h"
 #include "core/mem.h"
 
-static const char *const bearing_plots[] = {"bearing-coefficients", "pressure", NULL};
+static const char *const bearing_plots[] = {"bearing-coefficients", "pressure", "bearing-layout",
+                                            NULL};
 
 const char *const *api_plot_bearing_names(void)
 {

@@ -12,12 +12,13 @@
 #include "api/json_check.h"
 #include "api/limits.h"
 #include "api/rub_int.h"
+#include "api/sweep_int.h"
 #include "api/units.h"
 #include "core/mem.h"
 
 static const char *const type_names[] = {
-    "modal",     "campbell",  "unbalance_response", "static",
-    "reduction", "transient", "bifurcation",        "bearing_coefficients"};
+    "modal",     "campbell",    "unbalance_response",   "static", "reduction",
+    "transient", "bifurcation", "bearing_coefficients", "sweep"};
 #define N_TYPES (sizeof type_names / sizeof type_names[0])
 
 const char *api_analysis_name(api_analysis type)
@@ -216,7 +217,7 @@ core_code api_request_parse(
         rc = api_json_error(rep, "", "type",
                             "unknown analysis type '%.60s'; supported: modal, campbell, "
                             "unbalance_response, static, reduction, transient, bifurcation, "
-                            "bearing_coefficients",
+                            "bearing_coefficients, sweep",
                             type);
         goto exit;
     }
@@ -250,13 +251,17 @@ core_code api_request_parse(
     case API_ANALYSIS_BEARING_COEFFICIENTS:
         api_bearing_request_parse(root, unit, req, rep);
         break;
+    case API_ANALYSIS_SWEEP:
+        if (api_sweep_request_parse(root, req, rep) < 0)
+            goto oom;
+        break;
     }
-    if (req->type != API_ANALYSIS_UNBALANCE_RESPONSE) {
+    if (req->type != API_ANALYSIS_UNBALANCE_RESPONSE && req->type != API_ANALYSIS_SWEEP) {
         long modes = 10;
         api_json_get_integer(root, "", "modes", API_OPTIONAL, 1, API_MAX_MODES, &modes, rep);
         req->n_modes = (size_t)modes;
     }
-    if (parse_speeds(root, req, rep) < 0)
+    if (req->type != API_ANALYSIS_SWEEP && parse_speeds(root, req, rep) < 0)
         goto oom;
     if (rep->n > 0 || rep->n_dropped > 0) {
         rc = rep->code;
@@ -281,5 +286,6 @@ void api_request_destroy(api_request *req)
     core_free(req->omegas);
     core_free(req->speeds_rpm);
     api_rub_request_destroy(req->rub);
+    api_sweep_request_destroy(req->sweep);
     core_free(req);
 }

@@ -317,7 +317,8 @@ int api_rub_request_parse(const cJSON *root,
                                              "rtol",
                                              "atol",
                                              "slip_scale",
-                                             "events"};
+                                             "events",
+                                             "speed_end_rpm"};
     static const char *const bif_allowed[] = {"type",
                                               "speed_rpm",
                                               "transient_revolutions",
@@ -379,6 +380,10 @@ int api_rub_request_parse(const cJSON *root,
                                  &op, rep) == API_GOT_OK)
             r->output_points = (size_t)op;
         parse_points(root, unit, r, rep);
+        /* run-up / run-down: the spin ramps linearly from speed_rpm to speed_end_rpm over the
+         * revolutions (core_transient_params.omega_end) */
+        api_json_get_number(root, "", "speed_end_rpm", API_OPTIONAL, API_POSITIVE,
+                            &r->speed_end_rpm, rep);
         return 0;
     }
     case API_ANALYSIS_BIFURCATION: {

@@ -86,6 +86,7 @@ typedef struct api_rub_request {
     double rtol, atol, slip_scale;
     int events;
     int parallel_segments;
+    double speed_end_rpm; /* transient: run-up / run-down to this speed (rpm), 0 = constant */
 } api_rub_request;
 
 /* Parse the members of a reduction / transient / bifurcation request (root, an object whose

@@ -19,6 +19,7 @@
 
 #include "api/report.h"
 #include "api/unit.h"
+#include "bench/bench.h"
 #include "core/campbell.h"
 #include "core/eig.h"
 #include "core/err.h"
@@ -431,6 +432,10 @@ int main(int argc, char **argv)
                core_campbell_n_critical(cb1));
         status = diff == 0 ? 0 : 1;
     }
+    status |= bench_bifurcation();
+    status |= bench_bearing();
+    status |= bench_sweep();
+    status |= bench_measure();
 done:
     core_campbell_destroy(cb1);
     core_campbell_destroy(cb2);

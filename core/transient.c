@@ -55,6 +55,7 @@ struct core_transient {
     size_t sec_k;
     double win_contact, win_backward;
     int prev_contact, started, done, have_radius, have_slip;
+    double alpha; /* run-up / run-down: spin acceleration, rad/s^2 (0: constant speed) */
 };
 
 void core_transient_params_default(core_transient_params *p)
@@ -156,6 +157,9 @@ static core_code check_params(const core_transient_params *p, size_t n, core_err
                                 p->out_dofs[j], n);
     if (p->max_steps == 0)
         return core_err_set(err, CORE_E_INVALID, w, "max_steps must be positive");
+    if (!(p->omega_end >= 0) || !isfinite(p->omega_end))
+        return core_err_set(err, CORE_E_INVALID, "speed_end",
+                            "the end speed of a ramp must be positive and finite (0: no ramp)");
     return CORE_OK;
 }
 
@@ -182,18 +186,41 @@ static void axpy(size_t n, double a, const double *x, double *y)
         y[i] += a * x[i];
 }
 
-/* Contact evaluation of the turbine node at reduced state y. */
-static void turbine_at(const core_transient *tr, const double *y, core_contact_force_out *c)
+/* Spin omega(t) = omega_0 + alpha t (rad/s) and unbalance phase, its integral (rad). */
+static double spin_at(const core_transient *tr, double t)
+{
+    return tr->p.omega + tr->alpha * t;
+}
+
+static double phase_at(const core_transient *tr, double t)
+{
+    return t * (tr->p.omega + 0.5 * tr->alpha * t);
+}
+
+/* The time at which the phase reaches phi >= 0 (the root of alpha t^2 / 2 + omega_0 t = phi
+ * in the cancellation-free form; the spin stays positive over a run, so the root is real). */
+static double time_of_phase(const core_transient *tr, double phi)
+{
+    double w0 = tr->p.omega;
+    if (tr->alpha == 0.0)
+        return phi / w0;
+    double d = w0 * w0 + 2.0 * tr->alpha * phi;
+    return 2.0 * phi / (w0 + sqrt(d > 0 ? d : 0.0));
+}
+
+/* Contact evaluation of the turbine node at reduced state y at time t (slip R omega(t)). */
+static void
+turbine_at(const core_transient *tr, double t, const double *y, core_contact_force_out *c)
 {
     size_t nr = tr->nr;
     double x = dot(nr, tr->tx, y), yy = dot(nr, tr->ty, y);
     double vx = dot(nr, tr->tx, y + nr), vy = dot(nr, tr->ty, y + nr);
     if (tr->contact_on) {
-        core_contact_force(&tr->ct, tr->p.omega, x, yy, vx, vy, c);
+        core_contact_force(&tr->ct, spin_at(tr, t), x, yy, vx, vy, c);
     } else {
         core_contact ct0 = tr->ct;
         ct0.stiffness = 0.0;
-        core_contact_force(&ct0, tr->p.omega, x, yy, vx, vy, c);
+        core_contact_force(&ct0, spin_at(tr, t), x, yy, vx, vy, c);
         c->fx = c->fy = c->normal = c->magnitude = 0.0;
         c->in_contact = 0;
     }
@@ -210,12 +237,21 @@ static core_code rhs(void *ctx, double t, const double *y, double *f, core_err *
                 1);
     cblas_dgemv(CblasColMajor, CblasNoTrans, (int)nr, (int)nr, -1.0, tr->Ac, (int)nr, v, 1, 1.0, a,
                 1);
-    double wt = tr->p.omega * t, c = cos(wt), s = sin(wt);
+    /* Unbalance m e (phi'^2 (cos, sin) - phi'' (-sin, cos)) of phase phi(t): with the
+     * amplitudes F at omega_0 (m e omega_0^2), Re(F (w^2 - i alpha) e^{i phi}) / omega_0^2;
+     * at constant speed g = 1 and h = 0 exactly. Gyroscopic (omega(t) - omega_0) G on top of
+     * the (C + omega_0 G) in Ac. */
+    double w = spin_at(tr, t), ph = phase_at(tr, t), c = cos(ph), s = sin(ph);
+    double w0 = tr->p.omega, g = (w * w) / (w0 * w0), h = tr->alpha / (w0 * w0);
     for (size_t k = 0; k < nr; k++)
-        a[k] += c * tr->uc[k] - s * tr->us[k] + tr->uT[k];
+        a[k] +=
+            g * (c * tr->uc[k] - s * tr->us[k]) + h * (c * tr->us[k] + s * tr->uc[k]) + tr->uT[k];
+    if (tr->alpha != 0.0)
+        cblas_dgemv(CblasColMajor, CblasNoTrans, (int)nr, (int)nr, -(w - w0), tr->W, (int)nr, v, 1,
+                    1.0, a, 1);
     if (tr->contact_on) {
         core_contact_force_out co;
-        turbine_at(tr, y, &co);
+        turbine_at(tr, t, y, &co);
         if (co.in_contact) {
             axpy(nr, co.fx, tr->px, a);
             axpy(nr, co.fy, tr->py, a);
@@ -319,6 +355,9 @@ static core_code setup_speed(core_transient *tr, double omega, core_err *err)
                                    lnr);
     if (info == 0)
         info = LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', lnr, 9, tr->Mr, lnr, tr->ipiv, B, lnr);
+    if (info == 0) /* M_r^-1 G_r for the spin change of a ramp */
+        info =
+            LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', lnr, lnr, tr->Mr, lnr, tr->ipiv, tr->W, lnr);
     if (info != 0)
         return core_err_set(err, CORE_E_INTERNAL, "core_transient_create", "LAPACK argument %d",
                             (int)-info);
@@ -338,6 +377,12 @@ static core_code setup_speed(core_transient *tr, double omega, core_err *err)
     tr->res.omega = omega;
     tr->period = TWO_PI / omega;
     tr->t_end = tr->p.revolutions * tr->period;
+    tr->alpha = 0.0;
+    if (tr->p.omega_end > 0 && tr->p.omega_end != omega) {
+        /* linear ramp covering the revolutions: phase 2 pi N = (omega_0 + omega_1) t_end / 2 */
+        tr->t_end = 2.0 * tr->p.revolutions * TWO_PI / (omega + tr->p.omega_end);
+        tr->alpha = (tr->p.omega_end - omega) / tr->t_end;
+    }
     tr->res.t_end = tr->t_end;
     tr->started = 0;
     tr->done = 0;
@@ -572,7 +617,7 @@ core_code core_transient_start(core_transient *tr, core_err *err)
     core_ode_params_default(&op);
     op.rtol = tr->p.rtol;
     op.atol_v = tr->atol;
-    op.h_max = tr->p.h_max_rev * tr->period;
+    op.h_max = tr->p.h_max_rev * (TWO_PI / fmax(tr->p.omega, tr->p.omega_end));
     rc = core_ode_init(tr->ode, 0.0, tr->y0, rhs, tr->contact_on && tr->p.events ? events : NULL,
                        tr, &op, err);
     if (rc != CORE_OK)
@@ -599,13 +644,20 @@ core_code core_transient_start(core_transient *tr, core_err *err)
     tr->t_sum = tr->t_end - wsum > 0 ? tr->t_end - wsum : 0.0;
     double wser = tr->p.series_revolutions > 0 ? tr->p.series_revolutions * tr->period : tr->t_end;
     tr->t_ser0 = tr->t_end - wser > 0 ? tr->t_end - wser : 0.0;
+    if (tr->alpha != 0.0) { /* windows of the last revolutions, by phase */
+        double nsum = tr->p.revolutions - (double)tr->p.summary_revolutions;
+        double nser = tr->p.revolutions - tr->p.series_revolutions;
+        tr->t_sum = nsum > 0 ? time_of_phase(tr, TWO_PI * nsum) : 0.0;
+        tr->t_ser0 =
+            tr->p.series_revolutions > 0 && nser > 0 ? time_of_phase(tr, TWO_PI * nser) : 0.0;
+    }
     tr->dt_ser = tr->p.n_samples > 1 ? (tr->t_end - tr->t_ser0) / (double)(tr->p.n_samples - 1) : 0;
     tr->next_sample = 0;
     tr->sec_k = 1;
-    tr->next_sec = (TWO_PI * (double)tr->sec_k + tr->p.section_phase) / tr->p.omega;
+    tr->next_sec = time_of_phase(tr, TWO_PI * (double)tr->sec_k + tr->p.section_phase);
     while (tr->next_sec <= 0.0) {
         tr->sec_k++;
-        tr->next_sec = (TWO_PI * (double)tr->sec_k + tr->p.section_phase) / tr->p.omega;
+        tr->next_sec = time_of_phase(tr, TWO_PI * (double)tr->sec_k + tr->p.section_phase);
     }
     tr->started = 1;
     return CORE_OK;
@@ -622,7 +674,7 @@ static void record_sample(core_transient *tr, double t)
     core_contact_force_out c;
     memset(&c, 0, sizeof c);
     if (tr->has_turb)
-        turbine_at(tr, tr->ys, &c);
+        turbine_at(tr, t, tr->ys, &c);
     r->sample_radius[s] = c.r;
     r->sample_force[s] = c.magnitude;
     r->sample_slip[s] = c.vc;
@@ -654,7 +706,7 @@ static void account_step(core_transient *tr, double ta, double tb)
     size_t nr = tr->nr;
     core_contact_force_out c;
     core_ode_dense(tr->ode, 0.5 * (ta + tb), 2 * nr, NULL, tr->ys);
-    turbine_at(tr, tr->ys, &c);
+    turbine_at(tr, 0.5 * (ta + tb), tr->ys, &c);
     int inc = c.in_contact;
     if (inc) {
         r->time_in_contact += tb - ta;
@@ -669,7 +721,7 @@ static void account_step(core_transient *tr, double ta, double tb)
             tr->win_contact += tb - wa;
         if (wa != ta) { /* midpoint of the window part */
             core_ode_dense(tr->ode, 0.5 * (wa + tb), 2 * nr, NULL, tr->ys);
-            turbine_at(tr, tr->ys, &c);
+            turbine_at(tr, 0.5 * (wa + tb), tr->ys, &c);
         }
         if (c.whirl < 0)
             tr->win_backward += tb - wa;
@@ -680,7 +732,7 @@ static void account_step(core_transient *tr, double ta, double tb)
         if (j == 0 && ta > 0)
             continue; /* the previous step's end */
         core_ode_dense(tr->ode, t, 2 * nr, NULL, tr->ys);
-        turbine_at(tr, tr->ys, &c);
+        turbine_at(tr, t, tr->ys, &c);
         if (c.magnitude > r->max_contact_force_all)
             r->max_contact_force_all = c.magnitude;
         if (t >= tr->t_sum) {
@@ -712,7 +764,8 @@ core_code core_transient_advance(core_transient *tr, double revs, int *done, cor
     if (tr->done)
         return CORE_OK;
     double t = core_ode_t(tr->ode);
-    double target = t + revs * tr->period;
+    double target = tr->alpha == 0.0 ? t + revs * tr->period
+                                     : time_of_phase(tr, phase_at(tr, t) + TWO_PI * revs);
     if (!(revs > 0) || target > tr->t_end || tr->t_end - target < 1e-12 * tr->t_end)
         target = tr->t_end;
     core_ode_stats st;
@@ -741,7 +794,7 @@ core_code core_transient_advance(core_transient *tr, double revs, int *done, cor
         while (tr->next_sec <= tb) {
             record_section(tr, tr->next_sec);
             tr->sec_k++;
-            tr->next_sec = (TWO_PI * (double)tr->sec_k + tr->p.section_phase) / tr->p.omega;
+            tr->next_sec = time_of_phase(tr, TWO_PI * (double)tr->sec_k + tr->p.section_phase);
         }
         tr->res.t = tb;
         if (st.steps >= tr->p.max_steps && tb < tr->t_end)

@@ -40,7 +40,8 @@
  * set_speed, then start GIVEN from the previous core_transient_state). No allocation after
  * create. Measured (tests/core/test_transient.c, benchmarks §7 rub Jeffcott at s = 1,
  * rtol 1e-8): ~150 steps and ~900 right-hand sides per revolution, 0.17 ms per revolution in
- * a release build for the 4-DOF reduced system. */
+ * a release build for the 4-DOF reduced system. A linear run-up or run-down of the spin
+ * (omega_end) is integrated with the same machinery (tests/api/test_paper_f.c). */
 #ifndef CORE_TRANSIENT_H
 #define CORE_TRANSIENT_H
 
@@ -78,6 +79,15 @@ typedef struct core_transient_params {
     size_t max_sections;        /* Poincare points kept (the last ones), default 200 */
     double section_phase;       /* rad, default 0 */
     size_t max_steps;           /* accepted steps before CORE_E_LIMIT, default 50 000 000 */
+    /* Run-up / run-down: 0 (default) = constant speed omega; > 0 = the spin ramps linearly
+     * from omega at t = 0 to omega_end (rad/s) at the end, omega(t) = omega + alpha t, over
+     * `revolutions` revolutions of the rotor (t_end = 4 pi revolutions / (omega + omega_end)).
+     * omega(t) enters the gyroscopic term, the unbalance force m e (phi'^2 (cos phi, sin phi)
+     * - phi'' (-sin phi, cos phi)) with phase phi = integral of omega (section_phase and the
+     * Poincare sections refer to phi), and the contact slip R omega(t); M, C, K and speed-
+     * dependent bearings stay as assembled at omega (the start speed). Windows given in
+     * revolutions (summary, series) are the last revolutions of phi. */
+    double omega_end;
 } core_transient_params;
 
 void core_transient_params_default(core_transient_params *p);

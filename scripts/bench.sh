@@ -78,7 +78,21 @@ rps_of() { awk '/Requests\/sec:/ { print $2 }' "$1"; }
 # ---- 1. numerics ----------------------------------------------------------------------------
 echo "== numerics: Campbell sweep (core API) vs bare LAPACK, one and two threads =="
 [ -x "$RUN" ] || die "$RUN is missing (make B=$B $RUN)"
+# bench/bench_bifurcation.c writes the reduced paper F equations here for bench/scipy_rub.py.
+export BENCH_RUB_EXPORT="$tmp/rub_export.txt"
 "$RUN" examples/kaplan_45mw.json || echo "bench: numerics benchmark failed (exit $?)"
+
+# ---- 1b. paper F: one speed of the bifurcation by scipy solve_ivp (DOP853), as a ratio ------
+echo
+echo "== paper F: one bifurcation speed, core vs scipy solve_ivp DOP853 (same equations, tolerances) =="
+PY=${BENCH_PYTHON:-/usr/bin/python3}
+if [ ! -s "$BENCH_RUB_EXPORT" ]; then
+    echo "bench: no paper F export (the bifurcation benchmark did not run)"
+elif ! "$PY" -c 'import scipy' 2>/dev/null; then
+    echo "bench: $PY has no scipy (sh scripts/bootstrap.sh bench installs python3-scipy)"
+else
+    "$PY" bench/scipy_rub.py "$BENCH_RUB_EXPORT" || echo "bench: scipy comparison failed (exit $?)"
+fi
 
 # ---- 2. HTTP ----------------------------------------------------------------------------------
 echo

@@ -3,7 +3,7 @@
 # only those missing (apt-get update + install once). Harmless when everything is there.
 #   build: compiler and libraries (make, make run)
 #   test:  build + clang-format, Node.js/npm and Chromium for the browser test
-#   bench: test + wrk and nginx for the HTTP benchmark
+#   bench: test + wrk and nginx for the HTTP benchmark, python3-scipy for the paper F one
 set -eu
 set_name=${1:-build}
 
@@ -12,7 +12,7 @@ liblapacke-dev libopenblas-dev libfftw3-dev curl"
 case "$set_name" in
 build) ;;
 test) pkgs="$pkgs clang-format nodejs npm chromium python3-yaml" ;;
-bench) pkgs="$pkgs wrk nginx" ;;
+bench) pkgs="$pkgs wrk nginx python3-scipy" ;;
 *) echo "bootstrap: unknown set '$set_name' (build, test, bench)" >&2; exit 2 ;;
 esac
 

@@ -53,7 +53,7 @@ void srv_h_analyses_create(srv_ctx *ctx, srv_req *req, const char *const *params
     char *request = NULL;
     core_err err;
     sqlite3 *db;
-    srv_meas_hold hold = {NULL, NULL};
+    srv_meas_hold hold = {NULL, NULL, NULL, 0};
     core_err_clear(&err);
     memset(&unit, 0, sizeof unit);
     if (!id)

@@ -12,6 +12,7 @@
 
 #include "api/problem.h"
 #include "api/unit.h"
+#include "core/mem.h"
 #include "server/db.h"
 #include "server/log.h"
 
@@ -347,6 +348,43 @@ static core_code resolve(sqlite3 *db,
     return CORE_OK;
 }
 
+/* The records of "measurement_ids" (pull_separation) into hold->set. An array of the wrong
+ * size is left to api, which reports it; a malformed or foreign id is reported here. */
+static void
+resolve_set(sqlite3 *db, const cJSON *req, int64_t unit_id, srv_meas_hold *hold, api_report *rep)
+{
+    const cJSON *ids = cJSON_GetObjectItemCaseSensitive(req, "measurement_ids"), *v;
+    int n = cJSON_IsArray(ids) ? cJSON_GetArraySize(ids) : 0;
+    if (n < 2 || n > 64)
+        return;
+    hold->set = core_calloc((size_t)n, sizeof *hold->set);
+    if (!hold->set) {
+        api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
+        return;
+    }
+    hold->n_set = (size_t)n;
+    int i = 0;
+    cJSON_ArrayForEach(v, ids)
+    {
+        char ptr[64];
+        snprintf(ptr, sizeof ptr, "/measurement_ids/%d", i);
+        if (!cJSON_IsNumber(v) || !(v->valuedouble >= 1) || v->valuedouble > 9e15 ||
+            v->valuedouble != floor(v->valuedouble)) {
+            api_report_add(rep, API_E_SCHEMA, ptr, "must be a measurement id (a positive integer)");
+        } else {
+            /* resolve() reads a member: wrap the id in a one-member object */
+            cJSON *one = cJSON_CreateObject();
+            if (!one || !cJSON_AddNumberToObject(one, "id", v->valuedouble))
+                api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
+            else if (resolve(db, one, "id", unit_id, &hold->set[i], rep) != CORE_OK && rep->n &&
+                     strcmp(rep->errors[rep->n - 1].where, "/id") == 0)
+                snprintf(rep->errors[rep->n - 1].where, sizeof rep->errors[0].where, "%s", ptr);
+            cJSON_Delete(one);
+        }
+        i++;
+    }
+}
+
 core_code srv_job_create(srv_ctx *ctx,
                          sqlite3 *db,
                          int64_t unit_id,
@@ -362,13 +400,16 @@ core_code srv_job_create(srv_ctx *ctx,
 {
     const int check = unit_id != 0; /* decided before unit_id is looked up for the worker */
     hold->meas = hold->ref = NULL;
+    hold->set = NULL;
+    hold->n_set = 0;
     *out = NULL;
     cJSON *req = cJSON_ParseWithLengthOpts(request_json, request_len, NULL, 0);
     const cJSON *type = cJSON_GetObjectItemCaseSensitive(req, "type");
     /* only spectrum jobs plan FFTW (api/job_meas.c); other jobs are made without the lock */
     int fft = cJSON_IsString(type) && strcmp(type->valuestring, "spectrum") == 0;
     if (cJSON_IsObject(req) && (cJSON_HasObjectItem(req, "measurement_id") ||
-                                cJSON_HasObjectItem(req, "reference_measurement_id"))) {
+                                cJSON_HasObjectItem(req, "reference_measurement_id") ||
+                                cJSON_HasObjectItem(req, "measurement_ids"))) {
         core_err e;
         core_err_clear(&e);
         if (unit_id == 0) {
@@ -384,6 +425,7 @@ core_code srv_job_create(srv_ctx *ctx,
         api_report_init(rep);
         resolve(db, req, "measurement_id", unit_id, &hold->meas, rep);
         resolve(db, req, "reference_measurement_id", unit_id, &hold->ref, rep);
+        resolve_set(db, req, unit_id, hold, rep);
         if (rep->n) {
             cJSON_Delete(req);
             srv_job_destroy(ctx, NULL, hold);
@@ -395,7 +437,12 @@ core_code srv_job_create(srv_ctx *ctx,
      * nothing and plans no FFT (STYLE T3); the worker (job_id given) makes the job it runs.
      * FFTW planning happens in the creation of a spectrum job: one thread at a time. */
     core_code rc;
-    if (check) {
+    if (hold->set) {
+        /* pull_separation over stored records (no FFTW plan) */
+        rc = api_job_create_with_set(unit_json, unit_len, request_json, request_len,
+                                     (const api_measurement *const *)hold->set, hold->n_set,
+                                     hold->ref, check, out, rep, unit_failed);
+    } else if (check) {
         rc = api_job_check_with_data(unit_json, unit_len, request_json, request_len, hold->meas,
                                      hold->ref, out, rep, unit_failed);
     } else {
@@ -425,6 +472,11 @@ void srv_job_destroy(srv_ctx *ctx, api_job *job, srv_meas_hold *hold)
         api_measurement_destroy(hold->meas);
         api_measurement_destroy(hold->ref);
         hold->meas = hold->ref = NULL;
+        for (size_t i = 0; i < hold->n_set; i++)
+            api_measurement_destroy(hold->set[i]);
+        core_free(hold->set);
+        hold->set = NULL;
+        hold->n_set = 0;
     }
 }
 

@@ -46,6 +46,9 @@ core_code srv_db_meas_delete(sqlite3 *db, int64_t mid, core_err *err);
 /* The records a job borrows (api_job_create_with_data). */
 typedef struct srv_meas_hold {
     api_measurement *meas, *ref;
+    /* pull_separation's "measurement_ids": n_set records in the order of the ids */
+    api_measurement **set;
+    size_t n_set;
 } srv_meas_hold;
 
 /* api_job_create_with_data with the request's "measurement_id" and

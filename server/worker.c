@@ -200,7 +200,7 @@ static void run_job(srv_pool *p, sqlite3 *db, int64_t id)
     int64_t attempts = 0;
     core_err err;
     api_report rep;
-    srv_meas_hold hold = {NULL, NULL};
+    srv_meas_hold hold = {NULL, NULL, NULL, 0};
     double t0 = srv_log_mono_ms();
     core_code rc = CORE_OK;
 

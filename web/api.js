@@ -4,10 +4,10 @@
 
 const BASE = '/api/v1';
 
-async function call(method, path, body) {
+async function call(method, path, body, contentType) {
   const init = { method, headers: { Accept: 'application/json, application/problem+json' } };
   if (body !== undefined) {
-    init.headers['Content-Type'] = 'application/json';
+    init.headers['Content-Type'] = contentType || 'application/json';
     init.body = typeof body === 'string' ? body : JSON.stringify(body);
   }
   let res;
@@ -52,15 +52,43 @@ export const api = {
   job: (jid) => call('GET', '/jobs/' + encodeURIComponent(jid)),
   cancelJob: (jid) => call('DELETE', '/jobs/' + encodeURIComponent(jid)),
   result: (jid) => call('GET', '/jobs/' + encodeURIComponent(jid) + '/result'),
+  // Measurements (issue 7, server/handlers_measurements.c): JSON, or CSV with an optional
+  // "# {metadata}" first line, a header row of channel names and rows of numbers; scalar
+  // metadata (title, sample_rate_hz, speed_rpm, ...) may come as query parameters.
+  measurements: (unitId) => call('GET', '/units/' + encodeURIComponent(unitId) + '/measurements'),
+  measurement: (mid) => call('GET', '/measurements/' + encodeURIComponent(mid)),
+  deleteMeasurement: (mid) => call('DELETE', '/measurements/' + encodeURIComponent(mid)),
+  uploadMeasurement: (unitId, text, isCsv, query) => {
+    const q = new URLSearchParams();
+    for (const [k, v] of Object.entries(query || {})) if (v !== '' && v !== undefined && v !== null) q.set(k, String(v));
+    const qs = q.toString();
+    return call('POST', '/units/' + encodeURIComponent(unitId) + '/measurements' + (qs ? '?' + qs : ''), text,
+                isCsv ? 'text/csv' : 'application/json');
+  },
 };
+
+export function measurementCsvUrl(mid) {
+  return BASE + '/measurements/' + encodeURIComponent(mid) + '?format=csv';
+}
 
 export function jobUrl(jid, rest) {
   return BASE + '/jobs/' + encodeURIComponent(jid) + rest;
 }
 
-// Plots each analysis type offers (API.md + api/plot.h); mode-shape takes ?mode=N.
+// Plots each analysis type offers (api_plot_names in api/plot.c, plot_rub.c, plot_meas.c,
+// plot_bearing.c); mode-shape takes ?mode=N. shaft_loads has a table only.
 export const PLOTS = {
   modal: ['mode-shape', 'root-locus'],
   campbell: ['campbell', 'stability', 'root-locus'],
   unbalance_response: ['response', 'response-log', 'bearing-forces'],
+  static: ['static-deflection'],
+  reduction: ['frequencies'],
+  transient: ['orbit', 'time-series', 'poincare', 'phase'],
+  bifurcation: ['bifurcation', 'contact-force'],
+  bearing_coefficients: ['bearing-coefficients', 'pressure'],
+  bearing_load: ['load-orbit', 'load-time'],
+  spectrum: ['spectrum'],
+  shaft_loads: [],
+  bearing_identification: ['identification'],
+  sweep: ['stability-map', 'sweep-lines'], // one of them, by the number of parameters
 };

@@ -4,69 +4,11 @@
 // (default-src 'self'): no inline code or styles; every user string goes in via textContent.
 
 import { api, listOf, jobUrl, PLOTS } from './api.js';
-import { drawUnit, massSummary, shaftSections, fmtLen, fmtMass } from './unit-drawing.js';
+import { drawUnit, massSummary, shaftSections, fmtLen, fmtMass, drawGenerator, drawTurbine, drawBearing, fmtForce } from './unit-drawing.js';
+import { measurementsCard } from './measurements.js';
 import { indexPointers, locate } from './json-locate.js';
-
-// ---- tiny DOM helpers -------------------------------------------------------------------
-function h(tag, props, ...kids) {
-  const e = document.createElement(tag);
-  if (props) {
-    for (const [k, v] of Object.entries(props)) {
-      if (v === undefined || v === null || v === false) continue;
-      if (k === 'class') e.className = v;
-      else if (k === 'text') e.textContent = v;
-      else if (k.startsWith('on') && typeof v === 'function') e.addEventListener(k.slice(2), v);
-      else if (k === 'value') e.value = v;
-      else e.setAttribute(k, v === true ? '' : String(v));
-    }
-  }
-  for (const kid of kids.flat()) {
-    if (kid === null || kid === undefined || kid === false) continue;
-    e.appendChild(typeof kid === 'string' || typeof kid === 'number' ? document.createTextNode(String(kid)) : kid);
-  }
-  return e;
-}
-const $ = (sel, root) => (root || document).querySelector(sel);
-function clear(node) { while (node.firstChild) node.removeChild(node.firstChild); }
-
-function fmtNum(v, digits) {
-  if (v === null || v === undefined) return '—';
-  if (typeof v !== 'number' || !Number.isFinite(v)) return String(v);
-  const d = digits || 5;
-  if (v !== 0 && (Math.abs(v) >= 1e6 || Math.abs(v) < 1e-3)) {
-    return v.toExponential(d - 1).replace(/\.?0+e/, 'e').replace('e+', 'e');
-  }
-  return String(+v.toPrecision(d));
-}
-function fmtTime(s) {
-  if (!s) return '—';
-  const d = new Date(s);
-  if (Number.isNaN(d.getTime())) return String(s);
-  return d.toISOString().replace('T', ' ').replace(/:\d\d(\.\d+)?Z$/, ' UTC');
-}
-function unitOf(body) {
-  // The stored unit comes back with id and revision; accept it wrapped as well.
-  if (body && typeof body.unit === 'object' && body.unit) return body.unit;
-  if (body && typeof body.definition === 'object' && body.definition) return body.definition;
-  return body || {};
-}
-function problemText(p) {
-  if (!p) return 'no response body';
-  const parts = [];
-  if (p.title) parts.push(p.title);
-  if (p.detail) parts.push(p.detail);
-  return parts.join(': ') || JSON.stringify(p).slice(0, 200);
-}
-function problemBox(status, p) {
-  const box = h('div', { class: 'problem', role: 'alert' },
-    h('strong', { text: (status ? status + ' ' : '') + (p && p.title ? p.title : 'Error') }));
-  if (p && p.detail) box.appendChild(h('p', { text: p.detail }));
-  if (p && Array.isArray(p.errors) && p.errors.length) {
-    box.appendChild(h('ul', { class: 'errlist' }, p.errors.map((e) =>
-      h('li', null, h('code', { class: 'pointer', text: e.pointer || '(document)' }), ' ', h('span', { text: e.message || '' })))));
-  }
-  return box;
-}
+import { h, $, clear, fmtNum, fmtTime, unitOf, problemText, problemBox, table } from './ui.js';
+import { ANALYSES, MEAS_TYPES, resultTables, PLOT_LABELS_MORE, setMeasurementOptions } from './analyses.js';
 
 // ---- example unit (benchmarks.md §3.1, Jeffcott rotor) -----------------------------------
 const EXAMPLE_UNIT = {
@@ -309,10 +251,104 @@ async function renderUnitPage(main, id, jobId, seq) {
   const jobCard = h('section', { class: 'card', id: 'job' });
 
   main.appendChild(h('div', { class: 'unit-grid' }, drawCard, h('div', { class: 'side' }, dataCard)));
+  const panels = componentPanels(unit);
+  if (panels) main.appendChild(panels);
   main.appendChild(h('div', { class: 'unit-grid2' }, formCard, jobsCard));
   main.appendChild(jobCard);
+  const form = $('#analysis-form', formCard);
+  main.appendChild(measurementsCard(id, unit, {
+    onList: (list) => setMeasurementOptions(form, list),
+    onAnalyse: (type, mid) => {
+      const t = $('#an-type', form);
+      t.value = type;
+      t.dispatchEvent(new Event('change'));
+      const fs = form.querySelector(`fieldset[data-type="${type}"]`);
+      const s = fs && fs.querySelector('select.meas-select');
+      if (s) s.value = String(mid);
+      formCard.scrollIntoView({ block: 'start' });
+    },
+  }));
   refreshJobs();
   showJob(jobId);
+}
+
+// ---- component panels: generator, turbine, geometry bearings (issues 4-6) -----------------
+function kvTable(id, rows) {
+  return h('table', { class: 'kv', id }, h('tbody', null,
+    rows.filter(Boolean).map(([k, v]) => h('tr', null, h('th', { text: k }), h('td', { text: v })))));
+}
+const lenOr = (v) => (typeof v === 'number' ? fmtLen(v) : '—');
+
+function generatorPanel(g) {
+  const mp = g.magnetic_pull || {};
+  const se = g.stator_eccentricity || {};
+  const h0 = g.rim_height, l = g.rim_offset ?? 0;
+  const pctGap = (v) => (typeof v === 'number' && g.air_gap > 0 ? ' (' + fmtNum(100 * v / g.air_gap, 3) + ' % of ΔR)' : '');
+  const sem = Math.hypot(se.x || 0, se.y || 0);
+  return h('section', { class: 'card panel', id: 'generator-panel' }, h('h2', { text: 'Generator' }), drawGenerator(g),
+    kvTable('generator-data', [
+      ['Hub z', lenOr(g.hub_z)],
+      ['Rim height h', lenOr(h0)],
+      ['Rim offset l', lenOr(l) + (h0 > 0 ? ' (l/h = ' + fmtNum(l / h0, 3) + ')' : '') + ', below the hub when > 0'],
+      ['Air gap ΔR', lenOr(g.air_gap)],
+      ['Magnetic pull', (mp.model || 'none') + (mp.law ? ', ' + mp.law + ' law' : '')],
+      mp.k_radial !== undefined ? ['k radial / tangential', fmtNum(mp.k_radial) + ' / ' + fmtNum(mp.k_tangential ?? 0) + ' N/m'] : null,
+      mp.stator_bore_radius !== undefined ? ['Machine data', 'bore ' + lenOr(mp.stator_bore_radius) + ', A ' + fmtNum(mp.linear_current_density) + ' A/m, ' + (mp.pole_pairs ?? '?') + ' pole pairs'] : null,
+      ['Stator eccentricity', 'x ' + lenOr(se.x ?? 0) + ', y ' + lenOr(se.y ?? 0) + pctGap(sem)],
+    ]));
+}
+
+function turbinePanel(t) {
+  const f = t.lateral_force || {};
+  const fm = Math.hypot(f.x || 0, f.y || 0);
+  return h('section', { class: 'card panel', id: 'turbine-panel' }, h('h2', { text: 'Turbine' }), drawTurbine(t),
+    kvTable('turbine-data', [
+      ['z', lenOr(t.z)],
+      ['Runner radius R', lenOr(t.radius)],
+      ['Clearance δ', lenOr(t.clearance)],
+      ['Contact stiffness kC', t.contact_stiffness !== undefined ? fmtNum(t.contact_stiffness) + ' N/m' : '—'],
+      ['Friction μ', t.friction !== undefined ? fmtNum(t.friction) : '—'],
+      ['Lateral force', fm > 0 ? fmtForce(fm) + ' (x ' + fmtForce(f.x || 0) + ', y ' + fmtForce(f.y || 0) + ')' : 'none'],
+      t.blades !== undefined ? ['Blades', String(t.blades)] : null,
+    ]));
+}
+
+function bearingPanel(bs) {
+  const items = bs.map((b) => {
+    const g = b.geometry || {};
+    const ld = g.load || {};
+    const tp = g.type === 'tilting_pad';
+    const sub = h('div', { class: 'bearing-item' }, h('h3', { text: b.name + ' — ' + (tp ? 'tilting-pad' : 'plain') + ' bearing' }),
+      h('div', { class: 'bearing-row' }, drawBearing(b), kvTable('bearing-data-' + String(b.name).replace(/[^A-Za-z0-9_-]/g, '_'), [
+        ['Type', tp ? 'tilting pad' : 'plain' + (g.model ? ' (' + g.model + ')' : '')],
+        ['z', lenOr(b.z)],
+        ['Diameter × length', lenOr(g.diameter) + ' × ' + lenOr(g.length)],
+        ['Radial clearance', lenOr(g.radial_clearance) + (g.diameter > 0 && g.radial_clearance > 0 ? ' (ψ = ' + fmtNum(2 * g.radial_clearance / g.diameter, 3) + ')' : '')],
+        tp ? ['Pads', (g.pads ?? '?') + ' × ' + fmtNum(g.pad_arc_deg) + '°, pivot offset ' + fmtNum(g.pivot_offset) + ', first pivot ' + fmtNum(g.first_pivot_deg ?? 0) + '°'] : null,
+        tp ? ['Preload', fmtNum(g.preload ?? 0)] : null,
+        g.grooves ? ['Grooves', g.grooves.count + ' × ' + fmtNum(g.grooves.arc_deg) + '°'] : null,
+        ['Viscosity', g.viscosity !== undefined ? fmtNum(g.viscosity) + ' Pa·s' : '—'],
+        ['Load', ld.force !== undefined ? fmtForce(ld.force) + ' at ' + fmtNum(ld.direction_deg ?? 0) + '°' +
+          (ld.speed_exponent ? ', ∝ (Ω/' + fmtNum(ld.at_speed_rpm) + ' rpm)^' + fmtNum(ld.speed_exponent) : ', constant') : '—'],
+        b.support ? ['Support', 'mass ' + fmtNum(b.support.m) + ' kg'] : null,
+      ])));
+    return sub;
+  });
+  return h('section', { class: 'card panel', id: 'bearing-panel' }, h('h2', { text: 'Bearings with geometry' }),
+    h('p', { class: 'muted', text: 'Coefficients are computed from the geometry at every speed; run “Bearing coefficients” to see them.' }), items);
+}
+
+function componentPanels(unit) {
+  const parts = [];
+  try {
+    if (unit.generator && typeof unit.generator === 'object') parts.push(generatorPanel(unit.generator));
+    if (unit.turbine && typeof unit.turbine === 'object') parts.push(turbinePanel(unit.turbine));
+    const gb = (unit.bearings || []).filter((b) => b && b.geometry);
+    if (gb.length) parts.push(bearingPanel(gb));
+  } catch (e) {
+    parts.push(h('p', { class: 'problem', text: 'Could not draw the components: ' + e.message }));
+  }
+  return parts.length ? h('div', { class: 'panels', id: 'component-panels' }, parts) : null;
 }
 
 function keyData(unit, body) {
@@ -397,52 +433,79 @@ function numField(id, label, value, unitText, attrs) {
     unitText ? h('span', { class: 'funit', text: unitText }) : null);
 }
 
+function selectField(f) {
+  const s = h('select', { id: f.id, name: f.id, class: f.cls || null, 'data-optional': f.optional ? '1' : null });
+  const opts = typeof f.options === 'function' ? f.options() : f.options;
+  for (const [v, t] of opts) s.appendChild(h('option', { value: v, text: t }));
+  if (f.value !== undefined && opts.some(([v]) => v === f.value)) s.value = f.value;
+  return h('label', { class: 'field', for: f.id }, h('span', { class: 'flabel', text: f.label }), s,
+    f.unitText ? h('span', { class: 'funit', text: f.unitText }) : null);
+}
+
+function fieldOf(f) {
+  if (f.kind === 'select') return selectField(f);
+  if (f.kind === 'text') {
+    const dl = f.list ? h('datalist', { id: f.id + '-list' }, f.list.map((v) => h('option', { value: v }))) : null;
+    return h('label', { class: 'field', for: f.id }, h('span', { class: 'flabel', text: f.label }),
+      h('input', { id: f.id, name: f.id, type: 'text', value: f.value, inputmode: f.list ? null : 'decimal', list: dl ? f.id + '-list' : null,
+                   class: f.wide ? 'wide' : null, spellcheck: 'false', autocomplete: 'off' }),
+      f.unitText ? h('span', { class: 'funit', text: f.unitText }) : null, dl);
+  }
+  return numField(f.id, f.label, f.value, f.unitText, f.attrs);
+}
+
+// The form offers every analysis of analyses.js, grouped; one fieldset per type, shown when
+// that type is selected. Request error pointers mark the input they name.
 function analysisForm(unitId, unit) {
   const rated = typeof unit.rated_speed_rpm === 'number' && unit.rated_speed_rpm > 0 ? unit.rated_speed_rpm : 1000;
   const top = Math.ceil(2 * rated / 10) * 10;
-  const type = h('select', { id: 'an-type', name: 'type' },
-    h('option', { value: 'campbell', text: 'Campbell diagram' }),
-    h('option', { value: 'modal', text: 'Modal analysis at one speed' }),
-    h('option', { value: 'unbalance_response', text: 'Unbalance response' }));
-  const fsModal = h('fieldset', { class: 'params', 'data-type': 'modal' }, h('legend', { text: 'Modal' }),
-    numField('md-speed', 'Speed', rated, 'rpm', { min: 0 }),
-    numField('md-modes', 'Modes', 8, '', { min: 1, max: 100, step: 1 }));
-  const fsCamp = h('fieldset', { class: 'params', 'data-type': 'campbell' }, h('legend', { text: 'Campbell' }),
-    numField('cb-from', 'From', 0, 'rpm', { min: 0 }),
-    numField('cb-to', 'To', top, 'rpm', { min: 0 }),
-    numField('cb-steps', 'Steps', 41, 'points', { min: 2, max: 1001, step: 1 }),
-    numField('cb-modes', 'Modes', 6, '', { min: 1, max: 100, step: 1 }),
-    h('label', { class: 'field', for: 'cb-orders' }, h('span', { class: 'flabel', text: 'Orders' }),
-      h('input', { id: 'cb-orders', type: 'text', value: '1', inputmode: 'decimal' }),
-      h('span', { class: 'funit', text: '× speed, comma-separated' })));
-  const fsUnb = h('fieldset', { class: 'params', 'data-type': 'unbalance_response' }, h('legend', { text: 'Unbalance response' }),
-    numField('ur-from', 'From', 0, 'rpm', { min: 0 }),
-    numField('ur-to', 'To', top, 'rpm', { min: 0 }),
-    numField('ur-steps', 'Steps', 101, 'points', { min: 2, max: 1001, step: 1 }));
-  const sets = [fsModal, fsCamp, fsUnb];
-  const sync = () => { for (const f of sets) f.hidden = f.dataset.type !== type.value; };
+  const bearings = (unit.bearings || []).map((b, i) => b.name || 'bearing ' + (i + 1));
+  const geomBearings = (unit.bearings || []).filter((b) => b.geometry).map((b) => b.name);
+  const ctx = { unit, rated, top, bearings, geomBearings };
+  const type = h('select', { id: 'an-type', name: 'type' });
+  const groups = new Map();
+  for (const a of ANALYSES) {
+    if (!groups.has(a.group)) { groups.set(a.group, h('optgroup', { label: a.group })); type.appendChild(groups.get(a.group)); }
+    groups.get(a.group).appendChild(h('option', { value: a.type, text: a.label }));
+  }
+  const sets = [];
+  const fieldMaps = {};
+  for (const a of ANALYSES) {
+    const fields = a.fields(ctx);
+    fieldMaps[a.type] = {};
+    for (const f of fields) if (f.key) fieldMaps[a.type][f.key] = f.id;
+    const fs = h('fieldset', { class: 'params', 'data-type': a.type }, h('legend', { text: a.label }), fields.map(fieldOf));
+    if (MEAS_TYPES.has(a.type)) fs.appendChild(h('p', { class: 'hint muted', text: 'Runs on a stored measurement of this unit (see Measurements below).' }));
+    sets.push({ a, fs });
+  }
+  const form = h('form', { id: 'analysis-form', novalidate: true });
+  const get = (id, kind) => {
+    const i = $('#' + id, form);
+    if (!i) return kind === 'str' ? '' : NaN;
+    return kind === 'str' ? i.value : Number(i.value);
+  };
+  const sync = () => {
+    for (const { a, fs } of sets) {
+      fs.hidden = a.type !== type.value;
+      for (const [id, cond] of Object.entries(a.when || {})) {
+        const lab = $('#' + id, fs);
+        if (lab && lab.closest('label')) lab.closest('label').hidden = !cond(get);
+      }
+    }
+  };
   type.addEventListener('change', sync);
-  sync();
+  form.addEventListener('change', sync);
   const msg = h('div', { id: 'analysis-errors', 'aria-live': 'polite' });
   const btn = h('button', { type: 'submit', class: 'primary', id: 'start-analysis', text: 'Start analysis' });
-  const form = h('form', { id: 'analysis-form', novalidate: true },
-    h('label', { class: 'field', for: 'an-type' }, h('span', { class: 'flabel', text: 'Type' }), type),
-    fsModal, fsCamp, fsUnb, h('div', { class: 'row' }, btn), msg);
-  const val = (id) => Number($('#' + id, form).value);
+  form.append(h('label', { class: 'field', for: 'an-type' }, h('span', { class: 'flabel', text: 'Type' }), type),
+    ...sets.map((x) => x.fs), h('div', { class: 'row' }, btn), msg);
+  sync();
   form.addEventListener('submit', async (ev) => {
     ev.preventDefault();
     clear(msg);
     for (const i of form.querySelectorAll('.invalid')) i.classList.remove('invalid');
-    let req;
-    if (type.value === 'modal') {
-      req = { type: 'modal', speed_rpm: val('md-speed'), modes: val('md-modes') };
-    } else if (type.value === 'campbell') {
-      const orders = $('#cb-orders', form).value.split(/[,\s]+/).filter((s) => s !== '').map(Number);
-      req = { type: 'campbell', speed_rpm: { from: val('cb-from'), to: val('cb-to'), steps: val('cb-steps') },
-              modes: val('cb-modes'), orders };
-    } else {
-      req = { type: 'unbalance_response', speed_rpm: { from: val('ur-from'), to: val('ur-to'), steps: val('ur-steps') } };
-    }
+    const def = ANALYSES.find((a) => a.type === type.value);
+    const req = def.build(get);
     btn.disabled = true;
     const res = await api.startAnalysis(unitId, req);
     btn.disabled = false;
@@ -452,21 +515,16 @@ function analysisForm(unitId, unit) {
       refreshJobs();
       return;
     }
-    markRequestErrors(form, type.value, res.body);
+    markRequestErrors(form, fieldMaps[type.value] || {}, res.body);
     msg.appendChild(problemBox(res.status, res.body));
   });
   return form;
 }
 
-// Mark the input a request error pointer names (/speed_rpm/to -> cb-to, ...).
-function markRequestErrors(form, type, p) {
+// Mark the input a request error pointer names (/speed_rpm/to -> cb-to, ...), walking up the
+// pointer to the nearest field.
+function markRequestErrors(form, map, p) {
   if (!p || !Array.isArray(p.errors)) return;
-  const map = {
-    modal: { '/speed_rpm': 'md-speed', '/modes': 'md-modes' },
-    campbell: { '/speed_rpm/from': 'cb-from', '/speed_rpm/to': 'cb-to', '/speed_rpm/steps': 'cb-steps',
-                '/modes': 'cb-modes', '/orders': 'cb-orders' },
-    unbalance_response: { '/speed_rpm/from': 'ur-from', '/speed_rpm/to': 'ur-to', '/speed_rpm/steps': 'ur-steps' },
-  }[type] || {};
   for (const e of p.errors) {
     let ptr = e.pointer || '';
     while (ptr && !map[ptr]) ptr = ptr.slice(0, ptr.lastIndexOf('/'));
@@ -490,7 +548,7 @@ async function refreshJobs() {
   for (const j of jobs) {
     const tr = h('tr', { class: String(j.id) === String(state.jobId) ? 'current' : null },
       h('td', null, h('a', { href: '#/units/' + encodeURIComponent(unitId) + '/jobs/' + encodeURIComponent(j.id), text: String(j.id) })),
-      h('td', { text: j.type || '' }),
+      h('td', { text: (j.type || '') + (j.request && j.request.measurement_id !== undefined ? ' · measurement #' + j.request.measurement_id : '') }),
       h('td', null, h('span', { class: 'badge s-' + (j.status || 'unknown'), text: j.status || '' })),
       h('td', { class: 'num', text: typeof j.progress === 'number' ? Math.round(j.progress * 100) + ' %' : '' }),
       h('td', { class: 'num', text: j.unit_revision !== undefined ? String(j.unit_revision) : '' }),
@@ -515,6 +573,7 @@ function showJob(jid) {
   const card = $('#job');
   if (!card) return;
   clear(card);
+  delete card.dataset.status; // set again when this job reaches a terminal state
   if (!jid) { card.hidden = true; return; }
   card.hidden = false;
   const title = h('h2', { id: 'job-title', text: 'Job ' + jid });
@@ -605,8 +664,11 @@ async function showResult(out, job) {
   const downloads = h('p', { class: 'downloads', id: 'downloads' }, h('span', { text: 'Download: ' }),
     h('a', { href: jobUrl(jid, '/result'), download: 'job-' + jid + '.json', text: 'result JSON' }), ' · ',
     h('a', { href: jobUrl(jid, '/result?format=csv'), download: 'job-' + jid + '.csv', text: 'CSV' }));
-  for (const name of PLOTS[type] || []) {
-    const label = PLOT_LABELS[name] || name;
+  let names = PLOTS[type] || [];
+  // a sweep of two parameters draws the stability map, one of one parameter the line plots
+  if (type === 'sweep') names = Array.isArray(r.parameters) && r.parameters.length === 2 ? ['stability-map'] : ['sweep-lines'];
+  for (const name of names) {
+    const label = PLOT_LABELS[name] || PLOT_LABELS_MORE[name] || name;
     if (name === 'mode-shape') {
       const modes = Array.isArray(r.modes) ? r.modes : [];
       const sel = h('select', { id: 'mode-select', 'aria-label': 'Mode' });
@@ -632,21 +694,18 @@ async function showResult(out, job) {
     }
     downloads.append(' · ', h('a', { href: jobUrl(jid, '/plots/' + name + '.svg'), download: 'job-' + jid + '-' + name + '.svg', text: name + '.svg' }));
   }
+  const more = resultTables(type, r);
   if (type === 'modal') tables.appendChild(modalTable(r));
   else if (type === 'campbell') tables.appendChild(criticalTable(r));
-  else tables.appendChild(genericTable(r));
+  else if (more) {
+    tables.appendChild(more);
+    // static: the eigenvalues of the linearization at the stationary point
+    if (type === 'static' && Array.isArray(r.modes) && r.modes.length) tables.appendChild(modalTable(r));
+  } else tables.appendChild(genericTable(r));
+  if (!names.length) plots.appendChild(h('p', { class: 'muted', text: 'This analysis has no plots: see the table and the downloads.' }));
   out.append(plots, tables, downloads);
 }
 
-function table(id, caption, cols, rows) {
-  const t = h('table', { class: 'grid', id });
-  if (caption) t.appendChild(h('caption', { text: caption }));
-  t.appendChild(h('thead', null, h('tr', null, cols.map((c) => h('th', { class: c.num ? 'num' : null, text: c.label })))));
-  const tb = h('tbody');
-  for (const row of rows) tb.appendChild(h('tr', null, cols.map((c) => h('td', { class: c.num ? 'num' : null, text: c.fmt ? c.fmt(row[c.key], row) : String(row[c.key] ?? '—') }))));
-  t.appendChild(tb);
-  return t;
-}
 
 // Damping of an undamped model comes out at round-off level (1e-14); show it as zero.
 function fmtDamping(v) {

@@ -226,3 +226,144 @@ export function fmtMass(kg) {
   if (kg >= 1000) return (kg / 1000).toPrecision(4).replace(/(\.\d*?)0+$/, '$1').replace(/\.$/, '') + ' t';
   return kg.toPrecision(3).replace(/(\.\d*?)0+$/, '$1').replace(/\.$/, '') + ' kg';
 }
+
+// ---- component panels (issues 4-6): generator rim, turbine runner, geometry bearings ----
+// Small schematic SVGs with dimension lines; lengths are labelled with their true values,
+// the drawing itself exaggerates small quantities (air gap, clearance) so they stay visible.
+
+function dim(parent, x1, y1, x2, y2, label, lx, ly, anchor) {
+  const g = el('g', { class: 'dim' }, parent);
+  el('line', { x1, y1, x2, y2 }, g);
+  // end ticks perpendicular to the dimension line
+  const dx = x2 - x1, dy = y2 - y1, L = Math.hypot(dx, dy) || 1;
+  const nx = -dy / L * 4, ny = dx / L * 4;
+  for (const [x, y] of [[x1, y1], [x2, y2]]) el('line', { x1: x - nx, y1: y - ny, x2: x + nx, y2: y + ny }, g);
+  if (label) text(g, lx, ly, label, 'dimlbl', anchor || 'start');
+  return g;
+}
+
+function arrow(parent, x1, y1, x2, y2, cls) {
+  const g = el('g', { class: cls || 'force' }, parent);
+  el('line', { x1, y1, x2, y2 }, g);
+  const a = Math.atan2(y2 - y1, x2 - x1), s = 7;
+  const p = [[x2, y2], [x2 - s * Math.cos(a - 0.4), y2 - s * Math.sin(a - 0.4)], [x2 - s * Math.cos(a + 0.4), y2 - s * Math.sin(a + 0.4)]];
+  el('polygon', { points: p.map((q) => q.join(',')).join(' ') }, g);
+  return g;
+}
+
+// Generator: side view of shaft, spider, rim (height h, centre l below the hub) and stator
+// across the air gap dR (MODEL.md §5: l > 0 means the rim centre lies below the hub).
+export function drawGenerator(gen) {
+  const W = 420, H = 270;
+  const svg = el('svg', { viewBox: `0 0 ${W} ${H}`, class: 'panel-drawing generator-drawing', role: 'img' });
+  el('title', null, svg).textContent = 'Generator rim: height h, offset l from the hub, air gap \u0394R (schematic)';
+  const h = num(gen.rim_height, 0), l = num(gen.rim_offset, 0), dR = num(gen.air_gap, NaN);
+  const cx = 120, yHub = 120;
+  // vertical scale: rim height and offset share one scale, at most 150 px for h + |l|
+  const span = Math.max(h, 1e-9) + 2 * Math.abs(l);
+  const s = h > 0 || l !== 0 ? 150 / Math.max(span, h) : 0;
+  const rimH = Math.max(10, h * s), yC = yHub + l * s;
+  const xRim = 230, rimW = 22, gap = 12;
+  el('line', { x1: cx, y1: 20, x2: cx, y2: H - 20, class: 'centerline' }, svg);
+  el('rect', { x: cx - 7, y: 20, width: 14, height: H - 40, class: 'section' }, svg);
+  el('line', { x1: cx + 7, y1: yHub, x2: xRim, y2: yC, class: 'spider' }, svg);
+  el('rect', { x: xRim, y: yC - rimH / 2, width: rimW, height: rimH, class: 'rim' }, svg);
+  el('rect', { x: xRim + rimW + gap, y: yC - rimH / 2 - 8, width: 16, height: rimH + 16, class: 'stator-solid' }, svg);
+  // hub level and rim centre level
+  el('line', { x1: cx - 40, y1: yHub, x2: xRim + rimW + gap + 40, y2: yHub, class: 'refline' }, svg);
+  text(svg, cx + 12, yHub - 6, 'hub, z = ' + fmtLen(num(gen.hub_z, 0)), 'dimlbl');
+  if (l !== 0) {
+    // rim centre level carried across to a dimension left of the shaft
+    el('line', { x1: cx - 40, y1: yC, x2: xRim, y2: yC, class: 'refline' }, svg);
+    dim(svg, cx - 30, yHub, cx - 30, yC, 'l = ' + fmtLen(l), cx - 36, (yHub + yC) / 2 + 4, 'end');
+  }
+  dim(svg, xRim + rimW + gap + 30, yC - rimH / 2, xRim + rimW + gap + 30, yC + rimH / 2,
+      'h = ' + fmtLen(h), xRim + rimW + gap + 36, yC + 4);
+  const yg = yC + rimH / 2 + 22;
+  dim(svg, xRim + rimW, yg, xRim + rimW + gap, yg, '\u0394R = ' + (Number.isFinite(dR) ? fmtLen(dR) : '?'),
+      xRim + rimW + gap / 2, yg + 16, 'middle');
+  text(svg, xRim + rimW / 2, yC - rimH / 2 - 6, 'rim', 'tick', 'middle');
+  text(svg, xRim + rimW + gap + 8, yC - rimH / 2 - 12, 'stator', 'tick', 'middle');
+  text(svg, 10, H - 6, 'z \u2193 \u2014 air gap exaggerated', 'tick');
+  return svg;
+}
+
+// Turbine: runner in its discharge ring (radius R, clearance delta exaggerated) and the
+// constant lateral hydraulic force on the runner, drawn in the x-y plane.
+export function drawTurbine(tur) {
+  const W = 420, H = 230;
+  const svg = el('svg', { viewBox: `0 0 ${W} ${H}`, class: 'panel-drawing turbine-drawing', role: 'img' });
+  el('title', null, svg).textContent = 'Turbine runner in the discharge ring, top view (schematic)';
+  const cx = 165, cy = 115, r = 80, gap = 9;
+  el('circle', { cx, cy, r: r + gap + 5, class: 'ring-solid' }, svg);
+  el('circle', { cx, cy, r: r + gap, class: 'ring-gap' }, svg);
+  el('circle', { cx, cy, r, class: 'runner' }, svg);
+  el('circle', { cx, cy, r: 10, class: 'section' }, svg);
+  for (let k = 0; k < 6; k++) {
+    const a = k * Math.PI / 3;
+    el('line', { x1: cx + 12 * Math.cos(a), y1: cy + 12 * Math.sin(a), x2: cx + (r - 4) * Math.cos(a), y2: cy + (r - 4) * Math.sin(a), class: 'blade' }, svg);
+  }
+  const R = num(tur.radius, NaN), d = num(tur.clearance, NaN);
+  dim(svg, cx, cy, cx - r * Math.SQRT1_2, cy + r * Math.SQRT1_2, '', 0, 0);
+  el('line', { x1: cx - r * Math.SQRT1_2, y1: cy + r * Math.SQRT1_2, x2: cx - r - 18, y2: cy + r + 4, class: 'leader' }, svg);
+  text(svg, cx - r - 20, cy + r + 8, 'R = ' + (Number.isFinite(R) ? fmtLen(R) : '?'), 'dimlbl', 'end');
+  dim(svg, cx + r, cy - 40, cx + r + gap, cy - 40, '', 0, 0);
+  el('line', { x1: cx + r + gap, y1: cy - 40, x2: cx + r + 50, y2: cy - 62, class: 'leader' }, svg);
+  text(svg, cx + r + 54, cy - 60, '\u03b4 = ' + (Number.isFinite(d) ? fmtLen(d) : '?'), 'dimlbl');
+  const f = tur.lateral_force;
+  if (f && (num(f.x, 0) !== 0 || num(f.y, 0) !== 0)) {
+    const fx = num(f.x, 0), fy = num(f.y, 0), m = Math.hypot(fx, fy);
+    // SVG y runs down: draw +y upwards (x to the right, y up, as in the plots)
+    arrow(svg, cx, cy, cx + 70 * fx / m, cy - 70 * fy / m, 'force');
+    text(svg, cx + r + 20, cy + 40, 'lateral force ' + fmtForce(m), 'dimlbl');
+    text(svg, cx + r + 20, cy + 56, '(' + fmtForce(fx) + ', ' + fmtForce(fy) + ')', 'tick');
+  }
+  text(svg, 10, H - 6, 'top view, x \u2192, y \u2191 \u2014 clearance exaggerated', 'tick');
+  return svg;
+}
+
+export function fmtForce(n) {
+  const a = Math.abs(n);
+  if (a >= 1e6) return (n / 1e6).toPrecision(4).replace(/(\.\d*?)0+$/, '$1').replace(/\.$/, '') + ' MN';
+  if (a >= 1e3) return (n / 1e3).toPrecision(4).replace(/(\.\d*?)0+$/, '$1').replace(/\.$/, '') + ' kN';
+  return n.toPrecision(4).replace(/(\.\d*?)0+$/, '$1').replace(/\.$/, '') + ' N';
+}
+
+// Geometry bearing, top view: plain sleeve or tilting pads at their pivots (first_pivot_deg,
+// equally spaced), the journal, and the static load direction.
+export function drawBearing(b) {
+  const g = b.geometry || {};
+  const W = 240, H = 240, cx = 120, cy = 120, rj = 70, rp = 80;
+  const svg = el('svg', { viewBox: `0 0 ${W} ${H}`, class: 'panel-drawing bearing-drawing', role: 'img' });
+  el('title', null, svg).textContent = (b.name || 'bearing') + ': ' + (g.type || '') + ' bearing, top view (schematic)';
+  const P = (r, deg) => [cx + r * Math.cos(deg * Math.PI / 180), cy - r * Math.sin(deg * Math.PI / 180)];
+  if (g.type === 'tilting_pad') {
+    const n = Math.max(1, Math.round(num(g.pads, 1))), arc = num(g.pad_arc_deg, 360 / n * 0.7);
+    const first = num(g.first_pivot_deg, 0), off = num(g.pivot_offset, 0.5);
+    for (let k = 0; k < n; k++) {
+      const piv = first + k * 360 / n;
+      // the pivot sits at `off` of the arc from the leading edge (rotation +x -> +y)
+      const a0 = piv - off * arc, a1 = a0 + arc;
+      const p0 = P(rp, a0), p1 = P(rp, a1), q1 = P(rp + 10, a1), q0 = P(rp + 10, a0);
+      const large = arc > 180 ? 1 : 0;
+      el('path', { d: `M ${p0} A ${rp} ${rp} 0 ${large} 0 ${p1} L ${q1} A ${rp + 10} ${rp + 10} 0 ${large} 1 ${q0} Z`, class: 'pad' }, svg);
+      const pv = P(rp + 13, piv);
+      el('circle', { cx: pv[0], cy: pv[1], r: 2.5, class: 'pivot' }, svg);
+    }
+  } else {
+    el('circle', { cx, cy, r: rp + 5, class: 'sleeve' }, svg);
+  }
+  el('circle', { cx, cy, r: rj, class: 'journal' }, svg);
+  el('line', { x1: cx - rj - 20, y1: cy, x2: cx + rj + 20, y2: cy, class: 'centerline' }, svg);
+  el('line', { x1: cx, y1: cy - rj - 20, x2: cx, y2: cy + rj + 20, class: 'centerline' }, svg);
+  const ld = g.load || b.load;
+  if (ld && num(ld.force, 0) > 0) {
+    const a = num(ld.direction_deg, 0);
+    const e = P(rj - 8, a);
+    arrow(svg, cx, cy, e[0], e[1], 'force');
+    const t = P(36, a + 25);
+    text(svg, t[0], t[1], 'F', 'dimlbl', 'middle');
+  }
+  text(svg, W - 4, H - 6, 'x \u2192, y \u2191', 'tick', 'end');
+  return svg;
+}

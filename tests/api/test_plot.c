@@ -64,7 +64,7 @@ T_TEST(plot_names_per_type)
     n = api_plot_names("unbalance_response");
     T_CHECK_STR(n[0], "response");
     T_CHECK_STR(n[2], "bearing-forces");
-    T_CHECK(api_plot_names("sweep") == NULL);
+    T_CHECK(api_plot_names("sweeps") == NULL);
     T_CHECK(api_plot_names(NULL) == NULL);
 }
 
@@ -234,7 +234,7 @@ T_TEST(plot_errors)
     T_CHECK_EQ(rc, CORE_E_INVALID);
     T_CHECK_STR(err.where, "plot");
     core_err_clear(&err);
-    svg = render("sweep", "modal.json", NULL, "response", 0, &rc, &err);
+    svg = render("sweeps", "modal.json", NULL, "response", 0, &rc, &err);
     T_CHECK_EQ(rc, CORE_E_INVALID);
     T_CHECK_STR(err.where, "type");
     core_err_clear(&err);

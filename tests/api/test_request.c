@@ -198,8 +198,8 @@ T_TEST(apireq_rules)
 {
     EXPECT_ERR(NULL, "{\"speed_rpm\":150}", "/type", "is required");
     EXPECT_ERR(NULL, "{\"type\":7,\"speed_rpm\":150}", "/type", "must be a string");
-    EXPECT_ERR(NULL, "{\"type\":\"sweep\",\"speed_rpm\":150}", "/type",
-               "unknown analysis type 'sweep'; supported: modal, campbell, "
+    EXPECT_ERR(NULL, "{\"type\":\"sweeps\",\"speed_rpm\":150}", "/type",
+               "unknown analysis type 'sweeps'; supported: modal, campbell, "
                "unbalance_response");
     EXPECT_ERR(NULL, "{\"type\":\"modal\"}", "/speed_rpm", "is required");
     EXPECT_ERR(NULL, "{\"type\":\"modal\",\"speed_rpm\":{\"from\":0,\"to\":500,\"steps\":11}}",

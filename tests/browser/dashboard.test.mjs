@@ -7,7 +7,10 @@
 // shaft) and see its JSON Pointer beside the JSON with the line marked, paste a valid
 // Jeffcott rotor (benchmarks.md §3.1), see it drawn and listed, run a Campbell analysis
 // from the form, wait for the progress bar, check the plots loaded and the critical-speed
-// table, with no console errors and no CSP violations; screenshot to artifacts/.
+// table, with no console errors and no CSP violations; screenshot to artifacts/. Then a small
+// unit with generator, turbine and geometry bearing: its panels, a static analysis from the
+// form (plot, force balance of the table); a CSV measurement dropped on the drop zone, listed,
+// its channels, and a spectrum of it (issues 4-7). Screenshots panels/static/measurements.png.
 
 import { chromium } from 'playwright-core';
 import fs from 'node:fs';
@@ -177,6 +180,158 @@ try {
   fs.mkdirSync(ART, { recursive: true });
   await page.screenshot({ path: path.join(ART, 'dashboard.png'), fullPage: true });
   check('screenshot saved', fs.existsSync(path.join(ART, 'dashboard.png')));
+
+  // 5. A small unit with a nonlinear-pull generator, a turbine and a geometry bearing: its
+  //    component panels, then a static analysis from the form (issue 4).
+  const small = {
+    name: 'small rotor <panels> & static',
+    rated_speed_rpm: 600,
+    materials: { steel: { E: 2.11e11, G: 8.12e10, rho: 7810 } },
+    shaft: { theory: 'timoshenko', sections: [{ length: 1.2, outer_diameter: 0.08, inner_diameter: 0, material: 'steel', elements: 6 }] },
+    rigid_bodies: [{ name: 'rotor', z: 0.4, mass: 60, Jp: 1.2, Jt: 0.7 }, { name: 'runner', z: 1.1, mass: 20, Jp: 0.3, Jt: 0.2 }],
+    bearings: [
+      { name: 'upper', z: 0, k: [[5e7, 0], [0, 5e7]], c: [[2e3, 0], [0, 2e3]] },
+      { name: 'lower', z: 0.8, geometry: { type: 'plain', model: 'short', diameter: 0.08, length: 0.03, radial_clearance: 1e-4,
+                                           viscosity: 0.03, load: { force: 500, direction_deg: 0 } } },
+    ],
+    generator: { hub_z: 0.4, rim_height: 0.3, rim_offset: 0.05, air_gap: 0.005,
+                 magnetic_pull: { model: 'nonlinear', k_radial: 2e6 }, stator_eccentricity: { x: 5e-4, y: 0 } },
+    turbine: { z: 1.1, radius: 0.3, clearance: 5e-4, contact_stiffness: 1e9, friction: 0.2, lateral_force: { x: 137.5, y: 0 } },
+  };
+  const created = await page.request.post(BASE + '/api/v1/units', { data: small });
+  check('small unit stored (201)', created.status() === 201, created.status());
+  const smallId = (await created.json()).id;
+  await page.goto(BASE + '/#/units/' + encodeURIComponent(smallId));
+  await page.waitForSelector('#component-panels');
+  const panelTexts = await page.evaluate(() => ({
+    gen: [...document.querySelectorAll('#generator-panel svg text')].map((t) => t.textContent),
+    genRim: document.querySelectorAll('#generator-panel svg rect.rim').length,
+    tur: [...document.querySelectorAll('#turbine-panel svg text')].map((t) => t.textContent),
+    brg: document.querySelector('#bearing-panel') ? document.querySelector('#bearing-panel').textContent : '',
+  }));
+  check('generator panel: rim drawn with l, h and ΔR',
+        panelTexts.genRim === 1 && panelTexts.gen.includes('l = 0.05 m') && panelTexts.gen.includes('h = 0.3 m') &&
+        panelTexts.gen.includes('ΔR = 5 mm'), JSON.stringify(panelTexts.gen));
+  check('turbine panel: radius, clearance and lateral force',
+        panelTexts.tur.includes('R = 0.3 m') && panelTexts.tur.includes('δ = 0.5 mm') && panelTexts.tur.some((t) => t.startsWith('lateral force 137.5 N')),
+        JSON.stringify(panelTexts.tur));
+  check('bearing panel: geometry summary of the plain bearing',
+        /lower — plain bearing/.test(panelTexts.brg) && /0\.1 mm/.test(panelTexts.brg) && /500 N at 0°/.test(panelTexts.brg), panelTexts.brg.slice(0, 200));
+  await page.screenshot({ path: path.join(ART, 'panels.png'), fullPage: true });
+
+  await page.selectOption('#an-type', 'static');
+  check('static form shown', await page.isVisible('#st-speed'));
+  await page.fill('#st-speed', '450');
+  await page.click('#start-analysis');
+  await page.waitForURL(/\/jobs\//);
+  await page.waitForFunction(() => ['succeeded', 'failed', 'cancelled'].includes(document.querySelector('#job')?.dataset.status),
+                             null, { timeout: TIMEOUT_JOB_MS, polling: 200 });
+  const st2 = await page.textContent('#job-status');
+  check('static job succeeded', st2 === 'succeeded', st2 + ' ' + (await page.textContent('#job-output')).slice(0, 300));
+  let ws = 0;
+  try {
+    await page.waitForFunction(() => { const i = document.querySelector('img[data-plot="static-deflection"]'); return i && i.complete && i.naturalWidth > 0; }, null, { timeout: 20000 });
+    ws = await page.$eval('img[data-plot="static-deflection"]', (i) => i.naturalWidth);
+  } catch (e) { /* ws stays 0 */ }
+  check(`static-deflection plot image loaded (naturalWidth ${ws})`, ws > 0);
+  const summary = await page.textContent('#static-summary');
+  check('static summary: stationary point found', /Found\s*yes/.test(summary), summary.slice(0, 200));
+  // Lateral force balance of the stationary point: the bearings carry the magnetic pull and
+  // the turbine's lateral force, sum Fx(bearings) = Fx(pull) + 137.5 N (no other lateral load).
+  const loads = await page.$$eval('#static-bearing-loads tbody tr', (trs) => trs.map((tr) => Number(tr.cells[2].textContent)));
+  const sjid = await page.evaluate(() => location.hash.split('/')[4]);
+  const sres = await (await page.request.get(BASE + `/api/v1/jobs/${sjid}/result`)).json();
+  const want = sres.magnetic_force.fx + 137.5;
+  const got = loads.reduce((a, b) => a + b, 0);
+  check(`static: bearing loads in the table balance pull + lateral force (${got} vs ${want} N)`,
+        loads.length === 2 && Math.abs(got - want) <= 1e-3 * Math.abs(want), JSON.stringify(loads));
+  await page.waitForTimeout(200);
+  await page.screenshot({ path: path.join(ART, 'static.png'), fullPage: true });
+
+  // Transient with rub from the form (issue 5), reduced model, short run: its four plots and
+  // summary. Contact law (MODEL.md §6): a contact force only where the orbit reaches the
+  // clearance, so max contact force = 0 exactly when radius_max < clearance.
+  await page.selectOption('#an-type', 'transient');
+  await page.fill('#tr-speed', '450');
+  await page.fill('#tr-revs', '40');
+  await page.selectOption('#tr-model', 'reduced');
+  await page.click('#start-analysis');
+  await page.waitForFunction((prev) => location.hash.split('/')[4] !== prev, sjid);
+  await page.waitForFunction(() => ['succeeded', 'failed', 'cancelled'].includes(document.querySelector('#job')?.dataset.status),
+                             null, { timeout: TIMEOUT_JOB_MS, polling: 200 });
+  check('transient job succeeded', (await page.textContent('#job-status')) === 'succeeded', (await page.textContent('#job-output')).slice(0, 300));
+  const tw = [];
+  for (const name of ['orbit', 'time-series', 'poincare', 'phase']) {
+    try {
+      await page.waitForFunction((n) => { const i = document.querySelector(`img[data-plot="${n}"]`); return i && i.complete && i.naturalWidth > 0; }, name, { timeout: 20000 });
+      tw.push(await page.$eval(`img[data-plot="${name}"]`, (i) => i.naturalWidth));
+    } catch (e) { tw.push(0); }
+  }
+  check('transient: orbit, time-series, Poincaré and phase plots loaded', tw.every((w) => w > 0), JSON.stringify(tw));
+  const tsum = await page.textContent('#transient-summary');
+  const tjid = await page.evaluate(() => location.hash.split('/')[4]);
+  const tres = await (await page.request.get(BASE + `/api/v1/jobs/${tjid}/result`)).json();
+  const ts = tres.summary || {};
+  check('transient summary shown, contact force zero exactly when the orbit stays inside the clearance',
+        /Max contact force/.test(tsum) && ((ts.max_contact_force === 0) === (ts.radius_max < small.turbine.clearance)), JSON.stringify(ts));
+
+  // 6. A CSV measurement dropped on the drop zone (issue 7): listed, its channels shown, and a
+  //    spectrum of it finds the 1x line. Spoke strains of a 10 Hz rotating load at 600 rpm.
+  const fsr = 200, n = 400;
+  const lines = ['# ' + JSON.stringify({ title: 'dropped <csv> run', channels: [
+    { name: 's0', kind: 'spoke_strain', bearing: 'upper', angle_deg: 0, E: 2.06e11, area: 0.025 },
+    { name: 's90', kind: 'spoke_strain', bearing: 'upper', angle_deg: 90, E: 2.06e11, area: 0.025 }] }), 't_s,s0,s90'];
+  for (let i = 0; i < n; i++) {
+    const t = i / fsr;
+    lines.push(t.toFixed(4) + ',' + (1e-6 * (3 + Math.cos(2 * Math.PI * 10 * t))).toExponential(6) + ',' + (1e-6 * Math.sin(2 * Math.PI * 10 * t)).toExponential(6));
+  }
+  const csvText = lines.join('\n') + '\n';
+  await page.fill('#meas-rate', String(fsr));
+  await page.fill('#meas-speed', '600');
+  await page.evaluate((text) => {
+    const dt = new DataTransfer();
+    dt.items.add(new File([text], 'run.csv', { type: 'text/csv' }));
+    const zone = document.querySelector('#meas-drop');
+    zone.dispatchEvent(new DragEvent('dragover', { dataTransfer: dt, bubbles: true, cancelable: true }));
+    zone.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+  }, csvText);
+  await page.waitForSelector('#meas-table tbody tr');
+  const mrows = await page.$$eval('#meas-table tbody tr', (trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent)));
+  check('dropped CSV measurement is listed (title, 200 Hz, 2 channels, 400 samples)',
+        mrows.some((r) => r[1] === 'dropped <csv> run' && r[3] === '200' && r[4] === '2' && r[5] === '400'), JSON.stringify(mrows));
+  await page.waitForSelector('#meas-channels tbody tr');
+  const chans = await page.$$eval('#meas-channels tbody tr', (trs) => trs.map((tr) => tr.cells[0].textContent));
+  check('measurement channels shown', chans.join(',') === 's0,s90', JSON.stringify(chans));
+  await page.screenshot({ path: path.join(ART, 'measurements.png'), fullPage: true });
+  // The same record as pasted JSON (API.md "Measurements" shape) is stored and listed too.
+  const jsonRec = { title: 'pasted json run', sample_rate_hz: 100, speed_rpm: 300, channels: [
+    { name: 'lc', kind: 'load_cell', bearing: 'upper', angle_deg: 45, k: 2.5e8, samples: [1.2e-6, 1.3e-6, 1.25e-6, 1.22e-6] }] };
+  await page.$eval('#measurements details.paste', (d) => { d.open = true; });
+  await page.fill('#meas-json', JSON.stringify(jsonRec));
+  await page.click('#meas-json-upload');
+  await page.waitForFunction(() => [...document.querySelectorAll('#meas-table tbody tr')].some((tr) => tr.cells[1].textContent === 'pasted json run'));
+  const mrows2 = await page.$$eval('#meas-table tbody tr', (trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent)));
+  check('pasted JSON measurement is listed with the dropped one', mrows2.length === 2 &&
+        mrows2.some((r) => r[1] === 'pasted json run' && r[4] === '1' && r[5] === '4'), JSON.stringify(mrows2));
+  // back to the dropped CSV record for the spectrum
+  await page.click('#meas-table button[data-mid]:not([data-mid="' + mrows2.find((r) => r[1] === 'pasted json run')[0].slice(1) + '"])');
+  await page.waitForFunction(() => document.querySelector('#meas-channels caption')?.textContent.includes('dropped'));
+  await page.click('#meas-detail button[data-analyse="spectrum"]');
+  check('spectrum form preselects the measurement', (await page.$eval('#sp-meas', (s) => s.value)) !== '');
+  await page.click('#start-analysis');
+  await page.waitForURL(/\/jobs\//);
+  await page.waitForFunction(() => ['succeeded', 'failed', 'cancelled'].includes(document.querySelector('#job')?.dataset.status),
+                             null, { timeout: TIMEOUT_JOB_MS, polling: 200 });
+  check('spectrum job succeeded', (await page.textContent('#job-status')) === 'succeeded', await page.textContent('#job-output'));
+  let wsp = 0;
+  try {
+    await page.waitForFunction(() => { const i = document.querySelector('img[data-plot="spectrum"]'); return i && i.complete && i.naturalWidth > 0; }, null, { timeout: 20000 });
+    wsp = await page.$eval('img[data-plot="spectrum"]', (i) => i.naturalWidth);
+  } catch (e) { /* wsp stays 0 */ }
+  check(`spectrum plot image loaded (naturalWidth ${wsp})`, wsp > 0);
+  const peaks = await page.$$eval('#spectrum-peaks tbody tr', (trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent)));
+  // 600 rpm = 10 Hz running speed; Welch bins of 200 Hz / 256 (or finer) put the peak within 1 Hz.
+  check('spectrum: a 1x peak near 10 Hz', peaks.some((r) => r[1] === '1x' && Math.abs(Number(r[2]) - 10) < 1), JSON.stringify(peaks));
 } catch (e) {
   check('browser flow ran to the end', false, e && e.message ? e.message.split('\n')[0] : String(e));
   try {

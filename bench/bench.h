@@ -1,0 +1,26 @@
+/* bench/bench.h — benchmarks of `make bench` beside bench/main.c's Campbell sweep (COORD rule
+ * 2: one bench_<topic>() per file, called once from bench/main.c). Each prints figures and
+ * ratios and returns 0, or nonzero when something could not be run (never on timing). */
+#ifndef BENCH_BENCH_H
+#define BENCH_BENCH_H
+
+/* bench/bench_bifurcation.c: bifurcation diagram of the reduced paper F model (300 speeds x
+ * (400 + 200) revolutions) on two pthreads, and the export of one speed's equations for
+ * bench/scipy_rub.py (file named by $BENCH_RUB_EXPORT; skipped when unset). */
+int bench_bifurcation(void);
+
+/* bench/bench_bearing.c: coefficients of the 12-pad T Fig 4 bearing at 100 speeds, and the
+ * cost of the 45 MW Campbell diagram with computed bearings relative to typed ones, both
+ * through api_job (issue 6). */
+int bench_bearing(void);
+
+/* bench/bench_sweep.c: a 101 x 101 stability map of the B/D generator (nonlinear pull, 5 %
+ * stator eccentricity, static + stability per point) through api_job on one and two threads
+ * (issue 4). */
+int bench_sweep(void);
+
+/* bench/bench_measure.c: bearing_load + spectrum of a 10-minute, 18-channel, 1 kHz synthetic
+ * record through api_job: time and peak memory over the raw data size (issue 7). */
+int bench_measure(void);
+
+#endif
