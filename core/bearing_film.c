@@ -24,22 +24,26 @@ struct core_film_ws {
     double *rhs;       /* n, ordered */
     double *p;         /* n, natural index i * nz + j */
     unsigned char *act;
-    double *h; /* 2 nt + 1 samples */
+    double *h;  /* 2 nt + 1 samples */
+    double *h3; /* their cubes (face conductances), made once per static solve */
     double dth, dz, arc, half_length;
     int solved;
-    int pert_ready; /* ab holds the factor of the linearized (sub-grid) matrix */
+    int pert_ready;           /* ab holds the factor of the linearized (sub-grid) matrix */
+    struct stencil *sten;     /* n cells, valid for sten_dth, sten_dz (mesh only) */
+    double sten_dth, sten_dz; /* 0: not built */
 };
 
 /* The four faces of a cell: neighbour index (natural) or NO_NODE for a p = 0 boundary, and
  * for each face which h sample carries its conductance. */
-typedef struct stencil {
+struct stencil {
     size_t nb[4];
     size_t hs[4];  /* h sample index of the face */
     double geo[4]; /* geometric factor: coefficient = H^3(face) * geo */
     int exists[4]; /* 0: no face (symmetry plane) */
     size_t s;      /* h sample of the node */
     double dzj;    /* cell width in zeta */
-} stencil;
+};
+typedef struct stencil stencil;
 
 void core_bearing_opts_defaults(core_bearing_opts *opts, int tilt)
 {
@@ -104,6 +108,10 @@ core_film_ws_create(size_t n_theta, size_t n_z, int periodic, size_t max_active,
     ws->h = core_malloc((2 * n_theta + 1) * sizeof *ws->h);
     if (!ws->h)
         goto oom;
+    ws->sten = core_malloc(ws->n * sizeof *ws->sten);
+    ws->h3 = core_malloc((2 * n_theta + 1) * sizeof *ws->h3);
+    if (!ws->sten || !ws->h3)
+        goto oom;
     memset(ws->act, 1, ws->n); /* first solve starts fully pressurised */
     if (ws->periodic) {
         /* ring order 0, N-1, 1, N-2, ...: ring neighbours end up at most 2 positions apart */
@@ -127,6 +135,8 @@ void core_film_ws_destroy(core_film_ws *ws)
 {
     if (!ws)
         return;
+    core_free(ws->h3);
+    core_free(ws->sten);
     core_free(ws->h);
     core_free(ws->act);
     core_free(ws->p);
@@ -219,20 +229,19 @@ static void assemble(core_film_ws *ws, int subgrid)
             ws->ab[ws->kd + ou * ldab] = 1.0;
             continue;
         }
-        stencil st;
-        make_stencil(ws, u, &st);
+        const stencil *st = &ws->sten[u];
         double diag = 0;
         for (int f = 0; f < 4; f++) {
-            if (!st.exists[f])
+            if (!st->exists[f])
                 continue;
-            double cf = cube(ws->h[st.hs[f]]) * st.geo[f];
+            double cf = ws->h3[st->hs[f]] * st->geo[f];
             diag += cf;
-            size_t v = st.nb[f];
+            size_t v = st->nb[f];
             if (v == NO_NODE)
                 continue;
             if (!ws->act[v]) {
                 if (subgrid)
-                    diag += cf * (1.0 / boundary_fraction(ws, &st, u, f) - 1.0);
+                    diag += cf * (1.0 / boundary_fraction(ws, st, u, f) - 1.0);
                 continue;
             }
             size_t ov = ordered(ws, v);
@@ -253,7 +262,8 @@ static double static_source(const core_film_ws *ws, const stencil *st)
  * i <= j), done here rather than by dpbtrf/dpbtrs: with half bandwidths of 8 .. 40 the
  * LAPACK/OpenBLAS routines spend most of their time in per-column BLAS calls (measured:
  * ~40 % of a tilting-pad sweep). Column j of U is contiguous, so this up-looking form
- * streams through memory. Overwrites ab with U. Returns 0, or j + 1 if the pivot of
+ * streams through memory. Overwrites ab with U, except that the diagonal slots hold
+ * 1 / U(j, j) (band_solve multiplies instead of dividing). Returns 0, or j + 1 if the pivot of
  * column j is not positive. */
 static size_t band_cholesky(double *ab, size_t n, size_t kd)
 {
@@ -269,14 +279,14 @@ static size_t band_cholesky(double *ab, size_t n, size_t kd)
             double sum = cj[kd + k - j];
             for (size_t m = m0; m < k; m++)
                 sum -= ck[kd + m - k] * cj[kd + m - j];
-            cj[kd + k - j] = sum / ck[kd];
+            cj[kd + k - j] = sum * ck[kd]; /* ck[kd] holds 1 / U(k, k) */
         }
         double d = cj[kd];
         for (size_t k = k0; k < j; k++)
             d -= cj[kd + k - j] * cj[kd + k - j];
         if (!(d > 0))
             return j + 1;
-        cj[kd] = sqrt(d);
+        cj[kd] = 1.0 / sqrt(d); /* reciprocal: multiplications instead of divisions */
     }
     return 0;
 }
@@ -291,12 +301,12 @@ static void band_solve(const double *ab, size_t n, size_t kd, double *b)
         double sum = b[j];
         for (size_t k = k0; k < j; k++)
             sum -= cj[kd + k - j] * b[k];
-        b[j] = sum / cj[kd];
+        b[j] = sum * cj[kd];
     }
     for (size_t j = n; j-- > 0;) { /* U x = y, column-oriented */
         const double *cj = ab + j * ldab;
         size_t k0 = j > kd ? j - kd : 0;
-        b[j] /= cj[kd];
+        b[j] *= cj[kd];
         double xj = b[j];
         for (size_t k = k0; k < j; k++)
             b[k] -= cj[kd + k - j] * xj;
@@ -332,18 +342,26 @@ core_film_solve(core_film_ws *ws, const double *h, double arc, double half_lengt
                                 h[s]);
     }
     memcpy(ws->h, h, ns * sizeof *h);
+    for (size_t s = 0; s < ns; s++)
+        ws->h3[s] = cube(h[s]);
     ws->arc = arc;
     ws->half_length = half_length;
     ws->dth = arc / (double)ws->nt;
     ws->dz = half_length / (double)ws->nz;
     ws->solved = 0;
     ws->pert_ready = 0;
+    if (ws->dth != ws->sten_dth || ws->dz != ws->sten_dz) {
+        /* the cells depend on the mesh only: built once per arc and length, not per sweep */
+        for (size_t u = 0; u < ws->n; u++)
+            make_stencil(ws, u, &ws->sten[u]);
+        ws->sten_dth = ws->dth;
+        ws->sten_dz = ws->dz;
+    }
     for (size_t sweep = 0; sweep < ws->max_active; sweep++) {
         assemble(ws, 0);
         for (size_t u = 0; u < ws->n; u++) {
-            stencil st;
-            make_stencil(ws, u, &st);
-            ws->rhs[ordered(ws, u)] = ws->act[u] ? static_source(ws, &st) : 0.0;
+            const stencil *st = &ws->sten[u];
+            ws->rhs[ordered(ws, u)] = ws->act[u] ? static_source(ws, st) : 0.0;
         }
         core_code rc = factor_solve(ws, 1, err);
         if (rc != CORE_OK)
@@ -358,12 +376,11 @@ core_film_solve(core_film_ws *ws, const double *h, double arc, double half_lengt
             if (ws->act[u]) {
                 keep = ws->p[u] > 0;
             } else {
-                stencil st;
-                make_stencil(ws, u, &st);
-                double w = -static_source(ws, &st);
+                const stencil *st = &ws->sten[u];
+                double w = -static_source(ws, st);
                 for (int f = 0; f < 4; f++)
-                    if (st.exists[f] && st.nb[f] != NO_NODE)
-                        w -= cube(ws->h[st.hs[f]]) * st.geo[f] * ws->p[st.nb[f]];
+                    if (st->exists[f] && st->nb[f] != NO_NODE)
+                        w -= ws->h3[st->hs[f]] * st->geo[f] * ws->p[st->nb[f]];
                 keep = w < 0;
             }
             if (keep != ws->act[u]) {
@@ -440,22 +457,21 @@ static core_code perturb(core_film_ws *ws,
     for (size_t u = 0; u < ws->n; u++) {
         double b = 0;
         if (ws->act[u]) {
-            stencil st;
-            make_stencil(ws, u, &st);
+            const stencil *st = &ws->sten[u];
             if (kind == 0) {
                 /* d/dq of the discrete residual at fixed P: conductance change 3 H^2 g on
                  * every face, and the wedge term's change */
                 for (int f = 0; f < 4; f++) {
-                    if (!st.exists[f])
+                    if (!st->exists[f])
                         continue;
-                    double hf = ws->h[st.hs[f]];
-                    double cg = 3.0 * hf * hf * gr[st.hs[f]] * st.geo[f];
-                    double pn = st.nb[f] == NO_NODE ? 0.0 : ws->p[st.nb[f]];
+                    double hf = ws->h[st->hs[f]];
+                    double cg = 3.0 * hf * hf * gr[st->hs[f]] * st->geo[f];
+                    double pn = st->nb[f] == NO_NODE ? 0.0 : ws->p[st->nb[f]];
                     b += cg * (pn - ws->p[u]);
                 }
-                b -= (gr[st.s + 1] - gr[st.hs[0]]) * st.dzj;
+                b -= (gr[st->s + 1] - gr[st->hs[0]]) * st->dzj;
             } else {
-                b = -2.0 * gr[st.s] * ws->dth * st.dzj;
+                b = -2.0 * gr[st->s] * ws->dth * st->dzj;
             }
         }
         ws->rhs[ordered(ws, u)] = b;
@@ -515,6 +531,22 @@ core_code core_film_stiffness_column(core_film_ws *ws,
         rc = core_err_set(err, CORE_E_DIM, __func__, "column %zu of %zu", r, n_dof);
     if (rc == CORE_OK)
         rc = perturb(ws, g + r * ld, 0, n_dof, g, ld, k_col, 1, err);
+    return rc;
+}
+
+core_code core_film_damping_column(core_film_ws *ws,
+                                   size_t n_dof,
+                                   const double *g,
+                                   size_t ld,
+                                   size_t r,
+                                   double *c_col,
+                                   core_err *err)
+{
+    core_code rc = check_dof(ws, n_dof, ld, err);
+    if (rc == CORE_OK && r >= n_dof)
+        rc = core_err_set(err, CORE_E_DIM, __func__, "column %zu of %zu", r, n_dof);
+    if (rc == CORE_OK)
+        rc = perturb(ws, g + r * ld, 1, n_dof, g, ld, c_col, 1, err);
     return rc;
 }
 

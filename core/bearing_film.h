@@ -122,6 +122,18 @@ core_code core_film_stiffness_column(core_film_ws *ws,
                                      double *k_col,
                                      core_err *err);
 
+/* Column r of the damping only: c_col[q] = -dQ_q/dq_r' (q < n_dof), one linearized solve with
+ * the factor core_film_coefficients / core_film_stiffness_column use (made once per static
+ * solution, so stiffness columns during an iteration and damping columns at its end share
+ * it). Returns as core_film_stiffness_column. */
+core_code core_film_damping_column(core_film_ws *ws,
+                                   size_t n_dof,
+                                   const double *g,
+                                   size_t ld,
+                                   size_t r,
+                                   double *c_col,
+                                   core_err *err);
+
 /* Largest dimensionless pressure of the last solve (0 before any). */
 double core_film_max_pressure(const core_film_ws *ws);
 

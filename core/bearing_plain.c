@@ -217,49 +217,82 @@ static core_code solve_short(core_bearing_plain_ws *ws,
 
 /* ---- finite bearing ------------------------------------------------------------------ */
 
+/* Thickness and g samples of film f at journal position (X, Y) into ws->h and ws->gxy;
+ * returns min H. */
+static double film_samples(core_bearing_plain_ws *ws, size_t f, double X, double Y)
+{
+    size_t nt = ws->nt[f], ns = 2 * nt + 1, ld = ws->ns_max;
+    double hmin = INFINITY;
+    for (size_t s = 0; s < ns; s++) {
+        double th = ws->theta0[f] + (double)s * ws->arc / (double)(2 * nt);
+        double ct = cos(th), st = sin(th);
+        ws->h[s] = 1 - X * ct - Y * st;
+        ws->gxy[s] = -ct;
+        ws->gxy[s + ld] = -st;
+        if (ws->h[s] < hmin)
+            hmin = ws->h[s];
+    }
+    return hmin;
+}
+
+/* Damping C (x, y) of every film at the state its last films_eval left (the converged one):
+ * the Newton iterations need only K, so the two velocity solves per film are made once, with
+ * the factor the stiffness solves made. */
+static core_code
+films_damping(core_bearing_plain_ws *ws, double X, double Y, double C[4], core_err *err)
+{
+    for (int q = 0; q < 4; q++)
+        C[q] = 0;
+    for (size_t f = 0; f < ws->n_films; f++) {
+        double cf[4];
+        film_samples(ws, f, X, Y);
+        for (size_t r = 0; r < 2; r++) {
+            core_code rc =
+                core_film_damping_column(ws->film[f], 2, ws->gxy, ws->ns_max, r, cf + 2 * r, err);
+            if (rc != CORE_OK)
+                return rc;
+        }
+        for (int i = 0; i < 4; i++)
+            C[i] += cf[i];
+    }
+    return CORE_OK;
+}
+
 /* Solve every film at journal position (X, Y) = e / c; sums the dimensionless force F and
- * stiffness K (x, y), optionally damping C; hmin = min H. */
+ * stiffness K (x, y); hmin = min H. */
 static core_code films_eval(core_bearing_plain_ws *ws,
                             double X,
                             double Y,
                             double F[2],
                             double K[4],
-                            double C[4],
                             double *hmin,
                             core_err *err)
 {
     double half = ws->g.length / ws->g.diameter; /* L / (2 R) */
     F[0] = F[1] = 0;
     for (int q = 0; q < 4; q++)
-        K[q] = C[q] = 0;
+        K[q] = 0;
     *hmin = INFINITY;
     for (size_t f = 0; f < ws->n_films; f++) {
-        size_t nt = ws->nt[f], ns = 2 * nt + 1, ld = ws->ns_max;
-        for (size_t s = 0; s < ns; s++) {
-            double th = ws->theta0[f] + (double)s * ws->arc / (double)(2 * nt);
-            double ct = cos(th), st = sin(th);
-            ws->h[s] = 1 - X * ct - Y * st;
-            ws->gxy[s] = -ct;
-            ws->gxy[s + ld] = -st;
-            if (ws->h[s] < *hmin)
-                *hmin = ws->h[s];
-        }
+        size_t ld = ws->ns_max;
+        double hf = film_samples(ws, f, X, Y);
+        if (hf < *hmin)
+            *hmin = hf;
         if (!(*hmin > 0))
             return CORE_E_INVALID; /* caller backs off; no error recorded */
         core_code rc = core_film_solve(ws->film[f], ws->h, ws->arc, half, err);
         if (rc != CORE_OK)
             return rc;
-        double q[2], kf[4], cf[4];
+        double q[2], kf[4];
         core_film_forces(ws->film[f], 2, ws->gxy, ld, q);
-        rc = core_film_coefficients(ws->film[f], 2, ws->gxy, ld, kf, cf, err);
+        for (size_t r = 0; r < 2 && rc == CORE_OK; r++)
+            rc = core_film_stiffness_column(ws->film[f], 2, ws->gxy, ld, r, kf + 2 * r, err);
         if (rc != CORE_OK)
             return rc;
         F[0] += q[0];
         F[1] += q[1];
-        for (int i = 0; i < 4; i++) {
+        for (int i = 0; i < 4; i++)
             K[i] += kf[i];
-            C[i] += cf[i];
-        }
     }
     return CORE_OK;
 }
@@ -307,10 +340,10 @@ static core_code solve_finite(core_bearing_plain_ws *ws,
         X = Y = 0;
     }
     double F[2], K[4], C[4], hmin;
-    core_code rc = films_eval(ws, X, Y, F, K, C, &hmin, err);
+    core_code rc = films_eval(ws, X, Y, F, K, &hmin, err);
     if (rc == CORE_E_INVALID && err && err->code == CORE_OK) {
         X = Y = 0; /* warm start infeasible: restart centred */
-        rc = films_eval(ws, X, Y, F, K, C, &hmin, err);
+        rc = films_eval(ws, X, Y, F, K, &hmin, err);
     }
     if (rc != CORE_OK)
         return rc;
@@ -340,14 +373,14 @@ static core_code solve_finite(core_bearing_plain_ws *ws,
             dX = 0.05 * r0 / (rn > 0 ? rn : 1); /* no stiffness at all: nudge */
             dY = 0.05 * r1 / (rn > 0 ? rn : 1);
         }
-        double t = 1, Xn = X, Yn = Y, Fn[2], Kn[4], Cn[4];
+        double t = 1, Xn = X, Yn = Y, Fn[2], Kn[4];
         int accepted = 0;
         for (int half = 0; half < 40; half++, t *= 0.5) {
             Xn = X + t * dX;
             Yn = Y + t * dY;
             if (hypot(Xn, Yn) > 1 - ws->opts.min_film)
                 continue;
-            rc = films_eval(ws, Xn, Yn, Fn, Kn, Cn, &hmin, err);
+            rc = films_eval(ws, Xn, Yn, Fn, Kn, &hmin, err);
             if (rc == CORE_E_INVALID && err && err->code == CORE_OK)
                 continue;
             if (rc != CORE_OK)
@@ -366,8 +399,10 @@ static core_code solve_finite(core_bearing_plain_ws *ws,
         Y = Yn;
         memcpy(F, Fn, sizeof F);
         memcpy(K, Kn, sizeof K);
-        memcpy(C, Cn, sizeof C);
     }
+    rc = films_damping(ws, X, Y, C, err);
+    if (rc != CORE_OK)
+        return rc;
     memset(out, 0, sizeof *out);
     out->omega = omega;
     out->load[0] = load[0];

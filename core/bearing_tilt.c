@@ -7,6 +7,10 @@
 #include "core/mem.h"
 
 #define TILT_PI 3.14159265358979323846
+/* Pad moments are converged to this fraction of opts.tol: with the tilt predictor a pad often
+ * lands just inside the tolerance in one solve, and the coefficients (which feel the tilt
+ * error about 100 times amplified) then stay within ~1e-9 of a fully converged state. */
+#define TILT_MOMENT_TOL 1e-2
 
 /* Dimensionless coordinates: X = ex / C_p, Y = ey / C_p, D = R delta / C_p. */
 typedef struct pad_state {
@@ -15,6 +19,7 @@ typedef struct pad_state {
     double k[9]; /* column-major 3 x 3 */
     double c[9];
     double hmin;
+    double x, y; /* journal position of this state (tilt predictor) */
 } pad_state;
 
 struct core_bearing_tilt_ws {
@@ -22,8 +27,10 @@ struct core_bearing_tilt_ws {
     core_bearing_opts opts;
     core_film_ws **film;
     pad_state *pad;
-    double *h;  /* samples scratch */
-    double *gq; /* 3 columns of samples, ld = ns */
+    double *h;    /* samples scratch */
+    double *gq;   /* 3 columns of samples, ld = ns */
+    double *trig; /* per pad 4 ns: cos th, sin th, cos(th - th_p), sin(th - th_p) */
+    double *g2;   /* pad-relative basis -cos(phi), -sin(phi), ld = ns (the same for every pad) */
     size_t ns;
     double X, Y; /* last equilibrium */
     int have_eq;
@@ -77,8 +84,27 @@ core_bearing_tilt_ws *core_bearing_tilt_ws_create(const core_tilt_geom *geom,
     ws->ns = core_film_n_samples(ws->film[0]);
     ws->h = core_malloc(ws->ns * sizeof *ws->h);
     ws->gq = core_malloc(3 * ws->ns * sizeof *ws->gq);
-    if (!ws->h || !ws->gq)
+    ws->g2 = core_malloc(2 * ws->ns * sizeof *ws->g2);
+    ws->trig = core_malloc(4 * ws->ns * geom->pads * sizeof *ws->trig);
+    if (!ws->h || !ws->gq || !ws->g2 || !ws->trig)
         goto oom;
+    for (size_t p = 0, nt = (ws->ns - 1) / 2; p < geom->pads; p++) {
+        /* the sample angles never change: their sines and cosines are made once */
+        double thp = geom->first_pivot + (double)p * 2 * TILT_PI / (double)geom->pads;
+        double th0 = thp - geom->pivot_offset * geom->pad_arc, *t = ws->trig + 4 * ws->ns * p;
+        for (size_t s = 0; s < ws->ns; s++) {
+            double th = th0 + (double)s * geom->pad_arc / (double)(2 * nt);
+            t[4 * s] = cos(th);
+            t[4 * s + 1] = sin(th);
+            t[4 * s + 2] = cos(th - thp);
+            t[4 * s + 3] = sin(th - thp);
+        }
+    }
+    for (size_t s = 0, nt = (ws->ns - 1) / 2; s < ws->ns; s++) {
+        double phi = (-geom->pivot_offset + (double)s / (double)(2 * nt)) * geom->pad_arc;
+        ws->g2[s] = -cos(phi);
+        ws->g2[s + ws->ns] = -sin(phi);
+    }
     return ws;
 oom:
     core_bearing_tilt_ws_destroy(ws);
@@ -93,6 +119,8 @@ void core_bearing_tilt_ws_destroy(core_bearing_tilt_ws *ws)
     if (ws->film)
         for (size_t p = 0; p < ws->g.pads; p++)
             core_film_ws_destroy(ws->film[p]);
+    core_free(ws->trig);
+    core_free(ws->g2);
     core_free(ws->gq);
     core_free(ws->h);
     core_free(ws->pad);
@@ -103,6 +131,53 @@ void core_bearing_tilt_ws_destroy(core_bearing_tilt_ws *ws)
 static double pivot_angle(const core_bearing_tilt_ws *ws, size_t p)
 {
     return ws->g.first_pivot + (double)p * 2 * TILT_PI / (double)ws->g.pads;
+}
+
+/* a3 = T^T a2 T (3 x 3 over x, y, tilt from 2 x 2 over the pad-relative basis, column-major):
+ * g_x = cos(tp) g_r - sin(tp) g_t, g_y = sin(tp) g_r + cos(tp) g_t, g_tilt = g_t with
+ * g_r = -cos(phi), g_t = -sin(phi), so column q of T holds g_q's basis coefficients. */
+static void basis_to_xyd(double tp, const double a2[4], double a3[9])
+{
+    double t[2][3] = {{cos(tp), sin(tp), 0}, {-sin(tp), cos(tp), 1}};
+    for (int q = 0; q < 3; q++)
+        for (int r = 0; r < 3; r++) {
+            double v = 0;
+            for (int a = 0; a < 2; a++)
+                for (int b = 0; b < 2; b++)
+                    v += t[a][q] * a2[a + 2 * b] * t[b][r];
+            a3[q + 3 * r] = v;
+        }
+}
+
+/* Stiffness of pad p from the film's current solution (its last pad_eval). The film thickness
+ * of a pad depends on x, y and tilt only through two pad-relative shapes (-cos, -sin of the
+ * angle from the pivot), so two linearized solves give all 3 x 3 (by linearity, equal to the
+ * direct x, y, tilt solves to rounding); the damping waits for the equilibrium (pad_damping). */
+static core_code pad_finish(core_bearing_tilt_ws *ws, size_t p, pad_state *st, core_err *err)
+{
+    double k2[4];
+    for (size_t r = 0; r < 2; r++) {
+        core_code rc =
+            core_film_stiffness_column(ws->film[p], 2, ws->g2, ws->ns, r, k2 + 2 * r, err);
+        if (rc != CORE_OK)
+            return rc;
+    }
+    basis_to_xyd(pivot_angle(ws, p), k2, st->k);
+    return CORE_OK;
+}
+
+/* Damping of pad p at its last pad_eval (the converged state), sharing the stiffness's
+ * factor. */
+static core_code pad_damping(core_bearing_tilt_ws *ws, size_t p, core_err *err)
+{
+    double c2[4];
+    for (size_t r = 0; r < 2; r++) {
+        core_code rc = core_film_damping_column(ws->film[p], 2, ws->g2, ws->ns, r, c2 + 2 * r, err);
+        if (rc != CORE_OK)
+            return rc;
+    }
+    basis_to_xyd(pivot_angle(ws, p), c2, ws->pad[p].c);
+    return CORE_OK;
 }
 
 /* Solve pad p's film at (X, Y, D). Returns CORE_E_INVALID without recording an error when the
@@ -117,12 +192,11 @@ static core_code pad_eval(core_bearing_tilt_ws *ws,
                           core_err *err)
 {
     const core_tilt_geom *g = &ws->g;
-    double thp = pivot_angle(ws, p), th0 = thp - g->pivot_offset * g->pad_arc;
-    size_t ns = ws->ns, nt = (ns - 1) / 2;
+    const double *t = ws->trig + 4 * ws->ns * p;
+    size_t ns = ws->ns;
     st->hmin = INFINITY;
     for (size_t s = 0; s < ns; s++) {
-        double th = th0 + (double)s * g->pad_arc / (double)(2 * nt);
-        double ct = cos(th), sn = sin(th), cr = cos(th - thp), sr = sin(th - thp);
+        double ct = t[4 * s], sn = t[4 * s + 1], cr = t[4 * s + 2], sr = t[4 * s + 3];
         ws->h[s] = 1 - g->preload * cr - X * ct - Y * sn - D * sr;
         ws->gq[s] = -ct;
         ws->gq[s + ns] = -sn;
@@ -136,16 +210,12 @@ static core_code pad_eval(core_bearing_tilt_ws *ws,
     if (rc != CORE_OK)
         return rc;
     st->d = D;
+    st->x = X;
+    st->y = Y;
     core_film_forces(ws->film[p], 3, ws->gq, ns, st->q);
     if (full)
-        return core_film_coefficients(ws->film[p], 3, ws->gq, ns, st->k, st->c, err);
+        return pad_finish(ws, p, st, err);
     return CORE_OK; /* tilt iterations use secant slopes: forces only */
-}
-
-/* Full coefficients of pad p from the film's current solution (its last pad_eval). */
-static core_code pad_finish(core_bearing_tilt_ws *ws, size_t p, pad_state *st, core_err *err)
-{
-    return core_film_coefficients(ws->film[p], 3, ws->gq, ws->ns, st->k, st->c, err);
 }
 
 /* Tilt range (dmin, dmax) that keeps h/C_p >= min_film on pad p at journal (X, Y): beyond
@@ -154,22 +224,60 @@ static void pad_tilt_range(
     const core_bearing_tilt_ws *ws, size_t p, double X, double Y, double *dmin, double *dmax)
 {
     const core_tilt_geom *g = &ws->g;
-    double thp = pivot_angle(ws, p), th0 = thp - g->pivot_offset * g->pad_arc;
-    size_t ns = ws->ns, nt = (ns - 1) / 2;
+    const double *t = ws->trig + 4 * ws->ns * p;
     *dmin = -INFINITY;
     *dmax = INFINITY;
-    for (size_t s = 0; s < ns; s++) {
-        double th = th0 + (double)s * g->pad_arc / (double)(2 * nt);
-        double sr = sin(th - thp);
+    for (size_t s = 0; s < ws->ns; s++) {
+        double sr = t[4 * s + 3];
         if (sr == 0)
             continue;
-        double h0 = 1 - g->preload * cos(th - thp) - X * cos(th) - Y * sin(th);
+        double h0 = 1 - g->preload * t[4 * s + 2] - X * t[4 * s] - Y * t[4 * s + 1];
         double d = (h0 - ws->opts.min_film) / sr;
         if (sr > 0 && d < *dmax)
             *dmax = d;
         if (sr < 0 && d > *dmin)
             *dmin = d;
     }
+}
+
+#define TILT_PROBES 16 /* samples of Q between the dry tilt and closure */
+
+/* Sample pad p's moment at TILT_PROBES tilts from d_dry (a pressure-free film) towards the
+ * trailing-edge closure d_max. If a pressurised sample has Q > 0 and a later one Q < 0, *pos
+ * gets the last Q > 0 state and *neg the first Q < 0 state after it (neg->d > pos->d);
+ * otherwise neg->d = pos->d = d_dry. Uniform samples in the tilt relative to the journal make
+ * the outcome a function of the pad's radial clearance only (mirror pads agree). */
+static core_code probe_loaded(core_bearing_tilt_ws *ws,
+                              size_t p,
+                              double X,
+                              double Y,
+                              double d_dry,
+                              double d_max,
+                              pad_state *pos,
+                              pad_state *neg,
+                              core_err *err)
+{
+    pad_state st;
+    int have_pos = 0;
+    pos->d = neg->d = d_dry;
+    for (int k = 1; k < TILT_PROBES; k++) {
+        double d = d_dry + (d_max - d_dry) * (double)k / TILT_PROBES;
+        core_code rc = pad_eval(ws, p, X, Y, d, 0, &st, err);
+        if (rc == CORE_E_INVALID && err->code == CORE_OK)
+            break; /* film closes: no further samples */
+        if (rc != CORE_OK)
+            return rc;
+        int dry = fabs(st.q[0]) + fabs(st.q[1]) == 0;
+        if (!dry && st.q[2] > 0) {
+            *pos = st;
+            have_pos = 1;
+        } else if (have_pos && !dry && st.q[2] < 0) {
+            *neg = st;
+            return CORE_OK;
+        }
+    }
+    neg->d = pos->d = d_dry;
+    return CORE_OK;
 }
 
 /* Moment equilibrium of pad p at journal (X, Y): the stable root of Q_tilt(D) = 0, where Q
@@ -191,6 +299,15 @@ pad_equilibrium(core_bearing_tilt_ws *ws, size_t p, double X, double Y, core_err
     double dmin, dmax;
     pad_tilt_range(ws, p, X, Y, &dmin, &dmax);
     double D = ws->g.lock_pads ? 0.0 : ws->pad[p].d;
+    const pad_state *old = &ws->pad[p];
+    if (!ws->g.lock_pads && old->k[8] > 0) {
+        /* first-order predictor from the pad's last converged state (the moment stays zero
+         * when k_dx dX + k_dy dY + k_dd dD = 0): late journal iterations then need about one
+         * film solve per pad instead of three */
+        double dD = -(old->k[2] * (X - old->x) + old->k[5] * (Y - old->y)) / old->k[8];
+        if (isfinite(dD))
+            D += dD;
+    }
     if (!ws->g.lock_pads && !(D < dmax && D > dmin))
         D = (isfinite(dmin) && isfinite(dmax))
                 ? 0.5 * (dmin + dmax)
@@ -202,13 +319,13 @@ pad_equilibrium(core_bearing_tilt_ws *ws, size_t p, double X, double Y, core_err
         return rc;
     }
     double lo = -INFINITY, hi = dmax, step = 0.02;
-    int lo_dry = 0;
+    int lo_dry = 0, probed = 0;
     /* slope -dQ/dD: the last converged state's, then secants of the iterates */
     double kdd = ws->pad[p].k[8];
     for (size_t it = 0;; it++) {
         double m = cur.q[2], scale = fabs(cur.q[0]) + fabs(cur.q[1]);
         int dry = scale == 0;
-        if (!dry && fabs(m) <= ws->opts.tol * scale)
+        if (!dry && fabs(m) <= TILT_MOMENT_TOL * ws->opts.tol * scale)
             break;
         /* a pressure-free film sits on the low-tilt side of the root */
         if (m > 0 || dry) {
@@ -221,6 +338,30 @@ pad_equilibrium(core_bearing_tilt_ws *ws, size_t p, double X, double Y, core_err
         if (bracket && hi - lo <= 1e-13 * (1 + fabs(hi))) {
             if (!lo_dry)
                 break;
+            /* A dry film next to Q < 0 is only one of the pad's states: further forward a
+             * loaded, stable root (Q from + to -) can exist too. Which one the search meets
+             * depends on the warm start, so a symmetric bearing could end lopsided (mirror
+             * pads in different states). Rule, independent of history: the loaded root wins
+             * when there is one; look for Q > 0 between the dry tilt and closure once. */
+            if (!probed) {
+                probed = 1;
+                rc = probe_loaded(ws, p, X, Y, lo, dmax, &cur, &trial, err);
+                if (rc != CORE_OK)
+                    return rc;
+                if (trial.d > cur.d) { /* bracket [cur.d (Q > 0), trial.d (Q < 0)] */
+                    lo = cur.d;
+                    lo_dry = 0;
+                    hi = trial.d;
+                    kdd = -(trial.q[2] - cur.q[2]) / (trial.d - cur.d);
+                    if (!(kdd > 0))
+                        kdd = NAN;
+                    /* the film must hold cur's solution when the loop stops on it */
+                    rc = pad_eval(ws, p, X, Y, lo, 0, &cur, err);
+                    if (rc != CORE_OK)
+                        return rc;
+                    continue;
+                }
+            }
             /* no loaded root between a dry film and Q < 0: the pad carries nothing */
             rc = pad_eval(ws, p, X, Y, lo, 0, &cur, err);
             if (rc != CORE_OK)
@@ -361,6 +502,13 @@ equilibrium(core_bearing_tilt_ws *ws, const double W[2], size_t *iters, core_err
         memcpy(F, Fn, sizeof F);
         memcpy(K, Kn, sizeof K);
         fa = fan;
+    }
+    /* every film still holds its pad's converged state (the accepted evaluation was the
+     * last): damping now, once, instead of in every Newton evaluation */
+    for (size_t p = 0; p < ws->g.pads; p++) {
+        rc = pad_damping(ws, p, err);
+        if (rc != CORE_OK)
+            return rc;
     }
     ws->X = X;
     ws->Y = Y;

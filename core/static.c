@@ -31,6 +31,16 @@ struct core_static_ws {
     double jac[16];      /* its Jacobian */
     double knorm, fnorm; /* ||K q||_inf, ||F||_inf of the last evaluation */
     core_ump_nl nl;
+    /* Condensed Newton algebra (nonlinear pull only): the pull acts on the 4 hub DOFs, so
+     * K_t = K - E^T J E is solved by Woodbury with K^-1 made once per solve, and
+     * det K_t = det K det(I - J S), S = E K^-1 E^T: a 4 x 4 factorization per iteration
+     * instead of an n x n dgetrf (K singular or not finite: the full path, condensed = 0). */
+    int condensed; /* K^-1 is valid (K regular) */
+    int sign_k;    /* sign of det K */
+    double *Kinv;  /* K^-1, n x n column-major */
+    double *y;     /* scratch vector (n) */
+    double a4[16]; /* LU of I - J S (row-pivoted, in place) */
+    int piv4[4];   /* its pivots (0-based, LAPACK order) */
 };
 
 void core_static_params_default(core_static_params *p)
@@ -103,14 +113,14 @@ core_static_ws *core_static_ws_create(const core_model *model, core_err *err)
         goto nomem;
     ws->model = model;
     ws->n = n;
-    double **mats[5] = {&ws->M, &ws->C, &ws->G, &ws->K, &ws->LU};
-    for (int i = 0; i < 5; i++) {
+    double **mats[6] = {&ws->M, &ws->C, &ws->G, &ws->K, &ws->LU, &ws->Kinv};
+    for (int i = 0; i < 6; i++) {
         *mats[i] = core_malloc(n * n * sizeof(double));
         if (!*mats[i])
             goto nomem;
     }
-    double **vecs[5] = {&ws->F, &ws->r, &ws->t, &ws->q_try, &ws->q_back};
-    for (int i = 0; i < 5; i++) {
+    double **vecs[6] = {&ws->F, &ws->r, &ws->t, &ws->q_try, &ws->q_back, &ws->y};
+    for (int i = 0; i < 6; i++) {
         *vecs[i] = core_calloc(n, sizeof(double));
         if (!*vecs[i])
             goto nomem;
@@ -135,6 +145,8 @@ void core_static_ws_destroy(core_static_ws *ws)
         return;
     core_eig_ws_destroy(ws->eig);
     core_free(ws->ipiv);
+    core_free(ws->y);
+    core_free(ws->Kinv);
     core_free(ws->q_back);
     core_free(ws->q_try);
     core_free(ws->t);
@@ -151,10 +163,15 @@ void core_static_ws_destroy(core_static_ws *ws)
 static double norm_inf(const double *v, size_t n)
 {
     double m = 0.0;
-    for (size_t i = 0; i < n; i++)
-        m = fmax(m, fabs(v[i]));
+    for (size_t i = 0; i < n; i++) {
+        double a = fabs(v[i]);
+        if (a > m) /* as fmax: a NaN entry is skipped */
+            m = a;
+    }
     return m;
 }
+
+static void condense(core_static_ws *ws);
 
 /* Assemble at omega and set up loads and the pull model. */
 static core_code setup(const core_model *model,
@@ -218,6 +235,7 @@ static core_code setup(const core_model *model,
                 return rc;
         }
     }
+    condense(ws);
     return CORE_OK;
 }
 
@@ -269,8 +287,8 @@ static core_code evaluate(core_static_ws *ws, const double *q, double lambda, in
     return CORE_OK;
 }
 
-/* Factorize ws->LU; returns 0 when singular, else the sign of det (+1 / -1). */
-static int factor(core_static_ws *ws)
+/* Factorize ws->LU by dgetrf; returns 0 when singular, else the sign of det (+1 / -1). */
+static int factor_full(core_static_ws *ws)
 {
     lapack_int n = (lapack_int)ws->n;
     lapack_int info = LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, n, n, ws->LU, n, ws->ipiv);
@@ -286,11 +304,144 @@ static int factor(core_static_ws *ws)
     return sign;
 }
 
-/* Solve LU x = b in place (b, n entries). */
+/* LU with partial pivoting of a 4 x 4 column-major a (in place, full-row swaps as dgetf2);
+ * returns 0 when a pivot is zero (or NaN), else the sign of det a. */
+static int lu4(double *a, int *piv)
+{
+    int sign = 1;
+    for (int k = 0; k < 4; k++) {
+        int p = k;
+        double m = fabs(a[k + 4 * k]);
+        for (int i = k + 1; i < 4; i++) {
+            if (fabs(a[i + 4 * k]) > m) {
+                m = fabs(a[i + 4 * k]);
+                p = i;
+            }
+        }
+        piv[k] = p;
+        if (!(m > 0.0))
+            return 0;
+        if (p != k) {
+            for (int j = 0; j < 4; j++) {
+                double tmp = a[k + 4 * j];
+                a[k + 4 * j] = a[p + 4 * j];
+                a[p + 4 * j] = tmp;
+            }
+            sign = -sign;
+        }
+        if (a[k + 4 * k] < 0.0)
+            sign = -sign;
+        for (int i = k + 1; i < 4; i++) {
+            double l = a[i + 4 * k] / a[k + 4 * k];
+            a[i + 4 * k] = l;
+            for (int j = k + 1; j < 4; j++)
+                a[i + 4 * j] -= l * a[k + 4 * j];
+        }
+    }
+    return sign;
+}
+
+/* Solve (LU from lu4) x = b in place. */
+static void lu4_solve(const double *a, const int *piv, double *b)
+{
+    for (int k = 0; k < 4; k++) {
+        double tmp = b[k];
+        b[k] = b[piv[k]];
+        b[piv[k]] = tmp;
+    }
+    for (int k = 0; k < 4; k++)
+        for (int i = k + 1; i < 4; i++)
+            b[i] -= a[i + 4 * k] * b[k];
+    for (int k = 3; k >= 0; k--) {
+        double v = b[k];
+        for (int j = k + 1; j < 4; j++)
+            v -= a[k + 4 * j] * b[j];
+        b[k] = v / a[k + 4 * k];
+    }
+}
+
+/* K^-1 and sign(det K) for the condensed algebra (nonlinear pull only). A singular or
+ * non-finite K leaves condensed = 0: the full n x n factorization is used then. */
+static void condense(core_static_ws *ws)
+{
+    size_t n = ws->n;
+    lapack_int ln = (lapack_int)n;
+    ws->condensed = 0;
+    if (!ws->nonlinear)
+        return;
+    memcpy(ws->LU, ws->K, n * n * sizeof(double));
+    for (size_t i = 0; i < n * n; i++)
+        if (!isfinite(ws->LU[i]))
+            return;
+    int sign = factor_full(ws);
+    if (sign == 0)
+        return;
+    memset(ws->Kinv, 0, n * n * sizeof(double));
+    for (size_t i = 0; i < n; i++)
+        ws->Kinv[i + i * n] = 1.0;
+    if (LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', ln, ln, ws->LU, ln, ws->ipiv, ws->Kinv, ln) != 0)
+        return;
+    for (size_t i = 0; i < n * n; i++)
+        if (!isfinite(ws->Kinv[i]))
+            return;
+    ws->sign_k = sign;
+    ws->condensed = 1;
+}
+
+/* Factorize the tangent of the last evaluate(..., tangent = 1); returns 0 when singular, else
+ * the sign of det K_t (+1 / -1). Condensed: det K_t = det K det(I - J S). */
+static int factor(core_static_ws *ws)
+{
+    if (!ws->condensed)
+        return factor_full(ws);
+    size_t n = ws->n, h = ws->hub;
+    for (int j = 0; j < 4; j++) {
+        for (int i = 0; i < 4; i++) {
+            double v = i == j ? 1.0 : 0.0;
+            for (int k = 0; k < 4; k++)
+                v -= ws->jac[i + 4 * k] * ws->Kinv[(h + (size_t)k) + (h + (size_t)j) * n];
+            ws->a4[i + 4 * j] = v;
+        }
+    }
+    int s4 = lu4(ws->a4, ws->piv4);
+    return s4 == 0 ? 0 : s4 * ws->sign_k;
+}
+
+/* Solve K_t x = b in place (b, n entries) after factor. Condensed (Woodbury):
+ * x = y + Z (I - J S)^-1 J E y with y = K^-1 b, Z = K^-1 E^T. */
 static void solve(core_static_ws *ws, double *b)
 {
-    lapack_int n = (lapack_int)ws->n;
-    LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', n, 1, ws->LU, n, ws->ipiv, b, n);
+    size_t n = ws->n, h = ws->hub;
+    if (!ws->condensed) {
+        lapack_int ln = (lapack_int)n;
+        LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', ln, 1, ws->LU, ln, ws->ipiv, b, ln);
+        return;
+    }
+    double *y = ws->y;
+    for (size_t i = 0; i < n; i++)
+        y[i] = 0.0;
+    for (size_t j = 0; j < n; j++) {
+        double bj = b[j];
+        if (bj == 0.0)
+            continue;
+        const double *col = ws->Kinv + j * n;
+        for (size_t i = 0; i < n; i++)
+            y[i] += col[i] * bj;
+    }
+    double z[4];
+    for (int i = 0; i < 4; i++) {
+        double v = 0.0;
+        for (int k = 0; k < 4; k++)
+            v += ws->jac[i + 4 * k] * y[h + (size_t)k];
+        z[i] = v;
+    }
+    lu4_solve(ws->a4, ws->piv4, z);
+    for (size_t i = 0; i < n; i++) {
+        double v = y[i];
+        for (size_t k = 0; k < 4; k++)
+            v += ws->Kinv[i + (h + k) * n] * z[k];
+        b[i] = v;
+    }
 }
 
 /* 1 when the state keeps the rim clear of the stator. */
@@ -392,6 +543,30 @@ static double rim_ratio(const core_static_ws *ws, const double u[4], double xi)
     return core_ump_nl_ratio(&ws->nl, u, xi);
 }
 
+/* The linearization at (q, lambda) on a workspace already set up for this model and omega
+ * (the solve's own setup: matrices and pull model; f_static does not enter K_t), so the
+ * report neither re-assembles nor re-initializes the quadrature. */
+static core_code linearize_set_up(double omega,
+                                  const double *q,
+                                  double lambda,
+                                  core_static_ws *ws,
+                                  double *k_tangent,
+                                  core_modes *modes,
+                                  core_err *err)
+{
+    size_t n = ws->n;
+    core_code rc = evaluate(ws, q, lambda, 1);
+    if (rc == CORE_E_INVALID)
+        return core_err_set(err, CORE_E_INVALID, "contact",
+                            "The generator rim touches the stator in this state.");
+    if (rc)
+        return core_err_set(err, rc, "core_static_linearize", "The residual is not finite.");
+    memcpy(k_tangent, ws->LU, n * n * sizeof(double));
+    if (!modes)
+        return CORE_OK;
+    return core_eig_modes_matrices(n, ws->M, ws->C, ws->G, k_tangent, omega, ws->eig, modes, err);
+}
+
 /* Fill the reported quantities and the linearization at (q, lambda) = out->q, load_factor. */
 static core_code report(const core_model *model,
                         double omega,
@@ -400,8 +575,8 @@ static core_code report(const core_model *model,
                         core_err *err)
 {
     const core_unit *u = core_model_unit(model);
-    core_code rc = core_static_linearize(model, omega, out->q, out->load_factor, ws, out->k_tangent,
-                                         out->modes, err);
+    core_code rc =
+        linearize_set_up(omega, out->q, out->load_factor, ws, out->k_tangent, out->modes, err);
     if (rc)
         return rc;
     out->stable = out->modes->stable;
@@ -484,16 +659,7 @@ core_code core_static_linearize(const core_model *model,
     core_code rc = setup(model, omega, NULL, ws, err);
     if (rc)
         return rc;
-    rc = evaluate(ws, q, lambda, 1);
-    if (rc == CORE_E_INVALID)
-        return core_err_set(err, CORE_E_INVALID, "contact",
-                            "The generator rim touches the stator in this state.");
-    if (rc)
-        return core_err_set(err, rc, __func__, "The residual is not finite.");
-    memcpy(k_tangent, ws->LU, n * n * sizeof(double));
-    if (!modes)
-        return CORE_OK;
-    return core_eig_modes_matrices(n, ws->M, ws->C, ws->G, k_tangent, omega, ws->eig, modes, err);
+    return linearize_set_up(omega, q, lambda, ws, k_tangent, modes, err);
 }
 
 core_code core_static_solve(const core_model *model,

@@ -146,24 +146,60 @@ static void slice(const core_ump_nl_params *p, double u1, double u2, double F[2]
     D[1] -= p->kt;
 }
 
-/* f += w B^T F, jac += w B^T D B with B = [[1, 0, 0, xi], [0, 1, -xi, 0]]. */
-static void
-accumulate(double w, double xi, const double F[2], const double D[4], double f[4], double *jac)
+/* Weighted sums of one quadrature: f = sum w B^T F, and the moments sum w xi^k D (k = 0, 1,
+ * 2) from which jac = sum w B^T D B is formed once (B = [[1, 0, 0, xi], [0, 1, -xi, 0]]), so a
+ * Gauss point costs 16 multiply-adds instead of the 64 of the full 4 x 4 product. */
+typedef struct sums {
+    double f[4];
+    double d0[4], d1[4], d2[4]; /* sum w D, sum w xi D, sum w xi^2 D (D column-major 2 x 2) */
+} sums;
+
+static void accumulate(double w, double xi, const double F[2], const double D[4], sums *s)
 {
-    f[0] += w * F[0];
-    f[1] += w * F[1];
-    f[2] -= w * xi * F[1];
-    f[3] += w * xi * F[0];
-    if (jac == NULL)
-        return;
-    const double b1[4] = {1.0, 0.0, 0.0, xi}, b2[4] = {0.0, 1.0, -xi, 0.0};
-    for (int j = 0; j < 4; j++) {
-        for (int i = 0; i < 4; i++) {
-            jac[i + 4 * j] +=
-                w * (b1[i] * (D[0] * b1[j] + D[2] * b2[j]) + b2[i] * (D[1] * b1[j] + D[3] * b2[j]));
-        }
+    s->f[0] += w * F[0];
+    s->f[1] += w * F[1];
+    s->f[2] -= w * xi * F[1];
+    s->f[3] += w * xi * F[0];
+    double w1 = w * xi, w2 = w1 * xi;
+    for (int i = 0; i < 4; i++) {
+        s->d0[i] += w * D[i];
+        s->d1[i] += w1 * D[i];
+        s->d2[i] += w2 * D[i];
     }
 }
+
+/* jac = sum w B^T D B from the moments: with D = [[a, c], [b, d]] (a = D(0,0), b = D(1,0),
+ * c = D(0,1), d = D(1,1)) the columns of B^T D B are (a, b, -xi b, xi a), (c, d, -xi d, xi c),
+ * -xi (c, d, -xi d, xi c), xi (a, b, -xi b, xi a). */
+static void finish(const sums *s, double f[4], double *jac)
+{
+    for (int i = 0; i < 4; i++)
+        f[i] = s->f[i];
+    if (jac == NULL)
+        return;
+    const double *m0 = s->d0, *m1 = s->d1, *m2 = s->d2;
+    const double j[16] = {m0[0],  m0[1],  -m1[1], m1[0],  m0[2], m0[3], -m1[3], m1[2],
+                          -m1[2], -m1[3], m2[3],  -m2[2], m1[0], m1[1], -m2[1], m2[0]};
+    for (int i = 0; i < 16; i++)
+        jac[i] = j[i];
+}
+
+/* Lower-order Gauss-Legendre rules (nodes >= 0 and weights; the rule is symmetric) for panels
+ * far from every singular point, used only with the default 16-point rule. The n-point error
+ * falls like M rho^(-2n) (M the integrand's size on the ellipse, large near the stator), so
+ * the thresholds keep rho^(-2n) <= 3e-24: 4 points from rho 1000, 8 points from rho 30.
+ * Measured against a 64-point rho_min 6 rule on 2e6 random states per law (|ur|/dR <= 0.95):
+ * force and Jacobian agree to 4e-15 relative, as with 16 points everywhere (RHO_4 = 200 would
+ * give 6e-14); tests/core/test_static.c checks a fixed set of states. Nodes and weights
+ * computed in long double from P_n. */
+#define RHO_4 1000.0
+#define RHO_8 30.0
+static const double gl4_x[2] = {0.33998104358485626, 0.86113631159405258};
+static const double gl4_w[2] = {0.65214515486254614, 0.34785484513745386};
+static const double gl8_x[4] = {0.1834346424956498, 0.52553240991632899, 0.79666647741362674,
+                                0.96028985649753623};
+static const double gl8_w[4] = {0.36268378337836198, 0.31370664587788729, 0.22238103445337447,
+                                0.10122853629037626};
 
 /* Real points xi where the integrand is singular (outside the rim when there is no contact). */
 static int singular_points(const core_ump_nl *nl, const double u[4], double *pts)
@@ -248,9 +284,11 @@ core_code core_ump_nl_force(const core_ump_nl *nl,
                             inf.r_max);
     }
     double F[2], D[4];
+    sums acc = {{0.0}, {0.0}, {0.0}, {0.0}};
     if (p->height == 0.0) {
         slice(p, u[0] + u[3] * p->offset, u[1] - u[2] * p->offset, F, D);
-        accumulate(1.0, p->offset, F, D, f, jac);
+        accumulate(1.0, p->offset, F, D, &acc);
+        finish(&acc, f, jac);
         if (info != NULL)
             *info = inf;
         return CORE_OK;
@@ -285,14 +323,29 @@ core_code core_ump_nl_force(const core_ump_nl *nl,
         n_pan++;
     }
     inf.panels = n_pan;
+    int reduce = p->n_gauss == CORE_UMP_NL_GAUSS_DEFAULT;
     for (int k = 0; k < n_pan; k++) {
         double c = 0.5 * (edge[k] + edge[k + 1]), L = 0.5 * (edge[k + 1] - edge[k]);
+        double rho = reduce ? panel_rho(edge[k], edge[k + 1], pts, n_pts) : 0.0;
+        if (reduce && rho >= RHO_8) {
+            const double *x = rho >= RHO_4 ? gl4_x : gl8_x, *w = rho >= RHO_4 ? gl4_w : gl8_w;
+            int half = rho >= RHO_4 ? 2 : 4;
+            for (int i = 0; i < half; i++) {
+                for (int sgn = -1; sgn <= 1; sgn += 2) {
+                    double xi = c + L * sgn * x[i];
+                    slice(p, u[0] + u[3] * xi, u[1] - u[2] * xi, F, D);
+                    accumulate(L * w[i] / p->height, xi, F, D, &acc);
+                }
+            }
+            continue;
+        }
         for (int i = 0; i < p->n_gauss; i++) {
             double xi = c + L * nl->gx[i];
             slice(p, u[0] + u[3] * xi, u[1] - u[2] * xi, F, D);
-            accumulate(L * nl->gw[i] / p->height, xi, F, D, f, jac);
+            accumulate(L * nl->gw[i] / p->height, xi, F, D, &acc);
         }
     }
+    finish(&acc, f, jac);
     if (info != NULL)
         *info = inf;
     return CORE_OK;

@@ -60,11 +60,17 @@ export const ANALYSES = [
   { type: 'transient', label: 'Transient (rub on the discharge ring)', group: 'Generator and turbine',
     fields: (c) => [num('tr-speed', '/speed_rpm', 'Speed', c.rated, 'rpm', { min: 0 }),
       num('tr-revs', '/revolutions', 'Duration', 100, 'revolutions', { min: 1 }),
+      num('tr-speed-end', '/speed_end_rpm', 'Speed end', '', 'rpm: run-up/-down ramp from Speed (blank = constant)', { min: 0, placeholder: 'constant' }),
       num('tr-summary', '/summary_revolutions', 'Summary', 20, 'last revolutions', { min: 1, step: 1 }),
       sel('tr-initial', '/initial', 'Initial state', [['rest', 'rest'], ['static', 'static equilibrium']], 'rest'),
       sel('tr-model', '/model', 'Model', [['reduced', 'reduced (iterated IRS)'], ['full', 'full FE model']], 'reduced')],
-    build: (v) => ({ type: 'transient', speed_rpm: v('tr-speed'), revolutions: v('tr-revs'),
-      summary_revolutions: Math.min(v('tr-summary'), v('tr-revs')), initial: v('tr-initial', 'str'), model: v('tr-model', 'str') }) },
+    build: (v) => {
+      const r = { type: 'transient', speed_rpm: v('tr-speed'), revolutions: v('tr-revs'),
+        summary_revolutions: Math.min(v('tr-summary'), v('tr-revs')), initial: v('tr-initial', 'str'), model: v('tr-model', 'str') };
+      // blank: constant speed; anything else goes to the server as typed (it checks > 0)
+      if (v('tr-speed-end', 'str').trim() !== '') r.speed_end_rpm = v('tr-speed-end');
+      return r;
+    } },
   { type: 'bifurcation', label: 'Bifurcation diagram', group: 'Generator and turbine',
     fields: (c) => [...range('bf', Math.round(c.rated / 2), c.top, 21, 1001),
       num('bf-trans', '/transient_revolutions', 'Transient', 100, 'revolutions discarded', { min: 0 }),
@@ -121,6 +127,36 @@ export const ANALYSES = [
     fields: (c) => [measSel('bi-meas'), sel('bi-bearing', '/bearing', 'Bearing', () => c.bearings.map((n) => [n, n]), c.bearings[0] || ''),
       num('bi-lowpass', '/lowpass_hz', 'Low-pass', 8, 'Hz', { min: 0 })],
     build: (v) => withMeas({ type: 'bearing_identification', bearing: v('bi-bearing', 'str'), lowpass_hz: v('bi-lowpass') }, v, 'bi-meas') },
+  { type: 'model_comparison', label: 'Model vs measured bearing loads', group: 'Measurements',
+    fields: () => [measSel('mc-meas'), refSel('mc-ref'), num('mc-lowpass', '/lowpass_hz', 'Low-pass', 30, 'Hz (0 = off)', { min: 0 })],
+    build: (v) => withMeas({ type: 'model_comparison', lowpass_hz: v('mc-lowpass') }, v, 'mc-meas', 'mc-ref') },
+  { type: 'calibrate', label: 'Calibrate the model to a measurement', group: 'Measurements',
+    fields: (c) => [measSel('ca-meas'), refSel('ca-ref'),
+      { id: 'ca-params', key: '/parameters', label: 'Fit', kind: 'checks',
+        options: [['stator_eccentricity', 'stator eccentricity (x, y)'], ['unbalance', 'unbalance of a body'], ['bearing_stiffness_scale', 'bearing stiffness scale']]
+          .filter(([p]) => p !== 'stator_eccentricity' || c.unit.generator),
+        value: [c.unit.generator ? 'stator_eccentricity' : 'unbalance'] },
+      sel('ca-body', '/body', 'Body', () => (c.unit.rigid_bodies || []).map((b) => [b.name, b.name]), ((c.unit.rigid_bodies || [])[0] || {}).name || '',
+        { unitText: 'carries the fitted unbalance' }),
+      num('ca-iter', '/max_iter', 'Max iterations', 50, 'Levenberg–Marquardt', { min: 1, max: 1000, step: 1 }),
+      num('ca-lowpass', '/lowpass_hz', 'Low-pass', 30, 'Hz (0 = off)', { min: 0 })],
+    when: { 'ca-body': (v) => v('ca-params', 'list').includes('unbalance') },
+    build: (v) => {
+      const r = withMeas({ type: 'calibrate', parameters: v('ca-params', 'list'), max_iter: v('ca-iter'), lowpass_hz: v('ca-lowpass') }, v, 'ca-meas', 'ca-ref');
+      if (r.parameters.includes('unbalance')) r.body = v('ca-body', 'str');
+      return r;
+    } },
+  { type: 'pull_separation', label: 'Magnetic pull separation (excitation series)', group: 'Measurements',
+    fields: () => [{ id: 'ps-meas', key: '/measurement_ids', label: 'Measurements', kind: 'multi', cls: 'meas-select', size: 5,
+      unitText: 'two or more records at different excitation (Ctrl/Shift-click)' },
+      refSel('ps-ref'),
+      sel('ps-quantity', '/quantity', 'Quantity', [['1x', '1× orbit major semi-axis'], ['static', 'static load magnitude']], '1x'),
+      num('ps-lowpass', '/lowpass_hz', 'Low-pass', 30, 'Hz (0 = off)', { min: 0 })],
+    build: (v) => {
+      const r = { type: 'pull_separation', measurement_ids: v('ps-meas', 'list').map(Number), quantity: v('ps-quantity', 'str'), lowpass_hz: v('ps-lowpass') };
+      if (v('ps-ref', 'str') !== '') r.reference_measurement_id = Number(v('ps-ref', 'str'));
+      return r;
+    } },
 ];
 
 // JSON Pointers (RFC 6901) of the unit's numbers, for the sweep's parameter suggestions.
@@ -140,13 +176,25 @@ export function numericPointers(unit) {
   return out;
 }
 
-export const MEAS_TYPES = new Set(['bearing_load', 'spectrum', 'shaft_loads', 'bearing_identification']);
+export const MEAS_TYPES = new Set(['bearing_load', 'spectrum', 'shaft_loads', 'bearing_identification', 'model_comparison', 'calibrate', 'pull_separation']);
 
 // Fill every measurement selector of root with the unit's records (newest first).
 export function setMeasurementOptions(root, list) {
   for (const s of root.querySelectorAll('select.meas-select')) {
     const keep = s.value;
+    const keepMany = new Set([...s.selectedOptions].map((o) => o.value));
     while (s.firstChild) s.removeChild(s.firstChild);
+    if (s.multiple) {
+      // excitation series: only records with an excitation can take part
+      for (const m of list) {
+        const o = h('option', { value: String(m.id), text: '#' + m.id + ' ' + (m.title || '') +
+          (typeof m.excitation === 'number' ? ', excitation ' + fmtNum(m.excitation, 3) : '') +
+          (m.speed_rpm !== undefined ? ', ' + fmtNum(m.speed_rpm) + ' rpm' : '') });
+        o.selected = keepMany.has(o.value);
+        s.appendChild(o);
+      }
+      continue;
+    }
     if (s.dataset.optional === '1') s.appendChild(h('option', { value: '', text: '(none)' }));
     else if (!list.length) s.appendChild(h('option', { value: '', text: '(upload a measurement first)' }));
     for (const m of list.slice().reverse()) {
@@ -229,7 +277,8 @@ function transientTables(r) {
   const s = r.summary || {}, run = r.run || {}, it = r.integrator || {};
   const cl = r.turbine && r.turbine.clearance;
   const rel = (v) => (typeof v === 'number' && cl ? ' (' + fmtNum(v / cl, 3) + ' δ)' : '');
-  return h('div', { class: 'result-set' }, kv('transient-summary', 'Transient at ' + fmtNum(r.speed_rpm) + ' rpm, ' +
+  const ramp = typeof r.speed_end_rpm === 'number' && r.speed_end_rpm > 0 ? ' → ' + fmtNum(r.speed_end_rpm) : '';
+  return h('div', { class: 'result-set' }, kv('transient-summary', 'Transient at ' + fmtNum(r.speed_rpm) + ramp + ' rpm, ' +
     fmtNum(r.revolutions) + ' revolutions from ' + (r.initial || '?') + ', ' + (r.model || '') + ' model — summary of the last ' + (s.revolutions ?? '?'), [
     ['Max contact force', fmtNum(s.max_contact_force, 4) + ' N'],
     ['Orbit radius (turbine)', (typeof s.radius_min === 'number' ? fmtLen(s.radius_min) : '—') + ' … ' + (typeof s.radius_max === 'number' ? fmtLen(s.radius_max) : '—') + rel(s.radius_max)],
@@ -376,6 +425,26 @@ function sweepTables(r) {
     { key: 'frequencies_hz', label: 'f1 (Hz)', num: true, fmt: (v) => fmtNum(Array.isArray(v) ? v[0] : null, 5) },
   ], isStatic ? [{ key: 'rotor_displacement', label: 'e′ (of ΔR)', num: true, fmt: (v) => pct(v) },
     { key: 'bearing_loads', label: 'max bearing load (N)', num: true, fmt: (v) => (Array.isArray(v) && v.length ? fmtNum(Math.max(...v.map(Math.abs)), 4) : '—') }] : []);
+  // Two parameters: the map as a table too, rows the second parameter, columns the first,
+  // each cell the margin max Re λ (classes colour it; the exact numbers are in the points).
+  const sh = Array.isArray(r.shape) ? r.shape : [];
+  if (ps.length === 2 && sh.length === 2 && sh[0] * sh[1] === pts.length && sh[0] <= 25 && sh[1] <= 40) {
+    const v0 = ps[0].values || [], v1 = ps[1].values || [];
+    const tb = h('tbody');
+    for (let j = sh[1] - 1; j >= 0; j--) {
+      const tr = h('tr', null, h('th', { class: 'num', text: fmtNum(v1[j], 4) }));
+      for (let i = 0; i < sh[0]; i++) {
+        const p = pts[i + sh[0] * j] || {};
+        const cls = p.valid === false ? 'invalid-pt' : p.found === false ? 'nostat' : p.stable ? 'stable' : 'unstable';
+        const txt = p.valid === false ? 'invalid' : p.found === false ? 'none' : fmtNum(p.max_real, 3);
+        tr.appendChild(h('td', { class: 'num ' + cls, text: txt, title: p.reason || null }));
+      }
+      tb.appendChild(tr);
+    }
+    wrap.appendChild(h('table', { class: 'grid sweep-grid', id: 'sweep-grid' },
+      h('caption', { text: 'max Re λ (1/s): rows ' + name(ps[1]) + ', columns ' + name(ps[0]) + ' (blue stable, red unstable, grey no stationary point)' }),
+      h('thead', null, h('tr', null, h('th', { text: '' }), v0.map((x) => h('th', { class: 'num', text: fmtNum(x, 4) })))), tb));
+  }
   const shown = pts.slice(0, 400);
   const det = h('details', { class: 'long-table', open: pts.length <= 30 },
     h('summary', { text: 'Points' + (pts.length > shown.length ? ' (first ' + shown.length + ' of ' + pts.length + '; all in the downloads)' : ' (' + pts.length + ')') }),
@@ -384,7 +453,91 @@ function sweepTables(r) {
   return wrap;
 }
 
-const TABLES = { sweep: sweepTables, static: staticTables, reduction: reductionTables, transient: transientTables, bifurcation: bifurcationTables,
+// model_comparison / calibrate: measured and model loads of each measured bearing side by
+// side, one row per bearing and quantity.
+function comparisonTable(id, caption, bs) {
+  const rows = [];
+  const st = (o, k) => (o && o.static ? o.static[k] : undefined);
+  const x1 = (o, k, m) => (o && o['1x'] ? (m ? (o['1x'][k] || {})[m] : o['1x'][k]) : undefined);
+  for (const b of bs) {
+    const me = b.measured || {}, mo = b.model || {};
+    const q = [['static Fx (N)', st(me, 'x'), st(mo, 'x')], ['static Fy (N)', st(me, 'y'), st(mo, 'y')],
+               ['static |F| (N)', me.magnitude, mo.magnitude], ['direction (°)', me.direction_deg, mo.direction_deg]];
+    if (me['1x']) q.push(['1× amplitude x (N)', x1(me, 'x', 'amp'), x1(mo, 'x', 'amp')], ['1× amplitude y (N)', x1(me, 'y', 'amp'), x1(mo, 'y', 'amp')],
+                         ['1× major semi-axis (N)', x1(me, 'major'), x1(mo, 'major')]);
+    q.forEach(([label, m, p], i) => rows.push({ bearing: i === 0 ? b.name : '', label, m, p,
+      d: label.startsWith('direction') || typeof m !== 'number' || typeof p !== 'number' ? null : p - m }));
+  }
+  return table(id, caption, [
+    { key: 'bearing', label: 'Bearing' }, { key: 'label', label: 'Quantity' },
+    { key: 'm', label: 'Measured', num: true, fmt: (v) => fmtNum(v, 5) },
+    { key: 'p', label: 'Model', num: true, fmt: (v) => fmtNum(v, 5) },
+    { key: 'd', label: 'Model − measured', num: true, fmt: (v) => (v === null ? '' : fmtNum(v, 4)) },
+  ], rows);
+}
+
+function modelComparisonTables(r) {
+  const mo = r.model || {}, se = mo.stator_eccentricity || {}, lf = mo.lateral_force || {};
+  return h('div', { class: 'result-set' },
+    kv('comparison-summary', 'Model vs ' + (r.measurement || 'measurement') + ' at ' + fmtNum(r.speed_rpm) + ' rpm', [
+      ['Model stator eccentricity', 'x ' + fmtLen(se.x ?? 0) + ', y ' + fmtLen(se.y ?? 0)],
+      ['Model lateral force', 'x ' + fmtNum(lf.x ?? 0, 4) + ' N, y ' + fmtNum(lf.y ?? 0, 4) + ' N'],
+    ]),
+    comparisonTable('comparison-bearings', 'Bearing loads: measured | predicted', Array.isArray(r.bearings) ? r.bearings : []), notes(r));
+}
+
+const PARAM_LABELS = { stator_eccentricity_x: 'stator eccentricity x', stator_eccentricity_y: 'stator eccentricity y',
+                       unbalance_x: 'unbalance eccentricity x', unbalance_y: 'unbalance eccentricity y', bearing_stiffness_scale: 'bearing stiffness scale' };
+function calibrateTables(r) {
+  const ps = Array.isArray(r.parameters) ? r.parameters : [];
+  const val = (v, p) => (p.unit === 'm' ? fmtLen(v) : fmtNum(v, 5));
+  const res = r.residual || {}, ub = r.unbalance;
+  return h('div', { class: 'result-set' },
+    table('calibrate-parameters', 'Fitted parameters to ' + (r.measurement || 'the measurement') + ' at ' + fmtNum(r.speed_rpm) + ' rpm', [
+      { key: 'name', label: 'Parameter', fmt: (v) => PARAM_LABELS[v] || String(v) },
+      { key: 'initial', label: 'Initial', num: true, fmt: (v, p) => val(v, p) },
+      { key: 'value', label: 'Fitted', num: true, fmt: (v, p) => val(v, p) },
+      { key: 'std', label: '± std', num: true, fmt: (v, p) => (typeof v === 'number' ? '± ' + val(v, p) : '— (no redundancy)') },
+    ], ps),
+    kv('calibrate-summary', 'Fit', [
+      ['Residual RMS', fmtNum(res.initial_rms, 4) + ' N → ' + fmtNum(res.rms, 4) + ' N' +
+        (typeof res.initial_rms === 'number' && res.initial_rms > 0 && typeof res.rms === 'number' ? ' (' + pct(res.rms / res.initial_rms) + ' of initial)' : '')],
+      ['Residuals', (res.count ?? '?') + ' values, ' + (res.dof ?? '?') + ' degrees of freedom, |r| = ' + fmtNum(res.norm, 4) + ' N'],
+      ['Iterations', (r.iterations ?? '?') + (r.converged === true ? ', converged' : r.converged === false ? ', NOT converged' : '')],
+      ub ? ['Unbalance of ' + (ub.body || 'body'), fmtLen(ub.eccentricity) + (typeof ub.eccentricity_std === 'number' ? ' ± ' + fmtLen(ub.eccentricity_std) : '') +
+        ' at ' + fmtNum(ub.phase_deg, 4) + '°' + (typeof ub.phase_std_deg === 'number' ? ' ± ' + fmtNum(ub.phase_std_deg, 3) + '°' : '') +
+        ', m·e ' + fmtNum(ub.m_e, 4) + ' kg·m'] : null,
+    ]),
+    comparisonTable('calibrate-bearings', 'Bearing loads: measured | fitted model', Array.isArray(r.bearings) ? r.bearings : []), notes(r));
+}
+
+function pullSeparationTables(r) {
+  const bs = Array.isArray(r.bearings) ? r.bearings : [];
+  const unitQ = r.quantity === 'static' ? 'static |F|' : '1× major semi-axis';
+  const pm = (v, s, d) => fmtNum(v, d || 5) + (typeof s === 'number' ? ' ± ' + fmtNum(s, 3) : '');
+  const pts = [];
+  for (const b of bs) for (const p of b.points || []) pts.push(Object.assign({ bearing: b.name, mechanical: b.mechanical }, p));
+  const maxE = (b) => Math.max(...(b.points || []).map((p) => p.excitation || 0), 0);
+  return h('div', { class: 'result-set' },
+    table('pull-bearings', 'Mechanical vs magnetic parts of the ' + unitQ + ' (N), q = a + b·E²', [
+      { key: 'name', label: 'Bearing' },
+      { key: 'mechanical', label: 'mechanical a (N)', num: true, fmt: (v, b) => pm(v, b.mechanical_std) },
+      { key: 'magnetic_coefficient', label: 'magnetic b (N per E²)', num: true, fmt: (v, b) => pm(v, b.magnetic_coefficient_std) },
+      { key: 'magnetic_coefficient', label: 'magnetic at max E (N)', num: true, fmt: (v, b) => fmtNum(typeof v === 'number' ? v * maxE(b) ** 2 : null, 5) + ' (E ' + fmtNum(maxE(b), 3) + ')' },
+      { key: 'r2', label: 'R²', num: true, fmt: (v) => fmtNum(v, 4) },
+    ], bs),
+    h('details', { class: 'long-table', open: pts.length <= 24 }, h('summary', { text: 'Per record (' + pts.length + ' rows)' }),
+      table('pull-points', null, [
+        { key: 'bearing', label: 'Bearing' }, { key: 'measurement', label: 'Record' },
+        { key: 'excitation', label: 'Excitation E', num: true, fmt: (v) => fmtNum(v, 4) },
+        { key: 'value', label: 'q measured (N)', num: true, fmt: (v) => fmtNum(v, 5) },
+        { key: 'mechanical', label: 'mechanical (N)', num: true, fmt: (v) => fmtNum(v, 5) },
+        { key: 'magnetic', label: 'magnetic (N)', num: true, fmt: (v) => fmtNum(v, 5) },
+      ], pts)),
+    r.model ? h('p', { class: 'muted', text: 'Model: ' + r.model }) : null, notes(r));
+}
+
+const TABLES = { model_comparison: modelComparisonTables, calibrate: calibrateTables, pull_separation: pullSeparationTables, sweep: sweepTables, static: staticTables, reduction: reductionTables, transient: transientTables, bifurcation: bifurcationTables,
                  bearing_coefficients: bearingCoefTables, bearing_load: bearingLoadTables, spectrum: spectrumTables,
                  shaft_loads: shaftLoadTables, bearing_identification: identTables };
 
@@ -398,5 +551,5 @@ export const PLOT_LABELS_MORE = {
   'static-deflection': 'Static deflection', frequencies: 'Full vs reduced frequencies', orbit: 'Turbine orbit',
   'time-series': 'Time series', poincare: 'Poincaré map', phase: 'Phase portrait', bifurcation: 'Bifurcation diagram',
   'contact-force': 'Max contact force vs speed', 'bearing-coefficients': 'Bearing coefficients vs speed', pressure: 'Film pressure',
-  'stability-map': 'Stability map', 'sweep-lines': 'Sweep (margin, frequencies, e′)', 'load-orbit': 'Bearing load orbit', 'load-time': 'Bearing loads vs time', spectrum: 'Spectrum', identification: 'k, c vs angle (polar)',
+  'stability-map': 'Stability map', 'sweep-lines': 'Sweep (margin, frequencies, e′)', 'model-comparison': 'Measured vs model bearing loads', 'pull-separation': 'Pull separation (q vs E²)', 'load-orbit': 'Bearing load orbit', 'load-time': 'Bearing loads vs time', spectrum: 'Spectrum', identification: 'k, c vs angle (polar)',
 };

@@ -90,5 +90,8 @@ export const PLOTS = {
   spectrum: ['spectrum'],
   shaft_loads: [],
   bearing_identification: ['identification'],
-  sweep: ['stability-map', 'sweep-lines'], // one of them, by the number of parameters
+  sweep: ['stability-map', 'sweep-lines'], // the order by the number of parameters
+  model_comparison: ['model-comparison'],
+  calibrate: ['model-comparison'],
+  pull_separation: ['pull-separation'],
 };

@@ -442,8 +442,27 @@ function selectField(f) {
     f.unitText ? h('span', { class: 'funit', text: f.unitText }) : null);
 }
 
+// A group of checkboxes (one per option, ids f.id + '-' + value) in one row.
+function checksField(f) {
+  const on = new Set(f.value || []);
+  const boxes = f.options.map(([v, t]) => h('label', { class: 'check', for: f.id + '-' + v },
+    h('input', { type: 'checkbox', id: f.id + '-' + v, name: f.id, value: v, checked: on.has(v) }), ' ' + t));
+  return h('div', { class: 'field checks', id: f.id, role: 'group', 'aria-label': f.label },
+    h('span', { class: 'flabel', text: f.label }), h('span', { class: 'check-list' }, boxes),
+    f.unitText ? h('span', { class: 'funit', text: f.unitText }) : null);
+}
+
+// A multiple select (measurement sets): several rows tall.
+function multiField(f) {
+  const s = h('select', { id: f.id, name: f.id, class: f.cls || null, multiple: true, size: String(f.size || 5) });
+  return h('label', { class: 'field', for: f.id }, h('span', { class: 'flabel', text: f.label }), s,
+    f.unitText ? h('span', { class: 'funit', text: f.unitText }) : null);
+}
+
 function fieldOf(f) {
   if (f.kind === 'select') return selectField(f);
+  if (f.kind === 'checks') return checksField(f);
+  if (f.kind === 'multi') return multiField(f);
   if (f.kind === 'text') {
     const dl = f.list ? h('datalist', { id: f.id + '-list' }, f.list.map((v) => h('option', { value: v }))) : null;
     return h('label', { class: 'field', for: f.id }, h('span', { class: 'flabel', text: f.label }),
@@ -481,7 +500,13 @@ function analysisForm(unitId, unit) {
   const form = h('form', { id: 'analysis-form', novalidate: true });
   const get = (id, kind) => {
     const i = $('#' + id, form);
-    if (!i) return kind === 'str' ? '' : NaN;
+    if (!i) return kind === 'str' ? '' : kind === 'list' ? [] : NaN;
+    // 'list': the checked boxes of a checks group, or the chosen options of a multiple select
+    if (kind === 'list') {
+      if (i.tagName === 'SELECT') return [...i.selectedOptions].map((o) => o.value);
+      return [...i.querySelectorAll('input[type="checkbox"]')].filter((c) => c.checked).map((c) => c.value);
+    }
+    if (i.type === 'checkbox') return kind === 'str' ? (i.checked ? i.value : '') : (i.checked ? 1 : 0);
     return kind === 'str' ? i.value : Number(i.value);
   };
   const sync = () => {
@@ -489,7 +514,8 @@ function analysisForm(unitId, unit) {
       fs.hidden = a.type !== type.value;
       for (const [id, cond] of Object.entries(a.when || {})) {
         const lab = $('#' + id, fs);
-        if (lab && lab.closest('label')) lab.closest('label').hidden = !cond(get);
+        const box = lab && (lab.closest('label') || lab.closest('.field'));
+        if (box) box.hidden = !cond(get);
       }
     }
   };
@@ -505,7 +531,7 @@ function analysisForm(unitId, unit) {
     clear(msg);
     for (const i of form.querySelectorAll('.invalid')) i.classList.remove('invalid');
     const def = ANALYSES.find((a) => a.type === type.value);
-    const req = def.build(get);
+    const req = def.build(get, ctx);
     btn.disabled = true;
     const res = await api.startAnalysis(unitId, req);
     btn.disabled = false;
@@ -548,7 +574,8 @@ async function refreshJobs() {
   for (const j of jobs) {
     const tr = h('tr', { class: String(j.id) === String(state.jobId) ? 'current' : null },
       h('td', null, h('a', { href: '#/units/' + encodeURIComponent(unitId) + '/jobs/' + encodeURIComponent(j.id), text: String(j.id) })),
-      h('td', { text: (j.type || '') + (j.request && j.request.measurement_id !== undefined ? ' · measurement #' + j.request.measurement_id : '') }),
+      h('td', { text: (j.type || '') + (j.request && j.request.measurement_id !== undefined ? ' · measurement #' + j.request.measurement_id : '') +
+        (j.request && Array.isArray(j.request.measurement_ids) ? ' · measurements ' + j.request.measurement_ids.map((m) => '#' + m).join(', ') : '') }),
       h('td', null, h('span', { class: 'badge s-' + (j.status || 'unknown'), text: j.status || '' })),
       h('td', { class: 'num', text: typeof j.progress === 'number' ? Math.round(j.progress * 100) + ' %' : '' }),
       h('td', { class: 'num', text: j.unit_revision !== undefined ? String(j.unit_revision) : '' }),
@@ -665,8 +692,9 @@ async function showResult(out, job) {
     h('a', { href: jobUrl(jid, '/result'), download: 'job-' + jid + '.json', text: 'result JSON' }), ' · ',
     h('a', { href: jobUrl(jid, '/result?format=csv'), download: 'job-' + jid + '.csv', text: 'CSV' }));
   let names = PLOTS[type] || [];
-  // a sweep of two parameters draws the stability map, one of one parameter the line plots
-  if (type === 'sweep') names = Array.isArray(r.parameters) && r.parameters.length === 2 ? ['stability-map'] : ['sweep-lines'];
+  // a sweep of two parameters leads with the stability map, one of one parameter with the lines
+  // (both render for either; the map of one parameter is a strip, so it goes second)
+  if (type === 'sweep') names = Array.isArray(r.parameters) && r.parameters.length === 2 ? ['stability-map', 'sweep-lines'] : ['sweep-lines', 'stability-map'];
   for (const name of names) {
     const label = PLOT_LABELS[name] || PLOT_LABELS_MORE[name] || name;
     if (name === 'mode-shape') {
@@ -694,7 +722,10 @@ async function showResult(out, job) {
     }
     downloads.append(' · ', h('a', { href: jobUrl(jid, '/plots/' + name + '.svg'), download: 'job-' + jid + '-' + name + '.svg', text: name + '.svg' }));
   }
-  const more = resultTables(type, r);
+  // the run-up ramp is a request member; the transient table names it beside the speed
+  const rq = job.request || {};
+  const more = resultTables(type, type === 'transient' && r.speed_end_rpm === undefined && typeof rq.speed_end_rpm === 'number'
+    ? Object.assign({}, r, { speed_end_rpm: rq.speed_end_rpm }) : r);
   if (type === 'modal') tables.appendChild(modalTable(r));
   else if (type === 'campbell') tables.appendChild(criticalTable(r));
   else if (more) {

@@ -150,7 +150,8 @@ export function measurementsCard(unitId, unit, opts) {
       td.appendChild(sparkline(rows[i].pv.samples));
     });
     const actions = h('div', { class: 'row meas-actions' }, h('span', { class: 'muted', text: 'Analyse this record: ' }),
-      [['bearing_load', 'bearing loads'], ['spectrum', 'spectrum'], ['shaft_loads', 'shaft loads'], ['bearing_identification', 'k, c identification']]
+      [['bearing_load', 'bearing loads'], ['spectrum', 'spectrum'], ['shaft_loads', 'shaft loads'], ['bearing_identification', 'k, c identification'],
+       ['model_comparison', 'model vs measured'], ['calibrate', 'calibrate model']]
         .map(([type, label]) => h('button', { type: 'button', class: 'secondary', 'data-analyse': type, text: label,
           onclick: () => opts && opts.onAnalyse && opts.onAnalyse(type, mid) })));
     detail.append(t, actions);

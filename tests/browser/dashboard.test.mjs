@@ -10,7 +10,8 @@
 // table, with no console errors and no CSP violations; screenshot to artifacts/. Then a small
 // unit with generator, turbine and geometry bearing: its panels, a static analysis from the
 // form (plot, force balance of the table); a CSV measurement dropped on the drop zone, listed,
-// its channels, and a spectrum of it (issues 4-7). Screenshots panels/static/measurements.png.
+// its channels, and a spectrum of it (issues 4-7); a 5 x 5 sweep from the form with its
+// stability map. Screenshots panels/static/sweep/measurements.png.
 
 import { chromium } from 'playwright-core';
 import fs from 'node:fs';
@@ -275,6 +276,47 @@ try {
   check('transient summary shown, contact force zero exactly when the orbit stays inside the clearance',
         /Max contact force/.test(tsum) && ((ts.max_contact_force === 0) === (ts.radius_max < small.turbine.clearance)), JSON.stringify(ts));
 
+  // The transient form offers the run-up ramp (request member speed_end_rpm, api/request_rub.c).
+  await page.selectOption('#an-type', 'transient');
+  check('transient form has a speed-end field', await page.isVisible('#tr-speed-end'));
+
+  // A two-parameter sweep from the form: 5 x 5 modal points over rim offset l and stator
+  // eccentricity x (api/request_sweep.c); its stability map renders and the grid table has
+  // one row per value of the second parameter, one cell per value of the first.
+  await page.selectOption('#an-type', 'sweep');
+  await page.selectOption('#sw-n', '2');
+  check('sweep form shows the second parameter', await page.isVisible('#sw-p2'));
+  await page.fill('#sw-p1', '/generator/rim_offset');
+  await page.fill('#sw-p1-from', '-0.06');
+  await page.fill('#sw-p1-to', '0.06');
+  await page.fill('#sw-p1-steps', '5');
+  await page.fill('#sw-p2', '/generator/stator_eccentricity/x');
+  await page.fill('#sw-p2-from', '0');
+  await page.fill('#sw-p2-to', '0.00035');
+  await page.fill('#sw-p2-steps', '5');
+  await page.selectOption('#sw-an', 'modal');
+  await page.fill('#sw-speed', '450');
+  await page.click('#start-analysis');
+  await page.waitForFunction((prev) => location.hash.split('/')[4] !== prev, tjid);
+  await page.waitForFunction(() => ['succeeded', 'failed', 'cancelled'].includes(document.querySelector('#job')?.dataset.status),
+                             null, { timeout: TIMEOUT_JOB_MS, polling: 200 });
+  check('sweep job succeeded', (await page.textContent('#job-status')) === 'succeeded', (await page.textContent('#job-output')).slice(0, 300));
+  const sww = [];
+  for (const name of ['stability-map', 'sweep-lines']) {
+    try {
+      await page.waitForFunction((n) => { const i = document.querySelector(`img[data-plot="${n}"]`); return i && i.complete && i.naturalWidth > 0; }, name, { timeout: 20000 });
+      sww.push(await page.$eval(`img[data-plot="${name}"]`, (i) => i.naturalWidth));
+    } catch (e) { sww.push(0); }
+  }
+  check(`sweep: stability-map image loaded (naturalWidth ${sww[0]})`, sww[0] > 0);
+  check(`sweep: sweep-lines image loaded (naturalWidth ${sww[1]})`, sww[1] > 0);
+  const grid = await page.$$eval('#sweep-grid tbody tr', (trs) => trs.map((tr) => tr.cells.length));
+  check('sweep grid table: 5 rows of 1 + 5 cells', grid.length === 5 && grid.every((n) => n === 6), JSON.stringify(grid));
+  const swsum = await page.textContent('#sweep-summary');
+  check('sweep summary: 25 points counted', /5 × 5 points/.test(swsum), swsum.slice(0, 200));
+  await page.waitForTimeout(200);
+  await page.screenshot({ path: path.join(ART, 'sweep.png'), fullPage: true });
+
   // 6. A CSV measurement dropped on the drop zone (issue 7): listed, its channels shown, and a
   //    spectrum of it finds the 1x line. Spoke strains of a 10 Hz rotating load at 600 rpm.
   const fsr = 200, n = 400;
@@ -332,6 +374,15 @@ try {
   const peaks = await page.$$eval('#spectrum-peaks tbody tr', (trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent)));
   // 600 rpm = 10 Hz running speed; Welch bins of 200 Hz / 256 (or finer) put the peak within 1 Hz.
   check('spectrum: a 1x peak near 10 Hz', peaks.some((r) => r[1] === '1x' && Math.abs(Number(r[2]) - 10) < 1), JSON.stringify(peaks));
+
+  // The measurement analyses' forms (api/request_calib.c): calibrate offers its three
+  // parameters (the unit has a generator), pull_separation a multi-select of both records.
+  await page.selectOption('#an-type', 'calibrate');
+  const calBoxes = await page.$$eval('#ca-params input[type="checkbox"]', (bs) => bs.map((b) => b.value));
+  check('calibrate form: parameter checkboxes', calBoxes.join(',') === 'stator_eccentricity,unbalance,bearing_stiffness_scale', JSON.stringify(calBoxes));
+  await page.selectOption('#an-type', 'pull_separation');
+  const psOpts = await page.$eval('#ps-meas', (s) => ({ multiple: s.multiple, n: s.options.length }));
+  check('pull_separation form: multi-select of the unit\'s 2 measurements', psOpts.multiple && psOpts.n === 2, JSON.stringify(psOpts));
 } catch (e) {
   check('browser flow ran to the end', false, e && e.message ? e.message.split('\n')[0] : String(e));
   try {

@@ -200,6 +200,13 @@ static void fd_case(double preload, double X, double Y, double tilt, double rel_
     T_CHECK_REL(dk[2], k[2 + 3], 1e-14); /* the same column as the full set */
     core_err_clear(&err);
     T_CHECK_EQ(core_film_stiffness_column(ws, 3, g, ns, 3, dk, &err), CORE_E_DIM);
+    /* damping column r = 2 after a stiffness column: the same numbers as the full set */
+    double dc[3];
+    T_CHECK_EQ(core_film_damping_column(ws, 3, g, ns, 2, dc, &err), CORE_OK);
+    for (int q = 0; q < 3; q++)
+        T_CHECK_REL(dc[q], c[q + 3 * 2], 1e-14);
+    core_err_clear(&err);
+    T_CHECK_EQ(core_film_damping_column(ws, 3, g, ns, 3, dc, &err), CORE_E_DIM);
     double kmax = 0;
     for (int i = 0; i < 9; i++)
         kmax = fmax(kmax, fabs(k[i]));
@@ -273,6 +280,8 @@ T_TEST(bearing_film_errors)
     T_CHECK_EQ(core_film_coefficients(ws, 0, g, 9, k, c, &err), CORE_E_DIM);
     core_err_clear(&err);
     T_CHECK_EQ(core_film_coefficients(ws, 1, g, 3, k, c, &err), CORE_E_DIM);
+    core_err_clear(&err);
+    T_CHECK_EQ(core_film_damping_column(ws, 1, g, 9, 0, k, &err), CORE_E_INTERNAL);
     T_CHECK(core_film_max_pressure(ws) == 0);
     core_err_clear(&err);
     h[3] = 0;

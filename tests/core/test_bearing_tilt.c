@@ -330,6 +330,48 @@ T_TEST(bearing_tilt_thesis_fig4_trends)
     core_bearing_tilt_ws_destroy(ws);
 }
 
+/* Upper generator guide bearing of examples/kaplan_45mw_computed_bearings.json (D = 1.0 m,
+ * L = 0.2 m, C_p = 0.35 mm, 8 pads of 38 deg, pivot offset 0.6, first pivot 22.5 deg,
+ * eta = 0.028 Pa s, 10 kN along +x) with the preload set to 0 (and 0.05): the load lies
+ * between pads 0 and 7 and the pivots are mirror images about it. With frictionless pivots a
+ * pad's film depends only on the journal's displacement along its pivot line (the tangential
+ * part is taken up by the tilt, bearing_tilt.h), so the mirror pads carry mirror forces and the
+ * journal moves exactly along the load: attitude 0. The equilibrium is a function of speed and
+ * load only, so a cold solve and one reached by stepping up from 5 rpm agree. The unloaded
+ * pads of this case have a dry state as well as a loaded one (the old, lopsided answer: 0.374
+ * at 14.5 deg cold, 0.389 at 2.6 deg warm). */
+T_TEST(bearing_tilt_unpreloaded_symmetric_equilibrium)
+{
+    static const double preload[2] = {0.0, 0.05};
+    for (int k = 0; k < 2; k++) {
+        core_tilt_geom g = {1.0, 0.2,        0.35e-3,    0.028, 8, 38 * DEG,
+                            0.6, preload[k], 22.5 * DEG, 0,     0};
+        double load[2] = {10e3, 0}, om = 100 * TT_PI / 30;
+        core_bearing_result cold, warm;
+        core_bearing_tilt_ws *ws = core_bearing_tilt_ws_create(&g, NULL, NULL);
+        T_CHECK(ws != NULL);
+        if (!ws)
+            return;
+        T_CHECK_EQ(core_bearing_tilt_solve(ws, om, load, &cold, NULL), CORE_OK);
+        core_bearing_tilt_ws_destroy(ws);
+        ws = core_bearing_tilt_ws_create(&g, NULL, NULL);
+        T_CHECK(ws != NULL);
+        if (!ws)
+            return;
+        for (int rpm = 5; rpm <= 100; rpm += 5)
+            T_CHECK_EQ(core_bearing_tilt_solve(ws, rpm * TT_PI / 30, load, &warm, NULL), CORE_OK);
+        core_bearing_tilt_ws_destroy(ws);
+        T_CHECK_ABS(cold.attitude / DEG, 0, 0.01);
+        T_CHECK_ABS(warm.attitude / DEG, 0, 0.01);
+        T_CHECK(cold.eccentricity_ratio > 0.2); /* the regime of the fault */
+        T_CHECK_REL(warm.eccentricity_ratio, cold.eccentricity_ratio, 1e-6);
+        /* symmetric about the load line: no cross-coupling (benchmarks.md 5.1) */
+        T_CHECK_ABS(cold.coef.k[0][1], 0, 1e-8 * cold.coef.k[0][0]);
+        T_CHECK_ABS(cold.coef.k[1][0], 0, 1e-8 * cold.coef.k[0][0]);
+        T_CHECK_REL(warm.coef.k[0][0], cold.coef.k[0][0], 1e-6);
+    }
+}
+
 T_TEST(bearing_tilt_pressure_field)
 {
     core_tilt_geom g = lbp4();

@@ -633,3 +633,46 @@ T_TEST(static_out_of_memory)
     core_static_ws_destroy(ws);
     core_model_destroy(m);
 }
+
+/* The pull quadrature the static solver uses (core/ump_nl.c: 4 or 8 Gauss points on panels
+ * far from the stator, the 16-point rule elsewhere) against an independent fine rule (64
+ * points per panel, panels refined to rho >= 6, no reduction since n_gauss != 16), over rim
+ * states from 1 % to 95 % of the air gap, tilted and not, both laws: force and Jacobian agree
+ * to 1e-13 relative to their largest entry (the accuracy target of core/ump_nl.h is 1e-12). */
+T_TEST(static_pull_reduced_rule_matches_fine_rule)
+{
+    const double dr = 0.0217, h = 2.385, l = 0.417;
+    const double ratios[6] = {0.0113, 0.137, 0.4171, 0.7329, 0.9013, 0.9487};
+    const double tilts[4] = {0.0, 0.0371, 0.2113, 0.6187}; /* rim-end share of the ratio */
+    for (int law = 0; law < 2; law++) {
+        core_ump_nl_params p = {
+            h, l, dr, 3.293e8, 1.137e7, law ? CORE_UMP_COMPONENTWISE : CORE_UMP_RADIAL, 0, 0.0, 0};
+        core_ump_nl used, fine;
+        T_CHECK_EQ(core_ump_nl_init(&used, &p, NULL), CORE_OK);
+        p.n_gauss = 64;
+        p.rho_min = 6.0;
+        T_CHECK_EQ(core_ump_nl_init(&fine, &p, NULL), CORE_OK);
+        for (int i = 0; i < 6; i++) {
+            for (int t = 0; t < 4; t++) {
+                /* hub offset and tilt chosen so that the lower rim end sits at ratios[i] dR */
+                double r = ratios[i] * dr, xb = l + 0.5 * h, tilt = tilts[t] * r / xb;
+                double c = cos(0.7313), s = sin(0.7313);
+                double u[4] = {(r - tilt * xb) * c, (r - tilt * xb) * s, -tilt * s, tilt * c};
+                double fa[4], fb[4], ja[16], jb[16], nf = 0, nj = 0, df = 0, dj = 0;
+                T_CHECK_EQ(core_ump_nl_force(&used, u, fa, ja, NULL, NULL), CORE_OK);
+                T_CHECK_EQ(core_ump_nl_force(&fine, u, fb, jb, NULL, NULL), CORE_OK);
+                for (int k = 0; k < 4; k++) {
+                    nf = fmax(nf, fabs(fb[k]));
+                    df = fmax(df, fabs(fa[k] - fb[k]));
+                }
+                for (int k = 0; k < 16; k++) {
+                    nj = fmax(nj, fabs(jb[k]));
+                    dj = fmax(dj, fabs(ja[k] - jb[k]));
+                }
+                T_CHECK(nf > 0.0 && nj > 0.0);
+                T_CHECK_ABS(df / nf, 0.0, 1e-13);
+                T_CHECK_ABS(dj / nj, 0.0, 1e-13);
+            }
+        }
+    }
+}
