@@ -162,8 +162,9 @@ paths:
         listed for the type are refused (422). Speeds are `speed_rpm`: one number (modal,
         static, transient, bearing_coefficients) or a range {from, to, steps} (campbell,
         unbalance_response, reduction, bifurcation, bearing_coefficients). Measurement analyses
-        (bearing_load, spectrum, shaft_loads, bearing_identification) take no speed: the
-        record's own speed_rpm is used.
+        (bearing_load, spectrum, shaft_loads, bearing_identification, model_comparison,
+        calibrate, pull_separation) take no speed: the record's own speed_rpm is used. A
+        sweep gives its speed in `analysis.speed_rpm`.
       requestBody:
         required: true
         content:
@@ -343,13 +344,19 @@ paths:
                   - { $ref: "#/components/schemas/SpectrumResult" }
                   - { $ref: "#/components/schemas/ShaftLoadsResult" }
                   - { $ref: "#/components/schemas/IdentificationResult" }
+                  - { $ref: "#/components/schemas/SweepResult" }
+                  - { $ref: "#/components/schemas/ModelComparisonResult" }
+                  - { $ref: "#/components/schemas/CalibrateResult" }
+                  - { $ref: "#/components/schemas/PullSeparationResult" }
             text/csv:
               schema:
                 type: string
                 description: |
                   ?format=csv: a header row with the unit in each column name (SI, _rpm, _hz,
                   _deg), one row per speed / mode / sample (bearing_coefficients: per bearing
-                  and speed; shaft_loads: one row per quantity).
+                  and speed; shaft_loads: one row per quantity; sweep: one row per grid point;
+                  model_comparison, calibrate: measured and model rows per bearing;
+                  pull_separation: one row per bearing and record).
         "400": { $ref: "#/components/responses/BadRequest" }
         "404": { $ref: "#/components/responses/NotFound" }
         "409": { $ref: "#/components/responses/Conflict" }
@@ -369,24 +376,38 @@ paths:
           transient: orbit, time-series, poincare, phase;
           bifurcation: bifurcation, contact-force;
           bearing_coefficients: bearing-coefficients (?mode=N: the N-th bearing of the result),
-          pressure;
+          pressure, bearing-layout (?mode=N: the N-th bearing, the first when N exceeds the
+          bearings; T Fig 4 a: pads and pivots, the load direction and the journal centre at
+          the result's highest speed, the radial clearance drawn exaggerated by the factor in
+          the subtitle; 422 when the bearing has no "geometry" member, e.g. a result stored
+          before it existed);
           bearing_load: load-orbit, load-time;
           spectrum: spectrum;
           bearing_identification: identification;
-          shaft_loads: none (?format=csv table only).
+          shaft_loads: none (?format=csv table only);
+          sweep: stability-map (two parameters with two values or more each; B Figs 11–14,
+          D Figs 4–7: cells coloured by the margin max Re(λ), no-stationary-point and invalid
+          cells marked, the stability boundary drawn heavy), sweep-lines (one parameter: the
+          margin, the frequencies and, for static, e′ against the parameter); the other shape
+          is 404;
+          model_comparison, calibrate: model-comparison (measured and model static load
+          magnitude and 1x major semi-axis per bearing);
+          pull_separation: pull-separation (A Fig 5: the quantity against excitation² with
+          the line a + b E²).
         schema:
           type: string
           enum: [mode-shape, root-locus, campbell, stability, response, response-log,
                  bearing-forces, static-deflection, frequencies, orbit, time-series, poincare,
-                 phase, bifurcation, contact-force, bearing-coefficients, pressure, load-orbit,
-                 load-time, spectrum, identification]
+                 phase, bifurcation, contact-force, bearing-coefficients, pressure,
+                 bearing-layout, load-orbit, load-time, spectrum, identification,
+                 stability-map, sweep-lines, model-comparison, pull-separation]
     get:
       operationId: getPlot
       summary: Server-rendered SVG
       parameters:
         - name: mode
           in: query
-          description: "mode-shape: 1-based mode (default 1); bearing-coefficients: 1-based bearing of the result"
+          description: "mode-shape: 1-based mode (default 1); bearing-coefficients, bearing-layout: 1-based bearing of the result"
           schema: { type: integer, minimum: 1 }
       responses:
         "200":
@@ -395,8 +416,20 @@ paths:
             image/svg+xml:
               schema: { type: string }
         "400": { $ref: "#/components/responses/BadRequest" }
-        "404": { $ref: "#/components/responses/NotFound" }
+        "404":
+          description: |
+            Unknown job, a plot name the job's type does not have, or a plot that does not fit
+            the result's shape (stability-map of a one-parameter sweep, sweep-lines of a
+            two-parameter one)
+          content:
+            application/problem+json:
+              schema: { $ref: "#/components/schemas/Problem" }
         "409": { $ref: "#/components/responses/Conflict" }
+        "422":
+          description: the stored result lacks what the plot draws (e.g. ?mode=N beyond the result's modes or bearings, a bearing without `geometry`)
+          content:
+            application/problem+json:
+              schema: { $ref: "#/components/schemas/Problem" }
   /:
     get:
       operationId: dashboard
@@ -675,6 +708,10 @@ components:
         - { $ref: "#/components/schemas/MeasSpectrumRequest" }
         - { $ref: "#/components/schemas/MeasShaftLoadsRequest" }
         - { $ref: "#/components/schemas/MeasIdentificationRequest" }
+        - { $ref: "#/components/schemas/SweepRequest" }
+        - { $ref: "#/components/schemas/ModelComparisonRequest" }
+        - { $ref: "#/components/schemas/CalibrateRequest" }
+        - { $ref: "#/components/schemas/PullSeparationRequest" }
       discriminator:
         propertyName: type
         mapping:
@@ -690,10 +727,15 @@ components:
           spectrum: "#/components/schemas/MeasSpectrumRequest"
           shaft_loads: "#/components/schemas/MeasShaftLoadsRequest"
           bearing_identification: "#/components/schemas/MeasIdentificationRequest"
+          sweep: "#/components/schemas/SweepRequest"
+          model_comparison: "#/components/schemas/ModelComparisonRequest"
+          calibrate: "#/components/schemas/CalibrateRequest"
+          pull_separation: "#/components/schemas/PullSeparationRequest"
     AnalysisType:
       type: string
       enum: [modal, campbell, unbalance_response, static, reduction, transient, bifurcation,
-             bearing_coefficients, bearing_load, spectrum, shaft_loads, bearing_identification]
+             bearing_coefficients, bearing_load, spectrum, shaft_loads, bearing_identification,
+             sweep, model_comparison, calibrate, pull_separation]
     ModalRequest:
       type: object
       description: complex modes at one speed (API.md "Result of modal")
@@ -1126,15 +1168,29 @@ components:
     TransientRequest:
       type: object
       description: |
-        Nonlinear time simulation at constant speed (MODEL §6, §8): Dormand–Prince 5(4) with
-        dense output and event location at r = δ. A run-up ramp is not offered (the core's
-        speed change restarts the run).
+        Nonlinear time simulation (MODEL §6, §8): Dormand–Prince 5(4) with dense output and
+        event location at r = δ, at constant speed, or with `speed_end_rpm` a linear run-up /
+        run-down from `speed_rpm` (a range for speed_rpm is refused, 422).
       required: [type, speed_rpm]
       additionalProperties: false
       allOf: [{ $ref: "#/components/schemas/RubIntegration" }]
       properties:
         type: { const: transient }
-        speed_rpm: { type: number, exclusiveMinimum: 0 }
+        speed_rpm: { type: number, exclusiveMinimum: 0, description: the speed, or the start speed of a ramp }
+        speed_end_rpm:
+          type: number
+          exclusiveMinimum: 0
+          description: |
+            Run-up / run-down. When given (and different from speed_rpm), the spin ramps
+            linearly from `speed_rpm` (at t = 0) to `speed_end_rpm` (at the end) over
+            `revolutions` revolutions of the rotor (duration 4π revolutions / (Ω_start + Ω_end)).
+            The speed Ω(t) enters the gyroscopic term, the unbalance force
+            m e (φ′² (cos φ, sin φ) − φ″ (−sin φ, cos φ)) with phase φ = ∫Ω dt, and the contact
+            slip speed R Ω(t); M, C, K and speed-dependent bearing coefficients stay as
+            assembled at `speed_rpm`. The summary and series windows are the last revolutions
+            of φ, Poincaré sections are at φ = 2π k. Omit for a constant speed. Result:
+            `speed_rpm` is the start speed, `run.duration` the ramp time (s).
+          examples: [500]
         revolutions: { type: number, minimum: 1, maximum: 1.0e+6, default: 300 }
         initial:
           default: rest
@@ -1187,7 +1243,7 @@ components:
           type: object
           required: [duration, max_contact_force, time_in_contact, impacts]
           properties:
-            duration: { type: number, description: s }
+            duration: { type: number, description: "s (with speed_end_rpm: the ramp time)" }
             max_contact_force: { type: number, description: N, whole run }
             time_in_contact: { type: number, description: s }
             impacts: { type: integer, description: contact onsets }
@@ -1230,7 +1286,7 @@ components:
                   vy: { type: array, items: { type: number } }
         poincare:
           type: object
-          description: "sections at Ω t = 2π k (the unbalance phase), the last `sections` of them"
+          description: "sections at Ω t = 2π k (the unbalance phase φ = 2π k with a ramp), the last `sections` of them"
           properties:
             t: { type: array, items: { type: number } }
             points:
@@ -1423,6 +1479,22 @@ components:
         k: { $ref: "#/components/schemas/Matrix2Series" }
         c: { $ref: "#/components/schemas/Matrix2Series" }
         m: { $ref: "#/components/schemas/Matrix2Series" }
+        geometry: { $ref: "#/components/schemas/BearingGeometryEcho" }
+    BearingGeometryEcho:
+      type: object
+      description: |
+        The bearing's geometry in SI and degrees, as solved (the drawing data of the
+        "bearing-layout" plot). Plain bearings give diameter, length, radial_clearance only.
+      required: [diameter, length, radial_clearance]
+      properties:
+        diameter: { type: number, description: m }
+        length: { type: number, description: m }
+        radial_clearance: { type: number, description: "m (tilting pads: the pad's machined clearance)" }
+        pads: { type: integer, description: tilting pads only }
+        pad_arc_deg: { type: number, description: tilting pads only }
+        pivot_offset: { type: number, description: "tilting pads only; fraction of the arc from the leading edge" }
+        preload: { type: number, description: tilting pads only }
+        first_pivot_deg: { type: number, description: "tilting pads only; pivot of pad 1 from +x towards +y" }
     BearingPressureFilm:
       type: object
       required: [theta0_deg, arc_deg, n_theta, n_z, p]
@@ -1451,6 +1523,128 @@ components:
             speed_rpm: { type: number }
             length: { type: number, description: m }
             films: { type: array, items: { $ref: "#/components/schemas/BearingPressureFilm" } }
+    SweepParameter:
+      type: object
+      description: |
+        One swept quantity of the unit, addressed by JSON Pointer (RFC 6901, ~0 for ~, ~1 for /)
+        into the unit document; the pointer must address a number of the unit (else 422 at
+        /parameters/i/pointer or /parameters/i/pointers/j when the job is posted). "pointers"
+        writes the same value at up to 4 places, e.g. the generator hub and the rotor body
+        together (paper B's α). Values are either a range (both ends included, the last
+        exactly `to`) or a list; give exactly one of pointer / pointers and one of values /
+        {from, to, steps}.
+      additionalProperties: false
+      allOf:
+        - oneOf:
+            - required: [pointer]
+            - required: [pointers]
+        - oneOf:
+            - required: [values]
+              not: { anyOf: [{ required: [from] }, { required: [to] }, { required: [steps] }] }
+            - required: [from, to, steps]
+      properties:
+        pointer: { type: string, pattern: "^/", maxLength: 95, examples: ["/generator/rim_offset", "/bearings/0/k/0/0"] }
+        pointers:
+          type: array
+          minItems: 1
+          maxItems: 4
+          items: { type: string, pattern: "^/", maxLength: 95 }
+        from: { type: number }
+        to: { type: number, description: must differ from from }
+        steps: { type: integer, minimum: 2, maximum: 1001 }
+        values: { type: array, minItems: 1, maxItems: 1001, items: { type: number } }
+    SweepRequest:
+      type: object
+      description: |
+        A grid of one or two parameters (at most 40401 points), one static or modal analysis
+        per point. Per point the unit document is edited at the pointers and validated again
+        exactly as a stored unit; a point whose edited unit is invalid (e.g. hub_z off the
+        shaft), or whose model or analysis fails, is reported invalid with the reason — the
+        job does not fail. Geometry bearings are solved at the analysis speed per point. Grid
+        point (i0, i1) is points[i0 + n0 i1] (the first parameter varies fastest); the job is
+        split into chunks by rows (values of the second parameter; points for one parameter)
+        for the worker pool. The second parameter must not address a place the first sweeps
+        (422 at /parameters/1).
+      required: [type, parameters, analysis]
+      additionalProperties: false
+      properties:
+        type: { const: sweep }
+        parameters:
+          type: array
+          minItems: 1
+          maxItems: 2
+          description: two parameters give n0 × n1 ≤ 40401 points
+          items: { $ref: "#/components/schemas/SweepParameter" }
+        analysis:
+          type: object
+          required: [type, speed_rpm]
+          additionalProperties: false
+          properties:
+            type:
+              enum: [static, modal]
+              description: |
+                static: stationary point under the pull and constant loads + stability of its
+                linearization (as the static analysis); modal: eigenvalues at the speed
+                (a nonlinear pull linearized about the stationary point; none = found false)
+            speed_rpm: { type: number, minimum: 0 }
+            modes: { type: integer, minimum: 1, maximum: 16, default: 4, description: lowest frequencies reported per point }
+            continuation_steps: { type: integer, minimum: 1, maximum: 1000, description: "static only (422 with modal), as in StaticRequest" }
+    SweepPoint:
+      type: object
+      required: [index, values, valid]
+      description: |
+        valid = false: only reason follows. found = false: no stationary point (the rotor is
+        pulled onto the stator); then stable = false and, for static, the numbers are those of
+        the last load factor reached; for modal max_real and min_damping_ratio are null and
+        frequencies_hz is empty.
+      properties:
+        index: { type: array, items: { type: integer, minimum: 0 }, description: "[i0] or [i0, i1]" }
+        values: { type: array, items: { type: number } }
+        valid: { type: boolean }
+        reason:
+          type: string
+          description: |
+            "<where>: <message>" — where is the validator's JSON Pointer into the edited unit
+            for an invalid unit; for a failed model build or analysis the core's location
+            (not a JSON Pointer)
+        found: { type: boolean }
+        stable: { type: boolean }
+        max_real: { type: [number, "null"], description: "stability margin max Re(λ), rad/s (< 0 stable)" }
+        min_damping_ratio: { type: [number, "null"], description: smallest ζ of the reported modes }
+        frequencies_hz: { type: array, items: { type: number }, description: lowest damped frequencies }
+        load_factor: { type: number, description: static only }
+        rotor_displacement: { type: [number, "null"], description: "static only: |q_hub| / ΔR (paper D's e′)" }
+        eccentricity: { type: [number, "null"], description: "static only: air-gap eccentricity at the hub / ΔR" }
+        rim_displacement:
+          type: object
+          description: static only, rotor displacement of the rim ends / ΔR
+          properties: { top: { type: [number, "null"] }, bottom: { type: [number, "null"] } }
+        bearing_loads: { type: array, items: { type: number }, description: "static only: |load| per bearing, N, unit order (at most 16)" }
+    SweepResult:
+      type: object
+      required: [type, analysis, speed_rpm, modes, parameters, shape, counts, points]
+      properties:
+        type: { const: sweep }
+        analysis: { enum: [static, modal] }
+        speed_rpm: { type: number }
+        modes: { type: integer }
+        parameters:
+          type: array
+          items:
+            type: object
+            properties:
+              pointer: { type: string }
+              pointers: { type: array, items: { type: string } }
+              values: { type: array, items: { type: number } }
+        shape: { type: array, minItems: 2, maxItems: 2, items: { type: integer }, description: "[n0, n1], n1 = 1 for one parameter" }
+        counts:
+          type: object
+          properties:
+            stable: { type: integer }
+            unstable: { type: integer }
+            no_stationary_point: { type: integer }
+            invalid: { type: integer }
+        points: { type: array, items: { $ref: "#/components/schemas/SweepPoint" } }
     Measurement:
       type: object
       required: [title, sample_rate_hz, channels]
@@ -1712,3 +1906,201 @@ components:
             k: { type: array, items: { type: [number, "null"] } }
             c: { type: array, items: { type: [number, "null"] } }
             count: { type: array, items: { type: integer } }
+    ModelComparisonRequest:
+      description: |
+        The unit model's bearing loads at the record's speed — static solution (core/static.h:
+        stator eccentricity, turbine lateral force, magnetic pull) plus the unbalance response
+        at that speed (the 1x part) — beside the measured ones (the bearing_load analysis of
+        the record: pre-load, temperature compensation, low-pass). Units with geometry
+        bearings are refused (422; typed coefficients only). Phases are relative to the
+        record's first sample (align the record with the keyphasor for a meaningful 1x
+        phase). A unit without a stationary point at the speed fails the job.
+      allOf:
+        - { $ref: "#/components/schemas/MeasRecordRef" }
+        - type: object
+          required: [type]
+          additionalProperties: false
+          properties:
+            type: { const: model_comparison }
+            measurement_id: {}
+            measurement: {}
+            reference_measurement_id: {}
+            reference: {}
+            lowpass_hz: { $ref: "#/components/schemas/CalibLowpass" }
+    CalibLowpass:
+      type: number
+      minimum: 0
+      description: passed to the bearing_load analysis of the records (default 30 Hz; 0 = no low-pass)
+    CalibrateRequest:
+      description: |
+        Levenberg–Marquardt fit of the chosen parameters to the measured loads: residuals
+        model − measured per measured bearing [static x, y, Re/Im of the 1x x and y
+        amplitudes] in N; the unbalance fitted as (e cos φ, e sin φ); start at the unit's
+        values. Uncertainty from s² (JᵀJ)⁻¹, s² = |r|² / (m − p). Units with geometry
+        bearings are refused (422). A parameter the loads do not depend on fails the job
+        when it runs (problem status 422, code CORE_E_SINGULAR, pointer /parameters).
+      allOf:
+        - { $ref: "#/components/schemas/MeasRecordRef" }
+        - type: object
+          required: [type, parameters]
+          additionalProperties: false
+          properties:
+            type: { const: calibrate }
+            measurement_id: {}
+            measurement: {}
+            reference_measurement_id: {}
+            reference: {}
+            lowpass_hz: { $ref: "#/components/schemas/CalibLowpass" }
+            parameters:
+              type: array
+              minItems: 1
+              uniqueItems: true
+              items: { enum: [stator_eccentricity, unbalance, bearing_stiffness_scale] }
+              description: stator_eccentricity needs a unit with a generator
+            body:
+              type: string
+              description: rigid body whose unbalance is fitted (required with "unbalance", refused without)
+            bearings:
+              type: array
+              minItems: 1
+              items: { type: string }
+              description: bearings whose k is scaled (default all; only with bearing_stiffness_scale)
+            max_iter: { type: integer, minimum: 1, maximum: 1000, default: 50 }
+            tol: { type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 1.0e-10, description: relative step and residual change }
+    PullSeparationRequest:
+      type: object
+      description: |
+        Paper A Fig 5: q(E) = a + b E² regressed over the records (least-squares line in E²).
+        a (the excitation-independent intercept) is the mechanical part, b E² the magnetic
+        part (pull ~ flux² ~ excitation²; the parts are taken to add in phase). Exactly one
+        of measurement_ids / measurements (422 at /measurements for both); every record
+        needs `excitation` (422 at /measurement_ids/i or /measurements/i otherwise), with at
+        least two different excitation levels. A bearing enters the result when every record
+        measures it; with quantity 1x a record without a 1x load of it fails the job.
+      required: [type]
+      additionalProperties: false
+      oneOf:
+        - required: [measurement_ids]
+        - required: [measurements]
+      properties:
+        type: { const: pull_separation }
+        measurement_ids:
+          type: array
+          minItems: 2
+          maxItems: 64
+          items: { type: integer, minimum: 1 }
+          description: stored records of this unit
+        measurements:
+          type: array
+          minItems: 2
+          maxItems: 64
+          items: { $ref: "#/components/schemas/Measurement" }
+        reference_measurement_id: { type: integer, minimum: 1, description: the standstill record (pre-load) }
+        reference: { $ref: "#/components/schemas/Measurement" }
+        lowpass_hz: { $ref: "#/components/schemas/CalibLowpass" }
+        quantity:
+          enum: ["1x", static]
+          default: "1x"
+          description: the 1x orbit's major semi-axis, or the static load magnitude
+    LoadPair:
+      type: object
+      description: a bearing's load, N (the force the shaft puts on the bearing)
+      properties:
+        static: { $ref: "#/components/schemas/XY" }
+        magnitude: { type: number }
+        direction_deg: { type: number }
+        1x:
+          type: object
+          description: present when the record turns
+          properties:
+            x: { type: object, properties: { amp: { type: number }, phase_deg: { type: number } } }
+            y: { type: object, properties: { amp: { type: number }, phase_deg: { type: number } } }
+            major: { type: number, description: orbit semi-axis }
+            minor: { type: number }
+    ComparisonBearing:
+      type: object
+      properties:
+        name: { type: string }
+        measured: { $ref: "#/components/schemas/LoadPair" }
+        model: { $ref: "#/components/schemas/LoadPair" }
+        difference:
+          type: object
+          description: "static_x, static_y: model − measured; 1x_x, 1x_y: |X_model − X_measured| (N, when the record turns)"
+          properties:
+            static_x: { type: number }
+            static_y: { type: number }
+            1x_x: { type: number }
+            1x_y: { type: number }
+    ModelComparisonResult:
+      type: object
+      properties:
+        measurement: { type: string, description: the record's title }
+        speed_rpm: { type: number }
+        model:
+          type: object
+          description: the unit's own constant loads used
+          properties:
+            stator_eccentricity: { $ref: "#/components/schemas/XY" }
+            lateral_force: { $ref: "#/components/schemas/XY" }
+        bearings: { type: array, items: { $ref: "#/components/schemas/ComparisonBearing" } }
+    CalibrateResult:
+      type: object
+      properties:
+        measurement: { type: string, description: the record's title }
+        speed_rpm: { type: number }
+        parameters:
+          type: array
+          items:
+            type: object
+            properties:
+              name: { enum: [stator_eccentricity_x, stator_eccentricity_y, unbalance_x, unbalance_y, bearing_stiffness_scale] }
+              unit: { enum: [m, "1"] }
+              initial: { type: number }
+              value: { type: number }
+              std: { type: [number, "null"], description: null when there are no more residuals than parameters }
+        unbalance:
+          type: object
+          description: present when the unbalance is fitted
+          properties:
+            body: { type: string }
+            eccentricity: { type: number, description: m }
+            phase_deg: { type: number }
+            m_e: { type: number, description: kg m }
+            eccentricity_std: { type: number }
+            phase_std_deg: { type: number }
+        residual:
+          type: object
+          properties:
+            initial_rms: { type: number, description: N }
+            rms: { type: number, description: N }
+            norm: { type: number, description: N }
+            count: { type: integer, description: residuals }
+            dof: { type: integer, description: residuals − parameters }
+        iterations: { type: integer }
+        converged: { type: boolean }
+        bearings: { type: array, items: { $ref: "#/components/schemas/ComparisonBearing" }, description: measured beside the fitted model }
+    PullSeparationResult:
+      type: object
+      properties:
+        quantity: { enum: ["1x", static] }
+        model: { type: string, description: the regression model in words }
+        bearings:
+          type: array
+          items:
+            type: object
+            properties:
+              name: { type: string }
+              mechanical: { type: number, description: "a, N" }
+              mechanical_std: { type: number, description: "N (0 with two records)" }
+              magnetic_coefficient: { type: number, description: "b, N at excitation 1" }
+              magnetic_coefficient_std: { type: number }
+              r2: { type: number }
+              points:
+                type: array
+                items:
+                  type: object
+                  properties:
+                    measurement: { type: string, description: the record's title }
+                    excitation: { type: number }
+                    value: { type: number, description: q, N }
+                    magnetic: { type: number, description: b E², N }
