@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "api/bearing_int.h"
+#include "api/json_build.h"
 #include "api/json_check.h"
 #include "api/result.h"
 #include "api/units.h"
@@ -489,15 +490,7 @@ static core_code print_doc(jw *w, cJSON *root, char **json, core_err *err)
     } else if (w->nonfinite) {
         rc = core_err_set(err, CORE_E_NONFINITE, "result", "a bearing coefficient is not finite");
     } else {
-        char *text = cJSON_PrintUnformatted(root);
-        size_t n = text ? strlen(text) : 0;
-        char *copy = text ? core_malloc(n + 1) : NULL;
-        if (!copy)
-            rc = core_err_set(err, CORE_E_NOMEM, "result", "out of memory writing the result");
-        else
-            memcpy(copy, text, n + 1);
-        cJSON_free(text);
-        *json = copy;
+        rc = api_json_print(root, json, "result", err);
     }
     cJSON_Delete(root);
     return rc;

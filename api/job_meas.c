@@ -23,6 +23,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "api/json_build.h"
 #include "api/json_check.h"
 #include "api/meas_int.h"
 #include "api/units.h"
@@ -954,13 +955,5 @@ core_code api_meas_job_finish(api_meas_job *job, char **json, core_err *err)
     *json = NULL;
     if (!job->result)
         return core_err_set(err, CORE_E_INTERNAL, "api_job_finish", "the analysis has not run");
-    char *t = cJSON_PrintUnformatted(job->result);
-    if (!t)
-        return oom(err);
-    size_t n = strlen(t);
-    *json = core_malloc(n + 1);
-    if (*json)
-        memcpy(*json, t, n + 1);
-    cJSON_free(t);
-    return *json ? CORE_OK : oom(err);
+    return api_json_print(job->result, json, "measurement", err);
 }

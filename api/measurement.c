@@ -1,7 +1,6 @@
 /* api/measurement.c — measurement records: JSON / CSV parsing with validation, stored
  * metadata, raw CSV and preview (see api/measurement.h). */
 #include "api/measurement.h"
-
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,6 +9,7 @@
 #include <cjson/cJSON.h>
 
 #include "api/buf.h"
+#include "api/json_build.h"
 #include "api/json_check.h"
 #include "api/limits.h"
 #include "api/meas_int.h"
@@ -571,19 +571,10 @@ static cJSON *meta_obj(const api_measurement *m)
     return o;
 }
 
-/* cJSON text -> core_malloc copy (api_free frees core memory). */
+/* cJSON text -> core_malloc copy (api_free frees core memory); o consumed. */
 static core_code take_json(cJSON *o, char **json, core_err *err)
 {
-    char *t = o ? cJSON_PrintUnformatted(o) : NULL;
-    cJSON_Delete(o);
-    if (!t)
-        return core_err_set(err, CORE_E_NOMEM, "measurement", "out of memory");
-    size_t n = strlen(t);
-    *json = core_malloc(n + 1);
-    if (*json)
-        memcpy(*json, t, n + 1);
-    cJSON_free(t);
-    return *json ? CORE_OK : core_err_set(err, CORE_E_NOMEM, "measurement", "out of memory");
+    return api_json_print_take(o, json, "measurement", err);
 }
 
 core_code api_measurement_meta_json(const api_measurement *m, char **json, core_err *err)

@@ -66,6 +66,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "api/json_build.h"
 #include "api/units.h"
 #include "core/mem.h"
 
@@ -77,211 +78,92 @@ void api_component_name(char *out, size_t n, const char *name, const char *kind,
         snprintf(out, n, "%s %zu", kind, index + 1);
 }
 
-/* ---- a cJSON builder with one sticky error ---------------------------------------------- */
-
-typedef struct jb {
-    core_code rc;
-    core_err *err;
-    char ctx[64]; /* what is being written, for the error sentence ("mode 3") */
-} jb;
-
-static void nomem(jb *b)
+static void push_num(api_jb *b, cJSON *a, double v, const char *key)
 {
-    if (b->rc == CORE_OK)
-        b->rc = core_err_set(b->err, CORE_E_NOMEM, "result", "out of memory writing the result");
-}
-
-static int finite_ok(jb *b, double v, const char *key)
-{
-    if (isfinite(v))
-        return 1;
-    if (b->rc == CORE_OK)
-        b->rc = core_err_set(b->err, CORE_E_NONFINITE, "result",
-                             "the computed %s of %s is not a finite number", key,
-                             b->ctx[0] ? b->ctx : "the result");
-    return 0;
-}
-
-static void num(jb *b, cJSON *obj, const char *key, double v)
-{
-    if (b->rc || !obj || !finite_ok(b, v, key))
+    if (b->rc || !a || !api_jb_finite_ok(b, v, key))
         return;
-    if (!cJSON_AddNumberToObject(obj, key, v))
-        nomem(b);
+    api_jb_push(b, a, cJSON_CreateNumber(v));
 }
 
-static void str(jb *b, cJSON *obj, const char *key, const char *s)
-{
-    if (b->rc || !obj)
-        return;
-    if (!cJSON_AddStringToObject(obj, key, s))
-        nomem(b);
-}
-
-static void boolean(jb *b, cJSON *obj, const char *key, int v)
-{
-    if (b->rc || !obj)
-        return;
-    if (!cJSON_AddBoolToObject(obj, key, v ? 1 : 0))
-        nomem(b);
-}
-
-static cJSON *arr(jb *b, cJSON *obj, const char *key)
-{
-    if (b->rc || !obj)
-        return NULL;
-    cJSON *a = cJSON_AddArrayToObject(obj, key);
-    if (!a)
-        nomem(b);
-    return a;
-}
-
-static cJSON *sub(jb *b, cJSON *obj, const char *key)
-{
-    if (b->rc || !obj)
-        return NULL;
-    cJSON *o = cJSON_AddObjectToObject(obj, key);
-    if (!o)
-        nomem(b);
-    return o;
-}
-
-/* Append item to array a; item is consumed on every path (STYLE O2 — cJSON_AddItemToArray
- * alone takes ownership only on success). */
-static cJSON *push(jb *b, cJSON *a, cJSON *item)
-{
-    if (b->rc || !a || !item) {
-        cJSON_Delete(item);
-        if (!item)
-            nomem(b);
-        return NULL;
-    }
-    if (!cJSON_AddItemToArray(a, item)) {
-        cJSON_Delete(item);
-        nomem(b);
-        return NULL;
-    }
-    return item;
-}
-
-static cJSON *push_obj(jb *b, cJSON *a)
-{
-    if (b->rc || !a)
-        return NULL;
-    return push(b, a, cJSON_CreateObject());
-}
-
-static void push_num(jb *b, cJSON *a, double v, const char *key)
-{
-    if (b->rc || !a || !finite_ok(b, v, key))
-        return;
-    push(b, a, cJSON_CreateNumber(v));
-}
-
-static void push_null(jb *b, cJSON *a)
+static void push_null(api_jb *b, cJSON *a)
 {
     if (b->rc || !a)
         return;
-    push(b, a, cJSON_CreateNull());
+    api_jb_push(b, a, cJSON_CreateNull());
 }
 
-static void push_str(jb *b, cJSON *a, const char *s)
+static void push_str(api_jb *b, cJSON *a, const char *s)
 {
     if (b->rc || !a)
         return;
-    push(b, a, cJSON_CreateString(s));
+    api_jb_push(b, a, cJSON_CreateString(s));
 }
 
-static void cplx(jb *b, cJSON *obj, const char *key, double complex v)
+static void cplx(api_jb *b, cJSON *obj, const char *key, double complex v)
 {
-    cJSON *o = sub(b, obj, key);
-    num(b, o, "re", creal(v));
-    num(b, o, "im", cimag(v));
+    cJSON *o = api_jb_sub(b, obj, key);
+    api_jb_num(b, o, "re", creal(v));
+    api_jb_num(b, o, "im", cimag(v));
 }
 
-static void nodes(jb *b, cJSON *root, const core_model *model)
+static void nodes(api_jb *b, cJSON *root, const core_model *model)
 {
-    cJSON *a = arr(b, root, "nodes");
+    cJSON *a = api_jb_arr(b, root, "nodes");
     size_t n = core_model_n_nodes(model);
     for (size_t i = 0; i < n && !b->rc; i++) {
-        cJSON *o = push_obj(b, a);
-        num(b, o, "index", (double)i);
-        num(b, o, "z", core_model_node_z(model, i));
+        cJSON *o = api_jb_push_obj(b, a);
+        api_jb_num(b, o, "index", (double)i);
+        api_jb_num(b, o, "z", core_model_node_z(model, i));
     }
-}
-
-/* Print root unformatted into core_malloc memory (api_free frees it) and delete root. */
-static core_code finish(jb *b, cJSON *root, char **json)
-{
-    *json = NULL;
-    if (b->rc == CORE_OK && !root)
-        nomem(b);
-    if (b->rc == CORE_OK) {
-        char *text = cJSON_PrintUnformatted(root);
-        if (!text) {
-            nomem(b);
-        } else {
-            size_t n = strlen(text);
-            char *copy = core_malloc(n + 1);
-            if (!copy)
-                nomem(b);
-            else
-                memcpy(copy, text, n + 1);
-            cJSON_free(text);
-            *json = copy;
-        }
-    }
-    cJSON_Delete(root);
-    return b->rc;
 }
 
 /* ---- modal ------------------------------------------------------------------------------ */
 
 /* "modes" and "overdamped" of one eigen-analysis (API.md modal shapes) into root. */
-static void modes_json(jb *bp, cJSON *root, const core_modes *modes, const core_model *model)
+static void modes_json(api_jb *bp, cJSON *root, const core_modes *modes, const core_model *model)
 {
     size_t n_nodes = core_model_n_nodes(model);
-    cJSON *ma = arr(bp, root, "modes");
+    cJSON *ma = api_jb_arr(bp, root, "modes");
     for (size_t m = 0; m < modes->n_modes && !bp->rc; m++) {
         const core_mode *md = &modes->modes[m];
         snprintf(bp->ctx, sizeof bp->ctx, "mode %zu", m + 1);
-        cJSON *o = push_obj(bp, ma);
+        cJSON *o = api_jb_push_obj(bp, ma);
         double f = api_rad_s_to_hz(md->wd);
-        num(bp, o, "index", (double)(m + 1));
-        num(bp, o, "freq_hz", f);
-        num(bp, o, "freq_rpm", api_hz_to_rpm(f));
-        num(bp, o, "natural_freq_hz", api_rad_s_to_hz(md->wn));
-        num(bp, o, "damping_ratio", md->zeta);
-        num(bp, o, "log_decrement", md->logdec);
-        str(bp, o, "whirl", core_whirl_name(md->whirl));
-        num(bp, o, "whirl_ratio", md->whirl_ratio);
-        cJSON *sa = arr(bp, o, "shape");
+        api_jb_num(bp, o, "index", (double)(m + 1));
+        api_jb_num(bp, o, "freq_hz", f);
+        api_jb_num(bp, o, "freq_rpm", api_hz_to_rpm(f));
+        api_jb_num(bp, o, "natural_freq_hz", api_rad_s_to_hz(md->wn));
+        api_jb_num(bp, o, "damping_ratio", md->zeta);
+        api_jb_num(bp, o, "log_decrement", md->logdec);
+        api_jb_str(bp, o, "whirl", core_whirl_name(md->whirl));
+        api_jb_num(bp, o, "whirl_ratio", md->whirl_ratio);
+        cJSON *sa = api_jb_arr(bp, o, "shape");
         for (size_t i = 0; i < n_nodes && !bp->rc; i++) {
-            cJSON *e = push_obj(bp, sa);
-            num(bp, e, "z", core_model_node_z(model, i));
+            cJSON *e = api_jb_push_obj(bp, sa);
+            api_jb_num(bp, e, "z", core_model_node_z(model, i));
             cplx(bp, e, "x", md->shape[core_dof(i, CORE_DOF_X)]);
             cplx(bp, e, "y", md->shape[core_dof(i, CORE_DOF_Y)]);
             cplx(bp, e, "rx", md->shape[core_dof(i, CORE_DOF_RX)]);
             cplx(bp, e, "ry", md->shape[core_dof(i, CORE_DOF_RY)]);
-            num(bp, e, "whirl_ratio", md->node_whirl_ratio[i]);
+            api_jb_num(bp, e, "whirl_ratio", md->node_whirl_ratio[i]);
         }
     }
-    cJSON *oa = arr(bp, root, "overdamped");
+    cJSON *oa = api_jb_arr(bp, root, "overdamped");
     for (size_t j = 0; j < modes->n_overdamped && !bp->rc; j++) {
         double complex l = modes->overdamped[j];
         double mag = cabs(l);
         snprintf(bp->ctx, sizeof bp->ctx, "overdamped root %zu", j + 1);
-        cJSON *o = push_obj(bp, oa);
-        num(bp, o, "sigma", creal(l));
-        num(bp, o, "natural_freq_hz", api_rad_s_to_hz(mag));
-        num(bp, o, "damping_ratio", mag > 0 ? -creal(l) / mag : 1.0);
+        cJSON *o = api_jb_push_obj(bp, oa);
+        api_jb_num(bp, o, "sigma", creal(l));
+        api_jb_num(bp, o, "natural_freq_hz", api_rad_s_to_hz(mag));
+        api_jb_num(bp, o, "damping_ratio", mag > 0 ? -creal(l) / mag : 1.0);
     }
 }
 
 core_code api_result_modal(
     const core_modes *modes, const core_model *model, double speed_rpm, char **json, core_err *err)
 {
-    jb b = {CORE_OK, err, ""};
+    api_jb b = {CORE_OK, err, ""};
     *json = NULL;
     size_t n_nodes = core_model_n_nodes(model);
     if (modes->n_nodes != n_nodes)
@@ -290,11 +172,11 @@ core_code api_result_modal(
                             modes->n_nodes, n_nodes);
     cJSON *root = cJSON_CreateObject();
     snprintf(b.ctx, sizeof b.ctx, "the analysis");
-    num(&b, root, "speed_rpm", speed_rpm);
-    boolean(&b, root, "stable", modes->stable);
+    api_jb_num(&b, root, "speed_rpm", speed_rpm);
+    api_jb_bool(&b, root, "stable", modes->stable);
     nodes(&b, root, model);
     modes_json(&b, root, modes, model);
-    return finish(&b, root, json);
+    return api_jb_finish(&b, root, json);
 }
 
 /* ---- campbell --------------------------------------------------------------------------- */
@@ -307,25 +189,25 @@ core_code api_result_campbell(const core_campbell *cb,
                               char **json,
                               core_err *err)
 {
-    jb b = {CORE_OK, err, ""};
+    api_jb b = {CORE_OK, err, ""};
     *json = NULL;
     size_t ns = core_campbell_n_speeds(cb), nt = core_campbell_n_tracks(cb);
     cJSON *root = cJSON_CreateObject();
     snprintf(b.ctx, sizeof b.ctx, "the sweep");
-    cJSON *sa = arr(&b, root, "speed_rpm");
+    cJSON *sa = api_jb_arr(&b, root, "speed_rpm");
     for (size_t i = 0; i < ns; i++)
         push_num(&b, sa, speeds_rpm[i], "speed_rpm");
-    cJSON *oa = arr(&b, root, "orders");
+    cJSON *oa = api_jb_arr(&b, root, "orders");
     for (size_t i = 0; i < n_orders; i++)
         push_num(&b, oa, orders[i], "order");
     nodes(&b, root, model);
-    cJSON *ma = arr(&b, root, "modes");
+    cJSON *ma = api_jb_arr(&b, root, "modes");
     for (size_t t = 0; t < nt && !b.rc; t++) {
         snprintf(b.ctx, sizeof b.ctx, "tracked mode %zu", t + 1);
-        cJSON *o = push_obj(&b, ma);
-        num(&b, o, "index", (double)(t + 1));
-        cJSON *fh = arr(&b, o, "freq_hz"), *fr = arr(&b, o, "freq_rpm");
-        cJSON *za = arr(&b, o, "damping_ratio"), *wa = arr(&b, o, "whirl");
+        cJSON *o = api_jb_push_obj(&b, ma);
+        api_jb_num(&b, o, "index", (double)(t + 1));
+        cJSON *fh = api_jb_arr(&b, o, "freq_hz"), *fr = api_jb_arr(&b, o, "freq_rpm");
+        cJSON *za = api_jb_arr(&b, o, "damping_ratio"), *wa = api_jb_arr(&b, o, "whirl");
         for (size_t i = 0; i < ns && !b.rc; i++) {
             double wd = core_campbell_wd(cb, t, i);
             if (isnan(wd)) { /* no mode on this track here: the documented null */
@@ -342,19 +224,19 @@ core_code api_result_campbell(const core_campbell *cb,
             push_str(&b, wa, core_whirl_name(core_campbell_whirl(cb, t, i)));
         }
     }
-    cJSON *ca = arr(&b, root, "critical_speeds");
+    cJSON *ca = api_jb_arr(&b, root, "critical_speeds");
     size_t nc = core_campbell_n_critical(cb);
     for (size_t i = 0; i < nc && !b.rc; i++) {
         const core_critical_speed *c = core_campbell_critical(cb, i);
         snprintf(b.ctx, sizeof b.ctx, "critical speed %zu", i + 1);
-        cJSON *o = push_obj(&b, ca);
-        num(&b, o, "order", c->order);
-        num(&b, o, "mode", (double)(c->track + 1));
-        str(&b, o, "whirl", core_whirl_name(c->whirl));
-        num(&b, o, "speed_rpm", api_rad_s_to_rpm(c->omega));
-        num(&b, o, "freq_hz", api_rad_s_to_hz(c->wd));
+        cJSON *o = api_jb_push_obj(&b, ca);
+        api_jb_num(&b, o, "order", c->order);
+        api_jb_num(&b, o, "mode", (double)(c->track + 1));
+        api_jb_str(&b, o, "whirl", core_whirl_name(c->whirl));
+        api_jb_num(&b, o, "speed_rpm", api_rad_s_to_rpm(c->omega));
+        api_jb_num(&b, o, "freq_hz", api_rad_s_to_hz(c->wd));
     }
-    return finish(&b, root, json);
+    return api_jb_finish(&b, root, json);
 }
 
 /* ---- unbalance response ----------------------------------------------------------------- */
@@ -364,15 +246,15 @@ typedef struct harm {
     cJSON *amp, *phase;
 } harm;
 
-static harm harmonic(jb *b, cJSON *obj, const char *key)
+static harm harmonic(api_jb *b, cJSON *obj, const char *key)
 {
-    cJSON *o = sub(b, obj, key);
-    harm h = {arr(b, o, "amplitude"), arr(b, o, "phase_deg")};
+    cJSON *o = api_jb_sub(b, obj, key);
+    harm h = {api_jb_arr(b, o, "amplitude"), api_jb_arr(b, o, "phase_deg")};
     return h;
 }
 
 /* x(t) = Re(X e^{i w t}) = |X| cos(w t + arg X): the phase is arg X (API.md sign). */
-static void harm_push(jb *b, harm h, double complex v)
+static void harm_push(api_jb *b, harm h, double complex v)
 {
     push_num(b, h.amp, cabs(v), "amplitude");
     push_num(b, h.phase, api_rad_to_deg(carg(v)), "phase_deg");
@@ -391,7 +273,7 @@ core_code api_result_unbalance(const core_unbalance *ub,
                                char **json,
                                core_err *err)
 {
-    jb b = {CORE_OK, err, ""};
+    api_jb b = {CORE_OK, err, ""};
     *json = NULL;
     size_t ns = core_unbalance_n_speeds(ub), n_nodes = core_model_n_nodes(model);
     for (size_t p = 0; p < n_points; p++)
@@ -402,21 +284,22 @@ core_code api_result_unbalance(const core_unbalance *ub,
     const core_unit *unit = core_model_unit(model);
     cJSON *root = cJSON_CreateObject();
     snprintf(b.ctx, sizeof b.ctx, "the sweep");
-    cJSON *sa = arr(&b, root, "speed_rpm");
+    cJSON *sa = api_jb_arr(&b, root, "speed_rpm");
     for (size_t i = 0; i < ns; i++)
         push_num(&b, sa, speeds_rpm[i], "speed_rpm");
     nodes(&b, root, model);
 
-    cJSON *pa = arr(&b, root, "points");
+    cJSON *pa = api_jb_arr(&b, root, "points");
     for (size_t p = 0; p < n_points && !b.rc; p++) {
         size_t node = points[p].node;
         snprintf(b.ctx, sizeof b.ctx, "point '%.40s'", points[p].name);
-        cJSON *o = push_obj(&b, pa);
-        str(&b, o, "name", points[p].name);
-        num(&b, o, "node", (double)node);
-        num(&b, o, "z", core_model_node_z(model, node));
+        cJSON *o = api_jb_push_obj(&b, pa);
+        api_jb_str(&b, o, "name", points[p].name);
+        api_jb_num(&b, o, "node", (double)node);
+        api_jb_num(&b, o, "z", core_model_node_z(model, node));
         harm hx = harmonic(&b, o, "x"), hy = harmonic(&b, o, "y");
-        cJSON *maj = arr(&b, o, "major"), *min = arr(&b, o, "minor"), *wh = arr(&b, o, "whirl");
+        cJSON *maj = api_jb_arr(&b, o, "major"), *min = api_jb_arr(&b, o, "minor"),
+              *wh = api_jb_arr(&b, o, "whirl");
         for (size_t i = 0; i < ns && !b.rc; i++) {
             double complex X = core_unbalance_q(ub, i, core_dof(node, CORE_DOF_X));
             double complex Y = core_unbalance_q(ub, i, core_dof(node, CORE_DOF_Y));
@@ -431,18 +314,18 @@ core_code api_result_unbalance(const core_unbalance *ub,
         }
     }
 
-    cJSON *ba = arr(&b, root, "bearings");
+    cJSON *ba = api_jb_arr(&b, root, "bearings");
     for (size_t j = 0; j < unit->n_bearings && !b.rc; j++) {
         char name[64];
         api_component_name(name, sizeof name, unit->bearings[j].name, "bearing", j);
         snprintf(b.ctx, sizeof b.ctx, "bearing '%.40s'", name);
         size_t node = core_model_bearing_node(model, j);
-        cJSON *o = push_obj(&b, ba);
-        str(&b, o, "name", name);
-        num(&b, o, "node", (double)node);
-        num(&b, o, "z", core_model_node_z(model, node));
+        cJSON *o = api_jb_push_obj(&b, ba);
+        api_jb_str(&b, o, "name", name);
+        api_jb_num(&b, o, "node", (double)node);
+        api_jb_num(&b, o, "z", core_model_node_z(model, node));
         harm hx = harmonic(&b, o, "fx"), hy = harmonic(&b, o, "fy");
-        cJSON *mx = arr(&b, o, "max");
+        cJSON *mx = api_jb_arr(&b, o, "max");
         for (size_t i = 0; i < ns && !b.rc; i++) {
             double complex fx = 0, fy = 0;
             core_unbalance_bearing_force(ub, i, j, &fx, &fy);
@@ -454,17 +337,17 @@ core_code api_result_unbalance(const core_unbalance *ub,
             push_num(&b, mx, a, "max");
         }
     }
-    return finish(&b, root, json);
+    return api_jb_finish(&b, root, json);
 }
 
 /* ---- static ----------------------------------------------------------------------------- */
 
-static void rim_triple(jb *b, cJSON *root, const char *key, double hub, double top, double bot)
+static void rim_triple(api_jb *b, cJSON *root, const char *key, double hub, double top, double bot)
 {
-    cJSON *o = sub(b, root, key);
-    num(b, o, "hub", hub);
-    num(b, o, "rim_top", top);
-    num(b, o, "rim_bottom", bot);
+    cJSON *o = api_jb_sub(b, root, key);
+    api_jb_num(b, o, "hub", hub);
+    api_jb_num(b, o, "rim_top", top);
+    api_jb_num(b, o, "rim_bottom", bot);
 }
 
 core_code api_result_static(const core_static_result *r,
@@ -473,7 +356,7 @@ core_code api_result_static(const core_static_result *r,
                             char **json,
                             core_err *err)
 {
-    jb b = {CORE_OK, err, ""};
+    api_jb b = {CORE_OK, err, ""};
     *json = NULL;
     size_t n_nodes = core_model_n_nodes(model);
     const core_unit *unit = core_model_unit(model);
@@ -483,72 +366,72 @@ core_code api_result_static(const core_static_result *r,
                             "the static result does not belong to this model");
     cJSON *root = cJSON_CreateObject();
     snprintf(b.ctx, sizeof b.ctx, "the stationary point");
-    num(&b, root, "speed_rpm", speed_rpm);
-    boolean(&b, root, "found", r->found);
-    boolean(&b, root, "stable", r->stable);
-    num(&b, root, "load_factor", r->load_factor);
+    api_jb_num(&b, root, "speed_rpm", speed_rpm);
+    api_jb_bool(&b, root, "found", r->found);
+    api_jb_bool(&b, root, "stable", r->stable);
+    api_jb_num(&b, root, "load_factor", r->load_factor);
     int touch = !r->found || fmax(r->ecc_rim_top, r->ecc_rim_bottom) >= 1.0 || r->ecc_hub >= 1.0;
-    boolean(&b, root, "stator_contact", unit->has_generator && touch);
+    api_jb_bool(&b, root, "stator_contact", unit->has_generator && touch);
     rim_triple(&b, root, "eccentricity", r->ecc_hub, r->ecc_rim_top, r->ecc_rim_bottom);
     rim_triple(&b, root, "rotor_displacement", r->disp_hub, r->disp_rim_top, r->disp_rim_bottom);
-    cJSON *mf = sub(&b, root, "magnetic_force");
-    num(&b, mf, "fx", r->magnetic[0]);
-    num(&b, mf, "fy", r->magnetic[1]);
-    num(&b, mf, "mx", r->magnetic[2]);
-    num(&b, mf, "my", r->magnetic[3]);
-    num(&b, root, "max_real", r->modes->max_real);
-    cJSON *ct = sub(&b, root, "continuation");
-    num(&b, ct, "steps", (double)r->steps);
-    num(&b, ct, "rejected", (double)r->rejected);
-    num(&b, ct, "iterations", (double)r->iterations);
+    cJSON *mf = api_jb_sub(&b, root, "magnetic_force");
+    api_jb_num(&b, mf, "fx", r->magnetic[0]);
+    api_jb_num(&b, mf, "fy", r->magnetic[1]);
+    api_jb_num(&b, mf, "mx", r->magnetic[2]);
+    api_jb_num(&b, mf, "my", r->magnetic[3]);
+    api_jb_num(&b, root, "max_real", r->modes->max_real);
+    cJSON *ct = api_jb_sub(&b, root, "continuation");
+    api_jb_num(&b, ct, "steps", (double)r->steps);
+    api_jb_num(&b, ct, "rejected", (double)r->rejected);
+    api_jb_num(&b, ct, "iterations", (double)r->iterations);
     if (unit->has_generator) {
         const core_generator *g = &unit->generator;
-        cJSON *go = sub(&b, root, "generator");
-        num(&b, go, "node", (double)core_model_generator_node(model));
-        num(&b, go, "hub_z", core_model_node_z(model, core_model_generator_node(model)));
-        num(&b, go, "rim_height", g->rim_height);
-        num(&b, go, "rim_offset", g->rim_offset);
-        num(&b, go, "air_gap", g->air_gap);
-        cJSON *se = sub(&b, go, "stator_eccentricity");
-        num(&b, se, "x", g->stator_ecc_x);
-        num(&b, se, "y", g->stator_ecc_y);
+        cJSON *go = api_jb_sub(&b, root, "generator");
+        api_jb_num(&b, go, "node", (double)core_model_generator_node(model));
+        api_jb_num(&b, go, "hub_z", core_model_node_z(model, core_model_generator_node(model)));
+        api_jb_num(&b, go, "rim_height", g->rim_height);
+        api_jb_num(&b, go, "rim_offset", g->rim_offset);
+        api_jb_num(&b, go, "air_gap", g->air_gap);
+        cJSON *se = api_jb_sub(&b, go, "stator_eccentricity");
+        api_jb_num(&b, se, "x", g->stator_ecc_x);
+        api_jb_num(&b, se, "y", g->stator_ecc_y);
     }
     if (unit->has_turbine) {
         size_t tn = core_model_turbine_node(model);
-        cJSON *to = sub(&b, root, "turbine");
-        num(&b, to, "node", (double)tn);
-        num(&b, to, "z", core_model_node_z(model, tn));
-        num(&b, to, "displacement", r->turbine_radius);
-        num(&b, to, "clearance", unit->turbine.clearance);
-        boolean(&b, to, "contact", r->turbine_contact);
+        cJSON *to = api_jb_sub(&b, root, "turbine");
+        api_jb_num(&b, to, "node", (double)tn);
+        api_jb_num(&b, to, "z", core_model_node_z(model, tn));
+        api_jb_num(&b, to, "displacement", r->turbine_radius);
+        api_jb_num(&b, to, "clearance", unit->turbine.clearance);
+        api_jb_bool(&b, to, "contact", r->turbine_contact);
     }
-    cJSON *na = arr(&b, root, "nodes");
+    cJSON *na = api_jb_arr(&b, root, "nodes");
     for (size_t i = 0; i < n_nodes && !b.rc; i++) {
         snprintf(b.ctx, sizeof b.ctx, "node %zu", i);
-        cJSON *o = push_obj(&b, na);
-        num(&b, o, "index", (double)i);
-        num(&b, o, "z", core_model_node_z(model, i));
-        num(&b, o, "x", r->q[core_dof(i, CORE_DOF_X)]);
-        num(&b, o, "y", r->q[core_dof(i, CORE_DOF_Y)]);
-        num(&b, o, "rx", r->q[core_dof(i, CORE_DOF_RX)]);
-        num(&b, o, "ry", r->q[core_dof(i, CORE_DOF_RY)]);
+        cJSON *o = api_jb_push_obj(&b, na);
+        api_jb_num(&b, o, "index", (double)i);
+        api_jb_num(&b, o, "z", core_model_node_z(model, i));
+        api_jb_num(&b, o, "x", r->q[core_dof(i, CORE_DOF_X)]);
+        api_jb_num(&b, o, "y", r->q[core_dof(i, CORE_DOF_Y)]);
+        api_jb_num(&b, o, "rx", r->q[core_dof(i, CORE_DOF_RX)]);
+        api_jb_num(&b, o, "ry", r->q[core_dof(i, CORE_DOF_RY)]);
     }
-    cJSON *ba = arr(&b, root, "bearing_loads");
+    cJSON *ba = api_jb_arr(&b, root, "bearing_loads");
     for (size_t j = 0; j < unit->n_bearings && !b.rc; j++) {
         char name[64];
         api_component_name(name, sizeof name, unit->bearings[j].name, "bearing", j);
         snprintf(b.ctx, sizeof b.ctx, "bearing '%.40s'", name);
         size_t node = core_model_bearing_node(model, j);
         double fx = r->bearing_load[2 * j], fy = r->bearing_load[2 * j + 1];
-        cJSON *o = push_obj(&b, ba);
-        str(&b, o, "name", name);
-        num(&b, o, "node", (double)node);
-        num(&b, o, "z", core_model_node_z(model, node));
-        num(&b, o, "fx", fx);
-        num(&b, o, "fy", fy);
-        num(&b, o, "magnitude", hypot(fx, fy));
-        num(&b, o, "direction_deg", api_rad_to_deg(atan2(fy, fx)));
+        cJSON *o = api_jb_push_obj(&b, ba);
+        api_jb_str(&b, o, "name", name);
+        api_jb_num(&b, o, "node", (double)node);
+        api_jb_num(&b, o, "z", core_model_node_z(model, node));
+        api_jb_num(&b, o, "fx", fx);
+        api_jb_num(&b, o, "fy", fy);
+        api_jb_num(&b, o, "magnitude", hypot(fx, fy));
+        api_jb_num(&b, o, "direction_deg", api_rad_to_deg(atan2(fy, fx)));
     }
     modes_json(&b, root, r->modes, model);
-    return finish(&b, root, json);
+    return api_jb_finish(&b, root, json);
 }

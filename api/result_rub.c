@@ -52,6 +52,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "api/json_build.h"
 #include "api/rub_int.h"
 #include "api/units.h"
 #include "core/eig.h"
@@ -60,140 +61,17 @@
 
 #define BACKWARD_MIN_FRACTION 0.01
 
-typedef struct jb {
-    core_code rc;
-    core_err *err;
-    char ctx[64];
-} jb;
-
-static void nomem(jb *b)
-{
-    if (b->rc == CORE_OK)
-        b->rc = core_err_set(b->err, CORE_E_NOMEM, "result", "out of memory writing the result");
-}
-
-static int finite_ok(jb *b, double v, const char *key)
-{
-    if (isfinite(v))
-        return 1;
-    if (b->rc == CORE_OK)
-        b->rc = core_err_set(b->err, CORE_E_NONFINITE, "result",
-                             "the computed %s of %s is not a finite number", key,
-                             b->ctx[0] ? b->ctx : "the result");
-    return 0;
-}
-
-static void num(jb *b, cJSON *obj, const char *key, double v)
-{
-    if (b->rc || !obj || !finite_ok(b, v, key))
-        return;
-    if (!cJSON_AddNumberToObject(obj, key, v))
-        nomem(b);
-}
-
-static void str(jb *b, cJSON *obj, const char *key, const char *s)
-{
-    if (b->rc || !obj)
-        return;
-    if (!cJSON_AddStringToObject(obj, key, s))
-        nomem(b);
-}
-
-static void boolean(jb *b, cJSON *obj, const char *key, int v)
-{
-    if (b->rc || !obj)
-        return;
-    if (!cJSON_AddBoolToObject(obj, key, v ? 1 : 0))
-        nomem(b);
-}
-
-static void null_member(jb *b, cJSON *obj, const char *key)
-{
-    if (b->rc || !obj)
-        return;
-    if (!cJSON_AddNullToObject(obj, key))
-        nomem(b);
-}
-
-static cJSON *sub(jb *b, cJSON *obj, const char *key)
-{
-    if (b->rc || !obj)
-        return NULL;
-    cJSON *o = cJSON_AddObjectToObject(obj, key);
-    if (!o)
-        nomem(b);
-    return o;
-}
-
-static cJSON *arr(jb *b, cJSON *obj, const char *key)
-{
-    if (b->rc || !obj)
-        return NULL;
-    cJSON *a = cJSON_AddArrayToObject(obj, key);
-    if (!a)
-        nomem(b);
-    return a;
-}
-
-/* Append item to a; item consumed on every path. */
-static cJSON *push(jb *b, cJSON *a, cJSON *item)
-{
-    if (b->rc || !a || !item) {
-        cJSON_Delete(item);
-        if (!item)
-            nomem(b);
-        return NULL;
-    }
-    if (!cJSON_AddItemToArray(a, item)) {
-        cJSON_Delete(item);
-        nomem(b);
-        return NULL;
-    }
-    return item;
-}
-
-static cJSON *push_obj(jb *b, cJSON *a)
-{
-    if (b->rc || !a)
-        return NULL;
-    return push(b, a, cJSON_CreateObject());
-}
-
 /* Array member key of n numbers v[i * stride] * scale. */
-static void
-numbers(jb *b, cJSON *obj, const char *key, const double *v, size_t n, size_t stride, double scale)
+static void numbers(
+    api_jb *b, cJSON *obj, const char *key, const double *v, size_t n, size_t stride, double scale)
 {
-    cJSON *a = arr(b, obj, key);
+    cJSON *a = api_jb_arr(b, obj, key);
     for (size_t i = 0; i < n && !b->rc; i++) {
         double x = v[i * stride] * scale;
-        if (!finite_ok(b, x, key))
+        if (!api_jb_finite_ok(b, x, key))
             return;
-        push(b, a, cJSON_CreateNumber(x));
+        api_jb_push(b, a, cJSON_CreateNumber(x));
     }
-}
-
-static core_code finish(jb *b, cJSON *root, char **json)
-{
-    *json = NULL;
-    if (b->rc == CORE_OK && !root)
-        nomem(b);
-    if (b->rc == CORE_OK) {
-        char *text = cJSON_PrintUnformatted(root);
-        if (!text) {
-            nomem(b);
-        } else {
-            size_t n = strlen(text);
-            char *copy = core_malloc(n + 1);
-            if (!copy)
-                nomem(b);
-            else
-                memcpy(copy, text, n + 1);
-            cJSON_free(text);
-            *json = copy;
-        }
-    }
-    cJSON_Delete(root);
-    return b->rc;
 }
 
 /* ---- period ------------------------------------------------------------------------- */
@@ -227,46 +105,46 @@ static double complex lambda_of(const api_rub_mode *m)
     return -m->zeta * m->wn + I * m->wd;
 }
 
-static void mode_obj(jb *b, cJSON *o, const char *key, const api_rub_mode *m)
+static void mode_obj(api_jb *b, cJSON *o, const char *key, const api_rub_mode *m)
 {
-    cJSON *s = sub(b, o, key);
-    num(b, s, "freq_hz", api_rad_s_to_hz(m->wd));
-    num(b, s, "natural_freq_hz", api_rad_s_to_hz(m->wn));
-    num(b, s, "damping_ratio", m->zeta);
+    cJSON *s = api_jb_sub(b, o, key);
+    api_jb_num(b, s, "freq_hz", api_rad_s_to_hz(m->wd));
+    api_jb_num(b, s, "natural_freq_hz", api_rad_s_to_hz(m->wn));
+    api_jb_num(b, s, "damping_ratio", m->zeta);
 }
 
 core_code api_rub_result_reduction(const api_rub_reduction_out *o, char **json, core_err *err)
 {
     static const char *const coord[] = {"x", "y", "rx", "ry"};
-    jb b = {CORE_OK, err, ""};
+    api_jb b = {CORE_OK, err, ""};
     unsigned char used[512];
     double maxe[3] = {0, 0, 0};
     cJSON *root = cJSON_CreateObject();
     snprintf(b.ctx, sizeof b.ctx, "the reduction");
     numbers(&b, root, "speed_rpm", o->speeds_rpm, o->n_speeds, 1, 1.0);
-    str(&b, root, "method", o->method);
-    num(&b, root, "iterations", (double)o->iterations);
-    num(&b, root, "n_dof_full", (double)core_model_n_dof(o->model));
-    num(&b, root, "n_dof_reduced", (double)o->n_master);
-    cJSON *ma = arr(&b, root, "masters");
+    api_jb_str(&b, root, "method", o->method);
+    api_jb_num(&b, root, "iterations", (double)o->iterations);
+    api_jb_num(&b, root, "n_dof_full", (double)core_model_n_dof(o->model));
+    api_jb_num(&b, root, "n_dof_reduced", (double)o->n_master);
+    cJSON *ma = api_jb_arr(&b, root, "masters");
     for (size_t j = 0; j < o->n_master && !b.rc; j++) {
-        cJSON *e = push_obj(&b, ma);
+        cJSON *e = api_jb_push_obj(&b, ma);
         size_t d = o->master[j], node = d / CORE_DOF_PER_NODE;
-        num(&b, e, "dof", (double)d);
-        num(&b, e, "node", (double)node);
-        num(&b, e, "z", core_model_node_z(o->model, node));
-        str(&b, e, "coordinate", coord[d % CORE_DOF_PER_NODE]);
+        api_jb_num(&b, e, "dof", (double)d);
+        api_jb_num(&b, e, "node", (double)node);
+        api_jb_num(&b, e, "z", core_model_node_z(o->model, node));
+        api_jb_str(&b, e, "coordinate", coord[d % CORE_DOF_PER_NODE]);
     }
-    cJSON *sa = arr(&b, root, "speeds");
+    cJSON *sa = api_jb_arr(&b, root, "speeds");
     for (size_t i = 0; i < o->n_speeds && !b.rc; i++) {
         const api_rub_mode *full = o->full + i * o->cap, *red = o->red + i * o->cap;
         size_t nf = o->n_full[i] < o->n_modes ? o->n_full[i] : o->n_modes, nr = o->n_red[i];
         if (nr > sizeof used)
             nr = sizeof used;
         memset(used, 0, nr);
-        cJSON *so = push_obj(&b, sa);
-        num(&b, so, "speed_rpm", o->speeds_rpm[i]);
-        cJSON *mo = arr(&b, so, "modes");
+        cJSON *so = api_jb_push_obj(&b, sa);
+        api_jb_num(&b, so, "speed_rpm", o->speeds_rpm[i]);
+        cJSON *mo = api_jb_arr(&b, so, "modes");
         size_t n_used = 0;
         for (size_t j = 0; j < nf && !b.rc; j++) {
             snprintf(b.ctx, sizeof b.ctx, "mode %zu at %g rpm", j + 1, o->speeds_rpm[i]);
@@ -282,13 +160,13 @@ core_code api_rub_result_reduction(const api_rub_reduction_out *o, char **json, 
                     best = q;
                 }
             }
-            cJSON *e = push_obj(&b, mo);
-            num(&b, e, "index", (double)(j + 1));
-            str(&b, e, "whirl", core_whirl_name((core_whirl)full[j].whirl));
+            cJSON *e = api_jb_push_obj(&b, mo);
+            api_jb_num(&b, e, "index", (double)(j + 1));
+            api_jb_str(&b, e, "whirl", core_whirl_name((core_whirl)full[j].whirl));
             mode_obj(&b, e, "full", &full[j]);
             if (best == (size_t)-1) {
-                null_member(&b, e, "reduced");
-                null_member(&b, e, "error");
+                api_jb_null(&b, e, "reduced");
+                api_jb_null(&b, e, "error");
                 continue;
             }
             used[best] = 1;
@@ -298,21 +176,21 @@ core_code api_rub_result_reduction(const api_rub_reduction_out *o, char **json, 
             double en = (r->wn - full[j].wn) / full[j].wn, ed = (r->wd - full[j].wd) / full[j].wd;
             double ez = fabs(full[j].zeta) > 1e-9 ? (r->zeta - full[j].zeta) / fabs(full[j].zeta)
                                                   : r->zeta - full[j].zeta;
-            cJSON *er = sub(&b, e, "error");
-            num(&b, er, "natural_freq", en);
-            num(&b, er, "damped_freq", ed);
-            num(&b, er, "damping_ratio", ez);
+            cJSON *er = api_jb_sub(&b, e, "error");
+            api_jb_num(&b, er, "natural_freq", en);
+            api_jb_num(&b, er, "damped_freq", ed);
+            api_jb_num(&b, er, "damping_ratio", ez);
             maxe[0] = fmax(maxe[0], fabs(en));
             maxe[1] = fmax(maxe[1], fabs(ed));
             maxe[2] = fmax(maxe[2], fabs(ez));
         }
-        num(&b, so, "unmatched_reduced", (double)(nr - n_used));
+        api_jb_num(&b, so, "unmatched_reduced", (double)(nr - n_used));
     }
-    cJSON *me = sub(&b, root, "max_abs_error");
-    num(&b, me, "natural_freq", maxe[0]);
-    num(&b, me, "damped_freq", maxe[1]);
-    num(&b, me, "damping_ratio", maxe[2]);
-    return finish(&b, root, json);
+    cJSON *me = api_jb_sub(&b, root, "max_abs_error");
+    api_jb_num(&b, me, "natural_freq", maxe[0]);
+    api_jb_num(&b, me, "damped_freq", maxe[1]);
+    api_jb_num(&b, me, "damping_ratio", maxe[2]);
+    return api_jb_finish(&b, root, json);
 }
 
 /* ---- transient ---------------------------------------------------------------------- */
@@ -340,7 +218,7 @@ static void derivative(const double *t, const double *v, size_t stride, size_t n
 
 core_code api_rub_result_transient(const api_rub_transient_out *o, char **json, core_err *err)
 {
-    jb b = {CORE_OK, err, ""};
+    api_jb b = {CORE_OK, err, ""};
     const core_transient_result *r = o->r;
     const core_unit *u = core_model_unit(o->model);
     size_t ns = r->n_samples, nsec = r->n_sections, nout = r->n_out;
@@ -349,51 +227,51 @@ core_code api_rub_result_transient(const api_rub_transient_out *o, char **json, 
         return core_err_set(err, CORE_E_NOMEM, "result", "out of memory writing the result");
     cJSON *root = cJSON_CreateObject();
     snprintf(b.ctx, sizeof b.ctx, "the transient");
-    num(&b, root, "speed_rpm", o->speed_rpm);
-    num(&b, root, "revolutions", o->revolutions);
-    str(&b, root, "initial", o->initial);
-    str(&b, root, "model", o->reduced ? "reduced" : "full");
-    num(&b, root, "n_dof_integrated", (double)r->n_red);
-    cJSON *s = sub(&b, root, "summary");
-    num(&b, s, "revolutions", (double)o->summary_revolutions);
-    num(&b, s, "max_contact_force", r->max_contact_force);
-    num(&b, s, "radius_max", r->radius_max);
-    num(&b, s, "radius_min", r->radius_min);
-    num(&b, s, "contact_fraction", r->contact_fraction);
-    num(&b, s, "backward_whirl_fraction", r->backward_fraction);
+    api_jb_num(&b, root, "speed_rpm", o->speed_rpm);
+    api_jb_num(&b, root, "revolutions", o->revolutions);
+    api_jb_str(&b, root, "initial", o->initial);
+    api_jb_str(&b, root, "model", o->reduced ? "reduced" : "full");
+    api_jb_num(&b, root, "n_dof_integrated", (double)r->n_red);
+    cJSON *s = api_jb_sub(&b, root, "summary");
+    api_jb_num(&b, s, "revolutions", (double)o->summary_revolutions);
+    api_jb_num(&b, s, "max_contact_force", r->max_contact_force);
+    api_jb_num(&b, s, "radius_max", r->radius_max);
+    api_jb_num(&b, s, "radius_min", r->radius_min);
+    api_jb_num(&b, s, "contact_fraction", r->contact_fraction);
+    api_jb_num(&b, s, "backward_whirl_fraction", r->backward_fraction);
     if (r->contact_fraction > 0)
-        num(&b, s, "min_slip_speed", r->min_slip);
-    cJSON *ru = sub(&b, root, "run");
-    num(&b, ru, "duration", r->t_end);
-    num(&b, ru, "max_contact_force", r->max_contact_force_all);
-    num(&b, ru, "time_in_contact", r->time_in_contact);
-    num(&b, ru, "impacts", (double)r->impacts);
-    cJSON *in = sub(&b, root, "integrator");
-    num(&b, in, "steps", (double)r->steps);
-    num(&b, in, "rejected", (double)r->rejected);
-    num(&b, in, "rhs_evaluations", (double)r->n_rhs);
-    num(&b, in, "events", (double)r->events);
+        api_jb_num(&b, s, "min_slip_speed", r->min_slip);
+    cJSON *ru = api_jb_sub(&b, root, "run");
+    api_jb_num(&b, ru, "duration", r->t_end);
+    api_jb_num(&b, ru, "max_contact_force", r->max_contact_force_all);
+    api_jb_num(&b, ru, "time_in_contact", r->time_in_contact);
+    api_jb_num(&b, ru, "impacts", (double)r->impacts);
+    cJSON *in = api_jb_sub(&b, root, "integrator");
+    api_jb_num(&b, in, "steps", (double)r->steps);
+    api_jb_num(&b, in, "rejected", (double)r->rejected);
+    api_jb_num(&b, in, "rhs_evaluations", (double)r->n_rhs);
+    api_jb_num(&b, in, "events", (double)r->events);
     if (u->has_turbine) {
         size_t tn = core_model_turbine_node(o->model);
-        cJSON *t = sub(&b, root, "turbine");
-        num(&b, t, "node", (double)tn);
-        num(&b, t, "z", core_model_node_z(o->model, tn));
-        num(&b, t, "clearance", u->turbine.clearance);
+        cJSON *t = api_jb_sub(&b, root, "turbine");
+        api_jb_num(&b, t, "node", (double)tn);
+        api_jb_num(&b, t, "z", core_model_node_z(o->model, tn));
+        api_jb_num(&b, t, "clearance", u->turbine.clearance);
     }
-    cJSON *se = sub(&b, root, "series");
-    num(&b, se, "revolutions", o->series_revolutions);
+    cJSON *se = api_jb_sub(&b, root, "series");
+    api_jb_num(&b, se, "revolutions", o->series_revolutions);
     numbers(&b, se, "t", r->sample_t, ns, 1, 1.0);
     numbers(&b, se, "radius", r->sample_radius, ns, 1, 1.0);
     numbers(&b, se, "contact_force", r->sample_force, ns, 1, 1.0);
     numbers(&b, se, "slip_speed", r->sample_slip, ns, 1, 1.0);
     numbers(&b, se, "whirl", r->sample_whirl, ns, 1, 1.0);
-    cJSON *pa = arr(&b, se, "points");
+    cJSON *pa = api_jb_arr(&b, se, "points");
     for (size_t k = 0; k < o->n_points && !b.rc; k++) {
         snprintf(b.ctx, sizeof b.ctx, "point '%.40s'", o->points[k].name);
-        cJSON *e = push_obj(&b, pa);
-        str(&b, e, "name", o->points[k].name);
-        num(&b, e, "node", (double)o->points[k].node);
-        num(&b, e, "z", o->points[k].z);
+        cJSON *e = api_jb_push_obj(&b, pa);
+        api_jb_str(&b, e, "name", o->points[k].name);
+        api_jb_num(&b, e, "node", (double)o->points[k].node);
+        api_jb_num(&b, e, "z", o->points[k].z);
         numbers(&b, e, "x", r->sample_q + 2 * k, ns, nout, 1.0);
         numbers(&b, e, "y", r->sample_q + 2 * k + 1, ns, nout, 1.0);
         derivative(r->sample_t, r->sample_q + 2 * k, nout, ns, dv);
@@ -401,82 +279,82 @@ core_code api_rub_result_transient(const api_rub_transient_out *o, char **json, 
         derivative(r->sample_t, r->sample_q + 2 * k + 1, nout, ns, dv);
         numbers(&b, e, "vy", dv, ns, 1, 1.0);
     }
-    cJSON *po = sub(&b, root, "poincare");
+    cJSON *po = api_jb_sub(&b, root, "poincare");
     numbers(&b, po, "t", r->section_t, nsec, 1, 1.0);
-    cJSON *pp = arr(&b, po, "points");
+    cJSON *pp = api_jb_arr(&b, po, "points");
     for (size_t k = 0; k < o->n_points && !b.rc; k++) {
-        cJSON *e = push_obj(&b, pp);
-        str(&b, e, "name", o->points[k].name);
-        num(&b, e, "node", (double)o->points[k].node);
+        cJSON *e = api_jb_push_obj(&b, pp);
+        api_jb_str(&b, e, "name", o->points[k].name);
+        api_jb_num(&b, e, "node", (double)o->points[k].node);
         numbers(&b, e, "x", r->section + 2 * k, nsec, 2 * nout, 1.0);
         numbers(&b, e, "y", r->section + 2 * k + 1, nsec, 2 * nout, 1.0);
         numbers(&b, e, "vx", r->section + nout + 2 * k, nsec, 2 * nout, 1.0);
         numbers(&b, e, "vy", r->section + nout + 2 * k + 1, nsec, 2 * nout, 1.0);
     }
     core_free(dv);
-    return finish(&b, root, json);
+    return api_jb_finish(&b, root, json);
 }
 
 /* ---- bifurcation -------------------------------------------------------------------- */
 
 core_code api_rub_result_bifurcation(const api_rub_bifurcation_out *o, char **json, core_err *err)
 {
-    jb b = {CORE_OK, err, ""};
+    api_jb b = {CORE_OK, err, ""};
     cJSON *root = cJSON_CreateObject();
     snprintf(b.ctx, sizeof b.ctx, "the bifurcation");
     numbers(&b, root, "speed_rpm", o->speeds_rpm, o->n_speeds, 1, 1.0);
-    num(&b, root, "clearance", o->clearance);
-    num(&b, root, "transient_revolutions", o->transient_revolutions);
-    num(&b, root, "sections", (double)o->sections);
-    num(&b, root, "period_tolerance", o->period_tol);
-    str(&b, root, "model", o->reduced ? "reduced" : "full");
+    api_jb_num(&b, root, "clearance", o->clearance);
+    api_jb_num(&b, root, "transient_revolutions", o->transient_revolutions);
+    api_jb_num(&b, root, "sections", (double)o->sections);
+    api_jb_num(&b, root, "period_tolerance", o->period_tol);
+    api_jb_str(&b, root, "model", o->reduced ? "reduced" : "full");
     size_t first = (size_t)-1;
     for (size_t i = 0; i < o->n_speeds && first == (size_t)-1; i++)
         if (o->speeds[i].contact_fraction > 0)
             first = i;
     if (first == (size_t)-1)
-        null_member(&b, root, "first_contact_speed_rpm");
+        api_jb_null(&b, root, "first_contact_speed_rpm");
     else
-        num(&b, root, "first_contact_speed_rpm", o->speeds_rpm[first]);
-    cJSON *sg = arr(&b, root, "segments");
+        api_jb_num(&b, root, "first_contact_speed_rpm", o->speeds_rpm[first]);
+    cJSON *sg = api_jb_arr(&b, root, "segments");
     for (size_t i = 0; i < o->n_speeds && !b.rc; i++) {
         if (!o->segment_start[i])
             continue;
         size_t j = i + 1;
         while (j < o->n_speeds && !o->segment_start[j])
             j++;
-        cJSON *e = push_obj(&b, sg);
-        num(&b, e, "first", (double)i);
-        num(&b, e, "last", (double)(j - 1));
+        cJSON *e = api_jb_push_obj(&b, sg);
+        api_jb_num(&b, e, "first", (double)i);
+        api_jb_num(&b, e, "last", (double)(j - 1));
     }
-    cJSON *sa = arr(&b, root, "speeds");
+    cJSON *sa = api_jb_arr(&b, root, "speeds");
     for (size_t i = 0; i < o->n_speeds && !b.rc; i++) {
         const api_rub_speed *sp = &o->speeds[i];
         snprintf(b.ctx, sizeof b.ctx, "the speed %g rpm", o->speeds_rpm[i]);
-        cJSON *e = push_obj(&b, sa);
-        num(&b, e, "speed_rpm", o->speeds_rpm[i]);
+        cJSON *e = api_jb_push_obj(&b, sa);
+        api_jb_num(&b, e, "speed_rpm", o->speeds_rpm[i]);
         char cls[24];
         if (sp->period > 0)
             snprintf(cls, sizeof cls, "period-%d", sp->period);
         else
             snprintf(cls, sizeof cls, "LoC");
-        str(&b, e, "classification", cls);
+        api_jb_str(&b, e, "classification", cls);
         if (sp->period > 0)
-            num(&b, e, "period", (double)sp->period);
+            api_jb_num(&b, e, "period", (double)sp->period);
         else
-            null_member(&b, e, "period");
-        num(&b, e, "max_contact_force", sp->max_contact_force);
-        num(&b, e, "contact_fraction", sp->contact_fraction);
+            api_jb_null(&b, e, "period");
+        api_jb_num(&b, e, "max_contact_force", sp->max_contact_force);
+        api_jb_num(&b, e, "contact_fraction", sp->contact_fraction);
         /* about the ring centre, so only meaningful while rubbing: an offset orbit that does
          * not enclose the centre has x y' - y x' < 0 half of the time without whirling back */
-        boolean(&b, e, "backward_whirl",
-                sp->backward_fraction > BACKWARD_MIN_FRACTION && sp->contact_fraction > 0);
-        num(&b, e, "backward_whirl_fraction", sp->backward_fraction);
-        num(&b, e, "radius_max", sp->radius_max);
-        num(&b, e, "radius_min", sp->radius_min);
-        cJSON *p = sub(&b, e, "poincare");
+        api_jb_bool(&b, e, "backward_whirl",
+                    sp->backward_fraction > BACKWARD_MIN_FRACTION && sp->contact_fraction > 0);
+        api_jb_num(&b, e, "backward_whirl_fraction", sp->backward_fraction);
+        api_jb_num(&b, e, "radius_max", sp->radius_max);
+        api_jb_num(&b, e, "radius_min", sp->radius_min);
+        cJSON *p = api_jb_sub(&b, e, "poincare");
         numbers(&b, p, "x", sp->sec, sp->n_sec, 2, 1.0);
         numbers(&b, p, "y", sp->sec + 1, sp->n_sec, 2, 1.0);
     }
-    return finish(&b, root, json);
+    return api_jb_finish(&b, root, json);
 }

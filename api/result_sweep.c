@@ -18,6 +18,7 @@
 #include <string.h>
 
 #include "api/job.h"
+#include "api/json_build.h"
 #include "api/sweep_int.h"
 #include "core/mem.h"
 
@@ -154,15 +155,10 @@ api_sweep_result(const api_sweep_request *r, const api_sweep_point *pts, char **
         for (size_t i = 0; i < pt->n_brg; i++)
             push_num(&b, bl, pt->brg_load[i]);
     }
-    char *text = b.oom ? NULL : cJSON_PrintUnformatted(root);
-    cJSON_Delete(root);
-    if (!text)
+    if (b.oom) {
+        cJSON_Delete(root);
         return core_err_set(err, CORE_E_NOMEM, "result", "out of memory");
+    }
     /* hand over in core_malloc memory: callers free results with api_free */
-    size_t n = strlen(text);
-    *json = core_malloc(n + 1);
-    if (*json)
-        memcpy(*json, text, n + 1);
-    cJSON_free(text);
-    return *json ? CORE_OK : core_err_set(err, CORE_E_NOMEM, "result", "out of memory");
+    return api_json_print_take(root, json, "result", err);
 }

@@ -1,0 +1,132 @@
+/* api/json_build.c — cJSON builder with one sticky error (see api/json_build.h). */
+#include "api/json_build.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "core/mem.h"
+
+void api_jb_nomem(api_jb *b)
+{
+    if (b->rc == CORE_OK)
+        b->rc = core_err_set(b->err, CORE_E_NOMEM, "result", "out of memory writing the result");
+}
+
+int api_jb_finite_ok(api_jb *b, double v, const char *key)
+{
+    if (isfinite(v))
+        return 1;
+    if (b->rc == CORE_OK)
+        b->rc = core_err_set(b->err, CORE_E_NONFINITE, "result",
+                             "the computed %s of %s is not a finite number", key,
+                             b->ctx[0] ? b->ctx : "the result");
+    return 0;
+}
+
+void api_jb_num(api_jb *b, cJSON *obj, const char *key, double v)
+{
+    if (b->rc || !obj || !api_jb_finite_ok(b, v, key))
+        return;
+    if (!cJSON_AddNumberToObject(obj, key, v))
+        api_jb_nomem(b);
+}
+
+void api_jb_str(api_jb *b, cJSON *obj, const char *key, const char *s)
+{
+    if (b->rc || !obj)
+        return;
+    if (!cJSON_AddStringToObject(obj, key, s))
+        api_jb_nomem(b);
+}
+
+void api_jb_bool(api_jb *b, cJSON *obj, const char *key, int v)
+{
+    if (b->rc || !obj)
+        return;
+    if (!cJSON_AddBoolToObject(obj, key, v ? 1 : 0))
+        api_jb_nomem(b);
+}
+
+void api_jb_null(api_jb *b, cJSON *obj, const char *key)
+{
+    if (b->rc || !obj)
+        return;
+    if (!cJSON_AddNullToObject(obj, key))
+        api_jb_nomem(b);
+}
+
+cJSON *api_jb_arr(api_jb *b, cJSON *obj, const char *key)
+{
+    if (b->rc || !obj)
+        return NULL;
+    cJSON *a = cJSON_AddArrayToObject(obj, key);
+    if (!a)
+        api_jb_nomem(b);
+    return a;
+}
+
+cJSON *api_jb_sub(api_jb *b, cJSON *obj, const char *key)
+{
+    if (b->rc || !obj)
+        return NULL;
+    cJSON *o = cJSON_AddObjectToObject(obj, key);
+    if (!o)
+        api_jb_nomem(b);
+    return o;
+}
+
+cJSON *api_jb_push(api_jb *b, cJSON *a, cJSON *item)
+{
+    if (b->rc || !a || !item) {
+        cJSON_Delete(item);
+        if (!item)
+            api_jb_nomem(b);
+        return NULL;
+    }
+    if (!cJSON_AddItemToArray(a, item)) {
+        cJSON_Delete(item);
+        api_jb_nomem(b);
+        return NULL;
+    }
+    return item;
+}
+
+cJSON *api_jb_push_obj(api_jb *b, cJSON *a)
+{
+    if (b->rc || !a)
+        return NULL;
+    return api_jb_push(b, a, cJSON_CreateObject());
+}
+
+core_code api_jb_finish(api_jb *b, cJSON *root, char **json)
+{
+    *json = NULL;
+    if (b->rc != CORE_OK) {
+        cJSON_Delete(root);
+        return b->rc;
+    }
+    b->rc = api_json_print_take(root, json, "result", b->err);
+    return b->rc;
+}
+
+core_code api_json_print(const cJSON *root, char **json, const char *where, core_err *err)
+{
+    *json = NULL;
+    char *text = root ? cJSON_PrintUnformatted(root) : NULL;
+    if (!text)
+        return core_err_set(err, CORE_E_NOMEM, where, "out of memory writing the result");
+    size_t n = strlen(text);
+    *json = core_malloc(n + 1);
+    if (*json)
+        memcpy(*json, text, n + 1);
+    cJSON_free(text);
+    return *json ? CORE_OK
+                 : core_err_set(err, CORE_E_NOMEM, where, "out of memory writing the result");
+}
+
+core_code api_json_print_take(cJSON *root, char **json, const char *where, core_err *err)
+{
+    core_code rc = api_json_print(root, json, where, err);
+    cJSON_Delete(root);
+    return rc;
+}
