@@ -588,6 +588,31 @@ void core_film_grid(const core_film_ws *ws, size_t *n_theta_nodes, size_t *n_z_n
         *n_z_nodes = 2 * ws->nz + 1;
 }
 
+core_code core_film_pressure_field(const core_film_ws *ws,
+                                   double scale,
+                                   double *out,
+                                   size_t ld,
+                                   size_t *n_theta_nodes,
+                                   size_t *n_z_nodes,
+                                   core_err *err)
+{
+    size_t nth, nzn;
+    core_film_grid(ws, &nth, &nzn);
+    if (n_theta_nodes)
+        *n_theta_nodes = nth;
+    if (n_z_nodes)
+        *n_z_nodes = nzn;
+    if (!out)
+        return CORE_OK;
+    if (ld < nth)
+        return core_err_set(err, CORE_E_DIM, __func__, "ld %zu < %zu theta nodes", ld, nth);
+    core_film_pressure(ws, out, ld);
+    for (size_t j = 0; j < nzn; j++)
+        for (size_t i = 0; i < nth; i++)
+            out[i + j * ld] *= scale;
+    return CORE_OK;
+}
+
 void core_film_pressure(const core_film_ws *ws, double *out, size_t ld)
 {
     size_t nzn = 2 * ws->nz + 1;

@@ -147,5 +147,15 @@ double core_film_petroff(const core_film_ws *ws);
  * out has room for ld * (2 n_z + 1). Grid sizes via n_theta_nodes/n_z_nodes if given. */
 void core_film_pressure(const core_film_ws *ws, double *out, size_t ld);
 void core_film_grid(const core_film_ws *ws, size_t *n_theta_nodes, size_t *n_z_nodes);
+/* The grid sizes (when the pointers are given) and, when out is not NULL, the pressure field
+ * as core_film_pressure writes it, multiplied by scale (dimensionless -> Pa). The shared tail
+ * of the plain and tilting-pad pressure accessors. CORE_E_DIM when ld < n_theta_nodes. */
+core_code core_film_pressure_field(const core_film_ws *ws,
+                                   double scale,
+                                   double *out,
+                                   size_t ld,
+                                   size_t *n_theta_nodes,
+                                   size_t *n_z_nodes,
+                                   core_err *err);
 
 #endif

@@ -477,23 +477,10 @@ core_code core_bearing_plain_pressure(const core_bearing_plain_ws *ws,
         return core_err_set(err, CORE_E_INVALID, __func__,
                             "no pressure field: film %zu of %zu, short model %d, solved %d", f,
                             ws->n_films, ws->g.model == CORE_PLAIN_SHORT, ws->have_eq);
-    size_t nth, nzn;
-    core_film_grid(ws->film[f], &nth, &nzn);
-    if (n_theta_nodes)
-        *n_theta_nodes = nth;
-    if (n_z_nodes)
-        *n_z_nodes = nzn;
     if (theta0)
         *theta0 = ws->theta0[f];
     if (arc)
         *arc = ws->arc;
-    if (!out)
-        return CORE_OK;
-    if (ld < nth)
-        return core_err_set(err, CORE_E_DIM, __func__, "ld %zu < %zu theta nodes", ld, nth);
-    core_film_pressure(ws->film[f], out, ld);
-    for (size_t j = 0; j < nzn; j++)
-        for (size_t i = 0; i < nth; i++)
-            out[i + j * ld] *= ws->p_scale;
-    return CORE_OK;
+    return core_film_pressure_field(ws->film[f], ws->p_scale, out, ld, n_theta_nodes, n_z_nodes,
+                                    err);
 }

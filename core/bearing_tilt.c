@@ -703,23 +703,10 @@ core_code core_bearing_tilt_pressure(const core_bearing_tilt_ws *ws,
         return core_err_set(err, CORE_E_INVALID, __func__,
                             "no pressure field for pad %zu of %zu (solved %d)", p, ws->g.pads,
                             ws->have_eq);
-    size_t nth, nzn;
-    core_film_grid(ws->film[p], &nth, &nzn);
-    if (n_theta_nodes)
-        *n_theta_nodes = nth;
-    if (n_z_nodes)
-        *n_z_nodes = nzn;
     if (theta0)
         *theta0 = pivot_angle(ws, p) - ws->g.pivot_offset * ws->g.pad_arc;
     if (arc)
         *arc = ws->g.pad_arc;
-    if (!out)
-        return CORE_OK;
-    if (ld < nth)
-        return core_err_set(err, CORE_E_DIM, __func__, "ld %zu < %zu theta nodes", ld, nth);
-    core_film_pressure(ws->film[p], out, ld);
-    for (size_t j = 0; j < nzn; j++)
-        for (size_t i = 0; i < nth; i++)
-            out[i + j * ld] *= ws->p_scale;
-    return CORE_OK;
+    return core_film_pressure_field(ws->film[p], ws->p_scale, out, ld, n_theta_nodes, n_z_nodes,
+                                    err);
 }
