@@ -8,6 +8,7 @@
  * with a check that the merged result is bit-identical to the one-thread result.
  *
  * Prints figures and ratios only; the exit status reports errors, never timing.
+ * $BENCH_ONLY=part,part (campbell, bifurcation, bearing, sweep, measure) runs just those.
  *   usage: run [UNIT.json] [repetitions]      (run with OPENBLAS_NUM_THREADS=1) */
 #include <lapacke.h>
 #include <math.h>
@@ -326,6 +327,20 @@ static double bare_cross_check(const bare *b, const core_campbell *cb)
 
 /* ---- main ---------------------------------------------------------------------------- */
 
+/* $BENCH_ONLY (comma-separated part names: campbell, bifurcation, bearing, sweep, measure)
+ * restricts the run to those parts; unset or empty runs them all. */
+static int wanted(const char *part)
+{
+    const char *only = getenv("BENCH_ONLY");
+    size_t n = strlen(part);
+    if (!only || !*only)
+        return 1;
+    for (const char *p = only; (p = strstr(p, part)) != NULL; p += n)
+        if ((p == only || p[-1] == ',') && (p[n] == '\0' || p[n] == ','))
+            return 1;
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     const char *path = argc > 1 ? argv[1] : "examples/kaplan_45mw.json";
@@ -372,6 +387,10 @@ int main(int argc, char **argv)
                (size_t)N_TRACK_MODES, reps);
     }
 
+    if (!wanted("campbell")) {
+        status = 0;
+        goto parts;
+    }
     bare_status = bare_build(&b, model, omegas, N_SPEEDS);
     if (bare_status < 0) {
         fprintf(stderr, "bench: building the state matrices failed\n");
@@ -432,10 +451,15 @@ int main(int argc, char **argv)
                core_campbell_n_critical(cb1));
         status = diff == 0 ? 0 : 1;
     }
-    status |= bench_bifurcation();
-    status |= bench_bearing();
-    status |= bench_sweep();
-    status |= bench_measure();
+parts:
+    if (wanted("bifurcation"))
+        status |= bench_bifurcation();
+    if (wanted("bearing"))
+        status |= bench_bearing();
+    if (wanted("sweep"))
+        status |= bench_sweep();
+    if (wanted("measure"))
+        status |= bench_measure();
 done:
     core_campbell_destroy(cb1);
     core_campbell_destroy(cb2);

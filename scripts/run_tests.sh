@@ -8,21 +8,22 @@ export HYDROROTOR_SRCDIR="$(pwd)"
 export HYDROROTOR_BIN="$(pwd)/${B:-build}/asan/hydrorotor"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1}"
-mkdir -p build/test-logs
+LOGS="${B:-build}/test-logs"
+mkdir -p "$LOGS"
 
-${B:-build}/asan/tests/run "$@" >build/test-logs/unit.log 2>&1
+${B:-build}/asan/tests/run "$@" >"$LOGS/unit.log" 2>&1
 rc_c=$?
-cat build/test-logs/unit.log
-line=$(grep -E '^[0-9]+ passed, [0-9]+ failed$' build/test-logs/unit.log | tail -n 1)
+cat "$LOGS"/unit.log
+line=$(grep -E '^[0-9]+ passed, [0-9]+ failed$' "$LOGS"/unit.log | tail -n 1)
 pass=$(echo "${line:-0 passed, 1 failed}" | sed 's/ passed.*//')
 failn=$(echo "${line:-0 passed, 1 failed}" | sed 's/.*passed, \([0-9]*\) failed/\1/')
 [ "$rc_c" -ne 0 ] && [ "$failn" -eq 0 ] && failn=1   # crashed runner counts as a failure
 
 if [ $# -eq 0 ] && [ -f tests/browser/run.sh ]; then
-    sh tests/browser/run.sh >build/test-logs/browser.log 2>&1
+    sh tests/browser/run.sh >"$LOGS/browser.log" 2>&1
     rc_b=$?
-    cat build/test-logs/browser.log
-    bline=$(grep -E '^[0-9]+ passed, [0-9]+ failed$' build/test-logs/browser.log | tail -n 1)
+    cat "$LOGS"/browser.log
+    bline=$(grep -E '^[0-9]+ passed, [0-9]+ failed$' "$LOGS"/browser.log | tail -n 1)
     bp=$(echo "${bline:-0 passed, 1 failed}" | sed 's/ passed.*//')
     bf=$(echo "${bline:-0 passed, 1 failed}" | sed 's/.*passed, \([0-9]*\) failed/\1/')
     [ "$rc_b" -ne 0 ] && [ "$bf" -eq 0 ] && bf=1
