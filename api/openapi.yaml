@@ -1721,6 +1721,8 @@ components:
         title: { type: string }
         time: { type: string }
         speed_rpm: { type: number }
+        power_mw: { type: number }
+        excitation: { type: number, description: fraction of rated excitation }
         sample_rate_hz: { type: number }
         n_channels: { type: integer }
         n_samples: { type: integer }

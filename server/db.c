@@ -4,15 +4,17 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "server/db_int.h"
 #include "server/log.h"
 
 const char *const srv_job_states[5] = {"queued", "running", "succeeded", "failed", "cancelled"};
 
-static core_code db_fail(sqlite3 *db, core_err *err, const char *where)
+core_code srv_db_fail(sqlite3 *db, core_err *err, const char *where)
 {
     /* sqlite3_errmsg is overwritten by the next call (STYLE E3): copy it at once */
     return core_err_set(err, SRV_E_DB, where, "%s", db ? sqlite3_errmsg(db) : "no database");
@@ -29,19 +31,19 @@ static char *dup_str(const char *s)
     return d;
 }
 
-static void copy_col(sqlite3_stmt *st, int i, char *dst, size_t size)
+void srv_db_copy_col(sqlite3_stmt *st, int i, char *dst, size_t size)
 {
     const unsigned char *t = sqlite3_column_text(st, i);
     snprintf(dst, size, "%s", t ? (const char *)t : "");
 }
 
-static char *dup_col(sqlite3_stmt *st, int i)
+char *srv_db_dup_col(sqlite3_stmt *st, int i)
 {
     const unsigned char *t = sqlite3_column_text(st, i);
     return t ? dup_str((const char *)t) : NULL;
 }
 
-static core_code exec_simple(sqlite3 *db, const char *sql, core_err *err)
+core_code srv_db_exec(sqlite3 *db, const char *sql, core_err *err)
 {
     char *msg = NULL;
     if (sqlite3_exec(db, sql, NULL, NULL, &msg) != SQLITE_OK) {
@@ -52,46 +54,160 @@ static core_code exec_simple(sqlite3 *db, const char *sql, core_err *err)
     return CORE_OK;
 }
 
-static core_code begin(sqlite3 *db, core_err *err)
+core_code srv_db_begin(sqlite3 *db, core_err *err)
 {
-    return exec_simple(db, "BEGIN IMMEDIATE", err);
+    return srv_db_exec(db, "BEGIN IMMEDIATE", err);
 }
 
-static core_code commit(sqlite3 *db, core_err *err)
+core_code srv_db_commit(sqlite3 *db, core_err *err)
 {
-    return exec_simple(db, "COMMIT", err);
+    return srv_db_exec(db, "COMMIT", err);
 }
 
-static void rollback(sqlite3 *db)
+void srv_db_rollback(sqlite3 *db)
 {
     /* after a failed statement SQLite may already have rolled back: ignore "no transaction" */
     if (!sqlite3_get_autocommit(db))
         sqlite3_exec(db, "ROLLBACK", NULL, NULL, NULL);
 }
 
-static core_code prep(sqlite3 *db, const char *sql, sqlite3_stmt **st, core_err *err)
+core_code srv_db_prep(sqlite3 *db, const char *sql, sqlite3_stmt **st, core_err *err)
 {
     if (sqlite3_prepare_v2(db, sql, -1, st, NULL) != SQLITE_OK) {
         *st = NULL;
-        return db_fail(db, err, "sqlite3_prepare_v2");
+        return srv_db_fail(db, err, "sqlite3_prepare_v2");
     }
     return CORE_OK;
 }
 
 /* Bind helpers: any bind failure is an internal error (wrong index or OOM). */
-static int bind_text(sqlite3_stmt *st, int i, const char *s)
+int srv_db_bind_text(sqlite3_stmt *st, int i, const char *s)
 {
     if (!s)
         return sqlite3_bind_null(st, i);
     return sqlite3_bind_text(st, i, s, -1, SQLITE_TRANSIENT);
 }
 
-static core_code step_done(sqlite3 *db, sqlite3_stmt *st, core_err *err)
+core_code srv_db_step_done(sqlite3 *db, sqlite3_stmt *st, core_err *err)
 {
     int rc = sqlite3_step(st);
     if (rc != SQLITE_DONE)
-        return db_fail(db, err, "sqlite3_step");
+        return srv_db_fail(db, err, "sqlite3_step");
     return CORE_OK;
+}
+
+/* Bind ?1, ?2, ... of st from the arguments fmt describes, one letter each: 'i' int64_t,
+ * 't' const char * (NULL binds NULL), 'd' double. Nonzero on a bind failure. */
+static int bind_va(sqlite3_stmt *st, const char *fmt, va_list ap)
+{
+    int r = SQLITE_OK;
+    for (int i = 0; fmt[i] && r == SQLITE_OK; i++) {
+        if (fmt[i] == 'i')
+            r = sqlite3_bind_int64(st, i + 1, va_arg(ap, int64_t));
+        else if (fmt[i] == 't')
+            r = srv_db_bind_text(st, i + 1, va_arg(ap, const char *));
+        else if (fmt[i] == 'd')
+            r = sqlite3_bind_double(st, i + 1, va_arg(ap, double));
+        else
+            r = SQLITE_MISUSE;
+    }
+    return r;
+}
+
+/* bind_va on an already prepared statement (the hot cache's). */
+static core_code bind_all(sqlite3 *db, sqlite3_stmt *st, core_err *err, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int b = bind_va(st, fmt, ap);
+    va_end(ap);
+    return b ? srv_db_fail(db, err, "sqlite3_bind") : CORE_OK;
+}
+
+static core_code vprep_bound(
+    sqlite3 *db, sqlite3_stmt **st, core_err *err, const char *sql, const char *fmt, va_list ap)
+{
+    core_code rc = srv_db_prep(db, sql, st, err);
+    if (rc == CORE_OK && bind_va(*st, fmt, ap)) {
+        rc = srv_db_fail(db, err, "sqlite3_bind");
+        sqlite3_finalize(*st);
+        *st = NULL;
+    }
+    return rc;
+}
+
+/* Prepare sql with its parameters bound as fmt says (bind_va); *st is NULL on failure. */
+core_code srv_db_prep_bound(
+    sqlite3 *db, sqlite3_stmt **st, core_err *err, const char *sql, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    core_code rc = vprep_bound(db, st, err, sql, fmt, ap);
+    va_end(ap);
+    return rc;
+}
+
+/* One statement that returns no rows: prepare, bind (fmt as bind_va), step, finalize.
+ * *changes (may be NULL) gets sqlite3_changes. */
+core_code
+srv_db_exec_bound(sqlite3 *db, int *changes, core_err *err, const char *sql, const char *fmt, ...)
+{
+    sqlite3_stmt *st = NULL;
+    va_list ap;
+    va_start(ap, fmt);
+    core_code rc = vprep_bound(db, &st, err, sql, fmt, ap);
+    va_end(ap);
+    if (rc == CORE_OK && (rc = srv_db_step_done(db, st, err)) == CORE_OK && changes)
+        *changes = sqlite3_changes(db);
+    sqlite3_finalize(st);
+    return rc;
+}
+
+core_code srv_db_insert_for_unit(
+    sqlite3 *db, int64_t unit_id, int64_t *id, core_err *err, const char *sql, const char *fmt, ...)
+{
+    sqlite3_stmt *st = NULL;
+    va_list ap;
+    va_start(ap, fmt);
+    core_code rc = vprep_bound(db, &st, err, sql, fmt, ap);
+    va_end(ap);
+    if (rc == CORE_OK && (rc = srv_db_step_done(db, st, err)) == CORE_OK) {
+        if (sqlite3_changes(db) == 0)
+            rc = core_err_set(err, SRV_E_NOT_FOUND, "id", "unit %lld does not exist",
+                              (long long)unit_id);
+        else
+            *id = sqlite3_last_insert_rowid(db);
+    }
+    sqlite3_finalize(st);
+    return rc;
+}
+
+/* Step a statement expected to give at most one row: CORE_OK with *found = 1 (row ready) or
+ * 0 (no row), else the SQLite error. */
+core_code srv_db_step_row(sqlite3 *db, sqlite3_stmt *st, int *found, core_err *err)
+{
+    int s = sqlite3_step(st);
+    *found = s == SQLITE_ROW;
+    return s == SQLITE_ROW || s == SQLITE_DONE ? CORE_OK : srv_db_fail(db, err, "sqlite3_step");
+}
+
+/* All rows' first column (int64) into a new array *ids (caller frees; NULL when empty). */
+static core_code collect_ids(sqlite3 *db, sqlite3_stmt *st, int64_t **ids, size_t *n, core_err *err)
+{
+    size_t cap = 0;
+    int s;
+    while ((s = sqlite3_step(st)) == SQLITE_ROW) {
+        if (*n == cap) {
+            size_t ncap = cap ? cap * 2 : 16;
+            int64_t *ni = realloc(*ids, ncap * sizeof *ni);
+            if (!ni)
+                return core_err_set(err, CORE_E_NOMEM, "srv_db", "out of memory");
+            *ids = ni;
+            cap = ncap;
+        }
+        (*ids)[(*n)++] = sqlite3_column_int64(st, 0);
+    }
+    return s == SQLITE_DONE ? CORE_OK : srv_db_fail(db, err, "sqlite3_step");
 }
 
 /* Hot statements (GET unit, GET job, health) stay prepared per thread: the first connection a
@@ -109,9 +225,9 @@ static core_code hot_prep(sqlite3 *db, int slot, const char *sql, sqlite3_stmt *
     if (!hot.db)
         hot.db = db;
     if (hot.db != db)
-        return prep(db, sql, st, err);
+        return srv_db_prep(db, sql, st, err);
     if (!hot.st[slot]) {
-        core_code rc = prep(db, sql, &hot.st[slot], err);
+        core_code rc = srv_db_prep(db, sql, &hot.st[slot], err);
         if (rc != CORE_OK)
             return rc;
     }
@@ -136,20 +252,20 @@ sqlite3 *srv_db_open(const char *path, core_err *err)
     sqlite3 *db = NULL;
     int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX;
     if (sqlite3_open_v2(path, &db, flags, NULL) != SQLITE_OK) {
-        db_fail(db, err, "sqlite3_open_v2");
+        srv_db_fail(db, err, "sqlite3_open_v2");
         goto fail;
     }
     if (sqlite3_busy_timeout(db, SRV_DB_BUSY_MS) != SQLITE_OK) {
-        db_fail(db, err, "sqlite3_busy_timeout");
+        srv_db_fail(db, err, "sqlite3_busy_timeout");
         goto fail;
     }
-    if (exec_simple(db, "PRAGMA foreign_keys = ON", err) != CORE_OK)
+    if (srv_db_exec(db, "PRAGMA foreign_keys = ON", err) != CORE_OK)
         goto fail;
     /* WAL: readers never block the writer; :memory: keeps its own journal mode */
     if (strcmp(path, ":memory:") != 0) {
-        if (exec_simple(db, "PRAGMA journal_mode = WAL", err) != CORE_OK)
+        if (srv_db_exec(db, "PRAGMA journal_mode = WAL", err) != CORE_OK)
             goto fail;
-        if (exec_simple(db, "PRAGMA synchronous = NORMAL", err) != CORE_OK)
+        if (srv_db_exec(db, "PRAGMA synchronous = NORMAL", err) != CORE_OK)
             goto fail;
     }
     return db;
@@ -175,7 +291,7 @@ core_code srv_db_ping(sqlite3 *db, core_err *err)
     sqlite3_stmt *st = NULL;
     core_code rc = hot_prep(db, HOT_PING, "SELECT count(*) FROM units", &st, err);
     if (rc == CORE_OK && sqlite3_step(st) != SQLITE_ROW)
-        rc = db_fail(db, err, "srv_db_ping");
+        rc = srv_db_fail(db, err, "srv_db_ping");
     hot_done(db, st);
     return rc;
 }
@@ -238,10 +354,10 @@ core_code srv_db_migrate(sqlite3 *db, const char *dir, int *applied, core_err *e
 
     if (applied)
         *applied = 0;
-    if ((rc = prep(db, "PRAGMA user_version", &st, err)) != CORE_OK)
+    if ((rc = srv_db_prep(db, "PRAGMA user_version", &st, err)) != CORE_OK)
         goto out;
     if (sqlite3_step(st) != SQLITE_ROW) {
-        rc = db_fail(db, err, "srv_db_migrate");
+        rc = srv_db_fail(db, err, "srv_db_migrate");
         goto out;
     }
     current = sqlite3_column_int(st, 0);
@@ -284,16 +400,16 @@ core_code srv_db_migrate(sqlite3 *db, const char *dir, int *applied, core_err *e
         }
         /* user_version cannot be bound; num is our own parsed integer, not user data */
         snprintf(pragma, sizeof pragma, "PRAGMA user_version = %d", num);
-        rc = begin(db, err);
+        rc = srv_db_begin(db, err);
         if (rc == CORE_OK)
-            rc = exec_simple(db, sql, err);
+            rc = srv_db_exec(db, sql, err);
         if (rc == CORE_OK)
-            rc = exec_simple(db, pragma, err);
+            rc = srv_db_exec(db, pragma, err);
         if (rc == CORE_OK)
-            rc = commit(db, err);
+            rc = srv_db_commit(db, err);
         free(sql);
         if (rc != CORE_OK) {
-            rollback(db);
+            srv_db_rollback(db);
             srv_log_msg("error", "migration %s failed", names[i]);
             goto out;
         }
@@ -326,43 +442,28 @@ void srv_unit_row_fini(srv_unit_row *row)
 core_code
 srv_db_unit_insert(sqlite3 *db, const char *name, const char *body, int64_t *id, core_err *err)
 {
-    sqlite3_stmt *st = NULL;
     char now[40];
     core_code rc;
     srv_log_now_rfc3339(now, sizeof now);
-    if ((rc = begin(db, err)) != CORE_OK)
+    if ((rc = srv_db_begin(db, err)) != CORE_OK)
         return rc;
-    if ((rc = prep(db,
-                   "INSERT INTO units (name, revision, created_at, updated_at) VALUES (?1, 1, ?2, "
-                   "?2)",
-                   &st, err)) != CORE_OK)
-        goto out;
-    if (bind_text(st, 1, name) || bind_text(st, 2, now)) {
-        rc = db_fail(db, err, "sqlite3_bind");
-        goto out;
-    }
-    if ((rc = step_done(db, st, err)) != CORE_OK)
+    if ((rc = srv_db_exec_bound(
+             db, NULL, err,
+             "INSERT INTO units (name, revision, created_at, updated_at) VALUES (?1, "
+             "1, ?2, ?2)",
+             "tt", name, now)) != CORE_OK)
         goto out;
     *id = sqlite3_last_insert_rowid(db);
-    sqlite3_finalize(st);
-    st = NULL;
-    if ((rc = prep(db,
-                   "INSERT INTO unit_revisions (unit_id, revision, name, body, created_at) VALUES "
-                   "(?1, 1, ?2, ?3, ?4)",
-                   &st, err)) != CORE_OK)
+    if ((rc = srv_db_exec_bound(
+             db, NULL, err,
+             "INSERT INTO unit_revisions (unit_id, revision, name, body, created_at) "
+             "VALUES (?1, 1, ?2, ?3, ?4)",
+             "ittt", *id, name, body, now)) != CORE_OK)
         goto out;
-    if (sqlite3_bind_int64(st, 1, *id) || bind_text(st, 2, name) || bind_text(st, 3, body) ||
-        bind_text(st, 4, now)) {
-        rc = db_fail(db, err, "sqlite3_bind");
-        goto out;
-    }
-    if ((rc = step_done(db, st, err)) != CORE_OK)
-        goto out;
-    rc = commit(db, err);
+    rc = srv_db_commit(db, err);
 out:
-    sqlite3_finalize(st);
     if (rc != CORE_OK)
-        rollback(db);
+        srv_db_rollback(db);
     return rc;
 }
 
@@ -372,58 +473,35 @@ core_code srv_db_unit_update(
     sqlite3_stmt *st = NULL;
     char now[40];
     core_code rc;
-    int64_t rev;
+    int found = 0;
     srv_log_now_rfc3339(now, sizeof now);
-    if ((rc = begin(db, err)) != CORE_OK)
+    if ((rc = srv_db_begin(db, err)) != CORE_OK)
         return rc;
-    if ((rc = prep(db, "SELECT revision FROM units WHERE id = ?1", &st, err)) != CORE_OK)
+    if ((rc = srv_db_prep_bound(db, &st, err, "SELECT revision FROM units WHERE id = ?1", "i",
+                                id)) != CORE_OK ||
+        (rc = srv_db_step_row(db, st, &found, err)) != CORE_OK)
         goto out;
-    if (sqlite3_bind_int64(st, 1, id)) {
-        rc = db_fail(db, err, "sqlite3_bind");
-        goto out;
-    }
-    int s = sqlite3_step(st);
-    if (s == SQLITE_DONE) {
+    if (!found) {
         rc = core_err_set(err, SRV_E_NOT_FOUND, "id", "unit %lld does not exist", (long long)id);
         goto out;
     }
-    if (s != SQLITE_ROW) {
-        rc = db_fail(db, err, "sqlite3_step");
+    int64_t rev = sqlite3_column_int64(st, 0) + 1;
+    if ((rc = srv_db_exec_bound(
+             db, NULL, err,
+             "INSERT INTO unit_revisions (unit_id, revision, name, body, created_at) "
+             "VALUES (?1, ?2, ?3, ?4, ?5)",
+             "iittt", id, rev, name, body, now)) != CORE_OK ||
+        (rc = srv_db_exec_bound(
+             db, NULL, err,
+             "UPDATE units SET name = ?2, revision = ?3, updated_at = ?4 WHERE id = ?1", "itit", id,
+             name, rev, now)) != CORE_OK)
         goto out;
-    }
-    rev = sqlite3_column_int64(st, 0) + 1;
-    sqlite3_finalize(st);
-    st = NULL;
-    if ((rc = prep(db,
-                   "INSERT INTO unit_revisions (unit_id, revision, name, body, created_at) VALUES "
-                   "(?1, ?2, ?3, ?4, ?5)",
-                   &st, err)) != CORE_OK)
-        goto out;
-    if (sqlite3_bind_int64(st, 1, id) || sqlite3_bind_int64(st, 2, rev) || bind_text(st, 3, name) ||
-        bind_text(st, 4, body) || bind_text(st, 5, now)) {
-        rc = db_fail(db, err, "sqlite3_bind");
-        goto out;
-    }
-    if ((rc = step_done(db, st, err)) != CORE_OK)
-        goto out;
-    sqlite3_finalize(st);
-    st = NULL;
-    if ((rc = prep(db, "UPDATE units SET name = ?2, revision = ?3, updated_at = ?4 WHERE id = ?1",
-                   &st, err)) != CORE_OK)
-        goto out;
-    if (sqlite3_bind_int64(st, 1, id) || bind_text(st, 2, name) || sqlite3_bind_int64(st, 3, rev) ||
-        bind_text(st, 4, now)) {
-        rc = db_fail(db, err, "sqlite3_bind");
-        goto out;
-    }
-    if ((rc = step_done(db, st, err)) != CORE_OK)
-        goto out;
-    if ((rc = commit(db, err)) == CORE_OK)
+    if ((rc = srv_db_commit(db, err)) == CORE_OK)
         *revision = rev;
 out:
     sqlite3_finalize(st);
     if (rc != CORE_OK)
-        rollback(db);
+        srv_db_rollback(db);
     return rc;
 }
 
@@ -432,6 +510,7 @@ srv_db_unit_get(sqlite3 *db, int64_t id, int64_t revision, srv_unit_row *out, co
 {
     sqlite3_stmt *st = NULL;
     core_code rc;
+    int found = 0;
     memset(out, 0, sizeof *out);
     if ((rc = hot_prep(
              db, HOT_UNIT_GET,
@@ -441,12 +520,10 @@ srv_db_unit_get(sqlite3 *db, int64_t id, int64_t revision, srv_unit_row *out, co
              "WHERE u.id = ?1 AND r.revision = CASE WHEN ?2 = 0 THEN u.revision ELSE ?2 END",
              &st, err)) != CORE_OK)
         return rc;
-    if (sqlite3_bind_int64(st, 1, id) || sqlite3_bind_int64(st, 2, revision)) {
-        rc = db_fail(db, err, "sqlite3_bind");
+    if ((rc = bind_all(db, st, err, "ii", id, revision)) != CORE_OK ||
+        (rc = srv_db_step_row(db, st, &found, err)) != CORE_OK)
         goto out;
-    }
-    int s = sqlite3_step(st);
-    if (s == SQLITE_DONE) {
+    if (!found) {
         rc = revision
                  ? core_err_set(err, SRV_E_NOT_FOUND, "revision", "unit %lld has no revision %lld",
                                 (long long)id, (long long)revision)
@@ -454,17 +531,13 @@ srv_db_unit_get(sqlite3 *db, int64_t id, int64_t revision, srv_unit_row *out, co
                                 (long long)id);
         goto out;
     }
-    if (s != SQLITE_ROW) {
-        rc = db_fail(db, err, "sqlite3_step");
-        goto out;
-    }
     out->id = id;
     out->revision = sqlite3_column_int64(st, 0);
     out->latest = sqlite3_column_int64(st, 1);
-    out->name = dup_col(st, 2);
-    out->body = dup_col(st, 3);
-    copy_col(st, 4, out->created_at, sizeof out->created_at);
-    copy_col(st, 5, out->updated_at, sizeof out->updated_at);
+    out->name = srv_db_dup_col(st, 2);
+    out->body = srv_db_dup_col(st, 3);
+    srv_db_copy_col(st, 4, out->created_at, sizeof out->created_at);
+    srv_db_copy_col(st, 5, out->updated_at, sizeof out->updated_at);
     if (!out->name || !out->body) {
         srv_unit_row_fini(out);
         rc = core_err_set(err, CORE_E_NOMEM, "srv_db_unit_get", "out of memory");
@@ -476,27 +549,21 @@ out:
 
 core_code srv_db_unit_delete(sqlite3 *db, int64_t id, core_err *err)
 {
-    sqlite3_stmt *st = NULL;
+    int changes = 0;
     core_code rc;
-    if ((rc = begin(db, err)) != CORE_OK)
+    if ((rc = srv_db_begin(db, err)) != CORE_OK)
         return rc;
-    if ((rc = prep(db, "DELETE FROM units WHERE id = ?1", &st, err)) != CORE_OK)
+    if ((rc = srv_db_exec_bound(db, &changes, err, "DELETE FROM units WHERE id = ?1", "i", id)) !=
+        CORE_OK)
         goto out;
-    if (sqlite3_bind_int64(st, 1, id)) {
-        rc = db_fail(db, err, "sqlite3_bind");
-        goto out;
-    }
-    if ((rc = step_done(db, st, err)) != CORE_OK)
-        goto out;
-    if (sqlite3_changes(db) == 0) {
+    if (changes == 0) {
         rc = core_err_set(err, SRV_E_NOT_FOUND, "id", "unit %lld does not exist", (long long)id);
         goto out;
     }
-    rc = commit(db, err);
+    rc = srv_db_commit(db, err);
 out:
-    sqlite3_finalize(st);
     if (rc != CORE_OK)
-        rollback(db);
+        srv_db_rollback(db);
     return rc;
 }
 
@@ -510,15 +577,12 @@ core_code srv_db_unit_list(
     *out = NULL;
     if (!arr)
         return core_err_set(err, CORE_E_NOMEM, "srv_db_unit_list", "out of memory");
-    if ((rc = prep(db,
-                   "SELECT id, name, revision, created_at, updated_at FROM units ORDER BY id "
-                   "LIMIT ?1 OFFSET ?2",
-                   &st, err)) != CORE_OK)
+    if ((rc = srv_db_prep_bound(
+             db, &st, err,
+             "SELECT id, name, revision, created_at, updated_at FROM units ORDER BY "
+             "id LIMIT ?1 OFFSET ?2",
+             "ii", limit, offset)) != CORE_OK)
         goto out;
-    if (sqlite3_bind_int64(st, 1, limit) || sqlite3_bind_int64(st, 2, offset)) {
-        rc = db_fail(db, err, "sqlite3_bind");
-        goto out;
-    }
     while ((s = sqlite3_step(st)) == SQLITE_ROW) {
         cJSON *o = cJSON_CreateObject();
         if (!o || !cJSON_AddItemToArray(arr, o)) {
@@ -536,7 +600,7 @@ core_code srv_db_unit_list(
         }
     }
     if (s != SQLITE_DONE) {
-        rc = db_fail(db, err, "sqlite3_step");
+        rc = srv_db_fail(db, err, "sqlite3_step");
         goto out;
     }
     rc = srv_db_unit_count(db, total, err);
@@ -552,11 +616,11 @@ out:
 core_code srv_db_unit_count(sqlite3 *db, int64_t *n, core_err *err)
 {
     sqlite3_stmt *st = NULL;
-    core_code rc = prep(db, "SELECT count(*) FROM units", &st, err);
+    core_code rc = srv_db_prep(db, "SELECT count(*) FROM units", &st, err);
     if (rc != CORE_OK)
         return rc;
     if (sqlite3_step(st) != SQLITE_ROW)
-        rc = db_fail(db, err, "sqlite3_step");
+        rc = srv_db_fail(db, err, "sqlite3_step");
     else
         *n = sqlite3_column_int64(st, 0);
     sqlite3_finalize(st);
@@ -637,14 +701,14 @@ static core_code read_job(sqlite3_stmt *st, srv_job_row *out, core_err *err)
     out->id = sqlite3_column_int64(st, 0);
     out->unit_id = sqlite3_column_int64(st, 1);
     out->unit_revision = sqlite3_column_int64(st, 2);
-    copy_col(st, 3, out->type, sizeof out->type);
-    copy_col(st, 4, out->status, sizeof out->status);
+    srv_db_copy_col(st, 3, out->type, sizeof out->type);
+    srv_db_copy_col(st, 4, out->status, sizeof out->status);
     out->progress = sqlite3_column_double(st, 5);
-    copy_col(st, 6, out->created_at, sizeof out->created_at);
-    copy_col(st, 7, out->started_at, sizeof out->started_at);
-    copy_col(st, 8, out->finished_at, sizeof out->finished_at);
-    out->request = dup_col(st, 9);
-    out->error = dup_col(st, 10);
+    srv_db_copy_col(st, 6, out->created_at, sizeof out->created_at);
+    srv_db_copy_col(st, 7, out->started_at, sizeof out->started_at);
+    srv_db_copy_col(st, 8, out->finished_at, sizeof out->finished_at);
+    out->request = srv_db_dup_col(st, 9);
+    out->error = srv_db_dup_col(st, 10);
     out->attempts = sqlite3_column_int64(st, 11);
     out->cancel_requested = sqlite3_column_int(st, 12);
     if (!out->request || (sqlite3_column_type(st, 10) != SQLITE_NULL && !out->error)) {
@@ -662,37 +726,21 @@ core_code srv_db_job_insert(sqlite3 *db,
                             int64_t *job_id,
                             core_err *err)
 {
-    sqlite3_stmt *st = NULL;
     char now[40];
-    core_code rc;
     srv_log_now_rfc3339(now, sizeof now);
-    if ((rc = begin(db, err)) != CORE_OK)
-        return rc;
-    /* INSERT ... SELECT: no row when the unit revision vanished (a concurrent DELETE) */
-    if ((rc = prep(db,
-                   "INSERT INTO jobs (unit_id, unit_revision, type, request, status, progress, "
-                   "created_at) SELECT ?1, ?2, ?3, ?4, 'queued', 0, ?5 FROM unit_revisions "
-                   "WHERE unit_id = ?1 AND revision = ?2",
-                   &st, err)) != CORE_OK)
-        goto out;
-    if (sqlite3_bind_int64(st, 1, unit_id) || sqlite3_bind_int64(st, 2, rev) ||
-        bind_text(st, 3, type) || bind_text(st, 4, request) || bind_text(st, 5, now)) {
-        rc = db_fail(db, err, "sqlite3_bind");
-        goto out;
-    }
-    if ((rc = step_done(db, st, err)) != CORE_OK)
-        goto out;
-    if (sqlite3_changes(db) == 0) {
-        rc = core_err_set(err, SRV_E_NOT_FOUND, "id", "unit %lld does not exist",
-                          (long long)unit_id);
-        goto out;
-    }
-    *job_id = sqlite3_last_insert_rowid(db);
-    rc = commit(db, err);
-out:
-    sqlite3_finalize(st);
+    core_code rc = srv_db_begin(db, err);
     if (rc != CORE_OK)
-        rollback(db);
+        return rc;
+    /* no row when the unit revision vanished (a concurrent DELETE) */
+    if ((rc = srv_db_insert_for_unit(db, unit_id, job_id, err,
+                                     "INSERT INTO jobs (unit_id, unit_revision, type, request, "
+                                     "status, progress, created_at) SELECT ?1, ?2, ?3, ?4, "
+                                     "'queued', 0, ?5 FROM unit_revisions WHERE unit_id = ?1 AND "
+                                     "revision = ?2",
+                                     "iittt", unit_id, rev, type, request, now)) == CORE_OK)
+        rc = srv_db_commit(db, err);
+    if (rc != CORE_OK)
+        srv_db_rollback(db);
     return rc;
 }
 
@@ -700,22 +748,16 @@ core_code srv_db_job_get(sqlite3 *db, int64_t id, srv_job_row *out, core_err *er
 {
     sqlite3_stmt *st = NULL;
     core_code rc;
+    int found = 0;
     memset(out, 0, sizeof *out);
     if ((rc = hot_prep(db, HOT_JOB_GET, "SELECT " JOB_COLS " FROM jobs WHERE id = ?1", &st, err)) !=
         CORE_OK)
         return rc;
-    if (sqlite3_bind_int64(st, 1, id)) {
-        rc = db_fail(db, err, "sqlite3_bind");
-        goto out;
-    }
-    int s = sqlite3_step(st);
-    if (s == SQLITE_DONE)
-        rc = core_err_set(err, SRV_E_NOT_FOUND, "jid", "job %lld does not exist", (long long)id);
-    else if (s != SQLITE_ROW)
-        rc = db_fail(db, err, "sqlite3_step");
-    else
-        rc = read_job(st, out, err);
-out:
+    if ((rc = bind_all(db, st, err, "i", id)) == CORE_OK &&
+        (rc = srv_db_step_row(db, st, &found, err)) == CORE_OK)
+        rc = found ? read_job(st, out, err)
+                   : core_err_set(err, SRV_E_NOT_FOUND, "jid", "job %lld does not exist",
+                                  (long long)id);
     hot_done(db, st);
     return rc;
 }
@@ -735,16 +777,11 @@ core_code srv_db_job_list(sqlite3 *db,
     *out = NULL;
     if (!arr)
         return core_err_set(err, CORE_E_NOMEM, "srv_db_job_list", "out of memory");
-    if ((rc = prep(db,
-                   "SELECT " JOB_COLS " FROM jobs WHERE (?1 = 0 OR unit_id = ?1) AND "
-                   "(?2 IS NULL OR status = ?2) ORDER BY id DESC LIMIT ?3 OFFSET ?4",
-                   &st, err)) != CORE_OK)
+    if ((rc = srv_db_prep_bound(db, &st, err,
+                                "SELECT " JOB_COLS " FROM jobs WHERE (?1 = 0 OR unit_id = ?1) AND "
+                                "(?2 IS NULL OR status = ?2) ORDER BY id DESC LIMIT ?3 OFFSET ?4",
+                                "itii", unit_id, status, limit, offset)) != CORE_OK)
         goto out;
-    if (sqlite3_bind_int64(st, 1, unit_id) || bind_text(st, 2, status) ||
-        sqlite3_bind_int64(st, 3, limit) || sqlite3_bind_int64(st, 4, offset)) {
-        rc = db_fail(db, err, "sqlite3_bind");
-        goto out;
-    }
     while ((s = sqlite3_step(st)) == SQLITE_ROW) {
         srv_job_row row;
         cJSON *o;
@@ -759,42 +796,13 @@ core_code srv_db_job_list(sqlite3 *db,
         }
     }
     if (s != SQLITE_DONE)
-        rc = db_fail(db, err, "sqlite3_step");
+        rc = srv_db_fail(db, err, "sqlite3_step");
 out:
     sqlite3_finalize(st);
     if (rc == CORE_OK)
         *out = arr;
     else
         cJSON_Delete(arr);
-    return rc;
-}
-
-/* Run one bound UPDATE on job id; *changes gets sqlite3_changes. */
-static core_code job_update(sqlite3 *db,
-                            const char *sql,
-                            int64_t id,
-                            const char *t1,
-                            const char *t2,
-                            double d,
-                            int *changes,
-                            core_err *err)
-{
-    sqlite3_stmt *st = NULL;
-    core_code rc = prep(db, sql, &st, err);
-    if (rc != CORE_OK)
-        return rc;
-    int np = sqlite3_bind_parameter_count(st);
-    if (sqlite3_bind_int64(st, 1, id) || (np >= 2 && bind_text(st, 2, t1)) ||
-        (np >= 3 && bind_text(st, 3, t2)) || (np >= 4 && sqlite3_bind_double(st, 4, d))) {
-        rc = db_fail(db, err, "sqlite3_bind");
-        goto out;
-    }
-    if ((rc = step_done(db, st, err)) != CORE_OK)
-        goto out;
-    if (changes)
-        *changes = sqlite3_changes(db);
-out:
-    sqlite3_finalize(st);
     return rc;
 }
 
@@ -805,36 +813,37 @@ core_code srv_db_job_cancel(sqlite3 *db, int64_t id, int *outcome, core_err *err
     core_code rc;
     srv_job_row row;
     srv_log_now_rfc3339(now, sizeof now);
-    if ((rc = begin(db, err)) != CORE_OK)
+    if ((rc = srv_db_begin(db, err)) != CORE_OK)
         return rc;
-    if ((rc = job_update(db,
-                         "UPDATE jobs SET status = 'cancelled', finished_at = ?2 WHERE id = ?1 "
-                         "AND status = 'queued'",
-                         id, now, NULL, 0, &changes, err)) != CORE_OK)
+    if ((rc = srv_db_exec_bound(
+             db, &changes, err,
+             "UPDATE jobs SET status = 'cancelled', finished_at = ?2 WHERE id = ?1 "
+             "AND status = 'queued'",
+             "it", id, now)) != CORE_OK)
         goto out;
     if (changes) {
         *outcome = 1;
-        rc = commit(db, err);
+        rc = srv_db_commit(db, err);
         goto out;
     }
-    if ((rc = job_update(db,
-                         "UPDATE jobs SET cancel_requested = 1 WHERE id = ?1 AND status = "
-                         "'running'",
-                         id, NULL, NULL, 0, &changes, err)) != CORE_OK)
+    if ((rc = srv_db_exec_bound(db, &changes, err,
+                                "UPDATE jobs SET cancel_requested = 1 WHERE id = ?1 AND status = "
+                                "'running'",
+                                "i", id)) != CORE_OK)
         goto out;
     if (changes) {
         *outcome = 2;
-        rc = commit(db, err);
+        rc = srv_db_commit(db, err);
         goto out;
     }
     if ((rc = srv_db_job_get(db, id, &row, err)) != CORE_OK)
         goto out;
     srv_job_row_fini(&row);
     *outcome = 3;
-    rc = commit(db, err);
+    rc = srv_db_commit(db, err);
 out:
     if (rc != CORE_OK)
-        rollback(db);
+        srv_db_rollback(db);
     return rc;
 }
 
@@ -843,10 +852,10 @@ core_code srv_db_job_claim(sqlite3 *db, int64_t id, int *claimed, core_err *err)
     char now[40];
     srv_log_now_rfc3339(now, sizeof now);
     /* one statement is its own transaction: the WHERE makes the claim atomic */
-    return job_update(db,
-                      "UPDATE jobs SET status = 'running', started_at = ?2, progress = 0, "
-                      "attempts = attempts + 1 WHERE id = ?1 AND status = 'queued'",
-                      id, now, NULL, 0, claimed, err);
+    return srv_db_exec_bound(db, claimed, err,
+                             "UPDATE jobs SET status = 'running', started_at = ?2, progress = 0, "
+                             "attempts = attempts + 1 WHERE id = ?1 AND status = 'queued'",
+                             "it", id, now);
 }
 
 core_code srv_db_job_inputs(sqlite3 *db,
@@ -861,30 +870,23 @@ core_code srv_db_job_inputs(sqlite3 *db,
 {
     sqlite3_stmt *st = NULL;
     core_code rc;
+    int found = 0;
     *unit_body = *request = NULL;
-    if ((rc = prep(
-             db,
+    if ((rc = srv_db_prep_bound(
+             db, &st, err,
              "SELECT r.body, j.request, j.type, j.cancel_requested, j.attempts FROM jobs j JOIN "
              "unit_revisions r ON r.unit_id = j.unit_id AND r.revision = j.unit_revision "
              "WHERE j.id = ?1",
-             &st, err)) != CORE_OK)
-        return rc;
-    if (sqlite3_bind_int64(st, 1, id)) {
-        rc = db_fail(db, err, "sqlite3_bind");
+             "i", id)) != CORE_OK ||
+        (rc = srv_db_step_row(db, st, &found, err)) != CORE_OK)
         goto out;
-    }
-    int s = sqlite3_step(st);
-    if (s == SQLITE_DONE) {
+    if (!found) {
         rc = core_err_set(err, SRV_E_NOT_FOUND, "jid", "job %lld does not exist", (long long)id);
         goto out;
     }
-    if (s != SQLITE_ROW) {
-        rc = db_fail(db, err, "sqlite3_step");
-        goto out;
-    }
-    *unit_body = dup_col(st, 0);
-    *request = dup_col(st, 1);
-    copy_col(st, 2, type, type_size);
+    *unit_body = srv_db_dup_col(st, 0);
+    *request = srv_db_dup_col(st, 1);
+    srv_db_copy_col(st, 2, type, type_size);
     *cancel_requested = sqlite3_column_int(st, 3);
     *attempts = sqlite3_column_int64(st, 4);
     if (!*unit_body || !*request) {
@@ -904,18 +906,20 @@ core_code srv_db_job_progress(sqlite3 *db, int64_t id, double progress, core_err
         progress = 0;
     if (progress > 1)
         progress = 1;
-    return job_update(db,
-                      "UPDATE jobs SET progress = max(progress, ?4) WHERE id = ?1 AND ?2 IS NULL "
-                      "AND ?3 IS NULL AND status = 'running'",
-                      id, NULL, NULL, progress, NULL, err);
+    return srv_db_exec_bound(
+        db, NULL, err,
+        "UPDATE jobs SET progress = max(progress, ?2) WHERE id = ?1 AND status = "
+        "'running'",
+        "id", id, progress);
 }
 
 core_code srv_db_job_requeue(sqlite3 *db, int64_t id, core_err *err)
 {
-    return job_update(db,
-                      "UPDATE jobs SET status = 'queued', started_at = NULL, progress = 0 WHERE id "
-                      "= ?1 AND status = 'running'",
-                      id, NULL, NULL, 0, NULL, err);
+    return srv_db_exec_bound(
+        db, NULL, err,
+        "UPDATE jobs SET status = 'queued', started_at = NULL, progress = 0 WHERE id "
+        "= ?1 AND status = 'running'",
+        "i", id);
 }
 
 core_code srv_db_job_finish(sqlite3 *db,
@@ -926,49 +930,32 @@ core_code srv_db_job_finish(sqlite3 *db,
                             core_err *err)
 {
     char now[40];
-    sqlite3_stmt *st = NULL;
     int changes = 0;
     core_code rc;
     srv_log_now_rfc3339(now, sizeof now);
-    if ((rc = begin(db, err)) != CORE_OK)
+    if ((rc = srv_db_begin(db, err)) != CORE_OK)
         return rc;
-    if ((rc = prep(db,
-                   "UPDATE jobs SET status = ?2, finished_at = ?3, progress = CASE WHEN ?2 = "
-                   "'succeeded' THEN 1 ELSE progress END, error = ?4 WHERE id = ?1 AND "
-                   "status = 'running'",
-                   &st, err)) != CORE_OK)
+    if ((rc = srv_db_exec_bound(
+             db, &changes, err,
+             "UPDATE jobs SET status = ?2, finished_at = ?3, progress = CASE WHEN ?2 "
+             "= 'succeeded' THEN 1 ELSE progress END, error = ?4 WHERE id = ?1 AND "
+             "status = 'running'",
+             "ittt", id, status, now, error_json)) != CORE_OK)
         goto out;
-    if (sqlite3_bind_int64(st, 1, id) || bind_text(st, 2, status) || bind_text(st, 3, now) ||
-        bind_text(st, 4, error_json)) {
-        rc = db_fail(db, err, "sqlite3_bind");
-        goto out;
-    }
-    if ((rc = step_done(db, st, err)) != CORE_OK)
-        goto out;
-    changes = sqlite3_changes(db);
-    sqlite3_finalize(st);
-    st = NULL;
     if (changes == 0) {
         /* the job was deleted with its unit meanwhile: nothing to store */
         rc = core_err_set(err, SRV_E_NOT_FOUND, "jid", "job %lld is gone", (long long)id);
         goto out;
     }
-    if (result_json) {
-        if ((rc = prep(db, "INSERT OR REPLACE INTO results (job_id, body) VALUES (?1, ?2)", &st,
-                       err)) != CORE_OK)
-            goto out;
-        if (sqlite3_bind_int64(st, 1, id) || bind_text(st, 2, result_json)) {
-            rc = db_fail(db, err, "sqlite3_bind");
-            goto out;
-        }
-        if ((rc = step_done(db, st, err)) != CORE_OK)
-            goto out;
-    }
-    rc = commit(db, err);
+    if (result_json &&
+        (rc = srv_db_exec_bound(db, NULL, err,
+                                "INSERT OR REPLACE INTO results (job_id, body) VALUES (?1, ?2)",
+                                "it", id, result_json)) != CORE_OK)
+        goto out;
+    rc = srv_db_commit(db, err);
 out:
-    sqlite3_finalize(st);
     if (rc != CORE_OK)
-        rollback(db);
+        srv_db_rollback(db);
     return rc;
 }
 
@@ -976,44 +963,25 @@ core_code srv_db_job_recover(sqlite3 *db, int64_t **ids, size_t *n, core_err *er
 {
     sqlite3_stmt *st = NULL;
     core_code rc;
-    size_t cap = 0;
-    int s;
     *ids = NULL;
     *n = 0;
-    if ((rc = begin(db, err)) != CORE_OK)
+    if ((rc = srv_db_begin(db, err)) != CORE_OK)
         return rc;
-    if ((rc = exec_simple(db,
+    if ((rc = srv_db_exec(db,
                           "UPDATE jobs SET status = 'queued', started_at = NULL, progress = 0 "
                           "WHERE status = 'running'",
-                          err)) != CORE_OK)
+                          err)) != CORE_OK ||
+        (rc = srv_db_prep(db, "SELECT id FROM jobs WHERE status = 'queued' ORDER BY id", &st,
+                          err)) != CORE_OK ||
+        (rc = collect_ids(db, st, ids, n, err)) != CORE_OK)
         goto out;
-    if ((rc = prep(db, "SELECT id FROM jobs WHERE status = 'queued' ORDER BY id", &st, err)) !=
-        CORE_OK)
-        goto out;
-    while ((s = sqlite3_step(st)) == SQLITE_ROW) {
-        if (*n == cap) {
-            size_t ncap = cap ? cap * 2 : 64;
-            int64_t *ni = realloc(*ids, ncap * sizeof *ni);
-            if (!ni) {
-                rc = core_err_set(err, CORE_E_NOMEM, "srv_db_job_recover", "out of memory");
-                goto out;
-            }
-            *ids = ni;
-            cap = ncap;
-        }
-        (*ids)[(*n)++] = sqlite3_column_int64(st, 0);
-    }
-    if (s != SQLITE_DONE) {
-        rc = db_fail(db, err, "sqlite3_step");
-        goto out;
-    }
     sqlite3_finalize(st);
     st = NULL;
-    rc = commit(db, err);
+    rc = srv_db_commit(db, err);
 out:
     sqlite3_finalize(st);
     if (rc != CORE_OK) {
-        rollback(db);
+        srv_db_rollback(db);
         free(*ids);
         *ids = NULL;
         *n = 0;
@@ -1025,23 +993,17 @@ core_code srv_db_result_get(sqlite3 *db, int64_t job_id, char **body, size_t *le
 {
     sqlite3_stmt *st = NULL;
     core_code rc;
+    int found = 0;
     *body = NULL;
-    if ((rc = prep(db, "SELECT body FROM results WHERE job_id = ?1", &st, err)) != CORE_OK)
-        return rc;
-    if (sqlite3_bind_int64(st, 1, job_id)) {
-        rc = db_fail(db, err, "sqlite3_bind");
+    if ((rc = srv_db_prep_bound(db, &st, err, "SELECT body FROM results WHERE job_id = ?1", "i",
+                                job_id)) != CORE_OK ||
+        (rc = srv_db_step_row(db, st, &found, err)) != CORE_OK)
         goto out;
-    }
-    int s = sqlite3_step(st);
-    if (s == SQLITE_DONE) {
+    if (!found) {
         rc = core_err_set(err, SRV_E_NOT_FOUND, "jid", "job %lld has no result", (long long)job_id);
         goto out;
     }
-    if (s != SQLITE_ROW) {
-        rc = db_fail(db, err, "sqlite3_step");
-        goto out;
-    }
-    *body = dup_col(st, 0);
+    *body = srv_db_dup_col(st, 0);
     if (!*body)
         rc = core_err_set(err, CORE_E_NOMEM, "srv_db_result_get", "out of memory");
     else if (len)
@@ -1058,7 +1020,8 @@ core_code srv_db_job_counts(sqlite3 *db, int64_t counts[5], core_err *err)
     int s;
     for (int i = 0; i < 5; i++)
         counts[i] = 0;
-    if ((rc = prep(db, "SELECT status, count(*) FROM jobs GROUP BY status", &st, err)) != CORE_OK)
+    if ((rc = srv_db_prep(db, "SELECT status, count(*) FROM jobs GROUP BY status", &st, err)) !=
+        CORE_OK)
         return rc;
     while ((s = sqlite3_step(st)) == SQLITE_ROW) {
         const char *name = (const char *)sqlite3_column_text(st, 0);
@@ -1067,48 +1030,8 @@ core_code srv_db_job_counts(sqlite3 *db, int64_t counts[5], core_err *err)
                 counts[i] = sqlite3_column_int64(st, 1);
     }
     if (s != SQLITE_DONE)
-        rc = db_fail(db, err, "sqlite3_step");
+        rc = srv_db_fail(db, err, "sqlite3_step");
     sqlite3_finalize(st);
-    return rc;
-}
-
-core_code srv_db_measurement_insert(sqlite3 *db,
-                                    int64_t unit_id,
-                                    const char *title,
-                                    const char *time,
-                                    const char *meta,
-                                    int64_t *id,
-                                    char *created_at,
-                                    core_err *err)
-{
-    sqlite3_stmt *st = NULL;
-    core_code rc;
-    srv_log_now_rfc3339(created_at, 40);
-    if ((rc = begin(db, err)) != CORE_OK)
-        return rc;
-    if ((rc = prep(db,
-                   "INSERT INTO measurements (unit_id, title, time, meta, created_at) SELECT ?1, "
-                   "?2, ?3, ?4, ?5 FROM units WHERE id = ?1",
-                   &st, err)) != CORE_OK)
-        goto out;
-    if (sqlite3_bind_int64(st, 1, unit_id) || bind_text(st, 2, title) || bind_text(st, 3, time) ||
-        bind_text(st, 4, meta) || bind_text(st, 5, created_at)) {
-        rc = db_fail(db, err, "sqlite3_bind");
-        goto out;
-    }
-    if ((rc = step_done(db, st, err)) != CORE_OK)
-        goto out;
-    if (sqlite3_changes(db) == 0) {
-        rc = core_err_set(err, SRV_E_NOT_FOUND, "id", "unit %lld does not exist",
-                          (long long)unit_id);
-        goto out;
-    }
-    *id = sqlite3_last_insert_rowid(db);
-    rc = commit(db, err);
-out:
-    sqlite3_finalize(st);
-    if (rc != CORE_OK)
-        rollback(db);
     return rc;
 }
 
@@ -1117,33 +1040,13 @@ srv_db_unit_running_jobs(sqlite3 *db, int64_t unit_id, int64_t **ids, size_t *n,
 {
     sqlite3_stmt *st = NULL;
     core_code rc;
-    size_t cap = 0;
-    int s;
     *ids = NULL;
     *n = 0;
-    if ((rc = prep(db, "SELECT id FROM jobs WHERE unit_id = ?1 AND status = 'running'", &st,
-                   err)) != CORE_OK)
-        return rc;
-    if (sqlite3_bind_int64(st, 1, unit_id)) {
-        rc = db_fail(db, err, "sqlite3_bind");
-        goto out;
-    }
-    while ((s = sqlite3_step(st)) == SQLITE_ROW) {
-        if (*n == cap) {
-            size_t ncap = cap ? cap * 2 : 8;
-            int64_t *ni = realloc(*ids, ncap * sizeof *ni);
-            if (!ni) {
-                rc = core_err_set(err, CORE_E_NOMEM, "srv_db_unit_running_jobs", "out of memory");
-                goto out;
-            }
-            *ids = ni;
-            cap = ncap;
-        }
-        (*ids)[(*n)++] = sqlite3_column_int64(st, 0);
-    }
-    if (s != SQLITE_DONE)
-        rc = db_fail(db, err, "sqlite3_step");
-out:
+    if ((rc = srv_db_prep_bound(db, &st, err,
+                                "SELECT id FROM jobs WHERE unit_id = ?1 AND status = "
+                                "'running'",
+                                "i", unit_id)) == CORE_OK)
+        rc = collect_ids(db, st, ids, n, err);
     sqlite3_finalize(st);
     if (rc != CORE_OK) {
         free(*ids);

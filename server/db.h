@@ -133,17 +133,6 @@ core_code srv_db_result_get(sqlite3 *db, int64_t job_id, char **body, size_t *le
 /* Job counts by status in the order queued, running, succeeded, failed, cancelled. */
 core_code srv_db_job_counts(sqlite3 *db, int64_t counts[5], core_err *err);
 
-/* Store a measurement record of unit_id (meta = the record JSON). SRV_E_NOT_FOUND when the
- * unit does not exist. *id gets the new id, created_at (40 bytes) its time. */
-core_code srv_db_measurement_insert(sqlite3 *db,
-                                    int64_t unit_id,
-                                    const char *title,
-                                    const char *time,
-                                    const char *meta,
-                                    int64_t *id,
-                                    char *created_at,
-                                    core_err *err);
-
 /* Status names in the order of srv_db_job_counts. */
 extern const char *const srv_job_states[5];
 

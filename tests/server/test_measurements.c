@@ -143,6 +143,10 @@ static char *bracket_record(int standstill)
     cJSON_AddStringToObject(r, "title", standstill ? "standstill" : "150 rpm");
     cJSON_AddNumberToObject(r, "sample_rate_hz", fs);
     cJSON_AddNumberToObject(r, "speed_rpm", standstill ? 0 : 150);
+    if (!standstill) {
+        cJSON_AddNumberToObject(r, "power_mw", 41.7);
+        cJSON_AddNumberToObject(r, "excitation", 0.93);
+    }
     arr = cJSON_AddArrayToObject(r, "channels");
     double *v = malloc(n * sizeof *v);
     for (size_t i = 0; i < NSP; i++) {
@@ -212,6 +216,16 @@ T_TEST(meas_http_records)
     long m_ref = post(s.port, path, "application/json", ref, &st);
     T_CHECK_EQ(st, 201);
     T_CHECK_EQ(list_count(s.port, unit), 2);
+    /* the list carries the operating point of each record: speed, power, excitation */
+    T_CHECK_EQ(tc_get(s.port, path, &r), 0);
+    o = body_json(&r);
+    const cJSON *items = cJSON_GetObjectItemCaseSensitive(o, "measurements");
+    T_CHECK_REL(num(cJSON_GetArrayItem(items, 0), "excitation"), 0.93, 1e-15);
+    T_CHECK_REL(num(cJSON_GetArrayItem(items, 0), "power_mw"), 41.7, 1e-15);
+    T_CHECK_REL(num(cJSON_GetArrayItem(items, 0), "speed_rpm"), 150.0, 1e-15);
+    T_CHECK(!cJSON_HasObjectItem(cJSON_GetArrayItem(items, 1), "excitation"));
+    cJSON_Delete(o);
+    tc_resp_fini(&r);
 
     /* refusals store nothing: 422 with pointers, 415, 413 */
     const char badrec[] =
