@@ -11,7 +11,6 @@
  * matches to rounding). Unbalance m e at phi = 0: X = m e W^2 / (k - m W^2), Y = -i X
  * (MODEL §4), each bearing carries k X / 2. */
 #include <math.h>
-#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -19,6 +18,7 @@
 
 #include "api/job.h"
 #include "core/mem.h"
+#include "tests/api/job_run.h"
 #include "tests/t.h"
 
 #define J_L   1.2
@@ -58,60 +58,11 @@ typedef struct run_opts {
     int threads;
 } run_opts;
 
-typedef struct chunk_arg {
-    api_job *job;
-    size_t k, n;
-    core_code rc;
-    core_err err;
-} chunk_arg;
-
-static void *chunk_thread(void *p)
-{
-    chunk_arg *a = p;
-    core_err_clear(&a->err);
-    a->rc = api_job_run_chunk(a->job, a->k, a->n, NULL, NULL, &a->err);
-    return NULL;
-}
-
 /* Create, run in `chunks` chunks (optionally each on its own thread), finish. Returns the
  * result text (api_free) or NULL. */
 static char *analyze(const char *unit, const char *req, run_opts o)
 {
-    api_job *job = NULL;
-    api_report rep;
-    int unit_failed = -1;
-    if (api_job_create(unit, strlen(unit), req, strlen(req), &job, &rep, &unit_failed) != CORE_OK) {
-        t_fail(__FILE__, __LINE__, "api_job_create", "%s: %s", rep.n ? rep.errors[0].where : "",
-               rep.n ? rep.errors[0].detail : "");
-        return NULL;
-    }
-    T_CHECK_EQ(unit_failed, 0);
-    size_t n = api_job_max_chunks(job, o.chunks);
-    chunk_arg args[8];
-    pthread_t th[8];
-    int ok = 1;
-    for (size_t k = 0; k < n && k < 8; k++) {
-        args[k] = (chunk_arg){job, k, n, CORE_OK, {0}};
-        if (o.threads)
-            pthread_create(&th[k], NULL, chunk_thread, &args[k]);
-        else
-            chunk_thread(&args[k]);
-    }
-    for (size_t k = 0; k < n && k < 8; k++) {
-        if (o.threads)
-            pthread_join(th[k], NULL);
-        if (args[k].rc != CORE_OK) {
-            t_fail(__FILE__, __LINE__, "api_job_run_chunk", "%s", args[k].err.detail);
-            ok = 0;
-        }
-    }
-    char *out = NULL;
-    core_err err;
-    core_err_clear(&err);
-    if (ok && api_job_finish(job, &out, &err) != CORE_OK)
-        t_fail(__FILE__, __LINE__, "api_job_finish", "%s: %s", err.where, err.detail);
-    api_job_destroy(job);
-    return out;
+    return t_job_run(unit, req, o.chunks, o.threads, NULL);
 }
 
 static double num(const cJSON *o, const char *k)

@@ -14,7 +14,6 @@
  * DOFs condensed out), minus K_M = kR [[1, l], [l, h^2/12 + l^2]]. With C = gamma K positive
  * and a symmetric pull, stable <=> K - K_M positive definite (MODEL §5). */
 #include <math.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -24,6 +23,7 @@
 #include "api/job.h"
 #include "api/plot.h"
 #include "core/mem.h"
+#include "tests/api/job_run.h"
 #include "tests/api/svg_check.h"
 #include "tests/t.h"
 
@@ -685,21 +685,6 @@ T_TEST(papers_sweep_example_requests_validate)
     }
 }
 
-typedef struct s_chunk {
-    api_job *job;
-    size_t k, n;
-    core_code rc;
-} s_chunk;
-
-static void *s_chunk_thread(void *p)
-{
-    s_chunk *c = p;
-    core_err e;
-    core_err_clear(&e);
-    c->rc = api_job_run_chunk(c->job, c->k, c->n, NULL, NULL, &e);
-    return NULL;
-}
-
 T_TEST(papers_sweep_tsan_two_threads)
 {
     /* rows of a nonlinear static map on two threads give the serial document exactly */
@@ -710,31 +695,9 @@ T_TEST(papers_sweep_tsan_two_threads)
                       "\"/generator/stator_eccentricity/y\", \"values\": [0.0, 3.3e-4, 6.1e-4, "
                       "9.7e-4]}], \"analysis\": {\"type\": \"static\", \"speed_rpm\": 97, "
                       "\"modes\": 3}}";
-    char *text[2] = {NULL, NULL};
-    for (int threaded = 0; threaded < 2; threaded++) {
-        api_job *job = NULL;
-        T_CHECK_EQ(api_job_create(ut, strlen(ut), req, strlen(req), &job, NULL, NULL), CORE_OK);
-        if (!job)
-            continue;
-        size_t n = threaded ? api_job_max_chunks(job, 2) : 1;
-        T_CHECK_EQ(n, threaded ? 2 : 1);
-        s_chunk c[2];
-        pthread_t th[2];
-        for (size_t k = 0; k < n; k++) {
-            c[k] = (s_chunk){job, k, n, CORE_OK};
-            if (threaded)
-                pthread_create(&th[k], NULL, s_chunk_thread, &c[k]);
-            else
-                s_chunk_thread(&c[k]);
-        }
-        for (size_t k = 0; k < n; k++) {
-            if (threaded)
-                pthread_join(th[k], NULL);
-            T_CHECK_EQ(c[k].rc, CORE_OK);
-        }
-        T_CHECK_EQ(api_job_finish(job, &text[threaded], NULL), CORE_OK);
-        api_job_destroy(job);
-    }
+    size_t n_threaded = 0;
+    char *text[2] = {t_job_run(ut, req, 1, 0, NULL), t_job_run(ut, req, 2, 1, &n_threaded)};
+    T_CHECK_EQ(n_threaded, 2);
     T_CHECK(text[0] && text[1] && strcmp(text[0], text[1]) == 0);
     api_free(text[0]);
     api_free(text[1]);

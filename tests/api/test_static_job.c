@@ -14,7 +14,6 @@
  *    kappa = ke A, solved by bisection (as tests/core/test_static.c); the fold is where the
  *    left side's derivative vanishes. */
 #include <math.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -24,6 +23,7 @@
 #include "api/job.h"
 #include "api/plot.h"
 #include "core/mem.h"
+#include "tests/api/job_run.h"
 #include "tests/api/svg_check.h"
 #include "tests/t.h"
 
@@ -599,19 +599,6 @@ T_TEST(static_job_stability_independent_of_speed)
     cJSON_Delete(u);
 }
 
-typedef struct g_chunk {
-    api_job *job;
-    size_t k, n;
-    core_code rc;
-} g_chunk;
-
-static void *g_chunk_thread(void *p)
-{
-    g_chunk *c = p;
-    c->rc = api_job_run_chunk(c->job, c->k, c->n, NULL, NULL, NULL);
-    return NULL;
-}
-
 T_TEST(static_job_tsan_linearized_campbell_threads)
 {
     /* the per-speed linearization is reentrant: chunks of a nonlinear unit's Campbell sweep
@@ -623,31 +610,9 @@ T_TEST(static_job_tsan_linearized_campbell_threads)
     const char *req = "{\"type\": \"campbell\", \"speed_rpm\": {\"from\": 0, \"to\": 400, "
                       "\"steps\": 6}, \"modes\": 4}";
     char *ut = cJSON_PrintUnformatted(u);
-    char *text[2] = {NULL, NULL};
-    for (int threaded = 0; threaded < 2; threaded++) {
-        api_job *job = NULL;
-        T_CHECK_EQ(api_job_create(ut, strlen(ut), req, strlen(req), &job, NULL, NULL), CORE_OK);
-        if (!job)
-            continue;
-        size_t n = threaded ? api_job_max_chunks(job, 2) : 1;
-        T_CHECK_EQ(n, threaded ? 2 : 1);
-        g_chunk c[2];
-        pthread_t th[2];
-        for (size_t k = 0; k < n; k++) {
-            c[k] = (g_chunk){job, k, n, CORE_OK};
-            if (threaded)
-                pthread_create(&th[k], NULL, g_chunk_thread, &c[k]);
-            else
-                g_chunk_thread(&c[k]);
-        }
-        for (size_t k = 0; k < n; k++) {
-            if (threaded)
-                pthread_join(th[k], NULL);
-            T_CHECK_EQ(c[k].rc, CORE_OK);
-        }
-        T_CHECK_EQ(api_job_finish(job, &text[threaded], NULL), CORE_OK);
-        api_job_destroy(job);
-    }
+    size_t n_threaded = 0;
+    char *text[2] = {t_job_run(ut, req, 1, 0, NULL), t_job_run(ut, req, 2, 1, &n_threaded)};
+    T_CHECK_EQ(n_threaded, 2);
     T_CHECK(text[0] && text[1] && strcmp(text[0], text[1]) == 0);
     api_free(text[0]);
     api_free(text[1]);

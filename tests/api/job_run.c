@@ -1,0 +1,77 @@
+/* tests/api/job_run.c — see job_run.h. */
+#include "tests/api/job_run.h"
+
+#include <pthread.h>
+#include <string.h>
+
+#include "api/job.h"
+#include "api/report.h"
+#include "core/err.h"
+#include "tests/t.h"
+
+#define MAX_THREADS 8
+
+typedef struct chunk_arg {
+    api_job *job;
+    size_t k, n;
+    core_code rc;
+    core_err err;
+} chunk_arg;
+
+static void *chunk_main(void *p)
+{
+    chunk_arg *a = p;
+    core_err_clear(&a->err);
+    a->rc = api_job_run_chunk(a->job, a->k, a->n, NULL, NULL, &a->err);
+    return NULL;
+}
+
+char *t_job_run_at(const char *file,
+                   int line,
+                   const char *unit,
+                   const char *req,
+                   size_t chunks,
+                   int threads,
+                   size_t *n_run)
+{
+    api_job *job = NULL;
+    api_report rep;
+    if (api_job_create(unit, strlen(unit), req, strlen(req), &job, &rep, NULL) != CORE_OK) {
+        t_fail(file, line, "api_job_create", "%s: %s", rep.n ? rep.errors[0].where : "",
+               rep.n ? rep.errors[0].detail : "");
+        return NULL;
+    }
+    size_t n = api_job_max_chunks(job, threads && chunks > MAX_THREADS ? MAX_THREADS : chunks);
+    if (n_run)
+        *n_run = n;
+    chunk_arg args[MAX_THREADS];
+    pthread_t th[MAX_THREADS];
+    int started[MAX_THREADS] = {0}, ok = 1;
+    for (size_t k = 0; k < n; k++) {
+        chunk_arg *a = &args[threads ? k : 0];
+        *a = (chunk_arg){job, k, n, CORE_OK, {0}};
+        if (threads)
+            started[k] = pthread_create(&th[k], NULL, chunk_main, a) == 0;
+        if (!threads || !started[k])
+            chunk_main(a); /* serial, or no thread could be made */
+        if (!threads && a->rc != CORE_OK) {
+            t_fail(file, line, "api_job_run_chunk", "chunk %zu: %s", k, a->err.detail);
+            ok = 0;
+        }
+    }
+    for (size_t k = 0; threads && k < n; k++) {
+        if (started[k])
+            pthread_join(th[k], NULL);
+        if (args[k].rc != CORE_OK) {
+            t_fail(file, line, "api_job_run_chunk", "chunk %zu: %s", k, args[k].err.detail);
+            ok = 0;
+        }
+    }
+    char *out = NULL;
+    core_err err;
+    core_err_clear(&err);
+    if (ok && api_job_finish(job, &out, &err) != CORE_OK)
+        t_fail(file, line, "api_job_finish", "%s: %s", err.where, err.detail);
+    api_job_destroy(job);
+    return out;
+}

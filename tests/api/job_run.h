@@ -1,0 +1,23 @@
+/* tests/api/job_run.h — running an api_job the way the server's worker pool does, for tests
+ * that compare chunked, threaded and serial runs. */
+#ifndef TESTS_API_JOB_RUN_H
+#define TESTS_API_JOB_RUN_H
+
+#include <stddef.h>
+
+/* Create the job (unit and request JSON texts), run it in api_job_max_chunks(job, chunks)
+ * chunks — each on its own thread when threads != 0 (at most 8), else one after another —
+ * and finish it; *n_run (may be NULL) gets the number of chunks run. Returns the result
+ * document (free with api_free), or NULL after reporting the failing step as a test failure at
+ * the caller's file and line. */
+char *t_job_run_at(const char *file,
+                   int line,
+                   const char *unit,
+                   const char *req,
+                   size_t chunks,
+                   int threads,
+                   size_t *n_run);
+#define t_job_run(unit, req, chunks, threads, n_run)                                               \
+    t_job_run_at(__FILE__, __LINE__, (unit), (req), (chunks), (threads), (n_run))
+
+#endif
