@@ -272,6 +272,7 @@ static void transient_params(const api_rub_job *job, double omega, core_transien
     p->atol_disp = r->atol;
     p->slip_scale = r->slip_scale;
     p->events = r->events;
+    p->integrator = (core_ode_method)r->integrator;
     p->n_out = 2 * job->n_pts;
     p->out_dofs = job->out_dofs;
     p->max_sections = r->sections;

@@ -218,6 +218,15 @@ static int parse_common(const cJSON *root, api_rub_request *r, api_report *rep)
     api_json_get_number(root, "", "atol", API_OPTIONAL, API_POSITIVE, &r->atol, rep);
     api_json_get_number(root, "", "slip_scale", API_OPTIONAL, API_NONNEG, &r->slip_scale, rep);
     get_bool(root, "events", &r->events, rep);
+    const char *integ = NULL;
+    if (api_json_get_string(root, "", "integrator", API_OPTIONAL, 16, &integ, rep) == API_GOT_OK) {
+        if (strcmp(integ, "dop853") == 0)
+            r->integrator = CORE_ODE_DOP853;
+        else if (strcmp(integ, "dopri5") == 0)
+            r->integrator = CORE_ODE_DOPRI5;
+        else
+            api_json_error(rep, "", "integrator", "must be \"dop853\" or \"dopri5\"");
+    }
     long sec = (long)r->sections;
     if (api_json_get_integer(root, "", "sections", API_OPTIONAL, 1, API_RUB_MAX_SECTIONS, &sec,
                              rep) == API_GOT_OK)
@@ -318,7 +327,8 @@ int api_rub_request_parse(const cJSON *root,
                                              "atol",
                                              "slip_scale",
                                              "events",
-                                             "speed_end_rpm"};
+                                             "speed_end_rpm",
+                                             "integrator"};
     static const char *const bif_allowed[] = {"type",
                                               "speed_rpm",
                                               "transient_revolutions",
@@ -331,7 +341,8 @@ int api_rub_request_parse(const cJSON *root,
                                               "atol",
                                               "slip_scale",
                                               "events",
-                                              "parallel_segments"};
+                                              "parallel_segments",
+                                              "integrator"};
     api_rub_request *r = core_calloc(1, sizeof *r);
     if (!r)
         return -1;
@@ -348,6 +359,7 @@ int api_rub_request_parse(const cJSON *root,
     r->slip_scale = CORE_CONTACT_SLIP_SCALE_DEFAULT;
     r->events = 1;
     r->parallel_segments = 1;
+    r->integrator = CORE_ODE_DOP853;
     switch (req->type) {
     case API_ANALYSIS_REDUCTION:
         api_json_check_members(root, "", red_allowed, sizeof red_allowed / sizeof *red_allowed,

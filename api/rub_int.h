@@ -87,6 +87,7 @@ typedef struct api_rub_request {
     int events;
     int parallel_segments;
     double speed_end_rpm; /* transient: run-up / run-down to this speed (rpm), 0 = constant */
+    int integrator;       /* core_ode_method: "integrator" "dop853" (default) / "dopri5" */
 } api_rub_request;
 
 /* Parse the members of a reduction / transient / bifurcation request (root, an object whose

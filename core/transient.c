@@ -16,8 +16,14 @@
 
 static const double TWO_PI = 6.28318530717958647692;
 
-/* Number of interior dense-output points per step at which summary extrema are sampled. */
-enum { SUMMARY_INTERIOR = 3 };
+/* Number of interior dense-output points per step at which summary extrema are sampled;
+ * DOP853's steps are ~4 times longer than Dormand-Prince 5(4)'s at the same tolerance, so it
+ * samples 4 times as many in the summary window, keeping the sampling density. */
+enum { SUMMARY_INTERIOR = 3, SUMMARY_INTERIOR_853 = 15 };
+
+/* Up to this size the right-hand side's [M^-1 K, M^-1 (C + omega G)] [q; v] is one plain
+ * loop (the compiler vectorises it; a BLAS call costs more than the 2 nr^2 flops here). */
+enum { SMALL_MATVEC = 32 };
 
 struct core_transient {
     const core_model *model;
@@ -26,9 +32,12 @@ struct core_transient {
     size_t *out_dofs;     /* n_out */
     size_t *master;       /* nr: full DOF of each reduced coordinate (master rows of T = I) */
     double *T;            /* n x nr */
-    double *Ak, *Ac;      /* nr x nr: M^-1 K, M^-1 (C + omega G) */
+    double *Ak, *Ac;      /* nr x nr: M^-1 K, M^-1 (C + omega G); Ac = Ak + nr^2 (one block, so
+                             [Ak Ac] is nr x 2 nr column-major and multiplies y = [q; v]) */
     double *uc, *us, *uT; /* nr: M^-1 T^T Re F, M^-1 T^T Im F, M^-1 T^T f_T */
     int has_turb, contact_on;
+    size_t tix, tiy; /* when the turbine x, y are reduced coordinates (rows of T = unit rows):
+                        their indices, else nr (then the rows tx, ty are used) */
     core_contact ct;
     double *tx, *ty, *px, *py; /* nr: turbine x, y rows of T, M^-1 of them */
     int has_ump;
@@ -56,6 +65,10 @@ struct core_transient {
     double win_contact, win_backward;
     int prev_contact, started, done, have_radius, have_slip;
     double alpha; /* run-up / run-down: spin acceleration, rad/s^2 (0: constant speed) */
+    /* Unbalance phase of the last cos / sin call (the right-hand side rotates from it by the
+     * phase increment, see unbalance_cs); have_ref = 0 until the first call of a run. */
+    double ph_ref, c_ref, s_ref;
+    int have_ref;
 };
 
 void core_transient_params_default(core_transient_params *p)
@@ -73,6 +86,7 @@ void core_transient_params_default(core_transient_params *p)
     p->summary_revolutions = 20;
     p->max_sections = 200;
     p->max_steps = 50000000;
+    p->integrator = CORE_ODE_DOP853;
 }
 
 void core_transient_destroy(core_transient *tr)
@@ -113,8 +127,7 @@ void core_transient_destroy(core_transient *tr)
     core_free(tr->uT);
     core_free(tr->us);
     core_free(tr->uc);
-    core_free(tr->Ac);
-    core_free(tr->Ak);
+    core_free(tr->Ak); /* Ac shares the block */
     core_free(tr->T);
     core_free(tr->master);
     core_free(tr->out_dofs);
@@ -160,6 +173,9 @@ static core_code check_params(const core_transient_params *p, size_t n, core_err
     if (!(p->omega_end >= 0) || !isfinite(p->omega_end))
         return core_err_set(err, CORE_E_INVALID, "speed_end",
                             "the end speed of a ramp must be positive and finite (0: no ramp)");
+    if (p->integrator != CORE_ODE_DOPRI5 && p->integrator != CORE_ODE_DOP853)
+        return core_err_set(err, CORE_E_INVALID, "integrator", "unknown integrator %d",
+                            (int)p->integrator);
     return CORE_OK;
 }
 
@@ -208,13 +224,16 @@ static double time_of_phase(const core_transient *tr, double phi)
     return 2.0 * phi / (w0 + sqrt(d > 0 ? d : 0.0));
 }
 
-/* Contact evaluation of the turbine node at reduced state y at time t (slip R omega(t)). */
-static void
-turbine_at(const core_transient *tr, double t, const double *y, core_contact_force_out *c)
+/* Contact evaluation of the turbine node at displacement (x, yy), velocity (vx, vy) at time t
+ * (slip R omega(t)). */
+static void turbine_xy(const core_transient *tr,
+                       double t,
+                       double x,
+                       double yy,
+                       double vx,
+                       double vy,
+                       core_contact_force_out *c)
 {
-    size_t nr = tr->nr;
-    double x = dot(nr, tr->tx, y), yy = dot(nr, tr->ty, y);
-    double vx = dot(nr, tr->tx, y + nr), vy = dot(nr, tr->ty, y + nr);
     if (tr->contact_on) {
         core_contact_force(&tr->ct, spin_at(tr, t), x, yy, vx, vy, c);
     } else {
@@ -226,35 +245,168 @@ turbine_at(const core_transient *tr, double t, const double *y, core_contact_for
     }
 }
 
+/* The same at reduced state y. */
+static void
+turbine_at(const core_transient *tr, double t, const double *y, core_contact_force_out *c)
+{
+    size_t nr = tr->nr;
+    if (tr->tix < nr) {
+        turbine_xy(tr, t, y[tr->tix], y[tr->tiy], y[nr + tr->tix], y[nr + tr->tiy], c);
+        return;
+    }
+    double x = dot(nr, tr->tx, y), yy = dot(nr, tr->ty, y);
+    double vx = dot(nr, tr->tx, y + nr), vy = dot(nr, tr->ty, y + nr);
+    turbine_xy(tr, t, x, yy, vx, vy, c);
+}
+
+/* a -= A x for A m x k column-major (ld m), small: rows in blocks of 8 (then 4, then 1)
+ * accumulated in registers over all columns (independent chains the compiler pairs into
+ * vector operations, instead of one latency-bound sum or a load / store of a per column). */
+static void matvec_sub(size_t m, size_t k, const double *A, const double *x, double *a)
+{
+    size_t i = 0;
+    for (; i + 8 <= m; i += 8) {
+        double s0 = a[i], s1 = a[i + 1], s2 = a[i + 2], s3 = a[i + 3];
+        double s4 = a[i + 4], s5 = a[i + 5], s6 = a[i + 6], s7 = a[i + 7];
+        const double *c = A + i;
+        for (size_t j = 0; j < k; j++, c += m) {
+            double xj = x[j];
+            s0 -= c[0] * xj;
+            s1 -= c[1] * xj;
+            s2 -= c[2] * xj;
+            s3 -= c[3] * xj;
+            s4 -= c[4] * xj;
+            s5 -= c[5] * xj;
+            s6 -= c[6] * xj;
+            s7 -= c[7] * xj;
+        }
+        a[i] = s0;
+        a[i + 1] = s1;
+        a[i + 2] = s2;
+        a[i + 3] = s3;
+        a[i + 4] = s4;
+        a[i + 5] = s5;
+        a[i + 6] = s6;
+        a[i + 7] = s7;
+    }
+    for (; i + 4 <= m; i += 4) {
+        double s0 = a[i], s1 = a[i + 1], s2 = a[i + 2], s3 = a[i + 3];
+        const double *c = A + i;
+        for (size_t j = 0; j < k; j++, c += m) {
+            double xj = x[j];
+            s0 -= c[0] * xj;
+            s1 -= c[1] * xj;
+            s2 -= c[2] * xj;
+            s3 -= c[3] * xj;
+        }
+        a[i] = s0;
+        a[i + 1] = s1;
+        a[i + 2] = s2;
+        a[i + 3] = s3;
+    }
+    for (; i < m; i++) {
+        double s0 = a[i];
+        for (size_t j = 0; j < k; j++)
+            s0 -= A[i + j * m] * x[j];
+        a[i] = s0;
+    }
+}
+
+/* Largest phase increment |b| (rad) rotated from the reference instead of a new cos / sin:
+ * the series below are then exact to < 3e-17 (first omitted terms b^17 / 17! and
+ * b^16 / 16!). */
+static const double ROT_MAX = 0.5;
+
+/* cos and sin of the unbalance phase ph. Within ROT_MAX of the last phase evaluated by the
+ * library (ph_ref; steps span a fraction of a revolution, so most stages are) the pair is
+ * rotated by b = ph - ph_ref (exact: both are close): cos b and sin b from their Taylor series
+ * and two products, a few ulps like cos / sin themselves (and far below the rounding of
+ * ph = omega t, ~1e-16 |ph|), at a fraction of the cost. */
+static void unbalance_cs(core_transient *tr, double ph, double *c, double *s)
+{
+    double b = ph - tr->ph_ref;
+    if (!tr->have_ref || !(fabs(b) <= ROT_MAX)) {
+        tr->ph_ref = ph;
+        tr->c_ref = *c = cos(ph);
+        tr->s_ref = *s = sin(ph);
+        tr->have_ref = 1;
+        return;
+    }
+    double b2 = b * b;
+    double ps = 1.0 - b2 * (1.0 / 210.0);
+    ps = 1.0 - b2 * (1.0 / 156.0) * ps;
+    ps = 1.0 - b2 * (1.0 / 110.0) * ps;
+    ps = 1.0 - b2 * (1.0 / 72.0) * ps;
+    ps = 1.0 - b2 * (1.0 / 42.0) * ps;
+    ps = 1.0 - b2 * (1.0 / 20.0) * ps;
+    ps = 1.0 - b2 * (1.0 / 6.0) * ps;
+    double pc = 1.0 - b2 * (1.0 / 182.0);
+    pc = 1.0 - b2 * (1.0 / 132.0) * pc;
+    pc = 1.0 - b2 * (1.0 / 90.0) * pc;
+    pc = 1.0 - b2 * (1.0 / 56.0) * pc;
+    pc = 1.0 - b2 * (1.0 / 30.0) * pc;
+    pc = 1.0 - b2 * (1.0 / 12.0) * pc;
+    double sb = b * ps, cb = 1.0 - b2 * 0.5 * pc;
+    *c = tr->c_ref * cb - tr->s_ref * sb;
+    *s = tr->s_ref * cb + tr->c_ref * sb;
+}
+
 static core_code rhs(void *ctx, double t, const double *y, double *f, core_err *err)
 {
-    const core_transient *tr = ctx;
+    core_transient *tr = ctx; /* mutable only for the phase reference of unbalance_cs */
     size_t nr = tr->nr;
     const double *q = y, *v = y + nr;
     double *a = f + nr;
     memcpy(f, v, nr * sizeof(double));
-    cblas_dgemv(CblasColMajor, CblasNoTrans, (int)nr, (int)nr, -1.0, tr->Ak, (int)nr, q, 1, 0.0, a,
-                1);
-    cblas_dgemv(CblasColMajor, CblasNoTrans, (int)nr, (int)nr, -1.0, tr->Ac, (int)nr, v, 1, 1.0, a,
-                1);
     /* Unbalance m e (phi'^2 (cos, sin) - phi'' (-sin, cos)) of phase phi(t): with the
      * amplitudes F at omega_0 (m e omega_0^2), Re(F (w^2 - i alpha) e^{i phi}) / omega_0^2;
-     * at constant speed g = 1 and h = 0 exactly. Gyroscopic (omega(t) - omega_0) G on top of
-     * the (C + omega_0 G) in Ac. */
-    double w = spin_at(tr, t), ph = phase_at(tr, t), c = cos(ph), s = sin(ph);
-    double w0 = tr->p.omega, g = (w * w) / (w0 * w0), h = tr->alpha / (w0 * w0);
-    for (size_t k = 0; k < nr; k++)
-        a[k] +=
-            g * (c * tr->uc[k] - s * tr->us[k]) + h * (c * tr->us[k] + s * tr->uc[k]) + tr->uT[k];
+     * at constant speed g = 1 and h = 0 exactly, so that case skips them. Gyroscopic
+     * (omega(t) - omega_0) G on top of the (C + omega_0 G) in Ac. */
+    double ph = phase_at(tr, t), c, s;
+    unbalance_cs(tr, ph, &c, &s);
+    const double *uc = tr->uc, *us = tr->us, *uT = tr->uT;
+    if (tr->alpha == 0.0) {
+        size_t k = 0;
+        for (; k + 4 <= nr; k += 4) { /* values first, then stores: no aliasing in the way */
+            double a0 = (c * uc[k] - s * us[k]) + uT[k];
+            double a1 = (c * uc[k + 1] - s * us[k + 1]) + uT[k + 1];
+            double a2 = (c * uc[k + 2] - s * us[k + 2]) + uT[k + 2];
+            double a3 = (c * uc[k + 3] - s * us[k + 3]) + uT[k + 3];
+            a[k] = a0;
+            a[k + 1] = a1;
+            a[k + 2] = a2;
+            a[k + 3] = a3;
+        }
+        for (; k < nr; k++)
+            a[k] = (c * uc[k] - s * us[k]) + uT[k];
+    } else {
+        double w = spin_at(tr, t), w0 = tr->p.omega;
+        double g = (w * w) / (w0 * w0), h = tr->alpha / (w0 * w0);
+        for (size_t k = 0; k < nr; k++)
+            a[k] = g * (c * uc[k] - s * us[k]) + h * (c * us[k] + s * uc[k]) + uT[k];
+    }
+    /* a -= [M^-1 K, M^-1 (C + omega G)] [q; v] */
+    if (nr <= SMALL_MATVEC) {
+        matvec_sub(nr, 2 * nr, tr->Ak, y, a);
+    } else {
+        cblas_dgemv(CblasColMajor, CblasNoTrans, (int)nr, (int)(2 * nr), -1.0, tr->Ak, (int)nr, y,
+                    1, 1.0, a, 1);
+    }
     if (tr->alpha != 0.0)
-        cblas_dgemv(CblasColMajor, CblasNoTrans, (int)nr, (int)nr, -(w - w0), tr->W, (int)nr, v, 1,
-                    1.0, a, 1);
+        cblas_dgemv(CblasColMajor, CblasNoTrans, (int)nr, (int)nr, -(spin_at(tr, t) - tr->p.omega),
+                    tr->W, (int)nr, v, 1, 1.0, a, 1);
     if (tr->contact_on) {
-        core_contact_force_out co;
-        turbine_at(tr, t, y, &co);
-        if (co.in_contact) {
-            axpy(nr, co.fx, tr->px, a);
-            axpy(nr, co.fy, tr->py, a);
+        /* Clearly inside the clearance (r^2 below delta^2 by more than round-off): no force,
+         * no need for the velocities and the contact law. */
+        double x = tr->tix < nr ? q[tr->tix] : dot(nr, tr->tx, q);
+        double yy = tr->tix < nr ? q[tr->tiy] : dot(nr, tr->ty, q), d = tr->ct.clearance;
+        if (!(x * x + yy * yy < d * d * (1.0 - 1e-12))) {
+            core_contact_force_out co;
+            turbine_at(tr, t, y, &co);
+            if (co.in_contact) {
+                axpy(nr, co.fx, tr->px, a);
+                axpy(nr, co.fy, tr->py, a);
+            }
         }
     }
     if (tr->has_ump) {
@@ -275,7 +427,9 @@ static void events(void *ctx, double t, const double *y, double *g)
     const core_transient *tr = ctx;
     (void)t;
     size_t nr = tr->nr;
-    g[0] = hypot(dot(nr, tr->tx, y), dot(nr, tr->ty, y)) - tr->ct.clearance;
+    double x = tr->tix < nr ? y[tr->tix] : dot(nr, tr->tx, y);
+    double yy = tr->tix < nr ? y[tr->tiy] : dot(nr, tr->ty, y);
+    g[0] = sqrt(x * x + yy * yy) - tr->ct.clearance; /* no overflow at rotor scales */
 }
 
 /* Everything that depends on the speed: assembly at omega, (re)condensation of massless DOFs,
@@ -337,6 +491,24 @@ static core_code setup_speed(core_transient *tr, double omega, core_err *err)
     for (size_t j = 0; j < tr->n_out; j++)
         for (size_t k = 0; k < nr; k++)
             tr->orow[j * nr + k] = T[tr->out_dofs[j] + k * n];
+    tr->tix = tr->tiy = nr;
+    if (tr->has_turb) {
+        size_t nzx = 0, nzy = 0, ix = nr, iy = nr;
+        for (size_t k = 0; k < nr; k++) {
+            if (tr->tx[k] != 0.0) {
+                nzx++;
+                ix = k;
+            }
+            if (tr->ty[k] != 0.0) {
+                nzy++;
+                iy = k;
+            }
+        }
+        if (nzx == 1 && nzy == 1 && tr->tx[ix] == 1.0 && tr->ty[iy] == 1.0) {
+            tr->tix = ix;
+            tr->tiy = iy;
+        }
+    }
     if (!finite_all(tr->Mr, nr * nr) || !finite_all(tr->Ak, nr * nr) ||
         !finite_all(tr->Ac, nr * nr) || !finite_all(B, nr * 9))
         return core_err_set(err, CORE_E_NONFINITE, "core_transient_create",
@@ -492,8 +664,8 @@ core_code core_transient_create(const core_model *model,
     tr->nr = nr;
     tr->T = core_malloc(n * nr * sizeof *tr->T);
     tr->master = core_malloc(nr * sizeof *tr->master);
-    tr->Ak = core_malloc(nr * nr * sizeof(double));
-    tr->Ac = core_malloc(nr * nr * sizeof(double));
+    tr->Ak = core_malloc(2 * nr * nr * sizeof(double));
+    tr->Ac = tr->Ak ? tr->Ak + nr * nr : NULL;
     tr->uc = core_calloc(nr, sizeof(double));
     tr->us = core_calloc(nr, sizeof(double));
     tr->uT = core_calloc(nr, sizeof(double));
@@ -618,6 +790,9 @@ core_code core_transient_start(core_transient *tr, core_err *err)
     op.rtol = tr->p.rtol;
     op.atol_v = tr->atol;
     op.h_max = tr->p.h_max_rev * (TWO_PI / fmax(tr->p.omega, tr->p.omega_end));
+    op.method = tr->p.integrator;
+    if (op.method == CORE_ODE_DOP853)
+        op.beta = 0.0; /* dop853.f's default: no integral term (0.04 suits dopri5) */
     rc = core_ode_init(tr->ode, 0.0, tr->y0, rhs, tr->contact_on && tr->p.events ? events : NULL,
                        tr, &op, err);
     if (rc != CORE_OK)
@@ -659,14 +834,18 @@ core_code core_transient_start(core_transient *tr, core_err *err)
         tr->sec_k++;
         tr->next_sec = time_of_phase(tr, TWO_PI * (double)tr->sec_k + tr->p.section_phase);
     }
+    tr->have_ref = 0;
     tr->started = 1;
     return CORE_OK;
 }
 
-static void record_sample(core_transient *tr, double t)
+static core_code record_sample(core_transient *tr, double t, core_err *err)
 {
     core_transient_result *r = &tr->res;
     size_t s = r->n_samples, nr = tr->nr;
+    core_code rc = core_ode_dense_prepare(tr->ode, err);
+    if (rc != CORE_OK)
+        return rc;
     core_ode_dense(tr->ode, t, 2 * nr, NULL, tr->ys);
     r->sample_t[s] = t;
     for (size_t j = 0; j < tr->n_out; j++)
@@ -680,15 +859,19 @@ static void record_sample(core_transient *tr, double t)
     r->sample_slip[s] = c.vc;
     r->sample_whirl[s] = c.whirl;
     r->n_samples++;
+    return CORE_OK;
 }
 
-static void record_section(core_transient *tr, double t)
+static core_code record_section(core_transient *tr, double t, core_err *err)
 {
     core_transient_result *r = &tr->res;
     size_t cap = r->cap_sections, nr = tr->nr, no = tr->n_out;
     if (cap == 0)
-        return;
+        return CORE_OK;
     size_t slot = tr->sec_count % cap;
+    core_code rc = core_ode_dense_prepare(tr->ode, err);
+    if (rc != CORE_OK)
+        return rc;
     core_ode_dense(tr->ode, t, 2 * nr, NULL, tr->ys);
     r->section_t[slot] = t;
     for (size_t j = 0; j < no; j++) {
@@ -697,16 +880,43 @@ static void record_section(core_transient *tr, double t)
     }
     tr->sec_count++;
     r->n_sections = tr->sec_count < cap ? tr->sec_count : cap;
+    return CORE_OK;
 }
 
-/* Summary bookkeeping of the step just taken [ta, tb]. */
-static void account_step(core_transient *tr, double ta, double tb)
+/* Turbine contact state from the dense output at t: only the 4 components needed when the
+ * turbine's x, y are reduced coordinates, else the whole state. */
+static void turbine_dense(core_transient *tr, double t, core_contact_force_out *c)
+{
+    size_t nr = tr->nr;
+    if (tr->tix < nr) {
+        size_t comp[4] = {tr->tix, tr->tiy, tr->tix + nr, tr->tiy + nr};
+        double z[4];
+        core_ode_dense(tr->ode, t, 4, comp, z);
+        turbine_xy(tr, t, z[0], z[1], z[2], z[3], c);
+    } else {
+        core_ode_dense(tr->ode, t, 2 * nr, NULL, tr->ys);
+        turbine_at(tr, t, tr->ys, c);
+    }
+}
+
+/* Summary bookkeeping of the step just taken [ta, tb]. With DOP853 the contact state (step
+ * midpoint; each step is wholly in or out of contact with events on) and the whole-run
+ * maximum contact force outside the summary window come from the cubic Hermite interpolant of
+ * the step (core/ode.h), which costs no extra stages; inside the window the 7th-order dense
+ * output is completed and sampled at SUMMARY_INTERIOR_853 interior points. */
+static core_code account_step(core_transient *tr, double ta, double tb, core_err *err)
 {
     core_transient_result *r = &tr->res;
-    size_t nr = tr->nr;
     core_contact_force_out c;
-    core_ode_dense(tr->ode, 0.5 * (ta + tb), 2 * nr, NULL, tr->ys);
-    turbine_at(tr, 0.5 * (ta + tb), tr->ys, &c);
+    int in_win = tb > tr->t_sum, ni = SUMMARY_INTERIOR;
+    if (in_win && tr->p.integrator == CORE_ODE_DOP853) {
+        /* the window's extrema from the 7th-order dense output (3 more stages per step) */
+        core_code rc = core_ode_dense_prepare(tr->ode, err);
+        if (rc != CORE_OK)
+            return rc;
+        ni = SUMMARY_INTERIOR_853;
+    }
+    turbine_dense(tr, 0.5 * (ta + tb), &c);
     int inc = c.in_contact;
     if (inc) {
         r->time_in_contact += tb - ta;
@@ -714,25 +924,28 @@ static void account_step(core_transient *tr, double ta, double tb)
             r->impacts++;
     }
     tr->prev_contact = inc;
+    /* Outside the summary window only the whole-run maximum contact force is sampled: a step
+     * out of contact at its midpoint is wholly out of contact when the events cut the steps
+     * at r = delta (or there is no contact law), so its force is 0 and the samples are
+     * skipped. */
+    if (!in_win && !inc && (tr->p.events || !tr->contact_on))
+        return CORE_OK;
     double wa = ta > tr->t_sum ? ta : tr->t_sum;
-    int in_win = tb > tr->t_sum;
     if (in_win) {
         if (inc)
             tr->win_contact += tb - wa;
         if (wa != ta) { /* midpoint of the window part */
-            core_ode_dense(tr->ode, 0.5 * (wa + tb), 2 * nr, NULL, tr->ys);
-            turbine_at(tr, 0.5 * (wa + tb), tr->ys, &c);
+            turbine_dense(tr, 0.5 * (wa + tb), &c);
         }
         if (c.whirl < 0)
             tr->win_backward += tb - wa;
     }
     /* extrema at step end and interior points */
-    for (int j = 0; j <= SUMMARY_INTERIOR + 1; j++) {
-        double t = j == SUMMARY_INTERIOR + 1 ? tb : ta + (tb - ta) * j / (SUMMARY_INTERIOR + 1.0);
+    for (int j = 0; j <= ni + 1; j++) {
+        double t = j == ni + 1 ? tb : ta + (tb - ta) * j / (ni + 1.0);
         if (j == 0 && ta > 0)
             continue; /* the previous step's end */
-        core_ode_dense(tr->ode, t, 2 * nr, NULL, tr->ys);
-        turbine_at(tr, t, tr->ys, &c);
+        turbine_dense(tr, t, &c);
         if (c.magnitude > r->max_contact_force_all)
             r->max_contact_force_all = c.magnitude;
         if (t >= tr->t_sum) {
@@ -753,6 +966,7 @@ static void account_step(core_transient *tr, double ta, double tb)
             }
         }
     }
+    return CORE_OK;
 }
 
 core_code core_transient_advance(core_transient *tr, double revs, int *done, core_err *err)
@@ -781,18 +995,23 @@ core_code core_transient_advance(core_transient *tr, double revs, int *done, cor
             return rc;
         double ta = core_ode_t_prev(tr->ode), tb = core_ode_t(tr->ode);
         if (tr->has_turb)
-            account_step(tr, ta, tb);
+            if ((rc = account_step(tr, ta, tb, err)) != CORE_OK)
+                return rc;
         while (tr->next_sample < tr->p.n_samples) {
             double ts = tr->next_sample + 1 == tr->p.n_samples
                             ? tr->t_end
                             : tr->t_ser0 + tr->dt_ser * (double)tr->next_sample;
             if (ts > tb)
                 break;
-            record_sample(tr, ts);
+            rc = record_sample(tr, ts, err);
+            if (rc != CORE_OK)
+                return rc;
             tr->next_sample++;
         }
         while (tr->next_sec <= tb) {
-            record_section(tr, tr->next_sec);
+            rc = record_section(tr, tr->next_sec, err);
+            if (rc != CORE_OK)
+                return rc;
             tr->sec_k++;
             tr->next_sec = time_of_phase(tr, TWO_PI * (double)tr->sec_k + tr->p.section_phase);
         }

@@ -12,8 +12,11 @@
  * First-order form y = [q_r, q_r'], y' = [q_r', M_r^-1 (f - (C + omega G) q_r' - K q_r)], with
  * M_r factored once (LU) and M_r^-1 K, M_r^-1 (C + omega G) and M_r^-1 times every force
  * pattern formed once at create: the right-hand side is two matrix-vector products plus a few
- * axpys. Integrated by core/ode.h (Dormand-Prince 5(4)) with the contact onset / exit
- * r = delta as an event, so that steps end on impacts.
+ * axpys (for nr <= 32 one hand-written loop over [M^-1 K, M^-1 (C + omega G)] [q; v], BLAS
+ * beyond; the unbalance phase's cos / sin rotated from the last library call, see
+ * transient.c). Integrated by core/ode.h (DOP853 by default, or Dormand-Prince 5(4):
+ * params.integrator) with the contact onset / exit r = delta as an event, so that steps end on
+ * impacts.
  *
  * Massless DOFs: on the full model (no reduction given) DOFs without mass are condensed out
  * statically first (Guyan on exactly those DOFs: exact for the elastic forces, and for damping
@@ -30,7 +33,9 @@
  *   a summary over the last summary_revolutions: max contact force, turbine orbit radius
  *     max / min, contact fraction (time in contact / window; exact with events on, since each
  *     step is then wholly in or out of contact), backward-whirl fraction (time with
- *     x y' - y x' < 0); extrema are taken at every step end and 3 interior dense points.
+ *     x y' - y x' < 0); extrema are taken at every step end and 3 interior dense points
+ *     (DOP853: 15, on its 7th-order dense output; outside the window the whole-run maximum
+ *     contact force is sampled on the cubic Hermite interpolant of steps in contact only).
  *
  * Decomposition (STYLE M5): core_transient_create (all memory, matrices, factorisation),
  * core_transient_start (initial state), core_transient_advance (a chunk of revolutions; the
@@ -39,9 +44,10 @@
  * callback. core_transient_set_speed changes the spin in place (bifurcation sweeps:
  * set_speed, then start GIVEN from the previous core_transient_state). No allocation after
  * create. Measured (tests/core/test_transient.c, benchmarks §7 rub Jeffcott at s = 1,
- * rtol 1e-8): ~150 steps and ~900 right-hand sides per revolution, 0.17 ms per revolution in
- * a release build for the 4-DOF reduced system. A linear run-up or run-down of the spin
- * (omega_end) is integrated with the same machinery (tests/api/test_paper_f.c). */
+ * rtol 1e-8, asan build): DOP853 ~28 steps and ~350 right-hand sides per revolution (Dormand-
+ * Prince 5(4): ~150 and ~900); paper F's 8-DOF reduced model at 300 rpm, release build:
+ * 19 steps, ~25 us per revolution (bench/bench_bifurcation.c). A linear run-up or run-down of the
+ * spin (omega_end) is integrated with the same machinery (tests/api/test_paper_f.c). */
 #ifndef CORE_TRANSIENT_H
 #define CORE_TRANSIENT_H
 
@@ -49,6 +55,7 @@
 
 #include "core/err.h"
 #include "core/fe.h"
+#include "core/ode.h"
 #include "core/progress.h"
 #include "core/reduce.h"
 
@@ -88,6 +95,9 @@ typedef struct core_transient_params {
      * dependent bearings stay as assembled at omega (the start speed). Windows given in
      * revolutions (summary, series) are the last revolutions of phi. */
     double omega_end;
+    /* Integrator (core/ode.h): CORE_ODE_DOP853 (default; controller beta 0 as dop853.f) or
+     * CORE_ODE_DOPRI5 (beta 0.04). */
+    core_ode_method integrator;
 } core_transient_params;
 
 void core_transient_params_default(core_transient_params *p);

@@ -1,6 +1,7 @@
 /* tests/core/test_ode.c — Dormand-Prince 5(4) integrator (core/ode.c) against closed forms:
  * exponential decay, the harmonic oscillator, the order of the method, the dense output and
- * event location. */
+ * event location; the event regressions (retry at a root, stiff chattering contact) run with
+ * both methods (DOP853's own tests: tests/core/test_ode853.c). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -314,7 +315,7 @@ static void ev_decay_ev(void *ctx, double t, const double *y, double *g)
  * h = 0.5 far too long (h lambda = 3.1), the event at t = 0.3125 (0 + 0.3125 is exact, so the
  * retry ends with g = 0, on the crossing side). The integrator must fall back to the
  * controller, reach t = 1 and still cut a step at the root; y = y0 exp(-lambda t). */
-T_TEST(ode_event_rejected_retry_at_root)
+static void retry_at_root(core_ode_method method)
 {
     decay_ev c = {6.17, 0.3125};
     double y0 = 1.385;
@@ -326,6 +327,7 @@ T_TEST(ode_event_rejected_retry_at_root)
         return;
     core_ode_params p;
     core_ode_params_default(&p);
+    p.method = method;
     p.rtol = 1e-9;
     p.atol = 1e-14;
     p.h_init = 0.5;
@@ -349,6 +351,12 @@ T_TEST(ode_event_rejected_retry_at_root)
     core_ode_get_stats(o, &st);
     T_CHECK(st.rejected < 10); /* was 50 on one step before the fix */
     core_ode_destroy(o);
+}
+
+T_TEST(ode_event_rejected_retry_at_root)
+{
+    retry_at_root(CORE_ODE_DOPRI5);
+    retry_at_root(CORE_ODE_DOP853);
 }
 
 /* A Jeffcott rotor (x, y, x', y') with paper F's turbine values: m = 65170 kg (runner),
@@ -386,8 +394,13 @@ static void ev_rub2(void *ctx, double t, const double *y, double *g)
 /* Run to tend from rest (core/transient.c's tolerances: rtol 1e-8, atol 1e-12 m and
  * 1e-12 omega m/s, h_max a quarter revolution); the largest |r - delta| at the end of a step
  * cut at an event into *gcut, the largest r into *rmax. */
-static core_code
-rub2_run(const rub2 *p, int events, double tend, double *gcut, double *rmax, core_ode_stats *st)
+static core_code rub2_run(const rub2 *p,
+                          core_ode_method method,
+                          int events,
+                          double tend,
+                          double *gcut,
+                          double *rmax,
+                          core_ode_stats *st)
 {
     core_ode *o = NULL;
     core_code rc = core_ode_create(4, events ? 1 : 0, &o, NULL);
@@ -396,6 +409,7 @@ rub2_run(const rub2 *p, int events, double tend, double *gcut, double *rmax, cor
     core_ode_params op;
     core_ode_params_default(&op);
     double atol[4] = {1e-12, 1e-12, 1e-12 * p->w, 1e-12 * p->w}, y0[4] = {0, 0, 0, 0};
+    op.method = method;
     op.rtol = 1e-8;
     op.atol_v = atol;
     op.h_max = 0.25 * 2 * PI / p->w;
@@ -429,21 +443,23 @@ T_TEST(ode_event_stiff_contact_chatter)
     /* s = omega / wn, zeta, e */
     const double cases[3][3] = {
         {1.0, 0.04, 86.7e-6}, {1.05, 0.04, 147.39e-6}, {1.0, 0.02, 86.7e-6}};
-    for (int i = 0; i < 3; i++) {
-        rub2 p = {65170.0, 0.0, 3.0e8, 1.0e11, 1.0e-3, cases[i][2], 0.0};
+    for (int i = 0; i < 6; i++) {
+        core_ode_method method = i < 3 ? CORE_ODE_DOPRI5 : CORE_ODE_DOP853;
+        rub2 p = {65170.0, 0.0, 3.0e8, 1.0e11, 1.0e-3, cases[i % 3][2], 0.0};
         double wn = sqrt(p.k / p.m);
-        p.w = cases[i][0] * wn;
-        p.c = 2.0 * cases[i][1] * sqrt(p.k * p.m);
+        p.w = cases[i % 3][0] * wn;
+        p.c = 2.0 * cases[i % 3][1] * sqrt(p.k * p.m);
         double gcut = 0, rmax = 0, g2 = 0, rmax2 = 0;
         core_ode_stats st, st2;
-        T_CHECK_EQ(rub2_run(&p, 1, 2.0, &gcut, &rmax, &st), CORE_OK);
+        T_CHECK_EQ(rub2_run(&p, method, 1, 2.0, &gcut, &rmax, &st), CORE_OK);
         T_CHECK(st.events > 20);
         T_CHECK(gcut < 1e-10);
         T_CHECK(rmax > p.d); /* it does reach the ring */
-        T_CHECK_EQ(rub2_run(&p, 0, 2.0, &g2, &rmax2, &st2), CORE_OK);
+        T_CHECK_EQ(rub2_run(&p, method, 0, 2.0, &g2, &rmax2, &st2), CORE_OK);
         T_CHECK_ABS(rmax / p.d, rmax2 / p.d, 1e-4);
-        printf("note chatter %d: r/delta max %.6f (no events %.6f), %zu steps, %zu rejected, "
+        printf("note chatter %d (%s): r/delta max %.6f (no events %.6f), %zu steps, %zu rejected, "
                "%zu events, |r - delta| at cuts <= %.2g m\n",
-               i, rmax / p.d, rmax2 / p.d, st.steps, st.rejected, st.events, gcut);
+               i % 3, i < 3 ? "dopri5" : "dop853", rmax / p.d, rmax2 / p.d, st.steps, st.rejected,
+               st.events, gcut);
     }
 }
