@@ -3,14 +3,18 @@
  * of a job and the bearing_coefficients analysis (api/job_bearing.c), result members
  * (api/result_bearing.c) and plots (api/plot_bearing.c). Internal to api/.
  *
- * How computed coefficients reach the FE model: before a job runs, every geometry bearing is
- * solved at each of the job's speeds (ascending, speeds below its min_speed_rpm solved at
- * min_speed_rpm) and the rows become the bearing's speed table in the unit, from which the
- * model is rebuilt. So an analysis at one of its own speeds uses exactly the computed
- * coefficients; anywhere in between (critical-speed refinement of a Campbell diagram) they
- * are interpolated linearly between the two neighbouring computed speeds, and clamped
- * outside the job's range. Each bearing and speed is solved once per job; the model stays
- * immutable, so chunks may run concurrently. */
+ * How computed coefficients reach the FE model: before a job runs, every geometry bearing
+ * gets a row at each of the job's speeds (speeds below its min_speed_rpm solved at
+ * min_speed_rpm) from core_bearing_eval_table: the film is solved at an adaptive subset of
+ * the speeds and the other rows are interpolated, K, C within CORE_BEARING_TABLE_RTOL (1e-4)
+ * of the largest entry of a fresh solve (checked at interval midpoints; "solved_speeds_rpm"
+ * of the result lists the solved ones). A bearing_coefficients analysis solves every speed.
+ * The rows become the bearing's speed table in the unit, from which the model is rebuilt.
+ * Anywhere between the job's speeds (critical-speed refinement of a Campbell diagram) the
+ * coefficients are interpolated linearly between the two neighbouring rows, and clamped
+ * outside the job's range. Each bearing and speed is solved at most once per job; the model
+ * stays immutable, so chunks may run concurrently. With a request's "bearings": "typed",
+ * nothing is computed and the model keeps the typed coefficients. */
 #ifndef API_BEARING_INT_H
 #define API_BEARING_INT_H
 
@@ -41,9 +45,24 @@ int api_bearing_geom_parse(const cJSON *item,
                            api_report *rep);
 
 /* Install rows (n > 0, core_malloc memory; the unit takes ownership, also on failure) as
- * bearing b's speed table (api/unit.c). Returns CORE_OK or CORE_E_INVALID (b out of range,
- * or the bearing has a typed speed table). */
+ * bearing b's speed table (api/unit.c). A typed speed table beside a geometry is freed and
+ * replaced (computed coefficients win). Returns CORE_OK or CORE_E_INVALID (b out of range,
+ * or a bearing without geometry that has a typed speed table). */
 core_code api_unit_set_bearing_table(api_unit *unit, size_t b, core_bearing_coef *rows, size_t n);
+
+/* 1 when bearing b of unit was given typed coefficients (k, or speed_table), with or without
+ * a geometry beside them (api/unit.c); 0 otherwise or for b out of range / unit NULL. A
+ * request's "bearings": "typed" runs on these instead of computing from the geometry. */
+int api_unit_bearing_typed(const api_unit *unit, size_t b);
+
+/* ---- "bearings": "computed" | "typed" of a request (api/job_bearing.c) -------------- */
+
+/* Read root's optional "bearings" member into req->bearings and remove it from root (so the
+ * analysis-specific member checks need not know it); bearing_coefficients requests keep it
+ * (it is refused there as an unknown member). With "typed", every geometry bearing of unit
+ * (NULL: unchecked) must have typed coefficients: else an error at "/bearings" naming it.
+ * Returns 0. */
+int api_bearing_source_parse(cJSON *root, const api_unit *unit, api_request *req, api_report *rep);
 
 /* ---- request (api/job_bearing.c) ----------------------------------------------------- */
 

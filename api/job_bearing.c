@@ -20,6 +20,7 @@ typedef struct brg_entry {
     size_t bearing;           /* index in the unit */
     core_bearing_result *res; /* per speed row */
     unsigned char *clamped;   /* per speed row: solved at min_speed */
+    unsigned char *solved;    /* per speed row: a film solve (else interpolated / copied) */
 } brg_entry;
 
 typedef struct brg_film {
@@ -95,6 +96,48 @@ int api_bearing_request_parse(const cJSON *root,
     return 0;
 }
 
+/* The first geometry bearing of unit without typed coefficients; n_bearings if none. */
+static size_t untyped_geometry(const api_unit *unit)
+{
+    const core_unit *u = api_unit_core(unit);
+    size_t i = 0;
+    while (u && i < u->n_bearings && !(u->bearings[i].geometry && !api_unit_bearing_typed(unit, i)))
+        i++;
+    return u ? i : 0;
+}
+
+static core_code untyped_error(const api_unit *unit, size_t b, api_report *rep)
+{
+    char nm[64];
+    api_component_name(nm, sizeof nm, api_unit_core(unit)->bearings[b].name, "bearing", b);
+    return api_json_error(
+        rep, "", "bearings",
+        "is 'typed' but bearing '%s' (/bearings/%zu of the unit) has a geometry and no "
+        "typed coefficients (give k or speed_table beside its geometry, or use "
+        "'computed')",
+        nm, b);
+}
+
+int api_bearing_source_parse(cJSON *root, const api_unit *unit, api_request *req, api_report *rep)
+{
+    req->bearings = API_BEARINGS_COMPUTED;
+    if (req->type == API_ANALYSIS_BEARING_COEFFICIENTS)
+        return 0; /* always computed: "bearings" stays in root and is an unknown member */
+    const char *src = NULL;
+    if (api_json_get_string(root, "", "bearings", API_OPTIONAL, 0, &src, rep) == API_GOT_OK) {
+        if (strcmp(src, "typed") == 0)
+            req->bearings = API_BEARINGS_TYPED;
+        else if (strcmp(src, "computed") != 0)
+            api_json_error(rep, "", "bearings", "must be 'computed' or 'typed' (got '%.60s')", src);
+    }
+    cJSON_Delete(cJSON_DetachItemFromObjectCaseSensitive(root, "bearings"));
+    const core_unit *u = api_unit_core(unit);
+    size_t b = untyped_geometry(unit);
+    if (req->bearings == API_BEARINGS_TYPED && u && b < u->n_bearings)
+        untyped_error(unit, b, rep);
+    return 0;
+}
+
 /* ---- job ----------------------------------------------------------------------------- */
 
 void api_bearing_job_destroy(api_bearing_job *bj)
@@ -104,6 +147,7 @@ void api_bearing_job_destroy(api_bearing_job *bj)
     for (size_t i = 0; i < bj->n_ent; i++) {
         core_free(bj->ent[i].res);
         core_free(bj->ent[i].clamped);
+        core_free(bj->ent[i].solved);
     }
     for (size_t f = 0; f < bj->n_films; f++)
         core_free(bj->films[f].p);
@@ -193,6 +237,20 @@ static core_code solve_entry(api_bearing_job *bj,
         core_err_set(err, rc, "bearing", "bearing '%s': %s", nm, local.detail);
         goto exit;
     }
+    if (!bj->analysis) {
+        /* coefficients for an analysis: the adaptive table (solved at a subset of the speeds,
+         * interpolated to CORE_BEARING_TABLE_RTOL in between, core/bearing_geom.h) */
+        size_t bad = 0;
+        rc = core_bearing_eval_table(ev, bj->n_rows, bj->omega, CORE_BEARING_TABLE_RTOL, en->res,
+                                     en->clamped, en->solved, &bad, &local);
+        if (rc != CORE_OK)
+            core_err_set(err, rc, "bearing", "bearing '%s' at %g rpm: %s", nm,
+                         bad < bj->n_rows && bj->omega[bad] < g->min_speed
+                             ? api_rad_s_to_rpm(g->min_speed)
+                             : (bad < bj->n_rows ? bj->rpm[bad] : 0.0),
+                         local.detail);
+        goto exit;
+    }
     int have_low = 0;
     size_t low = 0;
     for (size_t r = 0; r < bj->n_rows; r++) {
@@ -210,6 +268,7 @@ static core_code solve_entry(api_bearing_job *bj,
             goto exit;
         }
         en->clamped[r] = (unsigned char)clamped;
+        en->solved[r] = 1;
         if (clamped) {
             have_low = 1;
             low = r;
@@ -243,7 +302,8 @@ static core_code alloc_entries(api_bearing_job *bj, const api_request *req)
         en->bearing = i;
         en->res = core_calloc(bj->n_rows ? bj->n_rows : 1, sizeof *en->res);
         en->clamped = core_calloc(bj->n_rows ? bj->n_rows : 1, 1);
-        if (!en->res || !en->clamped)
+        en->solved = core_calloc(bj->n_rows ? bj->n_rows : 1, 1);
+        if (!en->res || !en->clamped || !en->solved)
             return CORE_E_NOMEM;
     }
     return CORE_OK;
@@ -276,6 +336,13 @@ core_code api_bearing_job_create(api_unit *unit,
         n_geom += u->bearings[i].geometry != NULL;
     if (n_geom == 0 && !analysis)
         return CORE_OK;
+    if (!analysis && req->bearings == API_BEARINGS_TYPED) {
+        /* the model was built from the typed coefficients; nothing to compute or report */
+        size_t b = untyped_geometry(unit);
+        if (b < u->n_bearings) /* a sweep's edited unit may have lost them */
+            return untyped_error(unit, b, rep);
+        return CORE_OK;
+    }
     core_code rc = CORE_OK;
     core_err e;
     core_err_clear(&e);
@@ -444,6 +511,8 @@ static void entry_json(jw *w, const api_bearing_job *bj, const brg_entry *en, cJ
     jnum(w, o, "min_speed_rpm", api_rad_s_to_rpm(g->min_speed));
     geometry_json(w, o, g);
     cJSON *cl = jarr(w, o, "clamped_speeds_rpm");
+    /* analyses other than bearing_coefficients get interpolated rows (api/bearing_int.h) */
+    cJSON *sv = bj->analysis ? NULL : jarr(w, o, "solved_speeds_rpm");
     cJSON *sp = jarr(w, o, "speed_rpm");
     cJSON *ld = jarr(w, o, "load");
     cJSON *ecc = jarr(w, o, "eccentricity_ratio");
@@ -460,6 +529,8 @@ static void entry_json(jw *w, const api_bearing_job *bj, const brg_entry *en, cJ
         const core_bearing_result *res = &en->res[r];
         if (en->clamped[r])
             jpush(w, cl, bj->rpm[r]);
+        if (sv && en->solved[r])
+            jpush(w, sv, bj->rpm[r]);
         jpush(w, sp, bj->rpm[r]);
         cJSON *xy = cJSON_CreateArray();
         if (!xy || !cJSON_AddItemToArray(ld, xy)) {

@@ -134,9 +134,13 @@ static core_code make_masters(api_rub_job *job, const char *base, api_report *re
         if (rc != CORE_OK)
             return report_core(rep, &e, lp);
     }
-    for (size_t i = 0; i < n; i++)
+    /* shaft masters come in whole nodes; bearing-support DOFs (after the shaft's) may join */
+    size_t n_shaft = core_model_n_shaft_dof(job->model), n_shaft_master = 0;
+    for (size_t i = 0; i < n; i++) {
         job->n_master += job->mask[i] != 0;
-    if (job->n_master % CORE_DOF_PER_NODE != 0 || job->n_master == n)
+        n_shaft_master += i < n_shaft && job->mask[i] != 0;
+    }
+    if (n_shaft_master % CORE_DOF_PER_NODE != 0 || n_shaft_master == 0 || job->n_master == n)
         return api_report_add(rep, CORE_E_INVALID, mp,
                               job->n_master == n ? "every DOF is a master: nothing to reduce"
                                                  : "the masters must be a multiple of 4 DOFs "
@@ -469,8 +473,11 @@ static core_code run_reduction(
         goto done;
     ws = core_eig_ws_create(job->an_model, err);
     wsr = core_eig_ws_create_n(nm, err);
-    mf = core_modes_create(n, n / CORE_DOF_PER_NODE, job->cap, err);
-    mr = core_modes_create(nm, nm / CORE_DOF_PER_NODE, job->cap, err);
+    size_t nm_shaft = 0; /* masters ascend: the shaft's come first, supports after */
+    for (size_t j = 0; j < nm; j++)
+        nm_shaft += job->master[j] < core_model_n_shaft_dof(job->an_model);
+    mf = core_modes_create(n, core_model_n_nodes(job->an_model), job->cap, err);
+    mr = core_modes_create(nm, nm_shaft / CORE_DOF_PER_NODE, job->cap, err);
     scratch = core_malloc(n * n * sizeof *scratch);
     Mr = core_malloc(nm * nm * sizeof *Mr);
     Cr = core_malloc(nm * nm * sizeof *Cr);

@@ -222,6 +222,7 @@ core_code api_request_parse(
         goto exit;
     }
     req->type = (api_analysis)t;
+    api_bearing_source_parse(root, unit, req, rep); /* "bearings" (api/job_bearing.c) */
     switch (req->type) {
     case API_ANALYSIS_MODAL:
         api_json_check_members(root, "", modal_allowed, 3, rep);

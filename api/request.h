@@ -24,6 +24,12 @@ typedef enum api_analysis {
 #define API_MAX_POINTS             64   /* reported points per unbalance-response request */
 #define API_MAX_CONTINUATION_STEPS 1000 /* static: largest continuation_steps */
 
+/* Which coefficients a bearing with a geometry uses ("bearings" of a request, API.md). */
+typedef enum api_bearing_source {
+    API_BEARINGS_COMPUTED = 0, /* solved from the geometry at the job's speeds */
+    API_BEARINGS_TYPED         /* the bearing's typed k / c / m or speed_table */
+} api_bearing_source;
+
 /* A reported point of an unbalance response: a node index, or a component by name. */
 typedef struct api_point {
     char label[64]; /* the component name, or "node N" */
@@ -49,6 +55,8 @@ typedef struct api_request {
     size_t brg_index;            /* bearing_coefficients: the requested bearing (unit index) */
     int frequency_dependent;     /* bearing_coefficients: tilting pads' K, C, M fit */
     struct api_sweep_request *sweep; /* sweep members (owned; api/sweep_int.h) */
+    api_bearing_source bearings;     /* "bearings": computed (default) or typed coefficients of
+                                        geometry bearings (api/bearing_int.h) */
 } api_request;
 
 /* Parse and validate a request against unit (component names, speed limits).

@@ -9,7 +9,9 @@
  *    "modes": [{"index", "freq_hz", "freq_rpm", "natural_freq_hz", "damping_ratio",
  *               "log_decrement", "whirl", "whirl_ratio",
  *               "shape": [{"z", "x": {"re", "im"}, "y": {...}, "rx": {...}, "ry": {...},
- *                          "whirl_ratio"}]}],
+ *                          "whirl_ratio"}],
+ *               "supports": [{"bearing", "node", "z", "x": {...}, "y": {...}}]}],
+ *                          (only with bearing supports: the support DOFs of the shape)
  *    "overdamped": [{"sigma", "natural_freq_hz", "damping_ratio"}]}
  *   sigma = Re(lambda) in 1/s; an overdamped root's damping_ratio is -sigma/|lambda| (1 for
  *   a root at lambda = 0, the limit along the negative real axis).
@@ -36,8 +38,13 @@
  *                  "max": [...]}]}                      peak force magnitude over a
  *                                                       revolution (force orbit major
  *                                                       semi-axis), N
- *   bearing forces are the force the shaft puts on the bearing, K_b u + C_b u' (API.md);
- *   arrays are parallel to speed_rpm.
+ *   bearing forces are the force the shaft puts on the bearing, K_b u + C_b u' (API.md), u
+ *   relative to the bearing's support when it has one; arrays are parallel to speed_rpm.
+ *   With bearing supports also
+ *    "supports": [{"bearing", "node", "z", "x": {...}, "y": {...}, "major", "minor",
+ *                  "fx": {...}, "fy": {...}, "max"}]     support displacement (m) and the
+ *                                                       force it puts on ground, K_s u_s +
+ *                                                       C_s u_s' (N)
  *
  * static (stationary point under the magnetic pull and the constant loads, MODEL §5):
  *   {"speed_rpm": s, "found": bool, "stable": bool, "load_factor": lambda,
@@ -53,10 +60,13 @@
  *    "turbine": {"node", "z", "displacement", "clearance", "contact"}, when the unit has one
  *    "nodes": [{"index", "z", "x", "y", "rx", "ry"}],                 m and rad
  *    "bearing_loads": [{"name", "node", "z", "fx", "fy", "magnitude", "direction_deg"}],
+ *    "supports": [{"bearing", "node", "z", "x", "y", "fx", "fy", "magnitude",
+ *                  "direction_deg"}],   with bearing supports: displacement (m), K_s u_s (N)
  *    "modes": [...], "overdamped": [...]}                             as in modal
  *   eccentricities are fractions of the air gap (0 without a generator); "rim_top" is the
  *   rim's upper end xi = l - h/2, "rim_bottom" xi = l + h/2; bearing loads are the force the
- *   shaft puts on the bearing, K_b u; direction_deg = atan2(fy, fx). With found = false every
+ *   shaft puts on the bearing, K_b u (u relative to its support when it has one);
+ *   direction_deg = atan2(fy, fx). With found = false every
  *   value is that of the last load factor reached (the state at the fold). */
 #include "api/result.h"
 
@@ -119,6 +129,31 @@ static void nodes(api_jb *b, cJSON *root, const core_model *model)
 
 /* ---- modal ------------------------------------------------------------------------------ */
 
+/* "supports": [{"bearing", "node", "z", "x", "y"}] of one mode shape (bearing-support DOFs),
+ * only when the model has supports. */
+static void
+supports_shape(api_jb *bp, cJSON *o, const double complex *shape, const core_model *model)
+{
+    if (core_model_n_supports(model) == 0)
+        return;
+    const core_unit *unit = core_model_unit(model);
+    cJSON *a = api_jb_arr(bp, o, "supports");
+    for (size_t j = 0; j < unit->n_bearings && !bp->rc; j++) {
+        size_t ds = core_model_support_dof(model, j);
+        if (ds == (size_t)-1)
+            continue;
+        char name[64];
+        api_component_name(name, sizeof name, unit->bearings[j].name, "bearing", j);
+        size_t node = core_model_bearing_node(model, j);
+        cJSON *e = api_jb_push_obj(bp, a);
+        api_jb_str(bp, e, "bearing", name);
+        api_jb_num(bp, e, "node", (double)node);
+        api_jb_num(bp, e, "z", core_model_node_z(model, node));
+        cplx(bp, e, "x", shape[ds]);
+        cplx(bp, e, "y", shape[ds + 1]);
+    }
+}
+
 /* "modes" and "overdamped" of one eigen-analysis (API.md modal shapes) into root. */
 static void modes_json(api_jb *bp, cJSON *root, const core_modes *modes, const core_model *model)
 {
@@ -147,6 +182,7 @@ static void modes_json(api_jb *bp, cJSON *root, const core_modes *modes, const c
             cplx(bp, e, "ry", md->shape[core_dof(i, CORE_DOF_RY)]);
             api_jb_num(bp, e, "whirl_ratio", md->node_whirl_ratio[i]);
         }
+        supports_shape(bp, o, md->shape, model);
     }
     cJSON *oa = api_jb_arr(bp, root, "overdamped");
     for (size_t j = 0; j < modes->n_overdamped && !bp->rc; j++) {
@@ -265,6 +301,52 @@ static const char *orbit_whirl(int dir)
     return dir > 0 ? "forward" : dir < 0 ? "backward" : "planar";
 }
 
+/* "supports": per bearing support its displacement (x, y harmonics, orbit major / minor) and
+ * the force it puts on ground, K_s u_s + C_s u_s' (fx, fy harmonics, max = force orbit major
+ * semi-axis); only when the model has supports. */
+static void
+unbalance_supports(api_jb *bp, cJSON *root, const core_unbalance *ub, const core_model *model)
+{
+    if (core_model_n_supports(model) == 0)
+        return;
+    const core_unit *unit = core_model_unit(model);
+    size_t ns = core_unbalance_n_speeds(ub);
+    cJSON *sa = api_jb_arr(bp, root, "supports");
+    for (size_t j = 0; j < unit->n_bearings && !bp->rc; j++) {
+        size_t ds = core_model_support_dof(model, j);
+        if (ds == (size_t)-1)
+            continue;
+        char name[64];
+        api_component_name(name, sizeof name, unit->bearings[j].name, "bearing", j);
+        snprintf(bp->ctx, sizeof bp->ctx, "support of bearing '%.40s'", name);
+        size_t node = core_model_bearing_node(model, j);
+        cJSON *o = api_jb_push_obj(bp, sa);
+        api_jb_str(bp, o, "bearing", name);
+        api_jb_num(bp, o, "node", (double)node);
+        api_jb_num(bp, o, "z", core_model_node_z(model, node));
+        harm hx = harmonic(bp, o, "x"), hy = harmonic(bp, o, "y");
+        cJSON *maj = api_jb_arr(bp, o, "major"), *min = api_jb_arr(bp, o, "minor");
+        harm fx = harmonic(bp, o, "fx"), fy = harmonic(bp, o, "fy");
+        cJSON *mx = api_jb_arr(bp, o, "max");
+        for (size_t i = 0; i < ns && !bp->rc; i++) {
+            double complex X = core_unbalance_q(ub, i, ds), Y = core_unbalance_q(ub, i, ds + 1);
+            double complex FX = 0, FY = 0;
+            core_unbalance_support_force(ub, i, j, &FX, &FY);
+            double a = 0, c = 0, fa = 0, fc = 0;
+            int dir = 0;
+            core_orbit_axes(X, Y, &a, &c, &dir);
+            core_orbit_axes(FX, FY, &fa, &fc, &dir);
+            harm_push(bp, hx, X);
+            harm_push(bp, hy, Y);
+            push_num(bp, maj, a, "major");
+            push_num(bp, min, c, "minor");
+            harm_push(bp, fx, FX);
+            harm_push(bp, fy, FY);
+            push_num(bp, mx, fa, "max");
+        }
+    }
+}
+
 core_code api_result_unbalance(const core_unbalance *ub,
                                const core_model *model,
                                const double *speeds_rpm,
@@ -337,6 +419,7 @@ core_code api_result_unbalance(const core_unbalance *ub,
             push_num(&b, mx, a, "max");
         }
     }
+    unbalance_supports(&b, root, ub, model);
     return api_jb_finish(&b, root, json);
 }
 
@@ -431,6 +514,28 @@ core_code api_result_static(const core_static_result *r,
         api_jb_num(&b, o, "fy", fy);
         api_jb_num(&b, o, "magnitude", hypot(fx, fy));
         api_jb_num(&b, o, "direction_deg", api_rad_to_deg(atan2(fy, fx)));
+    }
+    if (core_model_n_supports(model) > 0) {
+        cJSON *sa = api_jb_arr(&b, root, "supports");
+        for (size_t j = 0; j < unit->n_bearings && !b.rc; j++) {
+            if (core_model_support_dof(model, j) == (size_t)-1)
+                continue;
+            char name[64];
+            api_component_name(name, sizeof name, unit->bearings[j].name, "bearing", j);
+            snprintf(b.ctx, sizeof b.ctx, "support of bearing '%.40s'", name);
+            size_t node = core_model_bearing_node(model, j);
+            double fx = r->support_load[2 * j], fy = r->support_load[2 * j + 1];
+            cJSON *o = api_jb_push_obj(&b, sa);
+            api_jb_str(&b, o, "bearing", name);
+            api_jb_num(&b, o, "node", (double)node);
+            api_jb_num(&b, o, "z", core_model_node_z(model, node));
+            api_jb_num(&b, o, "x", r->support_q[2 * j]);
+            api_jb_num(&b, o, "y", r->support_q[2 * j + 1]);
+            api_jb_num(&b, o, "fx", fx);
+            api_jb_num(&b, o, "fy", fy);
+            api_jb_num(&b, o, "magnitude", hypot(fx, fy));
+            api_jb_num(&b, o, "direction_deg", api_rad_to_deg(atan2(fy, fx)));
+        }
     }
     modes_json(&b, root, r->modes, model);
     return api_jb_finish(&b, root, json);

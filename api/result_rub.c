@@ -130,10 +130,20 @@ core_code api_rub_result_reduction(const api_rub_reduction_out *o, char **json, 
     for (size_t j = 0; j < o->n_master && !b.rc; j++) {
         cJSON *e = api_jb_push_obj(&b, ma);
         size_t d = o->master[j], node = d / CORE_DOF_PER_NODE;
+        const char *cd = d < core_model_n_shaft_dof(o->model) ? coord[d % CORE_DOF_PER_NODE] : "";
+        const core_unit *un = core_model_unit(o->model);
+        for (size_t k = 0; !cd[0] && k < un->n_bearings; k++) {
+            size_t ds = core_model_support_dof(o->model, k);
+            if (ds != (size_t)-1 && (d == ds || d == ds + 1)) {
+                /* a bearing-support DOF: listed at its bearing's node */
+                node = core_model_bearing_node(o->model, k);
+                cd = d == ds ? "support_x" : "support_y";
+            }
+        }
         api_jb_num(&b, e, "dof", (double)d);
         api_jb_num(&b, e, "node", (double)node);
         api_jb_num(&b, e, "z", core_model_node_z(o->model, node));
-        api_jb_str(&b, e, "coordinate", coord[d % CORE_DOF_PER_NODE]);
+        api_jb_str(&b, e, "coordinate", cd);
     }
     cJSON *sa = api_jb_arr(&b, root, "speeds");
     for (size_t i = 0; i < o->n_speeds && !b.rc; i++) {

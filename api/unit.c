@@ -12,6 +12,7 @@
 #include "api/bearing_int.h"
 #include "api/json_check.h"
 #include "api/limits.h"
+#include "api/support_int.h"
 #include "api/units.h"
 #include "core/mem.h"
 
@@ -24,6 +25,7 @@ struct api_unit {
     core_bearing *bearings;
     core_bearing_coef *tables[API_MAX_BEARINGS]; /* speed tables, owned (u's are const) */
     core_bearing_geom geoms[API_MAX_BEARINGS];   /* bearing geometries (api/bearing_geom.c) */
+    unsigned char typed[API_MAX_BEARINGS];       /* k or speed_table given (api/bearing_int.h) */
 };
 
 typedef struct material {
@@ -375,8 +377,8 @@ parse_table(pctx *c, const cJSON *arr, size_t n, const char *ptr, core_bearing_c
 static void parse_bearing(
     pctx *c, const cJSON *item, const char *ptr, core_bearing *b, core_bearing_coef **table)
 {
-    static const char *const allowed[] = {"name", "z",           "k",        "c",
-                                          "m",    "speed_table", "geometry", "min_speed_rpm"};
+    static const char *const allowed[] = {
+        "name", "z", "k", "c", "m", "speed_table", "geometry", "min_speed_rpm", "support"};
     if (!want_object(c, item, ptr))
         return;
     api_json_check_members(item, ptr, allowed, sizeof allowed / sizeof allowed[0], c->rep);
@@ -385,25 +387,27 @@ static void parse_bearing(
     label(who, sizeof who, "bearing", b->name, ptr);
     if (api_json_get_number(item, ptr, "z", API_REQUIRED, API_ANY, &b->z, c->rep) == API_GOT_OK)
         check_z(c, ptr, "z", &b->z, who);
+    /* issue 6: a support between the bearing and ground, whatever gives the coefficients */
+    api_bearing_support_parse(item, ptr, b, c->rep);
     double min_rpm = 0; /* a field of fluid-film bearings (API.md) */
     api_got got_min =
         api_json_get_number(item, ptr, "min_speed_rpm", API_OPTIONAL, API_NONNEG, &min_rpm, c->rep);
+    int has_k = has_member(item, "k");
+    int has_tab = has_member(item, "speed_table");
     if (has_member(item, "geometry")) {
-        if (has_member(item, "k") || has_member(item, "speed_table"))
-            api_json_error(c->rep, ptr, "geometry",
-                           "give either k, speed_table or geometry, not more than one");
-        if (has_member(item, "c"))
-            api_json_error(c->rep, ptr, "c", "not allowed with geometry (it is computed)");
-        if (has_member(item, "m"))
-            api_json_error(c->rep, ptr, "m", "not allowed with geometry (it is computed)");
+        /* typed coefficients may stand beside a geometry; a request's "bearings" picks one */
         core_bearing_geom *g = &c->unit->geoms[b - c->unit->bearings];
         if (api_bearing_geom_parse(item, ptr, c->unit->u.rated_speed, got_min, min_rpm, g, c->rep))
             b->geometry = g;
-        return;
+        if (!has_k && !has_tab) {
+            if (has_member(item, "c"))
+                api_json_error(c->rep, ptr, "c", "needs k beside a geometry (else it is computed)");
+            if (has_member(item, "m"))
+                api_json_error(c->rep, ptr, "m", "needs k beside a geometry (else it is computed)");
+            return;
+        }
     }
-
-    int has_k = has_member(item, "k");
-    int has_tab = has_member(item, "speed_table");
+    c->unit->typed[b - c->unit->bearings] = (unsigned char)(has_k || has_tab);
     if (has_k && has_tab)
         api_json_error(c->rep, ptr, "speed_table", "give either k or speed_table, not both");
     if (has_k) {
@@ -795,12 +799,19 @@ const char *api_unit_name(const api_unit *unit)
 
 core_code api_unit_set_bearing_table(api_unit *unit, size_t b, core_bearing_coef *rows, size_t n)
 {
-    if (!unit || b >= unit->u.n_bearings || n == 0 || unit->tables[b]) {
+    if (!unit || b >= unit->u.n_bearings || n == 0 ||
+        (unit->tables[b] && !unit->bearings[b].geometry)) {
         core_free(rows);
         return CORE_E_INVALID;
     }
+    core_free(unit->tables[b]); /* a typed table beside a geometry: the computed one wins */
     unit->tables[b] = rows;
     unit->bearings[b].table = rows;
     unit->bearings[b].n_table = n;
     return CORE_OK;
+}
+
+int api_unit_bearing_typed(const api_unit *unit, size_t b)
+{
+    return unit && b < unit->u.n_bearings && unit->typed[b];
 }

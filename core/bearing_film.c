@@ -17,18 +17,24 @@ struct core_film_ws {
     int periodic;
     size_t ni;         /* free theta lines (periodic: nt, else nt - 1) */
     size_t n;          /* unknowns ni * nz */
-    size_t kd;         /* half bandwidth of the ordered system */
+    size_t kd;         /* half bandwidth of the ordered system (set by assemble) */
+    size_t kd_ring;    /* periodic: with the ring order (the storage's bandwidth) */
     size_t max_active; /* active-set sweeps */
     size_t *pos;       /* ordering position of line i */
+    size_t *ord;       /* ordering position of natural unknown u (from pos) */
+    size_t cut;        /* periodic: the dry line the order starts after (ni: ring order) */
     double *ab;        /* (kd + 1) x n upper band (LAPACK 'U'), factored after a solve */
     double *rhs;       /* n, ordered */
     double *p;         /* n, natural index i * nz + j */
     unsigned char *act;
-    double *h;  /* 2 nt + 1 samples */
-    double *h3; /* their cubes (face conductances), made once per static solve */
+    unsigned char *oact; /* act in the ordered numbering (made by assemble) */
+    double *h;           /* 2 nt + 1 samples */
+    double *h3;          /* their cubes (face conductances), made once per static solve */
+    double *dh3;         /* 3 h^2 g of the current perturbation g (perturb scratch) */
     double dth, dz, arc, half_length;
     int solved;
     int pert_ready;           /* ab holds the factor of the linearized (sub-grid) matrix */
+    int static_ready;         /* ab holds the factor of the last static solve's matrix */
     struct stencil *sten;     /* n cells, valid for sten_dth, sten_dz (mesh only) */
     double sten_dth, sten_dz; /* 0: not built */
 };
@@ -61,6 +67,57 @@ void core_bearing_opts_defaults(core_bearing_opts *opts, int tilt)
         opts->min_film = 1e-3;
 }
 
+/* ord from pos (line positions): unknown (i, j) sits at pos[i] n_z + j. */
+static void set_order(core_film_ws *ws)
+{
+    for (size_t i = 0, u = 0; i < ws->ni; i++)
+        for (size_t j = 0; j < ws->nz; j++, u++)
+            ws->ord[u] = ws->pos[i] * ws->nz + j;
+}
+
+void core_film_track_push(core_film_track *t, double omega, double X, double Y)
+{
+    double x = log(omega);
+    if (t->n > 0 && !(x > t->x[t->n - 1]))
+        t->n = 0;
+    if (t->n == 3) {
+        memmove(t->x, t->x + 1, 2 * sizeof t->x[0]);
+        memmove(t->X, t->X + 1, 2 * sizeof t->X[0]);
+        memmove(t->Y, t->Y + 1, 2 * sizeof t->Y[0]);
+        t->n = 2;
+    }
+    t->x[t->n] = x;
+    t->X[t->n] = X;
+    t->Y[t->n] = Y;
+    t->n++;
+}
+
+int core_film_track_predict(
+    const core_film_track *t, double omega, double r_max, double *X, double *Y)
+{
+    if (t->n < 2 || !(omega > 0))
+        return 0;
+    size_t a = t->n - 2, b = t->n - 1;
+    double x = log(omega), step = t->x[b] - t->x[a];
+    if (!(x > t->x[b]) || !(x - t->x[b] <= 2 * step))
+        return 0;
+    size_t k0 = t->n == 3 ? 0 : a;
+    double px = 0, py = 0;
+    for (size_t i = k0; i < t->n; i++) { /* Lagrange through the held points */
+        double l = 1;
+        for (size_t j = k0; j < t->n; j++)
+            if (j != i)
+                l *= (x - t->x[j]) / (t->x[i] - t->x[j]);
+        px += l * t->X[i];
+        py += l * t->Y[i];
+    }
+    if (!isfinite(px) || !isfinite(py) || !(hypot(px, py) < r_max))
+        return 0;
+    *X = px;
+    *Y = py;
+    return 1;
+}
+
 core_film_ws *
 core_film_ws_create(size_t n_theta, size_t n_z, int periodic, size_t max_active, core_err *err)
 {
@@ -89,9 +146,11 @@ core_film_ws_create(size_t n_theta, size_t n_z, int periodic, size_t max_active,
     ws->ni = ni;
     ws->n = ni * n_z;
     ws->kd = kd;
+    ws->kd_ring = kd;
     ws->max_active = max_active;
     ws->pos = core_malloc(ni * sizeof *ws->pos);
-    if (!ws->pos)
+    ws->ord = core_malloc(ni * n_z * sizeof *ws->ord);
+    if (!ws->pos || !ws->ord)
         goto oom;
     ws->ab = core_malloc((kd + 1) * ws->n * sizeof *ws->ab);
     if (!ws->ab)
@@ -103,14 +162,16 @@ core_film_ws_create(size_t n_theta, size_t n_z, int periodic, size_t max_active,
     if (!ws->p)
         goto oom;
     ws->act = core_malloc(ws->n);
-    if (!ws->act)
+    ws->oact = core_malloc(ws->n);
+    if (!ws->act || !ws->oact)
         goto oom;
     ws->h = core_malloc((2 * n_theta + 1) * sizeof *ws->h);
     if (!ws->h)
         goto oom;
     ws->sten = core_malloc(ws->n * sizeof *ws->sten);
     ws->h3 = core_malloc((2 * n_theta + 1) * sizeof *ws->h3);
-    if (!ws->sten || !ws->h3)
+    ws->dh3 = core_malloc((2 * n_theta + 1) * sizeof *ws->dh3);
+    if (!ws->sten || !ws->h3 || !ws->dh3)
         goto oom;
     memset(ws->act, 1, ws->n); /* first solve starts fully pressurised */
     if (ws->periodic) {
@@ -123,6 +184,8 @@ core_film_ws_create(size_t n_theta, size_t n_z, int periodic, size_t max_active,
         for (size_t i = 0; i < ni; i++)
             ws->pos[i] = i;
     }
+    ws->cut = ni;
+    set_order(ws);
     return ws;
 oom:
     core_film_ws_destroy(ws);
@@ -135,13 +198,16 @@ void core_film_ws_destroy(core_film_ws *ws)
 {
     if (!ws)
         return;
+    core_free(ws->dh3);
     core_free(ws->h3);
     core_free(ws->sten);
     core_free(ws->h);
+    core_free(ws->oact);
     core_free(ws->act);
     core_free(ws->p);
     core_free(ws->rhs);
     core_free(ws->ab);
+    core_free(ws->ord);
     core_free(ws->pos);
     core_free(ws);
 }
@@ -153,7 +219,7 @@ size_t core_film_n_samples(const core_film_ws *ws)
 
 static size_t ordered(const core_film_ws *ws, size_t nat)
 {
-    return ws->pos[nat / ws->nz] * ws->nz + nat % ws->nz;
+    return ws->ord[nat];
 }
 
 /* Cell of natural unknown u: faces theta-, theta+, zeta-, zeta+. */
@@ -215,16 +281,50 @@ static double boundary_fraction(const core_film_ws *ws, const stencil *st, size_
     return d < 0.02 ? 0.02 : (d > 1 ? 1 : d);
 }
 
+/* Ordering of a periodic film for the current active set. A theta line that is dry over the
+ * whole length cuts the ring (its nodes are identity rows, coupled to nothing), so the lines
+ * after it are numbered in natural order round to it: half bandwidth n_z instead of the ring
+ * order's 2 n_z, a quarter of the factor's work (a cavitated plain bearing nearly always has
+ * such a line). The same system, ordered differently: equal to rounding. */
+static void order_lines(core_film_ws *ws)
+{
+    size_t cut = ws->ni;
+    for (size_t i = 0; i < ws->ni && cut == ws->ni; i++) {
+        size_t j = 0;
+        while (j < ws->nz && !ws->act[i * ws->nz + j])
+            j++;
+        if (j == ws->nz)
+            cut = i;
+    }
+    ws->kd = cut == ws->ni ? ws->kd_ring : ws->nz;
+    if (cut == ws->cut)
+        return; /* the order of the last assembly */
+    ws->cut = cut;
+    if (cut == ws->ni) {
+        for (size_t o = 0; o < ws->ni; o++) {
+            size_t line = (o % 2 == 0) ? o / 2 : ws->ni - 1 - (o - 1) / 2;
+            ws->pos[line] = o;
+        }
+    } else {
+        for (size_t i = 0; i < ws->ni; i++)
+            ws->pos[i] = (i + ws->ni - cut - 1) % ws->ni;
+    }
+    set_order(ws);
+}
+
 /* Band storage of A over the current active set; inactive rows are identity. With subgrid,
  * a dry neighbour's p = 0 is imposed at the estimated boundary instead of at the dry node
  * (a diagonal change only, so A stays symmetric): the linearized problems then see a
  * boundary that moves continuously with the film instead of node by node. */
 static void assemble(core_film_ws *ws, int subgrid)
 {
+    if (ws->periodic)
+        order_lines(ws);
     size_t ldab = ws->kd + 1;
     memset(ws->ab, 0, ldab * ws->n * sizeof *ws->ab);
     for (size_t u = 0; u < ws->n; u++) {
         size_t ou = ordered(ws, u);
+        ws->oact[ou] = ws->act[u];
         if (!ws->act[u]) {
             ws->ab[ws->kd + ou * ldab] = 1.0;
             continue;
@@ -263,15 +363,21 @@ static double static_source(const core_film_ws *ws, const stencil *st)
  * LAPACK/OpenBLAS routines spend most of their time in per-column BLAS calls (measured:
  * ~40 % of a tilting-pad sweep). Column j of U is contiguous, so this up-looking form
  * streams through memory. Overwrites ab with U, except that the diagonal slots hold
- * 1 / U(j, j) (band_solve multiplies instead of dividing). Returns 0, or j + 1 if the pivot of
- * column j is not positive. */
-static size_t band_cholesky(double *ab, size_t n, size_t kd)
+ * 1 / U(j, j) (band_solve multiplies instead of dividing). live[j] = 0 marks a dry node: its
+ * row and column of A are the identity's (assemble), so U's are too and the node is skipped
+ * (every term skipped is an exact zero: the factor is the same to the bit, and a cavitated
+ * half film costs half). Returns 0, or j + 1 if the pivot of column j is not positive. */
+static size_t band_cholesky(double *ab, size_t n, size_t kd, const unsigned char *live)
 {
     size_t ldab = kd + 1;
     for (size_t j = 0; j < n; j++) {
         double *cj = ab + j * ldab; /* cj[kd + k - j] = U(k, j) */
+        if (!live[j])
+            continue; /* U(j, j) = 1 = its reciprocal, the column above it zero */
         size_t k0 = j > kd ? j - kd : 0;
         for (size_t k = k0; k < j; k++) {
+            if (!live[k])
+                continue;                     /* U(k, j) = 0 */
             const double *ck = ab + k * ldab; /* ck[kd + m - k] = U(m, k) */
             size_t m0 = k > kd ? k - kd : 0;
             if (m0 < k0)
@@ -291,11 +397,13 @@ static size_t band_cholesky(double *ab, size_t n, size_t kd)
     return 0;
 }
 
-/* Solve U^T U x = b in place with the factor of band_cholesky. */
-static void band_solve(const double *ab, size_t n, size_t kd, double *b)
+/* Solve U^T U x = b in place with the factor of band_cholesky (dry nodes: x = b). */
+static void band_solve(const double *ab, size_t n, size_t kd, const unsigned char *live, double *b)
 {
     size_t ldab = kd + 1;
     for (size_t j = 0; j < n; j++) { /* U^T y = b */
+        if (!live[j])
+            continue;
         const double *cj = ab + j * ldab;
         size_t k0 = j > kd ? j - kd : 0;
         double sum = b[j];
@@ -304,6 +412,8 @@ static void band_solve(const double *ab, size_t n, size_t kd, double *b)
         b[j] = sum * cj[kd];
     }
     for (size_t j = n; j-- > 0;) { /* U x = y, column-oriented */
+        if (!live[j])
+            continue;
         const double *cj = ab + j * ldab;
         size_t k0 = j > kd ? j - kd : 0;
         b[j] *= cj[kd];
@@ -316,13 +426,27 @@ static void band_solve(const double *ab, size_t n, size_t kd, double *b)
 static core_code factor_solve(core_film_ws *ws, int factor, core_err *err)
 {
     if (factor) {
-        size_t bad = band_cholesky(ws->ab, ws->n, ws->kd);
+        size_t bad = band_cholesky(ws->ab, ws->n, ws->kd, ws->oact);
         if (bad != 0)
             return core_err_set(err, CORE_E_INTERNAL, "core_film_solve",
                                 "Reynolds matrix not positive definite (pivot %zu)", bad);
     }
-    band_solve(ws->ab, ws->n, ws->kd, ws->rhs);
+    band_solve(ws->ab, ws->n, ws->kd, ws->oact, ws->rhs);
     return CORE_OK;
+}
+
+/* Does a pressurised node have a dry neighbour (where the sub-grid boundary applies)? */
+static int wet_dry_edge(const core_film_ws *ws)
+{
+    for (size_t u = 0; u < ws->n; u++) {
+        if (!ws->act[u])
+            continue;
+        const stencil *st = &ws->sten[u];
+        for (int f = 0; f < 4; f++)
+            if (st->exists[f] && st->nb[f] != NO_NODE && !ws->act[st->nb[f]])
+                return 1;
+    }
+    return 0;
 }
 
 core_code
@@ -350,6 +474,7 @@ core_film_solve(core_film_ws *ws, const double *h, double arc, double half_lengt
     ws->dz = half_length / (double)ws->nz;
     ws->solved = 0;
     ws->pert_ready = 0;
+    ws->static_ready = 0;
     if (ws->dth != ws->sten_dth || ws->dz != ws->sten_dz) {
         /* the cells depend on the mesh only: built once per arc and length, not per sweep */
         for (size_t u = 0; u < ws->n; u++)
@@ -393,6 +518,11 @@ core_film_solve(core_film_ws *ws, const double *h, double arc, double half_lengt
                 if (ws->p[u] < 0)
                     ws->p[u] = 0;
             ws->solved = 1;
+            /* without a pressurised node next to a dry one the sub-grid matrix of the
+             * linearized problems is this one (assemble): its factor, in ab, serves them
+             * (a tilting pad is often pressurised all over, or dry all over) */
+            ws->pert_ready = !wet_dry_edge(ws);
+            ws->static_ready = 1;
             return CORE_OK;
         }
         /* nodes that left the set carry p = 0 for the multiplier test of the next sweep */
@@ -405,21 +535,16 @@ core_film_solve(core_film_ws *ws, const double *h, double arc, double half_lengt
                         "cavitation active set did not settle within %zu sweeps", ws->max_active);
 }
 
-/* Integration weight of natural unknown u over both halves of the film. */
-static double weight(const core_film_ws *ws, size_t u)
-{
-    return 2.0 * ws->dth * ((u % ws->nz == 0) ? 0.5 * ws->dz : ws->dz);
-}
-
+/* Integration weights over both halves of the film: 2 dth dz, half that on the symmetry
+ * plane's cells (j = 0); integrate and perturb inline them. */
 static double integrate(const core_film_ws *ws, const double *p, const double *g)
 {
-    double sum = 0;
-    for (size_t u = 0; u < ws->n; u++) {
-        if (p[u] == 0)
-            continue;
-        size_t i = u / ws->nz;
-        size_t k = ws->periodic ? i : i + 1;
-        sum += p[u] * g[2 * k] * weight(ws, u);
+    double sum = 0, w0 = 2.0 * ws->dth * (0.5 * ws->dz), w1 = 2.0 * ws->dth * ws->dz;
+    for (size_t i = 0, u = 0; i < ws->ni; i++) {
+        double gi = g[2 * (ws->periodic ? i : i + 1)];
+        for (size_t j = 0; j < ws->nz; j++, u++)
+            if (p[u] != 0)
+                sum += p[u] * gi * (j == 0 ? w0 : w1); /* weight(ws, u) */
     }
     return sum;
 }
@@ -434,6 +559,7 @@ void core_film_forces(
 /* One linearized solve: kind 0 = displacement of q_r, 1 = velocity of q_r; out[q] receives
  * -dQ_q/d(.) for the n_dof integrands g. */
 static core_code perturb(core_film_ws *ws,
+                         int static_matrix,
                          const double *gr,
                          int kind,
                          size_t n_dof,
@@ -443,17 +569,25 @@ static core_code perturb(core_film_ws *ws,
                          size_t stride,
                          core_err *err)
 {
-    if (!ws->pert_ready) {
+    if (static_matrix) {
+        if (!ws->static_ready)
+            return core_err_set(err, CORE_E_INTERNAL, "core_film_static_stiffness_column",
+                                "the static factor was replaced by the linearized one");
+    } else if (!ws->pert_ready) {
         /* factor of the linearized problems, with the sub-grid boundary; made on first use
          * so that static-only evaluations (pad tilt iterations) skip it */
         assemble(ws, 1);
-        size_t bad = band_cholesky(ws->ab, ws->n, ws->kd);
+        size_t bad = band_cholesky(ws->ab, ws->n, ws->kd, ws->oact);
         if (bad != 0)
             return core_err_set(err, CORE_E_INTERNAL, "core_film_coefficients",
                                 "linearized Reynolds matrix not positive definite (pivot %zu)",
                                 bad);
         ws->pert_ready = 1;
+        ws->static_ready = 0;
     }
+    if (kind == 0) /* 3 H^2 g per sample, shared by the faces (same rounding as per face) */
+        for (size_t k = 0; k < 2 * ws->nt + 1; k++)
+            ws->dh3[k] = 3.0 * ws->h[k] * ws->h[k] * gr[k];
     for (size_t u = 0; u < ws->n; u++) {
         double b = 0;
         if (ws->act[u]) {
@@ -464,8 +598,7 @@ static core_code perturb(core_film_ws *ws,
                 for (int f = 0; f < 4; f++) {
                     if (!st->exists[f])
                         continue;
-                    double hf = ws->h[st->hs[f]];
-                    double cg = 3.0 * hf * hf * gr[st->hs[f]] * st->geo[f];
+                    double cg = ws->dh3[st->hs[f]] * st->geo[f];
                     double pn = st->nb[f] == NO_NODE ? 0.0 : ws->p[st->nb[f]];
                     b += cg * (pn - ws->p[u]);
                 }
@@ -479,15 +612,15 @@ static core_code perturb(core_film_ws *ws,
     core_code rc = factor_solve(ws, 0, err);
     if (rc != CORE_OK)
         return rc;
+    double w0 = 2.0 * ws->dth * (0.5 * ws->dz), w1 = 2.0 * ws->dth * ws->dz;
     for (size_t q = 0; q < n_dof; q++) {
         const double *gq = g + q * ld;
         double sum = 0;
-        for (size_t u = 0; u < ws->n; u++) {
-            if (!ws->act[u])
-                continue;
-            size_t i = u / ws->nz;
-            size_t kk = ws->periodic ? i : i + 1;
-            sum += ws->rhs[ordered(ws, u)] * gq[2 * kk] * weight(ws, u);
+        for (size_t i = 0, u = 0; i < ws->ni; i++) {
+            double gi = gq[2 * (ws->periodic ? i : i + 1)];
+            for (size_t j = 0; j < ws->nz; j++, u++)
+                if (ws->act[u])
+                    sum += ws->rhs[ws->ord[u]] * gi * (j == 0 ? w0 : w1); /* weight(ws, u) */
         }
         out[q * stride] = -sum;
     }
@@ -511,9 +644,9 @@ core_code core_film_coefficients(
 {
     core_code rc = check_dof(ws, n_dof, ld, err);
     for (size_t r = 0; rc == CORE_OK && r < n_dof; r++) {
-        rc = perturb(ws, g + r * ld, 0, n_dof, g, ld, k + r * n_dof, 1, err);
+        rc = perturb(ws, 0, g + r * ld, 0, n_dof, g, ld, k + r * n_dof, 1, err);
         if (rc == CORE_OK)
-            rc = perturb(ws, g + r * ld, 1, n_dof, g, ld, c + r * n_dof, 1, err);
+            rc = perturb(ws, 0, g + r * ld, 1, n_dof, g, ld, c + r * n_dof, 1, err);
     }
     return rc;
 }
@@ -530,7 +663,23 @@ core_code core_film_stiffness_column(core_film_ws *ws,
     if (rc == CORE_OK && r >= n_dof)
         rc = core_err_set(err, CORE_E_DIM, __func__, "column %zu of %zu", r, n_dof);
     if (rc == CORE_OK)
-        rc = perturb(ws, g + r * ld, 0, n_dof, g, ld, k_col, 1, err);
+        rc = perturb(ws, 0, g + r * ld, 0, n_dof, g, ld, k_col, 1, err);
+    return rc;
+}
+
+core_code core_film_static_stiffness_column(core_film_ws *ws,
+                                            size_t n_dof,
+                                            const double *g,
+                                            size_t ld,
+                                            size_t r,
+                                            double *k_col,
+                                            core_err *err)
+{
+    core_code rc = check_dof(ws, n_dof, ld, err);
+    if (rc == CORE_OK && r >= n_dof)
+        rc = core_err_set(err, CORE_E_DIM, __func__, "column %zu of %zu", r, n_dof);
+    if (rc == CORE_OK)
+        rc = perturb(ws, 1, g + r * ld, 0, n_dof, g, ld, k_col, 1, err);
     return rc;
 }
 
@@ -546,7 +695,7 @@ core_code core_film_damping_column(core_film_ws *ws,
     if (rc == CORE_OK && r >= n_dof)
         rc = core_err_set(err, CORE_E_DIM, __func__, "column %zu of %zu", r, n_dof);
     if (rc == CORE_OK)
-        rc = perturb(ws, g + r * ld, 1, n_dof, g, ld, c_col, 1, err);
+        rc = perturb(ws, 0, g + r * ld, 1, n_dof, g, ld, c_col, 1, err);
     return rc;
 }
 

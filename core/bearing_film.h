@@ -16,7 +16,9 @@
  * complementarity problem A P = b + w, P >= 0, w >= 0, P w = 0 (Christopherson's projection
  * in its exact form), solved by a primal–dual active-set loop in which each step is one banded
  * Cholesky solve (own band routine, LAPACK's band layout) on the pressurised set. A periodic film
- * orders its theta lines 0, N-1, 1, N-2, ... so the ring stays banded.
+ * orders its theta lines 0, N-1, 1, N-2, ... so the ring stays banded, or, when a theta line is
+ * dry over the whole length (it cuts the ring), naturally from the line after it (half the
+ * bandwidth). Dry nodes are skipped by the factor and the solves.
  *
  * Perturbations: the film thickness depends linearly on a few generalized coordinates q_r
  * (journal x/c, y/c, pad tilt R delta/c, ...) through g_r(theta) = dH/dq_r. The generalized
@@ -73,6 +75,26 @@ typedef struct core_bearing_result {
  * bearing. opts must not be NULL. */
 void core_bearing_opts_defaults(core_bearing_opts *opts, int tilt);
 
+/* Warm-start history of a bearing's journal equilibrium over ascending speeds (caller's
+ * storage, zero-initialized = empty): the last three equilibria (dimensionless X, Y) and their
+ * speeds. */
+typedef struct core_film_track {
+    size_t n;    /* entries held, <= 3 (the newest last) */
+    double x[3]; /* log of the spin, rad/s */
+    double X[3], Y[3];
+} core_film_track;
+
+/* Record the equilibrium (X, Y) at spin omega (rad/s, > 0). A speed not above the newest one
+ * starts a new history (it is not a continuation). */
+void core_film_track_push(core_film_track *t, double omega, double X, double Y);
+
+/* Extrapolate the history to spin omega (rad/s): quadratic in log omega through the last
+ * three equilibria (linear through two) when omega lies beyond the newest by at most twice
+ * the last step, and the result stays inside radius r_max. Returns 1 and sets *X, *Y then;
+ * else 0 and leaves them. */
+int core_film_track_predict(
+    const core_film_track *t, double omega, double r_max, double *X, double *Y);
+
 typedef struct core_film_ws core_film_ws;
 
 /* Workspace for one film region: n_theta >= 4 intervals along the arc (>= 3 free lines),
@@ -121,6 +143,21 @@ core_code core_film_stiffness_column(core_film_ws *ws,
                                      size_t r,
                                      double *k_col,
                                      core_err *err);
+
+/* Column r of the stiffness of the discrete static problem on its own active set (no
+ * sub-grid boundary): k_col[q] = -dQ_q/dq_r of the last core_film_solve's forces as long as
+ * no node changes state, one solve with that solve's own factor (no new factorization): the
+ * consistent Jacobian for Newton iterations on the film forces. Call it before any of the
+ * linearized functions above replace the factor (they do unless the film has no pressurised
+ * node beside a dry one, where both matrices agree). Returns as core_film_stiffness_column,
+ * CORE_E_INTERNAL also when the static factor is gone. */
+core_code core_film_static_stiffness_column(core_film_ws *ws,
+                                            size_t n_dof,
+                                            const double *g,
+                                            size_t ld,
+                                            size_t r,
+                                            double *k_col,
+                                            core_err *err);
 
 /* Column r of the damping only: c_col[q] = -dQ_q/dq_r' (q < n_dof), one linearized solve with
  * the factor core_film_coefficients / core_film_stiffness_column use (made once per static

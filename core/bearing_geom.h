@@ -61,6 +61,41 @@ core_code core_bearing_eval_solve(core_bearing_eval *ev,
                                   int *clamped,
                                   core_err *err);
 
+/* Default relative tolerance of core_bearing_eval_table (STYLE M5): interpolated K (and C, M)
+ * agree with a fresh solve to this fraction of the largest |K_ij| (|C_ij|, |M_ij|). */
+#define CORE_BEARING_TABLE_RTOL 1e-4
+
+/* Synchronous equilibria and coefficients at n speeds omega[0..n-1] (rad/s, >= 0, finite,
+ * strictly ascending), as n calls of core_bearing_eval_solve (added_mass 0) would give them,
+ * but with fewer solves: speeds below min_speed are solved once (at min_speed, clamped[r] = 1);
+ * above it a tilting-pad bearing is solved at a coarse set of the speeds (every 16th row or
+ * so, and the last), and every other row is interpolated from them (cubic Lagrange in
+ * log omega through the two nearest solved speeds on each side, fewer at the ends; K, C omega
+ * and M omega^2 interpolated). Adaptive: each interval between solved speeds is checked by a
+ * fresh solve at its middle row, compared with the interpolant made without it; an interval
+ * whose K, C or M there differs by more than rtol x the largest |entry| of the fresh K (C, M)
+ * is halved and both halves are checked, depth-first, until every check passes; a failing
+ * interval of at most 4 rows has its rows solved, and after two consecutive coarse intervals
+ * that needed every row the remaining rows are all solved, in ascending order. Solves move up the
+ * speeds with short steps back (the solvers warm-start from the previous one). rtol <= 0 solves
+ * every row in ascending order (the exact path); so do tables of at most 8 rows and plain bearings
+ * (the short model is a closed form; the finite model's cavitating 360 deg film gives K a kink
+ * wherever a mesh node changes state, a few per rpm, which no interpolant follows to 1e-4).
+ * Interpolated rows carry iterations 0 and the load of the load law at their speed. out[r],
+ * clamped[r] and solved[r] (1: row r was solved, 0: interpolated or copied) are overwritten for
+ * every row (all three have n entries). On failure *bad_row (may be NULL) is the row whose solve
+ * failed. Returns CORE_OK, CORE_E_INVALID (speeds not ascending or not finite, NULL arrays) or the
+ * solver's code. */
+core_code core_bearing_eval_table(core_bearing_eval *ev,
+                                  size_t n,
+                                  const double *omega,
+                                  double rtol,
+                                  core_bearing_result *out,
+                                  unsigned char *clamped,
+                                  unsigned char *solved,
+                                  size_t *bad_row,
+                                  core_err *err);
+
 /* Film regions with a pressure field after a successful solve: the short model 1 (Ocvirk's
  * closed-form pressure), finite plain 1 or the number of lands, tilting pads the pads. */
 size_t core_bearing_eval_n_films(const core_bearing_eval *ev);

@@ -21,7 +21,8 @@ struct core_bearing_plain_ws {
     size_t ns_max;
     double ex, ey; /* last equilibrium, m (warm start) */
     int have_eq;
-    double p_scale; /* Pa per unit P at the last solve */
+    core_film_track track; /* equilibria of the ascending speeds before (predictor) */
+    double p_scale;        /* Pa per unit P at the last solve */
 };
 
 static int finite_pos(double x)
@@ -235,43 +236,65 @@ static double film_samples(core_bearing_plain_ws *ws, size_t f, double X, double
     return hmin;
 }
 
-/* Damping C (x, y) of every film at the state its last films_eval left (the converged one):
- * the Newton iterations need only K, so the two velocity solves per film are made once, with
- * the factor the stiffness solves made. */
+/* Stiffness K and damping C (x, y) of every film at the state its last films_eval left (the
+ * converged one), from the linearized problems with the sub-grid boundary (one factor per
+ * film): the Newton iterations use the static problem's own Jacobian instead (films_eval),
+ * so these solves are made once per speed. */
 static core_code
-films_damping(core_bearing_plain_ws *ws, double X, double Y, double C[4], core_err *err)
+films_linear(core_bearing_plain_ws *ws, double X, double Y, double K[4], double C[4], core_err *err)
 {
     for (int q = 0; q < 4; q++)
-        C[q] = 0;
+        K[q] = C[q] = 0;
     for (size_t f = 0; f < ws->n_films; f++) {
-        double cf[4];
+        double kf[4], cf[4];
         film_samples(ws, f, X, Y);
         for (size_t r = 0; r < 2; r++) {
             core_code rc =
-                core_film_damping_column(ws->film[f], 2, ws->gxy, ws->ns_max, r, cf + 2 * r, err);
+                core_film_stiffness_column(ws->film[f], 2, ws->gxy, ws->ns_max, r, kf + 2 * r, err);
+            if (rc == CORE_OK)
+                rc = core_film_damping_column(ws->film[f], 2, ws->gxy, ws->ns_max, r, cf + 2 * r,
+                                              err);
             if (rc != CORE_OK)
                 return rc;
         }
-        for (int i = 0; i < 4; i++)
+        for (int i = 0; i < 4; i++) {
+            K[i] += kf[i];
             C[i] += cf[i];
+        }
     }
     return CORE_OK;
 }
 
-/* Solve every film at journal position (X, Y) = e / c; sums the dimensionless force F and
- * stiffness K (x, y); hmin = min H. */
-static core_code films_eval(core_bearing_plain_ws *ws,
-                            double X,
-                            double Y,
-                            double F[2],
-                            double K[4],
-                            double *hmin,
-                            core_err *err)
+/* The static problem's stiffness K (x, y) of every film at the state its last films_eval left:
+ * the consistent Newton Jacobian, one solve per column with each film's own factor
+ * (core_film_static_stiffness_column). Made only where a Newton step follows. */
+static core_code
+films_static_k(core_bearing_plain_ws *ws, double X, double Y, double K[4], core_err *err)
+{
+    for (int q = 0; q < 4; q++)
+        K[q] = 0;
+    for (size_t f = 0; f < ws->n_films; f++) {
+        double kf[4];
+        film_samples(ws, f, X, Y);
+        for (size_t r = 0; r < 2; r++) {
+            core_code rc = core_film_static_stiffness_column(ws->film[f], 2, ws->gxy, ws->ns_max, r,
+                                                             kf + 2 * r, err);
+            if (rc != CORE_OK)
+                return rc;
+        }
+        for (int i = 0; i < 4; i++)
+            K[i] += kf[i];
+    }
+    return CORE_OK;
+}
+
+/* Solve every film at journal position (X, Y) = e / c; sums the dimensionless force F;
+ * hmin = min H. */
+static core_code
+films_eval(core_bearing_plain_ws *ws, double X, double Y, double F[2], double *hmin, core_err *err)
 {
     double half = ws->g.length / ws->g.diameter; /* L / (2 R) */
     F[0] = F[1] = 0;
-    for (int q = 0; q < 4; q++)
-        K[q] = 0;
     *hmin = INFINITY;
     for (size_t f = 0; f < ws->n_films; f++) {
         size_t ld = ws->ns_max;
@@ -283,16 +306,10 @@ static core_code films_eval(core_bearing_plain_ws *ws,
         core_code rc = core_film_solve(ws->film[f], ws->h, ws->arc, half, err);
         if (rc != CORE_OK)
             return rc;
-        double q[2], kf[4];
+        double q[2];
         core_film_forces(ws->film[f], 2, ws->gxy, ld, q);
-        for (size_t r = 0; r < 2 && rc == CORE_OK; r++)
-            rc = core_film_stiffness_column(ws->film[f], 2, ws->gxy, ld, r, kf + 2 * r, err);
-        if (rc != CORE_OK)
-            return rc;
         F[0] += q[0];
         F[1] += q[1];
-        for (int i = 0; i < 4; i++)
-            K[i] += kf[i];
     }
     return CORE_OK;
 }
@@ -332,6 +349,9 @@ static core_code solve_finite(core_bearing_plain_ws *ws,
     if (ws->have_eq) {
         X = ws->ex / c;
         Y = ws->ey / c;
+        /* ascending speeds: extrapolate the last equilibria in log omega (a much closer
+         * Newton start, one evaluation less per speed; the same converged state) */
+        core_film_track_predict(&ws->track, omega, 1 - ws->opts.min_film, &X, &Y);
     } else if (wn > 0) {
         /* start on the Ocvirk solution's side of the load line, moderate eccentricity */
         X = 0.3 * (W[0] * cos(1.0) - W[1] * sin(1.0)) / wn;
@@ -340,10 +360,10 @@ static core_code solve_finite(core_bearing_plain_ws *ws,
         X = Y = 0;
     }
     double F[2], K[4], C[4], hmin;
-    core_code rc = films_eval(ws, X, Y, F, K, &hmin, err);
+    core_code rc = films_eval(ws, X, Y, F, &hmin, err);
     if (rc == CORE_E_INVALID && err && err->code == CORE_OK) {
         X = Y = 0; /* warm start infeasible: restart centred */
-        rc = films_eval(ws, X, Y, F, K, &hmin, err);
+        rc = films_eval(ws, X, Y, F, &hmin, err);
     }
     if (rc != CORE_OK)
         return rc;
@@ -360,6 +380,9 @@ static core_code solve_finite(core_bearing_plain_ws *ws,
                                 ws->opts.max_iter, rn / scale, hypot(X, Y));
         it++;
         /* Newton on F(e) + W = 0 with dF/de = -K: step = K^-1 r (K column-major) */
+        rc = films_static_k(ws, X, Y, K, err);
+        if (rc != CORE_OK)
+            return rc;
         double det = K[0] * K[3] - K[2] * K[1];
         double dX, dY;
         if (isfinite(det) && fabs(det) > 1e-12 * (K[0] + K[3]) * (K[0] + K[3])) {
@@ -373,14 +396,14 @@ static core_code solve_finite(core_bearing_plain_ws *ws,
             dX = 0.05 * r0 / (rn > 0 ? rn : 1); /* no stiffness at all: nudge */
             dY = 0.05 * r1 / (rn > 0 ? rn : 1);
         }
-        double t = 1, Xn = X, Yn = Y, Fn[2], Kn[4];
+        double t = 1, Xn = X, Yn = Y, Fn[2];
         int accepted = 0;
         for (int half = 0; half < 40; half++, t *= 0.5) {
             Xn = X + t * dX;
             Yn = Y + t * dY;
             if (hypot(Xn, Yn) > 1 - ws->opts.min_film)
                 continue;
-            rc = films_eval(ws, Xn, Yn, Fn, Kn, &hmin, err);
+            rc = films_eval(ws, Xn, Yn, Fn, &hmin, err);
             if (rc == CORE_E_INVALID && err && err->code == CORE_OK)
                 continue;
             if (rc != CORE_OK)
@@ -398,9 +421,8 @@ static core_code solve_finite(core_bearing_plain_ws *ws,
         X = Xn;
         Y = Yn;
         memcpy(F, Fn, sizeof F);
-        memcpy(K, Kn, sizeof K);
     }
-    rc = films_damping(ws, X, Y, C, err);
+    rc = films_linear(ws, X, Y, K, C, err);
     if (rc != CORE_OK)
         return rc;
     memset(out, 0, sizeof *out);
@@ -429,6 +451,9 @@ static core_code solve_finite(core_bearing_plain_ws *ws,
         }
     out->coef.omega = omega;
     out->iterations = it;
+    if (!ws->have_eq)
+        ws->track.n = 0;
+    core_film_track_push(&ws->track, omega, X, Y);
     ws->ex = out->ex;
     ws->ey = out->ey;
     ws->have_eq = 1;

@@ -34,8 +34,9 @@ struct core_bearing_tilt_ws {
     size_t ns;
     double X, Y; /* last equilibrium */
     int have_eq;
-    double omega;   /* spin of the last equilibrium */
-    double p_scale; /* Pa per unit P */
+    core_film_track track; /* equilibria of the ascending speeds before (predictor) */
+    double omega;          /* spin of the last equilibrium */
+    double p_scale;        /* Pa per unit P */
 };
 
 static int finite_pos(double x)
@@ -218,6 +219,17 @@ static core_code pad_eval(core_bearing_tilt_ws *ws,
     return CORE_OK; /* tilt iterations use secant slopes: forces only */
 }
 
+/* -dQ_tilt/dD of pad p's film at its last pad_eval: the static problem's own derivative
+ * (core_film_static_stiffness_column, one solve with that solve's factor, cheaper than a
+ * film solve), so the tilt iteration is Newton's. NAN for a dry film or on failure. */
+static double pad_kdd(core_bearing_tilt_ws *ws, size_t p)
+{
+    double k2[2];
+    if (core_film_static_stiffness_column(ws->film[p], 2, ws->g2, ws->ns, 1, k2, NULL) != CORE_OK)
+        return NAN;
+    return k2[1] > 0 ? k2[1] : NAN;
+}
+
 /* Tilt range (dmin, dmax) that keeps h/C_p >= min_film on pad p at journal (X, Y): beyond
  * dmax the trailing edge closes, below dmin the leading edge. */
 static void pad_tilt_range(
@@ -320,7 +332,8 @@ pad_equilibrium(core_bearing_tilt_ws *ws, size_t p, double X, double Y, core_err
     }
     double lo = -INFINITY, hi = dmax, step = 0.02;
     int lo_dry = 0, probed = 0;
-    /* slope -dQ/dD: the last converged state's, then secants of the iterates */
+    /* slope -dQ/dD: the film's own at each iterate, else the last converged state's or the
+     * secant of the iterates */
     double kdd = ws->pad[p].k[8];
     for (size_t it = 0;; it++) {
         double m = cur.q[2], scale = fabs(cur.q[0]) + fabs(cur.q[1]);
@@ -374,9 +387,18 @@ pad_equilibrium(core_bearing_tilt_ws *ws, size_t p, double X, double Y, core_err
                                 "%.3g of its force)",
                                 p + 1, ws->opts.max_iter, dry ? 0.0 : fabs(m) / scale);
         double next;
+        /* Newton with the film's own slope where it is stable (> 0) and the step stays in
+         * the bracket (or, without one, is shorter than the search step: the root is near),
+         * else the secant step, else bisection / the search */
+        double kex = dry ? NAN : pad_kdd(ws, p);
+        double nex = kex > 0 ? cur.d + m / kex : NAN;
         double newton = (kdd > 0 && !dry) ? cur.d + m / kdd : NAN;
-        if (bracket) {
+        if (bracket && isfinite(nex) && nex > lo && nex < hi) {
+            next = nex;
+        } else if (bracket) {
             next = (isfinite(newton) && newton > lo && newton < hi) ? newton : 0.5 * (lo + hi);
+        } else if (isfinite(nex) && fabs(nex - cur.d) < step && nex > dmin && nex < dmax) {
+            next = nex;
         } else if (!isfinite(lo)) {
             next = cur.d - step; /* Q < 0: tilt back until Q > 0, short of closing */
             if (next < 0.5 * (cur.d + dmin))
@@ -434,13 +456,16 @@ static core_code journal_eval(core_bearing_tilt_ws *ws,
 }
 
 static core_code
-equilibrium(core_bearing_tilt_ws *ws, const double W[2], size_t *iters, core_err *err)
+equilibrium(core_bearing_tilt_ws *ws, double omega, const double W[2], size_t *iters, core_err *err)
 {
     double wn = hypot(W[0], W[1]), m = ws->g.preload;
     double X, Y, F[2], K[4], fa, fan;
     if (ws->have_eq) {
         X = ws->X;
         Y = ws->Y;
+        /* ascending speeds: extrapolate the last equilibria in log omega (a closer Newton
+         * start, the same converged state); the pads follow by their own tilt predictor */
+        core_film_track_predict(&ws->track, omega, 1, &X, &Y);
     } else {
         X = wn > 0 ? 0.3 * (1 - m) * W[0] / wn : 0;
         Y = wn > 0 ? 0.3 * (1 - m) * W[1] / wn : 0;
@@ -643,7 +668,7 @@ core_code core_bearing_tilt_solve(core_bearing_tilt_ws *ws,
     core_err local;
     core_err_clear(&local);
     size_t iters = 0;
-    core_code rc = equilibrium(ws, W, &iters, &local);
+    core_code rc = equilibrium(ws, omega, W, &iters, &local);
     if (rc != CORE_OK) {
         ws->have_eq = 0;
         for (size_t p = 0; p < g->pads; p++)
@@ -653,6 +678,9 @@ core_code core_bearing_tilt_solve(core_bearing_tilt_ws *ws,
                          "films closed in every trial step");
         return core_err_set(err, local.code, local.where, "%s", local.detail);
     }
+    if (!ws->have_eq)
+        ws->track.n = 0;
+    core_film_track_push(&ws->track, omega, ws->X, ws->Y);
     ws->have_eq = 1;
     ws->omega = omega;
     ws->p_scale = ps;

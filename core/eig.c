@@ -436,7 +436,9 @@ static int split_pair(size_t n,
     return 1;
 }
 
-/* Scale mode->shape (n entries, raw eigenvector) and classify its whirl (API.md). */
+/* Scale mode->shape (n entries, raw eigenvector) and classify its whirl (API.md). Only the
+ * n_nodes shaft nodes' blocks (the first 4 n_nodes entries) scale and classify: extra DOFs
+ * (bearing supports) are scaled along but decide nothing. */
 static void finish_mode(core_mode *mode, size_t n, size_t n_nodes)
 {
     double complex *v = mode->shape;
@@ -446,7 +448,8 @@ static void finish_mode(core_mode *mode, size_t n, size_t n_nodes)
     /* scale: largest translational (rotational for a tilting mode) entry -> 1, phase 0; among
      * entries equal to roundoff the lowest index, so circular modes scale on x */
     double big = 0;
-    for (size_t i = 0; i < n; i++) {
+    size_t n_shaft = n_nodes * CORE_DOF_PER_NODE;
+    for (size_t i = 0; i < n_shaft; i++) {
         int d = (int)(i % CORE_DOF_PER_NODE);
         int trans = d == CORE_DOF_X || d == CORE_DOF_Y;
         if (trans != !tilt)
@@ -456,7 +459,7 @@ static void finish_mode(core_mode *mode, size_t n, size_t n_nodes)
     }
     if (big > 0) {
         size_t p = 0;
-        for (size_t i = 0; i < n; i++) {
+        for (size_t i = 0; i < n_shaft; i++) {
             int d = (int)(i % CORE_DOF_PER_NODE);
             int trans = d == CORE_DOF_X || d == CORE_DOF_Y;
             if (trans == !tilt && cabs(v[i]) >= big * (1 - 1e-9)) {
@@ -542,8 +545,9 @@ core_code core_eig_modes_matrices(size_t n_dof,
     if (!ws || !out || !M || !K)
         return core_err_set(err, CORE_E_INVALID, fn, "missing argument");
     out->n_modes = out->n_overdamped = 0;
-    if (n_dof != ws->n || n_dof % CORE_DOF_PER_NODE != 0 || out->n_dof != n_dof ||
-        out->n_nodes != n_dof / CORE_DOF_PER_NODE)
+    /* shaft nodes' 4-DOF blocks first; any further DOFs (bearing supports) follow them */
+    if (n_dof != ws->n || out->n_dof != n_dof || out->n_nodes == 0 ||
+        out->n_nodes > n_dof / CORE_DOF_PER_NODE)
         return core_err_set(err, CORE_E_DIM, fn,
                             "%zu DOFs do not match the workspace (%zu) or the result (%zu)", n_dof,
                             ws->n, out->n_dof);

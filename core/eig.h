@@ -33,8 +33,9 @@ typedef struct core_mode {
     core_whirl whirl;         /* API.md rules (1 % amplitude, 0.01 ratio thresholds) */
     double whirl_ratio;       /* amplitude-weighted mean of node_whirl_ratio, in [-1, 1] */
     double complex *shape;    /* n_dof right-eigenvector entries (displacement part), scaled
-                                 so the largest translational amplitude is 1 with phase 0;
-                                 storage belongs to the core_modes */
+                                 so the largest translational amplitude of the shaft nodes is
+                                 1 with phase 0 (support DOFs scaled along); storage belongs
+                                 to the core_modes */
     double *node_whirl_ratio; /* n_nodes, in [-1, 1]; storage belongs to the core_modes */
 } core_mode;
 
@@ -51,7 +52,8 @@ typedef struct core_modes {
     double max_real;            /* largest Re(lambda) over all finite roots, rad/s */
 } core_modes;
 
-/* Storage for up to max_modes modes of an n_dof system with n_nodes nodes.
+/* Storage for up to max_modes modes of an n_dof system with n_nodes shaft nodes
+ * (core_model_n_nodes; n_dof may exceed 4 n_nodes by the bearing-support DOFs).
  * NULL + err (CORE_E_NOMEM) on failure. */
 core_modes *core_modes_create(size_t n_dof, size_t n_nodes, size_t max_modes, core_err *err);
 void core_modes_destroy(core_modes *modes); /* NULL is fine */
@@ -76,7 +78,10 @@ core_code core_eig_modes(
 
 /* The same for explicitly given matrices (n_dof x n_dof column-major, ld = n_dof, read-only):
  * M q'' + (C + omega G) q' + K q = 0. Used by core_eig_modes and by analyses that linearize
- * about a stationary point (K replaced by a tangent stiffness). n_nodes = n_dof / 4. */
+ * about a stationary point (K replaced by a tangent stiffness). The first 4 out->n_nodes DOFs
+ * are the shaft nodes' [x, y, rx, ry] blocks (4 n_nodes <= n_dof); DOFs after them (bearing
+ * supports, core_model_support_dof) take part in the solve and the shapes but not in the
+ * scaling or the whirl classification. */
 core_code core_eig_modes_matrices(size_t n_dof,
                                   const double *M,
                                   const double *C,

@@ -27,6 +27,8 @@ struct core_model {
     double *ge;    /* element gyroscopic */
     size_t *body_node;
     size_t *bearing_node;
+    size_t *support_dof; /* per bearing: first DOF of its support, (size_t)-1 without */
+    size_t n_supports;
     size_t gen_node;        /* (size_t)-1 without a generator */
     size_t turb_node;       /* (size_t)-1 without a turbine */
     double km[16];          /* linear K_M on the hub DOFs (zero unless model == LINEAR) */
@@ -136,6 +138,17 @@ static core_code validate(const core_unit *u, double *length, core_err *err)
             return core_err_set(err, CORE_E_INVALID, nm, "A bearing coefficient is not finite.");
         if (b->n_table && !b->table)
             return core_err_set(err, CORE_E_INVALID, nm, "The speed table is missing.");
+        if (b->has_support) {
+            if (!finite_all(&b->support_k[0][0], 4) || !finite_all(&b->support_c[0][0], 4) ||
+                !isfinite(b->support_m))
+                return core_err_set(err, CORE_E_INVALID, nm,
+                                    "A bearing-support coefficient is not finite.");
+            /* without stiffness to ground the support (and the rotor on it) would float */
+            if (!(b->support_k[0][0] > 0.0) || !(b->support_k[1][1] > 0.0) ||
+                !(b->support_m >= 0.0))
+                return core_err_set(err, CORE_E_INVALID, nm,
+                                    "A bearing support needs kxx, kyy > 0 and a mass >= 0.");
+        }
         for (size_t r = 0; r < b->n_table; r++) {
             if (!coef_finite(&b->table[r]) || !isfinite(b->table[r].omega))
                 return core_err_set(err, CORE_E_INVALID, nm,
@@ -283,7 +296,9 @@ static core_code build_mesh(core_model *m, core_err *err)
     m->ge = core_malloc((n - 1) * CORE_FE_ELEM_SIZE * sizeof *m->ge);
     m->body_node = core_malloc(u->n_bodies * sizeof *m->body_node);
     m->bearing_node = core_malloc(u->n_bearings * sizeof *m->bearing_node);
-    if (!m->z || !m->ke || !m->me || !m->ge || !m->body_node || !m->bearing_node) {
+    m->support_dof = core_malloc(u->n_bearings * sizeof *m->support_dof);
+    if (!m->z || !m->ke || !m->me || !m->ge || !m->body_node || !m->bearing_node ||
+        !m->support_dof) {
         rc = core_err_set(err, CORE_E_NOMEM, "core_model_create", "Out of memory.");
         goto out;
     }
@@ -305,6 +320,11 @@ static core_code build_mesh(core_model *m, core_err *err)
         m->body_node[i] = nearest_node(m->z, n, u->bodies[i].z);
     for (size_t i = 0; i < u->n_bearings; i++)
         m->bearing_node[i] = nearest_node(m->z, n, u->bearings[i].z);
+    /* support DOFs after every shaft node's block, in bearing order */
+    m->n_supports = 0;
+    for (size_t i = 0; i < u->n_bearings; i++)
+        m->support_dof[i] =
+            u->bearings[i].has_support ? n * CORE_DOF_PER_NODE + 2 * m->n_supports++ : (size_t)-1;
     m->gen_node = u->has_generator ? nearest_node(m->z, n, u->generator.hub_z) : (size_t)-1;
     m->turb_node = u->has_turbine ? nearest_node(m->z, n, u->turbine.z) : (size_t)-1;
 out:
@@ -362,6 +382,7 @@ void core_model_destroy(core_model *model)
 {
     if (!model)
         return;
+    core_free(model->support_dof);
     core_free(model->bearing_node);
     core_free(model->body_node);
     core_free(model->ge);
@@ -382,7 +403,22 @@ size_t core_model_n_nodes(const core_model *model)
 
 size_t core_model_n_dof(const core_model *model)
 {
+    return model->n_nodes * CORE_DOF_PER_NODE + 2 * model->n_supports;
+}
+
+size_t core_model_n_shaft_dof(const core_model *model)
+{
     return model->n_nodes * CORE_DOF_PER_NODE;
+}
+
+size_t core_model_n_supports(const core_model *model)
+{
+    return model->n_supports;
+}
+
+size_t core_model_support_dof(const core_model *model, size_t bearing)
+{
+    return bearing < model->unit.n_bearings ? model->support_dof[bearing] : (size_t)-1;
 }
 
 double core_model_node_z(const core_model *model, size_t node)
@@ -469,13 +505,27 @@ static void add_element(double *dst, size_t n, size_t e, const double *el, doubl
             dst[(base + i) + (base + j) * n] += s * el[i + CORE_FE_ELEM_DOF * j];
 }
 
-/* dst(x/y rows and cols of node) += s * a[2][2] (a[row][col]). */
-static void add_xy(double *dst, size_t n, size_t node, const double a[2][2], double s)
+/* dst(rows ri, ri+1; cols ci, ci+1) += s * a[2][2] (a[row][col]). */
+static void add_2x2(double *dst, size_t n, size_t ri, size_t ci, const double a[2][2], double s)
 {
-    size_t d = core_dof(node, CORE_DOF_X);
     for (size_t i = 0; i < 2; i++)
         for (size_t j = 0; j < 2; j++)
-            dst[(d + i) + (d + j) * n] += s * a[i][j];
+            dst[(ri + i) + (ci + j) * n] += s * a[i][j];
+}
+
+/* Bearing b's 2x2 coefficient a (times s) between its journal (x, y of its node) and its
+ * support, or ground when it has none: the force on the journal is -a (u_j - u_s), on the
+ * support +a (u_j - u_s). */
+static void
+add_bearing(double *dst, size_t n, const core_model *m, size_t b, const double a[2][2], double s)
+{
+    size_t dj = core_dof(m->bearing_node[b], CORE_DOF_X), ds = m->support_dof[b];
+    add_2x2(dst, n, dj, dj, a, s);
+    if (ds == (size_t)-1)
+        return;
+    add_2x2(dst, n, dj, ds, a, -s);
+    add_2x2(dst, n, ds, dj, a, -s);
+    add_2x2(dst, n, ds, ds, a, s);
 }
 
 static void add_rigid_mass(double *dst, size_t n, const core_model *m, double s)
@@ -538,17 +588,34 @@ core_code core_model_assemble(const core_model *model,
     for (size_t i = 0; i < model->unit.n_bearings; i++) {
         core_bearing_coef c;
         core_model_bearing_coef(model, i, omega, &c);
-        size_t node = model->bearing_node[i];
         if (M)
-            add_xy(M, n, node, c.m, 1.0);
+            add_bearing(M, n, model, i, c.m, 1.0);
         if (K)
-            add_xy(K, n, node, c.k, 1.0);
+            add_bearing(K, n, model, i, c.k, 1.0);
         if (C) {
-            add_xy(C, n, node, c.c, 1.0);
+            add_bearing(C, n, model, i, c.c, 1.0);
             if (a != 0.0)
-                add_xy(C, n, node, c.m, a);
+                add_bearing(C, n, model, i, c.m, a);
             if (b != 0.0)
-                add_xy(C, n, node, c.k, b);
+                add_bearing(C, n, model, i, c.k, b);
+        }
+        size_t ds = model->support_dof[i];
+        if (ds == (size_t)-1)
+            continue;
+        /* the support: point mass on its own DOFs, spring and damper to ground; it is part
+         * of the structure, so a M + b K_struct includes it like the bearings */
+        const core_bearing *br = &model->bearings[i];
+        const double ms[2][2] = {{br->support_m, 0.0}, {0.0, br->support_m}};
+        if (M)
+            add_2x2(M, n, ds, ds, ms, 1.0);
+        if (K)
+            add_2x2(K, n, ds, ds, br->support_k, 1.0);
+        if (C) {
+            add_2x2(C, n, ds, ds, br->support_c, 1.0);
+            if (a != 0.0)
+                add_2x2(C, n, ds, ds, ms, a);
+            if (b != 0.0)
+                add_2x2(C, n, ds, ds, br->support_k, b);
         }
     }
     /* The magnetic pull is a negative stiffness, never part of K_struct in C. */
@@ -619,14 +686,19 @@ size_t core_model_massless_dofs(const core_model *model, unsigned char *mask)
     for (size_t b = 0; b < model->unit.n_bearings; b++) {
         const core_bearing *br = &model->bearings[b];
         size_t rows = br->n_table ? br->n_table : 1;
-        size_t d = core_dof(model->bearing_node[b], CORE_DOF_X);
+        size_t d = core_dof(model->bearing_node[b], CORE_DOF_X), ds = model->support_dof[b];
         for (size_t r = 0; r < rows; r++) {
             const core_bearing_coef *c = br->n_table ? &br->table[r] : &br->coef;
             for (size_t i = 0; i < 2; i++)
                 for (size_t j = 0; j < 2; j++)
-                    if (c->m[i][j] != 0.0)
+                    if (c->m[i][j] != 0.0) {
                         mask[d + i] = mask[d + j] = 0;
+                        if (ds != (size_t)-1) /* M_b acts on u_j - u_s */
+                            mask[ds + i] = mask[ds + j] = 0;
+                    }
         }
+        if (ds != (size_t)-1 && br->support_m != 0.0)
+            mask[ds] = mask[ds + 1] = 0;
     }
     size_t count = 0;
     for (size_t i = 0; i < n; i++)

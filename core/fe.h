@@ -3,6 +3,8 @@
  * DOFs per node are [x, y, rx, ry] (core_dof), nodes ordered by z (top first). The mesh has
  * a node at every section boundary, every element boundary, and every component's z
  * (rigid bodies, bearings, generator hub, turbine), so each component sits on a node.
+ * Bearing supports (core_bearing.has_support) add two DOFs each (x, y) after all shaft DOFs,
+ * in bearing order (core_model_support_dof); only shaft DOFs have a node.
  * The linear equation of motion is  M q'' + (C + omega G) q' + (K - K_M) q = f(t). */
 #ifndef CORE_FE_H
 #define CORE_FE_H
@@ -48,7 +50,13 @@ core_code core_model_create_km(
     const core_unit *unit, core_model_km_fn km_fn, void *km_ctx, core_model **out, core_err *err);
 
 size_t core_model_n_nodes(const core_model *model);
-size_t core_model_n_dof(const core_model *model);               /* 4 * n_nodes */
+/* All DOFs: 4 * n_nodes shaft DOFs, then 2 (x, y) per bearing support in bearing order. */
+size_t core_model_n_dof(const core_model *model);
+size_t core_model_n_shaft_dof(const core_model *model); /* 4 * n_nodes */
+size_t core_model_n_supports(const core_model *model);  /* bearings with has_support */
+/* First DOF (x; y is the next) of bearing b's support, >= core_model_n_shaft_dof;
+ * (size_t)-1 when the bearing has no support (or b is out of range). */
+size_t core_model_support_dof(const core_model *model, size_t bearing);
 double core_model_node_z(const core_model *model, size_t node); /* m */
 double core_model_length(const core_model *model);              /* m, total shaft length */
 
@@ -72,10 +80,13 @@ void core_model_bearing_coef(const core_model *model,
 
 /* Assemble the linear system at spin omega (rad/s) into caller storage, each
  * n_dof x n_dof column-major with ld = n_dof, fully overwritten:
- *   M  mass (shaft consistent mass + rotary inertia, rigid bodies, bearing m)
- *   C  damping: bearings c + a M_struct + b K_struct (K_struct = shaft + bearings at omega)
+ *   M  mass (shaft consistent mass + rotary inertia, rigid bodies, bearing m, support masses)
+ *   C  damping: bearings c + supports c + a M + b K_struct (K_struct = shaft + bearings at
+ *      omega + supports: everything in K but the magnetic pull)
  *   G  gyroscopic (skew-symmetric; multiplied by omega in the equation of motion)
- *   K  stiffness: shaft + bearings(omega) - K_M (linear magnetic pull, MODEL §5)
+ *   K  stiffness: shaft + bearings(omega) + supports - K_M (linear magnetic pull, MODEL §5)
+ * A bearing with a support acts on u_journal - u_support (block [[B, -B], [-B, B]] on the
+ * journal's x, y and the support's DOFs, B = its k, c, m); the support's k, c act to ground.
  * Any pointer may be NULL to skip that matrix. Returns CORE_OK or CORE_E_NONFINITE (or the
  * error of km_fn for a model made by core_model_create_km, e.g. no stationary point). */
 core_code core_model_assemble(const core_model *model,

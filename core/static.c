@@ -77,7 +77,9 @@ core_static_result_create(const core_model *model, size_t max_modes, core_err *e
     r->q = core_calloc(n, sizeof(double));
     r->k_tangent = core_calloc(n * n, sizeof(double));
     r->bearing_load = core_calloc(2 * nb, sizeof(double));
-    if (!r->q || !r->k_tangent || !r->bearing_load)
+    r->support_q = core_calloc(2 * nb, sizeof(double));
+    r->support_load = core_calloc(2 * nb, sizeof(double));
+    if (!r->q || !r->k_tangent || !r->bearing_load || !r->support_q || !r->support_load)
         goto nomem;
     r->modes = core_modes_create(n, core_model_n_nodes(model), max_modes, err);
     if (!r->modes)
@@ -95,6 +97,8 @@ void core_static_result_destroy(core_static_result *r)
     if (!r)
         return;
     core_modes_destroy(r->modes);
+    core_free(r->support_load);
+    core_free(r->support_q);
     core_free(r->bearing_load);
     core_free(r->k_tangent);
     core_free(r->q);
@@ -610,9 +614,18 @@ static core_code report(const core_model *model,
         core_bearing_coef c;
         core_model_bearing_coef(model, b, omega, &c);
         size_t d = core_dof(core_model_bearing_node(model, b), CORE_DOF_X);
-        double x = out->q[d], y = out->q[d + 1];
+        size_t ds = core_model_support_dof(model, b);
+        double sx = ds == (size_t)-1 ? 0.0 : out->q[ds];
+        double sy = ds == (size_t)-1 ? 0.0 : out->q[ds + 1];
+        /* the film acts on the journal's displacement relative to its support */
+        double x = out->q[d] - sx, y = out->q[d + 1] - sy;
         out->bearing_load[2 * b] = c.k[0][0] * x + c.k[0][1] * y;
         out->bearing_load[2 * b + 1] = c.k[1][0] * x + c.k[1][1] * y;
+        const double(*ks)[2] = u->bearings[b].support_k;
+        out->support_q[2 * b] = sx;
+        out->support_q[2 * b + 1] = sy;
+        out->support_load[2 * b] = ds == (size_t)-1 ? 0.0 : ks[0][0] * sx + ks[0][1] * sy;
+        out->support_load[2 * b + 1] = ds == (size_t)-1 ? 0.0 : ks[1][0] * sx + ks[1][1] * sy;
     }
     out->turbine_radius = 0.0;
     out->turbine_contact = 0;

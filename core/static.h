@@ -68,7 +68,8 @@ typedef struct core_static_result {
     double disp_rim_top;    /* rotor displacement of the rim's upper end / dR */
     double disp_rim_bottom; /* ... lower end */
     double magnetic[4];     /* pull on the hub: fx, fy (N), Mx, My (N m) */
-    double *bearing_load;   /* 2 per bearing: K_b (x, y) at its node, N (force carried) */
+    double *bearing_load;   /* 2 per bearing: K_b (u_journal - u_support) (x, y), N (force
+                               carried; u_support = 0 without a support) */
     double turbine_radius;  /* |(x, y)| of the turbine node, m (0 without a turbine) */
     int turbine_contact;    /* 1 when turbine_radius >= clearance > 0 (flag only, MODEL §5) */
     size_t steps;           /* accepted load steps */
@@ -76,6 +77,8 @@ typedef struct core_static_result {
     size_t iterations;      /* Newton iterations in all */
     int stable;             /* 1 when every root of the linearization has Re < 0 */
     core_modes *modes;      /* modes of the linearization at the reported state */
+    double *support_q;      /* 2 per bearing: its support's displacement x, y, m (0 without) */
+    double *support_load;   /* 2 per bearing: force the support puts on ground, K_s u_s, N */
 } core_static_result;
 
 /* Result storage for model with room for max_modes modes (>= 1). NULL + err (CORE_E_NOMEM,

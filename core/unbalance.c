@@ -157,8 +157,13 @@ void core_unbalance_bearing_force(
     core_bearing_coef c;
     core_model_bearing_coef(ub->model, bearing, w, &c);
     size_t node = core_model_bearing_node(ub->model, bearing);
+    size_t ds = core_model_support_dof(ub->model, bearing);
     const double complex *q = ub->q + speed * ub->n_dof;
     double complex uv[2] = {q[core_dof(node, CORE_DOF_X)], q[core_dof(node, CORE_DOF_Y)]};
+    if (ds != (size_t)-1) { /* the film acts on the journal relative to its support */
+        uv[0] -= q[ds];
+        uv[1] -= q[ds + 1];
+    }
     double complex f[2];
     /* K_b u + C_b u' + M_b u'' with u' = i w u, u'' = -w^2 u. */
     for (int i = 0; i < 2; i++) {
@@ -182,4 +187,27 @@ void core_orbit_axes(
         *direction = 0;
     else
         *direction = rf > rb ? 1 : -1;
+}
+
+void core_unbalance_support_force(
+    const core_unbalance *ub, size_t speed, size_t bearing, double complex *fx, double complex *fy)
+{
+    const core_unit *u = core_model_unit(ub->model);
+    size_t ds = bearing < u->n_bearings ? core_model_support_dof(ub->model, bearing) : (size_t)-1;
+    if (speed >= ub->n_speeds || ds == (size_t)-1) {
+        *fx = *fy = NAN;
+        return;
+    }
+    double w = ub->omega[speed];
+    const core_bearing *b = &u->bearings[bearing];
+    const double complex *q = ub->q + speed * ub->n_dof;
+    double complex f[2];
+    /* K_s u_s + C_s u_s' with u_s' = i w u_s: what the bracket puts on its foundation */
+    for (int i = 0; i < 2; i++) {
+        f[i] = 0.0;
+        for (int j = 0; j < 2; j++)
+            f[i] += (b->support_k[i][j] + I * w * b->support_c[i][j]) * q[ds + (size_t)j];
+    }
+    *fx = f[0];
+    *fy = f[1];
 }

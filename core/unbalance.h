@@ -31,8 +31,15 @@ double core_unbalance_omega(const core_unbalance *ub, size_t speed);
 /* Complex amplitude of DOF dof (core_dof) at a speed. */
 double complex core_unbalance_q(const core_unbalance *ub, size_t speed, size_t dof);
 /* Complex amplitude of the force bearing b carries, K_b u + C_b u' (+ M_b u''), x and y
- * (API.md: force the shaft puts on the bearing). */
+ * (API.md: force the shaft puts on the bearing); u is the journal's displacement relative to
+ * the bearing's support when it has one. */
 void core_unbalance_bearing_force(
+    const core_unbalance *ub, size_t speed, size_t bearing, double complex *fx, double complex *fy);
+
+/* Complex amplitude of the force bearing b's support puts on ground, K_s u_s + C_s u_s'
+ * (x and y, N); NaN when the bearing has no support or speed / bearing is out of range.
+ * The support's displacement is core_unbalance_q at core_model_support_dof (+1 for y). */
+void core_unbalance_support_force(
     const core_unbalance *ub, size_t speed, size_t bearing, double complex *fx, double complex *fy);
 
 /* Harmonic orbit of x = Re(X e^{iwt}), y = Re(Y e^{iwt}): semi-axes (major >= minor >= 0,

@@ -56,6 +56,14 @@ typedef struct core_bearing {
      * FE model does not read it: api evaluates the geometry at the job's speeds
      * (core_bearing_eval) and passes the rows as `table`. */
     const core_bearing_geom *geometry;
+    /* Bearing support (bracket) between the bearing and ground (issue 6; api/bearing_support.c):
+     * when has_support, the bearing's K, C, M act on the relative displacement u_journal -
+     * u_support, and the support is a point mass support_m on two extra DOFs (x, y) carried
+     * to ground by support_k and support_c (m[row][col] as the bearing coefficients). */
+    int has_support;
+    double support_k[2][2]; /* N/m, direct coefficients > 0 */
+    double support_c[2][2]; /* N s/m */
+    double support_m;       /* kg, >= 0 (0: massless support) */
 } core_bearing;
 
 typedef enum core_ump_model {

@@ -160,8 +160,8 @@ T_TEST(bearinggeom_refusals)
     BG_ERR("\"geometry\":3", "/bearings/0/geometry", "object");
     BG_ERR("\"min_speed_rpm\":0,\"geometry\":{" BG_PLAIN "," BG_LOAD "}",
            "/bearings/0/min_speed_rpm", "> 0");
-    BG_ERR("\"k\":[[1,0],[0,1]],\"geometry\":{" BG_PLAIN "," BG_LOAD "}", "/bearings/0/geometry",
-           "not more than one");
+    BG_ERR("\"k\":[[1,0],[0,1]],\"speed_table\":[],\"geometry\":{" BG_PLAIN "," BG_LOAD "}",
+           "/bearings/0/speed_table", "not both");
     BG_ERR("\"c\":[[1,0],[0,1]],\"geometry\":{" BG_PLAIN "," BG_LOAD "}", "/bearings/0/c",
            "computed");
     BG_ERR("\"m\":[[1,0],[0,1]],\"geometry\":{" BG_PLAIN "," BG_LOAD "}", "/bearings/0/m",

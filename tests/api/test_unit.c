@@ -266,10 +266,10 @@ T_TEST(apiunit_defaults)
         T_CHECK_EQ(cu->turbine.blades, 0);
     }
     api_unit_destroy(u);
-    /* geometry next to k is refused since bearings compute from geometry (issue 6) */
+    /* typed k may stand beside a geometry (issue 6), which is still checked */
     EXPECT_ERR("{" BASE ",\"bearings\":[{\"z\":1,\"k\":" KMAT
                ",\"geometry\":{\"type\":\"plain\"}}]}",
-               "/bearings/0/geometry", "not more than one");
+               "/bearings/0/geometry/diameter", "is required");
     api_unit_destroy(NULL);
     T_CHECK(api_unit_core(NULL) == NULL);
 }
