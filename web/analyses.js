@@ -4,6 +4,7 @@
 
 import { h, fmtNum, table } from './ui.js';
 import { fmtLen } from './unit-drawing.js';
+import { staticSupportTable } from './supports.js';
 
 // ctx: { unit, rated, top, geomBearings: [names], bearings: [names] }
 const num = (id, key, label, value, unitText, attrs) => ({ id, key, label, value, unitText, attrs, kind: 'number' });
@@ -240,6 +241,9 @@ function staticTables(r) {
       { key: 'direction_deg', label: 'direction (°)', num: true, fmt: (v) => fmtNum(v, 4) },
     ], bl));
   }
+  // bearing supports: the bearing loads above act on the journal relative to its support
+  const st = staticSupportTable(r);
+  if (st) wrap.appendChild(st);
   return wrap;
 }
 
@@ -550,6 +554,6 @@ export function resultTables(type, r) {
 export const PLOT_LABELS_MORE = {
   'static-deflection': 'Static deflection', frequencies: 'Full vs reduced frequencies', orbit: 'Turbine orbit',
   'time-series': 'Time series', poincare: 'Poincaré map', phase: 'Phase portrait', bifurcation: 'Bifurcation diagram',
-  'contact-force': 'Max contact force vs speed', 'bearing-coefficients': 'Bearing coefficients vs speed', pressure: 'Film pressure',
+  'contact-force': 'Max contact force vs speed', 'bearing-coefficients': 'Bearing coefficients vs speed', pressure: 'Film pressure', 'bearing-layout': 'Bearing layout',
   'stability-map': 'Stability map', 'sweep-lines': 'Sweep (margin, frequencies, e′)', 'model-comparison': 'Measured vs model bearing loads', 'pull-separation': 'Pull separation (q vs E²)', 'load-orbit': 'Bearing load orbit', 'load-time': 'Bearing loads vs time', spectrum: 'Spectrum', identification: 'k, c vs angle (polar)',
 };

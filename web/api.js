@@ -85,7 +85,7 @@ export const PLOTS = {
   reduction: ['frequencies'],
   transient: ['orbit', 'time-series', 'poincare', 'phase'],
   bifurcation: ['bifurcation', 'contact-force'],
-  bearing_coefficients: ['bearing-coefficients', 'pressure'],
+  bearing_coefficients: ['bearing-coefficients', 'pressure', 'bearing-layout'],
   bearing_load: ['load-orbit', 'load-time'],
   spectrum: ['spectrum'],
   shaft_loads: [],

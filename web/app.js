@@ -9,6 +9,8 @@ import { measurementsCard } from './measurements.js';
 import { indexPointers, locate } from './json-locate.js';
 import { h, $, clear, fmtNum, fmtTime, unitOf, problemText, problemBox, table } from './ui.js';
 import { ANALYSES, MEAS_TYPES, resultTables, PLOT_LABELS_MORE, setMeasurementOptions } from './analyses.js';
+import { supportData, supportCount, unbalanceSupportTables, modeSupportTable } from './supports.js';
+import { SOURCE_TYPES, SOURCE_TEXT, bearingInfo, sourceControl, selectedSource, jobSource, staleHint, campbellComparison, coefficientPlots } from './bearings.js';
 
 // ---- example unit (benchmarks.md §3.1, Jeffcott rotor) -----------------------------------
 const EXAMPLE_UNIT = {
@@ -251,7 +253,7 @@ async function renderUnitPage(main, id, jobId, seq) {
   const jobCard = h('section', { class: 'card', id: 'job' });
 
   main.appendChild(h('div', { class: 'unit-grid' }, drawCard, h('div', { class: 'side' }, dataCard)));
-  const panels = componentPanels(unit);
+  const panels = componentPanels(unit, id);
   if (panels) main.appendChild(panels);
   main.appendChild(h('div', { class: 'unit-grid2' }, formCard, jobsCard));
   main.appendChild(jobCard);
@@ -285,7 +287,7 @@ function generatorPanel(g) {
   const h0 = g.rim_height, l = g.rim_offset ?? 0;
   const pctGap = (v) => (typeof v === 'number' && g.air_gap > 0 ? ' (' + fmtNum(100 * v / g.air_gap, 3) + ' % of ΔR)' : '');
   const sem = Math.hypot(se.x || 0, se.y || 0);
-  return h('section', { class: 'card panel', id: 'generator-panel' }, h('h2', { text: 'Generator' }), drawGenerator(g),
+  return h('section', { class: 'card panel', id: 'generator-panel' }, h('h2', { text: 'Generator' }), h('div', { class: 'panel-split' }, drawGenerator(g),
     kvTable('generator-data', [
       ['Hub z', lenOr(g.hub_z)],
       ['Rim height h', lenOr(h0)],
@@ -295,13 +297,13 @@ function generatorPanel(g) {
       mp.k_radial !== undefined ? ['k radial / tangential', fmtNum(mp.k_radial) + ' / ' + fmtNum(mp.k_tangential ?? 0) + ' N/m'] : null,
       mp.stator_bore_radius !== undefined ? ['Machine data', 'bore ' + lenOr(mp.stator_bore_radius) + ', A ' + fmtNum(mp.linear_current_density) + ' A/m, ' + (mp.pole_pairs ?? '?') + ' pole pairs'] : null,
       ['Stator eccentricity', 'x ' + lenOr(se.x ?? 0) + ', y ' + lenOr(se.y ?? 0) + pctGap(sem)],
-    ]));
+    ])));
 }
 
 function turbinePanel(t) {
   const f = t.lateral_force || {};
   const fm = Math.hypot(f.x || 0, f.y || 0);
-  return h('section', { class: 'card panel', id: 'turbine-panel' }, h('h2', { text: 'Turbine' }), drawTurbine(t),
+  return h('section', { class: 'card panel', id: 'turbine-panel' }, h('h2', { text: 'Turbine' }), h('div', { class: 'panel-split' }, drawTurbine(t),
     kvTable('turbine-data', [
       ['z', lenOr(t.z)],
       ['Runner radius R', lenOr(t.radius)],
@@ -310,10 +312,19 @@ function turbinePanel(t) {
       ['Friction μ', t.friction !== undefined ? fmtNum(t.friction) : '—'],
       ['Lateral force', fm > 0 ? fmtForce(fm) + ' (x ' + fmtForce(f.x || 0) + ', y ' + fmtForce(f.y || 0) + ')' : 'none'],
       t.blades !== undefined ? ['Blades', String(t.blades)] : null,
-    ]));
+    ])));
 }
 
-function bearingPanel(bs) {
+// The typed coefficients beside a geometry (used with "bearings": "typed").
+function typedText(b) {
+  const d = (m) => (Array.isArray(m) && Array.isArray(m[0]) && Array.isArray(m[1]) ? fmtNum(m[0][0], 3) + ' / ' + fmtNum(m[1][1], 3) : '?');
+  if (Array.isArray(b.k)) return 'kxx / kyy ' + d(b.k) + ' N/m' + (Array.isArray(b.c) ? ', cxx / cyy ' + d(b.c) + ' N·s/m' : '');
+  if (Array.isArray(b.speed_table)) return 'speed table, ' + b.speed_table.length + ' rows';
+  return 'none (computed only)';
+}
+
+function bearingPanel(bs, unitId, unit) {
+  const slots = new Map(); // bearing name -> where its coefficient plot goes
   const items = bs.map((b) => {
     const g = b.geometry || {};
     const ld = g.load || {};
@@ -330,21 +341,34 @@ function bearingPanel(bs) {
         ['Viscosity', g.viscosity !== undefined ? fmtNum(g.viscosity) + ' Pa·s' : '—'],
         ['Load', ld.force !== undefined ? fmtForce(ld.force) + ' at ' + fmtNum(ld.direction_deg ?? 0) + '°' +
           (ld.speed_exponent ? ', ∝ (Ω/' + fmtNum(ld.at_speed_rpm) + ' rpm)^' + fmtNum(ld.speed_exponent) : ', constant') : '—'],
-        b.support ? ['Support', 'mass ' + fmtNum(b.support.m) + ' kg'] : null,
+        b.support ? ['Support', supportData(b)] : null,
+        ['Typed coefficients', typedText(b)],
       ])));
+    const slot = h('div', { class: 'coef-slot', 'data-bearing': b.name });
+    slots.set(b.name, slot);
+    sub.appendChild(slot);
     return sub;
   });
+  const info = bearingInfo(unit);
+  const hooks = {
+    onJobs: () => refreshJobs(),
+    jobHref: (jid) => '#/units/' + encodeURIComponent(unitId) + '/jobs/' + encodeURIComponent(jid),
+    revision: state.unitBody ? state.unitBody.revision : undefined,
+  };
   return h('section', { class: 'card panel', id: 'bearing-panel' }, h('h2', { text: 'Bearings with geometry' }),
-    h('p', { class: 'muted', text: 'Coefficients are computed from the geometry at every speed; run “Bearing coefficients” to see them.' }), items);
+    h('p', { class: 'muted', text: 'Analyses compute the coefficients from the geometry at every speed, or use the typed ones beside it when asked (“Bearing coefficients: typed” in the analysis form).' }),
+    coefficientPlots(unitId, unit, slots, hooks),
+    h('div', { class: items.length === 1 ? 'bearing-items single' : 'bearing-items' }, items),
+    campbellComparison(unitId, unit, info, hooks));
 }
 
-function componentPanels(unit) {
+function componentPanels(unit, unitId) {
   const parts = [];
   try {
     if (unit.generator && typeof unit.generator === 'object') parts.push(generatorPanel(unit.generator));
     if (unit.turbine && typeof unit.turbine === 'object') parts.push(turbinePanel(unit.turbine));
     const gb = (unit.bearings || []).filter((b) => b && b.geometry);
-    if (gb.length) parts.push(bearingPanel(gb));
+    if (gb.length) parts.push(bearingPanel(gb, unitId, unit));
   } catch (e) {
     parts.push(h('p', { class: 'problem', text: 'Could not draw the components: ' + e.message }));
   }
@@ -363,7 +387,7 @@ function keyData(unit, body) {
     ['Shaft mass', fmtMass(m.shaft) + (m.shaft === 0 ? ' (massless shaft)' : '')],
     ['Rigid bodies', (unit.rigid_bodies || []).length + ', ' + fmtMass(m.bodies)],
     ['Total rotating mass', fmtMass(m.total)],
-    ['Bearings', String((unit.bearings || []).length)],
+    ['Bearings', String((unit.bearings || []).length) + (supportCount(unit) ? ', ' + supportCount(unit) + ' on flexible supports' : '')],
   ];
   if (unit.generator) {
     const g = unit.generator;
@@ -392,11 +416,19 @@ function componentsTable(unit) {
     if (Array.isArray(b.k)) d = 'kxx ' + fmtNum(b.k[0] && b.k[0][0]) + ', kyy ' + fmtNum(b.k[1] && b.k[1][1]) + ' N/m';
     else if (Array.isArray(b.speed_table)) d = 'speed table, ' + b.speed_table.length + ' rows';
     else if (b.geometry) d = (b.geometry.type || 'fluid-film') + ' geometry';
+    if (Array.isArray(b.c)) d += ', cxx ' + fmtNum(b.c[0] && b.c[0][0]) + ', cyy ' + fmtNum(b.c[1] && b.c[1][1]) + ' N·s/m';
     tb.appendChild(h('tr', null, h('td', { text: b.name || 'bearing ' + (i + 1) }), h('td', { text: 'bearing' }),
       h('td', { class: 'num', text: fmtNum(b.z) }), h('td', { text: d })));
+    // its support (bracket) in the row below: between the bearing and ground
+    const sd = supportData(b);
+    if (sd) {
+      tb.appendChild(h('tr', { class: 'support-row', 'data-support': b.name || 'bearing ' + (i + 1) },
+        h('td', { class: 'sub', text: '↳ support' }), h('td', { text: 'bearing support' }),
+        h('td', { class: 'num', text: fmtNum(b.z) }), h('td', { text: sd })));
+    }
   });
-  return h('details', { class: 'components' }, h('summary', { text: 'Components' }),
-    h('table', { class: 'grid' }, h('thead', null, h('tr', null, h('th', { text: 'Name' }), h('th', { text: 'Kind' }),
+  return h('details', { class: 'components', open: supportCount(unit) > 0 }, h('summary', { text: 'Components' }),
+    h('table', { class: 'grid', id: 'components-table' }, h('thead', null, h('tr', null, h('th', { text: 'Name' }), h('th', { text: 'Kind' }),
       h('th', { class: 'num', text: 'z (m)' }), h('th', { text: 'Data' }))), tb));
 }
 
@@ -481,6 +513,7 @@ function analysisForm(unitId, unit) {
   const bearings = (unit.bearings || []).map((b, i) => b.name || 'bearing ' + (i + 1));
   const geomBearings = (unit.bearings || []).filter((b) => b.geometry).map((b) => b.name);
   const ctx = { unit, rated, top, bearings, geomBearings };
+  const info = bearingInfo(unit);
   const type = h('select', { id: 'an-type', name: 'type' });
   const groups = new Map();
   for (const a of ANALYSES) {
@@ -493,6 +526,7 @@ function analysisForm(unitId, unit) {
     const fields = a.fields(ctx);
     fieldMaps[a.type] = {};
     for (const f of fields) if (f.key) fieldMaps[a.type][f.key] = f.id;
+    if (info.hasGeometry && SOURCE_TYPES.has(a.type)) fieldMaps[a.type]['/bearings'] = 'an-bearings';
     const fs = h('fieldset', { class: 'params', 'data-type': a.type }, h('legend', { text: a.label }), fields.map(fieldOf));
     if (MEAS_TYPES.has(a.type)) fs.appendChild(h('p', { class: 'hint muted', text: 'Runs on a stored measurement of this unit (see Measurements below).' }));
     sets.push({ a, fs });
@@ -509,7 +543,10 @@ function analysisForm(unitId, unit) {
     if (i.type === 'checkbox') return kind === 'str' ? (i.checked ? i.value : '') : (i.checked ? 1 : 0);
     return kind === 'str' ? i.value : Number(i.value);
   };
+  // "Bearing coefficients: computed | typed" for the analyses that build the unit's model
+  const srcCtl = info.hasGeometry ? sourceControl(info) : null;
   const sync = () => {
+    if (srcCtl) srcCtl.hidden = !SOURCE_TYPES.has(type.value);
     for (const { a, fs } of sets) {
       fs.hidden = a.type !== type.value;
       for (const [id, cond] of Object.entries(a.when || {})) {
@@ -523,7 +560,7 @@ function analysisForm(unitId, unit) {
   form.addEventListener('change', sync);
   const msg = h('div', { id: 'analysis-errors', 'aria-live': 'polite' });
   const btn = h('button', { type: 'submit', class: 'primary', id: 'start-analysis', text: 'Start analysis' });
-  form.append(h('label', { class: 'field', for: 'an-type' }, h('span', { class: 'flabel', text: 'Type' }), type),
+  form.append(h('label', { class: 'field', for: 'an-type' }, h('span', { class: 'flabel', text: 'Type' }), type), ...(srcCtl ? [srcCtl] : []),
     ...sets.map((x) => x.fs), h('div', { class: 'row' }, btn), msg);
   sync();
   form.addEventListener('submit', async (ev) => {
@@ -532,6 +569,7 @@ function analysisForm(unitId, unit) {
     for (const i of form.querySelectorAll('.invalid')) i.classList.remove('invalid');
     const def = ANALYSES.find((a) => a.type === type.value);
     const req = def.build(get, ctx);
+    if (srcCtl && !srcCtl.hidden) req.bearings = selectedSource(form);
     btn.disabled = true;
     const res = await api.startAnalysis(unitId, req);
     btn.disabled = false;
@@ -542,7 +580,10 @@ function analysisForm(unitId, unit) {
       return;
     }
     markRequestErrors(form, fieldMaps[type.value] || {}, res.body);
-    msg.appendChild(problemBox(res.status, res.body));
+    const box = problemBox(res.status, res.body);
+    const hint = srcCtl && !srcCtl.hidden ? staleHint(res.body, info) : null;
+    if (hint) box.appendChild(hint);
+    msg.appendChild(box);
   });
   return form;
 }
@@ -571,11 +612,14 @@ async function refreshJobs() {
   if (!jobs.length) { body.appendChild(h('p', { class: 'muted', text: 'No analyses yet.' })); return; }
   jobs.sort((a, b) => String(b.created_at || '').localeCompare(String(a.created_at || '')) || (Number(b.id) - Number(a.id)));
   const tb = h('tbody');
+  const binfo = bearingInfo(state.unit);
   for (const j of jobs) {
+    const src = jobSource(j, binfo); // the bearing coefficients the job's stored request asked for
     const tr = h('tr', { class: String(j.id) === String(state.jobId) ? 'current' : null },
       h('td', null, h('a', { href: '#/units/' + encodeURIComponent(unitId) + '/jobs/' + encodeURIComponent(j.id), text: String(j.id) })),
       h('td', { text: (j.type || '') + (j.request && j.request.measurement_id !== undefined ? ' · measurement #' + j.request.measurement_id : '') +
-        (j.request && Array.isArray(j.request.measurement_ids) ? ' · measurements ' + j.request.measurement_ids.map((m) => '#' + m).join(', ') : '') }),
+        (j.request && Array.isArray(j.request.measurement_ids) ? ' · measurements ' + j.request.measurement_ids.map((m) => '#' + m).join(', ') : '') },
+        src ? h('span', { class: 'bsrc bsrc-' + src, text: src === 'typed' ? 'typed bearings' : 'computed bearings', title: SOURCE_TEXT[src] }) : null),
       h('td', null, h('span', { class: 'badge s-' + (j.status || 'unknown'), text: j.status || '' })),
       h('td', { class: 'num', text: typeof j.progress === 'number' ? Math.round(j.progress * 100) + ' %' : '' }),
       h('td', { class: 'num', text: j.unit_revision !== undefined ? String(j.unit_revision) : '' }),
@@ -643,7 +687,8 @@ function showJob(jid) {
     status.className = 'badge s-' + (j.status || 'unknown');
     cancel.disabled = !(j.status === 'queued' || j.status === 'running');
     meta.textContent = 'unit revision ' + (j.unit_revision ?? '?') + ' · created ' + fmtTime(j.created_at) +
-      (j.started_at ? ' · started ' + fmtTime(j.started_at) : '') + (j.finished_at ? ' · finished ' + fmtTime(j.finished_at) : '');
+      (j.started_at ? ' · started ' + fmtTime(j.started_at) : '') + (j.finished_at ? ' · finished ' + fmtTime(j.finished_at) : '') +
+      (jobSource(j, bearingInfo(state.unit)) ? ' · ' + SOURCE_TEXT[jobSource(j, bearingInfo(state.unit))] : ''); // from the stored request
     if (poll.last !== j.status) { poll.last = j.status; refreshJobs(); }
     if (!TERMINAL.has(j.status)) { poll.timer = setTimeout(tick, 300); return; }
     card.dataset.status = j.status;
@@ -695,6 +740,7 @@ async function showResult(out, job) {
   // a sweep of two parameters leads with the stability map, one of one parameter with the lines
   // (both render for either; the map of one parameter is a strip, so it goes second)
   if (type === 'sweep') names = Array.isArray(r.parameters) && r.parameters.length === 2 ? ['stability-map', 'sweep-lines'] : ['sweep-lines', 'stability-map'];
+  const late = []; // tables that go below the type's main table
   for (const name of names) {
     const label = PLOT_LABELS[name] || PLOT_LABELS_MORE[name] || name;
     if (name === 'mode-shape') {
@@ -713,8 +759,36 @@ async function showResult(out, job) {
         f.zoom.href = src;
         f.dl.setAttribute('download', 'job-' + jid + '-mode-' + sel.value + '.svg');
       };
+      // bearing supports: the selected mode's support motion below its shape
+      const supSlot = h('div', { class: 'mode-supports-slot' });
+      const setSupports = () => {
+        clear(supSlot);
+        const t = modeSupportTable(r, sel.value);
+        if (t) supSlot.appendChild(t);
+      };
       sel.addEventListener('change', setMode);
+      sel.addEventListener('change', setSupports);
       setMode();
+      setSupports();
+      f.fig.querySelector('figcaption').appendChild(h('label', { class: 'inline' }, ' ', sel));
+      plots.appendChild(f.fig);
+      late.push(supSlot); // after the modes table
+    } else if (type === 'bearing_coefficients' && (name === 'bearing-coefficients' || name === 'bearing-layout') &&
+               Array.isArray(r.bearings) && r.bearings.length > 1) {
+      // one bearing at a time: ?mode=N is the N-th bearing of the result
+      const sel = h('select', { id: 'bearing-select-' + name, 'aria-label': 'Bearing' },
+        r.bearings.map((b, i) => h('option', { value: String(i + 1), text: b.name || 'bearing ' + (i + 1) })));
+      const f = plotFigure(jid, name, label);
+      const setBearing = () => {
+        const src = jobUrl(jid, '/plots/' + name + '.svg?mode=' + encodeURIComponent(sel.value));
+        f.fig.classList.remove('broken');
+        f.img.src = src;
+        f.dl.href = src;
+        f.zoom.href = src;
+        f.dl.setAttribute('download', 'job-' + jid + '-' + name + '-' + sel.value + '.svg');
+      };
+      sel.addEventListener('change', setBearing);
+      setBearing();
       f.fig.querySelector('figcaption').appendChild(h('label', { class: 'inline' }, ' ', sel));
       plots.appendChild(f.fig);
     } else {
@@ -733,6 +807,11 @@ async function showResult(out, job) {
     // static: the eigenvalues of the linearization at the stationary point
     if (type === 'static' && Array.isArray(r.modes) && r.modes.length) tables.appendChild(modalTable(r));
   } else tables.appendChild(genericTable(r));
+  if (type === 'unbalance_response') {
+    const st = unbalanceSupportTables(r);
+    if (st) tables.appendChild(st);
+  }
+  for (const x of late) tables.appendChild(x);
   if (!names.length) plots.appendChild(h('p', { class: 'muted', text: 'This analysis has no plots: see the table and the downloads.' }));
   out.append(plots, tables, downloads);
 }
@@ -808,7 +887,7 @@ function genericTable(r) {
     }
   };
   for (const [k, v] of Object.entries(r || {})) {
-    if (!Array.isArray(v)) continue;
+    if (!Array.isArray(v) || k === 'supports') continue; // bearing supports: their own tables
     v.forEach((o, i) => {
       if (o && typeof o === 'object' && !Array.isArray(o)) walk(o, '', k, o.name || o.label || o.component || String(i + 1));
     });

@@ -194,20 +194,50 @@ export function drawUnit(unit) {
     want(b.z, cx + hw + 6, name + ', ' + fmtMass(num(b.mass, 0)), 'lbl body-lbl');
   });
 
-  // Bearings: pads against the shaft, hatched support behind them, on both sides.
+  // Bearings: pads against the shaft, hatched support behind them, on both sides. A bearing
+  // on a flexible support (bracket) is drawn with it: pad, support mass (when m > 0), the
+  // support's spring (and damper when c > 0) to the hatched ground.
   const brg = Array.isArray(unit.bearings) ? unit.bearings : [];
   const gg = el('g', { class: 'bearings' }, svg);
   brg.forEach((b, i) => {
     if (typeof b.z !== 'number') return;
     const y = Y(b.z), hw = shaftHalfAt(b.z);
+    const name = b.name || 'bearing ' + (i + 1);
+    const sup = supportOf(b);
+    if (!sup) {
+      for (const sgn of [-1, 1]) {
+        const xp = sgn > 0 ? cx + hw : cx - hw - 5;
+        el('rect', { x: xp, y: y - 8, width: 5, height: 16, class: 'pad' }, gg);
+        const xs = sgn > 0 ? cx + hw + 5 : cx - hw - 5 - 18;
+        el('rect', { x: xs, y: y - 13, width: 18, height: 26, class: 'support', fill: `url(#${id}-hatch)` }, gg);
+      }
+      want(b.z, cx + hw + 27, name, 'lbl brg-lbl');
+      return;
+    }
+    const sg = el('g', { class: 'bearing-support', 'data-support': name, 'data-kxx': sup.k[0][0], 'data-kyy': sup.k[1][1],
+                         'data-m': sup.m, 'data-c': sup.cxx }, gg);
+    let xOut = 0;
     for (const sgn of [-1, 1]) {
       const xp = sgn > 0 ? cx + hw : cx - hw - 5;
-      el('rect', { x: xp, y: y - 8, width: 5, height: 16, class: 'pad' }, gg);
-      const xs = sgn > 0 ? cx + hw + 5 : cx - hw - 5 - 18;
-      el('rect', { x: xs, y: y - 13, width: 18, height: 26, class: 'support', fill: `url(#${id}-hatch)` }, gg);
+      el('rect', { x: xp, y: y - 8, width: 5, height: 16, class: 'pad' }, sg);
+      let x = sgn > 0 ? cx + hw + 5 : cx - hw - 5; // outer face of the pad
+      if (sup.m > 0) {
+        el('rect', { x: sgn > 0 ? x : x - 14, y: y - 12, width: 14, height: 24, class: 'support-mass' }, sg);
+        x += sgn * 14;
+      }
+      const len = 36, x2 = x + sgn * len;
+      const damped = sup.cxx > 0 || sup.cyy > 0;
+      const ys = damped ? y - 5 : y;
+      spring(sg, x, x2, ys);
+      if (damped) dashpot(sg, x, x2, y + 6);
+      // the support's end plate and ground
+      el('line', { x1: x, y1: ys - 1 - (damped ? 5 : 6), x2: x, y2: (damped ? y + 11 : y + 6), class: 'support-link' }, sg);
+      el('line', { x1: x2, y1: y - 15, x2: x2, y2: y + 15, class: 'support-link' }, sg);
+      el('rect', { x: sgn > 0 ? x2 : x2 - 9, y: y - 15, width: 9, height: 30, class: 'support ground', fill: `url(#${id}-hatch)` }, sg);
+      if (sgn > 0) xOut = x2 + 9;
     }
-    const name = b.name || 'bearing ' + (i + 1);
-    want(b.z, cx + hw + 27, name, 'lbl brg-lbl');
+    want(b.z, xOut + 2, name, 'lbl brg-lbl');
+    want(b.z, xOut + 2, supportText(sup), 'lbl sup-lbl');
   });
 
   // Labels in a column on the right, leader lines to their components.
@@ -220,6 +250,49 @@ export function drawUnit(unit) {
   }
   text(svg, cx, H - 6, 'shaft length ' + fmtLen(L) + ' \u2014 radial sizes schematic', 'tick', 'middle');
   return svg;
+}
+
+// A bearing's support (API: bearings[i].support = {k, c?, m?}) with defaults, or null.
+export function supportOf(b) {
+  const s = b && b.support;
+  if (!s || typeof s !== 'object' || !Array.isArray(s.k)) return null;
+  const m2 = (a) => [[num(a?.[0]?.[0], 0), num(a?.[0]?.[1], 0)], [num(a?.[1]?.[0], 0), num(a?.[1]?.[1], 0)]];
+  const k = m2(s.k), c = m2(s.c);
+  return { k, c, m: num(s.m, 0), cxx: c[0][0], cyy: c[1][1] };
+}
+
+function fmtSci(v) {
+  if (v === 0) return '0';
+  const a = Math.abs(v);
+  if (a >= 1e5 || a < 1e-2) return v.toExponential(3).replace(/\.?0+e/, 'e').replace('e+', 'e');
+  return String(+v.toPrecision(4));
+}
+
+// "support 1e9 N/m, 5 t" (kxx, or kxx / kyy when they differ; "massless" for m = 0).
+export function supportText(sup) {
+  const kx = sup.k[0][0], ky = sup.k[1][1];
+  const kt = kx === ky ? fmtSci(kx) : fmtSci(kx) + ' / ' + fmtSci(ky);
+  return 'support ' + kt + ' N/m, ' + (sup.m > 0 ? fmtMass(sup.m) : 'massless');
+}
+
+// A zigzag spring from x1 to x2 at height y (either direction).
+function spring(parent, x1, x2, y) {
+  const n = 6, lead = 4, dx = (x2 - x1 - Math.sign(x2 - x1) * 2 * lead) / n, amp = 4;
+  const pts = [[x1, y], [x1 + Math.sign(x2 - x1) * lead, y]];
+  for (let i = 0; i < n; i++) pts.push([pts[1][0] + dx * (i + 0.5), y + (i % 2 ? amp : -amp)]);
+  pts.push([x2 - Math.sign(x2 - x1) * lead, y], [x2, y]);
+  el('polyline', { points: pts.map((p) => p.join(',')).join(' '), class: 'spring' }, parent);
+}
+
+// A dashpot (cup and piston) from x1 to x2 at height y.
+function dashpot(parent, x1, x2, y) {
+  const s = Math.sign(x2 - x1), L = Math.abs(x2 - x1);
+  const c0 = x1 + s * L * 0.35, c1 = x1 + s * L * 0.8; // cup from c0 (open) to c1 (bottom)
+  const g = el('g', { class: 'dashpot' }, parent);
+  el('line', { x1: x1, y1: y, x2: x1 + s * L * 0.55, y2: y }, g);
+  el('line', { x1: x1 + s * L * 0.55, y1: y - 3, x2: x1 + s * L * 0.55, y2: y + 3 }, g);
+  el('polyline', { points: `${c0},${y - 4} ${c1},${y - 4} ${c1},${y + 4} ${c0},${y + 4}` }, g);
+  el('line', { x1: c1, y1: y, x2: x2, y2: y }, g);
 }
 
 export function fmtMass(kg) {

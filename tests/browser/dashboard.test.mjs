@@ -11,7 +11,17 @@
 // unit with generator, turbine and geometry bearing: its panels, a static analysis from the
 // form (plot, force balance of the table); a CSV measurement dropped on the drop zone, listed,
 // its channels, and a spectrum of it (issues 4-7); a 5 x 5 sweep from the form with its
-// stability map. Screenshots panels/static/sweep/measurements.png.
+// stability map. Screenshots panels/static/sweep/measurements.png. Then bearing coefficients
+// computed | typed (issue 6): the computed-bearings 45 MW example chosen with the file input,
+// a modal job with "typed" from the form (stored request, job list, frequencies equal to the
+// typed-only 45 MW example), the bearing panel's typed-vs-computed Campbell comparison (two
+// different SVGs, first critical speeds), and the 422 of "typed" once a new revision has lost
+// the typed values (detail and pointer shown; nothing stored). The bearing panel's coefficient
+// plots (one bearing_coefficients job, a plot per bearing item). Screenshots bearings.png,
+// bearings-refused.png. Bearing supports (issue 6): the brackets example drawn with its
+// brackets and listed with their k, c, m; static, unbalance and modal jobs from the form with
+// support tables equal to the result JSON (and K_s u_s checked independently). Screenshots
+// supports.png, supports-unbalance.png.
 
 import { chromium } from 'playwright-core';
 import fs from 'node:fs';
@@ -80,7 +90,7 @@ try {
     if (m.type() !== 'error') return;
     const loc = m.location() || {};
     // The deliberately invalid unit is refused with 400/422; Chromium logs that response.
-    if (/status of (400|422)/.test(m.text()) && /\/api\/v1\/units$/.test(loc.url || '') && expectedRefusals > 0) {
+    if (/status of (400|422)/.test(m.text()) && /\/api\/v1\/units(\/[^/]+\/analyses)?$/.test(loc.url || '') && expectedRefusals > 0) {
       expectedRefusals--;
       return;
     }
@@ -219,6 +229,17 @@ try {
   check('bearing panel: geometry summary of the plain bearing',
         /lower — plain bearing/.test(panelTexts.brg) && /0\.1 mm/.test(panelTexts.brg) && /500 N at 0°/.test(panelTexts.brg), panelTexts.brg.slice(0, 200));
   await page.screenshot({ path: path.join(ART, 'panels.png'), fullPage: true });
+  // Its geometry bearing has no typed k, c: the form offers "typed" disabled, saying why.
+  await page.selectOption('#an-type', 'static');
+  const srcSmall = await page.evaluate(() => {
+    const t = document.querySelector('#an-bearings-typed');
+    return { shown: !!t && !document.querySelector('#an-bearings').hidden, disabled: t ? t.disabled : null,
+             tip: t ? t.closest('label').title : '', computed: document.querySelector('#an-bearings-computed')?.checked,
+             cmp: document.querySelector('#cmp-run')?.disabled };
+  });
+  check('bearing source control: typed disabled with a tooltip naming the bearing without typed values, computed chosen',
+        srcSmall.shown && srcSmall.disabled === true && /lower/.test(srcSmall.tip) && srcSmall.computed === true && srcSmall.cmp === true,
+        JSON.stringify(srcSmall));
 
   await page.selectOption('#an-type', 'static');
   check('static form shown', await page.isVisible('#st-speed'));
@@ -383,6 +404,321 @@ try {
   await page.selectOption('#an-type', 'pull_separation');
   const psOpts = await page.$eval('#ps-meas', (s) => ({ multiple: s.multiple, n: s.options.length }));
   check('pull_separation form: multi-select of the unit\'s 2 measurements', psOpts.multiple && psOpts.n === 2, JSON.stringify(psOpts));
+
+  // 7. Bearing coefficients computed | typed (issue 6) on the 45 MW example whose guide
+  //    bearings have a geometry and paper F's typed k, c beside it (examples/README.md).
+  const exDir = path.join(here, '..', '..', 'examples');
+  const exPath = path.join(exDir, 'kaplan_45mw_computed_bearings.json');
+  const exUnit = JSON.parse(fs.readFileSync(exPath, 'utf8'));
+  await page.goto(BASE + '/#/new');
+  await page.waitForSelector('#unit-file');
+  await page.setInputFiles('#unit-file', exPath);
+  await page.waitForFunction((n) => document.querySelector('#unit-json').value.includes(n), exUnit.name);
+  await page.click('#create-unit');
+  await page.waitForURL(/#\/units\/[^/]+$/);
+  const kId = decodeURIComponent((await page.evaluate(() => location.hash)).split('/')[2]);
+  await page.waitForSelector('#bearing-panel #bearing-compare');
+  const typedRows = await page.$$eval('#bearing-panel table.kv tr', (trs) => trs.filter((tr) => tr.cells[0]?.textContent === 'Typed coefficients' || tr.querySelector('th')?.textContent === 'Typed coefficients')
+    .map((tr) => tr.querySelector('td').textContent));
+  // paper F's upper guide: kxx = kyy = 1.5e8 N/m (examples/kaplan_45mw.json)
+  check('bearing panel: typed coefficients of the three geometry bearings shown', typedRows.length === 3 && /1\.5e8 \/ 1\.5e8 N\/m/.test(typedRows[0]),
+        JSON.stringify(typedRows));
+  await page.selectOption('#an-type', 'modal');
+  const srcK = await page.evaluate(() => ({ shown: !document.querySelector('#an-bearings').hidden, typedDisabled: document.querySelector('#an-bearings-typed').disabled }));
+  check('modal form: bearing source control shown, typed available', srcK.shown && srcK.typedDisabled === false, JSON.stringify(srcK));
+  await page.check('#an-bearings-typed');
+  await page.fill('#md-speed', '125');
+  await page.fill('#md-modes', '6');
+  await page.click('#start-analysis');
+  await page.waitForURL(/\/jobs\//);
+  await page.waitForFunction(() => ['succeeded', 'failed', 'cancelled'].includes(document.querySelector('#job')?.dataset.status),
+                             null, { timeout: TIMEOUT_JOB_MS, polling: 200 });
+  check('typed modal job succeeded', (await page.textContent('#job-status')) === 'succeeded', (await page.textContent('#job-output')).slice(0, 300));
+  const mjid = await page.evaluate(() => location.hash.split('/')[4]);
+  const mjob = await (await page.request.get(BASE + `/api/v1/jobs/${mjid}`)).json();
+  check('stored request of the job has "bearings": "typed"', mjob.request && mjob.request.bearings === 'typed', JSON.stringify(mjob.request));
+  check('job view names the source', /typed bearing coefficients/.test(await page.textContent('#job-meta')), await page.textContent('#job-meta'));
+  await page.waitForFunction((j) => !!document.querySelector(`#jobs-table a[href$="/jobs/${j}"]`), mjid);
+  const mrow = await page.$eval(`#jobs-table a[href$="/jobs/${mjid}"]`, (a) => a.closest('tr').cells[1].textContent);
+  check('jobs list names the source of the job', /typed bearings/.test(mrow), mrow);
+  // "typed" means paper F's k, c: the same modes as the typed-only 45 MW example (the two files
+  // differ only by the geometry beside the k, c), to round-off.
+  const plain = await page.request.post(BASE + '/api/v1/units', { data: JSON.parse(fs.readFileSync(path.join(exDir, 'kaplan_45mw.json'), 'utf8')) });
+  const plainId = (await plain.json()).id;
+  const pjob = await (await page.request.post(BASE + `/api/v1/units/${plainId}/analyses`, { data: { type: 'modal', speed_rpm: 125, modes: 6 } })).json();
+  let pj = pjob;
+  for (let i = 0; i < 600 && !['succeeded', 'failed', 'cancelled'].includes(pj.status); i++) {
+    await page.waitForTimeout(200);
+    pj = await (await page.request.get(BASE + `/api/v1/jobs/${pjob.id}`)).json();
+  }
+  const fTyped = ((await (await page.request.get(BASE + `/api/v1/jobs/${mjid}/result`)).json()).modes || []).map((m) => m.freq_hz);
+  const fPlain = pj.status === 'succeeded' ? ((await (await page.request.get(BASE + `/api/v1/jobs/${pjob.id}/result`)).json()).modes || []).map((m) => m.freq_hz) : [];
+  check('typed modes equal those of examples/kaplan_45mw.json (1e-9)', fTyped.length === 6 && fPlain.length === 6 &&
+        fTyped.every((f, i) => Math.abs(f - fPlain[i]) <= 1e-9 * Math.abs(fPlain[i])), JSON.stringify([fTyped, fPlain]));
+
+  // Coefficients vs speed in the bearing panel: one bearing_coefficients job, each bearing's
+  // plot (?mode=N, the N-th bearing of the result) in its own item; shown again after a reload.
+  await page.fill('#coef-from', '10');
+  await page.fill('#coef-to', '300');
+  await page.fill('#coef-steps', '11');
+  await page.click('#coef-run');
+  await page.waitForFunction(() => ['done', 'failed', 'refused'].includes(document.querySelector('#bearing-coefficients')?.dataset.state),
+                             null, { timeout: TIMEOUT_JOB_MS, polling: 200 });
+  check('coefficients job done', (await page.$eval('#bearing-coefficients', (e) => e.dataset.state)) === 'done', await page.textContent('#bearing-coefficients'));
+  const coefPlots = async () => {
+    try {
+      await page.waitForFunction(() => { const is = [...document.querySelectorAll('.coef-slot img[data-plot="bearing-coefficients"]')];
+        return is.length === 3 && is.every((i) => i.complete && i.naturalWidth > 0); }, null, { timeout: 20000 });
+    } catch (e) { /* checked below */ }
+    return page.$$eval('.coef-slot', (ss) => ss.map((s) => ({ name: s.dataset.bearing, src: s.querySelector('img')?.getAttribute('src') || '', w: s.querySelector('img')?.naturalWidth || 0 })));
+  };
+  const coefs = await coefPlots();
+  check('bearing panel: a loaded coefficient plot in each of the three bearing items', coefs.length === 3 && coefs.every((c) => c.w > 0 && /mode=\d/.test(c.src)), JSON.stringify(coefs));
+  let namesOk = coefs.length === 3;
+  for (const c of coefs) if (!(await (await page.request.get(BASE + c.src)).text()).includes(c.name)) namesOk = false;
+  check("bearing panel: each item's plot is of that bearing (name in the SVG)", namesOk, JSON.stringify(coefs.map((c) => c.src)));
+  await page.reload();
+  await page.waitForSelector('#bearing-coefficients');
+  const coefs2 = await coefPlots();
+  check('after reload the latest coefficients are shown again', coefs2.length === 3 && coefs2.every((c, i) => c.w > 0 && c.src === coefs[i].src) &&
+        /Showing job/.test(await page.textContent('#coef-status')), JSON.stringify(coefs2));
+
+  // The same job in the job view: coefficients and layout plots with a bearing selector.
+  const coefJid = await page.$eval('#bearing-coefficients', (e) => e.dataset.job);
+  await page.goto(BASE + '/#/units/' + encodeURIComponent(kId) + '/jobs/' + encodeURIComponent(coefJid));
+  await page.waitForFunction(() => document.querySelector('#job')?.dataset.status === 'succeeded' && document.querySelector('#bearing-select-bearing-layout'),
+                             null, { timeout: TIMEOUT_JOB_MS, polling: 200 });
+  await page.selectOption('#bearing-select-bearing-layout', '3');
+  let lw = 0;
+  try {
+    await page.waitForFunction(() => { const i = document.querySelector('img[data-plot="bearing-layout"]'); return i && /mode=3$/.test(i.src) && i.complete && i.naturalWidth > 0; }, null, { timeout: 20000 });
+    lw = await page.$eval('img[data-plot="bearing-layout"]', (i) => i.naturalWidth);
+  } catch (e) { /* lw stays 0 */ }
+  check('bearing_coefficients job view: layout plot of the third bearing chosen and loaded', lw > 0, lw);
+
+  // The comparison: two Campbell jobs over one range, a progress state, two different SVGs.
+  await page.fill('#cmp-from', '0');
+  await page.fill('#cmp-to', '300');
+  await page.fill('#cmp-steps', '21');
+  await page.fill('#cmp-modes', '6');
+  await page.fill('#cmp-orders', '1');
+  await page.click('#cmp-run');
+  await page.waitForSelector('#cmp-progress progress');
+  const bars = await page.$$eval('#cmp-progress progress', (ps) => ps.length);
+  check('comparison: a progress bar for each of the two jobs', bars === 2, bars);
+  await page.waitForFunction(() => ['done', 'failed', 'refused'].includes(document.querySelector('#bearing-compare')?.dataset.state),
+                             null, { timeout: TIMEOUT_JOB_MS, polling: 200 });
+  check('comparison finished', (await page.$eval('#bearing-compare', (e) => e.dataset.state)) === 'done', await page.textContent('#bearing-compare'));
+  for (const side of ['typed', 'computed']) {
+    try {
+      await page.waitForFunction((s) => { const i = document.querySelector(`#cmp-plots img[data-source="${s}"]`); return i && i.complete && i.naturalWidth > 0; }, side, { timeout: 20000 });
+    } catch (e) { /* checked below */ }
+  }
+  const cmpImgs = await page.$$eval('#cmp-plots img[data-plot="campbell"]', (is) => is.map((i) => ({ src: i.getAttribute('src'), side: i.dataset.source, w: i.naturalWidth,
+    caption: i.closest('figure').querySelector('figcaption').textContent })));
+  check('comparison: two Campbell images, typed and computed, loaded', cmpImgs.length === 2 && cmpImgs[0].side === 'typed' && cmpImgs[1].side === 'computed' &&
+        cmpImgs.every((i) => i.w > 0), JSON.stringify(cmpImgs));
+  const svgs = [];
+  for (const i of cmpImgs) svgs.push(await (await page.request.get(BASE + i.src)).text());
+  check('comparison: the two SVGs differ', svgs.length === 2 && svgs.every((t) => t.includes('<svg')) && svgs[0] !== svgs[1], svgs.map((t) => t.length).join(' vs '));
+  check('comparison: captions name the sources', cmpImgs.length === 2 && /^Typed coefficients/.test(cmpImgs[0].caption) && /^Computed from geometry/.test(cmpImgs[1].caption),
+        JSON.stringify(cmpImgs.map((i) => i.caption)));
+  // the stored requests: same range, bearings typed / computed; first critical speed in each caption
+  const cjids = cmpImgs.map((i) => /\/jobs\/([^/]+)\//.exec(i.src)[1]);
+  const cjobs = [];
+  for (const j of cjids) cjobs.push(await (await page.request.get(BASE + `/api/v1/jobs/${j}`)).json());
+  check('comparison: stored requests differ only by "bearings"', cjobs.length === 2 && cjobs[0].request.bearings === 'typed' && cjobs[1].request.bearings === 'computed' &&
+        JSON.stringify(Object.assign({}, cjobs[0].request, { bearings: 0 })) === JSON.stringify(Object.assign({}, cjobs[1].request, { bearings: 0 })), JSON.stringify(cjobs.map((j) => j.request)));
+  for (let k = 0; k < 2; k++) {
+    const r = await (await page.request.get(BASE + `/api/v1/jobs/${cjids[k]}/result`)).json();
+    const cs = (r.critical_speeds || []).map((c) => c.speed_rpm).filter((v) => typeof v === 'number').sort((a, b) => a - b);
+    const shown = await page.$$eval(`#cmp-crit-${cmpImgs[k].side} li`, (lis) => lis.map((li) => parseFloat(li.textContent)));
+    check(`comparison: ${cmpImgs[k].side} caption lists the first critical speed of its result`,
+          cs.length ? shown.length > 0 && Math.abs(shown[0] - cs[0]) <= 1e-4 * cs[0] : shown.length === 0, JSON.stringify([shown, cs.slice(0, 4)]));
+  }
+  await page.waitForTimeout(200);
+  await (await page.$('#bearing-panel')).scrollIntoViewIfNeeded();
+  await page.screenshot({ path: path.join(ART, 'bearings.png'), fullPage: true });
+
+  // A new revision loses the typed values while this page still shows the old one: "typed" is
+  // refused with 422 and pointer /bearings; the page shows the server's detail and the field,
+  // and nothing is stored.
+  const noTyped = JSON.parse(JSON.stringify(exUnit));
+  for (const b of noTyped.bearings) if (b.geometry) { delete b.k; delete b.c; delete b.m; delete b.speed_table; }
+  const put = await page.request.put(BASE + '/api/v1/units/' + encodeURIComponent(kId), { data: noTyped });
+  check('revision without typed coefficients stored (200)', put.status() === 200, put.status());
+  const jobsBefore = ((await (await page.request.get(BASE + '/api/v1/jobs?unit=' + encodeURIComponent(kId))).json()).jobs || []).length;
+  const probe = await page.request.post(BASE + `/api/v1/units/${kId}/analyses`, { data: Object.assign({}, cjobs[0].request) });
+  const prob = await probe.json();
+  check('server refuses typed on that revision with 422, pointer /bearings', probe.status() === 422 && (prob.errors || []).some((e) => e.pointer === '/bearings'), JSON.stringify(prob));
+  expectedRefusals++;
+  await page.click('#cmp-run');
+  await page.waitForFunction(() => ['done', 'failed', 'refused'].includes(document.querySelector('#bearing-compare')?.dataset.state) &&
+                             document.querySelector('#cmp-errors .problem'), null, { timeout: 20000 });
+  const cmpErr = await page.evaluate(() => ({ state: document.querySelector('#bearing-compare').dataset.state,
+    text: document.querySelector('#cmp-errors').textContent, pointers: [...document.querySelectorAll('#cmp-errors code.pointer')].map((c) => c.textContent),
+    imgs: document.querySelectorAll('#cmp-plots img').length }));
+  check('comparison refused: the problem detail and the field /bearings are shown, no plots',
+        cmpErr.state === 'refused' && cmpErr.text.includes(prob.detail) && cmpErr.text.includes('422') && cmpErr.pointers.includes('/bearings') && cmpErr.imgs === 0 &&
+        /revised since it was loaded/.test(cmpErr.text),
+        JSON.stringify(cmpErr));
+  // the same from the analysis form, whose typed option is still offered (stale page)
+  await page.selectOption('#an-type', 'campbell');
+  await page.check('#an-bearings-typed');
+  await page.fill('#cb-to', '300');
+  await page.fill('#cb-steps', '21');
+  expectedRefusals++;
+  await page.click('#start-analysis');
+  await page.waitForSelector('#analysis-errors .problem');
+  const formErr = await page.evaluate(() => ({ text: document.querySelector('#analysis-errors').textContent,
+    pointers: [...document.querySelectorAll('#analysis-errors code.pointer')].map((c) => c.textContent),
+    marked: document.querySelector('#an-bearings').classList.contains('invalid') }));
+  check('analysis form refused: detail and pointer /bearings shown, the source control marked',
+        formErr.text.includes(prob.detail) && formErr.pointers.includes('/bearings') && formErr.marked, JSON.stringify(formErr));
+  const jobsAfter = ((await (await page.request.get(BASE + '/api/v1/jobs?unit=' + encodeURIComponent(kId))).json()).jobs || []).length;
+  check('refused requests stored no job', jobsAfter === jobsBefore, jobsBefore + ' -> ' + jobsAfter);
+  await page.screenshot({ path: path.join(ART, 'bearings-refused.png'), fullPage: true });
+  // reloaded, the page knows the new revision: typed disabled, the comparison too
+  await page.reload();
+  await page.waitForSelector('#an-bearings');
+  const after = await page.evaluate(() => ({ typed: document.querySelector('#an-bearings-typed').disabled, cmp: document.querySelector('#cmp-run').disabled,
+    tip: document.querySelector('#an-bearings-typed').closest('label').title }));
+  check('after reload: typed and the comparison disabled, the tooltip names the bearings', after.typed && after.cmp && /upper generator guide/.test(after.tip), JSON.stringify(after));
+
+  // 8. Bearing supports (issue 6, flexible brackets of papers A and C): the 45 MW example on
+  //    spoked brackets, chosen with the file input. Its drawing shows each bracket (spring,
+  //    damper, support mass to ground), the components list the support's k, c, m; a static,
+  //    an unbalance-response and a modal job from the form show the support tables with the
+  //    result JSON's values. Screenshots supports.png, supports-unbalance.png.
+  const supPath = path.join(exDir, 'kaplan_45mw_brackets.json');
+  const supUnit = JSON.parse(fs.readFileSync(supPath, 'utf8'));
+  const supported = supUnit.bearings.filter((b) => b.support);
+  await page.goto(BASE + '/#/new');
+  await page.waitForSelector('#unit-file');
+  await page.setInputFiles('#unit-file', supPath);
+  await page.waitForFunction((n) => document.querySelector('#unit-json').value.includes(n), supUnit.name);
+  await page.click('#create-unit');
+  await page.waitForURL(/#\/units\/[^/]+$/);
+  await page.waitForSelector('svg.unit-drawing');
+  const supDraw = await page.evaluate(() => ({
+    groups: [...document.querySelectorAll('svg.unit-drawing g.bearing-support')].map((g) => ({ name: g.dataset.support, kxx: Number(g.dataset.kxx),
+      kyy: Number(g.dataset.kyy), m: Number(g.dataset.m), c: Number(g.dataset.c), springs: g.querySelectorAll('polyline.spring').length,
+      masses: g.querySelectorAll('rect.support-mass').length, dashpots: g.querySelectorAll('g.dashpot').length, ground: g.querySelectorAll('rect.support').length })),
+    rigidGround: [...document.querySelectorAll('svg.unit-drawing g.bearings > rect.support')].length,
+    labels: [...document.querySelectorAll('svg.unit-drawing text.lbl')].map((t) => t.textContent),
+  }));
+  check('supports drawing: one bracket group per supported bearing, named, with k and m of the unit',
+        supDraw.groups.length === supported.length && supported.every((b, i) => supDraw.groups[i].name === b.name &&
+          supDraw.groups[i].kxx === b.support.k[0][0] && supDraw.groups[i].kyy === b.support.k[1][1] && supDraw.groups[i].m === b.support.m),
+        JSON.stringify(supDraw.groups));
+  check('supports drawing: each bracket has a spring, a damper and a support mass on both sides, then ground',
+        supDraw.groups.length > 0 && supDraw.groups.every((g) => g.springs === 2 && g.masses === 2 && g.dashpots === 2 && g.ground === 2), JSON.stringify(supDraw.groups));
+  check('supports drawing: the rigidly supported turbine guide keeps its hatched blocks (2)', supDraw.rigidGround === 2, supDraw.rigidGround);
+  check('supports drawing: labels "support 1e9 N/m, 5 t" and "support 2e9 N/m, 8 t"',
+        supDraw.labels.includes('support 1e9 N/m, 5 t') && supDraw.labels.includes('support 2e9 N/m, 8 t'), JSON.stringify(supDraw.labels));
+  const supRows = await page.$$eval('#components-table tr.support-row', (trs) => trs.map((tr) => ({ name: tr.dataset.support, data: tr.cells[3].textContent })));
+  check('components: a support row below each supported bearing with k, c and m',
+        supRows.length === 2 && supRows[0].name === 'upper generator guide' && supRows[0].data === 'k [[1e9, 0], [0, 1e9]] N/m, c [[90000, 0], [0, 90000]] N·s/m, m 5 t' &&
+        supRows[1].data === 'k [[2e9, 0], [0, 2e9]] N/m, c [[160000, 0], [0, 160000]] N·s/m, m 8 t', JSON.stringify(supRows));
+  check('key data: bearings on flexible supports counted', /3, 2 on flexible supports/.test(await page.textContent('#key-data')));
+  // no geometry bearing, so no bearing-source control: nothing stands in its place
+  check('analysis form: no stray "null" where the source control would be', !/null/.test(await page.textContent('#analysis-form')),
+        (await page.textContent('#analysis-form')).slice(0, 120));
+  await (await page.$('.drawing-card')).scrollIntoViewIfNeeded();
+  await page.screenshot({ path: path.join(ART, 'supports.png'), fullPage: true });
+
+  // Static from the form: the support table equals the result JSON; independent of it, the
+  // force on ground is K_s u_s of the unit's support k (readme: "K_s u_s"), and with no lateral
+  // load on a support mass it equals the load its bearing carries (statics of the mass).
+  const jobDone = async (prev) => {
+    await page.waitForFunction((p) => location.hash.split('/')[4] && location.hash.split('/')[4] !== p, prev);
+    await page.waitForFunction(() => ['succeeded', 'failed', 'cancelled'].includes(document.querySelector('#job')?.dataset.status),
+                               null, { timeout: TIMEOUT_JOB_MS, polling: 200 });
+    const jid = await page.evaluate(() => location.hash.split('/')[4]);
+    const ok = (await page.textContent('#job-status')) === 'succeeded';
+    return { jid, ok, res: ok ? await (await page.request.get(BASE + `/api/v1/jobs/${jid}/result`)).json() : {} };
+  };
+  const cells = (sel) => page.$$eval(sel + ' tbody tr', (trs) => trs.map((tr) => {
+    const o = { name: tr.dataset.support };
+    for (const td of tr.cells) if (td.dataset.value !== undefined) o[td.dataset.col] = { v: Number(td.dataset.value), text: td.textContent };
+    return o;
+  }));
+  const rel = (a, b, t) => Math.abs(a - b) <= t * Math.max(Math.abs(a), Math.abs(b), 1e-300);
+  const shown = (c, t) => rel(parseFloat(c.text), c.v, t || 5e-4); // the rounded text
+  await page.selectOption('#an-type', 'static');
+  await page.fill('#st-speed', '125');
+  await page.fill('#st-modes', '4');
+  await page.click('#start-analysis');
+  const sj = await jobDone(undefined);
+  check('supports: static job succeeded', sj.ok, (await page.textContent('#job-output')).slice(0, 300));
+  await page.waitForSelector('#static-supports');
+  const sRows = await cells('#static-supports');
+  const sJson = sj.res.supports || [];
+  check('static supports table: one row per support, values equal to the result JSON (and shown rounded)',
+        sRows.length === 2 && sJson.length === 2 && sRows.every((r, j) => r.name === sJson[j].bearing &&
+          ['x', 'y', 'fx', 'fy', 'magnitude', 'direction_deg'].every((k) => r[k] && r[k].v === sJson[j][k] && shown(r[k]))),
+        JSON.stringify([sRows, sJson]));
+  check('static supports: force on ground = K_s u_s of the unit (1e-9)', sRows.length === 2 && sRows.every((r, j) => {
+    const k = supported[j].support.k;
+    return rel(r.fx.v, k[0][0] * r.x.v + k[0][1] * r.y.v, 1e-9) && rel(r.fy.v, k[1][0] * r.x.v + k[1][1] * r.y.v, 1e-9);
+  }), JSON.stringify(sRows.map((r) => [r.fx && r.fx.v, r.x && r.x.v])));
+  const sBl = sj.res.bearing_loads || [];
+  check('static supports: each carries its bearing\'s load to ground (1e-9)', sRows.length === 2 && sRows.every((r) => {
+    const b = sBl.find((x) => x.name === r.name);
+    return b && rel(r.fx.v, b.fx, 1e-9) && rel(r.fy.v, b.fy, 1e-9);
+  }), JSON.stringify(sBl));
+
+  // Unbalance response from the form: peaks over the sweep and the table at one chosen speed
+  // equal the result JSON; independent of its fx: the ground force of a support with diagonal
+  // k, c is |fx| = |x| sqrt(kxx^2 + (Omega cxx)^2) (K_s u_s + C_s u_s').
+  await page.selectOption('#an-type', 'unbalance_response');
+  await page.fill('#ur-from', '5');
+  await page.fill('#ur-to', '250');
+  await page.fill('#ur-steps', '50');
+  await page.click('#start-analysis');
+  const uj = await jobDone(sj.jid);
+  check('supports: unbalance job succeeded', uj.ok, (await page.textContent('#job-output')).slice(0, 300));
+  await page.waitForSelector('#unbalance-supports-peaks');
+  const uJson = uj.res.supports || [];
+  const sp = uj.res.speed_rpm || [];
+  const maxAbs = (a) => Math.max(...a.map(Math.abs));
+  const pRows = await cells('#unbalance-supports-peaks');
+  check('unbalance supports peaks: per support the peak |x|, |y|, orbit major and ground force of the result JSON',
+        pRows.length === 2 && uJson.length === 2 && pRows.every((r, j) => r.name === uJson[j].bearing && r.x.v === maxAbs(uJson[j].x.amplitude) &&
+          r.y.v === maxAbs(uJson[j].y.amplitude) && r.major.v === maxAbs(uJson[j].major) && r.max.v === maxAbs(uJson[j].max) && shown(r.max, 1e-3)),
+        JSON.stringify(pRows));
+  const iAt = sp.findIndex((v) => Math.abs(v - 125) < 3); // 5 + 5 * 24 = 125 rpm
+  await page.selectOption('#support-speed', String(iAt));
+  await page.waitForFunction((s) => document.querySelector('#unbalance-supports-at caption')?.textContent.includes(s + ' rpm'), String(+sp[iAt].toPrecision(5)));
+  const aRows = await cells('#unbalance-supports-at');
+  check(`unbalance supports at ${sp[iAt]} rpm: amplitudes, phases and ground forces of the result JSON`,
+        iAt >= 0 && aRows.length === 2 && aRows.every((r, j) => { const s = uJson[j]; return r.x.v === s.x.amplitude[iAt] && r.x_phase.v === s.x.phase_deg[iAt] &&
+          r.y.v === s.y.amplitude[iAt] && r.y_phase.v === s.y.phase_deg[iAt] && r.major.v === s.major[iAt] && r.fx.v === s.fx.amplitude[iAt] &&
+          r.fy.v === s.fy.amplitude[iAt] && r.max.v === s.max[iAt] && shown(r.x) && shown(r.fx); }), JSON.stringify(aRows));
+  const Om = sp[iAt] * Math.PI / 30;
+  check('unbalance supports: |Fx| = |x| sqrt(kxx² + (Ω cxx)²) of the unit (1e-9)', aRows.length === 2 && aRows.every((r, j) => {
+    const s = supported[j].support;
+    return rel(r.fx.v, r.x.v * Math.hypot(s.k[0][0], Om * s.c[0][0]), 1e-9) && rel(r.fy.v, r.y.v * Math.hypot(s.k[1][1], Om * s.c[1][1]), 1e-9);
+  }), JSON.stringify(aRows.map((r) => [r.fx && r.fx.v, r.x && r.x.v])));
+  check('unbalance: the supports get no generic "1, 2" table', !(await page.$('#response-supports')));
+  await (await page.$('#unbalance-supports')).scrollIntoViewIfNeeded();
+  await page.screenshot({ path: path.join(ART, 'supports-unbalance.png'), fullPage: true });
+
+  // Modal from the form: the selected mode's support motion (|x| of the shape's supports).
+  await page.selectOption('#an-type', 'modal');
+  await page.fill('#md-speed', '125');
+  await page.fill('#md-modes', '3');
+  await page.click('#start-analysis');
+  const mj = await jobDone(uj.jid);
+  check('supports: modal job succeeded', mj.ok, (await page.textContent('#job-output')).slice(0, 300));
+  await page.waitForSelector('#mode-supports');
+  await page.selectOption('#mode-select', '2');
+  await page.waitForFunction(() => /mode 2\b/.test(document.querySelector('#mode-supports caption')?.textContent || ''));
+  const mRows = await cells('#mode-supports');
+  const m2 = ((mj.res.modes || [])[1] || {}).supports || [];
+  check('modal: mode 2 support motion |x|, |y| of the shape\'s supports in the result JSON',
+        mRows.length === 2 && m2.length === 2 && mRows.every((r, j) => r.name === m2[j].bearing &&
+          rel(r.x.v, Math.hypot(m2[j].x.re, m2[j].x.im), 1e-12) && rel(r.y.v, Math.hypot(m2[j].y.re, m2[j].y.im), 1e-12)), JSON.stringify([mRows, m2]));
 } catch (e) {
   check('browser flow ran to the end', false, e && e.message ? e.message.split('\n')[0] : String(e));
   try {
