@@ -40,10 +40,13 @@ typedef struct cb_data {
     int *index;         /* the result's mode index (1-based) */
     int *pred;          /* predominant whirl family per mode */
     size_t *rank;       /* colour rank of a mode within its predominant family */
-    double *crit;       /* per critical speed: order, mode, speed_rpm, freq_hz, family */
+    double *crit;       /* per critical speed (CB_CRIT values): order, mode, speed_rpm, freq_hz,
+                           family, critically damped (1/0) */
     double orders[CB_MAX_ORDERS];
     double speed_lo, speed_hi; /* finite speed range */
 } cb_data;
+
+#define CB_CRIT 6 /* values per critical speed in cb_data.crit */
 
 static void cb_free(cb_data *d)
 {
@@ -88,7 +91,7 @@ static core_code cb_read(const cJSON *res, cb_data *d, core_err *err)
     d->index = core_malloc(nm * sizeof *d->index);
     d->pred = core_malloc(nm * sizeof *d->pred);
     d->rank = core_malloc(nm * sizeof *d->rank);
-    d->crit = core_malloc((d->n_crit ? d->n_crit : 1) * 5 * sizeof *d->crit);
+    d->crit = core_malloc((d->n_crit ? d->n_crit : 1) * CB_CRIT * sizeof *d->crit);
     if (!d->speed || !d->freq || !d->zeta || !d->fam || !d->index || !d->pred || !d->rank ||
         !d->crit) {
         cb_free(d);
@@ -138,12 +141,13 @@ static core_code cb_read(const cJSON *res, cb_data *d, core_err *err)
     const cJSON *ce;
     cJSON_ArrayForEach(ce, crits)
     {
-        double *r = d->crit + 5 * c++;
+        double *r = d->crit + CB_CRIT * c++;
         r[0] = api_json_num(ce, "order");
         r[1] = api_json_num(ce, "mode");
         r[2] = api_json_num(ce, "speed_rpm");
         r[3] = api_json_num(ce, "freq_hz");
         r[4] = api_whirl_family(api_json_str(ce, "whirl"));
+        r[5] = cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(ce, "critically_damped"));
     }
     /* Excitation orders: as requested (the result's "orders"), else those with crossings,
      * else the unbalance order 1. */
@@ -156,7 +160,7 @@ static core_code cb_read(const cJSON *res, cb_data *d, core_err *err)
             d->orders[d->n_orders++] = oe->valuedouble;
     }
     for (size_t i = 0; !ords && i < d->n_crit; i++) {
-        double k = d->crit[5 * i];
+        double k = d->crit[CB_CRIT * i];
         if (isfinite(k) && k > 0 && d->n_orders < CB_MAX_ORDERS && !have_order(d, k))
             d->orders[d->n_orders++] = k;
     }
@@ -292,8 +296,13 @@ core_code api_plot_campbell(const api_plot_in *in, char **svg, core_err *err)
         api_legend_add(&lg, "k\xC3\x97 speed", &ex_style, API_MARKER_NONE, NULL);
     if (rated_shown(&p.x, in->unit->rated_rpm))
         api_legend_add(&lg, "rated speed", &rated_style, API_MARKER_NONE, NULL);
-    if (d.n_crit)
+    int n_damped = 0;
+    for (size_t i = 0; i < d.n_crit; i++)
+        n_damped += d.crit[CB_CRIT * i + 5] != 0;
+    if ((size_t)n_damped < d.n_crit)
         api_legend_add(&lg, "critical speed", NULL, API_MARKER_DIAMOND, "#888888");
+    if (n_damped) /* API 684: amplification factor < 2.5, no separation margin asked */
+        api_legend_add(&lg, "critically damped AF<2.5", NULL, API_MARKER_DIAMOND, "#ffffff");
     double lw = api_legend_width(&lg, 110, 200);
     p.w = plot_w(lw, L_RA);
     double ymax = 0;
@@ -301,8 +310,8 @@ core_code api_plot_campbell(const api_plot_in *in, char **svg, core_err *err)
         if (isfinite(d.freq[i]))
             ymax = fmax(ymax, d.freq[i] * 60);
     for (size_t i = 0; i < d.n_crit; i++)
-        if (isfinite(d.crit[5 * i + 3]))
-            ymax = fmax(ymax, d.crit[5 * i + 3] * 60);
+        if (isfinite(d.crit[CB_CRIT * i + 3]))
+            ymax = fmax(ymax, d.crit[CB_CRIT * i + 3] * 60);
     if (ymax <= 0)
         ymax = p.x.hi * (d.n_orders ? d.orders[0] : 1);
     api_axis_nice(&p.y, 0, ymax * 1.04, 7);
@@ -358,9 +367,9 @@ core_code api_plot_campbell(const api_plot_in *in, char **svg, core_err *err)
     /* Critical speeds on top of the lines; all markers first (their boxes reserved), then
      * the labels where one fits, so no label hides a marker. */
     for (size_t i = 0; i < d.n_crit; i++) {
-        const double *c = d.crit + 5 * i;
-        api_svg_group_begin(&s, "critical-speed");
-        const char *fill = api_color((api_family)(int)c[4], 0);
+        const double *c = d.crit + CB_CRIT * i;
+        api_svg_group_begin(&s, c[5] != 0 ? "critical-speed critically-damped" : "critical-speed");
+        const char *fill = c[5] != 0 ? "#ffffff" : api_color((api_family)(int)c[4], 0);
         if (api_svg_marker(&s, &p, c[2], c[3] * 60, API_MARKER_DIAMOND, 10, "#111111", fill)) {
             double px = api_panel_px(&p, c[2]), py = api_panel_py(&p, c[3] * 60);
             api_svg_reserve(&s, px - 4, py - 4, px + 4, py + 4);
@@ -369,7 +378,7 @@ core_code api_plot_campbell(const api_plot_in *in, char **svg, core_err *err)
     }
     api_svg_group_begin(&s, "critical-labels");
     for (size_t i = 0; i < d.n_crit; i++) {
-        const double *c = d.crit + 5 * i;
+        const double *c = d.crit + CB_CRIT * i;
         double px = api_panel_px(&p, c[2]), py = api_panel_py(&p, c[3] * 60);
         char lab[40];
         snprintf(lab, sizeof lab, "%.4g rpm", c[2]);

@@ -20,9 +20,12 @@
  *   {"speed_rpm": [...], "orders": [...], "nodes": [...],
  *    "modes": [{"index", "freq_hz": [...], "freq_rpm": [...], "damping_ratio": [...],
  *               "whirl": [...]}],
- *    "critical_speeds": [{"order", "mode", "whirl", "speed_rpm", "freq_hz"}]}
+ *    "critical_speeds": [{"order", "mode", "whirl", "speed_rpm", "freq_hz", "damping_ratio",
+ *                         "amplification_factor", "critically_damped"}]}
  *   one "modes" entry per tracked mode, arrays parallel to speed_rpm, null where the track
- *   has no mode at that speed; "mode" of a critical speed is the track's index.
+ *   has no mode at that speed; "mode" of a critical speed is the track's index; its
+ *   damping_ratio is the mode's at the crossing, amplification_factor = 1 / (2 damping_ratio)
+ *   (null when <= 1e-9), critically_damped = damping_ratio > 0.2 (AF < 2.5, API 684).
  *
  * unbalance_response (steady state, x(t) = A cos(Omega t + phi), phi in degrees, a lag is
  * negative; A in m for displacements, N for forces):
@@ -271,6 +274,16 @@ core_code api_result_campbell(const core_campbell *cb,
         api_jb_str(&b, o, "whirl", core_whirl_name(c->whirl));
         api_jb_num(&b, o, "speed_rpm", api_rad_s_to_rpm(c->omega));
         api_jb_num(&b, o, "freq_hz", api_rad_s_to_hz(c->wd));
+        api_jb_num(&b, o, "damping_ratio", c->zeta);
+        /* API 684's amplification factor by the half-power rule, AF = 1 / (2 zeta); an
+         * unstable or undamped mode (zeta <= 1e-9, the eigen-solver's rounding level) has
+         * none (null). AF < 2.5 (zeta > 0.2) is "critically damped" in API 617/684: no
+         * separation margin is required from such a crossing. */
+        if (c->zeta > 1e-9)
+            api_jb_num(&b, o, "amplification_factor", 0.5 / c->zeta);
+        else
+            api_jb_null(&b, o, "amplification_factor");
+        api_jb_bool(&b, o, "critically_damped", c->zeta > API_CRITICALLY_DAMPED_ZETA);
     }
     return api_jb_finish(&b, root, json);
 }

@@ -16,6 +16,11 @@
 #include "core/static.h"
 #include "core/unbalance.h"
 
+/* A critical speed whose mode has a damping ratio above this is "critically_damped" in a
+ * Campbell result: amplification factor 1 / (2 zeta) < 2.5, the API 617/684 limit below which
+ * no separation margin is required. */
+#define API_CRITICALLY_DAMPED_ZETA 0.2
+
 /* The name results use for a component: its own name, else "<kind> <index + 1>" (kind
  * "bearing" or "rigid body"; index 0-based in the unit's array). out has n bytes. */
 void api_component_name(char *out, size_t n, const char *name, const char *kind, size_t index);

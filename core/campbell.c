@@ -259,6 +259,7 @@ static core_code locate(const core_campbell *cb,
     const core_mode *ml = track_at(cb, t, s), *mr = track_at(cb, t, s + 1);
     double a = cb->omegas[s], b = cb->omegas[s + 1];
     double fa = ml->wd - k * a, fb = mr->wd - k * b;
+    double za = ml->zeta, zb = mr->zeta, zc = NAN;
     core_whirl wa = ml->whirl, wb = mr->whirl;
     out->order = k;
     out->track = t;
@@ -266,6 +267,7 @@ static core_code locate(const core_campbell *cb,
         out->omega = b;
         out->wd = k * b;
         out->whirl = wb;
+        out->zeta = zb;
         return CORE_OK;
     }
     double c = b, c_prev = a;
@@ -287,23 +289,32 @@ static core_code locate(const core_campbell *cb,
         }
         double fc = mc->wd - k * c;
         wc = mc->whirl;
-        if (fc == 0)
+        if (fc == 0) {
+            zc = mc->zeta;
             break;
+        }
         if ((fc > 0) != (fb > 0)) {
             a = b;
             fa = fb;
             wa = wb;
+            za = zb;
         } else
             fa *= 0.5; /* Illinois: halve the retained end's value, no stagnation */
         b = c;
         fb = fc;
         wb = wc;
+        zb = mc->zeta;
     }
     if (linear_only)
         wc = fabs(fa) < fabs(fb) ? wa : wb;
+    /* the damping ratio at the crossing: the last solve's when it sits there, else linear in
+     * speed across the final bracket (tolerance-sized, unless following the mode failed) */
+    if (isnan(zc))
+        zc = b != a ? za + (zb - za) * (c - a) / (b - a) : zb;
     out->omega = c;
     out->wd = k * c;
     out->whirl = wc;
+    out->zeta = zc;
     return CORE_OK;
 }
 

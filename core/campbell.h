@@ -70,6 +70,7 @@ typedef struct core_critical_speed {
     core_whirl whirl; /* of the mode at the crossing */
     double omega;     /* spin at the crossing, rad/s */
     double wd;        /* damped frequency there, rad/s (= order * omega) */
+    double zeta;      /* damping ratio of the mode at the crossing (-Re lambda / |lambda|) */
 } core_critical_speed;
 
 size_t core_campbell_n_critical(const core_campbell *cb);

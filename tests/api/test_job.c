@@ -11,6 +11,7 @@
  * matches to rounding). Unbalance m e at phi = 0: X = m e W^2 / (k - m W^2), Y = -i X
  * (MODEL §4), each bearing carries k X / 2. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -170,6 +171,61 @@ T_TEST(job_campbell_chunks_identical)
     api_free(one);
     api_free(three);
     api_free(threaded);
+}
+
+T_TEST(job_campbell_critical_damping)
+{
+    /* A rigid rotor (benchmarks.md §3.4(a) mass on a 1000x stiff massless shaft, bearings
+     * k = 1e6 N/m at 0 and 0.5 m, damper c in each): bounce zeta = c / sqrt(2 k m) at every
+     * speed, critical at W = wn sqrt(1 - zeta^2), wn = sqrt(2k/m). c = 1523.7 gives zeta 0.097
+     * (AF 5.1, not critically damped), c = 5600 zeta 0.357 (AF 1.4 < 2.5: critically damped,
+     * API 684). The undamped Jeffcott of job_campbell_chunks_identical has AF null. */
+    const double m = 122.6792, k = 1e6, cs[2] = {1523.7, 5600};
+    for (int t = 0; t < 2; t++) {
+        char unit[1400];
+        snprintf(
+            unit, sizeof unit,
+            "{\"name\": \"damped rigid rotor\","
+            " \"materials\": {\"stiff\": {\"E\": 2.11e14, \"G\": 8.12e13, \"rho\": 0}},"
+            " \"shaft\": {\"theory\": \"euler-bernoulli\", \"sections\": [{\"length\": 0.5,"
+            " \"outer_diameter\": 0.2, \"material\": \"stiff\", \"elements\": 2}]},"
+            " \"rigid_bodies\": [{\"name\": \"rotor\", \"z\": 0.25, \"mass\": %.17g,"
+            " \"Jp\": 0.613396, \"Jt\": 2.862515}],"
+            " \"bearings\": [{\"name\": \"1\", \"z\": 0, \"k\": [[1e6, 0], [0, 1e6]],"
+            " \"c\": [[%.17g, 0], [0, %.17g]]}, {\"name\": \"2\", \"z\": 0.5, \"k\": [[1e6, 0],"
+            " [0, 1e6]], \"c\": [[%.17g, 0], [0, %.17g]]}]}",
+            m, cs[t], cs[t], cs[t], cs[t]);
+        const char *req = "{\"type\": \"campbell\", \"speed_rpm\": {\"from\": 0, \"to\": 1600,"
+                          " \"steps\": 17}, \"modes\": 2, \"orders\": [1]}";
+        char *out = analyze(unit, req, (run_opts){1, 0});
+        cJSON *doc = out ? cJSON_Parse(out) : NULL;
+        double z = cs[t] / sqrt(2 * k * m), wn = sqrt(2 * k / m);
+        const cJSON *list = cJSON_GetObjectItemCaseSensitive(doc, "critical_speeds"), *c;
+        T_CHECK_EQ(cJSON_GetArraySize(list), 2); /* the bounce pair (bwd, fwd) */
+        cJSON_ArrayForEach(c, list)
+        {
+            T_CHECK_REL(num(c, "speed_rpm"), wn * sqrt(1 - z * z) * 30 / J_PI, 1e-6);
+            T_CHECK_REL(num(c, "damping_ratio"), z, 1e-6);
+            T_CHECK_REL(num(c, "amplification_factor"), 1 / (2 * z), 1e-6);
+            T_CHECK(cJSON_IsBool(cJSON_GetObjectItemCaseSensitive(c, "critically_damped")));
+            T_CHECK_EQ(cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(c, "critically_damped")),
+                       t == 1);
+        }
+        cJSON_Delete(doc);
+        api_free(out);
+    }
+    /* undamped: zeta 0, no amplification factor (null), not critically damped */
+    const char *req = "{\"type\": \"campbell\", \"speed_rpm\": {\"from\": 0, \"to\": 4000,"
+                      " \"steps\": 11}, \"modes\": 2, \"orders\": [1]}";
+    char *out = analyze(jeffcott, req, (run_opts){1, 0});
+    cJSON *doc = out ? cJSON_Parse(out) : NULL;
+    const cJSON *c0 =
+        cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(doc, "critical_speeds"), 0);
+    T_CHECK_ABS(num(c0, "damping_ratio"), 0, 1e-9);
+    T_CHECK(cJSON_IsNull(cJSON_GetObjectItemCaseSensitive(c0, "amplification_factor")));
+    T_CHECK(cJSON_IsFalse(cJSON_GetObjectItemCaseSensitive(c0, "critically_damped")));
+    cJSON_Delete(doc);
+    api_free(out);
 }
 
 T_TEST(job_unbalance_jeffcott)

@@ -122,6 +122,36 @@ T_TEST(plot_campbell_orders_from_crossings)
     api_free(svg);
 }
 
+/* A critically damped crossing (API 684: AF < 2.5) is a hollow marker with its own legend
+ * entry; an ordinary one keeps the filled marker; results without the flag draw as before. */
+T_TEST(plot_campbell_critically_damped_marker)
+{
+    const char *res = "{\"speed_rpm\":[0,100],\"modes\":[{\"index\":1,\"freq_hz\":[2,2],"
+                      "\"damping_ratio\":[0.3,0.3],\"whirl\":[\"forward\",\"forward\"]}],"
+                      "\"critical_speeds\":[{\"order\":1,\"mode\":1,\"whirl\":\"forward\","
+                      "\"speed_rpm\":120,\"freq_hz\":2,\"damping_ratio\":0.3,"
+                      "\"critically_damped\":true},{\"order\":3,\"mode\":1,\"whirl\":"
+                      "\"forward\",\"speed_rpm\":40,\"freq_hz\":2,\"critically_damped\":false}]}";
+    char *svg = NULL;
+    T_CHECK_EQ(api_plot_svg("campbell", res, strlen(res), NULL, 0, "campbell", 0, &svg, NULL),
+               CORE_OK);
+    T_CHECK_EQ(t_svg_well_formed(svg), 1);
+    T_CHECK_EQ(t_count(svg, "class=\"critical-speed critically-damped\""), 1);
+    T_CHECK_EQ(t_count(svg, "class=\"critical-speed\""), 1);
+    T_CHECK_EQ(t_count(svg, "critically damped AF&lt;2.5"), 1);
+    api_free(svg);
+    /* all crossings critically damped: no "critical speed" legend entry for filled markers */
+    const char *all = "{\"speed_rpm\":[0,100],\"modes\":[{\"index\":1,\"freq_hz\":[2,2],"
+                      "\"damping_ratio\":[0.3,0.3],\"whirl\":[\"forward\",\"forward\"]}],"
+                      "\"critical_speeds\":[{\"order\":1,\"mode\":1,\"whirl\":\"forward\","
+                      "\"speed_rpm\":120,\"freq_hz\":2,\"critically_damped\":true}]}";
+    T_CHECK_EQ(api_plot_svg("campbell", all, strlen(all), NULL, 0, "campbell", 0, &svg, NULL),
+               CORE_OK);
+    T_CHECK(strstr(svg, ">critical speed<") == NULL);
+    T_CHECK_EQ(t_count(svg, "class=\"critical-speed critically-damped\""), 1);
+    api_free(svg);
+}
+
 T_TEST(plot_stability_and_campbell_locus)
 {
     core_code rc;

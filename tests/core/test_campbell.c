@@ -294,6 +294,71 @@ T_TEST(campbell_rigid_rotor_crossing_and_criticals)
     core_model_destroy(r.model);
 }
 
+/* Root of It s^2 + (ca - i Ip W) s + ka = 0 for the pitch of the rigid rotor in the complex
+ * tilt p = rx + i ry (forward whirl: Im s > 0); sign = +1 forward, -1 backward. */
+static double complex pitch_root(double W, double ca, double ka, int sign)
+{
+    double complex bq = ca - I * rr_ip * W;
+    double complex d = csqrt(bq * bq - 4 * rr_it * ka);
+    double complex s1 = (-bq + d) / (2 * rr_it), s2 = (-bq - d) / (2 * rr_it);
+    return (cimag(s1) > 0) == (sign > 0) ? s1 : s2;
+}
+
+T_TEST(campbell_critical_damping_ratio_closed_form)
+{
+    /* benchmarks.md §3.4(a) rigid rotor with a damper in both bearings (a = b = 0.25 m,
+     * symmetric: bounce and pitch stay uncoupled) whose c rises linearly with speed,
+     * c(W) = 523.7 + 9.55 W N s/m (a two-row speed table, interpolated exactly). Bounce:
+     * m x'' + 2c x' + 2k x = 0, zeta = c(W) / sqrt(2 k m). Pitch: It s^2 + (2 c(W) a^2 -
+     * i Ip W) s + 2 k a^2 = 0, zeta = -Re s / |s|. Both evaluated at each critical speed the
+     * sweep finds: the damping ratio must be the crossing's, not a grid speed's (c changes by
+     * ~0.7 % per 10 rpm here, the grid is 100 rpm). */
+    rig r;
+    core_bearing_coef tab[2];
+    double k = 1e6, a = 0.25, c0 = 523.7, c1 = 9.55, wt[2] = {0, rpm(4000)};
+    memset(&r, 0, sizeof r);
+    memset(tab, 0, sizeof tab);
+    for (int i = 0; i < 2; i++) {
+        tab[i].omega = wt[i];
+        tab[i].k[0][0] = tab[i].k[1][1] = k;
+        tab[i].c[0][0] = tab[i].c[1][1] = c0 + c1 * wt[i];
+    }
+    r.s[0] = section(0.25, 0.2, 0, 1);
+    r.s[1] = section(0.25, 0.2, 0, 1);
+    r.s[0].E = r.s[1].E = 1e3 * steel_E;
+    r.b[0] = body("rotor", 0.25, rr_m, rr_ip, rr_it);
+    r.br[0] = bearing("1", 0, k);
+    r.br[1] = bearing("2", 0.5, k);
+    for (int i = 0; i < 2; i++) {
+        r.br[i].n_table = 2;
+        r.br[i].table = tab;
+    }
+    r.u = unit_of(r.s, 2, r.b, 1, r.br, 2, CORE_THEORY_EULER_BERNOULLI);
+    T_CHECK_EQ(core_model_create(&r.u, &r.model, NULL), CORE_OK);
+    size_t n = 41;
+    double *w = linspace_rpm(0, 4000, n), ord[1] = {1};
+    core_campbell *cb = w && r.model ? sweep(r.model, w, n, 4, ord, 1) : NULL;
+    if (cb) {
+        T_CHECK_EQ(core_campbell_n_critical(cb), 4);
+        for (size_t i = 0; i < core_campbell_n_critical(cb); i++) {
+            const core_critical_speed *cs = core_campbell_critical(cb, i);
+            double W = cs->omega, c = c0 + c1 * W, want = c / sqrt(2 * k * rr_m);
+            if (cs->track >= 2) {
+                double complex sr = pitch_root(W, 2 * c * a * a, 2 * k * a * a,
+                                               cs->whirl == CORE_WHIRL_FORWARD ? 1 : -1);
+                want = -creal(sr) / cabs(sr);
+                T_CHECK_REL(fabs(cimag(sr)), W, 1e-6); /* a crossing: |Im s| = W there */
+            } else {
+                T_CHECK_REL(sqrt(2 * k / rr_m) * sqrt(1 - want * want), W, 1e-6);
+            }
+            T_CHECK_REL(cs->zeta, want, 1e-6);
+        }
+    }
+    core_campbell_destroy(cb);
+    free(w);
+    core_model_destroy(r.model);
+}
+
 static int count_progress(void *ctx, double fraction)
 {
     int *calls = ctx;
