@@ -16,6 +16,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "api/bearing_int.h"
 #include "api/calib_int.h"
 #include "api/json_check.h"
 #include "api/limits.h"
@@ -108,8 +109,9 @@ static size_t bearing_index(const core_unit *u, const char *name)
 }
 
 static void
-parse_calibrate(const cJSON *root, const core_unit *u, api_calib_request *r, api_report *rep)
+parse_calibrate(const cJSON *root, const api_unit *unit, api_calib_request *r, api_report *rep)
 {
+    const core_unit *u = api_unit_core(unit);
     const cJSON *ps = cJSON_GetObjectItemCaseSensitive(root, "parameters");
     if (!cJSON_IsArray(ps) || cJSON_GetArraySize(ps) == 0) {
         api_report_add(rep, API_E_SCHEMA, "/parameters",
@@ -184,10 +186,11 @@ parse_calibrate(const cJSON *root, const core_unit *u, api_calib_request *r, api
     }
     if (r->mask & API_CALIB_P_STIFFNESS)
         for (size_t b = 0; b < u->n_bearings; b++)
-            if (((r->scaled >> b) & 1u) && u->bearings[b].geometry)
+            if (((r->scaled >> b) & 1u) && u->bearings[b].geometry &&
+                !api_unit_bearing_typed(unit, b))
                 api_report_add(rep, API_E_SCHEMA, "/bearings",
-                               "bearing '%.60s' has a geometry: only typed coefficients can be "
-                               "scaled",
+                               "bearing '%.60s' has a geometry and no typed coefficients: only "
+                               "typed coefficients can be scaled (give k beside the geometry)",
                                u->bearings[b].name);
     const cJSON *mi = cJSON_GetObjectItemCaseSensitive(root, "max_iter");
     r->max_iter = 50;
@@ -350,15 +353,18 @@ core_code api_calib_request_parse(const char *json,
             r->lowpass_hz = lp->valuedouble;
     }
     if (r->type == API_CALIB_CALIBRATE)
-        parse_calibrate(root, u, r, rep);
+        parse_calibrate(root, unit, r, rep);
     if (r->type == API_CALIB_PULL_SEPARATION)
         parse_pull(root, u, set, n_set, r, rep);
     if (r->type != API_CALIB_PULL_SEPARATION)
         for (size_t b = 0; b < u->n_bearings; b++)
-            if (u->bearings[b].geometry) {
+            if (u->bearings[b].geometry && !api_unit_bearing_typed(unit, b)) {
+                /* the comparison runs on the typed coefficients (a geometry beside them is
+                 * not solved here): a geometry alone leaves nothing to compare with */
                 api_report_add(rep, API_E_SCHEMA, "",
-                               "bearing '%.60s' has a geometry: %s uses typed bearing "
-                               "coefficients only",
+                               "bearing '%.60s' has a geometry and no typed coefficients: %s "
+                               "uses typed bearing coefficients (give k or speed_table beside "
+                               "the geometry)",
                                u->bearings[b].name, type_names[r->type]);
                 break;
             }

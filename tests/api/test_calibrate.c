@@ -244,6 +244,52 @@ T_TEST(calib_model_comparison_two_bearings)
     api_measurement_destroy(m);
 }
 
+/* A geometry beside the typed coefficients of a bearing changes nothing for model_comparison
+ * (it runs on the typed k, c: the same document as without the geometry); a geometry alone
+ * leaves no coefficients to compare with: 422 naming the bearing. */
+T_TEST(calib_model_comparison_geometry_bearings)
+{
+    static const char typed[] = "\"k\":[[1.1e9,0],[0,1.1e9]],\"c\":[[3e6,0],[0,3e6]]}";
+    static const char geom[] =
+        "\"geometry\":{\"type\":\"plain\",\"model\":\"short\",\"diameter\":0.8,\"length\":0.3,"
+        "\"radial_clearance\":0.0004,\"viscosity\":0.028,\"load\":{\"force\":23000,"
+        "\"direction_deg\":0}}";
+    const char *at = strstr(unit2_json, typed);
+    T_CHECK(at != NULL);
+    if (!at)
+        return;
+    size_t head = (size_t)(at - unit2_json);
+    char both[2048], alone[2048];
+    /* {..."upper",...,"k":...,"c":...,"geometry":{...}} and {..."upper",...,"geometry":{...}} */
+    snprintf(both, sizeof both, "%.*s%.*s,%s}%s", (int)head, unit2_json, (int)strlen(typed) - 1, at,
+             geom, at + strlen(typed));
+    snprintf(alone, sizeof alone, "%.*s%s}%s", (int)head, unit2_json, geom, at + strlen(typed));
+    api_synth_bracket br[2];
+    bracket(&br[0], "upper", "u", 12, 0.02504, -9100, 4300, 2100, -2100 * I, 0);
+    bracket(&br[1], "lower", "l", 8, 0.04262, 50400, -22800, 3900, -3900 * I, 0);
+    api_measurement *m = NULL;
+    core_err e;
+    T_CHECK_EQ(api_synth_record("125 rpm", 200, NREC, RPM, NAN, br, 2, 0, &m, &e), CORE_OK);
+    const char *req = "{\"type\":\"model_comparison\",\"measurement_id\":3,\"lowpass_hz\":0}";
+    char *t0 = NULL, *t1 = NULL;
+    cJSON *r0 = run(unit2_json, req, m, NULL, NULL, &t0);
+    cJSON *r1 = run(both, req, m, NULL, NULL, &t1);
+    T_CHECK(t0 && t1 && strcmp(t0, t1) == 0);
+    api_job *job = NULL;
+    api_report rep;
+    T_CHECK_EQ(
+        api_job_create_with_data(alone, strlen(alone), req, strlen(req), m, NULL, &job, &rep, NULL),
+        API_E_SCHEMA);
+    T_CHECK(rep.n >= 1 && strstr(rep.errors[0].detail, "'upper' has a geometry and no typed") &&
+            strstr(rep.errors[0].detail, "model_comparison"));
+    api_job_destroy(job);
+    api_free(t0);
+    api_free(t1);
+    cJSON_Delete(r0);
+    cJSON_Delete(r1);
+    api_measurement_destroy(m);
+}
+
 /* Records of unit3 with the true parameters (noisy: paper A disturbances; the reference is
  * the standstill record of the same brackets). */
 static void true_records_n(int noisy, size_t n, api_measurement **m, api_measurement **ref)
