@@ -861,6 +861,10 @@ function criticalTable(r) {
     { key: 'whirl', label: 'Whirl' },
     { key: 'speed_rpm', label: 'Speed (rpm)', num: true, fmt: (v) => fmtNum(v, 5) },
     { key: 'freq_hz', label: 'f (Hz)', num: true, fmt: (v) => fmtNum(v, 5) },
+    { key: 'damping_ratio', label: 'ζ', num: true, fmt: (v) => (typeof v === 'number' ? fmtNum(v, 3) : '—') },
+    // API 684: amplification factor 1/(2ζ); below 2.5 the crossing is "critically damped"
+    { key: 'amplification_factor', label: 'AF', num: true, fmt: (v) => (typeof v === 'number' ? fmtNum(v, 3) : '—') },
+    { key: 'critically_damped', label: 'API 684', fmt: (v) => (v === true ? 'critically damped (AF < 2.5)' : v === false ? 'margin applies' : '—') },
   ], cs);
 }
 

@@ -179,6 +179,10 @@ try {
   const rpm = first1x ? Number(first1x[3]) : NaN;
   check(`first 1× critical speed ≈ ${JEFFCOTT_RPM} rpm (benchmarks.md §3.1, 0.5 %)`,
         Math.abs(rpm - JEFFCOTT_RPM) <= 0.005 * JEFFCOTT_RPM, rpm);
+  // the undamped Jeffcott: zeta 0 at the crossing, no amplification factor (null), so the
+  // API 684 separation margin applies (api/result.c)
+  check('critical-speed table: undamped crossing has ζ 0, no AF, margin applies',
+        first1x && Math.abs(Number(first1x[5])) < 1e-9 && first1x[6] === '—' && first1x[7] === 'margin applies', JSON.stringify(first1x));
   const jid = await page.evaluate(() => location.hash.split('/')[4]);
   const csv = await page.request.get(BASE + `/api/v1/jobs/${jid}/result?format=csv`);
   check('CSV download link answers 200', csv.status() === 200, csv.status());
