@@ -562,7 +562,7 @@ components:
     Bearing:
       type: object
       required: [z]
-      description: "k, c, m: N/m, N·s/m, kg, acting on the shaft's x, y at z"
+      description: "k, c, m: N/m, N·s/m, kg, acting on the shaft's x, y at z (relative to the support's x, y when the bearing has a support)"
       properties:
         name: { type: string }
         z: { type: number, description: m from the shaft top }
@@ -582,13 +582,17 @@ components:
         geometry:
           description: |
             a fluid-film bearing whose k, c (and m) are computed at each analysis speed
-            (MODEL.md §10); give exactly one of k, speed_table, geometry (c and m are refused
-            with geometry and with speed_table)
+            (MODEL.md §10). It may stand alone or beside typed coefficients (k with optional c,
+            m; or speed_table), which are validated as without it; a request's "bearings"
+            (BearingSource) chooses which set an analysis uses. k and speed_table exclude each
+            other; c and m need k (beside a geometry without k they are refused: the geometry
+            computes them)
           oneOf:
             - { $ref: "#/components/schemas/PlainBearingGeometry" }
             - { $ref: "#/components/schemas/TiltingPadGeometry" }
           discriminator: { propertyName: type }
         min_speed_rpm: { $ref: "#/components/schemas/BearingMinSpeed" }
+        support: { $ref: "#/components/schemas/BearingSupport" }
     Unit:
       type: object
       required: [materials, shaft]
@@ -745,6 +749,7 @@ components:
         type: { const: modal }
         speed_rpm: { type: number, minimum: 0 }
         modes: { type: integer, minimum: 1, maximum: 100, default: 10, description: lowest modes by damped frequency }
+        bearings: { $ref: "#/components/schemas/BearingSource" }
     CampbellRequest:
       type: object
       description: modes tracked over a speed range, critical speeds where freq = order × speed
@@ -752,6 +757,7 @@ components:
       additionalProperties: false
       properties:
         type: { const: campbell }
+        bearings: { $ref: "#/components/schemas/BearingSource" }
         speed_rpm: { $ref: "#/components/schemas/SpeedRange" }
         modes: { type: integer, minimum: 1, maximum: 100, default: 10 }
         orders:
@@ -768,6 +774,7 @@ components:
       additionalProperties: false
       properties:
         type: { const: unbalance_response }
+        bearings: { $ref: "#/components/schemas/BearingSource" }
         speed_rpm: { $ref: "#/components/schemas/SpeedRange" }
         nodes:
           type: array
@@ -814,10 +821,97 @@ components:
       properties:
         index: { type: integer, description: 0-based node, as in requests }
         z: { type: number, description: m }
+    BearingSource:
+      type: string
+      enum: [computed, typed]
+      default: computed
+      description: |
+        Which coefficients bearings with a `geometry` use. `computed` (default): solved from
+        the geometry at every speed of the analysis (API.md "Bearings with geometry"); the
+        result carries `bearing_coefficients`. `typed`: the bearing's typed `k`/`c`/`m` or
+        `speed_table` given beside its geometry; nothing is computed and the result has no
+        `bearing_coefficients` member. Bearings without a geometry always use their typed
+        coefficients. With `typed`, a geometry bearing without typed coefficients is refused
+        at POST: 422, errors[0].pointer "/bearings" (the request member), the message naming
+        the bearing and its unit pointer. Any other value: 422 at "/bearings". The
+        bearing_coefficients analysis always computes and does not take the member; the
+        measurement analyses keep their own "bearings" members.
     BearingCoefficientsUsed:
       type: array
-      description: present when the unit has a bearing with a geometry - the coefficients the analysis used
+      description: |
+        present when the unit has a bearing with a geometry and the request's `bearings` is
+        `computed` (the default): the coefficients the analysis used; absent for `typed`
       items: { $ref: "#/components/schemas/BearingCoefficients" }
+    BearingSupport:
+      type: object
+      description: |
+        A support (bracket, papers A and C: the spoked brackets) between the bearing and
+        ground: a point mass m on a spring k and damper c to ground. The bearing's k, c, m
+        (typed, speed_table or computed from a geometry) then act on the journal's
+        displacement relative to the support, u_journal − u_support, and the support adds two
+        DOFs (x, y) to the model, numbered after all shaft DOFs (4 per node) in bearing order.
+        Proportional damping C += a·M + b·K_struct includes the support (its mass in M, its
+        k in K_struct). m = 0 is a massless support (exact in modal, Campbell and unbalance
+        analyses; an undamped massless support is the series spring (k_b⁻¹ + k_s⁻¹)⁻¹; time
+        simulations condense massless DOFs statically, so a damped massless support is
+        approximate there).
+      required: [k]
+      additionalProperties: false
+      properties:
+        k:
+          $ref: "#/components/schemas/Matrix2"
+          description: "N/m, [[kxx, kxy], [kyx, kyy]]; kxx, kyy > 0 (422 at /bearings/i/support/k/r/c otherwise)"
+        c:
+          $ref: "#/components/schemas/Matrix2"
+          description: "N·s/m, default 0"
+        m: { type: number, minimum: 0, default: 0, description: kg }
+    SupportShape:
+      type: array
+      description: |
+        the support DOFs of a mode shape (scaled with the shape; the supports take no part in
+        the scaling or the whirl classification); present only when the unit has supports
+      items:
+        type: object
+        required: [bearing, node, z, x, y]
+        properties:
+          bearing: { type: string, description: the bearing's name }
+          node: { type: integer, description: the bearing's node }
+          z: { type: number, description: m }
+          x: { $ref: "#/components/schemas/Complex" }
+          y: { $ref: "#/components/schemas/Complex" }
+    UnbalanceSupports:
+      type: array
+      description: per bearing support, arrays parallel to speed_rpm; present only when the unit has supports
+      items:
+        type: object
+        properties:
+          bearing: { type: string }
+          node: { type: integer }
+          z: { type: number }
+          x: { $ref: "#/components/schemas/Harmonic" }
+          y: { $ref: "#/components/schemas/Harmonic" }
+          major: { type: array, items: { type: number }, description: support orbit semi-axis, m }
+          minor: { type: array, items: { type: number }, description: support orbit semi-axis, m }
+          fx:
+            $ref: "#/components/schemas/Harmonic"
+            description: force the support puts on ground, K_s u_s + C_s u̇_s (N)
+          fy: { $ref: "#/components/schemas/Harmonic" }
+          max: { type: array, items: { type: number }, description: "peak ground force over a revolution (force-orbit major semi-axis), N" }
+    StaticSupports:
+      type: array
+      description: present only when the unit has supports
+      items:
+        type: object
+        properties:
+          bearing: { type: string }
+          node: { type: integer }
+          z: { type: number }
+          x: { type: number, description: support displacement, m }
+          y: { type: number }
+          fx: { type: number, description: "force on ground K_s u_s, N" }
+          fy: { type: number }
+          magnitude: { type: number }
+          direction_deg: { type: number, description: "atan2(fy, fx)" }
     ModalResult:
       type: object
       properties:
@@ -849,6 +943,7 @@ components:
                     rx: { $ref: "#/components/schemas/Complex" }
                     ry: { $ref: "#/components/schemas/Complex" }
                     whirl_ratio: { type: number }
+              supports: { $ref: "#/components/schemas/SupportShape" }
         overdamped:
           type: array
           items:
@@ -885,6 +980,13 @@ components:
               whirl: { type: string, enum: [forward, backward, planar, mixed] }
               speed_rpm: { type: number }
               freq_hz: { type: number }
+              damping_ratio: { type: number, description: "of the mode at the crossing (-Re λ / |λ|)" }
+              amplification_factor:
+                type: [number, "null"]
+                description: "API 684 half-power estimate 1 / (2 damping_ratio); null for an undamped or unstable mode (damping_ratio <= 1e-9)"
+              critically_damped:
+                type: boolean
+                description: "damping_ratio > 0.2, i.e. amplification factor < 2.5: API 617/684 ask no separation margin from such a crossing"
     Harmonic:
       type: object
       description: "x(t) = A cos(Ωt + φ): amplitude A (m or N) and phase_deg φ per speed; a lag is negative"
@@ -912,7 +1014,7 @@ components:
               whirl: { type: array, items: { type: string, enum: [forward, backward, planar] } }
         bearings:
           type: array
-          description: force the shaft puts on the bearing, K_b u + C_b u̇
+          description: force the shaft puts on the bearing, K_b u + C_b u̇ (u relative to the bearing's support when it has one)
           items:
             type: object
             properties:
@@ -922,6 +1024,7 @@ components:
               fx: { $ref: "#/components/schemas/Harmonic" }
               fy: { $ref: "#/components/schemas/Harmonic" }
               max: { type: array, items: { type: number }, description: "peak force over a revolution (force-orbit major semi-axis), N" }
+        supports: { $ref: "#/components/schemas/UnbalanceSupports" }
         bearing_coefficients: { $ref: "#/components/schemas/BearingCoefficientsUsed" }
     StaticRequest:
       type: object
@@ -934,6 +1037,7 @@ components:
       additionalProperties: false
       properties:
         type: { const: static }
+        bearings: { $ref: "#/components/schemas/BearingSource" }
         speed_rpm: { type: number, minimum: 0, description: one speed (a range is refused, 422) }
         modes:
           type: integer
@@ -1032,7 +1136,7 @@ components:
               ry: { type: number }
         bearing_loads:
           type: array
-          description: force the shaft puts on each bearing, K_b u, N
+          description: force the shaft puts on each bearing, K_b u (u relative to its support when it has one), N
           items:
             type: object
             required: [name, node, z, fx, fy, magnitude, direction_deg]
@@ -1044,6 +1148,7 @@ components:
               fy: { type: number }
               magnitude: { type: number }
               direction_deg: { type: number, description: "atan2(fy, fx)" }
+        supports: { $ref: "#/components/schemas/StaticSupports" }
         modes:
           description: modes of the linearization at the reported state, as in ModalResult
           $ref: "#/components/schemas/ModalResult/properties/modes"
@@ -1083,6 +1188,7 @@ components:
       additionalProperties: false
       properties:
         type: { const: reduction }
+        bearings: { $ref: "#/components/schemas/BearingSource" }
         speed_rpm: { $ref: "#/components/schemas/SpeedRange" }
         method: { enum: [guyan, irs, iterated_irs], default: iterated_irs }
         iterations: { type: integer, minimum: 1, maximum: 100 }
@@ -1113,7 +1219,7 @@ components:
               dof: { type: integer }
               node: { type: integer }
               z: { type: number, description: m }
-              coordinate: { enum: [x, y, rx, ry] }
+              coordinate: { enum: [x, y, rx, ry, support_x, support_y], description: "support_x / support_y: a bearing-support DOF (node and z are its bearing's)" }
         speeds:
           type: array
           items:
@@ -1165,12 +1271,24 @@ components:
         atol: { type: number, exclusiveMinimum: 0, default: 1.0e-12, description: "absolute tolerance on displacements, m (velocities: atol × Ω)" }
         slip_scale: { type: number, minimum: 0, default: 1.0e-3, description: "m/s, smoothed friction sign; 0 = exact sign" }
         events: { type: boolean, default: true, description: locate contact onset / exit r = δ }
+        integrator:
+          enum: [dop853, dopri5]
+          default: dop853
+          description: |
+            Explicit Runge–Kutta method with step-size control, dense output and event location
+            at r = δ (MODEL §8). `dop853`: Dormand–Prince 8(5,3) (Hairer's dop853: 12 stages, 5th-
+            and 3rd-order error estimates, 7th-order dense output whose 3 extra stages are only
+            evaluated in steps that need it: Poincaré sections, output samples, event location,
+            the summary window). `dopri5`: Dormand–Prince 5(4) with Shampine's 4th-order dense
+            output (~4x more steps at the same rtol / atol). Same rtol and atol meaning for
+            both; any other value is a 422 with pointer `/integrator`.
     TransientRequest:
       type: object
       description: |
-        Nonlinear time simulation (MODEL §6, §8): Dormand–Prince 5(4) with dense output and
-        event location at r = δ, at constant speed, or with `speed_end_rpm` a linear run-up /
-        run-down from `speed_rpm` (a range for speed_rpm is refused, 422).
+        Nonlinear time simulation (MODEL §6, §8): adaptive Dormand–Prince 8(5,3) (default) or
+        5(4) (`integrator`) with dense output and event location at r = δ, at constant speed,
+        or with `speed_end_rpm` a linear run-up / run-down from `speed_rpm` (a range for
+        speed_rpm is refused, 422).
       required: [type, speed_rpm]
       additionalProperties: false
       allOf: [{ $ref: "#/components/schemas/RubIntegration" }]
@@ -1218,6 +1336,8 @@ components:
         atol: {}
         slip_scale: {}
         events: {}
+        integrator: {}
+        bearings: { $ref: "#/components/schemas/BearingSource" }
     TransientResult:
       type: object
       required: [speed_rpm, revolutions, initial, model, n_dof_integrated, summary, run, integrator, series, poincare]
@@ -1334,6 +1454,8 @@ components:
         atol: {}
         slip_scale: {}
         events: {}
+        integrator: {}
+        bearings: { $ref: "#/components/schemas/BearingSource" }
     BifurcationResult:
       type: object
       required: [speed_rpm, clearance, transient_revolutions, sections, period_tolerance, model, first_contact_speed_rpm, segments, speeds]
@@ -1462,7 +1584,10 @@ components:
       description: |
         One geometry bearing at each speed (sorted ascending, repeats removed). The FE model
         uses exactly these rows at these speeds; between them (critical-speed refinement of a
-        Campbell diagram) the coefficients are interpolated linearly, outside clamped.
+        Campbell diagram) the coefficients are interpolated linearly, outside clamped. Inside
+        an analysis (not bearing_coefficients) tilting-pad rows are solved at an adaptive
+        subset of the speeds (solved_speeds_rpm) and interpolated in between to 1e-4 of the
+        largest K, C entry of a fresh solve.
       properties:
         name: { type: string }
         type: { type: string, enum: [plain, tilting_pad] }
@@ -1480,6 +1605,15 @@ components:
         c: { $ref: "#/components/schemas/Matrix2Series" }
         m: { $ref: "#/components/schemas/Matrix2Series" }
         geometry: { $ref: "#/components/schemas/BearingGeometryEcho" }
+        solved_speeds_rpm:
+          type: array
+          items: { type: number }
+          description: |
+            analyses other than bearing_coefficients: the speeds at which the film was solved;
+            the other rows are interpolated (tilting pads: cubic in log speed, adaptive, K and C
+            within 1e-4 of the largest entry of a fresh solve, core/bearing_geom.h
+            core_bearing_eval_table). Plain bearings and tables of at most 8 speeds are solved
+            at every speed.
     BearingGeometryEcho:
       type: object
       description: |
@@ -1569,6 +1703,7 @@ components:
       additionalProperties: false
       properties:
         type: { const: sweep }
+        bearings: { $ref: "#/components/schemas/BearingSource", description: "applies to every grid point" }
         parameters:
           type: array
           minItems: 1
