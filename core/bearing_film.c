@@ -651,6 +651,28 @@ core_code core_film_coefficients(
     return rc;
 }
 
+/* Column r of a coefficient matrix by perturb (velocity 0: displacement of q_r, 1: its
+ * velocity; stat: on the static problem's factor), with the argument checks of the public
+ * column functions (fn names the caller in errors). */
+static core_code one_column(core_film_ws *ws,
+                            int stat,
+                            int velocity,
+                            size_t n_dof,
+                            const double *g,
+                            size_t ld,
+                            size_t r,
+                            double *col,
+                            const char *fn,
+                            core_err *err)
+{
+    core_code rc = check_dof(ws, n_dof, ld, err);
+    if (rc == CORE_OK && r >= n_dof)
+        rc = core_err_set(err, CORE_E_DIM, fn, "column %zu of %zu", r, n_dof);
+    if (rc == CORE_OK)
+        rc = perturb(ws, stat, g + r * ld, velocity, n_dof, g, ld, col, 1, err);
+    return rc;
+}
+
 core_code core_film_stiffness_column(core_film_ws *ws,
                                      size_t n_dof,
                                      const double *g,
@@ -659,12 +681,7 @@ core_code core_film_stiffness_column(core_film_ws *ws,
                                      double *k_col,
                                      core_err *err)
 {
-    core_code rc = check_dof(ws, n_dof, ld, err);
-    if (rc == CORE_OK && r >= n_dof)
-        rc = core_err_set(err, CORE_E_DIM, __func__, "column %zu of %zu", r, n_dof);
-    if (rc == CORE_OK)
-        rc = perturb(ws, 0, g + r * ld, 0, n_dof, g, ld, k_col, 1, err);
-    return rc;
+    return one_column(ws, 0, 0, n_dof, g, ld, r, k_col, __func__, err);
 }
 
 core_code core_film_static_stiffness_column(core_film_ws *ws,
@@ -675,12 +692,7 @@ core_code core_film_static_stiffness_column(core_film_ws *ws,
                                             double *k_col,
                                             core_err *err)
 {
-    core_code rc = check_dof(ws, n_dof, ld, err);
-    if (rc == CORE_OK && r >= n_dof)
-        rc = core_err_set(err, CORE_E_DIM, __func__, "column %zu of %zu", r, n_dof);
-    if (rc == CORE_OK)
-        rc = perturb(ws, 1, g + r * ld, 0, n_dof, g, ld, k_col, 1, err);
-    return rc;
+    return one_column(ws, 1, 0, n_dof, g, ld, r, k_col, __func__, err);
 }
 
 core_code core_film_damping_column(core_film_ws *ws,
@@ -691,12 +703,7 @@ core_code core_film_damping_column(core_film_ws *ws,
                                    double *c_col,
                                    core_err *err)
 {
-    core_code rc = check_dof(ws, n_dof, ld, err);
-    if (rc == CORE_OK && r >= n_dof)
-        rc = core_err_set(err, CORE_E_DIM, __func__, "column %zu of %zu", r, n_dof);
-    if (rc == CORE_OK)
-        rc = perturb(ws, 0, g + r * ld, 1, n_dof, g, ld, c_col, 1, err);
-    return rc;
+    return one_column(ws, 0, 1, n_dof, g, ld, r, c_col, __func__, err);
 }
 
 double core_film_max_pressure(const core_film_ws *ws)

@@ -75,3 +75,27 @@ char *t_job_run_at(const char *file,
     api_job_destroy(job);
     return out;
 }
+
+void t_job_refused_at(const char *file,
+                      int line,
+                      const char *unit,
+                      const char *req,
+                      const char *pointer,
+                      const char *msg)
+{
+    api_job *job = NULL;
+    api_report rep;
+    core_code rc = api_job_create(unit, strlen(unit), req, strlen(req), &job, &rep, NULL);
+    int found = 0;
+    for (size_t i = 0; rc != CORE_OK && i < rep.n; i++)
+        if (strcmp(rep.errors[i].where, pointer) == 0 && strstr(rep.errors[i].detail, msg))
+            found = 1;
+    if (rc == CORE_OK || job != NULL || !found)
+        t_fail(file, line, "t_job_refused", "want %s '%s'; got %s, %zu errors, first %s '%s'",
+               pointer, msg, rc == CORE_OK ? "a job" : "refusal", rc == CORE_OK ? 0 : rep.n,
+               rc != CORE_OK && rep.n ? rep.errors[0].where : "",
+               rc != CORE_OK && rep.n ? rep.errors[0].detail : "");
+    else
+        t_pass(); /* counted as one check */
+    api_job_destroy(job);
+}

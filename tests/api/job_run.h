@@ -20,4 +20,16 @@ char *t_job_run_at(const char *file,
 #define t_job_run(unit, req, chunks, threads, n_run)                                               \
     t_job_run_at(__FILE__, __LINE__, (unit), (req), (chunks), (threads), (n_run))
 
+/* The job of unit and req must be refused at creation (no job made) with an error at JSON
+ * Pointer `pointer` whose detail contains msg; else a test failure at the caller's line
+ * listing what was reported. */
+void t_job_refused_at(const char *file,
+                      int line,
+                      const char *unit,
+                      const char *req,
+                      const char *pointer,
+                      const char *msg);
+#define t_job_refused(unit, req, pointer, msg)                                                     \
+    t_job_refused_at(__FILE__, __LINE__, (unit), (req), (pointer), (msg))
+
 #endif

@@ -20,6 +20,7 @@
 #include "core/bearing_plain.h"
 #include "core/bearing_tilt.h"
 #include "core/mem.h"
+#include "tests/api/job_run.h"
 #include "tests/t.h"
 
 #define BJ_PI   3.14159265358979323846
@@ -40,27 +41,7 @@ static const char short_unit[] = "{\"name\":\"rigid rotor\",\"rated_speed_rpm\":
 /* Create, run every chunk serially, finish. Returns the result (api_free) or NULL. */
 static char *bj_run(const char *unit, const char *req)
 {
-    api_job *job = NULL;
-    api_report rep;
-    if (api_job_create(unit, strlen(unit), req, strlen(req), &job, &rep, NULL) != CORE_OK) {
-        t_fail(__FILE__, __LINE__, "api_job_create", "%s: %s", rep.n ? rep.errors[0].where : "",
-               rep.n ? rep.errors[0].detail : "");
-        return NULL;
-    }
-    size_t n = api_job_max_chunks(job, 3);
-    core_err err;
-    core_err_clear(&err);
-    for (size_t k = 0; k < n; k++)
-        if (api_job_run_chunk(job, k, n, NULL, NULL, &err) != CORE_OK) {
-            t_fail(__FILE__, __LINE__, "run", "%s", err.detail);
-            api_job_destroy(job);
-            return NULL;
-        }
-    char *out = NULL;
-    if (api_job_finish(job, &out, &err) != CORE_OK)
-        t_fail(__FILE__, __LINE__, "finish", "%s", err.detail);
-    api_job_destroy(job);
-    return out;
+    return t_job_run(unit, req, 3, 0, NULL);
 }
 
 static double bj_num(const cJSON *o, const char *k)

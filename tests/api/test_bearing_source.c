@@ -17,6 +17,7 @@
 #include "api/unit.h"
 #include "core/fe.h"
 #include "core/mem.h"
+#include "tests/api/job_run.h"
 #include "tests/api/svg_check.h"
 #include "tests/t.h"
 
@@ -37,29 +38,9 @@
     ",\"bearings\":[{\"name\":\"guide\",\"z\":0," brg "}]}"
 
 /* Create, run every chunk, finish. Returns the result (api_free) or NULL. */
-static char *bs_run(const char *unit, size_t ulen, const char *req)
+static char *bs_run(const char *unit, const char *req)
 {
-    api_job *job = NULL;
-    api_report rep;
-    if (api_job_create(unit, ulen, req, strlen(req), &job, &rep, NULL) != CORE_OK) {
-        t_fail(__FILE__, __LINE__, "api_job_create", "%s: %s", rep.n ? rep.errors[0].where : "",
-               rep.n ? rep.errors[0].detail : "");
-        return NULL;
-    }
-    size_t n = api_job_max_chunks(job, 2);
-    core_err err;
-    core_err_clear(&err);
-    for (size_t k = 0; k < n; k++)
-        if (api_job_run_chunk(job, k, n, NULL, NULL, &err) != CORE_OK) {
-            t_fail(__FILE__, __LINE__, "run", "%s", err.detail);
-            api_job_destroy(job);
-            return NULL;
-        }
-    char *out = NULL;
-    if (api_job_finish(job, &out, &err) != CORE_OK)
-        t_fail(__FILE__, __LINE__, "finish", "%s", err.detail);
-    api_job_destroy(job);
-    return out;
+    return t_job_run(unit, req, 2, 0, NULL);
 }
 
 /* Every number of member key in every element of array arr of a and b: equal to rtol
@@ -108,10 +89,10 @@ T_TEST(bearingsource_campbell_typed_equals_paper_f)
     }
 #define BS_CAMPB                                                                                   \
     "\"type\":\"campbell\",\"speed_rpm\":{\"from\":60,\"to\":185,\"steps\":6},\"modes\":6"
-    char *o_ref = bs_run(typed, lt, "{" BS_CAMPB "}");
-    char *o_typ = bs_run(comp, lc, "{" BS_CAMPB ",\"bearings\":\"typed\"}");
-    char *o_cmp = bs_run(comp, lc, "{" BS_CAMPB ",\"bearings\":\"computed\"}");
-    char *o_def = bs_run(comp, lc, "{" BS_CAMPB "}");
+    char *o_ref = bs_run(typed, "{" BS_CAMPB "}");
+    char *o_typ = bs_run(comp, "{" BS_CAMPB ",\"bearings\":\"typed\"}");
+    char *o_cmp = bs_run(comp, "{" BS_CAMPB ",\"bearings\":\"computed\"}");
+    char *o_def = bs_run(comp, "{" BS_CAMPB "}");
     cJSON *ref = o_ref ? cJSON_Parse(o_ref) : NULL, *typ = o_typ ? cJSON_Parse(o_typ) : NULL;
     cJSON *cmp = o_cmp ? cJSON_Parse(o_cmp) : NULL, *def = o_def ? cJSON_Parse(o_def) : NULL;
     T_CHECK(ref && typ && cmp && def);
@@ -206,7 +187,7 @@ T_TEST(bearingsource_unit_geometry_and_typed)
 /* One modal result's first damped frequency and the number of bearing_coefficients. */
 static void bs_modal(const char *unit, const char *req, double *f0, int *n_coef)
 {
-    char *out = bs_run(unit, strlen(unit), req);
+    char *out = bs_run(unit, req);
     cJSON *doc = out ? cJSON_Parse(out) : NULL;
     const cJSON *m0 = cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(doc, "modes"), 0);
     const cJSON *f = cJSON_GetObjectItemCaseSensitive(m0, "natural_freq_hz");

@@ -95,33 +95,15 @@ T_TEST(rubint_bifurcation_accepts)
     }
 }
 
-static void ri_expect_err(const char *unit, const char *req, const char *pointer, const char *msg)
-{
-    api_job *job = NULL;
-    api_report rep;
-    core_code rc = api_job_create(unit, strlen(unit), req, strlen(req), &job, &rep, NULL);
-    T_CHECK(rc != CORE_OK);
-    T_CHECK(job == NULL);
-    int found = 0;
-    for (size_t i = 0; i < rep.n; i++)
-        if (strcmp(rep.errors[i].where, pointer) == 0 && strstr(rep.errors[i].detail, msg))
-            found = 1;
-    if (!found)
-        t_fail(__FILE__, __LINE__, "ri_expect_err", "want %s '%s'; got %zu errors, first %s '%s'",
-               pointer, msg, rep.n, rep.n ? rep.errors[0].where : "",
-               rep.n ? rep.errors[0].detail : "");
-    api_job_destroy(job);
-}
-
 T_TEST(rubint_validation)
 {
     char unit[2048];
     ri_unit(unit, sizeof unit, 0.1, 23.7e-6);
-    ri_expect_err(unit, "{\"type\": \"transient\", \"speed_rpm\": 100, \"integrator\": \"rk4\"}",
+    t_job_refused(unit, "{\"type\": \"transient\", \"speed_rpm\": 100, \"integrator\": \"rk4\"}",
                   "/integrator", "must be \"dop853\" or \"dopri5\"");
-    ri_expect_err(unit, "{\"type\": \"transient\", \"speed_rpm\": 100, \"integrator\": 853}",
+    t_job_refused(unit, "{\"type\": \"transient\", \"speed_rpm\": 100, \"integrator\": 853}",
                   "/integrator", "");
-    ri_expect_err(unit,
+    t_job_refused(unit,
                   "{\"type\": \"bifurcation\", \"speed_rpm\": {\"from\": 500, \"to\": 700,"
                   " \"steps\": 2}, \"integrator\": \"DOP853\"}",
                   "/integrator", "must be");

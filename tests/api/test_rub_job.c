@@ -24,6 +24,7 @@
 #include "core/fe.h"
 #include "core/mem.h"
 #include "core/reduce.h"
+#include "tests/api/job_run.h"
 #include "tests/api/svg_check.h"
 #include "tests/t.h"
 
@@ -490,31 +491,13 @@ T_TEST(rubjob_reduction_guyan_massless_exact)
 
 /* ---- validation and cancel -------------------------------------------------------------- */
 
-static void expect_err(const char *unit, const char *req, const char *pointer, const char *msg)
-{
-    api_job *job = NULL;
-    api_report rep;
-    core_code rc = api_job_create(unit, strlen(unit), req, strlen(req), &job, &rep, NULL);
-    T_CHECK(rc != CORE_OK);
-    T_CHECK(job == NULL);
-    int found = 0;
-    for (size_t i = 0; i < rep.n; i++)
-        if (strcmp(rep.errors[i].where, pointer) == 0 && strstr(rep.errors[i].detail, msg))
-            found = 1;
-    if (!found)
-        t_fail(__FILE__, __LINE__, "expect_err", "want %s '%s'; got %zu errors, first %s '%s'",
-               pointer, msg, rep.n, rep.n ? rep.errors[0].where : "",
-               rep.n ? rep.errors[0].detail : "");
-    api_job_destroy(job);
-}
-
 T_TEST(rubjob_validation_pointers)
 {
     char unit[2048];
     rub_unit(unit, sizeof unit, 0.1, 60e-6, 0.2e-3, 10 * RK, 0.1);
-    expect_err(unit, "{\"type\": \"transient\", \"speed_rpm\": {\"from\": 1, \"to\": 2}}",
-               "/speed_rpm", "must be a number");
-    expect_err(unit, "{\"type\": \"transient\", \"speed_rpm\": 0}", "/speed_rpm", "positive");
+    t_job_refused(unit, "{\"type\": \"transient\", \"speed_rpm\": {\"from\": 1, \"to\": 2}}",
+                  "/speed_rpm", "must be a number");
+    t_job_refused(unit, "{\"type\": \"transient\", \"speed_rpm\": 0}", "/speed_rpm", "positive");
     {
         /* contact on a massless node (the stub's free end) cannot be integrated (MODEL §2) */
         char u2[2048];
@@ -526,69 +509,73 @@ T_TEST(rubjob_validation_pointers)
         if (tz)
             snprintf(u3, sizeof u3, "%.*s\"turbine\": {\"z\": 0.1,%s", (int)(tz - u2), u2,
                      tz + strlen(key));
-        expect_err(u3, "{\"type\": \"transient\", \"speed_rpm\": 100}", "/model", "");
+        t_job_refused(u3, "{\"type\": \"transient\", \"speed_rpm\": 100}", "/model", "");
     }
-    expect_err(unit, "{\"type\": \"transient\", \"speed_rpm\": 100, \"revolutions\": 0.5}",
-               "/revolutions", "must be within");
-    expect_err(unit, "{\"type\": \"transient\", \"speed_rpm\": 100, \"initial\": \"moving\"}",
-               "/initial", "must be \"rest\"");
-    expect_err(unit, "{\"type\": \"transient\", \"speed_rpm\": 100, \"initial\": {\"q\": [1, 2]}}",
-               "/initial/q", "one entry per DOF");
-    expect_err(unit,
-               "{\"type\": \"transient\", \"speed_rpm\": 100, \"initial\": {\"q\": [1, \"a\"]}}",
-               "/initial/q/1", "must be a number");
-    expect_err(unit, "{\"type\": \"transient\", \"speed_rpm\": 100, \"points\": [\"rotor\"]}",
-               "/points/0", "unknown component");
-    expect_err(unit, "{\"type\": \"transient\", \"speed_rpm\": 100, \"points\": [17]}", "/points/0",
-               "does not exist");
-    expect_err(unit, "{\"type\": \"transient\", \"speed_rpm\": 100, \"output_points\": 1}",
-               "/output_points", "");
-    expect_err(unit, "{\"type\": \"transient\", \"speed_rpm\": 100, \"model\": \"half\"}", "/model",
-               "must be \"full\" or \"reduced\"");
-    expect_err(unit,
-               "{\"type\": \"transient\", \"speed_rpm\": 100, \"reduction\": {\"method\": "
-               "\"guyan\"}}",
-               "/reduction", "applies to \"model\": \"reduced\" only");
-    expect_err(unit,
-               "{\"type\": \"transient\", \"speed_rpm\": 100, \"revolutions\": 10,"
-               " \"summary_revolutions\": 11}",
-               "/summary_revolutions", "must not exceed");
-    expect_err(unit, "{\"type\": \"transient\", \"speed_rpm\": 100, \"rtol\": 0.5}", "/rtol",
-               "must be within");
-    expect_err(unit, "{\"type\": \"transient\", \"speed_rpm\": 100, \"events\": 1}", "/events",
-               "must be true or false");
-    expect_err(unit, "{\"type\": \"transient\", \"speed_rpm\": 100, \"modes\": 3}", "/modes",
-               "unknown member");
-    expect_err(unit,
-               "{\"type\": \"bifurcation\", \"speed_rpm\": {\"from\": 1, \"to\": 2, \"steps\": 3},"
-               " \"period_tolerance\": 2}",
-               "/period_tolerance", "must be below 1");
-    expect_err(unit,
-               "{\"type\": \"bifurcation\", \"speed_rpm\": {\"from\": 1, \"to\": 2, \"steps\": 3},"
-               " \"initial\": {\"q\": []}}",
-               "/initial", "must be \"rest\" or \"static\"");
-    expect_err(shaft_unit,
-               "{\"type\": \"bifurcation\", \"speed_rpm\": {\"from\": 1, \"to\": 2, \"steps\": 3}}",
-               "/type", "needs a turbine");
+    t_job_refused(unit, "{\"type\": \"transient\", \"speed_rpm\": 100, \"revolutions\": 0.5}",
+                  "/revolutions", "must be within");
+    t_job_refused(unit, "{\"type\": \"transient\", \"speed_rpm\": 100, \"initial\": \"moving\"}",
+                  "/initial", "must be \"rest\"");
+    t_job_refused(unit,
+                  "{\"type\": \"transient\", \"speed_rpm\": 100, \"initial\": {\"q\": [1, 2]}}",
+                  "/initial/q", "one entry per DOF");
+    t_job_refused(unit,
+                  "{\"type\": \"transient\", \"speed_rpm\": 100, \"initial\": {\"q\": [1, \"a\"]}}",
+                  "/initial/q/1", "must be a number");
+    t_job_refused(unit, "{\"type\": \"transient\", \"speed_rpm\": 100, \"points\": [\"rotor\"]}",
+                  "/points/0", "unknown component");
+    t_job_refused(unit, "{\"type\": \"transient\", \"speed_rpm\": 100, \"points\": [17]}",
+                  "/points/0", "does not exist");
+    t_job_refused(unit, "{\"type\": \"transient\", \"speed_rpm\": 100, \"output_points\": 1}",
+                  "/output_points", "");
+    t_job_refused(unit, "{\"type\": \"transient\", \"speed_rpm\": 100, \"model\": \"half\"}",
+                  "/model", "must be \"full\" or \"reduced\"");
+    t_job_refused(unit,
+                  "{\"type\": \"transient\", \"speed_rpm\": 100, \"reduction\": {\"method\": "
+                  "\"guyan\"}}",
+                  "/reduction", "applies to \"model\": \"reduced\" only");
+    t_job_refused(unit,
+                  "{\"type\": \"transient\", \"speed_rpm\": 100, \"revolutions\": 10,"
+                  " \"summary_revolutions\": 11}",
+                  "/summary_revolutions", "must not exceed");
+    t_job_refused(unit, "{\"type\": \"transient\", \"speed_rpm\": 100, \"rtol\": 0.5}", "/rtol",
+                  "must be within");
+    t_job_refused(unit, "{\"type\": \"transient\", \"speed_rpm\": 100, \"events\": 1}", "/events",
+                  "must be true or false");
+    t_job_refused(unit, "{\"type\": \"transient\", \"speed_rpm\": 100, \"modes\": 3}", "/modes",
+                  "unknown member");
+    t_job_refused(
+        unit,
+        "{\"type\": \"bifurcation\", \"speed_rpm\": {\"from\": 1, \"to\": 2, \"steps\": 3},"
+        " \"period_tolerance\": 2}",
+        "/period_tolerance", "must be below 1");
+    t_job_refused(
+        unit,
+        "{\"type\": \"bifurcation\", \"speed_rpm\": {\"from\": 1, \"to\": 2, \"steps\": 3},"
+        " \"initial\": {\"q\": []}}",
+        "/initial", "must be \"rest\" or \"static\"");
+    t_job_refused(
+        shaft_unit,
+        "{\"type\": \"bifurcation\", \"speed_rpm\": {\"from\": 1, \"to\": 2, \"steps\": 3}}",
+        "/type", "needs a turbine");
     const char *rr = "{\"type\": \"reduction\", \"speed_rpm\": {\"from\": 0, \"to\": 10, "
                      "\"steps\": 2}, ";
     char req[512];
     snprintf(req, sizeof req, "%s\"method\": \"serep\"}", rr);
-    expect_err(shaft_unit, req, "/method", "must be \"guyan\"");
+    t_job_refused(shaft_unit, req, "/method", "must be \"guyan\"");
     snprintf(req, sizeof req, "%s\"method\": \"guyan\", \"iterations\": 3}", rr);
-    expect_err(shaft_unit, req, "/iterations", "applies to");
+    t_job_refused(shaft_unit, req, "/iterations", "applies to");
     snprintf(req, sizeof req, "%s\"method\": \"irs\", \"iterations\": 3}", rr);
-    expect_err(shaft_unit, req, "/iterations", "must be 1");
+    t_job_refused(shaft_unit, req, "/iterations", "must be 1");
     snprintf(req, sizeof req, "%s\"masters\": {\"nodes\": [2, 99]}}", rr);
-    expect_err(shaft_unit, req, "/masters/nodes/1", "does not exist");
+    t_job_refused(shaft_unit, req, "/masters/nodes/1", "does not exist");
     snprintf(req, sizeof req, "%s\"masters\": {\"dofs\": [0, 1, 2]}}", rr);
-    expect_err(shaft_unit, req, "/masters/dofs", "multiple of 4");
+    t_job_refused(shaft_unit, req, "/masters/dofs", "multiple of 4");
     snprintf(req, sizeof req, "%s\"masters\": {\"dofs\": [0, 1, 2, 3], \"nodes\": [1]}}", rr);
-    expect_err(shaft_unit, req, "/masters", "exactly one");
+    t_job_refused(shaft_unit, req, "/masters", "exactly one");
     snprintf(req, sizeof req, "%s\"masters\": {\"nodes\": [0, 1, 2, 3, 4, 5, 6, 7, 8]}}", rr);
-    expect_err(shaft_unit, req, "/masters", "nothing to reduce");
+    t_job_refused(shaft_unit, req, "/masters", "nothing to reduce");
     snprintf(req, sizeof req, "%s\"masters\": {\"nodes\": []}}", rr);
-    expect_err(shaft_unit, req, "/masters/nodes", "at least one");
+    t_job_refused(shaft_unit, req, "/masters/nodes", "at least one");
     /* the default masters need a rigid body or a turbine */
     const char *bare = "{\"materials\": {\"s\": {\"E\": 2e11, \"nu\": 0.3, \"rho\": 7800}},"
                        " \"shaft\": {\"sections\": [{\"length\": 1, \"outer_diameter\": 0.1,"
@@ -596,7 +583,7 @@ T_TEST(rubjob_validation_pointers)
                        " \"bearings\": [{\"z\": 0, \"k\": [[1e7, 0], [0, 1e7]]},"
                        "   {\"z\": 1, \"k\": [[1e7, 0], [0, 1e7]]}]}";
     snprintf(req, sizeof req, "%s\"modes\": 2}", rr);
-    expect_err(bare, req, "", "default masters");
+    t_job_refused(bare, req, "", "default masters");
 }
 
 /* A progress callback that returns nonzero stops the run with CORE_E_CANCELLED. */

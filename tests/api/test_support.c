@@ -18,6 +18,7 @@
 #include "api/job.h"
 #include "api/unit.h"
 #include "core/mem.h"
+#include "tests/api/job_run.h"
 #include "tests/t.h"
 
 static const double SJ_PI = 3.14159265358979323846;
@@ -46,30 +47,9 @@ static const char SJ_UNIT[] =
 
 static cJSON *sj_run(const char *unit, const char *req)
 {
-    api_job *job = NULL;
-    api_report rep;
-    cJSON *doc = NULL;
-    if (api_job_create(unit, strlen(unit), req, strlen(req), &job, &rep, NULL) != CORE_OK) {
-        t_fail(__FILE__, __LINE__, "api_job_create", "%s: %s", rep.n ? rep.errors[0].where : "",
-               rep.n ? rep.errors[0].detail : "");
-        return NULL;
-    }
-    size_t n = api_job_max_chunks(job, 2);
-    core_err err;
-    core_err_clear(&err);
-    core_code rc = CORE_OK;
-    for (size_t k = 0; k < n && rc == CORE_OK; k++)
-        rc = api_job_run_chunk(job, k, n, NULL, NULL, &err);
-    if (rc != CORE_OK) {
-        t_fail(__FILE__, __LINE__, "api_job_run_chunk", "%s: %s", err.where, err.detail);
-    } else {
-        char *out = NULL;
-        if (api_job_finish(job, &out, &err) != CORE_OK)
-            t_fail(__FILE__, __LINE__, "api_job_finish", "%s: %s", err.where, err.detail);
-        doc = out ? cJSON_Parse(out) : NULL;
-        api_free(out);
-    }
-    api_job_destroy(job);
+    char *out = t_job_run(unit, req, 2, 0, NULL);
+    cJSON *doc = out ? cJSON_Parse(out) : NULL;
+    api_free(out);
     return doc;
 }
 

@@ -28,6 +28,7 @@
 #include "api/job.h"
 #include "api/plot.h"
 #include "core/bearing_tilt.h"
+#include "tests/api/job_run.h"
 #include "tests/api/svg_check.h"
 #include "tests/t.h"
 
@@ -41,27 +42,7 @@
 
 static char *tf4_run(const char *unit, const char *req)
 {
-    api_job *job = NULL;
-    api_report rep;
-    if (api_job_create(unit, strlen(unit), req, strlen(req), &job, &rep, NULL) != CORE_OK) {
-        t_fail(__FILE__, __LINE__, "api_job_create", "%s: %s", rep.n ? rep.errors[0].where : "",
-               rep.n ? rep.errors[0].detail : "");
-        return NULL;
-    }
-    size_t n = api_job_max_chunks(job, 2);
-    core_err err;
-    core_err_clear(&err);
-    for (size_t k = 0; k < n; k++)
-        if (api_job_run_chunk(job, k, n, NULL, NULL, &err) != CORE_OK) {
-            t_fail(__FILE__, __LINE__, "run", "%s", err.detail);
-            api_job_destroy(job);
-            return NULL;
-        }
-    char *out = NULL;
-    if (api_job_finish(job, &out, &err) != CORE_OK)
-        t_fail(__FILE__, __LINE__, "finish", "%s", err.detail);
-    api_job_destroy(job);
-    return out;
+    return t_job_run(unit, req, 2, 0, NULL);
 }
 
 /* The first bearing object of a bearing_coefficients result. */
