@@ -140,11 +140,15 @@ static core_code make_masters(api_rub_job *job, const char *base, api_report *re
         job->n_master += job->mask[i] != 0;
         n_shaft_master += i < n_shaft && job->mask[i] != 0;
     }
-    if (n_shaft_master % CORE_DOF_PER_NODE != 0 || n_shaft_master == 0 || job->n_master == n)
-        return api_report_add(rep, CORE_E_INVALID, mp,
-                              job->n_master == n ? "every DOF is a master: nothing to reduce"
-                                                 : "the masters must be a multiple of 4 DOFs "
-                                                   "(duplicate DOFs given?)");
+    if (job->n_master == n)
+        return api_report_add(rep, CORE_E_INVALID, mp, "every DOF is a master: nothing to reduce");
+    if (n_shaft_master % CORE_DOF_PER_NODE != 0 || n_shaft_master == 0)
+        /* the reduced eigen-analysis groups shaft coordinates 4 by 4 for the whirl */
+        return api_report_add(rep, CORE_E_INVALID, red->masters == API_RUB_MASTERS_DOFS ? lp : mp,
+                              "the shaft DOFs among the masters must be whole nodes, a multiple "
+                              "of 4 (x, y, rx, ry; got %zu, duplicates counted once); "
+                              "bearing-support DOFs may be added singly",
+                              n_shaft_master);
     job->master = core_malloc(job->n_master * sizeof *job->master);
     if (!job->master)
         return nomem(rep);

@@ -1158,15 +1158,17 @@ components:
       type: object
       description: |
         Master DOFs of a reduction: every DOF (x, y, rx, ry) of the listed nodes, or the listed
-        global DOFs 4 node + (0 x, 1 y, 2 rx, 3 ry) — a multiple of 4 of them (the reduced
-        eigen-analysis groups coordinates by node for whirl). Omitted: all DOFs of every rigid
-        body's node and of the turbine node (paper F's generator and turbine nodes).
+        global DOFs 4 node + (0 x, 1 y, 2 rx, 3 ry); the shaft DOFs among them must be whole
+        nodes, a multiple of 4 (the reduced eigen-analysis groups coordinates by node for
+        whirl), and bearing-support DOFs (numbered after the shaft's, 2 per support) may be
+        added singly (422 at /masters/dofs otherwise). Omitted: all DOFs of every rigid body's
+        node and of the turbine node (paper F's generator and turbine nodes).
       additionalProperties: false
       minProperties: 1
       maxProperties: 1
       properties:
         nodes: { type: array, minItems: 1, maxItems: 1024, items: { type: integer, minimum: 0 } }
-        dofs: { type: array, minItems: 4, maxItems: 1024, items: { type: integer, minimum: 0 } }
+        dofs: { type: array, minItems: 1, maxItems: 1024, items: { type: integer, minimum: 0 } }
     RubReduction:
       type: object
       additionalProperties: false

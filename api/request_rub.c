@@ -111,13 +111,8 @@ parse_reduction(const cJSON *obj, const char *ptr, api_rub_reduction *red, api_r
         api_json_error(rep, mp, key, "must have at least one entry");
         return 0;
     }
-    if (dofs && n % CORE_DOF_PER_NODE != 0) {
-        api_json_error(rep, mp, key,
-                       "must list a multiple of 4 DOFs (the reduced eigen-analysis groups "
-                       "coordinates 4 by 4 for whirl; got %zu)",
-                       n);
-        return 0;
-    }
+    /* whole shaft nodes (4 DOFs each) plus any bearing-support DOFs: checked against the
+     * model in api/job_rub.c make_masters */
     red->masters = nodes ? API_RUB_MASTERS_NODES : API_RUB_MASTERS_DOFS;
     red->n_list = n;
     return index_list(arr, ap, n, nodes ? API_MAX_NODES : API_MAX_NODES * CORE_DOF_PER_NODE,

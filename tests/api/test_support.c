@@ -303,6 +303,17 @@ T_TEST(support_json_transient_starts_at_static)
         cJSON_Delete(rd);
     }
     cJSON_free(two);
+    /* one support: its 2 DOFs join whole shaft nodes as masters (6 in all); shaft DOFs that
+     * are not whole nodes are refused at the list's pointer */
+    cJSON *r6 = sj_run(unit, "{\"type\": \"reduction\", \"speed_rpm\": {\"from\": 0, \"to\": 300,"
+                             " \"steps\": 2}, \"method\": \"guyan\", \"masters\": {\"dofs\": "
+                             "[4, 5, 6, 7, 20, 21]}}");
+    T_CHECK(r6 && cJSON_GetArraySize(sj_o(r6, "masters")) == 6);
+    cJSON_Delete(r6);
+    t_job_refused(unit,
+                  "{\"type\": \"reduction\", \"speed_rpm\": {\"from\": 0, \"to\": 300, \"steps\": "
+                  "2}, \"masters\": {\"dofs\": [4, 5, 6, 20, 21]}}",
+                  "/masters/dofs", "must be whole nodes");
     /* a massless support: its DOFs are condensed out of the time integration (exactly for
      * the static state), and the run starts and stays there too */
     cJSON *mu = cJSON_Parse(unit);
