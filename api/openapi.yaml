@@ -370,7 +370,13 @@ paths:
           Plot names per analysis type (another name for the job's type is 404):
           modal: mode-shape (?mode=N), root-locus;
           campbell: campbell, stability, root-locus;
-          unbalance_response: response, response-log, bearing-forces;
+          unbalance_response: response, response-log, bearing-forces, support-response,
+          support-forces (the last two only for a result with a non-empty "supports" member,
+          i.e. a unit with bearing supports; 422 "the result has no supports" otherwise:
+          support-response = each support's orbit major semi-axis (solid) and x, y amplitudes
+          against speed; support-forces = the peak force each support puts on ground (solid)
+          beside the peak force its bearing carries (dashed), and below their ratio, > 1 the
+          bracket amplifies, < 1 it isolates);
           static: static-deflection;
           reduction: frequencies;
           transient: orbit, time-series, poincare, phase;
@@ -397,7 +403,7 @@ paths:
         schema:
           type: string
           enum: [mode-shape, root-locus, campbell, stability, response, response-log,
-                 bearing-forces, static-deflection, frequencies, orbit, time-series, poincare,
+                 bearing-forces, support-response, support-forces, static-deflection, frequencies, orbit, time-series, poincare,
                  phase, bifurcation, contact-force, bearing-coefficients, pressure,
                  bearing-layout, load-orbit, load-time, spectrum, identification,
                  stability-map, sweep-lines, model-comparison, pull-separation]

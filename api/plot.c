@@ -3,7 +3,9 @@
  * Plots per analysis type (api_plot_names):
  *   modal:              "mode-shape" (?mode=N), "root-locus"
  *   campbell:           "campbell", "stability", "root-locus"
- *   unbalance_response: "response", "response-log", "bearing-forces"
+ *   unbalance_response: "response", "response-log", "bearing-forces", "support-response",
+ *                       "support-forces" (the last two need the result's "supports":
+ *                       api_plot_offered says whether a stored result has them)
  *   static:             "static-deflection"
  * Every plot renders from the stored result JSON alone; the unit JSON (optional) adds the
  * unit's name, its rated speed and its components. */
@@ -24,7 +26,8 @@
 
 static const char *const modal_plots[] = {"mode-shape", "root-locus", NULL};
 static const char *const campbell_plots[] = {"campbell", "stability", "root-locus", NULL};
-static const char *const unbalance_plots[] = {"response", "response-log", "bearing-forces", NULL};
+static const char *const unbalance_plots[] = {
+    "response", "response-log", "bearing-forces", "support-response", "support-forces", NULL};
 static const char *const static_plots[] = {"static-deflection", NULL};
 
 const char *const *api_plot_names(const char *type)
@@ -254,6 +257,10 @@ core_code api_plot_svg(const char *type,
     } else {
         if (strcmp(plot, "bearing-forces") == 0)
             rc = api_plot_bearing_forces(&in, svg, err);
+        else if (strcmp(plot, "support-response") == 0)
+            rc = api_plot_support_response(&in, svg, err);
+        else if (strcmp(plot, "support-forces") == 0)
+            rc = api_plot_support_forces(&in, svg, err);
         else
             rc = api_plot_response(&in, strcmp(plot, "response-log") == 0, svg, err);
     }
@@ -262,6 +269,23 @@ done:
     cJSON_Delete(res);
     core_free(unit);
     return rc;
+}
+
+int api_plot_offered(const char *type, const char *plot, const char *result_json, size_t result_len)
+{
+    const char *const *names = api_plot_names(type);
+    size_t k = 0;
+    while (names && names[k] && (!plot || strcmp(names[k], plot) != 0))
+        k++;
+    if (!names || !names[k])
+        return 0;
+    if (strcmp(type, "unbalance_response") != 0 ||
+        (strcmp(plot, "support-response") != 0 && strcmp(plot, "support-forces") != 0))
+        return 1;
+    cJSON *res = parse(result_json, result_len, "result", NULL);
+    int ok = res && api_plot_has_supports(res);
+    cJSON_Delete(res);
+    return ok;
 }
 
 core_code api_result_csv(

@@ -27,6 +27,17 @@ core_code api_plot_svg(const char *type,
                        char **svg,
                        core_err *err);
 
+/* 1 when a result of type `type` offers plot `plot`: the name is one of api_plot_names(type)
+ * and the result has what the plot needs (today only "support-response" and
+ * "support-forces" of unbalance_response need something: a non-empty "supports" array, so
+ * for them a result that is not JSON, or cannot be parsed for lack of memory, gives 0);
+ * else 0. For callers that render every plot of a result (the CLI's --svg), so optional
+ * plots are skipped rather than failing; api_plot_svg still refuses them (CORE_E_INVALID). */
+int api_plot_offered(const char *type,
+                     const char *plot,
+                     const char *result_json,
+                     size_t result_len);
+
 /* The result as a CSV table (header row, SI/rpm/Hz units in the column names). CORE_OK:
  * *csv NUL-terminated, caller frees with api_free. */
 core_code api_result_csv(

@@ -48,6 +48,13 @@ core_code api_plot_modal_locus(const api_plot_in *in, char **svg, core_err *err)
 core_code api_plot_response(const api_plot_in *in, int log_y, char **svg, core_err *err);
 core_code api_plot_bearing_forces(const api_plot_in *in, char **svg, core_err *err);
 core_code api_plot_static_deflection(const api_plot_in *in, char **svg, core_err *err);
+/* unbalance_response of a unit with bearing supports (api/plot_unbalance.c):
+ * "support-response" and "support-forces"; CORE_E_INVALID (where "result", "the result has
+ * no supports") for a result without a non-empty "supports" array. */
+core_code api_plot_support_response(const api_plot_in *in, char **svg, core_err *err);
+core_code api_plot_support_forces(const api_plot_in *in, char **svg, core_err *err);
+/* 1 when result has a non-empty "supports" array, else 0. */
+int api_plot_has_supports(const cJSON *result);
 
 core_code api_csv_campbell(const cJSON *result, char **csv, core_err *err);
 core_code api_csv_modal(const cJSON *result, char **csv, core_err *err);

@@ -80,7 +80,8 @@ export function jobUrl(jid, rest) {
 export const PLOTS = {
   modal: ['mode-shape', 'root-locus'],
   campbell: ['campbell', 'stability', 'root-locus'],
-  unbalance_response: ['response', 'response-log', 'bearing-forces'],
+  // support-response / support-forces only for results with supports (app.js filters)
+  unbalance_response: ['response', 'response-log', 'bearing-forces', 'support-response', 'support-forces'],
   static: ['static-deflection'],
   reduction: ['frequencies'],
   transient: ['orbit', 'time-series', 'poincare', 'phase'],

@@ -722,7 +722,8 @@ function plotFigure(jid, name, label) {
 
 const PLOT_LABELS = { campbell: 'Campbell diagram', stability: 'Stability (damping ratio vs speed)', 'root-locus': 'Root locus',
                       'mode-shape': 'Mode shape', response: 'Unbalance response', 'response-log': 'Unbalance response (log scale)',
-                      'bearing-forces': 'Bearing forces' };
+                      'bearing-forces': 'Bearing forces', 'support-response': 'Support response (brackets)',
+                      'support-forces': 'Support forces to ground vs bearing forces' };
 
 async function showResult(out, job) {
   clear(out);
@@ -740,6 +741,8 @@ async function showResult(out, job) {
   // a sweep of two parameters leads with the stability map, one of one parameter with the lines
   // (both render for either; the map of one parameter is a strip, so it goes second)
   if (type === 'sweep') names = Array.isArray(r.parameters) && r.parameters.length === 2 ? ['stability-map', 'sweep-lines'] : ['sweep-lines', 'stability-map'];
+  // the support plots exist only for a unit with bearing supports (422 otherwise)
+  if (type === 'unbalance_response' && !(Array.isArray(r.supports) && r.supports.length)) names = names.filter((n) => !n.startsWith('support-'));
   const late = []; // tables that go below the type's main table
   for (const name of names) {
     const label = PLOT_LABELS[name] || PLOT_LABELS_MORE[name] || name;

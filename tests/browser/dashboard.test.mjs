@@ -705,6 +705,15 @@ try {
     return rel(r.fx.v, r.x.v * Math.hypot(s.k[0][0], Om * s.c[0][0]), 1e-9) && rel(r.fy.v, r.y.v * Math.hypot(s.k[1][1], Om * s.c[1][1]), 1e-9);
   }), JSON.stringify(aRows.map((r) => [r.fx && r.fx.v, r.x && r.x.v])));
   check('unbalance: the supports get no generic "1, 2" table', !(await page.$('#response-supports')));
+  // the two support plots (api/plot_unbalance.c) load for a unit with supports
+  const spw = [];
+  for (const name of ['support-response', 'support-forces']) {
+    try {
+      await page.waitForFunction((n) => { const i = document.querySelector(`img[data-plot="${n}"]`); return i && i.complete && i.naturalWidth > 0; }, name, { timeout: 20000 });
+      spw.push(await page.$eval(`img[data-plot="${name}"]`, (i) => i.naturalWidth));
+    } catch (e) { spw.push(0); }
+  }
+  check('unbalance with supports: support-response and support-forces plots loaded', spw.every((w) => w > 0), JSON.stringify(spw));
   await (await page.$('#unbalance-supports')).scrollIntoViewIfNeeded();
   await page.screenshot({ path: path.join(ART, 'supports-unbalance.png'), fullPage: true });
 
