@@ -591,7 +591,9 @@ core_code api_job_finish(api_job *job, char **result_json, core_err *err)
         if (!job->static_done)
             return core_err_set(err, CORE_E_INTERNAL, "api_job_finish",
                                 "the static analysis has not run");
-        return api_result_static(job->sres, job->model, req->speeds_rpm[0], result_json, err);
+        return with_bearings(
+            job, api_result_static(job->sres, job->model, req->speeds_rpm[0], result_json, err),
+            result_json, err);
     case API_ANALYSIS_CAMPBELL:
         if (!job->cb_finished) {
             core_code rc = core_campbell_finish(job->cb, err);
@@ -611,7 +613,7 @@ core_code api_job_finish(api_job *job, char **result_json, core_err *err)
     case API_ANALYSIS_REDUCTION:
     case API_ANALYSIS_TRANSIENT:
     case API_ANALYSIS_BIFURCATION:
-        return api_rub_finish(job->rub, result_json, err);
+        return with_bearings(job, api_rub_finish(job->rub, result_json, err), result_json, err);
     case API_ANALYSIS_BEARING_COEFFICIENTS:
         return api_bearing_job_finish(job->brg, result_json, err);
     case API_ANALYSIS_SWEEP:

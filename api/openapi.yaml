@@ -1076,6 +1076,7 @@ components:
                  rotor_displacement, magnetic_force, max_real, continuation, nodes,
                  bearing_loads, modes, overdamped]
       properties:
+        bearing_coefficients: { $ref: "#/components/schemas/BearingCoefficientsUsed" }
         speed_rpm: { type: number }
         found: { type: boolean, description: a stationary point exists at full load }
         stable: { type: boolean, description: every root of the linearization there has Re < 0 }
@@ -1213,6 +1214,7 @@ components:
       type: object
       required: [speed_rpm, method, iterations, n_dof_full, n_dof_reduced, masters, speeds, max_abs_error]
       properties:
+        bearing_coefficients: { $ref: "#/components/schemas/BearingCoefficientsUsed" }
         speed_rpm: { type: array, items: { type: number } }
         method: { enum: [guyan, irs, iterated_irs] }
         iterations: { type: integer, description: 0 for guyan }
@@ -1350,6 +1352,7 @@ components:
       type: object
       required: [speed_rpm, revolutions, initial, model, n_dof_integrated, summary, run, integrator, series, poincare]
       properties:
+        bearing_coefficients: { $ref: "#/components/schemas/BearingCoefficientsUsed" }
         speed_rpm: { type: number }
         revolutions: { type: number }
         initial: { enum: [rest, static, given] }
@@ -1468,6 +1471,7 @@ components:
       type: object
       required: [speed_rpm, clearance, transient_revolutions, sections, period_tolerance, model, first_contact_speed_rpm, segments, speeds]
       properties:
+        bearing_coefficients: { $ref: "#/components/schemas/BearingCoefficientsUsed" }
         speed_rpm: { type: array, items: { type: number } }
         clearance: { type: number, description: m }
         transient_revolutions: { type: number }

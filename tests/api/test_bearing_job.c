@@ -148,6 +148,26 @@ T_TEST(bearingjob_modal_uses_ocvirk)
     api_free(out);
 }
 
+/* static and transient results list the computed coefficients they used too */
+T_TEST(bearingjob_static_and_transient_list_coefficients)
+{
+    core_bearing_result r = friswell_at(1500);
+    const char *reqs[2] = {"{\"type\":\"static\",\"speed_rpm\":1500}",
+                           "{\"type\":\"transient\",\"speed_rpm\":1500,\"revolutions\":2}"};
+    for (int q = 0; q < 2; q++) {
+        char *out = bj_run(short_unit, reqs[q]);
+        cJSON *doc = out ? cJSON_Parse(out) : NULL;
+        const cJSON *bc = cJSON_GetObjectItemCaseSensitive(doc, "bearing_coefficients");
+        T_CHECK_EQ(cJSON_GetArraySize(bc), 1);
+        const cJSON *b = cJSON_GetArrayItem(bc, 0);
+        T_CHECK_REL(bj_at(b, "speed_rpm", 0), 1500, 0);
+        T_CHECK_REL(bj_mat(b, "k", 0, 1, 0), r.coef.k[1][0], 1e-12);
+        T_CHECK_REL(bj_mat(b, "c", 0, 0, 0), r.coef.c[0][0], 1e-12);
+        cJSON_Delete(doc);
+        api_free(out);
+    }
+}
+
 T_TEST(bearingjob_campbell_from_zero_clamps)
 {
     char *out = bj_run(short_unit, "{\"type\":\"campbell\",\"speed_rpm\":{\"from\":0,\"to\":1500,"
