@@ -151,6 +151,47 @@ static int parse_tilt(const cJSON *geom, const char *gp, core_bearing_geom *g, a
     return ok;
 }
 
+/* "load": {"from": "static", "min_force"?}: the load comes from the rotor's own static
+ * solution (core/bearing_load.h); the load-law members are refused beside it. */
+static int parse_load_from(const cJSON *ld, const char *ptr, core_bearing_geom *g, api_report *rep)
+{
+    static const char *const law[] = {"force", "direction_deg", "at_speed_rpm", "speed_exponent"};
+    int ok = 1;
+    for (size_t i = 0; i < sizeof law / sizeof law[0]; i++)
+        if (cJSON_GetObjectItemCaseSensitive(ld, law[i])) {
+            api_json_error(rep, ptr, law[i],
+                           "is not allowed with \"from\": \"static\" (the load is the bearing's "
+                           "reaction in the rotor's static solution)");
+            ok = 0;
+        }
+    const char *from = NULL;
+    if (api_json_get_string(ld, ptr, "from", API_REQUIRED, 0, &from, rep) != API_GOT_OK) {
+        ok = 0;
+    } else if (strcmp(from, "static") != 0) {
+        api_json_error(rep, ptr, "from", "must be 'static' (got '%.60s')", from);
+        ok = 0;
+    }
+    /* unknown members (the load-law ones are refused above) */
+    static const char *const known[] = {"from",          "min_force",    "force",
+                                        "direction_deg", "at_speed_rpm", "speed_exponent"};
+    ok = api_json_check_members(ld, ptr, known, sizeof known / sizeof known[0], rep) == 0 && ok;
+    g->load_from_static = 1;
+    g->load_min_force = -1; /* the default rule of core/bearing_load.h */
+    double mf = 0;
+    api_got gm = api_json_get_number(ld, ptr, "min_force", API_OPTIONAL, API_NONNEG, &mf, rep);
+    if (gm == API_GOT_OK)
+        g->load_min_force = mf;
+    ok = ok && gm != API_GOT_BAD;
+    if (gm == API_GOT_OK && mf == 0 && g->kind == CORE_BEARING_KIND_PLAIN &&
+        g->plain.model == CORE_PLAIN_SHORT) {
+        api_json_error(rep, ptr, "min_force",
+                       "must be > 0 for the short model (Ocvirk's closed form needs a load); "
+                       "leave it out for the default, 1 %% of the largest static load");
+        ok = 0;
+    }
+    return ok;
+}
+
 static int parse_load(const cJSON *geom, const char *gp, core_bearing_geom *g, api_report *rep)
 {
     static const char *const allowed[] = {"force", "direction_deg", "at_speed_rpm",
@@ -160,6 +201,12 @@ static int parse_load(const cJSON *geom, const char *gp, core_bearing_geom *g, a
         return 0;
     char ptr[API_PTR_MAX];
     api_ptr_key(ptr, gp, "load");
+    if (cJSON_GetObjectItemCaseSensitive(ld, "from"))
+        return parse_load_from(ld, ptr, g, rep);
+    if (cJSON_GetObjectItemCaseSensitive(ld, "min_force")) {
+        api_json_error(rep, ptr, "min_force", "is only allowed with \"from\": \"static\"");
+        return 0;
+    }
     int ok = api_json_check_members(ld, ptr, allowed, 4, rep) == 0;
     double dir = 0, ref = 0, ex = 0;
     api_got gf =

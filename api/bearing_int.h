@@ -14,7 +14,10 @@
  * coefficients are interpolated linearly between the two neighbouring rows, and clamped
  * outside the job's range. Each bearing and speed is solved at most once per job; the model
  * stays immutable, so chunks may run concurrently. With a request's "bearings": "typed",
- * nothing is computed and the model keeps the typed coefficients. */
+ * nothing is computed and the model keeps the typed coefficients.
+ * A unit with a static-load bearing ("load": {"from": "static"}, core/bearing_load.h) has
+ * every geometry bearing solved at every speed by the coupled iteration (the loads depend on
+ * all bearings jointly: no adaptive table); its rows' "load" is the computed static load. */
 #ifndef API_BEARING_INT_H
 #define API_BEARING_INT_H
 

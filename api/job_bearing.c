@@ -14,6 +14,7 @@
 #include "api/json_check.h"
 #include "api/result.h"
 #include "api/units.h"
+#include "core/bearing_load.h"
 #include "core/mem.h"
 
 typedef struct brg_entry {
@@ -287,6 +288,98 @@ exit:
     return rc;
 }
 
+/* 1 when a geometry bearing of u takes its load from the static solution. */
+static int any_static_load(const core_unit *u)
+{
+    for (size_t i = 0; i < u->n_bearings; i++)
+        if (core_bearing_load_from_static(u, i))
+            return 1;
+    return 0;
+}
+
+/* Units with static-load bearings ("load": {"from": "static"}): the loads depend on all
+ * bearings jointly, so every geometry bearing is solved at every speed row, in ascending
+ * order, by the coupled iteration of core/bearing_load.h (each row warm-started from the
+ * previous row's loads); no adaptive table. The entries copy their bearing's rows. On failure
+ * *bad is the bearing whose solve failed (n_bearings: the rotor's static problem) and err
+ * names it and the speed. */
+static core_code
+solve_coupled(api_bearing_job *bj, core_progress_fn progress, void *ctx, size_t *bad, core_err *err)
+{
+    const core_unit *u = api_unit_core(bj->unit);
+    size_t nb = u->n_bearings;
+    *bad = nb;
+    core_err local;
+    core_err_clear(&local);
+    char nm[64];
+    core_code rc = CORE_OK;
+    core_bearing_load_ws *lws = NULL;
+    core_bearing_eval **ev = core_calloc(nb ? nb : 1, sizeof *ev);
+    core_bearing_result *res = core_calloc(nb ? nb : 1, sizeof *res);
+    int *cl = core_calloc(nb ? nb : 1, sizeof *cl);
+    if (!ev || !res || !cl) {
+        rc = core_err_set(err, CORE_E_NOMEM, "bearing", "out of memory for the bearings");
+        goto exit;
+    }
+    for (size_t b = 0; b < nb; b++) {
+        if (!u->bearings[b].geometry)
+            continue;
+        ev[b] = core_bearing_eval_create(u->bearings[b].geometry, NULL, &local);
+        if (!ev[b]) {
+            *bad = b;
+            rc = local.code ? local.code : CORE_E_NOMEM;
+            core_err_set(err, rc, "bearing", "bearing '%s': %s", bearing_name(bj, b, nm, sizeof nm),
+                         local.detail);
+            goto exit;
+        }
+    }
+    lws = core_bearing_load_ws_create(u, &local);
+    if (!lws) {
+        rc = local.code ? local.code : CORE_E_NOMEM;
+        core_err_set(err, rc, "bearing", "%s", local.detail);
+        goto exit;
+    }
+    for (size_t r = 0; r < bj->n_rows; r++) {
+        size_t fail = nb;
+        rc = core_bearing_load_solve(lws, ev, bj->omega[r], r > 0, bj->added_mass, NULL, res, cl,
+                                     NULL, &fail, &local);
+        if (rc != CORE_OK) {
+            *bad = fail;
+            if (fail < nb)
+                core_err_set(err, rc, "bearing",
+                             "bearing '%s' at %g rpm (load from the static solution): %s",
+                             bearing_name(bj, fail, nm, sizeof nm), bj->rpm[r], local.detail);
+            else
+                core_err_set(err, rc, "bearing", "static bearing loads at %g rpm: %s", bj->rpm[r],
+                             local.detail);
+            goto exit;
+        }
+        for (size_t e = 0; e < bj->n_ent; e++) {
+            brg_entry *en = &bj->ent[e];
+            en->res[r] = res[en->bearing];
+            en->clamped[r] = (unsigned char)(cl[en->bearing] != 0);
+            en->solved[r] = 1;
+        }
+        if (progress && progress(ctx, (double)(r + 1) / (double)bj->n_rows)) {
+            rc = core_err_set(err, CORE_E_CANCELLED, "job", "the job was cancelled");
+            goto exit;
+        }
+    }
+    if (bj->analysis && bj->n_ent > 0) {
+        const core_bearing_geom *g = u->bearings[bj->ent[0].bearing].geometry;
+        bj->length = g->kind == CORE_BEARING_KIND_PLAIN ? g->plain.length : g->tilt.length;
+        rc = keep_pressure(bj, ev[bj->ent[0].bearing], err);
+    }
+exit:
+    core_bearing_load_ws_destroy(lws);
+    for (size_t b = 0; ev && b < nb; b++)
+        core_bearing_eval_destroy(ev[b]);
+    core_free(cl);
+    core_free(res);
+    core_free(ev);
+    return rc;
+}
+
 static core_code alloc_entries(api_bearing_job *bj, const api_request *req)
 {
     const core_unit *u = api_unit_core(bj->unit);
@@ -361,8 +454,23 @@ core_code api_bearing_job_create(api_unit *unit,
         *out = bj;
         return CORE_OK;
     }
+    int coupled = any_static_load(u);
+    if (coupled) {
+        size_t bad = u->n_bearings;
+        rc = solve_coupled(bj, NULL, NULL, &bad, &e);
+        if (rc != CORE_OK) {
+            char ptr[API_PTR_MAX];
+            if (bad < u->n_bearings)
+                snprintf(ptr, sizeof ptr, "/bearings/%zu/geometry", bad);
+            else
+                snprintf(ptr, sizeof ptr, "/bearings");
+            rc = api_report_add(rep, rc == CORE_E_NOMEM ? CORE_E_NOMEM : CORE_E_INVALID, ptr, "%s",
+                                e.detail);
+            goto fail;
+        }
+    }
     for (size_t k = 0; k < bj->n_ent; k++) {
-        rc = solve_entry(bj, k, NULL, NULL, 0, 0, &e);
+        rc = coupled ? CORE_OK : solve_entry(bj, k, NULL, NULL, 0, 0, &e);
         if (rc != CORE_OK) {
             char ptr[API_PTR_MAX];
             snprintf(ptr, sizeof ptr, "/bearings/%zu/geometry", bj->ent[k].bearing);
@@ -400,6 +508,13 @@ core_code api_bearing_job_run(
         return CORE_OK;
     if (progress && progress(ctx, 0.0))
         return core_err_set(err, CORE_E_CANCELLED, "job", "the job was cancelled");
+    if (any_static_load(api_unit_core(bj->unit))) {
+        size_t bad = 0;
+        core_code rc = solve_coupled(bj, progress, ctx, &bad, err);
+        if (rc == CORE_OK)
+            bj->done = 1;
+        return rc;
+    }
     double share = 1.0 / (double)(bj->n_ent ? bj->n_ent : 1);
     for (size_t e = 0; e < bj->n_ent; e++) {
         core_code rc = solve_entry(bj, e, progress, ctx, share * (double)e, share, err);
@@ -509,6 +624,8 @@ static void entry_json(jw *w, const api_bearing_job *bj, const brg_entry *en, cJ
                                           g->plain.model == CORE_PLAIN_SHORT ? "short" : "finite"))
         w->oom = 1;
     jnum(w, o, "min_speed_rpm", api_rad_s_to_rpm(g->min_speed));
+    if (g->load_from_static && !cJSON_AddStringToObject(o, "load_from", "static"))
+        w->oom = 1; /* "load" rows are the reactions of the rotor's static solution */
     geometry_json(w, o, g);
     cJSON *cl = jarr(w, o, "clamped_speeds_rpm");
     /* analyses other than bearing_coefficients get interpolated rows (api/bearing_int.h) */

@@ -1515,6 +1515,14 @@ components:
         coefficients at min_speed_rpm (listed in clamped_speeds_rpm). Default 5 % of the
         unit's rated_speed_rpm, else 1 rpm.
     BearingLoad:
+      description: |
+        The static load a geometry bearing carries: either a load law (force, direction,
+        speed exponent) or "from": "static", the bearing's reaction in the rotor's own
+        stationary point.
+      oneOf:
+        - { $ref: "#/components/schemas/BearingLoadLaw" }
+        - { $ref: "#/components/schemas/BearingLoadFromStatic" }
+    BearingLoadLaw:
       type: object
       required: [force, direction_deg]
       additionalProperties: false
@@ -1526,6 +1534,42 @@ components:
         direction_deg: { type: number }
         at_speed_rpm: { type: number, exclusiveMinimum: 0, description: required when speed_exponent is not 0 }
         speed_exponent: { type: number, default: 0 }
+    BearingLoadFromStatic:
+      type: object
+      required: [from]
+      additionalProperties: false
+      description: |
+        The load is the force the journal puts on this bearing in the rotor's static
+        equilibrium at each speed of the analysis: the turbine's lateral_force and the
+        generator's magnetic pull with stator eccentricity (linear or nonlinear), shared among
+        the guide bearings by their stiffness, which depends on the load. Solved per speed by a
+        fixed point on the loads of all such bearings jointly: coefficients at the current
+        loads -> stationary point of the rotor with those (linear) coefficients -> new loads
+        = K_b (u_journal - u_support), until the loads change by less than 1e-8 of the
+        largest (at most 200 iterations; else the job fails naming the bearing and speed).
+        Loads are exact static reactions (force and moment balance; two bearings give the
+        lever rule whatever the films); for three or more bearings the share depends on the
+        films' tangent stiffness at the converged load (standard practice; using each film's
+        nonlinear force-eccentricity relation instead would shift the shares by the order of
+        the film's nonlinearity).
+        force, direction_deg, at_speed_rpm and speed_exponent are refused beside "from".
+        A unit with such a bearing has every geometry bearing solved at every speed (no
+        adaptive table).
+      properties:
+        from: { type: string, enum: [static] }
+        min_force:
+          type: number
+          minimum: 0
+          description: |
+            N. A static load below it is raised to min_force along its own direction (+x
+            for an exactly zero load), so a bearing near the zero of the load distribution has
+            a defined equilibrium. Default: tilting pads 0 (a zero load is a valid, isotropic
+            equilibrium: the preloaded pads centre the journal); plain bearings 1 % of the
+            largest static load of any static-load bearing at that speed (the short model
+            refuses a zero load; the finite model's unloaded film has no pressure and no
+            stiffness). Must be > 0 for the short model when given. With nothing loading the
+            rotor a plain bearing needs a positive min_force (else the job is refused, 422 at
+            /bearings/i/geometry).
     PlainBearingGeometry:
       type: object
       required: [type, diameter, length, radial_clearance, viscosity, load]
@@ -1617,6 +1661,12 @@ components:
         c: { $ref: "#/components/schemas/Matrix2Series" }
         m: { $ref: "#/components/schemas/Matrix2Series" }
         geometry: { $ref: "#/components/schemas/BearingGeometryEcho" }
+        load_from:
+          type: string
+          enum: [static]
+          description: |
+            present for bearings with "load": {"from": "static"}: their load rows are the
+            computed static loads (N, [x, y] force the journal puts on the bearing)
         solved_speeds_rpm:
           type: array
           items: { type: number }

@@ -32,6 +32,7 @@ core_bearing_eval_create(const core_bearing_geom *g, const core_bearing_opts *op
 {
     if (!g || !(isfinite(g->min_speed) && g->min_speed > 0) || !isfinite(g->load_force) ||
         g->load_force < 0 || !isfinite(g->load_direction) || !isfinite(g->load_exponent) ||
+        !isfinite(g->load_min_force) ||
         (g->load_exponent != 0.0 && !(isfinite(g->load_ref_speed) && g->load_ref_speed > 0))) {
         core_err_set(err, CORE_E_INVALID, __func__,
                      "A bearing geometry needs min_speed > 0, a finite load >= 0 and, with a "
@@ -86,6 +87,26 @@ core_code core_bearing_eval_solve(core_bearing_eval *ev,
         *clamped = low;
     double load[2];
     core_bearing_geom_load(&ev->g, w, load);
+    return core_bearing_eval_solve_load(ev, omega, load, added_mass, out, clamped, err);
+}
+
+core_code core_bearing_eval_solve_load(core_bearing_eval *ev,
+                                       double omega,
+                                       const double load[2],
+                                       int added_mass,
+                                       core_bearing_result *out,
+                                       int *clamped,
+                                       core_err *err)
+{
+    if (!ev || !out || !load)
+        return core_err_set(err, CORE_E_INVALID, __func__, "No evaluator, load or output.");
+    if (!isfinite(omega) || omega < 0)
+        return core_err_set(err, CORE_E_INVALID, __func__,
+                            "The speed must be finite and >= 0 (got %g rad/s).", omega);
+    int low = omega < ev->g.min_speed;
+    double w = low ? ev->g.min_speed : omega;
+    if (clamped)
+        *clamped = low;
     core_code rc;
     ev->have = 0;
     if (ev->plain) {

@@ -32,6 +32,13 @@ struct core_bearing_geom {
     double load_ref_speed; /* rad/s, > 0 when load_exponent != 0 (unused otherwise) */
     double load_exponent;  /* F = force (omega / ref)^exponent */
     double min_speed;      /* rad/s, > 0: slower speeds are solved at min_speed */
+    /* "load": {"from": "static"} (core/bearing_load.h): the load is not the law above (its
+     * force, direction, exponent are then 0) but the force the journal puts on the bearing
+     * in the rotor's own static equilibrium, found jointly for all such bearings. */
+    int load_from_static;  /* nonzero: load from the static solution */
+    double load_min_force; /* N: a static load below this is raised to it along its own
+                              direction (+x for an exactly zero load); < 0: the default rule
+                              of core/bearing_load.h */
 };
 
 /* Static load (N, x and y of the force the journal puts on the bearing) at spin omega
@@ -60,6 +67,19 @@ core_code core_bearing_eval_solve(core_bearing_eval *ev,
                                   core_bearing_result *out,
                                   int *clamped,
                                   core_err *err);
+
+/* As core_bearing_eval_solve, but at the given static load (N, x and y of the force the
+ * journal puts on the bearing, finite) instead of the geometry's load law: used for loads taken
+ * from the rotor's static solution (core/bearing_load.h). out->load is that load. Returns as
+ * core_bearing_eval_solve (CORE_E_INVALID also for a non-finite load, and for a zero load in
+ * the short model). */
+core_code core_bearing_eval_solve_load(core_bearing_eval *ev,
+                                       double omega,
+                                       const double load[2],
+                                       int added_mass,
+                                       core_bearing_result *out,
+                                       int *clamped,
+                                       core_err *err);
 
 /* Default relative tolerance of core_bearing_eval_table (STYLE M5): interpolated K (and C, M)
  * agree with a fresh solve to this fraction of the largest |K_ij| (|C_ij|, |M_ij|). */
