@@ -64,6 +64,14 @@ bad.name = 'invalid unit';
 bad.bearings[1].z = 12.0;
 const BAD_POINTER = '/bearings/1/z';
 
+// Submit the analysis form and wait until the page shows the NEW job (the page may already
+// show an earlier one, so waiting for any /jobs/ URL is not enough).
+async function startNewJob(page) {
+  const prev = await page.evaluate(() => location.hash);
+  await page.click('#start-analysis');
+  await page.waitForFunction((p) => location.hash !== p && /\/jobs\//.test(location.hash), prev);
+}
+
 const consoleErrors = [];
 const pageErrors = [];
 let expectedRefusals = 0;
@@ -248,8 +256,7 @@ try {
   await page.selectOption('#an-type', 'static');
   check('static form shown', await page.isVisible('#st-speed'));
   await page.fill('#st-speed', '450');
-  await page.click('#start-analysis');
-  await page.waitForURL(/\/jobs\//);
+  await startNewJob(page);
   await page.waitForFunction(() => ['succeeded', 'failed', 'cancelled'].includes(document.querySelector('#job')?.dataset.status),
                              null, { timeout: TIMEOUT_JOB_MS, polling: 200 });
   const st2 = await page.textContent('#job-status');
@@ -385,10 +392,13 @@ try {
   await page.waitForFunction(() => document.querySelector('#meas-channels caption')?.textContent.includes('dropped'));
   await page.click('#meas-detail button[data-analyse="spectrum"]');
   check('spectrum form preselects the measurement', (await page.$eval('#sp-meas', (s) => s.value)) !== '');
+  // the page may already show an earlier job: wait for the new job's view, not just /jobs/
+  const prevHash = await page.evaluate(() => location.hash);
   await page.click('#start-analysis');
-  await page.waitForURL(/\/jobs\//);
+  await page.waitForFunction((prev) => location.hash !== prev && /\/jobs\//.test(location.hash), prevHash);
   await page.waitForFunction(() => ['succeeded', 'failed', 'cancelled'].includes(document.querySelector('#job')?.dataset.status),
                              null, { timeout: TIMEOUT_JOB_MS, polling: 200 });
+  await page.waitForFunction(() => (document.querySelector('#job-status')?.textContent || '') !== '', null, { timeout: 10000 });
   check('spectrum job succeeded', (await page.textContent('#job-status')) === 'succeeded', await page.textContent('#job-output'));
   let wsp = 0;
   try {
@@ -433,8 +443,7 @@ try {
   await page.check('#an-bearings-typed');
   await page.fill('#md-speed', '125');
   await page.fill('#md-modes', '6');
-  await page.click('#start-analysis');
-  await page.waitForURL(/\/jobs\//);
+  await startNewJob(page);
   await page.waitForFunction(() => ['succeeded', 'failed', 'cancelled'].includes(document.querySelector('#job')?.dataset.status),
                              null, { timeout: TIMEOUT_JOB_MS, polling: 200 });
   check('typed modal job succeeded', (await page.textContent('#job-status')) === 'succeeded', (await page.textContent('#job-output')).slice(0, 300));
