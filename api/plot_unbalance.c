@@ -44,6 +44,22 @@ static int rated_shown(const api_axis *x, double rpm)
     return rpm > 0 && rpm >= x->lo && rpm <= x->hi;
 }
 
+/* The one-panel layout of a quantity >= 0 against speed: x over [xlo, xhi] (rpm), y from 0
+ * to a little above yhi, the rated-speed legend entry when the line is in range; the panel's
+ * width leaves room for the legend, whose width is returned. */
+static double single_panel(
+    const api_plot_in *in, api_legend *lg, double xlo, double xhi, double yhi, api_panel *p)
+{
+    *p = (api_panel){.x0 = U_X0, .y0 = 58, .h = 382};
+    api_axis_nice(&p->x, isfinite(xlo) ? xlo : 0, isfinite(xhi) ? xhi : 1, 8);
+    if (rated_shown(&p->x, in->unit->rated_rpm))
+        api_legend_add(lg, "rated speed", &rated_style, API_MARKER_NONE, NULL);
+    double lw = api_legend_width(lg, 110, 220);
+    p->w = plot_w(lw);
+    api_axis_nice(&p->y, 0, yhi > 0 ? yhi * 1.04 : 1, 7);
+    return lw;
+}
+
 static void rated(api_svg *s, const api_panel *p, double rpm, int label)
 {
     if (!rated_shown(&p->x, rpm))
@@ -263,13 +279,8 @@ core_code api_plot_bearing_forces(const api_plot_in *in, char **svg, core_err *e
         api_legend_add(&lg, f[k].name ? f[k].name : "bearing",
                        &(api_style){api_color(API_FAMILY_SERIES, k), 2, NULL, NULL, 0},
                        API_MARKER_NONE, NULL);
-    api_panel p = {.x0 = U_X0, .y0 = 58, .h = 382};
-    api_axis_nice(&p.x, isfinite(xlo) ? xlo : 0, isfinite(xhi) ? xhi : 1, 8);
-    if (rated_shown(&p.x, in->unit->rated_rpm))
-        api_legend_add(&lg, "rated speed", &rated_style, API_MARKER_NONE, NULL);
-    double lw = api_legend_width(&lg, 110, 220);
-    p.w = plot_w(lw);
-    api_axis_nice(&p.y, 0, yhi > 0 ? yhi * 1.04 : 1, 7);
+    api_panel p;
+    double lw = single_panel(in, &lg, xlo, xhi, yhi, &p);
 
     api_svg s;
     api_svg_begin(&s, API_SVG_WIDTH, API_SVG_HEIGHT, "Bearing forces from unbalance",
@@ -423,13 +434,8 @@ core_code api_plot_support_response(const api_plot_in *in, char **svg, core_err 
     api_legend_add(&lg, "orbit major semi-axis", &key_main, API_MARKER_NONE, NULL);
     api_legend_add(&lg, "x amplitude", &key_x, API_MARKER_NONE, NULL);
     api_legend_add(&lg, "y amplitude", &key_y, API_MARKER_NONE, NULL);
-    api_panel p = {.x0 = U_X0, .y0 = 58, .h = 382};
-    api_axis_nice(&p.x, isfinite(xlo) ? xlo : 0, isfinite(xhi) ? xhi : 1, 8);
-    if (rated_shown(&p.x, in->unit->rated_rpm))
-        api_legend_add(&lg, "rated speed", &rated_style, API_MARKER_NONE, NULL);
-    double lw = api_legend_width(&lg, 110, 220);
-    p.w = plot_w(lw);
-    api_axis_nice(&p.y, 0, yhi > 0 ? yhi * 1.04 : 1, 7);
+    api_panel p;
+    double lw = single_panel(in, &lg, xlo, xhi, yhi, &p);
 
     api_svg s;
     api_svg_begin(&s, API_SVG_WIDTH, API_SVG_HEIGHT, "Bearing-support response to unbalance",

@@ -165,9 +165,10 @@ T_TEST(ode_dense_output)
     core_ode_destroy(o);
 }
 
-/* Events: x = cos(w t) crosses 0 at t = pi / (2 w) and 0.37 at acos(0.37) / w; the step is cut
- * there, so t of the state equals the root. */
-T_TEST(ode_event_location)
+/* Events: x = cos(w t) crosses 0 at (2k + 1) pi / (2 w) and 0.37 at +-acos(0.37) / w + k T;
+ * each step is cut there (located on the method's dense output), so the state's t is the root
+ * and x there is cos(w t). */
+static void event_location(core_ode_method method)
 {
     double w = 3.217, y0[2] = {1.0, 0.0};
     core_ode *o = NULL;
@@ -178,16 +179,15 @@ T_TEST(ode_event_location)
         return;
     core_ode_params p;
     core_ode_params_default(&p);
+    p.method = method;
     p.rtol = 1e-12;
     p.atol = 1e-14;
     T_CHECK_EQ(core_ode_init(o, 0.0, y0, rhs_osc, ev_osc, &w, &p, &err), CORE_OK);
-    /* Roots in time order over 2 periods. */
+    /* roots in time order over 2 periods: x = 0.37 at a, T - a, T + a, 2T - a; x = 0 at q,
+     * 3q, T + q, T + 3q */
     double a = acos(0.37) / w, q = PI / (2 * w), T = 2 * PI / w;
-    double want[8] = {a, q, T / 2 + q - (a - 0), 0, 0, 0, 0, 0};
-    /* x = 0.37 at t = a, T - a, T + a, 2T - a; x = 0 at q, 3q, T + q, T + 3q. */
     double roots[8] = {a, q, 3 * q, T - a, T + a, T + q, T + 3 * q, 2 * T - a};
     int kind[8] = {1, 0, 0, 1, 1, 0, 0, 1};
-    (void)want;
     int found = 0;
     while (core_ode_t(o) < 2 * T - a / 2 && found < 8) {
         int ev = -1;
@@ -196,6 +196,7 @@ T_TEST(ode_event_location)
         if (ev >= 0) {
             T_CHECK_EQ(ev, kind[found]);
             T_CHECK_ABS(core_ode_t(o), roots[found], 1e-10);
+            T_CHECK_ABS(core_ode_y(o)[0], cos(w * roots[found]), 1e-10);
             found++;
         }
     }
@@ -204,6 +205,16 @@ T_TEST(ode_event_location)
     core_ode_get_stats(o, &st);
     T_CHECK_EQ(st.events, 8);
     core_ode_destroy(o);
+}
+
+T_TEST(ode_event_location)
+{
+    event_location(CORE_ODE_DOPRI5);
+}
+
+T_TEST(ode853_event_location)
+{
+    event_location(CORE_ODE_DOP853);
 }
 
 static core_code rhs_fail(void *ctx, double t, const double *y, double *f, core_err *err)

@@ -10,8 +10,6 @@
 #include "core/ode.h"
 #include "tests/t.h"
 
-static const double PI = 3.14159265358979323846;
-
 /* sum_i w_i c_i^p (sum_j a_ij c_j^r) over the first s stages. */
 static double tree_bushy_tall(const core_ode_coeffs *m, const double *w, size_t s, int p, int r)
 {
@@ -287,53 +285,6 @@ T_TEST(ode853_dense_output)
     core_ode_stats st;
     core_ode_get_stats(o, &st);
     T_CHECK_EQ(st.n_rhs, 2 + 12 * (st.steps + st.rejected) + 3 * st.steps); /* init: f0 + h0 */
-    core_ode_destroy(o);
-}
-
-static void ev_osc(void *ctx, double t, const double *y, double *g)
-{
-    (void)ctx;
-    (void)t;
-    g[0] = y[0];        /* x = 0 at t = (k + 1/2) pi / w */
-    g[1] = y[0] - 0.37; /* x = 0.37 at t = +-acos(0.37) / w + k T */
-}
-
-/* Events with DOP853: x = cos(w t) crosses 0 at (2k + 1) pi / (2 w) and 0.37 at
- * +-acos(0.37) / w + k T; each step is cut there, located on the 7th-order dense output. */
-T_TEST(ode853_event_location)
-{
-    double w = 3.217, y0[2] = {1.0, 0.0};
-    core_ode *o = NULL;
-    core_err err;
-    core_err_clear(&err);
-    T_CHECK_EQ(core_ode_create(2, 2, &o, &err), CORE_OK);
-    if (!o)
-        return;
-    core_ode_params p;
-    core_ode_params_default(&p);
-    p.method = CORE_ODE_DOP853;
-    p.rtol = 1e-12;
-    p.atol = 1e-14;
-    T_CHECK_EQ(core_ode_init(o, 0.0, y0, rhs_osc, ev_osc, &w, &p, &err), CORE_OK);
-    double a = acos(0.37) / w, q = PI / (2 * w), T = 2 * PI / w;
-    double roots[8] = {a, q, 3 * q, T - a, T + a, T + q, T + 3 * q, 2 * T - a};
-    int kind[8] = {1, 0, 0, 1, 1, 0, 0, 1};
-    int found = 0;
-    while (core_ode_t(o) < 2 * T - a / 2 && found < 8) {
-        int ev = -1;
-        if (core_ode_step(o, 2 * T, &ev, &err) != CORE_OK)
-            break;
-        if (ev >= 0) {
-            T_CHECK_EQ(ev, kind[found]);
-            T_CHECK_ABS(core_ode_t(o), roots[found], 1e-10);
-            T_CHECK_ABS(core_ode_y(o)[0], cos(w * roots[found]), 1e-10);
-            found++;
-        }
-    }
-    T_CHECK_EQ(found, 8);
-    core_ode_stats st;
-    core_ode_get_stats(o, &st);
-    T_CHECK_EQ(st.events, 8);
     core_ode_destroy(o);
 }
 
