@@ -339,7 +339,10 @@ function bearingPanel(bs, unitId, unit) {
         tp ? ['Preload', fmtNum(g.preload ?? 0)] : null,
         g.grooves ? ['Grooves', g.grooves.count + ' × ' + fmtNum(g.grooves.arc_deg) + '°'] : null,
         ['Viscosity', g.viscosity !== undefined ? fmtNum(g.viscosity) + ' Pa·s' : '—'],
-        ['Load', ld.force !== undefined ? fmtForce(ld.force) + ' at ' + fmtNum(ld.direction_deg ?? 0) + '°' +
+        ['Load', ld.from === 'static'
+          // "load": {"from": "static"}: the bearing's reaction in the rotor's stationary point
+          ? 'from the rotor\'s static solution at each speed' + (ld.min_force !== undefined ? ', at least ' + fmtForce(ld.min_force) : '')
+          : ld.force !== undefined ? fmtForce(ld.force) + ' at ' + fmtNum(ld.direction_deg ?? 0) + '°' +
           (ld.speed_exponent ? ', ∝ (Ω/' + fmtNum(ld.at_speed_rpm) + ' rpm)^' + fmtNum(ld.speed_exponent) : ', constant') : '—'],
         b.support ? ['Support', supportData(b)] : null,
         ['Typed coefficients', typedText(b)],

@@ -741,6 +741,20 @@ try {
   check('modal: mode 2 support motion |x|, |y| of the shape\'s supports in the result JSON',
         mRows.length === 2 && m2.length === 2 && mRows.every((r, j) => r.name === m2[j].bearing &&
           rel(r.x.v, Math.hypot(m2[j].x.re, m2[j].x.im), 1e-12) && rel(r.y.v, Math.hypot(m2[j].y.re, m2[j].y.im), 1e-12)), JSON.stringify([mRows, m2]));
+
+  // 9. Bearing loads from the rotor's statics ("load": {"from": "static"}): the bearing panel
+  //    says where each load comes from instead of a typed force.
+  const slPath = path.join(exDir, 'kaplan_45mw_static_loads.json');
+  const slUnit = JSON.parse(fs.readFileSync(slPath, 'utf8'));
+  const slPost = await page.request.post(BASE + '/api/v1/units', { data: slUnit });
+  check('static-load example stored', slPost.status() === 201, slPost.status());
+  const slId = (await slPost.json()).id;
+  await page.goto(BASE + '/#/units/' + slId);
+  await page.waitForSelector('svg.unit-drawing');
+  const slText = await page.evaluate(() => document.body.textContent);
+  const nStatic = slUnit.bearings.filter((b) => b.geometry && b.geometry.load && b.geometry.load.from === 'static').length;
+  check('bearing panel: loads taken from the static solution are named as such',
+        nStatic > 0 && (slText.match(/from the rotor's static solution at each speed/g) || []).length === nStatic, nStatic);
 } catch (e) {
   check('browser flow ran to the end', false, e && e.message ? e.message.split('\n')[0] : String(e));
   try {
