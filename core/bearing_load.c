@@ -1,11 +1,12 @@
 /* core/bearing_load.c — static loads of guide bearings from the rotor's stationary point
  * (core/bearing_load.h).
  *
- * The FE model is immutable and copies the bearing coefficients at creation, and a static
- * workspace belongs to one model, so every fixed-point iteration builds a model and a static
- * workspace from the working copy of the unit (a small, bounded number per speed; the unit's
- * mesh is small next to the film solves). This is the one place core allocates per iteration
- * (STYLE O4): changing that needs a coefficient hook in core/fe.h. */
+ * The workspace owns one FE model of its working unit (made on the first solve with
+ * static-load bearings, never shared), a static workspace and result for it: every
+ * fixed-point iteration updates the bearings' constant coefficients in that model
+ * (core_model_set_bearing_coef) and solves for the stationary point alone
+ * (core_static_solve_point, no eigen-analysis), so nothing is allocated per iteration (STYLE
+ * O4). */
 #include "core/bearing_load.h"
 
 #include <math.h>
@@ -26,6 +27,12 @@ struct core_bearing_load_ws {
                          the newer), for the warm-start extrapolation */
     double hist_w[2]; /* their speeds, rad/s */
     size_t n_hist;    /* entries held, <= 2 */
+    /* made on the first solve, reused: the model of u (owned here alone, its bearing
+     * coefficients updated in place), its static workspace and result, a K scratch */
+    core_model *model;
+    core_static_ws *sws;
+    core_static_result *sr;
+    double *K;
 };
 
 int core_bearing_load_from_static(const core_unit *unit, size_t b)
@@ -73,6 +80,10 @@ void core_bearing_load_ws_destroy(core_bearing_load_ws *ws)
 {
     if (!ws)
         return;
+    core_free(ws->K);
+    core_static_result_destroy(ws->sr);
+    core_static_ws_destroy(ws->sws);
+    core_model_destroy(ws->model);
     core_free(ws->hist);
     core_free(ws->next);
     core_free(ws->load);
@@ -102,62 +113,88 @@ static const char *brg_name(const core_bearing_load_ws *ws, size_t b, char *buf,
     return buf;
 }
 
+/* The model of the working unit, its static workspace and result and a K scratch, made on
+ * the first solve (so a unit the model refuses fails there, as the static problem). */
+static core_code make_static(core_bearing_load_ws *ws, core_err *err)
+{
+    if (ws->model)
+        return CORE_OK;
+    core_code rc = core_model_create(&ws->u, &ws->model, err);
+    if (rc != CORE_OK)
+        return rc;
+    size_t n = core_model_n_dof(ws->model);
+    ws->sws = core_static_ws_create(ws->model, err);
+    ws->sr = ws->sws ? core_static_result_create(ws->model, 1, err) : NULL;
+    if (!ws->sr) {
+        rc = err && err->code ? err->code : CORE_E_NOMEM;
+        goto fail;
+    }
+    ws->K = core_malloc(n * n * sizeof *ws->K);
+    if (!ws->K) {
+        rc = core_err_set(err, CORE_E_NOMEM, "core_bearing_load_solve",
+                          "Out of memory for the stiffness matrix.");
+        goto fail;
+    }
+    return CORE_OK;
+fail:
+    core_static_result_destroy(ws->sr);
+    core_static_ws_destroy(ws->sws);
+    core_model_destroy(ws->model);
+    ws->sr = NULL;
+    ws->sws = NULL;
+    ws->model = NULL;
+    return rc;
+}
+
+/* Bearing b's coefficients (the working copy's) into the workspace's model. */
+static core_code set_coef(core_bearing_load_ws *ws, size_t b, core_err *err)
+{
+    if (!ws->model)
+        return CORE_OK; /* no static problem (no static-load bearing) */
+    core_err local;
+    core_err_clear(&local);
+    if (core_model_set_bearing_coef(ws->model, b, &ws->brg[b].coef, &local) == CORE_OK)
+        return CORE_OK;
+    char nm[CORE_NAME_MAX];
+    return core_err_set(err, CORE_E_INVALID, brg_name(ws, b, nm, sizeof nm),
+                        "A bearing coefficient is not finite.");
+}
+
 /* Bearing reactions (2 per bearing, force the journal puts on the bearing) of the stationary
- * point of the working unit at omega. With kmax != NULL only the largest translational
- * diagonal entry of the assembled K is returned there (no static solve). */
+ * point of the workspace's model (the working unit's coefficients) at omega. With kmax != NULL
+ * only the largest translational diagonal entry of the assembled K is returned there (no
+ * static solve). The model is this workspace's own (never shared), so its bearing
+ * coefficients are updated in place rather than a model built per iteration (STYLE O4); the
+ * stationary point is all that is used, so the linearization's modes are skipped. */
 static core_code static_reactions(
     core_bearing_load_ws *ws, double omega, double *reaction, double *kmax, core_err *err)
 {
-    core_model *model = NULL;
-    core_static_ws *sws = NULL;
-    core_static_result *sr = NULL;
-    double *K = NULL;
-    core_code rc = core_model_create(&ws->u, &model, err);
-    if (rc != CORE_OK)
-        goto exit;
+    core_model *model = ws->model;
     if (kmax) {
         size_t n = core_model_n_dof(model), nn = core_model_n_nodes(model);
-        K = core_malloc(n * n * sizeof *K);
-        if (!K) {
-            rc = core_err_set(err, CORE_E_NOMEM, "core_bearing_load_solve",
-                              "Out of memory for the stiffness matrix.");
-            goto exit;
-        }
-        rc = core_model_assemble(model, omega, NULL, NULL, NULL, K, err);
+        core_code rc = core_model_assemble(model, omega, NULL, NULL, NULL, ws->K, err);
         if (rc != CORE_OK)
-            goto exit;
+            return rc;
         double m = 0;
         for (size_t node = 0; node < nn; node++)
             for (int d = CORE_DOF_X; d <= CORE_DOF_Y; d++) {
                 size_t i = core_dof(node, d);
-                m = fmax(m, fabs(K[i + i * n]));
+                m = fmax(m, fabs(ws->K[i + i * n]));
             }
         *kmax = m;
-        goto exit;
+        return CORE_OK;
     }
-    sws = core_static_ws_create(model, err);
-    sr = sws ? core_static_result_create(model, 1, err) : NULL;
-    if (!sr) {
-        rc = err && err->code ? err->code : CORE_E_NOMEM;
-        goto exit;
-    }
-    rc = core_static_solve(model, omega, NULL, NULL, sws, NULL, NULL, sr, err);
+    core_static_result *sr = ws->sr;
+    core_code rc = core_static_solve_point(model, omega, NULL, NULL, ws->sws, NULL, NULL, sr, err);
     if (rc != CORE_OK)
-        goto exit;
-    if (!sr->found) {
-        rc = core_err_set(err, CORE_E_NOCONV, "core_bearing_load_solve",
-                          "The rotor has no stationary point at %g rad/s (load factor %.4g "
-                          "reached), so the bearings' static loads are undefined.",
-                          omega, sr->load_factor);
-        goto exit;
-    }
+        return rc;
+    if (!sr->found)
+        return core_err_set(err, CORE_E_NOCONV, "core_bearing_load_solve",
+                            "The rotor has no stationary point at %g rad/s (load factor %.4g "
+                            "reached), so the bearings' static loads are undefined.",
+                            omega, sr->load_factor);
     memcpy(reaction, sr->bearing_load, 2 * ws->nb * sizeof *reaction);
-exit:
-    core_free(K);
-    core_static_result_destroy(sr);
-    core_static_ws_destroy(sws);
-    core_model_destroy(model);
-    return rc;
+    return CORE_OK;
 }
 
 /* The load bearing b is solved at: L raised to its minimum force along its own direction
@@ -206,7 +243,7 @@ static core_code solve_one(core_bearing_load_ws *ws,
         return core_err_set(err, rc, brg_name(ws, b, nm, sizeof nm), "%s", local.detail);
     }
     ws->brg[b].coef = res->coef;
-    return CORE_OK;
+    return set_coef(ws, b, err);
 }
 
 core_code core_bearing_load_solve(core_bearing_load_ws *ws,
@@ -243,7 +280,9 @@ core_code core_bearing_load_solve(core_bearing_load_ws *ws,
                                 "Geometry bearing %zu has no evaluator.", b);
         n_static += core_bearing_load_from_static(u, b) != 0;
     }
-    core_code rc = CORE_OK;
+    core_code rc = n_static ? make_static(ws, err) : CORE_OK;
+    if (rc != CORE_OK)
+        return rc;
     /* bearings with a load law: once, synchronous (refitted at the end with added mass) */
     for (size_t b = 0; b < nb && rc == CORE_OK; b++)
         if (u->bearings[b].geometry && !core_bearing_load_from_static(u, b)) {
@@ -270,8 +309,12 @@ core_code core_bearing_load_solve(core_bearing_load_ws *ws,
                         res[b].load[i] + t * (h1[2 * b + (size_t)i] - h0[2 * b + (size_t)i]);
     } else {
         for (size_t b = 0; b < nb; b++)
-            if (core_bearing_load_from_static(u, b))
+            if (core_bearing_load_from_static(u, b)) {
                 memset(&ws->brg[b].coef, 0, sizeof ws->brg[b].coef);
+                rc = set_coef(ws, b, err);
+                if (rc != CORE_OK)
+                    return rc;
+            }
         double kmax = 0;
         rc = static_reactions(ws, omega, NULL, &kmax, err);
         if (rc != CORE_OK)
@@ -281,6 +324,9 @@ core_code core_bearing_load_solve(core_bearing_load_ws *ws,
             if (core_bearing_load_from_static(u, b)) {
                 ws->brg[b].coef.k[0][0] = kr;
                 ws->brg[b].coef.k[1][1] = kr;
+                rc = set_coef(ws, b, err);
+                if (rc != CORE_OK)
+                    return rc;
             }
         rc = static_reactions(ws, omega, ws->load, NULL, err);
         if (rc != CORE_OK)

@@ -496,6 +496,24 @@ void core_model_bearing_coef(const core_model *model,
     out->omega = omega;
 }
 
+core_code core_model_set_bearing_coef(core_model *model,
+                                      size_t bearing,
+                                      const core_bearing_coef *coef,
+                                      core_err *err)
+{
+    if (!model || !coef || bearing >= model->unit.n_bearings)
+        return core_err_set(err, CORE_E_INVALID, __func__, "No model, coefficients or bearing.");
+    core_bearing *b = &model->bearings[bearing];
+    if (b->n_table)
+        return core_err_set(err, CORE_E_INVALID, __func__,
+                            "Bearing %zu has a speed table, not constant coefficients.", bearing);
+    if (!coef_finite(coef))
+        return core_err_set(err, CORE_E_NONFINITE, __func__,
+                            "A coefficient of bearing %zu is not finite.", bearing);
+    b->coef = *coef;
+    return CORE_OK;
+}
+
 /* dst(n x n) += s * el(8 x 8) of element e (nodes e, e+1). */
 static void add_element(double *dst, size_t n, size_t e, const double *el, double s)
 {

@@ -78,6 +78,17 @@ void core_model_bearing_coef(const core_model *model,
                              double omega,
                              core_bearing_coef *out);
 
+/* Replace bearing b's constant coefficients (k, c, m; coef->omega ignored) in model by *coef,
+ * for a model the caller owns exclusively: the model is otherwise immutable and shared reads
+ * are thread-safe, so it must not be used by another thread (nor any analysis be running on
+ * it) while this runs. Assembly afterwards equals that of a model created with these
+ * coefficients. Returns CORE_OK; CORE_E_INVALID (b out of range, a bearing with a speed table,
+ * NULL arguments) or CORE_E_NONFINITE (a coefficient not finite; the model is unchanged). */
+core_code core_model_set_bearing_coef(core_model *model,
+                                      size_t bearing,
+                                      const core_bearing_coef *coef,
+                                      core_err *err);
+
 /* Assemble the linear system at spin omega (rad/s) into caller storage, each
  * n_dof x n_dof column-major with ld = n_dof, fully overwritten:
  *   M  mass (shaft consistent mass + rotary inertia, rigid bodies, bearing m, support masses)

@@ -571,19 +571,21 @@ static core_code linearize_set_up(double omega,
     return core_eig_modes_matrices(n, ws->M, ws->C, ws->G, k_tangent, omega, ws->eig, modes, err);
 }
 
-/* Fill the reported quantities and the linearization at (q, lambda) = out->q, load_factor. */
+/* Fill the reported quantities and the linearization at (q, lambda) = out->q, load_factor;
+ * the modes only with_modes (else out->stable = 0). */
 static core_code report(const core_model *model,
                         double omega,
                         core_static_ws *ws,
+                        int with_modes,
                         core_static_result *out,
                         core_err *err)
 {
     const core_unit *u = core_model_unit(model);
-    core_code rc =
-        linearize_set_up(omega, out->q, out->load_factor, ws, out->k_tangent, out->modes, err);
+    core_code rc = linearize_set_up(omega, out->q, out->load_factor, ws, out->k_tangent,
+                                    with_modes ? out->modes : NULL, err);
     if (rc)
         return rc;
-    out->stable = out->modes->stable;
+    out->stable = with_modes ? out->modes->stable : 0;
     memset(out->magnetic, 0, sizeof out->magnetic);
     out->ecc_hub = out->ecc_rim_top = out->ecc_rim_bottom = 0.0;
     out->disp_hub = out->disp_rim_top = out->disp_rim_bottom = 0.0;
@@ -675,13 +677,14 @@ core_code core_static_linearize(const core_model *model,
     return linearize_set_up(omega, q, lambda, ws, k_tangent, modes, err);
 }
 
-core_code core_static_solve(const core_model *model,
+static core_code solve_impl(const core_model *model,
                             double omega,
                             const double *f_static,
                             const core_static_params *par,
                             core_static_ws *ws,
                             core_progress_fn progress,
                             void *ctx,
+                            int with_modes,
                             core_static_result *out,
                             core_err *err)
 {
@@ -762,5 +765,31 @@ core_code core_static_solve(const core_model *model,
     }
     out->found = lambda >= 1.0;
     out->load_factor = lambda;
-    return report(model, omega, ws, out, err);
+    return report(model, omega, ws, with_modes, out, err);
+}
+
+core_code core_static_solve(const core_model *model,
+                            double omega,
+                            const double *f_static,
+                            const core_static_params *par,
+                            core_static_ws *ws,
+                            core_progress_fn progress,
+                            void *ctx,
+                            core_static_result *out,
+                            core_err *err)
+{
+    return solve_impl(model, omega, f_static, par, ws, progress, ctx, 1, out, err);
+}
+
+core_code core_static_solve_point(const core_model *model,
+                                  double omega,
+                                  const double *f_static,
+                                  const core_static_params *par,
+                                  core_static_ws *ws,
+                                  core_progress_fn progress,
+                                  void *ctx,
+                                  core_static_result *out,
+                                  core_err *err)
+{
+    return solve_impl(model, omega, f_static, par, ws, progress, ctx, 0, out, err);
 }

@@ -114,6 +114,21 @@ core_code core_static_solve(const core_model *model,
                             core_static_result *out,
                             core_err *err);
 
+/* As core_static_solve, without the eigen-analysis of the linearization: everything in out is
+ * as core_static_solve leaves it (q, k_tangent, loads, eccentricities, counters, bit for bit)
+ * except out->modes, left untouched, and out->stable, set to 0 (not examined). For callers that
+ * need only the stationary point (e.g. core/bearing_load.c). Returns as core_static_solve
+ * without the eigen-analysis errors. */
+core_code core_static_solve_point(const core_model *model,
+                                  double omega,
+                                  const double *f_static,
+                                  const core_static_params *par,
+                                  core_static_ws *ws,
+                                  core_progress_fn progress,
+                                  void *ctx,
+                                  core_static_result *out,
+                                  core_err *err);
+
 /* Linearization at a given state q (n_dof, read-only) at load factor lambda (scales u_ie):
  * k_tangent (n_dof x n_dof, overwritten) = K - d f_e / d q, and the modes of
  * M q'' + (C + omega G) q' + K_t q = 0 into modes (overwritten; may be NULL to skip).

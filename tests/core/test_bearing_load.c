@@ -495,3 +495,158 @@ T_TEST(bearingload_oom)
     T_CHECK(succeeded);
     bl_free(&r);
 }
+
+/* Three typed bearings (high-entropy coefficients, cross-coupled) on the rig's shaft. */
+static void bl_typed_unit(bl_rig *r)
+{
+    const double z[3] = {0.35, 2.45, 4.85};
+    bl_unit(r, 3, z);
+    const double k[3] = {2.35e8, 4.15e8, 3.05e8};
+    for (size_t b = 0; b < 3; b++) {
+        r->brg[b].geometry = NULL;
+        r->brg[b].coef.k[0][0] = k[b];
+        r->brg[b].coef.k[1][1] = 1.13 * k[b];
+        r->brg[b].coef.k[0][1] = 0.071 * k[b];
+        r->brg[b].coef.k[1][0] = -0.083 * k[b];
+        r->brg[b].coef.c[0][0] = 2.15e6;
+        r->brg[b].coef.c[1][1] = 2.45e6;
+        r->brg[b].coef.m[0][0] = 135.0;
+        r->brg[b].coef.m[1][1] = 135.0;
+    }
+}
+
+/* core_static_solve_point is core_static_solve without the eigen-analysis: the same state,
+ * tangent and reactions (the same arithmetic, so to rounding exactly), no modes. */
+T_TEST(bearingload_static_point_equals_solve)
+{
+    bl_rig r;
+    bl_typed_unit(&r);
+    r.u.has_generator = 1;
+    r.u.generator.hub_z = 1.55;
+    r.u.generator.rim_height = 1.15;
+    r.u.generator.rim_offset = 0.12;
+    r.u.generator.air_gap = 0.0125;
+    r.u.generator.model = CORE_UMP_NONLINEAR;
+    r.u.generator.law = CORE_UMP_RADIAL;
+    r.u.generator.k_radial = 4.35e7;
+    r.u.generator.stator_ecc_x = -1.15e-3;
+    r.u.generator.stator_ecc_y = 0.45e-3;
+    core_model *m = NULL;
+    T_CHECK_EQ(core_model_create(&r.u, &m, NULL), CORE_OK);
+    if (!m)
+        return;
+    size_t n = core_model_n_dof(m);
+    core_static_ws *ws = core_static_ws_create(m, NULL);
+    core_static_result *a = core_static_result_create(m, 4, NULL);
+    core_static_result *p = core_static_result_create(m, 4, NULL);
+    T_CHECK(ws && a && p);
+    if (ws && a && p) {
+        T_CHECK_EQ(core_static_solve(m, BL_OMEGA, NULL, NULL, ws, NULL, NULL, a, NULL), CORE_OK);
+        p->modes->n_modes = 0;
+        p->stable = 1;
+        T_CHECK_EQ(core_static_solve_point(m, BL_OMEGA, NULL, NULL, ws, NULL, NULL, p, NULL),
+                   CORE_OK);
+        T_CHECK(a->found && p->found);
+        T_CHECK(a->modes->n_modes > 0);
+        T_CHECK_EQ(p->modes->n_modes, 0); /* not computed */
+        T_CHECK_EQ(p->stable, 0);
+        T_CHECK_EQ(p->steps, a->steps);
+        T_CHECK_EQ(p->iterations, a->iterations);
+        double qm = 0, km = 0, lm = 0;
+        for (size_t i = 0; i < n; i++)
+            qm = fmax(qm, fabs(a->q[i]));
+        for (size_t i = 0; i < n * n; i++)
+            km = fmax(km, fabs(a->k_tangent[i]));
+        for (size_t i = 0; i < 6; i++)
+            lm = fmax(lm, fabs(a->bearing_load[i]));
+        T_CHECK(qm > 0 && lm > 0);
+        for (size_t i = 0; i < n; i++)
+            T_CHECK_ABS(p->q[i], a->q[i], 1e-14 * qm);
+        for (size_t i = 0; i < n * n; i++)
+            T_CHECK_ABS(p->k_tangent[i], a->k_tangent[i], 1e-14 * km);
+        for (size_t i = 0; i < 6; i++)
+            T_CHECK_ABS(p->bearing_load[i], a->bearing_load[i], 1e-14 * lm);
+        for (int i = 0; i < 4; i++)
+            T_CHECK_ABS(p->magnetic[i], a->magnetic[i], 1e-14 * fabs(a->magnetic[0]));
+        T_CHECK_ABS(p->ecc_hub, a->ecc_hub, 1e-14);
+    }
+    core_static_result_destroy(p);
+    core_static_result_destroy(a);
+    core_static_ws_destroy(ws);
+    core_model_destroy(m);
+}
+
+/* core_model_set_bearing_coef: assembly after the update equals that of a model built with
+ * the new coefficients (an independent construction); bad arguments leave the model alone. */
+T_TEST(bearingload_set_coef_equals_rebuild)
+{
+    bl_rig r;
+    bl_typed_unit(&r);
+    r.u.damping_mass = 0.37;
+    r.u.damping_stiffness = 2.15e-4;
+    core_model *m = NULL, *ref = NULL;
+    T_CHECK_EQ(core_model_create(&r.u, &m, NULL), CORE_OK);
+    core_bearing_coef c = r.brg[1].coef;
+    c.k[0][0] = 6.85e8;
+    c.k[1][1] = 7.15e8;
+    c.k[0][1] = 3.3e7;
+    c.k[1][0] = -2.9e7;
+    c.c[0][0] = 3.45e6;
+    c.c[0][1] = 1.7e5;
+    c.m[1][1] = 215.0;
+    r.brg[1].coef = c;
+    T_CHECK_EQ(core_model_create(&r.u, &ref, NULL), CORE_OK);
+    if (!m || !ref) {
+        core_model_destroy(ref);
+        core_model_destroy(m);
+        return;
+    }
+    c.omega = 47.0; /* ignored */
+    T_CHECK_EQ(core_model_set_bearing_coef(m, 1, &c, NULL), CORE_OK);
+    size_t n = core_model_n_dof(m);
+    T_CHECK_EQ(n, core_model_n_dof(ref));
+    double *A = core_malloc(8 * n * n * sizeof *A);
+    T_CHECK(A != NULL);
+    if (A) {
+        double *B = A + 4 * n * n;
+        T_CHECK_EQ(
+            core_model_assemble(m, BL_OMEGA, A, A + n * n, A + 2 * n * n, A + 3 * n * n, NULL),
+            CORE_OK);
+        T_CHECK_EQ(
+            core_model_assemble(ref, BL_OMEGA, B, B + n * n, B + 2 * n * n, B + 3 * n * n, NULL),
+            CORE_OK);
+        for (size_t k = 0; k < 4; k++) {
+            double mx = 0;
+            for (size_t i = 0; i < n * n; i++)
+                mx = fmax(mx, fabs(B[k * n * n + i]));
+            for (size_t i = 0; i < n * n; i++)
+                T_CHECK_ABS(A[k * n * n + i], B[k * n * n + i], 1e-14 * mx);
+        }
+        /* errors: out of range, NULL, non-finite (model unchanged), a speed table */
+        core_err e;
+        core_err_clear(&e);
+        T_CHECK_EQ(core_model_set_bearing_coef(m, 3, &c, &e), CORE_E_INVALID);
+        T_CHECK_EQ(e.code, CORE_E_INVALID);
+        T_CHECK_EQ(core_model_set_bearing_coef(NULL, 0, &c, NULL), CORE_E_INVALID);
+        T_CHECK_EQ(core_model_set_bearing_coef(m, 0, NULL, NULL), CORE_E_INVALID);
+        core_bearing_coef bad = c;
+        bad.c[1][0] = NAN;
+        T_CHECK_EQ(core_model_set_bearing_coef(m, 1, &bad, NULL), CORE_E_NONFINITE);
+        core_bearing_coef got;
+        core_model_bearing_coef(m, 1, BL_OMEGA, &got);
+        T_CHECK_REL(got.c[1][0], c.c[1][0], 1e-15);
+        T_CHECK_REL(got.k[0][0], 6.85e8, 1e-15);
+        core_model_destroy(ref);
+        ref = NULL;
+        core_bearing_coef rows[2] = {c, c};
+        rows[0].omega = 10.0;
+        rows[1].omega = 20.0;
+        r.brg[2].n_table = 2;
+        r.brg[2].table = rows;
+        T_CHECK_EQ(core_model_create(&r.u, &ref, NULL), CORE_OK);
+        T_CHECK_EQ(core_model_set_bearing_coef(ref, 2, &c, NULL), CORE_E_INVALID);
+    }
+    core_free(A);
+    core_model_destroy(ref);
+    core_model_destroy(m);
+}
