@@ -515,6 +515,19 @@ static void bl_typed_unit(bl_rig *r)
     }
 }
 
+/* Largest |a_i - b_i| of n values (NaN anywhere gives NaN: a failed <= check). */
+static double max_diff(const double *a, const double *b, size_t n)
+{
+    double d = 0;
+    for (size_t i = 0; i < n; i++) {
+        double e = fabs(a[i] - b[i]);
+        d = isnan(e) ? e : fmax(d, e);
+        if (isnan(d))
+            break;
+    }
+    return d;
+}
+
 /* core_static_solve_point is core_static_solve without the eigen-analysis: the same state,
  * tangent and reactions (the same arithmetic, so to rounding exactly), no modes. */
 T_TEST(bearingload_static_point_equals_solve)
@@ -560,12 +573,11 @@ T_TEST(bearingload_static_point_equals_solve)
         for (size_t i = 0; i < 6; i++)
             lm = fmax(lm, fabs(a->bearing_load[i]));
         T_CHECK(qm > 0 && lm > 0);
-        for (size_t i = 0; i < n; i++)
-            T_CHECK_ABS(p->q[i], a->q[i], 1e-14 * qm);
-        for (size_t i = 0; i < n * n; i++)
-            T_CHECK_ABS(p->k_tangent[i], a->k_tangent[i], 1e-14 * km);
-        for (size_t i = 0; i < 6; i++)
-            T_CHECK_ABS(p->bearing_load[i], a->bearing_load[i], 1e-14 * lm);
+        /* one check per array: the largest difference (element-wise checks would swamp the
+         * runner's count) */
+        T_CHECK(max_diff(p->q, a->q, n) <= 1e-14 * qm);
+        T_CHECK(max_diff(p->k_tangent, a->k_tangent, n * n) <= 1e-14 * km);
+        T_CHECK(max_diff(p->bearing_load, a->bearing_load, 6) <= 1e-14 * lm);
         for (int i = 0; i < 4; i++)
             T_CHECK_ABS(p->magnetic[i], a->magnetic[i], 1e-14 * fabs(a->magnetic[0]));
         T_CHECK_ABS(p->ecc_hub, a->ecc_hub, 1e-14);
@@ -619,8 +631,7 @@ T_TEST(bearingload_set_coef_equals_rebuild)
             double mx = 0;
             for (size_t i = 0; i < n * n; i++)
                 mx = fmax(mx, fabs(B[k * n * n + i]));
-            for (size_t i = 0; i < n * n; i++)
-                T_CHECK_ABS(A[k * n * n + i], B[k * n * n + i], 1e-14 * mx);
+            T_CHECK(max_diff(A + k * n * n, B + k * n * n, n * n) <= 1e-14 * mx);
         }
         /* errors: out of range, NULL, non-finite (model unchanged), a speed table */
         core_err e;
