@@ -7,6 +7,7 @@
 #include "api/job.h"
 #include "api/report.h"
 #include "core/err.h"
+#include "core/mem.h"
 #include "tests/t.h"
 
 #define MAX_THREADS 8
@@ -98,4 +99,52 @@ void t_job_refused_at(const char *file,
     else
         t_pass(); /* counted as one check */
     api_job_destroy(job);
+}
+
+long t_job_oom_at(const char *file,
+                  int line,
+                  const char *unit,
+                  const char *req,
+                  const api_measurement *meas,
+                  const api_measurement *ref,
+                  size_t chunks,
+                  long max_n)
+{
+    long hits = 0;
+    for (long n = 1; n < max_n; n++) {
+        api_job *job = NULL;
+        api_report rep;
+        core_err err;
+        core_err_clear(&err);
+        char *out = NULL;
+        core_fault_arm(n);
+        core_code rc = api_job_create_with_data(unit, strlen(unit), req, strlen(req), meas, ref,
+                                                &job, &rep, NULL);
+        size_t nc = rc == CORE_OK ? api_job_max_chunks(job, chunks) : 0;
+        for (size_t k = 0; k < nc && rc == CORE_OK; k++)
+            rc = api_job_run_chunk(job, k, nc, NULL, NULL, &err);
+        if (rc == CORE_OK)
+            rc = api_job_finish(job, &out, &err);
+        int hit = core_fault_hit();
+        core_fault_arm(0);
+        api_free(out);
+        api_job_destroy(job);
+        const char *why = rep.n ? rep.errors[0].detail : err.detail;
+        if (hit && rc != CORE_E_NOMEM) {
+            t_fail(file, line, "t_job_oom",
+                   "allocation %ld failed: code %d, not out of memory (%s)", n, (int)rc, why);
+            return hits;
+        }
+        if (!hit) {
+            if (rc != CORE_OK)
+                t_fail(file, line, "t_job_oom", "without a fault (%ld allocations): code %d (%s)",
+                       n - 1, (int)rc, why);
+            else
+                t_pass();
+            return hits;
+        }
+        hits++;
+    }
+    t_fail(file, line, "t_job_oom", "still allocating after %ld faults", max_n - 1);
+    return hits;
 }

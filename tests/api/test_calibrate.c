@@ -21,6 +21,7 @@
 #include "api/synth.h"
 #include "api/unit.h"
 #include "core/mem.h"
+#include "tests/api/job_run.h"
 #include "tests/t.h"
 
 #define TPI 6.283185307179586477
@@ -497,37 +498,8 @@ T_TEST(calib_out_of_memory_everywhere)
         "{\"type\":\"model_comparison\",\"measurement_id\":1}",
         "{\"type\":\"calibrate\",\"measurement_id\":1,\"parameters\":[\"unbalance\"],\"body\":"
         "\"generator rotor\",\"max_iter\":1}"};
-    for (size_t t = 0; t < 2; t++) {
-        int done = 0;
-        for (long n = 1; n < 4000 && !done; n++) {
-            api_job *job = NULL;
-            api_report rep;
-            core_err err;
-            char *out = NULL;
-            core_err_clear(&err);
-            core_fault_arm(n);
-            core_code rc = api_job_create_with_data(unit3_json, strlen(unit3_json), reqs[t],
-                                                    strlen(reqs[t]), m, NULL, &job, &rep, NULL);
-            if (rc == CORE_OK)
-                rc = api_job_run_chunk(job, 0, 1, NULL, NULL, &err);
-            if (rc == CORE_OK)
-                rc = api_job_finish(job, &out, &err);
-            int hit = core_fault_hit();
-            core_fault_arm(0);
-            if (hit) {
-                if (rc != CORE_E_NOMEM)
-                    printf("  %zu: allocation %ld: rc %d (%s)\n", t, n, rc,
-                           rep.n ? rep.errors[0].detail : err.detail);
-                T_CHECK_EQ(rc, CORE_E_NOMEM);
-            } else {
-                done = rc == CORE_OK;
-                T_CHECK_EQ(rc, CORE_OK);
-            }
-            api_free(out);
-            api_job_destroy(job);
-        }
-        T_CHECK(done);
-    }
+    for (size_t t = 0; t < 2; t++)
+        T_CHECK(t_job_oom(unit3_json, reqs[t], m, NULL, 1, 4000) > 0);
     api_measurement_destroy(m);
 }
 

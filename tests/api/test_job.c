@@ -392,31 +392,8 @@ T_TEST(job_oom_each_allocation)
                           " \"steps\": 3}, \"modes\": 2}",
                           "{\"type\": \"unbalance_response\", \"speed_rpm\": {\"from\": 1000,"
                           " \"to\": 2000, \"steps\": 2}}"};
-    for (size_t r = 0; r < sizeof reqs / sizeof reqs[0]; r++) {
-        int done = 0;
-        for (long n = 1; n < 2000 && !done; n++) {
-            api_job *job = NULL;
-            api_report rep;
-            core_err err;
-            core_err_clear(&err);
-            char *out = NULL;
-            core_fault_arm(n);
-            core_code rc = create(jeffcott, reqs[r], &job, &rep, NULL);
-            if (rc == CORE_OK)
-                rc = api_job_run_chunk(job, 0, 1, NULL, NULL, &err);
-            if (rc == CORE_OK)
-                rc = api_job_finish(job, &out, &err);
-            int hit = core_fault_hit();
-            core_fault_arm(0);
-            if (hit)
-                T_CHECK_EQ(rc, CORE_E_NOMEM);
-            else
-                done = rc == CORE_OK;
-            api_free(out);
-            api_job_destroy(job);
-        }
-        T_CHECK(done);
-    }
+    for (size_t r = 0; r < sizeof reqs / sizeof reqs[0]; r++)
+        T_CHECK(t_job_oom(jeffcott, reqs[r], NULL, NULL, 1, 2000) > 0);
 }
 
 /* api_job_check_with_data validates like api_job_create (same errors, same pointers) but

@@ -20,6 +20,7 @@
 #include "api/measurement.h"
 #include "api/plot.h"
 #include "core/mem.h"
+#include "tests/api/job_run.h"
 #include "tests/t.h"
 
 #define TPI 6.283185307179586477
@@ -691,38 +692,7 @@ T_TEST(meas_job_out_of_memory_everywhere)
         if (t == 0)
             cJSON_AddItemToObject(q, "reference", small_record());
         char *text = cJSON_PrintUnformatted(q);
-        int done = 0;
-        for (long n = 1; n < 400 && !done; n++) {
-            api_job *job = NULL;
-            api_report rep;
-            core_err err;
-            char *out = NULL;
-            core_err_clear(&err);
-            core_fault_arm(n);
-            core_code rc =
-                api_job_create(unit_json, strlen(unit_json), text, strlen(text), &job, &rep, NULL);
-            if (rc == CORE_OK)
-                rc = api_job_run_chunk(job, 0, 1, NULL, NULL, &err);
-            if (rc == CORE_OK)
-                rc = api_job_finish(job, &out, &err);
-            int hit = core_fault_hit();
-            core_fault_arm(0);
-            if (hit) {
-                if (rc != CORE_E_NOMEM)
-                    printf("  %s: allocation %ld: rc %d (%s)\n", types[t], n, rc,
-                           rep.n ? rep.errors[0].detail : err.detail);
-                T_CHECK_EQ(rc, CORE_E_NOMEM);
-            } else {
-                if (rc != CORE_OK)
-                    printf("  %s: rc %d (%s)\n", types[t], rc,
-                           rep.n ? rep.errors[0].detail : err.detail);
-                done = rc == CORE_OK;
-                T_CHECK_EQ(rc, CORE_OK);
-            }
-            api_free(out);
-            api_job_destroy(job);
-        }
-        T_CHECK(done);
+        T_CHECK(t_job_oom(unit_json, text, NULL, NULL, 1, 400) > 0);
         cJSON_free(text);
         cJSON_Delete(q);
     }

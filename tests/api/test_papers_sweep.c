@@ -608,31 +608,7 @@ T_TEST(papers_sweep_out_of_memory_and_cancel)
     const char *req = "{\"type\": \"sweep\", \"parameters\": [{\"pointer\": "
                       "\"/generator/rim_offset\", \"values\": [0.31, 9.9e9]}], \"analysis\": "
                       "{\"type\": \"static\", \"speed_rpm\": 61, \"modes\": 2}}";
-    int failed_once = 0;
-    for (long k = 1; k < 20000; k++) {
-        api_job *job = NULL;
-        api_report rep;
-        core_err e;
-        core_err_clear(&e);
-        char *out = NULL;
-        core_fault_arm(k);
-        core_code rc = api_job_create(ut, strlen(ut), req, strlen(req), &job, &rep, NULL);
-        if (rc == CORE_OK)
-            rc = api_job_run_chunk(job, 0, 1, NULL, NULL, &e);
-        if (rc == CORE_OK)
-            rc = api_job_finish(job, &out, &e);
-        int hit = core_fault_hit();
-        core_fault_arm(0);
-        api_free(out);
-        api_job_destroy(job);
-        if (!hit) {
-            T_CHECK_EQ(rc, CORE_OK);
-            break;
-        }
-        failed_once = 1;
-        T_CHECK_EQ(rc, CORE_E_NOMEM);
-    }
-    T_CHECK(failed_once);
+    T_CHECK(t_job_oom(ut, req, NULL, NULL, 1, 20000) > 0);
     /* cancel from progress; running a check-only job or a chunk that does not exist fails */
     api_job *job = NULL;
     api_report rep;

@@ -685,32 +685,8 @@ T_TEST(rubjob_out_of_memory)
     const char *r3 = "{\"type\": \"reduction\", \"speed_rpm\": {\"from\": 0, \"to\": 100,"
                      " \"steps\": 2}, \"modes\": 2, \"masters\": {\"dofs\": [0, 1, 2, 3]}}";
     const char *reqs[3] = {r1, r2, r3};
-    for (int r = 0; r < 3; r++) {
-        int done = 0;
-        const char *u = r == 2 ? shaft_unit : unit;
-        for (long n = 1; n < 5000 && !done; n++) {
-            api_job *job = NULL;
-            api_report rep;
-            core_err err;
-            core_err_clear(&err);
-            char *out = NULL;
-            core_fault_arm(n);
-            core_code rc = api_job_create(u, strlen(u), reqs[r], strlen(reqs[r]), &job, &rep, NULL);
-            for (size_t k = 0; k < 2 && rc == CORE_OK; k++)
-                rc = api_job_run_chunk(job, k, 2, NULL, NULL, &err);
-            if (rc == CORE_OK)
-                rc = api_job_finish(job, &out, &err);
-            int hit = core_fault_hit();
-            core_fault_arm(0);
-            if (hit)
-                T_CHECK_EQ(rc, CORE_E_NOMEM);
-            else
-                done = rc == CORE_OK;
-            api_free(out);
-            api_job_destroy(job);
-        }
-        T_CHECK(done);
-    }
+    for (int r = 0; r < 3; r++)
+        T_CHECK(t_job_oom(r == 2 ? shaft_unit : unit, reqs[r], NULL, NULL, 2, 5000) > 0);
 }
 
 typedef struct thr_arg {

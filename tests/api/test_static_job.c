@@ -435,31 +435,7 @@ T_TEST(static_job_out_of_memory)
     cJSON *u = g_point_unit(0.4, "nonlinear");
     char *ut = cJSON_PrintUnformatted(u);
     const char *req = "{\"type\": \"static\", \"speed_rpm\": 50}";
-    int failed_once = 0;
-    for (long k = 1; k < 2000; k++) {
-        api_job *job = NULL;
-        api_report rep;
-        core_err e;
-        core_err_clear(&e);
-        char *out = NULL;
-        core_fault_arm(k);
-        core_code rc = api_job_create(ut, strlen(ut), req, strlen(req), &job, &rep, NULL);
-        if (rc == CORE_OK)
-            rc = api_job_run_chunk(job, 0, 1, NULL, NULL, &e);
-        if (rc == CORE_OK)
-            rc = api_job_finish(job, &out, &e);
-        int hit = core_fault_hit();
-        core_fault_arm(0);
-        api_free(out);
-        api_job_destroy(job);
-        if (!hit) {
-            T_CHECK_EQ(rc, CORE_OK);
-            break;
-        }
-        failed_once = 1;
-        T_CHECK(rc == CORE_E_NOMEM);
-    }
-    T_CHECK(failed_once);
+    T_CHECK(t_job_oom(ut, req, NULL, NULL, 1, 2000) > 0);
     cJSON_free(ut);
     cJSON_Delete(u);
 }
