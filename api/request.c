@@ -121,26 +121,30 @@ static int known_component(const core_unit *u, const char *name)
            (u->has_turbine && strcmp(name, "turbine") == 0);
 }
 
-/* unbalance_response "nodes": component names (checked against unit; with unit NULL they are
- * taken as given and api_job resolves them) or node indices (checked against API_MAX_NODES
- * here, against the mesh by api_job). */
-static void parse_points(const cJSON *root, const api_unit *unit, api_request *req, api_report *rep)
+core_code api_request_parse_points(const cJSON *root,
+                                   const char *key,
+                                   size_t max,
+                                   const char *empty_hint,
+                                   const api_unit *unit,
+                                   api_point *points,
+                                   size_t *n_points,
+                                   api_report *rep)
 {
     const cJSON *arr = NULL;
     size_t n = 0;
-    if (api_json_get_array(root, "", "nodes", API_OPTIONAL, API_MAX_POINTS, &arr, &n, rep) !=
-        API_GOT_OK)
-        return;
-    if (n == 0) {
-        api_json_error(rep, "", "nodes", "must have at least one entry (omit it for all)");
-        return;
-    }
+    *n_points = 0;
+    if (api_json_get_array(root, "", key, API_OPTIONAL, max, &arr, &n, rep) != API_GOT_OK)
+        return rep->code;
+    if (n == 0)
+        return api_json_error(rep, "", key, "must have at least one entry (%s)", empty_hint);
     const core_unit *u = api_unit_core(unit);
+    char lp[API_PTR_MAX];
+    api_ptr_key(lp, "", key);
     size_t i = 0;
     for (const cJSON *e = arr->child; e; e = e->next, i++) {
         char p[API_PTR_MAX];
-        api_ptr_index(p, "/nodes", i);
-        api_point *pt = &req->points[i];
+        api_ptr_index(p, lp, i);
+        api_point *pt = &points[i];
         if (cJSON_IsString(e) && e->valuestring) {
             const char *name = e->valuestring;
             if (!e->valuestring[0] || !api_utf8_valid(name) || strlen(name) >= sizeof pt->label ||
@@ -170,7 +174,8 @@ static void parse_points(const cJSON *root, const api_unit *unit, api_request *r
             api_json_error(rep, p, NULL, "must be a component name or a node index");
         }
     }
-    req->n_points = n;
+    *n_points = n;
+    return rep->code;
 }
 
 core_code api_request_parse(
@@ -233,7 +238,8 @@ core_code api_request_parse(
         break;
     case API_ANALYSIS_UNBALANCE_RESPONSE:
         api_json_check_members(root, "", unb_allowed, 3, rep);
-        parse_points(root, unit, req, rep);
+        api_request_parse_points(root, "nodes", API_MAX_POINTS, "omit it for all", unit,
+                                 req->points, &req->n_points, rep);
         break;
     case API_ANALYSIS_STATIC: {
         api_json_check_members(root, "", static_allowed, 4, rep);

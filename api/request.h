@@ -4,6 +4,8 @@
 
 #include <stddef.h>
 
+#include <cjson/cJSON.h>
+
 #include "api/report.h"
 #include "api/unit.h"
 #include "core/err.h"
@@ -36,6 +38,21 @@ typedef struct api_point {
     int is_node;    /* 1: node index given; 0: component name (resolved by api_job) */
     size_t node;
 } api_point;
+
+/* A request's list of reported points, member key of root (optional; at most max entries,
+ * an empty list refused with empty_hint): component names (a rigid body, a bearing,
+ * "generator", "turbine"; checked against unit when it is not NULL, else resolved by api_job)
+ * or node indices (checked against API_MAX_NODES here, against the mesh by api_job). Errors
+ * at JSON Pointers under /key. points (room for max) gets the entries, *n_points their number
+ * (0 when the member is absent). Returns rep->code. */
+core_code api_request_parse_points(const cJSON *root,
+                                   const char *key,
+                                   size_t max,
+                                   const char *empty_hint,
+                                   const api_unit *unit,
+                                   api_point *points,
+                                   size_t *n_points,
+                                   api_report *rep);
 
 typedef struct api_request {
     api_analysis type;

@@ -241,65 +241,6 @@ static void get_revs(const cJSON *root, const char *key, double min, double *out
         *out = v;
 }
 
-/* transient "points": component names or node indices (names checked against the unit). */
-static void
-parse_points(const cJSON *root, const api_unit *unit, api_rub_request *r, api_report *rep)
-{
-    const cJSON *arr = NULL;
-    size_t n = 0;
-    if (api_json_get_array(root, "", "points", API_OPTIONAL, API_RUB_MAX_POINTS, &arr, &n, rep) !=
-        API_GOT_OK)
-        return;
-    if (n == 0) {
-        api_json_error(rep, "", "points", "must have at least one entry (omit it for the default)");
-        return;
-    }
-    const core_unit *u = api_unit_core(unit);
-    size_t i = 0;
-    for (const cJSON *e = arr->child; e; e = e->next, i++) {
-        char p[API_PTR_MAX];
-        api_ptr_index(p, "/points", i);
-        api_point *pt = &r->points[i];
-        if (cJSON_IsString(e) && e->valuestring) {
-            const char *name = e->valuestring;
-            int known = 0;
-            if (u) {
-                for (size_t b = 0; b < u->n_bodies; b++)
-                    known |= strcmp(u->bodies[b].name, name) == 0;
-                for (size_t b = 0; b < u->n_bearings; b++)
-                    known |= strcmp(u->bearings[b].name, name) == 0;
-                known |= (u->has_generator && strcmp(name, "generator") == 0) ||
-                         (u->has_turbine && strcmp(name, "turbine") == 0);
-            }
-            if (!name[0] || !api_utf8_valid(name) || strlen(name) >= sizeof pt->label ||
-                (u && !known)) {
-                api_json_error(rep, p, NULL,
-                               "unknown component '%.80s' (give the name of a rigid body or "
-                               "bearing, \"generator\", \"turbine\", or a node index)",
-                               api_utf8_valid(name) ? name : "?");
-                continue;
-            }
-            snprintf(pt->label, sizeof pt->label, "%s", name);
-            pt->is_node = 0;
-        } else if (cJSON_IsNumber(e)) {
-            double v = 0;
-            if (api_json_number_value(e, p, API_NONNEG, &v, rep) != API_GOT_OK)
-                continue;
-            if (v >= API_MAX_NODES || v != floor(v)) {
-                api_json_error(rep, p, NULL, "must be a node index, an integer in [0, %d]",
-                               API_MAX_NODES - 1);
-                continue;
-            }
-            pt->is_node = 1;
-            pt->node = (size_t)v;
-            snprintf(pt->label, sizeof pt->label, "node %zu", pt->node);
-        } else {
-            api_json_error(rep, p, NULL, "must be a component name or a node index");
-        }
-    }
-    r->n_points = n;
-}
-
 int api_rub_request_parse(const cJSON *root,
                           const api_unit *unit,
                           api_request *req,
@@ -386,7 +327,8 @@ int api_rub_request_parse(const cJSON *root,
         if (api_json_get_integer(root, "", "output_points", API_OPTIONAL, 2, API_RUB_MAX_OUTPUT,
                                  &op, rep) == API_GOT_OK)
             r->output_points = (size_t)op;
-        parse_points(root, unit, r, rep);
+        api_request_parse_points(root, "points", API_RUB_MAX_POINTS, "omit it for the default",
+                                 unit, r->points, &r->n_points, rep);
         /* run-up / run-down: the spin ramps linearly from speed_rpm to speed_end_rpm over the
          * revolutions (core_transient_params.omega_end) */
         api_json_get_number(root, "", "speed_end_rpm", API_OPTIONAL, API_POSITIVE,
