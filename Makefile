@@ -32,10 +32,15 @@ ALL_C_H    := $(sort $(wildcard core/*.[ch] api/*.[ch] server/*.[ch] tests/*.[ch
 # $(call objs,VARIANT,SOURCES)
 objs = $(patsubst %.c,$(B)/$(1)/%.o,$(2))
 
+# The default goal is the first rule: `make` with no target installs what is missing
+# (scripts/bootstrap.sh) and builds build/hydrorotor.
+all:
+	@sh scripts/bootstrap.sh build
+	@$(MAKE) --no-print-directory $(B)/hydrorotor
+
 FORCE:
 .PHONY: FORCE all release asan tsan test tsan-test bench run format format-check check-layers \
         check-globals clean bootstrap ci openapi check-openapi
-all: $(B)/hydrorotor
 
 bootstrap:
 	@sh scripts/bootstrap.sh build
