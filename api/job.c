@@ -13,6 +13,7 @@
 #include "api/bearing_int.h"
 #include "api/calib_int.h"
 #include "api/meas_int.h"
+#include "api/plausible.h"
 #include "api/request.h"
 #include "api/result.h"
 #include "api/rub_int.h"
@@ -62,6 +63,8 @@ struct api_job {
     api_sweep_job *sweep;
     /* model_comparison, calibrate, pull_separation (api/job_calib.c) */
     api_calib_job *calib;
+    /* warnings[] of the result: implausible values of unit and request (api/plausible.h) */
+    char *warnings;
 };
 
 void api_job_destroy(api_job *job)
@@ -85,6 +88,7 @@ void api_job_destroy(api_job *job)
     core_model_destroy(job->model);
     api_request_destroy(job->req);
     api_unit_destroy(job->unit);
+    core_free(job->warnings);
     core_free(job);
 }
 
@@ -276,6 +280,8 @@ static core_code create_impl(const char *unit_json,
             *unit_failed = 1;
         goto fail;
     }
+    if (full)
+        job->warnings = api_plausible_warnings_text(unit_json, unit_len, request_json, request_len);
     const core_unit *u = api_unit_core(job->unit);
     /* The model is part of the unit's validity (positions on the mesh, sizes). */
     rc = core_model_create(u, &job->model, &e);
@@ -567,7 +573,21 @@ static core_code with_bearings(const api_job *job, core_code rc, char **result_j
     return rc == CORE_OK ? api_bearing_job_annotate(job->brg, result_json, err) : rc;
 }
 
+static core_code finish(api_job *job, char **result_json, core_err *err);
+
+/* The result of the analysis, with warnings[] when unit or request hold implausible values. */
 core_code api_job_finish(api_job *job, char **result_json, core_err *err)
+{
+    core_code rc = finish(job, result_json, err);
+    if (rc == CORE_OK && api_plausible_splice(result_json, job->warnings) != CORE_OK) {
+        api_free(*result_json);
+        *result_json = NULL;
+        return core_err_set(err, CORE_E_NOMEM, "api_job_finish", "out of memory");
+    }
+    return rc;
+}
+
+static core_code finish(api_job *job, char **result_json, core_err *err)
 {
     if (!result_json)
         return core_err_set(err, CORE_E_INVALID, "api_job_finish", "no output pointer");

@@ -8,7 +8,7 @@ set -eu
 set_name=${1:-build}
 
 pkgs="gcc make libc6-dev binutils libmicrohttpd-dev libcjson-dev libsqlite3-dev sqlite3 \
-liblapacke-dev libopenblas-dev libfftw3-dev curl"
+liblapacke-dev libopenblas-dev libfftw3-dev libudunits2-dev curl"
 case "$set_name" in
 build) ;;
 test) pkgs="$pkgs clang-format nodejs npm chromium python3-yaml" ;;

@@ -11,6 +11,7 @@
 #include "api/problem.h"
 #include "server/db.h"
 #include "server/measurements.h"
+#include "server/quantities.h"
 #include "server/queue.h"
 #include "server/srv.h"
 #include "server/worker.h"
@@ -50,7 +51,8 @@ void srv_h_analyses_create(srv_ctx *ctx, srv_req *req, const char *const *params
     int unit_failed = 0;
     char type[48];
     cJSON *doc = NULL;
-    char *request = NULL;
+    char *request = NULL, *si = NULL;
+    size_t si_len = 0;
     core_err err;
     sqlite3 *db;
     srv_meas_hold hold = {NULL, NULL, NULL, 0};
@@ -63,6 +65,15 @@ void srv_h_analyses_create(srv_ctx *ctx, srv_req *req, const char *const *params
         return;
     }
     api_report_init(&rep);
+    /* quantity strings ("300 rpm") become numbers: the stored request is plain (api/quantity.h) */
+    if (srv_units_resolve(ctx->units, API_DOC_REQUEST, body, len, &si, &si_len, &rep) != CORE_OK) {
+        srv_resp_problem(resp, req, api_http_status(rep.code), rep.code, NULL, &rep);
+        goto out;
+    }
+    if (si) {
+        body = si;
+        len = si_len;
+    }
     /* measurement_id / reference_measurement_id are resolved (and checked) here too */
     if (srv_job_create(ctx, db, id, 0, unit.body, strlen(unit.body), body, len, &job, &hold, &rep,
                        &unit_failed) != CORE_OK) {
@@ -96,6 +107,7 @@ void srv_h_analyses_create(srv_ctx *ctx, srv_req *req, const char *const *params
 out:
     cJSON_free(request);
     cJSON_Delete(doc);
+    api_free(si);
     srv_job_destroy(ctx, job, &hold);
     srv_unit_row_fini(&unit);
 }

@@ -4,9 +4,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "api/job.h"
+#include "api/plausible.h"
 #include "api/problem.h"
 #include "api/unit.h"
 #include "server/db.h"
+#include "server/quantities.h"
 #include "server/srv.h"
 #include "server/worker.h"
 
@@ -26,20 +29,33 @@ int64_t srv_parse_id(const char *s)
     return v;
 }
 
-/* Validate the request body as a unit; on success *stored is the text to store (malloc'd)
- * and *name its name. On refusal the response is filled and 0 returned. */
-static int validated_unit(srv_req *req, srv_resp *resp, char **stored, char **name)
+/* Validate the request body as a unit, its quantity strings converted to numbers
+ * (api/quantity.h); on success *stored is the text to store (malloc'd, in SI), *name its name
+ * and *warnings its plausibility warnings (api/plausible.h; core_malloc'd, NULL: none). On
+ * refusal the response is filled and 0 returned. */
+static int validated_unit(
+    srv_ctx *ctx, srv_req *req, srv_resp *resp, char **stored, char **name, char **warnings)
 {
     size_t len;
     const char *body = srv_req_body(req, &len);
     api_unit *u = NULL;
     api_report rep;
     cJSON *doc = NULL;
-    char *text = NULL;
-    *stored = *name = NULL;
+    char *text = NULL, *si = NULL;
+    size_t si_len = 0;
+    *stored = *name = *warnings = NULL;
     api_report_init(&rep);
+    if (srv_units_resolve(ctx->units, API_DOC_UNIT, body, len, &si, &si_len, &rep) != CORE_OK) {
+        srv_resp_problem(resp, req, api_http_status(rep.code), rep.code, NULL, &rep);
+        return 0;
+    }
+    if (si) {
+        body = si;
+        len = si_len;
+    }
     if (api_unit_parse(body, len, &u, &rep) != CORE_OK) {
         srv_resp_problem(resp, req, api_http_status(rep.code), rep.code, NULL, &rep);
+        api_free(si);
         return 0;
     }
     doc = cJSON_ParseWithLengthOpts(body, len, NULL, 0);
@@ -59,6 +75,8 @@ static int validated_unit(srv_req *req, srv_resp *resp, char **stored, char **na
     *stored = strdup(text);
     if (!*stored)
         srv_resp_problem(resp, req, 500, CORE_E_NOMEM, "out of memory", NULL);
+    else
+        *warnings = api_plausible_warnings_text(text, strlen(text), NULL, 0);
 out:
     if (!*stored) {
         free(*name);
@@ -67,6 +85,7 @@ out:
     cJSON_free(text);
     cJSON_Delete(doc);
     api_unit_destroy(u);
+    api_free(si);
     return *stored != NULL;
 }
 
@@ -99,8 +118,17 @@ static char *unit_text(const srv_unit_row *row, size_t *len)
     return out;
 }
 
-static void
-reply_unit(srv_ctx *ctx, srv_req *req, srv_resp *resp, int64_t id, int64_t revision, int status)
+/* warnings: the unit's warnings[] (JSON array text, or NULL for none) for the replies to
+ * POST and PUT, which then carry the member; GET passes no_warnings and gets none. */
+static const char no_warnings[] = "";
+
+static void reply_unit(srv_ctx *ctx,
+                       srv_req *req,
+                       srv_resp *resp,
+                       int64_t id,
+                       int64_t revision,
+                       int status,
+                       const char *warnings)
 {
     core_err err;
     srv_unit_row row;
@@ -116,6 +144,18 @@ reply_unit(srv_ctx *ctx, srv_req *req, srv_resp *resp, int64_t id, int64_t revis
     srv_unit_row_fini(&row);
     if (!text) {
         srv_resp_json_take(resp, 500, NULL);
+        return;
+    }
+    if (warnings != no_warnings) {
+        cJSON *o = cJSON_ParseWithLength(text, len);
+        cJSON *w = cJSON_Parse(warnings ? warnings : "[]");
+        free(text);
+        if (!o || !w || !cJSON_AddItemToObject(o, "warnings", w)) {
+            cJSON_Delete(w);
+            cJSON_Delete(o);
+            o = NULL;
+        }
+        srv_resp_json_take(resp, o ? status : 500, o);
         return;
     }
     resp->status = status;
@@ -134,23 +174,24 @@ static int64_t path_id(srv_req *req, srv_resp *resp, const char *s)
 
 void srv_h_units_create(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
-    char *stored = NULL, *name = NULL;
+    char *stored = NULL, *name = NULL, *warnings = NULL;
     int64_t id = 0;
     core_err err;
     sqlite3 *db;
     (void)params;
     core_err_clear(&err);
-    if (!validated_unit(req, resp, &stored, &name))
+    if (!validated_unit(ctx, req, resp, &stored, &name, &warnings))
         return;
     if (!(db = srv_ctx_db(ctx, &err)) || srv_db_unit_insert(db, name, stored, &id, &err) != CORE_OK)
         srv_resp_err(resp, req, &err);
     else {
-        reply_unit(ctx, req, resp, id, 0, 201);
+        reply_unit(ctx, req, resp, id, 0, 201, warnings);
         if (resp->status == 201)
             snprintf(resp->location, sizeof resp->location, "/api/v1/units/%lld", (long long)id);
     }
     free(stored);
     free(name);
+    api_free(warnings);
 }
 
 /* Parse an optional non-negative integer query argument into *v; 0 and a 400 reply when it
@@ -216,27 +257,28 @@ void srv_h_units_get(srv_ctx *ctx, srv_req *req, const char *const *params, srv_
         return;
     if (!query_int(req, resp, "revision", 1, INT64_MAX / 2, &rev))
         return;
-    reply_unit(ctx, req, resp, id, rev, 200);
+    reply_unit(ctx, req, resp, id, rev, 200, no_warnings);
 }
 
 void srv_h_units_put(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
     int64_t id = path_id(req, resp, params[0]), rev = 0;
-    char *stored = NULL, *name = NULL;
+    char *stored = NULL, *name = NULL, *warnings = NULL;
     core_err err;
     sqlite3 *db;
     core_err_clear(&err);
     if (!id)
         return;
-    if (!validated_unit(req, resp, &stored, &name))
+    if (!validated_unit(ctx, req, resp, &stored, &name, &warnings))
         return;
     if (!(db = srv_ctx_db(ctx, &err)) ||
         srv_db_unit_update(db, id, name, stored, &rev, &err) != CORE_OK)
         srv_resp_err(resp, req, &err);
     else
-        reply_unit(ctx, req, resp, id, 0, 200);
+        reply_unit(ctx, req, resp, id, 0, 200, warnings);
     free(stored);
     free(name);
+    api_free(warnings);
 }
 
 void srv_h_units_delete(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)

@@ -17,6 +17,7 @@
 #include "server/db.h"
 #include "server/http.h"
 #include "server/log.h"
+#include "server/quantities.h"
 #include "server/queue.h"
 #include "server/srv.h"
 #include "server/static.h"
@@ -241,6 +242,8 @@ static int serve(int argc, char **argv)
         fprintf(stderr, "hydrorotor: cannot create a mutex\n");
         return 1;
     }
+    if (!(ctx.units = srv_units_open(&err)))
+        srv_log_msg("warn", "%s", err.detail); /* quantity strings are then refused */
     if (pthread_key_create(&ctx.db_key, close_thread_db) != 0)
         return 1;
     ctx.db_key_ok = 1;
@@ -313,6 +316,7 @@ out:
     srv_static_destroy(ctx.web);
     free(ctx.openapi_json);
     srv_db_close(db);
+    srv_units_close(ctx.units);
     if (status == 0)
         srv_log_msg("info", "stopped cleanly");
     return status;

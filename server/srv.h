@@ -61,6 +61,8 @@ typedef struct srv_ctx {
     /* serializes api job creation and destruction, where FFTW plans are made and freed
      * (core/spectrum.h; server/measurements.h); initialised in main */
     pthread_mutex_t fft_mu;
+    /* the UDUNITS-2 unit system for quantity strings (server/quantities.h); NULL if absent */
+    struct srv_units *units;
 } srv_ctx;
 
 /* The calling thread's database connection, opened on first use and closed when the thread

@@ -1,0 +1,31 @@
+/* api/plausible.h — warnings for values that are valid but unlikely for a vertical hydro
+ * unit (a 1000 m shaft diameter is a millimetre value typed as metres): reported in
+ * warnings[] of unit responses and job results, never refused. The ranges and their reasons
+ * are one table, api/plausible.c. */
+#ifndef API_PLAUSIBLE_H
+#define API_PLAUSIBLE_H
+
+#include <cjson/cJSON.h>
+
+#include "api/quantity.h"
+
+/* Append to warnings (a JSON array) one {"document", "pointer", "value", "message"} per number
+ * of root (a document of kind, quantities already resolved: api_quantity_resolve) outside its
+ * plausible range; "document" is "unit", "request" or "measurement". Returns the number
+ * appended, or -1 when out of memory. */
+long api_plausible_check(api_doc kind, const cJSON *root, cJSON *warnings);
+
+/* The warnings of a unit and (if request_json is not NULL) an analysis request as compact JSON
+ * array text ("[...]", core_malloc'd, free with api_free), or NULL when there are none, the
+ * text is not JSON or memory ran out. */
+char *api_plausible_warnings_text(const char *unit_json,
+                                  size_t unit_len,
+                                  const char *request_json,
+                                  size_t request_len);
+
+/* *json is a JSON object text (core_malloc'd): add member "warnings" (a JSON array text)
+ * before its closing brace, in place. CORE_OK (also when warnings is NULL) or CORE_E_NOMEM
+ * (*json unchanged). */
+core_code api_plausible_splice(char **json, const char *warnings);
+
+#endif
