@@ -381,6 +381,17 @@ core_code api_measurement_parse_csv(const char *csv,
             goto out;
         }
     }
+    /* a plain logger CSV carries no metadata: say where each missing member can come from */
+    static const char *const needed[] = {"title", "sample_rate_hz", "channels"};
+    for (size_t i = 0; i < 3; i++)
+        if (!cJSON_HasObjectItem(meta, needed[i]))
+            rc = api_json_error(rep, "", needed[i],
+                                "is required: give it in the \"meta\" JSON part of a "
+                                "multipart/form-data upload beside the CSV part \"data\"%s, or "
+                                "in a first CSV line '# {json}'",
+                                i < 2 ? " (or as a query parameter)" : "");
+    if (rc != CORE_OK)
+        goto out;
     rc = api_meas_parse_item(meta, "", unit ? api_unit_core(unit) : NULL, 0, &m, rep);
     if (rc != CORE_OK)
         goto out;

@@ -78,7 +78,8 @@ core_code api_measurement_parse(
 
 /* A record from CSV text: an optional first line "# {metadata JSON}" (the record without
  * "samples"), then a header row of channel names, then one row of numbers per sample.
- * meta_json (may be NULL) is further metadata (e.g. from query parameters) whose members
+ * meta_json (may be NULL) is further metadata (the server's multipart "meta" part and query
+ * parameters) whose members
  * win over the comment line's. A column whose name has no entry in "channels" is an error
  * (every column must be described). Pointers: metadata members as in JSON; a bad number at
  * /channels/J/samples/I (J the channel's index in "channels", I the data row from 0). */

@@ -10,11 +10,14 @@
 #include <string.h>
 #include <strings.h>
 
+#include "api/job.h"
 #include "api/problem.h"
 #include "api/unit.h"
 #include "core/mem.h"
 #include "server/db.h"
 #include "server/log.h"
+#include "server/multipart.h"
+#include "server/quantities.h"
 
 /* ---- jobs on stored records --------------------------------------------------------------- */
 
@@ -190,7 +193,9 @@ int srv_meas_accepts_type(const char *path, const char *ct)
         return 0;
     while (*ct == ' ')
         ct++;
-    return strncasecmp(ct, "text/csv", 8) == 0 && (ct[8] == '\0' || ct[8] == ';' || ct[8] == ' ');
+    return (strncasecmp(ct, "text/csv", 8) == 0 &&
+            (ct[8] == '\0' || ct[8] == ';' || ct[8] == ' ')) ||
+           srv_multipart_is(ct);
 }
 
 size_t srv_body_max(const srv_ctx *ctx, const char *method, const char *path, const char *ct)
@@ -250,6 +255,74 @@ static cJSON *query_meta(srv_req *req, srv_resp *resp, int *bad)
     return o;
 }
 
+/* A multipart/form-data upload: part "data" is the CSV (*body, *len point into it), part
+ * "meta" (optional when the CSV starts with "# {json}") the record without samples, its
+ * quantity strings converted; query parameters (*meta on entry) win over its members. A text/csv
+ * body is left as it is. 0 when the reply was filled (a part missing or malformed). */
+static int csv_parts(srv_ctx *ctx,
+                     srv_req *req,
+                     srv_resp *resp,
+                     const char *ct,
+                     const char **body,
+                     size_t *len,
+                     cJSON **meta)
+{
+    const char *d = NULL, *mt = NULL;
+    size_t dn = 0, mn = 0;
+    char *si = NULL;
+    size_t si_len = 0;
+    api_report rep;
+    int got_d, got_m;
+    if (!srv_multipart_is(ct))
+        return 1;
+    api_report_init(&rep);
+    got_d = srv_multipart_part(ct, *body, *len, "data", &d, &dn);
+    got_m = srv_multipart_part(ct, *body, *len, "meta", &mt, &mn);
+    if (got_d < 0 || got_m < 0) {
+        srv_resp_problem(resp, req, 400, API_E_SYNTAX,
+                         "malformed multipart/form-data body (a boundary parameter and "
+                         "delimited parts are required)",
+                         NULL);
+        return 0;
+    }
+    if (!got_d) {
+        srv_resp_problem(resp, req, 400, API_E_SYNTAX,
+                         "the multipart upload has no part named \"data\": send the logger CSV "
+                         "(a header row of channel names, then data rows) as -F data=@log.csv",
+                         NULL);
+        return 0;
+    }
+    *body = d;
+    *len = dn;
+    if (!got_m)
+        return 1; /* api/measurement.c names what is missing */
+    cJSON *doc = NULL;
+    if (srv_units_resolve(ctx->units, API_DOC_MEASUREMENT, mt, mn, &si, &si_len, &rep) != CORE_OK ||
+        !cJSON_IsObject(doc = cJSON_ParseWithLength(si ? si : mt, si ? si_len : mn))) {
+        if (!rep.n)
+            api_report_add(&rep, API_E_SYNTAX, "", "the \"meta\" part must be a JSON object");
+        srv_resp_problem(resp, req, api_http_status(rep.code), rep.code, NULL, &rep);
+        cJSON_Delete(doc);
+        api_free(si);
+        return 0;
+    }
+    api_free(si);
+    for (cJSON *q = *meta ? (*meta)->child : NULL; q; q = q->next) {
+        cJSON *dup = cJSON_Duplicate(q, 1);
+        if (!dup || (cJSON_HasObjectItem(doc, q->string)
+                         ? !cJSON_ReplaceItemInObjectCaseSensitive(doc, q->string, dup)
+                         : !cJSON_AddItemToObject(doc, q->string, dup))) {
+            cJSON_Delete(dup);
+            cJSON_Delete(doc);
+            srv_resp_json_take(resp, 500, NULL);
+            return 0;
+        }
+    }
+    cJSON_Delete(*meta);
+    *meta = doc;
+    return 1;
+}
+
 static void reply_meta(srv_resp *resp,
                        const api_measurement *m,
                        int64_t mid,
@@ -289,7 +362,9 @@ void srv_h_measurements_create(srv_ctx *ctx,
     api_measurement *m = NULL;
     api_report rep;
     cJSON *meta = NULL;
-    char *meta_text = NULL, created[40] = "";
+    char *meta_text = NULL, created[40] = "", *si = NULL;
+    size_t si_len = 0;
+    const char *ct = srv_req_header(req, "Content-Type");
     core_err err;
     sqlite3 *db;
     int bad = 0;
@@ -307,9 +382,9 @@ void srv_h_measurements_create(srv_ctx *ctx,
                          "the stored unit does not pass validation any more", &rep);
         goto out;
     }
-    if (srv_meas_accepts_type(srv_req_path(req), srv_req_header(req, "Content-Type"))) {
+    if (srv_meas_accepts_type(srv_req_path(req), ct)) {
         meta = query_meta(req, resp, &bad);
-        if (bad)
+        if (bad || !csv_parts(ctx, req, resp, ct, &body, &len, &meta))
             goto out;
         if (meta && !(meta_text = cJSON_PrintUnformatted(meta))) {
             srv_resp_json_take(resp, 500, NULL);
@@ -317,8 +392,9 @@ void srv_h_measurements_create(srv_ctx *ctx,
         }
         api_measurement_parse_csv(body, len, meta_text, meta_text ? strlen(meta_text) : 0, u, &m,
                                   &rep);
-    } else {
-        api_measurement_parse(body, len, u, &m, &rep);
+    } else if (srv_units_resolve(ctx->units, API_DOC_MEASUREMENT, body, len, &si, &si_len, &rep) ==
+               CORE_OK) {
+        api_measurement_parse(si ? si : body, si ? si_len : len, u, &m, &rep);
     }
     if (!m) {
         srv_resp_problem(resp, req, api_http_status(rep.code), rep.code, NULL, &rep);
@@ -335,6 +411,7 @@ void srv_h_measurements_create(srv_ctx *ctx,
 out:
     cJSON_free(meta_text);
     cJSON_Delete(meta);
+    api_free(si);
     api_measurement_destroy(m);
     api_unit_destroy(u);
     srv_unit_row_fini(&unit);

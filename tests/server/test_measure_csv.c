@@ -1,0 +1,241 @@
+/* tests/server/test_measure_csv.c — through the real binary (STYLE X5): a plain logger CSV
+ * (header row + data rows, no "# {json}" line) uploaded as multipart/form-data with its
+ * channel descriptions in a "meta" part; what is missing named in the refusals; units and
+ * requests with quantity strings ("600 mm", "150 MN/m", "150 rpm") stored in SI; warnings[]
+ * for implausible values. The binary is HYDROROTOR_BIN. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cjson/cJSON.h>
+
+#include "tests/server/http_client.h"
+#include "tests/t.h"
+
+#define BOUNDARY  "hr-7MA4YWxkTrZu0gW"
+#define MULTIPART "multipart/form-data; boundary=" BOUNDARY
+
+/* The shaft in millimetres, the bearings in MN/m, the density in g/cm3. */
+static const char unit_mm[] =
+    "{\"name\":\"csv unit\",\"materials\":{\"s\":{\"E\":\"206 GPa\",\"nu\":0.29,"
+    "\"rho\":\"7.85 g/cm3\"}},\"shaft\":{\"sections\":[{\"length\":\"4000 mm\","
+    "\"outer_diameter\":\"600 mm\",\"material\":\"s\",\"elements\":2}]},"
+    "\"bearings\":[{\"name\":\"upper\",\"z\":0,\"k\":[[\"1000 MN/m\",0],[0,\"1 GN/m\"]]},"
+    "{\"name\":\"lower\",\"z\":\"4 m\",\"k\":[[1e9,0],[0,1e9]]}]}";
+
+static const char meta_part[] =
+    "{\"title\":\"logger run 3\",\"speed_rpm\":\"150 rpm\",\"sample_rate_hz\":\"0.5 kHz\","
+    "\"channels\":[{\"name\":\"d30\",\"kind\":\"displacement\",\"bearing\":\"upper\","
+    "\"angle_deg\":30},{\"name\":\"kp\",\"kind\":\"keyphasor\"}]}";
+
+/* As a logger exports it: a time column, the channels, CRLF line ends. */
+static const char logger_csv[] = "t_s,d30,kp\r\n0,1.25e-4,0\r\n0.002,-2.5e-5,5\r\n"
+                                 "0.004,3.5e-6,0\r\n0.006,7.75e-5,5\r\n";
+
+static cJSON *body_json(const tc_resp *r)
+{
+    return r->body ? cJSON_ParseWithLengthOpts(r->body, r->len, NULL, 0) : NULL;
+}
+
+/* The error message at pointer of a problem document ("" when none). */
+static const char *error_at(const cJSON *doc, const char *pointer)
+{
+    const cJSON *e;
+    cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(doc, "errors"))
+    {
+        const cJSON *p = cJSON_GetObjectItemCaseSensitive(e, "pointer");
+        const cJSON *m = cJSON_GetObjectItemCaseSensitive(e, "message");
+        if (cJSON_IsString(p) && strcmp(p->valuestring, pointer) == 0 && cJSON_IsString(m))
+            return m->valuestring;
+    }
+    return "";
+}
+
+/* A multipart body of the given parts (name, content type, content; NULL name ends). */
+static char *multipart(const char *const parts[][3])
+{
+    size_t n = 64;
+    for (size_t i = 0; parts[i][0]; i++)
+        n += 160 + strlen(parts[i][2]);
+    char *b = malloc(n), *p = b;
+    if (!b)
+        return NULL;
+    for (size_t i = 0; parts[i][0]; i++)
+        p += sprintf(p,
+                     "--" BOUNDARY "\r\nContent-Disposition: form-data; name=\"%s\"; "
+                     "filename=\"%s.txt\"\r\nContent-Type: %s\r\n\r\n%s\r\n",
+                     parts[i][0], parts[i][0], parts[i][1], parts[i][2]);
+    sprintf(p, "--" BOUNDARY "--\r\n");
+    return b;
+}
+
+static int post(unsigned port, const char *path, const char *type, const char *body, tc_resp *r)
+{
+    return tc_request(port, "POST", path, type, body, strlen(body), r);
+}
+
+static double at(const cJSON *doc, const char *const *keys)
+{
+    const cJSON *o = doc;
+    for (; *keys; keys++)
+        o = (*keys)[0] >= '0' && (*keys)[0] <= '9' ? cJSON_GetArrayItem(o, atoi(*keys))
+                                                   : cJSON_GetObjectItemCaseSensitive(o, *keys);
+    return cJSON_IsNumber(o) ? o->valuedouble : NAN;
+}
+
+T_TEST(meas_csv_plain_logger_and_quantities)
+{
+    tc_server s;
+    tc_resp r;
+    if (tc_server_init(&s) != 0 || tc_server_start(&s, NULL) != 0) {
+        printf("cannot start %s\n", tc_bin());
+        tc_server_dump_log(&s);
+        T_CHECK(0);
+        return;
+    }
+    /* a unit typed in mm, MN/m, GPa, g/cm3: stored and returned in SI, no warnings */
+    T_CHECK_EQ(post(s.port, "/api/v1/units", "application/json", unit_mm, &r), 0);
+    T_CHECK_EQ(r.status, 201);
+    cJSON *o = body_json(&r);
+    long unit = (long)at(o, (const char *const[]){"id", NULL});
+    T_CHECK_REL(at(o, (const char *const[]){"shaft", "sections", "0", "outer_diameter", NULL}), 0.6,
+                1e-12);
+    T_CHECK_REL(at(o, (const char *const[]){"shaft", "sections", "0", "length", NULL}), 4.0, 1e-12);
+    T_CHECK_REL(at(o, (const char *const[]){"materials", "s", "rho", NULL}), 7850.0, 1e-12);
+    T_CHECK_REL(at(o, (const char *const[]){"materials", "s", "E", NULL}), 2.06e11, 1e-12);
+    T_CHECK_REL(at(o, (const char *const[]){"bearings", "0", "k", "1", "1", NULL}), 1e9, 1e-12);
+    const cJSON *w = cJSON_GetObjectItemCaseSensitive(o, "warnings");
+    T_CHECK(cJSON_IsArray(w) && cJSON_GetArraySize(w) == 0);
+    cJSON_Delete(o);
+    tc_resp_fini(&r);
+
+    /* the wrong dimension: 422 at the pointer, nothing stored */
+    char *bad = strdup(unit_mm);
+    char *od = bad ? strstr(bad, "\"600 mm\"") : NULL;
+    if (od)
+        memcpy(od, "\"600 kg\"", 8);
+    T_CHECK_EQ(post(s.port, "/api/v1/units", "application/json", bad ? bad : "", &r), 0);
+    T_CHECK_EQ(r.status, 422);
+    o = body_json(&r);
+    T_CHECK(strstr(error_at(o, "/shaft/sections/0/outer_diameter"),
+                   "expected a length (m), got kg (a mass)") != NULL);
+    cJSON_Delete(o);
+    tc_resp_fini(&r);
+    /* millimetres typed as metres: accepted with a warning at the pointer */
+    if (od)
+        memcpy(od, "600     ", 8);
+    T_CHECK_EQ(post(s.port, "/api/v1/units", "application/json", bad ? bad : "", &r), 0);
+    T_CHECK_EQ(r.status, 201);
+    o = body_json(&r);
+    w = cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(o, "warnings"), 0);
+    const cJSON *wp = cJSON_GetObjectItemCaseSensitive(w, "pointer");
+    T_CHECK(cJSON_IsString(wp) && strcmp(wp->valuestring, "/shaft/sections/0/outer_diameter") == 0);
+    cJSON_Delete(o);
+    tc_resp_fini(&r);
+    free(bad);
+
+    /* an analysis request with a quantity: stored as the number */
+    char path[128];
+    snprintf(path, sizeof path, "/api/v1/units/%ld/analyses", unit);
+    T_CHECK_EQ(post(s.port, path, "application/json",
+                    "{\"type\":\"modal\",\"speed_rpm\":\"15.707963267948966 rad/s\",\"modes\":2}",
+                    &r),
+               0);
+    T_CHECK_EQ(r.status, 202);
+    o = body_json(&r);
+    T_CHECK_REL(at(o, (const char *const[]){"request", "speed_rpm", NULL}), 150.0, 1e-12);
+    cJSON_Delete(o);
+    tc_resp_fini(&r);
+    T_CHECK_EQ(post(s.port, path, "application/json",
+                    "{\"type\":\"modal\",\"speed_rpm\":\"2.5 Hz\",\"modes\":2}", &r),
+               0);
+    T_CHECK_EQ(r.status, 422);
+    o = body_json(&r);
+    T_CHECK(strstr(error_at(o, "/speed_rpm"), "needs an angle") != NULL);
+    cJSON_Delete(o);
+    tc_resp_fini(&r);
+
+    /* the plain logger CSV with its description in a "meta" part */
+    snprintf(path, sizeof path, "/api/v1/units/%ld/measurements", unit);
+    const char *const parts[][3] = {{"meta", "application/json", meta_part},
+                                    {"data", "text/csv", logger_csv},
+                                    {NULL, NULL, NULL}};
+    char *mp = multipart(parts);
+    T_CHECK_EQ(post(s.port, path, MULTIPART, mp ? mp : "", &r), 0);
+    T_CHECK_EQ(r.status, 201);
+    o = body_json(&r);
+    long mid = (long)at(o, (const char *const[]){"id", NULL});
+    T_CHECK_EQ((long)at(o, (const char *const[]){"n_samples", NULL}), 4);
+    T_CHECK_REL(at(o, (const char *const[]){"sample_rate_hz", NULL}), 500.0, 1e-12);
+    T_CHECK_REL(at(o, (const char *const[]){"speed_rpm", NULL}), 150.0, 1e-12);
+    cJSON_Delete(o);
+    tc_resp_fini(&r);
+    free(mp);
+    /* the samples back (float32 storage: 6e-8 relative) */
+    snprintf(path, sizeof path, "/api/v1/measurements/%ld?format=csv", mid);
+    T_CHECK_EQ(tc_get(s.port, path, &r), 0);
+    const char *line = r.body ? strstr(r.body, "\nt_s,d30,kp\n") : NULL;
+    const double want[4] = {1.25e-4, -2.5e-5, 3.5e-6, 7.75e-5};
+    T_CHECK(line != NULL);
+    for (int i = 0; line && i < 4; i++) {
+        double t, a, b;
+        line = strchr(line + 1, '\n');
+        T_CHECK(line && sscanf(line + 1, "%lf,%lf,%lf", &t, &a, &b) == 3);
+        if (!line)
+            break;
+        T_CHECK_REL(a, want[i], 6e-8);
+        T_CHECK_REL(t, 0.002 * i, 1e-12);
+    }
+    tc_resp_fini(&r);
+
+    /* what is missing is named: no descriptions at all */
+    snprintf(path, sizeof path, "/api/v1/units/%ld/measurements", unit);
+    T_CHECK_EQ(post(s.port, path, "text/csv", logger_csv, &r), 0);
+    T_CHECK_EQ(r.status, 422);
+    o = body_json(&r);
+    T_CHECK(strstr(error_at(o, "/channels"), "\"meta\" JSON part") != NULL);
+    T_CHECK(strstr(error_at(o, "/title"), "is required") != NULL);
+    T_CHECK(strstr(error_at(o, "/sample_rate_hz"), "query parameter") != NULL);
+    cJSON_Delete(o);
+    tc_resp_fini(&r);
+    /* a multipart upload without its "data" part */
+    const char *const only_meta[][3] = {{"meta", "application/json", meta_part},
+                                        {NULL, NULL, NULL}};
+    mp = multipart(only_meta);
+    T_CHECK_EQ(post(s.port, path, MULTIPART, mp ? mp : "", &r), 0);
+    T_CHECK_EQ(r.status, 400);
+    T_CHECK(r.body && strstr(r.body, "no part named \\\"data\\\"") != NULL);
+    tc_resp_fini(&r);
+    free(mp);
+    /* a meta part that misses the channels: named, with where to put them */
+    const char *const no_channels[][3] = {
+        {"meta", "application/json", "{\"title\":\"x\",\"sample_rate_hz\":500}"},
+        {"data", "text/csv", logger_csv},
+        {NULL, NULL, NULL}};
+    mp = multipart(no_channels);
+    T_CHECK_EQ(post(s.port, path, MULTIPART, mp ? mp : "", &r), 0);
+    T_CHECK_EQ(r.status, 422);
+    o = body_json(&r);
+    T_CHECK(strstr(error_at(o, "/channels"), "is required") != NULL);
+    T_CHECK(cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(o, "errors")) == 1);
+    cJSON_Delete(o);
+    tc_resp_fini(&r);
+    free(mp);
+    /* a malformed multipart body (no boundary parameter) */
+    T_CHECK_EQ(post(s.port, path, "multipart/form-data", "--x\r\n\r\n", &r), 0);
+    T_CHECK_EQ(r.status, 400);
+    tc_resp_fini(&r);
+    /* one record stored in all */
+    T_CHECK_EQ(tc_get(s.port, path, &r), 0);
+    o = body_json(&r);
+    T_CHECK_EQ(cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(o, "measurements")), 1);
+    cJSON_Delete(o);
+    tc_resp_fini(&r);
+
+    int rc = tc_server_stop(&s);
+    T_CHECK_EQ(rc, 0);
+    if (rc != 0)
+        tc_server_dump_log(&s);
+    tc_server_cleanup(&s);
+}
