@@ -21,7 +21,7 @@
  * (5 rev/s), and "300 1/min" (the German spelling of rpm) 2865 rpm. Rotational speeds
  * therefore need an angle in their unit and refuse hertz; frequencies refuse angle units
  * (names_rotation()). */
-enum { ROT_NONE = 0, ROT_SPEED = 1, ROT_FREQ = 2 };
+enum { ROT_NONE = 0, ROT_SPEED = 1, ROT_FREQ = 2, ROT_ANGLE = 3 };
 
 static const api_dim D_LENGTH = {"m", "a length", ROT_NONE};
 static const api_dim D_AREA = {"m2", "an area", ROT_NONE};
@@ -39,12 +39,13 @@ static const api_dim D_RATE = {"1/s", "a rate (per second)", ROT_NONE};
 static const api_dim D_POWER = {"MW", "a power", ROT_NONE};
 static const api_dim D_SPEED = {"rpm", "a rotational speed", ROT_SPEED};
 static const api_dim D_FREQ = {"Hz", "a frequency", ROT_FREQ};
-static const api_dim D_ANGLE = {"degree", "an angle", ROT_NONE};
+static const api_dim D_ANGLE = {"degree", "an angle", ROT_ANGLE}; /* not "30 %" */
+static const api_dim D_PER_TIME = {"1/s", "a frequency or rotational speed", ROT_NONE};
 
 /* What a wrongly dimensioned value is, for the message ("got kg (a mass)"). */
 static const api_dim *const known_dims[] = {
     &D_LENGTH,  &D_AREA,    &D_MASS,      &D_INERTIA, &D_FORCE, &D_STIFF, &D_DAMP,
-    &D_MODULUS, &D_DENSITY, &D_VISCOSITY, &D_CURRENT, &D_TIME,  &D_POWER, &D_SPEED};
+    &D_MODULUS, &D_DENSITY, &D_VISCOSITY, &D_CURRENT, &D_TIME,  &D_POWER, &D_PER_TIME};
 
 /* Key suffixes that carry their unit in the name (API.md, STYLE U1), in every document. */
 static const struct {
@@ -241,12 +242,24 @@ static int split_quantity(const char *text, double *value, const char **unit)
     return isfinite(*value);
 }
 
+/* 1 when a converts to b by a scale (and offset): UDUNITS-2's ut_are_convertible also says
+ * yes for reciprocals (s and Hz, m and 1/m), which would turn "5 Hz" into 0.2 s. */
+static int same_dimension(const ut_unit *a, const ut_unit *b)
+{
+    if (!ut_are_convertible(a, b))
+        return 0;
+    ut_unit *q = ut_divide(a, b);
+    int same = q && ut_is_dimensionless(q);
+    ut_free(q);
+    return same;
+}
+
 /* The name of what unit u is ("a mass"), "" when none of the known dimensions. */
 static const char *dimension_of(ut_system *sys, const ut_unit *u)
 {
     for (size_t i = 0; i < sizeof known_dims / sizeof known_dims[0]; i++) {
         ut_unit *k = ut_parse(sys, known_dims[i]->unit, UT_ASCII);
-        int same = k && ut_are_convertible(u, k);
+        int same = k && same_dimension(u, k);
         ut_free(k);
         if (same)
             return known_dims[i]->what;
@@ -269,22 +282,6 @@ core_code api_quantity_convert(
     snprintf(ubuf, sizeof ubuf, "%s", us);
     for (size_t n = strlen(ubuf); n > 0 && ubuf[n - 1] == ' ';)
         ubuf[--n] = '\0'; /* ut_parse refuses trailing blanks */
-    int rot = names_rotation(ubuf);
-    if (dim->rotation == ROT_SPEED && (rot & 1 || !(rot & 2))) {
-        snprintf(msg, cap,
-                 "a rotational speed needs an angle in its unit: rpm, rev/s or rad/s (got "
-                 "\"%.40s\"; UDUNITS-2 counts Hz and 1/min as radians, not revolutions, per "
-                 "time)",
-                 ubuf);
-        return API_E_SCHEMA;
-    }
-    if (dim->rotation == ROT_FREQ && (rot & 2)) {
-        snprintf(msg, cap,
-                 "a frequency is given in Hz (cycles per time), not as an angular speed (got "
-                 "\"%.40s\")",
-                 ubuf);
-        return API_E_SCHEMA;
-    }
     ut_unit *from = ut_parse(sys, ubuf, UT_UTF8);
     if (!from) {
         snprintf(msg, cap, "unknown unit \"%.40s\" (UDUNITS-2 syntax, e.g. \"%s\")", ubuf,
@@ -292,12 +289,29 @@ core_code api_quantity_convert(
         return API_E_SCHEMA;
     }
     ut_unit *to = ut_parse(sys, dim->unit, UT_ASCII);
-    cv_converter *cv = to && ut_are_convertible(from, to) ? ut_get_converter(from, to) : NULL;
+    cv_converter *cv = to && same_dimension(from, to) ? ut_get_converter(from, to) : NULL;
     core_code rc = CORE_OK;
+    int rot = names_rotation(ubuf);
     if (!cv) {
         const char *got = dimension_of(sys, from);
         snprintf(msg, cap, "expected %s (%s), got %.40s%s%s%s", dim->what, dim->unit, ubuf,
                  got[0] ? " (" : "", got, got[0] ? ")" : "");
+        rc = API_E_SCHEMA;
+    } else if (dim->rotation == ROT_SPEED && (rot & 1 || !(rot & 2))) {
+        snprintf(msg, cap,
+                 "a rotational speed needs an angle in its unit: rpm, rev/s or rad/s (got "
+                 "\"%.40s\"; UDUNITS-2 counts Hz and 1/min as radians, not revolutions, per "
+                 "time)",
+                 ubuf);
+        rc = API_E_SCHEMA;
+    } else if (dim->rotation == ROT_ANGLE && !(rot & 2)) {
+        snprintf(msg, cap, "an angle needs an angle unit: deg, rad or ° (got \"%.40s\")", ubuf);
+        rc = API_E_SCHEMA;
+    } else if (dim->rotation == ROT_FREQ && (rot & 2)) {
+        snprintf(msg, cap,
+                 "a frequency is given in Hz (cycles per time), not as an angular speed (got "
+                 "\"%.40s\")",
+                 ubuf);
         rc = API_E_SCHEMA;
     } else {
         double x = cv_convert_double(cv, v);
@@ -322,12 +336,31 @@ typedef struct walk {
     api_report *rep;
     long n;
     int oom;
+    const api_dim *param; /* a sweep parameter's: the dimension of the unit field it sets */
 } walk;
+
+/* A sweep request's parameter {"pointer" | "pointers": [...], "from", "to" | "values"} sets
+ * numbers of the unit: its values have the dimension of the (first) unit field named. */
+static const api_dim *sweep_param_dim(const cJSON *param)
+{
+    const cJSON *p = cJSON_GetObjectItemCaseSensitive(param, "pointer");
+    if (!cJSON_IsString(p))
+        p = cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(param, "pointers"), 0);
+    return cJSON_IsString(p) ? api_quantity_field(API_DOC_UNIT, p->valuestring) : NULL;
+}
+
+static int is_sweep_value(const char *ptr)
+{
+    return api_ptr_match("/parameters/*/values/*", ptr) ||
+           api_ptr_match("/parameters/*/from", ptr) || api_ptr_match("/parameters/*/to", ptr);
+}
 
 static void resolve_item(walk *w, cJSON *item, const char *ptr)
 {
     if (cJSON_IsString(item) && item->valuestring) {
         const api_dim *dim = api_quantity_field(w->kind, ptr);
+        if (!dim && w->kind == API_DOC_REQUEST && w->param && is_sweep_value(ptr))
+            dim = w->param;
         if (!dim)
             return; /* not dimensional: the parser says "must be a number" */
         if (!w->sys) {
@@ -353,6 +386,8 @@ static void resolve_item(walk *w, cJSON *item, const char *ptr)
     }
     if (!cJSON_IsObject(item) && !cJSON_IsArray(item))
         return;
+    if (w->kind == API_DOC_REQUEST && api_ptr_match("/parameters/*", ptr))
+        w->param = sweep_param_dim(item);
     size_t i = 0;
     for (cJSON *c = item->child; c && !w->oom; c = c->next, i++) {
         if (cJSON_IsNumber(c) || cJSON_IsBool(c) || cJSON_IsNull(c))
@@ -368,7 +403,7 @@ static void resolve_item(walk *w, cJSON *item, const char *ptr)
 
 long api_quantity_resolve(ut_system *sys, api_doc kind, cJSON *root, api_report *rep)
 {
-    walk w = {sys, kind, rep, 0, 0};
+    walk w = {sys, kind, rep, 0, 0, NULL};
     if (root)
         resolve_item(&w, root, "");
     if (w.oom) {

@@ -29,7 +29,8 @@ typedef enum api_doc { API_DOC_UNIT = 0, API_DOC_REQUEST, API_DOC_MEASUREMENT } 
 typedef struct api_dim {
     const char *unit; /* "m", "N/m", "rpm", ... */
     const char *what; /* "a length", ... for messages */
-    int rotation;     /* 1: a rotational speed (Hz refused), 2: a frequency (rpm refused) */
+    int rotation;     /* 1: a rotational speed (needs an angle, Hz refused), 2: a frequency (angles
+                       * refused), 3: an angle (needs an angle unit); see api/quantity.c */
 } api_dim;
 
 /* The dimension of the number at JSON Pointer ptr of a document of kind, or NULL when that

@@ -17,6 +17,7 @@
 #include "api/plot.h"
 #include "api/problem.h"
 #include "api/unit.h"
+#include "server/quantities.h"
 
 #define CLI_MAX_CHUNKS 64
 
@@ -210,7 +211,9 @@ int srv_cli_analyze(int argc, char **argv)
         goto out;
     }
     api_report_init(&rep);
-    if (api_job_create(unit, unit_len, request, req_len, &job, &rep, NULL) != CORE_OK) {
+    if (srv_units_convert_text(API_DOC_UNIT, &unit, &unit_len, &rep) != CORE_OK ||
+        srv_units_convert_text(API_DOC_REQUEST, &request, &req_len, &rep) != CORE_OK ||
+        api_job_create(unit, unit_len, request, req_len, &job, &rep, NULL) != CORE_OK) {
         status = print_problem(rep.code, NULL, &rep);
         goto out;
     }
@@ -287,8 +290,11 @@ int srv_cli_validate(int argc, char **argv)
     if (srv_cli_read_file(argv[1], API_MAX_BODY_BYTES, &unit, &len, &err) != CORE_OK)
         return print_problem(err.code == SRV_E_IO ? API_E_SYNTAX : err.code, err.detail, NULL);
     api_report_init(&rep);
-    if (api_unit_parse(unit, len, &u, &rep) != CORE_OK)
+    if (srv_units_convert_text(API_DOC_UNIT, &unit, &len, &rep) != CORE_OK ||
+        api_unit_parse(unit, len, &u, &rep) != CORE_OK)
         status = print_problem(rep.code, NULL, &rep);
+    else
+        srv_units_print_warnings(unit, len);
     api_unit_destroy(u);
     free(unit);
     return status;

@@ -26,4 +26,13 @@ core_code srv_units_resolve(srv_units *u,
                             size_t *out_len,
                             api_report *rep);
 
+/* For the CLI's files: *text (malloc'd, *len bytes) with its quantity strings converted,
+ * replaced in place when anything changed. Loads a unit system for the call only when the
+ * text has a string that starts like a number. CORE_OK, else rep filled. */
+core_code srv_units_convert_text(api_doc kind, char **text, size_t *len, api_report *rep);
+
+/* Print the plausibility warnings of a unit (api/plausible.h) to stderr, one line each:
+ * "hydrorotor: warning: POINTER: MESSAGE". Returns how many. */
+size_t srv_units_print_warnings(const char *unit_json, size_t len);
+
 #endif

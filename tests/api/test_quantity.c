@@ -116,7 +116,13 @@ T_TEST(quantity_wrong_dimension_refused)
     REFUSED(U, "/rated_speed_rpm", "5 Hz", "needs an angle in its unit");
     REFUSED(U, "/rated_speed_rpm", "300 1/min", "needs an angle in its unit");
     REFUSED(R, "/lowpass_hz", "300 rpm", "a frequency is given in Hz");
-    REFUSED(R, "/speed_rpm", "300 m/s", "needs an angle in its unit");
+    REFUSED(U, "/rigid_bodies/0/unbalance/phase_deg", "30 %", "an angle needs an angle unit");
+    REFUSED(R, "/speed_rpm", "300 m/s", "expected a rotational speed (rpm), got m/s");
+    REFUSED(U, "/shaft/sections/0/length", "5 Hz", "got Hz (a frequency or rotational speed)");
+    /* UDUNITS-2 converts reciprocals (1/m to m, Hz to s): never here */
+    REFUSED(U, "/shaft/sections/0/length", "5 1/m", "expected a length (m), got 1/m");
+    REFUSED(U, "/damping/stiffness_proportional", "0.5 Hz", "expected a time (s), got Hz");
+    REFUSED(U, "/rated_speed_rpm", "2 s", "expected a rotational speed (rpm), got s (a time)");
     REFUSED(R, "/speed_rpm", "300 rad/m", "expected a rotational speed (rpm), got rad/m");
     ut_free_system(sys);
 }
@@ -222,6 +228,50 @@ T_TEST(quantity_resolve_errors_at_pointer)
         CORE_OK);
     T_CHECK_EQ(rep.n, 0);
     free(plain);
+    ut_free_system(sys);
+}
+
+T_TEST(quantity_sweep_values_take_the_unit_fields_dimension)
+{
+    ut_system *sys = load();
+    if (!sys)
+        return;
+    const char *req =
+        "{\"type\": \"sweep\", \"parameters\": ["
+        "{\"pointer\": \"/bearings/0/k/0/0\", \"values\": [\"100 MN/m\", 2e8, \"0.3 GN/m\"]},"
+        "{\"pointers\": [\"/shaft/sections/0/outer_diameter\"], \"from\": \"500 mm\","
+        " \"to\": \"0.7 m\", \"steps\": 3}],"
+        " \"analysis\": {\"type\": \"modal\", \"speed_rpm\": \"150 rpm\"}}";
+    char *si = NULL;
+    size_t si_len = 0;
+    api_report rep;
+    api_report_init(&rep);
+    T_CHECK_EQ(
+        api_quantity_resolve_text(sys, API_DOC_REQUEST, req, strlen(req), &si, &si_len, &rep),
+        CORE_OK);
+    cJSON *doc = si ? cJSON_Parse(si) : NULL;
+    const cJSON *p0 = cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(doc, "parameters"), 0);
+    const cJSON *p1 = cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(doc, "parameters"), 1);
+    const cJSON *vals = cJSON_GetObjectItemCaseSensitive(p0, "values");
+    T_CHECK_REL(cJSON_GetArrayItem(vals, 0)->valuedouble, 1e8, 1e-12);
+    T_CHECK_REL(cJSON_GetArrayItem(vals, 2)->valuedouble, 3e8, 1e-12);
+    T_CHECK_REL(cJSON_GetObjectItemCaseSensitive(p1, "from")->valuedouble, 0.5, 1e-12);
+    T_CHECK_REL(cJSON_GetObjectItemCaseSensitive(p1, "to")->valuedouble, 0.7, 1e-12);
+    T_CHECK_REL(cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(doc, "analysis"),
+                                                 "speed_rpm")
+                    ->valuedouble,
+                150.0, 1e-12);
+    cJSON_Delete(doc);
+    api_free(si);
+    /* a length where the parameter sets a stiffness */
+    const char *bad = "{\"type\": \"sweep\", \"parameters\": [{\"pointer\": "
+                      "\"/bearings/0/k/1/1\", \"values\": [\"10 mm\"]}]}";
+    api_report_init(&rep);
+    T_CHECK_EQ(
+        api_quantity_resolve_text(sys, API_DOC_REQUEST, bad, strlen(bad), &si, &si_len, &rep),
+        API_E_SCHEMA);
+    T_CHECK_STR(rep.errors[0].where, "/parameters/0/values/0");
+    T_CHECK(strstr(rep.errors[0].detail, "expected a stiffness") != NULL);
     ut_free_system(sys);
 }
 

@@ -233,6 +233,29 @@ T_TEST(meas_csv_plain_logger_and_quantities)
     cJSON_Delete(o);
     tc_resp_fini(&r);
 
+    /* the CLI converts quantities as the server does: the mm unit validates and analyses */
+    char upath[400], rpath[400];
+    snprintf(upath, sizeof upath, "%s/unit_mm.json", s.dir);
+    snprintf(rpath, sizeof rpath, "%s/modal.json", s.dir);
+    T_CHECK_EQ(tc_write_file(upath, unit_mm), 0);
+    T_CHECK_EQ(tc_write_file(rpath, "{\"type\":\"modal\",\"speed_rpm\":\"150 rpm\",\"modes\":2}"),
+               0);
+    char *out = NULL;
+    size_t out_len = 0;
+    T_CHECK_EQ(tc_run((const char *const[]){"validate", upath, NULL}, &out, &out_len), 0);
+    free(out);
+    out = NULL;
+    T_CHECK_EQ(tc_run((const char *const[]){"analyze", upath, rpath, NULL}, &out, &out_len), 0);
+    o = out ? cJSON_ParseWithLength(out, out_len) : NULL;
+    T_CHECK_REL(at(o, (const char *const[]){"speed_rpm", NULL}), 150.0, 1e-12);
+    cJSON_Delete(o);
+    free(out);
+    out = NULL;
+    T_CHECK_EQ(tc_write_file(rpath, "{\"type\":\"modal\",\"speed_rpm\":\"150 kg\"}"), 0);
+    T_CHECK(tc_run((const char *const[]){"analyze", upath, rpath, NULL}, &out, &out_len) != 0);
+    T_CHECK(out && strstr(out, "expected a rotational speed") != NULL);
+    free(out);
+
     int rc = tc_server_stop(&s);
     T_CHECK_EQ(rc, 0);
     if (rc != 0)
