@@ -11,7 +11,11 @@
  * Detail convention: an error's detail may be "message" API_DETAIL_SEP "sentence"; the
  * message goes to a problem document's errors[].message and the sentence (one English
  * sentence naming the component) becomes the document's detail when it is the first error
- * (api/problem.c). */
+ * (api/problem.c).
+ *
+ * Numbers with units ("1000 mm"): the server and the CLI convert them to plain numbers before
+ * a document reaches these getters; which field has which dimension is api/quantity.c's
+ * table. */
 #ifndef API_JSON_CHECK_H
 #define API_JSON_CHECK_H
 

@@ -69,6 +69,14 @@ paths:
     post:
       operationId: createUnit
       summary: Store a unit (revision 1)
+      description: |
+        Any dimensional number of the unit may also be a `Quantity` string with its unit
+        (`"1000 mm"`, `"150 MN/m"`, `"2.3 t"`, `"300 rpm"` for a `*_rpm` member), converted
+        with UDUNITS-2 into the field's unit and stored as that number; a unit of the wrong
+        dimension is refused at its pointer (422, "expected a length (m), got kg (a mass)").
+        The reply's `warnings` lists values that are valid but implausible for a hydro unit
+        (a shaft diameter over 10 m, a bearing stiffness outside 1e5-1e12 N/m, ...); they are
+        stored as given.
       requestBody:
         required: true
         content:
@@ -129,6 +137,7 @@ paths:
     put:
       operationId: putUnit
       summary: Store a new revision (old revisions stay)
+      description: Quantities and `warnings` as for createUnit.
       requestBody:
         required: true
         content:
@@ -191,7 +200,15 @@ paths:
       - { $ref: "#/components/parameters/UnitId" }
     post:
       operationId: storeMeasurement
-      summary: Store a measurement record (JSON, or CSV with metadata in a first comment line and/or query parameters)
+      summary: Store a measurement record (JSON, or CSV with metadata in a "meta" part, a first comment line and/or query parameters)
+      description: |
+        A plain logger CSV (a header row of channel names, then data rows) is uploaded as
+        `multipart/form-data` with two parts: `data`, the CSV, and `meta`, the record without
+        samples (title, sample_rate_hz, channels describing every column, ...). For example
+        `curl -F 'meta=@meta.json;type=application/json' -F 'data=@log.csv;type=text/csv'
+        http://127.0.0.1:8080/api/v1/units/1/measurements`. Query parameters win over `meta`,
+        `meta` over a first CSV line `# {json}`. What is missing is named (422 at /title,
+        /sample_rate_hz, /channels; 400 for a multipart body without a `data` part).
       parameters:
         - { name: title, in: query, description: CSV uploads only; wins over the comment line, schema: { type: string } }
         - { name: time, in: query, schema: { type: string } }
@@ -212,6 +229,22 @@ paths:
                 Optional first line "# " + the metadata JSON (Measurement without samples;
                 channels must describe every column), a header row of channel names (a first
                 column t_s or time is ignored), then one row of numbers per sample.
+          multipart/form-data:
+            schema:
+              type: object
+              required: [data]
+              properties:
+                meta:
+                  type: object
+                  description: >
+                    The record without samples (Measurement minus channels[].samples); required
+                    unless the CSV starts with a "# {json}" line. Numbers may be Quantity strings.
+                data:
+                  type: string
+                  description: the CSV, as for text/csv
+            encoding:
+              meta: { contentType: application/json }
+              data: { contentType: text/csv }
       responses:
         "201":
           description: Stored
@@ -322,6 +355,9 @@ paths:
     get:
       operationId: getResult
       summary: The result JSON, or ?format=csv for a table
+      description: |
+        A result whose unit or request holds implausible values (see createUnit) has a member
+        `warnings` (array of `Warning`); the computed values are unaffected.
       parameters:
         - { name: format, in: query, schema: { type: string, enum: [json, csv], default: json } }
       responses:
@@ -486,7 +522,7 @@ components:
         application/problem+json:
           schema: { $ref: "#/components/schemas/Problem" }
     MediaType:
-      description: Content-Type is not application/json (nor text/csv for a measurement upload)
+      description: Content-Type is not application/json (nor text/csv or multipart/form-data for a measurement upload)
       content:
         application/problem+json:
           schema: { $ref: "#/components/schemas/Problem" }
@@ -688,6 +724,29 @@ components:
             latest_revision: { type: integer }
             created_at: { type: string, format: date-time }
             updated_at: { type: string, format: date-time, description: time of this revision }
+            warnings:
+              type: array
+              description: in the replies to POST and PUT only (createUnit)
+              items: { $ref: "#/components/schemas/Warning" }
+    Quantity:
+      type: string
+      description: |
+        A number, a space (optional) and a unit in UDUNITS-2 syntax: "600 mm", "150 MN/m",
+        "2.3 t", "7.85 g/cm3", "30 mPa.s", "300 rpm", "31.4 rad/s", "0.5 kHz", "30 deg".
+        Accepted wherever a unit, an analysis request (also a sweep's values, in the dimension
+        of the unit field they set) or a measurement's metadata has a dimensional number; the
+        server converts it and stores the number. Rotational speeds need an angle in their
+        unit (rpm, rev/s, rad/s): UDUNITS-2 counts 1 Hz and 1/min as radians per time, not
+        revolutions; frequencies (`*_hz`) refuse angular units.
+      examples: ["1000 mm", "150 MN/m", "300 rpm"]
+    Warning:
+      type: object
+      required: [document, pointer, value, message]
+      properties:
+        document: { type: string, enum: [unit, request, measurement] }
+        pointer: { type: string, description: JSON Pointer into that document }
+        value: { type: number, description: the value, in the field's unit }
+        message: { type: string, description: the plausible range and why }
     UnitSummary:
       type: object
       properties:
