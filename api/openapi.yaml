@@ -743,7 +743,7 @@ components:
       type: object
       required: [document, pointer, value, message]
       properties:
-        document: { type: string, enum: [unit, request, measurement] }
+        document: { type: string, enum: [unit, request] }
         pointer: { type: string, description: JSON Pointer into that document }
         value: { type: number, description: the value, in the field's unit }
         message: { type: string, description: the plausible range and why }

@@ -62,7 +62,6 @@ static const range ranges[] = {
     {API_DOC_REQUEST, "/speed_rpm/to", 0, 3000, 0, "rpm", SPEED_REASON},
     {API_DOC_REQUEST, "/speed_end_rpm", 0, 3000, 0, "rpm", SPEED_REASON},
     {API_DOC_REQUEST, "/analysis/speed_rpm", 0, 3000, 0, "rpm", SPEED_REASON},
-    {API_DOC_MEASUREMENT, "/speed_rpm", 0, 3000, 0, "rpm", SPEED_REASON},
 };
 
 static const char *const doc_names[] = {"unit", "request", "measurement"};

@@ -11,7 +11,7 @@
 
 /* Append to warnings (a JSON array) one {"document", "pointer", "value", "message"} per number
  * of root (a document of kind, quantities already resolved: api_quantity_resolve) outside its
- * plausible range; "document" is "unit", "request" or "measurement". Returns the number
+ * plausible range; "document" is "unit" or "request". Returns the number
  * appended, or -1 when out of memory. */
 long api_plausible_check(api_doc kind, const cJSON *root, cJSON *warnings);
 

@@ -10,6 +10,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "server/multipart.h"
 #include "tests/server/http_client.h"
 #include "tests/t.h"
 
@@ -261,4 +262,44 @@ T_TEST(meas_csv_plain_logger_and_quantities)
     if (rc != 0)
         tc_server_dump_log(&s);
     tc_server_cleanup(&s);
+}
+
+/* The part of body named name as a string ("<absent>" / "<malformed>"). */
+static const char *part(const char *ct, const char *body, const char *name, char *buf, size_t cap)
+{
+    const char *d = NULL;
+    size_t n = 0;
+    int got = srv_multipart_part(ct, body, strlen(body), name, &d, &n);
+    if (got <= 0)
+        return got == 0 ? "<absent>" : "<malformed>";
+    snprintf(buf, cap, "%.*s", (int)n, d);
+    return buf;
+}
+
+T_TEST(meas_csv_multipart_parts)
+{
+    char b[256];
+    const char *ct = "multipart/form-data; boundary=\"a b\"";
+    /* a preamble, a quoted boundary with a space, a part whose content holds "--a b" not at a
+     * line start, an empty part, CRLF inside a part */
+    const char *body = "preamble\r\n--a b\r\nContent-Disposition: form-data; name=\"data\"\r\n"
+                       "\r\nx,y\r\n1,2--a b\r\n--a b\r\nContent-Disposition: form-data; "
+                       "name=\"meta\"\r\n\r\n\r\n--a b--\r\n";
+    T_CHECK_STR(part(ct, body, "data", b, sizeof b), "x,y\r\n1,2--a b");
+    T_CHECK_STR(part(ct, body, "meta", b, sizeof b), "");
+    T_CHECK_STR(part(ct, body, "other", b, sizeof b), "<absent>");
+    /* name= must be the parameter, not a suffix of another (filename="data") */
+    const char *fn = "--q\r\nContent-Disposition: form-data; name=\"x\"; filename=\"data\"\r\n\r\n1"
+                     "\r\n--q--";
+    T_CHECK_STR(part("multipart/form-data; boundary=q", fn, "data", b, sizeof b), "<absent>");
+    T_CHECK_STR(part("multipart/form-data; boundary=q", fn, "x", b, sizeof b), "1");
+    /* malformed: no boundary parameter, no delimiter, no closing delimiter */
+    T_CHECK_STR(part("multipart/form-data", fn, "x", b, sizeof b), "<malformed>");
+    T_CHECK_STR(part("multipart/form-data; boundary=zz", fn, "x", b, sizeof b), "<malformed>");
+    T_CHECK_STR(part("multipart/form-data; boundary=q",
+                     "--q\r\nContent-Disposition: form-data; name=\"x\"\r\n\r\n1", "x", b,
+                     sizeof b),
+                "<malformed>");
+    T_CHECK(srv_multipart_is(" Multipart/Form-Data; boundary=x"));
+    T_CHECK(!srv_multipart_is("multipart/mixed; boundary=x"));
 }
