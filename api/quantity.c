@@ -278,6 +278,13 @@ core_code api_quantity_convert(
                  dim ? dim->what : "a quantity", dim ? dim->unit : "m", text ? text : "");
         return API_E_SCHEMA;
     }
+    /* UDUNITS-2 reads numbers in a unit as factors: "1 000 mm" would be 1 x (0 mm) = 0 and
+     * "2 3 m" 6 m. One number, then a unit that starts with a letter (or "1/", "°", "µ", "%") */
+    if (isdigit((unsigned char)us[0]) && !(us[0] == '1' && us[1] == '/')) {
+        snprintf(msg, cap, "must be one number and a unit such as \"1.5 %s\" (got \"%.40s\")",
+                 dim->unit, text);
+        return API_E_SCHEMA;
+    }
     char ubuf[128];
     snprintf(ubuf, sizeof ubuf, "%s", us);
     for (size_t n = strlen(ubuf); n > 0 && ubuf[n - 1] == ' ';)

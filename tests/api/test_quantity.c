@@ -65,6 +65,8 @@ T_TEST(quantity_conversions)
     T_CHECK_REL(conv(sys, U, "/rated_speed_rpm", "300 rpm"), 300.0, 1e-12);
     T_CHECK_REL(conv(sys, U, "/rated_speed_rpm", "10 rad/s"), 10.0 * 60.0 / (2.0 * PI), 1e-12);
     T_CHECK_REL(conv(sys, U, "/rated_speed_rpm", "2.5 rev/s"), 150.0, 1e-12);
+    T_CHECK_REL(conv(sys, U, "/damping/mass_proportional", "0.6 1/min"), 0.01, 1e-12);
+    T_CHECK_REL(conv(sys, U, "/shaft/sections/0/length", "2.5m"), 2.5, 1e-12);
     T_CHECK_REL(conv(sys, U, "/rigid_bodies/0/unbalance/phase_deg", "0.5 rad"), 0.5 * 180.0 / PI,
                 1e-12);
     T_CHECK_REL(conv(sys, U, "/rigid_bodies/0/unbalance/phase_deg", "30 deg"), 30.0, 1e-12);
@@ -112,6 +114,9 @@ T_TEST(quantity_wrong_dimension_refused)
     REFUSED(U, "/shaft/sections/0/length", "mm", "must be a number or a length");
     REFUSED(U, "/shaft/sections/0/length", "0x10 m", "unknown unit");
     REFUSED(U, "/shaft/sections/0/length", "1000 furlongz", "unknown unit");
+    /* numbers inside the unit would be factors to UDUNITS-2: "1 000 mm" is not 0 m */
+    REFUSED(U, "/shaft/sections/0/length", "1 000 mm", "must be one number and a unit");
+    REFUSED(U, "/shaft/sections/0/length", "2 3 m", "must be one number and a unit");
     /* rotational speed against frequency: UDUNITS-2 would take 1 Hz as 1 rad/s */
     REFUSED(U, "/rated_speed_rpm", "5 Hz", "needs an angle in its unit");
     REFUSED(U, "/rated_speed_rpm", "300 1/min", "needs an angle in its unit");
