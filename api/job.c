@@ -280,8 +280,11 @@ static core_code create_impl(const char *unit_json,
             *unit_failed = 1;
         goto fail;
     }
-    if (full)
-        job->warnings = api_plausible_warnings_text(unit_json, unit_len, request_json, request_len);
+    if (full && api_plausible_warnings_text(unit_json, unit_len, request_json, request_len,
+                                            &job->warnings) != CORE_OK) {
+        rc = api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
+        goto fail;
+    }
     const core_unit *u = api_unit_core(job->unit);
     /* The model is part of the unit's validity (positions on the mesh, sizes). */
     rc = core_model_create(u, &job->model, &e);

@@ -126,15 +126,16 @@ long api_plausible_check(api_doc kind, const cJSON *root, cJSON *warnings)
     return w.oom ? -1 : w.n;
 }
 
-char *api_plausible_warnings_text(const char *unit_json,
-                                  size_t unit_len,
-                                  const char *request_json,
-                                  size_t request_len)
+core_code api_plausible_warnings_text(const char *unit_json,
+                                      size_t unit_len,
+                                      const char *request_json,
+                                      size_t request_len,
+                                      char **out)
 {
     cJSON *arr = cJSON_CreateArray();
-    char *out = NULL;
-    long n = 0;
-    for (int d = 0; d < 2 && arr && n >= 0; d++) {
+    long n = arr ? 0 : -1;
+    *out = NULL;
+    for (int d = 0; d < 2 && n >= 0; d++) {
         const char *text = d == 0 ? unit_json : request_json;
         size_t len = d == 0 ? unit_len : request_len;
         cJSON *doc = text ? cJSON_ParseWithLength(text, len) : NULL;
@@ -142,12 +143,12 @@ char *api_plausible_warnings_text(const char *unit_json,
         n = k < 0 ? -1 : n + k;
         cJSON_Delete(doc);
     }
-    char *text = arr && n > 0 ? cJSON_PrintUnformatted(arr) : NULL;
-    if (text && (out = core_malloc(strlen(text) + 1)) != NULL)
-        memcpy(out, text, strlen(text) + 1);
+    char *text = n > 0 ? cJSON_PrintUnformatted(arr) : NULL;
+    if (text && (*out = core_malloc(strlen(text) + 1)) != NULL)
+        memcpy(*out, text, strlen(text) + 1);
     cJSON_free(text);
     cJSON_Delete(arr);
-    return out;
+    return n < 0 || (n > 0 && !*out) ? CORE_E_NOMEM : CORE_OK;
 }
 
 core_code api_plausible_splice(char **json, const char *warnings)

@@ -16,12 +16,13 @@
 long api_plausible_check(api_doc kind, const cJSON *root, cJSON *warnings);
 
 /* The warnings of a unit and (if request_json is not NULL) an analysis request as compact JSON
- * array text ("[...]", core_malloc'd, free with api_free), or NULL when there are none, the
- * text is not JSON or memory ran out. */
-char *api_plausible_warnings_text(const char *unit_json,
-                                  size_t unit_len,
-                                  const char *request_json,
-                                  size_t request_len);
+ * array text ("[...]", core_malloc'd, free with api_free) in *out, NULL when there are none
+ * (or a text is not JSON: the parsers report that). CORE_OK, or CORE_E_NOMEM (*out NULL). */
+core_code api_plausible_warnings_text(const char *unit_json,
+                                      size_t unit_len,
+                                      const char *request_json,
+                                      size_t request_len,
+                                      char **out);
 
 /* *json is a JSON object text (core_malloc'd): add member "warnings" (a JSON array text)
  * before its closing brace, in place. CORE_OK (also when warnings is NULL) or CORE_E_NOMEM

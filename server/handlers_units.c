@@ -75,8 +75,11 @@ static int validated_unit(
     *stored = strdup(text);
     if (!*stored)
         srv_resp_problem(resp, req, 500, CORE_E_NOMEM, "out of memory", NULL);
-    else
-        *warnings = api_plausible_warnings_text(text, strlen(text), NULL, 0);
+    else if (api_plausible_warnings_text(text, strlen(text), NULL, 0, warnings) != CORE_OK) {
+        srv_resp_problem(resp, req, 500, CORE_E_NOMEM, "out of memory", NULL);
+        free(*stored);
+        *stored = NULL;
+    }
 out:
     if (!*stored) {
         free(*name);

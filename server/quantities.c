@@ -101,7 +101,9 @@ core_code srv_units_convert_text(api_doc kind, char **text, size_t *len, api_rep
 
 size_t srv_units_print_warnings(const char *unit_json, size_t len)
 {
-    char *w = api_plausible_warnings_text(unit_json, len, NULL, 0);
+    char *w = NULL;
+    if (api_plausible_warnings_text(unit_json, len, NULL, 0, &w) != CORE_OK)
+        fprintf(stderr, "hydrorotor: out of memory while checking plausibility\n");
     cJSON *arr = w ? cJSON_Parse(w) : NULL, *e;
     size_t n = 0;
     cJSON_ArrayForEach(e, arr)

@@ -13,6 +13,7 @@
 #include "api/plausible.h"
 #include "api/quantity.h"
 #include "api/unit.h"
+#include "core/mem.h"
 #include "core/unit.h"
 #include "tests/api/job_run.h"
 #include "tests/t.h"
@@ -304,7 +305,8 @@ T_TEST(quantity_plausibility_warnings)
     api_report rep;
     T_CHECK_EQ(api_unit_parse(text, strlen(text), &u, &rep), CORE_OK);
     api_unit_destroy(u);
-    char *w = api_plausible_warnings_text(text, strlen(text), req, strlen(req));
+    char *w = NULL;
+    T_CHECK_EQ(api_plausible_warnings_text(text, strlen(text), req, strlen(req), &w), CORE_OK);
     cJSON *arr = w ? cJSON_Parse(w) : NULL;
     T_CHECK(cJSON_IsArray(arr));
     T_CHECK(warning_at(arr, "unit", "/shaft/sections/0/outer_diameter") >= 0);
@@ -323,7 +325,7 @@ T_TEST(quantity_plausibility_warnings)
     free(text);
     /* the edges: 1e5 and 1e12 N/m are plausible, just outside is not; density 500 is low */
     text = unit_text("2", "0.6", "500", "99999", "20000");
-    w = api_plausible_warnings_text(text, strlen(text), NULL, 0);
+    T_CHECK_EQ(api_plausible_warnings_text(text, strlen(text), NULL, 0, &w), CORE_OK);
     arr = w ? cJSON_Parse(w) : NULL;
     T_CHECK(warning_at(arr, "unit", "/bearings/0/k/0/0") >= 0);
     T_CHECK(warning_at(arr, "unit", "/bearings/1/k/1/1") >= 0);
@@ -334,7 +336,8 @@ T_TEST(quantity_plausibility_warnings)
     api_free(w);
     free(text);
     text = unit_text("2", "0.6", "7850", "1e12", "20000");
-    T_CHECK(api_plausible_warnings_text(text, strlen(text), NULL, 0) == NULL);
+    T_CHECK_EQ(api_plausible_warnings_text(text, strlen(text), NULL, 0, &w), CORE_OK);
+    T_CHECK(w == NULL);
     free(text);
 }
 
@@ -352,4 +355,44 @@ T_TEST(quantity_warnings_in_job_result)
     cJSON_Delete(doc);
     api_free(res);
     free(text);
+}
+
+/* Out of memory at every allocation of ours (test builds: core_fault_arm): NOMEM, nothing
+ * half-made; once no fault hits, the normal result. */
+T_TEST(quantity_out_of_memory)
+{
+    ut_system *sys = load();
+    if (!sys)
+        return;
+    char *text =
+        unit_text("\"2000 mm\"", "\"600 mm\"", "\"7.85 g/cm3\"", "\"150 MN/m\"", "\"20 t\"");
+    for (long n = 1; n < 100; n++) {
+        char *si = NULL, *w = NULL;
+        size_t si_len = 0;
+        api_report rep;
+        api_report_init(&rep);
+        core_fault_arm(n);
+        core_code rc =
+            api_quantity_resolve_text(sys, API_DOC_UNIT, text, strlen(text), &si, &si_len, &rep);
+        int hit = core_fault_hit();
+        core_fault_arm(n);
+        core_code rw = si ? api_plausible_warnings_text(si, si_len, NULL, 0, &w) : CORE_OK;
+        int hit_w = core_fault_hit();
+        core_fault_arm(0);
+        if (hit) {
+            T_CHECK_EQ(rc, CORE_E_NOMEM);
+            T_CHECK(si == NULL);
+        } else {
+            T_CHECK_EQ(rc, CORE_OK);
+            T_CHECK(si != NULL);
+            T_CHECK_EQ(rw, hit_w ? CORE_E_NOMEM : CORE_OK);
+            T_CHECK(w == NULL); /* a plausible unit */
+        }
+        api_free(si);
+        api_free(w);
+        if (!hit && !hit_w)
+            break;
+    }
+    free(text);
+    ut_free_system(sys);
 }
