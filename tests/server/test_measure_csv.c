@@ -4,6 +4,7 @@
  * requests with quantity strings ("600 mm", "150 MN/m", "150 rpm") stored in SI; warnings[]
  * for implausible values. The binary is HYDROROTOR_BIN. */
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -302,4 +303,57 @@ T_TEST(meas_csv_multipart_parts)
                 "<malformed>");
     T_CHECK(srv_multipart_is(" Multipart/Form-Data; boundary=x"));
     T_CHECK(!srv_multipart_is("multipart/mixed; boundary=x"));
+}
+
+/* Several clients at once convert quantities on the server's HTTP threads (one UDUNITS-2
+ * system behind a mutex, server/quantities.c): every unit stored with the same SI values.
+ * Named for `make tsan`, which runs it against the thread-sanitized server. */
+typedef struct tsan_client {
+    unsigned port;
+    int ok;
+} tsan_client;
+
+static void *tsan_client_main(void *arg)
+{
+    tsan_client *c = arg;
+    for (int i = 0; i < 4; i++) {
+        tc_resp r;
+        if (post(c->port, "/api/v1/units", "application/json", unit_mm, &r) == 0 &&
+            r.status == 201) {
+            cJSON *o = body_json(&r);
+            c->ok += at(o, (const char *const[]){"shaft", "sections", "0", "outer_diameter",
+                                                 NULL}) == 0.6;
+            cJSON_Delete(o);
+        }
+        tc_resp_fini(&r);
+    }
+    return NULL;
+}
+
+T_TEST(meas_csv_tsan_concurrent_quantities)
+{
+    enum { N = 4 };
+    tc_server s;
+    const char *extra[] = {"--workers", "1", "--http-threads", "4", NULL};
+    if (tc_server_init(&s) != 0 || tc_server_start(&s, extra) != 0) {
+        tc_server_dump_log(&s);
+        T_CHECK(0);
+        return;
+    }
+    pthread_t th[N];
+    tsan_client cs[N];
+    for (int k = 0; k < N; k++) {
+        cs[k].port = s.port;
+        cs[k].ok = 0;
+        T_CHECK_EQ(pthread_create(&th[k], NULL, tsan_client_main, &cs[k]), 0);
+    }
+    for (int k = 0; k < N; k++) {
+        pthread_join(th[k], NULL);
+        T_CHECK_EQ(cs[k].ok, 4);
+    }
+    int rc = tc_server_stop(&s);
+    T_CHECK_EQ(rc, 0);
+    if (rc != 0)
+        tc_server_dump_log(&s);
+    tc_server_cleanup(&s);
 }
