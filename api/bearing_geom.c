@@ -1,4 +1,4 @@
-/* api/bearing_geom.c — a bearing's "geometry" JSON (API.md "Bearings with geometry") ->
+/* api/bearing_geom.c — a bearing's "geometry" JSON (docs/API.md "Bearings with geometry") ->
  * core_bearing_geom in SI, every field checked at its JSON Pointer. */
 #include <math.h>
 #include <string.h>
@@ -261,7 +261,7 @@ int api_bearing_geom_parse(const cJSON *item,
         }
         out->min_speed = api_rpm_to_rad_s(min_rpm);
     } else {
-        /* API.md: default 5 % of rated_speed_rpm, else 1 rpm */
+        /* docs/API.md: default 5 % of rated_speed_rpm, else 1 rpm */
         out->min_speed = rated_speed > 0 ? 0.05 * rated_speed : api_rpm_to_rad_s(1.0);
     }
     const char *type = NULL;

@@ -1,4 +1,4 @@
-/* api/bearing_int.h — fluid-film bearings with a geometry across api/ (API.md "Bearings with
+/* api/bearing_int.h — fluid-film bearings with a geometry across api/ (docs/API.md "Bearings with
  * geometry", MODEL §10): unit parsing (api/bearing_geom.c), the per-speed coefficient tables
  * of a job and the bearing_coefficients analysis (api/job_bearing.c), result members
  * (api/result_bearing.c) and plots (api/plot_bearing.c). Internal to api/.

@@ -17,7 +17,7 @@
 
 typedef struct api_job api_job;
 
-/* Parse and validate unit_json (a unit, API.md) and request_json (an analysis request).
+/* Parse and validate unit_json (a unit, docs/API.md) and request_json (an analysis request).
  * CORE_OK: *out is a new job the caller destroys. Else *out is NULL and rep lists the errors
  * with JSON Pointers into the document at fault: the unit is checked first and, when it fails,
  * the request is not examined (*unit_failed = 1; unit_failed may be NULL). rep->code tells
@@ -92,7 +92,7 @@ core_code api_job_run_chunk(
     api_job *job, size_t k, size_t n_chunks, core_progress_fn progress, void *ctx, core_err *err);
 
 /* After every chunk succeeded: merge and serialise. CORE_OK: *result_json is the result
- * document (API.md shapes), NUL-terminated; caller frees with api_free. */
+ * document (docs/API.md shapes), NUL-terminated; caller frees with api_free. */
 core_code api_job_finish(api_job *job, char **result_json, core_err *err);
 
 /* Free a string returned by api/ (results, SVG, CSV, problem documents). NULL is fine. */

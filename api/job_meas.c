@@ -198,7 +198,7 @@ static core_code oom(core_err *err)
 }
 
 /* Least-squares fit of x ~ a0 + a cos(w t) + b sin(w t) over the record (3x3 normal
- * equations by Cramer's rule); amplitude and phase of A cos(w t + phi) (API.md phases). */
+ * equations by Cramer's rule); amplitude and phase of A cos(w t + phi) (docs/API.md phases). */
 static void sine_fit(const double *x, size_t n, double fs, double w, double *amp, double *phase)
 {
     double s[3][3] = {{0}}, r[3] = {0};

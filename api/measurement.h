@@ -1,4 +1,4 @@
-/* api/measurement.h — measurement records (API.md "Measurements"): JSON and CSV in, validated
+/* api/measurement.h — measurement records (docs/API.md "Measurements"): JSON and CSV in, validated
  * against the unit they belong to, the stored form (metadata JSON + one float array per
  * channel), the raw CSV and the decimated preview out.
  *

@@ -4,7 +4,7 @@ info:
   version: 1.0.0
   summary: Rotor dynamics of vertical hydropower units (Gustavsson 2008) as a service.
   description: |
-    The contract of API.md as OpenAPI 3.1. SI units everywhere; the only non-SI fields carry
+    The contract of docs/API.md as OpenAPI 3.1. SI units everywhere; the only non-SI fields carry
     their unit in the name (`*_rpm`, `*_hz`, `*_deg`). Ids of units, jobs and measurements are
     positive integers. Timestamps are RFC 3339 UTC (`2026-12-14T07:18:02.123Z`). Errors are
     `application/problem+json` (RFC 9457) with `errors[]` naming offending fields by JSON
@@ -326,7 +326,7 @@ paths:
         - { name: format, in: query, schema: { type: string, enum: [json, csv], default: json } }
       responses:
         "200":
-          description: Result (shape per analysis type, API.md)
+          description: Result (shape per analysis type, docs/API.md)
           content:
             application/json:
               schema:
@@ -588,7 +588,7 @@ components:
         geometry:
           description: |
             a fluid-film bearing whose k, c (and m) are computed at each analysis speed
-            (MODEL.md §10). It may stand alone or beside typed coefficients (k with optional c,
+            (docs/MODEL.md §10). It may stand alone or beside typed coefficients (k with optional c,
             m; or speed_table), which are validated as without it; a request's "bearings"
             (BearingSource) chooses which set an analysis uses. k and speed_table exclude each
             other; c and m need k (beside a geometry without k they are refused: the geometry
@@ -748,7 +748,7 @@ components:
              sweep, model_comparison, calibrate, pull_separation]
     ModalRequest:
       type: object
-      description: complex modes at one speed (API.md "Result of modal")
+      description: complex modes at one speed (docs/API.md "Result of modal")
       required: [type, speed_rpm]
       additionalProperties: false
       properties:
@@ -833,7 +833,7 @@ components:
       default: computed
       description: |
         Which coefficients bearings with a `geometry` use. `computed` (default): solved from
-        the geometry at every speed of the analysis (API.md "Bearings with geometry"); the
+        the geometry at every speed of the analysis (docs/API.md "Bearings with geometry"); the
         result carries `bearing_coefficients`. `typed`: the bearing's typed `k`/`c`/`m` or
         `speed_table` given beside its geometry; nothing is computed and the result has no
         `bearing_coefficients` member. Bearings without a geometry always use their typed

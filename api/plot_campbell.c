@@ -453,7 +453,7 @@ core_code api_plot_campbell_locus(const api_plot_in *in, char **svg, core_err *e
         cb_free(&d);
         return core_err_set(err, CORE_E_NOMEM, "plot", "out of memory");
     }
-    /* Natural frequency f_n = f_d / sqrt(1 - zeta^2) (modes have zeta < 0.99, API.md). */
+    /* Natural frequency f_n = f_d / sqrt(1 - zeta^2) (modes have zeta < 0.99, docs/API.md). */
     double fmax_ = 0;
     for (size_t i = 0; i < d.n_modes * d.n_speeds; i++) {
         double z = d.zeta[i];

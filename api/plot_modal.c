@@ -4,7 +4,7 @@
  * Re(S e^{i w t})) and the orbit envelope +-a (a = orbit major semi-axis per node) against
  * z. Units are vertical, so z is the VERTICAL axis pointing DOWN (top of the shaft at the
  * top of the plot, as the machine stands); displacement is horizontal, normalised so the
- * largest translational amplitude is 1 (API.md). The unit's bearings, rigid bodies,
+ * largest translational amplitude is 1 (docs/API.md). The unit's bearings, rigid bodies,
  * generator and turbine are drawn at their z with their names on the right.
  * "root-locus": damping ratio against natural frequency of every mode at that speed,
  * markers by whirl, labelled with the mode index (overdamped roots only counted in a note). */

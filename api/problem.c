@@ -1,4 +1,4 @@
-/* api/problem.c — RFC 9457 problem documents (STYLE E6; API.md "Errors").
+/* api/problem.c — RFC 9457 problem documents (STYLE E6; docs/API.md "Errors").
  * The text is printed by cJSON and copied into core_malloc memory, so callers free it with
  * api_free like every api/ string, and fault injection covers the copy. */
 #include "api/problem.h"

@@ -1,4 +1,4 @@
-/* api/problem.h — RFC 9457 problem documents in API.md's shape (STYLE E6). */
+/* api/problem.h — RFC 9457 problem documents in docs/API.md's shape (STYLE E6). */
 #ifndef API_PROBLEM_H
 #define API_PROBLEM_H
 

@@ -1,4 +1,4 @@
-/* api/request.c — analysis request JSON (API.md "Analysis requests") -> api_request, checked
+/* api/request.c — analysis request JSON (docs/API.md "Analysis requests") -> api_request, checked
  * against the unit it runs on (component names of unbalance-response points). */
 #include "api/request.h"
 

@@ -1,4 +1,4 @@
-/* api/request.h — analysis request JSON (API.md "Analysis requests") -> api_request. */
+/* api/request.h — analysis request JSON (docs/API.md "Analysis requests") -> api_request. */
 #ifndef API_REQUEST_H
 #define API_REQUEST_H
 
@@ -26,7 +26,7 @@ typedef enum api_analysis {
 #define API_MAX_POINTS             64   /* reported points per unbalance-response request */
 #define API_MAX_CONTINUATION_STEPS 1000 /* static: largest continuation_steps */
 
-/* Which coefficients a bearing with a geometry uses ("bearings" of a request, API.md). */
+/* Which coefficients a bearing with a geometry uses ("bearings" of a request, docs/API.md). */
 typedef enum api_bearing_source {
     API_BEARINGS_COMPUTED = 0, /* solved from the geometry at the job's speeds */
     API_BEARINGS_TYPED         /* the bearing's typed k / c / m or speed_table */

@@ -1,5 +1,5 @@
 /* api/request_meas.c — measurement analysis requests (bearing_load, spectrum, shaft_loads,
- * bearing_identification; API.md "Measurements", issue 7) -> api_meas_request.
+ * bearing_identification; docs/API.md "Measurements", issue 7) -> api_meas_request.
  *
  * Common members: "type", "measurement_id" or inline "measurement", and for the load-based
  * types "reference_measurement_id" or inline "reference" (the standstill record for the

@@ -41,7 +41,7 @@
  *                  "max": [...]}]}                      peak force magnitude over a
  *                                                       revolution (force orbit major
  *                                                       semi-axis), N
- *   bearing forces are the force the shaft puts on the bearing, K_b u + C_b u' (API.md), u
+ *   bearing forces are the force the shaft puts on the bearing, K_b u + C_b u' (docs/API.md), u
  *   relative to the bearing's support when it has one; arrays are parallel to speed_rpm.
  *   With bearing supports also
  *    "supports": [{"bearing", "node", "z", "x": {...}, "y": {...}, "major", "minor",
@@ -157,7 +157,7 @@ supports_shape(api_jb *bp, cJSON *o, const double complex *shape, const core_mod
     }
 }
 
-/* "modes" and "overdamped" of one eigen-analysis (API.md modal shapes) into root. */
+/* "modes" and "overdamped" of one eigen-analysis (docs/API.md modal shapes) into root. */
 static void modes_json(api_jb *bp, cJSON *root, const core_modes *modes, const core_model *model)
 {
     size_t n_nodes = core_model_n_nodes(model);
@@ -302,7 +302,7 @@ static harm harmonic(api_jb *b, cJSON *obj, const char *key)
     return h;
 }
 
-/* x(t) = Re(X e^{i w t}) = |X| cos(w t + arg X): the phase is arg X (API.md sign). */
+/* x(t) = Re(X e^{i w t}) = |X| cos(w t + arg X): the phase is arg X (docs/API.md sign). */
 static void harm_push(api_jb *b, harm h, double complex v)
 {
     push_num(b, h.amp, cabs(v), "amplitude");

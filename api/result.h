@@ -1,4 +1,4 @@
-/* api/result.h — core results -> result JSON documents in API.md's shapes (the shapes are
+/* api/result.h — core results -> result JSON documents in docs/API.md's shapes (the shapes are
  * written out at the top of api/result.c). Numbers are printed by cJSON (the shortest of
  * %.15g / %.17g that reads back exactly); a non-finite value is refused with
  * CORE_E_NONFINITE (cJSON would print it as null, STYLE M4), except the documented nulls of

@@ -1,4 +1,4 @@
-/* api/unit.c — unit JSON (API.md "Unit definition") -> core_unit in SI, with every
+/* api/unit.c — unit JSON (docs/API.md "Unit definition") -> core_unit in SI, with every
  * validation rule of the contract (see api/unit.h). All errors of a document are collected,
  * each at its JSON Pointer; nothing partial survives a failure. */
 #include "api/unit.h"
@@ -189,7 +189,7 @@ static void parse_materials(pctx *c, const cJSON *obj)
         }
         if (got_nu == API_GOT_ABSENT && got_g == API_GOT_ABSENT)
             api_json_error(c->rep, mp, NULL, "needs nu or G");
-        if (got_g == API_GOT_OK) /* G wins when both are given (API.md) */
+        if (got_g == API_GOT_OK) /* G wins when both are given (docs/API.md) */
             mat->G = g;
         else if (got_nu == API_GOT_OK)
             mat->G = mat->E / (2.0 * (1.0 + nu));
@@ -389,7 +389,7 @@ static void parse_bearing(
         check_z(c, ptr, "z", &b->z, who);
     /* issue 6: a support between the bearing and ground, whatever gives the coefficients */
     api_bearing_support_parse(item, ptr, b, c->rep);
-    double min_rpm = 0; /* a field of fluid-film bearings (API.md) */
+    double min_rpm = 0; /* a field of fluid-film bearings (docs/API.md) */
     api_got got_min =
         api_json_get_number(item, ptr, "min_speed_rpm", API_OPTIONAL, API_NONNEG, &min_rpm, c->rep);
     int has_k = has_member(item, "k");
@@ -589,7 +589,7 @@ static void parse_pull(pctx *c, const cJSON *mp, core_generator *g, api_got got_
                        "pole_pairs)");
 }
 
-/* The generator and the turbine may carry a display name (API.md: every component has an
+/* The generator and the turbine may carry a display name (docs/API.md: every component has an
  * optional name); results refer to them as "generator" and "turbine", so it is only checked. */
 static void check_label(pctx *c, const cJSON *obj, const char *ptr)
 {

@@ -1,4 +1,4 @@
-/* api/unit.h — unit JSON (API.md "Unit definition") -> core_unit, with every validation rule:
+/* api/unit.h — unit JSON (docs/API.md "Unit definition") -> core_unit, with every validation rule:
  * JSON Pointer per error, several errors per document, unknown fields refused by name,
  * nothing partial on failure. */
 #ifndef API_UNIT_H

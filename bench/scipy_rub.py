@@ -3,7 +3,7 @@
 
 Reads the reduced paper F system written by bench/bench_bifurcation.c ($BENCH_RUB_EXPORT):
     M q'' + (C + omega G) q' + K q = Re(F e^{i omega t}) + F0 + fC(q, q')
-with the discharge-ring contact fC on the turbine DOFs (MODEL.md section 6, core/contact.h:
+with the discharge-ring contact fC on the turbine DOFs (docs/MODEL.md section 6, core/contact.h:
 smoothed sign v / sqrt(v^2 + vs^2)), integrates it from rest over the same revolutions with
 scipy.integrate.solve_ivp(method="DOP853") at the same rtol and atol (displacements atol_disp,
 velocities atol_vel) as the core run, samples the Poincare sections omega t = 2 pi k from the

@@ -1,5 +1,5 @@
 /* core/bearing_film.h — finite-difference Reynolds solver for one fluid-film region (a pad, or
- * the full 360 deg film of a plain bearing), MODEL.md §10 (T 15).
+ * the full 360 deg film of a plain bearing), docs/MODEL.md §10 (T 15).
  *
  * The film is written in dimensionless form. With c a reference clearance (plain: radial
  * clearance; tilting pad: the pad's machined clearance C_p), R the journal radius, Omega the

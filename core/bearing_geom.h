@@ -1,5 +1,5 @@
 /* core/bearing_geom.h — a fluid-film guide bearing described by its geometry and static load
- * (API.md "Bearings with geometry", MODEL.md §10): one evaluator that solves the plain or
+ * (docs/API.md "Bearings with geometry", docs/MODEL.md §10): one evaluator that solves the plain or
  * tilting-pad bearing at a spin speed and gives the linear coefficients the FE model uses.
  *
  * The load law: F(omega) = force (omega / ref_speed)^exponent in direction `direction` (rad

@@ -1,5 +1,5 @@
 /* core/bearing_load.h — guide-bearing static loads taken from the rotor's own stationary point
- * ("load": {"from": "static"}, MODEL.md §5 and §10; T §7 names load-dependent bearings as the
+ * ("load": {"from": "static"}, docs/MODEL.md §5 and §10; T §7 names load-dependent bearings as the
  * model's weakest assumption).
  *
  * On a vertical unit the guide bearings carry the lateral forces on the rotor (the turbine's

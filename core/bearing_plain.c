@@ -140,7 +140,7 @@ static double attitude_of(const double w[2], double ex, double ey)
     return atan2(w[0] * ey - w[1] * ex, w[0] * ex + w[1] * ey);
 }
 
-/* ---- short bearing (Ocvirk), benchmarks.md §4.1 ------------------------------------- */
+/* ---- short bearing (Ocvirk), docs/benchmarks.md §4.1 ------------------------------------- */
 
 static double ocvirk_sommerfeld(double e)
 {

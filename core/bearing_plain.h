@@ -1,8 +1,8 @@
 /* core/bearing_plain.h — plain (fixed-geometry) journal bearing: static equilibrium and the
- * eight linear coefficients at one speed (MODEL.md §10, benchmarks.md §4).
+ * eight linear coefficients at one speed (docs/MODEL.md §10, docs/benchmarks.md §4).
  *
  * Models:
- *  - CORE_PLAIN_SHORT: Ocvirk's short-bearing closed form (pi film), benchmarks.md §4.1.
+ *  - CORE_PLAIN_SHORT: Ocvirk's short-bearing closed form (pi film), docs/benchmarks.md §4.1.
  *    Grooves are ignored (the closed form has none); the load must be nonzero.
  *  - CORE_PLAIN_FINITE: finite-difference Reynolds solution with the Reynolds cavitation
  *    condition (core/bearing_film.h) over the full 360 deg film, or over the lands between

@@ -1,6 +1,6 @@
 /* core/bearing_tilt.h — tilting-pad journal bearing: pad moment equilibrium, journal
- * equilibrium and the pad-assembly (Lund 1964) reduction (MODEL.md §10, benchmarks.md §5.1,
- * T §2.3 and Fig 4).
+ * equilibrium and the pad-assembly (Lund 1964) reduction (docs/MODEL.md §10, docs/benchmarks.md
+ * §5.1, T §2.3 and Fig 4).
  *
  * Geometry (MODEL §10): pad p = 0 .. pads-1 has its pivot at
  *   theta_p = first_pivot + p * 2 pi / pads,

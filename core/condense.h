@@ -1,5 +1,5 @@
 /* core/condense.h — exact static condensation of a DOF set (MODEL §2 massless DOFs; the
- * Guyan transformation of benchmarks.md §6).
+ * Guyan transformation of docs/benchmarks.md §6).
  *
  * The n DOFs split into masters (kept, in ascending original order) and slaves s. From a
  * stiffness K (n x n, column-major, need not be symmetric):

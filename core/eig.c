@@ -1,4 +1,4 @@
-/* core/eig.c — state-space eigen-analysis and whirl classification (MODEL §3, API.md "modal").
+/* core/eig.c — state-space eigen-analysis and whirl classification (MODEL §3, docs/API.md "modal").
  *
  * Regular M: dgeev on A = [[0, I], [-M^-1 K, -M^-1 D]], D = C + omega G (M^-1 by dgetrf/dgetrs
  * straight into A's lower block rows). M with exactly zero rows/columns (massless DOFs), or M
@@ -436,7 +436,7 @@ static int split_pair(size_t n,
     return 1;
 }
 
-/* Scale mode->shape (n entries, raw eigenvector) and classify its whirl (API.md). Only the
+/* Scale mode->shape (n entries, raw eigenvector) and classify its whirl (docs/API.md). Only the
  * n_nodes shaft nodes' blocks (the first 4 n_nodes entries) scale and classify: extra DOFs
  * (bearing supports) are scaled along but decide nothing. */
 static void finish_mode(core_mode *mode, size_t n, size_t n_nodes)

@@ -1,4 +1,4 @@
-/* core/eig.h — state-space eigen-analysis, whirl classification (MODEL §3, API.md "modal").
+/* core/eig.h — state-space eigen-analysis, whirl classification (MODEL §3, docs/API.md "modal").
  *
  * Roots of det(lambda^2 M + lambda (C + omega G) + K) = 0 from the first-order form
  * (LAPACK dgeev on A = [[0, I], [-M^-1 K, -M^-1 (C + omega G)]] when M is regular, dggev on
@@ -30,7 +30,7 @@ typedef struct core_mode {
     double wn;                /* |lambda|, rad/s */
     double zeta;              /* -sigma / |lambda| */
     double logdec;            /* 2 pi zeta / sqrt(1 - zeta^2) */
-    core_whirl whirl;         /* API.md rules (1 % amplitude, 0.01 ratio thresholds) */
+    core_whirl whirl;         /* docs/API.md rules (1 % amplitude, 0.01 ratio thresholds) */
     double whirl_ratio;       /* amplitude-weighted mean of node_whirl_ratio, in [-1, 1] */
     double complex *shape;    /* n_dof right-eigenvector entries (displacement part), scaled
                                  so the largest translational amplitude of the shaft nodes is
@@ -70,7 +70,7 @@ core_eig_ws *core_eig_ws_create_n(size_t n_dof, core_err *err);
 void core_eig_ws_destroy(core_eig_ws *ws); /* NULL is fine */
 
 /* Damped modes of the model at spin omega (rad/s): assembles, solves, classifies whirl,
- * splits degenerate forward/backward pairs into circular parts (API.md), sorts by wd and
+ * splits degenerate forward/backward pairs into circular parts (docs/API.md), sorts by wd and
  * keeps the lowest out->max_modes. out is overwritten.
  * Returns CORE_OK, CORE_E_NONFINITE, CORE_E_NOCONV, CORE_E_SINGULAR, CORE_E_INTERNAL. */
 core_code core_eig_modes(
@@ -93,7 +93,7 @@ core_code core_eig_modes_matrices(size_t n_dof,
                                   core_err *err);
 
 /* Whirl ratio of one node from complex x, y amplitudes: 2 (-Im(conj(X) Y)) / (|X|^2 + |Y|^2),
- * in [-1, 1]; +1 circular forward (API.md). 0 when both vanish. */
+ * in [-1, 1]; +1 circular forward (docs/API.md). 0 when both vanish. */
 double core_whirl_ratio(double complex X, double complex Y);
 
 /* Modal assurance criterion |a^H b|^2 / ((a^H a)(b^H b)) of two complex vectors of length n. */

@@ -9,7 +9,7 @@
 
 /* Tolerances of the eigen-analysis (STYLE M5: documented, not buried).
  * CORE_EIG_DEGEN_RTOL: two roots closer than this (relative to |lambda|) form a degenerate pair
- *   that is split into its circular forward/backward parts (API.md).
+ *   that is split into its circular forward/backward parts (docs/API.md).
  * CORE_EIG_INF_RTOL: a pencil root with |beta| <= tol |alpha| (pencil scaled to unit norms, see
  *   eig.c) is infinite (massless DOFs) and discarded.
  * CORE_EIG_STAB_RTOL, CORE_EIG_STAB_ATOL: a root counts as unstable only when
@@ -18,7 +18,7 @@
  * CORE_EIG_TILT_RTOL: a mode whose largest translation is below this times its largest rotation
  *   (m per rad) is a pure tilting mode: it is scaled by its largest rotation and its whirl is
  *   taken from the slope vectors (ry, -rx) at every node.
- * CORE_EIG_AMP_FRAC, CORE_EIG_WHIRL_TOL: API.md's 1 % amplitude and 0.01 ratio thresholds. */
+ * CORE_EIG_AMP_FRAC, CORE_EIG_WHIRL_TOL: docs/API.md's 1 % amplitude and 0.01 ratio thresholds. */
 #define CORE_EIG_DEGEN_RTOL 1e-8
 #define CORE_EIG_INF_RTOL   1e-7
 #define CORE_EIG_STAB_RTOL  1e-9

@@ -1,5 +1,5 @@
 /* core/reduce.h — model reduction: Guyan, IRS and iterated IRS (MODEL §7, T §2.5, F §3,
- * benchmarks.md §6).
+ * docs/benchmarks.md §6).
  *
  * Masters e (kept, ascending original order), slaves i. With the partitions of M and K,
  *   Guyan          T_G = P [I; -K_ii^-1 K_ie]

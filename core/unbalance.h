@@ -31,7 +31,7 @@ double core_unbalance_omega(const core_unbalance *ub, size_t speed);
 /* Complex amplitude of DOF dof (core_dof) at a speed. */
 double complex core_unbalance_q(const core_unbalance *ub, size_t speed, size_t dof);
 /* Complex amplitude of the force bearing b carries, K_b u + C_b u' (+ M_b u''), x and y
- * (API.md: force the shaft puts on the bearing); u is the journal's displacement relative to
+ * (docs/API.md: force the shaft puts on the bearing); u is the journal's displacement relative to
  * the bearing's support when it has one. */
 void core_unbalance_bearing_force(
     const core_unbalance *ub, size_t speed, size_t bearing, double complex *fx, double complex *fy);

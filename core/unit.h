@@ -4,7 +4,7 @@
  * reads it: core_model_create copies what it needs, so the description may be freed after.
  * Arrays are owned by whoever filled the struct (api: api_unit_destroy).
  * Angles in rad, speeds in rad/s; z is measured from the top end of the shaft, downwards
- * (MODEL.md §1). 2×2 matrices are m[row][col] with index 0 = x, 1 = y. */
+ * (docs/MODEL.md §1). 2×2 matrices are m[row][col] with index 0 = x, 1 = y. */
 #ifndef CORE_UNIT_H
 #define CORE_UNIT_H
 

@@ -1,4 +1,4 @@
-/* server/cli.h — the computing subcommands of the one binary (API.md "Command line"). */
+/* server/cli.h — the computing subcommands of the one binary (docs/API.md "Command line"). */
 #ifndef SRV_CLI_H
 #define SRV_CLI_H
 

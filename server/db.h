@@ -73,7 +73,7 @@ typedef struct srv_job_row {
     int cancel_requested;
 } srv_job_row;
 void srv_job_row_fini(srv_job_row *row);
-/* The job as API.md's job object; NULL on OOM. Caller deletes with cJSON_Delete. */
+/* The job as docs/API.md's job object; NULL on OOM. Caller deletes with cJSON_Delete. */
 cJSON *srv_job_row_json(const srv_job_row *row);
 
 /* Insert a queued job on revision rev of unit_id. *job_id gets the id. SRV_E_NOT_FOUND when

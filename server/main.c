@@ -1,4 +1,4 @@
-/* server/main.c — the only main(): `hydrorotor serve | analyze | validate` (API.md "Command
+/* server/main.c — the only main(): `hydrorotor serve | analyze | validate` (docs/API.md "Command
  * line"). Process-wide setup happens here once, before any thread starts (STYLE T2). */
 #include <dirent.h>
 #include <errno.h>

@@ -171,7 +171,7 @@ static char *failure_doc(const core_err *err)
 {
     api_report rep;
     api_report_init(&rep);
-    /* errors[].pointer must be a JSON Pointer (API.md): a core error names the function at
+    /* errors[].pointer must be a JSON Pointer (docs/API.md): a core error names the function at
      * fault in `where` instead, which is for the log, not the client — then the entry points
      * at the request document as a whole ("") */
     core_err entry = *err;

@@ -1,4 +1,4 @@
-// web/api.js — thin client for the hydrorotor HTTP API (/work/shared/API.md, base /api/v1).
+// web/api.js — thin client for the hydrorotor HTTP API (docs/API.md, base /api/v1).
 // Every call resolves to { ok, status, body, headers }; problem documents (RFC 9457) come
 // back as body with ok = false so the page can show errors[] next to the input.
 

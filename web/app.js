@@ -12,7 +12,7 @@ import { ANALYSES, MEAS_TYPES, resultTables, PLOT_LABELS_MORE, setMeasurementOpt
 import { supportData, supportCount, unbalanceSupportTables, modeSupportTable } from './supports.js';
 import { SOURCE_TYPES, SOURCE_TEXT, bearingInfo, sourceControl, selectedSource, jobSource, staleHint, campbellComparison, coefficientPlots } from './bearings.js';
 
-// ---- example unit (benchmarks.md §3.1, Jeffcott rotor) -----------------------------------
+// ---- example unit (docs/benchmarks.md §3.1, Jeffcott rotor) -----------------------------------
 const EXAMPLE_UNIT = {
   name: 'Jeffcott rotor (benchmark 3.1)',
   rated_speed_rpm: 1500,
@@ -214,7 +214,7 @@ function renderCreate() {
   });
   return h('section', { class: 'card', id: 'create' },
     h('h2', { text: 'Create a unit' }),
-    h('p', { class: 'muted', text: 'Paste a unit definition (API.md “Unit definition”, SI units) or upload a .json file. Field errors from the server appear beside the JSON, with the lines marked.' }),
+    h('p', { class: 'muted', text: 'Paste a unit definition (docs/API.md “Unit definition”, SI units) or upload a .json file. Field errors from the server appear beside the JSON, with the lines marked.' }),
     form);
 }
 
@@ -874,7 +874,7 @@ function criticalTable(r) {
   ], cs);
 }
 
-// unbalance_response (its shape is set by the api layer, not by API.md): for every record
+// unbalance_response (its shape is set by the api layer, not by docs/API.md): for every record
 // of the result's lists (points, bearings, ...) tabulate the peak over the speed sweep of
 // each per-speed series (amplitudes, forces; phases skipped). The full data is in the
 // JSON/CSV downloads.

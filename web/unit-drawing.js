@@ -1,4 +1,4 @@
-// web/unit-drawing.js — schematic SVG of a vertical unit from its JSON (API.md "Unit
+// web/unit-drawing.js — schematic SVG of a vertical unit from its JSON (docs/API.md "Unit
 // definition"), built with DOM methods only (CSP: no innerHTML, no inline styles).
 // z runs downwards from the top of the shaft, as in the contract. Axial positions are to
 // scale; radial sizes are schematic (shaft width proportional to diameter, exaggerated), so
@@ -325,7 +325,7 @@ function arrow(parent, x1, y1, x2, y2, cls) {
 }
 
 // Generator: side view of shaft, spider, rim (height h, centre l below the hub) and stator
-// across the air gap dR (MODEL.md §5: l > 0 means the rim centre lies below the hub).
+// across the air gap dR (docs/MODEL.md §5: l > 0 means the rim centre lies below the hub).
 export function drawGenerator(gen) {
   const W = 420, H = 270;
   const svg = el('svg', { viewBox: `0 0 ${W} ${H}`, class: 'panel-drawing generator-drawing', role: 'img' });

@@ -1,5 +1,5 @@
 /* tests/api/test_bearing_geom.c — the "geometry" of a bearing in the unit JSON
- * (api/bearing_geom.c, API.md "Bearings with geometry"): SI values, defaults, every refusal
+ * (api/bearing_geom.c, docs/API.md "Bearings with geometry"): SI values, defaults, every refusal
  * at its JSON Pointer. */
 #include <math.h>
 #include <string.h>

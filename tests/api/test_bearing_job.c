@@ -5,7 +5,7 @@
  * fluid-film bearing at the disk. The free massless cantilever carries no force, so the disk's
  * translation obeys m u'' + C u' + K u = 0 exactly, with the bearing's K, C: the modes are the
  * roots of det(m l^2 I + l C + K) = 0, a quartic solved here by Durand-Kerner. The bearing is
- * Friswell et al. (2010) Ex. 5.5.1 (benchmarks.md §4.1): D = 0.1 m, L = 0.03 m, c = 0.1 mm,
+ * Friswell et al. (2010) Ex. 5.5.1 (docs/benchmarks.md §4.1): D = 0.1 m, L = 0.03 m, c = 0.1 mm,
  * eta = 0.1 Pa s, 525 N downward on the bearing (direction -90 deg). */
 #include <complex.h>
 #include <math.h>
@@ -112,14 +112,14 @@ T_TEST(bearingjob_modal_uses_ocvirk)
     T_CHECK(b && strcmp(cJSON_GetObjectItemCaseSensitive(b, "name")->valuestring, "guide") == 0);
     T_CHECK_EQ(cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(b, "clamped_speeds_rpm")), 0);
     T_CHECK_REL(bj_at(b, "speed_rpm", 0), 1500, 0);
-    /* 75 rpm = 5 % of rated_speed_rpm 1500 (API.md default) */
+    /* 75 rpm = 5 % of rated_speed_rpm 1500 (docs/API.md default) */
     T_CHECK_REL(bj_num(b, "min_speed_rpm"), 75, 1e-12);
     for (int i = 0; i < 2; i++)
         for (int j = 0; j < 2; j++) {
             T_CHECK_REL(bj_mat(b, "k", 0, i, j), r.coef.k[i][j], 1e-12);
             T_CHECK_REL(bj_mat(b, "c", 0, i, j), r.coef.c[i][j], 1e-12);
         }
-    /* benchmarks.md §4.1 at 1500 rpm, full precision */
+    /* docs/benchmarks.md §4.1 at 1500 rpm, full precision */
     T_CHECK_REL(bj_mat(b, "k", 0, 1, 0), -25.06039e6, 1e-6);
     T_CHECK_REL(bj_mat(b, "c", 0, 1, 1), 294.9116e3, 1e-6);
     T_CHECK_ABS(bj_at(b, "eccentricity_ratio", 0), 0.266298, 1e-6);
@@ -211,7 +211,7 @@ T_TEST(bearingjob_campbell_from_zero_clamps)
         }
     }
     /* the backward mode is overdamped at 0 rpm (film at 75 rpm), so only the forward one is a
-     * track starting there (tracks begin at the first speed, API.md) */
+     * track starting there (tracks begin at the first speed, docs/API.md) */
     T_CHECK_EQ(found, 1);
     cJSON_Delete(doc);
     api_free(out);
@@ -243,7 +243,7 @@ T_TEST(bearingjob_coefficients_friswell_1500)
     T_CHECK(doc != NULL);
     T_CHECK_REL(bj_at(doc, "speed_rpm", 0), 1500, 0);
     const cJSON *b = cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(doc, "bearings"), 0);
-    /* benchmarks.md §4.1, Friswell Ex. 5.5.1 at 1500 rpm, full precision, 1e-6 */
+    /* docs/benchmarks.md §4.1, Friswell Ex. 5.5.1 at 1500 rpm, full precision, 1e-6 */
     T_CHECK_ABS(bj_at(b, "eccentricity_ratio", 0), 0.266298, 1e-6);
     T_CHECK_ABS(bj_at(b, "attitude_deg", 0) * BJ_PI / 180, 1.232552, 1e-6);
     static const double k[2][2] = {{12.80796e6, 16.39359e6}, {-25.06039e6, 8.81530e6}};

@@ -107,7 +107,7 @@ T_TEST(job_modal_jeffcott)
     const cJSON *shape = cJSON_GetObjectItemCaseSensitive(m1, "shape");
     T_CHECK_EQ(cJSON_GetArraySize(shape), 3);
     const cJSON *mid = cJSON_GetArrayItem(shape, 1);
-    /* Largest translational amplitude (of x or y) 1 (API.md), at the disk; circular. */
+    /* Largest translational amplitude (of x or y) 1 (docs/API.md), at the disk; circular. */
     const cJSON *x = cJSON_GetObjectItemCaseSensitive(mid, "x");
     const cJSON *y = cJSON_GetObjectItemCaseSensitive(mid, "y");
     double ax = hypot(num(x, "re"), num(x, "im")), ay = hypot(num(y, "re"), num(y, "im"));
@@ -175,7 +175,7 @@ T_TEST(job_campbell_chunks_identical)
 
 T_TEST(job_campbell_critical_damping)
 {
-    /* A rigid rotor (benchmarks.md §3.4(a) mass on a 1000x stiff massless shaft, bearings
+    /* A rigid rotor (docs/benchmarks.md §3.4(a) mass on a 1000x stiff massless shaft, bearings
      * k = 1e6 N/m at 0 and 0.5 m, damper c in each): bounce zeta = c / sqrt(2 k m) at every
      * speed, critical at W = wn sqrt(1 - zeta^2), wn = sqrt(2k/m). c = 1523.7 gives zeta 0.097
      * (AF 5.1, not critically damped), c = 5600 zeta 0.357 (AF 1.4 < 2.5: critically damped,

@@ -2,10 +2,10 @@
  * unit of examples/kaplan_45mw.json, reduced to paper F's 8 master DOFs (generator rotor node 1
  * and turbine runner node 8, 4 DOFs each; F §3 "reduced from 36 to 8").
  *
- * The unit is written here as JSON with the parameters of paper F Table 1 (txt lines
- * 4870-4893: masses, inertias, bearings, kC = 1e11 N/m, mu = 0.2, delta = 1 mm, e = 0.2 mm)
- * and the shaft chosen in examples/README.md; each test scales or switches off what it needs
- * (bearing damping, cross-coupled stiffness, lateral force, clearance).
+ * The unit is written here as JSON with the parameters of paper F Table 1 (masses, inertias,
+ * bearings, kC = 1e11 N/m, mu = 0.2, delta = 1 mm, e = 0.2 mm) and the shaft chosen in
+ * examples/README.md; each test scales or switches off what it needs (bearing damping,
+ * cross-coupled stiffness, lateral force, clearance).
  *
  * The checks are independent of the simulation's own bookkeeping:
  *   energy balance   undamped, symmetric K, contact-free: the work of the unbalance force
@@ -374,7 +374,7 @@ T_TEST(paperf_period1_detected)
 
 /* ---- run-up ramp (core_transient_params.omega_end) -------------------------------------- */
 
-/* Rub-free Jeffcott rotor of tests/api/test_rub_job.c (benchmarks.md §3.1: k = 368264.47 N/m,
+/* Rub-free Jeffcott rotor of tests/api/test_rub_job.c (docs/benchmarks.md §3.1: k = 368264.47 N/m,
  * m = 5 kg, a rigid disk at the bearing with a massless free stub, so the disk's x obeys
  * m x'' + c x' + k x = f exactly) run up linearly from 0.6 to 1.4 wn over 150 revolutions,
  * zeta = 0.02, e = 23.7 um, clearance 1 m (no contact). Independent solution: the same ODE

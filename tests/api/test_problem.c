@@ -1,4 +1,4 @@
-/* tests/api/test_problem.c — problem documents (RFC 9457, STYLE E6, API.md "Errors"):
+/* tests/api/test_problem.c — problem documents (RFC 9457, STYLE E6, docs/API.md "Errors"):
  * shape parsed back with cJSON, titles = HTTP reason phrases (RFC 9110 §15), the code map. */
 #include <string.h>
 

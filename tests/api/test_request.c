@@ -1,4 +1,4 @@
-/* tests/api/test_request.c — api_request_parse (API.md "Analysis requests").
+/* tests/api/test_request.c — api_request_parse (docs/API.md "Analysis requests").
  * Expected speeds come from the contract's definitions: steps points, both ends included,
  * rpm * 2 pi / 60 rad/s. */
 #include <stdio.h>
@@ -82,7 +82,7 @@ T_TEST(apireq_modal)
     api_request_destroy(r);
     r = PARSE_OK(NULL, "{\"type\":\"modal\",\"speed_rpm\":0}");
     if (r) {
-        T_CHECK_EQ(r->n_modes, 10); /* API.md default */
+        T_CHECK_EQ(r->n_modes, 10); /* docs/API.md default */
         T_CHECK_REL(r->omegas[0], 0, 0);
     }
     api_request_destroy(r);
@@ -94,7 +94,7 @@ T_TEST(apireq_modal)
 
 T_TEST(apireq_campbell)
 {
-    /* API.md's example: 101 points from 0 to 500 rpm, both ends included: 5 rpm apart */
+    /* docs/API.md's example: 101 points from 0 to 500 rpm, both ends included: 5 rpm apart */
     api_request *r = PARSE_OK(NULL, "{\"type\":\"campbell\",\"speed_rpm\":{\"from\":0,\"to\":500,"
                                     "\"steps\":101},\"modes\":8,\"orders\":[1,2,5]}");
     if (r) {

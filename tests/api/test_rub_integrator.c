@@ -3,7 +3,7 @@
  * closed-form steady unbalance response, bad values are refused with a pointer.
  *
  * Unit: tests/api/test_rub_job.c's Jeffcott rotor (rigid disk m = 5 kg on a bearing k to
- * ground, benchmarks.md §3.1 k = 368264.47 N/m, massless stub condensed out), clearance 1 m so
+ * ground, docs/benchmarks.md §3.1 k = 368264.47 N/m, massless stub condensed out), clearance 1 m so
  * there is no contact. Steady radius at s = omega / wn, damping ratio zeta, eccentricity e:
  * r / e = s^2 / sqrt((1 - s^2)^2 + (2 zeta s)^2) (the linear Jeffcott closed form). */
 #include <math.h>

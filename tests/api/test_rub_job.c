@@ -6,8 +6,8 @@
  * m = 5 kg (Jt = 0.01, Jp = 0) at z = 0 with a bearing (k, c) to ground and the turbine on the
  * same node, and a massless free-ended Euler-Bernoulli stub to z = 0.1 m (condensed out; a free
  * end carries no force), so the disk's x, y obey m x'' + c x' + k x = f exactly
- * (benchmarks.md §3.1 k = 368264.47 N/m, m = 5 kg). Contact as benchmarks.md §7 (kC = 10 k,
- * mu = 0.1, R = 0.05 m so that sign(vc) = +1; see test_transient.c for the mapping). */
+ * (docs/benchmarks.md §3.1 k = 368264.47 N/m, m = 5 kg). Contact as docs/benchmarks.md §7 (kC = 10
+ * k, mu = 0.1, R = 0.05 m so that sign(vc) = +1; see test_transient.c for the mapping). */
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>

@@ -1,4 +1,4 @@
-/* tests/api/test_tfig4.c — T Fig 4 (Gustavsson 2008, T §2.3, txt lines 873-883) through api_job:
+/* tests/api/test_tfig4.c — T Fig 4 (Gustavsson 2008, T §2.3) through api_job:
  * the 12-pad generator guide bearing of examples/generator_tilting_pad.json (D 1.1 m, L 0.3 m,
  * offset 0.6, arc 26 deg, load 30 kN at 150 rpm growing as Omega^2; clearance 0.25 mm and
  * eta 0.028 Pa s chosen, examples/README.md), its coefficients over 25 ... 300 rpm with the
@@ -17,7 +17,7 @@
  *    K rises faster than Omega (Fig 4 b), C rises (Fig 4 c).
  *  - 12 symmetric pads without pad inertia, load (+x) between pads 12 and 1 (pivots at
  *    15 + 30 k deg), symmetric about the load line: kxy = kyx = 0, cxy = cyx = 0
- *    (benchmarks.md §5.1). */
+ *    (docs/benchmarks.md §5.1). */
 #include <complex.h>
 #include <math.h>
 #include <stdlib.h>

@@ -1,7 +1,7 @@
-/* tests/api/test_unit.c — api_unit_parse (API.md "Unit definition"), the JSON helpers
+/* tests/api/test_unit.c — api_unit_parse (docs/API.md "Unit definition"), the JSON helpers
  * (api/json_check.h) and the unit conversions (api/units.h).
  * Expected SI values are computed here from the fixture's numbers with the contract's and
- * MODEL.md's formulas (rpm * 2 pi / 60, G = E / (2 (1 + nu)), MODEL §5 ke), never taken
+ * docs/MODEL.md's formulas (rpm * 2 pi / 60, G = E / (2 (1 + nu)), MODEL §5 ke), never taken
  * from the parser's output. */
 #include <math.h>
 #include <stdio.h>
@@ -96,8 +96,8 @@ static api_unit *expect_ok(const char *text, int line)
 
 T_TEST(apiunit_example_si)
 {
-    /* API.md's example verbatim. Its turbine sits at z = 9.0 on a 2.0 m shaft: the contract's
-     * own example is refused, with the sentence API.md shows for this rule. */
+    /* docs/API.md's example verbatim. Its turbine sits at z = 9.0 on a 2.0 m shaft: the contract's
+     * own example is refused, with the sentence docs/API.md shows for this rule. */
     size_t len = 0;
     char *text = read_fixture("example.json", &len);
     T_CHECK(text != NULL);
@@ -165,7 +165,7 @@ T_TEST(apiunit_full_si)
     T_CHECK_REL(cu->sections[0].G, 2.07e11 / (2 * (1 + 0.287)), 1e-15); /* G from nu */
     T_CHECK_REL(cu->sections[0].rho, 7830, 0);
     T_CHECK_EQ(cu->sections[0].elements, 3);
-    T_CHECK_REL(cu->sections[1].G, 2.64e10, 0); /* G wins over nu (API.md) */
+    T_CHECK_REL(cu->sections[1].G, 2.64e10, 0); /* G wins over nu (docs/API.md) */
     T_CHECK_REL(cu->sections[1].rho, 0, 0);
     T_CHECK_REL(cu->sections[1].inner_diameter, 0, 0);
     T_CHECK_EQ(cu->sections[1].elements, 7);

@@ -5,7 +5,7 @@
 //
 // Flow: open the dashboard (CSP header present), paste an invalid unit (bearing off the
 // shaft) and see its JSON Pointer beside the JSON with the line marked, paste a valid
-// Jeffcott rotor (benchmarks.md §3.1), see it drawn and listed, run a Campbell analysis
+// Jeffcott rotor (docs/benchmarks.md §3.1), see it drawn and listed, run a Campbell analysis
 // from the form, wait for the progress bar, check the plots loaded and the critical-speed
 // table, with no console errors and no CSP violations; screenshot to artifacts/. Then a small
 // unit with generator, turbine and geometry bearing: its panels, a static analysis from the
@@ -40,7 +40,7 @@ function check(name, cond, detail) {
   else { failed++; console.log('FAIL - ' + name + (detail !== undefined ? ': ' + detail : '')); }
 }
 
-// benchmarks.md §3.1: L = 0.6 m, d = 0.02 m, massless shaft (rho = 0, MODEL.md), 5 kg disk at
+// docs/benchmarks.md §3.1: L = 0.6 m, d = 0.02 m, massless shaft (rho = 0, docs/MODEL.md), 5 kg disk at
 // midspan, stiff supports. k = 48EI/L^3 = 368 264.47 N/m, w_n = sqrt(k/m) -> 2591.59 rpm,
 // independent of spin (disk at midspan does not tilt in mode 1). Bearings of 1e9 N/m lower
 // it by 0.02 %, Timoshenko shear (12EI/(kappa G A L^2) = 0.24 %) by about 0.12 %.
@@ -57,7 +57,7 @@ const unit = {
     { name: 'lower bearing', z: 0.6, k: [[1e9, 0], [0, 1e9]], c: [[0, 0], [0, 0]] },
   ],
 };
-// Invalid: the second bearing lies 11.4 m below the end of a 0.6 m shaft (API.md: "a position
+// Invalid: the second bearing lies 11.4 m below the end of a 0.6 m shaft (docs/API.md: "a position
 // off the shaft" -> 422 with a pointer to the field).
 const bad = JSON.parse(JSON.stringify(unit));
 bad.name = 'invalid unit';
@@ -185,7 +185,7 @@ try {
   check('critical-speed table has rows', rows.length > 0, JSON.stringify(rows));
   const first1x = rows.find((r) => r[0] === '1×');
   const rpm = first1x ? Number(first1x[3]) : NaN;
-  check(`first 1× critical speed ≈ ${JEFFCOTT_RPM} rpm (benchmarks.md §3.1, 0.5 %)`,
+  check(`first 1× critical speed ≈ ${JEFFCOTT_RPM} rpm (docs/benchmarks.md §3.1, 0.5 %)`,
         Math.abs(rpm - JEFFCOTT_RPM) <= 0.005 * JEFFCOTT_RPM, rpm);
   // the undamped Jeffcott: zeta 0 at the crossing, no amplification factor (null), so the
   // API 684 separation margin applies (api/result.c)
@@ -282,7 +282,7 @@ try {
   await page.screenshot({ path: path.join(ART, 'static.png'), fullPage: true });
 
   // Transient with rub from the form (issue 5), reduced model, short run: its four plots and
-  // summary. Contact law (MODEL.md §6): a contact force only where the orbit reaches the
+  // summary. Contact law (docs/MODEL.md §6): a contact force only where the orbit reaches the
   // clearance, so max contact force = 0 exactly when radius_max < clearance.
   await page.selectOption('#an-type', 'transient');
   await page.fill('#tr-speed', '450');
@@ -377,7 +377,7 @@ try {
   const chans = await page.$$eval('#meas-channels tbody tr', (trs) => trs.map((tr) => tr.cells[0].textContent));
   check('measurement channels shown', chans.join(',') === 's0,s90', JSON.stringify(chans));
   await page.screenshot({ path: path.join(ART, 'measurements.png'), fullPage: true });
-  // The same record as pasted JSON (API.md "Measurements" shape) is stored and listed too.
+  // The same record as pasted JSON (docs/API.md "Measurements" shape) is stored and listed too.
   const jsonRec = { title: 'pasted json run', sample_rate_hz: 100, speed_rpm: 300, channels: [
     { name: 'lc', kind: 'load_cell', bearing: 'upper', angle_deg: 45, k: 2.5e8, samples: [1.2e-6, 1.3e-6, 1.25e-6, 1.22e-6] }] };
   await page.$eval('#measurements details.paste', (d) => { d.open = true; });

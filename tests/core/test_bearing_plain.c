@@ -1,5 +1,5 @@
 /* tests/core/test_bearing_plain.c — plain journal bearings: Ocvirk closed form
- * (benchmarks.md §4.1), Lund & Thomsen tables (§4.2), short-bearing limit, mesh convergence,
+ * (docs/benchmarks.md §4.1), Lund & Thomsen tables (§4.2), short-bearing limit, mesh convergence,
  * Petroff loss, error paths. */
 #include <math.h>
 #include <string.h>
@@ -29,7 +29,7 @@ T_TEST(bearing_plain_ocvirk_friswell_1500rpm)
     double load[2] = {0, -525}, om = 1500 * PT_PI / 30;
     core_bearing_result r;
     T_CHECK_EQ(core_bearing_plain_solve(ws, om, load, &r, &err), CORE_OK);
-    /* benchmarks.md §4.1 worked example, full precision */
+    /* docs/benchmarks.md §4.1 worked example, full precision */
     T_CHECK_ABS(r.eccentricity_ratio, 0.266298, 1e-6);
     T_CHECK_ABS(r.attitude, 1.232552, 1e-6);
     T_CHECK_REL(r.coef.k[0][0], 12.80796e6, 1e-6);
@@ -67,7 +67,7 @@ T_TEST(bearing_plain_ocvirk_friswell_2000rpm_and_load_direction)
     double load[2] = {0, -525}, om = 2000 * PT_PI / 30;
     core_bearing_result r, s;
     T_CHECK_EQ(core_bearing_plain_solve(ws, om, load, &r, NULL), CORE_OK);
-    /* benchmarks.md §4.1, 2000 rpm row [D], 5 digits */
+    /* docs/benchmarks.md §4.1, 2000 rpm row [D], 5 digits */
     T_CHECK_ABS(r.eccentricity_ratio, 0.212571, 1e-6);
     T_CHECK_ABS(r.attitude * 180 / PT_PI, 74.518, 1e-3);
     T_CHECK_REL(r.coef.k[0][0], 13.005e6, 5e-4);
@@ -97,7 +97,7 @@ T_TEST(bearing_plain_ocvirk_friswell_2000rpm_and_load_direction)
     core_bearing_plain_ws_destroy(ws);
 }
 
-/* benchmarks.md §4.1 dimensionless table [D]: columns eps, S_s, phi, a_xx a_xy a_yx a_yy,
+/* docs/benchmarks.md §4.1 dimensionless table [D]: columns eps, S_s, phi, a_xx a_xy a_yx a_yy,
  * b_xx b_xy b_yy */
 static const double ocvirk_table[9][10] = {
     {0.1, 3.11011, 82.708, 2.5308, 9.7577, -10.3811, 1.3284, 19.7905, -2.5325, 20.4872},
@@ -142,7 +142,7 @@ T_TEST(bearing_plain_ocvirk_table)
     core_bearing_plain_ws_destroy(ws);
 }
 
-/* benchmarks.md §4.2, Lund & Thomsen (1978) two-axial-groove bearing, rows
+/* docs/benchmarks.md §4.2, Lund & Thomsen (1978) two-axial-groove bearing, rows
  * (S, eps, phi, Kxx, Kxy, Kyx, Kyy, Bxx, Bxy, Byy), LT frame: x along the load. */
 static const double lt_05[5][10] = {
     {1.656, 0.244, 65.85, 1.69, 5.06, -2.20, 1.95, 9.93, 2.15, 4.80},
@@ -159,7 +159,7 @@ static const double lt_10[5][10] = {
     {0.108, 0.650, 39.72, 3.45, 3.34, -0.23, 1.44, 6.89, 1.72, 1.43},
 };
 
-#define LT_TOL(ref) (0.06 + 0.06 * fabs(ref)) /* ROSS's tolerance, benchmarks.md §4.2 */
+#define LT_TOL(ref) (0.06 + 0.06 * fabs(ref)) /* ROSS's tolerance, docs/benchmarks.md §4.2 */
 
 static void lund_thomsen(double l_over_d, const double (*rows)[10], const core_bearing_opts *o)
 {

@@ -1,5 +1,5 @@
 /* tests/core/test_bearing_tilt.c — tilting-pad bearings: the structure-level checks of
- * benchmarks.md §5.1 (Lund's pad assembly), hand-derived limits (one pad, locked pads =
+ * docs/benchmarks.md §5.1 (Lund's pad assembly), hand-derived limits (one pad, locked pads =
  * fixed-pad bearing, Lund & Thomsen §4.2), the T Fig 4 bearing as a plausibility check, mesh
  * independence and error paths. */
 #include <complex.h>
@@ -14,7 +14,7 @@
 #define TT_PI 3.14159265358979323846
 #define DEG   (TT_PI / 180)
 
-/* benchmarks.md §5.2 geometry (Fillon et al. 1992 via ROSS): 4 pads of 75 deg, pivots at
+/* docs/benchmarks.md §5.2 geometry (Fillon et al. 1992 via ROSS): 4 pads of 75 deg, pivots at
  * 45/135/225/315 deg (load between pads), offset 0.5, preload 0.47, C_p = 148 um,
  * D = 100 mm, L = 70 mm; isoviscous at mu(40 C) = 0.0277 Pa s. */
 static core_tilt_geom lbp4(void)
@@ -174,7 +174,7 @@ T_TEST(bearing_tilt_locked_pads_are_the_fixed_bearing)
     T_CHECK_REL(rt.power_loss, rp.power_loss, 1e-9);
     T_CHECK_REL(rt.max_pressure, rp.max_pressure, 1e-8);
     T_CHECK_EQ(core_bearing_tilt_pad_tilt(tw, 0), 0);
-    /* Lund & Thomsen row (benchmarks.md §4.2): eps 0.477, phi 51.01, Kxx 2.67 Kxy 3.70
+    /* Lund & Thomsen row (docs/benchmarks.md §4.2): eps 0.477, phi 51.01, Kxx 2.67 Kxy 3.70
      * Kyx -0.78 Kyy 1.75, Bxx 6.96 Bxy 1.94 Byy 2.40, LT frame (x along the load) */
     double s = c / W, sb = c * om / W;
     T_CHECK_ABS(rt.eccentricity_ratio, 0.477, 0.01);
@@ -191,7 +191,7 @@ T_TEST(bearing_tilt_locked_pads_are_the_fixed_bearing)
 }
 
 /* Locked preloaded pads are a fixed multi-lobe bearing: Lund & Thomsen's elliptical (lemon)
- * bearing, benchmarks.md §4.2: L/D = 1, preload 0.5, 160 deg lobes, load on the middle of the
+ * bearing, docs/benchmarks.md §4.2: L/D = 1, preload 0.5, 160 deg lobes, load on the middle of the
  * lower lobe, C_p = 200 um; ROSS's tolerances (eps 0.01, phi 2.5 deg, 0.06 + 0.06 |ref|). */
 static const double lt_ell[4][10] = {
     {0.211, 0.260, 87.79, 6.65, 4.36, -3.21, 0.86, 13.09, -2.23, 3.70},
@@ -365,7 +365,7 @@ T_TEST(bearing_tilt_unpreloaded_symmetric_equilibrium)
         T_CHECK_ABS(warm.attitude / DEG, 0, 0.01);
         T_CHECK(cold.eccentricity_ratio > 0.2); /* the regime of the fault */
         T_CHECK_REL(warm.eccentricity_ratio, cold.eccentricity_ratio, 1e-6);
-        /* symmetric about the load line: no cross-coupling (benchmarks.md 5.1) */
+        /* symmetric about the load line: no cross-coupling (docs/benchmarks.md 5.1) */
         T_CHECK_ABS(cold.coef.k[0][1], 0, 1e-8 * cold.coef.k[0][0]);
         T_CHECK_ABS(cold.coef.k[1][0], 0, 1e-8 * cold.coef.k[0][0]);
         T_CHECK_REL(warm.coef.k[0][0], cold.coef.k[0][0], 1e-6);

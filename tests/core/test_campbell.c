@@ -1,5 +1,5 @@
 /* tests/core/test_campbell.c — Campbell sweep, MAC tracking, critical speeds (core/campbell.c).
- * Values: benchmarks.md §2.2 (Friswell Ex. 5.9.1), §3.3(b) (overhung disk criticals), §3.4(a)
+ * Values: docs/benchmarks.md §2.2 (Friswell Ex. 5.9.1), §3.3(b) (overhung disk criticals), §3.4(a)
  * (rigid rotor: closed-form lines and criticals). */
 #include <complex.h>
 #include <math.h>
@@ -74,7 +74,7 @@ static core_unit unit_of(const core_section *s,
     return u;
 }
 
-/* Friswell disk (benchmarks.md §2.1): 70 mm thick, 50 mm bore. */
+/* Friswell disk (docs/benchmarks.md §2.1): 70 mm thick, 50 mm bore. */
 static core_rigid_body friswell_disk(const char *name, double z, double d_o)
 {
     double w = 0.07, di = 0.05, m = steel_rho * PI * w * (d_o * d_o - di * di) / 4;
@@ -82,7 +82,7 @@ static core_rigid_body friswell_disk(const char *name, double z, double d_o)
     return body(name, z, m, jp, jp / 2 + m * w * w / 12);
 }
 
-/* Rigid rotor of benchmarks.md §3.4(a) as in test_modal_benchmarks.c: the body on the centre
+/* Rigid rotor of docs/benchmarks.md §3.4(a) as in test_modal_benchmarks.c: the body on the centre
  * node of a massless shaft 1e3 x stiffer than steel, bearings of 1 MN/m at its ends. */
 static const double rr_m = 122.6792, rr_ip = 0.613396, rr_it = 2.862515;
 
@@ -163,7 +163,7 @@ static core_campbell *sweep(const core_model *m,
 
 T_TEST(campbell_friswell_5_9_1_tracks)
 {
-    /* benchmarks.md §2.2 Ex. 5.9.1 at 4000 rpm: 85.39 (B), 87.80 (F), 251.78 (B), 294.71 (F),
+    /* docs/benchmarks.md §2.2 Ex. 5.9.1 at 4000 rpm: 85.39 (B), 87.80 (F), 251.78 (B), 294.71 (F),
      * 600.18 (B), 827.08 (F) rad/s; tracked lines continuous and monotone (B falls, F rises) */
     static const double w4[6] = {85.39, 87.80, 251.78, 294.71, 600.18, 827.08};
     rig r;
@@ -212,7 +212,7 @@ T_TEST(campbell_friswell_5_9_1_tracks)
 
 T_TEST(campbell_overhung_disk_criticals)
 {
-    /* benchmarks.md §3.3(b): synchronous criticals FW 1875.3 rpm, BW 1609.5 and 7168.0 rpm; no
+    /* docs/benchmarks.md §3.3(b): synchronous criticals FW 1875.3 rpm, BW 1609.5 and 7168.0 rpm; no
      * second forward critical (Ip > It). Printed to 0.1 rpm; model clamp/penalty ~3e-5. */
     rig r;
     T_CHECK(rig_overhung(&r));
@@ -239,7 +239,7 @@ T_TEST(campbell_overhung_disk_criticals)
 
 T_TEST(campbell_rigid_rotor_crossing_and_criticals)
 {
-    /* benchmarks.md §3.4(a): bounce sqrt(2k/m) at every speed (critical 1219.27 rpm, B and F);
+    /* docs/benchmarks.md §3.4(a): bounce sqrt(2k/m) at every speed (critical 1219.27 rpm, B and F);
      * pitch It w^2 -+ Ip W w - k(a^2+b^2) = 0 (criticals BW 1810.89, FW 2251.23 rpm). Up to
      * 12000 rpm the falling backward pitch line crosses both bounce lines (near 9551 rpm):
      * every track must follow its closed form at every speed (one physical mode per line). */
@@ -306,7 +306,7 @@ static double complex pitch_root(double W, double ca, double ka, int sign)
 
 T_TEST(campbell_critical_damping_ratio_closed_form)
 {
-    /* benchmarks.md §3.4(a) rigid rotor with a damper in both bearings (a = b = 0.25 m,
+    /* docs/benchmarks.md §3.4(a) rigid rotor with a damper in both bearings (a = b = 0.25 m,
      * symmetric: bounce and pitch stay uncoupled) whose c rises linearly with speed,
      * c(W) = 523.7 + 9.55 W N s/m (a two-row speed table, interpolated exactly). Bounce:
      * m x'' + 2c x' + 2k x = 0, zeta = c(W) / sqrt(2 k m). Pitch: It s^2 + (2 c(W) a^2 -

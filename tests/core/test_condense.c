@@ -1,5 +1,5 @@
 /* tests/core/test_condense.c — exact static condensation (core/condense.c): MODEL §2's 4-DOF
- * flexibility identity and benchmarks.md §6's Guyan values. */
+ * flexibility identity and docs/benchmarks.md §6's Guyan values. */
 #include <math.h>
 #include <string.h>
 
@@ -117,7 +117,7 @@ static void eig2(const double *K, const double *M, double *l1, double *l2)
 
 T_TEST(condense_guyan_chain)
 {
-    /* benchmarks.md §6: M = I, K = [[2,-1,0],[-1,2,-1],[0,-1,1]]. */
+    /* docs/benchmarks.md §6: M = I, K = [[2,-1,0],[-1,2,-1],[0,-1,1]]. */
     const double K[9] = {2, -1, 0, -1, 2, -1, 0, -1, 1};
     const double M[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
     core_condense *cd = NULL;

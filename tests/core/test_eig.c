@@ -1,7 +1,7 @@
 /* tests/core/test_eig.c — state-space eigen-analysis on hand-built matrices (core/eig.c).
  * Closed forms: 1-DOF oscillator wn = sqrt(k/m), zeta = c/(2 sqrt(km)), logdec
- * 2 pi zeta/sqrt(1-zeta^2) (benchmarks.md §0); rigid disk conical frequencies (benchmarks.md
- * §3.3(a)); whirl conventions (MODEL.md §1, §3; API.md "modal"). */
+ * 2 pi zeta/sqrt(1-zeta^2) (docs/benchmarks.md §0); rigid disk conical frequencies
+ * (docs/benchmarks.md §3.3(a)); whirl conventions (docs/MODEL.md §1, §3; docs/API.md "modal"). */
 #include <complex.h>
 #include <math.h>
 #include <string.h>
@@ -40,7 +40,7 @@ static void disk4(double m,
     G[3 + 2 * 4] = -jp;
 }
 
-/* Conical whirl frequency of a rigid disk, benchmarks.md §3.3(a):
+/* Conical whirl frequency of a rigid disk, docs/benchmarks.md §3.3(a):
  * w = [s jp W + sqrt((jp W)^2 + 4 jt kt)] / (2 jt), s = +1 forward, -1 backward. */
 static double conical(double jp, double jt, double kt, double W, double s)
 {
@@ -80,7 +80,7 @@ T_TEST(eig_jeffcott_closed_form_and_split_at_rest)
     T_CHECK_ABS(creal(md->modes[1].shape[0]), 1, 1e-15);
     T_CHECK_ABS(cimag(md->modes[1].shape[0]), 0, 1e-15);
     T_CHECK_ABS(cabs(md->modes[1].shape[1]), 1, 1e-9);
-    /* forward: Im(conj(X) Y) < 0 (benchmarks.md §0) */
+    /* forward: Im(conj(X) Y) < 0 (docs/benchmarks.md §0) */
     T_CHECK(cimag(conj(md->modes[1].shape[0]) * md->modes[1].shape[1]) < 0);
     /* the tilting pair (no translation): slope vectors decide, also split */
     T_CHECK_REL(md->modes[2].wd, sqrt(kt / jt), 1e-12);
@@ -131,7 +131,7 @@ T_TEST(eig_anisotropic_is_planar)
 
 T_TEST(eig_rigid_disk_conical_closed_form)
 {
-    /* benchmarks.md §3.3(a): D = 0.3 m, h = 0.02 m steel disk, centred on a 0.8 m simply
+    /* docs/benchmarks.md §3.3(a): D = 0.3 m, h = 0.02 m steel disk, centred on a 0.8 m simply
      * supported d = 0.03 m shaft, EI = 8389.53 N m^2. Translation and tilt decouple. */
     double m = 11.04113, ip = 0.1242127, it = 0.0624744;
     double EI = 8389.53, L = 0.8;

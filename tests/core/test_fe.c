@@ -1,5 +1,5 @@
 /* tests/core/test_fe.c — shaft element, mesh, assembly, model API (core/fe.c, core/fe_shaft.c).
- * Expected values are closed forms (beam theory), benchmarks.md §0, or hand arithmetic shown
+ * Expected values are closed forms (beam theory), docs/benchmarks.md §0, or hand arithmetic shown
  * in the comments. */
 #include <complex.h>
 #include <lapacke.h>
@@ -57,7 +57,7 @@ solve_fixed(size_t n, const double *K, const unsigned char *fixed, const double 
 
 T_TEST(fe_cowper_kappa)
 {
-    /* benchmarks.md §0: solid section, nu = 0.29926 -> 0.8863. */
+    /* docs/benchmarks.md §0: solid section, nu = 0.29926 -> 0.8863. */
     T_CHECK_ABS(core_fe_cowper_kappa(0.29926, 0.0), 0.8863, 5e-5);
     /* Hand arithmetic, nu = 0.3, r = 0.5: (1+r^2)^2 = 1.5625, num = 6*1.3*1.5625 = 12.1875,
      * den = 8.8*1.5625 + 23.6*0.25 = 19.65 -> 0.6202290076. */
@@ -734,7 +734,7 @@ static double pinned_f1(core_theory theory, size_t elements)
 
 T_TEST(fe_simply_supported_frequencies)
 {
-    /* benchmarks.md §3.2 (L = 0.5 m, d = 0.1 m): Rayleigh beam (our Euler-Bernoulli keeps
+    /* docs/benchmarks.md §3.2 (L = 0.5 m, d = 0.1 m): Rayleigh beam (our Euler-Bernoulli keeps
      * rotary inertia) 806.571 Hz, to about 1e-6 with 40 elements; Timoshenko closed form
      * 780.103 Hz. The [R] FE values (780.144, 780.105, 780.095, 780.093 Hz at 20-160
      * elements) sit about 1.5e-5 low because of its 1e13 N/m pin springs; with exact pins (DOFs

@@ -1,6 +1,6 @@
 /* tests/core/test_modal_benchmarks.c — modal analysis of FE models (core/fe.c + core/eig.c)
- * against benchmarks.md §2 (Friswell et al. 2010 ch. 5, printed values [P]) and the closed forms
- * of benchmarks.md §3 (Jeffcott, simply supported shaft, rigid rotor). */
+ * against docs/benchmarks.md §2 (Friswell et al. 2010 ch. 5, printed values [P]) and the closed
+ * forms of docs/benchmarks.md §3 (Jeffcott, simply supported shaft, rigid rotor). */
 #include <complex.h>
 #include <math.h>
 #include <string.h>
@@ -25,7 +25,7 @@ static core_section section(double len, double od, double id, double rho, size_t
     return s;
 }
 
-/* Friswell disk (benchmarks.md §2.1): hollow cylinder w thick, bore di, rigid. */
+/* Friswell disk (docs/benchmarks.md §2.1): hollow cylinder w thick, bore di, rigid. */
 static core_rigid_body friswell_disk(const char *name, double z, double d_o)
 {
     double w = 0.07, di = 0.05;
@@ -108,7 +108,7 @@ fail:
     return NULL;
 }
 
-/* benchmarks.md §2.1: 1.5 m, 50 mm shaft, 6 Timoshenko elements, disks at 0.5 and 1.0 m. */
+/* docs/benchmarks.md §2.1: 1.5 m, 50 mm shaft, 6 Timoshenko elements, disks at 0.5 and 1.0 m. */
 static void friswell_check(double kxx,
                            double kyy,
                            double c,
@@ -136,7 +136,7 @@ static void friswell_check(double kxx,
 
 T_TEST(modal_friswell_5_9_1_isotropic)
 {
-    /* benchmarks.md §2.2 Ex. 5.9.1, |lambda| rad/s, 2e-4 (printed to 4-5 figures) */
+    /* docs/benchmarks.md §2.2 Ex. 5.9.1, |lambda| rad/s, 2e-4 (printed to 4-5 figures) */
     static const double w0[6] = {86.66, 86.66, 274.31, 274.31, 716.78, 716.78};
     static const double w4[6] = {85.39, 87.80, 251.78, 294.71, 600.18, 827.08};
     static const core_whirl bf[6] = {CORE_WHIRL_BACKWARD, CORE_WHIRL_FORWARD,  CORE_WHIRL_BACKWARD,
@@ -174,7 +174,7 @@ static void friswell_hz(const core_bearing_coef *bc, double omega, const double 
 
 T_TEST(modal_friswell_5_9_3_and_5_9_4)
 {
-    /* benchmarks.md §2.2 Ex. 5.9.3 (k_yy = 0.2 MN/m) at 4000 rpm, Hz printed to 0.001 / 0.01 /
+    /* docs/benchmarks.md §2.2 Ex. 5.9.3 (k_yy = 0.2 MN/m) at 4000 rpm, Hz printed to 0.001 / 0.01 /
      * 0.1: 8.545, 13.77, 22.35, 44.06, 78.76, 120.4 (checked per value's own digits below);
      * Ex. 5.9.4 (k_xy = k_yx = 0.5 MN/m) at 0 rpm, where the printed values belong: 11.66,
      * 14.80, 33.97, 49.19, 97.97, 126.61 Hz. */
@@ -219,7 +219,7 @@ T_TEST(modal_friswell_5_9_3_and_5_9_4)
 
 T_TEST(modal_friswell_5_9_5_damped)
 {
-    /* benchmarks.md §2.2 Ex. 5.9.5: c = 3 kN s/m; Hz printed to 0.01 and zeta to 1e-4, so the
+    /* docs/benchmarks.md §2.2 Ex. 5.9.5: c = 3 kN s/m; Hz printed to 0.01 and zeta to 1e-4, so the
      * tolerance is half a printed unit plus 2e-4 relative. */
     static const double wn0[6] = {13.91, 13.91, 48.18, 48.18, 137.06, 137.06};
     static const double wd0[6] = {13.89, 13.89, 46.54, 46.54, 103.22, 103.22};
@@ -249,7 +249,7 @@ T_TEST(modal_friswell_5_9_5_damped)
 
 T_TEST(modal_friswell_5_9_9_overhung)
 {
-    /* benchmarks.md §2.2 Ex. 5.9.9: bearings at 0 and 1.0 m (10 MN/m), 350 mm disk at 1.5 m */
+    /* docs/benchmarks.md §2.2 Ex. 5.9.9: bearings at 0 and 1.0 m (10 MN/m), 350 mm disk at 1.5 m */
     static const double w0[6] = {90.14, 90.14, 630.73, 630.73, 830.43, 830.43};
     static const double w4[6] = {76.19, 103.91, 565.99, 634.23, 647.75, 1174.2};
     core_section s = section(1.5, 0.05, 0, steel_rho, 6);
@@ -267,7 +267,7 @@ T_TEST(modal_friswell_5_9_9_overhung)
     }
 }
 
-/* benchmarks.md §3.2: L = 0.5 m, d = 0.1 m, pinned by springs on translations. Deviation:
+/* docs/benchmarks.md §3.2: L = 0.5 m, d = 0.1 m, pinned by springs on translations. Deviation:
  * 1e15 N/m instead of 1e13 — with 1e13 the Rayleigh frequencies sit 1.6e-5 (n = 1) to 1e-4
  * (n = 3) below the closed forms (the pin compliance, measured here), more than the 1e-5 of
  * §3.2; with 1e15 the residual is below 1e-6. */
@@ -279,7 +279,7 @@ static core_modes *ss_shaft(size_t n_el, core_theory th, double omega, size_t ma
     return modes_of(&u, omega, max_modes);
 }
 
-/* Rayleigh beam closed form (benchmarks.md §3.2): positive roots of
+/* Rayleigh beam closed form (docs/benchmarks.md §3.2): positive roots of
  * (A + I k^2) w^2 -+ Ip k^2 W w - (E/rho) I k^4 = 0, s = +1 forward. */
 static double rayleigh(int n, double W, double s)
 {
@@ -293,7 +293,7 @@ static double rayleigh(int n, double W, double s)
 T_TEST(modal_simply_supported_rayleigh)
 {
     /* E-B elements keep rotary inertia and gyroscopics (MODEL §2): a Rayleigh beam. 40
-     * elements, 1e-5 (benchmarks.md §3.2). Table: 806.571, 3115.708, 6647.078 Hz at rest;
+     * elements, 1e-5 (docs/benchmarks.md §3.2). Table: 806.571, 3115.708, 6647.078 Hz at rest;
      * 798.585 / 814.638, 3085.909 / 3145.796, 6586.782 / 6707.925 Hz at 20 000 rpm. */
     static const double tab0[3] = {806.571, 3115.708, 6647.078};
     static const double tab_b[3] = {798.585, 3085.909, 6586.782};
@@ -324,7 +324,7 @@ T_TEST(modal_simply_supported_rayleigh)
 }
 
 /* Timoshenko closed form, lower root of (rho^2 I/(kG)) w^4 - [rho A + rho I k^2 (1 +
- * E/(kG))] w^2 + E I k^4 = 0 (benchmarks.md §3.2), Cowper kappa for nu = E/(2G) - 1. */
+ * E/(kG))] w^2 + E I k^4 = 0 (docs/benchmarks.md §3.2), Cowper kappa for nu = E/(2G) - 1. */
 static double timoshenko(int n)
 {
     double L = 0.5, d = 0.1, A = PI * d * d / 4, Iy = PI * d * d * d * d / 64;
@@ -339,7 +339,7 @@ static double timoshenko(int n)
 
 T_TEST(modal_simply_supported_timoshenko_convergence)
 {
-    /* benchmarks.md §3.2: n = 1 780.103 Hz to 1e-4; FE converges from above (20, 40, 80
+    /* docs/benchmarks.md §3.2: n = 1 780.103 Hz to 1e-4; FE converges from above (20, 40, 80
      * elements: 780.144, 780.105, 780.095 Hz), n = 3 5488.477 Hz. */
     T_CHECK_REL(timoshenko(1) / (2 * PI), 780.103, 2e-6);
     T_CHECK_REL(timoshenko(3) / (2 * PI), 5488.477, 2e-6);
@@ -365,7 +365,7 @@ T_TEST(modal_simply_supported_timoshenko_convergence)
 
 T_TEST(modal_jeffcott_massless_and_light_shaft)
 {
-    /* benchmarks.md §3.1: L = 0.6 m, d = 0.02 m, m = 5 kg at midspan, rigid supports:
+    /* docs/benchmarks.md §3.1: L = 0.6 m, d = 0.02 m, m = 5 kg at midspan, rigid supports:
      * wn = sqrt(48 EI / (L^3 m)) = 271.3907 rad/s, to 1e-6. rho = 0 (massless shaft, dggev
      * pencil, infinite roots discarded) and a near-massless shaft (dgeev). The disk's tilt
      * inertia is irrelevant at midspan; a small one keeps the light-shaft case regular. */
@@ -388,7 +388,7 @@ T_TEST(modal_jeffcott_massless_and_light_shaft)
     }
 }
 
-/* benchmarks.md §3.4 rigid rotor m = 122.6792 kg, Ip = 0.613396, It = 2.862515 kg m^2 (about
+/* docs/benchmarks.md §3.4 rigid rotor m = 122.6792 kg, Ip = 0.613396, It = 2.862515 kg m^2 (about
  * the centre). Model: the body on the centre node of a massless (rho = 0) shaft 1e3 times
  * stiffer than steel, bearings at its ends (massless nodes: the dggev path) on translations.
  * The shaft is a near-rigid lever: its flexibility (48 EI / L^3 ~ 6e12 N/m against 1e6)
@@ -477,7 +477,7 @@ T_TEST(modal_rigid_rotor_asymmetric)
     core_modes_destroy(md);
 }
 
-/* benchmarks.md §3.3(b): 0.3 m x 0.02 m disk on a 0.4 m, 30 mm cantilever (EI = 8389.53).
+/* docs/benchmarks.md §3.3(b): 0.3 m x 0.02 m disk on a 0.4 m, 30 mm cantilever (EI = 8389.53).
  * Clamp: a massless section 0.1 m long, 1e6 times stiffer, with 1e13 N/m springs at both
  * ends (rotational stiffness ~ 5e10 N m/rad against k22 = 8.4e4). Massless E-B shaft. */
 static const double od_m = 11.04113, od_ip = 0.1242127, od_it = 0.0624744;

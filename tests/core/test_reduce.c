@@ -1,4 +1,4 @@
-/* tests/core/test_reduce.c — Guyan / IRS / iterated IRS (core/reduce.c): benchmarks.md §6's
+/* tests/core/test_reduce.c — Guyan / IRS / iterated IRS (core/reduce.c): docs/benchmarks.md §6's
  * 3-DOF chain table, Guyan on massless DOFs against the full singular pencil (LAPACK dggev)
  * and against exact condensation (core/condense.c), master selection, error paths. */
 #include <lapacke.h>
@@ -15,7 +15,7 @@
 
 static const double PI = 3.14159265358979323846;
 
-/* benchmarks.md §6: fixed-free chain, unit masses and springs. */
+/* docs/benchmarks.md §6: fixed-free chain, unit masses and springs. */
 static const double CHAIN_M[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
 static const double CHAIN_K[9] = {2, -1, 0, -1, 2, -1, 0, -1, 1};
 

@@ -1,6 +1,6 @@
 /* tests/core/test_transient.c — nonlinear transient (core/transient.c) on Jeffcott rotors built
- * as units: the linear unbalance response (benchmarks.md §3.1), the rub-impact rotor
- * (benchmarks.md §7), the static start under the turbine's lateral force, error paths.
+ * as units: the linear unbalance response (docs/benchmarks.md §3.1), the rub-impact rotor
+ * (docs/benchmarks.md §7), the static start under the turbine's lateral force, error paths.
  *
  * The Jeffcott unit: a rigid body m = 5 kg at z = 0 with a bearing (k, c) to ground on the same
  * node and the turbine (contact) there too; a massless, free-ended Euler-Bernoulli stub to
@@ -9,7 +9,7 @@
  * have mass, no stiffness and no load, and stay zero: the x, y motion is exactly
  * m x'' + c x' + k x = f.
  *
- * Mapping of benchmarks.md §7 to MODEL §6: their z = x + i y and the rub force on the left
+ * Mapping of docs/benchmarks.md §7 to MODEL §6: their z = x + i y and the rub force on the left
  * side F_rub = N (1 + i mu) z / |z|, N = k_r (|z| - delta), i.e. the force on the rotor is
  * -N (1 + i mu) z/|z|:  fx = -N/r (x - mu y), fy = -N/r (y + mu x). That is MODEL §6's
  * (fCx, fCy) with kC = k_r and sign(vc) = +1. With the runner radius R = 0.05 m the slip speed

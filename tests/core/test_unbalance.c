@@ -1,5 +1,5 @@
 /* tests/core/test_unbalance.c — steady-state unbalance response (core/unbalance.c), MODEL §4,
- * benchmarks.md §2.3 and §3.1. */
+ * docs/benchmarks.md §2.3 and §3.1. */
 #include <complex.h>
 #include <lapacke.h>
 #include <math.h>
@@ -14,7 +14,7 @@
 
 static const double PI = 3.14159265358979323846;
 
-/* benchmarks.md §3.1 Jeffcott rotor: L = 0.6 m, d = 0.02 m, massless shaft of 2 E-B elements,
+/* docs/benchmarks.md §3.1 Jeffcott rotor: L = 0.6 m, d = 0.02 m, massless shaft of 2 E-B elements,
  * 5 kg disk at midspan, supports k_b each (k_eff = [1/k + 1/(2 k_b)]^-1 with k = 48 E I/L^3),
  * and a damper c = 2 zeta sqrt(k_eff m) at the disk as a bearing with k = 0. */
 typedef struct jeffcott {
@@ -38,7 +38,7 @@ static void jeffcott_init(jeffcott *j, double zeta)
     strcpy(j->disk.name, "disk");
     j->disk.z = L / 2;
     j->disk.mass = m;
-    j->disk.jp = 0.0123; /* irrelevant at midspan (benchmarks.md §3.1) */
+    j->disk.jp = 0.0123; /* irrelevant at midspan (docs/benchmarks.md §3.1) */
     j->disk.jt = 0.0071;
     j->disk.unb_eccentricity = j->e;
     strcpy(j->br[0].name, "left");
@@ -68,7 +68,7 @@ T_TEST(unbalance_jeffcott_table)
     T_CHECK_EQ(core_model_create(&j.u, &m, &err), CORE_OK);
     if (!m)
         return;
-    /* benchmarks.md §3.1 table: s, |r|/e, phase lag (deg). */
+    /* docs/benchmarks.md §3.1 table: s, |r|/e, phase lag (deg). */
     const double tab[3][3] = {
         {0.5, 0.333215, 1.5275}, {1.0, 25.0, 90.0}, {2.0, 1.332860, 178.4725}};
     double w[3];
@@ -91,7 +91,7 @@ T_TEST(unbalance_jeffcott_table)
         double ratio = s * s / sqrt((1 - s * s) * (1 - s * s) + (2 * zeta * s) * (2 * zeta * s));
         T_CHECK_REL(cabs(X) / j.e, ratio, 1e-9);
         T_CHECK_ABS(cabs(X) / j.e, tab[i][1], 5e-7 * (i == 1 ? 10 : 1));
-        /* x(t) = A cos(w t + phi): a lag is a negative phase (API.md). */
+        /* x(t) = A cos(w t + phi): a lag is a negative phase (docs/API.md). */
         double lag = -carg(X) * 180.0 / PI;
         T_CHECK_ABS(lag, atan2(2 * zeta * s, 1 - s * s) * 180.0 / PI, 1e-7);
         T_CHECK_ABS(lag, tab[i][2], 5e-5);
@@ -355,7 +355,7 @@ T_TEST(unbalance_singular_at_undamped_resonance)
     core_model_destroy(m);
 }
 
-/* benchmarks.md §2.3 (Friswell et al. 2010 Ex. 6.3.1), hollow rigid disks (50 mm bore). */
+/* docs/benchmarks.md §2.3 (Friswell et al. 2010 Ex. 6.3.1), hollow rigid disks (50 mm bore). */
 static void hollow_disk(core_rigid_body *b, const char *name, double z, double od)
 {
     const double rho = 7810.0, w = 0.07, id = 0.05;
@@ -373,7 +373,7 @@ T_TEST(unbalance_friswell_6_3_1)
     core_rigid_body rb[2];
     hollow_disk(&rb[0], "disk 1", 0.5, 0.28);
     hollow_disk(&rb[1], "disk 2", 1.0, 0.35);
-    /* benchmarks.md §2.1 masses, as a check of the disk formulas. */
+    /* docs/benchmarks.md §2.1 masses, as a check of the disk formulas. */
     T_CHECK_ABS(rb[0].mass, 32.5897, 1e-4);
     T_CHECK_ABS(rb[1].jt, 0.42358, 1e-5);
     rb[0].unb_eccentricity = 0.001 / rb[0].mass; /* m e = 0.001 kg m */

@@ -1,5 +1,5 @@
 /* tests/server/test_http.c — integration tests of the real binary over loopback HTTP
- * (STYLE X5): every route and error case of API.md, unit revisions, the job lifecycle with a
+ * (STYLE X5): every route and error case of docs/API.md, unit revisions, the job lifecycle with a
  * closed-form check, cancel, restart recovery after SIGKILL, a full queue under 200
  * concurrent submissions, chunked = one-chunk results, and the pool's bit-identical results
  * (the "tsan" test, also run by `make tsan`). The binary is HYDROROTOR_BIN. */
@@ -18,9 +18,10 @@
 #include "tests/server/http_client.h"
 #include "tests/t.h"
 
-/* Jeffcott rotor (benchmarks.md §3.1): massless E-B shaft L = 0.6 m, d = 0.02 m, disk
+/* Jeffcott rotor (docs/benchmarks.md §3.1): massless E-B shaft L = 0.6 m, d = 0.02 m, disk
  * m = 5 kg at midspan, E = 211 GPa; here on two equal end springs k_b = 2.385e9 N/m, so
- * k_eff = [1/k + 1/(2 k_b)]^-1 with k = 48 E I / L^3 (benchmarks.md §3.1, flexible supports). */
+ * k_eff = [1/k + 1/(2 k_b)]^-1 with k = 48 E I / L^3 (docs/benchmarks.md §3.1, flexible supports).
+ */
 static const char jeffcott[] =
     "{\"name\":\"Jeffcott 2.385\",\"materials\":{\"steel\":{\"E\":2.11e11,\"G\":8.12e10,"
     "\"rho\":0}},\"shaft\":{\"theory\":\"euler-bernoulli\",\"sections\":[{\"length\":0.3,"
