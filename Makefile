@@ -132,6 +132,11 @@ openapi:
 check-openapi:
 	@sh scripts/openapi.sh --check
 
+# @redocly/cli (pinned in tests/openapi/package.json) must report 0 errors and 0 warnings.
+.PHONY: lint-openapi
+lint-openapi:
+	@sh scripts/openapi-lint.sh
+
 check-globals: $(B)/release/libcore.a $(B)/release/libapi.a
 	@sh scripts/check_globals.sh $(B)/release/libcore.a $(B)/release/libapi.a
 

@@ -22,6 +22,9 @@ info:
     name: proprietary
 servers:
   - url: http://127.0.0.1:8080
+# No operation needs credentials on this version: an empty list says so explicitly (an
+# access-control change replaces it with its scheme).
+security: []
 paths:
   /healthz:
     get:
@@ -703,7 +706,7 @@ components:
       properties:
         from: { type: number, minimum: 0 }
         to: { type: number }
-        steps: { type: integer, minimum: 2, maximum: 1001, description: speed points, both ends included }
+        steps: { type: integer, minimum: 2, maximum: 1001, description: "speed points, both ends included" }
     AnalysisRequest:
       oneOf:
         - { $ref: "#/components/schemas/ModalRequest" }
@@ -825,7 +828,7 @@ components:
     ResultNode:
       type: object
       properties:
-        index: { type: integer, description: 0-based node, as in requests }
+        index: { type: integer, description: "0-based node, as in requests" }
         z: { type: number, description: m }
     BearingSource:
       type: string
@@ -896,8 +899,8 @@ components:
           z: { type: number }
           x: { $ref: "#/components/schemas/Harmonic" }
           y: { $ref: "#/components/schemas/Harmonic" }
-          major: { type: array, items: { type: number }, description: support orbit semi-axis, m }
-          minor: { type: array, items: { type: number }, description: support orbit semi-axis, m }
+          major: { type: array, items: { type: number }, description: "support orbit semi-axis, m" }
+          minor: { type: array, items: { type: number }, description: "support orbit semi-axis, m" }
           fx:
             $ref: "#/components/schemas/Harmonic"
             description: force the support puts on ground, K_s u_s + C_s u̇_s (N)
@@ -912,7 +915,7 @@ components:
           bearing: { type: string }
           node: { type: integer }
           z: { type: number }
-          x: { type: number, description: support displacement, m }
+          x: { type: number, description: "support displacement, m" }
           y: { type: number }
           fx: { type: number, description: "force on ground K_s u_s, N" }
           fy: { type: number }
@@ -1015,8 +1018,8 @@ components:
               z: { type: number }
               x: { $ref: "#/components/schemas/Harmonic" }
               y: { $ref: "#/components/schemas/Harmonic" }
-              major: { type: array, items: { type: number }, description: orbit semi-axis, m }
-              minor: { type: array, items: { type: number }, description: orbit semi-axis, m }
+              major: { type: array, items: { type: number }, description: "orbit semi-axis, m" }
+              minor: { type: array, items: { type: number }, description: "orbit semi-axis, m" }
               whirl: { type: array, items: { type: string, enum: [forward, backward, planar] } }
         bearings:
           type: array
@@ -1044,7 +1047,7 @@ components:
       properties:
         type: { const: static }
         bearings: { $ref: "#/components/schemas/BearingSource" }
-        speed_rpm: { type: number, minimum: 0, description: one speed (a range is refused, 422) }
+        speed_rpm: { type: number, minimum: 0, description: "one speed (a range is refused, 422)" }
         modes:
           type: integer
           minimum: 1
@@ -1304,7 +1307,7 @@ components:
       allOf: [{ $ref: "#/components/schemas/RubIntegration" }]
       properties:
         type: { const: transient }
-        speed_rpm: { type: number, exclusiveMinimum: 0, description: the speed, or the start speed of a ramp }
+        speed_rpm: { type: number, exclusiveMinimum: 0, description: "the speed, or the start speed of a ramp" }
         speed_end_rpm:
           type: number
           exclusiveMinimum: 0
@@ -1365,7 +1368,7 @@ components:
           properties:
             revolutions: { type: integer }
             max_contact_force: { type: number, description: "N, |normal + friction|" }
-            radius_max: { type: number, description: turbine node orbit radius, m }
+            radius_max: { type: number, description: "turbine node orbit radius, m" }
             radius_min: { type: number, description: m }
             contact_fraction: { type: number, minimum: 0, maximum: 1 }
             backward_whirl_fraction: { type: number, minimum: 0, maximum: 1, description: "time with x y′ − y x′ < 0" }
@@ -1375,7 +1378,7 @@ components:
           required: [duration, max_contact_force, time_in_contact, impacts]
           properties:
             duration: { type: number, description: "s (with speed_end_rpm: the ramp time)" }
-            max_contact_force: { type: number, description: N, whole run }
+            max_contact_force: { type: number, description: "N, whole run" }
             time_in_contact: { type: number, description: s }
             impacts: { type: integer, description: contact onsets }
         integrator:
@@ -1399,7 +1402,7 @@ components:
           properties:
             revolutions: { type: number }
             t: { type: array, items: { type: number }, description: s }
-            radius: { type: array, items: { type: number }, description: turbine orbit radius, m }
+            radius: { type: array, items: { type: number }, description: "turbine orbit radius, m" }
             contact_force: { type: array, items: { type: number }, description: N }
             slip_speed: { type: array, items: { type: number }, description: m/s }
             whirl: { type: array, items: { type: number }, description: "x y′ − y x′ of the turbine, m²/s, > 0 forward" }
@@ -1496,7 +1499,7 @@ components:
               speed_rpm: { type: number }
               classification: { type: string, pattern: "^(period-([1-9]|1[0-2])|LoC)$" }
               period: { type: [integer, "null"], minimum: 1, maximum: 12 }
-              max_contact_force: { type: number, description: N, over the section window }
+              max_contact_force: { type: number, description: "N, over the section window" }
               contact_fraction: { type: number }
               backward_whirl: { type: boolean, description: "rubbing (contact_fraction > 0) and x y′ − y x′ < 0 (about the ring centre) for more than 1 % of the window" }
               backward_whirl_fraction: { type: number }
@@ -1653,7 +1656,7 @@ components:
         speed_rpm: { type: array, items: { type: number } }
         load: { type: array, items: { type: array, items: { type: number }, minItems: 2, maxItems: 2 }, description: "N, [x, y] force the journal puts on the bearing" }
         eccentricity_ratio: { type: array, items: { type: number } }
-        attitude_deg: { type: array, items: { type: number }, description: from the load line to the journal centre's displacement, positive in the spin direction }
+        attitude_deg: { type: array, items: { type: number }, description: "from the load line to the journal centre's displacement, positive in the spin direction" }
         min_film_thickness: { type: array, items: { type: number }, description: m }
         max_pressure: { type: array, items: { type: number }, description: Pa }
         power_loss: { type: array, items: { type: number }, description: W (Petroff shear over the whole film) }
@@ -1862,13 +1865,13 @@ components:
       type: object
       required: [name, kind, samples]
       properties:
-        name: { type: string, minLength: 1, maxLength: 63, description: unique; no commas, quotes or line breaks }
+        name: { type: string, minLength: 1, maxLength: 63, description: "unique; no commas, quotes or line breaks" }
         kind:
           type: string
           enum: [spoke_strain, temperature_strain, load_cell, displacement, shaft_strain_axial,
                  shaft_strain_torsion, shaft_strain_bending, keyphasor]
-        bearing: { type: string, description: a bearing of the unit; required for spoke_strain, load_cell, temperature_strain, displacement }
-        angle_deg: { type: number, description: spoke / pin / probe direction from x; required for spoke_strain, load_cell, displacement }
+        bearing: { type: string, description: "a bearing of the unit; required for spoke_strain, load_cell, temperature_strain, displacement" }
+        angle_deg: { type: number, description: "spoke / pin / probe direction from x; required for spoke_strain, load_cell, displacement" }
         inclination_deg: { type: number, exclusiveMinimum: -90, exclusiveMaximum: 90, default: 0 }
         E: { type: number, exclusiveMinimum: 0, description: "Pa; required for spoke_strain" }
         area: { type: number, exclusiveMinimum: 0, description: "m^2; required for spoke_strain" }
@@ -2301,5 +2304,5 @@ components:
                   properties:
                     measurement: { type: string, description: the record's title }
                     excitation: { type: number }
-                    value: { type: number, description: q, N }
-                    magnetic: { type: number, description: b E², N }
+                    value: { type: number, description: "q, N" }
+                    magnetic: { type: number, description: "b E², N" }
