@@ -90,6 +90,18 @@ $(eval $(call variant,tsan,TSAN))
 $(B)/hydrorotor: $(B)/release/hydrorotor
 	cp $< $@
 
+# `hydrorotor --version` names the tree it was built from: `git describe` baked into
+# server/version.o only (GIT_DESCRIBE=... overrides, e.g. in a container build without .git;
+# "unknown" outside a checkout). The stamp file changes only when the description does, so
+# a new commit recompiles one file.
+GIT_DESCRIBE ?= $(shell git describe --always --dirty 2>/dev/null || echo unknown)
+$(B)/git-describe: FORCE
+	@mkdir -p $(@D)
+	@echo '$(GIT_DESCRIBE)' > $@.tmp
+	@if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@; fi
+$(foreach v,release asan tsan,$(B)/$(v)/server/version.o): $(B)/git-describe
+$(foreach v,release asan tsan,$(B)/$(v)/server/version.o): CPPFLAGS += -DHYDROROTOR_GIT='"$(GIT_DESCRIBE)"'
+
 $(B)/release/bench/run: $(call objs,release,$(BENCH_SRC)) $(B)/release/libsrv.a $(B)/release/libapi.a $(B)/release/libcore.a
 	$(CC) $(CFLAGS_RELEASE) -o $@ $^ $(LDLIBS)
 

@@ -8,15 +8,18 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <cjson/cJSON.h>
 
 #include "api/job.h"
+#include "api/json_check.h"
 #include "api/limits.h"
 #include "api/plot.h"
 #include "api/problem.h"
 #include "api/unit.h"
+#include "server/cli_opt.h"
 
 #define CLI_MAX_CHUNKS 64
 
@@ -69,7 +72,9 @@ core_code srv_cli_read_file(const char *path, size_t max, char **out, size_t *le
     return CORE_OK;
 }
 
-/* Print a problem document for err (or rep) on stdout and return exit status 2. */
+/* Print a problem document for err (or rep) on stdout and return exit status 2. On stderr,
+ * one line per error naming its JSON Pointer, as the document does
+ * ("hydrorotor: /measurement/title: is required"). */
 static int print_problem(core_code code, const char *detail, const api_report *rep)
 {
     char *doc = api_problem_json(api_http_status(code), code, detail, NULL, rep);
@@ -78,34 +83,102 @@ static int print_problem(core_code code, const char *detail, const api_report *r
         fputc('\n', stdout);
         api_free(doc);
     }
-    fprintf(stderr, "hydrorotor: %s\n",
-            detail ? detail : (rep && rep->n ? rep->errors[0].detail : "invalid input"));
+    if (detail || !rep || rep->n == 0) {
+        fprintf(stderr, "hydrorotor: %s\n", detail ? detail : "invalid input");
+        return 2;
+    }
+    for (size_t i = 0; i < rep->n; i++) {
+        const core_err *e = &rep->errors[i];
+        /* "message" API_DETAIL_SEP "sentence" (api/json_check.h): both, the sentence after */
+        size_t n = strcspn(e->detail, API_DETAIL_SEP);
+        const char *sentence = e->detail[n] ? e->detail + n + 1 : "";
+        fprintf(stderr, "hydrorotor: %s%s%.*s%s%s%s\n", e->where, e->where[0] ? ": " : "", (int)n,
+                e->detail, sentence[0] ? " (" : "", sentence, sentence[0] ? ")" : "");
+    }
+    if (rep->n_dropped)
+        fprintf(stderr, "hydrorotor: (and %zu more errors)\n", rep->n_dropped);
     return 2;
 }
 
-static int usage(const char *msg)
-{
-    fprintf(stderr,
-            "hydrorotor: %s\nusage: hydrorotor analyze UNIT.json REQUEST.json [-o RESULT.json] "
-            "[--svg DIR] [--chunks N]\n       hydrorotor validate UNIT.json\n",
-            msg);
-    return 2;
-}
+/* The subcommands' option tables (server/cli_opt.h): a new option is a row here and a case in
+ * the command's loop. */
+enum { ANALYZE_OUTPUT = 1, ANALYZE_SVG, ANALYZE_CHUNKS };
+static const srv_opt analyze_opts[] = {
+    {ANALYZE_OUTPUT, "-o", "RESULT.json", "write the result JSON to this file (default: stdout)"},
+    {ANALYZE_SVG, "--svg", "DIR",
+     "also write every plot of the analysis type as DIR/NAME.svg (DIR is created; "
+     "mode shapes as mode-shape-N.svg; plots the result has no data for are skipped)"},
+    {ANALYZE_CHUNKS, "--chunks", "N",
+     "split a sweep over N threads, 1..64 (default 1; the result is the same to the bit)"},
+    {0, NULL, NULL, NULL},
+};
+const srv_cmd srv_cli_analyze_cmd = {
+    "analyze",
+    "UNIT.json REQUEST.json",
+    "Run one analysis of a unit here, without a server, and print its result JSON.",
+    "UNIT.json is a unit definition, REQUEST.json an analysis request (its \"type\" picks "
+    "modal, campbell, unbalance_response, static, sweep, transient, ...); both are the JSON "
+    "of the HTTP API (docs/API.md, api/openapi.yaml). On a terminal, progress is shown on "
+    "stderr. Bad input prints the problem document on stdout and one line per error, naming "
+    "its JSON Pointer, on stderr.",
+    analyze_opts,
+    "hydrorotor analyze examples/kaplan_45mw.json examples/requests/kaplan_45mw_campbell.json \\\n"
+    "    -o /tmp/campbell.json --svg /tmp/plots",
+    "0 the result was written; 1 the analysis failed (its problem document on stdout) or a file\n"
+    "could not be written; 2 bad input or command line (problem document on stdout)",
+};
+static const srv_opt validate_opts[] = {{0, NULL, NULL, NULL}};
+const srv_cmd srv_cli_validate_cmd = {
+    "validate",
+    "UNIT.json",
+    "Check a unit definition with every validation rule of the server; store nothing.",
+    "Prints nothing and exits 0 when the unit is valid. Otherwise the problem document (as the "
+    "HTTP API's 400/422 reply) goes to stdout and one line per error, naming its JSON Pointer, "
+    "to stderr.",
+    validate_opts,
+    "hydrorotor validate examples/kaplan_45mw.json && echo valid",
+    "0 valid; 2 invalid, unreadable, or bad command line",
+};
+
+/* A terminal's progress line is redrawn at most every CLI_PROGRESS_NS (10 times a second):
+ * a job reports progress per step, thousands of times a second, and each redraw is a write
+ * to the terminal. */
+#define CLI_PROGRESS_NS 100000000LL
 
 typedef struct cli_chunk {
     api_job *job;
     size_t k, n;
     int tty;
+    int shown;          /* percentage last drawn, -1 before the first */
+    long long shown_ns; /* CLOCK_MONOTONIC of that draw */
     core_code rc;
     core_err err;
     pthread_t thread;
 } cli_chunk;
 
+static long long now_ns(void)
+{
+    struct timespec ts;
+    if (clock_gettime(CLOCK_MONOTONIC, &ts) != 0)
+        return 0;
+    return (long long)ts.tv_sec * 1000000000LL + ts.tv_nsec;
+}
+
 static int cli_progress(void *ctx, double fraction)
 {
     cli_chunk *c = ctx;
-    if (c->tty && c->k == 0) /* chunk 0 speaks for all: they run at the same pace */
-        fprintf(stderr, "\ranalyze: %3.0f%%", fraction * 100.0);
+    int pct = (int)(fraction * 100.0 + 0.5);
+    long long t;
+    if (!c->tty || c->k != 0) /* chunk 0 speaks for all: they run at the same pace */
+        return 0;
+    if (pct == c->shown)
+        return 0;
+    t = now_ns();
+    if (c->shown >= 0 && t - c->shown_ns < CLI_PROGRESS_NS)
+        return 0;
+    fprintf(stderr, "\ranalyze: %3d%%", pct < 0 ? 0 : pct > 100 ? 100 : pct);
+    c->shown = pct;
+    c->shown_ns = t;
     return 0;
 }
 
@@ -182,27 +255,45 @@ int srv_cli_analyze(int argc, char **argv)
     cli_chunk *cs = NULL;
     int status = 0, tty = isatty(2);
 
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "-o") == 0 && i + 1 < argc)
-            out_path = argv[++i];
-        else if (strcmp(argv[i], "--svg") == 0 && i + 1 < argc)
-            svg_dir = argv[++i];
-        else if (strcmp(argv[i], "--chunks") == 0 && i + 1 < argc) {
-            char *end;
-            chunks_wanted = strtol(argv[++i], &end, 10);
-            if (*end || chunks_wanted < 1 || chunks_wanted > CLI_MAX_CHUNKS)
-                return usage("--chunks must be an integer in [1, 64]");
-        } else if (argv[i][0] == '-' && argv[i][1])
-            return usage("unknown option");
-        else if (!unit_path)
-            unit_path = argv[i];
-        else if (!req_path)
-            req_path = argv[i];
-        else
-            return usage("too many arguments");
+    for (int i = 1;;) {
+        const char *v;
+        char msg[160], *end;
+        int id = srv_opt_next(&srv_cli_analyze_cmd, argc, argv, &i, &v, msg, sizeof msg);
+        if (id == SRV_OPT_END)
+            break;
+        switch (id) {
+        case SRV_OPT_HELP:
+            srv_cmd_help(&srv_cli_analyze_cmd, stdout);
+            return 0;
+        case SRV_OPT_ERROR:
+            return srv_cmd_usage_error(&srv_cli_analyze_cmd, msg);
+        case SRV_OPT_POSITIONAL:
+            if (!unit_path)
+                unit_path = v;
+            else if (!req_path)
+                req_path = v;
+            else
+                return srv_cmd_usage_error(&srv_cli_analyze_cmd, "too many arguments");
+            break;
+        case ANALYZE_OUTPUT:
+            out_path = v;
+            break;
+        case ANALYZE_SVG:
+            svg_dir = v;
+            break;
+        case ANALYZE_CHUNKS:
+            chunks_wanted = strtol(v, &end, 10);
+            if (!*v || *end || chunks_wanted < 1 || chunks_wanted > CLI_MAX_CHUNKS)
+                return srv_cmd_usage_error(&srv_cli_analyze_cmd,
+                                           "--chunks must be an integer in [1, 64]");
+            break;
+        default:
+            return srv_cmd_usage_error(&srv_cli_analyze_cmd, "unhandled option");
+        }
     }
     if (!unit_path || !req_path)
-        return usage("analyze needs UNIT.json and REQUEST.json");
+        return srv_cmd_usage_error(&srv_cli_analyze_cmd,
+                                   "analyze needs UNIT.json and REQUEST.json");
     core_err_clear(&err);
     if (srv_cli_read_file(unit_path, API_MAX_BODY_BYTES, &unit, &unit_len, &err) != CORE_OK ||
         srv_cli_read_file(req_path, API_MAX_BODY_BYTES, &request, &req_len, &err) != CORE_OK) {
@@ -228,6 +319,7 @@ int srv_cli_analyze(int argc, char **argv)
         cs[k].k = k;
         cs[k].n = n;
         cs[k].tty = tty;
+        cs[k].shown = -1;
         core_err_clear(&cs[k].err);
     }
     /* chunks 1..n-1 on threads, chunk 0 here; a thread that cannot start runs here too */
@@ -275,16 +367,34 @@ out:
 
 int srv_cli_validate(int argc, char **argv)
 {
+    const char *path = NULL;
     char *unit = NULL;
     size_t len = 0;
     api_unit *u = NULL;
     api_report rep;
     core_err err;
     int status = 0;
-    if (argc != 2)
-        return usage("validate needs exactly one UNIT.json");
+    for (int i = 1;;) {
+        const char *v;
+        char msg[160];
+        int id = srv_opt_next(&srv_cli_validate_cmd, argc, argv, &i, &v, msg, sizeof msg);
+        if (id == SRV_OPT_END)
+            break;
+        if (id == SRV_OPT_HELP) {
+            srv_cmd_help(&srv_cli_validate_cmd, stdout);
+            return 0;
+        }
+        if (id == SRV_OPT_ERROR)
+            return srv_cmd_usage_error(&srv_cli_validate_cmd, msg);
+        if (id != SRV_OPT_POSITIONAL || path)
+            return srv_cmd_usage_error(&srv_cli_validate_cmd,
+                                       "validate needs exactly one UNIT.json");
+        path = v;
+    }
+    if (!path)
+        return srv_cmd_usage_error(&srv_cli_validate_cmd, "validate needs exactly one UNIT.json");
     core_err_clear(&err);
-    if (srv_cli_read_file(argv[1], API_MAX_BODY_BYTES, &unit, &len, &err) != CORE_OK)
+    if (srv_cli_read_file(path, API_MAX_BODY_BYTES, &unit, &len, &err) != CORE_OK)
         return print_problem(err.code == SRV_E_IO ? API_E_SYNTAX : err.code, err.detail, NULL);
     api_report_init(&rep);
     if (api_unit_parse(unit, len, &u, &rep) != CORE_OK)

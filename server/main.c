@@ -1,5 +1,6 @@
-/* server/main.c — the only main(): `hydrorotor serve | analyze | validate` (docs/API.md "Command
- * line"). Process-wide setup happens here once, before any thread starts (STYLE T2). */
+/* server/main.c — the only main(): `hydrorotor serve | analyze | validate`, `--help`,
+ * `--version` (docs/API.md "Command line"). Process-wide setup happens here once, before any
+ * thread starts (STYLE T2). */
 #include <dirent.h>
 #include <errno.h>
 #include <lapacke.h>
@@ -14,12 +15,14 @@
 #include "api/limits.h"
 #include "api/unit.h"
 #include "server/cli.h"
+#include "server/cli_opt.h"
 #include "server/db.h"
 #include "server/http.h"
 #include "server/log.h"
 #include "server/queue.h"
 #include "server/srv.h"
 #include "server/static.h"
+#include "server/version.h"
 #include "server/worker.h"
 
 #define QUEUE_MAX_DEFAULT 1024
@@ -80,15 +83,51 @@ static int parse_listen(const char *s, srv_config *cfg)
     return 1;
 }
 
-static int serve_usage(const char *msg)
-{
-    fprintf(stderr,
-            "hydrorotor: %s\nusage: hydrorotor serve [--db PATH] [--listen ADDR:PORT] "
-            "[--workers N] [--queue-max N] [--http-threads N] [--examples DIR] [--web DIR] "
-            "[--migrations DIR] [--port-file PATH]\n",
-            msg);
-    return 2;
-}
+/* serve's options (server/cli_opt.h): a new option is a row here and a case in serve(). */
+enum {
+    SERVE_DB = 1,
+    SERVE_LISTEN,
+    SERVE_WORKERS,
+    SERVE_HTTP_THREADS,
+    SERVE_QUEUE_MAX,
+    SERVE_EXAMPLES,
+    SERVE_WEB,
+    SERVE_MIGRATIONS,
+    SERVE_PORT_FILE
+};
+static const srv_opt serve_opts[] = {
+    {SERVE_DB, "--db", "PATH",
+     "SQLite database file, created with its directory on the first start "
+     "(default var/hydrorotor.db)"},
+    {SERVE_LISTEN, "--listen", "ADDR:PORT",
+     "address and TCP port to serve on (default 127.0.0.1:8080; port 0 picks a free one)"},
+    {SERVE_WORKERS, "--workers", "N", "analysis worker threads, 1..256 (default: one per core)"},
+    {SERVE_HTTP_THREADS, "--http-threads", "N",
+     "HTTP threads of libmicrohttpd's pool, 1..256 (default: one per core, at least 2)"},
+    {SERVE_QUEUE_MAX, "--queue-max", "N",
+     "queued jobs accepted before POSTs get 503 + Retry-After, 1..1000000 (default 1024)"},
+    {SERVE_EXAMPLES, "--examples", "DIR",
+     "on the first start (no units stored yet) store every unit DIR/*.json that validates"},
+    {SERVE_WEB, "--web", "DIR", "the dashboard's files (default: web/ beside the binary)"},
+    {SERVE_MIGRATIONS, "--migrations", "DIR",
+     "SQL migrations applied at start-up (default: migrations/ beside the binary)"},
+    {SERVE_PORT_FILE, "--port-file", "PATH",
+     "write the port actually bound to PATH once listening (for --listen ADDR:0)"},
+    {0, NULL, NULL, NULL},
+};
+static const srv_cmd serve_cmd = {
+    "serve",
+    "",
+    "Serve the HTTP API (/api/v1, docs/API.md) and the dashboard until SIGINT or SIGTERM.",
+    "Jobs run on a pool of worker threads; every accepted job is stored in the database first, "
+    "so jobs that were running when the server stopped are queued again at the next start. "
+    "Logs are JSON lines on stderr. BLAS runs single-threaded (OPENBLAS_NUM_THREADS=1).",
+    serve_opts,
+    "hydrorotor serve --db var/hydrorotor.db --listen 127.0.0.1:8080 --examples examples\n"
+    "curl -s http://127.0.0.1:8080/healthz",
+    "0 stopped cleanly by a signal; 1 could not start (database, migrations, port);\n"
+    "2 bad command line",
+};
 
 static void close_thread_db(void *p)
 {
@@ -195,35 +234,57 @@ static int serve(int argc, char **argv)
     find_dir("migrations", ctx.cfg.migrations_dir, sizeof ctx.cfg.migrations_dir);
     find_dir("api", api_dir, sizeof api_dir);
     snprintf(ctx.cfg.openapi_path, sizeof ctx.cfg.openapi_path, "%s/openapi.json", api_dir);
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!v)
-            return serve_usage("option without a value");
-        if (strcmp(a, "--db") == 0)
+    for (int i = 1;;) {
+        const char *v;
+        char msg[160];
+        int id = srv_opt_next(&serve_cmd, argc, argv, &i, &v, msg, sizeof msg);
+        if (id == SRV_OPT_END)
+            break;
+        switch (id) {
+        case SRV_OPT_HELP:
+            srv_cmd_help(&serve_cmd, stdout);
+            return 0;
+        case SRV_OPT_ERROR:
+            return srv_cmd_usage_error(&serve_cmd, msg);
+        case SRV_OPT_POSITIONAL:
+            snprintf(msg, sizeof msg, "serve takes no arguments ('%.60s')", v);
+            return srv_cmd_usage_error(&serve_cmd, msg);
+        case SERVE_DB:
             snprintf(ctx.cfg.db_path, sizeof ctx.cfg.db_path, "%s", v);
-        else if (strcmp(a, "--listen") == 0) {
+            break;
+        case SERVE_LISTEN:
             if (!parse_listen(v, &ctx.cfg))
-                return serve_usage("--listen wants ADDR:PORT");
-        } else if (strcmp(a, "--workers") == 0) {
+                return srv_cmd_usage_error(&serve_cmd, "--listen wants ADDR:PORT");
+            break;
+        case SERVE_WORKERS:
             if (!parse_size(v, 1, 256, &ctx.cfg.workers))
-                return serve_usage("--workers wants an integer in [1, 256]");
-        } else if (strcmp(a, "--http-threads") == 0) {
+                return srv_cmd_usage_error(&serve_cmd, "--workers wants an integer in [1, 256]");
+            break;
+        case SERVE_HTTP_THREADS:
             if (!parse_size(v, 1, 256, &ctx.cfg.http_threads))
-                return serve_usage("--http-threads wants an integer in [1, 256]");
-        } else if (strcmp(a, "--queue-max") == 0) {
+                return srv_cmd_usage_error(&serve_cmd,
+                                           "--http-threads wants an integer in [1, 256]");
+            break;
+        case SERVE_QUEUE_MAX:
             if (!parse_size(v, 1, 1000000, &ctx.cfg.queue_max))
-                return serve_usage("--queue-max wants an integer in [1, 1000000]");
-        } else if (strcmp(a, "--examples") == 0)
+                return srv_cmd_usage_error(&serve_cmd,
+                                           "--queue-max wants an integer in [1, 1000000]");
+            break;
+        case SERVE_EXAMPLES:
             snprintf(ctx.cfg.examples_dir, sizeof ctx.cfg.examples_dir, "%s", v);
-        else if (strcmp(a, "--web") == 0)
+            break;
+        case SERVE_WEB:
             snprintf(ctx.cfg.web_dir, sizeof ctx.cfg.web_dir, "%s", v);
-        else if (strcmp(a, "--migrations") == 0)
+            break;
+        case SERVE_MIGRATIONS:
             snprintf(ctx.cfg.migrations_dir, sizeof ctx.cfg.migrations_dir, "%s", v);
-        else if (strcmp(a, "--port-file") == 0)
+            break;
+        case SERVE_PORT_FILE:
             snprintf(ctx.cfg.port_file, sizeof ctx.cfg.port_file, "%s", v);
-        else
-            return serve_usage("unknown option");
-        i++;
+            break;
+        default:
+            return srv_cmd_usage_error(&serve_cmd, "unhandled option");
+        }
     }
 
     /* process-wide setup before any thread (STYLE T2) */
@@ -331,9 +392,47 @@ static void pin_blas_threads(char **argv)
     execv("/proc/self/exe", argv);
 }
 
+/* The subcommands, in the order `hydrorotor --help` lists them. */
+static const srv_cmd *const commands[] = {&serve_cmd, &srv_cli_analyze_cmd, &srv_cli_validate_cmd};
+#define N_COMMANDS (sizeof commands / sizeof commands[0])
+
+static void program_help(FILE *f)
+{
+    fprintf(f, "usage: hydrorotor COMMAND [OPTIONS] [ARGUMENTS]\n"
+               "       hydrorotor COMMAND --help | --help | --version\n\n"
+               "Rotor dynamics of vertical hydropower units: the same JSON over HTTP (serve) and\n"
+               "on the command line (analyze, validate). Units are SI; see docs/API.md.\n\n"
+               "commands:\n");
+    for (size_t i = 0; i < N_COMMANDS; i++)
+        fprintf(f, "  %-10s  %s\n", commands[i]->name, commands[i]->summary);
+    fprintf(f, "\noptions:\n"
+               "  -h, --help      show this help and exit 0 (COMMAND --help: that command's)\n"
+               "  -V, --version   version, git revision and library versions; exit 0\n\n"
+               "examples:\n"
+               "  hydrorotor validate examples/kaplan_45mw.json\n"
+               "  hydrorotor analyze examples/kaplan_45mw.json "
+               "examples/requests/kaplan_45mw_campbell.json \\\n"
+               "      -o campbell.json --svg plots\n"
+               "  hydrorotor serve --examples examples\n");
+}
+
 int main(int argc, char **argv)
 {
     const char *cmd = argc > 1 ? argv[1] : "";
+    if (strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0 || strcmp(cmd, "help") == 0) {
+        if (argc > 2 && strcmp(cmd, "help") == 0) /* hydrorotor help COMMAND */
+            for (size_t i = 0; i < N_COMMANDS; i++)
+                if (strcmp(argv[2], commands[i]->name) == 0) {
+                    srv_cmd_help(commands[i], stdout);
+                    return 0;
+                }
+        program_help(stdout);
+        return 0;
+    }
+    if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "-V") == 0 || strcmp(cmd, "version") == 0) {
+        srv_version_print(stdout);
+        return 0;
+    }
     if (strcmp(cmd, "serve") == 0 || strcmp(cmd, "analyze") == 0)
         pin_blas_threads(argv);
     /* LAPACKE's NaN check is one process-wide static: set once, before threads (STYLE M4);
@@ -347,9 +446,13 @@ int main(int argc, char **argv)
     }
     if (strcmp(cmd, "validate") == 0)
         return srv_cli_validate(argc - 1, argv + 1);
-    fprintf(stderr,
-            "usage: hydrorotor serve [--db PATH] [--listen ADDR:PORT] [--workers N] ...\n"
-            "       hydrorotor analyze UNIT.json REQUEST.json [-o RESULT.json] [--svg DIR]\n"
-            "       hydrorotor validate UNIT.json\n");
+    if (cmd[0])
+        fprintf(stderr, "hydrorotor: unknown command '%.60s'\n", cmd);
+    else
+        fprintf(stderr, "hydrorotor: a command is needed\n");
+    fprintf(stderr, "usage: hydrorotor COMMAND [OPTIONS] [ARGUMENTS] (COMMAND: ");
+    for (size_t i = 0; i < N_COMMANDS; i++)
+        fprintf(stderr, "%s%s", i ? ", " : "", commands[i]->name);
+    fprintf(stderr, "); hydrorotor --help for more\n");
     return 2;
 }
