@@ -94,7 +94,9 @@ $(B)/hydrorotor: $(B)/release/hydrorotor
 # server/version.o only (GIT_DESCRIBE=... overrides, e.g. in a container build without .git;
 # "unknown" outside a checkout). The stamp file changes only when the description does, so
 # a new commit recompiles one file.
-GIT_DESCRIBE ?= $(shell git describe --always --dirty 2>/dev/null || echo unknown)
+ifeq ($(origin GIT_DESCRIBE),undefined)
+GIT_DESCRIBE := $(shell git describe --always --dirty 2>/dev/null || echo unknown)
+endif
 $(B)/git-describe: FORCE
 	@mkdir -p $(@D)
 	@echo '$(GIT_DESCRIBE)' > $@.tmp
