@@ -6,6 +6,11 @@
 # tests/openapi/.redocly.lint-ignore.yaml. CI runs it (.ci/run); locally `make lint-openapi`.
 set -eu
 cd "$(dirname "$0")/../tests/openapi"
+# @redocly/cli 2.x runs on Node.js >= 20.19 (package.json "engines"); say so plainly.
+if ! node -e 'const [a, b] = process.versions.node.split(".").map(Number); process.exit(a > 20 || (a === 20 && b >= 19) ? 0 : 1)'; then
+    echo "lint-openapi: needs Node.js 20.19 or later (have $(node --version)); see tests/openapi/package.json" >&2
+    exit 1
+fi
 want=$(node -e 'console.log(require("./package-lock.json").packages["node_modules/@redocly/cli"].version)')
 have=$(node -e 'try{console.log(require("./node_modules/@redocly/cli/package.json").version)}catch(e){console.log("none")}')
 if [ "$have" != "$want" ]; then
