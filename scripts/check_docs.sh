@@ -8,6 +8,8 @@
 #  * cites "STYLE X1" (a rule label) that docs/STYLE.md does not define as **X1**;
 #  * cites "MODEL §n" / "docs/MODEL.md §n" that docs/MODEL.md has no heading "## n." for,
 #    or "docs/benchmarks.md §n.m" without a heading "n.m" there;
+#  * cites a section of docs/API.md by its title in quotes ("Measurements") that no heading
+#    of docs/API.md contains;
 #  * is a Markdown file whose relative link points at no file.
 # CI runs it (.ci/run); it reads only what git tracks (plus docs/ being added).
 set -eu
@@ -49,6 +51,7 @@ def headings(path, pattern):
 
 style_rules = headings("docs/STYLE.md", r"\*\*([A-Z][0-9]+)\*\*")
 model_secs = headings("docs/MODEL.md", r"^## ([0-9]+)\.")
+api_titles = [h.lower() for h in headings("docs/API.md", r"^#+ (.+)$")]
 bench_secs = headings("docs/benchmarks.md", r"^##+ ([0-9]+(?:\.[0-9]+)*)\.? ")
 if not style_rules:
     fail("docs/STYLE.md defines no rule labels (**X1**)")
@@ -59,6 +62,7 @@ bare = re.compile(r"(?<![\w./-])(?:API|MODEL|STYLE|benchmarks)\.md")
 docname = re.compile(r"(?<![\w./-])docs/([A-Za-z0-9_-]+\.md)")
 style_ref = re.compile(r"STYLE ((?:[A-Z][0-9]+)(?:(?:[,/]| and |–|-| ?, ?)[A-Z]?[0-9]+)*)")
 model_ref = re.compile(r"MODEL(?:\.md)? (§ ?[0-9]+(?:(?:, | and |–|-|/)§? ?[0-9]+)*)")
+api_ref = re.compile(r"docs/API\.md(?:'s)? [\"“]([^\"”]+)[\"”]")
 bench_ref = re.compile(r"benchmarks\.md (§ ?[0-9]+(?:\.[0-9]+)*)")
 for f, t in texts.items():
     if f.startswith("scripts/check_docs.sh"):
@@ -84,6 +88,9 @@ for f, t in texts.items():
             for sec in re.findall(r"[0-9]+", m.group(1)):
                 if sec not in model_secs:
                     fail(f"{f}:{n}: cites MODEL §{sec}, which docs/MODEL.md does not have")
+        for m in api_ref.finditer(line):
+            if not any(m.group(1).lower() in h for h in api_titles):
+                fail(f"{f}:{n}: cites docs/API.md \"{m.group(1)}\", which is no section title there")
         for m in bench_ref.finditer(line):
             sec = m.group(1).lstrip("§ ")
             if sec not in bench_secs and sec.split(".")[0] not in bench_secs:
