@@ -397,3 +397,51 @@ T_TEST(srv_cli_served_openapi_is_the_file)
     tc_server_cleanup(&s);
     free(text);
 }
+
+/* The option parser of server/cli_opt.c on its own: the forms it accepts and the sentences
+ * of its refusals. */
+T_TEST(srv_cli_option_parser_forms)
+{
+    enum { O_OUT = 1, O_FLAG };
+    static const srv_opt opts[] = {{O_OUT, "--out", "PATH", "where to write the result"},
+                                   {O_FLAG, "--flag", NULL, "a switch without a value"},
+                                   {0, NULL, NULL, NULL}};
+    static const srv_cmd cmd = {"demo", "FILE", "demo", NULL, opts, NULL, NULL};
+    /* argv of writable strings, as main() gets them (-Wwrite-strings makes literals const) */
+    char w[][16] = {"demo", "--out", "a.json", "--out=b.json", "--flag",   "x.json",
+                    "-",    "--",    "--flag", "-h",           "--flag=1", "--outx"};
+    char *argv[] = {w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7], w[8], w[9], NULL};
+    const int argc = 10;
+    const char *v;
+    char msg[128];
+    int i = 1;
+    T_CHECK_EQ(srv_opt_next(&cmd, argc, argv, &i, &v, msg, sizeof msg), O_OUT);
+    T_CHECK_STR(v, "a.json");
+    T_CHECK_EQ(srv_opt_next(&cmd, argc, argv, &i, &v, msg, sizeof msg), O_OUT);
+    T_CHECK_STR(v, "b.json");
+    T_CHECK_EQ(srv_opt_next(&cmd, argc, argv, &i, &v, msg, sizeof msg), O_FLAG);
+    T_CHECK(v == NULL);
+    T_CHECK_EQ(srv_opt_next(&cmd, argc, argv, &i, &v, msg, sizeof msg), SRV_OPT_POSITIONAL);
+    T_CHECK_STR(v, "x.json");
+    /* "-" (stdin by convention) is a positional argument, not an option */
+    T_CHECK_EQ(srv_opt_next(&cmd, argc, argv, &i, &v, msg, sizeof msg), SRV_OPT_POSITIONAL);
+    T_CHECK_STR(v, "-");
+    /* after "--" even option-looking words are positional */
+    T_CHECK_EQ(srv_opt_next(&cmd, argc, argv, &i, &v, msg, sizeof msg), SRV_OPT_POSITIONAL);
+    T_CHECK_STR(v, "--flag");
+    T_CHECK_EQ(srv_opt_next(&cmd, argc, argv, &i, &v, msg, sizeof msg), SRV_OPT_HELP);
+    T_CHECK_EQ(srv_opt_next(&cmd, argc, argv, &i, &v, msg, sizeof msg), SRV_OPT_END);
+    {
+        char *bad1[] = {w[0], w[1], NULL}, *bad2[] = {w[0], w[10], NULL},
+             *bad3[] = {w[0], w[11], NULL};
+        i = 1;
+        T_CHECK_EQ(srv_opt_next(&cmd, 2, bad1, &i, &v, msg, sizeof msg), SRV_OPT_ERROR);
+        T_CHECK_STR(msg, "--out needs a value (PATH)");
+        i = 1;
+        T_CHECK_EQ(srv_opt_next(&cmd, 2, bad2, &i, &v, msg, sizeof msg), SRV_OPT_ERROR);
+        T_CHECK_STR(msg, "--flag takes no value");
+        i = 1; /* a prefix of a name is not that option */
+        T_CHECK_EQ(srv_opt_next(&cmd, 2, bad3, &i, &v, msg, sizeof msg), SRV_OPT_ERROR);
+        T_CHECK_STR(msg, "unknown option '--outx' for 'demo'");
+    }
+}
