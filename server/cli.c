@@ -21,7 +21,7 @@
 #include "api/unit.h"
 #include "server/cli_opt.h"
 
-#define CLI_MAX_CHUNKS 64
+#define CLI_MAX_CHUNKS 64 /* largest --chunks */
 
 core_code srv_cli_read_file(const char *path, size_t max, char **out, size_t *len, core_err *err)
 {
@@ -109,7 +109,8 @@ static const srv_opt analyze_opts[] = {
      "also write every plot of the analysis type as DIR/NAME.svg (DIR is created; "
      "mode shapes as mode-shape-N.svg; plots the result has no data for are skipped)"},
     {ANALYZE_CHUNKS, "--chunks", "N",
-     "split a sweep over N threads, 1..64 (default 1; the result is the same to the bit)"},
+     "split a sweep over N threads, 1.." SRV_STR(
+         CLI_MAX_CHUNKS) " (default 1; the result is the same to the bit)"},
     {0, NULL, NULL, NULL},
 };
 const srv_cmd srv_cli_analyze_cmd = {
@@ -284,8 +285,9 @@ int srv_cli_analyze(int argc, char **argv)
         case ANALYZE_CHUNKS:
             chunks_wanted = strtol(v, &end, 10);
             if (!*v || *end || chunks_wanted < 1 || chunks_wanted > CLI_MAX_CHUNKS)
-                return srv_cmd_usage_error(&srv_cli_analyze_cmd,
-                                           "--chunks must be an integer in [1, 64]");
+                return srv_cmd_usage_error(
+                    &srv_cli_analyze_cmd,
+                    "--chunks must be an integer in [1, " SRV_STR(CLI_MAX_CHUNKS) "]");
             break;
         default:
             return srv_cmd_usage_error(&srv_cli_analyze_cmd, "unhandled option");

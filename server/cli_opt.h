@@ -7,6 +7,11 @@
 
 #include <stdio.h>
 
+/* A number macro as a string literal, so that a help text quotes the one definition of a
+ * default or limit: "1.." SRV_STR(THREADS_LIMIT). */
+#define SRV_STR_(x) #x
+#define SRV_STR(x)  SRV_STR_(x)
+
 typedef struct srv_opt {
     int id;           /* the command's own code for the option (> 0) */
     const char *name; /* "--db" */

@@ -25,7 +25,9 @@
 #include "server/version.h"
 #include "server/worker.h"
 
-#define QUEUE_MAX_DEFAULT 1024
+#define QUEUE_MAX_DEFAULT 1024    /* jobs waiting before POSTs get 503 */
+#define QUEUE_MAX_LIMIT   1000000 /* largest --queue-max */
+#define THREADS_LIMIT     256     /* largest --workers and --http-threads */
 
 static int is_dir(const char *p)
 {
@@ -101,11 +103,14 @@ static const srv_opt serve_opts[] = {
      "(default var/hydrorotor.db)"},
     {SERVE_LISTEN, "--listen", "ADDR:PORT",
      "address and TCP port to serve on (default 127.0.0.1:8080; port 0 picks a free one)"},
-    {SERVE_WORKERS, "--workers", "N", "analysis worker threads, 1..256 (default: one per core)"},
+    {SERVE_WORKERS, "--workers", "N",
+     "analysis worker threads, 1.." SRV_STR(THREADS_LIMIT) " (default: one per core)"},
     {SERVE_HTTP_THREADS, "--http-threads", "N",
-     "HTTP threads of libmicrohttpd's pool, 1..256 (default: one per core, at least 2)"},
+     "HTTP threads of libmicrohttpd's pool, 1.." SRV_STR(
+         THREADS_LIMIT) " (default: one per core, at least 2)"},
     {SERVE_QUEUE_MAX, "--queue-max", "N",
-     "queued jobs accepted before POSTs get 503 + Retry-After, 1..1000000 (default 1024)"},
+     "queued jobs accepted before POSTs get 503 + Retry-After, 1.." SRV_STR(
+         QUEUE_MAX_LIMIT) " (default " SRV_STR(QUEUE_MAX_DEFAULT) ")"},
     {SERVE_EXAMPLES, "--examples", "DIR",
      "on the first start (no units stored yet) store every unit DIR/*.json that validates"},
     {SERVE_WEB, "--web", "DIR", "the dashboard's files (default: web/ beside the binary)"},
@@ -257,18 +262,21 @@ static int serve(int argc, char **argv)
                 return srv_cmd_usage_error(&serve_cmd, "--listen wants ADDR:PORT");
             break;
         case SERVE_WORKERS:
-            if (!parse_size(v, 1, 256, &ctx.cfg.workers))
-                return srv_cmd_usage_error(&serve_cmd, "--workers wants an integer in [1, 256]");
+            if (!parse_size(v, 1, THREADS_LIMIT, &ctx.cfg.workers))
+                return srv_cmd_usage_error(
+                    &serve_cmd, "--workers wants an integer in [1, " SRV_STR(THREADS_LIMIT) "]");
             break;
         case SERVE_HTTP_THREADS:
-            if (!parse_size(v, 1, 256, &ctx.cfg.http_threads))
-                return srv_cmd_usage_error(&serve_cmd,
-                                           "--http-threads wants an integer in [1, 256]");
+            if (!parse_size(v, 1, THREADS_LIMIT, &ctx.cfg.http_threads))
+                return srv_cmd_usage_error(
+                    &serve_cmd,
+                    "--http-threads wants an integer in [1, " SRV_STR(THREADS_LIMIT) "]");
             break;
         case SERVE_QUEUE_MAX:
-            if (!parse_size(v, 1, 1000000, &ctx.cfg.queue_max))
-                return srv_cmd_usage_error(&serve_cmd,
-                                           "--queue-max wants an integer in [1, 1000000]");
+            if (!parse_size(v, 1, QUEUE_MAX_LIMIT, &ctx.cfg.queue_max))
+                return srv_cmd_usage_error(
+                    &serve_cmd,
+                    "--queue-max wants an integer in [1, " SRV_STR(QUEUE_MAX_LIMIT) "]");
             break;
         case SERVE_EXAMPLES:
             snprintf(ctx.cfg.examples_dir, sizeof ctx.cfg.examples_dir, "%s", v);
