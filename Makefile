@@ -151,6 +151,16 @@ check-openapi:
 lint-openapi:
 	@sh scripts/openapi-lint.sh
 
+# What .ci/run also checks (issue 15): citations resolve inside the repository; docker/'s
+# runtime libraries cover what the binary links; README.md's tour runs as written.
+.PHONY: check-docs check-docker readme-tour
+check-docs:
+	@sh scripts/check_docs.sh
+check-docker: $(B)/hydrorotor
+	@sh scripts/check_docker.sh $(B)/hydrorotor
+readme-tour: $(B)/hydrorotor
+	@sh scripts/readme_tour.sh
+
 check-globals: $(B)/release/libcore.a $(B)/release/libapi.a
 	@sh scripts/check_globals.sh $(B)/release/libcore.a $(B)/release/libapi.a
 

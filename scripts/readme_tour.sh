@@ -1,5 +1,5 @@
 #!/bin/sh
-# scripts/readme_tour.sh [BINARY_DIR] — runs the commands of README.md's "A short tour" as a
+# scripts/readme_tour.sh — runs the commands of README.md's "A short tour" as a
 # newcomer would paste them, so the README cannot drift from the program (issue 15: its first
 # command once did nothing). The commands are read from the README itself: every ```sh block
 # of that section, in order.
