@@ -90,6 +90,20 @@ $(eval $(call variant,tsan,TSAN))
 $(B)/hydrorotor: $(B)/release/hydrorotor
 	cp $< $@
 
+# `hydrorotor --version` names the tree it was built from: `git describe` baked into
+# server/version.o only (GIT_DESCRIBE=... overrides, e.g. in a container build without .git;
+# "unknown" outside a checkout). The stamp file changes only when the description does, so
+# a new commit recompiles one file.
+ifeq ($(origin GIT_DESCRIBE),undefined)
+GIT_DESCRIBE := $(shell git describe --always --dirty 2>/dev/null || echo unknown)
+endif
+$(B)/git-describe: FORCE
+	@mkdir -p $(@D)
+	@echo '$(GIT_DESCRIBE)' > $@.tmp
+	@if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@; fi
+$(foreach v,release asan tsan,$(B)/$(v)/server/version.o): $(B)/git-describe
+$(foreach v,release asan tsan,$(B)/$(v)/server/version.o): CPPFLAGS += -DHYDROROTOR_GIT='"$(GIT_DESCRIBE)"'
+
 $(B)/release/bench/run: $(call objs,release,$(BENCH_SRC)) $(B)/release/libsrv.a $(B)/release/libapi.a $(B)/release/libcore.a
 	$(CC) $(CFLAGS_RELEASE) -o $@ $^ $(LDLIBS)
 
@@ -131,6 +145,21 @@ openapi:
 
 check-openapi:
 	@sh scripts/openapi.sh --check
+
+# @redocly/cli (pinned in tests/openapi/package.json) must report 0 errors and 0 warnings.
+.PHONY: lint-openapi
+lint-openapi:
+	@sh scripts/openapi-lint.sh
+
+# What .ci/run also checks (issue 15): citations resolve inside the repository; docker/'s
+# runtime libraries cover what the binary links; README.md's tour runs as written.
+.PHONY: check-docs check-docker readme-tour
+check-docs:
+	@sh scripts/check_docs.sh
+check-docker: $(B)/hydrorotor
+	@sh scripts/check_docker.sh $(B)/hydrorotor
+readme-tour: $(B)/hydrorotor
+	@sh scripts/readme_tour.sh
 
 check-globals: $(B)/release/libcore.a $(B)/release/libapi.a
 	@sh scripts/check_globals.sh $(B)/release/libcore.a $(B)/release/libapi.a
