@@ -47,7 +47,7 @@ static const api_dim *const known_dims[] = {
     &D_LENGTH,  &D_AREA,    &D_MASS,      &D_INERTIA, &D_FORCE, &D_STIFF, &D_DAMP,
     &D_MODULUS, &D_DENSITY, &D_VISCOSITY, &D_CURRENT, &D_TIME,  &D_POWER, &D_PER_TIME};
 
-/* Key suffixes that carry their unit in the name (API.md, STYLE U1), in every document. */
+/* Key suffixes that carry their unit in the name (docs/API.md, STYLE U1), in every document. */
 static const struct {
     const char *suffix;
     const api_dim *dim;
@@ -59,7 +59,7 @@ typedef struct field {
     const api_dim *dim;
 } field;
 
-/* Every SI field of the documents (API.md "Unit definition", "Analyses", "Measurements"),
+/* Every SI field of the documents (docs/API.md "Unit definition", "Analyses", "Measurements"),
  * beside the *_rpm / *_hz / *_deg / *_mw members above. First match wins. */
 static const field fields[] = {
     /* unit: materials, shaft, rigid bodies */

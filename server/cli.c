@@ -19,8 +19,8 @@
 #include "api/plot.h"
 #include "api/problem.h"
 #include "api/unit.h"
-#include "server/quantities.h"
 #include "server/cli_opt.h"
+#include "server/quantities.h"
 
 #define CLI_MAX_CHUNKS 64 /* largest --chunks */
 
