@@ -748,7 +748,7 @@ components:
       properties:
         document: { type: string, enum: [unit, request] }
         pointer: { type: string, description: JSON Pointer into that document }
-        value: { type: number, description: the value, in the field's unit }
+        value: { type: number, description: "the value, in the field's unit" }
         message: { type: string, description: the plausible range and why }
     UnitSummary:
       type: object
@@ -1914,7 +1914,8 @@ components:
         power_mw: { type: number }
         excitation: { type: number, minimum: 0, maximum: 1.5, description: fraction of rated excitation }
         notes: { type: string, maxLength: 4096 }
-        sample_rate_hz: { type: number, exclusiveMinimum: 0 }
+        sample_rate_hz:
+          oneOf: [{ type: number, exclusiveMinimum: 0 }, { $ref: "#/components/schemas/Quantity" }]
         channels:
           type: array
           minItems: 1
