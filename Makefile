@@ -11,7 +11,7 @@ CFLAGS_ASAN    = $(CSTD) $(WARN) -O1 -g -fno-omit-frame-pointer -fsanitize=addre
 CFLAGS_TSAN    = $(CSTD) $(WARN) -O1 -g -fsanitize=thread
 SRV_CPPFLAGS   = -D_POSIX_C_SOURCE=200809L
 CPPFLAGS       = -I.
-LDLIBS         = -lmicrohttpd -lcjson -lsqlite3 -lfftw3 -llapacke -llapack -lblas -lm -pthread
+LDLIBS         = -lsodium -lmicrohttpd -lcjson -lsqlite3 -lfftw3 -llapacke -llapack -lblas -lm -pthread
 
 # B: build directory (helpers working side by side use their own, e.g. make B=build-eig).
 # TESTS: restrict the runner to these test sources; TEST_LIBS: layers the runner links.

@@ -18,15 +18,30 @@ info:
     `GET /api/v1/jobs/{jid}/plots/{plot}.svg` renders the plots listed per type on that route.
     Lists are envelopes (`{"units": [...], "total", "limit", "offset"}`,
     `{"jobs": [...], "limit", "offset"}`, `{"measurements": [...]}`).
+
+    Access control and conventions (issue 11): once any API token exists, every `/api/v1/`
+    operation (and `/metrics` unless `--metrics-open`) needs `Authorization: Bearer TOKEN`;
+    any of them may answer 401 (`Unauthorized`, with `WWW-Authenticate: Bearer
+    realm="hydrorotor"`), 403 (`Forbidden`, the role is too low: viewer = every GET,
+    engineer = also units, measurements, analyses and cancel, admin = also deletes, tokens,
+    audit), 429 (`TooManyRequests`, repeated wrong tokens from one address), 406
+    (`NotAcceptable`) and 400 for an unknown query argument. Every list (units, jobs,
+    measurements, tokens, audit) is paged by `limit`/`offset` with `total` and a
+    `Link: <...>; rel="next"` header while rows follow. CORS only for `--cors-origin`
+    origins; `OPTIONS` (preflight) answers 204.
   license:
     name: proprietary
 servers:
   - url: http://127.0.0.1:8080
+security:
+  - bearer: []
+  - {}
 paths:
   /healthz:
     get:
       operationId: healthz
       summary: Liveness and database check
+      security: []
       responses:
         "200":
           description: Up, database reachable
@@ -38,6 +53,7 @@ paths:
                 properties:
                   status: { type: string, const: ok }
                   database: { type: string }
+                  warning: { type: string, description: "anonymous access off loopback (--allow-anonymous)" }
         "503":
           description: Database unavailable
           headers:
@@ -118,17 +134,23 @@ paths:
       summary: Latest revision, or ?revision=N
       parameters:
         - { name: revision, in: query, schema: { type: integer, minimum: 1 } }
+        - { name: If-None-Match, in: header, schema: { type: string }, description: 'an ETag of the latest revision: 304 while it is still the latest' }
       responses:
         "200":
           description: The unit
+          headers:
+            ETag: { $ref: "#/components/headers/ETag" }
           content:
             application/json:
               schema: { $ref: "#/components/schemas/StoredUnit" }
+        "304": { description: Not modified (If-None-Match names the latest revision) }
         "400": { $ref: "#/components/responses/BadRequest" }
         "404": { $ref: "#/components/responses/NotFound" }
     put:
       operationId: putUnit
       summary: Store a new revision (old revisions stay)
+      parameters:
+        - { name: If-Match, in: header, schema: { type: string }, description: 'the ETag the change was based on; required with --require-if-match' }
       requestBody:
         required: true
         content:
@@ -137,11 +159,15 @@ paths:
       responses:
         "200":
           description: The new revision
+          headers:
+            ETag: { $ref: "#/components/headers/ETag" }
           content:
             application/json:
               schema: { $ref: "#/components/schemas/StoredUnit" }
         "400": { $ref: "#/components/responses/BadRequest" }
         "404": { $ref: "#/components/responses/NotFound" }
+        "412": { $ref: "#/components/responses/PreconditionFailed" }
+        "428": { $ref: "#/components/responses/PreconditionRequired" }
         "413": { $ref: "#/components/responses/TooLarge" }
         "415": { $ref: "#/components/responses/MediaType" }
         "422": { $ref: "#/components/responses/Unprocessable" }
@@ -177,6 +203,7 @@ paths:
             Location:
               description: /api/v1/jobs/{jid}
               schema: { type: string }
+            Retry-After: { $ref: "#/components/headers/PollHint" }
           content:
             application/json:
               schema: { $ref: "#/components/schemas/Job" }
@@ -283,11 +310,12 @@ paths:
             application/json:
               schema:
                 type: object
-                required: [jobs]
+                required: [jobs, total, limit, offset]
                 properties:
                   jobs:
                     type: array
                     items: { $ref: "#/components/schemas/Job" }
+                  total: { type: integer }
                   limit: { type: integer }
                   offset: { type: integer }
         "400": { $ref: "#/components/responses/BadRequest" }
@@ -310,6 +338,8 @@ paths:
       responses:
         "202":
           description: Cancellation requested; the job ends 'cancelled' at its next step
+          headers:
+            Retry-After: { $ref: "#/components/headers/PollHint" }
           content:
             application/json:
               schema: { $ref: "#/components/schemas/Job" }
@@ -436,9 +466,123 @@ paths:
           content:
             application/problem+json:
               schema: { $ref: "#/components/schemas/Problem" }
+  /api/v1/whoami:
+    get:
+      operationId: whoami
+      summary: The caller's token name and role (anonymous while no token exists)
+      responses:
+        "200":
+          description: The principal
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [authenticated, name, role]
+                properties:
+                  authenticated: { type: boolean }
+                  name: { type: [string, "null"] }
+                  role: { type: string, enum: [viewer, engineer, admin] }
+        "401": { $ref: "#/components/responses/Unauthorized" }
+  /api/v1/tokens:
+    get:
+      operationId: listTokens
+      summary: API tokens (admin); never the secret
+      parameters:
+        - { $ref: "#/components/parameters/Limit" }
+        - { $ref: "#/components/parameters/Offset" }
+      responses:
+        "200":
+          description: Tokens by name
+          headers:
+            Link: { $ref: "#/components/headers/LinkNext" }
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [tokens, total, limit, offset]
+                properties:
+                  tokens:
+                    type: array
+                    items: { $ref: "#/components/schemas/Token" }
+                  total: { type: integer }
+                  limit: { type: integer }
+                  offset: { type: integer }
+        "401": { $ref: "#/components/responses/Unauthorized" }
+        "403": { $ref: "#/components/responses/Forbidden" }
+    post:
+      operationId: createToken
+      summary: Create a token (admin); the secret is in this reply only
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              type: object
+              required: [name, role]
+              properties:
+                name: { type: string, pattern: "^[A-Za-z0-9._-]{1,64}$" }
+                role: { type: string, enum: [viewer, engineer, admin] }
+                expires_days: { type: integer, minimum: 1, maximum: 3650 }
+      responses:
+        "201":
+          description: Created
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [name, role, token]
+                properties:
+                  name: { type: string }
+                  role: { type: string }
+                  expires_days: { type: integer, description: 0 = never }
+                  token: { type: string, description: "hr_ + 64 hex digits (256 random bits)" }
+        "401": { $ref: "#/components/responses/Unauthorized" }
+        "403": { $ref: "#/components/responses/Forbidden" }
+        "409": { $ref: "#/components/responses/Conflict" }
+        "422": { $ref: "#/components/responses/Unprocessable" }
+  /api/v1/tokens/{name}:
+    delete:
+      operationId: revokeToken
+      summary: Revoke a token (admin); the row stays, the name is not reused
+      parameters:
+        - { name: name, in: path, required: true, schema: { type: string } }
+      responses:
+        "204": { description: Revoked }
+        "401": { $ref: "#/components/responses/Unauthorized" }
+        "403": { $ref: "#/components/responses/Forbidden" }
+        "404": { $ref: "#/components/responses/NotFound" }
+  /api/v1/audit:
+    get:
+      operationId: listAudit
+      summary: The audit log (admin), oldest first; every write and every 401/403
+      parameters:
+        - { name: since, in: query, schema: { type: string, format: date-time } }
+        - { $ref: "#/components/parameters/Limit" }
+        - { $ref: "#/components/parameters/Offset" }
+      responses:
+        "200":
+          description: Audit rows (never updated or deleted)
+          headers:
+            Link: { $ref: "#/components/headers/LinkNext" }
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [audit, total, limit, offset]
+                properties:
+                  audit:
+                    type: array
+                    items: { $ref: "#/components/schemas/AuditRow" }
+                  total: { type: integer }
+                  limit: { type: integer }
+                  offset: { type: integer }
+        "400": { $ref: "#/components/responses/BadRequest" }
+        "401": { $ref: "#/components/responses/Unauthorized" }
+        "403": { $ref: "#/components/responses/Forbidden" }
   /:
     get:
       operationId: dashboard
+      security: []
       summary: The dashboard (web/index.html); other files of web/ at /{file}
       responses:
         "200":
@@ -449,6 +593,7 @@ paths:
   /{file}:
     get:
       operationId: staticFile
+      security: []
       summary: A file of the dashboard (fixed allowlist of web/)
       parameters:
         - { name: file, in: path, required: true, schema: { type: string, pattern: "^[A-Za-z0-9._-]+$" } }
@@ -456,7 +601,14 @@ paths:
         "200": { description: The file }
         "404": { $ref: "#/components/responses/NotFound" }
 components:
+  securitySchemes:
+    bearer:
+      type: http
+      scheme: bearer
+      description: "An API token (hydrorotor token create, or POST /api/v1/tokens)"
   parameters:
+    Limit: { name: limit, in: query, schema: { type: integer, minimum: 1, maximum: 1000, default: 100 } }
+    Offset: { name: offset, in: query, schema: { type: integer, minimum: 0, default: 0 } }
     UnitId: { name: id, in: path, required: true, schema: { type: integer, minimum: 1 } }
     JobId: { name: jid, in: path, required: true, schema: { type: integer, minimum: 1 } }
     MeasurementId: { name: mid, in: path, required: true, schema: { type: integer, minimum: 1 } }
@@ -464,6 +616,15 @@ components:
     RetryAfter:
       description: Seconds to wait before retrying
       schema: { type: integer }
+    PollHint:
+      description: Seconds until polling the job is worth it (1 + queued jobs per worker, at most 30)
+      schema: { type: integer, minimum: 1, maximum: 30 }
+    ETag:
+      description: The unit's latest revision as an entity tag ("3")
+      schema: { type: string }
+    LinkNext:
+      description: '<same list, next offset>; rel="next" while more rows follow'
+      schema: { type: string }
   responses:
     BadRequest:
       description: Malformed JSON or query argument
@@ -497,6 +658,41 @@ components:
           schema: { $ref: "#/components/schemas/Problem" }
     QueueFull:
       description: The job queue is full
+      headers:
+        Retry-After: { $ref: "#/components/headers/RetryAfter" }
+      content:
+        application/problem+json:
+          schema: { $ref: "#/components/schemas/Problem" }
+    Unauthorized:
+      description: No, unknown, expired or revoked token
+      headers:
+        WWW-Authenticate:
+          schema: { type: string, const: 'Bearer realm="hydrorotor"' }
+      content:
+        application/problem+json:
+          schema: { $ref: "#/components/schemas/Problem" }
+    Forbidden:
+      description: The token's role is too low for this operation
+      content:
+        application/problem+json:
+          schema: { $ref: "#/components/schemas/Problem" }
+    NotAcceptable:
+      description: The Accept header names no type this resource has
+      content:
+        application/problem+json:
+          schema: { $ref: "#/components/schemas/Problem" }
+    PreconditionFailed:
+      description: If-Match does not name the unit's latest revision (someone else changed it)
+      content:
+        application/problem+json:
+          schema: { $ref: "#/components/schemas/Problem" }
+    PreconditionRequired:
+      description: The server runs with --require-if-match and the PUT has no If-Match
+      content:
+        application/problem+json:
+          schema: { $ref: "#/components/schemas/Problem" }
+    TooManyRequests:
+      description: Too many wrong tokens from this address; wait Retry-After seconds
       headers:
         Retry-After: { $ref: "#/components/headers/RetryAfter" }
       content:
@@ -688,6 +884,7 @@ components:
             latest_revision: { type: integer }
             created_at: { type: string, format: date-time }
             updated_at: { type: string, format: date-time, description: time of this revision }
+            created_by: { type: [string, "null"], description: the token that created the unit }
     UnitSummary:
       type: object
       properties:
@@ -817,6 +1014,29 @@ components:
         attempts: { type: integer, description: times a worker started it }
         cancel_requested: { type: boolean }
         request: { $ref: "#/components/schemas/AnalysisRequest" }
+        created_by: { type: [string, "null"], description: the token that started the job }
+    Token:
+      type: object
+      properties:
+        name: { type: string }
+        role: { type: string, enum: [viewer, engineer, admin] }
+        created_at: { type: string, format: date-time }
+        created_by: { type: [string, "null"] }
+        expires_at: { type: [string, "null"], format: date-time }
+        last_used: { type: [string, "null"], format: date-time }
+        revoked_at: { type: [string, "null"], format: date-time }
+    AuditRow:
+      type: object
+      properties:
+        id: { type: integer }
+        time: { type: string, format: date-time }
+        token: { type: [string, "null"] }
+        role: { type: [string, "null"] }
+        remote: { type: string }
+        method: { type: string }
+        path: { type: string }
+        status: { type: integer }
+        request_id: { type: string }
     Complex:
       type: object
       properties:

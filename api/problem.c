@@ -32,6 +32,16 @@ int api_http_status(core_code code)
         return 409;
     case SRV_E_QUEUE_FULL:
         return 503;
+    case SRV_E_UNAUTHORIZED:
+        return 401;
+    case SRV_E_FORBIDDEN:
+        return 403;
+    case SRV_E_PRECONDITION:
+        return 412;
+    case SRV_E_NOT_ACCEPTABLE:
+        return 406;
+    case SRV_E_RATE_LIMITED:
+        return 429;
     default:
         return 500;
     }
@@ -58,6 +68,12 @@ const char *api_status_title(int status)
         return "Conflict";
     case 410:
         return "Gone";
+    case 412:
+        return "Precondition Failed";
+    case 428:
+        return "Precondition Required";
+    case 429:
+        return "Too Many Requests";
     case 413:
         return "Content Too Large";
     case 415:

@@ -70,6 +70,16 @@ const char *core_code_name(core_code code)
         return "SRV_E_DB";
     case SRV_E_IO:
         return "SRV_E_IO";
+    case SRV_E_UNAUTHORIZED:
+        return "SRV_E_UNAUTHORIZED";
+    case SRV_E_FORBIDDEN:
+        return "SRV_E_FORBIDDEN";
+    case SRV_E_PRECONDITION:
+        return "SRV_E_PRECONDITION";
+    case SRV_E_NOT_ACCEPTABLE:
+        return "SRV_E_NOT_ACCEPTABLE";
+    case SRV_E_RATE_LIMITED:
+        return "SRV_E_RATE_LIMITED";
     }
     return "CORE_E_INTERNAL";
 }

@@ -23,7 +23,13 @@ typedef enum core_code {
     SRV_E_CONFLICT,
     SRV_E_QUEUE_FULL,
     SRV_E_DB,
-    SRV_E_IO
+    SRV_E_IO,
+    /* access control and HTTP preconditions (server/auth.h, server/conventions.h) */
+    SRV_E_UNAUTHORIZED = 250, /* 401: no, unknown, expired or revoked token */
+    SRV_E_FORBIDDEN,          /* 403: the token's role is too low */
+    SRV_E_PRECONDITION,       /* 412 / 428: If-Match */
+    SRV_E_NOT_ACCEPTABLE,     /* 406: Accept */
+    SRV_E_RATE_LIMITED        /* 429: too many failures from one address */
 } core_code;
 
 typedef struct core_err {

@@ -8,10 +8,10 @@ set -eu
 set_name=${1:-build}
 
 pkgs="gcc make libc6-dev binutils libmicrohttpd-dev libcjson-dev libsqlite3-dev sqlite3 \
-liblapacke-dev libopenblas-dev libfftw3-dev curl"
+liblapacke-dev libopenblas-dev libfftw3-dev libsodium-dev curl"
 case "$set_name" in
 build) ;;
-test) pkgs="$pkgs clang-format nodejs npm chromium python3-yaml" ;;
+test) pkgs="$pkgs clang-format nodejs npm chromium python3-yaml openssl" ;;
 bench) pkgs="$pkgs wrk nginx python3-scipy" ;;
 *) echo "bootstrap: unknown set '$set_name' (build, test, bench)" >&2; exit 2 ;;
 esac

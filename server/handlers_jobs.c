@@ -9,6 +9,8 @@
 #include "api/job.h"
 #include "api/plot.h"
 #include "api/problem.h"
+#include "server/auth.h"
+#include "server/conventions.h"
 #include "server/db.h"
 #include "server/measurements.h"
 #include "server/queue.h"
@@ -26,17 +28,31 @@ static int64_t path_id(srv_req *req, srv_resp *resp, const char *s, const char *
     return id;
 }
 
-static void reply_job(sqlite3 *db, srv_req *req, srv_resp *resp, int64_t jid, int status)
+/* The job object with who created it; a 202 also gets the polling hint (Retry-After). */
+static void
+reply_job(srv_ctx *ctx, sqlite3 *db, srv_req *req, srv_resp *resp, int64_t jid, int status)
 {
     srv_job_row row;
     core_err err;
+    char who[SRV_TOKEN_NAME + 1] = "";
+    cJSON *o;
     core_err_clear(&err);
-    if (srv_db_job_get(db, jid, &row, &err) != CORE_OK) {
+    memset(&row, 0, sizeof row);
+    if (srv_db_job_get(db, jid, &row, &err) != CORE_OK ||
+        srv_db_created_by(db, "jobs", jid, who, sizeof who, &err) != CORE_OK) {
+        srv_job_row_fini(&row);
         srv_resp_err(resp, req, &err);
         return;
     }
-    srv_resp_json_take(resp, status, srv_job_row_json(&row));
+    o = srv_job_row_json(&row);
+    if (o && who[0])
+        cJSON_AddStringToObject(o, "created_by", who);
+    else if (o)
+        cJSON_AddNullToObject(o, "created_by");
+    srv_resp_json_take(resp, status, o);
     srv_job_row_fini(&row);
+    if (status == 202)
+        resp->retry_after = srv_conv_poll_hint(ctx);
 }
 
 void srv_h_analyses_create(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
@@ -90,7 +106,8 @@ void srv_h_analyses_create(srv_ctx *ctx, srv_req *req, const char *const *params
         goto out;
     }
     srv_queue_fill_reserved(ctx->queue, jid);
-    reply_job(db, req, resp, jid, 202);
+    srv_auth_stamp(ctx, req, "jobs", jid);
+    reply_job(ctx, db, req, resp, jid, 202);
     if (resp->status == 202)
         snprintf(resp->location, sizeof resp->location, "/api/v1/jobs/%lld", (long long)jid);
 out:
@@ -103,9 +120,8 @@ out:
 void srv_h_jobs_list(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
     const char *unit = srv_req_query(req, "unit"), *status = srv_req_query(req, "status");
-    const char *ls = srv_req_query(req, "limit"), *os = srv_req_query(req, "offset");
-    int64_t unit_id = 0, limit = SRV_LIST_LIMIT_DEF, offset = 0;
-    cJSON *arr = NULL, *o;
+    int64_t unit_id = 0, limit, offset, total = 0;
+    cJSON *arr = NULL;
     core_err err;
     sqlite3 *db;
     (void)params;
@@ -127,27 +143,16 @@ void srv_h_jobs_list(srv_ctx *ctx, srv_req *req, const char *const *params, srv_
             return;
         }
     }
-    if ((ls && (!(limit = srv_parse_id(ls)) || limit > SRV_LIST_LIMIT_MAX)) ||
-        (os && strcmp(os, "0") != 0 && !(offset = srv_parse_id(os)))) {
-        srv_resp_problem(resp, req, 400, API_E_SYNTAX,
-                         "limit must be in [1, 1000] and offset a non-negative integer", NULL);
+    if (!srv_conv_page_args(req, resp, &limit, &offset))
         return;
-    }
     if (!(db = srv_ctx_db(ctx, &err)) ||
-        srv_db_job_list(db, unit_id, status, limit, offset, &arr, &err) != CORE_OK) {
+        srv_db_job_list(db, unit_id, status, limit, offset, &arr, &err) != CORE_OK ||
+        srv_db_job_total(db, unit_id, status, &total, &err) != CORE_OK) {
+        cJSON_Delete(arr);
         srv_resp_err(resp, req, &err);
         return;
     }
-    o = cJSON_CreateObject();
-    if (!o || !cJSON_AddItemToObject(o, "jobs", arr)) {
-        cJSON_Delete(arr);
-        cJSON_Delete(o);
-        srv_resp_json_take(resp, 500, NULL);
-        return;
-    }
-    cJSON_AddNumberToObject(o, "limit", (double)limit);
-    cJSON_AddNumberToObject(o, "offset", (double)offset);
-    srv_resp_json_take(resp, 200, o);
+    srv_conv_list(req, resp, "jobs", arr, total, limit, offset);
 }
 
 void srv_h_jobs_get(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
@@ -162,7 +167,7 @@ void srv_h_jobs_get(srv_ctx *ctx, srv_req *req, const char *const *params, srv_r
         srv_resp_err(resp, req, &err);
         return;
     }
-    reply_job(db, req, resp, jid, 200);
+    reply_job(ctx, db, req, resp, jid, 200);
 }
 
 void srv_h_jobs_delete(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
@@ -184,7 +189,7 @@ void srv_h_jobs_delete(srv_ctx *ctx, srv_req *req, const char *const *params, sr
     }
     if (outcome == 2) {
         srv_pool_cancel(ctx->pool, jid);
-        reply_job(db, req, resp, jid, 202);
+        reply_job(ctx, db, req, resp, jid, 202);
         return;
     }
     srv_resp_problem(resp, req, 409, SRV_E_CONFLICT, "the job has already finished", NULL);
@@ -227,20 +232,19 @@ static int finished_job(srv_ctx *ctx,
 
 void srv_h_jobs_result(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
-    const char *format = srv_req_query(req, "format");
     srv_job_row row;
     char *result = NULL, *csv = NULL;
     size_t len = 0;
     core_err err;
     sqlite3 *db = NULL;
+    /* ?format=csv or Accept: text/csv (server/conventions.h) */
+    const char *format = srv_conv_format(req, resp);
     core_err_clear(&err);
-    if (format && strcmp(format, "json") != 0 && strcmp(format, "csv") != 0) {
-        srv_resp_problem(resp, req, 400, API_E_SYNTAX, "format must be json or csv", NULL);
+    if (!format)
         return;
-    }
     if (!finished_job(ctx, req, resp, params[0], &db, &row, &result, &len))
         return;
-    if (format && strcmp(format, "csv") == 0) {
+    if (strcmp(format, "csv") == 0) {
         if (api_result_csv(row.type, result, len, &csv, &err) != CORE_OK)
             srv_resp_err(resp, req, &err);
         else

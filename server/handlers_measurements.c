@@ -13,6 +13,8 @@
 #include "api/problem.h"
 #include "api/unit.h"
 #include "core/mem.h"
+#include "server/auth.h"
+#include "server/conventions.h"
 #include "server/db.h"
 #include "server/log.h"
 
@@ -328,6 +330,7 @@ void srv_h_measurements_create(srv_ctx *ctx,
         srv_resp_err(resp, req, &err);
         goto out;
     }
+    srv_auth_stamp(ctx, req, "measurements", mid);
     reply_meta(resp, m, mid, id, created, 201, 0);
     if (resp->status == 201)
         snprintf(resp->location, sizeof resp->location, "/api/v1/measurements/%lld",
@@ -342,48 +345,43 @@ out:
 
 void srv_h_measurements_list(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
-    int64_t id = path_id(req, resp, params[0], "unit");
-    cJSON *arr = NULL, *o;
+    int64_t id = path_id(req, resp, params[0], "unit"), limit, offset, total;
+    cJSON *arr = NULL;
     core_err err;
     sqlite3 *db;
     core_err_clear(&err);
-    if (!id)
+    if (!id || !srv_conv_page_args(req, resp, &limit, &offset))
         return;
     if (!(db = srv_ctx_db(ctx, &err)) || srv_db_meas_list(db, id, &arr, &err) != CORE_OK) {
         srv_resp_err(resp, req, &err);
         return;
     }
-    o = cJSON_CreateObject();
-    if (!o || !cJSON_AddItemToObject(o, "measurements", arr)) {
-        cJSON_Delete(arr);
-        cJSON_Delete(o);
-        srv_resp_json_take(resp, 500, NULL);
-        return;
-    }
-    srv_resp_json_take(resp, 200, o);
+    /* paged like every list (server/conventions.h): a unit's records are few, so the page
+     * is cut from the summary list */
+    total = cJSON_GetArraySize(arr);
+    for (int64_t i = total - 1; i >= 0; i--)
+        if (i < offset || i >= offset + limit)
+            cJSON_DeleteItemFromArray(arr, (int)i);
+    srv_conv_list(req, resp, "measurements", arr, total, limit, offset);
 }
 
 void srv_h_measurement_get(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
     int64_t mid = path_id(req, resp, params[0], "measurement"), unit_id = 0;
-    const char *format = srv_req_query(req, "format");
+    const char *format = mid ? srv_conv_format(req, resp) : NULL; /* ?format= or Accept */
     api_measurement *m = NULL;
     char created[40] = "", *csv = NULL;
     core_err err;
     sqlite3 *db;
     core_err_clear(&err);
-    if (!mid)
+    if (!mid || !format)
         return;
-    if (format && strcmp(format, "json") != 0 && strcmp(format, "csv") != 0) {
-        srv_resp_problem(resp, req, 400, API_E_SYNTAX, "format must be json or csv", NULL);
-        return;
-    }
     if (!(db = srv_ctx_db(ctx, &err)) ||
         srv_db_meas_load(db, mid, &m, &unit_id, created, &err) != CORE_OK) {
         srv_resp_err(resp, req, &err);
         return;
     }
-    if (format && strcmp(format, "csv") == 0) {
+    if (strcmp(format, "csv") == 0) {
         if (api_measurement_csv(m, &csv, &err) != CORE_OK)
             srv_resp_err(resp, req, &err);
         else

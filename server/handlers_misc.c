@@ -23,7 +23,14 @@ void srv_h_healthz(srv_ctx *ctx, srv_req *req, const char *const *params, srv_re
         return;
     }
     static const char ok[] = "{\"status\":\"ok\",\"database\":\"ok\"}";
-    srv_resp_text(resp, 200, "application/json", ok, sizeof ok - 1);
+    /* --allow-anonymous off loopback without tokens: said on every health check too */
+    static const char exposed[] =
+        "{\"status\":\"ok\",\"database\":\"ok\",\"warning\":\"anonymous access on a "
+        "non-loopback address (--allow-anonymous): create a token with hydrorotor token create\"}";
+    if (ctx->anonymous_exposed)
+        srv_resp_text(resp, 200, "application/json", exposed, sizeof exposed - 1);
+    else
+        srv_resp_text(resp, 200, "application/json", ok, sizeof ok - 1);
 }
 
 void srv_h_metrics(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)

@@ -6,12 +6,15 @@
 
 #include "api/problem.h"
 #include "api/unit.h"
+#include "server/auth.h"
+#include "server/conventions.h"
 #include "server/db.h"
 #include "server/srv.h"
 #include "server/worker.h"
 
 /* Members a client may echo back; never stored in the body (the row holds them). */
-static const char *const read_only[] = {"id", "revision", "created_at", "updated_at"};
+static const char *const read_only[] = {"id",         "revision",        "created_at",
+                                        "updated_at", "latest_revision", "created_by"};
 
 int64_t srv_parse_id(const char *s)
 {
@@ -74,20 +77,25 @@ out:
  * body is our own compact cJSON print of an object, so the members are spliced in before its
  * closing brace instead of parsing and printing the whole document again (GET is the hot
  * path). Timestamps are our own RFC 3339 text: no escaping needed. malloc'd; NULL on OOM. */
-static char *unit_text(const srv_unit_row *row, size_t *len)
+static char *unit_text(const srv_unit_row *row, const char *created_by, size_t *len)
 {
     size_t n = strlen(row->body);
-    char tail[256], *out;
+    char tail[384], who[SRV_TOKEN_NAME + 3], *out;
     int k;
     while (n > 0 && row->body[n - 1] != '}')
         n--;
     if (n == 0)
         return NULL;
+    /* token names are [A-Za-z0-9._-] (server/db_auth.c): no escaping needed either */
+    if (created_by[0])
+        snprintf(who, sizeof who, "\"%s\"", created_by);
+    else
+        snprintf(who, sizeof who, "null");
     k = snprintf(tail, sizeof tail,
                  "%s\"id\":%lld,\"revision\":%lld,\"latest_revision\":%lld,\"created_at\":\"%s\","
-                 "\"updated_at\":\"%s\"}",
+                 "\"updated_at\":\"%s\",\"created_by\":%s}",
                  n > 2 ? "," : "", (long long)row->id, (long long)row->revision,
-                 (long long)row->latest, row->created_at, row->updated_at);
+                 (long long)row->latest, row->created_at, row->updated_at, who);
     if (k < 0 || (size_t)k >= sizeof tail)
         return NULL;
     out = malloc(n - 1 + (size_t)k + 1);
@@ -105,14 +113,28 @@ reply_unit(srv_ctx *ctx, srv_req *req, srv_resp *resp, int64_t id, int64_t revis
     core_err err;
     srv_unit_row row;
     sqlite3 *db;
-    char *text;
+    char *text, who[SRV_TOKEN_NAME + 1] = "";
     size_t len = 0;
     core_err_clear(&err);
     if (!(db = srv_ctx_db(ctx, &err)) || srv_db_unit_get(db, id, revision, &row, &err) != CORE_OK) {
         srv_resp_err(resp, req, &err);
         return;
     }
-    text = unit_text(&row, &len);
+    if (srv_db_created_by(db, "units", id, who, sizeof who, &err) != CORE_OK) {
+        srv_unit_row_fini(&row);
+        srv_resp_err(resp, req, &err);
+        return;
+    }
+    /* the ETag names the latest revision; an older one (?revision=N) is immutable but its
+     * latest_revision member is not, so it gets none */
+    if (row.revision == row.latest) {
+        if (status == 200 && srv_conv_not_modified(req, resp, row.revision)) {
+            srv_unit_row_fini(&row);
+            return;
+        }
+        srv_conv_etag(resp, row.revision);
+    }
+    text = unit_text(&row, who, &len);
     srv_unit_row_fini(&row);
     if (!text) {
         srv_resp_json_take(resp, 500, NULL);
@@ -145,6 +167,7 @@ void srv_h_units_create(srv_ctx *ctx, srv_req *req, const char *const *params, s
     if (!(db = srv_ctx_db(ctx, &err)) || srv_db_unit_insert(db, name, stored, &id, &err) != CORE_OK)
         srv_resp_err(resp, req, &err);
     else {
+        srv_auth_stamp(ctx, req, "units", id);
         reply_unit(ctx, req, resp, id, 0, 201);
         if (resp->status == 201)
             snprintf(resp->location, sizeof resp->location, "/api/v1/units/%lld", (long long)id);
@@ -182,31 +205,20 @@ query_int(srv_req *req, srv_resp *resp, const char *key, int64_t lo, int64_t hi,
 
 void srv_h_units_list(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
-    int64_t limit = SRV_LIST_LIMIT_DEF, offset = 0, total = 0;
-    cJSON *arr = NULL, *o;
+    int64_t limit, offset, total = 0;
+    cJSON *arr = NULL;
     core_err err;
     sqlite3 *db;
     (void)params;
     core_err_clear(&err);
-    if (!query_int(req, resp, "limit", 1, SRV_LIST_LIMIT_MAX, &limit) ||
-        !query_int(req, resp, "offset", 0, INT64_MAX / 2, &offset))
+    if (!srv_conv_page_args(req, resp, &limit, &offset))
         return;
     if (!(db = srv_ctx_db(ctx, &err)) ||
         srv_db_unit_list(db, limit, offset, &arr, &total, &err) != CORE_OK) {
         srv_resp_err(resp, req, &err);
         return;
     }
-    o = cJSON_CreateObject();
-    if (!o || !cJSON_AddItemToObject(o, "units", arr)) {
-        cJSON_Delete(arr);
-        cJSON_Delete(o);
-        srv_resp_json_take(resp, 500, NULL);
-        return;
-    }
-    cJSON_AddNumberToObject(o, "total", (double)total);
-    cJSON_AddNumberToObject(o, "limit", (double)limit);
-    cJSON_AddNumberToObject(o, "offset", (double)offset);
-    srv_resp_json_take(resp, 200, o);
+    srv_conv_list(req, resp, "units", arr, total, limit, offset);
 }
 
 void srv_h_units_get(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
@@ -217,6 +229,22 @@ void srv_h_units_get(srv_ctx *ctx, srv_req *req, const char *const *params, srv_
     if (!query_int(req, resp, "revision", 1, INT64_MAX / 2, &rev))
         return;
     reply_unit(ctx, req, resp, id, rev, 200);
+}
+
+/* The unit's latest revision into *rev; 0 and a 404 when it does not exist. */
+static int current_revision(sqlite3 *db, srv_req *req, srv_resp *resp, int64_t id, int64_t *rev)
+{
+    srv_unit_row row;
+    core_err err;
+    core_err_clear(&err);
+    memset(&row, 0, sizeof row);
+    if (srv_db_unit_get(db, id, 0, &row, &err) != CORE_OK) {
+        srv_resp_err(resp, req, &err);
+        return 0;
+    }
+    *rev = row.latest;
+    srv_unit_row_fini(&row);
+    return 1;
 }
 
 void srv_h_units_put(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
@@ -230,11 +258,22 @@ void srv_h_units_put(srv_ctx *ctx, srv_req *req, const char *const *params, srv_
         return;
     if (!validated_unit(req, resp, &stored, &name))
         return;
-    if (!(db = srv_ctx_db(ctx, &err)) ||
-        srv_db_unit_update(db, id, name, stored, &rev, &err) != CORE_OK)
+    /* If-Match is checked against the revision the write replaces, under one lock with the
+     * write, so two systems editing a unit cannot both win (server/conventions.h) */
+    srv_conv_put_lock(ctx);
+    if (!(db = srv_ctx_db(ctx, &err)) || !current_revision(db, req, resp, id, &rev) ||
+        !srv_conv_if_match(ctx, req, resp, rev)) {
+        srv_conv_put_unlock(ctx);
+        if (!resp->status)
+            srv_resp_err(resp, req, &err);
+    } else if (srv_db_unit_update(db, id, name, stored, &rev, &err) != CORE_OK) {
+        srv_conv_put_unlock(ctx);
         srv_resp_err(resp, req, &err);
-    else
+    } else {
+        srv_conv_put_unlock(ctx);
+        /* created_by of a unit stays its creator; the revision's author is in the audit */
         reply_unit(ctx, req, resp, id, 0, 200);
+    }
     free(stored);
     free(name);
 }

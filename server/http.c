@@ -8,6 +8,7 @@
 #include <arpa/inet.h>
 #include <microhttpd.h>
 #include <netinet/in.h>
+#include <sodium.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,6 +17,8 @@
 
 #include "api/job.h"
 #include "api/problem.h"
+#include "server/auth.h"
+#include "server/conventions.h"
 #include "server/db.h"
 #include "server/log.h"
 #include "server/measurements.h"
@@ -24,6 +27,7 @@
 struct srv_http {
     struct MHD_Daemon *d;
     unsigned port;
+    char *tls_cert, *tls_key; /* PEM, kept for the daemon's life */
 };
 
 struct srv_req {
@@ -39,6 +43,10 @@ struct srv_req {
     int status;
     size_t bytes;
     size_t route;
+    int answered;                       /* replied before the body (auth, preflight) */
+    char principal[SRV_TOKEN_NAME + 1]; /* "" = anonymous (server/auth.h) */
+    int role;
+    char remote[64];
 };
 
 /* ---- per-thread database connection ------------------------------------------------------ */
@@ -93,6 +101,50 @@ const char *srv_req_body(const srv_req *req, size_t *len)
 {
     *len = req->len;
     return req->body ? req->body : "";
+}
+
+const char *srv_req_principal(const srv_req *req)
+{
+    return req->principal[0] ? req->principal : NULL;
+}
+
+int srv_req_role(const srv_req *req)
+{
+    return req->role;
+}
+
+void srv_req_set_principal(srv_req *req, const char *name, int role)
+{
+    snprintf(req->principal, sizeof req->principal, "%s", name ? name : "");
+    req->role = role;
+}
+
+const char *srv_req_remote(const srv_req *req)
+{
+    return req->remote;
+}
+
+typedef struct key_list {
+    const char **keys;
+    size_t n, max;
+} key_list;
+
+static enum MHD_Result add_key(void *cls, enum MHD_ValueKind kind, const char *key, const char *v)
+{
+    key_list *l = cls;
+    (void)kind;
+    (void)v;
+    if (l->n < l->max)
+        l->keys[l->n] = key;
+    l->n++;
+    return MHD_YES;
+}
+
+size_t srv_req_query_keys(const srv_req *req, const char **keys, size_t max)
+{
+    key_list l = {keys, 0, max};
+    MHD_get_connection_values(req->conn, MHD_GET_ARGUMENT_KIND, add_key, &l);
+    return l.n < max ? l.n : max;
 }
 
 /* ---- responses ----------------------------------------------------------------------------- */
@@ -235,10 +287,8 @@ static enum MHD_Result send_resp(srv_req *r, srv_resp *resp)
     }
     if (resp->cache_control)
         MHD_add_response_header(mr, MHD_HTTP_HEADER_CACHE_CONTROL, resp->cache_control);
-    /* every reply: no sniffing; HTML and static files also get the CSP (STYLE S1) */
-    MHD_add_response_header(mr, "X-Content-Type-Options", "nosniff");
-    if (resp->security_headers)
-        MHD_add_response_header(mr, "Content-Security-Policy", "default-src 'self'");
+    /* every reply: no sniffing, CSP, CORS, ETag, Link, HSTS... (server/conventions.h) */
+    srv_conv_headers(r->ctx, r, resp, mr);
     r->status = resp->status;
     r->bytes = resp->len;
     ret = MHD_queue_response(r->conn, (unsigned)resp->status, mr);
@@ -279,7 +329,17 @@ static enum MHD_Result on_request(void *cls,
                  (unsigned long)atomic_fetch_add(&ctx->next_req_id, 1) + 1);
         snprintf(r->method, sizeof r->method, "%s", method);
         snprintf(r->path, sizeof r->path, "%s", url);
+        srv_conv_remote(conn, r->remote, sizeof r->remote);
         *req_cls = r;
+        {
+            /* preflight and access control before any body is read (server/auth.h) */
+            srv_resp early;
+            memset(&early, 0, sizeof early);
+            if (!srv_conv_preflight(ctx, r, &early) || !srv_auth_request(ctx, r, &early)) {
+                r->answered = 1;
+                return send_resp(r, &early);
+            }
+        }
         cl = MHD_lookup_connection_value(conn, MHD_HEADER_KIND, MHD_HTTP_HEADER_CONTENT_LENGTH);
         if (cl) {
             char *end;
@@ -297,7 +357,7 @@ static enum MHD_Result on_request(void *cls,
     if (*upload_data_size > 0) {
         size_t n = *upload_data_size;
         *upload_data_size = 0;
-        if (r->too_large)
+        if (r->too_large || r->answered)
             return MHD_YES;
         size_t cap =
             srv_body_max(ctx, r->method, r->path, srv_req_header(r, MHD_HTTP_HEADER_CONTENT_TYPE));
@@ -325,6 +385,8 @@ static enum MHD_Result on_request(void *cls,
         r->body[r->len] = '\0';
         return MHD_YES;
     }
+    if (r->answered)
+        return MHD_YES;
     if (r->too_large)
         return respond_problem(r, 413, API_E_TOO_LARGE, "request body too large");
     {
@@ -358,6 +420,7 @@ static void on_completed(void *cls,
         return;
     srv_log_access(r->id, r->method, r->path, r->status, r->bytes, srv_log_mono_ms() - r->t0);
     srv_metrics_count_request(&ctx->metrics, r->route, r->status);
+    srv_auth_audit(ctx, r, r->status);
     free(r->body);
     free(r);
     *req_cls = NULL;
@@ -393,6 +456,21 @@ srv_http *srv_http_start(srv_ctx *ctx, core_err *err)
         free(h);
         return NULL;
     }
+    /* HTTPS through libmicrohttpd's GnuTLS: TLS 1.2+ only (server/conventions.h) */
+    struct MHD_OptionItem tls[4] = {{MHD_OPTION_END, 0, NULL}};
+    if (ctx->cfg.tls_cert[0]) {
+        if (srv_conv_tls_load(ctx, &h->tls_cert, &h->tls_key, err) != CORE_OK) {
+            free(h);
+            return NULL;
+        }
+        flags |= MHD_USE_TLS;
+        tls[0] = (struct MHD_OptionItem){MHD_OPTION_HTTPS_MEM_KEY, 0, h->tls_key};
+        tls[1] = (struct MHD_OptionItem){MHD_OPTION_HTTPS_MEM_CERT, 0, h->tls_cert};
+        tls[2] = (struct MHD_OptionItem){MHD_OPTION_HTTPS_PRIORITIES, 0,
+                                         (void *)(uintptr_t)SRV_TLS_PRIORITIES};
+        tls[3] = (struct MHD_OptionItem){MHD_OPTION_END, 0, NULL};
+        ctx->tls = 1;
+    }
     /* epoll where available (Linux), else poll: never thread-per-connection (STYLE T3) */
     flags |= MHD_is_feature_supported(MHD_FEATURE_EPOLL) == MHD_YES ? MHD_USE_EPOLL : MHD_USE_POLL;
     /* the logger first, so every daemon message goes through it */
@@ -400,8 +478,10 @@ srv_http *srv_http_start(srv_ctx *ctx, core_err *err)
         flags, (uint16_t)ctx->cfg.port, NULL, NULL, on_request, ctx, MHD_OPTION_EXTERNAL_LOGGER,
         mhd_log, NULL, MHD_OPTION_SOCK_ADDR, (struct sockaddr *)&addr, MHD_OPTION_THREAD_POOL_SIZE,
         (unsigned int)ctx->cfg.http_threads, MHD_OPTION_NOTIFY_COMPLETED, on_completed, ctx,
-        MHD_OPTION_CONNECTION_TIMEOUT, (unsigned int)60, MHD_OPTION_END);
+        MHD_OPTION_CONNECTION_TIMEOUT, (unsigned int)60, MHD_OPTION_ARRAY, tls, MHD_OPTION_END);
     if (!h->d) {
+        free(h->tls_cert);
+        free(h->tls_key);
         core_err_set(err, SRV_E_IO, "srv_http_start", "cannot listen on %s:%u",
                      ctx->cfg.listen_host, ctx->cfg.port);
         free(h);
@@ -422,5 +502,9 @@ void srv_http_stop(srv_http *http)
     if (!http)
         return;
     MHD_stop_daemon(http->d);
+    free(http->tls_cert);
+    if (http->tls_key)
+        sodium_memzero(http->tls_key, strlen(http->tls_key));
+    free(http->tls_key);
     free(http);
 }

@@ -13,6 +13,7 @@
 
 #include "api/limits.h"
 #include "api/unit.h"
+#include "server/auth.h"
 #include "server/cli.h"
 #include "server/db.h"
 #include "server/http.h"
@@ -85,7 +86,9 @@ static int serve_usage(const char *msg)
     fprintf(stderr,
             "hydrorotor: %s\nusage: hydrorotor serve [--db PATH] [--listen ADDR:PORT] "
             "[--workers N] [--queue-max N] [--http-threads N] [--examples DIR] [--web DIR] "
-            "[--migrations DIR] [--port-file PATH]\n",
+            "[--migrations DIR] [--port-file PATH] [--tls-cert FILE --tls-key FILE] "
+            "[--cors-origin ORIGIN]... [--allow-anonymous] [--metrics-open] "
+            "[--require-if-match]\n",
             msg);
     return 2;
 }
@@ -197,6 +200,14 @@ static int serve(int argc, char **argv)
     snprintf(ctx.cfg.openapi_path, sizeof ctx.cfg.openapi_path, "%s/openapi.json", api_dir);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        /* the switches of access control (server/auth.h) take no value */
+        if (strcmp(a, "--allow-anonymous") == 0 || strcmp(a, "--metrics-open") == 0 ||
+            strcmp(a, "--require-if-match") == 0) {
+            *(a[2] == 'a'   ? &ctx.cfg.allow_anonymous
+              : a[2] == 'm' ? &ctx.cfg.metrics_open
+                            : &ctx.cfg.require_if_match) = 1;
+            continue;
+        }
         if (!v)
             return serve_usage("option without a value");
         if (strcmp(a, "--db") == 0)
@@ -221,10 +232,25 @@ static int serve(int argc, char **argv)
             snprintf(ctx.cfg.migrations_dir, sizeof ctx.cfg.migrations_dir, "%s", v);
         else if (strcmp(a, "--port-file") == 0)
             snprintf(ctx.cfg.port_file, sizeof ctx.cfg.port_file, "%s", v);
-        else
+        else if (strcmp(a, "--tls-cert") == 0)
+            snprintf(ctx.cfg.tls_cert, sizeof ctx.cfg.tls_cert, "%s", v);
+        else if (strcmp(a, "--tls-key") == 0)
+            snprintf(ctx.cfg.tls_key, sizeof ctx.cfg.tls_key, "%s", v);
+        else if (strcmp(a, "--cors-origin") == 0) {
+            /* an exact origin (scheme://host[:port]); "*" is never allowed with credentials */
+            if (ctx.cfg.n_cors == SRV_CORS_MAX || strlen(v) >= sizeof ctx.cfg.cors_origins[0] ||
+                strstr(v, "://") == NULL || strchr(v, '*'))
+                return serve_usage("--cors-origin wants an origin such as https://host:port "
+                                   "(at most 16, no wildcard)");
+            snprintf(ctx.cfg.cors_origins[ctx.cfg.n_cors++], sizeof ctx.cfg.cors_origins[0], "%s",
+                     v);
+        } else
             return serve_usage("unknown option");
         i++;
     }
+
+    if (!ctx.cfg.tls_cert[0] != !ctx.cfg.tls_key[0])
+        return serve_usage("--tls-cert and --tls-key go together");
 
     /* process-wide setup before any thread (STYLE T2) */
     if (sqlite3_config(SQLITE_CONFIG_MULTITHREAD) != SQLITE_OK ||
@@ -266,6 +292,28 @@ static int serve(int argc, char **argv)
     }
     if (applied)
         srv_log_msg("info", "applied %d migration(s)", applied);
+    {
+        /* secure by default (server/auth.h): no token, no anonymous service off loopback */
+        int have_tokens = 0;
+        char msg[512];
+        if (!(ctx.auth = srv_auth_create()) ||
+            srv_db_tokens_exist(db, &have_tokens, &err) != CORE_OK) {
+            srv_log_msg("error", "access control: %s", err.detail[0] ? err.detail : "no memory");
+            goto out;
+        }
+        if (!srv_auth_listen_ok(ctx.cfg.listen_host, have_tokens, ctx.cfg.allow_anonymous, msg,
+                                sizeof msg)) {
+            fprintf(stderr, "hydrorotor: %s\n", msg);
+            goto out;
+        }
+        if (!have_tokens && !srv_auth_is_loopback(ctx.cfg.listen_host)) {
+            ctx.anonymous_exposed = 1;
+            srv_log_msg("warn",
+                        "--allow-anonymous: anyone who reaches %s can read, change and "
+                        "delete everything; create a token to turn access control on",
+                        ctx.cfg.listen_host);
+        }
+    }
     if (ctx.cfg.examples_dir[0])
         load_examples(db, ctx.cfg.examples_dir);
     if (!(ctx.web = srv_static_load(ctx.cfg.web_dir, &err))) {
@@ -312,6 +360,7 @@ out:
     srv_queue_destroy(ctx.queue);
     srv_static_destroy(ctx.web);
     free(ctx.openapi_json);
+    srv_auth_destroy(ctx.auth);
     srv_db_close(db);
     if (status == 0)
         srv_log_msg("info", "stopped cleanly");
@@ -347,9 +396,16 @@ int main(int argc, char **argv)
     }
     if (strcmp(cmd, "validate") == 0)
         return srv_cli_validate(argc - 1, argv + 1);
+    if (strcmp(cmd, "token") == 0) {
+        char mig[SRV_PATH_MAX];
+        find_dir("migrations", mig, sizeof mig);
+        return srv_cli_token(argc - 1, argv + 1, mig);
+    }
     fprintf(stderr,
             "usage: hydrorotor serve [--db PATH] [--listen ADDR:PORT] [--workers N] ...\n"
             "       hydrorotor analyze UNIT.json REQUEST.json [-o RESULT.json] [--svg DIR]\n"
-            "       hydrorotor validate UNIT.json\n");
+            "       hydrorotor validate UNIT.json\n"
+            "       hydrorotor token create --db PATH --role ROLE --name NAME [--expires-days N]\n"
+            "       hydrorotor token list --db PATH | token revoke NAME --db PATH\n");
     return 2;
 }

@@ -6,6 +6,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "server/auth.h"
+#include "server/conventions.h"
 #include "server/srv.h"
 #include "server/static.h"
 
@@ -38,6 +40,11 @@ static const route routes[] = {
     {"DELETE", "/api/v1/jobs/{jid}", srv_h_jobs_delete, 0},
     {"GET", "/api/v1/jobs/{jid}/result", srv_h_jobs_result, 0},
     {"GET", "/api/v1/jobs/{jid}/plots/{plot}.svg", srv_h_jobs_plot, 0},
+    {"GET", "/api/v1/whoami", srv_h_whoami, 0},
+    {"GET", "/api/v1/tokens", srv_h_tokens_list, 0},
+    {"POST", "/api/v1/tokens", srv_h_tokens_create, 0},
+    {"DELETE", "/api/v1/tokens/{name}", srv_h_tokens_revoke, 0},
+    {"GET", "/api/v1/audit", srv_h_audit_list, 0},
     {"GET", "/", srv_h_static, 0},
     {"GET", "/{file}", srv_h_static, 1},
 };
@@ -81,6 +88,11 @@ const char *srv_routes_name(size_t i)
         "DELETE /api/v1/jobs/{jid}",
         "GET /api/v1/jobs/{jid}/result",
         "GET /api/v1/jobs/{jid}/plots/{plot}.svg",
+        "GET /api/v1/whoami",
+        "GET /api/v1/tokens",
+        "POST /api/v1/tokens",
+        "DELETE /api/v1/tokens/{name}",
+        "GET /api/v1/audit",
         "GET /",
         "GET /{file}",
     };
@@ -137,6 +149,23 @@ int srv_routes_accepts_body(srv_ctx *ctx, const char *method, const char *path)
     return 0;
 }
 
+size_t srv_routes_allow(srv_ctx *ctx, const char *path, char *allow, size_t size)
+{
+    char params[MAX_PARAMS][PARAM_LEN];
+    size_t n = 0;
+    allow[0] = '\0';
+    for (size_t i = 0; i < N_ROUTES; i++) {
+        size_t used = strlen(allow);
+        if (!match(routes[i].pattern, path, params) ||
+            (routes[i].static_file && !srv_static_find(ctx->web, params[0])) ||
+            strstr(allow, routes[i].method))
+            continue;
+        snprintf(allow + used, size - used, "%s%s", used ? ", " : "", routes[i].method);
+        n++;
+    }
+    return n;
+}
+
 void srv_routes_dispatch(srv_ctx *ctx,
                          srv_req *req,
                          const char *method,
@@ -165,6 +194,9 @@ void srv_routes_dispatch(srv_ctx *ctx,
             pv[k] = params[k];
         pv[MAX_PARAMS] = NULL;
         *route_index = i;
+        /* the route's role (403), query arguments (400) and Accept (406): auth.h, conventions.h */
+        if (!srv_auth_allow(ctx, req, i, resp) || !srv_conv_check(ctx, req, i, resp))
+            return;
         routes[i].handler(ctx, req, pv, resp);
         return;
     }

@@ -25,6 +25,9 @@
 typedef struct srv_queue srv_queue;
 typedef struct srv_pool srv_pool;
 typedef struct srv_static srv_static;
+typedef struct srv_auth srv_auth;
+
+#define SRV_CORS_MAX 16 /* --cors-origin entries */
 
 typedef struct srv_config {
     char db_path[SRV_PATH_MAX];
@@ -39,6 +42,13 @@ typedef struct srv_config {
     char migrations_dir[SRV_PATH_MAX];
     char openapi_path[SRV_PATH_MAX];
     char port_file[SRV_PATH_MAX]; /* "" = none */
+    /* access control and conventions (issue 11; server/auth.h, server/conventions.h) */
+    int allow_anonymous;  /* serve without tokens on a non-loopback address */
+    int metrics_open;     /* /metrics without a token */
+    int require_if_match; /* PUT of a unit without If-Match: 428 */
+    char cors_origins[SRV_CORS_MAX][256];
+    size_t n_cors;
+    char tls_cert[SRV_PATH_MAX], tls_key[SRV_PATH_MAX]; /* "" = plain HTTP */
 } srv_config;
 
 typedef struct srv_metrics {
@@ -61,6 +71,9 @@ typedef struct srv_ctx {
     /* serializes api job creation and destruction, where FFTW plans are made and freed
      * (core/spectrum.h; server/measurements.h); initialised in main */
     pthread_mutex_t fft_mu;
+    srv_auth *auth;        /* tokens, failure slow-down, audit (server/auth.h) */
+    int tls;               /* serving HTTPS (Strict-Transport-Security on every reply) */
+    int anonymous_exposed; /* --allow-anonymous took effect: said at start and in /healthz */
 } srv_ctx;
 
 /* The calling thread's database connection, opened on first use and closed when the thread
@@ -79,6 +92,15 @@ const char *srv_req_query(const srv_req *req, const char *key);
 const char *srv_req_header(const srv_req *req, const char *name);
 /* The request body (complete, within the cap); *len its size; "" when none. */
 const char *srv_req_body(const srv_req *req, size_t *len);
+/* Who is asking (server/auth.h): the token name, or NULL when anonymous (no tokens exist, or
+ * a path that needs none). Per-token caps key on it. */
+const char *srv_req_principal(const srv_req *req);
+int srv_req_role(const srv_req *req); /* an srv_role */
+void srv_req_set_principal(srv_req *req, const char *name, int role);
+/* The client's address as text ("127.0.0.1"). */
+const char *srv_req_remote(const srv_req *req);
+/* The names of the query arguments, in order, into keys (at most max); their number. */
+size_t srv_req_query_keys(const srv_req *req, const char **keys, size_t max);
 
 /* What a handler produces; http.c sends it. body is malloc'd (freed after sending) unless
  * body_static is set (then it must outlive the daemon). */
@@ -93,6 +115,8 @@ typedef struct srv_resp {
     char allow[64];
     int retry_after; /* seconds; 0 = no header */
     const char *cache_control;
+    char etag[40];  /* ETag value with its quotes; "" = none (server/conventions.h) */
+    char link[512]; /* Link header (paging); "" = none */
 } srv_resp;
 
 /* Respond with a JSON document (printed unformatted; json is deleted). 500 on OOM. */
@@ -127,6 +151,8 @@ void srv_routes_dispatch(srv_ctx *ctx,
 /* 1 when a route of this method matches path (so 415 is only given to real routes). */
 int srv_routes_accepts_body(srv_ctx *ctx, const char *method, const char *path);
 size_t srv_routes_count(void);
+/* The methods path has routes for ("GET, DELETE") into allow; their number (0 = no route). */
+size_t srv_routes_allow(srv_ctx *ctx, const char *path, char *allow, size_t size);
 /* "METHOD pattern" of route i, e.g. "GET /api/v1/units/{id}" (static storage). */
 const char *srv_routes_name(size_t i);
 const char *srv_routes_pattern(size_t i);
@@ -155,6 +181,12 @@ void srv_h_jobs_get(srv_ctx *ctx, srv_req *req, const char *const *params, srv_r
 void srv_h_jobs_delete(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp);
 void srv_h_jobs_result(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp);
 void srv_h_jobs_plot(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp);
+/* access control (handlers_auth.c) */
+void srv_h_whoami(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp);
+void srv_h_tokens_list(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp);
+void srv_h_tokens_create(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp);
+void srv_h_tokens_revoke(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp);
+void srv_h_audit_list(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp);
 void srv_h_healthz(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp);
 void srv_h_metrics(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp);
 void srv_h_openapi(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp);

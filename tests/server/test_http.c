@@ -439,8 +439,9 @@ T_TEST(srv_http_errors)
     check_problem(&r, 405);
     tc_resp_fini(&r);
 
+    /* OPTIONS is a (CORS) preflight since issue 11: 204 with the path's methods */
     T_CHECK_EQ(tc_request(s.port, "OPTIONS", "/api/v1/jobs/1", NULL, NULL, 0, &r), 0);
-    check_problem(&r, 405);
+    T_CHECK_EQ(r.status, 204);
     T_CHECK(tc_header(&r, "Allow", hdr, sizeof hdr) && strcmp(hdr, "GET, DELETE") == 0);
     tc_resp_fini(&r);
     /* HEAD is GET without the body (counted as GET /healthz in the metrics) */
@@ -587,8 +588,9 @@ T_TEST(srv_http_errors)
     T_CHECK_EQ(tc_get(s.port, "/", &r), 0);
     T_CHECK_EQ(r.status, 200);
     T_CHECK(tc_header(&r, "Content-Type", hdr, sizeof hdr) && strstr(hdr, "text/html"));
+    /* own resources only, never framed (issue 11; server/conventions.c) */
     T_CHECK(tc_header(&r, "Content-Security-Policy", hdr, sizeof hdr) &&
-            strcmp(hdr, "default-src 'self'") == 0);
+            strncmp(hdr, "default-src 'self'", 18) == 0 && strstr(hdr, "frame-ancestors 'none'"));
     T_CHECK(tc_header(&r, "X-Content-Type-Options", hdr, sizeof hdr) &&
             strcmp(hdr, "nosniff") == 0);
     tc_resp_fini(&r);
