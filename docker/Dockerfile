@@ -1,6 +1,10 @@
 # docker/Dockerfile — hydrorotor on Debian 12. Build from the repository root:
 #   docker build -f docker/Dockerfile -t hydrorotor .
 #   docker run -p 8080:8080 -v hydrorotor-data:/srv/hydrorotor/var hydrorotor
+# It listens on 0.0.0.0, so it starts only once a token exists (README "Access control and
+# TLS"); make the first one in the volume, the token is the last line printed:
+#   docker run --rm -v hydrorotor-data:/srv/hydrorotor/var hydrorotor \
+#       ./build/hydrorotor token create --db var/hydrorotor.db --role admin --name ops
 FROM debian:12-slim
 WORKDIR /srv/hydrorotor
 COPY . .

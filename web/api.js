@@ -1,11 +1,14 @@
 // web/api.js — thin client for the hydrorotor HTTP API (/work/shared/API.md, base /api/v1).
 // Every call resolves to { ok, status, body, headers }; problem documents (RFC 9457) come
-// back as body with ok = false so the page can show errors[] next to the input.
+// back as body with ok = false so the page can show errors[] next to the input. With access
+// control on, the token of web/auth.js goes along, and a 401 asks for one.
+
+import { withAuth, signIn } from './auth.js';
 
 const BASE = '/api/v1';
 
 async function call(method, path, body, contentType) {
-  const init = { method, headers: { Accept: 'application/json, application/problem+json' } };
+  const init = { method, headers: withAuth({ Accept: 'application/json, application/problem+json' }) };
   if (body !== undefined) {
     init.headers['Content-Type'] = contentType || 'application/json';
     init.body = typeof body === 'string' ? body : JSON.stringify(body);
@@ -26,6 +29,7 @@ async function call(method, path, body, contentType) {
       parsed = { title: 'Unexpected response', detail: text.slice(0, 300) };
     }
   }
+  if (res.status === 401) signIn(parsed && parsed.detail ? parsed.detail : 'This server needs an API token.');
   return { ok: res.ok, status: res.status, body: parsed, headers: res.headers };
 }
 

@@ -440,7 +440,7 @@ function revisionEditor(id, unit) {
   for (const k of ['id', 'revision', 'latest_revision', 'created_at', 'updated_at']) delete clean[k];
   const ed = makeEditor('rev', JSON.stringify(clean, null, 2));
   const status = h('span', { class: 'status-line', 'aria-live': 'polite' });
-  const save = h('button', { type: 'button', class: 'secondary', text: 'Store as new revision' });
+  const save = h('button', { type: 'button', class: 'secondary', id: 'save-revision', text: 'Store as new revision' });
   save.addEventListener('click', async () => {
     ed.clearErrors();
     save.disabled = true;
@@ -450,7 +450,7 @@ function revisionEditor(id, unit) {
     status.textContent = 'Refused (' + res.status + ').';
     ed.showProblem(res.status, res.body);
   });
-  const del = h('button', { type: 'button', class: 'danger', text: 'Delete unit' });
+  const del = h('button', { type: 'button', class: 'danger', id: 'delete-unit', text: 'Delete unit' });
   del.addEventListener('click', async () => {
     if (!window.confirm('Delete this unit with all its jobs and results?')) return;
     const res = await api.deleteUnit(id);

@@ -76,6 +76,18 @@ if [ $rc -ne 0 ]; then
     echo "browser: server log (last 30 lines):"
     tail -n 30 "$tmp/server.log"
 fi
+# Access control (issue 11): auth.test.mjs runs its own server with tokens; counts add up.
+HYDROROTOR_BIN="$bin" timeout 300 node "$here/auth.test.mjs" >"$tmp/auth.out" 2>&1
+rc_a=$?
+grep -v -E '^[0-9]+ passed, [0-9]+ failed$' "$tmp/auth.out"
+aline=$(grep -E '^[0-9]+ passed, [0-9]+ failed$' "$tmp/auth.out" | tail -n 1)
+ap=$(echo "${aline:-0 passed, 1 failed}" | sed 's/ passed.*//')
+af=$(echo "${aline:-0 passed, 1 failed}" | sed 's/.*passed, \([0-9]*\) failed/\1/')
+[ $rc_a -ne 0 ] && [ "$af" -eq 0 ] && af=1
+if [ -n "$line" ]; then
+    line="$(($(echo "$line" | sed 's/ passed.*//') + ap)) passed, $(($(echo "$line" | sed 's/.*passed, \([0-9]*\) failed/\1/') + af)) failed"
+fi
+[ $rc_a -ne 0 ] && rc=1
 cleanup
 if [ -z "$line" ]; then
     echo "0 passed, 1 failed"
