@@ -68,6 +68,11 @@ void srv_conv_put_unlock(srv_ctx *ctx)
         pthread_mutex_unlock(&ctx->auth->put_mu);
 }
 
+int srv_auth_active(const srv_auth *a)
+{
+    return a && atomic_load(&a->on);
+}
+
 srv_role srv_role_parse(const char *s)
 {
     if (!s)

@@ -45,6 +45,9 @@ typedef struct srv_auth srv_auth;
 srv_auth *srv_auth_create(void);
 void srv_auth_destroy(srv_auth *a); /* NULL is fine */
 
+/* 1 once a token has been seen (access control is on for good). */
+int srv_auth_active(const srv_auth *a);
+
 /* "viewer" / "engineer" / "admin" <-> srv_role; SRV_ROLE_NONE for anything else. */
 srv_role srv_role_parse(const char *s);
 const char *srv_role_name(srv_role r);

@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "server/auth.h"
 #include "server/db.h"
 #include "server/metrics.h"
 #include "server/srv.h"
@@ -27,7 +28,7 @@ void srv_h_healthz(srv_ctx *ctx, srv_req *req, const char *const *params, srv_re
     static const char exposed[] =
         "{\"status\":\"ok\",\"database\":\"ok\",\"warning\":\"anonymous access on a "
         "non-loopback address (--allow-anonymous): create a token with hydrorotor token create\"}";
-    if (ctx->anonymous_exposed)
+    if (ctx->anonymous_exposed && !srv_auth_active(ctx->auth))
         srv_resp_text(resp, 200, "application/json", exposed, sizeof exposed - 1);
     else
         srv_resp_text(resp, 200, "application/json", ok, sizeof ok - 1);
