@@ -257,6 +257,7 @@ static void reply_meta(srv_resp *resp,
                        int64_t mid,
                        int64_t unit_id,
                        const char *created,
+                       const char *who,
                        int status,
                        int preview)
 {
@@ -274,6 +275,10 @@ static void reply_meta(srv_resp *resp,
         cJSON_AddNumberToObject(o, "id", (double)mid);
         cJSON_AddNumberToObject(o, "unit_id", (double)unit_id);
         cJSON_AddStringToObject(o, "created_at", created);
+        if (who && who[0])
+            cJSON_AddStringToObject(o, "created_by", who);
+        else
+            cJSON_AddNullToObject(o, "created_by");
     }
     srv_resp_json_take(resp, status, o);
 }
@@ -331,7 +336,7 @@ void srv_h_measurements_create(srv_ctx *ctx,
         goto out;
     }
     srv_auth_stamp(ctx, req, "measurements", mid);
-    reply_meta(resp, m, mid, id, created, 201, 0);
+    reply_meta(resp, m, mid, id, created, srv_req_principal(req), 201, 0);
     if (resp->status == 201)
         snprintf(resp->location, sizeof resp->location, "/api/v1/measurements/%lld",
                  (long long)mid);
@@ -388,7 +393,11 @@ void srv_h_measurement_get(srv_ctx *ctx, srv_req *req, const char *const *params
             srv_resp_text(resp, 200, "text/csv; charset=utf-8", csv, strlen(csv));
         api_free(csv);
     } else {
-        reply_meta(resp, m, mid, unit_id, created, 200, 1);
+        char who[SRV_TOKEN_NAME + 1] = "";
+        if (srv_db_created_by(db, "measurements", mid, who, sizeof who, &err) != CORE_OK)
+            srv_resp_err(resp, req, &err);
+        else
+            reply_meta(resp, m, mid, unit_id, created, who, 200, 1);
     }
     api_measurement_destroy(m);
 }

@@ -469,6 +469,12 @@ typedef struct step {
     char request_id[24];
 } step;
 
+/* One displacement channel at the test unit's upper bearing. */
+static const char meas_json[] =
+    "{\"title\":\"audit run\",\"sample_rate_hz\":100,\"channels\":[{\"name\":\"d\","
+    "\"kind\":\"displacement\",\"bearing\":\"upper\",\"angle_deg\":0,\"samples\":[0,1e-6,"
+    "2e-6,1e-6]}]}";
+
 T_TEST(auth_audit_session)
 {
     tc_server s;
@@ -492,14 +498,16 @@ T_TEST(auth_audit_session)
         {"view", "PUT", "", ta_unit_json, 403, ""},
         {NULL, "GET", "/api/v1/units", NULL, 401, ""},
         {"eng", "POST", "", ta_modal_json, 202, ""},
+        {"eng", "POST", "", meas_json, 201, ""},
         {"adm", "DELETE", "/api/v1/measurements/999999", NULL, 404, ""},
         {"view", "GET", "/api/v1/units", NULL, 200, ""}, /* a read: not audited */
         {"eng", "GET", "/api/v1/audit", NULL, 403, ""},  /* a refusal: audited */
     };
     snprintf(steps[0].path, sizeof steps[0].path, "/api/v1/units/%ld", unit);
     snprintf(steps[2].path, sizeof steps[2].path, "/api/v1/units/%ld/analyses", unit);
+    snprintf(steps[3].path, sizeof steps[3].path, "/api/v1/units/%ld/measurements", unit);
     const size_t n_steps = sizeof steps / sizeof steps[0];
-    long job = 0;
+    long job = 0, meas = 0;
     for (size_t i = 0; i < n_steps; i++) {
         const char *t = NULL;
         for (int k = 0; k < 3; k++)
@@ -512,6 +520,12 @@ T_TEST(auth_audit_session)
         if (r.status == 202) {
             cJSON *o = json_of(&r);
             job = member_num(o, "id");
+            T_CHECK_STR(member_str(o, "created_by"), "eng");
+            cJSON_Delete(o);
+        }
+        if (r.status == 201) {
+            cJSON *o = json_of(&r);
+            meas = member_num(o, "id");
             T_CHECK_STR(member_str(o, "created_by"), "eng");
             cJSON_Delete(o);
         }
@@ -594,14 +608,16 @@ T_TEST(auth_audit_session)
         cJSON_Delete(o);
     }
     tc_resp_fini(&r);
-    snprintf(path, sizeof path, "/api/v1/jobs/%ld", job);
-    T_CHECK_EQ(ta_request(s.port, "GET", path, tok[0], NULL, NULL, &r), 0);
-    {
+    const char *const kinds[] = {"jobs", "measurements"};
+    for (int i = 0; i < 2; i++) {
+        snprintf(path, sizeof path, "/api/v1/%s/%ld", kinds[i], i == 0 ? job : meas);
+        T_CHECK_EQ(ta_request(s.port, "GET", path, tok[0], NULL, NULL, &r), 0);
         cJSON *o = json_of(&r);
+        T_CHECK_EQ(r.status, 200);
         T_CHECK_STR(member_str(o, "created_by"), "eng");
         cJSON_Delete(o);
+        tc_resp_fini(&r);
     }
-    tc_resp_fini(&r);
     stop_srv(&s);
 }
 
