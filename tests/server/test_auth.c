@@ -385,6 +385,17 @@ T_TEST(auth_tokens_expiry_revocation)
     T_CHECK_EQ(ta_status(s.port, "DELETE", body, adm, NULL), 204);
     T_CHECK_EQ(ta_status(s.port, "GET", "/api/v1/units", NULL, NULL), 401);
     T_CHECK_EQ(ta_status(s.port, "GET", "/api/v1/units", adm, NULL), 401);
+    /* no secret ever reaches the log */
+    {
+        FILE *f = fopen(s.log, "r");
+        char line[2048];
+        int leaked = 0;
+        while (f && fgets(line, sizeof line, f))
+            leaked |= strstr(line, adm + 3) != NULL || strstr(line, cli_tok + 3) != NULL;
+        if (f)
+            fclose(f);
+        T_CHECK(f != NULL && !leaked);
+    }
     stop_srv(&s);
 }
 

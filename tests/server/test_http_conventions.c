@@ -198,6 +198,80 @@ static int job_done(unsigned port, long jid)
     return 0;
 }
 
+/* A job status string of jid ("" when unreadable) into buf. */
+static const char *status_of(unsigned port, long jid, char *buf, size_t size)
+{
+    char path[64];
+    tc_resp r;
+    cJSON *o;
+    const cJSON *st;
+    snprintf(path, sizeof path, "/api/v1/jobs/%ld", jid);
+    buf[0] = '\0';
+    if (tc_get(port, path, &r) == 0 && (o = doc_of(&r)) != NULL) {
+        st = cJSON_GetObjectItemCaseSensitive(o, "status");
+        snprintf(buf, size, "%s", cJSON_IsString(st) ? st->valuestring : "");
+        cJSON_Delete(o);
+    }
+    tc_resp_fini(&r);
+    return buf;
+}
+
+/* The polling hint is 1 + (jobs waiting) / workers (server/conventions.c): with one worker
+ * busy on a long Campbell diagram, the k-th job queued behind it is told 1 + k seconds. */
+T_TEST(conv_retry_after_from_queue)
+{
+    static const char big_unit[] =
+        "{\"name\":\"long shaft\",\"materials\":{\"s\":{\"E\":2.06e11,\"nu\":0.29,\"rho\":7850}},"
+        "\"shaft\":{\"sections\":[{\"length\":6.0,\"outer_diameter\":0.4,\"material\":\"s\","
+        "\"elements\":90}]},\"bearings\":[{\"name\":\"upper\",\"z\":0,\"k\":[[1e9,0],[0,1e9]],"
+        "\"c\":[[0,0],[0,0]]},{\"name\":\"lower\",\"z\":6,\"k\":[[1e9,0],[0,1e9]],\"c\":"
+        "[[0,0],[0,0]]}]}";
+    static const char long_req[] =
+        "{\"type\":\"campbell\",\"speed_rpm\":{\"from\":0,\"to\":3000,\"steps\":1001},"
+        "\"modes\":4}";
+    const char *extra[] = {"--workers", "1", NULL};
+    char path[96], hdr[32], st[32];
+    long unit, jobs[4] = {0};
+    tc_server s;
+    tc_resp r;
+    if (!started(&s, extra))
+        return;
+    T_CHECK_EQ(tc_json(s.port, "POST", "/api/v1/units", big_unit, &r), 0);
+    {
+        cJSON *o = doc_of(&r);
+        unit = num_of(o, "id");
+        cJSON_Delete(o);
+    }
+    tc_resp_fini(&r);
+    snprintf(path, sizeof path, "/api/v1/units/%ld/analyses", unit);
+    for (int k = 0; k < 4; k++) {
+        T_CHECK_EQ(tc_json(s.port, "POST", path, k == 0 ? long_req : ta_modal_json, &r), 0);
+        T_CHECK_EQ(r.status, 202);
+        cJSON *o = doc_of(&r);
+        jobs[k] = num_of(o, "id");
+        cJSON_Delete(o);
+        if (k > 0) /* queued behind the running one: k waiting, one worker */
+            T_CHECK_EQ(tc_header(&r, "Retry-After", hdr, sizeof hdr) ? atol(hdr) : 0, 1 + k);
+        tc_resp_fini(&r);
+        for (int i = 0;
+             k == 0 && i < 600 && strcmp(status_of(s.port, jobs[0], st, sizeof st), "running") != 0;
+             i++) {
+            struct timespec ts = {0, 50000000L};
+            nanosleep(&ts, NULL);
+        }
+        if (k == 0)
+            T_CHECK_STR(st, "running");
+    }
+    T_CHECK_STR(status_of(s.port, jobs[0], st, sizeof st), "running"); /* still: the hints held */
+    for (int k = 3; k >= 0; k--) {
+        snprintf(path, sizeof path, "/api/v1/jobs/%ld", jobs[k]);
+        T_CHECK_EQ(tc_request(s.port, "DELETE", path, NULL, NULL, 0, &r), 0);
+        tc_resp_fini(&r);
+    }
+    T_CHECK_EQ(tc_server_stop(&s), 0);
+    tc_server_cleanup(&s);
+}
+
 T_TEST(conv_negotiation_paging_headers)
 {
     tc_server s;
