@@ -61,6 +61,64 @@ static int file_has(const char *dir, const char *name, const char *text)
     return strstr(buf, text) != NULL;
 }
 
+/* openssl s_client with TLS 1.1 forced (SECLEVEL=0 so the client itself allows it) against
+ * port: 1 when the handshake settled on TLS 1.1. */
+static int s_client_tls11(const char *dir, unsigned port)
+{
+    char cmd[800];
+    snprintf(cmd, sizeof cmd,
+             "echo | timeout 20 openssl s_client -connect 127.0.0.1:%u -tls1_1 -cipher "
+             "'DEFAULT:@SECLEVEL=0' >'%s/s_client' 2>&1",
+             port, dir);
+    if (system(cmd) < 0)
+        return 0;
+    /* a refused handshake still prints the protocol tried, with no cipher */
+    return file_has(dir, "s_client", "Protocol  : TLSv1.1") &&
+           !file_has(dir, "s_client", "Cipher is (NONE)");
+}
+
+/* Our server refuses TLS 1.1 to a client that can speak it: the same client succeeds with
+ * openssl's own server offering TLS 1.1 (the control). Needs openssl; skipped without. */
+static void tls11_refused(const tc_server *s)
+{
+    char cmd[1200], line[256];
+    unsigned port = 0;
+    long pid = 0;
+    FILE *f;
+    if (system("command -v openssl >/dev/null 2>&1") != 0) {
+        printf("tls: no openssl client; TLS 1.1 refusal checked with curl only\n");
+        return;
+    }
+    snprintf(cmd, sizeof cmd,
+             "openssl s_server -accept 127.0.0.1:0 -cert '%s/cert.pem' -key '%s/key.pem' -tls1_1 "
+             "-cipher 'DEFAULT:@SECLEVEL=0' -www >'%s/s_server' 2>&1 & echo $! >'%s/s_server.pid'",
+             s->dir, s->dir, s->dir, s->dir);
+    T_CHECK_EQ(system(cmd), 0);
+    for (int i = 0; i < 100 && !port; i++) {
+        snprintf(cmd, sizeof cmd, "%s/s_server", s->dir);
+        if ((f = fopen(cmd, "r")) != NULL) {
+            while (fgets(line, sizeof line, f))
+                if (strncmp(line, "ACCEPT 127.0.0.1:", 17) == 0)
+                    port = (unsigned)atoi(line + 17);
+            fclose(f);
+        }
+        if (!port)
+            system("sleep 0.1");
+    }
+    T_CHECK(port > 0);
+    T_CHECK(port > 0 && s_client_tls11(s->dir, port)); /* the control */
+    T_CHECK(!s_client_tls11(s->dir, s->port));         /* ours */
+    snprintf(cmd, sizeof cmd, "%s/s_server.pid", s->dir);
+    if ((f = fopen(cmd, "r")) != NULL) {
+        if (fscanf(f, "%ld", &pid) == 1 && pid > 0) {
+            snprintf(cmd, sizeof cmd, "kill %ld 2>/dev/null", pid);
+            if (system(cmd) != 0)
+                printf("tls: the control server %ld was gone already\n", pid);
+        }
+        fclose(f);
+    }
+}
+
 T_TEST(tls_https_with_generated_certificate)
 {
     tc_server s;
@@ -95,6 +153,7 @@ T_TEST(tls_https_with_generated_certificate)
     T_CHECK_EQ(curl_tls(&s, "--tlsv1.3", "/healthz"), 0);
     /* TLS 1.1 and older: no handshake */
     T_CHECK(curl_tls(&s, "--tlsv1.0 --tls-max 1.1", "/healthz") != 0);
+    tls11_refused(&s);
     /* the certificate is checked: without the CA file curl refuses it */
     {
         char cmd[600];
