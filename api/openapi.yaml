@@ -65,12 +65,14 @@ paths:
       description: |
         hydrorotor_http_requests_total{route,status} (counter), hydrorotor_jobs{state} (gauge),
         hydrorotor_queue_depth (gauge), hydrorotor_job_run_seconds_sum / _count (summary).
+        Needs a viewer token once tokens exist, unless the server runs with --metrics-open.
       responses:
         "200":
           description: Metrics
           content:
             text/plain:
               schema: { type: string }
+        "401": { $ref: "#/components/responses/Unauthorized" }
   /api/v1/openapi.json:
     get:
       operationId: openapi
@@ -2110,6 +2112,7 @@ components:
         n_samples: { type: integer }
         channels: { type: array, items: { type: object } }
         created_at: { type: string, format: date-time }
+        created_by: { type: [string, "null"], description: the token that uploaded it }
     MeasurementPreview:
       allOf:
         - { $ref: "#/components/schemas/MeasurementMeta" }
