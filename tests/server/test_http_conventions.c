@@ -170,6 +170,30 @@ T_TEST(conv_cors_allowed_and_refused)
     }
     /* a preflight of a path without routes stays 404 */
     T_CHECK_EQ(ta_status(s.port, "OPTIONS", "/api/v1/nothing", NULL, NULL), 404);
+    /* with access control on: preflights carry no token and still pass; the 401 of the real
+     * request carries the CORS headers, so the page can read why */
+    {
+        char tok[128];
+        T_CHECK_EQ(ta_token_create(s.db, "viewer", "cors", NULL, tok, sizeof tok), 0);
+        T_CHECK_EQ(ta_request(s.port, "OPTIONS", "/api/v1/units", NULL,
+                              "Origin: https://plant.example\r\n", NULL, &r),
+                   0);
+        T_CHECK_EQ(r.status, 204);
+        T_CHECK(tc_header(&r, "Access-Control-Allow-Origin", hdr, sizeof hdr));
+        tc_resp_fini(&r);
+        T_CHECK_EQ(ta_request(s.port, "GET", "/api/v1/units", NULL,
+                              "Origin: https://plant.example\r\n", NULL, &r),
+                   0);
+        T_CHECK(ta_is_problem(&r, 401));
+        T_CHECK(tc_header(&r, "Access-Control-Allow-Origin", hdr, sizeof hdr) &&
+                strcmp(hdr, "https://plant.example") == 0);
+        tc_resp_fini(&r);
+        T_CHECK_EQ(ta_request(s.port, "GET", "/api/v1/units", tok,
+                              "Origin: https://plant.example\r\n", NULL, &r),
+                   0);
+        T_CHECK_EQ(r.status, 200);
+        tc_resp_fini(&r);
+    }
     T_CHECK_EQ(tc_server_stop(&s), 0);
     tc_server_cleanup(&s);
     /* "*" is refused at start: with credentials it would be unsafe */
