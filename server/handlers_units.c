@@ -128,7 +128,8 @@ reply_unit(srv_ctx *ctx, srv_req *req, srv_resp *resp, int64_t id, int64_t revis
     /* the ETag names the latest revision; an older one (?revision=N) is immutable but its
      * latest_revision member is not, so it gets none */
     if (row.revision == row.latest) {
-        if (status == 200 && srv_conv_not_modified(req, resp, row.revision)) {
+        if (status == 200 && strcmp(srv_req_method(req), "PUT") != 0 &&
+            srv_conv_not_modified(req, resp, row.revision)) {
             srv_unit_row_fini(&row);
             return;
         }
