@@ -4,6 +4,10 @@
 #   docker build -f docker/Dockerfile --build-arg GIT_DESCRIBE="$(git describe --always --dirty)" \
 #       -t hydrorotor .
 #   docker run -p 127.0.0.1:8080:8080 -v hydrorotor-data:/var/lib/hydrorotor hydrorotor
+# It listens on 0.0.0.0, so it starts only once an API token exists (README.md, "Access
+# control and TLS"): make the first one in the volume; the token is the last line printed:
+#   docker run --rm -v hydrorotor-data:/var/lib/hydrorotor hydrorotor \
+#       token create --db /var/lib/hydrorotor/hydrorotor.db --role admin --name ops
 # or docker/compose.yaml. No container daemon runs where this project is developed and
 # tested: the image has not been built there (README.md, "Container image", says what is
 # checked instead: scripts/check_docker.sh, run by CI).
@@ -41,6 +45,7 @@ RUN apt-get update \
         liblapacke \
         libopenblas0-pthread \
         libudunits2-0 \
+        libsodium23 \
         libudunits2-data \
  && rm -rf /var/lib/apt/lists/*
 # Unprivileged user; it owns only the database directory.

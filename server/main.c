@@ -14,6 +14,7 @@
 
 #include "api/limits.h"
 #include "api/unit.h"
+#include "server/auth.h"
 #include "server/cli.h"
 #include "server/cli_opt.h"
 #include "server/db.h"
@@ -96,7 +97,13 @@ enum {
     SERVE_EXAMPLES,
     SERVE_WEB,
     SERVE_MIGRATIONS,
-    SERVE_PORT_FILE
+    SERVE_PORT_FILE,
+    SERVE_TLS_CERT,
+    SERVE_TLS_KEY,
+    SERVE_CORS_ORIGIN,
+    SERVE_ALLOW_ANONYMOUS,
+    SERVE_METRICS_OPEN,
+    SERVE_REQUIRE_IF_MATCH
 };
 static const srv_opt serve_opts[] = {
     {SERVE_DB, "--db", "PATH",
@@ -119,6 +126,19 @@ static const srv_opt serve_opts[] = {
      "SQL migrations applied at start-up (default: migrations/ beside the binary)"},
     {SERVE_PORT_FILE, "--port-file", "PATH",
      "write the port actually bound to PATH once listening (for --listen ADDR:0)"},
+    {SERVE_TLS_CERT, "--tls-cert", "FILE",
+     "serve HTTPS (TLS 1.2+) with this PEM certificate chain; needs --tls-key"},
+    {SERVE_TLS_KEY, "--tls-key", "FILE",
+     "the certificate's PEM private key; refused when others may read it"},
+    {SERVE_CORS_ORIGIN, "--cors-origin", "ORIGIN",
+     "allow browser calls from this exact origin (https://host:port); repeatable, at most "
+     "16, no wildcard"},
+    {SERVE_ALLOW_ANONYMOUS, "--allow-anonymous", NULL,
+     "serve without tokens on a non-loopback address (anyone who reaches it may write; "
+     "warned at every start and in /healthz)"},
+    {SERVE_METRICS_OPEN, "--metrics-open", NULL, "serve /metrics without a token"},
+    {SERVE_REQUIRE_IF_MATCH, "--require-if-match", NULL,
+     "a PUT of a unit without If-Match is refused (428)"},
     {0, NULL, NULL, NULL},
 };
 static const srv_cmd serve_cmd = {
@@ -291,10 +311,38 @@ static int serve(int argc, char **argv)
         case SERVE_PORT_FILE:
             snprintf(ctx.cfg.port_file, sizeof ctx.cfg.port_file, "%s", v);
             break;
+        case SERVE_TLS_CERT:
+            snprintf(ctx.cfg.tls_cert, sizeof ctx.cfg.tls_cert, "%s", v);
+            break;
+        case SERVE_TLS_KEY:
+            snprintf(ctx.cfg.tls_key, sizeof ctx.cfg.tls_key, "%s", v);
+            break;
+        case SERVE_CORS_ORIGIN:
+            /* an exact origin (scheme://host[:port]); "*" is never allowed with credentials */
+            if (ctx.cfg.n_cors == SRV_CORS_MAX || strlen(v) >= sizeof ctx.cfg.cors_origins[0] ||
+                strstr(v, "://") == NULL || strchr(v, '*'))
+                return srv_cmd_usage_error(&serve_cmd,
+                                           "--cors-origin wants an origin such as "
+                                           "https://host:port (at most 16, no wildcard)");
+            snprintf(ctx.cfg.cors_origins[ctx.cfg.n_cors++], sizeof ctx.cfg.cors_origins[0], "%s",
+                     v);
+            break;
+        case SERVE_ALLOW_ANONYMOUS:
+            ctx.cfg.allow_anonymous = 1;
+            break;
+        case SERVE_METRICS_OPEN:
+            ctx.cfg.metrics_open = 1;
+            break;
+        case SERVE_REQUIRE_IF_MATCH:
+            ctx.cfg.require_if_match = 1;
+            break;
         default:
             return srv_cmd_usage_error(&serve_cmd, "unhandled option");
         }
     }
+
+    if (!ctx.cfg.tls_cert[0] != !ctx.cfg.tls_key[0])
+        return srv_cmd_usage_error(&serve_cmd, "--tls-cert and --tls-key go together");
 
     /* process-wide setup before any thread (STYLE T2) */
     if (sqlite3_config(SQLITE_CONFIG_MULTITHREAD) != SQLITE_OK ||
@@ -338,6 +386,28 @@ static int serve(int argc, char **argv)
     }
     if (applied)
         srv_log_msg("info", "applied %d migration(s)", applied);
+    {
+        /* secure by default (server/auth.h): no token, no anonymous service off loopback */
+        int have_tokens = 0;
+        char msg[512];
+        if (!(ctx.auth = srv_auth_create()) ||
+            srv_db_tokens_exist(db, &have_tokens, &err) != CORE_OK) {
+            srv_log_msg("error", "access control: %s", err.detail[0] ? err.detail : "no memory");
+            goto out;
+        }
+        if (!srv_auth_listen_ok(ctx.cfg.listen_host, have_tokens, ctx.cfg.allow_anonymous, msg,
+                                sizeof msg)) {
+            fprintf(stderr, "hydrorotor: %s\n", msg);
+            goto out;
+        }
+        if (!have_tokens && !srv_auth_is_loopback(ctx.cfg.listen_host)) {
+            ctx.anonymous_exposed = 1;
+            srv_log_msg("warn",
+                        "--allow-anonymous: anyone who reaches %s can read, change and "
+                        "delete everything; create a token to turn access control on",
+                        ctx.cfg.listen_host);
+        }
+    }
     if (ctx.cfg.examples_dir[0])
         load_examples(db, ctx.cfg.examples_dir);
     if (!(ctx.web = srv_static_load(ctx.cfg.web_dir, &err))) {
@@ -384,6 +454,7 @@ out:
     srv_queue_destroy(ctx.queue);
     srv_static_destroy(ctx.web);
     free(ctx.openapi_json);
+    srv_auth_destroy(ctx.auth);
     srv_db_close(db);
     srv_units_close(ctx.units);
     if (status == 0)
@@ -405,7 +476,8 @@ static void pin_blas_threads(char **argv)
 }
 
 /* The subcommands, in the order `hydrorotor --help` lists them. */
-static const srv_cmd *const commands[] = {&serve_cmd, &srv_cli_analyze_cmd, &srv_cli_validate_cmd};
+static const srv_cmd *const commands[] = {&serve_cmd, &srv_cli_analyze_cmd, &srv_cli_validate_cmd,
+                                          &srv_cli_token_cmd};
 #define N_COMMANDS (sizeof commands / sizeof commands[0])
 
 static void program_help(FILE *f)
@@ -458,6 +530,11 @@ int main(int argc, char **argv)
     }
     if (strcmp(cmd, "validate") == 0)
         return srv_cli_validate(argc - 1, argv + 1);
+    if (strcmp(cmd, "token") == 0) {
+        char mig[SRV_PATH_MAX];
+        find_dir("migrations", mig, sizeof mig);
+        return srv_cli_token(argc - 1, argv + 1, mig);
+    }
     if (cmd[0])
         fprintf(stderr, "hydrorotor: unknown command '%.60s'\n", cmd);
     else
