@@ -40,7 +40,8 @@ struct core_transient {
                         their indices, else nr (then the rows tx, ty are used) */
     core_contact ct;
     double *tx, *ty, *px, *py; /* nr: turbine x, y rows of T, M^-1 of them */
-    int has_ump;
+    int has_ump;               /* nonlinear pull: the force is evaluated at q_hub + u_ie */
+    int has_lin_ump; /* linear pull: K holds -K_M, the constant K_M u_ie is a load (B eq 13) */
     core_ump_nl nl;
     double uie[4];
     double *th, *ph; /* 4 x nr rows of the hub DOFs (th[d * nr + k]), M^-1 th^T (ph[k + d nr]) */
@@ -488,6 +489,18 @@ static core_code setup_speed(core_transient *tr, double omega, core_err *err)
                 tr->th[(size_t)d * nr + k] = T[core_dof(tr->gnode, d) + k * n];
                 B[k + (size_t)(5 + d) * nr] = tr->th[(size_t)d * nr + k];
             }
+    if (tr->has_lin_ump) {
+        /* The linear pull K_M (q_hub + u_ie): K_M q_hub is in K, K_M u_ie is a constant hub
+         * load added to the f_T pattern, as core/static.c adds it to its load (B eq 13). */
+        double km[16], fh[4] = {0.0, 0.0, 0.0, 0.0};
+        core_model_ump_linear(model, km);
+        for (int i = 0; i < 4; i++)
+            for (int j = 0; j < 4; j++)
+                fh[i] += km[i + 4 * j] * tr->uie[j];
+        for (int d = 0; d < 4; d++)
+            for (size_t k = 0; k < nr; k++)
+                B[k + 2 * nr] += fh[d] * T[core_dof(tr->gnode, d) + k * n];
+    }
     for (size_t j = 0; j < tr->n_out; j++)
         for (size_t k = 0; k < nr; k++)
             tr->orow[j * nr + k] = T[tr->out_dofs[j] + k * n];
@@ -648,6 +661,10 @@ core_code core_transient_create(const core_model *model,
                                   d);
                 goto fail;
             }
+    }
+    tr->has_lin_ump = u->has_generator && u->generator.model == CORE_UMP_LINEAR &&
+                      tr->gnode < core_model_n_nodes(model);
+    if (tr->has_ump || tr->has_lin_ump) {
         tr->uie[0] = u->generator.stator_ecc_x;
         tr->uie[1] = u->generator.stator_ecc_y;
     }

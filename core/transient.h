@@ -7,7 +7,9 @@
  * reduced with T: T^T X T, T^T f). f_unb = Re(F e^{i omega t}) (core_model_unbalance_force),
  * f_T the turbine's constant lateral force, f_C the discharge-ring contact with friction
  * (core/contact.h) on the turbine node, f_e the nonlinear magnetic pull (core/ump_nl.h) on the
- * generator hub when generator.model is CORE_UMP_NONLINEAR (the linear pull is in K already).
+ * generator hub when generator.model is CORE_UMP_NONLINEAR, evaluated at q_hub + u_ie (u_ie the
+ * stator eccentricity). The linear pull K_M (q_hub + u_ie) splits into -K_M in K and the
+ * constant hub load K_M u_ie, which is part of f_T (B eq 13, as core/static.c loads it).
  *
  * First-order form y = [q_r, q_r'], y' = [q_r', M_r^-1 (f - (C + omega G) q_r' - K q_r)], with
  * M_r factored once (LU) and M_r^-1 K, M_r^-1 (C + omega G) and M_r^-1 times every force

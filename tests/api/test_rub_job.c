@@ -356,6 +356,76 @@ T_TEST(rubjob_bifurcation_bouncing_not_period1)
     api_free(out);
 }
 
+/* Issue 16 item 1: a stator eccentricity that pushes the rotor into the discharge ring is found
+ * by the bifurcation for the linear pull too (before the fix its constant force K_M u_ie was
+ * missing from time simulations, so no speed showed contact). No unbalance, zeta = 0.2, a
+ * point pull at the disk with kR = 0.3 k, kT = 0, u_ie = (2 mm, 0): free, the disk would sit
+ * at kR u / (k - kR) = 0.857 mm, beyond the 0.5 mm clearance. The rest state in contact
+ * solves (k - kR) q - kR u_ie = f_C(q), f_C = -N/r (x - mu y, y + mu x), N = kC (r - delta)
+ * (sign(vc) = +1: the runner's R Omega alone), computed here by Newton's method. */
+static void pull_contact_res(const double *k, double x, double y, double g[2])
+{
+    double rr = hypot(x, y), N = k[2] * (rr - k[4]);
+    g[0] = k[0] * x - k[1] + N / rr * (x - k[3] * y);
+    g[1] = k[0] * y + N / rr * (y + k[3] * x);
+}
+
+/* k = {k - kR, kR u_x, kC, mu, delta}; q the rest state in contact. */
+static void pull_contact_root(const double k[5], double q[2])
+{
+    q[0] = 0.6e-3;
+    q[1] = 0.0;
+    for (int it = 0; it < 60; it++) {
+        double r[2], gx[2], gy[2], h = 1e-12;
+        pull_contact_res(k, q[0], q[1], r);
+        pull_contact_res(k, q[0] + h, q[1], gx);
+        pull_contact_res(k, q[0], q[1] + h, gy);
+        double a = (gx[0] - r[0]) / h, c = (gx[1] - r[1]) / h;
+        double b = (gy[0] - r[0]) / h, dd = (gy[1] - r[1]) / h, det = a * dd - b * c;
+        q[0] -= (dd * r[0] - b * r[1]) / det;
+        q[1] -= (-c * r[0] + a * r[1]) / det;
+    }
+}
+
+T_TEST(rubjob_bifurcation_stator_eccentricity_contact)
+{
+    char unit[4096], req[512];
+    double zeta = 0.2, d = 0.5e-3, kc = 10 * RK, mu = 0.1, kr = 0.3 * RK, ux = 2e-3;
+    rub_unit(unit, sizeof unit, zeta, 0.0, d, kc, mu);
+    size_t n = strlen(unit);
+    snprintf(unit + n - 1, sizeof unit - n + 1,
+             ", \"generator\": {\"hub_z\": 0, \"rim_height\": 0, \"rim_offset\": 0,"
+             " \"air_gap\": 0.02, \"magnetic_pull\": {\"model\": \"linear\", \"k_radial\": %.17g,"
+             " \"k_tangential\": 0}, \"stator_eccentricity\": {\"x\": %.17g, \"y\": 0}}}",
+             kr, ux);
+    snprintf(req, sizeof req,
+             "{\"type\": \"bifurcation\", \"speed_rpm\": {\"from\": %.17g, \"to\": %.17g,"
+             " \"steps\": 2}, \"transient_revolutions\": 60, \"sections\": 10}",
+             rpm_of(0.3), rpm_of(0.5));
+    double q[2], k[5] = {RK - kr, kr * ux, kc, mu, d};
+    pull_contact_root(k, q);
+    double root = hypot(q[0], q[1]);
+    T_CHECK(root > d && root < kr * ux / (RK - kr));
+    char *out = analyze(unit, req, 1);
+    cJSON *doc = out ? cJSON_Parse(out) : NULL;
+    T_CHECK(doc != NULL);
+    if (doc) {
+        T_CHECK_REL(num(doc, "first_contact_speed_rpm"), rpm_of(0.3), 1e-12);
+        for (int i = 0; i < 2; i++) {
+            const cJSON *s = cJSON_GetArrayItem(obj(doc, "speeds"), i);
+            T_CHECK_REL(num(s, "contact_fraction"), 1.0, 1e-12);
+            T_CHECK_REL(num(s, "radius_max"), root, 1e-6);
+            T_CHECK_REL(num(s, "radius_min"), root, 1e-6);
+            /* |f_C| = N sqrt(1 + mu^2); r - delta is 4.7 % of r, so 1e-6 in r is 2e-5 in N */
+            T_CHECK_REL(num(s, "max_contact_force"), kc * (root - d) * sqrt(1 + mu * mu), 1e-4);
+        }
+        printf("note stator-eccentricity contact: r/delta %.6f (root %.6f)\n",
+               num(cJSON_GetArrayItem(obj(doc, "speeds"), 0), "radius_max") / d, root / d);
+        cJSON_Delete(doc);
+    }
+    api_free(out);
+}
+
 /* ---- reduction -------------------------------------------------------------------------- */
 
 /* A steel shaft (rho = 7850) of 1.6 m, 8 elements, d = 0.08 m, bearings at the ends, a disk

@@ -25,6 +25,7 @@
 #include "core/fe.h"
 #include "core/mem.h"
 #include "core/reduce.h"
+#include "core/static.h"
 #include "core/transient.h"
 #include "tests/t.h"
 
@@ -61,6 +62,17 @@ static void jeff_init(jeff *j, double c, double e, double delta, double kr, doub
     j->u.turbine.clearance = delta;
     j->u.turbine.contact_stiffness = kr;
     j->u.turbine.friction = mu;
+}
+
+/* A point pull (h = l = 0) at the disk: air gap dR, stiffnesses kR, kT. */
+static void jeff_pull(jeff *j, core_ump_model model, double air_gap, double kr, double kt)
+{
+    j->u.has_generator = 1;
+    j->u.generator.hub_z = 0.0;
+    j->u.generator.air_gap = air_gap;
+    j->u.generator.model = model;
+    j->u.generator.k_radial = kr;
+    j->u.generator.k_tangential = kt;
 }
 
 /* benchmarks §7 closed form: steady synchronous full annular rub radius, bisection on
@@ -493,11 +505,7 @@ T_TEST(transient_nonlinear_ump_small)
     jeff j;
     double c = 54.278, e = 37.5e-6, ke = 0.3 * JK;
     jeff_init(&j, c, e, 1.0, 0.0, 0.0);
-    j.u.has_generator = 1;
-    j.u.generator.hub_z = 0.0;
-    j.u.generator.air_gap = 0.05;
-    j.u.generator.model = CORE_UMP_NONLINEAR;
-    j.u.generator.k_radial = ke;
+    jeff_pull(&j, CORE_UMP_NONLINEAR, 0.05, ke, 0.0);
     double kp = JK - ke, wn = sqrt(kp / JM), zeta = c / (2 * sqrt(kp * JM)), s = 0.6;
     run_out o;
     T_CHECK_EQ(run_jeff(&j, s * wn, 80, 1, NULL, -1.0, &o), CORE_OK);
@@ -620,4 +628,85 @@ T_TEST(transient_energy_undamped)
     }
     core_transient_destroy(tr);
     core_model_destroy(m);
+}
+
+/* Issue 16 item 1: the stator eccentricity u_ie loads the rotor in a time simulation as in
+ * core_static_solve, for both pull models (B eq 13: f = K_M (q_hub + u_ie) when linear). A
+ * point pull at the disk (h = l = 0, dR = 20 mm, kR = 0.3 k, kT = 0.1 kR) with u_ie = (2, -1)
+ * mm and zeta 0.2: after 60 revolutions the free transient is below 1e-9 of the offset, so
+ * the mean of the time series over whole revolutions (the unbalance orbit averages out
+ * exactly for the linear pull; none for the nonlinear one, whose orbit would shift the mean
+ * by its own rectification) is the static solution. The linear one is also checked against
+ * its closed form (k - K_M) q = K_M u_ie. */
+static void pull_mean_case(core_ump_model model, double e)
+{
+    jeff j;
+    double kr = 0.3 * JK, kt = 0.1 * kr, kp = JK - kr, c = 2 * 0.2 * sqrt(kp * JM);
+    jeff_init(&j, c, e, 1.0, 0.0, 0.0);
+    jeff_pull(&j, model, 0.02, kr, kt);
+    j.u.generator.stator_ecc_x = 2e-3;
+    j.u.generator.stator_ecc_y = -1e-3;
+    core_model *m = NULL;
+    core_transient *tr = NULL;
+    core_static_ws *ws = NULL;
+    core_static_result *sr = NULL;
+    T_CHECK_EQ(core_model_create(&j.u, &m, NULL), CORE_OK);
+    if (!m)
+        return;
+    ws = core_static_ws_create(m, NULL);
+    sr = core_static_result_create(m, 1, NULL);
+    double w = 0.6 * sqrt(kp / JM);
+    T_CHECK_EQ(core_static_solve(m, w, NULL, NULL, ws, NULL, NULL, sr, NULL), CORE_OK);
+    T_CHECK_EQ(sr->found, 1);
+    double qs[2] = {sr->q[core_dof(0, CORE_DOF_X)], sr->q[core_dof(0, CORE_DOF_Y)]};
+    if (model == CORE_UMP_LINEAR) {
+        /* [[kp, -kt], [kt, kp]] q = [[kr, kt], [-kt, kr]] u_ie */
+        double ux = 2e-3, uy = -1e-3, bx = kr * ux + kt * uy, by = -kt * ux + kr * uy;
+        double det = kp * kp + kt * kt;
+        T_CHECK_REL(qs[0], (kp * bx + kt * by) / det, 1e-12);
+        T_CHECK_REL(qs[1], (-kt * bx + kp * by) / det, 1e-12);
+    }
+    core_transient_params p;
+    core_transient_params_default(&p);
+    p.omega = w;
+    p.revolutions = 60;
+    size_t dofs[2] = {core_dof(0, CORE_DOF_X), core_dof(0, CORE_DOF_Y)};
+    p.n_out = 2;
+    p.out_dofs = dofs;
+    p.n_samples = 201; /* 200 intervals over 10 revolutions: the mean of the first 200 points of
+                          a synchronous orbit is exactly its centre */
+    p.series_revolutions = 10;
+    T_CHECK_EQ(core_transient_create(m, NULL, &p, &tr, NULL), CORE_OK);
+    if (tr && core_transient_run(tr, NULL, NULL, NULL) == CORE_OK) {
+        const core_transient_result *r = core_transient_result_get(tr);
+        T_CHECK_EQ(r->n_samples, 201);
+        double mx = 0, my = 0;
+        for (size_t k = 0; k + 1 < r->n_samples; k++) {
+            mx += r->sample_q[2 * k];
+            my += r->sample_q[2 * k + 1];
+        }
+        mx /= (double)(r->n_samples - 1);
+        my /= (double)(r->n_samples - 1);
+        double qn = hypot(qs[0], qs[1]);
+        T_CHECK(hypot(mx - qs[0], my - qs[1]) < 1e-6 * qn);
+        printf("note pull %s mean (%.9g, %.9g) mm static (%.9g, %.9g) mm\n",
+               model == CORE_UMP_LINEAR ? "linear" : "nonlinear", 1e3 * mx, 1e3 * my, 1e3 * qs[0],
+               1e3 * qs[1]);
+    } else {
+        T_CHECK(0);
+    }
+    core_transient_destroy(tr);
+    core_static_result_destroy(sr);
+    core_static_ws_destroy(ws);
+    core_model_destroy(m);
+}
+
+T_TEST(transient_pull_mean_is_static_linear)
+{
+    pull_mean_case(CORE_UMP_LINEAR, 37.5e-6);
+}
+
+T_TEST(transient_pull_mean_is_static_nonlinear)
+{
+    pull_mean_case(CORE_UMP_NONLINEAR, 0.0);
 }
