@@ -115,35 +115,36 @@ double core_ump_nl_pull(double ke, double air_gap, double eps)
     return ke * air_gap * eps / (s * sqrt(s));
 }
 
-/* Slice load F (N/m times h, i.e. per unit of xi/h) and its derivative D = dF/dur at ur. */
+/* Slice load F (N/m times h, i.e. per unit of xi/h) and its derivative D = dF/dur at ur.
+ * Radial part ke (a1 u1, a2 u2), tangential part kT (b2 u2, -b1 u1) (the radial one turned
+ * by -90 degrees and scaled by kT / ke, thesis §2.2: ke replaced by kT, ur_i by the other
+ * component), with a_i = b_i = g(|ur|/dR) (radial law) or a_i = b_i = g(ur_i/dR)
+ * (componentwise); d(u_i a_i)/du_j = a_i delta_ij + u_i da_i/du_j. */
 static void slice(const core_ump_nl_params *p, double u1, double u2, double F[2], double D[4])
 {
-    double d2 = p->air_gap * p->air_gap;
+    double d2 = p->air_gap * p->air_gap, g1, g2, h11, h12, h21, h22; /* h_ij = d g_i / d u_j */
     if (p->law == CORE_UMP_RADIAL) {
         double om = 1.0 - (u1 * u1 + u2 * u2) / d2; /* > 0: contact is excluded earlier */
         double g = 1.0 / (om * sqrt(om));           /* (1 - s)^(-3/2) */
         double g5 = 3.0 * g / (om * d2);            /* 3 (1 - s)^(-5/2) / dR^2 */
-        F[0] = p->ke * u1 * g;
-        F[1] = p->ke * u2 * g;
-        D[0] = p->ke * (g + g5 * u1 * u1); /* D(0,0) */
-        D[1] = p->ke * g5 * u1 * u2;       /* D(1,0) */
-        D[2] = D[1];                       /* D(0,1) */
-        D[3] = p->ke * (g + g5 * u2 * u2); /* D(1,1) */
+        g1 = g2 = g;
+        h11 = h21 = g5 * u1;
+        h12 = h22 = g5 * u2;
     } else {
         double o1 = 1.0 - u1 * u1 / d2, o2 = 1.0 - u2 * u2 / d2;
-        double g1 = 1.0 / (o1 * sqrt(o1)), g2 = 1.0 / (o2 * sqrt(o2));
-        F[0] = p->ke * u1 * g1;
-        F[1] = p->ke * u2 * g2;
-        D[0] = p->ke * (g1 + 3.0 * g1 * u1 * u1 / (o1 * d2));
-        D[1] = 0.0;
-        D[2] = 0.0;
-        D[3] = p->ke * (g2 + 3.0 * g2 * u2 * u2 / (o2 * d2));
+        g1 = 1.0 / (o1 * sqrt(o1));
+        g2 = 1.0 / (o2 * sqrt(o2));
+        h11 = 3.0 * g1 * u1 / (o1 * d2);
+        h22 = 3.0 * g2 * u2 / (o2 * d2);
+        h12 = h21 = 0.0;
     }
-    /* tangential (damper-winding) part, linear as in E: (kT)(ur2, -ur1) */
-    F[0] += p->kt * u2;
-    F[1] -= p->kt * u1;
-    D[2] += p->kt;
-    D[1] -= p->kt;
+    double ke = p->ke, kt = p->kt;
+    F[0] = ke * u1 * g1 + kt * u2 * g2;
+    F[1] = ke * u2 * g2 - kt * u1 * g1;
+    D[0] = ke * (g1 + u1 * h11) + kt * u2 * h21; /* dF1/du1 */
+    D[1] = ke * u2 * h21 - kt * (g1 + u1 * h11); /* dF2/du1 */
+    D[2] = ke * u1 * h12 + kt * (g2 + u2 * h22); /* dF1/du2 */
+    D[3] = ke * (g2 + u2 * h22) - kt * u1 * h12; /* dF2/du2 */
 }
 
 /* Weighted sums of one quadrature: f = sum w B^T F, and the moments sum w xi^k D (k = 0, 1,

@@ -6,18 +6,20 @@
  * [x, y, rx, ry] (u_ie = (ex, ey, 0, 0) the stator eccentricity), a rim slice at xi is off
  * centre by ur = (ur1, ur2) = (x + ry xi, y - rx xi) and carries the load per length
  *   radial:        df = (ke/h) ur g(|ur|/dR) dxi
+ *                     + (kT/h) (ur2, -ur1) g(|ur|/dR) dxi
  *   componentwise: df = (ke/h) (ur1 g(ur1/dR), ur2 g(ur2/dR)) dxi      (paper D as printed)
- *   tangential:    df += (kT/h) (ur2, -ur1) dxi                        (E, linear, see below)
+ *                     + (kT/h) (ur2 g(ur2/dR), -ur1 g(ur1/dR)) dxi
  * with the exact g(r) = (1 - r^2)^(-3/2) (never the truncated series). The generalized force
  * on the hub is f = [int dfx, int dfy, -int xi dfy, +int xi dfx] (the conservative form),
  * i.e. f = int B(xi)^T df with B = d ur / d u = [[1, 0, 0, xi], [0, 1, -xi, 0]]. h = 0 is a
  * point pull at xi = l. For small u, f = K_M u (core/ump.h, MODEL §5).
  *
- * Tangential part: the thesis (paper E) gives kT only linearly, so it is kept linear here, in
- * the slice-wise form (kT/h)(ur2, -ur1) that integrates exactly to the kT terms of K_M. A
- * nonlinear extension would scale the slice's tangential load by the same g(|ur|/dR) as the
- * radial one (the damper-winding current grows with the local flux disturbance); it is not
- * done because no source gives that law.
+ * Tangential part (thesis §2.2, E): the same law with ke replaced by kT and each ur_i by the
+ * perpendicular component, i.e. the slice's radial load turned by -90 degrees and scaled by
+ * kT / ke, so f_T = (kT/ke) (f_y, -f_x, M_y, -M_x) of the radial part (tests/core/
+ * test_ump_nl.c checks it against closed-form integrals and a plain Simpson rule). For small u
+ * it integrates to the kT terms of K_M exactly as before; the difference from a linear
+ * tangential part grows like 1.5 (e/dR)^2.
  *
  * Quadrature: composite Gauss-Legendre. The integrand is analytic on the rim except where
  * |ur(xi)| = dR (radial; |ur|^2 is quadratic in xi, so two real points outside the rim) or

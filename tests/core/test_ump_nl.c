@@ -302,12 +302,91 @@ T_TEST(ump_nl_jacobian_symmetry)
         init_ok(&nl, &p);
         double jt[16], km0[16], km1[16];
         T_CHECK_EQ(core_ump_nl_force(&nl, u, f, jt, NULL, NULL), CORE_OK);
-        /* the kT contribution is K_M(0, kT) - K_M(0, 0) */
+        /* the kT contribution is the radial one's rows turned, (fy, -fx, My, -Mx) kT / ke
+         * (issue 16: the tangential part follows the same nonlinear law); it is not the
+         * linear K_M(0, kT) - K_M(0, 0) at this state (r up to 0.71) */
+        double q = p.kt / p.ke, dev = 0.0;
         model_km(p.ke, p.kt, p.height, p.offset, km1);
         model_km(p.ke, 0.0, p.height, p.offset, km0);
-        for (int i = 0; i < 16; i++)
-            T_CHECK_ABS(jt[i] - jac[i], km1[i] - km0[i], 1e-13 * m);
+        for (int j = 0; j < 4; j++) {
+            const double *c = jac + 4 * j;
+            const double rot[4] = {q * c[1], -q * c[0], q * c[3], -q * c[2]};
+            for (int i = 0; i < 4; i++) {
+                T_CHECK_ABS(jt[i + 4 * j] - jac[i + 4 * j], rot[i], 1e-13 * m);
+                dev = fmax(dev, fabs(rot[i] - (km1[i + 4 * j] - km0[i + 4 * j])));
+            }
+        }
+        T_CHECK(dev > 0.1 * p.kt);
         T_CHECK(fabs(jt[1] - jt[4]) > 1e7);
+    }
+}
+
+/* Issue 16 item 2: the tangential part follows the nonlinear law (thesis §2.2: ke -> kT and
+ * ur_i -> the perpendicular component). Two independent references: the closed-form integrals
+ * of the radial and componentwise laws above, turned ((fy, -fx, My, -Mx) of a rim with ke =
+ * kT), and a plain composite Simpson rule (20000 intervals, error ~ h^4) on the slice load
+ * written out here. Tilted rim, l != 0, r from 0.21 to 0.87 along the rim. */
+static void simpson_pull(const core_ump_nl_params *p, const double u[4], double f[4])
+{
+    enum { N = 20000 };
+    double xa = p->offset - 0.5 * p->height, hs = p->height / N, d = p->air_gap;
+    for (int i = 0; i < 4; i++)
+        f[i] = 0.0;
+    for (int k = 0; k <= N; k++) {
+        double xi = xa + k * hs, w = (k == 0 || k == N) ? 1.0 : (k % 2 ? 4.0 : 2.0);
+        double u1 = u[0] + u[3] * xi, u2 = u[1] - u[2] * xi;
+        double g1, g2;
+        if (p->law == CORE_UMP_RADIAL) {
+            g1 = g2 = pow(1.0 - (u1 * u1 + u2 * u2) / (d * d), -1.5);
+        } else {
+            g1 = pow(1.0 - u1 * u1 / (d * d), -1.5);
+            g2 = pow(1.0 - u2 * u2 / (d * d), -1.5);
+        }
+        double fx = p->ke * u1 * g1 + p->kt * u2 * g2, fy = p->ke * u2 * g2 - p->kt * u1 * g1;
+        double c = w * hs / 3.0 / p->height;
+        f[0] += c * fx;
+        f[1] += c * fy;
+        f[2] -= c * xi * fy;
+        f[3] += c * xi * fx;
+    }
+}
+
+T_TEST(ump_nl_tangential_nonlinear_vs_independent)
+{
+    for (int law = 0; law < 2; law++) {
+        core_ump_nl_params p = rim_params(1.385, 0.2117, (core_ump_law)law, 0.3 * 2.385e8);
+        core_ump_nl nl;
+        init_ok(&nl, &p);
+        double u[4];
+        tilted_state(&p, 0.2113, 0.8713, 0.5173, u);
+        u[1] += 0.0731 * p.air_gap; /* off the direction: the two laws differ */
+        double f[4], fs[4], fr[4], ft[4];
+        T_CHECK_EQ(core_ump_nl_force(&nl, u, f, NULL, NULL, NULL), CORE_OK);
+        simpson_pull(&p, u, fs);
+        /* closed form: radial part with ke, tangential = turned radial part with kT */
+        core_ump_nl_params pt = p;
+        pt.ke = p.kt;
+        if (law == CORE_UMP_RADIAL) {
+            radial_closed(&p, u, fr);
+            radial_closed(&pt, u, ft);
+        } else {
+            comp_closed(&p, u, fr);
+            comp_closed(&pt, u, ft);
+        }
+        const double want[4] = {fr[0] + ft[1], fr[1] - ft[0], fr[2] + ft[3], fr[3] - ft[2]};
+        double m = max_abs(want, 4), lin[4], km[16];
+        for (int i = 0; i < 4; i++) {
+            T_CHECK_ABS(f[i], want[i], 1e-12 * m);
+            T_CHECK_ABS(fs[i], want[i], 1e-10 * m);
+        }
+        /* and the tangential part is not the linear kT u of K_M any more */
+        model_km(0.0, p.kt, p.height, p.offset, km);
+        for (int i = 0; i < 4; i++) {
+            lin[i] = 0.0;
+            for (int j = 0; j < 4; j++)
+                lin[i] += km[i + 4 * j] * u[j];
+        }
+        T_CHECK(fabs((ft[1] - lin[0]) / lin[0]) > 0.05);
     }
 }
 
