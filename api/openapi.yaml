@@ -614,6 +614,15 @@ components:
           required: [sections]
           properties:
             theory: { type: string, enum: [timoshenko, euler-bernoulli], default: timoshenko }
+            rotary_inertia:
+              type: boolean
+              default: true
+              description: false drops the shaft elements' rotary inertia and with it their gyroscopic matrix (the thesis' simplest FE model with theory euler-bernoulli)
+            mass:
+              type: string
+              enum: [consistent, lumped]
+              default: consistent
+              description: lumped puts half of each element's mass (and, with rotary_inertia, half its rho I L and rho Ip L) on each of its nodes
             sections:
               type: array
               items: { $ref: "#/components/schemas/Section" }

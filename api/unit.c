@@ -245,7 +245,7 @@ static int parse_section(pctx *c, const cJSON *item, const char *ptr, core_secti
 
 static void parse_shaft(pctx *c, const cJSON *obj)
 {
-    static const char *const allowed[] = {"theory", "sections"};
+    static const char *const allowed[] = {"theory", "sections", "rotary_inertia", "mass"};
     const char *ptr = "/shaft";
     api_json_check_members(obj, ptr, allowed, sizeof allowed / sizeof allowed[0], c->rep);
     const char *theory = NULL;
@@ -258,6 +258,21 @@ static void parse_shaft(pctx *c, const cJSON *obj)
         else
             api_json_error(c->rep, ptr, "theory",
                            "must be 'timoshenko' or 'euler-bernoulli' (got '%.60s')", theory);
+    }
+    /* The thesis' simplest FE model: no rotary inertia (and so no gyroscopics), and a
+     * lumped-mass option (core/fe_int.h core_fe_shaft_element). */
+    const cJSON *ri = cJSON_GetObjectItemCaseSensitive(obj, "rotary_inertia");
+    if (ri && !cJSON_IsBool(ri))
+        api_json_error(c->rep, ptr, "rotary_inertia", "must be true or false");
+    c->unit->u.no_rotary_inertia = ri && cJSON_IsFalse(ri);
+    const char *mass = NULL;
+    c->unit->u.shaft_mass = CORE_MASS_CONSISTENT;
+    if (api_json_get_string(obj, ptr, "mass", API_OPTIONAL, 0, &mass, c->rep) == API_GOT_OK) {
+        if (strcmp(mass, "lumped") == 0)
+            c->unit->u.shaft_mass = CORE_MASS_LUMPED;
+        else if (strcmp(mass, "consistent") != 0)
+            api_json_error(c->rep, ptr, "mass", "must be 'consistent' or 'lumped' (got '%.60s')",
+                           mass);
     }
     const cJSON *arr = NULL;
     size_t n = 0;

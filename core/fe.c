@@ -94,6 +94,8 @@ static core_code validate(const core_unit *u, double *length, core_err *err)
                             "Damping factors and rated speed must be finite.");
     if (u->theory != CORE_THEORY_TIMOSHENKO && u->theory != CORE_THEORY_EULER_BERNOULLI)
         return core_err_set(err, CORE_E_INVALID, "theory", "Unknown beam theory.");
+    if (u->shaft_mass != CORE_MASS_CONSISTENT && u->shaft_mass != CORE_MASS_LUMPED)
+        return core_err_set(err, CORE_E_INVALID, "mass", "Unknown shaft mass model.");
     double len = 0.0;
     size_t n_elem = 0;
     for (size_t i = 0; i < u->n_sections; i++) {
@@ -313,8 +315,8 @@ static core_code build_mesh(core_model *m, core_err *err)
             sec_end += u->sections[sec].length;
         }
         core_fe_shaft_element(&u->sections[sec], m->z[e + 1] - m->z[e], u->theory,
-                              m->ke + e * CORE_FE_ELEM_SIZE, m->me + e * CORE_FE_ELEM_SIZE,
-                              m->ge + e * CORE_FE_ELEM_SIZE);
+                              core_fe_shaft_opts(u), m->ke + e * CORE_FE_ELEM_SIZE,
+                              m->me + e * CORE_FE_ELEM_SIZE, m->ge + e * CORE_FE_ELEM_SIZE);
     }
     for (size_t i = 0; i < u->n_bodies; i++)
         m->body_node[i] = nearest_node(m->z, n, u->bodies[i].z);

@@ -28,12 +28,31 @@ void core_fe_section_props_of(const core_section *s, core_fe_section_props *out)
  * 0 for Euler-Bernoulli. */
 double core_fe_shear_phi(const core_section *s, double len, core_theory theory);
 
+/* Options of core_fe_shaft_element (bit set; 0 = consistent mass with rotary inertia and
+ * gyroscopics). */
+enum {
+    CORE_FE_NO_ROTARY = 1, /* no rho I rotary inertia and no gyroscopic matrix */
+    CORE_FE_LUMPED = 2     /* lumped instead of consistent mass (and gyroscopics) */
+};
+
+/* The options bit set of unit u's shaft (u->no_rotary_inertia, u->shaft_mass). */
+unsigned core_fe_shaft_opts(const core_unit *u);
+
 /* Element matrices of a uniform shaft element of length len (m) with the material and
  * cross-section of s (Nelson 1980; Friswell et al. 2010 eqs. 5.x): ke stiffness (with shear
  * parameter Phi), me consistent mass incl. rotary inertia, ge gyroscopic (from rho Ip, per
  * unit spin, skew-symmetric; sign as the rigid body's Jp [[0, 1], [-1, 0]] on (rx, ry)).
- * Each output (8 x 8 column-major) is overwritten; any may be NULL. */
-void core_fe_shaft_element(
-    const core_section *s, double len, core_theory theory, double *ke, double *me, double *ge);
+ * opts (CORE_FE_*): CORE_FE_NO_ROTARY drops the rotary inertia from me and makes ge zero;
+ * CORE_FE_LUMPED makes me diagonal, rho A L / 2 on each node's x, y (plus rho I L / 2 on its
+ * rx, ry unless CORE_FE_NO_ROTARY) and ge the rigid body's form with rho Ip L / 2 per node.
+ * ke does not depend on opts. Each output (8 x 8 column-major) is overwritten; any may be
+ * NULL. */
+void core_fe_shaft_element(const core_section *s,
+                           double len,
+                           core_theory theory,
+                           unsigned opts,
+                           double *ke,
+                           double *me,
+                           double *ge);
 
 #endif

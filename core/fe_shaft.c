@@ -53,8 +53,46 @@ static void scatter_planes(const double pl[4][4], double *el)
     }
 }
 
-void core_fe_shaft_element(
-    const core_section *s, double len, core_theory theory, double *ke, double *me, double *ge)
+unsigned core_fe_shaft_opts(const core_unit *u)
+{
+    return (u->no_rotary_inertia ? CORE_FE_NO_ROTARY : 0u) |
+           (u->shaft_mass == CORE_MASS_LUMPED ? CORE_FE_LUMPED : 0u);
+}
+
+/* Lumped mass and gyroscopics: half of the element on each node (local DOFs [x, y, rx, ry]
+ * per node); the gyroscopic block is the rigid body's Jp [[0, 1], [-1, 0]] on (rx, ry). */
+static void
+lumped(const core_fe_section_props *p, double rho, double L, unsigned opts, double *me, double *ge)
+{
+    int rot = !(opts & CORE_FE_NO_ROTARY);
+    double mt = 0.5 * rho * p->area * L, jt = rot ? 0.5 * rho * p->inertia * L : 0.0;
+    double jp = rot ? 0.5 * rho * p->polar * L : 0.0;
+    if (me)
+        memset(me, 0, sizeof(double) * CORE_FE_ELEM_SIZE);
+    if (ge)
+        memset(ge, 0, sizeof(double) * CORE_FE_ELEM_SIZE);
+    for (int nd = 0; nd < 2; nd++) {
+        int b = 4 * nd;
+        if (me) {
+            me[(b + 0) * (CORE_FE_ELEM_DOF + 1)] = mt;
+            me[(b + 1) * (CORE_FE_ELEM_DOF + 1)] = mt;
+            me[(b + 2) * (CORE_FE_ELEM_DOF + 1)] = jt;
+            me[(b + 3) * (CORE_FE_ELEM_DOF + 1)] = jt;
+        }
+        if (ge) {
+            ge[(b + 2) + CORE_FE_ELEM_DOF * (b + 3)] = jp;
+            ge[(b + 3) + CORE_FE_ELEM_DOF * (b + 2)] = -jp;
+        }
+    }
+}
+
+void core_fe_shaft_element(const core_section *s,
+                           double len,
+                           core_theory theory,
+                           unsigned opts,
+                           double *ke,
+                           double *me,
+                           double *ge)
 {
     core_fe_section_props p;
     core_fe_section_props_of(s, &p);
@@ -62,8 +100,11 @@ void core_fe_shaft_element(
     double L = len, L2 = len * len;
 
     /* Planar rotary inertia rho I / (30 (1+Phi)^2 L) [...]; the gyroscopic matrix is built
-     * from the same rotation shape functions, so it needs it too. */
-    double fr = s->rho * p.inertia / (30.0 * (1.0 + phi) * (1.0 + phi) * L);
+     * from the same rotation shape functions, so it needs it too (both 0 without rotary
+     * inertia). */
+    double fr = (opts & CORE_FE_NO_ROTARY)
+                    ? 0.0
+                    : s->rho * p.inertia / (30.0 * (1.0 + phi) * (1.0 + phi) * L);
     double r1 = 36.0, r2 = 3.0 - 15.0 * phi, r3 = 4.0 + 5.0 * phi + 10.0 * phi * phi;
     double r4 = 1.0 + 5.0 * phi - 5.0 * phi * phi;
     double mr[4][4] = {{r1, r2 * L, -r1, r2 * L},
@@ -85,6 +126,10 @@ void core_fe_shaft_element(
                 k[i][j] *= fk;
         memset(ke, 0, sizeof(double) * CORE_FE_ELEM_SIZE);
         scatter_planes(k, ke);
+    }
+    if (opts & CORE_FE_LUMPED) {
+        lumped(&p, s->rho, L, opts, me, ge);
+        return;
     }
     if (me) {
         double ft = s->rho * p.area * L / (840.0 * (1.0 + phi) * (1.0 + phi));

@@ -14,6 +14,10 @@
 
 typedef enum core_theory { CORE_THEORY_TIMOSHENKO = 0, CORE_THEORY_EULER_BERNOULLI } core_theory;
 
+/* Shaft element mass: consistent (Nelson's shape functions, the default) or lumped (half the
+ * element's mass on each node; with rotary inertia also half its rho I L and rho Ip L). */
+typedef enum core_shaft_mass { CORE_MASS_CONSISTENT = 0, CORE_MASS_LUMPED } core_shaft_mass;
+
 /* One shaft section: a uniform hollow cylinder split into `elements` equal elements. */
 typedef struct core_section {
     double length;         /* m, > 0 */
@@ -104,6 +108,9 @@ typedef struct core_unit {
     char name[128];
     double rated_speed; /* rad/s, 0 = not given */
     core_theory theory;
+    int no_rotary_inertia;      /* 1: shaft elements without rho I rotary inertia and without
+                                   gyroscopics (T's simplest FE model); 0: with both */
+    core_shaft_mass shaft_mass; /* CORE_MASS_CONSISTENT or CORE_MASS_LUMPED */
     size_t n_sections;
     const core_section *sections; /* top to bottom; the shaft spans [0, sum of lengths] */
     size_t n_bodies;

@@ -4,6 +4,7 @@
 #include <complex.h>
 #include <lapacke.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -95,7 +96,7 @@ T_TEST(fe_element_mass_and_gyroscopic)
     for (int th = 0; th < 2; th++) {
         core_theory theory = th ? CORE_THEORY_EULER_BERNOULLI : CORE_THEORY_TIMOSHENKO;
         double ke[64], me[64], ge[64], tx[8], ry[8], rx[8];
-        core_fe_shaft_element(&s, L, theory, ke, me, ge);
+        core_fe_shaft_element(&s, L, theory, 0, ke, me, ge);
         rigid_vectors(L, tx, ry, rx);
         /* Rigid translation: kinetic energy form = rho A L (total mass). */
         T_CHECK_REL(form(8, me, tx, tx), s.rho * p.area * L, 1e-13);
@@ -748,4 +749,202 @@ T_TEST(fe_simply_supported_frequencies)
     T_CHECK_REL(t40, 780.103, 1e-4);
     T_CHECK(t20 > t40 && t40 > t80 && t80 > t160 && t160 > 780.103);
     T_CHECK_REL(t160 - (t80 - t160) / 3.0, 780.103, 2e-6);
+}
+
+/* Issue 16 item 5: the thesis' simplest FE model (Euler-Bernoulli without rotary inertia and
+ * gyroscopics) and a lumped-mass option, element level: rigid-body forms and zero ge. */
+T_TEST(fe_element_no_rotary_and_lumped)
+{
+    core_section s = steel(0.2385, 0.3175, 0.1123, 1);
+    core_fe_section_props p;
+    core_fe_section_props_of(&s, &p);
+    double L = 0.2385, ke0[64], ke[64], me[64], ge[64], tx[8], ry[8], rx[8];
+    rigid_vectors(L, tx, ry, rx);
+    core_fe_shaft_element(&s, L, CORE_THEORY_EULER_BERNOULLI, 0, ke0, NULL, NULL);
+    for (unsigned opts = 1; opts < 4; opts++) {
+        core_fe_shaft_element(&s, L, CORE_THEORY_EULER_BERNOULLI, opts, ke, me, ge);
+        int lump = (opts & CORE_FE_LUMPED) != 0, rot = !(opts & CORE_FE_NO_ROTARY);
+        T_CHECK_EQ(memcmp(ke, ke0, sizeof ke), 0); /* stiffness unchanged */
+        T_CHECK_REL(form(8, me, tx, tx), s.rho * p.area * L, 1e-13);
+        /* rotation about the first node: rho A L^3 / 3 (consistent) or rho A L / 2 L^2
+         * (lumped: the second node's half mass at distance L), plus rho I L with rotary
+         * inertia */
+        double trans = lump ? 0.5 * s.rho * p.area * L * L * L : s.rho * p.area * L * L * L / 3;
+        double want = trans + (rot ? s.rho * p.inertia * L : 0.0);
+        T_CHECK_REL(form(8, me, ry, ry), want, 1e-13);
+        T_CHECK_REL(form(8, me, rx, rx), want, 1e-13);
+        double off = 0.0, gmax = 0.0;
+        for (int i = 0; i < 8; i++)
+            for (int j = 0; j < 8; j++) {
+                if (i != j)
+                    off = fmax(off, fabs(me[i + 8 * j]));
+                gmax = fmax(gmax, fabs(ge[i + 8 * j]));
+            }
+        if (lump)
+            T_CHECK_EQ(off == 0.0, 1);
+        if (rot)
+            T_CHECK_REL(form(8, ge, rx, ry), s.rho * p.polar * L, 1e-13);
+        else
+            T_CHECK_EQ(gmax == 0.0, 1);
+    }
+}
+
+/* The lowest nf x-plane natural frequencies (Hz) of unit u pinned at both ends (x DOFs of the
+ * end nodes removed); DOFs without mass (rotations of a lumped model without rotary inertia)
+ * are condensed statically (exact: they carry no inertia load). 0 on success. */
+static int pinned_freqs(const core_unit *u, size_t nf, double *f)
+{
+    core_model *m = NULL;
+    if (core_model_create(u, &m, NULL) != CORE_OK)
+        return -1;
+    size_t n = core_model_n_dof(m), nn = core_model_n_nodes(m), na = 0, nb = 0;
+    double *K = malloc(n * n * sizeof *K), *M = malloc(n * n * sizeof *M);
+    size_t *ia = malloc(n * sizeof *ia), *ib = malloc(n * sizeof *ib);
+    double *Ka = malloc(n * n * sizeof *Ka), *Ma = malloc(n * n * sizeof *Ma);
+    double *Kb = malloc(n * n * sizeof *Kb), *Kab = malloc(n * n * sizeof *Kab);
+    double *ev = malloc(n * sizeof *ev);
+    int rc = -1;
+    if (core_model_assemble(m, 0.0, M, NULL, NULL, K, NULL) != CORE_OK)
+        goto out;
+    for (size_t i = 0; i < nn; i++) {
+        size_t d[2] = {core_dof(i, CORE_DOF_X), core_dof(i, CORE_DOF_RY)};
+        for (int k = (i == 0 || i == nn - 1); k < 2; k++) {
+            if (M[d[k] + d[k] * n] > 0.0)
+                ia[na++] = d[k];
+            else
+                ib[nb++] = d[k];
+        }
+    }
+    for (size_t j = 0; j < na; j++)
+        for (size_t i = 0; i < na; i++) {
+            Ka[i + j * na] = K[ia[i] + ia[j] * n];
+            Ma[i + j * na] = M[ia[i] + ia[j] * n];
+        }
+    if (nb > 0) {
+        /* Ka -= Kab^T Kb^-1 Kab */
+        for (size_t j = 0; j < nb; j++)
+            for (size_t i = 0; i < nb; i++)
+                Kb[i + j * nb] = K[ib[i] + ib[j] * n];
+        for (size_t j = 0; j < na; j++)
+            for (size_t i = 0; i < nb; i++)
+                Kab[i + j * nb] = K[ib[i] + ia[j] * n];
+        double *X = malloc(nb * na * sizeof *X);
+        memcpy(X, Kab, nb * na * sizeof *X);
+        int info = LAPACKE_dposv(LAPACK_COL_MAJOR, 'U', (int)nb, (int)na, Kb, (int)nb, X, (int)nb);
+        for (size_t j = 0; j < na && info == 0; j++)
+            for (size_t i = 0; i < na; i++) {
+                double sum = 0.0;
+                for (size_t k = 0; k < nb; k++)
+                    sum += Kab[k + i * nb] * X[k + j * nb];
+                Ka[i + j * na] -= sum;
+            }
+        free(X);
+        if (info != 0)
+            goto out;
+    }
+    if (nf <= na &&
+        LAPACKE_dsygv(LAPACK_COL_MAJOR, 1, 'N', 'U', (int)na, Ka, (int)na, Ma, (int)na, ev) == 0) {
+        for (size_t k = 0; k < nf; k++)
+            f[k] = sqrt(ev[k]) / (2.0 * PI);
+        rc = 0;
+    }
+out:
+    free(ev);
+    free(Kab);
+    free(Kb);
+    free(Ma);
+    free(Ka);
+    free(ib);
+    free(ia);
+    free(M);
+    free(K);
+    core_model_destroy(m);
+    return rc;
+}
+
+/* Simply supported uniform shaft (benchmarks.md §3.2's L = 0.5 m, d = 0.1 m), Euler-Bernoulli
+ * without rotary inertia:
+ *   consistent mass: converges from above (h^4) to the classical f_n = (n pi / L)^2
+ *     sqrt(E I / (rho A)) / (2 pi);
+ *   lumped mass without rotary inertia: N - 1 equal masses rho A L / N on a beam whose
+ *     condensed stiffness is exact (cubic elements), so the discrete modes are sin(n pi z / L)
+ *     at the nodes and, from the Fourier series of the pinned beam's flexibility with the
+ *     aliases k = 2 p N +- n of mode n,
+ *       f_n = f_n,classical / (n^2 sqrt(sum_k k^-4)),  k in {n, 2N - n, 2N + n, 4N - n, ...},
+ *     exact for every N (converges from below, h^2);
+ *   lumped with rotary inertia: below the consistent Rayleigh beam f_n / sqrt(1 + (n pi r /
+ *     L)^2), r^2 = I / A, converging to it. */
+T_TEST(fe_simply_supported_no_rotary_and_lumped)
+{
+    core_section s = {0.5, 0.1, 0.0, 2.11e11, 8.12e10, 7810.0, 40};
+    core_unit u = bare_unit(&s, 1, CORE_THEORY_EULER_BERNOULLI);
+    core_fe_section_props p;
+    core_fe_section_props_of(&s, &p);
+    double c = sqrt(s.E * p.inertia / (s.rho * p.area)) / (2 * PI), L = s.length;
+    double fc[3], f[3];
+    for (int n = 1; n <= 3; n++)
+        fc[n - 1] = pow(n * PI / L, 2) * c;
+    u.no_rotary_inertia = 1;
+    T_CHECK_EQ(pinned_freqs(&u, 3, f), 0);
+    for (int k = 0; k < 3; k++) {
+        /* h^4: 2.6e-8 for mode 1 at 40 elements, growing like n^4 */
+        T_CHECK_REL(f[k], fc[k], 4e-8 * pow(k + 1, 4));
+        T_CHECK(f[k] >= fc[k]);
+    }
+    printf("note EB no rotary 40 el: %.6f %.6f %.6f Hz (closed %.6f %.6f %.6f)\n", f[0], f[1], f[2],
+           fc[0], fc[1], fc[2]);
+    u.shaft_mass = CORE_MASS_LUMPED;
+    for (size_t N = 8; N <= 32; N *= 2) {
+        s.elements = N;
+        T_CHECK_EQ(pinned_freqs(&u, 3, f), 0);
+        for (int n = 1; n <= 3; n++) {
+            double sum = pow(n, -4.0);
+            for (int q = 1; q < 2000; q++)
+                sum += pow(2.0 * q * N - n, -4.0) + pow(2.0 * q * N + n, -4.0);
+            double want = fc[n - 1] / (n * n * sqrt(sum));
+            T_CHECK_REL(f[n - 1], want, 1e-10);
+            T_CHECK(f[n - 1] < fc[n - 1]);
+        }
+    }
+    /* with rotary inertia: Rayleigh beam closed form */
+    u.no_rotary_inertia = 0;
+    double f40[1], f80[1], ray = fc[0] / sqrt(1 + pow(PI / L, 2) * p.inertia / p.area);
+    s.elements = 40;
+    T_CHECK_EQ(pinned_freqs(&u, 1, f40), 0);
+    s.elements = 80;
+    T_CHECK_EQ(pinned_freqs(&u, 1, f80), 0);
+    T_CHECK(f40[0] < f80[0] && f80[0] < ray);
+    T_CHECK_REL(f80[0] + (f80[0] - f40[0]) / 3.0, ray, 1e-5); /* h^2 Richardson */
+    /* a bad mass model is refused, naming the field */
+    u.shaft_mass = (core_shaft_mass)7;
+    core_model *m = NULL;
+    core_err e;
+    core_err_clear(&e);
+    T_CHECK_EQ(core_model_create(&u, &m, &e), CORE_E_INVALID);
+    T_CHECK_STR(e.where, "mass");
+}
+
+/* Without rotary inertia there are no gyroscopics: G of a bare shaft is zero (with it, not). */
+T_TEST(fe_no_rotary_no_gyroscopic)
+{
+    core_section s = steel(1.2, 0.2, 0.05, 6);
+    for (int lump = 0; lump < 2; lump++) {
+        for (int rot = 0; rot < 2; rot++) {
+            core_unit u = bare_unit(&s, 1, CORE_THEORY_TIMOSHENKO);
+            u.no_rotary_inertia = !rot;
+            u.shaft_mass = lump ? CORE_MASS_LUMPED : CORE_MASS_CONSISTENT;
+            core_model *m = NULL;
+            T_CHECK_EQ(core_model_create(&u, &m, NULL), CORE_OK);
+            if (!m)
+                continue;
+            size_t n = core_model_n_dof(m);
+            double *G = malloc(n * n * sizeof *G), gmax = 0.0;
+            T_CHECK_EQ(core_model_assemble(m, 10.0, NULL, NULL, G, NULL, NULL), CORE_OK);
+            for (size_t i = 0; i < n * n; i++)
+                gmax = fmax(gmax, fabs(G[i]));
+            T_CHECK_EQ(gmax > 0.0, rot);
+            free(G);
+            core_model_destroy(m);
+        }
+    }
 }
