@@ -132,7 +132,12 @@ core_code api_plot_static_deflection(const api_plot_in *in, char **svg, core_err
     api_legend_add(&lg, "x", &sx, API_MARKER_CIRCLE, "#ffffff");
     api_legend_add(&lg, "y", &sy, API_MARKER_NONE, NULL);
     if (has_gen) {
-        api_legend_add(&lg, "generator rim", &rim, API_MARKER_NONE, NULL);
+        /* which way the rim sits (rim_offset > 0: below the hub, docs/rim_offset.md) */
+        char rl_lbl[64] = "generator rim";
+        if (rl != 0)
+            snprintf(rl_lbl, sizeof rl_lbl, "generator rim, centre %.3g m %s hub", fabs(rl),
+                     rl > 0 ? "below" : "above");
+        api_legend_add(&lg, rl_lbl, &rim, API_MARKER_NONE, NULL);
         api_legend_add(&lg, "stator centre x, y", &stc, API_MARKER_NONE, NULL);
         if (bore)
             api_legend_add(&lg, "stator bore (air gap)", &stb, API_MARKER_NONE, NULL);

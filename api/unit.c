@@ -10,6 +10,7 @@
 #include <cjson/cJSON.h>
 
 #include "api/bearing_int.h"
+#include "api/json_build.h"
 #include "api/json_check.h"
 #include "api/limits.h"
 #include "api/support_int.h"
@@ -788,6 +789,48 @@ exit:
     core_free(c);
     cJSON_Delete(root);
     return rc;
+}
+
+size_t api_unit_warnings(const api_unit *unit, api_report *rep)
+{
+    api_report_init(rep);
+    if (!unit || !unit->u.has_generator)
+        return 0;
+    const core_generator *g = &unit->u.generator;
+    double l = g->rim_offset, h = g->rim_height;
+    if (l != 0.0) {
+        /* MODEL §5, paper B's sign: l > 0 is the rim centre below the hub; paper D's "lifted"
+         * rim (above the hub) has the opposite sign there, so say which way it sits. */
+        const char *side = l > 0 ? "below" : "above";
+        char extent[48];
+        if (fabs(l) > 0.5 * h)
+            snprintf(extent, sizeof extent, "the whole rim lies %s it", side);
+        else
+            snprintf(extent, sizeof extent, "the rim spans the hub level");
+        api_report_add(rep, CORE_OK, "/generator/rim_offset",
+                       "rim centre %.4g m %s the hub (%s); rim_offset > 0 means below the hub "
+                       "(paper B's sign), a rim lifted above the hub is typed negative "
+                       "(docs/rim_offset.md)",
+                       fabs(l), side, extent);
+    }
+    return rep->n;
+}
+
+core_code api_unit_warnings_json(const api_unit *unit, char **json, core_err *err)
+{
+    api_report rep;
+    api_unit_warnings(unit, &rep);
+    api_jb b = {CORE_OK, err, "unit warnings"};
+    cJSON *root = cJSON_CreateObject();
+    if (!root)
+        api_jb_nomem(&b);
+    cJSON *arr = api_jb_arr(&b, root, "warnings");
+    for (size_t i = 0; i < rep.n; i++) {
+        cJSON *w = api_jb_push_obj(&b, arr);
+        api_jb_str(&b, w, "pointer", rep.errors[i].where);
+        api_jb_str(&b, w, "message", rep.errors[i].detail);
+    }
+    return api_jb_finish(&b, root, json);
 }
 
 void api_unit_destroy(api_unit *unit)

@@ -27,4 +27,14 @@ const core_unit *api_unit_core(const api_unit *unit);
 /* The unit's name ("" when none). */
 const char *api_unit_name(const api_unit *unit);
 
+/* Warnings about a valid unit: conventions a user can easily get backwards, each with the JSON
+ * Pointer of the member (where) and a sentence (detail), code CORE_OK. Today: the rim offset's
+ * sign ("rim centre 0.3 m below the hub", docs/rim_offset.md). rep is overwritten; returns
+ * the number of warnings. */
+size_t api_unit_warnings(const api_unit *unit, api_report *rep);
+
+/* {"warnings": [{"pointer", "message"}, ...]} of api_unit_warnings (an empty array when there
+ * are none) into *json (api_free). CORE_OK or CORE_E_NOMEM (err says where). */
+core_code api_unit_warnings_json(const api_unit *unit, char **json, core_err *err);
+
 #endif

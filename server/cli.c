@@ -289,6 +289,17 @@ int srv_cli_validate(int argc, char **argv)
     api_report_init(&rep);
     if (api_unit_parse(unit, len, &u, &rep) != CORE_OK)
         status = print_problem(rep.code, NULL, &rep);
+    else if (api_unit_warnings(u, &rep) > 0) {
+        /* valid, with warnings (e.g. which way the rim sits): {"warnings": [...]}, exit 0 */
+        char *doc = NULL;
+        if (api_unit_warnings_json(u, &doc, &err) == CORE_OK) {
+            puts(doc);
+            api_free(doc);
+        }
+        for (size_t i = 0; i < rep.n; i++)
+            fprintf(stderr, "hydrorotor: warning: %s: %s\n", rep.errors[i].where,
+                    rep.errors[i].detail);
+    }
     api_unit_destroy(u);
     free(unit);
     return status;

@@ -37,6 +37,17 @@ function niceStep(span) {
   return 10 * p;
 }
 
+// The rim offset l with its sign and which way the rim sits (MODEL.md §5, paper B's sign:
+// l > 0 is the rim centre below the hub; paper D's "lifted" rim is typed negative, see
+// docs/rim_offset.md).
+export function fmtRimOffset(l) {
+  return (l > 0 ? '+' : '') + fmtLen(l);
+}
+export function rimSide(l) {
+  if (l === 0) return 'rim centre at the hub';
+  return 'rim centre ' + fmtLen(Math.abs(l)) + (l > 0 ? ' below' : ' above') + ' the hub';
+}
+
 export function fmtLen(m) {
   const a = Math.abs(m);
   if (a === 0) return '0 m';
@@ -147,9 +158,10 @@ export function drawUnit(unit) {
       el('rect', { x: xs, y: Math.min(ya, Y(zc) - 2) - 6, width: 8, height: rimH + 12, class: 'stator' }, g);
     }
     let s = 'generator rim, h ' + fmtLen(h);
-    if (off !== 0) s += ', offset ' + fmtLen(off);
+    if (off !== 0) s += ', offset l = ' + fmtRimOffset(off);
     if (typeof gen.air_gap === 'number') s += ', air gap ' + fmtLen(gen.air_gap);
     want(zc, cx + rIn + rW + 16, s, 'lbl gen');
+    if (off !== 0) want(zc, cx + rIn + rW + 16, rimSide(off), 'lbl gen rim-side');
   }
 
   // Turbine runner with its discharge ring; the gap stands for the radial clearance.
@@ -348,8 +360,10 @@ export function drawGenerator(gen) {
   if (l !== 0) {
     // rim centre level carried across to a dimension left of the shaft
     el('line', { x1: cx - 40, y1: yC, x2: xRim, y2: yC, class: 'refline' }, svg);
-    dim(svg, cx - 30, yHub, cx - 30, yC, 'l = ' + fmtLen(l), cx - 36, (yHub + yC) / 2 + 4, 'end');
+    dim(svg, cx - 30, yHub, cx - 30, yC, 'l = ' + fmtRimOffset(l), cx - 36, (yHub + yC) / 2 + 4, 'end');
   }
+  // which way the rim sits, in words, so the sign cannot be misread
+  text(svg, 10, 16, rimSide(l) + (l !== 0 ? ' (l > 0: below)' : ''), 'dimlbl rim-side');
   dim(svg, xRim + rimW + gap + 30, yC - rimH / 2, xRim + rimW + gap + 30, yC + rimH / 2,
       'h = ' + fmtLen(h), xRim + rimW + gap + 36, yC + 4);
   const yg = yC + rimH / 2 + 22;

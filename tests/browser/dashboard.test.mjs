@@ -233,7 +233,8 @@ try {
     brg: document.querySelector('#bearing-panel') ? document.querySelector('#bearing-panel').textContent : '',
   }));
   check('generator panel: rim drawn with l, h and ΔR',
-        panelTexts.genRim === 1 && panelTexts.gen.includes('l = 0.05 m') && panelTexts.gen.includes('h = 0.3 m') &&
+        panelTexts.genRim === 1 && panelTexts.gen.includes('l = +0.05 m') &&
+        panelTexts.gen.includes('rim centre 0.05 m below the hub (l > 0: below)') && panelTexts.gen.includes('h = 0.3 m') &&
         panelTexts.gen.includes('ΔR = 5 mm'), JSON.stringify(panelTexts.gen));
   check('turbine panel: radius, clearance and lateral force',
         panelTexts.tur.includes('R = 0.3 m') && panelTexts.tur.includes('δ = 0.5 mm') && panelTexts.tur.some((t) => t.startsWith('lateral force 137.5 N')),
