@@ -40,7 +40,8 @@ all:
 
 FORCE:
 .PHONY: FORCE all release asan tsan test tsan-test bench run format format-check check-layers \
-        check-globals clean bootstrap ci openapi check-openapi
+        check-globals clean bootstrap ci openapi check-openapi example-tables \
+        check-example-tables
 
 bootstrap:
 	@sh scripts/bootstrap.sh build
@@ -131,6 +132,13 @@ openapi:
 
 check-openapi:
 	@sh scripts/openapi.sh --check
+
+# examples/README.md and docs/rim_offset.md tables, computed by running the examples
+example-tables: $(B)/hydrorotor
+	HYDROROTOR=$(B)/hydrorotor python3 scripts/example_tables.py
+
+check-example-tables: $(B)/hydrorotor
+	@HYDROROTOR=$(B)/hydrorotor python3 scripts/example_tables.py --check
 
 check-globals: $(B)/release/libcore.a $(B)/release/libapi.a
 	@sh scripts/check_globals.sh $(B)/release/libcore.a $(B)/release/libapi.a

@@ -9,7 +9,9 @@ a bearing load F shortens spoke i by cos(beta) (u . e_i), so
 
 Apparent strain (paper A eq 3) = eps_i + pre-load p_i + thermal strain theta(t) (read also by
 the temperature-compensation gauge) + 50 Hz pick-up + noise. Loads as in paper A Fig 4: a
-static load, the 2.08 Hz running speed (125 rpm), the 10.4 Hz blade passing (5 blades) and a
+static load (A: "the maximum static forces acting on the upper and lower bearings respectively
+... approximately 4 and 2 metric tons", i.e. 39.2 kN upper, 19.6 kN lower), the 2.08 Hz running
+speed (125 rpm), the 10.4 Hz blade passing (5 blades) and a
 0.65 Hz draft-tube vortex-rope load; paper C's Porjus unit turns at 83.3 rpm.
 
 Units: paper A's Porsi unit, upper bracket 12 spokes A = 25 040 mm^2, lower bracket 8 spokes
@@ -84,11 +86,12 @@ def porsi(fs=200.0, seconds=20.0):
     n = int(fs * seconds)
     t = [k / fs for k in range(n)]
     f1 = 125.0 / 60.0  # 2.08 Hz
-    up = tones((23850.0, -11200.0),
+    # A's 4 t upper / 2 t lower static loads (39.2 / 19.6 kN), directions as before
+    up = tones((35500.0, -16700.0),
                [(f1, 7300 * complex(math.cos(0.4), math.sin(0.4)),
                  -1j * 7300 * complex(math.cos(0.4), math.sin(0.4))),
                 (0.65, 2100, 0), (5 * f1, 1500 * complex(math.cos(1.1), math.sin(1.1)), 0)])
-    lo = tones((-41600.0, 18300.0),
+    lo = tones((-17950.0, 7900.0),
                [(f1, 5200 * complex(math.cos(-0.9), math.sin(-0.9)),
                  -1j * 5200 * complex(math.cos(-0.9), math.sin(-0.9))),
                 (0.65, 3400, 1200), (5 * f1, 2600, -2600j)])
@@ -101,7 +104,7 @@ def porsi(fs=200.0, seconds=20.0):
     write("porsi_operating.json",
           record("Porsi G2, 125 rpm, 10 MW (synthetic, paper A Fig 4 sources)", fs, seconds,
                  125.0, op, power_mw=10.0, excitation=0.85,
-                 notes="static upper (23850, -11200) N, lower (-41600, 18300) N; 1x 7300 / 5200 N "
+                 notes="static upper (35500, -16700) N = 4.0 t, lower (-17950, 7900) N = 2.0 t; 1x 7300 / 5200 N "
                        "forward; 0.65 Hz rope 2100 / 3400 N; 10.4 Hz blade passing 1500 / 2600 N; "
                        "50 Hz pick-up 3e-7; noise 2e-8; thermal drift"))
     ns = int(fs * 5)
