@@ -33,6 +33,7 @@ struct core_film_ws {
     double *dh3;         /* 3 h^2 g of the current perturbation g (perturb scratch) */
     double dth, dz, arc, half_length;
     int solved;
+    int subgrid;              /* linearized problems with the sub-grid boundary (default 1) */
     int pert_ready;           /* ab holds the factor of the linearized (sub-grid) matrix */
     int static_ready;         /* ab holds the factor of the last static solve's matrix */
     struct stencil *sten;     /* n cells, valid for sten_dth, sten_dz (mesh only) */
@@ -143,6 +144,7 @@ core_film_ws_create(size_t n_theta, size_t n_z, int periodic, size_t max_active,
     ws->nt = n_theta;
     ws->nz = n_z;
     ws->periodic = periodic != 0;
+    ws->subgrid = 1;
     ws->ni = ni;
     ws->n = ni * n_z;
     ws->kd = kd;
@@ -192,6 +194,12 @@ oom:
     core_err_set(err, CORE_E_NOMEM, __func__, "out of memory for a %zu x %zu film mesh", n_theta,
                  n_z);
     return NULL;
+}
+
+void core_film_set_subgrid(core_film_ws *ws, int on)
+{
+    ws->subgrid = on != 0;
+    ws->pert_ready = 0; /* a factor made with the other boundary is not reused */
 }
 
 void core_film_ws_destroy(core_film_ws *ws)
@@ -521,7 +529,7 @@ core_film_solve(core_film_ws *ws, const double *h, double arc, double half_lengt
             /* without a pressurised node next to a dry one the sub-grid matrix of the
              * linearized problems is this one (assemble): its factor, in ab, serves them
              * (a tilting pad is often pressurised all over, or dry all over) */
-            ws->pert_ready = !wet_dry_edge(ws);
+            ws->pert_ready = !ws->subgrid || !wet_dry_edge(ws);
             ws->static_ready = 1;
             return CORE_OK;
         }
@@ -576,7 +584,7 @@ static core_code perturb(core_film_ws *ws,
     } else if (!ws->pert_ready) {
         /* factor of the linearized problems, with the sub-grid boundary; made on first use
          * so that static-only evaluations (pad tilt iterations) skip it */
-        assemble(ws, 1);
+        assemble(ws, ws->subgrid);
         size_t bad = band_cholesky(ws->ab, ws->n, ws->kd, ws->oact);
         if (bad != 0)
             return core_err_set(err, CORE_E_INTERNAL, "core_film_coefficients",

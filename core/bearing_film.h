@@ -44,7 +44,8 @@
 /* Solver settings shared by the plain and tilting-pad bearings (STYLE M5). A zero field means
  * "use the default" stated beside it. */
 typedef struct core_bearing_opts {
-    size_t n_theta;    /* intervals per film region: plain 360 deg film (default 120;
+    size_t n_theta;    /* intervals per film region: plain 360 deg film (default 120,
+                          docs/bearing_mesh.md;
                           grooved pads get their share of it, at least 12); tilting pad
                           per pad (default 24) */
     size_t n_z;        /* intervals over the half length (default 10 plain, 8 tilting pad) */
@@ -53,6 +54,14 @@ typedef struct core_bearing_opts {
     size_t max_iter;   /* Newton iterations for the journal and for each pad (default 100) */
     size_t max_active; /* active-set sweeps per Reynolds solve (default 200) */
     double min_film;   /* Newton steps keep h/c above this (default 1e-3) */
+    int richardson;    /* plain finite bearing: 1 = Richardson extrapolation over n_z and
+                          n_z / 2 (n_z even, >= 4; about 1.25 x the cost); default 0. With
+                          n_theta 1440, n_z 8 it puts K and C within 0.2 % of converged
+                          (docs/bearing_mesh.md) */
+    int node_boundary; /* plain finite bearing: 1 = linearize with the cavitation boundary at
+                          the first dry node instead of between nodes (default 0; converges
+                          faster in theta but K has a kink wherever a node changes state,
+                          which can stall the static-load fixed point; docs/bearing_mesh.md) */
 } core_bearing_opts;
 
 /* Results of one bearing at one speed, SI (STYLE U1). */
@@ -105,6 +114,14 @@ typedef struct core_film_ws core_film_ws;
 core_film_ws *
 core_film_ws_create(size_t n_theta, size_t n_z, int periodic, size_t max_active, core_err *err);
 void core_film_ws_destroy(core_film_ws *ws); /* NULL is fine */
+
+/* Boundary of the linearized problems: on (the default) imposes the perturbation's p' = 0 at
+ * the rupture / reformation boundary estimated between nodes (coefficients move continuously
+ * with the film, but converge only like h, docs/bearing_mesh.md); off imposes it at the first
+ * dry node, the discrete linearization of the static problem (converges faster on the closed
+ * 360 deg film of a plain bearing, with a wiggle of the mesh's size as the boundary crosses
+ * nodes). */
+void core_film_set_subgrid(core_film_ws *ws, int on);
 
 /* Number of samples the caller passes per function (2 n_theta + 1). */
 size_t core_film_n_samples(const core_film_ws *ws);

@@ -21,8 +21,9 @@ struct core_bearing_plain_ws {
     size_t ns_max;
     double ex, ey; /* last equilibrium, m (warm start) */
     int have_eq;
-    core_film_track track; /* equilibria of the ascending speeds before (predictor) */
-    double p_scale;        /* Pa per unit P at the last solve */
+    core_film_track track;       /* equilibria of the ascending speeds before (predictor) */
+    double p_scale;              /* Pa per unit P at the last solve */
+    core_bearing_plain_ws *half; /* the same bearing with n_z / 2 (Richardson), or NULL */
 };
 
 static int finite_pos(double x)
@@ -94,6 +95,8 @@ core_bearing_plain_ws *core_bearing_plain_ws_create(const core_plain_geom *geom,
             core_bearing_plain_ws_destroy(ws);
             return NULL;
         }
+        if (ws->opts.node_boundary)
+            core_film_set_subgrid(ws->film[f], 0);
         size_t ns = core_film_n_samples(ws->film[f]);
         if (ns > ws->ns_max)
             ws->ns_max = ns;
@@ -102,6 +105,18 @@ core_bearing_plain_ws *core_bearing_plain_ws_create(const core_plain_geom *geom,
     ws->gxy = core_malloc(2 * ws->ns_max * sizeof *ws->gxy);
     if (!ws->h || !ws->gxy)
         goto oom;
+    if (ws->opts.richardson && ws->opts.n_z >= 4 && ws->opts.n_z % 2 == 0) {
+        /* the axial error falls like n_z^-2 (docs/bearing_mesh.md): a companion with half the
+         * axial intervals gives the Richardson estimate at a quarter of the cost */
+        core_bearing_opts ho = ws->opts;
+        ho.n_z /= 2;
+        ho.richardson = 0;
+        ws->half = core_bearing_plain_ws_create(geom, &ho, err);
+        if (!ws->half) {
+            core_bearing_plain_ws_destroy(ws);
+            return NULL;
+        }
+    }
     return ws;
 bad:
     core_err_set(err, CORE_E_INVALID, __func__, "plain bearing geometry missing or bad model");
@@ -116,6 +131,7 @@ void core_bearing_plain_ws_destroy(core_bearing_plain_ws *ws)
 {
     if (!ws)
         return;
+    core_bearing_plain_ws_destroy(ws->half);
     if (ws->film)
         for (size_t f = 0; f < ws->n_films; f++)
             core_film_ws_destroy(ws->film[f]);
@@ -461,6 +477,28 @@ static core_code solve_finite(core_bearing_plain_ws *ws,
     return CORE_OK;
 }
 
+/* Richardson extrapolation over the axial mesh: v = v_f + (v_f - v_c) / 3 for the journal
+ * position and the eight coefficients (error ~ n_z^-2, docs/bearing_mesh.md); eccentricity,
+ * attitude and minimum film follow from the extrapolated position; pressure, loss and the
+ * warm start stay those of the fine mesh. */
+static void
+richardson(const core_bearing_plain_ws *ws, core_bearing_result *f, const core_bearing_result *c)
+{
+    double cl = ws->g.clearance;
+    f->ex += (f->ex - c->ex) / 3;
+    f->ey += (f->ey - c->ey) / 3;
+    for (int i = 0; i < 2; i++)
+        for (int j = 0; j < 2; j++) {
+            f->coef.k[i][j] += (f->coef.k[i][j] - c->coef.k[i][j]) / 3;
+            f->coef.c[i][j] += (f->coef.c[i][j] - c->coef.c[i][j]) / 3;
+        }
+    double X = f->ex / cl, Y = f->ey / cl, wn = hypot(f->load[0], f->load[1]);
+    double w[2] = {wn > 0 ? f->load[0] / wn : 1, wn > 0 ? f->load[1] / wn : 0};
+    f->eccentricity_ratio = hypot(X, Y);
+    f->attitude = attitude_of(w, X, Y);
+    f->min_film = exact_min_film(ws, X, Y) * cl;
+}
+
 core_code core_bearing_plain_solve(core_bearing_plain_ws *ws,
                                    double omega,
                                    const double load[2],
@@ -479,6 +517,14 @@ core_code core_bearing_plain_solve(core_bearing_plain_ws *ws,
     core_err local;
     core_err_clear(&local);
     core_code rc = solve_finite(ws, omega, load, out, &local);
+    if (rc == CORE_OK && ws->half) {
+        core_bearing_result coarse;
+        rc = solve_finite(ws->half, omega, load, &coarse, &local);
+        if (rc == CORE_OK)
+            richardson(ws, out, &coarse);
+        else
+            ws->half->have_eq = 0;
+    }
     if (rc != CORE_OK) {
         ws->have_eq = 0;
         if (local.code == CORE_OK)

@@ -2,6 +2,8 @@
  * (benchmarks.md §4.1), Lund & Thomsen tables (§4.2), short-bearing limit, mesh convergence,
  * Petroff loss, error paths. */
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "core/bearing_plain.h"
@@ -306,6 +308,62 @@ T_TEST(bearing_plain_mesh_convergence)
     T_CHECK(gap[1] < 0.35 * gap[0]);
 }
 
+/* Issue 16 item 3: the converged settings of docs/bearing_mesh.md (1440 x 8 with the axial
+ * Richardson step, core_bearing_opts.richardson) are within 0.2 % of a converged solution:
+ * each of K and C against 1920 x 16 with the node boundary (core_bearing_opts.node_boundary,
+ * which converges in theta where the sub-grid boundary creeps like h; within 0.02 % of
+ * 1920 x 40), error measured against the largest entry of the same matrix. The default
+ * (120 x 10, kept for the Campbell benchmark) is about 1 % off, also checked. The paper F
+ * turbine guide bearing at 250 rpm (eps 0.40) and the lightly loaded film of the test above
+ * (eps 0.05). */
+static double
+mesh_gap(const core_plain_geom *g, double om, const double load[2], const core_bearing_opts *o)
+{
+    core_bearing_opts fine = {0};
+    fine.n_theta = 1920;
+    fine.n_z = 16;
+    fine.node_boundary = 1;
+    core_bearing_plain_ws *wd = core_bearing_plain_ws_create(g, o, NULL);
+    core_bearing_plain_ws *wf = core_bearing_plain_ws_create(g, &fine, NULL);
+    core_bearing_result rd, rf;
+    double gap = INFINITY;
+    if (wd && wf && core_bearing_plain_solve(wd, om, load, &rd, NULL) == CORE_OK &&
+        core_bearing_plain_solve(wf, om, load, &rf, NULL) == CORE_OK) {
+        double km = 0, cm = 0, dk = 0, dc = 0;
+        for (int i = 0; i < 2; i++)
+            for (int j = 0; j < 2; j++) {
+                km = fmax(km, fabs(rf.coef.k[i][j]));
+                cm = fmax(cm, fabs(rf.coef.c[i][j]));
+                dk = fmax(dk, fabs(rd.coef.k[i][j] - rf.coef.k[i][j]));
+                dc = fmax(dc, fabs(rd.coef.c[i][j] - rf.coef.c[i][j]));
+            }
+        gap = fmax(dk / km, dc / cm);
+        T_CHECK_ABS(rd.eccentricity_ratio, rf.eccentricity_ratio, 1e-3);
+    }
+    core_bearing_plain_ws_destroy(wf);
+    core_bearing_plain_ws_destroy(wd);
+    return gap;
+}
+
+T_TEST(bearing_plain_converged_mesh)
+{
+    core_plain_geom tg = {CORE_PLAIN_FINITE, 0.85, 0.45, 4e-4, 0.028, 0, 0, 0};
+    core_plain_geom lg = {CORE_PLAIN_FINITE, 0.2385, 0.1713, 1.37e-4, 0.0317, 0, 0, 0};
+    double tl[2] = {70000.0, 0.0}, ll[2] = {4813.0, -2390.0}, w1 = 250 * PT_PI / 30;
+    core_bearing_opts conv = {0};
+    conv.n_theta = 1440;
+    conv.n_z = 8;
+    conv.richardson = 1;
+    double g1 = mesh_gap(&tg, w1, tl, &conv), g2 = mesh_gap(&lg, 152.7, ll, &conv);
+    double d1 = mesh_gap(&tg, w1, tl, NULL), d2 = mesh_gap(&lg, 152.7, ll, NULL);
+    T_CHECK_ABS(g1, 0, 2e-3);
+    T_CHECK_ABS(g2, 0, 2e-3);
+    T_CHECK(d1 > 5e-3 && d2 > 5e-3); /* the default is not: the reason for the settings */
+    printf("note plain 1440 x 8 Richardson vs 1920 x 16 node boundary: %.3f %%, %.3f %%; "
+           "default 120 x 10: %.2f %%, %.2f %% of the largest entry\n",
+           100 * g1, 100 * g2, 100 * d1, 100 * d2);
+}
+
 /* Concentric limit: tiny load on an ungrooved bearing gives eps -> 0, the full-film Petroff
  * loss 2 pi eta R^3 w^2 L / c and a centred film thickness c. */
 T_TEST(bearing_plain_petroff_and_zero_load)
@@ -342,8 +400,12 @@ T_TEST(bearing_plain_pressure_field)
     T_CHECK_EQ(core_bearing_plain_pressure(ws, 1, NULL, 0, &nth, &nzn, &th0, &arc, NULL), CORE_OK);
     T_CHECK_ABS(th0, PT_PI + 10 * PT_PI / 180, 1e-12); /* lower land starts after 180 deg */
     T_CHECK_ABS(arc, 160 * PT_PI / 180, 1e-12);
-    double p[60 * 40];
-    T_CHECK(nth * nzn <= 60 * 40);
+    double *p = malloc(nth * nzn * sizeof *p); /* the default mesh's size */
+    T_CHECK(p != NULL);
+    if (!p) {
+        core_bearing_plain_ws_destroy(ws);
+        return;
+    }
     core_err_clear(&err);
     T_CHECK_EQ(core_bearing_plain_pressure(ws, 1, p, nth - 1, NULL, NULL, NULL, NULL, &err),
                CORE_E_DIM);
@@ -362,6 +424,7 @@ T_TEST(bearing_plain_pressure_field)
     core_err_clear(&err);
     T_CHECK_EQ(core_bearing_plain_pressure(ws, 2, p, nth, NULL, NULL, NULL, NULL, &err),
                CORE_E_INVALID);
+    free(p);
     core_bearing_plain_ws_destroy(ws);
 }
 
