@@ -112,12 +112,9 @@ static int reference_modes(double kr, double kt, double f[4], double zeta[4])
     return n;
 }
 
-/* Campbell 0 … 500 rpm (E Figs 5–6) of one case through api_job; returns the result. */
-static cJSON *campbell_case(const char *example, double kr, double kt)
+/* Result document of unit and req through api_job (one chunk); NULL on failure. */
+static cJSON *job_doc(const char *unit, const char *req)
 {
-    static const char req[] =
-        "{\"type\":\"campbell\",\"speed_rpm\":{\"from\":0,\"to\":500,\"steps\":11},\"modes\":4}";
-    char *unit = unit_for_case(example, kr, kt);
     api_job *job = NULL;
     api_report rep;
     char *res = NULL;
@@ -130,6 +127,16 @@ static cJSON *campbell_case(const char *example, double kr, double kt)
         doc = cJSON_Parse(res);
     api_free(res);
     api_job_destroy(job);
+    return doc;
+}
+
+/* Campbell 0 … 500 rpm (E Figs 5–6) of one case through api_job; returns the result. */
+static cJSON *campbell_case(const char *example, double kr, double kt)
+{
+    static const char req[] =
+        "{\"type\":\"campbell\",\"speed_rpm\":{\"from\":0,\"to\":500,\"steps\":11},\"modes\":4}";
+    char *unit = unit_for_case(example, kr, kt);
+    cJSON *doc = job_doc(unit, req);
     cJSON_free(unit);
     return doc;
 }
@@ -209,5 +216,68 @@ T_TEST(paper_e_table3_cases)
 out:
     for (int c = 0; c < 4; c++)
         cJSON_Delete(doc[c]);
+    free(example);
+}
+
+/* Issue 16 item 1 on E's own unit: a 2 mm stator eccentricity (9 % of the 22 mm air gap) with
+ * the linear pull of case (4). The static hub offset is 0.79 mm; the transient from rest (the
+ * unbalance orbit on top) must circle that point, not the origin: the mean of its time series
+ * over whole revolutions equals the static solution to 1e-6 (it was 0.016 mm about the origin,
+ * the same for 0 and 2 mm, before the linear pull's constant force reached time simulations). */
+static const double *hub_xy(const cJSON *nodes, int node, double xy[2])
+{
+    const cJSON *n;
+    cJSON_ArrayForEach(n, nodes)
+    {
+        const cJSON *ix = cJSON_GetObjectItemCaseSensitive(n, "index");
+        if (cJSON_IsNumber(ix) && ix->valueint == node) {
+            xy[0] = cJSON_GetObjectItemCaseSensitive(n, "x")->valuedouble;
+            xy[1] = cJSON_GetObjectItemCaseSensitive(n, "y")->valuedouble;
+            return xy;
+        }
+    }
+    return NULL;
+}
+
+T_TEST(paper_e_stator_eccentricity_transient_mean)
+{
+    char *example = read_example();
+    cJSON *u = example ? cJSON_Parse(example) : NULL;
+    const cJSON *se = cJSON_GetObjectItemCaseSensitive(
+        cJSON_GetObjectItemCaseSensitive(u, "generator"), "stator_eccentricity");
+    cJSON_SetNumberValue(cJSON_GetObjectItemCaseSensitive(se, "x"), 0.002);
+    char *unit = u ? cJSON_PrintUnformatted(u) : NULL;
+    cJSON *st = job_doc(unit, "{\"type\": \"static\", \"speed_rpm\": 257, \"modes\": 4}");
+    cJSON *tr = job_doc(unit, "{\"type\": \"transient\", \"speed_rpm\": 257, \"revolutions\": 200,"
+                              " \"initial\": \"rest\", \"points\": [\"generator rotor\"],"
+                              " \"output_points\": 400}");
+    T_CHECK(st && tr);
+    const cJSON *pts =
+        cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(tr, "series"), "points");
+    const cJSON *p0 = cJSON_GetArrayItem(pts, 0);
+    const cJSON *xs = cJSON_GetObjectItemCaseSensitive(p0, "x");
+    const cJSON *ys = cJSON_GetObjectItemCaseSensitive(p0, "y");
+    const cJSON *nd = cJSON_GetObjectItemCaseSensitive(p0, "node");
+    double s[2];
+    int n = cJSON_GetArraySize(xs);
+    if (st && tr && n > 2 && cJSON_IsNumber(nd) &&
+        hub_xy(cJSON_GetObjectItemCaseSensitive(st, "nodes"), nd->valueint, s)) {
+        double mx = 0, my = 0;
+        for (int k = 0; k + 1 < n; k++) {
+            mx += cJSON_GetArrayItem(xs, k)->valuedouble / (n - 1);
+            my += cJSON_GetArrayItem(ys, k)->valuedouble / (n - 1);
+        }
+        T_CHECK_REL(hypot(s[0], s[1]), 0.79e-3, 0.01); /* the issue's static offset */
+        T_CHECK(hypot(mx - s[0], my - s[1]) < 1e-6 * hypot(s[0], s[1]));
+        printf("note E 2 mm stator eccentricity: transient mean (%.4f, %.4f) mm, static (%.4f, "
+               "%.4f) mm\n",
+               1e3 * mx, 1e3 * my, 1e3 * s[0], 1e3 * s[1]);
+    } else {
+        T_CHECK(0);
+    }
+    cJSON_Delete(tr);
+    cJSON_Delete(st);
+    cJSON_free(unit);
+    cJSON_Delete(u);
     free(example);
 }
