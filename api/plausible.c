@@ -73,11 +73,8 @@ typedef struct pwalk {
     int oom;
 } pwalk;
 
-static void warn(pwalk *w, const range *r, const char *ptr, double v)
+static void push(pwalk *w, const char *ptr, double v, const char *msg)
 {
-    char msg[512];
-    snprintf(msg, sizeof msg, "%g %s is outside the plausible range [%g, %g] %s: %s", v, r->unit,
-             r->lo, r->hi, r->unit, r->reason);
     cJSON *o = cJSON_CreateObject();
     if (!o || !cJSON_AddStringToObject(o, "document", doc_names[w->kind]) ||
         !cJSON_AddStringToObject(o, "pointer", ptr) || !cJSON_AddNumberToObject(o, "value", v) ||
@@ -87,6 +84,38 @@ static void warn(pwalk *w, const range *r, const char *ptr, double v)
         return;
     }
     w->n++;
+}
+
+static void warn(pwalk *w, const range *r, const char *ptr, double v)
+{
+    char msg[512];
+    snprintf(msg, sizeof msg, "%g %s is outside the plausible range [%g, %g] %s: %s", v, r->unit,
+             r->lo, r->hi, r->unit, r->reason);
+    push(w, ptr, v, msg);
+}
+
+/* A convention users easily get backwards, said whatever its value: the rim offset's sign.
+ * MODEL §5, paper B's sign: rim_offset > 0 is the rim centre below the hub; paper D's
+ * "lifted" rim (above the hub) has the opposite sign there (docs/rim_offset.md). */
+static void rim_side(pwalk *w, const cJSON *root)
+{
+    const cJSON *g = cJSON_GetObjectItemCaseSensitive(root, "generator");
+    const cJSON *l = cJSON_GetObjectItemCaseSensitive(g, "rim_offset");
+    const cJSON *h = cJSON_GetObjectItemCaseSensitive(g, "rim_height");
+    if (!cJSON_IsNumber(l) || !isfinite(l->valuedouble) || l->valuedouble == 0.0)
+        return;
+    double off = l->valuedouble;
+    const char *side = off > 0 ? "below" : "above";
+    char extent[48], msg[512];
+    if (cJSON_IsNumber(h) && fabs(off) > 0.5 * h->valuedouble)
+        snprintf(extent, sizeof extent, "the whole rim lies %s it", side);
+    else
+        snprintf(extent, sizeof extent, "the rim spans the hub level");
+    snprintf(msg, sizeof msg,
+             "rim centre %.4g m %s the hub (%s); rim_offset > 0 means below the hub (paper B's "
+             "sign), a rim lifted above the hub is typed negative (docs/rim_offset.md)",
+             fabs(off), side, extent);
+    push(w, "/generator/rim_offset", off, msg);
 }
 
 static void check_item(pwalk *w, const cJSON *item, const char *ptr)
@@ -121,8 +150,11 @@ static void check_item(pwalk *w, const cJSON *item, const char *ptr)
 long api_plausible_check(api_doc kind, const cJSON *root, cJSON *warnings)
 {
     pwalk w = {kind, warnings, 0, 0};
-    if (root && warnings)
+    if (root && warnings) {
         check_item(&w, root, "");
+        if (kind == API_DOC_UNIT && !w.oom)
+            rim_side(&w, root);
+    }
     return w.oom ? -1 : w.n;
 }
 

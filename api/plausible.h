@@ -1,7 +1,8 @@
 /* api/plausible.h — warnings for values that are valid but unlikely for a vertical hydro
  * unit (a 1000 m shaft diameter is a millimetre value typed as metres): reported in
  * warnings[] of unit responses and job results, never refused. The ranges and their reasons
- * are one table, api/plausible.c. */
+ * are one table, api/plausible.c. A unit's rim offset is always explained (which way the rim
+ * sits: its sign is easy to get backwards, docs/rim_offset.md). */
 #ifndef API_PLAUSIBLE_H
 #define API_PLAUSIBLE_H
 
