@@ -771,6 +771,7 @@ core_code api_rub_finish(api_rub_job *job, char **json, core_err *err)
                                 "the transient has not run");
         api_rub_transient_out o = {job->model,
                                    req->speeds_rpm[0],
+                                   r->speed_end_rpm,
                                    initial_name(r->initial),
                                    r->reduced,
                                    job->n_pts,

@@ -54,4 +54,8 @@
 
 #define API_MAX_BLADES 1000 /* turbine blade count (an integer sanity bound, no memory) */
 
+/* Top of a Campbell plot's frequency axis (?fmax_hz=, api/plot.h): 100 kHz is far above any
+ * rotor mode of a hydropower unit; a bound keeps the axis arithmetic and tick count sane. */
+#define API_PLOT_MAX_FMAX_HZ 1e5
+
 #endif

@@ -1,8 +1,10 @@
 /* api/plot.c — plot names, dispatch and the shared readers of api/plot.h.
  *
  * Plots per analysis type (api_plot_names):
- *   modal:              "mode-shape" (?mode=N), "root-locus"
- *   campbell:           "campbell", "stability", "root-locus"
+ *   modal:              "mode-shape" (?mode=N), "mode-orbits" (?mode=N), "root-locus",
+ *                       "s-plane"
+ *   campbell:           "campbell" (?fmax_hz= / ?fmax_rpm=), "stability" (?damping=),
+ *                       "root-locus" (?damping=), "s-plane"
  *   unbalance_response: "response", "response-log", "bearing-forces", "support-response",
  *                       "support-forces" (the last two need the result's "supports":
  *                       api_plot_offered says whether a stored result has them)
@@ -13,10 +15,12 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "api/bearing_int.h"
 #include "api/calib_int.h"
+#include "api/limits.h"
 #include "api/meas_int.h"
 #include "api/plot_int.h"
 #include "api/rub_int.h"
@@ -24,8 +28,11 @@
 #include "api/sweep_int.h"
 #include "core/mem.h"
 
-static const char *const modal_plots[] = {"mode-shape", "root-locus", NULL};
-static const char *const campbell_plots[] = {"campbell", "stability", "root-locus", NULL};
+static const char *const modal_plots[] = {"mode-shape", "mode-orbits", "root-locus", "s-plane",
+                                          NULL};
+static const char *const campbell_plots[] = {"campbell", "stability", "root-locus", "s-plane",
+                                             NULL};
+static const char *const query_names[] = {"mode", "fmax_hz", "fmax_rpm", "damping", NULL};
 static const char *const unbalance_plots[] = {
     "response", "response-log", "bearing-forces", "support-response", "support-forces", NULL};
 static const char *const static_plots[] = {"static-deflection", NULL};
@@ -51,6 +58,53 @@ const char *const *api_plot_names(const char *type)
     if (strcmp(type, "sweep") == 0)
         return api_sweep_plot_names();
     return api_rub_plot_names(type); /* reduction, transient, bifurcation; else NULL */
+}
+
+/* ---- options ------------------------------------------------------------------------- */
+
+void api_plot_opts_init(api_plot_opts *o)
+{
+    o->mode = 0;
+    o->fmax_hz = NAN;
+    o->log_decrement = 0;
+}
+
+const char *const *api_plot_query_names(void)
+{
+    return query_names;
+}
+
+core_code api_plot_opt_set(api_plot_opts *o, const char *name, const char *value, core_err *err)
+{
+    const char *v = value ? value : "";
+    char *end = NULL;
+    if (strcmp(name, "mode") == 0) {
+        long long m = *v >= '0' && *v <= '9' ? strtoll(v, &end, 10) : 0;
+        if (!end || *end || m < 1 || m > 1000000)
+            return core_err_set(err, CORE_E_INVALID, "mode",
+                                "mode must be a mode number from 1, got '%.40s'", v);
+        o->mode = (size_t)m;
+        return CORE_OK;
+    }
+    if (strcmp(name, "fmax_hz") == 0 || strcmp(name, "fmax_rpm") == 0) {
+        int rpm = name[5] == 'r';
+        double f = *v ? strtod(v, &end) : NAN;
+        double hz = rpm ? f / 60 : f;
+        if (!end || *end || !(hz > 0) || !(hz <= API_PLOT_MAX_FMAX_HZ))
+            return core_err_set(err, CORE_E_INVALID, name,
+                                "%s must be a number > 0 and at most %g, got '%.40s'", name,
+                                rpm ? API_PLOT_MAX_FMAX_HZ * 60 : API_PLOT_MAX_FMAX_HZ, v);
+        o->fmax_hz = hz;
+        return CORE_OK;
+    }
+    if (strcmp(name, "damping") == 0) {
+        if (strcmp(v, "ratio") != 0 && strcmp(v, "log_decrement") != 0)
+            return core_err_set(err, CORE_E_INVALID, "damping",
+                                "damping must be 'ratio' or 'log_decrement', got '%.40s'", v);
+        o->log_decrement = v[0] == 'l';
+        return CORE_OK;
+    }
+    return core_err_set(err, CORE_E_INVALID, "plot", "plots take no parameter '%.40s'", name);
 }
 
 /* ---- JSON readers --------------------------------------------------------------------- */
@@ -104,7 +158,7 @@ core_code api_plot_bad_result(core_err *err, const char *what)
 }
 
 /* Light red band below zeta = 0, the emphasised zero line, its label. */
-void api_plot_zero_line(api_svg *s, const api_panel *p)
+void api_plot_zero_line(api_svg *s, const api_panel *p, int log_decrement)
 {
     double pz = api_panel_py(p, 0);
     if (isnan(pz))
@@ -114,7 +168,7 @@ void api_plot_zero_line(api_svg *s, const api_panel *p)
         api_svg_rect_px(s, p->x0, pz, p->w, p->y0 + p->h - pz, &band);
         if (p->y0 + p->h - pz >= 16) {
             api_svg_text_px(s, p->x0 + 6, p->y0 + p->h - 6, 10.5, API_ANCHOR_START, "#b03030", 0, 0,
-                            "unstable (\xCE\xB6 < 0)");
+                            log_decrement ? "unstable (\xCE\xB4 < 0)" : "unstable (\xCE\xB6 < 0)");
             api_svg_reserve(s, p->x0 + 4, p->y0 + p->h - 18, p->x0 + 100, p->y0 + p->h);
         }
     }
@@ -195,7 +249,29 @@ core_code api_plot_svg(const char *type,
                        char **svg,
                        core_err *err)
 {
+    api_plot_opts o;
+    api_plot_opts_init(&o);
+    o.mode = mode;
+    return api_plot_svg_opts(type, result_json, result_len, unit_json, unit_len, plot, &o, svg,
+                             err);
+}
+
+core_code api_plot_svg_opts(const char *type,
+                            const char *result_json,
+                            size_t result_len,
+                            const char *unit_json,
+                            size_t unit_len,
+                            const char *plot,
+                            const api_plot_opts *opts,
+                            char **svg,
+                            core_err *err)
+{
     *svg = NULL;
+    api_plot_opts defaults;
+    api_plot_opts_init(&defaults);
+    if (!opts)
+        opts = &defaults;
+    size_t mode = opts->mode;
     const char *const *names = api_plot_names(type);
     if (!names)
         return core_err_set(err, CORE_E_INVALID, "type", "no plots for analysis type '%.40s'",
@@ -227,17 +303,23 @@ core_code api_plot_svg(const char *type,
         }
         read_unit(unit_doc, unit);
     }
-    api_plot_in in = {res, unit, mode};
+    api_plot_in in = {res, unit, mode, opts};
     if (strcmp(type, "campbell") == 0) {
         if (strcmp(plot, "campbell") == 0)
             rc = api_plot_campbell(&in, svg, err);
         else if (strcmp(plot, "stability") == 0)
             rc = api_plot_stability(&in, svg, err);
+        else if (strcmp(plot, "s-plane") == 0)
+            rc = api_plot_campbell_splane(&in, svg, err);
         else
             rc = api_plot_campbell_locus(&in, svg, err);
     } else if (strcmp(type, "modal") == 0) {
         if (strcmp(plot, "mode-shape") == 0)
             rc = api_plot_mode_shape(&in, svg, err);
+        else if (strcmp(plot, "mode-orbits") == 0)
+            rc = api_plot_mode_orbits(&in, svg, err);
+        else if (strcmp(plot, "s-plane") == 0)
+            rc = api_plot_modal_splane(&in, svg, err);
         else
             rc = api_plot_modal_locus(&in, svg, err);
     } else if (strcmp(type, "static") == 0) {
@@ -279,11 +361,13 @@ int api_plot_offered(const char *type, const char *plot, const char *result_json
         k++;
     if (!names || !names[k])
         return 0;
-    if (strcmp(type, "unbalance_response") != 0 ||
-        (strcmp(plot, "support-response") != 0 && strcmp(plot, "support-forces") != 0))
+    int supports = strcmp(type, "unbalance_response") == 0 &&
+                   (strcmp(plot, "support-response") == 0 || strcmp(plot, "support-forces") == 0);
+    int sweep = strcmp(type, "sweep") == 0;
+    if (!supports && !sweep)
         return 1;
     cJSON *res = parse(result_json, result_len, "result", NULL);
-    int ok = res && api_plot_has_supports(res);
+    int ok = res && (supports ? api_plot_has_supports(res) : api_sweep_plot_offered(res, plot));
     cJSON_Delete(res);
     return ok;
 }

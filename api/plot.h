@@ -27,10 +27,44 @@ core_code api_plot_svg(const char *type,
                        char **svg,
                        core_err *err);
 
+/* Options of a plot, from the query of GET /api/v1/jobs/{jid}/plots/{name}.svg
+ * (api_plot_query_names; api_plot_opt_set checks each). */
+typedef struct api_plot_opts {
+    size_t mode;       /* ?mode=N: 1-based mode (mode-shape, mode-orbits) or bearing; 0 = first */
+    double fmax_hz;    /* ?fmax_hz= or ?fmax_rpm= (/60): top of the Campbell frequency axis;
+                          NAN = the default (api/plot_campbell.c) */
+    int log_decrement; /* ?damping=log_decrement: stability / root-locus damping as the
+                          logarithmic decrement delta = 2 pi zeta / sqrt(1 - zeta^2) */
+} api_plot_opts;
+
+/* Defaults: mode 0, fmax_hz NAN, damping ratio. */
+void api_plot_opts_init(api_plot_opts *o);
+
+/* The query parameters a plot takes, NULL-terminated: "mode", "fmax_hz", "fmax_rpm",
+ * "damping". */
+const char *const *api_plot_query_names(void);
+
+/* Set option `name` from its query text `value`: CORE_OK, or CORE_E_INVALID with where =
+ * name and a detail saying what is allowed (mode: an integer from 1; fmax_hz / fmax_rpm: a
+ * number > 0 up to API_PLOT_MAX_FMAX_HZ; damping: "ratio" or "log_decrement"). */
+core_code api_plot_opt_set(api_plot_opts *o, const char *name, const char *value, core_err *err);
+
+/* api_plot_svg with options (opts NULL: the defaults). */
+core_code api_plot_svg_opts(const char *type,
+                            const char *result_json,
+                            size_t result_len,
+                            const char *unit_json,
+                            size_t unit_len,
+                            const char *plot,
+                            const api_plot_opts *opts,
+                            char **svg,
+                            core_err *err);
+
 /* 1 when a result of type `type` offers plot `plot`: the name is one of api_plot_names(type)
- * and the result has what the plot needs (today only "support-response" and
- * "support-forces" of unbalance_response need something: a non-empty "supports" array, so
- * for them a result that is not JSON, or cannot be parsed for lack of memory, gives 0);
+ * and the result has what the plot needs ("support-response" and "support-forces" of
+ * unbalance_response need a non-empty "supports" array; a sweep's "stability-map" needs two
+ * parameters, "sweep-lines" one: so for them a result that is not JSON, or cannot be parsed
+ * for lack of memory, gives 0);
  * else 0. For callers that render every plot of a result (the CLI's --svg), so optional
  * plots are skipped rather than failing; api_plot_svg still refuses them (CORE_E_INVALID). */
 int api_plot_offered(const char *type,

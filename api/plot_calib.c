@@ -72,6 +72,7 @@ static core_code plot_comparison(const cJSON *res, const char *unit_name, char *
     p.x.lo = 0;
     p.x.hi = 2.0 * (double)nb;
     p.x.step = 1;
+    p.x.no_labels = 1; /* categories, labelled below: "static", "1x" and the bearing */
     api_axis_nice(&p.y, lo, hi * f * 1.1, 6);
     api_svg_axes(&s, &p, NULL, ytitle);
     api_svg_clip_begin(&s, &p, "loads", NULL, NULL);
@@ -94,13 +95,19 @@ static core_code plot_comparison(const cJSON *res, const char *unit_name, char *
     cJSON_ArrayForEach(b, bs)
     {
         const cJSON *nm = cJSON_GetObjectItemCaseSensitive(b, "name");
+        double cw = p.w / (2.0 * (double)nb); /* px per category */
         char lab[96];
         for (int k = 0; k < 2; k++) {
-            snprintf(lab, sizeof lab, "%.60s %s", cJSON_IsString(nm) ? nm->valuestring : "?",
-                     k ? "1x" : "static");
+            snprintf(lab, sizeof lab, "%s", k ? "1\xC3\x97" : "static");
+            api_svg_fit_text(lab, 11, cw - 6);
             api_svg_text_px(&s, api_panel_px(&p, 2.0 * (double)i + 0.5 + k), p.y0 + p.h + 18, 11,
                             API_ANCHOR_MIDDLE, "#333", 0, 0, lab);
         }
+        /* the bearing's name centred under its pair, shortened to the pair's width */
+        snprintf(lab, sizeof lab, "%.90s", cJSON_IsString(nm) ? nm->valuestring : "?");
+        api_svg_fit_text(lab, 12, 2 * cw - 10);
+        api_svg_text_px(&s, api_panel_px(&p, 2.0 * (double)i + 1), p.y0 + p.h + 36, 12,
+                        API_ANCHOR_MIDDLE, "#222", 1, 0, lab);
         i++;
     }
     api_legend lg;

@@ -1,7 +1,11 @@
 /* api/plot_campbell.c — plots and CSV of a campbell result: "campbell" (damped frequency
- * against speed with excitation-order lines, critical speeds and the rated speed),
- * "stability" (damping ratio against speed) and "root-locus" (damping ratio against
- * natural frequency, one line per tracked mode, arrowhead towards increasing speed).
+ * against speed with excitation-order lines, critical speeds and the rated speed; the
+ * frequency axis ends at ?fmax_hz= / ?fmax_rpm=, by default at CB_FMAX_FACTOR times the
+ * highest order line at the top speed), "stability" (damping ratio, or with
+ * ?damping=log_decrement the logarithmic decrement, against speed) and "root-locus" (the same
+ * damping against natural frequency, one line per tracked mode, arrowhead towards increasing
+ * speed; the s-plane locus is api/plot_splane.c). The CSV lists the critical speeds after
+ * the per-speed table.
  *
  * Colours follow the whirl at each speed (forward: blues, backward: reds, mixed/planar:
  * greys), so a line that changes whirl changes hue; the legend shows each mode's
@@ -13,9 +17,14 @@
 #include "api/buf.h"
 #include "api/plot_int.h"
 #include "api/svg.h"
+#include "api/units.h"
 #include "core/mem.h"
 
 #define CB_MAX_ORDERS 32 /* excitation lines drawn */
+/* Default top of the Campbell frequency axis: 1.5 times the highest excitation order's
+ * frequency at the top speed, so every crossing (critical speed) lies in the lower two thirds
+ * and modes far above the excitation (a 2000 rpm mode of a 250 rpm unit) do not squash it. */
+#define CB_FMAX_FACTOR 1.5
 
 /* Layout of a single-panel plot with a right axis and a legend (800 x 500). */
 #define L_X0 80.0
@@ -243,7 +252,7 @@ static void draw_runs(api_svg *s,
 static void subtitle(const api_plot_unit *u, const char *extra, char *out, size_t n)
 {
     if (u->name[0] && extra)
-        snprintf(out, n, "%s \xC2\xB7 %s", u->name, extra);
+        snprintf(out, n, "%.100s \xC2\xB7 %.120s", u->name, extra);
     else
         snprintf(out, n, "%s", u->name[0] ? u->name : extra ? extra : "");
 }
@@ -305,20 +314,40 @@ core_code api_plot_campbell(const api_plot_in *in, char **svg, core_err *err)
         api_legend_add(&lg, "critically damped AF<2.5", NULL, API_MARKER_DIAMOND, "#ffffff");
     double lw = api_legend_width(&lg, 110, 200);
     p.w = plot_w(lw, L_RA);
-    double ymax = 0;
-    for (size_t i = 0; i < d.n_modes * d.n_speeds; i++)
-        if (isfinite(d.freq[i]))
-            ymax = fmax(ymax, d.freq[i] * 60);
-    for (size_t i = 0; i < d.n_crit; i++)
-        if (isfinite(d.crit[CB_CRIT * i + 3]))
-            ymax = fmax(ymax, d.crit[CB_CRIT * i + 3] * 60);
-    if (ymax <= 0)
-        ymax = p.x.hi * (d.n_orders ? d.orders[0] : 1);
-    api_axis_nice(&p.y, 0, ymax * 1.04, 7);
+    double kmax = 0, ymax;
+    for (size_t o = 0; o < d.n_orders; o++)
+        kmax = fmax(kmax, d.orders[o]);
+    if (isfinite(in->opts->fmax_hz)) {
+        ymax = in->opts->fmax_hz * 60;
+        api_axis_nice(&p.y, 0, ymax, 7);
+        p.y.hi = ymax; /* exactly what was asked for */
+    } else {
+        ymax = CB_FMAX_FACTOR * (kmax > 0 ? kmax : 1) *
+               (isfinite(d.speed_hi) && d.speed_hi > 0 ? d.speed_hi : 0);
+        for (size_t i = 0; i < d.n_crit; i++)
+            if (isfinite(d.crit[CB_CRIT * i + 3]))
+                ymax = fmax(ymax, d.crit[CB_CRIT * i + 3] * 60 * 1.04);
+        if (ymax <= 0) /* no speed above 0: the modes set the range */
+            for (size_t i = 0; i < d.n_modes * d.n_speeds; i++)
+                if (isfinite(d.freq[i]))
+                    ymax = fmax(ymax, d.freq[i] * 60 * 1.04);
+        api_axis_nice(&p.y, 0, ymax > 0 ? ymax : 1, 7);
+    }
+    /* modes entirely above the axis: said in the subtitle, with how to see them */
+    size_t n_above = 0;
+    for (size_t m = 0; m < d.n_modes; m++) {
+        double lo = INFINITY;
+        for (size_t i = 0; i < d.n_speeds; i++)
+            if (isfinite(d.freq[m * ns + i]))
+                lo = fmin(lo, d.freq[m * ns + i] * 60);
+        n_above += isfinite(lo) && lo > p.y.hi;
+    }
 
     api_svg s;
-    char sub[200];
-    subtitle(in->unit, NULL, sub, sizeof sub);
+    char sub[240], extra[96];
+    snprintf(extra, sizeof extra, "%zu mode%s above %.4g Hz not shown (?fmax_hz= widens)", n_above,
+             n_above == 1 ? "" : "s", p.y.hi / 60);
+    subtitle(in->unit, n_above ? extra : NULL, sub, sizeof sub);
     api_svg_begin(&s, API_SVG_WIDTH, API_SVG_HEIGHT, "Campbell diagram", sub);
     api_svg_axes(&s, &p, "rotational speed (rpm)", "damped natural frequency (rpm)");
     api_svg_axis_right(&s, &p, 1.0 / 60, "frequency (Hz)");
@@ -403,6 +432,20 @@ static void zeta_axis(api_axis *a, const cb_data *d)
     api_axis_damping(a, lo, hi);
 }
 
+/* ?damping=log_decrement: d->zeta becomes delta = 2 pi zeta / sqrt(1 - zeta^2) (MODEL §4; the
+ * same definition as the results' "log_decrement"; modes have |zeta| < 1). Returns the axis
+ * title. */
+static const char *damping_measure(cb_data *d, const api_plot_opts *o)
+{
+    if (!o->log_decrement)
+        return "damping ratio \xCE\xB6 (\xE2\x80\x93)";
+    for (size_t i = 0; i < d->n_modes * d->n_speeds; i++) {
+        double z = d->zeta[i];
+        d->zeta[i] = isfinite(z) && fabs(z) < 1 ? 2 * API_PI * z / sqrt(1 - z * z) : NAN;
+    }
+    return "logarithmic decrement \xCE\xB4 (\xE2\x80\x93)";
+}
+
 core_code api_plot_stability(const api_plot_in *in, char **svg, core_err *err)
 {
     cb_data d;
@@ -415,6 +458,7 @@ core_code api_plot_stability(const api_plot_in *in, char **svg, core_err *err)
     legend_modes(&d, &lg);
     api_panel p = {.x0 = L_X0, .y0 = L_Y0, .h = L_H};
     x_axis_speed(&p.x, &d);
+    const char *ytitle = damping_measure(&d, in->opts);
     zeta_axis(&p.y, &d);
     if (rated_shown(&p.x, in->unit->rated_rpm))
         api_legend_add(&lg, "rated speed", &rated_style, API_MARKER_NONE, NULL);
@@ -425,8 +469,8 @@ core_code api_plot_stability(const api_plot_in *in, char **svg, core_err *err)
     char sub[200];
     subtitle(in->unit, NULL, sub, sizeof sub);
     api_svg_begin(&s, API_SVG_WIDTH, API_SVG_HEIGHT, "Stability diagram", sub);
-    api_svg_axes(&s, &p, "rotational speed (rpm)", "damping ratio \xCE\xB6 (\xE2\x80\x93)");
-    api_plot_zero_line(&s, &p);
+    api_svg_axes(&s, &p, "rotational speed (rpm)", ytitle);
+    api_plot_zero_line(&s, &p, in->opts->log_decrement);
     for (size_t m = 0; m < d.n_modes; m++) {
         char idx[24];
         snprintf(idx, sizeof idx, "%d", d.index[m]);
@@ -461,6 +505,7 @@ core_code api_plot_campbell_locus(const api_plot_in *in, char **svg, core_err *e
         if (isfinite(wn[i]))
             fmax_ = fmax(fmax_, wn[i]);
     }
+    const char *ytitle = damping_measure(&d, in->opts);
     api_legend lg;
     api_legend_init(&lg);
     legend_modes(&d, &lg);
@@ -479,9 +524,12 @@ core_code api_plot_campbell_locus(const api_plot_in *in, char **svg, core_err *e
     else
         snprintf(extra, sizeof extra, "no speeds");
     subtitle(in->unit, extra, sub, sizeof sub);
-    api_svg_begin(&s, API_SVG_WIDTH, API_SVG_HEIGHT, "Root locus", sub);
-    api_svg_axes(&s, &p, "natural frequency (Hz)", "damping ratio \xCE\xB6 (\xE2\x80\x93)");
-    api_plot_zero_line(&s, &p);
+    api_svg_begin(&s, API_SVG_WIDTH, API_SVG_HEIGHT,
+                  in->opts->log_decrement ? "Damping against natural frequency (log decrement)"
+                                          : "Damping against natural frequency",
+                  sub);
+    api_svg_axes(&s, &p, "natural frequency (Hz)", ytitle);
+    api_plot_zero_line(&s, &p, in->opts->log_decrement);
     for (size_t m = 0; m < d.n_modes; m++) {
         char idx[24];
         snprintf(idx, sizeof idx, "%d", d.index[m]);
@@ -570,5 +618,27 @@ core_code api_csv_campbell(const cJSON *res, char **csv, core_err *err)
         api_buf_puts(&b, "\r\n");
     }
     core_free(cur);
+    /* The critical speeds as a second table after an empty line (one row per crossing). */
+    const cJSON *crits = api_json_arr(res, "critical_speeds");
+    api_buf_puts(&b, "\r\ncritical_speed_rpm,order,mode,whirl,freq_hz,damping_ratio,"
+                     "amplification_factor,critically_damped\r\n");
+    const cJSON *ce;
+    cJSON_ArrayForEach(ce, crits)
+    {
+        const cJSON *v = cJSON_GetObjectItemCaseSensitive(ce, "speed_rpm");
+        if (cJSON_IsNumber(v) && isfinite(v->valuedouble))
+            api_buf_exact(&b, v->valuedouble);
+        cell_num(&b, cJSON_GetObjectItemCaseSensitive(ce, "order"));
+        cell_num(&b, cJSON_GetObjectItemCaseSensitive(ce, "mode"));
+        api_buf_puts(&b, ",");
+        if (api_json_str(ce, "whirl"))
+            api_buf_csv(&b, api_json_str(ce, "whirl"));
+        cell_num(&b, cJSON_GetObjectItemCaseSensitive(ce, "freq_hz"));
+        cell_num(&b, cJSON_GetObjectItemCaseSensitive(ce, "damping_ratio"));
+        cell_num(&b, cJSON_GetObjectItemCaseSensitive(ce, "amplification_factor"));
+        const cJSON *cd = cJSON_GetObjectItemCaseSensitive(ce, "critically_damped");
+        api_buf_puts(&b, cJSON_IsBool(cd) ? (cJSON_IsTrue(cd) ? ",true" : ",false") : ",");
+        api_buf_puts(&b, "\r\n");
+    }
     return api_buf_take(&b, csv, "csv", err);
 }

@@ -6,6 +6,7 @@
 #include <cjson/cJSON.h>
 #include <stddef.h>
 
+#include "api/plot.h"
 #include "api/svg.h"
 #include "core/err.h"
 
@@ -36,7 +37,8 @@ typedef struct api_plot_unit {
 typedef struct api_plot_in {
     const cJSON *result;
     const api_plot_unit *unit;
-    size_t mode; /* 1-based mode for "mode-shape"; 0 = first */
+    size_t mode;               /* 1-based mode for "mode-shape"; 0 = first */
+    const api_plot_opts *opts; /* never NULL */
 } api_plot_in;
 
 /* Renderers: CORE_OK and *svg (caller frees with api_free), or an error. */
@@ -45,6 +47,12 @@ core_code api_plot_stability(const api_plot_in *in, char **svg, core_err *err);
 core_code api_plot_campbell_locus(const api_plot_in *in, char **svg, core_err *err);
 core_code api_plot_mode_shape(const api_plot_in *in, char **svg, core_err *err);
 core_code api_plot_modal_locus(const api_plot_in *in, char **svg, core_err *err);
+/* "s-plane": the eigenvalues lambda = sigma + i omega_d in the complex plane (api/plot_splane.c),
+ * of every tracked mode over the speeds (campbell, speed as colour) or at one speed (modal). */
+core_code api_plot_campbell_splane(const api_plot_in *in, char **svg, core_err *err);
+core_code api_plot_modal_splane(const api_plot_in *in, char **svg, core_err *err);
+/* "mode-orbits": the mode's whirl orbit at every node, drawn on the shaft (api/plot_orbits.c). */
+core_code api_plot_mode_orbits(const api_plot_in *in, char **svg, core_err *err);
 core_code api_plot_response(const api_plot_in *in, int log_y, char **svg, core_err *err);
 core_code api_plot_bearing_forces(const api_plot_in *in, char **svg, core_err *err);
 core_code api_plot_static_deflection(const api_plot_in *in, char **svg, core_err *err);
@@ -78,9 +86,9 @@ double *api_json_numbers(const cJSON *arr, size_t n, core_err *err);
 /* Whirl family of a whirl name: 0 forward, 1 backward, 2 mixed/planar/unknown. */
 int api_whirl_family(const char *whirl);
 
-/* Damping-ratio panels: a light red band below zeta = 0 ("unstable") and an emphasised
- * zero line. */
-void api_plot_zero_line(api_svg *s, const api_panel *p);
+/* Damping panels: a light red band below zero ("unstable", labelled with zeta, or delta when
+ * log_decrement) and an emphasised zero line. */
+void api_plot_zero_line(api_svg *s, const api_panel *p, int log_decrement);
 
 /* The result document lacks something it needs: CORE_E_INVALID, where = "result". */
 core_code api_plot_bad_result(core_err *err, const char *what);

@@ -8,6 +8,7 @@
  *   shaft_loads:            table only */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "api/buf.h"
@@ -159,6 +160,85 @@ plot_orbit(const cJSON *res, const char *unit_name, int time, char **svg, core_e
     return api_svg_end(&s, svg, err);
 }
 
+#define SPEC_LABELS 8 /* peak labels on a spectrum: the largest distinct sources */
+
+typedef struct spec_peak {
+    const char *label;
+    double f, a; /* Hz, amplitude in plot units */
+    size_t spectrum;
+    size_t group; /* index of its group's leader in the sorted array */
+} spec_peak;
+
+static int cmp_peak(const void *x, const void *y)
+{
+    const spec_peak *a = x, *b = y;
+    return a->a > b->a ? -1 : a->a < b->a ? 1 : 0;
+}
+
+/* The peaks of all spectra with a known label, one label per source: peaks with the same label
+ * within max(2 df, 2 %) of each other are one source (the same 50 Hz pick-up on eight
+ * channels), labelled once at its largest peak ("mains 50 Hz \xC2\xB7 8 ch"), and only the
+ * SPEC_LABELS largest sources are marked and labelled. */
+static core_code spectrum_peaks(
+    api_svg *s, const api_panel *p, const cJSON *sp, double df, double fac, core_err *err)
+{
+    size_t n = 0, k = 0, i = 0;
+    const cJSON *e, *pk;
+    cJSON_ArrayForEach(e, sp) n += (size_t)cJSON_GetArraySize(api_json_arr(e, "peaks"));
+    spec_peak *v = core_malloc((n ? n : 1) * sizeof *v);
+    if (!v)
+        return core_err_set(err, CORE_E_NOMEM, "plot", "out of memory");
+    cJSON_ArrayForEach(e, sp)
+    {
+        cJSON_ArrayForEach(pk, api_json_arr(e, "peaks"))
+        {
+            const char *l = api_json_str(pk, "label");
+            double pf = api_json_num(pk, "freq_hz"), pa = api_json_num(pk, "amp") * fac;
+            if (l && strcmp(l, "unknown") != 0 && isfinite(pf) && isfinite(pa) && k < n)
+                v[k++] = (spec_peak){l, pf, pa, i, 0};
+        }
+        i++;
+    }
+    qsort(v, k, sizeof *v, cmp_peak);
+    size_t n_groups = 0, count[SPEC_LABELS] = {0}, leader[SPEC_LABELS];
+    for (i = 0; i < k; i++) {
+        v[i].group = (size_t)-1;
+        for (size_t g = 0; g < n_groups && v[i].group == (size_t)-1; g++) {
+            const spec_peak *L = &v[leader[g]];
+            if (strcmp(L->label, v[i].label) == 0 &&
+                fabs(L->f - v[i].f) <= fmax(2 * df, 0.02 * L->f))
+                v[i].group = g;
+        }
+        if (v[i].group == (size_t)-1 && n_groups < SPEC_LABELS) {
+            leader[n_groups] = i;
+            v[i].group = n_groups++;
+        }
+        if (v[i].group != (size_t)-1)
+            count[v[i].group]++;
+    }
+    api_svg_group_begin(s, "peaks");
+    for (i = 0; i < k; i++) {
+        double px = api_panel_px(p, v[i].f), py = api_panel_py(p, v[i].a);
+        if (v[i].group == (size_t)-1 || !isfinite(px) || !isfinite(py))
+            continue;
+        const char *col = api_color(API_FAMILY_SERIES, v[i].spectrum);
+        api_svg_marker_px(s, px, py, API_MARKER_TRIANGLE, 6, col, col);
+        api_svg_reserve(s, px - 3, py - 3, px + 3, py + 3);
+    }
+    for (size_t g = 0; g < n_groups; g++) {
+        const spec_peak *L = &v[leader[g]];
+        char lab[80];
+        if (count[g] > 1)
+            snprintf(lab, sizeof lab, "%.30s %.3g Hz \xC2\xB7 %zu ch", L->label, L->f, count[g]);
+        else
+            snprintf(lab, sizeof lab, "%.30s %.3g Hz", L->label, L->f);
+        api_svg_label(s, p, api_panel_px(p, L->f), api_panel_py(p, L->a), 10, "#333333", lab);
+    }
+    api_svg_group_end(s);
+    core_free(v);
+    return CORE_OK;
+}
+
 static core_code plot_spectrum(const cJSON *res, const char *unit_name, char **svg, core_err *err)
 {
     const cJSON *sp = api_json_arr(res, "spectra"), *e;
@@ -197,6 +277,7 @@ static core_code plot_spectrum(const cJSON *res, const char *unit_name, char **s
     api_legend lg;
     api_legend_init(&lg);
     size_t i = 0;
+    core_code rc;
     cJSON_ArrayForEach(e, sp)
     {
         size_t n = 0;
@@ -217,26 +298,14 @@ static core_code plot_spectrum(const cJSON *res, const char *unit_name, char **s
         api_svg_polyline(&s, &p, n, f, a, &st, 0);
         api_svg_group_end(&s);
         api_legend_add(&lg, nm ? nm : "channel", &st, API_MARKER_NONE, NULL);
-        api_svg_group_begin(&s, "peaks");
-        const cJSON *pk;
-        cJSON_ArrayForEach(pk, api_json_arr(e, "peaks"))
-        {
-            const char *l = api_json_str(pk, "label");
-            double pf = api_json_num(pk, "freq_hz"), pa = api_json_num(pk, "amp") * fac;
-            if (!l || strcmp(l, "unknown") == 0)
-                continue;
-            char lab[64];
-            snprintf(lab, sizeof lab, "%s %.3g Hz", l, pf);
-            double px = api_panel_px(&p, pf), py = api_panel_py(&p, pa);
-            if (isfinite(px) && isfinite(py)) {
-                api_svg_marker_px(&s, px, py, API_MARKER_TRIANGLE, 6, st.stroke, st.stroke);
-                api_svg_label(&s, &p, px, py, 10, "#333333", lab);
-            }
-        }
-        api_svg_group_end(&s);
         core_free(a);
         core_free(f);
         i++;
+    }
+    rc = spectrum_peaks(&s, &p, sp, df, fac, err);
+    if (rc != CORE_OK) {
+        api_svg_fini(&s);
+        return rc;
     }
     double lw = api_legend_width(&lg, 150, 190);
     api_svg_legend(&s, &lg, API_SVG_WIDTH - 6 - lw, M_Y0, lw, M_H);

@@ -6,8 +6,10 @@
  * top of the plot, as the machine stands); displacement is horizontal, normalised so the
  * largest translational amplitude is 1 (API.md). The unit's bearings, rigid bodies,
  * generator and turbine are drawn at their z with their names on the right.
+ * "mode-orbits": the whirl orbits at the nodes in an oblique 3-D view (api_plot_mode_orbits).
  * "root-locus": damping ratio against natural frequency of every mode at that speed,
- * markers by whirl, labelled with the mode index (overdamped roots only counted in a note). */
+ * markers by whirl, labelled with the mode index (overdamped roots only counted in a note);
+ * the eigenvalues in the s-plane are api/plot_splane.c. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,6 +18,7 @@
 #include "api/buf.h"
 #include "api/plot_int.h"
 #include "api/svg.h"
+#include "api/units.h"
 #include "core/mem.h"
 
 #define M_X0   80.0
@@ -273,7 +276,7 @@ core_code api_plot_mode_shape(const api_plot_in *in, char **svg, core_err *err)
     /* plot | 14 px leader | component labels | 10 px | legend | 6 px */
     api_panel p = {.x0 = M_X0, .y0 = M_Y0, .h = M_H};
     p.w = API_SVG_WIDTH - M_X0 - 14 - cw - 10 - lw - 6;
-    p.x = (api_axis){-1.25, 1.25, 0.5, 0, 0};
+    p.x = (api_axis){-1.25, 1.25, 0.5, 0, 0, 0};
     api_axis_nice(&p.y, 0, zmax > 0 ? zmax : 1, 7);
     p.y.reversed = 1;
 
@@ -332,9 +335,9 @@ core_code api_plot_modal_locus(const api_plot_in *in, char **svg, core_err *err)
     else
         snprintf(sub, sizeof sub, "at %.4g rpm", speed);
     api_svg s;
-    api_svg_begin(&s, API_SVG_WIDTH, API_SVG_HEIGHT, "Root locus: modes at one speed", sub);
+    api_svg_begin(&s, API_SVG_WIDTH, API_SVG_HEIGHT, "Damping against natural frequency", sub);
     api_svg_axes(&s, &p, "natural frequency (Hz)", "damping ratio \xCE\xB6 (\xE2\x80\x93)");
-    api_plot_zero_line(&s, &p);
+    api_plot_zero_line(&s, &p, 0);
     /* Overdamped roots (zeta >= 0.99) are no vibrations: they would squash the modes into
      * a corner, so they are counted in a note rather than drawn. */
     size_t n_od = od ? (size_t)cJSON_GetArraySize(od) : 0;
@@ -410,4 +413,128 @@ core_code api_csv_modal(const cJSON *res, char **csv, core_err *err)
         api_buf_puts(&b, "\r\n");
     }
     return api_buf_take(&b, csv, "csv", err);
+}
+
+/* ---- mode-orbits ---------------------------------------------------------------------- */
+
+#define ORB_PTS 48   /* points per orbit ellipse */
+#define ORB_KX  0.35 /* oblique view: the y axis recedes to the right ... */
+#define ORB_KY  0.25 /* ... and up, foreshortened (cabinet-like projection) */
+
+/* "mode-orbits": the mode's whirl orbit x = Re(X e^{i theta}), y = Re(Y e^{i theta}) at every
+ * node, drawn in an oblique view of the horizontal plane (x across, y receding at
+ * (ORB_KX, ORB_KY)) at the node's height on the vertical shaft, with the deflected centreline
+ * at theta = 0 (the dots) and an arrowhead in the direction of whirl; forward orbits blue,
+ * backward red (x y' - y x' = Xi Yr - Xr Yi > 0: forward, MODEL §1). */
+core_code api_plot_mode_orbits(const api_plot_in *in, char **svg, core_err *err)
+{
+    const cJSON *modes = api_json_arr(in->result, "modes");
+    if (!modes)
+        return api_plot_bad_result(err, "modes array");
+    size_t n_modes = (size_t)cJSON_GetArraySize(modes);
+    size_t want = in->mode ? in->mode : 1;
+    if (want > n_modes)
+        return core_err_set(err, CORE_E_INVALID, "mode",
+                            "mode %zu does not exist: the result has %zu mode%s", want, n_modes,
+                            n_modes == 1 ? "" : "s");
+    const cJSON *mo = cJSON_GetArrayItem(modes, (int)(want - 1));
+    const cJSON *shape = api_json_arr(mo, "shape");
+    if (!shape)
+        return api_plot_bad_result(err, "mode shape");
+    size_t n = (size_t)cJSON_GetArraySize(shape), nn = n ? n : 1;
+    double *v = core_malloc((nn * 5 + 2 * (ORB_PTS + 1) + 2 * nn) * sizeof *v);
+    if (!v)
+        return core_err_set(err, CORE_E_NOMEM, "plot", "out of memory");
+    double *z = v, *q = v + nn, *ox = q + 4 * nn, *oz = ox + ORB_PTS + 1, *cx = oz + ORB_PTS + 1;
+    double *cz = cx + nn;
+    double zmax = 0, amax = 0;
+    size_t i = 0;
+    const cJSON *e;
+    cJSON_ArrayForEach(e, shape)
+    {
+        const cJSON *X = cJSON_GetObjectItemCaseSensitive(e, "x");
+        const cJSON *Y = cJSON_GetObjectItemCaseSensitive(e, "y");
+        z[i] = api_json_num(e, "z");
+        q[4 * i] = api_json_num(X, "re");
+        q[4 * i + 1] = api_json_num(X, "im");
+        q[4 * i + 2] = api_json_num(Y, "re");
+        q[4 * i + 3] = api_json_num(Y, "im");
+        if (isfinite(z[i]))
+            zmax = fmax(zmax, z[i]);
+        double a = orbit_major(q[4 * i], q[4 * i + 1], q[4 * i + 2], q[4 * i + 3]);
+        if (isfinite(a))
+            amax = fmax(amax, a);
+        i++;
+    }
+    for (size_t c = 0; c < in->unit->n_comp; c++)
+        zmax = fmax(zmax, in->unit->comp[c].z);
+    double sc = amax > 0 ? 1 / amax : 1; /* the largest orbit reaches 1 */
+
+    const char *whirl = api_json_str(mo, "whirl");
+    char title[160], sub[200];
+    snprintf(title, sizeof title, "Mode %zu orbits: %.4g Hz, \xCE\xB6 = %.3g, %s", want,
+             api_json_num(mo, "freq_hz"), api_json_num(mo, "damping_ratio"), whirl_label(whirl));
+    double speed = api_json_num(in->result, "speed_rpm");
+    snprintf(sub, sizeof sub,
+             "%.100s%sat %.4g rpm \xC2\xB7 oblique view, y receding; "
+             "dots: t = 0",
+             in->unit->name, in->unit->name[0] ? " \xC2\xB7 " : "", speed);
+    api_legend lg;
+    api_legend_init(&lg);
+    const char *cf = api_color(API_FAMILY_FORWARD, 0), *cb = api_color(API_FAMILY_BACKWARD, 0);
+    api_legend_add(&lg, "forward orbit", &(api_style){cf, 1.6, NULL, NULL, 0}, API_MARKER_NONE,
+                   NULL);
+    api_legend_add(&lg, "backward orbit", &(api_style){cb, 1.6, "5 3", NULL, 0}, API_MARKER_NONE,
+                   NULL);
+    api_legend_add(&lg, "centreline, t = 0", &(api_style){"#333333", 1.8, NULL, NULL, 0},
+                   API_MARKER_CIRCLE, "#333333");
+    double cw = fmin(comp_legend(in->unit, &lg), M_CW);
+    double lw = api_legend_width(&lg, 110, 170);
+    api_panel p = {.x0 = M_X0, .y0 = M_Y0, .h = M_H};
+    p.w = API_SVG_WIDTH - M_X0 - 14 - cw - 10 - lw - 6;
+    p.x = (api_axis){-1.5, 1.5, 0.5, 0, 0, 0};
+    api_axis_nice(&p.y, 0, zmax > 0 ? zmax : 1, 7);
+    p.y.reversed = 1;
+    /* data z per px: the receding y axis goes up the page by ORB_KY px per px of x */
+    double zpp = (p.y.hi - p.y.lo) / p.h, xpp = (p.x.hi - p.x.lo) / p.w;
+
+    api_svg s;
+    api_svg_begin(&s, API_SVG_WIDTH, API_SVG_HEIGHT, title, sub);
+    api_svg_axes(&s, &p, "x + 0.35 y, normalised (\xE2\x80\x93)", "z, down from the shaft top (m)");
+    api_svg_clip_begin(&s, &p, "shaft", NULL, NULL);
+    double p0 = api_panel_px(&p, 0);
+    api_svg_line_px(&s, p0, api_panel_py(&p, 0), p0, api_panel_py(&p, zmax), "#9a9a9a", 3, NULL);
+    api_svg_group_end(&s);
+    draw_components(&s, &p, in->unit, cw);
+    char idx[24];
+    snprintf(idx, sizeof idx, "%zu", want);
+    api_svg_clip_begin(&s, &p, "mode", "mode", idx);
+    size_t nc = 0;
+    for (i = 0; i < n; i++) {
+        const double *a = q + 4 * i;
+        if (!isfinite(z[i]) || !isfinite(a[0] + a[1] + a[2] + a[3]))
+            continue;
+        int fwd = a[1] * a[2] - a[0] * a[3] > 0;
+        for (int t = 0; t <= ORB_PTS; t++) {
+            double th = 2 * API_PI * t / ORB_PTS;
+            double x = sc * (a[0] * cos(th) - a[1] * sin(th));
+            double y = sc * (a[2] * cos(th) - a[3] * sin(th));
+            ox[t] = x + ORB_KX * y;
+            oz[t] = z[i] - ORB_KY * y / xpp * zpp; /* up the page is smaller z */
+        }
+        api_style st = {fwd ? cf : cb, 1.3, fwd ? NULL : "5 3", NULL, 0};
+        api_svg_polyline(&s, &p, ORB_PTS + 1, ox, oz, &st, 0);
+        /* arrowhead a quarter turn after t = 0, pointing along the whirl */
+        api_style arr = {fwd ? cf : cb, 1.3, NULL, NULL, 0};
+        api_svg_polyline(&s, &p, 4, ox + ORB_PTS / 4 - 3, oz + ORB_PTS / 4 - 3, &arr, 1);
+        cx[nc] = ox[0];
+        cz[nc++] = oz[0];
+    }
+    api_svg_polyline(&s, &p, nc, cx, cz, &(api_style){"#333333", 1.8, NULL, NULL, 0}, 0);
+    for (i = 0; i < nc; i++)
+        api_svg_marker(&s, &p, cx[i], cz[i], API_MARKER_CIRCLE, 4, "#333333", "#333333");
+    api_svg_group_end(&s);
+    api_svg_legend(&s, &lg, API_SVG_WIDTH - 6 - lw, M_Y0, lw, M_H);
+    core_free(v);
+    return api_svg_end(&s, svg, err);
 }

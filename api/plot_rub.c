@@ -244,6 +244,16 @@ static void fill(const cJSON *a, size_t n, double *dst)
         dst[i] = NAN;
 }
 
+/* What ran: "at 300 rpm", or for a run-up / run-down "ramp 300\xE2\x86\x92500 rpm". */
+static void speed_of(const cJSON *res, char *out, size_t n)
+{
+    double a = api_json_num(res, "speed_rpm"), b = api_json_num(res, "speed_end_rpm");
+    if (isfinite(b) && b > 0)
+        snprintf(out, n, "ramp %.5g\xE2\x86\x92%.5g rpm", a, b);
+    else
+        snprintf(out, n, "at %.5g rpm", a);
+}
+
 static void subtitle_of(const api_plot_in *in, const char *what, char *out, size_t n)
 {
     snprintf(out, n, "%.100s%s%.120s", in->unit->name, in->unit->name[0] ? " \xC2\xB7 " : "", what);
@@ -260,7 +270,8 @@ static core_code plot_transient(const api_plot_in *in, const char *plot, char **
     const cJSON *t = api_json_arr(series, "t");
     const cJSON *pts = api_json_arr(series, "points"), *ppts = api_json_arr(po, "points");
     size_t ns = arr_len(t);
-    double speed = api_json_num(res, "speed_rpm");
+    char ran[64];
+    speed_of(res, ran, sizeof ran);
     const cJSON *tu = obj_of(res, "turbine");
     double clear = tu ? api_json_num(tu, "clearance") : NAN;
     char title[160], sub[256], xt[64], yt[64];
@@ -291,8 +302,7 @@ static core_code plot_transient(const api_plot_in *in, const char *plot, char **
                 pl.s[j].y[i] *= f;
         snprintf(xt, sizeof xt, "x (%sm)", pre);
         snprintf(yt, sizeof yt, "y (%sm)", pre);
-        snprintf(title, sizeof title, "%s at %.5g rpm", orbit ? "Orbits" : "Poincar\xC3\xA9 map",
-                 speed);
+        snprintf(title, sizeof title, "%s %s", orbit ? "Orbits" : "Poincar\xC3\xA9 map", ran);
         subtitle_of(in,
                     orbit ? "last revolutions of the run"
                           : "at the unbalance phase, 2\xCF\x80 per revolution",
@@ -336,8 +346,7 @@ static core_code plot_transient(const api_plot_in *in, const char *plot, char **
         const char *pv = xy_scale(&pl, 1, 0, &fv);
         snprintf(xt, sizeof xt, "x (%sm)", px);
         snprintf(yt, sizeof yt, "x\xE2\x80\xB2 (%sm/s)", pv);
-        snprintf(title, sizeof title, "Phase portrait of %.60s at %.5g rpm", name ? name : "point",
-                 speed);
+        snprintf(title, sizeof title, "Phase portrait of %.60s %s", name ? name : "point", ran);
         subtitle_of(in, "x\xE2\x80\xB2 from the samples by central differences", sub, sizeof sub);
         rc = xy_render(&pl, title, sub, xt, yt, 0, 0, svg, err);
     } else { /* time-series: two panels */
@@ -394,7 +403,7 @@ static core_code plot_transient(const api_plot_in *in, const char *plot, char **
         for (size_t i = 0; i < ns; i++)
             fc[i] *= ff;
         api_axis_nice(&p2.y, 0, fhi > 0 ? fhi * ff : 1, 4);
-        snprintf(title, sizeof title, "Time series at %.5g rpm", speed);
+        snprintf(title, sizeof title, "Time series %s", ran);
         subtitle_of(in, "displacements (top) and contact force (bottom)", sub, sizeof sub);
         snprintf(yt, sizeof yt, "x (%sm)", pre);
         api_svg s;

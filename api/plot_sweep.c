@@ -1,16 +1,17 @@
 /* api/plot_sweep.c — plots and table of a sweep result (api/result_sweep.c shapes):
- *   "stability-map" (B Figs 11-14, D Figs 4-7; one parameter gives a strip): one cell per
- *     grid point,
- *     coloured by the stability margin max Re(lambda) on a diverging scale (blue stable,
- *     white at 0, red unstable; each side scaled to its own extreme, the legend's colour bar
- *     gives both), points without a stationary point dark grey, invalid points light grey,
- *     and the stability boundary (edges between stable and not stable cells) drawn heavy.
- *   "sweep-lines": the margin, the chosen frequencies and, for static sweeps, the rotor
- *     displacement e' against the first parameter, in stacked panels; with two parameters
- *     one line per value of the second (at most 6, spread evenly; lowest frequency only).
- * Both render from the stored result alone. */
+ *   "stability-map" (B Figs 11-14, D Figs 4-7; two parameters only: a one-parameter sweep has
+ *     no second axis, its lines are "sweep-lines"): one cell per grid point, coloured by the
+ * stability margin max Re(lambda) on a diverging scale (blue stable, white at 0, red unstable; each
+ * side scaled to its own extreme, the legend's colour bar gives both), points without a stationary
+ * point dark grey, invalid points light grey, and the stability boundary (edges between stable and
+ * not stable cells) drawn heavy. "sweep-lines": the margin, the chosen frequencies and, for static
+ * sweeps, the rotor displacement e' against the first parameter, in stacked panels; with two
+ * parameters one line per value of the second (at most 6, spread evenly; lowest frequency only).
+ * Both render from the stored result alone. Axes are titled with the parameter's name and
+ * unit ("generator rim offset (m)", param_label), the CSV keeps the JSON Pointers. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "api/buf.h"
@@ -38,10 +39,123 @@ typedef struct grid {
     double *v0, *v1; /* owned */
     const cJSON *points;
     char name0[API_PTR_MAX + 8], name1[API_PTR_MAX + 8];
+    char label0[API_PTR_MAX + 40], label1[API_PTR_MAX + 40]; /* "name (unit)" for axes */
     int is_static;
 } grid;
 
-static void param_name(const cJSON *p, char *out, size_t n)
+/* Units of the unit document's numeric members by member name (the schema in
+ * api/openapi.yaml, UnitDocument); a name not listed gets no unit. */
+static const char *member_unit(const char *parent, const char *key)
+{
+    static const char *const metre[] = {"z",
+                                        "hub_z",
+                                        "rim_offset",
+                                        "rim_height",
+                                        "air_gap",
+                                        "length",
+                                        "diameter",
+                                        "radius",
+                                        "clearance",
+                                        "radial_clearance",
+                                        "inner_diameter",
+                                        "outer_diameter",
+                                        "pivot_offset",
+                                        "eccentricity",
+                                        NULL};
+    for (size_t i = 0; metre[i]; i++)
+        if (strcmp(key, metre[i]) == 0)
+            return "m";
+    if ((strcmp(key, "x") == 0 || strcmp(key, "y") == 0) &&
+        strcmp(parent, "stator_eccentricity") == 0)
+        return "m";
+    if ((strcmp(key, "x") == 0 || strcmp(key, "y") == 0) && strcmp(parent, "lateral_force") == 0)
+        return "N";
+    if (strcmp(key, "k") == 0 || strcmp(key, "k_radial") == 0 || strcmp(key, "k_tangential") == 0 ||
+        strcmp(key, "contact_stiffness") == 0)
+        return "N/m";
+    if (strcmp(key, "c") == 0)
+        return "N\xC2\xB7s/m";
+    if (strcmp(key, "m") == 0 || strcmp(key, "mass") == 0)
+        return "kg";
+    if (strcmp(key, "Jp") == 0 || strcmp(key, "Jt") == 0)
+        return "kg\xC2\xB7m\xC2\xB2";
+    if (strcmp(key, "E") == 0)
+        return "Pa";
+    if (strcmp(key, "rho") == 0)
+        return "kg/m\xC2\xB3";
+    if (strcmp(key, "viscosity") == 0)
+        return "Pa\xC2\xB7s";
+    if (strcmp(key, "force") == 0)
+        return "N";
+    if (strcmp(key, "mass_proportional") == 0)
+        return "1/s";
+    if (strcmp(key, "stiffness_proportional") == 0)
+        return "s";
+    size_t n = strlen(key);
+    if (n > 4 && strcmp(key + n - 4, "_rpm") == 0)
+        return "rpm";
+    if (n > 4 && strcmp(key + n - 4, "_deg") == 0)
+        return "\xC2\xB0";
+    return NULL;
+}
+
+/* A readable name for a JSON Pointer into the unit: "/generator/rim_offset" -> "generator rim
+ * offset (m)", "/bearings/0/k/0/1" -> "bearing 1 k xy (N/m)", "/rigid_bodies/0/z" -> "rigid
+ * body 1 z (m)"; "+ n linked" when more pointers move with it. */
+static void param_label(const char *ptr, size_t n_more, char *out, size_t n)
+{
+    char tok[8][48];
+    size_t nt = 0;
+    for (const char *t = ptr[0] == '/' ? ptr + 1 : ptr; *t && nt < 8;) {
+        size_t len = strcspn(t, "/");
+        snprintf(tok[nt++], sizeof tok[0], "%.*s", (int)(len < 47 ? len : 47), t);
+        t += len + (t[len] == '/');
+    }
+    char words[API_PTR_MAX + 40] = "";
+    const char *key = "", *parent = "";
+    size_t used = 0;
+    for (size_t i = 0; i < nt; i++) {
+        const char *t = tok[i];
+        int idx = t[0] >= '0' && t[0] <= '9';
+        char w[64];
+        if (idx && i + 1 < nt && tok[i + 1][0] >= '0' && tok[i + 1][0] <= '9' && i + 2 == nt) {
+            /* a 2 x 2 matrix entry: xx, xy, yx, yy */
+            snprintf(w, sizeof w, "%c%c", t[0] == '0' ? 'x' : 'y',
+                     tok[i + 1][0] == '0' ? 'x' : 'y');
+            i++;
+        } else if (idx) {
+            continue; /* the index went with its array's name */
+        } else if (i + 1 < nt && tok[i + 1][0] >= '0' && tok[i + 1][0] <= '9' &&
+                   (strcmp(t, "bearings") == 0 || strcmp(t, "rigid_bodies") == 0 ||
+                    strcmp(t, "sections") == 0)) {
+            const char *one = t[0] == 'b' ? "bearing" : t[0] == 'r' ? "rigid body" : "section";
+            snprintf(w, sizeof w, "%s %ld", one, strtol(tok[i + 1], NULL, 10) + 1);
+        } else {
+            if (strcmp(t, "shaft") == 0 || strcmp(t, "materials") == 0)
+                continue; /* "section 2 length" says it */
+            snprintf(w, sizeof w, "%s", t);
+            for (char *c = w; *c; c++)
+                if (*c == '_')
+                    *c = ' ';
+            parent = key;
+            key = t;
+        }
+        used += (size_t)snprintf(words + used, used < sizeof words ? sizeof words - used : 0,
+                                 "%s%s", used ? " " : "", w);
+        if (used >= sizeof words)
+            break;
+    }
+    const char *unit = member_unit(parent, key);
+    char more[32] = "";
+    if (n_more)
+        snprintf(more, sizeof more, " + %zu linked", n_more);
+    if (unit)
+        snprintf(out, n, "%.*s (%s)%s", (int)(n > 60 ? n - 60 : 1), words, unit, more);
+    else
+        snprintf(out, n, "%.*s%s", (int)(n > 60 ? n - 60 : 1), words, more);
+}
+
+static void param_name(const cJSON *p, char *out, size_t n, char *label, size_t nl)
 {
     const char *s = api_json_str(p, "pointer");
     const cJSON *pl = api_json_arr(p, "pointers");
@@ -49,6 +163,7 @@ static void param_name(const cJSON *p, char *out, size_t n)
         s = cJSON_GetArrayItem(pl, 0)->valuestring;
     int more = pl && cJSON_GetArraySize(pl) > 1;
     snprintf(out, n, "%s%s", s ? s : "parameter", more ? " (+ linked)" : "");
+    param_label(s ? s : "parameter", more ? (size_t)cJSON_GetArraySize(pl) - 1 : 0, label, nl);
 }
 
 static core_code read_grid(const cJSON *res, grid *g, core_err *err)
@@ -77,9 +192,9 @@ static core_code read_grid(const cJSON *res, grid *g, core_err *err)
     }
     if (!p1)
         g->v1[0] = 0.0; /* one parameter: a single row */
-    param_name(p0, g->name0, sizeof g->name0);
+    param_name(p0, g->name0, sizeof g->name0, g->label0, sizeof g->label0);
     if (p1)
-        param_name(p1, g->name1, sizeof g->name1);
+        param_name(p1, g->name1, sizeof g->name1, g->label1, sizeof g->label1);
     const char *an = api_json_str(res, "analysis");
     g->is_static = an && strcmp(an, "static") == 0;
     return CORE_OK;
@@ -138,8 +253,11 @@ static core_code stability_map(const api_plot_in *in, char **svg, core_err *err)
     core_code rc = read_grid(in->result, &g, err);
     if (rc != CORE_OK)
         return rc;
-    if (!g.name1[0])
-        snprintf(g.name1, sizeof g.name1, "(one parameter)");
+    if (!g.name1[0]) { /* api_sweep_plot_offered says no */
+        free_grid(&g);
+        return core_err_set(err, CORE_E_INVALID, "plot",
+                            "a one-parameter sweep has no stability map: see its sweep-lines");
+    }
     size_t np = g.n0 * g.n1;
     int *st = core_malloc(np * sizeof *st);
     double *mr = core_malloc(np * sizeof *mr);
@@ -202,7 +320,7 @@ static core_code stability_map(const api_plot_in *in, char **svg, core_err *err)
 
     api_svg s;
     api_svg_begin(&s, API_SVG_WIDTH, API_SVG_HEIGHT, title, sub);
-    api_svg_axes(&s, &p, g.name0, g.name1);
+    api_svg_axes(&s, &p, g.label0, g.label1);
     api_svg_clip_begin(&s, &p, "cells", NULL, NULL);
     for (size_t j = 0; j < g.n1; j++)
         for (size_t i = 0; i < g.n0; i++) {
@@ -364,8 +482,8 @@ static core_code sweep_lines(const api_plot_in *in, char **svg, core_err *err)
 
     char title[160];
     const char *an = api_json_str(in->result, "analysis");
-    snprintf(title, sizeof title, "Sweep of %s (%s at %.4g rpm)", g.name0, an ? an : "analysis",
-             api_json_num(in->result, "speed_rpm"));
+    snprintf(title, sizeof title, "Sweep of %.100s (%.20s at %.4g rpm)", g.label0,
+             an ? an : "analysis", api_json_num(in->result, "speed_rpm"));
     api_svg_fit_text(title, 15, API_SVG_WIDTH - 40);
     api_svg s;
     api_svg_begin(&s, API_SVG_WIDTH, API_SVG_HEIGHT + 140, title, in->unit->name);
@@ -397,7 +515,7 @@ static core_code sweep_lines(const api_plot_in *in, char **svg, core_err *err)
         api_svg_text_px(&s, pm.x0 + pm.w - 6, pm.y0 + 13, 10, API_ANCHOR_END, "#b03030", 0, 0,
                         note);
     }
-    api_svg_axes(&s, &pf, panels == 2 ? g.name0 : NULL,
+    api_svg_axes(&s, &pf, panels == 2 ? g.label0 : NULL,
                  nf_drawn == 1 && nf > 1 ? "lowest frequency (Hz)" : "frequency (Hz)");
     api_svg_clip_begin(&s, &pf, "frequencies", NULL, NULL);
     for (size_t r = 0; r < n_rows; r++)
@@ -409,7 +527,7 @@ static core_code sweep_lines(const api_plot_in *in, char **svg, core_err *err)
         }
     api_svg_group_end(&s);
     if (panels == 3) {
-        api_svg_axes(&s, &pe, g.name0, "e\xE2\x80\xB2 = |q_hub| / \xCE\x94R");
+        api_svg_axes(&s, &pe, g.label0, "e\xE2\x80\xB2 = |q_hub| / \xCE\x94R");
         api_svg_clip_begin(&s, &pe, "displacement", NULL, NULL);
         for (size_t r = 0; r < n_rows; r++) {
             api_style se = g.n1 > 1
@@ -420,8 +538,8 @@ static core_code sweep_lines(const api_plot_in *in, char **svg, core_err *err)
         api_svg_group_end(&s);
     }
     if (g.n1 > 1) {
-        char head[API_PTR_MAX + 16];
-        snprintf(head, sizeof head, "%s", g.name1);
+        char head[API_PTR_MAX + 40];
+        snprintf(head, sizeof head, "%s", g.label1);
         api_svg_fit_text(head, 10, lw + 10);
         double lx = pm.x0 + pm.w + 10;
         api_svg_text_px(&s, lx, pm.y0 - 4, 10, API_ANCHOR_START, "#333333", 0, 0, head);
@@ -432,6 +550,13 @@ static core_code sweep_lines(const api_plot_in *in, char **svg, core_err *err)
     core_free(stv);
     free_grid(&g);
     return rc;
+}
+
+int api_sweep_plot_offered(const cJSON *result, const char *plot)
+{
+    const cJSON *params = api_json_arr(result, "parameters");
+    int two = params && cJSON_GetArraySize(params) == 2;
+    return strcmp(plot, "stability-map") == 0 ? two : strcmp(plot, "sweep-lines") == 0;
 }
 
 core_code api_sweep_plot(const api_plot_in *in, const char *plot, char **svg, core_err *err)

@@ -218,7 +218,7 @@ core_code api_plot_response(const api_plot_in *in, int log_y, char **svg, core_e
         api_axis_log(&top.y, isfinite(ylo) ? ylo : 1, yhi > 0 ? yhi : 10);
     else
         api_axis_nice(&top.y, 0, yhi > 0 ? yhi * 1.04 : 1, 6);
-    bot.y = (api_axis){-180, 180, 90, 0, 0};
+    bot.y = (api_axis){-180, 180, 90, 0, 0, 0};
 
     api_svg s;
     api_svg_begin(&s, API_SVG_WIDTH, API_SVG_HEIGHT, "Unbalance response", in->unit->name);

@@ -19,7 +19,8 @@
  *   for damping ratios with |zeta_full| <= 1e-9 (undamped units) the absolute difference.
  *
  * transient:
- *   {"speed_rpm", "revolutions", "initial", "model": "full" | "reduced", "n_dof_integrated",
+ *   {"speed_rpm", "speed_end_rpm" (a run-up / run-down only), "revolutions", "initial",
+ *    "model": "full" | "reduced", "n_dof_integrated",
  *    "summary": {"revolutions", "max_contact_force" (N), "radius_max", "radius_min" (m),
  *                "contact_fraction", "backward_whirl_fraction", "min_slip_speed" (m/s, only
  *                with contact)},
@@ -238,6 +239,8 @@ core_code api_rub_result_transient(const api_rub_transient_out *o, char **json, 
     cJSON *root = cJSON_CreateObject();
     snprintf(b.ctx, sizeof b.ctx, "the transient");
     api_jb_num(&b, root, "speed_rpm", o->speed_rpm);
+    if (o->speed_end_rpm > 0) /* a ramp: plots title it "ramp from -> to" */
+        api_jb_num(&b, root, "speed_end_rpm", o->speed_end_rpm);
     api_jb_num(&b, root, "revolutions", o->revolutions);
     api_jb_str(&b, root, "initial", o->initial);
     api_jb_str(&b, root, "model", o->reduced ? "reduced" : "full");

@@ -180,7 +180,8 @@ core_code api_rub_result_reduction(const api_rub_reduction_out *o, char **json, 
 typedef struct api_rub_transient_out {
     const core_model *model;
     double speed_rpm;
-    const char *initial; /* "rest", "static", "given" */
+    double speed_end_rpm; /* run-up / run-down: the speed at the end; 0 = constant speed */
+    const char *initial;  /* "rest", "static", "given" */
     int reduced;
     size_t n_points;
     const api_rub_point *points; /* out DOFs are x, y of each point, in order */

@@ -215,14 +215,21 @@ void api_svg_begin(api_svg *s, double width, double height, const char *title, c
         api_buf_puts(b, "</title>\n");
     }
     api_buf_puts(b, "<rect x=\"0\" y=\"0\" width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n");
+    /* Both shortened to the width (with an ellipsis; the full title is the <title>): a long
+     * unit name must not run off the page. Bold text is ~10 % wider than the estimate. */
+    char line[512];
     if (title) {
-        api_svg_text_px(s, width / 2, 24, 15, API_ANCHOR_MIDDLE, COLOR_TEXT, 1, 0, title);
-        double tw = api_svg_text_width(title, 15);
+        snprintf(line, sizeof line, "%s", title);
+        api_svg_fit_text(line, 15 * 1.1, width - 40);
+        api_svg_text_px(s, width / 2, 24, 15, API_ANCHOR_MIDDLE, COLOR_TEXT, 1, 0, line);
+        double tw = api_svg_text_width(line, 15 * 1.1);
         reserve_box(s, width / 2 - tw / 2, 10, width / 2 + tw / 2, 28);
     }
     if (subtitle && *subtitle) {
-        api_svg_text_px(s, width / 2, 40, 11, API_ANCHOR_MIDDLE, "#666666", 0, 0, subtitle);
-        double tw = api_svg_text_width(subtitle, 11);
+        snprintf(line, sizeof line, "%s", subtitle);
+        api_svg_fit_text(line, 11, width - 40);
+        api_svg_text_px(s, width / 2, 40, 11, API_ANCHOR_MIDDLE, "#666666", 0, 0, line);
+        double tw = api_svg_text_width(line, 11);
         reserve_box(s, width / 2 - tw / 2, 30, width / 2 + tw / 2, 43);
     }
 }
@@ -380,7 +387,9 @@ void api_svg_axes(api_svg *s, api_panel *p, const char *x_title, const char *y_t
     for (size_t i = 0; i < nx; i++) {
         double px = api_panel_px(p, tx[i]);
         api_svg_line_px(s, px, y1, px, y1 + 5, COLOR_FRAME, 1, NULL);
-        if (p->x.log) {
+        if (p->x.no_labels) {
+            continue;
+        } else if (p->x.log) {
             log_label(s, px, y1 + 19, API_ANCHOR_MIDDLE, tx[i], 11, COLOR_TICK);
         } else {
             api_axis_label(&p->x, tx[i], lab, sizeof lab);
@@ -391,7 +400,9 @@ void api_svg_axes(api_svg *s, api_panel *p, const char *x_title, const char *y_t
     for (size_t i = 0; i < ny; i++) {
         double py = api_panel_py(p, ty[i]);
         api_svg_line_px(s, p->x0 - 5, py, p->x0, py, COLOR_FRAME, 1, NULL);
-        if (p->y.log) {
+        if (p->y.no_labels) {
+            continue;
+        } else if (p->y.log) {
             log_label(s, p->x0 - 8, py + 4, API_ANCHOR_END, ty[i], 11, COLOR_TICK);
             wmax = fmax(wmax, 30);
         } else {

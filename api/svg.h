@@ -33,6 +33,7 @@ typedef struct api_axis {
     double step;   /* tick spacing (linear axes); decades per labelled tick (log axes) */
     int log;       /* 1: log10 scale (lo, hi > 0, whole decades) */
     int reversed;  /* 1: lo at the top of a vertical axis / right of a horizontal one */
+    int no_labels; /* 1: grid and tick marks only, the plot labels its categories itself */
 } api_axis;
 
 /* Heckbert's nice number: a 1, 2 or 5 times a power of ten near x > 0 — the nearest when
@@ -79,7 +80,8 @@ typedef struct api_svg {
 
 /* Start a document width x height px into s (caller's storage; api_svg_end or
  * api_svg_fini releases it) with a white background and the title (escaped; NULL none)
- * centred at the top and an optional grey subtitle below it. */
+ * centred at the top and an optional grey subtitle below it, each shortened with an ellipsis
+ * to the width (the full title stays in the document's <title>). */
 void api_svg_begin(
     api_svg *s, double width, double height, const char *title, const char *subtitle);
 

@@ -133,8 +133,12 @@ const char *const *api_sweep_plot_names(void);
 /* "stability-map" (cell grid over the two parameters — a strip for one — coloured by the
  * margin max Re(lambda) on a diverging scale, no-stationary-point and invalid cells marked,
  * the stability boundary emphasised) or "sweep-lines" (margin, frequencies, e' vs the first
- * parameter; one line per value of the second, at most 6). Every sweep result renders both. */
+ * parameter; one line per value of the second, at most 6). A one-parameter result has no
+ * stability map (CORE_E_INVALID, where "plot"). */
 core_code api_sweep_plot(const api_plot_in *in, const char *plot, char **svg, core_err *err);
+/* 1 when a sweep result offers plot: "sweep-lines" always, "stability-map" with two
+ * parameters. */
+int api_sweep_plot_offered(const cJSON *result, const char *plot);
 /* CSV: one row per point. */
 core_code api_sweep_csv(const cJSON *result, char **csv, core_err *err);
 

@@ -262,8 +262,8 @@ void srv_h_jobs_plot(srv_ctx *ctx, srv_req *req, const char *const *params, srv_
 {
     const char *plot = params[1];
     const char *const *names;
-    const char *ms = srv_req_query(req, "mode");
-    int64_t mode = 0;
+    const char *const *qn = api_plot_query_names();
+    api_plot_opts opts;
     srv_job_row row;
     srv_unit_row unit;
     char *result = NULL, *svg = NULL;
@@ -273,9 +273,13 @@ void srv_h_jobs_plot(srv_ctx *ctx, srv_req *req, const char *const *params, srv_
     sqlite3 *db = NULL;
     core_err_clear(&err);
     memset(&unit, 0, sizeof unit);
-    if (ms && !(mode = srv_parse_id(ms))) {
-        srv_resp_problem(resp, req, 400, API_E_SYNTAX, "mode must be a mode number from 1", NULL);
-        return;
+    api_plot_opts_init(&opts);
+    for (size_t i = 0; qn[i]; i++) { /* ?mode=, ?fmax_hz=, ...: api/plot.h checks each */
+        const char *v = srv_req_query(req, qn[i]);
+        if (v && api_plot_opt_set(&opts, qn[i], v, &err) != CORE_OK) {
+            srv_resp_problem(resp, req, 400, API_E_SYNTAX, err.detail, NULL);
+            return;
+        }
     }
     if (!finished_job(ctx, req, resp, params[0], &db, &row, &result, &len))
         return;
@@ -292,8 +296,15 @@ void srv_h_jobs_plot(srv_ctx *ctx, srv_req *req, const char *const *params, srv_
         srv_resp_err(resp, req, &err);
         goto out;
     }
-    if (api_plot_svg(row.type, result, len, unit.body, strlen(unit.body), plot, (size_t)mode, &svg,
-                     &err) != CORE_OK) {
+    if (strcmp(row.type, "sweep") == 0 && !api_plot_offered(row.type, plot, result, len)) {
+        /* a one-parameter sweep has no stability map */
+        char detail[160];
+        snprintf(detail, sizeof detail, "this %s result has no plot '%.64s'", row.type, plot);
+        srv_resp_problem(resp, req, 404, SRV_E_NOT_FOUND, detail, NULL);
+        goto out;
+    }
+    if (api_plot_svg_opts(row.type, result, len, unit.body, strlen(unit.body), plot, &opts, &svg,
+                          &err) != CORE_OK) {
         if (err.code == CORE_E_INVALID && strcmp(err.where, "plot") == 0)
             err.code = SRV_E_NOT_FOUND;
         srv_resp_err(resp, req, &err);

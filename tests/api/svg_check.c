@@ -177,3 +177,149 @@ char *t_read_data(const char *rel, size_t *len)
         *len = n;
     return buf;
 }
+
+/* Attribute `name` of the tag starting at tag (up to its '>') as a number; NAN when absent. */
+static double attr_num(const char *tag, const char *end, const char *name)
+{
+    char key[40];
+    snprintf(key, sizeof key, " %s=\"", name);
+    const char *p = strstr(tag, key);
+    if (!p || p > end)
+        return NAN;
+    return strtod(p + strlen(key), NULL);
+}
+
+static int attr_is(const char *tag, const char *end, const char *name, const char *value)
+{
+    char key[80];
+    snprintf(key, sizeof key, " %s=\"%s\"", name, value);
+    const char *p = strstr(tag, key);
+    return p && p < end;
+}
+
+size_t t_svg_text_boxes(const char *doc, t_text_box *out, size_t max)
+{
+    size_t n = 0;
+    int axis_depth[MAX_DEPTH]; /* per open <g>: 1 when it is an axes group */
+    size_t depth = 0;
+    int in_axis = 0;
+    for (const char *p = doc ? strchr(doc, '<') : NULL; p; p = strchr(p + 1, '<')) {
+        const char *end = strchr(p, '>');
+        if (!end)
+            break;
+        if (strncmp(p, "<g", 2) == 0 && (p[2] == ' ' || p[2] == '>')) {
+            int ax = attr_is(p, end, "class", "axes") || attr_is(p, end, "class", "axis-right");
+            if (end[-1] != '/' && depth < MAX_DEPTH) {
+                axis_depth[depth++] = ax;
+                in_axis += ax;
+            }
+            continue;
+        }
+        if (strncmp(p, "</g>", 4) == 0) {
+            if (depth)
+                in_axis -= axis_depth[--depth];
+            continue;
+        }
+        if (strncmp(p, "<text", 5) != 0 || p[5] != ' ')
+            continue;
+        double x = attr_num(p, end, "x"), y = attr_num(p, end, "y");
+        double size = attr_num(p, end, "font-size");
+        if (isnan(size))
+            size = 12;
+        /* content: code points outside tags, an entity one character */
+        const char *close = strstr(end, "</text>");
+        if (!close)
+            break;
+        size_t chars = 0, k = 0;
+        char text[80];
+        for (const char *c = end + 1; c < close; c++) {
+            if (*c == '<') {
+                c = strchr(c, '>');
+                if (!c || c > close)
+                    break;
+                continue;
+            }
+            if (k + 1 < sizeof text)
+                text[k++] = *c;
+            if (*c == '&') {
+                const char *semi = strchr(c, ';');
+                if (semi && semi < close) {
+                    for (const char *q = c + 1; q <= semi && k + 1 < sizeof text; q++)
+                        text[k++] = *q;
+                    c = semi;
+                }
+                chars++;
+            } else if (((unsigned char)*c & 0xC0) != 0x80) {
+                chars++;
+            }
+        }
+        text[k] = '\0';
+        double w = 0.6 * size * (double)chars, a0 = 0;
+        if (attr_is(p, end, "text-anchor", "middle"))
+            a0 = -w / 2;
+        else if (attr_is(p, end, "text-anchor", "end"))
+            a0 = -w;
+        double rot = 0;
+        const char *tr = strstr(p, " transform=\"rotate(");
+        if (tr && tr < end)
+            rot = strtod(tr + strlen(" transform=\"rotate("), NULL);
+        t_text_box b;
+        if (rot < -45) { /* (dx, dy) -> (dy, -dx) */
+            b = (t_text_box){x - 0.8 * size, y - (a0 + w), x + 0.2 * size, y - a0, 0, ""};
+        } else if (rot > 45) { /* (dx, dy) -> (-dy, dx) */
+            b = (t_text_box){x - 0.2 * size, y + a0, x + 0.8 * size, y + a0 + w, 0, ""};
+        } else {
+            b = (t_text_box){x + a0, y - 0.8 * size, x + a0 + w, y + 0.2 * size, 0, ""};
+        }
+        b.axis = in_axis > 0;
+        memcpy(b.text, text, k + 1);
+        if (n < max)
+            out[n] = b;
+        n++;
+        p = close;
+    }
+    return n;
+}
+
+static void report_add(char *report, size_t n, const char *a, const char *how, const char *b)
+{
+    if (!report || !n)
+        return;
+    size_t used = strlen(report);
+    if (used + 1 < n)
+        snprintf(report + used, n - used, "[%s] %s%s%s; ", a, how, b[0] ? " " : "", b);
+}
+
+size_t
+t_svg_axis_text_overlaps(const char *doc, double width, double height, char *report, size_t n)
+{
+    enum { MAX = 2048 };
+    t_text_box *b = malloc(MAX * sizeof *b);
+    size_t found = 0;
+    if (report && n)
+        report[0] = '\0';
+    if (!b)
+        return 1;
+    size_t nb = t_svg_text_boxes(doc, b, MAX);
+    if (nb > MAX)
+        nb = MAX;
+    const double tol = 0.5;
+    for (size_t i = 0; i < nb; i++) {
+        if ((b[i].x0 < -tol || b[i].y0 < -tol || b[i].x1 > width + tol || b[i].y1 > height + tol)) {
+            found++;
+            report_add(report, n, b[i].text, "outside the document", "");
+        }
+        for (size_t j = i + 1; j < nb; j++) {
+            if (!b[i].axis && !b[j].axis)
+                continue;
+            double ox = fmin(b[i].x1, b[j].x1) - fmax(b[i].x0, b[j].x0);
+            double oy = fmin(b[i].y1, b[j].y1) - fmax(b[i].y0, b[j].y0);
+            if (ox > tol && oy > tol) {
+                found++;
+                report_add(report, n, b[i].text, "overlaps", b[j].text);
+            }
+        }
+    }
+    free(b);
+    return found;
+}

@@ -552,11 +552,12 @@ T_TEST(papers_sweep_plots_and_csv)
             }
         }
         api_free(lines);
-        /* every sweep renders both: a strip map of one parameter, and one line per value
-         * of the second parameter (at most 6 of its 7: rows 0, 1, 2, 3, 4, 6) */
+        /* a one-parameter sweep has no stability map (no second axis: its lines say it);
+         * two parameters give one line per value of the second (at most 6 of its 7: rows 0,
+         * 1, 2, 3, 4, 6) */
         char *strip = s_plot(t1, "stability-map", &rc);
-        T_CHECK_EQ(rc, CORE_OK);
-        T_CHECK(strip && t_svg_well_formed(strip) && t_count(strip, "<rect") >= 13);
+        T_CHECK_EQ(rc, CORE_E_INVALID);
+        T_CHECK(strip == NULL);
         api_free(strip);
         char *rows = s_plot(t2, "sweep-lines", &rc);
         T_CHECK_EQ(rc, CORE_OK);

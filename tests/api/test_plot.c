@@ -57,10 +57,13 @@ T_TEST(plot_names_per_type)
     T_CHECK_STR(n[0], "campbell");
     T_CHECK_STR(n[1], "stability");
     T_CHECK_STR(n[2], "root-locus");
-    T_CHECK(n[3] == NULL);
+    T_CHECK_STR(n[3], "s-plane");
+    T_CHECK(n[4] == NULL);
     n = api_plot_names("modal");
     T_CHECK_STR(n[0], "mode-shape");
-    T_CHECK_STR(n[1], "root-locus");
+    T_CHECK_STR(n[1], "mode-orbits");
+    T_CHECK_STR(n[2], "root-locus");
+    T_CHECK_STR(n[3], "s-plane");
     n = api_plot_names("unbalance_response");
     T_CHECK_STR(n[0], "response");
     T_CHECK_STR(n[2], "bearing-forces");
@@ -411,7 +414,20 @@ T_TEST(plot_csv_campbell)
     line_of(csv, 10, l, sizeof l);
     T_CHECK(strncmp(l, "450,4.1,0.0155,backward,", 24) == 0);
     T_CHECK(strstr(l, ",backward,,,") != NULL);
-    T_CHECK_EQ(t_count(csv, "\r\n"), 12); /* header + 11 speeds */
+    /* header + 11 speeds, an empty line, the critical speeds' header and its 6 rows */
+    T_CHECK_EQ(t_count(csv, "\r\n"), 20);
+    line_of(csv, 12, l, sizeof l);
+    T_CHECK_STR(l, "");
+    line_of(csv, 13, l, sizeof l);
+    T_CHECK_STR(l, "critical_speed_rpm,order,mode,whirl,freq_hz,damping_ratio,"
+                   "amplification_factor,critically_damped");
+    /* closed form s = 60 a / (k - 60 b): mode 1 (a = 5 Hz, b = -0.002 Hz/rpm), order 1:
+     * 300 / 1.12 = 267.857 rpm at 4.464 Hz; the fixture has no damping data for crossings */
+    line_of(csv, 14, l, sizeof l);
+    T_CHECK_STR(l, "267.857143,1,1,backward,4.464286,,,");
+    T_CHECK(strtod(l, NULL) * 1.12 / 300 > 1 - 1e-6 && strtod(l, NULL) * 1.12 / 300 < 1 + 1e-6);
+    line_of(csv, 19, l, sizeof l); /* order 2, mode 3: 720 / 2.6 = 276.923 rpm */
+    T_CHECK(strncmp(l, "276.923077,2,3,backward,9.230769", 32) == 0);
     api_free(csv);
 }
 

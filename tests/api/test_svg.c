@@ -291,8 +291,8 @@ T_TEST(svg_labels_do_not_overlap)
     api_svg s;
     api_svg_begin(&s, 800, 500, NULL, NULL);
     api_panel p = {.x0 = 80, .y0 = 60, .w = 500, .h = 380};
-    p.x = (api_axis){0, 1, 0.2, 0, 0};
-    p.y = (api_axis){0, 1, 0.2, 0, 0};
+    p.x = (api_axis){0, 1, 0.2, 0, 0, 0};
+    p.y = (api_axis){0, 1, 0.2, 0, 0, 0};
     int placed = 0;
     for (int i = 0; i < 4; i++)
         placed += api_svg_label(&s, &p, 300, 250, 10, "#000000", "123.4 rpm");
