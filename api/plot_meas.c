@@ -227,11 +227,12 @@ static core_code spectrum_peaks(
     }
     for (size_t g = 0; g < n_groups; g++) {
         const spec_peak *L = &v[leader[g]];
-        char lab[80];
+        char lab[80], name[32]; /* the result's label as it is ("vortex_rope"): the CSV's */
+        snprintf(name, sizeof name, "%.30s", L->label);
         if (count[g] > 1)
-            snprintf(lab, sizeof lab, "%.30s %.3g Hz \xC2\xB7 %zu ch", L->label, L->f, count[g]);
+            snprintf(lab, sizeof lab, "%s %.3g Hz \xC2\xB7 %zu ch", name, L->f, count[g]);
         else
-            snprintf(lab, sizeof lab, "%.30s %.3g Hz", L->label, L->f);
+            snprintf(lab, sizeof lab, "%s %.3g Hz", name, L->f);
         api_svg_label(s, p, api_panel_px(p, L->f), api_panel_py(p, L->a), 10, "#333333", lab);
     }
     api_svg_group_end(s);

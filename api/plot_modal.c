@@ -494,6 +494,7 @@ core_code api_plot_mode_orbits(const api_plot_in *in, char **svg, core_err *err)
     p.w = API_SVG_WIDTH - M_X0 - 14 - cw - 10 - lw - 6;
     p.x = (api_axis){-1.5, 1.5, 0.5, 0, 0, 0};
     api_axis_nice(&p.y, 0, zmax > 0 ? zmax : 1, 7);
+    p.y.lo = -0.06 * (p.y.hi - p.y.lo); /* room for the top node's orbit */
     p.y.reversed = 1;
     /* data z per px: the receding y axis goes up the page by ORB_KY px per px of x */
     double zpp = (p.y.hi - p.y.lo) / p.h, xpp = (p.x.hi - p.x.lo) / p.w;

@@ -244,12 +244,12 @@ static void fill(const cJSON *a, size_t n, double *dst)
         dst[i] = NAN;
 }
 
-/* What ran: "at 300 rpm", or for a run-up / run-down "ramp 300\xE2\x86\x92500 rpm". */
+/* What ran: "at 300 rpm", or for a run-up / run-down "(ramp 300\xE2\x86\x92500 rpm)". */
 static void speed_of(const cJSON *res, char *out, size_t n)
 {
     double a = api_json_num(res, "speed_rpm"), b = api_json_num(res, "speed_end_rpm");
     if (isfinite(b) && b > 0)
-        snprintf(out, n, "ramp %.5g\xE2\x86\x92%.5g rpm", a, b);
+        snprintf(out, n, "(ramp %.5g\xE2\x86\x92%.5g rpm)", a, b);
     else
         snprintf(out, n, "at %.5g rpm", a);
 }

@@ -213,14 +213,6 @@ core_code api_plot_modal_splane(const api_plot_in *in, char **svg, core_err *err
             ihi = fmax(ihi, im);
         }
     }
-    cJSON_ArrayForEach(e, od)
-    {
-        double sg = api_json_num(e, "sigma");
-        if (isfinite(sg)) {
-            rlo = fmin(rlo, sg);
-            rhi = fmax(rhi, sg);
-        }
-    }
     api_panel p = {.x0 = S_X0, .y0 = S_Y0, .h = S_H};
     p.w = API_SVG_WIDTH - S_X0 - 64 - 14 - S_BAR - 40;
     splane_axes(&p, rlo, rhi, ihi);
@@ -250,14 +242,35 @@ core_code api_plot_modal_splane(const api_plot_in *in, char **svg, core_err *err
         api_svg_group_end(&s);
         k++;
     }
-    size_t n_od = 0;
+    /* Overdamped roots (real) inside the modes' range are crosses on the real axis; the others
+     * (often hundreds of 1/s out) would squash the modes into a corner: a note. */
+    size_t n_od = 0, n_out = 0;
+    double far = 0;
     api_svg_group_begin(&s, "overdamped");
     cJSON_ArrayForEach(e, od)
     {
         double sg = api_json_num(e, "sigma");
-        n_od += api_svg_marker(&s, &p, sg, 0, API_MARKER_CROSS, 9, "#555555", NULL) != 0;
+        if (isfinite(sg) && sg >= p.x.lo && sg <= p.x.hi) {
+            api_svg_marker(&s, &p, sg, 0, API_MARKER_CROSS, 9, "#555555", NULL);
+            n_od++;
+        } else if (isfinite(sg)) {
+            far = n_out++ ? fmin(far, sg) : sg;
+        }
     }
     api_svg_group_end(&s);
+    if (n_out) {
+        char note[120];
+        if (n_out == 1)
+            snprintf(note, sizeof note,
+                     "1 overdamped root (real, \xCF\x83 = \xE2\x88\x92%.4g 1/s) not shown", -far);
+        else
+            snprintf(note, sizeof note,
+                     "%zu overdamped roots (real, down to \xCF\x83 = \xE2\x88\x92%.4g 1/s) not shown",
+                     n_out, -far);
+        api_svg_text_px(&s, p.x0 + 6, p.y0 + 14, 10.5, API_ANCHOR_START, "#555555", 0, 0, note);
+        api_svg_reserve(&s, p.x0 + 4, p.y0 + 2, p.x0 + 8 + api_svg_text_width(note, 10.5),
+                        p.y0 + 18);
+    }
     api_legend lg;
     api_legend_init(&lg);
     static const char *const names[3] = {"forward", "backward", "mixed / planar"};

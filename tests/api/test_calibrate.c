@@ -230,7 +230,8 @@ T_TEST(calib_model_comparison_two_bearings)
     T_CHECK_EQ(api_plot_svg("model_comparison", txt, strlen(txt), unit2_json, strlen(unit2_json),
                             "model-comparison", 0, &svg, &e),
                CORE_OK);
-    T_CHECK(svg && strstr(svg, "<svg") && strstr(svg, "upper static"));
+    /* categories "static", "1x" under each bearing's name (the x axis has no numbers) */
+    T_CHECK(svg && strstr(svg, "<svg") && strstr(svg, ">static<") && strstr(svg, ">upper<"));
     T_CHECK_EQ(api_result_csv("model_comparison", txt, strlen(txt), &csv, &e), CORE_OK);
     T_CHECK(csv && strstr(csv, "lower,model,"));
     api_free(svg);

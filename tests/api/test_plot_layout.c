@@ -133,6 +133,51 @@ static void check_result(const char *what, const char *type, const char *result,
     }
 }
 
+/* The texts that say what ran, on the examples that exercise them. */
+static void check_titles(const char *what, const char *type, const char *result, const char *unit)
+{
+    static const struct {
+        const char *what, *plot, *text;
+    } want[] = {
+        /* kaplan_45mw_runup.json: speed_rpm 300, speed_end_rpm 500 */
+        {"kaplan_45mw_runup", "orbit", "Orbits (ramp 300\xE2\x86\x92" "500 rpm)"},
+        {"kaplan_45mw_runup", "time-series", "Time series (ramp 300\xE2\x86\x92" "500 rpm)"},
+        {"kaplan_45mw_transient", "orbit", "Orbits at 430 rpm"},
+        /* sweep axes: names and units, not JSON Pointers */
+        {"generator_70mw_stability_map", "stability-map", ">generator hub z (m) + 1 linked<"},
+        {"generator_70mw_stability_map", "stability-map", ">generator rim offset (m)<"},
+        {"generator_74mva_pull_lines", "sweep-lines",
+         ">generator magnetic pull k radial (N/m)<"},
+    };
+    for (size_t i = 0; i < sizeof want / sizeof want[0]; i++) {
+        if (strcmp(want[i].what, what) != 0)
+            continue;
+        char *svg = NULL;
+        T_CHECK_EQ(api_plot_svg(type, result, strlen(result), unit, strlen(unit), want[i].plot,
+                                0, &svg, NULL),
+                   CORE_OK);
+        if (!svg || !strstr(svg, want[i].text))
+            t_fail(__FILE__, __LINE__, want[i].plot, "%s: no \"%s\"", what, want[i].text);
+        else
+            t_pass();
+        T_CHECK(svg && !strstr(svg, ">/generator/"));
+        api_free(svg);
+    }
+    /* a one-parameter sweep: lines only */
+    if (strcmp(what, "generator_70mw_d_5pct_offset_lines") == 0) {
+        T_CHECK_EQ(api_plot_offered(type, "stability-map", result, strlen(result)), 0);
+        T_CHECK_EQ(api_plot_offered(type, "sweep-lines", result, strlen(result)), 1);
+        char *svg = NULL;
+        core_err e;
+        core_err_clear(&e);
+        T_CHECK_EQ(api_plot_svg(type, result, strlen(result), unit, strlen(unit),
+                                "stability-map", 0, &svg, &e),
+                   CORE_E_INVALID);
+        T_CHECK_STR(e.where, "plot");
+        T_CHECK(svg == NULL);
+    }
+}
+
 static int cmp_str(const void *a, const void *b)
 {
     return strcmp(*(char *const *)a, *(char *const *)b);
@@ -204,6 +249,7 @@ T_TEST(plot_layout_every_example_request)
             char what[128];
             snprintf(what, sizeof what, "%.*s", (int)(strlen(req_names[r]) - 5), req_names[r]);
             check_result(what, type_buf, res, unit);
+            check_titles(what, type_buf, res, unit);
             n_run++;
         }
         api_free(res);
