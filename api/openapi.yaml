@@ -368,8 +368,15 @@ paths:
         required: true
         description: |
           Plot names per analysis type (another name for the job's type is 404):
-          modal: mode-shape (?mode=N), root-locus;
-          campbell: campbell, stability, root-locus;
+          modal: mode-shape (?mode=N), mode-orbits (?mode=N: the whirl orbit at every node in
+          an oblique 3-D view of the shaft, arrowheads in the direction of whirl), root-locus
+          (damping against natural frequency), s-plane (the eigenvalues, Re λ against Im λ;
+          overdamped roots on the real axis);
+          campbell: campbell (?fmax_hz= / ?fmax_rpm=: top of the frequency axis, default 1.5
+          times the highest order line at the top speed; modes wholly above are named in the
+          subtitle), stability and root-locus (?damping=log_decrement: δ instead of ζ),
+          s-plane (the root locus proper: Re λ against Im λ of every tracked mode, speed as
+          colour);
           unbalance_response: response, response-log, bearing-forces, support-response,
           support-forces (the last two only for a result with a non-empty "supports" member,
           i.e. a unit with bearing supports; 422 "the result has no supports" otherwise:
@@ -379,7 +386,8 @@ paths:
           bracket amplifies, < 1 it isolates);
           static: static-deflection;
           reduction: frequencies;
-          transient: orbit, time-series, poincare, phase;
+          transient: orbit, time-series, poincare, phase (titled "at N rpm", or for a run-up
+          "(ramp A→B rpm)");
           bifurcation: bifurcation, contact-force;
           bearing_coefficients: bearing-coefficients (?mode=N: the N-th bearing of the result),
           pressure, bearing-layout (?mode=N: the N-th bearing, the first when N exceeds the
@@ -388,21 +396,23 @@ paths:
           the subtitle; 422 when the bearing has no "geometry" member, e.g. a result stored
           before it existed);
           bearing_load: load-orbit, load-time;
-          spectrum: spectrum;
+          spectrum: spectrum (one label per source — the same label within 2 df or 2 % on
+          several channels is labelled once, "· N ch" — and only the 8 largest sources);
           bearing_identification: identification;
           shaft_loads: none (?format=csv table only);
           sweep: stability-map (two parameters with two values or more each; B Figs 11–14,
           D Figs 4–7: cells coloured by the margin max Re(λ), no-stationary-point and invalid
           cells marked, the stability boundary drawn heavy), sweep-lines (one parameter: the
-          margin, the frequencies and, for static, e′ against the parameter); the other shape
-          is 404;
+          margin, the frequencies and, for static, e′ against the parameter); a one-parameter
+          sweep has sweep-lines only (stability-map is 404); axes are titled with the
+          parameter's name and unit ("generator rim offset (m)");
           model_comparison, calibrate: model-comparison (measured and model static load
           magnitude and 1x major semi-axis per bearing);
           pull_separation: pull-separation (A Fig 5: the quantity against excitation² with
           the line a + b E²).
         schema:
           type: string
-          enum: [mode-shape, root-locus, campbell, stability, response, response-log,
+          enum: [mode-shape, mode-orbits, root-locus, s-plane, campbell, stability, response, response-log,
                  bearing-forces, support-response, support-forces, static-deflection, frequencies, orbit, time-series, poincare,
                  phase, bifurcation, contact-force, bearing-coefficients, pressure,
                  bearing-layout, load-orbit, load-time, spectrum, identification,
@@ -413,8 +423,20 @@ paths:
       parameters:
         - name: mode
           in: query
-          description: "mode-shape: 1-based mode (default 1); bearing-coefficients, bearing-layout: 1-based bearing of the result"
+          description: "mode-shape, mode-orbits: 1-based mode (default 1); bearing-coefficients, bearing-layout: 1-based bearing of the result"
           schema: { type: integer, minimum: 1 }
+        - name: fmax_hz
+          in: query
+          description: "campbell: top of the frequency axis in Hz (400 when not a number in (0, 1e5])"
+          schema: { type: number, exclusiveMinimum: 0, maximum: 100000 }
+        - name: fmax_rpm
+          in: query
+          description: "campbell: top of the frequency axis in rpm (= fmax_hz × 60)"
+          schema: { type: number, exclusiveMinimum: 0, maximum: 6000000 }
+        - name: damping
+          in: query
+          description: "stability, root-locus (campbell): the damping axis; log_decrement plots δ = 2πζ / √(1 − ζ²)"
+          schema: { enum: [ratio, log_decrement], default: ratio }
       responses:
         "200":
           description: SVG 1.1
@@ -1354,6 +1376,7 @@ components:
       properties:
         bearing_coefficients: { $ref: "#/components/schemas/BearingCoefficientsUsed" }
         speed_rpm: { type: number }
+        speed_end_rpm: { type: number, description: "a run-up / run-down: the speed at the end (the request's speed_end_rpm)" }
         revolutions: { type: number }
         initial: { enum: [rest, static, given] }
         model: { enum: [full, reduced] }

@@ -264,9 +264,10 @@ core_code api_plot_modal_splane(const api_plot_in *in, char **svg, core_err *err
             snprintf(note, sizeof note,
                      "1 overdamped root (real, \xCF\x83 = \xE2\x88\x92%.4g 1/s) not shown", -far);
         else
-            snprintf(note, sizeof note,
-                     "%zu overdamped roots (real, down to \xCF\x83 = \xE2\x88\x92%.4g 1/s) not shown",
-                     n_out, -far);
+            snprintf(
+                note, sizeof note,
+                "%zu overdamped roots (real, down to \xCF\x83 = \xE2\x88\x92%.4g 1/s) not shown",
+                n_out, -far);
         api_svg_text_px(&s, p.x0 + 6, p.y0 + 14, 10.5, API_ANCHOR_START, "#555555", 0, 0, note);
         api_svg_reserve(&s, p.x0 + 4, p.y0 + 2, p.x0 + 8 + api_svg_text_width(note, 10.5),
                         p.y0 + 18);

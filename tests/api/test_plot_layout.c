@@ -140,21 +140,24 @@ static void check_titles(const char *what, const char *type, const char *result,
         const char *what, *plot, *text;
     } want[] = {
         /* kaplan_45mw_runup.json: speed_rpm 300, speed_end_rpm 500 */
-        {"kaplan_45mw_runup", "orbit", "Orbits (ramp 300\xE2\x86\x92" "500 rpm)"},
-        {"kaplan_45mw_runup", "time-series", "Time series (ramp 300\xE2\x86\x92" "500 rpm)"},
+        {"kaplan_45mw_runup", "orbit",
+         "Orbits (ramp 300\xE2\x86\x92"
+         "500 rpm)"},
+        {"kaplan_45mw_runup", "time-series",
+         "Time series (ramp 300\xE2\x86\x92"
+         "500 rpm)"},
         {"kaplan_45mw_transient", "orbit", "Orbits at 430 rpm"},
         /* sweep axes: names and units, not JSON Pointers */
         {"generator_70mw_stability_map", "stability-map", ">generator hub z (m) + 1 linked<"},
         {"generator_70mw_stability_map", "stability-map", ">generator rim offset (m)<"},
-        {"generator_74mva_pull_lines", "sweep-lines",
-         ">generator magnetic pull k radial (N/m)<"},
+        {"generator_74mva_pull_lines", "sweep-lines", ">generator magnetic pull k radial (N/m)<"},
     };
     for (size_t i = 0; i < sizeof want / sizeof want[0]; i++) {
         if (strcmp(want[i].what, what) != 0)
             continue;
         char *svg = NULL;
-        T_CHECK_EQ(api_plot_svg(type, result, strlen(result), unit, strlen(unit), want[i].plot,
-                                0, &svg, NULL),
+        T_CHECK_EQ(api_plot_svg(type, result, strlen(result), unit, strlen(unit), want[i].plot, 0,
+                                &svg, NULL),
                    CORE_OK);
         if (!svg || !strstr(svg, want[i].text))
             t_fail(__FILE__, __LINE__, want[i].plot, "%s: no \"%s\"", what, want[i].text);
@@ -170,8 +173,8 @@ static void check_titles(const char *what, const char *type, const char *result,
         char *svg = NULL;
         core_err e;
         core_err_clear(&e);
-        T_CHECK_EQ(api_plot_svg(type, result, strlen(result), unit, strlen(unit),
-                                "stability-map", 0, &svg, &e),
+        T_CHECK_EQ(api_plot_svg(type, result, strlen(result), unit, strlen(unit), "stability-map",
+                                0, &svg, &e),
                    CORE_E_INVALID);
         T_CHECK_STR(e.where, "plot");
         T_CHECK(svg == NULL);

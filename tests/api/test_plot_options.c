@@ -81,9 +81,9 @@ T_TEST(plot_options_parse)
     T_CHECK_EQ(api_plot_opt_set(&o, "mode", "3", &e), CORE_OK);
     T_CHECK_EQ(o.mode, 3);
     static const char *const bad[][2] = {
-        {"fmax_hz", "0"},   {"fmax_hz", "-5"},  {"fmax_hz", "abc"},  {"fmax_hz", "1e6"},
-        {"fmax_hz", ""},    {"fmax_hz", "5Hz"}, {"fmax_rpm", "nan"}, {"damping", "zeta"},
-        {"mode", "0"},      {"mode", "zero"},   {"mode", "-1"},      {"mode", "2.5"},
+        {"fmax_hz", "0"}, {"fmax_hz", "-5"},  {"fmax_hz", "abc"},  {"fmax_hz", "1e6"},
+        {"fmax_hz", ""},  {"fmax_hz", "5Hz"}, {"fmax_rpm", "nan"}, {"damping", "zeta"},
+        {"mode", "0"},    {"mode", "zero"},   {"mode", "-1"},      {"mode", "2.5"},
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         core_err_clear(&e);
@@ -185,8 +185,8 @@ T_TEST(plot_options_s_plane)
     T_CHECK(hi >= wd && hi < wd * 1.5);
     T_CHECK_EQ(t_count(svg, "class=\"mode\""), 3);
     /* the overdamped root (sigma = -310.5 1/s) would squash the modes: a note, not drawn */
-    T_CHECK(strstr(svg, "1 overdamped root (real, \xCF\x83 = \xE2\x88\x92" "310.5 1/s) not shown") !=
-            NULL);
+    T_CHECK(strstr(svg, "1 overdamped root (real, \xCF\x83 = \xE2\x88\x92"
+                        "310.5 1/s) not shown") != NULL);
     api_free(svg);
     /* campbell: one marker per finite root (4 modes x 11 speeds, mode 4 null at 2 speeds) */
     svg = fixture_svg("campbell", "s-plane", &o);
