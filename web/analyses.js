@@ -19,8 +19,9 @@ const rangeOf = (v, p) => ({ from: v(p + '-from'), to: v(p + '-to'), steps: v(p 
 
 // Measurement selectors: options filled by setMeasurementOptions (class meas-select).
 const measSel = (id) => sel(id, '/measurement_id', 'Measurement', () => [], '', { cls: 'meas-select' });
+const REF_TEXT = 'standstill record (pre-load)';
 const refSel = (id) => sel(id, '/reference_measurement_id', 'Reference', () => [], '', { cls: 'meas-select', optional: true,
-  unitText: 'standstill record (pre-load)' });
+  ref: true, unitText: REF_TEXT });
 function withMeas(req, v, id, refId) {
   const m = v(id, 'str');
   if (m !== '') req.measurement_id = Number(m);
@@ -125,9 +126,9 @@ export const ANALYSES = [
     fields: () => [measSel('sl-meas')],
     build: (v) => withMeas({ type: 'shaft_loads' }, v, 'sl-meas') },
   { type: 'bearing_identification', label: 'Bearing k, c identification', group: 'Measurements',
-    fields: (c) => [measSel('bi-meas'), sel('bi-bearing', '/bearing', 'Bearing', () => c.bearings.map((n) => [n, n]), c.bearings[0] || ''),
+    fields: (c) => [measSel('bi-meas'), refSel('bi-ref'), sel('bi-bearing', '/bearing', 'Bearing', () => c.bearings.map((n) => [n, n]), c.bearings[0] || ''),
       num('bi-lowpass', '/lowpass_hz', 'Low-pass', 8, 'Hz', { min: 0 })],
-    build: (v) => withMeas({ type: 'bearing_identification', bearing: v('bi-bearing', 'str'), lowpass_hz: v('bi-lowpass') }, v, 'bi-meas') },
+    build: (v) => withMeas({ type: 'bearing_identification', bearing: v('bi-bearing', 'str'), lowpass_hz: v('bi-lowpass') }, v, 'bi-meas', 'bi-ref') },
   { type: 'model_comparison', label: 'Model vs measured bearing loads', group: 'Measurements',
     fields: () => [measSel('mc-meas'), refSel('mc-ref'), num('mc-lowpass', '/lowpass_hz', 'Low-pass', 30, 'Hz (0 = off)', { min: 0 })],
     build: (v) => withMeas({ type: 'model_comparison', lowpass_hz: v('mc-lowpass') }, v, 'mc-meas', 'mc-ref') },
@@ -202,7 +203,25 @@ export function setMeasurementOptions(root, list) {
       s.appendChild(h('option', { value: String(m.id), text: '#' + m.id + ' ' + (m.title || '') + (m.speed_rpm !== undefined ? ', ' + fmtNum(m.speed_rpm) + ' rpm' : '') }));
     }
     if ([...s.options].some((o) => o.value === keep) && keep !== '') s.value = keep;
+    if (s.dataset.ref === '1') presetReference(s, list);
   }
+}
+
+// A reference selector defaults to the unit's standstill record (the newest at 0 rpm): without
+// it the spokes' pre-load reads as hundreds of kN of "static" load (paper A). The note beside
+// the selector says which record was preset, or that the unit has none; a choice of the user's
+// (a change event) is kept.
+function presetReference(s, list) {
+  if (!s.dataset.wired) {
+    s.dataset.wired = '1';
+    s.addEventListener('change', () => { s.dataset.userSet = '1'; });
+  }
+  const still = list.filter((m) => m.speed_rpm === 0).pop();
+  const note = s.closest('label') && s.closest('label').querySelector('.funit');
+  if (s.dataset.userSet !== '1') s.value = still ? String(still.id) : '';
+  if (!note) return;
+  if (still) note.textContent = REF_TEXT + ': preset to #' + still.id + ', the unit\'s standstill record (0 rpm)';
+  else note.textContent = REF_TEXT + ': this unit has no standstill (0 rpm) record — without one the pre-load reads as load';
 }
 
 // ---- key tables of the results --------------------------------------------------------------
@@ -447,7 +466,7 @@ function sweepTables(r) {
     }
     wrap.appendChild(h('table', { class: 'grid sweep-grid', id: 'sweep-grid' },
       h('caption', { text: 'max Re λ (1/s): rows ' + name(ps[1]) + ', columns ' + name(ps[0]) + ' (blue stable, red unstable, grey no stationary point)' }),
-      h('thead', null, h('tr', null, h('th', { text: '' }), v0.map((x) => h('th', { class: 'num', text: fmtNum(x, 4) })))), tb));
+      h('thead', null, h('tr', null, h('td', { class: 'corner' }), v0.map((x) => h('th', { class: 'num', text: fmtNum(x, 4) })))), tb));
   }
   const shown = pts.slice(0, 400);
   const det = h('details', { class: 'long-table', open: pts.length <= 30 },

@@ -76,10 +76,11 @@ export function jobUrl(jid, rest) {
 }
 
 // Plots each analysis type offers (api_plot_names in api/plot.c, plot_rub.c, plot_meas.c,
-// plot_bearing.c); mode-shape takes ?mode=N. shaft_loads has a table only.
+// plot_bearing.c); mode-shape and mode-orbits take ?mode=N, campbell ?fmax_hz=, stability and
+// root-locus ?damping=log_decrement. shaft_loads has a table only.
 export const PLOTS = {
-  modal: ['mode-shape', 'root-locus'],
-  campbell: ['campbell', 'stability', 'root-locus'],
+  modal: ['mode-shape', 'mode-orbits', 'root-locus', 's-plane'],
+  campbell: ['campbell', 'stability', 'root-locus', 's-plane'],
   // support-response / support-forces only for results with supports (app.js filters)
   unbalance_response: ['response', 'response-log', 'bearing-forces', 'support-response', 'support-forces'],
   static: ['static-deflection'],
@@ -91,7 +92,7 @@ export const PLOTS = {
   spectrum: ['spectrum'],
   shaft_loads: [],
   bearing_identification: ['identification'],
-  sweep: ['stability-map', 'sweep-lines'], // the order by the number of parameters
+  sweep: ['stability-map', 'sweep-lines'], // one parameter: sweep-lines only (app.js)
   model_comparison: ['model-comparison'],
   calibrate: ['model-comparison'],
   pull_separation: ['pull-separation'],

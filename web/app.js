@@ -141,10 +141,11 @@ async function route() {
 // ---- home: units list + create -----------------------------------------------------------
 async function renderHome(main, focusNew, seq) {
   state.unitId = null;
-  const listSec = h('section', { class: 'card', id: 'units' }, h('h2', { text: 'Units' }));
+  const listSec = h('section', { class: 'card', id: 'units' }, h('h2', { text: 'Stored units' }));
   const body = h('div', { class: 'units-body' }, h('p', { class: 'muted', text: 'Loading units…' }));
   listSec.appendChild(body);
   const createSec = renderCreate();
+  main.appendChild(h('h1', { text: 'Units' }));
   main.appendChild(h('div', { class: 'home-grid' }, listSec, createSec));
   if (focusNew) createSec.scrollIntoView();
   const res = await api.units();
@@ -249,7 +250,7 @@ async function renderUnitPage(main, id, jobId, seq) {
   dataCard.appendChild(revisionEditor(id, unit));
 
   const formCard = h('section', { class: 'card', id: 'analysis' }, h('h2', { text: 'New analysis' }), analysisForm(id, unit));
-  const jobsCard = h('section', { class: 'card', id: 'jobs' }, h('h2', { text: 'Jobs' }), h('div', { id: 'jobs-body' }));
+  const jobsCard = h('section', { class: 'card', id: 'jobs' }, h('h2', { text: 'Jobs' }), h('div', { id: 'jobs-body', tabindex: '0', role: 'region', 'aria-label': 'Jobs' }));
   const jobCard = h('section', { class: 'card', id: 'job' });
 
   main.appendChild(h('div', { class: 'unit-grid' }, drawCard, h('div', { class: 'side' }, dataCard)));
@@ -469,7 +470,8 @@ function numField(id, label, value, unitText, attrs) {
 }
 
 function selectField(f) {
-  const s = h('select', { id: f.id, name: f.id, class: f.cls || null, 'data-optional': f.optional ? '1' : null });
+  const s = h('select', { id: f.id, name: f.id, class: f.cls || null, 'data-optional': f.optional ? '1' : null,
+                          'data-ref': f.ref ? '1' : null });
   const opts = typeof f.options === 'function' ? f.options() : f.options;
   for (const [v, t] of opts) s.appendChild(h('option', { value: v, text: t }));
   if (f.value !== undefined && opts.some(([v]) => v === f.value)) s.value = f.value;
@@ -702,6 +704,35 @@ function showJob(jid) {
   tick();
 }
 
+// Point a plot figure at its SVG with query q ('' or '?fmax_hz=5&...'); the download follows.
+function setPlotSrc(f, jid, name, q, suffix) {
+  const src = jobUrl(jid, '/plots/' + name + '.svg' + q);
+  f.fig.classList.remove('broken');
+  f.img.src = src;
+  f.dl.href = src;
+  f.zoom.href = src;
+  f.dl.setAttribute('download', 'job-' + jid + '-' + name + (suffix ? '-' + suffix : '') + '.svg');
+}
+
+// Campbell: the top of the frequency axis (?fmax_hz=); stability, damping map: zeta or delta.
+function plotControls(f, jid, name) {
+  const cap = f.fig.querySelector('figcaption');
+  if (name === 'campbell') {
+    const id = 'fmax-' + name;
+    const inp = h('input', { id, type: 'number', min: '0', step: 'any', inputmode: 'decimal', class: 'fmax' });
+    inp.addEventListener('change', () => {
+      const v = Number(inp.value);
+      setPlotSrc(f, jid, name, inp.value !== '' && v > 0 ? '?fmax_hz=' + encodeURIComponent(inp.value) : '', inp.value ? 'to-' + inp.value + 'hz' : '');
+    });
+    cap.append(' ', h('label', { class: 'inline', for: id, text: 'frequency axis up to (Hz) ' }), inp);
+  } else if (name === 'stability' || name === 'root-locus') {
+    const id = 'damping-' + name;
+    const sel = h('select', { id }, h('option', { value: 'ratio', text: 'damping ratio ζ' }), h('option', { value: 'log_decrement', text: 'log decrement δ' }));
+    sel.addEventListener('change', () => setPlotSrc(f, jid, name, sel.value === 'ratio' ? '' : '?damping=log_decrement', sel.value === 'ratio' ? '' : 'logdec'));
+    cap.append(' ', h('label', { class: 'inline', for: id, text: 'axis ' }), sel);
+  }
+}
+
 function plotFigure(jid, name, label) {
   const src = jobUrl(jid, '/plots/' + name + '.svg');
   const img = h('img', { src, alt: label + ' (job ' + jid + ')', 'data-plot': name, class: 'plot', decoding: 'async' });
@@ -723,7 +754,8 @@ function plotFigure(jid, name, label) {
   return { fig, img, dl, zoom };
 }
 
-const PLOT_LABELS = { campbell: 'Campbell diagram', stability: 'Stability (damping ratio vs speed)', 'root-locus': 'Root locus',
+const PLOT_LABELS = { campbell: 'Campbell diagram', stability: 'Stability (damping vs speed)', 'root-locus': 'Damping vs natural frequency',
+                      's-plane': 'Root locus (s-plane)', 'mode-orbits': 'Mode orbits (3-D view)',
                       'mode-shape': 'Mode shape', response: 'Unbalance response', 'response-log': 'Unbalance response (log scale)',
                       'bearing-forces': 'Bearing forces', 'support-response': 'Support response (brackets)',
                       'support-forces': 'Support forces to ground vs bearing forces' };
@@ -736,20 +768,30 @@ async function showResult(out, job) {
   if (!res.ok) { out.appendChild(problemBox(res.status, res.body)); return; }
   const r = res.body || {};
   const plots = h('div', { class: 'plots', id: 'plots' });
-  const tables = h('div', { class: 'results', id: 'results' });
+  // a scroll container on a phone: focusable so the keyboard can scroll it (style.css)
+  const tables = h('div', { class: 'results', id: 'results', tabindex: '0', role: 'region', 'aria-label': 'Result tables' });
   const downloads = h('p', { class: 'downloads', id: 'downloads' }, h('span', { text: 'Download: ' }),
     h('a', { href: jobUrl(jid, '/result'), download: 'job-' + jid + '.json', text: 'result JSON' }), ' · ',
     h('a', { href: jobUrl(jid, '/result?format=csv'), download: 'job-' + jid + '.csv', text: 'CSV' }));
   let names = PLOTS[type] || [];
-  // a sweep of two parameters leads with the stability map, one of one parameter with the lines
-  // (both render for either; the map of one parameter is a strip, so it goes second)
-  if (type === 'sweep') names = Array.isArray(r.parameters) && r.parameters.length === 2 ? ['stability-map', 'sweep-lines'] : ['sweep-lines', 'stability-map'];
+  // a sweep of two parameters leads with the stability map
+  // a one-parameter sweep has its lines only (no stability map: api/plot_sweep.c)
+  if (type === 'sweep') names = Array.isArray(r.parameters) && r.parameters.length === 2 ? ['stability-map', 'sweep-lines'] : ['sweep-lines'];
   // the support plots exist only for a unit with bearing supports (422 otherwise)
   if (type === 'unbalance_response' && !(Array.isArray(r.supports) && r.supports.length)) names = names.filter((n) => !n.startsWith('support-'));
   const late = []; // tables that go below the type's main table
+  const modeFigs = []; // mode-shape and mode-orbits follow one mode selector
   for (const name of names) {
     const label = PLOT_LABELS[name] || PLOT_LABELS_MORE[name] || name;
-    if (name === 'mode-shape') {
+    if (name === 'mode-orbits' && modeFigs.length) {
+      const f = plotFigure(jid, name, label);
+      modeFigs.push([f, name]);
+      const sel = $('#mode-select', plots);
+      const set = () => setPlotSrc(f, jid, name, '?mode=' + encodeURIComponent(sel.value), 'mode-' + sel.value);
+      sel.addEventListener('change', set);
+      set();
+      plots.appendChild(f.fig);
+    } else if (name === 'mode-shape') {
       const modes = Array.isArray(r.modes) ? r.modes : [];
       const sel = h('select', { id: 'mode-select', 'aria-label': 'Mode' });
       (modes.length ? modes : [{ index: 1 }]).forEach((m, i) => {
@@ -757,6 +799,7 @@ async function showResult(out, job) {
         sel.appendChild(h('option', { value: String(idx), text: 'mode ' + idx + (m.freq_hz !== undefined ? ' — ' + fmtNum(m.freq_hz, 4) + ' Hz' + (m.whirl ? ', ' + m.whirl : '') : '') }));
       });
       const f = plotFigure(jid, 'mode-shape', label);
+      modeFigs.push([f, name]);
       const setMode = () => {
         const src = jobUrl(jid, '/plots/mode-shape.svg?mode=' + encodeURIComponent(sel.value));
         f.fig.classList.remove('broken');
@@ -798,7 +841,9 @@ async function showResult(out, job) {
       f.fig.querySelector('figcaption').appendChild(h('label', { class: 'inline' }, ' ', sel));
       plots.appendChild(f.fig);
     } else {
-      plots.appendChild(plotFigure(jid, name, label).fig);
+      const f = plotFigure(jid, name, label);
+      if (type === 'campbell') plotControls(f, jid, name);
+      plots.appendChild(f.fig);
     }
     downloads.append(' · ', h('a', { href: jobUrl(jid, '/plots/' + name + '.svg'), download: 'job-' + jid + '-' + name + '.svg', text: name + '.svg' }));
   }

@@ -32,11 +32,13 @@ const looksJson = (name, text) => /\.json$/i.test(name || '') || /^\s*\{/.test(t
 export function measurementsCard(unitId, unit, opts) {
   const status = h('span', { class: 'status-line', id: 'meas-status', 'aria-live': 'polite' });
   const errs = h('div', { id: 'meas-errors', 'aria-live': 'polite' });
-  const listBody = h('div', { id: 'meas-list' }, h('p', { class: 'muted', text: 'Loading measurements…' }));
-  const detail = h('div', { id: 'meas-detail' });
-  const title = h('input', { id: 'meas-title', type: 'text', placeholder: 'optional', 'aria-label': 'Title' });
-  const rate = h('input', { id: 'meas-rate', type: 'number', step: 'any', min: '0', placeholder: 'optional', 'aria-label': 'Sample rate' });
-  const speed = h('input', { id: 'meas-speed', type: 'number', step: 'any', min: '0', placeholder: 'optional', 'aria-label': 'Speed' });
+  const listBody = h('div', { id: 'meas-list', tabindex: '0', role: 'region', 'aria-label': 'Stored measurements' }, h('p', { class: 'muted', text: 'Loading measurements…' }));
+  const detail = h('div', { id: 'meas-detail', tabindex: '0', role: 'region', 'aria-label': 'Channels of the record' });
+  // The server requires a title and a sample rate (from these or the CSV's first line); the
+  // speed is optional (server/handlers_measurements.c, api/measurement.c).
+  const title = h('input', { id: 'meas-title', type: 'text', required: true });
+  const rate = h('input', { id: 'meas-rate', type: 'number', step: 'any', min: '0', required: true });
+  const speed = h('input', { id: 'meas-speed', type: 'number', step: 'any', min: '0' });
   const query = () => ({ title: title.value.trim(), sample_rate_hz: rate.value, speed_rpm: speed.value });
 
   async function upload(text, name) {
@@ -62,11 +64,12 @@ export function measurementsCard(unitId, unit, opts) {
     if (f) await upload(await f.text(), f.name);
     file.value = '';
   });
-  const drop = h('div', { class: 'dropzone', id: 'meas-drop', tabindex: '0', role: 'button',
-                          'aria-label': 'Drop a CSV or JSON measurement here, or choose a file' },
+  // The zone is a drop target only; the keyboard reaches the file chooser as a real button.
+  const choose = h('button', { type: 'button', class: 'filebtn', id: 'meas-choose', text: 'choose a file', onclick: () => file.click() });
+  const drop = h('div', { class: 'dropzone', id: 'meas-drop' },
     h('strong', { text: 'Drop a CSV measurement here' }),
     h('span', { class: 'muted', text: ' — first line "# {metadata JSON}" (optional), a header row of channel names, rows of numbers — or ' }),
-    h('label', { class: 'filebtn', for: 'meas-file', text: 'choose a file' }), file);
+    choose, file);
   drop.addEventListener('dragenter', (e) => { e.preventDefault(); drop.classList.add('over'); });
   drop.addEventListener('dragover', (e) => { e.preventDefault(); if (e.dataTransfer) e.dataTransfer.dropEffect = 'copy'; drop.classList.add('over'); });
   drop.addEventListener('dragleave', () => drop.classList.remove('over'));
@@ -77,7 +80,6 @@ export function measurementsCard(unitId, unit, opts) {
     if (!f) { status.textContent = 'Nothing to upload: drop a file.'; return; }
     await upload(await f.text(), f.name);
   });
-  drop.addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key === ' ') { e.preventDefault(); file.click(); } });
 
   const paste = h('textarea', { id: 'meas-json', class: 'json small', spellcheck: 'false', wrap: 'off', 'aria-label': 'Measurement JSON',
                                 placeholder: '{"title": "...", "sample_rate_hz": 200, "speed_rpm": 125, "channels": [{"name": "s0", "kind": "spoke_strain", "bearing": "...", "angle_deg": 0, "E": 2.06e11, "area": 0.025, "samples": [...]}]}' });
@@ -117,7 +119,7 @@ export function measurementsCard(unitId, unit, opts) {
     listBody.appendChild(h('table', { class: 'grid', id: 'meas-table' }, h('thead', null, h('tr', null,
       h('th', { class: 'num', text: 'Id' }), h('th', { text: 'Title' }), h('th', { class: 'num', text: 'Speed (rpm)' }),
       h('th', { class: 'num', text: 'Rate (Hz)' }), h('th', { class: 'num', text: 'Channels' }), h('th', { class: 'num', text: 'Samples' }),
-      h('th', { class: 'num', text: 'Duration (s)' }), h('th', { text: 'Stored' }), h('th', { text: '' }))), tb));
+      h('th', { class: 'num', text: 'Duration (s)' }), h('th', { text: 'Stored' }), h('th', { text: 'Actions' }))), tb));
     return list;
   }
 
@@ -160,9 +162,9 @@ export function measurementsCard(unitId, unit, opts) {
   const card = h('section', { class: 'card', id: 'measurements' }, h('h2', { text: 'Measurements' }),
     drop,
     h('div', { class: 'row meas-meta' }, h('span', { class: 'muted', text: 'For CSV without these in its first line:' }),
-      h('label', { class: 'inline', for: 'meas-title', text: 'title ' }), title,
-      h('label', { class: 'inline', for: 'meas-rate', text: 'sample rate (Hz) ' }), rate,
-      h('label', { class: 'inline', for: 'meas-speed', text: 'speed (rpm) ' }), speed),
+      h('label', { class: 'inline', for: 'meas-title', text: 'title (required) ' }), title,
+      h('label', { class: 'inline', for: 'meas-rate', text: 'sample rate (Hz, required) ' }), rate,
+      h('label', { class: 'inline', for: 'meas-speed', text: 'speed (rpm, optional) ' }), speed),
     h('details', { class: 'paste' }, h('summary', { text: 'Paste a measurement as JSON' }), paste, h('div', { class: 'row' }, pasteBtn)),
     h('div', { class: 'row' }, status), errs, listBody, detail);
   card.refresh = refresh;

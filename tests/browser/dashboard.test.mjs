@@ -172,7 +172,7 @@ try {
   const prog = await page.$eval('#job-progress', (p) => ({ value: p.value, max: p.max }));
   check('progress bar finished (value = max = 1)', prog.value === 1 && prog.max === 1, JSON.stringify(prog));
 
-  for (const name of ['campbell', 'stability', 'root-locus']) {
+  for (const name of ['campbell', 'stability', 'root-locus', 's-plane']) {
     const sel = `img[data-plot="${name}"]`;
     let w = 0;
     try {
@@ -195,7 +195,7 @@ try {
   const csv = await page.request.get(BASE + `/api/v1/jobs/${jid}/result?format=csv`);
   check('CSV download link answers 200', csv.status() === 200, csv.status());
   const links = await page.$$eval('#downloads a', (as) => as.map((a) => a.getAttribute('href')));
-  check('download links for JSON, CSV and the three SVGs', links.length === 5, JSON.stringify(links));
+  check('download links for JSON, CSV and the four SVGs', links.length === 6, JSON.stringify(links));
   const jobsRows = await page.$$eval('#jobs-table tbody tr', (trs) => trs.length);
   check('jobs list shows the job', jobsRows >= 1, jobsRows);
 

@@ -3,7 +3,7 @@
 # (scripts/run_tests.sh) from the repo root after the C tests. Installs playwright-core from
 # the lockfile when node_modules is missing (never a browser: it drives Debian's
 # /usr/bin/chromium), starts the server on a free loopback port with a temporary database,
-# runs dashboard.test.mjs, stops the server. Ends with exactly one line "N passed, N failed"
+# runs every *.test.mjs (dashboard, layout), stops the server. Ends with exactly one line "N passed, N failed"
 # and exits non-zero on any failure. Screenshot: tests/browser/artifacts/dashboard.png.
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
@@ -39,8 +39,8 @@ fail() {
 command -v node >/dev/null 2>&1 || fail "node not found (sh scripts/bootstrap.sh test)"
 command -v curl >/dev/null 2>&1 || fail "curl not found (sh scripts/bootstrap.sh build)"
 
-if [ ! -d "$here/node_modules/playwright-core" ]; then
-    echo "browser: installing playwright-core (npm ci)" >&2
+if [ ! -d "$here/node_modules/playwright-core" ] || [ ! -d "$here/node_modules/axe-core" ]; then
+    echo "browser: installing playwright-core and axe-core (npm ci)" >&2
     (cd "$here" && npm ci --no-audit --no-fund >&2) || fail "npm ci in tests/browser failed"
 fi
 
@@ -68,23 +68,28 @@ if [ -z "$port" ] || [ $i -ge 300 ]; then
 fi
 [ -n "$port" ] || fail "server did not start"
 
-HYDROROTOR_URL="http://127.0.0.1:$port" timeout 600 node "$here/dashboard.test.mjs" >"$tmp/test.out" 2>&1
-rc=$?
-grep -v -E '^[0-9]+ passed, [0-9]+ failed$' "$tmp/test.out"
-line=$(grep -E '^[0-9]+ passed, [0-9]+ failed$' "$tmp/test.out" | tail -n 1)
+# Every *.test.mjs here (dashboard, layout, ...) against the same server; the counts add up.
+rc=0
+np=0
+nf=0
+for t in "$here"/*.test.mjs; do
+    HYDROROTOR_URL="http://127.0.0.1:$port" timeout 600 node "$t" >"$tmp/test.out" 2>&1
+    trc=$?
+    grep -v -E '^[0-9]+ passed, [0-9]+ failed$' "$tmp/test.out"
+    tline=$(grep -E '^[0-9]+ passed, [0-9]+ failed$' "$tmp/test.out" | tail -n 1)
+    [ -n "$tline" ] || tline="0 passed, 1 failed"
+    tp=$(echo "$tline" | sed 's/ passed.*//')
+    tf=$(echo "$tline" | sed 's/.*passed, \([0-9]*\) failed/\1/')
+    [ $trc -ne 0 ] && [ "$tf" -eq 0 ] && tf=1 # died after a clean count: still a failure
+    np=$((np + tp))
+    nf=$((nf + tf))
+    [ $trc -ne 0 ] && rc=$trc
+done
+line="$np passed, $nf failed"
 if [ $rc -ne 0 ]; then
     echo "browser: server log (last 30 lines):"
     tail -n 30 "$tmp/server.log"
 fi
 cleanup
-if [ -z "$line" ]; then
-    echo "0 passed, 1 failed"
-    exit 1
-fi
-if [ $rc -ne 0 ] && echo "$line" | grep -q ' 0 failed$'; then
-    # The test process died after printing a clean count: still a failure.
-    echo "$(echo "$line" | sed 's/ passed.*//') passed, 1 failed"
-    exit 1
-fi
 echo "$line"
-exit $rc
+[ "$nf" -eq 0 ] && [ $rc -eq 0 ]
