@@ -175,6 +175,37 @@ void api_plot_zero_line(api_svg *s, const api_panel *p, int log_decrement)
     api_svg_line_px(s, p->x0, pz, p->x0 + p->w, pz, "#000000", 1.8, NULL);
 }
 
+void api_plot_modes_by_whirl(api_svg *s,
+                             const api_panel *p,
+                             const cJSON *modes,
+                             void (*xy)(const cJSON *mode, double *x, double *y),
+                             api_legend *lg)
+{
+    static const api_marker mk[3] = {API_MARKER_CIRCLE, API_MARKER_SQUARE, API_MARKER_TRIANGLE};
+    static const char *const names[3] = {"forward", "backward", "mixed / planar"};
+    int seen[3] = {0, 0, 0};
+    size_t k = 0;
+    const cJSON *e;
+    cJSON_ArrayForEach(e, modes)
+    {
+        double x, y, idx = api_json_num(e, "index");
+        xy(e, &x, &y);
+        int fam = api_whirl_family(api_json_str(e, "whirl"));
+        seen[fam] = 1;
+        char lab[24];
+        snprintf(lab, sizeof lab, "%d", isfinite(idx) ? (int)idx : (int)k + 1);
+        api_svg_group_begin(s, "mode");
+        if (api_svg_marker(s, p, x, y, mk[fam], 9, "#222222", api_color((api_family)fam, 0)))
+            api_svg_label(s, p, api_panel_px(p, x), api_panel_py(p, y), 10, "#222222", lab);
+        api_svg_group_end(s);
+        k++;
+    }
+    for (int f = 0; f < 3; f++)
+        if (seen[f])
+            api_legend_add(lg, names[f], &(api_style){"#222222", 1, NULL, NULL, 0}, mk[f],
+                           api_color((api_family)f, 0));
+}
+
 /* ---- documents ------------------------------------------------------------------------ */
 
 static cJSON *parse(const char *json, size_t len, const char *where, core_err *err)

@@ -90,6 +90,15 @@ int api_whirl_family(const char *whirl);
  * log_decrement) and an emphasised zero line. */
 void api_plot_zero_line(api_svg *s, const api_panel *p, int log_decrement);
 
+/* The modes of a one-speed result (modal) as markers by whirl (circle forward, square
+ * backward, triangle mixed / planar) at xy(mode), each labelled with its index; a legend row
+ * per whirl drawn goes into lg. */
+void api_plot_modes_by_whirl(api_svg *s,
+                             const api_panel *p,
+                             const cJSON *modes,
+                             void (*xy)(const cJSON *mode, double *x, double *y),
+                             api_legend *lg);
+
 /* The result document lacks something it needs: CORE_E_INVALID, where = "result". */
 core_code api_plot_bad_result(core_err *err, const char *what);
 

@@ -169,21 +169,54 @@ static void draw_components(api_svg *s, const api_panel *p, const api_plot_unit 
     api_svg_group_end(s);
 }
 
-core_code api_plot_mode_shape(const api_plot_in *in, char **svg, core_err *err)
+/* A shaft plot (mode-shape, mode-orbits): the document, the axes with z down, the shaft line
+ * and the unit's components; opens the mode's clipped group <g class="mode" data-mode="want">. */
+static void shaft_begin(api_svg *s,
+                        api_panel *p,
+                        const api_plot_unit *u,
+                        const char *title,
+                        const char *sub,
+                        const char *x_title,
+                        double zmax,
+                        double cw,
+                        size_t want)
 {
-    const cJSON *modes = api_json_arr(in->result, "modes");
+    api_svg_begin(s, API_SVG_WIDTH, API_SVG_HEIGHT, title, sub);
+    api_svg_axes(s, p, x_title, "z, down from the shaft top (m)");
+    api_svg_clip_begin(s, p, "shaft", NULL, NULL);
+    double p0 = api_panel_px(p, 0);
+    api_svg_line_px(s, p0, api_panel_py(p, 0), p0, api_panel_py(p, zmax), "#9a9a9a", 3, NULL);
+    api_svg_group_end(s);
+    draw_components(s, p, u, cw);
+    char idx[24];
+    snprintf(idx, sizeof idx, "%zu", want);
+    api_svg_clip_begin(s, p, "mode", "mode", idx);
+}
+
+/* Mode `want` (1-based) of a modal result and its shape array. */
+static core_code
+mode_of(const cJSON *res, size_t want, const cJSON **mo, const cJSON **shape, core_err *err)
+{
+    const cJSON *modes = api_json_arr(res, "modes");
     if (!modes)
         return api_plot_bad_result(err, "modes array");
     size_t n_modes = (size_t)cJSON_GetArraySize(modes);
-    size_t want = in->mode ? in->mode : 1;
     if (want > n_modes)
         return core_err_set(err, CORE_E_INVALID, "mode",
                             "mode %zu does not exist: the result has %zu mode%s", want, n_modes,
                             n_modes == 1 ? "" : "s");
-    const cJSON *mo = cJSON_GetArrayItem(modes, (int)(want - 1));
-    const cJSON *shape = api_json_arr(mo, "shape");
-    if (!shape)
-        return api_plot_bad_result(err, "mode shape");
+    *mo = cJSON_GetArrayItem(modes, (int)(want - 1));
+    *shape = api_json_arr(*mo, "shape");
+    return *shape ? CORE_OK : api_plot_bad_result(err, "mode shape");
+}
+
+core_code api_plot_mode_shape(const api_plot_in *in, char **svg, core_err *err)
+{
+    const cJSON *mo, *shape;
+    size_t want = in->mode ? in->mode : 1;
+    core_code rc = mode_of(in->result, want, &mo, &shape, err);
+    if (rc != CORE_OK)
+        return rc;
     size_t n = (size_t)cJSON_GetArraySize(shape);
     size_t nn = n ? n : 1;
     /* Per node: z, X, Y and their slopes dX/dz = ry, dY/dz = -rx (MODEL §1), complex. */
@@ -281,18 +314,8 @@ core_code api_plot_mode_shape(const api_plot_in *in, char **svg, core_err *err)
     p.y.reversed = 1;
 
     api_svg s;
-    api_svg_begin(&s, API_SVG_WIDTH, API_SVG_HEIGHT, title, sub);
-    api_svg_axes(&s, &p, "normalised displacement (\xE2\x80\x93)",
-                 "z, down from the shaft top (m)");
-    api_svg_clip_begin(&s, &p, "shaft", NULL, NULL);
-    double p0 = api_panel_px(&p, 0);
-    api_svg_line_px(&s, p0, api_panel_py(&p, 0), p0, api_panel_py(&p, zmax), "#9a9a9a", 3, NULL);
-    api_svg_group_end(&s);
-    draw_components(&s, &p, in->unit, cw);
-
-    char idx[24];
-    snprintf(idx, sizeof idx, "%zu", want);
-    api_svg_clip_begin(&s, &p, "mode", "mode", idx);
+    shaft_begin(&s, &p, in->unit, title, sub, "normalised displacement (\xE2\x80\x93)", zmax, cw,
+                want);
     api_svg_polygon(&s, &p, 2 * nsub, bx, bz, &band);
     api_svg_polyline(&s, &p, nsub, ys, zs, &sy, 0);
     api_svg_polyline(&s, &p, nsub, xs, zs, &sx, 0);
@@ -304,6 +327,12 @@ core_code api_plot_mode_shape(const api_plot_in *in, char **svg, core_err *err)
     api_svg_legend(&s, &lg, API_SVG_WIDTH - 6 - lw, M_Y0, lw, M_H);
     core_free(v);
     return api_svg_end(&s, svg, err);
+}
+
+static void locus_xy(const cJSON *mode, double *x, double *y)
+{
+    *x = api_json_num(mode, "natural_freq_hz");
+    *y = api_json_num(mode, "damping_ratio");
 }
 
 core_code api_plot_modal_locus(const api_plot_in *in, char **svg, core_err *err)
@@ -349,30 +378,9 @@ core_code api_plot_modal_locus(const api_plot_in *in, char **svg, core_err *err)
         api_svg_reserve(&s, p.x0 + p.w - 8 - api_svg_text_width(note, 10.5), p.y0 + 2, p.x0 + p.w,
                         p.y0 + 18);
     }
-    static const api_marker mk[3] = {API_MARKER_CIRCLE, API_MARKER_SQUARE, API_MARKER_TRIANGLE};
-    int seen[3] = {0, 0, 0};
-    size_t k = 0;
-    cJSON_ArrayForEach(e, modes)
-    {
-        double f = api_json_num(e, "natural_freq_hz"), z = api_json_num(e, "damping_ratio");
-        double idx = api_json_num(e, "index");
-        int fam = api_whirl_family(api_json_str(e, "whirl"));
-        seen[fam] = 1;
-        char lab[24];
-        snprintf(lab, sizeof lab, "%d", isfinite(idx) ? (int)idx : (int)k + 1);
-        api_svg_group_begin(&s, "mode");
-        if (api_svg_marker(&s, &p, f, z, mk[fam], 9, "#222222", api_color((api_family)fam, 0)))
-            api_svg_label(&s, &p, api_panel_px(&p, f), api_panel_py(&p, z), 10, "#222222", lab);
-        api_svg_group_end(&s);
-        k++;
-    }
     api_legend lg;
     api_legend_init(&lg);
-    static const char *const names[3] = {"forward", "backward", "mixed / planar"};
-    for (int f = 0; f < 3; f++)
-        if (seen[f])
-            api_legend_add(&lg, names[f], &(api_style){"#222222", 1, NULL, NULL, 0}, mk[f],
-                           api_color((api_family)f, 0));
+    api_plot_modes_by_whirl(&s, &p, modes, locus_xy, &lg);
     api_svg_legend(&s, &lg, API_SVG_WIDTH - 6 - lw, M_Y0, lw, M_H);
     return api_svg_end(&s, svg, err);
 }
@@ -428,19 +436,11 @@ core_code api_csv_modal(const cJSON *res, char **csv, core_err *err)
  * backward red (x y' - y x' = Xi Yr - Xr Yi > 0: forward, MODEL §1). */
 core_code api_plot_mode_orbits(const api_plot_in *in, char **svg, core_err *err)
 {
-    const cJSON *modes = api_json_arr(in->result, "modes");
-    if (!modes)
-        return api_plot_bad_result(err, "modes array");
-    size_t n_modes = (size_t)cJSON_GetArraySize(modes);
+    const cJSON *mo, *shape;
     size_t want = in->mode ? in->mode : 1;
-    if (want > n_modes)
-        return core_err_set(err, CORE_E_INVALID, "mode",
-                            "mode %zu does not exist: the result has %zu mode%s", want, n_modes,
-                            n_modes == 1 ? "" : "s");
-    const cJSON *mo = cJSON_GetArrayItem(modes, (int)(want - 1));
-    const cJSON *shape = api_json_arr(mo, "shape");
-    if (!shape)
-        return api_plot_bad_result(err, "mode shape");
+    core_code rc = mode_of(in->result, want, &mo, &shape, err);
+    if (rc != CORE_OK)
+        return rc;
     size_t n = (size_t)cJSON_GetArraySize(shape), nn = n ? n : 1;
     double *v = core_malloc((nn * 5 + 2 * (ORB_PTS + 1) + 2 * nn) * sizeof *v);
     if (!v)
@@ -500,16 +500,8 @@ core_code api_plot_mode_orbits(const api_plot_in *in, char **svg, core_err *err)
     double zpp = (p.y.hi - p.y.lo) / p.h, xpp = (p.x.hi - p.x.lo) / p.w;
 
     api_svg s;
-    api_svg_begin(&s, API_SVG_WIDTH, API_SVG_HEIGHT, title, sub);
-    api_svg_axes(&s, &p, "x + 0.35 y, normalised (\xE2\x80\x93)", "z, down from the shaft top (m)");
-    api_svg_clip_begin(&s, &p, "shaft", NULL, NULL);
-    double p0 = api_panel_px(&p, 0);
-    api_svg_line_px(&s, p0, api_panel_py(&p, 0), p0, api_panel_py(&p, zmax), "#9a9a9a", 3, NULL);
-    api_svg_group_end(&s);
-    draw_components(&s, &p, in->unit, cw);
-    char idx[24];
-    snprintf(idx, sizeof idx, "%zu", want);
-    api_svg_clip_begin(&s, &p, "mode", "mode", idx);
+    shaft_begin(&s, &p, in->unit, title, sub, "x + 0.35 y, normalised (\xE2\x80\x93)", zmax, cw,
+                want);
     size_t nc = 0;
     for (i = 0; i < n; i++) {
         const double *a = q + 4 * i;

@@ -76,9 +76,18 @@ static void stability_boundary(api_svg *s, const api_panel *p)
     api_svg_line_px(s, px, p->y0, px, p->y0 + p->h, "#000000", 1.8, NULL);
 }
 
-static void subtitle(const api_plot_unit *u, const char *what, char *out, size_t n)
+/* The document with its title, the unit and `what` below it, the axes (Hz on the right) and
+ * the stability boundary. */
+static void
+splane_begin(api_svg *s, api_panel *p, const api_plot_unit *u, const char *title, const char *what)
 {
-    snprintf(out, n, "%.100s%s%.120s", u->name, u->name[0] ? " \xC2\xB7 " : "", what);
+    char sub[260];
+    snprintf(sub, sizeof sub, "%.100s%s%.120s", u->name, u->name[0] ? " \xC2\xB7 " : "", what);
+    api_svg_begin(s, API_SVG_WIDTH, API_SVG_HEIGHT, title, sub);
+    api_svg_axes(s, p, "Re \xCE\xBB = \xE2\x88\x92\xCE\xB6\xCF\x89\xE2\x82\x99 (1/s)",
+                 "Im \xCE\xBB = \xCF\x89\xE1\xB5\x88 (rad/s)");
+    api_svg_axis_right(s, p, 1 / (2 * API_PI), "damped frequency (Hz)");
+    stability_boundary(s, p);
 }
 
 core_code api_plot_campbell_splane(const api_plot_in *in, char **svg, core_err *err)
@@ -134,18 +143,13 @@ core_code api_plot_campbell_splane(const api_plot_in *in, char **svg, core_err *
     p.w = API_SVG_WIDTH - S_X0 - 64 - 14 - S_BAR;
     splane_axes(&p, rlo, rhi, ihi);
 
-    char what[120], sub[260];
+    char what[120];
     if (isfinite(slo))
         snprintf(what, sizeof what, "%zu modes, %.4g \xE2\x86\x92 %.4g rpm (colour)", nm, slo, shi);
     else
         snprintf(what, sizeof what, "no speeds");
-    subtitle(in->unit, what, sub, sizeof sub);
     api_svg s;
-    api_svg_begin(&s, API_SVG_WIDTH, API_SVG_HEIGHT, "Root locus in the s-plane", sub);
-    api_svg_axes(&s, &p, "Re \xCE\xBB = \xE2\x88\x92\xCE\xB6\xCF\x89\xE2\x82\x99 (1/s)",
-                 "Im \xCE\xBB = \xCF\x89\xE1\xB5\x88 (rad/s)");
-    api_svg_axis_right(&s, &p, 1 / (2 * API_PI), "damped frequency (Hz)");
-    stability_boundary(&s, &p);
+    splane_begin(&s, &p, in->unit, "Root locus in the s-plane", what);
     double span = shi > slo ? shi - slo : 1;
     for (m = 0; m < nm; m++) {
         char idx[24];
@@ -196,6 +200,11 @@ core_code api_plot_campbell_splane(const api_plot_in *in, char **svg, core_err *
     return api_svg_end(&s, svg, err);
 }
 
+static void splane_xy(const cJSON *mode, double *x, double *y)
+{
+    root_of(api_json_num(mode, "freq_hz"), api_json_num(mode, "damping_ratio"), x, y);
+}
+
 core_code api_plot_modal_splane(const api_plot_in *in, char **svg, core_err *err)
 {
     const cJSON *modes = api_json_arr(in->result, "modes");
@@ -216,32 +225,13 @@ core_code api_plot_modal_splane(const api_plot_in *in, char **svg, core_err *err
     api_panel p = {.x0 = S_X0, .y0 = S_Y0, .h = S_H};
     p.w = API_SVG_WIDTH - S_X0 - 64 - 14 - S_BAR - 40;
     splane_axes(&p, rlo, rhi, ihi);
-    char what[64], sub[260];
+    char what[64];
     snprintf(what, sizeof what, "at %.4g rpm", api_json_num(in->result, "speed_rpm"));
-    subtitle(in->unit, what, sub, sizeof sub);
     api_svg s;
-    api_svg_begin(&s, API_SVG_WIDTH, API_SVG_HEIGHT, "Eigenvalues in the s-plane", sub);
-    api_svg_axes(&s, &p, "Re \xCE\xBB = \xE2\x88\x92\xCE\xB6\xCF\x89\xE2\x82\x99 (1/s)",
-                 "Im \xCE\xBB = \xCF\x89\xE1\xB5\x88 (rad/s)");
-    api_svg_axis_right(&s, &p, 1 / (2 * API_PI), "damped frequency (Hz)");
-    stability_boundary(&s, &p);
-    static const api_marker mk[3] = {API_MARKER_CIRCLE, API_MARKER_SQUARE, API_MARKER_TRIANGLE};
-    int seen[3] = {0, 0, 0};
-    size_t k = 0;
-    cJSON_ArrayForEach(e, modes)
-    {
-        root_of(api_json_num(e, "freq_hz"), api_json_num(e, "damping_ratio"), &re, &im);
-        double idx = api_json_num(e, "index");
-        int fam = api_whirl_family(api_json_str(e, "whirl"));
-        seen[fam] = 1;
-        char lab[24];
-        snprintf(lab, sizeof lab, "%d", isfinite(idx) ? (int)idx : (int)k + 1);
-        api_svg_group_begin(&s, "mode");
-        if (api_svg_marker(&s, &p, re, im, mk[fam], 9, "#222222", api_color((api_family)fam, 0)))
-            api_svg_label(&s, &p, api_panel_px(&p, re), api_panel_py(&p, im), 10, "#222222", lab);
-        api_svg_group_end(&s);
-        k++;
-    }
+    splane_begin(&s, &p, in->unit, "Eigenvalues in the s-plane", what);
+    api_legend lg;
+    api_legend_init(&lg);
+    api_plot_modes_by_whirl(&s, &p, modes, splane_xy, &lg);
     /* Overdamped roots (real) inside the modes' range are crosses on the real axis; the others
      * (often hundreds of 1/s out) would squash the modes into a corner: a note. */
     size_t n_od = 0, n_out = 0;
@@ -272,13 +262,6 @@ core_code api_plot_modal_splane(const api_plot_in *in, char **svg, core_err *err
         api_svg_reserve(&s, p.x0 + 4, p.y0 + 2, p.x0 + 8 + api_svg_text_width(note, 10.5),
                         p.y0 + 18);
     }
-    api_legend lg;
-    api_legend_init(&lg);
-    static const char *const names[3] = {"forward", "backward", "mixed / planar"};
-    for (int f = 0; f < 3; f++)
-        if (seen[f])
-            api_legend_add(&lg, names[f], &(api_style){"#222222", 1, NULL, NULL, 0}, mk[f],
-                           api_color((api_family)f, 0));
     if (n_od)
         api_legend_add(&lg, "overdamped (real)", NULL, API_MARKER_CROSS, NULL);
     double lw = S_BAR + 36;

@@ -149,7 +149,14 @@ size_t t_count(const char *hay, const char *needle)
 char *t_read_data(const char *rel, size_t *len)
 {
     char path[1024];
-    snprintf(path, sizeof path, "%s/tests/data/%s", t_srcdir(), rel);
+    snprintf(path, sizeof path, "tests/data/%s", rel);
+    return t_read_file(path, len);
+}
+
+char *t_read_file(const char *rel, size_t *len)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", t_srcdir(), rel);
     FILE *f = fopen(path, "rb");
     if (!f)
         return NULL;

@@ -15,6 +15,8 @@ size_t t_count(const char *hay, const char *needle);
 /* Contents of file tests/data/<rel> under t_srcdir(), NUL-terminated, *len its length;
  * NULL when unreadable. Free with free(). */
 char *t_read_data(const char *rel, size_t *len);
+/* The same for any file of the tree (rel to t_srcdir(), e.g. "examples/kaplan_45mw.json"). */
+char *t_read_file(const char *rel, size_t *len);
 
 #endif
 

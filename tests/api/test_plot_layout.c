@@ -7,7 +7,8 @@
  * to keep the suite fast — the plots are the same kinds), and the measurement analyses of
  * examples/README.md on examples/measurements (records inline). Every plot name the result
  * offers is rendered, every mode of a mode shape, every bearing of a bearing plot, and the
- * query options (?fmax_hz=, ?damping=log_decrement). HYDROROTOR_PLOT_DUMP=DIR writes the SVGs
+ * query options (?fmax_hz=, ?damping=log_decrement); then a static and a bracket-supported
+ * unbalance case for the plots no example request shows. HYDROROTOR_PLOT_DUMP=DIR writes the SVGs
  * there, to look at them. */
 #include <cjson/cJSON.h>
 #include <dirent.h>
@@ -21,27 +22,6 @@
 #include "tests/api/job_run.h"
 #include "tests/api/svg_check.h"
 #include "tests/t.h"
-
-static char *read_file(const char *rel)
-{
-    char path[1024];
-    snprintf(path, sizeof path, "%s/%s", t_srcdir(), rel);
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *buf = n >= 0 ? malloc((size_t)n + 1) : NULL;
-    if (buf && fread(buf, 1, (size_t)n, f) != (size_t)n) {
-        free(buf);
-        buf = NULL;
-    }
-    if (buf)
-        buf[n] = '\0';
-    fclose(f);
-    return buf;
-}
 
 /* Count of items of the result's array `key` (modes, bearings). */
 static size_t count_of(const char *result, const char *key)
@@ -227,9 +207,9 @@ T_TEST(plot_layout_every_example_request)
         }
         char rel[512];
         snprintf(rel, sizeof rel, "examples/requests/%s", req_names[r]);
-        char *req = read_file(rel);
+        char *req = t_read_file(rel, NULL);
         snprintf(rel, sizeof rel, "examples/%s.json", best ? best : "");
-        char *unit = best ? read_file(rel) : NULL;
+        char *unit = best ? t_read_file(rel, NULL) : NULL;
         if (!req || !unit) {
             t_fail(__FILE__, __LINE__, req_names[r], "no unit for this example request");
             free(req);
@@ -259,6 +239,30 @@ T_TEST(plot_layout_every_example_request)
         free(req);
         free(unit);
     }
+    /* plots no example request shows: a static deflection, bearing supports' plots */
+    static const char *const extra[][2] = {
+        {"generator_70mw", "{\"type\":\"static\",\"speed_rpm\":125,\"modes\":4}"},
+        {"kaplan_45mw_brackets",
+         "{\"type\":\"unbalance_response\",\"speed_rpm\":{\"from\":5,\"to\":250,\"steps\":50}}"},
+        {"kaplan_45mw_brackets", "{\"type\":\"static\",\"speed_rpm\":125}"},
+    };
+    for (size_t x = 0; x < sizeof extra / sizeof extra[0]; x++) {
+        char rel[256];
+        snprintf(rel, sizeof rel, "examples/%s.json", extra[x][0]);
+        char *unit = t_read_file(rel, NULL);
+        cJSON *rq = cJSON_Parse(extra[x][1]);
+        char type[32];
+        snprintf(type, sizeof type, "%s", cJSON_GetStringValue(cJSON_GetObjectItem(rq, "type")));
+        cJSON_Delete(rq);
+        char *res = unit ? t_job_run(unit, extra[x][1], 1, 0, NULL) : NULL;
+        T_CHECK(res != NULL);
+        if (res)
+            check_result(extra[x][0], type, res, unit);
+        if (res && strcmp(type, "unbalance_response") == 0) /* the bracket example has supports */
+            T_CHECK_EQ(api_plot_offered(type, "support-forces", res, strlen(res)), 1);
+        api_free(res);
+        free(unit);
+    }
     T_CHECK(nr >= 20); /* the examples are there */
     T_CHECK_EQ(n_run, nr);
     T_CHECK(n_plots_checked - before >= 3 * nr);
@@ -279,7 +283,7 @@ static char *meas_request(const char *type, const char *meas, const char *ref, c
         if (!names[i])
             continue;
         snprintf(rel, sizeof rel, "examples/measurements/%s.json", names[i]);
-        char *t = read_file(rel);
+        char *t = t_read_file(rel, NULL);
         cJSON_AddItemToObject(rq, keys[i], t ? cJSON_Parse(t) : cJSON_CreateNull());
         free(t);
     }
@@ -290,7 +294,7 @@ static char *meas_request(const char *type, const char *meas, const char *ref, c
 
 T_TEST(plot_layout_every_measurement_example)
 {
-    char *unit = read_file("examples/measurements/porsi_unit.json");
+    char *unit = t_read_file("examples/measurements/porsi_unit.json", NULL);
     T_CHECK(unit != NULL);
     if (!unit)
         return;
@@ -319,7 +323,7 @@ T_TEST(plot_layout_every_measurement_example)
     for (int i = 0; i < 3; i++) {
         char rel[128];
         snprintf(rel, sizeof rel, "examples/measurements/porsi_excitation_%s.json", ex[i]);
-        char *t = read_file(rel);
+        char *t = t_read_file(rel, NULL);
         cJSON_AddItemToArray(arr, t ? cJSON_Parse(t) : cJSON_CreateNull());
         free(t);
     }
