@@ -156,7 +156,16 @@ core_code api_plot_campbell_splane(const api_plot_in *in, char **svg, core_err *
         snprintf(idx, sizeof idx, "%zu", m + 1);
         api_svg_clip_begin(&s, &p, "mode", "mode", idx);
         api_style line = {"#9a9a9a", 1, NULL, NULL, 0};
-        api_svg_polyline(&s, &p, ns, re + m * n1, im + m * n1, &line, 0);
+        /* one line per run of existing roots: a null (no mode at that speed) is a gap the
+         * result states, not a dropped point */
+        for (size_t i = 0, j; i < ns; i = j) {
+            while (i < ns && !isfinite(re[m * n1 + i]))
+                i++;
+            for (j = i; j < ns && isfinite(re[m * n1 + j]);)
+                j++;
+            if (j > i)
+                api_svg_polyline(&s, &p, j - i, re + m * n1 + i, im + m * n1 + i, &line, 0);
+        }
         for (size_t i = 0; i < ns; i++) {
             char col[8];
             viridis((sp[i] - slo) / span, col);

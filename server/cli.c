@@ -147,7 +147,7 @@ static int write_svgs(const char *dir, const char *type, const char *result, con
     for (size_t i = 0; names && names[i]; i++) {
         if (!api_plot_offered(type, names[i], result, strlen(result)))
             continue; /* an optional plot this result has no data for (e.g. supports) */
-        int per_mode = strcmp(names[i], "mode-shape") == 0;
+        int per_mode = strcmp(names[i], "mode-shape") == 0 || strcmp(names[i], "mode-orbits") == 0;
         size_t n = per_mode ? count_modes(result) : 1;
         for (size_t m = 1; m <= n; m++) {
             char *svg = NULL;

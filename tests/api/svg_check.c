@@ -307,6 +307,12 @@ t_svg_axis_text_overlaps(const char *doc, double width, double height, char *rep
         report[0] = '\0';
     if (!b)
         return 1;
+    const char *ws = doc ? strstr(doc, " width=\"") : NULL,
+               *hs = doc ? strstr(doc, " height=\"") : NULL;
+    if (width <= 0) /* the root's size (the first width / height attributes) */
+        width = ws ? strtod(ws + 8, NULL) : 0;
+    if (height <= 0)
+        height = hs ? strtod(hs + 9, NULL) : 0;
     size_t nb = t_svg_text_boxes(doc, b, MAX);
     if (nb > MAX)
         nb = MAX;

@@ -35,6 +35,7 @@ size_t t_svg_text_boxes(const char *doc, t_text_box *out, size_t max);
 
 /* Pairs of intersecting boxes (overlap > 0.5 px both ways) where at least one box is an axis
  * text (tick label or axis title), plus texts reaching outside [0, width] x [0, height];
- * each found one is described in report (size n, may be NULL). Returns how many. */
+ * each found one is described in report (size n, may be NULL). Returns how many. width or
+ * height <= 0: the document's own (the <svg> root's attributes). */
 size_t
 t_svg_axis_text_overlaps(const char *doc, double width, double height, char *report, size_t n);

@@ -51,18 +51,11 @@ static void check_one(const char *what,
         return;
     }
     char report[2048];
-    double w = 0, h = 0;
-    const char *ws = strstr(svg, " width=\""), *hs = strstr(svg, " height=\"");
-    if (ws)
-        w = strtod(ws + 8, NULL);
-    if (hs)
-        h = strtod(hs + 9, NULL);
-    size_t bad = t_svg_axis_text_overlaps(svg, w, h, report, sizeof report);
+    size_t bad = t_svg_axis_text_overlaps(svg, 0, 0, report, sizeof report);
     if (bad)
         t_fail(__FILE__, __LINE__, plot, "%s %s: %zu text collisions: %s", what, plot, bad, report);
     else
         t_pass();
-    T_CHECK(w > 0 && h > 0);
     n_plots_checked++;
     const char *dump = getenv("HYDROROTOR_PLOT_DUMP");
     if (dump && *dump) {

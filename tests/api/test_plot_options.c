@@ -199,6 +199,7 @@ T_TEST(plot_options_s_plane)
         circles++;
     T_CHECK_EQ(circles, 4 * 11 - 2);
     T_CHECK(strstr(svg, "0 \xE2\x86\x92 500 rpm") != NULL);
+    T_CHECK(strstr(svg, "not drawn") == NULL); /* mode 4's nulls are gaps, not dropped points */
     api_free(svg);
 }
 
