@@ -326,8 +326,11 @@ T_TEST(plot_oom_each_allocation)
     } cases[] = {{"campbell", "campbell.json", "campbell"},
                  {"campbell", "campbell.json", "stability"},
                  {"campbell", "campbell.json", "root-locus"},
+                 {"campbell", "campbell.json", "s-plane"},
                  {"modal", "modal.json", "mode-shape"},
+                 {"modal", "modal.json", "mode-orbits"},
                  {"modal", "modal.json", "root-locus"},
+                 {"modal", "modal.json", "s-plane"},
                  {"unbalance_response", "unbalance.json", "response"},
                  {"unbalance_response", "unbalance.json", "bearing-forces"}};
     doc u = load("unit.json");
