@@ -196,11 +196,13 @@ static const char *seg_color(const cb_data *d, size_t m, int fam)
     return api_color((api_family)fam, i);
 }
 
-static void legend_modes(const cb_data *d, api_legend *lg)
+/* above: per mode 1 when it lies wholly above the frequency axis (NULL: none do). */
+static void legend_modes(const cb_data *d, api_legend *lg, const unsigned char *above)
 {
     for (size_t m = 0; m < d->n_modes; m++) {
         char lab[48];
-        snprintf(lab, sizeof lab, "mode %d (%s)", d->index[m], whirl_abbrev(d->pred[m]));
+        snprintf(lab, sizeof lab, "mode %d (%s)%s", d->index[m], whirl_abbrev(d->pred[m]),
+                 above && above[m] ? " above" : "");
         api_style st = {seg_color(d, m, d->pred[m]), 2, whirl_dash(d->pred[m]), NULL, 0};
         api_legend_add(lg, lab, &st, API_MARKER_NONE, NULL);
     }
@@ -292,28 +294,15 @@ core_code api_plot_campbell(const api_plot_in *in, char **svg, core_err *err)
         return rc;
     size_t ns = d.n_speeds ? d.n_speeds : 1;
     double *y = core_malloc(ns * sizeof *y);
-    if (!y) {
+    unsigned char *above = core_calloc(d.n_modes ? d.n_modes : 1, 1);
+    if (!y || !above) {
+        core_free(y);
+        core_free(above);
         cb_free(&d);
         return core_err_set(err, CORE_E_NOMEM, "plot", "out of memory");
     }
-    api_legend lg;
-    api_legend_init(&lg);
-    legend_modes(&d, &lg);
     api_panel p = {.x0 = L_X0, .y0 = L_Y0, .h = L_H};
     x_axis_speed(&p.x, &d);
-    if (d.n_orders)
-        api_legend_add(&lg, "k\xC3\x97 speed", &ex_style, API_MARKER_NONE, NULL);
-    if (rated_shown(&p.x, in->unit->rated_rpm))
-        api_legend_add(&lg, "rated speed", &rated_style, API_MARKER_NONE, NULL);
-    int n_damped = 0;
-    for (size_t i = 0; i < d.n_crit; i++)
-        n_damped += d.crit[CB_CRIT * i + 5] != 0;
-    if ((size_t)n_damped < d.n_crit)
-        api_legend_add(&lg, "critical speed", NULL, API_MARKER_DIAMOND, "#888888");
-    if (n_damped) /* API 684: amplification factor < 2.5, no separation margin asked */
-        api_legend_add(&lg, "critically damped AF<2.5", NULL, API_MARKER_DIAMOND, "#ffffff");
-    double lw = api_legend_width(&lg, 110, 200);
-    p.w = plot_w(lw, L_RA);
     double kmax = 0, ymax;
     for (size_t o = 0; o < d.n_orders; o++)
         kmax = fmax(kmax, d.orders[o]);
@@ -333,16 +322,34 @@ core_code api_plot_campbell(const api_plot_in *in, char **svg, core_err *err)
                     ymax = fmax(ymax, d.freq[i] * 60 * 1.04);
         api_axis_nice(&p.y, 0, ymax > 0 ? ymax : 1, 7);
     }
-    /* modes entirely above the axis: said in the subtitle, with how to see them */
+    /* modes entirely above the axis: said in the subtitle (with how to see them) and in
+     * their legend rows */
     size_t n_above = 0;
     for (size_t m = 0; m < d.n_modes; m++) {
         double lo = INFINITY;
         for (size_t i = 0; i < d.n_speeds; i++)
             if (isfinite(d.freq[m * ns + i]))
                 lo = fmin(lo, d.freq[m * ns + i] * 60);
-        n_above += isfinite(lo) && lo > p.y.hi;
+        above[m] = isfinite(lo) && lo > p.y.hi;
+        n_above += above[m];
     }
 
+    api_legend lg;
+    api_legend_init(&lg);
+    legend_modes(&d, &lg, above);
+    if (d.n_orders)
+        api_legend_add(&lg, "k\xC3\x97 speed", &ex_style, API_MARKER_NONE, NULL);
+    if (rated_shown(&p.x, in->unit->rated_rpm))
+        api_legend_add(&lg, "rated speed", &rated_style, API_MARKER_NONE, NULL);
+    int n_damped = 0;
+    for (size_t i = 0; i < d.n_crit; i++)
+        n_damped += d.crit[CB_CRIT * i + 5] != 0;
+    if ((size_t)n_damped < d.n_crit)
+        api_legend_add(&lg, "critical speed", NULL, API_MARKER_DIAMOND, "#888888");
+    if (n_damped) /* API 684: amplification factor < 2.5, no separation margin asked */
+        api_legend_add(&lg, "critically damped AF<2.5", NULL, API_MARKER_DIAMOND, "#ffffff");
+    double lw = api_legend_width(&lg, 110, 200);
+    p.w = plot_w(lw, L_RA);
     api_svg s;
     char sub[240], extra[96];
     snprintf(extra, sizeof extra, "%zu mode%s above %.4g Hz not shown (?fmax_hz= widens)", n_above,
@@ -416,6 +423,7 @@ core_code api_plot_campbell(const api_plot_in *in, char **svg, core_err *err)
     api_svg_group_end(&s);
     api_svg_legend(&s, &lg, API_SVG_WIDTH - 6 - lw, L_Y0, lw, L_H);
     core_free(y);
+    core_free(above);
     cb_free(&d);
     return api_svg_end(&s, svg, err);
 }
@@ -455,7 +463,7 @@ core_code api_plot_stability(const api_plot_in *in, char **svg, core_err *err)
     size_t ns = d.n_speeds ? d.n_speeds : 1;
     api_legend lg;
     api_legend_init(&lg);
-    legend_modes(&d, &lg);
+    legend_modes(&d, &lg, NULL);
     api_panel p = {.x0 = L_X0, .y0 = L_Y0, .h = L_H};
     x_axis_speed(&p.x, &d);
     const char *ytitle = damping_measure(&d, in->opts);
@@ -508,7 +516,7 @@ core_code api_plot_campbell_locus(const api_plot_in *in, char **svg, core_err *e
     const char *ytitle = damping_measure(&d, in->opts);
     api_legend lg;
     api_legend_init(&lg);
-    legend_modes(&d, &lg);
+    legend_modes(&d, &lg, NULL);
     api_legend_add(&lg, "lowest speed", NULL, API_MARKER_CIRCLE, "#ffffff");
     double lw = api_legend_width(&lg, 110, 200);
     api_panel p = {.x0 = L_X0, .y0 = L_Y0, .w = plot_w(lw, 0), .h = L_H};

@@ -527,6 +527,19 @@ core_code api_plot_mode_orbits(const api_plot_in *in, char **svg, core_err *err)
     for (i = 0; i < nc; i++)
         api_svg_marker(&s, &p, cx[i], cz[i], API_MARKER_CIRCLE, 4, "#333333", "#333333");
     api_svg_group_end(&s);
+    /* the view's x and y directions, bottom left inside the plot */
+    double gx = p.x0 + 16, gy = p.y0 + p.h - 16, gl = 30,
+           gn = sqrt(ORB_KX * ORB_KX + ORB_KY * ORB_KY);
+    api_svg_group_begin(&s, "view-axes");
+    double ex[2] = {gx + gl, gx + gl * ORB_KX / gn}, ey[2] = {gy, gy - gl * ORB_KY / gn};
+    for (int a = 0; a < 2; a++) {
+        api_svg_line_px(&s, gx, gy, ex[a], ey[a], "#555555", 1.2, NULL);
+        api_svg_arrow_px(&s, gx, gy, ex[a], ey[a], 7, "#555555");
+    }
+    api_svg_text_px(&s, gx + gl + 3, gy + 4, 10.5, API_ANCHOR_START, "#555555", 0, 0, "x");
+    api_svg_text_px(&s, gx + gl * ORB_KX / gn + 3, gy - gl * ORB_KY / gn - 2, 10.5,
+                    API_ANCHOR_START, "#555555", 0, 0, "y");
+    api_svg_group_end(&s);
     api_svg_legend(&s, &lg, API_SVG_WIDTH - 6 - lw, M_Y0, lw, M_H);
     core_free(v);
     return api_svg_end(&s, svg, err);

@@ -114,6 +114,8 @@ T_TEST(plot_options_campbell_fmax)
     ticks(svg, "end", &lo, &hi);
     T_CHECK_REL(hi, 600, 0);
     T_CHECK(strstr(svg, "1 mode above 10 Hz not shown") != NULL);
+    T_CHECK(strstr(svg, ">mode 4 (fwd) above<") != NULL);
+    T_CHECK_EQ(t_count(svg, ") above<"), 1);
     char *same = NULL;
     api_plot_opts r;
     api_plot_opts_init(&r);
