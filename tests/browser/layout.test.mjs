@@ -216,6 +216,23 @@ try {
     check(`${type}: reference preset to the standstill record #${ids.porsi_standstill}`, r.value === String(ids.porsi_standstill), JSON.stringify(r));
     check(`${type}: the form says the reference is the 0 rpm standstill record`, /standstill/.test(r.note) && /0 rpm/.test(r.note), r.note);
   }
+  // the preset reference gives the true static loads: examples/README.md, porsi_operating.json
+  // carries upper (23 850, -11 200) N, lower (-41 600, 18 300) N: |F| = 26.35 and 45.45 kN
+  await page.selectOption('#an-type', 'bearing_load');
+  await page.selectOption('#bl-meas', String(ids.porsi_operating));
+  const prevHash = await page.evaluate(() => location.hash);
+  await page.click('#start-analysis');
+  await page.waitForFunction((h0) => location.hash !== h0 && /\/jobs\//.test(location.hash), prevHash);
+  const bj = await page.evaluate(() => location.hash.split('/')[4]);
+  check('bearing-load job from the form succeeded', (await waitJob(req, bj)) === 'succeeded');
+  const bres = await (await req.get(BASE + `/api/v1/jobs/${bj}/result`)).json();
+  const mags = (bres.bearings || []).map((b) => b.mean_magnitude);
+  const stored = await (await req.get(BASE + `/api/v1/jobs/${bj}`)).json();
+  check(`bearing loads with the preset reference: ${mags.map((m) => (m / 1e3).toFixed(2)).join(', ')} kN ≈ 26.35, 45.45 kN (1 %)`,
+        mags.length === 2 && Math.abs(mags[0] / Math.hypot(23850, 11200) - 1) < 0.01 && Math.abs(mags[1] / Math.hypot(41600, 18300) - 1) < 0.01 &&
+        (stored.request || {}).reference_measurement_id === ids.porsi_standstill, JSON.stringify([mags, stored.request]));
+  await page.goto(BASE + `/#/units/${unitId}`);
+  await page.waitForSelector('#analysis-form');
   const labels = await page.evaluate(() => [...document.querySelectorAll('label[for="meas-title"], label[for="meas-rate"], label[for="meas-speed"]')]
     .map((l) => l.textContent.trim()));
   check('upload form: title and sample rate marked required, speed optional',
