@@ -427,7 +427,7 @@ paths:
           schema: { type: integer, minimum: 1 }
         - name: fmax_hz
           in: query
-          description: "campbell: top of the frequency axis in Hz (400 when not a number in (0, 1e5])"
+          description: "campbell (the campbell plot only; 400 on another plot): top of the frequency axis in Hz (400 when not a number in (0, 1e5])"
           schema: { type: number, exclusiveMinimum: 0, maximum: 100000 }
         - name: fmax_rpm
           in: query
@@ -435,7 +435,7 @@ paths:
           schema: { type: number, exclusiveMinimum: 0, maximum: 6000000 }
         - name: damping
           in: query
-          description: "stability, root-locus (campbell): the damping axis; log_decrement plots δ = 2πζ / √(1 − ζ²)"
+          description: "stability, root-locus of a campbell result (400 on another plot): the damping axis; log_decrement plots δ = 2πζ / √(1 − ζ²)"
           schema: { enum: [ratio, log_decrement], default: ratio }
       responses:
         "200":

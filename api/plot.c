@@ -107,6 +107,22 @@ core_code api_plot_opt_set(api_plot_opts *o, const char *name, const char *value
     return core_err_set(err, CORE_E_INVALID, "plot", "plots take no parameter '%.40s'", name);
 }
 
+core_code
+api_plot_opts_check(const char *type, const char *plot, const api_plot_opts *o, core_err *err)
+{
+    int campbell = type && strcmp(type, "campbell") == 0;
+    if (isfinite(o->fmax_hz) && !(campbell && plot && strcmp(plot, "campbell") == 0))
+        return core_err_set(
+            err, CORE_E_INVALID, "fmax_hz",
+            "fmax_hz / fmax_rpm apply to the campbell plot of a campbell result only");
+    if (o->log_decrement &&
+        !(campbell && plot && (strcmp(plot, "stability") == 0 || strcmp(plot, "root-locus") == 0)))
+        return core_err_set(err, CORE_E_INVALID, "damping",
+                            "damping applies to the stability and root-locus plots of a campbell "
+                            "result only");
+    return CORE_OK;
+}
+
 /* ---- JSON readers --------------------------------------------------------------------- */
 
 double api_json_num(const cJSON *obj, const char *key)
@@ -313,6 +329,8 @@ core_code api_plot_svg_opts(const char *type,
     if (!names[k])
         return core_err_set(err, CORE_E_INVALID, "plot", "a %s result has no plot '%.40s'", type,
                             plot ? plot : "");
+    if (api_plot_opts_check(type, plot, opts, err) != CORE_OK)
+        return CORE_E_INVALID;
 
     core_code rc = CORE_OK;
     cJSON *res = NULL, *unit_doc = NULL;

@@ -49,7 +49,15 @@ const char *const *api_plot_query_names(void);
  * number > 0 up to API_PLOT_MAX_FMAX_HZ; damping: "ratio" or "log_decrement"). */
 core_code api_plot_opt_set(api_plot_opts *o, const char *name, const char *value, core_err *err);
 
-/* api_plot_svg with options (opts NULL: the defaults). */
+/* CORE_OK when plot `plot` of a `type` result takes the options set in o: fmax_hz only
+ * campbell's "campbell", log_decrement only campbell's "stability" and "root-locus"; else
+ * CORE_E_INVALID with where = the parameter ("fmax_hz", "damping") saying which plot takes it.
+ * (mode is ignored by plots without modes, as before.) */
+core_code
+api_plot_opts_check(const char *type, const char *plot, const api_plot_opts *o, core_err *err);
+
+/* api_plot_svg with options (opts NULL: the defaults); options a plot does not take are
+ * refused as by api_plot_opts_check. */
 core_code api_plot_svg_opts(const char *type,
                             const char *result_json,
                             size_t result_len,

@@ -292,6 +292,11 @@ void srv_h_jobs_plot(srv_ctx *ctx, srv_req *req, const char *const *params, srv_
         srv_resp_problem(resp, req, 404, SRV_E_NOT_FOUND, detail, NULL);
         goto out;
     }
+    if (api_plot_opts_check(row.type, plot, &opts, &err) !=
+        CORE_OK) { /* ?fmax_hz= on a stability plot */
+        srv_resp_problem(resp, req, 400, API_E_SYNTAX, err.detail, NULL);
+        goto out;
+    }
     if (srv_db_unit_get(db, row.unit_id, row.unit_revision, &unit, &err) != CORE_OK) {
         srv_resp_err(resp, req, &err);
         goto out;

@@ -92,6 +92,24 @@ T_TEST(plot_options_parse)
     }
     T_CHECK_EQ(o.mode, 3); /* refused values change nothing */
     T_CHECK_REL(o.fmax_hz, 12.5, 0);
+    /* an option the plot does not take is refused, naming it */
+    api_plot_opts x;
+    api_plot_opts_init(&x);
+    x.fmax_hz = 10;
+    core_err_clear(&e);
+    T_CHECK_EQ(api_plot_opts_check("campbell", "stability", &x, &e), CORE_E_INVALID);
+    T_CHECK_STR(e.where, "fmax_hz");
+    T_CHECK_EQ(api_plot_opts_check("campbell", "campbell", &x, NULL), CORE_OK);
+    T_CHECK_EQ(api_plot_opts_check("modal", "campbell", &x, NULL), CORE_E_INVALID);
+    api_plot_opts_init(&x);
+    x.log_decrement = 1;
+    core_err_clear(&e);
+    T_CHECK_EQ(api_plot_opts_check("modal", "root-locus", &x, &e), CORE_E_INVALID);
+    T_CHECK_STR(e.where, "damping");
+    T_CHECK_EQ(api_plot_opts_check("campbell", "root-locus", &x, NULL), CORE_OK);
+    T_CHECK_EQ(api_plot_opts_check("campbell", "stability", &x, NULL), CORE_OK);
+    x.mode = 3; /* ignored where there are no modes, as before */
+    T_CHECK_EQ(api_plot_opts_check("campbell", "stability", &x, NULL), CORE_OK);
     const char *const *q = api_plot_query_names();
     T_CHECK_STR(q[0], "mode");
     T_CHECK(q[4] == NULL);

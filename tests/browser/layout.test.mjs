@@ -122,6 +122,8 @@ try {
         narrow.s === 200 && narrow.t !== def.t && narrow.t.includes('>300<'), narrow.s);
   const badq = await svgOf('campbell.svg?fmax_hz=abc');
   check('campbell ?fmax_hz=abc: 400 naming fmax_hz', badq.s === 400 && /fmax_hz/.test(badq.t), badq.s + ' ' + badq.t.slice(0, 200));
+  const wrong = await svgOf('stability.svg?fmax_hz=5');
+  check('stability ?fmax_hz=5: 400, the option belongs to the campbell plot', wrong.s === 400 && /campbell plot/.test(wrong.t), wrong.s + ' ' + wrong.t.slice(0, 200));
   const logd = await svgOf('stability.svg?damping=log_decrement');
   check('stability ?damping=log_decrement: 200, δ axis', logd.s === 200 && logd.t.includes('logarithmic decrement'), logd.s);
   const sp = await svgOf('s-plane.svg');
