@@ -17,10 +17,11 @@
 #include "api/units.h"
 #include "core/mem.h"
 
-#define S_X0  84.0
-#define S_Y0  58.0
-#define S_H   382.0
-#define S_BAR 90.0 /* colour bar / legend column */
+#define S_X0    84.0
+#define S_Y0    58.0
+#define S_H     382.0
+#define S_BAR   90.0 /* colour bar / legend column */
+#define S_MARKS 101  /* speed markers drawn per mode at most */
 
 /* Viridis (matplotlib, perceptually uniform, readable in grey) at t in [0, 1], 5 stops. */
 static void viridis(double t, char out[8])
@@ -166,7 +167,12 @@ core_code api_plot_campbell_splane(const api_plot_in *in, char **svg, core_err *
             if (j > i)
                 api_svg_polyline(&s, &p, j - i, re + m * n1 + i, im + m * n1 + i, &line, 0);
         }
+        /* at most S_MARKS markers per mode (every stride-th speed and the last): 1001 speeds
+         * x 100 modes would otherwise be 100 000 circles, past the document cap */
+        size_t stride = ns > S_MARKS ? (ns + S_MARKS - 1) / S_MARKS : 1;
         for (size_t i = 0; i < ns; i++) {
+            if (i % stride != 0 && i + 1 != ns)
+                continue;
             char col[8];
             viridis((sp[i] - slo) / span, col);
             if (isfinite(re[m * n1 + i]))
