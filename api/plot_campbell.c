@@ -440,7 +440,7 @@ static void zeta_axis(api_axis *a, const cb_data *d)
     api_axis_damping(a, lo, hi);
 }
 
-/* ?damping=log_decrement: d->zeta becomes delta = 2 pi zeta / sqrt(1 - zeta^2) (MODEL §4; the
+/* ?damping=log_decrement: d->zeta becomes delta = 2 pi zeta / sqrt(1 - zeta^2) (MODEL §3; the
  * same definition as the results' "log_decrement"; modes have |zeta| < 1). Returns the axis
  * title. */
 static const char *damping_measure(cb_data *d, const api_plot_opts *o)

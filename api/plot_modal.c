@@ -433,7 +433,7 @@ core_code api_csv_modal(const cJSON *res, char **csv, core_err *err)
  * node, drawn in an oblique view of the horizontal plane (x across, y receding at
  * (ORB_KX, ORB_KY)) at the node's height on the vertical shaft, with the deflected centreline
  * at theta = 0 (the dots) and an arrowhead in the direction of whirl; forward orbits blue,
- * backward red (x y' - y x' = Xi Yr - Xr Yi > 0: forward, MODEL §1). */
+ * backward red (-Im(conj(X) Y) = Xi Yr - Xr Yi > 0: forward, MODEL §3). */
 core_code api_plot_mode_orbits(const api_plot_in *in, char **svg, core_err *err)
 {
     const cJSON *mo, *shape;

@@ -1,5 +1,5 @@
 /* api/plot_splane.c — "s-plane": the root locus proper, the eigenvalues
- * lambda = sigma + i omega_d (MODEL §4: sigma = -zeta omega_n, omega_d = omega_n sqrt(1 - zeta^2))
+ * lambda = sigma + i omega_d (MODEL §3: sigma = -zeta omega_n, omega_d = omega_n sqrt(1 - zeta^2))
  * with Re(lambda) (1/s) across and Im(lambda) (rad/s, Hz on the right) up. Roots come in
  * conjugate pairs; the one with Im(lambda) > 0 is drawn (the results' damped frequencies).
  * Re(lambda) > 0 is unstable: shaded, the imaginary axis emphasised.
@@ -7,7 +7,8 @@
  *             coloured by speed (a sequential scale, colour bar on the right), the mode number
  *             at its lowest-speed root.
  *   modal:    the modes at the result's speed, markers by whirl, labelled with the mode
- *             number; overdamped roots (real, "overdamped[].sigma") as crosses on the axis. */
+ *             number; overdamped roots (real, "overdamped[].sigma") inside the modes' range
+ *             as crosses on the real axis, those further out counted in a note. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
