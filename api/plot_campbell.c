@@ -251,10 +251,11 @@ static void draw_runs(api_svg *s,
     }
 }
 
+/* What the plot shows first, then the unit's name: a long name is what gets shortened. */
 static void subtitle(const api_plot_unit *u, const char *extra, char *out, size_t n)
 {
     if (u->name[0] && extra)
-        snprintf(out, n, "%.100s \xC2\xB7 %.120s", u->name, extra);
+        snprintf(out, n, "%.120s \xC2\xB7 %.100s", extra, u->name);
     else
         snprintf(out, n, "%s", u->name[0] ? u->name : extra ? extra : "");
 }
