@@ -294,11 +294,12 @@ static void report_add(char *report, size_t n, const char *a, const char *how, c
         return;
     size_t used = strlen(report);
     if (used + 1 < n)
-        snprintf(report + used, n - used, "[%s] %s%s%s; ", a, how, b[0] ? " " : "", b);
+        snprintf(report + used, n - used, "[%s] %s%s%s%s; ", a, how, b[0] ? " [" : "", b,
+                 b[0] ? "]" : "");
 }
 
-size_t
-t_svg_axis_text_overlaps(const char *doc, double width, double height, char *report, size_t n)
+size_t t_svg_text_overlaps(
+    const char *doc, double width, double height, int axis_only, char *report, size_t n)
 {
     enum { MAX = 2048 };
     t_text_box *b = malloc(MAX * sizeof *b);
@@ -323,7 +324,7 @@ t_svg_axis_text_overlaps(const char *doc, double width, double height, char *rep
             report_add(report, n, b[i].text, "outside the document", "");
         }
         for (size_t j = i + 1; j < nb; j++) {
-            if (!b[i].axis && !b[j].axis)
+            if (axis_only && !b[i].axis && !b[j].axis)
                 continue;
             double ox = fmin(b[i].x1, b[j].x1) - fmax(b[i].x0, b[j].x0);
             double oy = fmin(b[i].y1, b[j].y1) - fmax(b[i].y0, b[j].y0);

@@ -33,9 +33,10 @@ typedef struct t_text_box {
  * rotate(+-90 x y) transform. Up to max boxes into out; returns how many <text> there are. */
 size_t t_svg_text_boxes(const char *doc, t_text_box *out, size_t max);
 
-/* Pairs of intersecting boxes (overlap > 0.5 px both ways) where at least one box is an axis
- * text (tick label or axis title), plus texts reaching outside [0, width] x [0, height];
- * each found one is described in report (size n, may be NULL). Returns how many. width or
- * height <= 0: the document's own (the <svg> root's attributes). */
-size_t
-t_svg_axis_text_overlaps(const char *doc, double width, double height, char *report, size_t n);
+/* Pairs of intersecting text boxes (overlap > 0.5 px both ways) — with axis_only, only pairs
+ * where one box is an axis text (tick label or axis title), else every pair (data labels,
+ * legend, notes too) — plus texts reaching outside [0, width] x [0, height]; each found one is
+ * described in report (size n, may be NULL). Returns how many. width or height <= 0: the
+ * document's own (the <svg> root's attributes). */
+size_t t_svg_text_overlaps(
+    const char *doc, double width, double height, int axis_only, char *report, size_t n);

@@ -510,7 +510,7 @@ T_TEST(meas_job_identification_recovers_k_c)
                    CORE_OK);
         T_CHECK(svg && strstr(svg, "stiffness") && strstr(svg, "damping"));
         /* no example has an identification: its layout is checked here (test_plot_layout.c) */
-        T_CHECK_EQ(t_svg_axis_text_overlaps(svg, 0, 0, NULL, 0), 0);
+        T_CHECK_EQ(t_svg_text_overlaps(svg, 0, 0, 0, NULL, 0), 0);
         api_free(svg);
         T_CHECK_EQ(api_result_csv("bearing_identification", rt, strlen(rt), &csv, &e), CORE_OK);
         T_CHECK(csv && strncmp(csv, "angle_deg,k_N_per_m", 19) == 0);

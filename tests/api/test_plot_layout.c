@@ -1,6 +1,7 @@
 /* tests/api/test_plot_layout.c — every plot of every example result is laid out so that no
- * axis text (tick label, axis title) intersects another text, and none leaves the document
- * (tests/api/svg_check.c estimates text boxes from font size x character count).
+ * text intersects another (axis titles and tick labels above all, but data labels, legends and
+ * notes too) and none leaves the document (tests/api/svg_check.c estimates text boxes from
+ * font size x character count).
  *
  * The examples: each examples/requests/NAME.json on the examples/UNIT.json whose name is the
  * longest prefix of NAME (as examples/README.md pairs them; the bifurcation cut to 21 speeds
@@ -51,7 +52,7 @@ static void check_one(const char *what,
         return;
     }
     char report[2048];
-    size_t bad = t_svg_axis_text_overlaps(svg, 0, 0, report, sizeof report);
+    size_t bad = t_svg_text_overlaps(svg, 0, 0, 0, report, sizeof report);
     if (bad)
         t_fail(__FILE__, __LINE__, plot, "%s %s: %zu text collisions: %s", what, plot, bad, report);
     else

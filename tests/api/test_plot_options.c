@@ -320,3 +320,42 @@ T_TEST(plot_options_spectrum_labels)
     api_free(svg);
     cJSON_free(txt);
 }
+
+/* The layout check itself (tests/api/svg_check.c) finds what it must: a tick label over an
+ * axis title, a data label over a legend row, a title off the page — and not a clean plot. */
+T_TEST(plot_options_layout_check_finds_collisions)
+{
+    const char *clean = "<svg width=\"800\" height=\"500\"><g class=\"axes\">"
+                        "<text x=\"80\" y=\"458\" font-size=\"11\" text-anchor=\"middle\">0</text>"
+                        "<text x=\"300\" y=\"478\" font-size=\"13\" text-anchor=\"middle\">speed "
+                        "(rpm)</text></g></svg>";
+    T_CHECK_EQ(t_svg_text_overlaps(clean, 0, 0, 0, NULL, 0), 0);
+    /* the x title 10 px lower than the tick label's baseline: 0.8 em x 13 px above it */
+    const char *tick =
+        "<svg width=\"800\" height=\"500\"><g class=\"axes\">"
+        "<text x=\"300\" y=\"458\" font-size=\"11\" text-anchor=\"middle\">250</text>"
+        "<text x=\"300\" y=\"468\" font-size=\"13\" text-anchor=\"middle\">speed "
+        "(rpm)</text></g></svg>";
+    char rep[256];
+    T_CHECK_EQ(t_svg_text_overlaps(tick, 0, 0, 1, rep, sizeof rep), 1);
+    T_CHECK(strstr(rep, "[250] overlaps [speed (rpm)]") != NULL);
+    /* two data labels (no axis text): only the all-pairs check sees them */
+    const char *data = "<svg width=\"800\" height=\"500\"><text x=\"100\" y=\"100\" "
+                       "font-size=\"10\">mains 50 Hz</text><text x=\"120\" y=\"104\" "
+                       "font-size=\"10\">1x 2.08 Hz</text></svg>";
+    T_CHECK_EQ(t_svg_text_overlaps(data, 0, 0, 1, NULL, 0), 0);
+    T_CHECK_EQ(t_svg_text_overlaps(data, 0, 0, 0, NULL, 0), 1);
+    /* a rotated y title (rotate(-90)) runs up from its anchor: 100 px of text centred at
+     * y = 250 covers y 200..300 at x 42..52 — a tick label at x 40..56, y 241..252 hits it */
+    const char *rot = "<svg width=\"800\" height=\"500\"><g class=\"axes\"><text x=\"50\" "
+                      "y=\"250\" font-size=\"12.5\" text-anchor=\"middle\" transform=\"rotate(-90 "
+                      "50,250)\">0123456789abcd</text><text x=\"56\" y=\"250\" font-size=\"11\" "
+                      "text-anchor=\"end\">0.25</text></g></svg>";
+    T_CHECK_EQ(t_svg_text_overlaps(rot, 0, 0, 1, NULL, 0), 1);
+    /* a title wider than the page */
+    const char *wide =
+        "<svg width=\"200\" height=\"100\"><text x=\"100\" y=\"24\" font-size=\"15\" "
+        "text-anchor=\"middle\">a title far too long for this page</text></svg>";
+    T_CHECK_EQ(t_svg_text_overlaps(wide, 0, 0, 0, rep, sizeof rep), 1);
+    T_CHECK(strstr(rep, "outside the document") != NULL);
+}
