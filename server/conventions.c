@@ -9,6 +9,7 @@
 #include <strings.h>
 #include <sys/stat.h>
 
+#include "api/plot.h"
 #include "api/problem.h"
 #include "server/auth.h"
 #include "server/cli.h"
@@ -78,7 +79,7 @@ static const struct {
     {"GET", "/api/v1/measurements/{mid}", " format "},
     {"GET", "/api/v1/jobs", " unit status limit offset "},
     {"GET", "/api/v1/jobs/{jid}/result", " format "},
-    {"GET", "/api/v1/jobs/{jid}/plots/{plot}.svg", " mode "},
+    /* the plot route's arguments are the plot options' own list (api_plot_query_names) */
     {"GET", "/api/v1/audit", " since limit offset "},
     {"GET", "/api/v1/tokens", " limit offset "},
 };
@@ -90,6 +91,16 @@ static const char *allowed_args(const char *method, const char *pattern)
             strcmp(route_args[i].pattern, pattern) == 0)
             return route_args[i].keys;
     return " ";
+}
+
+static int plot_arg(const char *method, const char *pattern, const char *key)
+{
+    if (strcmp(method, "GET") != 0 || strcmp(pattern, "/api/v1/jobs/{jid}/plots/{plot}.svg") != 0)
+        return 0;
+    for (const char *const *q = api_plot_query_names(); q && *q; q++)
+        if (strcmp(*q, key) == 0)
+            return 1;
+    return 0;
 }
 
 static int arg_listed(const char *list, const char *key)
@@ -171,7 +182,8 @@ int srv_conv_check(srv_ctx *ctx, srv_req *req, size_t route, srv_resp *resp)
         char detail[256] = "";
         size_t used = 0;
         for (size_t i = 0; i < n; i++)
-            if (!arg_listed(list, keys[i]) && used < sizeof detail) {
+            if (!arg_listed(list, keys[i]) && !plot_arg(method, pattern, keys[i]) &&
+                used < sizeof detail) {
                 int k = snprintf(detail + used, sizeof detail - used, "%s%.48s",
                                  used ? ", " : "unknown query argument(s): ", keys[i]);
                 used += k > 0 ? (size_t)k : 0;
