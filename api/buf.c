@@ -197,11 +197,15 @@ void api_buf_csv(api_buf *b, const char *s)
 {
     if (!s)
         return;
-    if (!strpbrk(s, ",\"\r\n")) {
+    /* OWASP "CSV Injection": a spreadsheet runs a cell that starts with = + - @ (or tab/CR,
+     * which some strip first) as a formula; a leading ' makes it text, and the quotes keep
+     * the ' inside the field */
+    int formula = strchr("=+-@\t\r", s[0]) != NULL && s[0] != '\0';
+    if (!formula && !strpbrk(s, ",\"\r\n")) {
         api_buf_puts(b, s);
         return;
     }
-    api_buf_puts(b, "\"");
+    api_buf_puts(b, formula ? "\"'" : "\"");
     for (const char *p = s; *p; p++) {
         if (*p == '"')
             api_buf_puts(b, "\"\"");

@@ -45,8 +45,10 @@ void api_buf_exact(api_buf *b, double v);
  * control characters other than tab/newline and invalid UTF-8 sequences replaced by U+FFFD
  * (so the document stays well-formed whatever the input). s NULL appends nothing. */
 void api_buf_xml(api_buf *b, const char *s);
-/* Append s as one CSV field (RFC 4180): quoted when it contains , " CR or LF (quotes
- * doubled), else verbatim. s NULL appends an empty field. */
+/* Append text s as one CSV field (RFC 4180): quoted when it contains , " CR or LF (quotes
+ * doubled), else verbatim; a field starting with = + - @ tab or CR is written as "'..." so a
+ * spreadsheet shows it as text instead of running it (OWASP CSV injection). Every CSV writer
+ * puts user text through here, numbers through api_buf_exact. s NULL appends an empty field. */
 void api_buf_csv(api_buf *b, const char *s);
 
 /* Hand the text over. CORE_OK: *out is the NUL-terminated text (an empty string when nothing

@@ -55,6 +55,20 @@ const char *const *api_plot_names(const char *type)
 
 /* ---- JSON readers --------------------------------------------------------------------- */
 
+const cJSON *api_json_first(const cJSON *arr)
+{
+    return cJSON_IsArray(arr) ? arr->child : NULL;
+}
+
+double api_csv_next(const cJSON **cur)
+{
+    const cJSON *v = *cur;
+    if (!v)
+        return NAN;
+    *cur = v->next;
+    return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
+
 double api_json_num(const cJSON *obj, const char *key)
 {
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);

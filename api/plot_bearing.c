@@ -299,22 +299,27 @@ core_code api_csv_bearing(const cJSON *res, char **csv, core_err *err)
         size_t n = sp ? (size_t)cJSON_GetArraySize(sp) : 0;
         static const char *const cols[] = {"eccentricity_ratio", "attitude_deg",
                                            "min_film_thickness", "max_pressure", "power_loss"};
-        for (size_t i = 0; i < n; i++) {
+        /* cursors per column (plot_int.h): linear in the table's size */
+        const cJSON *cs = api_json_first(sp), *cc[5], *cm[3];
+        for (size_t c = 0; c < 5; c++)
+            cc[c] = api_json_first(api_json_arr(e, cols[c]));
+        static const char *const mats[] = {"k", "c", "m"};
+        for (size_t m = 0; m < 3; m++)
+            cm[m] = api_json_first(api_json_arr(e, mats[m]));
+        for (size_t i = 0; i < n && b.code == CORE_OK; i++) {
             const char *nm = api_json_str(e, "name");
             api_buf_csv(&b, nm ? nm : "");
-            const cJSON *v = cJSON_GetArrayItem(sp, (int)i);
-            cell(&b, cJSON_IsNumber(v) ? v->valuedouble : NAN);
-            for (size_t c = 0; c < 5; c++) {
-                v = cJSON_GetArrayItem(api_json_arr(e, cols[c]), (int)i);
-                cell(&b, cJSON_IsNumber(v) ? v->valuedouble : NAN);
-            }
-            static const char *const mats[] = {"k", "c", "m"};
+            cell(&b, api_csv_next(&cs));
+            for (size_t c = 0; c < 5; c++)
+                cell(&b, api_csv_next(&cc[c]));
             for (size_t m = 0; m < 3; m++) {
-                const cJSON *mat = cJSON_GetArrayItem(api_json_arr(e, mats[m]), (int)i);
+                const cJSON *mat = cm[m];
+                if (cm[m])
+                    cm[m] = cm[m]->next;
                 for (int r = 0; r < 2; r++)
                     for (int c = 0; c < 2; c++) {
                         const cJSON *row = mat ? cJSON_GetArrayItem(mat, r) : NULL;
-                        v = row ? cJSON_GetArrayItem(row, c) : NULL;
+                        const cJSON *v = row ? cJSON_GetArrayItem(row, c) : NULL;
                         cell(&b, cJSON_IsNumber(v) ? v->valuedouble : NAN);
                     }
             }

@@ -215,7 +215,7 @@ core_code api_csv_calib(const char *type, const cJSON *res, char **csv, core_err
             const cJSON *nm = cJSON_GetObjectItemCaseSensitive(o, "name");
             cJSON_ArrayForEach(pt, cJSON_GetObjectItemCaseSensitive(o, "points"))
             {
-                api_buf_puts(&b, cJSON_IsString(nm) ? nm->valuestring : "");
+                api_buf_csv(&b, cJSON_IsString(nm) ? nm->valuestring : "");
                 cell(&b, get(pt, "excitation", NULL));
                 cell(&b, get(pt, "value", NULL));
                 cell(&b, get(pt, "magnetic", NULL));
@@ -231,7 +231,7 @@ core_code api_csv_calib(const char *type, const cJSON *res, char **csv, core_err
             const cJSON *nm = cJSON_GetObjectItemCaseSensitive(o, "name");
             for (int k = 0; k < 2; k++) {
                 const char *src = k ? "model" : "measured";
-                api_buf_puts(&b, cJSON_IsString(nm) ? nm->valuestring : "");
+                api_buf_csv(&b, cJSON_IsString(nm) ? nm->valuestring : "");
                 api_buf_puts(&b, ",");
                 api_buf_puts(&b, src);
                 cell(&b, get3(o, src, "static", "x"));

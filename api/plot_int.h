@@ -70,6 +70,14 @@ const char *api_json_str(const cJSON *obj, const char *key);
 /* Array member `key` of obj (NULL when missing or not an array). */
 const cJSON *api_json_arr(const cJSON *obj, const char *key);
 
+/* CSV columns are walked with one cursor per array (STYLE O6: an export is linear in its
+ * size; cJSON_GetArrayItem walks the list from its head, so indexing row i is O(i)).
+ * api_json_first: the first element of array arr (NULL when arr is NULL or empty).
+ * api_csv_next: the number at *cur (NAN when it is not a number or *cur is NULL), then
+ * *cur moves to the next element. */
+const cJSON *api_json_first(const cJSON *arr);
+double api_csv_next(const cJSON **cur);
+
 /* n numbers from array arr into a new array (nulls and non-numbers NAN; missing entries
  * NAN). NULL + CORE_E_NOMEM on failure; n == 0 gives a valid 1-element allocation. Caller
  * frees with core_free. */

@@ -365,7 +365,13 @@ core_code api_csv_meas(const char *type, const cJSON *res, char **csv, core_err 
     } else if (strcmp(type, "spectrum") == 0) {
         const cJSON *sp = api_json_arr(res, "spectra");
         double df = api_json_num(res, "df_hz");
-        size_t n = 0;
+        size_t n = 0, n_sp = (size_t)cJSON_GetArraySize(sp), j = 0;
+        /* one cursor per spectrum: linear in the table's size (plot_int.h) */
+        const cJSON **cur = core_malloc((n_sp ? n_sp : 1) * sizeof *cur);
+        if (!cur) {
+            api_buf_fini(&b);
+            return core_err_set(err, CORE_E_NOMEM, "csv", "out of memory");
+        }
         api_buf_puts(&b, "freq_hz");
         cJSON_ArrayForEach(e, sp)
         {
@@ -373,17 +379,16 @@ core_code api_csv_meas(const char *type, const cJSON *res, char **csv, core_err 
             api_buf_csv(&b, api_json_str(e, "name"));
             size_t m = (size_t)cJSON_GetArraySize(api_json_arr(e, "amp"));
             n = m > n ? m : n;
+            cur[j++] = api_json_first(api_json_arr(e, "amp"));
         }
         api_buf_puts(&b, "\r\n");
         for (size_t i = 0; i < n && b.code == CORE_OK; i++) {
             api_buf_exact(&b, (double)i * df);
-            cJSON_ArrayForEach(e, sp)
-            {
-                const cJSON *v = cJSON_GetArrayItem(api_json_arr(e, "amp"), (int)i);
-                cell(&b, cJSON_IsNumber(v) ? v->valuedouble : NAN);
-            }
+            for (size_t k = 0; k < n_sp; k++)
+                cell(&b, api_csv_next(&cur[k]));
             api_buf_puts(&b, "\r\n");
         }
+        core_free(cur);
     } else if (strcmp(type, "shaft_loads") == 0) {
         static const char *const q[] = {"axial_force",      "torque",         "bending_moment_x",
                                         "bending_moment_y", "bending_stress", "power"};
@@ -405,13 +410,14 @@ core_code api_csv_meas(const char *type, const cJSON *res, char **csv, core_err 
                     *c = api_json_arr(po, "c"), *n = api_json_arr(po, "count");
         api_buf_puts(&b, "angle_deg,k_N_per_m,c_N_s_per_m,count\r\n");
         int m = a ? cJSON_GetArraySize(a) : 0;
-        for (int i = 0; i < m; i++) {
-            const cJSON *va = cJSON_GetArrayItem(a, i), *vk = cJSON_GetArrayItem(k, i),
-                        *vc = cJSON_GetArrayItem(c, i), *vn = cJSON_GetArrayItem(n, i);
-            api_buf_exact(&b, cJSON_IsNumber(va) ? va->valuedouble : 0);
-            cell(&b, cJSON_IsNumber(vk) ? vk->valuedouble : NAN);
-            cell(&b, cJSON_IsNumber(vc) ? vc->valuedouble : NAN);
-            cell(&b, cJSON_IsNumber(vn) ? vn->valuedouble : NAN);
+        const cJSON *ca = api_json_first(a), *ck = api_json_first(k), *cc = api_json_first(c),
+                    *cn = api_json_first(n);
+        for (int i = 0; i < m && b.code == CORE_OK; i++) {
+            double va = api_csv_next(&ca);
+            api_buf_exact(&b, isfinite(va) ? va : 0);
+            cell(&b, api_csv_next(&ck));
+            cell(&b, api_csv_next(&cc));
+            cell(&b, api_csv_next(&cn));
             api_buf_puts(&b, "\r\n");
         }
     }

@@ -593,26 +593,33 @@ core_code api_rub_csv(const char *type, const cJSON *res, char **csv, core_err *
             api_buf_csv(&b, h);
         }
         api_buf_puts(&b, "\r\n");
-        int i = 0;
+        /* one cursor per column: 4 series columns, then x and y of every point */
+        size_t n_pts = (size_t)cJSON_GetArraySize(pts), n_cur = 4 + 2 * n_pts;
+        const cJSON **cur = core_malloc(n_cur * sizeof *cur);
+        if (!cur) {
+            api_buf_fini(&b);
+            return core_err_set(err, CORE_E_NOMEM, "csv", "out of memory");
+        }
+        for (size_t c = 0; c < 4; c++)
+            cur[c] = api_json_first(api_json_arr(se, cols[c]));
+        size_t j = 4;
+        cJSON_ArrayForEach(e, pts)
+        {
+            cur[j++] = api_json_first(api_json_arr(e, "x"));
+            cur[j++] = api_json_first(api_json_arr(e, "y"));
+        }
         const cJSON *tv;
         cJSON_ArrayForEach(tv, t)
         {
+            if (b.code != CORE_OK)
+                break; /* over the cap: stop the work, not just the output */
             if (cJSON_IsNumber(tv))
                 api_buf_exact(&b, tv->valuedouble);
-            for (size_t c = 0; c < 4; c++) {
-                const cJSON *v = cJSON_GetArrayItem(api_json_arr(se, cols[c]), i);
-                cell(&b, cJSON_IsNumber(v) ? v->valuedouble : NAN);
-            }
-            cJSON_ArrayForEach(e, pts)
-            {
-                const cJSON *x = cJSON_GetArrayItem(api_json_arr(e, "x"), i);
-                const cJSON *y = cJSON_GetArrayItem(api_json_arr(e, "y"), i);
-                cell(&b, cJSON_IsNumber(x) ? x->valuedouble : NAN);
-                cell(&b, cJSON_IsNumber(y) ? y->valuedouble : NAN);
-            }
+            for (size_t c = 0; c < n_cur; c++)
+                cell(&b, api_csv_next(&cur[c]));
             api_buf_puts(&b, "\r\n");
-            i++;
         }
+        core_free(cur);
     } else if (strcmp(type, "bifurcation") == 0) {
         const cJSON *sp = api_json_arr(res, "speeds");
         if (!sp)
@@ -624,7 +631,8 @@ core_code api_rub_csv(const char *type, const cJSON *res, char **csv, core_err *
             const cJSON *po = obj_of(e, "poincare");
             const cJSON *xa = api_json_arr(po, "x"), *ya = api_json_arr(po, "y");
             int n = xa ? cJSON_GetArraySize(xa) : 0;
-            for (int k = 0; k < (n ? n : 1); k++) {
+            const cJSON *cx = api_json_first(xa), *cy = api_json_first(ya);
+            for (int k = 0; k < (n ? n : 1) && b.code == CORE_OK; k++) {
                 api_buf_exact(&b, api_json_num(e, "speed_rpm"));
                 api_buf_puts(&b, ",");
                 api_buf_csv(&b, api_json_str(e, "classification"));
@@ -636,9 +644,8 @@ core_code api_rub_csv(const char *type, const cJSON *res, char **csv, core_err *
                                      : ",false");
                 if (n) {
                     cell(&b, (double)(k + 1));
-                    const cJSON *x = cJSON_GetArrayItem(xa, k), *y = cJSON_GetArrayItem(ya, k);
-                    cell(&b, cJSON_IsNumber(x) ? x->valuedouble : NAN);
-                    cell(&b, cJSON_IsNumber(y) ? y->valuedouble : NAN);
+                    cell(&b, api_csv_next(&cx));
+                    cell(&b, api_csv_next(&cy));
                 } else {
                     api_buf_puts(&b, ",,,");
                 }

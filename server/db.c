@@ -5,6 +5,7 @@
 #include <dirent.h>
 #include <errno.h>
 #include <stdarg.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,10 +15,86 @@
 
 const char *const srv_job_states[5] = {"queued", "running", "succeeded", "failed", "cancelled"};
 
+/* The storage fault of the last failed statement (full, read-only, corrupt, I/O), 0 = none,
+ * for /healthz: a fault belongs to the database file every connection shares, so it is kept
+ * once per process rather than per connection; the next commit that succeeds clears it. */
+static _Atomic int db_fault;
+
+static int storage_fault(int code)
+{
+    switch (code & 0xff) {
+    case SQLITE_FULL:
+    case SQLITE_READONLY:
+    case SQLITE_CORRUPT:
+    case SQLITE_NOTADB:
+    case SQLITE_IOERR:
+    case SQLITE_CANTOPEN:
+        return code & 0xff;
+    default:
+        return 0;
+    }
+}
+
 core_code srv_db_fail(sqlite3 *db, core_err *err, const char *where)
 {
+    int f = db ? storage_fault(sqlite3_extended_errcode(db)) : 0;
+    if (f)
+        atomic_store(&db_fault, f);
     /* sqlite3_errmsg is overwritten by the next call (STYLE E3): copy it at once */
     return core_err_set(err, SRV_E_DB, where, "%s", db ? sqlite3_errmsg(db) : "no database");
+}
+
+static const char *fault_name(int f)
+{
+    switch (f) {
+    case SQLITE_FULL:
+        return "database or disk is full";
+    case SQLITE_READONLY:
+        return "database is read-only";
+    case SQLITE_CORRUPT:
+    case SQLITE_NOTADB:
+        return "database file is corrupt";
+    case SQLITE_CANTOPEN:
+        return "database file cannot be opened";
+    default:
+        return "database I/O error";
+    }
+}
+
+core_code srv_db_health(sqlite3 *db, char *reason, size_t size)
+{
+    core_err err;
+    int f;
+    core_err_clear(&err);
+    if (srv_db_ping(db, &err) != CORE_OK)
+        f = db ? storage_fault(sqlite3_extended_errcode(db)) : SQLITE_CANTOPEN;
+    else
+        f = sqlite3_db_readonly(db, "main") == 1 ? SQLITE_READONLY : atomic_load(&db_fault);
+    if (!f && err.code == CORE_OK)
+        return CORE_OK;
+    snprintf(reason, size, "%s", f ? fault_name(f) : "database unavailable");
+    return SRV_E_DB;
+}
+
+core_code srv_db_quick_check(sqlite3 *db, core_err *err)
+{
+    sqlite3_stmt *st = NULL;
+    core_code rc = srv_db_prep(db, "PRAGMA quick_check(1)", &st, err);
+    if (rc != CORE_OK)
+        return rc;
+    int s = sqlite3_step(st);
+    const unsigned char *t = s == SQLITE_ROW ? sqlite3_column_text(st, 0) : NULL;
+    if (s != SQLITE_ROW)
+        rc = srv_db_fail(db, err, "quick_check");
+    else if (!t || strcmp((const char *)t, "ok") != 0) {
+        atomic_store(&db_fault, SQLITE_CORRUPT);
+        rc = core_err_set(err, SRV_E_DB, "quick_check", "%s", t ? (const char *)t : "corrupt");
+    } else {
+        int was = SQLITE_CORRUPT;
+        atomic_compare_exchange_strong(&db_fault, &was, 0); /* sound again (restored file) */
+    }
+    sqlite3_finalize(st);
+    return rc;
 }
 
 static char *dup_str(const char *s)
@@ -47,6 +124,9 @@ core_code srv_db_exec(sqlite3 *db, const char *sql, core_err *err)
 {
     char *msg = NULL;
     if (sqlite3_exec(db, sql, NULL, NULL, &msg) != SQLITE_OK) {
+        int f = storage_fault(sqlite3_extended_errcode(db));
+        if (f)
+            atomic_store(&db_fault, f);
         core_err_set(err, SRV_E_DB, "srv_db", "%s", msg ? msg : sqlite3_errmsg(db));
         sqlite3_free(msg);
         return SRV_E_DB;
@@ -61,7 +141,10 @@ core_code srv_db_begin(sqlite3 *db, core_err *err)
 
 core_code srv_db_commit(sqlite3 *db, core_err *err)
 {
-    return srv_db_exec(db, "COMMIT", err);
+    core_code rc = srv_db_exec(db, "COMMIT", err);
+    if (rc == CORE_OK && atomic_load(&db_fault) != SQLITE_CORRUPT)
+        atomic_store(&db_fault, 0); /* the file takes writes again */
+    return rc;
 }
 
 void srv_db_rollback(sqlite3 *db)
@@ -265,7 +348,10 @@ sqlite3 *srv_db_open(const char *path, core_err *err)
     if (strcmp(path, ":memory:") != 0) {
         if (srv_db_exec(db, "PRAGMA journal_mode = WAL", err) != CORE_OK)
             goto fail;
-        if (srv_db_exec(db, "PRAGMA synchronous = NORMAL", err) != CORE_OK)
+        /* FULL: every commit behind a 201/202 is on disk before the reply. With WAL, NORMAL
+         * would keep the database consistent on power loss but may roll back the last
+         * commits — an accepted job or a stored unit the client was told about */
+        if (srv_db_exec(db, "PRAGMA synchronous = FULL", err) != CORE_OK)
             goto fail;
     }
     return db;
@@ -1053,5 +1139,60 @@ srv_db_unit_running_jobs(sqlite3 *db, int64_t unit_id, int64_t **ids, size_t *n,
         *ids = NULL;
         *n = 0;
     }
+    return rc;
+}
+
+core_code srv_db_job_active(sqlite3 *db, int64_t **ids, int **running, size_t *n, core_err *err)
+{
+    sqlite3_stmt *st = NULL;
+    size_t cap = 0;
+    core_code rc;
+    int s;
+    *ids = NULL;
+    *running = NULL;
+    *n = 0;
+    if ((rc = srv_db_prep(db,
+                          "SELECT id, status = 'running' FROM jobs WHERE status IN ('queued', "
+                          "'running') ORDER BY id",
+                          &st, err)) != CORE_OK)
+        return rc;
+    while ((s = sqlite3_step(st)) == SQLITE_ROW) {
+        if (*n == cap) {
+            size_t ncap = cap ? cap * 2 : 64;
+            int64_t *ni = realloc(*ids, ncap * sizeof *ni);
+            if (ni)
+                *ids = ni;
+            int *nr = ni ? realloc(*running, ncap * sizeof *nr) : NULL;
+            if (!nr) {
+                rc = core_err_set(err, CORE_E_NOMEM, "srv_db_job_active", "out of memory");
+                break;
+            }
+            *running = nr;
+            cap = ncap;
+        }
+        (*ids)[*n] = sqlite3_column_int64(st, 0);
+        (*running)[(*n)++] = sqlite3_column_int(st, 1);
+    }
+    if (rc == CORE_OK && s != SQLITE_DONE)
+        rc = srv_db_fail(db, err, "sqlite3_step");
+    sqlite3_finalize(st);
+    if (rc != CORE_OK) {
+        free(*ids);
+        free(*running);
+        *ids = NULL;
+        *running = NULL;
+        *n = 0;
+    }
+    return rc;
+}
+
+core_code srv_db_unit_exists(sqlite3 *db, int64_t id, core_err *err)
+{
+    sqlite3_stmt *st = NULL;
+    int found = 0;
+    core_code rc = srv_db_prep_bound(db, &st, err, "SELECT 1 FROM units WHERE id = ?1", "i", id);
+    if (rc == CORE_OK && (rc = srv_db_step_row(db, st, &found, err)) == CORE_OK && !found)
+        rc = core_err_set(err, SRV_E_NOT_FOUND, "id", "unit %lld does not exist", (long long)id);
+    sqlite3_finalize(st);
     return rc;
 }

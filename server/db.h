@@ -31,6 +31,14 @@ core_code srv_db_migrate(sqlite3 *db, const char *dir, int *applied, core_err *e
 
 /* SELECT 1 (health check). */
 core_code srv_db_ping(sqlite3 *db, core_err *err);
+/* /healthz: CORE_OK when the database answers and takes writes; else SRV_E_DB and reason
+ * (size bytes) says why — "database or disk is full", "database is read-only", "database
+ * file is corrupt", "database I/O error" — from a failed ping, a read-only file, or the
+ * last storage fault any connection met (cleared by the next successful commit). */
+core_code srv_db_health(sqlite3 *db, char *reason, size_t size);
+/* PRAGMA quick_check(1): CORE_OK when the file is sound; a corrupt file is SRV_E_DB and is
+ * remembered for srv_db_health. O(database size): run it off the HTTP threads. */
+core_code srv_db_quick_check(sqlite3 *db, core_err *err);
 
 /* A stored unit revision. */
 typedef struct srv_unit_row {
@@ -125,6 +133,11 @@ core_code srv_db_job_finish(sqlite3 *db,
 /* Start-up: every running job back to queued; *ids (malloc'd, caller frees) = all queued
  * jobs in id order, *n their number. */
 core_code srv_db_job_recover(sqlite3 *db, int64_t **ids, size_t *n, core_err *err);
+/* Every queued or running job in id order: *ids and *running (1 = running) malloc'd (the
+ * caller frees both), *n their number (the reconciler, server/worker.c). */
+core_code srv_db_job_active(sqlite3 *db, int64_t **ids, int **running, size_t *n, core_err *err);
+/* CORE_OK when unit id exists, else SRV_E_NOT_FOUND (checks before an upload is read). */
+core_code srv_db_unit_exists(sqlite3 *db, int64_t id, core_err *err);
 /* Ids of the running jobs of unit_id (malloc'd, caller frees; NULL when none). */
 core_code
 srv_db_unit_running_jobs(sqlite3 *db, int64_t unit_id, int64_t **ids, size_t *n, core_err *err);

@@ -9,6 +9,7 @@
 #include "api/job.h"
 #include "api/plot.h"
 #include "api/problem.h"
+#include "server/admission.h"
 #include "server/db.h"
 #include "server/measurements.h"
 #include "server/queue.h"
@@ -79,16 +80,30 @@ void srv_h_analyses_create(srv_ctx *ctx, srv_req *req, const char *const *params
         srv_resp_json_take(resp, 500, NULL);
         goto out;
     }
+    /* one client's share of the queue first (429), then the queue itself (503) */
+    if (!srv_adm_job_admit(ctx->adm, srv_req_client(req))) {
+        char detail[160];
+        snprintf(detail, sizeof detail,
+                 "client %.60s already has %zu jobs queued or running; wait for some to finish",
+                 srv_req_client(req), ctx->cfg.jobs_per_client);
+        srv_resp_problem(resp, req, 429, SRV_E_QUEUE_FULL, detail, NULL);
+        resp->retry_after = SRV_RETRY_AFTER_S;
+        goto out;
+    }
     /* reserve the queue slot first: a committed job always gets enqueued */
     if (srv_queue_reserve(ctx->queue, &err) != CORE_OK) {
+        srv_adm_job_unadmit(ctx->adm, srv_req_client(req));
         srv_resp_err(resp, req, &err);
         goto out;
     }
     if (srv_db_job_insert(db, id, unit.revision, type, request, &jid, &err) != CORE_OK) {
         srv_queue_release_reserved(ctx->queue);
+        srv_adm_job_unadmit(ctx->adm, srv_req_client(req));
         srv_resp_err(resp, req, &err);
         goto out;
     }
+    /* bind before the worker can see the job, so its srv_adm_job_done finds the slot */
+    srv_adm_job_bind(ctx->adm, srv_req_client(req), jid);
     srv_queue_fill_reserved(ctx->queue, jid);
     reply_job(db, req, resp, jid, 202);
     if (resp->status == 202)
@@ -179,6 +194,7 @@ void srv_h_jobs_delete(srv_ctx *ctx, srv_req *req, const char *const *params, sr
         return;
     }
     if (outcome == 1) {
+        srv_adm_job_done(ctx->adm, jid); /* cancelled while queued: no worker will end it */
         resp->status = 204;
         return;
     }

@@ -16,9 +16,14 @@ void srv_h_healthz(srv_ctx *ctx, srv_req *req, const char *const *params, srv_re
     (void)req;
     core_err_clear(&err);
     resp->cache_control = "no-store";
-    if (!(db = srv_ctx_db(ctx, &err)) || srv_db_ping(db, &err) != CORE_OK) {
-        static const char down[] = "{\"status\":\"unavailable\",\"database\":\"error\"}";
-        srv_resp_text(resp, 503, "application/json", down, sizeof down - 1);
+    char why[96] = "database unavailable";
+    if (!(db = srv_ctx_db(ctx, &err)) || srv_db_health(db, why, sizeof why) != CORE_OK) {
+        /* full, read-only or corrupt: the service cannot keep what it accepts (db.h) */
+        cJSON *o = cJSON_CreateObject();
+        cJSON_AddStringToObject(o, "status", "unavailable");
+        cJSON_AddStringToObject(o, "database", "error");
+        cJSON_AddStringToObject(o, "reason", why);
+        srv_resp_json_take(resp, 503, o);
         resp->retry_after = 5;
         return;
     }

@@ -16,6 +16,7 @@
 
 #include "api/job.h"
 #include "api/problem.h"
+#include "server/admission.h"
 #include "server/db.h"
 #include "server/log.h"
 #include "server/measurements.h"
@@ -39,6 +40,9 @@ struct srv_req {
     int status;
     size_t bytes;
     size_t route;
+    char client[SRV_CLIENT_KEY]; /* srv_client_key */
+    size_t budget;               /* bytes of the in-flight body budget taken */
+    int over_budget;
 };
 
 /* ---- per-thread database connection ------------------------------------------------------ */
@@ -87,6 +91,11 @@ const char *srv_req_query(const srv_req *req, const char *key)
 const char *srv_req_header(const srv_req *req, const char *name)
 {
     return MHD_lookup_connection_value(req->conn, MHD_HEADER_KIND, name);
+}
+
+const char *srv_req_client(const srv_req *req)
+{
+    return req->client;
 }
 
 const char *srv_req_body(const srv_req *req, size_t *len)
@@ -205,6 +214,13 @@ static int is_json_type(const char *ct)
            (ct[n] == '\0' || ct[n] == ';' || ct[n] == ' ');
 }
 
+/* A POST or PUT to a route that takes a body, with a Content-Type it does not take. */
+static int wrong_type(srv_ctx *ctx, const char *method, const char *url, const char *ct)
+{
+    return (strcmp(method, "POST") == 0 || strcmp(method, "PUT") == 0) && !is_json_type(ct) &&
+           !srv_meas_accepts_type(url, ct) && srv_routes_accepts_body(ctx, method, url);
+}
+
 static enum MHD_Result send_resp(srv_req *r, srv_resp *resp)
 {
     struct MHD_Response *mr;
@@ -280,6 +296,7 @@ static enum MHD_Result on_request(void *cls,
         snprintf(r->method, sizeof r->method, "%s", method);
         snprintf(r->path, sizeof r->path, "%s", url);
         *req_cls = r;
+        srv_client_key(conn, r->client, sizeof r->client);
         cl = MHD_lookup_connection_value(conn, MHD_HEADER_KIND, MHD_HTTP_HEADER_CONTENT_LENGTH);
         if (cl) {
             char *end;
@@ -292,6 +309,21 @@ static enum MHD_Result on_request(void *cls,
                 return respond_problem(r, 413, API_E_TOO_LARGE, "request body too large");
             }
         }
+        {
+            /* refused before any body is read: 415 here, 429/404/503 in server/admission.c */
+            srv_resp resp;
+            memset(&resp, 0, sizeof resp);
+            if ((cl || srv_req_header(r, MHD_HTTP_HEADER_TRANSFER_ENCODING)) &&
+                wrong_type(ctx, method, url, srv_req_header(r, MHD_HTTP_HEADER_CONTENT_TYPE)))
+                srv_resp_problem(&resp, r, 415, API_E_MEDIA_TYPE,
+                                 "Content-Type must be application/json", NULL);
+            else
+                srv_adm_precheck(ctx, r, cl, &r->budget, &resp);
+            if (resp.status) {
+                r->too_large = 1; /* read no body */
+                return send_resp(r, &resp);
+            }
+        }
         return MHD_YES;
     }
     if (*upload_data_size > 0) {
@@ -301,7 +333,15 @@ static enum MHD_Result on_request(void *cls,
             return MHD_YES;
         size_t cap =
             srv_body_max(ctx, r->method, r->path, srv_req_header(r, MHD_HTTP_HEADER_CONTENT_TYPE));
-        if (r->len + n > cap) {
+        if (r->len + n > r->budget && !r->over_budget) {
+            /* a body without Content-Length takes its budget as it comes */
+            size_t more = r->len + n - r->budget;
+            if (srv_adm_body_take(ctx->adm, more))
+                r->budget += more;
+            else
+                r->over_budget = 1;
+        }
+        if (r->len + n > cap || r->over_budget) {
             r->too_large = 1; /* keep reading to the end, storing nothing */
             free(r->body);
             r->body = NULL;
@@ -325,18 +365,18 @@ static enum MHD_Result on_request(void *cls,
         r->body[r->len] = '\0';
         return MHD_YES;
     }
+    if (r->over_budget)
+        return respond_problem(r, 503, SRV_E_QUEUE_FULL,
+                               "too many request bodies are being read; try again");
     if (r->too_large)
         return respond_problem(r, 413, API_E_TOO_LARGE, "request body too large");
     {
         srv_resp resp;
         memset(&resp, 0, sizeof resp);
-        if ((strcmp(method, "POST") == 0 || strcmp(method, "PUT") == 0) &&
-            !is_json_type(srv_req_header(r, MHD_HTTP_HEADER_CONTENT_TYPE)) &&
-            !srv_meas_accepts_type(url, srv_req_header(r, MHD_HTTP_HEADER_CONTENT_TYPE)) &&
-            srv_routes_accepts_body(ctx, method, url)) {
+        if (wrong_type(ctx, method, url, srv_req_header(r, MHD_HTTP_HEADER_CONTENT_TYPE))) {
             srv_resp_problem(&resp, r, 415, API_E_MEDIA_TYPE,
                              "Content-Type must be application/json", NULL);
-        } else {
+        } else if (!srv_adm_body_check(r, &resp)) {
             srv_routes_dispatch(ctx, r, method, url, &resp, &r->route);
         }
         if (resp.status == 0)
@@ -358,9 +398,38 @@ static void on_completed(void *cls,
         return;
     srv_log_access(r->id, r->method, r->path, r->status, r->bytes, srv_log_mono_ms() - r->t0);
     srv_metrics_count_request(&ctx->metrics, r->route, r->status);
+    srv_adm_body_give(ctx->adm, r->budget);
     free(r->body);
     free(r);
     *req_cls = NULL;
+}
+
+/* Per-client connection counts (server/admission.h): the key lives in the socket context. */
+static void on_connection(void *cls,
+                          struct MHD_Connection *conn,
+                          void **socket_context,
+                          enum MHD_ConnectionNotificationCode toe)
+{
+    srv_ctx *ctx = cls;
+    if (toe == MHD_CONNECTION_NOTIFY_STARTED) {
+        char *key = malloc(SRV_CLIENT_KEY);
+        if (key) {
+            srv_client_key(conn, key, SRV_CLIENT_KEY);
+            srv_adm_conn_open(ctx->adm, key);
+        }
+        *socket_context = key;
+    } else if (*socket_context) {
+        srv_adm_conn_close(ctx->adm, *socket_context);
+        free(*socket_context);
+        *socket_context = NULL;
+    }
+}
+
+static enum MHD_Result on_accept(void *cls, const struct sockaddr *addr, socklen_t addrlen)
+{
+    srv_ctx *ctx = cls;
+    (void)addrlen;
+    return srv_adm_conn_accept(ctx->adm, addr) ? MHD_YES : MHD_NO;
 }
 
 static void mhd_log(void *cls, const char *fmt, va_list ap)
@@ -396,11 +465,12 @@ srv_http *srv_http_start(srv_ctx *ctx, core_err *err)
     /* epoll where available (Linux), else poll: never thread-per-connection (STYLE T3) */
     flags |= MHD_is_feature_supported(MHD_FEATURE_EPOLL) == MHD_YES ? MHD_USE_EPOLL : MHD_USE_POLL;
     /* the logger first, so every daemon message goes through it */
-    h->d = MHD_start_daemon(
-        flags, (uint16_t)ctx->cfg.port, NULL, NULL, on_request, ctx, MHD_OPTION_EXTERNAL_LOGGER,
-        mhd_log, NULL, MHD_OPTION_SOCK_ADDR, (struct sockaddr *)&addr, MHD_OPTION_THREAD_POOL_SIZE,
-        (unsigned int)ctx->cfg.http_threads, MHD_OPTION_NOTIFY_COMPLETED, on_completed, ctx,
-        MHD_OPTION_CONNECTION_TIMEOUT, (unsigned int)60, MHD_OPTION_END);
+    h->d = MHD_start_daemon(flags, (uint16_t)ctx->cfg.port, on_accept, ctx, on_request, ctx,
+                            MHD_OPTION_EXTERNAL_LOGGER, mhd_log, NULL, MHD_OPTION_SOCK_ADDR,
+                            (struct sockaddr *)&addr, MHD_OPTION_THREAD_POOL_SIZE,
+                            (unsigned int)ctx->cfg.http_threads, MHD_OPTION_NOTIFY_COMPLETED,
+                            on_completed, ctx, MHD_OPTION_CONNECTION_TIMEOUT, (unsigned int)60,
+                            MHD_OPTION_NOTIFY_CONNECTION, on_connection, ctx, MHD_OPTION_END);
     if (!h->d) {
         core_err_set(err, SRV_E_IO, "srv_http_start", "cannot listen on %s:%u",
                      ctx->cfg.listen_host, ctx->cfg.port);

@@ -12,7 +12,9 @@
 #include <unistd.h>
 
 #include "api/limits.h"
+#include "api/measurement.h"
 #include "api/unit.h"
+#include "server/admission.h"
 #include "server/cli.h"
 #include "server/db.h"
 #include "server/http.h"
@@ -23,6 +25,12 @@
 #include "server/worker.h"
 
 #define QUEUE_MAX_DEFAULT 1024
+/* per-client caps (server/admission.h): libmicrohttpd takes ~1020 connections in all, so
+ * one address may hold 64 (refused at accept past 128); 64 jobs queued or running; all
+ * bodies being read share 4 maximal measurement uploads */
+#define CONNS_PER_CLIENT_DEFAULT 64
+#define JOBS_PER_CLIENT_DEFAULT  64
+#define BODY_BUDGET_DEFAULT      (2 * (size_t)API_MAX_MEAS_CSV_BYTES)
 
 static int is_dir(const char *p)
 {
@@ -85,7 +93,8 @@ static int serve_usage(const char *msg)
     fprintf(stderr,
             "hydrorotor: %s\nusage: hydrorotor serve [--db PATH] [--listen ADDR:PORT] "
             "[--workers N] [--queue-max N] [--http-threads N] [--examples DIR] [--web DIR] "
-            "[--migrations DIR] [--port-file PATH]\n",
+            "[--migrations DIR] [--port-file PATH] [--job-timeout SECONDS] "
+            "[--max-conns-per-client N] [--max-jobs-per-client N] [--body-budget BYTES]\n",
             msg);
     return 2;
 }
@@ -191,6 +200,9 @@ static int serve(int argc, char **argv)
     ctx.cfg.http_threads = cores > 2 ? (size_t)cores : 2;
     ctx.cfg.queue_max = QUEUE_MAX_DEFAULT;
     ctx.cfg.body_max = API_MAX_BODY_BYTES;
+    ctx.cfg.conns_per_client = CONNS_PER_CLIENT_DEFAULT;
+    ctx.cfg.jobs_per_client = JOBS_PER_CLIENT_DEFAULT;
+    ctx.cfg.body_budget = BODY_BUDGET_DEFAULT;
     find_dir("web", ctx.cfg.web_dir, sizeof ctx.cfg.web_dir);
     find_dir("migrations", ctx.cfg.migrations_dir, sizeof ctx.cfg.migrations_dir);
     find_dir("api", api_dir, sizeof api_dir);
@@ -213,6 +225,20 @@ static int serve(int argc, char **argv)
         } else if (strcmp(a, "--queue-max") == 0) {
             if (!parse_size(v, 1, 1000000, &ctx.cfg.queue_max))
                 return serve_usage("--queue-max wants an integer in [1, 1000000]");
+        } else if (strcmp(a, "--job-timeout") == 0) {
+            size_t t;
+            if (!parse_size(v, 0, 30 * 86400, &t))
+                return serve_usage("--job-timeout wants seconds in [0, 2592000] (0 = none)");
+            ctx.cfg.job_timeout_s = (double)t;
+        } else if (strcmp(a, "--max-conns-per-client") == 0) {
+            if (!parse_size(v, 0, 100000, &ctx.cfg.conns_per_client))
+                return serve_usage("--max-conns-per-client wants an integer in [0, 100000]");
+        } else if (strcmp(a, "--max-jobs-per-client") == 0) {
+            if (!parse_size(v, 0, 1000000, &ctx.cfg.jobs_per_client))
+                return serve_usage("--max-jobs-per-client wants an integer in [0, 1000000]");
+        } else if (strcmp(a, "--body-budget") == 0) {
+            if (!parse_size(v, 0, (size_t)1 << 40, &ctx.cfg.body_budget))
+                return serve_usage("--body-budget wants bytes in [0, 2^40] (0 = none)");
         } else if (strcmp(a, "--examples") == 0)
             snprintf(ctx.cfg.examples_dir, sizeof ctx.cfg.examples_dir, "%s", v);
         else if (strcmp(a, "--web") == 0)
@@ -237,6 +263,8 @@ static int serve(int argc, char **argv)
     sigaddset(&sigs, SIGTERM);
     pthread_sigmask(SIG_BLOCK, &sigs, NULL); /* inherited by every thread; main sigwaits */
     signal(SIGPIPE, SIG_IGN);
+    /* a file-size limit (ulimit -f) must fail the write (SQLite reports it), not kill us */
+    signal(SIGXFSZ, SIG_IGN);
     if (pthread_mutex_init(&ctx.fft_mu, NULL) != 0) {
         fprintf(stderr, "hydrorotor: cannot create a mutex\n");
         return 1;
@@ -275,6 +303,9 @@ static int serve(int argc, char **argv)
     load_openapi(&ctx);
     if (!(ctx.queue = srv_queue_create(ctx.cfg.queue_max, &err)))
         goto out;
+    if (!(ctx.adm = srv_adm_create(ctx.cfg.conns_per_client, ctx.cfg.jobs_per_client,
+                                   ctx.cfg.body_budget, &err)))
+        goto out;
     /* jobs accepted before a crash or stop: running ones back to queued, all re-enqueued */
     if (srv_db_job_recover(db, &ids, &n_ids, &err) != CORE_OK) {
         srv_log_msg("error", "job recovery: %s", err.detail);
@@ -310,6 +341,7 @@ out_pool:
     srv_pool_destroy(ctx.pool);
 out:
     srv_queue_destroy(ctx.queue);
+    srv_adm_destroy(ctx.adm);
     srv_static_destroy(ctx.web);
     free(ctx.openapi_json);
     srv_db_close(db);

@@ -227,3 +227,13 @@ size_t srv_queue_depth(srv_queue *q)
     pthread_mutex_unlock(&q->mu);
     return n;
 }
+
+int srv_queue_has_job(srv_queue *q, int64_t job_id)
+{
+    int found = 0;
+    pthread_mutex_lock(&q->mu);
+    for (size_t i = 0; i < q->count && !found; i++)
+        found = q->ring[(q->head + i) % q->ring_cap] == job_id;
+    pthread_mutex_unlock(&q->mu);
+    return found;
+}

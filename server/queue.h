@@ -54,6 +54,9 @@ int srv_queue_pop(srv_queue *q, srv_task *out);
 /* Wake every waiter; later pops return 0 and pushes fail. */
 void srv_queue_close(srv_queue *q);
 
+/* 1 when job_id waits in the job lane (the reconciler, server/worker.c). */
+int srv_queue_has_job(srv_queue *q, int64_t job_id);
+
 /* Job ids waiting (for /metrics). */
 size_t srv_queue_depth(srv_queue *q);
 

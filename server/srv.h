@@ -25,6 +25,7 @@
 typedef struct srv_queue srv_queue;
 typedef struct srv_pool srv_pool;
 typedef struct srv_static srv_static;
+typedef struct srv_adm srv_adm;
 
 typedef struct srv_config {
     char db_path[SRV_PATH_MAX];
@@ -39,6 +40,12 @@ typedef struct srv_config {
     char migrations_dir[SRV_PATH_MAX];
     char openapi_path[SRV_PATH_MAX];
     char port_file[SRV_PATH_MAX]; /* "" = none */
+    /* faults and exhaustion (server/admission.h, server/worker.h); 0 = no limit */
+    double job_timeout_s;    /* wall time of one job (serve --job-timeout) */
+    size_t reconcile_ms;     /* reconciler interval; 0 = SRV_RECONCILE_MS */
+    size_t conns_per_client; /* open connections of one client */
+    size_t jobs_per_client;  /* queued or running jobs of one client */
+    size_t body_budget;      /* bytes of all request bodies being read at once */
 } srv_config;
 
 typedef struct srv_metrics {
@@ -58,6 +65,7 @@ typedef struct srv_ctx {
     int db_key_ok;
     _Atomic unsigned long next_req_id;
     srv_metrics metrics;
+    srv_adm *adm; /* per-client caps, body budget (server/admission.h); NULL = none */
     /* serializes api job creation and destruction, where FFTW plans are made and freed
      * (core/spectrum.h; server/measurements.h); initialised in main */
     pthread_mutex_t fft_mu;
@@ -77,6 +85,8 @@ const char *srv_req_path(const srv_req *req);
 /* Query argument or request header; NULL when absent. */
 const char *srv_req_query(const srv_req *req, const char *key);
 const char *srv_req_header(const srv_req *req, const char *name);
+/* The client the request counts against (srv_client_key, server/admission.h). */
+const char *srv_req_client(const srv_req *req);
 /* The request body (complete, within the cap); *len its size; "" when none. */
 const char *srv_req_body(const srv_req *req, size_t *len);
 

@@ -2,20 +2,24 @@
  * every thread that runs a chunk writes progress through its own connection (STYLE T6). */
 #include "server/worker.h"
 
+#include <errno.h>
 #include <pthread.h>
 #include <stdatomic.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "api/job.h"
 #include "api/problem.h"
+#include "server/admission.h"
 #include "server/db.h"
 #include "server/log.h"
 #include "server/measurements.h"
 #include "server/metrics.h"
 #include "server/queue.h"
 
-enum { CANCEL_NONE = 0, CANCEL_USER = 1, CANCEL_SHUTDOWN = 2 };
+enum { CANCEL_NONE = 0, CANCEL_USER = 1, CANCEL_SHUTDOWN = 2, CANCEL_TIMEOUT = 3 };
 
 typedef struct run run;
 
@@ -38,6 +42,7 @@ struct run {
     pthread_cond_t cv;
     size_t n_done;
     _Atomic long long last_write_ms;
+    double deadline_ms; /* srv_log_mono_ms() past which the job is stopped; 0 = none */
     run *next;
 };
 
@@ -54,6 +59,9 @@ struct srv_pool {
     pthread_mutex_t reg_mu; /* guards runs and stopping */
     run *runs;
     int stopping;
+    pthread_cond_t rec_cv; /* wakes the reconciler at shutdown (with reg_mu) */
+    pthread_t rec_thread;
+    int rec_started;
 };
 
 /* ---- registry of running jobs ----------------------------------------------------------- */
@@ -81,6 +89,17 @@ static void reg_remove(srv_pool *p, run *r)
         }
     }
     pthread_mutex_unlock(&p->reg_mu);
+}
+
+/* 1 when job_id runs in this process (the reconciler's "held by a worker"). */
+static int reg_holds(srv_pool *p, int64_t job_id)
+{
+    int found = 0;
+    pthread_mutex_lock(&p->reg_mu);
+    for (run *r = p->runs; r && !found; r = r->next)
+        found = r->job_id == job_id;
+    pthread_mutex_unlock(&p->reg_mu);
+    return found;
 }
 
 int srv_pool_cancel(srv_pool *pool, int64_t job_id)
@@ -118,6 +137,10 @@ static int on_progress(void *vctx, double fraction)
     if (fraction > 1)
         fraction = 1;
     atomic_store(&pc->c->frac_ppm, (long)(fraction * 1e6));
+    if (r->deadline_ms > 0 && now > r->deadline_ms) {
+        int expected = CANCEL_NONE;
+        atomic_compare_exchange_strong(&r->cancel, &expected, CANCEL_TIMEOUT);
+    }
     last = atomic_load(&r->last_write_ms);
     if (now - (double)last >= SRV_PROGRESS_MS &&
         atomic_compare_exchange_strong(&r->last_write_ms, &last, (long long)now)) {
@@ -182,12 +205,54 @@ static char *failure_doc(const core_err *err)
                             err->detail[0] ? err->detail : "the analysis failed", NULL, &rep);
 }
 
+/* After a failed write: 1 (having slept SRV_DB_BACKOFF_MS << *attempt) when it is worth
+ * another try — a storage error, fewer than SRV_DB_TRIES tries so far — else 0. A busy
+ * database already waited SRV_DB_BUSY_MS inside SQLite; this is for full disks and I/O. */
+static int retry_again(const core_err *e, int *attempt)
+{
+    if (e->code != SRV_E_DB || *attempt + 1 >= SRV_DB_TRIES)
+        return 0;
+    long ms = SRV_DB_BACKOFF_MS << *attempt;
+    struct timespec ts = {ms / 1000, (ms % 1000) * 1000000L};
+    while (nanosleep(&ts, &ts) != 0 && errno == EINTR)
+        ;
+    (*attempt)++;
+    return 1;
+}
+
+/* srv_db_job_finish with retries; CORE_OK, SRV_E_NOT_FOUND (the job was deleted with its
+ * unit) or the last failure. */
+static core_code store_final(
+    sqlite3 *db, int64_t id, const char *status, const char *result, const char *doc, core_err *e)
+{
+    core_code rc;
+    int attempt = 0;
+    do {
+        core_err_clear(e);
+        rc = srv_db_job_finish(db, id, status, result, doc, e);
+    } while (rc != CORE_OK && retry_again(e, &attempt));
+    return rc;
+}
+
+/* A job that cannot reach a final state stays 'running' in SQLite with no worker holding
+ * it: the reconciler (below) finds it and runs it again. */
 static void finish_failed(sqlite3 *db, int64_t id, const char *doc)
 {
     core_err e;
-    core_err_clear(&e);
-    if (srv_db_job_finish(db, id, "failed", NULL, doc, &e) != CORE_OK && e.code != SRV_E_NOT_FOUND)
-        srv_log_msg("error", "job %lld: cannot store failure: %s", (long long)id, e.detail);
+    if (store_final(db, id, "failed", NULL, doc, &e) != CORE_OK && e.code != SRV_E_NOT_FOUND)
+        srv_log_msg("error", "job %lld: cannot store failure (left to the reconciler): %s",
+                    (long long)id, e.detail);
+}
+
+/* Fail job id with a problem document of code and detail (logged too). */
+static void fail_with(sqlite3 *db, int64_t id, core_code code, const char *detail)
+{
+    core_err e;
+    core_err_set(&e, code, "", "%s", detail);
+    char *doc = failure_doc(&e);
+    finish_failed(db, id, doc);
+    srv_log_msg("error", "job %lld: %s", (long long)id, detail);
+    api_free(doc);
 }
 
 static void run_job(srv_pool *p, sqlite3 *db, int64_t id)
@@ -219,26 +284,44 @@ static void run_job(srv_pool *p, sqlite3 *db, int64_t id)
     /* register before claiming, so a DELETE that sees 'running' always finds the flag */
     if (!(registered = reg_add(p, &r)))
         goto out; /* shutting down: the job stays queued in SQLite */
-    if (srv_db_job_claim(db, id, &claimed, &err) != CORE_OK) {
-        srv_log_msg("error", "job %lld: claim failed: %s", (long long)id, err.detail);
-        goto out;
+    {
+        int attempt = 0;
+        do {
+            core_err_clear(&err);
+            rc = srv_db_job_claim(db, id, &claimed, &err);
+        } while (rc != CORE_OK && retry_again(&err, &attempt));
+        if (rc != CORE_OK) {
+            /* still 'queued' in SQLite: the reconciler enqueues it again */
+            srv_log_msg("error", "job %lld: claim failed: %s", (long long)id, err.detail);
+            goto out_pending;
+        }
+        if (!claimed)
+            goto out; /* cancelled while queued, or deleted with its unit */
+        attempt = 0;
+        do {
+            core_err_clear(&err);
+            rc = srv_db_job_inputs(db, id, &unit, &request, type, sizeof type, &cancel_req,
+                                   &attempts, &err);
+        } while (rc != CORE_OK && retry_again(&err, &attempt));
+        if (rc != CORE_OK) {
+            srv_log_msg("error", "job %lld: cannot read inputs: %s", (long long)id, err.detail);
+            if (err.code == SRV_E_NOT_FOUND)
+                goto out;
+            fail_with(db, id, SRV_E_DB, "the job's inputs could not be read from the database");
+            goto out_counted;
+        }
+        rc = CORE_OK;
     }
-    if (!claimed)
-        goto out; /* cancelled while queued, or deleted with its unit */
-    if (srv_db_job_inputs(db, id, &unit, &request, type, sizeof type, &cancel_req, &attempts,
-                          &err) != CORE_OK) {
-        srv_log_msg("error", "job %lld: cannot read inputs: %s", (long long)id, err.detail);
-        goto out;
-    }
+    if (ctx->cfg.job_timeout_s > 0)
+        r.deadline_ms = t0 + 1e3 * ctx->cfg.job_timeout_s;
     if (cancel_req)
         atomic_store(&r.cancel, CANCEL_USER);
     if (attempts > SRV_MAX_ATTEMPTS) {
         /* a job that keeps taking the process down must not loop forever */
-        core_err_set(&err, CORE_E_INTERNAL, "attempts",
-                     "the job was interrupted %lld times; giving up", (long long)attempts - 1);
-        doc = failure_doc(&err);
-        finish_failed(db, id, doc);
-        srv_log_msg("error", "job %lld: %s", (long long)id, err.detail);
+        char detail[96];
+        snprintf(detail, sizeof detail, "the job was interrupted %lld times; giving up",
+                 (long long)attempts - 1);
+        fail_with(db, id, CORE_E_INTERNAL, detail);
         goto out_counted;
     }
     srv_log_msg("info", "job %lld: %s started (attempt %lld)", (long long)id, type,
@@ -291,10 +374,18 @@ static void run_job(srv_pool *p, sqlite3 *db, int64_t id)
         srv_log_msg("info", "job %lld: interrupted by shutdown, back to queued", (long long)id);
         goto out;
     }
+    if (rc != CORE_OK && atomic_load(&r.cancel) == CANCEL_TIMEOUT) {
+        char detail[160];
+        snprintf(detail, sizeof detail,
+                 "the job ran longer than the server's wall-time limit of %g s (serve "
+                 "--job-timeout) and was stopped",
+                 ctx->cfg.job_timeout_s);
+        fail_with(db, id, CORE_E_LIMIT, detail);
+        goto out_counted;
+    }
     if (rc == CORE_E_CANCELLED || (rc != CORE_OK && atomic_load(&r.cancel) == CANCEL_USER)) {
         core_err e;
-        core_err_clear(&e);
-        if (srv_db_job_finish(db, id, "cancelled", NULL, NULL, &e) != CORE_OK &&
+        if (store_final(db, id, "cancelled", NULL, NULL, &e) != CORE_OK &&
             e.code != SRV_E_NOT_FOUND)
             srv_log_msg("error", "job %lld: cannot store cancel: %s", (long long)id, e.detail);
         srv_log_msg("info", "job %lld: cancelled", (long long)id);
@@ -308,16 +399,21 @@ static void run_job(srv_pool *p, sqlite3 *db, int64_t id)
         srv_log_msg("info", "job %lld: failed in %s: %s", (long long)id, err.where, err.detail);
         goto out_counted;
     }
-    core_err_clear(&err);
-    if (srv_db_job_finish(db, id, "succeeded", result, NULL, &err) != CORE_OK &&
-        err.code != SRV_E_NOT_FOUND)
+    if (store_final(db, id, "succeeded", result, NULL, &err) != CORE_OK &&
+        err.code != SRV_E_NOT_FOUND) {
+        /* e.g. a full disk: the large result does not fit, the small problem may */
         srv_log_msg("error", "job %lld: cannot store result: %s", (long long)id, err.detail);
-    else
+        fail_with(db, id, SRV_E_DB,
+                  "the result could not be stored (the database refused the write); run the "
+                  "analysis again");
+    } else
         srv_log_msg("info", "job %lld: succeeded in %.0f ms", (long long)id,
                     srv_log_mono_ms() - t0);
 out_counted:
     srv_metrics_count_job(&ctx->metrics, (srv_log_mono_ms() - t0) / 1e3);
 out:
+    srv_adm_job_done(ctx->adm, id);
+out_pending:
     if (registered)
         reg_remove(p, &r);
     srv_job_destroy(ctx, r.job, &hold);
@@ -330,6 +426,99 @@ out:
         pthread_cond_destroy(&r.cv);
         pthread_mutex_destroy(&r.mu);
     }
+}
+
+/* ---- reconciler ----------------------------------------------------------------------------
+ * SQLite is the source of truth, the queue and the registry are what this process does about
+ * it. A write that failed for good (claim, result, failure) leaves a job 'queued' that no
+ * queue holds or 'running' that no worker holds; every SRV_RECONCILE_MS the reconciler lists
+ * the active jobs and, for one seen unheld in two passes in a row (a job between pop and
+ * registration is unheld for a moment), enqueues a queued job again and puts a running one
+ * back to queued first (a new attempt: SRV_MAX_ATTEMPTS still ends a job that cannot run).
+ * It also runs PRAGMA quick_check every SRV_CHECK_PASSES passes, so /healthz reports a
+ * corrupt file without an HTTP thread reading the whole database. */
+
+static int has_id(const int64_t *ids, size_t n, int64_t id)
+{
+    for (size_t i = 0; i < n; i++)
+        if (ids[i] == id)
+            return 1;
+    return 0;
+}
+
+static void reconcile_pass(srv_pool *p, sqlite3 *db, int64_t **prev, size_t *n_prev, unsigned pass)
+{
+    int64_t *ids = NULL, *unheld = NULL;
+    int *running = NULL;
+    size_t n = 0, n_unheld = 0, n_fixed = 0;
+    core_err err;
+    core_err_clear(&err);
+    if (pass % SRV_CHECK_PASSES == 0 && srv_db_quick_check(db, &err) != CORE_OK)
+        srv_log_msg("error", "database check: %s", err.detail);
+    core_err_clear(&err);
+    if (srv_db_job_active(db, &ids, &running, &n, &err) != CORE_OK) {
+        srv_log_msg("error", "reconciler: cannot list jobs: %s", err.detail);
+        return;
+    }
+    unheld = malloc((n ? n : 1) * sizeof *unheld);
+    for (size_t i = 0; unheld && i < n; i++) {
+        int64_t id = ids[i];
+        if (reg_holds(p, id) || (!running[i] && srv_queue_has_job(p->ctx->queue, id)))
+            continue;
+        if (!has_id(*prev, *n_prev, id)) {
+            unheld[n_unheld++] = id; /* look again next pass */
+            continue;
+        }
+        core_err_clear(&err);
+        if (running[i] && srv_db_job_requeue(db, id, &err) != CORE_OK) {
+            unheld[n_unheld++] = id;
+            continue;
+        }
+        if (srv_queue_push_job_uncapped(p->ctx->queue, id, &err) == CORE_OK) {
+            srv_log_msg("warn", "reconciler: job %lld was %s with no worker: queued again",
+                        (long long)id, running[i] ? "running" : "queued");
+            n_fixed++;
+        }
+    }
+    free(*prev);
+    *prev = unheld;
+    *n_prev = unheld ? n_unheld : 0;
+    free(ids);
+    free(running);
+    (void)n_fixed;
+}
+
+static void *reconciler_main(void *arg)
+{
+    srv_pool *p = arg;
+    core_err err;
+    int64_t *prev = NULL;
+    size_t n_prev = 0;
+    unsigned pass = 0;
+    double ms = p->ctx->cfg.reconcile_ms > 0 ? (double)p->ctx->cfg.reconcile_ms : SRV_RECONCILE_MS;
+    core_err_clear(&err);
+    sqlite3 *db = srv_db_open(p->ctx->cfg.db_path, &err);
+    if (!db) {
+        srv_log_msg("error", "reconciler: cannot open the database: %s", err.detail);
+        return NULL;
+    }
+    pthread_mutex_lock(&p->reg_mu);
+    while (!p->stopping) {
+        pthread_mutex_unlock(&p->reg_mu);
+        reconcile_pass(p, db, &prev, &n_prev, pass++);
+        struct timespec ts;
+        clock_gettime(CLOCK_REALTIME, &ts);
+        long long ns = (long long)ts.tv_nsec + (long long)(ms * 1e6);
+        ts.tv_sec += (time_t)(ns / 1000000000LL);
+        ts.tv_nsec = (long)(ns % 1000000000LL);
+        pthread_mutex_lock(&p->reg_mu);
+        if (!p->stopping)
+            pthread_cond_timedwait(&p->rec_cv, &p->reg_mu, &ts);
+    }
+    pthread_mutex_unlock(&p->reg_mu);
+    free(prev);
+    srv_db_close(db);
+    return NULL;
 }
 
 /* ---- threads ------------------------------------------------------------------------------ */
@@ -375,6 +564,13 @@ srv_pool *srv_pool_create(srv_ctx *ctx, size_t n, core_err *err)
         core_err_set(err, CORE_E_NOMEM, "srv_pool_create", "cannot create a mutex");
         return NULL;
     }
+    if (pthread_cond_init(&p->rec_cv, NULL) != 0) {
+        pthread_mutex_destroy(&p->reg_mu);
+        free(p->workers);
+        free(p);
+        core_err_set(err, CORE_E_NOMEM, "srv_pool_create", "cannot create a condition");
+        return NULL;
+    }
     for (size_t i = 0; i < n; i++) {
         p->workers[i].pool = p;
         if (pthread_create(&p->workers[i].thread, NULL, worker_main, &p->workers[i]) != 0) {
@@ -385,6 +581,13 @@ srv_pool *srv_pool_create(srv_ctx *ctx, size_t n, core_err *err)
         }
         p->workers[i].started = 1;
     }
+    if (pthread_create(&p->rec_thread, NULL, reconciler_main, p) != 0) {
+        core_err_set(err, CORE_E_NOMEM, "srv_pool_create", "cannot start the reconciler");
+        srv_pool_stop(p);
+        srv_pool_destroy(p);
+        return NULL;
+    }
+    p->rec_started = 1;
     return p;
 }
 
@@ -396,7 +599,12 @@ void srv_pool_stop(srv_pool *pool)
     pool->stopping = 1;
     for (run *r = pool->runs; r; r = r->next)
         atomic_store(&r->cancel, CANCEL_SHUTDOWN);
+    pthread_cond_broadcast(&pool->rec_cv);
     pthread_mutex_unlock(&pool->reg_mu);
+    if (pool->rec_started) {
+        pthread_join(pool->rec_thread, NULL);
+        pool->rec_started = 0;
+    }
     srv_queue_close(pool->ctx->queue);
     for (size_t i = 0; i < pool->n; i++) {
         if (pool->workers[i].started) {
@@ -410,6 +618,7 @@ void srv_pool_destroy(srv_pool *pool)
 {
     if (!pool)
         return;
+    pthread_cond_destroy(&pool->rec_cv);
     pthread_mutex_destroy(&pool->reg_mu);
     free(pool->workers);
     free(pool);

@@ -7,7 +7,12 @@
  * any chunk nobody started, waits for the rest and merges (api_job_finish). Progress is the
  * mean of the chunk fractions, written at most every SRV_PROGRESS_MS. Cancellation is an
  * _Atomic flag per running job checked in the progress callback: a user cancel ends the job
- * 'cancelled', a shutdown puts it back to 'queued' for the next start. */
+ * 'cancelled', a shutdown puts it back to 'queued' for the next start, a job past
+ * cfg.job_timeout_s ends 'failed' with a problem document saying so.
+ *
+ * Durability: a failed claim or final write is tried SRV_DB_TRIES times with backoff; a
+ * result that cannot be stored fails the job instead; whatever still fails is left to the
+ * reconciler thread, which enqueues again every active job no queue or worker holds. */
 #ifndef SRV_WORKER_H
 #define SRV_WORKER_H
 
@@ -17,8 +22,12 @@
 #include "core/err.h"
 #include "server/srv.h"
 
-#define SRV_PROGRESS_MS  200.0 /* minimum interval between progress writes, ms */
-#define SRV_MAX_ATTEMPTS 5     /* starts of one job (crash recovery) before it is failed */
+#define SRV_PROGRESS_MS   200.0 /* minimum interval between progress writes, ms */
+#define SRV_MAX_ATTEMPTS  5     /* starts of one job (crash recovery) before it is failed */
+#define SRV_DB_TRIES      5     /* tries of a job's claim / final write (backoff 50..400 ms) */
+#define SRV_DB_BACKOFF_MS 50L   /* first wait between tries, doubled each time */
+#define SRV_RECONCILE_MS  5000  /* default interval of the reconciler (cfg.reconcile_ms) */
+#define SRV_CHECK_PASSES  120   /* quick_check every this many passes (10 min by default) */
 
 /* Start n (>= 1) workers on ctx->queue; each opens its own connection to ctx->cfg.db_path.
  * NULL + err on failure (no thread left running). */

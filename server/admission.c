@@ -1,0 +1,401 @@
+/* server/admission.c — per-client caps and the in-flight body budget (see admission.h).
+ * Small tables behind one mutex: a service has few distinct clients at a time, and each
+ * operation is a scan of at most (clients + jobs held) entries, microseconds. */
+#include "server/admission.h"
+
+#include <arpa/inet.h>
+#include <microhttpd.h>
+#include <netinet/in.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cjson/cJSON.h>
+
+#include "api/problem.h"
+#include "server/db.h"
+
+typedef struct conn_count {
+    char key[SRV_CLIENT_KEY];
+    size_t n;
+} conn_count;
+
+typedef struct job_slot {
+    char key[SRV_CLIENT_KEY];
+    int64_t job_id; /* 0 while admitted but not yet stored */
+} job_slot;
+
+struct srv_adm {
+    pthread_mutex_t mu;
+    size_t conns_cap, jobs_cap, body_budget;
+    conn_count *conns;
+    size_t n_conns, conns_alloc;
+    job_slot *jobs;
+    size_t n_jobs, jobs_alloc;
+    size_t body_used;
+};
+
+srv_adm *
+srv_adm_create(size_t conns_per_client, size_t jobs_per_client, size_t body_budget, core_err *err)
+{
+    srv_adm *a = calloc(1, sizeof *a);
+    if (!a || pthread_mutex_init(&a->mu, NULL) != 0) {
+        free(a);
+        core_err_set(err, CORE_E_NOMEM, "srv_adm_create", "out of memory");
+        return NULL;
+    }
+    a->conns_cap = conns_per_client;
+    a->jobs_cap = jobs_per_client;
+    a->body_budget = body_budget;
+    return a;
+}
+
+void srv_adm_destroy(srv_adm *a)
+{
+    if (!a)
+        return;
+    pthread_mutex_destroy(&a->mu);
+    free(a->conns);
+    free(a->jobs);
+    free(a);
+}
+
+/* ---- client keys ----------------------------------------------------------------------- */
+
+void srv_client_key_addr(const struct sockaddr *addr, char *key, size_t size)
+{
+    snprintf(key, size, "unknown");
+    if (!addr)
+        return;
+    if (addr->sa_family == AF_INET)
+        inet_ntop(AF_INET, &((const struct sockaddr_in *)(const void *)addr)->sin_addr, key,
+                  (socklen_t)size);
+    else if (addr->sa_family == AF_INET6)
+        inet_ntop(AF_INET6, &((const struct sockaddr_in6 *)(const void *)addr)->sin6_addr, key,
+                  (socklen_t)size);
+}
+
+void srv_client_key(struct MHD_Connection *conn, char *key, size_t size)
+{
+    const union MHD_ConnectionInfo *ci =
+        conn ? MHD_get_connection_info(conn, MHD_CONNECTION_INFO_CLIENT_ADDRESS) : NULL;
+    srv_client_key_addr(ci ? ci->client_addr : NULL, key, size);
+}
+
+/* ---- connections ----------------------------------------------------------------------- */
+
+/* The counter of key (created with n = 0 when create is set); NULL when absent or on OOM.
+ * Caller holds the lock. */
+static conn_count *conn_find(srv_adm *a, const char *key, int create)
+{
+    for (size_t i = 0; i < a->n_conns; i++)
+        if (strcmp(a->conns[i].key, key) == 0)
+            return &a->conns[i];
+    if (!create)
+        return NULL;
+    if (a->n_conns == a->conns_alloc) {
+        size_t na = a->conns_alloc ? a->conns_alloc * 2 : 16;
+        conn_count *nc = realloc(a->conns, na * sizeof *nc);
+        if (!nc)
+            return NULL;
+        a->conns = nc;
+        a->conns_alloc = na;
+    }
+    conn_count *c = &a->conns[a->n_conns++];
+    snprintf(c->key, sizeof c->key, "%s", key);
+    c->n = 0;
+    return c;
+}
+
+static size_t conn_n(srv_adm *a, const char *key)
+{
+    pthread_mutex_lock(&a->mu);
+    conn_count *c = conn_find(a, key, 0);
+    size_t n = c ? c->n : 0;
+    pthread_mutex_unlock(&a->mu);
+    return n;
+}
+
+int srv_adm_conn_accept(srv_adm *a, const struct sockaddr *addr)
+{
+    char key[SRV_CLIENT_KEY];
+    if (!a || !a->conns_cap)
+        return 1;
+    srv_client_key_addr(addr, key, sizeof key);
+    return conn_n(a, key) < 2 * a->conns_cap;
+}
+
+void srv_adm_conn_open(srv_adm *a, const char *key)
+{
+    if (!a)
+        return;
+    pthread_mutex_lock(&a->mu);
+    conn_count *c = conn_find(a, key, 1);
+    if (c)
+        c->n++;
+    pthread_mutex_unlock(&a->mu);
+}
+
+void srv_adm_conn_close(srv_adm *a, const char *key)
+{
+    if (!a)
+        return;
+    pthread_mutex_lock(&a->mu);
+    conn_count *c = conn_find(a, key, 0);
+    if (c && c->n > 0 && --c->n == 0)
+        *c = a->conns[--a->n_conns]; /* forget idle clients: the table stays small */
+    pthread_mutex_unlock(&a->mu);
+}
+
+int srv_adm_conn_over(srv_adm *a, const char *key)
+{
+    return a && a->conns_cap && conn_n(a, key) > a->conns_cap;
+}
+
+/* ---- jobs ------------------------------------------------------------------------------ */
+
+int srv_adm_job_admit(srv_adm *a, const char *key)
+{
+    int ok = 1;
+    if (!a)
+        return 1;
+    pthread_mutex_lock(&a->mu);
+    size_t held = 0;
+    for (size_t i = 0; i < a->n_jobs; i++)
+        held += strcmp(a->jobs[i].key, key) == 0;
+    if (a->jobs_cap && held >= a->jobs_cap)
+        ok = 0;
+    else if (a->n_jobs == a->jobs_alloc) {
+        size_t na = a->jobs_alloc ? a->jobs_alloc * 2 : 64;
+        job_slot *nj = realloc(a->jobs, na * sizeof *nj);
+        if (nj) {
+            a->jobs = nj;
+            a->jobs_alloc = na;
+        }
+    }
+    if (ok && a->n_jobs < a->jobs_alloc) {
+        job_slot *s = &a->jobs[a->n_jobs++];
+        snprintf(s->key, sizeof s->key, "%s", key);
+        s->job_id = 0;
+    }
+    /* out of memory for the table: admit without counting rather than refuse the job */
+    pthread_mutex_unlock(&a->mu);
+    return ok;
+}
+
+/* Remove the first slot of key holding job_id (0 = a pending one), or any key when key is
+ * NULL; with bind_to set, bind it instead. Caller holds the lock. */
+static void slot_update(srv_adm *a, const char *key, int64_t job_id, int64_t bind_to)
+{
+    for (size_t i = 0; i < a->n_jobs; i++) {
+        job_slot *s = &a->jobs[i];
+        if (s->job_id != job_id || (key && strcmp(s->key, key) != 0))
+            continue;
+        if (bind_to)
+            s->job_id = bind_to;
+        else
+            *s = a->jobs[--a->n_jobs];
+        return;
+    }
+}
+
+void srv_adm_job_bind(srv_adm *a, const char *key, int64_t job_id)
+{
+    if (!a)
+        return;
+    pthread_mutex_lock(&a->mu);
+    slot_update(a, key, 0, job_id);
+    pthread_mutex_unlock(&a->mu);
+}
+
+void srv_adm_job_unadmit(srv_adm *a, const char *key)
+{
+    if (!a)
+        return;
+    pthread_mutex_lock(&a->mu);
+    slot_update(a, key, 0, 0);
+    pthread_mutex_unlock(&a->mu);
+}
+
+void srv_adm_job_done(srv_adm *a, int64_t job_id)
+{
+    if (!a || job_id <= 0)
+        return;
+    pthread_mutex_lock(&a->mu);
+    slot_update(a, NULL, job_id, 0);
+    pthread_mutex_unlock(&a->mu);
+}
+
+/* ---- bodies ---------------------------------------------------------------------------- */
+
+int srv_adm_body_take(srv_adm *a, size_t n)
+{
+    int ok = 1;
+    if (!a || !a->body_budget || n == 0)
+        return 1;
+    pthread_mutex_lock(&a->mu);
+    if (n > a->body_budget - a->body_used)
+        ok = 0;
+    else
+        a->body_used += n;
+    pthread_mutex_unlock(&a->mu);
+    return ok;
+}
+
+void srv_adm_body_give(srv_adm *a, size_t n)
+{
+    if (!a || !a->body_budget || n == 0)
+        return;
+    pthread_mutex_lock(&a->mu);
+    a->body_used = n < a->body_used ? a->body_used - n : 0;
+    pthread_mutex_unlock(&a->mu);
+}
+
+/* ---- U+0000 in JSON strings ------------------------------------------------------------ */
+
+#define NUL_MARK "\xEF\xBF\xBF" /* U+FFFF, what the marked escapes parse to */
+
+/* Append one JSON Pointer token (RFC 6901: ~ as ~0, / as ~1) to p. */
+static void ptr_token(char *p, size_t size, const char *tok)
+{
+    size_t n = strlen(p);
+    if (n + 1 < size)
+        p[n++] = '/';
+    for (; *tok && n + 2 < size; tok++) {
+        if (*tok == '~' || *tok == '/') {
+            p[n++] = '~';
+            p[n++] = *tok == '~' ? '0' : '1';
+        } else {
+            p[n++] = *tok;
+        }
+    }
+    p[n < size ? n : size - 1] = '\0';
+}
+
+/* Depth-first: 1 when item (at pointer p) or a descendant holds the mark; p extended. */
+static int find_mark(const cJSON *item, char *p, size_t size)
+{
+    size_t keep = strlen(p);
+    if (cJSON_IsString(item) && strstr(item->valuestring, NUL_MARK))
+        return 1;
+    int i = 0;
+    for (const cJSON *c = item->child; c; c = c->next, i++) {
+        char idx[24];
+        if (cJSON_IsObject(item)) {
+            ptr_token(p, size, c->string ? c->string : "");
+            if (c->string && strstr(c->string, NUL_MARK))
+                return 1;
+        } else {
+            snprintf(idx, sizeof idx, "%d", i);
+            ptr_token(p, size, idx);
+        }
+        if (find_mark(c, p, size))
+            return 1;
+        p[keep] = '\0';
+    }
+    return 0;
+}
+
+int srv_adm_json_has_nul(const char *body, size_t len, char *pointer, size_t size)
+{
+    int found = 0;
+    char *copy = NULL;
+    pointer[0] = '\0';
+    for (size_t i = 0; i + 1 < len; i++) {
+        if (body[i] != '\\')
+            continue;
+        if (i + 5 < len && body[i + 1] == 'u' && memcmp(body + i + 2, "0000", 4) == 0) {
+            if (!copy && !(copy = malloc(len + 1)))
+                return 1; /* cannot locate it: refuse at the document */
+            if (!found)
+                memcpy(copy, body, len);
+            memcpy(copy + i + 2, "ffff", 4);
+            found = 1;
+        }
+        i++; /* the escaped character is never the start of another escape */
+    }
+    if (!found)
+        return 0;
+    copy[len] = '\0';
+    cJSON *doc = cJSON_ParseWithLengthOpts(copy, len, NULL, 0);
+    if (doc && !find_mark(doc, pointer, size))
+        pointer[0] = '\0';
+    cJSON_Delete(doc);
+    free(copy);
+    return 1;
+}
+
+/* ---- hooks of server/http.c ------------------------------------------------------------ */
+
+/* Unit id of POST /api/v1/units/{id}/measurements or /analyses, else 0. */
+static int64_t upload_unit(const char *method, const char *path)
+{
+    static const char prefix[] = "/api/v1/units/";
+    char id[24];
+    size_t n = 0;
+    if (strcmp(method, "POST") != 0 || strncmp(path, prefix, sizeof prefix - 1) != 0)
+        return 0;
+    path += sizeof prefix - 1;
+    while (path[n] >= '0' && path[n] <= '9' && n + 1 < sizeof id)
+        n++;
+    if (!n || (strcmp(path + n, "/measurements") != 0 && strcmp(path + n, "/analyses") != 0))
+        return 0;
+    memcpy(id, path, n);
+    id[n] = '\0';
+    return srv_parse_id(id);
+}
+
+int srv_adm_precheck(srv_ctx *ctx, srv_req *req, const char *cl, size_t *taken, srv_resp *resp)
+{
+    const char *client = srv_req_client(req);
+    *taken = 0;
+    if (srv_adm_conn_over(ctx->adm, client)) {
+        char detail[160];
+        snprintf(detail, sizeof detail,
+                 "client %.60s holds more than %zu open connections; close some and retry", client,
+                 ctx->cfg.conns_per_client);
+        srv_resp_problem(resp, req, 429, SRV_E_QUEUE_FULL, detail, NULL);
+        resp->retry_after = SRV_RETRY_AFTER_S;
+        return 1;
+    }
+    char *end = NULL;
+    unsigned long long n = cl ? strtoull(cl, &end, 10) : 0;
+    if (!cl || end == cl || n == 0)
+        return 0;
+    int64_t unit = upload_unit(srv_req_method(req), srv_req_path(req));
+    if (unit) {
+        core_err err;
+        core_err_clear(&err);
+        sqlite3 *db = srv_ctx_db(ctx, &err);
+        if (!db || srv_db_unit_exists(db, unit, &err) != CORE_OK) {
+            srv_resp_err(resp, req, &err);
+            return 1;
+        }
+    }
+    if (!srv_adm_body_take(ctx->adm, (size_t)n)) {
+        srv_resp_problem(resp, req, 503, SRV_E_QUEUE_FULL,
+                         "too many request bodies are being read; try again", NULL);
+        return 1;
+    }
+    *taken = (size_t)n;
+    return 0;
+}
+
+int srv_adm_body_check(srv_req *req, srv_resp *resp)
+{
+    size_t len;
+    const char *body = srv_req_body(req, &len);
+    const char *ct = srv_req_header(req, "Content-Type");
+    char ptr[96];
+    if (!len || !ct || !strstr(ct, "json") || !srv_adm_json_has_nul(body, len, ptr, sizeof ptr))
+        return 0;
+    core_err err;
+    api_report rep;
+    core_err_set(&err, API_E_SCHEMA, ptr,
+                 "strings must not contain U+0000 (\\u0000): it would cut the text short");
+    api_report_init(&rep);
+    api_report_add_err(&rep, &err);
+    srv_resp_problem(resp, req, 422, API_E_SCHEMA, NULL, &rep);
+    return 1;
+}
