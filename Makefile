@@ -40,7 +40,7 @@ all:
 
 FORCE:
 .PHONY: FORCE all release asan tsan test tsan-test bench run format format-check check-layers \
-        check-globals clean bootstrap ci openapi check-openapi
+        check-globals clean bootstrap ci openapi check-openapi fuzz
 
 bootstrap:
 	@sh scripts/bootstrap.sh build
@@ -93,6 +93,17 @@ $(B)/hydrorotor: $(B)/release/hydrorotor
 $(B)/release/bench/run: $(call objs,release,$(BENCH_SRC)) $(B)/release/libsrv.a $(B)/release/libapi.a $(B)/release/libcore.a
 	$(CC) $(CFLAGS_RELEASE) -o $@ $^ $(LDLIBS)
 
+# ---- fuzzing: clang's libFuzzer over the JSON and CSV parsers (tests/fuzz/fuzz_*.c), each
+# for FUZZ_SECONDS from the seeds in tests/fuzz/corpus/<name>; new inputs go to
+# $(B)/fuzz/corpus-<name>, findings to $(B)/fuzz/ (crash-*, leak-*) and fail the target.
+CFLAGS_FUZZ   = $(CSTD) $(filter-out -Werror,$(WARN)) -O1 -g -fno-omit-frame-pointer \
+                -fsanitize=fuzzer-no-link,address,undefined
+FUZZ_SECONDS ?= 60
+FUZZERS      := $(patsubst tests/fuzz/%.c,%,$(wildcard tests/fuzz/fuzz_*.c))
+$(eval $(call variant,fuzz,FUZZ))
+$(B)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c $(B)/fuzz/libapi.a $(B)/fuzz/libcore.a
+	$(CC) $(CFLAGS_FUZZ) -fsanitize=fuzzer $(CPPFLAGS) -o $@ $^ $(LDLIBS)
+
 # ---- user targets ---------------------------------------------------------------------
 release: $(B)/hydrorotor
 asan: $(B)/asan/hydrorotor $(B)/asan/tests/run
@@ -109,6 +120,13 @@ bench:
 	@sh scripts/bootstrap.sh bench
 	@$(MAKE) --no-print-directory $(B)/hydrorotor $(B)/release/bench/run
 	@sh scripts/bench.sh
+
+fuzz: CC = clang
+fuzz: $(addprefix $(B)/fuzz/,$(FUZZERS))
+	@for f in $(FUZZERS); do mkdir -p $(B)/fuzz/corpus-$$f && \
+	    (cd $(B)/fuzz && OPENBLAS_NUM_THREADS=1 ./$$f -max_len=65536 -timeout=10 \
+	        -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 corpus-$$f \
+	        $(CURDIR)/tests/fuzz/corpus/$$f) || exit 1; done
 
 run:
 	@sh scripts/bootstrap.sh build

@@ -54,4 +54,14 @@
 
 #define API_MAX_BLADES 1000 /* turbine blade count (an integer sanity bound, no memory) */
 
+/* Rotor speed of a request, rpm (speed_rpm and its ranges): far above any machine (hydro
+ * units run at 50..1500 rpm, turbomachinery below 10^5), low enough that speed^2 times any
+ * admissible mass stays finite (1e308 rpm gave a non-finite system and a 500). */
+#define API_MAX_SPEED_RPM 1e6
+
+/* Magnitude of one measured sample: records are stored as float32 (server/db_measurements.c),
+ * where a larger value becomes infinity and breaks every export and analysis of the record;
+ * FLT_MAX (<float.h>), 3.4028235e38. Refused at upload with the sample's pointer. */
+#define API_MAX_SAMPLE_ABS 3.4028234663852886e38
+
 #endif

@@ -174,10 +174,11 @@ static size_t parse_channel(const cJSON *c,
     char sp[API_PTR_MAX], p[API_PTR_MAX];
     api_ptr_key(sp, ptr, "samples");
     for (const cJSON *e = arr->child; e; e = e->next, i++) {
-        if (!cJSON_IsNumber(e) || !isfinite(e->valuedouble)) {
+        if (!cJSON_IsNumber(e) || !(fabs(e->valuedouble) <= API_MAX_SAMPLE_ABS)) {
             if (bad++ < 4) {
                 api_ptr_index(p, sp, i);
-                api_report_add(rep, API_E_SCHEMA, p, "must be a finite number");
+                api_report_add(rep, API_E_SCHEMA, p,
+                               "must be a finite number within +-3.4e38 (stored as float32)");
             }
             ch->samples[i] = 0;
             continue;
@@ -486,15 +487,16 @@ core_code api_measurement_parse_csv(const char *csv,
                 v = strtod(num, &np);
                 while (np && (*np == ' ' || *np == '\t'))
                     np++;
-                ok = np != num && np && *np == '\0' && isfinite(v);
+                ok = np != num && np && *np == '\0' && fabs(v) <= API_MAX_SAMPLE_ABS;
             }
             if (col_of[c] != (size_t)-2) {
                 if (!ok) {
                     char pp[API_PTR_MAX];
                     snprintf(pp, sizeof pp, "/channels/%zu/samples/%zu", col_of[c], row);
                     api_report_add(rep, API_E_SCHEMA, pp,
-                                   "data row %zu, column %zu: must be a finite number", row + 1,
-                                   c + 1);
+                                   "data row %zu, column %zu: must be a finite number within "
+                                   "+-3.4e38 (stored as float32)",
+                                   row + 1, c + 1);
                 } else {
                     m->channels[col_of[c]].samples[row] = v;
                 }

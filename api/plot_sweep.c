@@ -463,10 +463,13 @@ core_code api_sweep_csv(const cJSON *result, char **csv, core_err *err)
     cJSON_ArrayForEach(e, g.points)
     {
         size_t i = k % g.n0, j = k / g.n0;
-        api_buf_num(&b, g.v0[i]);
+        /* a parameter value that is not finite (null in the result) is an empty cell */
+        if (isfinite(g.v0[i]))
+            api_buf_num(&b, g.v0[i]);
         if (g.name1[0]) {
             api_buf_puts(&b, ",");
-            api_buf_num(&b, g.v1[j]);
+            if (isfinite(g.v1[j]))
+                api_buf_num(&b, g.v1[j]);
         }
         int st = cell_state(e);
         const cJSON *f = api_json_arr(e, "frequencies_hz");

@@ -70,6 +70,14 @@ static int parse_speeds(const cJSON *root, api_request *req, api_report *rep)
         if (gf != API_GOT_OK || gt != API_GOT_OK || gs != API_GOT_OK)
             return 1;
     }
+    if (!(fabs(from) <= API_MAX_SPEED_RPM && fabs(to) <= API_MAX_SPEED_RPM)) {
+        /* api/limits.h: beyond it the system is no longer finite */
+        api_json_error(rep, cJSON_IsNumber(sp) ? "" : "/speed_rpm",
+                       cJSON_IsNumber(sp) ? "speed_rpm"
+                                          : (fabs(from) > API_MAX_SPEED_RPM ? "from" : "to"),
+                       "must be at most %g rpm", API_MAX_SPEED_RPM);
+        return 1;
+    }
     size_t n = (size_t)steps;
     req->omegas = core_malloc(n * sizeof *req->omegas);
     req->speeds_rpm = core_malloc(n * sizeof *req->speeds_rpm);

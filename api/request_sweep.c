@@ -129,9 +129,15 @@ static int parse_param(const cJSON *obj, const char *ptr, api_sweep_param *p, ap
     p->values = core_malloc(n * sizeof *p->values);
     if (!p->values)
         return -1;
-    /* both ends included; the last is exactly `to` */
-    for (size_t i = 0; i < n; i++)
-        p->values[i] = i + 1 == n ? to : from + (to - from) * (double)i / (double)(n - 1);
+    /* both ends included; the last is exactly `to`. When to - from overflows (a sweep over
+     * +-1e308) the weighted form stays finite */
+    int wide = !isfinite(to - from);
+    for (size_t i = 0; i < n; i++) {
+        double t = (double)i / (double)(n - 1);
+        p->values[i] = i + 1 == n ? to
+                       : wide     ? from * (1 - t) + to * t
+                                  : from + (to - from) * (double)i / (double)(n - 1);
+    }
     p->n = n;
     return 0;
 }

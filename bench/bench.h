@@ -23,4 +23,8 @@ int bench_sweep(void);
  * record through api_job: time and peak memory over the raw data size (issue 7). */
 int bench_measure(void);
 
+/* bench/bench_csv.c: transient and spectrum CSV exports of 12 500 .. 100 000 rows through
+ * api_result_csv; the time ratio of each doubling (linear ~2) (issue 11). */
+int bench_csv(void);
+
 #endif

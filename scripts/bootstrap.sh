@@ -2,7 +2,8 @@
 # scripts/bootstrap.sh [build|test|bench] — installs the Debian 12 packages hydrorotor needs,
 # only those missing (apt-get update + install once). Harmless when everything is there.
 #   build: compiler and libraries (make, make run)
-#   test:  build + clang-format, Node.js/npm and Chromium for the browser test
+#   test:  build + clang-format, Node.js/npm and Chromium for the browser test, clang with its
+#          libFuzzer runtime (libclang-rt-14-dev) for make fuzz
 #   bench: test + wrk and nginx for the HTTP benchmark, python3-scipy for the paper F one
 set -eu
 set_name=${1:-build}
@@ -11,7 +12,7 @@ pkgs="gcc make libc6-dev binutils libmicrohttpd-dev libcjson-dev libsqlite3-dev 
 liblapacke-dev libopenblas-dev libfftw3-dev curl"
 case "$set_name" in
 build) ;;
-test) pkgs="$pkgs clang-format nodejs npm chromium python3-yaml" ;;
+test) pkgs="$pkgs clang-format nodejs npm chromium python3-yaml clang libclang-rt-14-dev" ;;
 bench) pkgs="$pkgs wrk nginx python3-scipy" ;;
 *) echo "bootstrap: unknown set '$set_name' (build, test, bench)" >&2; exit 2 ;;
 esac

@@ -346,10 +346,34 @@ static int64_t upload_unit(const char *method, const char *path)
     return srv_parse_id(id);
 }
 
-int srv_adm_precheck(srv_ctx *ctx, srv_req *req, const char *cl, size_t *taken, srv_resp *resp)
+static enum MHD_Result add_len(void *cls, enum MHD_ValueKind kind, const char *k, const char *v)
+{
+    size_t *sum = cls;
+    (void)kind;
+    *sum += strlen(k) + (v ? strlen(v) : 0) + 4; /* ": " and CRLF, or "=" and "&" */
+    return MHD_YES;
+}
+
+int srv_adm_precheck(srv_ctx *ctx,
+                     srv_req *req,
+                     struct MHD_Connection *conn,
+                     const char *cl,
+                     size_t *taken,
+                     srv_resp *resp)
 {
     const char *client = srv_req_client(req);
+    size_t uri = strlen(srv_req_path(req)), head = 0;
     *taken = 0;
+    MHD_get_connection_values(conn, MHD_GET_ARGUMENT_KIND, add_len, &uri);
+    MHD_get_connection_values(conn, MHD_HEADER_KIND, add_len, &head);
+    if (uri > SRV_URI_MAX || head > SRV_HEADERS_MAX) {
+        char detail[128];
+        snprintf(detail, sizeof detail, "the request %s is longer than %d bytes",
+                 uri > SRV_URI_MAX ? "target (path and query)" : "header",
+                 uri > SRV_URI_MAX ? SRV_URI_MAX : SRV_HEADERS_MAX);
+        srv_resp_problem(resp, req, uri > SRV_URI_MAX ? 414 : 431, API_E_TOO_LARGE, detail, NULL);
+        return 1;
+    }
     if (srv_adm_conn_over(ctx->adm, client)) {
         char detail[160];
         snprintf(detail, sizeof detail,

@@ -62,12 +62,27 @@ int srv_adm_json_has_nul(const char *body, size_t len, char *pointer, size_t siz
 /* ---- hooks of server/http.c ------------------------------------------------------------ */
 #include "server/srv.h"
 
+/* Request heads: libmicrohttpd answers a head beyond its per-connection memory with its own
+ * HTML page (414, 431), which no option replaces; http.c gives it SRV_HEAD_POOL bytes and
+ * srv_adm_precheck refuses smaller limits first with problem documents (414 beyond
+ * SRV_URI_MAX bytes of path and query, 431 beyond SRV_HEADERS_MAX bytes of header fields),
+ * so only a head beyond the pool still gets the library's page. */
+#define SRV_URI_MAX     8192
+#define SRV_HEADERS_MAX 16384
+#define SRV_HEAD_POOL   ((size_t)96 * 1024)
+
 /* First call of a request, before any body is read (cl: its Content-Length header or NULL):
- * 429 when the client holds more connections than its cap, 404 for an upload or analysis to
- * a unit that does not exist, 503 when the declared body does not fit the in-flight budget
+ * 414 / 431 for a head over the limits above, 429 when the client holds more connections than its
+ * cap, 404 for an upload or analysis to a unit that does not exist, 503 when the declared body does
+ * not fit the in-flight budget
  * (*taken gets what was taken, to give back when the request completes). Returns 1 with
  * resp filled when the request is refused, else 0. */
-int srv_adm_precheck(srv_ctx *ctx, srv_req *req, const char *cl, size_t *taken, srv_resp *resp);
+int srv_adm_precheck(srv_ctx *ctx,
+                     srv_req *req,
+                     struct MHD_Connection *conn,
+                     const char *cl,
+                     size_t *taken,
+                     srv_resp *resp);
 /* The complete body, before dispatch: 422 at the string's JSON Pointer for \u0000 in a JSON
  * body (srv_adm_json_has_nul). 1 with resp filled when refused, else 0. */
 int srv_adm_body_check(srv_req *req, srv_resp *resp);

@@ -1008,10 +1008,11 @@ core_code srv_db_job_requeue(sqlite3 *db, int64_t id, core_err *err)
         "i", id);
 }
 
-core_code srv_db_job_finish(sqlite3 *db,
+static core_code finish_job(sqlite3 *db,
                             int64_t id,
                             const char *status,
                             const char *result_json,
+                            const char *csv,
                             const char *error_json,
                             core_err *err)
 {
@@ -1034,15 +1035,32 @@ core_code srv_db_job_finish(sqlite3 *db,
         goto out;
     }
     if (result_json &&
-        (rc = srv_db_exec_bound(db, NULL, err,
-                                "INSERT OR REPLACE INTO results (job_id, body) VALUES (?1, ?2)",
-                                "it", id, result_json)) != CORE_OK)
+        (rc = srv_db_exec_bound(
+             db, NULL, err,
+             "INSERT OR REPLACE INTO results (job_id, body, csv) VALUES (?1, ?2, ?3)", "itt", id,
+             result_json, csv)) != CORE_OK)
         goto out;
     rc = srv_db_commit(db, err);
 out:
     if (rc != CORE_OK)
         srv_db_rollback(db);
     return rc;
+}
+
+core_code srv_db_job_finish(sqlite3 *db,
+                            int64_t id,
+                            const char *status,
+                            const char *result_json,
+                            const char *error_json,
+                            core_err *err)
+{
+    return finish_job(db, id, status, result_json, NULL, error_json, err);
+}
+
+core_code
+srv_db_job_succeed(sqlite3 *db, int64_t id, const char *result_json, const char *csv, core_err *err)
+{
+    return finish_job(db, id, "succeeded", result_json, csv, NULL, err);
 }
 
 core_code srv_db_job_recover(sqlite3 *db, int64_t **ids, size_t *n, core_err *err)
@@ -1095,6 +1113,26 @@ core_code srv_db_result_get(sqlite3 *db, int64_t job_id, char **body, size_t *le
     else if (len)
         *len = strlen(*body);
 out:
+    sqlite3_finalize(st);
+    return rc;
+}
+
+core_code srv_db_result_csv(sqlite3 *db, int64_t job_id, char **csv, size_t *len, core_err *err)
+{
+    sqlite3_stmt *st = NULL;
+    int found = 0;
+    *csv = NULL;
+    core_code rc = srv_db_prep_bound(
+        db, &st, err, "SELECT csv FROM results WHERE job_id = ?1 AND csv IS NOT NULL", "i", job_id);
+    if (rc == CORE_OK && (rc = srv_db_step_row(db, st, &found, err)) == CORE_OK) {
+        if (!found)
+            rc = core_err_set(err, SRV_E_NOT_FOUND, "jid", "job %lld has no stored table",
+                              (long long)job_id);
+        else if (!(*csv = srv_db_dup_col(st, 0)))
+            rc = core_err_set(err, CORE_E_NOMEM, "srv_db_result_csv", "out of memory");
+        else
+            *len = strlen(*csv);
+    }
     sqlite3_finalize(st);
     return rc;
 }

@@ -130,6 +130,14 @@ core_code srv_db_job_finish(sqlite3 *db,
                             const char *result_json,
                             const char *error_json,
                             core_err *err);
+/* srv_db_job_finish "succeeded" that also stores the result's table: csv is the CSV text
+ * (it always holds a newline: at least its header row) or, when it could not be made, the
+ * problem document saying why (one line, no newline); NULL = none (no table for the type). */
+core_code srv_db_job_succeed(
+    sqlite3 *db, int64_t id, const char *result_json, const char *csv, core_err *err);
+/* The stored table of a job (malloc'd): SRV_E_NOT_FOUND when none was stored (a result from
+ * before tables were made by the worker, or a type without one). */
+core_code srv_db_result_csv(sqlite3 *db, int64_t job_id, char **csv, size_t *len, core_err *err);
 /* Start-up: every running job back to queued; *ids (malloc'd, caller frees) = all queued
  * jobs in id order, *n their number. */
 core_code srv_db_job_recover(sqlite3 *db, int64_t **ids, size_t *n, core_err *err);

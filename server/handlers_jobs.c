@@ -67,7 +67,9 @@ void srv_h_analyses_create(srv_ctx *ctx, srv_req *req, const char *const *params
     /* measurement_id / reference_measurement_id are resolved (and checked) here too */
     if (srv_job_create(ctx, db, id, 0, unit.body, strlen(unit.body), body, len, &job, &hold, &rep,
                        &unit_failed) != CORE_OK) {
-        srv_resp_problem(resp, req, api_http_status(rep.code), rep.code,
+        /* a numeric failure while the job is set up (e.g. speed_rpm 1e308: a non-finite
+         * system) is the request's fault: 422, as it would be from the worker */
+        srv_resp_problem(resp, req, srv_job_error_status(rep.code), rep.code,
                          unit_failed ? "the stored unit does not pass validation any more" : NULL,
                          &rep);
         goto out;
@@ -206,7 +208,8 @@ void srv_h_jobs_delete(srv_ctx *ctx, srv_req *req, const char *const *params, sr
     srv_resp_problem(resp, req, 409, SRV_E_CONFLICT, "the job has already finished", NULL);
 }
 
-/* The job row and its result text for a finished job; else the reply is filled (404/409). */
+/* The job row and its result text for a finished job (result NULL: the row only); else the
+ * reply is filled (404/409). */
 static int finished_job(srv_ctx *ctx,
                         srv_req *req,
                         srv_resp *resp,
@@ -219,7 +222,8 @@ static int finished_job(srv_ctx *ctx,
     int64_t jid = path_id(req, resp, id_text, "job");
     core_err err;
     core_err_clear(&err);
-    *result = NULL;
+    if (result)
+        *result = NULL;
     if (!jid)
         return 0;
     if (!(*db = srv_ctx_db(ctx, &err)) || srv_db_job_get(*db, jid, row, &err) != CORE_OK) {
@@ -233,7 +237,7 @@ static int finished_job(srv_ctx *ctx,
         srv_job_row_fini(row);
         return 0;
     }
-    if (srv_db_result_get(*db, jid, result, len, &err) != CORE_OK) {
+    if (result && srv_db_result_get(*db, jid, result, len, &err) != CORE_OK) {
         srv_resp_err(resp, req, &err);
         srv_job_row_fini(row);
         return 0;
@@ -254,10 +258,25 @@ void srv_h_jobs_result(srv_ctx *ctx, srv_req *req, const char *const *params, sr
         srv_resp_problem(resp, req, 400, API_E_SYNTAX, "format must be json or csv", NULL);
         return;
     }
-    if (!finished_job(ctx, req, resp, params[0], &db, &row, &result, &len))
+    int want_csv = format && strcmp(format, "csv") == 0;
+    if (!finished_job(ctx, req, resp, params[0], &db, &row, want_csv ? NULL : &result, &len))
         return;
-    if (format && strcmp(format, "csv") == 0) {
-        if (api_result_csv(row.type, result, len, &csv, &err) != CORE_OK)
+    if (want_csv && srv_db_result_csv(db, row.id, &result, &len, &err) == CORE_OK) {
+        /* made by the worker (server/worker.c make_table): the table, or why there is none */
+        cJSON *doc = strchr(result, '\n') ? NULL : cJSON_Parse(result);
+        const cJSON *st = cJSON_GetObjectItemCaseSensitive(doc, "status");
+        resp->status = doc ? (cJSON_IsNumber(st) ? (int)st->valuedouble : 500) : 200;
+        resp->content_type = doc ? "application/problem+json" : "text/csv; charset=utf-8";
+        resp->body = result;
+        resp->len = len;
+        result = NULL;
+        cJSON_Delete(doc);
+    } else if (want_csv) {
+        /* a result stored before the worker made tables: rendered here, bounded by the
+         * document cap (api/buf.h) */
+        core_err_clear(&err);
+        if (srv_db_result_get(db, row.id, &result, &len, &err) != CORE_OK ||
+            api_result_csv(row.type, result, len, &csv, &err) != CORE_OK)
             srv_resp_err(resp, req, &err);
         else
             srv_resp_text(resp, 200, "text/csv; charset=utf-8", csv, strlen(csv));

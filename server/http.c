@@ -318,7 +318,7 @@ static enum MHD_Result on_request(void *cls,
                 srv_resp_problem(&resp, r, 415, API_E_MEDIA_TYPE,
                                  "Content-Type must be application/json", NULL);
             else
-                srv_adm_precheck(ctx, r, cl, &r->budget, &resp);
+                srv_adm_precheck(ctx, r, conn, cl, &r->budget, &resp);
             if (resp.status) {
                 r->too_large = 1; /* read no body */
                 return send_resp(r, &resp);
@@ -465,12 +465,12 @@ srv_http *srv_http_start(srv_ctx *ctx, core_err *err)
     /* epoll where available (Linux), else poll: never thread-per-connection (STYLE T3) */
     flags |= MHD_is_feature_supported(MHD_FEATURE_EPOLL) == MHD_YES ? MHD_USE_EPOLL : MHD_USE_POLL;
     /* the logger first, so every daemon message goes through it */
-    h->d = MHD_start_daemon(flags, (uint16_t)ctx->cfg.port, on_accept, ctx, on_request, ctx,
-                            MHD_OPTION_EXTERNAL_LOGGER, mhd_log, NULL, MHD_OPTION_SOCK_ADDR,
-                            (struct sockaddr *)&addr, MHD_OPTION_THREAD_POOL_SIZE,
-                            (unsigned int)ctx->cfg.http_threads, MHD_OPTION_NOTIFY_COMPLETED,
-                            on_completed, ctx, MHD_OPTION_CONNECTION_TIMEOUT, (unsigned int)60,
-                            MHD_OPTION_NOTIFY_CONNECTION, on_connection, ctx, MHD_OPTION_END);
+    h->d = MHD_start_daemon(
+        flags, (uint16_t)ctx->cfg.port, on_accept, ctx, on_request, ctx, MHD_OPTION_EXTERNAL_LOGGER,
+        mhd_log, NULL, MHD_OPTION_SOCK_ADDR, (struct sockaddr *)&addr, MHD_OPTION_THREAD_POOL_SIZE,
+        (unsigned int)ctx->cfg.http_threads, MHD_OPTION_NOTIFY_COMPLETED, on_completed, ctx,
+        MHD_OPTION_CONNECTION_TIMEOUT, (unsigned int)60, MHD_OPTION_NOTIFY_CONNECTION,
+        on_connection, ctx, MHD_OPTION_CONNECTION_MEMORY_LIMIT, SRV_HEAD_POOL, MHD_OPTION_END);
     if (!h->d) {
         core_err_set(err, SRV_E_IO, "srv_http_start", "cannot listen on %s:%u",
                      ctx->cfg.listen_host, ctx->cfg.port);

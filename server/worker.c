@@ -11,6 +11,7 @@
 #include <time.h>
 
 #include "api/job.h"
+#include "api/plot.h"
 #include "api/problem.h"
 #include "server/admission.h"
 #include "server/db.h"
@@ -171,7 +172,7 @@ static void run_chunk(chunk *c, sqlite3 *db)
 
 /* ---- one job ------------------------------------------------------------------------------- */
 
-static int numeric_status(core_code code)
+int srv_job_error_status(core_code code)
 {
     switch (code) {
     case CORE_E_NOMEM:
@@ -201,7 +202,7 @@ static char *failure_doc(const core_err *err)
     if (entry.where[0] != '/')
         entry.where[0] = '\0';
     api_report_add_err(&rep, &entry);
-    return api_problem_json(numeric_status(err->code), err->code,
+    return api_problem_json(srv_job_error_status(err->code), err->code,
                             err->detail[0] ? err->detail : "the analysis failed", NULL, &rep);
 }
 
@@ -220,18 +221,38 @@ static int retry_again(const core_err *e, int *attempt)
     return 1;
 }
 
-/* srv_db_job_finish with retries; CORE_OK, SRV_E_NOT_FOUND (the job was deleted with its
- * unit) or the last failure. */
-static core_code store_final(
-    sqlite3 *db, int64_t id, const char *status, const char *result, const char *doc, core_err *e)
+/* srv_db_job_finish (srv_db_job_succeed with a result) with retries; CORE_OK,
+ * SRV_E_NOT_FOUND (the job was deleted with its unit) or the last failure. */
+static core_code store_final(sqlite3 *db,
+                             int64_t id,
+                             const char *status,
+                             const char *result,
+                             const char *csv,
+                             const char *doc,
+                             core_err *e)
 {
     core_code rc;
     int attempt = 0;
     do {
         core_err_clear(e);
-        rc = srv_db_job_finish(db, id, status, result, doc, e);
+        rc = result ? srv_db_job_succeed(db, id, result, csv, e)
+                    : srv_db_job_finish(db, id, status, NULL, doc, e);
     } while (rc != CORE_OK && retry_again(e, &attempt));
     return rc;
+}
+
+/* The result's CSV table, made here so that no HTTP thread renders one (a 100 000-point
+ * transient is ~0.5 s of work): the text, or the problem document of why there is none
+ * (e.g. over the 16 MiB document cap), or NULL for a type without a table. api_free. */
+static char *make_table(const char *type, const char *result)
+{
+    char *csv = NULL;
+    core_err e;
+    core_err_clear(&e);
+    if (!api_plot_names(type) || api_result_csv(type, result, strlen(result), &csv, &e) == CORE_OK)
+        return csv;
+    int status = api_http_status(e.code);
+    return api_problem_json(status, e.code, status < 500 ? e.detail : NULL, NULL, NULL);
 }
 
 /* A job that cannot reach a final state stays 'running' in SQLite with no worker holding
@@ -239,7 +260,7 @@ static core_code store_final(
 static void finish_failed(sqlite3 *db, int64_t id, const char *doc)
 {
     core_err e;
-    if (store_final(db, id, "failed", NULL, doc, &e) != CORE_OK && e.code != SRV_E_NOT_FOUND)
+    if (store_final(db, id, "failed", NULL, NULL, doc, &e) != CORE_OK && e.code != SRV_E_NOT_FOUND)
         srv_log_msg("error", "job %lld: cannot store failure (left to the reconciler): %s",
                     (long long)id, e.detail);
 }
@@ -259,7 +280,7 @@ static void run_job(srv_pool *p, sqlite3 *db, int64_t id)
 {
     srv_ctx *ctx = p->ctx;
     run r;
-    char *unit = NULL, *request = NULL, *result = NULL, *doc = NULL;
+    char *unit = NULL, *request = NULL, *result = NULL, *doc = NULL, *table = NULL;
     char type[48];
     int claimed = 0, cancel_req = 0, registered = 0, sync_ok = 0;
     int64_t attempts = 0;
@@ -385,7 +406,7 @@ static void run_job(srv_pool *p, sqlite3 *db, int64_t id)
     }
     if (rc == CORE_E_CANCELLED || (rc != CORE_OK && atomic_load(&r.cancel) == CANCEL_USER)) {
         core_err e;
-        if (store_final(db, id, "cancelled", NULL, NULL, &e) != CORE_OK &&
+        if (store_final(db, id, "cancelled", NULL, NULL, NULL, &e) != CORE_OK &&
             e.code != SRV_E_NOT_FOUND)
             srv_log_msg("error", "job %lld: cannot store cancel: %s", (long long)id, e.detail);
         srv_log_msg("info", "job %lld: cancelled", (long long)id);
@@ -399,7 +420,8 @@ static void run_job(srv_pool *p, sqlite3 *db, int64_t id)
         srv_log_msg("info", "job %lld: failed in %s: %s", (long long)id, err.where, err.detail);
         goto out_counted;
     }
-    if (store_final(db, id, "succeeded", result, NULL, &err) != CORE_OK &&
+    table = make_table(type, result);
+    if (store_final(db, id, "succeeded", result, table, NULL, &err) != CORE_OK &&
         err.code != SRV_E_NOT_FOUND) {
         /* e.g. a full disk: the large result does not fit, the small problem may */
         srv_log_msg("error", "job %lld: cannot store result: %s", (long long)id, err.detail);
@@ -419,6 +441,7 @@ out_pending:
     srv_job_destroy(ctx, r.job, &hold);
     free(r.chunks);
     api_free(result);
+    api_free(table);
     api_free(doc);
     free(unit);
     free(request);

@@ -29,6 +29,11 @@
 #define SRV_RECONCILE_MS  5000  /* default interval of the reconciler (cfg.reconcile_ms) */
 #define SRV_CHECK_PASSES  120   /* quick_check every this many passes (10 min by default) */
 
+/* HTTP status of a job's failure code: the numeric ones (singular, no convergence, not
+ * finite, dimensions) are the request's values at fault, 422; memory, database and internal
+ * errors 500; else api_http_status. Also used at POST, where api_job_create already runs. */
+int srv_job_error_status(core_code code);
+
 /* Start n (>= 1) workers on ctx->queue; each opens its own connection to ctx->cfg.db_path.
  * NULL + err on failure (no thread left running). */
 srv_pool *srv_pool_create(srv_ctx *ctx, size_t n, core_err *err);

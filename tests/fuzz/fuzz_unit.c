@@ -2,12 +2,9 @@
  * string must give CORE_OK or a report, never a crash, a leak or UB; a refused document
  * always yields a valid problem document.
  *
- * Not built by `make` (no main; tests/fuzz is outside the runner's wildcards). Build and run:
- *   clang -std=c11 -g -O1 -fsanitize=fuzzer,address,undefined -I. \
- *       tests/fuzz/fuzz_unit.c api/unit.c api/request.c api/problem.c api/json_check.c \
- *       api/report.c api/units.c api/free.c core/err.c core/mem.c -lcjson -lm -o fuzz_unit
- *   mkdir -p corpus && cp tests/data/units/[a-z]*.json corpus/
- *   OPENBLAS_NUM_THREADS=1 ./fuzz_unit -max_len=65536 -max_total_time=60 corpus
+ * Built and run by `make fuzz` (clang's libFuzzer; seeds in tests/fuzz/corpus/fuzz_unit,
+ * .ci/run runs it for 60 s). By hand: `make fuzz FUZZ_SECONDS=600`, or build it with
+ * `make CC=clang build/fuzz/fuzz_unit` and run it with libFuzzer's own options.
  * The input is tried as a unit and as an analysis request (against the unit when it parsed,
  * else against none). */
 #include <stddef.h>

@@ -359,3 +359,44 @@ T_TEST(srv_faults_file_size_limit)
     finish(&s);
     free(unit);
 }
+
+/* Heads over the server's own limits get problem documents, not libmicrohttpd's HTML: a
+ * 12 KB query is 414, a 20 KB header 431 (both inside the connection pool, which the library
+ * would otherwise answer itself). */
+T_TEST(srv_faults_long_heads_get_problems)
+{
+    tc_server s;
+    tc_resp r;
+    char ct[64];
+    if (start(&s, NULL) != 0) {
+        T_CHECK(0);
+        return;
+    }
+    size_t n = 12000;
+    char *raw = malloc(n + 20000 + 256);
+    if (!raw) {
+        T_CHECK(0);
+        finish(&s);
+        return;
+    }
+    strcpy(raw, "GET /api/v1/units?x=");
+    memset(raw + strlen(raw), 'a', n);
+    strcpy(raw + 20 + n, " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+    T_CHECK_EQ(tc_raw(s.port, raw, strlen(raw), &r), 0);
+    T_CHECK_EQ(r.status, 414);
+    T_CHECK(tc_header(&r, "Content-Type", ct, sizeof ct) &&
+            strcmp(ct, "application/problem+json") == 0);
+    T_CHECK(r.body && strstr(r.body, "\"title\":\"URI Too Long\""));
+    tc_resp_fini(&r);
+    strcpy(raw, "GET /api/v1/units HTTP/1.1\r\nHost: x\r\nConnection: close\r\nX-Big: ");
+    size_t k = strlen(raw);
+    memset(raw + k, 'b', 20000);
+    strcpy(raw + k + 20000, "\r\n\r\n");
+    T_CHECK_EQ(tc_raw(s.port, raw, strlen(raw), &r), 0);
+    T_CHECK_EQ(r.status, 431);
+    T_CHECK(tc_header(&r, "Content-Type", ct, sizeof ct) &&
+            strcmp(ct, "application/problem+json") == 0);
+    tc_resp_fini(&r);
+    free(raw);
+    finish(&s);
+}
