@@ -41,7 +41,20 @@ struct api_meas_job {
     api_meas_request *req;
     core_spectrum_ws *sws;
     cJSON *result;
+    core_progress_fn progress; /* of the running api_meas_job_run (step_cancelled) */
+    void *pctx;
 };
+
+/* A step boundary of a measurement analysis — one bearing or channel done, of a record that
+ * may hold 10 minutes of 18 channels: 1 (err set) when the job is to stop (cancel, timeout),
+ * so it stops within one step instead of at the end (issue 11). */
+static int step_cancelled(const api_meas_job *job, size_t done, size_t of, core_err *err)
+{
+    if (!job->progress || !job->progress(job->pctx, of ? 0.9 * (double)done / (double)of : 0))
+        return 0;
+    core_err_set(err, CORE_E_CANCELLED, "job", "the job was cancelled");
+    return 1;
+}
 
 void api_meas_job_destroy(api_meas_job *job)
 {
@@ -394,6 +407,10 @@ static core_code run_bearing_load(api_meas_job *job, core_err *err)
     for (size_t b = 0; b < r->n_bearings; b++) {
         size_t ng = 0;
         int used_ref = 0, used_temp = 0;
+        if (step_cancelled(job, b, r->n_bearings, err)) {
+            rc = CORE_E_CANCELLED;
+            goto out;
+        }
         rc = bearing_force(m, r->ref, r->bearings[b], fx, fy, &ng, &used_ref, &used_temp, err);
         if (rc == CORE_OK)
             rc = lowpass(fx, n, fs, lp, r->filter_order, err);
@@ -624,6 +641,10 @@ static core_code run_spectrum(api_meas_job *job, core_err *err)
     add_num(res, "running_hz", m->speed_rpm / 60.0, &bad);
     for (size_t c = 0; c < r->n_channels && rc == CORE_OK; c++) {
         const api_channel *ch = &m->channels[api_meas_channel_index(m, r->channels[c])];
+        if (step_cancelled(job, c, r->n_channels + r->n_bearings, err)) {
+            rc = CORE_E_CANCELLED;
+            break;
+        }
         memcpy(buf, ch->samples, n * sizeof *buf);
         rc = lowpass(buf, n, fs, r->lowpass_hz, r->filter_order, err);
         if (rc == CORE_OK)
@@ -632,6 +653,10 @@ static core_code run_spectrum(api_meas_job *job, core_err *err)
     for (size_t b = 0; b < r->n_bearings && rc == CORE_OK; b++) {
         size_t ng;
         int ur, ut;
+        if (step_cancelled(job, r->n_channels + b, r->n_channels + r->n_bearings, err)) {
+            rc = CORE_E_CANCELLED;
+            break;
+        }
         char name[API_MEAS_NAME + 8];
         rc = bearing_force(m, r->ref, r->bearings[b], buf, fy, &ng, &ur, &ut, err);
         if (rc == CORE_OK)
@@ -931,6 +956,8 @@ api_meas_job_run(api_meas_job *job, size_t k, core_progress_fn progress, void *c
     if (progress && progress(ctx, 0.0))
         return core_err_set(err, CORE_E_CANCELLED, "job", "the job was cancelled");
     core_code rc;
+    job->progress = progress;
+    job->pctx = ctx;
     switch (job->req->type) {
     case API_MEAS_BEARING_LOAD:
         rc = run_bearing_load(job, err);
@@ -945,6 +972,7 @@ api_meas_job_run(api_meas_job *job, size_t k, core_progress_fn progress, void *c
         rc = run_identification(job, err);
         break;
     }
+    job->progress = NULL;
     if (rc == CORE_OK && progress && progress(ctx, 1.0))
         return core_err_set(err, CORE_E_CANCELLED, "job", "the job was cancelled");
     return rc;

@@ -59,6 +59,12 @@
  * admissible mass stays finite (1e308 rpm gave a non-finite system and a 500). */
 #define API_MAX_SPEED_RPM 1e6
 
+/* Estimated floating-point work of one job (api/cost.h): 1e13 is about an hour of one core
+ * at a few GFLOP/s, 300x the bifurcation benchmark (bench/bench_bifurcation.c); requests
+ * over it are refused at POST with the members that multiply it. serve --job-timeout is the
+ * wall-clock backstop for what the estimate misses. */
+#define API_MAX_JOB_WORK 1e13
+
 /* Magnitude of one measured sample: records are stored as float32 (server/db_measurements.c),
  * where a larger value becomes infinity and breaks every export and analysis of the record;
  * FLT_MAX (<float.h>), 3.4028235e38. Refused at upload with the sample's pointer. */

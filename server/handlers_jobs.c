@@ -6,9 +6,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "api/cost.h"
 #include "api/job.h"
 #include "api/plot.h"
 #include "api/problem.h"
+#include "api/unit.h"
 #include "server/admission.h"
 #include "server/db.h"
 #include "server/measurements.h"
@@ -77,6 +79,19 @@ void srv_h_analyses_create(srv_ctx *ctx, srv_req *req, const char *const *params
     snprintf(type, sizeof type, "%s", api_job_type(job));
     srv_job_destroy(ctx, job, &hold);
     job = NULL;
+    {
+        /* valid members whose product is too much work: 422 naming them (api/cost.h) */
+        api_unit *u = NULL;
+        api_report urep;
+        double work = 0;
+        int over = api_unit_parse(unit.body, strlen(unit.body), &u, &urep) == CORE_OK &&
+                   api_request_cost(body, len, api_unit_core(u), &work, &rep) != CORE_OK;
+        api_unit_destroy(u);
+        if (over) {
+            srv_resp_problem(resp, req, 422, API_E_SCHEMA, NULL, &rep);
+            goto out;
+        }
+    }
     doc = cJSON_ParseWithLengthOpts(body, len, NULL, 0);
     if (!doc || !(request = cJSON_PrintUnformatted(doc))) {
         srv_resp_json_take(resp, 500, NULL);

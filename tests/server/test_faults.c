@@ -252,10 +252,11 @@ T_TEST(srv_faults_no_accepted_job_stranded)
     shim_remove();
 }
 
-/* Every write fails while the only worker pops a job: its claim is tried SRV_DB_TRIES times
+/* (also run by `make tsan`: worker, reconciler and queue threads together)
+ * Every write fails while the only worker pops a job: its claim is tried SRV_DB_TRIES times
  * and given up, leaving the job 'queued' in SQLite and in no queue. Once writes work again,
  * the reconciler must enqueue it again and it must succeed. */
-T_TEST(srv_faults_failed_claim_is_reconciled)
+T_TEST(srv_faults_tsan_failed_claim_reconciled)
 {
     svc s;
     int64_t unit = 0, jid = 0, c[5];

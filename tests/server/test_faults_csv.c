@@ -3,6 +3,7 @@
  * complete and exact (its scaling is bench/bench_csv.c), cells that a spreadsheet would run
  * as formulas are neutralised, a sweep over +-1e308 exports, samples beyond float32 are
  * refused at their pointer, a transient at 1e308 rpm is a 422 at /speed_rpm. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -10,7 +11,9 @@
 #include <cjson/cJSON.h>
 
 #include "api/buf.h"
+#include "api/cost.h"
 #include "api/job.h"
+#include "api/limits.h"
 #include "api/measurement.h"
 #include "api/plot.h"
 #include "api/problem.h"
@@ -169,4 +172,101 @@ T_TEST(srv_faults_speed_beyond_limit_refused)
         api_request_destroy(req);
     }
     api_unit_destroy(u);
+}
+
+/* The work estimate (api/cost.h) on the 45 MW unit: the example requests are far below the
+ * cap; a million-revolution full-model transient and a 101 x 101 sweep of 1001-speed
+ * Campbell diagrams are over it, refused at the members that multiply the work. */
+T_TEST(srv_faults_cost_estimate)
+{
+    char path[1024], *text = NULL;
+    size_t len = 0;
+    api_unit *u = NULL;
+    api_report rep;
+    double work = 0;
+    snprintf(path, sizeof path, "%s/examples/kaplan_45mw.json", t_srcdir());
+    T_CHECK_EQ(srv_cli_read_file(path, 1 << 20, &text, &len, NULL), CORE_OK);
+    T_CHECK_EQ(api_unit_parse(text, len, &u, &rep), CORE_OK);
+    free(text);
+    if (!u)
+        return;
+    const core_unit *cu = api_unit_core(u);
+    static const char *const fine[] = {"kaplan_45mw_bifurcation", "kaplan_45mw_transient",
+                                       "kaplan_45mw_campbell", "kaplan_45mw_runup"};
+    for (size_t i = 0; i < 4; i++) {
+        snprintf(path, sizeof path, "%s/examples/requests/%s.json", t_srcdir(), fine[i]);
+        T_CHECK_EQ(srv_cli_read_file(path, 1 << 20, &text, &len, NULL), CORE_OK);
+        T_CHECK_EQ(api_request_cost(text, len, cu, &work, &rep), CORE_OK);
+        T_CHECK(work > 0 && work < API_MAX_JOB_WORK / 100);
+        free(text);
+    }
+    /* closed form: campbell of 11 speeds = 11 x 10 (2n)^3 with n = 4 x nodes */
+    double nodes = 3.0 + (double)cu->n_bodies + (double)cu->n_bearings;
+    for (size_t i = 0; i < cu->n_sections; i++)
+        nodes += (double)cu->sections[i].elements;
+    static const char cb[] =
+        "{\"type\":\"campbell\",\"speed_rpm\":{\"from\":0,\"to\":1,\"steps\":11}}";
+    T_CHECK_EQ(api_request_cost(cb, strlen(cb), cu, &work, &rep), CORE_OK);
+    T_CHECK_REL(work, 11 * 10 * pow(8 * nodes, 3), 1e-12);
+    static const char tr[] = "{\"type\":\"transient\",\"speed_rpm\":300,\"revolutions\":1e6}";
+    T_CHECK_EQ(api_request_cost(tr, strlen(tr), cu, &work, &rep), API_E_SCHEMA);
+    T_CHECK_STR(rep.n ? rep.errors[0].where : NULL, "/revolutions");
+    static const char sw[] =
+        "{\"type\":\"sweep\",\"parameters\":[{\"pointer\":\"/"
+        "a\",\"from\":0,\"to\":1,\"steps\":101},"
+        "{\"pointer\":\"/b\",\"from\":0,\"to\":1,\"steps\":101}],\"analysis\":{\"type\":"
+        "\"campbell\",\"speed_rpm\":{\"from\":0,\"to\":1,\"steps\":1001}}}";
+    T_CHECK_EQ(api_request_cost(sw, strlen(sw), cu, &work, &rep), API_E_SCHEMA);
+    T_CHECK_EQ(rep.n, 3);
+    T_CHECK_STR(rep.n == 3 ? rep.errors[0].where : NULL, "/parameters/0/steps");
+    T_CHECK_STR(rep.n == 3 ? rep.errors[2].where : NULL, "/analysis/speed_rpm/steps");
+    api_unit_destroy(u);
+}
+
+typedef struct stop_at {
+    int calls, stop_on;
+    double last;
+} stop_at;
+
+static int stop_cb(void *ctx, double fraction)
+{
+    stop_at *s = ctx;
+    s->last = fraction;
+    return ++s->calls >= s->stop_on;
+}
+
+/* Cancel reaches a measurement analysis between channels: a spectrum of the 22-channel
+ * Porsi operating record asked to stop at its third progress call (start, channel 0,
+ * channel 1) ends CORE_E_CANCELLED there — before, it ran every channel and only saw the
+ * flag at the end (second call). */
+T_TEST(srv_faults_measurement_cancel_between_channels)
+{
+    char path[1024], *unit = NULL, *rec = NULL;
+    size_t ulen = 0, rlen = 0;
+    snprintf(path, sizeof path, "%s/examples/measurements/porsi_unit.json", t_srcdir());
+    T_CHECK_EQ(srv_cli_read_file(path, 1 << 20, &unit, &ulen, NULL), CORE_OK);
+    snprintf(path, sizeof path, "%s/examples/measurements/porsi_operating.json", t_srcdir());
+    T_CHECK_EQ(srv_cli_read_file(path, 1 << 22, &rec, &rlen, NULL), CORE_OK);
+    if (!unit || !rec) {
+        free(unit);
+        free(rec);
+        return;
+    }
+    char *req = malloc(rlen + 64);
+    snprintf(req, rlen + 64, "{\"type\":\"spectrum\",\"measurement\":%s}", rec);
+    api_job *job = NULL;
+    api_report rep;
+    T_CHECK_EQ(api_job_create(unit, ulen, req, strlen(req), &job, &rep, NULL), CORE_OK);
+    if (job) {
+        stop_at s = {0, 3, -1};
+        core_err err;
+        core_err_clear(&err);
+        T_CHECK_EQ(api_job_run_chunk(job, 0, 1, stop_cb, &s, &err), CORE_E_CANCELLED);
+        T_CHECK_EQ(s.calls, 3);
+        T_CHECK(s.last > 0 && s.last < 0.1); /* one channel of 22 done */
+    }
+    api_job_destroy(job);
+    free(req);
+    free(unit);
+    free(rec);
 }
