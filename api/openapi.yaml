@@ -39,9 +39,20 @@ paths:
                   status: { type: string, const: ok }
                   database: { type: string }
         "503":
-          description: Database unavailable
+          description: |
+            The database cannot serve or keep what is accepted: unreachable, full, read-only,
+            corrupt (a periodic quick check) or failing I/O; `reason` says which.
           headers:
             Retry-After: { $ref: "#/components/headers/RetryAfter" }
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [status, reason]
+                properties:
+                  status: { type: string, const: unavailable }
+                  database: { type: string, const: error }
+                  reason: { type: string, examples: ["database or disk is full"] }
   /metrics:
     get:
       operationId: metrics
@@ -164,7 +175,10 @@ paths:
         unbalance_response, reduction, bifurcation, bearing_coefficients). Measurement analyses
         (bearing_load, spectrum, shaft_loads, bearing_identification, model_comparison,
         calibrate, pull_separation) take no speed: the record's own speed_rpm is used. A
-        sweep gives its speed in `analysis.speed_rpm`.
+        sweep gives its speed in `analysis.speed_rpm`. A request whose estimated work (members
+        within their caps, but multiplied: revolutions x speeds x sweep points x model size)
+        is over the server's cap is 422 with an error at each member that multiplies it; a
+        running job past `serve --job-timeout` ends failed with a problem document saying so.
       requestBody:
         required: true
         content:
@@ -185,6 +199,7 @@ paths:
         "413": { $ref: "#/components/responses/TooLarge" }
         "415": { $ref: "#/components/responses/MediaType" }
         "422": { $ref: "#/components/responses/Unprocessable" }
+        "429": { $ref: "#/components/responses/ClientCap" }
         "503": { $ref: "#/components/responses/QueueFull" }
   /api/v1/units/{id}/measurements:
     parameters:
@@ -497,6 +512,15 @@ components:
           schema: { $ref: "#/components/schemas/Problem" }
     QueueFull:
       description: The job queue is full
+      headers:
+        Retry-After: { $ref: "#/components/headers/RetryAfter" }
+      content:
+        application/problem+json:
+          schema: { $ref: "#/components/schemas/Problem" }
+    ClientCap:
+      description: |
+        This client (its remote address) already holds its share: queued or running jobs
+        (`serve --max-jobs-per-client`) or open connections (`--max-conns-per-client`)
       headers:
         Retry-After: { $ref: "#/components/headers/RetryAfter" }
       content:

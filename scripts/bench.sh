@@ -9,7 +9,8 @@
 # could not be run. Everything runs on 127.0.0.1 and is cleaned up on exit.
 # Environment: B (build dir, default build), BENCH_SECONDS (default 10), BENCH_THREADS (wrk
 # threads, default 2), BENCH_CONNECTIONS (default 32), BENCH_WORKERS (server workers, default 2),
-# BENCH_QUEUE_MAX (server job-queue bound, default 1024: POSTs beyond it get 503).
+# BENCH_QUEUE_MAX (server job-queue bound, default 1024: POSTs beyond it get 503). wrk is one
+# address standing for many clients: the per-client job cap is off (--max-jobs-per-client 0).
 set -eu
 
 B=${B:-build}
@@ -105,7 +106,7 @@ NGINX=$(command -v nginx 2>/dev/null || echo /usr/sbin/nginx)
 
 # Port 0: the kernel picks a free loopback port, the server writes it to --port-file.
 "$BIN" serve --db "$tmp/bench.db" --listen 127.0.0.1:0 --port-file "$tmp/port" \
-    --workers "$WORKERS" --queue-max "$QMAX" >"$tmp/server.log" 2>&1 &
+    --workers "$WORKERS" --queue-max "$QMAX" --max-jobs-per-client 0 >"$tmp/server.log" 2>&1 &
 srv_pid=$!
 i=0
 while [ ! -s "$tmp/port" ] && [ $i -lt 100 ]; do sleep 0.1; i=$((i + 1)); done

@@ -285,7 +285,8 @@ T_TEST(srv_faults_tsan_failed_claim_reconciled)
 }
 
 /* srv_db_health: a refused write (SQLITE_FULL) makes the store unhealthy with that reason
- * until a commit succeeds again; zeroed pages are found by the quick check. */
+ * until a commit succeeds again; a read-only file is reported; zeroed pages are found by
+ * the quick check. */
 T_TEST(srv_faults_health_reasons)
 {
     svc s;
@@ -319,6 +320,13 @@ T_TEST(srv_faults_health_reasons)
     T_CHECK_EQ(srv_db_unit_insert(s.db, "big", big, &id, NULL), CORE_OK);
     T_CHECK_EQ(srv_db_health(s.db, why, sizeof why), CORE_OK);
     free(big);
+    /* a file the process may not write (a read-only mount, permissions): SQLite opens it
+     * read-only, and /healthz says so */
+    sqlite3 *ro = NULL;
+    T_CHECK_EQ(sqlite3_open_v2(s.ctx.cfg.db_path, &ro, SQLITE_OPEN_READONLY, NULL), SQLITE_OK);
+    T_CHECK_EQ(srv_db_health(ro, why, sizeof why), SRV_E_DB);
+    T_CHECK_STR(why, "database is read-only");
+    sqlite3_close(ro);
     svc_stop(&s);
     shim_remove();
 
