@@ -4,12 +4,15 @@
 #include "server/admission.h"
 
 #include <arpa/inet.h>
+#include <errno.h>
 #include <microhttpd.h>
 #include <netinet/in.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
+#include <unistd.h>
 
 #include <cjson/cJSON.h>
 
@@ -324,6 +327,58 @@ int srv_adm_json_has_nul(const char *body, size_t len, char *pointer, size_t siz
     cJSON_Delete(doc);
     free(copy);
     return 1;
+}
+
+/* ---- spooled bodies ------------------------------------------------------------------- */
+
+int srv_spool_write(srv_spool *s, const char *db_path, const char *data, size_t n)
+{
+    if (s->fd < 0) {
+        char path[SRV_PATH_MAX + 32];
+        const char *slash = strrchr(db_path, '/');
+        if (slash)
+            snprintf(path, sizeof path, "%.*s/.upload-XXXXXX", (int)(slash - db_path), db_path);
+        else
+            snprintf(path, sizeof path, ".upload-XXXXXX");
+        if ((s->fd = mkstemp(path)) < 0)
+            return -1;
+        unlink(path); /* the open descriptor keeps it until close */
+        s->len = 0;
+    }
+    while (n > 0) {
+        ssize_t w = write(s->fd, data, n);
+        if (w < 0 && errno == EINTR)
+            continue;
+        if (w <= 0)
+            return -1;
+        data += w;
+        n -= (size_t)w;
+        s->len += (size_t)w;
+    }
+    return 0;
+}
+
+const char *srv_spool_map(srv_spool *s)
+{
+    if (s->map)
+        return s->map;
+    if (s->fd < 0 || srv_spool_write(s, "", "", 1) != 0) /* the NUL; the fd exists */
+        return NULL;
+    void *m = mmap(NULL, s->len, PROT_READ, MAP_PRIVATE, s->fd, 0);
+    s->len--; /* the body, without its NUL */
+    s->map = m == MAP_FAILED ? NULL : m;
+    return s->map;
+}
+
+void srv_spool_close(srv_spool *s)
+{
+    if (s->map)
+        munmap(s->map, s->len + 1);
+    if (s->fd >= 0)
+        close(s->fd);
+    s->map = NULL;
+    s->fd = -1;
+    s->len = 0;
 }
 
 /* ---- hooks of server/http.c ------------------------------------------------------------ */

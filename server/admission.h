@@ -59,6 +59,28 @@ void srv_adm_body_give(srv_adm *a, size_t n);
  * such string; else 0. */
 int srv_adm_json_has_nul(const char *body, size_t len, char *pointer, size_t size);
 
+/* ---- spooled bodies ------------------------------------------------------------------- */
+
+/* A body past SRV_SPOOL_BYTES (only CSV uploads: JSON bodies stop at 8 MiB) is written to an
+ * unlinked file beside the database instead of the heap, and mapped read-only for the
+ * handler once complete: the text is page cache the kernel can drop, not process memory,
+ * and a crash leaves no file behind. */
+#define SRV_SPOOL_BYTES ((size_t)8 << 20)
+
+typedef struct srv_spool {
+    int fd; /* -1 until the first write */
+    size_t len;
+    char *map; /* after srv_spool_map */
+} srv_spool;
+
+/* Append n bytes (the file is made on the first call, in the directory of db_path). 0, or -1
+ * when the file cannot be made or written (a full disk: the request fails, nothing else). */
+int srv_spool_write(srv_spool *s, const char *db_path, const char *data, size_t n);
+/* The whole body, NUL-terminated and read-only; NULL on failure. */
+const char *srv_spool_map(srv_spool *s);
+/* Unmap and close; fd -1 again. Fine on an unused spool. */
+void srv_spool_close(srv_spool *s);
+
 /* ---- hooks of server/http.c ------------------------------------------------------------ */
 #include "server/srv.h"
 

@@ -43,6 +43,7 @@ struct srv_req {
     char client[SRV_CLIENT_KEY]; /* srv_client_key */
     size_t budget;               /* bytes of the in-flight body budget taken */
     int over_budget;
+    srv_spool spool; /* a large body (server/admission.h); body then points into its map */
 };
 
 /* ---- per-thread database connection ------------------------------------------------------ */
@@ -289,6 +290,7 @@ static enum MHD_Result on_request(void *cls,
             return MHD_NO;
         r->ctx = ctx;
         r->conn = conn;
+        r->spool.fd = -1;
         r->t0 = srv_log_mono_ms();
         r->route = SRV_ROUTES_MAX;
         snprintf(r->id, sizeof r->id, "r%08lx",
@@ -344,8 +346,21 @@ static enum MHD_Result on_request(void *cls,
         if (r->len + n > cap || r->over_budget) {
             r->too_large = 1; /* keep reading to the end, storing nothing */
             free(r->body);
+            srv_spool_close(&r->spool);
             r->body = NULL;
             r->len = r->alloc = 0;
+            return MHD_YES;
+        }
+        if (r->spool.fd >= 0 || r->len + n > SRV_SPOOL_BYTES) {
+            /* to the file: what the heap holds so far first, then every later piece */
+            if ((r->spool.fd < 0 &&
+                 srv_spool_write(&r->spool, ctx->cfg.db_path, r->body, r->len)) ||
+                srv_spool_write(&r->spool, ctx->cfg.db_path, upload_data, n))
+                return MHD_NO;
+            free(r->body);
+            r->body = NULL;
+            r->alloc = 0;
+            r->len += n;
             return MHD_YES;
         }
         if (r->len + n + 1 > r->alloc) {
@@ -370,6 +385,8 @@ static enum MHD_Result on_request(void *cls,
                                "too many request bodies are being read; try again");
     if (r->too_large)
         return respond_problem(r, 413, API_E_TOO_LARGE, "request body too large");
+    if (r->spool.fd >= 0 && !(r->body = (char *)(uintptr_t)srv_spool_map(&r->spool)))
+        return respond_problem(r, 503, SRV_E_IO, "the upload could not be kept; try again");
     {
         srv_resp resp;
         memset(&resp, 0, sizeof resp);
@@ -399,6 +416,9 @@ static void on_completed(void *cls,
     srv_log_access(r->id, r->method, r->path, r->status, r->bytes, srv_log_mono_ms() - r->t0);
     srv_metrics_count_request(&ctx->metrics, r->route, r->status);
     srv_adm_body_give(ctx->adm, r->budget);
+    if (r->spool.fd >= 0)
+        r->body = NULL; /* it was the spool's map */
+    srv_spool_close(&r->spool);
     free(r->body);
     free(r);
     *req_cls = NULL;

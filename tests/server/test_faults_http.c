@@ -4,6 +4,7 @@
  * the pointer, and a server under a file-size limit (ulimit -f) that keeps running and says
  * in /healthz why it cannot store anything. */
 #include <arpa/inet.h>
+#include <dirent.h>
 #include <netinet/in.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -398,5 +399,53 @@ T_TEST(srv_faults_long_heads_get_problems)
             strcmp(ct, "application/problem+json") == 0);
     tc_resp_fini(&r);
     free(raw);
+    finish(&s);
+}
+
+/* A CSV upload past SRV_SPOOL_BYTES (8 MiB) goes through the spool file and is stored whole:
+ * 1.6 M samples of 6 bytes each (9.6 MB), every one read back in the count; the unlinked
+ * spool leaves nothing in the database's directory. */
+T_TEST(srv_faults_large_upload_spooled)
+{
+    tc_server s;
+    tc_resp r;
+    enum { ROWS = 1600000 };
+    static const char meta[] =
+        "# {\"title\":\"big\",\"sample_rate_hz\":1000,\"channels\":[{\"name\":"
+        "\"kp\",\"kind\":\"keyphasor\"}]}\nkp\n";
+    if (start(&s, NULL) != 0) {
+        T_CHECK(0);
+        return;
+    }
+    long unit = post_example(s.port);
+    size_t n = strlen(meta) + (size_t)ROWS * 6;
+    char *csv = malloc(n + 1), path[96];
+    T_CHECK(csv != NULL && unit > 0);
+    if (csv) {
+        memcpy(csv, meta, strlen(meta));
+        for (size_t i = 0; i < ROWS; i++)
+            memcpy(csv + strlen(meta) + 6 * i, i % 2 ? "0.125\n" : "-2.50\n", 6);
+        csv[n] = '\0';
+        snprintf(path, sizeof path, "/api/v1/units/%ld/measurements", unit);
+        T_CHECK_EQ(tc_request(s.port, "POST", path, "text/csv", csv, n, &r), 0);
+        T_CHECK_EQ(r.status, 201);
+        long mid = (long)body_num(&r, "id");
+        tc_resp_fini(&r);
+        snprintf(path, sizeof path, "/api/v1/measurements/%ld", mid);
+        T_CHECK_EQ(tc_get(s.port, path, &r), 0);
+        T_CHECK_EQ(r.status, 200);
+        T_CHECK_EQ((long)body_num(&r, "n_samples"), ROWS);
+        tc_resp_fini(&r);
+        free(csv);
+    }
+    /* no spool file left: only the database, its WAL/SHM, the log and the port file */
+    DIR *d = opendir(s.dir);
+    int left = 0;
+    T_CHECK(d != NULL);
+    for (struct dirent *de; d && (de = readdir(d)) != NULL;)
+        left += strstr(de->d_name, "upload") != NULL;
+    if (d)
+        closedir(d);
+    T_CHECK_EQ(left, 0);
     finish(&s);
 }
