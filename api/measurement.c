@@ -9,6 +9,7 @@
 #include <cjson/cJSON.h>
 
 #include "api/buf.h"
+#include "api/job.h"
 #include "api/json_build.h"
 #include "api/json_check.h"
 #include "api/limits.h"
@@ -614,16 +615,13 @@ api_measurement_from_meta(const char *meta_json, size_t len, api_measurement **o
     return CORE_OK;
 }
 
-core_code api_measurement_csv(const api_measurement *m, char **csv, core_err *err)
+char *api_measurement_csv_head(const api_measurement *m, core_err *err)
 {
-    *csv = NULL;
-    char *meta = NULL;
-    core_code rc = api_measurement_meta_json(m, &meta, err);
-    if (rc != CORE_OK)
-        return rc;
+    char *meta = NULL, *out = NULL;
+    if (api_measurement_meta_json(m, &meta, err) != CORE_OK)
+        return NULL;
     api_buf b;
-    /* raw data may be larger than a rendered document: ~25 bytes per value */
-    api_buf_init(&b, (size_t)API_MAX_MEAS_VALUES * 26u + 65536u);
+    api_buf_init(&b, strlen(meta) + 64u + (size_t)m->n_channels * 160u);
     api_buf_puts(&b, "# ");
     api_buf_puts(&b, meta);
     api_buf_puts(&b, "\nt_s");
@@ -633,14 +631,51 @@ core_code api_measurement_csv(const api_measurement *m, char **csv, core_err *er
         api_buf_csv(&b, m->channels[k].name);
     }
     api_buf_puts(&b, "\n");
-    for (size_t i = 0; i < m->n_samples && b.code == CORE_OK; i++) {
-        api_buf_exact(&b, (double)i / m->sample_rate_hz);
+    api_buf_take(&b, &out, "csv", err);
+    return out;
+}
+
+size_t api_measurement_csv_rows(const api_measurement *m, size_t *row, char *out, size_t cap)
+{
+    /* a row is at most 25 bytes per value (%.17g of a double, a comma) plus its newline */
+    size_t row_max = ((size_t)m->n_channels + 1) * 25u + 1u, n = 0;
+    api_buf b;
+    api_buf_init(&b, cap);
+    for (; *row < m->n_samples && b.len + row_max <= cap && b.code == CORE_OK; (*row)++) {
+        api_buf_exact(&b, (double)*row / m->sample_rate_hz);
         for (size_t k = 0; k < m->n_channels; k++) {
+            double v = m->channels[k].samples[*row];
             api_buf_puts(&b, ",");
-            api_buf_exact(&b, m->channels[k].samples[i]);
+            if (isfinite(v)) /* a sample stored before non-float32 values were refused */
+                api_buf_exact(&b, v);
         }
         api_buf_puts(&b, "\n");
     }
+    if (b.code == CORE_OK && b.data) {
+        memcpy(out, b.data, b.len);
+        n = b.len;
+    }
+    api_buf_fini(&b);
+    return n;
+}
+
+core_code api_measurement_csv(const api_measurement *m, char **csv, core_err *err)
+{
+    *csv = NULL;
+    char *head = api_measurement_csv_head(m, err);
+    if (!head)
+        return err && err->code ? err->code : CORE_E_NOMEM;
+    api_buf b;
+    /* raw data may be larger than a rendered document: ~25 bytes per value */
+    api_buf_init(&b, (size_t)API_MAX_MEAS_VALUES * 26u + 65536u);
+    api_buf_puts(&b, head);
+    api_free(head);
+    char piece[1 << 16];
+    size_t row = 0, got;
+    while ((got = api_measurement_csv_rows(m, &row, piece, sizeof piece)) > 0)
+        api_buf_append(&b, piece, got);
+    if (row < m->n_samples && b.code == CORE_OK)
+        b.code = CORE_E_NOMEM; /* a row the piece could not take */
     return api_buf_take(&b, csv, "csv", err);
 }
 

@@ -105,6 +105,13 @@ api_measurement_from_meta(const char *meta_json, size_t len, api_measurement **o
 /* Raw data as CSV: "# {metadata}" line, header "t_s,<names>", one row per sample (t = i/fs;
  * values printed so they read back to the same double). CORE_OK and *csv (api_free). */
 core_code api_measurement_csv(const api_measurement *m, char **csv, core_err *err);
+/* The same text in pieces, for a streamed download (server/handlers_measurements.c): the
+ * "# {metadata}" and header lines (api_free; NULL + err on failure), then
+ * api_measurement_csv_rows, which writes whole rows from *row on into out (cap >= 64 KiB)
+ * and advances *row: the bytes written, 0 once every row is out. A non-finite sample (stored
+ * before such values were refused at upload) is an empty cell. */
+char *api_measurement_csv_head(const api_measurement *m, core_err *err);
+size_t api_measurement_csv_rows(const api_measurement *m, size_t *row, char *out, size_t cap);
 
 /* Metadata plus a decimated preview (JSON text): {"...metadata", "preview": {"t_s": [...],
  * "step": k, "channels": [{"name", "min", "max", "mean", "samples": [...]}]}} with every

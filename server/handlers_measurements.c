@@ -363,12 +363,53 @@ void srv_h_measurements_list(srv_ctx *ctx, srv_req *req, const char *const *para
     srv_resp_json_take(resp, 200, o);
 }
 
+/* The raw-data CSV download as a stream: the head, then rows (api_measurement_csv_rows),
+ * made a 64 KiB piece at a time and handed out in whatever sizes the socket takes. */
+typedef struct raw_stream {
+    api_measurement *m;
+    char *head;
+    size_t head_off, row;
+    size_t len, off; /* of piece */
+    char piece[1 << 16];
+} raw_stream;
+
+static long raw_read(void *cls, char *buf, size_t max)
+{
+    raw_stream *st = cls;
+    if (st->off == st->len) {
+        size_t head_len = strlen(st->head);
+        st->off = 0;
+        if (st->head_off < head_len) {
+            st->len = head_len - st->head_off < sizeof st->piece ? head_len - st->head_off
+                                                                 : sizeof st->piece;
+            memcpy(st->piece, st->head + st->head_off, st->len);
+            st->head_off += st->len;
+        } else {
+            st->len = api_measurement_csv_rows(st->m, &st->row, st->piece, sizeof st->piece);
+        }
+        if (st->len == 0)
+            return 0;
+    }
+    size_t n = st->len - st->off < max ? st->len - st->off : max;
+    memcpy(buf, st->piece + st->off, n);
+    st->off += n;
+    return (long)n;
+}
+
+static void raw_free(void *cls)
+{
+    raw_stream *st = cls;
+    api_measurement_destroy(st->m);
+    api_free(st->head);
+    free(st);
+}
+
 void srv_h_measurement_get(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
     int64_t mid = path_id(req, resp, params[0], "measurement"), unit_id = 0;
     const char *format = srv_req_query(req, "format");
     api_measurement *m = NULL;
-    char created[40] = "", *csv = NULL;
+    char created[40] = "";
     core_err err;
     sqlite3 *db;
     core_err_clear(&err);
@@ -384,11 +425,21 @@ void srv_h_measurement_get(srv_ctx *ctx, srv_req *req, const char *const *params
         return;
     }
     if (format && strcmp(format, "csv") == 0) {
-        if (api_measurement_csv(m, &csv, &err) != CORE_OK)
+        /* streamed: a 10-minute 18-channel record is ~130 MB of text, which no HTTP thread
+         * renders whole; each piece is 64 KiB, a few ms (server/srv.h srv_resp.reader) */
+        raw_stream *st = calloc(1, sizeof *st);
+        if (!st || !(st->head = api_measurement_csv_head(m, &err))) {
+            free(st);
             srv_resp_err(resp, req, &err);
-        else
-            srv_resp_text(resp, 200, "text/csv; charset=utf-8", csv, strlen(csv));
-        api_free(csv);
+        } else {
+            st->m = m;
+            m = NULL; /* the stream owns it now */
+            resp->status = 200;
+            resp->content_type = "text/csv; charset=utf-8";
+            resp->reader = raw_read;
+            resp->reader_free = raw_free;
+            resp->reader_cls = st;
+        }
     } else {
         reply_meta(resp, m, mid, unit_id, created, 200, 1);
     }

@@ -222,12 +222,52 @@ static int wrong_type(srv_ctx *ctx, const char *method, const char *url, const c
            !srv_meas_accepts_type(url, ct) && srv_routes_accepts_body(ctx, method, url);
 }
 
+/* A streamed reply (srv_resp.reader) in libmicrohttpd's terms: called on the connection's
+ * thread whenever the socket takes more, one piece at a time. */
+typedef struct stream {
+    long (*reader)(void *cls, char *buf, size_t max);
+    void (*reader_free)(void *cls);
+    void *cls;
+} stream;
+
+static ssize_t stream_read(void *cls, uint64_t pos, char *buf, size_t max)
+{
+    stream *st = cls;
+    long n = st->reader(st->cls, buf, max);
+    (void)pos;
+    return n > 0    ? (ssize_t)n
+           : n == 0 ? MHD_CONTENT_READER_END_OF_STREAM
+                    : MHD_CONTENT_READER_END_WITH_ERROR;
+}
+
+static void stream_free(void *cls)
+{
+    stream *st = cls;
+    if (st->reader_free)
+        st->reader_free(st->cls);
+    free(st);
+}
+
 static enum MHD_Result send_resp(srv_req *r, srv_resp *resp)
 {
     struct MHD_Response *mr;
     enum MHD_Result ret;
     char num[32];
-    if (resp->body_static || !resp->body)
+    stream *st = resp->reader ? malloc(sizeof *st) : NULL;
+    if (st) {
+        *st = (stream){resp->reader, resp->reader_free, resp->reader_cls};
+        mr = MHD_create_response_from_callback(MHD_SIZE_UNKNOWN, 64 * 1024, stream_read, st,
+                                               stream_free);
+        if (!mr)
+            stream_free(st);
+        resp->reader = NULL;
+        if (!mr)
+            return MHD_NO;
+    } else if (resp->reader) {
+        if (resp->reader_free)
+            resp->reader_free(resp->reader_cls);
+        return MHD_NO;
+    } else if (resp->body_static || !resp->body)
         mr = MHD_create_response_from_buffer(resp->len, resp->body ? resp->body : (void *)"",
                                              MHD_RESPMEM_PERSISTENT);
     else

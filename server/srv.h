@@ -103,6 +103,12 @@ typedef struct srv_resp {
     char allow[64];
     int retry_after; /* seconds; 0 = no header */
     const char *cache_control;
+    /* a streamed body instead of body/len (large downloads, so no HTTP thread renders one
+     * whole): reader writes the next bytes into buf (at most max) and returns their count,
+     * 0 at the end, < 0 on failure; reader_free(reader_cls) once the reply is done */
+    long (*reader)(void *cls, char *buf, size_t max);
+    void (*reader_free)(void *cls);
+    void *reader_cls;
 } srv_resp;
 
 /* Respond with a JSON document (printed unformatted; json is deleted). 500 on OOM. */

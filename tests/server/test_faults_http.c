@@ -403,8 +403,8 @@ T_TEST(srv_faults_long_heads_get_problems)
 }
 
 /* A CSV upload past SRV_SPOOL_BYTES (8 MiB) goes through the spool file and is stored whole:
- * 1.6 M samples of 6 bytes each (9.6 MB), every one read back in the count; the unlinked
- * spool leaves nothing in the database's directory. */
+ * 1.6 M samples of 6 bytes each (9.6 MB), every one read back in the count and in the
+ * streamed raw download; the unlinked spool leaves nothing in the database's directory. */
 T_TEST(srv_faults_large_upload_spooled)
 {
     tc_server s;
@@ -435,6 +435,17 @@ T_TEST(srv_faults_large_upload_spooled)
         T_CHECK_EQ(tc_get(s.port, path, &r), 0);
         T_CHECK_EQ(r.status, 200);
         T_CHECK_EQ((long)body_num(&r, "n_samples"), ROWS);
+        tc_resp_fini(&r);
+        /* and back as a stream (64 KiB pieces): every row, t = i / 1000 s */
+        snprintf(path, sizeof path, "/api/v1/measurements/%ld?format=csv", mid);
+        T_CHECK_EQ(tc_get(s.port, path, &r), 0);
+        T_CHECK_EQ(r.status, 200);
+        size_t lines = 0;
+        for (size_t i = 0; i < r.len; i++)
+            lines += r.body[i] == '\n';
+        T_CHECK_EQ(lines, (size_t)ROWS + 2);
+        T_CHECK(r.body && strstr(r.body, "\nt_s,kp\n0,-2.5\n0.001,0.125\n0.002,-2.5\n"));
+        T_CHECK(r.len > 16 && strcmp(r.body + r.len - 16, "\n1599.999,0.125\n") == 0);
         tc_resp_fini(&r);
         free(csv);
     }
