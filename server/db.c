@@ -76,6 +76,27 @@ core_code srv_db_health(sqlite3 *db, char *reason, size_t size)
     return SRV_E_DB;
 }
 
+core_code srv_db_write_probe(sqlite3 *db, core_err *err)
+{
+    int f = atomic_load(&db_fault);
+    if (!f || f == SQLITE_CORRUPT)
+        return CORE_OK;
+    sqlite3_stmt *st = NULL;
+    core_code rc = srv_db_prep(db, "PRAGMA user_version", &st, err);
+    int v = rc == CORE_OK && sqlite3_step(st) == SQLITE_ROW ? sqlite3_column_int(st, 0) : -1;
+    sqlite3_finalize(st);
+    if (rc != CORE_OK || v < 0)
+        return rc != CORE_OK ? rc : srv_db_fail(db, err, "srv_db_write_probe");
+    /* writing the header page back unchanged: a real write, and the commit clears the fault */
+    char pragma[48];
+    snprintf(pragma, sizeof pragma, "PRAGMA user_version = %d", v);
+    if ((rc = srv_db_begin(db, err)) == CORE_OK && (rc = srv_db_exec(db, pragma, err)) == CORE_OK)
+        rc = srv_db_commit(db, err);
+    if (rc != CORE_OK)
+        srv_db_rollback(db);
+    return rc;
+}
+
 core_code srv_db_quick_check(sqlite3 *db, core_err *err)
 {
     sqlite3_stmt *st = NULL;

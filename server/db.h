@@ -36,6 +36,11 @@ core_code srv_db_ping(sqlite3 *db, core_err *err);
  * file is corrupt", "database I/O error" — from a failed ping, a read-only file, or the
  * last storage fault any connection met (cleared by the next successful commit). */
 core_code srv_db_health(sqlite3 *db, char *reason, size_t size);
+/* While a storage fault (full, read-only, I/O) is remembered: one small real write (the
+ * header's user_version, unchanged) whose commit clears it once the file takes writes
+ * again, so /healthz recovers without waiting for a client's write. CORE_OK when there is
+ * nothing to probe or the write went through. */
+core_code srv_db_write_probe(sqlite3 *db, core_err *err);
 /* PRAGMA quick_check(1): CORE_OK when the file is sound; a corrupt file is SRV_E_DB and is
  * remembered for srv_db_health. O(database size): run it off the HTTP threads. */
 core_code srv_db_quick_check(sqlite3 *db, core_err *err);

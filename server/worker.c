@@ -459,7 +459,8 @@ out_pending:
  * registration is unheld for a moment), enqueues a queued job again and puts a running one
  * back to queued first (a new attempt: SRV_MAX_ATTEMPTS still ends a job that cannot run).
  * It also runs PRAGMA quick_check every SRV_CHECK_PASSES passes, so /healthz reports a
- * corrupt file without an HTTP thread reading the whole database. */
+ * corrupt file without an HTTP thread reading the whole database, and while a write fault
+ * is remembered, a probe write that clears it once the disk takes writes again. */
 
 static int has_id(const int64_t *ids, size_t n, int64_t id)
 {
@@ -478,6 +479,9 @@ static void reconcile_pass(srv_pool *p, sqlite3 *db, int64_t **prev, size_t *n_p
     core_err_clear(&err);
     if (pass % SRV_CHECK_PASSES == 0 && srv_db_quick_check(db, &err) != CORE_OK)
         srv_log_msg("error", "database check: %s", err.detail);
+    core_err_clear(&err);
+    if (srv_db_write_probe(db, &err) != CORE_OK) /* a full disk: is there room again? */
+        srv_log_msg("warn", "database still refuses writes: %s", err.detail);
     core_err_clear(&err);
     if (srv_db_job_active(db, &ids, &running, &n, &err) != CORE_OK) {
         srv_log_msg("error", "reconciler: cannot list jobs: %s", err.detail);

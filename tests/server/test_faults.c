@@ -316,7 +316,12 @@ T_TEST(srv_faults_health_reasons)
     T_CHECK_EQ(srv_db_unit_insert(s.db, "big", big, &id, &err), SRV_E_DB);
     T_CHECK_EQ(srv_db_health(s.db, why, sizeof why), SRV_E_DB);
     T_CHECK_STR(why, "database or disk is full");
+    /* the probe write fails as long as the file refuses writes, and clears the fault after */
+    T_CHECK_EQ(srv_db_write_probe(s.db, NULL), SRV_E_DB);
+    T_CHECK_EQ(srv_db_health(s.db, why, sizeof why), SRV_E_DB);
     atomic_store(&fail_mode, 0);
+    T_CHECK_EQ(srv_db_write_probe(s.db, NULL), CORE_OK);
+    T_CHECK_EQ(srv_db_health(s.db, why, sizeof why), CORE_OK);
     T_CHECK_EQ(srv_db_unit_insert(s.db, "big", big, &id, NULL), CORE_OK);
     T_CHECK_EQ(srv_db_health(s.db, why, sizeof why), CORE_OK);
     free(big);
