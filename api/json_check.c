@@ -2,6 +2,7 @@
 #include "api/json_check.h"
 
 #include "api/limits.h"
+#include "core/mem.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -280,6 +281,94 @@ int api_utf8_valid(const char *s)
     return 1;
 }
 
+/* ---- U+0000 in strings ------------------------------------------------------------------ */
+
+#define NUL_MARK "\xEF\xBF\xBF" /* U+FFFF, what the marked places parse to */
+
+/* Append one JSON Pointer token (RFC 6901: ~ as ~0, / as ~1) to p. */
+static void ptr_token(char *p, size_t size, const char *tok)
+{
+    size_t n = strlen(p);
+    if (n + 1 < size)
+        p[n++] = '/';
+    for (; *tok && n + 2 < size; tok++) {
+        if (*tok == '~' || *tok == '/') {
+            p[n++] = '~';
+            p[n++] = *tok == '~' ? '0' : '1';
+        } else {
+            p[n++] = *tok;
+        }
+    }
+    p[n < size ? n : size - 1] = '\0';
+}
+
+/* Depth-first: 1 when item (at pointer p) or a descendant holds the mark; p extended. */
+static int find_mark(const cJSON *item, char *p, size_t size)
+{
+    size_t keep = strlen(p);
+    if (cJSON_IsString(item) && strstr(item->valuestring, NUL_MARK))
+        return 1;
+    int i = 0;
+    for (const cJSON *c = item->child; c; c = c->next, i++) {
+        char idx[24];
+        if (cJSON_IsObject(item)) {
+            ptr_token(p, size, c->string ? c->string : "");
+            if (c->string && strstr(c->string, NUL_MARK))
+                return 1;
+        } else {
+            snprintf(idx, sizeof idx, "%d", i);
+            ptr_token(p, size, idx);
+        }
+        if (find_mark(c, p, size))
+            return 1;
+        p[keep] = '\0';
+    }
+    return 0;
+}
+
+int api_json_find_nul(const char *text, size_t len, char *pointer, size_t size)
+{
+    size_t raw = 0;
+    int found = 0;
+    pointer[0] = '\0';
+    for (size_t i = 0; i < len; i++) {
+        if (text[i] == '\0') {
+            raw++;
+            found = 1;
+        } else if (text[i] == '\\' && i + 1 < len) {
+            found |= i + 5 < len && text[i + 1] == 'u' && memcmp(text + i + 2, "0000", 4) == 0;
+            i++; /* the escaped character never starts another escape */
+        }
+    }
+    if (!found)
+        return 0;
+    /* the same text with every U+0000 made U+FFFF, parsed to find where it sits */
+    char *copy = core_malloc(len + 2 * raw + 1);
+    if (!copy)
+        return 1; /* refused at the document */
+    size_t o = 0;
+    for (size_t i = 0; i < len; i++) {
+        if (text[i] == '\0') {
+            memcpy(copy + o, NUL_MARK, 3);
+            o += 3;
+        } else if (text[i] == '\\' && i + 1 < len) {
+            int esc = i + 5 < len && text[i + 1] == 'u' && memcmp(text + i + 2, "0000", 4) == 0;
+            memcpy(copy + o, esc ? "\\uffff" : text + i, esc ? 6 : 2);
+            o += esc ? 6 : 2;
+            i += esc ? 5 : 1;
+        } else {
+            copy[o++] = text[i];
+        }
+    }
+    copy[o] = '\0';
+    cJSON *doc = cJSON_ParseWithLengthOpts(copy, o, NULL, 0);
+    if (doc && !find_mark(doc, pointer, size))
+        pointer[0] = '\0';
+    cJSON_Delete(doc);
+    core_free(copy);
+    return 1;
+}
+
 cJSON *api_json_parse(const char *body, size_t len, api_report *rep)
 {
     const char *end = NULL;
@@ -304,6 +393,13 @@ cJSON *api_json_parse(const char *body, size_t len, api_report *rep)
         api_report_add(rep, API_E_SYNTAX, "",
                        "invalid JSON at byte offset %zu (data after the document)",
                        (size_t)(end - body));
+        cJSON_Delete(root);
+        return NULL;
+    }
+    char where[API_PTR_MAX];
+    if (api_json_find_nul(body, len, where, sizeof where)) {
+        api_report_add(rep, API_E_SCHEMA, where,
+                       "must not contain U+0000 (\\u0000): it would cut the text short");
         cJSON_Delete(root);
         return NULL;
     }

@@ -116,6 +116,11 @@ api_got api_json_get_array(const cJSON *obj,
  * caller frees the tree with cJSON_Delete. More than API_MAX_BODY_BYTES: NULL after adding
  * API_E_TOO_LARGE (413) at "", without parsing. */
 cJSON *api_json_parse(const char *body, size_t len, api_report *rep);
+/* 1 when JSON text holds U+0000 in a string or member name — a raw NUL byte or the escape
+ * \u0000, which cJSON keeps and C then cuts the string at (a silently shortened name) — with
+ * *pointer (size bytes) the JSON Pointer of the first such string ("" when it cannot be
+ * located); else 0. api_json_parse refuses such documents (422 at the pointer). */
+int api_json_find_nul(const char *text, size_t len, char *pointer, size_t size);
 
 /* 1 when s (NUL-terminated) is well-formed UTF-8 (no overlongs, surrogates or > U+10FFFF). */
 int api_utf8_valid(const char *s);

@@ -358,6 +358,12 @@ core_code api_measurement_parse_csv(const char *csv,
         return api_report_add(rep, API_E_SYNTAX, "", "the CSV is empty: a header row is required");
     if (*ls == '#') {
         const char *j = ls + 1;
+        char where[API_PTR_MAX];
+        if (api_json_find_nul(j, (size_t)(le - j), where, sizeof where)) {
+            rc = api_report_add(rep, API_E_SCHEMA, where,
+                                "must not contain U+0000 (\\u0000): it would cut the text short");
+            goto out;
+        }
         meta = cJSON_ParseWithLengthOpts(j, (size_t)(le - j), NULL, 0);
         if (!cJSON_IsObject(meta)) {
             rc = api_report_add(rep, API_E_SYNTAX, "",
@@ -414,6 +420,10 @@ core_code api_measurement_parse_csv(const char *csv,
             te--;
         char name[64];
         snprintf(name, sizeof name, "%.*s", (int)(te - q < 63 ? te - q : 63), q);
+        /* the ' that api_buf_csv puts before a name starting with = + - @ (api/buf.h, OWASP
+         * CSV injection) comes off again, so an exported record reads back */
+        if (name[0] == '\'' && name[1] && strchr("=+-@\t\r", name[1]))
+            memmove(name, name + 1, strlen(name));
         size_t k = api_meas_channel_index(m, name);
         if (k == (size_t)-1 && c == 0 && (strcmp(name, "t_s") == 0 || strcmp(name, "time") == 0)) {
             col_of[c] = (size_t)-2;

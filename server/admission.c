@@ -14,8 +14,6 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
-#include <cjson/cJSON.h>
-
 #include "api/problem.h"
 #include "server/db.h"
 
@@ -255,80 +253,6 @@ void srv_adm_body_give(srv_adm *a, size_t n)
     pthread_mutex_unlock(&a->mu);
 }
 
-/* ---- U+0000 in JSON strings ------------------------------------------------------------ */
-
-#define NUL_MARK "\xEF\xBF\xBF" /* U+FFFF, what the marked escapes parse to */
-
-/* Append one JSON Pointer token (RFC 6901: ~ as ~0, / as ~1) to p. */
-static void ptr_token(char *p, size_t size, const char *tok)
-{
-    size_t n = strlen(p);
-    if (n + 1 < size)
-        p[n++] = '/';
-    for (; *tok && n + 2 < size; tok++) {
-        if (*tok == '~' || *tok == '/') {
-            p[n++] = '~';
-            p[n++] = *tok == '~' ? '0' : '1';
-        } else {
-            p[n++] = *tok;
-        }
-    }
-    p[n < size ? n : size - 1] = '\0';
-}
-
-/* Depth-first: 1 when item (at pointer p) or a descendant holds the mark; p extended. */
-static int find_mark(const cJSON *item, char *p, size_t size)
-{
-    size_t keep = strlen(p);
-    if (cJSON_IsString(item) && strstr(item->valuestring, NUL_MARK))
-        return 1;
-    int i = 0;
-    for (const cJSON *c = item->child; c; c = c->next, i++) {
-        char idx[24];
-        if (cJSON_IsObject(item)) {
-            ptr_token(p, size, c->string ? c->string : "");
-            if (c->string && strstr(c->string, NUL_MARK))
-                return 1;
-        } else {
-            snprintf(idx, sizeof idx, "%d", i);
-            ptr_token(p, size, idx);
-        }
-        if (find_mark(c, p, size))
-            return 1;
-        p[keep] = '\0';
-    }
-    return 0;
-}
-
-int srv_adm_json_has_nul(const char *body, size_t len, char *pointer, size_t size)
-{
-    int found = 0;
-    char *copy = NULL;
-    pointer[0] = '\0';
-    for (size_t i = 0; i + 1 < len; i++) {
-        if (body[i] != '\\')
-            continue;
-        if (i + 5 < len && body[i + 1] == 'u' && memcmp(body + i + 2, "0000", 4) == 0) {
-            if (!copy && !(copy = malloc(len + 1)))
-                return 1; /* cannot locate it: refuse at the document */
-            if (!found)
-                memcpy(copy, body, len);
-            memcpy(copy + i + 2, "ffff", 4);
-            found = 1;
-        }
-        i++; /* the escaped character is never the start of another escape */
-    }
-    if (!found)
-        return 0;
-    copy[len] = '\0';
-    cJSON *doc = cJSON_ParseWithLengthOpts(copy, len, NULL, 0);
-    if (doc && !find_mark(doc, pointer, size))
-        pointer[0] = '\0';
-    cJSON_Delete(doc);
-    free(copy);
-    return 1;
-}
-
 /* ---- spooled bodies ------------------------------------------------------------------- */
 
 int srv_spool_write(srv_spool *s, const char *db_path, const char *data, size_t n)
@@ -459,22 +383,4 @@ int srv_adm_precheck(srv_ctx *ctx,
     }
     *taken = (size_t)n;
     return 0;
-}
-
-int srv_adm_body_check(srv_req *req, srv_resp *resp)
-{
-    size_t len;
-    const char *body = srv_req_body(req, &len);
-    const char *ct = srv_req_header(req, "Content-Type");
-    char ptr[96];
-    if (!len || !ct || !strstr(ct, "json") || !srv_adm_json_has_nul(body, len, ptr, sizeof ptr))
-        return 0;
-    core_err err;
-    api_report rep;
-    core_err_set(&err, API_E_SCHEMA, ptr,
-                 "strings must not contain U+0000 (\\u0000): it would cut the text short");
-    api_report_init(&rep);
-    api_report_add_err(&rep, &err);
-    srv_resp_problem(resp, req, 422, API_E_SCHEMA, NULL, &rep);
-    return 1;
 }

@@ -54,11 +54,6 @@ void srv_adm_job_done(srv_adm *a, int64_t job_id);
 int srv_adm_body_take(srv_adm *a, size_t n);
 void srv_adm_body_give(srv_adm *a, size_t n);
 
-/* A JSON body with the escape \u0000 in a string or key (cJSON would end the string there,
- * silently truncating a name): 1 and *pointer (size bytes) the JSON Pointer of the first
- * such string; else 0. */
-int srv_adm_json_has_nul(const char *body, size_t len, char *pointer, size_t size);
-
 /* ---- spooled bodies ------------------------------------------------------------------- */
 
 /* A body past SRV_SPOOL_BYTES (only CSV uploads: JSON bodies stop at 8 MiB) is written to an
@@ -105,8 +100,4 @@ int srv_adm_precheck(srv_ctx *ctx,
                      const char *cl,
                      size_t *taken,
                      srv_resp *resp);
-/* The complete body, before dispatch: 422 at the string's JSON Pointer for \u0000 in a JSON
- * body (srv_adm_json_has_nul). 1 with resp filled when refused, else 0. */
-int srv_adm_body_check(srv_req *req, srv_resp *resp);
-
 #endif

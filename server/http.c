@@ -433,7 +433,7 @@ static enum MHD_Result on_request(void *cls,
         if (wrong_type(ctx, method, url, srv_req_header(r, MHD_HTTP_HEADER_CONTENT_TYPE))) {
             srv_resp_problem(&resp, r, 415, API_E_MEDIA_TYPE,
                              "Content-Type must be application/json", NULL);
-        } else if (!srv_adm_body_check(r, &resp)) {
+        } else {
             srv_routes_dispatch(ctx, r, method, url, &resp, &r->route);
         }
         if (resp.status == 0)

@@ -474,7 +474,7 @@ static void reconcile_pass(srv_pool *p, sqlite3 *db, int64_t **prev, size_t *n_p
 {
     int64_t *ids = NULL, *unheld = NULL;
     int *running = NULL;
-    size_t n = 0, n_unheld = 0, n_fixed = 0;
+    size_t n = 0, n_unheld = 0;
     core_err err;
     core_err_clear(&err);
     if (pass % SRV_CHECK_PASSES == 0 && srv_db_quick_check(db, &err) != CORE_OK)
@@ -501,18 +501,15 @@ static void reconcile_pass(srv_pool *p, sqlite3 *db, int64_t **prev, size_t *n_p
             unheld[n_unheld++] = id;
             continue;
         }
-        if (srv_queue_push_job_uncapped(p->ctx->queue, id, &err) == CORE_OK) {
+        if (srv_queue_push_job_uncapped(p->ctx->queue, id, &err) == CORE_OK)
             srv_log_msg("warn", "reconciler: job %lld was %s with no worker: queued again",
                         (long long)id, running[i] ? "running" : "queued");
-            n_fixed++;
-        }
     }
     free(*prev);
     *prev = unheld;
     *n_prev = unheld ? n_unheld : 0;
     free(ids);
     free(running);
-    (void)n_fixed;
 }
 
 static void *reconciler_main(void *arg)

@@ -270,3 +270,63 @@ T_TEST(srv_faults_measurement_cancel_between_channels)
     free(unit);
     free(rec);
 }
+
+/* The raw-data export reads back as an upload although the formula guard changed names:
+ * "+x" and "@y" are written "'+x", "'@y" and the header reader takes the ' off again
+ * (found by tests/fuzz/fuzz_meas's round trip). Commas and quotes are refused in names. */
+T_TEST(srv_faults_csv_names_round_trip)
+{
+    static const char json[] =
+        "{\"title\":\"=t\",\"sample_rate_hz\":10,\"channels\":[{\"name\":\"+x\",\"kind\":"
+        "\"keyphasor\",\"samples\":[1,2]},{\"name\":\"@y\",\"kind\":\"keyphasor\",\"samples\":"
+        "[3,4]},{\"name\":\"plain\",\"kind\":\"keyphasor\",\"samples\":[5,-6]}]}";
+    api_measurement *m = NULL, *b = NULL;
+    api_report rep;
+    char *csv = NULL;
+    T_CHECK_EQ(api_measurement_parse(json, strlen(json), NULL, &m, &rep), CORE_OK);
+    if (!m)
+        return;
+    T_CHECK_EQ(api_measurement_csv(m, &csv, NULL), CORE_OK);
+    T_CHECK(csv && strstr(csv, "\nt_s,\"'+x\",\"'@y\",plain\n0,1,3,5\n0.1,2,4,-6\n"));
+    T_CHECK_EQ(api_measurement_parse_csv(csv, strlen(csv), NULL, 0, NULL, &b, &rep), CORE_OK);
+    for (size_t k = 0; b && k < 3; k++) {
+        T_CHECK_STR(b->channels[k].name, m->channels[k].name);
+        T_CHECK_REL(b->channels[k].samples[1], m->channels[k].samples[1], 0);
+    }
+    api_measurement_destroy(b);
+    api_measurement_destroy(m);
+    api_free(csv);
+}
+
+/* U+0000 — the escape or a raw NUL byte — would cut a name short (cJSON keeps it, C stops
+ * there): every JSON input refuses it at the string's pointer (api_json_parse), the CSV
+ * metadata line too. */
+T_TEST(srv_faults_nul_refused_at_pointer)
+{
+    api_report rep;
+    api_measurement *m = NULL;
+    static const char rec[] = "{\"title\":\"t\",\"sample_rate_hz\":10,\"channels\":[{\"name\":"
+                              "\"k\",\"kind\":\"keyphasor\",\"samples\":[1,2]}]}";
+    char buf[256];
+    /* the escape in the title, then a raw NUL byte in the channel name */
+    static const char esc[] = "{\"title\":\"a\\u0000b\",\"sample_rate_hz\":10,\"channels\":[{"
+                              "\"name\":\"k\",\"kind\":\"keyphasor\",\"samples\":[1,2]}]}";
+    T_CHECK_EQ(api_measurement_parse(esc, strlen(esc), NULL, &m, &rep), API_E_SCHEMA);
+    T_CHECK_STR(rep.n ? rep.errors[0].where : NULL, "/title");
+    size_t n = strlen(rec);
+    memcpy(buf, rec, n + 1);
+    buf[strstr(buf, "\"k\"") - buf + 1] = '\0'; /* "k" -> "\0" */
+    T_CHECK_EQ(api_measurement_parse(buf, n, NULL, &m, &rep), API_E_SCHEMA);
+    T_CHECK_STR(rep.n ? rep.errors[0].where : NULL, "/channels/0/name");
+    static const char csv[] = "# {\"title\":\"t\",\"sample_rate_hz\":10,\"channels\":[{\"name\":"
+                              "\"k\",\"kind\":\"keyphasor\",\"notes\\u0000\":1}]}\nk\n1\n2\n";
+    T_CHECK_EQ(api_measurement_parse_csv(csv, strlen(csv), NULL, 0, NULL, &m, &rep), API_E_SCHEMA);
+    T_CHECK_STR(rep.n ? rep.errors[0].where : NULL, "/channels/0/notes\xEF\xBF\xBF");
+    T_CHECK(m == NULL);
+    /* a unit name through the unit parser */
+    api_unit *u = NULL;
+    static const char unit[] = "{\"name\":\"Kap\\u0000lan\"}";
+    T_CHECK_EQ(api_unit_parse(unit, strlen(unit), &u, &rep), API_E_SCHEMA);
+    T_CHECK_STR(rep.n ? rep.errors[0].where : NULL, "/name");
+    api_unit_destroy(u);
+}
