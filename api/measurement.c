@@ -9,6 +9,7 @@
 #include <cjson/cJSON.h>
 
 #include "api/buf.h"
+#include "api/job.h"
 #include "api/json_build.h"
 #include "api/json_check.h"
 #include "api/limits.h"
@@ -174,10 +175,11 @@ static size_t parse_channel(const cJSON *c,
     char sp[API_PTR_MAX], p[API_PTR_MAX];
     api_ptr_key(sp, ptr, "samples");
     for (const cJSON *e = arr->child; e; e = e->next, i++) {
-        if (!cJSON_IsNumber(e) || !isfinite(e->valuedouble)) {
+        if (!cJSON_IsNumber(e) || !(fabs(e->valuedouble) <= API_MAX_SAMPLE_ABS)) {
             if (bad++ < 4) {
                 api_ptr_index(p, sp, i);
-                api_report_add(rep, API_E_SCHEMA, p, "must be a finite number");
+                api_report_add(rep, API_E_SCHEMA, p,
+                               "must be a finite number within +-3.4e38 (stored as float32)");
             }
             ch->samples[i] = 0;
             continue;
@@ -356,6 +358,12 @@ core_code api_measurement_parse_csv(const char *csv,
         return api_report_add(rep, API_E_SYNTAX, "", "the CSV is empty: a header row is required");
     if (*ls == '#') {
         const char *j = ls + 1;
+        char where[API_PTR_MAX];
+        if (api_json_find_nul(j, (size_t)(le - j), where, sizeof where)) {
+            rc = api_report_add(rep, API_E_SCHEMA, where,
+                                "must not contain U+0000 (\\u0000): it would cut the text short");
+            goto out;
+        }
         meta = cJSON_ParseWithLengthOpts(j, (size_t)(le - j), NULL, 0);
         if (!cJSON_IsObject(meta)) {
             rc = api_report_add(rep, API_E_SYNTAX, "",
@@ -423,6 +431,10 @@ core_code api_measurement_parse_csv(const char *csv,
             te--;
         char name[64];
         snprintf(name, sizeof name, "%.*s", (int)(te - q < 63 ? te - q : 63), q);
+        /* the ' that api_buf_csv puts before a name starting with = + - @ (api/buf.h, OWASP
+         * CSV injection) comes off again, so an exported record reads back */
+        if (name[0] == '\'' && name[1] && strchr("=+-@\t\r", name[1]))
+            memmove(name, name + 1, strlen(name));
         size_t k = api_meas_channel_index(m, name);
         if (k == (size_t)-1 && c == 0 && (strcmp(name, "t_s") == 0 || strcmp(name, "time") == 0)) {
             col_of[c] = (size_t)-2;
@@ -497,15 +509,16 @@ core_code api_measurement_parse_csv(const char *csv,
                 v = strtod(num, &np);
                 while (np && (*np == ' ' || *np == '\t'))
                     np++;
-                ok = np != num && np && *np == '\0' && isfinite(v);
+                ok = np != num && np && *np == '\0' && fabs(v) <= API_MAX_SAMPLE_ABS;
             }
             if (col_of[c] != (size_t)-2) {
                 if (!ok) {
                     char pp[API_PTR_MAX];
                     snprintf(pp, sizeof pp, "/channels/%zu/samples/%zu", col_of[c], row);
                     api_report_add(rep, API_E_SCHEMA, pp,
-                                   "data row %zu, column %zu: must be a finite number", row + 1,
-                                   c + 1);
+                                   "data row %zu, column %zu: must be a finite number within "
+                                   "+-3.4e38 (stored as float32)",
+                                   row + 1, c + 1);
                 } else {
                     m->channels[col_of[c]].samples[row] = v;
                 }
@@ -623,16 +636,13 @@ api_measurement_from_meta(const char *meta_json, size_t len, api_measurement **o
     return CORE_OK;
 }
 
-core_code api_measurement_csv(const api_measurement *m, char **csv, core_err *err)
+char *api_measurement_csv_head(const api_measurement *m, core_err *err)
 {
-    *csv = NULL;
-    char *meta = NULL;
-    core_code rc = api_measurement_meta_json(m, &meta, err);
-    if (rc != CORE_OK)
-        return rc;
+    char *meta = NULL, *out = NULL;
+    if (api_measurement_meta_json(m, &meta, err) != CORE_OK)
+        return NULL;
     api_buf b;
-    /* raw data may be larger than a rendered document: ~25 bytes per value */
-    api_buf_init(&b, (size_t)API_MAX_MEAS_VALUES * 26u + 65536u);
+    api_buf_init(&b, strlen(meta) + 64u + (size_t)m->n_channels * 160u);
     api_buf_puts(&b, "# ");
     api_buf_puts(&b, meta);
     api_buf_puts(&b, "\nt_s");
@@ -642,14 +652,51 @@ core_code api_measurement_csv(const api_measurement *m, char **csv, core_err *er
         api_buf_csv(&b, m->channels[k].name);
     }
     api_buf_puts(&b, "\n");
-    for (size_t i = 0; i < m->n_samples && b.code == CORE_OK; i++) {
-        api_buf_exact(&b, (double)i / m->sample_rate_hz);
+    api_buf_take(&b, &out, "csv", err);
+    return out;
+}
+
+size_t api_measurement_csv_rows(const api_measurement *m, size_t *row, char *out, size_t cap)
+{
+    /* a row is at most 25 bytes per value (%.17g of a double, a comma) plus its newline */
+    size_t row_max = ((size_t)m->n_channels + 1) * 25u + 1u, n = 0;
+    api_buf b;
+    api_buf_init(&b, cap);
+    for (; *row < m->n_samples && b.len + row_max <= cap && b.code == CORE_OK; (*row)++) {
+        api_buf_exact(&b, (double)*row / m->sample_rate_hz);
         for (size_t k = 0; k < m->n_channels; k++) {
+            double v = m->channels[k].samples[*row];
             api_buf_puts(&b, ",");
-            api_buf_exact(&b, m->channels[k].samples[i]);
+            if (isfinite(v)) /* a sample stored before non-float32 values were refused */
+                api_buf_exact(&b, v);
         }
         api_buf_puts(&b, "\n");
     }
+    if (b.code == CORE_OK && b.data) {
+        memcpy(out, b.data, b.len);
+        n = b.len;
+    }
+    api_buf_fini(&b);
+    return n;
+}
+
+core_code api_measurement_csv(const api_measurement *m, char **csv, core_err *err)
+{
+    *csv = NULL;
+    char *head = api_measurement_csv_head(m, err);
+    if (!head)
+        return err && err->code ? err->code : CORE_E_NOMEM;
+    api_buf b;
+    /* raw data may be larger than a rendered document: ~25 bytes per value */
+    api_buf_init(&b, (size_t)API_MAX_MEAS_VALUES * 26u + 65536u);
+    api_buf_puts(&b, head);
+    api_free(head);
+    char piece[1 << 16];
+    size_t row = 0, got;
+    while ((got = api_measurement_csv_rows(m, &row, piece, sizeof piece)) > 0)
+        api_buf_append(&b, piece, got);
+    if (row < m->n_samples && b.code == CORE_OK)
+        b.code = CORE_E_NOMEM; /* a row the piece could not take */
     return api_buf_take(&b, csv, "csv", err);
 }
 

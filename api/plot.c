@@ -125,6 +125,20 @@ api_plot_opts_check(const char *type, const char *plot, const api_plot_opts *o, 
 
 /* ---- JSON readers --------------------------------------------------------------------- */
 
+const cJSON *api_json_first(const cJSON *arr)
+{
+    return cJSON_IsArray(arr) ? arr->child : NULL;
+}
+
+double api_csv_next(const cJSON **cur)
+{
+    const cJSON *v = *cur;
+    if (!v)
+        return NAN;
+    *cur = v->next;
+    return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
+
 double api_json_num(const cJSON *obj, const char *key)
 {
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);

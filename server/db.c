@@ -5,6 +5,7 @@
 #include <dirent.h>
 #include <errno.h>
 #include <stdarg.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,10 +15,107 @@
 
 const char *const srv_job_states[5] = {"queued", "running", "succeeded", "failed", "cancelled"};
 
+/* The storage fault of the last failed statement (full, read-only, corrupt, I/O), 0 = none,
+ * for /healthz: a fault belongs to the database file every connection shares, so it is kept
+ * once per process rather than per connection; the next commit that succeeds clears it. */
+static _Atomic int db_fault;
+
+static int storage_fault(int code)
+{
+    switch (code & 0xff) {
+    case SQLITE_FULL:
+    case SQLITE_READONLY:
+    case SQLITE_CORRUPT:
+    case SQLITE_NOTADB:
+    case SQLITE_IOERR:
+    case SQLITE_CANTOPEN:
+        return code & 0xff;
+    default:
+        return 0;
+    }
+}
+
 core_code srv_db_fail(sqlite3 *db, core_err *err, const char *where)
 {
+    int f = db ? storage_fault(sqlite3_extended_errcode(db)) : 0;
+    if (f)
+        atomic_store(&db_fault, f);
     /* sqlite3_errmsg is overwritten by the next call (STYLE E3): copy it at once */
     return core_err_set(err, SRV_E_DB, where, "%s", db ? sqlite3_errmsg(db) : "no database");
+}
+
+static const char *fault_name(int f)
+{
+    switch (f) {
+    case SQLITE_FULL:
+        return "database or disk is full";
+    case SQLITE_READONLY:
+        return "database is read-only";
+    case SQLITE_CORRUPT:
+    case SQLITE_NOTADB:
+        return "database file is corrupt";
+    case SQLITE_CANTOPEN:
+        return "database file cannot be opened";
+    default:
+        return "database I/O error";
+    }
+}
+
+core_code srv_db_health(sqlite3 *db, char *reason, size_t size)
+{
+    core_err err;
+    int f;
+    core_err_clear(&err);
+    if (srv_db_ping(db, &err) != CORE_OK)
+        f = db ? storage_fault(sqlite3_extended_errcode(db)) : SQLITE_CANTOPEN;
+    else
+        f = sqlite3_db_readonly(db, "main") == 1 ? SQLITE_READONLY : atomic_load(&db_fault);
+    if (!f && err.code == CORE_OK)
+        return CORE_OK;
+    snprintf(reason, size, "%s", f ? fault_name(f) : "database unavailable");
+    return SRV_E_DB;
+}
+
+core_code srv_db_write_probe(sqlite3 *db, core_err *err)
+{
+    int f = atomic_load(&db_fault);
+    if (!f || f == SQLITE_CORRUPT)
+        return CORE_OK;
+    sqlite3_stmt *st = NULL;
+    core_code rc = srv_db_prep(db, "PRAGMA user_version", &st, err);
+    int v = rc == CORE_OK && sqlite3_step(st) == SQLITE_ROW ? sqlite3_column_int(st, 0) : -1;
+    sqlite3_finalize(st);
+    if (rc != CORE_OK || v < 0)
+        return rc != CORE_OK ? rc : srv_db_fail(db, err, "srv_db_write_probe");
+    /* writing the header page back unchanged: a real write, and the commit clears the fault */
+    char pragma[48];
+    snprintf(pragma, sizeof pragma, "PRAGMA user_version = %d", v);
+    if ((rc = srv_db_begin(db, err)) == CORE_OK && (rc = srv_db_exec(db, pragma, err)) == CORE_OK)
+        rc = srv_db_commit(db, err);
+    if (rc != CORE_OK)
+        srv_db_rollback(db);
+    return rc;
+}
+
+core_code srv_db_quick_check(sqlite3 *db, core_err *err)
+{
+    sqlite3_stmt *st = NULL;
+    core_code rc = srv_db_prep(db, "PRAGMA quick_check(1)", &st, err);
+    if (rc != CORE_OK)
+        return rc;
+    int s = sqlite3_step(st);
+    const unsigned char *t = s == SQLITE_ROW ? sqlite3_column_text(st, 0) : NULL;
+    if (s != SQLITE_ROW)
+        rc = srv_db_fail(db, err, "quick_check");
+    else if (!t || strcmp((const char *)t, "ok") != 0) {
+        atomic_store(&db_fault, SQLITE_CORRUPT);
+        rc = core_err_set(err, SRV_E_DB, "quick_check", "%s", t ? (const char *)t : "corrupt");
+    } else {
+        int was = SQLITE_CORRUPT;
+        atomic_compare_exchange_strong(&db_fault, &was, 0); /* sound again (restored file) */
+    }
+    sqlite3_finalize(st);
+    return rc;
 }
 
 static char *dup_str(const char *s)
@@ -47,6 +145,9 @@ core_code srv_db_exec(sqlite3 *db, const char *sql, core_err *err)
 {
     char *msg = NULL;
     if (sqlite3_exec(db, sql, NULL, NULL, &msg) != SQLITE_OK) {
+        int f = storage_fault(sqlite3_extended_errcode(db));
+        if (f)
+            atomic_store(&db_fault, f);
         core_err_set(err, SRV_E_DB, "srv_db", "%s", msg ? msg : sqlite3_errmsg(db));
         sqlite3_free(msg);
         return SRV_E_DB;
@@ -61,7 +162,10 @@ core_code srv_db_begin(sqlite3 *db, core_err *err)
 
 core_code srv_db_commit(sqlite3 *db, core_err *err)
 {
-    return srv_db_exec(db, "COMMIT", err);
+    core_code rc = srv_db_exec(db, "COMMIT", err);
+    if (rc == CORE_OK && atomic_load(&db_fault) != SQLITE_CORRUPT)
+        atomic_store(&db_fault, 0); /* the file takes writes again */
+    return rc;
 }
 
 void srv_db_rollback(sqlite3 *db)
@@ -265,7 +369,10 @@ sqlite3 *srv_db_open(const char *path, core_err *err)
     if (strcmp(path, ":memory:") != 0) {
         if (srv_db_exec(db, "PRAGMA journal_mode = WAL", err) != CORE_OK)
             goto fail;
-        if (srv_db_exec(db, "PRAGMA synchronous = NORMAL", err) != CORE_OK)
+        /* FULL: every commit behind a 201/202 is on disk before the reply. With WAL, NORMAL
+         * would keep the database consistent on power loss but may roll back the last
+         * commits — an accepted job or a stored unit the client was told about */
+        if (srv_db_exec(db, "PRAGMA synchronous = FULL", err) != CORE_OK)
             goto fail;
     }
     return db;
@@ -922,10 +1029,11 @@ core_code srv_db_job_requeue(sqlite3 *db, int64_t id, core_err *err)
         "i", id);
 }
 
-core_code srv_db_job_finish(sqlite3 *db,
+static core_code finish_job(sqlite3 *db,
                             int64_t id,
                             const char *status,
                             const char *result_json,
+                            const char *csv,
                             const char *error_json,
                             core_err *err)
 {
@@ -948,15 +1056,32 @@ core_code srv_db_job_finish(sqlite3 *db,
         goto out;
     }
     if (result_json &&
-        (rc = srv_db_exec_bound(db, NULL, err,
-                                "INSERT OR REPLACE INTO results (job_id, body) VALUES (?1, ?2)",
-                                "it", id, result_json)) != CORE_OK)
+        (rc = srv_db_exec_bound(
+             db, NULL, err,
+             "INSERT OR REPLACE INTO results (job_id, body, csv) VALUES (?1, ?2, ?3)", "itt", id,
+             result_json, csv)) != CORE_OK)
         goto out;
     rc = srv_db_commit(db, err);
 out:
     if (rc != CORE_OK)
         srv_db_rollback(db);
     return rc;
+}
+
+core_code srv_db_job_finish(sqlite3 *db,
+                            int64_t id,
+                            const char *status,
+                            const char *result_json,
+                            const char *error_json,
+                            core_err *err)
+{
+    return finish_job(db, id, status, result_json, NULL, error_json, err);
+}
+
+core_code
+srv_db_job_succeed(sqlite3 *db, int64_t id, const char *result_json, const char *csv, core_err *err)
+{
+    return finish_job(db, id, "succeeded", result_json, csv, NULL, err);
 }
 
 core_code srv_db_job_recover(sqlite3 *db, int64_t **ids, size_t *n, core_err *err)
@@ -1013,6 +1138,26 @@ out:
     return rc;
 }
 
+core_code srv_db_result_csv(sqlite3 *db, int64_t job_id, char **csv, size_t *len, core_err *err)
+{
+    sqlite3_stmt *st = NULL;
+    int found = 0;
+    *csv = NULL;
+    core_code rc = srv_db_prep_bound(
+        db, &st, err, "SELECT csv FROM results WHERE job_id = ?1 AND csv IS NOT NULL", "i", job_id);
+    if (rc == CORE_OK && (rc = srv_db_step_row(db, st, &found, err)) == CORE_OK) {
+        if (!found)
+            rc = core_err_set(err, SRV_E_NOT_FOUND, "jid", "job %lld has no stored table",
+                              (long long)job_id);
+        else if (!(*csv = srv_db_dup_col(st, 0)))
+            rc = core_err_set(err, CORE_E_NOMEM, "srv_db_result_csv", "out of memory");
+        else
+            *len = strlen(*csv);
+    }
+    sqlite3_finalize(st);
+    return rc;
+}
+
 core_code srv_db_job_counts(sqlite3 *db, int64_t counts[5], core_err *err)
 {
     sqlite3_stmt *st = NULL;
@@ -1053,5 +1198,60 @@ srv_db_unit_running_jobs(sqlite3 *db, int64_t unit_id, int64_t **ids, size_t *n,
         *ids = NULL;
         *n = 0;
     }
+    return rc;
+}
+
+core_code srv_db_job_active(sqlite3 *db, int64_t **ids, int **running, size_t *n, core_err *err)
+{
+    sqlite3_stmt *st = NULL;
+    size_t cap = 0;
+    core_code rc;
+    int s;
+    *ids = NULL;
+    *running = NULL;
+    *n = 0;
+    if ((rc = srv_db_prep(db,
+                          "SELECT id, status = 'running' FROM jobs WHERE status IN ('queued', "
+                          "'running') ORDER BY id",
+                          &st, err)) != CORE_OK)
+        return rc;
+    while ((s = sqlite3_step(st)) == SQLITE_ROW) {
+        if (*n == cap) {
+            size_t ncap = cap ? cap * 2 : 64;
+            int64_t *ni = realloc(*ids, ncap * sizeof *ni);
+            if (ni)
+                *ids = ni;
+            int *nr = ni ? realloc(*running, ncap * sizeof *nr) : NULL;
+            if (!nr) {
+                rc = core_err_set(err, CORE_E_NOMEM, "srv_db_job_active", "out of memory");
+                break;
+            }
+            *running = nr;
+            cap = ncap;
+        }
+        (*ids)[*n] = sqlite3_column_int64(st, 0);
+        (*running)[(*n)++] = sqlite3_column_int(st, 1);
+    }
+    if (rc == CORE_OK && s != SQLITE_DONE)
+        rc = srv_db_fail(db, err, "sqlite3_step");
+    sqlite3_finalize(st);
+    if (rc != CORE_OK) {
+        free(*ids);
+        free(*running);
+        *ids = NULL;
+        *running = NULL;
+        *n = 0;
+    }
+    return rc;
+}
+
+core_code srv_db_unit_exists(sqlite3 *db, int64_t id, core_err *err)
+{
+    sqlite3_stmt *st = NULL;
+    int found = 0;
+    core_code rc = srv_db_prep_bound(db, &st, err, "SELECT 1 FROM units WHERE id = ?1", "i", id);
+    if (rc == CORE_OK && (rc = srv_db_step_row(db, st, &found, err)) == CORE_OK && !found)
+        rc = core_err_set(err, SRV_E_NOT_FOUND, "id", "unit %lld does not exist", (long long)id);
+    sqlite3_finalize(st);
     return rc;
 }

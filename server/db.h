@@ -31,6 +31,19 @@ core_code srv_db_migrate(sqlite3 *db, const char *dir, int *applied, core_err *e
 
 /* SELECT 1 (health check). */
 core_code srv_db_ping(sqlite3 *db, core_err *err);
+/* /healthz: CORE_OK when the database answers and takes writes; else SRV_E_DB and reason
+ * (size bytes) says why — "database or disk is full", "database is read-only", "database
+ * file is corrupt", "database I/O error" — from a failed ping, a read-only file, or the
+ * last storage fault any connection met (cleared by the next successful commit). */
+core_code srv_db_health(sqlite3 *db, char *reason, size_t size);
+/* While a storage fault (full, read-only, I/O) is remembered: one small real write (the
+ * header's user_version, unchanged) whose commit clears it once the file takes writes
+ * again, so /healthz recovers without waiting for a client's write. CORE_OK when there is
+ * nothing to probe or the write went through. */
+core_code srv_db_write_probe(sqlite3 *db, core_err *err);
+/* PRAGMA quick_check(1): CORE_OK when the file is sound; a corrupt file is SRV_E_DB and is
+ * remembered for srv_db_health. O(database size): run it off the HTTP threads. */
+core_code srv_db_quick_check(sqlite3 *db, core_err *err);
 
 /* A stored unit revision. */
 typedef struct srv_unit_row {
@@ -122,9 +135,22 @@ core_code srv_db_job_finish(sqlite3 *db,
                             const char *result_json,
                             const char *error_json,
                             core_err *err);
+/* srv_db_job_finish "succeeded" that also stores the result's table: csv is the CSV text
+ * (it always holds a newline: at least its header row) or, when it could not be made, the
+ * problem document saying why (one line, no newline); NULL = none (no table for the type). */
+core_code srv_db_job_succeed(
+    sqlite3 *db, int64_t id, const char *result_json, const char *csv, core_err *err);
+/* The stored table of a job (malloc'd): SRV_E_NOT_FOUND when none was stored (a result from
+ * before tables were made by the worker, or a type without one). */
+core_code srv_db_result_csv(sqlite3 *db, int64_t job_id, char **csv, size_t *len, core_err *err);
 /* Start-up: every running job back to queued; *ids (malloc'd, caller frees) = all queued
  * jobs in id order, *n their number. */
 core_code srv_db_job_recover(sqlite3 *db, int64_t **ids, size_t *n, core_err *err);
+/* Every queued or running job in id order: *ids and *running (1 = running) malloc'd (the
+ * caller frees both), *n their number (the reconciler, server/worker.c). */
+core_code srv_db_job_active(sqlite3 *db, int64_t **ids, int **running, size_t *n, core_err *err);
+/* CORE_OK when unit id exists, else SRV_E_NOT_FOUND (checks before an upload is read). */
+core_code srv_db_unit_exists(sqlite3 *db, int64_t id, core_err *err);
 /* Ids of the running jobs of unit_id (malloc'd, caller frees; NULL when none). */
 core_code
 srv_db_unit_running_jobs(sqlite3 *db, int64_t unit_id, int64_t **ids, size_t *n, core_err *err);

@@ -6,9 +6,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "api/cost.h"
 #include "api/job.h"
 #include "api/plot.h"
 #include "api/problem.h"
+#include "api/unit.h"
+#include "server/admission.h"
 #include "server/auth.h"
 #include "server/conventions.h"
 #include "server/db.h"
@@ -93,7 +96,9 @@ void srv_h_analyses_create(srv_ctx *ctx, srv_req *req, const char *const *params
     /* measurement_id / reference_measurement_id are resolved (and checked) here too */
     if (srv_job_create(ctx, db, id, 0, unit.body, strlen(unit.body), body, len, &job, &hold, &rep,
                        &unit_failed) != CORE_OK) {
-        srv_resp_problem(resp, req, api_http_status(rep.code), rep.code,
+        /* a numeric failure while the job is set up (e.g. speed_rpm 1e308: a non-finite
+         * system) is the request's fault: 422, as it would be from the worker */
+        srv_resp_problem(resp, req, srv_job_error_status(rep.code), rep.code,
                          unit_failed ? "the stored unit does not pass validation any more" : NULL,
                          &rep);
         goto out;
@@ -101,21 +106,48 @@ void srv_h_analyses_create(srv_ctx *ctx, srv_req *req, const char *const *params
     snprintf(type, sizeof type, "%s", api_job_type(job));
     srv_job_destroy(ctx, job, &hold);
     job = NULL;
+    {
+        /* valid members whose product is too much work: 422 naming them (api/cost.h) */
+        api_unit *u = NULL;
+        api_report urep;
+        double work = 0;
+        int over = api_unit_parse(unit.body, strlen(unit.body), &u, &urep) == CORE_OK &&
+                   api_request_cost(body, len, api_unit_core(u), &work, &rep) != CORE_OK;
+        api_unit_destroy(u);
+        if (over) {
+            srv_resp_problem(resp, req, 422, API_E_SCHEMA, NULL, &rep);
+            goto out;
+        }
+    }
     doc = cJSON_ParseWithLengthOpts(body, len, NULL, 0);
     if (!doc || !(request = cJSON_PrintUnformatted(doc))) {
         srv_resp_json_take(resp, 500, NULL);
         goto out;
     }
+    /* one client's share of the queue first (429), then the queue itself (503) */
+    if (!srv_adm_job_admit(ctx->adm, srv_req_job_client(req))) {
+        char detail[160];
+        snprintf(detail, sizeof detail,
+                 "client %.60s already has %zu jobs queued or running; wait for some to finish",
+                 srv_req_job_client(req), ctx->cfg.jobs_per_client);
+        srv_resp_problem(resp, req, 429, SRV_E_QUEUE_FULL, detail, NULL);
+        resp->retry_after = SRV_RETRY_AFTER_S;
+        goto out;
+    }
     /* reserve the queue slot first: a committed job always gets enqueued */
     if (srv_queue_reserve(ctx->queue, &err) != CORE_OK) {
+        srv_adm_job_unadmit(ctx->adm, srv_req_job_client(req));
         srv_resp_err(resp, req, &err);
         goto out;
     }
     if (srv_db_job_insert(db, id, unit.revision, type, request, &jid, &err) != CORE_OK) {
         srv_queue_release_reserved(ctx->queue);
+        srv_adm_job_unadmit(ctx->adm, srv_req_job_client(req));
         srv_resp_err(resp, req, &err);
         goto out;
     }
+    /* bind before the worker can see the job, so its srv_adm_job_done finds the slot */
+    srv_adm_job_bind(ctx->adm, srv_req_job_client(req), jid);
     srv_queue_fill_reserved(ctx->queue, jid);
     srv_auth_stamp(ctx, req, "jobs", jid);
     reply_job(ctx, db, req, resp, jid, 202);
@@ -196,6 +228,7 @@ void srv_h_jobs_delete(srv_ctx *ctx, srv_req *req, const char *const *params, sr
         return;
     }
     if (outcome == 1) {
+        srv_adm_job_done(ctx->adm, jid); /* cancelled while queued: no worker will end it */
         resp->status = 204;
         return;
     }
@@ -207,7 +240,8 @@ void srv_h_jobs_delete(srv_ctx *ctx, srv_req *req, const char *const *params, sr
     srv_resp_problem(resp, req, 409, SRV_E_CONFLICT, "the job has already finished", NULL);
 }
 
-/* The job row and its result text for a finished job; else the reply is filled (404/409). */
+/* The job row and its result text for a finished job (result NULL: the row only); else the
+ * reply is filled (404/409). */
 static int finished_job(srv_ctx *ctx,
                         srv_req *req,
                         srv_resp *resp,
@@ -220,7 +254,8 @@ static int finished_job(srv_ctx *ctx,
     int64_t jid = path_id(req, resp, id_text, "job");
     core_err err;
     core_err_clear(&err);
-    *result = NULL;
+    if (result)
+        *result = NULL;
     if (!jid)
         return 0;
     if (!(*db = srv_ctx_db(ctx, &err)) || srv_db_job_get(*db, jid, row, &err) != CORE_OK) {
@@ -234,7 +269,7 @@ static int finished_job(srv_ctx *ctx,
         srv_job_row_fini(row);
         return 0;
     }
-    if (srv_db_result_get(*db, jid, result, len, &err) != CORE_OK) {
+    if (result && srv_db_result_get(*db, jid, result, len, &err) != CORE_OK) {
         srv_resp_err(resp, req, &err);
         srv_job_row_fini(row);
         return 0;
@@ -254,10 +289,25 @@ void srv_h_jobs_result(srv_ctx *ctx, srv_req *req, const char *const *params, sr
     core_err_clear(&err);
     if (!format)
         return;
-    if (!finished_job(ctx, req, resp, params[0], &db, &row, &result, &len))
+    int want_csv = format && strcmp(format, "csv") == 0;
+    if (!finished_job(ctx, req, resp, params[0], &db, &row, want_csv ? NULL : &result, &len))
         return;
-    if (strcmp(format, "csv") == 0) {
-        if (api_result_csv(row.type, result, len, &csv, &err) != CORE_OK)
+    if (want_csv && srv_db_result_csv(db, row.id, &result, &len, &err) == CORE_OK) {
+        /* made by the worker (server/worker.c make_table): the table, or why there is none */
+        cJSON *doc = strchr(result, '\n') ? NULL : cJSON_Parse(result);
+        const cJSON *st = cJSON_GetObjectItemCaseSensitive(doc, "status");
+        resp->status = doc ? (cJSON_IsNumber(st) ? (int)st->valuedouble : 500) : 200;
+        resp->content_type = doc ? "application/problem+json" : "text/csv; charset=utf-8";
+        resp->body = result;
+        resp->len = len;
+        result = NULL;
+        cJSON_Delete(doc);
+    } else if (want_csv) {
+        /* a result stored before the worker made tables: rendered here, bounded by the
+         * document cap (api/buf.h) */
+        core_err_clear(&err);
+        if (srv_db_result_get(db, row.id, &result, &len, &err) != CORE_OK ||
+            api_result_csv(row.type, result, len, &csv, &err) != CORE_OK)
             srv_resp_err(resp, req, &err);
         else
             srv_resp_text(resp, 200, "text/csv; charset=utf-8", csv, strlen(csv));

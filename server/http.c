@@ -17,6 +17,7 @@
 
 #include "api/job.h"
 #include "api/problem.h"
+#include "server/admission.h"
 #include "server/auth.h"
 #include "server/conventions.h"
 #include "server/db.h"
@@ -47,6 +48,11 @@ struct srv_req {
     char principal[SRV_TOKEN_NAME + 1]; /* "" = anonymous (server/auth.h) */
     int role;
     char remote[64];
+    char client[SRV_CLIENT_KEY]; /* srv_client_key: the address (connection caps) */
+    char job_client[SRV_CLIENT_KEY + SRV_TOKEN_NAME]; /* "token:NAME", else the address */
+    size_t budget;                                    /* bytes of the in-flight body budget taken */
+    int over_budget;
+    srv_spool spool; /* a large body (server/admission.h); body then points into its map */
 };
 
 /* ---- per-thread database connection ------------------------------------------------------ */
@@ -95,6 +101,16 @@ const char *srv_req_query(const srv_req *req, const char *key)
 const char *srv_req_header(const srv_req *req, const char *name)
 {
     return MHD_lookup_connection_value(req->conn, MHD_HEADER_KIND, name);
+}
+
+const char *srv_req_client(const srv_req *req)
+{
+    return req->client;
+}
+
+const char *srv_req_job_client(const srv_req *req)
+{
+    return req->job_client[0] ? req->job_client : req->client;
 }
 
 const char *srv_req_body(const srv_req *req, size_t *len)
@@ -257,12 +273,59 @@ static int is_json_type(const char *ct)
            (ct[n] == '\0' || ct[n] == ';' || ct[n] == ' ');
 }
 
+/* A POST or PUT to a route that takes a body, with a Content-Type it does not take. */
+static int wrong_type(srv_ctx *ctx, const char *method, const char *url, const char *ct)
+{
+    return (strcmp(method, "POST") == 0 || strcmp(method, "PUT") == 0) && !is_json_type(ct) &&
+           !srv_meas_accepts_type(url, ct) && srv_routes_accepts_body(ctx, method, url);
+}
+
+/* A streamed reply (srv_resp.reader) in libmicrohttpd's terms: called on the connection's
+ * thread whenever the socket takes more, one piece at a time. */
+typedef struct stream {
+    long (*reader)(void *cls, char *buf, size_t max);
+    void (*reader_free)(void *cls);
+    void *cls;
+} stream;
+
+static ssize_t stream_read(void *cls, uint64_t pos, char *buf, size_t max)
+{
+    stream *st = cls;
+    long n = st->reader(st->cls, buf, max);
+    (void)pos;
+    return n > 0    ? (ssize_t)n
+           : n == 0 ? MHD_CONTENT_READER_END_OF_STREAM
+                    : MHD_CONTENT_READER_END_WITH_ERROR;
+}
+
+static void stream_free(void *cls)
+{
+    stream *st = cls;
+    if (st->reader_free)
+        st->reader_free(st->cls);
+    free(st);
+}
+
 static enum MHD_Result send_resp(srv_req *r, srv_resp *resp)
 {
     struct MHD_Response *mr;
     enum MHD_Result ret;
     char num[32];
-    if (resp->body_static || !resp->body)
+    stream *st = resp->reader ? malloc(sizeof *st) : NULL;
+    if (st) {
+        *st = (stream){resp->reader, resp->reader_free, resp->reader_cls};
+        mr = MHD_create_response_from_callback(MHD_SIZE_UNKNOWN, 64 * 1024, stream_read, st,
+                                               stream_free);
+        if (!mr)
+            stream_free(st);
+        resp->reader = NULL;
+        if (!mr)
+            return MHD_NO;
+    } else if (resp->reader) {
+        if (resp->reader_free)
+            resp->reader_free(resp->reader_cls);
+        return MHD_NO;
+    } else if (resp->body_static || !resp->body)
         mr = MHD_create_response_from_buffer(resp->len, resp->body ? resp->body : (void *)"",
                                              MHD_RESPMEM_PERSISTENT);
     else
@@ -323,6 +386,7 @@ static enum MHD_Result on_request(void *cls,
             return MHD_NO;
         r->ctx = ctx;
         r->conn = conn;
+        r->spool.fd = -1;
         r->t0 = srv_log_mono_ms();
         r->route = SRV_ROUTES_MAX;
         snprintf(r->id, sizeof r->id, "r%08lx",
@@ -331,6 +395,7 @@ static enum MHD_Result on_request(void *cls,
         snprintf(r->path, sizeof r->path, "%s", url);
         srv_conv_remote(conn, r->remote, sizeof r->remote);
         *req_cls = r;
+        srv_client_key(conn, r->client, sizeof r->client);
         {
             /* preflight and access control before any body is read (server/auth.h) */
             srv_resp early;
@@ -340,6 +405,12 @@ static enum MHD_Result on_request(void *cls,
                 return send_resp(r, &early);
             }
         }
+        /* job caps follow the token when there is one (one plant system behind a NAT is one
+         * client; two systems on one host with their own tokens are two), else the address */
+        if (r->principal[0])
+            snprintf(r->job_client, sizeof r->job_client, "token:%s", r->principal);
+        else
+            snprintf(r->job_client, sizeof r->job_client, "%s", r->client);
         cl = MHD_lookup_connection_value(conn, MHD_HEADER_KIND, MHD_HTTP_HEADER_CONTENT_LENGTH);
         if (cl) {
             char *end;
@@ -352,6 +423,21 @@ static enum MHD_Result on_request(void *cls,
                 return respond_problem(r, 413, API_E_TOO_LARGE, "request body too large");
             }
         }
+        {
+            /* refused before any body is read: 415 here, 429/404/503 in server/admission.c */
+            srv_resp resp;
+            memset(&resp, 0, sizeof resp);
+            if ((cl || srv_req_header(r, MHD_HTTP_HEADER_TRANSFER_ENCODING)) &&
+                wrong_type(ctx, method, url, srv_req_header(r, MHD_HTTP_HEADER_CONTENT_TYPE)))
+                srv_resp_problem(&resp, r, 415, API_E_MEDIA_TYPE,
+                                 "Content-Type must be application/json", NULL);
+            else
+                srv_adm_precheck(ctx, r, conn, cl, &r->budget, &resp);
+            if (resp.status) {
+                r->too_large = 1; /* read no body */
+                return send_resp(r, &resp);
+            }
+        }
         return MHD_YES;
     }
     if (*upload_data_size > 0) {
@@ -361,11 +447,32 @@ static enum MHD_Result on_request(void *cls,
             return MHD_YES;
         size_t cap =
             srv_body_max(ctx, r->method, r->path, srv_req_header(r, MHD_HTTP_HEADER_CONTENT_TYPE));
-        if (r->len + n > cap) {
+        if (r->len + n > r->budget && !r->over_budget) {
+            /* a body without Content-Length takes its budget as it comes */
+            size_t more = r->len + n - r->budget;
+            if (srv_adm_body_take(ctx->adm, more))
+                r->budget += more;
+            else
+                r->over_budget = 1;
+        }
+        if (r->len + n > cap || r->over_budget) {
             r->too_large = 1; /* keep reading to the end, storing nothing */
             free(r->body);
+            srv_spool_close(&r->spool);
             r->body = NULL;
             r->len = r->alloc = 0;
+            return MHD_YES;
+        }
+        if (r->spool.fd >= 0 || r->len + n > SRV_SPOOL_BYTES) {
+            /* to the file: what the heap holds so far first, then every later piece */
+            if ((r->spool.fd < 0 &&
+                 srv_spool_write(&r->spool, ctx->cfg.db_path, r->body, r->len)) ||
+                srv_spool_write(&r->spool, ctx->cfg.db_path, upload_data, n))
+                return MHD_NO;
+            free(r->body);
+            r->body = NULL;
+            r->alloc = 0;
+            r->len += n;
             return MHD_YES;
         }
         if (r->len + n + 1 > r->alloc) {
@@ -387,15 +494,17 @@ static enum MHD_Result on_request(void *cls,
     }
     if (r->answered)
         return MHD_YES;
+    if (r->over_budget)
+        return respond_problem(r, 503, SRV_E_QUEUE_FULL,
+                               "too many request bodies are being read; try again");
     if (r->too_large)
         return respond_problem(r, 413, API_E_TOO_LARGE, "request body too large");
+    if (r->spool.fd >= 0 && !(r->body = (char *)(uintptr_t)srv_spool_map(&r->spool)))
+        return respond_problem(r, 503, SRV_E_IO, "the upload could not be kept; try again");
     {
         srv_resp resp;
         memset(&resp, 0, sizeof resp);
-        if ((strcmp(method, "POST") == 0 || strcmp(method, "PUT") == 0) &&
-            !is_json_type(srv_req_header(r, MHD_HTTP_HEADER_CONTENT_TYPE)) &&
-            !srv_meas_accepts_type(url, srv_req_header(r, MHD_HTTP_HEADER_CONTENT_TYPE)) &&
-            srv_routes_accepts_body(ctx, method, url)) {
+        if (wrong_type(ctx, method, url, srv_req_header(r, MHD_HTTP_HEADER_CONTENT_TYPE))) {
             srv_resp_problem(&resp, r, 415, API_E_MEDIA_TYPE,
                              "Content-Type must be application/json", NULL);
         } else {
@@ -421,9 +530,41 @@ static void on_completed(void *cls,
     srv_log_access(r->id, r->method, r->path, r->status, r->bytes, srv_log_mono_ms() - r->t0);
     srv_metrics_count_request(&ctx->metrics, r->route, r->status);
     srv_auth_audit(ctx, r, r->status);
+    srv_adm_body_give(ctx->adm, r->budget);
+    if (r->spool.fd >= 0)
+        r->body = NULL; /* it was the spool's map */
+    srv_spool_close(&r->spool);
     free(r->body);
     free(r);
     *req_cls = NULL;
+}
+
+/* Per-client connection counts (server/admission.h): the key lives in the socket context. */
+static void on_connection(void *cls,
+                          struct MHD_Connection *conn,
+                          void **socket_context,
+                          enum MHD_ConnectionNotificationCode toe)
+{
+    srv_ctx *ctx = cls;
+    if (toe == MHD_CONNECTION_NOTIFY_STARTED) {
+        char *key = malloc(SRV_CLIENT_KEY);
+        if (key) {
+            srv_client_key(conn, key, SRV_CLIENT_KEY);
+            srv_adm_conn_open(ctx->adm, key);
+        }
+        *socket_context = key;
+    } else if (*socket_context) {
+        srv_adm_conn_close(ctx->adm, *socket_context);
+        free(*socket_context);
+        *socket_context = NULL;
+    }
+}
+
+static enum MHD_Result on_accept(void *cls, const struct sockaddr *addr, socklen_t addrlen)
+{
+    srv_ctx *ctx = cls;
+    (void)addrlen;
+    return srv_adm_conn_accept(ctx->adm, addr) ? MHD_YES : MHD_NO;
 }
 
 static void mhd_log(void *cls, const char *fmt, va_list ap)
@@ -475,10 +616,12 @@ srv_http *srv_http_start(srv_ctx *ctx, core_err *err)
     flags |= MHD_is_feature_supported(MHD_FEATURE_EPOLL) == MHD_YES ? MHD_USE_EPOLL : MHD_USE_POLL;
     /* the logger first, so every daemon message goes through it */
     h->d = MHD_start_daemon(
-        flags, (uint16_t)ctx->cfg.port, NULL, NULL, on_request, ctx, MHD_OPTION_EXTERNAL_LOGGER,
+        flags, (uint16_t)ctx->cfg.port, on_accept, ctx, on_request, ctx, MHD_OPTION_EXTERNAL_LOGGER,
         mhd_log, NULL, MHD_OPTION_SOCK_ADDR, (struct sockaddr *)&addr, MHD_OPTION_THREAD_POOL_SIZE,
         (unsigned int)ctx->cfg.http_threads, MHD_OPTION_NOTIFY_COMPLETED, on_completed, ctx,
-        MHD_OPTION_CONNECTION_TIMEOUT, (unsigned int)60, MHD_OPTION_ARRAY, tls, MHD_OPTION_END);
+        MHD_OPTION_CONNECTION_TIMEOUT, (unsigned int)60, MHD_OPTION_NOTIFY_CONNECTION,
+        on_connection, ctx, MHD_OPTION_CONNECTION_MEMORY_LIMIT, SRV_HEAD_POOL, MHD_OPTION_ARRAY,
+        tls, MHD_OPTION_END);
     if (!h->d) {
         free(h->tls_cert);
         free(h->tls_key);

@@ -13,7 +13,9 @@
 #include <unistd.h>
 
 #include "api/limits.h"
+#include "api/measurement.h"
 #include "api/unit.h"
+#include "server/admission.h"
 #include "server/auth.h"
 #include "server/cli.h"
 #include "server/cli_opt.h"
@@ -30,6 +32,13 @@
 #define QUEUE_MAX_DEFAULT 1024    /* jobs waiting before POSTs get 503 */
 #define QUEUE_MAX_LIMIT   1000000 /* largest --queue-max */
 #define THREADS_LIMIT     256     /* largest --workers and --http-threads */
+#define JOB_TIMEOUT_LIMIT 2592000 /* largest --job-timeout: 30 days */
+/* per-client caps (server/admission.h): libmicrohttpd takes ~1020 connections in all, so
+ * one address may hold 64 (refused at accept past 128); 64 jobs queued or running; all
+ * bodies being read share two maximal measurement uploads */
+#define CONNS_PER_CLIENT_DEFAULT 64
+#define JOBS_PER_CLIENT_DEFAULT  64
+#define BODY_BUDGET_DEFAULT      (2 * (size_t)API_MAX_MEAS_CSV_BYTES)
 
 static int is_dir(const char *p)
 {
@@ -103,7 +112,11 @@ enum {
     SERVE_CORS_ORIGIN,
     SERVE_ALLOW_ANONYMOUS,
     SERVE_METRICS_OPEN,
-    SERVE_REQUIRE_IF_MATCH
+    SERVE_REQUIRE_IF_MATCH,
+    SERVE_JOB_TIMEOUT,
+    SERVE_CONNS_PER_CLIENT,
+    SERVE_JOBS_PER_CLIENT,
+    SERVE_BODY_BUDGET
 };
 static const srv_opt serve_opts[] = {
     {SERVE_DB, "--db", "PATH",
@@ -139,6 +152,19 @@ static const srv_opt serve_opts[] = {
     {SERVE_METRICS_OPEN, "--metrics-open", NULL, "serve /metrics without a token"},
     {SERVE_REQUIRE_IF_MATCH, "--require-if-match", NULL,
      "a PUT of a unit without If-Match is refused (428)"},
+    {SERVE_JOB_TIMEOUT, "--job-timeout", "SECONDS",
+     "wall-time limit of one job, 0.." SRV_STR(
+         JOB_TIMEOUT_LIMIT) "; a job past it fails with a "
+                            "problem document saying so (default 0: none)"},
+    {SERVE_CONNS_PER_CLIENT, "--max-conns-per-client", "N",
+     "open connections of one client address before 429 (refused at accept past twice that), "
+     "0 = no cap (default " SRV_STR(CONNS_PER_CLIENT_DEFAULT) ")"},
+    {SERVE_JOBS_PER_CLIENT, "--max-jobs-per-client", "N",
+     "queued or running jobs of one client before 429, 0 = no cap (default " SRV_STR(
+         JOBS_PER_CLIENT_DEFAULT) ")"},
+    {SERVE_BODY_BUDGET, "--body-budget", "BYTES",
+     "bytes of all request bodies being read at once before 503, 0 = no cap (default: two "
+     "maximal measurement uploads)"},
     {0, NULL, NULL, NULL},
 };
 static const srv_cmd serve_cmd = {
@@ -256,6 +282,9 @@ static int serve(int argc, char **argv)
     ctx.cfg.http_threads = cores > 2 ? (size_t)cores : 2;
     ctx.cfg.queue_max = QUEUE_MAX_DEFAULT;
     ctx.cfg.body_max = API_MAX_BODY_BYTES;
+    ctx.cfg.conns_per_client = CONNS_PER_CLIENT_DEFAULT;
+    ctx.cfg.jobs_per_client = JOBS_PER_CLIENT_DEFAULT;
+    ctx.cfg.body_budget = BODY_BUDGET_DEFAULT;
     find_dir("web", ctx.cfg.web_dir, sizeof ctx.cfg.web_dir);
     find_dir("migrations", ctx.cfg.migrations_dir, sizeof ctx.cfg.migrations_dir);
     find_dir("api", api_dir, sizeof api_dir);
@@ -298,6 +327,30 @@ static int serve(int argc, char **argv)
                 return srv_cmd_usage_error(
                     &serve_cmd,
                     "--queue-max wants an integer in [1, " SRV_STR(QUEUE_MAX_LIMIT) "]");
+            break;
+        case SERVE_JOB_TIMEOUT: {
+            size_t t;
+            if (!parse_size(v, 0, JOB_TIMEOUT_LIMIT, &t))
+                return srv_cmd_usage_error(&serve_cmd,
+                                           "--job-timeout wants seconds in [0, " SRV_STR(
+                                               JOB_TIMEOUT_LIMIT) "] (0 = none)");
+            ctx.cfg.job_timeout_s = (double)t;
+            break;
+        }
+        case SERVE_CONNS_PER_CLIENT:
+            if (!parse_size(v, 0, 100000, &ctx.cfg.conns_per_client))
+                return srv_cmd_usage_error(
+                    &serve_cmd, "--max-conns-per-client wants an integer in [0, 100000]");
+            break;
+        case SERVE_JOBS_PER_CLIENT:
+            if (!parse_size(v, 0, 1000000, &ctx.cfg.jobs_per_client))
+                return srv_cmd_usage_error(
+                    &serve_cmd, "--max-jobs-per-client wants an integer in [0, 1000000]");
+            break;
+        case SERVE_BODY_BUDGET:
+            if (!parse_size(v, 0, (size_t)1 << 40, &ctx.cfg.body_budget))
+                return srv_cmd_usage_error(&serve_cmd,
+                                           "--body-budget wants bytes in [0, 2^40] (0 = none)");
             break;
         case SERVE_EXAMPLES:
             snprintf(ctx.cfg.examples_dir, sizeof ctx.cfg.examples_dir, "%s", v);
@@ -355,6 +408,8 @@ static int serve(int argc, char **argv)
     sigaddset(&sigs, SIGTERM);
     pthread_sigmask(SIG_BLOCK, &sigs, NULL); /* inherited by every thread; main sigwaits */
     signal(SIGPIPE, SIG_IGN);
+    /* a file-size limit (ulimit -f) must fail the write (SQLite reports it), not kill us */
+    signal(SIGXFSZ, SIG_IGN);
     if (pthread_mutex_init(&ctx.fft_mu, NULL) != 0) {
         fprintf(stderr, "hydrorotor: cannot create a mutex\n");
         return 1;
@@ -417,6 +472,9 @@ static int serve(int argc, char **argv)
     load_openapi(&ctx);
     if (!(ctx.queue = srv_queue_create(ctx.cfg.queue_max, &err)))
         goto out;
+    if (!(ctx.adm = srv_adm_create(ctx.cfg.conns_per_client, ctx.cfg.jobs_per_client,
+                                   ctx.cfg.body_budget, &err)))
+        goto out;
     /* jobs accepted before a crash or stop: running ones back to queued, all re-enqueued */
     if (srv_db_job_recover(db, &ids, &n_ids, &err) != CORE_OK) {
         srv_log_msg("error", "job recovery: %s", err.detail);
@@ -452,6 +510,7 @@ out_pool:
     srv_pool_destroy(ctx.pool);
 out:
     srv_queue_destroy(ctx.queue);
+    srv_adm_destroy(ctx.adm);
     srv_static_destroy(ctx.web);
     free(ctx.openapi_json);
     srv_auth_destroy(ctx.auth);

@@ -29,6 +29,8 @@ typedef struct srv_auth srv_auth;
 
 #define SRV_CORS_MAX 16 /* --cors-origin entries */
 
+typedef struct srv_adm srv_adm;
+
 typedef struct srv_config {
     char db_path[SRV_PATH_MAX];
     char listen_host[64];
@@ -49,6 +51,12 @@ typedef struct srv_config {
     char cors_origins[SRV_CORS_MAX][256];
     size_t n_cors;
     char tls_cert[SRV_PATH_MAX], tls_key[SRV_PATH_MAX]; /* "" = plain HTTP */
+    /* faults and exhaustion (server/admission.h, server/worker.h); 0 = no limit */
+    double job_timeout_s;    /* wall time of one job (serve --job-timeout) */
+    size_t reconcile_ms;     /* reconciler interval; 0 = SRV_RECONCILE_MS */
+    size_t conns_per_client; /* open connections of one client */
+    size_t jobs_per_client;  /* queued or running jobs of one client */
+    size_t body_budget;      /* bytes of all request bodies being read at once */
 } srv_config;
 
 typedef struct srv_metrics {
@@ -68,6 +76,7 @@ typedef struct srv_ctx {
     int db_key_ok;
     _Atomic unsigned long next_req_id;
     srv_metrics metrics;
+    srv_adm *adm; /* per-client caps, body budget (server/admission.h); NULL = none */
     /* serializes api job creation and destruction, where FFTW plans are made and freed
      * (core/spectrum.h; server/measurements.h); initialised in main */
     pthread_mutex_t fft_mu;
@@ -92,6 +101,11 @@ const char *srv_req_path(const srv_req *req);
 /* Query argument or request header; NULL when absent. */
 const char *srv_req_query(const srv_req *req, const char *key);
 const char *srv_req_header(const srv_req *req, const char *name);
+/* The client address the request's connection counts against (srv_client_key,
+ * server/admission.h), and the client its jobs count against: "token:NAME" when the request
+ * carries a token, else that address. */
+const char *srv_req_client(const srv_req *req);
+const char *srv_req_job_client(const srv_req *req);
 /* The request body (complete, within the cap); *len its size; "" when none. */
 const char *srv_req_body(const srv_req *req, size_t *len);
 /* Who is asking (server/auth.h): the token name, or NULL when anonymous (no tokens exist, or
@@ -119,6 +133,12 @@ typedef struct srv_resp {
     const char *cache_control;
     char etag[40];  /* ETag value with its quotes; "" = none (server/conventions.h) */
     char link[512]; /* Link header (paging); "" = none */
+    /* a streamed body instead of body/len (large downloads, so no HTTP thread renders one
+     * whole): reader writes the next bytes into buf (at most max) and returns their count,
+     * 0 at the end, < 0 on failure; reader_free(reader_cls) once the reply is done */
+    long (*reader)(void *cls, char *buf, size_t max);
+    void (*reader_free)(void *cls);
+    void *reader_cls;
 } srv_resp;
 
 /* Respond with a JSON document (printed unformatted; json is deleted). 500 on OOM. */

@@ -37,7 +37,7 @@ function niceStep(span) {
   return 10 * p;
 }
 
-// The rim offset l with its sign and which way the rim sits (MODEL.md §5, paper B's sign:
+// The rim offset l with its sign and which way the rim sits (docs/MODEL.md §5, paper B's sign:
 // l > 0 is the rim centre below the hub; paper D's "lifted" rim is typed negative, see
 // docs/rim_offset.md).
 export function fmtRimOffset(l) {

@@ -219,7 +219,8 @@ try {
     check(`${type}: the form says the reference is the 0 rpm standstill record`, /standstill/.test(r.note) && /0 rpm/.test(r.note), r.note);
   }
   // the preset reference gives the true static loads: examples/README.md, porsi_operating.json
-  // carries upper (23 850, -11 200) N, lower (-41 600, 18 300) N: |F| = 26.35 and 45.45 kN
+  // carries upper (35 500, -16 700) N, lower (-17 950, 7 900) N: |F| = 39.23 and 19.61 kN
+  // (paper A's 4 t upper / 2 t lower, scripts/make_synthetic_measurements.py)
   await page.selectOption('#an-type', 'bearing_load');
   await page.selectOption('#bl-meas', String(ids.porsi_operating));
   const prevHash = await page.evaluate(() => location.hash);
@@ -230,8 +231,8 @@ try {
   const bres = await (await req.get(BASE + `/api/v1/jobs/${bj}/result`)).json();
   const mags = (bres.bearings || []).map((b) => b.mean_magnitude);
   const stored = await (await req.get(BASE + `/api/v1/jobs/${bj}`)).json();
-  check(`bearing loads with the preset reference: ${mags.map((m) => (m / 1e3).toFixed(2)).join(', ')} kN ≈ 26.35, 45.45 kN (1 %)`,
-        mags.length === 2 && Math.abs(mags[0] / Math.hypot(23850, 11200) - 1) < 0.01 && Math.abs(mags[1] / Math.hypot(41600, 18300) - 1) < 0.01 &&
+  check(`bearing loads with the preset reference: ${mags.map((m) => (m / 1e3).toFixed(2)).join(', ')} kN ≈ 39.23, 19.61 kN (1 %)`,
+        mags.length === 2 && Math.abs(mags[0] / Math.hypot(35500, 16700) - 1) < 0.01 && Math.abs(mags[1] / Math.hypot(17950, 7900) - 1) < 0.01 &&
         (stored.request || {}).reference_measurement_id === ids.porsi_standstill, JSON.stringify([mags, stored.request]));
   await page.goto(BASE + `/#/units/${unitId}`);
   await page.waitForSelector('#analysis-form');

@@ -862,7 +862,7 @@ out:
     return rc;
 }
 
-/* Simply supported uniform shaft (benchmarks.md §3.2's L = 0.5 m, d = 0.1 m), Euler-Bernoulli
+/* Simply supported uniform shaft (docs/benchmarks.md §3.2's L = 0.5 m, d = 0.1 m), Euler-Bernoulli
  * without rotary inertia:
  *   consistent mass: converges from above (h^4) to the classical f_n = (n pi / L)^2
  *     sqrt(E I / (rho A)) / (2 pi);

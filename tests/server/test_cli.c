@@ -5,6 +5,7 @@
  * byte-identical to api/openapi.json. Runs the real binary (tc_bin()). */
 #define _XOPEN_SOURCE 700 /* posix_openpt, grantpt, unlockpt, ptsname: the progress test's tty */
 #include <cjson/cJSON.h>
+#include <ctype.h>
 #include <fcntl.h>
 #include <poll.h>
 #include <sqlite3.h>
@@ -15,6 +16,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "server/auth.h"
 #include "server/cli.h"
 #include "server/version.h"
 #include "tests/server/http_client.h"
@@ -168,12 +170,13 @@ T_TEST(srv_cli_help_exits_0_and_describes_every_option)
     run_out r;
     check_cmd_help(&srv_cli_analyze_cmd);
     check_cmd_help(&srv_cli_validate_cmd);
+    check_cmd_help(&srv_cli_token_cmd);
 
-    /* the program's help lists the three subcommands, with an example */
+    /* the program's help lists the four subcommands, with an example */
     T_CHECK_EQ(run(top, 0, &r), 0);
     T_CHECK_EQ(r.status, 0);
     T_CHECK(strstr(r.out, "\n  serve ") && strstr(r.out, "\n  analyze ") &&
-            strstr(r.out, "\n  validate "));
+            strstr(r.out, "\n  validate ") && strstr(r.out, "\n  token "));
     T_CHECK(strstr(r.out, "--version") != NULL);
     T_CHECK(strstr(r.out, "examples:\n  hydrorotor validate examples/") != NULL);
     run_fini(&r);
@@ -199,11 +202,21 @@ T_TEST(srv_cli_help_exits_0_and_describes_every_option)
                 continue;
             memcpy(opt, p + 3, k);
             opt[k] = '\0';
-            T_CHECK_EQ(run(args, 0, &e), 0);
-            T_CHECK_EQ(e.status, 2);
-            if (!strstr(e.err, "needs a value"))
-                printf("serve %s: %s\n", opt, e.err);
-            T_CHECK(strstr(e.err, "needs a value") != NULL);
+            if (p[3 + k] == ' ' && isupper((unsigned char)p[4 + k])) {
+                T_CHECK_EQ(run(args, 0, &e), 0);
+                T_CHECK_EQ(e.status, 2);
+                if (!strstr(e.err, "needs a value"))
+                    printf("serve %s: %s\n", opt, e.err);
+                T_CHECK(strstr(e.err, "needs a value") != NULL);
+            } else {
+                /* a switch (no value): known, so an unknown option after it is the error */
+                const char *flag[] = {"serve", opt, "--no-such-option", NULL};
+                T_CHECK_EQ(run(flag, 0, &e), 0);
+                T_CHECK_EQ(e.status, 2);
+                if (!strstr(e.err, "unknown option '--no-such-option'"))
+                    printf("serve %s: %s\n", opt, e.err);
+                T_CHECK(strstr(e.err, "unknown option '--no-such-option'") != NULL);
+            }
             run_fini(&e);
             n_opts++;
         }
