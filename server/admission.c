@@ -2,6 +2,7 @@
  * Small tables behind one mutex: a service has few distinct clients at a time, and each
  * operation is a scan of at most (clients + jobs held) entries, microseconds. */
 #include "server/admission.h"
+#include "server/auth.h"
 
 #include <arpa/inet.h>
 #include <errno.h>
@@ -367,6 +368,15 @@ int srv_adm_precheck(srv_ctx *ctx,
     if (!cl || end == cl || n == 0)
         return 0;
     int64_t unit = upload_unit(srv_req_method(req), srv_req_path(req));
+    if (unit) {
+        /* a role too low hears 403 from the dispatcher, never whether the unit exists */
+        const char *pat = strstr(srv_req_path(req), "/analyses")
+                              ? "/api/v1/units/{id}/analyses"
+                              : "/api/v1/units/{id}/measurements";
+        srv_role need = srv_auth_route_role("POST", pat);
+        if (need != SRV_ROLE_NONE && srv_req_role(req) < (int)need)
+            unit = 0;
+    }
     if (unit) {
         core_err err;
         core_err_clear(&err);

@@ -19,6 +19,7 @@
 #include <cjson/cJSON.h>
 
 #include "server/auth.h"
+#include "server/cli.h"
 #include "server/srv.h"
 #include "tests/server/auth_client.h"
 #include "tests/t.h"
@@ -701,4 +702,79 @@ T_TEST(auth_listen_decision)
         T_CHECK(said);
         tc_server_cleanup(&s);
     }
+}
+
+/* ---- per-token job cap ------------------------------------------------------------------------
+ */
+
+/* --max-jobs-per-client 2 counts a token's jobs, not its address's: with one worker busy,
+ * engineer A's third job is 429 with Retry-After while engineer B on the same address still
+ * gets 202 (two plant systems on one host are two clients). */
+T_TEST(auth_job_cap_follows_the_token)
+{
+    /* examples/requests/kaplan_45mw_bifurcation.json: ~10 s, so the first job is still running */
+    static const char long_job[] =
+        "{\"type\":\"bifurcation\",\"speed_rpm\":{\"from\":300,\"to\":500,\"steps\":101},"
+        "\"transient_revolutions\":400,\"sections\":200,\"initial\":\"static\",\"model\":"
+        "\"reduced\","
+        "\"reduction\":{\"method\":\"iterated_irs\",\"iterations\":5,\"masters\":{\"nodes\":[1,8]}}"
+        "}";
+    const char *extra[] = {"--workers", "1", "--max-jobs-per-client", "2", NULL};
+    char a[128], b[128], path[64], ra[16];
+    long jobs[4] = {0, 0, 0, 0};
+    tc_server s;
+    tc_resp r;
+    if (start_srv(&s, extra) != 0) {
+        T_CHECK(0);
+        return;
+    }
+    T_CHECK_EQ(ta_token_create(s.db, "engineer", "plant-a", NULL, a, sizeof a), 0);
+    T_CHECK_EQ(ta_token_create(s.db, "engineer", "plant-b", NULL, b, sizeof b), 0);
+    long unit = 0;
+    {
+        /* the 45 MW example: the bifurcation needs its turbine */
+        char file[1024], *text = NULL;
+        size_t len = 0;
+        snprintf(file, sizeof file, "%s/examples/kaplan_45mw.json", t_srcdir());
+        if (srv_cli_read_file(file, 1 << 20, &text, &len, NULL) == CORE_OK &&
+            ta_request(s.port, "POST", "/api/v1/units", a, NULL, text, &r) == 0) {
+            cJSON *o = json_of(&r);
+            unit = r.status == 201 ? member_num(o, "id") : 0;
+            cJSON_Delete(o);
+            tc_resp_fini(&r);
+        }
+        free(text);
+    }
+    T_CHECK(unit > 0);
+    snprintf(path, sizeof path, "/api/v1/units/%ld/analyses", unit);
+    for (int i = 0; i < 3; i++) {
+        T_CHECK_EQ(ta_request(s.port, "POST", path, a, NULL, long_job, &r), 0);
+        if (i < 2) {
+            T_CHECK_EQ(r.status, 202);
+            cJSON *o = json_of(&r);
+            jobs[i] = member_num(o, "id");
+            cJSON_Delete(o);
+        } else {
+            T_CHECK_EQ(r.status, 429);
+            T_CHECK(ta_is_problem(&r, 429));
+            T_CHECK(tc_header(&r, "Retry-After", ra, sizeof ra) && atoi(ra) > 0);
+            T_CHECK(r.body && strstr(r.body, "token:plant-a") != NULL);
+        }
+        tc_resp_fini(&r);
+    }
+    T_CHECK_EQ(ta_request(s.port, "POST", path, b, NULL, long_job, &r), 0);
+    T_CHECK_EQ(r.status, 202);
+    {
+        cJSON *o = json_of(&r);
+        jobs[2] = member_num(o, "id");
+        cJSON_Delete(o);
+    }
+    tc_resp_fini(&r);
+    for (int i = 0; i < 3; i++) {
+        snprintf(path, sizeof path, "/api/v1/jobs/%ld", jobs[i]);
+        T_CHECK(jobs[i] > 0);
+        int st = ta_status(s.port, "DELETE", path, i == 2 ? b : a, NULL);
+        T_CHECK(st == 202 || st == 204); /* running: cancel requested; queued: cancelled */
+    }
+    stop_srv(&s);
 }

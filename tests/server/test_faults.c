@@ -335,7 +335,7 @@ T_TEST(srv_faults_health_reasons)
     svc_stop(&s);
     shim_remove();
 
-    /* a file whose pages past the header are zeroed */
+    /* a file whose data pages are zeroed */
     char dir[] = "/tmp/hydrorotor-corrupt-XXXXXX", path[128], mig[1024];
     sqlite3 *db = NULL;
     T_CHECK(mkdtemp(dir) != NULL);
@@ -354,7 +354,9 @@ T_TEST(srv_faults_health_reasons)
     T_CHECK(fd >= 0 && fstat(fd, &sb) == 0 && sb.st_size > 8 * 4096);
     if (fd >= 0) {
         static char zero[4096];
-        for (off_t off = 4096; off + 4096 <= sb.st_size / 2; off += 4096)
+        /* the second half: the units' data pages, past the schema (whose pages grow with
+         * every migration, and a zeroed schema page fails the open itself) */
+        for (off_t off = sb.st_size / 2 / 4096 * 4096; off + 4096 < sb.st_size; off += 4096)
             T_CHECK_EQ(pwrite(fd, zero, sizeof zero, off), (ssize_t)sizeof zero);
         close(fd);
     }

@@ -21,8 +21,13 @@
 #include "tests/t.h"
 
 /* ~1000 eigen-solutions: seconds even in the release build */
+/* examples/requests/kaplan_45mw_bifurcation.json: ~1 s a speed step in the ASan build, ~10 s
+ * in all, far past the 1 s --job-timeout below on any machine (a 1001-speed Campbell takes
+ * under a second and finished before the limit when the machine was idle) */
 static const char long_job[] =
-    "{\"type\":\"campbell\",\"speed_rpm\":{\"from\":0,\"to\":3000,\"steps\":1001},\"modes\":8}";
+    "{\"type\":\"bifurcation\",\"speed_rpm\":{\"from\":300,\"to\":500,\"steps\":101},"
+    "\"transient_revolutions\":400,\"sections\":200,\"initial\":\"static\",\"model\":\"reduced\","
+    "\"reduction\":{\"method\":\"iterated_irs\",\"iterations\":5,\"masters\":{\"nodes\":[1,8]}}}";
 static const char short_job[] = "{\"type\":\"modal\",\"speed_rpm\":150,\"modes\":2}";
 
 static void sleep_ms(long ms)
