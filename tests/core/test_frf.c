@@ -1,0 +1,143 @@
+/* tests/core/test_frf.c — frequency response functions (core/frf.c), issue 17: a rigid disk
+ * midway between two equal isotropic bearings has the translational receptance
+ * H(w) = 1/(k - m w^2 + i c w) (k, c the bearings' sums; the tilt is decoupled by symmetry);
+ * with a massless Euler-Bernoulli shaft each bearing acts in series with a cantilever of
+ * length a clamped at the disk, k + i w c -> (1/(k + i w c) + a^3/(3 EI))^-1 (exact for cubic
+ * elements; the rigid form is its EI -> infinity limit, not computed directly because a
+ * near-rigid shaft leaves the solve ill-conditioned);
+ * at zero spin with symmetric K and C the receptances are reciprocal, H_ij = H_ji, and
+ * gyroscopics at a nonzero spin break that. */
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "core/fe.h"
+#include "core/frf.h"
+#include "tests/t.h"
+
+typedef struct disk_rotor {
+    core_section s;
+    core_rigid_body disk;
+    core_bearing br[2];
+    core_unit u;
+} disk_rotor;
+
+/* Massless steel shaft of 1 m, d = 0.3 m. */
+static void disk_init(disk_rotor *r, double disk_z, double kb, double cb)
+{
+    memset(r, 0, sizeof *r);
+    core_section s = {1.0, 0.3, 0.0, 2e11, 8e10, 0.0, 4};
+    r->s = s;
+    strcpy(r->disk.name, "disk");
+    r->disk.z = disk_z;
+    r->disk.mass = 800;
+    r->disk.jp = 120;
+    r->disk.jt = 70;
+    for (int b = 0; b < 2; b++) {
+        snprintf(r->br[b].name, sizeof r->br[b].name, "bearing %d", b);
+        r->br[b].z = b;
+        r->br[b].coef.k[0][0] = r->br[b].coef.k[1][1] = kb;
+        r->br[b].coef.c[0][0] = r->br[b].coef.c[1][1] = cb;
+    }
+    r->u.theory = CORE_THEORY_EULER_BERNOULLI;
+    r->u.sections = &r->s;
+    r->u.n_sections = 1;
+    r->u.bodies = &r->disk;
+    r->u.n_bodies = 1;
+    r->u.bearings = r->br;
+    r->u.n_bearings = 2;
+}
+
+T_TEST(frf_rigid_disk_closed_form)
+{
+    disk_rotor r;
+    const double kb = 4e7, cb = 2e4, m = 800;
+    disk_init(&r, 0.5, kb, cb);
+    core_model *model = NULL;
+    core_err err;
+    core_err_clear(&err);
+    T_CHECK_EQ(core_model_create(&r.u, &model, &err), CORE_OK);
+    if (!model)
+        return;
+    size_t dn = core_model_body_node(model, 0);
+    double w[5] = {0, 50, 300, 400, 2000}; /* through the resonance (~310 rad/s) */
+    size_t outs[2] = {core_dof(dn, CORE_DOF_X), core_dof(dn, CORE_DOF_Y)};
+    core_frf *f = NULL;
+    /* spin 30 rad/s: gyroscopics act on the tilt only, which the centred force leaves alone */
+    T_CHECK_EQ(core_frf_create(model, 30.0, w, 5, outs[0], outs, 2, &f, &err), CORE_OK);
+    if (f) {
+        T_CHECK_EQ(core_frf_run_range(f, 0, 2, NULL, NULL, &err), CORE_OK);
+        T_CHECK_EQ(core_frf_run_range(f, 2, 5, NULL, NULL, &err), CORE_OK);
+        for (size_t i = 0; i < 5; i++) {
+            double EI = 2e11 * 3.14159265358979323846 * pow(0.3, 4) / 64.0, a = 0.5;
+            double complex z = 1.0 / (1.0 / (kb + I * cb * w[i]) + a * a * a / (3.0 * EI));
+            double complex want = 1.0 / (2.0 * z - m * w[i] * w[i]);
+            double complex got = core_frf_h(f, i, 0);
+            T_CHECK_REL(cabs(got - want) / cabs(want), 0, 1e-10);
+            T_CHECK(cabs(core_frf_h(f, i, 1)) <= 1e-8 * cabs(want)); /* no cross response */
+        }
+        core_frf_destroy(f);
+    }
+    core_model_destroy(model);
+}
+
+/* H_ij = H_ji at zero spin for an off-centre disk and anisotropic, symmetric bearings, between
+ * a translation at the disk and a rotation at a bearing; not so at 40 rad/s (G is skew). */
+T_TEST(frf_reciprocity_at_zero_spin)
+{
+    disk_rotor r;
+    disk_init(&r, 0.3, 3e7, 1.5e4);
+    r.br[1].coef.k[1][1] = 5e7;
+    r.br[1].coef.k[0][1] = r.br[1].coef.k[1][0] = 8e6;
+    r.br[0].coef.c[0][1] = r.br[0].coef.c[1][0] = 3e3;
+    core_model *model = NULL;
+    core_err err;
+    core_err_clear(&err);
+    T_CHECK_EQ(core_model_create(&r.u, &model, &err), CORE_OK);
+    if (!model)
+        return;
+    size_t i_dof = core_dof(core_model_body_node(model, 0), CORE_DOF_X);
+    size_t j_dof = core_dof(core_model_bearing_node(model, 1), CORE_DOF_RY);
+    double w[3] = {20, 150, 600};
+    for (int spin = 0; spin < 2; spin++) {
+        core_frf *fi = NULL, *fj = NULL;
+        double om = spin ? 40.0 : 0.0;
+        T_CHECK_EQ(core_frf_create(model, om, w, 3, i_dof, &j_dof, 1, &fi, &err), CORE_OK);
+        T_CHECK_EQ(core_frf_create(model, om, w, 3, j_dof, &i_dof, 1, &fj, &err), CORE_OK);
+        if (fi && fj) {
+            T_CHECK_EQ(core_frf_run_range(fi, 0, 3, NULL, NULL, &err), CORE_OK);
+            T_CHECK_EQ(core_frf_run_range(fj, 0, 3, NULL, NULL, &err), CORE_OK);
+            for (size_t k = 0; k < 3; k++) {
+                double complex a = core_frf_h(fi, k, 0), b = core_frf_h(fj, k, 0);
+                T_CHECK(cabs(a) > 0);
+                if (spin == 0)
+                    T_CHECK_REL(cabs(a - b) / cabs(a), 0, 1e-10);
+                else
+                    T_CHECK(cabs(a - b) > 1e-3 * cabs(a));
+            }
+        }
+        core_frf_destroy(fi);
+        core_frf_destroy(fj);
+    }
+    core_model_destroy(model);
+}
+
+T_TEST(frf_rejects_bad_dof)
+{
+    disk_rotor r;
+    disk_init(&r, 0.5, 1e7, 1e3);
+    core_model *model = NULL;
+    core_err err;
+    core_err_clear(&err);
+    T_CHECK_EQ(core_model_create(&r.u, &model, &err), CORE_OK);
+    if (!model)
+        return;
+    double w = 10;
+    size_t bad = core_model_n_dof(model), ok = 0;
+    core_frf *f = NULL;
+    T_CHECK_EQ(core_frf_create(model, 0, &w, 1, ok, &bad, 1, &f, &err), CORE_E_INVALID);
+    T_CHECK_STR(err.where, "outputs");
+    T_CHECK(f == NULL);
+    core_model_destroy(model);
+}
