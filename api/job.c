@@ -12,6 +12,8 @@
 
 #include "api/bearing_int.h"
 #include "api/calib_int.h"
+#include "api/design_int.h"
+#include "api/margins.h"
 #include "api/meas_int.h"
 #include "api/plausible.h"
 #include "api/request.h"
@@ -63,6 +65,8 @@ struct api_job {
     api_sweep_job *sweep;
     /* model_comparison, calibrate, pull_separation (api/job_calib.c) */
     api_calib_job *calib;
+    /* ucs, frf (api/job_design.c) */
+    api_design_job *design;
     /* warnings[] of the result: implausible values of unit and request (api/plausible.h) */
     char *warnings;
 };
@@ -73,6 +77,7 @@ void api_job_destroy(api_job *job)
         return;
     /* Reverse order of creation: core objects before the model they borrow. */
     api_sweep_job_destroy(job->sweep);
+    api_design_job_destroy(job->design);
     api_bearing_job_destroy(job->brg);
     api_calib_job_destroy(job->calib);
     api_meas_job_destroy(job->meas);
@@ -342,6 +347,8 @@ static core_code create_impl(const char *unit_json,
             rc = api_rub_job_create(job->model, job->model, job->unit, job->req, &job->rub, rep);
         if (job->req->type == API_ANALYSIS_SWEEP)
             rc = api_sweep_job_create(unit_json, unit_len, job->req, 0, &job->sweep, rep);
+        if (job->req->type == API_ANALYSIS_UCS || job->req->type == API_ANALYSIS_FRF)
+            rc = api_design_job_create(job->unit, job->model, job->req, &job->design, rep);
         if (rc != CORE_OK)
             goto fail;
         *out = job;
@@ -414,6 +421,12 @@ static core_code create_impl(const char *unit_json,
         if (rc != CORE_OK)
             goto fail;
         break;
+    case API_ANALYSIS_UCS:
+    case API_ANALYSIS_FRF:
+        rc = api_design_job_create(job->unit, job->an_model, req, &job->design, rep);
+        if (rc != CORE_OK)
+            goto fail;
+        break;
     default:
         rc = api_report_add(rep, CORE_E_INVALID, "/type", "unsupported analysis type");
         goto fail;
@@ -479,6 +492,8 @@ size_t api_job_max_chunks(const api_job *job, size_t max_chunks)
         return api_rub_max_chunks(job->rub, max_chunks);
     if (job && job->sweep)
         return api_sweep_max_chunks(job->sweep, max_chunks);
+    if (job && job->design)
+        return api_design_max_chunks(job->design, max_chunks);
     if (!job || max_chunks == 0 || job->req->type == API_ANALYSIS_MODAL ||
         job->req->type == API_ANALYSIS_STATIC)
         return 1;
@@ -566,6 +581,9 @@ core_code api_job_run_chunk(
         return api_bearing_job_run(job->brg, k, progress, ctx, err);
     case API_ANALYSIS_SWEEP:
         return api_sweep_run_chunk(job->sweep, k, n_chunks, progress, ctx, err);
+    case API_ANALYSIS_UCS:
+    case API_ANALYSIS_FRF:
+        return api_design_run_chunk(job->design, k, n_chunks, progress, ctx, err);
     }
     return core_err_set(err, CORE_E_INTERNAL, "api_job_run_chunk", "unknown analysis type");
 }
@@ -624,10 +642,13 @@ static core_code finish(api_job *job, char **result_json, core_err *err)
                 return rc;
             job->cb_finished = 1;
         }
-        return with_bearings(job,
-                             api_result_campbell(job->cb, job->model, req->speeds_rpm,
-                                                 req->n_orders, req->orders, result_json, err),
-                             result_json, err);
+        return with_bearings(
+            job,
+            api_margins_annotate(job->unit, req->speeds_rpm[req->n_speeds - 1], /* api/margins.c */
+                                 api_result_campbell(job->cb, job->model, req->speeds_rpm,
+                                                     req->n_orders, req->orders, result_json, err),
+                                 result_json, err),
+            result_json, err);
     case API_ANALYSIS_UNBALANCE_RESPONSE:
         return with_bearings(job,
                              api_result_unbalance(job->ub, job->model, req->speeds_rpm,
@@ -641,6 +662,10 @@ static core_code finish(api_job *job, char **result_json, core_err *err)
         return api_bearing_job_finish(job->brg, result_json, err);
     case API_ANALYSIS_SWEEP:
         return api_sweep_finish(job->sweep, result_json, err);
+    case API_ANALYSIS_UCS:
+    case API_ANALYSIS_FRF:
+        return with_bearings(job, api_design_finish(job->design, result_json, err), result_json,
+                             err);
     }
     return core_err_set(err, CORE_E_INTERNAL, "api_job_finish", "unknown analysis type");
 }

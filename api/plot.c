@@ -17,6 +17,7 @@
 
 #include "api/bearing_int.h"
 #include "api/calib_int.h"
+#include "api/design_int.h"
 #include "api/meas_int.h"
 #include "api/plot_int.h"
 #include "api/rub_int.h"
@@ -38,6 +39,8 @@ const char *const *api_plot_names(const char *type)
         return api_plot_meas_names(type);
     if (api_plot_calib_names(type))
         return api_plot_calib_names(type);
+    if (api_design_plot_names(type)) /* ucs, frf */
+        return api_design_plot_names(type);
     if (strcmp(type, "modal") == 0)
         return modal_plots;
     if (strcmp(type, "campbell") == 0)
@@ -254,6 +257,8 @@ core_code api_plot_svg(const char *type,
         rc = api_rub_plot(&in, type, plot, svg, err);
     } else if (strcmp(type, "sweep") == 0) {
         rc = api_sweep_plot(&in, plot, svg, err);
+    } else if (api_design_plot_names(type)) {
+        rc = api_design_plot(&in, type, plot, svg, err);
     } else {
         if (strcmp(plot, "bearing-forces") == 0)
             rc = api_plot_bearing_forces(&in, svg, err);
@@ -315,6 +320,8 @@ core_code api_result_csv(
         rc = api_rub_csv(type, res, csv, err);
     else if (strcmp(type, "sweep") == 0)
         rc = api_sweep_csv(res, csv, err);
+    else if (api_design_plot_names(type))
+        rc = api_design_csv(type, res, csv, err);
     else
         rc = api_csv_unbalance(res, csv, err);
     cJSON_Delete(res);

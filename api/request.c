@@ -9,6 +9,7 @@
 #include <cjson/cJSON.h>
 
 #include "api/bearing_int.h"
+#include "api/design_int.h"
 #include "api/json_check.h"
 #include "api/limits.h"
 #include "api/rub_int.h"
@@ -18,7 +19,8 @@
 
 static const char *const type_names[] = {
     "modal",     "campbell",    "unbalance_response",   "static", "reduction",
-    "transient", "bifurcation", "bearing_coefficients", "sweep"};
+    "transient", "bifurcation", "bearing_coefficients", "sweep",  "ucs",
+    "frf"};
 #define N_TYPES (sizeof type_names / sizeof type_names[0])
 
 const char *api_analysis_name(api_analysis type)
@@ -39,7 +41,7 @@ static int parse_speeds(const cJSON *root, api_request *req, api_report *rep)
     double from = 0, to = 0;
     long steps = 1;
     if (req->type == API_ANALYSIS_MODAL || req->type == API_ANALYSIS_STATIC ||
-        req->type == API_ANALYSIS_TRANSIENT ||
+        req->type == API_ANALYSIS_TRANSIENT || req->type == API_ANALYSIS_FRF ||
         (req->type == API_ANALYSIS_BEARING_COEFFICIENTS && cJSON_IsNumber(sp))) {
         if (!cJSON_IsNumber(sp)) {
             api_json_error(rep, "", "speed_rpm", "must be a number for a %s analysis (one speed)",
@@ -222,7 +224,7 @@ core_code api_request_parse(
         rc = api_json_error(rep, "", "type",
                             "unknown analysis type '%.60s'; supported: modal, campbell, "
                             "unbalance_response, static, reduction, transient, bifurcation, "
-                            "bearing_coefficients, sweep",
+                            "bearing_coefficients, sweep, ucs, frf",
                             type);
         goto exit;
     }
@@ -262,13 +264,20 @@ core_code api_request_parse(
         if (api_sweep_request_parse(root, req, rep) < 0)
             goto oom;
         break;
+    case API_ANALYSIS_UCS:
+    case API_ANALYSIS_FRF:
+        if (api_design_request_parse(root, unit, req, rep) < 0)
+            goto oom;
+        break;
     }
-    if (req->type != API_ANALYSIS_UNBALANCE_RESPONSE && req->type != API_ANALYSIS_SWEEP) {
+    if (req->type != API_ANALYSIS_UNBALANCE_RESPONSE && req->type != API_ANALYSIS_SWEEP &&
+        req->type != API_ANALYSIS_UCS && req->type != API_ANALYSIS_FRF) {
         long modes = 10;
         api_json_get_integer(root, "", "modes", API_OPTIONAL, 1, API_MAX_MODES, &modes, rep);
         req->n_modes = (size_t)modes;
     }
-    if (req->type != API_ANALYSIS_SWEEP && parse_speeds(root, req, rep) < 0)
+    if (req->type != API_ANALYSIS_SWEEP && req->type != API_ANALYSIS_UCS &&
+        parse_speeds(root, req, rep) < 0)
         goto oom;
     if (rep->n > 0 || rep->n_dropped > 0) {
         rc = rep->code;
@@ -294,5 +303,6 @@ void api_request_destroy(api_request *req)
     core_free(req->speeds_rpm);
     api_rub_request_destroy(req->rub);
     api_sweep_request_destroy(req->sweep);
+    api_design_request_destroy(req->design);
     core_free(req);
 }

@@ -19,7 +19,9 @@ typedef enum api_analysis {
     API_ANALYSIS_TRANSIENT,   /* nonlinear time simulation with rub (api/rub_int.h) */
     API_ANALYSIS_BIFURCATION, /* speed-stepped Poincare sections (api/rub_int.h) */
     API_ANALYSIS_BEARING_COEFFICIENTS, /* fluid-film bearing coefficients (api/bearing_int.h) */
-    API_ANALYSIS_SWEEP                 /* parameter grid of static / modal (api/sweep_int.h) */
+    API_ANALYSIS_SWEEP,                /* parameter grid of static / modal (api/sweep_int.h) */
+    API_ANALYSIS_UCS,                  /* undamped critical speed map (api/design_int.h) */
+    API_ANALYSIS_FRF                   /* frequency response functions (api/design_int.h) */
 } api_analysis;
 
 #define API_MAX_ORDERS             16   /* excitation orders per Campbell request */
@@ -71,9 +73,10 @@ typedef struct api_request {
     int brg_all;                 /* bearing_coefficients: every geometry bearing (else brg_index) */
     size_t brg_index;            /* bearing_coefficients: the requested bearing (unit index) */
     int frequency_dependent;     /* bearing_coefficients: tilting pads' K, C, M fit */
-    struct api_sweep_request *sweep; /* sweep members (owned; api/sweep_int.h) */
-    api_bearing_source bearings;     /* "bearings": computed (default) or typed coefficients of
-                                        geometry bearings (api/bearing_int.h) */
+    struct api_sweep_request *sweep;   /* sweep members (owned; api/sweep_int.h) */
+    api_bearing_source bearings;       /* "bearings": computed (default) or typed coefficients of
+                                          geometry bearings (api/bearing_int.h) */
+    struct api_design_request *design; /* ucs / frf members (owned; api/design_int.h) */
 } api_request;
 
 /* Parse and validate a request against unit (component names, speed limits).

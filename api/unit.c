@@ -26,6 +26,8 @@ struct api_unit {
     core_bearing_coef *tables[API_MAX_BEARINGS]; /* speed tables, owned (u's are const) */
     core_bearing_geom geoms[API_MAX_BEARINGS];   /* bearing geometries (api/bearing_geom.c) */
     unsigned char typed[API_MAX_BEARINGS];       /* k or speed_table given (api/bearing_int.h) */
+    double op_min_rpm, op_max_rpm; /* operating_speed_range_rpm {min, max}; 0 = not given */
+    double runaway_rpm;            /* runaway_speed_rpm; 0 = not given */
 };
 
 typedef struct material {
@@ -682,12 +684,68 @@ static void parse_damping(pctx *c, const cJSON *obj)
 
 /* ---- the document ------------------------------------------------------------------- */
 
+/* Design speeds (issue 17, docs/separation_margins.md): "operating_speed_range_rpm"
+ * {"min", "max"} with 0 < min <= max holding the rated speed, and "runaway_speed_rpm" (the
+ * speed the unit reaches with full gate and no load), at least the top of the operating
+ * range and the rated speed. */
+static void parse_design_speeds(pctx *c, const cJSON *root, double rated_rpm)
+{
+    static const char *const range_allowed[] = {"min", "max"};
+    const char *rp = "/operating_speed_range_rpm";
+    api_unit *un = c->unit;
+    const cJSON *r = NULL;
+    if (api_json_get_object(root, "", "operating_speed_range_rpm", API_OPTIONAL, &r, c->rep) ==
+        API_GOT_OK) {
+        api_json_check_members(r, rp, range_allowed, 2, c->rep);
+        double lo = 0, hi = 0;
+        api_got gl = api_json_get_number(r, rp, "min", API_REQUIRED, API_POSITIVE, &lo, c->rep);
+        api_got gh = api_json_get_number(r, rp, "max", API_REQUIRED, API_POSITIVE, &hi, c->rep);
+        if (gl == API_GOT_OK && gh == API_GOT_OK) {
+            if (hi < lo)
+                api_json_error(c->rep, rp, "max", "must be at least min (%g rpm; got %g rpm)", lo,
+                               hi);
+            else if (rated_rpm > 0 && (rated_rpm < lo || rated_rpm > hi))
+                api_json_error(c->rep, rp, NULL,
+                               "must hold rated_speed_rpm (%g rpm; got %g to %g rpm)", rated_rpm,
+                               lo, hi);
+            else {
+                un->op_min_rpm = lo;
+                un->op_max_rpm = hi;
+            }
+        }
+    }
+    double ra = 0;
+    if (api_json_get_number(root, "", "runaway_speed_rpm", API_OPTIONAL, API_POSITIVE, &ra,
+                            c->rep) == API_GOT_OK) {
+        double top = fmax(rated_rpm, un->op_max_rpm);
+        if (ra < top)
+            api_json_error(c->rep, "", "runaway_speed_rpm",
+                           "must be at least the rated speed and the top of the operating range "
+                           "(%g rpm; got %g rpm)",
+                           top, ra);
+        else
+            un->runaway_rpm = ra;
+    }
+}
+
 static void parse_root(pctx *c, const cJSON *root)
 {
-    static const char *const allowed[] = {
-        "name",     "rated_speed_rpm", "materials",  "shaft",      "rigid_bodies",
-        "bearings", "generator",       "turbine",    "damping",    "id",
-        "revision", "created_at",      "updated_at", "description"};
+    static const char *const allowed[] = {"name",
+                                          "rated_speed_rpm",
+                                          "materials",
+                                          "shaft",
+                                          "rigid_bodies",
+                                          "bearings",
+                                          "generator",
+                                          "turbine",
+                                          "damping",
+                                          "id",
+                                          "revision",
+                                          "created_at",
+                                          "updated_at",
+                                          "description",
+                                          "operating_speed_range_rpm",
+                                          "runaway_speed_rpm"};
     core_unit *u = &c->unit->u;
     api_json_check_members(root, "", allowed, sizeof allowed / sizeof allowed[0], c->rep);
     /* "description": free text on where the data come from (examples/ cite their papers);
@@ -703,6 +761,7 @@ static void parse_root(pctx *c, const cJSON *root)
     if (api_json_get_number(root, "", "rated_speed_rpm", API_OPTIONAL, API_POSITIVE, &rpm,
                             c->rep) == API_GOT_OK)
         u->rated_speed = api_rpm_to_rad_s(rpm);
+    parse_design_speeds(c, root, rpm);
     const cJSON *obj = NULL;
     if (api_json_get_object(root, "", "materials", API_REQUIRED, &obj, c->rep) == API_GOT_OK)
         parse_materials(c, obj);
@@ -790,6 +849,16 @@ void api_unit_destroy(api_unit *unit)
 const core_unit *api_unit_core(const api_unit *unit)
 {
     return unit ? &unit->u : NULL;
+}
+
+void api_unit_design_speeds(const api_unit *unit,
+                            double *op_min_rpm,
+                            double *op_max_rpm,
+                            double *runaway_rpm)
+{
+    *op_min_rpm = unit ? unit->op_min_rpm : 0;
+    *op_max_rpm = unit ? unit->op_max_rpm : 0;
+    *runaway_rpm = unit ? unit->runaway_rpm : 0;
 }
 
 const char *api_unit_name(const api_unit *unit)

@@ -24,6 +24,12 @@ void api_unit_destroy(api_unit *unit); /* NULL is fine */
 /* The SI description (borrowed; lives as long as unit). */
 const core_unit *api_unit_core(const api_unit *unit);
 
+/* The unit's operating speed range and runaway speed (rpm; 0 where not given; issue 17). */
+void api_unit_design_speeds(const api_unit *unit,
+                            double *op_min_rpm,
+                            double *op_max_rpm,
+                            double *runaway_rpm);
+
 /* The unit's name ("" when none). */
 const char *api_unit_name(const api_unit *unit);
 

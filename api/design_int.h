@@ -1,0 +1,133 @@
+/* api/design_int.h — private parts of the design-review analyses of api/ (issue 17; STYLE L4):
+ * "ucs", the undamped critical speed map (api/job_ucs.c, core/ucs.h, plot api/plot_ucs.c),
+ * and "frf", frequency response functions (api/job_frf.c, core/frf.h, plots api/plot_frf.c).
+ * They are wired the way the other analyses are (api/request.c, api/job.c, api/plot.c call
+ * the functions below, one line per dispatch site); api/job_design.c picks ucs or frf.
+ * Not for server/.
+ *
+ * Requests (API.md "Analysis requests"; api/openapi.yaml UcsRequest, FrfRequest):
+ *   {"type":"ucs","stiffness":{"from","to","steps"} (N/m, log-spaced, both ends included),
+ *    "modes"?: 1..API_MAX_MODES (default 4), "speed_rpm"?: {"from","to","steps"} — the speeds
+ *    at which the real bearings' kxx, kyy are reported for the plot's overlay (default 0 to
+ *    the unit's runaway_speed_rpm, else the top of its operating range, else its rated speed,
+ *    31 steps), "bearings"?: "computed" | "typed"}
+ *   {"type":"frf","speed_rpm": spin, "frequency_hz":{"from","to","steps"} (linear),
+ *    "input":{"at","direction"}, "outputs":[{"at","direction"}, ...], "bearings"?}
+ *   `at`: a rigid body or bearing name, "generator", "turbine", or a node index;
+ *   `direction`: "x", "y", "rx", "ry". */
+#ifndef API_DESIGN_INT_H
+#define API_DESIGN_INT_H
+
+#include <stddef.h>
+
+#include <cjson/cJSON.h>
+
+#include "api/limits.h"
+#include "api/plot_int.h"
+#include "api/report.h"
+#include "api/request.h"
+#include "api/unit.h"
+#include "core/err.h"
+#include "core/fe.h"
+#include "core/progress.h"
+
+/* A DOF of the unit: a component (or node) and a direction. */
+typedef struct api_dof_ref {
+    api_point at; /* api/request.h: name or node index */
+    int dir;      /* CORE_DOF_X, _Y, _RX, _RY */
+} api_dof_ref;
+
+typedef struct api_design_request {
+    size_t n_k;
+    double *k; /* ucs: stiffnesses, N/m (owned) */
+    size_t n_freq;
+    double *freq_hz; /* frf: excitation frequencies, Hz (owned) */
+    api_dof_ref input;
+    size_t n_out;
+    api_dof_ref outputs[API_MAX_FRF_OUTPUTS];
+} api_design_request;
+
+/* ucs / frf members of root besides "type" and "bearings" into req->design (allocated here)
+ * and, for ucs, req's speeds (the overlay's) and n_modes; checks member names. Returns 0, or
+ * -1 when out of memory (errors in rep). */
+int api_design_request_parse(const cJSON *root,
+                             const api_unit *unit,
+                             api_request *req,
+                             api_report *rep);
+int api_ucs_request_parse(const cJSON *root,
+                          const api_unit *unit,
+                          api_request *req,
+                          api_report *rep);
+int api_frf_request_parse(const cJSON *root,
+                          const api_unit *unit,
+                          api_request *req,
+                          api_report *rep);
+void api_design_request_destroy(api_design_request *r); /* NULL is fine */
+
+/* ---- jobs ------------------------------------------------------------------------------ */
+
+typedef struct api_design_job api_design_job;
+/* The job of req (type ucs or frf) on unit and model (the model with computed bearing
+ * coefficients, api/bearing_int.h; both borrowed, outliving the job). Errors at JSON Pointers
+ * into the request (an unknown node: /input/at). Returns CORE_OK or the error code. */
+core_code api_design_job_create(const api_unit *unit,
+                                const core_model *model,
+                                const api_request *req,
+                                api_design_job **out,
+                                api_report *rep);
+void api_design_job_destroy(api_design_job *job); /* NULL is fine */
+size_t api_design_max_chunks(const api_design_job *job, size_t max_chunks);
+core_code api_design_run_chunk(api_design_job *job,
+                               size_t k,
+                               size_t n_chunks,
+                               core_progress_fn progress,
+                               void *ctx,
+                               core_err *err);
+core_code api_design_finish(api_design_job *job, char **json, core_err *err);
+
+/* The per-analysis halves (api/job_ucs.c, api/job_frf.c); api_design_* dispatch to them. */
+typedef struct api_ucs_job api_ucs_job;
+core_code api_ucs_job_create(const api_unit *unit,
+                             const core_model *model,
+                             const api_request *req,
+                             api_ucs_job **out,
+                             api_report *rep);
+void api_ucs_job_destroy(api_ucs_job *job);
+size_t api_ucs_n_items(const api_ucs_job *job);
+core_code api_ucs_run_range(
+    api_ucs_job *job, size_t i0, size_t i1, core_progress_fn progress, void *ctx, core_err *err);
+core_code api_ucs_finish(const api_ucs_job *job, char **json, core_err *err);
+
+typedef struct api_frf_job api_frf_job;
+core_code api_frf_job_create(const api_unit *unit,
+                             const core_model *model,
+                             const api_request *req,
+                             api_frf_job **out,
+                             api_report *rep);
+void api_frf_job_destroy(api_frf_job *job);
+size_t api_frf_n_items(const api_frf_job *job);
+core_code api_frf_run_range(
+    api_frf_job *job, size_t i0, size_t i1, core_progress_fn progress, void *ctx, core_err *err);
+core_code api_frf_finish(const api_frf_job *job, char **json, core_err *err);
+
+/* Node of a DOF reference on model (unit: its components), or (size_t)-1 with an error at
+ * ptr in rep. */
+size_t api_design_resolve_node(const api_unit *unit,
+                               const core_model *model,
+                               const api_point *at,
+                               const char *ptr,
+                               api_report *rep);
+
+/* ---- plots (api/plot_ucs.c, api/plot_frf.c) --------------------------------------------- */
+
+/* NULL-terminated plot names of a ucs / frf result; NULL for other types. */
+const char *const *api_design_plot_names(const char *type);
+core_code api_design_plot(
+    const api_plot_in *in, const char *type, const char *plot, char **svg, core_err *err);
+core_code api_design_csv(const char *type, const cJSON *result, char **csv, core_err *err);
+core_code api_plot_ucs(const api_plot_in *in, char **svg, core_err *err);
+core_code api_csv_ucs(const cJSON *result, char **csv, core_err *err);
+core_code api_plot_frf(const api_plot_in *in, int nyquist, char **svg, core_err *err);
+core_code api_csv_frf(const cJSON *result, char **csv, core_err *err);
+
+#endif
