@@ -232,7 +232,8 @@ core_code api_frf_finish(const api_frf_job *job, char **json, core_err *err)
         }
     }
     api_jb_str(&b, root, "method",
-               "direct solve per frequency: (K - w^2 M + i w (C + Omega G)) H = e_in, dense "
-               "complex LU (LAPACK zgesv), all matrices at the spin speed_rpm");
+               "direct solve per frequency: (K - w^2 M + i w (C + Omega G)) H = e_in, complex "
+               "LU (LAPACK zgbsv on the band, zgesv when bearing supports widen it), all "
+               "matrices at the spin speed_rpm");
     return api_jb_finish(&b, root, json);
 }

@@ -384,6 +384,8 @@ paths:
                   - { $ref: "#/components/schemas/ModelComparisonResult" }
                   - { $ref: "#/components/schemas/CalibrateResult" }
                   - { $ref: "#/components/schemas/PullSeparationResult" }
+                  - { $ref: "#/components/schemas/UcsResult" }
+                  - { $ref: "#/components/schemas/FrfResult" }
             text/csv:
               schema:
                 type: string
@@ -642,6 +644,15 @@ components:
         name: { type: string }
         description: { type: string, maxLength: 4096, description: free text (data sources); not used by the numerics }
         rated_speed_rpm: { type: number, exclusiveMinimum: 0 }
+        operating_speed_range_rpm:
+          type: object
+          required: [min, max]
+          additionalProperties: false
+          description: "speeds the unit runs at continuously (0 < min <= max, holding rated_speed_rpm); Campbell separation margins (docs/separation_margins.md)"
+          properties:
+            min: { type: number, exclusiveMinimum: 0 }
+            max: { type: number, exclusiveMinimum: 0 }
+        runaway_speed_rpm: { type: number, exclusiveMinimum: 0, description: "speed with full gate and no load, at least rated_speed_rpm and operating_speed_range_rpm.max" }
         materials:
           type: object
           additionalProperties: { $ref: "#/components/schemas/Material" }
@@ -781,6 +792,8 @@ components:
         - { $ref: "#/components/schemas/ModelComparisonRequest" }
         - { $ref: "#/components/schemas/CalibrateRequest" }
         - { $ref: "#/components/schemas/PullSeparationRequest" }
+        - { $ref: "#/components/schemas/UcsRequest" }
+        - { $ref: "#/components/schemas/FrfRequest" }
       discriminator:
         propertyName: type
         mapping:
@@ -800,11 +813,146 @@ components:
           model_comparison: "#/components/schemas/ModelComparisonRequest"
           calibrate: "#/components/schemas/CalibrateRequest"
           pull_separation: "#/components/schemas/PullSeparationRequest"
+          ucs: "#/components/schemas/UcsRequest"
+          frf: "#/components/schemas/FrfRequest"
     AnalysisType:
       type: string
       enum: [modal, campbell, unbalance_response, static, reduction, transient, bifurcation,
              bearing_coefficients, bearing_load, spectrum, shaft_loads, bearing_identification,
-             sweep, model_comparison, calibrate, pull_separation]
+             sweep, model_comparison, calibrate, pull_separation, ucs, frf]
+    UcsRequest:
+      type: object
+      description: |
+        undamped critical speed map: every bearing replaced by an isotropic spring k (no
+        damping, cross-coupling or added mass; supports, shaft, linear magnetic pull kept; a
+        nonlinear pull left out), gyroscopics on; the synchronous forward critical speeds of
+        the lowest `modes` at each k. Plot `ucs`.
+      required: [type, stiffness]
+      additionalProperties: false
+      properties:
+        type: { const: ucs }
+        bearings: { $ref: "#/components/schemas/BearingSource" }
+        stiffness:
+          type: object
+          required: [from, to, steps]
+          additionalProperties: false
+          description: N/m, log-spaced, both ends included; to > from
+          properties:
+            from: { type: number, exclusiveMinimum: 0 }
+            to: { type: number, exclusiveMinimum: 0 }
+            steps: { type: integer, minimum: 2, maximum: 201 }
+        modes: { type: integer, minimum: 1, maximum: 100, default: 4 }
+        speed_rpm:
+          allOf: [{ $ref: "#/components/schemas/SpeedRange" }]
+          description: |
+            speeds at which the real bearings' kxx, kyy are reported for the plot's overlay;
+            default 0 to runaway_speed_rpm (else operating_speed_range_rpm.max, else
+            rated_speed_rpm), 31 steps; required when the unit has none of these
+    FrfDof:
+      type: object
+      required: [at, direction]
+      additionalProperties: false
+      properties:
+        at:
+          oneOf:
+            - { type: string, description: 'a rigid body or bearing name, "generator" or "turbine"' }
+            - { type: integer, minimum: 0, maximum: 255, description: node index }
+        direction: { type: string, enum: [x, y, rx, ry] }
+    FrfRequest:
+      type: object
+      description: |
+        frequency response functions at a fixed spin: (K - w^2 M + i w (C + Omega G)) H = e_in,
+        one direct complex LU solve per frequency (LAPACK zgbsv on the matrices' band; zgesv
+        when bearing supports widen it). Plots `frf` (Bode) and
+        `frf-nyquist`.
+      required: [type, speed_rpm, frequency_hz, input, outputs]
+      additionalProperties: false
+      properties:
+        type: { const: frf }
+        bearings: { $ref: "#/components/schemas/BearingSource" }
+        speed_rpm: { type: number, minimum: 0, description: spin }
+        frequency_hz:
+          type: object
+          required: [from, to, steps]
+          additionalProperties: false
+          description: excitation frequencies, linear, both ends included; to > from
+          properties:
+            from: { type: number, minimum: 0 }
+            to: { type: number, minimum: 0 }
+            steps: { type: integer, minimum: 2, maximum: 10001 }
+        input: { $ref: "#/components/schemas/FrfDof" }
+        outputs: { type: array, minItems: 1, maxItems: 16, items: { $ref: "#/components/schemas/FrfDof" } }
+    UcsResult:
+      type: object
+      properties:
+        stiffness: { type: array, items: { type: number }, description: N/m }
+        modes:
+          type: array
+          items:
+            type: object
+            properties:
+              index: { type: integer, description: 1-based, ascending critical speed }
+              critical_speed_rpm: { type: array, items: { type: [number, "null"] }, description: parallel to stiffness; null where the unit has fewer forward criticals }
+        bearings:
+          type: array
+          description: the real bearings' direct stiffnesses over the overlay speeds (crossings with the map estimate the criticals)
+          items:
+            type: object
+            properties:
+              name: { type: string }
+              speed_rpm: { type: array, items: { type: number } }
+              kxx: { type: array, items: { type: number }, description: N/m }
+              kyy: { type: array, items: { type: number }, description: N/m }
+        model: { type: string, description: what the map leaves out }
+    FrfResult:
+      type: object
+      properties:
+        speed_rpm: { type: number }
+        frequency_hz: { type: array, items: { type: number } }
+        input:
+          type: object
+          properties:
+            at: { type: string }
+            direction: { type: string }
+            node: { type: integer }
+        outputs:
+          type: array
+          items:
+            type: object
+            properties:
+              at: { type: string }
+              direction: { type: string }
+              node: { type: integer }
+              unit: { type: string, enum: [m/N, rad/N, m/(N m), rad/(N m)] }
+              re: { type: array, items: { type: number } }
+              im: { type: array, items: { type: number } }
+              amplitude: { type: array, items: { type: number } }
+              phase_deg: { type: array, items: { type: number }, description: "arg H, (-180, 180]; positive = response leads the force" }
+        method: { type: string }
+    SeparationMargins:
+      type: object
+      description: docs/separation_margins.md (API 617 7th ed. Ch. 1 2.6.2.10; API RP 684 2nd ed.)
+      properties:
+        standard: { type: string }
+        operating_speed_range_rpm: { type: object, properties: { min: { type: number }, max: { type: number } } }
+        runaway_speed_rpm: { type: [number, "null"] }
+        campbell_to_rpm: { type: number }
+        covers_runaway: { type: [boolean, "null"], description: the sweep reached the runaway speed (null without one) }
+        verdict: { type: string, enum: [pass, fail] }
+        critical_speeds:
+          type: array
+          items:
+            type: object
+            properties:
+              order: { type: number }
+              mode: { type: integer }
+              whirl: { type: string }
+              speed_rpm: { type: number }
+              amplification_factor: { type: [number, "null"] }
+              region: { type: string, enum: [below, within, above] }
+              margin_percent: { type: number }
+              required_margin_percent: { type: [number, "null"] }
+              verdict: { type: string, enum: [pass, fail, not_assessed] }
     ModalRequest:
       type: object
       description: complex modes at one speed (API.md "Result of modal")
@@ -1052,6 +1200,7 @@ components:
               critically_damped:
                 type: boolean
                 description: "damping_ratio > 0.2, i.e. amplification factor < 2.5: API 617/684 ask no separation margin from such a crossing"
+        separation_margins: { $ref: "#/components/schemas/SeparationMargins" }
     Harmonic:
       type: object
       description: "x(t) = A cos(Ωt + φ): amplitude A (m or N) and phase_deg φ per speed; a lag is negative"

@@ -22,5 +22,8 @@ int bench_sweep(void);
 /* bench/bench_measure.c: bearing_load + spectrum of a 10-minute, 18-channel, 1 kHz synthetic
  * record through api_job: time and peak memory over the raw data size (issue 7). */
 int bench_measure(void);
+/* bench/bench_design.c: frf (1000 frequencies, and a 512-element refinement) and ucs (61
+ * stiffnesses) of the 45 MW example (issue 17). */
+int bench_design(void);
 
 #endif

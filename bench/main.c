@@ -8,7 +8,7 @@
  * with a check that the merged result is bit-identical to the one-thread result.
  *
  * Prints figures and ratios only; the exit status reports errors, never timing.
- * $BENCH_ONLY=part,part (campbell, bifurcation, bearing, sweep, measure) runs just those.
+ * $BENCH_ONLY=part,part (campbell, bifurcation, bearing, sweep, measure, design) runs just those.
  *   usage: run [UNIT.json] [repetitions]      (run with OPENBLAS_NUM_THREADS=1) */
 #include <lapacke.h>
 #include <math.h>
@@ -327,7 +327,7 @@ static double bare_cross_check(const bare *b, const core_campbell *cb)
 
 /* ---- main ---------------------------------------------------------------------------- */
 
-/* $BENCH_ONLY (comma-separated part names: campbell, bifurcation, bearing, sweep, measure)
+/* $BENCH_ONLY (comma-separated part names: campbell, bifurcation, bearing, sweep, measure, design)
  * restricts the run to those parts; unset or empty runs them all. */
 static int wanted(const char *part)
 {
@@ -460,6 +460,8 @@ parts:
         status |= bench_sweep();
     if (wanted("measure"))
         status |= bench_measure();
+    if (wanted("design"))
+        status |= bench_design();
 done:
     core_campbell_destroy(cb1);
     core_campbell_destroy(cb2);

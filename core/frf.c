@@ -81,6 +81,23 @@ void core_frf_destroy(core_frf *f)
     core_free(f);
 }
 
+/* Lower and upper bandwidth of the pattern of M, CG, K (n x n column-major). */
+static void
+bandwidth(size_t n, const double *M, const double *CG, const double *K, size_t *kl, size_t *ku)
+{
+    *kl = *ku = 0;
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = 0; i < n; i++) {
+            size_t e = i + j * n;
+            if (M[e] == 0 && CG[e] == 0 && K[e] == 0)
+                continue;
+            if (i > j && i - j > *kl)
+                *kl = i - j;
+            if (j > i && j - i > *ku)
+                *ku = j - i;
+        }
+}
+
 core_code core_frf_run_range(
     core_frf *f, size_t i0, size_t i1, core_progress_fn progress, void *ctx, core_err *err)
 {
@@ -93,7 +110,7 @@ core_code core_frf_run_range(
     core_code rc = CORE_OK;
     /* Scratch for this call only, so disjoint ranges can run on other threads. */
     double *real = core_malloc(3 * nn * sizeof *real);
-    double complex *a = core_malloc(nn * sizeof *a);
+    double complex *a = core_malloc(nn * sizeof *a); /* dense matrix, or the band storage */
     double complex *x = core_malloc(n * sizeof *x);
     lapack_int *ipiv = core_malloc(n * sizeof *ipiv);
     if (!real || !a || !x || !ipiv) {
@@ -108,14 +125,37 @@ core_code core_frf_run_range(
         goto out;
     for (size_t e = 0; e < nn; e++)
         CG[e] += f->omega * G[e];
+    /* The shaft couples neighbouring nodes only (bandwidth 7 with 4 DOFs per node); bearing
+     * supports, numbered last, widen the band to the full matrix. LAPACK's banded LU (zgbsv,
+     * partial pivoting: storage 2 kl + ku + 1 rows) costs ~n kl (kl + ku) against ~n^3 / 3, so
+     * it is used when the band is narrow (3 (kl + ku + 1) < n; it then fits in a's storage). */
+    size_t kl, ku;
+    bandwidth(n, M, CG, K, &kl, &ku);
+    int banded = 3 * (kl + ku + 1) < n;
+    size_t ldab = 2 * kl + ku + 1;
     for (size_t s = i0; s < i1; s++) {
         double w = f->freq[s];
-        for (size_t e = 0; e < nn; e++)
-            a[e] = (K[e] - w * w * M[e]) + I * (w * CG[e]);
         memset(x, 0, n * sizeof *x);
         x[f->in_dof] = 1.0;
-        lapack_int info = LAPACKE_zgesv_work(LAPACK_COL_MAJOR, (lapack_int)n, 1, a, (lapack_int)n,
-                                             ipiv, x, (lapack_int)n);
+        lapack_int info;
+        if (banded) {
+            memset(a, 0, ldab * n * sizeof *a);
+            for (size_t j = 0; j < n; j++) {
+                size_t lo = j > ku ? j - ku : 0, hi = j + kl < n ? j + kl : n - 1;
+                for (size_t i = lo; i <= hi; i++) {
+                    size_t e = i + j * n;
+                    a[kl + ku + i - j + j * ldab] = (K[e] - w * w * M[e]) + I * (w * CG[e]);
+                }
+            }
+            info =
+                LAPACKE_zgbsv_work(LAPACK_COL_MAJOR, (lapack_int)n, (lapack_int)kl, (lapack_int)ku,
+                                   1, a, (lapack_int)ldab, ipiv, x, (lapack_int)n);
+        } else {
+            for (size_t e = 0; e < nn; e++)
+                a[e] = (K[e] - w * w * M[e]) + I * (w * CG[e]);
+            info = LAPACKE_zgesv_work(LAPACK_COL_MAJOR, (lapack_int)n, 1, a, (lapack_int)n, ipiv, x,
+                                      (lapack_int)n);
+        }
         if (info > 0) {
             rc = core_err_set(err, CORE_E_SINGULAR, __func__,
                               "The dynamic stiffness is singular at %g rad/s (an undamped "
@@ -124,7 +164,8 @@ core_code core_frf_run_range(
             goto out;
         }
         if (info < 0) {
-            rc = core_err_set(err, CORE_E_INTERNAL, "zgesv", "Bad argument %d.", (int)-info);
+            rc = core_err_set(err, CORE_E_INTERNAL, banded ? "zgbsv" : "zgesv", "Bad argument %d.",
+                              (int)-info);
             goto out;
         }
         for (size_t o = 0; o < f->n_out; o++)

@@ -3,9 +3,13 @@
  * H[j] the complex receptance of DOF j to a unit harmonic force (or moment) on DOF in,
  * f(t) = Re(e^{i omega_f t}); all matrices assembled once at the spin Omega (bearing
  * coefficients and the linear magnetic pull at Omega, core_model_assemble).
- * One direct dense complex solve per frequency (LAPACK zgesv): O(n^3) each, fine for the
- * meshes API_MAX_NODES allows; a banded solve (the FE matrices are banded apart from the
- * support DOFs) will replace it once the banded solver of the eigen work lands.
+ * One direct complex LU solve per frequency: LAPACK's banded zgbsv when the matrices' band is
+ * narrow (the shaft couples neighbouring nodes only: cost ~n kl (kl + ku)), else dense zgesv
+ * (bearing supports, numbered after the shaft DOFs, widen the band: ~n^3 / 3). Modal
+ * superposition is not offered: with non-proportional bearing damping and gyroscopics it
+ * needs the complex modes of the state-space form, and the direct solve is exact. A reordered
+ * (support DOFs beside their journal) or shared banded factorisation can follow the banded
+ * solver of the eigen work.
  * Same range decomposition as Campbell (STYLE M5): disjoint frequency ranges may run
  * concurrently, each call with its own scratch. */
 #ifndef CORE_FRF_H

@@ -8,12 +8,14 @@
  * at zero spin with symmetric K and C the receptances are reciprocal, H_ij = H_ji, and
  * gyroscopics at a nonzero spin break that. */
 #include <complex.h>
+#include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "core/fe.h"
 #include "core/frf.h"
+#include "core/mem.h"
 #include "tests/t.h"
 
 typedef struct disk_rotor {
@@ -49,37 +51,41 @@ static void disk_init(disk_rotor *r, double disk_z, double kb, double cb)
     r->u.n_bearings = 2;
 }
 
+/* 4 elements: 20 DOFs, the dense solve; 16 elements: 68 DOFs, band 7 + 7, the banded one. */
 T_TEST(frf_rigid_disk_closed_form)
 {
-    disk_rotor r;
-    const double kb = 4e7, cb = 2e4, m = 800;
-    disk_init(&r, 0.5, kb, cb);
-    core_model *model = NULL;
-    core_err err;
-    core_err_clear(&err);
-    T_CHECK_EQ(core_model_create(&r.u, &model, &err), CORE_OK);
-    if (!model)
-        return;
-    size_t dn = core_model_body_node(model, 0);
-    double w[5] = {0, 50, 300, 400, 2000}; /* through the resonance (~310 rad/s) */
-    size_t outs[2] = {core_dof(dn, CORE_DOF_X), core_dof(dn, CORE_DOF_Y)};
-    core_frf *f = NULL;
-    /* spin 30 rad/s: gyroscopics act on the tilt only, which the centred force leaves alone */
-    T_CHECK_EQ(core_frf_create(model, 30.0, w, 5, outs[0], outs, 2, &f, &err), CORE_OK);
-    if (f) {
-        T_CHECK_EQ(core_frf_run_range(f, 0, 2, NULL, NULL, &err), CORE_OK);
-        T_CHECK_EQ(core_frf_run_range(f, 2, 5, NULL, NULL, &err), CORE_OK);
-        for (size_t i = 0; i < 5; i++) {
-            double EI = 2e11 * 3.14159265358979323846 * pow(0.3, 4) / 64.0, a = 0.5;
-            double complex z = 1.0 / (1.0 / (kb + I * cb * w[i]) + a * a * a / (3.0 * EI));
-            double complex want = 1.0 / (2.0 * z - m * w[i] * w[i]);
-            double complex got = core_frf_h(f, i, 0);
-            T_CHECK_REL(cabs(got - want) / cabs(want), 0, 1e-10);
-            T_CHECK(cabs(core_frf_h(f, i, 1)) <= 1e-8 * cabs(want)); /* no cross response */
+    for (size_t n_el = 4; n_el <= 16; n_el += 12) {
+        disk_rotor r;
+        const double kb = 4e7, cb = 2e4, m = 800;
+        disk_init(&r, 0.5, kb, cb);
+        r.s.elements = n_el;
+        core_model *model = NULL;
+        core_err err;
+        core_err_clear(&err);
+        T_CHECK_EQ(core_model_create(&r.u, &model, &err), CORE_OK);
+        if (!model)
+            return;
+        size_t dn = core_model_body_node(model, 0);
+        double w[5] = {0, 50, 300, 400, 2000}; /* through the resonance (~310 rad/s) */
+        size_t outs[2] = {core_dof(dn, CORE_DOF_X), core_dof(dn, CORE_DOF_Y)};
+        core_frf *f = NULL;
+        /* spin 30 rad/s: gyroscopics act on the tilt only, which the centred force leaves alone */
+        T_CHECK_EQ(core_frf_create(model, 30.0, w, 5, outs[0], outs, 2, &f, &err), CORE_OK);
+        if (f) {
+            T_CHECK_EQ(core_frf_run_range(f, 0, 2, NULL, NULL, &err), CORE_OK);
+            T_CHECK_EQ(core_frf_run_range(f, 2, 5, NULL, NULL, &err), CORE_OK);
+            for (size_t i = 0; i < 5; i++) {
+                double EI = 2e11 * 3.14159265358979323846 * pow(0.3, 4) / 64.0, a = 0.5;
+                double complex z = 1.0 / (1.0 / (kb + I * cb * w[i]) + a * a * a / (3.0 * EI));
+                double complex want = 1.0 / (2.0 * z - m * w[i] * w[i]);
+                double complex got = core_frf_h(f, i, 0);
+                T_CHECK_REL(cabs(got - want) / cabs(want), 0, 1e-10);
+                T_CHECK(cabs(core_frf_h(f, i, 1)) <= 1e-8 * cabs(want)); /* no cross response */
+            }
+            core_frf_destroy(f);
         }
-        core_frf_destroy(f);
+        core_model_destroy(model);
     }
-    core_model_destroy(model);
 }
 
 /* H_ij = H_ji at zero spin for an off-centre disk and anisotropic, symmetric bearings, between
@@ -139,5 +145,74 @@ T_TEST(frf_rejects_bad_dof)
     T_CHECK_EQ(core_frf_create(model, 0, &w, 1, ok, &bad, 1, &f, &err), CORE_E_INVALID);
     T_CHECK_STR(err.where, "outputs");
     T_CHECK(f == NULL);
+    core_model_destroy(model);
+}
+
+/* The banded solve on a flexible 30-element shaft (122 DOFs, anisotropic cross-coupled bearings,
+ * 60 rad/s): its backward error ||A h - e_in|| / (||A|| ||h||) is at rounding level, and it
+ * agrees with a dense LAPACK solve done here to the conditioning (~1e8 eps). */
+T_TEST(frf_banded_matches_dense)
+{
+    disk_rotor r;
+    disk_init(&r, 0.35, 3e7, 1e4);
+    r.s.elements = 30;
+    r.s.rho = 7800;
+    r.br[1].coef.k[1][1] = 6e7;
+    r.br[1].coef.k[0][1] = 2e7;
+    r.br[1].coef.k[1][0] = -2e7;
+    core_model *model = NULL;
+    core_err err;
+    core_err_clear(&err);
+    T_CHECK_EQ(core_model_create(&r.u, &model, &err), CORE_OK);
+    if (!model)
+        return;
+    size_t n = core_model_n_dof(model), nn = n * n;
+    size_t in = core_dof(core_model_body_node(model, 0), CORE_DOF_Y);
+    double w[2] = {90, 700}, om = 60;
+    core_frf *f = NULL;
+    double *mat = core_malloc(4 * nn * sizeof *mat);
+    double complex *a = core_malloc(nn * sizeof *a), *x = core_malloc(n * sizeof *x);
+    lapack_int *ipiv = core_malloc(n * sizeof *ipiv);
+    size_t *outs = core_malloc(n * sizeof *outs);
+    for (size_t i = 0; outs && i < n; i++)
+        outs[i] = i;
+    T_CHECK(n > 100);
+    T_CHECK_EQ(core_frf_create(model, om, w, 2, in, outs, n, &f, &err), CORE_OK);
+    if (f && mat && a && x && ipiv &&
+        core_model_assemble(model, om, mat, mat + nn, mat + 2 * nn, mat + 3 * nn, &err) ==
+            CORE_OK) {
+        T_CHECK_EQ(core_frf_run_range(f, 0, 2, NULL, NULL, &err), CORE_OK);
+        for (size_t k = 0; k < 2; k++) {
+            for (size_t e = 0; e < nn; e++)
+                a[e] = mat[3 * nn + e] - w[k] * w[k] * mat[e] +
+                       I * w[k] * (mat[nn + e] + om * mat[2 * nn + e]);
+            double anorm = 0, hnorm = 0, res = 0;
+            for (size_t i = 0; i < n; i++) {
+                double complex ri = i == in ? -1.0 : 0.0;
+                double row = 0;
+                for (size_t j = 0; j < n; j++) {
+                    ri += a[i + j * n] * core_frf_h(f, k, j);
+                    row += cabs(a[i + j * n]);
+                }
+                anorm = fmax(anorm, row);
+                hnorm = fmax(hnorm, cabs(core_frf_h(f, k, i)));
+                res = fmax(res, cabs(ri));
+            }
+            T_CHECK(res <= 1e-13 * anorm * hnorm);
+            memset(x, 0, n * sizeof *x);
+            x[in] = 1;
+            T_CHECK_EQ(LAPACKE_zgesv(LAPACK_COL_MAJOR, (lapack_int)n, 1, a, (lapack_int)n, ipiv, x,
+                                     (lapack_int)n),
+                       0);
+            for (size_t o = 0; o < n; o += 5)
+                T_CHECK_REL(cabs(core_frf_h(f, k, o) - x[o]) / hnorm, 0, 1e-7);
+        }
+    }
+    core_free(outs);
+    core_free(mat);
+    core_free(a);
+    core_free(x);
+    core_free(ipiv);
+    core_frf_destroy(f);
     core_model_destroy(model);
 }
