@@ -19,7 +19,10 @@
  * matrix, and dggev with A, B, VR and work needs ~4 of them: ~130 MiB per job. */
 #define API_MAX_NODES 256
 
-#define API_MAX_SECTIONS 64 /* shaft sections; core_section is 56 B: 3.5 KiB */
+/* Shaft sections: a ROSS rotor (api/ross.c) has one section per element, often 50 to 100, and
+ * a tapered element becomes four; the mesh stays within API_MAX_NODES whatever this is (every
+ * section is at least one element of API_MAX_ELEMENTS). core_section is 56 B: 10.5 KiB. */
+#define API_MAX_SECTIONS 192
 #define API_MAX_BODIES   32 /* rigid bodies; core_rigid_body is ~110 B: 3.5 KiB */
 #define API_MAX_BEARINGS 32 /* bearings; core_bearing is ~190 B: 6 KiB */
 

@@ -77,6 +77,17 @@ paths:
         The reply's `warnings` lists values that are valid but implausible for a hydro unit
         (a shaft diameter over 10 m, a bearing stiffness outside 1e5-1e12 N/m, ...); they are
         stored as given.
+
+        With `?from=ross` the body is a ROSS rotor file (the JSON of ROSS's `Rotor.save()`):
+        it is converted (api/ross.c: shaft elements to sections, a tapered element to four
+        uniform sections of equal mass, disks to rigid bodies, bearings and seals to bearings,
+        coefficients at several speeds to a speed_table; node 0 is the top, z = ROSS's axial
+        position) and stored as a unit; the reply's `warnings` also lists every ROSS element
+        or field not mapped (`document: ross`, pointer into the ROSS file). A ROSS file that
+        cannot be converted is a 422 with pointers into it. `hydrorotor import ross ROTOR.json
+        -o UNIT.json` and `hydrorotor export ross UNIT.json -o ROTOR.json` convert offline.
+      parameters:
+        - { name: from, in: query, required: false, schema: { type: string, enum: [ross] }, description: "the body's format; 400 for another value" }
       requestBody:
         required: true
         content:
@@ -752,11 +763,11 @@ components:
       examples: ["1000 mm", "150 MN/m", "300 rpm"]
     Warning:
       type: object
-      required: [document, pointer, value, message]
+      required: [document, pointer, message]
       properties:
-        document: { type: string, enum: [unit, request] }
+        document: { type: string, enum: [unit, request, ross], description: "ross: an element or field of a ROSS rotor file (?from=ross) that was not mapped or was approximated" }
         pointer: { type: string, description: JSON Pointer into that document }
-        value: { type: number, description: the value, in the field's unit }
+        value: { type: number, description: "the value, in the field's unit (plausibility warnings; absent for ross)" }
         message: { type: string, description: the plausible range and why }
     UnitSummary:
       type: object

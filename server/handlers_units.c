@@ -7,6 +7,7 @@
 #include "api/job.h"
 #include "api/plausible.h"
 #include "api/problem.h"
+#include "api/ross.h"
 #include "api/unit.h"
 #include "server/db.h"
 #include "server/quantities.h"
@@ -29,6 +30,30 @@ int64_t srv_parse_id(const char *s)
     return v;
 }
 
+/* POST/PUT ?from=ross: the body is a ROSS rotor file, converted to a unit (api/ross.h) into
+ * *conv (api_free) with its warnings[] into *conv_warn; *body, *len then point at the unit.
+ * 1 to go on (also without ?from), 0 with the response filled (400 for another ?from, the
+ * conversion's problem document). */
+static int from_ross(
+    srv_req *req, srv_resp *resp, const char **body, size_t *len, char **conv, char **conv_warn)
+{
+    const char *from = srv_req_query(req, "from");
+    api_report rep;
+    if (!from)
+        return 1;
+    if (strcmp(from, "ross") != 0) {
+        srv_resp_problem(resp, req, 400, API_E_SCHEMA, "query argument from must be ross", NULL);
+        return 0;
+    }
+    if (api_ross_import(*body, *len, conv, conv_warn, &rep) != CORE_OK) {
+        srv_resp_problem(resp, req, api_http_status(rep.code), rep.code, NULL, &rep);
+        return 0;
+    }
+    *body = *conv;
+    *len = strlen(*conv);
+    return 1;
+}
+
 /* Validate the request body as a unit, its quantity strings converted to numbers
  * (api/quantity.h); on success *stored is the text to store (malloc'd, in SI), *name its name
  * and *warnings its plausibility warnings (api/plausible.h; core_malloc'd, NULL: none). On
@@ -41,13 +66,15 @@ static int validated_unit(
     api_unit *u = NULL;
     api_report rep;
     cJSON *doc = NULL;
-    char *text = NULL, *si = NULL;
+    char *text = NULL, *si = NULL, *ross = NULL, *ross_warn = NULL;
     size_t si_len = 0;
     *stored = *name = *warnings = NULL;
     api_report_init(&rep);
+    if (!from_ross(req, resp, &body, &len, &ross, &ross_warn))
+        return 0;
     if (srv_units_resolve(ctx->units, API_DOC_UNIT, body, len, &si, &si_len, &rep) != CORE_OK) {
         srv_resp_problem(resp, req, api_http_status(rep.code), rep.code, NULL, &rep);
-        return 0;
+        goto out;
     }
     if (si) {
         body = si;
@@ -55,8 +82,7 @@ static int validated_unit(
     }
     if (api_unit_parse(body, len, &u, &rep) != CORE_OK) {
         srv_resp_problem(resp, req, api_http_status(rep.code), rep.code, NULL, &rep);
-        api_free(si);
-        return 0;
+        goto out;
     }
     doc = cJSON_ParseWithLengthOpts(body, len, NULL, 0);
     if (!doc || !cJSON_IsObject(doc)) {
@@ -80,10 +106,19 @@ static int validated_unit(
         free(*stored);
         *stored = NULL;
     }
+    if (*stored && ross_warn && api_ross_merge_warnings(warnings, ross_warn) != CORE_OK) {
+        srv_resp_problem(resp, req, 500, CORE_E_NOMEM, "out of memory", NULL);
+        free(*stored);
+        *stored = NULL;
+    }
 out:
+    api_free(ross);
+    api_free(ross_warn);
     if (!*stored) {
         free(*name);
         *name = NULL;
+        api_free(*warnings);
+        *warnings = NULL;
     }
     cJSON_free(text);
     cJSON_Delete(doc);

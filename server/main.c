@@ -14,6 +14,7 @@
 #include "api/limits.h"
 #include "api/unit.h"
 #include "server/cli.h"
+#include "server/cli_ross.h"
 #include "server/db.h"
 #include "server/http.h"
 #include "server/log.h"
@@ -351,9 +352,13 @@ int main(int argc, char **argv)
     }
     if (strcmp(cmd, "validate") == 0)
         return srv_cli_validate(argc - 1, argv + 1);
+    if (strcmp(cmd, "import") == 0 || strcmp(cmd, "export") == 0) /* server/cli_ross.c */
+        return srv_cli_ross(argc - 1, argv + 1);
     fprintf(stderr,
             "usage: hydrorotor serve [--db PATH] [--listen ADDR:PORT] [--workers N] ...\n"
             "       hydrorotor analyze UNIT.json REQUEST.json [-o RESULT.json] [--svg DIR]\n"
-            "       hydrorotor validate UNIT.json\n");
+            "       hydrorotor validate UNIT.json\n"
+            "       hydrorotor import ross ROTOR.json [-o UNIT.json]\n"
+            "       hydrorotor export ross UNIT.json [-o ROTOR.json]\n");
     return 2;
 }

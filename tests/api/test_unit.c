@@ -618,16 +618,18 @@ T_TEST(apiunit_unknown_members_names)
 
 T_TEST(apiunit_limits)
 {
-    /* 65 sections > API_MAX_SECTIONS (64) */
-    char *doc = malloc(65 * 80 + 256);
+    /* API_MAX_SECTIONS + 1 sections */
+    char *doc = malloc((API_MAX_SECTIONS + 1) * 80 + 256);
     T_CHECK(doc != NULL);
     if (!doc)
         return;
     size_t o = (size_t)sprintf(doc, "{" MAT ",\"shaft\":{\"sections\":[");
-    for (int i = 0; i < 65; i++)
+    for (int i = 0; i < API_MAX_SECTIONS + 1; i++)
         o += (size_t)sprintf(doc + o, "%s" SEC, i ? "," : "");
     sprintf(doc + o, "]}}");
-    EXPECT_ERR(doc, "/shaft/sections", "at most 64 entries");
+    char at_most[32];
+    snprintf(at_most, sizeof at_most, "at most %d entries", API_MAX_SECTIONS);
+    EXPECT_ERR(doc, "/shaft/sections", at_most);
     /* a body beyond API_MAX_BODY_BYTES is refused before parsing: 413 */
     size_t big_len = (size_t)API_MAX_BODY_BYTES + 1;
     char *big = malloc(big_len);
