@@ -7,7 +7,9 @@
  * Import, element by element:
  *   ShaftElement {L, idl, odl, idr, odr, material {name, rho, E, G_s | Poisson}, n, ...}: one
  *     section of one FE element, in the order of n (0, 1, ... consecutive); node n sits at
- *     the sum of the lengths of elements 0 .. n-1 (the top is node 0, api/ross.h). A tapered
+ *     the sum of the lengths of elements 0 .. n-1 (the top is node 0, api/ross.h). Elements
+ *     sharing an n are concentric layers: one section with an equivalent material (E I, G A,
+ *     rho A per length kept; import_shaft). A tapered
  *     element (idl != idr or odl != odr) becomes ROSS_TAPER_STEPS uniform sections of equal
  *     length whose diameters are the root mean square of the linear taper over each step, so
  *     mass and rotary inertia per length are exact on average (a documented stepped
@@ -93,12 +95,15 @@ typedef struct shaft_el {
     const cJSON *item;
     char ptr[API_PTR_MAX];
     long n;
+    size_t idx; /* order in the file: layers of one n keep it */
 } shaft_el;
 
 static int shaft_cmp(const void *a, const void *b)
 {
-    long x = ((const shaft_el *)a)->n, y = ((const shaft_el *)b)->n;
-    return (x > y) - (x < y);
+    const shaft_el *x = a, *y = b;
+    if (x->n != y->n)
+        return (x->n > y->n) - (x->n < y->n);
+    return (x->idx > y->idx) - (x->idx < y->idx);
 }
 
 /* Class name of a member key "<Class>_<tag>" into cls (empty when there is no '_'). */
@@ -130,27 +135,45 @@ static void unknown_members(rctx *c, const cJSON *obj, const char *ptr, const ch
     }
 }
 
-/* Material of a shaft element: the name of an entry of mats (added when new). */
-static const char *
-material(rctx *c, cJSON *mats, const cJSON *el, const char *ptr, char *name, size_t n)
+/* E, G, rho of a shaft element's ROSS material (G from Poisson when G_s is absent). 0 and an
+ * error at ptr/material when they are missing or out of range. */
+static int layer_material(
+    rctx *c, const cJSON *el, const char *ptr, double *E, double *G, double *rho, const char **name)
 {
     const cJSON *m = cJSON_GetObjectItemCaseSensitive(el, "material");
     char p[API_PTR_MAX];
     api_ptr_key(p, ptr, "material");
     if (!cJSON_IsObject(m)) {
         api_json_error(c->rep, p, NULL, "must be a ROSS material {name, rho, E, G_s}");
-        return NULL;
+        return 0;
     }
-    double E = num(m, "E"), G = num(m, "G_s"), nu = num(m, "Poisson"), rho = num(m, "rho");
-    if (isnan(G) && !isnan(nu) && E > 0)
-        G = E / (2 * (1 + nu));
-    if (!(E > 0) || !(G > 0) || !(rho >= 0)) {
+    double nu = num(m, "Poisson");
+    *E = num(m, "E");
+    *G = num(m, "G_s");
+    *rho = num(m, "rho");
+    if (isnan(*G) && !isnan(nu) && *E > 0)
+        *G = *E / (2 * (1 + nu));
+    if (!(*E > 0) || !(*G > 0) || !(*rho >= 0)) {
         api_json_error(c->rep, p, NULL, "needs E > 0, G_s > 0 (or Poisson) and rho >= 0");
-        return NULL;
+        return 0;
     }
-    const char *base = cJSON_IsString(cJSON_GetObjectItemCaseSensitive(m, "name"))
-                           ? cJSON_GetObjectItemCaseSensitive(m, "name")->valuestring
-                           : "material";
+    const cJSON *nm = cJSON_GetObjectItemCaseSensitive(m, "name");
+    *name = cJSON_IsString(nm) ? nm->valuestring : "material";
+    return 1;
+}
+
+/* The entry of mats named after base with E, G, rho (added when new; a name already taken by
+ * other values gets a suffix) into name; NULL on error. */
+static const char *material_entry(rctx *c,
+                                  cJSON *mats,
+                                  const char *base,
+                                  double E,
+                                  double G,
+                                  double rho,
+                                  char *name,
+                                  size_t n,
+                                  const char *ptr)
+{
     for (int k = 1; k < 1000; k++) {
         if (k == 1)
             snprintf(name, n, "%.50s", base);
@@ -170,7 +193,7 @@ material(rctx *c, cJSON *mats, const cJSON *el, const char *ptr, char *name, siz
         if (num(have, "E") == E && num(have, "G") == G && num(have, "rho") == rho)
             return name;
     }
-    api_json_error(c->rep, p, NULL, "too many materials named '%.40s'", base);
+    api_json_error(c->rep, ptr, "material", "too many materials named '%.40s'", base);
     return NULL;
 }
 
@@ -197,6 +220,12 @@ static double rms_taper(double a, double b, double t0, double t1)
 
 /* The shaft: sections, materials, theory, damping; node positions into z (n + 1 entries).
  * Returns the number of shaft elements, 0 on error. */
+/* The shaft: sections, materials, theory, damping; node positions into z (one more than
+ * the number of ROSS element positions). Shaft elements sharing an n are concentric layers of
+ * one position (ROSS adds their matrices): they become one section from the smallest inner to
+ * the largest outer diameter with an equivalent material that keeps mass (rho A), bending
+ * (E I) and shear (G A) stiffness per length (rotary inertia and the shear coefficient are then
+ * approximate: a warning says so). Returns the number of positions, 0 on error. */
 static size_t import_shaft(rctx *c, const shaft_el *el, size_t n, cJSON *unit, double *z)
 {
     static const char *const known[] = {"L",
@@ -222,33 +251,37 @@ static size_t import_shaft(rctx *c, const shaft_el *el, size_t n, cJSON *unit, d
         c->oom = 1;
         return 0;
     }
-    size_t n_shear = 0, n_sections = 0;
+    size_t n_shear = 0, n_sections = 0, pos = 0;
     double alpha0 = num(el[0].item, "alpha"), beta0 = num(el[0].item, "beta");
     int same_damping = 1;
     z[0] = 0;
-    for (size_t i = 0; i < n; i++) {
-        const cJSON *e = el[i].item;
+    for (size_t i = 0; i < n; pos++) {
+        size_t g = i; /* the layers of position pos: el[i .. g) */
+        while (g < n && el[g].n == el[i].n)
+            g++;
         const char *p = el[i].ptr;
-        if (el[i].n != (long)i) {
+        if (el[i].n != (long)pos) {
             api_json_error(c->rep, p, "n",
-                           "shaft elements must be numbered 0, 1, ... (got %ld "
-                           "where %zu was expected)",
-                           el[i].n, i);
+                           "shaft elements must be numbered 0, 1, ... (got %ld where %zu was "
+                           "expected)",
+                           el[i].n, pos);
             return 0;
         }
-        double L = num(e, "L"), idl = num(e, "idl"), odl = num(e, "odl"), idr = num(e, "idr"),
-               odr = num(e, "odr");
-        if (!(L > 0) || !(odl > 0) || !(odr > 0) || !(idl >= 0 && idl < odl) ||
-            !(idr >= 0 && idr < odr)) {
-            api_json_error(c->rep, p, NULL,
-                           "needs L > 0, odl, odr > 0 and 0 <= idl < odl, 0 <= idr < odr");
-            return 0;
+        double L = num(el[i].item, "L");
+        int taper = 0;
+        for (size_t k = i; k < g; k++) {
+            const cJSON *e = el[k].item;
+            double idl = num(e, "idl"), odl = num(e, "odl"), idr = num(e, "idr"),
+                   odr = num(e, "odr");
+            if (!(num(e, "L") > 0) || num(e, "L") != L || !(odl > 0) || !(odr > 0) ||
+                !(idl >= 0 && idl < odl) || !(idr >= 0 && idr < odr)) {
+                api_json_error(c->rep, el[k].ptr, NULL,
+                               "needs L > 0 (the same for every layer of an n), odl, odr > 0 and "
+                               "0 <= idl < odl, 0 <= idr < odr");
+                return 0;
+            }
+            taper |= idl != idr || odl != odr;
         }
-        char mname[80];
-        const char *mat = material(c, mats, e, p, mname, sizeof mname);
-        if (!mat)
-            return 0;
-        int taper = idl != idr || odl != odr;
         size_t steps = taper ? ROSS_TAPER_STEPS : 1;
         if (n_sections + steps > API_MAX_SECTIONS) {
             api_report_add(c->rep, CORE_E_LIMIT, p,
@@ -256,40 +289,74 @@ static size_t import_shaft(rctx *c, const shaft_el *el, size_t n, cJSON *unit, d
                            API_MAX_SECTIONS, ROSS_TAPER_STEPS);
             return 0;
         }
-        for (size_t k = 0; k < steps; k++) {
-            double t0 = (double)k / (double)steps, t1 = (double)(k + 1) / (double)steps;
-            if (!add_section(secs, L / (double)steps, rms_taper(odl, odr, t0, t1),
-                             rms_taper(idl, idr, t0, t1), mat)) {
-                c->oom = 1;
+        for (size_t st = 0; st < steps; st++) {
+            double t0 = (double)st / (double)steps, t1 = (double)(st + 1) / (double)steps;
+            double od = 0, id = INFINITY, EI = 0, GA = 0, rA = 0;
+            char base[80] = "";
+            for (size_t k = i; k < g; k++) {
+                const cJSON *e = el[k].item;
+                double E, G, rho;
+                const char *mname;
+                if (!layer_material(c, e, el[k].ptr, &E, &G, &rho, &mname))
+                    return 0;
+                double o = rms_taper(num(e, "odl"), num(e, "odr"), t0, t1);
+                double d = rms_taper(num(e, "idl"), num(e, "idr"), t0, t1);
+                double A = API_PI / 4 * (o * o - d * d), In = API_PI / 64 * (pow(o, 4) - pow(d, 4));
+                od = fmax(od, o);
+                id = fmin(id, d);
+                EI += E * In;
+                GA += G * A;
+                rA += rho * A;
+                size_t bl = strlen(base);
+                snprintf(base + bl, sizeof base - bl, "%s%.30s", k > i ? " + " : "", mname);
+            }
+            double A = API_PI / 4 * (od * od - id * id),
+                   In = API_PI / 64 * (pow(od, 4) - pow(id, 4));
+            char mbuf[96];
+            const char *mat =
+                material_entry(c, mats, base, EI / In, GA / A, rA / A, mbuf, sizeof mbuf, p);
+            if (!mat || !add_section(secs, L / (double)steps, od, id, mat)) {
+                c->oom |= mat != NULL;
                 return 0;
             }
         }
         n_sections += steps;
         if (taper)
             warn(c, p,
-                 "tapered element (od %g -> %g m, id %g -> %g m) mapped to %d uniform sections "
-                 "of equal length with the rms diameters of each quarter (exact mass)",
-                 odl, odr, idl, idr, ROSS_TAPER_STEPS);
-        z[i + 1] = z[i] + L;
-        n_shear += cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(e, "shear_effects"));
-        if (num(e, "axial_force") != 0 && !isnan(num(e, "axial_force")))
-            warn(c, p, "axial_force %g N is not modelled (no axial preload)",
-                 num(e, "axial_force"));
-        if (num(e, "torque") != 0 && !isnan(num(e, "torque")))
-            warn(c, p, "torque %g N m is not modelled", num(e, "torque"));
-        if (cJSON_IsFalse(cJSON_GetObjectItemCaseSensitive(e, "rotary_inertia")))
-            warn(c, p, "rotary_inertia false: hydrorotor always includes the rotary inertia");
-        if (cJSON_IsFalse(cJSON_GetObjectItemCaseSensitive(e, "gyroscopic")))
-            warn(c, p, "gyroscopic false: hydrorotor always includes the gyroscopic matrix");
-        const cJSON *sm = cJSON_GetObjectItemCaseSensitive(e, "shear_method_calc");
-        if (cJSON_IsString(sm) && strcmp(sm->valuestring, "cowper") != 0)
-            warn(c, p, "shear_method_calc '%.30s': hydrorotor's own shear coefficient is used",
-                 sm->valuestring);
-        double a = num(e, "alpha"), b = num(e, "beta");
-        if (!(a == alpha0 || (isnan(a) && isnan(alpha0))) ||
-            !(b == beta0 || (isnan(b) && isnan(beta0))))
-            same_damping = 0;
-        unknown_members(c, e, p, known);
+                 "tapered element mapped to %d uniform sections of equal length with the rms "
+                 "diameters of each quarter (exact mass)",
+                 ROSS_TAPER_STEPS);
+        if (g - i > 1)
+            warn(c, p,
+                 "%zu concentric layers at n = %zu combined into one section with an equivalent "
+                 "material (mass, E I and G A per length exact; rotary inertia and shear "
+                 "coefficient approximate)",
+                 g - i, pos);
+        z[pos + 1] = z[pos] + L;
+        for (size_t k = i; k < g; k++) {
+            const cJSON *e = el[k].item;
+            const char *pk = el[k].ptr;
+            n_shear += cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(e, "shear_effects"));
+            if (num(e, "axial_force") != 0 && !isnan(num(e, "axial_force")))
+                warn(c, pk, "axial_force %g N is not modelled (no axial preload)",
+                     num(e, "axial_force"));
+            if (num(e, "torque") != 0 && !isnan(num(e, "torque")))
+                warn(c, pk, "torque %g N m is not modelled", num(e, "torque"));
+            if (cJSON_IsFalse(cJSON_GetObjectItemCaseSensitive(e, "rotary_inertia")))
+                warn(c, pk, "rotary_inertia false: hydrorotor always includes the rotary inertia");
+            if (cJSON_IsFalse(cJSON_GetObjectItemCaseSensitive(e, "gyroscopic")))
+                warn(c, pk, "gyroscopic false: hydrorotor always includes the gyroscopic matrix");
+            const cJSON *sm = cJSON_GetObjectItemCaseSensitive(e, "shear_method_calc");
+            if (cJSON_IsString(sm) && strcmp(sm->valuestring, "cowper") != 0)
+                warn(c, pk, "shear_method_calc '%.30s': hydrorotor's own shear coefficient is used",
+                     sm->valuestring);
+            double a = num(e, "alpha"), b = num(e, "beta");
+            if (!(a == alpha0 || (isnan(a) && isnan(alpha0))) ||
+                !(b == beta0 || (isnan(b) && isnan(beta0))))
+                same_damping = 0;
+            unknown_members(c, e, pk, known);
+        }
+        i = g;
     }
     cJSON_AddStringToObject(shaft, "theory", n_shear == 0 ? "euler-bernoulli" : "timoshenko");
     if (n_shear != 0 && n_shear != n)
@@ -306,7 +373,7 @@ static size_t import_shaft(rctx *c, const shaft_el *el, size_t n, cJSON *unit, d
     } else if (!same_damping) {
         warn(c, "", "alpha, beta differ between shaft elements: not modelled (no damping added)");
     }
-    return n;
+    return pos;
 }
 
 static const char *const coef_keys[12] = {"kxx", "kxy", "kyx", "kyy", "cxx", "cxy",
@@ -568,6 +635,7 @@ core_code api_ross_import(
             api_ptr_key(el[n_shaft].ptr, "", m->string);
             double n = num(m, "n");
             el[n_shaft].n = n >= 0 && n == floor(n) && n < 1e6 ? (long)n : -1;
+            el[n_shaft].idx = n_shaft;
             n_shaft++;
         }
     }
@@ -593,7 +661,8 @@ core_code api_ross_import(
     cJSON_AddStringToObject(unit, "name", "ROSS rotor");
     cJSON_AddStringToObject(unit, "description", desc);
     import_parameters(&c, cJSON_GetObjectItemCaseSensitive(doc, "parameters"), unit);
-    if (!import_shaft(&c, el, n_shaft, unit, z)) {
+    size_t n_pos = import_shaft(&c, el, n_shaft, unit, z);
+    if (!n_pos) {
         rc = c.oom ? CORE_E_NOMEM : rep->code;
         goto out;
     }
@@ -618,14 +687,14 @@ core_code api_ross_import(
                 rc = api_report_add(rep, CORE_E_LIMIT, p, "more than %d disks", API_MAX_BODIES);
                 goto out;
             }
-            import_disk(&c, m, p, z, n_shaft + 1, bodies);
+            import_disk(&c, m, p, z, n_pos + 1, bodies);
         } else if (strcmp(cls, "BearingElement") == 0 || strcmp(cls, "SealElement") == 0) {
             if (cJSON_GetArraySize(bearings) >= API_MAX_BEARINGS) {
                 rc = api_report_add(rep, CORE_E_LIMIT, p, "more than %d bearings and seals",
                                     API_MAX_BEARINGS);
                 goto out;
             }
-            import_bearing(&c, m, p, cls, z, n_shaft + 1, bearings);
+            import_bearing(&c, m, p, cls, z, n_pos + 1, bearings);
         } else {
             warn(&c, p, "element class '%.40s' is not mapped (no hydrorotor equivalent)",
                  cls[0] ? cls : m->string);

@@ -217,3 +217,75 @@ T_TEST(ross_out_of_memory)
     T_CHECK(hits > 0 && done);
     free(ross);
 }
+
+/* Two shaft elements with the same n are concentric layers (ROSS adds their matrices): one
+ * section from the smallest inner to the largest outer diameter whose material keeps E I,
+ * G A and rho A per length: here a steel core (d 0.1 m) in a mass-only sleeve (E 1e4 Pa). */
+T_TEST(ross_import_layers)
+{
+    const char *doc =
+        "{\"ShaftElement_core\": {\"L\": 0.5, \"idl\": 0, \"odl\": 0.1, \"idr\": 0, \"odr\": 0.1,"
+        " \"material\": {\"name\": \"steel\", \"E\": 2e11, \"G_s\": 8e10, \"rho\": 7800}, \"n\": "
+        "0},"
+        " \"ShaftElement_sleeve\": {\"L\": 0.5, \"idl\": 0.1, \"odl\": 0.2, \"idr\": 0.1, \"odr\":"
+        " 0.2, \"material\": {\"name\": \"hub\", \"E\": 1e4, \"G_s\": 4e3, \"rho\": 2000}, \"n\": "
+        "0},"
+        " \"ShaftElement_next\": {\"L\": 0.5, \"idl\": 0, \"odl\": 0.1, \"idr\": 0, \"odr\": 0.1,"
+        " \"material\": {\"name\": \"steel\", \"E\": 2e11, \"G_s\": 8e10, \"rho\": 7800}, \"n\": "
+        "1},"
+        " \"BearingElement_a\": {\"n\": 0, \"kxx\": 1e8, \"kyy\": 1e8, \"cxx\": 0, \"cyy\": 0},"
+        " \"BearingElement_b\": {\"n\": 2, \"kxx\": 1e8, \"kyy\": 1e8, \"cxx\": 0, \"cyy\": 0}}";
+    char *unit = NULL, *warn = NULL;
+    api_report rep;
+    T_CHECK_EQ(api_ross_import(doc, strlen(doc), &unit, &warn, &rep), CORE_OK);
+    cJSON *u = unit ? cJSON_Parse(unit) : NULL;
+    const cJSON *secs = cJSON_GetObjectItem(cJSON_GetObjectItem(u, "shaft"), "sections");
+    T_CHECK_EQ(cJSON_GetArraySize(secs), 2);
+    const cJSON *s0 = cJSON_GetArrayItem(secs, 0);
+    T_CHECK_REL(arr_num(s0, "outer_diameter"), 0.2, 0);
+    T_CHECK(cJSON_GetObjectItem(s0, "inner_diameter") == NULL);
+    const char *mn = cJSON_GetObjectItem(s0, "material")->valuestring;
+    T_CHECK_STR(mn, "steel + hub");
+    const cJSON *m = cJSON_GetObjectItem(cJSON_GetObjectItem(u, "materials"), mn);
+    double I1 = pow(0.1, 4), I = pow(0.2, 4), A1 = 0.01, A = 0.04; /* common factors cancel */
+    T_CHECK_REL(arr_num(m, "E"), (2e11 * I1 + 1e4 * (I - I1)) / I, 1e-14);
+    T_CHECK_REL(arr_num(m, "G"), (8e10 * A1 + 4e3 * (A - A1)) / A, 1e-14);
+    T_CHECK_REL(arr_num(m, "rho"), (7800 * A1 + 2000 * (A - A1)) / A, 1e-14);
+    T_CHECK(warn && strstr(warn, "2 concentric layers at n = 0") != NULL);
+    T_CHECK_REL(arr_num(cJSON_GetArrayItem(cJSON_GetObjectItem(u, "bearings"), 1), "z"), 1.0, 0);
+    cJSON_Delete(u);
+    api_free(unit);
+    api_free(warn);
+}
+
+/* A 100-element ROSS rotor fits (API_MAX_SECTIONS, api/limits.h): 100 sections, nodes at
+ * 0.01 m steps. */
+T_TEST(ross_import_hundred_elements)
+{
+    size_t cap = 100 * 260 + 400, o = 0;
+    char *doc = malloc(cap);
+    if (!doc)
+        return;
+    o += (size_t)snprintf(doc + o, cap - o, "{");
+    for (int i = 0; i < 100; i++)
+        o += (size_t)snprintf(doc + o, cap - o,
+                              "\"ShaftElement_%d\": {\"L\": 0.01, \"idl\": 0, \"odl\": 0.05, "
+                              "\"idr\": 0, \"odr\": 0.05, \"material\": {\"name\": \"s\", \"E\": "
+                              "2e11, \"G_s\": 8e10, \"rho\": 7800}, \"n\": %d},",
+                              i, i);
+    snprintf(doc + o, cap - o,
+             "\"BearingElement_a\": {\"n\": 0, \"kxx\": 1e7, \"kyy\": 1e7},"
+             " \"BearingElement_b\": {\"n\": 100, \"kxx\": 1e7, \"kyy\": 1e7}}");
+    char *unit = NULL, *warn = NULL;
+    api_report rep;
+    T_CHECK_EQ(api_ross_import(doc, strlen(doc), &unit, &warn, &rep), CORE_OK);
+    cJSON *u = unit ? cJSON_Parse(unit) : NULL;
+    T_CHECK_EQ(cJSON_GetArraySize(cJSON_GetObjectItem(cJSON_GetObjectItem(u, "shaft"), "sections")),
+               100);
+    T_CHECK_REL(arr_num(cJSON_GetArrayItem(cJSON_GetObjectItem(u, "bearings"), 1), "z"), 1.0,
+                1e-13);
+    cJSON_Delete(u);
+    api_free(unit);
+    api_free(warn);
+    free(doc);
+}
