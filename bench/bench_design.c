@@ -6,6 +6,7 @@
  *    the api/ mesh cap API_MAX_NODES), per frequency, against one dense zgesv of that size.
  * 2. ucs with 61 stiffnesses (1e7 ... 1e11 N/m) on the 45 MW example through api_job, per
  *    stiffness against one modal analysis (core_eig_modes at rated speed) of the same unit.
+ * 3. The design report (api/design_report.h) of the 45 MW example: target < 2 s.
  * Medians of DSN_REPS runs after a warm-up; figures and ratios only. Run from the repository
  * root. */
 #include <complex.h>
@@ -15,6 +16,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "api/design_report.h"
 #include "api/job.h"
 #include "api/unit.h"
 #include "bench/bench.h"
@@ -205,6 +207,17 @@ int bench_design(void)
     printf("design ucs: 61 stiffnesses x 4 modes in %.3f s (%.2f ms/stiffness); one modal "
            "analysis %.2f ms: ratio %.2f\n",
            t_ucs, t_ucs / 61 * 1e3, tm[DSN_REPS / 2] * 1e3, t_ucs / 61 / tm[DSN_REPS / 2]);
+    double tr[DSN_REPS];
+    for (int r = 0; r < DSN_REPS; r++) {
+        char *html = NULL;
+        double t0 = dsn_now();
+        if (api_design_report(unit, strlen(unit), DSN_UNIT, &html, &rep) != CORE_OK)
+            goto done;
+        tr[r] = dsn_now() - t0;
+        api_free(html);
+    }
+    qsort(tr, DSN_REPS, sizeof tr[0], dsn_cmp);
+    printf("design report: %.3f s (target < 2 s)\n", tr[DSN_REPS / 2]);
     status = 0;
 done:
     core_model_destroy(m);

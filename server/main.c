@@ -14,7 +14,7 @@
 #include "api/limits.h"
 #include "api/unit.h"
 #include "server/cli.h"
-#include "server/cli_ross.h"
+#include "server/cli_design.h"
 #include "server/db.h"
 #include "server/http.h"
 #include "server/log.h"
@@ -339,7 +339,7 @@ static void pin_blas_threads(char **argv)
 int main(int argc, char **argv)
 {
     const char *cmd = argc > 1 ? argv[1] : "";
-    if (strcmp(cmd, "serve") == 0 || strcmp(cmd, "analyze") == 0)
+    if (strcmp(cmd, "serve") == 0 || strcmp(cmd, "analyze") == 0 || strcmp(cmd, "report") == 0)
         pin_blas_threads(argv);
     /* LAPACKE's NaN check is one process-wide static: set once, before threads (STYLE M4);
      * core checks finiteness itself before every LAPACK call. */
@@ -352,13 +352,16 @@ int main(int argc, char **argv)
     }
     if (strcmp(cmd, "validate") == 0)
         return srv_cli_validate(argc - 1, argv + 1);
-    if (strcmp(cmd, "import") == 0 || strcmp(cmd, "export") == 0) /* server/cli_ross.c */
+    if (strcmp(cmd, "import") == 0 || strcmp(cmd, "export") == 0) /* server/cli_design.c */
         return srv_cli_ross(argc - 1, argv + 1);
+    if (strcmp(cmd, "report") == 0)
+        return srv_cli_report(argc - 1, argv + 1);
     fprintf(stderr,
             "usage: hydrorotor serve [--db PATH] [--listen ADDR:PORT] [--workers N] ...\n"
             "       hydrorotor analyze UNIT.json REQUEST.json [-o RESULT.json] [--svg DIR]\n"
             "       hydrorotor validate UNIT.json\n"
             "       hydrorotor import ross ROTOR.json [-o UNIT.json]\n"
-            "       hydrorotor export ross UNIT.json [-o ROTOR.json]\n");
+            "       hydrorotor export ross UNIT.json [-o ROTOR.json]\n"
+            "       hydrorotor report UNIT.json [-o REPORT.html]\n");
     return 2;
 }

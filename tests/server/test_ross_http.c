@@ -1,7 +1,8 @@
 /* tests/server/test_ross_http.c — ROSS rotor files through the real binary (issue 17):
  * POST /api/v1/units?from=ross stores the converted unit and replies with its warnings[]
  * (document "ross"), a bad ROSS file is a 422 naming the ROSS member, another ?from is a 400;
- * `hydrorotor import ross` and `export ross` on the command line. Binary: HYDROROTOR_BIN. */
+ * `hydrorotor import ross`, `export ross` and `report` on the command line. Binary: HYDROROTOR_BIN.
+ */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -69,6 +70,11 @@ T_TEST(ross_http_post_from_ross)
     T_CHECK_EQ(tc_run(exp, &out, &n), 0);
     T_CHECK(out && strstr(out, "\"ShaftElement_ShaftElement 8\"") != NULL);
     T_CHECK(out && strstr(out, "\"DiskElement_Disk 1\"") != NULL);
+    free(out);
+    out = NULL;
+    const char *report[] = {"report", upath, NULL}; /* the imported unit has a rated speed */
+    T_CHECK_EQ(tc_run(report, &out, &n), 0);
+    T_CHECK(out && strncmp(out, "<!DOCTYPE html>", 15) == 0);
     free(out);
     tc_server_cleanup(&s);
     free(ross);
