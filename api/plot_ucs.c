@@ -2,10 +2,10 @@
  * design-review analyses (ucs, frf).
  *
  * "ucs": log-log map of the forward synchronous critical speeds over the spring stiffness,
- * one line per mode, with each real bearing's kxx (solid) and kyy (dashed) over the overlay
- * speeds drawn as speed-against-stiffness curves: where a bearing curve crosses a mode line
- * is the estimate of that critical speed with the real bearings (the classic UCS reading);
- * the unit's rated speed is a dotted horizontal line. */
+ * one line per mode, with each real bearing's kxx (solid) and kyy (dashed; legend "kxx NAME") over
+ * the overlay speeds drawn as speed-against-stiffness curves: where a bearing curve crosses a mode
+ * line is the estimate of that critical speed with the real bearings (the classic UCS reading); the
+ * unit's rated speed is a dotted horizontal line. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -131,7 +131,7 @@ core_code api_plot_ucs(const api_plot_in *in, char **svg, core_err *err)
             api_style st = {api_color(API_FAMILY_BACKWARD, b), 1.6, dir ? "6 4" : NULL, NULL, 0};
             api_svg_polyline(&s, &p, n, v, v + ns, &st, 0);
             char lab[72];
-            snprintf(lab, sizeof lab, "%.56s %s", name ? name : "bearing", dir ? "kyy" : "kxx");
+            snprintf(lab, sizeof lab, "%s %.56s", dir ? "kyy" : "kxx", name ? name : "bearing");
             if (n > 0)
                 api_legend_add(&lg, lab, &st, API_MARKER_NONE, NULL);
         }

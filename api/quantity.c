@@ -111,9 +111,15 @@ static const field fields[] = {
     {API_DOC_UNIT, "/turbine/lateral_force/y", &D_FORCE},
     {API_DOC_UNIT, "/damping/mass_proportional", &D_RATE},
     {API_DOC_UNIT, "/damping/stiffness_proportional", &D_TIME},
+    {API_DOC_UNIT, "/operating_speed_range_rpm/min", &D_SPEED}, /* issue 17 */
+    {API_DOC_UNIT, "/operating_speed_range_rpm/max", &D_SPEED},
     /* analysis requests (speeds are *_rpm members or the range of "speed_rpm") */
     {API_DOC_REQUEST, "/speed_rpm/from", &D_SPEED},
     {API_DOC_REQUEST, "/speed_rpm/to", &D_SPEED},
+    {API_DOC_REQUEST, "/stiffness/from", &D_STIFF}, /* ucs, frf (api/design_int.h) */
+    {API_DOC_REQUEST, "/stiffness/to", &D_STIFF},
+    {API_DOC_REQUEST, "/frequency_hz/from", &D_FREQ},
+    {API_DOC_REQUEST, "/frequency_hz/to", &D_FREQ},
     {API_DOC_REQUEST, "/section/outer_radius", &D_LENGTH},
     {API_DOC_REQUEST, "/section/inner_radius", &D_LENGTH},
     {API_DOC_REQUEST, "/section/E", &D_MODULUS},

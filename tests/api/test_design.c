@@ -106,7 +106,7 @@ T_TEST(design_ucs_job_closed_form)
     if (svg) {
         T_CHECK(t_svg_well_formed(svg));
         T_CHECK(strstr(svg, "mode 2 (forward)") != NULL);
-        T_CHECK(strstr(svg, "lower kyy") != NULL);
+        T_CHECK(strstr(svg, "kyy lower") != NULL);
         T_CHECK(strstr(svg, "rated speed") != NULL);
     }
     T_CHECK_EQ(api_result_csv("ucs", out, strlen(out), &csv, &err), CORE_OK);
