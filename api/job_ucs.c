@@ -98,7 +98,8 @@ int api_ucs_request_parse(const cJSON *root,
             return 0;
     } else {
         api_unit_design_speeds(unit, &lo, &hi, &runaway);
-        double rated = api_rad_s_to_rpm(api_unit_core(unit)->rated_speed);
+        const core_unit *cu = api_unit_core(unit); /* NULL: a request checked on its own */
+        double rated = cu ? api_rad_s_to_rpm(cu->rated_speed) : 0;
         s1 = runaway > 0 ? runaway : hi > 0 ? hi : rated;
         if (!(s1 > 0)) {
             api_json_error(rep, "", "speed_rpm",

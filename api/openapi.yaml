@@ -448,14 +448,18 @@ paths:
           model_comparison, calibrate: model-comparison (measured and model static load
           magnitude and 1x major semi-axis per bearing);
           pull_separation: pull-separation (A Fig 5: the quantity against excitation² with
-          the line a + b E²).
+          the line a + b E²);
+          ucs: ucs (log-log critical speed against bearing stiffness per mode, the real
+          bearings' kxx, kyy over the speed range overlaid);
+          frf: frf (Bode: log amplitude and phase against frequency), frf-nyquist.
         schema:
           type: string
           enum: [mode-shape, root-locus, campbell, stability, response, response-log,
                  bearing-forces, support-response, support-forces, static-deflection, frequencies, orbit, time-series, poincare,
                  phase, bifurcation, contact-force, bearing-coefficients, pressure,
                  bearing-layout, load-orbit, load-time, spectrum, identification,
-                 stability-map, sweep-lines, model-comparison, pull-separation]
+                 stability-map, sweep-lines, model-comparison, pull-separation, ucs, frf,
+                 frf-nyquist]
     get:
       operationId: getPlot
       summary: Server-rendered SVG

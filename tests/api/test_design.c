@@ -18,6 +18,7 @@
 
 #include "api/job.h"
 #include "api/plot.h"
+#include "api/request.h"
 #include "tests/api/job_run.h"
 #include "tests/api/svg_check.h"
 #include "tests/t.h"
@@ -190,6 +191,13 @@ T_TEST(design_requests_refused_by_pointer)
                   " \"frequency_hz\": {\"from\": 1, \"to\": 2, \"steps\": 2}}",
                   "/input/at", "node 99 does not exist");
     t_job_refused(unit_json, "{\"type\": \"ucs\", \"modes\": 3}", "/stiffness", "is required");
+    /* a request parsed without its unit: the overlay's speeds must then be given */
+    api_request *rq = NULL;
+    api_report rp;
+    const char *ucs =
+        "{\"type\": \"ucs\", \"stiffness\": {\"from\": 1e7, \"to\": 1e9, \"steps\": 3}}";
+    T_CHECK_EQ(api_request_parse(ucs, strlen(ucs), NULL, &rq, &rp), API_E_SCHEMA);
+    T_CHECK(rq == NULL && rp.n == 1 && strcmp(rp.errors[0].where, "/speed_rpm") == 0);
     t_job_refused(unit_json,
                   "{\"type\": \"ucs\", \"stiffness\": {\"from\": 1e9, \"to\": 1e7, \"steps\": 5}}",
                   "/stiffness/to", "must be greater than from");
