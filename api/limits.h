@@ -19,7 +19,10 @@
  * matrix, and dggev with A, B, VR and work needs ~4 of them: ~130 MiB per job. */
 #define API_MAX_NODES 256
 
-#define API_MAX_SECTIONS 64 /* shaft sections; core_section is 56 B: 3.5 KiB */
+/* Shaft sections: a ROSS rotor (api/ross.c) has one section per element, often 50 to 100, and
+ * a tapered element becomes four; the mesh stays within API_MAX_NODES whatever this is (every
+ * section is at least one element of API_MAX_ELEMENTS). core_section is 56 B: 10.5 KiB. */
+#define API_MAX_SECTIONS 192
 #define API_MAX_BODIES   32 /* rigid bodies; core_rigid_body is ~110 B: 3.5 KiB */
 #define API_MAX_BEARINGS 32 /* bearings; core_bearing is ~190 B: 6 KiB */
 
@@ -45,6 +48,14 @@
 /* Modes reported per speed (modal, campbell). Each reported modal shape is
  * API_MAX_NODES * 4 complex values = 16 KiB. */
 #define API_MAX_MODES 100
+
+/* Design-review analyses (api/design_int.h). ucs: each stiffness is one dense complex
+ * generalized eigenproblem of the condensed DOFs (zggev, ~30 n^3 flops: ~3e10 at 1024 DOFs,
+ * seconds), so 201 log steps bound a job to minutes; frf: each frequency is one dense complex
+ * LU (~3 n^3 flops) and keeps one complex value per output (16 B x 16 outputs). */
+#define API_MAX_UCS_STIFFNESSES 201
+#define API_MAX_FRF_FREQUENCIES 10001
+#define API_MAX_FRF_OUTPUTS     16
 
 /* API_MAX_ORDERS (api/request.h, 16): excitation orders are stored inline in api_request
  * (128 B); each adds one crossing search per tracked mode and speed interval, no memory. */

@@ -8,7 +8,8 @@
  * with a check that the merged result is bit-identical to the one-thread result.
  *
  * Prints figures and ratios only; the exit status reports errors, never timing.
- * $BENCH_ONLY=part,part (campbell, bifurcation, bearing, sweep, measure, csv) runs just those.
+ * $BENCH_ONLY=part,part (campbell, bifurcation, bearing, sweep, measure, csv, design) runs just
+ * those.
  *   usage: run [UNIT.json] [repetitions]      (run with OPENBLAS_NUM_THREADS=1) */
 #include <lapacke.h>
 #include <math.h>
@@ -327,7 +328,8 @@ static double bare_cross_check(const bare *b, const core_campbell *cb)
 
 /* ---- main ---------------------------------------------------------------------------- */
 
-/* $BENCH_ONLY (comma-separated part names: campbell, bifurcation, bearing, sweep, measure, csv)
+/* $BENCH_ONLY (comma-separated part names: campbell, bifurcation, bearing, sweep, measure, csv,
+ * design)
  * restricts the run to those parts; unset or empty runs them all. */
 static int wanted(const char *part)
 {
@@ -462,6 +464,8 @@ parts:
         status |= bench_measure();
     if (wanted("csv"))
         status |= bench_csv();
+    if (wanted("design"))
+        status |= bench_design();
 done:
     core_campbell_destroy(cb1);
     core_campbell_destroy(cb2);

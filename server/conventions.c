@@ -72,6 +72,7 @@ static const struct {
     const char *method, *pattern, *keys;
 } route_args[] = {
     {"GET", "/api/v1/units", " limit offset "},
+    {"POST", "/api/v1/units", " from "}, /* ?from=ross (api/ross.h) */
     {"GET", "/api/v1/units/{id}", " revision "},
     {"POST", "/api/v1/units/{id}/measurements",
      " title time notes speed_rpm power_mw excitation sample_rate_hz "},

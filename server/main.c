@@ -18,6 +18,7 @@
 #include "server/admission.h"
 #include "server/auth.h"
 #include "server/cli.h"
+#include "server/cli_design.h"
 #include "server/cli_opt.h"
 #include "server/db.h"
 #include "server/http.h"
@@ -535,8 +536,9 @@ static void pin_blas_threads(char **argv)
 }
 
 /* The subcommands, in the order `hydrorotor --help` lists them. */
-static const srv_cmd *const commands[] = {&serve_cmd, &srv_cli_analyze_cmd, &srv_cli_validate_cmd,
-                                          &srv_cli_token_cmd};
+static const srv_cmd *const commands[] = {
+    &serve_cmd,          &srv_cli_analyze_cmd, &srv_cli_validate_cmd, &srv_cli_report_cmd,
+    &srv_cli_import_cmd, &srv_cli_export_cmd,  &srv_cli_token_cmd};
 #define N_COMMANDS (sizeof commands / sizeof commands[0])
 
 static void program_help(FILE *f)
@@ -576,7 +578,7 @@ int main(int argc, char **argv)
         srv_version_print(stdout);
         return 0;
     }
-    if (strcmp(cmd, "serve") == 0 || strcmp(cmd, "analyze") == 0)
+    if (strcmp(cmd, "serve") == 0 || strcmp(cmd, "analyze") == 0 || strcmp(cmd, "report") == 0)
         pin_blas_threads(argv);
     /* LAPACKE's NaN check is one process-wide static: set once, before threads (STYLE M4);
      * core checks finiteness itself before every LAPACK call. */
@@ -589,6 +591,10 @@ int main(int argc, char **argv)
     }
     if (strcmp(cmd, "validate") == 0)
         return srv_cli_validate(argc - 1, argv + 1);
+    if (strcmp(cmd, "import") == 0 || strcmp(cmd, "export") == 0) /* server/cli_design.c */
+        return srv_cli_ross(argc - 1, argv + 1);
+    if (strcmp(cmd, "report") == 0)
+        return srv_cli_report(argc - 1, argv + 1);
     if (strcmp(cmd, "token") == 0) {
         char mig[SRV_PATH_MAX];
         find_dir("migrations", mig, sizeof mig);
