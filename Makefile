@@ -138,10 +138,15 @@ bench:
 
 fuzz: CC = clang
 fuzz: $(addprefix $(B)/fuzz/,$(FUZZERS))
+	@# libFuzzer's progress goes to $(B)/fuzz/NAME.log; its final stats, or the log's tail
+	@# with the crash, to the terminal
 	@for f in $(FUZZERS); do mkdir -p $(B)/fuzz/corpus-$$f && \
-	    (cd $(B)/fuzz && OPENBLAS_NUM_THREADS=1 ./$$f -max_len=65536 -timeout=10 \
+	    if (cd $(B)/fuzz && OPENBLAS_NUM_THREADS=1 ./$$f -max_len=65536 -timeout=10 \
 	        -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 corpus-$$f \
-	        $(CURDIR)/tests/fuzz/corpus/$$f) || exit 1; done
+	        $(CURDIR)/tests/fuzz/corpus/$$f >$$f.log 2>&1); then \
+	        echo "fuzz $$f: $$(grep -E '^stat::number_of_executed_units' $(B)/fuzz/$$f.log | \
+	            sed 's/.*: *//') runs, no crash (log $(B)/fuzz/$$f.log)"; \
+	    else tail -n 40 $(B)/fuzz/$$f.log; echo "fuzz $$f: FAILED"; exit 1; fi; done
 
 run:
 	@sh scripts/bootstrap.sh build
