@@ -375,6 +375,8 @@ static core_code create_impl(const char *unit_json,
     case API_ANALYSIS_CAMPBELL: {
         core_campbell_opts opts = {req->n_modes, req->n_orders, req->orders, 0, 0};
         rc = core_campbell_create(job->an_model, req->omegas, req->n_speeds, &opts, &job->cb, &e);
+        if (rc == CORE_OK)
+            rc = core_campbell_set_solver(job->cb, req->solver, &e);
         if (rc != CORE_OK) {
             report_core(rep, &e, strstr(e.detail, "n_modes") ? "/modes" : "");
             goto fail;
@@ -531,7 +533,7 @@ core_code api_job_run_chunk(
         if (progress && progress(ctx, 0.0))
             return core_err_set(err, CORE_E_CANCELLED, "job", "the job was cancelled");
         if (!job->ws) {
-            job->ws = core_eig_ws_create(job->an_model, err);
+            job->ws = core_eig_ws_create_solver(job->an_model, req->solver, err);
             if (!job->ws)
                 return err && err->code ? err->code : CORE_E_NOMEM;
         }

@@ -178,11 +178,27 @@ core_code api_request_parse_points(const cJSON *root,
     return rep->code;
 }
 
+/* "solver": "auto" (default) | "dense" | "banded" (modal, campbell; issue 12). */
+static void parse_solver(const cJSON *root, api_request *req, api_report *rep)
+{
+    static const core_eig_solver solvers[] = {CORE_EIG_AUTO, CORE_EIG_DENSE, CORE_EIG_BANDED};
+    const char *s = NULL;
+    if (api_json_get_string(root, "", "solver", API_OPTIONAL, 0, &s, rep) != API_GOT_OK)
+        return;
+    for (size_t i = 0; i < sizeof solvers / sizeof solvers[0]; i++)
+        if (strcmp(s, core_eig_solver_name(solvers[i])) == 0) {
+            req->solver = solvers[i];
+            return;
+        }
+    api_json_error(rep, "", "solver", "unknown solver '%.40s'; supported: auto, dense, banded", s);
+}
+
 core_code api_request_parse(
     const char *body, size_t len, const api_unit *unit, api_request **out, api_report *rep)
 {
-    static const char *const modal_allowed[] = {"type", "speed_rpm", "modes"};
-    static const char *const campbell_allowed[] = {"type", "speed_rpm", "modes", "orders"};
+    static const char *const modal_allowed[] = {"type", "speed_rpm", "modes", "solver"};
+    static const char *const campbell_allowed[] = {"type", "speed_rpm", "modes", "orders",
+                                                   "solver"};
     static const char *const unb_allowed[] = {"type", "speed_rpm", "nodes"};
     static const char *const static_allowed[] = {"type", "speed_rpm", "modes",
                                                  "continuation_steps"};
@@ -230,11 +246,13 @@ core_code api_request_parse(
     api_bearing_source_parse(root, unit, req, rep); /* "bearings" (api/job_bearing.c) */
     switch (req->type) {
     case API_ANALYSIS_MODAL:
-        api_json_check_members(root, "", modal_allowed, 3, rep);
+        api_json_check_members(root, "", modal_allowed, 4, rep);
+        parse_solver(root, req, rep);
         break;
     case API_ANALYSIS_CAMPBELL:
-        api_json_check_members(root, "", campbell_allowed, 4, rep);
+        api_json_check_members(root, "", campbell_allowed, 5, rep);
         parse_orders(root, req, rep);
+        parse_solver(root, req, rep);
         break;
     case API_ANALYSIS_UNBALANCE_RESPONSE:
         api_json_check_members(root, "", unb_allowed, 3, rep);

@@ -8,6 +8,7 @@
 
 #include "api/report.h"
 #include "api/unit.h"
+#include "core/eig.h"
 #include "core/err.h"
 
 typedef enum api_analysis {
@@ -74,6 +75,8 @@ typedef struct api_request {
     struct api_sweep_request *sweep; /* sweep members (owned; api/sweep_int.h) */
     api_bearing_source bearings;     /* "bearings": computed (default) or typed coefficients of
                                         geometry bearings (api/bearing_int.h) */
+    core_eig_solver solver;          /* modal / campbell "solver": auto (default), dense,
+                                        banded (issue 12) */
 } api_request;
 
 /* Parse and validate a request against unit (component names, speed limits).

@@ -4,10 +4,11 @@
  * requests, mode "index" counts from 1; z in m from the shaft top, downwards):
  *
  * modal:
- *   {"speed_rpm": s, "stable": bool,
+ *   {"speed_rpm": s, "stable": bool, "solver": "dense" | "banded",
  *    "nodes": [{"index", "z"}],
  *    "modes": [{"index", "freq_hz", "freq_rpm", "natural_freq_hz", "damping_ratio",
- *               "log_decrement", "whirl", "whirl_ratio",
+ *               "log_decrement", "whirl", "whirl_ratio", "residual" (backward error
+ *               |P(lambda) x| / ((|lambda|^2 |M| + |lambda| |D| + |K|) |x|), issue 12),
  *               "shape": [{"z", "x": {"re", "im"}, "y": {...}, "rx": {...}, "ry": {...},
  *                          "whirl_ratio"}],
  *               "supports": [{"bearing", "node", "z", "x": {...}, "y": {...}}]}],
@@ -17,9 +18,9 @@
  *   a root at lambda = 0, the limit along the negative real axis).
  *
  * campbell:
- *   {"speed_rpm": [...], "orders": [...], "nodes": [...],
+ *   {"speed_rpm": [...], "orders": [...], "solver": "dense" | "banded", "nodes": [...],
  *    "modes": [{"index", "freq_hz": [...], "freq_rpm": [...], "damping_ratio": [...],
- *               "whirl": [...]}],
+ *               "whirl": [...], "residual": [...]}],
  *    "critical_speeds": [{"order", "mode", "whirl", "speed_rpm", "freq_hz", "damping_ratio",
  *                         "amplification_factor", "critically_damped"}]}
  *   one "modes" entry per tracked mode, arrays parallel to speed_rpm, null where the track
@@ -175,6 +176,7 @@ static void modes_json(api_jb *bp, cJSON *root, const core_modes *modes, const c
         api_jb_num(bp, o, "log_decrement", md->logdec);
         api_jb_str(bp, o, "whirl", core_whirl_name(md->whirl));
         api_jb_num(bp, o, "whirl_ratio", md->whirl_ratio);
+        api_jb_num(bp, o, "residual", md->residual);
         cJSON *sa = api_jb_arr(bp, o, "shape");
         for (size_t i = 0; i < n_nodes && !bp->rc; i++) {
             cJSON *e = api_jb_push_obj(bp, sa);
@@ -213,6 +215,7 @@ core_code api_result_modal(
     snprintf(b.ctx, sizeof b.ctx, "the analysis");
     api_jb_num(&b, root, "speed_rpm", speed_rpm);
     api_jb_bool(&b, root, "stable", modes->stable);
+    api_jb_str(&b, root, "solver", core_eig_solver_name(modes->solver));
     nodes(&b, root, model);
     modes_json(&b, root, modes, model);
     return api_jb_finish(&b, root, json);
@@ -239,6 +242,12 @@ core_code api_result_campbell(const core_campbell *cb,
     cJSON *oa = api_jb_arr(&b, root, "orders");
     for (size_t i = 0; i < n_orders; i++)
         push_num(&b, oa, orders[i], "order");
+    /* banded only when every speed ran banded (AUTO may fall back to dense, core/eig.h) */
+    core_eig_solver solver = CORE_EIG_BANDED;
+    for (size_t i = 0; i < ns; i++)
+        if (core_campbell_modes_at(cb, i)->solver != CORE_EIG_BANDED)
+            solver = CORE_EIG_DENSE;
+    api_jb_str(&b, root, "solver", core_eig_solver_name(solver));
     nodes(&b, root, model);
     cJSON *ma = api_jb_arr(&b, root, "modes");
     for (size_t t = 0; t < nt && !b.rc; t++) {
@@ -247,6 +256,7 @@ core_code api_result_campbell(const core_campbell *cb,
         api_jb_num(&b, o, "index", (double)(t + 1));
         cJSON *fh = api_jb_arr(&b, o, "freq_hz"), *fr = api_jb_arr(&b, o, "freq_rpm");
         cJSON *za = api_jb_arr(&b, o, "damping_ratio"), *wa = api_jb_arr(&b, o, "whirl");
+        cJSON *ra = api_jb_arr(&b, o, "residual");
         for (size_t i = 0; i < ns && !b.rc; i++) {
             double wd = core_campbell_wd(cb, t, i);
             if (isnan(wd)) { /* no mode on this track here: the documented null */
@@ -254,8 +264,13 @@ core_code api_result_campbell(const core_campbell *cb,
                 push_null(&b, fr);
                 push_null(&b, za);
                 push_null(&b, wa);
+                push_null(&b, ra);
                 continue;
             }
+            push_num(
+                &b, ra,
+                core_campbell_modes_at(cb, i)->modes[core_campbell_track_mode(cb, t, i)].residual,
+                "residual");
             double f = api_rad_s_to_hz(wd);
             push_num(&b, fh, f, "freq_hz");
             push_num(&b, fr, api_hz_to_rpm(f), "freq_rpm");

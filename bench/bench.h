@@ -23,4 +23,8 @@ int bench_sweep(void);
  * record through api_job: time and peak memory over the raw data size (issue 7). */
 int bench_measure(void);
 
+/* bench/bench_eig.c: Campbell sweeps of the 45 MW example refined to 8 ... 2048 elements,
+ * banded against dense eigen-solver, ms per speed and growth (issue 12). */
+int bench_eig(void);
+
 #endif

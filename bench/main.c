@@ -8,7 +8,7 @@
  * with a check that the merged result is bit-identical to the one-thread result.
  *
  * Prints figures and ratios only; the exit status reports errors, never timing.
- * $BENCH_ONLY=part,part (campbell, bifurcation, bearing, sweep, measure) runs just those.
+ * $BENCH_ONLY=part,part (campbell, bifurcation, bearing, sweep, measure, eig) runs just those.
  *   usage: run [UNIT.json] [repetitions]      (run with OPENBLAS_NUM_THREADS=1) */
 #include <lapacke.h>
 #include <math.h>
@@ -460,6 +460,8 @@ parts:
         status |= bench_sweep();
     if (wanted("measure"))
         status |= bench_measure();
+    if (wanted("eig"))
+        status |= bench_eig();
 done:
     core_campbell_destroy(cb1);
     core_campbell_destroy(cb2);

@@ -37,7 +37,8 @@ struct core_campbell {
     size_t n_modes, n_orders;
     double *orders;
     double mac_min, crit_tol;
-    core_modes *speeds; /* n_speeds views over the stores below */
+    core_eig_solver requested, solver; /* as asked; resolved (DENSE or BANDED) */
+    core_modes *speeds;                /* n_speeds views over the stores below */
     core_mode *mode_store;
     double complex *shape_store;
     double *ratio_store;
@@ -124,6 +125,8 @@ core_code core_campbell_create(const core_model *model,
     cb->n_orders = opts->n_orders;
     cb->mac_min = opts->mac_min > 0 ? opts->mac_min : CORE_CAMPBELL_MAC_MIN;
     cb->crit_tol = opts->crit_tol > 0 ? opts->crit_tol : CORE_CAMPBELL_CRIT_TOL;
+    cb->requested = CORE_EIG_AUTO;
+    cb->solver = core_eig_solver_auto(model, CORE_EIG_AUTO);
     cb->omegas = core_malloc(n_speeds * sizeof *cb->omegas);
     cb->orders = core_malloc(opts->n_orders * sizeof *cb->orders);
     cb->speeds = core_calloc(n_speeds, sizeof *cb->speeds);
@@ -167,7 +170,7 @@ core_code core_campbell_run_range(
     core_err le;
     core_err_clear(&le);
     core_code rc = CORE_OK;
-    core_eig_ws *ws = core_eig_ws_create(cb->model, &le);
+    core_eig_ws *ws = core_eig_ws_create_solver(cb->model, cb->requested, &le);
     if (!ws) {
         rc = pass_err(err, &le);
         goto out;
@@ -389,7 +392,7 @@ core_code core_campbell_finish(core_campbell *cb, core_err *err)
             if (n_crit == 0)
                 break;
             cb->crit = core_calloc(n_crit, sizeof *cb->crit);
-            ws = core_eig_ws_create(cb->model, &le);
+            ws = core_eig_ws_create_solver(cb->model, cb->requested, &le);
             tmp = core_modes_create(cb->n_dof, cb->n_nodes, cb->cap, &le);
             if (!cb->crit || !ws || !tmp) {
                 rc = le.code != CORE_OK ? pass_err(err, &le)
@@ -436,6 +439,20 @@ out:
     core_free(ref);
     core_free(pairs);
     return rc;
+}
+
+core_code core_campbell_set_solver(core_campbell *cb, core_eig_solver solver, core_err *err)
+{
+    if (!cb || (solver != CORE_EIG_AUTO && solver != CORE_EIG_DENSE && solver != CORE_EIG_BANDED))
+        return core_err_set(err, CORE_E_INVALID, "core_campbell_set_solver", "unknown solver");
+    cb->requested = solver;
+    cb->solver = core_eig_solver_auto(cb->model, solver);
+    return CORE_OK;
+}
+
+core_eig_solver core_campbell_solver(const core_campbell *cb)
+{
+    return cb->solver;
 }
 
 size_t core_campbell_n_speeds(const core_campbell *cb)

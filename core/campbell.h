@@ -53,6 +53,14 @@ core_code core_campbell_finish(core_campbell *cb, core_err *err);
 /* Results after finish. Frequencies in rad/s; NaN where a track has no mode at that speed
  * (it became overdamped or left the reported set). */
 size_t core_campbell_n_speeds(const core_campbell *cb);
+
+/* The eigen-solver of the sweep (issue 12), before any range runs: AUTO (the default) picks
+ * by model size (core/eig.h). A banded sweep warm-starts each speed from the previous one, so
+ * its results depend on the split into ranges at the level of the solver's tolerance, not bit
+ * for bit. Returns CORE_OK or CORE_E_INVALID (unknown solver). */
+core_code core_campbell_set_solver(core_campbell *cb, core_eig_solver solver, core_err *err);
+/* The solver the sweep runs (AUTO resolved: DENSE or BANDED). */
+core_eig_solver core_campbell_solver(const core_campbell *cb);
 double core_campbell_omega(const core_campbell *cb, size_t speed);
 size_t core_campbell_n_tracks(const core_campbell *cb);
 double core_campbell_wd(const core_campbell *cb, size_t track, size_t speed);

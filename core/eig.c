@@ -32,7 +32,8 @@
 
 typedef struct cand {
     double complex lambda;
-    size_t col; /* column of the real part in VR; imaginary part in col + 1 */
+    size_t col;                 /* column of the real part in VR; imaginary part in col + 1 */
+    const double complex *zvec; /* banded solver: the displacement vector (else NULL) */
 } cand;
 
 struct core_eig_ws {
@@ -46,8 +47,13 @@ struct core_eig_ws {
     double *wr, *wi, *beta; /* n2 */
     double *work;
     lapack_int lwork;
-    cand *cands;          /* n2 */
-    double complex *vtmp; /* 3 n: partner of a split pair beyond the cut, split results */
+    cand *cands;            /* n2 (banded: n_cands) */
+    double complex *vtmp;   /* 3 n: partner of a split pair beyond the cut, split results */
+    core_eig_solver solver; /* DENSE or BANDED */
+    core_eigb_ws *bws;      /* BANDED: the band workspace (no dense arrays then) */
+    int is_auto;            /* AUTO chose BANDED: fall back to dense where banded cannot */
+    core_eig_ws *fallback;  /* the dense workspace of that fallback, made on first use */
+    size_t n_cands;
 };
 
 typedef struct modes_alloc {
@@ -55,6 +61,19 @@ typedef struct modes_alloc {
     double complex *shapes;
     double *ratios;
 } modes_alloc;
+
+const char *core_eig_solver_name(core_eig_solver s)
+{
+    switch (s) {
+    case CORE_EIG_AUTO:
+        return "auto";
+    case CORE_EIG_DENSE:
+        return "dense";
+    case CORE_EIG_BANDED:
+        return "banded";
+    }
+    return "auto";
+}
 
 const char *core_whirl_name(core_whirl w)
 {
@@ -197,6 +216,8 @@ void core_eig_ws_destroy(core_eig_ws *ws)
 {
     if (!ws)
         return;
+    core_eigb_ws_destroy(ws->bws);
+    core_eig_ws_destroy(ws->fallback);
     core_free(ws->vtmp);
     core_free(ws->cands);
     core_free(ws->work);
@@ -302,7 +323,52 @@ core_eig_ws *core_eig_ws_create(const core_model *model, core_err *err)
         return NULL;
     }
     ws->model = model;
+    ws->solver = CORE_EIG_DENSE;
     return ws;
+}
+
+core_eig_solver core_eig_solver_auto(const core_model *model, core_eig_solver requested)
+{
+    if (requested != CORE_EIG_AUTO)
+        return requested;
+    return core_model_n_dof(model) >= CORE_EIG_AUTO_MIN_DOF ? CORE_EIG_BANDED : CORE_EIG_DENSE;
+}
+
+core_eig_ws *
+core_eig_ws_create_solver(const core_model *model, core_eig_solver solver, core_err *err)
+{
+    if (!model) {
+        core_err_set(err, CORE_E_INVALID, __func__, "no model");
+        return NULL;
+    }
+    if (core_eig_solver_auto(model, solver) == CORE_EIG_DENSE)
+        return core_eig_ws_create(model, err);
+    size_t n = core_model_n_dof(model);
+    core_eig_ws *ws = core_calloc(1, sizeof *ws);
+    if (!ws) {
+        core_err_set(err, CORE_E_NOMEM, __func__, "out of memory for the eigen-solver workspace");
+        return NULL;
+    }
+    ws->model = model;
+    ws->solver = CORE_EIG_BANDED;
+    ws->is_auto = solver == CORE_EIG_AUTO;
+    ws->n = n;
+    ws->n2 = 2 * n;
+    ws->vtmp = core_malloc(3 * n * sizeof *ws->vtmp);
+    ws->bws = core_eigb_ws_create(model, err);
+    if (!ws->vtmp || !ws->bws) {
+        if (!ws->vtmp)
+            core_err_set(err, CORE_E_NOMEM, __func__,
+                         "out of memory for the eigen-solver workspace");
+        core_eig_ws_destroy(ws);
+        return NULL;
+    }
+    return ws;
+}
+
+core_eig_solver core_eig_ws_solver(const core_eig_ws *ws)
+{
+    return ws->solver;
 }
 
 /* ---- helpers ------------------------------------------------------------------------- */
@@ -517,8 +583,13 @@ static void set_lambda(core_mode *mode, double complex lambda)
     mode->logdec = 2 * PI * mode->zeta / sqrt(1 - mode->zeta * mode->zeta);
 }
 
-static void raw_vector(const core_eig_ws *ws, size_t col, double complex *v)
+static void raw_vector(const core_eig_ws *ws, const cand *c, double complex *v)
 {
+    if (c->zvec) {
+        memcpy(v, c->zvec, ws->n * sizeof *v);
+        return;
+    }
+    size_t col = c->col;
     const double *re = ws->VR + col * ws->n2, *im = ws->VR + (col + 1) * ws->n2;
     for (size_t i = 0; i < ws->n; i++)
         v[i] = re[i] + I * im[i];
@@ -527,6 +598,77 @@ static void raw_vector(const core_eig_ws *ws, size_t col, double complex *v)
 static int close_roots(double complex a, double complex b)
 {
     return cabs(a - b) <= CORE_EIG_DEGEN_RTOL * cabs(a);
+}
+
+/* From the candidates ws->cands[0, n_cand): sort by wd, keep the lowest out->max_modes, split
+ * degenerate pairs into their circular parts (backward first; a group of 3+ is left as is),
+ * scale and classify. Sets out->n_modes. */
+static void select_modes(core_eig_ws *ws, size_t n_cand, core_modes *out)
+{
+    size_t n = ws->n;
+    qsort(ws->cands, n_cand, sizeof *ws->cands, cmp_cand);
+    size_t keep = n_cand < out->max_modes ? n_cand : out->max_modes;
+    size_t n_nodes = out->n_nodes;
+    for (size_t i = 0; i < keep; i++) {
+        raw_vector(ws, &ws->cands[i], out->modes[i].shape);
+        set_lambda(&out->modes[i], ws->cands[i].lambda);
+    }
+    double complex *extra = ws->vtmp, *bw = ws->vtmp + n, *fw = ws->vtmp + 2 * n;
+    for (size_t i = 0; i + 1 < n_cand && i < keep;) {
+        if (!close_roots(ws->cands[i].lambda, ws->cands[i + 1].lambda)) {
+            i++;
+            continue;
+        }
+        size_t g = i + 1;
+        while (g + 1 < n_cand && close_roots(ws->cands[g].lambda, ws->cands[g + 1].lambda))
+            g++;
+        if (g == i + 1) {
+            const double complex *b = extra;
+            if (i + 1 < keep)
+                b = out->modes[i + 1].shape;
+            else
+                raw_vector(ws, &ws->cands[i + 1], extra);
+            if (split_pair(n, n_nodes, out->modes[i].shape, b, bw, fw)) {
+                memcpy(out->modes[i].shape, bw, n * sizeof *bw);
+                if (i + 1 < keep)
+                    memcpy(out->modes[i + 1].shape, fw, n * sizeof *fw);
+            }
+        }
+        i = g + 1;
+    }
+    for (size_t i = 0; i < keep; i++)
+        finish_mode(&out->modes[i], n, n_nodes);
+    out->n_modes = keep;
+}
+
+static double fro(size_t count, const double *a)
+{
+    double s = 0;
+    for (size_t i = 0; i < count; i++)
+        s += a[i] * a[i];
+    return sqrt(s);
+}
+
+/* Every kept mode's residual (core_mode.residual) from the dense M, D = C + omega G, K. */
+static void
+dense_residuals(size_t n, const double *M, const double *D, const double *K, core_modes *out)
+{
+    double nM = fro(n * n, M), nD = fro(n * n, D), nK = fro(n * n, K);
+    for (size_t m = 0; m < out->n_modes; m++) {
+        core_mode *md = &out->modes[m];
+        double complex l = md->lambda;
+        const double complex *x = md->shape;
+        double ry = 0, rx = 0;
+        for (size_t i = 0; i < n; i++) {
+            double complex y = 0;
+            for (size_t j = 0; j < n; j++)
+                y += (K[i + j * n] + l * (D[i + j * n] + l * M[i + j * n])) * x[j];
+            ry += sq(y);
+            rx += sq(x[i]);
+        }
+        double a = cabs(l), nP = a * a * nM + a * nD + nK;
+        md->residual = nP > 0 && rx > 0 ? sqrt(ry) / (nP * sqrt(rx)) : 0;
+    }
 }
 
 /* ---- the analysis -------------------------------------------------------------------- */
@@ -544,6 +686,8 @@ core_code core_eig_modes_matrices(size_t n_dof,
     static const char fn[] = "core_eig_modes_matrices";
     if (!ws || !out || !M || !K)
         return core_err_set(err, CORE_E_INVALID, fn, "missing argument");
+    if (ws->solver == CORE_EIG_BANDED)
+        return core_err_set(err, CORE_E_INVALID, fn, "a banded workspace needs a model");
     out->n_modes = out->n_overdamped = 0;
     /* shaft nodes' 4-DOF blocks first; any further DOFs (bearing supports) follow them */
     if (n_dof != ws->n || out->n_dof != n_dof || out->n_nodes == 0 ||
@@ -693,50 +837,88 @@ core_code core_eig_modes_matrices(size_t n_dof,
         else {
             ws->cands[n_cand].lambda = lam;
             ws->cands[n_cand].col = j;
+            ws->cands[n_cand].zvec = NULL;
             n_cand++;
         }
     }
-    qsort(ws->cands, n_cand, sizeof *ws->cands, cmp_cand);
     qsort(out->overdamped, n_over, sizeof *out->overdamped, cmp_over);
-
-    size_t keep = n_cand < out->max_modes ? n_cand : out->max_modes;
-    size_t n_nodes = out->n_nodes;
-    for (size_t i = 0; i < keep; i++) {
-        raw_vector(ws, ws->cands[i].col, out->modes[i].shape);
-        set_lambda(&out->modes[i], ws->cands[i].lambda);
-    }
-    /* degenerate pairs -> circular parts, backward first (a group of 3+ is left as is) */
-    double complex *extra = ws->vtmp, *bw = ws->vtmp + n, *fw = ws->vtmp + 2 * n;
-    for (size_t i = 0; i + 1 < n_cand && i < keep;) {
-        if (!close_roots(ws->cands[i].lambda, ws->cands[i + 1].lambda)) {
-            i++;
-            continue;
-        }
-        size_t g = i + 1;
-        while (g + 1 < n_cand && close_roots(ws->cands[g].lambda, ws->cands[g + 1].lambda))
-            g++;
-        if (g == i + 1) {
-            const double complex *b = extra;
-            if (i + 1 < keep)
-                b = out->modes[i + 1].shape;
-            else
-                raw_vector(ws, ws->cands[i + 1].col, extra);
-            if (split_pair(n, n_nodes, out->modes[i].shape, b, bw, fw)) {
-                memcpy(out->modes[i].shape, bw, n * sizeof *bw);
-                if (i + 1 < keep)
-                    memcpy(out->modes[i + 1].shape, fw, n * sizeof *fw);
-            }
-        }
-        i = g + 1;
-    }
-    for (size_t i = 0; i < keep; i++)
-        finish_mode(&out->modes[i], n, n_nodes);
-
+    select_modes(ws, n_cand, out);
+    dense_residuals(n, M, ws->D, K, out);
     out->omega = omega;
-    out->n_modes = keep;
     out->n_overdamped = n_over;
     out->stable = stable;
     out->max_real = max_real;
+    out->solver = CORE_EIG_DENSE;
+    return CORE_OK;
+}
+
+/* The banded path: the lowest roots inside a verified circle (core/eig_banded.c), then the
+ * same selection, pair splitting and whirl classification as the dense path. */
+static core_code
+banded_modes(const core_model *model, double omega, core_eig_ws *ws, core_modes *out, core_err *err)
+{
+    static const char fn[] = "core_eig_modes (banded)";
+    out->n_modes = out->n_overdamped = 0;
+    size_t nr = 0;
+    const double complex *lam = NULL, *vec = NULL;
+    double wcut = 0;
+    core_code rc =
+        core_eigb_roots(model, omega, out->max_modes, ws->bws, &nr, &lam, &vec, &wcut, err);
+    if (rc != CORE_OK)
+        return rc;
+    if (nr > ws->n_cands) {
+        core_free(ws->cands);
+        ws->cands = core_malloc(nr * sizeof *ws->cands);
+        ws->n_cands = ws->cands ? nr : 0;
+        if (!ws->cands)
+            return core_err_set(err, CORE_E_NOMEM, fn, "out of memory");
+    }
+    size_t n_cand = 0, n_over = 0;
+    int stable = 1, any = 0;
+    double max_real = 0, rho = 0;
+    for (size_t j = 0; j < nr; j++)
+        if (cabs(lam[j]) > rho)
+            rho = cabs(lam[j]);
+    for (size_t j = 0; j < nr; j++) {
+        double complex l = lam[j];
+        double mag = cabs(l);
+        if (!any || creal(l) > max_real)
+            max_real = creal(l);
+        any = 1;
+        if (creal(l) > CORE_EIG_STAB_RTOL * mag + CORE_EIG_STAB_ATOL * rho)
+            stable = 0;
+        if (cimag(l) < 0)
+            continue;
+        double zeta = mag > 0 ? -creal(l) / mag : 0;
+        if (cimag(l) == 0 || zeta >= CORE_EIG_ZETA_MAX) {
+            if (n_over < 2 * ws->n)
+                out->overdamped[n_over++] = l;
+            continue;
+        }
+        if (cimag(l) > wcut)
+            continue; /* above the complete band */
+        ws->cands[n_cand].lambda = l;
+        ws->cands[n_cand].col = 0;
+        ws->cands[n_cand].zvec = vec + j * ws->n;
+        n_cand++;
+    }
+    qsort(out->overdamped, n_over, sizeof *out->overdamped, cmp_over);
+    select_modes(ws, n_cand, out);
+    for (size_t m = 0; m < out->n_modes; m++) {
+        core_mode *md = &out->modes[m];
+        md->residual = core_eigb_residual(ws->bws, md->lambda, md->shape);
+        if (!(md->residual <= CORE_EIGB_RESIDUAL_MAX)) {
+            out->n_modes = out->n_overdamped = 0;
+            return core_err_set(err, CORE_E_NOCONV, fn,
+                                "mode %zu (%.6g rad/s) has the residual %.3g > %.0e", m + 1, md->wd,
+                                md->residual, CORE_EIGB_RESIDUAL_MAX);
+        }
+    }
+    out->omega = omega;
+    out->n_overdamped = n_over;
+    out->stable = stable;
+    out->max_real = max_real;
+    out->solver = CORE_EIG_BANDED;
     return CORE_OK;
 }
 
@@ -745,9 +927,27 @@ core_code core_eig_modes(
 {
     if (!model || !ws || !out)
         return core_err_set(err, CORE_E_INVALID, __func__, "missing argument");
-    if (ws->model != model || !ws->M)
+    if (ws->model != model || (!ws->M && !ws->bws))
         return core_err_set(err, CORE_E_INVALID, __func__,
                             "workspace was not made for this model (core_eig_ws_create)");
+    if (ws->bws) {
+        core_err le;
+        core_err_clear(&le);
+        core_code rc = banded_modes(model, omega, ws, out, &le);
+        /* AUTO on a model where the lowest modes hide behind a cluster the banded solver
+         * cannot pass (a massless, stiffness-damped shaft: a root -1/b per massless DOF) or
+         * beyond all finite roots: the dense solve, when its memory is affordable */
+        if (rc == CORE_E_NOCONV && ws->is_auto && ws->n <= CORE_EIG_FALLBACK_MAX_DOF) {
+            if (!ws->fallback)
+                ws->fallback = core_eig_ws_create(model, err);
+            if (!ws->fallback)
+                return err && err->code ? err->code : CORE_E_NOMEM;
+            return core_eig_modes(model, omega, ws->fallback, out, err);
+        }
+        if (rc != CORE_OK)
+            core_err_set(err, le.code, le.where, "%s", le.detail);
+        return rc;
+    }
     core_code rc = core_model_assemble(model, omega, ws->M, ws->C, ws->G, ws->K, err);
     if (rc != CORE_OK) {
         out->n_modes = out->n_overdamped = 0;

@@ -37,7 +37,24 @@ typedef struct core_mode {
                                  1 with phase 0 (support DOFs scaled along); storage belongs
                                  to the core_modes */
     double *node_whirl_ratio; /* n_nodes, in [-1, 1]; storage belongs to the core_modes */
+    double residual;          /* backward error |P(lambda) x| / ((|lambda|^2 |M| + |lambda| |D|
+                                 + |K|) |x|), Frobenius norms, of shape x (issue 12) */
 } core_mode;
+
+/* Which eigen-solver runs (issue 12): DENSE is the full state-space solve (every root);
+ * BANDED the shift-invert Krylov solver on band storage for the lowest modes
+ * (core/eig_banded.c); AUTO picks BANDED from CORE_EIG_AUTO_MIN_DOF DOFs on. */
+typedef enum core_eig_solver { CORE_EIG_AUTO = 0, CORE_EIG_DENSE, CORE_EIG_BANDED } core_eig_solver;
+
+/* "auto", "dense", "banded" (static storage). */
+const char *core_eig_solver_name(core_eig_solver s);
+
+/* From this many DOFs on, AUTO uses the banded solver: measured on the 2-core bench machine
+ * (bench/bench_eig.c: the 45 MW Campbell, 8 modes), where the two cost the same per speed. */
+#define CORE_EIG_AUTO_MIN_DOF 160
+/* AUTO falls back to the dense solve where the banded one cannot complete the band (core/eig.c)
+ * up to this many DOFs: 2 n_dof x 2 n_dof pencils of ~4 x 8 (2 n)^2 B, ~0.5 GB at 2048. */
+#define CORE_EIG_FALLBACK_MAX_DOF 2048
 
 /* Result of one eigen-analysis at one speed. Fields are read-only for callers. */
 typedef struct core_modes {
@@ -50,6 +67,9 @@ typedef struct core_modes {
     double complex *overdamped; /* one entry per overdamped root (pairs once, Im >= 0) */
     int stable;                 /* 1 when every finite root (overdamped included) has Re < 0 */
     double max_real;            /* largest Re(lambda) over all finite roots, rad/s */
+    core_eig_solver solver;     /* the solver that ran (DENSE or BANDED). BANDED finds the roots
+                                   inside a verified circle only: overdamped, stable and
+                                   max_real then cover those roots, not the whole spectrum */
 } core_modes;
 
 /* Storage for up to max_modes modes of an n_dof system with n_nodes shaft nodes
@@ -67,6 +87,16 @@ typedef struct core_eig_ws core_eig_ws; /* scratch for one model; one per thread
 core_eig_ws *core_eig_ws_create(const core_model *model, core_err *err);
 /* Workspace for core_eig_modes_matrices on systems of n_dof DOFs. */
 core_eig_ws *core_eig_ws_create_n(size_t n_dof, core_err *err);
+/* Workspace for core_eig_modes with a chosen solver; AUTO resolves here from the model's size
+ * (core_eig_ws_solver tells which). A BANDED workspace holds band storage only (O(n_dof
+ * bandwidth) memory, no dense matrix) and cannot run core_eig_modes_matrices. It warm-starts
+ * each solve from the previous one's vectors, so a sweep's results depend on the order of
+ * its solves at the level of the solver's tolerance (not bit for bit). */
+core_eig_ws *
+core_eig_ws_create_solver(const core_model *model, core_eig_solver solver, core_err *err);
+core_eig_solver core_eig_ws_solver(const core_eig_ws *ws);
+/* The solver AUTO resolves to for model. */
+core_eig_solver core_eig_solver_auto(const core_model *model, core_eig_solver requested);
 void core_eig_ws_destroy(core_eig_ws *ws); /* NULL is fine */
 
 /* Damped modes of the model at spin omega (rad/s): assembles, solves, classifies whirl,

@@ -28,6 +28,36 @@
 #define CORE_EIG_WHIRL_TOL  0.01
 #define CORE_EIG_ZETA_MAX   0.99
 
+/* Banded solver (core/eig_banded.c). The roots found are complete inside a verified circle
+ * |lambda - sigma| < R; a mode of damping ratio <= CORE_EIGB_ZETA_C with wd <= R sqrt(1 -
+ * CORE_EIGB_ZETA_C^2) lies inside it, so only modes below that frequency are reported (more
+ * heavily damped ones below it could lie outside: the dense path is the reference for them).
+ * CORE_EIGB_RESIDUAL_MAX: the largest backward error |P(lambda) x| / ((|lambda|^2 |M| +
+ * |lambda| |D| + |K|) |x|) (Frobenius norms) a reported mode may have (issue 12). */
+#define CORE_EIGB_ZETA_C       0.3
+#define CORE_EIGB_RESIDUAL_MAX 1e-10
+
+typedef struct core_eigb_ws core_eigb_ws;
+core_eigb_ws *core_eigb_ws_create(const core_model *model, core_err *err);
+void core_eigb_ws_destroy(core_eigb_ws *ws); /* NULL is fine */
+/* Roots of the model at omega: every root inside a circle verified by a count, enough that
+ * `want` modes (Im > 0, zeta < CORE_EIG_ZETA_MAX) have wd <= *wcut (or CORE_E_NOCONV).
+ * *lambda[n_roots] and *vecs (n_dof entries per root, original DOF order, displacement part;
+ * the second of a conjugate pair has the conjugate vector) are borrowed from ws until the
+ * next call. Warm-starts from the previous call's vectors. */
+core_code core_eigb_roots(const core_model *model,
+                          double omega,
+                          size_t want,
+                          core_eigb_ws *ws,
+                          size_t *n_roots,
+                          const double complex **lambda,
+                          const double complex **vecs,
+                          double *wcut,
+                          core_err *err);
+/* The backward error above of (lambda, x) (x: n_dof entries, original order) for the
+ * matrices of the last core_eigb_roots call. */
+double core_eigb_residual(core_eigb_ws *ws, double complex lambda, const double complex *x);
+
 /* Make *m a core_modes over caller storage (no allocation): modes[max_modes],
  * shapes[max_modes * n_dof], ratios[max_modes * n_nodes], overdamped[2 * n_dof]. The storage
  * must outlive *m; core_modes_destroy must not be called on it. */

@@ -34,6 +34,8 @@ struct core_model {
     double km[16];          /* linear K_M on the hub DOFs (zero unless model == LINEAR) */
     core_model_km_fn km_fn; /* core_model_create_km: K_M(omega) replaces km (NULL otherwise) */
     void *km_ctx;
+    size_t *band_pos; /* per DOF: its row in band order (core_model_band_order) */
+    size_t band_kd;   /* half-bandwidth of every assembled matrix in band order */
 };
 
 static int finite_all(const double *v, size_t n)
@@ -245,6 +247,47 @@ static core_code copy_unit(core_model *m, const core_unit *u, core_err *err)
     return CORE_OK;
 }
 
+/* Band order (issue 12): node by node, each node's four DOFs followed by the two DOFs of every
+ * bearing support on that node (bearing order). A shaft element couples two consecutive
+ * nodes' blocks, a bearing its journal and its support, the magnetic pull the hub's own block,
+ * so every assembled matrix is banded with the half-bandwidth found here. */
+static core_code band_order(core_model *m, core_err *err)
+{
+    size_t n_dof = m->n_nodes * CORE_DOF_PER_NODE + 2 * m->n_supports;
+    m->band_pos = core_malloc(n_dof * sizeof *m->band_pos);
+    size_t *first = core_malloc(m->n_nodes * sizeof *first); /* band row of node's x */
+    if (!m->band_pos || !first) {
+        core_free(first);
+        return core_err_set(err, CORE_E_NOMEM, "core_model_create", "Out of memory.");
+    }
+    size_t row = 0;
+    for (size_t k = 0; k < m->n_nodes; k++) {
+        first[k] = row;
+        for (int d = 0; d < CORE_DOF_PER_NODE; d++)
+            m->band_pos[core_dof(k, d)] = row++;
+        for (size_t b = 0; b < m->unit.n_bearings; b++)
+            if (m->bearing_node[b] == k && m->support_dof[b] != (size_t)-1) {
+                m->band_pos[m->support_dof[b]] = row++;
+                m->band_pos[m->support_dof[b] + 1] = row++;
+            }
+    }
+    size_t kd = CORE_DOF_PER_NODE - 1; /* a node's own block */
+    for (size_t k = 0; k + 1 < m->n_nodes; k++) {
+        size_t w = m->band_pos[core_dof(k + 1, CORE_DOF_RY)] - first[k];
+        if (w > kd)
+            kd = w;
+    }
+    for (size_t b = 0; b < m->unit.n_bearings; b++)
+        if (m->support_dof[b] != (size_t)-1) {
+            size_t w = m->band_pos[m->support_dof[b] + 1] - first[m->bearing_node[b]];
+            if (w > kd)
+                kd = w;
+        }
+    m->band_kd = kd;
+    core_free(first);
+    return CORE_OK;
+}
+
 static core_code build_mesh(core_model *m, core_err *err)
 {
     const core_unit *u = &m->unit;
@@ -327,6 +370,7 @@ static core_code build_mesh(core_model *m, core_err *err)
             u->bearings[i].has_support ? n * CORE_DOF_PER_NODE + 2 * m->n_supports++ : (size_t)-1;
     m->gen_node = u->has_generator ? nearest_node(m->z, n, u->generator.hub_z) : (size_t)-1;
     m->turb_node = u->has_turbine ? nearest_node(m->z, n, u->turbine.z) : (size_t)-1;
+    rc = band_order(m, err);
 out:
     core_free(cand);
     return rc;
@@ -382,6 +426,7 @@ void core_model_destroy(core_model *model)
 {
     if (!model)
         return;
+    core_free(model->band_pos);
     core_free(model->support_dof);
     core_free(model->bearing_node);
     core_free(model->body_node);
@@ -514,39 +559,63 @@ core_code core_model_set_bearing_coef(core_model *model,
     return CORE_OK;
 }
 
-/* dst(n x n) += s * el(8 x 8) of element e (nodes e, e+1). */
-static void add_element(double *dst, size_t n, size_t e, const double *el, double s)
+/* Where assembly writes: a dense n x n column-major matrix (pos == NULL), or LAPACK general
+ * band storage of the band-ordered matrix, kl = ku = kd, ld = 2 kd + 1 (pos = band rows). */
+typedef struct sink {
+    double *a; /* NULL: this matrix is skipped */
+    size_t n;
+    const size_t *pos;
+    size_t kd;
+} sink;
+
+static size_t sink_size(const sink *s)
+{
+    return s->pos ? (2 * s->kd + 1) * s->n : s->n * s->n;
+}
+
+static void put(const sink *s, size_t i, size_t j, double v)
+{
+    if (!s->pos) {
+        s->a[i + j * s->n] += v;
+        return;
+    }
+    size_t pi = s->pos[i], pj = s->pos[j];
+    s->a[s->kd + pi - pj + pj * (2 * s->kd + 1)] += v;
+}
+
+/* dst += s * el(8 x 8) of element e (nodes e, e+1). */
+static void add_element(const sink *dst, size_t e, const double *el, double s)
 {
     size_t base = e * CORE_DOF_PER_NODE;
     for (size_t j = 0; j < CORE_FE_ELEM_DOF; j++)
         for (size_t i = 0; i < CORE_FE_ELEM_DOF; i++)
-            dst[(base + i) + (base + j) * n] += s * el[i + CORE_FE_ELEM_DOF * j];
+            put(dst, base + i, base + j, s * el[i + CORE_FE_ELEM_DOF * j]);
 }
 
 /* dst(rows ri, ri+1; cols ci, ci+1) += s * a[2][2] (a[row][col]). */
-static void add_2x2(double *dst, size_t n, size_t ri, size_t ci, const double a[2][2], double s)
+static void add_2x2(const sink *dst, size_t ri, size_t ci, const double a[2][2], double s)
 {
     for (size_t i = 0; i < 2; i++)
         for (size_t j = 0; j < 2; j++)
-            dst[(ri + i) + (ci + j) * n] += s * a[i][j];
+            put(dst, ri + i, ci + j, s * a[i][j]);
 }
 
 /* Bearing b's 2x2 coefficient a (times s) between its journal (x, y of its node) and its
  * support, or ground when it has none: the force on the journal is -a (u_j - u_s), on the
  * support +a (u_j - u_s). */
 static void
-add_bearing(double *dst, size_t n, const core_model *m, size_t b, const double a[2][2], double s)
+add_bearing(const sink *dst, const core_model *m, size_t b, const double a[2][2], double s)
 {
     size_t dj = core_dof(m->bearing_node[b], CORE_DOF_X), ds = m->support_dof[b];
-    add_2x2(dst, n, dj, dj, a, s);
+    add_2x2(dst, dj, dj, a, s);
     if (ds == (size_t)-1)
         return;
-    add_2x2(dst, n, dj, ds, a, -s);
-    add_2x2(dst, n, ds, dj, a, -s);
-    add_2x2(dst, n, ds, ds, a, s);
+    add_2x2(dst, dj, ds, a, -s);
+    add_2x2(dst, ds, dj, a, -s);
+    add_2x2(dst, ds, ds, a, s);
 }
 
-static void add_rigid_mass(double *dst, size_t n, const core_model *m, double s)
+static void add_rigid_mass(const sink *dst, const core_model *m, double s)
 {
     for (size_t b = 0; b < m->unit.n_bodies; b++) {
         const core_rigid_body *rb = &m->bodies[b];
@@ -554,9 +623,108 @@ static void add_rigid_mass(double *dst, size_t n, const core_model *m, double s)
         const double diag[4] = {rb->mass, rb->mass, rb->jt, rb->jt};
         for (int d = 0; d < 4; d++) {
             size_t i = core_dof(node, d);
-            dst[i + i * n] += s * diag[d];
+            put(dst, i, i, s * diag[d]);
         }
     }
+}
+
+/* The one assembly of core_model_assemble and core_model_assemble_band (fe.h). */
+static core_code assemble(const core_model *model, double omega, const sink out[4], core_err *err)
+{
+    if (!isfinite(omega))
+        return core_err_set(err, CORE_E_NONFINITE, "core_model_assemble",
+                            "The spin is not finite.");
+    size_t n_el = model->n_nodes - 1;
+    double a = model->unit.damping_mass, b = model->unit.damping_stiffness;
+    const sink *M = out[0].a ? &out[0] : NULL, *C = out[1].a ? &out[1] : NULL;
+    const sink *G = out[2].a ? &out[2] : NULL, *K = out[3].a ? &out[3] : NULL;
+    for (int i = 0; i < 4; i++)
+        if (out[i].a)
+            memset(out[i].a, 0, sink_size(&out[i]) * sizeof(double));
+    for (size_t e = 0; e < n_el; e++) {
+        const double *ke = model->ke + e * CORE_FE_ELEM_SIZE;
+        const double *me = model->me + e * CORE_FE_ELEM_SIZE;
+        if (M)
+            add_element(M, e, me, 1.0);
+        if (K)
+            add_element(K, e, ke, 1.0);
+        if (G)
+            add_element(G, e, model->ge + e * CORE_FE_ELEM_SIZE, 1.0);
+        if (C) {
+            if (a != 0.0)
+                add_element(C, e, me, a);
+            if (b != 0.0)
+                add_element(C, e, ke, b);
+        }
+    }
+    if (M)
+        add_rigid_mass(M, model, 1.0);
+    if (C && a != 0.0)
+        add_rigid_mass(C, model, a);
+    if (G) {
+        for (size_t i = 0; i < model->unit.n_bodies; i++) {
+            size_t rx = core_dof(model->body_node[i], CORE_DOF_RX);
+            size_t ry = core_dof(model->body_node[i], CORE_DOF_RY);
+            put(G, rx, ry, model->bodies[i].jp);
+            put(G, ry, rx, -model->bodies[i].jp);
+        }
+    }
+    for (size_t i = 0; i < model->unit.n_bearings; i++) {
+        core_bearing_coef c;
+        core_model_bearing_coef(model, i, omega, &c);
+        if (M)
+            add_bearing(M, model, i, c.m, 1.0);
+        if (K)
+            add_bearing(K, model, i, c.k, 1.0);
+        if (C) {
+            add_bearing(C, model, i, c.c, 1.0);
+            if (a != 0.0)
+                add_bearing(C, model, i, c.m, a);
+            if (b != 0.0)
+                add_bearing(C, model, i, c.k, b);
+        }
+        size_t ds = model->support_dof[i];
+        if (ds == (size_t)-1)
+            continue;
+        /* the support: point mass on its own DOFs, spring and damper to ground; it is part
+         * of the structure, so a M + b K_struct includes it like the bearings */
+        const core_bearing *br = &model->bearings[i];
+        const double ms[2][2] = {{br->support_m, 0.0}, {0.0, br->support_m}};
+        if (M)
+            add_2x2(M, ds, ds, ms, 1.0);
+        if (K)
+            add_2x2(K, ds, ds, br->support_k, 1.0);
+        if (C) {
+            add_2x2(C, ds, ds, br->support_c, 1.0);
+            if (a != 0.0)
+                add_2x2(C, ds, ds, ms, a);
+            if (b != 0.0)
+                add_2x2(C, ds, ds, br->support_k, b);
+        }
+    }
+    /* The magnetic pull is a negative stiffness, never part of K_struct in C. */
+    const double *km = NULL;
+    double km_buf[16];
+    if (K && model->km_fn) {
+        core_code rc = model->km_fn(model->km_ctx, omega, km_buf, err);
+        if (rc != CORE_OK)
+            return rc;
+        km = km_buf;
+    } else if (K && model->unit.has_generator && model->unit.generator.model == CORE_UMP_LINEAR) {
+        km = model->km;
+    }
+    if (km) {
+        size_t d = core_dof(model->gen_node, CORE_DOF_X);
+        for (size_t j = 0; j < 4; j++)
+            for (size_t i = 0; i < 4; i++)
+                put(K, d + i, d + j, -km[i + 4 * j]);
+    }
+    const char *const names[4] = {"M", "C", "G", "K"};
+    for (int i = 0; i < 4; i++)
+        if (out[i].a && !finite_all(out[i].a, sink_size(&out[i])))
+            return core_err_set(err, CORE_E_NONFINITE, names[i],
+                                "The assembled matrix %s has a non-finite entry.", names[i]);
+    return CORE_OK;
 }
 
 core_code core_model_assemble(const core_model *model,
@@ -567,97 +735,33 @@ core_code core_model_assemble(const core_model *model,
                               double *K,
                               core_err *err)
 {
-    if (!isfinite(omega))
-        return core_err_set(err, CORE_E_NONFINITE, __func__, "The spin is not finite.");
-    size_t n = core_model_n_dof(model), n_el = model->n_nodes - 1;
-    double a = model->unit.damping_mass, b = model->unit.damping_stiffness;
-    double *out[4] = {M, C, G, K};
-    for (int i = 0; i < 4; i++)
-        if (out[i])
-            memset(out[i], 0, n * n * sizeof(double));
-    for (size_t e = 0; e < n_el; e++) {
-        const double *ke = model->ke + e * CORE_FE_ELEM_SIZE;
-        const double *me = model->me + e * CORE_FE_ELEM_SIZE;
-        if (M)
-            add_element(M, n, e, me, 1.0);
-        if (K)
-            add_element(K, n, e, ke, 1.0);
-        if (G)
-            add_element(G, n, e, model->ge + e * CORE_FE_ELEM_SIZE, 1.0);
-        if (C) {
-            if (a != 0.0)
-                add_element(C, n, e, me, a);
-            if (b != 0.0)
-                add_element(C, n, e, ke, b);
-        }
-    }
-    if (M)
-        add_rigid_mass(M, n, model, 1.0);
-    if (C && a != 0.0)
-        add_rigid_mass(C, n, model, a);
-    if (G) {
-        for (size_t i = 0; i < model->unit.n_bodies; i++) {
-            size_t rx = core_dof(model->body_node[i], CORE_DOF_RX);
-            size_t ry = core_dof(model->body_node[i], CORE_DOF_RY);
-            G[rx + ry * n] += model->bodies[i].jp;
-            G[ry + rx * n] -= model->bodies[i].jp;
-        }
-    }
-    for (size_t i = 0; i < model->unit.n_bearings; i++) {
-        core_bearing_coef c;
-        core_model_bearing_coef(model, i, omega, &c);
-        if (M)
-            add_bearing(M, n, model, i, c.m, 1.0);
-        if (K)
-            add_bearing(K, n, model, i, c.k, 1.0);
-        if (C) {
-            add_bearing(C, n, model, i, c.c, 1.0);
-            if (a != 0.0)
-                add_bearing(C, n, model, i, c.m, a);
-            if (b != 0.0)
-                add_bearing(C, n, model, i, c.k, b);
-        }
-        size_t ds = model->support_dof[i];
-        if (ds == (size_t)-1)
-            continue;
-        /* the support: point mass on its own DOFs, spring and damper to ground; it is part
-         * of the structure, so a M + b K_struct includes it like the bearings */
-        const core_bearing *br = &model->bearings[i];
-        const double ms[2][2] = {{br->support_m, 0.0}, {0.0, br->support_m}};
-        if (M)
-            add_2x2(M, n, ds, ds, ms, 1.0);
-        if (K)
-            add_2x2(K, n, ds, ds, br->support_k, 1.0);
-        if (C) {
-            add_2x2(C, n, ds, ds, br->support_c, 1.0);
-            if (a != 0.0)
-                add_2x2(C, n, ds, ds, ms, a);
-            if (b != 0.0)
-                add_2x2(C, n, ds, ds, br->support_k, b);
-        }
-    }
-    /* The magnetic pull is a negative stiffness, never part of K_struct in C. */
-    if (K && model->km_fn) {
-        double km[16];
-        core_code rc = model->km_fn(model->km_ctx, omega, km, err);
-        if (rc != CORE_OK)
-            return rc;
-        size_t d = core_dof(model->gen_node, CORE_DOF_X);
-        for (size_t j = 0; j < 4; j++)
-            for (size_t i = 0; i < 4; i++)
-                K[(d + i) + (d + j) * n] -= km[i + 4 * j];
-    } else if (K && model->unit.has_generator && model->unit.generator.model == CORE_UMP_LINEAR) {
-        size_t d = core_dof(model->gen_node, CORE_DOF_X);
-        for (size_t j = 0; j < 4; j++)
-            for (size_t i = 0; i < 4; i++)
-                K[(d + i) + (d + j) * n] -= model->km[i + 4 * j];
-    }
-    const char *const names[4] = {"M", "C", "G", "K"};
-    for (int i = 0; i < 4; i++)
-        if (out[i] && !finite_all(out[i], n * n))
-            return core_err_set(err, CORE_E_NONFINITE, names[i],
-                                "The assembled matrix %s has a non-finite entry.", names[i]);
-    return CORE_OK;
+    size_t n = core_model_n_dof(model);
+    const sink out[4] = {{M, n, NULL, 0}, {C, n, NULL, 0}, {G, n, NULL, 0}, {K, n, NULL, 0}};
+    return assemble(model, omega, out, err);
+}
+
+size_t core_model_band_kd(const core_model *model)
+{
+    return model->band_kd;
+}
+
+void core_model_band_order(const core_model *model, size_t *pos)
+{
+    memcpy(pos, model->band_pos, core_model_n_dof(model) * sizeof *pos);
+}
+
+core_code core_model_assemble_band(const core_model *model,
+                                   double omega,
+                                   double *M,
+                                   double *C,
+                                   double *G,
+                                   double *K,
+                                   core_err *err)
+{
+    size_t n = core_model_n_dof(model), kd = model->band_kd;
+    const size_t *p = model->band_pos;
+    const sink out[4] = {{M, n, p, kd}, {C, n, p, kd}, {G, n, p, kd}, {K, n, p, kd}};
+    return assemble(model, omega, out, err);
 }
 
 void core_model_ump_linear(const core_model *model, double km[16])

@@ -15,8 +15,9 @@
 #include "core/err.h"
 #include "core/unit.h"
 
-/* Most nodes a mesh may have (core_model_create returns CORE_E_LIMIT beyond it). */
-#define CORE_MAX_NODES 2000
+/* Most nodes a mesh may have (core_model_create returns CORE_E_LIMIT beyond it): element
+ * matrices are 1.5 KiB per element; the caps of what a request may ask live in api/limits.h. */
+#define CORE_MAX_NODES 8192
 
 enum { CORE_DOF_X = 0, CORE_DOF_Y = 1, CORE_DOF_RX = 2, CORE_DOF_RY = 3, CORE_DOF_PER_NODE = 4 };
 
@@ -107,6 +108,24 @@ core_code core_model_assemble(const core_model *model,
                               double *G,
                               double *K,
                               core_err *err);
+
+/* Banded storage (issue 12). In band order each bearing support's two DOFs follow its journal
+ * node's four (core_model_n_dof rows in all), so every matrix of core_model_assemble is
+ * banded with half-bandwidth core_model_band_kd (9 with one support per node, 7 without).
+ * core_model_band_order writes pos[dof] = the DOF's row in band order (n_dof entries).
+ * core_model_assemble_band assembles the same M, C, G, K as core_model_assemble, band-ordered,
+ * in LAPACK general band storage with kl = ku = kd: entry (i, j) at a[kd + i - j + j ld],
+ * ld = 2 kd + 1, each array (2 kd + 1) n_dof doubles; any pointer may be NULL. Returns as
+ * core_model_assemble. */
+size_t core_model_band_kd(const core_model *model);
+void core_model_band_order(const core_model *model, size_t *pos);
+core_code core_model_assemble_band(const core_model *model,
+                                   double omega,
+                                   double *M,
+                                   double *C,
+                                   double *G,
+                                   double *K,
+                                   core_err *err);
 
 /* The 4x4 linear magnetic-pull stiffness K_M on the hub DOFs [x, y, rx, ry] (MODEL §5),
  * column-major into km[16]; zero when the unit has no generator or model != LINEAR.

@@ -630,9 +630,10 @@ T_TEST(fe_error_paths)
 
 T_TEST(fe_node_limit)
 {
-    /* 1999 elements = 2000 nodes is the limit; 2000 elements, or a component splitting an
-     * element of the 1999, exceed it. */
-    core_section s[2] = {steel(1.0, 0.1, 0.0, 1000), steel(1.0, 0.1, 0.0, 999)};
+    /* CORE_MAX_NODES - 1 elements = CORE_MAX_NODES nodes is the limit; one element more, or a
+     * component splitting an element, exceed it. */
+    core_section s[2] = {steel(1.0, 0.1, 0.0, CORE_MAX_NODES / 2),
+                         steel(1.0, 0.1, 0.0, CORE_MAX_NODES / 2 - 1)};
     core_unit u = bare_unit(s, 2, CORE_THEORY_EULER_BERNOULLI);
     core_model *m = NULL;
     T_CHECK_EQ(core_model_create(&u, &m, NULL), CORE_OK);
@@ -649,7 +650,7 @@ T_TEST(fe_node_limit)
     T_CHECK_EQ(core_model_create(&u, &m, &err), CORE_E_LIMIT);
     T_CHECK(m == NULL);
     u.n_bodies = 0;
-    s[1].elements = 1000;
+    s[1].elements = CORE_MAX_NODES / 2;
     T_CHECK_EQ(core_model_create(&u, &m, NULL), CORE_E_LIMIT);
     s[1].elements = (size_t)-1 / 2;
     T_CHECK_EQ(core_model_create(&u, &m, NULL), CORE_E_LIMIT);

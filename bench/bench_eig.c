@@ -1,0 +1,204 @@
+/* bench/bench_eig.c — the banded eigen-solver against the dense one (issue 12, "Benchmark"):
+ * Campbell sweeps (101 speeds, 8 modes, orders 1 and 2) of examples/kaplan_45mw.json with its
+ * shaft refined to 8, 32, 128, 512 and 2048 elements, through the core API on one thread, in
+ * ms per speed for the banded and (up to 512 elements) the dense path, the growth
+ * t(2048) / t(128) of the banded one, and the largest relative frequency difference between
+ * the two where both ran. Prints figures and ratios only; nonzero only when a run fails. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "api/report.h"
+#include "api/unit.h"
+#include "bench/bench.h"
+#include "core/campbell.h"
+#include "core/eig.h"
+#include "core/fe.h"
+
+#define BE_SPEEDS 101
+#define BE_MODES  8
+#define BE_PI     3.14159265358979323846
+
+static double be_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static char *be_read(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *s = n >= 0 ? malloc((size_t)n + 1) : NULL;
+    if (s && fread(s, 1, (size_t)n, f) != (size_t)n) {
+        free(s);
+        s = NULL;
+    }
+    if (s)
+        s[n] = '\0';
+    fclose(f);
+    return s;
+}
+
+/* The unit's model with its shaft split into `elements` elements in all (each section gets
+ * a share proportional to its length, at least one). */
+static core_model *be_model(const core_unit *base, size_t elements)
+{
+    core_unit u = *base;
+    core_section *sec = malloc(u.n_sections * sizeof *sec);
+    if (!sec)
+        return NULL;
+    double len = 0;
+    for (size_t i = 0; i < u.n_sections; i++)
+        len += u.sections[i].length;
+    size_t left = elements;
+    for (size_t i = 0; i < u.n_sections; i++) {
+        sec[i] = u.sections[i];
+        size_t e =
+            i + 1 == u.n_sections ? left : (size_t)llround((double)elements * sec[i].length / len);
+        if (e < 1)
+            e = 1;
+        if (e > left - (u.n_sections - 1 - i))
+            e = left - (u.n_sections - 1 - i);
+        sec[i].elements = e;
+        left -= e;
+    }
+    u.sections = sec;
+    core_model *m = NULL;
+    core_err err;
+    core_err_clear(&err);
+    if (core_model_create(&u, &m, &err) != CORE_OK) {
+        fprintf(stderr, "bench_eig: %zu elements: %s\n", elements, err.detail);
+        m = NULL;
+    }
+    free(sec);
+    return m;
+}
+
+/* One sweep; seconds, or -1 on failure. *out keeps the sweep. */
+static double
+be_sweep(const core_model *m, const double *w, core_eig_solver solver, core_campbell **out)
+{
+    static const double orders[] = {1.0, 2.0};
+    core_campbell_opts o = {BE_MODES, 2, orders, 0, 0};
+    core_err err;
+    core_err_clear(&err);
+    double t0 = be_now();
+    if (core_campbell_create(m, w, BE_SPEEDS, &o, out, &err) != CORE_OK ||
+        core_campbell_set_solver(*out, solver, &err) != CORE_OK ||
+        core_campbell_run_range(*out, 0, BE_SPEEDS, NULL, NULL, &err) != CORE_OK ||
+        core_campbell_finish(*out, &err) != CORE_OK) {
+        fprintf(stderr, "bench_eig: %s sweep: %s: %s\n", core_eig_solver_name(solver), err.where,
+                err.detail);
+        return -1;
+    }
+    return be_now() - t0;
+}
+
+/* Dense modal solves at the speeds w[idx[0..n)] : seconds per speed (-1 on failure), and the
+ * largest relative difference of the 8 lowest frequencies to the banded sweep cb there. */
+static double be_dense(const core_model *m,
+                       const double *w,
+                       const size_t *idx,
+                       size_t n,
+                       const core_campbell *cb,
+                       double *diff)
+{
+    core_err err;
+    core_err_clear(&err);
+    core_eig_ws *ws = core_eig_ws_create_solver(m, CORE_EIG_DENSE, &err);
+    core_modes *md = core_modes_create(core_model_n_dof(m), core_model_n_nodes(m), BE_MODES, &err);
+    double t = -1;
+    *diff = 0;
+    if (ws && md) {
+        double sum = 0;
+        size_t k;
+        for (k = 0; k < n; k++) {
+            double t0 = be_now();
+            if (core_eig_modes(m, w[idx[k]], ws, md, &err) != CORE_OK)
+                break;
+            sum += be_now() - t0;
+            const core_modes *mb = core_campbell_modes_at(cb, idx[k]);
+            for (size_t j = 0; j < md->n_modes && j < mb->n_modes; j++) {
+                double d = fabs(mb->modes[j].wd - md->modes[j].wd) / md->modes[j].wd;
+                if (d > *diff)
+                    *diff = d;
+            }
+        }
+        if (k == n)
+            t = sum / (double)n;
+    }
+    if (t < 0)
+        fprintf(stderr, "bench_eig: dense solve: %s\n", err.detail);
+    core_modes_destroy(md);
+    core_eig_ws_destroy(ws);
+    return t;
+}
+
+int bench_eig(void)
+{
+    static const size_t sizes[] = {8, 32, 128, 512, 2048};
+    char *json = be_read("examples/kaplan_45mw.json");
+    api_unit *unit = NULL;
+    api_report rep;
+    api_report_init(&rep);
+    if (!json || api_unit_parse(json, strlen(json), &unit, &rep) != CORE_OK) {
+        fprintf(stderr, "bench_eig: cannot read examples/kaplan_45mw.json\n");
+        free(json);
+        return 1;
+    }
+    const core_unit *u = api_unit_core(unit);
+    double w[BE_SPEEDS], top = 2.0 * (u->rated_speed > 0 ? u->rated_speed : 125 * BE_PI / 30);
+    size_t all[BE_SPEEDS];
+    static const size_t few[] = {0, 50, 100}; /* a dense solve at 512 elements takes seconds */
+    for (size_t s = 0; s < BE_SPEEDS; s++) {
+        w[s] = top * (double)s / (BE_SPEEDS - 1);
+        all[s] = s;
+    }
+    int status = 0;
+    double tb[5] = {0};
+    for (size_t k = 0; k < 5; k++) {
+        core_model *m = be_model(u, sizes[k]);
+        if (!m) {
+            status = 1;
+            continue;
+        }
+        core_campbell *cbb = NULL;
+        double t = be_sweep(m, w, CORE_EIG_BANDED, &cbb);
+        tb[k] = t / BE_SPEEDS;
+        if (t < 0)
+            status = 1;
+        double td = 0, diff = 0;
+        if (cbb && sizes[k] <= 512) {
+            td = sizes[k] < 512 ? be_dense(m, w, all, BE_SPEEDS, cbb, &diff)
+                                : be_dense(m, w, few, 3, cbb, &diff);
+            if (td < 0)
+                status = 1;
+        }
+        if (td > 0)
+            printf("eig: %4zu elements (%5zu DOF): banded %8.3f ms/speed, dense %9.3f ms/speed "
+                   "(%s speeds), dense/banded %.1f, max rel. wd difference %.1e\n",
+                   sizes[k], core_model_n_dof(m), tb[k] * 1e3, td * 1e3,
+                   sizes[k] < 512 ? "101" : "3", td / tb[k], diff);
+        else
+            printf("eig: %4zu elements (%5zu DOF): banded %8.3f ms/speed, dense not run\n",
+                   sizes[k], core_model_n_dof(m), tb[k] * 1e3);
+        fflush(stdout);
+        core_campbell_destroy(cbb);
+        core_model_destroy(m);
+    }
+    if (tb[2] > 0 && tb[4] > 0)
+        printf("eig: banded growth t(2048)/t(128) = %.1f (linear 16, target <= 24); targets "
+               "<= 2 ms/speed at 128, <= 40 ms/speed at 2048\n",
+               tb[4] / tb[2]);
+    api_unit_destroy(unit);
+    free(json);
+    return status;
+}

@@ -1,0 +1,861 @@
+/* core/eig_banded.c — the lowest roots of det(lambda^2 M + lambda D + K) = 0, D = C + omega G,
+ * for meshes too large for the dense 2n x 2n eigen-solve (issue 12; MODEL §3).
+ *
+ * Shift-invert on the first-order pencil A s = lambda B s, A = [[0, I], [-K, -D]],
+ * B = [[I, 0], [0, M]] (core/eig.c's pencil): OP = (A - sigma B)^-1 B has the eigenvalues
+ * theta = 1 / (lambda - sigma), so the roots nearest the real shift sigma are OP's largest, and
+ * the infinite roots of a singular M (massless DOFs) go to theta = 0, out of the way. OP is
+ * applied without forming it: for s = OP y, y = [y1; y2],
+ *   P(sigma) s1 = -(M y2 + (D + sigma M) y1),   s2 = y1 + sigma s1,
+ * with P(sigma) = sigma^2 M + sigma D + K factored once per speed by LAPACK dgbtrf (real band
+ * LU, O(n kd^2)) and M, D, K kept in band storage (core_model_assemble_band): every step is
+ * O(n kd), memory O(n (kd + basis)).
+ *
+ * The Krylov solver is a block Krylov–Schur iteration (Stewart, SIAM J. Matrix Anal. Appl. 23
+ * (2001) 601; block size 2 so that the double roots of an isotropic rotor at rest, one per
+ * plane, are both found: a single-vector Krylov space holds one vector of a multiple
+ * eigenvalue). OP is real, so the whole iteration runs in real arithmetic: the restart keeps
+ * a real Schur form (dgees, dtrsen), the Ritz pairs come from dtrevc. ARPACK-NG (the library
+ * scipy and ROSS use) is not used: its Fortran SAVE variables make dnaupd/znaupd
+ * non-reentrant (opencollab/arpack-ng issue 162; scipy wraps it in a process-wide lock, scipy
+ * PR 5848), while core runs Campbell ranges concurrently and may hold no global lock
+ * (STYLE T1). The small dense kernels are LAPACK's, the large ones BLAS dgemv/dgemm.
+ *
+ * Completeness: the converged roots are the ones nearest sigma; the count of roots inside the
+ * circle |lambda - sigma| = R (R in a gap of the converged moduli) is checked independently by
+ * the argument principle on det P(lambda) = prod of the band LU's pivots (real coefficients:
+ * the upper half circle gives half the winding), so a root the Krylov space missed shows as a
+ * count mismatch and is searched again (larger basis, fresh start vectors) instead of
+ * leaving a silent gap. */
+#include <complex.h>
+#include <lapacke.h>
+#include <limits.h>
+#include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "core/eig_int.h"
+#include "core/mem.h"
+
+/* Fortran BLAS (every libblas provides these; LAPACKE has no BLAS entry points). */
+extern void dgemv_(const char *trans,
+                   const int *m,
+                   const int *n,
+                   const double *alpha,
+                   const double *a,
+                   const int *lda,
+                   const double *x,
+                   const int *incx,
+                   const double *beta,
+                   double *y,
+                   const int *incy);
+extern void dgemm_(const char *ta,
+                   const char *tb,
+                   const int *m,
+                   const int *n,
+                   const int *k,
+                   const double *alpha,
+                   const double *a,
+                   const int *lda,
+                   const double *b,
+                   const int *ldb,
+                   const double *beta,
+                   double *c,
+                   const int *ldc);
+
+#define BLOCK 2 /* Krylov block size (file comment) */
+#define PI    3.14159265358979323846
+
+struct core_eigb_ws {
+    size_t n, kd, ld, ldlu, N; /* N = 2 n: the first-order state */
+    size_t *pos;               /* DOF -> band row */
+    double *M, *C, *G, *K, *D; /* band storage, ld x n */
+    double *lu;                /* dgbtrf factors of P(sigma), ldlu x n */
+    lapack_int *ipiv;
+    double complex *zlu; /* zgbtrf factors of P(lambda) on the counting circle */
+    lapack_int *zipiv;
+    double sigma;
+    double nM, nD, nK; /* Frobenius norms (residuals) */
+    /* Krylov basis and projected matrices, for up to mcap expanded vectors */
+    size_t mcap;
+    double *V, *W; /* N x (mcap + BLOCK), scratch N x (mcap + BLOCK) */
+    double *H;     /* (mcap + BLOCK) x mcap, ld mcap + BLOCK */
+    double *S, *Q; /* mcap x mcap */
+    double *wr, *wi, *Y, *h, *dwork;
+    lapack_int *iwork, *sel;
+    size_t ldwork, liwork;
+    /* warm start across speeds: the previous solve's wanted Ritz vectors combined */
+    double *start; /* N x BLOCK */
+    int warm;
+    size_t nev_hint;
+    uint64_t rng;
+    /* results: roots and displacement vectors (original DOF order) */
+    size_t cap, n_roots;
+    double complex *lam;
+    double complex *vec; /* cap x n */
+    double *res;
+    double radius;
+    int exhausted; /* the last Krylov-Schur run met theta ~ 0: every finite root is in */
+};
+
+static double urand(uint64_t *s)
+{
+    /* xorshift64*: a deterministic start per solve (the same input gives the same output) */
+    *s ^= *s >> 12;
+    *s ^= *s << 25;
+    *s ^= *s >> 27;
+    return (double)((*s * 2685821657736338717ULL) >> 11) / 9007199254740992.0 - 0.5;
+}
+
+void core_eigb_ws_destroy(core_eigb_ws *ws)
+{
+    if (!ws)
+        return;
+    core_free(ws->res);
+    core_free(ws->vec);
+    core_free(ws->lam);
+    core_free(ws->start);
+    core_free(ws->sel);
+    core_free(ws->iwork);
+    core_free(ws->dwork);
+    core_free(ws->h);
+    core_free(ws->Y);
+    core_free(ws->wi);
+    core_free(ws->wr);
+    core_free(ws->Q);
+    core_free(ws->S);
+    core_free(ws->H);
+    core_free(ws->W);
+    core_free(ws->V);
+    core_free(ws->zipiv);
+    core_free(ws->zlu);
+    core_free(ws->ipiv);
+    core_free(ws->lu);
+    core_free(ws->D);
+    core_free(ws->K);
+    core_free(ws->G);
+    core_free(ws->C);
+    core_free(ws->M);
+    core_free(ws->pos);
+    core_free(ws);
+}
+
+/* (Re)allocate the Krylov arrays for mcap expanded vectors and cap roots. */
+static int ks_alloc(core_eigb_ws *ws, size_t mcap)
+{
+    size_t N = ws->N, mb = mcap + BLOCK;
+    core_free(ws->V);
+    core_free(ws->W);
+    core_free(ws->H);
+    core_free(ws->S);
+    core_free(ws->Q);
+    core_free(ws->wr);
+    core_free(ws->wi);
+    core_free(ws->Y);
+    core_free(ws->h);
+    core_free(ws->dwork);
+    core_free(ws->iwork);
+    core_free(ws->sel);
+    core_free(ws->lam);
+    core_free(ws->vec);
+    core_free(ws->res);
+    ws->mcap = mcap;
+    ws->cap = mcap;
+    ws->ldwork = 8 * mb + mb * mb;
+    ws->liwork = mb * mb + 8;
+    ws->V = core_malloc(N * mb * sizeof *ws->V);
+    ws->W = core_malloc(N * mb * sizeof *ws->W);
+    ws->H = core_calloc(mb * mcap, sizeof *ws->H);
+    ws->S = core_malloc(mcap * mcap * sizeof *ws->S);
+    ws->Q = core_malloc(mcap * mcap * sizeof *ws->Q);
+    ws->wr = core_malloc(mcap * sizeof *ws->wr);
+    ws->wi = core_malloc(mcap * sizeof *ws->wi);
+    ws->Y = core_malloc(mcap * mcap * sizeof *ws->Y);
+    ws->h = core_malloc(mb * sizeof *ws->h);
+    ws->dwork = core_malloc(ws->ldwork * sizeof *ws->dwork);
+    ws->iwork = core_malloc(ws->liwork * sizeof *ws->iwork);
+    ws->sel = core_malloc(mcap * sizeof *ws->sel);
+    ws->lam = core_malloc(mcap * sizeof *ws->lam);
+    ws->vec = core_malloc(mcap * ws->n * sizeof *ws->vec);
+    ws->res = core_malloc(mcap * sizeof *ws->res);
+    return ws->V && ws->W && ws->H && ws->S && ws->Q && ws->wr && ws->wi && ws->Y && ws->h &&
+           ws->dwork && ws->iwork && ws->sel && ws->lam && ws->vec && ws->res;
+}
+
+core_eigb_ws *core_eigb_ws_create(const core_model *model, core_err *err)
+{
+    size_t n = core_model_n_dof(model), kd = core_model_band_kd(model);
+    if (n == 0 || n > INT_MAX / 4 / (3 * kd + 1)) {
+        core_err_set(err, CORE_E_LIMIT, "core_eigb_ws_create",
+                     "%zu DOFs are too many for the banded eigen-solver", n);
+        return NULL;
+    }
+    core_eigb_ws *ws = core_calloc(1, sizeof *ws);
+    if (!ws)
+        goto nomem;
+    ws->n = n;
+    ws->kd = kd;
+    ws->ld = 2 * kd + 1;
+    ws->ldlu = 3 * kd + 1;
+    ws->N = 2 * n;
+    size_t band = ws->ld * n;
+    ws->pos = core_malloc(n * sizeof *ws->pos);
+    ws->M = core_malloc(band * sizeof *ws->M);
+    ws->C = core_malloc(band * sizeof *ws->C);
+    ws->G = core_malloc(band * sizeof *ws->G);
+    ws->K = core_malloc(band * sizeof *ws->K);
+    ws->D = core_malloc(band * sizeof *ws->D);
+    ws->lu = core_malloc(ws->ldlu * n * sizeof *ws->lu);
+    ws->zlu = core_malloc(ws->ldlu * n * sizeof *ws->zlu);
+    ws->ipiv = core_malloc(n * sizeof *ws->ipiv);
+    ws->zipiv = core_malloc(n * sizeof *ws->zipiv);
+    ws->start = core_malloc(ws->N * BLOCK * sizeof *ws->start);
+    if (!ws->pos || !ws->M || !ws->C || !ws->G || !ws->K || !ws->D || !ws->lu || !ws->zlu ||
+        !ws->ipiv || !ws->zipiv || !ws->start)
+        goto nomem;
+    core_model_band_order(model, ws->pos);
+    return ws;
+nomem:
+    core_err_set(err, CORE_E_NOMEM, "core_eigb_ws_create",
+                 "out of memory for the banded eigen-solver workspace");
+    core_eigb_ws_destroy(ws);
+    return NULL;
+}
+
+/* ---- band operations ------------------------------------------------------------------ */
+
+/* y += a x for the band matrix a (ld = 2 kd + 1). */
+static void band_mv(const core_eigb_ws *ws, const double *a, const double *x, double *y)
+{
+    size_t n = ws->n, kd = ws->kd, ld = ws->ld;
+    for (size_t j = 0; j < n; j++) {
+        double xj = x[j];
+        if (xj == 0)
+            continue;
+        size_t i0 = j > kd ? j - kd : 0, i1 = j + kd < n ? j + kd + 1 : n;
+        const double *col = a + kd - j + j * ld;
+        for (size_t i = i0; i < i1; i++)
+            y[i] += col[i] * xj;
+    }
+}
+
+/* The same for a complex vector. */
+static void
+band_mvz(const core_eigb_ws *ws, const double *a, const double complex *x, double complex *y)
+{
+    size_t n = ws->n, kd = ws->kd, ld = ws->ld;
+    for (size_t j = 0; j < n; j++) {
+        double complex xj = x[j];
+        size_t i0 = j > kd ? j - kd : 0, i1 = j + kd < n ? j + kd + 1 : n;
+        const double *col = a + kd - j + j * ld;
+        for (size_t i = i0; i < i1; i++)
+            y[i] += col[i] * xj;
+    }
+}
+
+static double band_fro(const core_eigb_ws *ws, const double *a)
+{
+    double s = 0;
+    for (size_t i = 0; i < ws->ld * ws->n; i++)
+        s += a[i] * a[i];
+    return sqrt(s);
+}
+
+/* Factor P(sigma) (real). Returns the dgbtrf info. */
+static lapack_int factor_real(core_eigb_ws *ws, double sigma)
+{
+    size_t n = ws->n, kd = ws->kd, ld = ws->ld, ldlu = ws->ldlu;
+    for (size_t j = 0; j < n; j++) {
+        double *dst = ws->lu + j * ldlu;
+        for (size_t r = 0; r < kd; r++)
+            dst[r] = 0;
+        for (size_t r = 0; r < ld; r++) {
+            size_t q = r + j * ld;
+            dst[kd + r] = ws->K[q] + sigma * (ws->D[q] + sigma * ws->M[q]);
+        }
+    }
+    return LAPACKE_dgbtrf_work(LAPACK_COL_MAJOR, (lapack_int)n, (lapack_int)n, (lapack_int)kd,
+                               (lapack_int)kd, ws->lu, (lapack_int)ldlu, ws->ipiv);
+}
+
+/* s = OP y (file comment), y and s of length N, band order. */
+static void apply_op(core_eigb_ws *ws, const double *y, double *s)
+{
+    size_t n = ws->n;
+    const double *y1 = y, *y2 = y + n;
+    double *s1 = s, *s2 = s + n;
+    memset(s1, 0, n * sizeof *s1);
+    band_mv(ws, ws->M, y2, s1);
+    band_mv(ws, ws->D, y1, s1);
+    if (ws->sigma != 0)
+        for (size_t i = 0; i < n; i++)
+            s2[i] = ws->sigma * y1[i];
+    else
+        memset(s2, 0, n * sizeof *s2);
+    if (ws->sigma != 0) {
+        /* (D + sigma M) y1 = D y1 + M (sigma y1) */
+        band_mv(ws, ws->M, s2, s1);
+    }
+    for (size_t i = 0; i < n; i++)
+        s1[i] = -s1[i];
+    LAPACKE_dgbtrs_work(LAPACK_COL_MAJOR, 'N', (lapack_int)n, (lapack_int)ws->kd,
+                        (lapack_int)ws->kd, 1, ws->lu, (lapack_int)ws->ldlu, ws->ipiv, s1,
+                        (lapack_int)n);
+    for (size_t i = 0; i < n; i++)
+        s2[i] = y1[i] + ws->sigma * s1[i];
+}
+
+/* ---- block Krylov–Schur ------------------------------------------------------------------ */
+
+static double dot(size_t n, const double *a, const double *b)
+{
+    double s = 0;
+    for (size_t i = 0; i < n; i++)
+        s += a[i] * b[i];
+    return s;
+}
+
+/* Orthogonalize w against V[:, 0:k] twice (CGS2), h[0:k] = the coefficients; returns |w|. */
+static double orth(core_eigb_ws *ws, size_t k, double *w, double *h)
+{
+    int N = (int)ws->N, ik = (int)k, one = 1;
+    double d1 = 1, d0 = 0, dm = -1;
+    for (size_t i = 0; i < k; i++)
+        h[i] = 0;
+    if (k > 0) {
+        double *t = ws->dwork; /* k entries */
+        for (int pass = 0; pass < 2; pass++) {
+            dgemv_("T", &N, &ik, &d1, ws->V, &N, w, &one, &d0, t, &one);
+            dgemv_("N", &N, &ik, &dm, ws->V, &N, t, &one, &d1, w, &one);
+            for (size_t i = 0; i < k; i++)
+                h[i] += t[i];
+        }
+    }
+    return sqrt(dot(ws->N, w, w));
+}
+
+/* A random unit vector orthogonal to V[:, 0:k] into w. */
+static void random_orth(core_eigb_ws *ws, size_t k, double *w)
+{
+    for (int tries = 0; tries < 4; tries++) {
+        for (size_t i = 0; i < ws->N; i++)
+            w[i] = urand(&ws->rng);
+        double nrm = orth(ws, k, w, ws->h);
+        if (nrm > 1e-8) {
+            for (size_t i = 0; i < ws->N; i++)
+                w[i] /= nrm;
+            return;
+        }
+    }
+}
+
+/* Largest-|theta| ordering of the real Schur form's eigenvalues: keep[] marks the p largest
+ * (a complex pair counts as two and is kept whole). Returns the number marked. */
+static size_t mark_largest(size_t m, const double *wr, const double *wi, size_t p, lapack_int *sel)
+{
+    size_t got = 0;
+    for (size_t i = 0; i < m; i++)
+        sel[i] = 0;
+    while (got < p) {
+        size_t best = m;
+        double bm = -1;
+        for (size_t i = 0; i < m; i++)
+            if (!sel[i] && hypot(wr[i], wi[i]) > bm) {
+                bm = hypot(wr[i], wi[i]);
+                best = i;
+            }
+        if (best == m)
+            break;
+        sel[best] = 1;
+        got++;
+        if (wi[best] != 0) { /* its partner is the neighbour with the opposite wi */
+            size_t q = wi[best] > 0 ? best + 1 : best - 1;
+            if (q < m && !sel[q]) {
+                sel[q] = 1;
+                got++;
+            }
+        }
+    }
+    return got;
+}
+
+/* Krylov–Schur for the nev largest |theta| of OP with m expanded vectors at most; on
+ * CORE_OK, ws->lam / ws->vec / ws->n_roots hold the converged roots lambda = sigma + 1/theta
+ * (both members of a complex pair), vectors only for Im lambda >= 0. */
+static core_code krylov_schur(core_eigb_ws *ws, size_t nev, size_t m, double tol, core_err *err)
+{
+    static const char fn[] = "core_eig_modes (banded)";
+    size_t N = ws->N, mb = ws->mcap + BLOCK; /* H's leading dimension */
+    int iN = (int)N;
+    double *V = ws->V, *H = ws->H;
+    memset(H, 0, mb * ws->mcap * sizeof *H);
+    /* start block: the warm start (previous speed's Ritz vectors) mixed with random parts */
+    for (size_t b = 0; b < BLOCK; b++) {
+        double *v = V + b * N;
+        double scale = 1;
+        if (ws->warm) {
+            memcpy(v, ws->start + b * N, N * sizeof *v);
+            scale = 0.05 * sqrt(dot(N, v, v) / (double)N);
+        } else
+            memset(v, 0, N * sizeof *v);
+        for (size_t i = 0; i < N; i++)
+            v[i] += scale * urand(&ws->rng);
+        double nrm = orth(ws, b, v, ws->h);
+        if (!(nrm > 0))
+            random_orth(ws, b, v);
+        else
+            for (size_t i = 0; i < N; i++)
+                v[i] /= nrm;
+    }
+    size_t k = 0; /* expanded vectors: OP V[:, 0:k] = V[:, 0:k+B] H[0:k+B, 0:k] */
+    int max_restarts = 60;
+    for (int it = 0; it < max_restarts; it++) {
+        for (; k < m; k++) {
+            double *w = V + (k + BLOCK) * N;
+            apply_op(ws, V + k * N, w);
+            double nrm = orth(ws, k + BLOCK, w, ws->h);
+            double hn = sqrt(dot(k + BLOCK, ws->h, ws->h));
+            memcpy(H + k * mb, ws->h, (k + BLOCK) * sizeof *H);
+            if (!(nrm > 1e-12 * hn)) { /* invariant subspace: continue with a fresh direction */
+                H[k + BLOCK + k * mb] = 0;
+                random_orth(ws, k + BLOCK, w);
+            } else {
+                H[k + BLOCK + k * mb] = nrm;
+                for (size_t i = 0; i < N; i++)
+                    w[i] /= nrm;
+            }
+        }
+        /* real Schur form S = Q T Q^T of the projected m x m matrix */
+        for (size_t j = 0; j < m; j++)
+            memcpy(ws->S + j * m, H + j * mb, m * sizeof *ws->S);
+        lapack_int sdim = 0, info;
+        info = LAPACKE_dgees_work(LAPACK_COL_MAJOR, 'V', 'N', NULL, (lapack_int)m, ws->S,
+                                  (lapack_int)m, &sdim, ws->wr, ws->wi, ws->Q, (lapack_int)m,
+                                  ws->dwork, (lapack_int)ws->ldwork, NULL);
+        if (info != 0)
+            return core_err_set(err, CORE_E_NOCONV, fn, "dgees failed (info %d)", (int)info);
+        /* wanted first: the nev largest |theta|, then the rest kept for the restart */
+        size_t p = nev + (m - nev) / 2;
+        if (p + 2 > m)
+            p = m > 2 ? m - 2 : m;
+        size_t nk = mark_largest(m, ws->wr, ws->wi, p, ws->sel);
+        double sep;
+        info = LAPACKE_dtrsen_work(LAPACK_COL_MAJOR, 'N', 'V', ws->sel, (lapack_int)m, ws->S,
+                                   (lapack_int)m, ws->Q, (lapack_int)m, ws->wr, ws->wi, &sdim, NULL,
+                                   &sep, ws->dwork, (lapack_int)ws->ldwork, ws->iwork,
+                                   (lapack_int)ws->liwork);
+        if (info != 0)
+            return core_err_set(err, CORE_E_NOCONV, fn, "dtrsen failed (info %d)", (int)info);
+        p = (size_t)sdim;
+        (void)nk;
+        /* wanted among the leading p: the nev largest again (the order inside is kept) */
+        size_t nw = mark_largest(p, ws->wr, ws->wi, nev, ws->sel);
+        /* theta ~ 0 are the infinite roots of a singular M: not wanted, and a sign that the
+         * finite spectrum is exhausted */
+        double thmax = 0;
+        for (size_t j = 0; j < p; j++)
+            if (hypot(ws->wr[j], ws->wi[j]) > thmax)
+                thmax = hypot(ws->wr[j], ws->wi[j]);
+        ws->exhausted = 0;
+        for (size_t j = 0; j < p; j++)
+            if (ws->sel[j] && hypot(ws->wr[j], ws->wi[j]) <= 1e-9 * thmax) {
+                ws->sel[j] = 0;
+                ws->exhausted = 1;
+            }
+        /* eigenvectors of the leading p x p block of T (upper quasi-triangular) */
+        lapack_int mout = 0;
+        info = LAPACKE_dtrevc_work(LAPACK_COL_MAJOR, 'R', 'A', NULL, (lapack_int)p, ws->S,
+                                   (lapack_int)m, NULL, 1, ws->Y, (lapack_int)p, (lapack_int)p,
+                                   &mout, ws->dwork);
+        if (info != 0)
+            return core_err_set(err, CORE_E_INTERNAL, fn, "dtrevc failed (info %d)", (int)info);
+        /* Ritz residuals |B Q y| / |y| with B = H[m:m+B, 0:m] */
+        size_t nconv = 0;
+        double *QB = ws->dwork; /* BLOCK x p: B Q[:, 0:p] */
+        for (size_t j = 0; j < p; j++)
+            for (size_t b = 0; b < BLOCK; b++) {
+                double s = 0;
+                for (size_t l = 0; l < m; l++)
+                    s += H[m + b + l * mb] * ws->Q[l + j * m];
+                QB[b + j * BLOCK] = s;
+            }
+        int all = 1;
+        for (size_t j = 0; j < p; j++) {
+            if (!ws->sel[j])
+                continue;
+            double r2 = 0, y2 = 0;
+            if (ws->wi[j] == 0) {
+                for (size_t b = 0; b < BLOCK; b++) {
+                    double s = 0;
+                    for (size_t l = 0; l < p; l++)
+                        s += QB[b + l * BLOCK] * ws->Y[l + j * p];
+                    r2 += s * s;
+                }
+                y2 = dot(p, ws->Y + j * p, ws->Y + j * p);
+            } else {
+                size_t c = ws->wi[j] > 0 ? j : j - 1; /* re in column c, im in c + 1 */
+                for (size_t b = 0; b < BLOCK; b++) {
+                    double sr = 0, si = 0;
+                    for (size_t l = 0; l < p; l++) {
+                        sr += QB[b + l * BLOCK] * ws->Y[l + c * p];
+                        si += QB[b + l * BLOCK] * ws->Y[l + (c + 1) * p];
+                    }
+                    r2 += sr * sr + si * si;
+                }
+                y2 = dot(p, ws->Y + c * p, ws->Y + c * p) +
+                     dot(p, ws->Y + (c + 1) * p, ws->Y + (c + 1) * p);
+            }
+            double th = hypot(ws->wr[j], ws->wi[j]);
+            if (sqrt(r2) <= tol * th * sqrt(y2))
+                nconv++;
+            else
+                all = 0;
+        }
+        (void)nw;
+        if (all) {
+            /* roots and vectors: x = V[:, 0:m] Q[:, 0:p] y, displacement rows only */
+            int im = (int)m, ip = (int)p, in = (int)ws->n;
+            double d1 = 1, d0 = 0;
+            /* Z = Q[:, 0:p] Y (m x p) over T (no longer needed), X = V[0:n, :] Z (n x p) */
+            double *Z = ws->S;
+            dgemm_("N", "N", &im, &ip, &ip, &d1, ws->Q, &im, ws->Y, &ip, &d0, Z, &im);
+            double *X = ws->W;
+            dgemm_("N", "N", &in, &ip, &im, &d1, V, &iN, Z, &im, &d0, X, &in);
+            /* warm start for the next speed: the wanted vectors summed (two mixes) */
+            memset(ws->start, 0, N * BLOCK * sizeof *ws->start);
+            double *zs = ws->h; /* m */
+            for (size_t b = 0; b < BLOCK; b++) {
+                for (size_t l = 0; l < m; l++)
+                    zs[l] = 0;
+                double wgt = 1;
+                for (size_t j = 0; j < p; j++)
+                    if (ws->sel[j]) {
+                        double nz = sqrt(dot(m, Z + j * m, Z + j * m));
+                        if (nz > 0)
+                            for (size_t l = 0; l < m; l++)
+                                zs[l] += wgt * Z[l + j * m] / nz;
+                        wgt = b ? -wgt * 1.37 : 1;
+                    }
+                int one = 1;
+                dgemv_("N", &iN, &im, &d1, V, &iN, zs, &one, &d0, ws->start + b * N, &one);
+            }
+            ws->warm = 1;
+            size_t r = 0;
+            for (size_t j = 0; j < p; j++) {
+                if (!ws->sel[j])
+                    continue;
+                double complex th = ws->wr[j] + I * ws->wi[j];
+                ws->lam[r] = ws->sigma + 1.0 / th;
+                double complex *v = ws->vec + r * ws->n;
+                size_t c = ws->wi[j] >= 0 ? j : j - 1;
+                double sgn = ws->wi[j] >= 0 ? 1 : -1; /* conj for the second of a pair */
+                for (size_t d = 0; d < ws->n; d++) {
+                    size_t q = ws->pos[d];
+                    double re = X[q + c * ws->n];
+                    double imv = ws->wi[j] != 0 ? X[q + (c + 1) * ws->n] : 0;
+                    v[d] = re + I * sgn * imv;
+                }
+                r++;
+            }
+            ws->n_roots = r;
+            return CORE_OK;
+        }
+        /* restart: keep the leading p Schur vectors */
+        {
+            int im = (int)m, ip = (int)p;
+            double d1 = 1, d0 = 0;
+            dgemm_("N", "N", &iN, &ip, &im, &d1, V, &iN, ws->Q, &im, &d0, ws->W, &iN);
+            memcpy(V, ws->W, N * p * sizeof *V);
+            memmove(V + p * N, V + m * N, BLOCK * N * sizeof *V);
+            double *QBk = ws->W; /* BLOCK x p, recomputed (dwork was reused) */
+            for (size_t j = 0; j < p; j++)
+                for (size_t b = 0; b < BLOCK; b++) {
+                    double s = 0;
+                    for (size_t l = 0; l < m; l++)
+                        s += H[m + b + l * mb] * ws->Q[l + j * m];
+                    QBk[b + j * BLOCK] = s;
+                }
+            memset(H, 0, mb * ws->mcap * sizeof *H);
+            for (size_t j = 0; j < p; j++) {
+                for (size_t i = 0; i < p; i++)
+                    H[i + j * mb] = ws->S[i + j * m];
+                for (size_t b = 0; b < BLOCK; b++)
+                    H[p + b + j * mb] = QBk[b + j * BLOCK];
+            }
+            k = p;
+        }
+        (void)nconv;
+    }
+    return core_err_set(err, CORE_E_NOCONV, fn,
+                        "the Krylov-Schur iteration did not converge in %d restarts (%zu roots)",
+                        max_restarts, nev);
+}
+
+/* ---- counting roots: the argument principle on det P --------------------------------------- */
+
+/* arg det P(lambda) (any branch) from a complex band LU; 0 on success, -1 when P(lambda) is
+ * singular (lambda is a root). */
+static int arg_det(core_eigb_ws *ws, double complex lam, double *arg)
+{
+    /* divided by the found roots' factors (count_roots), so that the phase varies slowly */
+    double known = 0;
+    for (size_t j = 0; j < ws->n_roots; j++)
+        known += carg(lam - ws->lam[j]);
+    size_t n = ws->n, kd = ws->kd, ld = ws->ld, ldlu = ws->ldlu;
+    for (size_t j = 0; j < n; j++) {
+        double complex *dst = ws->zlu + j * ldlu;
+        for (size_t r = 0; r < kd; r++)
+            dst[r] = 0;
+        for (size_t r = 0; r < ld; r++) {
+            size_t q = r + j * ld;
+            dst[kd + r] = ws->K[q] + lam * (ws->D[q] + lam * ws->M[q]);
+        }
+    }
+    lapack_int info = LAPACKE_zgbtrf_work(
+        LAPACK_COL_MAJOR, (lapack_int)n, (lapack_int)n, (lapack_int)kd, (lapack_int)kd,
+        (lapack_complex_double *)ws->zlu, (lapack_int)ldlu, ws->zipiv);
+    if (info != 0)
+        return -1;
+    double a = 0;
+    for (size_t j = 0; j < n; j++) {
+        a += carg(ws->zlu[2 * kd + j * ldlu]);
+        if (ws->zipiv[j] != (lapack_int)(j + 1))
+            a += PI;
+    }
+    *arg = a - known;
+    return 0;
+}
+
+static double wrap(double a)
+{
+    a = fmod(a, 2 * PI);
+    if (a > PI)
+        a -= 2 * PI;
+    if (a < -PI)
+        a += 2 * PI;
+    return a;
+}
+
+/* Number of roots with |lambda - c0| < R, by the argument principle: the winding number of
+ * g(lambda) = det P(lambda) / prod_j (lambda - lambda_j) over the roots found so far (a
+ * conjugate-closed set, so g has real-coefficient symmetry and the upper half circle gives
+ * half the winding), plus the found roots inside. Dividing out the known roots leaves g's
+ * phase slowly varying unless a root was missed, so few samples suffice; a missed root near
+ * the circle turns the phase fast and the bisection below resolves it. -1 when the count is
+ * not clean (a root on the circle, an unresolved phase step). */
+static long count_roots(core_eigb_ws *ws, double c0, double R, size_t found_inside)
+{
+    enum { MAX_DEPTH = 16, STACK = 64, COARSE = 16 };
+    double total = 0;
+    double t0 = 0, a0;
+    if (arg_det(ws, c0 + R, &a0) != 0)
+        return -1;
+    for (int s = 1; s <= COARSE; s++) {
+        double t1 = PI * s / COARSE, a1;
+        if (arg_det(ws, c0 + R * cexp(I * t1), &a1) != 0)
+            return -1;
+        /* bisect [t0, t1] until each step turns the phase by less than pi / 4 */
+        double st_t[STACK], st_a[STACK];
+        int st_d[STACK], sp = 0;
+        st_t[sp] = t1;
+        st_a[sp] = a1;
+        st_d[sp] = 0;
+        sp++;
+        double ta = t0, aa = a0;
+        while (sp > 0) {
+            double tb = st_t[sp - 1], ab = st_a[sp - 1];
+            int depth = st_d[sp - 1];
+            double d = wrap(ab - aa);
+            if (fabs(d) <= PI / 4 || depth >= MAX_DEPTH || sp >= STACK - 1) {
+                if (fabs(d) > PI / 2)
+                    return -1;
+                total += d;
+                ta = tb;
+                aa = ab;
+                sp--;
+                continue;
+            }
+            double tm = 0.5 * (ta + tb), am;
+            if (arg_det(ws, c0 + R * cexp(I * tm), &am) != 0)
+                return -1;
+            st_t[sp] = tm;
+            st_a[sp] = am;
+            st_d[sp] = depth + 1;
+            st_d[sp - 1] = depth + 1;
+            sp++;
+        }
+        t0 = t1;
+        a0 = a1;
+    }
+    double c = total / PI;
+    long k = lround(c);
+    if (fabs(c - (double)k) > 0.05)
+        return -1;
+    return k + (long)found_inside;
+}
+
+/* ---- the solve ----------------------------------------------------------------------------- */
+
+static int cmp_abs(const void *pa, const void *pb)
+{
+    double a = *(const double *)pa, b = *(const double *)pb;
+    return (a > b) - (a < b);
+}
+
+double core_eigb_residual(core_eigb_ws *ws, double complex lam, const double complex *x)
+{
+    size_t n = ws->n;
+    double complex *xb = (double complex *)(void *)ws->W, *y = xb + n, *t = y + n;
+    for (size_t d = 0; d < n; d++)
+        xb[ws->pos[d]] = x[d];
+    memset(y, 0, n * sizeof *y);
+    memset(t, 0, n * sizeof *t);
+    band_mvz(ws, ws->M, xb, t); /* t = M x */
+    for (size_t i = 0; i < n; i++)
+        t[i] *= lam;
+    band_mvz(ws, ws->D, xb, t); /* t = (lam M + D) x */
+    for (size_t i = 0; i < n; i++)
+        y[i] = lam * t[i];
+    band_mvz(ws, ws->K, xb, y);
+    double ry = 0, rx = 0;
+    for (size_t i = 0; i < n; i++) {
+        ry += creal(y[i]) * creal(y[i]) + cimag(y[i]) * cimag(y[i]);
+        rx += creal(xb[i]) * creal(xb[i]) + cimag(xb[i]) * cimag(xb[i]);
+    }
+    double a = cabs(lam);
+    double nP = a * a * ws->nM + a * ws->nD + ws->nK;
+    return nP > 0 && rx > 0 ? sqrt(ry) / (nP * sqrt(rx)) : 0;
+}
+
+core_code core_eigb_roots(const core_model *model,
+                          double omega,
+                          size_t want,
+                          core_eigb_ws *ws,
+                          size_t *n_roots,
+                          const double complex **lambda,
+                          const double complex **vecs,
+                          double *radius,
+                          core_err *err)
+{
+    static const char fn[] = "core_eig_modes (banded)";
+    core_code rc = core_model_assemble_band(model, omega, ws->M, ws->C, ws->G, ws->K, err);
+    if (rc != CORE_OK)
+        return rc;
+    size_t band = ws->ld * ws->n;
+    for (size_t i = 0; i < band; i++)
+        ws->D[i] = ws->C[i] + omega * ws->G[i];
+    ws->nM = band_fro(ws, ws->M);
+    ws->nD = band_fro(ws, ws->D);
+    ws->nK = band_fro(ws, ws->K);
+    /* the shift: 0 (P(0) = K) unless K is singular (a free rotor), then a small real one
+     * below the spectrum's scale */
+    double scale = ws->nM > 0 ? sqrt(ws->nK / ws->nM) : 1;
+    double shifts[3] = {0, -1e-3 * scale, 1.7e-3 * scale};
+    int ok = 0;
+    for (int s = 0; s < 3 && !ok; s++) {
+        ws->sigma = shifts[s];
+        lapack_int info = factor_real(ws, ws->sigma);
+        if (info < 0)
+            return core_err_set(err, CORE_E_INTERNAL, fn, "dgbtrf argument %d", (int)-info);
+        ok = info == 0;
+    }
+    if (!ok)
+        return core_err_set(err, CORE_E_SINGULAR, fn, "the pencil is singular at every shift");
+    ws->rng = 0x9E3779B97F4A7C15ULL;
+    size_t N = ws->N;
+    size_t nev = ws->nev_hint > 2 * want + 4 ? ws->nev_hint : 2 * want + 4;
+    size_t nev_cap = 12 * want + 40;
+    if (nev_cap > N - 2)
+        nev_cap = N - 2;
+    if (N < 8)
+        return core_err_set(err, CORE_E_LIMIT, fn,
+                            "the model is too small for the banded solver; use \"dense\"");
+    for (int round = 0; round < 8; round++) {
+        int last = nev >= nev_cap;
+        if (last)
+            nev = nev_cap;
+        size_t m = 2 * nev + 8;
+        if (m > N)
+            m = N;
+        if (m > ws->mcap && !ks_alloc(ws, m + 16 < N ? m + 16 : N))
+            return core_err_set(err, CORE_E_NOMEM, fn, "out of memory for the Krylov basis");
+        rc = krylov_schur(ws, nev, m, 1e-13, err);
+        if (rc != CORE_OK)
+            return rc;
+        /* the verified disk: a gap in the converged moduli (both members of a pair share one) */
+        double *mods = ws->res; /* scratch, sorted |lambda - sigma| */
+        size_t nr = ws->n_roots;
+        for (size_t i = 0; i < nr; i++)
+            mods[i] = cabs(ws->lam[i] - ws->sigma);
+        qsort(mods, nr, sizeof *mods, cmp_abs);
+        /* the circle: among the gaps of the moduli that leave `want` complete modes inside,
+         * the widest (relative), so that the count's samples stay far from every root */
+        double R = 0, wcut = 0, best_gap = -1;
+        size_t inside = 0, good = 0;
+        for (size_t q = nr > 1 ? nr - 1 : 0; q > 0; q--) {
+            double gap = (mods[q] - mods[q - 1]) / mods[q];
+            if (!(gap > 1e-3))
+                continue;
+            double Rq = 0.5 * (mods[q] + mods[q - 1]);
+            double wq = ws->exhausted ? Rq : Rq * sqrt(1 - CORE_EIGB_ZETA_C * CORE_EIGB_ZETA_C);
+            size_t gq = 0;
+            for (size_t i = 0; i < nr; i++) {
+                double complex l = ws->lam[i];
+                if (cimag(l) > 0 && cabs(l - ws->sigma) < Rq && cimag(l) <= wq &&
+                    -creal(l) / cabs(l) < CORE_EIG_ZETA_MAX)
+                    gq++;
+            }
+            int ok_q = gq >= want, ok_best = good >= want;
+            if (best_gap < 0 || (ok_q && !ok_best) || (ok_q == ok_best && ok_q && gap > best_gap)) {
+                best_gap = gap;
+                R = Rq;
+                wcut = wq;
+                inside = q;
+                good = gq;
+            }
+        }
+        if (ws->exhausted && nr > 0) {
+            /* every finite root found: the circle well outside them all */
+            R = 2 * mods[nr - 1];
+            inside = nr;
+            wcut = R;
+            good = want;
+        }
+        long cnt = -2;
+        if (inside > 0 && (good >= want || ws->exhausted))
+            cnt = count_roots(ws, ws->sigma, R, inside);
+        if (inside > 0 && (good >= want || ws->exhausted)) {
+            if (cnt == (long)inside) {
+                if (ws->exhausted)
+                    wcut = INFINITY;
+                /* keep the roots inside the verified circle, vectors along */
+                size_t r = 0;
+                for (size_t i = 0; i < nr; i++) {
+                    if (!(cabs(ws->lam[i] - ws->sigma) < R))
+                        continue;
+                    if (r != i) {
+                        ws->lam[r] = ws->lam[i];
+                        memcpy(ws->vec + r * ws->n, ws->vec + i * ws->n, ws->n * sizeof *ws->vec);
+                    }
+                    r++;
+                }
+                ws->n_roots = r;
+                ws->nev_hint = nev;
+                ws->radius = R;
+                *radius = wcut;
+                *n_roots = r;
+                *lambda = ws->lam;
+                *vecs = ws->vec;
+                return CORE_OK;
+            }
+            /* a root inside was missed (cnt > inside) or the count failed: search wider,
+             * from fresh start vectors */
+            ws->warm = 0;
+        }
+        if (last)
+            break;
+        nev = nev + nev / 2 + 4;
+    }
+    return core_err_set(err, CORE_E_NOCONV, fn,
+                        "the banded eigen-solver could not find a complete set of %zu modes", want);
+}
