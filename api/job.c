@@ -12,6 +12,7 @@
 
 #include "api/bearing_int.h"
 #include "api/calib_int.h"
+#include "api/limits.h"
 #include "api/meas_int.h"
 #include "api/request.h"
 #include "api/result.h"
@@ -237,6 +238,32 @@ core_code api_job_create(const char *unit_json,
                                     rep, unit_failed);
 }
 
+/* Mesh size against what the analysis stores (api/limits.h): dense n_dof^2 storage up to
+ * API_MAX_DENSE_NODES; modal and campbell on the banded solver (auto or banded) up to
+ * API_MAX_NODES, and a Campbell sweep's shape store up to API_MAX_CAMPBELL_BYTES. req may be
+ * NULL (measurement and calibration analyses: dense). */
+static core_code check_mesh_size(const api_job *job, const api_request *req, api_report *rep)
+{
+    size_t nodes = core_model_n_nodes(job->model), n_dof = core_model_n_dof(job->model);
+    int banded = req && (req->type == API_ANALYSIS_MODAL || req->type == API_ANALYSIS_CAMPBELL) &&
+                 req->solver != CORE_EIG_DENSE;
+    if (nodes > API_MAX_DENSE_NODES && !banded)
+        return api_report_add(rep, CORE_E_LIMIT, "/shaft/sections",
+                              "the mesh has %zu nodes; this analysis stores dense matrices and "
+                              "allows at most %d (API_MAX_DENSE_NODES); modal and campbell with "
+                              "\"solver\": \"auto\" or \"banded\" allow %d",
+                              nodes, API_MAX_DENSE_NODES, API_MAX_NODES);
+    if (req && req->type == API_ANALYSIS_CAMPBELL &&
+        (double)req->n_speeds * (double)(req->n_modes + 4) * (double)n_dof * 16.0 >
+            (double)API_MAX_CAMPBELL_BYTES)
+        return api_report_add(rep, CORE_E_LIMIT, "/speed_rpm",
+                              "%zu speeds x %zu modes of %zu DOFs exceed the sweep's storage cap "
+                              "of %u MiB (API_MAX_CAMPBELL_BYTES): fewer speeds or modes",
+                              req->n_speeds, req->n_modes, n_dof,
+                              API_MAX_CAMPBELL_BYTES / (1024u * 1024u));
+    return CORE_OK;
+}
+
 /* full = 0: validate only (api_job_check_with_data) — everything that computes or allocates
  * per-speed storage is left out, so an HTTP handler can afford it (STYLE T3). */
 static core_code create_impl(const char *unit_json,
@@ -287,6 +314,10 @@ static core_code create_impl(const char *unit_json,
             *unit_failed = 1;
         goto fail;
     }
+    if ((api_calib_request_type(request_json, request_len) >= 0 ||
+         api_meas_request_type(request_json, request_len) >= 0) &&
+        (rc = check_mesh_size(job, NULL, rep)) != CORE_OK)
+        goto fail;
     if (api_calib_request_type(request_json, request_len) >= 0) {
         /* model against measurement: api/request_calib.c, api/job_calib.c */
         api_calib_request *creq = NULL;
@@ -320,6 +351,8 @@ static core_code create_impl(const char *unit_json,
         return CORE_OK;
     }
     rc = api_request_parse(request_json, request_len, job->unit, &job->req, rep);
+    if (rc == CORE_OK)
+        rc = check_mesh_size(job, job->req, rep);
     if (rc != CORE_OK)
         goto fail;
     if (!full) {

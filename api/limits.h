@@ -14,10 +14,26 @@
 #define API_MAX_BODY_BYTES (8u * 1024u * 1024u)
 
 /* Finite-element nodes of one model (shaft elements + 1, plus one per component position
- * that falls between element ends, plus generator and turbine). n_dof = 4 * nodes = 1024;
- * one dense real n_dof^2 matrix is 8 MiB, the first-order pencil (2 n_dof)^2 is 32 MiB per
- * matrix, and dggev with A, B, VR and work needs ~4 of them: ~130 MiB per job. */
-#define API_MAX_NODES 256
+ * that falls between element ends, plus generator and turbine). What is linear in the mesh
+ * may use them all (issue 12): modal and campbell on the banded eigen-solver keep M, C, G, K
+ * in band storage, (2 kd + 1) n_dof doubles each (kd <= 9 + 2 per extra support on a node):
+ * ~2.5 MiB per matrix at 8448 DOFs, the Krylov basis ~2 x 16900 x 90 doubles = 24 MiB. */
+#define API_MAX_NODES 2112
+
+/* Nodes of a model for every analysis with dense n_dof x n_dof storage (static, unbalance
+ * response, reduction, transient, bifurcation, sweeps, measurement analyses, modal and
+ * campbell with "solver": "dense"): n_dof = 4 * nodes = 1024; one dense real n_dof^2 matrix is
+ * 8 MiB, the first-order pencil (2 n_dof)^2 is 32 MiB per matrix, and dggev with A, B, VR and
+ * work needs ~4 of them: ~130 MiB per job. The cost is cubic in the mesh (O(n^3) eigen- and
+ * linear solves), so the cap stays (api/job.c refuses larger meshes with 422 at
+ * /shaft/sections naming it). core's AUTO fallback to dense (CORE_EIG_FALLBACK_MAX_DOF) is the
+ * same size. */
+#define API_MAX_DENSE_NODES 256
+
+/* A Campbell sweep keeps every speed's modes with shapes: speeds x (modes + 4) x n_dof
+ * complex values (16 B, core/campbell.h); at most this many bytes (api/job.c, 422 at
+ * /speed_rpm): 101 speeds x 12 modes x 8448 DOFs is 164 MiB. */
+#define API_MAX_CAMPBELL_BYTES (512u * 1024u * 1024u)
 
 #define API_MAX_SECTIONS 64 /* shaft sections; core_section is 56 B: 3.5 KiB */
 #define API_MAX_BODIES   32 /* rigid bodies; core_rigid_body is ~110 B: 3.5 KiB */
@@ -27,7 +43,7 @@
  * within API_MAX_NODES even when every body, bearing, the generator and the turbine add a
  * node of their own: API_MAX_ELEMENTS + 1 + API_MAX_BODIES + API_MAX_BEARINGS + 2 <=
  * API_MAX_NODES. */
-#define API_MAX_ELEMENTS_PER_SECTION 100
+#define API_MAX_ELEMENTS_PER_SECTION 2000
 #define API_MAX_ELEMENTS             (API_MAX_NODES - 3 - API_MAX_BODIES - API_MAX_BEARINGS)
 
 /* Rows of one bearing's speed_table; core_bearing_coef is 104 B: 26 KiB per bearing, 832 KiB
@@ -39,11 +55,12 @@
 /* Speeds of one request (Campbell, unbalance response): two doubles each in the request
  * (16 KiB), and per speed one eigen-solution of the job (modes x nodes complex shapes, which
  * the job keeps only for the reported modes): with API_MAX_MODES 100 and 1001 speeds a
- * Campbell result holds ~5 doubles per mode and speed, ~4 MiB. */
+ * Campbell result holds ~5 doubles per mode and speed, ~4 MiB (the sweep's own shape store is
+ * capped by API_MAX_CAMPBELL_BYTES). */
 #define API_MAX_SPEEDS 1001
 
 /* Modes reported per speed (modal, campbell). Each reported modal shape is
- * API_MAX_NODES * 4 complex values = 16 KiB. */
+ * API_MAX_NODES * 4 complex values = 132 KiB. */
 #define API_MAX_MODES 100
 
 /* API_MAX_ORDERS (api/request.h, 16): excitation orders are stored inline in api_request

@@ -53,8 +53,9 @@ const char *core_eig_solver_name(core_eig_solver s);
  * (bench/bench_eig.c: the 45 MW Campbell, 8 modes), where the two cost the same per speed. */
 #define CORE_EIG_AUTO_MIN_DOF 160
 /* AUTO falls back to the dense solve where the banded one cannot complete the band (core/eig.c)
- * up to this many DOFs: 2 n_dof x 2 n_dof pencils of ~4 x 8 (2 n)^2 B, ~0.5 GB at 2048. */
-#define CORE_EIG_FALLBACK_MAX_DOF 2048
+ * up to this many DOFs: dense 2 n_dof x 2 n_dof pencils, ~130 MiB at 1024 (api/limits.h
+ * API_MAX_DENSE_NODES). */
+#define CORE_EIG_FALLBACK_MAX_DOF 1024
 
 /* Result of one eigen-analysis at one speed. Fields are read-only for callers. */
 typedef struct core_modes {

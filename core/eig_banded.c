@@ -32,6 +32,7 @@
 #include <limits.h>
 #include <math.h>
 #include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "core/eig_int.h"
@@ -315,7 +316,10 @@ static double dot(size_t n, const double *a, const double *b)
     return s;
 }
 
-/* Orthogonalize w against V[:, 0:k] twice (CGS2), h[0:k] = the coefficients; returns |w|. */
+/* Orthogonalize w against V[:, 0:k] by classical Gram-Schmidt, a second pass only when the
+ * first cancelled much of w (|w| dropped below 1/sqrt 2 of its norm: the DGKS criterion,
+ * Daniel, Gragg, Kaufman, Stewart, Math. Comp. 30 (1976) 772); h[0:k] = the coefficients;
+ * returns |w|. */
 static double orth(core_eigb_ws *ws, size_t k, double *w, double *h)
 {
     int N = (int)ws->N, ik = (int)k, one = 1;
@@ -324,11 +328,16 @@ static double orth(core_eigb_ws *ws, size_t k, double *w, double *h)
         h[i] = 0;
     if (k > 0) {
         double *t = ws->dwork; /* k entries */
-        for (int pass = 0; pass < 2; pass++) {
+        double before = sqrt(dot(ws->N, w, w));
+        for (int pass = 0; pass < 3; pass++) {
             dgemv_("T", &N, &ik, &d1, ws->V, &N, w, &one, &d0, t, &one);
             dgemv_("N", &N, &ik, &dm, ws->V, &N, t, &one, &d1, w, &one);
             for (size_t i = 0; i < k; i++)
                 h[i] += t[i];
+            double after = sqrt(dot(ws->N, w, w));
+            if (after > 0.7071 * before)
+                return after;
+            before = after;
         }
     }
     return sqrt(dot(ws->N, w, w));
@@ -645,7 +654,7 @@ static double wrap(double a)
  * not clean (a root on the circle, an unresolved phase step). */
 static long count_roots(core_eigb_ws *ws, double c0, double R, size_t found_inside)
 {
-    enum { MAX_DEPTH = 16, STACK = 64, COARSE = 16 };
+    enum { MAX_DEPTH = 16, STACK = 64, COARSE = 12 };
     double total = 0;
     double t0 = 0, a0;
     if (arg_det(ws, c0 + R, &a0) != 0)

@@ -358,10 +358,10 @@ T_TEST(apiunit_nonphysical)
                "/shaft/sections/0/outer_diameter", "> 0");
     EXPECT_ERR(
         SECDOC("\"length\":4.25,\"outer_diameter\":0.62,\"material\":\"steel\",\"elements\":0"),
-        "/shaft/sections/0/elements", "[1, 100]");
+        "/shaft/sections/0/elements", "[1, 2000]");
     EXPECT_ERR(
-        SECDOC("\"length\":4.25,\"outer_diameter\":0.62,\"material\":\"steel\",\"elements\":101"),
-        "/shaft/sections/0/elements", "[1, 100]");
+        SECDOC("\"length\":4.25,\"outer_diameter\":0.62,\"material\":\"steel\",\"elements\":2001"),
+        "/shaft/sections/0/elements", "[1, 2000]");
     EXPECT_ERR(
         SECDOC("\"length\":4.25,\"outer_diameter\":0.62,\"material\":\"steel\",\"elements\":2.5"),
         "/shaft/sections/0/elements", "must be an integer");
@@ -645,12 +645,12 @@ T_TEST(apiunit_limits)
         T_CHECK_EQ(api_unit_parse(big, big_len - 1, &u, &rep), API_E_SYNTAX);
         free(big);
     }
-    /* 2 x 100 elements > API_MAX_ELEMENTS */
+    /* 2 x 1100 elements > API_MAX_ELEMENTS */
     const char *many = "{" MAT ",\"shaft\":{\"sections\":[{\"length\":1,\"outer_diameter\":0.5,"
-                       "\"material\":\"steel\",\"elements\":100},{\"length\":1,"
-                       "\"outer_diameter\":0.5,\"material\":\"steel\",\"elements\":100}]}}";
+                       "\"material\":\"steel\",\"elements\":1100},{\"length\":1,"
+                       "\"outer_diameter\":0.5,\"material\":\"steel\",\"elements\":1100}]}}";
     EXPECT_ERR(many, "/shaft/sections", "too many elements");
-    T_CHECK(200 > API_MAX_ELEMENTS);
+    T_CHECK(2200 > API_MAX_ELEMENTS);
     /* 33 bearings > API_MAX_BEARINGS */
     o = (size_t)sprintf(doc, "{" BASE ",\"bearings\":[");
     for (int i = 0; i < 33; i++)
