@@ -157,7 +157,7 @@ int bench_eig(void)
     const core_unit *u = api_unit_core(unit);
     double w[BE_SPEEDS], top = 2.0 * (u->rated_speed > 0 ? u->rated_speed : 125 * BE_PI / 30);
     size_t all[BE_SPEEDS];
-    static const size_t few[] = {0, 50, 100}; /* a dense solve at 512 elements takes seconds */
+    static const size_t few[] = {50}; /* a dense solve at 512 elements takes ~30 s */
     for (size_t s = 0; s < BE_SPEEDS; s++) {
         w[s] = top * (double)s / (BE_SPEEDS - 1);
         all[s] = s;
@@ -178,7 +178,7 @@ int bench_eig(void)
         double td = 0, diff = 0;
         if (cbb && sizes[k] <= 512) {
             td = sizes[k] < 512 ? be_dense(m, w, all, BE_SPEEDS, cbb, &diff)
-                                : be_dense(m, w, few, 3, cbb, &diff);
+                                : be_dense(m, w, few, 1, cbb, &diff);
             if (td < 0)
                 status = 1;
         }
@@ -186,7 +186,7 @@ int bench_eig(void)
             printf("eig: %4zu elements (%5zu DOF): banded %8.3f ms/speed, dense %9.3f ms/speed "
                    "(%s speeds), dense/banded %.1f, max rel. wd difference %.1e\n",
                    sizes[k], core_model_n_dof(m), tb[k] * 1e3, td * 1e3,
-                   sizes[k] < 512 ? "101" : "3", td / tb[k], diff);
+                   sizes[k] < 512 ? "101" : "1", td / tb[k], diff);
         else
             printf("eig: %4zu elements (%5zu DOF): banded %8.3f ms/speed, dense not run\n",
                    sizes[k], core_model_n_dof(m), tb[k] * 1e3);

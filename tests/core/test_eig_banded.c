@@ -219,3 +219,159 @@ T_TEST(eig_banded_examples_match_dense)
             core_model_destroy(model);
         }
 }
+
+/* Every cut through the spectrum at rest, where each frequency is a degenerate x/y pair: the
+ * mode just above the cut (the pair's partner, or the next pair) must be found by the banded
+ * solver for the split into circular parts, and nothing above the cut may be reported. */
+T_TEST(eig_banded_every_cut_at_rest)
+{
+    core_model *model = eb_model("../../examples/kaplan_45mw.json", 4, NULL);
+    T_CHECK(model != NULL);
+    if (!model)
+        return;
+    for (size_t k = 1; k <= 11; k++) {
+        int refused = 0;
+        T_CHECK_EQ(eb_compare(model, 0.0, k, &refused), k);
+        T_CHECK_EQ(refused, 0);
+    }
+    core_model_destroy(model);
+}
+
+/* Campbell sweeps on both solvers: tracks, whirl labels and critical speeds agree (issue 12:
+ * frequencies and damping 1e-9, critical speeds 1e-7), also when split into two ranges. */
+T_TEST(eig_banded_campbell_matches_dense)
+{
+    static const char *const ex[] = {"../../examples/kaplan_45mw.json",
+                                     "../../examples/kaplan_45mw_brackets.json",
+                                     "../../examples/kaplan_45mw_c075.json"};
+    static const double orders[] = {1.0, 2.0};
+    enum { NS = 31 };
+    double w[NS];
+    for (size_t s = 0; s < NS; s++)
+        w[s] = 2 * 125 * PI / 30 * (double)s / (NS - 1);
+    for (size_t u = 0; u < sizeof ex / sizeof ex[0]; u++) {
+        core_model *model = eb_model(ex[u], 4, NULL);
+        T_CHECK(model != NULL);
+        if (!model)
+            continue;
+        core_campbell_opts o = {6, 2, orders, 0, 0};
+        core_campbell *cb[3] = {NULL, NULL, NULL};
+        core_err e;
+        core_err_clear(&e);
+        for (int k = 0; k < 3; k++) {
+            T_CHECK_EQ(core_campbell_create(model, w, NS, &o, &cb[k], &e), CORE_OK);
+            if (!cb[k])
+                continue;
+            T_CHECK_EQ(core_campbell_set_solver(cb[k], k ? CORE_EIG_BANDED : CORE_EIG_DENSE, &e),
+                       CORE_OK);
+            /* k = 2: two ranges (each cold-started) */
+            if (k == 2) {
+                T_CHECK_EQ(core_campbell_run_range(cb[k], 0, 13, NULL, NULL, &e), CORE_OK);
+                T_CHECK_EQ(core_campbell_run_range(cb[k], 13, NS, NULL, NULL, &e), CORE_OK);
+            } else {
+                T_CHECK_EQ(core_campbell_run_range(cb[k], 0, NS, NULL, NULL, &e), CORE_OK);
+            }
+            T_CHECK_EQ(core_campbell_finish(cb[k], &e), CORE_OK);
+        }
+        if (cb[0] && cb[1] && cb[2]) {
+            T_CHECK_EQ(core_campbell_solver(cb[0]), CORE_EIG_DENSE);
+            T_CHECK_EQ(core_campbell_solver(cb[1]), CORE_EIG_BANDED);
+            for (int k = 1; k < 3; k++) {
+                T_CHECK_EQ(core_campbell_n_tracks(cb[k]), core_campbell_n_tracks(cb[0]));
+                for (size_t t = 0; t < core_campbell_n_tracks(cb[0]); t++)
+                    for (size_t s = 0; s < NS; s++) {
+                        T_CHECK_REL(core_campbell_wd(cb[k], t, s), core_campbell_wd(cb[0], t, s),
+                                    1e-9);
+                        T_CHECK_ABS(core_campbell_zeta(cb[k], t, s),
+                                    core_campbell_zeta(cb[0], t, s), 1e-9);
+                        T_CHECK_EQ(core_campbell_whirl(cb[k], t, s),
+                                   core_campbell_whirl(cb[0], t, s));
+                    }
+                size_t nc = core_campbell_n_critical(cb[0]);
+                T_CHECK(nc >= 4);
+                T_CHECK_EQ(core_campbell_n_critical(cb[k]), nc);
+                for (size_t i = 0; i < nc && i < core_campbell_n_critical(cb[k]); i++) {
+                    const core_critical_speed *a = core_campbell_critical(cb[0], i);
+                    const core_critical_speed *b = core_campbell_critical(cb[k], i);
+                    T_CHECK_REL(b->omega, a->omega, 1e-7);
+                    T_CHECK_EQ(b->track, a->track);
+                    T_CHECK_EQ(b->whirl, a->whirl);
+                    T_CHECK_ABS(b->zeta, a->zeta, 1e-7);
+                }
+            }
+        }
+        for (int k = 0; k < 3; k++)
+            core_campbell_destroy(cb[k]);
+        core_model_destroy(model);
+    }
+}
+
+/* Mesh convergence of a uniform hinged-hinged Timoshenko shaft (rigid bearings at both ends,
+ * k = 1e18 N/m: the end springs shift the frequencies by ~ 2 E I alpha^2 / (k L) < 1e-9):
+ * the first four forward frequencies decrease monotonically on nested meshes (conforming
+ * Rayleigh-Ritz bounds) towards the closed form (Timoshenko 1921; e.g. Han, Benaroya, Wei,
+ * J. Sound Vib. 225 (1999) 935, hinged-hinged):
+ *   E I a^4 - w^2 (rho A + rho I a^2 (1 + E / (kappa G))) + w^4 rho^2 I / (kappa G) = 0,
+ * a = n pi / L, the lower root; within 1e-6 at 1000 elements. */
+T_TEST(eig_banded_timoshenko_convergence)
+{
+    double L = 9.0, D = 0.6, E = 2.11e11, G = 8.12e10, rho = 7810.0;
+    double nu = E / (2 * G) - 1, kappa = 6 * (1 + nu) / (7 + 6 * nu); /* solid circle, Cowper */
+    double A = PI * D * D / 4, Iy = PI * D * D * D * D / 64;
+    double exact[4];
+    for (int k = 0; k < 4; k++) {
+        double a = (k + 1) * PI / L;
+        double qa = rho * rho * Iy / (kappa * G);
+        double qb = rho * A + rho * Iy * a * a * (1 + E / (kappa * G));
+        double qc = E * Iy * a * a * a * a;
+        exact[k] = sqrt((qb - sqrt(qb * qb - 4 * qa * qc)) / (2 * qa));
+    }
+    static const size_t meshes[] = {10, 50, 250, 1000};
+    double prev[4] = {INFINITY, INFINITY, INFINITY, INFINITY};
+    for (size_t m = 0; m < 4; m++) {
+        core_section s = {L, D, 0.0, E, G, rho, meshes[m]};
+        core_bearing b[2];
+        memset(b, 0, sizeof b);
+        for (int i = 0; i < 2; i++) {
+            b[i].z = i ? L : 0.0;
+            b[i].coef.k[0][0] = b[i].coef.k[1][1] = 1e18;
+        }
+        core_unit u;
+        memset(&u, 0, sizeof u);
+        u.theory = CORE_THEORY_TIMOSHENKO;
+        u.sections = &s;
+        u.n_sections = 1;
+        u.bearings = b;
+        u.n_bearings = 2;
+        core_model *model = NULL;
+        core_err e;
+        core_err_clear(&e);
+        T_CHECK_EQ(core_model_create(&u, &model, &e), CORE_OK);
+        if (!model)
+            continue;
+        core_eig_ws *ws = core_eig_ws_create_solver(model, CORE_EIG_BANDED, &e);
+        core_modes *md =
+            core_modes_create(core_model_n_dof(model), core_model_n_nodes(model), 8, &e);
+        T_CHECK(ws && md);
+        if (ws && md && core_eig_modes(model, 0.0, ws, md, &e) == CORE_OK) {
+            double fw[4];
+            size_t nf = 0;
+            for (size_t i = 0; i < md->n_modes && nf < 4; i++)
+                if (md->modes[i].whirl == CORE_WHIRL_FORWARD)
+                    fw[nf++] = md->modes[i].wd;
+            T_CHECK_EQ(nf, 4);
+            for (size_t k = 0; k < nf; k++) {
+                T_CHECK(fw[k] >= exact[k] * (1 - 1e-12)); /* an upper bound */
+                T_CHECK(fw[k] < prev[k]);                 /* decreasing on nested meshes */
+                prev[k] = fw[k];
+                if (meshes[m] == 1000)
+                    T_CHECK_REL(fw[k], exact[k], 1e-6);
+            }
+        } else {
+            T_CHECK(0);
+        }
+        core_modes_destroy(md);
+        core_eig_ws_destroy(ws);
+        core_model_destroy(model);
+    }
+}

@@ -1,0 +1,180 @@
+/* tests/core/test_eig_banded_job.c — the banded eigen-solver through api jobs (issue 12):
+ * "solver" in modal and campbell requests, the result's "solver" and per-mode "residual",
+ * computed (geometry) bearings and a linearized nonlinear pull on both solvers, refusals
+ * naming the field or the limit. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cjson/cJSON.h>
+
+#include "api/job.h"
+#include "api/limits.h"
+#include "api/report.h"
+#include "tests/api/job_run.h"
+#include "tests/api/svg_check.h"
+#include "tests/t.h"
+
+/* The request text with ,"solver":"<solver>" before its closing brace (static buffer). */
+static const char *ebj_with_solver(const char *req, const char *solver)
+{
+    static char buf[512];
+    size_t n = strlen(req);
+    while (n > 0 && req[n - 1] != '}')
+        n--;
+    snprintf(buf, sizeof buf, "%.*s, \"solver\": \"%s\"}", (int)(n ? n - 1 : 0), req, solver);
+    return buf;
+}
+
+/* Largest relative difference between two numeric arrays member `key` of every entry of
+ * array `list` in a and b (nulls must match); -1 on a structural mismatch. */
+static double ebj_max_rel(const cJSON *a, const cJSON *b, const char *list, const char *key)
+{
+    const cJSON *la = cJSON_GetObjectItem(a, list), *lb = cJSON_GetObjectItem(b, list);
+    if (cJSON_GetArraySize(la) != cJSON_GetArraySize(lb) || cJSON_GetArraySize(la) == 0)
+        return -1;
+    double worst = 0;
+    for (int i = 0; i < cJSON_GetArraySize(la); i++) {
+        const cJSON *va = cJSON_GetObjectItem(cJSON_GetArrayItem(la, i), key);
+        const cJSON *vb = cJSON_GetObjectItem(cJSON_GetArrayItem(lb, i), key);
+        int arr = cJSON_IsArray(va);
+        int n = arr ? cJSON_GetArraySize(va) : 1;
+        if (arr != cJSON_IsArray(vb) || (arr && n != cJSON_GetArraySize(vb)))
+            return -1;
+        for (int j = 0; j < n; j++) {
+            const cJSON *x = arr ? cJSON_GetArrayItem(va, j) : va;
+            const cJSON *y = arr ? cJSON_GetArrayItem(vb, j) : vb;
+            if (cJSON_IsNull(x) || cJSON_IsNull(y)) {
+                if (cJSON_IsNull(x) != cJSON_IsNull(y))
+                    return -1;
+                continue;
+            }
+            double p = x->valuedouble, q = y->valuedouble;
+            double d = fabs(p - q) / (fabs(p) > 0 ? fabs(p) : 1);
+            if (d > worst)
+                worst = d;
+        }
+    }
+    return worst;
+}
+
+/* Largest "residual" over the modes (modal) or over every track and speed (campbell). */
+static double ebj_max_residual(const cJSON *doc)
+{
+    double worst = -1;
+    const cJSON *modes = cJSON_GetObjectItem(doc, "modes");
+    for (int i = 0; i < cJSON_GetArraySize(modes); i++) {
+        const cJSON *r = cJSON_GetObjectItem(cJSON_GetArrayItem(modes, i), "residual");
+        int n = cJSON_IsArray(r) ? cJSON_GetArraySize(r) : 1;
+        for (int j = 0; j < n; j++) {
+            const cJSON *v = cJSON_IsArray(r) ? cJSON_GetArrayItem(r, j) : r;
+            if (cJSON_IsNumber(v) && v->valuedouble > worst)
+                worst = v->valuedouble;
+        }
+    }
+    return worst;
+}
+
+/* Run unit + req on the dense and the banded solver and compare. */
+static void ebj_compare(const char *unit_path, const char *req)
+{
+    size_t len = 0;
+    char *unit = t_read_data(unit_path, &len);
+    T_CHECK(unit != NULL);
+    if (!unit)
+        return;
+    char dreq[512];
+    snprintf(dreq, sizeof dreq, "%s", ebj_with_solver(req, "dense"));
+    char *rd = t_job_run(unit, dreq, 2, 0, NULL);
+    char *rb = t_job_run(unit, ebj_with_solver(req, "banded"), 2, 0, NULL);
+    cJSON *d = rd ? cJSON_Parse(rd) : NULL, *b = rb ? cJSON_Parse(rb) : NULL;
+    T_CHECK(d && b);
+    if (d && b) {
+        T_CHECK_STR(cJSON_GetStringValue(cJSON_GetObjectItem(d, "solver")), "dense");
+        T_CHECK_STR(cJSON_GetStringValue(cJSON_GetObjectItem(b, "solver")), "banded");
+        double fd = ebj_max_rel(d, b, "modes", "freq_hz");
+        T_CHECK(fd >= 0 && fd <= 1e-9);
+        double zd = ebj_max_rel(d, b, "modes", "damping_ratio");
+        T_CHECK(zd >= 0 && zd <= 1e-7); /* relative; the absolute 1e-9 holds in core tests */
+        double rmax = ebj_max_residual(b);
+        T_CHECK(rmax >= 0 && rmax <= 1e-10);
+        T_CHECK(ebj_max_residual(d) <= 1e-10);
+        if (cJSON_GetObjectItem(d, "critical_speeds")) {
+            double cd = ebj_max_rel(d, b, "critical_speeds", "speed_rpm");
+            T_CHECK(cd >= 0 && cd <= 1e-7);
+        }
+    }
+    cJSON_Delete(d);
+    cJSON_Delete(b);
+    api_free(rd);
+    api_free(rb);
+    free(unit);
+}
+
+T_TEST(eig_banded_job_computed_bearings_campbell)
+{
+    /* geometry bearings: api evaluates them at the job's speeds (speed-dependent tables) */
+    ebj_compare(
+        "../../examples/kaplan_45mw_computed_bearings.json",
+        "{\"type\": \"campbell\", \"speed_rpm\": {\"from\": 0, \"to\": 250, \"steps\": 21}, "
+        "\"modes\": 6, \"orders\": [1, 2]}");
+}
+
+T_TEST(eig_banded_job_nonlinear_pull_modal)
+{
+    /* the linearization about the stationary point (MODEL §5) of a massless shaft */
+    ebj_compare("../../examples/generator_70mw_d_5pct.json",
+                "{\"type\": \"modal\", \"speed_rpm\": 125, \"modes\": 4}");
+    ebj_compare("../../examples/kaplan_45mw_brackets.json",
+                "{\"type\": \"modal\", \"speed_rpm\": 0, \"modes\": 8}");
+}
+
+T_TEST(eig_banded_job_refusals)
+{
+    size_t len = 0;
+    char *unit = t_read_data("../../examples/kaplan_45mw.json", &len);
+    T_CHECK(unit != NULL);
+    if (!unit)
+        return;
+    t_job_refused(unit, "{\"type\": \"modal\", \"speed_rpm\": 100, \"solver\": \"arpack\"}",
+                  "/solver", "unknown solver");
+    /* solver belongs to modal and campbell only */
+    t_job_refused(unit,
+                  "{\"type\": \"unbalance_response\", \"speed_rpm\": {\"from\": 10, \"to\": 100, "
+                  "\"steps\": 3}, \"solver\": \"banded\"}",
+                  "/solver", "");
+    /* a mesh beyond API_MAX_DENSE_NODES: fine for a banded modal, refused for a dense one and
+     * for an analysis with dense storage, naming the limit */
+    char *big = malloc(len + 64);
+    T_CHECK(big != NULL);
+    const char *el = strstr(unit, "\"elements\": 5");
+    T_CHECK(el != NULL);
+    if (big && el) {
+        size_t pre = (size_t)(el - unit);
+        snprintf(big, len + 64, "%.*s\"elements\": 600%s", (int)pre, unit,
+                 el + strlen("\"elements\": 5"));
+        t_job_refused(big, "{\"type\": \"modal\", \"speed_rpm\": 100, \"solver\": \"dense\"}",
+                      "/shaft/sections", "API_MAX_DENSE_NODES");
+        t_job_refused(big, "{\"type\": \"static\", \"speed_rpm\": 100}", "/shaft/sections",
+                      "API_MAX_DENSE_NODES");
+        char *r =
+            t_job_run(big, "{\"type\": \"modal\", \"speed_rpm\": 100, \"modes\": 4}", 1, 0, NULL);
+        cJSON *doc = r ? cJSON_Parse(r) : NULL;
+        T_CHECK(doc != NULL);
+        if (doc) {
+            T_CHECK_STR(cJSON_GetStringValue(cJSON_GetObjectItem(doc, "solver")), "banded");
+            T_CHECK_EQ(cJSON_GetArraySize(cJSON_GetObjectItem(doc, "modes")), 4);
+            T_CHECK(ebj_max_residual(doc) <= 1e-10);
+        }
+        cJSON_Delete(doc);
+        api_free(r);
+        /* a Campbell sweep whose shape store exceeds API_MAX_CAMPBELL_BYTES */
+        t_job_refused(big,
+                      "{\"type\": \"campbell\", \"speed_rpm\": {\"from\": 0, \"to\": 250, "
+                      "\"steps\": 1001}, \"modes\": 100}",
+                      "/speed_rpm", "API_MAX_CAMPBELL_BYTES");
+    }
+    free(big);
+    free(unit);
+}
