@@ -756,6 +756,11 @@ components:
         speed_rpm: { type: number, minimum: 0 }
         modes: { type: integer, minimum: 1, maximum: 100, default: 10, description: lowest modes by damped frequency }
         bearings: { $ref: "#/components/schemas/BearingSource" }
+        solver:
+          type: string
+          enum: [auto, dense, banded]
+          default: auto
+          description: "eigen-solver: dense (every root, the reference), banded (shift-invert Krylov on band storage, the lowest modes, linear in the mesh; refused with 422 at /shaft/sections beyond API_MAX_DENSE_NODES nodes only for dense), auto (banded from 160 DOFs on, dense below or where banded cannot complete the band); the result says which ran"
     CampbellRequest:
       type: object
       description: modes tracked over a speed range, critical speeds where freq = order × speed
@@ -773,6 +778,7 @@ components:
           default: [1]
           items: { type: number, exclusiveMinimum: 0 }
           description: excitation orders (multiples of the running speed)
+        solver: { $ref: "#/components/schemas/ModalRequest/properties/solver" }
     UnbalanceResponseRequest:
       type: object
       description: steady-state response to the rigid bodies' unbalance over a speed range
@@ -922,7 +928,8 @@ components:
       type: object
       properties:
         speed_rpm: { type: number }
-        stable: { type: boolean, description: false when any root (overdamped ones too) has Re > 0 }
+        stable: { type: boolean, description: "false when any root (overdamped ones too) has Re > 0; on the banded solver: any root inside its verified circle" }
+        solver: { type: string, enum: [dense, banded], description: the eigen-solver that ran }
         nodes: { type: array, items: { $ref: "#/components/schemas/ResultNode" } }
         bearing_coefficients: { $ref: "#/components/schemas/BearingCoefficientsUsed" }
         modes:
@@ -938,6 +945,7 @@ components:
               log_decrement: { type: number }
               whirl: { type: string, enum: [forward, backward, planar, mixed] }
               whirl_ratio: { type: number }
+              residual: { type: number, description: "backward error ‖P(λ)x‖ / ((|λ|²‖M‖ + |λ|‖C + ΩG‖ + ‖K‖)‖x‖), Frobenius norms; <= 1e-10 on the banded solver" }
               shape:
                 type: array
                 items:
@@ -964,6 +972,7 @@ components:
       properties:
         speed_rpm: { type: array, items: { type: number } }
         orders: { type: array, items: { type: number } }
+        solver: { type: string, enum: [dense, banded], description: "banded when every speed ran on the banded solver" }
         nodes: { type: array, items: { $ref: "#/components/schemas/ResultNode" } }
         bearing_coefficients: { $ref: "#/components/schemas/BearingCoefficientsUsed" }
         modes:
@@ -976,6 +985,7 @@ components:
               freq_rpm: { type: array, items: { type: [number, "null"] } }
               damping_ratio: { type: array, items: { type: [number, "null"] } }
               whirl: { type: array, items: { type: [string, "null"] } }
+              residual: { type: array, items: { type: [number, "null"] }, description: "as a modal mode's residual" }
         critical_speeds:
           type: array
           items:
