@@ -17,12 +17,13 @@
  * that falls between element ends, plus generator and turbine). What is linear in the mesh
  * may use them all (issue 12): modal and campbell on the banded eigen-solver keep M, C, G, K
  * in band storage, (2 kd + 1) n_dof doubles each (kd <= 9 + 2 per extra support on a node):
- * ~2.5 MiB per matrix at 8448 DOFs, the Krylov basis ~2 x 16900 x 90 doubles = 24 MiB. */
+ * ~2.5 MiB per matrix at 8448 DOFs, the Krylov basis ~2 x 16900 x 90 doubles = 24 MiB; the
+ * unbalance response solves its band system by zgbtrf (O(n kd) memory, core/unbalance.c). */
 #define API_MAX_NODES 2112
 
-/* Nodes of a model for every analysis with dense n_dof x n_dof storage (static, unbalance
- * response, reduction, transient, bifurcation, sweeps, measurement analyses, modal and
- * campbell with "solver": "dense"): n_dof = 4 * nodes = 1024; one dense real n_dof^2 matrix is
+/* Nodes of a model for every analysis with dense n_dof x n_dof storage (static, reduction,
+ * transient, bifurcation, sweeps, measurement analyses, modal and campbell with "solver":
+ * "dense"): n_dof = 4 * nodes = 1024; one dense real n_dof^2 matrix is
  * 8 MiB, the first-order pencil (2 n_dof)^2 is 32 MiB per matrix, and dggev with A, B, VR and
  * work needs ~4 of them: ~130 MiB per job. The cost is cubic in the mesh (O(n^3) eigen- and
  * linear solves), so the cap stays (api/job.c refuses larger meshes with 422 at

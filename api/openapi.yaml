@@ -760,7 +760,7 @@ components:
           type: string
           enum: [auto, dense, banded]
           default: auto
-          description: "eigen-solver: dense (every root, the reference), banded (shift-invert Krylov on band storage, the lowest modes, linear in the mesh; refused with 422 at /shaft/sections beyond API_MAX_DENSE_NODES nodes only for dense), auto (banded from 160 DOFs on, dense below or where banded cannot complete the band); the result says which ran"
+          description: "eigen-solver: dense (every root, the reference), banded (shift-invert Krylov on band storage, the lowest modes, linear in the mesh; refused with 422 at /shaft/sections beyond API_MAX_DENSE_NODES nodes only for dense), auto (banded from 56 DOFs on, dense below or where banded cannot complete the band); the result says which ran"
     CampbellRequest:
       type: object
       description: modes tracked over a speed range, critical speeds where freq = order × speed

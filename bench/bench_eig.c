@@ -3,7 +3,8 @@
  * shaft refined to 8, 32, 128, 512 and 2048 elements, through the core API on one thread, in
  * ms per speed for the banded and (up to 512 elements) the dense path, the growth
  * t(2048) / t(128) of the banded one, and the largest relative frequency difference between
- * the two where both ran. Prints figures and ratios only; nonzero only when a run fails. */
+ * the two where both ran; the unbalance response (101 speeds) at 2048 elements. Prints figures
+ * and ratios only; nonzero only when a run fails. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,6 +17,7 @@
 #include "core/campbell.h"
 #include "core/eig.h"
 #include "core/fe.h"
+#include "core/unbalance.h"
 
 #define BE_SPEEDS 101
 #define BE_MODES  8
@@ -190,6 +192,22 @@ int bench_eig(void)
         else
             printf("eig: %4zu elements (%5zu DOF): banded %8.3f ms/speed, dense not run\n",
                    sizes[k], core_model_n_dof(m), tb[k] * 1e3);
+        if (sizes[k] == 2048) {
+            /* the unbalance response on the same mesh: band LU per speed (target < 1 s) */
+            core_unbalance *ub = NULL;
+            core_err err;
+            core_err_clear(&err);
+            double t0 = be_now();
+            if (core_unbalance_create(m, w, BE_SPEEDS, &ub, &err) != CORE_OK ||
+                core_unbalance_run_range(ub, 0, BE_SPEEDS, NULL, NULL, &err) != CORE_OK) {
+                fprintf(stderr, "bench_eig: unbalance: %s\n", err.detail);
+                status = 1;
+            } else {
+                printf("eig: unbalance response, %zu elements x %d speeds: %.3f s (target < 1 s)\n",
+                       sizes[k], BE_SPEEDS, be_now() - t0);
+            }
+            core_unbalance_destroy(ub);
+        }
         fflush(stdout);
         core_campbell_destroy(cbb);
         core_model_destroy(m);

@@ -49,9 +49,11 @@ typedef enum core_eig_solver { CORE_EIG_AUTO = 0, CORE_EIG_DENSE, CORE_EIG_BANDE
 /* "auto", "dense", "banded" (static storage). */
 const char *core_eig_solver_name(core_eig_solver s);
 
-/* From this many DOFs on, AUTO uses the banded solver: measured on the 2-core bench machine
- * (bench/bench_eig.c: the 45 MW Campbell, 8 modes), where the two cost the same per speed. */
-#define CORE_EIG_AUTO_MIN_DOF 160
+/* From this many DOFs on, AUTO uses the banded solver. Measured on the 2-core machine of
+ * `make bench` (45 MW example refined, Campbell 101 speeds, 8 modes, one thread): 36 DOFs
+ * dense 0.11 s / banded 0.10 s, 44 DOFs 0.20 / 0.22 s, 68 DOFs 0.50 / 0.21 s, 132 DOFs
+ * 1.90 / 0.29 s; the crossing lies between 44 and 68. */
+#define CORE_EIG_AUTO_MIN_DOF 56
 /* AUTO falls back to the dense solve where the banded one cannot complete the band (core/eig.c)
  * up to this many DOFs: dense 2 n_dof x 2 n_dof pencils, ~130 MiB at 1024 (api/limits.h
  * API_MAX_DENSE_NODES). */

@@ -31,8 +31,8 @@ core_code core_unbalance_create(const core_model *model,
         return core_err_set(err, CORE_E_INVALID, __func__, "Missing model or speeds.");
     *out = NULL;
     size_t n = core_model_n_dof(model);
-    /* n^2 entries must fit LAPACK's 32-bit lapack_int (46340^2 < INT_MAX). */
-    if (n > 46340)
+    /* band storage, (3 kd + 1) n entries, must fit LAPACK's 32-bit lapack_int */
+    if (n > INT_MAX / 64)
         return core_err_set(err, CORE_E_LIMIT, __func__, "%zu DOFs exceed LAPACK's range.", n);
     if (n_speeds > SIZE_MAX / sizeof(double complex) / n)
         return core_err_set(err, CORE_E_LIMIT, __func__, "Too many speeds.");
@@ -79,30 +79,49 @@ core_code core_unbalance_run_range(
                             i0, i1, ub->n_speeds);
     if (i0 == i1)
         return CORE_OK;
-    size_t n = ub->n_dof, nn = n * n;
+    size_t n = ub->n_dof, kd = core_model_band_kd(ub->model), ld = 2 * kd + 1, ldlu = 3 * kd + 1;
     core_code rc = CORE_OK;
-    /* Scratch for this call only, so disjoint ranges can run on other threads. */
-    double *real = core_malloc(4 * nn * sizeof *real);
-    double complex *a = core_malloc(nn * sizeof *a);
+    /* Scratch for this call only, so disjoint ranges can run on other threads. The dynamic
+     * stiffness is banded in core_model_band_order (issue 12): band storage and LAPACK's band
+     * LU (zgbtrf/zgbtrs, partial pivoting as zgesv) make a speed O(n kd^2), memory O(n kd). */
+    double *real = core_malloc(4 * ld * n * sizeof *real);
+    double complex *a = core_malloc(ldlu * n * sizeof *a);
+    double complex *f = core_malloc(n * sizeof *f);
+    size_t *pos = core_malloc(n * sizeof *pos);
     lapack_int *ipiv = core_malloc(n * sizeof *ipiv);
-    if (!real || !a || !ipiv) {
+    if (!real || !a || !f || !pos || !ipiv) {
         rc = core_err_set(err, CORE_E_NOMEM, __func__, "Out of memory.");
         goto out;
     }
-    double *M = real, *C = real + nn, *G = real + 2 * nn, *K = real + 3 * nn;
+    core_model_band_order(ub->model, pos);
+    double *M = real, *C = real + ld * n, *G = real + 2 * ld * n, *K = real + 3 * ld * n;
     for (size_t s = i0; s < i1; s++) {
         double w = ub->omega[s];
-        rc = core_model_assemble(ub->model, w, M, C, G, K, err);
+        rc = core_model_assemble_band(ub->model, w, M, C, G, K, err);
         if (rc)
             goto out;
-        /* K already holds - K_M (core_model_assemble). */
-        for (size_t k = 0; k < nn; k++)
-            a[k] = (K[k] - w * w * M[k]) + I * (w * (C[k] + w * G[k]));
+        /* K already holds - K_M (core_model_assemble_band); zgbtrf's layout has kd extra rows
+         * on top for the fill-in of pivoting */
+        for (size_t j = 0; j < n; j++) {
+            double complex *col = a + j * ldlu;
+            for (size_t r = 0; r < kd; r++)
+                col[r] = 0;
+            for (size_t r = 0; r < ld; r++) {
+                size_t k = r + j * ld;
+                col[kd + r] = (K[k] - w * w * M[k]) + I * (w * (C[k] + w * G[k]));
+            }
+        }
         double complex *q = ub->q + s * n;
         core_model_unbalance_force(ub->model, w, q);
-        /* a is overwritten by its LU factors, q by the solution. */
-        lapack_int info = LAPACKE_zgesv_work(LAPACK_COL_MAJOR, (lapack_int)n, 1, a, (lapack_int)n,
-                                             ipiv, q, (lapack_int)n);
+        for (size_t d = 0; d < n; d++)
+            f[pos[d]] = q[d];
+        lapack_int info =
+            LAPACKE_zgbtrf_work(LAPACK_COL_MAJOR, (lapack_int)n, (lapack_int)n, (lapack_int)kd,
+                                (lapack_int)kd, a, (lapack_int)ldlu, ipiv);
+        if (info == 0)
+            info =
+                LAPACKE_zgbtrs_work(LAPACK_COL_MAJOR, 'N', (lapack_int)n, (lapack_int)kd,
+                                    (lapack_int)kd, 1, a, (lapack_int)ldlu, ipiv, f, (lapack_int)n);
         if (info > 0) {
             for (size_t k = 0; k < n; k++)
                 q[k] = NAN;
@@ -113,9 +132,11 @@ core_code core_unbalance_run_range(
             goto out;
         }
         if (info < 0) {
-            rc = core_err_set(err, CORE_E_INTERNAL, "zgesv", "Bad argument %d.", (int)-info);
+            rc = core_err_set(err, CORE_E_INTERNAL, "zgbtrf", "Bad argument %d.", (int)-info);
             goto out;
         }
+        for (size_t d = 0; d < n; d++)
+            q[d] = f[pos[d]];
         if (progress && progress(ctx, (double)(s + 1 - i0) / (double)(i1 - i0))) {
             rc = core_err_set(err, CORE_E_CANCELLED, __func__, "Cancelled.");
             goto out;
@@ -123,6 +144,8 @@ core_code core_unbalance_run_range(
     }
 out:
     core_free(ipiv);
+    core_free(pos);
+    core_free(f);
     core_free(a);
     core_free(real);
     return rc;

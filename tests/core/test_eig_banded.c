@@ -3,6 +3,7 @@
  * meshes (issue 12): frequencies and damping ratios within 1e-9, the same whirl labels, every
  * reported residual <= 1e-10; banded storage equal to the dense assembly entry for entry. */
 #include <complex.h>
+#include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,6 +15,7 @@
 #include "core/eig.h"
 #include "core/fe.h"
 #include "core/mem.h"
+#include "core/unbalance.h"
 #include "tests/api/svg_check.h"
 #include "tests/t.h"
 
@@ -374,4 +376,50 @@ T_TEST(eig_banded_timoshenko_convergence)
         core_eig_ws_destroy(ws);
         core_model_destroy(model);
     }
+}
+
+/* The unbalance response's band solve (core/unbalance.c) against a dense LAPACK solve of the
+ * same dynamic stiffness, here in the test, on a unit with supports and speed tables. */
+T_TEST(eig_banded_unbalance_matches_dense_solve)
+{
+    core_model *model = eb_model("../../examples/kaplan_45mw_brackets.json", 4, NULL);
+    T_CHECK(model != NULL);
+    if (!model)
+        return;
+    size_t n = core_model_n_dof(model), nn = n * n;
+    static const double w[3] = {5.0, 13.09, 26.2};
+    core_unbalance *ub = NULL;
+    core_err e;
+    core_err_clear(&e);
+    T_CHECK_EQ(core_unbalance_create(model, w, 3, &ub, &e), CORE_OK);
+    T_CHECK_EQ(core_unbalance_run_range(ub, 0, 3, NULL, NULL, &e), CORE_OK);
+    double *M = malloc(4 * nn * sizeof *M);
+    double complex *a = malloc(nn * sizeof *a), *q = malloc(n * sizeof *q);
+    lapack_int *ipiv = malloc(n * sizeof *ipiv);
+    T_CHECK(M && a && q && ipiv);
+    for (size_t s = 0; s < 3 && M && a && q && ipiv && ub; s++) {
+        double *C = M + nn, *G = M + 2 * nn, *K = M + 3 * nn;
+        T_CHECK_EQ(core_model_assemble(model, w[s], M, C, G, K, &e), CORE_OK);
+        for (size_t k = 0; k < nn; k++)
+            a[k] = (K[k] - w[s] * w[s] * M[k]) + I * (w[s] * (C[k] + w[s] * G[k]));
+        core_model_unbalance_force(model, w[s], q);
+        T_CHECK_EQ(LAPACKE_zgesv(LAPACK_COL_MAJOR, (lapack_int)n, 1, a, (lapack_int)n, ipiv, q,
+                                 (lapack_int)n),
+                   0);
+        double big = 0, diff = 0;
+        for (size_t d = 0; d < n; d++) {
+            if (cabs(q[d]) > big)
+                big = cabs(q[d]);
+            if (cabs(core_unbalance_q(ub, s, d) - q[d]) > diff)
+                diff = cabs(core_unbalance_q(ub, s, d) - q[d]);
+        }
+        T_CHECK(big > 0);
+        T_CHECK(diff <= 1e-10 * big);
+    }
+    free(ipiv);
+    free(q);
+    free(a);
+    free(M);
+    core_unbalance_destroy(ub);
+    core_model_destroy(model);
 }
