@@ -97,6 +97,8 @@ struct core_eigb_ws {
     double *res;
     double radius;
     int exhausted; /* the last Krylov-Schur run met theta ~ 0: every finite root is in */
+    size_t blk;    /* block size of the current run: 1, or BLOCK after a count found a root
+                      the single-vector space missed (a double root at rest) */
 };
 
 static double urand(uint64_t *s)
@@ -210,7 +212,7 @@ core_eigb_ws *core_eigb_ws_create(const core_model *model, core_err *err)
     ws->zlu = core_malloc(ws->ldlu * n * sizeof *ws->zlu);
     ws->ipiv = core_malloc(n * sizeof *ws->ipiv);
     ws->zipiv = core_malloc(n * sizeof *ws->zipiv);
-    ws->start = core_malloc(ws->N * BLOCK * sizeof *ws->start);
+    ws->start = core_calloc(ws->N * BLOCK, sizeof *ws->start);
     if (!ws->pos || !ws->M || !ws->C || !ws->G || !ws->K || !ws->D || !ws->lu || !ws->zlu ||
         !ws->ipiv || !ws->zipiv || !ws->start)
         goto nomem;
@@ -395,11 +397,12 @@ static core_code krylov_schur(core_eigb_ws *ws, size_t nev, size_t m, double tol
 {
     static const char fn[] = "core_eig_modes (banded)";
     size_t N = ws->N, mb = ws->mcap + BLOCK; /* H's leading dimension */
+    size_t bs = ws->blk;                     /* block size of this run, <= BLOCK */
     int iN = (int)N;
     double *V = ws->V, *H = ws->H;
     memset(H, 0, mb * ws->mcap * sizeof *H);
     /* start block: the warm start (previous speed's Ritz vectors) mixed with random parts */
-    for (size_t b = 0; b < BLOCK; b++) {
+    for (size_t b = 0; b < bs; b++) {
         double *v = V + b * N;
         double scale = 1;
         if (ws->warm) {
@@ -420,16 +423,16 @@ static core_code krylov_schur(core_eigb_ws *ws, size_t nev, size_t m, double tol
     int max_restarts = 60;
     for (int it = 0; it < max_restarts; it++) {
         for (; k < m; k++) {
-            double *w = V + (k + BLOCK) * N;
+            double *w = V + (k + bs) * N;
             apply_op(ws, V + k * N, w);
-            double nrm = orth(ws, k + BLOCK, w, ws->h);
-            double hn = sqrt(dot(k + BLOCK, ws->h, ws->h));
-            memcpy(H + k * mb, ws->h, (k + BLOCK) * sizeof *H);
+            double nrm = orth(ws, k + bs, w, ws->h);
+            double hn = sqrt(dot(k + bs, ws->h, ws->h));
+            memcpy(H + k * mb, ws->h, (k + bs) * sizeof *H);
             if (!(nrm > 1e-12 * hn)) { /* invariant subspace: continue with a fresh direction */
-                H[k + BLOCK + k * mb] = 0;
-                random_orth(ws, k + BLOCK, w);
+                H[k + bs + k * mb] = 0;
+                random_orth(ws, k + bs, w);
             } else {
-                H[k + BLOCK + k * mb] = nrm;
+                H[k + bs + k * mb] = nrm;
                 for (size_t i = 0; i < N; i++)
                     w[i] /= nrm;
             }
@@ -480,13 +483,13 @@ static core_code krylov_schur(core_eigb_ws *ws, size_t nev, size_t m, double tol
             return core_err_set(err, CORE_E_INTERNAL, fn, "dtrevc failed (info %d)", (int)info);
         /* Ritz residuals |B Q y| / |y| with B = H[m:m+B, 0:m] */
         size_t nconv = 0;
-        double *QB = ws->dwork; /* BLOCK x p: B Q[:, 0:p] */
+        double *QB = ws->dwork; /* bs x p: B Q[:, 0:p] */
         for (size_t j = 0; j < p; j++)
-            for (size_t b = 0; b < BLOCK; b++) {
+            for (size_t b = 0; b < bs; b++) {
                 double s = 0;
                 for (size_t l = 0; l < m; l++)
                     s += H[m + b + l * mb] * ws->Q[l + j * m];
-                QB[b + j * BLOCK] = s;
+                QB[b + j * bs] = s;
             }
         int all = 1;
         for (size_t j = 0; j < p; j++) {
@@ -494,20 +497,20 @@ static core_code krylov_schur(core_eigb_ws *ws, size_t nev, size_t m, double tol
                 continue;
             double r2 = 0, y2 = 0;
             if (ws->wi[j] == 0) {
-                for (size_t b = 0; b < BLOCK; b++) {
+                for (size_t b = 0; b < bs; b++) {
                     double s = 0;
                     for (size_t l = 0; l < p; l++)
-                        s += QB[b + l * BLOCK] * ws->Y[l + j * p];
+                        s += QB[b + l * bs] * ws->Y[l + j * p];
                     r2 += s * s;
                 }
                 y2 = dot(p, ws->Y + j * p, ws->Y + j * p);
             } else {
                 size_t c = ws->wi[j] > 0 ? j : j - 1; /* re in column c, im in c + 1 */
-                for (size_t b = 0; b < BLOCK; b++) {
+                for (size_t b = 0; b < bs; b++) {
                     double sr = 0, si = 0;
                     for (size_t l = 0; l < p; l++) {
-                        sr += QB[b + l * BLOCK] * ws->Y[l + c * p];
-                        si += QB[b + l * BLOCK] * ws->Y[l + (c + 1) * p];
+                        sr += QB[b + l * bs] * ws->Y[l + c * p];
+                        si += QB[b + l * bs] * ws->Y[l + (c + 1) * p];
                     }
                     r2 += sr * sr + si * si;
                 }
@@ -531,9 +534,9 @@ static core_code krylov_schur(core_eigb_ws *ws, size_t nev, size_t m, double tol
             double *X = ws->W;
             dgemm_("N", "N", &in, &ip, &im, &d1, V, &iN, Z, &im, &d0, X, &in);
             /* warm start for the next speed: the wanted vectors summed (two mixes) */
-            memset(ws->start, 0, N * BLOCK * sizeof *ws->start);
+            memset(ws->start, 0, N * bs * sizeof *ws->start);
             double *zs = ws->h; /* m */
-            for (size_t b = 0; b < BLOCK; b++) {
+            for (size_t b = 0; b < bs; b++) {
                 for (size_t l = 0; l < m; l++)
                     zs[l] = 0;
                 double wgt = 1;
@@ -575,21 +578,21 @@ static core_code krylov_schur(core_eigb_ws *ws, size_t nev, size_t m, double tol
             double d1 = 1, d0 = 0;
             dgemm_("N", "N", &iN, &ip, &im, &d1, V, &iN, ws->Q, &im, &d0, ws->W, &iN);
             memcpy(V, ws->W, N * p * sizeof *V);
-            memmove(V + p * N, V + m * N, BLOCK * N * sizeof *V);
-            double *QBk = ws->W; /* BLOCK x p, recomputed (dwork was reused) */
+            memmove(V + p * N, V + m * N, bs * N * sizeof *V);
+            double *QBk = ws->W; /* bs x p, recomputed (dwork was reused) */
             for (size_t j = 0; j < p; j++)
-                for (size_t b = 0; b < BLOCK; b++) {
+                for (size_t b = 0; b < bs; b++) {
                     double s = 0;
                     for (size_t l = 0; l < m; l++)
                         s += H[m + b + l * mb] * ws->Q[l + j * m];
-                    QBk[b + j * BLOCK] = s;
+                    QBk[b + j * bs] = s;
                 }
             memset(H, 0, mb * ws->mcap * sizeof *H);
             for (size_t j = 0; j < p; j++) {
                 for (size_t i = 0; i < p; i++)
                     H[i + j * mb] = ws->S[i + j * m];
-                for (size_t b = 0; b < BLOCK; b++)
-                    H[p + b + j * mb] = QBk[b + j * BLOCK];
+                for (size_t b = 0; b < bs; b++)
+                    H[p + b + j * mb] = QBk[b + j * bs];
             }
             k = p;
         }
@@ -771,6 +774,7 @@ core_code core_eigb_roots(const core_model *model,
     if (!ok)
         return core_err_set(err, CORE_E_SINGULAR, fn, "the pencil is singular at every shift");
     ws->rng = 0x9E3779B97F4A7C15ULL;
+    ws->blk = 1;
     size_t N = ws->N;
     size_t nev = ws->nev_hint > 2 * want + 4 ? ws->nev_hint : 2 * want + 4;
     size_t nev_cap = 12 * want + 40;
@@ -857,9 +861,14 @@ core_code core_eigb_roots(const core_model *model,
                 *vecs = ws->vec;
                 return CORE_OK;
             }
-            /* a root inside was missed (cnt > inside) or the count failed: search wider,
-             * from fresh start vectors */
+            /* a root inside was missed (cnt > inside) or the count failed: a block space
+             * first (a double root has one vector in a single-vector Krylov space), then
+             * wider, from fresh start vectors */
             ws->warm = 0;
+            if (ws->blk < BLOCK) {
+                ws->blk = BLOCK;
+                continue;
+            }
         }
         if (last)
             break;
