@@ -178,3 +178,24 @@ T_TEST(eig_banded_job_refusals)
     free(big);
     free(unit);
 }
+
+/* Every allocation of a banded modal and Campbell job may fail: CORE_E_NOMEM, nothing leaked
+ * (ASan), and the fault-free run succeeds (tests/api/job_run.h). */
+T_TEST(eig_banded_job_out_of_memory)
+{
+    size_t len = 0;
+    char *unit = t_read_data("../../examples/kaplan_45mw_brackets.json", &len);
+    T_CHECK(unit != NULL);
+    if (!unit)
+        return;
+    T_CHECK(
+        t_job_oom(unit,
+                  "{\"type\": \"modal\", \"speed_rpm\": 60, \"modes\": 4, \"solver\": \"banded\"}",
+                  NULL, NULL, 1, 2000) > 0);
+    T_CHECK(t_job_oom(
+                unit,
+                "{\"type\": \"campbell\", \"speed_rpm\": {\"from\": 0, \"to\": 200, \"steps\": 4}, "
+                "\"modes\": 3, \"solver\": \"banded\"}",
+                NULL, NULL, 2, 4000) > 0);
+    free(unit);
+}
