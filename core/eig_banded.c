@@ -227,22 +227,7 @@ nomem:
 
 /* ---- band operations ------------------------------------------------------------------ */
 
-/* y += a x for the band matrix a (ld = 2 kd + 1). */
-static void band_mv(const core_eigb_ws *ws, const double *a, const double *x, double *y)
-{
-    size_t n = ws->n, kd = ws->kd, ld = ws->ld;
-    for (size_t j = 0; j < n; j++) {
-        double xj = x[j];
-        if (xj == 0)
-            continue;
-        size_t i0 = j > kd ? j - kd : 0, i1 = j + kd < n ? j + kd + 1 : n;
-        const double *col = a + kd - j + j * ld;
-        for (size_t i = i0; i < i1; i++)
-            y[i] += col[i] * xj;
-    }
-}
-
-/* The same for a complex vector. */
+/* y += a x for the band matrix a (ld = 2 kd + 1) and a complex vector x. */
 static void
 band_mvz(const core_eigb_ws *ws, const double *a, const double complex *x, double complex *y)
 {
@@ -284,28 +269,22 @@ static lapack_int factor_real(core_eigb_ws *ws, double sigma)
 /* s = OP y (file comment), y and s of length N, band order. */
 static void apply_op(core_eigb_ws *ws, const double *y, double *s)
 {
-    size_t n = ws->n;
+    size_t n = ws->n, kd = ws->kd, ld = ws->ld;
     const double *y1 = y, *y2 = y + n;
-    double *s1 = s, *s2 = s + n;
+    double *s1 = s, *s2 = s + n, sg = ws->sigma;
+    /* s1 = -(M (y2 + sigma y1) + D y1), one pass over both bands */
     memset(s1, 0, n * sizeof *s1);
-    band_mv(ws, ws->M, y2, s1);
-    band_mv(ws, ws->D, y1, s1);
-    if (ws->sigma != 0)
-        for (size_t i = 0; i < n; i++)
-            s2[i] = ws->sigma * y1[i];
-    else
-        memset(s2, 0, n * sizeof *s2);
-    if (ws->sigma != 0) {
-        /* (D + sigma M) y1 = D y1 + M (sigma y1) */
-        band_mv(ws, ws->M, s2, s1);
+    for (size_t j = 0; j < n; j++) {
+        double xm = y2[j] + sg * y1[j], xd = y1[j];
+        size_t i0 = j > kd ? j - kd : 0, i1 = j + kd < n ? j + kd + 1 : n;
+        const double *cm = ws->M + kd - j + j * ld, *cd = ws->D + kd - j + j * ld;
+        for (size_t i = i0; i < i1; i++)
+            s1[i] -= cm[i] * xm + cd[i] * xd;
     }
+    LAPACKE_dgbtrs_work(LAPACK_COL_MAJOR, 'N', (lapack_int)n, (lapack_int)kd, (lapack_int)kd, 1,
+                        ws->lu, (lapack_int)ws->ldlu, ws->ipiv, s1, (lapack_int)n);
     for (size_t i = 0; i < n; i++)
-        s1[i] = -s1[i];
-    LAPACKE_dgbtrs_work(LAPACK_COL_MAJOR, 'N', (lapack_int)n, (lapack_int)ws->kd,
-                        (lapack_int)ws->kd, 1, ws->lu, (lapack_int)ws->ldlu, ws->ipiv, s1,
-                        (lapack_int)n);
-    for (size_t i = 0; i < n; i++)
-        s2[i] = y1[i] + ws->sigma * s1[i];
+        s2[i] = y1[i] + sg * s1[i];
 }
 
 /* ---- block Krylov–Schur ------------------------------------------------------------------ */
