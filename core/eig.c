@@ -207,6 +207,7 @@ core_code core_modes_copy(core_modes *dst, const core_modes *src, core_err *err)
     dst->n_overdamped = src->n_overdamped;
     dst->stable = src->stable;
     dst->max_real = src->max_real;
+    dst->solver = src->solver;
     return CORE_OK;
 }
 

@@ -3,7 +3,9 @@
  * Roots of det(lambda^2 M + lambda (C + omega G) + K) = 0 from the first-order form
  * (LAPACK dgeev on A = [[0, I], [-M^-1 K, -M^-1 (C + omega G)]] when M is regular, dggev on
  * the pencil when M is singular — massless DOFs; infinite eigenvalues discarded; exact static
- * condensation of massless DOFs is used instead where it is exact, MODEL §2). */
+ * condensation of massless DOFs is used instead where it is exact, MODEL §2).
+ * For large meshes the banded solver (core/eig_banded.c, issue 12) finds the lowest modes by
+ * shift-invert Krylov-Schur on band storage; core_eig_ws_create_solver chooses. */
 #ifndef CORE_EIG_H
 #define CORE_EIG_H
 
