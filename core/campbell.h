@@ -6,7 +6,7 @@
  * eigen-analyses for a range of speed indices; disjoint ranges may run concurrently on the
  * same object from different threads (each call uses its own workspace and writes only its
  * own speed slots). core_campbell_finish then tracks and locates critical speeds (serial).
- * The result of finish is identical whatever the split into ranges. */
+ * The result of finish is identical whatever the split into ranges (on either solver). */
 #ifndef CORE_CAMPBELL_H
 #define CORE_CAMPBELL_H
 
@@ -55,9 +55,7 @@ core_code core_campbell_finish(core_campbell *cb, core_err *err);
 size_t core_campbell_n_speeds(const core_campbell *cb);
 
 /* The eigen-solver of the sweep (issue 12), before any range runs: AUTO (the default) picks
- * by model size (core/eig.h). A banded sweep warm-starts each speed from the previous one, so
- * its results depend on the split into ranges at the level of the solver's tolerance, not bit
- * for bit. Returns CORE_OK or CORE_E_INVALID (unknown solver). */
+ * by model size (core/eig.h). Returns CORE_OK or CORE_E_INVALID (unknown solver). */
 core_code core_campbell_set_solver(core_campbell *cb, core_eig_solver solver, core_err *err);
 /* The solver the sweep runs (AUTO resolved: DENSE or BANDED). */
 core_eig_solver core_campbell_solver(const core_campbell *cb);

@@ -94,9 +94,8 @@ core_eig_ws *core_eig_ws_create(const core_model *model, core_err *err);
 core_eig_ws *core_eig_ws_create_n(size_t n_dof, core_err *err);
 /* Workspace for core_eig_modes with a chosen solver; AUTO resolves here from the model's size
  * (core_eig_ws_solver tells which). A BANDED workspace holds band storage only (O(n_dof
- * bandwidth) memory, no dense matrix) and cannot run core_eig_modes_matrices. It warm-starts
- * each solve from the previous one's vectors, so a sweep's results depend on the order of
- * its solves at the level of the solver's tolerance (not bit for bit). */
+ * bandwidth) memory, no dense matrix) and cannot run core_eig_modes_matrices. Each solve's
+ * result depends on (model, omega, max_modes) only, not on earlier solves. */
 core_eig_ws *
 core_eig_ws_create_solver(const core_model *model, core_eig_solver solver, core_err *err);
 core_eig_solver core_eig_ws_solver(const core_eig_ws *ws);

@@ -25,8 +25,14 @@
  * circle |lambda - sigma| = R (R in a gap of the converged moduli) is checked independently by
  * the argument principle on det P(lambda) = prod of the band LU's pivots (real coefficients:
  * the upper half circle gives half the winding), so a root the Krylov space missed shows as a
- * count mismatch and is searched again (larger basis, fresh start vectors) instead of
- * leaving a silent gap. */
+ * count mismatch and is searched again (a block of 2, a larger basis) instead of leaving a
+ * silent gap.
+ *
+ * No warm start across speeds: each solve starts from the same pseudo-random vector, so its
+ * result depends on (model, speed, modes) only and a Campbell sweep is bit-identical however
+ * it is split into ranges (core/campbell.h). Starting from the previous speed's Ritz vectors
+ * was measured to save 6 % at 2048 elements and nothing at 128 (the first Krylov expansion
+ * dominates either way), not worth results that depend on the worker count. */
 #include <complex.h>
 #include <lapacke.h>
 #include <limits.h>
@@ -85,10 +91,6 @@ struct core_eigb_ws {
     double *wr, *wi, *Y, *h, *dwork;
     lapack_int *iwork, *sel;
     size_t ldwork, liwork;
-    /* warm start across speeds: the previous solve's wanted Ritz vectors combined */
-    double *start; /* N x BLOCK */
-    int warm;
-    size_t nev_hint;
     uint64_t rng;
     /* results: roots and displacement vectors (original DOF order) */
     size_t cap, n_roots;
@@ -117,7 +119,6 @@ void core_eigb_ws_destroy(core_eigb_ws *ws)
     core_free(ws->res);
     core_free(ws->vec);
     core_free(ws->lam);
-    core_free(ws->start);
     core_free(ws->sel);
     core_free(ws->iwork);
     core_free(ws->dwork);
@@ -212,9 +213,8 @@ core_eigb_ws *core_eigb_ws_create(const core_model *model, core_err *err)
     ws->zlu = core_malloc(ws->ldlu * n * sizeof *ws->zlu);
     ws->ipiv = core_malloc(n * sizeof *ws->ipiv);
     ws->zipiv = core_malloc(n * sizeof *ws->zipiv);
-    ws->start = core_calloc(ws->N * BLOCK, sizeof *ws->start);
     if (!ws->pos || !ws->M || !ws->C || !ws->G || !ws->K || !ws->D || !ws->lu || !ws->zlu ||
-        !ws->ipiv || !ws->zipiv || !ws->start)
+        !ws->ipiv || !ws->zipiv)
         goto nomem;
     core_model_band_order(model, ws->pos);
     return ws;
@@ -380,17 +380,11 @@ static core_code krylov_schur(core_eigb_ws *ws, size_t nev, size_t m, double tol
     int iN = (int)N;
     double *V = ws->V, *H = ws->H;
     memset(H, 0, mb * ws->mcap * sizeof *H);
-    /* start block: the warm start (previous speed's Ritz vectors) mixed with random parts */
+    /* start block: pseudo-random, the same sequence at every solve (file comment) */
     for (size_t b = 0; b < bs; b++) {
         double *v = V + b * N;
-        double scale = 1;
-        if (ws->warm) {
-            memcpy(v, ws->start + b * N, N * sizeof *v);
-            scale = 0.05 * sqrt(dot(N, v, v) / (double)N);
-        } else
-            memset(v, 0, N * sizeof *v);
         for (size_t i = 0; i < N; i++)
-            v[i] += scale * urand(&ws->rng);
+            v[i] = urand(&ws->rng);
         double nrm = orth(ws, b, v, ws->h);
         if (!(nrm > 0))
             random_orth(ws, b, v);
@@ -512,25 +506,6 @@ static core_code krylov_schur(core_eigb_ws *ws, size_t nev, size_t m, double tol
             dgemm_("N", "N", &im, &ip, &ip, &d1, ws->Q, &im, ws->Y, &ip, &d0, Z, &im);
             double *X = ws->W;
             dgemm_("N", "N", &in, &ip, &im, &d1, V, &iN, Z, &im, &d0, X, &in);
-            /* warm start for the next speed: the wanted vectors summed (two mixes) */
-            memset(ws->start, 0, N * bs * sizeof *ws->start);
-            double *zs = ws->h; /* m */
-            for (size_t b = 0; b < bs; b++) {
-                for (size_t l = 0; l < m; l++)
-                    zs[l] = 0;
-                double wgt = 1;
-                for (size_t j = 0; j < p; j++)
-                    if (ws->sel[j]) {
-                        double nz = sqrt(dot(m, Z + j * m, Z + j * m));
-                        if (nz > 0)
-                            for (size_t l = 0; l < m; l++)
-                                zs[l] += wgt * Z[l + j * m] / nz;
-                        wgt = b ? -wgt * 1.37 : 1;
-                    }
-                int one = 1;
-                dgemv_("N", &iN, &im, &d1, V, &iN, zs, &one, &d0, ws->start + b * N, &one);
-            }
-            ws->warm = 1;
             size_t r = 0;
             for (size_t j = 0; j < p; j++) {
                 if (!ws->sel[j])
@@ -755,7 +730,7 @@ core_code core_eigb_roots(const core_model *model,
     ws->rng = 0x9E3779B97F4A7C15ULL;
     ws->blk = 1;
     size_t N = ws->N;
-    size_t nev = ws->nev_hint > 2 * want + 4 ? ws->nev_hint : 2 * want + 4;
+    size_t nev = 2 * want + 4;
     size_t nev_cap = 12 * want + 40;
     if (nev_cap > N - 2)
         nev_cap = N - 2;
@@ -832,7 +807,6 @@ core_code core_eigb_roots(const core_model *model,
                     r++;
                 }
                 ws->n_roots = r;
-                ws->nev_hint = nev;
                 ws->radius = R;
                 *radius = wcut;
                 *n_roots = r;
@@ -842,8 +816,7 @@ core_code core_eigb_roots(const core_model *model,
             }
             /* a root inside was missed (cnt > inside) or the count failed: a block space
              * first (a double root has one vector in a single-vector Krylov space), then
-             * wider, from fresh start vectors */
-            ws->warm = 0;
+             * wider */
             if (ws->blk < BLOCK) {
                 ws->blk = BLOCK;
                 continue;

@@ -44,7 +44,7 @@ void core_eigb_ws_destroy(core_eigb_ws *ws); /* NULL is fine */
  * `want` modes (Im > 0, zeta < CORE_EIG_ZETA_MAX) have wd <= *wcut (or CORE_E_NOCONV).
  * *lambda[n_roots] and *vecs (n_dof entries per root, original DOF order, displacement part;
  * the second of a conjugate pair has the conjugate vector) are borrowed from ws until the
- * next call. Warm-starts from the previous call's vectors. */
+ * next call. The result depends on the arguments only (no state kept between calls). */
 core_code core_eigb_roots(const core_model *model,
                           double omega,
                           size_t want,

@@ -240,7 +240,8 @@ T_TEST(eig_banded_every_cut_at_rest)
 }
 
 /* Campbell sweeps on both solvers: tracks, whirl labels and critical speeds agree (issue 12:
- * frequencies and damping 1e-9, critical speeds 1e-7), also when split into two ranges. */
+ * frequencies and damping 1e-9, critical speeds 1e-7); split into two ranges, the banded sweep
+ * is bit-identical to the one-range sweep. */
 T_TEST(eig_banded_campbell_matches_dense)
 {
     static const char *const ex[] = {"../../examples/kaplan_45mw.json",
@@ -266,7 +267,7 @@ T_TEST(eig_banded_campbell_matches_dense)
                 continue;
             T_CHECK_EQ(core_campbell_set_solver(cb[k], k ? CORE_EIG_BANDED : CORE_EIG_DENSE, &e),
                        CORE_OK);
-            /* k = 2: two ranges (each cold-started) */
+            /* k = 2: two ranges */
             if (k == 2) {
                 T_CHECK_EQ(core_campbell_run_range(cb[k], 0, 13, NULL, NULL, &e), CORE_OK);
                 T_CHECK_EQ(core_campbell_run_range(cb[k], 13, NS, NULL, NULL, &e), CORE_OK);
@@ -289,6 +290,13 @@ T_TEST(eig_banded_campbell_matches_dense)
                         T_CHECK_EQ(core_campbell_whirl(cb[k], t, s),
                                    core_campbell_whirl(cb[0], t, s));
                     }
+                if (k == 2)
+                    for (size_t t = 0; t < core_campbell_n_tracks(cb[1]); t++)
+                        for (size_t s = 0; s < NS; s++)
+                            T_CHECK(core_campbell_wd(cb[2], t, s) ==
+                                        core_campbell_wd(cb[1], t, s) ||
+                                    (isnan(core_campbell_wd(cb[2], t, s)) &&
+                                     isnan(core_campbell_wd(cb[1], t, s))));
                 size_t nc = core_campbell_n_critical(cb[0]);
                 T_CHECK(nc >= 4);
                 T_CHECK_EQ(core_campbell_n_critical(cb[k]), nc);
