@@ -30,4 +30,8 @@ int bench_design(void);
  * api_result_csv; the time ratio of each doubling (linear ~2) (issue 11). */
 int bench_csv(void);
 
+/* bench/bench_eig.c: Campbell sweeps of the 45 MW example refined to 8 ... 2048 elements,
+ * banded against dense eigen-solver, ms per speed and growth (issue 12). */
+int bench_eig(void);
+
 #endif
