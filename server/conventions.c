@@ -435,6 +435,22 @@ void srv_conv_page(
     }
 }
 
+void srv_conv_list_all(srv_ctx *ctx, srv_req *req, srv_resp *resp, const char *key, srv_list_fn fn)
+{
+    int64_t limit, offset, total = 0;
+    cJSON *arr = NULL;
+    core_err err;
+    sqlite3 *db;
+    core_err_clear(&err);
+    if (!srv_conv_page_args(req, resp, &limit, &offset))
+        return;
+    if (!(db = srv_ctx_db(ctx, &err)) || fn(db, limit, offset, &arr, &total, &err) != CORE_OK) {
+        srv_resp_err(resp, req, &err);
+        return;
+    }
+    srv_conv_list(req, resp, key, arr, total, limit, offset);
+}
+
 void srv_conv_list(srv_req *req,
                    srv_resp *resp,
                    const char *key,

@@ -67,6 +67,14 @@ void srv_conv_list(srv_req *req,
                    int64_t limit,
                    int64_t offset);
 
+/* A store's paged list: rows [offset, offset + limit) into *out, all rows' count in *total. */
+typedef core_code (*srv_list_fn)(
+    sqlite3 *db, int64_t limit, int64_t offset, cJSON **out, int64_t *total, core_err *err);
+
+/* The whole GET of a paged collection without filters: ?limit/?offset read (400 when bad),
+ * rows from fn, the envelope {key: [...], total, limit, offset} + Link (units, tokens). */
+void srv_conv_list_all(srv_ctx *ctx, srv_req *req, srv_resp *resp, const char *key, srv_list_fn fn);
+
 /* Retry-After for a 202: how long the queue ahead of a new job takes, roughly. */
 int srv_conv_poll_hint(srv_ctx *ctx);
 

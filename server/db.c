@@ -192,6 +192,20 @@ int srv_db_bind_text(sqlite3_stmt *st, int i, const char *s)
     return sqlite3_bind_text(st, i, s, -1, SQLITE_TRANSIENT);
 }
 
+core_code srv_db_scalar(sqlite3 *db, const char *sql, int64_t *out, core_err *err)
+{
+    sqlite3_stmt *st = NULL;
+    core_code rc = srv_db_prep(db, sql, &st, err);
+    if (rc != CORE_OK)
+        return rc;
+    if (sqlite3_step(st) != SQLITE_ROW)
+        rc = srv_db_fail(db, err, "sqlite3_step");
+    else
+        *out = sqlite3_column_int64(st, 0);
+    sqlite3_finalize(st);
+    return rc;
+}
+
 core_code srv_db_step_done(sqlite3 *db, sqlite3_stmt *st, core_err *err)
 {
     int rc = sqlite3_step(st);
@@ -722,16 +736,7 @@ out:
 
 core_code srv_db_unit_count(sqlite3 *db, int64_t *n, core_err *err)
 {
-    sqlite3_stmt *st = NULL;
-    core_code rc = srv_db_prep(db, "SELECT count(*) FROM units", &st, err);
-    if (rc != CORE_OK)
-        return rc;
-    if (sqlite3_step(st) != SQLITE_ROW)
-        rc = srv_db_fail(db, err, "sqlite3_step");
-    else
-        *n = sqlite3_column_int64(st, 0);
-    sqlite3_finalize(st);
-    return rc;
+    return srv_db_scalar(db, "SELECT count(*) FROM units", n, err);
 }
 
 /* ---- jobs ------------------------------------------------------------------------------ */

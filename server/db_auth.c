@@ -26,16 +26,9 @@ static void hash_secret(const char *secret, unsigned char out[HASH_BYTES])
 
 core_code srv_db_tokens_exist(sqlite3 *db, int *exist, core_err *err)
 {
-    sqlite3_stmt *st = NULL;
-    core_code rc = srv_db_prep(db, "SELECT EXISTS (SELECT 1 FROM tokens)", &st, err);
-    *exist = 0;
-    if (rc != CORE_OK)
-        return rc;
-    if (sqlite3_step(st) != SQLITE_ROW)
-        rc = srv_db_fail(db, err, "sqlite3_step");
-    else
-        *exist = sqlite3_column_int(st, 0) != 0;
-    sqlite3_finalize(st);
+    int64_t n = 0;
+    core_code rc = srv_db_scalar(db, "SELECT EXISTS (SELECT 1 FROM tokens)", &n, err);
+    *exist = rc == CORE_OK && n != 0;
     return rc;
 }
 

@@ -33,6 +33,8 @@ core_code srv_db_prep(sqlite3 *db, const char *sql, sqlite3_stmt **st, core_err 
 int srv_db_bind_text(sqlite3_stmt *st, int i, const char *s);
 /* Step st once, expecting SQLITE_DONE. */
 core_code srv_db_step_done(sqlite3 *db, sqlite3_stmt *st, core_err *err);
+/* The one integer the single-row, single-column query sql returns, into *out. */
+core_code srv_db_scalar(sqlite3 *db, const char *sql, int64_t *out, core_err *err);
 
 /* The bound forms: fmt has one letter per parameter ?1, ?2, ... in order — 'i' int64_t,
  * 't' const char * (NULL binds NULL), 'd' double — and the arguments follow it. Pass int64_t

@@ -30,20 +30,8 @@ void srv_h_whoami(srv_ctx *ctx, srv_req *req, const char *const *params, srv_res
 
 void srv_h_tokens_list(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
-    int64_t limit, offset, total = 0;
-    cJSON *arr = NULL;
-    core_err err;
-    sqlite3 *db;
     (void)params;
-    core_err_clear(&err);
-    if (!srv_conv_page_args(req, resp, &limit, &offset))
-        return;
-    if (!(db = srv_ctx_db(ctx, &err)) ||
-        srv_db_token_list(db, limit, offset, &arr, &total, &err) != CORE_OK) {
-        srv_resp_err(resp, req, &err);
-        return;
-    }
-    srv_conv_list(req, resp, "tokens", arr, total, limit, offset);
+    srv_conv_list_all(ctx, req, resp, "tokens", srv_db_token_list);
 }
 
 void srv_h_tokens_create(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)

@@ -285,20 +285,8 @@ query_int(srv_req *req, srv_resp *resp, const char *key, int64_t lo, int64_t hi,
 
 void srv_h_units_list(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
-    int64_t limit, offset, total = 0;
-    cJSON *arr = NULL;
-    core_err err;
-    sqlite3 *db;
     (void)params;
-    core_err_clear(&err);
-    if (!srv_conv_page_args(req, resp, &limit, &offset))
-        return;
-    if (!(db = srv_ctx_db(ctx, &err)) ||
-        srv_db_unit_list(db, limit, offset, &arr, &total, &err) != CORE_OK) {
-        srv_resp_err(resp, req, &err);
-        return;
-    }
-    srv_conv_list(req, resp, "units", arr, total, limit, offset);
+    srv_conv_list_all(ctx, req, resp, "units", srv_db_unit_list);
 }
 
 void srv_h_units_get(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
