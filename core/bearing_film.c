@@ -34,6 +34,7 @@ struct core_film_ws {
     double dth, dz, arc, half_length;
     int solved;
     int subgrid;              /* linearized problems with the sub-grid boundary (default 1) */
+    int vertex;               /* sub-grid boundary of theta faces by the vertex fit (default 0) */
     int pert_ready;           /* ab holds the factor of the linearized (sub-grid) matrix */
     int static_ready;         /* ab holds the factor of the last static solve's matrix */
     struct stencil *sten;     /* n cells, valid for sten_dth, sten_dz (mesh only) */
@@ -54,10 +55,14 @@ typedef struct stencil stencil;
 
 void core_bearing_opts_defaults(core_bearing_opts *opts, int tilt)
 {
+    /* plain: 300 x 4 with the axial Richardson step and the vertex boundary is within 0.2 %
+     * of converged at about the cost of the former 120 x 10 (docs/bearing_mesh.md) */
     if (opts->n_theta == 0)
-        opts->n_theta = tilt ? 24 : 120;
+        opts->n_theta = tilt ? 24 : 300;
     if (opts->n_z == 0)
-        opts->n_z = tilt ? 8 : 10;
+        opts->n_z = tilt ? 8 : 4;
+    if (opts->richardson == 0)
+        opts->richardson = tilt ? -1 : 1;
     if (!(opts->tol > 0))
         opts->tol = 1e-10;
     if (opts->max_iter == 0)
@@ -202,6 +207,12 @@ void core_film_set_subgrid(core_film_ws *ws, int on)
     ws->pert_ready = 0; /* a factor made with the other boundary is not reused */
 }
 
+void core_film_set_vertex(core_film_ws *ws, int on)
+{
+    ws->vertex = on != 0;
+    ws->pert_ready = 0;
+}
+
 void core_film_ws_destroy(core_film_ws *ws)
 {
     if (!ws)
@@ -271,10 +282,16 @@ static double cube(double x)
     return x * x * x;
 }
 
-/* Distance (in mesh spacings, 0.02 .. 1) from pressurised node u to the film rupture or
- * reformation boundary across face f, whose neighbour is dry. The pressure behind u (across
- * the opposite face) fixes it: near the Reynolds rupture boundary p ~ s^2 (p = dp/dn = 0),
- * near reformation (face theta-, upstream) p ~ s. Without a usable profile: 1 (the node). */
+/* Distance (in mesh spacings, 0.02 .. 1; 0.02 .. 2 with the vertex fit) from pressurised
+ * node u to the film rupture or reformation boundary across face f, whose neighbour is dry.
+ * The pressure behind u (across the opposite face) fixes it: near the Reynolds rupture
+ * boundary p ~ s^2 (p = dp/dn = 0), near reformation (face theta-, upstream) p ~ s. With
+ * ws->vertex, a theta face takes the vertex (dp/dtheta = 0) of the parabola through u and the
+ * two nodes behind it: the solution of the complementarity problem is C^1 at both ends of
+ * the film (p = dp/dn = 0), and near its edge the discrete solution is that parabola shifted
+ * by O(h^2), so the vertex locates the edge to O(h^2) where the ratio rules above carry an
+ * O(h) bias (p at the last wet node is itself O(h^2); docs/bearing_mesh.md). The vertex may
+ * lie beyond the first dry node. Without a usable profile: 1 (the node). */
 static double boundary_fraction(const core_film_ws *ws, const stencil *st, size_t u, int f)
 {
     static const int opposite[4] = {1, 0, 3, 2};
@@ -284,6 +301,18 @@ static double boundary_fraction(const core_film_ws *ws, const stencil *st, size_
     double pu = ws->p[u], pw = ws->p[st->nb[o]];
     if (!(pu > 0) || !(pw > pu))
         return 1.0;
+    if (ws->vertex && f < 2) {
+        const stencil *sw = &ws->sten[st->nb[o]];
+        if (!sw->exists[o] || sw->nb[o] == NO_NODE || !ws->act[sw->nb[o]])
+            return 1.0;
+        /* p(t) = pu + beta t + gam t^2 through t = 0, -1, -2 (towards the wet side) */
+        double p2 = ws->p[sw->nb[o]], gam = 0.5 * (p2 - 2 * pw + pu), beta = pu + gam - pw;
+        double d = gam > 0 ? -beta / (2 * gam) : INFINITY;
+        if (d <= 2)
+            return d < 0.02 ? 0.02 : d;
+        /* no vertex near: the profile runs straight into the edge (a short film, where
+         * the axial term dominates), so the ratio rule below */
+    }
     double r = (f == 0) ? pu / pw : sqrt(pu / pw);
     double d = r / (1 - r);
     return d < 0.02 ? 0.02 : (d > 1 ? 1 : d);

@@ -44,24 +44,28 @@
 /* Solver settings shared by the plain and tilting-pad bearings (STYLE M5). A zero field means
  * "use the default" stated beside it. */
 typedef struct core_bearing_opts {
-    size_t n_theta;    /* intervals per film region: plain 360 deg film (default 120,
-                          docs/bearing_mesh.md;
-                          grooved pads get their share of it, at least 12); tilting pad
-                          per pad (default 24) */
-    size_t n_z;        /* intervals over the half length (default 10 plain, 8 tilting pad) */
-    double tol;        /* equilibrium: |force residual| <= tol * load, pad moments
-                          likewise relative to the pad's own force scale (default 1e-10) */
-    size_t max_iter;   /* Newton iterations for the journal and for each pad (default 100) */
-    size_t max_active; /* active-set sweeps per Reynolds solve (default 200) */
-    double min_film;   /* Newton steps keep h/c above this (default 1e-3) */
-    int richardson;    /* plain finite bearing: 1 = Richardson extrapolation over n_z and
-                          n_z / 2 (n_z even, >= 4; about 1.25 x the cost); default 0. With
-                          n_theta 1440, n_z 8 it puts K and C within 0.2 % of converged
-                          (docs/bearing_mesh.md) */
-    int node_boundary; /* plain finite bearing: 1 = linearize with the cavitation boundary at
-                          the first dry node instead of between nodes (default 0; converges
-                          faster in theta but K has a kink wherever a node changes state,
-                          which can stall the static-load fixed point; docs/bearing_mesh.md) */
+    size_t n_theta;     /* intervals per film region: plain 360 deg film (default 300,
+                           docs/bearing_mesh.md;
+                           grooved pads get their share of it, at least 12); tilting pad
+                           per pad (default 24) */
+    size_t n_z;         /* intervals over the half length (default 4 plain, 8 tilting pad) */
+    double tol;         /* equilibrium: |force residual| <= tol * load, pad moments
+                           likewise relative to the pad's own force scale (default 1e-10) */
+    size_t max_iter;    /* Newton iterations for the journal and for each pad (default 100) */
+    size_t max_active;  /* active-set sweeps per Reynolds solve (default 200) */
+    double min_film;    /* Newton steps keep h/c above this (default 1e-3) */
+    int richardson;     /* plain finite bearing: 1 = Richardson extrapolation over n_z and
+                           n_z / 2 (n_z even, >= 4; about 1.5 x the cost), -1 = off; 0 = the
+                           default, on for the plain bearing (with the default mesh it puts K
+                           and C within 0.2 % of converged, docs/bearing_mesh.md), off for
+                           tilting pads (which ignore it) */
+    int node_boundary;  /* plain finite bearing: 1 = linearize with the cavitation boundary at
+                           the first dry node instead of between nodes (default 0; converges
+                           faster in theta but K has a kink wherever a node changes state,
+                           which can stall the static-load fixed point; docs/bearing_mesh.md) */
+    int ratio_boundary; /* plain finite bearing: 1 = sub-grid boundary by the pressure ratio
+                           of the last two wet nodes, as on the tilting pads (O(h) bias), instead
+                           of the default vertex fit (0; core_film_set_vertex) */
 } core_bearing_opts;
 
 /* Results of one bearing at one speed, SI (STYLE U1). */
@@ -122,6 +126,12 @@ void core_film_ws_destroy(core_film_ws *ws); /* NULL is fine */
  * 360 deg film of a plain bearing, with a wiggle of the mesh's size as the boundary crosses
  * nodes). */
 void core_film_set_subgrid(core_film_ws *ws, int on);
+
+/* Sub-grid boundary across theta faces: on puts it at the vertex of the parabola through the
+ * last wet node and the two behind it (O(h^2), may lie up to two spacings out, used by the
+ * plain bearing); off (the default, the tilting pads) by the ratio of the last two wet nodes'
+ * pressures (O(h) bias). docs/bearing_mesh.md. */
+void core_film_set_vertex(core_film_ws *ws, int on);
 
 /* Number of samples the caller passes per function (2 n_theta + 1). */
 size_t core_film_n_samples(const core_film_ws *ws);

@@ -18,6 +18,8 @@ struct core_bearing_plain_ws {
     double arc;     /* arc of each film */
     double *h;      /* samples scratch (largest film) */
     double *gxy;    /* two columns of g samples, ld = ns_max */
+    double *cs;     /* cos, sin of film f's sample angles at cs[2 (f ns_max + s)] (made once:
+                       the trigonometry was 14 % of a speed sweep) */
     size_t ns_max;
     double ex, ey; /* last equilibrium, m (warm start) */
     int have_eq;
@@ -97,20 +99,28 @@ core_bearing_plain_ws *core_bearing_plain_ws_create(const core_plain_geom *geom,
         }
         if (ws->opts.node_boundary)
             core_film_set_subgrid(ws->film[f], 0);
+        core_film_set_vertex(ws->film[f], !ws->opts.ratio_boundary);
         size_t ns = core_film_n_samples(ws->film[f]);
         if (ns > ws->ns_max)
             ws->ns_max = ns;
     }
     ws->h = core_malloc(ws->ns_max * sizeof *ws->h);
     ws->gxy = core_malloc(2 * ws->ns_max * sizeof *ws->gxy);
-    if (!ws->h || !ws->gxy)
+    ws->cs = core_malloc(2 * ws->n_films * ws->ns_max * sizeof *ws->cs);
+    if (!ws->h || !ws->gxy || !ws->cs)
         goto oom;
-    if (ws->opts.richardson && ws->opts.n_z >= 4 && ws->opts.n_z % 2 == 0) {
+    for (size_t f = 0; f < ws->n_films; f++)
+        for (size_t s = 0; s < 2 * ws->nt[f] + 1; s++) {
+            double th = ws->theta0[f] + (double)s * ws->arc / (double)(2 * ws->nt[f]);
+            ws->cs[2 * (f * ws->ns_max + s)] = cos(th);
+            ws->cs[2 * (f * ws->ns_max + s) + 1] = sin(th);
+        }
+    if (ws->opts.richardson > 0 && ws->opts.n_z >= 4 && ws->opts.n_z % 2 == 0) {
         /* the axial error falls like n_z^-2 (docs/bearing_mesh.md): a companion with half the
          * axial intervals gives the Richardson estimate at a quarter of the cost */
         core_bearing_opts ho = ws->opts;
         ho.n_z /= 2;
-        ho.richardson = 0;
+        ho.richardson = -1;
         ws->half = core_bearing_plain_ws_create(geom, &ho, err);
         if (!ws->half) {
             core_bearing_plain_ws_destroy(ws);
@@ -135,6 +145,7 @@ void core_bearing_plain_ws_destroy(core_bearing_plain_ws *ws)
     if (ws->film)
         for (size_t f = 0; f < ws->n_films; f++)
             core_film_ws_destroy(ws->film[f]);
+    core_free(ws->cs);
     core_free(ws->gxy);
     core_free(ws->h);
     core_free(ws->theta0);
@@ -240,9 +251,9 @@ static double film_samples(core_bearing_plain_ws *ws, size_t f, double X, double
 {
     size_t nt = ws->nt[f], ns = 2 * nt + 1, ld = ws->ns_max;
     double hmin = INFINITY;
+    const double *cs = ws->cs + 2 * f * ld;
     for (size_t s = 0; s < ns; s++) {
-        double th = ws->theta0[f] + (double)s * ws->arc / (double)(2 * nt);
-        double ct = cos(th), st = sin(th);
+        double ct = cs[2 * s], st = cs[2 * s + 1];
         ws->h[s] = 1 - X * ct - Y * st;
         ws->gxy[s] = -ct;
         ws->gxy[s + ld] = -st;

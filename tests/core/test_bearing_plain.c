@@ -308,14 +308,14 @@ T_TEST(bearing_plain_mesh_convergence)
     T_CHECK(gap[1] < 0.35 * gap[0]);
 }
 
-/* Issue 16 item 3: the converged settings of docs/bearing_mesh.md (1440 x 8 with the axial
- * Richardson step, core_bearing_opts.richardson) are within 0.2 % of a converged solution:
- * each of K and C against 1920 x 16 with the node boundary (core_bearing_opts.node_boundary,
- * which converges in theta where the sub-grid boundary creeps like h; within 0.02 % of
- * 1920 x 40), error measured against the largest entry of the same matrix. The default
- * (120 x 10, kept for the Campbell benchmark) is about 1 % off, also checked. The paper F
- * turbine guide bearing at 250 rpm (eps 0.40) and the lightly loaded film of the test above
- * (eps 0.05). */
+/* Issue 16 item 3: the default mesh (300 x 4 with the axial Richardson step and the vertex
+ * boundary, docs/bearing_mesh.md) is within 0.2 % of a converged solution: each of K and C
+ * against 1920 x 16 (Richardson) with the node boundary (core_bearing_opts.node_boundary, which
+ * converges in theta; within 0.02 % of 1920 x 40), error measured against the largest entry of
+ * the same matrix, for the three cases of docs/bearing_mesh.md: the paper F turbine guide
+ * bearing at 125 rpm (eps 0.56) and 250 rpm (eps 0.40) and the lightly loaded film of the test
+ * above (eps 0.05). The former default (120 x 10, ratio boundary, no extrapolation) is 0.7 to
+ * 2 % off, also checked: the reason for the change. */
 static double
 mesh_gap(const core_plain_geom *g, double om, const double load[2], const core_bearing_opts *o)
 {
@@ -349,19 +349,23 @@ T_TEST(bearing_plain_converged_mesh)
 {
     core_plain_geom tg = {CORE_PLAIN_FINITE, 0.85, 0.45, 4e-4, 0.028, 0, 0, 0};
     core_plain_geom lg = {CORE_PLAIN_FINITE, 0.2385, 0.1713, 1.37e-4, 0.0317, 0, 0, 0};
-    double tl[2] = {70000.0, 0.0}, ll[2] = {4813.0, -2390.0}, w1 = 250 * PT_PI / 30;
-    core_bearing_opts conv = {0};
-    conv.n_theta = 1440;
-    conv.n_z = 8;
-    conv.richardson = 1;
-    double g1 = mesh_gap(&tg, w1, tl, &conv), g2 = mesh_gap(&lg, 152.7, ll, &conv);
-    double d1 = mesh_gap(&tg, w1, tl, NULL), d2 = mesh_gap(&lg, 152.7, ll, NULL);
+    double tl[2] = {70000.0, 0.0}, ll[2] = {4813.0, -2390.0};
+    double w0 = 125 * PT_PI / 30, w1 = 250 * PT_PI / 30;
+    core_bearing_opts old = {0};
+    old.n_theta = 120;
+    old.n_z = 10;
+    old.richardson = -1;
+    old.ratio_boundary = 1;
+    double g0 = mesh_gap(&tg, w0, tl, NULL), g1 = mesh_gap(&tg, w1, tl, NULL);
+    double g2 = mesh_gap(&lg, 152.7, ll, NULL);
+    double d0 = mesh_gap(&tg, w0, tl, &old), d2 = mesh_gap(&lg, 152.7, ll, &old);
+    T_CHECK_ABS(g0, 0, 2e-3);
     T_CHECK_ABS(g1, 0, 2e-3);
     T_CHECK_ABS(g2, 0, 2e-3);
-    T_CHECK(d1 > 5e-3 && d2 > 5e-3); /* the default is not: the reason for the settings */
-    printf("note plain 1440 x 8 Richardson vs 1920 x 16 node boundary: %.3f %%, %.3f %%; "
-           "default 120 x 10: %.2f %%, %.2f %% of the largest entry\n",
-           100 * g1, 100 * g2, 100 * d1, 100 * d2);
+    T_CHECK(d0 > 5e-3 && d2 > 1.5e-2); /* the former default is not */
+    printf("note plain default 300 x 4 vs 1920 x 16 node boundary: %.3f %%, %.3f %%, %.3f %%; "
+           "former 120 x 10: %.2f %%, %.2f %% of the largest entry\n",
+           100 * g0, 100 * g1, 100 * g2, 100 * d0, 100 * d2);
 }
 
 /* Concentric limit: tiny load on an ungrooved bearing gives eps -> 0, the full-film Petroff

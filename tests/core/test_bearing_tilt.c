@@ -157,6 +157,8 @@ T_TEST(bearing_tilt_locked_pads_are_the_fixed_bearing)
     to.n_z = 8;
     po.n_theta = 108; /* 108 * 160 / 360 = 48 per land */
     po.n_z = 8;
+    po.richardson = -1;    /* the pads' discretization: no axial extrapolation, */
+    po.ratio_boundary = 1; /* and their sub-grid boundary rule */
     core_bearing_tilt_ws *tw = core_bearing_tilt_ws_create(&tg, &to, NULL);
     core_bearing_plain_ws *pw = core_bearing_plain_ws_create(&pg, &po, NULL);
     double N = 50, om = 2 * TT_PI * N, R = 0.05, c = 1e-4;
