@@ -273,10 +273,11 @@ T_TEST(bearing_plain_fd_tends_to_ocvirk)
 }
 
 /* Mesh convergence of the finite model against a 2x finer mesh (240 x 20), for a lightly
- * loaded full film (eps ~ 0.05, long cavitated arc, the slowest case): the default 120 x 10
- * is within 2.5 % of the largest stiffness and 0.005 in eps and phi (rad); a 2x coarser
- * 60 x 5 is within 10 %, and the error falls faster than the mesh spacing (~h^1.5, the
- * cavitation boundary being resolved to sub-cell accuracy). */
+ * loaded full film (eps ~ 0.05, long cavitated arc, the slowest case), with the default
+ * boundary rule (and, n_z even, the axial Richardson step): 120 x 10 is within 2.5 % of the
+ * largest stiffness and 0.005 in eps and phi (rad); a 2x coarser 60 x 5 is within 10 %, and
+ * the error falls faster than the mesh spacing (~h^1.5, the cavitation boundary being
+ * resolved to sub-cell accuracy). */
 T_TEST(bearing_plain_mesh_convergence)
 {
     core_plain_geom g = {CORE_PLAIN_FINITE, 0.2385, 0.1713, 1.37e-4, 0.0317, 0, 0, 0};
