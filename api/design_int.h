@@ -13,6 +13,10 @@
  *    31 steps), "bearings"?: "computed" | "typed"}
  *   {"type":"frf","speed_rpm": spin, "frequency_hz":{"from","to","steps"} (linear),
  *    "input":{"at","direction"}, "outputs":[{"at","direction"}, ...], "bearings"?}
+ *   {"type":"design_report", "source"?: text shown as the report's input (the server writes
+ *    "unit 7 revision 3 (hydrorotor 1.2.0)"), at most API_MAX_REPORT_SOURCE bytes}: the
+ *   report of api/design_report.h rendered by the job (a worker, never an HTTP thread:
+ *    STYLE T3); its result is {"type":"design_report","html":"<!DOCTYPE html>..."}
  *   `at`: a rigid body or bearing name, "generator", "turbine", or a node index;
  *   `direction`: "x", "y", "rx", "ry". */
 #ifndef API_DESIGN_INT_H
@@ -45,6 +49,7 @@ typedef struct api_design_request {
     api_dof_ref input;
     size_t n_out;
     api_dof_ref outputs[API_MAX_FRF_OUTPUTS];
+    char source[API_MAX_REPORT_SOURCE + 1]; /* design_report: "" when not given */
 } api_design_request;
 
 /* ucs / frf members of root besides "type" and "bearings" into req->design (allocated here)
@@ -75,6 +80,12 @@ core_code api_design_job_create(const api_unit *unit,
                                 const api_request *req,
                                 api_design_job **out,
                                 api_report *rep);
+/* The job of a design_report request on unit_json (copied): one item, rendered by chunk 0. */
+core_code api_design_report_job_create(const char *unit_json,
+                                       size_t unit_len,
+                                       const api_request *req,
+                                       api_design_job **out,
+                                       api_report *rep);
 void api_design_job_destroy(api_design_job *job); /* NULL is fine */
 size_t api_design_max_chunks(const api_design_job *job, size_t max_chunks);
 core_code api_design_run_chunk(api_design_job *job,

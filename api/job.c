@@ -464,6 +464,11 @@ static core_code create_impl(const char *unit_json,
         if (rc != CORE_OK)
             goto fail;
         break;
+    case API_ANALYSIS_DESIGN_REPORT: /* its analyses are jobs of their own (api/design_report.c) */
+        rc = api_design_report_job_create(unit_json, unit_len, req, &job->design, rep);
+        if (rc != CORE_OK)
+            goto fail;
+        break;
     default:
         rc = api_report_add(rep, CORE_E_INVALID, "/type", "unsupported analysis type");
         goto fail;
@@ -620,6 +625,7 @@ core_code api_job_run_chunk(
         return api_sweep_run_chunk(job->sweep, k, n_chunks, progress, ctx, err);
     case API_ANALYSIS_UCS:
     case API_ANALYSIS_FRF:
+    case API_ANALYSIS_DESIGN_REPORT:
         return api_design_run_chunk(job->design, k, n_chunks, progress, ctx, err);
     }
     return core_err_set(err, CORE_E_INTERNAL, "api_job_run_chunk", "unknown analysis type");
@@ -703,6 +709,8 @@ static core_code finish(api_job *job, char **result_json, core_err *err)
     case API_ANALYSIS_FRF:
         return with_bearings(job, api_design_finish(job->design, result_json, err), result_json,
                              err);
+    case API_ANALYSIS_DESIGN_REPORT:
+        return api_design_finish(job->design, result_json, err);
     }
     return core_err_set(err, CORE_E_INTERNAL, "api_job_finish", "unknown analysis type");
 }

@@ -74,6 +74,9 @@
 #define API_MAX_UCS_STIFFNESSES 201
 #define API_MAX_FRF_FREQUENCIES 10001
 #define API_MAX_FRF_OUTPUTS     16
+/* design_report "source" (the input named in the report's heading): one line of text, stored
+ * inline in the request. */
+#define API_MAX_REPORT_SOURCE 200
 
 /* API_MAX_ORDERS (api/request.h, 16): excitation orders are stored inline in api_request
  * (128 B); each adds one crossing search per tracked mode and speed interval, no memory. */

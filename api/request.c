@@ -18,9 +18,9 @@
 #include "core/mem.h"
 
 static const char *const type_names[] = {
-    "modal",     "campbell",    "unbalance_response",   "static", "reduction",
-    "transient", "bifurcation", "bearing_coefficients", "sweep",  "ucs",
-    "frf"};
+    "modal",     "campbell",     "unbalance_response",   "static", "reduction",
+    "transient", "bifurcation",  "bearing_coefficients", "sweep",  "ucs",
+    "frf",       "design_report"};
 #define N_TYPES (sizeof type_names / sizeof type_names[0])
 
 const char *api_analysis_name(api_analysis type)
@@ -248,7 +248,7 @@ core_code api_request_parse(
         rc = api_json_error(rep, "", "type",
                             "unknown analysis type '%.60s'; supported: modal, campbell, "
                             "unbalance_response, static, reduction, transient, bifurcation, "
-                            "bearing_coefficients, sweep, ucs, frf",
+                            "bearing_coefficients, sweep, ucs, frf, design_report",
                             type);
         goto exit;
     }
@@ -292,18 +292,20 @@ core_code api_request_parse(
         break;
     case API_ANALYSIS_UCS:
     case API_ANALYSIS_FRF:
+    case API_ANALYSIS_DESIGN_REPORT:
         if (api_design_request_parse(root, unit, req, rep) < 0)
             goto oom;
         break;
     }
     if (req->type != API_ANALYSIS_UNBALANCE_RESPONSE && req->type != API_ANALYSIS_SWEEP &&
-        req->type != API_ANALYSIS_UCS && req->type != API_ANALYSIS_FRF) {
+        req->type != API_ANALYSIS_UCS && req->type != API_ANALYSIS_FRF &&
+        req->type != API_ANALYSIS_DESIGN_REPORT) {
         long modes = 10;
         api_json_get_integer(root, "", "modes", API_OPTIONAL, 1, API_MAX_MODES, &modes, rep);
         req->n_modes = (size_t)modes;
     }
     if (req->type != API_ANALYSIS_SWEEP && req->type != API_ANALYSIS_UCS &&
-        parse_speeds(root, req, rep) < 0)
+        req->type != API_ANALYSIS_DESIGN_REPORT && parse_speeds(root, req, rep) < 0)
         goto oom;
     if (rep->n > 0 || rep->n_dropped > 0) {
         rc = rep->code;

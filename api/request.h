@@ -22,7 +22,8 @@ typedef enum api_analysis {
     API_ANALYSIS_BEARING_COEFFICIENTS, /* fluid-film bearing coefficients (api/bearing_int.h) */
     API_ANALYSIS_SWEEP,                /* parameter grid of static / modal (api/sweep_int.h) */
     API_ANALYSIS_UCS,                  /* undamped critical speed map (api/design_int.h) */
-    API_ANALYSIS_FRF                   /* frequency response functions (api/design_int.h) */
+    API_ANALYSIS_FRF,                  /* frequency response functions (api/design_int.h) */
+    API_ANALYSIS_DESIGN_REPORT         /* the HTML design report (api/design_report.h) */
 } api_analysis;
 
 #define API_MAX_ORDERS             16   /* excitation orders per Campbell request */

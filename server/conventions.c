@@ -20,6 +20,11 @@
 #define CSP_DASHBOARD                                                                              \
     "default-src 'self'; img-src 'self' blob: data:; object-src 'none'; base-uri 'none'; "         \
     "form-action 'self'; frame-ancestors 'none'"
+/* The design report (GET /units/{id}/report): a document with inline styles and inline SVG,
+ * nothing to fetch and no script. */
+#define CSP_REPORT                                                                                 \
+    "default-src 'none'; style-src 'unsafe-inline'; img-src data:; base-uri 'none'; "              \
+    "form-action 'none'; frame-ancestors 'none'"
 /* Everything else is data, never a document to render. */
 #define CSP_DATA "default-src 'none'; frame-ancestors 'none'"
 
@@ -74,6 +79,7 @@ static const struct {
     {"GET", "/api/v1/units", " limit offset "},
     {"POST", "/api/v1/units", " from "}, /* ?from=ross (api/ross.h) */
     {"GET", "/api/v1/units/{id}", " revision "},
+    {"GET", "/api/v1/units/{id}/report", " refresh "},
     {"POST", "/api/v1/units/{id}/measurements",
      " title time notes speed_rpm power_mw excitation sample_rate_hz "},
     {"GET", "/api/v1/units/{id}/measurements", " limit offset "},
@@ -159,6 +165,8 @@ static const char *const *produces(const char *pattern)
                                            "application/problem+json", NULL};
     static const char *const svg[] = {"image/svg+xml", "application/problem+json", NULL};
     static const char *const text[] = {"text/plain", NULL};
+    static const char *const html[] = {"text/html", "application/json", "application/problem+json",
+                                       NULL}; /* 200, 202 */
     if (strcmp(pattern, "/metrics") == 0)
         return text;
     if (strncmp(pattern, "/api/v1/", 8) != 0)
@@ -166,6 +174,8 @@ static const char *const *produces(const char *pattern)
     if (strcmp(pattern, "/api/v1/jobs/{jid}/result") == 0 ||
         strcmp(pattern, "/api/v1/measurements/{mid}") == 0)
         return json_csv;
+    if (strcmp(pattern, "/api/v1/units/{id}/report") == 0)
+        return html;
     if (strstr(pattern, ".svg"))
         return svg;
     return json;
@@ -243,7 +253,9 @@ void srv_conv_headers(srv_ctx *ctx, srv_req *req, const srv_resp *resp, struct M
     MHD_add_response_header(mr, "X-Content-Type-Options", "nosniff");
     MHD_add_response_header(mr, "Referrer-Policy", "no-referrer");
     MHD_add_response_header(mr, "Content-Security-Policy",
-                            resp->security_headers ? CSP_DASHBOARD : CSP_DATA);
+                            resp->security_headers == SRV_CSP_REPORT ? CSP_REPORT
+                            : resp->security_headers                 ? CSP_DASHBOARD
+                                                                     : CSP_DATA);
     if (resp->security_headers)
         MHD_add_response_header(mr, "X-Frame-Options", "DENY");
     if (ctx->tls) {

@@ -913,6 +913,23 @@ out:
     return rc;
 }
 
+core_code srv_db_job_latest(
+    sqlite3 *db, int64_t unit_id, int64_t rev, const char *type, srv_job_row *out, core_err *err)
+{
+    sqlite3_stmt *st = NULL;
+    int found = 0;
+    core_code rc = srv_db_prep_bound(db, &st, err,
+                                     "SELECT " JOB_COLS " FROM jobs WHERE unit_id = ?1 AND "
+                                     "unit_revision = ?2 AND type = ?3 AND status != 'cancelled' "
+                                     "ORDER BY id DESC LIMIT 1",
+                                     "iit", unit_id, rev, type);
+    if (rc == CORE_OK && (rc = srv_db_step_row(db, st, &found, err)) == CORE_OK)
+        rc = found ? read_job(st, out, err)
+                   : core_err_set(err, SRV_E_NOT_FOUND, "jid", "no %s job on this revision", type);
+    sqlite3_finalize(st);
+    return rc;
+}
+
 core_code srv_db_job_cancel(sqlite3 *db, int64_t id, int *outcome, core_err *err)
 {
     char now[40];

@@ -107,6 +107,10 @@ core_code srv_db_job_list(sqlite3 *db,
                           int64_t offset,
                           cJSON **out,
                           core_err *err);
+/* The newest job of type on revision rev of unit_id that was not cancelled (queued, running,
+ * succeeded or failed) into *out (srv_job_row_fini); SRV_E_NOT_FOUND when there is none. */
+core_code srv_db_job_latest(
+    sqlite3 *db, int64_t unit_id, int64_t rev, const char *type, srv_job_row *out, core_err *err);
 /* Cancel: a queued job becomes 'cancelled' at once (*outcome = 1); a running one is marked
  * cancel_requested (*outcome = 2); a finished one is left alone (*outcome = 3).
  * SRV_E_NOT_FOUND. */

@@ -8,6 +8,7 @@
 
 #include "api/cost.h"
 #include "api/job.h"
+#include "api/limits.h"
 #include "api/plot.h"
 #include "api/problem.h"
 #include "api/unit.h"
@@ -19,6 +20,7 @@
 #include "server/quantities.h"
 #include "server/queue.h"
 #include "server/srv.h"
+#include "server/version.h"
 #include "server/worker.h"
 
 static int64_t path_id(srv_req *req, srv_resp *resp, const char *s, const char *what)
@@ -59,9 +61,54 @@ reply_job(srv_ctx *ctx, sqlite3 *db, srv_req *req, srv_resp *resp, int64_t jid, 
         resp->retry_after = srv_conv_poll_hint(ctx);
 }
 
+/* Insert a queued job of type (request: its stored JSON) on revision rev of unit id and answer
+ * 202 with the job and its Location; 429 / 503 when the client's share or the queue is full. */
+static void enqueue(srv_ctx *ctx,
+                    sqlite3 *db,
+                    srv_req *req,
+                    srv_resp *resp,
+                    int64_t id,
+                    int64_t rev,
+                    const char *type,
+                    const char *request)
+{
+    int64_t jid = 0;
+    core_err err;
+    core_err_clear(&err);
+    /* one client's share of the queue first (429), then the queue itself (503) */
+    if (!srv_adm_job_admit(ctx->adm, srv_req_job_client(req))) {
+        char detail[160];
+        snprintf(detail, sizeof detail,
+                 "client %.60s already has %zu jobs queued or running; wait for some to finish",
+                 srv_req_job_client(req), ctx->cfg.jobs_per_client);
+        srv_resp_problem(resp, req, 429, SRV_E_QUEUE_FULL, detail, NULL);
+        resp->retry_after = SRV_RETRY_AFTER_S;
+        return;
+    }
+    /* reserve the queue slot first: a committed job always gets enqueued */
+    if (srv_queue_reserve(ctx->queue, &err) != CORE_OK) {
+        srv_adm_job_unadmit(ctx->adm, srv_req_job_client(req));
+        srv_resp_err(resp, req, &err);
+        return;
+    }
+    if (srv_db_job_insert(db, id, rev, type, request, &jid, &err) != CORE_OK) {
+        srv_queue_release_reserved(ctx->queue);
+        srv_adm_job_unadmit(ctx->adm, srv_req_job_client(req));
+        srv_resp_err(resp, req, &err);
+        return;
+    }
+    /* bind before the worker can see the job, so its srv_adm_job_done finds the slot */
+    srv_adm_job_bind(ctx->adm, srv_req_job_client(req), jid);
+    srv_queue_fill_reserved(ctx->queue, jid);
+    srv_auth_stamp(ctx, req, "jobs", jid);
+    reply_job(ctx, db, req, resp, jid, 202);
+    if (resp->status == 202)
+        snprintf(resp->location, sizeof resp->location, "/api/v1/jobs/%lld", (long long)jid);
+}
+
 void srv_h_analyses_create(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
-    int64_t id = path_id(req, resp, params[0], "unit"), jid = 0;
+    int64_t id = path_id(req, resp, params[0], "unit");
     size_t len;
     const char *body = srv_req_body(req, &len);
     srv_unit_row unit;
@@ -124,35 +171,7 @@ void srv_h_analyses_create(srv_ctx *ctx, srv_req *req, const char *const *params
         srv_resp_json_take(resp, 500, NULL);
         goto out;
     }
-    /* one client's share of the queue first (429), then the queue itself (503) */
-    if (!srv_adm_job_admit(ctx->adm, srv_req_job_client(req))) {
-        char detail[160];
-        snprintf(detail, sizeof detail,
-                 "client %.60s already has %zu jobs queued or running; wait for some to finish",
-                 srv_req_job_client(req), ctx->cfg.jobs_per_client);
-        srv_resp_problem(resp, req, 429, SRV_E_QUEUE_FULL, detail, NULL);
-        resp->retry_after = SRV_RETRY_AFTER_S;
-        goto out;
-    }
-    /* reserve the queue slot first: a committed job always gets enqueued */
-    if (srv_queue_reserve(ctx->queue, &err) != CORE_OK) {
-        srv_adm_job_unadmit(ctx->adm, srv_req_job_client(req));
-        srv_resp_err(resp, req, &err);
-        goto out;
-    }
-    if (srv_db_job_insert(db, id, unit.revision, type, request, &jid, &err) != CORE_OK) {
-        srv_queue_release_reserved(ctx->queue);
-        srv_adm_job_unadmit(ctx->adm, srv_req_job_client(req));
-        srv_resp_err(resp, req, &err);
-        goto out;
-    }
-    /* bind before the worker can see the job, so its srv_adm_job_done finds the slot */
-    srv_adm_job_bind(ctx->adm, srv_req_job_client(req), jid);
-    srv_queue_fill_reserved(ctx->queue, jid);
-    srv_auth_stamp(ctx, req, "jobs", jid);
-    reply_job(ctx, db, req, resp, jid, 202);
-    if (resp->status == 202)
-        snprintf(resp->location, sizeof resp->location, "/api/v1/jobs/%lld", (long long)jid);
+    enqueue(ctx, db, req, resp, id, unit.revision, type, request);
 out:
     cJSON_free(request);
     cJSON_Delete(doc);
@@ -388,4 +407,104 @@ out:
     free(result);
     srv_unit_row_fini(&unit);
     srv_job_row_fini(&row);
+}
+
+/* The design report of the unit's current revision (docs/API.md "Design report"): the HTML of
+ * the newest finished design_report job on that revision (200), else the queued or running
+ * one, else a new one (202 with its Location and Retry-After): the page is rendered by a
+ * worker, never here (STYLE T3). A failed report answers with its problem document; ?refresh=1
+ * (engineers: it spends worker time however often it is asked) renders a new one. A viewer's
+ * plain GET may enqueue: at most one report per revision is ever queued that way, the cost of
+ * reading what the unit's data already implies. */
+void srv_h_units_report(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
+{
+    int64_t id = path_id(req, resp, params[0], "unit");
+    const char *refresh = srv_req_query(req, "refresh");
+    srv_unit_row unit;
+    srv_job_row row;
+    api_job *job = NULL;
+    api_report rep;
+    srv_meas_hold hold = {NULL, NULL, NULL, 0};
+    char *result = NULL, request[API_MAX_REPORT_SOURCE + 96];
+    size_t len = 0;
+    int unit_failed = 0;
+    core_err err;
+    sqlite3 *db;
+    core_err_clear(&err);
+    memset(&unit, 0, sizeof unit);
+    memset(&row, 0, sizeof row);
+    if (!id)
+        return;
+    if (refresh && strcmp(refresh, "0") != 0 && strcmp(refresh, "1") != 0) {
+        srv_resp_problem(resp, req, 400, API_E_SYNTAX, "query argument refresh must be 0 or 1",
+                         NULL);
+        return;
+    }
+    int force = refresh && strcmp(refresh, "1") == 0;
+    if (force && srv_req_role(req) < SRV_ROLE_ENGINEER) {
+        srv_resp_problem(resp, req, 403, SRV_E_FORBIDDEN,
+                         "?refresh=1 renders a new report: it needs the engineer role", NULL);
+        return;
+    }
+    if (!(db = srv_ctx_db(ctx, &err)) || srv_db_unit_get(db, id, 0, &unit, &err) != CORE_OK) {
+        srv_resp_err(resp, req, &err);
+        return;
+    }
+    core_code rc = force ? SRV_E_NOT_FOUND
+                         : srv_db_job_latest(db, id, unit.revision, "design_report", &row, &err);
+    if (rc == CORE_OK && strcmp(row.status, "succeeded") == 0) {
+        cJSON *doc = NULL;
+        const cJSON *html = NULL;
+        if (srv_db_result_get(db, row.id, &result, &len, &err) != CORE_OK) {
+            srv_resp_err(resp, req, &err);
+            goto out;
+        }
+        doc = cJSON_ParseWithLength(result, len);
+        html = cJSON_GetObjectItemCaseSensitive(doc, "html");
+        if (cJSON_IsString(html)) {
+            srv_resp_text(resp, 200, "text/html; charset=utf-8", html->valuestring,
+                          strlen(html->valuestring));
+            resp->security_headers = SRV_CSP_REPORT;
+        } else {
+            srv_resp_problem(resp, req, 500, CORE_E_INTERNAL, "the stored report has no html",
+                             NULL);
+        }
+        cJSON_Delete(doc);
+        goto out;
+    }
+    if (rc == CORE_OK && strcmp(row.status, "failed") == 0) {
+        cJSON *doc = row.error ? cJSON_Parse(row.error) : NULL;
+        const cJSON *st = cJSON_GetObjectItemCaseSensitive(doc, "status");
+        srv_resp_text(resp, cJSON_IsNumber(st) ? (int)st->valuedouble : 500,
+                      "application/problem+json", row.error ? row.error : "{}",
+                      row.error ? strlen(row.error) : 2);
+        cJSON_Delete(doc);
+    } else if (rc == CORE_OK) {
+        reply_job(ctx, db, req, resp, row.id, 202);
+    }
+    if (rc == CORE_OK) {
+        snprintf(resp->location, sizeof resp->location, "/api/v1/jobs/%lld", (long long)row.id);
+        goto out;
+    }
+    if (rc != SRV_E_NOT_FOUND) {
+        srv_resp_err(resp, req, &err);
+        goto out;
+    }
+    snprintf(request, sizeof request,
+             "{\"type\":\"design_report\",\"source\":\"unit %lld revision %lld (hydrorotor %s)\"}",
+             (long long)id, (long long)unit.revision, SRV_VERSION);
+    /* validated as a POSTed analysis is: a unit without rated_speed_rpm is a 422 here */
+    if (srv_job_create(ctx, db, id, 0, unit.body, strlen(unit.body), request, strlen(request), &job,
+                       &hold, &rep, &unit_failed) != CORE_OK) {
+        srv_resp_problem(resp, req, srv_job_error_status(rep.code), rep.code,
+                         unit_failed ? "the stored unit does not pass validation any more" : NULL,
+                         &rep);
+        goto out;
+    }
+    enqueue(ctx, db, req, resp, id, unit.revision, "design_report", request);
+out:
+    srv_job_destroy(ctx, job, &hold);
+    free(result);
+    srv_job_row_fini(&row);
+    srv_unit_row_fini(&unit);
 }

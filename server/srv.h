@@ -118,6 +118,9 @@ const char *srv_req_remote(const srv_req *req);
 /* The names of the query arguments, in order, into keys (at most max); their number. */
 size_t srv_req_query_keys(const srv_req *req, const char **keys, size_t max);
 
+#define SRV_CSP_REPORT 2 /* srv_resp.security_headers of the design report (server/conventions.c)  \
+                          */
+
 /* What a handler produces; http.c sends it. body is malloc'd (freed after sending) unless
  * body_static is set (then it must outlive the daemon). */
 typedef struct srv_resp {
@@ -126,7 +129,8 @@ typedef struct srv_resp {
     char *body;
     size_t len;
     int body_static;
-    int security_headers; /* CSP + nosniff (static files; always added for HTML) */
+    int security_headers; /* CSP + nosniff (static files; always added for HTML); SRV_CSP_REPORT:
+                             the design report's CSP (inline styles, no script) */
     char location[128];
     char allow[64];
     int retry_after; /* seconds; 0 = no header */
@@ -187,6 +191,7 @@ void srv_h_units_list(srv_ctx *ctx, srv_req *req, const char *const *params, srv
 void srv_h_units_get(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp);
 void srv_h_units_put(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp);
 void srv_h_units_delete(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp);
+void srv_h_units_report(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp);
 void srv_h_analyses_create(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp);
 void srv_h_measurements_create(srv_ctx *ctx,
                                srv_req *req,
