@@ -251,6 +251,51 @@ paths:
         "422": { $ref: "#/components/responses/Unprocessable" }
         "429": { $ref: "#/components/responses/ClientCap" }
         "503": { $ref: "#/components/responses/QueueFull" }
+  /api/v1/units/{id}/report:
+    parameters:
+      - { $ref: "#/components/parameters/UnitId" }
+    get:
+      operationId: getDesignReport
+      summary: The design report of the latest revision (HTML), rendered by a worker
+      description: |
+        One self-contained, printable HTML page (inline SVG and print stylesheet, no external
+        assets, no script): modal at rated speed, Campbell to runaway with separation margins,
+        the undamped critical speed map, unbalance response and bearing loads, the unit
+        drawing, the unit's id and revision and the hydrorotor version. The page is a
+        `design_report` job (DesignReportRequest): 200 with the HTML when one has finished on
+        the unit's current revision; else the queued or running one, or a new one, is
+        answered 202 with its Location (poll it, then GET this again). A report that failed
+        answers with its problem document (and the job's Location); `?refresh=1` queues a
+        new report. A viewer's plain GET may queue the revision's one report; `refresh`
+        needs the engineer role (it renders anew however often it is asked).
+      parameters:
+        - name: refresh
+          in: query
+          required: false
+          schema: { type: integer, enum: [0, 1], default: 0 }
+          description: 1 = render a new report even when one exists (engineer)
+      responses:
+        "200":
+          description: The report
+          content:
+            text/html:
+              schema: { type: string }
+        "202":
+          description: The report is being rendered
+          headers:
+            Location:
+              description: /api/v1/jobs/{jid}
+              schema: { type: string }
+            Retry-After: { $ref: "#/components/headers/PollHint" }
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/Job" }
+        "400": { $ref: "#/components/responses/BadRequest" }
+        "403": { $ref: "#/components/responses/Forbidden" }
+        "404": { $ref: "#/components/responses/NotFound" }
+        "422": { $ref: "#/components/responses/Unprocessable" }
+        "429": { $ref: "#/components/responses/ClientCap" }
+        "503": { $ref: "#/components/responses/QueueFull" }
   /api/v1/units/{id}/measurements:
     parameters:
       - { $ref: "#/components/parameters/UnitId" }
@@ -1066,6 +1111,7 @@ components:
         - { $ref: "#/components/schemas/PullSeparationRequest" }
         - { $ref: "#/components/schemas/UcsRequest" }
         - { $ref: "#/components/schemas/FrfRequest" }
+        - { $ref: "#/components/schemas/DesignReportRequest" }
       discriminator:
         propertyName: type
         mapping:
@@ -1087,11 +1133,12 @@ components:
           pull_separation: "#/components/schemas/PullSeparationRequest"
           ucs: "#/components/schemas/UcsRequest"
           frf: "#/components/schemas/FrfRequest"
+          design_report: "#/components/schemas/DesignReportRequest"
     AnalysisType:
       type: string
       enum: [modal, campbell, unbalance_response, static, reduction, transient, bifurcation,
              bearing_coefficients, bearing_load, spectrum, shaft_loads, bearing_identification,
-             sweep, model_comparison, calibrate, pull_separation, ucs, frf]
+             sweep, model_comparison, calibrate, pull_separation, ucs, frf, design_report]
     UcsRequest:
       type: object
       description: |
@@ -1154,6 +1201,17 @@ components:
             steps: { type: integer, minimum: 2, maximum: 10001 }
         input: { $ref: "#/components/schemas/FrfDof" }
         outputs: { type: array, minItems: 1, maxItems: 16, items: { $ref: "#/components/schemas/FrfDof" } }
+    DesignReportRequest:
+      type: object
+      description: |
+        the design report of GET /api/v1/units/{id}/report, rendered as a job (the unit needs
+        rated_speed_rpm: else 422 at /rated_speed_rpm). Result {type: design_report, html}; no
+        plots, no table.
+      required: [type]
+      additionalProperties: false
+      properties:
+        type: { const: design_report }
+        source: { type: string, maxLength: 200, description: "the input named in the report's heading" }
     UcsResult:
       type: object
       properties:

@@ -409,7 +409,7 @@ out:
     srv_job_row_fini(&row);
 }
 
-/* The design report of the unit's current revision (docs/API.md "Design report"): the HTML of
+/* The design report of the unit's current revision (docs/API.md "HTTP API"): the HTML of
  * the newest finished design_report job on that revision (200), else the queued or running
  * one, else a new one (202 with its Location and Retry-After): the page is rendered by a
  * worker, never here (STYLE T3). A failed report answers with its problem document; ?refresh=1

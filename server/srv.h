@@ -118,8 +118,9 @@ const char *srv_req_remote(const srv_req *req);
 /* The names of the query arguments, in order, into keys (at most max); their number. */
 size_t srv_req_query_keys(const srv_req *req, const char **keys, size_t max);
 
-#define SRV_CSP_REPORT 2 /* srv_resp.security_headers of the design report (server/conventions.c)  \
-                          */
+#define SRV_CSP_REPORT                                                                             \
+    2 /* srv_resp.security_headers of the design report (server/conventions.c)                     \
+       */
 
 /* What a handler produces; http.c sends it. body is malloc'd (freed after sending) unless
  * body_static is set (then it must outlive the daemon). */

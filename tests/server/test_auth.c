@@ -143,6 +143,11 @@ T_TEST(auth_route_role_table)
          "/api/v1/units/999999/analyses",
          ta_modal_json,
          {401, 403, 404, 404}},
+        {"GET /api/v1/units/{id}/report",
+         "GET",
+         "/api/v1/units/999999/report",
+         NULL,
+         {401, 404, 404, 404}},
         {"POST /api/v1/units/{id}/measurements",
          "POST",
          "/api/v1/units/999999/measurements",
@@ -197,6 +202,17 @@ T_TEST(auth_route_role_table)
                        cases[i].want[role]);
             T_CHECK_EQ(got, cases[i].want[role]);
         }
+    /* the design report: a viewer's GET may enqueue the one report of a revision (the unit of
+     * ta_unit_json has no rated speed: 422 from the validation, past the role check), but
+     * ?refresh=1 renders another each time it is asked and needs an engineer */
+    {
+        char rp[96];
+        snprintf(rp, sizeof rp, "/api/v1/units/%ld/report", unit);
+        T_CHECK_EQ(ta_status(s.port, "GET", rp, tok[0], NULL), 422);
+        snprintf(rp, sizeof rp, "/api/v1/units/%ld/report?refresh=1", unit);
+        T_CHECK_EQ(ta_status(s.port, "GET", rp, tok[0], NULL), 403);
+        T_CHECK_EQ(ta_status(s.port, "GET", rp, tok[1], NULL), 422);
+    }
     /* the table covers every route of server/routes.c */
     for (size_t k = 0; k < srv_routes_count(); k++) {
         int found = 0;
