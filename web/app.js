@@ -6,6 +6,7 @@
 import { api, listOf, jobUrl, PLOTS } from './api.js';
 import { drawUnit, massSummary, shaftSections, fmtLen, fmtMass, drawGenerator, drawTurbine, drawBearing, fmtForce } from './unit-drawing.js';
 import { measurementsCard } from './measurements.js';
+import { reportControl } from './report.js';
 import { indexPointers, locate } from './json-locate.js';
 import { h, $, clear, fmtNum, fmtTime, unitOf, problemText, problemBox, table } from './ui.js';
 import { ANALYSES, MEAS_TYPES, resultTables, PLOT_LABELS_MORE, setMeasurementOptions } from './analyses.js';
@@ -248,6 +249,7 @@ async function renderUnitPage(main, id, jobId, seq) {
   const dataCard = h('section', { class: 'card' }, h('h2', { text: 'Key data' }), keyData(unit, res.body));
   dataCard.appendChild(componentsTable(unit));
   dataCard.appendChild(revisionEditor(id, unit));
+  dataCard.appendChild(reportControl(id));
 
   const formCard = h('section', { class: 'card', id: 'analysis' }, h('h2', { text: 'New analysis' }), analysisForm(id, unit));
   const jobsCard = h('section', { class: 'card', id: 'jobs' }, h('h2', { text: 'Jobs' }), h('div', { id: 'jobs-body', tabindex: '0', role: 'region', 'aria-label': 'Jobs' }));
