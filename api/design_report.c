@@ -3,11 +3,14 @@
  * The analyses are ordinary jobs (api/job.h), run serially on one thread and rendered with the
  * plots of api/plot.h; the tables are read back from the result documents, so the report shows
  * exactly what the API would. Each SVG gets its own id prefix (clip paths are document-global
- * ids once several SVGs share one HTML page). Static / magnetic-pull stability and rub checks
- * are not part of it yet. */
+ * ids once several SVGs share one HTML page). Where the unit has them, the stationary point
+ * under magnetic pull (static: hub offset, stability) and a rub check (turbine clearance
+ * against the static offset plus the unbalance orbit at the runner) are tabulated from the same
+ * analyses; those two are optional: when their analysis fails the report says why. */
 #include "api/design_report.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -213,6 +216,116 @@ static void bearing_table(api_buf *b, const cJSON *res, double rated)
     api_buf_puts(b, "</table>\n");
 }
 
+/* One row of a two-column table: label, then the printf'd value. */
+static void __attribute__((format(printf, 3, 4)))
+kv_row(api_buf *b, const char *label, const char *fmt, ...)
+{
+    char v[200];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(v, sizeof v, fmt, ap);
+    va_end(ap);
+    api_buf_puts(b, "<tr><th>");
+    api_buf_xml(b, label);
+    api_buf_puts(b, "</th><td>");
+    api_buf_xml(b, v);
+    api_buf_puts(b, "</td></tr>\n");
+}
+
+static const char *yes(int v)
+{
+    return v ? "yes" : "no";
+}
+
+static int is_true(const cJSON *o, const char *k)
+{
+    return cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(o, k));
+}
+
+/* The entry of array (objects with "z") nearest z; NULL when empty. */
+static const cJSON *nearest_z(const cJSON *array, double z)
+{
+    const cJSON *e, *best = NULL;
+    double d = INFINITY;
+    cJSON_ArrayForEach(e, array) if (fabs(num(e, "z") - z) < d)
+    {
+        d = fabs(num(e, "z") - z);
+        best = e;
+    }
+    return best;
+}
+
+/* The stationary point under the magnetic pull (static result st at the rated speed). */
+static void pull_table(api_buf *b, const cJSON *st, double air_gap)
+{
+    const cJSON *ecc = cJSON_GetObjectItemCaseSensitive(st, "eccentricity");
+    const cJSON *f = cJSON_GetObjectItemCaseSensitive(st, "magnetic_force");
+    int found = is_true(st, "found"), stable = is_true(st, "stable");
+    int contact = is_true(st, "stator_contact"), pass = found && stable && !contact;
+    api_buf_printf(b,
+                   "<p>Verdict: <strong class=\"%s\">%s</strong> (a stationary point "
+                   "exists, is stable and keeps the rotor off the stator).</p>\n<table>",
+                   pass ? "pass" : "fail", pass ? "pass" : "fail");
+    kv_row(b, "stationary point found", "%s (load factor %.3g)", yes(found),
+           num(st, "load_factor"));
+    kv_row(b, "stable", "%s (largest real part of the eigenvalues %.4g 1/s)", yes(stable),
+           num(st, "max_real"));
+    kv_row(b, "stator contact", "%s", yes(contact));
+    /* both are ratios to the air gap (api/result.c "static") */
+    double off = num(cJSON_GetObjectItemCaseSensitive(st, "rotor_displacement"), "hub");
+    kv_row(b, "hub offset", "%.4g mm (%.3g %% of the air gap %.4g mm)", 1e3 * off * air_gap,
+           100.0 * off, 1e3 * air_gap);
+    kv_row(b, "air-gap eccentricity, hub / rim top / rim bottom", "%.3g / %.3g / %.3g %%",
+           100.0 * num(ecc, "hub"), 100.0 * num(ecc, "rim_top"), 100.0 * num(ecc, "rim_bottom"));
+    kv_row(b, "magnetic pull on the rotor", "%.4g kN", 1e-3 * hypot(num(f, "fx"), num(f, "fy")));
+    api_buf_puts(b, "</table>\n");
+}
+
+/* Rub: the runner's static offset (st) plus its unbalance orbit's semi-major axis (ub, the
+ * point nearest the turbine) against the clearance, at the rated speed and at the worst speed
+ * of the sweep. */
+static void
+rub_table(api_buf *b, const cJSON *st, const cJSON *ub, double tz, double clearance, double rated)
+{
+    const cJSON *tu = cJSON_GetObjectItemCaseSensitive(st, "turbine");
+    const cJSON *pt = nearest_z(cJSON_GetObjectItemCaseSensitive(ub, "points"), tz);
+    const cJSON *sp = cJSON_GetObjectItemCaseSensitive(ub, "speed_rpm"), *e;
+    double off = num(tu, "displacement");
+    double worst = -1, worst_at = NAN, here = NAN, d_best = INFINITY;
+    int k = 0;
+    const cJSON *major = cJSON_GetObjectItemCaseSensitive(pt, "major"); /* NULL pt: NULL */
+    cJSON_ArrayForEach(e, major)
+    {
+        const cJSON *sv = cJSON_GetArrayItem(sp, k++);
+        double rpm = cJSON_IsNumber(sv) ? sv->valuedouble : NAN;
+        if (cJSON_IsNumber(e) && e->valuedouble > worst) {
+            worst = e->valuedouble;
+            worst_at = rpm;
+        }
+        if (cJSON_IsNumber(e) && fabs(rpm - rated) < d_best) {
+            d_best = fabs(rpm - rated);
+            here = e->valuedouble;
+        }
+    }
+    double total = off + worst, margin = clearance - total;
+    int pass = isfinite(margin) && margin > 0;
+    api_buf_printf(b,
+                   "<p>Verdict: <strong class=\"%s\">%s</strong> (static offset plus the "
+                   "largest unbalance orbit stay inside the clearance).</p>\n<table>",
+                   pass ? "pass" : "fail", pass ? "pass" : "fail");
+    kv_row(b, "runner clearance", "%.4g mm", 1e3 * clearance);
+    kv_row(b, "static offset at the runner", "%.4g mm (z = %.4g m, %.4g rpm%s)", 1e3 * off,
+           num(tu, "z"), rated, is_true(tu, "contact") ? ", in contact" : "");
+    kv_row(b, "unbalance orbit semi-major axis", "%.4g mm at %.4g rpm; largest %.4g mm at %.4g rpm",
+           1e3 * here, rated, 1e3 * (worst >= 0 ? worst : NAN), worst_at);
+    kv_row(b, "response point", "%s (z = %.4g m)", pt ? str(pt, "name") : "none",
+           pt ? num(pt, "z") : NAN);
+    kv_row(b, "static offset + largest orbit", "%.4g mm", 1e3 * total);
+    kv_row(b, "margin to the clearance", "%.4g mm (%.3g %% of the clearance)", 1e3 * margin,
+           100.0 * margin / clearance);
+    api_buf_puts(b, "</table>\n");
+}
+
 static const char style[] =
     "<style>\n"
     "body{font-family:'DejaVu Sans',Helvetica,Arial,sans-serif;margin:2em auto;max-width:60em;"
@@ -241,6 +354,10 @@ core_code api_design_report(
     api_unit_design_speeds(u, &lo, &hi, &runaway);
     char name[160];
     snprintf(name, sizeof name, "%s", api_unit_name(u));
+    const core_unit *cu = api_unit_core(u);
+    int has_pull = cu->has_generator && cu->generator.model != CORE_UMP_NONE;
+    int has_rub = cu->has_turbine && cu->turbine.clearance > 0;
+    double air_gap = cu->generator.air_gap, tz = cu->turbine.z, clearance = cu->turbine.clearance;
     api_unit_destroy(u);
     if (!(rated > 0))
         return api_report_add(rep, API_E_SCHEMA, "/rated_speed_rpm",
@@ -268,6 +385,17 @@ core_code api_design_report(
     cJSON *doc[4] = {NULL};
     for (int i = 0; i < 4; i++)
         doc[i] = cJSON_Parse(res[i]);
+    /* optional: the stationary point at the rated speed (pull stability, the rub's offset) */
+    char *st_res = NULL;
+    cJSON *st = NULL;
+    api_report *st_rep = has_pull || has_rub ? core_malloc(sizeof *st_rep) : NULL;
+    if (st_rep) {
+        char st_req[128];
+        api_report_init(st_rep);
+        snprintf(st_req, sizeof st_req, "{\"type\":\"static\",\"speed_rpm\":%.17g}", rated);
+        st_res = run(unit_json, len, st_req, "static", st_rep);
+        st = cJSON_Parse(st_res ? st_res : "");
+    }
     api_buf b;
     api_buf_init(&b, API_BUF_MAX_DOC);
     api_buf_puts(&b, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>"
@@ -302,13 +430,32 @@ core_code api_design_report(
     api_buf_puts(&b, "<h2>Unbalance response and bearing loads</h2>\n");
     put_svg(&b, "unbalance_response", res[3], unit_json, len, "bearing-forces", 0, "bf");
     bearing_table(&b, doc[3], rated);
-    api_buf_puts(&b, "<p class=\"note\">Not in this report yet: the stationary point and "
-                     "stability under magnetic pull (static) and turbine rub (transient).</p>\n"
-                     "</body></html>\n");
+    if (has_pull || has_rub) {
+        api_buf_printf(&b, "<h2>Stationary point at %.4g rpm</h2>\n", rated);
+        if (!st) {
+            api_buf_puts(&b, "<p class=\"note fail\">The static analysis failed: ");
+            api_buf_xml(&b, st_rep && st_rep->n ? st_rep->errors[0].detail : "out of memory");
+            api_buf_puts(&b, "</p>\n");
+        } else {
+            put_svg(&b, "static", st_res, unit_json, len, "static-deflection", 0, "st");
+        }
+    }
+    if (has_pull && st) {
+        api_buf_puts(&b, "<h2>Magnetic pull: stationary point and its stability</h2>\n");
+        pull_table(&b, st, air_gap);
+    }
+    if (has_rub && st) {
+        api_buf_puts(&b, "<h2>Rub check at the turbine runner</h2>\n");
+        rub_table(&b, st, doc[3], tz, clearance, rated);
+    }
+    api_buf_puts(&b, "</body></html>\n");
     for (int i = 0; i < 4; i++) {
         cJSON_Delete(doc[i]);
         api_free(res[i]);
     }
+    cJSON_Delete(st);
+    api_free(st_res);
+    core_free(st_rep);
     core_err err;
     core_err_clear(&err);
     if (api_buf_take(&b, html, "report", &err) != CORE_OK)

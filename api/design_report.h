@@ -12,8 +12,10 @@
 /* Report on unit_json (len bytes): modal at the rated speed, Campbell with separation margins
  * from 0 to the runaway speed (else 1.3 x the top operating speed), the undamped critical
  * speed map and the unbalance response over the same range, with the unit's drawing (its first
- * mode shape). source names the input (file name, "unit 7 revision 3"; shown as given).
- * CORE_OK: *html NUL-terminated (api_free). A unit without rated_speed_rpm is refused
+ * mode shape); with a magnetic pull, the stationary point at the rated speed and its stability;
+ * with a turbine clearance, the rub check (static offset plus the largest unbalance orbit at
+ * the runner against the clearance). source names the input (file name, "unit 7 revision 3"; shown
+ * as given). CORE_OK: *html NUL-terminated (api_free). A unit without rated_speed_rpm is refused
  * (API_E_SCHEMA at /rated_speed_rpm); unit errors as api_unit_parse; an analysis that fails
  * gives its error (rep, pointer "" and the analysis named). */
 core_code api_design_report(

@@ -55,7 +55,9 @@ const srv_cmd srv_cli_report_cmd = {
     "UNIT.json",
     "Write the unit's design report: one self-contained, printable HTML page.",
     "Runs modal at rated speed, Campbell to runaway with separation margins, the undamped "
-    "critical speed map and the unbalance response, and tabulates them with the unit drawing "
+    "critical speed map and the unbalance response (and, where the unit has them, the "
+    "stationary point under magnetic pull with its stability and a turbine rub check), and "
+    "tabulates them with the unit drawing "
     "(inline SVG, no external assets; print to PDF from the browser).",
     report_opts,
     "hydrorotor report examples/kaplan_45mw.json -o report.html",
