@@ -233,7 +233,7 @@ core_code api_frf_finish(const api_frf_job *job, char **json, core_err *err)
     }
     api_jb_str(&b, root, "method",
                "direct solve per frequency: (K - w^2 M + i w (C + Omega G)) H = e_in, complex "
-               "LU (LAPACK zgbsv on the band, zgesv when bearing supports widen it), all "
+               "band LU (LAPACK zgbsv; bearing supports' DOFs beside their journal's), all "
                "matrices at the spin speed_rpm");
     return api_jb_finish(&b, root, json);
 }

@@ -18,7 +18,10 @@
  * may use them all (issue 12): modal and campbell on the banded eigen-solver keep M, C, G, K
  * in band storage, (2 kd + 1) n_dof doubles each (kd <= 9 + 2 per extra support on a node):
  * ~2.5 MiB per matrix at 8448 DOFs, the Krylov basis ~2 x 16900 x 90 doubles = 24 MiB; the
- * unbalance response solves its band system by zgbtrf (O(n kd) memory, core/unbalance.c). */
+ * unbalance response solves its band system by zgbtrf (O(n kd) memory, core/unbalance.c), and
+ * frf by zgbsv on the same band-ordered matrices (core/frf.c: ~n kd^2 flops a frequency: 0.67 ms
+ * at 2052 DOFs in make bench, ~3 ms at 8448, so API_MAX_FRF_FREQUENCIES stay well under a
+ * minute; supports do not widen its band). */
 #define API_MAX_NODES 2112
 
 /* Nodes of a model for every analysis with dense n_dof x n_dof storage (static, reduction,

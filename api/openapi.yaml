@@ -1181,9 +1181,9 @@ components:
       type: object
       description: |
         frequency response functions at a fixed spin: (K - w^2 M + i w (C + Omega G)) H = e_in,
-        one direct complex LU solve per frequency (LAPACK zgbsv on the matrices' band; zgesv
-        when bearing supports widen it). Plots `frf` (Bode) and
-        `frf-nyquist`.
+        one direct complex band LU solve per frequency (LAPACK zgbsv; a bearing support's DOFs
+        sit beside its journal's, so the band stays narrow), meshes up to API_MAX_NODES
+        (2112 nodes). Plots `frf` (Bode) and `frf-nyquist`.
       required: [type, speed_rpm, frequency_hz, input, outputs]
       additionalProperties: false
       properties:

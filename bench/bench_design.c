@@ -2,8 +2,8 @@
  * 1. frf with 1000 frequencies (0.1 ... 20 Hz, three outputs) on the 45 MW example through
  *    api_job on one chunk, per frequency against one bare LAPACK zgesv of the same size in the
  *    same run (the overhead of assembly, copies and the result document), and core_frf (banded
- *    zgbsv) on a 512-element refinement of the same unit (core API: the refinement exceeds
- *    the api/ mesh cap API_MAX_NODES), per frequency, against one dense zgesv of that size.
+ *    zgbsv) on a 512-element refinement of the same unit (core API; api/ takes such a mesh for
+ *    frf up to API_MAX_NODES), per frequency, against one dense zgesv of that size.
  * 2. ucs with 61 stiffnesses (1e7 ... 1e11 N/m) on the 45 MW example through api_job, per
  *    stiffness against one modal analysis (core_eig_modes at rated speed) of the same unit.
  * 3. The design report (api/design_report.h) of the 45 MW example: target < 2 s.

@@ -1,6 +1,7 @@
 /* core/fe.c — mesh, assembly and the public model API of core/fe.h (MODEL §1-2, §4-5). */
 #include "core/fe.h"
 
+#include <complex.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -750,6 +751,28 @@ size_t core_model_band_kd(const core_model *model)
 void core_model_band_order(const core_model *model, size_t *pos)
 {
     memcpy(pos, model->band_pos, core_model_n_dof(model) * sizeof *pos);
+}
+
+void core_band_dynamic(size_t n,
+                       size_t kd,
+                       const double *M,
+                       const double *C,
+                       const double *G,
+                       double g,
+                       const double *K,
+                       double w,
+                       double _Complex *ab)
+{
+    size_t ld = 2 * kd + 1, ldab = 3 * kd + 1;
+    for (size_t j = 0; j < n; j++) {
+        double _Complex *col = ab + j * ldab;
+        for (size_t r = 0; r < kd; r++)
+            col[r] = 0;
+        for (size_t r = 0; r < ld; r++) {
+            size_t k = r + j * ld;
+            col[kd + r] = (K[k] - w * w * M[k]) + I * (w * (G ? C[k] + g * G[k] : C[k]));
+        }
+    }
 }
 
 core_code core_model_assemble_band(const core_model *model,

@@ -118,6 +118,19 @@ core_code core_model_assemble(const core_model *model,
  * ld = 2 kd + 1, each array (2 kd + 1) n_dof doubles; any pointer may be NULL. Returns as
  * core_model_assemble. */
 size_t core_model_band_kd(const core_model *model);
+/* The dynamic stiffness K - w^2 M + i w (C + g G) of n band-stored columns (the layout above,
+ * half-bandwidth kd) into ab in the layout of LAPACK's zgbtrf / zgbsv with kl = ku = kd:
+ * ldab = 3 kd + 1, the top kd rows zero for the fill-in of pivoting. G may be NULL (none).
+ * The unbalance response (g = w) and the FRF (g = the spin, already in C) share it. */
+void core_band_dynamic(size_t n,
+                       size_t kd,
+                       const double *M,
+                       const double *C,
+                       const double *G,
+                       double g,
+                       const double *K,
+                       double w,
+                       double _Complex *ab);
 void core_model_band_order(const core_model *model, size_t *pos);
 core_code core_model_assemble_band(const core_model *model,
                                    double omega,

@@ -81,23 +81,6 @@ void core_frf_destroy(core_frf *f)
     core_free(f);
 }
 
-/* Lower and upper bandwidth of the pattern of M, CG, K (n x n column-major). */
-static void
-bandwidth(size_t n, const double *M, const double *CG, const double *K, size_t *kl, size_t *ku)
-{
-    *kl = *ku = 0;
-    for (size_t j = 0; j < n; j++)
-        for (size_t i = 0; i < n; i++) {
-            size_t e = i + j * n;
-            if (M[e] == 0 && CG[e] == 0 && K[e] == 0)
-                continue;
-            if (i > j && i - j > *kl)
-                *kl = i - j;
-            if (j > i && j - i > *ku)
-                *ku = j - i;
-        }
-}
-
 core_code core_frf_run_range(
     core_frf *f, size_t i0, size_t i1, core_progress_fn progress, void *ctx, core_err *err)
 {
@@ -106,56 +89,39 @@ core_code core_frf_run_range(
                             i0, i1);
     if (i0 == i1)
         return CORE_OK;
-    size_t n = f->n_dof, nn = n * n;
+    size_t n = f->n_dof, kd = core_model_band_kd(f->model), ld = 2 * kd + 1, ldlu = 3 * kd + 1;
     core_code rc = CORE_OK;
-    /* Scratch for this call only, so disjoint ranges can run on other threads. */
-    double *real = core_malloc(3 * nn * sizeof *real);
-    double complex *a = core_malloc(nn * sizeof *a); /* dense matrix, or the band storage */
+    /* Scratch for this call only, so disjoint ranges can run on other threads. The matrices
+     * are banded in core_model_band_order (issue 12: a bearing support's DOFs follow its
+     * journal's, so supports do not widen the band): band storage and LAPACK's band LU
+     * (zgbsv, partial pivoting as zgesv; kd extra rows on top for its fill-in) make a
+     * frequency O(n kd^2) and the memory O(n kd), as core/unbalance.c. */
+    double *real = core_malloc(3 * ld * n * sizeof *real);
+    double complex *a = core_malloc(ldlu * n * sizeof *a);
     double complex *x = core_malloc(n * sizeof *x);
+    size_t *pos = core_malloc(n * sizeof *pos);
     lapack_int *ipiv = core_malloc(n * sizeof *ipiv);
-    if (!real || !a || !x || !ipiv) {
+    if (!real || !a || !x || !pos || !ipiv) {
         rc = core_err_set(err, CORE_E_NOMEM, __func__, "Out of memory.");
         goto out;
     }
-    double *M = real, *CG = real + nn, *K = real + 2 * nn;
-    /* G goes into a's storage first, then C + Omega G is formed in place. */
+    core_model_band_order(f->model, pos);
+    double *M = real, *CG = real + ld * n, *K = real + 2 * ld * n;
+    /* G goes into a's storage first (ld n doubles fit in ldlu n complex), then C + Omega G */
     double *G = (double *)a;
-    rc = core_model_assemble(f->model, f->omega, M, CG, G, K, err);
+    rc = core_model_assemble_band(f->model, f->omega, M, CG, G, K, err);
     if (rc != CORE_OK)
         goto out;
-    for (size_t e = 0; e < nn; e++)
+    for (size_t e = 0; e < ld * n; e++)
         CG[e] += f->omega * G[e];
-    /* The shaft couples neighbouring nodes only (bandwidth 7 with 4 DOFs per node); bearing
-     * supports, numbered last, widen the band to the full matrix. LAPACK's banded LU (zgbsv,
-     * partial pivoting: storage 2 kl + ku + 1 rows) costs ~n kl (kl + ku) against ~n^3 / 3, so
-     * it is used when the band is narrow (3 (kl + ku + 1) < n; it then fits in a's storage). */
-    size_t kl, ku;
-    bandwidth(n, M, CG, K, &kl, &ku);
-    int banded = 3 * (kl + ku + 1) < n;
-    size_t ldab = 2 * kl + ku + 1;
     for (size_t s = i0; s < i1; s++) {
         double w = f->freq[s];
+        core_band_dynamic(n, kd, M, CG, NULL, 0, K, w, a);
         memset(x, 0, n * sizeof *x);
-        x[f->in_dof] = 1.0;
-        lapack_int info;
-        if (banded) {
-            memset(a, 0, ldab * n * sizeof *a);
-            for (size_t j = 0; j < n; j++) {
-                size_t lo = j > ku ? j - ku : 0, hi = j + kl < n ? j + kl : n - 1;
-                for (size_t i = lo; i <= hi; i++) {
-                    size_t e = i + j * n;
-                    a[kl + ku + i - j + j * ldab] = (K[e] - w * w * M[e]) + I * (w * CG[e]);
-                }
-            }
-            info =
-                LAPACKE_zgbsv_work(LAPACK_COL_MAJOR, (lapack_int)n, (lapack_int)kl, (lapack_int)ku,
-                                   1, a, (lapack_int)ldab, ipiv, x, (lapack_int)n);
-        } else {
-            for (size_t e = 0; e < nn; e++)
-                a[e] = (K[e] - w * w * M[e]) + I * (w * CG[e]);
-            info = LAPACKE_zgesv_work(LAPACK_COL_MAJOR, (lapack_int)n, 1, a, (lapack_int)n, ipiv, x,
-                                      (lapack_int)n);
-        }
+        x[pos[f->in_dof]] = 1.0;
+        lapack_int info =
+            LAPACKE_zgbsv_work(LAPACK_COL_MAJOR, (lapack_int)n, (lapack_int)kd, (lapack_int)kd, 1,
+                               a, (lapack_int)ldlu, ipiv, x, (lapack_int)n);
         if (info > 0) {
             rc = core_err_set(err, CORE_E_SINGULAR, __func__,
                               "The dynamic stiffness is singular at %g rad/s (an undamped "
@@ -164,12 +130,11 @@ core_code core_frf_run_range(
             goto out;
         }
         if (info < 0) {
-            rc = core_err_set(err, CORE_E_INTERNAL, banded ? "zgbsv" : "zgesv", "Bad argument %d.",
-                              (int)-info);
+            rc = core_err_set(err, CORE_E_INTERNAL, "zgbsv", "Bad argument %d.", (int)-info);
             goto out;
         }
         for (size_t o = 0; o < f->n_out; o++)
-            f->h[s * f->n_out + o] = x[f->out_dof[o]];
+            f->h[s * f->n_out + o] = x[pos[f->out_dof[o]]];
         if (progress && progress(ctx, (double)(s + 1 - i0) / (double)(i1 - i0))) {
             rc = core_err_set(err, CORE_E_CANCELLED, __func__, "Cancelled.");
             goto out;
@@ -177,6 +142,7 @@ core_code core_frf_run_range(
     }
 out:
     core_free(ipiv);
+    core_free(pos);
     core_free(x);
     core_free(a);
     core_free(real);

@@ -2,14 +2,13 @@
  *     (K - omega_f^2 M + i omega_f (C + Omega G)) H = e_in,
  * H[j] the complex receptance of DOF j to a unit harmonic force (or moment) on DOF in,
  * f(t) = Re(e^{i omega_f t}); all matrices assembled once at the spin Omega (bearing
- * coefficients and the linear magnetic pull at Omega, core_model_assemble).
- * One direct complex LU solve per frequency: LAPACK's banded zgbsv when the matrices' band is
- * narrow (the shaft couples neighbouring nodes only: cost ~n kl (kl + ku)), else dense zgesv
- * (bearing supports, numbered after the shaft DOFs, widen the band: ~n^3 / 3). Modal
+ * coefficients and the linear magnetic pull at Omega, core_model_assemble_band).
+ * One direct complex band LU solve per frequency (LAPACK zgbsv) in core_model_band_order,
+ * where the shaft couples neighbouring nodes only and a bearing support's DOFs follow its
+ * journal's: half-bandwidth core_model_band_kd (7, 9 with supports), cost ~n kd^2 and memory
+ * ~n kd whatever the supports, so a mesh of API_MAX_NODES (api/limits.h) is cheap. Modal
  * superposition is not offered: with non-proportional bearing damping and gyroscopics it
- * needs the complex modes of the state-space form, and the direct solve is exact. A reordered
- * (support DOFs beside their journal) or shared banded factorisation can follow the banded
- * solver of the eigen work.
+ * needs the complex modes of the state-space form, and the direct solve is exact.
  * Same range decomposition as Campbell (STYLE M5): disjoint frequency ranges may run
  * concurrently, each call with its own scratch. */
 #ifndef CORE_FRF_H

@@ -102,15 +102,7 @@ core_code core_unbalance_run_range(
             goto out;
         /* K already holds - K_M (core_model_assemble_band); zgbtrf's layout has kd extra rows
          * on top for the fill-in of pivoting */
-        for (size_t j = 0; j < n; j++) {
-            double complex *col = a + j * ldlu;
-            for (size_t r = 0; r < kd; r++)
-                col[r] = 0;
-            for (size_t r = 0; r < ld; r++) {
-                size_t k = r + j * ld;
-                col[kd + r] = (K[k] - w * w * M[k]) + I * (w * (C[k] + w * G[k]));
-            }
-        }
+        core_band_dynamic(n, kd, M, C, G, w, K, w, a);
         double complex *q = ub->q + s * n;
         core_model_unbalance_force(ub->model, w, q);
         for (size_t d = 0; d < n; d++)

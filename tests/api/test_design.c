@@ -173,6 +173,55 @@ T_TEST(design_frf_job_closed_form)
     api_free(out);
 }
 
+/* frf solves on the band (core/frf.c), so a mesh past API_MAX_DENSE_NODES (256) is taken:
+ * the disk unit with 300 elements (301 nodes) still gives the closed form (cubic elements on
+ * a massless shaft are exact however fine) to the conditioning: 5.3 mm elements are
+ * 12EI/L^3 ~ 2e16 N/m stiff against 2e8 N/m bearings, so rounding reaches ~1e-7 (at 1200
+ * elements ~1e-4, growing as the element stiffness, as a dense solve would); ucs, dense,
+ * refuses the same mesh naming its cap. */
+T_TEST(design_frf_large_mesh)
+{
+    char *u = malloc(sizeof unit_json + 8), *at;
+    if (!u)
+        return;
+    strcpy(u, unit_json);
+    at = strstr(u, "\"elements\": 2}");
+    T_CHECK(at != NULL);
+    if (!at) {
+        free(u);
+        return;
+    }
+    snprintf(at, sizeof unit_json + 8 - (size_t)(at - u), "\"elements\": 300}%s",
+             strstr(unit_json, "\"elements\": 2}") + strlen("\"elements\": 2}"));
+    const char *req = "{\"type\": \"frf\", \"speed_rpm\": 300,"
+                      " \"frequency_hz\": {\"from\": 10, \"to\": 30, \"steps\": 3},"
+                      " \"input\": {\"at\": \"disk\", \"direction\": \"x\"},"
+                      " \"outputs\": [{\"at\": \"disk\", \"direction\": \"x\"}]}";
+    char *out = t_job_run(u, req, 2, 0, NULL);
+    cJSON *doc = out ? cJSON_Parse(out) : NULL;
+    const cJSON *o0 = cJSON_GetArrayItem(cJSON_GetObjectItem(doc, "outputs"), 0);
+    for (int i = 0; o0 && i < 3; i++) {
+        double w = 2 * D_PI * (10.0 + 10.0 * i);
+        double complex z = 1 / (1 / (D_KB + I * D_CB * w) + flex());
+        double complex h = 1 / (2 * z - D_M * w * w);
+        double complex got =
+            num_at(cJSON_GetObjectItem(o0, "re"), i) + I * num_at(cJSON_GetObjectItem(o0, "im"), i);
+        T_CHECK_ABS(cabs(got - h) / cabs(h), 0, 1e-6);
+    }
+    T_CHECK(o0 != NULL);
+    cJSON_Delete(doc);
+    api_free(out);
+    const char *ucs = "{\"type\": \"ucs\", \"stiffness\": {\"from\": 1e7, \"to\": 1e9,"
+                      " \"steps\": 3}}";
+    api_job *job = NULL;
+    api_report rep;
+    T_CHECK_EQ(api_job_create(u, strlen(u), ucs, strlen(ucs), &job, &rep, NULL), CORE_E_LIMIT);
+    T_CHECK(rep.n > 0 && strstr(rep.errors[0].detail, "API_MAX_DENSE_NODES") &&
+            strstr(rep.errors[0].detail, "frf allow 2112"));
+    api_job_destroy(job);
+    free(u);
+}
+
 T_TEST(design_requests_refused_by_pointer)
 {
 #define FRF_OUT(at, dir)                                                                           \

@@ -51,7 +51,7 @@ static void disk_init(disk_rotor *r, double disk_z, double kb, double cb)
     r->u.n_bearings = 2;
 }
 
-/* 4 elements: 20 DOFs, the dense solve; 16 elements: 68 DOFs, band 7 + 7, the banded one. */
+/* 4 elements: 20 DOFs (a band wider than the matrix: LAPACK takes it); 16 elements: 68 DOFs. */
 T_TEST(frf_rigid_disk_closed_form)
 {
     for (size_t n_el = 4; n_el <= 16; n_el += 12) {
@@ -148,10 +148,12 @@ T_TEST(frf_rejects_bad_dof)
     core_model_destroy(model);
 }
 
-/* The banded solve on a flexible 30-element shaft (122 DOFs, anisotropic cross-coupled bearings,
- * 60 rad/s): its backward error ||A h - e_in|| / (||A|| ||h||) is at rounding level, and it
- * agrees with a dense LAPACK solve done here to the conditioning (~1e8 eps). */
-T_TEST(frf_banded_matches_dense)
+/* The banded solve on a flexible 30-element shaft (128 DOFs, anisotropic cross-coupled bearings,
+ * 60 rad/s; with support, the lower bearing on a bracket: two DOFs more, numbered last by
+ * core_model_assemble and beside the journal in the band order the solve uses): its backward
+ * error ||A h - e_in|| / (||A|| ||h||) is at rounding level, and it agrees with a dense LAPACK
+ * solve done here, in core_model_assemble's order, to the conditioning (~1e8 eps). */
+static void banded_vs_dense(int support)
 {
     disk_rotor r;
     disk_init(&r, 0.35, 3e7, 1e4);
@@ -160,6 +162,13 @@ T_TEST(frf_banded_matches_dense)
     r.br[1].coef.k[1][1] = 6e7;
     r.br[1].coef.k[0][1] = 2e7;
     r.br[1].coef.k[1][0] = -2e7;
+    if (support) {
+        r.br[1].has_support = 1;
+        r.br[1].support_k[0][0] = 5e7;
+        r.br[1].support_k[1][1] = 8e7;
+        r.br[1].support_c[0][0] = r.br[1].support_c[1][1] = 3e4;
+        r.br[1].support_m = 400;
+    }
     core_model *model = NULL;
     core_err err;
     core_err_clear(&err);
@@ -176,7 +185,7 @@ T_TEST(frf_banded_matches_dense)
     size_t *outs = core_malloc(n * sizeof *outs);
     for (size_t i = 0; outs && i < n; i++)
         outs[i] = i;
-    T_CHECK(n > 100);
+    T_CHECK_EQ(n, 128 + (support ? 2u : 0u)); /* 32 nodes: the disk between element ends */
     T_CHECK_EQ(core_frf_create(model, om, w, 2, in, outs, n, &f, &err), CORE_OK);
     if (f && mat && a && x && ipiv &&
         core_model_assemble(model, om, mat, mat + nn, mat + 2 * nn, mat + 3 * nn, &err) ==
@@ -215,4 +224,10 @@ T_TEST(frf_banded_matches_dense)
     core_free(ipiv);
     core_frf_destroy(f);
     core_model_destroy(model);
+}
+
+T_TEST(frf_banded_matches_dense)
+{
+    banded_vs_dense(0);
+    banded_vs_dense(1);
 }
