@@ -254,15 +254,16 @@ core_code api_job_create(const char *unit_json,
 static core_code check_mesh_size(const api_job *job, const api_request *req, api_report *rep)
 {
     size_t nodes = core_model_n_nodes(job->model), n_dof = core_model_n_dof(job->model);
-    int banded = req && (((req->type == API_ANALYSIS_MODAL || req->type == API_ANALYSIS_CAMPBELL) &&
-                          req->solver != CORE_EIG_DENSE) ||
-                         req->type == API_ANALYSIS_UNBALANCE_RESPONSE);
+    int banded =
+        req && (((req->type == API_ANALYSIS_MODAL || req->type == API_ANALYSIS_CAMPBELL) &&
+                 req->solver != CORE_EIG_DENSE) ||
+                req->type == API_ANALYSIS_UNBALANCE_RESPONSE || req->type == API_ANALYSIS_STATIC);
     if (nodes > API_MAX_DENSE_NODES && !banded)
         return api_report_add(rep, CORE_E_LIMIT, "/shaft/sections",
                               "the mesh has %zu nodes; this analysis stores dense matrices and "
                               "allows at most %d (API_MAX_DENSE_NODES); modal and campbell with "
-                              "\"solver\": \"auto\" or \"banded\" and unbalance_response "
-                              "allow %d",
+                              "\"solver\": \"auto\" or \"banded\", unbalance_response and "
+                              "static allow %d",
                               nodes, API_MAX_DENSE_NODES, API_MAX_NODES);
     if (req && req->type == API_ANALYSIS_CAMPBELL &&
         (double)req->n_speeds * (double)(req->n_modes + 4) * (double)n_dof * 16.0 >

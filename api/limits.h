@@ -18,10 +18,12 @@
  * may use them all (issue 12): modal and campbell on the banded eigen-solver keep M, C, G, K
  * in band storage, (2 kd + 1) n_dof doubles each (kd <= 9 + 2 per extra support on a node):
  * ~2.5 MiB per matrix at 8448 DOFs, the Krylov basis ~2 x 16900 x 90 doubles = 24 MiB; the
- * unbalance response solves its band system by zgbtrf (O(n kd) memory, core/unbalance.c). */
+ * unbalance response solves its band system by zgbtrf (O(n kd) memory, core/unbalance.c);
+ * static beyond 1024 DOFs factors its band tangent by dgbtrf per Newton iteration
+ * (core/static.h CORE_STATIC_DENSE_MAX_DOF, O(n kd) memory). */
 #define API_MAX_NODES 2112
 
-/* Nodes of a model for every analysis with dense n_dof x n_dof storage (static, reduction,
+/* Nodes of a model for every analysis with dense n_dof x n_dof storage (reduction,
  * transient, bifurcation, sweeps, measurement analyses, modal and campbell with "solver":
  * "dense"): n_dof = 4 * nodes = 1024; one dense real n_dof^2 matrix is
  * 8 MiB, the first-order pencil (2 n_dof)^2 is 32 MiB per matrix, and dggev with A, B, VR and

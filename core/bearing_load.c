@@ -28,11 +28,13 @@ struct core_bearing_load_ws {
     double hist_w[2]; /* their speeds, rad/s */
     size_t n_hist;    /* entries held, <= 2 */
     /* made on the first solve, reused: the model of u (owned here alone, its bearing
-     * coefficients updated in place), its static workspace and result, a K scratch */
+     * coefficients updated in place), its static workspace and result, a K scratch in band
+     * storage (core/fe.h core_model_assemble_band: O(n kd), issue 12) and the band order */
     core_model *model;
     core_static_ws *sws;
     core_static_result *sr;
     double *K;
+    size_t *pos;
 };
 
 int core_bearing_load_from_static(const core_unit *unit, size_t b)
@@ -80,6 +82,7 @@ void core_bearing_load_ws_destroy(core_bearing_load_ws *ws)
 {
     if (!ws)
         return;
+    core_free(ws->pos);
     core_free(ws->K);
     core_static_result_destroy(ws->sr);
     core_static_ws_destroy(ws->sws);
@@ -129,17 +132,23 @@ static core_code make_static(core_bearing_load_ws *ws, core_err *err)
         rc = err && err->code ? err->code : CORE_E_NOMEM;
         goto fail;
     }
-    ws->K = core_malloc(n * n * sizeof *ws->K);
-    if (!ws->K) {
+    size_t ld = 2 * core_model_band_kd(ws->model) + 1;
+    ws->K = core_malloc(ld * n * sizeof *ws->K);
+    ws->pos = core_malloc(n * sizeof *ws->pos);
+    if (!ws->K || !ws->pos) {
         rc = core_err_set(err, CORE_E_NOMEM, "core_bearing_load_solve",
                           "Out of memory for the stiffness matrix.");
         goto fail;
     }
     return CORE_OK;
 fail:
+    core_free(ws->pos);
+    core_free(ws->K);
     core_static_result_destroy(ws->sr);
     core_static_ws_destroy(ws->sws);
     core_model_destroy(ws->model);
+    ws->pos = NULL;
+    ws->K = NULL;
     ws->sr = NULL;
     ws->sws = NULL;
     ws->model = NULL;
@@ -171,15 +180,17 @@ static core_code static_reactions(
 {
     core_model *model = ws->model;
     if (kmax) {
-        size_t n = core_model_n_dof(model), nn = core_model_n_nodes(model);
-        core_code rc = core_model_assemble(model, omega, NULL, NULL, NULL, ws->K, err);
+        size_t nn = core_model_n_nodes(model);
+        core_code rc = core_model_assemble_band(model, omega, NULL, NULL, NULL, ws->K, err);
         if (rc != CORE_OK)
             return rc;
+        size_t kd = core_model_band_kd(model), ld = 2 * kd + 1;
+        core_model_band_order(model, ws->pos);
         double m = 0;
         for (size_t node = 0; node < nn; node++)
             for (int d = CORE_DOF_X; d <= CORE_DOF_Y; d++) {
                 size_t i = core_dof(node, d);
-                m = fmax(m, fabs(ws->K[i + i * n]));
+                m = fmax(m, fabs(ws->K[kd + ws->pos[i] * ld]));
             }
         *kmax = m;
         return CORE_OK;

@@ -21,6 +21,17 @@ struct core_static_ws {
     double *q_back;        /* backtracking trial */
     lapack_int *ipiv;
     core_eig_ws *eig;
+    /* banded workspace (issue 12): K in LAPACK general band storage, band order, kl = ku = kd,
+     * entry (i, j) at Kb[kd + i - j + j ld], ld = 2 kd + 1 (core/fe.h
+     * core_model_assemble_band); the tangent's dgbtrf factors in LUb, ldlu = 3 kd + 1 (kd more
+     * rows for the fill-in of row pivoting), entry (i, j) at LUb[2 kd + i - j + j ldlu]. The
+     * pull's Jacobian acts on the hub node's four DOFs, consecutive in band order, so
+     * K_t = K - E^T J E has the same band. No n x n matrix. */
+    int banded;
+    size_t kd, ld, ldlu;
+    size_t *pos;      /* DOF -> band row (core_model_band_order) */
+    double *Kb, *LUb; /* K (ld x n) and the tangent's dgbtrf factors (ldlu x n) */
+    double *xb, *yb;  /* band-order scratch vectors (n) */
     /* per-solve setup */
     int nonlinear;       /* generator.model == NONLINEAR */
     int has_gen;         /* has a generator with dR > 0: eccentricities are reported */
@@ -65,7 +76,7 @@ core_static_result_create(const core_model *model, size_t max_modes, core_err *e
         core_err_set(err, CORE_E_DIM, __func__, "The result needs room for at least 1 mode.");
         return NULL;
     }
-    if (n > SIZE_MAX / sizeof(double) / n) {
+    if (n <= CORE_STATIC_DENSE_MAX_DOF && n > SIZE_MAX / sizeof(double) / n) {
         core_err_set(err, CORE_E_LIMIT, __func__, "%zu DOFs are too many.", n);
         return NULL;
     }
@@ -75,11 +86,16 @@ core_static_result_create(const core_model *model, size_t max_modes, core_err *e
     r->n_dof = n;
     r->n_bearings = nb;
     r->q = core_calloc(n, sizeof(double));
-    r->k_tangent = core_calloc(n * n, sizeof(double));
+    /* beyond CORE_STATIC_DENSE_MAX_DOF an n x n tangent is not kept (570 MiB at 8448 DOFs) */
+    if (n <= CORE_STATIC_DENSE_MAX_DOF) {
+        r->k_tangent = core_calloc(n * n, sizeof(double));
+        if (!r->k_tangent)
+            goto nomem;
+    }
     r->bearing_load = core_calloc(2 * nb, sizeof(double));
     r->support_q = core_calloc(2 * nb, sizeof(double));
     r->support_load = core_calloc(2 * nb, sizeof(double));
-    if (!r->q || !r->k_tangent || !r->bearing_load || !r->support_q || !r->support_load)
+    if (!r->q || !r->bearing_load || !r->support_q || !r->support_load)
         goto nomem;
     r->modes = core_modes_create(n, core_model_n_nodes(model), max_modes, err);
     if (!r->modes)
@@ -105,10 +121,26 @@ void core_static_result_destroy(core_static_result *r)
     core_free(r);
 }
 
+core_eig_solver core_static_solver_auto(const core_model *model, core_eig_solver requested)
+{
+    if (requested != CORE_EIG_AUTO)
+        return requested;
+    return core_model_n_dof(model) > CORE_STATIC_DENSE_MAX_DOF ? CORE_EIG_BANDED : CORE_EIG_DENSE;
+}
+
 core_static_ws *core_static_ws_create(const core_model *model, core_err *err)
 {
+    return core_static_ws_create_solver(model, CORE_EIG_AUTO, err);
+}
+
+core_static_ws *
+core_static_ws_create_solver(const core_model *model, core_eig_solver solver, core_err *err)
+{
     size_t n = core_model_n_dof(model);
-    if (n > (size_t)INT_MAX / n || n > SIZE_MAX / sizeof(double) / n) {
+    int banded = core_static_solver_auto(model, solver) == CORE_EIG_BANDED;
+    size_t kd = core_model_band_kd(model);
+    size_t cols = banded ? 3 * kd + 1 : n; /* doubles per column of the largest matrix */
+    if (n > (size_t)INT_MAX / cols || n > SIZE_MAX / sizeof(double) / cols) {
         core_err_set(err, CORE_E_LIMIT, __func__, "%zu DOFs exceed the LAPACK index range.", n);
         return NULL;
     }
@@ -117,11 +149,26 @@ core_static_ws *core_static_ws_create(const core_model *model, core_err *err)
         goto nomem;
     ws->model = model;
     ws->n = n;
-    double **mats[6] = {&ws->M, &ws->C, &ws->G, &ws->K, &ws->LU, &ws->Kinv};
-    for (int i = 0; i < 6; i++) {
-        *mats[i] = core_malloc(n * n * sizeof(double));
-        if (!*mats[i])
+    ws->banded = banded;
+    if (banded) {
+        ws->kd = kd;
+        ws->ld = 2 * kd + 1;
+        ws->ldlu = 3 * kd + 1;
+        ws->pos = core_malloc(n * sizeof *ws->pos);
+        ws->Kb = core_malloc(ws->ld * n * sizeof(double));
+        ws->LUb = core_malloc(ws->ldlu * n * sizeof(double));
+        ws->xb = core_malloc(n * sizeof(double));
+        ws->yb = core_malloc(n * sizeof(double));
+        if (!ws->pos || !ws->Kb || !ws->LUb || !ws->xb || !ws->yb)
             goto nomem;
+        core_model_band_order(model, ws->pos);
+    } else {
+        double **mats[6] = {&ws->M, &ws->C, &ws->G, &ws->K, &ws->LU, &ws->Kinv};
+        for (int i = 0; i < 6; i++) {
+            *mats[i] = core_malloc(n * n * sizeof(double));
+            if (!*mats[i])
+                goto nomem;
+        }
     }
     double **vecs[6] = {&ws->F, &ws->r, &ws->t, &ws->q_try, &ws->q_back, &ws->y};
     for (int i = 0; i < 6; i++) {
@@ -132,9 +179,13 @@ core_static_ws *core_static_ws_create(const core_model *model, core_err *err)
     ws->ipiv = core_calloc(n, sizeof *ws->ipiv);
     if (!ws->ipiv)
         goto nomem;
-    ws->eig = core_eig_ws_create_n(n, err);
-    if (!ws->eig)
-        goto fail;
+    /* the banded path makes its eigen workspace per report (the linearization's model is
+     * made there, core_static_linearize) */
+    if (!banded) {
+        ws->eig = core_eig_ws_create_n(n, err);
+        if (!ws->eig)
+            goto fail;
+    }
     return ws;
 nomem:
     core_err_set(err, CORE_E_NOMEM, __func__, "Out of memory for the static workspace.");
@@ -148,6 +199,11 @@ void core_static_ws_destroy(core_static_ws *ws)
     if (!ws)
         return;
     core_eig_ws_destroy(ws->eig);
+    core_free(ws->yb);
+    core_free(ws->xb);
+    core_free(ws->LUb);
+    core_free(ws->Kb);
+    core_free(ws->pos);
     core_free(ws->ipiv);
     core_free(ws->y);
     core_free(ws->Kinv);
@@ -186,7 +242,9 @@ static core_code setup(const core_model *model,
 {
     size_t n = ws->n;
     const core_unit *u = core_model_unit(model);
-    core_code rc = core_model_assemble(model, omega, ws->M, ws->C, ws->G, ws->K, err);
+    core_code rc = ws->banded
+                       ? core_model_assemble_band(model, omega, NULL, NULL, NULL, ws->Kb, err)
+                       : core_model_assemble(model, omega, ws->M, ws->C, ws->G, ws->K, err);
     if (rc)
         return rc;
     memset(ws->F, 0, n * sizeof(double));
@@ -249,20 +307,63 @@ static void hub_state(const core_static_ws *ws, const double *q, double lambda, 
         u[i] = q[ws->hub + (size_t)i] + lambda * ws->uie[i];
 }
 
-/* R = K q - lambda F - E^T f_e; with tangent, ws->LU = K - E^T J E (unfactorized).
- * CORE_E_INVALID: contact (err untouched; the caller decides). */
+/* r = K q (original DOF order) from the band storage: O(n kd). */
+static void band_mult(core_static_ws *ws, const double *q, double *r)
+{
+    size_t n = ws->n, kd = ws->kd, ld = ws->ld;
+    double *xb = ws->xb, *yb = ws->yb;
+    for (size_t i = 0; i < n; i++) {
+        xb[ws->pos[i]] = q[i];
+        yb[i] = 0.0;
+    }
+    for (size_t j = 0; j < n; j++) {
+        double xj = xb[j];
+        if (xj == 0.0)
+            continue;
+        size_t i0 = j > kd ? j - kd : 0, i1 = j + kd < n ? j + kd + 1 : n;
+        const double *col = ws->Kb + kd - j + j * ld;
+        for (size_t i = i0; i < i1; i++)
+            yb[i] += col[i] * xj;
+    }
+    for (size_t i = 0; i < n; i++)
+        r[i] = yb[ws->pos[i]];
+}
+
+/* The tangent K - E^T J E into LUb (dgbtrf layout, unfactorized). */
+static void band_tangent(core_static_ws *ws)
+{
+    size_t n = ws->n, kd = ws->kd, ld = ws->ld, ldlu = ws->ldlu;
+    for (size_t j = 0; j < n; j++) {
+        double *dst = ws->LUb + j * ldlu;
+        memset(dst, 0, kd * sizeof *dst);
+        memcpy(dst + kd, ws->Kb + j * ld, ld * sizeof *dst);
+    }
+    if (ws->nonlinear)
+        for (size_t j = 0; j < 4; j++)
+            for (size_t i = 0; i < 4; i++) {
+                size_t bi = ws->pos[ws->hub + i], bj = ws->pos[ws->hub + j];
+                ws->LUb[2 * kd + bi - bj + bj * ldlu] -= ws->jac[i + 4 * j];
+            }
+}
+
+/* R = K q - lambda F - E^T f_e; with tangent, ws->LU = K - E^T J E (unfactorized; LUb on the
+ * banded path). CORE_E_INVALID: contact (err untouched; the caller decides). */
 static core_code evaluate(core_static_ws *ws, const double *q, double lambda, int tangent)
 {
     size_t n = ws->n;
-    for (size_t i = 0; i < n; i++)
-        ws->r[i] = 0.0;
-    for (size_t j = 0; j < n; j++) {
-        double qj = q[j];
-        if (qj == 0.0)
-            continue;
-        const double *col = ws->K + j * n;
+    if (ws->banded) {
+        band_mult(ws, q, ws->r);
+    } else {
         for (size_t i = 0; i < n; i++)
-            ws->r[i] += col[i] * qj;
+            ws->r[i] = 0.0;
+        for (size_t j = 0; j < n; j++) {
+            double qj = q[j];
+            if (qj == 0.0)
+                continue;
+            const double *col = ws->K + j * n;
+            for (size_t i = 0; i < n; i++)
+                ws->r[i] += col[i] * qj;
+        }
     }
     ws->knorm = norm_inf(ws->r, n);
     for (size_t i = 0; i < n; i++)
@@ -278,7 +379,9 @@ static core_code evaluate(core_static_ws *ws, const double *q, double lambda, in
             ws->r[ws->hub + (size_t)i] -= ws->fe[i];
         ws->fnorm = norm_inf(ws->fe, 4);
     }
-    if (tangent) {
+    if (tangent && ws->banded) {
+        band_tangent(ws);
+    } else if (tangent) {
         memcpy(ws->LU, ws->K, n * n * sizeof(double));
         if (ws->nonlinear)
             for (size_t j = 0; j < 4; j++)
@@ -291,9 +394,35 @@ static core_code evaluate(core_static_ws *ws, const double *q, double lambda, in
     return CORE_OK;
 }
 
-/* Factorize ws->LU by dgetrf; returns 0 when singular, else the sign of det (+1 / -1). */
+/* Factorize ws->LUb by dgbtrf (O(n kd^2)); returns 0 when singular or not finite, else the
+ * sign of det (+1 / -1): the product of U's diagonal and the row swaps. */
+static int factor_band(core_static_ws *ws)
+{
+    size_t n = ws->n, kd = ws->kd, ldlu = ws->ldlu;
+    for (size_t i = 0; i < ldlu * n; i++)
+        if (!isfinite(ws->LUb[i]))
+            return 0;
+    lapack_int info =
+        LAPACKE_dgbtrf_work(LAPACK_COL_MAJOR, (lapack_int)n, (lapack_int)n, (lapack_int)kd,
+                            (lapack_int)kd, ws->LUb, (lapack_int)ldlu, ws->ipiv);
+    if (info != 0)
+        return 0;
+    int sign = 1;
+    for (size_t i = 0; i < n; i++) {
+        if (ws->LUb[2 * kd + i * ldlu] < 0.0)
+            sign = -sign;
+        if (ws->ipiv[i] != (lapack_int)i + 1)
+            sign = -sign;
+    }
+    return sign;
+}
+
+/* Factorize ws->LU by dgetrf (ws->LUb by dgbtrf on the banded path); returns 0 when singular,
+ * else the sign of det (+1 / -1). */
 static int factor_full(core_static_ws *ws)
 {
+    if (ws->banded)
+        return factor_band(ws);
     lapack_int n = (lapack_int)ws->n;
     lapack_int info = LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, n, n, ws->LU, n, ws->ipiv);
     if (info != 0)
@@ -371,7 +500,9 @@ static void condense(core_static_ws *ws)
     size_t n = ws->n;
     lapack_int ln = (lapack_int)n;
     ws->condensed = 0;
-    if (!ws->nonlinear)
+    /* banded: a band LU per Newton iteration costs O(n kd^2), less than the condensed
+     * algebra's dense K^-1 */
+    if (!ws->nonlinear || ws->banded)
         return;
     memcpy(ws->LU, ws->K, n * n * sizeof(double));
     for (size_t i = 0; i < n * n; i++)
@@ -416,6 +547,16 @@ static int factor(core_static_ws *ws)
 static void solve(core_static_ws *ws, double *b)
 {
     size_t n = ws->n, h = ws->hub;
+    if (ws->banded) {
+        for (size_t i = 0; i < n; i++)
+            ws->xb[ws->pos[i]] = b[i];
+        LAPACKE_dgbtrs_work(LAPACK_COL_MAJOR, 'N', (lapack_int)n, (lapack_int)ws->kd,
+                            (lapack_int)ws->kd, 1, ws->LUb, (lapack_int)ws->ldlu, ws->ipiv, ws->xb,
+                            (lapack_int)n);
+        for (size_t i = 0; i < n; i++)
+            b[i] = ws->xb[ws->pos[i]];
+        return;
+    }
     if (!ws->condensed) {
         lapack_int ln = (lapack_int)n;
         LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', ln, 1, ws->LU, ln, ws->ipiv, b, ln);
@@ -547,6 +688,56 @@ static double rim_ratio(const core_static_ws *ws, const double u[4], double xi)
     return core_ump_nl_ratio(&ws->nl, u, xi);
 }
 
+/* core_model_km_fn of the linearization's model: the pull's Jacobian at the state (constant). */
+static core_code jac_km(void *ctx, double omega, double km[16], core_err *err)
+{
+    (void)omega;
+    (void)err;
+    memcpy(km, ctx, 16 * sizeof *km);
+    return CORE_OK;
+}
+
+/* The banded path's linearization after evaluate(..., tangent = 1): k_tangent (if not NULL)
+ * expanded from the band, the modes by the eigen-solver AUTO picks (core/eig.h: banded from
+ * CORE_EIG_AUTO_MIN_DOF DOFs on, with its dense fallback up to CORE_EIG_FALLBACK_MAX_DOF, so
+ * no n x n matrix beyond the dense sizes) on the model
+ * itself (K_t = K without a nonlinear pull) or on a model whose hub block is K - J
+ * (core_model_create_km with the Jacobian at the state: the same M, C, G, K_t). */
+static core_code linearize_banded(
+    double omega, core_static_ws *ws, double *k_tangent, core_modes *modes, core_err *err)
+{
+    size_t n = ws->n, kd = ws->kd;
+    if (k_tangent) {
+        for (size_t j = 0; j < n; j++)
+            for (size_t i = 0; i < n; i++) {
+                size_t bi = ws->pos[i], bj = ws->pos[j];
+                int in = bi + kd >= bj && bj + kd >= bi;
+                k_tangent[i + j * n] = in ? ws->LUb[2 * kd + bi - bj + bj * ws->ldlu] : 0.0;
+            }
+    }
+    if (!modes)
+        return CORE_OK;
+    double jac[16];
+    memcpy(jac, ws->jac, sizeof jac);
+    core_model *lin = NULL;
+    const core_model *m = ws->model;
+    core_code rc = CORE_OK;
+    if (ws->nonlinear) {
+        rc = core_model_create_km(core_model_unit(ws->model), jac_km, jac, &lin, err);
+        if (rc)
+            return rc;
+        m = lin;
+    }
+    core_eig_ws *eig = core_eig_ws_create_solver(m, CORE_EIG_AUTO, err);
+    if (!eig)
+        rc = err && err->code ? err->code : CORE_E_NOMEM;
+    else
+        rc = core_eig_modes(m, omega, eig, modes, err);
+    core_eig_ws_destroy(eig);
+    core_model_destroy(lin);
+    return rc;
+}
+
 /* The linearization at (q, lambda) on a workspace already set up for this model and omega
  * (the solve's own setup: matrices and pull model; f_static does not enter K_t), so the
  * report neither re-assembles nor re-initializes the quadrature. */
@@ -565,10 +756,13 @@ static core_code linearize_set_up(double omega,
                             "The generator rim touches the stator in this state.");
     if (rc)
         return core_err_set(err, rc, "core_static_linearize", "The residual is not finite.");
-    memcpy(k_tangent, ws->LU, n * n * sizeof(double));
+    if (ws->banded)
+        return linearize_banded(omega, ws, k_tangent, modes, err);
+    if (k_tangent)
+        memcpy(k_tangent, ws->LU, n * n * sizeof(double));
     if (!modes)
         return CORE_OK;
-    return core_eig_modes_matrices(n, ws->M, ws->C, ws->G, k_tangent, omega, ws->eig, modes, err);
+    return core_eig_modes_matrices(n, ws->M, ws->C, ws->G, ws->LU, omega, ws->eig, modes, err);
 }
 
 /* Fill the reported quantities and the linearization at (q, lambda) = out->q, load_factor;

@@ -60,7 +60,8 @@ typedef struct core_static_result {
     int found;              /* 1: stationary point at full load; 0: fold (see load_factor) */
     double load_factor;     /* lambda of the reported state (1 when found) */
     double *q;              /* n_dof displacements at the reported state, m and rad */
-    double *k_tangent;      /* n_dof x n_dof column-major K - d f_e / d q there (N/m ...) */
+    double *k_tangent;      /* n_dof x n_dof column-major K - d f_e / d q there (N/m ...);
+                               NULL beyond CORE_STATIC_DENSE_MAX_DOF DOFs */
     double ecc_hub;         /* |q_hub + lambda u_ie| / dR, air-gap eccentricity */
     double ecc_rim_top;     /* |ur| / dR of the air gap at the rim's upper end */
     double ecc_rim_bottom;  /* ... at its lower end */
@@ -89,10 +90,26 @@ void core_static_result_destroy(core_static_result *r); /* NULL is fine */
 
 typedef struct core_static_ws core_static_ws; /* scratch for one model; one per thread */
 
+/* Up to this many DOFs the automatic choice is the dense path (dgetrf on n x n matrices, the
+ * linearization's modes by the dense eigen-solve: every root, so `stable` covers the whole
+ * spectrum), and the result keeps k_tangent. Beyond it (issue 12) the banded path: K and the
+ * tangent K - E^T J E in band storage (core/fe.h), factored by dgbtrf per Newton iteration,
+ * O(n kd^2) time and O(n kd) memory, and the modes by the banded eigen-solver (core/eig.h:
+ * stability then covers the roots inside its verified circle). The same as core/eig.h's
+ * dense fallback size, 1024 DOFs (~130 MiB of dense matrices). */
+#define CORE_STATIC_DENSE_MAX_DOF CORE_EIG_FALLBACK_MAX_DOF
+
+/* DENSE or BANDED: requested unless AUTO, then by CORE_STATIC_DENSE_MAX_DOF. */
+core_eig_solver core_static_solver_auto(const core_model *model, core_eig_solver requested);
+
 /* Workspace for core_static_solve on model (all scratch, LAPACK and eigen workspace made
  * here, once). The model must outlive it. NULL + err (CORE_E_NOMEM, CORE_E_LIMIT) on failure.
  * Caller frees with core_static_ws_destroy. */
 core_static_ws *core_static_ws_create(const core_model *model, core_err *err);
+/* The same with a chosen path (DENSE, BANDED, or AUTO as core_static_ws_create); both give the
+ * same stationary point to rounding (tests/core/test_static_banded.c). */
+core_static_ws *
+core_static_ws_create_solver(const core_model *model, core_eig_solver solver, core_err *err);
 void core_static_ws_destroy(core_static_ws *ws); /* NULL is fine */
 
 /* Stationary point of model at spin omega (rad/s) under its constant loads plus f_static
@@ -130,7 +147,7 @@ core_code core_static_solve_point(const core_model *model,
                                   core_err *err);
 
 /* Linearization at a given state q (n_dof, read-only) at load factor lambda (scales u_ie):
- * k_tangent (n_dof x n_dof, overwritten) = K - d f_e / d q, and the modes of
+ * k_tangent (n_dof x n_dof, overwritten; may be NULL to skip) = K - d f_e / d q, and the modes of
  * M q'' + (C + omega G) q' + K_t q = 0 into modes (overwritten; may be NULL to skip).
  * Used by core_static_solve and to examine other branches. Returns CORE_OK, CORE_E_DIM,
  * CORE_E_INVALID (where "contact" when the rim touches the stator at q), CORE_E_NONFINITE,

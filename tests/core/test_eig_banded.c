@@ -17,14 +17,13 @@
 #include "core/mem.h"
 #include "core/unbalance.h"
 #include "tests/api/svg_check.h"
+#include "tests/core/test_banded_model.h"
 #include "tests/t.h"
 
 #define PI 3.14159265358979323846
 
-/* The model of an example unit with every section's element count times refine; *geometry
- * (may be NULL) tells whether a bearing is a geometry bearing, whose coefficients api
- * evaluates per job (api/job_bearing.c): its core model alone has no bearing stiffness. */
-static core_model *eb_model(const char *rel, size_t refine, int *geometry)
+/* tests/core/test_banded_model.h */
+core_model *eb_model(const char *rel, size_t refine, int *geometry)
 {
     size_t len = 0;
     char *json = t_read_data(rel, &len); /* rel is relative to tests/data */

@@ -156,8 +156,34 @@ T_TEST(eig_banded_job_refusals)
                  el + strlen("\"elements\": 5"));
         t_job_refused(big, "{\"type\": \"modal\", \"speed_rpm\": 100, \"solver\": \"dense\"}",
                       "/shaft/sections", "API_MAX_DENSE_NODES");
-        t_job_refused(big, "{\"type\": \"static\", \"speed_rpm\": 100}", "/shaft/sections",
-                      "API_MAX_DENSE_NODES");
+        t_job_refused(big,
+                      "{\"type\": \"reduction\", \"speed_rpm\": {\"from\": 0, \"to\": 10, "
+                      "\"steps\": 2}, \"modes\": 2, \"masters\": {\"nodes\": [2, 3]}}",
+                      "/shaft/sections", "API_MAX_DENSE_NODES");
+        /* static runs on the band LU (core/static.c) and, the shaft elements being nodally
+         * exact in statics, gives the 5-element mesh's turbine displacement */
+        const char *sreq = "{\"type\": \"static\", \"speed_rpm\": 100, \"modes\": 4}";
+        char *sb = t_job_run(big, sreq, 1, 0, NULL);
+        char *sd = t_job_run(unit, sreq, 1, 0, NULL);
+        cJSON *jb = sb ? cJSON_Parse(sb) : NULL, *jd = sd ? cJSON_Parse(sd) : NULL;
+        T_CHECK(jb && jd);
+        if (jb && jd) {
+            const cJSON *tb =
+                cJSON_GetObjectItem(cJSON_GetObjectItem(jb, "turbine"), "displacement");
+            const cJSON *td =
+                cJSON_GetObjectItem(cJSON_GetObjectItem(jd, "turbine"), "displacement");
+            T_CHECK(cJSON_IsNumber(tb) && cJSON_IsNumber(td) && td->valuedouble > 0);
+            if (cJSON_IsNumber(tb) && cJSON_IsNumber(td))
+                T_CHECK_REL(tb->valuedouble, td->valuedouble, 1e-8);
+            T_CHECK(cJSON_IsTrue(cJSON_GetObjectItem(jb, "found")));
+            T_CHECK(cJSON_IsTrue(cJSON_GetObjectItem(jb, "stable")));
+            double bl = ebj_max_rel(jd, jb, "bearing_loads", "magnitude");
+            T_CHECK(bl >= 0 && bl <= 1e-8);
+        }
+        cJSON_Delete(jb);
+        cJSON_Delete(jd);
+        api_free(sb);
+        api_free(sd);
         char *r =
             t_job_run(big, "{\"type\": \"modal\", \"speed_rpm\": 100, \"modes\": 4}", 1, 0, NULL);
         cJSON *doc = r ? cJSON_Parse(r) : NULL;
