@@ -49,6 +49,29 @@ core_code core_reduce_compute(core_reduce *rd,
                               int iterations,
                               core_err *err);
 
+/* The same from model at spin omega on the banded path (issue 12): M and K assembled in band
+ * storage (core/fe.h), K_ii of the slaves in band order factored by dgbtrf (O(n kd^2), its
+ * half-bandwidth <= kd), every product with M or K a band product (O(n kd n_master)): memory
+ * O(n (kd + n_master)), no n x n matrix. T, M_R, K_R equal core_reduce_compute's on the
+ * assembled matrices to rounding (tests/core/test_reduce_banded.c). Returns as
+ * core_reduce_compute, plus CORE_E_DIM (model of another size) and the assembly's errors. */
+core_code core_reduce_compute_model(core_reduce *rd,
+                                    const core_model *model,
+                                    double omega,
+                                    core_reduce_method method,
+                                    int iterations,
+                                    core_err *err);
+
+/* As core_reduce_assemble, assembling each matrix in band storage held by rd (no scratch). */
+core_code core_reduce_assemble_band(core_reduce *rd,
+                                    const core_model *model,
+                                    double omega,
+                                    double *Mr,
+                                    double *Cr,
+                                    double *Gr,
+                                    double *Kr,
+                                    core_err *err);
+
 /* T (n x n_master, ld = n), M_R and K_R (n_master x n_master, ld = n_master) of the last
  * successful core_reduce_compute, borrowed from rd; NULL before one. */
 const double *core_reduce_transform(const core_reduce *rd);

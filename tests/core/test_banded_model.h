@@ -3,6 +3,7 @@
 #ifndef TESTS_CORE_TEST_BANDED_MODEL_H
 #define TESTS_CORE_TEST_BANDED_MODEL_H
 
+#include <math.h>
 #include <stddef.h>
 
 #include "core/fe.h"
@@ -12,5 +13,21 @@
  * bearing, whose coefficients api evaluates per job (api/job_bearing.c): its core model alone
  * has no bearing stiffness. Destroy with core_model_destroy. */
 core_model *eb_model(const char *rel, size_t refine, int *geometry);
+
+/* max |a_i| and max |a_i - b_i| over n entries. */
+static inline double tb_max_abs(const double *a, size_t n)
+{
+    double m = 0;
+    for (size_t i = 0; i < n; i++)
+        m = fmax(m, fabs(a[i]));
+    return m;
+}
+static inline double tb_max_diff(const double *a, const double *b, size_t n)
+{
+    double m = 0;
+    for (size_t i = 0; i < n; i++)
+        m = fmax(m, fabs(a[i] - b[i]));
+    return m;
+}
 
 #endif

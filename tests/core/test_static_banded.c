@@ -29,22 +29,6 @@ static core_model *sb_model(const char *rel, size_t refine)
     return m;
 }
 
-static double sb_max_abs(const double *a, size_t n)
-{
-    double m = 0;
-    for (size_t i = 0; i < n; i++)
-        m = fmax(m, fabs(a[i]));
-    return m;
-}
-
-static double sb_max_diff(const double *a, const double *b, size_t n)
-{
-    double m = 0;
-    for (size_t i = 0; i < n; i++)
-        m = fmax(m, fabs(a[i] - b[i]));
-    return m;
-}
-
 /* Dense against banded stationary point of model at spin w; with_modes also the
  * linearization's modes. Returns 1 when compared. */
 static int sb_compare(const core_model *model, double w, int with_modes)
@@ -80,17 +64,17 @@ static int sb_compare(const core_model *model, double w, int with_modes)
     T_CHECK_EQ(rb->found, rd->found);
     T_CHECK_EQ(rb->load_factor, rd->load_factor);
     T_CHECK_EQ(rb->steps, rd->steps);
-    double qm = sb_max_abs(rd->q, n);
+    double qm = tb_max_abs(rd->q, n);
     T_CHECK(qm > 0);
-    T_CHECK(sb_max_diff(rb->q, rd->q, n) <= 1e-10 * qm);
-    double lm = sb_max_abs(rd->bearing_load, 2 * nb);
-    T_CHECK(sb_max_diff(rb->bearing_load, rd->bearing_load, 2 * nb) <= 1e-10 * fmax(lm, 1));
+    T_CHECK(tb_max_diff(rb->q, rd->q, n) <= 1e-10 * qm);
+    double lm = tb_max_abs(rd->bearing_load, 2 * nb);
+    T_CHECK(tb_max_diff(rb->bearing_load, rd->bearing_load, 2 * nb) <= 1e-10 * fmax(lm, 1));
     T_CHECK_ABS(rb->ecc_hub, rd->ecc_hub, 1e-10);
     T_CHECK_ABS(rb->ecc_rim_top, rd->ecc_rim_top, 1e-10);
     if (rd->k_tangent && rb->k_tangent) {
-        double km = sb_max_abs(rd->k_tangent, n * n);
+        double km = tb_max_abs(rd->k_tangent, n * n);
         /* the same tangent: the band holds every entry of the dense one */
-        T_CHECK(sb_max_diff(rb->k_tangent, rd->k_tangent, n * n) <= 1e-12 * km);
+        T_CHECK(tb_max_diff(rb->k_tangent, rd->k_tangent, n * n) <= 1e-12 * km);
     }
     if (with_modes) {
         /* banded from CORE_EIG_AUTO_MIN_DOF DOFs on unless it falls back (massless shafts) */
@@ -197,9 +181,9 @@ T_TEST(static_banded_1500_elements_nodally_exact)
         T_CHECK_EQ(rf->modes->solver, CORE_EIG_BANDED);
         /* bearing loads and the turbine's displacement (nodes of both meshes) */
         size_t nb = core_model_unit(coarse)->n_bearings;
-        double lm = sb_max_abs(rc->bearing_load, 2 * nb);
+        double lm = tb_max_abs(rc->bearing_load, 2 * nb);
         T_CHECK(lm > 0);
-        T_CHECK(sb_max_diff(rf->bearing_load, rc->bearing_load, 2 * nb) <= 1e-8 * lm);
+        T_CHECK(tb_max_diff(rf->bearing_load, rc->bearing_load, 2 * nb) <= 1e-8 * lm);
         T_CHECK_REL(rf->turbine_radius, rc->turbine_radius, 1e-8);
         if (getenv("SB_VERBOSE"))
             fprintf(stderr, "%zu / %zu nodes: turbine radius %.12g / %.12g m\n", nc, nf,
