@@ -8,8 +8,8 @@
  * applied without forming it: for s = OP y, y = [y1; y2],
  *   P(sigma) s1 = -(M y2 + (D + sigma M) y1),   s2 = y1 + sigma s1,
  * with P(sigma) = sigma^2 M + sigma D + K factored once per speed by LAPACK dgbtrf (real band
- * LU, O(n kd^2)) and M, D, K kept in band storage (core_model_assemble_band): every step is
- * O(n kd), memory O(n (kd + basis)).
+ * LU, O(n kd^2); the solves with its factors are written out, lu_solve) and M, D, K kept in
+ * band storage (core_model_assemble_band): every step is O(n kd), memory O(n (kd + basis)).
  *
  * The Krylov solver is a block Krylov–Schur iteration (Stewart, SIAM J. Matrix Anal. Appl. 23
  * (2001) 601; block size 2 so that the double roots of an isotropic rotor at rest, one per
@@ -23,10 +23,10 @@
  *
  * Completeness: the converged roots are the ones nearest sigma; the count of roots inside the
  * circle |lambda - sigma| = R (R in a gap of the converged moduli) is checked independently by
- * the argument principle on det P(lambda) = prod of the band LU's pivots (real coefficients:
- * the upper half circle gives half the winding), so a root the Krylov space missed shows as a
- * count mismatch and is searched again (a block of 2, a larger basis) instead of leaving a
- * silent gap.
+ * the argument principle on det P(lambda) = +-prod of a band LU's pivots (zband_lu_arg; real
+ * coefficients: the upper half circle gives half the winding), so a root the Krylov space missed
+ * shows as a count mismatch and is searched again (a block of 2, a larger basis) instead of leaving
+ * a silent gap.
  *
  * No warm start across speeds: each solve starts from the same pseudo-random vector, so its
  * result depends on (model, speed, modes) only and a Campbell sweep is bit-identical however
@@ -79,8 +79,7 @@ struct core_eigb_ws {
     double *M, *C, *G, *K, *D; /* band storage, ld x n */
     double *lu;                /* dgbtrf factors of P(sigma), ldlu x n */
     lapack_int *ipiv;
-    double complex *zlu; /* zgbtrf factors of P(lambda) on the counting circle */
-    lapack_int *zipiv;
+    double complex *zlu; /* P(lambda) on the counting circle, eliminated in place (arg_det) */
     double sigma;
     double nM, nD, nK; /* Frobenius norms (residuals) */
     /* Krylov basis and projected matrices, for up to mcap expanded vectors */
@@ -131,7 +130,6 @@ void core_eigb_ws_destroy(core_eigb_ws *ws)
     core_free(ws->H);
     core_free(ws->W);
     core_free(ws->V);
-    core_free(ws->zipiv);
     core_free(ws->zlu);
     core_free(ws->ipiv);
     core_free(ws->lu);
@@ -212,9 +210,8 @@ core_eigb_ws *core_eigb_ws_create(const core_model *model, core_err *err)
     ws->lu = core_malloc(ws->ldlu * n * sizeof *ws->lu);
     ws->zlu = core_malloc(ws->ldlu * n * sizeof *ws->zlu);
     ws->ipiv = core_malloc(n * sizeof *ws->ipiv);
-    ws->zipiv = core_malloc(n * sizeof *ws->zipiv);
     if (!ws->pos || !ws->M || !ws->C || !ws->G || !ws->K || !ws->D || !ws->lu || !ws->zlu ||
-        !ws->ipiv || !ws->zipiv)
+        !ws->ipiv)
         goto nomem;
     core_model_band_order(model, ws->pos);
     return ws;
@@ -266,6 +263,38 @@ static lapack_int factor_real(core_eigb_ws *ws, double sigma)
                                (lapack_int)kd, ws->lu, (lapack_int)ldlu, ws->ipiv);
 }
 
+/* P(sigma) x = b in place from dgbtrf's factors: the operations of dgbtrs with one right-hand
+ * side (row swaps and L by columns, then U by dtbsv's column-oriented back substitution), in
+ * one pass without a BLAS call per column. With kd ~ 9 each call works on 9 entries, and the
+ * call overhead of dgbtrs' n dger calls and dtbsv's n daxpy calls was ~20 % of a banded
+ * Campbell sweep at 128 elements (perf, bench/bench_eig.c). */
+static void lu_solve(const core_eigb_ws *ws, double *b)
+{
+    size_t n = ws->n, kd = ws->kd, ldlu = ws->ldlu, ku = 2 * kd; /* U's superdiagonals */
+    const double *ab = ws->lu;
+    for (size_t j = 0; j + 1 < n; j++) {
+        size_t lm = kd < n - 1 - j ? kd : n - 1 - j, l = (size_t)ws->ipiv[j] - 1;
+        double bj = b[l];
+        if (l != j) {
+            b[l] = b[j];
+            b[j] = bj;
+        }
+        const double *col = ab + ku + 1 + j * ldlu; /* L's multipliers below the diagonal */
+        for (size_t i = 0; i < lm; i++)
+            b[j + 1 + i] -= col[i] * bj;
+    }
+    for (size_t j = n; j-- > 0;) {
+        if (b[j] == 0.0)
+            continue;
+        const double *col = ab + j * ldlu; /* U(i, j) at col[ku + i - j] */
+        b[j] /= col[ku];
+        double t = b[j];
+        size_t i0 = j > ku ? j - ku : 0;
+        for (size_t i = i0; i < j; i++)
+            b[i] -= t * col[ku + i - j];
+    }
+}
+
 /* s = OP y (file comment), y and s of length N, band order. */
 static void apply_op(core_eigb_ws *ws, const double *y, double *s)
 {
@@ -281,8 +310,7 @@ static void apply_op(core_eigb_ws *ws, const double *y, double *s)
         for (size_t i = i0; i < i1; i++)
             s1[i] -= cm[i] * xm + cd[i] * xd;
     }
-    LAPACKE_dgbtrs_work(LAPACK_COL_MAJOR, 'N', (lapack_int)n, (lapack_int)kd, (lapack_int)kd, 1,
-                        ws->lu, (lapack_int)ws->ldlu, ws->ipiv, s1, (lapack_int)n);
+    lu_solve(ws, s1);
     for (size_t i = 0; i < n; i++)
         s2[i] = y1[i] + sg * s1[i];
 }
@@ -559,6 +587,70 @@ static core_code krylov_schur(core_eigb_ws *ws, size_t nev, size_t m, double tol
 
 /* ---- counting roots: the argument principle on det P --------------------------------------- */
 
+/* arg det of the complex band matrix in ws->zlu (dgbtrf layout, kl = ku = kd, the first kd
+ * rows zero) by Gaussian elimination with partial pivoting in place: zgbtf2's algorithm
+ * (pivot by |re| + |im| as izamax, row swaps over the columns reached so far, rank-1 update of
+ * the band), det = prod U_jj times -1 per swap. Only the determinant's phase is needed, so
+ * the factors are not kept; written out because zgbtrf's per-column BLAS calls (izamax,
+ * zswap, zscal, zgeru on ~9 entries) were ~25 % of a banded Campbell sweep at 128 elements,
+ * mostly call overhead (perf, bench/bench_eig.c). 0, or -1 when a pivot is zero. */
+static int zband_lu_arg(core_eigb_ws *ws, double *arg)
+{
+    size_t n = ws->n, kl = ws->kd, kv = 2 * ws->kd, ldab = ws->ldlu, ju = 0;
+    double complex *ab = ws->zlu;
+    double a = 0;
+    for (size_t j = 0; j < n; j++) {
+        size_t km = kl < n - 1 - j ? kl : n - 1 - j, jp = 0;
+        double complex *cj = ab + kv + j * ldab; /* cj[i] = A(j + i, j) */
+        double best = -1;
+        for (size_t i = 0; i <= km; i++) {
+            double v = fabs(creal(cj[i])) + fabs(cimag(cj[i]));
+            if (v > best) {
+                best = v;
+                jp = i;
+            }
+        }
+        if (!(best > 0))
+            return -1;
+        size_t jmax = j + kv - kl + jp < n - 1 ? j + kv - kl + jp : n - 1; /* j + ku + jp */
+        if (jmax > ju)
+            ju = jmax;
+        if (jp != 0) {
+            a += PI;
+            for (size_t c = j; c <= ju; c++) { /* rows j and j + jp, columns j..ju */
+                double complex *x = ab + kv + j - c + c * ldab;
+                double complex t = x[0];
+                x[0] = x[jp];
+                x[jp] = t;
+            }
+        }
+        double complex piv = cj[0];
+        a += carg(piv);
+        if (km > 0) {
+            /* 1 / piv, scaled by |re| + |im| = best > 0 so that no square overflows */
+            double qr = creal(piv) / best, qi = cimag(piv) / best, q2 = qr * qr + qi * qi;
+            double rr = qr / q2 / best, ri = -qi / q2 / best;
+            for (size_t i = 1; i <= km; i++) {
+                double xr = creal(cj[i]), xi = cimag(cj[i]);
+                cj[i] = (xr * rr - xi * ri) + I * (xr * ri + xi * rr);
+            }
+            for (size_t c = j + 1; c <= ju; c++) {
+                double complex *x = ab + kv + j - c + c * ldab; /* x[i] = A(j + i, c) */
+                double ur = creal(x[0]), ui = cimag(x[0]);
+                if (ur == 0 && ui == 0)
+                    continue;
+                /* real arithmetic: a complex product in C calls __muldc3 (Annex G) */
+                for (size_t i = 1; i <= km; i++) {
+                    double lr = creal(cj[i]), li = cimag(cj[i]);
+                    x[i] -= (lr * ur - li * ui) + I * (lr * ui + li * ur);
+                }
+            }
+        }
+    }
+    *arg = a;
+    return 0;
+}
+
 /* arg det P(lambda) (any branch) from a complex band LU; 0 on success, -1 when P(lambda) is
  * singular (lambda is a root). */
 static int arg_det(core_eigb_ws *ws, double complex lam, double *arg)
@@ -577,17 +669,9 @@ static int arg_det(core_eigb_ws *ws, double complex lam, double *arg)
             dst[kd + r] = ws->K[q] + lam * (ws->D[q] + lam * ws->M[q]);
         }
     }
-    lapack_int info = LAPACKE_zgbtrf_work(
-        LAPACK_COL_MAJOR, (lapack_int)n, (lapack_int)n, (lapack_int)kd, (lapack_int)kd,
-        (lapack_complex_double *)ws->zlu, (lapack_int)ldlu, ws->zipiv);
-    if (info != 0)
-        return -1;
     double a = 0;
-    for (size_t j = 0; j < n; j++) {
-        a += carg(ws->zlu[2 * kd + j * ldlu]);
-        if (ws->zipiv[j] != (lapack_int)(j + 1))
-            a += PI;
-    }
+    if (zband_lu_arg(ws, &a) != 0)
+        return -1;
     *arg = a - known;
     return 0;
 }
