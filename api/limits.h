@@ -21,10 +21,12 @@
  * unbalance response solves its band system by zgbtrf (O(n kd) memory, core/unbalance.c), and
  * frf by zgbsv on the same band-ordered matrices (core/frf.c: ~n kd^2 flops a frequency: 0.67 ms
  * at 2052 DOFs in make bench, ~3 ms at 8448, so API_MAX_FRF_FREQUENCIES stay well under a
- * minute; supports do not widen its band). */
+ * minute; supports do not widen its band);
+ * static beyond 1024 DOFs factors its band tangent by dgbtrf per Newton iteration
+ * (core/static.h CORE_STATIC_DENSE_MAX_DOF, O(n kd) memory). */
 #define API_MAX_NODES 2112
 
-/* Nodes of a model for every analysis with dense n_dof x n_dof storage (static, reduction,
+/* Nodes of a model for every analysis with dense n_dof x n_dof storage (reduction,
  * transient, bifurcation, sweeps, measurement analyses, modal and campbell with "solver":
  * "dense"): n_dof = 4 * nodes = 1024; one dense real n_dof^2 matrix is
  * 8 MiB, the first-order pencil (2 n_dof)^2 is 32 MiB per matrix, and dggev with A, B, VR and
