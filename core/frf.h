@@ -7,8 +7,9 @@
  * where the shaft couples neighbouring nodes only and a bearing support's DOFs follow its
  * journal's: half-bandwidth core_model_band_kd (7, 9 with supports), cost ~n kd^2 and memory
  * ~n kd whatever the supports, so a mesh of API_MAX_NODES (api/limits.h) is cheap. Modal
- * superposition is not offered: with non-proportional bearing damping and gyroscopics it
- * needs the complex modes of the state-space form, and the direct solve is exact.
+ * superposition of the complex state-space modes (core_frf_modal) was measured against it
+ * (docs/frf.md): all modes cost a dense O(n^3) eigen-solve, truncation misses 1e-8, so the
+ * analysis runs the direct solve.
  * Same range decomposition as Campbell (STYLE M5): disjoint frequency ranges may run
  * concurrently, each call with its own scratch. */
 #ifndef CORE_FRF_H
@@ -47,5 +48,28 @@ size_t core_frf_n_freq(const core_frf *frf);
 /* H of output o at frequency i (m/N, rad/N, m/(N m) or rad/(N m) by the DOFs' kinds);
  * NaN out of range or before the frequency was solved. */
 double complex core_frf_h(const core_frf *frf, size_t i, size_t o);
+
+/* Modal superposition (issue 17, docs/frf.md), a measurement beside the direct solve:
+ * H(w) = sum_r x_r[out] (y_r^H [0; e_in]) / (i w - lambda_r) over the roots of the first-order
+ * form z' = A z, A = [[0, I], [-M^-1 K, -M^-1 (C + omega G)]] (dense, LAPACK dgeev), x_r the
+ * right eigenvectors and y_r^H the rows of (B X)^-1, B = diag(I, M) (biorthonormal left
+ * eigenvectors, degenerate pairs included). n_modes: the lowest roots by |lambda| (a conjugate
+ * pair counted as two, never split; 0 = all 2 n_dof, the exact result); residual != 0 adds the
+ * static residual flexibility K^-1 e_in - sum_kept x_r y_r^H [0; e_in] / (-lambda_r) to a
+ * truncated sum. h: n_freq x n_out, frequency-major, caller's; *n_used (may be NULL) gets the
+ * roots kept. Needs a regular M (CORE_E_SINGULAR, where "mass", with massless DOFs) and, for
+ * the residual, a regular K (where "residual"); CORE_E_INVALID, CORE_E_NOCONV, CORE_E_NOMEM. */
+core_code core_frf_modal(const core_model *model,
+                         double omega,
+                         const double *freq,
+                         size_t n_freq,
+                         size_t in_dof,
+                         const size_t *out_dof,
+                         size_t n_out,
+                         size_t n_modes,
+                         int residual,
+                         double complex *h,
+                         size_t *n_used,
+                         core_err *err);
 
 #endif

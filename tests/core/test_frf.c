@@ -11,12 +11,49 @@
 #include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
+#include "api/report.h"
+#include "api/unit.h"
 #include "core/fe.h"
 #include "core/frf.h"
 #include "core/mem.h"
+#include "tests/api/svg_check.h"
 #include "tests/t.h"
+
+#define PI 3.14159265358979323846
+
+/* The model of an example unit with every section's element count times refine (relative to
+ * tests/data, tests/api/svg_check.h), as tests/core/test_eig_banded.c. */
+static core_model *eb_model(const char *rel, size_t refine)
+{
+    size_t len = 0;
+    char *json = t_read_data(rel, &len);
+    if (!json)
+        return NULL;
+    api_unit *unit = NULL;
+    api_report rep;
+    api_report_init(&rep);
+    core_model *model = NULL;
+    if (api_unit_parse(json, len, &unit, &rep) == CORE_OK) {
+        core_unit u = *api_unit_core(unit);
+        core_section *sec = malloc(u.n_sections * sizeof *sec);
+        if (sec) {
+            for (size_t i = 0; i < u.n_sections; i++) {
+                sec[i] = u.sections[i];
+                sec[i].elements *= refine;
+            }
+            u.sections = sec;
+            if (core_model_create(&u, &model, NULL) != CORE_OK)
+                model = NULL;
+            free(sec);
+        }
+    }
+    api_unit_destroy(unit);
+    free(json);
+    return model;
+}
 
 typedef struct disk_rotor {
     core_section s;
@@ -230,4 +267,136 @@ T_TEST(frf_banded_matches_dense)
 {
     banded_vs_dense(0);
     banded_vs_dense(1);
+}
+
+/* Largest |a - b| over the largest |b| (per output, then the worst output): the FRF error
+ * measure of docs/frf.md (pointwise relative error is meaningless at anti-resonances). */
+static double frm_err(const double complex *a, const double complex *b, size_t nf, size_t no)
+{
+    double worst = 0;
+    for (size_t o = 0; o < no; o++) {
+        double d = 0, m = 0;
+        for (size_t i = 0; i < nf; i++) {
+            d = fmax(d, cabs(a[i * no + o] - b[i * no + o]));
+            m = fmax(m, cabs(b[i * no + o]));
+        }
+        worst = fmax(worst, d / m);
+    }
+    return worst;
+}
+
+/* Direct banded H of model into h (nf x no). */
+static int frm_direct(const core_model *m,
+                      double om,
+                      const double *w,
+                      size_t nf,
+                      size_t in,
+                      const size_t *outs,
+                      size_t no,
+                      double complex *h)
+{
+    core_frf *f = NULL;
+    core_err err;
+    core_err_clear(&err);
+    int ok = core_frf_create(m, om, w, nf, in, outs, no, &f, &err) == CORE_OK &&
+             core_frf_run_range(f, 0, nf, NULL, NULL, &err) == CORE_OK;
+    for (size_t i = 0; ok && i < nf; i++)
+        for (size_t o = 0; o < no; o++)
+            h[i * no + o] = core_frf_h(f, i, o);
+    core_frf_destroy(f);
+    return ok;
+}
+
+/* Modal superposition (core_frf_modal) on the disk rotor with a steel shaft (rho 7800: the
+ * massless shaft of the closed form leaves M singular, which the modal form refuses, naming
+ * "mass"), anisotropic cross-coupled bearings, gyroscopics at 60 rad/s: all 2n roots equal the
+ * direct solve to 1e-8, and the closed form's massless model is refused. */
+T_TEST(frf_modal_all_modes_rigid_disk)
+{
+    disk_rotor r;
+    disk_init(&r, 0.5, 4e7, 2e4);
+    core_model *model = NULL;
+    core_err err;
+    core_err_clear(&err);
+    T_CHECK_EQ(core_model_create(&r.u, &model, &err), CORE_OK);
+    double w[5] = {0, 50, 300, 400, 2000};
+    double complex h[10];
+    size_t dn = model ? core_model_body_node(model, 0) : 0;
+    size_t outs[2] = {core_dof(dn, CORE_DOF_X), core_dof(dn, CORE_DOF_Y)};
+    if (model)
+        T_CHECK_EQ(core_frf_modal(model, 30, w, 5, outs[0], outs, 2, 0, 0, h, NULL, &err),
+                   CORE_E_SINGULAR);
+    T_CHECK_STR(err.where, "mass");
+    core_model_destroy(model);
+    r.s.rho = 7800;
+    r.br[1].coef.k[1][1] = 6e7;
+    r.br[1].coef.k[0][1] = 2e7;
+    r.br[1].coef.k[1][0] = -2e7;
+    model = NULL;
+    T_CHECK_EQ(core_model_create(&r.u, &model, &err), CORE_OK);
+    if (!model)
+        return;
+    double complex d[10];
+    size_t used = 0;
+    T_CHECK(frm_direct(model, 60, w, 5, outs[0], outs, 2, d));
+    T_CHECK_EQ(core_frf_modal(model, 60, w, 5, outs[0], outs, 2, 0, 0, h, &used, &err), CORE_OK);
+    T_CHECK_EQ(used, 2 * core_model_n_dof(model));
+    T_CHECK_REL(frm_err(h, d, 5, 2), 0, 1e-8);
+    T_CHECK(cabs(d[1 * 2 + 1]) > 1e-3 * cabs(d[1 * 2 + 0])); /* cross-coupling is exercised */
+    core_model_destroy(model);
+}
+
+/* The 45 MW example (cross-coupled guide bearings) at its rated speed, 125 rpm, gyroscopics
+ * on, 200 frequencies 0.1 ... 20 Hz at the runner and the upper guide: all roots equal the
+ * direct solve to 1e-8; the truncated sums' errors fall with the number of roots kept, the
+ * static residual makes them smaller (from 16 roots on) and reaches 1e-8 with fewer roots
+ * than the plain truncation (docs/frf.md has the numbers). */
+T_TEST(frf_modal_45mw_rated)
+{
+    core_model *model = eb_model("../../examples/kaplan_45mw.json", 1);
+    T_CHECK(model != NULL);
+    if (!model)
+        return;
+    enum { NF = 200, NO = 2 };
+    double w[NF];
+    for (size_t i = 0; i < NF; i++)
+        w[i] = 2 * PI * (0.1 + 19.9 * (double)i / (NF - 1));
+    size_t tn = core_model_turbine_node(model);
+    size_t in = core_dof(tn, CORE_DOF_X);
+    size_t outs[NO] = {in, core_dof(core_model_bearing_node(model, 0), CORE_DOF_Y)};
+    double complex *d = core_malloc(2 * NF * NO * sizeof *d), *h = d + NF * NO;
+    core_err err;
+    core_err_clear(&err);
+    if (d && frm_direct(model, 125 * PI / 30, w, NF, in, outs, NO, d)) {
+        size_t n2 = 2 * core_model_n_dof(model), used = 0;
+        T_CHECK_EQ(core_frf_modal(model, 125 * PI / 30, w, NF, in, outs, NO, 0, 0, h, &used, &err),
+                   CORE_OK);
+        T_CHECK_EQ(used, n2);
+        T_CHECK_REL(frm_err(h, d, NF, NO), 0, 1e-8);
+        double prev[2] = {INFINITY, INFINITY};
+        size_t reach[2] = {0, 0}; /* fewest roots kept (of those tried) with error <= 1e-8 */
+        for (size_t nm = 8; nm < n2; nm *= 2) {
+            double e[2];
+            for (int resid = 0; resid < 2; resid++) {
+                T_CHECK_EQ(core_frf_modal(model, 125 * PI / 30, w, NF, in, outs, NO, nm, resid, h,
+                                          &used, &err),
+                           CORE_OK);
+                e[resid] = frm_err(h, d, NF, NO);
+                printf("# frf modal 45 MW: %zu of %zu roots, residual %d: error %.3g\n", used, n2,
+                       resid, e[resid]);
+                T_CHECK(e[resid] < prev[resid]);
+                prev[resid] = e[resid];
+                if (e[resid] <= 1e-8 && !reach[resid])
+                    reach[resid] = used;
+            }
+            /* with the lowest 8 roots only, the static residual's high-frequency error is of the
+             * order of the truncation's; from 16 on it corrects */
+            if (nm >= 16)
+                T_CHECK(e[1] < 0.5 * e[0]);
+        }
+        /* the residual reaches 1e-8 with fewer roots than the plain truncation */
+        T_CHECK(reach[1] > 0 && (reach[0] == 0 || reach[1] < reach[0]));
+    }
+    core_free(d);
+    core_model_destroy(model);
 }
