@@ -6,7 +6,9 @@
  *    "input": {"at", "direction", "node"},
  *    "outputs": [{"at", "direction", "node", "unit" ("m/N", "rad/N", "m/(N m)", "rad/(N m)"),
  *                 "re": [...], "im": [...], "amplitude": [...], "phase_deg": [...]}],
- *    "method": sentence}
+ *    "method": "direct", "method_detail": sentence}
+ * "method" names the solver that ran: "direct" (one band LU per frequency) is the only one, kept
+ * over modal superposition (core_frf_modal) by the measurement of docs/frf.md.
  * H = X / F for a unit harmonic force (moment for rx, ry) F e^{i w t} at the input; the phase
  * is that of H in degrees (-180, 180], positive = the response leads the force. */
 #include <complex.h>
@@ -231,9 +233,11 @@ core_code api_frf_finish(const api_frf_job *job, char **json, core_err *err)
             push(&b, ph, carg(h) * 180.0 / API_PI, "phase_deg");
         }
     }
-    api_jb_str(&b, root, "method",
+    api_jb_str(&b, root, "method", "direct");
+    api_jb_str(&b, root, "method_detail",
                "direct solve per frequency: (K - w^2 M + i w (C + Omega G)) H = e_in, complex "
                "band LU (LAPACK zgbsv; bearing supports' DOFs beside their journal's), all "
-               "matrices at the spin speed_rpm");
+               "matrices at the spin speed_rpm; faster than modal superposition at 1e-8 "
+               "(docs/frf.md)");
     return api_jb_finish(&b, root, json);
 }

@@ -1258,7 +1258,8 @@ components:
               im: { type: array, items: { type: number } }
               amplitude: { type: array, items: { type: number } }
               phase_deg: { type: array, items: { type: number }, description: "arg H, (-180, 180]; positive = response leads the force" }
-        method: { type: string }
+        method: { type: string, enum: [direct], description: "the solver that ran: one band LU per frequency, kept over modal superposition by the measurement of docs/frf.md" }
+        method_detail: { type: string }
     SeparationMargins:
       type: object
       description: docs/separation_margins.md (API 617 7th ed. Ch. 1 2.6.2.10; API RP 684 2nd ed.)

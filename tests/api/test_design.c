@@ -138,6 +138,7 @@ T_TEST(design_frf_job_closed_form)
     T_CHECK(strcmp(cJSON_GetObjectItem(o0, "unit")->valuestring, "m/N") == 0);
     const cJSON *o1 = cJSON_GetArrayItem(cJSON_GetObjectItem(doc, "outputs"), 1);
     T_CHECK(strcmp(cJSON_GetObjectItem(o1, "unit")->valuestring, "rad/N") == 0);
+    T_CHECK_STR(cJSON_GetStringValue(cJSON_GetObjectItem(doc, "method")), "direct");
     for (int i = 0; i < 9; i++) {
         double w = 2 * D_PI * num_at(f, i);
         T_CHECK_REL(num_at(f, i), 5.0 * i, 1e-15);
