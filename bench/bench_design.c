@@ -4,6 +4,9 @@
  *    same run (the overhead of assembly, copies and the result document), and core_frf (banded
  *    zgbsv) on a 512-element refinement of the same unit (core API; api/ takes such a mesh for
  *    frf up to API_MAX_NODES), per frequency, against one dense zgesv of that size.
+ *    Then direct banded against modal superposition (core_frf_modal, docs/frf.md) on both, 1000
+ *    frequencies each: times, ratio and max relative error in the same run (the refinement's
+ *    all-roots dense eigen-solve takes about a minute).
  * 2. ucs with 61 stiffnesses (1e7 ... 1e11 N/m) on the 45 MW example through api_job, per
  *    stiffness against one modal analysis (core_eig_modes at rated speed) of the same unit.
  * 3. The design report (api/design_report.h) of the 45 MW example: target < 2 s.
@@ -11,6 +14,7 @@
  * root. */
 #include <complex.h>
 #include <lapacke.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -125,34 +129,47 @@ static double dsn_bare_zgesv(const core_model *m, int reps)
     return res;
 }
 
-/* Seconds per frequency of core_frf (100 frequencies) on the unit refined to about
- * DSN_FINE_ELEMENTS shaft elements; *n_dof gets its size, *dense one dense zgesv's seconds. */
-static double dsn_fine_frf(const core_unit *u, size_t *n_dof, double *dense)
+/* The unit refined to about `elements` shaft elements (NULL on failure). */
+static core_model *dsn_refined(const core_unit *u, size_t elements)
 {
     size_t total = 0;
     for (size_t i = 0; i < u->n_sections; i++)
         total += u->sections[i].elements;
     core_section *s = malloc(u->n_sections * sizeof *s);
-    if (!s || total == 0) {
-        free(s);
-        return -1;
-    }
-    for (size_t i = 0; i < u->n_sections; i++) {
-        s[i] = u->sections[i];
-        s[i].elements = (s[i].elements * DSN_FINE_ELEMENTS + total / 2) / total;
-        s[i].elements = s[i].elements ? s[i].elements : 1;
-    }
-    core_unit fine = *u;
-    fine.sections = s;
     core_model *m = NULL;
+    if (s && total > 0) {
+        for (size_t i = 0; i < u->n_sections; i++) {
+            s[i] = u->sections[i];
+            s[i].elements = (s[i].elements * elements + total / 2) / total;
+            s[i].elements = s[i].elements ? s[i].elements : 1;
+        }
+        core_unit fine = *u;
+        fine.sections = s;
+        if (core_model_create(&fine, &m, NULL) != CORE_OK)
+            m = NULL;
+    }
+    free(s);
+    return m;
+}
+
+static size_t dsn_input(const core_model *m)
+{
+    size_t t = core_model_turbine_node(m);
+    return core_dof(t == (size_t)-1 ? 0 : t, CORE_DOF_X);
+}
+
+/* Seconds per frequency of core_frf (100 frequencies) on the unit refined to about
+ * DSN_FINE_ELEMENTS shaft elements; *n_dof gets its size, *dense one dense zgesv's seconds. */
+static double dsn_fine_frf(const core_unit *u, size_t *n_dof, double *dense)
+{
+    core_model *m = dsn_refined(u, DSN_FINE_ELEMENTS);
     core_frf *f = NULL;
     double w[100], res = -1;
     for (int i = 0; i < 100; i++)
         w[i] = 2 * 3.14159265358979323846 * (0.1 + 0.2 * i);
-    if (core_model_create(&fine, &m, NULL) == CORE_OK) {
+    if (m) {
         *n_dof = core_model_n_dof(m);
-        size_t in = core_dof(
-            core_model_turbine_node(m) == (size_t)-1 ? 0 : core_model_turbine_node(m), CORE_DOF_X);
+        size_t in = dsn_input(m);
         if (core_frf_create(m, 13.09, w, 100, in, &in, 1, &f, NULL) == CORE_OK) {
             double t0 = dsn_now();
             if (core_frf_run_range(f, 0, 100, NULL, NULL, NULL) == CORE_OK)
@@ -162,8 +179,79 @@ static double dsn_fine_frf(const core_unit *u, size_t *n_dof, double *dense)
     }
     core_frf_destroy(f);
     core_model_destroy(m);
-    free(s);
     return res;
+}
+
+/* Direct banded (core_frf) against modal superposition (core_frf_modal) at the rated spin on
+ * model, 1000 frequencies 0.1 ... 20 Hz, input runner x, outputs runner x, y and the first
+ * guide x: times (medians of DSN_REPS on small models; one run where the modal dense O(n^3)
+ * eigen-solve takes seconds), the error of all roots and, with search, the fewest roots
+ * (doubling from 8, static residual on) reaching 1e-8. Without search (the refinement): a
+ * truncated sum costs the same dense eigen-solve in core_frf_modal, so it cannot be faster. */
+static int dsn_frf_modal(const core_model *m, const char *label, int search)
+{
+    enum { NF = 1000, NO = 3 };
+    double *w = malloc(NF * sizeof *w);
+    double complex *d = malloc(2 * NF * NO * sizeof *d), *h = d ? d + NF * NO : NULL;
+    size_t in = dsn_input(m);
+    size_t outs[NO] = {in, in + 1, core_dof(core_model_bearing_node(m, 0), CORE_DOF_X)};
+    size_t n2 = 2 * core_model_n_dof(m), used = 0, reach = 0;
+    core_frf *f = NULL;
+    int rc = -1;
+    if (!w || !d)
+        goto out;
+    for (int i = 0; i < NF; i++)
+        w[i] = 2 * 3.14159265358979323846 * (0.1 + 19.9 * i / (NF - 1));
+    int reps = n2 <= 1000 ? DSN_REPS : 1;
+    double td[DSN_REPS], tm[DSN_REPS], ts[DSN_REPS];
+    for (int r = 0; r < reps; r++) {
+        core_frf_destroy(f);
+        f = NULL;
+        double t0 = dsn_now();
+        if (core_frf_create(m, 13.09, w, NF, in, outs, NO, &f, NULL) != CORE_OK ||
+            core_frf_run_range(f, 0, NF, NULL, NULL, NULL) != CORE_OK)
+            goto out;
+        td[r] = dsn_now() - t0;
+        t0 = dsn_now();
+        if (core_frf_modal(m, 13.09, w, NF, in, outs, NO, 0, 0, h, &used, NULL) != CORE_OK)
+            goto out;
+        tm[r] = dsn_now() - t0;
+    }
+    qsort(td, (size_t)reps, sizeof td[0], dsn_cmp);
+    qsort(tm, (size_t)reps, sizeof tm[0], dsn_cmp);
+    double t_direct = td[reps / 2], t_all = tm[reps / 2];
+    for (size_t i = 0; i < NF; i++)
+        for (size_t o = 0; o < NO; o++)
+            d[i * NO + o] = core_frf_h(f, i, o);
+    double e_all = core_frf_error(h, d, NF, NO), t_n = -1, e_n = -1;
+    for (size_t nm = 8; search && nm < n2 && !reach; nm *= 2) {
+        for (int r = 0; r < reps; r++) {
+            double t0 = dsn_now();
+            if (core_frf_modal(m, 13.09, w, NF, in, outs, NO, nm, 1, h, &used, NULL) != CORE_OK)
+                goto out;
+            ts[r] = dsn_now() - t0;
+        }
+        qsort(ts, (size_t)reps, sizeof ts[0], dsn_cmp);
+        t_n = ts[reps / 2];
+        e_n = core_frf_error(h, d, NF, NO);
+        if (e_n <= 1e-8)
+            reach = used;
+    }
+    printf("design frf %s (%zu DOF, 1000 frequencies): direct banded %.4f s; modal all %zu roots "
+           "%.4f s (ratio modal/direct %.2f, error %.2g)",
+           label, n2 / 2, t_direct, n2, t_all, t_all / t_direct, e_all);
+    if (reach)
+        printf("; modal %zu roots + static residual %.4f s (ratio %.2f, error %.2g)\n", reach, t_n,
+               t_n / t_direct, e_n);
+    else
+        printf(search ? "; no truncation below all roots reaches 1e-8\n"
+                      : "; truncation: the same dense eigen-solve, not timed\n");
+    rc = 0;
+out:
+    core_frf_destroy(f);
+    free(d);
+    free(w);
+    return rc;
 }
 
 int bench_design(void)
@@ -190,6 +278,13 @@ int bench_design(void)
     printf("design frf: %d-element refinement, %zu DOF: %.3f ms/frequency (banded zgbsv; "
            "%.2f s for 1000 frequencies); one dense zgesv %.1f ms: speed-up %.0f\n",
            DSN_FINE_ELEMENTS, fine_n, fine * 1e3, fine * 1000, dense * 1e3, dense / fine);
+    if (dsn_frf_modal(m, "45 MW example", 1) != 0)
+        goto done;
+    core_model *fm = dsn_refined(api_unit_core(au), DSN_FINE_ELEMENTS);
+    int frc = fm ? dsn_frf_modal(fm, "512-element refinement", 0) : -1;
+    core_model_destroy(fm);
+    if (frc != 0)
+        goto done;
     double t_ucs = dsn_job_median(unit, DSN_UCS);
     core_eig_ws *ws = core_eig_ws_create(m, NULL);
     core_modes *md = core_modes_create(core_model_n_dof(m), core_model_n_nodes(m), 10, NULL);

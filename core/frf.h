@@ -72,4 +72,10 @@ core_code core_frf_modal(const core_model *model,
                          size_t *n_used,
                          core_err *err);
 
+/* The FRF error measure of docs/frf.md: per output, max_i |a - b| over max_i |b| (the
+ * absolute difference where b is all zero), the worst output; a, b n_freq x n_out,
+ * frequency-major. (A pointwise relative error is meaningless at anti-resonances.) */
+double
+core_frf_error(const double complex *a, const double complex *b, size_t n_freq, size_t n_out);
+
 #endif

@@ -200,3 +200,17 @@ out:
     core_free(mat);
     return rc;
 }
+
+double core_frf_error(const double complex *a, const double complex *b, size_t n_freq, size_t n_out)
+{
+    double worst = 0;
+    for (size_t o = 0; o < n_out; o++) {
+        double d = 0, m = 0;
+        for (size_t i = 0; i < n_freq; i++) {
+            d = fmax(d, cabs(a[i * n_out + o] - b[i * n_out + o]));
+            m = fmax(m, cabs(b[i * n_out + o]));
+        }
+        worst = fmax(worst, m > 0 ? d / m : d);
+    }
+    return worst;
+}

@@ -269,22 +269,6 @@ T_TEST(frf_banded_matches_dense)
     banded_vs_dense(1);
 }
 
-/* Largest |a - b| over the largest |b| (per output, then the worst output): the FRF error
- * measure of docs/frf.md (pointwise relative error is meaningless at anti-resonances). */
-static double frm_err(const double complex *a, const double complex *b, size_t nf, size_t no)
-{
-    double worst = 0;
-    for (size_t o = 0; o < no; o++) {
-        double d = 0, m = 0;
-        for (size_t i = 0; i < nf; i++) {
-            d = fmax(d, cabs(a[i * no + o] - b[i * no + o]));
-            m = fmax(m, cabs(b[i * no + o]));
-        }
-        worst = fmax(worst, d / m);
-    }
-    return worst;
-}
-
 /* Direct banded H of model into h (nf x no). */
 static int frm_direct(const core_model *m,
                       double om,
@@ -341,7 +325,7 @@ T_TEST(frf_modal_all_modes_rigid_disk)
     T_CHECK(frm_direct(model, 60, w, 5, outs[0], outs, 2, d));
     T_CHECK_EQ(core_frf_modal(model, 60, w, 5, outs[0], outs, 2, 0, 0, h, &used, &err), CORE_OK);
     T_CHECK_EQ(used, 2 * core_model_n_dof(model));
-    T_CHECK_REL(frm_err(h, d, 5, 2), 0, 1e-8);
+    T_CHECK_REL(core_frf_error(h, d, 5, 2), 0, 1e-8);
     T_CHECK(cabs(d[1 * 2 + 1]) > 1e-3 * cabs(d[1 * 2 + 0])); /* cross-coupling is exercised */
     core_model_destroy(model);
 }
@@ -372,7 +356,7 @@ T_TEST(frf_modal_45mw_rated)
         T_CHECK_EQ(core_frf_modal(model, 125 * PI / 30, w, NF, in, outs, NO, 0, 0, h, &used, &err),
                    CORE_OK);
         T_CHECK_EQ(used, n2);
-        T_CHECK_REL(frm_err(h, d, NF, NO), 0, 1e-8);
+        T_CHECK_REL(core_frf_error(h, d, NF, NO), 0, 1e-8);
         double prev[2] = {INFINITY, INFINITY};
         size_t reach[2] = {0, 0}; /* fewest roots kept (of those tried) with error <= 1e-8 */
         for (size_t nm = 8; nm < n2; nm *= 2) {
@@ -381,7 +365,7 @@ T_TEST(frf_modal_45mw_rated)
                 T_CHECK_EQ(core_frf_modal(model, 125 * PI / 30, w, NF, in, outs, NO, nm, resid, h,
                                           &used, &err),
                            CORE_OK);
-                e[resid] = frm_err(h, d, NF, NO);
+                e[resid] = core_frf_error(h, d, NF, NO);
                 printf("# frf modal 45 MW: %zu of %zu roots, residual %d: error %.3g\n", used, n2,
                        resid, e[resid]);
                 T_CHECK(e[resid] < prev[resid]);
