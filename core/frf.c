@@ -17,21 +17,20 @@ struct core_frf {
     double complex *h; /* n_freq x n_out, frequency-major, NaN until solved */
 };
 
-core_code core_frf_create(const core_model *model,
-                          double omega,
-                          const double *freq,
-                          size_t n_freq,
-                          size_t in_dof,
-                          const size_t *out_dof,
-                          size_t n_out,
-                          core_frf **out,
-                          core_err *err)
+core_code core_frf_check(const core_model *model,
+                         double omega,
+                         const double *freq,
+                         size_t n_freq,
+                         size_t in_dof,
+                         const size_t *out_dof,
+                         size_t n_out,
+                         size_t max_dof,
+                         core_err *err)
 {
-    if (!out || !model || !freq || n_freq == 0 || !out_dof || n_out == 0)
+    if (!model || !freq || n_freq == 0 || !out_dof || n_out == 0)
         return core_err_set(err, CORE_E_INVALID, __func__, "Missing model, frequencies or DOFs.");
-    *out = NULL;
     size_t n = core_model_n_dof(model);
-    if (n > 46340)
+    if (n > max_dof)
         return core_err_set(err, CORE_E_LIMIT, __func__, "%zu DOFs exceed LAPACK's range.", n);
     if (!isfinite(omega))
         return core_err_set(err, CORE_E_INVALID, "omega", "The spin is not a finite number.");
@@ -45,6 +44,26 @@ core_code core_frf_create(const core_model *model,
         if (!isfinite(freq[i]) || freq[i] < 0)
             return core_err_set(err, CORE_E_INVALID, "frequency",
                                 "Frequency %zu must be finite and >= 0.", i);
+    return CORE_OK;
+}
+
+core_code core_frf_create(const core_model *model,
+                          double omega,
+                          const double *freq,
+                          size_t n_freq,
+                          size_t in_dof,
+                          const size_t *out_dof,
+                          size_t n_out,
+                          core_frf **out,
+                          core_err *err)
+{
+    if (!out)
+        return core_err_set(err, CORE_E_INVALID, __func__, "Missing output.");
+    *out = NULL;
+    core_code rc0 = core_frf_check(model, omega, freq, n_freq, in_dof, out_dof, n_out, 46340, err);
+    if (rc0 != CORE_OK)
+        return rc0;
+    size_t n = core_model_n_dof(model);
     if (n_freq > SIZE_MAX / sizeof(double complex) / n_out)
         return core_err_set(err, CORE_E_LIMIT, __func__, "Too many frequencies.");
     core_frf *f = core_calloc(1, sizeof *f);

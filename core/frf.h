@@ -24,6 +24,20 @@
 
 typedef struct core_frf core_frf;
 
+/* The arguments both FRF methods share (core_frf_create, core_frf_modal), checked: a model,
+ * at most max_dof DOFs (what LAPACK's int indexing of that method's matrices allows), a finite
+ * spin, existing input and output DOFs, finite frequencies >= 0. CORE_OK, or the error with
+ * where = the member at fault. */
+core_code core_frf_check(const core_model *model,
+                         double omega,
+                         const double *freq,
+                         size_t n_freq,
+                         size_t in_dof,
+                         const size_t *out_dof,
+                         size_t n_out,
+                         size_t max_dof,
+                         core_err *err);
+
 /* FRFs of model (outlives the object) at spin omega (rad/s) over n_freq excitation
  * frequencies freq[] (rad/s, >= 0, copied), input DOF in_dof, outputs out_dof[n_out]
  * (copied; any DOF < core_model_n_dof). CORE_OK: *out is new, destroy with core_frf_destroy.

@@ -37,23 +37,13 @@ core_code core_frf_modal(const core_model *model,
                          size_t *n_used,
                          core_err *err)
 {
-    if (!model || !freq || n_freq == 0 || !out_dof || n_out == 0 || !h)
-        return core_err_set(err, CORE_E_INVALID, __func__, "Missing model, frequencies or DOFs.");
+    if (!h)
+        return core_err_set(err, CORE_E_INVALID, __func__, "Missing output.");
+    /* (2n)^2 state matrices: 2n <= 32000 keeps (2n)^2 in lapack_int */
+    core_code rc0 = core_frf_check(model, omega, freq, n_freq, in_dof, out_dof, n_out, 16000, err);
+    if (rc0 != CORE_OK)
+        return rc0;
     size_t n = core_model_n_dof(model), n2 = 2 * n, nn = n * n;
-    if (n > 16000)
-        return core_err_set(err, CORE_E_LIMIT, __func__, "%zu DOFs exceed LAPACK's range.", n);
-    if (!isfinite(omega))
-        return core_err_set(err, CORE_E_INVALID, "omega", "The spin is not a finite number.");
-    if (in_dof >= n)
-        return core_err_set(err, CORE_E_INVALID, "input", "Input DOF %zu does not exist.", in_dof);
-    for (size_t o = 0; o < n_out; o++)
-        if (out_dof[o] >= n)
-            return core_err_set(err, CORE_E_INVALID, "outputs", "Output DOF %zu does not exist.",
-                                out_dof[o]);
-    for (size_t i = 0; i < n_freq; i++)
-        if (!isfinite(freq[i]) || freq[i] < 0)
-            return core_err_set(err, CORE_E_INVALID, "frequency",
-                                "Frequency %zu must be finite and >= 0.", i);
     core_code rc = CORE_OK;
     lapack_int ln = (lapack_int)n, ln2 = (lapack_int)n2, info;
     double *mat = core_malloc(5 * nn * sizeof *mat); /* M, C, G, K, M's LU */

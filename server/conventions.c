@@ -28,20 +28,6 @@
 /* Everything else is data, never a document to render. */
 #define CSP_DATA "default-src 'none'; frame-ancestors 'none'"
 
-void srv_conv_remote(struct MHD_Connection *conn, char *buf, size_t size)
-{
-    const union MHD_ConnectionInfo *ci =
-        MHD_get_connection_info(conn, MHD_CONNECTION_INFO_CLIENT_ADDRESS);
-    const struct sockaddr *sa = ci ? ci->client_addr : NULL;
-    snprintf(buf, size, "-");
-    if (sa && sa->sa_family == AF_INET)
-        inet_ntop(AF_INET, &((const struct sockaddr_in *)(const void *)sa)->sin_addr, buf,
-                  (socklen_t)size);
-    else if (sa && sa->sa_family == AF_INET6)
-        inet_ntop(AF_INET6, &((const struct sockaddr_in6 *)(const void *)sa)->sin6_addr, buf,
-                  (socklen_t)size);
-}
-
 /* ---- CORS --------------------------------------------------------------------------------- */
 
 static int origin_allowed(const srv_ctx *ctx, const char *origin)

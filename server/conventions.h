@@ -23,8 +23,6 @@
 /* TLS versions: 1.2 and 1.3 only (GnuTLS priority string, via libmicrohttpd). */
 #define SRV_TLS_PRIORITIES "NORMAL:-VERS-ALL:+VERS-TLS1.3:+VERS-TLS1.2"
 
-/* The peer address of conn as text into buf ("-" when unknown). */
-void srv_conv_remote(struct MHD_Connection *conn, char *buf, size_t size);
 /* OPTIONS (a CORS preflight or a plain OPTIONS): fills a 204 with Allow and returns 0;
  * 1 for any other method. */
 int srv_conv_preflight(srv_ctx *ctx, srv_req *req, srv_resp *resp);

@@ -47,7 +47,6 @@ struct srv_req {
     int answered;                       /* replied before the body (auth, preflight) */
     char principal[SRV_TOKEN_NAME + 1]; /* "" = anonymous (server/auth.h) */
     int role;
-    char remote[64];
     char client[SRV_CLIENT_KEY]; /* srv_client_key: the address (connection caps) */
     char job_client[SRV_CLIENT_KEY + SRV_TOKEN_NAME]; /* "token:NAME", else the address */
     size_t budget;                                    /* bytes of the in-flight body budget taken */
@@ -137,7 +136,7 @@ void srv_req_set_principal(srv_req *req, const char *name, int role)
 
 const char *srv_req_remote(const srv_req *req)
 {
-    return req->remote;
+    return req->client;
 }
 
 typedef struct key_list {
@@ -393,7 +392,6 @@ static enum MHD_Result on_request(void *cls,
                  (unsigned long)atomic_fetch_add(&ctx->next_req_id, 1) + 1);
         snprintf(r->method, sizeof r->method, "%s", method);
         snprintf(r->path, sizeof r->path, "%s", url);
-        srv_conv_remote(conn, r->remote, sizeof r->remote);
         *req_cls = r;
         srv_client_key(conn, r->client, sizeof r->client);
         {
