@@ -41,7 +41,7 @@ all:
 FORCE:
 .PHONY: FORCE all release asan tsan test tsan-test bench run format format-check check-layers \
         check-globals clean bootstrap ci openapi check-openapi example-tables \
-        check-example-tables fuzz
+        check-example-tables check-example-results fuzz
 
 bootstrap:
 	@sh scripts/bootstrap.sh build
@@ -163,6 +163,10 @@ format-check:
 
 check-layers:
 	@sh scripts/check_layers.sh
+
+# Every example request's result JSON and plots, to the byte, against tests/golden/ (issue 13).
+check-example-results: $(B)/hydrorotor
+	@sh scripts/check_example_results.sh $(B)/hydrorotor
 
 openapi:
 	@sh scripts/openapi.sh
