@@ -1,5 +1,5 @@
 # hydrorotor — one plain Makefile (STYLE B1–B3). Sources are found by wildcard, so a new
-# file in core/, api/, server/ or tests/<layer>/ needs no edit here.
+# file in core/, api/ (and its folders, two deep), server/ or tests/<layer>/ needs no edit here.
 
 CC      ?= cc
 CSTD     = -std=c11
@@ -19,7 +19,7 @@ B         ?= build
 TEST_LIBS ?= srv api core
 
 CORE_SRC   := $(sort $(wildcard core/*.c))
-API_SRC    := $(sort $(wildcard api/*.c))
+API_SRC    := $(sort $(wildcard api/*.c api/*/*.c api/*/*/*.c))
 SRV_SRC    := $(sort $(wildcard server/*.c))
 SRV_LIBSRC := $(filter-out server/main.c,$(SRV_SRC))
 ALL_TESTS  := $(sort $(wildcard tests/core/test_*.c tests/api/test_*.c tests/server/test_*.c))
@@ -27,7 +27,7 @@ TEST_SRC   := $(if $(TESTS),$(TESTS),$(ALL_TESTS))
 TEST_DIRS  := $(sort $(dir $(TEST_SRC)))
 TEST_HELP  := $(sort $(filter-out $(ALL_TESTS),$(wildcard $(addsuffix *.c,$(TEST_DIRS)))))
 BENCH_SRC  := $(sort $(wildcard bench/*.c))
-ALL_C_H    := $(sort $(wildcard core/*.[ch] api/*.[ch] server/*.[ch] tests/*.[ch] tests/*/*.[ch] bench/*.[ch]))
+ALL_C_H    := $(sort $(wildcard core/*.[ch] api/*.[ch] api/*/*.[ch] api/*/*/*.[ch] server/*.[ch] tests/*.[ch] tests/*/*.[ch] bench/*.[ch]))
 
 # $(call objs,VARIANT,SOURCES)
 objs = $(patsubst %.c,$(B)/$(1)/%.o,$(2))

@@ -109,6 +109,11 @@ const char *api_job_type(const api_job *job)
     return job && job->req ? api_analysis_name(job->req->type) : "";
 }
 
+int api_job_type_serialized(const char *type)
+{
+    return type && strcmp(type, "spectrum") == 0; /* FFTW's planner is not thread-safe */
+}
+
 /* ---- model errors -> JSON Pointers into the unit ---------------------------------------- */
 
 /* core_model_create names the component at fault in err->where: its name, or "body N",

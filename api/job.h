@@ -80,6 +80,12 @@ core_code api_job_create_with_set(const char *unit_json,
                                   api_report *rep,
                                   int *unit_failed);
 
+/* Nonzero when creating and destroying a job of analysis type `type` (a request's "type")
+ * must be serialized across threads: the analysis holds a process-wide resource (a spectrum
+ * job's FFTW plan, core/spectrum.h). The server takes one lock around api_job_create* and
+ * api_job_destroy for these types; NULL or an unknown type: 0. */
+int api_job_type_serialized(const char *type);
+
 /* "modal", "campbell", "unbalance_response", ... (static storage). */
 const char *api_job_type(const api_job *job);
 

@@ -23,7 +23,7 @@ for f in core/*.[ch]; do
         esac
     done
 done
-for f in api/*.[ch]; do
+for f in $(find api -name '*.[ch]' | LC_ALL=C sort); do
     [ -e "$f" ] || continue
     if grep -nE '#include *"(server)/' "$f"; then bad "$f: api may not include server/"; fi
     if grep -nE '#include *<(microhttpd|sqlite3|pthread|unistd)\.h>' "$f"; then bad "$f: api may not include server-layer headers"; fi
@@ -34,7 +34,7 @@ for f in server/*.[ch]; do
     if grep -nE '#include *"[^/"]*"' "$f"; then bad "$f: include must be path-qualified"; fi
 done
 # core/api do no I/O (STYLE L3): look at the code without its comments.
-for f in core/*.c api/*.c; do
+for f in core/*.c $(find api -name '*.c' | LC_ALL=C sort); do
     [ -e "$f" ] || continue
     if gcc -fpreprocessed -dD -E -P "$f" 2>/dev/null | sed 's/"\([^"\\]\|\\.\)*"/""/g' |
         grep -nE '(^|[^A-Za-z0-9_])(printf|fprintf|puts|fputs|fopen|fwrite|getenv|clock_gettime|time|pthread_[a-z_]+|setlocale|exit|abort) *\(' |
