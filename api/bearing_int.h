@@ -61,8 +61,9 @@ int api_unit_bearing_typed(const api_unit *unit, size_t b);
 /* ---- "bearings": "computed" | "typed" of a request (api/job_bearing.c) -------------- */
 
 /* Read root's optional "bearings" member into req->bearings and remove it from root (so the
- * analysis-specific member checks need not know it); bearing_coefficients requests keep it
- * (it is refused there as an unknown member). With "typed", every geometry bearing of unit
+ * analysis-specific member checks need not know it). Called for the rows with
+ * API_AN_BEARING_SOURCE (api/analysis.c); bearing_coefficients has none, so there "bearings"
+ * stays and is refused as an unknown member. With "typed", every geometry bearing of unit
  * (NULL: unchecked) must have typed coefficients: else an error at "/bearings" naming it.
  * Returns 0. */
 int api_bearing_source_parse(cJSON *root, const api_unit *unit, api_request *req, api_report *rep);

@@ -29,8 +29,8 @@ typedef enum api_calib_type {
     API_CALIB_PULL_SEPARATION
 } api_calib_type;
 
-/* Type of a request document when it is one of these analyses, else -1. */
-int api_calib_request_type(const char *json, size_t len);
+/* Type of a parsed request when it is one of these analyses, else -1. */
+int api_calib_request_type(const cJSON *root);
 const char *api_calib_type_name(api_calib_type t); /* static storage */
 
 /* ---- the model's loads with parameters changed ----------------------------------------- */
@@ -109,10 +109,9 @@ typedef struct api_calib_request {
     char quantity[16]; /* "1x" (default) or "static" */
 } api_calib_request;
 
-/* Parse against unit; meas/ref resolved from measurement_id / reference_measurement_id,
- * set/n_set from measurement_ids (NULL / 0 when none; borrowed). */
-core_code api_calib_request_parse(const char *json,
-                                  size_t len,
+/* Parse (the parsed body) against unit; meas/ref resolved from measurement_id /
+ * reference_measurement_id, set/n_set from measurement_ids (NULL / 0 when none; borrowed). */
+core_code api_calib_request_parse(const cJSON *root,
                                   const api_unit *unit,
                                   const api_measurement *meas,
                                   const api_measurement *ref,

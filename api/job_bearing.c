@@ -122,8 +122,6 @@ static core_code untyped_error(const api_unit *unit, size_t b, api_report *rep)
 int api_bearing_source_parse(cJSON *root, const api_unit *unit, api_request *req, api_report *rep)
 {
     req->bearings = API_BEARINGS_COMPUTED;
-    if (req->type == API_ANALYSIS_BEARING_COEFFICIENTS)
-        return 0; /* always computed: "bearings" stays in root and is an unknown member */
     const char *src = NULL;
     if (api_json_get_string(root, "", "bearings", API_OPTIONAL, 0, &src, rep) == API_GOT_OK) {
         if (strcmp(src, "typed") == 0)

@@ -197,14 +197,17 @@ static core_code load_job(const api_unit *unit,
                           api_meas_job **out,
                           api_report *rep)
 {
-    char req[160];
-    int n = snprintf(req, sizeof req, "{\"type\":\"bearing_load\",\"measurement_id\":1%s",
-                     ref ? ",\"reference_measurement_id\":1" : "");
-    if (lowpass_hz >= 0)
-        n += snprintf(req + n, sizeof req - (size_t)n, ",\"lowpass_hz\":%.17g", lowpass_hz);
-    snprintf(req + n, sizeof req - (size_t)n, "}");
+    cJSON *req = cJSON_CreateObject();
     api_meas_request *mr = NULL;
-    core_code rc = api_meas_request_parse(req, strlen(req), unit, m, ref, &mr, rep);
+    core_code rc = CORE_OK;
+    if (!req || !cJSON_AddStringToObject(req, "type", "bearing_load") ||
+        !cJSON_AddNumberToObject(req, "measurement_id", 1) ||
+        (ref && !cJSON_AddNumberToObject(req, "reference_measurement_id", 1)) ||
+        (lowpass_hz >= 0 && !cJSON_AddNumberToObject(req, "lowpass_hz", lowpass_hz)))
+        rc = api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
+    if (rc == CORE_OK)
+        rc = api_meas_request_parse(req, unit, m, ref, &mr, rep);
+    cJSON_Delete(req);
     if (rc != CORE_OK)
         return rc;
     return api_meas_job_create(unit, mr, out, rep);

@@ -83,13 +83,9 @@ typedef struct api_meas_request {
     double cond_max;
 } api_meas_request;
 
-/* Type of a request document when it is a measurement analysis, else -1. */
-int api_meas_request_type(const char *json, size_t len);
-
-/* Parse a measurement analysis request against unit; meas/ref are the records the caller
- * resolved from measurement_id / reference_measurement_id (NULL when none). */
-core_code api_meas_request_parse(const char *json,
-                                 size_t len,
+/* Parse a measurement analysis request (its parsed body) against unit; meas/ref are the records the
+ * caller resolved from measurement_id / reference_measurement_id (NULL when none). */
+core_code api_meas_request_parse(const cJSON *root,
                                  const api_unit *unit,
                                  const api_measurement *meas,
                                  const api_measurement *ref,

@@ -94,6 +94,24 @@ paths:
           content:
             application/json:
               schema: { type: object }
+  /api/v1/analyses:
+    get:
+      operationId: listAnalyses
+      summary: The analysis types this server runs, with their plots
+      description: |
+        One entry per analysis type, in the order of the server's table of analyses
+        (api/analysis.c): its family, a one-line summary, the plots its results offer (the
+        `{plot}` names of GET /api/v1/jobs/{jid}/plots/{plot}.svg; some appear only when the
+        result has their data), whether `?format=csv` gives a table, whether it reads stored
+        measurement records, whether its request takes `bearings` (computed | typed) and
+        whether it may run in chunks side by side. The dashboard builds its lists from it.
+      responses:
+        "200":
+          description: the analyses
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/AnalysisCatalog" }
+        "401": { $ref: "#/components/responses/Unauthorized" }
   /api/v1/units:
     post:
       operationId: createUnit
@@ -1134,6 +1152,24 @@ components:
           ucs: "#/components/schemas/UcsRequest"
           frf: "#/components/schemas/FrfRequest"
           design_report: "#/components/schemas/DesignReportRequest"
+    AnalysisCatalog:
+      type: object
+      required: [analyses]
+      properties:
+        analyses:
+          type: array
+          items:
+            type: object
+            required: [type, family, summary, plots, csv, records, bearings, chunked]
+            properties:
+              type: { $ref: "#/components/schemas/AnalysisType" }
+              family: { type: string, enum: [linear, time, bearing, sweep, design, measurement, calibration] }
+              summary: { type: string }
+              plots: { type: array, items: { type: string } }
+              csv: { type: boolean }
+              records: { type: boolean }
+              bearings: { type: boolean }
+              chunked: { type: boolean }
     AnalysisType:
       type: string
       enum: [modal, campbell, unbalance_response, static, reduction, transient, bifurcation,

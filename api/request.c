@@ -8,6 +8,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "api/analysis.h"
 #include "api/bearing_int.h"
 #include "api/design_int.h"
 #include "api/json_check.h"
@@ -17,32 +18,31 @@
 #include "api/units.h"
 #include "core/mem.h"
 
-static const char *const type_names[] = {
-    "modal",     "campbell",     "unbalance_response",   "static", "reduction",
-    "transient", "bifurcation",  "bearing_coefficients", "sweep",  "ucs",
-    "frf",       "design_report"};
-#define N_TYPES (sizeof type_names / sizeof type_names[0])
-
 const char *api_analysis_name(api_analysis type)
 {
-    return (size_t)type < N_TYPES ? type_names[type] : "unknown";
+    for (size_t i = 0; i < api_analysis_count(); i++) {
+        const api_analysis_row *row = api_analysis_at(i);
+        if (row->ops->shape && row->ops->shape->id == type)
+            return row->name;
+    }
+    return "unknown";
 }
 
 /* Speeds: a number (modal) or a {from, to, steps} range (sweeps). Fills req's arrays. */
-static int parse_speeds(const cJSON *root, api_request *req, api_report *rep)
+static int
+parse_speeds(const cJSON *root, const api_analysis_row *row, api_request *req, api_report *rep)
 {
     static const char *const range_allowed[] = {"from", "to", "steps"};
     const cJSON *sp = cJSON_GetObjectItemCaseSensitive(root, "speed_rpm");
-    const char *tname = api_analysis_name(req->type);
+    const char *tname = row->name;
     if (!sp) {
         api_json_error(rep, "", "speed_rpm", "is required");
         return 1;
     }
     double from = 0, to = 0;
     long steps = 1;
-    if (req->type == API_ANALYSIS_MODAL || req->type == API_ANALYSIS_STATIC ||
-        req->type == API_ANALYSIS_TRANSIENT || req->type == API_ANALYSIS_FRF ||
-        (req->type == API_ANALYSIS_BEARING_COEFFICIENTS && cJSON_IsNumber(sp))) {
+    if (row->ops->shape->speeds == API_SPEEDS_ONE ||
+        (row->ops->shape->speeds == API_SPEEDS_ONE_OR_RANGE && cJSON_IsNumber(sp))) {
         if (!cJSON_IsNumber(sp)) {
             api_json_error(rep, "", "speed_rpm", "must be a number for a %s analysis (one speed)",
                            tname);
@@ -203,15 +203,118 @@ static void parse_solver(const cJSON *root, api_request *req, api_report *rep)
     api_json_error(rep, "", "solver", "unknown solver '%.40s'; supported: auto, dense, banded", s);
 }
 
+int api_request_parse_modal(const cJSON *root,
+                            const api_unit *unit,
+                            api_request *req,
+                            api_report *rep)
+{
+    (void)unit;
+    parse_solver(root, req, rep);
+    return 0;
+}
+
+int api_request_parse_campbell(const cJSON *root,
+                               const api_unit *unit,
+                               api_request *req,
+                               api_report *rep)
+{
+    (void)unit;
+    parse_orders(root, req, rep);
+    parse_solver(root, req, rep);
+    return 0;
+}
+
+/* "continuation_steps" of a static request: at least this many equal load steps. */
+int api_request_parse_static(const cJSON *root,
+                             const api_unit *unit,
+                             api_request *req,
+                             api_report *rep)
+{
+    (void)unit;
+    long steps = 0;
+    if (api_json_get_integer(root, "", "continuation_steps", API_OPTIONAL, 1,
+                             API_MAX_CONTINUATION_STEPS, &steps, rep) == API_GOT_OK)
+        req->continuation_steps = (size_t)steps;
+    return 0;
+}
+
+/* "nodes" of an unbalance_response request: the reported points. */
+int api_request_parse_nodes(const cJSON *root,
+                            const api_unit *unit,
+                            api_request *req,
+                            api_report *rep)
+{
+    api_request_parse_points(root, "nodes", API_MAX_POINTS, "omit it for all", unit, req->points,
+                             &req->n_points, rep);
+    return 0;
+}
+
+core_code api_request_parse_tree(cJSON *root,
+                                 const api_analysis_row *row,
+                                 const api_unit *unit,
+                                 api_request **out,
+                                 api_report *rep)
+{
+    *out = NULL;
+    const api_request_shape *shape = row->ops->shape;
+    api_request *req = core_calloc(1, sizeof *req);
+    if (!req)
+        goto oom;
+    req->n_modes = 10;
+    req->n_orders = 1;
+    req->orders[0] = 1.0;
+    req->type = shape->id;
+    req->bearings = API_BEARINGS_COMPUTED;
+    if (row->flags & API_AN_BEARING_SOURCE)
+        api_bearing_source_parse(root, unit, req, rep); /* "bearings" (api/job_bearing.c) */
+    if (shape->members) {
+        size_t n = 0;
+        while (shape->members[n])
+            n++;
+        api_json_check_members(root, "", shape->members, n, rep);
+    }
+    if (shape->parse && shape->parse(root, unit, req, rep) < 0)
+        goto oom;
+    if (shape->modes) {
+        long modes = 10;
+        api_json_get_integer(root, "", "modes", API_OPTIONAL, 1, API_MAX_MODES, &modes, rep);
+        req->n_modes = (size_t)modes;
+    }
+    if (shape->speeds != API_SPEEDS_NONE && parse_speeds(root, row, req, rep) < 0)
+        goto oom;
+    if (rep->n > 0 || rep->n_dropped > 0) {
+        api_request_destroy(req);
+        return rep->code;
+    }
+    *out = req;
+    return CORE_OK;
+oom:
+    api_request_destroy(req);
+    api_report_init(rep);
+    return api_report_add(rep, CORE_E_NOMEM, "", "out of memory while reading the request");
+}
+
+const api_analysis_row *api_request_row(const cJSON *root, api_report *rep)
+{
+    if (!cJSON_IsObject(root)) {
+        api_report_add(rep, API_E_SCHEMA, "", "an analysis request must be a JSON object");
+        return NULL;
+    }
+    const char *type = NULL;
+    if (api_json_get_string(root, "", "type", API_REQUIRED, 0, &type, rep) != API_GOT_OK)
+        return NULL;
+    const api_analysis_row *row = api_analysis_find(type);
+    char names[API_ANALYSIS_NAMES_MAX];
+    api_analysis_names_join(names, sizeof names);
+    if (!row)
+        api_json_error(rep, "", "type", "unknown analysis type '%.60s'; supported: %s", type,
+                       names);
+    return row;
+}
+
 core_code api_request_parse(
     const char *body, size_t len, const api_unit *unit, api_request **out, api_report *rep)
 {
-    static const char *const modal_allowed[] = {"type", "speed_rpm", "modes", "solver"};
-    static const char *const campbell_allowed[] = {"type", "speed_rpm", "modes", "orders",
-                                                   "solver"};
-    static const char *const unb_allowed[] = {"type", "speed_rpm", "nodes"};
-    static const char *const static_allowed[] = {"type", "speed_rpm", "modes",
-                                                 "continuation_steps"};
     api_report local;
     if (!rep)
         rep = &local;
@@ -219,106 +322,15 @@ core_code api_request_parse(
     if (!out)
         return api_report_add(rep, CORE_E_INVALID, "", "no output pointer");
     *out = NULL;
-    core_code rc = CORE_OK;
-    api_request *req = NULL;
     cJSON *root = api_json_parse(body, len, rep);
-    if (!root) {
-        rc = rep->code;
-        goto exit;
-    }
-    if (!cJSON_IsObject(root)) {
-        rc = api_report_add(rep, API_E_SCHEMA, "", "an analysis request must be a JSON object");
-        goto exit;
-    }
-    req = core_calloc(1, sizeof *req);
-    if (!req)
-        goto oom;
-    req->n_modes = 10;
-    req->n_orders = 1;
-    req->orders[0] = 1.0;
-    const char *type = NULL;
-    if (api_json_get_string(root, "", "type", API_REQUIRED, 0, &type, rep) != API_GOT_OK) {
-        rc = rep->code;
-        goto exit;
-    }
-    size_t t = 0;
-    while (t < N_TYPES && strcmp(type, type_names[t]) != 0)
-        t++;
-    if (t == N_TYPES) {
-        rc = api_json_error(rep, "", "type",
-                            "unknown analysis type '%.60s'; supported: modal, campbell, "
-                            "unbalance_response, static, reduction, transient, bifurcation, "
-                            "bearing_coefficients, sweep, ucs, frf, design_report",
-                            type);
-        goto exit;
-    }
-    req->type = (api_analysis)t;
-    api_bearing_source_parse(root, unit, req, rep); /* "bearings" (api/job_bearing.c) */
-    switch (req->type) {
-    case API_ANALYSIS_MODAL:
-        api_json_check_members(root, "", modal_allowed, 4, rep);
-        parse_solver(root, req, rep);
-        break;
-    case API_ANALYSIS_CAMPBELL:
-        api_json_check_members(root, "", campbell_allowed, 5, rep);
-        parse_orders(root, req, rep);
-        parse_solver(root, req, rep);
-        break;
-    case API_ANALYSIS_UNBALANCE_RESPONSE:
-        api_json_check_members(root, "", unb_allowed, 3, rep);
-        api_request_parse_points(root, "nodes", API_MAX_POINTS, "omit it for all", unit,
-                                 req->points, &req->n_points, rep);
-        break;
-    case API_ANALYSIS_STATIC: {
-        api_json_check_members(root, "", static_allowed, 4, rep);
-        long steps = 0;
-        if (api_json_get_integer(root, "", "continuation_steps", API_OPTIONAL, 1,
-                                 API_MAX_CONTINUATION_STEPS, &steps, rep) == API_GOT_OK)
-            req->continuation_steps = (size_t)steps;
-        break;
-    }
-    case API_ANALYSIS_REDUCTION:
-    case API_ANALYSIS_TRANSIENT:
-    case API_ANALYSIS_BIFURCATION:
-        if (api_rub_request_parse(root, unit, req, rep) < 0)
-            goto oom;
-        break;
-    case API_ANALYSIS_BEARING_COEFFICIENTS:
-        api_bearing_request_parse(root, unit, req, rep);
-        break;
-    case API_ANALYSIS_SWEEP:
-        if (api_sweep_request_parse(root, req, rep) < 0)
-            goto oom;
-        break;
-    case API_ANALYSIS_UCS:
-    case API_ANALYSIS_FRF:
-    case API_ANALYSIS_DESIGN_REPORT:
-        if (api_design_request_parse(root, unit, req, rep) < 0)
-            goto oom;
-        break;
-    }
-    if (req->type != API_ANALYSIS_UNBALANCE_RESPONSE && req->type != API_ANALYSIS_SWEEP &&
-        req->type != API_ANALYSIS_UCS && req->type != API_ANALYSIS_FRF &&
-        req->type != API_ANALYSIS_DESIGN_REPORT) {
-        long modes = 10;
-        api_json_get_integer(root, "", "modes", API_OPTIONAL, 1, API_MAX_MODES, &modes, rep);
-        req->n_modes = (size_t)modes;
-    }
-    if (req->type != API_ANALYSIS_SWEEP && req->type != API_ANALYSIS_UCS &&
-        req->type != API_ANALYSIS_DESIGN_REPORT && parse_speeds(root, req, rep) < 0)
-        goto oom;
-    if (rep->n > 0 || rep->n_dropped > 0) {
-        rc = rep->code;
-        goto exit;
-    }
-    *out = req;
-    req = NULL;
-    goto exit;
-oom:
-    api_report_init(rep);
-    rc = api_report_add(rep, CORE_E_NOMEM, "", "out of memory while reading the request");
-exit:
-    api_request_destroy(req);
+    if (!root)
+        return rep->code;
+    const api_analysis_row *row = api_request_row(root, rep);
+    core_code rc = rep->code;
+    if (row && !(row->flags & API_AN_REQUEST))
+        rc = api_json_error(rep, "", "type", "'%s' is not read by api_request_parse", row->name);
+    else if (row)
+        rc = api_request_parse_tree(root, row, unit, out, rep);
     cJSON_Delete(root);
     return rc;
 }

@@ -83,6 +83,41 @@ typedef struct api_request {
                                           banded (issue 12) */
 } api_request;
 
+struct api_analysis_row;
+
+/* The row of root's "type" (api/analysis.h), or NULL with the error in rep (not an object,
+ * no "type", an unknown type — the message lists every type of the table). */
+const struct api_analysis_row *api_request_row(const cJSON *root, api_report *rep);
+
+/* Parse an API_AN_REQUEST row's request from its parsed body by the row's request shape
+ * (api/analysis.h): members, speeds, modes and the row's own parse. root may be changed (the
+ * "bearings" member is taken out once read). Returns rep->code; CORE_OK: *out is new. */
+core_code api_request_parse_tree(cJSON *root,
+                                 const struct api_analysis_row *row,
+                                 const api_unit *unit,
+                                 api_request **out,
+                                 api_report *rep);
+
+/* The own members of the common request types, for their rows' shapes: "solver" (modal),
+ * "orders" and "solver" (campbell), "continuation_steps" (static), "nodes"
+ * (unbalance_response). Return 0 (errors in rep). */
+int api_request_parse_modal(const cJSON *root,
+                            const api_unit *unit,
+                            api_request *req,
+                            api_report *rep);
+int api_request_parse_campbell(const cJSON *root,
+                               const api_unit *unit,
+                               api_request *req,
+                               api_report *rep);
+int api_request_parse_static(const cJSON *root,
+                             const api_unit *unit,
+                             api_request *req,
+                             api_report *rep);
+int api_request_parse_nodes(const cJSON *root,
+                            const api_unit *unit,
+                            api_request *req,
+                            api_report *rep);
+
 /* Parse and validate a request against unit (component names, speed limits).
  * CORE_OK: *out is new, caller destroys. Else NULL and rep as for api_unit_parse. */
 core_code api_request_parse(

@@ -30,17 +30,13 @@ const char *api_calib_type_name(api_calib_type t)
     return (unsigned)t < 3 ? type_names[t] : "";
 }
 
-int api_calib_request_type(const char *json, size_t len)
+int api_calib_request_type(const cJSON *root)
 {
-    if (!json || len > API_MAX_BODY_BYTES)
-        return -1;
-    cJSON *doc = cJSON_ParseWithLengthOpts(json, len, NULL, 0);
-    const cJSON *t = cJSON_GetObjectItemCaseSensitive(doc, "type");
+    const cJSON *t = cJSON_GetObjectItemCaseSensitive(root, "type");
     int r = -1;
     for (int i = 0; cJSON_IsString(t) && i < 3; i++)
         if (strcmp(t->valuestring, type_names[i]) == 0)
             r = i;
-    cJSON_Delete(doc);
     return r;
 }
 
@@ -304,8 +300,7 @@ static const char *const members[3][12] = {
     {"type", "measurement_ids", "measurements", "reference_measurement_id", "reference",
      "lowpass_hz", "quantity", NULL}};
 
-core_code api_calib_request_parse(const char *json,
-                                  size_t len,
+core_code api_calib_request_parse(const cJSON *root,
                                   const api_unit *unit,
                                   const api_measurement *meas,
                                   const api_measurement *ref,
@@ -316,17 +311,12 @@ core_code api_calib_request_parse(const char *json,
 {
     *out = NULL;
     const core_unit *u = api_unit_core(unit);
-    cJSON *root = cJSON_ParseWithLengthOpts(json, len, NULL, 0);
-    if (!cJSON_IsObject(root)) {
-        cJSON_Delete(root);
+    if (!cJSON_IsObject(root))
         return api_report_add(rep, API_E_SYNTAX, "", "the request is not a JSON object");
-    }
     api_calib_request *r = core_calloc(1, sizeof *r);
-    if (!r) {
-        cJSON_Delete(root);
+    if (!r)
         return api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
-    }
-    int t = api_calib_request_type(json, len);
+    int t = api_calib_request_type(root);
     r->type = (api_calib_type)(t < 0 ? 0 : t);
     const cJSON *it;
     cJSON_ArrayForEach(it, root)
@@ -368,7 +358,6 @@ core_code api_calib_request_parse(const char *json,
                                u->bearings[b].name, type_names[r->type]);
                 break;
             }
-    cJSON_Delete(root);
     if (rep->n) {
         api_calib_request_destroy(r);
         return rep->code;

@@ -43,21 +43,6 @@ int api_meas_type_known(const char *type)
     return 0;
 }
 
-int api_meas_request_type(const char *json, size_t len)
-{
-    /* A cheap look at "type" only; full validation happens in api_meas_request_parse. */
-    if (!json || len > API_MAX_BODY_BYTES)
-        return -1;
-    cJSON *doc = cJSON_ParseWithLengthOpts(json, len, NULL, 0);
-    const cJSON *t = cJSON_GetObjectItemCaseSensitive(doc, "type");
-    int r = -1;
-    for (int i = 0; cJSON_IsString(t) && i < 4; i++)
-        if (strcmp(t->valuestring, type_names[i]) == 0)
-            r = i;
-    cJSON_Delete(doc);
-    return r;
-}
-
 void api_meas_request_destroy(api_meas_request *r)
 {
     if (!r)
@@ -154,8 +139,7 @@ static size_t parse_names(const cJSON *root,
     return n;
 }
 
-core_code api_meas_request_parse(const char *json,
-                                 size_t len,
+core_code api_meas_request_parse(const cJSON *root,
                                  const api_unit *unit,
                                  const api_measurement *meas,
                                  const api_measurement *ref,
@@ -163,16 +147,11 @@ core_code api_meas_request_parse(const char *json,
                                  api_report *rep)
 {
     *out = NULL;
-    cJSON *root = api_json_parse(json, len, rep);
-    if (!root)
-        return rep->code;
     const core_unit *u = api_unit_core(unit);
     size_t n0 = rep->n + rep->n_dropped;
     api_meas_request *r = core_calloc(1, sizeof *r);
-    if (!r) {
-        cJSON_Delete(root);
+    if (!r)
         return api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
-    }
     if (!cJSON_IsObject(root)) {
         api_json_error(rep, "", NULL, "the request must be a JSON object");
         goto done;
@@ -346,7 +325,6 @@ core_code api_meas_request_parse(const char *json,
                            "must be > 0 (rows are one revolution apart)");
     }
 done:
-    cJSON_Delete(root);
     if (rep->n + rep->n_dropped != n0) {
         api_meas_request_destroy(r);
         return rep->code ? rep->code : API_E_SCHEMA;

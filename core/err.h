@@ -35,7 +35,8 @@ typedef enum core_code {
 typedef struct core_err {
     core_code code;   /* CORE_OK until the first error */
     char where[96];   /* api: JSON Pointer "/bearings/1/k/0/0"; core: function name */
-    char detail[256]; /* one English sentence, safe to show a client */
+    char detail[512]; /* one English sentence, safe to show a client (room for the list of
+                         analysis types, api/analysis.c) */
 } core_err;
 
 /* Reset err to CORE_OK with empty strings. NULL is fine. */

@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "api/catalog.h"
 #include "server/auth.h"
 #include "server/db.h"
 #include "server/metrics.h"
@@ -71,6 +72,26 @@ void srv_h_openapi(srv_ctx *ctx, srv_req *req, const char *const *params, srv_re
     resp->body = ctx->openapi_json;
     resp->len = ctx->openapi_len;
     resp->body_static = 1;
+}
+
+/* GET /api/v1/analyses: the table of analyses with their plots (api/catalog.h), so the
+ * dashboard and other clients keep no copy of either list. */
+void srv_h_analyses(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
+{
+    (void)ctx;
+    (void)params;
+    core_err err;
+    core_err_clear(&err);
+    char *json = NULL;
+    if (api_catalog_json(&json, &err) != CORE_OK) {
+        srv_resp_err(resp, req, &err);
+        return;
+    }
+    resp->status = 200;
+    resp->content_type = "application/json";
+    resp->body = json;
+    resp->len = strlen(json);
+    resp->cache_control = "no-cache";
 }
 
 void srv_h_static(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)

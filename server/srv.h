@@ -218,6 +218,7 @@ void srv_h_audit_list(srv_ctx *ctx, srv_req *req, const char *const *params, srv
 void srv_h_healthz(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp);
 void srv_h_metrics(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp);
 void srv_h_openapi(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp);
+void srv_h_analyses(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp);
 void srv_h_static(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp);
 
 /* Parse a positive decimal id ("12"); 0 when it is not one. */

@@ -79,25 +79,27 @@ export function jobUrl(jid, rest) {
   return BASE + '/jobs/' + encodeURIComponent(jid) + rest;
 }
 
-// Plots each analysis type offers (api_plot_names in api/plot.c, plot_rub.c, plot_meas.c,
-// plot_bearing.c); mode-shape and mode-orbits take ?mode=N, campbell ?fmax_hz=, stability and
-// root-locus ?damping=log_decrement. shaft_loads has a table only.
-export const PLOTS = {
-  modal: ['mode-shape', 'mode-orbits', 'root-locus', 's-plane'],
-  campbell: ['campbell', 'stability', 'root-locus', 's-plane'],
-  // support-response / support-forces only for results with supports (app.js filters)
-  unbalance_response: ['response', 'response-log', 'bearing-forces', 'support-response', 'support-forces'],
-  static: ['static-deflection'],
-  reduction: ['frequencies'],
-  transient: ['orbit', 'time-series', 'poincare', 'phase'],
-  bifurcation: ['bifurcation', 'contact-force'],
-  bearing_coefficients: ['bearing-coefficients', 'pressure', 'bearing-layout'],
-  bearing_load: ['load-orbit', 'load-time'],
-  spectrum: ['spectrum'],
-  shaft_loads: [],
-  bearing_identification: ['identification'],
-  sweep: ['stability-map', 'sweep-lines'], // one parameter: sweep-lines only (app.js)
-  model_comparison: ['model-comparison'],
-  calibrate: ['model-comparison'],
-  pull_separation: ['pull-separation'],
-};
+// The analyses the server offers and the plots of each, from GET /api/v1/analyses (the table
+// of analyses, api/analysis.c, joined with the plot table): filled in place by loadCatalog(),
+// so the dashboard keeps no copy of either list. mode-shape and mode-orbits take ?mode=N,
+// campbell ?fmax_hz=, stability and root-locus ?damping=log_decrement.
+export const PLOTS = {};
+// Analysis types whose request takes "bearings" (computed | typed).
+export const SOURCE_TYPES = new Set();
+let catalogLoaded = null;
+
+// Resolves to true once the catalog is in (retried on the next call after a failure).
+export function loadCatalog() {
+  if (!catalogLoaded) {
+    catalogLoaded = call('GET', '/analyses').then((res) => {
+      const list = res.ok && res.body && Array.isArray(res.body.analyses) ? res.body.analyses : null;
+      if (!list) { catalogLoaded = null; return false; }
+      for (const a of list) {
+        PLOTS[a.type] = Array.isArray(a.plots) ? a.plots : [];
+        if (a.bearings) SOURCE_TYPES.add(a.type);
+      }
+      return true;
+    });
+  }
+  return catalogLoaded;
+}

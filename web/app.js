@@ -3,7 +3,7 @@
 // and downloads. Plain ES modules, no build step. Under the server's CSP
 // (default-src 'self'): no inline code or styles; every user string goes in via textContent.
 
-import { api, listOf, jobUrl, PLOTS } from './api.js';
+import { api, listOf, jobUrl, PLOTS, loadCatalog } from './api.js';
 import { drawUnit, massSummary, shaftSections, fmtLen, fmtMass, drawGenerator, drawTurbine, drawBearing, fmtForce } from './unit-drawing.js';
 import { measurementsCard } from './measurements.js';
 import { reportControl } from './report.js';
@@ -135,6 +135,7 @@ async function route() {
   clear(main);
   state.view = r.name;
   const seq = ++state.seq; // a later navigation makes this render stale
+  await loadCatalog(); // the analyses and their plots (GET /api/v1/analyses)
   if (r.name === 'unit') await renderUnitPage(main, r.id, r.job, seq);
   else await renderHome(main, r.name === 'new', seq);
 }

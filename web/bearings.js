@@ -6,11 +6,12 @@
 // job used (read from its stored request), and the bearing panel's "Campbell: typed vs
 // computed" comparison (two Campbell jobs over one speed range, SVGs side by side).
 
-import { api, jobUrl } from './api.js';
+import { api, jobUrl, SOURCE_TYPES } from './api.js';
 import { h, clear, fmtNum, problemBox } from './ui.js';
 
-// Analysis types whose request takes "bearings" (API: every analysis on a unit's model).
-export const SOURCE_TYPES = new Set(['modal', 'campbell', 'unbalance_response', 'static', 'sweep', 'transient', 'bifurcation', 'reduction']);
+// SOURCE_TYPES (from the server's catalog, web/api.js): the analysis types whose request
+// takes "bearings".
+export { SOURCE_TYPES };
 
 const hasTyped = (b) => Array.isArray(b.k) || Array.isArray(b.speed_table);
 

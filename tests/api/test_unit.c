@@ -54,7 +54,7 @@ static size_t expect_err(const char *text, const char *ptr, const char *substr, 
     api_unit *u = (api_unit *)&rep; /* must be reset to NULL */
     core_code rc = api_unit_parse(text, strlen(text), &u, &rep);
     if (rc != API_E_SCHEMA || u != NULL || find_err(&rep, ptr, substr) < 0) {
-        char what[600];
+        char what[900];
         snprintf(what, sizeof what, "line %d: want %s '%s'; got rc %d, %zu errors, first %s '%s'",
                  line, ptr, substr ? substr : "", (int)rc, rep.n, rep.n ? rep.errors[0].where : "",
                  rep.n ? rep.errors[0].detail : "");

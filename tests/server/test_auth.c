@@ -129,6 +129,7 @@ T_TEST(auth_route_role_table)
         {"GET /healthz", "GET", "/healthz", NULL, {200, 200, 200, 200}},
         {"GET /metrics", "GET", "/metrics", NULL, {401, 200, 200, 200}},
         {"GET /api/v1/openapi.json", "GET", "/api/v1/openapi.json", NULL, {401, 200, 200, 200}},
+        {"GET /api/v1/analyses", "GET", "/api/v1/analyses", NULL, {401, 200, 200, 200}},
         {"POST /api/v1/units", "POST", "/api/v1/units", "{}", {401, 403, 422, 422}},
         {"GET /api/v1/units", "GET", "/api/v1/units", NULL, {401, 200, 200, 200}},
         {"GET /api/v1/units/{id}", "GET", path_unit, NULL, {401, 200, 200, 200}},

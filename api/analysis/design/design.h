@@ -1,0 +1,14 @@
+/* api/analysis/design/design.h — the design analyses: "ucs" (undamped critical speed map),
+ * "frf" (frequency response functions) and "design_report" (the HTML report, whose analyses are
+ * jobs of their own). Engines: api/job_ucs.c, api/job_frf.c, api/design_report.c over
+ * api/job_design.c. */
+#ifndef API_ANALYSIS_DESIGN_H
+#define API_ANALYSIS_DESIGN_H
+
+#include "api/analysis.h"
+
+extern const api_analysis_ops api_ucs_ops;
+extern const api_analysis_ops api_frf_ops;
+extern const api_analysis_ops api_design_report_ops;
+
+#endif

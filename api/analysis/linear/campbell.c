@@ -1,0 +1,106 @@
+/* api/analysis/linear/campbell.c — "campbell": damped eigenvalues over a speed range with
+ * mode tracking (core/campbell.h), and the separation margins of its criticals against the
+ * unit's operating range (api/margins.c). Chunks are contiguous speed ranges. */
+#include <string.h>
+
+#include "api/analysis/linear/linear.h"
+#include "api/limits.h"
+#include "api/margins.h"
+#include "api/result.h"
+#include "core/campbell.h"
+#include "core/mem.h"
+
+static const char *const members[] = {"type", "speed_rpm", "modes", "orders", "solver", NULL};
+static const api_request_shape shape = {API_ANALYSIS_CAMPBELL, members, API_SPEEDS_RANGE, 1,
+                                        api_request_parse_campbell};
+
+typedef struct campbell_state {
+    const api_request *req;
+    const api_unit *unit;
+    const core_model *model;
+    core_campbell *cb;
+    int finished;
+} campbell_state;
+
+static void destroy(void *p)
+{
+    campbell_state *s = p;
+    if (!s)
+        return;
+    core_campbell_destroy(s->cb);
+    core_free(s);
+}
+
+/* The sweep's shape store: n_speeds x (n_modes + 4) complex vectors of n_dof. */
+static core_code check_storage(const api_job_env *env, api_report *rep)
+{
+    const api_request *req = env->req;
+    size_t n_dof = core_model_n_dof(env->model);
+    if ((double)req->n_speeds * (double)(req->n_modes + 4) * (double)n_dof * 16.0 >
+        (double)API_MAX_CAMPBELL_BYTES)
+        return api_report_add(rep, CORE_E_LIMIT, "/speed_rpm",
+                              "%zu speeds x %zu modes of %zu DOFs exceed the sweep's storage cap "
+                              "of %u MiB (API_MAX_CAMPBELL_BYTES): fewer speeds or modes",
+                              req->n_speeds, req->n_modes, n_dof,
+                              API_MAX_CAMPBELL_BYTES / (1024u * 1024u));
+    return CORE_OK;
+}
+
+static core_code create(const api_job_env *env, void **state, api_report *rep)
+{
+    core_code rc = check_storage(env, rep);
+    if (rc != CORE_OK)
+        return rc;
+    campbell_state *s = core_calloc(1, sizeof *s);
+    if (!s)
+        return api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
+    s->req = env->req;
+    s->unit = env->unit;
+    s->model = env->model;
+    *state = s;
+    if (!env->full)
+        return CORE_OK;
+    const api_request *req = env->req;
+    core_err e;
+    core_err_clear(&e);
+    core_campbell_opts opts = {req->n_modes, req->n_orders, req->orders, 0, 0};
+    rc = core_campbell_create(env->an_model, req->omegas, req->n_speeds, &opts, &s->cb, &e);
+    if (rc == CORE_OK)
+        rc = core_campbell_set_solver(s->cb, req->solver, &e);
+    if (rc != CORE_OK)
+        return api_linear_report_core(rep, &e, strstr(e.detail, "n_modes") ? "/modes" : "");
+    return CORE_OK;
+}
+
+static size_t max_chunks(const void *p, size_t max)
+{
+    const campbell_state *s = p;
+    return api_linear_speed_chunks(s->req->n_speeds, max);
+}
+
+static core_code
+run_chunk(void *p, size_t k, size_t n_chunks, core_progress_fn progress, void *ctx, core_err *err)
+{
+    campbell_state *s = p;
+    size_t i0, i1;
+    api_linear_chunk_range(s->req->n_speeds, k, n_chunks, &i0, &i1);
+    return core_campbell_run_range(s->cb, i0, i1, progress, ctx, err);
+}
+
+static core_code finish(void *p, char **json, core_err *err)
+{
+    campbell_state *s = p;
+    const api_request *req = s->req;
+    if (!s->finished) {
+        core_code rc = core_campbell_finish(s->cb, err);
+        if (rc != CORE_OK)
+            return rc;
+        s->finished = 1;
+    }
+    return api_margins_annotate(s->unit, req->speeds_rpm[req->n_speeds - 1],
+                                api_result_campbell(s->cb, s->model, req->speeds_rpm, req->n_orders,
+                                                    req->orders, json, err),
+                                json, err);
+}
+
+const api_analysis_ops api_campbell_ops = {&shape, create, max_chunks, run_chunk, finish, destroy};

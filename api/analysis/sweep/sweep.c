@@ -1,0 +1,44 @@
+/* api/analysis/sweep/sweep.c — the row's operations of "sweep" over api/job_sweep.c. Chunks are
+ * rows of the grid. */
+#include "api/analysis/sweep/sweep.h"
+#include "api/sweep_int.h"
+
+static int parse(const cJSON *root, const api_unit *unit, api_request *req, api_report *rep)
+{
+    (void)unit;
+    return api_sweep_request_parse(root, req, rep);
+}
+
+static core_code create(const api_job_env *env, void **state, api_report *rep)
+{
+    api_sweep_job *j = NULL;
+    core_code rc =
+        api_sweep_job_create(env->unit_json, env->unit_len, env->req, env->full, &j, rep);
+    *state = j;
+    return rc;
+}
+
+static size_t max_chunks(const void *s, size_t max)
+{
+    return api_sweep_max_chunks(s, max);
+}
+
+static core_code
+run_chunk(void *s, size_t k, size_t n_chunks, core_progress_fn progress, void *ctx, core_err *err)
+{
+    return api_sweep_run_chunk(s, k, n_chunks, progress, ctx, err);
+}
+
+static core_code finish(void *s, char **json, core_err *err)
+{
+    return api_sweep_finish(s, json, err);
+}
+
+static void destroy(void *s)
+{
+    api_sweep_job_destroy(s);
+}
+
+static const api_request_shape shape = {API_ANALYSIS_SWEEP, NULL, API_SPEEDS_NONE, 0, parse};
+
+const api_analysis_ops api_sweep_ops = {&shape, create, max_chunks, run_chunk, finish, destroy};
