@@ -4,9 +4,9 @@
  * residual r(p) = model loads - measured loads, per measured bearing [static x, static y,
  * Re X, Im X, Re Y, Im Y] (the last four when the record turns), in N, unweighted. The
  * parameters are p = [stator ecc x, y (m)], [ux, uy (m)] = e (cos phi, sin phi) of the
- * named body, [k scale] in that order, those chosen. The Jacobian is by central
- * differences; the damped normal equations (J^T J + lambda diag J^T J) dp = -J^T r are solved
- * by Cholesky (p <= 5 unknowns: written out here). Uncertainty: cov = s^2 (J^T J)^{-1} at the
+ * named body, [k scale] in that order, those chosen. The fit is core_lsq_solve (core/lsq.h:
+ * central-difference Jacobian, damped normal equations through LAPACK, its default damping
+ * schedule; the request sets max_iter and tol). Uncertainty: cov = s^2 (J^T J)^{-1} at the
  * solution with s^2 = |r|^2 / (m - p) (the usual linearised estimate; no std when m <= p).
  *
  * pull_separation (paper A Fig 5): the pull of an eccentric rotor grows with the square of
@@ -28,6 +28,7 @@
 #include "api/meas_int.h"
 #include "core/fe.h"
 #include "core/linearize.h"
+#include "core/lsq.h"
 #include "core/mem.h"
 #include "core/static.h"
 #include "core/unbalance.h"
@@ -536,9 +537,10 @@ static void unpack(const lm *s, const double *x, api_calib_params *p)
         p->k_scale = x[k++];
 }
 
-/* r (s->m) = model - measured at x. */
-static core_code resid(const lm *s, const double *x, double *r, core_err *err)
+/* r (s->m) = model - measured at x (a core_lsq_fn). */
+static core_code resid(void *ctx, const double *x, double *r, core_err *err)
 {
+    const lm *s = ctx;
     api_calib_params p;
     unpack(s, x, &p);
     core_code rc = api_calib_predict(s->u, s->mask, &p, s->omega, s->st, s->dy, err);
@@ -558,46 +560,6 @@ static core_code resid(const lm *s, const double *x, double *r, core_err *err)
         }
     }
     return CORE_OK;
-}
-
-static double sumsq(const double *r, size_t m)
-{
-    double s = 0;
-    for (size_t i = 0; i < m; i++)
-        s += r[i] * r[i];
-    return s;
-}
-
-/* Cholesky solve of the n x n SPD a (column-major, destroyed) with b (overwritten by x).
- * 0 on success, -1 when a is not positive definite. */
-static int chol_solve(double *a, double *b, size_t n)
-{
-    for (size_t j = 0; j < n; j++) {
-        double d = a[j + j * n];
-        for (size_t k = 0; k < j; k++)
-            d -= a[j + k * n] * a[j + k * n];
-        if (!(d > 0))
-            return -1;
-        d = sqrt(d);
-        a[j + j * n] = d;
-        for (size_t i = j + 1; i < n; i++) {
-            double v = a[i + j * n];
-            for (size_t k = 0; k < j; k++)
-                v -= a[i + k * n] * a[j + k * n];
-            a[i + j * n] = v / d;
-        }
-    }
-    for (size_t i = 0; i < n; i++) {
-        for (size_t k = 0; k < i; k++)
-            b[i] -= a[i + k * n] * b[k];
-        b[i] /= a[i + i * n];
-    }
-    for (size_t i = n; i-- > 0;) {
-        for (size_t k = i + 1; k < n; k++)
-            b[i] -= a[k + i * n] * b[k];
-        b[i] /= a[i + i * n];
-    }
-    return 0;
 }
 
 static const char *const pnames[MAX_P] = {"stator_eccentricity_x", "stator_eccentricity_y",
@@ -630,9 +592,8 @@ run_calibrate(api_calib_job *job, core_progress_fn progress, void *ctx, core_err
     lm s;
     memset(&s, 0, sizeof s);
     size_t idx[MAX_P];
-    double x[MAX_P], x0[MAX_P], xt[MAX_P], typ[MAX_P], g[MAX_P], a[MAX_P * MAX_P],
-        ad[MAX_P * MAX_P], d[MAX_P];
-    double *r = NULL, *rt = NULL, *jac = NULL;
+    double x[MAX_P], x0[MAX_P], typ[MAX_P], cov[MAX_P * MAX_P];
+    double *r = NULL;
     cJSON *res = cJSON_CreateObject();
     int bad = 0;
     core_code rc = measure(job, m, mm, &s.nm, err);
@@ -649,11 +610,9 @@ run_calibrate(api_calib_job *job, core_progress_fn progress, void *ctx, core_err
     s.np = active(rq->mask, idx);
     size_t np = s.np, mres = s.m;
     r = core_malloc(mres * sizeof *r);
-    rt = core_malloc(mres * sizeof *rt);
-    jac = core_malloc(mres * np * sizeof *jac);
     s.st = core_calloc(2 * u->n_bearings + 1, sizeof *s.st);
     s.dy = core_calloc(2 * u->n_bearings + 1, sizeof *s.dy);
-    if (!res || !r || !rt || !jac || !s.st || !s.dy) {
+    if (!res || !r || !s.st || !s.dy) {
         rc = oom(err);
         goto out;
     }
@@ -665,105 +624,24 @@ run_calibrate(api_calib_job *job, core_progress_fn progress, void *ctx, core_err
         x[k] = x0[k] = full[idx[k]];
         typ[k] = fmax(fabs(x[k]), tfull[idx[k]]);
     }
-    rc = resid(&s, x, r, err);
+    core_lsq_opts opt;
+    core_lsq_opts_init(&opt);
+    opt.max_iter = rq->max_iter;
+    opt.tol = rq->tol;
+    core_lsq_result fit;
+    rc = core_lsq_solve(resid, &s, mres, np, x, typ, &opt, progress, ctx, r, cov, &fit, err);
+    if (rc == CORE_E_SINGULAR && fit.singular < np) {
+        core_err_clear(err);
+        rc = core_err_set(err, CORE_E_SINGULAR, "/parameters",
+                          "%s does not influence the measured loads", pnames[idx[fit.singular]]);
+    } else if (rc == CORE_E_CANCELLED) {
+        core_err_clear(err);
+        rc = core_err_set(err, CORE_E_CANCELLED, "job", "the job was cancelled");
+    }
     if (rc != CORE_OK)
         goto out;
-    double f = sumsq(r, mres), f0 = f, lambda = 1e-3;
-    int it = 0, converged = 0;
-    for (; it < rq->max_iter && !converged; it++) {
-        if (progress && progress(ctx, (double)it / rq->max_iter)) {
-            rc = core_err_set(err, CORE_E_CANCELLED, "job", "the job was cancelled");
-            goto out;
-        }
-        /* central-difference Jacobian */
-        for (size_t k = 0; k < np; k++) {
-            double h = 1e-6 * typ[k];
-            memcpy(xt, x, np * sizeof *xt);
-            xt[k] = x[k] + h;
-            rc = resid(&s, xt, rt, err);
-            if (rc != CORE_OK)
-                goto out;
-            for (size_t i = 0; i < mres; i++)
-                jac[i + k * mres] = rt[i];
-            xt[k] = x[k] - h;
-            rc = resid(&s, xt, rt, err);
-            if (rc != CORE_OK)
-                goto out;
-            for (size_t i = 0; i < mres; i++)
-                jac[i + k * mres] = (jac[i + k * mres] - rt[i]) / (2 * h);
-        }
-        for (size_t k = 0; k < np; k++) {
-            g[k] = 0;
-            for (size_t i = 0; i < mres; i++)
-                g[k] += jac[i + k * mres] * r[i];
-            for (size_t l = 0; l < np; l++) {
-                double v = 0;
-                for (size_t i = 0; i < mres; i++)
-                    v += jac[i + k * mres] * jac[i + l * mres];
-                a[k + l * np] = v;
-            }
-        }
-        for (size_t k = 0; k < np; k++)
-            if (!(a[k + k * np] * typ[k] * typ[k] > 1e-24 * (f0 + 1))) {
-                rc = core_err_set(err, CORE_E_SINGULAR, "/parameters",
-                                  "%s does not influence the measured loads", pnames[idx[k]]);
-                goto out;
-            }
-        /* damped steps until one lowers the sum of squares */
-        int accepted = 0;
-        for (int tries = 0; tries < 30 && !accepted; tries++) {
-            memcpy(ad, a, np * np * sizeof *ad);
-            for (size_t k = 0; k < np; k++) {
-                ad[k + k * np] *= 1 + lambda;
-                d[k] = -g[k];
-            }
-            if (chol_solve(ad, d, np) != 0) {
-                lambda *= 10;
-                continue;
-            }
-            for (size_t k = 0; k < np; k++)
-                xt[k] = x[k] + d[k];
-            core_err e2;
-            core_err_clear(&e2);
-            core_code trc = resid(&s, xt, rt, &e2);
-            if (trc == CORE_E_NOMEM) {
-                *err = e2;
-                rc = trc;
-                goto out;
-            }
-            /* a trial the model cannot take (no stationary point, k scale <= 0): rejected */
-            double ft = trc == CORE_OK ? sumsq(rt, mres) : INFINITY;
-            if (ft <= f) {
-                int small = 1;
-                for (size_t k = 0; k < np; k++)
-                    small &= fabs(d[k]) <= rq->tol * (fabs(x[k]) + typ[k]);
-                converged = small || f - ft <= rq->tol * rq->tol * f || ft == 0;
-                memcpy(x, xt, np * sizeof *x);
-                memcpy(r, rt, mres * sizeof *r);
-                f = ft;
-                lambda = fmax(lambda / 10, 1e-12);
-                accepted = 1;
-            } else {
-                lambda *= 10;
-            }
-        }
-        if (!accepted)
-            converged = 1; /* no damped step lowers |r|: a minimum to working precision */
-    }
-    /* covariance s^2 (J^T J)^{-1} from the last Jacobian (at the solution within tol) */
-    double cov[MAX_P * MAX_P];
-    double s2 = mres > np ? f / (double)(mres - np) : NAN;
-    for (size_t l = 0; l < np; l++) {
-        memcpy(ad, a, np * np * sizeof *ad);
-        for (size_t k = 0; k < np; k++)
-            d[k] = k == l;
-        if (chol_solve(ad, d, np) != 0) {
-            s2 = NAN;
-            break;
-        }
-        for (size_t k = 0; k < np; k++)
-            cov[k + l * np] = s2 * d[k];
-    }
+    double f = fit.f, f0 = fit.f0;
+    int it = fit.iterations, converged = fit.converged, has_cov = fit.cov_ok;
     cJSON_AddStringToObject(res, "measurement", m->title);
     add_num(res, "speed_rpm", m->speed_rpm, &bad);
     cJSON *pa = cJSON_AddArrayToObject(res, "parameters");
@@ -778,7 +656,7 @@ run_calibrate(api_calib_job *job, core_progress_fn progress, void *ctx, core_err
         cJSON_AddStringToObject(o, "unit", idx[k] == 4 ? "1" : "m");
         add_num(o, "initial", x0[k], &bad);
         add_num(o, "value", x[k], &bad);
-        add_num(o, "std", isfinite(s2) ? sqrt(fmax(cov[k + k * np], 0)) : NAN, &bad);
+        add_num(o, "std", has_cov ? sqrt(fmax(cov[k + k * np], 0)) : NAN, &bad);
     }
     if (rq->mask & API_CALIB_P_UNBALANCE) {
         size_t k = (rq->mask & API_CALIB_P_STATOR_ECC) ? 2 : 0;
@@ -789,7 +667,7 @@ run_calibrate(api_calib_job *job, core_progress_fn progress, void *ctx, core_err
             add_num(ob, "eccentricity", e, &bad);
             add_num(ob, "phase_deg", atan2(uy, ux) / DEG, &bad);
             add_num(ob, "m_e", u->bodies[rq->body_index].mass * e, &bad);
-            if (isfinite(s2) && e > 0) {
+            if (has_cov && e > 0) {
                 double sxx = cov[k + k * np], syy = cov[k + 1 + (k + 1) * np],
                        sxy = cov[k + (k + 1) * np];
                 add_num(ob, "eccentricity_std",
@@ -825,8 +703,6 @@ run_calibrate(api_calib_job *job, core_progress_fn progress, void *ctx, core_err
 out:
     cJSON_Delete(res);
     core_free(r);
-    core_free(rt);
-    core_free(jac);
     core_free(s.st);
     core_free(s.dy);
     return rc;
