@@ -31,10 +31,10 @@
 #include "core/identify.h"
 #include "core/measure.h"
 #include "core/mem.h"
+#include "core/signal.h"
 #include "core/spectrum.h"
 
 #define DEG (3.14159265358979323846 / 180.0)
-#define PI2 6.28318530717958647692
 
 struct api_meas_job {
     const api_unit *unit;
@@ -208,39 +208,6 @@ static cJSON *add_series(
 static core_code oom(core_err *err)
 {
     return core_err_set(err, CORE_E_NOMEM, "measurement", "out of memory");
-}
-
-/* Least-squares fit of x ~ a0 + a cos(w t) + b sin(w t) over the record (3x3 normal
- * equations by Cramer's rule); amplitude and phase of A cos(w t + phi) (docs/API.md phases). */
-static void sine_fit(const double *x, size_t n, double fs, double w, double *amp, double *phase)
-{
-    double s[3][3] = {{0}}, r[3] = {0};
-    for (size_t i = 0; i < n; i++) {
-        double t = (double)i / fs, f[3] = {1, cos(w * t), sin(w * t)};
-        for (int a = 0; a < 3; a++) {
-            r[a] += f[a] * x[i];
-            for (int b = 0; b < 3; b++)
-                s[a][b] += f[a] * f[b];
-        }
-    }
-    double det = s[0][0] * (s[1][1] * s[2][2] - s[1][2] * s[2][1]) -
-                 s[0][1] * (s[1][0] * s[2][2] - s[1][2] * s[2][0]) +
-                 s[0][2] * (s[1][0] * s[2][1] - s[1][1] * s[2][0]);
-    double m1[3][3], m2[3][3];
-    memcpy(m1, s, sizeof s);
-    memcpy(m2, s, sizeof s);
-    for (int a = 0; a < 3; a++) {
-        m1[a][1] = r[a];
-        m2[a][2] = r[a];
-    }
-#define DET3(m)                                                                                    \
-    ((m)[0][0] * ((m)[1][1] * (m)[2][2] - (m)[1][2] * (m)[2][1]) -                                 \
-     (m)[0][1] * ((m)[1][0] * (m)[2][2] - (m)[1][2] * (m)[2][0]) +                                 \
-     (m)[0][2] * ((m)[1][0] * (m)[2][1] - (m)[1][1] * (m)[2][0]))
-    double ca = DET3(m1) / det, cb = DET3(m2) / det;
-#undef DET3
-    *amp = hypot(ca, cb);
-    *phase = atan2(-cb, ca) / DEG;
 }
 
 /* Zero-phase low-pass (lp > 0) of x in place, order `order`. */
@@ -437,9 +404,13 @@ static core_code run_bearing_load(api_meas_job *job, core_err *err)
         add_num(o, "mean_direction_deg", st.mean_direction / DEG, &bad);
         cJSON *dyn = cJSON_AddArrayToObject(o, "dynamic");
         for (size_t h = 0; dyn && h < nh; h++) {
-            double ax, px, ay, py;
-            sine_fit(fx, n, fs, PI2 * hf[h], &ax, &px);
-            sine_fit(fy, n, fs, PI2 * hf[h], &ay, &py);
+            /* amplitude and phase of A cos(w t + phi) (docs/API.md phases) */
+            core_sine_fit sx, sy;
+            rc = core_sine_fit_run(fx, n, fs, api_hz_to_rad_s(hf[h]), &sx, err);
+            if (rc == CORE_OK)
+                rc = core_sine_fit_run(fy, n, fs, api_hz_to_rad_s(hf[h]), &sy, err);
+            if (rc != CORE_OK)
+                goto out;
             cJSON *d = cJSON_CreateObject();
             if (!d || !cJSON_AddItemToArray(dyn, d)) {
                 cJSON_Delete(d);
@@ -453,10 +424,10 @@ static core_code run_bearing_load(api_meas_job *job, core_err *err)
                 bad = 2;
                 break;
             }
-            add_num(x, "amp", ax, &bad);
-            add_num(x, "phase_deg", px, &bad);
-            add_num(y, "amp", ay, &bad);
-            add_num(y, "phase_deg", py, &bad);
+            add_num(x, "amp", sx.amp, &bad);
+            add_num(x, "phase_deg", api_rad_to_deg(sx.phase), &bad);
+            add_num(y, "amp", sy.amp, &bad);
+            add_num(y, "phase_deg", api_rad_to_deg(sy.phase), &bad);
         }
         const double *ox = fx, *oy = fy;
         if (bx) {
@@ -787,30 +758,18 @@ out:
 
 /* ---- bearing_identification ------------------------------------------------------------- */
 
-/* Samples per revolution from a keyphasor (mean spacing of rising mid-level crossings), 0
- * when there is none or it has fewer than two marks. */
+/* Samples per revolution from the first keyphasor channel with at least two marks
+ * (core/signal.h), 0 when there is none. */
 static double keyphasor_rev(const api_measurement *m)
 {
     for (size_t i = 0; i < m->n_channels; i++) {
         const api_channel *c = &m->channels[i];
         if (c->kind != API_CH_KEYPHASOR)
             continue;
-        double lo = c->samples[0], hi = c->samples[0];
-        for (size_t j = 0; j < m->n_samples; j++) {
-            lo = c->samples[j] < lo ? c->samples[j] : lo;
-            hi = c->samples[j] > hi ? c->samples[j] : hi;
-        }
-        double mid = 0.5 * (lo + hi);
-        size_t first = 0, last = 0, marks = 0;
-        for (size_t j = 1; j < m->n_samples; j++)
-            if (c->samples[j - 1] < mid && c->samples[j] >= mid) {
-                if (!marks)
-                    first = j;
-                last = j;
-                marks++;
-            }
-        if (marks >= 2)
-            return (double)(last - first) / (double)(marks - 1);
+        core_keyphasor kp;
+        core_keyphasor_scan(c->samples, m->n_samples, NULL, 0, &kp);
+        if (kp.n_marks >= 2)
+            return kp.samples_per_rev;
     }
     return 0;
 }
