@@ -1,7 +1,7 @@
 /* api/bearing_int.h — fluid-film bearings with a geometry across api/ (docs/API.md "Bearings with
  * geometry", MODEL §10): unit parsing (api/bearing_geom.c), the per-speed coefficient tables
  * of a job and the bearing_coefficients analysis (api/job_bearing.c), result members
- * (api/result_bearing.c) and plots (api/plot_bearing.c). Internal to api/.
+ * (api/result_bearing.c) and plots (api/plot/bearing.c). Internal to api/.
  *
  * How computed coefficients reach the FE model: before a job runs, every geometry bearing
  * gets a row at each of the job's speeds (speeds below its min_speed_rpm solved at
@@ -108,7 +108,7 @@ core_code api_bearing_job_finish(const api_bearing_job *bj, char **json, core_er
  * CORE_E_NONFINITE, CORE_E_INTERNAL for a document that is not an object). */
 core_code api_bearing_job_annotate(const api_bearing_job *bj, char **json, core_err *err);
 
-/* ---- plots (api/plot_bearing.c) ------------------------------------------------------ */
+/* ---- plots (api/plot/bearing.c) ------------------------------------------------------ */
 
 /* NULL-terminated plot names of a bearing_coefficients result. */
 const char *const *api_plot_bearing_names(void);
@@ -121,7 +121,7 @@ api_plot_bearing(const cJSON *result, const char *plot, size_t which, char **svg
 /* CSV table of a bearing_coefficients result: one row per bearing and speed. */
 core_code api_csv_bearing(const cJSON *result, char **csv, core_err *err);
 
-/* "bearing-layout" of a bearing_coefficients result (api/plot_bearing_layout.c, T Fig 4 a):
+/* "bearing-layout" of a bearing_coefficients result (api/plot/bearing_layout.c, T Fig 4 a):
  * bearing `which` (1-based, 0 = first) drawn with its pads, pivots, load direction and the
  * journal centre at the result's highest speed, the clearance exaggerated. Needs the
  * bearing's "geometry" member. *svg: api_free. CORE_E_INVALID (where "plot") for a result

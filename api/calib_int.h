@@ -1,5 +1,5 @@
 /* api/calib_int.h — private parts of the model-against-measurement analyses of api/
- * (request_calib.c, job_calib.c, plot_calib.c; STYLE L4): model_comparison, calibrate and
+ * (request_calib.c, job_calib.c, api/plot/calibration.c; STYLE L4): model_comparison, calibrate and
  * pull_separation (issue 7; MODEL §4, §5, §9; paper A Fig 5; T §1.6, §7.1). Not for server/.
  *
  * The measured loads of a record are those of the bearing_load analysis (api/job_meas.c, run
@@ -146,7 +146,7 @@ core_code api_calib_line(const double *x,
                          double *r2,
                          core_err *err);
 
-/* Plots of these analyses (plot_calib.c). */
+/* Plots of these analyses (api/plot/calibration.c). */
 const char *const *api_plot_calib_names(const char *type);
 core_code api_plot_calib_svg(const char *type,
                              const cJSON *result,

@@ -1,7 +1,7 @@
 /* api/design_int.h — private parts of the design-review analyses of api/ (issue 17; STYLE L4):
- * "ucs", the undamped critical speed map (api/job_ucs.c, core/ucs.h, plot api/plot_ucs.c),
- * and "frf", frequency response functions (api/job_frf.c, core/frf.h, plots api/plot_frf.c).
- * They are wired the way the other analyses are (api/request.c, api/job.c, api/plot.c call
+ * "ucs", the undamped critical speed map (api/job_ucs.c, core/ucs.h, plot api/plot/ucs.c),
+ * and "frf", frequency response functions (api/job_frf.c, core/frf.h, plots api/plot/frf.c).
+ * They are wired the way the other analyses are (api/request.c, api/job.c, api/plot/table.c call
  * the functions below, one line per dispatch site); api/job_design.c picks ucs or frf.
  * Not for server/.
  *
@@ -27,7 +27,7 @@
 #include <cjson/cJSON.h>
 
 #include "api/limits.h"
-#include "api/plot_int.h"
+#include "api/plot/plots.h"
 #include "api/report.h"
 #include "api/request.h"
 #include "api/unit.h"
@@ -129,7 +129,7 @@ size_t api_design_resolve_node(const api_unit *unit,
                                const char *ptr,
                                api_report *rep);
 
-/* ---- plots (api/plot_ucs.c, api/plot_frf.c) --------------------------------------------- */
+/* ---- plots (api/plot/ucs.c, api/plot/frf.c) --------------------------------------------- */
 
 /* NULL-terminated plot names of a ucs / frf result; NULL for other types. */
 const char *const *api_design_plot_names(const char *type);

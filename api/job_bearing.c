@@ -580,7 +580,7 @@ static void jmat(jw *w, cJSON *arr, const double m[2][2])
     }
 }
 
-/* "geometry": the drawing data of the bearing (api/plot_bearing_layout.c), SI and degrees. */
+/* "geometry": the drawing data of the bearing (api/plot/bearing_layout.c), SI and degrees. */
 static void geometry_json(jw *w, cJSON *o, const core_bearing_geom *g)
 {
     cJSON *go = cJSON_AddObjectToObject(o, "geometry");

@@ -1,5 +1,6 @@
 /* api/meas_int.h — private parts shared by the measurement files of api/ (measurement.c,
- * request_meas.c, job_meas.c, result_meas.c, plot_meas.c; STYLE L4). Not for server/. */
+ * request_meas.c, job_meas.c, result_meas.c; plots in api/plot/measurement.c; STYLE L4). Not for
+ * server/. */
 #ifndef API_MEAS_INT_H
 #define API_MEAS_INT_H
 
@@ -32,7 +33,7 @@ size_t api_meas_channel_index(const api_measurement *m, const char *name);
  * bearing_identification)? */
 int api_meas_type_known(const char *type);
 
-/* Plots and tables of the measurement analyses (plot_meas.c). */
+/* Plots and tables of the measurement analyses (api/plot/measurement.c). */
 const char *const *api_plot_meas_names(const char *type);
 core_code api_plot_meas_svg(const char *type,
                             const cJSON *result,

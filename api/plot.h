@@ -32,7 +32,7 @@ core_code api_plot_svg(const char *type,
 typedef struct api_plot_opts {
     size_t mode;       /* ?mode=N: 1-based mode (mode-shape, mode-orbits) or bearing; 0 = first */
     double fmax_hz;    /* ?fmax_hz= or ?fmax_rpm= (/60): top of the Campbell frequency axis;
-                          NAN = the default (api/plot_campbell.c) */
+                          NAN = the default (api/plot/campbell.c) */
     int log_decrement; /* ?damping=log_decrement: stability / root-locus damping as the
                           logarithmic decrement delta = 2 pi zeta / sqrt(1 - zeta^2) */
 } api_plot_opts;

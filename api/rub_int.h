@@ -1,7 +1,7 @@
 /* api/rub_int.h — private seam of the turbine-rub analyses (issue 5, paper F): `reduction`,
- * `transient` and `bifurcation`. api/request.c, api/job.c and api/plot.c call these for the
+ * `transient` and `bifurcation`. api/request.c, api/job.c and api/plot/table.c call these for the
  * three types; everything else lives in api/request_rub.c, api/job_rub.c, api/result_rub.c
- * and api/plot_rub.c. Not for use outside api/ (STYLE L4).
+ * and api/plot/rub.c. Not for use outside api/ (STYLE L4).
  *
  * Requests (speeds in rpm as everywhere; defaults in brackets):
  *   reduction:   {"type", "speed_rpm": {from, to, steps}, "method": "guyan" | "irs" |
@@ -32,7 +32,7 @@
 
 #include <cjson/cJSON.h>
 
-#include "api/plot_int.h"
+#include "api/plot/plots.h"
 #include "api/report.h"
 #include "api/request.h"
 #include "api/unit.h"
@@ -212,7 +212,7 @@ core_code api_rub_result_bifurcation(const api_rub_bifurcation_out *o, char **js
  * are too few to tell (then the largest p checked is n / 2). */
 int api_rub_period(const double *pts, size_t n, size_t dim, int max_p, double tol);
 
-/* ---- plots and tables (api/plot_rub.c) ------------------------------------------------ */
+/* ---- plots and tables (api/plot/rub.c) ------------------------------------------------ */
 
 /* Plot names of the three types (NULL-terminated static arrays), NULL for other types. */
 const char *const *api_rub_plot_names(const char *type);

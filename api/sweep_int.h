@@ -1,8 +1,8 @@
 /* api/sweep_int.h — private seam of the `sweep` analysis (issue 4): one or two unit
  * parameters addressed by JSON Pointer (RFC 6901) into the unit document, a `static` or
- * `modal` analysis per grid point. api/request.c, api/job.c and api/plot.c call these for the
+ * `modal` analysis per grid point. api/request.c, api/job.c and api/plot/table.c call these for the
  * type; everything else lives in api/request_sweep.c, api/job_sweep.c, api/result_sweep.c and
- * api/plot_sweep.c. Not for use outside api/ (STYLE L4).
+ * api/plot/sweep.c. Not for use outside api/ (STYLE L4).
  *
  * Request (defaults in brackets):
  *   {"type": "sweep",
@@ -25,7 +25,7 @@
 #include <cjson/cJSON.h>
 
 #include "api/json_check.h"
-#include "api/plot_int.h"
+#include "api/plot/plots.h"
 #include "api/report.h"
 #include "api/request.h"
 #include "api/unit.h"
@@ -126,7 +126,7 @@ core_code api_sweep_result(const api_sweep_request *r,
                            char **json,
                            core_err *err);
 
-/* ---- plots (api/plot_sweep.c) --------------------------------------------------------- */
+/* ---- plots (api/plot/sweep.c) --------------------------------------------------------- */
 
 /* Plot names of a sweep result: {"stability-map", "sweep-lines", NULL}. */
 const char *const *api_sweep_plot_names(void);

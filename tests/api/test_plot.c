@@ -1,4 +1,4 @@
-/* tests/api/test_plot.c — plots and CSV from stored result documents (api/plot*.c).
+/* tests/api/test_plot.c — plots and CSV from stored result documents (api/plot/).
  * Fixtures: the JSON files in tests/data/results, hand-written from the closed forms described in
  * tests/data/results/README.md. */
 #include <stdio.h>

@@ -1,5 +1,5 @@
 /* tests/api/test_plot_support.c — the bearing-support plots of unbalance_response results
- * ("support-response", "support-forces" in api/plot_unbalance.c).
+ * ("support-response", "support-forces" in api/plot/unbalance.c).
  *
  * Two inputs: examples/kaplan_45mw_brackets.json run through api_job (two supported bearings
  * of three), whose plots are checked against the numbers parsed back from the result JSON in

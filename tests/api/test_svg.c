@@ -1,4 +1,4 @@
-/* tests/api/test_svg.c — the SVG writer and its buffer (api/svg.c, api/buf.c). */
+/* tests/api/test_svg.c — the SVG writer and its buffer (api/plot/svg.c, api/buf.c). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -6,7 +6,7 @@
 
 #include "api/buf.h"
 #include "api/job.h"
-#include "api/svg.h"
+#include "api/plot/svg.h"
 #include "core/mem.h"
 #include "tests/api/svg_check.h"
 #include "tests/t.h"

@@ -1,4 +1,4 @@
-/* api/plot.c — plot names, dispatch and the shared readers of api/plot.h.
+/* api/plot/table.c — plot names, dispatch and the shared readers of api/plot.h.
  *
  * Plots per analysis type (api_plot_names):
  *   modal:              "mode-shape" (?mode=N), "mode-orbits" (?mode=N), "root-locus",
@@ -23,9 +23,9 @@
 #include "api/design_int.h"
 #include "api/limits.h"
 #include "api/meas_int.h"
-#include "api/plot_int.h"
+#include "api/plot/plots.h"
+#include "api/plot/svg.h"
 #include "api/rub_int.h"
-#include "api/svg.h"
 #include "api/sweep_int.h"
 #include "core/mem.h"
 

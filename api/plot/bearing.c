@@ -1,4 +1,4 @@
-/* api/plot_bearing.c — plots and table of a bearing_coefficients result (api/job_bearing.c):
+/* api/plot/bearing.c — plots and table of a bearing_coefficients result (api/job_bearing.c):
  *   "bearing-coefficients": kxx, kxy, kyx, kyy (top panel) and cxx, cxy, cyx, cyy (bottom)
  *   against speed for one bearing (?mode=N picks the N-th bearing of the result, default the
  *   first), as T Fig 4 (b, c);
@@ -10,8 +10,8 @@
 
 #include "api/bearing_int.h"
 #include "api/buf.h"
-#include "api/plot_int.h"
-#include "api/svg.h"
+#include "api/plot/plots.h"
+#include "api/plot/svg.h"
 #include "core/mem.h"
 
 static const char *const bearing_plots[] = {"bearing-coefficients", "pressure", "bearing-layout",

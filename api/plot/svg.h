@@ -1,4 +1,4 @@
-/* api/svg.h — a small SVG 1.1 writer for engineering plots (STYLE S1, O6).
+/* api/plot/svg.h — a small SVG 1.1 writer for engineering plots (STYLE S1, O6).
  *
  * The document goes into a capped api_buf (API_BUF_MAX_DOC; CORE_E_LIMIT beyond it) with
  * sticky errors, so a plot is written top to bottom and checked once in api_svg_end.

@@ -1,5 +1,5 @@
-/* api/svg.c — small SVG 1.1 plot writer (see api/svg.h). */
-#include "api/svg.h"
+/* api/plot/svg.c — small SVG 1.1 plot writer (see api/plot/svg.h). */
+#include "api/plot/svg.h"
 
 #include <math.h>
 #include <stdio.h>

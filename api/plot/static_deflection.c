@@ -1,4 +1,4 @@
-/* api/plot_static.c — plots and table of a static result (api/result.c "static"):
+/* api/plot/static_deflection.c — plots and table of a static result (api/result.c "static"):
  *   "static-deflection": the rotor's lateral displacements x(z) and y(z) at the stationary
  *   point (cubic Hermite between the nodes with the nodal slopes dx/dz = ry, dy/dz = -rx,
  *   MODEL §1), the generator rim's axial extent, the stator's centre (stator eccentricity) and
@@ -10,8 +10,8 @@
 #include <string.h>
 
 #include "api/buf.h"
-#include "api/plot_int.h"
-#include "api/svg.h"
+#include "api/plot/plots.h"
+#include "api/plot/svg.h"
 #include "core/mem.h"
 
 #define S_X0   90.0

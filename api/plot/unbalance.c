@@ -1,4 +1,4 @@
-/* api/plot_unbalance.c — plots and CSV of an unbalance_response result (shape at the top
+/* api/plot/unbalance.c — plots and CSV of an unbalance_response result (shape at the top
  * of api/result.c).
  *
  * "response": orbit major semi-axis against speed per reported point (top panel, linear),
@@ -20,8 +20,8 @@
 #include <string.h>
 
 #include "api/buf.h"
-#include "api/plot_int.h"
-#include "api/svg.h"
+#include "api/plot/plots.h"
+#include "api/plot/svg.h"
 #include "core/mem.h"
 
 #define U_X0 80.0

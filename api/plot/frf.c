@@ -1,4 +1,4 @@
-/* api/plot_frf.c — the "frf" plots and table (api/design_int.h).
+/* api/plot/frf.c — the "frf" plots and table (api/design_int.h).
  *
  * "frf": Bode diagram, log amplitude (top) and phase in degrees (bottom) over the excitation
  * frequency, one colour per output; "frf-nyquist": Im H against Re H per output, a dot at the
@@ -8,7 +8,7 @@
 #include <string.h>
 
 #include "api/design_int.h"
-#include "api/svg.h"
+#include "api/plot/svg.h"
 #include "core/mem.h"
 
 /* Output o's array key of a frf result as n numbers (core_free), or NULL. */

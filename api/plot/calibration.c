@@ -1,4 +1,4 @@
-/* api/plot_calib.c — plots and tables of model_comparison, calibrate and pull_separation
+/* api/plot/calibration.c — plots and tables of model_comparison, calibrate and pull_separation
  * (api/calib_int.h): "model-comparison" (measured and model static load magnitude and 1x
  * major semi-axis per bearing) and "pull-separation" (paper A Fig 5: the load quantity
  * against excitation^2 with the regression line q = a + b E^2). */
@@ -10,7 +10,7 @@
 
 #include "api/buf.h"
 #include "api/calib_int.h"
-#include "api/svg.h"
+#include "api/plot/svg.h"
 #include "core/mem.h"
 
 static const char *const comparison_plots[] = {"model-comparison", NULL};

@@ -1,4 +1,4 @@
-/* api/plot_meas.c — plots and tables of the measurement analyses, from the stored result:
+/* api/plot/measurement.c — plots and tables of the measurement analyses, from the stored result:
  *   bearing_load:           "load-orbit" (paper A Fig 3: filtered load orbit per bearing with
  *                           the static load as an arrow from the origin), "load-time"
  *   spectrum:               "spectrum" (paper A Fig 4: amplitude spectra, peaks labelled by
@@ -13,8 +13,8 @@
 
 #include "api/buf.h"
 #include "api/meas_int.h"
-#include "api/plot_int.h"
-#include "api/svg.h"
+#include "api/plot/plots.h"
+#include "api/plot/svg.h"
 #include "core/mem.h"
 
 static const char *const load_plots[] = {"load-orbit", "load-time", NULL};

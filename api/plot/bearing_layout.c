@@ -1,4 +1,4 @@
-/* api/plot_bearing_layout.c — "bearing-layout" of a bearing_coefficients result, as T Fig 4 (a):
+/* api/plot/bearing_layout.c — "bearing-layout" of a bearing_coefficients result, as T Fig 4 (a):
  * the journal inside its pads (tilting pad: each pad as a ring sector with its pivot; plain: the
  * bush), the static load direction and the journal centre at the result's highest speed.
  *
@@ -14,8 +14,8 @@
 #include <string.h>
 
 #include "api/bearing_int.h"
-#include "api/plot_int.h"
-#include "api/svg.h"
+#include "api/plot/plots.h"
+#include "api/plot/svg.h"
 
 #define LAYOUT_PI  3.14159265358979323846
 #define LAYOUT_GAP 0.2  /* drawn radial clearance, journal radii */

@@ -1,4 +1,4 @@
-/* api/plot_modal.c — plots and CSV of a modal result.
+/* api/plot/modal.c — plots and CSV of a modal result.
  *
  * "mode-shape": the mode's x and y real parts (the shape at phase 0, i.e. t = 0 of
  * Re(S e^{i w t})) and the orbit envelope +-a (a = orbit major semi-axis per node) against
@@ -9,15 +9,15 @@
  * "mode-orbits": the whirl orbits at the nodes in an oblique 3-D view (api_plot_mode_orbits).
  * "root-locus": damping ratio against natural frequency of every mode at that speed,
  * markers by whirl, labelled with the mode index (overdamped roots only counted in a note);
- * the eigenvalues in the s-plane are api/plot_splane.c. */
+ * the eigenvalues in the s-plane are api/plot/splane.c. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "api/buf.h"
-#include "api/plot_int.h"
-#include "api/svg.h"
+#include "api/plot/plots.h"
+#include "api/plot/svg.h"
 #include "api/units.h"
 #include "core/mem.h"
 

@@ -1,4 +1,4 @@
-/* api/plot_splane.c — "s-plane": the root locus proper, the eigenvalues
+/* api/plot/splane.c — "s-plane": the root locus proper, the eigenvalues
  * lambda = sigma + i omega_d (MODEL §3: sigma = -zeta omega_n, omega_d = omega_n sqrt(1 - zeta^2))
  * with Re(lambda) (1/s) across and Im(lambda) (rad/s, Hz on the right) up. Roots come in
  * conjugate pairs; the one with Im(lambda) > 0 is drawn (the results' damped frequencies).
@@ -13,8 +13,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "api/plot_int.h"
-#include "api/svg.h"
+#include "api/plot/plots.h"
+#include "api/plot/svg.h"
 #include "api/units.h"
 #include "core/mem.h"
 

@@ -1,4 +1,4 @@
-/* api/plot_rub.c — plots and CSV tables of `reduction`, `transient` and `bifurcation` results
+/* api/plot/rub.c — plots and CSV tables of `reduction`, `transient` and `bifurcation` results
  * (shapes at the top of api/result_rub.c).
  *
  *   transient:   "orbit" (y against x of every reported point over the series window, with
@@ -16,9 +16,9 @@
 #include <string.h>
 
 #include "api/buf.h"
-#include "api/plot_int.h"
+#include "api/plot/plots.h"
+#include "api/plot/svg.h"
 #include "api/rub_int.h"
-#include "api/svg.h"
 #include "core/mem.h"
 
 #define R_X0         84.0

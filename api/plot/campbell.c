@@ -1,10 +1,10 @@
-/* api/plot_campbell.c — plots and CSV of a campbell result: "campbell" (damped frequency
+/* api/plot/campbell.c — plots and CSV of a campbell result: "campbell" (damped frequency
  * against speed with excitation-order lines, critical speeds and the rated speed; the
  * frequency axis ends at ?fmax_hz= / ?fmax_rpm=, by default at CB_FMAX_FACTOR times the
  * highest order line at the top speed), "stability" (damping ratio, or with
  * ?damping=log_decrement the logarithmic decrement, against speed) and "root-locus" (the same
  * damping against natural frequency, one line per tracked mode, arrowhead towards increasing
- * speed; the s-plane locus is api/plot_splane.c). The CSV lists the critical speeds after
+ * speed; the s-plane locus is api/plot/splane.c). The CSV lists the critical speeds after
  * the per-speed table.
  *
  * Colours follow the whirl at each speed (forward: blues, backward: reds, mixed/planar:
@@ -15,8 +15,8 @@
 #include <string.h>
 
 #include "api/buf.h"
-#include "api/plot_int.h"
-#include "api/svg.h"
+#include "api/plot/plots.h"
+#include "api/plot/svg.h"
 #include "api/units.h"
 #include "core/mem.h"
 

@@ -1,4 +1,4 @@
-/* api/plot_ucs.c — the "ucs" plot and table (api/design_int.h), and the plot dispatch of the
+/* api/plot/ucs.c — the "ucs" plot and table (api/design_int.h), and the plot dispatch of the
  * design-review analyses (ucs, frf).
  *
  * "ucs": log-log map of the forward synchronous critical speeds over the spring stiffness,
@@ -11,7 +11,7 @@
 #include <string.h>
 
 #include "api/design_int.h"
-#include "api/svg.h"
+#include "api/plot/svg.h"
 #include "core/mem.h"
 
 static const char *const ucs_plots[] = {"ucs", NULL};

@@ -1,4 +1,4 @@
-/* api/plot_int.h — private parts shared by api/plot*.c (STYLE L4): the parsed documents a
+/* api/plot/plots.h — private parts shared by api/plot*.c (STYLE L4): the parsed documents a
  * plot renders from, and small JSON readers. Not for use outside api/plot*.c. */
 #ifndef API_PLOT_INT_H
 #define API_PLOT_INT_H
@@ -7,7 +7,7 @@
 #include <stddef.h>
 
 #include "api/plot.h"
-#include "api/svg.h"
+#include "api/plot/svg.h"
 #include "core/err.h"
 
 #define API_PLOT_MAX_COMPONENTS 128 /* components drawn on a mode shape */
@@ -47,16 +47,16 @@ core_code api_plot_stability(const api_plot_in *in, char **svg, core_err *err);
 core_code api_plot_campbell_locus(const api_plot_in *in, char **svg, core_err *err);
 core_code api_plot_mode_shape(const api_plot_in *in, char **svg, core_err *err);
 core_code api_plot_modal_locus(const api_plot_in *in, char **svg, core_err *err);
-/* "s-plane": the eigenvalues lambda = sigma + i omega_d in the complex plane (api/plot_splane.c),
+/* "s-plane": the eigenvalues lambda = sigma + i omega_d in the complex plane (api/plot/splane.c),
  * of every tracked mode over the speeds (campbell, speed as colour) or at one speed (modal). */
 core_code api_plot_campbell_splane(const api_plot_in *in, char **svg, core_err *err);
 core_code api_plot_modal_splane(const api_plot_in *in, char **svg, core_err *err);
-/* "mode-orbits": the mode's whirl orbit at every node, drawn on the shaft (api/plot_orbits.c). */
+/* "mode-orbits": the mode's whirl orbit at every node, drawn on the shaft (api/plot/modal.c). */
 core_code api_plot_mode_orbits(const api_plot_in *in, char **svg, core_err *err);
 core_code api_plot_response(const api_plot_in *in, int log_y, char **svg, core_err *err);
 core_code api_plot_bearing_forces(const api_plot_in *in, char **svg, core_err *err);
 core_code api_plot_static_deflection(const api_plot_in *in, char **svg, core_err *err);
-/* unbalance_response of a unit with bearing supports (api/plot_unbalance.c):
+/* unbalance_response of a unit with bearing supports (api/plot/unbalance.c):
  * "support-response" and "support-forces"; CORE_E_INVALID (where "result", "the result has
  * no supports") for a result without a non-empty "supports" array. */
 core_code api_plot_support_response(const api_plot_in *in, char **svg, core_err *err);
