@@ -85,6 +85,8 @@ typedef struct api_request_shape {
     int modes; /* reads "modes" (1 .. API_MAX_MODES, default 10) */
     /* the type's own members; returns < 0 when out of memory (errors go to rep) */
     int (*parse)(const cJSON *root, const api_unit *unit, api_request *req, api_report *rep);
+    /* frees what parse added to req (its family's members); NULL: nothing */
+    void (*destroy)(api_request *req);
 } api_request_shape;
 
 /* What an analysis file exports (one object, api_<name>_ops): how to read its request, build

@@ -1,7 +1,7 @@
 /* api/cost.h — what an analysis request will cost, estimated before it is queued (issue 11:
  * "a ~90-byte request runs ~21 min on both cores"). Every member is within its own cap
- * (api/limits.h, api/rub_int.h), but caps multiply: revolutions x speeds x sweep points x the
- * model's size. The estimate counts floating-point work, to within a small factor:
+ * (api/limits.h, api/analysis/time/rub_int.h), but caps multiply: revolutions x speeds x sweep
+ * points x the model's size. The estimate counts floating-point work, to within a small factor:
  *   eigen-solution of n DOF (modal, static, each Campbell / unbalance / reduction speed, each
  *     sweep point of those): 10 (2n)^3 (QZ on the first-order pencil, LAPACK dggev);
  *   one revolution of a transient (each bifurcation speed integrates its revolutions):

@@ -1,7 +1,7 @@
 /* api/json_build.h — a cJSON document builder with one sticky error, for the result writers
- * (api/result.c, api/result_rub.c). After the first failure every call is a no-op, so a writer
- * builds its whole document and checks once at the end (api_jb_finish). Items are consumed on
- * every path (STYLE O2: cJSON_AddItemToArray alone takes ownership only on success). */
+ * (api/result.c, api/analysis/time/rub_result.c). After the first failure every call is a no-op, so
+ * a writer builds its whole document and checks once at the end (api_jb_finish). Items are consumed
+ * on every path (STYLE O2: cJSON_AddItemToArray alone takes ownership only on success). */
 #ifndef API_JSON_BUILD_H
 #define API_JSON_BUILD_H
 

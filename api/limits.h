@@ -72,8 +72,8 @@
  * API_MAX_NODES * 4 complex values = 132 KiB. */
 #define API_MAX_MODES 100
 
-/* Design-review analyses (api/design_int.h). ucs: each stiffness is one dense complex
- * generalized eigenproblem of the condensed DOFs (zggev, ~30 n^3 flops: ~3e10 at 1024 DOFs,
+/* Design-review analyses (api/analysis/design/design_int.h). ucs: each stiffness is one dense
+ * complex generalized eigenproblem of the condensed DOFs (zggev, ~30 n^3 flops: ~3e10 at 1024 DOFs,
  * seconds), so 201 log steps bound a job to minutes; frf: each frequency is one dense complex
  * LU (~3 n^3 flops) and keeps one complex value per output (16 B x 16 outputs). */
 #define API_MAX_UCS_STIFFNESSES 201

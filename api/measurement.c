@@ -13,7 +13,7 @@
 #include "api/json_build.h"
 #include "api/json_check.h"
 #include "api/limits.h"
-#include "api/meas_int.h"
+#include "api/record_int.h"
 #include "core/mem.h"
 
 static const char *const kind_names[] = {

@@ -116,7 +116,8 @@ static const field fields[] = {
     /* analysis requests (speeds are *_rpm members or the range of "speed_rpm") */
     {API_DOC_REQUEST, "/speed_rpm/from", &D_SPEED},
     {API_DOC_REQUEST, "/speed_rpm/to", &D_SPEED},
-    {API_DOC_REQUEST, "/stiffness/from", &D_STIFF}, /* ucs, frf (api/design_int.h) */
+    {API_DOC_REQUEST, "/stiffness/from",
+     &D_STIFF}, /* ucs, frf (api/analysis/design/design_int.h) */
     {API_DOC_REQUEST, "/stiffness/to", &D_STIFF},
     {API_DOC_REQUEST, "/frequency_hz/from", &D_FREQ},
     {API_DOC_REQUEST, "/frequency_hz/to", &D_FREQ},

@@ -10,11 +10,8 @@
 
 #include "api/analysis.h"
 #include "api/bearing_int.h"
-#include "api/design_int.h"
 #include "api/json_check.h"
 #include "api/limits.h"
-#include "api/rub_int.h"
-#include "api/sweep_int.h"
 #include "api/units.h"
 #include "core/mem.h"
 
@@ -264,6 +261,7 @@ core_code api_request_parse_tree(cJSON *root,
     req->n_orders = 1;
     req->orders[0] = 1.0;
     req->type = shape->id;
+    req->shape = shape;
     req->bearings = API_BEARINGS_COMPUTED;
     if (row->flags & API_AN_BEARING_SOURCE)
         api_bearing_source_parse(root, unit, req, rep); /* "bearings" (api/job_bearing.c) */
@@ -341,8 +339,7 @@ void api_request_destroy(api_request *req)
         return;
     core_free(req->omegas);
     core_free(req->speeds_rpm);
-    api_rub_request_destroy(req->rub);
-    api_sweep_request_destroy(req->sweep);
-    api_design_request_destroy(req->design);
+    if (req->shape && req->shape->destroy)
+        req->shape->destroy(req);
     core_free(req);
 }

@@ -16,14 +16,14 @@ typedef enum api_analysis {
     API_ANALYSIS_CAMPBELL,
     API_ANALYSIS_UNBALANCE_RESPONSE,
     API_ANALYSIS_STATIC,      /* stationary point under the magnetic pull and constant loads */
-    API_ANALYSIS_REDUCTION,   /* full vs reduced eigenvalues (api/rub_int.h) */
-    API_ANALYSIS_TRANSIENT,   /* nonlinear time simulation with rub (api/rub_int.h) */
-    API_ANALYSIS_BIFURCATION, /* speed-stepped Poincare sections (api/rub_int.h) */
+    API_ANALYSIS_REDUCTION,   /* full vs reduced eigenvalues (api/analysis/time/rub_int.h) */
+    API_ANALYSIS_TRANSIENT,   /* nonlinear time simulation with rub (api/analysis/time/rub_int.h) */
+    API_ANALYSIS_BIFURCATION, /* speed-stepped Poincare sections (api/analysis/time/rub_int.h) */
     API_ANALYSIS_BEARING_COEFFICIENTS, /* fluid-film bearing coefficients (api/bearing_int.h) */
-    API_ANALYSIS_SWEEP,                /* parameter grid of static / modal (api/sweep_int.h) */
-    API_ANALYSIS_UCS,                  /* undamped critical speed map (api/design_int.h) */
-    API_ANALYSIS_FRF,                  /* frequency response functions (api/design_int.h) */
-    API_ANALYSIS_DESIGN_REPORT         /* the HTML design report (api/design_report.h) */
+    API_ANALYSIS_SWEEP, /* parameter grid of static / modal (api/analysis/sweep/sweep_int.h) */
+    API_ANALYSIS_UCS,   /* undamped critical speed map (api/analysis/design/design_int.h) */
+    API_ANALYSIS_FRF,   /* frequency response functions (api/analysis/design/design_int.h) */
+    API_ANALYSIS_DESIGN_REPORT /* the HTML design report (api/analysis/design/design_report.h) */
 } api_analysis;
 
 #define API_MAX_ORDERS             16   /* excitation orders per Campbell request */
@@ -58,29 +58,34 @@ core_code api_request_parse_points(const cJSON *root,
                                    size_t *n_points,
                                    api_report *rep);
 
+struct api_request_shape;
+
 typedef struct api_request {
     api_analysis type;
-    size_t n_speeds;    /* 1 for modal */
-    double *omegas;     /* rad/s, ascending for sweeps (owned) */
-    double *speeds_rpm; /* the same in rpm as requested, for output (owned) */
-    size_t n_modes;     /* modal / campbell: modes to report (default 10) */
-    size_t n_orders;    /* campbell: orders (default {1}) */
+    const struct api_request_shape *shape; /* how it was read (api/analysis.h); its destroy
+                                              frees the family members below */
+    size_t n_speeds;                       /* 1 for modal */
+    double *omegas;                        /* rad/s, ascending for sweeps (owned) */
+    double *speeds_rpm;                    /* the same in rpm as requested, for output (owned) */
+    size_t n_modes;                        /* modal / campbell: modes to report (default 10) */
+    size_t n_orders;                       /* campbell: orders (default {1}) */
     double orders[API_MAX_ORDERS];
     size_t n_points; /* unbalance_response: 0 = every rigid body and bearing */
     api_point points[API_MAX_POINTS];
     size_t continuation_steps;   /* static: at least this many equal load steps (step_max =
                                     1 / n); 0 = the solver's adaptive default */
     struct api_rub_request *rub; /* reduction / transient / bifurcation members (owned;
-                                    api/rub_int.h) */
+                                    api/analysis/time/rub_int.h) */
     int brg_all;                 /* bearing_coefficients: every geometry bearing (else brg_index) */
     size_t brg_index;            /* bearing_coefficients: the requested bearing (unit index) */
     int frequency_dependent;     /* bearing_coefficients: tilting pads' K, C, M fit */
-    struct api_sweep_request *sweep;   /* sweep members (owned; api/sweep_int.h) */
-    api_bearing_source bearings;       /* "bearings": computed (default) or typed coefficients of
-                                          geometry bearings (api/bearing_int.h) */
-    struct api_design_request *design; /* ucs / frf members (owned; api/design_int.h) */
-    core_eig_solver solver;            /* modal / campbell "solver": auto (default), dense,
-                                          banded (issue 12) */
+    struct api_sweep_request *sweep; /* sweep members (owned; api/analysis/sweep/sweep_int.h) */
+    api_bearing_source bearings;     /* "bearings": computed (default) or typed coefficients of
+                                        geometry bearings (api/bearing_int.h) */
+    struct api_design_request
+        *design;            /* ucs / frf members (owned; api/analysis/design/design_int.h) */
+    core_eig_solver solver; /* modal / campbell "solver": auto (default), dense,
+                               banded (issue 12) */
 } api_request;
 
 struct api_analysis_row;

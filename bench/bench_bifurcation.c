@@ -303,7 +303,8 @@ static int bb_one_speed(const char *unit, size_t len)
     F = malloc(n * sizeof *F);
     if (!scr || !mask || !v || !vr || !F)
         goto done;
-    /* the reduction of api/job_rub.c: T from M, K at the speed, iterated IRS, 5 passes */
+    /* the reduction of api/analysis/time/rub_job.c: T from M, K at the speed, iterated IRS, 5
+     * passes */
     if (core_model_assemble(m, w, scr, NULL, NULL, scr + n * n, &err) != CORE_OK ||
         core_reduce_masters_nodes(m, 2, nodes, mask, &err) != CORE_OK ||
         core_reduce_create(n, mask, &rd, &err) != CORE_OK ||

@@ -9,7 +9,7 @@
  *    all-roots dense eigen-solve takes about a minute).
  * 2. ucs with 61 stiffnesses (1e7 ... 1e11 N/m) on the 45 MW example through api_job, per
  *    stiffness against one modal analysis (core_eig_modes at rated speed) of the same unit.
- * 3. The design report (api/design_report.h) of the 45 MW example: target < 2 s.
+ * 3. The design report (api/analysis/design/design_report.h) of the 45 MW example: target < 2 s.
  * Medians of DSN_REPS runs after a warm-up; figures and ratios only. Run from the repository
  * root. */
 #include <complex.h>
@@ -20,7 +20,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "api/design_report.h"
+#include "api/analysis/design/design_report.h"
 #include "api/job.h"
 #include "api/unit.h"
 #include "bench/bench.h"

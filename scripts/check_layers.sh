@@ -33,6 +33,24 @@ for f in server/*.[ch]; do
     [ -e "$f" ] || continue
     if grep -nE '#include *"[^/"]*"' "$f"; then bad "$f: include must be path-qualified"; fi
 done
+# api/ rooms (issue 13, api/README.md): an analysis family (api/analysis/<family>/) includes
+# nothing of another family and nothing of the plot room; the common api/ modules include no
+# family (only the table, api/analysis.c, sees them all). One exception, with its reason:
+# calibration's model_comparison reads measured bearing loads through the measurement
+# family's bearing_load job (api/analysis/calibration/calib_job.c).
+for f in $(find api/analysis -name '*.[ch]' | LC_ALL=C sort); do
+    fam=$(echo "$f" | cut -d/ -f3)
+    foreign=$(grep -n '#include "api/analysis/' "$f" | grep -v "\"api/analysis/$fam/" || true)
+    if [ "$f" = api/analysis/calibration/calib_job.c ]; then
+        foreign=$(echo "$foreign" | grep -v 'api/analysis/measurement/meas_int.h' || true)
+    fi
+    if [ -n "$foreign" ]; then bad "$f: the $fam family includes another family: $foreign"; fi
+    if grep -nE '#include "api/(plot/|plot\.h)' "$f"; then bad "$f: an analysis includes the plot room"; fi
+done
+for f in api/*.[ch]; do
+    [ "$f" = api/analysis.c ] && continue
+    if grep -n '#include "api/analysis/' "$f"; then bad "$f: a common api/ module includes an analysis family (only api/analysis.c does)"; fi
+done
 # core/api do no I/O (STYLE L3): look at the code without its comments.
 for f in core/*.c $(find api -name '*.c' | LC_ALL=C sort); do
     [ -e "$f" ] || continue

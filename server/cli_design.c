@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "api/design_report.h"
+#include "api/analysis/design/design_report.h"
 #include "api/job.h"
 #include "api/limits.h"
 #include "api/problem.h"

@@ -1,5 +1,5 @@
 /* server/cli_design.h — hydrorotor import ross / export ross (api/ross.h) and report
- * (api/design_report.h), issue 17. */
+ * (api/analysis/design/design_report.h), issue 17. */
 #ifndef SRV_CLI_DESIGN_H
 #define SRV_CLI_DESIGN_H
 

@@ -109,7 +109,8 @@ core_code srv_job_create(srv_ctx *ctx,
     *out = NULL;
     cJSON *req = cJSON_ParseWithLengthOpts(request_json, request_len, NULL, 0);
     const cJSON *type = cJSON_GetObjectItemCaseSensitive(req, "type");
-    /* only spectrum jobs plan FFTW (api/job_meas.c); other jobs are made without the lock */
+    /* only spectrum jobs plan FFTW (api/analysis/measurement/meas_job.c); other jobs are made
+     * without the lock */
     int fft = cJSON_IsString(type) && strcmp(type->valuestring, "spectrum") == 0;
     if (cJSON_IsObject(req) && (cJSON_HasObjectItem(req, "measurement_id") ||
                                 cJSON_HasObjectItem(req, "reference_measurement_id") ||

@@ -1,15 +1,15 @@
 /* api/plot/calibration.c — plots and tables of model_comparison, calibrate and pull_separation
- * (api/calib_int.h): "model-comparison" (measured and model static load magnitude and 1x
- * major semi-axis per bearing) and "pull-separation" (paper A Fig 5: the load quantity
- * against excitation^2 with the regression line q = a + b E^2). */
+ * (api/analysis/calibration/calib_int.h): "model-comparison" (measured and model static load
+ * magnitude and 1x major semi-axis per bearing) and "pull-separation" (paper A Fig 5: the load
+ * quantity against excitation^2 with the regression line q = a + b E^2). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include <cjson/cJSON.h>
 
+#include "api/analysis/calibration/calib_int.h"
 #include "api/buf.h"
-#include "api/calib_int.h"
 #include "api/plot/svg.h"
 #include "core/mem.h"
 

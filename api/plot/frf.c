@@ -1,4 +1,4 @@
-/* api/plot/frf.c — the "frf" plots and table (api/design_int.h).
+/* api/plot/frf.c — the "frf" plots and table (api/analysis/design/design_int.h).
  *
  * "frf": Bode diagram, log amplitude (top) and phase in degrees (bottom) over the excitation
  * frequency, one colour per output; "frf-nyquist": Im H against Re H per output, a dot at the
@@ -7,7 +7,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "api/design_int.h"
+#include "api/analysis/design/design_int.h"
 #include "api/plot/svg.h"
 #include "core/mem.h"
 

@@ -11,8 +11,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "api/analysis/measurement/meas_int.h"
 #include "api/buf.h"
-#include "api/meas_int.h"
 #include "api/plot/plots.h"
 #include "api/plot/svg.h"
 #include "core/mem.h"

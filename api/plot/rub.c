@@ -1,5 +1,5 @@
 /* api/plot/rub.c — plots and CSV tables of `reduction`, `transient` and `bifurcation` results
- * (shapes at the top of api/result_rub.c).
+ * (shapes at the top of api/analysis/time/rub_result.c).
  *
  *   transient:   "orbit" (y against x of every reported point over the series window, with
  *                the clearance circle around the turbine), "time-series" (x of every point
@@ -15,10 +15,10 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "api/analysis/time/rub_int.h"
 #include "api/buf.h"
 #include "api/plot/plots.h"
 #include "api/plot/svg.h"
-#include "api/rub_int.h"
 #include "core/mem.h"
 
 #define R_X0         84.0

@@ -1,4 +1,4 @@
-/* api/plot/sweep.c — plots and table of a sweep result (api/result_sweep.c shapes):
+/* api/plot/sweep.c — plots and table of a sweep result (api/analysis/sweep/sweep_result.c shapes):
  *   "stability-map" (B Figs 11-14, D Figs 4-7; two parameters only: a one-parameter sweep has
  *     no second axis, its lines are "sweep-lines"): one cell per grid point, coloured by the
  * stability margin max Re(lambda) on a diverging scale (blue stable, white at 0, red unstable; each
@@ -14,9 +14,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "api/analysis/sweep/sweep_int.h"
 #include "api/buf.h"
 #include "api/plot/svg.h"
-#include "api/sweep_int.h"
 #include "core/mem.h"
 
 #define M_STABLE_RGB   0x2166ac /* deep end of the stable side */

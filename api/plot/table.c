@@ -18,15 +18,15 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "api/analysis/calibration/calib_int.h"
+#include "api/analysis/design/design_int.h"
+#include "api/analysis/measurement/meas_int.h"
+#include "api/analysis/sweep/sweep_int.h"
+#include "api/analysis/time/rub_int.h"
 #include "api/bearing_int.h"
-#include "api/calib_int.h"
-#include "api/design_int.h"
 #include "api/limits.h"
-#include "api/meas_int.h"
 #include "api/plot/plots.h"
 #include "api/plot/svg.h"
-#include "api/rub_int.h"
-#include "api/sweep_int.h"
 #include "core/mem.h"
 
 static const char *const modal_plots[] = {"mode-shape", "mode-orbits", "root-locus", "s-plane",

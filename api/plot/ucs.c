@@ -1,5 +1,5 @@
-/* api/plot/ucs.c — the "ucs" plot and table (api/design_int.h), and the plot dispatch of the
- * design-review analyses (ucs, frf).
+/* api/plot/ucs.c — the "ucs" plot and table (api/analysis/design/design_int.h), and the plot
+ * dispatch of the design-review analyses (ucs, frf).
  *
  * "ucs": log-log map of the forward synchronous critical speeds over the spring stiffness,
  * one line per mode, with each real bearing's kxx (solid) and kyy (dashed; legend "kxx NAME") over
@@ -10,7 +10,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "api/design_int.h"
+#include "api/analysis/design/design_int.h"
 #include "api/plot/svg.h"
 #include "core/mem.h"
 

@@ -1,5 +1,5 @@
-/* tests/api/test_calibrate.c — model_comparison and calibrate (api/job_calib.c) on synthetic
- * bracket records (api/synth.c).
+/* tests/api/test_calibrate.c — model_comparison and calibrate
+ * (api/analysis/calibration/calib_job.c) on synthetic bracket records (api/synth.c).
  *
  * Independent references: the static bearing loads of a shaft on two bearings under one
  * lateral force follow from statics alone (lever rule: R2 = F (zt - z1) / (z2 - z1),
@@ -15,7 +15,7 @@
 
 #include <cjson/cJSON.h>
 
-#include "api/calib_int.h"
+#include "api/analysis/calibration/calib_int.h"
 #include "api/job.h"
 #include "api/plot.h"
 #include "api/synth.h"

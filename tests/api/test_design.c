@@ -1,5 +1,6 @@
-/* tests/api/test_design.c — the ucs and frf analyses end to end (api/job_ucs.c, api/job_frf.c,
- * api/plot_ucs.c, api/plot_frf.c; issue 17): JSON in, result JSON, plots and CSV out.
+/* tests/api/test_design.c — the ucs and frf analyses end to end (api/analysis/design/ucs.c,
+ * api/analysis/design/frf.c, api/plot_ucs.c, api/plot_frf.c; issue 17): JSON in, result JSON, plots
+ * and CSV out.
  *
  * The unit is a disk (m = 2000 kg, Jp = 300, Jt = 900 kg m^2) midway (a = 0.8 m) between two
  * bearings on a massless Euler-Bernoulli steel shaft (d = 0.4 m). Each bearing acts on the disk

@@ -1,7 +1,7 @@
-/* tests/api/test_design_report.c — the design report (api/design_report.c) of the disk unit of
- * tests/api/test_design.c: a self-contained HTML page whose tables are the analyses' results
- * (the modal table against a modal job run here), one id prefix per inline SVG, the separation
- * margins' verdict; a unit without a rated speed is refused at /rated_speed_rpm. */
+/* tests/api/test_design_report.c — the design report (api/analysis/design/design_report.c) of the
+ * disk unit of tests/api/test_design.c: a self-contained HTML page whose tables are the analyses'
+ * results (the modal table against a modal job run here), one id prefix per inline SVG, the
+ * separation margins' verdict; a unit without a rated speed is refused at /rated_speed_rpm. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -9,7 +9,7 @@
 
 #include <cjson/cJSON.h>
 
-#include "api/design_report.h"
+#include "api/analysis/design/design_report.h"
 #include "api/job.h"
 #include "tests/api/job_run.h"
 #include "tests/api/svg_check.h"

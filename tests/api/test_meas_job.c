@@ -1,6 +1,7 @@
-/* tests/api/test_meas_job.c — the measurement analyses through api_job (api/job_meas.c):
- * bearing_load, spectrum, shaft_loads, bearing_identification on synthetic records made here
- * from known loads, plus their plots, tables and error paths.
+/* tests/api/test_meas_job.c — the measurement analyses through api_job
+ * (api/analysis/measurement/meas_job.c): bearing_load, spectrum, shaft_loads,
+ * bearing_identification on synthetic records made here from known loads, plus their plots, tables
+ * and error paths.
  *
  * Forward model of a bracket (independent of core/measure.c): n equal pin-jointed spokes of
  * axial stiffness E A / L at phi_i = phi_0 + 2 pi i / n hold a rigid hub. By the direct

@@ -1,5 +1,5 @@
-/* tests/api/test_papers_sweep.c — the `sweep` analysis (api/job_sweep.c) and papers B and D
- * reproduced with it: B Figs 11-14 (stability regions over alpha x l/h for k_M x 1.0, 1.13,
+/* tests/api/test_papers_sweep.c — the `sweep` analysis (api/analysis/sweep/sweep_job.c) and papers
+ * B and D reproduced with it: B Figs 11-14 (stability regions over alpha x l/h for k_M x 1.0, 1.13,
  * 1.26, 1.4), D Figs 4-7 (5 % stator eccentricity, nonlinear pull), B Figs 3-6 (frequencies
  * vs the rim offset).
  *

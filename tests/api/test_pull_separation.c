@@ -1,8 +1,8 @@
-/* tests/api/test_pull_separation.c — pull_separation (paper A Fig 5; api/job_calib.c): records
- * of one unit at several excitation levels E, made (api/synth.c) with a 1x load amplitude
- * q(E) = a + b E^2 in a fixed direction (a mechanical, b E^2 magnetic: the pull grows with
- * the square of the flux, proportional to the excitation), must give a and b back; the
- * regression itself is checked against the closed-form least-squares line. */
+/* tests/api/test_pull_separation.c — pull_separation (paper A Fig 5;
+ * api/analysis/calibration/calib_job.c): records of one unit at several excitation levels E, made
+ * (api/synth.c) with a 1x load amplitude q(E) = a + b E^2 in a fixed direction (a mechanical, b E^2
+ * magnetic: the pull grows with the square of the flux, proportional to the excitation), must give
+ * a and b back; the regression itself is checked against the closed-form least-squares line. */
 #include <complex.h>
 #include <math.h>
 #include <stdio.h>
@@ -10,7 +10,7 @@
 
 #include <cjson/cJSON.h>
 
-#include "api/calib_int.h"
+#include "api/analysis/calibration/calib_int.h"
 #include "api/job.h"
 #include "api/plot.h"
 #include "api/synth.h"

@@ -1,6 +1,6 @@
 /* tests/api/test_rub_integrator.c — the "integrator" member of transient and bifurcation
- * requests (api/request_rub.c -> core_transient_params.integrator): both methods reach the
- * closed-form steady unbalance response, bad values are refused with a pointer.
+ * requests (api/analysis/time/rub_request.c -> core_transient_params.integrator): both methods
+ * reach the closed-form steady unbalance response, bad values are refused with a pointer.
  *
  * Unit: tests/api/test_rub_job.c's Jeffcott rotor (rigid disk m = 5 kg on a bearing k to
  * ground, docs/benchmarks.md §3.1 k = 368264.47 N/m, massless stub condensed out), clearance 1 m so

@@ -1,6 +1,6 @@
 /* tests/api/test_rub_job.c — `transient`, `bifurcation` and `reduction` through api_job (JSON
- * unit + request in, result JSON out; api/job_rub.c, api/request_rub.c, api/result_rub.c,
- * api/plot_rub.c with the real core).
+ * unit + request in, result JSON out; api/analysis/time/rub_job.c, api/analysis/time/rub_request.c,
+ * api/analysis/time/rub_result.c, api/plot_rub.c with the real core).
  *
  * The rub unit is tests/core/test_transient.c's Jeffcott rotor written as JSON: a rigid disk
  * m = 5 kg (Jt = 0.01, Jp = 0) at z = 0 with a bearing (k, c) to ground and the turbine on the
@@ -16,9 +16,9 @@
 
 #include <cjson/cJSON.h>
 
+#include "api/analysis/time/rub_int.h"
 #include "api/job.h"
 #include "api/plot.h"
-#include "api/rub_int.h"
 #include "api/unit.h"
 #include "core/eig.h"
 #include "core/fe.h"

@@ -309,12 +309,12 @@ try {
   check('transient summary shown, contact force zero exactly when the orbit stays inside the clearance',
         /Max contact force/.test(tsum) && ((ts.max_contact_force === 0) === (ts.radius_max < small.turbine.clearance)), JSON.stringify(ts));
 
-  // The transient form offers the run-up ramp (request member speed_end_rpm, api/request_rub.c).
+  // The transient form offers the run-up ramp (request member speed_end_rpm, api/analysis/time/rub_request.c).
   await page.selectOption('#an-type', 'transient');
   check('transient form has a speed-end field', await page.isVisible('#tr-speed-end'));
 
   // A two-parameter sweep from the form: 5 x 5 modal points over rim offset l and stator
-  // eccentricity x (api/request_sweep.c); its stability map renders and the grid table has
+  // eccentricity x (api/analysis/sweep/sweep_request.c); its stability map renders and the grid table has
   // one row per value of the second parameter, one cell per value of the first.
   await page.selectOption('#an-type', 'sweep');
   await page.selectOption('#sw-n', '2');
@@ -411,7 +411,7 @@ try {
   // 600 rpm = 10 Hz running speed; Welch bins of 200 Hz / 256 (or finer) put the peak within 1 Hz.
   check('spectrum: a 1x peak near 10 Hz', peaks.some((r) => r[1] === '1x' && Math.abs(Number(r[2]) - 10) < 1), JSON.stringify(peaks));
 
-  // The measurement analyses' forms (api/request_calib.c): calibrate offers its three
+  // The measurement analyses' forms (api/analysis/calibration/calib_request.c): calibrate offers its three
   // parameters (the unit has a generator), pull_separation a multi-select of both records.
   await page.selectOption('#an-type', 'calibrate');
   const calBoxes = await page.$$eval('#ca-params input[type="checkbox"]', (bs) => bs.map((b) => b.value));

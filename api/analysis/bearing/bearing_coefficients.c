@@ -25,7 +25,8 @@ static core_code finish(void *s, char **json, core_err *err)
 
 /* "bearing", "frequency_dependent": api_bearing_request_parse checks the member names */
 static const api_request_shape shape = {API_ANALYSIS_BEARING_COEFFICIENTS, NULL,
-                                        API_SPEEDS_ONE_OR_RANGE, 1, api_bearing_request_parse};
+                                        API_SPEEDS_ONE_OR_RANGE,           1,
+                                        api_bearing_request_parse,         NULL};
 
 /* destroy NULL: the tables are the job's */
 const api_analysis_ops api_bearing_coefficients_ops = {&shape,    create, NULL,

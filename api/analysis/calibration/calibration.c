@@ -1,8 +1,8 @@
 /* api/analysis/calibration/calibration.c — the rows' operations of the calibration analyses
- * over api/job_calib.c (single chunk). Validation builds the job (it checks the records against
- * the model) and drops it. */
+ * over api/analysis/calibration/calib_job.c (single chunk). Validation builds the job (it checks
+ * the records against the model) and drops it. */
 #include "api/analysis/calibration/calibration.h"
-#include "api/calib_int.h"
+#include "api/analysis/calibration/calib_int.h"
 
 static core_code create(const api_job_env *env, void **state, api_report *rep)
 {

@@ -1,7 +1,7 @@
 /* api/analysis/calibration/calibration.h — the model against measurements: model_comparison,
  * calibrate (a least-squares fit of unit parameters) and pull_separation (magnetic pull from
- * records at several excitations). One engine, api/job_calib.c, reads the type from the
- * request; its rows share these operations. */
+ * records at several excitations). One engine, api/analysis/calibration/calib_job.c, reads the type
+ * from the request; its rows share these operations. */
 #ifndef API_ANALYSIS_CALIBRATION_H
 #define API_ANALYSIS_CALIBRATION_H
 

@@ -1,8 +1,8 @@
 /* api/analysis/design/design.c — the rows' operations of ucs, frf and design_report over their
- * engine (api/design_int.h). Their own members are read by api_design_request_parse, which
- * checks the member names itself. */
+ * engine (api/analysis/design/design_int.h). Their own members are read by
+ * api_design_request_parse, which checks the member names itself. */
 #include "api/analysis/design/design.h"
-#include "api/design_int.h"
+#include "api/analysis/design/design_int.h"
 
 static core_code create(const api_job_env *env, void **state, api_report *rep)
 {
@@ -44,12 +44,19 @@ static void destroy(void *s)
     api_design_job_destroy(s);
 }
 
-static const api_request_shape ucs = {API_ANALYSIS_UCS, NULL, API_SPEEDS_NONE, 0,
-                                      api_design_request_parse};
-static const api_request_shape frf = {API_ANALYSIS_FRF, NULL, API_SPEEDS_ONE, 0,
-                                      api_design_request_parse};
-static const api_request_shape report = {API_ANALYSIS_DESIGN_REPORT, NULL, API_SPEEDS_NONE, 0,
-                                         api_design_request_parse};
+/* frees the family's members of the common request */
+static void request_destroy(api_request *req)
+{
+    api_design_request_destroy(req->design);
+}
+
+static const api_request_shape ucs = {API_ANALYSIS_UCS,         NULL,           API_SPEEDS_NONE, 0,
+                                      api_design_request_parse, request_destroy};
+static const api_request_shape frf = {API_ANALYSIS_FRF,         NULL,           API_SPEEDS_ONE, 0,
+                                      api_design_request_parse, request_destroy};
+static const api_request_shape report = {
+    API_ANALYSIS_DESIGN_REPORT, NULL,           API_SPEEDS_NONE, 0,
+    api_design_request_parse,   request_destroy};
 
 const api_analysis_ops api_ucs_ops = {&ucs, create, max_chunks, run_chunk, finish, destroy};
 const api_analysis_ops api_frf_ops = {&frf, create, max_chunks, run_chunk, finish, destroy};

@@ -1,7 +1,7 @@
 /* api/analysis/design/design.h — the design analyses: "ucs" (undamped critical speed map),
  * "frf" (frequency response functions) and "design_report" (the HTML report, whose analyses are
- * jobs of their own). Engines: api/job_ucs.c, api/job_frf.c, api/design_report.c over
- * api/job_design.c. */
+ * jobs of their own). Engines: api/analysis/design/ucs.c, api/analysis/design/frf.c,
+ * api/analysis/design/design_report.c over api/analysis/design/design_job.c. */
 #ifndef API_ANALYSIS_DESIGN_H
 #define API_ANALYSIS_DESIGN_H
 

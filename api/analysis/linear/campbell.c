@@ -11,8 +11,8 @@
 #include "core/mem.h"
 
 static const char *const members[] = {"type", "speed_rpm", "modes", "orders", "solver", NULL};
-static const api_request_shape shape = {API_ANALYSIS_CAMPBELL, members, API_SPEEDS_RANGE, 1,
-                                        api_request_parse_campbell};
+static const api_request_shape shape = {API_ANALYSIS_CAMPBELL,      members, API_SPEEDS_RANGE, 1,
+                                        api_request_parse_campbell, NULL};
 
 typedef struct campbell_state {
     const api_request *req;

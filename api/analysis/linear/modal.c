@@ -8,8 +8,8 @@
 #include "core/mem.h"
 
 static const char *const members[] = {"type", "speed_rpm", "modes", "solver", NULL};
-static const api_request_shape shape = {API_ANALYSIS_MODAL, members, API_SPEEDS_ONE, 1,
-                                        api_request_parse_modal};
+static const api_request_shape shape = {API_ANALYSIS_MODAL,      members, API_SPEEDS_ONE, 1,
+                                        api_request_parse_modal, NULL};
 
 typedef struct modal_state {
     const api_request *req;

@@ -6,8 +6,8 @@
 #include "core/mem.h"
 
 static const char *const members[] = {"type", "speed_rpm", "modes", "continuation_steps", NULL};
-static const api_request_shape shape = {API_ANALYSIS_STATIC, members, API_SPEEDS_ONE, 1,
-                                        api_request_parse_static};
+static const api_request_shape shape = {API_ANALYSIS_STATIC,      members, API_SPEEDS_ONE, 1,
+                                        api_request_parse_static, NULL};
 
 typedef struct static_state {
     const api_request *req;

@@ -10,8 +10,8 @@
 #include "core/unbalance.h"
 
 static const char *const members[] = {"type", "speed_rpm", "nodes", NULL};
-static const api_request_shape shape = {API_ANALYSIS_UNBALANCE_RESPONSE, members, API_SPEEDS_RANGE,
-                                        0, api_request_parse_nodes};
+static const api_request_shape shape = {
+    API_ANALYSIS_UNBALANCE_RESPONSE, members, API_SPEEDS_RANGE, 0, api_request_parse_nodes, NULL};
 
 typedef struct unbalance_state {
     const api_unit *unit;

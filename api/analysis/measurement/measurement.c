@@ -1,7 +1,7 @@
 /* api/analysis/measurement/measurement.c — the rows' operations of the measurement analyses
- * over api/job_meas.c (single chunk: a record is read in one pass). */
+ * over api/analysis/measurement/meas_job.c (single chunk: a record is read in one pass). */
 #include "api/analysis/measurement/measurement.h"
-#include "api/meas_int.h"
+#include "api/analysis/measurement/meas_int.h"
 
 static core_code create(const api_job_env *env, void **state, api_report *rep)
 {

@@ -1,6 +1,7 @@
 /* api/analysis/measurement/measurement.h — the analyses of stored measurement records:
  * bearing_load, spectrum, shaft_loads, bearing_identification (papers A and C). One engine,
- * api/job_meas.c, reads the type from the request; its rows share these operations. */
+ * api/analysis/measurement/meas_job.c, reads the type from the request; its rows share these
+ * operations. */
 #ifndef API_ANALYSIS_MEASUREMENT_H
 #define API_ANALYSIS_MEASUREMENT_H
 

@@ -1,7 +1,7 @@
-/* api/analysis/sweep/sweep.c — the row's operations of "sweep" over api/job_sweep.c. Chunks are
- * rows of the grid. */
+/* api/analysis/sweep/sweep.c — the row's operations of "sweep" over api/analysis/sweep/sweep_job.c.
+ * Chunks are rows of the grid. */
 #include "api/analysis/sweep/sweep.h"
-#include "api/sweep_int.h"
+#include "api/analysis/sweep/sweep_int.h"
 
 static int parse(const cJSON *root, const api_unit *unit, api_request *req, api_report *rep)
 {
@@ -39,6 +39,13 @@ static void destroy(void *s)
     api_sweep_job_destroy(s);
 }
 
-static const api_request_shape shape = {API_ANALYSIS_SWEEP, NULL, API_SPEEDS_NONE, 0, parse};
+/* frees the family's members of the common request */
+static void request_destroy(api_request *req)
+{
+    api_sweep_request_destroy(req->sweep);
+}
+
+static const api_request_shape shape = {API_ANALYSIS_SWEEP, NULL, API_SPEEDS_NONE, 0, parse,
+                                        request_destroy};
 
 const api_analysis_ops api_sweep_ops = {&shape, create, max_chunks, run_chunk, finish, destroy};

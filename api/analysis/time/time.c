@@ -1,8 +1,8 @@
 /* api/analysis/time/time.c — the rows' operations of reduction, transient and bifurcation over
- * their one engine (api/rub_int.h): the request's own members are read by
+ * their one engine (api/analysis/time/rub_int.h): the request's own members are read by
  * api_rub_request_parse, which checks the member names itself. */
 #include "api/analysis/time/time.h"
-#include "api/rub_int.h"
+#include "api/analysis/time/rub_int.h"
 
 static core_code create(const api_job_env *env, void **state, api_report *rep)
 {
@@ -33,12 +33,18 @@ static void destroy(void *s)
     api_rub_job_destroy(s);
 }
 
-static const api_request_shape reduction = {API_ANALYSIS_REDUCTION, NULL, API_SPEEDS_RANGE, 1,
-                                            api_rub_request_parse};
-static const api_request_shape transient = {API_ANALYSIS_TRANSIENT, NULL, API_SPEEDS_ONE, 1,
-                                            api_rub_request_parse};
-static const api_request_shape bifurcation = {API_ANALYSIS_BIFURCATION, NULL, API_SPEEDS_RANGE, 1,
-                                              api_rub_request_parse};
+/* frees the family's members of the common request */
+static void request_destroy(api_request *req)
+{
+    api_rub_request_destroy(req->rub);
+}
+
+static const api_request_shape reduction = {
+    API_ANALYSIS_REDUCTION, NULL, API_SPEEDS_RANGE, 1, api_rub_request_parse, request_destroy};
+static const api_request_shape transient = {
+    API_ANALYSIS_TRANSIENT, NULL, API_SPEEDS_ONE, 1, api_rub_request_parse, request_destroy};
+static const api_request_shape bifurcation = {
+    API_ANALYSIS_BIFURCATION, NULL, API_SPEEDS_RANGE, 1, api_rub_request_parse, request_destroy};
 
 const api_analysis_ops api_reduction_ops = {&reduction, create, max_chunks,
                                             run_chunk,  finish, destroy};

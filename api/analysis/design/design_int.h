@@ -1,9 +1,9 @@
-/* api/design_int.h — private parts of the design-review analyses of api/ (issue 17; STYLE L4):
- * "ucs", the undamped critical speed map (api/job_ucs.c, core/ucs.h, plot api/plot/ucs.c),
- * and "frf", frequency response functions (api/job_frf.c, core/frf.h, plots api/plot/frf.c).
- * They are wired the way the other analyses are (api/request.c, api/job.c, api/plot/table.c call
- * the functions below, one line per dispatch site); api/job_design.c picks ucs or frf.
- * Not for server/.
+/* api/analysis/design/design_int.h — private parts of the design-review analyses of api/ (issue 17;
+ * STYLE L4): "ucs", the undamped critical speed map (api/analysis/design/ucs.c, core/ucs.h, plot
+ * api/plot/ucs.c), and "frf", frequency response functions (api/analysis/design/frf.c, core/frf.h,
+ * plots api/plot/frf.c). They are wired the way the other analyses are (api/request.c, api/job.c,
+ * api/plot/table.c call the functions below, one line per dispatch site);
+ * api/analysis/design/design_job.c picks ucs or frf. Not for server/.
  *
  * Requests (docs/API.md "Analysis requests"; api/openapi.yaml UcsRequest, FrfRequest):
  *   {"type":"ucs","stiffness":{"from","to","steps"} (N/m, log-spaced, both ends included),
@@ -15,10 +15,10 @@
  *    "input":{"at","direction"}, "outputs":[{"at","direction"}, ...], "bearings"?}
  *   {"type":"design_report", "source"?: text shown as the report's input (the server writes
  *    "unit 7 revision 3 (hydrorotor 1.2.0)"), at most API_MAX_REPORT_SOURCE bytes}: the
- *   report of api/design_report.h rendered by the job (a worker, never an HTTP thread:
- *    STYLE T3); its result is {"type":"design_report","html":"<!DOCTYPE html>..."}
- *   `at`: a rigid body or bearing name, "generator", "turbine", or a node index;
- *   `direction`: "x", "y", "rx", "ry". */
+ *   report of api/analysis/design/design_report.h rendered by the job (a worker, never an HTTP
+ * thread: STYLE T3); its result is {"type":"design_report","html":"<!DOCTYPE html>..."} `at`: a
+ * rigid body or bearing name, "generator", "turbine", or a node index; `direction`: "x", "y", "rx",
+ * "ry". */
 #ifndef API_DESIGN_INT_H
 #define API_DESIGN_INT_H
 
@@ -96,7 +96,8 @@ core_code api_design_run_chunk(api_design_job *job,
                                core_err *err);
 core_code api_design_finish(api_design_job *job, char **json, core_err *err);
 
-/* The per-analysis halves (api/job_ucs.c, api/job_frf.c); api_design_* dispatch to them. */
+/* The per-analysis halves (api/analysis/design/ucs.c, api/analysis/design/frf.c); api_design_*
+ * dispatch to them. */
 typedef struct api_ucs_job api_ucs_job;
 core_code api_ucs_job_create(const api_unit *unit,
                              const core_model *model,

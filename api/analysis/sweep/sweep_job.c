@@ -1,4 +1,4 @@
-/* api/job_sweep.c — running `sweep` jobs (api/sweep_int.h).
+/* api/analysis/sweep/sweep_job.c — running `sweep` jobs (api/analysis/sweep/sweep_int.h).
  *
  * The unit document is parsed once at creation; every chunk works on its own deep copy, in
  * which it overwrites the swept numbers per point (the addressed items are found once per
@@ -13,9 +13,9 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "api/analysis/sweep/sweep_int.h"
 #include "api/bearing_int.h"
 #include "api/json_check.h"
-#include "api/sweep_int.h"
 #include "core/eig.h"
 #include "core/fe.h"
 #include "core/linearize.h"

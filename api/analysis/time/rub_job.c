@@ -1,10 +1,11 @@
-/* api/job_rub.c — running `reduction`, `transient` and `bifurcation` jobs (api/rub_int.h).
+/* api/analysis/time/rub_job.c — running `reduction`, `transient` and `bifurcation` jobs
+ * (api/analysis/time/rub_int.h).
  *
  * reduction: every chunk makes its own core_reduce (the transformation T is formed from M and
  *   K assembled at the range's first speed and kept over the range, as paper F reduces once;
  *   every chunk forms the same T, so the result does not depend on the split), then per speed
  *   the full model's modes (core_eig_modes) and the reduced system's (core_reduce_assemble +
- *   core_eig_modes_matrices). Modes are matched in api/result_rub.c.
+ *   core_eig_modes_matrices). Modes are matched in api/analysis/time/rub_result.c.
  * transient: one simulation (chunk 0), made at job creation so that setup errors (contact on
  *   a massless turbine node, a singular reduced mass matrix) are refused with 422.
  * bifurcation: per chunk a contiguous speed segment [k n / N, (k + 1) n / N). Within a segment
@@ -22,9 +23,9 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "api/analysis/time/rub_int.h"
 #include "api/json_check.h"
 #include "api/result.h"
-#include "api/rub_int.h"
 #include "api/units.h"
 #include "core/eig.h"
 #include "core/mem.h"

@@ -1,13 +1,14 @@
-/* api/calib_int.h — private parts of the model-against-measurement analyses of api/
- * (request_calib.c, job_calib.c, api/plot/calibration.c; STYLE L4): model_comparison, calibrate and
- * pull_separation (issue 7; MODEL §4, §5, §9; paper A Fig 5; T §1.6, §7.1). Not for server/.
+/* api/analysis/calibration/calib_int.h — private parts of the model-against-measurement analyses of
+ * api/ (calib_request.c, calib_job.c, api/plot/calibration.c; STYLE L4): model_comparison,
+ * calibrate and pull_separation (issue 7; MODEL §4, §5, §9; paper A Fig 5; T §1.6, §7.1). Not for
+ * server/.
  *
- * The measured loads of a record are those of the bearing_load analysis (api/job_meas.c, run
- * here on the record and its standstill reference): per bearing the static load (mean x, y)
- * and the 1x complex amplitudes X, Y with f(t) = Re(X e^{i Omega t}), t from the record's
- * first sample. The model's loads are the static solution (core/static.h: stator
- * eccentricity, lateral turbine force, pull) at the record's speed plus the unbalance
- * response (core/unbalance.h) at that speed: the force the shaft puts on each bearing. */
+ * The measured loads of a record are those of the bearing_load analysis
+ * (api/analysis/measurement/meas_job.c, run here on the record and its standstill reference): per
+ * bearing the static load (mean x, y) and the 1x complex amplitudes X, Y with f(t) = Re(X e^{i
+ * Omega t}), t from the record's first sample. The model's loads are the static solution
+ * (core/static.h: stator eccentricity, lateral turbine force, pull) at the record's speed plus the
+ * unbalance response (core/unbalance.h) at that speed: the force the shaft puts on each bearing. */
 #ifndef API_CALIB_INT_H
 #define API_CALIB_INT_H
 

@@ -1,4 +1,5 @@
-/* api/job_calib.c — model_comparison, calibrate and pull_separation (api/calib_int.h).
+/* api/analysis/calibration/calib_job.c — model_comparison, calibrate and pull_separation
+ * (api/analysis/calibration/calib_int.h).
  *
  * calibrate: damped least squares (Levenberg-Marquardt, Marquardt's diagonal scaling) on the
  * residual r(p) = model loads - measured loads, per measured bearing [static x, static y,
@@ -23,9 +24,9 @@
 
 #include <cjson/cJSON.h>
 
-#include "api/calib_int.h"
+#include "api/analysis/calibration/calib_int.h"
+#include "api/analysis/measurement/meas_int.h"
 #include "api/json_build.h"
-#include "api/meas_int.h"
 #include "core/fe.h"
 #include "core/linearize.h"
 #include "core/lsq.h"

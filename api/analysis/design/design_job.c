@@ -1,12 +1,12 @@
-/* api/job_design.c — the design-review analyses ucs, frf and design_report (api/design_int.h):
- * request and job dispatch between api/job_ucs.c and api/job_frf.c, what both share
- * (component names to nodes), and the design_report job, which renders api/design_report.h on
- * the thread that runs its chunk. */
+/* api/analysis/design/design_job.c — the design-review analyses ucs, frf and design_report
+ * (api/analysis/design/design_int.h): request and job dispatch between api/analysis/design/ucs.c
+ * and api/analysis/design/frf.c, what both share (component names to nodes), and the design_report
+ * job, which renders api/analysis/design/design_report.h on the thread that runs its chunk. */
 #include <stdio.h>
 #include <string.h>
 
-#include "api/design_int.h"
-#include "api/design_report.h"
+#include "api/analysis/design/design_int.h"
+#include "api/analysis/design/design_report.h"
 #include "api/job.h"
 #include "api/json_build.h"
 #include "api/json_check.h"

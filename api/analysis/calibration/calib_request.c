@@ -1,26 +1,24 @@
-/* api/request_calib.c — requests of model_comparison, calibrate and pull_separation
- * (api/calib_int.h). Members:
- *   common:      "type", "measurement_id" | "measurement", "reference_measurement_id" |
- *                "reference" (standstill record for the pre-load), "lowpass_hz" (passed to
- *                bearing_load; default its 30 Hz)
- *   calibrate:   "parameters" (non-empty subset of "stator_eccentricity", "unbalance",
- *                "bearing_stiffness_scale"), "body" (rigid body of the unbalance; required
- *                with "unbalance"), "bearings" (bearings whose k is scaled; default all),
- *                "max_iter" (50), "tol" (1e-10, relative step and residual change)
- *   pull_separation: "measurement_ids" [ids] | "measurements" [records] (>= 2, each with
- *                "excitation"), "quantity" ("1x" default: the 1x orbit's major semi-axis;
- *                "static": the static load magnitude), reference as above. */
+/* api/analysis/calibration/calib_request.c — requests of model_comparison, calibrate and
+ * pull_separation (api/analysis/calibration/calib_int.h). Members: common:      "type",
+ * "measurement_id" | "measurement", "reference_measurement_id" | "reference" (standstill record for
+ * the pre-load), "lowpass_hz" (passed to bearing_load; default its 30 Hz) calibrate:   "parameters"
+ * (non-empty subset of "stator_eccentricity", "unbalance", "bearing_stiffness_scale"), "body"
+ * (rigid body of the unbalance; required with "unbalance"), "bearings" (bearings whose k is scaled;
+ * default all), "max_iter" (50), "tol" (1e-10, relative step and residual change) pull_separation:
+ * "measurement_ids" [ids] | "measurements" [records] (>= 2, each with "excitation"), "quantity"
+ * ("1x" default: the 1x orbit's major semi-axis; "static": the static load magnitude), reference as
+ * above. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include <cjson/cJSON.h>
 
+#include "api/analysis/calibration/calib_int.h"
+#include "api/record_int.h"
 #include "api/bearing_int.h"
-#include "api/calib_int.h"
 #include "api/json_check.h"
 #include "api/limits.h"
-#include "api/meas_int.h"
 #include "core/mem.h"
 
 static const char *const type_names[] = {"model_comparison", "calibrate", "pull_separation"};

@@ -1,5 +1,5 @@
-/* api/job_ucs.c — the "ucs" analysis, undamped critical speed map (issue 17; core/ucs.h):
- * request members, the job and its result document (api/design_int.h).
+/* api/analysis/design/ucs.c — the "ucs" analysis, undamped critical speed map (issue 17;
+ * core/ucs.h): request members, the job and its result document (api/analysis/design/design_int.h).
  *
  * Result:
  *   {"stiffness": [k...] (N/m),
@@ -16,7 +16,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "api/design_int.h"
+#include "api/analysis/design/design_int.h"
 #include "api/json_build.h"
 #include "api/json_check.h"
 #include "api/result.h"

@@ -1,13 +1,14 @@
-/* api/request_sweep.c — the members of a `sweep` request (api/sweep_int.h lists them).
- * Errors are reported by JSON Pointer into the request; whether a parameter's pointer
- * addresses a number of the unit is api/job_sweep.c's check (it needs the unit document). */
+/* api/analysis/sweep/sweep_request.c — the members of a `sweep` request
+ * (api/analysis/sweep/sweep_int.h lists them). Errors are reported by JSON Pointer into the
+ * request; whether a parameter's pointer addresses a number of the unit is
+ * api/analysis/sweep/sweep_job.c's check (it needs the unit document). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
+#include "api/analysis/sweep/sweep_int.h"
 #include "api/json_check.h"
 #include "api/limits.h"
-#include "api/sweep_int.h"
 #include "api/units.h"
 #include "core/mem.h"
 
@@ -20,7 +21,8 @@ void api_sweep_request_destroy(struct api_sweep_request *r)
     core_free(r);
 }
 
-/* Pointer i of p (checked to be a pointer; where it points is api/job_sweep.c's check). */
+/* Pointer i of p (checked to be a pointer; where it points is api/analysis/sweep/sweep_job.c's
+ * check). */
 static void set_pointer(
     api_sweep_param *p, size_t i, const char *s, const char *ptr, const char *key, api_report *rep)
 {

@@ -1,4 +1,5 @@
-/* api/result_sweep.c — the result document of a `sweep` (api/sweep_int.h):
+/* api/analysis/sweep/sweep_result.c — the result document of a `sweep`
+ * (api/analysis/sweep/sweep_int.h):
  *
  *   {"type": "sweep", "analysis": "static" | "modal", "speed_rpm": N, "modes": n,
  *    "parameters": [{"pointer": p | "pointers": [...], "values": [...]}, ...],
@@ -17,9 +18,9 @@
 #include <math.h>
 #include <string.h>
 
+#include "api/analysis/sweep/sweep_int.h"
 #include "api/job.h"
 #include "api/json_build.h"
-#include "api/sweep_int.h"
 #include "core/mem.h"
 
 typedef struct jb {

@@ -1,8 +1,9 @@
-/* api/sweep_int.h — private seam of the `sweep` analysis (issue 4): one or two unit
+/* api/analysis/sweep/sweep_int.h — private seam of the `sweep` analysis (issue 4): one or two unit
  * parameters addressed by JSON Pointer (RFC 6901) into the unit document, a `static` or
  * `modal` analysis per grid point. api/request.c, api/job.c and api/plot/table.c call these for the
- * type; everything else lives in api/request_sweep.c, api/job_sweep.c, api/result_sweep.c and
- * api/plot/sweep.c. Not for use outside api/ (STYLE L4).
+ * type; everything else lives in api/analysis/sweep/sweep_request.c,
+ * api/analysis/sweep/sweep_job.c, api/analysis/sweep/sweep_result.c and api/plot/sweep.c. Not for
+ * use outside api/ (STYLE L4).
  *
  * Request (defaults in brackets):
  *   {"type": "sweep",
@@ -95,11 +96,12 @@ core_code api_sweep_run_chunk(api_sweep_job *job,
                               void *ctx,
                               core_err *err);
 
-/* After every chunk: the result JSON (api/result_sweep.c shapes), caller frees with
+/* After every chunk: the result JSON (api/analysis/sweep/sweep_result.c shapes), caller frees with
  * api_free. CORE_E_INTERNAL when a point has not run. */
 core_code api_sweep_finish(api_sweep_job *job, char **json, core_err *err);
 
-/* ---- points and the result document (api/result_sweep.c) ----------------------------- */
+/* ---- points and the result document (api/analysis/sweep/sweep_result.c)
+ * ----------------------------- */
 
 /* Outcome of one grid point. */
 typedef struct api_sweep_point {

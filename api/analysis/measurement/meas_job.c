@@ -1,7 +1,7 @@
-/* api/job_meas.c — the measurement analyses (MODEL §9; T 38–45; papers A, C): bearing loads
- * from spoke strains or load cells with pre-load and temperature compensation and zero-phase
- * filtering, Welch spectra with labelled peaks, shaft loads from strain telemetry, bearing
- * k, c identification. One chunk; results serialised here with cJSON.
+/* api/analysis/measurement/meas_job.c — the measurement analyses (MODEL §9; T 38–45; papers A, C):
+ * bearing loads from spoke strains or load cells with pre-load and temperature compensation and
+ * zero-phase filtering, Welch spectra with labelled peaks, shaft loads from strain telemetry,
+ * bearing k, c identification. One chunk; results serialised here with cJSON.
  *
  * Pairing rules (documented in readme_measurements.md):
  *   - a temperature_strain channel of a bearing with the angle_deg of a spoke compensates
@@ -23,9 +23,9 @@
 
 #include <cjson/cJSON.h>
 
+#include "api/analysis/measurement/meas_int.h"
 #include "api/json_build.h"
 #include "api/json_check.h"
-#include "api/meas_int.h"
 #include "api/units.h"
 #include "core/filter.h"
 #include "core/identify.h"

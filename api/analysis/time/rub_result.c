@@ -1,5 +1,5 @@
-/* api/result_rub.c — result documents of `reduction`, `transient`, `bifurcation`
- * (api/rub_int.h). SI values bare, rpm / Hz in the names; node indices 0-based.
+/* api/analysis/time/rub_result.c — result documents of `reduction`, `transient`, `bifurcation`
+ * (api/analysis/time/rub_int.h). SI values bare, rpm / Hz in the names; node indices 0-based.
  *
  * reduction:
  *   {"speed_rpm": [...], "method": "guyan" | "irs" | "iterated_irs", "iterations",
@@ -53,8 +53,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "api/analysis/time/rub_int.h"
 #include "api/json_build.h"
-#include "api/rub_int.h"
 #include "api/units.h"
 #include "core/eig.h"
 #include "core/mem.h"

@@ -1,4 +1,5 @@
-/* api/design_report.c — the printable design report (api/design_report.h).
+/* api/analysis/design/design_report.c — the printable design report
+ * (api/analysis/design/design_report.h).
  *
  * The analyses are ordinary jobs (api/job.h), run serially on one thread and rendered with the
  * plots of api/plot.h; the tables are read back from the result documents, so the report shows
@@ -7,7 +8,7 @@
  * under magnetic pull (static: hub offset, stability) and a rub check (turbine clearance
  * against the static offset plus the unbalance orbit at the runner) are tabulated from the same
  * analyses; those two are optional: when their analysis fails the report says why. */
-#include "api/design_report.h"
+#include "api/analysis/design/design_report.h"
 
 #include <math.h>
 #include <stdarg.h>

@@ -1,5 +1,6 @@
-/* api/job_frf.c — the "frf" analysis, frequency response functions at a fixed spin (issue 17;
- * core/frf.h): request members, the job and its result document (api/design_int.h).
+/* api/analysis/design/frf.c — the "frf" analysis, frequency response functions at a fixed spin
+ * (issue 17; core/frf.h): request members, the job and its result document
+ * (api/analysis/design/design_int.h).
  *
  * Result:
  *   {"speed_rpm": spin, "frequency_hz": [...],
@@ -16,7 +17,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "api/design_int.h"
+#include "api/analysis/design/design_int.h"
 #include "api/json_build.h"
 #include "api/json_check.h"
 #include "api/units.h"

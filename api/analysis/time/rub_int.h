@@ -1,7 +1,8 @@
-/* api/rub_int.h — private seam of the turbine-rub analyses (issue 5, paper F): `reduction`,
- * `transient` and `bifurcation`. api/request.c, api/job.c and api/plot/table.c call these for the
- * three types; everything else lives in api/request_rub.c, api/job_rub.c, api/result_rub.c
- * and api/plot/rub.c. Not for use outside api/ (STYLE L4).
+/* api/analysis/time/rub_int.h — private seam of the turbine-rub analyses (issue 5, paper F):
+ * `reduction`, `transient` and `bifurcation`. api/request.c, api/job.c and api/plot/table.c call
+ * these for the three types; everything else lives in api/analysis/time/rub_request.c,
+ * api/analysis/time/rub_job.c, api/analysis/time/rub_result.c and api/plot/rub.c. Not for use
+ * outside api/ (STYLE L4).
  *
  * Requests (speeds in rpm as everywhere; defaults in brackets):
  *   reduction:   {"type", "speed_rpm": {from, to, steps}, "method": "guyan" | "irs" |
@@ -129,10 +130,12 @@ core_code api_rub_run_chunk(api_rub_job *job,
                             void *ctx,
                             core_err *err);
 
-/* After every chunk: the result JSON (api/result_rub.c shapes), caller frees with api_free. */
+/* After every chunk: the result JSON (api/analysis/time/rub_result.c shapes), caller frees with
+ * api_free. */
 core_code api_rub_finish(api_rub_job *job, char **json, core_err *err);
 
-/* ---- result documents (api/result_rub.c) --------------------------------------------- */
+/* ---- result documents (api/analysis/time/rub_result.c)
+ * --------------------------------------------- */
 
 /* One reported point of a transient: its name, node, z. */
 typedef struct api_rub_point {

@@ -1,6 +1,5 @@
-/* api/meas_int.h — private parts shared by the measurement files of api/ (measurement.c,
- * request_meas.c, job_meas.c, result_meas.c; plots in api/plot/measurement.c; STYLE L4). Not for
- * server/. */
+/* api/analysis/measurement/meas_int.h — private parts shared by the measurement analyses
+ * (meas_request.c, meas_job.c; plots in api/plot/measurement.c; STYLE L4). Not for server/. */
 #ifndef API_MEAS_INT_H
 #define API_MEAS_INT_H
 
@@ -9,29 +8,12 @@
 #include <cjson/cJSON.h>
 
 #include "api/measurement.h"
+#include "api/record_int.h"
 #include "api/report.h"
 #include "api/unit.h"
 #include "core/err.h"
 #include "core/progress.h"
 #include "core/unit.h"
-
-/* Parse the record object obj found at JSON Pointer ptr ("" for a document, "/measurement"
- * inline in a request). with_samples 0: metadata only (CSV upload, stored metadata): channel
- * "samples" must be absent and the arrays are left NULL. u may be NULL (no bearing check).
- * CORE_OK and *out, else *out NULL and errors in rep. */
-core_code api_meas_parse_item(const cJSON *obj,
-                              const char *ptr,
-                              const core_unit *u,
-                              int with_samples,
-                              api_measurement **out,
-                              api_report *rep);
-
-/* Index of the channel called name in m, or (size_t)-1. */
-size_t api_meas_channel_index(const api_measurement *m, const char *name);
-
-/* Is type one of the measurement analyses (bearing_load, spectrum, shaft_loads,
- * bearing_identification)? */
-int api_meas_type_known(const char *type);
 
 /* Plots and tables of the measurement analyses (api/plot/measurement.c). */
 const char *const *api_plot_meas_names(const char *type);
@@ -43,7 +25,7 @@ core_code api_plot_meas_svg(const char *type,
                             core_err *err);
 core_code api_csv_meas(const char *type, const cJSON *result, char **csv, core_err *err);
 
-/* ---- measurement analyses (request_meas.c, job_meas.c) ---------------------------------- */
+/* ---- measurement analyses (meas_request.c, meas_job.c) ---------------------------------- */
 
 typedef enum api_meas_type {
     API_MEAS_BEARING_LOAD = 0,

@@ -1,6 +1,7 @@
-/* api/design_report.h — the printable design report of a unit (issue 17): one self-contained
- * HTML page (inline SVG, inline print stylesheet, no external assets) from the analyses a
- * design review runs, computed here in the caller's thread (api/design_report.c). */
+/* api/analysis/design/design_report.h — the printable design report of a unit (issue 17): one
+ * self-contained HTML page (inline SVG, inline print stylesheet, no external assets) from the
+ * analyses a design review runs, computed here in the caller's thread
+ * (api/analysis/design/design_report.c). */
 #ifndef API_DESIGN_REPORT_H
 #define API_DESIGN_REPORT_H
 

@@ -1,14 +1,15 @@
-/* api/request_rub.c — the members of `reduction`, `transient` and `bifurcation` requests
- * (api/rub_int.h lists them with their defaults). speed_rpm and modes are read by
- * api/request.c; everything here reports errors by JSON Pointer into the request. Checks that
- * need the mesh (node indices, the length of a given initial state) are api/job_rub.c's. */
+/* api/analysis/time/rub_request.c — the members of `reduction`, `transient` and `bifurcation`
+ * requests (api/analysis/time/rub_int.h lists them with their defaults). speed_rpm and modes are
+ * read by api/request.c; everything here reports errors by JSON Pointer into the request. Checks
+ * that need the mesh (node indices, the length of a given initial state) are
+ * api/analysis/time/rub_job.c's. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
+#include "api/analysis/time/rub_int.h"
 #include "api/json_check.h"
 #include "api/limits.h"
-#include "api/rub_int.h"
 #include "core/contact.h"
 #include "core/mem.h"
 #include "core/transient.h"
@@ -112,7 +113,7 @@ parse_reduction(const cJSON *obj, const char *ptr, api_rub_reduction *red, api_r
         return 0;
     }
     /* whole shaft nodes (4 DOFs each) plus any bearing-support DOFs: checked against the
-     * model in api/job_rub.c make_masters */
+     * model in api/analysis/time/rub_job.c make_masters */
     red->masters = nodes ? API_RUB_MASTERS_NODES : API_RUB_MASTERS_DOFS;
     red->n_list = n;
     return index_list(arr, ap, n, nodes ? API_MAX_NODES : API_MAX_NODES * CORE_DOF_PER_NODE,

@@ -1,5 +1,5 @@
-/* api/request_meas.c — measurement analysis requests (bearing_load, spectrum, shaft_loads,
- * bearing_identification; docs/API.md "Measurements", issue 7) -> api_meas_request.
+/* api/analysis/measurement/meas_request.c — measurement analysis requests (bearing_load, spectrum,
+ * shaft_loads, bearing_identification; docs/API.md "Measurements", issue 7) -> api_meas_request.
  *
  * Common members: "type", "measurement_id" or inline "measurement", and for the load-based
  * types "reference_measurement_id" or inline "reference" (the standstill record for the
@@ -22,9 +22,9 @@
 
 #include <cjson/cJSON.h>
 
+#include "api/analysis/measurement/meas_int.h"
 #include "api/json_check.h"
 #include "api/limits.h"
-#include "api/meas_int.h"
 #include "core/mem.h"
 
 static const char *const type_names[] = {"bearing_load", "spectrum", "shaft_loads",
@@ -33,14 +33,6 @@ static const char *const type_names[] = {"bearing_load", "spectrum", "shaft_load
 const char *api_meas_type_name(api_meas_type t)
 {
     return (size_t)t < 4 ? type_names[t] : "unknown";
-}
-
-int api_meas_type_known(const char *type)
-{
-    for (size_t i = 0; type && i < 4; i++)
-        if (strcmp(type, type_names[i]) == 0)
-            return 1;
-    return 0;
 }
 
 void api_meas_request_destroy(api_meas_request *r)
