@@ -108,24 +108,4 @@ core_code api_bearing_job_finish(const api_bearing_job *bj, char **json, core_er
  * CORE_E_NONFINITE, CORE_E_INTERNAL for a document that is not an object). */
 core_code api_bearing_job_annotate(const api_bearing_job *bj, char **json, core_err *err);
 
-/* ---- plots (api/plot/bearing.c) ------------------------------------------------------ */
-
-/* NULL-terminated plot names of a bearing_coefficients result. */
-const char *const *api_plot_bearing_names(void);
-
-/* Render plot ("bearing-coefficients" or "pressure") of a bearing_coefficients result.
- * which: 1-based bearing for "bearing-coefficients" (0 = first). *svg: api_free. */
-core_code
-api_plot_bearing(const cJSON *result, const char *plot, size_t which, char **svg, core_err *err);
-
-/* CSV table of a bearing_coefficients result: one row per bearing and speed. */
-core_code api_csv_bearing(const cJSON *result, char **csv, core_err *err);
-
-/* "bearing-layout" of a bearing_coefficients result (api/plot/bearing_layout.c, T Fig 4 a):
- * bearing `which` (1-based, 0 = first) drawn with its pads, pivots, load direction and the
- * journal centre at the result's highest speed, the clearance exaggerated. Needs the
- * bearing's "geometry" member. *svg: api_free. CORE_E_INVALID (where "plot") for a result
- * without it, CORE_E_NOMEM. */
-core_code api_plot_bearing_layout(const cJSON *result, size_t which, char **svg, core_err *err);
-
 #endif

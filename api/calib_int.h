@@ -146,16 +146,4 @@ core_code api_calib_line(const double *x,
                          double *r2,
                          core_err *err);
 
-/* Plots of these analyses (api/plot/calibration.c). */
-const char *const *api_plot_calib_names(const char *type);
-core_code api_plot_calib_svg(const char *type,
-                             const cJSON *result,
-                             const char *unit_name,
-                             const char *plot,
-                             char **svg,
-                             core_err *err);
-/* CSV table of such a result: per bearing measured and model rows, or the regression
- * points. CORE_OK and *csv (api_free). */
-core_code api_csv_calib(const char *type, const cJSON *result, char **csv, core_err *err);
-
 #endif

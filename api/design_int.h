@@ -1,7 +1,7 @@
 /* api/design_int.h — private parts of the design-review analyses of api/ (issue 17; STYLE L4):
  * "ucs", the undamped critical speed map (api/job_ucs.c, core/ucs.h, plot api/plot/ucs.c),
  * and "frf", frequency response functions (api/job_frf.c, core/frf.h, plots api/plot/frf.c).
- * They are wired the way the other analyses are (api/request.c, api/job.c, api/plot/table.c call
+ * They are wired the way the other analyses are (api/request.c, api/job.c call
  * the functions below, one line per dispatch site); api/job_design.c picks ucs or frf.
  * Not for server/.
  *
@@ -27,7 +27,6 @@
 #include <cjson/cJSON.h>
 
 #include "api/limits.h"
-#include "api/plot/plots.h"
 #include "api/report.h"
 #include "api/request.h"
 #include "api/unit.h"
@@ -128,17 +127,5 @@ size_t api_design_resolve_node(const api_unit *unit,
                                const api_point *at,
                                const char *ptr,
                                api_report *rep);
-
-/* ---- plots (api/plot/ucs.c, api/plot/frf.c) --------------------------------------------- */
-
-/* NULL-terminated plot names of a ucs / frf result; NULL for other types. */
-const char *const *api_design_plot_names(const char *type);
-core_code api_design_plot(
-    const api_plot_in *in, const char *type, const char *plot, char **svg, core_err *err);
-core_code api_design_csv(const char *type, const cJSON *result, char **csv, core_err *err);
-core_code api_plot_ucs(const api_plot_in *in, char **svg, core_err *err);
-core_code api_csv_ucs(const cJSON *result, char **csv, core_err *err);
-core_code api_plot_frf(const api_plot_in *in, int nyquist, char **svg, core_err *err);
-core_code api_csv_frf(const cJSON *result, char **csv, core_err *err);
 
 #endif

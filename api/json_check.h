@@ -23,9 +23,9 @@
 
 #include <cjson/cJSON.h>
 
+#include "api/limits.h"
 #include "api/report.h"
 
-#define API_PTR_MAX    96     /* == sizeof(core_err.where) */
 #define API_DETAIL_SEP "\x1f" /* ASCII unit separator, see above */
 
 typedef enum api_need { API_OPTIONAL = 0, API_REQUIRED } api_need;

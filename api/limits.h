@@ -91,6 +91,16 @@
 
 #define API_MAX_BLADES 1000 /* turbine blade count (an integer sanity bound, no memory) */
 
+/* Bytes of a JSON Pointer the api reports or reads back (api/json_check.h; a sweep's
+ * parameter pointers, shown again by api/plot/sweep.c): == sizeof(core_err.where). */
+#define API_PTR_MAX 96
+
+/* A sweep's grid points (201 x 201) and the lowest frequencies kept per point
+ * (api/sweep_int.h): the result holds every point, so its plots (api/plot/sweep.c) size their
+ * grids and frequency lines by the same caps. */
+#define API_SWEEP_MAX_POINTS 40401
+#define API_SWEEP_MAX_MODES  16
+
 /* Top of a Campbell plot's frequency axis (?fmax_hz=, api/plot.h): 100 kHz is far above any
  * rotor mode of a hydropower unit; a bound keeps the axis arithmetic and tick count sane. */
 #define API_PLOT_MAX_FMAX_HZ 1e5

@@ -33,16 +33,6 @@ size_t api_meas_channel_index(const api_measurement *m, const char *name);
  * bearing_identification)? */
 int api_meas_type_known(const char *type);
 
-/* Plots and tables of the measurement analyses (api/plot/measurement.c). */
-const char *const *api_plot_meas_names(const char *type);
-core_code api_plot_meas_svg(const char *type,
-                            const cJSON *result,
-                            const char *unit_name,
-                            const char *plot,
-                            char **svg,
-                            core_err *err);
-core_code api_csv_meas(const char *type, const cJSON *result, char **csv, core_err *err);
-
 /* ---- measurement analyses (request_meas.c, job_meas.c) ---------------------------------- */
 
 typedef enum api_meas_type {

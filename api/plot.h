@@ -8,6 +8,8 @@
 
 #include "core/err.h"
 
+struct cJSON; /* <cjson/cJSON.h>: api_plot_describe fills one */
+
 /* Names of the plots a result of analysis type `type` offers ("campbell", "stability",
  * "root-locus", "mode-shape", "response", ...), NULL-terminated static array; NULL for an
  * unknown type. */
@@ -79,6 +81,21 @@ int api_plot_offered(const char *type,
                      const char *plot,
                      const char *result_json,
                      size_t result_len);
+
+/* The analysis types with plots or a table, in the plot table's order (api/plot/table.c): the
+ * i-th type's name, NULL past the last. With api_plot_names and api_plot_describe, what the
+ * dashboard needs to know of a type's plots (GET /api/v1/analyses). */
+const char *api_plot_type_at(size_t i);
+
+/* Add the plot room's part of a type's description to the JSON object obj:
+ *   "plots": [{"name": "campbell", "options": ["fmax_hz", "fmax_rpm"], "optional": false},
+ *             ...]  (api_plot_names' order; "options": the query parameters the plot honours,
+ *                   of api_plot_query_names; "optional": only some results offer it, as
+ *                   api_plot_offered tells for a stored result: support plots, stability map),
+ *   "csv": true     (api_result_csv gives a table for the type)
+ * A type without plots or table (unknown, design_report) gets "plots": [] and "csv": false.
+ * CORE_OK, or CORE_E_NOMEM (obj may then hold part of the description; the caller deletes it). */
+core_code api_plot_describe(const char *type, struct cJSON *obj, core_err *err);
 
 /* The result as a CSV table (header row, SI/rpm/Hz units in the column names). CORE_OK:
  * *csv NUL-terminated, caller frees with api_free. */

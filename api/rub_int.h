@@ -1,5 +1,5 @@
 /* api/rub_int.h — private seam of the turbine-rub analyses (issue 5, paper F): `reduction`,
- * `transient` and `bifurcation`. api/request.c, api/job.c and api/plot/table.c call these for the
+ * `transient` and `bifurcation`. api/request.c and api/job.c call these for the
  * three types; everything else lives in api/request_rub.c, api/job_rub.c, api/result_rub.c
  * and api/plot/rub.c. Not for use outside api/ (STYLE L4).
  *
@@ -32,7 +32,6 @@
 
 #include <cjson/cJSON.h>
 
-#include "api/plot/plots.h"
 #include "api/report.h"
 #include "api/request.h"
 #include "api/unit.h"
@@ -211,15 +210,5 @@ core_code api_rub_result_bifurcation(const api_rub_bifurcation_out *o, char **js
  * |pts[k + p] - pts[k]|_inf <= tol for every k, or 0 (LoC) — also when n <= 2 max_p points
  * are too few to tell (then the largest p checked is n / 2). */
 int api_rub_period(const double *pts, size_t n, size_t dim, int max_p, double tol);
-
-/* ---- plots and tables (api/plot/rub.c) ------------------------------------------------ */
-
-/* Plot names of the three types (NULL-terminated static arrays), NULL for other types. */
-const char *const *api_rub_plot_names(const char *type);
-/* Render plot of a result of type (one of the three, plot one of its names). */
-core_code
-api_rub_plot(const api_plot_in *in, const char *type, const char *plot, char **svg, core_err *err);
-/* CSV of a result of type. */
-core_code api_rub_csv(const char *type, const cJSON *result, char **csv, core_err *err);
 
 #endif

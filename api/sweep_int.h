@@ -1,6 +1,6 @@
 /* api/sweep_int.h — private seam of the `sweep` analysis (issue 4): one or two unit
  * parameters addressed by JSON Pointer (RFC 6901) into the unit document, a `static` or
- * `modal` analysis per grid point. api/request.c, api/job.c and api/plot/table.c call these for the
+ * `modal` analysis per grid point. api/request.c and api/job.c call these for the
  * type; everything else lives in api/request_sweep.c, api/job_sweep.c, api/result_sweep.c and
  * api/plot/sweep.c. Not for use outside api/ (STYLE L4).
  *
@@ -25,7 +25,7 @@
 #include <cjson/cJSON.h>
 
 #include "api/json_check.h"
-#include "api/plot/plots.h"
+#include "api/limits.h"
 #include "api/report.h"
 #include "api/request.h"
 #include "api/unit.h"
@@ -33,11 +33,9 @@
 #include "core/progress.h"
 
 #define API_SWEEP_MAX_PARAMS   2
-#define API_SWEEP_MAX_VALUES   1001  /* values per parameter */
-#define API_SWEEP_MAX_POINTS   40401 /* grid points (201 x 201) */
-#define API_SWEEP_MAX_MODES    16    /* frequencies kept per point */
-#define API_SWEEP_MAX_BEARINGS 16    /* bearing loads kept per point */
-#define API_SWEEP_MAX_LINKED   4     /* pointers per parameter ("pointers") */
+#define API_SWEEP_MAX_VALUES   1001 /* values per parameter */
+#define API_SWEEP_MAX_BEARINGS 16   /* bearing loads kept per point */
+#define API_SWEEP_MAX_LINKED   4    /* pointers per parameter ("pointers") */
 
 /* One swept parameter: one value written at each of its pointers (several pointers move
  * linked quantities together, e.g. the generator hub and the rotor body for paper B's alpha). */
@@ -125,21 +123,5 @@ core_code api_sweep_result(const api_sweep_request *r,
                            const api_sweep_point *pts,
                            char **json,
                            core_err *err);
-
-/* ---- plots (api/plot/sweep.c) --------------------------------------------------------- */
-
-/* Plot names of a sweep result: {"stability-map", "sweep-lines", NULL}. */
-const char *const *api_sweep_plot_names(void);
-/* "stability-map" (cell grid over the two parameters — a strip for one — coloured by the
- * margin max Re(lambda) on a diverging scale, no-stationary-point and invalid cells marked,
- * the stability boundary emphasised) or "sweep-lines" (margin, frequencies, e' vs the first
- * parameter; one line per value of the second, at most 6). A one-parameter result has no
- * stability map (CORE_E_INVALID, where "plot"). */
-core_code api_sweep_plot(const api_plot_in *in, const char *plot, char **svg, core_err *err);
-/* 1 when a sweep result offers plot: "sweep-lines" always, "stability-map" with two
- * parameters. */
-int api_sweep_plot_offered(const cJSON *result, const char *plot);
-/* CSV: one row per point. */
-core_code api_sweep_csv(const cJSON *result, char **csv, core_err *err);
 
 #endif

@@ -8,19 +8,10 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "api/bearing_int.h"
 #include "api/buf.h"
 #include "api/plot/plots.h"
 #include "api/plot/svg.h"
 #include "core/mem.h"
-
-static const char *const bearing_plots[] = {"bearing-coefficients", "pressure", "bearing-layout",
-                                            NULL};
-
-const char *const *api_plot_bearing_names(void)
-{
-    return bearing_plots;
-}
 
 /* Entry [r][c] of every 2x2 matrix of arr (n speeds) into out (NAN when missing). */
 static void matrix_series(const cJSON *arr, size_t n, int r, int c, double *out)
@@ -267,13 +258,14 @@ static core_code plot_pressure(const cJSON *res, char **svg, core_err *err)
     return api_svg_end(&s, svg, err);
 }
 
-core_code
-api_plot_bearing(const cJSON *result, const char *plot, size_t which, char **svg, core_err *err)
+core_code api_plot_bearing_coefficients(const api_plot_in *in, char **svg, core_err *err)
 {
-    *svg = NULL;
-    if (plot && strcmp(plot, "pressure") == 0)
-        return plot_pressure(result, svg, err);
-    return plot_coefficients(result, which, svg, err);
+    return plot_coefficients(in->result, in->mode, svg, err);
+}
+
+core_code api_plot_bearing_pressure(const api_plot_in *in, char **svg, core_err *err)
+{
+    return plot_pressure(in->result, svg, err);
 }
 
 static void cell(api_buf *b, double v)

@@ -13,7 +13,6 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "api/bearing_int.h"
 #include "api/plot/plots.h"
 #include "api/plot/svg.h"
 
@@ -69,9 +68,11 @@ circle(api_svg *s, const api_panel *p, double cx, double cy, double r, const api
     api_svg_polyline(s, p, 97, x, y, st, 0);
 }
 
-core_code api_plot_bearing_layout(const cJSON *result, size_t which, char **svg, core_err *err)
+core_code api_plot_bearing_layout(const api_plot_in *in, char **svg, core_err *err)
 {
     *svg = NULL;
+    const cJSON *result = in->result;
+    size_t which = in->mode;
     const cJSON *arr = api_json_arr(result, "bearings");
     int nb = arr ? cJSON_GetArraySize(arr) : 0;
     if (nb == 0)

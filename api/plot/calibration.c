@@ -9,23 +9,9 @@
 #include <cjson/cJSON.h>
 
 #include "api/buf.h"
-#include "api/calib_int.h"
+#include "api/plot/plots.h"
 #include "api/plot/svg.h"
 #include "core/mem.h"
-
-static const char *const comparison_plots[] = {"model-comparison", NULL};
-static const char *const pull_plots[] = {"pull-separation", NULL};
-
-const char *const *api_plot_calib_names(const char *type)
-{
-    if (!type)
-        return NULL;
-    if (strcmp(type, "model_comparison") == 0 || strcmp(type, "calibrate") == 0)
-        return comparison_plots;
-    if (strcmp(type, "pull_separation") == 0)
-        return pull_plots;
-    return NULL;
-}
 
 static double get(const cJSON *o, const char *a, const char *b)
 {
@@ -62,7 +48,7 @@ static core_code plot_comparison(const cJSON *res, const char *unit_name, char *
              unit_name && *unit_name ? " \xe2\x80\x94 " : "", unit_name ? unit_name : "");
     snprintf(ytitle, sizeof ytitle, "load (%sN)", pre);
     api_svg s;
-    api_svg_begin(&s, API_SVG_WIDTH, API_SVG_HEIGHT, title, api_calib_type_name(0));
+    api_svg_begin(&s, API_SVG_WIDTH, API_SVG_HEIGHT, title, "model_comparison");
     api_panel p;
     memset(&p, 0, sizeof p);
     p.x0 = 80;
@@ -186,21 +172,14 @@ static core_code plot_pull(const cJSON *res, const char *unit_name, char **svg, 
     return api_svg_end(&s, svg, err);
 }
 
-core_code api_plot_calib_svg(const char *type,
-                             const cJSON *result,
-                             const char *unit_name,
-                             const char *plot,
-                             char **svg,
-                             core_err *err)
+core_code api_plot_model_comparison(const api_plot_in *in, char **svg, core_err *err)
 {
-    *svg = NULL;
-    const char *const *names = api_plot_calib_names(type);
-    if (!names || !plot || strcmp(names[0], plot) != 0)
-        return core_err_set(err, CORE_E_INVALID, "plot", "a %.40s result has no plot '%.40s'",
-                            type ? type : "", plot ? plot : "");
-    if (strcmp(type, "pull_separation") == 0)
-        return plot_pull(result, unit_name, svg, err);
-    return plot_comparison(result, unit_name, svg, err);
+    return plot_comparison(in->result, in->unit->name, svg, err);
+}
+
+core_code api_plot_pull_separation(const api_plot_in *in, char **svg, core_err *err)
+{
+    return plot_pull(in->result, in->unit->name, svg, err);
 }
 
 static void cell(api_buf *b, double v)
@@ -210,47 +189,52 @@ static void cell(api_buf *b, double v)
         api_buf_exact(b, v);
 }
 
-core_code api_csv_calib(const char *type, const cJSON *res, char **csv, core_err *err)
+core_code api_csv_pull_separation(const cJSON *res, char **csv, core_err *err)
 {
     api_buf b;
     api_buf_init(&b, API_BUF_MAX_DOC);
     const cJSON *bs = cJSON_GetObjectItemCaseSensitive(res, "bearings"), *o, *pt;
-    if (type && strcmp(type, "pull_separation") == 0) {
-        api_buf_puts(&b, "bearing,excitation,value_N,magnetic_N,mechanical_N\n");
-        cJSON_ArrayForEach(o, bs)
+    api_buf_puts(&b, "bearing,excitation,value_N,magnetic_N,mechanical_N\n");
+    cJSON_ArrayForEach(o, bs)
+    {
+        const cJSON *nm = cJSON_GetObjectItemCaseSensitive(o, "name");
+        cJSON_ArrayForEach(pt, cJSON_GetObjectItemCaseSensitive(o, "points"))
         {
-            const cJSON *nm = cJSON_GetObjectItemCaseSensitive(o, "name");
-            cJSON_ArrayForEach(pt, cJSON_GetObjectItemCaseSensitive(o, "points"))
-            {
-                api_buf_csv(&b, cJSON_IsString(nm) ? nm->valuestring : "");
-                cell(&b, get(pt, "excitation", NULL));
-                cell(&b, get(pt, "value", NULL));
-                cell(&b, get(pt, "magnetic", NULL));
-                cell(&b, get(o, "mechanical", NULL));
-                api_buf_puts(&b, "\n");
-            }
+            api_buf_csv(&b, cJSON_IsString(nm) ? nm->valuestring : "");
+            cell(&b, get(pt, "excitation", NULL));
+            cell(&b, get(pt, "value", NULL));
+            cell(&b, get(pt, "magnetic", NULL));
+            cell(&b, get(o, "mechanical", NULL));
+            api_buf_puts(&b, "\n");
         }
-    } else {
-        api_buf_puts(&b, "bearing,source,static_x_N,static_y_N,x1_amp_N,x1_phase_deg,y1_amp_N,"
-                         "y1_phase_deg\n");
-        cJSON_ArrayForEach(o, bs)
-        {
-            const cJSON *nm = cJSON_GetObjectItemCaseSensitive(o, "name");
-            for (int k = 0; k < 2; k++) {
-                const char *src = k ? "model" : "measured";
-                api_buf_csv(&b, cJSON_IsString(nm) ? nm->valuestring : "");
-                api_buf_puts(&b, ",");
-                api_buf_puts(&b, src);
-                cell(&b, get3(o, src, "static", "x"));
-                cell(&b, get3(o, src, "static", "y"));
-                const cJSON *d = cJSON_GetObjectItemCaseSensitive(
-                    cJSON_GetObjectItemCaseSensitive(o, src), "1x");
-                cell(&b, get(cJSON_GetObjectItemCaseSensitive(d, "x"), "amp", NULL));
-                cell(&b, get(cJSON_GetObjectItemCaseSensitive(d, "x"), "phase_deg", NULL));
-                cell(&b, get(cJSON_GetObjectItemCaseSensitive(d, "y"), "amp", NULL));
-                cell(&b, get(cJSON_GetObjectItemCaseSensitive(d, "y"), "phase_deg", NULL));
-                api_buf_puts(&b, "\n");
-            }
+    }
+    return api_buf_take(&b, csv, "csv", err);
+}
+
+core_code api_csv_model_comparison(const cJSON *res, char **csv, core_err *err)
+{
+    api_buf b;
+    api_buf_init(&b, API_BUF_MAX_DOC);
+    const cJSON *bs = cJSON_GetObjectItemCaseSensitive(res, "bearings"), *o;
+    api_buf_puts(&b, "bearing,source,static_x_N,static_y_N,x1_amp_N,x1_phase_deg,y1_amp_N,"
+                     "y1_phase_deg\n");
+    cJSON_ArrayForEach(o, bs)
+    {
+        const cJSON *nm = cJSON_GetObjectItemCaseSensitive(o, "name");
+        for (int k = 0; k < 2; k++) {
+            const char *src = k ? "model" : "measured";
+            api_buf_csv(&b, cJSON_IsString(nm) ? nm->valuestring : "");
+            api_buf_puts(&b, ",");
+            api_buf_puts(&b, src);
+            cell(&b, get3(o, src, "static", "x"));
+            cell(&b, get3(o, src, "static", "y"));
+            const cJSON *d =
+                cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(o, src), "1x");
+            cell(&b, get(cJSON_GetObjectItemCaseSensitive(d, "x"), "amp", NULL));
+            cell(&b, get(cJSON_GetObjectItemCaseSensitive(d, "x"), "phase_deg", NULL));
+            cell(&b, get(cJSON_GetObjectItemCaseSensitive(d, "y"), "amp", NULL));
+            cell(&b, get(cJSON_GetObjectItemCaseSensitive(d, "y"), "phase_deg", NULL));
+            api_buf_puts(&b, "\n");
         }
     }
     return api_buf_take(&b, csv, "csv", err);

@@ -1,4 +1,4 @@
-/* api/plot/frf.c — the "frf" plots and table (api/design_int.h).
+/* api/plot/frf.c — the "frf" plots and table (api/job_frf.c).
  *
  * "frf": Bode diagram, log amplitude (top) and phase in degrees (bottom) over the excitation
  * frequency, one colour per output; "frf-nyquist": Im H against Re H per output, a dot at the
@@ -7,7 +7,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "api/design_int.h"
+#include "api/limits.h"
+#include "api/plot/plots.h"
 #include "api/plot/svg.h"
 #include "core/mem.h"
 
@@ -23,7 +24,7 @@ static void out_label(const cJSON *o, char *lab, size_t n)
     snprintf(lab, n, "%.50s %s", at ? at : "?", dir ? dir : "?");
 }
 
-core_code api_plot_frf(const api_plot_in *in, int nyquist, char **svg, core_err *err)
+static core_code frf(const api_plot_in *in, int nyquist, char **svg, core_err *err)
 {
     *svg = NULL;
     const cJSON *fa = api_json_arr(in->result, "frequency_hz");
@@ -146,6 +147,16 @@ core_code api_plot_frf(const api_plot_in *in, int nyquist, char **svg, core_err 
     core_free(a);
     core_free(f);
     return api_svg_end(&s, svg, err);
+}
+
+core_code api_plot_frf(const api_plot_in *in, char **svg, core_err *err)
+{
+    return frf(in, 0, svg, err);
+}
+
+core_code api_plot_frf_nyquist(const api_plot_in *in, char **svg, core_err *err)
+{
+    return frf(in, 1, svg, err);
 }
 
 core_code api_csv_frf(const cJSON *res, char **csv, core_err *err)

@@ -12,30 +12,9 @@
 #include <string.h>
 
 #include "api/buf.h"
-#include "api/meas_int.h"
 #include "api/plot/plots.h"
 #include "api/plot/svg.h"
 #include "core/mem.h"
-
-static const char *const load_plots[] = {"load-orbit", "load-time", NULL};
-static const char *const spec_plots[] = {"spectrum", NULL};
-static const char *const ident_plots[] = {"identification", NULL};
-static const char *const no_plots[] = {NULL};
-
-const char *const *api_plot_meas_names(const char *type)
-{
-    if (!type)
-        return NULL;
-    if (strcmp(type, "bearing_load") == 0)
-        return load_plots;
-    if (strcmp(type, "spectrum") == 0)
-        return spec_plots;
-    if (strcmp(type, "bearing_identification") == 0)
-        return ident_plots;
-    if (strcmp(type, "shaft_loads") == 0)
-        return no_plots;
-    return NULL;
-}
 
 /* Array member key of obj as numbers (core_malloc, *n its length); NULL when absent. */
 static double *nums(const cJSON *obj, const char *key, size_t *n, core_err *err)
@@ -380,26 +359,24 @@ out:
     return rc;
 }
 
-core_code api_plot_meas_svg(const char *type,
-                            const cJSON *result,
-                            const char *unit_name,
-                            const char *plot,
-                            char **svg,
-                            core_err *err)
+core_code api_plot_load_orbit(const api_plot_in *in, char **svg, core_err *err)
 {
-    *svg = NULL;
-    const char *const *names = api_plot_meas_names(type);
-    size_t k = 0;
-    while (names && names[k] && strcmp(names[k], plot) != 0)
-        k++;
-    if (!names || !names[k])
-        return core_err_set(err, CORE_E_INVALID, "plot", "a %.40s result has no plot '%.40s'",
-                            type ? type : "", plot ? plot : "");
-    if (strcmp(type, "bearing_load") == 0)
-        return plot_orbit(result, unit_name, strcmp(plot, "load-time") == 0, svg, err);
-    if (strcmp(type, "spectrum") == 0)
-        return plot_spectrum(result, unit_name, svg, err);
-    return plot_ident(result, unit_name, svg, err);
+    return plot_orbit(in->result, in->unit->name, 0, svg, err);
+}
+
+core_code api_plot_load_time(const api_plot_in *in, char **svg, core_err *err)
+{
+    return plot_orbit(in->result, in->unit->name, 1, svg, err);
+}
+
+core_code api_plot_spectrum(const api_plot_in *in, char **svg, core_err *err)
+{
+    return plot_spectrum(in->result, in->unit->name, svg, err);
+}
+
+core_code api_plot_identification(const api_plot_in *in, char **svg, core_err *err)
+{
+    return plot_ident(in->result, in->unit->name, svg, err);
 }
 
 /* ---- tables ----------------------------------------------------------------------------- */
@@ -411,85 +388,102 @@ static void cell(api_buf *b, double v)
         api_buf_exact(b, v);
 }
 
-core_code api_csv_meas(const char *type, const cJSON *res, char **csv, core_err *err)
+core_code api_csv_bearing_load(const cJSON *res, char **csv, core_err *err)
 {
     api_buf b;
     api_buf_init(&b, API_BUF_MAX_DOC);
     const cJSON *e;
-    if (strcmp(type, "bearing_load") == 0) {
-        api_buf_puts(&b, "bearing,mean_x_N,mean_y_N,std_x_N,std_y_N,mean_magnitude_N,"
-                         "mean_direction_deg\r\n");
-        cJSON_ArrayForEach(e, api_json_arr(res, "bearings"))
-        {
-            const cJSON *m = cJSON_GetObjectItemCaseSensitive(e, "mean");
-            const cJSON *s = cJSON_GetObjectItemCaseSensitive(e, "std");
-            api_buf_csv(&b, api_json_str(e, "name"));
-            cell(&b, api_json_num(m, "x"));
-            cell(&b, api_json_num(m, "y"));
-            cell(&b, api_json_num(s, "x"));
-            cell(&b, api_json_num(s, "y"));
-            cell(&b, api_json_num(e, "mean_magnitude"));
-            cell(&b, api_json_num(e, "mean_direction_deg"));
-            api_buf_puts(&b, "\r\n");
-        }
-    } else if (strcmp(type, "spectrum") == 0) {
-        const cJSON *sp = api_json_arr(res, "spectra");
-        double df = api_json_num(res, "df_hz");
-        size_t n = 0, n_sp = (size_t)cJSON_GetArraySize(sp), j = 0;
-        /* one cursor per spectrum: linear in the table's size (plot_int.h) */
-        const cJSON **cur = core_malloc((n_sp ? n_sp : 1) * sizeof *cur);
-        if (!cur) {
-            api_buf_fini(&b);
-            return core_err_set(err, CORE_E_NOMEM, "csv", "out of memory");
-        }
-        api_buf_puts(&b, "freq_hz");
-        cJSON_ArrayForEach(e, sp)
-        {
-            api_buf_puts(&b, ",");
-            api_buf_csv(&b, api_json_str(e, "name"));
-            size_t m = (size_t)cJSON_GetArraySize(api_json_arr(e, "amp"));
-            n = m > n ? m : n;
-            cur[j++] = api_json_first(api_json_arr(e, "amp"));
-        }
+    api_buf_puts(&b, "bearing,mean_x_N,mean_y_N,std_x_N,std_y_N,mean_magnitude_N,"
+                     "mean_direction_deg\r\n");
+    cJSON_ArrayForEach(e, api_json_arr(res, "bearings"))
+    {
+        const cJSON *m = cJSON_GetObjectItemCaseSensitive(e, "mean");
+        const cJSON *s = cJSON_GetObjectItemCaseSensitive(e, "std");
+        api_buf_csv(&b, api_json_str(e, "name"));
+        cell(&b, api_json_num(m, "x"));
+        cell(&b, api_json_num(m, "y"));
+        cell(&b, api_json_num(s, "x"));
+        cell(&b, api_json_num(s, "y"));
+        cell(&b, api_json_num(e, "mean_magnitude"));
+        cell(&b, api_json_num(e, "mean_direction_deg"));
         api_buf_puts(&b, "\r\n");
-        for (size_t i = 0; i < n && b.code == CORE_OK; i++) {
-            api_buf_exact(&b, (double)i * df);
-            for (size_t k = 0; k < n_sp; k++)
-                cell(&b, api_csv_next(&cur[k]));
-            api_buf_puts(&b, "\r\n");
-        }
-        core_free(cur);
-    } else if (strcmp(type, "shaft_loads") == 0) {
-        static const char *const q[] = {"axial_force",      "torque",         "bending_moment_x",
-                                        "bending_moment_y", "bending_stress", "power"};
-        api_buf_puts(&b, "quantity,mean,std,min,max\r\n");
-        for (size_t i = 0; i < 6; i++) {
-            const cJSON *o = cJSON_GetObjectItemCaseSensitive(res, q[i]);
-            if (!o)
-                continue;
-            api_buf_puts(&b, q[i]);
-            cell(&b, api_json_num(o, "mean"));
-            cell(&b, api_json_num(o, "std"));
-            cell(&b, api_json_num(o, "min"));
-            cell(&b, api_json_num(o, "max"));
-            api_buf_puts(&b, "\r\n");
-        }
-    } else {
-        const cJSON *po = cJSON_GetObjectItemCaseSensitive(res, "polar");
-        const cJSON *a = api_json_arr(po, "angle_deg"), *k = api_json_arr(po, "k"),
-                    *c = api_json_arr(po, "c"), *n = api_json_arr(po, "count");
-        api_buf_puts(&b, "angle_deg,k_N_per_m,c_N_s_per_m,count\r\n");
-        int m = a ? cJSON_GetArraySize(a) : 0;
-        const cJSON *ca = api_json_first(a), *ck = api_json_first(k), *cc = api_json_first(c),
-                    *cn = api_json_first(n);
-        for (int i = 0; i < m && b.code == CORE_OK; i++) {
-            double va = api_csv_next(&ca);
-            api_buf_exact(&b, isfinite(va) ? va : 0);
-            cell(&b, api_csv_next(&ck));
-            cell(&b, api_csv_next(&cc));
-            cell(&b, api_csv_next(&cn));
-            api_buf_puts(&b, "\r\n");
-        }
+    }
+    return api_buf_take(&b, csv, "csv", err);
+}
+
+core_code api_csv_spectrum(const cJSON *res, char **csv, core_err *err)
+{
+    api_buf b;
+    api_buf_init(&b, API_BUF_MAX_DOC);
+    const cJSON *e;
+    const cJSON *sp = api_json_arr(res, "spectra");
+    double df = api_json_num(res, "df_hz");
+    size_t n = 0, n_sp = (size_t)cJSON_GetArraySize(sp), j = 0;
+    /* one cursor per spectrum: linear in the table's size (plot_int.h) */
+    const cJSON **cur = core_malloc((n_sp ? n_sp : 1) * sizeof *cur);
+    if (!cur) {
+        api_buf_fini(&b);
+        return core_err_set(err, CORE_E_NOMEM, "csv", "out of memory");
+    }
+    api_buf_puts(&b, "freq_hz");
+    cJSON_ArrayForEach(e, sp)
+    {
+        api_buf_puts(&b, ",");
+        api_buf_csv(&b, api_json_str(e, "name"));
+        size_t m = (size_t)cJSON_GetArraySize(api_json_arr(e, "amp"));
+        n = m > n ? m : n;
+        cur[j++] = api_json_first(api_json_arr(e, "amp"));
+    }
+    api_buf_puts(&b, "\r\n");
+    for (size_t i = 0; i < n && b.code == CORE_OK; i++) {
+        api_buf_exact(&b, (double)i * df);
+        for (size_t k = 0; k < n_sp; k++)
+            cell(&b, api_csv_next(&cur[k]));
+        api_buf_puts(&b, "\r\n");
+    }
+    core_free(cur);
+    return api_buf_take(&b, csv, "csv", err);
+}
+
+core_code api_csv_shaft_loads(const cJSON *res, char **csv, core_err *err)
+{
+    api_buf b;
+    api_buf_init(&b, API_BUF_MAX_DOC);
+    static const char *const q[] = {"axial_force",      "torque",         "bending_moment_x",
+                                    "bending_moment_y", "bending_stress", "power"};
+    api_buf_puts(&b, "quantity,mean,std,min,max\r\n");
+    for (size_t i = 0; i < 6; i++) {
+        const cJSON *o = cJSON_GetObjectItemCaseSensitive(res, q[i]);
+        if (!o)
+            continue;
+        api_buf_puts(&b, q[i]);
+        cell(&b, api_json_num(o, "mean"));
+        cell(&b, api_json_num(o, "std"));
+        cell(&b, api_json_num(o, "min"));
+        cell(&b, api_json_num(o, "max"));
+        api_buf_puts(&b, "\r\n");
+    }
+    return api_buf_take(&b, csv, "csv", err);
+}
+
+core_code api_csv_identification(const cJSON *res, char **csv, core_err *err)
+{
+    api_buf b;
+    api_buf_init(&b, API_BUF_MAX_DOC);
+    const cJSON *po = cJSON_GetObjectItemCaseSensitive(res, "polar");
+    const cJSON *a = api_json_arr(po, "angle_deg"), *k = api_json_arr(po, "k"),
+                *c = api_json_arr(po, "c"), *n = api_json_arr(po, "count");
+    api_buf_puts(&b, "angle_deg,k_N_per_m,c_N_s_per_m,count\r\n");
+    int m = a ? cJSON_GetArraySize(a) : 0;
+    const cJSON *ca = api_json_first(a), *ck = api_json_first(k), *cc = api_json_first(c),
+                *cn = api_json_first(n);
+    for (int i = 0; i < m && b.code == CORE_OK; i++) {
+        double va = api_csv_next(&ca);
+        api_buf_exact(&b, isfinite(va) ? va : 0);
+        cell(&b, api_csv_next(&ck));
+        cell(&b, api_csv_next(&cc));
+        cell(&b, api_csv_next(&cn));
+        api_buf_puts(&b, "\r\n");
     }
     return api_buf_take(&b, csv, "csv", err);
 }

@@ -41,33 +41,103 @@ typedef struct api_plot_in {
     const api_plot_opts *opts; /* never NULL */
 } api_plot_in;
 
-/* Renderers: CORE_OK and *svg (caller frees with api_free), or an error. */
+/* A renderer draws one plot: CORE_OK and *svg (caller frees with api_free), or an error.
+ * A CSV writer turns a result into its table: CORE_OK and *csv (api_free). The table of
+ * api/plot/table.c points at one renderer per plot name and one CSV writer per type; these
+ * are the only entry points of the plot files. */
+typedef core_code (*api_plot_render_fn)(const api_plot_in *in, char **svg, core_err *err);
+typedef core_code (*api_plot_csv_fn)(const cJSON *result, char **csv, core_err *err);
+
+/* campbell (api/plot/campbell.c, api/plot/splane.c): "campbell", "stability", "root-locus",
+ * "s-plane" (the eigenvalues lambda = sigma + i omega_d of every tracked mode over the speeds,
+ * speed as colour). */
 core_code api_plot_campbell(const api_plot_in *in, char **svg, core_err *err);
 core_code api_plot_stability(const api_plot_in *in, char **svg, core_err *err);
 core_code api_plot_campbell_locus(const api_plot_in *in, char **svg, core_err *err);
-core_code api_plot_mode_shape(const api_plot_in *in, char **svg, core_err *err);
-core_code api_plot_modal_locus(const api_plot_in *in, char **svg, core_err *err);
-/* "s-plane": the eigenvalues lambda = sigma + i omega_d in the complex plane (api/plot/splane.c),
- * of every tracked mode over the speeds (campbell, speed as colour) or at one speed (modal). */
 core_code api_plot_campbell_splane(const api_plot_in *in, char **svg, core_err *err);
-core_code api_plot_modal_splane(const api_plot_in *in, char **svg, core_err *err);
-/* "mode-orbits": the mode's whirl orbit at every node, drawn on the shaft (api/plot/modal.c). */
+core_code api_csv_campbell(const cJSON *result, char **csv, core_err *err);
+
+/* modal (api/plot/modal.c, api/plot/splane.c): "mode-shape", "mode-orbits" (the mode's whirl
+ * orbit at every node, drawn on the shaft), "root-locus", "s-plane" (at one speed). */
+core_code api_plot_mode_shape(const api_plot_in *in, char **svg, core_err *err);
 core_code api_plot_mode_orbits(const api_plot_in *in, char **svg, core_err *err);
-core_code api_plot_response(const api_plot_in *in, int log_y, char **svg, core_err *err);
+core_code api_plot_modal_locus(const api_plot_in *in, char **svg, core_err *err);
+core_code api_plot_modal_splane(const api_plot_in *in, char **svg, core_err *err);
+core_code api_csv_modal(const cJSON *result, char **csv, core_err *err);
+
+/* unbalance_response (api/plot/unbalance.c): "response", "response-log", "bearing-forces",
+ * and for a unit with bearing supports "support-response" and "support-forces" (CORE_E_INVALID,
+ * where "result", "the result has no supports", for a result without a non-empty "supports"
+ * array: api_plot_has_supports says whether it has one). */
+core_code api_plot_response(const api_plot_in *in, char **svg, core_err *err);
+core_code api_plot_response_log(const api_plot_in *in, char **svg, core_err *err);
 core_code api_plot_bearing_forces(const api_plot_in *in, char **svg, core_err *err);
-core_code api_plot_static_deflection(const api_plot_in *in, char **svg, core_err *err);
-/* unbalance_response of a unit with bearing supports (api/plot/unbalance.c):
- * "support-response" and "support-forces"; CORE_E_INVALID (where "result", "the result has
- * no supports") for a result without a non-empty "supports" array. */
 core_code api_plot_support_response(const api_plot_in *in, char **svg, core_err *err);
 core_code api_plot_support_forces(const api_plot_in *in, char **svg, core_err *err);
-/* 1 when result has a non-empty "supports" array, else 0. */
-int api_plot_has_supports(const cJSON *result);
-
-core_code api_csv_campbell(const cJSON *result, char **csv, core_err *err);
-core_code api_csv_modal(const cJSON *result, char **csv, core_err *err);
+int api_plot_has_supports(const cJSON *result); /* 1: a non-empty "supports" array */
 core_code api_csv_unbalance(const cJSON *result, char **csv, core_err *err);
-core_code api_csv_static(const cJSON *result, char **csv, core_err *err); /* node table */
+
+/* static (api/plot/static_deflection.c): "static-deflection"; CSV: the node table. */
+core_code api_plot_static_deflection(const api_plot_in *in, char **svg, core_err *err);
+core_code api_csv_static(const cJSON *result, char **csv, core_err *err);
+
+/* bearing_coefficients (api/plot/bearing.c, api/plot/bearing_layout.c): "bearing-coefficients"
+ * (bearing in->mode, 1-based, 0 = first), "pressure", "bearing-layout" (bearing in->mode drawn
+ * with its pads, pivots, load direction and the journal centre at the result's highest speed,
+ * T Fig 4 a; needs the bearing's "geometry": else CORE_E_INVALID, where "plot"). CSV: one row
+ * per bearing and speed. */
+core_code api_plot_bearing_coefficients(const api_plot_in *in, char **svg, core_err *err);
+core_code api_plot_bearing_pressure(const api_plot_in *in, char **svg, core_err *err);
+core_code api_plot_bearing_layout(const api_plot_in *in, char **svg, core_err *err);
+core_code api_csv_bearing(const cJSON *result, char **csv, core_err *err);
+
+/* sweep (api/plot/sweep.c): "stability-map" (cell grid over the two parameters coloured by the
+ * margin max Re(lambda) on a diverging scale, no-stationary-point and invalid cells marked, the
+ * stability boundary emphasised; a one-parameter result has none: CORE_E_INVALID, where
+ * "plot") and "sweep-lines" (margin, frequencies, e' against the first parameter, one line per
+ * value of the second, at most 6). CSV: one row per point. */
+core_code api_plot_stability_map(const api_plot_in *in, char **svg, core_err *err);
+core_code api_plot_sweep_lines(const api_plot_in *in, char **svg, core_err *err);
+int api_plot_sweep_has_map(const cJSON *result);   /* 1: two parameters */
+int api_plot_sweep_has_lines(const cJSON *result); /* 1: any sweep result */
+core_code api_csv_sweep(const cJSON *result, char **csv, core_err *err);
+
+/* reduction, transient, bifurcation (api/plot/rub.c). */
+core_code api_plot_reduction_frequencies(const api_plot_in *in, char **svg, core_err *err);
+core_code api_plot_orbit(const api_plot_in *in, char **svg, core_err *err);
+core_code api_plot_time_series(const api_plot_in *in, char **svg, core_err *err);
+core_code api_plot_poincare(const api_plot_in *in, char **svg, core_err *err);
+core_code api_plot_phase(const api_plot_in *in, char **svg, core_err *err);
+core_code api_plot_bifurcation(const api_plot_in *in, char **svg, core_err *err);
+core_code api_plot_contact_force(const api_plot_in *in, char **svg, core_err *err);
+core_code api_csv_reduction(const cJSON *result, char **csv, core_err *err);
+core_code api_csv_transient(const cJSON *result, char **csv, core_err *err);
+core_code api_csv_bifurcation(const cJSON *result, char **csv, core_err *err);
+
+/* bearing_load, spectrum, shaft_loads (a table only), bearing_identification
+ * (api/plot/measurement.c). */
+core_code api_plot_load_orbit(const api_plot_in *in, char **svg, core_err *err);
+core_code api_plot_load_time(const api_plot_in *in, char **svg, core_err *err);
+core_code api_plot_spectrum(const api_plot_in *in, char **svg, core_err *err);
+core_code api_plot_identification(const api_plot_in *in, char **svg, core_err *err);
+core_code api_csv_bearing_load(const cJSON *result, char **csv, core_err *err);
+core_code api_csv_spectrum(const cJSON *result, char **csv, core_err *err);
+core_code api_csv_shaft_loads(const cJSON *result, char **csv, core_err *err);
+core_code api_csv_identification(const cJSON *result, char **csv, core_err *err);
+
+/* model_comparison, calibrate, pull_separation (api/plot/calibration.c); CSV: per bearing the
+ * measured and model rows, or the regression points. */
+core_code api_plot_model_comparison(const api_plot_in *in, char **svg, core_err *err);
+core_code api_plot_pull_separation(const api_plot_in *in, char **svg, core_err *err);
+core_code api_csv_model_comparison(const cJSON *result, char **csv, core_err *err);
+core_code api_csv_pull_separation(const cJSON *result, char **csv, core_err *err);
+
+/* ucs, frf (api/plot/ucs.c, api/plot/frf.c): "ucs"; "frf" (Bode), "frf-nyquist". */
+core_code api_plot_ucs(const api_plot_in *in, char **svg, core_err *err);
+core_code api_plot_frf(const api_plot_in *in, char **svg, core_err *err);
+core_code api_plot_frf_nyquist(const api_plot_in *in, char **svg, core_err *err);
+core_code api_csv_ucs(const cJSON *result, char **csv, core_err *err);
+core_code api_csv_frf(const cJSON *result, char **csv, core_err *err);
 
 /* ---- JSON readers --------------------------------------------------------------------- */
 

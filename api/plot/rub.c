@@ -18,29 +18,11 @@
 #include "api/buf.h"
 #include "api/plot/plots.h"
 #include "api/plot/svg.h"
-#include "api/rub_int.h"
 #include "core/mem.h"
 
 #define R_X0         84.0
 #define R_Y0         64.0
 #define R_MAX_SERIES 24
-
-static const char *const transient_plots[] = {"orbit", "time-series", "poincare", "phase", NULL};
-static const char *const bifurcation_plots[] = {"bifurcation", "contact-force", NULL};
-static const char *const reduction_plots[] = {"frequencies", NULL};
-
-const char *const *api_rub_plot_names(const char *type)
-{
-    if (!type)
-        return NULL;
-    if (strcmp(type, "transient") == 0)
-        return transient_plots;
-    if (strcmp(type, "bifurcation") == 0)
-        return bifurcation_plots;
-    if (strcmp(type, "reduction") == 0)
-        return reduction_plots;
-    return NULL;
-}
 
 /* One data series of an x-y panel: lines (style stroke) and/or markers. */
 typedef struct xy_series {
@@ -502,7 +484,7 @@ done:
 
 /* ---- reduction ------------------------------------------------------------------------ */
 
-static core_code plot_reduction(const api_plot_in *in, char **svg, core_err *err)
+core_code api_plot_reduction_frequencies(const api_plot_in *in, char **svg, core_err *err)
 {
     const cJSON *sp = api_json_arr(in->result, "speeds");
     if (!sp)
@@ -553,14 +535,36 @@ done:
     return rc;
 }
 
-core_code
-api_rub_plot(const api_plot_in *in, const char *type, const char *plot, char **svg, core_err *err)
+/* The transient's and the bifurcation's plots share their readers: one function each, told
+ * the plot by name. */
+core_code api_plot_orbit(const api_plot_in *in, char **svg, core_err *err)
 {
-    if (strcmp(type, "transient") == 0)
-        return plot_transient(in, plot, svg, err);
-    if (strcmp(type, "bifurcation") == 0)
-        return plot_bifurcation(in, plot, svg, err);
-    return plot_reduction(in, svg, err);
+    return plot_transient(in, "orbit", svg, err);
+}
+
+core_code api_plot_time_series(const api_plot_in *in, char **svg, core_err *err)
+{
+    return plot_transient(in, "time-series", svg, err);
+}
+
+core_code api_plot_poincare(const api_plot_in *in, char **svg, core_err *err)
+{
+    return plot_transient(in, "poincare", svg, err);
+}
+
+core_code api_plot_phase(const api_plot_in *in, char **svg, core_err *err)
+{
+    return plot_transient(in, "phase", svg, err);
+}
+
+core_code api_plot_bifurcation(const api_plot_in *in, char **svg, core_err *err)
+{
+    return plot_bifurcation(in, "bifurcation", svg, err);
+}
+
+core_code api_plot_contact_force(const api_plot_in *in, char **svg, core_err *err)
+{
+    return plot_bifurcation(in, "contact-force", svg, err);
 }
 
 /* ---- CSV ------------------------------------------------------------------------------ */
@@ -572,125 +576,136 @@ static void cell(api_buf *b, double v)
         api_buf_exact(b, v);
 }
 
-core_code api_rub_csv(const char *type, const cJSON *res, char **csv, core_err *err)
+core_code api_csv_transient(const cJSON *res, char **csv, core_err *err)
 {
     api_buf b;
     api_buf_init(&b, API_BUF_MAX_DOC);
     const cJSON *e;
-    if (strcmp(type, "transient") == 0) {
-        const cJSON *se = obj_of(res, "series");
-        const cJSON *t = api_json_arr(se, "t"), *pts = api_json_arr(se, "points");
-        if (!t || !pts)
-            return api_plot_bad_result(err, "series");
-        static const char *const cols[] = {"radius", "contact_force", "slip_speed", "whirl"};
-        static const char *const head[] = {"radius_m", "contact_force_n", "slip_speed_m_s",
-                                           "whirl_m2_s"};
-        api_buf_puts(&b, "t_s");
-        for (size_t c = 0; c < 4; c++) {
-            api_buf_puts(&b, ",");
-            api_buf_puts(&b, head[c]);
-        }
-        cJSON_ArrayForEach(e, pts)
-        {
-            char h[96];
-            const char *name = api_json_str(e, "name");
-            snprintf(h, sizeof h, "%.60s x_m", name ? name : "point");
-            api_buf_puts(&b, ",");
-            api_buf_csv(&b, h);
-            snprintf(h, sizeof h, "%.60s y_m", name ? name : "point");
-            api_buf_puts(&b, ",");
-            api_buf_csv(&b, h);
-        }
+    const cJSON *se = obj_of(res, "series");
+    const cJSON *t = api_json_arr(se, "t"), *pts = api_json_arr(se, "points");
+    if (!t || !pts)
+        return api_plot_bad_result(err, "series");
+    static const char *const cols[] = {"radius", "contact_force", "slip_speed", "whirl"};
+    static const char *const head[] = {"radius_m", "contact_force_n", "slip_speed_m_s",
+                                       "whirl_m2_s"};
+    api_buf_puts(&b, "t_s");
+    for (size_t c = 0; c < 4; c++) {
+        api_buf_puts(&b, ",");
+        api_buf_puts(&b, head[c]);
+    }
+    cJSON_ArrayForEach(e, pts)
+    {
+        char h[96];
+        const char *name = api_json_str(e, "name");
+        snprintf(h, sizeof h, "%.60s x_m", name ? name : "point");
+        api_buf_puts(&b, ",");
+        api_buf_csv(&b, h);
+        snprintf(h, sizeof h, "%.60s y_m", name ? name : "point");
+        api_buf_puts(&b, ",");
+        api_buf_csv(&b, h);
+    }
+    api_buf_puts(&b, "\r\n");
+    /* one cursor per column: 4 series columns, then x and y of every point */
+    size_t n_pts = (size_t)cJSON_GetArraySize(pts), n_cur = 4 + 2 * n_pts;
+    const cJSON **cur = core_malloc(n_cur * sizeof *cur);
+    if (!cur) {
+        api_buf_fini(&b);
+        return core_err_set(err, CORE_E_NOMEM, "csv", "out of memory");
+    }
+    for (size_t c = 0; c < 4; c++)
+        cur[c] = api_json_first(api_json_arr(se, cols[c]));
+    size_t j = 4;
+    cJSON_ArrayForEach(e, pts)
+    {
+        cur[j++] = api_json_first(api_json_arr(e, "x"));
+        cur[j++] = api_json_first(api_json_arr(e, "y"));
+    }
+    const cJSON *tv;
+    cJSON_ArrayForEach(tv, t)
+    {
+        if (b.code != CORE_OK)
+            break; /* over the cap: stop the work, not just the output */
+        if (cJSON_IsNumber(tv))
+            api_buf_exact(&b, tv->valuedouble);
+        for (size_t c = 0; c < n_cur; c++)
+            cell(&b, api_csv_next(&cur[c]));
         api_buf_puts(&b, "\r\n");
-        /* one cursor per column: 4 series columns, then x and y of every point */
-        size_t n_pts = (size_t)cJSON_GetArraySize(pts), n_cur = 4 + 2 * n_pts;
-        const cJSON **cur = core_malloc(n_cur * sizeof *cur);
-        if (!cur) {
-            api_buf_fini(&b);
-            return core_err_set(err, CORE_E_NOMEM, "csv", "out of memory");
-        }
-        for (size_t c = 0; c < 4; c++)
-            cur[c] = api_json_first(api_json_arr(se, cols[c]));
-        size_t j = 4;
-        cJSON_ArrayForEach(e, pts)
-        {
-            cur[j++] = api_json_first(api_json_arr(e, "x"));
-            cur[j++] = api_json_first(api_json_arr(e, "y"));
-        }
-        const cJSON *tv;
-        cJSON_ArrayForEach(tv, t)
-        {
-            if (b.code != CORE_OK)
-                break; /* over the cap: stop the work, not just the output */
-            if (cJSON_IsNumber(tv))
-                api_buf_exact(&b, tv->valuedouble);
-            for (size_t c = 0; c < n_cur; c++)
-                cell(&b, api_csv_next(&cur[c]));
+    }
+    core_free(cur);
+    return api_buf_take(&b, csv, "csv", err);
+}
+
+core_code api_csv_bifurcation(const cJSON *res, char **csv, core_err *err)
+{
+    api_buf b;
+    api_buf_init(&b, API_BUF_MAX_DOC);
+    const cJSON *e;
+    const cJSON *sp = api_json_arr(res, "speeds");
+    if (!sp)
+        return api_plot_bad_result(err, "speeds array");
+    api_buf_puts(&b, "speed_rpm,classification,period,max_contact_force_n,contact_fraction,"
+                     "backward_whirl,section,x_over_clearance,y_over_clearance\r\n");
+    cJSON_ArrayForEach(e, sp)
+    {
+        const cJSON *po = obj_of(e, "poincare");
+        const cJSON *xa = api_json_arr(po, "x"), *ya = api_json_arr(po, "y");
+        int n = xa ? cJSON_GetArraySize(xa) : 0;
+        const cJSON *cx = api_json_first(xa), *cy = api_json_first(ya);
+        for (int k = 0; k < (n ? n : 1) && b.code == CORE_OK; k++) {
+            api_buf_exact(&b, api_json_num(e, "speed_rpm"));
+            api_buf_puts(&b, ",");
+            api_buf_csv(&b, api_json_str(e, "classification"));
+            cell(&b, api_json_num(e, "period"));
+            cell(&b, api_json_num(e, "max_contact_force"));
+            cell(&b, api_json_num(e, "contact_fraction"));
+            api_buf_puts(&b, cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(e, "backward_whirl"))
+                                 ? ",true"
+                                 : ",false");
+            if (n) {
+                cell(&b, (double)(k + 1));
+                cell(&b, api_csv_next(&cx));
+                cell(&b, api_csv_next(&cy));
+            } else {
+                api_buf_puts(&b, ",,,");
+            }
             api_buf_puts(&b, "\r\n");
         }
-        core_free(cur);
-    } else if (strcmp(type, "bifurcation") == 0) {
-        const cJSON *sp = api_json_arr(res, "speeds");
-        if (!sp)
-            return api_plot_bad_result(err, "speeds array");
-        api_buf_puts(&b, "speed_rpm,classification,period,max_contact_force_n,contact_fraction,"
-                         "backward_whirl,section,x_over_clearance,y_over_clearance\r\n");
-        cJSON_ArrayForEach(e, sp)
+    }
+    return api_buf_take(&b, csv, "csv", err);
+}
+
+core_code api_csv_reduction(const cJSON *res, char **csv, core_err *err)
+{
+    api_buf b;
+    api_buf_init(&b, API_BUF_MAX_DOC);
+    const cJSON *e;
+    const cJSON *sp = api_json_arr(res, "speeds");
+    if (!sp)
+        return api_plot_bad_result(err, "speeds array");
+    api_buf_puts(&b, "speed_rpm,mode,whirl,full_natural_freq_hz,full_freq_hz,"
+                     "full_damping_ratio,reduced_natural_freq_hz,reduced_freq_hz,"
+                     "reduced_damping_ratio,error_natural_freq,error_damped_freq,"
+                     "error_damping_ratio\r\n");
+    cJSON_ArrayForEach(e, sp)
+    {
+        const cJSON *m;
+        cJSON_ArrayForEach(m, api_json_arr(e, "modes"))
         {
-            const cJSON *po = obj_of(e, "poincare");
-            const cJSON *xa = api_json_arr(po, "x"), *ya = api_json_arr(po, "y");
-            int n = xa ? cJSON_GetArraySize(xa) : 0;
-            const cJSON *cx = api_json_first(xa), *cy = api_json_first(ya);
-            for (int k = 0; k < (n ? n : 1) && b.code == CORE_OK; k++) {
-                api_buf_exact(&b, api_json_num(e, "speed_rpm"));
-                api_buf_puts(&b, ",");
-                api_buf_csv(&b, api_json_str(e, "classification"));
-                cell(&b, api_json_num(e, "period"));
-                cell(&b, api_json_num(e, "max_contact_force"));
-                cell(&b, api_json_num(e, "contact_fraction"));
-                api_buf_puts(&b, cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(e, "backward_whirl"))
-                                     ? ",true"
-                                     : ",false");
-                if (n) {
-                    cell(&b, (double)(k + 1));
-                    cell(&b, api_csv_next(&cx));
-                    cell(&b, api_csv_next(&cy));
-                } else {
-                    api_buf_puts(&b, ",,,");
-                }
-                api_buf_puts(&b, "\r\n");
-            }
-        }
-    } else {
-        const cJSON *sp = api_json_arr(res, "speeds");
-        if (!sp)
-            return api_plot_bad_result(err, "speeds array");
-        api_buf_puts(&b, "speed_rpm,mode,whirl,full_natural_freq_hz,full_freq_hz,"
-                         "full_damping_ratio,reduced_natural_freq_hz,reduced_freq_hz,"
-                         "reduced_damping_ratio,error_natural_freq,error_damped_freq,"
-                         "error_damping_ratio\r\n");
-        cJSON_ArrayForEach(e, sp)
-        {
-            const cJSON *m;
-            cJSON_ArrayForEach(m, api_json_arr(e, "modes"))
-            {
-                const cJSON *f = obj_of(m, "full"), *r = obj_of(m, "reduced"),
-                            *er = obj_of(m, "error");
-                api_buf_exact(&b, api_json_num(e, "speed_rpm"));
-                cell(&b, api_json_num(m, "index"));
-                api_buf_puts(&b, ",");
-                api_buf_csv(&b, api_json_str(m, "whirl"));
-                cell(&b, api_json_num(f, "natural_freq_hz"));
-                cell(&b, api_json_num(f, "freq_hz"));
-                cell(&b, api_json_num(f, "damping_ratio"));
-                cell(&b, api_json_num(r, "natural_freq_hz"));
-                cell(&b, api_json_num(r, "freq_hz"));
-                cell(&b, api_json_num(r, "damping_ratio"));
-                cell(&b, api_json_num(er, "natural_freq"));
-                cell(&b, api_json_num(er, "damped_freq"));
-                cell(&b, api_json_num(er, "damping_ratio"));
-                api_buf_puts(&b, "\r\n");
-            }
+            const cJSON *f = obj_of(m, "full"), *r = obj_of(m, "reduced"), *er = obj_of(m, "error");
+            api_buf_exact(&b, api_json_num(e, "speed_rpm"));
+            cell(&b, api_json_num(m, "index"));
+            api_buf_puts(&b, ",");
+            api_buf_csv(&b, api_json_str(m, "whirl"));
+            cell(&b, api_json_num(f, "natural_freq_hz"));
+            cell(&b, api_json_num(f, "freq_hz"));
+            cell(&b, api_json_num(f, "damping_ratio"));
+            cell(&b, api_json_num(r, "natural_freq_hz"));
+            cell(&b, api_json_num(r, "freq_hz"));
+            cell(&b, api_json_num(r, "damping_ratio"));
+            cell(&b, api_json_num(er, "natural_freq"));
+            cell(&b, api_json_num(er, "damped_freq"));
+            cell(&b, api_json_num(er, "damping_ratio"));
+            api_buf_puts(&b, "\r\n");
         }
     }
     return api_buf_take(&b, csv, "csv", err);

@@ -15,8 +15,9 @@
 #include <string.h>
 
 #include "api/buf.h"
+#include "api/limits.h"
+#include "api/plot/plots.h"
 #include "api/plot/svg.h"
-#include "api/sweep_int.h"
 #include "core/mem.h"
 
 #define M_STABLE_RGB   0x2166ac /* deep end of the stable side */
@@ -25,13 +26,6 @@
 #define M_INVALID      "#d9d9d9"
 #define M_BOUNDARY     "#000000"
 #define L_MAX_FREQ     API_SWEEP_MAX_MODES
-
-static const char *const sweep_plots[] = {"stability-map", "sweep-lines", NULL};
-
-const char *const *api_sweep_plot_names(void)
-{
-    return sweep_plots;
-}
 
 /* The grid of a result: values of both axes, n0 x n1, the points array. */
 typedef struct grid {
@@ -247,7 +241,7 @@ static void minmax(const double *v, size_t n, double *lo, double *hi)
     }
 }
 
-static core_code stability_map(const api_plot_in *in, char **svg, core_err *err)
+core_code api_plot_stability_map(const api_plot_in *in, char **svg, core_err *err)
 {
     grid g;
     core_code rc = read_grid(in->result, &g, err);
@@ -395,7 +389,7 @@ static core_code stability_map(const api_plot_in *in, char **svg, core_err *err)
 
 #define L_MAX_ROWS 6 /* lines drawn for a two-parameter result (rows spread evenly) */
 
-static core_code sweep_lines(const api_plot_in *in, char **svg, core_err *err)
+core_code api_plot_sweep_lines(const api_plot_in *in, char **svg, core_err *err)
 {
     grid g;
     core_code rc = read_grid(in->result, &g, err);
@@ -552,22 +546,19 @@ static core_code sweep_lines(const api_plot_in *in, char **svg, core_err *err)
     return rc;
 }
 
-int api_sweep_plot_offered(const cJSON *result, const char *plot)
+int api_plot_sweep_has_map(const cJSON *result)
 {
     const cJSON *params = api_json_arr(result, "parameters");
-    int two = params && cJSON_GetArraySize(params) == 2;
-    return strcmp(plot, "stability-map") == 0 ? two : strcmp(plot, "sweep-lines") == 0;
+    return params && cJSON_GetArraySize(params) == 2;
 }
 
-core_code api_sweep_plot(const api_plot_in *in, const char *plot, char **svg, core_err *err)
+int api_plot_sweep_has_lines(const cJSON *result)
 {
-    *svg = NULL;
-    if (strcmp(plot, "stability-map") == 0)
-        return stability_map(in, svg, err);
-    return sweep_lines(in, svg, err);
+    (void)result; /* every sweep result that parses */
+    return 1;
 }
 
-core_code api_sweep_csv(const cJSON *result, char **csv, core_err *err)
+core_code api_csv_sweep(const cJSON *result, char **csv, core_err *err)
 {
     *csv = NULL;
     grid g;

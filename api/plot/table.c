@@ -1,14 +1,9 @@
-/* api/plot/table.c — plot names, dispatch and the shared readers of api/plot.h.
+/* api/plot/table.c — the plot room's one table: analysis type -> plot names -> renderer, and
+ * its CSV writer (api/plot.h). api_plot_names, api_plot_svg, api_plot_offered, api_result_csv,
+ * the option checks and api_plot_describe all look a type up here; no other file of api/plot/
+ * knows analysis types. Adding a plot: its renderer in the file of what it draws, declared in
+ * api/plot/plots.h, and its name in the type's row below.
  *
- * Plots per analysis type (api_plot_names):
- *   modal:              "mode-shape" (?mode=N), "mode-orbits" (?mode=N), "root-locus",
- *                       "s-plane"
- *   campbell:           "campbell" (?fmax_hz= / ?fmax_rpm=), "stability" (?damping=),
- *                       "root-locus" (?damping=), "s-plane"
- *   unbalance_response: "response", "response-log", "bearing-forces", "support-response",
- *                       "support-forces" (the last two need the result's "supports":
- *                       api_plot_offered says whether a stored result has them)
- *   static:             "static-deflection"
  * Every plot renders from the stored result JSON alone; the unit JSON (optional) adds the
  * unit's name, its rated speed and its components. */
 #include "api/plot.h"
@@ -18,49 +13,143 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "api/bearing_int.h"
-#include "api/calib_int.h"
-#include "api/design_int.h"
 #include "api/limits.h"
-#include "api/meas_int.h"
 #include "api/plot/plots.h"
 #include "api/plot/svg.h"
-#include "api/rub_int.h"
-#include "api/sweep_int.h"
 #include "core/mem.h"
 
-static const char *const modal_plots[] = {"mode-shape", "mode-orbits", "root-locus", "s-plane",
-                                          NULL};
-static const char *const campbell_plots[] = {"campbell", "stability", "root-locus", "s-plane",
-                                             NULL};
+/* The query options a plot honours beyond the result (api_plot_opts; mode is taken by every
+ * plot and ignored by those without modes, as the server always did). */
+enum {
+    TAKES_MODE = 1,   /* ?mode=N: the mode or bearing drawn */
+    TAKES_FMAX = 2,   /* ?fmax_hz= / ?fmax_rpm=: the top of the frequency axis */
+    TAKES_DAMPING = 4 /* ?damping=log_decrement */
+};
+
+#define MAX_PLOTS 6 /* plots of one analysis type; unbalance_response has the most, 5 */
+
+/* One analysis type: names[k] is drawn by render[k], honours takes[k], and is offered for a
+ * result r when offered[k] is NULL or offered[k](r) (optional plots: api_plot_offered). */
+typedef struct plot_type {
+    const char *type;
+    const char *names[MAX_PLOTS + 1]; /* NULL-terminated: what api_plot_names returns */
+    api_plot_render_fn render[MAX_PLOTS];
+    unsigned takes[MAX_PLOTS];
+    int (*offered[MAX_PLOTS])(const cJSON *result);
+    api_plot_csv_fn csv;
+} plot_type;
+
+static const plot_type types[] = {
+    {"modal",
+     {"mode-shape", "mode-orbits", "root-locus", "s-plane"},
+     {api_plot_mode_shape, api_plot_mode_orbits, api_plot_modal_locus, api_plot_modal_splane},
+     {TAKES_MODE, TAKES_MODE},
+     {NULL},
+     api_csv_modal},
+    {"campbell",
+     {"campbell", "stability", "root-locus", "s-plane"},
+     {api_plot_campbell, api_plot_stability, api_plot_campbell_locus, api_plot_campbell_splane},
+     {TAKES_FMAX, TAKES_DAMPING, TAKES_DAMPING},
+     {NULL},
+     api_csv_campbell},
+    {"unbalance_response",
+     {"response", "response-log", "bearing-forces", "support-response", "support-forces"},
+     {api_plot_response, api_plot_response_log, api_plot_bearing_forces, api_plot_support_response,
+      api_plot_support_forces},
+     {0},
+     {NULL, NULL, NULL, api_plot_has_supports, api_plot_has_supports},
+     api_csv_unbalance},
+    {"static", {"static-deflection"}, {api_plot_static_deflection}, {0}, {NULL}, api_csv_static},
+    {"bearing_coefficients",
+     {"bearing-coefficients", "pressure", "bearing-layout"},
+     {api_plot_bearing_coefficients, api_plot_bearing_pressure, api_plot_bearing_layout},
+     {TAKES_MODE, 0, TAKES_MODE},
+     {NULL},
+     api_csv_bearing},
+    {"sweep",
+     {"stability-map", "sweep-lines"},
+     {api_plot_stability_map, api_plot_sweep_lines},
+     {0},
+     {api_plot_sweep_has_map, api_plot_sweep_has_lines},
+     api_csv_sweep},
+    {"reduction",
+     {"frequencies"},
+     {api_plot_reduction_frequencies},
+     {0},
+     {NULL},
+     api_csv_reduction},
+    {"transient",
+     {"orbit", "time-series", "poincare", "phase"},
+     {api_plot_orbit, api_plot_time_series, api_plot_poincare, api_plot_phase},
+     {0},
+     {NULL},
+     api_csv_transient},
+    {"bifurcation",
+     {"bifurcation", "contact-force"},
+     {api_plot_bifurcation, api_plot_contact_force},
+     {0},
+     {NULL},
+     api_csv_bifurcation},
+    {"bearing_load",
+     {"load-orbit", "load-time"},
+     {api_plot_load_orbit, api_plot_load_time},
+     {0},
+     {NULL},
+     api_csv_bearing_load},
+    {"spectrum", {"spectrum"}, {api_plot_spectrum}, {0}, {NULL}, api_csv_spectrum},
+    {"shaft_loads", {NULL}, {NULL}, {0}, {NULL}, api_csv_shaft_loads}, /* a table only */
+    {"bearing_identification",
+     {"identification"},
+     {api_plot_identification},
+     {0},
+     {NULL},
+     api_csv_identification},
+    {"model_comparison",
+     {"model-comparison"},
+     {api_plot_model_comparison},
+     {0},
+     {NULL},
+     api_csv_model_comparison},
+    {"calibrate",
+     {"model-comparison"},
+     {api_plot_model_comparison},
+     {0},
+     {NULL},
+     api_csv_model_comparison},
+    {"pull_separation",
+     {"pull-separation"},
+     {api_plot_pull_separation},
+     {0},
+     {NULL},
+     api_csv_pull_separation},
+    {"ucs", {"ucs"}, {api_plot_ucs}, {0}, {NULL}, api_csv_ucs},
+    {"frf", {"frf", "frf-nyquist"}, {api_plot_frf, api_plot_frf_nyquist}, {0}, {NULL}, api_csv_frf},
+};
+
 static const char *const query_names[] = {"mode", "fmax_hz", "fmax_rpm", "damping", NULL};
-static const char *const unbalance_plots[] = {
-    "response", "response-log", "bearing-forces", "support-response", "support-forces", NULL};
-static const char *const static_plots[] = {"static-deflection", NULL};
+
+/* The row of type, or NULL (also for type NULL). */
+static const plot_type *find_type(const char *type)
+{
+    for (size_t i = 0; type && i < sizeof types / sizeof types[0]; i++)
+        if (strcmp(types[i].type, type) == 0)
+            return &types[i];
+    return NULL;
+}
+
+/* Index of plot in t's names, or -1 (also for t or plot NULL). */
+static int find_plot(const plot_type *t, const char *plot)
+{
+    for (int k = 0; t && plot && t->names[k]; k++)
+        if (strcmp(t->names[k], plot) == 0)
+            return k;
+    return -1;
+}
 
 const char *const *api_plot_names(const char *type)
 {
-    if (!type)
-        return NULL;
-    if (api_plot_meas_names(type))
-        return api_plot_meas_names(type);
-    if (api_plot_calib_names(type))
-        return api_plot_calib_names(type);
-    if (api_design_plot_names(type)) /* ucs, frf */
-        return api_design_plot_names(type);
-    if (strcmp(type, "modal") == 0)
-        return modal_plots;
-    if (strcmp(type, "campbell") == 0)
-        return campbell_plots;
-    if (strcmp(type, "unbalance_response") == 0)
-        return unbalance_plots;
-    if (strcmp(type, "static") == 0)
-        return static_plots;
-    if (strcmp(type, "bearing_coefficients") == 0)
-        return api_plot_bearing_names();
-    if (strcmp(type, "sweep") == 0)
-        return api_sweep_plot_names();
-    return api_rub_plot_names(type); /* reduction, transient, bifurcation; else NULL */
+    const plot_type *t = find_type(type);
+    return t ? t->names : NULL;
 }
 
 /* ---- options ------------------------------------------------------------------------- */
@@ -113,13 +202,14 @@ core_code api_plot_opt_set(api_plot_opts *o, const char *name, const char *value
 core_code
 api_plot_opts_check(const char *type, const char *plot, const api_plot_opts *o, core_err *err)
 {
-    int campbell = type && strcmp(type, "campbell") == 0;
-    if (isfinite(o->fmax_hz) && !(campbell && plot && strcmp(plot, "campbell") == 0))
+    const plot_type *t = find_type(type);
+    int k = find_plot(t, plot);
+    unsigned takes = k >= 0 ? t->takes[k] : 0;
+    if (isfinite(o->fmax_hz) && !(takes & TAKES_FMAX))
         return core_err_set(
             err, CORE_E_INVALID, "fmax_hz",
             "fmax_hz / fmax_rpm apply to the campbell plot of a campbell result only");
-    if (o->log_decrement &&
-        !(campbell && plot && (strcmp(plot, "stability") == 0 || strcmp(plot, "root-locus") == 0)))
+    if (o->log_decrement && !(takes & TAKES_DAMPING))
         return core_err_set(err, CORE_E_INVALID, "damping",
                             "damping applies to the stability and root-locus plots of a campbell "
                             "result only");
@@ -335,15 +425,12 @@ core_code api_plot_svg_opts(const char *type,
     api_plot_opts_init(&defaults);
     if (!opts)
         opts = &defaults;
-    size_t mode = opts->mode;
-    const char *const *names = api_plot_names(type);
-    if (!names)
+    const plot_type *t = find_type(type);
+    if (!t)
         return core_err_set(err, CORE_E_INVALID, "type", "no plots for analysis type '%.40s'",
                             type ? type : "");
-    size_t k = 0;
-    while (names[k] && (!plot || strcmp(names[k], plot) != 0))
-        k++;
-    if (!names[k])
+    int k = find_plot(t, plot);
+    if (k < 0)
         return core_err_set(err, CORE_E_INVALID, "plot", "a %s result has no plot '%.40s'", type,
                             plot ? plot : "");
     if (api_plot_opts_check(type, plot, opts, err) != CORE_OK)
@@ -369,51 +456,8 @@ core_code api_plot_svg_opts(const char *type,
         }
         read_unit(unit_doc, unit);
     }
-    api_plot_in in = {res, unit, mode, opts};
-    if (strcmp(type, "campbell") == 0) {
-        if (strcmp(plot, "campbell") == 0)
-            rc = api_plot_campbell(&in, svg, err);
-        else if (strcmp(plot, "stability") == 0)
-            rc = api_plot_stability(&in, svg, err);
-        else if (strcmp(plot, "s-plane") == 0)
-            rc = api_plot_campbell_splane(&in, svg, err);
-        else
-            rc = api_plot_campbell_locus(&in, svg, err);
-    } else if (strcmp(type, "modal") == 0) {
-        if (strcmp(plot, "mode-shape") == 0)
-            rc = api_plot_mode_shape(&in, svg, err);
-        else if (strcmp(plot, "mode-orbits") == 0)
-            rc = api_plot_mode_orbits(&in, svg, err);
-        else if (strcmp(plot, "s-plane") == 0)
-            rc = api_plot_modal_splane(&in, svg, err);
-        else
-            rc = api_plot_modal_locus(&in, svg, err);
-    } else if (strcmp(type, "static") == 0) {
-        rc = api_plot_static_deflection(&in, svg, err);
-    } else if (strcmp(type, "bearing_coefficients") == 0 && strcmp(plot, "bearing-layout") == 0) {
-        rc = api_plot_bearing_layout(res, mode, svg, err);
-    } else if (strcmp(type, "bearing_coefficients") == 0) {
-        rc = api_plot_bearing(res, plot, mode, svg, err);
-    } else if (api_plot_meas_names(type)) {
-        rc = api_plot_meas_svg(type, res, unit->name, plot, svg, err);
-    } else if (api_plot_calib_names(type)) {
-        rc = api_plot_calib_svg(type, res, unit->name, plot, svg, err);
-    } else if (api_rub_plot_names(type)) {
-        rc = api_rub_plot(&in, type, plot, svg, err);
-    } else if (strcmp(type, "sweep") == 0) {
-        rc = api_sweep_plot(&in, plot, svg, err);
-    } else if (api_design_plot_names(type)) {
-        rc = api_design_plot(&in, type, plot, svg, err);
-    } else {
-        if (strcmp(plot, "bearing-forces") == 0)
-            rc = api_plot_bearing_forces(&in, svg, err);
-        else if (strcmp(plot, "support-response") == 0)
-            rc = api_plot_support_response(&in, svg, err);
-        else if (strcmp(plot, "support-forces") == 0)
-            rc = api_plot_support_forces(&in, svg, err);
-        else
-            rc = api_plot_response(&in, strcmp(plot, "response-log") == 0, svg, err);
-    }
+    api_plot_in in = {res, unit, opts->mode, opts};
+    rc = t->render[k](&in, svg, err);
 done:
     cJSON_Delete(unit_doc);
     cJSON_Delete(res);
@@ -423,19 +467,14 @@ done:
 
 int api_plot_offered(const char *type, const char *plot, const char *result_json, size_t result_len)
 {
-    const char *const *names = api_plot_names(type);
-    size_t k = 0;
-    while (names && names[k] && (!plot || strcmp(names[k], plot) != 0))
-        k++;
-    if (!names || !names[k])
+    const plot_type *t = find_type(type);
+    int k = find_plot(t, plot);
+    if (k < 0)
         return 0;
-    int supports = strcmp(type, "unbalance_response") == 0 &&
-                   (strcmp(plot, "support-response") == 0 || strcmp(plot, "support-forces") == 0);
-    int sweep = strcmp(type, "sweep") == 0;
-    if (!supports && !sweep)
+    if (!t->offered[k])
         return 1;
     cJSON *res = parse(result_json, result_len, "result", NULL);
-    int ok = res && (supports ? api_plot_has_supports(res) : api_sweep_plot_offered(res, plot));
+    int ok = res && t->offered[k](res);
     cJSON_Delete(res);
     return ok;
 }
@@ -444,33 +483,49 @@ core_code api_result_csv(
     const char *type, const char *result_json, size_t result_len, char **csv, core_err *err)
 {
     *csv = NULL;
-    if (!api_plot_names(type))
+    const plot_type *t = find_type(type);
+    if (!t)
         return core_err_set(err, CORE_E_INVALID, "type", "no table for analysis type '%.40s'",
                             type ? type : "");
     cJSON *res = parse(result_json, result_len, "result", err);
     if (!res)
         return CORE_E_INVALID;
-    core_code rc;
-    if (strcmp(type, "campbell") == 0)
-        rc = api_csv_campbell(res, csv, err);
-    else if (strcmp(type, "modal") == 0)
-        rc = api_csv_modal(res, csv, err);
-    else if (strcmp(type, "static") == 0)
-        rc = api_csv_static(res, csv, err);
-    else if (strcmp(type, "bearing_coefficients") == 0)
-        rc = api_csv_bearing(res, csv, err);
-    else if (api_plot_meas_names(type))
-        rc = api_csv_meas(type, res, csv, err);
-    else if (api_plot_calib_names(type))
-        rc = api_csv_calib(type, res, csv, err);
-    else if (api_rub_plot_names(type))
-        rc = api_rub_csv(type, res, csv, err);
-    else if (strcmp(type, "sweep") == 0)
-        rc = api_sweep_csv(res, csv, err);
-    else if (api_design_plot_names(type))
-        rc = api_design_csv(type, res, csv, err);
-    else
-        rc = api_csv_unbalance(res, csv, err);
+    core_code rc = t->csv(res, csv, err);
     cJSON_Delete(res);
     return rc;
+}
+
+/* ---- the table described (GET /api/v1/analyses) --------------------------------------- */
+
+const char *api_plot_type_at(size_t i)
+{
+    return i < sizeof types / sizeof types[0] ? types[i].type : NULL;
+}
+
+/* The query names of takes, in query_names' order ("mode", "fmax_hz", "fmax_rpm",
+ * "damping"), into the array opts. Returns 0, or -1 when out of memory. */
+static int add_options(cJSON *opts, unsigned takes)
+{
+    static const unsigned flag[] = {TAKES_MODE, TAKES_FMAX, TAKES_FMAX, TAKES_DAMPING};
+    for (size_t q = 0; query_names[q]; q++)
+        if ((takes & flag[q]) && !cJSON_AddItemToArray(opts, cJSON_CreateString(query_names[q])))
+            return -1;
+    return 0;
+}
+
+core_code api_plot_describe(const char *type, cJSON *obj, core_err *err)
+{
+    const plot_type *t = find_type(type);
+    cJSON *plots = cJSON_AddArrayToObject(obj, "plots");
+    if (!plots || !cJSON_AddBoolToObject(obj, "csv", t && t->csv))
+        return core_err_set(err, CORE_E_NOMEM, "plot", "out of memory describing the plots");
+    for (size_t k = 0; t && t->names[k]; k++) {
+        cJSON *p = cJSON_CreateObject(), *opts = NULL;
+        if (!p || !cJSON_AddItemToArray(plots, p) ||
+            !cJSON_AddStringToObject(p, "name", t->names[k]) ||
+            !(opts = cJSON_AddArrayToObject(p, "options")) || add_options(opts, t->takes[k]) != 0 ||
+            !cJSON_AddBoolToObject(p, "optional", t->offered[k] != NULL))
+            return core_err_set(err, CORE_E_NOMEM, "plot", "out of memory describing the plots");
+    }
+    return CORE_OK;
 }

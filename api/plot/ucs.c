@@ -1,5 +1,5 @@
-/* api/plot/ucs.c — the "ucs" plot and table (api/design_int.h), and the plot dispatch of the
- * design-review analyses (ucs, frf).
+/* api/plot/ucs.c — the "ucs" plot and table of the design-review analysis ucs
+ * (api/job_ucs.c).
  *
  * "ucs": log-log map of the forward synchronous critical speeds over the spring stiffness,
  * one line per mode, with each real bearing's kxx (solid) and kyy (dashed; legend "kxx NAME") over
@@ -10,34 +10,10 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "api/design_int.h"
+#include "api/limits.h"
+#include "api/plot/plots.h"
 #include "api/plot/svg.h"
 #include "core/mem.h"
-
-static const char *const ucs_plots[] = {"ucs", NULL};
-static const char *const frf_plots[] = {"frf", "frf-nyquist", NULL};
-
-const char *const *api_design_plot_names(const char *type)
-{
-    if (type && strcmp(type, "ucs") == 0)
-        return ucs_plots;
-    if (type && strcmp(type, "frf") == 0)
-        return frf_plots;
-    return NULL;
-}
-
-core_code api_design_plot(
-    const api_plot_in *in, const char *type, const char *plot, char **svg, core_err *err)
-{
-    if (strcmp(type, "ucs") == 0)
-        return api_plot_ucs(in, svg, err);
-    return api_plot_frf(in, strcmp(plot, "frf-nyquist") == 0, svg, err);
-}
-
-core_code api_design_csv(const char *type, const cJSON *result, char **csv, core_err *err)
-{
-    return strcmp(type, "ucs") == 0 ? api_csv_ucs(result, csv, err) : api_csv_frf(result, csv, err);
-}
 
 /* Range of the positive finite entries of arr into [*lo, *hi]. */
 static void widen(const cJSON *arr, double *lo, double *hi)

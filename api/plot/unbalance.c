@@ -169,7 +169,7 @@ static const char *scale_series(series *sr, size_t n, size_t ns, double *lo, dou
 
 #define U_MAX_SERIES 64
 
-core_code api_plot_response(const api_plot_in *in, int log_y, char **svg, core_err *err)
+static core_code response(const api_plot_in *in, int log_y, char **svg, core_err *err)
 {
     const cJSON *speeds = api_json_arr(in->result, "speed_rpm");
     const cJSON *points = api_json_arr(in->result, "points");
@@ -247,6 +247,16 @@ core_code api_plot_response(const api_plot_in *in, int log_y, char **svg, core_e
     free_series(ph, np);
     core_free(x);
     return api_svg_end(&s, svg, err);
+}
+
+core_code api_plot_response(const api_plot_in *in, char **svg, core_err *err)
+{
+    return response(in, 0, svg, err);
+}
+
+core_code api_plot_response_log(const api_plot_in *in, char **svg, core_err *err)
+{
+    return response(in, 1, svg, err);
 }
 
 core_code api_plot_bearing_forces(const api_plot_in *in, char **svg, core_err *err)
