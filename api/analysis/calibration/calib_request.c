@@ -15,10 +15,10 @@
 #include <cjson/cJSON.h>
 
 #include "api/analysis/calibration/calib_int.h"
-#include "api/record_int.h"
 #include "api/bearing_int.h"
 #include "api/json_check.h"
 #include "api/limits.h"
+#include "api/record_int.h"
 #include "core/mem.h"
 
 static const char *const type_names[] = {"model_comparison", "calibrate", "pull_separation"};

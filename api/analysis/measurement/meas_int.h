@@ -15,16 +15,6 @@
 #include "core/progress.h"
 #include "core/unit.h"
 
-/* Plots and tables of the measurement analyses (api/plot/measurement.c). */
-const char *const *api_plot_meas_names(const char *type);
-core_code api_plot_meas_svg(const char *type,
-                            const cJSON *result,
-                            const char *unit_name,
-                            const char *plot,
-                            char **svg,
-                            core_err *err);
-core_code api_csv_meas(const char *type, const cJSON *result, char **csv, core_err *err);
-
 /* ---- measurement analyses (meas_request.c, meas_job.c) ---------------------------------- */
 
 typedef enum api_meas_type {
