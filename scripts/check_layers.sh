@@ -45,7 +45,12 @@ for f in $(find api/analysis -name '*.[ch]' | LC_ALL=C sort); do
         foreign=$(echo "$foreign" | grep -v 'api/analysis/measurement/meas_int.h' || true)
     fi
     if [ -n "$foreign" ]; then bad "$f: the $fam family includes another family: $foreign"; fi
-    if grep -nE '#include "api/(plot/|plot\.h)' "$f"; then bad "$f: an analysis includes the plot room"; fi
+    # the design report is a composite: it runs other analyses as jobs and embeds their plots
+    # through the public api/plot.h (api/analysis/design/design_report.c)
+    if grep -nE '#include "api/plot/' "$f" ||
+        { [ "$f" != api/analysis/design/design_report.c ] && grep -n '#include "api/plot\.h"' "$f"; }; then
+        bad "$f: an analysis includes the plot room"
+    fi
 done
 for f in api/*.[ch]; do
     [ "$f" = api/analysis.c ] && continue
