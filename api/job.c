@@ -65,45 +65,40 @@ int api_job_type_serialized(const char *type)
 
 /* ---- model errors -> JSON Pointers into the unit ---------------------------------------- */
 
-/* core_model_create names the component at fault in err->where: its name, or "body N",
- * "bearing N", "section N" (0-based), or a part ("generator", "turbine", "sections",
- * "damping", "theory"). */
-static void model_pointer(const core_unit *u, const core_err *e, char *out, size_t n)
+/* core_model_create says which part of the unit is at fault in err->part / index / at_z
+ * (core/err.h); the JSON Pointer into the unit follows from it. */
+static void model_pointer(const core_err *e, char *out, size_t n)
 {
-    const char *w = e->where;
-    int pos = strstr(e->detail, "position z") != NULL;
-    size_t i = 0;
-    char tail[8] = "";
-    if (pos)
-        snprintf(tail, sizeof tail, "/z");
-    for (i = 0; i < u->n_bodies; i++)
-        if (u->bodies[i].name[0] && strcmp(u->bodies[i].name, w) == 0) {
-            snprintf(out, n, "/rigid_bodies/%zu%s", i, tail);
-            return;
-        }
-    for (i = 0; i < u->n_bearings; i++)
-        if (u->bearings[i].name[0] && strcmp(u->bearings[i].name, w) == 0) {
-            snprintf(out, n, "/bearings/%zu%s", i, tail);
-            return;
-        }
-    if (sscanf(w, "body %zu", &i) == 1)
-        snprintf(out, n, "/rigid_bodies/%zu%s", i, tail);
-    else if (sscanf(w, "bearing %zu", &i) == 1)
-        snprintf(out, n, "/bearings/%zu%s", i, tail);
-    else if (sscanf(w, "section %zu", &i) == 1)
-        snprintf(out, n, "/shaft/sections/%zu", i);
-    else if (strcmp(w, "sections") == 0)
+    const char *tail = e->at_z ? "/z" : "";
+    switch (e->part) {
+    case CORE_PART_BODY:
+        snprintf(out, n, "/rigid_bodies/%zu%s", e->index, tail);
+        return;
+    case CORE_PART_BEARING:
+        snprintf(out, n, "/bearings/%zu%s", e->index, tail);
+        return;
+    case CORE_PART_SECTION:
+        snprintf(out, n, "/shaft/sections/%zu", e->index);
+        return;
+    case CORE_PART_SECTIONS:
         snprintf(out, n, "/shaft/sections");
-    else if (strcmp(w, "theory") == 0)
+        return;
+    case CORE_PART_THEORY:
         snprintf(out, n, "/shaft/theory");
-    else if (strcmp(w, "generator") == 0)
-        snprintf(out, n, pos ? "/generator/hub_z" : "/generator");
-    else if (strcmp(w, "turbine") == 0)
-        snprintf(out, n, pos ? "/turbine/z" : "/turbine");
-    else if (strcmp(w, "damping") == 0)
+        return;
+    case CORE_PART_GENERATOR:
+        snprintf(out, n, e->at_z ? "/generator/hub_z" : "/generator");
+        return;
+    case CORE_PART_TURBINE:
+        snprintf(out, n, e->at_z ? "/turbine/z" : "/turbine");
+        return;
+    case CORE_PART_DAMPING:
         snprintf(out, n, "/damping");
-    else
-        snprintf(out, n, "%s", "");
+        return;
+    case CORE_PART_NONE:
+        break;
+    }
+    snprintf(out, n, "%s", "");
 }
 
 static core_code report_core(api_report *rep, const core_err *e, const char *pointer)
@@ -229,7 +224,7 @@ static core_code create_impl(const char *unit_json,
     rc = core_model_create(u, &job->model, &e);
     if (rc != CORE_OK) {
         char ptr[96];
-        model_pointer(u, &e, ptr, sizeof ptr);
+        model_pointer(&e, ptr, sizeof ptr);
         report_core(rep, &e, ptr);
         if (unit_failed && rc != CORE_E_NOMEM)
             *unit_failed = 1;

@@ -98,7 +98,8 @@ core_code core_campbell_create(const core_model *model,
     }
     size_t n_dof = core_model_n_dof(model), n_nodes = core_model_n_nodes(model);
     if (opts->n_modes == 0 || opts->n_modes > 2 * n_dof)
-        return core_err_set(err, CORE_E_INVALID, fn, "n_modes must be in [1, %zu]", 2 * n_dof);
+        return core_err_set(err, CORE_E_INVALID, "n_modes", "n_modes must be in [1, %zu]",
+                            2 * n_dof);
     if (opts->n_orders && !opts->orders)
         return core_err_set(err, CORE_E_INVALID, fn, "orders are missing");
     for (size_t k = 0; k < opts->n_orders; k++)

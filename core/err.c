@@ -12,6 +12,9 @@ void core_err_clear(core_err *err)
     err->code = CORE_OK;
     err->where[0] = '\0';
     err->detail[0] = '\0';
+    err->part = CORE_PART_NONE;
+    err->index = 0;
+    err->at_z = 0;
 }
 
 core_code core_err_set(core_err *err, core_code code, const char *where, const char *fmt, ...)
@@ -19,12 +22,24 @@ core_code core_err_set(core_err *err, core_code code, const char *where, const c
     if (!err || err->code != CORE_OK)
         return code;
     err->code = code;
+    err->part = CORE_PART_NONE;
+    err->index = 0;
+    err->at_z = 0;
     snprintf(err->where, sizeof err->where, "%s", where ? where : "");
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(err->detail, sizeof err->detail, fmt, ap);
     va_end(ap);
     return code;
+}
+
+void core_err_at(core_err *err, core_part part, size_t index, int at_z)
+{
+    if (err && err->code != CORE_OK && err->part == CORE_PART_NONE) {
+        err->part = part;
+        err->index = index;
+        err->at_z = at_z;
+    }
 }
 
 const char *core_code_name(core_code code)

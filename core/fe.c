@@ -75,6 +75,14 @@ static const char *component_name(const char *name, const char *kind, size_t i, 
     return buf;
 }
 
+/* rc, with the part of the unit it is about recorded in err (core/err.h: callers map it without
+ * reading the prose). */
+static core_code at(core_code rc, core_err *err, core_part part, size_t index, int at_z)
+{
+    core_err_at(err, part, index, at_z);
+    return rc;
+}
+
 static core_code check_z(double z, double length, const char *name, core_err *err)
 {
     if (!isfinite(z))
@@ -89,14 +97,17 @@ static core_code validate(const core_unit *u, double *length, core_err *err)
 {
     char buf[CORE_NAME_MAX + 24];
     if (u->n_sections == 0 || !u->sections)
-        return core_err_set(err, CORE_E_INVALID, "sections", "The shaft has no sections.");
+        return at(core_err_set(err, CORE_E_INVALID, "sections", "The shaft has no sections."), err,
+                  CORE_PART_SECTIONS, 0, 0);
     if ((u->n_bodies && !u->bodies) || (u->n_bearings && !u->bearings))
         return core_err_set(err, CORE_E_INVALID, __func__, "A component array is missing.");
     if (!isfinite(u->damping_mass) || !isfinite(u->damping_stiffness) || !isfinite(u->rated_speed))
-        return core_err_set(err, CORE_E_INVALID, "damping",
-                            "Damping factors and rated speed must be finite.");
+        return at(core_err_set(err, CORE_E_INVALID, "damping",
+                               "Damping factors and rated speed must be finite."),
+                  err, CORE_PART_DAMPING, 0, 0);
     if (u->theory != CORE_THEORY_TIMOSHENKO && u->theory != CORE_THEORY_EULER_BERNOULLI)
-        return core_err_set(err, CORE_E_INVALID, "theory", "Unknown beam theory.");
+        return at(core_err_set(err, CORE_E_INVALID, "theory", "Unknown beam theory."), err,
+                  CORE_PART_THEORY, 0, 0);
     if (u->shaft_mass != CORE_MASS_CONSISTENT && u->shaft_mass != CORE_MASS_LUMPED)
         return core_err_set(err, CORE_E_INVALID, "mass", "Unknown shaft mass model.");
     double len = 0.0;
@@ -106,17 +117,21 @@ static core_code validate(const core_unit *u, double *length, core_err *err)
         const char *nm = component_name("", "section", i, buf, sizeof buf);
         double v[6] = {s->length, s->outer_diameter, s->inner_diameter, s->E, s->G, s->rho};
         if (!finite_all(v, 6))
-            return core_err_set(err, CORE_E_INVALID, nm, "A section property is not finite.");
+            return at(core_err_set(err, CORE_E_INVALID, nm, "A section property is not finite."),
+                      err, CORE_PART_SECTION, i, 0);
         if (!(s->length > 0.0) || !(s->outer_diameter > 0.0) || !(s->inner_diameter >= 0.0) ||
             !(s->inner_diameter < s->outer_diameter) || !(s->E > 0.0) || !(s->G > 0.0) ||
             !(s->rho >= 0.0))
-            return core_err_set(err, CORE_E_INVALID, nm,
-                                "Section needs length, OD, E, G > 0, 0 <= ID < OD, rho >= 0.");
+            return at(core_err_set(err, CORE_E_INVALID, nm,
+                                   "Section needs length, OD, E, G > 0, 0 <= ID < OD, rho >= 0."),
+                      err, CORE_PART_SECTION, i, 0);
         if (s->elements == 0)
-            return core_err_set(err, CORE_E_INVALID, nm, "A section needs at least 1 element.");
+            return at(core_err_set(err, CORE_E_INVALID, nm, "A section needs at least 1 element."),
+                      err, CORE_PART_SECTION, i, 0);
         if (s->elements > CORE_MAX_NODES || n_elem + s->elements >= CORE_MAX_NODES)
-            return core_err_set(err, CORE_E_LIMIT, nm, "The mesh exceeds %d nodes.",
-                                CORE_MAX_NODES);
+            return at(
+                core_err_set(err, CORE_E_LIMIT, nm, "The mesh exceeds %d nodes.", CORE_MAX_NODES),
+                err, CORE_PART_SECTION, i, 0);
         n_elem += s->elements;
         len += s->length;
     }
@@ -125,42 +140,50 @@ static core_code validate(const core_unit *u, double *length, core_err *err)
         const char *nm = component_name(b->name, "body", i, buf, sizeof buf);
         double v[5] = {b->mass, b->jp, b->jt, b->unb_eccentricity, b->unb_phase};
         if (!finite_all(v, 5))
-            return core_err_set(err, CORE_E_INVALID, nm, "A rigid-body property is not finite.");
+            return at(core_err_set(err, CORE_E_INVALID, nm, "A rigid-body property is not finite."),
+                      err, CORE_PART_BODY, i, 0);
         if (b->mass < 0.0 || b->jp < 0.0 || b->jt < 0.0 || b->unb_eccentricity < 0.0)
-            return core_err_set(err, CORE_E_INVALID, nm,
-                                "Mass, inertias and eccentricity must be >= 0.");
+            return at(core_err_set(err, CORE_E_INVALID, nm,
+                                   "Mass, inertias and eccentricity must be >= 0."),
+                      err, CORE_PART_BODY, i, 0);
         core_code rc = check_z(b->z, len, nm, err);
         if (rc)
-            return rc;
+            return at(rc, err, CORE_PART_BODY, i, 1);
     }
     for (size_t i = 0; i < u->n_bearings; i++) {
         const core_bearing *b = &u->bearings[i];
         const char *nm = component_name(b->name, "bearing", i, buf, sizeof buf);
         core_code rc = check_z(b->z, len, nm, err);
         if (rc)
-            return rc;
+            return at(rc, err, CORE_PART_BEARING, i, 1);
         if (b->n_table == 0 && !coef_finite(&b->coef))
-            return core_err_set(err, CORE_E_INVALID, nm, "A bearing coefficient is not finite.");
+            return at(core_err_set(err, CORE_E_INVALID, nm, "A bearing coefficient is not finite."),
+                      err, CORE_PART_BEARING, i, 0);
         if (b->n_table && !b->table)
-            return core_err_set(err, CORE_E_INVALID, nm, "The speed table is missing.");
+            return at(core_err_set(err, CORE_E_INVALID, nm, "The speed table is missing."), err,
+                      CORE_PART_BEARING, i, 0);
         if (b->has_support) {
             if (!finite_all(&b->support_k[0][0], 4) || !finite_all(&b->support_c[0][0], 4) ||
                 !isfinite(b->support_m))
-                return core_err_set(err, CORE_E_INVALID, nm,
-                                    "A bearing-support coefficient is not finite.");
+                return at(core_err_set(err, CORE_E_INVALID, nm,
+                                       "A bearing-support coefficient is not finite."),
+                          err, CORE_PART_BEARING, i, 0);
             /* without stiffness to ground the support (and the rotor on it) would float */
             if (!(b->support_k[0][0] > 0.0) || !(b->support_k[1][1] > 0.0) ||
                 !(b->support_m >= 0.0))
-                return core_err_set(err, CORE_E_INVALID, nm,
-                                    "A bearing support needs kxx, kyy > 0 and a mass >= 0.");
+                return at(core_err_set(err, CORE_E_INVALID, nm,
+                                       "A bearing support needs kxx, kyy > 0 and a mass >= 0."),
+                          err, CORE_PART_BEARING, i, 0);
         }
         for (size_t r = 0; r < b->n_table; r++) {
             if (!coef_finite(&b->table[r]) || !isfinite(b->table[r].omega))
-                return core_err_set(err, CORE_E_INVALID, nm,
-                                    "Speed-table row %zu has a non-finite value.", r);
+                return at(core_err_set(err, CORE_E_INVALID, nm,
+                                       "Speed-table row %zu has a non-finite value.", r),
+                          err, CORE_PART_BEARING, i, 0);
             if (r > 0 && !(b->table[r].omega > b->table[r - 1].omega))
-                return core_err_set(err, CORE_E_INVALID, nm,
-                                    "Speed-table speeds must be strictly ascending.");
+                return at(core_err_set(err, CORE_E_INVALID, nm,
+                                       "Speed-table speeds must be strictly ascending."),
+                          err, CORE_PART_BEARING, i, 0);
         }
     }
     if (u->has_generator) {
@@ -168,29 +191,33 @@ static core_code validate(const core_unit *u, double *length, core_err *err)
         double v[8] = {g->hub_z,    g->rim_height,   g->rim_offset,   g->air_gap,
                        g->k_radial, g->k_tangential, g->stator_ecc_x, g->stator_ecc_y};
         if (!finite_all(v, 8))
-            return core_err_set(err, CORE_E_INVALID, "generator",
-                                "A generator property is not finite.");
+            return at(core_err_set(err, CORE_E_INVALID, "generator",
+                                   "A generator property is not finite."),
+                      err, CORE_PART_GENERATOR, 0, 0);
         if (g->rim_height < 0.0 || g->air_gap < 0.0 ||
             (g->model == CORE_UMP_NONLINEAR && !(g->air_gap > 0.0)))
-            return core_err_set(err, CORE_E_INVALID, "generator",
-                                "Rim height must be >= 0 and the air gap > 0.");
+            return at(core_err_set(err, CORE_E_INVALID, "generator",
+                                   "Rim height must be >= 0 and the air gap > 0."),
+                      err, CORE_PART_GENERATOR, 0, 0);
         if (g->model != CORE_UMP_NONE && g->model != CORE_UMP_LINEAR &&
             g->model != CORE_UMP_NONLINEAR)
-            return core_err_set(err, CORE_E_INVALID, "generator", "Unknown pull model.");
+            return at(core_err_set(err, CORE_E_INVALID, "generator", "Unknown pull model."), err,
+                      CORE_PART_GENERATOR, 0, 0);
         core_code rc = check_z(g->hub_z, len, "generator", err);
         if (rc)
-            return rc;
+            return at(rc, err, CORE_PART_GENERATOR, 0, 1);
     }
     if (u->has_turbine) {
         const core_turbine *t = &u->turbine;
         double v[7] = {t->z,        t->radius,     t->clearance, t->contact_stiffness,
                        t->friction, t->lateral_fx, t->lateral_fy};
         if (!finite_all(v, 7))
-            return core_err_set(err, CORE_E_INVALID, "turbine",
-                                "A turbine property is not finite.");
+            return at(
+                core_err_set(err, CORE_E_INVALID, "turbine", "A turbine property is not finite."),
+                err, CORE_PART_TURBINE, 0, 0);
         core_code rc = check_z(t->z, len, "turbine", err);
         if (rc)
-            return rc;
+            return at(rc, err, CORE_PART_TURBINE, 0, 1);
     }
     *length = len;
     return CORE_OK;

@@ -68,7 +68,7 @@ static core_code create(const api_job_env *env, void **state, api_report *rep)
     if (rc == CORE_OK)
         rc = core_campbell_set_solver(s->cb, req->solver, &e);
     if (rc != CORE_OK)
-        return api_linear_report_core(rep, &e, strstr(e.detail, "n_modes") ? "/modes" : "");
+        return api_linear_report_core(rep, &e, strcmp(e.where, "n_modes") == 0 ? "/modes" : "");
     return CORE_OK;
 }
 

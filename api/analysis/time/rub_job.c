@@ -266,8 +266,8 @@ static const char *transient_pointer(const core_err *e)
         return "/initial";
     if (strcmp(e->where, "speed") == 0)
         return "/speed_rpm";
-    if (strstr(e->detail, "massless") || strstr(e->detail, "contact") ||
-        strstr(e->detail, "turbine"))
+    /* the turbine's contact (core/contact.c "turbine.*", core/transient.c "turbine") */
+    if (strncmp(e->where, "turbine", 7) == 0)
         return "/model";
     return "";
 }
