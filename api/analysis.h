@@ -105,8 +105,10 @@ typedef struct api_analysis_ops {
                            core_progress_fn progress,
                            void *ctx,
                            core_err *err);
-    /* after every chunk succeeded: the result document; *json is freed with api_free */
-    core_code (*finish)(void *state, char **json, core_err *err);
+    /* after every chunk succeeded: the result document as a tree (*result, NULL on error; the
+     * generic job adds its members and prints it once). A non-finite number is an error naming
+     * the member (CORE_E_NONFINITE, STYLE M4), never a silent null. */
+    core_code (*finish)(void *state, cJSON **result, core_err *err);
     void (*destroy)(void *state); /* NULL is fine */
 } api_analysis_ops;
 

@@ -100,13 +100,13 @@ void api_bearing_job_destroy(api_bearing_job *bj); /* NULL is fine */
 core_code api_bearing_job_run(
     api_bearing_job *bj, size_t k, core_progress_fn progress, void *ctx, core_err *err);
 
-/* bearing_coefficients result document (after run). *json: api_free. */
-core_code api_bearing_job_finish(const api_bearing_job *bj, char **json, core_err *err);
+/* bearing_coefficients result document (after run), a tree the caller deletes. */
+core_code api_bearing_job_finish(const api_bearing_job *bj, cJSON **out, core_err *err);
 
-/* Add "bearing_coefficients" (the coefficients used, per geometry bearing) to a result
- * document *json (a JSON object, core_malloc text), replacing *json. bj NULL (or a
- * bearing_coefficients job): no change. On failure *json is freed and NULL (CORE_E_NOMEM,
- * CORE_E_NONFINITE, CORE_E_INTERNAL for a document that is not an object). */
-core_code api_bearing_job_annotate(const api_bearing_job *bj, char **json, core_err *err);
+/* Add "bearing_coefficients" (the coefficients used, per geometry bearing) to the result
+ * document (a tree, changed in place). bj NULL (or a bearing_coefficients job): no change.
+ * CORE_OK, or CORE_E_NOMEM, CORE_E_NONFINITE, CORE_E_INTERNAL for a document that is not an
+ * object (the caller drops the document). */
+core_code api_bearing_job_annotate(const api_bearing_job *bj, cJSON *result, core_err *err);
 
 #endif

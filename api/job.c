@@ -15,6 +15,7 @@
 
 #include "api/analysis.h"
 #include "api/bearing_int.h"
+#include "api/json_build.h"
 #include "api/json_check.h"
 #include "api/limits.h"
 #include "api/plausible.h"
@@ -33,7 +34,7 @@ struct api_job {
     core_linearized *lin; /* API_AN_LINEARIZED rows under a nonlinear pull (MODEL §5) */
     api_bearing_job *brg; /* geometry-bearing tables (api/job_bearing.c) */
     int check_only;       /* made by api_job_check*: validated only, nothing prepared to run */
-    char *warnings;       /* warnings[] of the result (api/plausible.h) */
+    cJSON *warnings;      /* warnings[] of the result (api/plausible.h), or NULL */
 };
 
 void api_job_destroy(api_job *job)
@@ -48,7 +49,7 @@ void api_job_destroy(api_job *job)
     core_model_destroy(job->model);
     api_request_destroy(job->req);
     api_unit_destroy(job->unit);
-    core_free(job->warnings);
+    cJSON_Delete(job->warnings);
     core_free(job);
 }
 
@@ -214,11 +215,6 @@ static core_code create_impl(const char *unit_json,
             *unit_failed = 1;
         goto fail;
     }
-    if (full && api_plausible_warnings_text(unit_json, unit_len, request_json, request_len,
-                                            &job->warnings) != CORE_OK) {
-        rc = api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
-        goto fail;
-    }
     const core_unit *u = api_unit_core(job->unit);
     /* The model is part of the unit's validity (positions on the mesh, sizes). */
     rc = core_model_create(u, &job->model, &e);
@@ -233,6 +229,11 @@ static core_code create_impl(const char *unit_json,
     root = api_json_parse(request_json, request_len, rep);
     if (!root) {
         rc = rep->code;
+        goto fail;
+    }
+    /* before the request is read: reading takes "bearings" out of the tree */
+    if (full && api_plausible_warnings(unit_json, unit_len, root, &job->warnings) != CORE_OK) {
+        rc = api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
         goto fail;
     }
     rc = read_request(job, root, rep);
@@ -335,13 +336,20 @@ core_code api_job_finish(api_job *job, char **result_json, core_err *err)
     *result_json = NULL;
     if (!job || job->check_only)
         return core_err_set(err, CORE_E_INVALID, "api_job_finish", "no job to finish");
-    core_code rc = job->row->ops->finish(job->state, result_json, err);
+    cJSON *result = NULL;
+    core_code rc = job->row->ops->finish(job->state, &result, err);
     if (rc == CORE_OK && (job->row->flags & API_AN_ANNOTATE_BEARINGS))
-        rc = api_bearing_job_annotate(job->brg, result_json, err);
-    if (rc == CORE_OK && api_plausible_splice(result_json, job->warnings) != CORE_OK) {
-        api_free(*result_json);
-        *result_json = NULL;
-        return core_err_set(err, CORE_E_NOMEM, "api_job_finish", "out of memory");
+        rc = api_bearing_job_annotate(job->brg, result, err);
+    if (rc == CORE_OK && job->warnings) {
+        cJSON *w = cJSON_Duplicate(job->warnings, 1);
+        if (!w || !cJSON_AddItemToObject(result, "warnings", w)) {
+            cJSON_Delete(w);
+            rc = core_err_set(err, CORE_E_NOMEM, "api_job_finish", "out of memory");
+        }
     }
+    /* the one place a result becomes text */
+    if (rc == CORE_OK)
+        return api_json_print_take(result, result_json, "result", err);
+    cJSON_Delete(result);
     return rc;
 }

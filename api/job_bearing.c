@@ -666,19 +666,19 @@ static void entry_json(jw *w, const api_bearing_job *bj, const brg_entry *en, cJ
     }
 }
 
-/* Print root into core_malloc memory and delete it. */
-static core_code print_doc(jw *w, cJSON *root, char **json, core_err *err)
+/* root as the result (*out), or NULL with the error (and root deleted). */
+static core_code take_doc(jw *w, cJSON *root, cJSON **out, core_err *err)
 {
-    *json = NULL;
+    *out = NULL;
     core_code rc = CORE_OK;
-    if (w->oom || !root) {
+    if (w->oom || !root)
         rc = core_err_set(err, CORE_E_NOMEM, "result", "out of memory writing the result");
-    } else if (w->nonfinite) {
+    else if (w->nonfinite)
         rc = core_err_set(err, CORE_E_NONFINITE, "result", "a bearing coefficient is not finite");
-    } else {
-        rc = api_json_print(root, json, "result", err);
-    }
-    cJSON_Delete(root);
+    if (rc != CORE_OK)
+        cJSON_Delete(root);
+    else
+        *out = root;
     return rc;
 }
 
@@ -724,9 +724,9 @@ static void pressure_json(jw *w, const api_bearing_job *bj, cJSON *root)
     }
 }
 
-core_code api_bearing_job_finish(const api_bearing_job *bj, char **json, core_err *err)
+core_code api_bearing_job_finish(const api_bearing_job *bj, cJSON **out, core_err *err)
 {
-    *json = NULL;
+    *out = NULL;
     if (!bj || !bj->done)
         return core_err_set(err, CORE_E_INTERNAL, "api_job_finish",
                             "the bearing coefficients have not been computed");
@@ -744,60 +744,24 @@ core_code api_bearing_job_finish(const api_bearing_job *bj, char **json, core_er
         if (!w.oom)
             pressure_json(&w, bj, root);
     }
-    return print_doc(&w, root, json, err);
+    return take_doc(&w, root, out, err);
 }
 
-core_code api_bearing_job_annotate(const api_bearing_job *bj, char **json, core_err *err)
+core_code api_bearing_job_annotate(const api_bearing_job *bj, cJSON *result, core_err *err)
 {
-    if (!bj || bj->analysis || bj->n_ent == 0 || !json || !*json)
+    if (!bj || bj->analysis || bj->n_ent == 0 || !result)
         return CORE_OK;
+    if (!cJSON_IsObject(result))
+        return core_err_set(err, CORE_E_INTERNAL, "result", "the result is not a JSON object");
     jw w = {0, 0};
     cJSON *arr = cJSON_CreateArray();
     for (size_t e = 0; arr && e < bj->n_ent && !w.oom; e++)
         entry_json(&w, bj, &bj->ent[e], arr);
-    char *member = NULL;
-    core_code rc = print_doc(&w, arr, &member, err);
-    if (rc != CORE_OK) { /* no half result: the caller gets NULL with the error */
-        core_free(*json);
-        *json = NULL;
-        return rc;
+    cJSON *member = NULL;
+    core_code rc = take_doc(&w, arr, &member, err);
+    if (rc == CORE_OK && !cJSON_AddItemToObject(result, "bearing_coefficients", member)) {
+        cJSON_Delete(member);
+        rc = core_err_set(err, CORE_E_NOMEM, "result", "out of memory writing the result");
     }
-    /* splice ,"bearing_coefficients":[...] before the document's closing brace */
-    char *doc = *json;
-    size_t n = strlen(doc), end = n;
-    while (end > 0 && doc[end - 1] != '}')
-        end--;
-    if (end == 0) {
-        core_free(member);
-        core_free(doc);
-        *json = NULL;
-        return core_err_set(err, CORE_E_INTERNAL, "result", "the result is not a JSON object");
-    }
-    size_t open = end - 1;
-    while (open > 0 && (doc[open - 1] == ' ' || doc[open - 1] == '\n'))
-        open--;
-    int empty = open > 0 && doc[open - 1] == '{';
-    static const char key[] = "\"bearing_coefficients\":";
-    size_t nm = strlen(member), nk = sizeof key - 1;
-    char *out = core_malloc(end - 1 + 1 + nk + nm + 2);
-    if (!out) {
-        core_free(member);
-        core_free(doc);
-        *json = NULL;
-        return core_err_set(err, CORE_E_NOMEM, "result", "out of memory writing the result");
-    }
-    size_t pos = end - 1;
-    memcpy(out, doc, pos);
-    if (!empty)
-        out[pos++] = ',';
-    memcpy(out + pos, key, nk);
-    pos += nk;
-    memcpy(out + pos, member, nm);
-    pos += nm;
-    out[pos++] = '}';
-    out[pos] = '\0';
-    core_free(member);
-    core_free(doc);
-    *json = out;
-    return CORE_OK;
+    return rc;
 }

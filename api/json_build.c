@@ -109,6 +109,19 @@ core_code api_jb_finish(api_jb *b, cJSON *root, char **json)
     return b->rc;
 }
 
+core_code api_jb_take(api_jb *b, cJSON *root, cJSON **out)
+{
+    *out = NULL;
+    if (b->rc == CORE_OK && !root)
+        b->rc = core_err_set(b->err, CORE_E_NOMEM, "result", "out of memory writing the result");
+    if (b->rc != CORE_OK) {
+        cJSON_Delete(root);
+        return b->rc;
+    }
+    *out = root;
+    return CORE_OK;
+}
+
 core_code api_json_print(const cJSON *root, char **json, const char *where, core_err *err)
 {
     *json = NULL;

@@ -36,6 +36,11 @@ cJSON *api_jb_push_obj(api_jb *b, cJSON *a);
  * Returns b->rc: CORE_OK, or the first error recorded while building (then *json is NULL). */
 core_code api_jb_finish(api_jb *b, cJSON *root, char **json);
 
+/* Hand root over as the result (*out; the caller deletes it) when the build recorded no error,
+ * else delete it and return the error: what a result writer returns to the generic job, which
+ * adds its members and prints once (api/job.c). NULL root counts as a failed create. */
+core_code api_jb_take(api_jb *b, cJSON *root, cJSON **out);
+
 /* Print root (read-only; NULL counts as a failed create) unformatted into core_malloc memory
  * (*json, caller frees with api_free): cJSON's own allocations are not covered by the fault
  * injection of core_malloc, the copy is. Returns CORE_OK or CORE_E_NOMEM (*json NULL). */

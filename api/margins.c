@@ -21,15 +21,14 @@
 #include "api/margins.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cjson/cJSON.h>
 
-#include "api/job.h"
 #include "api/json_build.h"
 #include "api/limits.h"
 #include "api/units.h"
-#include "core/mem.h"
 
 #define SM_AF_MIN      2.5 /* below: critically damped, no margin (as API_CRITICALLY_DAMPED_ZETA) */
 #define SM_BELOW_SCALE 17.0 /* % */
@@ -42,11 +41,22 @@ static double required(double af, int above)
     return (above ? SM_ABOVE_BASE : 0.0) + SM_BELOW_SCALE * f;
 }
 
-core_code api_margins_annotate(
-    const api_unit *unit, double campbell_top_rpm, core_code rc, char **json, core_err *err)
+/* x as the result document states it: cJSON prints 15 significant digits when they read back
+ * within its tolerance, else 17. The margins are computed from the critical speeds the result
+ * publishes, so a reader recomputing them from the document gets the same numbers (and the
+ * results stay those of the earlier text pipeline, tests/golden/). NAN when out of memory. */
+static double as_printed(double x)
 {
-    if (rc != CORE_OK)
-        return rc;
+    cJSON *n = cJSON_CreateNumber(x);
+    char *t = n ? cJSON_PrintUnformatted(n) : NULL;
+    double v = t ? strtod(t, NULL) : NAN;
+    cJSON_free(t);
+    cJSON_Delete(n);
+    return v;
+}
+
+core_code api_margins_add(const api_unit *unit, double campbell_top_rpm, cJSON *doc, core_err *err)
+{
     double lo, hi, runaway;
     api_unit_design_speeds(unit, &lo, &hi, &runaway);
     double rated = api_rad_s_to_rpm(api_unit_core(unit)->rated_speed);
@@ -55,16 +65,10 @@ core_code api_margins_annotate(
         if (!(rated > 0))
             return CORE_OK; /* nothing to judge against */
     }
-    cJSON *doc = cJSON_ParseWithLengthOpts(*json, strlen(*json), NULL, 0);
     const cJSON *crit = cJSON_GetObjectItemCaseSensitive(doc, "critical_speeds");
     api_jb b = {CORE_OK, err, "separation margins"};
-    if (!doc || !cJSON_IsArray(crit)) {
-        cJSON_Delete(doc);
-        api_free(*json);
-        *json = NULL;
-        return core_err_set(err, doc ? CORE_E_INVALID : CORE_E_NOMEM, "separation_margins",
-                            "not a Campbell result");
-    }
+    if (!doc || !cJSON_IsArray(crit))
+        return core_err_set(err, CORE_E_INVALID, "separation_margins", "not a Campbell result");
     cJSON *sm = api_jb_sub(&b, doc, "separation_margins");
     api_jb_str(&b, sm, "standard",
                "API 617 7th ed. (2002) Ch. 1 2.6.2.10; API RP 684 2nd ed. (2005)");
@@ -92,7 +96,8 @@ core_code api_margins_annotate(
         const cJSON *cd = cJSON_GetObjectItemCaseSensitive(c, "critically_damped");
         if (!cJSON_IsNumber(v) || !cJSON_IsNumber(o))
             continue;
-        double n = v->valuedouble, af = cJSON_IsNumber(a) ? a->valuedouble : NAN;
+        double n = as_printed(v->valuedouble);
+        double af = cJSON_IsNumber(a) ? as_printed(a->valuedouble) : NAN;
         cJSON *e = api_jb_push_obj(&b, out);
         api_jb_num(&b, e, "order", o->valuedouble);
         const cJSON *md = cJSON_GetObjectItemCaseSensitive(c, "mode");
@@ -129,7 +134,5 @@ core_code api_margins_annotate(
         api_jb_str(&b, e, "verdict", verdict);
     }
     api_jb_str(&b, sm, "verdict", fail ? "fail" : "pass");
-    api_free(*json);
-    *json = NULL;
-    return api_jb_finish(&b, doc, json);
+    return b.rc;
 }

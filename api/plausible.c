@@ -183,30 +183,19 @@ core_code api_plausible_warnings_text(const char *unit_json,
     return n < 0 || (n > 0 && !*out) ? CORE_E_NOMEM : CORE_OK;
 }
 
-core_code api_plausible_splice(char **json, const char *warnings)
+core_code
+api_plausible_warnings(const char *unit_json, size_t unit_len, const cJSON *request, cJSON **out)
 {
-    if (!warnings || !json || !*json)
-        return CORE_OK;
-    size_t n = strlen(*json), w = strlen(warnings);
-    while (n > 0 && (*json)[n - 1] != '}')
-        n--;
-    if (n == 0)
-        return CORE_OK; /* not an object: leave it */
-    int empty = n >= 2 && (*json)[n - 2] == '{';
-    char *out = core_malloc(n - 1 + (empty ? 0 : 1) + 12 + w + 2);
-    if (!out)
-        return CORE_E_NOMEM;
-    memcpy(out, *json, n - 1);
-    size_t k = n - 1;
-    if (!empty)
-        out[k++] = ',';
-    memcpy(out + k, "\"warnings\":", 11);
-    k += 11;
-    memcpy(out + k, warnings, w);
-    k += w;
-    out[k++] = '}';
-    out[k] = '\0';
-    core_free(*json);
-    *json = out;
-    return CORE_OK;
+    *out = NULL;
+    cJSON *arr = cJSON_CreateArray();
+    cJSON *unit = arr && unit_json ? cJSON_ParseWithLength(unit_json, unit_len) : NULL;
+    long n = !arr ? -1 : unit ? api_plausible_check(API_DOC_UNIT, unit, arr) : 0;
+    long k = n >= 0 && request ? api_plausible_check(API_DOC_REQUEST, request, arr) : 0;
+    cJSON_Delete(unit);
+    n = n < 0 || k < 0 ? -1 : n + k;
+    if (n > 0)
+        *out = arr;
+    else
+        cJSON_Delete(arr);
+    return n < 0 ? CORE_E_NOMEM : CORE_OK;
 }

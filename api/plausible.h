@@ -25,9 +25,9 @@ core_code api_plausible_warnings_text(const char *unit_json,
                                       size_t request_len,
                                       char **out);
 
-/* *json is a JSON object text (core_malloc'd): add member "warnings" (a JSON array text)
- * before its closing brace, in place. CORE_OK (also when warnings is NULL) or CORE_E_NOMEM
- * (*json unchanged). */
-core_code api_plausible_splice(char **json, const char *warnings);
+/* The same for the generic job (api/job.c), whose request is already parsed: *out is the
+ * array (a tree, the caller deletes it), NULL when there are none. CORE_OK or CORE_E_NOMEM. */
+core_code
+api_plausible_warnings(const char *unit_json, size_t unit_len, const cJSON *request, cJSON **out);
 
 #endif

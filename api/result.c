@@ -201,11 +201,11 @@ static void modes_json(api_jb *bp, cJSON *root, const core_modes *modes, const c
     }
 }
 
-core_code api_result_modal(
-    const core_modes *modes, const core_model *model, double speed_rpm, char **json, core_err *err)
+core_code api_result_modal_tree(
+    const core_modes *modes, const core_model *model, double speed_rpm, cJSON **out, core_err *err)
 {
     api_jb b = {CORE_OK, err, ""};
-    *json = NULL;
+    *out = NULL;
     size_t n_nodes = core_model_n_nodes(model);
     if (modes->n_nodes != n_nodes)
         return core_err_set(err, CORE_E_INTERNAL, "result",
@@ -218,21 +218,21 @@ core_code api_result_modal(
     api_jb_str(&b, root, "solver", core_eig_solver_name(modes->solver));
     nodes(&b, root, model);
     modes_json(&b, root, modes, model);
-    return api_jb_finish(&b, root, json);
+    return api_jb_take(&b, root, out);
 }
 
 /* ---- campbell --------------------------------------------------------------------------- */
 
-core_code api_result_campbell(const core_campbell *cb,
-                              const core_model *model,
-                              const double *speeds_rpm,
-                              size_t n_orders,
-                              const double *orders,
-                              char **json,
-                              core_err *err)
+core_code api_result_campbell_tree(const core_campbell *cb,
+                                   const core_model *model,
+                                   const double *speeds_rpm,
+                                   size_t n_orders,
+                                   const double *orders,
+                                   cJSON **out,
+                                   core_err *err)
 {
     api_jb b = {CORE_OK, err, ""};
-    *json = NULL;
+    *out = NULL;
     size_t ns = core_campbell_n_speeds(cb), nt = core_campbell_n_tracks(cb);
     cJSON *root = cJSON_CreateObject();
     snprintf(b.ctx, sizeof b.ctx, "the sweep");
@@ -300,7 +300,7 @@ core_code api_result_campbell(const core_campbell *cb,
             api_jb_null(&b, o, "amplification_factor");
         api_jb_bool(&b, o, "critically_damped", c->zeta > API_CRITICALLY_DAMPED_ZETA);
     }
-    return api_jb_finish(&b, root, json);
+    return api_jb_take(&b, root, out);
 }
 
 /* ---- unbalance response ----------------------------------------------------------------- */
@@ -375,16 +375,16 @@ unbalance_supports(api_jb *bp, cJSON *root, const core_unbalance *ub, const core
     }
 }
 
-core_code api_result_unbalance(const core_unbalance *ub,
-                               const core_model *model,
-                               const double *speeds_rpm,
-                               size_t n_points,
-                               const api_result_point *points,
-                               char **json,
-                               core_err *err)
+core_code api_result_unbalance_tree(const core_unbalance *ub,
+                                    const core_model *model,
+                                    const double *speeds_rpm,
+                                    size_t n_points,
+                                    const api_result_point *points,
+                                    cJSON **out,
+                                    core_err *err)
 {
     api_jb b = {CORE_OK, err, ""};
-    *json = NULL;
+    *out = NULL;
     size_t ns = core_unbalance_n_speeds(ub), n_nodes = core_model_n_nodes(model);
     for (size_t p = 0; p < n_points; p++)
         if (points[p].node >= n_nodes)
@@ -448,7 +448,7 @@ core_code api_result_unbalance(const core_unbalance *ub,
         }
     }
     unbalance_supports(&b, root, ub, model);
-    return api_jb_finish(&b, root, json);
+    return api_jb_take(&b, root, out);
 }
 
 /* ---- static ----------------------------------------------------------------------------- */
@@ -461,14 +461,14 @@ static void rim_triple(api_jb *b, cJSON *root, const char *key, double hub, doub
     api_jb_num(b, o, "rim_bottom", bot);
 }
 
-core_code api_result_static(const core_static_result *r,
-                            const core_model *model,
-                            double speed_rpm,
-                            char **json,
-                            core_err *err)
+core_code api_result_static_tree(const core_static_result *r,
+                                 const core_model *model,
+                                 double speed_rpm,
+                                 cJSON **out,
+                                 core_err *err)
 {
     api_jb b = {CORE_OK, err, ""};
-    *json = NULL;
+    *out = NULL;
     size_t n_nodes = core_model_n_nodes(model);
     const core_unit *unit = core_model_unit(model);
     if (r->n_dof != core_model_n_dof(model) || r->n_bearings != unit->n_bearings ||
@@ -566,5 +566,30 @@ core_code api_result_static(const core_static_result *r,
         }
     }
     modes_json(&b, root, r->modes, model);
-    return api_jb_finish(&b, root, json);
+    return api_jb_take(&b, root, out);
+}
+
+/* ---- the same as text (for callers outside the generic job) ---------------------------- */
+
+core_code api_result_modal(
+    const core_modes *modes, const core_model *model, double speed_rpm, char **json, core_err *err)
+{
+    cJSON *t = NULL;
+    *json = NULL;
+    core_code rc = api_result_modal_tree(modes, model, speed_rpm, &t, err);
+    return rc == CORE_OK ? api_json_print_take(t, json, "result", err) : rc;
+}
+
+core_code api_result_unbalance(const core_unbalance *ub,
+                               const core_model *model,
+                               const double *speeds_rpm,
+                               size_t n_points,
+                               const api_result_point *points,
+                               char **json,
+                               core_err *err)
+{
+    cJSON *t = NULL;
+    *json = NULL;
+    core_code rc = api_result_unbalance_tree(ub, model, speeds_rpm, n_points, points, &t, err);
+    return rc == CORE_OK ? api_json_print_take(t, json, "result", err) : rc;
 }

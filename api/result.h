@@ -9,6 +9,8 @@
 
 #include <stddef.h>
 
+#include <cjson/cJSON.h>
+
 #include "core/campbell.h"
 #include "core/eig.h"
 #include "core/err.h"
@@ -25,21 +27,29 @@
  * "bearing" or "rigid body"; index 0-based in the unit's array). out has n bytes. */
 void api_component_name(char *out, size_t n, const char *name, const char *kind, size_t index);
 
-/* Modal result of modes (one speed, speed_rpm as requested) on model (node positions).
- * CORE_OK: *json is new text; else *json NULL and err (CORE_E_NONFINITE, CORE_E_NOMEM). */
+/* The result writers of the linear analyses build the result document as a cJSON tree (*out,
+ * the caller deletes it; the generic job adds its members and prints once, api/job.c). On an
+ * error *out is NULL and err says why (CORE_E_NONFINITE: STYLE M4, a non-finite value is a
+ * failed job naming the member, never a silent null; CORE_E_NOMEM).
+ * api_result_modal and api_result_unbalance give the same document as text (*json, freed with
+ * api_free). */
+
+/* Modal result of modes (one speed, speed_rpm as requested) on model (node positions). */
+core_code api_result_modal_tree(
+    const core_modes *modes, const core_model *model, double speed_rpm, cJSON **out, core_err *err);
 core_code api_result_modal(
     const core_modes *modes, const core_model *model, double speed_rpm, char **json, core_err *err);
 
 /* Campbell result of a finished sweep cb (core_campbell_finish done). speeds_rpm: the
  * n_speeds speeds as requested; orders: the n_orders excitation orders requested (echoed as
  * "orders" so plots can draw every excitation line). */
-core_code api_result_campbell(const core_campbell *cb,
-                              const core_model *model,
-                              const double *speeds_rpm,
-                              size_t n_orders,
-                              const double *orders,
-                              char **json,
-                              core_err *err);
+core_code api_result_campbell_tree(const core_campbell *cb,
+                                   const core_model *model,
+                                   const double *speeds_rpm,
+                                   size_t n_orders,
+                                   const double *orders,
+                                   cJSON **out,
+                                   core_err *err);
 
 /* A reported point of an unbalance response: its name in the result and its node. */
 typedef struct api_result_point {
@@ -49,6 +59,13 @@ typedef struct api_result_point {
 
 /* Unbalance-response result of a solved ub (every speed run) for n_points points (node
  * indices < n_nodes, else CORE_E_INVALID) and every bearing of the model's unit. */
+core_code api_result_unbalance_tree(const core_unbalance *ub,
+                                    const core_model *model,
+                                    const double *speeds_rpm,
+                                    size_t n_points,
+                                    const api_result_point *points,
+                                    cJSON **out,
+                                    core_err *err);
 core_code api_result_unbalance(const core_unbalance *ub,
                                const core_model *model,
                                const double *speeds_rpm,
@@ -60,12 +77,11 @@ core_code api_result_unbalance(const core_unbalance *ub,
 /* Static result (stationary point, api/result.c "static") of r solved on model at speed_rpm
  * as requested: found or not (a fold is a result), eccentricities, node displacements,
  * bearing loads, magnetic force, the rim geometry and the modes of the linearization there.
- * CORE_OK: *json is new text; else *json NULL and err (CORE_E_NONFINITE, CORE_E_NOMEM,
- * CORE_E_INTERNAL when r belongs to another model). */
-core_code api_result_static(const core_static_result *r,
-                            const core_model *model,
-                            double speed_rpm,
-                            char **json,
-                            core_err *err);
+ * CORE_E_INTERNAL when r belongs to another model. */
+core_code api_result_static_tree(const core_static_result *r,
+                                 const core_model *model,
+                                 double speed_rpm,
+                                 cJSON **out,
+                                 core_err *err);
 
 #endif

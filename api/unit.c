@@ -800,7 +800,7 @@ static void parse_root(pctx *c, const cJSON *root)
         parse_damping(c, obj);
 }
 
-core_code api_unit_parse(const char *body, size_t len, api_unit **out, api_report *rep)
+core_code api_unit_parse_tree(cJSON *root, api_unit **out, api_report *rep)
 {
     api_report local;
     if (!rep)
@@ -809,20 +809,10 @@ core_code api_unit_parse(const char *body, size_t len, api_unit **out, api_repor
     if (!out)
         return api_report_add(rep, CORE_E_INVALID, "", "no output pointer");
     *out = NULL;
-    cJSON *root = NULL;
-    pctx *c = NULL;
+    if (!cJSON_IsObject(root))
+        return api_report_add(rep, API_E_SCHEMA, "", "a unit must be a JSON object");
     core_code rc = CORE_OK;
-
-    root = api_json_parse(body, len, rep);
-    if (!root) {
-        rc = rep->code;
-        goto exit;
-    }
-    if (!cJSON_IsObject(root)) {
-        rc = api_report_add(rep, API_E_SCHEMA, "", "a unit must be a JSON object");
-        goto exit;
-    }
-    c = core_calloc(1, sizeof *c);
+    pctx *c = core_calloc(1, sizeof *c);
     if (!c)
         goto oom;
     c->rep = rep;
@@ -846,6 +836,21 @@ exit:
     if (c)
         api_unit_destroy(c->unit);
     core_free(c);
+    return rc;
+}
+
+core_code api_unit_parse(const char *body, size_t len, api_unit **out, api_report *rep)
+{
+    api_report local;
+    if (!rep)
+        rep = &local;
+    api_report_init(rep);
+    if (out)
+        *out = NULL;
+    cJSON *root = api_json_parse(body, len, rep);
+    if (!root)
+        return rep->code;
+    core_code rc = api_unit_parse_tree(root, out, rep);
     cJSON_Delete(root);
     return rc;
 }

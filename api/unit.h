@@ -6,6 +6,8 @@
 
 #include <stddef.h>
 
+#include <cjson/cJSON.h>
+
 #include "api/report.h"
 #include "core/err.h"
 #include "core/unit.h"
@@ -19,6 +21,8 @@ typedef struct api_unit api_unit; /* opaque: the core_unit plus the storage of i
  * Read-only members a client may echo back ("id", "revision", "created_at", "updated_at")
  * are accepted and ignored. */
 core_code api_unit_parse(const char *body, size_t len, api_unit **out, api_report *rep);
+/* The same from a parsed document (quantity strings in it are resolved in place). */
+core_code api_unit_parse_tree(cJSON *root, api_unit **out, api_report *rep);
 void api_unit_destroy(api_unit *unit); /* NULL is fine */
 
 /* The SI description (borrowed; lives as long as unit). */

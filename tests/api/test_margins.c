@@ -61,17 +61,10 @@ T_TEST(margins_api617_by_hand)
     T_CHECK_EQ(api_unit_parse(unit_json, strlen(unit_json), &u, &rep), CORE_OK);
     if (!u)
         return;
-    /* api_margins_annotate replaces the document: it must come from core_malloc */
-    char *doc_text = core_malloc(sizeof result_json);
-    if (!doc_text) {
-        api_unit_destroy(u);
-        return;
-    }
-    memcpy(doc_text, result_json, sizeof result_json);
+    cJSON *doc = cJSON_Parse(result_json);
     core_err err;
     core_err_clear(&err);
-    T_CHECK_EQ(api_margins_annotate(u, 1000, CORE_OK, &doc_text, &err), CORE_OK);
-    cJSON *doc = doc_text ? cJSON_Parse(doc_text) : NULL;
+    T_CHECK_EQ(api_margins_add(u, 1000, doc, &err), CORE_OK);
     const cJSON *sm = cJSON_GetObjectItem(doc, "separation_margins");
     T_CHECK(sm != NULL);
     T_CHECK_STR(cJSON_GetObjectItem(sm, "verdict")->valuestring, "fail");
@@ -95,9 +88,11 @@ T_TEST(margins_api617_by_hand)
             T_CHECK_REL(r->valuedouble, req[i], 1e-12);
     }
     cJSON_Delete(doc);
-    api_free(doc_text);
-    /* an error of the result writer passes through untouched */
-    char *none = NULL;
-    T_CHECK_EQ(api_margins_annotate(u, 1000, CORE_E_NOMEM, &none, &err), CORE_E_NOMEM);
+    /* a document without critical speeds is not a Campbell result */
+    cJSON *other = cJSON_Parse("{\"modes\":[]}");
+    core_err_clear(&err);
+    T_CHECK_EQ(api_margins_add(u, 1000, other, &err), CORE_E_INVALID);
+    T_CHECK_STR(err.where, "separation_margins");
+    cJSON_Delete(other);
     api_unit_destroy(u);
 }

@@ -18,9 +18,9 @@ run_chunk(void *s, size_t k, size_t n_chunks, core_progress_fn progress, void *c
     return api_bearing_job_run(s, k, progress, ctx, err);
 }
 
-static core_code finish(void *s, char **json, core_err *err)
+static core_code finish(void *s, cJSON **out, core_err *err)
 {
-    return api_bearing_job_finish(s, json, err);
+    return api_bearing_job_finish(s, out, err);
 }
 
 /* "bearing", "frequency_dependent": api_bearing_request_parse checks the member names */

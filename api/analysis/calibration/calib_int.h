@@ -132,7 +132,7 @@ void api_calib_job_destroy(api_calib_job *job); /* NULL is fine */
 const char *api_calib_job_type(const api_calib_job *job);
 core_code
 api_calib_job_run(api_calib_job *job, core_progress_fn progress, void *ctx, core_err *err);
-core_code api_calib_job_finish(api_calib_job *job, char **json, core_err *err);
+core_code api_calib_job_finish(api_calib_job *job, cJSON **out, core_err *err);
 
 /* Least-squares line y = a + b x over n points (n >= 3 for the errors): a, b, their standard
  * errors sa, sb (0 with n == 2) and r^2. CORE_E_DIM (n < 2), CORE_E_SINGULAR (all x equal). */

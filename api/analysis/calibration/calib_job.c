@@ -226,7 +226,6 @@ core_code api_calib_measured(const api_unit *unit,
 {
     *n = 0;
     api_meas_job *mj = NULL;
-    char *txt = NULL;
     cJSON *doc = NULL;
     core_err e;
     core_err_clear(&e);
@@ -235,17 +234,12 @@ core_code api_calib_measured(const api_unit *unit,
         return rc;
     rc = api_meas_job_run(mj, 0, NULL, NULL, &e);
     if (rc == CORE_OK)
-        rc = api_meas_job_finish(mj, &txt, &e);
+        rc = api_meas_job_finish(mj, &doc, &e); /* the bearing_load result, as a tree */
     if (rc != CORE_OK) {
         api_report_add_err(rep, &e);
         goto out;
     }
-    doc = cJSON_Parse(txt);
     const cJSON *bs = cJSON_GetObjectItemCaseSensitive(doc, "bearings"), *b;
-    if (!doc) {
-        rc = api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
-        goto out;
-    }
     const core_unit *u = api_unit_core(unit);
     cJSON_ArrayForEach(b, bs)
     {
@@ -275,7 +269,6 @@ core_code api_calib_measured(const api_unit *unit,
     }
 out:
     cJSON_Delete(doc);
-    core_free(txt);
     api_meas_job_destroy(mj);
     return rc;
 }
@@ -875,10 +868,12 @@ core_code api_calib_job_run(api_calib_job *job, core_progress_fn progress, void 
     return rc;
 }
 
-core_code api_calib_job_finish(api_calib_job *job, char **json, core_err *err)
+core_code api_calib_job_finish(api_calib_job *job, cJSON **out, core_err *err)
 {
-    *json = NULL;
+    *out = NULL;
     if (!job->result)
         return core_err_set(err, CORE_E_INTERNAL, "api_job_finish", "the analysis has not run");
-    return api_json_print(job->result, json, "calibrate", err);
+    *out = job->result; /* handed over: a job is finished once */
+    job->result = NULL;
+    return CORE_OK;
 }

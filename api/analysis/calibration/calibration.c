@@ -27,9 +27,9 @@ run_chunk(void *s, size_t k, size_t n_chunks, core_progress_fn progress, void *c
     return k ? CORE_OK : api_calib_job_run(s, progress, ctx, err);
 }
 
-static core_code finish(void *s, char **json, core_err *err)
+static core_code finish(void *s, cJSON **out, core_err *err)
 {
-    return api_calib_job_finish(s, json, err);
+    return api_calib_job_finish(s, out, err);
 }
 
 static void destroy(void *s)

@@ -34,9 +34,9 @@ run_chunk(void *s, size_t k, size_t n_chunks, core_progress_fn progress, void *c
     return api_design_run_chunk(s, k, n_chunks, progress, ctx, err);
 }
 
-static core_code finish(void *s, char **json, core_err *err)
+static core_code finish(void *s, cJSON **out, core_err *err)
 {
-    return api_design_finish(s, json, err);
+    return api_design_finish(s, out, err);
 }
 
 static void destroy(void *s)

@@ -93,7 +93,7 @@ core_code api_design_run_chunk(api_design_job *job,
                                core_progress_fn progress,
                                void *ctx,
                                core_err *err);
-core_code api_design_finish(api_design_job *job, char **json, core_err *err);
+core_code api_design_finish(api_design_job *job, cJSON **out, core_err *err);
 
 /* The per-analysis halves (api/analysis/design/ucs.c, api/analysis/design/frf.c); api_design_*
  * dispatch to them. */
@@ -107,7 +107,7 @@ void api_ucs_job_destroy(api_ucs_job *job);
 size_t api_ucs_n_items(const api_ucs_job *job);
 core_code api_ucs_run_range(
     api_ucs_job *job, size_t i0, size_t i1, core_progress_fn progress, void *ctx, core_err *err);
-core_code api_ucs_finish(const api_ucs_job *job, char **json, core_err *err);
+core_code api_ucs_finish(const api_ucs_job *job, cJSON **out, core_err *err);
 
 typedef struct api_frf_job api_frf_job;
 core_code api_frf_job_create(const api_unit *unit,
@@ -119,7 +119,7 @@ void api_frf_job_destroy(api_frf_job *job);
 size_t api_frf_n_items(const api_frf_job *job);
 core_code api_frf_run_range(
     api_frf_job *job, size_t i0, size_t i1, core_progress_fn progress, void *ctx, core_err *err);
-core_code api_frf_finish(const api_frf_job *job, char **json, core_err *err);
+core_code api_frf_finish(const api_frf_job *job, cJSON **out, core_err *err);
 
 /* Node of a DOF reference on model (unit: its components), or (size_t)-1 with an error at
  * ptr in rep. */

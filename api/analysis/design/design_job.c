@@ -203,19 +203,21 @@ core_code api_design_run_chunk(api_design_job *job,
                     : api_frf_run_range(job->frf, i0, i1, progress, ctx, err);
 }
 
-core_code api_design_finish(api_design_job *job, char **json, core_err *err)
+core_code api_design_finish(api_design_job *job, cJSON **out, core_err *err)
 {
+    *out = NULL;
     if (job->unit_json) {
         if (!job->html)
             return core_err_set(err, CORE_E_INTERNAL, "api_job_finish",
                                 "the design report has not run");
         cJSON *o = cJSON_CreateObject();
-        core_code rc = o && cJSON_AddStringToObject(o, "type", "design_report") &&
-                               cJSON_AddStringToObject(o, "html", job->html)
-                           ? api_json_print(o, json, "design_report", err)
-                           : core_err_set(err, CORE_E_NOMEM, "design_report", "out of memory");
-        cJSON_Delete(o);
-        return rc;
+        if (!o || !cJSON_AddStringToObject(o, "type", "design_report") ||
+            !cJSON_AddStringToObject(o, "html", job->html)) {
+            cJSON_Delete(o);
+            return core_err_set(err, CORE_E_NOMEM, "design_report", "out of memory");
+        }
+        *out = o;
+        return CORE_OK;
     }
-    return job->ucs ? api_ucs_finish(job->ucs, json, err) : api_frf_finish(job->frf, json, err);
+    return job->ucs ? api_ucs_finish(job->ucs, out, err) : api_frf_finish(job->frf, out, err);
 }

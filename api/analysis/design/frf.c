@@ -204,7 +204,7 @@ static void dof_members(api_jb *b, cJSON *o, const api_dof_ref *ref, size_t node
     api_jb_num(b, o, "node", (double)node);
 }
 
-core_code api_frf_finish(const api_frf_job *job, char **json, core_err *err)
+core_code api_frf_finish(const api_frf_job *job, cJSON **out, core_err *err)
 {
     const api_design_request *d = job->req->design;
     api_jb b = {CORE_OK, err, "frf"};
@@ -240,5 +240,5 @@ core_code api_frf_finish(const api_frf_job *job, char **json, core_err *err)
                "band LU (LAPACK zgbsv; bearing supports' DOFs beside their journal's), all "
                "matrices at the spin speed_rpm; faster than modal superposition at 1e-8 "
                "(docs/frf.md)");
-    return api_jb_finish(&b, root, json);
+    return api_jb_take(&b, root, out);
 }

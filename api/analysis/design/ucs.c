@@ -180,7 +180,7 @@ static void push_num(api_jb *b, cJSON *a, double v, const char *key)
         api_jb_push(b, a, cJSON_CreateNumber(v));
 }
 
-core_code api_ucs_finish(const api_ucs_job *job, char **json, core_err *err)
+core_code api_ucs_finish(const api_ucs_job *job, cJSON **out, core_err *err)
 {
     api_jb b = {CORE_OK, err, "ucs"};
     cJSON *root = cJSON_CreateObject();
@@ -223,5 +223,5 @@ core_code api_ucs_finish(const api_ucs_job *job, char **json, core_err *err)
                "mass; bearing supports, the shaft and a linear magnetic pull as in the unit "
                "(a nonlinear pull is left out); structural damping dropped; gyroscopics on; "
                "synchronous forward whirl");
-    return api_jb_finish(&b, root, json);
+    return api_jb_take(&b, root, out);
 }

@@ -87,20 +87,26 @@ run_chunk(void *p, size_t k, size_t n_chunks, core_progress_fn progress, void *c
     return core_campbell_run_range(s->cb, i0, i1, progress, ctx, err);
 }
 
-static core_code finish(void *p, char **json, core_err *err)
+static core_code finish(void *p, cJSON **out, core_err *err)
 {
     campbell_state *s = p;
     const api_request *req = s->req;
+    *out = NULL;
     if (!s->finished) {
         core_code rc = core_campbell_finish(s->cb, err);
         if (rc != CORE_OK)
             return rc;
         s->finished = 1;
     }
-    return api_margins_annotate(s->unit, req->speeds_rpm[req->n_speeds - 1],
-                                api_result_campbell(s->cb, s->model, req->speeds_rpm, req->n_orders,
-                                                    req->orders, json, err),
-                                json, err);
+    core_code rc = api_result_campbell_tree(s->cb, s->model, req->speeds_rpm, req->n_orders,
+                                            req->orders, out, err);
+    if (rc == CORE_OK) /* api/margins.c: the criticals against the operating range */
+        rc = api_margins_add(s->unit, req->speeds_rpm[req->n_speeds - 1], *out, err);
+    if (rc != CORE_OK) {
+        cJSON_Delete(*out);
+        *out = NULL;
+    }
+    return rc;
 }
 
 const api_analysis_ops api_campbell_ops = {&shape, create, max_chunks, run_chunk, finish, destroy};

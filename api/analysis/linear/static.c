@@ -73,13 +73,13 @@ run_chunk(void *p, size_t k, size_t n_chunks, core_progress_fn progress, void *c
     return CORE_OK;
 }
 
-static core_code finish(void *p, char **json, core_err *err)
+static core_code finish(void *p, cJSON **out, core_err *err)
 {
     static_state *s = p;
     if (!s->done)
         return core_err_set(err, CORE_E_INTERNAL, "api_job_finish",
                             "the static analysis has not run");
-    return api_result_static(s->res, s->model, s->req->speeds_rpm[0], json, err);
+    return api_result_static_tree(s->res, s->model, s->req->speeds_rpm[0], out, err);
 }
 
 const api_analysis_ops api_static_ops = {&shape, create, NULL, run_chunk, finish, destroy};

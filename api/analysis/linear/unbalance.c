@@ -138,11 +138,11 @@ run_chunk(void *p, size_t k, size_t n_chunks, core_progress_fn progress, void *c
     return core_unbalance_run_range(s->ub, i0, i1, progress, ctx, err);
 }
 
-static core_code finish(void *p, char **json, core_err *err)
+static core_code finish(void *p, cJSON **out, core_err *err)
 {
     unbalance_state *s = p;
-    return api_result_unbalance(s->ub, s->model, s->req->speeds_rpm, s->n_points, s->points, json,
-                                err);
+    return api_result_unbalance_tree(s->ub, s->model, s->req->speeds_rpm, s->n_points, s->points,
+                                     out, err);
 }
 
 const api_analysis_ops api_unbalance_ops = {&shape, create, max_chunks, run_chunk, finish, destroy};

@@ -78,6 +78,6 @@ void api_meas_job_destroy(api_meas_job *job);
 const char *api_meas_job_type(const api_meas_job *job);
 core_code
 api_meas_job_run(api_meas_job *job, size_t k, core_progress_fn progress, void *ctx, core_err *err);
-core_code api_meas_job_finish(api_meas_job *job, char **json, core_err *err);
+core_code api_meas_job_finish(api_meas_job *job, cJSON **out, core_err *err);
 
 #endif

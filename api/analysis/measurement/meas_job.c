@@ -937,10 +937,12 @@ api_meas_job_run(api_meas_job *job, size_t k, core_progress_fn progress, void *c
     return rc;
 }
 
-core_code api_meas_job_finish(api_meas_job *job, char **json, core_err *err)
+core_code api_meas_job_finish(api_meas_job *job, cJSON **out, core_err *err)
 {
-    *json = NULL;
+    *out = NULL;
     if (!job->result)
         return core_err_set(err, CORE_E_INTERNAL, "api_job_finish", "the analysis has not run");
-    return api_json_print(job->result, json, "measurement", err);
+    *out = job->result; /* handed over: a job is finished once */
+    job->result = NULL;
+    return CORE_OK;
 }

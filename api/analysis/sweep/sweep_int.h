@@ -96,7 +96,7 @@ core_code api_sweep_run_chunk(api_sweep_job *job,
 
 /* After every chunk: the result JSON (api/analysis/sweep/sweep_result.c shapes), caller frees with
  * api_free. CORE_E_INTERNAL when a point has not run. */
-core_code api_sweep_finish(api_sweep_job *job, char **json, core_err *err);
+core_code api_sweep_finish(api_sweep_job *job, cJSON **out, core_err *err);
 
 /* ---- points and the result document (api/analysis/sweep/sweep_result.c)
  * ----------------------------- */
@@ -123,7 +123,7 @@ typedef struct api_sweep_point {
 /* Result document of a finished sweep (pts: n0 x n1 points, flat i0 + n0 i1). */
 core_code api_sweep_result(const api_sweep_request *r,
                            const api_sweep_point *pts,
-                           char **json,
+                           cJSON **out,
                            core_err *err);
 
 #endif

@@ -279,26 +279,24 @@ done:
 }
 
 /* One point: the edited document doc -> unit -> model -> analysis. */
-static core_code
-run_point(const api_sweep_job *job, const cJSON *doc, api_sweep_point *pt, core_err *err)
+static core_code run_point(const api_sweep_job *job, cJSON *doc, api_sweep_point *pt, core_err *err)
 {
     core_code rc = CORE_OK;
     api_unit *unit = NULL;
     core_model *model = NULL;
     api_bearing_job *brg = NULL;
     api_report *rep = core_malloc(sizeof *rep);
-    char *text = cJSON_PrintUnformatted(doc);
     core_err e;
     core_err_clear(&e);
     memset(pt, 0, sizeof *pt);
     pt->valid = 1;
     pt->max_real = pt->min_zeta = NAN;
-    if (!text || !rep) {
+    if (!rep) {
         rc = core_err_set(err, CORE_E_NOMEM, "sweep", "out of memory");
         goto done;
     }
     api_report_init(rep);
-    if (api_unit_parse(text, strlen(text), &unit, rep) != CORE_OK) {
+    if (api_unit_parse_tree(doc, &unit, rep) != CORE_OK) { /* the edited unit, in memory */
         if (rep->code == CORE_E_NOMEM) {
             rc = core_err_set(err, CORE_E_NOMEM, "sweep", "out of memory");
             goto done;
@@ -338,7 +336,6 @@ done:
     api_bearing_job_destroy(brg);
     core_model_destroy(model);
     api_unit_destroy(unit);
-    cJSON_free(text);
     core_free(rep);
     return rc;
 }
@@ -383,14 +380,14 @@ done:
     return rc;
 }
 
-core_code api_sweep_finish(api_sweep_job *job, char **json, core_err *err)
+core_code api_sweep_finish(api_sweep_job *job, cJSON **out, core_err *err)
 {
-    *json = NULL;
+    *out = NULL;
     if (!job || !job->pts)
         return core_err_set(err, CORE_E_INVALID, "api_sweep_finish", "no sweep to finish");
     for (size_t p = 0; p < job->n_points; p++)
         if (!job->pts[p].done)
             return core_err_set(err, CORE_E_INTERNAL, "api_sweep_finish",
                                 "grid point %zu has not run", p);
-    return api_sweep_result(job->r, job->pts, json, err);
+    return api_sweep_result(job->r, job->pts, out, err);
 }

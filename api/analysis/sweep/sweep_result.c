@@ -62,9 +62,9 @@ static void boolean(jb *b, cJSON *o, const char *k, int v)
 }
 
 core_code
-api_sweep_result(const api_sweep_request *r, const api_sweep_point *pts, char **json, core_err *err)
+api_sweep_result(const api_sweep_request *r, const api_sweep_point *pts, cJSON **out, core_err *err)
 {
-    *json = NULL;
+    *out = NULL;
     jb b = {0};
     cJSON *root = chk(&b, cJSON_CreateObject());
     size_t n0 = r->p[0].n, n1 = r->n_params == 2 ? r->p[1].n : 1;
@@ -160,6 +160,6 @@ api_sweep_result(const api_sweep_request *r, const api_sweep_point *pts, char **
         cJSON_Delete(root);
         return core_err_set(err, CORE_E_NOMEM, "result", "out of memory");
     }
-    /* hand over in core_malloc memory: callers free results with api_free */
-    return api_json_print_take(root, json, "result", err);
+    *out = root;
+    return CORE_OK;
 }

@@ -130,7 +130,7 @@ core_code api_rub_run_chunk(api_rub_job *job,
 
 /* After every chunk: the result JSON (api/analysis/time/rub_result.c shapes), caller frees with
  * api_free. */
-core_code api_rub_finish(api_rub_job *job, char **json, core_err *err);
+core_code api_rub_finish(api_rub_job *job, cJSON **out, core_err *err);
 
 /* ---- result documents (api/analysis/time/rub_result.c)
  * --------------------------------------------- */
@@ -175,7 +175,7 @@ typedef struct api_rub_reduction_out {
     size_t n_master;
     const size_t *master; /* n_master DOF indices */
 } api_rub_reduction_out;
-core_code api_rub_result_reduction(const api_rub_reduction_out *o, char **json, core_err *err);
+core_code api_rub_result_reduction(const api_rub_reduction_out *o, cJSON **out, core_err *err);
 
 /* Transient result from the finished simulation's result r. */
 typedef struct api_rub_transient_out {
@@ -191,7 +191,7 @@ typedef struct api_rub_transient_out {
     size_t summary_revolutions;
     double series_revolutions;
 } api_rub_transient_out;
-core_code api_rub_result_transient(const api_rub_transient_out *o, char **json, core_err *err);
+core_code api_rub_result_transient(const api_rub_transient_out *o, cJSON **out, core_err *err);
 
 /* Bifurcation result. */
 typedef struct api_rub_bifurcation_out {
@@ -206,7 +206,7 @@ typedef struct api_rub_bifurcation_out {
     double period_tol;
     int reduced;
 } api_rub_bifurcation_out;
-core_code api_rub_result_bifurcation(const api_rub_bifurcation_out *o, char **json, core_err *err);
+core_code api_rub_result_bifurcation(const api_rub_bifurcation_out *o, cJSON **out, core_err *err);
 
 /* Period of the Poincare points pts (n x dim, point-major): the smallest p <= max_p with
  * |pts[k + p] - pts[k]|_inf <= tol for every k, or 0 (LoC) — also when n <= 2 max_p points

@@ -739,7 +739,7 @@ static const char *initial_name(int initial)
                                              : "rest";
 }
 
-core_code api_rub_finish(api_rub_job *job, char **json, core_err *err)
+core_code api_rub_finish(api_rub_job *job, cJSON **out, core_err *err)
 {
     const api_request *req = job->req;
     const api_rub_request *r = job->r;
@@ -764,7 +764,7 @@ core_code api_rub_finish(api_rub_job *job, char **json, core_err *err)
                                    r->red.method == CORE_REDUCE_GUYAN ? 0 : r->red.iterations,
                                    job->n_master,
                                    job->master};
-        return api_rub_result_reduction(&o, json, err);
+        return api_rub_result_reduction(&o, out, err);
     }
     case API_ANALYSIS_TRANSIENT: {
         if (!job->tr_done)
@@ -782,7 +782,7 @@ core_code api_rub_finish(api_rub_job *job, char **json, core_err *err)
                                    r->summary_revolutions,
                                    r->series_revolutions > 0 ? r->series_revolutions
                                                              : (double)r->summary_revolutions};
-        return api_rub_result_transient(&o, json, err);
+        return api_rub_result_transient(&o, out, err);
     }
     case API_ANALYSIS_BIFURCATION: {
         for (size_t i = 0; i < req->n_speeds; i++)
@@ -793,7 +793,7 @@ core_code api_rub_finish(api_rub_job *job, char **json, core_err *err)
             job->model,     req->n_speeds,  req->speeds_rpm,          job->speeds,
             job->seg_start, job->clearance, r->transient_revolutions, r->sections,
             r->period_tol,  r->reduced};
-        return api_rub_result_bifurcation(&o, json, err);
+        return api_rub_result_bifurcation(&o, out, err);
     }
     default:
         return core_err_set(err, CORE_E_INTERNAL, "api_job_finish", "not a rub analysis");

@@ -114,7 +114,7 @@ static void mode_obj(api_jb *b, cJSON *o, const char *key, const api_rub_mode *m
     api_jb_num(b, s, "damping_ratio", m->zeta);
 }
 
-core_code api_rub_result_reduction(const api_rub_reduction_out *o, char **json, core_err *err)
+core_code api_rub_result_reduction(const api_rub_reduction_out *o, cJSON **out, core_err *err)
 {
     static const char *const coord[] = {"x", "y", "rx", "ry"};
     api_jb b = {CORE_OK, err, ""};
@@ -201,7 +201,7 @@ core_code api_rub_result_reduction(const api_rub_reduction_out *o, char **json, 
     api_jb_num(&b, me, "natural_freq", maxe[0]);
     api_jb_num(&b, me, "damped_freq", maxe[1]);
     api_jb_num(&b, me, "damping_ratio", maxe[2]);
-    return api_jb_finish(&b, root, json);
+    return api_jb_take(&b, root, out);
 }
 
 /* ---- transient ---------------------------------------------------------------------- */
@@ -227,7 +227,7 @@ static void derivative(const double *t, const double *v, size_t stride, size_t n
     }
 }
 
-core_code api_rub_result_transient(const api_rub_transient_out *o, char **json, core_err *err)
+core_code api_rub_result_transient(const api_rub_transient_out *o, cJSON **out, core_err *err)
 {
     api_jb b = {CORE_OK, err, ""};
     const core_transient_result *r = o->r;
@@ -305,12 +305,12 @@ core_code api_rub_result_transient(const api_rub_transient_out *o, char **json, 
         numbers(&b, e, "vy", r->section + nout + 2 * k + 1, nsec, 2 * nout, 1.0);
     }
     core_free(dv);
-    return api_jb_finish(&b, root, json);
+    return api_jb_take(&b, root, out);
 }
 
 /* ---- bifurcation -------------------------------------------------------------------- */
 
-core_code api_rub_result_bifurcation(const api_rub_bifurcation_out *o, char **json, core_err *err)
+core_code api_rub_result_bifurcation(const api_rub_bifurcation_out *o, cJSON **out, core_err *err)
 {
     api_jb b = {CORE_OK, err, ""};
     cJSON *root = cJSON_CreateObject();
@@ -369,5 +369,5 @@ core_code api_rub_result_bifurcation(const api_rub_bifurcation_out *o, char **js
         numbers(&b, p, "x", sp->sec, sp->n_sec, 2, 1.0);
         numbers(&b, p, "y", sp->sec + 1, sp->n_sec, 2, 1.0);
     }
-    return api_jb_finish(&b, root, json);
+    return api_jb_take(&b, root, out);
 }
