@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "core/mem.h"
+#include "core/newton2.h"
 
 #define PLAIN_PI 3.14159265358979323846
 
@@ -361,6 +362,42 @@ static double exact_min_film(const core_bearing_plain_ws *ws, double X, double Y
     return best;
 }
 
+/* The film equilibrium as a core_newton2 problem (dimensionless forces, units of ps R^2). */
+typedef struct plain_newton {
+    core_bearing_plain_ws *ws;
+    double wn, scale; /* load norm; the force convergence is judged against */
+    double hmin;
+} plain_newton;
+
+static int plain_converged(void *ctx, const double e[2], double rn)
+{
+    const plain_newton *p = ctx;
+    return rn <= p->ws->opts.tol * p->scale || (p->wn == 0 && e[0] == 0 && e[1] == 0);
+}
+
+static core_code plain_stiffness(void *ctx, const double e[2], double K[4], core_err *err)
+{
+    plain_newton *p = ctx;
+    return films_static_k(p->ws, e[0], e[1], K, err);
+}
+
+/* Outside the admissible eccentricity: CORE_E_INVALID with err clear (a skipped trial). */
+static core_code plain_force(void *ctx, const double e[2], double F[2], core_err *err)
+{
+    plain_newton *p = ctx;
+    if (hypot(e[0], e[1]) > 1 - p->ws->opts.min_film)
+        return CORE_E_INVALID;
+    return films_eval(p->ws, e[0], e[1], F, &p->hmin, err);
+}
+
+static void plain_accept(void *ctx)
+{
+    (void)ctx; /* the films hold the accepted (last evaluated) state */
+}
+
+static const core_newton2_ops plain_newton_ops = {plain_converged, plain_stiffness, plain_force,
+                                                  plain_accept};
+
 static core_code solve_finite(core_bearing_plain_ws *ws,
                               double omega,
                               const double load[2],
@@ -395,60 +432,25 @@ static core_code solve_finite(core_bearing_plain_ws *ws,
     if (rc != CORE_OK)
         return rc;
     double scale = wn > 0 ? wn : hypot(F[0], F[1]) + 1e-300;
+    plain_newton pn = {ws, wn, scale, 0};
+    double e[2] = {X, Y};
     size_t it = 0;
-    for (;;) {
-        double r0 = F[0] + W[0], r1 = F[1] + W[1], rn = hypot(r0, r1);
-        if (rn <= ws->opts.tol * scale || (wn == 0 && X == 0 && Y == 0))
-            break;
-        if (it >= ws->opts.max_iter)
-            return core_err_set(err, CORE_E_NOCONV, "core_bearing_plain_solve",
-                                "no film equilibrium within %zu Newton steps (residual %.3g of "
-                                "the load, eccentricity %.4f)",
-                                ws->opts.max_iter, rn / scale, hypot(X, Y));
-        it++;
-        /* Newton on F(e) + W = 0 with dF/de = -K: step = K^-1 r (K column-major) */
-        rc = films_static_k(ws, X, Y, K, err);
-        if (rc != CORE_OK)
-            return rc;
-        double det = K[0] * K[3] - K[2] * K[1];
-        double dX, dY;
-        if (isfinite(det) && fabs(det) > 1e-12 * (K[0] + K[3]) * (K[0] + K[3])) {
-            dX = (K[3] * r0 - K[2] * r1) / det;
-            dY = (-K[1] * r0 + K[0] * r1) / det;
-        } else if (K[0] + K[3] > 0) {
-            /* rank-1 stiffness (a single pad): the minimum-norm step r / trace */
-            dX = r0 / (K[0] + K[3]);
-            dY = r1 / (K[0] + K[3]);
-        } else {
-            dX = 0.05 * r0 / (rn > 0 ? rn : 1); /* no stiffness at all: nudge */
-            dY = 0.05 * r1 / (rn > 0 ? rn : 1);
-        }
-        double t = 1, Xn = X, Yn = Y, Fn[2];
-        int accepted = 0;
-        for (int half = 0; half < 40; half++, t *= 0.5) {
-            Xn = X + t * dX;
-            Yn = Y + t * dY;
-            if (hypot(Xn, Yn) > 1 - ws->opts.min_film)
-                continue;
-            rc = films_eval(ws, Xn, Yn, Fn, &hmin, err);
-            if (rc == CORE_E_INVALID && err && err->code == CORE_OK)
-                continue;
-            if (rc != CORE_OK)
-                return rc;
-            double rn1 = hypot(Fn[0] + W[0], Fn[1] + W[1]);
-            if (rn1 < (1 - 1e-4 * t) * rn || half == 39) {
-                accepted = 1;
-                break;
-            }
-        }
-        if (!accepted)
-            return core_err_set(err, CORE_E_NOCONV, "core_bearing_plain_solve",
-                                "Newton step left the clearance circle (eccentricity %.4f)",
-                                hypot(X, Y));
-        X = Xn;
-        Y = Yn;
-        memcpy(F, Fn, sizeof F);
-    }
+    core_newton2_status st;
+    rc = core_newton2_solve(&plain_newton_ops, &pn, W, ws->opts.max_iter, e, F, &it, &st, err);
+    if (rc != CORE_OK)
+        return rc;
+    X = e[0];
+    Y = e[1];
+    if (st == CORE_NEWTON2_MAX_ITER)
+        return core_err_set(err, CORE_E_NOCONV, "core_bearing_plain_solve",
+                            "no film equilibrium within %zu Newton steps (residual %.3g of "
+                            "the load, eccentricity %.4f)",
+                            ws->opts.max_iter, hypot(F[0] + W[0], F[1] + W[1]) / scale,
+                            hypot(X, Y));
+    if (st == CORE_NEWTON2_STALLED)
+        return core_err_set(err, CORE_E_NOCONV, "core_bearing_plain_solve",
+                            "Newton step left the clearance circle (eccentricity %.4f)",
+                            hypot(X, Y));
     rc = films_linear(ws, X, Y, K, C, err);
     if (rc != CORE_OK)
         return rc;

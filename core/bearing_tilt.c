@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "core/mem.h"
+#include "core/newton2.h"
 
 #define TILT_PI 3.14159265358979323846
 /* Pad moments are converged to this fraction of opts.tol: with the tilt predictor a pad often
@@ -455,11 +456,55 @@ static core_code journal_eval(core_bearing_tilt_ws *ws,
     return CORE_OK;
 }
 
+/* The journal equilibrium as a core_newton2 problem: the stiffness comes with every
+ * evaluation, so the accepted trial's is the next step's. */
+typedef struct tilt_newton {
+    core_bearing_tilt_ws *ws;
+    double wn, fa;     /* load norm; the pads' force level at the current point */
+    double K[4];       /* at the current point */
+    double Kn[4], fan; /* at the last trial */
+} tilt_newton;
+
+/* judged against the larger of the load and the pads' own force level: preloaded pads push
+ * much harder than a light load, and their moment tolerance bounds how well the journal
+ * forces can balance */
+static int tilt_converged(void *ctx, const double e[2], double rn)
+{
+    const tilt_newton *p = ctx;
+    (void)e;
+    return rn <= p->ws->opts.tol * fmax(p->wn, p->fa) || rn == 0;
+}
+
+static core_code tilt_stiffness(void *ctx, const double e[2], double K[4], core_err *err)
+{
+    const tilt_newton *p = ctx;
+    (void)e;
+    (void)err;
+    memcpy(K, p->K, sizeof p->K);
+    return CORE_OK;
+}
+
+static core_code tilt_force(void *ctx, const double e[2], double F[2], core_err *err)
+{
+    tilt_newton *p = ctx;
+    return journal_eval(p->ws, e[0], e[1], F, p->Kn, &p->fan, err);
+}
+
+static void tilt_accept(void *ctx)
+{
+    tilt_newton *p = ctx;
+    memcpy(p->K, p->Kn, sizeof p->K);
+    p->fa = p->fan;
+}
+
+static const core_newton2_ops tilt_newton_ops = {tilt_converged, tilt_stiffness, tilt_force,
+                                                 tilt_accept};
+
 static core_code
 equilibrium(core_bearing_tilt_ws *ws, double omega, const double W[2], size_t *iters, core_err *err)
 {
     double wn = hypot(W[0], W[1]), m = ws->g.preload;
-    double X, Y, F[2], K[4], fa, fan;
+    double X, Y, F[2], K[4], fa;
     if (ws->have_eq) {
         X = ws->X;
         Y = ws->Y;
@@ -480,54 +525,23 @@ equilibrium(core_bearing_tilt_ws *ws, double omega, const double W[2], size_t *i
     if (rc != CORE_OK)
         return rc;
     double scale = wn > 0 ? wn : 1e-300;
+    tilt_newton tn = {ws, wn, fa, {K[0], K[1], K[2], K[3]}, {0, 0, 0, 0}, 0};
+    double e[2] = {X, Y};
     size_t it = 0;
-    for (;;) {
-        double r0 = F[0] + W[0], r1 = F[1] + W[1], rn = hypot(r0, r1);
-        /* judged against the larger of the load and the pads' own force level: preloaded
-         * pads push much harder than a light load, and their moment tolerance bounds how
-         * well the journal forces can balance */
-        if (rn <= ws->opts.tol * fmax(wn, fa) || rn == 0)
-            break;
-        if (it >= ws->opts.max_iter)
-            return core_err_set(err, CORE_E_NOCONV, "core_bearing_tilt_solve",
-                                "no journal equilibrium within %zu Newton steps (residual %.3g "
-                                "of the load)",
-                                ws->opts.max_iter, rn / scale);
-        it++;
-        double det = K[0] * K[3] - K[2] * K[1], dX, dY;
-        if (isfinite(det) && fabs(det) > 1e-12 * (K[0] + K[3]) * (K[0] + K[3])) {
-            dX = (K[3] * r0 - K[2] * r1) / det;
-            dY = (-K[1] * r0 + K[0] * r1) / det;
-        } else if (K[0] + K[3] > 0) {
-            /* rank-1 stiffness (a single pad): the minimum-norm step r / trace */
-            dX = r0 / (K[0] + K[3]);
-            dY = r1 / (K[0] + K[3]);
-        } else {
-            dX = 0.05 * r0 / (rn > 0 ? rn : 1); /* no stiffness at all: nudge */
-            dY = 0.05 * r1 / (rn > 0 ? rn : 1);
-        }
-        double t = 1, Fn[2], Kn[4];
-        int accepted = 0;
-        for (int half = 0; half < 40; half++, t *= 0.5) {
-            rc = journal_eval(ws, X + t * dX, Y + t * dY, Fn, Kn, &fan, err);
-            if (rc == CORE_E_INVALID && err->code == CORE_OK)
-                continue;
-            if (rc != CORE_OK)
-                return rc;
-            if (hypot(Fn[0] + W[0], Fn[1] + W[1]) < (1 - 1e-4 * t) * rn || half == 39) {
-                accepted = 1;
-                break;
-            }
-        }
-        if (!accepted)
-            return core_err_set(err, CORE_E_NOCONV, "core_bearing_tilt_solve",
-                                "journal Newton step closes the film");
-        X += t * dX;
-        Y += t * dY;
-        memcpy(F, Fn, sizeof F);
-        memcpy(K, Kn, sizeof K);
-        fa = fan;
-    }
+    core_newton2_status st;
+    rc = core_newton2_solve(&tilt_newton_ops, &tn, W, ws->opts.max_iter, e, F, &it, &st, err);
+    if (rc != CORE_OK)
+        return rc;
+    X = e[0];
+    Y = e[1];
+    if (st == CORE_NEWTON2_MAX_ITER)
+        return core_err_set(err, CORE_E_NOCONV, "core_bearing_tilt_solve",
+                            "no journal equilibrium within %zu Newton steps (residual %.3g "
+                            "of the load)",
+                            ws->opts.max_iter, hypot(F[0] + W[0], F[1] + W[1]) / scale);
+    if (st == CORE_NEWTON2_STALLED)
+        return core_err_set(err, CORE_E_NOCONV, "core_bearing_tilt_solve",
+                            "journal Newton step closes the film");
     /* every film still holds its pad's converged state (the accepted evaluation was the
      * last): damping now, once, instead of in every Newton evaluation */
     for (size_t p = 0; p < ws->g.pads; p++) {
