@@ -5,12 +5,12 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "core/const.h"
 #include "core/mem.h"
 
 /* Largest band storage accepted, in doubles (128 MB): keeps the mesh parameters honest. */
 #define FILM_MAX_BAND_DOUBLES ((size_t)1 << 24)
 #define NO_NODE               SIZE_MAX
-#define FILM_PI               3.14159265358979323846
 
 struct core_film_ws {
     size_t nt, nz; /* intervals along the arc, over the half length */
@@ -491,8 +491,8 @@ core_film_solve(core_film_ws *ws, const double *h, double arc, double half_lengt
 {
     size_t ns = 2 * ws->nt + 1;
     if (ws->periodic)
-        arc = 2 * FILM_PI;
-    if (!(arc > 0 && arc <= 2 * FILM_PI + 1e-12) || !(half_length > 0) || !isfinite(half_length))
+        arc = 2 * CORE_PI;
+    if (!(arc > 0 && arc <= 2 * CORE_PI + 1e-12) || !(half_length > 0) || !isfinite(half_length))
         return core_err_set(err, CORE_E_INVALID, __func__,
                             "film arc %g rad and half length %g must be positive", arc,
                             half_length);

@@ -4,9 +4,9 @@
 #include <math.h>
 #include <string.h>
 
+#include "core/const.h"
 #include "core/mem.h"
 
-#define GEOM_PI      3.14159265358979323846
 #define SHORT_NTHETA 72 /* intervals of the Ocvirk pressure grid (5 deg) */
 #define SHORT_NZ     10 /* intervals over the full length */
 
@@ -423,7 +423,7 @@ static core_code short_pressure(const core_bearing_eval *ev,
     if (theta0)
         *theta0 = 0;
     if (arc)
-        *arc = 2 * GEOM_PI;
+        *arc = 2 * CORE_PI;
     if (!out)
         return CORE_OK;
     if (ld < nt)
@@ -437,7 +437,7 @@ static core_code short_pressure(const core_bearing_eval *ev,
         if (j == 0 || j + 1 == nz)
             axial = 0; /* exactly zero at the ends */
         for (size_t i = 0; i < nt; i++) {
-            double th = 2 * GEOM_PI * (double)i / (double)SHORT_NTHETA;
+            double th = 2 * CORE_PI * (double)i / (double)SHORT_NTHETA;
             double h = c - r->ex * cos(th) - r->ey * sin(th);
             double dh = r->ex * sin(th) - r->ey * cos(th);
             double v = 3 * p->viscosity * r->omega * axial * (-dh) / (h * h * h);

@@ -4,10 +4,9 @@
 #include <math.h>
 #include <string.h>
 
+#include "core/const.h"
 #include "core/mem.h"
 #include "core/newton2.h"
-
-#define PLAIN_PI 3.14159265358979323846
 
 struct core_bearing_plain_ws {
     core_plain_geom g;
@@ -54,7 +53,7 @@ core_bearing_plain_ws *core_bearing_plain_ws_create(const core_plain_geom *geom,
         goto bad;
     if (geom->n_grooves > 0 &&
         (!(geom->groove_arc >= 0) || !isfinite(geom->first_groove) ||
-         !((double)geom->n_grooves * geom->groove_arc < 2 * PLAIN_PI - 1e-9) ||
+         !((double)geom->n_grooves * geom->groove_arc < 2 * CORE_PI - 1e-9) ||
          geom->n_grooves > 64)) {
         core_err_set(err, CORE_E_INVALID, __func__,
                      "%zu grooves of %g rad leave no land (need count * arc < 2 pi, count <= 64)",
@@ -77,13 +76,13 @@ core_bearing_plain_ws *core_bearing_plain_ws_create(const core_plain_geom *geom,
     if (!ws->film || !ws->nt || !ws->theta0)
         goto oom;
     if (geom->n_grooves == 0) {
-        ws->arc = 2 * PLAIN_PI;
+        ws->arc = 2 * CORE_PI;
         ws->nt[0] = ws->opts.n_theta;
         ws->theta0[0] = 0;
     } else {
-        double pitch = 2 * PLAIN_PI / (double)geom->n_grooves;
+        double pitch = 2 * CORE_PI / (double)geom->n_grooves;
         ws->arc = pitch - geom->groove_arc;
-        size_t nt = (size_t)lround((double)ws->opts.n_theta * ws->arc / (2 * PLAIN_PI));
+        size_t nt = (size_t)lround((double)ws->opts.n_theta * ws->arc / (2 * CORE_PI));
         if (nt < 12)
             nt = 12;
         for (size_t f = 0; f < ws->n_films; f++) {
@@ -172,7 +171,7 @@ static double attitude_of(const double w[2], double ex, double ey)
 
 static double ocvirk_sommerfeld(double e)
 {
-    double pi2 = PLAIN_PI * PLAIN_PI, q = 1 - e * e;
+    double pi2 = CORE_PI * CORE_PI, q = 1 - e * e;
     return q * q / (e * sqrt(pi2 * q + 16 * e * e));
 }
 
@@ -199,7 +198,7 @@ static core_code solve_short(core_bearing_plain_ws *ws,
             hi = mid;
     }
     double e = 0.5 * (lo + hi), e2 = e * e, q = 1 - e2, sq = sqrt(q);
-    double pi = PLAIN_PI, pi2 = pi * pi;
+    double pi = CORE_PI, pi2 = pi * pi;
     double phi = atan2(pi * sq, 4 * e);
     double h0 = pow(pi2 * q + 16 * e2, -1.5);
     double a[2][2], b[2][2];
@@ -348,9 +347,9 @@ static double exact_min_film(const core_bearing_plain_ws *ws, double X, double Y
 {
     double e = hypot(X, Y), te = atan2(Y, X), best = INFINITY;
     for (size_t f = 0; f < ws->n_films; f++) {
-        double rel = fmod(te - ws->theta0[f], 2 * PLAIN_PI);
+        double rel = fmod(te - ws->theta0[f], 2 * CORE_PI);
         if (rel < 0)
-            rel += 2 * PLAIN_PI;
+            rel += 2 * CORE_PI;
         if (ws->g.n_grooves == 0 || rel <= ws->arc)
             return 1 - e;
         for (int edge = 0; edge < 2; edge++) {

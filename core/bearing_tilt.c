@@ -4,10 +4,10 @@
 #include <math.h>
 #include <string.h>
 
+#include "core/const.h"
 #include "core/mem.h"
 #include "core/newton2.h"
 
-#define TILT_PI 3.14159265358979323846
 /* Pad moments are converged to this fraction of opts.tol: with the tilt predictor a pad often
  * lands just inside the tolerance in one solve, and the coefficients (which feel the tilt
  * error about 100 times amplified) then stay within ~1e-9 of a fully converged state. */
@@ -54,7 +54,7 @@ core_bearing_tilt_ws *core_bearing_tilt_ws_create(const core_tilt_geom *geom,
         !finite_pos(geom->clearance) || !finite_pos(geom->viscosity) ||
         !(geom->clearance < 0.5 * geom->diameter) || geom->pads < 1 ||
         geom->pads > CORE_TILT_MAX_PADS || !finite_pos(geom->pad_arc) ||
-        !((double)geom->pads * geom->pad_arc < 2 * TILT_PI) || !(geom->pivot_offset > 0) ||
+        !((double)geom->pads * geom->pad_arc < 2 * CORE_PI) || !(geom->pivot_offset > 0) ||
         !(geom->pivot_offset < 1) || !(geom->preload >= 0) || !(geom->preload < 1) ||
         !isfinite(geom->first_pivot) || !(geom->pad_inertia >= 0) || !isfinite(geom->pad_inertia)) {
         core_err_set(err, CORE_E_INVALID, __func__,
@@ -92,7 +92,7 @@ core_bearing_tilt_ws *core_bearing_tilt_ws_create(const core_tilt_geom *geom,
         goto oom;
     for (size_t p = 0, nt = (ws->ns - 1) / 2; p < geom->pads; p++) {
         /* the sample angles never change: their sines and cosines are made once */
-        double thp = geom->first_pivot + (double)p * 2 * TILT_PI / (double)geom->pads;
+        double thp = geom->first_pivot + (double)p * 2 * CORE_PI / (double)geom->pads;
         double th0 = thp - geom->pivot_offset * geom->pad_arc, *t = ws->trig + 4 * ws->ns * p;
         for (size_t s = 0; s < ws->ns; s++) {
             double th = th0 + (double)s * geom->pad_arc / (double)(2 * nt);
@@ -132,7 +132,7 @@ void core_bearing_tilt_ws_destroy(core_bearing_tilt_ws *ws)
 
 static double pivot_angle(const core_bearing_tilt_ws *ws, size_t p)
 {
-    return ws->g.first_pivot + (double)p * 2 * TILT_PI / (double)ws->g.pads;
+    return ws->g.first_pivot + (double)p * 2 * CORE_PI / (double)ws->g.pads;
 }
 
 /* a3 = T^T a2 T (3 x 3 over x, y, tilt from 2 x 2 over the pad-relative basis, column-major):

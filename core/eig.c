@@ -25,10 +25,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/const.h"
 #include "core/eig_int.h"
 #include "core/mem.h"
-
-#define PI 3.14159265358979323846
 
 typedef struct cand {
     double complex lambda;
@@ -581,7 +580,7 @@ static void set_lambda(core_mode *mode, double complex lambda)
     mode->wd = cimag(lambda);
     mode->wn = cabs(lambda);
     mode->zeta = mode->wn > 0 ? -creal(lambda) / mode->wn : 0;
-    mode->logdec = 2 * PI * mode->zeta / sqrt(1 - mode->zeta * mode->zeta);
+    mode->logdec = 2 * CORE_PI * mode->zeta / sqrt(1 - mode->zeta * mode->zeta);
 }
 
 static void raw_vector(const core_eig_ws *ws, const cand *c, double complex *v)

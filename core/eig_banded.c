@@ -41,6 +41,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/const.h"
 #include "core/eig_int.h"
 #include "core/mem.h"
 
@@ -71,7 +72,6 @@ extern void dgemm_(const char *ta,
                    const int *ldc);
 
 #define BLOCK 2 /* Krylov block size (file comment) */
-#define PI    3.14159265358979323846
 
 struct core_eigb_ws {
     size_t n, kd, ld, ldlu, N; /* N = 2 n: the first-order state */
@@ -616,7 +616,7 @@ static int zband_lu_arg(core_eigb_ws *ws, double *arg)
         if (jmax > ju)
             ju = jmax;
         if (jp != 0) {
-            a += PI;
+            a += CORE_PI;
             for (size_t c = j; c <= ju; c++) { /* rows j and j + jp, columns j..ju */
                 double complex *x = ab + kv + j - c + c * ldab;
                 double complex t = x[0];
@@ -678,11 +678,11 @@ static int arg_det(core_eigb_ws *ws, double complex lam, double *arg)
 
 static double wrap(double a)
 {
-    a = fmod(a, 2 * PI);
-    if (a > PI)
-        a -= 2 * PI;
-    if (a < -PI)
-        a += 2 * PI;
+    a = fmod(a, 2 * CORE_PI);
+    if (a > CORE_PI)
+        a -= 2 * CORE_PI;
+    if (a < -CORE_PI)
+        a += 2 * CORE_PI;
     return a;
 }
 
@@ -701,7 +701,7 @@ static long count_roots(core_eigb_ws *ws, double c0, double R, size_t found_insi
     if (arg_det(ws, c0 + R, &a0) != 0)
         return -1;
     for (int s = 1; s <= COARSE; s++) {
-        double t1 = PI * s / COARSE, a1;
+        double t1 = CORE_PI * s / COARSE, a1;
         if (arg_det(ws, c0 + R * cexp(I * t1), &a1) != 0)
             return -1;
         /* bisect [t0, t1] until each step turns the phase by less than pi / 4 */
@@ -716,8 +716,8 @@ static long count_roots(core_eigb_ws *ws, double c0, double R, size_t found_insi
             double tb = st_t[sp - 1], ab = st_a[sp - 1];
             int depth = st_d[sp - 1];
             double d = wrap(ab - aa);
-            if (fabs(d) <= PI / 4 || depth >= MAX_DEPTH || sp >= STACK - 1) {
-                if (fabs(d) > PI / 2)
+            if (fabs(d) <= CORE_PI / 4 || depth >= MAX_DEPTH || sp >= STACK - 1) {
+                if (fabs(d) > CORE_PI / 2)
                     return -1;
                 total += d;
                 ta = tb;
@@ -737,7 +737,7 @@ static long count_roots(core_eigb_ws *ws, double c0, double R, size_t found_insi
         t0 = t1;
         a0 = a1;
     }
-    double c = total / PI;
+    double c = total / CORE_PI;
     long k = lround(c);
     if (fabs(c - (double)k) > 0.05)
         return -1;

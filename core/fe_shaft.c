@@ -5,6 +5,7 @@
  * [w1, t1, w2, t2] with t the section rotation (= dw/dz without shear). The x-z plane uses
  * (x, ry) with t = ry; the y-z plane uses (y, rx) with t = -rx, which flips the sign of every
  * entry coupling a translation with a rotation in that plane. */
+#include "core/const.h"
 #include "core/fe_int.h"
 
 #include <math.h>
@@ -26,9 +27,8 @@ double core_fe_cowper_kappa(double nu, double r)
 void core_fe_section_props_of(const core_section *s, core_fe_section_props *out)
 {
     double od = s->outer_diameter, id = s->inner_diameter;
-    double pi = acos(-1.0);
-    out->area = pi * (od * od - id * id) / 4.0;
-    out->inertia = pi * (od * od * od * od - id * id * id * id) / 64.0;
+    out->area = CORE_PI * (od * od - id * id) / 4.0;
+    out->inertia = CORE_PI * (od * od * od * od - id * id * id * id) / 64.0;
     out->polar = 2.0 * out->inertia;
     out->kappa = core_fe_cowper_kappa(s->E / (2.0 * s->G) - 1.0, id / od);
 }

@@ -8,6 +8,7 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "core/const.h"
 #include "core/mem.h"
 
 typedef struct section {
@@ -26,8 +27,6 @@ struct core_filter_ws {
     double *ext;    /* padded record */
     double *zi;     /* 2 * max_sec steady-state states for a unit input */
 };
-
-static const double pi = 3.14159265358979323846;
 
 static double complex bilinear(double complex s, double k)
 {
@@ -94,9 +93,9 @@ core_filter *core_filter_lowpass_create(int order, double fc, double fs, core_er
     if (!f)
         return NULL;
     double k = 2.0 * fs;
-    double wc = k * tan(pi * fc / fs); /* prewarped so that the digital cutoff is exactly fc */
+    double wc = k * tan(CORE_PI * fc / fs); /* prewarped so that the digital cutoff is exactly fc */
     for (size_t j = 0; j < n / 2; j++) {
-        double complex p = wc * cexp(I * pi * (double)(2 * j + n + 1) / (double)(2 * n));
+        double complex p = wc * cexp(I * CORE_PI * (double)(2 * j + n + 1) / (double)(2 * n));
         double complex z = bilinear(p, k);
         section *q = &f->sec[j];
         q->b0 = 1.0;
@@ -139,14 +138,14 @@ core_filter_bandpass_create(int order, double f_lo, double f_hi, double fs, core
     if (!f)
         return NULL;
     double k = 2.0 * fs;
-    double w1 = k * tan(pi * f_lo / fs), w2 = k * tan(pi * f_hi / fs);
+    double w1 = k * tan(CORE_PI * f_lo / fs), w2 = k * tan(CORE_PI * f_hi / fs);
     double w0sq = w1 * w2, bw = w2 - w1;
     size_t is = 0;
     /* Each upper-half-plane prototype pole q maps (s -> (s^2 + w0^2)/(bw s)) to two poles;
      * each pairs with its conjugate (from conj(q)) into one section. The real prototype pole of
      * an odd order gives one section whose two poles are conjugate or both real. */
     for (size_t j = 0; j < (n + 1) / 2; j++) {
-        double complex qp = cexp(I * pi * (double)(2 * j + n + 1) / (double)(2 * n));
+        double complex qp = cexp(I * CORE_PI * (double)(2 * j + n + 1) / (double)(2 * n));
         double complex h = 0.5 * qp * bw;
         double complex r = csqrt(h * h - w0sq);
         double complex s1 = h + r, s2 = h - r;
@@ -180,7 +179,7 @@ void core_filter_destroy(core_filter *f)
 
 double complex core_filter_response(const core_filter *f, double freq)
 {
-    double complex zinv = cexp(-I * 2.0 * pi * freq / f->fs);
+    double complex zinv = cexp(-I * 2.0 * CORE_PI * freq / f->fs);
     double complex h = 1.0;
     for (size_t j = 0; j < f->n_sec; j++)
         h *= section_eval(&f->sec[j], zinv);

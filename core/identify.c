@@ -7,6 +7,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 
+#include "core/const.h"
 #include "core/mem.h"
 
 struct core_identify_ws {
@@ -19,8 +20,6 @@ struct core_identify_ws {
     double *work;    /* lwork */
     double *scratch; /* n_sets_max values for the medians */
 };
-
-static const double pi = 3.14159265358979323846;
 
 void core_identify_params_init(core_identify_params *p)
 {
@@ -141,7 +140,7 @@ static core_code solve_set(const double *fx,
         ws->b[j] = fx[r] * fx[r] + fy[r] * fy[r];
     }
     st->sample = s;
-    st->phase = 2.0 * pi * fmod((double)s, p->samples_per_rev) / p->samples_per_rev;
+    st->phase = 2.0 * CORE_PI * fmod((double)s, p->samples_per_rev) / p->samples_per_rev;
     st->alpha = atan2(uy[s], ux[s]);
     st->k = NAN;
     st->c = NAN;
@@ -305,7 +304,7 @@ core_code core_identify_polar(const core_identify_set *sets,
     for (size_t i = 0; i < n; i++) {
         if (sets[i].status != CORE_IDENTIFY_ACCEPTED)
             continue;
-        size_t b = (size_t)(sets[i].phase / (2.0 * pi) * (double)n_bins);
+        size_t b = (size_t)(sets[i].phase / (2.0 * CORE_PI) * (double)n_bins);
         if (b >= n_bins)
             b = n_bins - 1;
         k_mean[b] += sets[i].k;

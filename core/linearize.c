@@ -5,11 +5,10 @@
 #include <math.h>
 #include <string.h>
 
+#include "core/const.h"
 #include "core/mem.h"
 #include "core/ump.h"
 #include "core/ump_nl.h"
-
-#define LIN_PI 3.14159265358979323846
 
 struct core_linearized {
     const core_model *base;
@@ -47,7 +46,7 @@ core_code core_linearize_pull(const core_model *base,
                          "There is no stationary point at %.6g rpm: the magnetic pull draws the "
                          "rotor onto the stator (fold at load factor %.6g, air-gap eccentricity "
                          "%.4g of the air gap at the hub), so the unit cannot be linearized there.",
-                         omega * 30.0 / LIN_PI, res->load_factor, res->ecc_hub);
+                         omega * 30.0 / CORE_PI, res->load_factor, res->ecc_hub);
         goto out;
     }
     /* J from the pull itself at the air-gap state of the stationary point (load factor 1). */

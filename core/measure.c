@@ -1,9 +1,8 @@
 /* core/measure.c — bearing and shaft loads from strain (see core/measure.h). */
 #include "core/measure.h"
+#include "core/const.h"
 
 #include <math.h>
-
-static const double pi = 3.14159265358979323846;
 
 static core_code check_finite(
     const double *x, size_t n, const char *where, const char *what, size_t idx, core_err *err)
@@ -121,8 +120,8 @@ core_code core_measure_shaft_loads(const core_shaft_section *sec,
                 return core_err_set(err, CORE_E_NONFINITE, __func__,
                                     "%s strain sample %zu is not finite", names[c], i);
     }
-    double a = pi * (ro * ro - ri * ri);
-    double q = pi * (ro * ro * ro * ro - ri * ri * ri * ri); /* 2 J = 4 I */
+    double a = CORE_PI * (ro * ro - ri * ri);
+    double q = CORE_PI * (ro * ro * ro * ro - ri * ri * ri * ri); /* 2 J = 4 I */
     double c_ax = e * a, c_v = e * q / (2.0 * ro * (1.0 + nu)), c_b = e * q / (4.0 * ro);
     double c_over_i = ro / (q / 4.0);
     for (size_t i = 0; i < n; i++) {

@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stdint.h>
 
+#include "core/const.h"
 #include "core/mem.h"
 
 struct core_spectrum_ws {
@@ -18,8 +19,6 @@ struct core_spectrum_ws {
     double *pow;       /* n_bins accumulated |X_k|^2 */
     fftw_plan plan;
 };
-
-static const double pi = 3.14159265358979323846;
 
 core_spectrum_ws *core_spectrum_ws_create(size_t seg_len, core_err *err)
 {
@@ -47,7 +46,7 @@ core_spectrum_ws *core_spectrum_ws_create(size_t seg_len, core_err *err)
     ws->s1 = 0.0;
     ws->s2 = 0.0;
     for (size_t j = 0; j < seg_len; j++) {
-        double w = 0.5 - 0.5 * cos(2.0 * pi * (double)j / (double)seg_len);
+        double w = 0.5 - 0.5 * cos(2.0 * CORE_PI * (double)j / (double)seg_len);
         ws->win[j] = w;
         ws->s1 += w;
         ws->s2 += w * w;
@@ -146,7 +145,7 @@ static double hann_kernel(double d)
 {
     if (fabs(d) < 1e-12)
         return 1.0;
-    return fabs(sin(pi * d) / (pi * d) / (1.0 - d * d));
+    return fabs(sin(CORE_PI * d) / (CORE_PI * d) / (1.0 - d * d));
 }
 
 core_code core_spectrum_peaks(const double *spec,
@@ -234,7 +233,7 @@ core_spectrum_label_peaks(const core_peak_sources *src, core_peak *peaks, size_t
         return core_err_set(err, CORE_E_INVALID, __func__,
                             "need running speed > 0, tolerance > 0, blades >= 0, mains >= 0 and "
                             "a rope band lo < hi");
-    double f1 = src->omega / (2.0 * pi);
+    double f1 = src->omega / (2.0 * CORE_PI);
     struct {
         double f;
         core_peak_label label;

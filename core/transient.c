@@ -8,13 +8,12 @@
 #include <math.h>
 #include <string.h>
 
+#include "core/const.h"
 #include "core/contact.h"
 #include "core/mem.h"
 #include "core/ode.h"
 #include "core/static.h"
 #include "core/ump_nl.h"
-
-static const double TWO_PI = 6.28318530717958647692;
 
 /* Number of interior dense-output points per step at which summary extrema are sampled;
  * DOP853's steps are ~4 times longer than Dormand-Prince 5(4)'s at the same tolerance, so it
@@ -560,12 +559,12 @@ static core_code setup_speed(core_transient *tr, double omega, core_err *err)
     tr->p.omega = omega;
     tr->p.atol_vel = av;
     tr->res.omega = omega;
-    tr->period = TWO_PI / omega;
+    tr->period = 2 * CORE_PI / omega;
     tr->t_end = tr->p.revolutions * tr->period;
     tr->alpha = 0.0;
     if (tr->p.omega_end > 0 && tr->p.omega_end != omega) {
         /* linear ramp covering the revolutions: phase 2 pi N = (omega_0 + omega_1) t_end / 2 */
-        tr->t_end = 2.0 * tr->p.revolutions * TWO_PI / (omega + tr->p.omega_end);
+        tr->t_end = 2.0 * tr->p.revolutions * (2 * CORE_PI) / (omega + tr->p.omega_end);
         tr->alpha = (tr->p.omega_end - omega) / tr->t_end;
     }
     tr->res.t_end = tr->t_end;
@@ -806,7 +805,7 @@ core_code core_transient_start(core_transient *tr, core_err *err)
     core_ode_params_default(&op);
     op.rtol = tr->p.rtol;
     op.atol_v = tr->atol;
-    op.h_max = tr->p.h_max_rev * (TWO_PI / fmax(tr->p.omega, tr->p.omega_end));
+    op.h_max = tr->p.h_max_rev * (2 * CORE_PI / fmax(tr->p.omega, tr->p.omega_end));
     op.method = tr->p.integrator;
     if (op.method == CORE_ODE_DOP853)
         op.beta = 0.0; /* dop853.f's default: no integral term (0.04 suits dopri5) */
@@ -839,17 +838,17 @@ core_code core_transient_start(core_transient *tr, core_err *err)
     if (tr->alpha != 0.0) { /* windows of the last revolutions, by phase */
         double nsum = tr->p.revolutions - (double)tr->p.summary_revolutions;
         double nser = tr->p.revolutions - tr->p.series_revolutions;
-        tr->t_sum = nsum > 0 ? time_of_phase(tr, TWO_PI * nsum) : 0.0;
+        tr->t_sum = nsum > 0 ? time_of_phase(tr, 2 * CORE_PI * nsum) : 0.0;
         tr->t_ser0 =
-            tr->p.series_revolutions > 0 && nser > 0 ? time_of_phase(tr, TWO_PI * nser) : 0.0;
+            tr->p.series_revolutions > 0 && nser > 0 ? time_of_phase(tr, 2 * CORE_PI * nser) : 0.0;
     }
     tr->dt_ser = tr->p.n_samples > 1 ? (tr->t_end - tr->t_ser0) / (double)(tr->p.n_samples - 1) : 0;
     tr->next_sample = 0;
     tr->sec_k = 1;
-    tr->next_sec = time_of_phase(tr, TWO_PI * (double)tr->sec_k + tr->p.section_phase);
+    tr->next_sec = time_of_phase(tr, 2 * CORE_PI * (double)tr->sec_k + tr->p.section_phase);
     while (tr->next_sec <= 0.0) {
         tr->sec_k++;
-        tr->next_sec = time_of_phase(tr, TWO_PI * (double)tr->sec_k + tr->p.section_phase);
+        tr->next_sec = time_of_phase(tr, 2 * CORE_PI * (double)tr->sec_k + tr->p.section_phase);
     }
     tr->have_ref = 0;
     tr->started = 1;
@@ -996,7 +995,7 @@ core_code core_transient_advance(core_transient *tr, double revs, int *done, cor
         return CORE_OK;
     double t = core_ode_t(tr->ode);
     double target = tr->alpha == 0.0 ? t + revs * tr->period
-                                     : time_of_phase(tr, phase_at(tr, t) + TWO_PI * revs);
+                                     : time_of_phase(tr, phase_at(tr, t) + 2 * CORE_PI * revs);
     if (!(revs > 0) || target > tr->t_end || tr->t_end - target < 1e-12 * tr->t_end)
         target = tr->t_end;
     core_ode_stats st;
@@ -1030,7 +1029,7 @@ core_code core_transient_advance(core_transient *tr, double revs, int *done, cor
             if (rc != CORE_OK)
                 return rc;
             tr->sec_k++;
-            tr->next_sec = time_of_phase(tr, TWO_PI * (double)tr->sec_k + tr->p.section_phase);
+            tr->next_sec = time_of_phase(tr, 2 * CORE_PI * (double)tr->sec_k + tr->p.section_phase);
         }
         tr->res.t = tb;
         if (st.steps >= tr->p.max_steps && tb < tr->t_end)

@@ -1,10 +1,10 @@
 /* core/ump.c — linear unbalanced magnetic pull (MODEL §5). */
 #include "core/ump.h"
+#include "core/const.h"
 
 double core_ump_ke(double ss, double rs, double h, double pole_pairs, double air_gap)
 {
-    const double pi = 3.14159265358979323846;
-    return CORE_UMP_MU0 * pi * ss * ss * rs * rs * rs * h /
+    return CORE_MU0 * CORE_PI * ss * ss * rs * rs * rs * h /
            (2.0 * pole_pairs * pole_pairs * air_gap * air_gap * air_gap);
 }
 

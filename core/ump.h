@@ -3,9 +3,6 @@
 #ifndef CORE_UMP_H
 #define CORE_UMP_H
 
-/* Vacuum permeability mu0 = 4 pi 1e-7 H/m (the thesis' value). */
-#define CORE_UMP_MU0 (4.0e-7 * 3.14159265358979323846)
-
 /* Linear magnetic stiffness of the whole rim from machine data (T 10, MODEL §5):
  * ke = mu0 pi Ss^2 Rs^3 h / (2 p^2 dR^3), N/m. ss stator linear current density (A/m),
  * rs stator bore radius (m), h rim height (m), pole_pairs p (> 0), air_gap dR mean air gap

@@ -1,5 +1,6 @@
 /* core/ump_nl.c — nonlinear magnetic pull of the generator rim (MODEL §5; D 6-8). */
 #include "core/ump_nl.h"
+#include "core/const.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -23,9 +24,8 @@ void core_ump_nl_params_from_generator(const core_generator *g, core_ump_nl_para
  * recurrence; initial guesses of Tricomi's asymptotic form, accurate enough for n <= 64). */
 static void gauss_legendre(int n, double *x, double *w)
 {
-    const double pi = 3.14159265358979323846;
     for (int i = 0; i < (n + 1) / 2; i++) {
-        double z = cos(pi * (i + 0.75) / (n + 0.5));
+        double z = cos(CORE_PI * (i + 0.75) / (n + 0.5));
         double dp = 1.0;
         for (int it = 0; it < 100; it++) {
             double p0 = 1.0, p1 = z;
