@@ -26,6 +26,7 @@
 #include "api/calib_int.h"
 #include "api/json_build.h"
 #include "api/meas_int.h"
+#include "api/units.h"
 #include "core/fe.h"
 #include "core/linearize.h"
 #include "core/lsq.h"
@@ -33,7 +34,6 @@
 #include "core/static.h"
 #include "core/unbalance.h"
 
-#define DEG     (3.14159265358979323846 / 180.0)
 #define MAX_BRG 32
 #define MAX_P   5
 
@@ -263,8 +263,8 @@ core_code api_calib_measured(const api_unit *unit,
             if (!cJSON_IsString(l) || strcmp(l->valuestring, "1x") != 0)
                 continue;
             o->has_1x = 1;
-            o->x1 = num(d, "x", "amp") * cexp(I * num(d, "x", "phase_deg") * DEG);
-            o->y1 = num(d, "y", "amp") * cexp(I * num(d, "y", "phase_deg") * DEG);
+            o->x1 = num(d, "x", "amp") * cexp(I * api_deg_to_rad(num(d, "x", "phase_deg")));
+            o->y1 = num(d, "y", "amp") * cexp(I * api_deg_to_rad(num(d, "y", "phase_deg")));
         }
         if (o->bearing != (size_t)-1)
             (*n)++;
@@ -368,7 +368,7 @@ static void add_loads(cJSON *o,
     add_num(s, "x", sx, bad);
     add_num(s, "y", sy, bad);
     add_num(l, "magnitude", hypot(sx, sy), bad);
-    add_num(l, "direction_deg", atan2(sy, sx) / DEG, bad);
+    add_num(l, "direction_deg", api_rad_to_deg(atan2(sy, sx)), bad);
     if (!has_1x)
         return;
     cJSON *d = cJSON_AddObjectToObject(l, "1x");
@@ -379,9 +379,9 @@ static void add_loads(cJSON *o,
         return;
     }
     add_num(dx, "amp", cabs(x1), bad);
-    add_num(dx, "phase_deg", carg(x1) / DEG, bad);
+    add_num(dx, "phase_deg", api_rad_to_deg(carg(x1)), bad);
     add_num(dy, "amp", cabs(y1), bad);
-    add_num(dy, "phase_deg", carg(y1) / DEG, bad);
+    add_num(dy, "phase_deg", api_rad_to_deg(carg(y1)), bad);
     double major, minor;
     int dir;
     core_orbit_axes(x1, y1, &major, &minor, &dir);
@@ -472,7 +472,7 @@ static core_code run_comparison(api_calib_job *job, core_err *err)
         goto out;
     }
     rc = measure(job, m, mm, &nm, err);
-    double omega = m->speed_rpm * 2 * 3.14159265358979323846 / 60;
+    double omega = api_rpm_to_rad_s(m->speed_rpm);
     api_calib_params p;
     api_calib_params_of(u, 0, &p);
     if (rc == CORE_OK)
@@ -601,7 +601,7 @@ run_calibrate(api_calib_job *job, core_progress_fn progress, void *ctx, core_err
         goto out;
     s.u = u;
     s.mask = rq->mask;
-    s.omega = m->speed_rpm * 2 * 3.14159265358979323846 / 60;
+    s.omega = api_rpm_to_rad_s(m->speed_rpm);
     s.mm = mm;
     api_calib_params_of(u, rq->body_index, &s.base);
     s.base.scaled = rq->scaled;
@@ -665,17 +665,18 @@ run_calibrate(api_calib_job *job, core_progress_fn progress, void *ctx, core_err
         if (ob) {
             cJSON_AddStringToObject(ob, "body", rq->body);
             add_num(ob, "eccentricity", e, &bad);
-            add_num(ob, "phase_deg", atan2(uy, ux) / DEG, &bad);
+            add_num(ob, "phase_deg", api_rad_to_deg(atan2(uy, ux)), &bad);
             add_num(ob, "m_e", u->bodies[rq->body_index].mass * e, &bad);
             if (has_cov && e > 0) {
                 double sxx = cov[k + k * np], syy = cov[k + 1 + (k + 1) * np],
                        sxy = cov[k + (k + 1) * np];
                 add_num(ob, "eccentricity_std",
                         sqrt(fmax(ux * ux * sxx + 2 * ux * uy * sxy + uy * uy * syy, 0)) / e, &bad);
-                add_num(ob, "phase_std_deg",
-                        sqrt(fmax(uy * uy * sxx - 2 * ux * uy * sxy + ux * ux * syy, 0)) / (e * e) /
-                            DEG,
-                        &bad);
+                add_num(
+                    ob, "phase_std_deg",
+                    api_rad_to_deg(
+                        sqrt(fmax(uy * uy * sxx - 2 * ux * uy * sxy + ux * ux * syy, 0)) / (e * e)),
+                    &bad);
             }
         }
     }

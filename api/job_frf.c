@@ -154,7 +154,7 @@ core_code api_frf_job_create(const api_unit *unit,
     core_code rc = rep->n || rep->n_dropped ? rep->code : CORE_OK;
     if (rc == CORE_OK) {
         for (size_t i = 0; i < d->n_freq; i++)
-            w[i] = 2.0 * API_PI * d->freq_hz[i];
+            w[i] = api_hz_to_rad_s(d->freq_hz[i]);
         core_err e;
         core_err_clear(&e);
         rc = core_frf_create(model, req->omegas[0], w, d->n_freq,
@@ -230,7 +230,9 @@ core_code api_frf_finish(const api_frf_job *job, char **json, core_err *err)
             push(&b, re, creal(h), "re");
             push(&b, im, cimag(h), "im");
             push(&b, amp, cabs(h), "amplitude");
-            push(&b, ph, carg(h) * 180.0 / API_PI, "phase_deg");
+            /* (x 180) / pi, not api_rad_to_deg's x (180 / pi): the recorded example results
+             * (tests/golden) were written with this rounding */
+            push(&b, ph, carg(h) * 180.0 / CORE_PI, "phase_deg");
         }
     }
     api_jb_str(&b, root, "method", "direct");

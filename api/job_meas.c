@@ -34,8 +34,6 @@
 #include "core/signal.h"
 #include "core/spectrum.h"
 
-#define DEG (3.14159265358979323846 / 180.0)
-
 struct api_meas_job {
     const api_unit *unit;
     api_meas_request *req;
@@ -266,8 +264,8 @@ static core_code bearing_force(const api_measurement *m,
             continue;
         core_gauge *q = &g[ng++];
         memset(q, 0, sizeof *q);
-        q->angle = c->angle_deg * DEG;
-        q->inclination = c->inclination_deg * DEG;
+        q->angle = api_deg_to_rad(c->angle_deg);
+        q->inclination = api_deg_to_rad(c->inclination_deg);
         q->gain = spokes ? c->e * c->area : c->k;
         q->strain = c->samples;
         /* temperature gauge: same bearing and angle first, else the bearing's common one */
@@ -307,7 +305,7 @@ static size_t
 harmonics(const api_measurement *m, const core_unit *u, double fs, double *freq, const char **label)
 {
     size_t n = 0;
-    double f1 = m->speed_rpm / 60.0;
+    double f1 = api_rpm_to_hz(m->speed_rpm);
     if (!(f1 > 0))
         return 0;
     freq[n] = f1;
@@ -401,7 +399,7 @@ static core_code run_bearing_load(api_meas_job *job, core_err *err)
         add_xy(o, "mean", st.mean_x, st.mean_y, &bad);
         add_xy(o, "std", st.std_x, st.std_y, &bad);
         add_num(o, "mean_magnitude", st.mean_magnitude, &bad);
-        add_num(o, "mean_direction_deg", st.mean_direction / DEG, &bad);
+        add_num(o, "mean_direction_deg", api_rad_to_deg(st.mean_direction), &bad);
         cJSON *dyn = cJSON_AddArrayToObject(o, "dynamic");
         for (size_t h = 0; dyn && h < nh; h++) {
             /* amplitude and phase of A cos(w t + phi) (docs/API.md phases) */
@@ -609,7 +607,7 @@ static core_code run_spectrum(api_meas_job *job, core_err *err)
     add_num(res, "sample_rate_hz", fs, &bad);
     add_num(res, "df_hz", df, &bad);
     add_num(res, "segment", (double)r->seg_len, &bad);
-    add_num(res, "running_hz", m->speed_rpm / 60.0, &bad);
+    add_num(res, "running_hz", api_rpm_to_hz(m->speed_rpm), &bad);
     for (size_t c = 0; c < r->n_channels && rc == CORE_OK; c++) {
         const api_channel *ch = &m->channels[api_meas_channel_index(m, r->channels[c])];
         if (step_cancelled(job, c, r->n_channels + r->n_bearings, err)) {
@@ -788,7 +786,7 @@ static core_code run_identification(api_meas_job *job, core_err *err)
             continue;
         if (!p1)
             p1 = c;
-        else if (!p2 && fabs(sin((c->angle_deg - p1->angle_deg) * DEG)) > 0.1)
+        else if (!p2 && fabs(sin(api_deg_to_rad(c->angle_deg - p1->angle_deg))) > 0.1)
             p2 = c;
     }
     if (!p1 || !p2)
@@ -815,8 +813,9 @@ static core_code run_identification(api_meas_job *job, core_err *err)
     if (rc != CORE_OK)
         goto out;
     /* u . e1 = d1, u . e2 = d2 */
-    double c1 = cos(p1->angle_deg * DEG), s1 = sin(p1->angle_deg * DEG);
-    double c2 = cos(p2->angle_deg * DEG), s2 = sin(p2->angle_deg * DEG), det = c1 * s2 - s1 * c2;
+    double c1 = cos(api_deg_to_rad(p1->angle_deg)), s1 = sin(api_deg_to_rad(p1->angle_deg));
+    double c2 = cos(api_deg_to_rad(p2->angle_deg)), s2 = sin(api_deg_to_rad(p2->angle_deg)),
+           det = c1 * s2 - s1 * c2;
     for (size_t i = 0; i < n; i++) {
         double d1 = p1->samples[i], d2 = p2->samples[i];
         ux[i] = (d1 * s2 - d2 * s1) / det;

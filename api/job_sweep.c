@@ -16,6 +16,7 @@
 #include "api/bearing_int.h"
 #include "api/json_check.h"
 #include "api/sweep_int.h"
+#include "api/units.h"
 #include "core/eig.h"
 #include "core/fe.h"
 #include "core/linearize.h"
@@ -177,7 +178,7 @@ static void take_modes(api_sweep_point *pt, const core_modes *m, size_t n_modes)
         if (!(pt->min_zeta <= z))
             pt->min_zeta = z;
         if (pt->n_freq < n_modes && pt->n_freq < API_SWEEP_MAX_MODES)
-            pt->freq_hz[pt->n_freq++] = m->modes[i].wd / 6.283185307179586;
+            pt->freq_hz[pt->n_freq++] = api_rad_s_to_hz(m->modes[i].wd);
     }
 }
 

@@ -46,6 +46,7 @@
 #include "api/limits.h"
 #include "api/unit.h"
 #include "api/units.h"
+#include "core/const.h"
 #include "core/fe.h"
 #include "core/mem.h"
 
@@ -301,7 +302,8 @@ static size_t import_shaft(rctx *c, const shaft_el *el, size_t n, cJSON *unit, d
                     return 0;
                 double o = rms_taper(num(e, "odl"), num(e, "odr"), t0, t1);
                 double d = rms_taper(num(e, "idl"), num(e, "idr"), t0, t1);
-                double A = API_PI / 4 * (o * o - d * d), In = API_PI / 64 * (pow(o, 4) - pow(d, 4));
+                double A = CORE_PI / 4 * (o * o - d * d),
+                       In = CORE_PI / 64 * (pow(o, 4) - pow(d, 4));
                 od = fmax(od, o);
                 id = fmin(id, d);
                 EI += E * In;
@@ -310,8 +312,8 @@ static size_t import_shaft(rctx *c, const shaft_el *el, size_t n, cJSON *unit, d
                 size_t bl = strlen(base);
                 snprintf(base + bl, sizeof base - bl, "%s%.30s", k > i ? " + " : "", mname);
             }
-            double A = API_PI / 4 * (od * od - id * id),
-                   In = API_PI / 64 * (pow(od, 4) - pow(id, 4));
+            double A = CORE_PI / 4 * (od * od - id * id),
+                   In = CORE_PI / 64 * (pow(od, 4) - pow(id, 4));
             char mbuf[96];
             const char *mat =
                 material_entry(c, mats, base, EI / In, GA / A, rA / A, mbuf, sizeof mbuf, p);

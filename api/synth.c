@@ -5,10 +5,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "api/units.h"
 #include "core/mem.h"
-
-#define TPI 6.283185307179586477
-#define DEG (TPI / 360.0)
 
 /* uniform in [-1, 1] (Knuth's MMIX LCG; state in the caller) */
 static double rnd(unsigned long *s)
@@ -56,7 +54,7 @@ core_code api_synth_record(const char *title,
     m->n_samples = n;
     for (size_t b = 0; b < n_br; b++) {
         const api_synth_bracket *s = &br[b];
-        double cb = cos(s->inclination_deg * DEG);
+        double cb = cos(api_deg_to_rad(s->inclination_deg));
         double g = -2.0 / ((double)s->n_spokes * s->e * s->area * cb);
         unsigned long seed = s->seed;
         for (size_t j = 0; j < n; j++) {
@@ -64,7 +62,7 @@ core_code api_synth_record(const char *title,
             fx[j] = standstill ? 0 : s->mean_x;
             fy[j] = standstill ? 0 : s->mean_y;
             for (size_t k = 0; !standstill && k < s->n_tones; k++) {
-                double complex e = cexp(I * TPI * s->tones[k].freq_hz * t);
+                double complex e = cexp(I * api_hz_to_rad_s(s->tones[k].freq_hz) * t);
                 fx[j] += creal(s->tones[k].x * e);
                 fy[j] += creal(s->tones[k].y * e);
             }
@@ -86,16 +84,16 @@ core_code api_synth_record(const char *title,
             c->e = s->e;
             c->area = s->area;
             c->k = NAN;
-            double cp = cos(phi * DEG), sp = sin(phi * DEG);
-            double pre =
-                s->preload * (1 + 0.6 * cos(phi * DEG - 0.7) + 0.3 * sin(1.7 * (double)i + 0.3));
+            double cp = cos(api_deg_to_rad(phi)), sp = sin(api_deg_to_rad(phi));
+            double pre = s->preload * (1 + 0.6 * cos(api_deg_to_rad(phi) - 0.7) +
+                                       0.3 * sin(1.7 * (double)i + 0.3));
             for (size_t j = 0; j < n; j++) {
                 double t = (double)j / fs;
                 double th = s->thermal0 + (standstill ? 0 : s->thermal_drift * t);
-                c->samples[j] =
-                    g * (fx[j] * cp + fy[j] * sp) + pre + th +
-                    s->mains_strain * sin(TPI * s->mains_hz * t + 0.2 + 0.5 * (double)i) +
-                    s->noise_strain * rnd(&seed);
+                c->samples[j] = g * (fx[j] * cp + fy[j] * sp) + pre + th +
+                                s->mains_strain *
+                                    sin(api_hz_to_rad_s(s->mains_hz) * t + 0.2 + 0.5 * (double)i) +
+                                s->noise_strain * rnd(&seed);
             }
         }
         if (s->temp_channel) {

@@ -16,8 +16,7 @@
 #include "api/support_int.h"
 #include "api/units.h"
 #include "core/mem.h"
-
-#define MU0 (4e-7 * API_PI) /* vacuum permeability, H/m (MODEL §5) */
+#include "core/ump.h"
 
 struct api_unit {
     core_unit u;
@@ -595,9 +594,7 @@ static void parse_pull(pctx *c, const cJSON *mp, core_generator *g, api_got got_
         if (got_rs == API_GOT_OK && got_ss == API_GOT_OK && got_p == API_GOT_OK &&
             got_h == API_GOT_OK && got_gap == API_GOT_OK && g->rim_height > 0) {
             /* ke = mu0 pi Ss^2 Rs^3 h / (2 p^2 dR^3) (MODEL §5, T 10) */
-            double dr = g->air_gap;
-            g->k_radial = MU0 * API_PI * ss * ss * rs * rs * rs * g->rim_height /
-                          (2.0 * (double)p * (double)p * dr * dr * dr);
+            g->k_radial = core_ump_ke(ss, rs, g->rim_height, (double)p, g->air_gap);
         }
         return;
     }
