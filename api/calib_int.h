@@ -134,18 +134,6 @@ core_code
 api_calib_job_run(api_calib_job *job, core_progress_fn progress, void *ctx, core_err *err);
 core_code api_calib_job_finish(api_calib_job *job, char **json, core_err *err);
 
-/* Least-squares line y = a + b x over n points (n >= 3 for the errors): a, b, their standard
- * errors sa, sb (0 with n == 2) and r^2. CORE_E_DIM (n < 2), CORE_E_SINGULAR (all x equal). */
-core_code api_calib_line(const double *x,
-                         const double *y,
-                         size_t n,
-                         double *a,
-                         double *b,
-                         double *sa,
-                         double *sb,
-                         double *r2,
-                         core_err *err);
-
 /* Plots of these analyses (plot_calib.c). */
 const char *const *api_plot_calib_names(const char *type);
 core_code api_plot_calib_svg(const char *type,

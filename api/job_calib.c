@@ -711,44 +711,6 @@ out:
 
 /* ---- pull_separation --------------------------------------------------------------------- */
 
-core_code api_calib_line(const double *x,
-                         const double *y,
-                         size_t n,
-                         double *a,
-                         double *b,
-                         double *sa,
-                         double *sb,
-                         double *r2,
-                         core_err *err)
-{
-    if (n < 2)
-        return core_err_set(err, CORE_E_DIM, "regression", "needs at least two points");
-    double mx = 0, my = 0;
-    for (size_t i = 0; i < n; i++) {
-        mx += x[i] / (double)n;
-        my += y[i] / (double)n;
-    }
-    double sxx = 0, sxy = 0, syy = 0;
-    for (size_t i = 0; i < n; i++) {
-        sxx += (x[i] - mx) * (x[i] - mx);
-        sxy += (x[i] - mx) * (y[i] - my);
-        syy += (y[i] - my) * (y[i] - my);
-    }
-    if (!(sxx > 0))
-        return core_err_set(err, CORE_E_SINGULAR, "regression", "all abscissae are equal");
-    *b = sxy / sxx;
-    *a = my - *b * mx;
-    double sse = fmax(syy - *b * sxy, 0);
-    *r2 = syy > 0 ? 1 - sse / syy : 1;
-    double s2 = n > 2 ? sse / (double)(n - 2) : 0;
-    double sx2 = 0;
-    for (size_t i = 0; i < n; i++)
-        sx2 += x[i] * x[i];
-    *sb = sqrt(s2 / sxx);
-    *sa = sqrt(s2 * sx2 / ((double)n * sxx));
-    return CORE_OK;
-}
-
 static core_code run_pull(api_calib_job *job, core_err *err)
 {
     const api_calib_request *rq = job->req;
@@ -804,7 +766,7 @@ static core_code run_pull(api_calib_job *job, core_err *err)
             }
         }
         double a, sl, sa, sb, r2;
-        rc = api_calib_line(ex2, ycol, n, &a, &sl, &sa, &sb, &r2, err);
+        rc = core_lsq_line(ex2, ycol, n, &a, &sl, &sa, &sb, &r2, err);
         if (rc != CORE_OK)
             goto out;
         cJSON *o = cJSON_CreateObject();

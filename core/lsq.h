@@ -74,4 +74,17 @@ core_code core_lsq_solve(core_lsq_fn fn,
                          core_lsq_result *res,
                          core_err *err);
 
+/* Least-squares line y = a + b x over n points, in closed form (mean-centred sums): a, b,
+ * their standard errors sa, sb (n >= 3; 0 with n == 2) and r^2. CORE_E_DIM (n < 2), CORE_E_SINGULAR
+ * (all x equal). */
+core_code core_lsq_line(const double *x,
+                        const double *y,
+                        size_t n,
+                        double *a,
+                        double *b,
+                        double *sa,
+                        double *sb,
+                        double *r2,
+                        core_err *err);
+
 #endif

@@ -14,6 +14,7 @@
 #include "api/job.h"
 #include "api/plot.h"
 #include "api/synth.h"
+#include "core/lsq.h"
 #include "core/mem.h"
 #include "tests/t.h"
 
@@ -184,15 +185,15 @@ T_TEST(pull_separation_line_closed_form)
         y[i] = 2.385 + 0.731 * x[i] + ((i == 0 || i == 3) ? e : -e);
     double a, b, sa, sb, r2;
     core_err err;
-    T_CHECK_EQ(api_calib_line(x, y, 4, &a, &b, &sa, &sb, &r2, &err), CORE_OK);
+    T_CHECK_EQ(core_lsq_line(x, y, 4, &a, &b, &sa, &sb, &r2, &err), CORE_OK);
     T_CHECK_REL(a, 2.385, 1e-12);
     T_CHECK_REL(b, 0.731, 1e-12);
     T_CHECK_REL(sb, sqrt(2 * e * e / 5), 1e-9);
     T_CHECK_REL(sa, sqrt(2 * e * e * 30 / 20), 1e-9);
     T_CHECK_REL(r2, 1 - 4 * e * e / (0.731 * 0.731 * 5 + 4 * e * e), 1e-9);
-    T_CHECK_EQ(api_calib_line(x, y, 1, &a, &b, &sa, &sb, &r2, &err), CORE_E_DIM);
+    T_CHECK_EQ(core_lsq_line(x, y, 1, &a, &b, &sa, &sb, &r2, &err), CORE_E_DIM);
     double same[3] = {0.5, 0.5, 0.5};
-    T_CHECK_EQ(api_calib_line(same, y, 3, &a, &b, &sa, &sb, &r2, &err), CORE_E_SINGULAR);
+    T_CHECK_EQ(core_lsq_line(same, y, 3, &a, &b, &sa, &sb, &r2, &err), CORE_E_SINGULAR);
 }
 
 T_TEST(pull_separation_request_errors)
