@@ -812,15 +812,10 @@ static core_code run_identification(api_meas_job *job, core_err *err)
     rc = bearing_force(m, r->ref, bearing, fx, fy, &ng, &ur, &ut, err);
     if (rc != CORE_OK)
         goto out;
-    /* u . e1 = d1, u . e2 = d2 */
-    double c1 = cos(api_deg_to_rad(p1->angle_deg)), s1 = sin(api_deg_to_rad(p1->angle_deg));
-    double c2 = cos(api_deg_to_rad(p2->angle_deg)), s2 = sin(api_deg_to_rad(p2->angle_deg)),
-           det = c1 * s2 - s1 * c2;
-    for (size_t i = 0; i < n; i++) {
-        double d1 = p1->samples[i], d2 = p2->samples[i];
-        ux[i] = (d1 * s2 - d2 * s1) / det;
-        uy[i] = (c1 * d2 - c2 * d1) / det;
-    }
+    rc = core_probe_displacement(p1->samples, p2->samples, n, api_deg_to_rad(p1->angle_deg),
+                                 api_deg_to_rad(p2->angle_deg), ux, uy, err);
+    if (rc != CORE_OK)
+        goto out;
     double *sig[4] = {fx, fy, ux, uy};
     for (int k = 0; k < 4 && rc == CORE_OK; k++)
         rc = lowpass(sig[k], n, fs, r->lowpass_hz, r->filter_order, err);

@@ -79,3 +79,24 @@ double core_keyphasor_speed(const core_keyphasor *kp, double fs)
 {
     return kp->samples_per_rev > 0 ? 2 * CORE_PI * fs / kp->samples_per_rev : 0;
 }
+
+core_code core_probe_displacement(const double *d1,
+                                  const double *d2,
+                                  size_t n,
+                                  double a1,
+                                  double a2,
+                                  double *ux,
+                                  double *uy,
+                                  core_err *err)
+{
+    double c1 = cos(a1), s1 = sin(a1);
+    double c2 = cos(a2), s2 = sin(a2), det = c1 * s2 - s1 * c2;
+    if (!(fabs(det) > 1e-6))
+        return core_err_set(err, CORE_E_SINGULAR, __func__,
+                            "the probes at %g and %g rad are parallel", a1, a2);
+    for (size_t i = 0; i < n; i++) {
+        ux[i] = (d1[i] * s2 - d2[i] * s1) / det;
+        uy[i] = (c1 * d2[i] - c2 * d1[i]) / det;
+    }
+    return CORE_OK;
+}

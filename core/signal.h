@@ -42,4 +42,17 @@ void core_keyphasor_scan(
  * 0 when kp has fewer than two marks. */
 double core_keyphasor_speed(const core_keyphasor *kp, double fs);
 
+/* Shaft displacement (ux, uy) from two proximity probes at angles a1, a2 (rad, from x toward
+ * y) reading d1, d2 along their directions e(a) = (cos a, sin a): u . e(a1) = d1,
+ * u . e(a2) = d2, solved by Cramer's rule sample by sample (n samples). CORE_E_SINGULAR when
+ * the probes are parallel (|sin(a2 - a1)| <= 1e-6; callers choose probes 0.1 apart). */
+core_code core_probe_displacement(const double *d1,
+                                  const double *d2,
+                                  size_t n,
+                                  double a1,
+                                  double a2,
+                                  double *ux,
+                                  double *uy,
+                                  core_err *err);
+
 #endif

@@ -136,3 +136,32 @@ T_TEST(signal_keyphasor_too_few_marks)
     core_keyphasor_scan(x, 0, NULL, 0, &kp);
     T_CHECK_EQ(kp.n_marks, 0);
 }
+
+T_TEST(signal_probe_displacement_closed_form)
+{
+    /* an orbit u = (3 cos t, 2 sin t) read by probes at 45 and 135 degrees: d = u . e(a) */
+    enum { N = 16 };
+    double d1[N], d2[N], ux[N], uy[N], a1 = tpi / 8, a2 = 3 * tpi / 8;
+    for (int i = 0; i < N; i++) {
+        double t = tpi * i / N, x = 3 * cos(t), y = 2 * sin(t);
+        d1[i] = x * cos(a1) + y * sin(a1);
+        d2[i] = x * cos(a2) + y * sin(a2);
+    }
+    core_err e;
+    core_err_clear(&e);
+    T_CHECK_EQ(core_probe_displacement(d1, d2, N, a1, a2, ux, uy, &e), CORE_OK);
+    for (int i = 0; i < N; i++) {
+        double t = tpi * i / N;
+        T_CHECK_ABS(ux[i], 3 * cos(t), 1e-14);
+        T_CHECK_ABS(uy[i], 2 * sin(t), 1e-14);
+    }
+    /* x and y probes read the components themselves */
+    T_CHECK_EQ(core_probe_displacement(d1, d2, N, 0, tpi / 4, ux, uy, &e), CORE_OK);
+    T_CHECK_ABS(ux[3], d1[3], 1e-15);
+    T_CHECK_ABS(uy[3], d2[3], 1e-15);
+    /* parallel (and anti-parallel) probes */
+    core_err_clear(&e);
+    T_CHECK_EQ(core_probe_displacement(d1, d2, N, 0.3, 0.3, ux, uy, &e), CORE_E_SINGULAR);
+    core_err_clear(&e);
+    T_CHECK_EQ(core_probe_displacement(d1, d2, N, 0.3, 0.3 + tpi / 2, ux, uy, &e), CORE_E_SINGULAR);
+}
