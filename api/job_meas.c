@@ -659,24 +659,17 @@ static void stats_obj(cJSON *o, const char *key, const double *v, size_t n, int 
 {
     if (!v)
         return;
-    double s = 0, s2 = 0, lo = v[0], hi = v[0];
-    for (size_t i = 0; i < n; i++) {
-        s += v[i];
-        lo = v[i] < lo ? v[i] : lo;
-        hi = v[i] > hi ? v[i] : hi;
-    }
-    double mean = s / (double)n;
-    for (size_t i = 0; i < n; i++)
-        s2 += (v[i] - mean) * (v[i] - mean);
+    core_series_stats st;
+    core_series_stats_of(v, n, &st);
     cJSON *c = cJSON_AddObjectToObject(o, key);
     if (!c) {
         *bad = 2;
         return;
     }
-    add_num(c, "mean", mean, bad);
-    add_num(c, "std", sqrt(s2 / (double)(n > 1 ? n - 1 : 1)), bad);
-    add_num(c, "min", lo, bad);
-    add_num(c, "max", hi, bad);
+    add_num(c, "mean", st.mean, bad);
+    add_num(c, "std", st.std, bad);
+    add_num(c, "min", st.min, bad);
+    add_num(c, "max", st.max, bad);
 }
 
 static core_code run_shaft_loads(api_meas_job *job, core_err *err)

@@ -100,3 +100,20 @@ core_code core_probe_displacement(const double *d1,
     }
     return CORE_OK;
 }
+
+void core_series_stats_of(const double *v, size_t n, core_series_stats *out)
+{
+    double s = 0, s2 = 0, lo = v[0], hi = v[0];
+    for (size_t i = 0; i < n; i++) {
+        s += v[i];
+        lo = v[i] < lo ? v[i] : lo;
+        hi = v[i] > hi ? v[i] : hi;
+    }
+    double mean = s / (double)n;
+    for (size_t i = 0; i < n; i++)
+        s2 += (v[i] - mean) * (v[i] - mean);
+    out->mean = mean;
+    out->std = sqrt(s2 / (double)(n > 1 ? n - 1 : 1));
+    out->min = lo;
+    out->max = hi;
+}

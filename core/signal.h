@@ -55,4 +55,12 @@ core_code core_probe_displacement(const double *d1,
                                   double *uy,
                                   core_err *err);
 
+/* Mean, sample standard deviation (n - 1 in the denominator; 0 for one sample), minimum and
+ * maximum of n >= 1 values, by two passes (the mean first: no cancellation of large sums). */
+typedef struct core_series_stats {
+    double mean, std, min, max;
+} core_series_stats;
+
+void core_series_stats_of(const double *v, size_t n, core_series_stats *out);
+
 #endif

@@ -165,3 +165,21 @@ T_TEST(signal_probe_displacement_closed_form)
     core_err_clear(&e);
     T_CHECK_EQ(core_probe_displacement(d1, d2, N, 0.3, 0.3 + tpi / 2, ux, uy, &e), CORE_E_SINGULAR);
 }
+
+T_TEST(signal_series_stats_closed_form)
+{
+    /* 1e9 + k, k = 1..100: mean 1e9 + 50.5, std sqrt(n (n + 1) / 12) = 29.011..., the
+     * offset tests the two-pass mean (a one-pass sum of squares would lose ~7 digits) */
+    double v[100];
+    for (int k = 0; k < 100; k++)
+        v[k] = 1e9 + (double)(k + 1);
+    core_series_stats st;
+    core_series_stats_of(v, 100, &st);
+    T_CHECK_REL(st.mean, 1e9 + 50.5, 1e-15);
+    T_CHECK_REL(st.std, sqrt(100.0 * 101.0 / 12.0), 1e-12);
+    T_CHECK_EQ(st.min, 1e9 + 1);
+    T_CHECK_EQ(st.max, 1e9 + 100);
+    core_series_stats_of(v + 7, 1, &st);
+    T_CHECK_EQ(st.mean, 1e9 + 8);
+    T_CHECK_EQ(st.std, 0);
+}
