@@ -4,9 +4,10 @@
 #include <math.h>
 #include <string.h>
 
+#include "core/const.h"
 #include "core/mem.h"
+#include "core/newton2.h"
 
-#define TILT_PI 3.14159265358979323846
 /* Pad moments are converged to this fraction of opts.tol: with the tilt predictor a pad often
  * lands just inside the tolerance in one solve, and the coefficients (which feel the tilt
  * error about 100 times amplified) then stay within ~1e-9 of a fully converged state. */
@@ -53,7 +54,7 @@ core_bearing_tilt_ws *core_bearing_tilt_ws_create(const core_tilt_geom *geom,
         !finite_pos(geom->clearance) || !finite_pos(geom->viscosity) ||
         !(geom->clearance < 0.5 * geom->diameter) || geom->pads < 1 ||
         geom->pads > CORE_TILT_MAX_PADS || !finite_pos(geom->pad_arc) ||
-        !((double)geom->pads * geom->pad_arc < 2 * TILT_PI) || !(geom->pivot_offset > 0) ||
+        !((double)geom->pads * geom->pad_arc < 2 * CORE_PI) || !(geom->pivot_offset > 0) ||
         !(geom->pivot_offset < 1) || !(geom->preload >= 0) || !(geom->preload < 1) ||
         !isfinite(geom->first_pivot) || !(geom->pad_inertia >= 0) || !isfinite(geom->pad_inertia)) {
         core_err_set(err, CORE_E_INVALID, __func__,
@@ -91,7 +92,7 @@ core_bearing_tilt_ws *core_bearing_tilt_ws_create(const core_tilt_geom *geom,
         goto oom;
     for (size_t p = 0, nt = (ws->ns - 1) / 2; p < geom->pads; p++) {
         /* the sample angles never change: their sines and cosines are made once */
-        double thp = geom->first_pivot + (double)p * 2 * TILT_PI / (double)geom->pads;
+        double thp = geom->first_pivot + (double)p * 2 * CORE_PI / (double)geom->pads;
         double th0 = thp - geom->pivot_offset * geom->pad_arc, *t = ws->trig + 4 * ws->ns * p;
         for (size_t s = 0; s < ws->ns; s++) {
             double th = th0 + (double)s * geom->pad_arc / (double)(2 * nt);
@@ -131,7 +132,7 @@ void core_bearing_tilt_ws_destroy(core_bearing_tilt_ws *ws)
 
 static double pivot_angle(const core_bearing_tilt_ws *ws, size_t p)
 {
-    return ws->g.first_pivot + (double)p * 2 * TILT_PI / (double)ws->g.pads;
+    return ws->g.first_pivot + (double)p * 2 * CORE_PI / (double)ws->g.pads;
 }
 
 /* a3 = T^T a2 T (3 x 3 over x, y, tilt from 2 x 2 over the pad-relative basis, column-major):
@@ -455,11 +456,55 @@ static core_code journal_eval(core_bearing_tilt_ws *ws,
     return CORE_OK;
 }
 
+/* The journal equilibrium as a core_newton2 problem: the stiffness comes with every
+ * evaluation, so the accepted trial's is the next step's. */
+typedef struct tilt_newton {
+    core_bearing_tilt_ws *ws;
+    double wn, fa;     /* load norm; the pads' force level at the current point */
+    double K[4];       /* at the current point */
+    double Kn[4], fan; /* at the last trial */
+} tilt_newton;
+
+/* judged against the larger of the load and the pads' own force level: preloaded pads push
+ * much harder than a light load, and their moment tolerance bounds how well the journal
+ * forces can balance */
+static int tilt_converged(void *ctx, const double e[2], double rn)
+{
+    const tilt_newton *p = ctx;
+    (void)e;
+    return rn <= p->ws->opts.tol * fmax(p->wn, p->fa) || rn == 0;
+}
+
+static core_code tilt_stiffness(void *ctx, const double e[2], double K[4], core_err *err)
+{
+    const tilt_newton *p = ctx;
+    (void)e;
+    (void)err;
+    memcpy(K, p->K, sizeof p->K);
+    return CORE_OK;
+}
+
+static core_code tilt_force(void *ctx, const double e[2], double F[2], core_err *err)
+{
+    tilt_newton *p = ctx;
+    return journal_eval(p->ws, e[0], e[1], F, p->Kn, &p->fan, err);
+}
+
+static void tilt_accept(void *ctx)
+{
+    tilt_newton *p = ctx;
+    memcpy(p->K, p->Kn, sizeof p->K);
+    p->fa = p->fan;
+}
+
+static const core_newton2_ops tilt_newton_ops = {tilt_converged, tilt_stiffness, tilt_force,
+                                                 tilt_accept};
+
 static core_code
 equilibrium(core_bearing_tilt_ws *ws, double omega, const double W[2], size_t *iters, core_err *err)
 {
     double wn = hypot(W[0], W[1]), m = ws->g.preload;
-    double X, Y, F[2], K[4], fa, fan;
+    double X, Y, F[2], K[4], fa;
     if (ws->have_eq) {
         X = ws->X;
         Y = ws->Y;
@@ -480,54 +525,23 @@ equilibrium(core_bearing_tilt_ws *ws, double omega, const double W[2], size_t *i
     if (rc != CORE_OK)
         return rc;
     double scale = wn > 0 ? wn : 1e-300;
+    tilt_newton tn = {ws, wn, fa, {K[0], K[1], K[2], K[3]}, {0, 0, 0, 0}, 0};
+    double e[2] = {X, Y};
     size_t it = 0;
-    for (;;) {
-        double r0 = F[0] + W[0], r1 = F[1] + W[1], rn = hypot(r0, r1);
-        /* judged against the larger of the load and the pads' own force level: preloaded
-         * pads push much harder than a light load, and their moment tolerance bounds how
-         * well the journal forces can balance */
-        if (rn <= ws->opts.tol * fmax(wn, fa) || rn == 0)
-            break;
-        if (it >= ws->opts.max_iter)
-            return core_err_set(err, CORE_E_NOCONV, "core_bearing_tilt_solve",
-                                "no journal equilibrium within %zu Newton steps (residual %.3g "
-                                "of the load)",
-                                ws->opts.max_iter, rn / scale);
-        it++;
-        double det = K[0] * K[3] - K[2] * K[1], dX, dY;
-        if (isfinite(det) && fabs(det) > 1e-12 * (K[0] + K[3]) * (K[0] + K[3])) {
-            dX = (K[3] * r0 - K[2] * r1) / det;
-            dY = (-K[1] * r0 + K[0] * r1) / det;
-        } else if (K[0] + K[3] > 0) {
-            /* rank-1 stiffness (a single pad): the minimum-norm step r / trace */
-            dX = r0 / (K[0] + K[3]);
-            dY = r1 / (K[0] + K[3]);
-        } else {
-            dX = 0.05 * r0 / (rn > 0 ? rn : 1); /* no stiffness at all: nudge */
-            dY = 0.05 * r1 / (rn > 0 ? rn : 1);
-        }
-        double t = 1, Fn[2], Kn[4];
-        int accepted = 0;
-        for (int half = 0; half < 40; half++, t *= 0.5) {
-            rc = journal_eval(ws, X + t * dX, Y + t * dY, Fn, Kn, &fan, err);
-            if (rc == CORE_E_INVALID && err->code == CORE_OK)
-                continue;
-            if (rc != CORE_OK)
-                return rc;
-            if (hypot(Fn[0] + W[0], Fn[1] + W[1]) < (1 - 1e-4 * t) * rn || half == 39) {
-                accepted = 1;
-                break;
-            }
-        }
-        if (!accepted)
-            return core_err_set(err, CORE_E_NOCONV, "core_bearing_tilt_solve",
-                                "journal Newton step closes the film");
-        X += t * dX;
-        Y += t * dY;
-        memcpy(F, Fn, sizeof F);
-        memcpy(K, Kn, sizeof K);
-        fa = fan;
-    }
+    core_newton2_status st;
+    rc = core_newton2_solve(&tilt_newton_ops, &tn, W, ws->opts.max_iter, e, F, &it, &st, err);
+    if (rc != CORE_OK)
+        return rc;
+    X = e[0];
+    Y = e[1];
+    if (st == CORE_NEWTON2_MAX_ITER)
+        return core_err_set(err, CORE_E_NOCONV, "core_bearing_tilt_solve",
+                            "no journal equilibrium within %zu Newton steps (residual %.3g "
+                            "of the load)",
+                            ws->opts.max_iter, hypot(F[0] + W[0], F[1] + W[1]) / scale);
+    if (st == CORE_NEWTON2_STALLED)
+        return core_err_set(err, CORE_E_NOCONV, "core_bearing_tilt_solve",
+                            "journal Newton step closes the film");
     /* every film still holds its pad's converged state (the accepted evaluation was the
      * last): damping now, once, instead of in every Newton evaluation */
     for (size_t p = 0; p < ws->g.pads; p++) {

@@ -42,4 +42,25 @@ void core_keyphasor_scan(
  * 0 when kp has fewer than two marks. */
 double core_keyphasor_speed(const core_keyphasor *kp, double fs);
 
+/* Shaft displacement (ux, uy) from two proximity probes at angles a1, a2 (rad, from x toward
+ * y) reading d1, d2 along their directions e(a) = (cos a, sin a): u . e(a1) = d1,
+ * u . e(a2) = d2, solved by Cramer's rule sample by sample (n samples). CORE_E_SINGULAR when
+ * the probes are parallel (|sin(a2 - a1)| <= 1e-6; callers choose probes 0.1 apart). */
+core_code core_probe_displacement(const double *d1,
+                                  const double *d2,
+                                  size_t n,
+                                  double a1,
+                                  double a2,
+                                  double *ux,
+                                  double *uy,
+                                  core_err *err);
+
+/* Mean, sample standard deviation (n - 1 in the denominator; 0 for one sample), minimum and
+ * maximum of n >= 1 values, by two passes (the mean first: no cancellation of large sums). */
+typedef struct core_series_stats {
+    double mean, std, min, max;
+} core_series_stats;
+
+void core_series_stats_of(const double *v, size_t n, core_series_stats *out);
+
 #endif

@@ -27,6 +27,7 @@
 #include "api/analysis/calibration/calib_int.h"
 #include "api/analysis/measurement/meas_int.h"
 #include "api/json_build.h"
+#include "api/units.h"
 #include "core/fe.h"
 #include "core/linearize.h"
 #include "core/lsq.h"
@@ -34,7 +35,6 @@
 #include "core/static.h"
 #include "core/unbalance.h"
 
-#define DEG     (3.14159265358979323846 / 180.0)
 #define MAX_BRG 32
 #define MAX_P   5
 
@@ -261,8 +261,8 @@ core_code api_calib_measured(const api_unit *unit,
             if (!cJSON_IsString(l) || strcmp(l->valuestring, "1x") != 0)
                 continue;
             o->has_1x = 1;
-            o->x1 = num(d, "x", "amp") * cexp(I * num(d, "x", "phase_deg") * DEG);
-            o->y1 = num(d, "y", "amp") * cexp(I * num(d, "y", "phase_deg") * DEG);
+            o->x1 = num(d, "x", "amp") * cexp(I * api_deg_to_rad(num(d, "x", "phase_deg")));
+            o->y1 = num(d, "y", "amp") * cexp(I * api_deg_to_rad(num(d, "y", "phase_deg")));
         }
         if (o->bearing != (size_t)-1)
             (*n)++;
@@ -365,7 +365,7 @@ static void add_loads(cJSON *o,
     add_num(s, "x", sx, bad);
     add_num(s, "y", sy, bad);
     add_num(l, "magnitude", hypot(sx, sy), bad);
-    add_num(l, "direction_deg", atan2(sy, sx) / DEG, bad);
+    add_num(l, "direction_deg", api_rad_to_deg(atan2(sy, sx)), bad);
     if (!has_1x)
         return;
     cJSON *d = cJSON_AddObjectToObject(l, "1x");
@@ -376,9 +376,9 @@ static void add_loads(cJSON *o,
         return;
     }
     add_num(dx, "amp", cabs(x1), bad);
-    add_num(dx, "phase_deg", carg(x1) / DEG, bad);
+    add_num(dx, "phase_deg", api_rad_to_deg(carg(x1)), bad);
     add_num(dy, "amp", cabs(y1), bad);
-    add_num(dy, "phase_deg", carg(y1) / DEG, bad);
+    add_num(dy, "phase_deg", api_rad_to_deg(carg(y1)), bad);
     double major, minor;
     int dir;
     core_orbit_axes(x1, y1, &major, &minor, &dir);
@@ -469,7 +469,7 @@ static core_code run_comparison(api_calib_job *job, core_err *err)
         goto out;
     }
     rc = measure(job, m, mm, &nm, err);
-    double omega = m->speed_rpm * 2 * 3.14159265358979323846 / 60;
+    double omega = api_rpm_to_rad_s(m->speed_rpm);
     api_calib_params p;
     api_calib_params_of(u, 0, &p);
     if (rc == CORE_OK)
@@ -598,7 +598,7 @@ run_calibrate(api_calib_job *job, core_progress_fn progress, void *ctx, core_err
         goto out;
     s.u = u;
     s.mask = rq->mask;
-    s.omega = m->speed_rpm * 2 * 3.14159265358979323846 / 60;
+    s.omega = api_rpm_to_rad_s(m->speed_rpm);
     s.mm = mm;
     api_calib_params_of(u, rq->body_index, &s.base);
     s.base.scaled = rq->scaled;
@@ -662,17 +662,18 @@ run_calibrate(api_calib_job *job, core_progress_fn progress, void *ctx, core_err
         if (ob) {
             cJSON_AddStringToObject(ob, "body", rq->body);
             add_num(ob, "eccentricity", e, &bad);
-            add_num(ob, "phase_deg", atan2(uy, ux) / DEG, &bad);
+            add_num(ob, "phase_deg", api_rad_to_deg(atan2(uy, ux)), &bad);
             add_num(ob, "m_e", u->bodies[rq->body_index].mass * e, &bad);
             if (has_cov && e > 0) {
                 double sxx = cov[k + k * np], syy = cov[k + 1 + (k + 1) * np],
                        sxy = cov[k + (k + 1) * np];
                 add_num(ob, "eccentricity_std",
                         sqrt(fmax(ux * ux * sxx + 2 * ux * uy * sxy + uy * uy * syy, 0)) / e, &bad);
-                add_num(ob, "phase_std_deg",
-                        sqrt(fmax(uy * uy * sxx - 2 * ux * uy * sxy + ux * ux * syy, 0)) / (e * e) /
-                            DEG,
-                        &bad);
+                add_num(
+                    ob, "phase_std_deg",
+                    api_rad_to_deg(
+                        sqrt(fmax(uy * uy * sxx - 2 * ux * uy * sxy + ux * ux * syy, 0)) / (e * e)),
+                    &bad);
             }
         }
     }
@@ -706,44 +707,6 @@ out:
 }
 
 /* ---- pull_separation --------------------------------------------------------------------- */
-
-core_code api_calib_line(const double *x,
-                         const double *y,
-                         size_t n,
-                         double *a,
-                         double *b,
-                         double *sa,
-                         double *sb,
-                         double *r2,
-                         core_err *err)
-{
-    if (n < 2)
-        return core_err_set(err, CORE_E_DIM, "regression", "needs at least two points");
-    double mx = 0, my = 0;
-    for (size_t i = 0; i < n; i++) {
-        mx += x[i] / (double)n;
-        my += y[i] / (double)n;
-    }
-    double sxx = 0, sxy = 0, syy = 0;
-    for (size_t i = 0; i < n; i++) {
-        sxx += (x[i] - mx) * (x[i] - mx);
-        sxy += (x[i] - mx) * (y[i] - my);
-        syy += (y[i] - my) * (y[i] - my);
-    }
-    if (!(sxx > 0))
-        return core_err_set(err, CORE_E_SINGULAR, "regression", "all abscissae are equal");
-    *b = sxy / sxx;
-    *a = my - *b * mx;
-    double sse = fmax(syy - *b * sxy, 0);
-    *r2 = syy > 0 ? 1 - sse / syy : 1;
-    double s2 = n > 2 ? sse / (double)(n - 2) : 0;
-    double sx2 = 0;
-    for (size_t i = 0; i < n; i++)
-        sx2 += x[i] * x[i];
-    *sb = sqrt(s2 / sxx);
-    *sa = sqrt(s2 * sx2 / ((double)n * sxx));
-    return CORE_OK;
-}
 
 static core_code run_pull(api_calib_job *job, core_err *err)
 {
@@ -800,7 +763,7 @@ static core_code run_pull(api_calib_job *job, core_err *err)
             }
         }
         double a, sl, sa, sb, r2;
-        rc = api_calib_line(ex2, ycol, n, &a, &sl, &sa, &sb, &r2, err);
+        rc = core_lsq_line(ex2, ycol, n, &a, &sl, &sa, &sb, &r2, err);
         if (rc != CORE_OK)
             goto out;
         cJSON *o = cJSON_CreateObject();
