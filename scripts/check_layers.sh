@@ -29,6 +29,14 @@ for f in $(find api -name '*.[ch]' | LC_ALL=C sort); do
     if grep -nE '#include *<(microhttpd|sqlite3|pthread|unistd)\.h>' "$f"; then bad "$f: api may not include server-layer headers"; fi
     if grep -nE '#include *"[^/"]*"' "$f"; then bad "$f: include must be path-qualified"; fi
 done
+# The plot room (api/plot/, issue 13) draws stored result documents: it includes itself, the
+# writers' helpers and core only, never an analysis (api/analysis/, the api/*_int.h seams).
+for f in $(find api/plot -name '*.[ch]' 2>/dev/null | LC_ALL=C sort); do
+    if grep -nE '#include *"api/' "$f" |
+        grep -vE '"api/(plot\.h|plot/[a-z_]+\.h|buf\.h|units\.h|limits\.h)"'; then
+        bad "$f: api/plot/ includes only api/plot.h, api/plot/*.h, api/buf.h, api/units.h, api/limits.h and core/ (plot -> analysis is not allowed)"
+    fi
+done
 for f in server/*.[ch]; do
     [ -e "$f" ] || continue
     if grep -nE '#include *"[^/"]*"' "$f"; then bad "$f: include must be path-qualified"; fi

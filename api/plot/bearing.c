@@ -10,6 +10,7 @@
 
 #include "api/buf.h"
 #include "api/plot/plots.h"
+#include "api/plot/read.h"
 #include "api/plot/svg.h"
 #include "core/mem.h"
 
@@ -268,13 +269,6 @@ core_code api_plot_bearing_pressure(const api_plot_in *in, char **svg, core_err 
     return plot_pressure(in->result, svg, err);
 }
 
-static void cell(api_buf *b, double v)
-{
-    api_buf_puts(b, ",");
-    if (isfinite(v))
-        api_buf_exact(b, v);
-}
-
 core_code api_csv_bearing(const cJSON *res, char **csv, core_err *err)
 {
     const cJSON *brgs = api_json_arr(res, "bearings");
@@ -301,9 +295,9 @@ core_code api_csv_bearing(const cJSON *res, char **csv, core_err *err)
         for (size_t i = 0; i < n && b.code == CORE_OK; i++) {
             const char *nm = api_json_str(e, "name");
             api_buf_csv(&b, nm ? nm : "");
-            cell(&b, api_csv_next(&cs));
+            api_csv_cell(&b, api_csv_next(&cs));
             for (size_t c = 0; c < 5; c++)
-                cell(&b, api_csv_next(&cc[c]));
+                api_csv_cell(&b, api_csv_next(&cc[c]));
             for (size_t m = 0; m < 3; m++) {
                 const cJSON *mat = cm[m];
                 if (cm[m])
@@ -312,7 +306,7 @@ core_code api_csv_bearing(const cJSON *res, char **csv, core_err *err)
                     for (int c = 0; c < 2; c++) {
                         const cJSON *row = mat ? cJSON_GetArrayItem(mat, r) : NULL;
                         const cJSON *v = row ? cJSON_GetArrayItem(row, c) : NULL;
-                        cell(&b, cJSON_IsNumber(v) ? v->valuedouble : NAN);
+                        api_csv_cell(&b, cJSON_IsNumber(v) ? v->valuedouble : NAN);
                     }
             }
             api_buf_puts(&b, "\r\n");

@@ -14,9 +14,10 @@
 #include <string.h>
 
 #include "api/plot/plots.h"
+#include "api/plot/read.h"
 #include "api/plot/svg.h"
+#include "core/const.h"
 
-#define LAYOUT_PI  3.14159265358979323846
 #define LAYOUT_GAP 0.2  /* drawn radial clearance, journal radii */
 #define LAYOUT_PAD 0.18 /* drawn pad thickness, journal radii */
 #define LAYOUT_ARC 48   /* polygon points per pad arc */
@@ -24,7 +25,7 @@
 
 static double deg2rad(double d)
 {
-    return d * LAYOUT_PI / 180.0;
+    return d * CORE_PI / 180.0;
 }
 
 /* Entry i of array member key of o (NAN when missing). */
@@ -62,8 +63,8 @@ circle(api_svg *s, const api_panel *p, double cx, double cy, double r, const api
 {
     double x[97], y[97];
     for (int i = 0; i <= 96; i++) {
-        x[i] = cx + r * cos(2 * LAYOUT_PI * i / 96);
-        y[i] = cy + r * sin(2 * LAYOUT_PI * i / 96);
+        x[i] = cx + r * cos(2 * CORE_PI * i / 96);
+        y[i] = cy + r * sin(2 * CORE_PI * i / 96);
     }
     api_svg_polyline(s, p, 97, x, y, st, 0);
 }
@@ -145,7 +146,7 @@ core_code api_plot_bearing_layout(const api_plot_in *in, char **svg, core_err *e
     if (tilt) {
         double beta = deg2rad(arc);
         for (int k = 0; k < (int)pads; k++) {
-            double tp = deg2rad(first) + 2 * LAYOUT_PI * k / pads;
+            double tp = deg2rad(first) + 2 * CORE_PI * k / pads;
             pad_shape(&s, &p, tp - alpha * beta, beta, tp, m, &pad_st);
             /* pivot: a dot on the pad's back with a short radial stem to ground */
             double r0 = 1.0 + LAYOUT_GAP * (1.0 - m) + LAYOUT_PAD, r1 = r0 + 0.07;
@@ -160,15 +161,15 @@ core_code api_plot_bearing_layout(const api_plot_in *in, char **svg, core_err *e
                             11, API_ANCHOR_MIDDLE, "#333333", 0, 0, lab);
         }
     } else {
-        pad_shape(&s, &p, 0, 2 * LAYOUT_PI, 0, 0, &pad_st);
+        pad_shape(&s, &p, 0, 2 * CORE_PI, 0, 0, &pad_st);
     }
 
     /* journal (exaggerated eccentricity) and its centre */
     api_style jr = {"#444444", 1.5, NULL, "#eeeeee", 0.8};
     double jx[97], jy[97];
     for (int i = 0; i <= 96; i++) {
-        jx[i] = ex + cos(2 * LAYOUT_PI * i / 96);
-        jy[i] = ey + sin(2 * LAYOUT_PI * i / 96);
+        jx[i] = ex + cos(2 * CORE_PI * i / 96);
+        jy[i] = ey + sin(2 * CORE_PI * i / 96);
     }
     api_svg_polygon(&s, &p, 96, jx, jy, &jr);
     api_svg_marker(&s, &p, 0, 0, API_MARKER_CROSS, 8, "#999999", NULL);

@@ -9,7 +9,9 @@
 #include <cjson/cJSON.h>
 
 #include "api/buf.h"
+#include "api/limits.h"
 #include "api/plot/plots.h"
+#include "api/plot/read.h"
 #include "api/plot/svg.h"
 #include "core/mem.h"
 
@@ -30,7 +32,7 @@ static core_code plot_comparison(const cJSON *res, const char *unit_name, char *
 {
     const cJSON *bs = cJSON_GetObjectItemCaseSensitive(res, "bearings"), *b;
     size_t nb = (size_t)cJSON_GetArraySize(bs);
-    if (!cJSON_IsArray(bs) || nb == 0 || nb > 32)
+    if (!cJSON_IsArray(bs) || nb == 0 || nb > API_MAX_BEARINGS)
         return core_err_set(err, CORE_E_INVALID, "result", "the result has no bearings");
     double lo = 0, hi = 0, f;
     const char *pre;
@@ -182,13 +184,6 @@ core_code api_plot_pull_separation(const api_plot_in *in, char **svg, core_err *
     return plot_pull(in->result, in->unit->name, svg, err);
 }
 
-static void cell(api_buf *b, double v)
-{
-    api_buf_puts(b, ",");
-    if (isfinite(v))
-        api_buf_exact(b, v);
-}
-
 core_code api_csv_pull_separation(const cJSON *res, char **csv, core_err *err)
 {
     api_buf b;
@@ -201,10 +196,10 @@ core_code api_csv_pull_separation(const cJSON *res, char **csv, core_err *err)
         cJSON_ArrayForEach(pt, cJSON_GetObjectItemCaseSensitive(o, "points"))
         {
             api_buf_csv(&b, cJSON_IsString(nm) ? nm->valuestring : "");
-            cell(&b, get(pt, "excitation", NULL));
-            cell(&b, get(pt, "value", NULL));
-            cell(&b, get(pt, "magnetic", NULL));
-            cell(&b, get(o, "mechanical", NULL));
+            api_csv_cell(&b, get(pt, "excitation", NULL));
+            api_csv_cell(&b, get(pt, "value", NULL));
+            api_csv_cell(&b, get(pt, "magnetic", NULL));
+            api_csv_cell(&b, get(o, "mechanical", NULL));
             api_buf_puts(&b, "\n");
         }
     }
@@ -226,14 +221,14 @@ core_code api_csv_model_comparison(const cJSON *res, char **csv, core_err *err)
             api_buf_csv(&b, cJSON_IsString(nm) ? nm->valuestring : "");
             api_buf_puts(&b, ",");
             api_buf_puts(&b, src);
-            cell(&b, get3(o, src, "static", "x"));
-            cell(&b, get3(o, src, "static", "y"));
+            api_csv_cell(&b, get3(o, src, "static", "x"));
+            api_csv_cell(&b, get3(o, src, "static", "y"));
             const cJSON *d =
                 cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(o, src), "1x");
-            cell(&b, get(cJSON_GetObjectItemCaseSensitive(d, "x"), "amp", NULL));
-            cell(&b, get(cJSON_GetObjectItemCaseSensitive(d, "x"), "phase_deg", NULL));
-            cell(&b, get(cJSON_GetObjectItemCaseSensitive(d, "y"), "amp", NULL));
-            cell(&b, get(cJSON_GetObjectItemCaseSensitive(d, "y"), "phase_deg", NULL));
+            api_csv_cell(&b, get(cJSON_GetObjectItemCaseSensitive(d, "x"), "amp", NULL));
+            api_csv_cell(&b, get(cJSON_GetObjectItemCaseSensitive(d, "x"), "phase_deg", NULL));
+            api_csv_cell(&b, get(cJSON_GetObjectItemCaseSensitive(d, "y"), "amp", NULL));
+            api_csv_cell(&b, get(cJSON_GetObjectItemCaseSensitive(d, "y"), "phase_deg", NULL));
             api_buf_puts(&b, "\n");
         }
     }

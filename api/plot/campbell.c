@@ -16,8 +16,9 @@
 
 #include "api/buf.h"
 #include "api/plot/plots.h"
+#include "api/plot/read.h"
 #include "api/plot/svg.h"
-#include "api/units.h"
+#include "core/const.h"
 #include "core/mem.h"
 
 #define CB_MAX_ORDERS 32 /* excitation lines drawn */
@@ -450,7 +451,7 @@ static const char *damping_measure(cb_data *d, const api_plot_opts *o)
         return "damping ratio \xCE\xB6 (\xE2\x80\x93)";
     for (size_t i = 0; i < d->n_modes * d->n_speeds; i++) {
         double z = d->zeta[i];
-        d->zeta[i] = isfinite(z) && fabs(z) < 1 ? 2 * API_PI * z / sqrt(1 - z * z) : NAN;
+        d->zeta[i] = isfinite(z) && fabs(z) < 1 ? 2 * CORE_PI * z / sqrt(1 - z * z) : NAN;
     }
     return "logarithmic decrement \xCE\xB4 (\xE2\x80\x93)";
 }

@@ -9,6 +9,7 @@
 
 #include "api/limits.h"
 #include "api/plot/plots.h"
+#include "api/plot/read.h"
 #include "api/plot/svg.h"
 #include "core/mem.h"
 

@@ -13,7 +13,9 @@
 
 #include "api/buf.h"
 #include "api/plot/plots.h"
+#include "api/plot/read.h"
 #include "api/plot/svg.h"
+#include "core/const.h"
 #include "core/mem.h"
 
 /* Array member key of obj as numbers (core_malloc, *n its length); NULL when absent. */
@@ -330,7 +332,7 @@ static core_code plot_ident(const cJSON *res, const char *unit_name, char **svg,
         api_svg_axes(&s, &p, xt, NULL);
         double *x = px, *y = px + na + 1;
         for (size_t i = 0; i < na; i++) {
-            double th = ang[i] * 3.14159265358979323846 / 180.0;
+            double th = ang[i] * CORE_PI / 180.0;
             x[i] = v[i] * fac * cos(th);
             y[i] = v[i] * fac * sin(th);
         }
@@ -342,7 +344,7 @@ static core_code plot_ident(const cJSON *res, const char *unit_name, char **svg,
         api_svg_polyline(&s, &p, na + 1, x, y, &st, 0);
         if (isfinite(med)) {
             for (size_t i = 0; i <= na; i++) {
-                double th = 2 * 3.14159265358979323846 * (double)i / (double)na;
+                double th = 2 * CORE_PI * (double)i / (double)na;
                 x[i] = med * fac * cos(th);
                 y[i] = med * fac * sin(th);
             }
@@ -381,13 +383,6 @@ core_code api_plot_identification(const api_plot_in *in, char **svg, core_err *e
 
 /* ---- tables ----------------------------------------------------------------------------- */
 
-static void cell(api_buf *b, double v)
-{
-    api_buf_puts(b, ",");
-    if (isfinite(v))
-        api_buf_exact(b, v);
-}
-
 core_code api_csv_bearing_load(const cJSON *res, char **csv, core_err *err)
 {
     api_buf b;
@@ -400,12 +395,12 @@ core_code api_csv_bearing_load(const cJSON *res, char **csv, core_err *err)
         const cJSON *m = cJSON_GetObjectItemCaseSensitive(e, "mean");
         const cJSON *s = cJSON_GetObjectItemCaseSensitive(e, "std");
         api_buf_csv(&b, api_json_str(e, "name"));
-        cell(&b, api_json_num(m, "x"));
-        cell(&b, api_json_num(m, "y"));
-        cell(&b, api_json_num(s, "x"));
-        cell(&b, api_json_num(s, "y"));
-        cell(&b, api_json_num(e, "mean_magnitude"));
-        cell(&b, api_json_num(e, "mean_direction_deg"));
+        api_csv_cell(&b, api_json_num(m, "x"));
+        api_csv_cell(&b, api_json_num(m, "y"));
+        api_csv_cell(&b, api_json_num(s, "x"));
+        api_csv_cell(&b, api_json_num(s, "y"));
+        api_csv_cell(&b, api_json_num(e, "mean_magnitude"));
+        api_csv_cell(&b, api_json_num(e, "mean_direction_deg"));
         api_buf_puts(&b, "\r\n");
     }
     return api_buf_take(&b, csv, "csv", err);
@@ -438,7 +433,7 @@ core_code api_csv_spectrum(const cJSON *res, char **csv, core_err *err)
     for (size_t i = 0; i < n && b.code == CORE_OK; i++) {
         api_buf_exact(&b, (double)i * df);
         for (size_t k = 0; k < n_sp; k++)
-            cell(&b, api_csv_next(&cur[k]));
+            api_csv_cell(&b, api_csv_next(&cur[k]));
         api_buf_puts(&b, "\r\n");
     }
     core_free(cur);
@@ -457,10 +452,10 @@ core_code api_csv_shaft_loads(const cJSON *res, char **csv, core_err *err)
         if (!o)
             continue;
         api_buf_puts(&b, q[i]);
-        cell(&b, api_json_num(o, "mean"));
-        cell(&b, api_json_num(o, "std"));
-        cell(&b, api_json_num(o, "min"));
-        cell(&b, api_json_num(o, "max"));
+        api_csv_cell(&b, api_json_num(o, "mean"));
+        api_csv_cell(&b, api_json_num(o, "std"));
+        api_csv_cell(&b, api_json_num(o, "min"));
+        api_csv_cell(&b, api_json_num(o, "max"));
         api_buf_puts(&b, "\r\n");
     }
     return api_buf_take(&b, csv, "csv", err);
@@ -480,9 +475,9 @@ core_code api_csv_identification(const cJSON *res, char **csv, core_err *err)
     for (int i = 0; i < m && b.code == CORE_OK; i++) {
         double va = api_csv_next(&ca);
         api_buf_exact(&b, isfinite(va) ? va : 0);
-        cell(&b, api_csv_next(&ck));
-        cell(&b, api_csv_next(&cc));
-        cell(&b, api_csv_next(&cn));
+        api_csv_cell(&b, api_csv_next(&ck));
+        api_csv_cell(&b, api_csv_next(&cc));
+        api_csv_cell(&b, api_csv_next(&cn));
         api_buf_puts(&b, "\r\n");
     }
     return api_buf_take(&b, csv, "csv", err);

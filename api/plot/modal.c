@@ -17,8 +17,9 @@
 
 #include "api/buf.h"
 #include "api/plot/plots.h"
+#include "api/plot/read.h"
 #include "api/plot/svg.h"
-#include "api/units.h"
+#include "core/const.h"
 #include "core/mem.h"
 
 #define M_X0   80.0
@@ -387,13 +388,6 @@ core_code api_plot_modal_locus(const api_plot_in *in, char **svg, core_err *err)
 
 /* ---- CSV ------------------------------------------------------------------------------ */
 
-static void cell(api_buf *b, double v)
-{
-    api_buf_puts(b, ",");
-    if (isfinite(v))
-        api_buf_exact(b, v);
-}
-
 core_code api_csv_modal(const cJSON *res, char **csv, core_err *err)
 {
     const cJSON *modes = api_json_arr(res, "modes");
@@ -409,15 +403,15 @@ core_code api_csv_modal(const cJSON *res, char **csv, core_err *err)
     {
         if (isfinite(speed))
             api_buf_exact(&b, speed);
-        cell(&b, api_json_num(e, "index"));
-        cell(&b, api_json_num(e, "freq_hz"));
-        cell(&b, api_json_num(e, "freq_rpm"));
-        cell(&b, api_json_num(e, "natural_freq_hz"));
-        cell(&b, api_json_num(e, "damping_ratio"));
-        cell(&b, api_json_num(e, "log_decrement"));
+        api_csv_cell(&b, api_json_num(e, "index"));
+        api_csv_cell(&b, api_json_num(e, "freq_hz"));
+        api_csv_cell(&b, api_json_num(e, "freq_rpm"));
+        api_csv_cell(&b, api_json_num(e, "natural_freq_hz"));
+        api_csv_cell(&b, api_json_num(e, "damping_ratio"));
+        api_csv_cell(&b, api_json_num(e, "log_decrement"));
         api_buf_puts(&b, ",");
         api_buf_csv(&b, api_json_str(e, "whirl"));
-        cell(&b, api_json_num(e, "whirl_ratio"));
+        api_csv_cell(&b, api_json_num(e, "whirl_ratio"));
         api_buf_puts(&b, "\r\n");
     }
     return api_buf_take(&b, csv, "csv", err);
@@ -509,7 +503,7 @@ core_code api_plot_mode_orbits(const api_plot_in *in, char **svg, core_err *err)
             continue;
         int fwd = a[1] * a[2] - a[0] * a[3] > 0;
         for (int t = 0; t <= ORB_PTS; t++) {
-            double th = 2 * API_PI * t / ORB_PTS;
+            double th = 2 * CORE_PI * t / ORB_PTS;
             double x = sc * (a[0] * cos(th) - a[1] * sin(th));
             double y = sc * (a[2] * cos(th) - a[3] * sin(th));
             ox[t] = x + ORB_KX * y;

@@ -17,7 +17,9 @@
 
 #include "api/buf.h"
 #include "api/plot/plots.h"
+#include "api/plot/read.h"
 #include "api/plot/svg.h"
+#include "core/const.h"
 #include "core/mem.h"
 
 #define R_X0         84.0
@@ -188,8 +190,8 @@ static core_code xy_render(xy_plot *pl,
     if (circle_r > 0) {
         double cx[181], cy[181];
         for (int i = 0; i <= 180; i++) {
-            cx[i] = circle_r * cos(i * 2 * 3.14159265358979323846 / 180);
-            cy[i] = circle_r * sin(i * 2 * 3.14159265358979323846 / 180);
+            cx[i] = circle_r * cos(i * 2 * CORE_PI / 180);
+            cy[i] = circle_r * sin(i * 2 * CORE_PI / 180);
         }
         api_style cs = {"#444444", 1.4, "6 3", NULL, 0};
         api_svg_clip_begin(&s, &p, "clearance", NULL, NULL);
@@ -202,28 +204,6 @@ static core_code xy_render(xy_plot *pl,
     /* square panels (orbits) leave room: the legend goes next to the panel */
     api_svg_legend(&s, &lg, equal ? p.x0 + p.w + 16 : API_SVG_WIDTH - 6 - lw, R_Y0, lw, p.h);
     return api_svg_end(&s, svg, err);
-}
-
-static const cJSON *obj_of(const cJSON *o, const char *key)
-{
-    const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
-    return cJSON_IsObject(v) ? v : NULL;
-}
-
-static size_t arr_len(const cJSON *a)
-{
-    return a ? (size_t)cJSON_GetArraySize(a) : 0;
-}
-
-/* Copy numbers of array a (n entries) into dst. */
-static void fill(const cJSON *a, size_t n, double *dst)
-{
-    size_t i = 0;
-    const cJSON *e = a ? a->child : NULL;
-    for (; i < n && e; i++, e = e->next)
-        dst[i] = cJSON_IsNumber(e) ? e->valuedouble : NAN;
-    for (; i < n; i++)
-        dst[i] = NAN;
 }
 
 /* What ran: "at 300 rpm", or for a run-up / run-down "(ramp 300\xE2\x86\x92500 rpm)". */
@@ -246,15 +226,15 @@ static void subtitle_of(const api_plot_in *in, const char *what, char *out, size
 static core_code plot_transient(const api_plot_in *in, const char *plot, char **svg, core_err *err)
 {
     const cJSON *res = in->result;
-    const cJSON *series = obj_of(res, "series"), *po = obj_of(res, "poincare");
+    const cJSON *series = api_json_obj(res, "series"), *po = api_json_obj(res, "poincare");
     if (!series || !po)
         return api_plot_bad_result(err, "series / poincare");
     const cJSON *t = api_json_arr(series, "t");
     const cJSON *pts = api_json_arr(series, "points"), *ppts = api_json_arr(po, "points");
-    size_t ns = arr_len(t);
+    size_t ns = api_json_len(t);
     char ran[64];
     speed_of(res, ran, sizeof ran);
-    const cJSON *tu = obj_of(res, "turbine");
+    const cJSON *tu = api_json_obj(res, "turbine");
     double clear = tu ? api_json_num(tu, "clearance") : NAN;
     char title[160], sub[256], xt[64], yt[64];
     xy_plot pl = {0};
@@ -267,14 +247,14 @@ static core_code plot_transient(const api_plot_in *in, const char *plot, char **
         cJSON_ArrayForEach(e, list)
         {
             const cJSON *x = api_json_arr(e, "x"), *y = api_json_arr(e, "y");
-            size_t n = arr_len(x);
+            size_t n = api_json_len(x);
             const char *name = api_json_str(e, "name");
             xy_series *s = xy_add(&pl, name ? name : "point", n, api_color(API_FAMILY_SERIES, k++),
                                   orbit, orbit ? API_MARKER_NONE : API_MARKER_CIRCLE, 3.0);
             if (!s)
                 break;
-            fill(x, n, s->x);
-            fill(y, n, s->y);
+            api_json_fill(x, n, s->x);
+            api_json_fill(y, n, s->y);
         }
         double f = 1;
         double cm = isfinite(clear) ? clear : 0;
@@ -306,22 +286,22 @@ static core_code plot_transient(const api_plot_in *in, const char *plot, char **
         }
         const cJSON *x = api_json_arr(p0, "x"), *v = api_json_arr(p0, "vx");
         const char *name = api_json_str(p0, "name");
-        size_t n = arr_len(x);
+        size_t n = api_json_len(x);
         xy_series *s =
             xy_add(&pl, "trajectory", n, api_color(API_FAMILY_SERIES, 0), 1, API_MARKER_NONE, 0);
         const cJSON *pp0 = ppts ? ppts->child : NULL;
-        size_t np = pp0 ? arr_len(api_json_arr(pp0, "x")) : 0;
+        size_t np = pp0 ? api_json_len(api_json_arr(pp0, "x")) : 0;
         xy_series *s2 =
             xy_add(&pl, "Poincar\xC3\xA9 points", np, "#d62728", 0, API_MARKER_CIRCLE, 4.0);
         if (!s || !s2) {
             rc = core_err_set(err, CORE_E_NOMEM, "plot", "out of memory");
             goto done;
         }
-        fill(x, n, s->x);
-        fill(v, n, s->y);
+        api_json_fill(x, n, s->x);
+        api_json_fill(v, n, s->y);
         if (pp0) {
-            fill(api_json_arr(pp0, "x"), np, s2->x);
-            fill(api_json_arr(pp0, "vx"), np, s2->y);
+            api_json_fill(api_json_arr(pp0, "x"), np, s2->x);
+            api_json_fill(api_json_arr(pp0, "vx"), np, s2->y);
         }
         double fx = 1, fv = 1;
         const char *px = xy_scale(&pl, 0, 0, &fx);
@@ -340,8 +320,8 @@ static core_code plot_transient(const api_plot_in *in, const char *plot, char **
             rc = core_err_set(err, CORE_E_NOMEM, "plot", "out of memory");
             goto done;
         }
-        fill(t, ns, tt);
-        fill(api_json_arr(series, "contact_force"), ns, fc);
+        api_json_fill(t, ns, tt);
+        api_json_fill(api_json_arr(series, "contact_force"), ns, fc);
         cJSON_ArrayForEach(e, pts)
         {
             const char *name = api_json_str(e, "name");
@@ -352,7 +332,7 @@ static core_code plot_transient(const api_plot_in *in, const char *plot, char **
             if (!s)
                 break;
             memcpy(s->x, tt, ns * sizeof *tt);
-            fill(api_json_arr(e, "x"), ns, s->y);
+            api_json_fill(api_json_arr(e, "x"), ns, s->y);
         }
         double f = 1;
         const char *pre = xy_scale(&pl, 1, 0, &f);
@@ -416,9 +396,9 @@ plot_bifurcation(const api_plot_in *in, const char *plot, char **svg, core_err *
     const cJSON *sp = api_json_arr(in->result, "speeds");
     if (!sp)
         return api_plot_bad_result(err, "speeds array");
-    size_t n = arr_len(sp), total = 0;
+    size_t n = api_json_len(sp), total = 0;
     const cJSON *e;
-    cJSON_ArrayForEach(e, sp) total += arr_len(api_json_arr(obj_of(e, "poincare"), "x"));
+    cJSON_ArrayForEach(e, sp) total += api_json_len(api_json_arr(api_json_obj(e, "poincare"), "x"));
     xy_plot pl = {0};
     char title[160], sub[256];
     core_code rc;
@@ -433,7 +413,7 @@ plot_bifurcation(const api_plot_in *in, const char *plot, char **svg, core_err *
         cJSON_ArrayForEach(e, sp)
         {
             double rpm = api_json_num(e, "speed_rpm");
-            const cJSON *x = api_json_arr(obj_of(e, "poincare"), "x");
+            const cJSON *x = api_json_arr(api_json_obj(e, "poincare"), "x");
             const cJSON *v;
             cJSON_ArrayForEach(v, x)
             {
@@ -489,11 +469,11 @@ core_code api_plot_reduction_frequencies(const api_plot_in *in, char **svg, core
     const cJSON *sp = api_json_arr(in->result, "speeds");
     if (!sp)
         return api_plot_bad_result(err, "speeds array");
-    size_t n = arr_len(sp), nm = 0;
+    size_t n = api_json_len(sp), nm = 0;
     const cJSON *e;
     cJSON_ArrayForEach(e, sp)
     {
-        size_t m = arr_len(api_json_arr(e, "modes"));
+        size_t m = api_json_len(api_json_arr(e, "modes"));
         nm = m > nm ? m : nm;
     }
     if (nm > R_MAX_SERIES / 2)
@@ -516,15 +496,15 @@ core_code api_plot_reduction_frequencies(const api_plot_in *in, char **svg, core
         {
             const cJSON *m = cJSON_GetArrayItem(api_json_arr(e, "modes"), (int)j);
             f->x[i] = r->x[i] = api_json_num(e, "speed_rpm");
-            f->y[i] = api_json_num(obj_of(m, "full"), "natural_freq_hz");
-            r->y[i] = api_json_num(obj_of(m, "reduced"), "natural_freq_hz");
+            f->y[i] = api_json_num(api_json_obj(m, "full"), "natural_freq_hz");
+            r->y[i] = api_json_num(api_json_obj(m, "reduced"), "natural_freq_hz");
             i++;
         }
     }
     char title[160], sub[256];
     snprintf(title, sizeof title, "Full vs reduced natural frequencies (%.20s)",
              api_json_str(in->result, "method") ? api_json_str(in->result, "method") : "");
-    const cJSON *me = obj_of(in->result, "max_abs_error");
+    const cJSON *me = api_json_obj(in->result, "max_abs_error");
     char what[120];
     snprintf(what, sizeof what, "largest error: natural frequency %.3g %%, damping ratio %.3g %%",
              100 * api_json_num(me, "natural_freq"), 100 * api_json_num(me, "damping_ratio"));
@@ -569,19 +549,12 @@ core_code api_plot_contact_force(const api_plot_in *in, char **svg, core_err *er
 
 /* ---- CSV ------------------------------------------------------------------------------ */
 
-static void cell(api_buf *b, double v)
-{
-    api_buf_puts(b, ",");
-    if (isfinite(v))
-        api_buf_exact(b, v);
-}
-
 core_code api_csv_transient(const cJSON *res, char **csv, core_err *err)
 {
     api_buf b;
     api_buf_init(&b, API_BUF_MAX_DOC);
     const cJSON *e;
-    const cJSON *se = obj_of(res, "series");
+    const cJSON *se = api_json_obj(res, "series");
     const cJSON *t = api_json_arr(se, "t"), *pts = api_json_arr(se, "points");
     if (!t || !pts)
         return api_plot_bad_result(err, "series");
@@ -628,7 +601,7 @@ core_code api_csv_transient(const cJSON *res, char **csv, core_err *err)
         if (cJSON_IsNumber(tv))
             api_buf_exact(&b, tv->valuedouble);
         for (size_t c = 0; c < n_cur; c++)
-            cell(&b, api_csv_next(&cur[c]));
+            api_csv_cell(&b, api_csv_next(&cur[c]));
         api_buf_puts(&b, "\r\n");
     }
     core_free(cur);
@@ -647,7 +620,7 @@ core_code api_csv_bifurcation(const cJSON *res, char **csv, core_err *err)
                      "backward_whirl,section,x_over_clearance,y_over_clearance\r\n");
     cJSON_ArrayForEach(e, sp)
     {
-        const cJSON *po = obj_of(e, "poincare");
+        const cJSON *po = api_json_obj(e, "poincare");
         const cJSON *xa = api_json_arr(po, "x"), *ya = api_json_arr(po, "y");
         int n = xa ? cJSON_GetArraySize(xa) : 0;
         const cJSON *cx = api_json_first(xa), *cy = api_json_first(ya);
@@ -655,16 +628,16 @@ core_code api_csv_bifurcation(const cJSON *res, char **csv, core_err *err)
             api_buf_exact(&b, api_json_num(e, "speed_rpm"));
             api_buf_puts(&b, ",");
             api_buf_csv(&b, api_json_str(e, "classification"));
-            cell(&b, api_json_num(e, "period"));
-            cell(&b, api_json_num(e, "max_contact_force"));
-            cell(&b, api_json_num(e, "contact_fraction"));
+            api_csv_cell(&b, api_json_num(e, "period"));
+            api_csv_cell(&b, api_json_num(e, "max_contact_force"));
+            api_csv_cell(&b, api_json_num(e, "contact_fraction"));
             api_buf_puts(&b, cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(e, "backward_whirl"))
                                  ? ",true"
                                  : ",false");
             if (n) {
-                cell(&b, (double)(k + 1));
-                cell(&b, api_csv_next(&cx));
-                cell(&b, api_csv_next(&cy));
+                api_csv_cell(&b, (double)(k + 1));
+                api_csv_cell(&b, api_csv_next(&cx));
+                api_csv_cell(&b, api_csv_next(&cy));
             } else {
                 api_buf_puts(&b, ",,,");
             }
@@ -691,20 +664,21 @@ core_code api_csv_reduction(const cJSON *res, char **csv, core_err *err)
         const cJSON *m;
         cJSON_ArrayForEach(m, api_json_arr(e, "modes"))
         {
-            const cJSON *f = obj_of(m, "full"), *r = obj_of(m, "reduced"), *er = obj_of(m, "error");
+            const cJSON *f = api_json_obj(m, "full"), *r = api_json_obj(m, "reduced"),
+                        *er = api_json_obj(m, "error");
             api_buf_exact(&b, api_json_num(e, "speed_rpm"));
-            cell(&b, api_json_num(m, "index"));
+            api_csv_cell(&b, api_json_num(m, "index"));
             api_buf_puts(&b, ",");
             api_buf_csv(&b, api_json_str(m, "whirl"));
-            cell(&b, api_json_num(f, "natural_freq_hz"));
-            cell(&b, api_json_num(f, "freq_hz"));
-            cell(&b, api_json_num(f, "damping_ratio"));
-            cell(&b, api_json_num(r, "natural_freq_hz"));
-            cell(&b, api_json_num(r, "freq_hz"));
-            cell(&b, api_json_num(r, "damping_ratio"));
-            cell(&b, api_json_num(er, "natural_freq"));
-            cell(&b, api_json_num(er, "damped_freq"));
-            cell(&b, api_json_num(er, "damping_ratio"));
+            api_csv_cell(&b, api_json_num(f, "natural_freq_hz"));
+            api_csv_cell(&b, api_json_num(f, "freq_hz"));
+            api_csv_cell(&b, api_json_num(f, "damping_ratio"));
+            api_csv_cell(&b, api_json_num(r, "natural_freq_hz"));
+            api_csv_cell(&b, api_json_num(r, "freq_hz"));
+            api_csv_cell(&b, api_json_num(r, "damping_ratio"));
+            api_csv_cell(&b, api_json_num(er, "natural_freq"));
+            api_csv_cell(&b, api_json_num(er, "damped_freq"));
+            api_csv_cell(&b, api_json_num(er, "damping_ratio"));
             api_buf_puts(&b, "\r\n");
         }
     }

@@ -14,8 +14,9 @@
 #include <string.h>
 
 #include "api/plot/plots.h"
+#include "api/plot/read.h"
 #include "api/plot/svg.h"
-#include "api/units.h"
+#include "core/const.h"
 #include "core/mem.h"
 
 #define S_X0    84.0
@@ -47,7 +48,7 @@ static void root_of(double fd, double zeta, double *re, double *im)
         *re = *im = NAN;
         return;
     }
-    double wd = 2 * API_PI * fd, wn = wd / sqrt(1 - zeta * zeta);
+    double wd = 2 * CORE_PI * fd, wn = wd / sqrt(1 - zeta * zeta);
     *re = -zeta * wn;
     *im = wd;
 }
@@ -88,7 +89,7 @@ splane_begin(api_svg *s, api_panel *p, const api_plot_unit *u, const char *title
     api_svg_begin(s, API_SVG_WIDTH, API_SVG_HEIGHT, title, sub);
     api_svg_axes(s, p, "Re \xCE\xBB = \xE2\x88\x92\xCE\xB6\xCF\x89\xE2\x82\x99 (1/s)",
                  "Im \xCE\xBB = \xCF\x89\xE1\xB5\x88 (rad/s)");
-    api_svg_axis_right(s, p, 1 / (2 * API_PI), "damped frequency (Hz)");
+    api_svg_axis_right(s, p, 1 / (2 * CORE_PI), "damped frequency (Hz)");
     stability_boundary(s, p);
 }
 

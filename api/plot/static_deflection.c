@@ -11,6 +11,7 @@
 
 #include "api/buf.h"
 #include "api/plot/plots.h"
+#include "api/plot/read.h"
 #include "api/plot/svg.h"
 #include "core/mem.h"
 
@@ -210,13 +211,6 @@ core_code api_plot_static_deflection(const api_plot_in *in, char **svg, core_err
     return api_svg_end(&s, svg, err);
 }
 
-static void cell(api_buf *b, double v)
-{
-    api_buf_puts(b, ",");
-    if (isfinite(v))
-        api_buf_exact(b, v);
-}
-
 /* One row per node: z and the four displacements at the stationary point. */
 core_code api_csv_static(const cJSON *res, char **csv, core_err *err)
 {
@@ -232,11 +226,11 @@ core_code api_csv_static(const cJSON *res, char **csv, core_err *err)
         double idx = api_json_num(e, "index");
         if (isfinite(idx))
             api_buf_exact(&b, idx);
-        cell(&b, api_json_num(e, "z"));
-        cell(&b, api_json_num(e, "x"));
-        cell(&b, api_json_num(e, "y"));
-        cell(&b, api_json_num(e, "rx"));
-        cell(&b, api_json_num(e, "ry"));
+        api_csv_cell(&b, api_json_num(e, "z"));
+        api_csv_cell(&b, api_json_num(e, "x"));
+        api_csv_cell(&b, api_json_num(e, "y"));
+        api_csv_cell(&b, api_json_num(e, "rx"));
+        api_csv_cell(&b, api_json_num(e, "ry"));
         api_buf_puts(&b, "\r\n");
     }
     return api_buf_take(&b, csv, "csv", err);

@@ -17,6 +17,7 @@
 #include "api/buf.h"
 #include "api/limits.h"
 #include "api/plot/plots.h"
+#include "api/plot/read.h"
 #include "api/plot/svg.h"
 #include "core/mem.h"
 

@@ -216,183 +216,6 @@ api_plot_opts_check(const char *type, const char *plot, const api_plot_opts *o, 
     return CORE_OK;
 }
 
-/* ---- JSON readers --------------------------------------------------------------------- */
-
-const cJSON *api_json_first(const cJSON *arr)
-{
-    return cJSON_IsArray(arr) ? arr->child : NULL;
-}
-
-double api_csv_next(const cJSON **cur)
-{
-    const cJSON *v = *cur;
-    if (!v)
-        return NAN;
-    *cur = v->next;
-    return cJSON_IsNumber(v) ? v->valuedouble : NAN;
-}
-
-double api_json_num(const cJSON *obj, const char *key)
-{
-    const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
-    return cJSON_IsNumber(v) ? v->valuedouble : NAN;
-}
-
-const char *api_json_str(const cJSON *obj, const char *key)
-{
-    const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
-    return cJSON_IsString(v) ? v->valuestring : NULL;
-}
-
-const cJSON *api_json_arr(const cJSON *obj, const char *key)
-{
-    const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
-    return cJSON_IsArray(v) ? v : NULL;
-}
-
-double *api_json_numbers(const cJSON *arr, size_t n, core_err *err)
-{
-    double *v = core_malloc((n ? n : 1) * sizeof *v);
-    if (!v) {
-        core_err_set(err, CORE_E_NOMEM, "plot", "out of memory reading the result");
-        return NULL;
-    }
-    size_t i = 0;
-    const cJSON *e = arr ? arr->child : NULL;
-    for (; i < n && e; i++, e = e->next)
-        v[i] = cJSON_IsNumber(e) ? e->valuedouble : NAN;
-    for (; i < n; i++)
-        v[i] = NAN;
-    return v;
-}
-
-int api_whirl_family(const char *whirl)
-{
-    if (whirl && strcmp(whirl, "forward") == 0)
-        return 0;
-    if (whirl && strcmp(whirl, "backward") == 0)
-        return 1;
-    return 2;
-}
-
-core_code api_plot_bad_result(core_err *err, const char *what)
-{
-    return core_err_set(err, CORE_E_INVALID, "result", "the result document has no valid %s", what);
-}
-
-/* Light red band below zeta = 0, the emphasised zero line, its label. */
-void api_plot_zero_line(api_svg *s, const api_panel *p, int log_decrement)
-{
-    double pz = api_panel_py(p, 0);
-    if (isnan(pz))
-        return;
-    if (p->y.lo < 0) {
-        api_style band = {NULL, 0, NULL, "#fbe3e0", 0};
-        api_svg_rect_px(s, p->x0, pz, p->w, p->y0 + p->h - pz, &band);
-        if (p->y0 + p->h - pz >= 16) {
-            api_svg_text_px(s, p->x0 + 6, p->y0 + p->h - 6, 10.5, API_ANCHOR_START, "#b03030", 0, 0,
-                            log_decrement ? "unstable (\xCE\xB4 < 0)" : "unstable (\xCE\xB6 < 0)");
-            api_svg_reserve(s, p->x0 + 4, p->y0 + p->h - 18, p->x0 + 100, p->y0 + p->h);
-        }
-    }
-    api_svg_line_px(s, p->x0, pz, p->x0 + p->w, pz, "#000000", 1.8, NULL);
-}
-
-void api_plot_modes_by_whirl(api_svg *s,
-                             const api_panel *p,
-                             const cJSON *modes,
-                             void (*xy)(const cJSON *mode, double *x, double *y),
-                             api_legend *lg)
-{
-    static const api_marker mk[3] = {API_MARKER_CIRCLE, API_MARKER_SQUARE, API_MARKER_TRIANGLE};
-    static const char *const names[3] = {"forward", "backward", "mixed / planar"};
-    int seen[3] = {0, 0, 0};
-    size_t k = 0;
-    const cJSON *e;
-    cJSON_ArrayForEach(e, modes)
-    {
-        double x, y, idx = api_json_num(e, "index");
-        xy(e, &x, &y);
-        int fam = api_whirl_family(api_json_str(e, "whirl"));
-        seen[fam] = 1;
-        char lab[24];
-        snprintf(lab, sizeof lab, "%d", isfinite(idx) ? (int)idx : (int)k + 1);
-        api_svg_group_begin(s, "mode");
-        if (api_svg_marker(s, p, x, y, mk[fam], 9, "#222222", api_color((api_family)fam, 0)))
-            api_svg_label(s, p, api_panel_px(p, x), api_panel_py(p, y), 10, "#222222", lab);
-        api_svg_group_end(s);
-        k++;
-    }
-    for (int f = 0; f < 3; f++)
-        if (seen[f])
-            api_legend_add(lg, names[f], &(api_style){"#222222", 1, NULL, NULL, 0}, mk[f],
-                           api_color((api_family)f, 0));
-}
-
-/* ---- documents ------------------------------------------------------------------------ */
-
-static cJSON *parse(const char *json, size_t len, const char *where, core_err *err)
-{
-    if (!json) {
-        core_err_set(err, CORE_E_INVALID, where, "no %s document", where);
-        return NULL;
-    }
-    const char *end = NULL;
-    /* cJSON_ParseWithLengthOpts with return_parse_end: no global error pointer (STYLE E3). */
-    cJSON *doc = cJSON_ParseWithLengthOpts(json, len, &end, 0);
-    if (!doc)
-        core_err_set(err, CORE_E_INVALID, where, "the %s document is not valid JSON", where);
-    return doc;
-}
-
-static void add_comp(api_plot_unit *u, api_comp_kind kind, const char *name, double z)
-{
-    if (!isfinite(z) || u->n_comp >= API_PLOT_MAX_COMPONENTS)
-        return;
-    api_comp *c = &u->comp[u->n_comp++];
-    c->kind = kind;
-    c->z = z;
-    snprintf(c->name, sizeof c->name, "%s", name);
-}
-
-/* Components as api/result.c names them in results: the given name, else "bearing N",
- * "rigid body N" (1-based), "generator", "turbine". */
-static void read_unit(const cJSON *doc, api_plot_unit *u)
-{
-    const char *name = api_json_str(doc, "name");
-    snprintf(u->name, sizeof u->name, "%s", name ? name : "");
-    double rated = api_json_num(doc, "rated_speed_rpm");
-    u->rated_rpm = isfinite(rated) && rated > 0 ? rated : 0;
-    char def[64];
-    size_t i = 0;
-    const cJSON *e;
-    const cJSON *arr = api_json_arr(doc, "bearings");
-    cJSON_ArrayForEach(e, arr)
-    {
-        const char *n = api_json_str(e, "name");
-        snprintf(def, sizeof def, "bearing %zu", ++i);
-        add_comp(u, API_COMP_BEARING, n && *n ? n : def, api_json_num(e, "z"));
-    }
-    i = 0;
-    arr = api_json_arr(doc, "rigid_bodies");
-    cJSON_ArrayForEach(e, arr)
-    {
-        const char *n = api_json_str(e, "name");
-        snprintf(def, sizeof def, "rigid body %zu", ++i);
-        add_comp(u, API_COMP_BODY, n && *n ? n : def, api_json_num(e, "z"));
-    }
-    const cJSON *g = cJSON_GetObjectItemCaseSensitive(doc, "generator");
-    if (cJSON_IsObject(g)) {
-        const char *n = api_json_str(g, "name");
-        add_comp(u, API_COMP_GENERATOR, n && *n ? n : "generator", api_json_num(g, "hub_z"));
-    }
-    const cJSON *t = cJSON_GetObjectItemCaseSensitive(doc, "turbine");
-    if (cJSON_IsObject(t)) {
-        const char *n = api_json_str(t, "name");
-        add_comp(u, API_COMP_TURBINE, n && *n ? n : "turbine", api_json_num(t, "z"));
-    }
-}
-
 core_code api_plot_svg(const char *type,
                        const char *result_json,
                        size_t result_len,
@@ -443,18 +266,18 @@ core_code api_plot_svg_opts(const char *type,
         rc = core_err_set(err, CORE_E_NOMEM, "plot", "out of memory");
         goto done;
     }
-    res = parse(result_json, result_len, "result", err);
+    res = api_plot_parse(result_json, result_len, "result", err);
     if (!res) {
         rc = CORE_E_INVALID;
         goto done;
     }
     if (unit_json && unit_len) {
-        unit_doc = parse(unit_json, unit_len, "unit", err);
+        unit_doc = api_plot_parse(unit_json, unit_len, "unit", err);
         if (!unit_doc) {
             rc = CORE_E_INVALID;
             goto done;
         }
-        read_unit(unit_doc, unit);
+        api_plot_read_unit(unit_doc, unit);
     }
     api_plot_in in = {res, unit, opts->mode, opts};
     rc = t->render[k](&in, svg, err);
@@ -473,7 +296,7 @@ int api_plot_offered(const char *type, const char *plot, const char *result_json
         return 0;
     if (!t->offered[k])
         return 1;
-    cJSON *res = parse(result_json, result_len, "result", NULL);
+    cJSON *res = api_plot_parse(result_json, result_len, "result", NULL);
     int ok = res && t->offered[k](res);
     cJSON_Delete(res);
     return ok;
@@ -487,7 +310,7 @@ core_code api_result_csv(
     if (!t)
         return core_err_set(err, CORE_E_INVALID, "type", "no table for analysis type '%.40s'",
                             type ? type : "");
-    cJSON *res = parse(result_json, result_len, "result", err);
+    cJSON *res = api_plot_parse(result_json, result_len, "result", err);
     if (!res)
         return CORE_E_INVALID;
     core_code rc = t->csv(res, csv, err);

@@ -20,7 +20,9 @@
 #include <string.h>
 
 #include "api/buf.h"
+#include "api/limits.h"
 #include "api/plot/plots.h"
+#include "api/plot/read.h"
 #include "api/plot/svg.h"
 #include "core/mem.h"
 
@@ -315,7 +317,7 @@ core_code api_plot_bearing_forces(const api_plot_in *in, char **svg, core_err *e
 
 /* ---- bearing supports ----------------------------------------------------------------- */
 
-#define U_MAX_SUPPORTS 32 /* API_MAX_BEARINGS: every bearing may sit on a support */
+#define U_MAX_SUPPORTS API_MAX_BEARINGS /* every bearing may sit on a support */
 
 /* Line keys of the support plots: the colour says which support, the line kind what. The
  * secondary lines (x, y; the bearing's force) are drawn thin on top of the main one in a
