@@ -1,175 +1,13 @@
-/* api/plot/svg.c — small SVG 1.1 plot writer (see api/plot/svg.h). */
+/* api/plot/svg.c — the SVG 1.1 plot writer (api/plot/svg.h): the document, panels and their
+ * axes, styles and drawing. Text, labels and the legend are in api/plot/svg_text.c, the axis
+ * arithmetic in api/plot/axis.c. */
 #include "api/plot/svg.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
-#define FONT        "DejaVu Sans, Helvetica, Arial, sans-serif"
-#define COLOR_TEXT  "#222222"
-#define COLOR_TICK  "#333333"
-#define COLOR_FRAME "#555555"
-#define COLOR_GRID  "#e3e3e3"
-#define COLOR_GRID2 "#f1f1f1"
-#define COLOR_NOTE  "#b00020"
-#define PX_LIMIT    1e6 /* clamp of pixel coordinates */
-
-/* ---- axes ----------------------------------------------------------------------------- */
-
-double api_nice_num(double x, int round)
-{
-    if (!(x > 0) || !isfinite(x))
-        return 0;
-    double e = floor(log10(x));
-    double p = pow(10, e);
-    double f = x / p;
-    double nf;
-    if (round)
-        nf = f < 1.5 ? 1 : f < 3 ? 2 : f < 7 ? 5 : 10;
-    else
-        nf = f <= 1 ? 1 : f <= 2 ? 2 : f <= 5 ? 5 : 10;
-    return nf * p;
-}
-
-void api_axis_nice(api_axis *a, double lo, double hi, int n_ticks)
-{
-    if (!isfinite(lo) || !isfinite(hi) || !isfinite(hi - lo)) {
-        lo = 0;
-        hi = 1;
-    }
-    if (lo > hi) {
-        double t = lo;
-        lo = hi;
-        hi = t;
-    }
-    double mag = fmax(fabs(lo), fabs(hi));
-    if (hi - lo <= 1e-12 * mag || hi == lo) {
-        if (mag == 0) {
-            lo = 0;
-            hi = 1;
-        } else {
-            lo -= 0.1 * mag;
-            hi += 0.1 * mag;
-        }
-    }
-    if (n_ticks < 2)
-        n_ticks = 2;
-    double range = api_nice_num(hi - lo, 0);
-    double d = api_nice_num(range / (n_ticks - 1), 1);
-    /* Heckbert's step can leave much of the axis empty ([5, 250] -> [0, 300] by 100); the
-     * next smaller 1-2-5 step is taken when it covers the data more tightly with at most
-     * two more ticks than asked for. The 1e-9 slack keeps a bound that is a multiple of the
-     * step up to rounding (500 / 100 = 5.000000001) from growing an extra empty step. */
-    double m = d / pow(10, floor(log10(d) + 1e-9));
-    double d2 = m < 1.5 ? d / 2 : m < 3 ? d / 2 : d * 2 / 5;
-    double lo1 = floor(lo / d + 1e-9) * d, hi1 = ceil(hi / d - 1e-9) * d;
-    double lo2 = floor(lo / d2 + 1e-9) * d2, hi2 = ceil(hi / d2 - 1e-9) * d2;
-    double n2 = round((hi2 - lo2) / d2) + 1;
-    if (n2 <= n_ticks + 2 && hi2 - lo2 < (hi1 - lo1) * (1 - 1e-9)) {
-        d = d2;
-        lo1 = lo2;
-        hi1 = hi2;
-    }
-    a->lo = lo1;
-    a->hi = hi1;
-    if (a->hi <= a->lo)
-        a->hi = a->lo + d;
-    a->step = d;
-    a->log = 0;
-    a->reversed = 0;
-}
-
-void api_axis_log(api_axis *a, double lo, double hi)
-{
-    if (!(lo > 0) || !(hi > 0) || !isfinite(lo) || !isfinite(hi)) {
-        lo = 1;
-        hi = 10;
-    }
-    if (lo > hi) {
-        double t = lo;
-        lo = hi;
-        hi = t;
-    }
-    double elo = floor(log10(lo) + 1e-9);
-    double ehi = ceil(log10(hi) - 1e-9);
-    if (ehi <= elo)
-        ehi = elo + 1;
-    double ndec = ehi - elo;
-    a->lo = pow(10, elo);
-    a->hi = pow(10, ehi);
-    a->step = ceil(ndec / 8);
-    a->log = 1;
-    a->reversed = 0;
-}
-
-size_t api_axis_ticks(const api_axis *a, double *ticks, size_t max)
-{
-    size_t n = 0;
-    if (a->log) {
-        double elo = round(log10(a->lo)), ehi = round(log10(a->hi));
-        double st = a->step >= 1 ? a->step : 1;
-        for (double e = elo; e <= ehi + 1e-9 && n < max; e += st)
-            ticks[n++] = pow(10, e);
-        return n;
-    }
-    if (!(a->step > 0))
-        return 0;
-    double k0 = ceil(a->lo / a->step - 1e-9);
-    double k1 = floor(a->hi / a->step + 1e-9);
-    for (double k = k0; k <= k1 && n < max; k++) {
-        double t = k * a->step;
-        if (fabs(t) < 1e-9 * a->step)
-            t = 0;
-        ticks[n++] = t;
-    }
-    return n;
-}
-
-void api_axis_label(const api_axis *a, double v, char *out, size_t n)
-{
-    if (v == 0)
-        v = 0; /* no "-0" */
-    if (a->log || !(a->step > 0)) {
-        snprintf(out, n, "%g", v);
-        return;
-    }
-    double mag = fmax(fabs(a->lo), fabs(a->hi));
-    double lstep = floor(log10(a->step) + 1e-9);
-    if (mag >= 1e6 || a->step < 1e-4) {
-        int sig = (int)(floor(log10(mag) + 1e-9) - lstep) + 1;
-        if (sig < 1)
-            sig = 1;
-        if (sig > 17)
-            sig = 17;
-        snprintf(out, n, "%.*g", sig, v);
-        return;
-    }
-    int nfrac = lstep < 0 ? (int)-lstep : 0;
-    snprintf(out, n, "%.*f", nfrac, v);
-}
-
-void api_si_prefix(double maxabs, double *factor, const char **prefix)
-{
-    static const struct {
-        double f;
-        const char *p;
-    } tab[] = {{1e-9, "G"}, {1e-6, "M"},       {1e-3, "k"}, {1, ""},
-               {1e3, "m"},  {1e6, "\xC2\xB5"}, {1e9, "n"}};
-    *factor = 1;
-    *prefix = "";
-    if (!(maxabs > 0) || !isfinite(maxabs))
-        return;
-    /* The largest prefix with which maxabs reads at least 1. */
-    for (size_t i = 0; i < sizeof tab / sizeof tab[0]; i++) {
-        if (maxabs * tab[i].f >= 1 - 1e-12) {
-            *factor = tab[i].f;
-            *prefix = tab[i].p;
-            return;
-        }
-    }
-    *factor = tab[sizeof tab / sizeof tab[0] - 1].f;
-    *prefix = tab[sizeof tab / sizeof tab[0] - 1].p;
-}
+#include "api/plot/svg_int.h"
 
 /* ---- document ------------------------------------------------------------------------- */
 
@@ -312,7 +150,7 @@ static void count_drop(api_svg *s, const api_panel *p, double x, double y)
         s->n_nonfinite++; /* finite but overflowing the axis transform */
 }
 
-static const char *anchor_name(api_anchor a)
+const char *api_svg_anchor_name(api_anchor a)
 {
     return a == API_ANCHOR_MIDDLE ? "middle" : a == API_ANCHOR_END ? "end" : "start";
 }
@@ -330,8 +168,8 @@ static void log_label(
     api_buf_printf(b,
                    "\" font-size=\"%g\" text-anchor=\"%s\" fill=\"%s\">10<tspan dy=\"-5\" "
                    "font-size=\"%g\">%s%d</tspan></text>\n",
-                   size, anchor_name(anchor), color, size * 0.8, e < 0 ? "\xE2\x88\x92" : "",
-                   e < 0 ? -e : e);
+                   size, api_svg_anchor_name(anchor), color, size * 0.8,
+                   e < 0 ? "\xE2\x88\x92" : "", e < 0 ? -e : e);
 }
 
 void api_svg_axes(api_svg *s, api_panel *p, const char *x_title, const char *y_title)
@@ -542,7 +380,7 @@ static void style_attrs(api_buf *b, const api_style *st)
     }
 }
 
-static void xy(api_buf *b, double x, double y)
+void api_svg_xy(api_buf *b, double x, double y)
 {
     api_buf_num(b, x);
     api_buf_puts(b, ",");
@@ -601,7 +439,7 @@ size_t api_svg_polyline(api_svg *s,
         } else {
             api_buf_puts(b, " ");
         }
-        xy(b, px, py);
+        api_svg_xy(b, px, py);
         if (px != lx || py != ly) {
             px_prev = lx;
             py_prev = ly;
@@ -635,7 +473,7 @@ void api_svg_polygon(
     for (size_t i = 0; i < n; i++) {
         if (i)
             api_buf_puts(b, " ");
-        xy(b, api_panel_px(p, x[i]), api_panel_py(p, y[i]));
+        api_svg_xy(b, api_panel_px(p, x[i]), api_panel_py(p, y[i]));
     }
     api_buf_puts(b, "\"");
     style_attrs(b, st);
@@ -724,34 +562,34 @@ void api_svg_marker_px(
         break;
     case API_MARKER_TRIANGLE:
         api_buf_puts(b, "<polygon points=\"");
-        xy(b, x, y - r * 1.15);
+        api_svg_xy(b, x, y - r * 1.15);
         api_buf_puts(b, " ");
-        xy(b, x - r, y + r * 0.85);
+        api_svg_xy(b, x - r, y + r * 0.85);
         api_buf_puts(b, " ");
-        xy(b, x + r, y + r * 0.85);
+        api_svg_xy(b, x + r, y + r * 0.85);
         api_buf_puts(b, "\"");
         break;
     case API_MARKER_DIAMOND:
         api_buf_puts(b, "<polygon points=\"");
-        xy(b, x, y - r * 1.2);
+        api_svg_xy(b, x, y - r * 1.2);
         api_buf_puts(b, " ");
-        xy(b, x + r, y);
+        api_svg_xy(b, x + r, y);
         api_buf_puts(b, " ");
-        xy(b, x, y + r * 1.2);
+        api_svg_xy(b, x, y + r * 1.2);
         api_buf_puts(b, " ");
-        xy(b, x - r, y);
+        api_svg_xy(b, x - r, y);
         api_buf_puts(b, "\"");
         break;
     case API_MARKER_CROSS:
     default:
         api_buf_puts(b, "<path d=\"M");
-        xy(b, x - r, y - r);
+        api_svg_xy(b, x - r, y - r);
         api_buf_puts(b, "L");
-        xy(b, x + r, y + r);
+        api_svg_xy(b, x + r, y + r);
         api_buf_puts(b, "M");
-        xy(b, x - r, y + r);
+        api_svg_xy(b, x - r, y + r);
         api_buf_puts(b, "L");
-        xy(b, x + r, y - r);
+        api_svg_xy(b, x + r, y - r);
         api_buf_puts(b, "\"");
         st.fill = NULL;
         st.width = 1.8;
@@ -773,11 +611,11 @@ void api_svg_arrow_px(
     double hw = len * 0.45;
     api_buf *b = &s->buf;
     api_buf_puts(b, "<polygon class=\"arrow\" points=\"");
-    xy(b, x1, y1);
+    api_svg_xy(b, x1, y1);
     api_buf_puts(b, " ");
-    xy(b, bx - hw * dy, by + hw * dx);
+    api_svg_xy(b, bx - hw * dy, by + hw * dx);
     api_buf_puts(b, " ");
-    xy(b, bx + hw * dy, by - hw * dx);
+    api_svg_xy(b, bx + hw * dy, by - hw * dx);
     api_buf_puts(b, "\"");
     style_attrs(b, &(api_style){NULL, 0, NULL, color, 0});
     api_buf_puts(b, "/>\n");
@@ -799,233 +637,4 @@ int api_svg_marker(api_svg *s,
     }
     api_svg_marker_px(s, px, py, m, size, stroke, fill);
     return 1;
-}
-
-void api_svg_text_px(api_svg *s,
-                     double x,
-                     double y,
-                     double size,
-                     api_anchor anchor,
-                     const char *color,
-                     int bold,
-                     double rotate,
-                     const char *text)
-{
-    if (isnan(x) || isnan(y))
-        return;
-    api_buf *b = &s->buf;
-    api_buf_puts(b, "<text x=\"");
-    api_buf_num(b, x);
-    api_buf_puts(b, "\" y=\"");
-    api_buf_num(b, y);
-    api_buf_puts(b, "\" font-size=\"");
-    api_buf_num(b, size);
-    api_buf_puts(b, "\"");
-    if (anchor != API_ANCHOR_START)
-        api_buf_printf(b, " text-anchor=\"%s\"", anchor_name(anchor));
-    if (bold)
-        api_buf_puts(b, " font-weight=\"bold\"");
-    if (rotate != 0) {
-        api_buf_puts(b, " transform=\"rotate(");
-        api_buf_num(b, rotate);
-        api_buf_puts(b, " ");
-        xy(b, x, y);
-        api_buf_puts(b, ")\"");
-    }
-    api_buf_puts(b, " fill=\"");
-    api_buf_xml(b, color ? color : COLOR_TEXT);
-    api_buf_puts(b, "\">");
-    api_buf_xml(b, text);
-    api_buf_puts(b, "</text>\n");
-}
-
-double api_svg_text_width(const char *text, double size)
-{
-    size_t n = 0;
-    for (const unsigned char *p = (const unsigned char *)text; p && *p; p++)
-        if ((*p & 0xC0) != 0x80) /* count code points, not bytes */
-            n++;
-    return 0.58 * size * (double)n;
-}
-
-static int boxes_overlap(const double *a, const double *b)
-{
-    return a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3];
-}
-
-int api_svg_label(api_svg *s,
-                  const api_panel *p,
-                  double x,
-                  double y,
-                  double size,
-                  const char *color,
-                  const char *text)
-{
-    if (isnan(x) || isnan(y))
-        return 0;
-    double w = api_svg_text_width(text, size), h = size;
-    /* Candidate baselines around the point: right/left x above/below, moving further
-     * out in text-height steps. */
-    for (int ring = 0; ring < 4; ring++) {
-        for (int q = 0; q < 4; q++) {
-            int right = q == 0 || q == 1, above = q == 0 || q == 2;
-            double off = 5 + ring * (h + 2);
-            double bx0 = right ? x + 5 : x - 5 - w;
-            double by1 = above ? y - off : y + off + h; /* baseline */
-            double box[4] = {bx0 - 1, by1 - h, bx0 + w + 1, by1 + 3};
-            if (box[0] < p->x0 + 1 || box[2] > p->x0 + p->w - 1 || box[1] < p->y0 + 1 ||
-                box[3] > p->y0 + p->h - 1)
-                continue;
-            int clash = 0;
-            for (size_t i = 0; i < s->n_boxes && !clash; i++)
-                clash = boxes_overlap(box, s->boxes[i]);
-            if (clash)
-                continue;
-            if (ring > 0) { /* pushed away from its point: a leader says whose it is */
-                double lx = right ? box[0] : box[2], ly = above ? box[3] : box[1];
-                api_svg_line_px(s, x, y, lx, ly, "#777777", 0.6, NULL);
-            }
-            api_style halo = {NULL, 0, NULL, "#ffffff", 0.85};
-            api_svg_rect_px(s, box[0], box[1], box[2] - box[0], box[3] - box[1], &halo);
-            api_svg_text_px(s, bx0, by1, size, API_ANCHOR_START, color, 0, 0, text);
-            reserve_box(s, box[0], box[1], box[2], box[3]);
-            return 1;
-        }
-    }
-    return 0;
-}
-
-/* ---- legend --------------------------------------------------------------------------- */
-
-void api_legend_init(api_legend *l)
-{
-    l->n = 0;
-    l->n_more = 0;
-}
-
-/* Copy at most n - 1 bytes of src, cut on a UTF-8 boundary. */
-static void copy_utf8(char *dst, size_t n, const char *src)
-{
-    size_t len = strlen(src);
-    if (len >= n) {
-        len = n - 1;
-        while (len > 0 && ((unsigned char)src[len] & 0xC0) == 0x80)
-            len--;
-    }
-    memcpy(dst, src, len);
-    dst[len] = '\0';
-}
-
-void api_svg_fit_text(char *text, double size, double max_w)
-{
-    if (api_svg_text_width(text, size) <= max_w)
-        return;
-    /* Keep whole code points that fit with the ellipsis (3 bytes, replacing >= 1 byte). */
-    size_t keep = (size_t)(max_w / (0.58 * size));
-    keep = keep > 1 ? keep - 1 : 0;
-    size_t bytes = 0, cps = 0;
-    while (text[bytes] && cps < keep) {
-        bytes++;
-        while (((unsigned char)text[bytes] & 0xC0) == 0x80)
-            bytes++;
-        cps++;
-    }
-    size_t len = strlen(text);
-    if (bytes + 3 > len) { /* the ellipsis must not be longer than what it replaces */
-        while (bytes > 0 && bytes + 3 > len) {
-            bytes--;
-            while (bytes > 0 && ((unsigned char)text[bytes] & 0xC0) == 0x80)
-                bytes--;
-        }
-    }
-    memcpy(text + bytes, "\xE2\x80\xA6", 4);
-}
-
-double api_legend_width(const api_legend *l, double min_w, double max_w)
-{
-    double w = 0;
-    for (size_t i = 0; i < l->n; i++)
-        w = fmax(w, api_svg_text_width(l->e[i].label, 11));
-    w += 50;
-    return w < min_w ? min_w : w > max_w ? max_w : w;
-}
-
-void api_legend_add(
-    api_legend *l, const char *label, const api_style *st, api_marker marker, const char *fill)
-{
-    if (l->n >= API_SVG_LEGEND_MAX) {
-        l->n_more++;
-        return;
-    }
-    api_legend_entry *e = &l->e[l->n++];
-    copy_utf8(e->label, sizeof e->label, label ? label : "");
-    if (st)
-        e->style = *st;
-    else
-        e->style = (api_style){NULL, 0, NULL, NULL, 0};
-    e->marker = marker;
-    e->marker_fill = fill;
-}
-
-double api_svg_legend(api_svg *s, const api_legend *l, double x, double y, double w, double max_h)
-{
-    const double row = 17, pad = 6;
-    size_t n = l->n, more = l->n_more;
-    if (n == 0)
-        return 0;
-    size_t fit = (size_t)((max_h - 2 * pad) / row);
-    if (fit < 1)
-        fit = 1;
-    if (n + (more ? 1 : 0) > fit) {
-        size_t keep = fit > 1 ? fit - 1 : 0;
-        more += n - keep;
-        n = keep;
-    }
-    size_t rows = n + (more ? 1 : 0);
-    double h = 2 * pad + row * (double)rows;
-    api_buf_puts(&s->buf, "<g class=\"legend\">\n");
-    api_style box = {"#bbbbbb", 1, NULL, "#ffffff", 0.92};
-    api_svg_rect_px(s, x, y, w, h, &box);
-    reserve_box(s, x, y, x + w, y + h);
-    double max_text = w - 46;
-    for (size_t i = 0; i < n; i++) {
-        const api_legend_entry *e = &l->e[i];
-        double cy = y + pad + row * (double)i + row / 2;
-        if (e->style.stroke)
-            api_svg_line_px(s, x + 8, cy, x + 34, cy, e->style.stroke,
-                            e->style.width > 0 ? e->style.width : 1.5, e->style.dash);
-        else if (e->style.fill)
-            api_svg_rect_px(s, x + 8, cy - 5, 26, 10, &e->style);
-        if (e->marker != API_MARKER_NONE)
-            api_svg_marker_px(s, x + 21, cy, e->marker, 8,
-                              e->style.stroke ? e->style.stroke : COLOR_TEXT,
-                              e->marker_fill ? e->marker_fill : "#ffffff");
-        char lab[sizeof e->label];
-        copy_utf8(lab, sizeof lab, e->label);
-        api_svg_fit_text(lab, 11, max_text);
-        api_svg_text_px(s, x + 40, cy + 4, 11, API_ANCHOR_START, COLOR_TEXT, 0, 0, lab);
-    }
-    if (more) {
-        char t[48];
-        snprintf(t, sizeof t, "+%zu more", more);
-        double cy = y + pad + row * (double)n + row / 2;
-        api_svg_text_px(s, x + 40, cy + 4, 11, API_ANCHOR_START, "#666666", 0, 0, t);
-    }
-    api_buf_puts(&s->buf, "</g>\n");
-    return h;
-}
-
-void api_axis_damping(api_axis *a, double lo, double hi)
-{
-    const double roundoff = 1e-9, min_span = 0.01;
-    lo = lo > -roundoff ? 0 : lo;
-    hi = hi < roundoff ? 0 : hi;
-    if (hi - lo < min_span) {
-        if (lo < 0 && hi <= 0)
-            lo = hi - min_span;
-        else
-            hi = lo + min_span;
-    }
-    double pad = 0.05 * (hi - lo);
-    api_axis_nice(a, lo < 0 ? lo - pad : 0, hi + pad, 7);
 }
