@@ -251,24 +251,16 @@ core_code api_plot_mode_shape(const api_plot_in *in, char **svg, core_err *err)
             zmax = fmax(zmax, z[i]);
         i++;
     }
-    /* The FE shape between nodes is the cubic Hermite interpolation of the nodal values and
-     * slopes; draw that rather than straight chords (linear where a slope is missing). */
+    /* The FE shape between nodes (api_plot_hermite), rather than straight chords. */
     size_t k = 0;
     for (size_t j = 0; j < n; j++) {
         size_t steps = j + 1 < n ? SUBDIV : 1;
         for (size_t t = 0; t < steps; t++, k++) {
             const double *a0 = q + 8 * j, *a1 = j + 1 < n ? a0 + 8 : a0;
             double h = j + 1 < n ? z[j + 1] - z[j] : 0, u = (double)t / SUBDIV;
-            double h1 = 2 * u * u * u - 3 * u * u + 1, h2 = u * u * u - 2 * u * u + u;
-            double h3 = -2 * u * u * u + 3 * u * u, h4 = u * u * u - u * u;
             double f[4];
-            for (int c = 0; c < 4; c++) {
-                double s0 = a0[4 + c], s1 = a1[4 + c];
-                if (isfinite(s0) && isfinite(s1))
-                    f[c] = h1 * a0[c] + h2 * h * s0 + h3 * a1[c] + h4 * h * s1;
-                else
-                    f[c] = (1 - u) * a0[c] + u * a1[c];
-            }
+            for (int c = 0; c < 4; c++)
+                f[c] = api_plot_hermite(u, h, a0[c], a0[4 + c], a1[c], a1[4 + c]);
             zs[k] = z[j] + u * h;
             xs[k] = f[0];
             ys[k] = f[2];

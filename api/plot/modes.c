@@ -1,6 +1,6 @@
-/* api/plot/modes.c — drawing the plots of modes share (campbell, modal, s-plane): the
- * damping panels' unstable band and the modes of one speed as markers by whirl
- * (api/plot/plots.h). */
+/* api/plot/modes.c — what the plots of modes and shapes share (api/plot/plots.h): the damping
+ * panels' unstable band and the modes of one speed as markers by whirl (campbell, modal,
+ * s-plane), and the element shape between nodes (mode shapes, static deflection). */
 #include <math.h>
 #include <stdio.h>
 
@@ -55,4 +55,13 @@ void api_plot_modes_by_whirl(api_svg *s,
         if (seen[f])
             api_legend_add(lg, names[f], &(api_style){"#222222", 1, NULL, NULL, 0}, mk[f],
                            api_color((api_family)f, 0));
+}
+
+double api_plot_hermite(double u, double h, double y0, double s0, double y1, double s1)
+{
+    if (!isfinite(s0) || !isfinite(s1))
+        return (1 - u) * y0 + u * y1;
+    double h1 = 2 * u * u * u - 3 * u * u + 1, h2 = u * u * u - 2 * u * u + u;
+    double h3 = -2 * u * u * u + 3 * u * u, h4 = u * u * u - u * u;
+    return h1 * y0 + h2 * h * s0 + h3 * y1 + h4 * h * s1;
 }

@@ -133,4 +133,13 @@ void api_plot_modes_by_whirl(api_svg *s,
                              void (*xy)(const cJSON *mode, double *x, double *y),
                              api_legend *lg);
 
+/* ---- the shape of an element (api/plot/modes.c) ------------------------------------------ */
+
+/* A beam element's value at u in [0, 1] of its length h from the values y0, y1 and slopes s0,
+ * s1 at its ends: cubic Hermite interpolation (the Euler-Bernoulli element's shape functions,
+ * MODEL §2; the Timoshenko element's differ by the shear parameter only), so mode shapes and
+ * deflection lines are drawn as curves rather than chords; linear where a slope is not
+ * finite. */
+double api_plot_hermite(double u, double h, double y0, double s0, double y1, double s1);
+
 #endif

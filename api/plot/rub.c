@@ -223,166 +223,217 @@ static void subtitle_of(const api_plot_in *in, const char *what, char *out, size
 
 /* ---- transient ------------------------------------------------------------------------ */
 
-static core_code plot_transient(const api_plot_in *in, const char *plot, char **svg, core_err *err)
+/* What the transient's plots read from its result: the series, the Poincare points, what ran
+ * and the turbine's clearance. */
+typedef struct transient_doc {
+    const cJSON *series, *t, *pts, *ppts;
+    size_t ns;    /* samples of the series */
+    char ran[64]; /* "at 300 rpm" */
+    double clear; /* turbine clearance, m (NAN: none) */
+} transient_doc;
+
+static core_code read_transient(const api_plot_in *in, transient_doc *d, core_err *err)
 {
     const cJSON *res = in->result;
     const cJSON *series = api_json_obj(res, "series"), *po = api_json_obj(res, "poincare");
     if (!series || !po)
         return api_plot_bad_result(err, "series / poincare");
-    const cJSON *t = api_json_arr(series, "t");
-    const cJSON *pts = api_json_arr(series, "points"), *ppts = api_json_arr(po, "points");
-    size_t ns = api_json_len(t);
-    char ran[64];
-    speed_of(res, ran, sizeof ran);
+    d->series = series;
+    d->t = api_json_arr(series, "t");
+    d->pts = api_json_arr(series, "points");
+    d->ppts = api_json_arr(po, "points");
+    d->ns = api_json_len(d->t);
+    speed_of(res, d->ran, sizeof d->ran);
     const cJSON *tu = api_json_obj(res, "turbine");
-    double clear = tu ? api_json_num(tu, "clearance") : NAN;
+    d->clear = tu ? api_json_num(tu, "clearance") : NAN;
+    return CORE_OK;
+}
+
+/* "orbit" (orbit 1) or "poincare" (0): every point's x-y, the clearance circle with the
+ * turbine. */
+static core_code transient_xy(const api_plot_in *in, int orbit, char **svg, core_err *err)
+{
+    transient_doc d;
+    if (read_transient(in, &d, err) != CORE_OK)
+        return CORE_E_INVALID;
+    const cJSON *pts = d.pts, *ppts = d.ppts;
+    const char *ran = d.ran;
+    double clear = d.clear;
     char title[160], sub[256], xt[64], yt[64];
     xy_plot pl = {0};
     core_code rc = CORE_OK;
     size_t k = 0;
     const cJSON *e;
-    if (strcmp(plot, "orbit") == 0 || strcmp(plot, "poincare") == 0) {
-        int orbit = plot[0] == 'o';
-        const cJSON *list = orbit ? pts : ppts;
-        cJSON_ArrayForEach(e, list)
-        {
-            const cJSON *x = api_json_arr(e, "x"), *y = api_json_arr(e, "y");
-            size_t n = api_json_len(x);
-            const char *name = api_json_str(e, "name");
-            xy_series *s = xy_add(&pl, name ? name : "point", n, api_color(API_FAMILY_SERIES, k++),
-                                  orbit, orbit ? API_MARKER_NONE : API_MARKER_CIRCLE, 3.0);
-            if (!s)
-                break;
-            api_json_fill(x, n, s->x);
-            api_json_fill(y, n, s->y);
-        }
-        double f = 1;
-        double cm = isfinite(clear) ? clear : 0;
-        const char *pre = xy_scale(&pl, 0, cm, &f);
-        for (size_t j = 0; j < pl.n; j++)
-            for (size_t i = 0; i < pl.s[j].n; i++)
-                pl.s[j].y[i] *= f;
-        snprintf(xt, sizeof xt, "x (%sm)", pre);
-        snprintf(yt, sizeof yt, "y (%sm)", pre);
-        snprintf(title, sizeof title, "%s %s", orbit ? "Orbits" : "Poincar\xC3\xA9 map", ran);
-        subtitle_of(in,
-                    orbit ? "last revolutions of the run"
-                          : "at the unbalance phase, 2\xCF\x80 per revolution",
-                    sub, sizeof sub);
-        /* the clearance circle belongs to the turbine: drawn when the turbine is shown */
-        int has_turb = 0;
-        cJSON_ArrayForEach(e, list)
-        {
-            const char *name = api_json_str(e, "name");
-            has_turb |= name && strcmp(name, "turbine") == 0;
-        }
-        rc = xy_render(&pl, title, sub, xt, yt, 1, has_turb && isfinite(clear) ? clear * f : 0, svg,
-                       err);
-    } else if (strcmp(plot, "phase") == 0) {
-        const cJSON *p0 = pts ? pts->child : NULL;
-        if (!p0) {
-            rc = api_plot_bad_result(err, "series points");
-            goto done;
-        }
-        const cJSON *x = api_json_arr(p0, "x"), *v = api_json_arr(p0, "vx");
-        const char *name = api_json_str(p0, "name");
+    const cJSON *list = orbit ? pts : ppts;
+    cJSON_ArrayForEach(e, list)
+    {
+        const cJSON *x = api_json_arr(e, "x"), *y = api_json_arr(e, "y");
         size_t n = api_json_len(x);
-        xy_series *s =
-            xy_add(&pl, "trajectory", n, api_color(API_FAMILY_SERIES, 0), 1, API_MARKER_NONE, 0);
-        const cJSON *pp0 = ppts ? ppts->child : NULL;
-        size_t np = pp0 ? api_json_len(api_json_arr(pp0, "x")) : 0;
-        xy_series *s2 =
-            xy_add(&pl, "Poincar\xC3\xA9 points", np, "#d62728", 0, API_MARKER_CIRCLE, 4.0);
-        if (!s || !s2) {
-            rc = core_err_set(err, CORE_E_NOMEM, "plot", "out of memory");
-            goto done;
-        }
+        const char *name = api_json_str(e, "name");
+        xy_series *s = xy_add(&pl, name ? name : "point", n, api_color(API_FAMILY_SERIES, k++),
+                              orbit, orbit ? API_MARKER_NONE : API_MARKER_CIRCLE, 3.0);
+        if (!s)
+            break;
         api_json_fill(x, n, s->x);
-        api_json_fill(v, n, s->y);
-        if (pp0) {
-            api_json_fill(api_json_arr(pp0, "x"), np, s2->x);
-            api_json_fill(api_json_arr(pp0, "vx"), np, s2->y);
-        }
-        double fx = 1, fv = 1;
-        const char *px = xy_scale(&pl, 0, 0, &fx);
-        const char *pv = xy_scale(&pl, 1, 0, &fv);
-        snprintf(xt, sizeof xt, "x (%sm)", px);
-        snprintf(yt, sizeof yt, "x\xE2\x80\xB2 (%sm/s)", pv);
-        snprintf(title, sizeof title, "Phase portrait of %.60s %s", name ? name : "point", ran);
-        subtitle_of(in, "x\xE2\x80\xB2 from the samples by central differences", sub, sizeof sub);
-        rc = xy_render(&pl, title, sub, xt, yt, 0, 0, svg, err);
-    } else { /* time-series: two panels */
-        double *tt = core_malloc((ns ? ns : 1) * sizeof *tt);
-        double *fc = core_malloc((ns ? ns : 1) * sizeof *fc);
-        if (!tt || !fc) {
-            core_free(tt);
-            core_free(fc);
-            rc = core_err_set(err, CORE_E_NOMEM, "plot", "out of memory");
-            goto done;
-        }
-        api_json_fill(t, ns, tt);
-        api_json_fill(api_json_arr(series, "contact_force"), ns, fc);
-        cJSON_ArrayForEach(e, pts)
-        {
-            const char *name = api_json_str(e, "name");
-            char lab[72];
-            snprintf(lab, sizeof lab, "%.60s x", name ? name : "point");
-            xy_series *s =
-                xy_add(&pl, lab, ns, api_color(API_FAMILY_SERIES, k++), 1, API_MARKER_NONE, 0);
-            if (!s)
-                break;
-            memcpy(s->x, tt, ns * sizeof *tt);
-            api_json_fill(api_json_arr(e, "x"), ns, s->y);
-        }
-        double f = 1;
-        const char *pre = xy_scale(&pl, 1, 0, &f);
-        api_legend lg;
-        xy_legend(&lg, &pl);
-        double lw = api_legend_width(&lg, 110, 190);
-        double W = API_SVG_WIDTH - R_X0 - 16 - lw - 6, H = (API_SVG_HEIGHT - R_Y0 - 90) / 2;
-        api_panel p1 = {.x0 = R_X0, .y0 = R_Y0, .w = W, .h = H};
-        api_panel p2 = {.x0 = R_X0, .y0 = R_Y0 + H + 40, .w = W, .h = H};
-        double lo, hi, flo = INFINITY, fhi = -INFINITY;
-        xy_range(&pl, 0, &lo, &hi);
-        if (ns)
-            lo = tt[0], hi = tt[ns - 1];
-        api_axis_nice(&p1.x, lo, hi, 7);
-        p1.x.lo = lo;
-        p1.x.hi = hi > lo ? hi : lo + 1;
-        p2.x = p1.x;
-        double ylo, yhi;
-        xy_range(&pl, 1, &ylo, &yhi);
-        api_axis_nice(&p1.y, ylo, yhi, 5);
-        for (size_t i = 0; i < ns; i++)
-            if (isfinite(fc[i])) {
-                flo = fmin(flo, fc[i]);
-                fhi = fmax(fhi, fc[i]);
-            }
-        double ff = 1;
-        const char *fpre = "";
-        if (fhi > 0)
-            api_si_prefix(fhi, &ff, &fpre);
-        for (size_t i = 0; i < ns; i++)
-            fc[i] *= ff;
-        api_axis_nice(&p2.y, 0, fhi > 0 ? fhi * ff : 1, 4);
-        snprintf(title, sizeof title, "Time series %s", ran);
-        subtitle_of(in, "displacements (top) and contact force (bottom)", sub, sizeof sub);
-        snprintf(yt, sizeof yt, "x (%sm)", pre);
-        api_svg s;
-        api_svg_begin(&s, API_SVG_WIDTH, API_SVG_HEIGHT, title, sub);
-        api_svg_axes(&s, &p1, NULL, yt);
-        xy_draw(&s, &p1, &pl, "displacement");
-        snprintf(yt, sizeof yt, "contact force (%sN)", fpre);
-        api_svg_axes(&s, &p2, "time (s)", yt);
-        api_svg_clip_begin(&s, &p2, "contact-force", NULL, NULL);
-        api_style st = {"#b03030", 1.6, NULL, NULL, 0};
-        api_svg_polyline(&s, &p2, ns, tt, fc, &st, 0);
-        api_svg_group_end(&s);
-        api_svg_legend(&s, &lg, API_SVG_WIDTH - 6 - lw, R_Y0, lw, H);
-        rc = api_svg_end(&s, svg, err);
+        api_json_fill(y, n, s->y);
+    }
+    double f = 1;
+    double cm = isfinite(clear) ? clear : 0;
+    const char *pre = xy_scale(&pl, 0, cm, &f);
+    for (size_t j = 0; j < pl.n; j++)
+        for (size_t i = 0; i < pl.s[j].n; i++)
+            pl.s[j].y[i] *= f;
+    snprintf(xt, sizeof xt, "x (%sm)", pre);
+    snprintf(yt, sizeof yt, "y (%sm)", pre);
+    snprintf(title, sizeof title, "%s %s", orbit ? "Orbits" : "Poincar\xC3\xA9 map", ran);
+    subtitle_of(in,
+                orbit ? "last revolutions of the run"
+                      : "at the unbalance phase, 2\xCF\x80 per revolution",
+                sub, sizeof sub);
+    /* the clearance circle belongs to the turbine: drawn when the turbine is shown */
+    int has_turb = 0;
+    cJSON_ArrayForEach(e, list)
+    {
+        const char *name = api_json_str(e, "name");
+        has_turb |= name && strcmp(name, "turbine") == 0;
+    }
+    rc = xy_render(&pl, title, sub, xt, yt, 1, has_turb && isfinite(clear) ? clear * f : 0, svg,
+                   err);
+    xy_free(&pl);
+    return rc;
+}
+
+/* "phase": x' against x of the first point, its Poincare points marked. */
+static core_code transient_phase(const api_plot_in *in, char **svg, core_err *err)
+{
+    transient_doc d;
+    if (read_transient(in, &d, err) != CORE_OK)
+        return CORE_E_INVALID;
+    const cJSON *pts = d.pts, *ppts = d.ppts;
+    const char *ran = d.ran;
+    char title[160], sub[256], xt[64], yt[64];
+    xy_plot pl = {0};
+    core_code rc = CORE_OK;
+    const cJSON *p0 = pts ? pts->child : NULL;
+    if (!p0) {
+        rc = api_plot_bad_result(err, "series points");
+        goto done;
+    }
+    const cJSON *x = api_json_arr(p0, "x"), *v = api_json_arr(p0, "vx");
+    const char *name = api_json_str(p0, "name");
+    size_t n = api_json_len(x);
+    xy_series *s =
+        xy_add(&pl, "trajectory", n, api_color(API_FAMILY_SERIES, 0), 1, API_MARKER_NONE, 0);
+    const cJSON *pp0 = ppts ? ppts->child : NULL;
+    size_t np = pp0 ? api_json_len(api_json_arr(pp0, "x")) : 0;
+    xy_series *s2 = xy_add(&pl, "Poincar\xC3\xA9 points", np, "#d62728", 0, API_MARKER_CIRCLE, 4.0);
+    if (!s || !s2) {
+        rc = core_err_set(err, CORE_E_NOMEM, "plot", "out of memory");
+        goto done;
+    }
+    api_json_fill(x, n, s->x);
+    api_json_fill(v, n, s->y);
+    if (pp0) {
+        api_json_fill(api_json_arr(pp0, "x"), np, s2->x);
+        api_json_fill(api_json_arr(pp0, "vx"), np, s2->y);
+    }
+    double fx = 1, fv = 1;
+    const char *px = xy_scale(&pl, 0, 0, &fx);
+    const char *pv = xy_scale(&pl, 1, 0, &fv);
+    snprintf(xt, sizeof xt, "x (%sm)", px);
+    snprintf(yt, sizeof yt, "x\xE2\x80\xB2 (%sm/s)", pv);
+    snprintf(title, sizeof title, "Phase portrait of %.60s %s", name ? name : "point", ran);
+    subtitle_of(in, "x\xE2\x80\xB2 from the samples by central differences", sub, sizeof sub);
+    rc = xy_render(&pl, title, sub, xt, yt, 0, 0, svg, err);
+done:
+    xy_free(&pl);
+    return rc;
+}
+
+/* "time-series": two panels, the points' x (top) and the contact force (bottom). */
+static core_code transient_series(const api_plot_in *in, char **svg, core_err *err)
+{
+    transient_doc d;
+    if (read_transient(in, &d, err) != CORE_OK)
+        return CORE_E_INVALID;
+    const cJSON *series = d.series, *t = d.t, *pts = d.pts;
+    size_t ns = d.ns;
+    const char *ran = d.ran;
+    char title[160], sub[256], yt[64];
+    xy_plot pl = {0};
+    core_code rc = CORE_OK;
+    size_t k = 0;
+    const cJSON *e;
+    double *tt = core_malloc((ns ? ns : 1) * sizeof *tt);
+    double *fc = core_malloc((ns ? ns : 1) * sizeof *fc);
+    if (!tt || !fc) {
         core_free(tt);
         core_free(fc);
+        rc = core_err_set(err, CORE_E_NOMEM, "plot", "out of memory");
+        goto done;
     }
+    api_json_fill(t, ns, tt);
+    api_json_fill(api_json_arr(series, "contact_force"), ns, fc);
+    cJSON_ArrayForEach(e, pts)
+    {
+        const char *name = api_json_str(e, "name");
+        char lab[72];
+        snprintf(lab, sizeof lab, "%.60s x", name ? name : "point");
+        xy_series *s =
+            xy_add(&pl, lab, ns, api_color(API_FAMILY_SERIES, k++), 1, API_MARKER_NONE, 0);
+        if (!s)
+            break;
+        memcpy(s->x, tt, ns * sizeof *tt);
+        api_json_fill(api_json_arr(e, "x"), ns, s->y);
+    }
+    double f = 1;
+    const char *pre = xy_scale(&pl, 1, 0, &f);
+    api_legend lg;
+    xy_legend(&lg, &pl);
+    double lw = api_legend_width(&lg, 110, 190);
+    double W = API_SVG_WIDTH - R_X0 - 16 - lw - 6, H = (API_SVG_HEIGHT - R_Y0 - 90) / 2;
+    api_panel p1 = {.x0 = R_X0, .y0 = R_Y0, .w = W, .h = H};
+    api_panel p2 = {.x0 = R_X0, .y0 = R_Y0 + H + 40, .w = W, .h = H};
+    double lo, hi, flo = INFINITY, fhi = -INFINITY;
+    xy_range(&pl, 0, &lo, &hi);
+    if (ns)
+        lo = tt[0], hi = tt[ns - 1];
+    api_axis_nice(&p1.x, lo, hi, 7);
+    p1.x.lo = lo;
+    p1.x.hi = hi > lo ? hi : lo + 1;
+    p2.x = p1.x;
+    double ylo, yhi;
+    xy_range(&pl, 1, &ylo, &yhi);
+    api_axis_nice(&p1.y, ylo, yhi, 5);
+    for (size_t i = 0; i < ns; i++)
+        if (isfinite(fc[i])) {
+            flo = fmin(flo, fc[i]);
+            fhi = fmax(fhi, fc[i]);
+        }
+    double ff = 1;
+    const char *fpre = "";
+    if (fhi > 0)
+        api_si_prefix(fhi, &ff, &fpre);
+    for (size_t i = 0; i < ns; i++)
+        fc[i] *= ff;
+    api_axis_nice(&p2.y, 0, fhi > 0 ? fhi * ff : 1, 4);
+    snprintf(title, sizeof title, "Time series %s", ran);
+    subtitle_of(in, "displacements (top) and contact force (bottom)", sub, sizeof sub);
+    snprintf(yt, sizeof yt, "x (%sm)", pre);
+    api_svg s;
+    api_svg_begin(&s, API_SVG_WIDTH, API_SVG_HEIGHT, title, sub);
+    api_svg_axes(&s, &p1, NULL, yt);
+    xy_draw(&s, &p1, &pl, "displacement");
+    snprintf(yt, sizeof yt, "contact force (%sN)", fpre);
+    api_svg_axes(&s, &p2, "time (s)", yt);
+    api_svg_clip_begin(&s, &p2, "contact-force", NULL, NULL);
+    api_style st = {"#b03030", 1.6, NULL, NULL, 0};
+    api_svg_polyline(&s, &p2, ns, tt, fc, &st, 0);
+    api_svg_group_end(&s);
+    api_svg_legend(&s, &lg, API_SVG_WIDTH - 6 - lw, R_Y0, lw, H);
+    rc = api_svg_end(&s, svg, err);
+    core_free(tt);
+    core_free(fc);
 done:
     xy_free(&pl);
     return rc;
@@ -515,28 +566,27 @@ done:
     return rc;
 }
 
-/* The transient's and the bifurcation's plots share their readers: one function each, told
- * the plot by name. */
 core_code api_plot_orbit(const api_plot_in *in, char **svg, core_err *err)
 {
-    return plot_transient(in, "orbit", svg, err);
-}
-
-core_code api_plot_time_series(const api_plot_in *in, char **svg, core_err *err)
-{
-    return plot_transient(in, "time-series", svg, err);
+    return transient_xy(in, 1, svg, err);
 }
 
 core_code api_plot_poincare(const api_plot_in *in, char **svg, core_err *err)
 {
-    return plot_transient(in, "poincare", svg, err);
+    return transient_xy(in, 0, svg, err);
 }
 
 core_code api_plot_phase(const api_plot_in *in, char **svg, core_err *err)
 {
-    return plot_transient(in, "phase", svg, err);
+    return transient_phase(in, svg, err);
 }
 
+core_code api_plot_time_series(const api_plot_in *in, char **svg, core_err *err)
+{
+    return transient_series(in, svg, err);
+}
+
+/* The bifurcation's two plots share their reader: told the plot by name. */
 core_code api_plot_bifurcation(const api_plot_in *in, char **svg, core_err *err)
 {
     return plot_bifurcation(in, "bifurcation", svg, err);

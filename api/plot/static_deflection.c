@@ -21,6 +21,74 @@
 #define S_SUB  12 /* drawn points per element */
 #define S_BORE 4.0
 
+/* The deflection line between the nodes (n, at z[i], q: x, y, x', y' per node), the element's
+ * shape (api_plot_hermite); S_SUB points per element into zs, xs, ys ((n - 1) S_SUB + 1
+ * each). Returns the largest |x|, |y| drawn. */
+static double
+deflection_line(size_t n, const double *z, const double *q, double *zs, double *xs, double *ys)
+{
+    double dmax = 0;
+    size_t k = 0;
+    for (size_t j = 0; j < n; j++) {
+        size_t steps = j + 1 < n ? S_SUB : 1;
+        for (size_t t = 0; t < steps; t++, k++) {
+            const double *a0 = q + 4 * j, *a1 = j + 1 < n ? a0 + 4 : a0;
+            double h = j + 1 < n ? z[j + 1] - z[j] : 0, u = (double)t / S_SUB;
+            double f[2];
+            for (int c = 0; c < 2; c++)
+                f[c] = api_plot_hermite(u, h, a0[c], a0[2 + c], a1[c], a1[2 + c]);
+            zs[k] = z[j] + u * h;
+            xs[k] = f[0];
+            ys[k] = f[1];
+            if (isfinite(f[0]))
+                dmax = fmax(dmax, fabs(f[0]));
+            if (isfinite(f[1]))
+                dmax = fmax(dmax, fabs(f[1]));
+        }
+    }
+    return dmax;
+}
+
+/* The eccentricities always; the unit's name before them, shortened to what fits. */
+static void subtitle(const cJSON *res, const char *unit_name, char *sub, size_t n)
+{
+    const cJSON *ecc = cJSON_GetObjectItemCaseSensitive(res, "eccentricity");
+    char et[160], uname[128];
+    snprintf(et, sizeof et, "air-gap eccentricity hub %.3g, rim top %.3g, rim bottom %.3g",
+             api_json_num(ecc, "hub"), api_json_num(ecc, "rim_top"),
+             api_json_num(ecc, "rim_bottom"));
+    snprintf(uname, sizeof uname, "%s", unit_name);
+    double room =
+        API_SVG_WIDTH - 40 - api_svg_text_width(et, 11) - api_svg_text_width(" \xC2\xB7 ", 11);
+    if (uname[0] && room > 60)
+        api_svg_fit_text(uname, 11, room);
+    else
+        uname[0] = '\0';
+    snprintf(sub, n, "%s%s%s", uname, uname[0] ? " \xC2\xB7 " : "", et);
+}
+
+/* The bearings at their z on the panel's left edge, each with its load. */
+static void draw_bearings(api_svg *s, const api_panel *p, const cJSON *bl)
+{
+    const cJSON *e;
+    api_svg_group_begin(s, "bearings");
+    cJSON_ArrayForEach(e, bl)
+    {
+        double bz = api_json_num(e, "z");
+        if (!isfinite(bz))
+            continue;
+        double py = api_panel_py(p, bz);
+        api_svg_marker_px(s, p->x0 + 8, py, API_MARKER_TRIANGLE, 9, "#2f6f2f", "#2f6f2f");
+        char lab[96];
+        const char *nm = api_json_str(e, "name");
+        snprintf(lab, sizeof lab, "%s: %.4g kN", nm ? nm : "bearing",
+                 api_json_num(e, "magnitude") / 1e3);
+        api_svg_fit_text(lab, 10, p->w / 2);
+        api_svg_text_px(s, p->x0 + 16, py + 4, 10, API_ANCHOR_START, "#2f6f2f", 0, 0, lab);
+    }
+    api_svg_group_end(s);
+}
+
 core_code api_plot_static_deflection(const api_plot_in *in, char **svg, core_err *err)
 {
     const cJSON *res = in->result;
@@ -35,7 +103,7 @@ core_code api_plot_static_deflection(const api_plot_in *in, char **svg, core_err
     double *z = v, *q = v + n; /* q: x, y, x', y' per node */
     double *zs = v + 5 * n, *xs = zs + ns, *ys = xs + ns;
     size_t i = 0;
-    double zmax = 0, dmax = 0;
+    double zmax = 0;
     const cJSON *e;
     cJSON_ArrayForEach(e, nodes)
     {
@@ -48,30 +116,8 @@ core_code api_plot_static_deflection(const api_plot_in *in, char **svg, core_err
             zmax = fmax(zmax, z[i]);
         i++;
     }
-    size_t k = 0;
-    for (size_t j = 0; j < n; j++) {
-        size_t steps = j + 1 < n ? S_SUB : 1;
-        for (size_t t = 0; t < steps; t++, k++) {
-            const double *a0 = q + 4 * j, *a1 = j + 1 < n ? a0 + 4 : a0;
-            double h = j + 1 < n ? z[j + 1] - z[j] : 0, u = (double)t / S_SUB;
-            double h1 = 2 * u * u * u - 3 * u * u + 1, h2 = u * u * u - 2 * u * u + u;
-            double h3 = -2 * u * u * u + 3 * u * u, h4 = u * u * u - u * u;
-            double f[2];
-            for (int c = 0; c < 2; c++) {
-                double s0 = a0[2 + c], s1 = a1[2 + c];
-                f[c] = isfinite(s0) && isfinite(s1)
-                           ? h1 * a0[c] + h2 * h * s0 + h3 * a1[c] + h4 * h * s1
-                           : (1 - u) * a0[c] + u * a1[c];
-            }
-            zs[k] = z[j] + u * h;
-            xs[k] = f[0];
-            ys[k] = f[1];
-            if (isfinite(f[0]))
-                dmax = fmax(dmax, fabs(f[0]));
-            if (isfinite(f[1]))
-                dmax = fmax(dmax, fabs(f[1]));
-        }
-    }
+    double dmax = deflection_line(n, z, q, zs, xs, ys);
+    size_t k;
     /* generator rim and stator */
     const cJSON *g = cJSON_GetObjectItemCaseSensitive(res, "generator");
     const cJSON *se = cJSON_GetObjectItemCaseSensitive(g, "stator_eccentricity");
@@ -107,20 +153,7 @@ core_code api_plot_static_deflection(const api_plot_in *in, char **svg, core_err
     else
         snprintf(title, sizeof title,
                  "No stationary point at %.4g rpm: state at load factor %.4g (fold)", speed, lam);
-    /* the eccentricities always; the unit's name before them, shortened to what fits */
-    const cJSON *ecc = cJSON_GetObjectItemCaseSensitive(res, "eccentricity");
-    char et[160], uname[128];
-    snprintf(et, sizeof et, "air-gap eccentricity hub %.3g, rim top %.3g, rim bottom %.3g",
-             api_json_num(ecc, "hub"), api_json_num(ecc, "rim_top"),
-             api_json_num(ecc, "rim_bottom"));
-    snprintf(uname, sizeof uname, "%s", in->unit->name);
-    double room =
-        API_SVG_WIDTH - 40 - api_svg_text_width(et, 11) - api_svg_text_width(" \xC2\xB7 ", 11);
-    if (uname[0] && room > 60)
-        api_svg_fit_text(uname, 11, room);
-    else
-        uname[0] = '\0';
-    snprintf(sub, sizeof sub, "%s%s%s", uname, uname[0] ? " \xC2\xB7 " : "", et);
+    subtitle(res, in->unit->name, sub, sizeof sub);
     snprintf(xt, sizeof xt, "lateral displacement (%sm)", pre);
 
     api_legend lg;
@@ -183,23 +216,7 @@ core_code api_plot_static_deflection(const api_plot_in *in, char **svg, core_err
                            "#ffffff");
     api_svg_group_end(&s);
 
-    api_svg_group_begin(&s, "bearings");
-    const cJSON *bl = api_json_arr(res, "bearing_loads");
-    cJSON_ArrayForEach(e, bl)
-    {
-        double bz = api_json_num(e, "z");
-        if (!isfinite(bz))
-            continue;
-        double py = api_panel_py(&p, bz);
-        api_svg_marker_px(&s, p.x0 + 8, py, API_MARKER_TRIANGLE, 9, "#2f6f2f", "#2f6f2f");
-        char lab[96];
-        const char *nm = api_json_str(e, "name");
-        snprintf(lab, sizeof lab, "%s: %.4g kN", nm ? nm : "bearing",
-                 api_json_num(e, "magnitude") / 1e3);
-        api_svg_fit_text(lab, 10, p.w / 2);
-        api_svg_text_px(&s, p.x0 + 16, py + 4, 10, API_ANCHOR_START, "#2f6f2f", 0, 0, lab);
-    }
-    api_svg_group_end(&s);
+    draw_bearings(&s, &p, api_json_arr(res, "bearing_loads"));
     if (has_gen && !bore && isfinite(gap) && gap > 0) {
         char note[96];
         snprintf(note, sizeof note, "air gap %.4g mm: the stator bore is off scale", gap * 1e3);
