@@ -69,6 +69,9 @@ circle(api_svg *s, const api_panel *p, double cx, double cy, double r, const api
     api_svg_polyline(s, p, 97, x, y, st, 0);
 }
 
+/* One renderer, long on purpose (one drawing read top to bottom — read the geometry and
+ * equilibrium, title, bush or pads, journal, load arrow — whose steps share the scaled data, axes
+ * and panel; split further they would pass a dozen locals around) */
 core_code api_plot_bearing_layout(const api_plot_in *in, char **svg, core_err *err)
 {
     *svg = NULL;

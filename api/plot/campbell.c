@@ -288,6 +288,9 @@ static void x_axis_speed(api_axis *a, const cb_data *d)
                   isfinite(d->speed_hi) ? d->speed_hi : 1, 7);
 }
 
+/* One renderer, long on purpose (one drawing read top to bottom — read, axes, excitation lines,
+ * modes, crossings, legend — whose steps share the scaled data, axes and panel; split further they
+ * would pass a dozen locals around) */
 core_code api_plot_campbell(const api_plot_in *in, char **svg, core_err *err)
 {
     cb_data d;

@@ -25,6 +25,9 @@ static void out_label(const cJSON *o, char *lab, size_t n)
     snprintf(lab, n, "%.50s %s", at ? at : "?", dir ? dir : "?");
 }
 
+/* One renderer, long on purpose (one drawing read top to bottom — read the outputs, then the
+ * Nyquist panel or the two Bode panels — whose steps share the scaled data, axes and panel; split
+ * further they would pass a dozen locals around) */
 static core_code frf(const api_plot_in *in, int nyquist, char **svg, core_err *err)
 {
     *svg = NULL;

@@ -93,6 +93,9 @@ splane_begin(api_svg *s, api_panel *p, const api_plot_unit *u, const char *title
     stability_boundary(s, p);
 }
 
+/* One renderer, long on purpose (one drawing read top to bottom — read, scale, roots coloured by
+ * speed, colour bar — whose steps share the scaled data, axes and panel; split further they would
+ * pass a dozen locals around) */
 core_code api_plot_campbell_splane(const api_plot_in *in, char **svg, core_err *err)
 {
     const cJSON *speeds = api_json_arr(in->result, "speed_rpm");

@@ -89,6 +89,9 @@ static void draw_bearings(api_svg *s, const api_panel *p, const cJSON *bl)
     api_svg_group_end(s);
 }
 
+/* One renderer, long on purpose (one drawing read top to bottom — read the nodes, scale, rim and
+ * stator, deflection, bearings, legend — whose steps share the scaled data, axes and panel; split
+ * further they would pass a dozen locals around) */
 core_code api_plot_static_deflection(const api_plot_in *in, char **svg, core_err *err)
 {
     const cJSON *res = in->result;

@@ -242,13 +242,44 @@ static void minmax(const double *v, size_t n, double *lo, double *hi)
     }
 }
 
+/* The colour bar of the margin max Re(lambda) at (lx, by): neg .. 0 .. pos, the stable ramp
+ * below the boundary line, the unstable one above. */
+static void margin_bar(api_svg *s, double lx, double by, double neg, double pos)
+{
+    double bh = 150, bw = 18;
+    api_svg_text_px(s, lx, by - 8, 10.5, API_ANCHOR_START, "#333333", 0, 0,
+                    "max Re(\xCE\xBB) (rad/s)");
+    for (int t = 0; t < 30; t++) {
+        double f = 1.0 - (t + 0.5) / 30.0; /* top = most unstable */
+        char col[8];
+        if (f >= 0.5)
+            ramp(col, M_UNSTABLE_RGB, (f - 0.5) * 2);
+        else
+            ramp(col, M_STABLE_RGB, (0.5 - f) * 2);
+        api_style cs = {NULL, 0, NULL, col, 0};
+        api_svg_rect_px(s, lx, by + bh * t / 30.0, bw, bh / 30.0 + 0.3, &cs);
+    }
+    api_style frame = {"#555555", 0.8, NULL, NULL, 0};
+    api_svg_rect_px(s, lx, by, bw, bh, &frame);
+    char tl[48];
+    snprintf(tl, sizeof tl, "%.3g", pos);
+    api_svg_text_px(s, lx + bw + 5, by + 4, 10, API_ANCHOR_START, "#333333", 0, 0, tl);
+    api_svg_text_px(s, lx + bw + 5, by + bh / 2 + 4, 10, API_ANCHOR_START, "#333333", 0, 0, "0");
+    snprintf(tl, sizeof tl, "%.3g", neg);
+    api_svg_text_px(s, lx + bw + 5, by + bh + 4, 10, API_ANCHOR_START, "#333333", 0, 0, tl);
+    api_svg_line_px(s, lx - 3, by + bh / 2, lx + bw + 3, by + bh / 2, M_BOUNDARY, 1.6, NULL);
+}
+
+/* One renderer, long on purpose (one drawing read top to bottom — read the grid, legend, cells,
+ * boundary, colour bar — whose steps share the scaled data, axes and panel; split further they
+ * would pass a dozen locals around) */
 core_code api_plot_stability_map(const api_plot_in *in, char **svg, core_err *err)
 {
     grid g;
     core_code rc = read_grid(in->result, &g, err);
     if (rc != CORE_OK)
         return rc;
-    if (!g.name1[0]) { /* api_sweep_plot_offered says no */
+    if (!g.name1[0]) { /* api_plot_sweep_has_map says no */
         free_grid(&g);
         return core_err_set(err, CORE_E_INVALID, "plot",
                             "a one-parameter sweep has no stability map: see its sweep-lines");
@@ -358,29 +389,7 @@ core_code api_plot_stability_map(const api_plot_in *in, char **svg, core_err *er
     api_svg_group_end(&s);
     double lx = p.x0 + p.w + 14;
     double used = api_svg_legend(&s, &lg, lx, p.y0, lw, 200);
-    /* colour bar of the margin */
-    double by = p.y0 + used + 28, bh = 150, bw = 18;
-    api_svg_text_px(&s, lx, by - 8, 10.5, API_ANCHOR_START, "#333333", 0, 0,
-                    "max Re(\xCE\xBB) (rad/s)");
-    for (int t = 0; t < 30; t++) {
-        double f = 1.0 - (t + 0.5) / 30.0; /* top = most unstable */
-        char col[8];
-        if (f >= 0.5)
-            ramp(col, M_UNSTABLE_RGB, (f - 0.5) * 2);
-        else
-            ramp(col, M_STABLE_RGB, (0.5 - f) * 2);
-        api_style cs = {NULL, 0, NULL, col, 0};
-        api_svg_rect_px(&s, lx, by + bh * t / 30.0, bw, bh / 30.0 + 0.3, &cs);
-    }
-    api_style frame = {"#555555", 0.8, NULL, NULL, 0};
-    api_svg_rect_px(&s, lx, by, bw, bh, &frame);
-    char tl[48];
-    snprintf(tl, sizeof tl, "%.3g", pos);
-    api_svg_text_px(&s, lx + bw + 5, by + 4, 10, API_ANCHOR_START, "#333333", 0, 0, tl);
-    api_svg_text_px(&s, lx + bw + 5, by + bh / 2 + 4, 10, API_ANCHOR_START, "#333333", 0, 0, "0");
-    snprintf(tl, sizeof tl, "%.3g", neg);
-    api_svg_text_px(&s, lx + bw + 5, by + bh + 4, 10, API_ANCHOR_START, "#333333", 0, 0, tl);
-    api_svg_line_px(&s, lx - 3, by + bh / 2, lx + bw + 3, by + bh / 2, M_BOUNDARY, 1.6, NULL);
+    margin_bar(&s, lx, p.y0 + used + 28, neg, pos);
     rc = api_svg_end(&s, svg, err);
     core_free(st);
     core_free(mr);
@@ -390,6 +399,51 @@ core_code api_plot_stability_map(const api_plot_in *in, char **svg, core_err *er
 
 #define L_MAX_ROWS 6 /* lines drawn for a two-parameter result (rows spread evenly) */
 
+/* The top panel of the sweep lines: the margin max Re(lambda) of every row drawn against the
+ * first parameter, the unstable side shaded, crosses where a static point has none. */
+static void margin_panel(api_svg *s,
+                         api_panel *pm,
+                         const grid *g,
+                         const size_t *rows,
+                         size_t n_rows,
+                         const double *mr,
+                         const int *stv,
+                         const api_style *row_style)
+{
+    size_t n = g->n0;
+    api_svg_axes(s, pm, NULL, "max Re(\xCE\xBB) (rad/s)");
+    /* unstable is above zero here: a light red band there and an emphasised zero line */
+    double yz = api_panel_py(pm, 0.0);
+    if (yz > pm->y0) {
+        api_style band = {NULL, 0, NULL, "#f6d5d0", 0.6};
+        api_svg_rect_px(s, pm->x0, pm->y0, pm->w, yz - pm->y0, &band);
+        api_svg_text_px(s, pm->x0 + 6, pm->y0 + 13, 10, API_ANCHOR_START, "#b03030", 0, 0,
+                        "unstable (Re \xCE\xBB > 0)");
+    }
+    api_svg_line_px(s, pm->x0, yz, pm->x0 + pm->w, yz, "#333333", 1.4, NULL);
+    size_t n_nostat = 0;
+    api_svg_clip_begin(s, pm, "margin", NULL, NULL);
+    for (size_t r = 0; r < n_rows; r++) {
+        const double *row = mr + n * rows[r];
+        api_svg_polyline(s, pm, n, g->v0, row, &row_style[r], 0);
+        for (size_t i = 0; i < n; i++)
+            if (stv[i + n * rows[r]] == 2) { /* no stationary point: a cross on the zero line */
+                api_svg_marker(s, pm, g->v0[i], 0.0, API_MARKER_CROSS, 7, "#b03030", NULL);
+                n_nostat++;
+            }
+    }
+    api_svg_group_end(s);
+    if (n_nostat) {
+        char note[96];
+        snprintf(note, sizeof note, "\xC3\x97 no stationary point (%zu)", n_nostat);
+        api_svg_text_px(s, pm->x0 + pm->w - 6, pm->y0 + 13, 10, API_ANCHOR_END, "#b03030", 0, 0,
+                        note);
+    }
+}
+
+/* One renderer, long on purpose (one drawing read top to bottom — read the rows, scale, margin,
+ * frequency and displacement panels — whose steps share the scaled data, axes and panel; split
+ * further they would pass a dozen locals around) */
 core_code api_plot_sweep_lines(const api_plot_in *in, char **svg, core_err *err)
 {
     grid g;
@@ -482,34 +536,7 @@ core_code api_plot_sweep_lines(const api_plot_in *in, char **svg, core_err *err)
     api_svg_fit_text(title, 15, API_SVG_WIDTH - 40);
     api_svg s;
     api_svg_begin(&s, API_SVG_WIDTH, API_SVG_HEIGHT + 140, title, in->unit->name);
-    api_svg_axes(&s, &pm, NULL, "max Re(\xCE\xBB) (rad/s)");
-    /* unstable is above zero here: a light red band there and an emphasised zero line */
-    double yz = api_panel_py(&pm, 0.0);
-    if (yz > pm.y0) {
-        api_style band = {NULL, 0, NULL, "#f6d5d0", 0.6};
-        api_svg_rect_px(&s, pm.x0, pm.y0, pm.w, yz - pm.y0, &band);
-        api_svg_text_px(&s, pm.x0 + 6, pm.y0 + 13, 10, API_ANCHOR_START, "#b03030", 0, 0,
-                        "unstable (Re \xCE\xBB > 0)");
-    }
-    api_svg_line_px(&s, pm.x0, yz, pm.x0 + pm.w, yz, "#333333", 1.4, NULL);
-    size_t n_nostat = 0;
-    api_svg_clip_begin(&s, &pm, "margin", NULL, NULL);
-    for (size_t r = 0; r < n_rows; r++) {
-        const double *row = mr + n * rows[r];
-        api_svg_polyline(&s, &pm, n, g.v0, row, &row_style[r], 0);
-        for (size_t i = 0; i < n; i++)
-            if (stv[i + n * rows[r]] == 2) { /* no stationary point: a cross on the zero line */
-                api_svg_marker(&s, &pm, g.v0[i], 0.0, API_MARKER_CROSS, 7, "#b03030", NULL);
-                n_nostat++;
-            }
-    }
-    api_svg_group_end(&s);
-    if (n_nostat) {
-        char note[96];
-        snprintf(note, sizeof note, "\xC3\x97 no stationary point (%zu)", n_nostat);
-        api_svg_text_px(&s, pm.x0 + pm.w - 6, pm.y0 + 13, 10, API_ANCHOR_END, "#b03030", 0, 0,
-                        note);
-    }
+    margin_panel(&s, &pm, &g, rows, n_rows, mr, stv, row_style);
     api_svg_axes(&s, &pf, panels == 2 ? g.label0 : NULL,
                  nf_drawn == 1 && nf > 1 ? "lowest frequency (Hz)" : "frequency (Hz)");
     api_svg_clip_begin(&s, &pf, "frequencies", NULL, NULL);
