@@ -18,6 +18,7 @@
 #include "api/plot/plots.h"
 #include "api/plot/read.h"
 #include "api/plot/svg.h"
+#include "api/units.h"
 #include "core/const.h"
 #include "core/mem.h"
 
@@ -312,7 +313,7 @@ core_code api_plot_campbell(const api_plot_in *in, char **svg, core_err *err)
     for (size_t o = 0; o < d.n_orders; o++)
         kmax = fmax(kmax, d.orders[o]);
     if (isfinite(in->opts->fmax_hz)) {
-        ymax = in->opts->fmax_hz * 60;
+        ymax = api_hz_to_rpm(in->opts->fmax_hz);
         api_axis_nice(&p.y, 0, ymax, 7);
         p.y.hi = ymax; /* exactly what was asked for */
     } else {
@@ -320,11 +321,11 @@ core_code api_plot_campbell(const api_plot_in *in, char **svg, core_err *err)
                (isfinite(d.speed_hi) && d.speed_hi > 0 ? d.speed_hi : 0);
         for (size_t i = 0; i < d.n_crit; i++)
             if (isfinite(d.crit[CB_CRIT * i + 3]))
-                ymax = fmax(ymax, d.crit[CB_CRIT * i + 3] * 60 * 1.04);
+                ymax = fmax(ymax, api_hz_to_rpm(d.crit[CB_CRIT * i + 3]) * 1.04);
         if (ymax <= 0) /* no speed above 0: the modes set the range */
             for (size_t i = 0; i < d.n_modes * d.n_speeds; i++)
                 if (isfinite(d.freq[i]))
-                    ymax = fmax(ymax, d.freq[i] * 60 * 1.04);
+                    ymax = fmax(ymax, api_hz_to_rpm(d.freq[i]) * 1.04);
         api_axis_nice(&p.y, 0, ymax > 0 ? ymax : 1, 7);
     }
     /* modes entirely above the axis: said in the subtitle (with how to see them) and in
@@ -334,7 +335,7 @@ core_code api_plot_campbell(const api_plot_in *in, char **svg, core_err *err)
         double lo = INFINITY;
         for (size_t i = 0; i < d.n_speeds; i++)
             if (isfinite(d.freq[m * ns + i]))
-                lo = fmin(lo, d.freq[m * ns + i] * 60);
+                lo = fmin(lo, api_hz_to_rpm(d.freq[m * ns + i]));
         above[m] = isfinite(lo) && lo > p.y.hi;
         n_above += above[m];
     }
@@ -397,7 +398,7 @@ core_code api_plot_campbell(const api_plot_in *in, char **svg, core_err *err)
         char idx[24];
         snprintf(idx, sizeof idx, "%d", d.index[m]);
         for (size_t i = 0; i < d.n_speeds; i++)
-            y[i] = d.freq[m * ns + i] * 60;
+            y[i] = api_hz_to_rpm(d.freq[m * ns + i]);
         api_svg_clip_begin(&s, &p, "mode", "mode", idx);
         draw_runs(&s, &p, &d, m, d.speed, y, 2, 0);
         api_svg_group_end(&s);
@@ -411,8 +412,9 @@ core_code api_plot_campbell(const api_plot_in *in, char **svg, core_err *err)
         const double *c = d.crit + CB_CRIT * i;
         api_svg_group_begin(&s, c[5] != 0 ? "critical-speed critically-damped" : "critical-speed");
         const char *fill = c[5] != 0 ? "#ffffff" : api_color((api_family)(int)c[4], 0);
-        if (api_svg_marker(&s, &p, c[2], c[3] * 60, API_MARKER_DIAMOND, 10, "#111111", fill)) {
-            double px = api_panel_px(&p, c[2]), py = api_panel_py(&p, c[3] * 60);
+        if (api_svg_marker(&s, &p, c[2], api_hz_to_rpm(c[3]), API_MARKER_DIAMOND, 10, "#111111",
+                           fill)) {
+            double px = api_panel_px(&p, c[2]), py = api_panel_py(&p, api_hz_to_rpm(c[3]));
             api_svg_reserve(&s, px - 4, py - 4, px + 4, py + 4);
         }
         api_svg_group_end(&s);
@@ -420,7 +422,7 @@ core_code api_plot_campbell(const api_plot_in *in, char **svg, core_err *err)
     api_svg_group_begin(&s, "critical-labels");
     for (size_t i = 0; i < d.n_crit; i++) {
         const double *c = d.crit + CB_CRIT * i;
-        double px = api_panel_px(&p, c[2]), py = api_panel_py(&p, c[3] * 60);
+        double px = api_panel_px(&p, c[2]), py = api_panel_py(&p, api_hz_to_rpm(c[3]));
         char lab[40];
         snprintf(lab, sizeof lab, "%.4g rpm", c[2]);
         api_svg_label(&s, &p, px, py, 10, "#111111", lab);
