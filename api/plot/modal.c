@@ -17,8 +17,9 @@
 
 #include "api/buf.h"
 #include "api/plot/plots.h"
+#include "api/plot/read.h"
 #include "api/plot/svg.h"
-#include "api/units.h"
+#include "core/const.h"
 #include "core/mem.h"
 
 #define M_X0   80.0
@@ -250,24 +251,16 @@ core_code api_plot_mode_shape(const api_plot_in *in, char **svg, core_err *err)
             zmax = fmax(zmax, z[i]);
         i++;
     }
-    /* The FE shape between nodes is the cubic Hermite interpolation of the nodal values and
-     * slopes; draw that rather than straight chords (linear where a slope is missing). */
+    /* The FE shape between nodes (api_plot_hermite), rather than straight chords. */
     size_t k = 0;
     for (size_t j = 0; j < n; j++) {
         size_t steps = j + 1 < n ? SUBDIV : 1;
         for (size_t t = 0; t < steps; t++, k++) {
             const double *a0 = q + 8 * j, *a1 = j + 1 < n ? a0 + 8 : a0;
             double h = j + 1 < n ? z[j + 1] - z[j] : 0, u = (double)t / SUBDIV;
-            double h1 = 2 * u * u * u - 3 * u * u + 1, h2 = u * u * u - 2 * u * u + u;
-            double h3 = -2 * u * u * u + 3 * u * u, h4 = u * u * u - u * u;
             double f[4];
-            for (int c = 0; c < 4; c++) {
-                double s0 = a0[4 + c], s1 = a1[4 + c];
-                if (isfinite(s0) && isfinite(s1))
-                    f[c] = h1 * a0[c] + h2 * h * s0 + h3 * a1[c] + h4 * h * s1;
-                else
-                    f[c] = (1 - u) * a0[c] + u * a1[c];
-            }
+            for (int c = 0; c < 4; c++)
+                f[c] = api_plot_hermite(u, h, a0[c], a0[4 + c], a1[c], a1[4 + c]);
             zs[k] = z[j] + u * h;
             xs[k] = f[0];
             ys[k] = f[2];
@@ -387,13 +380,6 @@ core_code api_plot_modal_locus(const api_plot_in *in, char **svg, core_err *err)
 
 /* ---- CSV ------------------------------------------------------------------------------ */
 
-static void cell(api_buf *b, double v)
-{
-    api_buf_puts(b, ",");
-    if (isfinite(v))
-        api_buf_exact(b, v);
-}
-
 core_code api_csv_modal(const cJSON *res, char **csv, core_err *err)
 {
     const cJSON *modes = api_json_arr(res, "modes");
@@ -409,15 +395,15 @@ core_code api_csv_modal(const cJSON *res, char **csv, core_err *err)
     {
         if (isfinite(speed))
             api_buf_exact(&b, speed);
-        cell(&b, api_json_num(e, "index"));
-        cell(&b, api_json_num(e, "freq_hz"));
-        cell(&b, api_json_num(e, "freq_rpm"));
-        cell(&b, api_json_num(e, "natural_freq_hz"));
-        cell(&b, api_json_num(e, "damping_ratio"));
-        cell(&b, api_json_num(e, "log_decrement"));
+        api_csv_cell(&b, api_json_num(e, "index"));
+        api_csv_cell(&b, api_json_num(e, "freq_hz"));
+        api_csv_cell(&b, api_json_num(e, "freq_rpm"));
+        api_csv_cell(&b, api_json_num(e, "natural_freq_hz"));
+        api_csv_cell(&b, api_json_num(e, "damping_ratio"));
+        api_csv_cell(&b, api_json_num(e, "log_decrement"));
         api_buf_puts(&b, ",");
         api_buf_csv(&b, api_json_str(e, "whirl"));
-        cell(&b, api_json_num(e, "whirl_ratio"));
+        api_csv_cell(&b, api_json_num(e, "whirl_ratio"));
         api_buf_puts(&b, "\r\n");
     }
     return api_buf_take(&b, csv, "csv", err);
@@ -509,7 +495,7 @@ core_code api_plot_mode_orbits(const api_plot_in *in, char **svg, core_err *err)
             continue;
         int fwd = a[1] * a[2] - a[0] * a[3] > 0;
         for (int t = 0; t <= ORB_PTS; t++) {
-            double th = 2 * API_PI * t / ORB_PTS;
+            double th = 2 * CORE_PI * t / ORB_PTS;
             double x = sc * (a[0] * cos(th) - a[1] * sin(th));
             double y = sc * (a[2] * cos(th) - a[3] * sin(th));
             ox[t] = x + ORB_KX * y;
