@@ -26,7 +26,11 @@
  * the argument principle on det P(lambda) = +-prod of a band LU's pivots (zband_lu_arg; real
  * coefficients: the upper half circle gives half the winding), so a root the Krylov space missed
  * shows as a count mismatch and is searched again (a block of 2, a larger basis) instead of leaving
- * a silent gap.
+ * a silent gap. The determinant is divided by every found root and by the other Ritz values
+ * outside the circle (approximations of the roots beyond; a factor without a zero inside leaves
+ * the winding number as it is), which flattens its phase so that 5 samples typically suffice.
+ * Only the roots that can end up inside the circle are converged to 1e-13 (the 2 want nearest
+ * sigma); the few beyond them only show the gap the circle is placed in (LOOSE_TOL).
  *
  * No warm start across speeds: each solve starts from the same pseudo-random vector, so its
  * result depends on (model, speed, modes) only and a Campbell sweep is bit-identical however
@@ -71,7 +75,13 @@ extern void dgemm_(const char *ta,
                    const int *ldc);
 
 #define BLOCK 2 /* Krylov block size (file comment) */
-#define PI    3.14159265358979323846
+/* Ritz residual (relative to |theta|) of the converged roots beyond the tight ones
+ * (krylov_schur): enough to place a circle in a 1e-3 relative gap of the moduli. */
+#define LOOSE_TOL 1e-8
+/* Roots sought beyond the 2 want of the wanted modes: the ones that show the gap the count's
+ * circle lies in (core_eigb_roots). */
+#define NEV_EXTRA 4
+#define PI        3.14159265358979323846
 
 struct core_eigb_ws {
     size_t n, kd, ld, ldlu, N; /* N = 2 n: the first-order state */
@@ -93,9 +103,16 @@ struct core_eigb_ws {
     uint64_t rng;
     /* results: roots and displacement vectors (original DOF order) */
     size_t cap, n_roots;
+    size_t n_tight; /* the first n_tight of lam by |lambda - sigma| are converged to the tight
+                       tolerance, the others to LOOSE_TOL (krylov_schur) */
     double complex *lam;
     double complex *vec; /* cap x n */
     double *res;
+    /* the other Ritz values of the last run (not converged, or not wanted): approximations of
+     * the roots beyond the converged ones, divided out of the count where they lie outside its
+     * circle (count_roots) */
+    size_t n_far, n_div;
+    double complex *far; /* mcap */
     double radius;
     int exhausted; /* the last Krylov-Schur run met theta ~ 0: every finite root is in */
     size_t blk;    /* block size of the current run: 1, or BLOCK after a count found a root
@@ -115,6 +132,7 @@ void core_eigb_ws_destroy(core_eigb_ws *ws)
 {
     if (!ws)
         return;
+    core_free(ws->far);
     core_free(ws->res);
     core_free(ws->vec);
     core_free(ws->lam);
@@ -161,6 +179,7 @@ static int ks_alloc(core_eigb_ws *ws, size_t mcap)
     core_free(ws->lam);
     core_free(ws->vec);
     core_free(ws->res);
+    core_free(ws->far);
     ws->mcap = mcap;
     ws->cap = mcap;
     ws->ldwork = 8 * mb + mb * mb;
@@ -180,8 +199,9 @@ static int ks_alloc(core_eigb_ws *ws, size_t mcap)
     ws->lam = core_malloc(mcap * sizeof *ws->lam);
     ws->vec = core_malloc(mcap * ws->n * sizeof *ws->vec);
     ws->res = core_malloc(mcap * sizeof *ws->res);
+    ws->far = core_malloc(mcap * sizeof *ws->far);
     return ws->V && ws->W && ws->H && ws->S && ws->Q && ws->wr && ws->wi && ws->Y && ws->h &&
-           ws->dwork && ws->iwork && ws->sel && ws->lam && ws->vec && ws->res;
+           ws->dwork && ws->iwork && ws->sel && ws->lam && ws->vec && ws->res && ws->far;
 }
 
 core_eigb_ws *core_eigb_ws_create(const core_model *model, core_err *err)
@@ -367,6 +387,12 @@ static void random_orth(core_eigb_ws *ws, size_t k, double *w)
     }
 }
 
+static int cmp_abs(const void *pa, const void *pb)
+{
+    double a = *(const double *)pa, b = *(const double *)pb;
+    return (a > b) - (a < b);
+}
+
 /* Largest-|theta| ordering of the real Schur form's eigenvalues: keep[] marks the p largest
  * (a complex pair counts as two and is kept whole). Returns the number marked. */
 static size_t mark_largest(size_t m, const double *wr, const double *wi, size_t p, lapack_int *sel)
@@ -400,7 +426,8 @@ static size_t mark_largest(size_t m, const double *wr, const double *wi, size_t 
 /* Krylov–Schur for the nev largest |theta| of OP with m expanded vectors at most; on
  * CORE_OK, ws->lam / ws->vec / ws->n_roots hold the converged roots lambda = sigma + 1/theta
  * (both members of a complex pair), vectors only for Im lambda >= 0. */
-static core_code krylov_schur(core_eigb_ws *ws, size_t nev, size_t m, double tol, core_err *err)
+static core_code
+krylov_schur(core_eigb_ws *ws, size_t nev, size_t ntight, size_t m, double tol, core_err *err)
 {
     static const char fn[] = "core_eig_modes (banded)";
     size_t N = ws->N, mb = ws->mcap + BLOCK; /* H's leading dimension */
@@ -483,6 +510,19 @@ static core_code krylov_schur(core_eigb_ws *ws, size_t nev, size_t m, double tol
         if (info != 0)
             return core_err_set(err, CORE_E_INTERNAL, fn, "dtrevc failed (info %d)", (int)info);
         /* Ritz residuals |B Q y| / |y| with B = H[m:m+B, 0:m] */
+        /* the ntight largest |theta| to tol, the others of the nev to LOOSE_TOL: they only have
+         * to place the count's circle in a gap beyond the tight ones (core_eigb_roots), and the
+         * count checks that placement. Both members of a pair share |theta|. */
+        double th_tight = 0;
+        {
+            double *ths = ws->res; /* scratch */
+            size_t nt = 0;
+            for (size_t j = 0; j < p; j++)
+                if (ws->sel[j])
+                    ths[nt++] = hypot(ws->wr[j], ws->wi[j]);
+            qsort(ths, nt, sizeof *ths, cmp_abs);
+            th_tight = ws->exhausted || ntight >= nt ? 0 : ths[nt - ntight];
+        }
         size_t nconv = 0;
         double *QB = ws->dwork; /* bs x p: B Q[:, 0:p] */
         for (size_t j = 0; j < p; j++)
@@ -519,7 +559,7 @@ static core_code krylov_schur(core_eigb_ws *ws, size_t nev, size_t m, double tol
                      dot(p, ws->Y + (c + 1) * p, ws->Y + (c + 1) * p);
             }
             double th = hypot(ws->wr[j], ws->wi[j]);
-            if (sqrt(r2) <= tol * th * sqrt(y2))
+            if (sqrt(r2) <= (th >= th_tight ? tol : LOOSE_TOL) * th * sqrt(y2))
                 nconv++;
             else
                 all = 0;
@@ -534,12 +574,14 @@ static core_code krylov_schur(core_eigb_ws *ws, size_t nev, size_t m, double tol
             dgemm_("N", "N", &im, &ip, &ip, &d1, ws->Q, &im, ws->Y, &ip, &d0, Z, &im);
             double *X = ws->W;
             dgemm_("N", "N", &in, &ip, &im, &d1, V, &iN, Z, &im, &d0, X, &in);
-            size_t r = 0;
+            size_t r = 0, nt = 0;
             for (size_t j = 0; j < p; j++) {
                 if (!ws->sel[j])
                     continue;
                 double complex th = ws->wr[j] + I * ws->wi[j];
                 ws->lam[r] = ws->sigma + 1.0 / th;
+                if (hypot(ws->wr[j], ws->wi[j]) >= th_tight)
+                    nt++;
                 double complex *v = ws->vec + r * ws->n;
                 size_t c = ws->wi[j] >= 0 ? j : j - 1;
                 double sgn = ws->wi[j] >= 0 ? 1 : -1; /* conj for the second of a pair */
@@ -552,6 +594,13 @@ static core_code krylov_schur(core_eigb_ws *ws, size_t nev, size_t m, double tol
                 r++;
             }
             ws->n_roots = r;
+            ws->n_tight = nt;
+            /* the other Ritz values (the count's divisors outside its circle); theta ~ 0 is an
+             * infinite root */
+            ws->n_far = 0;
+            for (size_t j = 0; j < m; j++)
+                if ((j >= p || !ws->sel[j]) && hypot(ws->wr[j], ws->wi[j]) > 1e-9 * thmax)
+                    ws->far[ws->n_far++] = ws->sigma + 1.0 / (ws->wr[j] + I * ws->wi[j]);
             return CORE_OK;
         }
         /* restart: keep the leading p Schur vectors */
@@ -659,6 +708,8 @@ static int arg_det(core_eigb_ws *ws, double complex lam, double *arg)
     double known = 0;
     for (size_t j = 0; j < ws->n_roots; j++)
         known += carg(lam - ws->lam[j]);
+    for (size_t j = 0; j < ws->n_div; j++)
+        known += carg(lam - ws->far[j]);
     size_t n = ws->n, kd = ws->kd, ld = ws->ld, ldlu = ws->ldlu;
     for (size_t j = 0; j < n; j++) {
         double complex *dst = ws->zlu + j * ldlu;
@@ -695,7 +746,14 @@ static double wrap(double a)
  * not clean (a root on the circle, an unresolved phase step). */
 static long count_roots(core_eigb_ws *ws, double c0, double R, size_t found_inside)
 {
-    enum { MAX_DEPTH = 16, STACK = 64, COARSE = 12 };
+    enum { MAX_DEPTH = 16, STACK = 64, COARSE = 4 };
+    /* the other Ritz values well outside the circle: dividing g by them leaves its winding
+     * number unchanged (no zero or pole inside) and flattens its phase, so that 4 coarse
+     * steps stay below pi / 4 on the bench's meshes (12 steps and ~6 bisections without) */
+    ws->n_div = 0;
+    for (size_t j = 0; j < ws->n_far; j++)
+        if (cabs(ws->far[j] - c0) > 1.1 * R)
+            ws->far[ws->n_div++] = ws->far[j];
     double total = 0;
     double t0 = 0, a0;
     if (arg_det(ws, c0 + R, &a0) != 0)
@@ -745,12 +803,6 @@ static long count_roots(core_eigb_ws *ws, double c0, double R, size_t found_insi
 }
 
 /* ---- the solve ----------------------------------------------------------------------------- */
-
-static int cmp_abs(const void *pa, const void *pb)
-{
-    double a = *(const double *)pa, b = *(const double *)pb;
-    return (a > b) - (a < b);
-}
 
 double core_eigb_residual(core_eigb_ws *ws, double complex lam, const double complex *x)
 {
@@ -814,7 +866,7 @@ core_code core_eigb_roots(const core_model *model,
     ws->rng = 0x9E3779B97F4A7C15ULL;
     ws->blk = 1;
     size_t N = ws->N;
-    size_t nev = 2 * want + 4;
+    size_t nev = 2 * want + NEV_EXTRA;
     size_t nev_cap = 12 * want + 40;
     if (nev_cap > N - 2)
         nev_cap = N - 2;
@@ -825,12 +877,14 @@ core_code core_eigb_roots(const core_model *model,
         int last = nev >= nev_cap;
         if (last)
             nev = nev_cap;
-        size_t m = 2 * nev + 8;
+        /* enough that the tight roots converge without a restart on the bench's meshes
+         * (2 nev + 8 before the loose tolerance) */
+        size_t m = nev + nev * 3 / 4 + 3;
         if (m > N)
             m = N;
         if (m > ws->mcap && !ks_alloc(ws, m + 16 < N ? m + 16 : N))
             return core_err_set(err, CORE_E_NOMEM, fn, "out of memory for the Krylov basis");
-        rc = krylov_schur(ws, nev, m, 1e-13, err);
+        rc = krylov_schur(ws, nev, last ? nev : nev - NEV_EXTRA, m, 1e-13, err);
         if (rc != CORE_OK)
             return rc;
         /* the verified disk: a gap in the converged moduli (both members of a pair share one) */
@@ -844,10 +898,14 @@ core_code core_eigb_roots(const core_model *model,
         double R = 0, wcut = 0, best_gap = -1;
         size_t inside = 0, good = 0;
         for (size_t q = nr > 1 ? nr - 1 : 0; q > 0; q--) {
+            if (q > ws->n_tight)
+                continue; /* a loosely converged root would be inside */
             double gap = (mods[q] - mods[q - 1]) / mods[q];
             if (!(gap > 1e-3))
                 continue;
-            double Rq = 0.5 * (mods[q] + mods[q - 1]);
+            /* nearer the inner root than the outer: the found roots are divided out of the
+             * count's determinant, the phase left is from roots beyond, and it grows with R^2 */
+            double Rq = mods[q - 1] + 0.3 * (mods[q] - mods[q - 1]);
             double wq = ws->exhausted ? Rq : Rq * sqrt(1 - CORE_EIGB_ZETA_C * CORE_EIGB_ZETA_C);
             size_t gq = 0;
             for (size_t i = 0; i < nr; i++) {
