@@ -254,22 +254,27 @@ core_code api_job_create(const char *unit_json,
 
 /* Mesh size against what the analysis stores (api/limits.h): dense n_dof^2 storage up to
  * API_MAX_DENSE_NODES; modal and campbell on the banded solver (auto or banded), the
- * unbalance response and frf (band LU, core/frf.h) up to API_MAX_NODES, and a Campbell
+ * unbalance response and frf (band LU, core/frf.h), static, the reduction and the reduced
+ * transient and bifurcation (band storage beyond core/reduce.h's CORE_REDUCE_DENSE_MAX_DOF:
+ * only the reduction step sees the full matrices) up to API_MAX_NODES, and a Campbell
  * sweep's shape store up to API_MAX_CAMPBELL_BYTES. req may be NULL (measurement and
  * calibration analyses: dense). */
 static core_code check_mesh_size(const api_job *job, const api_request *req, api_report *rep)
 {
     size_t nodes = core_model_n_nodes(job->model), n_dof = core_model_n_dof(job->model);
-    int banded = req && (((req->type == API_ANALYSIS_MODAL || req->type == API_ANALYSIS_CAMPBELL) &&
-                          req->solver != CORE_EIG_DENSE) ||
-                         req->type == API_ANALYSIS_UNBALANCE_RESPONSE ||
-                         req->type == API_ANALYSIS_FRF || req->type == API_ANALYSIS_STATIC);
+    int banded =
+        req && (((req->type == API_ANALYSIS_MODAL || req->type == API_ANALYSIS_CAMPBELL) &&
+                 req->solver != CORE_EIG_DENSE) ||
+                req->type == API_ANALYSIS_UNBALANCE_RESPONSE || req->type == API_ANALYSIS_FRF ||
+                req->type == API_ANALYSIS_STATIC || req->type == API_ANALYSIS_REDUCTION ||
+                ((req->type == API_ANALYSIS_TRANSIENT || req->type == API_ANALYSIS_BIFURCATION) &&
+                 req->rub && req->rub->reduced));
     if (nodes > API_MAX_DENSE_NODES && !banded)
         return api_report_add(rep, CORE_E_LIMIT, "/shaft/sections",
                               "the mesh has %zu nodes; this analysis stores dense matrices and "
-                              "allows at most %d (API_MAX_DENSE_NODES); modal and campbell with "
-                              "\"solver\": \"auto\" or \"banded\", unbalance_response, "
-                              "frf and static allow %d",
+                              "allows at most %d (API_MAX_DENSE_NODES); modal, campbell (not "
+                              "\"dense\"), unbalance_response, reduction, \"model\": "
+                              "\"reduced\" transient and bifurcation, frf and static allow %d",
                               nodes, API_MAX_DENSE_NODES, API_MAX_NODES);
     if (req && req->type == API_ANALYSIS_CAMPBELL &&
         (double)req->n_speeds * (double)(req->n_modes + 4) * (double)n_dof * 16.0 >

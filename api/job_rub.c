@@ -166,27 +166,15 @@ static core_code compute_reduction(const core_model *model,
                                    core_reduce **out,
                                    core_err *err)
 {
-    size_t n = core_model_n_dof(model);
-    core_code rc = CORE_OK;
-    double *M = core_malloc(n * n * sizeof *M), *K = core_malloc(n * n * sizeof *K);
-    *out = NULL;
-    if (!M || !K) {
-        rc = core_err_set(err, CORE_E_NOMEM, "reduction", "out of memory");
-        goto done;
-    }
-    rc = core_model_assemble(model, omega, M, NULL, NULL, K, err);
+    /* dense M, K up to CORE_REDUCE_DENSE_MAX_DOF, band storage beyond (core/reduce.h) */
+    core_code rc = core_reduce_create(core_model_n_dof(model), mask, out, err);
     if (rc == CORE_OK)
-        rc = core_reduce_create(n, mask, out, err);
-    if (rc == CORE_OK)
-        rc = core_reduce_compute(*out, M, K, red->method,
-                                 red->method == CORE_REDUCE_GUYAN ? 1 : red->iterations, err);
-done:
+        rc = core_reduce_compute_auto(*out, model, omega, red->method,
+                                      red->method == CORE_REDUCE_GUYAN ? 1 : red->iterations, err);
     if (rc != CORE_OK) {
         core_reduce_destroy(*out);
         *out = NULL;
     }
-    core_free(M);
-    core_free(K);
     return rc;
 }
 
@@ -470,24 +458,25 @@ static core_code run_reduction(
     core_reduce *rd = NULL;
     core_eig_ws *ws = NULL, *wsr = NULL;
     core_modes *mf = NULL, *mr = NULL;
-    double *scratch = NULL, *Mr = NULL, *Cr = NULL, *Gr = NULL, *Kr = NULL;
+    double *Mr = NULL, *Cr = NULL, *Gr = NULL, *Kr = NULL;
     core_code rc =
         compute_reduction(job->an_model, job->mask, &job->r->red, req->omegas[0], &rd, err);
     if (rc != CORE_OK)
         goto done;
-    ws = core_eig_ws_create(job->an_model, err);
+    /* the full model's modes: the banded solver where the reduction is banded */
+    ws = core_eig_ws_create_solver(
+        job->an_model, n > CORE_REDUCE_DENSE_MAX_DOF ? CORE_EIG_AUTO : CORE_EIG_DENSE, err);
     wsr = core_eig_ws_create_n(nm, err);
     size_t nm_shaft = 0; /* masters ascend: the shaft's come first, supports after */
     for (size_t j = 0; j < nm; j++)
         nm_shaft += job->master[j] < core_model_n_shaft_dof(job->an_model);
     mf = core_modes_create(n, core_model_n_nodes(job->an_model), job->cap, err);
     mr = core_modes_create(nm, nm_shaft / CORE_DOF_PER_NODE, job->cap, err);
-    scratch = core_malloc(n * n * sizeof *scratch);
     Mr = core_malloc(nm * nm * sizeof *Mr);
     Cr = core_malloc(nm * nm * sizeof *Cr);
     Gr = core_malloc(nm * nm * sizeof *Gr);
     Kr = core_malloc(nm * nm * sizeof *Kr);
-    if (!ws || !wsr || !mf || !mr || !scratch || !Mr || !Cr || !Gr || !Kr) {
+    if (!ws || !wsr || !mf || !mr || !Mr || !Cr || !Gr || !Kr) {
         rc = err && err->code ? err->code
                               : core_err_set(err, CORE_E_NOMEM, "reduction", "out of memory");
         goto done;
@@ -500,7 +489,7 @@ static core_code run_reduction(
         double w = req->omegas[i];
         rc = core_eig_modes(job->an_model, w, ws, mf, err);
         if (rc == CORE_OK)
-            rc = core_reduce_assemble(rd, job->an_model, w, scratch, Mr, Cr, Gr, Kr, err);
+            rc = core_reduce_assemble(rd, job->an_model, w, NULL, Mr, Cr, Gr, Kr, err);
         if (rc == CORE_OK)
             rc = core_eig_modes_matrices(nm, Mr, Cr, Gr, Kr, w, wsr, mr, err);
         if (rc != CORE_OK)
@@ -516,7 +505,6 @@ done:
     core_free(Gr);
     core_free(Cr);
     core_free(Mr);
-    core_free(scratch);
     core_modes_destroy(mr);
     core_modes_destroy(mf);
     core_eig_ws_destroy(wsr);

@@ -23,17 +23,24 @@
  * at 2052 DOFs in make bench, ~3 ms at 8448, so API_MAX_FRF_FREQUENCIES stay well under a
  * minute; supports do not widen its band);
  * static beyond 1024 DOFs factors its band tangent by dgbtrf per Newton iteration
- * (core/static.h CORE_STATIC_DENSE_MAX_DOF, O(n kd) memory). */
+ * (core/static.h CORE_STATIC_DENSE_MAX_DOF, O(n kd) memory); the reduction (Guyan / IRS) and
+ * the transient and bifurcation on the reduced model factor K_ii by dgbtrf and reduce every
+ * matrix by band products beyond 1024 DOFs (core/reduce.h CORE_REDUCE_DENSE_MAX_DOF): T is
+ * n_dof x n_master doubles, 1.6 MiB for 24 masters at 8448 DOFs. */
 #define API_MAX_NODES 2112
 
-/* Nodes of a model for every analysis with dense n_dof x n_dof storage (reduction,
- * transient, bifurcation, sweeps, measurement analyses, modal and campbell with "solver":
- * "dense"): n_dof = 4 * nodes = 1024; one dense real n_dof^2 matrix is
+/* Nodes of a model for every analysis with dense n_dof x n_dof storage (transient and
+ * bifurcation on the full model, sweeps, measurement analyses, modal and campbell with
+ * "solver": "dense"): n_dof = 4 * nodes = 1024; one dense real n_dof^2 matrix is
  * 8 MiB, the first-order pencil (2 n_dof)^2 is 32 MiB per matrix, and dggev with A, B, VR and
  * work needs ~4 of them: ~130 MiB per job. The cost is cubic in the mesh (O(n^3) eigen- and
  * linear solves), so the cap stays (api/job.c refuses larger meshes with 422 at
  * /shaft/sections naming it). core's AUTO fallback to dense (CORE_EIG_FALLBACK_MAX_DOF) is the
- * same size. */
+ * same size. The full-model transient integrates every DOF explicitly: its right-hand side is
+ * dense (n_dof^2 per evaluation) and its stable step falls with the highest mode, ~ the
+ * element length squared, so its cost is super-linear too; the reduction and the reduced
+ * transient and bifurcation keep only the n_master system and take API_MAX_NODES (band
+ * storage beyond core/reduce.h's CORE_REDUCE_DENSE_MAX_DOF). */
 #define API_MAX_DENSE_NODES 256
 
 /* A Campbell sweep keeps every speed's modes with shapes: speeds x (modes + 4) x n_dof

@@ -33,6 +33,7 @@ struct core_reduce {
     size_t *inv;          /* n: band row -> DOF */
     double *mb, *kb, *ab; /* ldb x n */
     double *kssb;         /* ldlu x ns */
+    double *scr;          /* n x n, core_reduce_assemble's own dense scratch (scratch NULL) */
 };
 
 const char *core_reduce_method_name(core_reduce_method m)
@@ -55,6 +56,7 @@ void core_reduce_destroy(core_reduce *rd)
 {
     if (!rd)
         return;
+    core_free(rd->scr);
     core_free(rd->kssb);
     core_free(rd->ab);
     core_free(rd->kb);
@@ -531,6 +533,11 @@ core_code core_reduce_assemble(core_reduce *rd,
                                core_err *err)
 {
     double *const out[4] = {Mr, Cr, Gr, Kr};
+    if (!scratch && rd->n <= CORE_REDUCE_DENSE_MAX_DOF && !rd->scr &&
+        !(rd->scr = core_malloc(rd->n * rd->n * sizeof *rd->scr)))
+        return core_err_set(err, CORE_E_NOMEM, __func__, "out of memory");
+    if (!scratch && rd->n <= CORE_REDUCE_DENSE_MAX_DOF)
+        scratch = rd->scr;
     return assemble_impl(rd, model, omega, scratch, out, __func__, err);
 }
 
@@ -545,6 +552,29 @@ core_code core_reduce_assemble_band(core_reduce *rd,
 {
     double *const out[4] = {Mr, Cr, Gr, Kr};
     return assemble_impl(rd, model, omega, NULL, out, __func__, err);
+}
+
+core_code core_reduce_compute_auto(core_reduce *rd,
+                                   const core_model *model,
+                                   double omega,
+                                   core_reduce_method method,
+                                   int iterations,
+                                   core_err *err)
+{
+    size_t n = rd->n;
+    if (n > CORE_REDUCE_DENSE_MAX_DOF)
+        return core_reduce_compute_model(rd, model, omega, method, iterations, err);
+    if (core_model_n_dof(model) != n)
+        return core_err_set(err, CORE_E_DIM, __func__, "the model has %zu DOFs, the reduction %zu",
+                            core_model_n_dof(model), n);
+    double *M = core_malloc(n * n * sizeof *M), *K = core_malloc(n * n * sizeof *K);
+    core_code rc = !M || !K ? core_err_set(err, CORE_E_NOMEM, __func__, "out of memory")
+                            : core_model_assemble(model, omega, M, NULL, NULL, K, err);
+    if (rc == CORE_OK)
+        rc = core_reduce_compute(rd, M, K, method, iterations, err);
+    core_free(M);
+    core_free(K);
+    return rc;
 }
 
 core_code core_reduce_masters_default(const core_model *model, unsigned char *mask, core_err *err)

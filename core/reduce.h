@@ -15,6 +15,7 @@
 
 #include <stddef.h>
 
+#include "core/eig.h"
 #include "core/err.h"
 #include "core/fe.h"
 
@@ -62,6 +63,24 @@ core_code core_reduce_compute_model(core_reduce *rd,
                                     int iterations,
                                     core_err *err);
 
+/* Up to this many DOFs core_reduce_compute_auto and core_reduce_assemble (scratch NULL) assemble
+ * dense
+ * n x n matrices (core_reduce_compute, core_reduce_assemble: the results of every model of
+ * api/limits.h's API_MAX_DENSE_NODES stay what they were); beyond it band storage
+ * (core_reduce_compute_model, core_reduce_assemble_band: O(n (kd + n_master)) memory, where
+ * 2112 nodes in dense storage would need 4 x 570 MiB). The same size as core/static.h's. */
+#define CORE_REDUCE_DENSE_MAX_DOF CORE_EIG_FALLBACK_MAX_DOF
+
+/* core_reduce_compute on M and K of model at omega (dense, assembled and freed here) up to
+ * CORE_REDUCE_DENSE_MAX_DOF DOFs, core_reduce_compute_model beyond. Returns as those.
+ * core_reduce_assemble with scratch NULL makes the same choice. */
+core_code core_reduce_compute_auto(core_reduce *rd,
+                                   const core_model *model,
+                                   double omega,
+                                   core_reduce_method method,
+                                   int iterations,
+                                   core_err *err);
+
 /* As core_reduce_assemble, assembling each matrix in band storage held by rd (no scratch). */
 core_code core_reduce_assemble_band(core_reduce *rd,
                                     const core_model *model,
@@ -86,7 +105,9 @@ core_code core_reduce_matrix(core_reduce *rd, const double *A, double *Ar, core_
 core_code core_reduce_vector(const core_reduce *rd, const double *f, double *fr, core_err *err);
 
 /* The reduced system of model at spin omega (rad/s): assembles M, C, G, K one at a time into
- * scratch (n x n doubles, caller's, overwritten) and writes T^T X T into Mr, Cr, Gr, Kr
+ * scratch (n x n doubles, caller's, overwritten; NULL: an n x n scratch held by rd, made on the
+ * first call, up to CORE_REDUCE_DENSE_MAX_DOF DOFs, band storage as core_reduce_assemble_band
+ * beyond) and writes T^T X T into Mr, Cr, Gr, Kr
  * (n_master x n_master each, ld = n_master, overwritten; any may be NULL to skip), with the T
  * of the last core_reduce_compute (fixed: paper F reduces once and keeps T over the speed
  * range). For core_eig_modes_matrices on the reduced model (n_master = 4 x master nodes).

@@ -52,6 +52,8 @@ struct core_transient {
     double *Mr, *W, *B;    /* nr x nr LU of M_r, nr x nr scratch, nr x 9 force patterns */
     lapack_int *ipiv;      /* nr */
     core_reduce *own;      /* condensation of massless DOFs (no reduction given), or NULL */
+    core_reduce *rd_band;  /* the given reduction beyond CORE_REDUCE_DENSE_MAX_DOF DOFs (kept:
+                              it projects the band-stored matrices at every speed), or NULL */
     size_t tnode, gnode;
     double atol_vel_given; /* par->atol_vel (0: derived from the speed) */
     core_ode *ode;
@@ -174,6 +176,9 @@ static core_code check_params(const core_transient_params *p, size_t n, core_err
     if (!(p->omega_end >= 0) || !isfinite(p->omega_end))
         return core_err_set(err, CORE_E_INVALID, "speed_end",
                             "the end speed of a ramp must be positive and finite (0: no ramp)");
+    if (p->storage != CORE_EIG_AUTO && p->storage != CORE_EIG_DENSE &&
+        p->storage != CORE_EIG_BANDED)
+        return core_err_set(err, CORE_E_INVALID, "storage", "unknown storage %d", (int)p->storage);
     if (p->integrator != CORE_ODE_DOPRI5 && p->integrator != CORE_ODE_DOP853)
         return core_err_set(err, CORE_E_INVALID, "integrator", "unknown integrator %d",
                             (int)p->integrator);
@@ -442,9 +447,18 @@ static core_code setup_speed(core_transient *tr, double omega, core_err *err)
     const core_unit *u = core_model_unit(model);
     size_t n = tr->n, nr = tr->nr;
     double *T = tr->T, *B = tr->B;
-    core_code rc = core_model_assemble(model, omega, tr->M, tr->C, tr->G, tr->K, err);
-    if (rc != CORE_OK)
-        return rc;
+    core_code rc = CORE_OK;
+    if (tr->rd_band) {
+        /* T^T X T from band storage (core/reduce.h): no n x n matrix */
+        rc = core_reduce_assemble_band(tr->rd_band, model, omega, tr->Mr, tr->Ac, tr->W, tr->Ak,
+                                       err);
+        if (rc != CORE_OK)
+            return rc;
+    } else {
+        rc = core_model_assemble(model, omega, tr->M, tr->C, tr->G, tr->K, err);
+        if (rc != CORE_OK)
+            return rc;
+    }
     if (tr->own) {
         /* exact static condensation of the massless DOFs at this speed's stiffness */
         rc = core_reduce_compute(tr->own, tr->M, tr->K, CORE_REDUCE_GUYAN, 0, err);
@@ -452,10 +466,12 @@ static core_code setup_speed(core_transient *tr, double omega, core_err *err)
             return rc;
         memcpy(T, core_reduce_transform(tr->own), n * nr * sizeof *T);
     }
-    project(n, nr, T, tr->M, tr->Mr, tr->scr);
-    project(n, nr, T, tr->K, tr->Ak, tr->scr);
-    project(n, nr, T, tr->C, tr->Ac, tr->scr);
-    project(n, nr, T, tr->G, tr->W, tr->scr);
+    if (!tr->rd_band) {
+        project(n, nr, T, tr->M, tr->Mr, tr->scr);
+        project(n, nr, T, tr->K, tr->Ak, tr->scr);
+        project(n, nr, T, tr->C, tr->Ac, tr->scr);
+        project(n, nr, T, tr->G, tr->W, tr->scr);
+    }
     for (size_t i = 0; i < nr * nr; i++)
         tr->Ac[i] += omega * tr->W[i];
     /* Force patterns (columns of B): Re F, Im F, f_T, x_t, y_t, the four hub rows. */
@@ -610,14 +626,21 @@ core_code core_transient_create(const core_model *model,
     tr->n = n;
     tr->n_out = par->n_out;
     tr->atol_vel_given = par->atol_vel;
-    tr->M = core_malloc(n * n * sizeof(double));
-    tr->C = core_malloc(n * n * sizeof(double));
-    tr->G = core_malloc(n * n * sizeof(double));
-    tr->K = core_malloc(n * n * sizeof(double));
+    tr->rd_band = rd && (par->storage == CORE_EIG_BANDED ||
+                         (par->storage == CORE_EIG_AUTO && n > CORE_REDUCE_DENSE_MAX_DOF))
+                      ? rd
+                      : NULL;
+    if (!tr->rd_band) {
+        tr->M = core_malloc(n * n * sizeof(double));
+        tr->C = core_malloc(n * n * sizeof(double));
+        tr->G = core_malloc(n * n * sizeof(double));
+        tr->K = core_malloc(n * n * sizeof(double));
+    }
     tr->F = core_malloc(n * sizeof *tr->F);
     mask = core_malloc(n);
     tr->out_dofs = core_malloc(par->n_out * sizeof *tr->out_dofs);
-    if (!tr->M || !tr->C || !tr->G || !tr->K || !tr->F || !mask || !tr->out_dofs) {
+    if ((!tr->rd_band && (!tr->M || !tr->C || !tr->G || !tr->K)) || !tr->F || !mask ||
+        !tr->out_dofs) {
         rc = core_err_set(err, CORE_E_NOMEM, __func__, "out of memory");
         goto fail;
     }
@@ -696,14 +719,14 @@ core_code core_transient_create(const core_model *model,
     tr->y0 = core_calloc(2 * nr, sizeof(double));
     tr->ys = core_calloc(2 * nr, sizeof(double));
     tr->atol = core_calloc(2 * nr, sizeof(double));
-    tr->scr = core_malloc(n * nr * sizeof(double));
+    tr->scr = tr->rd_band ? NULL : core_malloc(n * nr * sizeof(double));
     tr->Mr = core_malloc(nr * nr * sizeof(double));
     tr->W = core_malloc(nr * nr * sizeof(double));
     tr->B = core_calloc(nr * 9, sizeof(double));
     tr->ipiv = core_malloc(nr * sizeof *tr->ipiv);
     if (!tr->T || !tr->master || !tr->Ak || !tr->Ac || !tr->uc || !tr->us || !tr->uT || !tr->tx ||
         !tr->ty || !tr->px || !tr->py || !tr->th || !tr->ph || !tr->orow || !tr->y0 || !tr->ys ||
-        !tr->atol || !tr->scr || !tr->Mr || !tr->W || !tr->B || !tr->ipiv) {
+        !tr->atol || (!tr->rd_band && !tr->scr) || !tr->Mr || !tr->W || !tr->B || !tr->ipiv) {
         rc = core_err_set(err, CORE_E_NOMEM, __func__, "out of memory");
         goto fail;
     }

@@ -100,6 +100,11 @@ typedef struct core_transient_params {
     /* Integrator (core/ode.h): CORE_ODE_DOP853 (default; controller beta 0 as dop853.f) or
      * CORE_ODE_DOPRI5 (beta 0.04). */
     core_ode_method integrator;
+    /* With a reduction: how M, C, G, K are held while they are reduced. CORE_EIG_DENSE: n x n
+     * matrices, CORE_EIG_BANDED: band storage (core_reduce_assemble_band), CORE_EIG_AUTO
+     * (default): DENSE up to CORE_REDUCE_DENSE_MAX_DOF DOFs, BANDED beyond. Ignored for the
+     * full model (its integrated system is dense anyway). */
+    core_eig_solver storage;
 } core_transient_params;
 
 void core_transient_params_default(core_transient_params *p);
@@ -142,8 +147,12 @@ typedef struct core_transient_result {
 typedef struct core_transient core_transient; /* one simulation; one per thread */
 
 /* Simulation of model with par (copied; out_dofs copied). rd: a reduction computed on this
- * model's n_dof (core_reduce_compute done; used during create only, not kept), or NULL for
- * the full model. Assembles M, C, G, K at par->omega, reduces, factors.
+ * model's n_dof (core_reduce_compute done), or NULL for the full model. With par->storage
+ * DENSE (AUTO up to CORE_REDUCE_DENSE_MAX_DOF DOFs, core/reduce.h) rd is used during create
+ * only, not kept, and M, C, G, K are assembled dense at par->omega and reduced; BANDED (AUTO
+ * beyond) keeps rd, which reduces them from band storage (core_reduce_assemble_band) here and
+ * at every core_transient_set_speed (no n x n matrix: issue 12), so rd must then outlive the
+ * simulation, unchanged, and belong to its thread. Then factors.
  * CORE_OK: *out is new, destroy with core_transient_destroy. Returns CORE_E_INVALID (bad
  * parameters; nonlinear force on a massless DOF; turbine / generator data), CORE_E_DIM (rd
  * for another size, out DOF out of range), CORE_E_SINGULAR (reduced mass matrix singular),

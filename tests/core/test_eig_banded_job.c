@@ -130,6 +130,107 @@ T_TEST(eig_banded_job_nonlinear_pull_modal)
                 "{\"type\": \"modal\", \"speed_rpm\": 0, \"modes\": 8}");
 }
 
+/* The 45 MW example with its 5-element section made 600 elements (608 nodes, > 1024 DOFs:
+ * beyond API_MAX_DENSE_NODES and core/reduce.h's CORE_REDUCE_DENSE_MAX_DOF); malloc'd. */
+static char *ebj_big(const char *unit, size_t len)
+{
+    char *big = malloc(len + 64);
+    const char *el = strstr(unit, "\"elements\": 5");
+    T_CHECK(big != NULL && el != NULL);
+    if (!big || !el) {
+        free(big);
+        return NULL;
+    }
+    snprintf(big, len + 64, "%.*s\"elements\": 600%s", (int)(el - unit), unit,
+             el + strlen("\"elements\": 5"));
+    return big;
+}
+
+/* Member `key` of object `obj` in the result doc (a number), or NAN. */
+static double ebj_num(const cJSON *doc, const char *obj, const char *key)
+{
+    const cJSON *v = cJSON_GetObjectItem(cJSON_GetObjectItem(doc, obj), key);
+    return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
+
+/* Guyan reduction onto the default masters (the rigid bodies' and the turbine's nodes) is
+ * exact static condensation, and the shaft elements reproduce the static shapes exactly, so
+ * the reduced M, C, G, K and every result on the reduced model do not depend on the mesh
+ * (measured: 4e-14 to 3e-12 relative between 5 and 600 elements). The 600-element mesh runs on
+ * band storage (core_reduce_compute_model, core_reduce_assemble_band), the 5-element one on
+ * dense matrices: the reduction's reduced frequencies and the reduced transient's orbit agree,
+ * while the full model's frequencies (banded solver there) differ by the discretization only. */
+T_TEST(eig_banded_job_reduction_and_reduced_transient_beyond_dense_nodes)
+{
+    size_t len = 0;
+    char *unit = t_read_data("../../examples/kaplan_45mw.json", &len);
+    char *big = unit ? ebj_big(unit, len) : NULL;
+    T_CHECK(big != NULL);
+    if (!big) {
+        free(unit);
+        return;
+    }
+    const char *red = "{\"type\": \"reduction\", \"speed_rpm\": {\"from\": 0, \"to\": 500, "
+                      "\"steps\": 3}, \"method\": \"guyan\", \"modes\": 4}";
+    const char *tr = "{\"type\": \"transient\", \"speed_rpm\": 430, \"revolutions\": 30, "
+                     "\"initial\": \"rest\", \"model\": \"reduced\", \"reduction\": "
+                     "{\"method\": \"guyan\"}, \"points\": [\"turbine runner\"], "
+                     "\"summary_revolutions\": 10, \"output_points\": 50}";
+    char *rs = t_job_run(unit, red, 2, 0, NULL), *rb = t_job_run(big, red, 2, 0, NULL);
+    char *ts = t_job_run(unit, tr, 1, 0, NULL), *tb = t_job_run(big, tr, 1, 0, NULL);
+    cJSON *js = rs ? cJSON_Parse(rs) : NULL, *jb = rb ? cJSON_Parse(rb) : NULL;
+    cJSON *ks = ts ? cJSON_Parse(ts) : NULL, *kb = tb ? cJSON_Parse(tb) : NULL;
+    T_CHECK(js && jb && ks && kb);
+    if (js && jb) {
+        T_CHECK(cJSON_GetObjectItem(jb, "n_dof_full")->valuedouble > 1024);
+        const cJSON *ss = cJSON_GetObjectItem(js, "speeds"),
+                    *sb = cJSON_GetObjectItem(jb, "speeds");
+        T_CHECK_EQ(cJSON_GetArraySize(ss), 3);
+        T_CHECK_EQ(cJSON_GetArraySize(sb), 3);
+        size_t compared = 0;
+        for (int i = 0; i < cJSON_GetArraySize(ss) && i < cJSON_GetArraySize(sb); i++) {
+            const cJSON *ms = cJSON_GetObjectItem(cJSON_GetArrayItem(ss, i), "modes");
+            const cJSON *mb = cJSON_GetObjectItem(cJSON_GetArrayItem(sb, i), "modes");
+            T_CHECK_EQ(cJSON_GetArraySize(ms), 4);
+            T_CHECK_EQ(cJSON_GetArraySize(mb), 4);
+            for (int j = 0; j < cJSON_GetArraySize(ms) && j < cJSON_GetArraySize(mb); j++) {
+                const cJSON *a = cJSON_GetArrayItem(ms, j), *b = cJSON_GetArrayItem(mb, j);
+                double fa = ebj_num(a, "full", "freq_hz"), fb = ebj_num(b, "full", "freq_hz");
+                double ra = ebj_num(a, "reduced", "freq_hz"), rr = ebj_num(b, "reduced", "freq_hz");
+                T_CHECK(fa > 0 && ra > 0);
+                T_CHECK_REL(fb, fa, 1e-5); /* discretization: ~2e-6 measured */
+                T_CHECK_REL(rr, ra, 1e-9); /* mesh-independent: ~1e-11 measured */
+                compared++;
+            }
+        }
+        T_CHECK_EQ(compared, 12);
+    }
+    if (ks && kb) {
+        T_CHECK_STR(cJSON_GetStringValue(cJSON_GetObjectItem(kb, "model")), "reduced");
+        double r0 = ebj_num(ks, "summary", "radius_max"), r1 = ebj_num(kb, "summary", "radius_max");
+        T_CHECK(r0 > 1e-4); /* the runner reaches the discharge ring: contact */
+        T_CHECK_REL(r1, r0, 1e-7);
+        double c0 = ebj_num(ks, "summary", "contact_fraction");
+        T_CHECK(c0 > 0);
+        T_CHECK_REL(ebj_num(kb, "summary", "contact_fraction"), c0, 1e-5);
+        T_CHECK_REL(ebj_num(kb, "summary", "max_contact_force"),
+                    ebj_num(ks, "summary", "max_contact_force"), 1e-5);
+    }
+    /* the full-model transient stays capped: explicit, dense, super-linear (api/limits.h) */
+    t_job_refused(big, "{\"type\": \"transient\", \"speed_rpm\": 430, \"model\": \"full\"}",
+                  "/shaft/sections", "API_MAX_DENSE_NODES");
+    cJSON_Delete(kb);
+    cJSON_Delete(ks);
+    cJSON_Delete(jb);
+    cJSON_Delete(js);
+    api_free(tb);
+    api_free(ts);
+    api_free(rb);
+    api_free(rs);
+    free(big);
+    free(unit);
+}
+
 T_TEST(eig_banded_job_refusals)
 {
     size_t len = 0;
@@ -145,20 +246,10 @@ T_TEST(eig_banded_job_refusals)
                   "\"steps\": 3}, \"solver\": \"banded\"}",
                   "/solver", "");
     /* a mesh beyond API_MAX_DENSE_NODES: fine for a banded modal, refused for a dense one and
-     * for an analysis with dense storage, naming the limit */
-    char *big = malloc(len + 64);
-    T_CHECK(big != NULL);
-    const char *el = strstr(unit, "\"elements\": 5");
-    T_CHECK(el != NULL);
-    if (big && el) {
-        size_t pre = (size_t)(el - unit);
-        snprintf(big, len + 64, "%.*s\"elements\": 600%s", (int)pre, unit,
-                 el + strlen("\"elements\": 5"));
+     * for an analysis with dense storage (the full-model transient's: above), naming the limit */
+    char *big = ebj_big(unit, len);
+    if (big) {
         t_job_refused(big, "{\"type\": \"modal\", \"speed_rpm\": 100, \"solver\": \"dense\"}",
-                      "/shaft/sections", "API_MAX_DENSE_NODES");
-        t_job_refused(big,
-                      "{\"type\": \"reduction\", \"speed_rpm\": {\"from\": 0, \"to\": 10, "
-                      "\"steps\": 2}, \"modes\": 2, \"masters\": {\"nodes\": [2, 3]}}",
                       "/shaft/sections", "API_MAX_DENSE_NODES");
         /* static runs on the band LU (core/static.c) and, the shaft elements being nodally
          * exact in statics, gives the 5-element mesh's turbine displacement */

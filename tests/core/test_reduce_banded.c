@@ -1,7 +1,8 @@
 /* tests/core/test_reduce_banded.c — Guyan and (iterated) IRS on band storage
  * (core_reduce_compute_model, issue 12) against the dense reduction of the assembled matrices
- * (T, M_R, K_R and the reduced C, G within 1e-10), and a 1500-element Guyan reduction to the
- * body and turbine nodes, whose K_R is exact static condensation and so equals the 5-element
+ * (T, M_R, K_R and the reduced C, G within 1e-10), the automatic choice between them at
+ * CORE_REDUCE_DENSE_MAX_DOF (bit for bit the one or the other), and a 1500-element Guyan reduction
+ * to the body and turbine nodes, whose K_R is exact static condensation and so equals the 5-element
  * mesh's (the shaft elements are nodally exact in statics). */
 #include <math.h>
 #include <stdio.h>
@@ -29,8 +30,8 @@ static int rb_compare(const core_model *model, double w, core_reduce_method meth
     unsigned char *mask = malloc(n);
     double *M = malloc(n * n * sizeof *M), *K = malloc(n * n * sizeof *K);
     double *scratch = malloc(n * n * sizeof *scratch);
-    core_reduce *rd = NULL, *rb = NULL;
-    double *r[8] = {0};
+    core_reduce *rd = NULL, *rb = NULL, *ra = NULL;
+    double *r[12] = {0};
     int ok = 0;
     core_err e;
     core_err_clear(&e);
@@ -40,7 +41,8 @@ static int rb_compare(const core_model *model, double w, core_reduce_method meth
     T_CHECK_EQ(core_reduce_masters_default(model, mask, &e), CORE_OK);
     T_CHECK_EQ(core_reduce_create(n, mask, &rd, &e), CORE_OK);
     T_CHECK_EQ(core_reduce_create(n, mask, &rb, &e), CORE_OK);
-    if (!rd || !rb)
+    T_CHECK_EQ(core_reduce_create(n, mask, &ra, &e), CORE_OK);
+    if (!rd || !rb || !ra)
         goto out;
     size_t nm = core_reduce_n_master(rd);
     T_CHECK_EQ(core_model_assemble(model, w, M, NULL, NULL, K, &e), CORE_OK);
@@ -54,9 +56,17 @@ static int rb_compare(const core_model *model, double w, core_reduce_method meth
     T_CHECK(rb_rel_diff(core_reduce_transform(rb), core_reduce_transform(rd), n * nm) <= 1e-10);
     T_CHECK(rb_rel_diff(core_reduce_mass(rb), core_reduce_mass(rd), nm * nm) <= 1e-10);
     T_CHECK(rb_rel_diff(core_reduce_stiffness(rb), core_reduce_stiffness(rd), nm * nm) <= 1e-10);
-    for (int k = 0; k < 8; k++)
+    /* auto (and assemble with scratch NULL): dense up to CORE_REDUCE_DENSE_MAX_DOF DOFs, band
+     * storage beyond, bit for bit */
+    T_CHECK_EQ(core_reduce_compute_auto(ra, model, w, meth, it, &e), CORE_OK);
+    const core_reduce *same = n > CORE_REDUCE_DENSE_MAX_DOF ? rb : rd;
+    T_CHECK(memcmp(core_reduce_transform(ra), core_reduce_transform(same),
+                   n * nm * sizeof(double)) == 0);
+    T_CHECK(memcmp(core_reduce_stiffness(ra), core_reduce_stiffness(same),
+                   nm * nm * sizeof(double)) == 0);
+    for (int k = 0; k < 12; k++)
         r[k] = malloc(nm * nm * sizeof(double));
-    for (int k = 0; k < 8; k++)
+    for (int k = 0; k < 12; k++)
         if (!r[k])
             goto out;
     T_CHECK_EQ(core_reduce_assemble(rd, model, w, scratch, r[0], r[1], r[2], r[3], &e), CORE_OK);
@@ -64,10 +74,15 @@ static int rb_compare(const core_model *model, double w, core_reduce_method meth
     for (int k = 0; k < 4; k++)
         if (tb_max_abs(r[k], nm * nm) > 0)
             T_CHECK(rb_rel_diff(r[k + 4], r[k], nm * nm) <= 1e-10);
+    T_CHECK_EQ(core_reduce_assemble(ra, model, w, NULL, r[8], r[9], r[10], r[11], &e), CORE_OK);
+    for (int k = 0; k < 4; k++)
+        T_CHECK(memcmp(r[k + 8], r[k + (n > CORE_REDUCE_DENSE_MAX_DOF ? 4 : 0)],
+                       nm * nm * sizeof(double)) == 0);
     ok = 1;
 out:
-    for (int k = 0; k < 8; k++)
+    for (int k = 0; k < 12; k++)
         free(r[k]);
+    core_reduce_destroy(ra);
     core_reduce_destroy(rb);
     core_reduce_destroy(rd);
     free(scratch);
@@ -83,22 +98,28 @@ T_TEST(reduce_banded_examples_match_dense)
         const char *path;
         size_t refine;
     } ex[] = {
-        {"../../examples/kaplan_45mw.json", 1},          {"../../examples/kaplan_45mw.json", 16},
-        {"../../examples/kaplan_45mw_brackets.json", 4}, {"../../examples/generator_70mw.json", 16},
+        {"../../examples/kaplan_45mw.json", 1},
+        {"../../examples/kaplan_45mw.json", 16},
+        {"../../examples/kaplan_45mw_brackets.json", 4},
+        {"../../examples/generator_70mw.json", 16},
         {"../../examples/generator_74mva.json", 4},
+        {"../../examples/kaplan_45mw.json", 32}, /* 1028 DOFs: beyond CORE_REDUCE_DENSE_MAX_DOF */
     };
+    size_t beyond = 0;
     size_t compared = 0;
     for (size_t u = 0; u < sizeof ex / sizeof ex[0]; u++) {
         core_model *model = eb_model(ex[u].path, ex[u].refine, NULL);
         T_CHECK(model != NULL);
         if (!model)
             continue;
+        beyond += core_model_n_dof(model) > CORE_REDUCE_DENSE_MAX_DOF;
         compared += (size_t)rb_compare(model, 125 * PI / 30, CORE_REDUCE_GUYAN, 0);
         compared += (size_t)rb_compare(model, 125 * PI / 30, CORE_REDUCE_IRS, 1);
         compared += (size_t)rb_compare(model, 0.0, CORE_REDUCE_IRS, 5);
         core_model_destroy(model);
     }
-    T_CHECK_EQ(compared, 15);
+    T_CHECK_EQ(compared, 18);
+    T_CHECK_EQ(beyond, 1); /* both paths of the automatic choice were taken */
 }
 
 T_TEST(reduce_banded_1500_elements_static_condensation)
