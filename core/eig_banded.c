@@ -89,6 +89,7 @@ struct core_eigb_ws {
     double *M, *C, *G, *K, *D; /* band storage, ld x n */
     double *lu;                /* dgbtrf factors of P(sigma), ldlu x n */
     lapack_int *ipiv;
+    double *udinv; /* 1 / U_jj of the dgbtrf factors (lu_solve multiplies: no division chain) */
     double complex *zlu; /* P(lambda) on the counting circle, eliminated in place (arg_det) */
     double sigma;
     double nM, nD, nK; /* Frobenius norms (residuals) */
@@ -149,6 +150,7 @@ void core_eigb_ws_destroy(core_eigb_ws *ws)
     core_free(ws->W);
     core_free(ws->V);
     core_free(ws->zlu);
+    core_free(ws->udinv);
     core_free(ws->ipiv);
     core_free(ws->lu);
     core_free(ws->D);
@@ -230,8 +232,9 @@ core_eigb_ws *core_eigb_ws_create(const core_model *model, core_err *err)
     ws->lu = core_malloc(ws->ldlu * n * sizeof *ws->lu);
     ws->zlu = core_malloc(ws->ldlu * n * sizeof *ws->zlu);
     ws->ipiv = core_malloc(n * sizeof *ws->ipiv);
+    ws->udinv = core_malloc(n * sizeof *ws->udinv);
     if (!ws->pos || !ws->M || !ws->C || !ws->G || !ws->K || !ws->D || !ws->lu || !ws->zlu ||
-        !ws->ipiv)
+        !ws->ipiv || !ws->udinv)
         goto nomem;
     core_model_band_order(model, ws->pos);
     return ws;
@@ -279,13 +282,20 @@ static lapack_int factor_real(core_eigb_ws *ws, double sigma)
             dst[kd + r] = ws->K[q] + sigma * (ws->D[q] + sigma * ws->M[q]);
         }
     }
-    return LAPACKE_dgbtrf_work(LAPACK_COL_MAJOR, (lapack_int)n, (lapack_int)n, (lapack_int)kd,
-                               (lapack_int)kd, ws->lu, (lapack_int)ldlu, ws->ipiv);
+    lapack_int info =
+        LAPACKE_dgbtrf_work(LAPACK_COL_MAJOR, (lapack_int)n, (lapack_int)n, (lapack_int)kd,
+                            (lapack_int)kd, ws->lu, (lapack_int)ldlu, ws->ipiv);
+    if (info == 0)
+        for (size_t j = 0; j < n; j++)
+            ws->udinv[j] = 1.0 / ws->lu[2 * kd + j * ldlu];
+    return info;
 }
 
 /* P(sigma) x = b in place from dgbtrf's factors: the operations of dgbtrs with one right-hand
  * side (row swaps and L by columns, then U by dtbsv's column-oriented back substitution), in
- * one pass without a BLAS call per column. With kd ~ 9 each call works on 9 entries, and the
+ * one pass without a BLAS call per column, and multiplying by 1 / U_jj instead of dividing
+ * (the division's latency is on the substitution's dependency chain: the sweep 8 % faster at
+ * 128 elements, 3 % at 2048). With kd ~ 9 each call works on 9 entries, and the
  * call overhead of dgbtrs' n dger calls and dtbsv's n daxpy calls was ~20 % of a banded
  * Campbell sweep at 128 elements (perf, bench/bench_eig.c). */
 static void lu_solve(const core_eigb_ws *ws, double *b)
@@ -307,8 +317,8 @@ static void lu_solve(const core_eigb_ws *ws, double *b)
         if (b[j] == 0.0)
             continue;
         const double *col = ab + j * ldlu; /* U(i, j) at col[ku + i - j] */
-        b[j] /= col[ku];
-        double t = b[j];
+        double t = b[j] * ws->udinv[j];
+        b[j] = t;
         size_t i0 = j > ku ? j - ku : 0;
         for (size_t i = i0; i < j; i++)
             b[i] -= t * col[ku + i - j];
