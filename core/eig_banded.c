@@ -405,17 +405,24 @@ static int cmp_abs(const void *pa, const void *pb)
 
 /* Largest-|theta| ordering of the real Schur form's eigenvalues: keep[] marks the p largest
  * (a complex pair counts as two and is kept whole). Returns the number marked. */
-static size_t mark_largest(size_t m, const double *wr, const double *wi, size_t p, lapack_int *sel)
+static size_t mark_largest(size_t m,
+                           const double *wr,
+                           const double *wi,
+                           size_t p,
+                           lapack_int *sel,
+                           double *mod /* m, scratch */)
 {
     size_t got = 0;
-    for (size_t i = 0; i < m; i++)
+    for (size_t i = 0; i < m; i++) {
         sel[i] = 0;
+        mod[i] = hypot(wr[i], wi[i]); /* once, not per pass (it was 1.4 % of a sweep) */
+    }
     while (got < p) {
         size_t best = m;
         double bm = -1;
         for (size_t i = 0; i < m; i++)
-            if (!sel[i] && hypot(wr[i], wi[i]) > bm) {
-                bm = hypot(wr[i], wi[i]);
+            if (!sel[i] && mod[i] > bm) {
+                bm = mod[i];
                 best = i;
             }
         if (best == m)
@@ -488,7 +495,7 @@ krylov_schur(core_eigb_ws *ws, size_t nev, size_t ntight, size_t m, double tol, 
         size_t p = nev + (m - nev) / 2;
         if (p + 2 > m)
             p = m > 2 ? m - 2 : m;
-        size_t nk = mark_largest(m, ws->wr, ws->wi, p, ws->sel);
+        size_t nk = mark_largest(m, ws->wr, ws->wi, p, ws->sel, ws->res);
         double sep;
         info = LAPACKE_dtrsen_work(LAPACK_COL_MAJOR, 'N', 'V', ws->sel, (lapack_int)m, ws->S,
                                    (lapack_int)m, ws->Q, (lapack_int)m, ws->wr, ws->wi, &sdim, NULL,
@@ -499,7 +506,7 @@ krylov_schur(core_eigb_ws *ws, size_t nev, size_t ntight, size_t m, double tol, 
         p = (size_t)sdim;
         (void)nk;
         /* wanted among the leading p: the nev largest again (the order inside is kept) */
-        size_t nw = mark_largest(p, ws->wr, ws->wi, nev, ws->sel);
+        size_t nw = mark_largest(p, ws->wr, ws->wi, nev, ws->sel, ws->res);
         /* theta ~ 0 are the infinite roots of a singular M: not wanted, and a sign that the
          * finite spectrum is exhausted */
         double thmax = 0;
