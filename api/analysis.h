@@ -87,6 +87,9 @@ typedef struct api_request_shape {
     int (*parse)(const cJSON *root, const api_unit *unit, api_request *req, api_report *rep);
     /* frees what parse added to req (its family's members); NULL: nothing */
     void (*destroy)(api_request *req);
+    /* 1 when this request stores no dense n_dof^2 matrices (meshes up to API_MAX_NODES), for
+     * rows whose storage depends on the request; NULL: the row's flags say */
+    int (*banded)(const api_request *req);
 } api_request_shape;
 
 /* What an analysis file exports (one object, api_<name>_ops): how to read its request, build

@@ -1,7 +1,7 @@
 /* api/bearing_int.h — fluid-film bearings with a geometry across api/ (docs/API.md "Bearings with
  * geometry", MODEL §10): unit parsing (api/bearing_geom.c), the per-speed coefficient tables
  * of a job and the bearing_coefficients analysis (api/job_bearing.c), result members
- * (api/result_bearing.c) and plots (api/plot/bearing.c). Internal to api/.
+ * (api/job_bearing.c) and plots (api/plot/bearing.c). Internal to api/.
  *
  * How computed coefficients reach the FE model: before a job runs, every geometry bearing
  * gets a row at each of the job's speeds (speeds below its min_speed_rpm solved at

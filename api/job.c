@@ -123,20 +123,23 @@ core_code api_job_create(const char *unit_json,
 }
 
 /* Mesh size against what the row stores (api/limits.h): dense n_dof^2 storage up to
- * API_MAX_DENSE_NODES; API_AN_BANDED rows, and API_AN_BANDED_SOLVER rows with "solver" auto
- * or banded, up to API_MAX_NODES (the unit parser's cap). */
+ * API_MAX_DENSE_NODES; API_AN_BANDED rows, API_AN_BANDED_SOLVER rows with "solver" auto or
+ * banded, and requests the row's shape calls banded (the reduced time analyses) up to
+ * API_MAX_NODES (the unit parser's cap). */
 static core_code check_mesh_size(const api_job *job, api_report *rep)
 {
     size_t nodes = core_model_n_nodes(job->model);
     unsigned f = job->row->flags;
+    const api_request_shape *shape = job->row->ops->shape;
     int banded = (f & API_AN_BANDED) ||
-                 ((f & API_AN_BANDED_SOLVER) && job->req && job->req->solver != CORE_EIG_DENSE);
+                 ((f & API_AN_BANDED_SOLVER) && job->req && job->req->solver != CORE_EIG_DENSE) ||
+                 (job->req && shape && shape->banded && shape->banded(job->req));
     if (nodes > API_MAX_DENSE_NODES && !banded)
         return api_report_add(rep, CORE_E_LIMIT, "/shaft/sections",
                               "the mesh has %zu nodes; this analysis stores dense matrices and "
-                              "allows at most %d (API_MAX_DENSE_NODES); modal and campbell with "
-                              "\"solver\": \"auto\" or \"banded\", unbalance_response, "
-                              "frf and static allow %d",
+                              "allows at most %d (API_MAX_DENSE_NODES); modal, campbell (not "
+                              "\"dense\"), unbalance_response, reduction, \"model\": "
+                              "\"reduced\" transient and bifurcation, frf and static allow %d",
                               nodes, API_MAX_DENSE_NODES, API_MAX_NODES);
     return CORE_OK;
 }

@@ -778,7 +778,7 @@ async function showResult(out, job) {
     h('a', { href: jobUrl(jid, '/result?format=csv'), download: 'job-' + jid + '.csv', text: 'CSV' }));
   let names = PLOTS[type] || [];
   // a sweep of two parameters leads with the stability map
-  // a one-parameter sweep has its lines only (no stability map: api/plot_sweep.c)
+  // a one-parameter sweep has its lines only (no stability map: api/plot/sweep.c)
   if (type === 'sweep') names = Array.isArray(r.parameters) && r.parameters.length === 2 ? ['stability-map', 'sweep-lines'] : ['sweep-lines'];
   // the support plots exist only for a unit with bearing supports (422 otherwise)
   if (type === 'unbalance_response' && !(Array.isArray(r.supports) && r.supports.length)) names = names.filter((n) => !n.startsWith('support-'));

@@ -1,6 +1,6 @@
 /* tests/api/test_rub_job.c — `transient`, `bifurcation` and `reduction` through api_job (JSON
  * unit + request in, result JSON out; api/analysis/time/rub_job.c, api/analysis/time/rub_request.c,
- * api/analysis/time/rub_result.c, api/plot_rub.c with the real core).
+ * api/analysis/time/rub_result.c, api/plot/rub.c with the real core).
  *
  * The rub unit is tests/core/test_transient.c's Jeffcott rotor written as JSON: a rigid disk
  * m = 5 kg (Jt = 0.01, Jp = 0) at z = 0 with a bearing (k, c) to ground and the turbine on the

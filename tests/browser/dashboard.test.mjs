@@ -715,7 +715,7 @@ try {
     return rel(r.fx.v, r.x.v * Math.hypot(s.k[0][0], Om * s.c[0][0]), 1e-9) && rel(r.fy.v, r.y.v * Math.hypot(s.k[1][1], Om * s.c[1][1]), 1e-9);
   }), JSON.stringify(aRows.map((r) => [r.fx && r.fx.v, r.x && r.x.v])));
   check('unbalance: the supports get no generic "1, 2" table', !(await page.$('#response-supports')));
-  // the two support plots (api/plot_unbalance.c) load for a unit with supports
+  // the two support plots (api/plot/unbalance.c) load for a unit with supports
   const spw = [];
   for (const name of ['support-response', 'support-forces']) {
     try {

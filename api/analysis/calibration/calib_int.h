@@ -134,5 +134,4 @@ core_code
 api_calib_job_run(api_calib_job *job, core_progress_fn progress, void *ctx, core_err *err);
 core_code api_calib_job_finish(api_calib_job *job, cJSON **out, core_err *err);
 
-
 #endif

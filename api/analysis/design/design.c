@@ -50,13 +50,17 @@ static void request_destroy(api_request *req)
     api_design_request_destroy(req->design);
 }
 
-static const api_request_shape ucs = {API_ANALYSIS_UCS,         NULL,           API_SPEEDS_NONE, 0,
-                                      api_design_request_parse, request_destroy};
-static const api_request_shape frf = {API_ANALYSIS_FRF,         NULL,           API_SPEEDS_ONE, 0,
-                                      api_design_request_parse, request_destroy};
-static const api_request_shape report = {
-    API_ANALYSIS_DESIGN_REPORT, NULL,           API_SPEEDS_NONE, 0,
-    api_design_request_parse,   request_destroy};
+static const api_request_shape ucs = {
+    API_ANALYSIS_UCS, NULL, API_SPEEDS_NONE, 0, api_design_request_parse, request_destroy, NULL};
+static const api_request_shape frf = {
+    API_ANALYSIS_FRF, NULL, API_SPEEDS_ONE, 0, api_design_request_parse, request_destroy, NULL};
+static const api_request_shape report = {API_ANALYSIS_DESIGN_REPORT,
+                                         NULL,
+                                         API_SPEEDS_NONE,
+                                         0,
+                                         api_design_request_parse,
+                                         request_destroy,
+                                         NULL};
 
 const api_analysis_ops api_ucs_ops = {&ucs, create, max_chunks, run_chunk, finish, destroy};
 const api_analysis_ops api_frf_ops = {&frf, create, max_chunks, run_chunk, finish, destroy};

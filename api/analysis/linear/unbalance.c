@@ -10,8 +10,13 @@
 #include "core/unbalance.h"
 
 static const char *const members[] = {"type", "speed_rpm", "nodes", NULL};
-static const api_request_shape shape = {
-    API_ANALYSIS_UNBALANCE_RESPONSE, members, API_SPEEDS_RANGE, 0, api_request_parse_nodes, NULL};
+static const api_request_shape shape = {API_ANALYSIS_UNBALANCE_RESPONSE,
+                                        members,
+                                        API_SPEEDS_RANGE,
+                                        0,
+                                        api_request_parse_nodes,
+                                        NULL,
+                                        NULL};
 
 typedef struct unbalance_state {
     const api_unit *unit;

@@ -39,12 +39,23 @@ static void request_destroy(api_request *req)
     api_rub_request_destroy(req->rub);
 }
 
+/* The reduction always works on band storage beyond core/reduce.h's CORE_REDUCE_DENSE_MAX_DOF
+ * (only the reduction step sees the full matrices); transient and bifurcation do so on the
+ * reduced model ("model": "reduced"), the full model's time integration is dense. */
+static int banded(const api_request *req)
+{
+    return req->type == API_ANALYSIS_REDUCTION || (req->rub && req->rub->reduced);
+}
+
 static const api_request_shape reduction = {
-    API_ANALYSIS_REDUCTION, NULL, API_SPEEDS_RANGE, 1, api_rub_request_parse, request_destroy};
+    API_ANALYSIS_REDUCTION, NULL,  API_SPEEDS_RANGE, 1, api_rub_request_parse,
+    request_destroy,        banded};
 static const api_request_shape transient = {
-    API_ANALYSIS_TRANSIENT, NULL, API_SPEEDS_ONE, 1, api_rub_request_parse, request_destroy};
+    API_ANALYSIS_TRANSIENT, NULL,  API_SPEEDS_ONE, 1, api_rub_request_parse,
+    request_destroy,        banded};
 static const api_request_shape bifurcation = {
-    API_ANALYSIS_BIFURCATION, NULL, API_SPEEDS_RANGE, 1, api_rub_request_parse, request_destroy};
+    API_ANALYSIS_BIFURCATION, NULL,  API_SPEEDS_RANGE, 1, api_rub_request_parse,
+    request_destroy,          banded};
 
 const api_analysis_ops api_reduction_ops = {&reduction, create, max_chunks,
                                             run_chunk,  finish, destroy};
