@@ -11,7 +11,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "api/analysis/measurement/meas_int.h"
 #include "api/buf.h"
 #include "api/plot/plots.h"
 #include "api/plot/read.h"

@@ -15,7 +15,6 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "api/analysis/time/rub_int.h"
 #include "api/buf.h"
 #include "api/plot/plots.h"
 #include "api/plot/read.h"

@@ -14,7 +14,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "api/analysis/sweep/sweep_int.h"
 #include "api/buf.h"
 #include "api/limits.h"
 #include "api/plot/plots.h"
