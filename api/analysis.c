@@ -52,6 +52,8 @@ static const api_analysis_row rows[] = {
     {"frf", "design", REQ | LIN | ANN | API_AN_BANDED | CHK,
      "frequency response functions between DOFs", &api_frf_ops},
     {"design_report", "design", REQ | LIN, "the unit's HTML design report", &api_design_report_ops},
+    {"mass_properties", "design", API_AN_BANDED,
+     "rotor mass, weight, centre of gravity and moments of inertia", &api_mass_properties_ops},
     {"bearing_load", "measurement", RECS, "guide bearing loads from measured shaft displacements",
      &api_measurement_ops},
     {"spectrum", "measurement", RECS | API_AN_SERIALIZED, "spectra of measured channels",

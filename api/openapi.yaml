@@ -509,6 +509,7 @@ paths:
                   - { $ref: "#/components/schemas/PullSeparationResult" }
                   - { $ref: "#/components/schemas/UcsResult" }
                   - { $ref: "#/components/schemas/FrfResult" }
+                  - { $ref: "#/components/schemas/MassPropertiesResult" }
             text/csv:
               schema:
                 type: string
@@ -574,6 +575,8 @@ paths:
           ucs: ucs (log-log critical speed against bearing stiffness per mode, the real
           bearings' kxx, kyy over the speed range overlaid);
           frf: frf (Bode: log amplitude and phase against frequency), frf-nyquist.
+          mass_properties: mass-distribution (the mass above z along the shaft: sections
+          as slopes, rigid bodies as labelled steps, the centre of gravity dashed).
         schema:
           type: string
           enum: [mode-shape, mode-orbits, root-locus, s-plane, campbell, stability, response, response-log,
@@ -581,7 +584,7 @@ paths:
                  phase, bifurcation, contact-force, bearing-coefficients, pressure,
                  bearing-layout, load-orbit, load-time, spectrum, identification,
                  stability-map, sweep-lines, model-comparison, pull-separation, ucs, frf,
-                 frf-nyquist]
+                 frf-nyquist, mass-distribution]
     get:
       operationId: getPlot
       summary: Server-rendered SVG
@@ -1130,6 +1133,7 @@ components:
         - { $ref: "#/components/schemas/UcsRequest" }
         - { $ref: "#/components/schemas/FrfRequest" }
         - { $ref: "#/components/schemas/DesignReportRequest" }
+        - { $ref: "#/components/schemas/MassPropertiesRequest" }
       discriminator:
         propertyName: type
         mapping:
@@ -1152,6 +1156,7 @@ components:
           ucs: "#/components/schemas/UcsRequest"
           frf: "#/components/schemas/FrfRequest"
           design_report: "#/components/schemas/DesignReportRequest"
+          mass_properties: "#/components/schemas/MassPropertiesRequest"
     AnalysisCatalog:
       type: object
       required: [analyses]
@@ -1174,7 +1179,8 @@ components:
       type: string
       enum: [modal, campbell, unbalance_response, static, reduction, transient, bifurcation,
              bearing_coefficients, bearing_load, spectrum, shaft_loads, bearing_identification,
-             sweep, model_comparison, calibrate, pull_separation, ucs, frf, design_report]
+             sweep, model_comparison, calibrate, pull_separation, ucs, frf, design_report,
+             mass_properties]
     UcsRequest:
       type: object
       description: |
@@ -1248,6 +1254,46 @@ components:
       properties:
         type: { const: design_report }
         source: { type: string, maxLength: 200, description: "the input named in the report's heading" }
+    MassPropertiesRequest:
+      type: object
+      description: |
+        the rotor's mass, weight, axial centre of gravity and moments of inertia from the shaft
+        sections (hollow cylinders) and the rigid bodies (bearing added masses and support
+        masses are not rotor mass). Plot `mass-distribution`.
+      required: [type]
+      additionalProperties: false
+      properties:
+        type: { const: mass_properties }
+    MassPropertiesResult:
+      type: object
+      required: [mass, weight, center_of_gravity_z, polar_moment, transverse_moment_cg, sections, rigid_bodies]
+      properties:
+        mass: { type: number, description: "kg, shaft and rigid bodies" }
+        shaft_mass: { type: number, description: kg }
+        body_mass: { type: number, description: kg }
+        weight: { type: number, description: "N, mass times standard gravity 9.80665 m/s²: what the thrust bearing carries" }
+        center_of_gravity_z: { type: number, description: "m, from the shaft top (z down)" }
+        polar_moment: { type: number, description: "kg m², about the shaft axis" }
+        transverse_moment_cg: { type: number, description: "kg m², about a transverse axis through the centre of gravity" }
+        sections:
+          type: array
+          items:
+            type: object
+            properties:
+              index: { type: integer, description: 0-based, as in the unit }
+              z_from: { type: number, description: m }
+              z_to: { type: number, description: m }
+              mass: { type: number, description: kg }
+        rigid_bodies:
+          type: array
+          items:
+            type: object
+            properties:
+              name: { type: string }
+              z: { type: number, description: m }
+              mass: { type: number, description: kg }
+              polar_moment: { type: number, description: "kg m²" }
+              transverse_moment: { type: number, description: "kg m², about its node" }
     UcsResult:
       type: object
       properties:

@@ -9,4 +9,7 @@
 /* Vacuum permeability mu0 = 4 pi 1e-7 H/m (the pre-2019 SI value; MODEL §5's magnetic pull). */
 #define CORE_MU0 (4.0e-7 * CORE_PI)
 
+/* Standard acceleration of gravity, m/s^2 (CGPM 1901; the weight of a mass). */
+#define CORE_G0 9.80665
+
 #endif

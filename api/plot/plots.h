@@ -56,6 +56,11 @@ core_code api_plot_support_forces(const api_plot_in *in, char **svg, core_err *e
 int api_plot_has_supports(const cJSON *result); /* 1: a non-empty "supports" array */
 core_code api_csv_unbalance(const cJSON *result, char **csv, core_err *err);
 
+/* mass_properties (api/plot/mass.c): "mass-distribution" (the mass above z along the shaft,
+ * bodies as labelled steps, the centre of gravity); CSV: one row per section and body. */
+core_code api_plot_mass_distribution(const api_plot_in *in, char **svg, core_err *err);
+core_code api_csv_mass(const cJSON *result, char **csv, core_err *err);
+
 /* static (api/plot/static_deflection.c): "static-deflection"; CSV: the node table. */
 core_code api_plot_static_deflection(const api_plot_in *in, char **svg, core_err *err);
 core_code api_csv_static(const cJSON *result, char **csv, core_err *err);
