@@ -261,7 +261,7 @@ static core_code plot_pressure(const cJSON *res, char **svg, core_err *err)
 
 core_code api_plot_bearing_coefficients(const api_plot_in *in, char **svg, core_err *err)
 {
-    return plot_coefficients(in->result, in->mode, svg, err);
+    return plot_coefficients(in->result, in->opts->mode, svg, err);
 }
 
 core_code api_plot_bearing_pressure(const api_plot_in *in, char **svg, core_err *err)

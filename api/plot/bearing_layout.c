@@ -76,7 +76,7 @@ core_code api_plot_bearing_layout(const api_plot_in *in, char **svg, core_err *e
 {
     *svg = NULL;
     const cJSON *result = in->result;
-    size_t which = in->mode;
+    size_t which = in->opts->mode;
     const cJSON *arr = api_json_arr(result, "bearings");
     int nb = arr ? cJSON_GetArraySize(arr) : 0;
     if (nb == 0)

@@ -214,7 +214,7 @@ mode_of(const cJSON *res, size_t want, const cJSON **mo, const cJSON **shape, co
 core_code api_plot_mode_shape(const api_plot_in *in, char **svg, core_err *err)
 {
     const cJSON *mo, *shape;
-    size_t want = in->mode ? in->mode : 1;
+    size_t want = in->opts->mode ? in->opts->mode : 1;
     core_code rc = mode_of(in->result, want, &mo, &shape, err);
     if (rc != CORE_OK)
         return rc;
@@ -423,7 +423,7 @@ core_code api_csv_modal(const cJSON *res, char **csv, core_err *err)
 core_code api_plot_mode_orbits(const api_plot_in *in, char **svg, core_err *err)
 {
     const cJSON *mo, *shape;
-    size_t want = in->mode ? in->mode : 1;
+    size_t want = in->opts->mode ? in->opts->mode : 1;
     core_code rc = mode_of(in->result, want, &mo, &shape, err);
     if (rc != CORE_OK)
         return rc;

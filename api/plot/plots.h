@@ -12,18 +12,19 @@
 #include "api/plot/svg.h"
 #include "core/err.h"
 
-/* Input of one plot: the parsed result (owned by the caller of the renderer) and unit. */
+/* Input of one plot: the parsed result (owned by the caller of the renderer), the unit and
+ * the query options (opts->mode: the 1-based mode or bearing drawn, 0 = the first). */
 typedef struct api_plot_in {
     const cJSON *result;
     const api_plot_unit *unit;
-    size_t mode;               /* 1-based mode for "mode-shape"; 0 = first */
     const api_plot_opts *opts; /* never NULL */
 } api_plot_in;
 
 /* A renderer draws one plot: CORE_OK and *svg (caller frees with api_free), or an error.
  * A CSV writer turns a result into its table: CORE_OK and *csv (api_free). The table of
- * api/plot/table.c points at one renderer per plot name and one CSV writer per type; these
- * are the only entry points of the plot files. */
+ * api/plot/table.c points at one renderer per plot name, one CSV writer per type and, for a
+ * plot only some results offer, its test (api_plot_has_supports, api_plot_sweep_has_*): the
+ * plot files' only entry points besides the shared drawing at the end. */
 typedef core_code (*api_plot_render_fn)(const api_plot_in *in, char **svg, core_err *err);
 typedef core_code (*api_plot_csv_fn)(const cJSON *result, char **csv, core_err *err);
 
@@ -61,7 +62,7 @@ core_code api_plot_static_deflection(const api_plot_in *in, char **svg, core_err
 core_code api_csv_static(const cJSON *result, char **csv, core_err *err);
 
 /* bearing_coefficients (api/plot/bearing.c, api/plot/bearing_layout.c): "bearing-coefficients"
- * (bearing in->mode, 1-based, 0 = first), "pressure", "bearing-layout" (bearing in->mode drawn
+ * (bearing opts->mode, 1-based, 0 = first), "pressure", "bearing-layout" (bearing opts->mode drawn
  * with its pads, pivots, load direction and the journal centre at the result's highest speed,
  * T Fig 4 a; needs the bearing's "geometry": else CORE_E_INVALID, where "plot"). CSV: one row
  * per bearing and speed. */

@@ -279,7 +279,7 @@ core_code api_plot_svg_opts(const char *type,
         }
         api_plot_read_unit(unit_doc, unit);
     }
-    api_plot_in in = {res, unit, opts->mode, opts};
+    api_plot_in in = {res, unit, opts};
     rc = t->render[k](&in, svg, err);
 done:
     cJSON_Delete(unit_doc);
