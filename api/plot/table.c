@@ -60,12 +60,6 @@ static const plot_type types[] = {
      {NULL, NULL, NULL, api_plot_has_supports, api_plot_has_supports},
      api_csv_unbalance},
     {"static", {"static-deflection"}, {api_plot_static_deflection}, {0}, {NULL}, api_csv_static},
-    {"mass_properties",
-     {"mass-distribution"},
-     {api_plot_mass_distribution},
-     {0},
-     {NULL},
-     api_csv_mass},
     {"bearing_coefficients",
      {"bearing-coefficients", "pressure", "bearing-layout"},
      {api_plot_bearing_coefficients, api_plot_bearing_pressure, api_plot_bearing_layout},
@@ -130,6 +124,12 @@ static const plot_type types[] = {
      api_csv_pull_separation},
     {"ucs", {"ucs"}, {api_plot_ucs}, {0}, {NULL}, api_csv_ucs},
     {"frf", {"frf", "frf-nyquist"}, {api_plot_frf, api_plot_frf_nyquist}, {0}, {NULL}, api_csv_frf},
+    {"mass_properties",
+     {"mass-distribution"},
+     {api_plot_mass_distribution},
+     {0},
+     {NULL},
+     api_csv_mass},
 };
 
 static const char *const query_names[] = {"mode", "fmax_hz", "fmax_rpm", "damping", NULL};

@@ -12,7 +12,8 @@
 #include "tests/t.h"
 
 /* The plots per type as the dashboard's copy lists them (web/api.js PLOTS, 16 types) plus the
- * design-review types ucs and frf (tests/api/test_design.c), in the table's order. */
+ * design-review types ucs and frf (tests/api/test_design.c) and mass_properties, in the
+ * table's order. */
 static const char *const expected[][2] = {
     {"modal", "mode-shape,mode-orbits,root-locus,s-plane"},
     {"campbell", "campbell,stability,root-locus,s-plane"},
@@ -32,6 +33,7 @@ static const char *const expected[][2] = {
     {"pull_separation", "pull-separation"},
     {"ucs", "ucs"},
     {"frf", "frf,frf-nyquist"},
+    {"mass_properties", "mass-distribution"}, /* tests/api/test_mass_properties.c */
 };
 
 T_TEST(plot_table_lists_every_type_once)
