@@ -3,8 +3,12 @@
  * shaft refined to 8, 32, 128, 512 and 2048 elements, through the core API on one thread, in
  * ms per speed for the banded and (up to 512 elements) the dense path, the growth
  * t(2048) / t(128) of the banded one, and the largest relative frequency difference between
- * the two where both ran; the unbalance response (101 speeds) at 2048 elements. Prints figures
- * and ratios only; nonzero only when a run fails. */
+ * the two where both ran; the unbalance response (101 speeds) at 2048 elements; the reduction
+ * (IRS onto the default masters, then the reduced M, C, G, K at one speed) and a reduced
+ * transient (setup + 30 revolutions at rated speed) at 128, 512 and 2048 elements (dense
+ * matrices at 128, band storage beyond core/reduce.h's CORE_REDUCE_DENSE_MAX_DOF), with their
+ * growth from 512 to 2048. Prints figures and ratios
+ * only; nonzero only when a run fails. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,6 +21,8 @@
 #include "core/campbell.h"
 #include "core/eig.h"
 #include "core/fe.h"
+#include "core/reduce.h"
+#include "core/transient.h"
 #include "core/unbalance.h"
 
 #define BE_SPEEDS 101
@@ -27,6 +33,15 @@ static double be_now(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* CPU time of this process: on the shared machine of make bench it leaves out the time other
+ * processes take the core away (everything here runs on one thread). */
+static double be_cpu(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
@@ -84,15 +99,15 @@ static core_model *be_model(const core_unit *base, size_t elements)
     return m;
 }
 
-/* One sweep; seconds, or -1 on failure. *out keeps the sweep. */
-static double
-be_sweep(const core_model *m, const double *w, core_eig_solver solver, core_campbell **out)
+/* One sweep; seconds, or -1 on failure, and its CPU seconds in *cpu. *out keeps the sweep. */
+static double be_sweep(
+    const core_model *m, const double *w, core_eig_solver solver, core_campbell **out, double *cpu)
 {
     static const double orders[] = {1.0, 2.0};
     core_campbell_opts o = {BE_MODES, 2, orders, 0, 0};
     core_err err;
     core_err_clear(&err);
-    double t0 = be_now();
+    double t0 = be_now(), c0 = be_cpu();
     if (core_campbell_create(m, w, BE_SPEEDS, &o, out, &err) != CORE_OK ||
         core_campbell_set_solver(*out, solver, &err) != CORE_OK ||
         core_campbell_run_range(*out, 0, BE_SPEEDS, NULL, NULL, &err) != CORE_OK ||
@@ -101,6 +116,7 @@ be_sweep(const core_model *m, const double *w, core_eig_solver solver, core_camp
                 err.detail);
         return -1;
     }
+    *cpu = be_cpu() - c0;
     return be_now() - t0;
 }
 
@@ -144,6 +160,49 @@ static double be_dense(const core_model *m,
     return t;
 }
 
+/* Reduction (IRS, 1 pass, default masters) + its reduced matrices at w, then a reduced
+ * transient of 30 revolutions at w: CPU seconds each into *t_red, *t_tr; 0, or -1 on failure. */
+static int be_reduced(const core_model *m, double w, double *t_red, double *t_tr)
+{
+    size_t n = core_model_n_dof(m);
+    unsigned char *mask = malloc(n);
+    core_reduce *rd = NULL;
+    core_transient *tr = NULL;
+    double *mat = NULL;
+    core_err err;
+    core_err_clear(&err);
+    int rc = -1;
+    double t0 = be_cpu();
+    if (!mask || core_reduce_masters_default(m, mask, &err) != CORE_OK ||
+        core_reduce_create(n, mask, &rd, &err) != CORE_OK ||
+        core_reduce_compute_auto(rd, m, w, CORE_REDUCE_IRS, 1, &err) != CORE_OK)
+        goto out;
+    size_t nm = core_reduce_n_master(rd);
+    mat = malloc(4 * nm * nm * sizeof *mat);
+    if (!mat || core_reduce_assemble(rd, m, w, NULL, mat, mat + nm * nm, mat + 2 * nm * nm,
+                                     mat + 3 * nm * nm, &err) != CORE_OK)
+        goto out;
+    *t_red = be_cpu() - t0;
+    core_transient_params p;
+    core_transient_params_default(&p);
+    p.omega = w;
+    p.revolutions = 30;
+    t0 = be_cpu();
+    if (core_transient_create(m, rd, &p, &tr, &err) != CORE_OK ||
+        core_transient_run(tr, NULL, NULL, &err) != CORE_OK)
+        goto out;
+    *t_tr = be_cpu() - t0;
+    rc = 0;
+out:
+    if (rc != 0)
+        fprintf(stderr, "bench_eig: reduced model: %s: %s\n", err.where, err.detail);
+    core_transient_destroy(tr);
+    core_reduce_destroy(rd);
+    free(mat);
+    free(mask);
+    return rc;
+}
+
 int bench_eig(void)
 {
     static const size_t sizes[] = {8, 32, 128, 512, 2048};
@@ -165,7 +224,7 @@ int bench_eig(void)
         all[s] = s;
     }
     int status = 0;
-    double tb[5] = {0};
+    double tb[5] = {0}, tc[5] = {0}, tred[5] = {0}, ttr[5] = {0};
     for (size_t k = 0; k < 5; k++) {
         core_model *m = be_model(u, sizes[k]);
         if (!m) {
@@ -173,8 +232,9 @@ int bench_eig(void)
             continue;
         }
         core_campbell *cbb = NULL;
-        double t = be_sweep(m, w, CORE_EIG_BANDED, &cbb);
+        double t = be_sweep(m, w, CORE_EIG_BANDED, &cbb, &tc[k]);
         tb[k] = t / BE_SPEEDS;
+        tc[k] /= BE_SPEEDS;
         if (t < 0)
             status = 1;
         double td = 0, diff = 0;
@@ -185,13 +245,22 @@ int bench_eig(void)
                 status = 1;
         }
         if (td > 0)
-            printf("eig: %4zu elements (%5zu DOF): banded %8.3f ms/speed, dense %9.3f ms/speed "
-                   "(%s speeds), dense/banded %.1f, max rel. wd difference %.1e\n",
-                   sizes[k], core_model_n_dof(m), tb[k] * 1e3, td * 1e3,
+            printf("eig: %4zu elements (%5zu DOF): banded %8.3f ms/speed (CPU %7.3f), dense %9.3f "
+                   "ms/speed (%s speeds), dense/banded %.1f, max rel. wd difference %.1e\n",
+                   sizes[k], core_model_n_dof(m), tb[k] * 1e3, tc[k] * 1e3, td * 1e3,
                    sizes[k] < 512 ? "101" : "1", td / tb[k], diff);
         else
-            printf("eig: %4zu elements (%5zu DOF): banded %8.3f ms/speed, dense not run\n",
-                   sizes[k], core_model_n_dof(m), tb[k] * 1e3);
+            printf("eig: %4zu elements (%5zu DOF): banded %8.3f ms/speed (CPU %7.3f), dense not "
+                   "run\n",
+                   sizes[k], core_model_n_dof(m), tb[k] * 1e3, tc[k] * 1e3);
+        if (sizes[k] >= 128) {
+            if (be_reduced(m, 0.5 * top, &tred[k], &ttr[k]) != 0)
+                status = 1;
+            else
+                printf("eig: %4zu elements: reduction (IRS, default masters, reduced M C G K) "
+                       "%8.3f ms CPU, reduced transient (setup + 30 revolutions) %8.3f ms CPU\n",
+                       sizes[k], tred[k] * 1e3, ttr[k] * 1e3);
+        }
         if (sizes[k] == 2048) {
             /* the unbalance response on the same mesh: band LU per speed (target < 1 s) */
             core_unbalance *ub = NULL;
@@ -212,10 +281,14 @@ int bench_eig(void)
         core_campbell_destroy(cbb);
         core_model_destroy(m);
     }
-    if (tb[2] > 0 && tb[4] > 0)
-        printf("eig: banded growth t(2048)/t(128) = %.1f (linear 16, target <= 24); targets "
-               "<= 2 ms/speed at 128, <= 40 ms/speed at 2048\n",
-               tb[4] / tb[2]);
+    if (tb[2] > 0 && tb[4] > 0 && tc[2] > 0 && tc[4] > 0)
+        printf("eig: banded growth t(2048)/t(128) = %.1f, CPU %.1f (linear 16, target <= 24); "
+               "targets <= 2 ms/speed at 128, <= 40 ms/speed at 2048\n",
+               tb[4] / tb[2], tc[4] / tc[2]);
+    if (tred[3] > 0 && tred[4] > 0 && ttr[3] > 0 && ttr[4] > 0)
+        printf("eig: growth t(2048)/t(512), both on band storage: reduction %.1f, reduced "
+               "transient %.2f (linear 4; the integration does not depend on the mesh)\n",
+               tred[4] / tred[3], ttr[4] / ttr[3]);
     api_unit_destroy(unit);
     free(json);
     return status;

@@ -36,7 +36,8 @@
  * result depends on (model, speed, modes) only and a Campbell sweep is bit-identical however
  * it is split into ranges (core/campbell.h). Starting from the previous speed's Ritz vectors
  * was measured to save 6 % at 2048 elements and nothing at 128 (the first Krylov expansion
- * dominates either way), not worth results that depend on the worker count. */
+ * dominates either way), not worth results that depend on the worker count. Where the time goes
+ * and what each change saved: docs/eigen_banded.md. */
 #include <complex.h>
 #include <lapacke.h>
 #include <limits.h>
