@@ -1,7 +1,7 @@
 /* api/limits.h — every hard cap on user-controlled sizes (STYLE O6), with the memory it
  * implies. Requests beyond a cap are refused (body bytes: 413; everything else: 422 with a
  * JSON Pointer to the offending array), never truncated.
- * API_MAX_ERRORS lives in api/report.h, API_MAX_ORDERS and API_MAX_POINTS in api/request.h. */
+ * (API_MAX_ERRORS, the entries of one problem document, lives with it in api/report.h.) */
 #ifndef API_LIMITS_H
 #define API_LIMITS_H
 
@@ -127,5 +127,44 @@
  * where a larger value becomes infinity and breaks every export and analysis of the record;
  * FLT_MAX (<float.h>), 3.4028235e38. Refused at upload with the sample's pointer. */
 #define API_MAX_SAMPLE_ABS 3.4028234663852886e38
+
+/* ---- what one analysis request may ask (each refused with 422 at its pointer beyond) ---- */
+
+/* Campbell "orders": excitation lines, each one crossing search per mode and track. */
+#define API_MAX_ORDERS 16
+/* unbalance_response "nodes": reported points (a response curve each, n_speeds x 4 values). */
+#define API_MAX_POINTS 64
+/* static "continuation_steps": load steps of the continuation, each a Newton solve. */
+#define API_MAX_CONTINUATION_STEPS 1000
+
+/* The time analyses with rub (api/analysis/time/): transient "points" (orbits reported),
+ * "output_points" (samples per point: 16 x 100000 x 4 doubles = 51 MiB at most), "sections"
+ * (integration sections of a run-up), "revolutions" / "transient_revolutions" (work, not
+ * memory: bounded by the job timeout), iterated-IRS passes, and master entries. */
+#define API_RUB_MAX_POINTS      16
+#define API_RUB_MAX_OUTPUT      100000
+#define API_RUB_MAX_SECTIONS    10000
+#define API_RUB_MAX_REVOLUTIONS 1.0e6
+#define API_RUB_MAX_ITERATIONS  100
+#define API_RUB_MAX_MASTERS     1024
+
+/* sweep: parameters (a map is two-dimensional), values per parameter (1001^2 grid points at
+ * most, each a static or modal analysis), bearing loads kept per point, and pointers moved
+ * together per parameter. */
+#define API_SWEEP_MAX_PARAMS   2
+#define API_SWEEP_MAX_VALUES   1001
+#define API_SWEEP_MAX_BEARINGS 16
+#define API_SWEEP_MAX_LINKED   4
+
+/* ---- measurement records ------------------------------------------------------------------ */
+
+/* Channels of one record, and samples of one record over all its channels: 128 MiB as
+ * doubles, 64 MiB stored as float32. */
+#define API_MAX_CHANNELS    64
+#define API_MAX_MEAS_VALUES (16u * 1024u * 1024u)
+/* CSV upload, bytes (413 beyond): a 10-minute 18-channel record at 1 kHz is ~130 MB. The CSV
+ * parser builds no tree: it costs the text plus 8 bytes per sample. JSON records stay within
+ * API_MAX_BODY_BYTES (a cJSON tree costs ~64 bytes per value). */
+#define API_MAX_MEAS_CSV_BYTES (192u * 1024u * 1024u)
 
 #endif

@@ -17,19 +17,12 @@
 
 #include <stddef.h>
 
+#include "api/limits.h"
 #include "api/report.h"
 #include "api/unit.h"
 #include "core/err.h"
 
-#define API_MAX_CHANNELS 64 /* channels of one record */
-#define API_MAX_MEAS_VALUES                                                                        \
-    (16u * 1024u * 1024u)    /* samples of one record, all channels: 128 MiB                       \
-                              * as doubles, 64 MiB stored as float32 */
 #define API_MEAS_PREVIEW 500 /* points per channel in a preview */
-/* CSV upload, bytes (413 beyond): a 10-minute 18-channel record at 1 kHz is ~130 MB. The CSV
- * parser builds no tree: it costs the text plus 8 bytes per sample. JSON records stay within
- * API_MAX_BODY_BYTES (a cJSON tree costs ~64 bytes per value). */
-#define API_MAX_MEAS_CSV_BYTES (192u * 1024u * 1024u)
 
 typedef enum api_channel_kind {
     API_CH_SPOKE_STRAIN = 0,

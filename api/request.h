@@ -6,6 +6,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "api/limits.h"
 #include "api/report.h"
 #include "api/unit.h"
 #include "core/eig.h"
@@ -25,10 +26,6 @@ typedef enum api_analysis {
     API_ANALYSIS_FRF,   /* frequency response functions (api/analysis/design/design_int.h) */
     API_ANALYSIS_DESIGN_REPORT /* the HTML design report (api/analysis/design/design_report.h) */
 } api_analysis;
-
-#define API_MAX_ORDERS             16   /* excitation orders per Campbell request */
-#define API_MAX_POINTS             64   /* reported points per unbalance-response request */
-#define API_MAX_CONTINUATION_STEPS 1000 /* static: largest continuation_steps */
 
 /* Which coefficients a bearing with a geometry uses ("bearings" of a request, docs/API.md). */
 typedef enum api_bearing_source {

@@ -33,11 +33,6 @@
 #include "core/err.h"
 #include "core/progress.h"
 
-#define API_SWEEP_MAX_PARAMS   2
-#define API_SWEEP_MAX_VALUES   1001 /* values per parameter */
-#define API_SWEEP_MAX_BEARINGS 16   /* bearing loads kept per point */
-#define API_SWEEP_MAX_LINKED   4    /* pointers per parameter ("pointers") */
-
 /* One swept parameter: one value written at each of its pointers (several pointers move
  * linked quantities together, e.g. the generator hub and the rotor body for paper B's alpha). */
 typedef struct api_sweep_param {

@@ -32,6 +32,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "api/limits.h"
 #include "api/report.h"
 #include "api/request.h"
 #include "api/unit.h"
@@ -40,14 +41,8 @@
 #include "core/progress.h"
 #include "core/reduce.h"
 
-#define API_RUB_MAX_POINTS      16     /* transient "points" */
-#define API_RUB_MAX_OUTPUT      100000 /* transient "output_points" */
-#define API_RUB_MAX_SECTIONS    10000  /* "sections" */
-#define API_RUB_MAX_REVOLUTIONS 1.0e6  /* "revolutions", "transient_revolutions" */
-#define API_RUB_MAX_ITERATIONS  100    /* iterated IRS passes */
-#define API_RUB_MAX_MASTERS     1024   /* masters "nodes" / "dofs" entries */
-#define API_RUB_MAX_PERIOD      12     /* period-n classification, n <= 12 */
-#define API_RUB_SEGMENT_MIN     10     /* bifurcation: speeds per parallel segment, at least */
+#define API_RUB_MAX_PERIOD  12 /* period-n classification, n <= 12 */
+#define API_RUB_SEGMENT_MIN 10 /* bifurcation: speeds per parallel segment, at least */
 
 typedef enum api_rub_masters {
     API_RUB_MASTERS_DEFAULT = 0,
