@@ -350,7 +350,9 @@ core_code api_job_finish(api_job *job, char **result_json, core_err *err)
             rc = core_err_set(err, CORE_E_NOMEM, "api_job_finish", "out of memory");
         }
     }
-    /* the one place a result becomes text */
+    /* the one place a result becomes text, under the one non-finite policy (STYLE M4) */
+    if (rc == CORE_OK)
+        rc = api_json_check_finite(result, err);
     if (rc == CORE_OK)
         return api_json_print_take(result, result_json, "result", err);
     cJSON_Delete(result);

@@ -2,6 +2,7 @@
 #include "api/json_build.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "core/mem.h"
@@ -120,6 +121,35 @@ core_code api_jb_take(api_jb *b, cJSON *root, cJSON **out)
     }
     *out = root;
     return CORE_OK;
+}
+
+/* Depth-first: 1 with the pointer of the first non-finite number in ptr (n bytes). */
+static int first_nonfinite(const cJSON *item, char *ptr, size_t len, size_t n)
+{
+    if (cJSON_IsNumber(item))
+        return !isfinite(item->valuedouble);
+    size_t i = 0;
+    for (const cJSON *c = item ? item->child : NULL; c; c = c->next, i++) {
+        int w = cJSON_IsObject(item)
+                    ? snprintf(ptr + len, n - len, "/%s", c->string ? c->string : "")
+                    : snprintf(ptr + len, n - len, "/%zu", i);
+        size_t l2 = w < 0 ? len : len + (size_t)w < n ? len + (size_t)w : n - 1;
+        if (first_nonfinite(c, ptr, l2, n))
+            return 1;
+        ptr[len] = '\0';
+    }
+    return 0;
+}
+
+core_code api_json_check_finite(const cJSON *root, core_err *err)
+{
+    char ptr[96] = "";
+    if (!first_nonfinite(root, ptr, 0, sizeof ptr))
+        return CORE_OK;
+    return core_err_set(err, CORE_E_NONFINITE, ptr,
+                        "the result member %s is not a finite number (STYLE M4: a result is "
+                        "never printed with a silent null)",
+                        ptr[0] ? ptr : "(the document)");
 }
 
 core_code api_json_print(const cJSON *root, char **json, const char *where, core_err *err)

@@ -41,6 +41,11 @@ core_code api_jb_finish(api_jb *b, cJSON *root, char **json);
  * adds its members and prints once (api/job.c). NULL root counts as a failed create. */
 core_code api_jb_take(api_jb *b, cJSON *root, cJSON **out);
 
+/* STYLE M4, at the one place a result becomes text (api/job.c): CORE_OK when every number in
+ * root is finite, else CORE_E_NONFINITE with where = the JSON Pointer of the first one and a
+ * detail naming it (cJSON would print it as a silent null). An explicit null stays a null. */
+core_code api_json_check_finite(const cJSON *root, core_err *err);
+
 /* Print root (read-only; NULL counts as a failed create) unformatted into core_malloc memory
  * (*json, caller frees with api_free): cJSON's own allocations are not covered by the fault
  * injection of core_malloc, the copy is. Returns CORE_OK or CORE_E_NOMEM (*json NULL). */

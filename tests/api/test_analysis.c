@@ -3,6 +3,7 @@
  * table give, the "unknown type" message names every type, GET /api/v1/analyses' document
  * (api/catalog.c) has one entry per row with that row's plots, and the serialized-resource
  * flag is what the server's FFTW lock follows. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -11,6 +12,7 @@
 #include "api/analysis.h"
 #include "api/catalog.h"
 #include "api/job.h"
+#include "api/json_build.h"
 #include "api/plot.h"
 #include "api/request.h"
 #include "tests/api/svg_check.h"
@@ -133,4 +135,20 @@ T_TEST(analysis_serialized_flag)
     T_CHECK_EQ(api_job_type_serialized("bearing_load"), 0);
     T_CHECK_EQ(api_job_type_serialized(NULL), 0);
     T_CHECK_EQ(api_job_type_serialized("no such type"), 0);
+}
+
+/* STYLE M4 at the generic job's print: the first non-finite number fails the result, named
+ * by its JSON Pointer; an explicit null is a value. */
+T_TEST(analysis_result_nonfinite_named)
+{
+    cJSON *doc = cJSON_Parse("{\"a\":[1,{\"b\":2,\"c\":null}],\"d\":3}");
+    core_err err;
+    core_err_clear(&err);
+    T_CHECK_EQ(api_json_check_finite(doc, &err), CORE_OK);
+    cJSON_SetNumberValue(
+        cJSON_GetObjectItem(cJSON_GetArrayItem(cJSON_GetObjectItem(doc, "a"), 1), "b"), NAN);
+    T_CHECK_EQ(api_json_check_finite(doc, &err), CORE_E_NONFINITE);
+    T_CHECK_STR(err.where, "/a/1/b");
+    T_CHECK(strstr(err.detail, "/a/1/b") != NULL);
+    cJSON_Delete(doc);
 }
