@@ -1280,7 +1280,7 @@ components:
           items:
             type: object
             properties:
-              index: { type: integer, description: 0-based, as in the unit }
+              index: { type: integer, description: "0-based, as in the unit" }
               z_from: { type: number, description: m }
               z_to: { type: number, description: m }
               mass: { type: number, description: kg }
