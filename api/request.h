@@ -120,6 +120,16 @@ int api_request_parse_nodes(const cJSON *root,
                             api_request *req,
                             api_report *rep);
 
+/* The node of a reported point on model: its index (checked against the mesh), or the node of
+ * the component it names (a rigid body, a bearing, "generator", "turbine"; unit gives their
+ * names). (size_t)-1 with an error at JSON Pointer ptr in rep when there is none. One lookup
+ * for every analysis that reports or excites points (unbalance_response, transient, frf). */
+size_t api_point_node(const api_unit *unit,
+                      const core_model *model,
+                      const api_point *at,
+                      const char *ptr,
+                      api_report *rep);
+
 /* Parse and validate a request against unit (component names, speed limits).
  * CORE_OK: *out is new, caller destroys. Else NULL and rep as for api_unit_parse. */
 core_code api_request_parse(

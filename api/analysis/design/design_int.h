@@ -121,12 +121,4 @@ core_code api_frf_run_range(
     api_frf_job *job, size_t i0, size_t i1, core_progress_fn progress, void *ctx, core_err *err);
 core_code api_frf_finish(const api_frf_job *job, cJSON **out, core_err *err);
 
-/* Node of a DOF reference on model (unit: its components), or (size_t)-1 with an error at
- * ptr in rep. */
-size_t api_design_resolve_node(const api_unit *unit,
-                               const core_model *model,
-                               const api_point *at,
-                               const char *ptr,
-                               api_report *rep);
-
 #endif

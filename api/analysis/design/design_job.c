@@ -65,37 +65,6 @@ void api_design_request_destroy(api_design_request *r)
     core_free(r);
 }
 
-size_t api_design_resolve_node(const api_unit *unit,
-                               const core_model *model,
-                               const api_point *at,
-                               const char *ptr,
-                               api_report *rep)
-{
-    const core_unit *u = api_unit_core(unit);
-    size_t n_nodes = core_model_n_nodes(model), node = (size_t)-1;
-    if (at->is_node) {
-        if (at->node < n_nodes)
-            return at->node;
-        api_report_add(rep, CORE_E_INVALID, ptr,
-                       "node %zu does not exist: the model has nodes 0 to %zu", at->node,
-                       n_nodes - 1);
-        return (size_t)-1;
-    }
-    for (size_t i = 0; i < u->n_bodies && node == (size_t)-1; i++)
-        if (strcmp(u->bodies[i].name, at->label) == 0)
-            node = core_model_body_node(model, i);
-    for (size_t i = 0; i < u->n_bearings && node == (size_t)-1; i++)
-        if (strcmp(u->bearings[i].name, at->label) == 0)
-            node = core_model_bearing_node(model, i);
-    if (node == (size_t)-1 && u->has_generator && strcmp(at->label, "generator") == 0)
-        node = core_model_generator_node(model);
-    if (node == (size_t)-1 && u->has_turbine && strcmp(at->label, "turbine") == 0)
-        node = core_model_turbine_node(model);
-    if (node == (size_t)-1 || node >= n_nodes)
-        api_report_add(rep, CORE_E_INVALID, ptr, "unknown component '%.60s'", at->label);
-    return node < n_nodes ? node : (size_t)-1;
-}
-
 core_code api_design_job_create(const api_unit *unit,
                                 const core_model *model,
                                 const api_request *req,

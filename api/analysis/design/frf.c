@@ -144,12 +144,12 @@ core_code api_frf_job_create(const api_unit *unit,
         return api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
     }
     job->req = req;
-    job->in_node = api_design_resolve_node(unit, model, &d->input.at, "/input/at", rep);
+    job->in_node = api_point_node(unit, model, &d->input.at, "/input/at", rep);
     size_t dofs[API_MAX_FRF_OUTPUTS];
     for (size_t o = 0; o < d->n_out; o++) {
         char p[API_PTR_MAX];
         snprintf(p, sizeof p, "/outputs/%zu/at", o);
-        job->out_node[o] = api_design_resolve_node(unit, model, &d->outputs[o].at, p, rep);
+        job->out_node[o] = api_point_node(unit, model, &d->outputs[o].at, p, rep);
         dofs[o] = core_dof(job->out_node[o], d->outputs[o].dir);
     }
     core_code rc = rep->n || rep->n_dropped ? rep->code : CORE_OK;

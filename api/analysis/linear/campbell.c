@@ -15,9 +15,7 @@ static const api_request_shape shape = {
     API_ANALYSIS_CAMPBELL, members, API_SPEEDS_RANGE, 1, api_request_parse_campbell, NULL, NULL};
 
 typedef struct campbell_state {
-    const api_request *req;
-    const api_unit *unit;
-    const core_model *model;
+    api_linear_head h; /* first: api/analysis/linear/linear.h */
     core_campbell *cb;
     int finished;
 } campbell_state;
@@ -51,12 +49,9 @@ static core_code create(const api_job_env *env, void **state, api_report *rep)
     core_code rc = check_storage(env, rep);
     if (rc != CORE_OK)
         return rc;
-    campbell_state *s = core_calloc(1, sizeof *s);
+    campbell_state *s = api_linear_state_new(env, sizeof *s, rep);
     if (!s)
-        return api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
-    s->req = env->req;
-    s->unit = env->unit;
-    s->model = env->model;
+        return rep->code;
     *state = s;
     if (!env->full)
         return CORE_OK;
@@ -72,25 +67,19 @@ static core_code create(const api_job_env *env, void **state, api_report *rep)
     return CORE_OK;
 }
 
-static size_t max_chunks(const void *p, size_t max)
-{
-    const campbell_state *s = p;
-    return api_linear_speed_chunks(s->req->n_speeds, max);
-}
-
 static core_code
 run_chunk(void *p, size_t k, size_t n_chunks, core_progress_fn progress, void *ctx, core_err *err)
 {
     campbell_state *s = p;
     size_t i0, i1;
-    api_linear_chunk_range(s->req->n_speeds, k, n_chunks, &i0, &i1);
+    api_linear_chunk_range(s->h.req->n_speeds, k, n_chunks, &i0, &i1);
     return core_campbell_run_range(s->cb, i0, i1, progress, ctx, err);
 }
 
 static core_code finish(void *p, cJSON **out, core_err *err)
 {
     campbell_state *s = p;
-    const api_request *req = s->req;
+    const api_request *req = s->h.req;
     *out = NULL;
     if (!s->finished) {
         core_code rc = core_campbell_finish(s->cb, err);
@@ -98,10 +87,10 @@ static core_code finish(void *p, cJSON **out, core_err *err)
             return rc;
         s->finished = 1;
     }
-    core_code rc = api_result_campbell_tree(s->cb, s->model, req->speeds_rpm, req->n_orders,
+    core_code rc = api_result_campbell_tree(s->cb, s->h.model, req->speeds_rpm, req->n_orders,
                                             req->orders, out, err);
     if (rc == CORE_OK) /* api/margins.c: the criticals against the operating range */
-        rc = api_margins_add(s->unit, req->speeds_rpm[req->n_speeds - 1], *out, err);
+        rc = api_margins_add(s->h.unit, req->speeds_rpm[req->n_speeds - 1], *out, err);
     if (rc != CORE_OK) {
         cJSON_Delete(*out);
         *out = NULL;
@@ -109,4 +98,5 @@ static core_code finish(void *p, cJSON **out, core_err *err)
     return rc;
 }
 
-const api_analysis_ops api_campbell_ops = {&shape, create, max_chunks, run_chunk, finish, destroy};
+const api_analysis_ops api_campbell_ops = {&shape,    create, api_linear_max_chunks,
+                                           run_chunk, finish, destroy};

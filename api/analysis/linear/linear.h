@@ -11,6 +11,22 @@ extern const api_analysis_ops api_campbell_ops;
 extern const api_analysis_ops api_unbalance_ops;
 extern const api_analysis_ops api_static_ops;
 
+/* What every linear analysis's state starts with: the request, the unit, the model (node
+ * positions for the result) and the model solved (the linearization's under a nonlinear pull). */
+typedef struct api_linear_head {
+    const api_request *req;
+    const api_unit *unit;
+    const core_model *model;
+    const core_model *an_model;
+} api_linear_head;
+
+/* A zeroed state of `size` bytes (a struct whose first member is an api_linear_head) with the
+ * head filled from env; NULL after reporting out of memory in rep. */
+void *api_linear_state_new(const api_job_env *env, size_t size, api_report *rep);
+
+/* max_chunks of the speed-range analyses (state: an api_linear_head first). */
+size_t api_linear_max_chunks(const void *state, size_t max_chunks);
+
 /* The one split of a speed list into n_chunks contiguous ranges [k n / N, (k + 1) n / N):
  * chunks are independent, so the merged result is the same whatever the split. */
 void api_linear_chunk_range(size_t n, size_t k, size_t n_chunks, size_t *i0, size_t *i1);

@@ -12,10 +12,8 @@ static const api_request_shape shape = {
     API_ANALYSIS_MODAL, members, API_SPEEDS_ONE, 1, api_request_parse_modal, NULL, NULL};
 
 typedef struct modal_state {
-    const api_request *req;
-    const core_model *model;    /* for the result's node positions */
-    const core_model *an_model; /* the model solved */
-    core_eig_ws *ws;            /* made by the (single) chunk */
+    api_linear_head h; /* first: api/analysis/linear/linear.h */
+    core_eig_ws *ws;   /* made by the (single) chunk */
     core_modes *modes;
     int done;
 } modal_state;
@@ -32,12 +30,9 @@ static void destroy(void *p)
 
 static core_code create(const api_job_env *env, void **state, api_report *rep)
 {
-    modal_state *s = core_calloc(1, sizeof *s);
+    modal_state *s = api_linear_state_new(env, sizeof *s, rep);
     if (!s)
-        return api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
-    s->req = env->req;
-    s->model = env->model;
-    s->an_model = env->an_model;
+        return rep->code;
     *state = s;
     if (!env->full)
         return CORE_OK;
@@ -58,11 +53,11 @@ run_chunk(void *p, size_t k, size_t n_chunks, core_progress_fn progress, void *c
     if (progress && progress(ctx, 0.0))
         return core_err_set(err, CORE_E_CANCELLED, "job", "the job was cancelled");
     if (!s->ws) {
-        s->ws = core_eig_ws_create_solver(s->an_model, s->req->solver, err);
+        s->ws = core_eig_ws_create_solver(s->h.an_model, s->h.req->solver, err);
         if (!s->ws)
             return err && err->code ? err->code : CORE_E_NOMEM;
     }
-    core_code rc = core_eig_modes(s->an_model, s->req->omegas[0], s->ws, s->modes, err);
+    core_code rc = core_eig_modes(s->h.an_model, s->h.req->omegas[0], s->ws, s->modes, err);
     if (rc != CORE_OK)
         return rc;
     s->done = 1;
@@ -77,7 +72,7 @@ static core_code finish(void *p, cJSON **out, core_err *err)
     if (!s->done)
         return core_err_set(err, CORE_E_INTERNAL, "api_job_finish",
                             "the modal analysis has not run");
-    return api_result_modal_tree(s->modes, s->model, s->req->speeds_rpm[0], out, err);
+    return api_result_modal_tree(s->modes, s->h.model, s->h.req->speeds_rpm[0], out, err);
 }
 
 const api_analysis_ops api_modal_ops = {&shape, create, NULL, run_chunk, finish, destroy};

@@ -10,8 +10,7 @@ static const api_request_shape shape = {
     API_ANALYSIS_STATIC, members, API_SPEEDS_ONE, 1, api_request_parse_static, NULL, NULL};
 
 typedef struct static_state {
-    const api_request *req;
-    const core_model *model;
+    api_linear_head h;  /* first: api/analysis/linear/linear.h */
     core_static_ws *ws; /* made by the (single) chunk */
     core_static_result *res;
     int done;
@@ -29,11 +28,9 @@ static void destroy(void *p)
 
 static core_code create(const api_job_env *env, void **state, api_report *rep)
 {
-    static_state *s = core_calloc(1, sizeof *s);
+    static_state *s = api_linear_state_new(env, sizeof *s, rep);
     if (!s)
-        return api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
-    s->req = env->req;
-    s->model = env->model;
+        return rep->code;
     *state = s;
     if (!env->full)
         return CORE_OK;
@@ -53,18 +50,18 @@ run_chunk(void *p, size_t k, size_t n_chunks, core_progress_fn progress, void *c
     if (k != 0)
         return CORE_OK;
     if (!s->ws) {
-        s->ws = core_static_ws_create(s->model, err);
+        s->ws = core_static_ws_create(s->h.model, err);
         if (!s->ws)
             return err && err->code ? err->code : CORE_E_NOMEM;
     }
     core_static_params par;
     core_static_params_default(&par);
-    if (s->req->continuation_steps > 0) {
-        par.step_max = 1.0 / (double)s->req->continuation_steps;
+    if (s->h.req->continuation_steps > 0) {
+        par.step_max = 1.0 / (double)s->h.req->continuation_steps;
         par.step_initial = par.step_max;
     }
-    core_code rc = core_static_solve(s->model, s->req->omegas[0], NULL, &par, s->ws, progress, ctx,
-                                     s->res, err);
+    core_code rc = core_static_solve(s->h.model, s->h.req->omegas[0], NULL, &par, s->ws, progress,
+                                     ctx, s->res, err);
     if (rc != CORE_OK)
         return rc;
     s->done = 1;
@@ -79,7 +76,7 @@ static core_code finish(void *p, cJSON **out, core_err *err)
     if (!s->done)
         return core_err_set(err, CORE_E_INTERNAL, "api_job_finish",
                             "the static analysis has not run");
-    return api_result_static_tree(s->res, s->model, s->req->speeds_rpm[0], out, err);
+    return api_result_static_tree(s->res, s->h.model, s->h.req->speeds_rpm[0], out, err);
 }
 
 const api_analysis_ops api_static_ops = {&shape, create, NULL, run_chunk, finish, destroy};

@@ -19,9 +19,7 @@ static const api_request_shape shape = {API_ANALYSIS_UNBALANCE_RESPONSE,
                                         NULL};
 
 typedef struct unbalance_state {
-    const api_unit *unit;
-    const api_request *req;
-    const core_model *model;
+    api_linear_head h; /* first: api/analysis/linear/linear.h */
     core_unbalance *ub;
     size_t n_points;
     api_result_point *points;
@@ -53,9 +51,8 @@ static int add_point(unbalance_state *job, const char *name, size_t node, int de
  * generator hub, the turbine and every bearing, each node once (first name wins). */
 static core_code resolve_points(unbalance_state *job, api_report *rep)
 {
-    const core_unit *u = api_unit_core(job->unit);
-    const api_request *req = job->req;
-    size_t n_nodes = core_model_n_nodes(job->model);
+    const core_unit *u = api_unit_core(job->h.unit);
+    const api_request *req = job->h.req;
     size_t cap = req->n_points ? req->n_points : u->n_bodies + u->n_bearings + 2;
     job->points = core_calloc(cap ? cap : 1, sizeof *job->points);
     if (!job->points)
@@ -64,15 +61,15 @@ static core_code resolve_points(unbalance_state *job, api_report *rep)
     if (req->n_points == 0) {
         for (size_t i = 0; i < u->n_bodies; i++) {
             api_component_name(name, sizeof name, u->bodies[i].name, "rigid body", i);
-            add_point(job, name, core_model_body_node(job->model, i), 1);
+            add_point(job, name, core_model_body_node(job->h.model, i), 1);
         }
         if (u->has_generator)
-            add_point(job, "generator", core_model_generator_node(job->model), 1);
+            add_point(job, "generator", core_model_generator_node(job->h.model), 1);
         if (u->has_turbine)
-            add_point(job, "turbine", core_model_turbine_node(job->model), 1);
+            add_point(job, "turbine", core_model_turbine_node(job->h.model), 1);
         for (size_t i = 0; i < u->n_bearings; i++) {
             api_component_name(name, sizeof name, u->bearings[i].name, "bearing", i);
-            add_point(job, name, core_model_bearing_node(job->model, i), 1);
+            add_point(job, name, core_model_bearing_node(job->h.model, i), 1);
         }
         return CORE_OK;
     }
@@ -80,44 +77,18 @@ static core_code resolve_points(unbalance_state *job, api_report *rep)
         const api_point *pt = &req->points[k];
         char ptr[32];
         snprintf(ptr, sizeof ptr, "/nodes/%zu", k);
-        size_t node = (size_t)-1;
-        if (pt->is_node) {
-            node = pt->node;
-            if (node >= n_nodes) {
-                api_report_add(rep, CORE_E_INVALID, ptr,
-                               "node %zu does not exist: the model has nodes 0 to %zu", node,
-                               n_nodes - 1);
-                continue;
-            }
-        } else {
-            for (size_t i = 0; i < u->n_bodies && node == (size_t)-1; i++)
-                if (strcmp(u->bodies[i].name, pt->label) == 0)
-                    node = core_model_body_node(job->model, i);
-            for (size_t i = 0; i < u->n_bearings && node == (size_t)-1; i++)
-                if (strcmp(u->bearings[i].name, pt->label) == 0)
-                    node = core_model_bearing_node(job->model, i);
-            if (node == (size_t)-1 && u->has_generator && strcmp(pt->label, "generator") == 0)
-                node = core_model_generator_node(job->model);
-            if (node == (size_t)-1 && u->has_turbine && strcmp(pt->label, "turbine") == 0)
-                node = core_model_turbine_node(job->model);
-            if (node == (size_t)-1 || node >= n_nodes) {
-                api_report_add(rep, CORE_E_INVALID, ptr, "unknown component '%.60s'", pt->label);
-                continue;
-            }
-        }
-        add_point(job, pt->label, node, 0);
+        size_t node = api_point_node(job->h.unit, job->h.model, pt, ptr, rep);
+        if (node != (size_t)-1)
+            add_point(job, pt->label, node, 0);
     }
     return rep->n || rep->n_dropped ? rep->code : CORE_OK;
 }
 
 static core_code create(const api_job_env *env, void **state, api_report *rep)
 {
-    unbalance_state *s = core_calloc(1, sizeof *s);
+    unbalance_state *s = api_linear_state_new(env, sizeof *s, rep);
     if (!s)
-        return api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
-    s->unit = env->unit;
-    s->req = env->req;
-    s->model = env->model;
+        return rep->code;
     *state = s;
     core_code rc = resolve_points(s, rep);
     if (rc != CORE_OK || !env->full)
@@ -128,26 +99,21 @@ static core_code create(const api_job_env *env, void **state, api_report *rep)
     return rc == CORE_OK ? CORE_OK : api_linear_report_core(rep, &e, "");
 }
 
-static size_t max_chunks(const void *p, size_t max)
-{
-    const unbalance_state *s = p;
-    return api_linear_speed_chunks(s->req->n_speeds, max);
-}
-
 static core_code
 run_chunk(void *p, size_t k, size_t n_chunks, core_progress_fn progress, void *ctx, core_err *err)
 {
     unbalance_state *s = p;
     size_t i0, i1;
-    api_linear_chunk_range(s->req->n_speeds, k, n_chunks, &i0, &i1);
+    api_linear_chunk_range(s->h.req->n_speeds, k, n_chunks, &i0, &i1);
     return core_unbalance_run_range(s->ub, i0, i1, progress, ctx, err);
 }
 
 static core_code finish(void *p, cJSON **out, core_err *err)
 {
     unbalance_state *s = p;
-    return api_result_unbalance_tree(s->ub, s->model, s->req->speeds_rpm, s->n_points, s->points,
-                                     out, err);
+    return api_result_unbalance_tree(s->ub, s->h.model, s->h.req->speeds_rpm, s->n_points,
+                                     s->points, out, err);
 }
 
-const api_analysis_ops api_unbalance_ops = {&shape, create, max_chunks, run_chunk, finish, destroy};
+const api_analysis_ops api_unbalance_ops = {&shape,    create, api_linear_max_chunks,
+                                            run_chunk, finish, destroy};

@@ -196,7 +196,6 @@ static core_code resolve_points(api_rub_job *job, api_report *rep)
 {
     const core_unit *u = api_unit_core(job->unit);
     const api_rub_request *r = job->r;
-    size_t n_nodes = core_model_n_nodes(job->model);
     char name[64];
     if (r->n_points == 0) {
         if (u->has_turbine)
@@ -215,32 +214,9 @@ static core_code resolve_points(api_rub_job *job, api_report *rep)
         const api_point *pt = &r->points[k];
         char ptr[API_PTR_MAX];
         api_ptr_index(ptr, "/points", k);
-        size_t node = (size_t)-1;
-        if (pt->is_node) {
-            node = pt->node;
-            if (node >= n_nodes) {
-                api_report_add(rep, CORE_E_INVALID, ptr,
-                               "node %zu does not exist: the model has nodes 0 to %zu", node,
-                               n_nodes - 1);
-                continue;
-            }
-        } else {
-            for (size_t i = 0; i < u->n_bodies && node == (size_t)-1; i++)
-                if (strcmp(u->bodies[i].name, pt->label) == 0)
-                    node = core_model_body_node(job->model, i);
-            for (size_t i = 0; i < u->n_bearings && node == (size_t)-1; i++)
-                if (strcmp(u->bearings[i].name, pt->label) == 0)
-                    node = core_model_bearing_node(job->model, i);
-            if (node == (size_t)-1 && u->has_generator && strcmp(pt->label, "generator") == 0)
-                node = core_model_generator_node(job->model);
-            if (node == (size_t)-1 && u->has_turbine && strcmp(pt->label, "turbine") == 0)
-                node = core_model_turbine_node(job->model);
-            if (node == (size_t)-1) {
-                api_report_add(rep, CORE_E_INVALID, ptr, "unknown component '%.60s'", pt->label);
-                continue;
-            }
-        }
-        add_pt(job, pt->label, node, 0);
+        size_t node = api_point_node(job->unit, job->model, pt, ptr, rep);
+        if (node != (size_t)-1)
+            add_pt(job, pt->label, node, 0);
     }
     return rep->n || rep->n_dropped ? rep->code : CORE_OK;
 }
