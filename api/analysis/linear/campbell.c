@@ -49,12 +49,9 @@ static core_code create(const api_job_env *env, void **state, api_report *rep)
     core_code rc = check_storage(env, rep);
     if (rc != CORE_OK)
         return rc;
-    campbell_state *s = api_linear_state_new(env, sizeof *s, rep);
-    if (!s)
-        return rep->code;
-    *state = s;
-    if (!env->full)
-        return CORE_OK;
+    campbell_state *s = api_linear_state_new(env, sizeof *s, state, rep);
+    if (!s || !env->full) /* validation builds nothing to run */
+        return s ? CORE_OK : rep->code;
     const api_request *req = env->req;
     core_err e;
     core_err_clear(&e);

@@ -9,9 +9,10 @@ void api_linear_chunk_range(size_t n, size_t k, size_t n_chunks, size_t *i0, siz
     *i1 = (k + 1) * n / n_chunks;
 }
 
-void *api_linear_state_new(const api_job_env *env, size_t size, api_report *rep)
+void *api_linear_state_new(const api_job_env *env, size_t size, void **state, api_report *rep)
 {
     api_linear_head *h = core_calloc(1, size);
+    *state = h;
     if (!h) {
         api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
         return NULL;

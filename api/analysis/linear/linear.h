@@ -21,8 +21,9 @@ typedef struct api_linear_head {
 } api_linear_head;
 
 /* A zeroed state of `size` bytes (a struct whose first member is an api_linear_head) with the
- * head filled from env; NULL after reporting out of memory in rep. */
-void *api_linear_state_new(const api_job_env *env, size_t size, api_report *rep);
+ * head filled from env, also stored in *state (the generic job destroys it whatever happens
+ * next); NULL after reporting out of memory in rep. */
+void *api_linear_state_new(const api_job_env *env, size_t size, void **state, api_report *rep);
 
 /* max_chunks of the speed-range analyses (state: an api_linear_head first). */
 size_t api_linear_max_chunks(const void *state, size_t max_chunks);

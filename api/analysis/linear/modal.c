@@ -30,12 +30,9 @@ static void destroy(void *p)
 
 static core_code create(const api_job_env *env, void **state, api_report *rep)
 {
-    modal_state *s = api_linear_state_new(env, sizeof *s, rep);
-    if (!s)
-        return rep->code;
-    *state = s;
-    if (!env->full)
-        return CORE_OK;
+    modal_state *s = api_linear_state_new(env, sizeof *s, state, rep);
+    if (!s || !env->full) /* validation builds nothing to run */
+        return s ? CORE_OK : rep->code;
     core_err e;
     core_err_clear(&e);
     s->modes = core_modes_create(core_model_n_dof(env->model), core_model_n_nodes(env->model),

@@ -28,12 +28,9 @@ static void destroy(void *p)
 
 static core_code create(const api_job_env *env, void **state, api_report *rep)
 {
-    static_state *s = api_linear_state_new(env, sizeof *s, rep);
-    if (!s)
-        return rep->code;
-    *state = s;
-    if (!env->full)
-        return CORE_OK;
+    static_state *s = api_linear_state_new(env, sizeof *s, state, rep);
+    if (!s || !env->full) /* validation builds nothing to run */
+        return s ? CORE_OK : rep->code;
     core_err e;
     core_err_clear(&e);
     s->res = core_static_result_create(env->model, env->req->n_modes, &e);

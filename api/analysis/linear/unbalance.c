@@ -86,10 +86,9 @@ static core_code resolve_points(unbalance_state *job, api_report *rep)
 
 static core_code create(const api_job_env *env, void **state, api_report *rep)
 {
-    unbalance_state *s = api_linear_state_new(env, sizeof *s, rep);
+    unbalance_state *s = api_linear_state_new(env, sizeof *s, state, rep);
     if (!s)
         return rep->code;
-    *state = s;
     core_code rc = resolve_points(s, rep);
     if (rc != CORE_OK || !env->full)
         return rc;
