@@ -148,6 +148,15 @@ export const ANALYSES = [
       if (r.parameters.includes('unbalance')) r.body = v('ca-body', 'str');
       return r;
     } },
+  { type: 'mass_properties', label: 'Mass properties (mass, weight, centre of gravity, inertias)', group: 'Design',
+    fields: () => [],
+    build: () => ({ type: 'mass_properties' }) },
+  { type: 'ucs', label: 'Undamped critical speed map', group: 'Design',
+    fields: () => [num('ucs-from', '/stiffness/from', 'Stiffness from', 1e7, 'N/m', { min: 0 }),
+      num('ucs-to', '/stiffness/to', 'Stiffness to', 1e11, 'N/m', { min: 0 }),
+      num('ucs-steps', '/stiffness/steps', 'Steps', 61, 'points', { min: 2, max: 1001, step: 1 }),
+      num('ucs-modes', '/modes', 'Modes', 4, '', { min: 1, max: 100, step: 1 })],
+    build: (v) => ({ type: 'ucs', stiffness: { from: v('ucs-from'), to: v('ucs-to'), steps: v('ucs-steps') }, modes: v('ucs-modes') }) },
   { type: 'pull_separation', label: 'Magnetic pull separation (excitation series)', group: 'Measurements',
     fields: () => [{ id: 'ps-meas', key: '/measurement_ids', label: 'Measurements', kind: 'multi', cls: 'meas-select', size: 5,
       unitText: 'two or more records at different excitation (Ctrl/Shift-click)' },
@@ -178,7 +187,6 @@ export function numericPointers(unit) {
   return out;
 }
 
-export const MEAS_TYPES = new Set(['bearing_load', 'spectrum', 'shaft_loads', 'bearing_identification', 'model_comparison', 'calibrate', 'pull_separation']);
 
 // Fill every measurement selector of root with the unit's records (newest first).
 export function setMeasurementOptions(root, list) {
@@ -560,7 +568,29 @@ function pullSeparationTables(r) {
     r.model ? h('p', { class: 'muted', text: 'Model: ' + r.model }) : null, notes(r));
 }
 
-const TABLES = { model_comparison: modelComparisonTables, calibrate: calibrateTables, pull_separation: pullSeparationTables, sweep: sweepTables, static: staticTables, reduction: reductionTables, transient: transientTables, bifurcation: bifurcationTables,
+function massTables(r) {
+  const wrap = h('div', { class: 'result-set' });
+  wrap.appendChild(kv('mass-summary', 'Mass properties', [
+    ['Mass', fmtNum(r.mass / 1e3, 5) + ' t (shaft ' + fmtNum(r.shaft_mass / 1e3, 4) + ' t, rigid bodies ' + fmtNum(r.body_mass / 1e3, 4) + ' t)'],
+    ['Weight (on the thrust bearing)', fmtNum(r.weight / 1e3, 5) + ' kN'],
+    ['Centre of gravity', 'z = ' + fmtNum(r.center_of_gravity_z, 4) + ' m from the shaft top'],
+    ['Polar moment Jp', fmtNum(r.polar_moment, 5) + ' kg·m²'],
+    ['Transverse moment about the CG', fmtNum(r.transverse_moment_cg, 5) + ' kg·m²'],
+  ]));
+  const b = Array.isArray(r.rigid_bodies) ? r.rigid_bodies : [];
+  if (b.length) {
+    wrap.appendChild(table('mass-bodies', 'Rigid bodies', [
+      { key: 'name', label: 'Body' },
+      { key: 'z', label: 'z (m)', num: true, fmt: (v) => fmtNum(v, 4) },
+      { key: 'mass', label: 'mass (kg)', num: true, fmt: (v) => fmtNum(v, 5) },
+      { key: 'polar_moment', label: 'Jp (kg·m²)', num: true, fmt: (v) => fmtNum(v, 5) },
+      { key: 'transverse_moment', label: 'Jt (kg·m²)', num: true, fmt: (v) => fmtNum(v, 5) },
+    ], b));
+  }
+  return wrap;
+}
+
+const TABLES = { mass_properties: massTables, model_comparison: modelComparisonTables, calibrate: calibrateTables, pull_separation: pullSeparationTables, sweep: sweepTables, static: staticTables, reduction: reductionTables, transient: transientTables, bifurcation: bifurcationTables,
                  bearing_coefficients: bearingCoefTables, bearing_load: bearingLoadTables, spectrum: spectrumTables,
                  shaft_loads: shaftLoadTables, bearing_identification: identTables };
 
@@ -574,5 +604,6 @@ export const PLOT_LABELS_MORE = {
   'static-deflection': 'Static deflection', frequencies: 'Full vs reduced frequencies', orbit: 'Turbine orbit',
   'time-series': 'Time series', poincare: 'Poincaré map', phase: 'Phase portrait', bifurcation: 'Bifurcation diagram',
   'contact-force': 'Max contact force vs speed', 'bearing-coefficients': 'Bearing coefficients vs speed', pressure: 'Film pressure', 'bearing-layout': 'Bearing layout',
+  'mass-distribution': 'Mass along the shaft', ucs: 'Undamped critical speed map', frf: 'Frequency response (Bode)', 'frf-nyquist': 'Frequency response (Nyquist)',
   'stability-map': 'Stability map', 'sweep-lines': 'Sweep (margin, frequencies, e′)', 'model-comparison': 'Measured vs model bearing loads', 'pull-separation': 'Pull separation (q vs E²)', 'load-orbit': 'Bearing load orbit', 'load-time': 'Bearing loads vs time', spectrum: 'Spectrum', identification: 'k, c vs angle (polar)',
 };

@@ -86,6 +86,8 @@ export function jobUrl(jid, rest) {
 export const PLOTS = {};
 // Analysis types whose request takes "bearings" (computed | typed).
 export const SOURCE_TYPES = new Set();
+// Analysis types that read stored measurement records.
+export const RECORD_TYPES = new Set();
 let catalogLoaded = null;
 
 // Resolves to true once the catalog is in (retried on the next call after a failure).
@@ -97,6 +99,7 @@ export function loadCatalog() {
       for (const a of list) {
         PLOTS[a.type] = Array.isArray(a.plots) ? a.plots : [];
         if (a.bearings) SOURCE_TYPES.add(a.type);
+        if (a.records) RECORD_TYPES.add(a.type);
       }
       return true;
     });

@@ -3,13 +3,13 @@
 // and downloads. Plain ES modules, no build step. Under the server's CSP
 // (default-src 'self'): no inline code or styles; every user string goes in via textContent.
 
-import { api, listOf, jobUrl, PLOTS, loadCatalog } from './api.js';
+import { api, listOf, jobUrl, PLOTS, RECORD_TYPES, loadCatalog } from './api.js';
 import { drawUnit, massSummary, shaftSections, fmtLen, fmtMass, drawGenerator, drawTurbine, drawBearing, fmtForce } from './unit-drawing.js';
 import { measurementsCard } from './measurements.js';
 import { reportControl } from './report.js';
 import { indexPointers, locate } from './json-locate.js';
 import { h, $, clear, fmtNum, fmtTime, unitOf, problemText, problemBox, table } from './ui.js';
-import { ANALYSES, MEAS_TYPES, resultTables, PLOT_LABELS_MORE, setMeasurementOptions } from './analyses.js';
+import { ANALYSES, resultTables, PLOT_LABELS_MORE, setMeasurementOptions } from './analyses.js';
 import { supportData, supportCount, unbalanceSupportTables, modeSupportTable } from './supports.js';
 import { SOURCE_TYPES, SOURCE_TEXT, bearingInfo, sourceControl, selectedSource, jobSource, staleHint, campbellComparison, coefficientPlots } from './bearings.js';
 
@@ -536,7 +536,7 @@ function analysisForm(unitId, unit) {
     for (const f of fields) if (f.key) fieldMaps[a.type][f.key] = f.id;
     if (info.hasGeometry && SOURCE_TYPES.has(a.type)) fieldMaps[a.type]['/bearings'] = 'an-bearings';
     const fs = h('fieldset', { class: 'params', 'data-type': a.type }, h('legend', { text: a.label }), fields.map(fieldOf));
-    if (MEAS_TYPES.has(a.type)) fs.appendChild(h('p', { class: 'hint muted', text: 'Runs on a stored measurement of this unit (see Measurements below).' }));
+    if (RECORD_TYPES.has(a.type)) fs.appendChild(h('p', { class: 'hint muted', text: 'Runs on a stored measurement of this unit (see Measurements below).' }));
     sets.push({ a, fs });
   }
   const form = h('form', { id: 'analysis-form', novalidate: true });
