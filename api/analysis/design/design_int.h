@@ -54,10 +54,16 @@ typedef struct api_design_request {
 /* ucs / frf members of root besides "type" and "bearings" into req->design (allocated here)
  * and, for ucs, req's speeds (the overlay's) and n_modes; checks member names. Returns 0, or
  * -1 when out of memory (errors in rep). */
-int api_design_request_parse(const cJSON *root,
-                             const api_unit *unit,
-                             api_request *req,
-                             api_report *rep);
+/* The request's design members (req->design, zeroed) for the rows' parse; < 0 out of memory.
+ * api_design_request_free is the rows' request-shape destroy. */
+int api_design_request_new(api_request *req);
+void api_design_request_free(api_request *req);
+
+/* Chunks worth running for n_items (at least two items a chunk: a chunk costs a workspace), at
+ * most max_chunks; chunk k's items [*i0, *i1) of n_chunks. */
+size_t api_design_chunks(size_t n_items, size_t max_chunks);
+void api_design_range(size_t n_items, size_t k, size_t n_chunks, size_t *i0, size_t *i1);
+
 int api_ucs_request_parse(const cJSON *root,
                           const api_unit *unit,
                           api_request *req,
@@ -70,33 +76,6 @@ void api_design_request_destroy(api_design_request *r); /* NULL is fine */
 
 /* ---- jobs ------------------------------------------------------------------------------ */
 
-typedef struct api_design_job api_design_job;
-/* The job of req (type ucs or frf) on unit and model (the model with computed bearing
- * coefficients, api/bearing_int.h; both borrowed, outliving the job). Errors at JSON Pointers
- * into the request (an unknown node: /input/at). Returns CORE_OK or the error code. */
-core_code api_design_job_create(const api_unit *unit,
-                                const core_model *model,
-                                const api_request *req,
-                                api_design_job **out,
-                                api_report *rep);
-/* The job of a design_report request on unit_json (copied): one item, rendered by chunk 0. */
-core_code api_design_report_job_create(const char *unit_json,
-                                       size_t unit_len,
-                                       const api_request *req,
-                                       api_design_job **out,
-                                       api_report *rep);
-void api_design_job_destroy(api_design_job *job); /* NULL is fine */
-size_t api_design_max_chunks(const api_design_job *job, size_t max_chunks);
-core_code api_design_run_chunk(api_design_job *job,
-                               size_t k,
-                               size_t n_chunks,
-                               core_progress_fn progress,
-                               void *ctx,
-                               core_err *err);
-core_code api_design_finish(api_design_job *job, cJSON **out, core_err *err);
-
-/* The per-analysis halves (api/analysis/design/ucs.c, api/analysis/design/frf.c); api_design_*
- * dispatch to them. */
 typedef struct api_ucs_job api_ucs_job;
 core_code api_ucs_job_create(const api_unit *unit,
                              const core_model *model,
