@@ -46,6 +46,7 @@ RUN apt-get update \
         libopenblas0-pthread \
         libudunits2-0 \
         libsodium23 \
+        libpq5 \
         libudunits2-data \
  && rm -rf /var/lib/apt/lists/*
 # Unprivileged user; it owns only the database directory.
