@@ -8,7 +8,8 @@
 #   url DIR         print the URL again: postgresql:///hydrorotor?host=DIR&user=hydrorotor
 #   stop DIR [MODE] pg_ctl stop -m MODE (default fast); the data stays, `resume` restarts it
 #   resume DIR      pg_ctl start on DIR's data again
-#   psql DIR ARG... psql on the cluster's database (unaligned, tuples only, stop on error)
+#   psql DIR ARG... psql on database "hydrorotor" (unaligned, tuples only, stop on error);
+#                   a -d DB among the ARGs picks another database of the cluster
 #   destroy DIR     stop -m immediate when running, then remove DIR (only a DIR made by start)
 # The binaries: $HYDROROTOR_PG_BINDIR, else Debian's /usr/lib/postgresql/<version>/bin (not on
 # PATH; newest first), else initdb on PATH. initdb refuses to run as root: as root, the cluster

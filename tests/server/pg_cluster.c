@@ -75,11 +75,22 @@ int pgc_run(const char *const *argv, char **out)
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
-/* sh scripts/pg_cluster.sh CMD [DIR [ARG [ARG]]] */
+/* sh scripts/pg_cluster.sh CMD [DIR [ARG...]] (up to four ARGs, the list ends at a NULL) */
+static int run_script4(const char *cmd,
+                       const char *dir,
+                       const char *a,
+                       const char *b,
+                       const char *c,
+                       const char *d,
+                       char **out)
+{
+    const char *argv[] = {"/bin/sh", script(), cmd, dir, a, b, c, d, NULL};
+    return pgc_run(argv, out);
+}
+
 static int run_script(const char *cmd, const char *dir, const char *a, const char *b, char **out)
 {
-    const char *argv[] = {"/bin/sh", script(), cmd, dir, a, b, NULL};
-    return pgc_run(argv, out);
+    return run_script4(cmd, dir, a, b, NULL, NULL, out);
 }
 
 int pgc_available(void)
@@ -189,6 +200,11 @@ void pgc_destroy(pgc_cluster *c)
 int pgc_sql(const pgc_cluster *c, const char *sql, char **out)
 {
     return run_script("psql", c->dir, "-c", sql, out);
+}
+
+int pgc_sql_in(const pgc_cluster *c, const char *db, const char *sql, char **out)
+{
+    return run_script4("psql", c->dir, "-d", db, "-c", sql, out); /* psql: the last -d wins */
 }
 
 long pgc_sql_long(const pgc_cluster *c, const char *sql)

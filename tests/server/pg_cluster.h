@@ -40,6 +40,8 @@ void pgc_destroy(pgc_cluster *c);
 /* psql -c SQL on the cluster's database; *out (malloc'd, may be NULL) gets the unaligned,
  * tuples-only output without the trailing newline. Returns psql's exit status (0 = ok). */
 int pgc_sql(const pgc_cluster *c, const char *sql, char **out);
+/* The same in another database of the cluster. */
+int pgc_sql_in(const pgc_cluster *c, const char *db, const char *sql, char **out);
 /* The first row's first column of SQL as a number; -1 on any error. */
 long pgc_sql_long(const pgc_cluster *c, const char *sql);
 /* Print the tail of the cluster's server.log to stdout (on failures). */
