@@ -7,8 +7,9 @@
 #     itself (NEEDED) must come from a listed package. The list is read from the Dockerfile,
 #     so the check and the image cannot drift: a new library is one line there.
 #  2. the runtime list has no -dev package and each entry is a package of this Debian;
-#  3. the Dockerfile has two stages, a non-root USER, a VOLUME, a HEALTHCHECK on /healthz,
-#     and docker/compose.yaml mounts that volume and publishes the EXPOSEd port;
+#  3. the Dockerfile has two stages, a non-root USER, a VOLUME, a HEALTHCHECK on /healthz;
+#     docker/compose.yaml has PostgreSQL (postgres:15, a named volume, a healthcheck), an
+#     HTTP-only serve that publishes the EXPOSEd port and workers, all on that database;
 #  4. the image's layout works: the binary copied as /opt/hydrorotor/bin/hydrorotor is laid
 #     out in a temporary directory with the files the Dockerfile copies, served with the
 #     image's CMD arguments (port and paths rewritten), and the HEALTHCHECK command itself
@@ -105,21 +106,58 @@ except ValueError:
     entry, cmd = [], []
 
 # ---- docker/compose.yaml -------------------------------------------------------------------
+# PostgreSQL (postgres:15, its data on a named volume, a healthcheck), one `serve --workers 0`
+# and a `worker` service, both built from docker/Dockerfile, on the database service through
+# a postgresql:// URL, started once it is healthy. An SQLite serve instead must mount the
+# Dockerfile's VOLUME (its database lives there).
 comp = yaml.safe_load(open("docker/compose.yaml"))
-svc = (comp.get("services") or {}).get("serve")
-if not svc:
-    fail("docker/compose.yaml has no 'serve' service")
+services = comp.get("services") or {}
+def arg_after(args, flag):
+    return args[args.index(flag) + 1] if flag in args[:-1] else None
+db = services.get("db")
+if not db:
+    fail("docker/compose.yaml has no 'db' service")
 else:
+    if not str(db.get("image", "")).startswith("postgres:15"):
+        fail("compose's db service must run the postgres:15 image")
+    named = [v.split(":")[0] for v in db.get("volumes", []) if str(v).endswith(":/var/lib/postgresql/data")]
+    if not named or named[0] not in (comp.get("volumes") or {}):
+        fail("compose's db service must keep /var/lib/postgresql/data on a named volume")
+    if not (db.get("healthcheck") or {}).get("test"):
+        fail("compose's db service has no healthcheck")
+for name, sub in (("serve", "serve"), ("worker", "worker")):
+    svc = services.get(name)
+    if not svc:
+        fail(f"docker/compose.yaml has no '{name}' service")
+        continue
     if svc.get("build", {}).get("dockerfile") != "docker/Dockerfile":
-        fail("compose's serve service must build docker/Dockerfile")
-    targets = [v.split(":")[1] for v in svc.get("volumes", []) if ":" in v]
-    for v in volumes:
-        if v not in targets:
-            fail(f"compose does not mount the Dockerfile's VOLUME {v}")
-    ports = [str(p).split(":")[-1] for p in svc.get("ports", [])]
-    for e in exposes:
-        if e not in ports:
-            fail(f"compose does not publish the EXPOSEd port {e}")
+        fail(f"compose's {name} service must build docker/Dockerfile")
+    ccmd = [str(c) for c in svc.get("command", [])]
+    if not ccmd or ccmd[0] != sub:
+        fail(f"compose's {name} service must run `hydrorotor {sub}`")
+        continue
+    url = arg_after(ccmd, "--db") or ""
+    if url.startswith(("postgresql://", "postgres://")):
+        if (svc.get("depends_on") or {}).get("db", {}).get("condition") != "service_healthy":
+            fail(f"compose's {name} service must wait for a healthy db")
+        env = svc.get("environment") or {}
+        if "@db" not in url and env.get("PGHOST") != "db":
+            fail(f"compose's {name} service does not reach the db service (URL host or PGHOST)")
+    elif name == "serve":
+        targets = [v.split(":")[1] for v in svc.get("volumes", []) if ":" in v]
+        for v in volumes:
+            if v not in targets:
+                fail(f"compose does not mount the Dockerfile's VOLUME {v} for the SQLite database")
+    if name == "serve":
+        if url.startswith(("postgresql://", "postgres://")) and arg_after(ccmd, "--workers") != "0":
+            fail("compose's serve service must be HTTP only (--workers 0) beside the workers")
+        ports = [str(p).split(":")[-1] for p in svc.get("ports", [])]
+        for e in exposes:
+            if e not in ports:
+                fail(f"compose does not publish the EXPOSEd port {e}")
+    elif not (svc.get("healthcheck") or {}).get("disable"):
+        # the image's HEALTHCHECK asks /healthz, which a worker (no HTTP) never answers
+        fail("compose's worker service must disable the image's /healthz HEALTHCHECK")
 
 # ---- 1. ldd: every library from a runtime package or its dependencies ----------------------
 def owner(path):
