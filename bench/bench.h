@@ -34,4 +34,8 @@ int bench_csv(void);
  * banded against dense eigen-solver, ms per speed and growth (issue 12). */
 int bench_eig(void);
 
+/* bench/bench_queue.c: one tiny modal job's own compute (create + 1 chunk + finish), which
+ * bench/bench_queue.py subtracts from a worker's time per queued job (issue 14). */
+int bench_queue(void);
+
 #endif

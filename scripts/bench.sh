@@ -5,6 +5,9 @@
 #   2. HTTP load with wrk on loopback: GET /api/v1/units/{id} and POST of a tiny modal job
 #      against `$B/hydrorotor serve` (temporary database, free 127.0.0.1 port), beside nginx
 #      serving a static file of the same size as the GET response, in the same run.
+#   3. the job queue across processes (bench/bench_queue.py): jobs/s and Campbell speeds/s
+#      for 1, 2 and 4 workers, PostgreSQL (throw-away cluster) beside SQLite, and the per-job
+#      queue overhead against a tiny modal's own compute ($RUN's "queue" part).
 # Prints figures and ratios only — never pass/fail on time. Exits non-zero only when something
 # could not be run. Everything runs on 127.0.0.1 and is cleaned up on exit.
 # Environment: B (build dir, default build), BENCH_SECONDS (default 10), BENCH_THREADS (wrk
@@ -201,3 +204,19 @@ n=$(rps_of "$tmp/nginx.txt")
 awk -v g="$g" -v n="$n" 'BEGIN {
     if (n + 0 > 0) printf "GET/nginx: %.1f %% (target >= 50 %%)\n", 100 * g / n
     else print "GET/nginx: n/a (nginx gave no rate)" }'
+
+# ---- 3. the job queue across processes ---------------------------------------------------------
+echo
+echo "== queue: 1, 2, 4 workers, PostgreSQL (serve --workers 0 + worker processes) and SQLite (serve --workers W) =="
+case ",${BENCH_ONLY:-queue}," in *,queue,*) want_queue=1 ;; *) want_queue=0 ;; esac
+compute=""
+[ "$want_queue" = 0 ] ||
+    compute=$(BENCH_ONLY=queue "$RUN" | sed -n 's/^queue: tiny modal compute \([0-9.]*\) ms.*/\1/p')
+if [ "$want_queue" = 0 ]; then
+    echo "(skipped: BENCH_ONLY=$BENCH_ONLY)"
+elif [ -z "$compute" ]; then
+    echo "bench: no tiny modal compute time from $RUN (BENCH_ONLY=queue)"
+else
+    echo "queue: tiny modal compute $compute ms (api_job without any queue, $RUN)"
+    "$PY" bench/bench_queue.py "$BIN" "$compute" || echo "bench: queue benchmark incomplete (exit $?)"
+fi

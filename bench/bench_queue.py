@@ -1,0 +1,226 @@
+"""bench/bench_queue.py — the job queue across processes (issue 14 "Benchmark"), run by
+scripts/bench.sh after bench/run's "queue" part:
+
+    bench_queue.py BIN COMPUTE_MS
+
+For 1, 2 and 4 workers, PostgreSQL and SQLite side by side in one run:
+  * jobs per second: N tiny modal jobs (examples/kaplan_45mw.json, the request of
+    bench/bench_queue.c) POSTed by 8 client threads while the workers run, timed from the first
+    POST to the last job's "succeeded" in the database;
+  * chunk throughput: one Campbell of S speeds (its chunks run side by side on all workers),
+    speeds per second from the POST to "succeeded".
+PostgreSQL: a throw-away cluster (scripts/pg_cluster.sh), one `serve --workers 0` front end and
+W `hydrorotor worker --threads 1` processes. SQLite: one `serve --workers W` (one process owns
+the file; its queue is in memory). Per-job queue overhead = the one-worker time per job minus
+COMPUTE_MS, the job's own compute without any queue (bench/bench_queue.c, same request).
+Targets (issue 14): overhead < 5 ms; two workers >= 1.8x one worker's chunk throughput.
+Figures and ratios only; the exit status is nonzero only when something could not be run.
+Environment: BENCH_QUEUE_JOBS (default 200), BENCH_QUEUE_SPEEDS (default 600).
+"""
+import json
+import os
+import shutil
+import signal
+import sqlite3
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+import urllib.error
+import urllib.request
+
+BIN = os.path.abspath(sys.argv[1])
+COMPUTE_MS = float(sys.argv[2])
+N_JOBS = int(os.environ.get("BENCH_QUEUE_JOBS", "200"))
+SPEEDS = int(os.environ.get("BENCH_QUEUE_SPEEDS", "600"))
+COUNTS = (1, 2, 4)
+MODAL = b'{"type":"modal","speed_rpm":150,"modes":4}'
+CAMPBELL = json.dumps({"type": "campbell", "speed_rpm": {"from": 0, "to": 250, "steps": SPEEDS},
+                       "modes": 4}).encode()
+UNIT = open("examples/kaplan_45mw.json", "rb").read()
+PGC = ["sh", "scripts/pg_cluster.sh"]
+ENV = dict(os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1")
+# one address stands for many clients: no per-client cap, a queue bound above N_JOBS
+SERVE_OPTS = ["--max-jobs-per-client", "0", "--queue-max", str(max(1024, 4 * N_JOBS))]
+
+tmp = tempfile.mkdtemp(prefix="hydrorotor-bench-queue.", dir="/tmp")
+os.chmod(tmp, 0o755)  # as root the cluster in tmp/pg belongs to the postgres user (pg_cluster.sh)
+procs = []  # every process this script started, stopped by pid at the end
+
+
+def spawn(args, log):
+    p = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=open(log, "w"), env=ENV)
+    procs.append(p)
+    return p
+
+
+def stop(p):
+    if p.poll() is None:
+        p.send_signal(signal.SIGTERM)
+        try:
+            p.wait(timeout=60)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            p.wait()
+
+
+def serve(db, workers, name):
+    port_file = os.path.join(tmp, name + ".port")
+    p = spawn([BIN, "serve", "--db", db, "--listen", "127.0.0.1:0", "--port-file", port_file,
+               "--workers", str(workers)] + SERVE_OPTS, os.path.join(tmp, name + ".log"))
+    for _ in range(300):
+        if os.path.exists(port_file) and open(port_file).read().strip():
+            return p, int(open(port_file).read())
+        if p.poll() is not None:
+            break
+        time.sleep(0.05)
+    raise RuntimeError(f"{name} did not start: " + open(os.path.join(tmp, name + ".log")).read()[-400:])
+
+
+def post(port, path, body):
+    req = urllib.request.Request(f"http://127.0.0.1:{port}{path}", data=body, method="POST",
+                                 headers={"Content-Type": "application/json"})
+    with urllib.request.urlopen(req, timeout=60) as r:
+        return r.status, json.load(r)
+
+
+class Setup:
+    """One engine with W workers: .port of the front end, .count(status) from the database."""
+
+    def __init__(self, engine, w, cluster):
+        self.engine, self.w, self.procs = engine, w, []
+        name = f"{engine}-{w}"
+        if engine == "sqlite":
+            path = os.path.join(tmp, name + ".db")
+            p, self.port = serve(path, w, name)
+            self.procs.append(p)
+            self.lite = sqlite3.connect(f"file:{path}?mode=ro", uri=True, timeout=10)
+        else:
+            db = f"b{w}"
+            subprocess.run(PGC + ["psql", cluster, "-c", f"CREATE DATABASE {db}"], check=True,
+                           stdout=subprocess.DEVNULL)
+            self.pgdb = db
+            url = subprocess.run(PGC + ["url", cluster], check=True, capture_output=True,
+                                 text=True).stdout.strip().replace("///hydrorotor?", f"///{db}?")
+            self.cluster = cluster
+            p, self.port = serve(url, 0, name)
+            self.procs.append(p)
+            for i in range(w):
+                self.procs.append(spawn([BIN, "worker", "--db", url, "--threads", "1", "--name",
+                                         f"{name}-w{i}"], os.path.join(tmp, f"{name}-w{i}.log")))
+        status, u = post(self.port, "/api/v1/units", UNIT)
+        self.unit = u["id"]
+
+    def count(self, status):
+        if self.engine == "sqlite":
+            return self.lite.execute("SELECT count(*) FROM jobs WHERE status = ?", (status,)).fetchone()[0]
+        out = subprocess.run(PGC + ["psql", self.cluster, "-d", self.pgdb, "-c",
+                                    f"SELECT count(*) FROM jobs WHERE status = '{status}'"],
+                             capture_output=True, text=True).stdout.strip()
+        return int(out or -1)
+
+    def wait_done(self, n, t0, timeout=600):
+        while time.monotonic() - t0 < timeout:
+            if self.count("succeeded") >= n:
+                return time.monotonic() - t0
+            if self.count("failed") > 0:
+                raise RuntimeError(f"{self.engine}: a job failed")
+            time.sleep(0.01)
+        raise RuntimeError(f"{self.engine}: jobs not done in {timeout} s")
+
+    def close(self):
+        for p in reversed(self.procs):
+            stop(p)
+        if self.engine == "sqlite":
+            self.lite.close()
+
+
+def jobs_per_second(s):
+    path = f"/api/v1/units/{s.unit}/analyses"
+    errors = []
+
+    def client(k):
+        for _ in range(k):
+            try:
+                status, _ = post(s.port, path, MODAL)
+                if status != 202:
+                    errors.append(status)
+            except (urllib.error.URLError, OSError) as e:
+                errors.append(str(e))
+
+    per = [N_JOBS // 8 + (1 if i < N_JOBS % 8 else 0) for i in range(8)]
+    t0 = time.monotonic()
+    th = [threading.Thread(target=client, args=(k,)) for k in per]
+    for t in th:
+        t.start()
+    for t in th:
+        t.join()
+    if errors:
+        raise RuntimeError(f"{len(errors)} POSTs refused: {errors[:3]}")
+    return N_JOBS / s.wait_done(N_JOBS, t0)
+
+
+def campbell_speeds_per_second(s):
+    before = s.count("succeeded")
+    t0 = time.monotonic()
+    status, _ = post(s.port, f"/api/v1/units/{s.unit}/analyses", CAMPBELL)
+    return SPEEDS / s.wait_done(before + 1, t0)
+
+
+def main():
+    cluster = os.path.join(tmp, "pg")
+    rows, failed = {}, False
+    have_pg = subprocess.run(PGC + ["start", cluster], stdout=subprocess.DEVNULL).returncode == 0
+    try:
+        for engine in ("postgresql", "sqlite"):
+            for w in COUNTS:
+                if engine == "postgresql" and not have_pg:
+                    continue
+                s = None
+                try:
+                    s = Setup(engine, w, cluster)
+                    rows[engine, w] = (jobs_per_second(s), campbell_speeds_per_second(s))
+                except (RuntimeError, OSError, ValueError, subprocess.CalledProcessError) as e:
+                    print(f"queue: {engine} with {w} worker(s) could not be run: {e}")
+                    failed = True
+                finally:
+                    if s:
+                        s.close()
+    finally:
+        if have_pg:
+            subprocess.run(PGC + ["destroy", cluster])
+    print(f"{'engine':11s} {'workers':>7s} {'jobs/s':>8s} {'ms/job':>7s} {'speeds/s':>9s} "
+          f"{'x 1 worker (jobs, speeds)':>27s}")
+    for (engine, w), (jps, sps) in sorted(rows.items()):
+        one = rows.get((engine, 1))
+        ratio = f"{jps / one[0]:.2f}x {sps / one[1]:.2f}x" if one else "n/a"
+        print(f"{engine:11s} {w:7d} {jps:8.1f} {1e3 / jps:7.2f} {sps:9.1f} {ratio:>27s}")
+    for engine in ("postgresql", "sqlite"):
+        one = rows.get((engine, 1))
+        if not one:
+            continue
+        over = 1e3 / one[0] - COMPUTE_MS
+        print(f"queue: {engine} per-job overhead (claim + heartbeat + result write) "
+              f"{over:.2f} ms = {1e3 / one[0]:.2f} ms per job with one worker - {COMPUTE_MS:.2f} ms "
+              f"compute (target < 5 ms), {over / COMPUTE_MS:.2f}x the compute")
+        two = rows.get((engine, 2))
+        if two:
+            print(f"queue: {engine} chunk throughput 2 workers / 1 worker: {two[1] / one[1]:.2f}x "
+                  f"(target >= 1.8x)")
+    pg, lite = rows.get(("postgresql", 2)), rows.get(("sqlite", 2))
+    if pg and lite:
+        print(f"queue: PostgreSQL / SQLite with 2 workers: jobs {pg[0] / lite[0]:.2f}x, "
+              f"speeds {pg[1] / lite[1]:.2f}x")
+    return 1 if failed or not have_pg else 0
+
+
+try:
+    rc = main()
+finally:
+    for p in procs:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
+    shutil.rmtree(tmp, ignore_errors=True)
+sys.exit(rc)
