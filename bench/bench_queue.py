@@ -10,8 +10,10 @@ For 1, 2 and 4 workers, PostgreSQL and SQLite side by side in one run:
   * chunk throughput: one Campbell of S speeds (its chunks run side by side on all workers),
     speeds per second from the POST to "succeeded".
 PostgreSQL: a throw-away cluster (scripts/pg_cluster.sh), one `serve --workers 0` front end and
-W `hydrorotor worker --threads 1` processes. SQLite: one `serve --workers W` (one process owns
-the file; its queue is in memory). Per-job queue overhead = the one-worker time per job minus
+W `hydrorotor worker --threads 1` processes; "postgresql" with PostgreSQL's durable defaults
+(every commit waits for its WAL fsync, as SQLite's synchronous=FULL does), "pg-nosync" with
+fsync and synchronous_commit off (the queue's CPU cost alone). SQLite: one `serve --workers W`
+(one process owns the file; its queue is in memory). Per-job queue overhead = the one-worker time per job minus
 COMPUTE_MS, the job's own compute without any queue (bench/bench_queue.c, same request).
 Targets (issue 14): overhead < 5 ms; two workers >= 1.8x one worker's chunk throughput.
 Figures and ratios only; the exit status is nonzero only when something could not be run.
@@ -89,9 +91,9 @@ class Setup:
     """One engine with W workers: .port of the front end, .count(status) from the database."""
 
     def __init__(self, engine, w, cluster):
-        self.engine, self.w, self.procs = engine, w, []
+        self.engine, self.w, self.procs, self.cluster = engine, w, [], cluster
         name = f"{engine}-{w}"
-        if engine == "sqlite":
+        if not cluster:
             path = os.path.join(tmp, name + ".db")
             p, self.port = serve(path, w, name)
             self.procs.append(p)
@@ -103,7 +105,6 @@ class Setup:
             self.pgdb = db
             url = subprocess.run(PGC + ["url", cluster], check=True, capture_output=True,
                                  text=True).stdout.strip().replace("///hydrorotor?", f"///{db}?")
-            self.cluster = cluster
             p, self.port = serve(url, 0, name)
             self.procs.append(p)
             for i in range(w):
@@ -113,7 +114,7 @@ class Setup:
         self.unit = u["id"]
 
     def count(self, status):
-        if self.engine == "sqlite":
+        if not self.cluster:
             return self.lite.execute("SELECT count(*) FROM jobs WHERE status = ?", (status,)).fetchone()[0]
         out = subprocess.run(PGC + ["psql", self.cluster, "-d", self.pgdb, "-c",
                                     f"SELECT count(*) FROM jobs WHERE status = '{status}'"],
@@ -132,7 +133,7 @@ class Setup:
     def close(self):
         for p in reversed(self.procs):
             stop(p)
-        if self.engine == "sqlite":
+        if not self.cluster:
             self.lite.close()
 
 
@@ -168,18 +169,27 @@ def campbell_speeds_per_second(s):
     return SPEEDS / s.wait_done(before + 1, t0)
 
 
+ENGINES = ("postgresql", "pg-nosync", "sqlite")
+
+
 def main():
-    cluster = os.path.join(tmp, "pg")
-    rows, failed = {}, False
-    have_pg = subprocess.run(PGC + ["start", cluster], stdout=subprocess.DEVNULL).returncode == 0
+    rows, failed, clusters = {}, False, {}
+    for engine, durable in (("postgresql", "1"), ("pg-nosync", "0")):
+        d = os.path.join(tmp, engine)
+        env = dict(os.environ, HYDROROTOR_PG_DURABLE=durable)
+        if subprocess.run(PGC + ["start", d], stdout=subprocess.DEVNULL, env=env).returncode == 0:
+            clusters[engine] = d
+        else:
+            print(f"queue: no PostgreSQL cluster for {engine} (scripts/pg_cluster.sh start)")
+            failed = True
     try:
-        for engine in ("postgresql", "sqlite"):
+        for engine in ENGINES:
+            if engine != "sqlite" and engine not in clusters:
+                continue
             for w in COUNTS:
-                if engine == "postgresql" and not have_pg:
-                    continue
                 s = None
                 try:
-                    s = Setup(engine, w, cluster)
+                    s = Setup(engine, w, clusters.get(engine))
                     rows[engine, w] = (jobs_per_second(s), campbell_speeds_per_second(s))
                 except (RuntimeError, OSError, ValueError, subprocess.CalledProcessError) as e:
                     print(f"queue: {engine} with {w} worker(s) could not be run: {e}")
@@ -188,15 +198,15 @@ def main():
                     if s:
                         s.close()
     finally:
-        if have_pg:
-            subprocess.run(PGC + ["destroy", cluster])
+        for d in clusters.values():
+            subprocess.run(PGC + ["destroy", d])
     print(f"{'engine':11s} {'workers':>7s} {'jobs/s':>8s} {'ms/job':>7s} {'speeds/s':>9s} "
           f"{'x 1 worker (jobs, speeds)':>27s}")
-    for (engine, w), (jps, sps) in sorted(rows.items()):
+    for (engine, w), (jps, sps) in sorted(rows.items(), key=lambda r: (ENGINES.index(r[0][0]), r[0][1])):
         one = rows.get((engine, 1))
         ratio = f"{jps / one[0]:.2f}x {sps / one[1]:.2f}x" if one else "n/a"
         print(f"{engine:11s} {w:7d} {jps:8.1f} {1e3 / jps:7.2f} {sps:9.1f} {ratio:>27s}")
-    for engine in ("postgresql", "sqlite"):
+    for engine in ENGINES:
         one = rows.get((engine, 1))
         if not one:
             continue
@@ -212,7 +222,7 @@ def main():
     if pg and lite:
         print(f"queue: PostgreSQL / SQLite with 2 workers: jobs {pg[0] / lite[0]:.2f}x, "
               f"speeds {pg[1] / lite[1]:.2f}x")
-    return 1 if failed or not have_pg else 0
+    return 1 if failed else 0
 
 
 try:

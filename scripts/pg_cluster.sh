@@ -18,7 +18,8 @@
 # is chowned to it, so DIR's parent must be traversable (the C helper uses /tmp).
 # Speed over durability, for throw-away data only: fsync, synchronous_commit and
 # full_page_writes are off (a crash of the machine may corrupt the cluster, never a test's
-# logic: a stopped or killed postgres still recovers from its WAL).
+# logic: a stopped or killed postgres still recovers from its WAL). HYDROROTOR_PG_DURABLE=1
+# at start keeps PostgreSQL's durable defaults instead (the benchmark measures both).
 set -eu
 
 DB=hydrorotor
@@ -84,13 +85,18 @@ start)
     fi
     as_owner "$bin/initdb" -D "$dir/data" -U "$ROLE" -A trust -E UTF8 --locale=C --no-sync \
         >"$dir/initdb.log" 2>&1 || { cat "$dir/initdb.log" >&2; die "initdb failed"; }
+    if [ "${HYDROROTOR_PG_DURABLE:-0}" = 1 ]; then
+        sync="# HYDROROTOR_PG_DURABLE=1: fsync, synchronous_commit, full_page_writes as shipped"
+    else
+        sync="fsync = off
+synchronous_commit = off
+full_page_writes = off"
+    fi
     cat >>"$dir/data/postgresql.conf" <<EOF
 # scripts/pg_cluster.sh: socket only, in the cluster's own directory; throw-away data
 listen_addresses = ''
 unix_socket_directories = '$dir'
-fsync = off
-synchronous_commit = off
-full_page_writes = off
+$sync
 max_connections = 200
 EOF
     as_owner "$bin/pg_ctl" -D "$dir/data" -l "$dir/server.log" -w -t 60 start >/dev/null ||

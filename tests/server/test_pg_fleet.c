@@ -76,14 +76,16 @@ static char *slurp(const char *path)
     return b;
 }
 
-/* `hydrorotor worker --db URL --threads 1 --name NAME`, stderr to its log. */
-static int worker_start(fleet_worker *w, const char *url, const char *dir, int i)
+/* `hydrorotor worker --db URL --threads 1 --name NAME [--lease S]`, stderr to its log. */
+static int worker_start(fleet_worker *w, const char *url, const char *dir, int i, const char *lease)
 {
     posix_spawn_file_actions_t fa;
     snprintf(w->name, sizeof w->name, "w%d", i);
     snprintf(w->log, sizeof w->log, "%s/worker-%d.log", dir, i);
-    const char *argv[] = {tc_bin(), "worker", "--db",  url, "--threads",
-                          "1",      "--name", w->name, NULL};
+    const char *argv[] = {tc_bin(), "worker", "--db",    url,   "--threads", "1",
+                          "--name", w->name,  "--lease", lease, NULL};
+    if (!lease)
+        argv[8] = NULL; /* the default lease (server/worker.h) */
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
     posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
@@ -126,7 +128,7 @@ static void worker_dump(const fleet_worker *w)
 
 /* Cluster, `fronts` front ends and `workers` worker processes. 0 on success; on failure the
  * logs are printed and whatever started is stopped by fleet_down. */
-static int fleet_up(fleet *f, int fronts, int workers)
+static int fleet_up(fleet *f, int fronts, int workers, const char *lease)
 {
     char path[300];
     const char *extra[] = {"--workers", "0", NULL};
@@ -148,7 +150,7 @@ static int fleet_up(fleet *f, int fronts, int workers)
         }
     }
     for (int i = 0; i < workers; i++)
-        if (worker_start(&f->w[i], f->pg.url, f->front[0].dir, i) != 0)
+        if (worker_start(&f->w[i], f->pg.url, f->front[0].dir, i, lease) != 0)
             return -1;
     return 0;
 }
@@ -363,7 +365,7 @@ T_TEST(srv_pg_fleet_200_jobs_once)
     int accepted = 0, per_worker[WORKERS] = {0}, once = 0, twice = 0, ok_both = 0;
     if (fleet_skip("srv_pg_fleet_200_jobs_once"))
         return;
-    if (fleet_up(&f, FRONTS, WORKERS) != 0) {
+    if (fleet_up(&f, FRONTS, WORKERS, NULL) != 0) {
         T_CHECK(0);
         fleet_down(&f, 0);
         return;
@@ -410,13 +412,17 @@ T_TEST(srv_pg_fleet_200_jobs_once)
 
 /* ---- kill -9 the worker holding a 300-chunk job -------------------------------------------- */
 
+/* A short lease so the killed worker's job is claimed again within seconds, long enough that a
+ * busy ASan worker still renews it in time (heartbeat every third of it). */
+#define KILL_LEASE_S "5"
+
 T_TEST(srv_pg_fleet_kill_worker_mid_job)
 {
     fleet f;
     char st[32], sql[160], *holder = NULL;
     if (fleet_skip("srv_pg_fleet_kill_worker_mid_job"))
         return;
-    if (fleet_up(&f, 1, WORKERS) != 0) {
+    if (fleet_up(&f, 1, WORKERS, KILL_LEASE_S) != 0) {
         T_CHECK(0);
         fleet_down(&f, 0);
         return;
@@ -474,7 +480,7 @@ T_TEST(srv_pg_fleet_database_restart)
     char st[32], ra[16];
     if (fleet_skip("srv_pg_fleet_database_restart"))
         return;
-    if (fleet_up(&f, FRONTS, 2) != 0) {
+    if (fleet_up(&f, FRONTS, 2, "10") != 0) { /* 10 s: longer than the outage */
         T_CHECK(0);
         fleet_down(&f, 0);
         return;
@@ -564,10 +570,15 @@ T_TEST(srv_pg_fleet_concurrent_migrations)
         pid_t other = fork();
         if (other == 0)
             _exit(tc_server_start(&s[1], extra) == 0 && tc_server_stop(&s[1]) == 0 ? 0 : 1);
-        T_CHECK_EQ(tc_server_start(&s[0], extra), 0);
-        int ost = 0;
+        int up = tc_server_start(&s[0], extra) == 0, ost = 0;
         waitpid(other, &ost, 0);
-        T_CHECK(WIFEXITED(ost) && WEXITSTATUS(ost) == 0);
+        up = up && WIFEXITED(ost) && WEXITSTATUS(ost) == 0;
+        T_CHECK(up);
+        if (!up) { /* both logs, and no further rounds */
+            tc_server_dump_log(&s[0]);
+            tc_server_dump_log(&s[1]);
+            round = ROUNDS;
+        }
         T_CHECK_EQ(log_count(&pg, "CREATE TABLE units") - before, 1);
         /* and the server's own record: each version once, the last one in migrations/pg */
         snprintf(sql, sizeof sql, "mig%d", round);
@@ -577,12 +588,10 @@ T_TEST(srv_pg_fleet_concurrent_migrations)
                    0);
         T_CHECK_STR(out, "0");
         free(out);
-        T_CHECK_EQ(tc_server_stop(&s[0]), 0);
-        for (int i = 0; i < 2; i++) {
-            if (s[i].pid > 0)
-                tc_server_dump_log(&s[i]);
+        if (up)
+            T_CHECK_EQ(tc_server_stop(&s[0]), 0);
+        for (int i = 0; i < 2; i++)
             tc_server_cleanup(&s[i]);
-        }
     }
     pgc_destroy(&pg);
 }
