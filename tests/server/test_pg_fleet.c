@@ -574,10 +574,9 @@ T_TEST(srv_pg_fleet_concurrent_migrations)
         waitpid(other, &ost, 0);
         up = up && WIFEXITED(ost) && WEXITSTATUS(ost) == 0;
         T_CHECK(up);
-        if (!up) { /* both logs, and no further rounds */
+        if (!up) { /* both logs; no further rounds */
             tc_server_dump_log(&s[0]);
             tc_server_dump_log(&s[1]);
-            round = ROUNDS;
         }
         T_CHECK_EQ(log_count(&pg, "CREATE TABLE units") - before, 1);
         /* and the server's own record: each version once, the last one in migrations/pg */
@@ -592,6 +591,8 @@ T_TEST(srv_pg_fleet_concurrent_migrations)
             T_CHECK_EQ(tc_server_stop(&s[0]), 0);
         for (int i = 0; i < 2; i++)
             tc_server_cleanup(&s[i]);
+        if (!up)
+            break;
     }
     pgc_destroy(&pg);
 }
