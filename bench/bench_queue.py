@@ -17,13 +17,15 @@ fsync and synchronous_commit off (the queue's CPU cost alone). SQLite: one `serv
 COMPUTE_MS, the job's own compute without any queue (bench/bench_queue.c, same request).
 Targets (issue 14): overhead < 5 ms; two workers >= 1.8x one worker's chunk throughput.
 Figures and ratios only; the exit status is nonzero only when something could not be run.
-Environment: BENCH_QUEUE_JOBS (default 200), BENCH_QUEUE_SPEEDS (default 600).
+Each figure is the best of BENCH_QUEUE_REPS runs (default 3): the machine is shared, and
+other load only ever slows a run down.
+Environment: BENCH_QUEUE_JOBS (default 100), BENCH_QUEUE_SPEEDS (default 600),
+BENCH_QUEUE_REPS (default 3).
 """
 import json
 import os
 import shutil
 import signal
-import sqlite3
 import subprocess
 import sys
 import tempfile
@@ -34,7 +36,8 @@ import urllib.request
 
 BIN = os.path.abspath(sys.argv[1])
 COMPUTE_MS = float(sys.argv[2])
-N_JOBS = int(os.environ.get("BENCH_QUEUE_JOBS", "200"))
+N_JOBS = int(os.environ.get("BENCH_QUEUE_JOBS", "100"))
+REPS = int(os.environ.get("BENCH_QUEUE_REPS", "3"))
 SPEEDS = int(os.environ.get("BENCH_QUEUE_SPEEDS", "600"))
 COUNTS = (1, 2, 4)
 MODAL = b'{"type":"modal","speed_rpm":150,"modes":4}'
@@ -97,7 +100,6 @@ class Setup:
             path = os.path.join(tmp, name + ".db")
             p, self.port = serve(path, w, name)
             self.procs.append(p)
-            self.lite = sqlite3.connect(f"file:{path}?mode=ro", uri=True, timeout=10)
         else:
             db = f"b{w}"
             subprocess.run(PGC + ["psql", cluster, "-c", f"CREATE DATABASE {db}"], check=True,
@@ -114,27 +116,24 @@ class Setup:
         self.unit = u["id"]
 
     def count(self, status):
-        if not self.cluster:
-            return self.lite.execute("SELECT count(*) FROM jobs WHERE status = ?", (status,)).fetchone()[0]
-        out = subprocess.run(PGC + ["psql", self.cluster, "-d", self.pgdb, "-c",
-                                    f"SELECT count(*) FROM jobs WHERE status = '{status}'"],
-                             capture_output=True, text=True).stdout.strip()
-        return int(out or -1)
+        with urllib.request.urlopen(f"http://127.0.0.1:{self.port}/api/v1/jobs?unit={self.unit}"
+                                    f"&status={status}&limit=1", timeout=60) as r:
+            return json.load(r)["total"]
 
     def wait_done(self, n, t0, timeout=600):
+        polls = 0
         while time.monotonic() - t0 < timeout:
             if self.count("succeeded") >= n:
                 return time.monotonic() - t0
-            if self.count("failed") > 0:
+            polls += 1
+            if polls % 25 == 0 and self.count("failed") > 0:
                 raise RuntimeError(f"{self.engine}: a job failed")
-            time.sleep(0.01)
+            time.sleep(0.02)
         raise RuntimeError(f"{self.engine}: jobs not done in {timeout} s")
 
     def close(self):
         for p in reversed(self.procs):
             stop(p)
-        if not self.cluster:
-            self.lite.close()
 
 
 def jobs_per_second(s):
@@ -151,6 +150,7 @@ def jobs_per_second(s):
                 errors.append(str(e))
 
     per = [N_JOBS // 8 + (1 if i < N_JOBS % 8 else 0) for i in range(8)]
+    before = s.count("succeeded")
     t0 = time.monotonic()
     th = [threading.Thread(target=client, args=(k,)) for k in per]
     for t in th:
@@ -159,7 +159,7 @@ def jobs_per_second(s):
         t.join()
     if errors:
         raise RuntimeError(f"{len(errors)} POSTs refused: {errors[:3]}")
-    return N_JOBS / s.wait_done(N_JOBS, t0)
+    return N_JOBS / s.wait_done(before + N_JOBS, t0)
 
 
 def campbell_speeds_per_second(s):
@@ -190,7 +190,8 @@ def main():
                 s = None
                 try:
                     s = Setup(engine, w, clusters.get(engine))
-                    rows[engine, w] = (jobs_per_second(s), campbell_speeds_per_second(s))
+                    rows[engine, w] = (max(jobs_per_second(s) for _ in range(REPS)),
+                                       max(campbell_speeds_per_second(s) for _ in range(REPS)))
                 except (RuntimeError, OSError, ValueError, subprocess.CalledProcessError) as e:
                     print(f"queue: {engine} with {w} worker(s) could not be run: {e}")
                     failed = True
