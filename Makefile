@@ -9,9 +9,9 @@ CFLAGS_RELEASE = $(CSTD) $(WARN) -O2 -g -DNDEBUG
 CFLAGS_ASAN    = $(CSTD) $(WARN) -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined \
                  -fno-sanitize-recover=all -DCORE_FAULT_INJECTION
 CFLAGS_TSAN    = $(CSTD) $(WARN) -O1 -g -fsanitize=thread
-SRV_CPPFLAGS   = -D_POSIX_C_SOURCE=200809L
+SRV_CPPFLAGS   = -D_POSIX_C_SOURCE=200809L -I/usr/include/postgresql
 CPPFLAGS       = -I.
-LDLIBS         = -lsodium -lmicrohttpd -lcjson -lsqlite3 -lfftw3 -llapacke -llapack -lblas -ludunits2 -lm -pthread
+LDLIBS         = -lsodium -lmicrohttpd -lcjson -lsqlite3 -lpq -lfftw3 -llapacke -llapack -lblas -ludunits2 -lm -pthread
 
 # B: build directory (helpers working side by side use their own, e.g. make B=build-eig).
 # TESTS: restrict the runner to these test sources; TEST_LIBS: layers the runner links.

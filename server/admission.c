@@ -16,7 +16,7 @@
 #include <unistd.h>
 
 #include "api/problem.h"
-#include "server/db.h"
+#include "server/store.h"
 
 typedef struct conn_count {
     char key[SRV_CLIENT_KEY];
@@ -380,8 +380,8 @@ int srv_adm_precheck(srv_ctx *ctx,
     if (unit) {
         core_err err;
         core_err_clear(&err);
-        sqlite3 *db = srv_ctx_db(ctx, &err);
-        if (!db || srv_db_unit_exists(db, unit, &err) != CORE_OK) {
+        srv_store *db = srv_ctx_db(ctx, &err);
+        if (!db || srv_store_unit_exists(db, unit, &err) != CORE_OK) {
             srv_resp_err(resp, req, &err);
             return 1;
         }

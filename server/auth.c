@@ -14,8 +14,8 @@
 
 #include "api/problem.h"
 #include "server/conventions.h"
-#include "server/db.h"
 #include "server/log.h"
+#include "server/store.h"
 
 typedef struct fail_slot {
     char addr[64];
@@ -206,7 +206,7 @@ int srv_auth_request(srv_ctx *ctx, srv_req *req, srv_resp *resp)
     char name[SRV_TOKEN_NAME + 1];
     srv_role role = SRV_ROLE_NONE;
     core_err err;
-    sqlite3 *db;
+    srv_store *db;
     int wait;
     core_err_clear(&err);
     srv_req_set_principal(req, NULL, SRV_ROLE_NONE);
@@ -214,7 +214,7 @@ int srv_auth_request(srv_ctx *ctx, srv_req *req, srv_resp *resp)
         return 1;
     if (!atomic_load(&a->on)) {
         int exist = 0;
-        if (!(db = srv_ctx_db(ctx, &err)) || srv_db_tokens_exist(db, &exist, &err) != CORE_OK) {
+        if (!(db = srv_ctx_db(ctx, &err)) || srv_store_tokens_exist(db, &exist, &err) != CORE_OK) {
             srv_resp_err(resp, req, &err);
             return 0;
         }
@@ -250,7 +250,7 @@ int srv_auth_request(srv_ctx *ctx, srv_req *req, srv_resp *resp)
         why = "unknown token";
     } else {
         if (!(db = srv_ctx_db(ctx, &err)) ||
-            srv_db_token_check(db, hdr, name, &role, &why, &err) != CORE_OK) {
+            srv_store_token_check(db, hdr, name, &role, &why, &err) != CORE_OK) {
             srv_resp_err(resp, req, &err);
             return 0;
         }
@@ -295,7 +295,7 @@ void srv_auth_audit(srv_ctx *ctx, srv_req *req, int status)
     int write = strcmp(m, "GET") != 0 && strcmp(m, "HEAD") != 0 && strcmp(m, "OPTIONS") != 0;
     srv_audit_row row;
     core_err err;
-    sqlite3 *db;
+    srv_store *db;
     if (!status || (!write && status != 401 && status != 403))
         return;
     core_err_clear(&err);
@@ -308,7 +308,7 @@ void srv_auth_audit(srv_ctx *ctx, srv_req *req, int status)
     row.path = srv_req_path(req);
     row.status = status;
     row.request_id = srv_req_id(req);
-    if (!(db = srv_ctx_db(ctx, &err)) || srv_db_audit_insert(db, &row, &err) != CORE_OK)
+    if (!(db = srv_ctx_db(ctx, &err)) || srv_store_audit_insert(db, &row, &err) != CORE_OK)
         srv_log_msg("error", "audit row for %s %s (%s) not written: %s", m, row.path,
                     row.request_id, err.detail);
 }
@@ -317,11 +317,11 @@ void srv_auth_stamp(srv_ctx *ctx, srv_req *req, const char *table, int64_t id)
 {
     const char *who = srv_req_principal(req);
     core_err err;
-    sqlite3 *db;
+    srv_store *db;
     if (!who || id <= 0)
         return;
     core_err_clear(&err);
-    if (!(db = srv_ctx_db(ctx, &err)) || srv_db_stamp(db, table, id, who, &err) != CORE_OK)
+    if (!(db = srv_ctx_db(ctx, &err)) || srv_store_stamp(db, table, id, who, &err) != CORE_OK)
         srv_log_msg("warn", "created_by of %s %lld not recorded: %s", table, (long long)id,
                     err.detail);
 }
@@ -368,7 +368,7 @@ int srv_cli_token(int argc, char **argv, const char *migrations_dir)
     const char *sub = NULL, *dbp = NULL, *role = NULL, *name = NULL;
     const char *mig = migrations_dir;
     long long days = 0;
-    sqlite3 *db = NULL;
+    srv_store *db = NULL;
     core_err err;
     int status = 1;
     for (int i = 1;;) {
@@ -429,13 +429,14 @@ int srv_cli_token(int argc, char **argv, const char *migrations_dir)
         return 1;
     }
     core_err_clear(&err);
-    if (!(db = srv_db_open(dbp, &err)) || srv_db_migrate(db, mig, NULL, &err) != CORE_OK) {
+    if (!(db = srv_store_open(dbp, NULL, &err)) ||
+        srv_store_migrate(db, mig, NULL, &err) != CORE_OK) {
         fprintf(stderr, "hydrorotor: database %s: %s\n", dbp, err.detail);
         goto out;
     }
     if (strcmp(sub, "create") == 0) {
         char secret[SRV_TOKEN_TEXT];
-        if (srv_db_token_create(db, name, role, days, NULL, secret, &err) != CORE_OK) {
+        if (srv_store_token_create(db, name, role, days, NULL, secret, &err) != CORE_OK) {
             fprintf(stderr, "hydrorotor: %s\n", err.detail);
             status = err.code == SRV_E_DB ? 1 : 2;
             goto out;
@@ -450,7 +451,7 @@ int srv_cli_token(int argc, char **argv, const char *migrations_dir)
     } else if (strcmp(sub, "list") == 0) {
         cJSON *arr = NULL, *t;
         int64_t total = 0;
-        if (srv_db_token_list(db, SRV_LIST_LIMIT_MAX, 0, &arr, &total, &err) != CORE_OK) {
+        if (srv_store_token_list(db, SRV_LIST_LIMIT_MAX, 0, &arr, &total, &err) != CORE_OK) {
             fprintf(stderr, "hydrorotor: %s\n", err.detail);
             goto out;
         }
@@ -470,7 +471,7 @@ int srv_cli_token(int argc, char **argv, const char *migrations_dir)
         cJSON_Delete(arr);
         status = 0;
     } else {
-        if (srv_db_token_revoke(db, name, &err) != CORE_OK) {
+        if (srv_store_token_revoke(db, name, &err) != CORE_OK) {
             fprintf(stderr, "hydrorotor: %s\n", err.detail);
             status = err.code == SRV_E_NOT_FOUND ? 2 : 1;
             goto out;
@@ -479,6 +480,6 @@ int srv_cli_token(int argc, char **argv, const char *migrations_dir)
         status = 0;
     }
 out:
-    srv_db_close(db);
+    srv_store_close(db);
     return status;
 }

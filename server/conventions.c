@@ -1,5 +1,6 @@
 /* server/conventions.c — see conventions.h. */
 #include "server/conventions.h"
+#include "server/store.h"
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -438,7 +439,7 @@ void srv_conv_list_all(srv_ctx *ctx, srv_req *req, srv_resp *resp, const char *k
     int64_t limit, offset, total = 0;
     cJSON *arr = NULL;
     core_err err;
-    sqlite3 *db;
+    srv_store *db;
     core_err_clear(&err);
     if (!srv_conv_page_args(req, resp, &limit, &offset))
         return;

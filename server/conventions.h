@@ -67,7 +67,7 @@ void srv_conv_list(srv_req *req,
 
 /* A store's paged list: rows [offset, offset + limit) into *out, all rows' count in *total. */
 typedef core_code (*srv_list_fn)(
-    sqlite3 *db, int64_t limit, int64_t offset, cJSON **out, int64_t *total, core_err *err);
+    srv_store *db, int64_t limit, int64_t offset, cJSON **out, int64_t *total, core_err *err);
 
 /* The whole GET of a paged collection without filters: ?limit/?offset read (400 when bad),
  * rows from fn, the envelope {key: [...], total, limit, offset} + Link (units, tokens). */

@@ -12,6 +12,7 @@
 
 #include "server/db_int.h"
 #include "server/log.h"
+#include "server/store_int.h"
 
 const char *const srv_job_states[5] = {"queued", "running", "succeeded", "failed", "cancelled"};
 
@@ -419,7 +420,7 @@ core_code srv_db_ping(sqlite3 *db, core_err *err)
 
 /* ---- migrations ------------------------------------------------------------------------ */
 
-static int migration_number(const char *name)
+int srv_migration_number(const char *name)
 {
     /* NNNN_name.sql: four digits, underscore, ends in .sql */
     size_t n = strlen(name);
@@ -439,7 +440,7 @@ static int cmp_names(const void *a, const void *b)
     return strcmp(*(char *const *)a, *(char *const *)b);
 }
 
-static char *read_file(const char *path, core_err *err)
+char *srv_migration_read(const char *path, core_err *err)
 {
     FILE *f = fopen(path, "rb");
     char *buf = NULL;
@@ -489,7 +490,7 @@ core_code srv_db_migrate(sqlite3 *db, const char *dir, int *applied, core_err *e
         goto out;
     }
     while ((de = readdir(d)) != NULL) {
-        if (migration_number(de->d_name) < 0)
+        if (srv_migration_number(de->d_name) < 0)
             continue;
         if (n == cap) {
             size_t ncap = cap ? cap * 2 : 16;
@@ -509,13 +510,13 @@ core_code srv_db_migrate(sqlite3 *db, const char *dir, int *applied, core_err *e
     }
     qsort(names, n, sizeof *names, cmp_names);
     for (size_t i = 0; i < n; i++) {
-        int num = migration_number(names[i]);
+        int num = srv_migration_number(names[i]);
         char path[4096], pragma[64];
         char *sql;
         if (num <= current)
             continue;
         snprintf(path, sizeof path, "%s/%s", dir, names[i]);
-        if (!(sql = read_file(path, err))) {
+        if (!(sql = srv_migration_read(path, err))) {
             rc = SRV_E_IO;
             goto out;
         }

@@ -16,10 +16,11 @@
 #include "server/auth.h"
 #include "server/db_int.h"
 #include "server/log.h"
+#include "server/store_int.h"
 
 #define HASH_BYTES crypto_generichash_BYTES /* 32 */
 
-static void hash_secret(const char *secret, unsigned char out[HASH_BYTES])
+void srv_token_hash(const char *secret, unsigned char out[SRV_TOKEN_HASH])
 {
     crypto_generichash(out, HASH_BYTES, (const unsigned char *)secret, strlen(secret), NULL, 0);
 }
@@ -55,19 +56,15 @@ static void time_plus_days(int64_t days, char *buf, size_t size)
     strftime(buf, size, "%Y-%m-%dT%H:%M:%SZ", &tm);
 }
 
-core_code srv_db_token_create(sqlite3 *db,
-                              const char *name,
-                              const char *role,
-                              int64_t expires_days,
-                              const char *created_by,
-                              char secret[SRV_TOKEN_TEXT],
-                              core_err *err)
+core_code srv_token_mint(const char *name,
+                         const char *role,
+                         int64_t expires_days,
+                         char secret[SRV_TOKEN_TEXT],
+                         unsigned char hash[SRV_TOKEN_HASH],
+                         char expires[40],
+                         core_err *err)
 {
-    unsigned char raw[SRV_TOKEN_BYTES], hash[HASH_BYTES];
-    char now[40], expires[40];
-    sqlite3_stmt *st = NULL;
-    core_code rc;
-    int s;
+    unsigned char raw[SRV_TOKEN_BYTES];
     if (!name_ok(name))
         return core_err_set(err, CORE_E_INVALID, "/name",
                             "a token name is 1 to %d characters of A-Z a-z 0-9 . _ -",
@@ -83,15 +80,34 @@ core_code srv_db_token_create(sqlite3 *db,
     memcpy(secret, SRV_TOKEN_PREFIX, strlen(SRV_TOKEN_PREFIX));
     sodium_bin2hex(secret + strlen(SRV_TOKEN_PREFIX), 2 * SRV_TOKEN_BYTES + 1, raw, sizeof raw);
     sodium_memzero(raw, sizeof raw);
-    hash_secret(secret, hash);
-    srv_log_now_rfc3339(now, sizeof now);
+    srv_token_hash(secret, hash);
+    expires[0] = '\0';
     if (expires_days > 0)
-        time_plus_days(expires_days, expires, sizeof expires);
+        time_plus_days(expires_days, expires, 40);
+    return CORE_OK;
+}
+
+core_code srv_db_token_create(sqlite3 *db,
+                              const char *name,
+                              const char *role,
+                              int64_t expires_days,
+                              const char *created_by,
+                              char secret[SRV_TOKEN_TEXT],
+                              core_err *err)
+{
+    unsigned char hash[HASH_BYTES];
+    char now[40], expires[40];
+    sqlite3_stmt *st = NULL;
+    int s;
+    core_code rc = srv_token_mint(name, role, expires_days, secret, hash, expires, err);
+    if (rc != CORE_OK)
+        return rc;
+    srv_log_now_rfc3339(now, sizeof now);
     if ((rc = srv_db_prep_bound(db, &st, err,
                                 "INSERT INTO tokens (name, role, hash, created_at, created_by, "
                                 "expires_at) VALUES (?1, ?2, ?6, ?3, ?4, ?5)",
                                 "ttttt", name, role, now, created_by,
-                                expires_days > 0 ? expires : NULL)) != CORE_OK)
+                                expires[0] ? expires : NULL)) != CORE_OK)
         return rc;
     /* the hash is a BLOB: bound here rather than through the text formats */
     if (sqlite3_bind_blob(st, 6, hash, sizeof hash, SQLITE_TRANSIENT) != SQLITE_OK) {
@@ -231,7 +247,7 @@ core_code srv_db_token_check(sqlite3 *db,
     *role = SRV_ROLE_NONE;
     *why = "unknown token";
     name[0] = '\0';
-    hash_secret(secret, want);
+    srv_token_hash(secret, want);
     if ((rc = srv_db_prep(db,
                           "SELECT name, role, hash, expires_at, revoked_at, last_used FROM tokens",
                           &st, err)) != CORE_OK)
@@ -255,33 +271,43 @@ core_code srv_db_token_check(sqlite3 *db,
     if (rc != CORE_OK || !hit)
         return rc;
     snprintf(name, SRV_TOKEN_NAME + 1, "%s", found_name);
-    srv_log_now_rfc3339(now, sizeof now);
-    if (revoked[0]) {
-        *why = "the token was revoked";
-        return CORE_OK;
-    }
-    /* both are RFC 3339 UTC text of the same shape up to the seconds: compare as text */
-    if (expires[0] && strncmp(now, expires, 19) >= 0) {
-        *why = "the token has expired";
-        return CORE_OK;
-    }
-    *role = srv_role_parse(found_role);
-    *why = NULL;
-    {
-        /* last_used at most every SRV_AUTH_TOUCH_S: a read-only client writes rarely */
-        time_t t = time(NULL) - SRV_AUTH_TOUCH_S;
-        struct tm tm;
-        char cut[40];
+    if (srv_token_verdict(found_role, expires, revoked, last_used, role, why, now)) {
         core_err e;
-        gmtime_r(&t, &tm);
-        strftime(cut, sizeof cut, "%Y-%m-%dT%H:%M:%S", &tm);
         core_err_clear(&e);
-        if ((!last_used[0] || strncmp(last_used, cut, 19) < 0) &&
-            srv_db_exec_bound(db, NULL, &e, "UPDATE tokens SET last_used = ?2 WHERE name = ?1",
+        if (srv_db_exec_bound(db, NULL, &e, "UPDATE tokens SET last_used = ?2 WHERE name = ?1",
                               "tt", found_name, now) != CORE_OK)
             srv_log_msg("warn", "token %s: last_used not recorded: %s", found_name, e.detail);
     }
     return CORE_OK;
+}
+
+int srv_token_verdict(const char *found_role,
+                      const char *expires,
+                      const char *revoked,
+                      const char *last_used,
+                      srv_role *role,
+                      const char **why,
+                      char now[40])
+{
+    srv_log_now_rfc3339(now, 40);
+    if (revoked[0]) {
+        *why = "the token was revoked";
+        return 0;
+    }
+    /* both are RFC 3339 UTC text of the same shape up to the seconds: compare as text */
+    if (expires[0] && strncmp(now, expires, 19) >= 0) {
+        *why = "the token has expired";
+        return 0;
+    }
+    *role = srv_role_parse(found_role);
+    *why = NULL;
+    /* last_used at most every SRV_AUTH_TOUCH_S: a read-only client writes rarely */
+    time_t t = time(NULL) - SRV_AUTH_TOUCH_S;
+    struct tm tm;
+    char cut[40];
+    gmtime_r(&t, &tm);
+    strftime(cut, sizeof cut, "%Y-%m-%dT%H:%M:%S", &tm);
+    return !last_used[0] || strncmp(last_used, cut, 19) < 0;
 }
 
 core_code srv_db_audit_insert(sqlite3 *db, const srv_audit_row *row, core_err *err)

@@ -10,8 +10,9 @@
 #include "server/db_int.h"
 #include "server/log.h"
 #include "server/measurements.h"
+#include "server/store_int.h"
 
-static void put_f32(unsigned char *p, double v)
+void srv_meas_f32_put(unsigned char *p, double v)
 {
     float f = (float)v;
     uint32_t u;
@@ -22,7 +23,7 @@ static void put_f32(unsigned char *p, double v)
     p[3] = (unsigned char)(u >> 24);
 }
 
-static double get_f32(const unsigned char *p)
+double srv_meas_f32_get(const unsigned char *p)
 {
     uint32_t u = (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
     float f;
@@ -42,7 +43,7 @@ static core_code insert_channels(
     for (size_t k = 0; rc == CORE_OK && k < m->n_channels; k++) {
         const api_channel *c = &m->channels[k];
         for (size_t i = 0; i < m->n_samples; i++)
-            put_f32(blob + 4 * i, c->samples[i]);
+            srv_meas_f32_put(blob + 4 * i, c->samples[i]);
         sqlite3_reset(st);
         if (sqlite3_bind_int64(st, 1, id) || sqlite3_bind_int64(st, 2, (sqlite3_int64)k) ||
             srv_db_bind_text(st, 3, c->name) ||
@@ -187,7 +188,7 @@ static core_code load_channels(sqlite3 *db, int64_t mid, api_measurement *m, cor
             goto out;
         }
         for (size_t i = 0; i < m->n_samples; i++)
-            m->channels[k].samples[i] = get_f32(b + 4 * i);
+            m->channels[k].samples[i] = srv_meas_f32_get(b + 4 * i);
         got++;
     }
     if (s != SQLITE_DONE)

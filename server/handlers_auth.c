@@ -9,6 +9,7 @@
 #include "api/problem.h"
 #include "server/auth.h"
 #include "server/conventions.h"
+#include "server/store.h"
 
 void srv_h_whoami(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
@@ -31,7 +32,7 @@ void srv_h_whoami(srv_ctx *ctx, srv_req *req, const char *const *params, srv_res
 void srv_h_tokens_list(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
     (void)params;
-    srv_conv_list_all(ctx, req, resp, "tokens", srv_db_token_list);
+    srv_conv_list_all(ctx, req, resp, "tokens", srv_store_token_list);
 }
 
 void srv_h_tokens_create(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
@@ -43,7 +44,7 @@ void srv_h_tokens_create(srv_ctx *ctx, srv_req *req, const char *const *params, 
     char secret[SRV_TOKEN_TEXT];
     int64_t nd = 0;
     core_err err;
-    sqlite3 *db;
+    srv_store *db;
     (void)params;
     core_err_clear(&err);
     if (!cJSON_IsObject(doc)) {
@@ -73,8 +74,8 @@ void srv_h_tokens_create(srv_ctx *ctx, srv_req *req, const char *const *params, 
     if (cJSON_IsNumber(days))
         nd = (int64_t)days->valuedouble;
     if (!(db = srv_ctx_db(ctx, &err)) ||
-        srv_db_token_create(db, name->valuestring, role->valuestring, nd, srv_req_principal(req),
-                            secret, &err) != CORE_OK) {
+        srv_store_token_create(db, name->valuestring, role->valuestring, nd, srv_req_principal(req),
+                               secret, &err) != CORE_OK) {
         cJSON_Delete(doc);
         if (err.code == CORE_E_INVALID)
             err.code = API_E_SCHEMA;
@@ -98,9 +99,9 @@ void srv_h_tokens_create(srv_ctx *ctx, srv_req *req, const char *const *params, 
 void srv_h_tokens_revoke(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
     core_err err;
-    sqlite3 *db;
+    srv_store *db;
     core_err_clear(&err);
-    if (!(db = srv_ctx_db(ctx, &err)) || srv_db_token_revoke(db, params[0], &err) != CORE_OK) {
+    if (!(db = srv_ctx_db(ctx, &err)) || srv_store_token_revoke(db, params[0], &err) != CORE_OK) {
         srv_resp_err(resp, req, &err);
         return;
     }
@@ -129,7 +130,7 @@ void srv_h_audit_list(srv_ctx *ctx, srv_req *req, const char *const *params, srv
     int64_t limit, offset, total = 0;
     cJSON *arr = NULL;
     core_err err;
-    sqlite3 *db;
+    srv_store *db;
     (void)params;
     core_err_clear(&err);
     if (since && !time_ok(since)) {
@@ -141,7 +142,7 @@ void srv_h_audit_list(srv_ctx *ctx, srv_req *req, const char *const *params, srv
     if (!srv_conv_page_args(req, resp, &limit, &offset))
         return;
     if (!(db = srv_ctx_db(ctx, &err)) ||
-        srv_db_audit_list(db, since, limit, offset, &arr, &total, &err) != CORE_OK) {
+        srv_store_audit_list(db, since, limit, offset, &arr, &total, &err) != CORE_OK) {
         srv_resp_err(resp, req, &err);
         return;
     }

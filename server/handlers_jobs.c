@@ -15,11 +15,11 @@
 #include "server/admission.h"
 #include "server/auth.h"
 #include "server/conventions.h"
-#include "server/db.h"
 #include "server/measurements.h"
 #include "server/quantities.h"
 #include "server/queue.h"
 #include "server/srv.h"
+#include "server/store.h"
 #include "server/version.h"
 #include "server/worker.h"
 
@@ -36,7 +36,7 @@ static int64_t path_id(srv_req *req, srv_resp *resp, const char *s, const char *
 
 /* The job object with who created it; a 202 also gets the polling hint (Retry-After). */
 static void
-reply_job(srv_ctx *ctx, sqlite3 *db, srv_req *req, srv_resp *resp, int64_t jid, int status)
+reply_job(srv_ctx *ctx, srv_store *db, srv_req *req, srv_resp *resp, int64_t jid, int status)
 {
     srv_job_row row;
     core_err err;
@@ -44,8 +44,8 @@ reply_job(srv_ctx *ctx, sqlite3 *db, srv_req *req, srv_resp *resp, int64_t jid, 
     cJSON *o;
     core_err_clear(&err);
     memset(&row, 0, sizeof row);
-    if (srv_db_job_get(db, jid, &row, &err) != CORE_OK ||
-        srv_db_created_by(db, "jobs", jid, who, sizeof who, &err) != CORE_OK) {
+    if (srv_store_job_get(db, jid, &row, &err) != CORE_OK ||
+        srv_store_created_by(db, "jobs", jid, who, sizeof who, &err) != CORE_OK) {
         srv_job_row_fini(&row);
         srv_resp_err(resp, req, &err);
         return;
@@ -64,7 +64,7 @@ reply_job(srv_ctx *ctx, sqlite3 *db, srv_req *req, srv_resp *resp, int64_t jid, 
 /* Insert a queued job of type (request: its stored JSON) on revision rev of unit id and answer
  * 202 with the job and its Location; 429 / 503 when the client's share or the queue is full. */
 static void enqueue(srv_ctx *ctx,
-                    sqlite3 *db,
+                    srv_store *db,
                     srv_req *req,
                     srv_resp *resp,
                     int64_t id,
@@ -75,8 +75,11 @@ static void enqueue(srv_ctx *ctx,
     int64_t jid = 0;
     core_err err;
     core_err_clear(&err);
-    /* one client's share of the queue first (429), then the queue itself (503) */
-    if (!srv_adm_job_admit(ctx->adm, srv_req_job_client(req))) {
+    /* one client's share of the queue first (429), then the queue itself (503). The shared
+     * queue's jobs end in other processes, which cannot release this process's count: there
+     * the per-client cap is not applied (srv_adm counts one process) */
+    srv_adm *adm = ctx->cfg.shared_queue ? NULL : ctx->adm;
+    if (!srv_adm_job_admit(adm, srv_req_job_client(req))) {
         char detail[160];
         snprintf(detail, sizeof detail,
                  "client %.60s already has %zu jobs queued or running; wait for some to finish",
@@ -85,21 +88,25 @@ static void enqueue(srv_ctx *ctx,
         resp->retry_after = SRV_RETRY_AFTER_S;
         return;
     }
-    /* reserve the queue slot first: a committed job always gets enqueued */
-    if (srv_queue_reserve(ctx->queue, &err) != CORE_OK) {
-        srv_adm_job_unadmit(ctx->adm, srv_req_job_client(req));
+    /* reserve the queue slot first: a committed job always gets enqueued. The shared queue
+     * (PostgreSQL) is the jobs table itself: the committed row is the enqueued job */
+    int local = !ctx->cfg.shared_queue;
+    if (local && srv_queue_reserve(ctx->queue, &err) != CORE_OK) {
+        srv_adm_job_unadmit(adm, srv_req_job_client(req));
         srv_resp_err(resp, req, &err);
         return;
     }
-    if (srv_db_job_insert(db, id, rev, type, request, &jid, &err) != CORE_OK) {
-        srv_queue_release_reserved(ctx->queue);
-        srv_adm_job_unadmit(ctx->adm, srv_req_job_client(req));
+    if (srv_store_job_insert(db, id, rev, type, request, &jid, &err) != CORE_OK) {
+        if (local)
+            srv_queue_release_reserved(ctx->queue);
+        srv_adm_job_unadmit(adm, srv_req_job_client(req));
         srv_resp_err(resp, req, &err);
         return;
     }
     /* bind before the worker can see the job, so its srv_adm_job_done finds the slot */
-    srv_adm_job_bind(ctx->adm, srv_req_job_client(req), jid);
-    srv_queue_fill_reserved(ctx->queue, jid);
+    srv_adm_job_bind(adm, srv_req_job_client(req), jid);
+    if (local)
+        srv_queue_fill_reserved(ctx->queue, jid);
     srv_auth_stamp(ctx, req, "jobs", jid);
     reply_job(ctx, db, req, resp, jid, 202);
     if (resp->status == 202)
@@ -120,13 +127,13 @@ void srv_h_analyses_create(srv_ctx *ctx, srv_req *req, const char *const *params
     char *request = NULL, *si = NULL;
     size_t si_len = 0;
     core_err err;
-    sqlite3 *db;
+    srv_store *db;
     srv_meas_hold hold = {NULL, NULL, NULL, 0};
     core_err_clear(&err);
     memset(&unit, 0, sizeof unit);
     if (!id)
         return;
-    if (!(db = srv_ctx_db(ctx, &err)) || srv_db_unit_get(db, id, 0, &unit, &err) != CORE_OK) {
+    if (!(db = srv_ctx_db(ctx, &err)) || srv_store_unit_get(db, id, 0, &unit, &err) != CORE_OK) {
         srv_resp_err(resp, req, &err);
         return;
     }
@@ -186,7 +193,7 @@ void srv_h_jobs_list(srv_ctx *ctx, srv_req *req, const char *const *params, srv_
     int64_t unit_id = 0, limit, offset, total = 0;
     cJSON *arr = NULL;
     core_err err;
-    sqlite3 *db;
+    srv_store *db;
     (void)params;
     core_err_clear(&err);
     if (unit && !(unit_id = srv_parse_id(unit))) {
@@ -209,8 +216,8 @@ void srv_h_jobs_list(srv_ctx *ctx, srv_req *req, const char *const *params, srv_
     if (!srv_conv_page_args(req, resp, &limit, &offset))
         return;
     if (!(db = srv_ctx_db(ctx, &err)) ||
-        srv_db_job_list(db, unit_id, status, limit, offset, &arr, &err) != CORE_OK ||
-        srv_db_job_total(db, unit_id, status, &total, &err) != CORE_OK) {
+        srv_store_job_list(db, unit_id, status, limit, offset, &arr, &err) != CORE_OK ||
+        srv_store_job_total(db, unit_id, status, &total, &err) != CORE_OK) {
         cJSON_Delete(arr);
         srv_resp_err(resp, req, &err);
         return;
@@ -222,7 +229,7 @@ void srv_h_jobs_get(srv_ctx *ctx, srv_req *req, const char *const *params, srv_r
 {
     int64_t jid = path_id(req, resp, params[0], "job");
     core_err err;
-    sqlite3 *db;
+    srv_store *db;
     core_err_clear(&err);
     if (!jid)
         return;
@@ -238,11 +245,11 @@ void srv_h_jobs_delete(srv_ctx *ctx, srv_req *req, const char *const *params, sr
     int64_t jid = path_id(req, resp, params[0], "job");
     int outcome = 0;
     core_err err;
-    sqlite3 *db;
+    srv_store *db;
     core_err_clear(&err);
     if (!jid)
         return;
-    if (!(db = srv_ctx_db(ctx, &err)) || srv_db_job_cancel(db, jid, &outcome, &err) != CORE_OK) {
+    if (!(db = srv_ctx_db(ctx, &err)) || srv_store_job_cancel(db, jid, &outcome, &err) != CORE_OK) {
         srv_resp_err(resp, req, &err);
         return;
     }
@@ -265,7 +272,7 @@ static int finished_job(srv_ctx *ctx,
                         srv_req *req,
                         srv_resp *resp,
                         const char *id_text,
-                        sqlite3 **db,
+                        srv_store **db,
                         srv_job_row *row,
                         char **result,
                         size_t *len)
@@ -277,7 +284,7 @@ static int finished_job(srv_ctx *ctx,
         *result = NULL;
     if (!jid)
         return 0;
-    if (!(*db = srv_ctx_db(ctx, &err)) || srv_db_job_get(*db, jid, row, &err) != CORE_OK) {
+    if (!(*db = srv_ctx_db(ctx, &err)) || srv_store_job_get(*db, jid, row, &err) != CORE_OK) {
         srv_resp_err(resp, req, &err);
         return 0;
     }
@@ -288,7 +295,7 @@ static int finished_job(srv_ctx *ctx,
         srv_job_row_fini(row);
         return 0;
     }
-    if (result && srv_db_result_get(*db, jid, result, len, &err) != CORE_OK) {
+    if (result && srv_store_result_get(*db, jid, result, len, &err) != CORE_OK) {
         srv_resp_err(resp, req, &err);
         srv_job_row_fini(row);
         return 0;
@@ -302,7 +309,7 @@ void srv_h_jobs_result(srv_ctx *ctx, srv_req *req, const char *const *params, sr
     char *result = NULL, *csv = NULL;
     size_t len = 0;
     core_err err;
-    sqlite3 *db = NULL;
+    srv_store *db = NULL;
     /* ?format=csv or Accept: text/csv (server/conventions.h) */
     const char *format = srv_conv_format(req, resp);
     core_err_clear(&err);
@@ -311,7 +318,7 @@ void srv_h_jobs_result(srv_ctx *ctx, srv_req *req, const char *const *params, sr
     int want_csv = format && strcmp(format, "csv") == 0;
     if (!finished_job(ctx, req, resp, params[0], &db, &row, want_csv ? NULL : &result, &len))
         return;
-    if (want_csv && srv_db_result_csv(db, row.id, &result, &len, &err) == CORE_OK) {
+    if (want_csv && srv_store_result_csv(db, row.id, &result, &len, &err) == CORE_OK) {
         /* made by the worker (server/worker.c make_table): the table, or why there is none */
         cJSON *doc = strchr(result, '\n') ? NULL : cJSON_Parse(result);
         const cJSON *st = cJSON_GetObjectItemCaseSensitive(doc, "status");
@@ -325,7 +332,7 @@ void srv_h_jobs_result(srv_ctx *ctx, srv_req *req, const char *const *params, sr
         /* a result stored before the worker made tables: rendered here, bounded by the
          * document cap (api/buf.h) */
         core_err_clear(&err);
-        if (srv_db_result_get(db, row.id, &result, &len, &err) != CORE_OK ||
+        if (srv_store_result_get(db, row.id, &result, &len, &err) != CORE_OK ||
             api_result_csv(row.type, result, len, &csv, &err) != CORE_OK)
             srv_resp_err(resp, req, &err);
         else
@@ -355,7 +362,7 @@ void srv_h_jobs_plot(srv_ctx *ctx, srv_req *req, const char *const *params, srv_
     size_t len = 0;
     int known = 0;
     core_err err;
-    sqlite3 *db = NULL;
+    srv_store *db = NULL;
     core_err_clear(&err);
     memset(&unit, 0, sizeof unit);
     api_plot_opts_init(&opts);
@@ -382,7 +389,7 @@ void srv_h_jobs_plot(srv_ctx *ctx, srv_req *req, const char *const *params, srv_
         srv_resp_problem(resp, req, 400, API_E_SYNTAX, err.detail, NULL);
         goto out;
     }
-    if (srv_db_unit_get(db, row.unit_id, row.unit_revision, &unit, &err) != CORE_OK) {
+    if (srv_store_unit_get(db, row.unit_id, row.unit_revision, &unit, &err) != CORE_OK) {
         srv_resp_err(resp, req, &err);
         goto out;
     }
@@ -429,7 +436,7 @@ void srv_h_units_report(srv_ctx *ctx, srv_req *req, const char *const *params, s
     size_t len = 0;
     int unit_failed = 0;
     core_err err;
-    sqlite3 *db;
+    srv_store *db;
     core_err_clear(&err);
     memset(&unit, 0, sizeof unit);
     memset(&row, 0, sizeof row);
@@ -446,16 +453,16 @@ void srv_h_units_report(srv_ctx *ctx, srv_req *req, const char *const *params, s
                          "?refresh=1 renders a new report: it needs the engineer role", NULL);
         return;
     }
-    if (!(db = srv_ctx_db(ctx, &err)) || srv_db_unit_get(db, id, 0, &unit, &err) != CORE_OK) {
+    if (!(db = srv_ctx_db(ctx, &err)) || srv_store_unit_get(db, id, 0, &unit, &err) != CORE_OK) {
         srv_resp_err(resp, req, &err);
         return;
     }
     core_code rc = force ? SRV_E_NOT_FOUND
-                         : srv_db_job_latest(db, id, unit.revision, "design_report", &row, &err);
+                         : srv_store_job_latest(db, id, unit.revision, "design_report", &row, &err);
     if (rc == CORE_OK && strcmp(row.status, "succeeded") == 0) {
         cJSON *doc = NULL;
         const cJSON *html = NULL;
-        if (srv_db_result_get(db, row.id, &result, &len, &err) != CORE_OK) {
+        if (srv_store_result_get(db, row.id, &result, &len, &err) != CORE_OK) {
             srv_resp_err(resp, req, &err);
             goto out;
         }

@@ -16,15 +16,15 @@
 #include "core/mem.h"
 #include "server/auth.h"
 #include "server/conventions.h"
-#include "server/db.h"
 #include "server/log.h"
 #include "server/multipart.h"
 #include "server/quantities.h"
+#include "server/store.h"
 
 /* ---- jobs on stored records --------------------------------------------------------------- */
 
 /* Load the record named by member key of the request, if any, into *out. */
-static core_code resolve(sqlite3 *db,
+static core_code resolve(srv_store *db,
                          const cJSON *req,
                          const char *key,
                          int64_t unit_id,
@@ -40,7 +40,7 @@ static core_code resolve(sqlite3 *db,
         v->valuedouble != floor(v->valuedouble))
         return CORE_OK; /* absent or malformed: api reports it */
     int64_t mid = (int64_t)v->valuedouble, owner = 0;
-    core_code rc = srv_db_meas_load(db, mid, out, &owner, NULL, &e);
+    core_code rc = srv_store_meas_load(db, mid, out, &owner, NULL, &e);
     if (rc == SRV_E_NOT_FOUND || (rc == CORE_OK && owner != unit_id)) {
         api_measurement_destroy(*out);
         *out = NULL;
@@ -55,7 +55,7 @@ static core_code resolve(sqlite3 *db,
 /* The records of "measurement_ids" (pull_separation) into hold->set. An array of the wrong
  * size is left to api, which reports it; a malformed or foreign id is reported here. */
 static void
-resolve_set(sqlite3 *db, const cJSON *req, int64_t unit_id, srv_meas_hold *hold, api_report *rep)
+resolve_set(srv_store *db, const cJSON *req, int64_t unit_id, srv_meas_hold *hold, api_report *rep)
 {
     const cJSON *ids = cJSON_GetObjectItemCaseSensitive(req, "measurement_ids"), *v;
     int n = cJSON_IsArray(ids) ? cJSON_GetArraySize(ids) : 0;
@@ -90,7 +90,7 @@ resolve_set(sqlite3 *db, const cJSON *req, int64_t unit_id, srv_meas_hold *hold,
 }
 
 core_code srv_job_create(srv_ctx *ctx,
-                         sqlite3 *db,
+                         srv_store *db,
                          int64_t unit_id,
                          int64_t job_id,
                          const char *unit_json,
@@ -118,7 +118,7 @@ core_code srv_job_create(srv_ctx *ctx,
         core_err_clear(&e);
         if (unit_id == 0) {
             srv_job_row row;
-            if (srv_db_job_get(db, job_id, &row, &e) != CORE_OK) {
+            if (srv_store_job_get(db, job_id, &row, &e) != CORE_OK) {
                 cJSON_Delete(req);
                 api_report_init(rep);
                 return api_report_add_err(rep, &e);
@@ -373,14 +373,14 @@ void srv_h_measurements_create(srv_ctx *ctx,
     size_t si_len = 0;
     const char *ct = srv_req_header(req, "Content-Type");
     core_err err;
-    sqlite3 *db;
+    srv_store *db;
     int bad = 0;
     core_err_clear(&err);
     memset(&unit, 0, sizeof unit);
     api_report_init(&rep);
     if (!id)
         return;
-    if (!(db = srv_ctx_db(ctx, &err)) || srv_db_unit_get(db, id, 0, &unit, &err) != CORE_OK) {
+    if (!(db = srv_ctx_db(ctx, &err)) || srv_store_unit_get(db, id, 0, &unit, &err) != CORE_OK) {
         srv_resp_err(resp, req, &err);
         return;
     }
@@ -407,7 +407,7 @@ void srv_h_measurements_create(srv_ctx *ctx,
         srv_resp_problem(resp, req, api_http_status(rep.code), rep.code, NULL, &rep);
         goto out;
     }
-    if (srv_db_meas_insert(db, id, m, &mid, created, &err) != CORE_OK) {
+    if (srv_store_meas_insert(db, id, m, &mid, created, &err) != CORE_OK) {
         srv_resp_err(resp, req, &err);
         goto out;
     }
@@ -430,11 +430,11 @@ void srv_h_measurements_list(srv_ctx *ctx, srv_req *req, const char *const *para
     int64_t id = path_id(req, resp, params[0], "unit"), limit, offset, total;
     cJSON *arr = NULL;
     core_err err;
-    sqlite3 *db;
+    srv_store *db;
     core_err_clear(&err);
     if (!id || !srv_conv_page_args(req, resp, &limit, &offset))
         return;
-    if (!(db = srv_ctx_db(ctx, &err)) || srv_db_meas_list(db, id, &arr, &err) != CORE_OK) {
+    if (!(db = srv_ctx_db(ctx, &err)) || srv_store_meas_list(db, id, &arr, &err) != CORE_OK) {
         srv_resp_err(resp, req, &err);
         return;
     }
@@ -495,12 +495,12 @@ void srv_h_measurement_get(srv_ctx *ctx, srv_req *req, const char *const *params
     api_measurement *m = NULL;
     char created[40] = "";
     core_err err;
-    sqlite3 *db;
+    srv_store *db;
     core_err_clear(&err);
     if (!mid || !format)
         return;
     if (!(db = srv_ctx_db(ctx, &err)) ||
-        srv_db_meas_load(db, mid, &m, &unit_id, created, &err) != CORE_OK) {
+        srv_store_meas_load(db, mid, &m, &unit_id, created, &err) != CORE_OK) {
         srv_resp_err(resp, req, &err);
         return;
     }
@@ -522,7 +522,7 @@ void srv_h_measurement_get(srv_ctx *ctx, srv_req *req, const char *const *params
         }
     } else {
         char who[SRV_TOKEN_NAME + 1] = "";
-        if (srv_db_created_by(db, "measurements", mid, who, sizeof who, &err) != CORE_OK)
+        if (srv_store_created_by(db, "measurements", mid, who, sizeof who, &err) != CORE_OK)
             srv_resp_err(resp, req, &err);
         else
             reply_meta(resp, m, mid, unit_id, created, who, 200, 1);
@@ -534,11 +534,11 @@ void srv_h_measurement_delete(srv_ctx *ctx, srv_req *req, const char *const *par
 {
     int64_t mid = path_id(req, resp, params[0], "measurement");
     core_err err;
-    sqlite3 *db;
+    srv_store *db;
     core_err_clear(&err);
     if (!mid)
         return;
-    if (!(db = srv_ctx_db(ctx, &err)) || srv_db_meas_delete(db, mid, &err) != CORE_OK) {
+    if (!(db = srv_ctx_db(ctx, &err)) || srv_store_meas_delete(db, mid, &err) != CORE_OK) {
         srv_resp_err(resp, req, &err);
         return;
     }

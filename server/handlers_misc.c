@@ -4,21 +4,22 @@
 #include <string.h>
 
 #include "server/auth.h"
-#include "server/db.h"
 #include "server/metrics.h"
+#include "server/queue.h"
 #include "server/srv.h"
 #include "server/static.h"
+#include "server/store.h"
 
 void srv_h_healthz(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
     core_err err;
-    sqlite3 *db;
+    srv_store *db;
     (void)params;
     (void)req;
     core_err_clear(&err);
     resp->cache_control = "no-store";
     char why[96] = "database unavailable";
-    if (!(db = srv_ctx_db(ctx, &err)) || srv_db_health(db, why, sizeof why) != CORE_OK) {
+    if (!(db = srv_ctx_db(ctx, &err)) || srv_store_health(db, why, sizeof why) != CORE_OK) {
         /* full, read-only or corrupt: the service cannot keep what it accepts (db.h) */
         cJSON *o = cJSON_CreateObject();
         cJSON_AddStringToObject(o, "status", "unavailable");
@@ -28,21 +29,34 @@ void srv_h_healthz(srv_ctx *ctx, srv_req *req, const char *const *params, srv_re
         resp->retry_after = 5;
         return;
     }
-    static const char ok[] = "{\"status\":\"ok\",\"database\":\"ok\"}";
+    /* the engine and the shared queue's state (server/store.h): what an operator of several
+     * machines looks at first */
+    srv_queue_stats qs;
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "status", "ok");
+    cJSON_AddStringToObject(o, "database", "ok");
+    cJSON_AddStringToObject(o, "engine", srv_store_engine_name(srv_store_engine(db)));
+    if (srv_store_queue_stats(db, &qs, &err) == CORE_OK) {
+        if (!ctx->cfg.shared_queue) {
+            qs.depth = ctx->queue ? (int64_t)srv_queue_depth(ctx->queue) : 0;
+            qs.workers_seen = ctx->pool ? 1 : 0;
+        }
+        cJSON_AddNumberToObject(o, "queue_depth", (double)qs.depth);
+        cJSON_AddNumberToObject(o, "workers_seen", (double)qs.workers_seen);
+        cJSON_AddNumberToObject(o, "leases_expired", (double)qs.leases_expired);
+    }
     /* --allow-anonymous off loopback without tokens: said on every health check too */
-    static const char exposed[] =
-        "{\"status\":\"ok\",\"database\":\"ok\",\"warning\":\"anonymous access on a "
-        "non-loopback address (--allow-anonymous): create a token with hydrorotor token create\"}";
     if (ctx->anonymous_exposed && !srv_auth_active(ctx->auth))
-        srv_resp_text(resp, 200, "application/json", exposed, sizeof exposed - 1);
-    else
-        srv_resp_text(resp, 200, "application/json", ok, sizeof ok - 1);
+        cJSON_AddStringToObject(o, "warning",
+                                "anonymous access on a non-loopback address (--allow-anonymous): "
+                                "create a token with hydrorotor token create");
+    srv_resp_json_take(resp, 200, o);
 }
 
 void srv_h_metrics(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
     core_err err;
-    sqlite3 *db;
+    srv_store *db;
     char *text = NULL;
     size_t len = 0;
     (void)params;

@@ -11,9 +11,9 @@
 #include "api/unit.h"
 #include "server/auth.h"
 #include "server/conventions.h"
-#include "server/db.h"
 #include "server/quantities.h"
 #include "server/srv.h"
+#include "server/store.h"
 #include "server/worker.h"
 
 /* Members a client may echo back; never stored in the body (the row holds them). */
@@ -178,15 +178,16 @@ static void reply_unit(srv_ctx *ctx,
 {
     core_err err;
     srv_unit_row row;
-    sqlite3 *db;
+    srv_store *db;
     char *text, who[SRV_TOKEN_NAME + 1] = "";
     size_t len = 0;
     core_err_clear(&err);
-    if (!(db = srv_ctx_db(ctx, &err)) || srv_db_unit_get(db, id, revision, &row, &err) != CORE_OK) {
+    if (!(db = srv_ctx_db(ctx, &err)) ||
+        srv_store_unit_get(db, id, revision, &row, &err) != CORE_OK) {
         srv_resp_err(resp, req, &err);
         return;
     }
-    if (srv_db_created_by(db, "units", id, who, sizeof who, &err) != CORE_OK) {
+    if (srv_store_created_by(db, "units", id, who, sizeof who, &err) != CORE_OK) {
         srv_unit_row_fini(&row);
         srv_resp_err(resp, req, &err);
         return;
@@ -238,12 +239,13 @@ void srv_h_units_create(srv_ctx *ctx, srv_req *req, const char *const *params, s
     char *stored = NULL, *name = NULL, *warnings = NULL;
     int64_t id = 0;
     core_err err;
-    sqlite3 *db;
+    srv_store *db;
     (void)params;
     core_err_clear(&err);
     if (!validated_unit(ctx, req, resp, &stored, &name, &warnings))
         return;
-    if (!(db = srv_ctx_db(ctx, &err)) || srv_db_unit_insert(db, name, stored, &id, &err) != CORE_OK)
+    if (!(db = srv_ctx_db(ctx, &err)) ||
+        srv_store_unit_insert(db, name, stored, &id, &err) != CORE_OK)
         srv_resp_err(resp, req, &err);
     else {
         srv_auth_stamp(ctx, req, "units", id);
@@ -286,7 +288,7 @@ query_int(srv_req *req, srv_resp *resp, const char *key, int64_t lo, int64_t hi,
 void srv_h_units_list(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
     (void)params;
-    srv_conv_list_all(ctx, req, resp, "units", srv_db_unit_list);
+    srv_conv_list_all(ctx, req, resp, "units", srv_store_unit_list);
 }
 
 void srv_h_units_get(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
@@ -300,13 +302,13 @@ void srv_h_units_get(srv_ctx *ctx, srv_req *req, const char *const *params, srv_
 }
 
 /* The unit's latest revision into *rev; 0 and a 404 when it does not exist. */
-static int current_revision(sqlite3 *db, srv_req *req, srv_resp *resp, int64_t id, int64_t *rev)
+static int current_revision(srv_store *db, srv_req *req, srv_resp *resp, int64_t id, int64_t *rev)
 {
     srv_unit_row row;
     core_err err;
     core_err_clear(&err);
     memset(&row, 0, sizeof row);
-    if (srv_db_unit_get(db, id, 0, &row, &err) != CORE_OK) {
+    if (srv_store_unit_get(db, id, 0, &row, &err) != CORE_OK) {
         srv_resp_err(resp, req, &err);
         return 0;
     }
@@ -320,7 +322,7 @@ void srv_h_units_put(srv_ctx *ctx, srv_req *req, const char *const *params, srv_
     int64_t id = path_id(req, resp, params[0]), rev = 0;
     char *stored = NULL, *name = NULL, *warnings = NULL;
     core_err err;
-    sqlite3 *db;
+    srv_store *db;
     core_err_clear(&err);
     if (!id)
         return;
@@ -334,7 +336,7 @@ void srv_h_units_put(srv_ctx *ctx, srv_req *req, const char *const *params, srv_
         srv_conv_put_unlock(ctx);
         if (!resp->status)
             srv_resp_err(resp, req, &err);
-    } else if (srv_db_unit_update(db, id, name, stored, &rev, &err) != CORE_OK) {
+    } else if (srv_store_unit_update(db, id, name, stored, &rev, &err) != CORE_OK) {
         srv_conv_put_unlock(ctx);
         srv_resp_err(resp, req, &err);
     } else {
@@ -352,13 +354,13 @@ void srv_h_units_delete(srv_ctx *ctx, srv_req *req, const char *const *params, s
     int64_t id = path_id(req, resp, params[0]), *running = NULL;
     size_t n_running = 0;
     core_err err;
-    sqlite3 *db;
+    srv_store *db;
     core_err_clear(&err);
     if (!id)
         return;
     if (!(db = srv_ctx_db(ctx, &err)) ||
-        srv_db_unit_running_jobs(db, id, &running, &n_running, &err) != CORE_OK ||
-        srv_db_unit_delete(db, id, &err) != CORE_OK) {
+        srv_store_unit_running_jobs(db, id, &running, &n_running, &err) != CORE_OK ||
+        srv_store_unit_delete(db, id, &err) != CORE_OK) {
         free(running);
         srv_resp_err(resp, req, &err);
         return;

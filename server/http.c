@@ -20,10 +20,10 @@
 #include "server/admission.h"
 #include "server/auth.h"
 #include "server/conventions.h"
-#include "server/db.h"
 #include "server/log.h"
 #include "server/measurements.h"
 #include "server/metrics.h"
+#include "server/store.h"
 
 struct srv_http {
     struct MHD_Daemon *d;
@@ -56,9 +56,9 @@ struct srv_req {
 
 /* ---- per-thread database connection ------------------------------------------------------ */
 
-sqlite3 *srv_ctx_db(srv_ctx *ctx, core_err *err)
+srv_store *srv_ctx_db(srv_ctx *ctx, core_err *err)
 {
-    sqlite3 *db;
+    srv_store *db;
     if (!ctx->db_key_ok) {
         core_err_set(err, SRV_E_DB, "srv_ctx_db", "no per-thread connection key");
         return NULL;
@@ -66,9 +66,9 @@ sqlite3 *srv_ctx_db(srv_ctx *ctx, core_err *err)
     db = pthread_getspecific(ctx->db_key);
     if (db)
         return db;
-    db = srv_db_open(ctx->cfg.db_path, err);
+    db = srv_store_open(ctx->cfg.db_path, ctx->cfg.worker_name, err);
     if (db && pthread_setspecific(ctx->db_key, db) != 0) {
-        srv_db_close(db);
+        srv_store_close(db);
         core_err_set(err, SRV_E_DB, "srv_ctx_db", "cannot keep the connection");
         return NULL;
     }
@@ -240,6 +240,15 @@ void srv_resp_problem(srv_resp *resp,
 void srv_resp_err(srv_resp *resp, const srv_req *req, const core_err *err)
 {
     int status = api_http_status(err->code);
+    if (err->code == SRV_E_DB && strcmp(err->where, SRV_STORE_DOWN) == 0) {
+        /* the database server is unreachable (server/store.h): a retry later will work, so
+         * 503 + Retry-After rather than 500; nothing was accepted */
+        srv_log_msg("warn", "request %s: %s", req ? req->id : "-", err->detail);
+        srv_resp_problem(resp, req, 503, err->code,
+                         "the database is unavailable; try again in a few seconds", NULL);
+        resp->retry_after = SRV_RETRY_AFTER_S;
+        return;
+    }
     if (status >= 500 && err->code != SRV_E_QUEUE_FULL) {
         char detail[128];
         /* the real text (SQL, paths) goes to the log only (STYLE E6) */

@@ -20,13 +20,13 @@
 #include "server/cli.h"
 #include "server/cli_design.h"
 #include "server/cli_opt.h"
-#include "server/db.h"
 #include "server/http.h"
 #include "server/log.h"
 #include "server/quantities.h"
 #include "server/queue.h"
 #include "server/srv.h"
 #include "server/static.h"
+#include "server/store.h"
 #include "server/version.h"
 #include "server/worker.h"
 
@@ -97,6 +97,25 @@ static int parse_listen(const char *s, srv_config *cfg)
     return 1;
 }
 
+/* --lease SECONDS (lease = 1) or --name NAME of serve and worker into cfg; 0 + msg when bad. */
+static int queue_opt(srv_config *cfg, int lease, const char *v, char *msg, size_t size)
+{
+    size_t t;
+    if (lease && parse_size(v, SRV_LEASE_MIN_S, SRV_LEASE_MAX_S, &t)) {
+        cfg->lease_s = (double)t;
+        return 1;
+    }
+    if (!lease && v[0] && strlen(v) < sizeof cfg->worker_name) {
+        snprintf(cfg->worker_name, sizeof cfg->worker_name, "%s", v);
+        return 1;
+    }
+    snprintf(msg, size,
+             lease ? "--lease wants seconds in [" SRV_STR(SRV_LEASE_MIN_S) ", " SRV_STR(
+                         SRV_LEASE_MAX_S) "]"
+                   : "--name wants 1 to 127 characters");
+    return 0;
+}
+
 /* serve's options (server/cli_opt.h): a new option is a row here and a case in serve(). */
 enum {
     SERVE_DB = 1,
@@ -117,16 +136,22 @@ enum {
     SERVE_JOB_TIMEOUT,
     SERVE_CONNS_PER_CLIENT,
     SERVE_JOBS_PER_CLIENT,
-    SERVE_BODY_BUDGET
+    SERVE_BODY_BUDGET,
+    SERVE_LEASE,
+    SERVE_NAME
 };
 static const srv_opt serve_opts[] = {
-    {SERVE_DB, "--db", "PATH",
+    {SERVE_DB, "--db", "PATH|URL",
      "SQLite database file, created with its directory on the first start "
-     "(default var/hydrorotor.db)"},
+     "(default var/hydrorotor.db), or a PostgreSQL database postgresql://USER@HOST:PORT/DB "
+     "(also postgres://; a bare postgresql:// takes libpq's PG* variables) shared by any "
+     "number of serve and worker processes"},
     {SERVE_LISTEN, "--listen", "ADDR:PORT",
      "address and TCP port to serve on (default 127.0.0.1:8080; port 0 picks a free one)"},
     {SERVE_WORKERS, "--workers", "N",
-     "analysis worker threads, 1.." SRV_STR(THREADS_LIMIT) " (default: one per core)"},
+     "analysis worker threads, 0.." SRV_STR(THREADS_LIMIT) " (default: one per core; 0 = HTTP "
+                                                           "only, jobs run in `hydrorotor "
+                                                           "worker` processes)"},
     {SERVE_HTTP_THREADS, "--http-threads", "N",
      "HTTP threads of libmicrohttpd's pool, 1.." SRV_STR(
          THREADS_LIMIT) " (default: one per core, at least 2)"},
@@ -166,6 +191,11 @@ static const srv_opt serve_opts[] = {
     {SERVE_BODY_BUDGET, "--body-budget", "BYTES",
      "bytes of all request bodies being read at once before 503, 0 = no cap (default: two "
      "maximal measurement uploads)"},
+    {SERVE_LEASE, "--lease", "SECONDS",
+     "PostgreSQL: how long a claimed job stays leased without a heartbeat before another "
+     "worker claims it, " SRV_STR(SRV_LEASE_MIN_S) ".." SRV_STR(SRV_LEASE_MAX_S) " (default 30)"},
+    {SERVE_NAME, "--name", "NAME",
+     "PostgreSQL: this process's name in the queue (claimed_by; default HOST:PID)"},
     {0, NULL, NULL, NULL},
 };
 static const srv_cmd serve_cmd = {
@@ -184,7 +214,7 @@ static const srv_cmd serve_cmd = {
 
 static void close_thread_db(void *p)
 {
-    srv_db_close(p);
+    srv_store_close(p);
 }
 
 static int cmp_str(const void *a, const void *b)
@@ -193,7 +223,7 @@ static int cmp_str(const void *a, const void *b)
 }
 
 /* First start only (no units yet): store every .json file of dir that validates. */
-static void load_examples(sqlite3 *db, const char *dir)
+static void load_examples(srv_store *db, const char *dir)
 {
     int64_t n_units = 0;
     core_err err;
@@ -202,7 +232,7 @@ static void load_examples(sqlite3 *db, const char *dir)
     char *names[256];
     size_t n = 0;
     core_err_clear(&err);
-    if (srv_db_unit_count(db, &n_units, &err) != CORE_OK || n_units > 0)
+    if (srv_store_unit_count(db, &n_units, &err) != CORE_OK || n_units > 0)
         return;
     if (!(d = opendir(dir))) {
         srv_log_msg("warn", "examples dir %s: %s", dir, strerror(errno));
@@ -230,7 +260,7 @@ static void load_examples(sqlite3 *db, const char *dir)
         else if (api_unit_parse(body, len, &u, &rep) != CORE_OK)
             srv_log_msg("warn", "example %s is not a valid unit: %s %s", path,
                         rep.n ? rep.errors[0].where : "", rep.n ? rep.errors[0].detail : "");
-        else if (srv_db_unit_insert(db, api_unit_name(u), body, &id, &err) != CORE_OK)
+        else if (srv_store_unit_insert(db, api_unit_name(u), body, &id, &err) != CORE_OK)
             srv_log_msg("warn", "example %s: %s", path, err.detail);
         else
             srv_log_msg("info", "loaded example unit %lld from %s", (long long)id, names[i]);
@@ -260,6 +290,46 @@ static void write_port_file(const char *path, const char *host, unsigned port)
     (void)host;
 }
 
+/* The store of cfg->db_path, migrated (server/store.h): an SQLite file's directory (var/ by
+ * default) is made on the first start; a PostgreSQL URL makes the queue the shared one.
+ * NULL when it cannot be opened or migrated (logged). */
+static srv_store *open_store(srv_config *cfg)
+{
+    core_err err;
+    srv_store *db;
+    int applied = 0;
+    core_err_clear(&err);
+    cfg->shared_queue = srv_store_is_pg(cfg->db_path);
+    if (cfg->lease_s <= 0)
+        cfg->lease_s = SRV_LEASE_S;
+    if (!cfg->shared_queue) {
+        char dir[SRV_PATH_MAX];
+        char *slash;
+        snprintf(dir, sizeof dir, "%s", cfg->db_path);
+        if ((slash = strrchr(dir, '/')) != NULL && slash != dir) {
+            *slash = '\0';
+            if (!is_dir(dir) && mkdir(dir, 0755) != 0)
+                srv_log_msg("warn", "cannot create %s: %s", dir, strerror(errno));
+        }
+    }
+    if (!(db = srv_store_open(cfg->db_path, cfg->worker_name, &err))) {
+        /* a URL may carry a password: the log names the engine, not the URL */
+        srv_log_msg("error", "cannot open the %s database%s%s: %s",
+                    srv_store_engine_name(cfg->shared_queue ? SRV_ENGINE_PG : SRV_ENGINE_SQLITE),
+                    cfg->shared_queue ? "" : " ", cfg->shared_queue ? "" : cfg->db_path,
+                    err.detail);
+        return NULL;
+    }
+    if (srv_store_migrate(db, cfg->migrations_dir, &applied, &err) != CORE_OK) {
+        srv_log_msg("error", "migrations from %s: %s", cfg->migrations_dir, err.detail);
+        srv_store_close(db);
+        return NULL;
+    }
+    if (applied)
+        srv_log_msg("info", "applied %d migration(s)", applied);
+    return db;
+}
+
 static int serve(int argc, char **argv)
 {
     static srv_ctx ctx; /* large (metrics arrays); lives for the whole process */
@@ -267,12 +337,11 @@ static int serve(int argc, char **argv)
     long cores = sysconf(_SC_NPROCESSORS_ONLN);
     sigset_t sigs;
     int sig = 0, status = 1;
-    sqlite3 *db = NULL;
+    srv_store *db = NULL;
     srv_http *http = NULL;
     core_err err;
     int64_t *ids = NULL;
     size_t n_ids = 0;
-    int applied = 0;
 
     memset(&ctx, 0, sizeof ctx);
     core_err_clear(&err);
@@ -313,9 +382,14 @@ static int serve(int argc, char **argv)
                 return srv_cmd_usage_error(&serve_cmd, "--listen wants ADDR:PORT");
             break;
         case SERVE_WORKERS:
-            if (!parse_size(v, 1, THREADS_LIMIT, &ctx.cfg.workers))
+            if (!parse_size(v, 0, THREADS_LIMIT, &ctx.cfg.workers))
                 return srv_cmd_usage_error(
-                    &serve_cmd, "--workers wants an integer in [1, " SRV_STR(THREADS_LIMIT) "]");
+                    &serve_cmd, "--workers wants an integer in [0, " SRV_STR(THREADS_LIMIT) "]");
+            break;
+        case SERVE_LEASE:
+        case SERVE_NAME:
+            if (!queue_opt(&ctx.cfg, id == SERVE_LEASE, v, msg, sizeof msg))
+                return srv_cmd_usage_error(&serve_cmd, msg);
             break;
         case SERVE_HTTP_THREADS:
             if (!parse_size(v, 1, THREADS_LIMIT, &ctx.cfg.http_threads))
@@ -421,33 +495,14 @@ static int serve(int argc, char **argv)
         return 1;
     ctx.db_key_ok = 1;
 
-    {
-        /* the database's directory (var/ by default) is made on the first start */
-        char dir[SRV_PATH_MAX];
-        char *slash;
-        snprintf(dir, sizeof dir, "%s", ctx.cfg.db_path);
-        if ((slash = strrchr(dir, '/')) != NULL && slash != dir) {
-            *slash = '\0';
-            if (!is_dir(dir) && mkdir(dir, 0755) != 0)
-                srv_log_msg("warn", "cannot create %s: %s", dir, strerror(errno));
-        }
-    }
-    if (!(db = srv_db_open(ctx.cfg.db_path, &err))) {
-        srv_log_msg("error", "cannot open database %s: %s", ctx.cfg.db_path, err.detail);
+    if (!(db = open_store(&ctx.cfg)))
         goto out;
-    }
-    if (srv_db_migrate(db, ctx.cfg.migrations_dir, &applied, &err) != CORE_OK) {
-        srv_log_msg("error", "migrations from %s: %s", ctx.cfg.migrations_dir, err.detail);
-        goto out;
-    }
-    if (applied)
-        srv_log_msg("info", "applied %d migration(s)", applied);
     {
         /* secure by default (server/auth.h): no token, no anonymous service off loopback */
         int have_tokens = 0;
         char msg[512];
         if (!(ctx.auth = srv_auth_create()) ||
-            srv_db_tokens_exist(db, &have_tokens, &err) != CORE_OK) {
+            srv_store_tokens_exist(db, &have_tokens, &err) != CORE_OK) {
             srv_log_msg("error", "access control: %s", err.detail[0] ? err.detail : "no memory");
             goto out;
         }
@@ -477,7 +532,7 @@ static int serve(int argc, char **argv)
                                    ctx.cfg.body_budget, &err)))
         goto out;
     /* jobs accepted before a crash or stop: running ones back to queued, all re-enqueued */
-    if (srv_db_job_recover(db, &ids, &n_ids, &err) != CORE_OK) {
+    if (srv_store_job_recover(db, &ids, &n_ids, &err) != CORE_OK) {
         srv_log_msg("error", "job recovery: %s", err.detail);
         goto out;
     }
@@ -486,7 +541,7 @@ static int serve(int argc, char **argv)
     if (n_ids)
         srv_log_msg("info", "re-queued %zu job(s) from the database", n_ids);
     free(ids);
-    if (!(ctx.pool = srv_pool_create(&ctx, ctx.cfg.workers, &err))) {
+    if (ctx.cfg.workers > 0 && !(ctx.pool = srv_pool_create(&ctx, ctx.cfg.workers, &err))) {
         srv_log_msg("error", "worker pool: %s", err.detail);
         goto out;
     }
@@ -496,8 +551,9 @@ static int serve(int argc, char **argv)
     }
     fprintf(stderr, "listening on %s:%u\n", ctx.cfg.listen_host, srv_http_port(http));
     srv_log_msg("info", "%zu workers, %zu http threads, queue max %zu, db %s, web %s (%zu files)",
-                ctx.cfg.workers, ctx.cfg.http_threads, ctx.cfg.queue_max, ctx.cfg.db_path,
-                ctx.cfg.web_dir, srv_static_count(ctx.web));
+                ctx.cfg.workers, ctx.cfg.http_threads, ctx.cfg.queue_max,
+                ctx.cfg.shared_queue ? "postgresql" : ctx.cfg.db_path, ctx.cfg.web_dir,
+                srv_static_count(ctx.web));
     if (ctx.cfg.port_file[0])
         write_port_file(ctx.cfg.port_file, ctx.cfg.listen_host, srv_http_port(http));
 
@@ -515,7 +571,140 @@ out:
     srv_static_destroy(ctx.web);
     free(ctx.openapi_json);
     srv_auth_destroy(ctx.auth);
-    srv_db_close(db);
+    srv_store_close(db);
+    srv_units_close(ctx.units);
+    if (status == 0)
+        srv_log_msg("info", "stopped cleanly");
+    return status;
+}
+
+/* ---- hydrorotor worker: jobs from the shared queue, no HTTP --------------------------------- */
+
+enum {
+    WORKER_DB = 1,
+    WORKER_THREADS,
+    WORKER_NAME,
+    WORKER_LEASE,
+    WORKER_MIGRATIONS,
+    WORKER_TIMEOUT
+};
+static const srv_opt worker_opts[] = {
+    {WORKER_DB, "--db", "URL",
+     "the shared PostgreSQL database, postgresql://USER@HOST:PORT/DB (also postgres://; a "
+     "bare postgresql:// takes libpq's PG* variables); required"},
+    {WORKER_THREADS, "--threads", "N",
+     "job threads, 1.." SRV_STR(THREADS_LIMIT) " (default: one per core)"},
+    {WORKER_NAME, "--name", "NAME",
+     "this worker's name in the queue (claimed_by; default HOST:PID)"},
+    {WORKER_LEASE, "--lease", "SECONDS",
+     "how long a claimed job stays leased without a heartbeat, " SRV_STR(
+         SRV_LEASE_MIN_S) ".." SRV_STR(SRV_LEASE_MAX_S) " (default 30)"},
+    {WORKER_MIGRATIONS, "--migrations", "DIR",
+     "SQL migrations applied at start-up (default: migrations/ beside the binary)"},
+    {WORKER_TIMEOUT, "--job-timeout", "SECONDS",
+     "wall-time limit of one job, 0.." SRV_STR(JOB_TIMEOUT_LIMIT) " (default 0: none)"},
+    {0, NULL, NULL, NULL},
+};
+static const srv_cmd worker_cmd = {
+    "worker",
+    "",
+    "Run analysis jobs from a shared PostgreSQL queue (no HTTP) until SIGINT or SIGTERM.",
+    "Claims jobs with SELECT ... FOR UPDATE SKIP LOCKED, holds each under a lease renewed by "
+    "a heartbeat, and wakes on LISTEN/NOTIFY (polling every second as a fallback). A job whose "
+    "worker dies is claimed again by another once its lease runs out. SIGTERM stops claiming, "
+    "puts the running jobs back in the queue at their next step and exits 0.",
+    worker_opts,
+    "hydrorotor worker --db postgresql://hydrorotor@db:5432/hydrorotor --threads 4 --name node-2",
+    "0 stopped cleanly by a signal; 1 could not start (database, migrations); 2 bad command line",
+};
+
+static int worker(int argc, char **argv)
+{
+    static srv_ctx ctx;
+    long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    sigset_t sigs;
+    int sig = 0, status = 1;
+    srv_store *db = NULL;
+    core_err err;
+    memset(&ctx, 0, sizeof ctx);
+    core_err_clear(&err);
+    ctx.cfg.workers = cores > 0 ? (size_t)cores : 1;
+    find_dir("migrations", ctx.cfg.migrations_dir, sizeof ctx.cfg.migrations_dir);
+    for (int i = 1;;) {
+        const char *v;
+        char msg[160];
+        size_t t;
+        int id = srv_opt_next(&worker_cmd, argc, argv, &i, &v, msg, sizeof msg);
+        if (id == SRV_OPT_END)
+            break;
+        switch (id) {
+        case SRV_OPT_HELP:
+            srv_cmd_help(&worker_cmd, stdout);
+            return 0;
+        case SRV_OPT_ERROR:
+            return srv_cmd_usage_error(&worker_cmd, msg);
+        case SRV_OPT_POSITIONAL:
+            snprintf(msg, sizeof msg, "worker takes no arguments ('%.60s')", v);
+            return srv_cmd_usage_error(&worker_cmd, msg);
+        case WORKER_DB:
+            snprintf(ctx.cfg.db_path, sizeof ctx.cfg.db_path, "%s", v);
+            break;
+        case WORKER_THREADS:
+            if (!parse_size(v, 1, THREADS_LIMIT, &ctx.cfg.workers))
+                return srv_cmd_usage_error(
+                    &worker_cmd, "--threads wants an integer in [1, " SRV_STR(THREADS_LIMIT) "]");
+            break;
+        case WORKER_NAME:
+        case WORKER_LEASE:
+            if (!queue_opt(&ctx.cfg, id == WORKER_LEASE, v, msg, sizeof msg))
+                return srv_cmd_usage_error(&worker_cmd, msg);
+            break;
+        case WORKER_MIGRATIONS:
+            snprintf(ctx.cfg.migrations_dir, sizeof ctx.cfg.migrations_dir, "%s", v);
+            break;
+        case WORKER_TIMEOUT:
+            if (!parse_size(v, 0, JOB_TIMEOUT_LIMIT, &t))
+                return srv_cmd_usage_error(&worker_cmd,
+                                           "--job-timeout wants seconds in [0, " SRV_STR(
+                                               JOB_TIMEOUT_LIMIT) "] (0 = none)");
+            ctx.cfg.job_timeout_s = (double)t;
+            break;
+        default:
+            return srv_cmd_usage_error(&worker_cmd, "unhandled option");
+        }
+    }
+    /* an SQLite file belongs to one serve process: workers elsewhere cannot share it */
+    if (!srv_store_is_pg(ctx.cfg.db_path))
+        return srv_cmd_usage_error(&worker_cmd,
+                                   "worker needs --db postgresql://... (the shared queue)");
+    sigemptyset(&sigs);
+    sigaddset(&sigs, SIGINT);
+    sigaddset(&sigs, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &sigs, NULL);
+    signal(SIGPIPE, SIG_IGN);
+    if (pthread_mutex_init(&ctx.fft_mu, NULL) != 0)
+        return 1;
+    if (!(ctx.units = srv_units_open(&err)))
+        srv_log_msg("warn", "%s", err.detail);
+    if (!(db = open_store(&ctx.cfg)))
+        goto out;
+    /* the chunk lane of this process's jobs; no job ids go through it (the queue is shared) */
+    if (!(ctx.queue = srv_queue_create(1, &err)) ||
+        !(ctx.pool = srv_pool_create(&ctx, ctx.cfg.workers, &err))) {
+        srv_log_msg("error", "worker pool: %s", err.detail);
+        goto out;
+    }
+    srv_log_msg("info", "worker %s: %zu threads on the shared queue, lease %.0f s",
+                srv_store_owner(db), ctx.cfg.workers, ctx.cfg.lease_s);
+    while (sigwait(&sigs, &sig) != 0)
+        ;
+    srv_log_msg("info", "signal %d: stopping (running jobs go back to the queue)", sig);
+    status = 0;
+out:
+    srv_pool_stop(ctx.pool);
+    srv_pool_destroy(ctx.pool);
+    srv_queue_destroy(ctx.queue);
+    srv_store_close(db);
     srv_units_close(ctx.units);
     if (status == 0)
         srv_log_msg("info", "stopped cleanly");
@@ -537,8 +726,8 @@ static void pin_blas_threads(char **argv)
 
 /* The subcommands, in the order `hydrorotor --help` lists them. */
 static const srv_cmd *const commands[] = {
-    &serve_cmd,          &srv_cli_analyze_cmd, &srv_cli_validate_cmd, &srv_cli_report_cmd,
-    &srv_cli_import_cmd, &srv_cli_export_cmd,  &srv_cli_token_cmd};
+    &serve_cmd,          &worker_cmd,         &srv_cli_analyze_cmd, &srv_cli_validate_cmd,
+    &srv_cli_report_cmd, &srv_cli_import_cmd, &srv_cli_export_cmd,  &srv_cli_token_cmd};
 #define N_COMMANDS (sizeof commands / sizeof commands[0])
 
 static void program_help(FILE *f)
@@ -578,13 +767,16 @@ int main(int argc, char **argv)
         srv_version_print(stdout);
         return 0;
     }
-    if (strcmp(cmd, "serve") == 0 || strcmp(cmd, "analyze") == 0 || strcmp(cmd, "report") == 0)
+    if (strcmp(cmd, "serve") == 0 || strcmp(cmd, "worker") == 0 || strcmp(cmd, "analyze") == 0 ||
+        strcmp(cmd, "report") == 0)
         pin_blas_threads(argv);
     /* LAPACKE's NaN check is one process-wide static: set once, before threads (STYLE M4);
      * core checks finiteness itself before every LAPACK call. */
     LAPACKE_set_nancheck(0);
     if (strcmp(cmd, "serve") == 0)
         return serve(argc - 1, argv + 1);
+    if (strcmp(cmd, "worker") == 0)
+        return worker(argc - 1, argv + 1);
     if (strcmp(cmd, "analyze") == 0) {
         sqlite3_config(SQLITE_CONFIG_MULTITHREAD);
         return srv_cli_analyze(argc - 1, argv + 1);

@@ -61,7 +61,7 @@ typedef struct srv_meas_hold {
  * (api_job_check_with_data: nothing computed, no FFTW plan) and can only be asked its type;
  * with job_id (the worker) it is made to run. */
 core_code srv_job_create(srv_ctx *ctx,
-                         sqlite3 *db,
+                         srv_store *db,
                          int64_t unit_id,
                          int64_t job_id,
                          const char *unit_json,

@@ -6,8 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "server/db.h"
 #include "server/queue.h"
+#include "server/store.h"
 
 /* The status codes counted one by one; anything else lands in the last slot. */
 static const int statuses[SRV_METRIC_STATUS] = {200, 201, 202, 204, 304, 400, 404, 405,
@@ -70,7 +70,7 @@ static void tb_printf(tbuf *b, const char *fmt, ...)
     }
 }
 
-core_code srv_metrics_text(srv_ctx *ctx, sqlite3 *db, char **text, size_t *len, core_err *err)
+core_code srv_metrics_text(srv_ctx *ctx, srv_store *db, char **text, size_t *len, core_err *err)
 {
     tbuf b = {malloc(8192), 0, 8192, 0};
     int64_t counts[5];
@@ -78,7 +78,9 @@ core_code srv_metrics_text(srv_ctx *ctx, sqlite3 *db, char **text, size_t *len, 
     *text = NULL;
     if (!b.p)
         return core_err_set(err, CORE_E_NOMEM, "srv_metrics_text", "out of memory");
-    if ((rc = srv_db_job_counts(db, counts, err)) != CORE_OK) {
+    srv_queue_stats qs;
+    if ((rc = srv_store_job_counts(db, counts, err)) != CORE_OK ||
+        (rc = srv_store_queue_stats(db, &qs, err)) != CORE_OK) {
         free(b.p);
         return rc;
     }
@@ -104,11 +106,34 @@ core_code srv_metrics_text(srv_ctx *ctx, sqlite3 *db, char **text, size_t *len, 
     for (int i = 0; i < 5; i++)
         tb_printf(&b, "hydrorotor_jobs{state=\"%s\"} %lld\n", srv_job_states[i],
                   (long long)counts[i]);
+    /* SQLite: this process's in-memory queue and pool; PostgreSQL: the shared queue as every
+     * front end sees it (server/store.h) */
+    if (!ctx->cfg.shared_queue) {
+        qs.depth = ctx->queue ? (int64_t)srv_queue_depth(ctx->queue) : 0;
+        qs.workers_seen = ctx->pool ? 1 : 0;
+    }
     tb_printf(&b,
-              "# HELP hydrorotor_queue_depth Job ids waiting in the in-memory queue.\n"
+              "# HELP hydrorotor_store_info The storage engine (label engine).\n"
+              "# TYPE hydrorotor_store_info gauge\n"
+              "hydrorotor_store_info{engine=\"%s\"} 1\n",
+              srv_store_engine_name(srv_store_engine(db)));
+    tb_printf(&b,
+              "# HELP hydrorotor_queue_depth Jobs waiting to be claimed.\n"
               "# TYPE hydrorotor_queue_depth gauge\n"
-              "hydrorotor_queue_depth %zu\n",
-              ctx->queue ? srv_queue_depth(ctx->queue) : (size_t)0);
+              "hydrorotor_queue_depth %lld\n",
+              (long long)qs.depth);
+    tb_printf(&b,
+              "# HELP hydrorotor_workers_seen Worker processes with a heartbeat in the last "
+              "minute.\n"
+              "# TYPE hydrorotor_workers_seen gauge\n"
+              "hydrorotor_workers_seen %lld\n",
+              (long long)qs.workers_seen);
+    tb_printf(&b,
+              "# HELP hydrorotor_leases_expired_total Jobs claimed again after their worker's "
+              "lease ran out.\n"
+              "# TYPE hydrorotor_leases_expired_total counter\n"
+              "hydrorotor_leases_expired_total %lld\n",
+              (long long)qs.leases_expired);
     tb_printf(&b,
               "# HELP hydrorotor_job_run_seconds Wall time of job runs.\n"
               "# TYPE hydrorotor_job_run_seconds summary\n"

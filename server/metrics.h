@@ -14,6 +14,6 @@ void srv_metrics_count_job(srv_metrics *m, double seconds);
 /* The exposition text (malloc'd, caller frees): hydrorotor_http_requests_total{route,status},
  * hydrorotor_jobs{state} (from db), hydrorotor_queue_depth, hydrorotor_job_run_seconds_sum /
  * _count. */
-core_code srv_metrics_text(srv_ctx *ctx, sqlite3 *db, char **text, size_t *len, core_err *err);
+core_code srv_metrics_text(srv_ctx *ctx, srv_store *db, char **text, size_t *len, core_err *err);
 
 #endif

@@ -3,9 +3,11 @@
  * a worker waits on a single condition). */
 #include "server/queue.h"
 
+#include <errno.h>
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #define CHUNK_LANE_MAX 65536 /* chunks of all running jobs; 8 bytes each: 512 KiB */
 
@@ -20,6 +22,7 @@ struct srv_queue {
     /* chunk lane: array, FIFO by index */
     void **chunks;
     size_t n_chunks, chunk_cap;
+    unsigned long kicks; /* srv_queue_kick calls (ends a srv_queue_pop_wait early) */
 };
 
 srv_queue *srv_queue_create(size_t cap, core_err *err)
@@ -184,8 +187,21 @@ int srv_queue_take_chunk(srv_queue *q, void *chunk)
 
 int srv_queue_pop(srv_queue *q, srv_task *out)
 {
+    return srv_queue_pop_wait(q, out, -1);
+}
+
+int srv_queue_pop_wait(srv_queue *q, srv_task *out, long timeout_ms)
+{
     int got = 0;
+    struct timespec until;
+    if (timeout_ms >= 0) {
+        clock_gettime(CLOCK_REALTIME, &until);
+        long long ns = (long long)until.tv_nsec + (long long)timeout_ms * 1000000LL;
+        until.tv_sec += (time_t)(ns / 1000000000LL);
+        until.tv_nsec = (long)(ns % 1000000000LL);
+    }
     pthread_mutex_lock(&q->mu);
+    unsigned long kicks = q->kicks;
     for (;;) {
         if (q->closed)
             break;
@@ -205,10 +221,25 @@ int srv_queue_pop(srv_queue *q, srv_task *out)
             got = 1;
             break;
         }
-        pthread_cond_wait(&q->cv, &q->mu);
+        if (timeout_ms < 0) {
+            pthread_cond_wait(&q->cv, &q->mu);
+            continue;
+        }
+        if (q->kicks != kicks || pthread_cond_timedwait(&q->cv, &q->mu, &until) == ETIMEDOUT) {
+            got = -1;
+            break;
+        }
     }
     pthread_mutex_unlock(&q->mu);
     return got;
+}
+
+void srv_queue_kick(srv_queue *q)
+{
+    pthread_mutex_lock(&q->mu);
+    q->kicks++;
+    pthread_cond_broadcast(&q->cv);
+    pthread_mutex_unlock(&q->mu);
 }
 
 void srv_queue_close(srv_queue *q)

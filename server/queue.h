@@ -50,6 +50,11 @@ int srv_queue_take_chunk(srv_queue *q, void *chunk);
 /* Wait for a task: chunks first, then jobs in FIFO order. Returns 1 with *out filled, or 0
  * once the queue is closed (pending job ids stay in SQLite as 'queued'). */
 int srv_queue_pop(srv_queue *q, srv_task *out);
+/* srv_queue_pop for at most timeout_ms (< 0: no limit): 1 with *out filled, 0 once closed,
+ * -1 on time-out or a srv_queue_kick (the shared queue's workers: look in the database). */
+int srv_queue_pop_wait(srv_queue *q, srv_task *out, long timeout_ms);
+/* End every srv_queue_pop_wait now with -1 (a NOTIFY of a new job came). */
+void srv_queue_kick(srv_queue *q);
 
 /* Wake every waiter; later pops return 0 and pushes fail. */
 void srv_queue_close(srv_queue *q);

@@ -10,7 +10,6 @@
 #include <stdint.h>
 
 #include <cjson/cJSON.h>
-#include <sqlite3.h>
 
 #include "api/report.h"
 #include "core/err.h"
@@ -26,13 +25,17 @@ typedef struct srv_queue srv_queue;
 typedef struct srv_pool srv_pool;
 typedef struct srv_static srv_static;
 typedef struct srv_auth srv_auth;
+typedef struct srv_store srv_store; /* server/store.h */
 
 #define SRV_CORS_MAX 16 /* --cors-origin entries */
 
 typedef struct srv_adm srv_adm;
 
 typedef struct srv_config {
-    char db_path[SRV_PATH_MAX];
+    char db_path[SRV_PATH_MAX]; /* an SQLite path or a PostgreSQL URL (server/store.h) */
+    int shared_queue;           /* PostgreSQL: the queue is the jobs table, not ctx->queue */
+    char worker_name[128];      /* claimed_by of this process's jobs ("" = host:pid) */
+    double lease_s;             /* lease of a claimed job (PostgreSQL), s */
     char listen_host[64];
     unsigned port;
     size_t workers;
@@ -72,7 +75,7 @@ typedef struct srv_ctx {
     srv_static *web;
     char *openapi_json; /* served as is; NULL when the file was missing */
     size_t openapi_len;
-    pthread_key_t db_key; /* the calling HTTP thread's own sqlite3 connection */
+    pthread_key_t db_key; /* the calling HTTP thread's own store connection */
     int db_key_ok;
     _Atomic unsigned long next_req_id;
     srv_metrics metrics;
@@ -89,7 +92,7 @@ typedef struct srv_ctx {
 
 /* The calling thread's database connection, opened on first use and closed when the thread
  * exits (STYLE T6). NULL + err when it cannot be opened. */
-sqlite3 *srv_ctx_db(srv_ctx *ctx, core_err *err);
+srv_store *srv_ctx_db(srv_ctx *ctx, core_err *err);
 
 /* ---- requests and responses (http.c) ---------------------------------------------------- */
 

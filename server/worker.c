@@ -1,4 +1,4 @@
-/* server/worker.c — job execution on the pool (see worker.h). No sqlite3 * crosses threads:
+/* server/worker.c — job execution on the pool (see worker.h). No srv_store * crosses threads:
  * every thread that runs a chunk writes progress through its own connection (STYLE T6). */
 #include "server/worker.h"
 
@@ -14,11 +14,11 @@
 #include "api/plot.h"
 #include "api/problem.h"
 #include "server/admission.h"
-#include "server/db.h"
 #include "server/log.h"
 #include "server/measurements.h"
 #include "server/metrics.h"
 #include "server/queue.h"
+#include "server/store.h"
 
 enum { CANCEL_NONE = 0, CANCEL_USER = 1, CANCEL_SHUTDOWN = 2, CANCEL_TIMEOUT = 3 };
 
@@ -124,7 +124,7 @@ int srv_pool_cancel(srv_pool *pool, int64_t job_id)
 
 typedef struct progress_ctx {
     chunk *c;
-    sqlite3 *db;
+    srv_store *db;
 } progress_ctx;
 
 static int on_progress(void *vctx, double fraction)
@@ -148,15 +148,21 @@ static int on_progress(void *vctx, double fraction)
         double sum = 0;
         for (size_t i = 0; i < r->n_chunks; i++)
             sum += (double)atomic_load(&r->chunks[i].frac_ppm) / 1e6;
-        /* a failed progress write is harmless: the next one or the final state wins */
-        srv_db_job_progress(pc->db, r->job_id, sum / (double)r->n_chunks, NULL);
+        /* a failed progress write is harmless: the next one or the final state wins; a
+         * cancel asked on another front end (the shared queue) comes back with it */
+        int cancel = 0;
+        srv_store_job_progress(pc->db, r->job_id, sum / (double)r->n_chunks, &cancel, NULL);
+        if (cancel) {
+            int expected = CANCEL_NONE;
+            atomic_compare_exchange_strong(&r->cancel, &expected, CANCEL_USER);
+        }
     }
     return atomic_load(&r->cancel) != CANCEL_NONE;
 }
 
 /* Run chunk c on the calling thread, then count it done. After the unlock the owner may free
  * the run: c is not touched again. */
-static void run_chunk(chunk *c, sqlite3 *db)
+static void run_chunk(chunk *c, srv_store *db)
 {
     run *r = c->run;
     progress_ctx pc = {c, db};
@@ -221,9 +227,9 @@ static int retry_again(const core_err *e, int *attempt)
     return 1;
 }
 
-/* srv_db_job_finish (srv_db_job_succeed with a result) with retries; CORE_OK,
+/* srv_store_job_finish (srv_store_job_succeed with a result) with retries; CORE_OK,
  * SRV_E_NOT_FOUND (the job was deleted with its unit) or the last failure. */
-static core_code store_final(sqlite3 *db,
+static core_code store_final(srv_store *db,
                              int64_t id,
                              const char *status,
                              const char *result,
@@ -235,8 +241,8 @@ static core_code store_final(sqlite3 *db,
     int attempt = 0;
     do {
         core_err_clear(e);
-        rc = result ? srv_db_job_succeed(db, id, result, csv, e)
-                    : srv_db_job_finish(db, id, status, NULL, doc, e);
+        rc = result ? srv_store_job_succeed(db, id, result, csv, e)
+                    : srv_store_job_finish(db, id, status, NULL, doc, e);
     } while (rc != CORE_OK && retry_again(e, &attempt));
     return rc;
 }
@@ -257,7 +263,7 @@ static char *make_table(const char *type, const char *result)
 
 /* A job that cannot reach a final state stays 'running' in SQLite with no worker holding
  * it: the reconciler (below) finds it and runs it again. */
-static void finish_failed(sqlite3 *db, int64_t id, const char *doc)
+static void finish_failed(srv_store *db, int64_t id, const char *doc)
 {
     core_err e;
     if (store_final(db, id, "failed", NULL, NULL, doc, &e) != CORE_OK && e.code != SRV_E_NOT_FOUND)
@@ -266,7 +272,7 @@ static void finish_failed(sqlite3 *db, int64_t id, const char *doc)
 }
 
 /* Fail job id with a problem document of code and detail (logged too). */
-static void fail_with(sqlite3 *db, int64_t id, core_code code, const char *detail)
+static void fail_with(srv_store *db, int64_t id, core_code code, const char *detail)
 {
     core_err e;
     core_err_set(&e, code, "", "%s", detail);
@@ -276,13 +282,14 @@ static void fail_with(sqlite3 *db, int64_t id, core_code code, const char *detai
     api_free(doc);
 }
 
-static void run_job(srv_pool *p, sqlite3 *db, int64_t id)
+/* Run job id; claimed: it was claimed already (the shared queue's srv_store_job_claim_next). */
+static void run_job(srv_pool *p, srv_store *db, int64_t id, int claimed)
 {
     srv_ctx *ctx = p->ctx;
     run r;
     char *unit = NULL, *request = NULL, *result = NULL, *doc = NULL, *table = NULL;
     char type[48];
-    int claimed = 0, cancel_req = 0, registered = 0, sync_ok = 0;
+    int cancel_req = 0, registered = 0, sync_ok = 0, pre_claimed = claimed;
     int64_t attempts = 0;
     core_err err;
     api_report rep;
@@ -303,14 +310,21 @@ static void run_job(srv_pool *p, sqlite3 *db, int64_t id)
     }
     sync_ok = 1;
     /* register before claiming, so a DELETE that sees 'running' always finds the flag */
-    if (!(registered = reg_add(p, &r)))
-        goto out; /* shutting down: the job stays queued in SQLite */
+    if (!(registered = reg_add(p, &r))) {
+        /* shutting down: the job stays queued (a claimed one goes back) */
+        if (pre_claimed && srv_store_job_requeue(db, id, &err) != CORE_OK)
+            srv_log_msg("error", "job %lld: requeue failed: %s", (long long)id, err.detail);
+        goto out;
+    }
     {
         int attempt = 0;
-        do {
+        rc = CORE_OK;
+        while (!pre_claimed) {
             core_err_clear(&err);
-            rc = srv_db_job_claim(db, id, &claimed, &err);
-        } while (rc != CORE_OK && retry_again(&err, &attempt));
+            rc = srv_store_job_claim(db, id, p->ctx->cfg.lease_s, &claimed, &err);
+            if (rc == CORE_OK || !retry_again(&err, &attempt))
+                break;
+        }
         if (rc != CORE_OK) {
             /* still 'queued' in SQLite: the reconciler enqueues it again */
             srv_log_msg("error", "job %lld: claim failed: %s", (long long)id, err.detail);
@@ -321,8 +335,8 @@ static void run_job(srv_pool *p, sqlite3 *db, int64_t id)
         attempt = 0;
         do {
             core_err_clear(&err);
-            rc = srv_db_job_inputs(db, id, &unit, &request, type, sizeof type, &cancel_req,
-                                   &attempts, &err);
+            rc = srv_store_job_inputs(db, id, &unit, &request, type, sizeof type, &cancel_req,
+                                      &attempts, &err);
         } while (rc != CORE_OK && retry_again(&err, &attempt));
         if (rc != CORE_OK) {
             srv_log_msg("error", "job %lld: cannot read inputs: %s", (long long)id, err.detail);
@@ -390,7 +404,7 @@ static void run_job(srv_pool *p, sqlite3 *db, int64_t id)
     if (rc != CORE_OK && atomic_load(&r.cancel) == CANCEL_SHUTDOWN) {
         core_err e;
         core_err_clear(&e);
-        if (srv_db_job_requeue(db, id, &e) != CORE_OK)
+        if (srv_store_job_requeue(db, id, &e) != CORE_OK)
             srv_log_msg("error", "job %lld: requeue failed: %s", (long long)id, e.detail);
         srv_log_msg("info", "job %lld: interrupted by shutdown, back to queued", (long long)id);
         goto out;
@@ -470,20 +484,22 @@ static int has_id(const int64_t *ids, size_t n, int64_t id)
     return 0;
 }
 
-static void reconcile_pass(srv_pool *p, sqlite3 *db, int64_t **prev, size_t *n_prev, unsigned pass)
+static void
+reconcile_pass(srv_pool *p, srv_store *db, int64_t **prev, size_t *n_prev, unsigned pass)
 {
     int64_t *ids = NULL, *unheld = NULL;
     int *running = NULL;
     size_t n = 0, n_unheld = 0;
     core_err err;
     core_err_clear(&err);
-    if (pass % SRV_CHECK_PASSES == 0 && srv_db_quick_check(db, &err) != CORE_OK)
+    if (pass % SRV_CHECK_PASSES == 0 && srv_db_quick_check(srv_store_sqlite(db), &err) != CORE_OK)
         srv_log_msg("error", "database check: %s", err.detail);
     core_err_clear(&err);
-    if (srv_db_write_probe(db, &err) != CORE_OK) /* a full disk: is there room again? */
+    /* a full disk: is there room again? */
+    if (srv_db_write_probe(srv_store_sqlite(db), &err) != CORE_OK)
         srv_log_msg("warn", "database still refuses writes: %s", err.detail);
     core_err_clear(&err);
-    if (srv_db_job_active(db, &ids, &running, &n, &err) != CORE_OK) {
+    if (srv_store_job_active(db, &ids, &running, &n, &err) != CORE_OK) {
         srv_log_msg("error", "reconciler: cannot list jobs: %s", err.detail);
         return;
     }
@@ -497,7 +513,7 @@ static void reconcile_pass(srv_pool *p, sqlite3 *db, int64_t **prev, size_t *n_p
             continue;
         }
         core_err_clear(&err);
-        if (running[i] && srv_db_job_requeue(db, id, &err) != CORE_OK) {
+        if (running[i] && srv_store_job_requeue(db, id, &err) != CORE_OK) {
             unheld[n_unheld++] = id;
             continue;
         }
@@ -521,7 +537,7 @@ static void *reconciler_main(void *arg)
     unsigned pass = 0;
     double ms = p->ctx->cfg.reconcile_ms > 0 ? (double)p->ctx->cfg.reconcile_ms : SRV_RECONCILE_MS;
     core_err_clear(&err);
-    sqlite3 *db = srv_db_open(p->ctx->cfg.db_path, &err);
+    srv_store *db = srv_store_open(p->ctx->cfg.db_path, p->ctx->cfg.worker_name, &err);
     if (!db) {
         srv_log_msg("error", "reconciler: cannot open the database: %s", err.detail);
         return NULL;
@@ -541,11 +557,48 @@ static void *reconciler_main(void *arg)
     }
     pthread_mutex_unlock(&p->reg_mu);
     free(prev);
-    srv_db_close(db);
+    srv_store_close(db);
     return NULL;
 }
 
 /* ---- threads ------------------------------------------------------------------------------ */
+
+/* 1 once srv_pool_stop began. */
+static int pool_stopping(srv_pool *p)
+{
+    pthread_mutex_lock(&p->reg_mu);
+    int stop = p->stopping;
+    pthread_mutex_unlock(&p->reg_mu);
+    return stop;
+}
+
+/* The shared queue (PostgreSQL): claim from the database until none is left, run the chunk
+ * lane's chunks of this process's running jobs meanwhile, and sleep until the lease thread's
+ * NOTIFY kick or SRV_POLL_MS, whichever comes first (polling covers a lost notification). */
+static void shared_loop(srv_pool *p, srv_store *db)
+{
+    srv_task t;
+    core_err err;
+    double quiet_until = 0; /* after a failed claim: log again only after this */
+    while (!pool_stopping(p)) {
+        int64_t id = 0;
+        core_err_clear(&err);
+        if (srv_store_job_claim_next(db, p->ctx->cfg.lease_s, &id, &err) != CORE_OK &&
+            srv_log_mono_ms() > quiet_until) {
+            srv_log_msg("warn", "worker: cannot claim from the queue: %s", err.detail);
+            quiet_until = srv_log_mono_ms() + 10e3;
+        }
+        if (id) {
+            run_job(p, db, id, 1);
+            continue;
+        }
+        int got = srv_queue_pop_wait(p->ctx->queue, &t, SRV_POLL_MS);
+        if (got == 0)
+            break;
+        if (got == 1 && t.chunk)
+            run_chunk(t.chunk, db);
+    }
+}
 
 static void *worker_main(void *arg)
 {
@@ -553,20 +606,68 @@ static void *worker_main(void *arg)
     srv_pool *p = w->pool;
     core_err err;
     srv_task t;
-    sqlite3 *db;
+    srv_store *db;
     core_err_clear(&err);
-    db = srv_db_open(p->ctx->cfg.db_path, &err);
+    db = srv_store_open(p->ctx->cfg.db_path, p->ctx->cfg.worker_name, &err);
     if (!db) {
         srv_log_msg("error", "worker: cannot open the database: %s", err.detail);
         return NULL;
     }
-    while (srv_queue_pop(p->ctx->queue, &t)) {
-        if (t.chunk)
-            run_chunk(t.chunk, db);
-        else
-            run_job(p, db, t.job_id);
+    if (p->ctx->cfg.shared_queue)
+        shared_loop(p, db);
+    else
+        while (srv_queue_pop(p->ctx->queue, &t)) {
+            if (t.chunk)
+                run_chunk(t.chunk, db);
+            else
+                run_job(p, db, t.job_id, 0);
+        }
+    srv_store_close(db);
+    return NULL;
+}
+
+/* ---- the lease thread (shared queue) ---------------------------------------------------------
+ * Instead of the reconciler: every lease_s / 3 it renews the leases of the jobs this process
+ * runs and records the process in the workers table (srv_store_heartbeat); between beats it
+ * waits on LISTEN for new jobs and kicks the idle workers. A process that dies stops beating:
+ * its leases run out and any other worker claims the jobs again (srv_store_job_claim_next). */
+
+static void *lease_main(void *arg)
+{
+    srv_pool *p = arg;
+    core_err err;
+    double beat_ms = 1e3 * p->ctx->cfg.lease_s / 3, next = 0;
+    core_err_clear(&err);
+    srv_store *db = srv_store_open(p->ctx->cfg.db_path, p->ctx->cfg.worker_name, &err);
+    if (!db) {
+        srv_log_msg("error", "lease thread: cannot open the database: %s", err.detail);
+        return NULL;
     }
-    srv_db_close(db);
+    if (srv_store_listen(db, &err) != CORE_OK)
+        srv_log_msg("warn", "LISTEN failed (polling every %d ms instead): %s", SRV_POLL_MS,
+                    err.detail);
+    while (!pool_stopping(p)) {
+        double now = srv_log_mono_ms();
+        if (now >= next) {
+            int64_t ids[SRV_HEARTBEAT_MAX];
+            size_t n = 0;
+            pthread_mutex_lock(&p->reg_mu);
+            for (run *r = p->runs; r && n < SRV_HEARTBEAT_MAX; r = r->next)
+                ids[n++] = r->job_id;
+            pthread_mutex_unlock(&p->reg_mu);
+            core_err_clear(&err);
+            if (srv_store_heartbeat(db, ids, n, p->n, p->ctx->cfg.lease_s, &err) != CORE_OK)
+                srv_log_msg("warn", "heartbeat failed (leases may run out): %s", err.detail);
+            next = now + beat_ms;
+        }
+        double left = next - srv_log_mono_ms();
+        int wait_ms = left < 0 ? 0 : left > SRV_POLL_MS ? SRV_POLL_MS : (int)left;
+        if (srv_store_wait(db, wait_ms))
+            srv_queue_kick(p->ctx->queue);
+    }
+    core_err_clear(&err);
+    srv_store_worker_gone(db, &err);
+    srv_store_close(db);
     return NULL;
 }
 
@@ -605,7 +706,8 @@ srv_pool *srv_pool_create(srv_ctx *ctx, size_t n, core_err *err)
         }
         p->workers[i].started = 1;
     }
-    if (pthread_create(&p->rec_thread, NULL, reconciler_main, p) != 0) {
+    if (pthread_create(&p->rec_thread, NULL, ctx->cfg.shared_queue ? lease_main : reconciler_main,
+                       p) != 0) {
         core_err_set(err, CORE_E_NOMEM, "srv_pool_create", "cannot start the reconciler");
         srv_pool_stop(p);
         srv_pool_destroy(p);

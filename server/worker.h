@@ -28,6 +28,15 @@
 #define SRV_DB_BACKOFF_MS 50L   /* first wait between tries, doubled each time */
 #define SRV_RECONCILE_MS  5000  /* default interval of the reconciler (cfg.reconcile_ms) */
 #define SRV_CHECK_PASSES  120   /* quick_check every this many passes (10 min by default) */
+/* The shared queue (PostgreSQL, server/store.h): a claimed job is leased for cfg.lease_s
+ * (SRV_LEASE_S unless --lease says otherwise), renewed every third of it; a killed worker's
+ * jobs are claimed again after at most one lease. Idle workers look for new jobs at once on
+ * NOTIFY and every SRV_POLL_MS without one. */
+#define SRV_LEASE_S       30.0
+#define SRV_LEASE_MIN_S   1
+#define SRV_LEASE_MAX_S   3600
+#define SRV_POLL_MS       1000
+#define SRV_HEARTBEAT_MAX 1024 /* leases renewed per beat (jobs running in one process) */
 
 /* HTTP status of a job's failure code: the numeric ones (singular, no convergence, not
  * finite, dimensions) are the request's values at fault, 422; memory, database and internal
@@ -35,7 +44,9 @@
 int srv_job_error_status(core_code code);
 
 /* Start n (>= 1) workers on ctx->queue; each opens its own connection to ctx->cfg.db_path.
- * NULL + err on failure (no thread left running). */
+ * With cfg.shared_queue they claim from the database instead (a job's chunks still run on
+ * this process's threads, through ctx->queue's chunk lane), beside a lease thread in place
+ * of the reconciler. NULL + err on failure (no thread left running). */
 srv_pool *srv_pool_create(srv_ctx *ctx, size_t n, core_err *err);
 /* Flag running job job_id for cancellation: 1 when it is running here, else 0. */
 int srv_pool_cancel(srv_pool *pool, int64_t job_id);
