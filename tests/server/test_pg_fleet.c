@@ -28,10 +28,6 @@
 #include "tests/server/pg_cluster.h"
 #include "tests/t.h"
 
-/* Until the PostgreSQL engine and `hydrorotor worker` are merged, these tests are compiled
- * but not run (they are written against issue 14's contract). */
-#define FLEET_ENABLED 0
-
 extern char **environ;
 
 enum { FRONTS = 2, WORKERS = 3 };
@@ -324,10 +320,6 @@ same_as_cli(const fleet *f, unsigned port, long jid, const char *req, const char
 
 static int fleet_skip(const char *test)
 {
-    if (!FLEET_ENABLED) {
-        printf("SKIPPED: %s waits for the PostgreSQL engine and `hydrorotor worker`\n", test);
-        return 1;
-    }
     return !pgc_skip(test);
 }
 
