@@ -13,7 +13,10 @@
 #  4. the image's layout works: the binary copied as /opt/hydrorotor/bin/hydrorotor is laid
 #     out in a temporary directory with the files the Dockerfile copies, served with the
 #     image's CMD arguments (port and paths rewritten), and the HEALTHCHECK command itself
-#     (port rewritten) must pass against it and fail once it has stopped.
+#     (port rewritten) must pass against it and fail once it has stopped;
+#  5. compose's serve and worker commands, with its PG* environment pointed at a throw-away
+#     PostgreSQL (scripts/pg_cluster.sh), run a modal job and stop cleanly (skipped, with a
+#     line saying so, when the PostgreSQL server binaries are absent).
 set -eu
 cd "$(dirname "$0")/.."
 exec python3 - "${1:-build/hydrorotor}" <<'PY'
@@ -211,17 +214,22 @@ else:
             print(f"check-docker: {soname:24s} {pkg:22s} {how}")
 
 # ---- 4. the image's layout and its HEALTHCHECK, without a daemon ---------------------------
+def lay_out(root):
+    """The files the Dockerfile copies, under root/opt/hydrorotor (returned)."""
+    opt = os.path.join(root, "opt/hydrorotor")
+    os.makedirs(opt + "/bin")
+    os.makedirs(opt + "/api")
+    shutil.copy(binary, opt + "/bin/hydrorotor")
+    shutil.copy("api/openapi.json", opt + "/api/")
+    for d in ("web", "migrations", "examples"):
+        shutil.copytree(d, os.path.join(opt, d))
+    return opt
+
 if os.path.exists(binary) and hc_cmd and entry and cmd:
     root = tempfile.mkdtemp(prefix="hr_docker_")
     srv = None
     try:
-        opt = os.path.join(root, "opt/hydrorotor")
-        os.makedirs(opt + "/bin")
-        os.makedirs(opt + "/api")
-        shutil.copy(binary, opt + "/bin/hydrorotor")
-        shutil.copy("api/openapi.json", opt + "/api/")
-        for d in ("web", "migrations", "examples"):
-            shutil.copytree(d, os.path.join(opt, d))
+        opt = lay_out(root)
         os.makedirs(root + "/var/lib/hydrorotor")
         port_file = root + "/port"
         args = [a.replace("/opt/hydrorotor", opt).replace("/var/lib/hydrorotor", root + "/var/lib/hydrorotor")
@@ -261,6 +269,83 @@ if os.path.exists(binary) and hc_cmd and entry and cmd:
             srv.kill()
             srv.wait()
         shutil.rmtree(root, ignore_errors=True)
+
+# ---- 5. compose's serve and worker commands on a throw-away PostgreSQL ----------------------
+# The db service stands in as scripts/pg_cluster.sh's cluster: compose's PG* environment with
+# PGHOST rewritten to the cluster's socket directory (no password: the cluster trusts local
+# connections), the image layout of section 4, the commands exactly as compose gives them
+# (listen address and paths rewritten). A modal job POSTed to serve must be run by the worker,
+# the HEALTHCHECK must pass against serve, and both must stop cleanly on SIGTERM.
+def compose_run():
+    have_pg = subprocess.run(["sh", "scripts/pg_cluster.sh", "bindir"], capture_output=True).returncode == 0
+    sv, wk = services.get("serve") or {}, services.get("worker") or {}
+    if not have_pg:
+        print("check-docker: compose commands not run: no PostgreSQL server binaries")
+        return
+    root = tempfile.mkdtemp(prefix="hr_compose_", dir="/tmp")
+    os.chmod(root, 0o755)  # as root the cluster belongs to the postgres user (pg_cluster.sh)
+    pg, procs = os.path.join(root, "pg"), []
+    try:
+        if subprocess.run(["sh", "scripts/pg_cluster.sh", "start", pg], capture_output=True).returncode != 0:
+            fail("compose check: the throw-away PostgreSQL did not start")
+            return
+        opt = lay_out(root)
+        port_file = root + "/port"
+        def argv(svc):
+            return [opt + "/bin/hydrorotor"] + [str(a).replace("/opt/hydrorotor", opt)
+                                               .replace("0.0.0.0:8080", "127.0.0.1:0")
+                                               for a in svc.get("command", [])]
+        def env_of(svc):
+            e = {k: str(v) for k, v in (svc.get("environment") or {}).items() if k != "PGPASSWORD"}
+            e["PGHOST"] = pg
+            return dict(os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", **e)
+        log = open(root + "/log", "w")
+        procs.append(subprocess.Popen(argv(sv) + ["--port-file", port_file], stdout=log, stderr=log, env=env_of(sv)))
+        procs.append(subprocess.Popen(argv(wk), stdout=log, stderr=log, env=env_of(wk)))
+        for _ in range(200):
+            if os.path.exists(port_file) or procs[0].poll() is not None:
+                break
+            time.sleep(0.05)
+        port = open(port_file).read().strip() if os.path.exists(port_file) else None
+        if not port:
+            fail("compose's serve command did not start: " + open(root + "/log").read()[-500:])
+            return
+        base = f"http://127.0.0.1:{port}"
+        health = json.load(urllib.request.urlopen(base + "/healthz"))
+        if health.get("engine") != "postgresql":
+            fail(f"compose's serve does not run on PostgreSQL: /healthz {health}")
+        if subprocess.run([a.replace("8080", port) for a in hc_cmd]).returncode != 0:
+            fail("the HEALTHCHECK command fails against compose's serve")
+        def post(path, body):
+            req = urllib.request.Request(base + path, data=body, method="POST",
+                                         headers={"Content-Type": "application/json"})
+            return json.load(urllib.request.urlopen(req))
+        unit = post("/api/v1/units", open("examples/kaplan_45mw.json", "rb").read())["id"]
+        job = post(f"/api/v1/units/{unit}/analyses", open("examples/requests/kaplan_45mw_modal.json", "rb").read())["id"]
+        status = None
+        for _ in range(600):
+            status = json.load(urllib.request.urlopen(f"{base}/api/v1/jobs/{job}"))["status"]
+            if status in ("succeeded", "failed", "cancelled"):
+                break
+            time.sleep(0.1)
+        if status != "succeeded":
+            fail(f"compose's worker did not run the job (status {status}): " + open(root + "/log").read()[-500:])
+        else:
+            print(f"check-docker: compose's serve + worker on PostgreSQL ran modal job {job}")
+        for p, name in zip(reversed(procs), ("worker", "serve")):
+            p.send_signal(signal.SIGTERM)
+            if p.wait(timeout=60) != 0:
+                fail(f"compose's {name} did not stop cleanly on SIGTERM")
+    finally:
+        for p in procs:
+            if p.poll() is None:
+                p.kill()
+                p.wait()
+        subprocess.run(["sh", "scripts/pg_cluster.sh", "destroy", pg], capture_output=True)
+        shutil.rmtree(root, ignore_errors=True)
+
+if os.path.exists(binary) and hc_cmd:
+    compose_run()
 
 if fails:
     print(f"check-docker: {len(fails)} problem(s)")
