@@ -6,15 +6,19 @@ scripts/bench.sh after bench/run's "queue" part:
 For 1, 2 and 4 workers, PostgreSQL and SQLite side by side in one run:
   * jobs per second: N tiny modal jobs (examples/kaplan_45mw.json, the request of
     bench/bench_queue.c) POSTed by 8 client threads while the workers run, timed from the first
-    POST to the last job's "succeeded" in the database;
-  * chunk throughput: one Campbell of S speeds (its chunks run side by side on all workers),
-    speeds per second from the POST to "succeeded".
+    POST until the front end counts them all succeeded (GET /api/v1/jobs?status=succeeded
+    every 20 ms: lighter on the two shared cores than a database client per poll);
+  * chunk throughput: Campbell speeds per second (S speeds a job) from the POST to "succeeded",
+    for one job (its chunks run side by side on all workers only where chunks are queue tasks
+    of their own; else on the threads of the one worker that claimed it) and for W jobs at once
+    (one per worker: how the workers' compute adds up).
 PostgreSQL: a throw-away cluster (scripts/pg_cluster.sh), one `serve --workers 0` front end and
 W `hydrorotor worker --threads 1` processes; "postgresql" with PostgreSQL's durable defaults
 (every commit waits for its WAL fsync, as SQLite's synchronous=FULL does), "pg-nosync" with
 fsync and synchronous_commit off (the queue's CPU cost alone). SQLite: one `serve --workers W`
-(one process owns the file; its queue is in memory). Per-job queue overhead = the one-worker time per job minus
-COMPUTE_MS, the job's own compute without any queue (bench/bench_queue.c, same request).
+(one process owns the file; its queue is in memory). Per-job queue overhead = the one-worker
+time per job minus COMPUTE_MS, the job's own compute without any queue (bench/bench_queue.c,
+same request).
 Targets (issue 14): overhead < 5 ms; two workers >= 1.8x one worker's chunk throughput.
 Figures and ratios only; the exit status is nonzero only when something could not be run.
 Each figure is the best of BENCH_QUEUE_REPS runs (default 3): the machine is shared, and
@@ -162,11 +166,13 @@ def jobs_per_second(s):
     return N_JOBS / s.wait_done(before + N_JOBS, t0)
 
 
-def campbell_speeds_per_second(s):
+def campbell_speeds_per_second(s, jobs):
+    """Campbell speeds per second for `jobs` Campbell jobs of SPEEDS speeds submitted at once."""
     before = s.count("succeeded")
     t0 = time.monotonic()
-    status, _ = post(s.port, f"/api/v1/units/{s.unit}/analyses", CAMPBELL)
-    return SPEEDS / s.wait_done(before + 1, t0)
+    for _ in range(jobs):
+        post(s.port, f"/api/v1/units/{s.unit}/analyses", CAMPBELL)
+    return jobs * SPEEDS / s.wait_done(before + jobs, t0)
 
 
 ENGINES = ("postgresql", "pg-nosync", "sqlite")
@@ -191,7 +197,8 @@ def main():
                 try:
                     s = Setup(engine, w, clusters.get(engine))
                     rows[engine, w] = (max(jobs_per_second(s) for _ in range(REPS)),
-                                       max(campbell_speeds_per_second(s) for _ in range(REPS)))
+                                       max(campbell_speeds_per_second(s, 1) for _ in range(REPS)),
+                                       max(campbell_speeds_per_second(s, w) for _ in range(REPS)))
                 except (RuntimeError, OSError, ValueError, subprocess.CalledProcessError) as e:
                     print(f"queue: {engine} with {w} worker(s) could not be run: {e}")
                     failed = True
@@ -202,11 +209,12 @@ def main():
         for d in clusters.values():
             subprocess.run(PGC + ["destroy", d])
     print(f"{'engine':11s} {'workers':>7s} {'jobs/s':>8s} {'ms/job':>7s} {'speeds/s':>9s} "
-          f"{'x 1 worker (jobs, speeds)':>27s}")
-    for (engine, w), (jps, sps) in sorted(rows.items(), key=lambda r: (ENGINES.index(r[0][0]), r[0][1])):
+          f"{'W jobs':>8s}   x 1 worker (jobs, speeds of 1 job, of W jobs)")
+    for (engine, w), (jps, sps, spw) in sorted(rows.items(),
+                                               key=lambda r: (ENGINES.index(r[0][0]), r[0][1])):
         one = rows.get((engine, 1))
-        ratio = f"{jps / one[0]:.2f}x {sps / one[1]:.2f}x" if one else "n/a"
-        print(f"{engine:11s} {w:7d} {jps:8.1f} {1e3 / jps:7.2f} {sps:9.1f} {ratio:>27s}")
+        ratio = f"{jps / one[0]:.2f}x {sps / one[1]:.2f}x {spw / one[2]:.2f}x" if one else "n/a"
+        print(f"{engine:11s} {w:7d} {jps:8.1f} {1e3 / jps:7.2f} {sps:9.1f} {spw:8.1f}   {ratio}")
     for engine in ENGINES:
         one = rows.get((engine, 1))
         if not one:
@@ -217,7 +225,8 @@ def main():
               f"compute (target < 5 ms), {over / COMPUTE_MS:.2f}x the compute")
         two = rows.get((engine, 2))
         if two:
-            print(f"queue: {engine} chunk throughput 2 workers / 1 worker: {two[1] / one[1]:.2f}x "
+            print(f"queue: {engine} chunk throughput 2 workers / 1 worker: one Campbell "
+                  f"{two[1] / one[1]:.2f}x, one Campbell per worker {two[2] / one[2]:.2f}x "
                   f"(target >= 1.8x)")
     pg, lite = rows.get(("postgresql", 2)), rows.get(("sqlite", 2))
     if pg and lite:
