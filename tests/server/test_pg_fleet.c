@@ -4,7 +4,7 @@
  *  - 200 tiny modal jobs submitted through both front ends all succeed, each exactly once
  *    (one "succeeded" line in all worker logs together, one attempt in the jobs table), with
  *    the result of the one-process CLI to the byte;
- *  - kill -9 of the worker that holds a 300-chunk Campbell job (600 speeds): the lease runs
+ *  - kill -9 of the worker that holds a 600-speed Campbell job mid-run: the lease runs
  *    out, another worker finishes it, and the result equals the CLI's one-chunk run;
  *  - the database restarted mid-run (pg_ctl stop -m fast, start): 503 while it is down,
  *    every job accepted before and after succeeds;
@@ -33,7 +33,8 @@ extern char **environ;
 enum { FRONTS = 2, WORKERS = 3 };
 
 static const char modal_req[] = "{\"type\":\"modal\",\"speed_rpm\":150,\"modes\":4}";
-/* 600 speeds: 300 chunks of two speeds */
+/* 600 speeds: the issue's 300 chunks of two speeds once chunks are queue tasks of their own;
+ * today the claiming worker runs all of them on its threads */
 static const char campbell_600[] =
     "{\"type\":\"campbell\",\"speed_rpm\":{\"from\":0,\"to\":250,\"steps\":600},\"modes\":4}";
 
@@ -402,7 +403,7 @@ T_TEST(srv_pg_fleet_200_jobs_once)
     fleet_down(&f, 1);
 }
 
-/* ---- kill -9 the worker holding a 300-chunk job -------------------------------------------- */
+/* ---- kill -9 the worker holding a 600-speed Campbell ---------------------------------------- */
 
 /* A short lease so the killed worker's job is claimed again within seconds, long enough that a
  * busy ASan worker still renews it in time (heartbeat every third of it). */
