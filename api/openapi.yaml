@@ -53,6 +53,10 @@ paths:
                 properties:
                   status: { type: string, const: ok }
                   database: { type: string }
+                  engine: { type: string, enum: [sqlite, postgresql], description: "the storage engine (--db PATH or postgresql://...)" }
+                  queue_depth: { type: integer, minimum: 0, description: "jobs waiting to be claimed" }
+                  workers_seen: { type: integer, minimum: 0, description: "worker processes with a heartbeat in the last minute (SQLite: 1 when this process runs workers)" }
+                  leases_expired: { type: integer, minimum: 0, description: "jobs claimed again after their worker's lease ran out (PostgreSQL)" }
                   warning: { type: string, description: "anonymous access off loopback (--allow-anonymous)" }
         "503":
           description: |

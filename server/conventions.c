@@ -475,6 +475,16 @@ int srv_conv_poll_hint(srv_ctx *ctx)
 {
     size_t depth = ctx->queue ? srv_queue_depth(ctx->queue) : 0;
     size_t workers = ctx->cfg.workers ? ctx->cfg.workers : 1;
+    if (ctx->cfg.shared_queue) {
+        /* the shared queue: every front end's jobs and every worker's threads */
+        srv_queue_stats qs;
+        core_err err;
+        srv_store *db = srv_ctx_db(ctx, &err);
+        if (db && srv_store_queue_stats(db, &qs, &err) == CORE_OK) {
+            depth = (size_t)qs.depth;
+            workers = qs.threads_seen > 0 ? (size_t)qs.threads_seen : 1;
+        }
+    }
     size_t hint = 1 + depth / workers;
     return hint > SRV_POLL_HINT_MAX_S ? SRV_POLL_HINT_MAX_S : (int)hint;
 }

@@ -15,6 +15,7 @@
 #include "server/admission.h"
 #include "server/auth.h"
 #include "server/conventions.h"
+#include "server/log.h"
 #include "server/measurements.h"
 #include "server/quantities.h"
 #include "server/queue.h"
@@ -22,17 +23,6 @@
 #include "server/store.h"
 #include "server/version.h"
 #include "server/worker.h"
-
-static int64_t path_id(srv_req *req, srv_resp *resp, const char *s, const char *what)
-{
-    int64_t id = srv_parse_id(s);
-    if (!id) {
-        char detail[64];
-        snprintf(detail, sizeof detail, "no such %s", what);
-        srv_resp_problem(resp, req, 404, SRV_E_NOT_FOUND, detail, NULL);
-    }
-    return id;
-}
 
 /* The job object with who created it; a 202 also gets the polling hint (Retry-After). */
 static void
@@ -61,6 +51,35 @@ reply_job(srv_ctx *ctx, srv_store *db, srv_req *req, srv_resp *resp, int64_t jid
         resp->retry_after = srv_conv_poll_hint(ctx);
 }
 
+/* The caps of the shared queue (PostgreSQL), counted in the database since the jobs end in
+ * other processes: *full = 2 when the client has cfg.jobs_per_client jobs queued or running,
+ * 1 when cfg.queue_max jobs are queued, else 0. Both are read before the insert, so requests
+ * racing each other may pass a cap by a few jobs. 0 with the reply filled when the database
+ * failed. */
+static int shared_admit(srv_ctx *ctx, srv_store *db, srv_req *req, srv_resp *resp, int *full)
+{
+    int64_t n = 0;
+    core_err err;
+    core_err_clear(&err);
+    *full = 0;
+    if (ctx->cfg.jobs_per_client > 0) {
+        if (srv_store_client_jobs(db, srv_req_job_client(req), &n, &err) != CORE_OK) {
+            srv_resp_err(resp, req, &err);
+            return 0;
+        }
+        if (n >= (int64_t)ctx->cfg.jobs_per_client) {
+            *full = 2;
+            return 1;
+        }
+    }
+    if (srv_store_job_total(db, 0, "queued", &n, &err) != CORE_OK) {
+        srv_resp_err(resp, req, &err);
+        return 0;
+    }
+    *full = n >= (int64_t)ctx->cfg.queue_max;
+    return 1;
+}
+
 /* Insert a queued job of type (request: its stored JSON) on revision rev of unit id and answer
  * 202 with the job and its Location; 429 / 503 when the client's share or the queue is full. */
 static void enqueue(srv_ctx *ctx,
@@ -76,10 +95,13 @@ static void enqueue(srv_ctx *ctx,
     core_err err;
     core_err_clear(&err);
     /* one client's share of the queue first (429), then the queue itself (503). The shared
-     * queue's jobs end in other processes, which cannot release this process's count: there
-     * the per-client cap is not applied (srv_adm counts one process) */
+     * queue's jobs end in other processes, which cannot release this process's count
+     * (srv_adm): there both are counted in the database (shared_admit) */
     srv_adm *adm = ctx->cfg.shared_queue ? NULL : ctx->adm;
-    if (!srv_adm_job_admit(adm, srv_req_job_client(req))) {
+    int full = 0;
+    if (ctx->cfg.shared_queue && !shared_admit(ctx, db, req, resp, &full))
+        return; /* the database failed: the reply says so */
+    if (full == 2 || !srv_adm_job_admit(adm, srv_req_job_client(req))) {
         char detail[160];
         snprintf(detail, sizeof detail,
                  "client %.60s already has %zu jobs queued or running; wait for some to finish",
@@ -91,6 +113,11 @@ static void enqueue(srv_ctx *ctx,
     /* reserve the queue slot first: a committed job always gets enqueued. The shared queue
      * (PostgreSQL) is the jobs table itself: the committed row is the enqueued job */
     int local = !ctx->cfg.shared_queue;
+    if (full == 1) {
+        srv_resp_problem(resp, req, 503, SRV_E_QUEUE_FULL, "the job queue is full", NULL);
+        resp->retry_after = SRV_RETRY_AFTER_S;
+        return;
+    }
     if (local && srv_queue_reserve(ctx->queue, &err) != CORE_OK) {
         srv_adm_job_unadmit(adm, srv_req_job_client(req));
         srv_resp_err(resp, req, &err);
@@ -107,6 +134,8 @@ static void enqueue(srv_ctx *ctx,
     srv_adm_job_bind(adm, srv_req_job_client(req), jid);
     if (local)
         srv_queue_fill_reserved(ctx->queue, jid);
+    if (!local && srv_store_job_client(db, jid, srv_req_job_client(req), &err) != CORE_OK)
+        srv_log_msg("warn", "job %lld: client not recorded: %s", (long long)jid, err.detail);
     srv_auth_stamp(ctx, req, "jobs", jid);
     reply_job(ctx, db, req, resp, jid, 202);
     if (resp->status == 202)
@@ -115,7 +144,7 @@ static void enqueue(srv_ctx *ctx,
 
 void srv_h_analyses_create(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
-    int64_t id = path_id(req, resp, params[0], "unit");
+    int64_t id = srv_path_id(req, resp, params[0], "unit");
     size_t len;
     const char *body = srv_req_body(req, &len);
     srv_unit_row unit;
@@ -227,7 +256,7 @@ void srv_h_jobs_list(srv_ctx *ctx, srv_req *req, const char *const *params, srv_
 
 void srv_h_jobs_get(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
-    int64_t jid = path_id(req, resp, params[0], "job");
+    int64_t jid = srv_path_id(req, resp, params[0], "job");
     core_err err;
     srv_store *db;
     core_err_clear(&err);
@@ -242,7 +271,7 @@ void srv_h_jobs_get(srv_ctx *ctx, srv_req *req, const char *const *params, srv_r
 
 void srv_h_jobs_delete(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
-    int64_t jid = path_id(req, resp, params[0], "job");
+    int64_t jid = srv_path_id(req, resp, params[0], "job");
     int outcome = 0;
     core_err err;
     srv_store *db;
@@ -277,7 +306,7 @@ static int finished_job(srv_ctx *ctx,
                         char **result,
                         size_t *len)
 {
-    int64_t jid = path_id(req, resp, id_text, "job");
+    int64_t jid = srv_path_id(req, resp, id_text, "job");
     core_err err;
     core_err_clear(&err);
     if (result)
@@ -425,7 +454,7 @@ out:
  * reading what the unit's data already implies. */
 void srv_h_units_report(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
-    int64_t id = path_id(req, resp, params[0], "unit");
+    int64_t id = srv_path_id(req, resp, params[0], "unit");
     const char *refresh = srv_req_query(req, "refresh");
     srv_unit_row unit;
     srv_job_row row;

@@ -33,6 +33,17 @@ int64_t srv_parse_id(const char *s)
     return v;
 }
 
+int64_t srv_path_id(srv_req *req, srv_resp *resp, const char *s, const char *what)
+{
+    int64_t id = srv_parse_id(s);
+    if (!id) {
+        char detail[64];
+        snprintf(detail, sizeof detail, "no such %s", what);
+        srv_resp_problem(resp, req, 404, SRV_E_NOT_FOUND, detail, NULL);
+    }
+    return id;
+}
+
 /* POST/PUT ?from=ross: the body is a ROSS rotor file, converted to a unit (api/ross.h) into
  * *conv (api_free) with its warnings[] into *conv_warn; *body, *len then point at the unit.
  * 1 to go on (also without ?from), 0 with the response filled (400 for another ?from, the
@@ -226,14 +237,6 @@ static void reply_unit(srv_ctx *ctx,
     resp->len = len;
 }
 
-static int64_t path_id(srv_req *req, srv_resp *resp, const char *s)
-{
-    int64_t id = srv_parse_id(s);
-    if (!id)
-        srv_resp_problem(resp, req, 404, SRV_E_NOT_FOUND, "no such unit", NULL);
-    return id;
-}
-
 void srv_h_units_create(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
     char *stored = NULL, *name = NULL, *warnings = NULL;
@@ -293,7 +296,7 @@ void srv_h_units_list(srv_ctx *ctx, srv_req *req, const char *const *params, srv
 
 void srv_h_units_get(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
-    int64_t id = path_id(req, resp, params[0]), rev = 0;
+    int64_t id = srv_path_id(req, resp, params[0], "unit"), rev = 0;
     if (!id)
         return;
     if (!query_int(req, resp, "revision", 1, INT64_MAX / 2, &rev))
@@ -319,7 +322,7 @@ static int current_revision(srv_store *db, srv_req *req, srv_resp *resp, int64_t
 
 void srv_h_units_put(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
-    int64_t id = path_id(req, resp, params[0]), rev = 0;
+    int64_t id = srv_path_id(req, resp, params[0], "unit"), rev = 0;
     char *stored = NULL, *name = NULL, *warnings = NULL;
     core_err err;
     srv_store *db;
@@ -351,7 +354,7 @@ void srv_h_units_put(srv_ctx *ctx, srv_req *req, const char *const *params, srv_
 
 void srv_h_units_delete(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
-    int64_t id = path_id(req, resp, params[0]), *running = NULL;
+    int64_t id = srv_path_id(req, resp, params[0], "unit"), *running = NULL;
     size_t n_running = 0;
     core_err err;
     srv_store *db;

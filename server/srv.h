@@ -225,5 +225,7 @@ void srv_h_static(srv_ctx *ctx, srv_req *req, const char *const *params, srv_res
 
 /* Parse a positive decimal id ("12"); 0 when it is not one. */
 int64_t srv_parse_id(const char *s);
+/* srv_parse_id of a path's {id}; 0 with a 404 "no such <what>" filled in when it is none. */
+int64_t srv_path_id(srv_req *req, srv_resp *resp, const char *s, const char *what);
 
 #endif

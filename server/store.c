@@ -139,6 +139,17 @@ int srv_store_wait(srv_store *s, int timeout_ms)
     return s->pg ? srv_pg_wait(s, timeout_ms) : 0;
 }
 
+core_code srv_store_client_jobs(srv_store *s, const char *client, int64_t *n, core_err *err)
+{
+    *n = 0;
+    return s->pg ? srv_pg_client_jobs(s, client, n, err) : CORE_OK;
+}
+
+core_code srv_store_job_client(srv_store *s, int64_t id, const char *client, core_err *err)
+{
+    return s->pg ? srv_pg_job_client(s, id, client, err) : CORE_OK;
+}
+
 core_code srv_store_job_recover(srv_store *s, int64_t **ids, size_t *n, core_err *err)
 {
     *ids = NULL;

@@ -78,12 +78,19 @@ core_code srv_store_worker_gone(srv_store *s, core_err *err);
  * expired and were claimed again (0 on SQLite, where the caller counts its own pool). */
 typedef struct srv_queue_stats {
     int64_t depth, workers_seen, leases_expired;
+    int64_t threads_seen; /* job threads of those workers (the 202's Retry-After hint) */
 } srv_queue_stats;
 core_code srv_store_queue_stats(srv_store *s, srv_queue_stats *out, core_err *err);
 /* LISTEN on SRV_PG_NOTIFY (again after a reconnect); then srv_store_wait blocks up to
  * timeout_ms for a notification: 1 when one came, 0 on time-out or error. */
 core_code srv_store_listen(srv_store *s, core_err *err);
 int srv_store_wait(srv_store *s, int timeout_ms);
+
+/* The shared queue's per-client cap (server/handlers_jobs.c): *n = jobs of client (its
+ * admission key, srv_req_job_client) queued or running; srv_store_job_client records it on
+ * job id. SQLite counts in memory instead (server/admission.h): *n = 0, nothing stored. */
+core_code srv_store_client_jobs(srv_store *s, const char *client, int64_t *n, core_err *err);
+core_code srv_store_job_client(srv_store *s, int64_t id, const char *client, core_err *err);
 
 /* Start-up (SQLite only, one process owns the file): srv_db_job_recover; PostgreSQL leaves
  * running jobs to their leases and gives *n = 0. */

@@ -62,6 +62,8 @@ core_code srv_pg_heartbeat(
 core_code srv_pg_worker_gone(srv_store *s, core_err *err);
 core_code srv_pg_queue_stats(srv_store *s, srv_queue_stats *out, core_err *err);
 core_code srv_pg_listen(srv_store *s, core_err *err);
+core_code srv_pg_client_jobs(srv_store *s, const char *client, int64_t *n, core_err *err);
+core_code srv_pg_job_client(srv_store *s, int64_t id, const char *client, core_err *err);
 int srv_pg_wait(srv_store *s, int timeout_ms);
 core_code srv_pg_job_active(srv_store *s, int64_t **ids, int **running, size_t *n, core_err *err);
 core_code srv_pg_ping(srv_store *s, core_err *err);

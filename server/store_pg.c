@@ -47,6 +47,13 @@ static core_code fail(srv_store *s, const PGresult *r, core_err *err, const char
     return core_err_set(err, SRV_E_DB, what, "%s", text);
 }
 
+/* The server's notices ("relation exists, skipping") are not ours to print. */
+static void no_notice(void *arg, const char *msg)
+{
+    (void)arg;
+    (void)msg;
+}
+
 PGconn *srv_pg_connect(const char *url, core_err *err)
 {
     /* a bare "postgresql://" leaves everything to libpq's PG* environment variables */
@@ -66,8 +73,7 @@ PGconn *srv_pg_connect(const char *url, core_err *err)
         PQfinish(c);
         return NULL;
     }
-    /* the server's notices (e.g. "relation exists, skipping") are not ours to print */
-    PQsetNoticeProcessor(c, NULL, NULL);
+    PQsetNoticeProcessor(c, no_notice, NULL);
     return c;
 }
 
@@ -79,7 +85,7 @@ static core_code ensure_conn(srv_store *s, core_err *err)
     PQreset(s->pg);
     if (PQstatus(s->pg) != CONNECTION_OK)
         return fail(s, NULL, err, "reconnect");
-    PQsetNoticeProcessor(s->pg, NULL, NULL);
+    PQsetNoticeProcessor(s->pg, no_notice, NULL);
     if (s->listening) {
         PGresult *r = PQexec(s->pg, "LISTEN " SRV_PG_NOTIFY);
         PQclear(r);
@@ -205,10 +211,15 @@ void srv_pg_rollback(srv_store *s)
         PQclear(PQexec(s->pg, "ROLLBACK"));
 }
 
-/* After srv_pg_q of a query giving at most one row: *found = 1 when it gave one. */
-static core_code found_row(core_code rc, PGresult *const *r, int *found)
+/* After srv_pg_q of a query giving at most one row: *found = 1 when it gave one (else *r is
+ * cleared). */
+static core_code found_row(core_code rc, PGresult **r, int *found)
 {
     *found = rc == CORE_OK && PQntuples(*r) > 0;
+    if (rc == CORE_OK && !*found) {
+        PQclear(*r);
+        *r = NULL;
+    }
     return rc;
 }
 #define one_row(s, r, found, err, ...)                                                             \
@@ -942,15 +953,35 @@ core_code srv_pg_queue_stats(srv_store *s, srv_queue_stats *out, core_err *err)
         s, &r, err,
         "SELECT (SELECT count(*) FROM jobs WHERE status = 'queued'), (SELECT count(*) FROM "
         "workers WHERE seen_at > now() - interval '1 minute'), (SELECT coalesce(sum("
-        "lease_expiries), 0) FROM jobs)",
+        "lease_expiries), 0) FROM jobs), (SELECT coalesce(sum(threads), 0) FROM workers WHERE "
+        "seen_at > now() - interval '1 minute')",
         "");
     if (rc == CORE_OK) {
         out->depth = srv_pg_int(r, 0, 0);
         out->workers_seen = srv_pg_int(r, 0, 1);
         out->leases_expired = srv_pg_int(r, 0, 2);
+        out->threads_seen = srv_pg_int(r, 0, 3);
     }
     PQclear(r);
     return rc;
+}
+
+core_code srv_pg_client_jobs(srv_store *s, const char *client, int64_t *n, core_err *err)
+{
+    PGresult *r = NULL;
+    core_code rc = srv_pg_q(s, &r, err,
+                            "SELECT count(*) FROM jobs WHERE client = $1 AND status IN ('queued', "
+                            "'running')",
+                            "t", client);
+    if (rc == CORE_OK)
+        *n = srv_pg_int(r, 0, 0);
+    PQclear(r);
+    return rc;
+}
+
+core_code srv_pg_job_client(srv_store *s, int64_t id, const char *client, core_err *err)
+{
+    return srv_pg_q(s, NULL, err, "UPDATE jobs SET client = $2 WHERE id = $1", "it", id, client);
 }
 
 core_code srv_pg_listen(srv_store *s, core_err *err)

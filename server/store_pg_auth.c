@@ -79,12 +79,14 @@ rows_json(const PGresult *r, const char *const *keys, const char *ints, cJSON **
     return CORE_OK;
 }
 
-/* The total of a list: the one integer of r. */
-static core_code take_total(core_code rc, PGresult *r, int64_t *total)
+/* The total of a list: the one integer of *r (r, not *r, is passed so that the call that
+ * fills it runs first: arguments are evaluated in no set order). */
+static core_code take_total(core_code rc, PGresult **r, int64_t *total)
 {
     if (rc == CORE_OK)
-        *total = srv_pg_int(r, 0, 0);
-    PQclear(r);
+        *total = srv_pg_int(*r, 0, 0);
+    PQclear(*r);
+    *r = NULL;
     return rc;
 }
 
@@ -104,7 +106,7 @@ core_code srv_pg_token_list(
     PQclear(r);
     r = NULL;
     if (rc == CORE_OK)
-        rc = take_total(srv_pg_q(s, &r, err, "SELECT count(*) FROM tokens", ""), r, total);
+        rc = take_total(srv_pg_q(s, &r, err, "SELECT count(*) FROM tokens", ""), &r, total);
     if (rc != CORE_OK) {
         cJSON_Delete(*out);
         *out = NULL;
@@ -211,7 +213,7 @@ core_code srv_pg_audit_list(srv_store *s,
             take_total(srv_pg_q(s, &r, err,
                                 "SELECT count(*) FROM audit WHERE ($1::text IS NULL OR time >= $1)",
                                 "t", since),
-                       r, total);
+                       &r, total);
     if (rc != CORE_OK) {
         cJSON_Delete(*out);
         *out = NULL;
@@ -227,7 +229,7 @@ srv_pg_job_total(srv_store *s, int64_t unit_id, const char *status, int64_t *tot
                             "SELECT count(*) FROM jobs WHERE ($1 = 0 OR unit_id = $1) AND "
                             "($2::text IS NULL OR status = $2)",
                             "it", unit_id, status);
-    return take_total(rc, r, total);
+    return take_total(rc, &r, total);
 }
 
 /* The tables created_by is kept on (names are never taken from a request). */

@@ -4,6 +4,7 @@
 #include <arpa/inet.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <libpq-fe.h>
 #include <netinet/in.h>
 #include <signal.h>
 #include <stdio.h>
@@ -266,6 +267,49 @@ int tc_server_init(tc_server *s)
         return -1;
     snprintf(s->db, sizeof s->db, "%s/test.db", s->dir);
     snprintf(s->log, sizeof s->log, "%s/server.log", s->dir);
+    if (tc_engine_pg() && tc_pg_fresh_db(s->db, sizeof s->db) != 0) {
+        tc_server_cleanup(s);
+        return -1;
+    }
+    return 0;
+}
+
+const char *tc_engine_pg(void)
+{
+    const char *url = getenv(TC_PG_ENV);
+    return url && *url ? url : NULL;
+}
+
+int tc_sqlite_only(const char *test)
+{
+    if (!tc_engine_pg())
+        return 0;
+    printf("SKIPPED on PostgreSQL: %s reads or writes the SQLite file itself\n", test);
+    return 1;
+}
+
+int tc_pg_fresh_db(char *out, size_t size)
+{
+    static int counter; /* one database per server of this test process */
+    const char *url = tc_engine_pg();
+    const char *slash = url ? strstr(url, ":///") : NULL, *query = url ? strchr(url, '?') : NULL;
+    char name[64], sql[96];
+    int ok;
+    if (!slash || !query)
+        return -1;
+    snprintf(name, sizeof name, "hrt_%ld_%d", (long)getpid(), ++counter);
+    PGconn *c = PQconnectdb(url);
+    /* the name is two integers of ours: CREATE DATABASE takes no parameters */
+    snprintf(sql, sizeof sql, "CREATE DATABASE %s", name);
+    PGresult *r = PQstatus(c) == CONNECTION_OK ? PQexec(c, sql) : NULL;
+    ok = r && PQresultStatus(r) == PGRES_COMMAND_OK;
+    if (!ok)
+        printf("tc_pg_fresh_db: %s", PQerrorMessage(c));
+    PQclear(r);
+    PQfinish(c);
+    if (!ok)
+        return -1;
+    snprintf(out, size, "%.*s%s%s", (int)(slash + 4 - url), url, name, query);
     return 0;
 }
 

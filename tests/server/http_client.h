@@ -43,7 +43,21 @@ typedef struct tc_server {
     char log[320];
 } tc_server;
 
-/* Make a fresh temp dir for a server (tc_server.dir/db/log filled). 0 on success. */
+/* The engine the server tests run on (issue 14): SQLite files by default; with TC_PG_ENV set
+ * to a PostgreSQL URL (tests/server/test_http_pg.c sets it for a throw-away cluster,
+ * tests/server/pg_cluster.h) every tc_server_init makes a fresh database there and
+ * tc_server.db is its URL, so the same assertions run on both engines. */
+#define TC_PG_ENV "HYDROROTOR_TEST_PG"
+/* The cluster's URL when the tests run on PostgreSQL, else NULL. */
+const char *tc_engine_pg(void);
+/* 1 (printing "SKIPPED on PostgreSQL: test ...") when the tests run on PostgreSQL: for the
+ * few tests that open the SQLite file behind the server. */
+int tc_sqlite_only(const char *test);
+/* CREATE DATABASE hrt_PID_N on the TC_PG_ENV cluster; out gets its URL. 0 on success. */
+int tc_pg_fresh_db(char *out, size_t size);
+
+/* Make a fresh temp dir for a server (tc_server.dir/db/log filled; on PostgreSQL db is a
+ * new database's URL). 0 on success. */
 int tc_server_init(tc_server *s);
 /* Start `hydrorotor serve --db DB --listen 127.0.0.1:0 --port-file ... extra...` (extra is a
  * NULL-terminated list, may be NULL); waits for the port. 0 on success. */

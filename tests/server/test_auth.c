@@ -286,6 +286,8 @@ static int stored_hash(const char *db_path, const char *name, unsigned char out[
 
 T_TEST(auth_tokens_expiry_revocation)
 {
+    if (tc_sqlite_only("auth_tokens_expiry_revocation"))
+        return;
     tc_server s;
     char adm[128], cli_tok[128], *out = NULL, body[160];
     unsigned char want[32], got[32];
@@ -505,6 +507,8 @@ static const char meas_json[] =
 
 T_TEST(auth_audit_session)
 {
+    if (tc_sqlite_only("auth_audit_session"))
+        return;
     tc_server s;
     const char *extra[] = {"--workers", "1", NULL};
     char tok[3][128], path[96];

@@ -864,6 +864,8 @@ static int db_job_status(const char *db_path, long jid, char *buf, size_t size)
 
 T_TEST(srv_http_restart_recovery)
 {
+    if (tc_sqlite_only("srv_http_restart_recovery"))
+        return;
     tc_server s;
     char st[32];
     double progress = 0;
@@ -1125,6 +1127,8 @@ T_TEST(srv_http_cli_validate_analyze)
  * at POST), then picked up by start-up recovery. */
 T_TEST(srv_http_failed_job_has_problem)
 {
+    if (tc_sqlite_only("srv_http_failed_job_has_problem"))
+        return;
     tc_server s;
     tc_resp r;
     char st[32];
