@@ -128,7 +128,9 @@ static void worker_dump(const fleet_worker *w)
 static int fleet_up(fleet *f, int fronts, int workers, const char *lease)
 {
     char path[300];
-    const char *extra[] = {"--workers", "0", NULL};
+    /* HTTP only; this one test address stands for the many clients of a fleet, so no
+     * per-client cap on queued jobs (docs/API.md) */
+    const char *extra[] = {"--workers", "0", "--max-jobs-per-client", "0", NULL};
     memset(f, 0, sizeof *f);
     snprintf(path, sizeof path, "%s/examples/kaplan_45mw.json", t_srcdir());
     f->unit = slurp(path);
