@@ -59,7 +59,9 @@ core_code srv_store_health(srv_store *s, char *reason, size_t size);
 core_code
 srv_store_job_claim(srv_store *s, int64_t id, double lease_s, int *claimed, core_err *err);
 /* Progress of a running job; *cancel (may be NULL) = 1 when a cancel was asked for it
- * (PostgreSQL: by any front end; SQLite: always 0, the pool is told directly). */
+ * (PostgreSQL: by any front end) or, on PostgreSQL, when this process no longer holds the
+ * job (deleted with its unit, or its lease taken over); SQLite: always 0, the pool is told
+ * directly. */
 core_code
 srv_store_job_progress(srv_store *s, int64_t id, double progress, int *cancel, core_err *err);
 

@@ -757,8 +757,10 @@ core_code srv_pg_job_progress(srv_store *s, int64_t id, double progress, int *ca
                             "UPDATE jobs SET progress = greatest(progress, $2) WHERE id = $1 AND "
                             "status = 'running' AND claimed_by = $3 RETURNING cancel_requested",
                             "idt", id, progress, s->owner);
-    if (rc == CORE_OK && cancel && PQntuples(r) > 0)
-        *cancel = srv_pg_int(r, 0, 0) != 0;
+    /* no row: the job is gone (its unit deleted) or its lease went to another worker after
+     * this one was cut off — either way this run is wasted work: stop it like a cancel */
+    if (rc == CORE_OK && cancel)
+        *cancel = PQntuples(r) == 0 || srv_pg_int(r, 0, 0) != 0;
     PQclear(r);
     return rc;
 }

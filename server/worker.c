@@ -275,6 +275,7 @@ static void finish_failed(srv_store *db, int64_t id, const char *doc)
 static void fail_with(srv_store *db, int64_t id, core_code code, const char *detail)
 {
     core_err e;
+    core_err_clear(&e); /* core_err_set keeps a first error: e must start empty */
     core_err_set(&e, code, "", "%s", detail);
     char *doc = failure_doc(&e);
     finish_failed(db, id, doc);

@@ -135,7 +135,13 @@ T_TEST(srv_store_pg_queue_claims_leases_cancel)
         T_CHECK_EQ(srv_store_job_get(a, got_a[1], &row, &err), CORE_OK);
         T_CHECK_EQ(row.attempts, 3);
         srv_job_row_fini(&row);
-        /* the old holder lost it: its result is refused, w2's is kept */
+        /* the old holder lost it: its next progress write tells it to stop, its result is
+         * refused, w2's is kept */
+        int stop = 0;
+        T_CHECK_EQ(srv_store_job_progress(a, got_a[1], 0.1, &stop, &err), CORE_OK);
+        T_CHECK_EQ(stop, 1);
+        T_CHECK_EQ(srv_store_job_progress(b, got_a[1], 0.1, &stop, &err), CORE_OK);
+        T_CHECK_EQ(stop, 0);
         T_CHECK_EQ(srv_store_job_finish(a, got_a[1], "failed", NULL, "{}", &err), SRV_E_NOT_FOUND);
         T_CHECK_EQ(srv_store_job_succeed(b, got_a[1], "{\"r\":2}", NULL, &err), CORE_OK);
     }
