@@ -519,8 +519,16 @@ static int serve(int argc, char **argv)
                         ctx.cfg.listen_host);
         }
     }
-    if (ctx.cfg.examples_dir[0])
-        load_examples(db, ctx.cfg.examples_dir);
+    if (ctx.cfg.examples_dir[0]) {
+        /* front ends starting together on one empty database: one of them loads them */
+        core_err lk;
+        core_err_clear(&lk);
+        if (srv_store_lock(db, SRV_LOCK_EXAMPLES, 1, &lk) == CORE_OK) {
+            load_examples(db, ctx.cfg.examples_dir);
+            srv_store_lock(db, SRV_LOCK_EXAMPLES, 0, &lk);
+        } else
+            srv_log_msg("warn", "examples not loaded: %s", lk.detail);
+    }
     if (!(ctx.web = srv_static_load(ctx.cfg.web_dir, &err))) {
         srv_log_msg("error", "web dir %s: %s", ctx.cfg.web_dir, err.detail);
         goto out;

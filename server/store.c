@@ -150,6 +150,15 @@ core_code srv_store_job_client(srv_store *s, int64_t id, const char *client, cor
     return s->pg ? srv_pg_job_client(s, id, client, err) : CORE_OK;
 }
 
+core_code srv_store_lock(srv_store *s, int64_t key, int take, core_err *err)
+{
+    if (!s->pg)
+        return CORE_OK;
+    return srv_pg_q(s, NULL, err,
+                    take ? "SELECT pg_advisory_lock($1)" : "SELECT pg_advisory_unlock($1)", "i",
+                    key);
+}
+
 core_code srv_store_job_recover(srv_store *s, int64_t **ids, size_t *n, core_err *err)
 {
     *ids = NULL;

@@ -94,6 +94,12 @@ int srv_store_wait(srv_store *s, int timeout_ms);
 core_code srv_store_client_jobs(srv_store *s, const char *client, int64_t *n, core_err *err);
 core_code srv_store_job_client(srv_store *s, int64_t id, const char *client, core_err *err);
 
+/* A process-wide lock across every process on the database (PostgreSQL
+ * pg_advisory_lock / pg_advisory_unlock of key; SQLite, one process: nothing). take = 1
+ * waits for it, 0 releases it. */
+#define SRV_LOCK_EXAMPLES 0x68796578L /* loading the example units on a first start ("hyex") */
+core_code srv_store_lock(srv_store *s, int64_t key, int take, core_err *err);
+
 /* Start-up (SQLite only, one process owns the file): srv_db_job_recover; PostgreSQL leaves
  * running jobs to their leases and gives *n = 0. */
 core_code srv_store_job_recover(srv_store *s, int64_t **ids, size_t *n, core_err *err);
