@@ -59,7 +59,9 @@ core_code srv_store_health(srv_store *s, char *reason, size_t size);
 core_code
 srv_store_job_claim(srv_store *s, int64_t id, double lease_s, int *claimed, core_err *err);
 /* Progress of a running job; *cancel (may be NULL) = 1 when a cancel was asked for it
- * (PostgreSQL: by any front end; SQLite: always 0, the pool is told directly). */
+ * (PostgreSQL: by any front end) or, on PostgreSQL, when this process no longer holds the
+ * job (deleted with its unit, or its lease taken over); SQLite: always 0, the pool is told
+ * directly. */
 core_code
 srv_store_job_progress(srv_store *s, int64_t id, double progress, int *cancel, core_err *err);
 
@@ -91,6 +93,12 @@ int srv_store_wait(srv_store *s, int timeout_ms);
  * job id. SQLite counts in memory instead (server/admission.h): *n = 0, nothing stored. */
 core_code srv_store_client_jobs(srv_store *s, const char *client, int64_t *n, core_err *err);
 core_code srv_store_job_client(srv_store *s, int64_t id, const char *client, core_err *err);
+
+/* A process-wide lock across every process on the database (PostgreSQL
+ * pg_advisory_lock / pg_advisory_unlock of key; SQLite, one process: nothing). take = 1
+ * waits for it, 0 releases it. */
+#define SRV_LOCK_EXAMPLES 0x68796578L /* loading the example units on a first start ("hyex") */
+core_code srv_store_lock(srv_store *s, int64_t key, int take, core_err *err);
 
 /* Start-up (SQLite only, one process owns the file): srv_db_job_recover; PostgreSQL leaves
  * running jobs to their leases and gives *n = 0. */
