@@ -11,9 +11,9 @@
 #include "api/unit.h"
 #include "server/auth.h"
 #include "server/conventions.h"
-#include "server/db.h"
 #include "server/quantities.h"
 #include "server/srv.h"
+#include "server/store.h"
 #include "server/worker.h"
 
 /* Members a client may echo back; never stored in the body (the row holds them). */
@@ -31,6 +31,17 @@ int64_t srv_parse_id(const char *s)
         v = v * 10 + (*s - '0');
     }
     return v;
+}
+
+int64_t srv_path_id(srv_req *req, srv_resp *resp, const char *s, const char *what)
+{
+    int64_t id = srv_parse_id(s);
+    if (!id) {
+        char detail[64];
+        snprintf(detail, sizeof detail, "no such %s", what);
+        srv_resp_problem(resp, req, 404, SRV_E_NOT_FOUND, detail, NULL);
+    }
+    return id;
 }
 
 /* POST/PUT ?from=ross: the body is a ROSS rotor file, converted to a unit (api/ross.h) into
@@ -178,15 +189,16 @@ static void reply_unit(srv_ctx *ctx,
 {
     core_err err;
     srv_unit_row row;
-    sqlite3 *db;
+    srv_store *db;
     char *text, who[SRV_TOKEN_NAME + 1] = "";
     size_t len = 0;
     core_err_clear(&err);
-    if (!(db = srv_ctx_db(ctx, &err)) || srv_db_unit_get(db, id, revision, &row, &err) != CORE_OK) {
+    if (!(db = srv_ctx_db(ctx, &err)) ||
+        srv_store_unit_get(db, id, revision, &row, &err) != CORE_OK) {
         srv_resp_err(resp, req, &err);
         return;
     }
-    if (srv_db_created_by(db, "units", id, who, sizeof who, &err) != CORE_OK) {
+    if (srv_store_created_by(db, "units", id, who, sizeof who, &err) != CORE_OK) {
         srv_unit_row_fini(&row);
         srv_resp_err(resp, req, &err);
         return;
@@ -225,25 +237,18 @@ static void reply_unit(srv_ctx *ctx,
     resp->len = len;
 }
 
-static int64_t path_id(srv_req *req, srv_resp *resp, const char *s)
-{
-    int64_t id = srv_parse_id(s);
-    if (!id)
-        srv_resp_problem(resp, req, 404, SRV_E_NOT_FOUND, "no such unit", NULL);
-    return id;
-}
-
 void srv_h_units_create(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
     char *stored = NULL, *name = NULL, *warnings = NULL;
     int64_t id = 0;
     core_err err;
-    sqlite3 *db;
+    srv_store *db;
     (void)params;
     core_err_clear(&err);
     if (!validated_unit(ctx, req, resp, &stored, &name, &warnings))
         return;
-    if (!(db = srv_ctx_db(ctx, &err)) || srv_db_unit_insert(db, name, stored, &id, &err) != CORE_OK)
+    if (!(db = srv_ctx_db(ctx, &err)) ||
+        srv_store_unit_insert(db, name, stored, &id, &err) != CORE_OK)
         srv_resp_err(resp, req, &err);
     else {
         srv_auth_stamp(ctx, req, "units", id);
@@ -286,12 +291,12 @@ query_int(srv_req *req, srv_resp *resp, const char *key, int64_t lo, int64_t hi,
 void srv_h_units_list(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
     (void)params;
-    srv_conv_list_all(ctx, req, resp, "units", srv_db_unit_list);
+    srv_conv_list_all(ctx, req, resp, "units", srv_store_unit_list);
 }
 
 void srv_h_units_get(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
-    int64_t id = path_id(req, resp, params[0]), rev = 0;
+    int64_t id = srv_path_id(req, resp, params[0], "unit"), rev = 0;
     if (!id)
         return;
     if (!query_int(req, resp, "revision", 1, INT64_MAX / 2, &rev))
@@ -300,13 +305,13 @@ void srv_h_units_get(srv_ctx *ctx, srv_req *req, const char *const *params, srv_
 }
 
 /* The unit's latest revision into *rev; 0 and a 404 when it does not exist. */
-static int current_revision(sqlite3 *db, srv_req *req, srv_resp *resp, int64_t id, int64_t *rev)
+static int current_revision(srv_store *db, srv_req *req, srv_resp *resp, int64_t id, int64_t *rev)
 {
     srv_unit_row row;
     core_err err;
     core_err_clear(&err);
     memset(&row, 0, sizeof row);
-    if (srv_db_unit_get(db, id, 0, &row, &err) != CORE_OK) {
+    if (srv_store_unit_get(db, id, 0, &row, &err) != CORE_OK) {
         srv_resp_err(resp, req, &err);
         return 0;
     }
@@ -317,10 +322,10 @@ static int current_revision(sqlite3 *db, srv_req *req, srv_resp *resp, int64_t i
 
 void srv_h_units_put(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
-    int64_t id = path_id(req, resp, params[0]), rev = 0;
+    int64_t id = srv_path_id(req, resp, params[0], "unit"), rev = 0;
     char *stored = NULL, *name = NULL, *warnings = NULL;
     core_err err;
-    sqlite3 *db;
+    srv_store *db;
     core_err_clear(&err);
     if (!id)
         return;
@@ -334,7 +339,7 @@ void srv_h_units_put(srv_ctx *ctx, srv_req *req, const char *const *params, srv_
         srv_conv_put_unlock(ctx);
         if (!resp->status)
             srv_resp_err(resp, req, &err);
-    } else if (srv_db_unit_update(db, id, name, stored, &rev, &err) != CORE_OK) {
+    } else if (srv_store_unit_update(db, id, name, stored, &rev, &err) != CORE_OK) {
         srv_conv_put_unlock(ctx);
         srv_resp_err(resp, req, &err);
     } else {
@@ -349,16 +354,16 @@ void srv_h_units_put(srv_ctx *ctx, srv_req *req, const char *const *params, srv_
 
 void srv_h_units_delete(srv_ctx *ctx, srv_req *req, const char *const *params, srv_resp *resp)
 {
-    int64_t id = path_id(req, resp, params[0]), *running = NULL;
+    int64_t id = srv_path_id(req, resp, params[0], "unit"), *running = NULL;
     size_t n_running = 0;
     core_err err;
-    sqlite3 *db;
+    srv_store *db;
     core_err_clear(&err);
     if (!id)
         return;
     if (!(db = srv_ctx_db(ctx, &err)) ||
-        srv_db_unit_running_jobs(db, id, &running, &n_running, &err) != CORE_OK ||
-        srv_db_unit_delete(db, id, &err) != CORE_OK) {
+        srv_store_unit_running_jobs(db, id, &running, &n_running, &err) != CORE_OK ||
+        srv_store_unit_delete(db, id, &err) != CORE_OK) {
         free(running);
         srv_resp_err(resp, req, &err);
         return;
