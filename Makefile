@@ -164,6 +164,10 @@ format-check:
 check-layers:
 	@sh scripts/check_layers.sh
 
+.PHONY: check-sizes
+check-sizes: # api/: files <= 800 lines, functions over 120 lines say why (api/README.md)
+	@sh scripts/check_sizes.sh
+
 # Every example request's result JSON and plots, to the byte, against tests/golden/ (issue 13).
 check-example-results: $(B)/hydrorotor
 	@sh scripts/check_example_results.sh $(B)/hydrorotor
