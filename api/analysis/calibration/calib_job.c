@@ -232,7 +232,7 @@ core_code api_calib_measured(const api_unit *unit,
     core_code rc = load_job(unit, m, ref, lowpass_hz, &mj, rep);
     if (rc != CORE_OK)
         return rc;
-    rc = api_meas_job_run(mj, 0, NULL, NULL, &e);
+    rc = api_meas_job_run(mj, 0, api_meas_run_bearing_load, NULL, NULL, &e);
     if (rc == CORE_OK)
         rc = api_meas_job_finish(mj, &doc, &e); /* the bearing_load result, as a tree */
     if (rc != CORE_OK) {

@@ -12,10 +12,12 @@
 #include "api/report.h"
 #include "api/unit.h"
 #include "core/err.h"
+#include "core/filter.h"
 #include "core/progress.h"
+#include "core/spectrum.h"
 #include "core/unit.h"
 
-/* ---- measurement analyses (meas_request.c, meas_job.c) ---------------------------------- */
+/* ---- measurement analyses (meas_request.c, meas_job.c, one file per analysis) ----------- */
 
 typedef enum api_meas_type {
     API_MEAS_BEARING_LOAD = 0,
@@ -67,7 +69,24 @@ core_code api_meas_request_parse(const cJSON *root,
 void api_meas_request_destroy(api_meas_request *r);
 const char *api_meas_type_name(api_meas_type t);
 
-typedef struct api_meas_job api_meas_job;
+/* The job of a measurement analysis (meas_job.c). */
+typedef struct api_meas_job {
+    const api_unit *unit;
+    api_meas_request *req;
+    core_spectrum_ws *sws;     /* spectrum: made in api_meas_job_create (serialized) */
+    cJSON *result;             /* set by the analysis' run, handed over by api_meas_job_finish */
+    core_progress_fn progress; /* of the running api_meas_job_run (api_meas_step_cancelled) */
+    void *pctx;
+} api_meas_job;
+
+/* An analysis' run: reads job->req, sets job->result (or err). */
+typedef core_code (*api_meas_run_fn)(api_meas_job *job, core_err *err);
+core_code api_meas_run_bearing_load(api_meas_job *job, core_err *err); /* bearing_load.c */
+core_code api_meas_run_spectrum(api_meas_job *job, core_err *err);     /* spectrum.c */
+core_code api_meas_run_shaft_loads(api_meas_job *job, core_err *err);  /* shaft_loads.c */
+core_code api_meas_run_bearing_identification(api_meas_job *job,
+                                              core_err *err); /* bearing_identification.c */
+
 /* The job of a parsed request (taken over) on unit (borrowed). Spectrum jobs create their
  * FFTW workspaces here (the serialized step, core/spectrum.h). */
 core_code api_meas_job_create(const api_unit *unit,
@@ -76,8 +95,39 @@ core_code api_meas_job_create(const api_unit *unit,
                               api_report *rep);
 void api_meas_job_destroy(api_meas_job *job);
 const char *api_meas_job_type(const api_meas_job *job);
-core_code
-api_meas_job_run(api_meas_job *job, size_t k, core_progress_fn progress, void *ctx, core_err *err);
+/* Chunk k (only 0 runs) of job: `run` between progress 0 and 1. */
+core_code api_meas_job_run(api_meas_job *job,
+                           size_t k,
+                           api_meas_run_fn run,
+                           core_progress_fn progress,
+                           void *ctx,
+                           core_err *err);
 core_code api_meas_job_finish(api_meas_job *job, cJSON **out, core_err *err);
+
+/* ---- helpers of the analyses (meas_job.c) ------------------------------------------------ */
+
+/* 1 (err set) when the job is to stop at this step boundary (done of `of` steps). */
+int api_meas_step_cancelled(const api_meas_job *job, size_t done, size_t of, core_err *err);
+/* Result members: a non-finite number sets *bad = 1 (results refuse them, STYLE M4), out of
+ * memory *bad = 2; api_meas_series writes v[i0 + j * step], j < count, NaN as null. */
+void api_meas_num(cJSON *o, const char *key, double v, int *bad);
+cJSON *api_meas_xy(cJSON *o, const char *key, double x, double y, int *bad);
+cJSON *api_meas_series(
+    cJSON *o, const char *key, const double *v, size_t i0, size_t step, size_t count, int *bad);
+core_code api_meas_oom(core_err *err);
+/* Zero-phase filter f (taken: NULL when its create failed, err set) over x in place. */
+core_code api_meas_filtfilt(core_filter *f, double *x, size_t n, core_err *err);
+/* Zero-phase low-pass (lp > 0) of x in place, order `order`; lp <= 0: nothing. */
+core_code api_meas_lowpass(double *x, size_t n, double fs, double lp, int order, core_err *err);
+/* Load (fx, fy) of one bearing from its spokes or load cells, compensated (meas_job.c). */
+core_code api_meas_bearing_force(const api_measurement *m,
+                                 const api_measurement *ref,
+                                 const char *bearing,
+                                 double *fx,
+                                 double *fy,
+                                 size_t *n_gauges,
+                                 int *used_ref,
+                                 int *used_temp,
+                                 core_err *err);
 
 #endif

@@ -1,5 +1,6 @@
-/* api/analysis/measurement/measurement.c — the rows' operations of the measurement analyses
- * over api/analysis/measurement/meas_job.c (single chunk: a record is read in one pass). */
+/* api/analysis/measurement/measurement.c — the rows' operations of the measurement analyses:
+ * one object per analysis over the job they share, api/analysis/measurement/meas_job.c (single
+ * chunk: a record is read in one pass); each runs its own file's run function. */
 #include "api/analysis/measurement/measurement.h"
 #include "api/analysis/measurement/meas_int.h"
 
@@ -19,13 +20,6 @@ static core_code create(const api_job_env *env, void **state, api_report *rep)
     return rc;
 }
 
-static core_code
-run_chunk(void *s, size_t k, size_t n_chunks, core_progress_fn progress, void *ctx, core_err *err)
-{
-    (void)n_chunks;
-    return api_meas_job_run(s, k, progress, ctx, err);
-}
-
 static core_code finish(void *s, cJSON **out, core_err *err)
 {
     return api_meas_job_finish(s, out, err);
@@ -36,4 +30,36 @@ static void destroy(void *s)
     api_meas_job_destroy(s);
 }
 
-const api_analysis_ops api_measurement_ops = {NULL, create, NULL, run_chunk, finish, destroy};
+static core_code bearing_load(
+    void *s, size_t k, size_t n_chunks, core_progress_fn progress, void *ctx, core_err *err)
+{
+    (void)n_chunks;
+    return api_meas_job_run(s, k, api_meas_run_bearing_load, progress, ctx, err);
+}
+
+static core_code
+spectrum(void *s, size_t k, size_t n_chunks, core_progress_fn progress, void *ctx, core_err *err)
+{
+    (void)n_chunks;
+    return api_meas_job_run(s, k, api_meas_run_spectrum, progress, ctx, err);
+}
+
+static core_code
+shaft_loads(void *s, size_t k, size_t n_chunks, core_progress_fn progress, void *ctx, core_err *err)
+{
+    (void)n_chunks;
+    return api_meas_job_run(s, k, api_meas_run_shaft_loads, progress, ctx, err);
+}
+
+static core_code identification(
+    void *s, size_t k, size_t n_chunks, core_progress_fn progress, void *ctx, core_err *err)
+{
+    (void)n_chunks;
+    return api_meas_job_run(s, k, api_meas_run_bearing_identification, progress, ctx, err);
+}
+
+const api_analysis_ops api_bearing_load_ops = {NULL, create, NULL, bearing_load, finish, destroy};
+const api_analysis_ops api_spectrum_ops = {NULL, create, NULL, spectrum, finish, destroy};
+const api_analysis_ops api_shaft_loads_ops = {NULL, create, NULL, shaft_loads, finish, destroy};
+const api_analysis_ops api_bearing_identification_ops = {NULL,           create, NULL,
+                                                         identification, finish, destroy};
