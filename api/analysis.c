@@ -63,11 +63,11 @@ static const api_analysis_row rows[] = {
      "bearing stiffness identified from measured loads and orbits",
      &api_bearing_identification_ops},
     {"model_comparison", "calibration", RECS, "model prediction against a measured record",
-     &api_calibration_ops},
+     &api_model_comparison_ops},
     {"calibrate", "calibration", RECS, "least-squares fit of unit parameters to records",
-     &api_calibration_ops},
+     &api_calibrate_ops},
     {"pull_separation", "calibration", RECS,
-     "magnetic pull separated from records at several excitations", &api_calibration_ops},
+     "magnetic pull separated from records at several excitations", &api_pull_separation_ops},
 };
 #define N_ROWS (sizeof rows / sizeof rows[0])
 

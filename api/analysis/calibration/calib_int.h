@@ -122,16 +122,80 @@ core_code api_calib_request_parse(const cJSON *root,
                                   api_report *rep);
 void api_calib_request_destroy(api_calib_request *r); /* NULL is fine */
 
-typedef struct api_calib_job api_calib_job;
+/* The job of a calibration analysis (calib_job.c). */
+typedef struct api_calib_job {
+    const api_unit *unit;
+    api_calib_request *req;
+    cJSON *result; /* set by the analysis' run, handed over by api_calib_job_finish */
+} api_calib_job;
+
+/* Bearings of a record and parameters of a fit, at most. */
+#define API_CALIB_MAX_BRG 32
+#define API_CALIB_MAX_P   5
+
+/* An analysis' run: reads job->req, sets job->result (or err); progress may cancel. */
+typedef core_code (*api_calib_run_fn)(api_calib_job *job,
+                                      core_progress_fn progress,
+                                      void *ctx,
+                                      core_err *err);
+core_code api_calib_run_model_comparison(api_calib_job *job,
+                                         core_progress_fn progress,
+                                         void *ctx,
+                                         core_err *err); /* model_comparison.c */
+core_code api_calib_run_calibrate(api_calib_job *job,
+                                  core_progress_fn progress,
+                                  void *ctx,
+                                  core_err *err); /* calibrate.c */
+core_code api_calib_run_pull_separation(api_calib_job *job,
+                                        core_progress_fn progress,
+                                        void *ctx,
+                                        core_err *err); /* pull_separation.c */
+
 /* The job of a parsed request (taken over) on unit (borrowed). */
 core_code api_calib_job_create(const api_unit *unit,
                                api_calib_request *req,
                                api_calib_job **out,
                                api_report *rep);
 void api_calib_job_destroy(api_calib_job *job); /* NULL is fine */
-const char *api_calib_job_type(const api_calib_job *job);
-core_code
-api_calib_job_run(api_calib_job *job, core_progress_fn progress, void *ctx, core_err *err);
+/* The one chunk of job: `run` between progress 0 and 1. */
+core_code api_calib_job_run(
+    api_calib_job *job, api_calib_run_fn run, core_progress_fn progress, void *ctx, core_err *err);
 core_code api_calib_job_finish(api_calib_job *job, cJSON **out, core_err *err);
+
+/* ---- helpers of the analyses (calib_job.c) ------------------------------------------------ */
+
+core_code api_calib_oom(core_err *err);
+/* A result member; a non-finite number is written as null, out of memory sets *bad = 2. */
+void api_calib_num(cJSON *o, const char *key, double v, int *bad);
+/* {"static": {"x", "y"}, "magnitude", "direction_deg", "1x": {"x": {"amp", "phase_deg"},
+ * "y": {...}, "major", "minor"}} (the 1x part when has_1x) */
+void api_calib_loads(cJSON *o,
+                     const char *key,
+                     double sx,
+                     double sy,
+                     int has_1x,
+                     double complex x1,
+                     double complex y1,
+                     int *bad);
+/* The end of a run that reports bearings (model_comparison, calibrate): res's "bearings" —
+ * measured and model loads (st, dy) of the nm measured bearings and their difference — then
+ * *res becomes job->result (taken, *res = NULL), or the error of bad (or of a member). */
+core_code api_calib_end(api_calib_job *job,
+                        cJSON **res,
+                        const api_calib_meas *mm,
+                        size_t nm,
+                        const double *st,
+                        const double complex *dy,
+                        int bad,
+                        core_err *err);
+/* The error of a result with *bad set: out of memory (2) or a non-finite value. */
+core_code api_calib_finish_bad(int bad, core_err *err);
+/* Measured loads of record m (the request's reference and low-pass) into mm, at most
+ * API_CALIB_MAX_BRG; none is an error. */
+core_code api_calib_measure(const api_calib_job *job,
+                            const api_measurement *m,
+                            api_calib_meas *mm,
+                            size_t *n,
+                            core_err *err);
 
 #endif

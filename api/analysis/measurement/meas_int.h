@@ -94,7 +94,6 @@ core_code api_meas_job_create(const api_unit *unit,
                               api_meas_job **out,
                               api_report *rep);
 void api_meas_job_destroy(api_meas_job *job);
-const char *api_meas_job_type(const api_meas_job *job);
 /* Chunk k (only 0 runs) of job: `run` between progress 0 and 1. */
 core_code api_meas_job_run(api_meas_job *job,
                            size_t k,

@@ -55,11 +55,6 @@ void api_meas_job_destroy(api_meas_job *job)
     core_free(job);
 }
 
-const char *api_meas_job_type(const api_meas_job *job)
-{
-    return job ? api_meas_type_name(job->req->type) : "";
-}
-
 /* Bearings whose loads a request needs: the named ones, else every bearing of the unit with
  * spoke or load-cell channels. */
 static int has_load_channels(const api_measurement *m, const char *bearing)
