@@ -1,4 +1,5 @@
-/* api/ross.c — ROSS rotor files to and from hydrorotor units (api/ross.h).
+/* api/ross_import.c — ROSS rotor files to hydrorotor units (api/ross.h), and the helpers import
+ * and export share (api/ross_int.h).
  *
  * ROSS's Rotor.save() JSON (ROSS 1.5 / 2.x; read from the ROSS sources, not copied) is one
  * object: "_note", "ross_version", "parameters" {min_w, max_w, rated_w} (rad/s or null), and
@@ -28,8 +29,9 @@
  *   Every other class (PointMass, CouplingElement, ball and magnetic bearings saved by their
  *   own parameters, ...) and every unknown field: a warning, never silently dropped; drawing
  *   settings (color, scale_factor) are summarised in one warning.
- * Export writes the unit's mesh as ROSS elements (see api_ross_export). */
+ * Export (api/ross_export.c) writes the unit's mesh as ROSS elements. */
 #include "api/ross.h"
+#include "api/ross_int.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -51,18 +53,8 @@
 #include "core/mem.h"
 
 #define ROSS_TAPER_STEPS 4
-#define ROSS_VERSION     "2.0.0" /* the format version export writes */
 
-typedef struct rctx {
-    api_report *rep;
-    cJSON *warn; /* array */
-    const char *doc;
-    int oom;
-} rctx;
-
-static void warn(rctx *c, const char *ptr, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-static void warn(rctx *c, const char *ptr, const char *fmt, ...)
+void api_ross_warn(rctx *c, const char *ptr, const char *fmt, ...)
 {
     char msg[320];
     va_list ap;
@@ -131,7 +123,7 @@ static void unknown_members(rctx *c, const cJSON *obj, const char *ptr, const ch
         if (!ok) {
             char p[API_PTR_MAX];
             api_ptr_key(p, ptr, m->string);
-            warn(c, p, "field '%.60s' is not mapped", m->string);
+            api_ross_warn(c, p, "field '%.60s' is not mapped", m->string);
         }
     }
 }
@@ -219,15 +211,55 @@ static double rms_taper(double a, double b, double t0, double t1)
     return sqrt((d0 * d0 + d0 * d1 + d1 * d1) / 3.0);
 }
 
-/* The shaft: sections, materials, theory, damping; node positions into z (n + 1 entries).
- * Returns the number of shaft elements, 0 on error. */
-/* The shaft: sections, materials, theory, damping; node positions into z (one more than
- * the number of ROSS element positions). Shaft elements sharing an n are concentric layers of
- * one position (ROSS adds their matrices): they become one section from the smallest inner to
- * the largest outer diameter with an equivalent material that keeps mass (rho A), bending
- * (E I) and shear (G A) stiffness per length (rotary inertia and the shear coefficient are then
- * approximate: a warning says so). Returns the number of positions, 0 on error. */
-static size_t import_shaft(rctx *c, const shaft_el *el, size_t n, cJSON *unit, double *z)
+/* The sections of one ROSS position: its nl concentric layers el[0 .. nl) of length L, in
+ * `steps` uniform steps (rms diameters of a taper), each one section of the outer and inner
+ * envelope with an equivalent material (rho A, E I, G A per length kept). 0 on error. */
+static int layer_sections(rctx *c,
+                          const shaft_el *el,
+                          size_t nl,
+                          double L,
+                          size_t steps,
+                          cJSON *mats,
+                          cJSON *secs,
+                          const char *p)
+{
+    for (size_t st = 0; st < steps; st++) {
+        double t0 = (double)st / (double)steps, t1 = (double)(st + 1) / (double)steps;
+        double od = 0, id = INFINITY, EI = 0, GA = 0, rA = 0;
+        char base[80] = "";
+        for (size_t k = 0; k < nl; k++) {
+            const cJSON *e = el[k].item;
+            double E, G, rho;
+            const char *mname;
+            if (!layer_material(c, e, el[k].ptr, &E, &G, &rho, &mname))
+                return 0;
+            double o = rms_taper(num(e, "odl"), num(e, "odr"), t0, t1);
+            double d = rms_taper(num(e, "idl"), num(e, "idr"), t0, t1);
+            double A = CORE_PI / 4 * (o * o - d * d), In = CORE_PI / 64 * (pow(o, 4) - pow(d, 4));
+            od = fmax(od, o);
+            id = fmin(id, d);
+            EI += E * In;
+            GA += G * A;
+            rA += rho * A;
+            size_t bl = strlen(base);
+            snprintf(base + bl, sizeof base - bl, "%s%.30s", k > 0 ? " + " : "", mname);
+        }
+        double A = CORE_PI / 4 * (od * od - id * id), In = CORE_PI / 64 * (pow(od, 4) - pow(id, 4));
+        char mbuf[96];
+        const char *mat =
+            material_entry(c, mats, base, EI / In, GA / A, rA / A, mbuf, sizeof mbuf, p);
+        if (!mat || !add_section(secs, L / (double)steps, od, id, mat)) {
+            c->oom |= mat != NULL;
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* What a shaft element carries that is not modelled: warnings; counts its shear_effects into
+ * *n_shear and clears *same_damping when its alpha, beta differ from the first element's. */
+static void element_notes(
+    rctx *c, const shaft_el *el, double alpha0, double beta0, size_t *n_shear, int *same_damping)
 {
     static const char *const known[] = {"L",
                                         "idl",
@@ -245,6 +277,38 @@ static size_t import_shaft(rctx *c, const shaft_el *el, size_t n, cJSON *unit, d
                                         "alpha",
                                         "beta",
                                         NULL};
+    const cJSON *e = el->item;
+    const char *pk = el->ptr;
+    *n_shear += cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(e, "shear_effects"));
+    if (num(e, "axial_force") != 0 && !isnan(num(e, "axial_force")))
+        api_ross_warn(c, pk, "axial_force %g N is not modelled (no axial preload)",
+                      num(e, "axial_force"));
+    if (num(e, "torque") != 0 && !isnan(num(e, "torque")))
+        api_ross_warn(c, pk, "torque %g N m is not modelled", num(e, "torque"));
+    if (cJSON_IsFalse(cJSON_GetObjectItemCaseSensitive(e, "rotary_inertia")))
+        api_ross_warn(c, pk, "rotary_inertia false: hydrorotor always includes the rotary inertia");
+    if (cJSON_IsFalse(cJSON_GetObjectItemCaseSensitive(e, "gyroscopic")))
+        api_ross_warn(c, pk, "gyroscopic false: hydrorotor always includes the gyroscopic matrix");
+    const cJSON *sm = cJSON_GetObjectItemCaseSensitive(e, "shear_method_calc");
+    if (cJSON_IsString(sm) && strcmp(sm->valuestring, "cowper") != 0)
+        api_ross_warn(c, pk,
+                      "shear_method_calc '%.30s': hydrorotor's own shear coefficient is used",
+                      sm->valuestring);
+    double a = num(e, "alpha"), b = num(e, "beta");
+    if (!(a == alpha0 || (isnan(a) && isnan(alpha0))) ||
+        !(b == beta0 || (isnan(b) && isnan(beta0))))
+        *same_damping = 0;
+    unknown_members(c, e, pk, known);
+}
+
+/* The shaft: sections, materials, theory, damping; node positions into z (one more than
+ * the number of ROSS element positions). Shaft elements sharing an n are concentric layers of
+ * one position (ROSS adds their matrices): they become one section from the smallest inner to
+ * the largest outer diameter with an equivalent material that keeps mass (rho A), bending
+ * (E I) and shear (G A) stiffness per length (rotary inertia and the shear coefficient are then
+ * approximate: a warning says so). Returns the number of positions, 0 on error. */
+static size_t import_shaft(rctx *c, const shaft_el *el, size_t n, cJSON *unit, double *z)
+{
     cJSON *mats = cJSON_AddObjectToObject(unit, "materials");
     cJSON *shaft = cJSON_AddObjectToObject(unit, "shaft");
     cJSON *secs = shaft ? cJSON_AddArrayToObject(shaft, "sections") : NULL;
@@ -290,96 +354,49 @@ static size_t import_shaft(rctx *c, const shaft_el *el, size_t n, cJSON *unit, d
                            API_MAX_SECTIONS, ROSS_TAPER_STEPS);
             return 0;
         }
-        for (size_t st = 0; st < steps; st++) {
-            double t0 = (double)st / (double)steps, t1 = (double)(st + 1) / (double)steps;
-            double od = 0, id = INFINITY, EI = 0, GA = 0, rA = 0;
-            char base[80] = "";
-            for (size_t k = i; k < g; k++) {
-                const cJSON *e = el[k].item;
-                double E, G, rho;
-                const char *mname;
-                if (!layer_material(c, e, el[k].ptr, &E, &G, &rho, &mname))
-                    return 0;
-                double o = rms_taper(num(e, "odl"), num(e, "odr"), t0, t1);
-                double d = rms_taper(num(e, "idl"), num(e, "idr"), t0, t1);
-                double A = CORE_PI / 4 * (o * o - d * d),
-                       In = CORE_PI / 64 * (pow(o, 4) - pow(d, 4));
-                od = fmax(od, o);
-                id = fmin(id, d);
-                EI += E * In;
-                GA += G * A;
-                rA += rho * A;
-                size_t bl = strlen(base);
-                snprintf(base + bl, sizeof base - bl, "%s%.30s", k > i ? " + " : "", mname);
-            }
-            double A = CORE_PI / 4 * (od * od - id * id),
-                   In = CORE_PI / 64 * (pow(od, 4) - pow(id, 4));
-            char mbuf[96];
-            const char *mat =
-                material_entry(c, mats, base, EI / In, GA / A, rA / A, mbuf, sizeof mbuf, p);
-            if (!mat || !add_section(secs, L / (double)steps, od, id, mat)) {
-                c->oom |= mat != NULL;
-                return 0;
-            }
-        }
+        if (!layer_sections(c, el + i, g - i, L, steps, mats, secs, p))
+            return 0;
         n_sections += steps;
         if (taper)
-            warn(c, p,
-                 "tapered element mapped to %d uniform sections of equal length with the rms "
-                 "diameters of each quarter (exact mass)",
-                 ROSS_TAPER_STEPS);
+            api_ross_warn(
+                c, p,
+                "tapered element mapped to %d uniform sections of equal length with the rms "
+                "diameters of each quarter (exact mass)",
+                ROSS_TAPER_STEPS);
         if (g - i > 1)
-            warn(c, p,
-                 "%zu concentric layers at n = %zu combined into one section with an equivalent "
-                 "material (mass, E I and G A per length exact; rotary inertia and shear "
-                 "coefficient approximate)",
-                 g - i, pos);
+            api_ross_warn(
+                c, p,
+                "%zu concentric layers at n = %zu combined into one section with an equivalent "
+                "material (mass, E I and G A per length exact; rotary inertia and shear "
+                "coefficient approximate)",
+                g - i, pos);
         z[pos + 1] = z[pos] + L;
-        for (size_t k = i; k < g; k++) {
-            const cJSON *e = el[k].item;
-            const char *pk = el[k].ptr;
-            n_shear += cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(e, "shear_effects"));
-            if (num(e, "axial_force") != 0 && !isnan(num(e, "axial_force")))
-                warn(c, pk, "axial_force %g N is not modelled (no axial preload)",
-                     num(e, "axial_force"));
-            if (num(e, "torque") != 0 && !isnan(num(e, "torque")))
-                warn(c, pk, "torque %g N m is not modelled", num(e, "torque"));
-            if (cJSON_IsFalse(cJSON_GetObjectItemCaseSensitive(e, "rotary_inertia")))
-                warn(c, pk, "rotary_inertia false: hydrorotor always includes the rotary inertia");
-            if (cJSON_IsFalse(cJSON_GetObjectItemCaseSensitive(e, "gyroscopic")))
-                warn(c, pk, "gyroscopic false: hydrorotor always includes the gyroscopic matrix");
-            const cJSON *sm = cJSON_GetObjectItemCaseSensitive(e, "shear_method_calc");
-            if (cJSON_IsString(sm) && strcmp(sm->valuestring, "cowper") != 0)
-                warn(c, pk, "shear_method_calc '%.30s': hydrorotor's own shear coefficient is used",
-                     sm->valuestring);
-            double a = num(e, "alpha"), b = num(e, "beta");
-            if (!(a == alpha0 || (isnan(a) && isnan(alpha0))) ||
-                !(b == beta0 || (isnan(b) && isnan(beta0))))
-                same_damping = 0;
-            unknown_members(c, e, pk, known);
-        }
+        for (size_t k = i; k < g; k++)
+            element_notes(c, &el[k], alpha0, beta0, &n_shear, &same_damping);
         i = g;
     }
     cJSON_AddStringToObject(shaft, "theory", n_shear == 0 ? "euler-bernoulli" : "timoshenko");
     if (n_shear != 0 && n_shear != n)
-        warn(c, "", "shear_effects differs between shaft elements: Timoshenko beams throughout");
+        api_ross_warn(c, "",
+                      "shear_effects differs between shaft elements: Timoshenko beams throughout");
     double a = isnan(alpha0) ? 0 : alpha0, b = isnan(beta0) ? 0 : beta0;
     if (same_damping && (a != 0 || b != 0)) {
         cJSON *d = cJSON_AddObjectToObject(unit, "damping");
         if (!d || !cJSON_AddNumberToObject(d, "mass_proportional", a) ||
             !cJSON_AddNumberToObject(d, "stiffness_proportional", b))
             c->oom = 1;
-        warn(c, "",
-             "the shaft elements' alpha, beta became the unit's proportional damping, "
-             "which acts on the whole structure (bearings included), not the shaft alone");
+        api_ross_warn(c, "",
+                      "the shaft elements' alpha, beta became the unit's proportional damping, "
+                      "which acts on the whole structure (bearings included), not the shaft alone");
     } else if (!same_damping) {
-        warn(c, "", "alpha, beta differ between shaft elements: not modelled (no damping added)");
+        api_ross_warn(c, "",
+                      "alpha, beta differ between shaft elements: not modelled (no damping added)");
     }
     return pos;
 }
 
-static const char *const coef_keys[12] = {"kxx", "kxy", "kyx", "kyy", "cxx", "cxy",
-                                          "cyx", "cyy", "mxx", "mxy", "myx", "myy"};
+const char *const api_ross_coef_keys[12] = {"kxx", "kxy", "kyx", "kyy", "cxx", "cxy",
+                                            "cyx", "cyy", "mxx", "mxy", "myx", "myy"};
 
 /* Coefficient key of a bearing at row r: the number, or entry r of an array (NaN if absent). */
 static double coef_at(const cJSON *b, const char *key, size_t r)
@@ -420,7 +437,7 @@ static int add_kcm(cJSON *obj, const cJSON *b, size_t r)
         double v[4];
         int any = 0;
         for (int i = 0; i < 4; i++) {
-            v[i] = coef_at(b, coef_keys[4 * q + i], r);
+            v[i] = coef_at(b, api_ross_coef_keys[4 * q + i], r);
             any |= v[i] != 0;
         }
         if (q == 2 && !any)
@@ -458,12 +475,12 @@ static void import_bearing(rctx *c,
         return;
     }
     for (int q = 0; q < 12; q++) {
-        const cJSON *v = cJSON_GetObjectItemCaseSensitive(b, coef_keys[q]);
+        const cJSON *v = cJSON_GetObjectItemCaseSensitive(b, api_ross_coef_keys[q]);
         for (size_t r = 0; r < rows; r++)
-            if (!isfinite(coef_at(b, coef_keys[q], r)) ||
+            if (!isfinite(coef_at(b, api_ross_coef_keys[q], r)) ||
                 (cJSON_IsArray(v) && (size_t)cJSON_GetArraySize(v) != rows)) {
                 char p[API_PTR_MAX];
-                api_ptr_key(p, ptr, coef_keys[q]);
+                api_ptr_key(p, ptr, api_ross_coef_keys[q]);
                 api_json_error(c->rep, p, NULL,
                                "must be a number or a list of %zu numbers (one per frequency)",
                                rows);
@@ -512,20 +529,20 @@ static void import_bearing(rctx *c,
             if (coef_at(b, ax[q], r) != 0 && !isnan(coef_at(b, ax[q], r))) {
                 char p[API_PTR_MAX];
                 api_ptr_key(p, ptr, ax[q]);
-                warn(c, p, "axial coefficient not modelled (lateral model)");
+                api_ross_warn(c, p, "axial coefficient not modelled (lateral model)");
                 break;
             }
     if (!is_null_or_absent(b, "n_link"))
-        warn(c, ptr,
-             "n_link (a bearing on a support node) is not mapped: the bearing acts to "
-             "ground; give the unit's bearing a support instead");
+        api_ross_warn(c, ptr,
+                      "n_link (a bearing on a support node) is not mapped: the bearing acts to "
+                      "ground; give the unit's bearing a support instead");
     if (strcmp(cls, "SealElement") == 0)
-        warn(c, ptr, "seal mapped as a bearing to ground with its coefficients");
+        api_ross_warn(c, ptr, "seal mapped as a bearing to ground with its coefficients");
     if (rows > 1)
-        warn(c, ptr,
-             "coefficients at %zu rotor speeds ('frequency', rad/s) became a speed_table "
-             "(linear in speed, clamped at the ends)",
-             rows);
+        api_ross_warn(c, ptr,
+                      "coefficients at %zu rotor speeds ('frequency', rad/s) became a speed_table "
+                      "(linear in speed, clamped at the ends)",
+                      rows);
     unknown_members(c, b, ptr, known);
 }
 
@@ -570,7 +587,8 @@ static void import_parameters(rctx *c, const cJSON *par, cJSON *unit)
             !cJSON_AddNumberToObject(r, "max", api_rad_s_to_rpm(hi)))
             c->oom = 1;
     } else if (lo > 0 || hi > 0) {
-        warn(c, "/parameters", "min_w, max_w do not form a range holding rated_w: not mapped");
+        api_ross_warn(c, "/parameters",
+                      "min_w, max_w do not form a range holding rated_w: not mapped");
     }
     const cJSON *m;
     cJSON_ArrayForEach(m, par)
@@ -579,13 +597,13 @@ static void import_parameters(rctx *c, const cJSON *par, cJSON *unit)
             strcmp(m->string, "max_w")) {
             char p[API_PTR_MAX];
             api_ptr_key(p, "/parameters", m->string);
-            warn(c, p, "parameter '%.60s' is not mapped", m->string);
+            api_ross_warn(c, p, "parameter '%.60s' is not mapped", m->string);
         }
     }
 }
 
 /* Print doc into *out and warn into *warn_out, consuming both; on failure neither is set. */
-static core_code take_both(cJSON *doc, char **out, cJSON *warn, char **warn_out, api_report *rep)
+core_code api_ross_take_both(cJSON *doc, char **out, cJSON *warn, char **warn_out, api_report *rep)
 {
     core_err e;
     core_err_clear(&e);
@@ -597,6 +615,51 @@ static core_code take_both(cJSON *doc, char **out, cJSON *warn, char **warn_out,
     api_free(*out);
     *out = NULL;
     return api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
+}
+
+/* The elements of doc other than the shaft: disks into bodies, bearings and seals into
+ * bearings (z: the n_z node positions), every other class a warning. CORE_OK, a cap's error,
+ * or CORE_E_NOMEM with c->oom set. */
+static core_code import_elements(
+    rctx *c, const cJSON *doc, const double *z, size_t n_z, cJSON *bodies, cJSON *bearings)
+{
+    size_t n_drawing = 0;
+    const cJSON *m;
+    cJSON_ArrayForEach(m, doc)
+    {
+        char cls[64], p[API_PTR_MAX];
+        class_of(m->string, cls, sizeof cls);
+        api_ptr_key(p, "", m->string);
+        n_drawing += cJSON_GetObjectItemCaseSensitive(m, "color") != NULL;
+        if (strcmp(cls, "ShaftElement") == 0 || strcmp(m->string, "ross_version") == 0 ||
+            strcmp(m->string, "parameters") == 0 || m->string[0] == '_')
+            continue;
+        if (!cJSON_IsObject(m)) {
+            api_ross_warn(c, p, "not an element: not mapped");
+        } else if (strcmp(cls, "DiskElement") == 0) {
+            if (cJSON_GetArraySize(bodies) >= API_MAX_BODIES) {
+                return api_report_add(c->rep, CORE_E_LIMIT, p, "more than %d disks",
+                                      API_MAX_BODIES);
+            }
+            import_disk(c, m, p, z, n_z, bodies);
+        } else if (strcmp(cls, "BearingElement") == 0 || strcmp(cls, "SealElement") == 0) {
+            if (cJSON_GetArraySize(bearings) >= API_MAX_BEARINGS) {
+                return api_report_add(c->rep, CORE_E_LIMIT, p, "more than %d bearings and seals",
+                                      API_MAX_BEARINGS);
+            }
+            import_bearing(c, m, p, cls, z, n_z, bearings);
+        } else {
+            api_ross_warn(c, p, "element class '%.40s' is not mapped (no hydrorotor equivalent)",
+                          cls[0] ? cls : m->string);
+        }
+        if (c->oom)
+            return CORE_E_NOMEM;
+    }
+    if (n_drawing)
+        api_ross_warn(c, "",
+                      "color and scale_factor of %zu elements are drawing settings: not mapped",
+                      n_drawing);
+    return CORE_OK;
 }
 
 core_code api_ross_import(
@@ -672,48 +735,18 @@ core_code api_ross_import(
     cJSON *bearings = cJSON_AddArrayToObject(unit, "bearings");
     if (!bodies || !bearings)
         goto oom;
-    size_t n_drawing = 0;
-    cJSON_ArrayForEach(m, doc)
-    {
-        char cls[64], p[API_PTR_MAX];
-        class_of(m->string, cls, sizeof cls);
-        api_ptr_key(p, "", m->string);
-        n_drawing += cJSON_GetObjectItemCaseSensitive(m, "color") != NULL;
-        if (strcmp(cls, "ShaftElement") == 0 || strcmp(m->string, "ross_version") == 0 ||
-            strcmp(m->string, "parameters") == 0 || m->string[0] == '_')
-            continue;
-        if (!cJSON_IsObject(m)) {
-            warn(&c, p, "not an element: not mapped");
-        } else if (strcmp(cls, "DiskElement") == 0) {
-            if (cJSON_GetArraySize(bodies) >= API_MAX_BODIES) {
-                rc = api_report_add(rep, CORE_E_LIMIT, p, "more than %d disks", API_MAX_BODIES);
-                goto out;
-            }
-            import_disk(&c, m, p, z, n_pos + 1, bodies);
-        } else if (strcmp(cls, "BearingElement") == 0 || strcmp(cls, "SealElement") == 0) {
-            if (cJSON_GetArraySize(bearings) >= API_MAX_BEARINGS) {
-                rc = api_report_add(rep, CORE_E_LIMIT, p, "more than %d bearings and seals",
-                                    API_MAX_BEARINGS);
-                goto out;
-            }
-            import_bearing(&c, m, p, cls, z, n_pos + 1, bearings);
-        } else {
-            warn(&c, p, "element class '%.40s' is not mapped (no hydrorotor equivalent)",
-                 cls[0] ? cls : m->string);
-        }
-        if (c.oom)
-            goto oom;
-    }
-    if (n_drawing)
-        warn(&c, "", "color and scale_factor of %zu elements are drawing settings: not mapped",
-             n_drawing);
+    rc = import_elements(&c, doc, z, n_pos + 1, bodies, bearings);
+    if (rc == CORE_E_NOMEM && c.oom)
+        goto oom;
+    if (rc != CORE_OK)
+        goto out;
     if (rep->n || rep->n_dropped) {
         rc = rep->code;
         goto out;
     }
     if (c.oom)
         goto oom;
-    rc = take_both(unit, unit_json, c.warn, warnings_json, rep);
+    rc = api_ross_take_both(unit, unit_json, c.warn, warnings_json, rep);
     unit = c.warn = NULL;
     if (rc == CORE_OK) { /* the unit must be a valid hydrorotor unit (positions, names, caps) */
         api_unit *u = NULL;
@@ -736,218 +769,4 @@ out:
     core_free(el);
     core_free(z);
     return rc;
-}
-
-/* ---- export ---------------------------------------------------------------------------- */
-
-/* A ROSS coefficient: the constant, or the list over the speed table's rows. */
-static cJSON *coef_value(const core_bearing *b, int q, int i, int j)
-{
-    if (b->n_table == 0) {
-        const double(*mm)[2] = q == 0 ? b->coef.k : q == 1 ? b->coef.c : b->coef.m;
-        return cJSON_CreateNumber(mm[i][j]);
-    }
-    cJSON *a = cJSON_CreateArray();
-    for (size_t r = 0; a && r < b->n_table; r++) {
-        const double(*mm)[2] = q == 0 ? b->table[r].k : q == 1 ? b->table[r].c : b->table[r].m;
-        cJSON *v = cJSON_CreateNumber(mm[i][j]);
-        if (!v || !cJSON_AddItemToArray(a, v)) {
-            cJSON_Delete(v);
-            cJSON_Delete(a);
-            return NULL;
-        }
-    }
-    return a;
-}
-
-static int add_item(cJSON *o, const char *k, cJSON *v)
-{
-    if (!v || !cJSON_AddItemToObject(o, k, v)) {
-        cJSON_Delete(v);
-        return 0;
-    }
-    return 1;
-}
-
-static cJSON *null_or(double v)
-{
-    return v > 0 ? cJSON_CreateNumber(v) : cJSON_CreateNull();
-}
-
-core_code api_ross_export(
-    const char *unit, size_t len, char **ross_json, char **warnings_json, api_report *rep)
-{
-    api_report local;
-    if (!rep)
-        rep = &local;
-    api_report_init(rep);
-    *ross_json = *warnings_json = NULL;
-    api_unit *au = NULL;
-    core_model *model = NULL;
-    core_code rc = api_unit_parse(unit, len, &au, rep);
-    if (rc != CORE_OK)
-        return rc;
-    core_err e;
-    core_err_clear(&e);
-    rctx c = {rep, cJSON_CreateArray(), "unit", 0};
-    cJSON *doc = cJSON_CreateObject();
-    rc = core_model_create(api_unit_core(au), &model, &e);
-    if (rc != CORE_OK) {
-        api_report_add(rep, rc, "", "%s", e.detail);
-        goto out;
-    }
-    if (!c.warn || !doc)
-        goto oom;
-    const core_unit *u = api_unit_core(au);
-    int ok = cJSON_AddStringToObject(doc, "_note",
-                                     "Written by hydrorotor export ross from a hydrorotor unit; "
-                                     "node 0 is the unit's top (z = 0).") != NULL &&
-             cJSON_AddStringToObject(doc, "ross_version", ROSS_VERSION) != NULL;
-    double lo, hi, runaway;
-    api_unit_design_speeds(au, &lo, &hi, &runaway);
-    cJSON *par = cJSON_AddObjectToObject(doc, "parameters");
-    ok = ok && par && add_item(par, "min_w", null_or(api_rpm_to_rad_s(lo))) &&
-         add_item(par, "max_w", null_or(api_rpm_to_rad_s(hi))) &&
-         add_item(par, "rated_w", null_or(u->rated_speed));
-    if (runaway > 0)
-        warn(&c, "/runaway_speed_rpm", "ROSS has no runaway speed: not exported");
-    size_t nn = core_model_n_nodes(model);
-    int timo = u->theory == CORE_THEORY_TIMOSHENKO;
-    if (u->damping_mass != 0 || u->damping_stiffness != 0)
-        warn(&c, "/damping",
-             "proportional damping written as every shaft element's alpha, beta: ROSS applies it "
-             "to the shaft only, hydrorotor to the whole structure");
-    for (size_t i = 0; ok && i + 1 < nn; i++) {
-        double z0 = core_model_node_z(model, i), z1 = core_model_node_z(model, i + 1);
-        double mid = 0.5 * (z0 + z1), acc = 0;
-        const core_section *s = &u->sections[0];
-        for (size_t k = 0; k < u->n_sections; k++) {
-            s = &u->sections[k];
-            if (mid < acc + s->length)
-                break;
-            acc += s->length;
-        }
-        char key[96], tag[64], mname[64];
-        snprintf(tag, sizeof tag, "ShaftElement %zu", i);
-        snprintf(key, sizeof key, "ShaftElement_%s", tag);
-        snprintf(mname, sizeof mname, "E %.6g rho %.6g", s->E, s->rho);
-        cJSON *o = cJSON_AddObjectToObject(doc, key);
-        cJSON *mat = o ? cJSON_AddObjectToObject(o, "material") : NULL;
-        ok = mat && cJSON_AddNumberToObject(o, "L", z1 - z0) &&
-             cJSON_AddNumberToObject(o, "idl", s->inner_diameter) &&
-             cJSON_AddNumberToObject(o, "odl", s->outer_diameter) &&
-             cJSON_AddNumberToObject(o, "idr", s->inner_diameter) &&
-             cJSON_AddNumberToObject(o, "odr", s->outer_diameter) &&
-             cJSON_AddStringToObject(mat, "name", mname) &&
-             cJSON_AddNumberToObject(mat, "rho", s->rho) &&
-             cJSON_AddNumberToObject(mat, "E", s->E) && cJSON_AddNumberToObject(mat, "G_s", s->G) &&
-             cJSON_AddNumberToObject(o, "n", (double)i) &&
-             cJSON_AddNumberToObject(o, "axial_force", 0) &&
-             cJSON_AddNumberToObject(o, "torque", 0) &&
-             cJSON_AddBoolToObject(o, "shear_effects", timo) &&
-             cJSON_AddBoolToObject(o, "rotary_inertia", 1) &&
-             cJSON_AddBoolToObject(o, "gyroscopic", 1) &&
-             cJSON_AddStringToObject(o, "shear_method_calc", "cowper") &&
-             cJSON_AddStringToObject(o, "tag", tag) &&
-             cJSON_AddNumberToObject(o, "alpha", u->damping_mass) &&
-             cJSON_AddNumberToObject(o, "beta", u->damping_stiffness);
-    }
-    for (size_t b = 0; ok && b < u->n_bodies; b++) {
-        const core_rigid_body *rb = &u->bodies[b];
-        char key[96], tag[64], p[API_PTR_MAX];
-        snprintf(tag, sizeof tag, "%s", rb->name[0] ? rb->name : "Disk");
-        if (!rb->name[0])
-            snprintf(tag, sizeof tag, "Disk %zu", b);
-        snprintf(key, sizeof key, "DiskElement_%s", tag);
-        cJSON *o = cJSON_AddObjectToObject(doc, key);
-        ok = o && cJSON_AddNumberToObject(o, "n", (double)core_model_body_node(model, b)) &&
-             cJSON_AddNumberToObject(o, "m", rb->mass) &&
-             cJSON_AddNumberToObject(o, "Id", rb->jt) && cJSON_AddNumberToObject(o, "Ip", rb->jp) &&
-             cJSON_AddStringToObject(o, "tag", tag) &&
-             cJSON_AddNumberToObject(o, "scale_factor", 1);
-        snprintf(p, sizeof p, "/rigid_bodies/%zu/unbalance", b);
-        if (rb->unb_eccentricity > 0)
-            warn(&c, p, "ROSS rotors carry no unbalance: not exported");
-    }
-    for (size_t b = 0; ok && b < u->n_bearings; b++) {
-        const core_bearing *br = &u->bearings[b];
-        char key[96], tag[64], p[API_PTR_MAX];
-        snprintf(tag, sizeof tag, "%s", br->name);
-        if (!br->name[0])
-            snprintf(tag, sizeof tag, "Bearing %zu", b);
-        snprintf(key, sizeof key, "BearingElement_%s", tag);
-        snprintf(p, sizeof p, "/bearings/%zu", b);
-        if (br->geometry && !api_unit_bearing_typed(au, b)) {
-            warn(&c, p,
-                 "a bearing computed from its geometry has no fixed coefficients: not "
-                 "exported (export its bearing_coefficients result as a speed_table)");
-            continue;
-        }
-        if (br->geometry)
-            warn(&c, p, "the typed coefficients beside the geometry were exported");
-        if (br->has_support)
-            warn(&c, p, "the bearing support is not exported: the bearing acts to ground");
-        cJSON *o = cJSON_AddObjectToObject(doc, key);
-        ok = o && cJSON_AddNumberToObject(o, "n", (double)core_model_bearing_node(model, b)) &&
-             cJSON_AddNullToObject(o, "n_link");
-        for (int q = 0; ok && q < 3; q++)
-            for (int i = 0; ok && i < 2; i++)
-                for (int j = 0; ok && j < 2; j++)
-                    ok = add_item(o, coef_keys[4 * q + 2 * i + j], coef_value(br, q, i, j));
-        if (ok && br->n_table) {
-            cJSON *f = cJSON_AddArrayToObject(o, "frequency");
-            for (size_t r = 0; ok && f && r < br->n_table; r++)
-                ok = cJSON_AddItemToArray(f, cJSON_CreateNumber(br->table[r].omega));
-            ok = ok && f;
-        } else if (ok) {
-            ok = cJSON_AddNullToObject(o, "frequency") != NULL;
-        }
-        ok = ok && cJSON_AddStringToObject(o, "tag", tag) &&
-             cJSON_AddNumberToObject(o, "scale_factor", 1);
-    }
-    if (ok && u->has_generator)
-        warn(&c, "/generator",
-             "the magnetic pull has no ROSS element: not exported (the rotor's "
-             "mass is the rigid bodies')");
-    if (ok && u->has_turbine)
-        warn(&c, "/turbine", "the runner's rub model has no ROSS element: not exported");
-    if (!ok || c.oom)
-        goto oom;
-    rc = take_both(doc, ross_json, c.warn, warnings_json, rep);
-    doc = c.warn = NULL;
-    goto out;
-oom:
-    api_report_init(rep);
-    rc = api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
-out:
-    if (rc != CORE_OK) {
-        api_free(*ross_json);
-        *ross_json = NULL;
-    }
-    cJSON_Delete(c.warn);
-    cJSON_Delete(doc);
-    core_model_destroy(model);
-    api_unit_destroy(au);
-    return rc;
-}
-
-core_code api_ross_merge_warnings(char **warnings, const char *more)
-{
-    cJSON *a = cJSON_Parse(*warnings ? *warnings : "[]"), *b = cJSON_Parse(more);
-    if (!cJSON_IsArray(a) || !cJSON_IsArray(b)) {
-        cJSON_Delete(a);
-        cJSON_Delete(b);
-        return CORE_E_NOMEM;
-    }
-    while (b->child) {
-        cJSON *e = cJSON_DetachItemViaPointer(b, b->child);
-        cJSON_AddItemToArray(a, e);
-    }
-    cJSON_Delete(b);
-    char *out = NULL;
-    if (api_json_print_take(a, &out, "warnings", NULL) != CORE_OK)
-        return CORE_E_NOMEM;
-    api_free(*warnings);
-    *warnings = out;
-    return CORE_OK;
 }
