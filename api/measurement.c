@@ -334,90 +334,68 @@ static int merge_into(cJSON *dst, const cJSON *src)
     return 0;
 }
 
-core_code api_measurement_parse_csv(const char *csv,
-                                    size_t len,
-                                    const char *meta_json,
-                                    size_t meta_len,
-                                    const api_unit *unit,
-                                    api_measurement **out,
-                                    api_report *rep)
+/* The metadata: a first line '# {json}' (then the next line is the header: *ls, *le), merged
+ * with meta_json's members (those win), into *meta (and *extra, the parsed meta_json; both
+ * the caller's to free); each member it lacks of title, sample_rate_hz, channels is an error
+ * saying where it can come from. */
+static core_code read_meta(const char **p,
+                           const char *end,
+                           const char **ls,
+                           const char **le,
+                           const char *meta_json,
+                           size_t meta_len,
+                           cJSON **meta,
+                           cJSON **extra,
+                           api_report *rep)
 {
-    *out = NULL;
-    api_report_init(rep);
     core_code rc = CORE_OK;
-    cJSON *meta = NULL, *extra = NULL;
-    api_measurement *m = NULL;
-    size_t *col_of = NULL; /* CSV column -> channel index */
-    const char *p = csv, *end = csv + len, *ls = NULL, *le = NULL;
-    if (len > API_MAX_MEAS_CSV_BYTES)
-        return api_report_add(rep, API_E_TOO_LARGE, "", "the CSV is larger than %u bytes",
-                              API_MAX_MEAS_CSV_BYTES);
-    while (next_line(&p, end, &ls, &le) && blank(ls, le))
-        ;
-    if (!ls || ls >= end || blank(ls, le))
-        return api_report_add(rep, API_E_SYNTAX, "", "the CSV is empty: a header row is required");
-    if (*ls == '#') {
-        const char *j = ls + 1;
+    if (**ls == '#') {
+        const char *j = *ls + 1;
         char where[API_PTR_MAX];
-        if (api_json_find_nul(j, (size_t)(le - j), where, sizeof where)) {
-            rc = api_report_add(rep, API_E_SCHEMA, where,
-                                "must not contain U+0000 (\\u0000): it would cut the text short");
-            goto out;
+        if (api_json_find_nul(j, (size_t)(*le - j), where, sizeof where)) {
+            return api_report_add(rep, API_E_SCHEMA, where,
+                                  "must not contain U+0000 (\\u0000): it would cut the text short");
         }
-        meta = cJSON_ParseWithLengthOpts(j, (size_t)(le - j), NULL, 0);
-        if (!cJSON_IsObject(meta)) {
-            rc = api_report_add(rep, API_E_SYNTAX, "",
-                                "the first line must be '# ' followed by the metadata as a JSON "
-                                "object");
-            goto out;
+        *meta = cJSON_ParseWithLengthOpts(j, (size_t)(*le - j), NULL, 0);
+        if (!cJSON_IsObject(*meta)) {
+            return api_report_add(rep, API_E_SYNTAX, "",
+                                  "the first line must be '# ' followed by the metadata as a JSON "
+                                  "object");
         }
-        if (!next_line(&p, end, &ls, &le)) {
-            rc = api_report_add(rep, API_E_SYNTAX, "", "the CSV has no header row");
-            goto out;
-        }
+        if (!next_line(p, end, ls, le))
+            return api_report_add(rep, API_E_SYNTAX, "", "the CSV has no header row");
     } else {
-        meta = cJSON_CreateObject();
-        if (!meta) {
-            rc = api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
-            goto out;
-        }
+        *meta = cJSON_CreateObject();
+        if (!*meta)
+            return api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
     }
     if (meta_json && meta_len) {
-        extra = cJSON_ParseWithLengthOpts(meta_json, meta_len, NULL, 0);
-        if (!cJSON_IsObject(extra) || merge_into(meta, extra) != 0) {
-            rc = api_report_add(rep, API_E_SYNTAX, "", "bad metadata parameters");
-            goto out;
-        }
+        *extra = cJSON_ParseWithLengthOpts(meta_json, meta_len, NULL, 0);
+        if (!cJSON_IsObject(*extra) || merge_into(*meta, *extra) != 0)
+            return api_report_add(rep, API_E_SYNTAX, "", "bad metadata parameters");
     }
     /* a plain logger CSV carries no metadata: say where each missing member can come from */
     static const char *const needed[] = {"title", "sample_rate_hz", "channels"};
     for (size_t i = 0; i < 3; i++)
-        if (!cJSON_HasObjectItem(meta, needed[i]))
+        if (!cJSON_HasObjectItem(*meta, needed[i]))
             rc = api_json_error(rep, "", needed[i],
                                 "is required: give it in the \"meta\" JSON part of a "
                                 "multipart/form-data upload beside the CSV part \"data\"%s, or "
                                 "in a first CSV line '# {json}'",
                                 i < 2 ? " (or as a query parameter)" : "");
-    if (rc != CORE_OK)
-        goto out;
-    rc = api_meas_parse_item(meta, "", unit ? api_unit_core(unit) : NULL, 0, &m, rep);
-    if (rc != CORE_OK)
-        goto out;
+    return rc;
+}
 
-    /* header: channel names (a leading t_s / time column is allowed and ignored) */
-    size_t n_cols = 1;
-    for (const char *q = ls; q < le; q++)
-        n_cols += *q == ',';
-    if (n_cols > API_MAX_CHANNELS + 1) {
-        rc = api_report_add(rep, API_E_SCHEMA, "/channels", "more than %d columns",
-                            API_MAX_CHANNELS + 1);
-        goto out;
-    }
-    col_of = core_malloc(n_cols * sizeof *col_of);
-    if (!col_of) {
-        rc = api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
-        goto out;
-    }
+/* The header row [ls, le): col_of[c] is CSV column c's channel of m, (size_t)-2 for a leading
+ * time column, (size_t)-1 for an unknown name; unknown, repeated and missing channels are
+ * errors in rep. */
+static void map_columns(const char *ls,
+                        const char *le,
+                        size_t n_cols,
+                        const api_measurement *m,
+                        size_t *col_of,
+                        api_report *rep)
+{
     size_t found = 0;
     const char *q = ls;
     for (size_t c = 0; c < n_cols; c++) {
@@ -463,6 +441,101 @@ core_code api_measurement_parse_csv(const char *csv,
                            m->channels[k].name);
         }
     }
+}
+
+/* Data row number `row` [ls, le) into m's samples (col_of: map_columns); a cell that is not
+ * a finite number within API_MAX_SAMPLE_ABS, or a row with extra columns, is an error. */
+static void parse_row(const char *ls,
+                      const char *le,
+                      size_t n_cols,
+                      const size_t *col_of,
+                      size_t row,
+                      api_measurement *m,
+                      api_report *rep)
+{
+    const char *q = ls;
+    for (size_t c = 0; c < n_cols; c++) {
+        const char *ce = q < le ? memchr(q, ',', (size_t)(le - q)) : NULL;
+        if (!ce)
+            ce = le;
+        char num[64], *np = NULL;
+        size_t w = (size_t)(ce - q);
+        int ok = q <= le && w > 0 && w < sizeof num && (c + 1 < n_cols ? ce < le : 1);
+        double v = NAN;
+        if (ok) {
+            memcpy(num, q, w);
+            num[w] = '\0';
+            v = strtod(num, &np);
+            while (np && (*np == ' ' || *np == '\t'))
+                np++;
+            ok = np != num && np && *np == '\0' && fabs(v) <= API_MAX_SAMPLE_ABS;
+        }
+        if (col_of[c] != (size_t)-2) {
+            if (!ok) {
+                char pp[API_PTR_MAX];
+                snprintf(pp, sizeof pp, "/channels/%zu/samples/%zu", col_of[c], row);
+                api_report_add(rep, API_E_SCHEMA, pp,
+                               "data row %zu, column %zu: must be a finite number within "
+                               "+-3.4e38 (stored as float32)",
+                               row + 1, c + 1);
+            } else {
+                m->channels[col_of[c]].samples[row] = v;
+            }
+        }
+        q = ce + 1;
+    }
+    if (q <= le) {
+        char pp[API_PTR_MAX];
+        snprintf(pp, sizeof pp, "/channels/0/samples/%zu", row);
+        api_report_add(rep, API_E_SCHEMA, pp, "data row %zu has more than %zu columns", row + 1,
+                       n_cols);
+    }
+}
+
+core_code api_measurement_parse_csv(const char *csv,
+                                    size_t len,
+                                    const char *meta_json,
+                                    size_t meta_len,
+                                    const api_unit *unit,
+                                    api_measurement **out,
+                                    api_report *rep)
+{
+    *out = NULL;
+    api_report_init(rep);
+    core_code rc = CORE_OK;
+    cJSON *meta = NULL, *extra = NULL;
+    api_measurement *m = NULL;
+    size_t *col_of = NULL; /* CSV column -> channel index */
+    const char *p = csv, *end = csv + len, *ls = NULL, *le = NULL;
+    if (len > API_MAX_MEAS_CSV_BYTES)
+        return api_report_add(rep, API_E_TOO_LARGE, "", "the CSV is larger than %u bytes",
+                              API_MAX_MEAS_CSV_BYTES);
+    while (next_line(&p, end, &ls, &le) && blank(ls, le))
+        ;
+    if (!ls || ls >= end || blank(ls, le))
+        return api_report_add(rep, API_E_SYNTAX, "", "the CSV is empty: a header row is required");
+    rc = read_meta(&p, end, &ls, &le, meta_json, meta_len, &meta, &extra, rep);
+    if (rc != CORE_OK)
+        goto out;
+    rc = api_meas_parse_item(meta, "", unit ? api_unit_core(unit) : NULL, 0, &m, rep);
+    if (rc != CORE_OK)
+        goto out;
+
+    /* header: channel names (a leading t_s / time column is allowed and ignored) */
+    size_t n_cols = 1;
+    for (const char *q = ls; q < le; q++)
+        n_cols += *q == ',';
+    if (n_cols > API_MAX_CHANNELS + 1) {
+        rc = api_report_add(rep, API_E_SCHEMA, "/channels", "more than %d columns",
+                            API_MAX_CHANNELS + 1);
+        goto out;
+    }
+    col_of = core_malloc(n_cols * sizeof *col_of);
+    if (!col_of) {
+        rc = api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
+        goto out;
+    }
+    map_columns(ls, le, n_cols, m, col_of, rep);
     if (rep->n) {
         rc = rep->code;
         goto out;
@@ -494,43 +567,7 @@ core_code api_measurement_parse_csv(const char *csv,
     while (next_line(&p, end, &ls, &le) && rep->n < 8) {
         if (blank(ls, le))
             continue;
-        q = ls;
-        for (size_t c = 0; c < n_cols; c++) {
-            const char *ce = q < le ? memchr(q, ',', (size_t)(le - q)) : NULL;
-            if (!ce)
-                ce = le;
-            char num[64], *np = NULL;
-            size_t w = (size_t)(ce - q);
-            int ok = q <= le && w > 0 && w < sizeof num && (c + 1 < n_cols ? ce < le : 1);
-            double v = NAN;
-            if (ok) {
-                memcpy(num, q, w);
-                num[w] = '\0';
-                v = strtod(num, &np);
-                while (np && (*np == ' ' || *np == '\t'))
-                    np++;
-                ok = np != num && np && *np == '\0' && fabs(v) <= API_MAX_SAMPLE_ABS;
-            }
-            if (col_of[c] != (size_t)-2) {
-                if (!ok) {
-                    char pp[API_PTR_MAX];
-                    snprintf(pp, sizeof pp, "/channels/%zu/samples/%zu", col_of[c], row);
-                    api_report_add(rep, API_E_SCHEMA, pp,
-                                   "data row %zu, column %zu: must be a finite number within "
-                                   "+-3.4e38 (stored as float32)",
-                                   row + 1, c + 1);
-                } else {
-                    m->channels[col_of[c]].samples[row] = v;
-                }
-            }
-            q = ce + 1;
-        }
-        if (q <= le) {
-            char pp[API_PTR_MAX];
-            snprintf(pp, sizeof pp, "/channels/0/samples/%zu", row);
-            api_report_add(rep, API_E_SCHEMA, pp, "data row %zu has more than %zu columns", row + 1,
-                           n_cols);
-        }
+        parse_row(ls, le, n_cols, col_of, row, m, rep);
         row++;
     }
     if (rep->n) {

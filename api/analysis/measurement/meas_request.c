@@ -131,6 +131,133 @@ static size_t parse_names(const cJSON *root,
     return n;
 }
 
+/* bearing_load's members: "bandpass", "orbit_points", "orbit_revolutions" (fs: the record's
+ * sample rate, 0 when unknown). */
+static void parse_load(const cJSON *root, api_meas_request *r, double fs, api_report *rep)
+{
+    long v = 0;
+    const cJSON *bp = NULL;
+    if (api_json_get_object(root, "", "bandpass", API_OPTIONAL, &bp, rep) == API_GOT_OK) {
+        static const char *const bpm[] = {"from_hz", "to_hz"};
+        api_json_check_members(bp, "/bandpass", bpm, 2, rep);
+        api_got a = api_json_get_number(bp, "/bandpass", "from_hz", API_REQUIRED, API_POSITIVE,
+                                        &r->band_lo_hz, rep);
+        api_got b = api_json_get_number(bp, "/bandpass", "to_hz", API_REQUIRED, API_POSITIVE,
+                                        &r->band_hi_hz, rep);
+        if (a == API_GOT_OK && b == API_GOT_OK &&
+            (!(r->band_hi_hz > r->band_lo_hz) || (fs > 0 && r->band_hi_hz >= fs / 2)))
+            api_json_error(rep, "/bandpass", "to_hz",
+                           "must be above from_hz and below half the sample rate");
+    }
+    r->orbit_points = 500;
+    if (api_json_get_integer(root, "", "orbit_points", API_OPTIONAL, 16, 20000, &v, rep) ==
+        API_GOT_OK)
+        r->orbit_points = (size_t)v;
+    r->orbit_revolutions = 5;
+    api_json_get_number(root, "", "orbit_revolutions", API_OPTIONAL, API_POSITIVE,
+                        &r->orbit_revolutions, rep);
+}
+
+/* spectrum's members: "channels" (default: every channel but keyphasors, unless "bearings"
+ * names loads), "segment", "overlap", "mains_hz", "max_peaks", "max_freq_hz". */
+static void parse_spectrum(const cJSON *root, api_meas_request *r, api_report *rep)
+{
+    long v = 0;
+    r->n_channels =
+        parse_names(root, "channels", API_MAX_CHANNELS, r->channels, r->meas, NULL, rep);
+    if (r->meas && !cJSON_HasObjectItem(root, "channels") &&
+        !cJSON_HasObjectItem(root, "bearings")) {
+        for (size_t i = 0; i < r->meas->n_channels; i++)
+            if (r->meas->channels[i].kind != API_CH_KEYPHASOR)
+                snprintf(r->channels[r->n_channels++], API_MEAS_NAME, "%s",
+                         r->meas->channels[i].name);
+    }
+    size_t n = r->meas ? r->meas->n_samples : 0, seg = 8;
+    while (seg * 2 <= n && seg * 2 <= 16384)
+        seg *= 2;
+    r->seg_len = seg;
+    if (api_json_get_integer(root, "", "segment", API_OPTIONAL, 8, 1L << 20, &v, rep) ==
+        API_GOT_OK) {
+        r->seg_len = (size_t)v;
+        if (r->meas && r->seg_len > n)
+            api_json_error(rep, "", "segment", "must not exceed the record's %zu samples (got %zu)",
+                           n, r->seg_len);
+    }
+    r->overlap = r->seg_len / 2;
+    if (api_json_get_integer(root, "", "overlap", API_OPTIONAL, 0, 1L << 20, &v, rep) ==
+        API_GOT_OK) {
+        r->overlap = (size_t)v;
+        if (r->overlap >= r->seg_len)
+            api_json_error(rep, "", "overlap", "must be less than the segment length");
+    }
+    r->mains_hz = 50;
+    api_json_get_number(root, "", "mains_hz", API_OPTIONAL, API_NONNEG, &r->mains_hz, rep);
+    r->max_peaks = 10;
+    if (api_json_get_integer(root, "", "max_peaks", API_OPTIONAL, 1, 100, &v, rep) == API_GOT_OK)
+        r->max_peaks = (size_t)v;
+    api_json_get_number(root, "", "max_freq_hz", API_OPTIONAL, API_POSITIVE, &r->max_freq_hz, rep);
+    if (r->meas && r->meas->speed_rpm <= 0)
+        api_json_error(rep, "/measurement", "speed_rpm",
+                       "must be > 0 for a spectrum (peaks are labelled by running speed)");
+}
+
+/* shaft_loads' "section" (default: the unit's first shaft section). */
+static void parse_shaft(const cJSON *root, const core_unit *u, api_meas_request *r, api_report *rep)
+{
+    const cJSON *sec = NULL;
+    r->ro = u->n_sections ? u->sections[0].outer_diameter / 2 : NAN;
+    r->ri = u->n_sections ? u->sections[0].inner_diameter / 2 : NAN;
+    r->e = u->n_sections ? u->sections[0].E : NAN;
+    r->nu = u->n_sections ? u->sections[0].E / (2 * u->sections[0].G) - 1 : NAN;
+    if (api_json_get_object(root, "", "section", API_OPTIONAL, &sec, rep) == API_GOT_OK) {
+        static const char *const sm[] = {"outer_radius", "inner_radius", "E", "nu"};
+        api_json_check_members(sec, "/section", sm, 4, rep);
+        api_json_get_number(sec, "/section", "outer_radius", API_REQUIRED, API_POSITIVE, &r->ro,
+                            rep);
+        r->ri = 0;
+        api_json_get_number(sec, "/section", "inner_radius", API_OPTIONAL, API_NONNEG, &r->ri, rep);
+        api_json_get_number(sec, "/section", "E", API_REQUIRED, API_POSITIVE, &r->e, rep);
+        api_json_get_number(sec, "/section", "nu", API_REQUIRED, API_ANY, &r->nu, rep);
+        if (!(r->ri < r->ro))
+            api_json_error(rep, "/section", "inner_radius", "must be below outer_radius");
+        if (!(r->nu > -1 && r->nu < 0.5))
+            api_json_error(rep, "/section", "nu", "must be within (-1, 0.5)");
+    }
+}
+
+/* bearing_identification's members: "bearing" (required), "rows", "stride", "bins",
+ * "cond_max". */
+static void
+parse_identification(const cJSON *root, const core_unit *u, api_meas_request *r, api_report *rep)
+{
+    long v = 0;
+    const char *b = NULL;
+    if (api_json_get_string(root, "", "bearing", API_REQUIRED, API_MEAS_NAME - 1, &b, rep) ==
+        API_GOT_OK) {
+        int ok = 0;
+        for (size_t i = 0; i < u->n_bearings; i++)
+            ok |= strcmp(u->bearings[i].name, b) == 0;
+        if (!ok)
+            api_json_error(rep, "", "bearing", "the unit has no bearing called '%.60s'", b);
+        snprintf(r->bearings[0], API_MEAS_NAME, "%s", b);
+        r->n_bearings = 1;
+    }
+    r->rows = 3;
+    if (api_json_get_integer(root, "", "rows", API_OPTIONAL, 3, 100, &v, rep) == API_GOT_OK)
+        r->rows = (size_t)v;
+    r->stride = 1;
+    if (api_json_get_integer(root, "", "stride", API_OPTIONAL, 1, 1L << 24, &v, rep) == API_GOT_OK)
+        r->stride = (size_t)v;
+    r->bins = 144;
+    if (api_json_get_integer(root, "", "bins", API_OPTIONAL, 1, 3600, &v, rep) == API_GOT_OK)
+        r->bins = (size_t)v;
+    r->cond_max = 1e3;
+    api_json_get_number(root, "", "cond_max", API_OPTIONAL, API_POSITIVE, &r->cond_max, rep);
+    if (r->meas && r->meas->speed_rpm <= 0)
+        api_json_error(rep, "/measurement", "speed_rpm",
+                       "must be > 0 (rows are one revolution apart)");
+}
+
 core_code api_meas_request_parse(const cJSON *root,
                                  const api_unit *unit,
                                  const api_measurement *meas,
@@ -204,118 +331,14 @@ core_code api_meas_request_parse(const cJSON *root,
 
     if (r->type == API_MEAS_BEARING_LOAD || r->type == API_MEAS_SPECTRUM)
         r->n_bearings = parse_names(root, "bearings", 32, r->bearings, NULL, u, rep);
-    if (r->type == API_MEAS_BEARING_LOAD) {
-        const cJSON *bp = NULL;
-        if (api_json_get_object(root, "", "bandpass", API_OPTIONAL, &bp, rep) == API_GOT_OK) {
-            static const char *const bpm[] = {"from_hz", "to_hz"};
-            api_json_check_members(bp, "/bandpass", bpm, 2, rep);
-            api_got a = api_json_get_number(bp, "/bandpass", "from_hz", API_REQUIRED, API_POSITIVE,
-                                            &r->band_lo_hz, rep);
-            api_got b = api_json_get_number(bp, "/bandpass", "to_hz", API_REQUIRED, API_POSITIVE,
-                                            &r->band_hi_hz, rep);
-            if (a == API_GOT_OK && b == API_GOT_OK &&
-                (!(r->band_hi_hz > r->band_lo_hz) || (fs > 0 && r->band_hi_hz >= fs / 2)))
-                api_json_error(rep, "/bandpass", "to_hz",
-                               "must be above from_hz and below half the sample rate");
-        }
-        r->orbit_points = 500;
-        if (api_json_get_integer(root, "", "orbit_points", API_OPTIONAL, 16, 20000, &v, rep) ==
-            API_GOT_OK)
-            r->orbit_points = (size_t)v;
-        r->orbit_revolutions = 5;
-        api_json_get_number(root, "", "orbit_revolutions", API_OPTIONAL, API_POSITIVE,
-                            &r->orbit_revolutions, rep);
-    }
-    if (r->type == API_MEAS_SPECTRUM) {
-        r->n_channels =
-            parse_names(root, "channels", API_MAX_CHANNELS, r->channels, r->meas, NULL, rep);
-        if (r->meas && !cJSON_HasObjectItem(root, "channels") &&
-            !cJSON_HasObjectItem(root, "bearings")) {
-            for (size_t i = 0; i < r->meas->n_channels; i++)
-                if (r->meas->channels[i].kind != API_CH_KEYPHASOR)
-                    snprintf(r->channels[r->n_channels++], API_MEAS_NAME, "%s",
-                             r->meas->channels[i].name);
-        }
-        size_t n = r->meas ? r->meas->n_samples : 0, seg = 8;
-        while (seg * 2 <= n && seg * 2 <= 16384)
-            seg *= 2;
-        r->seg_len = seg;
-        if (api_json_get_integer(root, "", "segment", API_OPTIONAL, 8, 1L << 20, &v, rep) ==
-            API_GOT_OK) {
-            r->seg_len = (size_t)v;
-            if (r->meas && r->seg_len > n)
-                api_json_error(rep, "", "segment",
-                               "must not exceed the record's %zu samples (got %zu)", n, r->seg_len);
-        }
-        r->overlap = r->seg_len / 2;
-        if (api_json_get_integer(root, "", "overlap", API_OPTIONAL, 0, 1L << 20, &v, rep) ==
-            API_GOT_OK) {
-            r->overlap = (size_t)v;
-            if (r->overlap >= r->seg_len)
-                api_json_error(rep, "", "overlap", "must be less than the segment length");
-        }
-        r->mains_hz = 50;
-        api_json_get_number(root, "", "mains_hz", API_OPTIONAL, API_NONNEG, &r->mains_hz, rep);
-        r->max_peaks = 10;
-        if (api_json_get_integer(root, "", "max_peaks", API_OPTIONAL, 1, 100, &v, rep) ==
-            API_GOT_OK)
-            r->max_peaks = (size_t)v;
-        api_json_get_number(root, "", "max_freq_hz", API_OPTIONAL, API_POSITIVE, &r->max_freq_hz,
-                            rep);
-        if (r->meas && r->meas->speed_rpm <= 0)
-            api_json_error(rep, "/measurement", "speed_rpm",
-                           "must be > 0 for a spectrum (peaks are labelled by running speed)");
-    }
-    if (r->type == API_MEAS_SHAFT_LOADS) {
-        const cJSON *sec = NULL;
-        r->ro = u->n_sections ? u->sections[0].outer_diameter / 2 : NAN;
-        r->ri = u->n_sections ? u->sections[0].inner_diameter / 2 : NAN;
-        r->e = u->n_sections ? u->sections[0].E : NAN;
-        r->nu = u->n_sections ? u->sections[0].E / (2 * u->sections[0].G) - 1 : NAN;
-        if (api_json_get_object(root, "", "section", API_OPTIONAL, &sec, rep) == API_GOT_OK) {
-            static const char *const sm[] = {"outer_radius", "inner_radius", "E", "nu"};
-            api_json_check_members(sec, "/section", sm, 4, rep);
-            api_json_get_number(sec, "/section", "outer_radius", API_REQUIRED, API_POSITIVE, &r->ro,
-                                rep);
-            r->ri = 0;
-            api_json_get_number(sec, "/section", "inner_radius", API_OPTIONAL, API_NONNEG, &r->ri,
-                                rep);
-            api_json_get_number(sec, "/section", "E", API_REQUIRED, API_POSITIVE, &r->e, rep);
-            api_json_get_number(sec, "/section", "nu", API_REQUIRED, API_ANY, &r->nu, rep);
-            if (!(r->ri < r->ro))
-                api_json_error(rep, "/section", "inner_radius", "must be below outer_radius");
-            if (!(r->nu > -1 && r->nu < 0.5))
-                api_json_error(rep, "/section", "nu", "must be within (-1, 0.5)");
-        }
-    }
-    if (r->type == API_MEAS_BEARING_IDENTIFICATION) {
-        const char *b = NULL;
-        if (api_json_get_string(root, "", "bearing", API_REQUIRED, API_MEAS_NAME - 1, &b, rep) ==
-            API_GOT_OK) {
-            int ok = 0;
-            for (size_t i = 0; i < u->n_bearings; i++)
-                ok |= strcmp(u->bearings[i].name, b) == 0;
-            if (!ok)
-                api_json_error(rep, "", "bearing", "the unit has no bearing called '%.60s'", b);
-            snprintf(r->bearings[0], API_MEAS_NAME, "%s", b);
-            r->n_bearings = 1;
-        }
-        r->rows = 3;
-        if (api_json_get_integer(root, "", "rows", API_OPTIONAL, 3, 100, &v, rep) == API_GOT_OK)
-            r->rows = (size_t)v;
-        r->stride = 1;
-        if (api_json_get_integer(root, "", "stride", API_OPTIONAL, 1, 1L << 24, &v, rep) ==
-            API_GOT_OK)
-            r->stride = (size_t)v;
-        r->bins = 144;
-        if (api_json_get_integer(root, "", "bins", API_OPTIONAL, 1, 3600, &v, rep) == API_GOT_OK)
-            r->bins = (size_t)v;
-        r->cond_max = 1e3;
-        api_json_get_number(root, "", "cond_max", API_OPTIONAL, API_POSITIVE, &r->cond_max, rep);
-        if (r->meas && r->meas->speed_rpm <= 0)
-            api_json_error(rep, "/measurement", "speed_rpm",
-                           "must be > 0 (rows are one revolution apart)");
-    }
+    if (r->type == API_MEAS_BEARING_LOAD)
+        parse_load(root, r, fs, rep);
+    if (r->type == API_MEAS_SPECTRUM)
+        parse_spectrum(root, r, rep);
+    if (r->type == API_MEAS_SHAFT_LOADS)
+        parse_shaft(root, u, r, rep);
+    if (r->type == API_MEAS_BEARING_IDENTIFICATION)
+        parse_identification(root, u, r, rep);
 done:
     if (rep->n + rep->n_dropped != n0) {
         api_meas_request_destroy(r);
