@@ -340,6 +340,57 @@ static const char style[] =
     "figure,table{page-break-inside:avoid}}\n"
     "</style>\n";
 
+/* The requests of the report's four analyses at the rated speed and up to top (rpm): modal,
+ * campbell, ucs, unbalance_response. */
+static void sub_requests(char req[4][256], double rated, double top)
+{
+    snprintf(req[0], sizeof req[0], "{\"type\":\"modal\",\"speed_rpm\":%.17g,\"modes\":8}", rated);
+    snprintf(req[1], sizeof req[1],
+             "{\"type\":\"campbell\",\"speed_rpm\":{\"from\":0,\"to\":%.17g,\"steps\":%d},"
+             "\"modes\":8,\"orders\":[1]}",
+             top, DR_CAMPBELL_STEPS);
+    snprintf(req[2], sizeof req[2],
+             "{\"type\":\"ucs\",\"stiffness\":{\"from\":1e7,\"to\":1e11,\"steps\":61},\"modes\":4,"
+             "\"speed_rpm\":{\"from\":0,\"to\":%.17g,\"steps\":31}}",
+             top);
+    snprintf(req[3], sizeof req[3],
+             "{\"type\":\"unbalance_response\",\"speed_rpm\":{\"from\":%.17g,\"to\":%.17g,"
+             "\"steps\":%d}}",
+             top / DR_RESPONSE_STEPS, top, DR_RESPONSE_STEPS);
+}
+
+/* The document's head (title, style) and its first paragraph: the input, the speeds. */
+static void put_head(api_buf *b,
+                     const char *name,
+                     const char *source,
+                     double rated,
+                     double lo,
+                     double hi,
+                     double runaway,
+                     double top)
+{
+    api_buf_puts(b, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>"
+                    "Design report: ");
+    api_buf_xml(b, name);
+    api_buf_puts(b, "</title>\n");
+    api_buf_puts(b, style);
+    api_buf_puts(b, "</head><body>\n<h1>Rotor-dynamic design report: ");
+    api_buf_xml(b, name);
+    api_buf_puts(b, "</h1>\n<p>Input: ");
+    api_buf_xml(b, source ? source : "");
+    api_buf_printf(b,
+                   ". Written by hydrorotor (design report of issue 17). Rated speed %.4g rpm; "
+                   "operating range ",
+                   rated);
+    if (hi > 0)
+        api_buf_printf(b, "%.4g to %.4g rpm", lo, hi);
+    else
+        api_buf_puts(b, "the rated speed");
+    if (runaway > 0)
+        api_buf_printf(b, "; runaway speed %.4g rpm", runaway);
+    api_buf_printf(b, ". Analyses up to %.4g rpm.</p>\n", top);
+}
+
 core_code api_design_report(
     const char *unit_json, size_t len, const char *source, char **html, api_report *rep)
 {
@@ -365,19 +416,7 @@ core_code api_design_report(
                               "the design report needs the unit's rated speed");
     double top = runaway > 0 ? runaway : DR_TOP_FACTOR * fmax(rated, hi);
     char req[4][256];
-    snprintf(req[0], sizeof req[0], "{\"type\":\"modal\",\"speed_rpm\":%.17g,\"modes\":8}", rated);
-    snprintf(req[1], sizeof req[1],
-             "{\"type\":\"campbell\",\"speed_rpm\":{\"from\":0,\"to\":%.17g,\"steps\":%d},"
-             "\"modes\":8,\"orders\":[1]}",
-             top, DR_CAMPBELL_STEPS);
-    snprintf(req[2], sizeof req[2],
-             "{\"type\":\"ucs\",\"stiffness\":{\"from\":1e7,\"to\":1e11,\"steps\":61},\"modes\":4,"
-             "\"speed_rpm\":{\"from\":0,\"to\":%.17g,\"steps\":31}}",
-             top);
-    snprintf(req[3], sizeof req[3],
-             "{\"type\":\"unbalance_response\",\"speed_rpm\":{\"from\":%.17g,\"to\":%.17g,"
-             "\"steps\":%d}}",
-             top / DR_RESPONSE_STEPS, top, DR_RESPONSE_STEPS);
+    sub_requests(req, rated, top);
     static const char *const what[4] = {"modal", "campbell", "ucs", "unbalance_response"};
     char *res[4] = {NULL};
     for (int i = 0; i < 4; i++)
@@ -399,26 +438,7 @@ core_code api_design_report(
     }
     api_buf b;
     api_buf_init(&b, API_BUF_MAX_DOC);
-    api_buf_puts(&b, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>"
-                     "Design report: ");
-    api_buf_xml(&b, name);
-    api_buf_puts(&b, "</title>\n");
-    api_buf_puts(&b, style);
-    api_buf_puts(&b, "</head><body>\n<h1>Rotor-dynamic design report: ");
-    api_buf_xml(&b, name);
-    api_buf_puts(&b, "</h1>\n<p>Input: ");
-    api_buf_xml(&b, source ? source : "");
-    api_buf_printf(&b,
-                   ". Written by hydrorotor (design report of issue 17). Rated speed %.4g rpm; "
-                   "operating range ",
-                   rated);
-    if (hi > 0)
-        api_buf_printf(&b, "%.4g to %.4g rpm", lo, hi);
-    else
-        api_buf_puts(&b, "the rated speed");
-    if (runaway > 0)
-        api_buf_printf(&b, "; runaway speed %.4g rpm", runaway);
-    api_buf_printf(&b, ". Analyses up to %.4g rpm.</p>\n", top);
+    put_head(&b, name, source, rated, lo, hi, runaway, top);
     api_buf_printf(&b, "<h2>Unit and first mode at %.4g rpm</h2>\n", rated);
     put_svg(&b, "modal", res[0], unit_json, len, "mode-shape", 1, "m1");
     api_buf_printf(&b, "<h2>Natural frequencies at %.4g rpm</h2>\n", rated);

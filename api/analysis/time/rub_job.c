@@ -277,6 +277,36 @@ static void transient_params(const api_rub_job *job, double omega, core_transien
     p->v0 = job->v0;
 }
 
+/* A reduction job's state: the masters, per-speed storage of the full and reduced modes, and
+ * the reduction formed once here so that a singular K_ii is the request's error (422). */
+static core_code create_reduction(api_rub_job *job, api_report *rep)
+{
+    const api_request *req = job->req;
+    const api_rub_request *r = job->r;
+    size_t ns = req->n_speeds;
+    core_err e;
+    core_err_clear(&e);
+    core_code rc = make_masters(job, "", rep);
+    if (rc != CORE_OK)
+        return rc;
+    /* the reduced system has n_master / 2 conjugate pairs at most */
+    job->cap = req->n_modes;
+    job->n_full = core_calloc(ns, sizeof *job->n_full);
+    job->n_red = core_calloc(ns, sizeof *job->n_red);
+    job->full = core_calloc(ns * job->cap, sizeof *job->full);
+    job->red = core_calloc(ns * job->cap, sizeof *job->red);
+    job->red_done = core_calloc(ns, 1);
+    if (!job->n_full || !job->n_red || !job->full || !job->red || !job->red_done)
+        return nomem(rep);
+    /* the reduction must exist: form it once here so that a singular K_ii is a 422 */
+    core_reduce *rd = NULL;
+    rc = compute_reduction(job->an_model, job->mask, &r->red, req->omegas[0], &rd, &e);
+    core_reduce_destroy(rd);
+    if (rc != CORE_OK)
+        return report_core(rep, &e, rc == CORE_E_NOMEM ? "" : "/masters");
+    return CORE_OK;
+}
+
 core_code api_rub_job_create(const core_model *model,
                              const core_model *an_model,
                              const api_unit *unit,
@@ -305,28 +335,9 @@ core_code api_rub_job_create(const core_model *model,
         goto fail;
     }
     if (req->type == API_ANALYSIS_REDUCTION) {
-        rc = make_masters(job, "", rep);
+        rc = create_reduction(job, rep);
         if (rc != CORE_OK)
             goto fail;
-        /* the reduced system has n_master / 2 conjugate pairs at most */
-        job->cap = req->n_modes;
-        job->n_full = core_calloc(ns, sizeof *job->n_full);
-        job->n_red = core_calloc(ns, sizeof *job->n_red);
-        job->full = core_calloc(ns * job->cap, sizeof *job->full);
-        job->red = core_calloc(ns * job->cap, sizeof *job->red);
-        job->red_done = core_calloc(ns, 1);
-        if (!job->n_full || !job->n_red || !job->full || !job->red || !job->red_done) {
-            rc = nomem(rep);
-            goto fail;
-        }
-        /* the reduction must exist: form it once here so that a singular K_ii is a 422 */
-        core_reduce *rd = NULL;
-        rc = compute_reduction(job->an_model, job->mask, &r->red, req->omegas[0], &rd, &e);
-        core_reduce_destroy(rd);
-        if (rc != CORE_OK) {
-            rc = report_core(rep, &e, rc == CORE_E_NOMEM ? "" : "/masters");
-            goto fail;
-        }
         *out = job;
         return CORE_OK;
     }
