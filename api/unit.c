@@ -13,6 +13,7 @@
 #include "api/bearing_int.h"
 #include "api/json_check.h"
 #include "api/units.h"
+#include "core/fe.h"
 #include "core/mem.h"
 
 /* ---- small helpers ------------------------------------------------------------------ */
@@ -493,4 +494,21 @@ core_code api_unit_set_bearing_table(api_unit *unit, size_t b, core_bearing_coef
 int api_unit_bearing_typed(const api_unit *unit, size_t b)
 {
     return unit && b < unit->u.n_bearings && unit->typed[b];
+}
+
+size_t api_unit_component_node(const api_unit *unit, const core_model *model, const char *name)
+{
+    const core_unit *u = &unit->u;
+    size_t node = (size_t)-1;
+    for (size_t i = 0; i < u->n_bodies && node == (size_t)-1; i++)
+        if (strcmp(u->bodies[i].name, name) == 0)
+            node = core_model_body_node(model, i);
+    for (size_t i = 0; i < u->n_bearings && node == (size_t)-1; i++)
+        if (strcmp(u->bearings[i].name, name) == 0)
+            node = core_model_bearing_node(model, i);
+    if (node == (size_t)-1 && u->has_generator && strcmp(name, "generator") == 0)
+        node = core_model_generator_node(model);
+    if (node == (size_t)-1 && u->has_turbine && strcmp(name, "turbine") == 0)
+        node = core_model_turbine_node(model);
+    return node;
 }

@@ -37,4 +37,10 @@ void api_unit_design_speeds(const api_unit *unit,
 /* The unit's name ("" when none). */
 const char *api_unit_name(const api_unit *unit);
 
+/* The node in model (of unit) of the component called name — a rigid body, then a bearing, by
+ * name, then "generator" or "turbine" — or (size_t)-1 when there is none. */
+struct core_model; /* core/fe.h (not included here: its <complex.h> would come with every unit) */
+size_t
+api_unit_component_node(const api_unit *unit, const struct core_model *model, const char *name);
+
 #endif

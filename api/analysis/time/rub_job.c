@@ -225,16 +225,7 @@ static core_code resolve_points(api_rub_job *job, api_report *rep)
                 continue;
             }
         } else {
-            for (size_t i = 0; i < u->n_bodies && node == (size_t)-1; i++)
-                if (strcmp(u->bodies[i].name, pt->label) == 0)
-                    node = core_model_body_node(job->model, i);
-            for (size_t i = 0; i < u->n_bearings && node == (size_t)-1; i++)
-                if (strcmp(u->bearings[i].name, pt->label) == 0)
-                    node = core_model_bearing_node(job->model, i);
-            if (node == (size_t)-1 && u->has_generator && strcmp(pt->label, "generator") == 0)
-                node = core_model_generator_node(job->model);
-            if (node == (size_t)-1 && u->has_turbine && strcmp(pt->label, "turbine") == 0)
-                node = core_model_turbine_node(job->model);
+            node = api_unit_component_node(job->unit, job->model, pt->label);
             if (node == (size_t)-1) {
                 api_report_add(rep, CORE_E_INVALID, ptr, "unknown component '%.60s'", pt->label);
                 continue;
