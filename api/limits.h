@@ -48,8 +48,8 @@
  * /speed_rpm): 101 speeds x 12 modes x 8448 DOFs is 164 MiB. */
 #define API_MAX_CAMPBELL_BYTES (512u * 1024u * 1024u)
 
-/* Shaft sections: a ROSS rotor (api/ross.c) has one section per element, often 50 to 100, and
- * a tapered element becomes four; the mesh stays within API_MAX_NODES whatever this is (every
+/* Shaft sections: a ROSS rotor (api/ross_import.c) has one section per element, often 50 to 100,
+ * and a tapered element becomes four; the mesh stays within API_MAX_NODES whatever this is (every
  * section is at least one element of API_MAX_ELEMENTS). core_section is 56 B: 10.5 KiB. */
 #define API_MAX_SECTIONS 192
 #define API_MAX_BODIES   32 /* rigid bodies; core_rigid_body is ~110 B: 3.5 KiB */

@@ -126,7 +126,7 @@ paths:
         stored as given.
 
         With `?from=ross` the body is a ROSS rotor file (the JSON of ROSS's `Rotor.save()`):
-        it is converted (api/ross.c: shaft elements to sections, a tapered element to four
+        it is converted (api/ross_import.c: shaft elements to sections, a tapered element to four
         uniform sections of equal mass, disks to rigid bodies, bearings and seals to bearings,
         coefficients at several speeds to a speed_table; node 0 is the top, z = ROSS's axial
         position) and stored as a unit; the reply's `warnings` also lists every ROSS element

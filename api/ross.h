@@ -1,5 +1,5 @@
 /* api/ross.h — rotor files of ROSS (github.com/petrobras/ross, Rotor.save() as .json) to and
- * from hydrorotor units (issue 17; api/ross.c says how every element and field maps).
+ * from hydrorotor units (issue 17; api/ross_import.c says how every element and field maps).
  *
  * Axis: ROSS numbers the nodes from 0 along the rotor axis, node n at the sum of the lengths
  * of shaft elements 0 .. n-1; hydrorotor's z runs down from the top end of the shaft (MODEL

@@ -1,5 +1,5 @@
 /* tests/api/test_bearing_source.c — typed coefficients beside a geometry and a request's
- * "bearings": "computed" | "typed" switch (issue 6, api/job_bearing.c, api/unit.c).
+ * "bearings": "computed" | "typed" switch (issue 6, api/job_bearing.c, api/unit_components.c).
  *
  * References: examples/kaplan_45mw.json holds paper F's typed k, c; the same values stand
  * beside the geometries of examples/kaplan_45mw_computed_bearings.json, so a "typed" run of

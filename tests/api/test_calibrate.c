@@ -1,5 +1,6 @@
 /* tests/api/test_calibrate.c — model_comparison and calibrate
- * (api/analysis/calibration/calib_job.c) on synthetic bracket records (api/synth.c).
+ * (api/analysis/calibration/calibrate.c, model_comparison.c) on synthetic bracket records
+ * (api/synth.c).
  *
  * Independent references: the static bearing loads of a shaft on two bearings under one
  * lateral force follow from statics alone (lever rule: R2 = F (zt - z1) / (z2 - z1),

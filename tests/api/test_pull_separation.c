@@ -1,8 +1,9 @@
 /* tests/api/test_pull_separation.c — pull_separation (paper A Fig 5;
- * api/analysis/calibration/calib_job.c): records of one unit at several excitation levels E, made
- * (api/synth.c) with a 1x load amplitude q(E) = a + b E^2 in a fixed direction (a mechanical, b E^2
- * magnetic: the pull grows with the square of the flux, proportional to the excitation), must give
- * a and b back; the regression itself is checked against the closed-form least-squares line. */
+ * api/analysis/calibration/pull_separation.c): records of one unit at several excitation levels E,
+ * made (api/synth.c) with a 1x load amplitude q(E) = a + b E^2 in a fixed direction (a mechanical,
+ * b E^2 magnetic: the pull grows with the square of the flux, proportional to the excitation), must
+ * give a and b back; the regression itself is checked against the closed-form least-squares line.
+ */
 #include <complex.h>
 #include <math.h>
 #include <stdio.h>

@@ -1,9 +1,10 @@
-/* tests/api/test_ross.c — ROSS rotor import / export (api/ross.c) on a rotor written by hand in
- * the layout of ROSS's Rotor.save() (tests/data/ross/two_disks_tapered.json): six shaft
- * elements of 0.25 m (steel, od 0.3 m; element 2 tapers od 0.3 -> 0.4 m, id 0.05 -> 0.1 m;
- * elements 3-5 od 0.4, id 0.1 m), Disk 0 (30 kg, Id 0.2, Ip 0.35) at node 2, Disk 1 (50 kg,
- * Id 0.4, Ip 0.7) at node 5, Bearing 0 (k 1e5 N/m) at node 0, Bearing 1 (the same, given at
- * two rotor speeds) at node 6, a zero seal at node 3 and a PointMass (not mapped).
+/* tests/api/test_ross.c — ROSS rotor import / export (api/ross_import.c, api/ross_export.c) on a
+ * rotor written by hand in the layout of ROSS's Rotor.save()
+ * (tests/data/ross/two_disks_tapered.json): six shaft elements of 0.25 m (steel, od 0.3 m; element
+ * 2 tapers od 0.3 -> 0.4 m, id 0.05 -> 0.1 m; elements 3-5 od 0.4, id 0.1 m), Disk 0 (30 kg, Id
+ * 0.2, Ip 0.35) at node 2, Disk 1 (50 kg, Id 0.4, Ip 0.7) at node 5, Bearing 0 (k 1e5 N/m) at node
+ * 0, Bearing 1 (the same, given at two rotor speeds) at node 6, a zero seal at node 3 and a
+ * PointMass (not mapped).
  *
  * Checked independently: positions (node n at 0.25 n m), the shaft's mass against the exact
  * volume of the frustum and the cylinders, and — with the shaft made massless — the two
