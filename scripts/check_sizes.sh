@@ -42,4 +42,5 @@ for f in $(find api -name '*.[ch]' | LC_ALL=C sort); do
     }
     END { exit bad }' "$f" || fail=1
 done
+[ "$fail" -eq 0 ] && echo "check-sizes: ok"
 exit $fail
