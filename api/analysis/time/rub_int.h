@@ -84,48 +84,65 @@ typedef struct api_rub_request {
     int integrator;       /* core_ode_method: "integrator" "dop853" (default) / "dopri5" */
 } api_rub_request;
 
-/* Parse the members of a reduction / transient / bifurcation request (root, an object whose
- * "type" was read) into req->rub (new; api_request_destroy frees it via
- * api_rub_request_destroy). speed_rpm and modes are parsed by api/request.c. Errors go to rep
- * with JSON Pointers. Returns 0, or -1 when out of memory. */
-int api_rub_request_parse(const cJSON *root,
-                          const api_unit *unit,
-                          api_request *req,
-                          api_report *rep);
+/* Parse the members of a reduction, a transient or a bifurcation request (root, an object
+ * whose "type" was read; the rows' request-shape parse) into req->rub (new; api_request_destroy
+ * frees it via api_rub_request_destroy). speed_rpm and modes are parsed by api/request.c. Errors go
+ * to rep with JSON Pointers. Returns 0, or -1 when out of memory. */
+int api_reduction_request_parse(const cJSON *root,
+                                const api_unit *unit,
+                                api_request *req,
+                                api_report *rep);
+int api_transient_request_parse(const cJSON *root,
+                                const api_unit *unit,
+                                api_request *req,
+                                api_report *rep);
+int api_bifurcation_request_parse(const cJSON *root,
+                                  const api_unit *unit,
+                                  api_request *req,
+                                  api_report *rep);
 void api_rub_request_destroy(struct api_rub_request *r); /* NULL is fine */
 
 typedef struct api_rub_job api_rub_job;
 
-/* The analysis part of an api_job of one of the three types. model: the unit's model (the
- * transient integrates the nonlinear pull itself); an_model: the model linear analyses use
- * (the linearization about the stationary point with a nonlinear pull, else model). Both and
- * unit, req are borrowed and must outlive the job. Errors (node indices off the mesh,
- * reduction failures, a bifurcation without a turbine) go to rep with pointers into the
- * request. CORE_OK: *out is new. */
-core_code api_rub_job_create(const core_model *model,
-                             const core_model *an_model,
-                             const api_unit *unit,
-                             const api_request *req,
-                             api_rub_job **out,
-                             api_report *rep);
+/* Each analysis' own operations over the one job struct (api/analysis/time/rub_job.c), which
+ * api/analysis/time/time.c hands to its rows.
+ * create: env's model (the unit's: the transient integrates the nonlinear pull itself) and
+ * an_model (what linear analyses use), unit and request are borrowed and must outlive the job.
+ * Errors (node indices off the mesh, reduction failures, a bifurcation without a turbine) go
+ * to rep with pointers into the request. CORE_OK: *out is new.
+ * max_chunks: the reduction two speeds per chunk at least, the bifurcation
+ * min(max_chunks, n_speeds / API_RUB_SEGMENT_MIN) with parallel_segments, else 1; the transient
+ * is one chunk. run: chunk k of n_chunks (contiguous speed ranges [k n / N, (k + 1) n / N));
+ * progress gets the chunk's fraction done, nonzero cancels with CORE_E_CANCELLED. finish: after
+ * every chunk, the result tree (api/analysis/time/rub_result.c shapes). */
+struct api_job_env;
+core_code api_reduction_create(const struct api_job_env *env, api_rub_job **out, api_report *rep);
+core_code api_transient_create(const struct api_job_env *env, api_rub_job **out, api_report *rep);
+core_code api_bifurcation_create(const struct api_job_env *env, api_rub_job **out, api_report *rep);
 void api_rub_job_destroy(api_rub_job *job); /* NULL is fine */
-
-/* Chunks worth running: reduction as any sweep (two speeds per chunk at least); transient 1;
- * bifurcation min(max_chunks, n_speeds / API_RUB_SEGMENT_MIN) with parallel_segments, else 1. */
-size_t api_rub_max_chunks(const api_rub_job *job, size_t max_chunks);
-
-/* Chunk k of n_chunks (contiguous speed ranges [k n / N, (k + 1) n / N)). progress gets the
- * chunk's fraction done; nonzero cancels with CORE_E_CANCELLED. */
-core_code api_rub_run_chunk(api_rub_job *job,
+size_t api_reduction_max_chunks(const api_rub_job *job, size_t max_chunks);
+size_t api_bifurcation_max_chunks(const api_rub_job *job, size_t max_chunks);
+core_code api_reduction_run(api_rub_job *job,
                             size_t k,
                             size_t n_chunks,
                             core_progress_fn progress,
                             void *ctx,
                             core_err *err);
-
-/* After every chunk: the result JSON (api/analysis/time/rub_result.c shapes), caller frees with
- * api_free. */
-core_code api_rub_finish(api_rub_job *job, cJSON **out, core_err *err);
+core_code api_transient_run(api_rub_job *job,
+                            size_t k,
+                            size_t n_chunks,
+                            core_progress_fn progress,
+                            void *ctx,
+                            core_err *err);
+core_code api_bifurcation_run(api_rub_job *job,
+                              size_t k,
+                              size_t n_chunks,
+                              core_progress_fn progress,
+                              void *ctx,
+                              core_err *err);
+core_code api_reduction_finish(api_rub_job *job, cJSON **out, core_err *err);
+core_code api_transient_finish(api_rub_job *job, cJSON **out, core_err *err);
+core_code api_bifurcation_finish(api_rub_job *job, cJSON **out, core_err *err);
 
 /* ---- result documents (api/analysis/time/rub_result.c)
  * --------------------------------------------- */

@@ -23,6 +23,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "api/analysis.h"
 #include "api/analysis/time/rub_int.h"
 #include "api/json_check.h"
 #include "api/result.h"
@@ -283,141 +284,166 @@ static core_code create_reduction(api_rub_job *job, api_report *rep)
     return CORE_OK;
 }
 
-core_code api_rub_job_create(const core_model *model,
-                             const core_model *an_model,
-                             const api_unit *unit,
-                             const api_request *req,
-                             api_rub_job **out,
-                             api_report *rep)
+/* A job of the request with its model, before the analysis' own set-up. */
+static api_rub_job *job_new(const api_job_env *env, api_report *rep)
 {
-    *out = NULL;
-    core_err e;
-    core_err_clear(&e);
-    core_code rc = CORE_OK;
     api_rub_job *job = core_calloc(1, sizeof *job);
-    if (!job)
-        return nomem(rep);
-    job->model = model;
-    job->an_model = an_model ? an_model : model;
-    job->unit = unit;
-    job->req = req;
-    job->r = req->rub;
-    job->n_dof = core_model_n_dof(model);
+    if (!job) {
+        nomem(rep);
+        return NULL;
+    }
+    job->model = env->model;
+    job->an_model = env->an_model ? env->an_model : env->model;
+    job->unit = env->unit;
+    job->req = env->req;
+    job->r = env->req->rub;
+    job->n_dof = core_model_n_dof(env->model);
+    if (!job->r) {
+        api_report_add(rep, CORE_E_INTERNAL, "", "the request was not parsed");
+        api_rub_job_destroy(job);
+        return NULL;
+    }
+    return job;
+}
+
+/* What transient and bifurcation share before their own points: the initial state. */
+static core_code initial_state(api_rub_job *job, api_report *rep)
+{
     const api_rub_request *r = job->r;
-    const core_unit *u = api_unit_core(unit);
-    size_t ns = req->n_speeds;
-    if (!r) {
-        rc = api_report_add(rep, CORE_E_INTERNAL, "", "the request was not parsed");
-        goto fail;
-    }
-    if (req->type == API_ANALYSIS_REDUCTION) {
-        rc = create_reduction(job, rep);
-        if (rc != CORE_OK)
-            goto fail;
-        *out = job;
-        return CORE_OK;
-    }
-    /* transient, bifurcation */
-    if (r->initial == CORE_TRANSIENT_GIVEN && r->n_dof_given != job->n_dof) {
-        rc = api_report_add(rep, CORE_E_INVALID, "/initial/q",
-                            "must have one entry per DOF of the model (%zu = 4 x %zu nodes; got "
-                            "%zu)",
-                            job->n_dof, core_model_n_nodes(model), r->n_dof_given);
-        goto fail;
-    }
+    if (r->initial == CORE_TRANSIENT_GIVEN && r->n_dof_given != job->n_dof)
+        return api_report_add(rep, CORE_E_INVALID, "/initial/q",
+                              "must have one entry per DOF of the model (%zu = 4 x %zu nodes; "
+                              "got %zu)",
+                              job->n_dof, core_model_n_nodes(job->model), r->n_dof_given);
     job->q0 = core_calloc(job->n_dof, sizeof *job->q0);
     job->v0 = core_calloc(job->n_dof, sizeof *job->v0);
-    if (!job->q0 || !job->v0) {
-        rc = nomem(rep);
-        goto fail;
-    }
+    if (!job->q0 || !job->v0)
+        return nomem(rep);
     if (r->initial == CORE_TRANSIENT_GIVEN) {
         memcpy(job->q0, r->q0, job->n_dof * sizeof *job->q0);
         if (r->v0)
             memcpy(job->v0, r->v0, job->n_dof * sizeof *job->v0);
     }
-    if (req->type == API_ANALYSIS_BIFURCATION) {
-        if (!u->has_turbine) {
-            rc = api_report_add(rep, CORE_E_INVALID, "/type",
-                                "a bifurcation analysis needs a turbine: its Poincare points "
-                                "are the turbine node's, normalised by the clearance");
-            goto fail;
-        }
-        job->turbine_node = core_model_turbine_node(model);
-        job->clearance = u->turbine.clearance;
-        add_pt(job, "turbine", job->turbine_node, 0);
-        job->speeds = core_calloc(ns, sizeof *job->speeds);
-        job->seg_start = core_calloc(ns, 1);
-        if (!job->speeds || !job->seg_start) {
-            rc = nomem(rep);
-            goto fail;
-        }
-    } else {
-        rc = resolve_points(job, rep);
-        if (rc != CORE_OK)
-            goto fail;
-    }
+    return CORE_OK;
+}
+
+/* What they share after: the output DOFs, the reduction of "model": "reduced", and the
+ * simulation itself with parameters p (setup errors are the request's, 422). */
+static core_code simulation(api_rub_job *job, core_transient_params *p, api_report *rep)
+{
+    const api_rub_request *r = job->r;
+    core_err e;
+    core_err_clear(&e);
     for (size_t i = 0; i < job->n_pts; i++) {
         job->out_dofs[2 * i] = core_dof(job->pts[i].node, CORE_DOF_X);
         job->out_dofs[2 * i + 1] = core_dof(job->pts[i].node, CORE_DOF_Y);
     }
+    core_code rc;
     if (r->reduced) {
         rc = make_masters(job, "/reduction", rep);
         if (rc != CORE_OK)
-            goto fail;
-        rc = compute_reduction(model, job->mask, &r->red, req->omegas[0], &job->rd, &e);
-        if (rc != CORE_OK) {
-            rc = report_core(rep, &e, rc == CORE_E_NOMEM ? "" : "/reduction");
-            goto fail;
-        }
+            return rc;
+        rc = compute_reduction(job->model, job->mask, &r->red, job->req->omegas[0], &job->rd, &e);
+        if (rc != CORE_OK)
+            return report_core(rep, &e, rc == CORE_E_NOMEM ? "" : "/reduction");
     }
-    /* The simulation itself: setup errors are the request's (422). For a bifurcation this one
-     * serves chunk 0 (other chunks make their own). */
-    core_transient_params p;
-    transient_params(job, req->omegas[0], &p);
-    if (req->type == API_ANALYSIS_TRANSIENT) {
-        p.omega_end = api_rpm_to_rad_s(r->speed_end_rpm);
-        p.revolutions = r->revolutions;
-        p.initial = (core_transient_initial)r->initial;
-        p.summary_revolutions = r->summary_revolutions;
-        p.series_revolutions =
-            r->series_revolutions > 0 ? r->series_revolutions : (double)r->summary_revolutions;
-        p.n_samples = r->output_points;
-    } else {
-        p.revolutions = r->transient_revolutions + (double)r->sections;
-        p.initial = CORE_TRANSIENT_GIVEN;
-        p.summary_revolutions = r->sections;
-    }
-    rc = core_transient_create(model, job->rd, &p, &job->tr, &e);
+    rc = core_transient_create(job->model, job->rd, p, &job->tr, &e);
+    if (rc != CORE_OK)
+        return report_core(rep, &e, rc == CORE_E_NOMEM ? "" : transient_pointer(&e));
+    return CORE_OK;
+}
+
+/* The job, or NULL with *rc and rep when setup (rc_setup) failed. */
+static core_code done(api_rub_job *job, core_code rc, api_rub_job **out)
+{
     if (rc != CORE_OK) {
-        rc = report_core(rep, &e, rc == CORE_E_NOMEM ? "" : transient_pointer(&e));
-        goto fail;
+        api_rub_job_destroy(job);
+        return rc;
     }
     *out = job;
     return CORE_OK;
-fail:
-    api_rub_job_destroy(job);
-    return rc != CORE_OK ? rc : CORE_E_INTERNAL;
 }
 
-size_t api_rub_max_chunks(const api_rub_job *job, size_t max_chunks)
+core_code api_reduction_create(const api_job_env *env, api_rub_job **out, api_report *rep)
 {
-    if (!job || max_chunks == 0)
-        return 1;
-    size_t n = 1;
-    switch (job->req->type) {
-    case API_ANALYSIS_REDUCTION:
-        n = job->req->n_speeds / 2;
-        break;
-    case API_ANALYSIS_BIFURCATION:
-        n = job->r->parallel_segments ? job->req->n_speeds / API_RUB_SEGMENT_MIN : 1;
-        break;
-    default:
-        n = 1;
-    }
-    if (n < 1)
-        n = 1;
+    *out = NULL;
+    api_rub_job *job = job_new(env, rep);
+    return job ? done(job, create_reduction(job, rep), out) : rep->code;
+}
+
+core_code api_transient_create(const api_job_env *env, api_rub_job **out, api_report *rep)
+{
+    *out = NULL;
+    api_rub_job *job = job_new(env, rep);
+    if (!job)
+        return rep->code;
+    core_code rc = initial_state(job, rep);
+    if (rc == CORE_OK)
+        rc = resolve_points(job, rep);
+    if (rc != CORE_OK)
+        return done(job, rc, out);
+    const api_rub_request *r = job->r;
+    core_transient_params p;
+    transient_params(job, job->req->omegas[0], &p);
+    p.omega_end = api_rpm_to_rad_s(r->speed_end_rpm);
+    p.revolutions = r->revolutions;
+    p.initial = (core_transient_initial)r->initial;
+    p.summary_revolutions = r->summary_revolutions;
+    p.series_revolutions =
+        r->series_revolutions > 0 ? r->series_revolutions : (double)r->summary_revolutions;
+    p.n_samples = r->output_points;
+    return done(job, simulation(job, &p, rep), out);
+}
+
+core_code api_bifurcation_create(const api_job_env *env, api_rub_job **out, api_report *rep)
+{
+    *out = NULL;
+    api_rub_job *job = job_new(env, rep);
+    if (!job)
+        return rep->code;
+    core_code rc = initial_state(job, rep);
+    if (rc != CORE_OK)
+        return done(job, rc, out);
+    const core_unit *u = api_unit_core(job->unit);
+    if (!u->has_turbine)
+        return done(job,
+                    api_report_add(rep, CORE_E_INVALID, "/type",
+                                   "a bifurcation analysis needs a turbine: its Poincare points "
+                                   "are the turbine node's, normalised by the clearance"),
+                    out);
+    job->turbine_node = core_model_turbine_node(job->model);
+    job->clearance = u->turbine.clearance;
+    add_pt(job, "turbine", job->turbine_node, 0);
+    size_t ns = job->req->n_speeds;
+    job->speeds = core_calloc(ns, sizeof *job->speeds);
+    job->seg_start = core_calloc(ns, 1);
+    if (!job->speeds || !job->seg_start)
+        return done(job, nomem(rep), out);
+    /* this simulation serves chunk 0 (other chunks make their own) */
+    const api_rub_request *r = job->r;
+    core_transient_params p;
+    transient_params(job, job->req->omegas[0], &p);
+    p.revolutions = r->transient_revolutions + (double)r->sections;
+    p.initial = CORE_TRANSIENT_GIVEN;
+    p.summary_revolutions = r->sections;
+    return done(job, simulation(job, &p, rep), out);
+}
+
+static size_t at_most(size_t n, size_t max_chunks)
+{
+    n = n < 1 ? 1 : n;
     return n < max_chunks ? n : max_chunks;
+}
+
+size_t api_reduction_max_chunks(const api_rub_job *job, size_t max_chunks)
+{
+    return at_most(job->req->n_speeds / 2, max_chunks);
+}
+
+size_t api_bifurcation_max_chunks(const api_rub_job *job, size_t max_chunks)
+{
+    return at_most(job->r->parallel_segments ? job->req->n_speeds / API_RUB_SEGMENT_MIN : 1,
+                   max_chunks);
 }
 
 static core_code cancelled(core_err *err)
@@ -672,39 +698,55 @@ done:
     return rc;
 }
 
-core_code api_rub_run_chunk(api_rub_job *job,
+/* Chunk k's speeds [*i0, *i1) of n_chunks: the one split formula (api/analysis.h). */
+static void speed_range(const api_rub_job *job, size_t k, size_t n_chunks, size_t *i0, size_t *i1)
+{
+    size_t ns = job->req->n_speeds;
+    *i0 = k * ns / n_chunks;
+    *i1 = (k + 1) * ns / n_chunks;
+}
+
+core_code api_reduction_run(api_rub_job *job,
                             size_t k,
                             size_t n_chunks,
                             core_progress_fn progress,
                             void *ctx,
                             core_err *err)
 {
-    if (!job || n_chunks == 0 || k >= n_chunks)
-        return core_err_set(err, CORE_E_INVALID, "api_job_run_chunk",
-                            "chunk %zu of %zu does not exist", k, n_chunks);
-    size_t ns = job->req->n_speeds;
-    size_t i0 = k * ns / n_chunks, i1 = (k + 1) * ns / n_chunks;
-    switch (job->req->type) {
-    case API_ANALYSIS_REDUCTION:
-        if (i0 >= i1)
-            return CORE_OK;
-        return run_reduction(job, i0, i1, progress, ctx, err);
-    case API_ANALYSIS_TRANSIENT: {
-        if (k != 0)
-            return CORE_OK;
-        if (progress && progress(ctx, 0.0))
-            return cancelled(err);
-        core_code rc = core_transient_run(job->tr, progress, ctx, err);
-        if (rc != CORE_OK)
-            return rc;
-        job->tr_done = 1;
+    size_t i0, i1;
+    speed_range(job, k, n_chunks, &i0, &i1);
+    return i0 < i1 ? run_reduction(job, i0, i1, progress, ctx, err) : CORE_OK;
+}
+
+core_code api_transient_run(api_rub_job *job,
+                            size_t k,
+                            size_t n_chunks,
+                            core_progress_fn progress,
+                            void *ctx,
+                            core_err *err)
+{
+    (void)n_chunks;
+    if (k != 0) /* one run: chunk 0 does it */
         return CORE_OK;
-    }
-    case API_ANALYSIS_BIFURCATION:
-        return run_bifurcation(job, k, i0, i1, progress, ctx, err);
-    default:
-        return core_err_set(err, CORE_E_INTERNAL, "api_job_run_chunk", "not a rub analysis");
-    }
+    if (progress && progress(ctx, 0.0))
+        return cancelled(err);
+    core_code rc = core_transient_run(job->tr, progress, ctx, err);
+    if (rc != CORE_OK)
+        return rc;
+    job->tr_done = 1;
+    return CORE_OK;
+}
+
+core_code api_bifurcation_run(api_rub_job *job,
+                              size_t k,
+                              size_t n_chunks,
+                              core_progress_fn progress,
+                              void *ctx,
+                              core_err *err)
+{
+    size_t i0, i1;
+    speed_range(job, k, n_chunks, &i0, &i1);
+    return run_bifurcation(job, k, i0, i1, progress, ctx, err);
 }
 
 static const char *initial_name(int initial)
@@ -714,63 +756,67 @@ static const char *initial_name(int initial)
                                              : "rest";
 }
 
-core_code api_rub_finish(api_rub_job *job, cJSON **out, core_err *err)
+core_code api_reduction_finish(api_rub_job *job, cJSON **out, core_err *err)
 {
     const api_request *req = job->req;
     const api_rub_request *r = job->r;
-    switch (req->type) {
-    case API_ANALYSIS_REDUCTION: {
-        for (size_t i = 0; i < req->n_speeds; i++)
-            if (!job->red_done[i])
-                return core_err_set(err, CORE_E_INTERNAL, "api_job_finish",
-                                    "speed %zu of the reduction has not run", i);
-        api_rub_reduction_out o = {job->model,
-                                   req->n_speeds,
-                                   req->speeds_rpm,
-                                   req->n_modes,
-                                   job->cap,
-                                   job->n_full,
-                                   job->n_red,
-                                   job->full,
-                                   job->red,
-                                   r->red.method == CORE_REDUCE_GUYAN ? "guyan"
-                                   : r->red.iterated                  ? "iterated_irs"
-                                                                      : "irs",
-                                   r->red.method == CORE_REDUCE_GUYAN ? 0 : r->red.iterations,
-                                   job->n_master,
-                                   job->master};
-        return api_rub_result_reduction(&o, out, err);
-    }
-    case API_ANALYSIS_TRANSIENT: {
-        if (!job->tr_done)
+
+    for (size_t i = 0; i < req->n_speeds; i++)
+        if (!job->red_done[i])
             return core_err_set(err, CORE_E_INTERNAL, "api_job_finish",
-                                "the transient has not run");
-        api_rub_transient_out o = {job->model,
-                                   req->speeds_rpm[0],
-                                   r->speed_end_rpm,
-                                   initial_name(r->initial),
-                                   r->reduced,
-                                   job->n_pts,
-                                   job->pts,
-                                   core_transient_result_get(job->tr),
-                                   r->revolutions,
-                                   r->summary_revolutions,
-                                   r->series_revolutions > 0 ? r->series_revolutions
-                                                             : (double)r->summary_revolutions};
-        return api_rub_result_transient(&o, out, err);
-    }
-    case API_ANALYSIS_BIFURCATION: {
-        for (size_t i = 0; i < req->n_speeds; i++)
-            if (!job->speeds[i].done)
-                return core_err_set(err, CORE_E_INTERNAL, "api_job_finish",
-                                    "speed %zu of the bifurcation has not run", i);
-        api_rub_bifurcation_out o = {
-            job->model,     req->n_speeds,  req->speeds_rpm,          job->speeds,
-            job->seg_start, job->clearance, r->transient_revolutions, r->sections,
-            r->period_tol,  r->reduced};
-        return api_rub_result_bifurcation(&o, out, err);
-    }
-    default:
-        return core_err_set(err, CORE_E_INTERNAL, "api_job_finish", "not a rub analysis");
-    }
+                                "speed %zu of the reduction has not run", i);
+    api_rub_reduction_out o = {job->model,
+                               req->n_speeds,
+                               req->speeds_rpm,
+                               req->n_modes,
+                               job->cap,
+                               job->n_full,
+                               job->n_red,
+                               job->full,
+                               job->red,
+                               r->red.method == CORE_REDUCE_GUYAN ? "guyan"
+                               : r->red.iterated                  ? "iterated_irs"
+                                                                  : "irs",
+                               r->red.method == CORE_REDUCE_GUYAN ? 0 : r->red.iterations,
+                               job->n_master,
+                               job->master};
+    return api_rub_result_reduction(&o, out, err);
+}
+
+core_code api_transient_finish(api_rub_job *job, cJSON **out, core_err *err)
+{
+    const api_request *req = job->req;
+    const api_rub_request *r = job->r;
+
+    if (!job->tr_done)
+        return core_err_set(err, CORE_E_INTERNAL, "api_job_finish", "the transient has not run");
+    api_rub_transient_out o = {job->model,
+                               req->speeds_rpm[0],
+                               r->speed_end_rpm,
+                               initial_name(r->initial),
+                               r->reduced,
+                               job->n_pts,
+                               job->pts,
+                               core_transient_result_get(job->tr),
+                               r->revolutions,
+                               r->summary_revolutions,
+                               r->series_revolutions > 0 ? r->series_revolutions
+                                                         : (double)r->summary_revolutions};
+    return api_rub_result_transient(&o, out, err);
+}
+
+core_code api_bifurcation_finish(api_rub_job *job, cJSON **out, core_err *err)
+{
+    const api_request *req = job->req;
+    const api_rub_request *r = job->r;
+
+    for (size_t i = 0; i < req->n_speeds; i++)
+        if (!job->speeds[i].done)
+            return core_err_set(err, CORE_E_INTERNAL, "api_job_finish",
+                                "speed %zu of the bifurcation has not run", i);
+    api_rub_bifurcation_out o = {
+        job->model,     req->n_speeds,  req->speeds_rpm,          job->speeds,
+        job->seg_start, job->clearance, r->transient_revolutions, r->sections,
+        r->period_tol,  r->reduced};
+    return api_rub_result_bifurcation(&o, out, err);
 }

@@ -242,13 +242,49 @@ static void get_revs(const cJSON *root, const char *key, double min, double *out
         *out = v;
 }
 
-int api_rub_request_parse(const cJSON *root,
-                          const api_unit *unit,
-                          api_request *req,
-                          api_report *rep)
+/* req->rub with the defaults of the three analyses; NULL when out of memory. */
+static api_rub_request *new_request(api_request *req)
+{
+    api_rub_request *r = core_calloc(1, sizeof *r);
+    if (!r)
+        return NULL;
+    req->rub = r;
+    r->revolutions = 300;
+    r->summary_revolutions = 20;
+    r->series_revolutions = -1; /* = summary_revolutions */
+    r->output_points = 2000;
+    r->sections = 200;
+    r->transient_revolutions = 400;
+    r->period_tol = 1e-3;
+    r->rtol = 1e-8;
+    r->atol = 1e-12;
+    r->slip_scale = CORE_CONTACT_SLIP_SCALE_DEFAULT;
+    r->events = 1;
+    r->parallel_segments = 1;
+    r->integrator = CORE_ODE_DOP853;
+    return r;
+}
+
+int api_reduction_request_parse(const cJSON *root,
+                                const api_unit *unit,
+                                api_request *req,
+                                api_report *rep)
 {
     static const char *const red_allowed[] = {"type",       "speed_rpm", "method",
                                               "iterations", "masters",   "modes"};
+    (void)unit;
+    api_rub_request *r = new_request(req);
+    if (!r)
+        return -1;
+    api_json_check_members(root, "", red_allowed, sizeof red_allowed / sizeof *red_allowed, rep);
+    return parse_reduction(root, "", &r->red, rep);
+}
+
+int api_transient_request_parse(const cJSON *root,
+                                const api_unit *unit,
+                                api_request *req,
+                                api_report *rep)
+{
     static const char *const tr_allowed[] = {"type",
                                              "speed_rpm",
                                              "revolutions",
@@ -266,6 +302,48 @@ int api_rub_request_parse(const cJSON *root,
                                              "events",
                                              "speed_end_rpm",
                                              "integrator"};
+    api_rub_request *r = new_request(req);
+    if (!r)
+        return -1;
+    api_json_check_members(root, "", tr_allowed, sizeof tr_allowed / sizeof *tr_allowed, rep);
+    if (parse_common(root, r, rep) < 0 || parse_initial(root, 1, r, rep) < 0)
+        return -1;
+    get_revs(root, "revolutions", 1, &r->revolutions, rep);
+    long sr = 20;
+    if (api_json_get_integer(root, "", "summary_revolutions", API_OPTIONAL, 1,
+                             (long)API_RUB_MAX_REVOLUTIONS, &sr, rep) == API_GOT_OK) {
+        r->summary_revolutions = (size_t)sr;
+        if ((double)sr > r->revolutions)
+            api_json_error(rep, "", "summary_revolutions", "must not exceed revolutions (%g)",
+                           r->revolutions);
+    }
+    double ser = 0;
+    if (api_json_get_number(root, "", "series_revolutions", API_OPTIONAL, API_POSITIVE, &ser,
+                            rep) == API_GOT_OK) {
+        if (ser > r->revolutions)
+            api_json_error(rep, "", "series_revolutions", "must not exceed revolutions (%g)",
+                           r->revolutions);
+        else
+            r->series_revolutions = ser;
+    }
+    long op = 2000;
+    if (api_json_get_integer(root, "", "output_points", API_OPTIONAL, 2, API_RUB_MAX_OUTPUT, &op,
+                             rep) == API_GOT_OK)
+        r->output_points = (size_t)op;
+    api_request_parse_points(root, "points", API_RUB_MAX_POINTS, "omit it for the default", unit,
+                             r->points, &r->n_points, rep);
+    /* run-up / run-down: the spin ramps linearly from speed_rpm to speed_end_rpm over the
+     * revolutions (core_transient_params.omega_end) */
+    api_json_get_number(root, "", "speed_end_rpm", API_OPTIONAL, API_POSITIVE, &r->speed_end_rpm,
+                        rep);
+    return 0;
+}
+
+int api_bifurcation_request_parse(const cJSON *root,
+                                  const api_unit *unit,
+                                  api_request *req,
+                                  api_report *rep)
+{
     static const char *const bif_allowed[] = {"type",
                                               "speed_rpm",
                                               "transient_revolutions",
@@ -280,81 +358,23 @@ int api_rub_request_parse(const cJSON *root,
                                               "events",
                                               "parallel_segments",
                                               "integrator"};
-    api_rub_request *r = core_calloc(1, sizeof *r);
+    (void)unit;
+    api_rub_request *r = new_request(req);
     if (!r)
         return -1;
-    req->rub = r;
-    r->revolutions = 300;
-    r->summary_revolutions = 20;
-    r->series_revolutions = -1; /* = summary_revolutions */
-    r->output_points = 2000;
-    r->sections = 200;
-    r->transient_revolutions = 400;
-    r->period_tol = 1e-3;
-    r->rtol = 1e-8;
-    r->atol = 1e-12;
-    r->slip_scale = CORE_CONTACT_SLIP_SCALE_DEFAULT;
-    r->events = 1;
-    r->parallel_segments = 1;
-    r->integrator = CORE_ODE_DOP853;
-    switch (req->type) {
-    case API_ANALYSIS_REDUCTION:
-        api_json_check_members(root, "", red_allowed, sizeof red_allowed / sizeof *red_allowed,
-                               rep);
-        return parse_reduction(root, "", &r->red, rep);
-    case API_ANALYSIS_TRANSIENT: {
-        api_json_check_members(root, "", tr_allowed, sizeof tr_allowed / sizeof *tr_allowed, rep);
-        if (parse_common(root, r, rep) < 0 || parse_initial(root, 1, r, rep) < 0)
-            return -1;
-        get_revs(root, "revolutions", 1, &r->revolutions, rep);
-        long sr = 20;
-        if (api_json_get_integer(root, "", "summary_revolutions", API_OPTIONAL, 1,
-                                 (long)API_RUB_MAX_REVOLUTIONS, &sr, rep) == API_GOT_OK) {
-            r->summary_revolutions = (size_t)sr;
-            if ((double)sr > r->revolutions)
-                api_json_error(rep, "", "summary_revolutions", "must not exceed revolutions (%g)",
-                               r->revolutions);
-        }
-        double ser = 0;
-        if (api_json_get_number(root, "", "series_revolutions", API_OPTIONAL, API_POSITIVE, &ser,
-                                rep) == API_GOT_OK) {
-            if (ser > r->revolutions)
-                api_json_error(rep, "", "series_revolutions", "must not exceed revolutions (%g)",
-                               r->revolutions);
-            else
-                r->series_revolutions = ser;
-        }
-        long op = 2000;
-        if (api_json_get_integer(root, "", "output_points", API_OPTIONAL, 2, API_RUB_MAX_OUTPUT,
-                                 &op, rep) == API_GOT_OK)
-            r->output_points = (size_t)op;
-        api_request_parse_points(root, "points", API_RUB_MAX_POINTS, "omit it for the default",
-                                 unit, r->points, &r->n_points, rep);
-        /* run-up / run-down: the spin ramps linearly from speed_rpm to speed_end_rpm over the
-         * revolutions (core_transient_params.omega_end) */
-        api_json_get_number(root, "", "speed_end_rpm", API_OPTIONAL, API_POSITIVE,
-                            &r->speed_end_rpm, rep);
-        return 0;
+    api_json_check_members(root, "", bif_allowed, sizeof bif_allowed / sizeof *bif_allowed, rep);
+    if (parse_common(root, r, rep) < 0 || parse_initial(root, 0, r, rep) < 0)
+        return -1;
+    get_revs(root, "transient_revolutions", 0, &r->transient_revolutions, rep);
+    double tol = 0;
+    if (api_json_get_number(root, "", "period_tolerance", API_OPTIONAL, API_POSITIVE, &tol, rep) ==
+        API_GOT_OK) {
+        if (tol >= 1)
+            api_json_error(rep, "", "period_tolerance",
+                           "must be below 1 (a fraction of the clearance)");
+        else
+            r->period_tol = tol;
     }
-    case API_ANALYSIS_BIFURCATION: {
-        api_json_check_members(root, "", bif_allowed, sizeof bif_allowed / sizeof *bif_allowed,
-                               rep);
-        if (parse_common(root, r, rep) < 0 || parse_initial(root, 0, r, rep) < 0)
-            return -1;
-        get_revs(root, "transient_revolutions", 0, &r->transient_revolutions, rep);
-        double tol = 0;
-        if (api_json_get_number(root, "", "period_tolerance", API_OPTIONAL, API_POSITIVE, &tol,
-                                rep) == API_GOT_OK) {
-            if (tol >= 1)
-                api_json_error(rep, "", "period_tolerance",
-                               "must be below 1 (a fraction of the clearance)");
-            else
-                r->period_tol = tol;
-        }
-        get_bool(root, "parallel_segments", &r->parallel_segments, rep);
-        return 0;
-    }
-    default:
-        return 0;
-    }
+    get_bool(root, "parallel_segments", &r->parallel_segments, rep);
+    return 0;
 }

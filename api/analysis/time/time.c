@@ -1,37 +1,9 @@
-/* api/analysis/time/time.c — the rows' operations of reduction, transient and bifurcation over
- * their one engine (api/analysis/time/rub_int.h): the request's own members are read by
- * api_rub_request_parse, which checks the member names itself. */
+/* api/analysis/time/time.c — the rows' operations of reduction, transient and bifurcation: each
+ * analysis' own create, chunking, run and finish over the family's one job struct
+ * (api/analysis/time/rub_int.h); their requests' own members are read by
+ * api_{reduction,transient,bifurcation}_request_parse, which checks the member names itself. */
 #include "api/analysis/time/time.h"
 #include "api/analysis/time/rub_int.h"
-
-static core_code create(const api_job_env *env, void **state, api_report *rep)
-{
-    api_rub_job *j = NULL;
-    core_code rc = api_rub_job_create(env->model, env->an_model, env->unit, env->req, &j, rep);
-    *state = j;
-    return rc;
-}
-
-static size_t max_chunks(const void *s, size_t max)
-{
-    return api_rub_max_chunks(s, max);
-}
-
-static core_code
-run_chunk(void *s, size_t k, size_t n_chunks, core_progress_fn progress, void *ctx, core_err *err)
-{
-    return api_rub_run_chunk(s, k, n_chunks, progress, ctx, err);
-}
-
-static core_code finish(void *s, cJSON **out, core_err *err)
-{
-    return api_rub_finish(s, out, err);
-}
-
-static void destroy(void *s)
-{
-    api_rub_job_destroy(s);
-}
 
 /* frees the family's members of the common request */
 static void request_destroy(api_request *req)
@@ -47,19 +19,58 @@ static int banded(const api_request *req)
     return req->type == API_ANALYSIS_REDUCTION || (req->rub && req->rub->reduced);
 }
 
+static void destroy(void *s)
+{
+    api_rub_job_destroy(s);
+}
+
+/* The typed operations as the table's: one adapter per operation and analysis. */
+#define TIME_ROW(name)                                                                             \
+    static core_code name##_create_op(const api_job_env *env, void **state, api_report *rep)       \
+    {                                                                                              \
+        api_rub_job *j = NULL;                                                                     \
+        core_code rc = api_##name##_create(env, &j, rep);                                          \
+        *state = j;                                                                                \
+        return rc;                                                                                 \
+    }                                                                                              \
+    static core_code name##_run_op(void *s, size_t k, size_t n, core_progress_fn progress,         \
+                                   void *ctx, core_err *err)                                       \
+    {                                                                                              \
+        return api_##name##_run(s, k, n, progress, ctx, err);                                      \
+    }                                                                                              \
+    static core_code name##_finish_op(void *s, cJSON **out, core_err *err)                         \
+    {                                                                                              \
+        return api_##name##_finish(s, out, err);                                                   \
+    }
+
+TIME_ROW(reduction)
+TIME_ROW(transient)
+TIME_ROW(bifurcation)
+
+static size_t reduction_chunks(const void *s, size_t max)
+{
+    return api_reduction_max_chunks(s, max);
+}
+
+static size_t bifurcation_chunks(const void *s, size_t max)
+{
+    return api_bifurcation_max_chunks(s, max);
+}
+
 static const api_request_shape reduction = {
-    API_ANALYSIS_REDUCTION, NULL,  API_SPEEDS_RANGE, 1, api_rub_request_parse,
+    API_ANALYSIS_REDUCTION, NULL,  API_SPEEDS_RANGE, 1, api_reduction_request_parse,
     request_destroy,        banded};
 static const api_request_shape transient = {
-    API_ANALYSIS_TRANSIENT, NULL,  API_SPEEDS_ONE, 1, api_rub_request_parse,
+    API_ANALYSIS_TRANSIENT, NULL,  API_SPEEDS_ONE, 1, api_transient_request_parse,
     request_destroy,        banded};
 static const api_request_shape bifurcation = {
-    API_ANALYSIS_BIFURCATION, NULL,  API_SPEEDS_RANGE, 1, api_rub_request_parse,
+    API_ANALYSIS_BIFURCATION, NULL,  API_SPEEDS_RANGE, 1, api_bifurcation_request_parse,
     request_destroy,          banded};
 
-const api_analysis_ops api_reduction_ops = {&reduction, create, max_chunks,
-                                            run_chunk,  finish, destroy};
-const api_analysis_ops api_transient_ops = {&transient, create, max_chunks,
-                                            run_chunk,  finish, destroy};
-const api_analysis_ops api_bifurcation_ops = {&bifurcation, create, max_chunks,
-                                              run_chunk,    finish, destroy};
+const api_analysis_ops api_reduction_ops = {&reduction,       reduction_create_op, reduction_chunks,
+                                            reduction_run_op, reduction_finish_op, destroy};
+const api_analysis_ops api_transient_ops = {&transient,       transient_create_op, NULL,
+                                            transient_run_op, transient_finish_op, destroy};
+const api_analysis_ops api_bifurcation_ops = {&bifurcation,          bifurcation_create_op,
+                                              bifurcation_chunks,    bifurcation_run_op,
+                                              bifurcation_finish_op, destroy};
