@@ -40,6 +40,7 @@
 #include "core/fe.h"
 #include "core/progress.h"
 #include "core/reduce.h"
+#include "core/transient.h"
 
 #define API_RUB_MAX_PERIOD  12 /* period-n classification, n <= 12 */
 #define API_RUB_SEGMENT_MIN 10 /* bifurcation: speeds per parallel segment, at least */
@@ -224,5 +225,60 @@ core_code api_rub_result_bifurcation(const api_rub_bifurcation_out *o, cJSON **o
  * |pts[k + p] - pts[k]|_inf <= tol for every k, or 0 (LoC) — also when n <= 2 max_p points
  * are too few to tell (then the largest p checked is n / 2). */
 int api_rub_period(const double *pts, size_t n, size_t dim, int max_p, double tol);
+
+/* The family's one job struct, shared by its files (rub_job.c: the common set-up, the
+ * reduction and the transient; bifurcation.c). */
+struct api_rub_job {
+    const core_model *model, *an_model;
+    const api_unit *unit;
+    const api_request *req;
+    const api_rub_request *r;
+    size_t n_dof;
+    unsigned char *mask; /* masters (reduction, reduced model), n_dof */
+    size_t n_master;
+    size_t *master; /* n_master DOF indices */
+    /* reduction */
+    size_t cap;
+    size_t *n_full, *n_red;
+    api_rub_mode *full, *red;
+    unsigned char *red_done; /* per speed */
+    /* transient */
+    core_reduce *rd;
+    core_transient *tr;
+    size_t n_pts;
+    api_rub_point pts[API_RUB_MAX_POINTS + 3];
+    size_t out_dofs[2 * (API_RUB_MAX_POINTS + 3)];
+    double *q0, *v0; /* full-length given state (n_dof) */
+    int tr_done;
+    /* bifurcation */
+    size_t turbine_node;
+    double clearance;
+    api_rub_speed *speeds;
+    unsigned char *seg_start;
+};
+
+/* What the family's files share (api/analysis/time/rub_job.c): out of memory in rep; a
+ * cancelled run; the transient parameters of the request at omega; a job of env's request;
+ * the given initial state; the output DOFs, the reduced model and the simulation with
+ * parameters p; a finished create (the job in *out, or destroyed on rc != CORE_OK); a reported
+ * point; chunk k's speed range; n chunks capped to [1, max_chunks]. */
+struct api_job_env;
+core_code api_rub_nomem(api_report *rep);
+core_code api_rub_cancelled(core_err *err);
+void api_rub_transient_params(const api_rub_job *job, double omega, core_transient_params *p);
+api_rub_job *api_rub_job_new(const struct api_job_env *env, api_report *rep);
+core_code api_rub_initial_state(api_rub_job *job, api_report *rep);
+core_code api_rub_simulation(api_rub_job *job, core_transient_params *p, api_report *rep);
+core_code api_rub_done(api_rub_job *job, core_code rc, api_rub_job **out);
+void api_rub_add_pt(api_rub_job *job, const char *name, size_t node, int dedupe);
+void api_rub_speed_range(const api_rub_job *job, size_t k, size_t n_chunks, size_t *i0, size_t *i1);
+size_t api_rub_at_most(size_t n, size_t max_chunks);
+/* The reduction onto the mask's masters at omega (dense or band storage by size). */
+core_code api_rub_compute_reduction(const core_model *model,
+                                    const unsigned char *mask,
+                                    const api_rub_reduction *red,
+                                    double omega,
+                                    core_reduce **out,
+                                    core_err *err);
 
 #endif

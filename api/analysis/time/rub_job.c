@@ -34,35 +34,6 @@
 #include "core/static.h"
 #include "core/transient.h"
 
-struct api_rub_job {
-    const core_model *model, *an_model;
-    const api_unit *unit;
-    const api_request *req;
-    const api_rub_request *r;
-    size_t n_dof;
-    unsigned char *mask; /* masters (reduction, reduced model), n_dof */
-    size_t n_master;
-    size_t *master; /* n_master DOF indices */
-    /* reduction */
-    size_t cap;
-    size_t *n_full, *n_red;
-    api_rub_mode *full, *red;
-    unsigned char *red_done; /* per speed */
-    /* transient */
-    core_reduce *rd;
-    core_transient *tr;
-    size_t n_pts;
-    api_rub_point pts[API_RUB_MAX_POINTS + 3];
-    size_t out_dofs[2 * (API_RUB_MAX_POINTS + 3)];
-    double *q0, *v0; /* full-length given state (n_dof) */
-    int tr_done;
-    /* bifurcation */
-    size_t turbine_node;
-    double clearance;
-    api_rub_speed *speeds;
-    unsigned char *seg_start;
-};
-
 void api_rub_job_destroy(api_rub_job *job)
 {
     if (!job)
@@ -86,7 +57,7 @@ void api_rub_job_destroy(api_rub_job *job)
     core_free(job);
 }
 
-static core_code nomem(api_report *rep)
+core_code api_rub_nomem(api_report *rep)
 {
     return api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
 }
@@ -107,7 +78,7 @@ static core_code make_masters(api_rub_job *job, const char *base, api_report *re
     core_err_clear(&e);
     job->mask = core_calloc(n, 1);
     if (!job->mask)
-        return nomem(rep);
+        return api_rub_nomem(rep);
     char lp[API_PTR_MAX], mp[API_PTR_MAX];
     api_ptr_key(mp, base, "masters");
     core_code rc = CORE_OK;
@@ -153,7 +124,7 @@ static core_code make_masters(api_rub_job *job, const char *base, api_report *re
                               n_shaft_master);
     job->master = core_malloc(job->n_master * sizeof *job->master);
     if (!job->master)
-        return nomem(rep);
+        return api_rub_nomem(rep);
     for (size_t i = 0, j = 0; i < n; i++)
         if (job->mask[i])
             job->master[j++] = i;
@@ -161,12 +132,12 @@ static core_code make_masters(api_rub_job *job, const char *base, api_report *re
 }
 
 /* A reduction computed on model at omega: *out new. */
-static core_code compute_reduction(const core_model *model,
-                                   const unsigned char *mask,
-                                   const api_rub_reduction *red,
-                                   double omega,
-                                   core_reduce **out,
-                                   core_err *err)
+core_code api_rub_compute_reduction(const core_model *model,
+                                    const unsigned char *mask,
+                                    const api_rub_reduction *red,
+                                    double omega,
+                                    core_reduce **out,
+                                    core_err *err)
 {
     /* dense M, K up to CORE_REDUCE_DENSE_MAX_DOF, band storage beyond (core/reduce.h) */
     core_code rc = core_reduce_create(core_model_n_dof(model), mask, out, err);
@@ -180,7 +151,7 @@ static core_code compute_reduction(const core_model *model,
     return rc;
 }
 
-static void add_pt(api_rub_job *job, const char *name, size_t node, int dedupe)
+void api_rub_add_pt(api_rub_job *job, const char *name, size_t node, int dedupe)
 {
     if (dedupe)
         for (size_t i = 0; i < job->n_pts; i++)
@@ -200,15 +171,15 @@ static core_code resolve_points(api_rub_job *job, api_report *rep)
     char name[64];
     if (r->n_points == 0) {
         if (u->has_turbine)
-            add_pt(job, "turbine", core_model_turbine_node(job->model), 1);
+            api_rub_add_pt(job, "turbine", core_model_turbine_node(job->model), 1);
         for (size_t i = 0; i < u->n_bodies && job->n_pts < API_RUB_MAX_POINTS; i++) {
             api_component_name(name, sizeof name, u->bodies[i].name, "rigid body", i);
-            add_pt(job, name, core_model_body_node(job->model, i), 1);
+            api_rub_add_pt(job, name, core_model_body_node(job->model, i), 1);
         }
         if (u->has_generator)
-            add_pt(job, "generator", core_model_generator_node(job->model), 1);
+            api_rub_add_pt(job, "generator", core_model_generator_node(job->model), 1);
         if (job->n_pts == 0)
-            add_pt(job, "node 0", 0, 0);
+            api_rub_add_pt(job, "node 0", 0, 0);
         return CORE_OK;
     }
     for (size_t k = 0; k < r->n_points; k++) {
@@ -217,7 +188,7 @@ static core_code resolve_points(api_rub_job *job, api_report *rep)
         api_ptr_index(ptr, "/points", k);
         size_t node = api_point_node(job->unit, job->model, pt, ptr, rep);
         if (node != (size_t)-1)
-            add_pt(job, pt->label, node, 0);
+            api_rub_add_pt(job, pt->label, node, 0);
     }
     return rep->n || rep->n_dropped ? rep->code : CORE_OK;
 }
@@ -237,7 +208,7 @@ static const char *transient_pointer(const core_err *e)
     return "";
 }
 
-static void transient_params(const api_rub_job *job, double omega, core_transient_params *p)
+void api_rub_transient_params(const api_rub_job *job, double omega, core_transient_params *p)
 {
     const api_rub_request *r = job->r;
     core_transient_params_default(p);
@@ -274,10 +245,10 @@ static core_code create_reduction(api_rub_job *job, api_report *rep)
     job->red = core_calloc(ns * job->cap, sizeof *job->red);
     job->red_done = core_calloc(ns, 1);
     if (!job->n_full || !job->n_red || !job->full || !job->red || !job->red_done)
-        return nomem(rep);
+        return api_rub_nomem(rep);
     /* the reduction must exist: form it once here so that a singular K_ii is a 422 */
     core_reduce *rd = NULL;
-    rc = compute_reduction(job->an_model, job->mask, &r->red, req->omegas[0], &rd, &e);
+    rc = api_rub_compute_reduction(job->an_model, job->mask, &r->red, req->omegas[0], &rd, &e);
     core_reduce_destroy(rd);
     if (rc != CORE_OK)
         return report_core(rep, &e, rc == CORE_E_NOMEM ? "" : "/masters");
@@ -285,11 +256,11 @@ static core_code create_reduction(api_rub_job *job, api_report *rep)
 }
 
 /* A job of the request with its model, before the analysis' own set-up. */
-static api_rub_job *job_new(const api_job_env *env, api_report *rep)
+api_rub_job *api_rub_job_new(const api_job_env *env, api_report *rep)
 {
     api_rub_job *job = core_calloc(1, sizeof *job);
     if (!job) {
-        nomem(rep);
+        api_rub_nomem(rep);
         return NULL;
     }
     job->model = env->model;
@@ -307,7 +278,7 @@ static api_rub_job *job_new(const api_job_env *env, api_report *rep)
 }
 
 /* What transient and bifurcation share before their own points: the initial state. */
-static core_code initial_state(api_rub_job *job, api_report *rep)
+core_code api_rub_initial_state(api_rub_job *job, api_report *rep)
 {
     const api_rub_request *r = job->r;
     if (r->initial == CORE_TRANSIENT_GIVEN && r->n_dof_given != job->n_dof)
@@ -318,7 +289,7 @@ static core_code initial_state(api_rub_job *job, api_report *rep)
     job->q0 = core_calloc(job->n_dof, sizeof *job->q0);
     job->v0 = core_calloc(job->n_dof, sizeof *job->v0);
     if (!job->q0 || !job->v0)
-        return nomem(rep);
+        return api_rub_nomem(rep);
     if (r->initial == CORE_TRANSIENT_GIVEN) {
         memcpy(job->q0, r->q0, job->n_dof * sizeof *job->q0);
         if (r->v0)
@@ -329,7 +300,7 @@ static core_code initial_state(api_rub_job *job, api_report *rep)
 
 /* What they share after: the output DOFs, the reduction of "model": "reduced", and the
  * simulation itself with parameters p (setup errors are the request's, 422). */
-static core_code simulation(api_rub_job *job, core_transient_params *p, api_report *rep)
+core_code api_rub_simulation(api_rub_job *job, core_transient_params *p, api_report *rep)
 {
     const api_rub_request *r = job->r;
     core_err e;
@@ -343,7 +314,8 @@ static core_code simulation(api_rub_job *job, core_transient_params *p, api_repo
         rc = make_masters(job, "/reduction", rep);
         if (rc != CORE_OK)
             return rc;
-        rc = compute_reduction(job->model, job->mask, &r->red, job->req->omegas[0], &job->rd, &e);
+        rc = api_rub_compute_reduction(job->model, job->mask, &r->red, job->req->omegas[0],
+                                       &job->rd, &e);
         if (rc != CORE_OK)
             return report_core(rep, &e, rc == CORE_E_NOMEM ? "" : "/reduction");
     }
@@ -354,7 +326,7 @@ static core_code simulation(api_rub_job *job, core_transient_params *p, api_repo
 }
 
 /* The job, or NULL with *rc and rep when setup (rc_setup) failed. */
-static core_code done(api_rub_job *job, core_code rc, api_rub_job **out)
+core_code api_rub_done(api_rub_job *job, core_code rc, api_rub_job **out)
 {
     if (rc != CORE_OK) {
         api_rub_job_destroy(job);
@@ -367,24 +339,24 @@ static core_code done(api_rub_job *job, core_code rc, api_rub_job **out)
 core_code api_reduction_create(const api_job_env *env, api_rub_job **out, api_report *rep)
 {
     *out = NULL;
-    api_rub_job *job = job_new(env, rep);
-    return job ? done(job, create_reduction(job, rep), out) : rep->code;
+    api_rub_job *job = api_rub_job_new(env, rep);
+    return job ? api_rub_done(job, create_reduction(job, rep), out) : rep->code;
 }
 
 core_code api_transient_create(const api_job_env *env, api_rub_job **out, api_report *rep)
 {
     *out = NULL;
-    api_rub_job *job = job_new(env, rep);
+    api_rub_job *job = api_rub_job_new(env, rep);
     if (!job)
         return rep->code;
-    core_code rc = initial_state(job, rep);
+    core_code rc = api_rub_initial_state(job, rep);
     if (rc == CORE_OK)
         rc = resolve_points(job, rep);
     if (rc != CORE_OK)
-        return done(job, rc, out);
+        return api_rub_done(job, rc, out);
     const api_rub_request *r = job->r;
     core_transient_params p;
-    transient_params(job, job->req->omegas[0], &p);
+    api_rub_transient_params(job, job->req->omegas[0], &p);
     p.omega_end = api_rpm_to_rad_s(r->speed_end_rpm);
     p.revolutions = r->revolutions;
     p.initial = (core_transient_initial)r->initial;
@@ -392,44 +364,10 @@ core_code api_transient_create(const api_job_env *env, api_rub_job **out, api_re
     p.series_revolutions =
         r->series_revolutions > 0 ? r->series_revolutions : (double)r->summary_revolutions;
     p.n_samples = r->output_points;
-    return done(job, simulation(job, &p, rep), out);
+    return api_rub_done(job, api_rub_simulation(job, &p, rep), out);
 }
 
-core_code api_bifurcation_create(const api_job_env *env, api_rub_job **out, api_report *rep)
-{
-    *out = NULL;
-    api_rub_job *job = job_new(env, rep);
-    if (!job)
-        return rep->code;
-    core_code rc = initial_state(job, rep);
-    if (rc != CORE_OK)
-        return done(job, rc, out);
-    const core_unit *u = api_unit_core(job->unit);
-    if (!u->has_turbine)
-        return done(job,
-                    api_report_add(rep, CORE_E_INVALID, "/type",
-                                   "a bifurcation analysis needs a turbine: its Poincare points "
-                                   "are the turbine node's, normalised by the clearance"),
-                    out);
-    job->turbine_node = core_model_turbine_node(job->model);
-    job->clearance = u->turbine.clearance;
-    add_pt(job, "turbine", job->turbine_node, 0);
-    size_t ns = job->req->n_speeds;
-    job->speeds = core_calloc(ns, sizeof *job->speeds);
-    job->seg_start = core_calloc(ns, 1);
-    if (!job->speeds || !job->seg_start)
-        return done(job, nomem(rep), out);
-    /* this simulation serves chunk 0 (other chunks make their own) */
-    const api_rub_request *r = job->r;
-    core_transient_params p;
-    transient_params(job, job->req->omegas[0], &p);
-    p.revolutions = r->transient_revolutions + (double)r->sections;
-    p.initial = CORE_TRANSIENT_GIVEN;
-    p.summary_revolutions = r->sections;
-    return done(job, simulation(job, &p, rep), out);
-}
-
-static size_t at_most(size_t n, size_t max_chunks)
+size_t api_rub_at_most(size_t n, size_t max_chunks)
 {
     n = n < 1 ? 1 : n;
     return n < max_chunks ? n : max_chunks;
@@ -437,16 +375,10 @@ static size_t at_most(size_t n, size_t max_chunks)
 
 size_t api_reduction_max_chunks(const api_rub_job *job, size_t max_chunks)
 {
-    return at_most(job->req->n_speeds / 2, max_chunks);
+    return api_rub_at_most(job->req->n_speeds / 2, max_chunks);
 }
 
-size_t api_bifurcation_max_chunks(const api_rub_job *job, size_t max_chunks)
-{
-    return at_most(job->r->parallel_segments ? job->req->n_speeds / API_RUB_SEGMENT_MIN : 1,
-                   max_chunks);
-}
-
-static core_code cancelled(core_err *err)
+core_code api_rub_cancelled(core_err *err)
 {
     return core_err_set(err, CORE_E_CANCELLED, "job", "the job was cancelled");
 }
@@ -474,7 +406,7 @@ static core_code run_reduction(
     core_modes *mf = NULL, *mr = NULL;
     double *Mr = NULL, *Cr = NULL, *Gr = NULL, *Kr = NULL;
     core_code rc =
-        compute_reduction(job->an_model, job->mask, &job->r->red, req->omegas[0], &rd, err);
+        api_rub_compute_reduction(job->an_model, job->mask, &job->r->red, req->omegas[0], &rd, err);
     if (rc != CORE_OK)
         goto done;
     /* the full model's modes: the banded solver where the reduction is banded */
@@ -497,7 +429,7 @@ static core_code run_reduction(
     }
     for (size_t i = i0; i < i1; i++) {
         if (progress && progress(ctx, (double)(i - i0) / (double)(i1 - i0))) {
-            rc = cancelled(err);
+            rc = api_rub_cancelled(err);
             goto done;
         }
         double w = req->omegas[i];
@@ -513,7 +445,7 @@ static core_code run_reduction(
         job->red_done[i] = 1;
     }
     if (progress && progress(ctx, 1.0))
-        rc = cancelled(err);
+        rc = api_rub_cancelled(err);
 done:
     core_free(Kr);
     core_free(Gr);
@@ -529,177 +461,8 @@ done:
 
 /* ---- bifurcation -------------------------------------------------------------------- */
 
-/* Progress of one transient run mapped into the chunk's fraction. */
-typedef struct sub_progress {
-    core_progress_fn fn;
-    void *ctx;
-    double base, scale;
-} sub_progress;
-
-static int sub_cb(void *p, double f)
-{
-    const sub_progress *s = p;
-    return s->fn ? s->fn(s->ctx, s->base + s->scale * f) : 0;
-}
-
-/* The requested start state of a segment into q0 (n_dof) / v0: rest (zero), or the static
- * equilibrium at omega. */
-static core_code
-segment_start(api_rub_job *job, double omega, double *q0, double *v0, core_err *err)
-{
-    memset(q0, 0, job->n_dof * sizeof *q0);
-    memset(v0, 0, job->n_dof * sizeof *v0);
-    if (job->r->initial != CORE_TRANSIENT_STATIC)
-        return CORE_OK;
-    core_static_ws *ws = core_static_ws_create(job->model, err);
-    core_static_result *sr = core_static_result_create(job->model, 1, err);
-    core_code rc = CORE_OK;
-    if (!ws || !sr) {
-        rc = err && err->code ? err->code : CORE_E_NOMEM;
-        goto done;
-    }
-    rc = core_static_solve(job->model, omega, NULL, NULL, ws, NULL, NULL, sr, err);
-    if (rc == CORE_OK && !sr->found)
-        rc = core_err_set(err, CORE_E_NOCONV, "initial",
-                          "no static equilibrium under the constant loads at %.6g rad/s", omega);
-    if (rc == CORE_OK)
-        memcpy(q0, sr->q, job->n_dof * sizeof *q0);
-done:
-    core_static_result_destroy(sr);
-    core_static_ws_destroy(ws);
-    return rc;
-}
-
-static core_code keep_speed(api_rub_job *job, size_t i, const core_transient_result *res)
-{
-    api_rub_speed *sp = &job->speeds[i];
-    double d = job->clearance, w = job->req->omegas[i];
-    size_t n = res->n_sections;
-    core_free(sp->sec);
-    sp->sec = core_malloc((n ? n : 1) * 2 * sizeof *sp->sec);
-    double *pts = core_malloc((n ? n : 1) * 4 * sizeof *pts);
-    if (!sp->sec || !pts) {
-        core_free(pts);
-        return CORE_E_NOMEM;
-    }
-    /* section rows: x, y (displacements), then x', y' (out DOFs are the turbine's x, y) */
-    for (size_t k = 0; k < n; k++) {
-        const double *s = res->section + k * 4;
-        sp->sec[2 * k] = s[0] / d;
-        sp->sec[2 * k + 1] = s[1] / d;
-        pts[4 * k] = s[0] / d;
-        pts[4 * k + 1] = s[1] / d;
-        pts[4 * k + 2] = s[2] / (w * d);
-        pts[4 * k + 3] = s[3] / (w * d);
-    }
-    sp->n_sec = n;
-    sp->period = api_rub_period(pts, n, 4, API_RUB_MAX_PERIOD, job->r->period_tol);
-    sp->max_contact_force = res->max_contact_force;
-    sp->contact_fraction = res->contact_fraction;
-    sp->backward_fraction = res->backward_fraction;
-    sp->radius_max = res->radius_max;
-    sp->radius_min = res->radius_min;
-    sp->done = 1;
-    core_free(pts);
-    return CORE_OK;
-}
-
-static core_code run_bifurcation(api_rub_job *job,
-                                 size_t k,
-                                 size_t i0,
-                                 size_t i1,
-                                 core_progress_fn progress,
-                                 void *ctx,
-                                 core_err *err)
-{
-    const api_request *req = job->req;
-    core_reduce *rd = NULL;
-    core_transient *own = NULL, *tr = NULL;
-    double *q0 = NULL, *v0 = NULL;
-    core_code rc = CORE_OK;
-    size_t cur = i0; /* the speed being run, for error messages */
-    if (i0 >= i1)
-        return CORE_OK;
-    if (k == 0) {
-        tr = job->tr; /* made at creation, at the first speed */
-        q0 = job->q0;
-        v0 = job->v0;
-    } else {
-        q0 = core_calloc(job->n_dof, sizeof *q0);
-        v0 = core_calloc(job->n_dof, sizeof *v0);
-        if (!q0 || !v0) {
-            rc = core_err_set(err, CORE_E_NOMEM, "bifurcation", "out of memory");
-            goto done;
-        }
-        if (job->r->reduced) {
-            rc = compute_reduction(job->model, job->mask, &job->r->red, req->omegas[0], &rd, err);
-            if (rc != CORE_OK)
-                goto done;
-        }
-        core_transient_params p;
-        transient_params(job, req->omegas[i0], &p);
-        p.q0 = q0;
-        p.v0 = v0;
-        p.revolutions = job->r->transient_revolutions + (double)job->r->sections;
-        p.initial = CORE_TRANSIENT_GIVEN;
-        p.summary_revolutions = job->r->sections;
-        rc = core_transient_create(job->model, rd, &p, &own, err);
-        if (rc != CORE_OK)
-            goto done;
-        tr = own;
-    }
-    job->seg_start[i0] = 1;
-    size_t n = i1 - i0;
-    /* the warm-up counts as one more speed for progress */
-    double scale = 1.0 / (double)(n + 1);
-    for (size_t i = i0; i < i1; i++) {
-        cur = i;
-        if (i == i0) {
-            rc = core_transient_set_speed(tr, req->omegas[i], err);
-            if (rc == CORE_OK)
-                rc = segment_start(job, req->omegas[i], q0, v0, err);
-            if (rc != CORE_OK)
-                goto done;
-            sub_progress sp = {progress, ctx, 0.0, scale};
-            rc = core_transient_run(tr, progress ? sub_cb : NULL, &sp, err);
-            if (rc != CORE_OK)
-                goto done;
-            core_transient_state(tr, q0, v0);
-        } else {
-            rc = core_transient_set_speed(tr, req->omegas[i], err);
-            if (rc != CORE_OK)
-                goto done;
-        }
-        sub_progress sp = {progress, ctx, scale * (double)(i - i0 + 1), scale};
-        rc = core_transient_run(tr, progress ? sub_cb : NULL, &sp, err);
-        if (rc != CORE_OK)
-            goto done;
-        if (keep_speed(job, i, core_transient_result_get(tr)) != CORE_OK) {
-            rc = core_err_set(err, CORE_E_NOMEM, "bifurcation", "out of memory");
-            goto done;
-        }
-        core_transient_state(tr, q0, v0); /* continuation: the next speed starts here */
-    }
-    if (progress && progress(ctx, 1.0))
-        rc = cancelled(err);
-done:
-    if (rc != CORE_OK && rc != CORE_E_CANCELLED && err && cur < i1) {
-        /* say where: a failing speed of a sweep is the first thing a user wants to know */
-        char d[sizeof err->detail];
-        snprintf(d, sizeof d, "at %.6g rpm: %.200s", req->speeds_rpm[cur], err->detail);
-        snprintf(err->detail, sizeof err->detail, "%s", d);
-    }
-    core_transient_destroy(own);
-    core_reduce_destroy(rd);
-    if (k != 0) {
-        core_free(q0);
-        core_free(v0);
-    }
-    return rc;
-}
-
 /* Chunk k's speeds [*i0, *i1) of n_chunks: the one split formula (api/analysis.h). */
-static void speed_range(const api_rub_job *job, size_t k, size_t n_chunks, size_t *i0, size_t *i1)
+void api_rub_speed_range(const api_rub_job *job, size_t k, size_t n_chunks, size_t *i0, size_t *i1)
 {
     size_t ns = job->req->n_speeds;
     *i0 = k * ns / n_chunks;
@@ -714,7 +477,7 @@ core_code api_reduction_run(api_rub_job *job,
                             core_err *err)
 {
     size_t i0, i1;
-    speed_range(job, k, n_chunks, &i0, &i1);
+    api_rub_speed_range(job, k, n_chunks, &i0, &i1);
     return i0 < i1 ? run_reduction(job, i0, i1, progress, ctx, err) : CORE_OK;
 }
 
@@ -729,24 +492,12 @@ core_code api_transient_run(api_rub_job *job,
     if (k != 0) /* one run: chunk 0 does it */
         return CORE_OK;
     if (progress && progress(ctx, 0.0))
-        return cancelled(err);
+        return api_rub_cancelled(err);
     core_code rc = core_transient_run(job->tr, progress, ctx, err);
     if (rc != CORE_OK)
         return rc;
     job->tr_done = 1;
     return CORE_OK;
-}
-
-core_code api_bifurcation_run(api_rub_job *job,
-                              size_t k,
-                              size_t n_chunks,
-                              core_progress_fn progress,
-                              void *ctx,
-                              core_err *err)
-{
-    size_t i0, i1;
-    speed_range(job, k, n_chunks, &i0, &i1);
-    return run_bifurcation(job, k, i0, i1, progress, ctx, err);
 }
 
 static const char *initial_name(int initial)
@@ -803,20 +554,4 @@ core_code api_transient_finish(api_rub_job *job, cJSON **out, core_err *err)
                                r->series_revolutions > 0 ? r->series_revolutions
                                                          : (double)r->summary_revolutions};
     return api_rub_result_transient(&o, out, err);
-}
-
-core_code api_bifurcation_finish(api_rub_job *job, cJSON **out, core_err *err)
-{
-    const api_request *req = job->req;
-    const api_rub_request *r = job->r;
-
-    for (size_t i = 0; i < req->n_speeds; i++)
-        if (!job->speeds[i].done)
-            return core_err_set(err, CORE_E_INTERNAL, "api_job_finish",
-                                "speed %zu of the bifurcation has not run", i);
-    api_rub_bifurcation_out o = {
-        job->model,     req->n_speeds,  req->speeds_rpm,          job->speeds,
-        job->seg_start, job->clearance, r->transient_revolutions, r->sections,
-        r->period_tol,  r->reduced};
-    return api_rub_result_bifurcation(&o, out, err);
 }
