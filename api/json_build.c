@@ -3,6 +3,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "core/mem.h"
@@ -121,6 +122,16 @@ core_code api_jb_take(api_jb *b, cJSON *root, cJSON **out)
     }
     *out = root;
     return CORE_OK;
+}
+
+double api_json_printed(double x)
+{
+    cJSON *n = cJSON_CreateNumber(x);
+    char *t = n ? cJSON_PrintUnformatted(n) : NULL;
+    double v = t ? strtod(t, NULL) : NAN;
+    cJSON_free(t);
+    cJSON_Delete(n);
+    return v;
 }
 
 /* Depth-first: 1 with the pointer of the first non-finite number in ptr (n bytes). */

@@ -41,6 +41,13 @@ core_code api_jb_finish(api_jb *b, cJSON *root, char **json);
  * adds its members and prints once (api/job.c). NULL root counts as a failed create. */
 core_code api_jb_take(api_jb *b, cJSON *root, cJSON **out);
 
+/* x as a result document states it: cJSON prints 15 significant digits when they read back
+ * within its tolerance, else 17, so the printed number may differ from x in the last bits.
+ * Quantities computed from numbers a result reports (Campbell separation margins from its
+ * critical speeds, a sweep's grid point at its reported parameter value) use this, so a reader
+ * recomputing them from the document gets the same numbers. NAN when out of memory. */
+double api_json_printed(double x);
+
 /* STYLE M4, at the one place a result becomes text (api/job.c): CORE_OK when every number in
  * root is finite, else CORE_E_NONFINITE with where = the JSON Pointer of the first one and a
  * detail naming it (cJSON would print it as a silent null). An explicit null stays a null. */

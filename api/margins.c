@@ -21,7 +21,6 @@
 #include "api/margins.h"
 
 #include <math.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include <cjson/cJSON.h>
@@ -39,20 +38,6 @@ static double required(double af, int above)
 {
     double f = isnan(af) ? 1.0 : 1.0 - 1.0 / (af - 1.5);
     return (above ? SM_ABOVE_BASE : 0.0) + SM_BELOW_SCALE * f;
-}
-
-/* x as the result document states it: cJSON prints 15 significant digits when they read back
- * within its tolerance, else 17. The margins are computed from the critical speeds the result
- * publishes, so a reader recomputing them from the document gets the same numbers (and the
- * results stay those of the earlier text pipeline, tests/golden/). NAN when out of memory. */
-static double as_printed(double x)
-{
-    cJSON *n = cJSON_CreateNumber(x);
-    char *t = n ? cJSON_PrintUnformatted(n) : NULL;
-    double v = t ? strtod(t, NULL) : NAN;
-    cJSON_free(t);
-    cJSON_Delete(n);
-    return v;
 }
 
 core_code api_margins_add(const api_unit *unit, double campbell_top_rpm, cJSON *doc, core_err *err)
@@ -96,8 +81,8 @@ core_code api_margins_add(const api_unit *unit, double campbell_top_rpm, cJSON *
         const cJSON *cd = cJSON_GetObjectItemCaseSensitive(c, "critically_damped");
         if (!cJSON_IsNumber(v) || !cJSON_IsNumber(o))
             continue;
-        double n = as_printed(v->valuedouble);
-        double af = cJSON_IsNumber(a) ? as_printed(a->valuedouble) : NAN;
+        double n = api_json_printed(v->valuedouble);
+        double af = cJSON_IsNumber(a) ? api_json_printed(a->valuedouble) : NAN;
         cJSON *e = api_jb_push_obj(&b, out);
         api_jb_num(&b, e, "order", o->valuedouble);
         const cJSON *md = cJSON_GetObjectItemCaseSensitive(c, "mode");

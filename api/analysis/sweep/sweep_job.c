@@ -15,6 +15,7 @@
 
 #include "api/analysis/sweep/sweep_int.h"
 #include "api/bearing_int.h"
+#include "api/json_build.h"
 #include "api/json_check.h"
 #include "api/units.h"
 #include "core/eig.h"
@@ -371,7 +372,8 @@ core_code api_sweep_run_chunk(api_sweep_job *job,
         size_t idx[2] = {p % job->n0, p / job->n0};
         for (size_t i = 0; i < r->n_params; i++)
             for (size_t j = 0; j < r->p[i].n_ptr; j++)
-                cJSON_SetNumberValue(item[i][j], r->p[i].values[idx[i]]);
+                /* at the value the result reports for the point (api_json_printed) */
+                cJSON_SetNumberValue(item[i][j], api_json_printed(r->p[i].values[idx[i]]));
         rc = run_point(job, doc, &job->pts[p], err);
         if (rc == CORE_OK && progress && progress(ctx, (double)(p + 1 - p0) / (double)(p1 - p0)))
             rc = core_err_set(err, CORE_E_CANCELLED, "job", "the job was cancelled");
