@@ -32,6 +32,10 @@ typedef enum api_meas_type {
  * the caller's resolved ones (borrowed, api_job_create_with_data). */
 typedef struct api_meas_request {
     api_meas_type type;
+    /* what the job's set-up checks for this type (api/analysis/measurement/meas_request.c's
+     * table): the named bearings need load channels; none named = every bearing with them;
+     * one bearing, at /bearing; a spectrum (channels or loads to analyse, the FFTW plan) */
+    int load_channels, auto_bearings, single_bearing, spectrum;
     api_measurement *own_meas, *own_ref;
     const api_measurement *meas, *ref;
     /* bearing_load, spectrum loads, identification: bearing names (0 = every bearing with

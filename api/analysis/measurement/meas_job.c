@@ -84,9 +84,8 @@ core_code api_meas_job_create(const api_unit *unit,
     job->req = req;
     const core_unit *u = api_unit_core(unit);
     const api_measurement *m = req->meas;
-    if (req->type == API_MEAS_BEARING_LOAD || req->type == API_MEAS_SPECTRUM ||
-        req->type == API_MEAS_BEARING_IDENTIFICATION) {
-        if (req->n_bearings == 0 && req->type == API_MEAS_BEARING_LOAD) {
+    if (req->load_channels) {
+        if (req->n_bearings == 0 && req->auto_bearings) {
             for (size_t b = 0; b < u->n_bearings && req->n_bearings < 32; b++)
                 if (has_load_channels(m, u->bearings[b].name))
                     snprintf(req->bearings[req->n_bearings++], API_MEAS_NAME, "%s",
@@ -99,7 +98,7 @@ core_code api_meas_job_create(const api_unit *unit,
         for (size_t b = 0; b < req->n_bearings; b++)
             if (!has_load_channels(m, req->bearings[b])) {
                 char p[API_PTR_MAX];
-                if (req->type == API_MEAS_BEARING_IDENTIFICATION)
+                if (req->single_bearing)
                     snprintf(p, sizeof p, "/bearing");
                 else
                     snprintf(p, sizeof p, "/bearings/%zu", b);
@@ -123,13 +122,13 @@ core_code api_meas_job_create(const api_unit *unit,
                                "taken from the channel of the same name)",
                                c->name);
         }
-    if (req->type == API_MEAS_SPECTRUM && req->n_channels + 2 * req->n_bearings == 0)
+    if (req->spectrum && req->n_channels + 2 * req->n_bearings == 0)
         api_report_add(rep, API_E_SCHEMA, "/channels", "nothing to analyse: no channels");
     if (rep->n) {
         api_meas_job_destroy(job);
         return rep->code;
     }
-    if (req->type == API_MEAS_SPECTRUM) {
+    if (req->spectrum) {
         /* the FFTW plan: here, in the step the caller serializes (core/spectrum.h) */
         job->sws = core_spectrum_ws_create(req->seg_len, &e);
         if (!job->sws) {

@@ -133,8 +133,10 @@ static size_t parse_names(const cJSON *root,
 
 /* bearing_load's members: "bandpass", "orbit_points", "orbit_revolutions" (fs: the record's
  * sample rate, 0 when unknown). */
-static void parse_load(const cJSON *root, api_meas_request *r, double fs, api_report *rep)
+static void
+parse_load(const cJSON *root, const core_unit *u, api_meas_request *r, double fs, api_report *rep)
 {
+    (void)u;
     long v = 0;
     const cJSON *bp = NULL;
     if (api_json_get_object(root, "", "bandpass", API_OPTIONAL, &bp, rep) == API_GOT_OK) {
@@ -160,8 +162,11 @@ static void parse_load(const cJSON *root, api_meas_request *r, double fs, api_re
 
 /* spectrum's members: "channels" (default: every channel but keyphasors, unless "bearings"
  * names loads), "segment", "overlap", "mains_hz", "max_peaks", "max_freq_hz". */
-static void parse_spectrum(const cJSON *root, api_meas_request *r, api_report *rep)
+static void parse_spectrum(
+    const cJSON *root, const core_unit *u, api_meas_request *r, double fs, api_report *rep)
 {
+    (void)u;
+    (void)fs;
     long v = 0;
     r->n_channels =
         parse_names(root, "channels", API_MAX_CHANNELS, r->channels, r->meas, NULL, rep);
@@ -202,8 +207,10 @@ static void parse_spectrum(const cJSON *root, api_meas_request *r, api_report *r
 }
 
 /* shaft_loads' "section" (default: the unit's first shaft section). */
-static void parse_shaft(const cJSON *root, const core_unit *u, api_meas_request *r, api_report *rep)
+static void
+parse_shaft(const cJSON *root, const core_unit *u, api_meas_request *r, double fs, api_report *rep)
 {
+    (void)fs;
     const cJSON *sec = NULL;
     r->ro = u->n_sections ? u->sections[0].outer_diameter / 2 : NAN;
     r->ri = u->n_sections ? u->sections[0].inner_diameter / 2 : NAN;
@@ -227,9 +234,10 @@ static void parse_shaft(const cJSON *root, const core_unit *u, api_meas_request 
 
 /* bearing_identification's members: "bearing" (required), "rows", "stride", "bins",
  * "cond_max". */
-static void
-parse_identification(const cJSON *root, const core_unit *u, api_meas_request *r, api_report *rep)
+static void parse_identification(
+    const cJSON *root, const core_unit *u, api_meas_request *r, double fs, api_report *rep)
 {
+    (void)fs;
     long v = 0;
     const char *b = NULL;
     if (api_json_get_string(root, "", "bearing", API_REQUIRED, API_MEAS_NAME - 1, &b, rep) ==
@@ -258,6 +266,27 @@ parse_identification(const cJSON *root, const core_unit *u, api_meas_request *r,
                        "must be > 0 (rows are one revolution apart)");
 }
 
+/* What tells the four analyses' requests apart, by type (the order of api_meas_type): their own
+ * members, the default low-pass (Hz, 0 = none), whether "bearings" lists the unit's bearings,
+ * and the parse of the rest. */
+typedef struct meas_kind {
+    const char *const *own;
+    size_t n_own;
+    double default_lowpass_hz;
+    int reads_bearings;
+    void (*parse)(
+        const cJSON *root, const core_unit *u, api_meas_request *r, double fs, api_report *rep);
+    int load_channels, auto_bearings, single_bearing, spectrum; /* api_meas_request's flags */
+} meas_kind;
+
+#define OWN(m) m, sizeof m / sizeof *m
+static const meas_kind kinds[] = {
+    {OWN(load_members), 30.0, 1, parse_load, 1, 1, 0, 0},
+    {OWN(spec_members), 0.0, 1, parse_spectrum, 1, 0, 0, 1},
+    {OWN(shaft_members), 0.0, 0, parse_shaft, 0, 0, 0, 0},
+    {OWN(ident_members), 8.0, 0, parse_identification, 1, 0, 1, 0},
+};
+
 core_code api_meas_request_parse(const cJSON *root,
                                  const api_unit *unit,
                                  const api_measurement *meas,
@@ -285,24 +314,17 @@ core_code api_meas_request_parse(const cJSON *root,
         goto done;
     }
     r->type = (api_meas_type)t;
+    const meas_kind *kind = &kinds[r->type];
+    r->load_channels = kind->load_channels;
+    r->auto_bearings = kind->auto_bearings;
+    r->single_bearing = kind->single_bearing;
+    r->spectrum = kind->spectrum;
     const char *allowed[24];
     size_t na = 0;
     for (size_t i = 0; i < 5; i++)
         allowed[na++] = common[i];
-    const char *const *own = load_members;
-    size_t n_own = 6;
-    if (r->type == API_MEAS_SPECTRUM) {
-        own = spec_members;
-        n_own = 9;
-    } else if (r->type == API_MEAS_SHAFT_LOADS) {
-        own = shaft_members;
-        n_own = 1;
-    } else if (r->type == API_MEAS_BEARING_IDENTIFICATION) {
-        own = ident_members;
-        n_own = 7;
-    }
-    for (size_t i = 0; i < n_own; i++)
-        allowed[na++] = own[i];
+    for (size_t i = 0; i < kind->n_own; i++)
+        allowed[na++] = kind->own[i];
     api_json_check_members(root, "", allowed, na, rep);
 
     resolve_record(root, "measurement", "measurement_id", 1, u, meas, &r->own_meas, &r->meas, rep);
@@ -316,10 +338,7 @@ core_code api_meas_request_parse(const cJSON *root,
     if (api_json_get_integer(root, "", "filter_order", API_OPTIONAL, 1, 8, &v, rep) == API_GOT_OK)
         r->filter_order = (int)v;
     double fs = r->meas ? r->meas->sample_rate_hz : 0;
-    double def_lp = r->type == API_MEAS_BEARING_LOAD             ? 30.0
-                    : r->type == API_MEAS_BEARING_IDENTIFICATION ? 8.0
-                                                                 : 0.0;
-    r->lowpass_hz = def_lp;
+    r->lowpass_hz = kind->default_lowpass_hz;
     if (api_json_get_number(root, "", "lowpass_hz", API_OPTIONAL, API_NONNEG, &r->lowpass_hz,
                             rep) == API_GOT_OK) {
         r->lowpass_given = 1;
@@ -329,16 +348,9 @@ core_code api_meas_request_parse(const cJSON *root,
                            r->lowpass_hz);
     }
 
-    if (r->type == API_MEAS_BEARING_LOAD || r->type == API_MEAS_SPECTRUM)
+    if (kind->reads_bearings)
         r->n_bearings = parse_names(root, "bearings", 32, r->bearings, NULL, u, rep);
-    if (r->type == API_MEAS_BEARING_LOAD)
-        parse_load(root, r, fs, rep);
-    if (r->type == API_MEAS_SPECTRUM)
-        parse_spectrum(root, r, rep);
-    if (r->type == API_MEAS_SHAFT_LOADS)
-        parse_shaft(root, u, r, rep);
-    if (r->type == API_MEAS_BEARING_IDENTIFICATION)
-        parse_identification(root, u, r, rep);
+    kind->parse(root, u, r, fs, rep);
 done:
     if (rep->n + rep->n_dropped != n0) {
         api_meas_request_destroy(r);
