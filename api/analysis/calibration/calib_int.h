@@ -92,6 +92,7 @@ core_code api_calib_measured(const api_unit *unit,
 
 typedef struct api_calib_request {
     api_calib_type type;
+    int series; /* pull_separation: a series of records ("measurement_ids"), not one record */
     api_measurement *own_meas, *own_ref;
     const api_measurement *meas, *ref;
     double lowpass_hz; /* < 0: bearing_load's default */

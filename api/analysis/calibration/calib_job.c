@@ -277,16 +277,16 @@ core_code api_calib_job_create(const api_unit *unit,
     job->req = req;
     /* the records must suit bearing_load (load channels, reference channels): checked by
      * making (not running) its job */
-    size_t n = req->type == API_CALIB_PULL_SEPARATION ? req->n_set : 1;
+    size_t n = req->series ? req->n_set : 1;
     for (size_t i = 0; i < n; i++) {
         api_meas_job *mj = NULL;
-        const api_measurement *m = req->type == API_CALIB_PULL_SEPARATION ? req->set[i] : req->meas;
+        const api_measurement *m = req->series ? req->set[i] : req->meas;
         api_report sub;
         api_report_init(&sub);
         if (load_job(unit, m, req->ref, req->lowpass_hz, &mj, &sub) != CORE_OK) {
             for (size_t k = 0; k < sub.n; k++) {
                 char p[160];
-                if (req->type == API_CALIB_PULL_SEPARATION)
+                if (req->series)
                     snprintf(p, sizeof p, "/measurements/%zu%s", i, sub.errors[k].where);
                 else
                     snprintf(p, sizeof p, "%s", sub.errors[k].where);
@@ -295,7 +295,7 @@ core_code api_calib_job_create(const api_unit *unit,
         }
         api_meas_job_destroy(mj);
     }
-    if (req->type != API_CALIB_PULL_SEPARATION && !(req->meas->speed_rpm >= 0))
+    if (!req->series && !(req->meas->speed_rpm >= 0))
         api_report_add(rep, API_E_SCHEMA, "/measurement/speed_rpm", "must be >= 0");
     if (rep->n) {
         api_calib_job_destroy(job);

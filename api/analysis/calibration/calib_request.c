@@ -316,6 +316,10 @@ core_code api_calib_request_parse(const cJSON *root,
         return api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
     int t = api_calib_request_type(root);
     r->type = (api_calib_type)(t < 0 ? 0 : t);
+    /* model_comparison and calibrate read one record, pull_separation a series; calibrate has
+     * its parameters to fit, pull_separation its quantity and records */
+    static const int series[] = {0, 0, 1};
+    r->series = series[r->type];
     const cJSON *it;
     cJSON_ArrayForEach(it, root)
     {
@@ -329,7 +333,7 @@ core_code api_calib_request_parse(const cJSON *root,
                            type_names[r->type]);
         }
     }
-    if (r->type != API_CALIB_PULL_SEPARATION)
+    if (!r->series)
         record(root, "measurement", "measurement_id", 1, u, meas, &r->own_meas, &r->meas, rep);
     record(root, "reference", "reference_measurement_id", 0, u, ref, &r->own_ref, &r->ref, rep);
     r->lowpass_hz = -1;
@@ -340,11 +344,11 @@ core_code api_calib_request_parse(const cJSON *root,
         else
             r->lowpass_hz = lp->valuedouble;
     }
-    if (r->type == API_CALIB_CALIBRATE)
+    if (r->type == API_CALIB_CALIBRATE) /* its own members: the parameters to fit */
         parse_calibrate(root, unit, r, rep);
-    if (r->type == API_CALIB_PULL_SEPARATION)
+    if (r->series)
         parse_pull(root, u, set, n_set, r, rep);
-    if (r->type != API_CALIB_PULL_SEPARATION)
+    else
         for (size_t b = 0; b < u->n_bearings; b++)
             if (u->bearings[b].geometry && !api_unit_bearing_typed(unit, b)) {
                 /* the comparison runs on the typed coefficients (a geometry beside them is
