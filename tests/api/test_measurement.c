@@ -132,6 +132,9 @@ T_TEST(measurement_validation_pointers)
     bad("[0,5,0]", "[0]", "/channels/2/samples", API_E_SCHEMA);
     bad("\"name\":\"k1\"", "\"name\":\"s1\"", "/channels/1/name", API_E_SCHEMA);
     bad("\"name\":\"k1\"", "\"name\":\"k,1\"", "/channels/1/name", API_E_SCHEMA);
+    /* a name the CSV export could not read back (its reader trims header cells; fuzz_meas) */
+    bad("\"name\":\"k1\"", "\"name\":\"k1 \"", "/channels/1/name", API_E_SCHEMA);
+    bad("\"name\":\"k1\"", "\"name\":\"\\tk1\"", "/channels/1/name", API_E_SCHEMA);
     bad("\"kind\":\"keyphasor\",", "\"kind\":\"keyphasor\",\"gain\":2,", "/channels/2/gain",
         API_E_SCHEMA);
     bad("{\"name\":\"kp\"", "7,{\"name\":\"kp\"", "/channels/2", API_E_SCHEMA);
