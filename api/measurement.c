@@ -96,8 +96,7 @@ static size_t parse_channel(const cJSON *c,
             api_json_error(rep, ptr, "name",
                            "must not contain commas, quotes or line breaks "
                            "(it is a CSV column name)");
-        else if (s[0] == ' ' || s[0] == '\t' || s[strlen(s) - 1] == ' ' ||
-                 s[strlen(s) - 1] == '\t')
+        else if (s[0] == ' ' || s[0] == '\t' || s[strlen(s) - 1] == ' ' || s[strlen(s) - 1] == '\t')
             /* the CSV reader trims header cells, so such a name would not read back */
             api_json_error(rep, ptr, "name",
                            "must not begin or end with a space or tab (it is a CSV column name)");
