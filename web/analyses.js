@@ -32,6 +32,19 @@ function withMeas(req, v, id, refId) {
   return req;
 }
 
+// What an frf request may excite or read: the unit's named rigid bodies and bearings, the
+// generator and the turbine (api/request.c api_point_node resolves these names).
+function namedComponents(unit) {
+  const u = unit || {};
+  const out = [];
+  for (const b of u.rigid_bodies || []) if (b && b.name) out.push([b.name, b.name]);
+  for (const b of u.bearings || []) if (b && b.name) out.push([b.name, b.name + ' (bearing)']);
+  if (u.generator) out.push(['generator', 'generator']);
+  if (u.turbine) out.push(['turbine', 'turbine']);
+  return out;
+}
+const FRF_DIRS = [['x', 'x'], ['y', 'y'], ['rx', 'rx (tilt)'], ['ry', 'ry (tilt)']];
+
 export const ANALYSES = [
   { type: 'campbell', label: 'Campbell diagram', group: 'Linear',
     fields: (c) => [...range('cb', 0, c.top, 41), num('cb-modes', '/modes', 'Modes', 6, '', { min: 1, max: 100, step: 1 }),
@@ -149,8 +162,24 @@ export const ANALYSES = [
       return r;
     } },
   { type: 'mass_properties', label: 'Mass properties (mass, weight, centre of gravity, inertias)', group: 'Design',
-    fields: () => [],
+    fields: () => [], hint: 'No parameters: from the unit\'s shaft sections and rigid bodies.',
     build: () => ({ type: 'mass_properties' }) },
+  { type: 'frf', label: 'Frequency response (FRF) at one spin', group: 'Design',
+    fields: (c) => {
+      const comps = namedComponents(c.unit);
+      return [num('frf-speed', '/speed_rpm', 'Spin', c.rated, 'rpm', { min: 0 }),
+        num('frf-from', '/frequency_hz/from', 'Frequency from', 0.1, 'Hz', { min: 0 }),
+        num('frf-to', '/frequency_hz/to', 'Frequency to', 20, 'Hz', { min: 0 }),
+        num('frf-steps', '/frequency_hz/steps', 'Steps', 400, 'points', { min: 2, max: 10001, step: 1 }),
+        sel('frf-in', '/input/at', 'Force at', comps, comps.length ? comps[comps.length - 1][0] : ''),
+        sel('frf-in-dir', '/input/direction', 'Force direction', FRF_DIRS, 'x'),
+        sel('frf-out', '/outputs/0/at', 'Response at', comps, comps.length ? comps[0][0] : ''),
+        sel('frf-out-dir', '/outputs/0/direction', 'Response direction', FRF_DIRS, 'x')];
+    },
+    build: (v) => ({ type: 'frf', speed_rpm: v('frf-speed'),
+      frequency_hz: { from: v('frf-from'), to: v('frf-to'), steps: v('frf-steps') },
+      input: { at: v('frf-in', 'str'), direction: v('frf-in-dir', 'str') },
+      outputs: [{ at: v('frf-out', 'str'), direction: v('frf-out-dir', 'str') }] }) },
   { type: 'ucs', label: 'Undamped critical speed map', group: 'Design',
     fields: () => [num('ucs-from', '/stiffness/from', 'Stiffness from', 1e7, 'N/m', { min: 0 }),
       num('ucs-to', '/stiffness/to', 'Stiffness to', 1e11, 'N/m', { min: 0 }),

@@ -537,6 +537,7 @@ function analysisForm(unitId, unit) {
     if (info.hasGeometry && SOURCE_TYPES.has(a.type)) fieldMaps[a.type]['/bearings'] = 'an-bearings';
     const fs = h('fieldset', { class: 'params', 'data-type': a.type }, h('legend', { text: a.label }), fields.map(fieldOf));
     if (RECORD_TYPES.has(a.type)) fs.appendChild(h('p', { class: 'hint muted', text: 'Runs on a stored measurement of this unit (see Measurements below).' }));
+    if (a.hint) fs.appendChild(h('p', { class: 'hint muted', text: a.hint }));
     sets.push({ a, fs });
   }
   const form = h('form', { id: 'analysis-form', novalidate: true });

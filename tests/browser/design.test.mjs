@@ -3,7 +3,8 @@
 // GET /api/v1/analyses lists (every request-type analysis with a form; no copy of the list in
 // web/), the 45 MW example's mass properties run from the form (its summary table shows the
 // mass the result document states, its mass-distribution plot loads), and the undamped critical
-// speed map runs and shows its plot — at desktop and phone width, with no console errors.
+// speed map and the FRF run from the form and show their plots — at desktop and phone width,
+// with no console errors.
 // Screenshots: artifacts/design.png, artifacts/design-phone.png. Ends with "N passed, N failed".
 
 import fs from 'node:fs';
@@ -71,6 +72,17 @@ await run('design', async (browser, state) => {
       const su = await page.textContent('#job-status');
       check('ucs job from the form succeeded', su === 'succeeded', su);
       check('ucs plot loaded', await plotLoaded(page, 'ucs'));
+      // the FRF from the form: force at the runner, response at a guide bearing
+      await page.selectOption('#an-type', 'frf');
+      const comps = await page.$$eval('#frf-in option', (os) => os.map((o) => o.value));
+      const names = [...unit.rigid_bodies.map((b) => b.name), ...unit.bearings.map((b) => b.name), 'turbine'];
+      check('frf form offers the unit\'s named components', names.every((n) => comps.includes(n)), JSON.stringify(comps));
+      const fjid = await runFromForm(page, 'frf');
+      const sf = await page.textContent('#job-status');
+      check('frf job from the form succeeded', sf === 'succeeded', sf);
+      const fr = await (await page.request.get(BASE + `/api/v1/jobs/${fjid}/result`)).json();
+      check('frf result has one output over 400 frequencies', fr.outputs && fr.outputs.length === 1 && fr.frequency_hz.length === 400);
+      check('frf plots loaded', (await plotLoaded(page, 'frf')) && (await plotLoaded(page, 'frf-nyquist')));
     }
     // no horizontal scroll at phone width (the page, not its scroll regions)
     const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
