@@ -38,7 +38,7 @@ static const api_analysis_row rows[] = {
      "steady unbalance orbits over a speed range", &api_unbalance_ops},
     {"static", "linear", REQ | ANN | API_AN_BANDED,
      "stationary point under magnetic pull and constant loads", &api_static_ops},
-    {"reduction", "time", REQ | LIN | ANN | CHK,
+    {"reduction", "time", REQ | LIN | ANN | API_AN_BANDED | CHK,
      "full against reduced model eigenvalues (Guyan, IRS)", &api_reduction_ops},
     {"transient", "time", REQ | ANN, "nonlinear time simulation with rub on the reduced model",
      &api_transient_ops},
@@ -70,6 +70,18 @@ static const api_analysis_row rows[] = {
      "magnetic pull separated from records at several excitations", &api_pull_separation_ops},
 };
 #define N_ROWS (sizeof rows / sizeof rows[0])
+
+void api_chunk_range(size_t n, size_t k, size_t n_chunks, size_t *i0, size_t *i1)
+{
+    *i0 = k * n / n_chunks;
+    *i1 = (k + 1) * n / n_chunks;
+}
+
+size_t api_chunks_clamp(size_t n, size_t max_chunks)
+{
+    n = n < 1 ? 1 : n;
+    return n < max_chunks ? n : max_chunks;
+}
 
 size_t api_analysis_count(void)
 {

@@ -124,6 +124,15 @@ typedef struct api_analysis_row {
     const api_analysis_ops *ops;
 } api_analysis_row;
 
+/* The one split of a job's n work items (speeds, grid rows, stiffnesses, frequencies) into
+ * n_chunks contiguous ranges: chunk k does [*i0, *i1) = [k n / N, (k + 1) n / N). Chunks are
+ * independent, so the merged result is the same whatever the split. */
+void api_chunk_range(size_t n, size_t k, size_t n_chunks, size_t *i0, size_t *i1);
+
+/* n chunks worth running, clamped to [1, max_chunks]: a row's max_chunks passes how many its
+ * work allows (e.g. n_speeds / 2: a chunk costs a workspace, worth it only with work). */
+size_t api_chunks_clamp(size_t n, size_t max_chunks);
+
 /* The row of type `name`, or NULL. */
 const api_analysis_row *api_analysis_find(const char *name);
 

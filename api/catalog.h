@@ -4,10 +4,11 @@
 
 #include "core/err.h"
 
-/* {"analyses": [{"type", "family", "summary", "plots": [...], "csv", "records", "bearings",
- * "chunked"}, ...]} in table order (api/analysis.c): "records" the analysis reads stored
- * measurement records, "bearings" its request takes "bearings" (computed | typed), "chunked"
- * it may run in chunks side by side. CORE_OK: *json, freed with api_free. */
+/* {"analyses": [{"type", "family", "summary", "plots": [{"name", "options", "optional"}],
+ * "csv", "records", "bearings", "chunked"}, ...]} in table order (api/analysis.c): "plots" and
+ * "csv" as the plot room describes them (api_plot_describe), "records" the analysis reads
+ * stored measurement records, "bearings" its request takes "bearings" (computed | typed),
+ * "chunked" it may run in chunks side by side. CORE_OK: *json, freed with api_free. */
 core_code api_catalog_json(char **json, core_err *err);
 
 #endif

@@ -1174,7 +1174,15 @@ components:
               type: { $ref: "#/components/schemas/AnalysisType" }
               family: { type: string, enum: [linear, time, bearing, sweep, design, measurement, calibration] }
               summary: { type: string }
-              plots: { type: array, items: { type: string } }
+              plots:
+                type: array
+                items:
+                  type: object
+                  required: [name, options, optional]
+                  properties:
+                    name: { type: string, description: "the {plot} of GET /api/v1/jobs/{jid}/plots/{plot}.svg" }
+                    options: { type: array, items: { type: string }, description: "query parameters the plot honours (mode, fmax_hz, fmax_rpm, damping)" }
+                    optional: { type: boolean, description: "only some results offer it (support plots, a one-parameter sweep's stability map)" }
               csv: { type: boolean }
               records: { type: boolean }
               bearings: { type: boolean }

@@ -302,11 +302,12 @@ const api_analysis_row *api_request_row(const cJSON *root, api_report *rep)
     if (api_json_get_string(root, "", "type", API_REQUIRED, 0, &type, rep) != API_GOT_OK)
         return NULL;
     const api_analysis_row *row = api_analysis_find(type);
-    char names[API_ANALYSIS_NAMES_MAX];
-    api_analysis_names_join(names, sizeof names);
-    if (!row)
+    if (!row) {
+        char names[API_ANALYSIS_NAMES_MAX];
+        api_analysis_names_join(names, sizeof names);
         api_json_error(rep, "", "type", "unknown analysis type '%.60s'; supported: %s", type,
                        names);
+    }
     return row;
 }
 

@@ -97,7 +97,7 @@ export function loadCatalog() {
       const list = res.ok && res.body && Array.isArray(res.body.analyses) ? res.body.analyses : null;
       if (!list) { catalogLoaded = null; return false; }
       for (const a of list) {
-        PLOTS[a.type] = Array.isArray(a.plots) ? a.plots : [];
+        PLOTS[a.type] = Array.isArray(a.plots) ? a.plots.map((p) => p.name) : [];
         if (a.bearings) SOURCE_TYPES.add(a.type);
         if (a.records) RECORD_TYPES.add(a.type);
       }

@@ -113,13 +113,24 @@ T_TEST(analysis_catalog_has_every_row_and_its_plots)
             n++;
         T_CHECK_EQ(cJSON_GetArraySize(plots), (long long)n);
         for (size_t k = 0; k < n; k++) {
-            T_CHECK(in_array(plots, names[k]));
+            const cJSON *pk = cJSON_GetArrayItem(plots, (int)k);
+            const cJSON *pn = cJSON_GetObjectItemCaseSensitive(pk, "name");
+            T_CHECK(cJSON_IsString(pn) && strcmp(pn->valuestring, names[k]) == 0);
             if (plot_enum && !in_array(plot_enum, names[k]))
                 t_fail(__FILE__, __LINE__, "PlotName", "plot '%s' of %s is not in the enum",
                        names[k], row->name);
         }
         T_CHECK_EQ(cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(e, "records")),
                    !!(row->flags & API_AN_RECORDS));
+        /* a table exactly for the types the plot room writes CSV for */
+        char *csv = NULL;
+        core_err ce;
+        core_err_clear(&ce);
+        int has_csv = api_result_csv(row->name, "{}", 2, &csv, &ce) != CORE_OK
+                          ? strcmp(ce.where, "type") != 0
+                          : 1;
+        api_free(csv);
+        T_CHECK_EQ(cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(e, "csv")), has_csv);
     }
     T_CHECK(plot_enum != NULL);
     cJSON_Delete(spec);

@@ -34,21 +34,6 @@ void api_design_request_destroy(api_design_request *r)
     core_free(r);
 }
 
-size_t api_design_chunks(size_t n_items, size_t max_chunks)
-{
-    /* at least two items per chunk: a chunk costs a workspace */
-    size_t n = n_items / 2;
-    n = n < 1 ? 1 : n;
-    return n < max_chunks ? n : (max_chunks ? max_chunks : 1);
-}
-
-void api_design_range(size_t n_items, size_t k, size_t n_chunks, size_t *i0, size_t *i1)
-{
-    /* the one split formula of the chunked analyses (api/analysis.h) */
-    *i0 = k * n_items / n_chunks;
-    *i1 = (k + 1) * n_items / n_chunks;
-}
-
 /* ---- design_report ------------------------------------------------------------------------ */
 
 typedef struct report_job {

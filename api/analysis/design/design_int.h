@@ -26,6 +26,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "api/analysis.h"
 #include "api/limits.h"
 #include "api/report.h"
 #include "api/request.h"
@@ -58,11 +59,6 @@ typedef struct api_design_request {
  * api_design_request_free is the rows' request-shape destroy. */
 int api_design_request_new(api_request *req);
 void api_design_request_free(api_request *req);
-
-/* Chunks worth running for n_items (at least two items a chunk: a chunk costs a workspace), at
- * most max_chunks; chunk k's items [*i0, *i1) of n_chunks. */
-size_t api_design_chunks(size_t n_items, size_t max_chunks);
-void api_design_range(size_t n_items, size_t k, size_t n_chunks, size_t *i0, size_t *i1);
 
 int api_ucs_request_parse(const cJSON *root,
                           const api_unit *unit,
@@ -99,5 +95,47 @@ size_t api_frf_n_items(const api_frf_job *job);
 core_code api_frf_run_range(
     api_frf_job *job, size_t i0, size_t i1, core_progress_fn progress, void *ctx, core_err *err);
 core_code api_frf_finish(const api_frf_job *job, cJSON **out, core_err *err);
+
+/* The row operations of a design analysis over items (ucs: stiffnesses, frf: frequencies),
+ * from its typed api_NAME_* functions: parse (the design request's storage, then
+ * api_NAME_request_parse), create on the model solved, at least two items a chunk, chunk k's
+ * items by the one split (api/analysis.h), finish, destroy. Expands to api_NAME_ops. */
+#define API_DESIGN_ITEMS_ROW(NAME, TYPE, SPEEDS)                                                   \
+    static int NAME##_parse(const cJSON *root, const api_unit *unit, api_request *req,             \
+                            api_report *rep)                                                       \
+    {                                                                                              \
+        return api_design_request_new(req) < 0 ? -1                                                \
+                                               : api_##NAME##_request_parse(root, unit, req, rep); \
+    }                                                                                              \
+    static core_code NAME##_create(const api_job_env *env, void **state, api_report *rep)          \
+    {                                                                                              \
+        api_##NAME##_job *j = NULL;                                                                \
+        core_code rc = api_##NAME##_job_create(env->unit, env->an_model, env->req, &j, rep);       \
+        *state = j;                                                                                \
+        return rc;                                                                                 \
+    }                                                                                              \
+    static size_t NAME##_max_chunks(const void *s, size_t max)                                     \
+    {                                                                                              \
+        return api_chunks_clamp(api_##NAME##_n_items(s) / 2, max);                                 \
+    }                                                                                              \
+    static core_code NAME##_run_chunk(void *s, size_t k, size_t n_chunks,                          \
+                                      core_progress_fn progress, void *ctx, core_err *err)         \
+    {                                                                                              \
+        size_t i0, i1;                                                                             \
+        api_chunk_range(api_##NAME##_n_items(s), k, n_chunks, &i0, &i1);                           \
+        return api_##NAME##_run_range(s, i0, i1, progress, ctx, err);                              \
+    }                                                                                              \
+    static core_code NAME##_finish(void *s, cJSON **out, core_err *err)                            \
+    {                                                                                              \
+        return api_##NAME##_finish(s, out, err);                                                   \
+    }                                                                                              \
+    static void NAME##_destroy(void *s)                                                            \
+    {                                                                                              \
+        api_##NAME##_job_destroy(s);                                                               \
+    }                                                                                              \
+    static const api_request_shape NAME##_shape = {                                                \
+        TYPE, NULL, SPEEDS, 0, NAME##_parse, api_design_request_free, NULL};                       \
+    const api_analysis_ops api_##NAME##_ops = {&NAME##_shape,    NAME##_create, NAME##_max_chunks, \
+                                               NAME##_run_chunk, NAME##_finish, NAME##_destroy}
 
 #endif

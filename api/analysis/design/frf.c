@@ -248,43 +248,4 @@ core_code api_frf_finish(const api_frf_job *job, cJSON **out, core_err *err)
 
 /* ---- the row's operations (api/analysis.c) ---------------------------------------------- */
 
-static int parse(const cJSON *root, const api_unit *unit, api_request *req, api_report *rep)
-{
-    return api_design_request_new(req) < 0 ? -1 : api_frf_request_parse(root, unit, req, rep);
-}
-
-static core_code create(const api_job_env *env, void **state, api_report *rep)
-{
-    api_frf_job *j = NULL;
-    core_code rc = api_frf_job_create(env->unit, env->an_model, env->req, &j, rep);
-    *state = j;
-    return rc;
-}
-
-static size_t max_chunks(const void *s, size_t max)
-{
-    return api_design_chunks(api_frf_n_items(s), max);
-}
-
-static core_code
-run_chunk(void *s, size_t k, size_t n_chunks, core_progress_fn progress, void *ctx, core_err *err)
-{
-    size_t i0, i1;
-    api_design_range(api_frf_n_items(s), k, n_chunks, &i0, &i1);
-    return api_frf_run_range(s, i0, i1, progress, ctx, err);
-}
-
-static core_code finish(void *s, cJSON **out, core_err *err)
-{
-    return api_frf_finish(s, out, err);
-}
-
-static void destroy(void *s)
-{
-    api_frf_job_destroy(s);
-}
-
-static const api_request_shape shape = {API_ANALYSIS_FRF,        NULL, API_SPEEDS_ONE, 0, parse,
-                                        api_design_request_free, NULL};
-
-const api_analysis_ops api_frf_ops = {&shape, create, max_chunks, run_chunk, finish, destroy};
+API_DESIGN_ITEMS_ROW(frf, API_ANALYSIS_FRF, API_SPEEDS_ONE);

@@ -25,16 +25,9 @@ typedef struct api_linear_head {
  * next); NULL after reporting out of memory in rep. */
 void *api_linear_state_new(const api_job_env *env, size_t size, void **state, api_report *rep);
 
-/* max_chunks of the speed-range analyses (state: an api_linear_head first). */
+/* max_chunks of the speed-range analyses (state: an api_linear_head first): two speeds a
+ * chunk at least. */
 size_t api_linear_max_chunks(const void *state, size_t max_chunks);
-
-/* The one split of a speed list into n_chunks contiguous ranges [k n / N, (k + 1) n / N):
- * chunks are independent, so the merged result is the same whatever the split. */
-void api_linear_chunk_range(size_t n, size_t k, size_t n_chunks, size_t *i0, size_t *i1);
-
-/* Chunks for a sweep of n_speeds: at least two speeds per chunk (a chunk costs a workspace,
- * worth it only with work), at most max_chunks. */
-size_t api_linear_speed_chunks(size_t n_speeds, size_t max_chunks);
 
 /* The core error as the job's error at JSON Pointer `pointer`. */
 core_code api_linear_report_core(api_report *rep, const core_err *e, const char *pointer);

@@ -103,7 +103,7 @@ run_chunk(void *p, size_t k, size_t n_chunks, core_progress_fn progress, void *c
 {
     unbalance_state *s = p;
     size_t i0, i1;
-    api_linear_chunk_range(s->h.req->n_speeds, k, n_chunks, &i0, &i1);
+    api_chunk_range(s->h.req->n_speeds, k, n_chunks, &i0, &i1);
     return core_unbalance_run_range(s->ub, i0, i1, progress, ctx, err);
 }
 

@@ -13,9 +13,9 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "api/analysis.h"
 #include "api/analysis/sweep/sweep_int.h"
 #include "api/bearing_int.h"
-#include "api/json_build.h"
 #include "api/json_check.h"
 #include "api/units.h"
 #include "core/eig.h"
@@ -154,8 +154,7 @@ size_t api_sweep_max_chunks(const api_sweep_job *job, size_t max_chunks)
 {
     if (!job || max_chunks == 0)
         return 1;
-    size_t rows = job->r->n_params == 2 ? job->n1 : job->n0;
-    return rows < max_chunks ? rows : max_chunks;
+    return api_chunks_clamp(job->r->n_params == 2 ? job->n1 : job->n0, max_chunks);
 }
 
 static void invalid(api_sweep_point *pt, const char *where, const char *detail)
@@ -355,7 +354,9 @@ core_code api_sweep_run_chunk(api_sweep_job *job,
     const api_sweep_request *r = job->r;
     size_t rows = r->n_params == 2 ? job->n1 : job->n0;
     size_t per_row = job->n_points / rows;
-    size_t p0 = k * rows / n_chunks * per_row, p1 = (k + 1) * rows / n_chunks * per_row;
+    size_t r0, r1;
+    api_chunk_range(rows, k, n_chunks, &r0, &r1); /* whole rows of the grid */
+    size_t p0 = r0 * per_row, p1 = r1 * per_row;
     if (p0 == p1)
         return CORE_OK;
     core_code rc = CORE_OK;
@@ -372,8 +373,7 @@ core_code api_sweep_run_chunk(api_sweep_job *job,
         size_t idx[2] = {p % job->n0, p / job->n0};
         for (size_t i = 0; i < r->n_params; i++)
             for (size_t j = 0; j < r->p[i].n_ptr; j++)
-                /* at the value the result reports for the point (api_json_printed) */
-                cJSON_SetNumberValue(item[i][j], api_json_printed(r->p[i].values[idx[i]]));
+                cJSON_SetNumberValue(item[i][j], r->p[i].values[idx[i]]);
         rc = run_point(job, doc, &job->pts[p], err);
         if (rc == CORE_OK && progress && progress(ctx, (double)(p + 1 - p0) / (double)(p1 - p0)))
             rc = core_err_set(err, CORE_E_CANCELLED, "job", "the job was cancelled");

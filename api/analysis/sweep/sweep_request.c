@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "api/analysis/sweep/sweep_int.h"
+#include "api/json_build.h"
 #include "api/json_check.h"
 #include "api/limits.h"
 #include "api/units.h"
@@ -34,6 +35,19 @@ static void set_pointer(
     snprintf(p->pointer[i], sizeof p->pointer[i], "%s", s);
     if (i + 1 > p->n_ptr)
         p->n_ptr = i + 1;
+}
+/* The grid values as the result will state them (api_json_printed): each point is computed at
+ * the value the result reports for it, so a reader recomputing one point gets the same numbers.
+ * Returns 0, or -1 when out of memory. */
+static int as_stated(api_sweep_param *p)
+{
+    for (size_t i = 0; i < p->n; i++) {
+        double v = api_json_printed(p->values[i]);
+        if (isnan(v) && !isnan(p->values[i]))
+            return -1;
+        p->values[i] = v;
+    }
+    return 0;
 }
 
 /* One parameter at pointer ptr: {pointer, from, to, steps} or {pointer, values}. Returns 0,
@@ -113,7 +127,7 @@ static int parse_param(const cJSON *obj, const char *ptr, api_sweep_param *p, ap
             api_json_number_value(e, ep, API_ANY, &p->values[i], rep);
         }
         p->n = n;
-        return 0;
+        return as_stated(p);
     }
     double from = 0, to = 0;
     long steps = 0;
@@ -141,7 +155,7 @@ static int parse_param(const cJSON *obj, const char *ptr, api_sweep_param *p, ap
                                   : from + (to - from) * (double)i / (double)(n - 1);
     }
     p->n = n;
-    return 0;
+    return as_stated(p);
 }
 
 int api_sweep_request_parse(const cJSON *root, api_request *req, api_report *rep)

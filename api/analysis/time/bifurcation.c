@@ -217,8 +217,8 @@ core_code api_bifurcation_create(const api_job_env *env, api_rub_job **out, api_
 }
 size_t api_bifurcation_max_chunks(const api_rub_job *job, size_t max_chunks)
 {
-    return api_rub_at_most(job->r->parallel_segments ? job->req->n_speeds / API_RUB_SEGMENT_MIN : 1,
-                           max_chunks);
+    return api_chunks_clamp(
+        job->r->parallel_segments ? job->req->n_speeds / API_RUB_SEGMENT_MIN : 1, max_chunks);
 }
 core_code api_bifurcation_run(api_rub_job *job,
                               size_t k,
@@ -228,7 +228,7 @@ core_code api_bifurcation_run(api_rub_job *job,
                               core_err *err)
 {
     size_t i0, i1;
-    api_rub_speed_range(job, k, n_chunks, &i0, &i1);
+    api_chunk_range(job->req->n_speeds, k, n_chunks, &i0, &i1);
     return run_bifurcation(job, k, i0, i1, progress, ctx, err);
 }
 core_code api_bifurcation_finish(api_rub_job *job, cJSON **out, core_err *err)

@@ -261,7 +261,7 @@ struct api_rub_job {
  * cancelled run; the transient parameters of the request at omega; a job of env's request;
  * the given initial state; the output DOFs, the reduced model and the simulation with
  * parameters p; a finished create (the job in *out, or destroyed on rc != CORE_OK); a reported
- * point; chunk k's speed range; n chunks capped to [1, max_chunks]. */
+ * point. */
 struct api_job_env;
 core_code api_rub_nomem(api_report *rep);
 core_code api_rub_cancelled(core_err *err);
@@ -271,8 +271,6 @@ core_code api_rub_initial_state(api_rub_job *job, api_report *rep);
 core_code api_rub_simulation(api_rub_job *job, core_transient_params *p, api_report *rep);
 core_code api_rub_done(api_rub_job *job, core_code rc, api_rub_job **out);
 void api_rub_add_pt(api_rub_job *job, const char *name, size_t node, int dedupe);
-void api_rub_speed_range(const api_rub_job *job, size_t k, size_t n_chunks, size_t *i0, size_t *i1);
-size_t api_rub_at_most(size_t n, size_t max_chunks);
 /* The reduction onto the mask's masters at omega (dense or band storage by size). */
 core_code api_rub_compute_reduction(const core_model *model,
                                     const unsigned char *mask,

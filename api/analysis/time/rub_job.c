@@ -367,15 +367,9 @@ core_code api_transient_create(const api_job_env *env, api_rub_job **out, api_re
     return api_rub_done(job, api_rub_simulation(job, &p, rep), out);
 }
 
-size_t api_rub_at_most(size_t n, size_t max_chunks)
-{
-    n = n < 1 ? 1 : n;
-    return n < max_chunks ? n : max_chunks;
-}
-
 size_t api_reduction_max_chunks(const api_rub_job *job, size_t max_chunks)
 {
-    return api_rub_at_most(job->req->n_speeds / 2, max_chunks);
+    return api_chunks_clamp(job->req->n_speeds / 2, max_chunks);
 }
 
 core_code api_rub_cancelled(core_err *err)
@@ -461,14 +455,6 @@ done:
 
 /* ---- bifurcation -------------------------------------------------------------------- */
 
-/* Chunk k's speeds [*i0, *i1) of n_chunks: the one split formula (api/analysis.h). */
-void api_rub_speed_range(const api_rub_job *job, size_t k, size_t n_chunks, size_t *i0, size_t *i1)
-{
-    size_t ns = job->req->n_speeds;
-    *i0 = k * ns / n_chunks;
-    *i1 = (k + 1) * ns / n_chunks;
-}
-
 core_code api_reduction_run(api_rub_job *job,
                             size_t k,
                             size_t n_chunks,
@@ -477,7 +463,7 @@ core_code api_reduction_run(api_rub_job *job,
                             core_err *err)
 {
     size_t i0, i1;
-    api_rub_speed_range(job, k, n_chunks, &i0, &i1);
+    api_chunk_range(job->req->n_speeds, k, n_chunks, &i0, &i1);
     return i0 < i1 ? run_reduction(job, i0, i1, progress, ctx, err) : CORE_OK;
 }
 

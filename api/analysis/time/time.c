@@ -11,12 +11,13 @@ static void request_destroy(api_request *req)
     api_rub_request_destroy(req->rub);
 }
 
-/* The reduction always works on band storage beyond core/reduce.h's CORE_REDUCE_DENSE_MAX_DOF
- * (only the reduction step sees the full matrices); transient and bifurcation do so on the
- * reduced model ("model": "reduced"), the full model's time integration is dense. */
+/* Transient and bifurcation work on band storage on the reduced model ("model": "reduced":
+ * only the reduction step sees the full matrices, beyond core/reduce.h's
+ * CORE_REDUCE_DENSE_MAX_DOF); the full model's time integration is dense. (The reduction itself
+ * is always banded: its row's API_AN_BANDED, api/analysis.c.) */
 static int banded(const api_request *req)
 {
-    return req->type == API_ANALYSIS_REDUCTION || (req->rub && req->rub->reduced);
+    return req->rub && req->rub->reduced;
 }
 
 static void destroy(void *s)
@@ -58,8 +59,8 @@ static size_t bifurcation_chunks(const void *s, size_t max)
 }
 
 static const api_request_shape reduction = {
-    API_ANALYSIS_REDUCTION, NULL,  API_SPEEDS_RANGE, 1, api_reduction_request_parse,
-    request_destroy,        banded};
+    API_ANALYSIS_REDUCTION, NULL, API_SPEEDS_RANGE, 1, api_reduction_request_parse,
+    request_destroy,        NULL};
 static const api_request_shape transient = {
     API_ANALYSIS_TRANSIENT, NULL,  API_SPEEDS_ONE, 1, api_transient_request_parse,
     request_destroy,        banded};
