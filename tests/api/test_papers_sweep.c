@@ -489,13 +489,13 @@ T_TEST(papers_sweep_request_errors)
 
 /* ---- plots, table, memory, cancel --------------------------------------------------------- */
 
-static char *s_plot(const char *res, const char *plot, core_code *rc)
+/* *svg is the caller's, so gcc -O2 sees no local's address escape (-Wdangling-pointer) */
+static core_code s_plot(const char *res, const char *plot, char **svg)
 {
-    char *svg = NULL;
     core_err e;
     core_err_clear(&e);
-    *rc = api_plot_svg("sweep", res, strlen(res), NULL, 0, plot, 0, &svg, &e);
-    return svg;
+    *svg = NULL;
+    return api_plot_svg("sweep", res, strlen(res), NULL, 0, plot, 0, svg, &e);
 }
 
 T_TEST(papers_sweep_plots_and_csv)
@@ -517,7 +517,8 @@ T_TEST(papers_sweep_plots_and_csv)
     if (r1 && r2) {
         char *t2 = cJSON_PrintUnformatted(r2), *t1 = cJSON_PrintUnformatted(r1);
         core_code rc;
-        char *map = s_plot(t2, "stability-map", &rc);
+        char *map;
+        rc = s_plot(t2, "stability-map", &map);
         T_CHECK_EQ(rc, CORE_OK);
         T_CHECK(map && t_svg_well_formed(map));
         if (map) {
@@ -535,7 +536,8 @@ T_TEST(papers_sweep_plots_and_csv)
             }
         }
         api_free(map);
-        char *lines = s_plot(t1, "sweep-lines", &rc);
+        char *lines;
+        rc = s_plot(t1, "sweep-lines", &lines);
         T_CHECK_EQ(rc, CORE_OK);
         T_CHECK(lines && t_svg_well_formed(lines));
         if (lines) {
@@ -555,11 +557,13 @@ T_TEST(papers_sweep_plots_and_csv)
         /* a one-parameter sweep has no stability map (no second axis: its lines say it);
          * two parameters give one line per value of the second (at most 6 of its 7: rows 0,
          * 1, 2, 3, 4, 6) */
-        char *strip = s_plot(t1, "stability-map", &rc);
+        char *strip;
+        rc = s_plot(t1, "stability-map", &strip);
         T_CHECK_EQ(rc, CORE_E_INVALID);
         T_CHECK(strip == NULL);
         api_free(strip);
-        char *rows = s_plot(t2, "sweep-lines", &rc);
+        char *rows;
+        rc = s_plot(t2, "sweep-lines", &rows);
         T_CHECK_EQ(rc, CORE_OK);
         T_CHECK(rows && t_svg_well_formed(rows));
         T_CHECK(rows && strstr(rows, ">-1.5<") != NULL && strstr(rows, ">1.5<") != NULL);
@@ -573,10 +577,11 @@ T_TEST(papers_sweep_plots_and_csv)
         }
         api_free(rows);
         /* a result without a grid, a plot a sweep does not have */
-        api_free(s_plot("{\"type\": \"sweep\"}", "sweep-lines", &rc));
-        T_CHECK_EQ(rc, CORE_E_INVALID);
-        api_free(s_plot(t1, "campbell", &rc));
-        T_CHECK_EQ(rc, CORE_E_INVALID);
+        char *none;
+        T_CHECK_EQ(s_plot("{\"type\": \"sweep\"}", "sweep-lines", &none), CORE_E_INVALID);
+        api_free(none);
+        T_CHECK_EQ(s_plot(t1, "campbell", &none), CORE_E_INVALID);
+        api_free(none);
         /* table: a header and one row per point */
         char *csv = NULL;
         core_err e;
