@@ -12,6 +12,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "api/chunk_blob.h"
 #include "api/report.h"
 #include "api/request.h"
 #include "api/unit.h"
@@ -113,6 +114,16 @@ typedef struct api_analysis_ops {
      * the member (CORE_E_NONFINITE, STYLE M4), never a silent null. */
     core_code (*finish)(void *state, cJSON **result, core_err *err);
     void (*destroy)(void *state); /* NULL is fine */
+    /* Chunk portability (api/chunk_blob.h; both NULL: the chunks run in one process only).
+     * save_chunk: after run_chunk(k) succeeded, chunk k's results — exactly what finish reads
+     * of them — as the payload, appended to w. load_chunk: instead of run_chunk(k), the same
+     * results from the payload r. With commit 0 it only reads and checks them (nothing is
+     * written into the state); with commit 1, called only after a commit-0 pass succeeded on
+     * the same bytes, it stores them. Concurrent for different k, as run_chunk. */
+    core_code (*save_chunk)(
+        const void *state, size_t k, size_t n_chunks, api_buf *w, core_err *err);
+    core_code (*load_chunk)(
+        void *state, size_t k, size_t n_chunks, api_blob_reader *r, int commit, core_err *err);
 } api_analysis_ops;
 
 /* One row of the table (api/analysis.c). */

@@ -13,8 +13,12 @@
 #include <stdio.h>
 #include <string.h>
 
+#include <sodium.h>
+
 #include "api/analysis.h"
 #include "api/bearing_int.h"
+#include "api/buf.h"
+#include "api/chunk_blob.h"
 #include "api/json_build.h"
 #include "api/json_check.h"
 #include "api/limits.h"
@@ -35,6 +39,9 @@ struct api_job {
     api_bearing_job *brg; /* geometry-bearing tables (api/job_bearing.c) */
     int check_only;       /* made by api_job_check*: validated only, nothing prepared to run */
     cJSON *warnings;      /* warnings[] of the result (api/plausible.h), or NULL */
+    /* portable rows: BLAKE2b of the unit and request as cJSON prints them (whitespace and
+     * the text's formatting aside), so a chunk blob is taken only by a job of both */
+    unsigned char digest[API_CHUNK_DIGEST];
 };
 
 void api_job_destroy(api_job *job)
@@ -144,12 +151,36 @@ static core_code check_mesh_size(const api_job *job, api_report *rep)
     return CORE_OK;
 }
 
-/* The request's row and, for API_AN_REQUEST rows, the common request; the mesh size. */
-static core_code read_request(api_job *job, cJSON *root, api_report *rep)
+/* job->digest from the unit text and the request tree (before reading takes members out).
+ * -1: out of memory. */
+static int digest(api_job *job, const char *unit_json, size_t unit_len, const cJSON *request)
+{
+    cJSON *unit = cJSON_ParseWithLength(unit_json, unit_len);
+    char *u = unit ? cJSON_PrintUnformatted(unit) : NULL;
+    char *r = u ? cJSON_PrintUnformatted(request) : NULL;
+    if (r) {
+        crypto_generichash_state st;
+        crypto_generichash_init(&st, NULL, 0, sizeof job->digest);
+        crypto_generichash_update(&st, (const unsigned char *)u, strlen(u) + 1);
+        crypto_generichash_update(&st, (const unsigned char *)r, strlen(r));
+        crypto_generichash_final(&st, job->digest, sizeof job->digest);
+    }
+    cJSON_free(r);
+    cJSON_free(u);
+    cJSON_Delete(unit);
+    return r ? 0 : -1;
+}
+
+/* The request's row and, for API_AN_REQUEST rows, the common request; the mesh size. With
+ * unit_json (full jobs), the digest of a portable row's unit and request. */
+static core_code
+read_request(api_job *job, cJSON *root, const char *unit_json, size_t unit_len, api_report *rep)
 {
     job->row = api_request_row(root, rep);
     if (!job->row)
         return rep->code;
+    if (unit_json && api_job_chunks_portable(job) && digest(job, unit_json, unit_len, root) != 0)
+        return api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
     core_code rc = CORE_OK;
     if (job->row->flags & API_AN_REQUEST)
         rc = api_request_parse_tree(root, job->row, job->unit, &job->req, rep);
@@ -239,7 +270,7 @@ static core_code create_impl(const char *unit_json,
         rc = api_report_add(rep, CORE_E_NOMEM, "", "out of memory");
         goto fail;
     }
-    rc = read_request(job, root, rep);
+    rc = read_request(job, root, full ? unit_json : NULL, unit_len, rep);
     if (rc != CORE_OK)
         goto fail;
     api_job_env env = {root,      unit_json,  unit_len,   request_json, request_len,
@@ -327,6 +358,84 @@ core_code api_job_run_chunk(
         return core_err_set(err, CORE_E_INVALID, "api_job_run_chunk",
                             "a job made by api_job_check_with_data cannot run");
     return job->row->ops->run_chunk(job->state, k, n_chunks, progress, ctx, err);
+}
+
+int api_job_chunks_portable(const api_job *job)
+{
+    return job && job->row && job->row->ops->save_chunk && job->row->ops->load_chunk;
+}
+
+/* What a blob of chunk k of this job must match (api/chunk_blob.h). */
+static void chunk_id(const api_job *job, size_t k, size_t n_chunks, api_chunk_id *id)
+{
+    id->analysis = job->row->name;
+    id->k = k;
+    id->n_chunks = n_chunks;
+    id->n_dof = core_model_n_dof(job->model);
+    id->n_nodes = core_model_n_nodes(job->model);
+    memcpy(id->digest, job->digest, sizeof id->digest);
+}
+
+/* The checks common to save and load; fn names the caller. */
+static core_code
+chunk_usable(const api_job *job, size_t k, size_t n_chunks, const char *fn, core_err *err)
+{
+    if (!job || n_chunks == 0 || k >= n_chunks)
+        return core_err_set(err, CORE_E_INVALID, fn, "chunk %zu of %zu does not exist", k,
+                            n_chunks);
+    if (job->check_only)
+        return core_err_set(err, CORE_E_INVALID, fn,
+                            "a job made by api_job_check_with_data cannot run");
+    if (!api_job_chunks_portable(job))
+        return core_err_set(err, CORE_E_INVALID, fn,
+                            "the chunks of a %s job run in one process only", job->row->name);
+    return CORE_OK;
+}
+
+core_code api_job_save_chunk(
+    api_job *job, size_t k, size_t n_chunks, unsigned char **blob, size_t *len, core_err *err)
+{
+    static const char fn[] = "api_job_save_chunk";
+    if (!blob || !len)
+        return core_err_set(err, CORE_E_INVALID, fn, "no output pointer");
+    *blob = NULL;
+    *len = 0;
+    core_code rc = chunk_usable(job, k, n_chunks, fn, err);
+    if (rc != CORE_OK)
+        return rc;
+    api_chunk_id id;
+    chunk_id(job, k, n_chunks, &id);
+    api_buf b;
+    api_buf_init(&b, API_MAX_CHUNK_BLOB_BYTES);
+    api_blob_begin(&b, &id);
+    rc = job->row->ops->save_chunk(job->state, k, n_chunks, &b, err);
+    if (rc != CORE_OK) {
+        api_buf_fini(&b);
+        return rc;
+    }
+    return api_blob_end(&b, blob, len, err);
+}
+
+core_code api_job_load_chunk(
+    api_job *job, size_t k, size_t n_chunks, const unsigned char *blob, size_t len, core_err *err)
+{
+    core_code rc = chunk_usable(job, k, n_chunks, "api_job_load_chunk", err);
+    if (rc != CORE_OK)
+        return rc;
+    api_chunk_id id;
+    chunk_id(job, k, n_chunks, &id);
+    api_blob_reader r;
+    rc = api_blob_open(blob, len, &id, &r, err);
+    /* read and check everything first, then store: a refused blob leaves the state as it was */
+    if (rc == CORE_OK)
+        rc = job->row->ops->load_chunk(job->state, k, n_chunks, &r, 0, err);
+    if (rc == CORE_OK)
+        rc = api_blob_done(&r, err);
+    if (rc != CORE_OK)
+        return rc;
+    api_blob_rewind(&r);
+    rc = job->row->ops->load_chunk(job->state, k, n_chunks, &r, 1, err);
+    return rc == CORE_OK ? api_blob_done(&r, err) : rc;
 }
 
 /* The result of the analysis; with the geometry bearings' coefficients used

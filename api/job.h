@@ -97,8 +97,25 @@ size_t api_job_max_chunks(const api_job *job, size_t max_chunks);
 core_code api_job_run_chunk(
     api_job *job, size_t k, size_t n_chunks, core_progress_fn progress, void *ctx, core_err *err);
 
-/* After every chunk succeeded: merge and serialise. CORE_OK: *result_json is the result
- * document (docs/API.md shapes), NUL-terminated; caller frees with api_free. */
+/* Nonzero when the job's chunks can run in other processes: its analysis saves and loads
+ * chunk results (api_job_save_chunk / api_job_load_chunk). */
+int api_job_chunks_portable(const api_job *job);
+
+/* After api_job_run_chunk(job, k, n_chunks, ...) returned CORE_OK: chunk k's results as a
+ * self-describing byte string (*blob malloc'd, caller frees with api_free; *len bytes). */
+core_code api_job_save_chunk(
+    api_job *job, size_t k, size_t n_chunks, unsigned char **blob, size_t *len, core_err *err);
+
+/* Instead of api_job_run_chunk(job, k, n_chunks): take chunk k's results from a blob saved by
+ * a job made from the same unit and request (possibly in another process or machine). A blob
+ * of another analysis, another k or n_chunks, another model size, a truncated or corrupted
+ * one is refused with CORE_E_INVALID and a detail naming what did not match; nothing is
+ * written into the state then. May be called concurrently for different k. */
+core_code api_job_load_chunk(
+    api_job *job, size_t k, size_t n_chunks, const unsigned char *blob, size_t len, core_err *err);
+
+/* After every chunk succeeded (run or loaded): merge and serialise. CORE_OK: *result_json is the
+ * result document (docs/API.md shapes), NUL-terminated; caller frees with api_free. */
 core_code api_job_finish(api_job *job, char **result_json, core_err *err);
 
 /* Free a string returned by api/ (results, SVG, CSV, problem documents). NULL is fine. */

@@ -48,6 +48,11 @@
  * /speed_rpm): 101 speeds x 12 modes x 8448 DOFs is 164 MiB. */
 #define API_MAX_CAMPBELL_BYTES (512u * 1024u * 1024u)
 
+/* One chunk's results as a blob (api/chunk_blob.h, api_job_save_chunk): at most this many
+ * bytes. The largest is a one-chunk Campbell sweep: its shape store (API_MAX_CAMPBELL_BYTES)
+ * plus the node whirl ratios (n_nodes ~ n_dof / 4 doubles a mode, 1/8 more), ~576 MiB. */
+#define API_MAX_CHUNK_BLOB_BYTES ((size_t)1 << 30)
+
 /* Shaft sections: a ROSS rotor (api/ross_import.c) has one section per element, often 50 to 100,
  * and a tapered element becomes four; the mesh stays within API_MAX_NODES whatever this is (every
  * section is at least one element of API_MAX_ELEMENTS). core_section is 56 B: 10.5 KiB. */

@@ -194,6 +194,23 @@ out:
     return rc;
 }
 
+core_code
+core_campbell_import_speed(core_campbell *cb, size_t speed, const core_modes *src, core_err *err)
+{
+    static const char fn[] = "core_campbell_import_speed";
+    if (!cb || !src)
+        return core_err_set(err, CORE_E_INVALID, fn, "missing argument");
+    if (speed >= cb->n_speeds)
+        return core_err_set(err, CORE_E_DIM, fn, "speed %zu outside [0, %zu)", speed, cb->n_speeds);
+    if (src->n_overdamped > 2 * cb->n_dof)
+        return core_err_set(err, CORE_E_DIM, fn, "%zu overdamped roots exceed %zu",
+                            src->n_overdamped, 2 * cb->n_dof);
+    core_code rc = core_modes_copy(&cb->speeds[speed], src, err);
+    if (rc == CORE_OK)
+        cb->done[speed] = 1;
+    return rc;
+}
+
 static int cmp_pair(const void *pa, const void *pb)
 {
     const pair *a = pa, *b = pb;

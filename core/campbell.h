@@ -47,6 +47,14 @@ void core_campbell_destroy(core_campbell *cb); /* NULL is fine */
 core_code core_campbell_run_range(
     core_campbell *cb, size_t i0, size_t i1, core_progress_fn progress, void *ctx, core_err *err);
 
+/* A speed's stored results taken from elsewhere (a range run in another process, moved as
+ * plain arrays by api/chunk_blob.c): src — what core_campbell_modes_at(speed) gave there after
+ * run_range — is copied into speed's slot, which then counts as run. src must have the sweep's
+ * n_dof and n_nodes and at most its capacity of modes (core_campbell_modes_at(..)->max_modes),
+ * else CORE_E_DIM and the slot is unchanged. Disjoint speeds may import concurrently. */
+core_code
+core_campbell_import_speed(core_campbell *cb, size_t speed, const core_modes *src, core_err *err);
+
 /* Track modes and find critical speeds; all speeds must have been run. */
 core_code core_campbell_finish(core_campbell *cb, core_err *err);
 

@@ -625,3 +625,60 @@ out:
     free(w);
     core_model_destroy(r.model);
 }
+
+/* core_campbell_import_speed (speeds moved between processes, api/chunk_blob.c): a sweep whose
+ * every speed is imported from another sweep's per-speed results finishes to the same tracks
+ * and critical speeds bit for bit; a speed out of range or modes of another model are refused
+ * and leave the slot as it was. */
+T_TEST(campbell_import_speed_bit_identical)
+{
+    rig r, f;
+    T_CHECK(rig_rigid_rotor(&r));
+    T_CHECK(rig_friswell(&f));
+    size_t n = 31;
+    double *w = linspace_rpm(0, 12000, n), ord[2] = {1, 2};
+    core_campbell_opts o = {4, 2, ord, 0, 0};
+    core_campbell *a = NULL, *b = NULL, *other = NULL;
+    core_err e;
+    core_err_clear(&e);
+    if (!w || !r.model || !f.model)
+        goto out;
+    a = sweep(r.model, w, n, 4, ord, 2);
+    other = sweep(f.model, w, n, 4, ord, 2);
+    T_CHECK_EQ(core_campbell_create(r.model, w, n, &o, &b, &e), CORE_OK);
+    if (!a || !b || !other)
+        goto out;
+    T_CHECK_EQ(core_campbell_import_speed(b, n, core_campbell_modes_at(a, 0), &e), CORE_E_DIM);
+    core_err_clear(&e);
+    T_CHECK_EQ(core_campbell_import_speed(b, 0, core_campbell_modes_at(other, 0), &e), CORE_E_DIM);
+    T_CHECK_EQ(core_campbell_modes_at(b, 0)->n_modes, 0u);
+    core_err_clear(&e);
+    T_CHECK_EQ(core_campbell_finish(b, &e), CORE_E_INVALID); /* nothing counts as run yet */
+    core_err_clear(&e);
+    for (size_t s = n; s-- > 0;)
+        T_CHECK_EQ(core_campbell_import_speed(b, s, core_campbell_modes_at(a, s), &e), CORE_OK);
+    T_CHECK_EQ(core_campbell_finish(b, &e), CORE_OK);
+    T_CHECK_EQ(core_campbell_n_tracks(a), core_campbell_n_tracks(b));
+    int same = 1;
+    for (size_t t = 0; t < core_campbell_n_tracks(a); t++)
+        for (size_t s = 0; s < n; s++) {
+            double x[2] = {core_campbell_wd(a, t, s), core_campbell_zeta(a, t, s)};
+            double y[2] = {core_campbell_wd(b, t, s), core_campbell_zeta(b, t, s)};
+            if (memcmp(x, y, sizeof x) != 0 ||
+                core_campbell_track_mode(a, t, s) != core_campbell_track_mode(b, t, s))
+                same = 0;
+        }
+    T_CHECK(same);
+    T_CHECK_EQ(core_campbell_n_critical(a), core_campbell_n_critical(b));
+    T_CHECK(core_campbell_n_critical(a) >= 4);
+    for (size_t i = 0; i < core_campbell_n_critical(a) && i < core_campbell_n_critical(b); i++)
+        T_CHECK(memcmp(core_campbell_critical(a, i), core_campbell_critical(b, i),
+                       sizeof(core_critical_speed)) == 0);
+out:
+    core_campbell_destroy(other);
+    core_campbell_destroy(b);
+    core_campbell_destroy(a);
+    free(w);
+    core_model_destroy(f.model);
+    core_model_destroy(r.model);
+}

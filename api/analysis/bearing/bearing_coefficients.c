@@ -33,5 +33,5 @@ static const api_request_shape shape = {API_ANALYSIS_BEARING_COEFFICIENTS,
                                         NULL};
 
 /* destroy NULL: the tables are the job's */
-const api_analysis_ops api_bearing_coefficients_ops = {&shape,    create, NULL,
-                                                       run_chunk, finish, NULL};
+const api_analysis_ops api_bearing_coefficients_ops = {&shape, create, NULL, run_chunk,
+                                                       finish, NULL,   NULL, NULL};

@@ -52,6 +52,9 @@ pull(void *s, size_t k, size_t n_chunks, core_progress_fn progress, void *ctx, c
     return k ? CORE_OK : api_calib_job_run(s, api_calib_run_pull_separation, progress, ctx, err);
 }
 
-const api_analysis_ops api_model_comparison_ops = {NULL, create, NULL, comparison, finish, destroy};
-const api_analysis_ops api_calibrate_ops = {NULL, create, NULL, calibrate, finish, destroy};
-const api_analysis_ops api_pull_separation_ops = {NULL, create, NULL, pull, finish, destroy};
+const api_analysis_ops api_model_comparison_ops = {NULL,   create,  NULL, comparison,
+                                                   finish, destroy, NULL, NULL};
+const api_analysis_ops api_calibrate_ops = {NULL,   create,  NULL, calibrate,
+                                            finish, destroy, NULL, NULL};
+const api_analysis_ops api_pull_separation_ops = {NULL,   create,  NULL, pull,
+                                                  finish, destroy, NULL, NULL};

@@ -158,4 +158,5 @@ static const api_request_shape shape = {
     API_ANALYSIS_DESIGN_REPORT, NULL, API_SPEEDS_NONE, 0, report_parse_new,
     api_design_request_free,    NULL};
 
-const api_analysis_ops api_design_report_ops = {&shape, create, NULL, run_chunk, finish, destroy};
+const api_analysis_ops api_design_report_ops = {&shape, create,  NULL, run_chunk,
+                                                finish, destroy, NULL, NULL};

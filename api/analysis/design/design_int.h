@@ -135,7 +135,13 @@ core_code api_frf_finish(const api_frf_job *job, cJSON **out, core_err *err);
     }                                                                                              \
     static const api_request_shape NAME##_shape = {                                                \
         TYPE, NULL, SPEEDS, 0, NAME##_parse, api_design_request_free, NULL};                       \
-    const api_analysis_ops api_##NAME##_ops = {&NAME##_shape,    NAME##_create, NAME##_max_chunks, \
-                                               NAME##_run_chunk, NAME##_finish, NAME##_destroy}
+    const api_analysis_ops api_##NAME##_ops = {&NAME##_shape,                                      \
+                                               NAME##_create,                                      \
+                                               NAME##_max_chunks,                                  \
+                                               NAME##_run_chunk,                                   \
+                                               NAME##_finish,                                      \
+                                               NAME##_destroy,                                     \
+                                               NULL,                                               \
+                                               NULL}
 
 #endif

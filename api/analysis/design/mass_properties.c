@@ -101,4 +101,5 @@ static void destroy(void *p)
 }
 
 /* Not a common-request row: it reads no speeds, modes or bearings. */
-const api_analysis_ops api_mass_properties_ops = {NULL, create, NULL, run_chunk, finish, destroy};
+const api_analysis_ops api_mass_properties_ops = {NULL,   create,  NULL, run_chunk,
+                                                  finish, destroy, NULL, NULL};

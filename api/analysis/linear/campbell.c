@@ -73,6 +73,43 @@ run_chunk(void *p, size_t k, size_t n_chunks, core_progress_fn progress, void *c
     return core_campbell_run_range(s->cb, i0, i1, progress, ctx, err);
 }
 
+/* A chunk's blob: its speed range, then every speed's stored modes (with shapes: finish tracks
+ * them by MAC and refines critical speeds between them). */
+static core_code save_chunk(const void *p, size_t k, size_t n_chunks, api_buf *w, core_err *err)
+{
+    (void)err;
+    const campbell_state *s = p;
+    size_t i0, i1;
+    api_chunk_range(s->h.req->n_speeds, k, n_chunks, &i0, &i1);
+    api_blob_u64(w, i0);
+    api_blob_u64(w, i1);
+    for (size_t i = i0; i < i1; i++)
+        api_blob_modes(w, core_campbell_modes_at(s->cb, i));
+    return CORE_OK;
+}
+
+static core_code
+load_chunk(void *p, size_t k, size_t n_chunks, api_blob_reader *r, int commit, core_err *err)
+{
+    campbell_state *s = p;
+    size_t i0, i1;
+    api_chunk_range(s->h.req->n_speeds, k, n_chunks, &i0, &i1);
+    api_blob_expect(r, "the first speed index", i0);
+    api_blob_expect(r, "the end speed index", i1);
+    const core_modes *slot = core_campbell_modes_at(s->cb, 0);
+    core_modes *tmp = core_modes_create(slot->n_dof, slot->n_nodes, slot->max_modes, err);
+    if (!tmp)
+        return CORE_E_NOMEM;
+    core_code rc = CORE_OK;
+    for (size_t i = i0; i < i1 && !r->bad && rc == CORE_OK; i++) {
+        api_blob_get_modes(r, tmp, "a speed's modes");
+        if (commit && !r->bad)
+            rc = core_campbell_import_speed(s->cb, i, tmp, err);
+    }
+    core_modes_destroy(tmp);
+    return rc;
+}
+
 static core_code finish(void *p, cJSON **out, core_err *err)
 {
     campbell_state *s = p;
@@ -95,5 +132,5 @@ static core_code finish(void *p, cJSON **out, core_err *err)
     return rc;
 }
 
-const api_analysis_ops api_campbell_ops = {&shape,    create, api_linear_max_chunks,
-                                           run_chunk, finish, destroy};
+const api_analysis_ops api_campbell_ops = {
+    &shape, create, api_linear_max_chunks, run_chunk, finish, destroy, save_chunk, load_chunk};

@@ -72,4 +72,5 @@ static core_code finish(void *p, cJSON **out, core_err *err)
     return api_result_modal_tree(s->modes, s->h.model, s->h.req->speeds_rpm[0], out, err);
 }
 
-const api_analysis_ops api_modal_ops = {&shape, create, NULL, run_chunk, finish, destroy};
+const api_analysis_ops api_modal_ops = {&shape, create,  NULL, run_chunk,
+                                        finish, destroy, NULL, NULL};

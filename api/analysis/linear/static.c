@@ -76,4 +76,5 @@ static core_code finish(void *p, cJSON **out, core_err *err)
     return api_result_static_tree(s->res, s->h.model, s->h.req->speeds_rpm[0], out, err);
 }
 
-const api_analysis_ops api_static_ops = {&shape, create, NULL, run_chunk, finish, destroy};
+const api_analysis_ops api_static_ops = {&shape, create,  NULL, run_chunk,
+                                         finish, destroy, NULL, NULL};

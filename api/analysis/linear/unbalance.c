@@ -114,5 +114,5 @@ static core_code finish(void *p, cJSON **out, core_err *err)
                                      s->points, out, err);
 }
 
-const api_analysis_ops api_unbalance_ops = {&shape,    create, api_linear_max_chunks,
-                                            run_chunk, finish, destroy};
+const api_analysis_ops api_unbalance_ops = {
+    &shape, create, api_linear_max_chunks, run_chunk, finish, destroy, NULL, NULL};

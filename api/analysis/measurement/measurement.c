@@ -58,8 +58,11 @@ static core_code identification(
     return api_meas_job_run(s, k, api_meas_run_bearing_identification, progress, ctx, err);
 }
 
-const api_analysis_ops api_bearing_load_ops = {NULL, create, NULL, bearing_load, finish, destroy};
-const api_analysis_ops api_spectrum_ops = {NULL, create, NULL, spectrum, finish, destroy};
-const api_analysis_ops api_shaft_loads_ops = {NULL, create, NULL, shaft_loads, finish, destroy};
-const api_analysis_ops api_bearing_identification_ops = {NULL,           create, NULL,
-                                                         identification, finish, destroy};
+const api_analysis_ops api_bearing_load_ops = {NULL,   create,  NULL, bearing_load,
+                                               finish, destroy, NULL, NULL};
+const api_analysis_ops api_spectrum_ops = {NULL,   create,  NULL, spectrum,
+                                           finish, destroy, NULL, NULL};
+const api_analysis_ops api_shaft_loads_ops = {NULL,   create,  NULL, shaft_loads,
+                                              finish, destroy, NULL, NULL};
+const api_analysis_ops api_bearing_identification_ops = {NULL,   create,  NULL, identification,
+                                                         finish, destroy, NULL, NULL};

@@ -48,4 +48,5 @@ static void request_destroy(api_request *req)
 static const api_request_shape shape = {API_ANALYSIS_SWEEP, NULL, API_SPEEDS_NONE, 0, parse,
                                         request_destroy,    NULL};
 
-const api_analysis_ops api_sweep_ops = {&shape, create, max_chunks, run_chunk, finish, destroy};
+const api_analysis_ops api_sweep_ops = {&shape, create,  max_chunks, run_chunk,
+                                        finish, destroy, NULL,       NULL};

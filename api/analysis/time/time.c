@@ -68,10 +68,22 @@ static const api_request_shape bifurcation = {
     API_ANALYSIS_BIFURCATION, NULL,  API_SPEEDS_RANGE, 1, api_bifurcation_request_parse,
     request_destroy,          banded};
 
-const api_analysis_ops api_reduction_ops = {&reduction,       reduction_create_op, reduction_chunks,
-                                            reduction_run_op, reduction_finish_op, destroy};
-const api_analysis_ops api_transient_ops = {&transient,       transient_create_op, NULL,
-                                            transient_run_op, transient_finish_op, destroy};
-const api_analysis_ops api_bifurcation_ops = {&bifurcation,          bifurcation_create_op,
-                                              bifurcation_chunks,    bifurcation_run_op,
-                                              bifurcation_finish_op, destroy};
+const api_analysis_ops api_reduction_ops = {&reduction,
+                                            reduction_create_op,
+                                            reduction_chunks,
+                                            reduction_run_op,
+                                            reduction_finish_op,
+                                            destroy,
+                                            NULL,
+                                            NULL};
+const api_analysis_ops api_transient_ops = {
+    &transient, transient_create_op, NULL, transient_run_op, transient_finish_op, destroy, NULL,
+    NULL};
+const api_analysis_ops api_bifurcation_ops = {&bifurcation,
+                                              bifurcation_create_op,
+                                              bifurcation_chunks,
+                                              bifurcation_run_op,
+                                              bifurcation_finish_op,
+                                              destroy,
+                                              NULL,
+                                              NULL};
