@@ -71,6 +71,24 @@ void core_unbalance_destroy(core_unbalance *ub)
     core_free(ub);
 }
 
+const double complex *core_unbalance_export_speed(const core_unbalance *ub, size_t speed)
+{
+    return ub && speed < ub->n_speeds ? ub->q + speed * ub->n_dof : NULL;
+}
+
+core_code core_unbalance_import_speed(
+    core_unbalance *ub, size_t speed, const double complex *q, size_t n_dof, core_err *err)
+{
+    if (!ub || !q)
+        return core_err_set(err, CORE_E_INVALID, __func__, "Missing argument.");
+    if (speed >= ub->n_speeds || n_dof != ub->n_dof)
+        return core_err_set(err, CORE_E_DIM, __func__,
+                            "Speed %zu of %zu DOFs does not fit [0, %zu) x %zu DOFs.", speed, n_dof,
+                            ub->n_speeds, ub->n_dof);
+    memcpy(ub->q + speed * n_dof, q, n_dof * sizeof *q);
+    return CORE_OK;
+}
+
 core_code core_unbalance_run_range(
     core_unbalance *ub, size_t i0, size_t i1, core_progress_fn progress, void *ctx, core_err *err)
 {

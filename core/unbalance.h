@@ -26,6 +26,14 @@ void core_unbalance_destroy(core_unbalance *ub); /* NULL is fine */
 core_code core_unbalance_run_range(
     core_unbalance *ub, size_t i0, size_t i1, core_progress_fn progress, void *ctx, core_err *err);
 
+/* A speed's responses as a plain array, to move a range between processes (api/chunk_blob.c):
+ * export gives the n_dof responses stored at speed (borrowed; NULL when out of range); import
+ * copies n_dof of them into speed's slot, as run_range would have stored them (CORE_E_DIM and
+ * nothing written when speed or n_dof do not fit). Disjoint speeds may import concurrently. */
+const double complex *core_unbalance_export_speed(const core_unbalance *ub, size_t speed);
+core_code core_unbalance_import_speed(
+    core_unbalance *ub, size_t speed, const double complex *q, size_t n_dof, core_err *err);
+
 size_t core_unbalance_n_speeds(const core_unbalance *ub);
 double core_unbalance_omega(const core_unbalance *ub, size_t speed);
 /* Complex amplitude of DOF dof (core_dof) at a speed. */

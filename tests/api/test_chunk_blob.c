@@ -143,6 +143,14 @@ T_TEST(chunk_blob_campbell_portable)
     free(req);
 }
 
+T_TEST(chunk_blob_unbalance_portable)
+{
+    char *req = read_request("examples/requests/kaplan_45mw_unbalance.json");
+    if (req)
+        check_splits("examples/kaplan_45mw.json", req, 50);
+    free(req);
+}
+
 /* ---- refusals ------------------------------------------------------------------------ */
 
 /* A load that must fail with CORE_E_INVALID and a detail containing msg. */
@@ -209,12 +217,19 @@ T_TEST(chunk_blob_refusals)
     unsigned char *b_fine = save_one(fine, req, 0, 3, &len_fine);
     size_t len_other;
     unsigned char *b_other = save_one(unit, req_other, 0, 3, &len_other);
-    if (!ref || !b[0] || !b[1] || !b[2] || !b_n2 || !b_fine || !b_other)
+    size_t len_ub;
+    unsigned char *b_ub = save_one(unit,
+                                   "{\"type\": \"unbalance_response\", \"speed_rpm\": "
+                                   "{\"from\": 5, \"to\": 250, \"steps\": 9}}",
+                                   0, 3, &len_ub);
+    if (!ref || !b[0] || !b[1] || !b[2] || !b_n2 || !b_fine || !b_other || !b_ub)
         goto out;
 
     api_job *job = make(unit, req2);
     if (!job)
         goto out;
+    refused(job, 0, 3, b_ub, len_ub,
+            "analysis is \"unbalance_response\" in the blob, \"campbell\" in this job");
     refused(job, 0, 3, b[1], len[1], "chunk k is 1 in the blob, 0 in this job");
     refused(job, 0, 3, b_n2, len2, "n_chunks is 2 in the blob, 3 in this job");
     refused(job, 0, 3, b_fine, len_fine, "n_dof (model size)");
@@ -258,6 +273,7 @@ out:
     api_free(b_n2);
     api_free(b_fine);
     api_free(b_other);
+    api_free(b_ub);
     cJSON_free(fine);
     api_free(ref);
     free(unit);

@@ -525,3 +525,42 @@ T_TEST(unbalance_tsan_disjoint_ranges_concurrently)
     core_unbalance_destroy(a);
     core_model_destroy(m);
 }
+
+/* Export / import of a speed (api/chunk_blob.c moves speeds between processes): a response
+ * whose every speed is imported from another's export is bit-identical to it; a speed out of
+ * range or another DOF count is refused and writes nothing. */
+T_TEST(unbalance_export_import_speed)
+{
+    core_model *m = rich_model();
+    if (!m)
+        return;
+    const double w[3] = {10.5, 77.0, 190.75};
+    size_t n = core_model_n_dof(m);
+    core_unbalance *a = NULL, *b = NULL;
+    T_CHECK_EQ(core_unbalance_create(m, w, 3, &a, NULL), CORE_OK);
+    T_CHECK_EQ(core_unbalance_create(m, w, 3, &b, NULL), CORE_OK);
+    if (a && b && core_unbalance_run_range(a, 0, 3, NULL, NULL, NULL) == CORE_OK) {
+        core_err err;
+        core_err_clear(&err);
+        T_CHECK(core_unbalance_export_speed(a, 3) == NULL);
+        const double complex *q0 = core_unbalance_export_speed(a, 0);
+        T_CHECK_EQ(core_unbalance_import_speed(b, 3, q0, n, &err), CORE_E_DIM);
+        T_CHECK_EQ(core_unbalance_import_speed(b, 0, q0, n - 1, NULL), CORE_E_DIM);
+        T_CHECK_EQ(creal(core_unbalance_q(b, 0, 0)), 0.0); /* untouched: zeroed at creation */
+        for (size_t s = 0; s < 3; s++)
+            T_CHECK_EQ(
+                core_unbalance_import_speed(b, s, core_unbalance_export_speed(a, s), n, NULL),
+                CORE_OK);
+        int same = 1, nonzero = 0;
+        for (size_t s = 0; s < 3; s++)
+            for (size_t d = 0; d < n; d++) {
+                double complex p = core_unbalance_q(a, s, d), q = core_unbalance_q(b, s, d);
+                same &= memcmp(&p, &q, sizeof p) == 0;
+                nonzero |= cabs(p) > 0;
+            }
+        T_CHECK(same && nonzero);
+    }
+    core_unbalance_destroy(b);
+    core_unbalance_destroy(a);
+    core_model_destroy(m);
+}

@@ -107,6 +107,42 @@ run_chunk(void *p, size_t k, size_t n_chunks, core_progress_fn progress, void *c
     return core_unbalance_run_range(s->ub, i0, i1, progress, ctx, err);
 }
 
+/* A chunk's blob: its speed range and every speed's complex responses of all DOFs (finish
+ * derives orbits and bearing forces from them). */
+static core_code save_chunk(const void *p, size_t k, size_t n_chunks, api_buf *w, core_err *err)
+{
+    (void)err;
+    const unbalance_state *s = p;
+    size_t i0, i1, n = core_model_n_dof(s->h.an_model);
+    api_chunk_range(s->h.req->n_speeds, k, n_chunks, &i0, &i1);
+    api_blob_u64(w, i0);
+    api_blob_u64(w, i1);
+    for (size_t i = i0; i < i1; i++)
+        api_blob_c128s(w, core_unbalance_export_speed(s->ub, i), n);
+    return CORE_OK;
+}
+
+static core_code
+load_chunk(void *p, size_t k, size_t n_chunks, api_blob_reader *r, int commit, core_err *err)
+{
+    unbalance_state *s = p;
+    size_t i0, i1, n = core_model_n_dof(s->h.an_model);
+    api_chunk_range(s->h.req->n_speeds, k, n_chunks, &i0, &i1);
+    api_blob_expect(r, "the first speed index", i0);
+    api_blob_expect(r, "the end speed index", i1);
+    double complex *q = core_malloc(n * sizeof *q);
+    if (!q)
+        return core_err_set(err, CORE_E_NOMEM, "unbalance_response", "out of memory");
+    core_code rc = CORE_OK;
+    for (size_t i = i0; i < i1 && !r->bad && rc == CORE_OK; i++) {
+        api_blob_get_c128s(r, q, n, "a speed's responses");
+        if (commit && !r->bad)
+            rc = core_unbalance_import_speed(s->ub, i, q, n, err);
+    }
+    core_free(q);
+    return rc;
+}
+
 static core_code finish(void *p, cJSON **out, core_err *err)
 {
     unbalance_state *s = p;
@@ -115,4 +151,4 @@ static core_code finish(void *p, cJSON **out, core_err *err)
 }
 
 const api_analysis_ops api_unbalance_ops = {
-    &shape, create, api_linear_max_chunks, run_chunk, finish, destroy, NULL, NULL};
+    &shape, create, api_linear_max_chunks, run_chunk, finish, destroy, save_chunk, load_chunk};
