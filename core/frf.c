@@ -17,6 +17,24 @@ struct core_frf {
     double complex *h; /* n_freq x n_out, frequency-major, NaN until solved */
 };
 
+const double complex *core_frf_export_freq(const core_frf *frf, size_t i)
+{
+    return frf && i < frf->n_freq ? frf->h + i * frf->n_out : NULL;
+}
+
+core_code
+core_frf_import_freq(core_frf *frf, size_t i, const double complex *h, size_t n_out, core_err *err)
+{
+    if (!frf || !h)
+        return core_err_set(err, CORE_E_INVALID, __func__, "missing argument");
+    if (i >= frf->n_freq || n_out != frf->n_out)
+        return core_err_set(err, CORE_E_DIM, __func__,
+                            "frequency %zu of %zu outputs does not fit [0, %zu) x %zu outputs", i,
+                            n_out, frf->n_freq, frf->n_out);
+    memcpy(frf->h + i * n_out, h, n_out * sizeof *h);
+    return CORE_OK;
+}
+
 core_code core_frf_check(const core_model *model,
                          double omega,
                          const double *freq,

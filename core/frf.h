@@ -58,6 +58,14 @@ void core_frf_destroy(core_frf *frf); /* NULL is fine */
 core_code core_frf_run_range(
     core_frf *frf, size_t i0, size_t i1, core_progress_fn progress, void *ctx, core_err *err);
 
+/* A frequency's responses as a plain array, to move a range between processes
+ * (api/chunk_blob.c): export gives the n_out values H stored at frequency i (borrowed; NULL out
+ * of range); import copies n_out of them into i's slot as run_range stores them (CORE_E_DIM
+ * and nothing written when i or n_out do not fit). Disjoint i may import concurrently. */
+const double complex *core_frf_export_freq(const core_frf *frf, size_t i);
+core_code
+core_frf_import_freq(core_frf *frf, size_t i, const double complex *h, size_t n_out, core_err *err);
+
 size_t core_frf_n_freq(const core_frf *frf);
 /* H of output o at frequency i (m/N, rad/N, m/(N m) or rad/(N m) by the DOFs' kinds);
  * NaN out of range or before the frequency was solved. */

@@ -32,6 +32,24 @@ struct core_ucs {
     size_t n_massless;
 };
 
+const double *core_ucs_export_stiffness(const core_ucs *u, size_t i)
+{
+    return u && i < u->n_k ? u->crit + i * u->n_modes : NULL;
+}
+
+core_code
+core_ucs_import_stiffness(core_ucs *u, size_t i, const double *crit, size_t n_modes, core_err *err)
+{
+    if (!u || !crit)
+        return core_err_set(err, CORE_E_INVALID, __func__, "missing argument");
+    if (i >= u->n_k || n_modes != u->n_modes)
+        return core_err_set(err, CORE_E_DIM, __func__,
+                            "stiffness %zu of %zu modes does not fit [0, %zu) x %zu modes", i,
+                            n_modes, u->n_k, u->n_modes);
+    memcpy(u->crit + i * n_modes, crit, n_modes * sizeof *crit);
+    return CORE_OK;
+}
+
 void core_ucs_destroy(core_ucs *u)
 {
     if (!u)

@@ -40,6 +40,15 @@ void core_ucs_destroy(core_ucs *ucs); /* NULL is fine */
 core_code core_ucs_run_range(
     core_ucs *ucs, size_t i0, size_t i1, core_progress_fn progress, void *ctx, core_err *err);
 
+/* A stiffness' criticals as a plain array, to move a range between processes
+ * (api/chunk_blob.c): export gives the n_modes values stored at stiffness i (borrowed; NULL
+ * out of range); import copies n_modes of them into i's slot as run_range stores them
+ * (CORE_E_DIM and nothing written when i or n_modes do not fit). Disjoint i may import
+ * concurrently. */
+const double *core_ucs_export_stiffness(const core_ucs *ucs, size_t i);
+core_code core_ucs_import_stiffness(
+    core_ucs *ucs, size_t i, const double *crit, size_t n_modes, core_err *err);
+
 size_t core_ucs_n_stiffness(const core_ucs *ucs);
 size_t core_ucs_n_modes(const core_ucs *ucs);
 double core_ucs_stiffness(const core_ucs *ucs, size_t i); /* N/m */

@@ -151,6 +151,22 @@ T_TEST(chunk_blob_unbalance_portable)
     free(req);
 }
 
+T_TEST(chunk_blob_ucs_portable)
+{
+    char *req = read_request("examples/requests/kaplan_45mw_ucs.json");
+    if (req)
+        check_splits("examples/kaplan_45mw.json", req, 61);
+    free(req);
+}
+
+T_TEST(chunk_blob_frf_portable)
+{
+    char *req = read_request("examples/requests/kaplan_45mw_frf.json");
+    if (req)
+        check_splits("examples/kaplan_45mw.json", req, 400);
+    free(req);
+}
+
 /* ---- refusals ------------------------------------------------------------------------ */
 
 /* A load that must fail with CORE_E_INVALID and a detail containing msg. */

@@ -384,3 +384,41 @@ T_TEST(frf_modal_45mw_rated)
     core_free(d);
     core_model_destroy(model);
 }
+
+/* Export / import of a frequency's responses (api/chunk_blob.c moves ranges between
+ * processes): an FRF whose every frequency is imported from another's export holds the rigid
+ * disk's closed form; a frequency out of range or another output count is refused and writes
+ * nothing. */
+T_TEST(frf_export_import_freq)
+{
+    disk_rotor r;
+    const double kb = 4e7, cb = 2e4, m = 800;
+    disk_init(&r, 0.5, kb, cb);
+    core_model *model = NULL;
+    T_CHECK_EQ(core_model_create(&r.u, &model, NULL), CORE_OK);
+    if (!model)
+        return;
+    size_t dn = core_model_body_node(model, 0);
+    double w[3] = {50, 300, 2000};
+    size_t outs[2] = {core_dof(dn, CORE_DOF_X), core_dof(dn, CORE_DOF_Y)};
+    core_frf *f = NULL, *g = NULL;
+    T_CHECK_EQ(core_frf_create(model, 30.0, w, 3, outs[0], outs, 2, &f, NULL), CORE_OK);
+    T_CHECK_EQ(core_frf_create(model, 30.0, w, 3, outs[0], outs, 2, &g, NULL), CORE_OK);
+    if (f && g && core_frf_run_range(f, 0, 3, NULL, NULL, NULL) == CORE_OK) {
+        T_CHECK(core_frf_export_freq(f, 3) == NULL);
+        T_CHECK_EQ(core_frf_import_freq(g, 3, core_frf_export_freq(f, 0), 2, NULL), CORE_E_DIM);
+        T_CHECK_EQ(core_frf_import_freq(g, 0, core_frf_export_freq(f, 0), 1, NULL), CORE_E_DIM);
+        T_CHECK(isnan(creal(core_frf_h(g, 0, 0)))); /* untouched: NaN until solved */
+        for (size_t i = 0; i < 3; i++)
+            T_CHECK_EQ(core_frf_import_freq(g, i, core_frf_export_freq(f, i), 2, NULL), CORE_OK);
+        for (size_t i = 0; i < 3; i++) {
+            double EI = 2e11 * 3.14159265358979323846 * pow(0.3, 4) / 64.0, a = 0.5;
+            double complex z = 1.0 / (1.0 / (kb + I * cb * w[i]) + a * a * a / (3.0 * EI));
+            double complex want = 1.0 / (2.0 * z - m * w[i] * w[i]);
+            T_CHECK_REL(cabs(core_frf_h(g, i, 0) - want) / cabs(want), 0, 1e-10);
+        }
+    }
+    core_frf_destroy(g);
+    core_frf_destroy(f);
+    core_model_destroy(model);
+}

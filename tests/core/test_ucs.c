@@ -119,3 +119,39 @@ T_TEST(ucs_rejects_bad_stiffness)
     T_CHECK(u == NULL);
     T_CHECK_STR(err.where, "stiffness");
 }
+
+/* Export / import of a stiffness' criticals (api/chunk_blob.c moves ranges between
+ * processes): a map whose every stiffness is imported from another's export holds the closed
+ * form; a stiffness out of range or another mode count is refused and writes nothing. */
+T_TEST(ucs_export_import_stiffness)
+{
+    const double a = 0.8, m = 2000, jp = 300, jt = 900;
+    rigid r;
+    rigid_init(&r, a, m, jp, jt);
+    const double k[2] = {1e7, 1e9};
+    core_ucs *u = NULL, *v = NULL;
+    core_err err;
+    core_err_clear(&err);
+    T_CHECK_EQ(core_ucs_create(&r.u, k, 2, 3, &u, &err), CORE_OK);
+    T_CHECK_EQ(core_ucs_create(&r.u, k, 2, 3, &v, &err), CORE_OK);
+    if (u && v && core_ucs_run_range(u, 0, 2, NULL, NULL, &err) == CORE_OK) {
+        T_CHECK(core_ucs_export_stiffness(u, 2) == NULL);
+        T_CHECK_EQ(core_ucs_import_stiffness(v, 2, core_ucs_export_stiffness(u, 0), 3, &err),
+                   CORE_E_DIM);
+        T_CHECK_EQ(core_ucs_import_stiffness(v, 0, core_ucs_export_stiffness(u, 0), 2, NULL),
+                   CORE_E_DIM);
+        T_CHECK(isnan(core_ucs_critical(v, 0, 0))); /* untouched: NaN until solved */
+        for (size_t i = 0; i < 2; i++)
+            T_CHECK_EQ(core_ucs_import_stiffness(v, i, core_ucs_export_stiffness(u, i), 3, NULL),
+                       CORE_OK);
+        for (size_t i = 0; i < 2; i++) {
+            double ke = k_eff(k[i], a);
+            double bounce = sqrt(2 * ke / m), conical = sqrt(2 * ke * a * a / (jt - jp));
+            T_CHECK_REL(core_ucs_critical(v, i, 0), fmin(bounce, conical), 1e-9);
+            T_CHECK_REL(core_ucs_critical(v, i, 1), fmax(bounce, conical), 1e-9);
+            T_CHECK(isnan(core_ucs_critical(v, i, 2)));
+        }
+    }
+    core_ucs_destroy(v);
+    core_ucs_destroy(u);
+}

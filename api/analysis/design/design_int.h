@@ -83,6 +83,11 @@ size_t api_ucs_n_items(const api_ucs_job *job);
 core_code api_ucs_run_range(
     api_ucs_job *job, size_t i0, size_t i1, core_progress_fn progress, void *ctx, core_err *err);
 core_code api_ucs_finish(const api_ucs_job *job, cJSON **out, core_err *err);
+/* Items [i0, i1)' results into a chunk blob, and back (api/analysis.h load_chunk: commit 0
+ * reads and checks only); ucs: every stiffness' criticals, frf: every frequency's H. */
+void api_ucs_save_range(const api_ucs_job *job, size_t i0, size_t i1, api_buf *w);
+core_code api_ucs_load_range(
+    api_ucs_job *job, size_t i0, size_t i1, api_blob_reader *r, int commit, core_err *err);
 
 typedef struct api_frf_job api_frf_job;
 core_code api_frf_job_create(const api_unit *unit,
@@ -95,6 +100,9 @@ size_t api_frf_n_items(const api_frf_job *job);
 core_code api_frf_run_range(
     api_frf_job *job, size_t i0, size_t i1, core_progress_fn progress, void *ctx, core_err *err);
 core_code api_frf_finish(const api_frf_job *job, cJSON **out, core_err *err);
+void api_frf_save_range(const api_frf_job *job, size_t i0, size_t i1, api_buf *w);
+core_code api_frf_load_range(
+    api_frf_job *job, size_t i0, size_t i1, api_blob_reader *r, int commit, core_err *err);
 
 /* The row operations of a design analysis over items (ucs: stiffnesses, frf: frequencies),
  * from its typed api_NAME_* functions: parse (the design request's storage, then
@@ -133,15 +141,31 @@ core_code api_frf_finish(const api_frf_job *job, cJSON **out, core_err *err);
     {                                                                                              \
         api_##NAME##_job_destroy(s);                                                               \
     }                                                                                              \
+    /* a chunk's blob: its item range, then the items' results */                                  \
+    static core_code NAME##_save_chunk(const void *s, size_t k, size_t n_chunks, api_buf *w,       \
+                                       core_err *err)                                              \
+    {                                                                                              \
+        (void)err;                                                                                 \
+        size_t i0, i1;                                                                             \
+        api_chunk_range(api_##NAME##_n_items(s), k, n_chunks, &i0, &i1);                           \
+        api_blob_u64(w, i0);                                                                       \
+        api_blob_u64(w, i1);                                                                       \
+        api_##NAME##_save_range(s, i0, i1, w);                                                     \
+        return CORE_OK;                                                                            \
+    }                                                                                              \
+    static core_code NAME##_load_chunk(void *s, size_t k, size_t n_chunks, api_blob_reader *r,     \
+                                       int commit, core_err *err)                                  \
+    {                                                                                              \
+        size_t i0, i1;                                                                             \
+        api_chunk_range(api_##NAME##_n_items(s), k, n_chunks, &i0, &i1);                           \
+        api_blob_expect(r, "the first item index", i0);                                            \
+        api_blob_expect(r, "the end item index", i1);                                              \
+        return api_##NAME##_load_range(s, i0, i1, r, commit, err);                                 \
+    }                                                                                              \
     static const api_request_shape NAME##_shape = {                                                \
         TYPE, NULL, SPEEDS, 0, NAME##_parse, api_design_request_free, NULL};                       \
-    const api_analysis_ops api_##NAME##_ops = {&NAME##_shape,                                      \
-                                               NAME##_create,                                      \
-                                               NAME##_max_chunks,                                  \
-                                               NAME##_run_chunk,                                   \
-                                               NAME##_finish,                                      \
-                                               NAME##_destroy,                                     \
-                                               NULL,                                               \
-                                               NULL}
+    const api_analysis_ops api_##NAME##_ops = {                                                    \
+        &NAME##_shape, NAME##_create,  NAME##_max_chunks, NAME##_run_chunk,                        \
+        NAME##_finish, NAME##_destroy, NAME##_save_chunk, NAME##_load_chunk}
 
 #endif

@@ -192,6 +192,27 @@ core_code api_frf_run_range(
     return core_frf_run_range(job->frf, i0, i1, progress, ctx, err);
 }
 
+void api_frf_save_range(const api_frf_job *job, size_t i0, size_t i1, api_buf *w)
+{
+    size_t n = job->req->design->n_out;
+    for (size_t i = i0; i < i1; i++)
+        api_blob_c128s(w, core_frf_export_freq(job->frf, i), n);
+}
+
+core_code api_frf_load_range(
+    api_frf_job *job, size_t i0, size_t i1, api_blob_reader *r, int commit, core_err *err)
+{
+    double complex h[API_MAX_FRF_OUTPUTS];
+    size_t n = job->req->design->n_out;
+    core_code rc = CORE_OK;
+    for (size_t i = i0; i < i1 && !r->bad && rc == CORE_OK; i++) {
+        api_blob_get_c128s(r, h, n, "a frequency's responses");
+        if (commit && !r->bad)
+            rc = core_frf_import_freq(job->frf, i, h, n, err);
+    }
+    return rc;
+}
+
 static void push(api_jb *b, cJSON *a, double v, const char *key)
 {
     if (!b->rc && a && api_jb_finite_ok(b, v, key))

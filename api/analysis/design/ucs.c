@@ -169,6 +169,27 @@ core_code api_ucs_run_range(
     return core_ucs_run_range(job->ucs, i0, i1, progress, ctx, err);
 }
 
+void api_ucs_save_range(const api_ucs_job *job, size_t i0, size_t i1, api_buf *w)
+{
+    size_t nm = core_ucs_n_modes(job->ucs);
+    for (size_t i = i0; i < i1; i++)
+        api_blob_f64s(w, core_ucs_export_stiffness(job->ucs, i), nm);
+}
+
+core_code api_ucs_load_range(
+    api_ucs_job *job, size_t i0, size_t i1, api_blob_reader *r, int commit, core_err *err)
+{
+    double crit[API_MAX_MODES];
+    size_t nm = core_ucs_n_modes(job->ucs);
+    core_code rc = CORE_OK;
+    for (size_t i = i0; i < i1 && !r->bad && rc == CORE_OK; i++) {
+        api_blob_get_f64s(r, crit, nm, "a stiffness' critical speeds");
+        if (commit && !r->bad)
+            rc = core_ucs_import_stiffness(job->ucs, i, crit, nm, err);
+    }
+    return rc;
+}
+
 static void push_num(api_jb *b, cJSON *a, double v, const char *key)
 {
     if (b->rc || !a)
