@@ -62,6 +62,13 @@ void api_blob_c128s(api_buf *b, const double complex *v, size_t n)
     }
 }
 
+void api_blob_str(api_buf *b, const char *s)
+{
+    size_t n = strlen(s);
+    api_blob_u64(b, n);
+    api_buf_append(b, s, n);
+}
+
 void api_blob_begin(api_buf *b, const api_chunk_id *id)
 {
     unsigned char h[HEADER_BYTES] = {0}, *p = h;
@@ -261,6 +268,15 @@ size_t api_blob_get_count(api_blob_reader *r, const char *what, size_t max)
         api_blob_fail(r, "%s is %llu in the blob, at most %zu here", what, (unsigned long long)got,
                       max);
     return r->bad ? 0 : (size_t)got;
+}
+
+void api_blob_get_str(api_blob_reader *r, char *s, size_t cap, const char *what)
+{
+    size_t n = api_blob_get_count(r, what, cap - 1);
+    const unsigned char *p = take(r, n, what);
+    if (p)
+        memcpy(s, p, n);
+    s[p ? n : 0] = '\0';
 }
 
 void api_blob_get_modes(api_blob_reader *r, core_modes *m, const char *what)

@@ -39,6 +39,8 @@ void api_blob_u64(api_buf *b, uint64_t v);
 void api_blob_f64(api_buf *b, double v);
 void api_blob_f64s(api_buf *b, const double *v, size_t n);
 void api_blob_c128s(api_buf *b, const double complex *v, size_t n);
+/* A NUL-terminated string: its length, then its bytes. */
+void api_blob_str(api_buf *b, const char *s);
 /* Every member of m that its readers use: each mode (lambda, wd, wn, zeta, logdec, whirl,
  * whirl ratio, residual, shape, node whirl ratios), the overdamped roots, stable, max_real,
  * the solver and the spin. */
@@ -79,6 +81,8 @@ void api_blob_get_c128s(api_blob_reader *r, double complex *v, size_t n, const c
 uint64_t api_blob_expect(api_blob_reader *r, const char *what, uint64_t want);
 /* A count at most max (e.g. modes found at a speed): larger fails r. Returns it, 0 on failure. */
 size_t api_blob_get_count(api_blob_reader *r, const char *what, size_t max);
+/* A string of at most cap - 1 bytes into s (cap bytes, NUL-terminated; "" on failure). */
+void api_blob_get_str(api_blob_reader *r, char *s, size_t cap, const char *what);
 /* Into m (n_dof, n_nodes and capacity as the blob's job): what api_blob_modes wrote. */
 void api_blob_get_modes(api_blob_reader *r, core_modes *m, const char *what);
 /* Fail r with a detail (printf-style), unless it failed already. */

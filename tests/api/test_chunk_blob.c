@@ -167,6 +167,26 @@ T_TEST(chunk_blob_frf_portable)
     free(req);
 }
 
+/* A static sweep over the rim offset (4 of its 7 points have no stationary point), and a modal
+ * sweep on a 5 x 3 grid, chunked by rows, whose hub_z = 99 row is invalid: the reasons travel
+ * in the blob. */
+T_TEST(chunk_blob_sweep_portable)
+{
+    check_splits(
+        "examples/generator_70mw_d_5pct.json",
+        "{\"type\": \"sweep\", \"parameters\": [{\"pointer\": \"/generator/rim_offset\", "
+        "\"from\": -0.9, \"to\": 0.9, \"steps\": 7}], \"analysis\": {\"type\": \"static\", "
+        "\"speed_rpm\": 125, \"modes\": 4}}",
+        7);
+    check_splits(
+        "examples/generator_74mva.json",
+        "{\"type\": \"sweep\", \"parameters\": [{\"pointer\": "
+        "\"/generator/magnetic_pull/k_radial\", \"from\": 0, \"to\": 2.0e8, \"steps\": 5}, "
+        "{\"pointer\": \"/generator/hub_z\", \"values\": [1, 2, 99]}], "
+        "\"analysis\": {\"type\": \"modal\", \"speed_rpm\": 257, \"modes\": 4}}",
+        3);
+}
+
 /* ---- refusals ------------------------------------------------------------------------ */
 
 /* A load that must fail with CORE_E_INVALID and a detail containing msg. */

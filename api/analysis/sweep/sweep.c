@@ -39,6 +39,19 @@ static void destroy(void *s)
     api_sweep_job_destroy(s);
 }
 
+static core_code save_chunk(const void *s, size_t k, size_t n_chunks, api_buf *w, core_err *err)
+{
+    (void)err;
+    api_sweep_save_chunk(s, k, n_chunks, w);
+    return CORE_OK;
+}
+
+static core_code
+load_chunk(void *s, size_t k, size_t n_chunks, api_blob_reader *r, int commit, core_err *err)
+{
+    return api_sweep_load_chunk(s, k, n_chunks, r, commit, err);
+}
+
 /* frees the family's members of the common request */
 static void request_destroy(api_request *req)
 {
@@ -49,4 +62,4 @@ static const api_request_shape shape = {API_ANALYSIS_SWEEP, NULL, API_SPEEDS_NON
                                         request_destroy,    NULL};
 
 const api_analysis_ops api_sweep_ops = {&shape, create,  max_chunks, run_chunk,
-                                        finish, destroy, NULL,       NULL};
+                                        finish, destroy, save_chunk, load_chunk};

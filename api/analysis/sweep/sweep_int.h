@@ -25,6 +25,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "api/chunk_blob.h"
 #include "api/json_check.h"
 #include "api/limits.h"
 #include "api/report.h"
@@ -88,6 +89,12 @@ core_code api_sweep_run_chunk(api_sweep_job *job,
                               core_progress_fn progress,
                               void *ctx,
                               core_err *err);
+
+/* Chunk k's points into a chunk blob (after it ran), and back instead of running it
+ * (api/analysis.h load_chunk: commit 0 reads and checks only). */
+void api_sweep_save_chunk(const api_sweep_job *job, size_t k, size_t n_chunks, api_buf *w);
+core_code api_sweep_load_chunk(
+    api_sweep_job *job, size_t k, size_t n_chunks, api_blob_reader *r, int commit, core_err *err);
 
 /* After every chunk: the result JSON (api/analysis/sweep/sweep_result.c shapes), caller frees with
  * api_free. CORE_E_INTERNAL when a point has not run. */

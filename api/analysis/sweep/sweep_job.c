@@ -341,6 +341,18 @@ done:
     return rc;
 }
 
+/* Chunk k's grid points [*p0, *p1): whole rows of the grid. */
+static void
+chunk_points(const api_sweep_job *job, size_t k, size_t n_chunks, size_t *p0, size_t *p1)
+{
+    size_t rows = job->r->n_params == 2 ? job->n1 : job->n0;
+    size_t per_row = job->n_points / rows;
+    size_t r0, r1;
+    api_chunk_range(rows, k, n_chunks, &r0, &r1);
+    *p0 = r0 * per_row;
+    *p1 = r1 * per_row;
+}
+
 core_code api_sweep_run_chunk(api_sweep_job *job,
                               size_t k,
                               size_t n_chunks,
@@ -352,11 +364,8 @@ core_code api_sweep_run_chunk(api_sweep_job *job,
         return core_err_set(err, CORE_E_INVALID, "api_sweep_run_chunk",
                             "chunk %zu of %zu does not exist", k, n_chunks);
     const api_sweep_request *r = job->r;
-    size_t rows = r->n_params == 2 ? job->n1 : job->n0;
-    size_t per_row = job->n_points / rows;
-    size_t r0, r1;
-    api_chunk_range(rows, k, n_chunks, &r0, &r1); /* whole rows of the grid */
-    size_t p0 = r0 * per_row, p1 = r1 * per_row;
+    size_t p0, p1;
+    chunk_points(job, k, n_chunks, &p0, &p1);
     if (p0 == p1)
         return CORE_OK;
     core_code rc = CORE_OK;
@@ -393,4 +402,71 @@ core_code api_sweep_finish(api_sweep_job *job, cJSON **out, core_err *err)
             return core_err_set(err, CORE_E_INTERNAL, "api_sweep_finish",
                                 "grid point %zu has not run", p);
     return api_sweep_result(job->r, job->pts, out, err);
+}
+
+/* ---- chunk blobs (api/chunk_blob.h) -------------------------------------------------- */
+
+void api_sweep_save_chunk(const api_sweep_job *job, size_t k, size_t n_chunks, api_buf *w)
+{
+    size_t p0, p1;
+    chunk_points(job, k, n_chunks, &p0, &p1);
+    api_blob_u64(w, p0);
+    api_blob_u64(w, p1);
+    for (size_t p = p0; p < p1; p++) {
+        const api_sweep_point *pt = &job->pts[p];
+        const uint64_t flags[3] = {(uint64_t)pt->valid, (uint64_t)pt->found, (uint64_t)pt->stable};
+        for (int i = 0; i < 3; i++)
+            api_blob_u64(w, flags[i]);
+        api_blob_str(w, pt->reason);
+        const double v[7] = {pt->max_real, pt->min_zeta,     pt->load_factor,    pt->disp_hub,
+                             pt->ecc_hub,  pt->disp_rim_top, pt->disp_rim_bottom};
+        api_blob_f64s(w, v, 7);
+        api_blob_u64(w, pt->n_freq);
+        api_blob_f64s(w, pt->freq_hz, pt->n_freq);
+        api_blob_u64(w, pt->n_brg);
+        api_blob_f64s(w, pt->brg_load, pt->n_brg);
+    }
+}
+
+/* One point as api_sweep_save_chunk wrote it, into pt (the caller's scratch). */
+static void read_point(api_blob_reader *r, api_sweep_point *pt)
+{
+    static const char what[] = "a grid point";
+    memset(pt, 0, sizeof *pt);
+    pt->done = 1;
+    pt->valid = (int)api_blob_get_count(r, what, 1);
+    pt->found = (int)api_blob_get_count(r, what, 1);
+    pt->stable = (int)api_blob_get_count(r, what, 1);
+    api_blob_get_str(r, pt->reason, sizeof pt->reason, what);
+    double v[7];
+    api_blob_get_f64s(r, v, 7, what);
+    pt->max_real = v[0];
+    pt->min_zeta = v[1];
+    pt->load_factor = v[2];
+    pt->disp_hub = v[3];
+    pt->ecc_hub = v[4];
+    pt->disp_rim_top = v[5];
+    pt->disp_rim_bottom = v[6];
+    pt->n_freq = api_blob_get_count(r, what, API_SWEEP_MAX_MODES);
+    api_blob_get_f64s(r, pt->freq_hz, pt->n_freq, what);
+    pt->n_brg = api_blob_get_count(r, what, API_SWEEP_MAX_BEARINGS);
+    api_blob_get_f64s(r, pt->brg_load, pt->n_brg, what);
+}
+
+core_code api_sweep_load_chunk(
+    api_sweep_job *job, size_t k, size_t n_chunks, api_blob_reader *r, int commit, core_err *err)
+{
+    if (!job->pts)
+        return core_err_set(err, CORE_E_INVALID, "api_sweep_load_chunk", "no sweep to load into");
+    size_t p0, p1;
+    chunk_points(job, k, n_chunks, &p0, &p1);
+    api_blob_expect(r, "the first grid point", p0);
+    api_blob_expect(r, "the end grid point", p1);
+    for (size_t p = p0; p < p1 && !r->bad; p++) {
+        api_sweep_point pt;
+        read_point(r, &pt);
+        if (commit && !r->bad)
+            job->pts[p] = pt;
+    }
+    return CORE_OK;
 }
