@@ -270,6 +270,15 @@ size_t api_blob_get_count(api_blob_reader *r, const char *what, size_t max)
     return r->bad ? 0 : (size_t)got;
 }
 
+size_t api_blob_get_len(api_blob_reader *r, const char *what, size_t item_bytes)
+{
+    uint64_t got = api_blob_get_u64(r, what);
+    if (!r->bad && got > (r->len - r->pos) / item_bytes)
+        api_blob_fail(r, "%s: %llu items do not fit the %zu bytes left", what,
+                      (unsigned long long)got, r->len - r->pos);
+    return r->bad ? 0 : (size_t)got;
+}
+
 void api_blob_get_str(api_blob_reader *r, char *s, size_t cap, const char *what)
 {
     size_t n = api_blob_get_count(r, what, cap - 1);

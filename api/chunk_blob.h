@@ -81,6 +81,9 @@ void api_blob_get_c128s(api_blob_reader *r, double complex *v, size_t n, const c
 uint64_t api_blob_expect(api_blob_reader *r, const char *what, uint64_t want);
 /* A count at most max (e.g. modes found at a speed): larger fails r. Returns it, 0 on failure. */
 size_t api_blob_get_count(api_blob_reader *r, const char *what, size_t max);
+/* A count of items of item_bytes each that the rest of the payload can hold (so the caller may
+ * allocate it): more fails r. Returns it, 0 on failure. */
+size_t api_blob_get_len(api_blob_reader *r, const char *what, size_t item_bytes);
 /* A string of at most cap - 1 bytes into s (cap bytes, NUL-terminated; "" on failure). */
 void api_blob_get_str(api_blob_reader *r, char *s, size_t cap, const char *what);
 /* Into m (n_dof, n_nodes and capacity as the blob's job): what api_blob_modes wrote. */

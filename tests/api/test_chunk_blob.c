@@ -110,8 +110,25 @@ static void same_text(const char *file, int line, const char *got, const char *w
                n, i, strlen(want), got + (i > 20 ? i - 20 : 0));
 }
 
-/* The request on the example unit, portable in 1, 3 and n_items chunks. */
-static void check_splits(const char *unit_file, const char *req, size_t n_items)
+/* The reference of a split: one job runs all n_chunks chunks, one after another. */
+static char *in_process(const char *unit, const char *req, size_t n_chunks)
+{
+    api_job *job = make(unit, req);
+    core_err e;
+    core_err_clear(&e);
+    int ok = job != NULL;
+    for (size_t k = 0; ok && k < n_chunks; k++)
+        ok = api_job_run_chunk(job, k, n_chunks, NULL, NULL, &e) == CORE_OK;
+    char *out = ok ? finish(job) : NULL;
+    api_job_destroy(job);
+    return out;
+}
+
+/* The request on the example unit, portable in 1, 3 and n_items chunks: byte-equal to a
+ * one-chunk run — or, for a bifurcation with parallel segments (split_free 0), whose segments
+ * start afresh and so depend on the split by design, to one process running the same split. */
+static void
+check_splits_at(int line, const char *unit_file, const char *req, size_t n_items, int split_free)
 {
     char *unit = t_read_file(unit_file, NULL);
     T_CHECK(unit != NULL);
@@ -121,12 +138,15 @@ static void check_splits(const char *unit_file, const char *req, size_t n_items)
     const size_t splits[3] = {1, 3, n_items};
     for (int i = 0; i < 3; i++) {
         char *got = portable(unit, req, splits[i]);
-        same_text(__FILE__, __LINE__, got, ref, splits[i]);
+        char *want = split_free ? NULL : in_process(unit, req, splits[i]);
+        same_text(__FILE__, line, got, want ? want : ref, splits[i]);
+        api_free(want);
         api_free(got);
     }
     api_free(ref);
     free(unit);
 }
+#define check_splits(unit_file, req, n_items) check_splits_at(__LINE__, unit_file, req, n_items, 1)
 
 static char *read_request(const char *rel)
 {
@@ -185,6 +205,27 @@ T_TEST(chunk_blob_sweep_portable)
         "{\"pointer\": \"/generator/hub_z\", \"values\": [1, 2, 99]}], "
         "\"analysis\": {\"type\": \"modal\", \"speed_rpm\": 257, \"modes\": 4}}",
         3);
+}
+
+T_TEST(chunk_blob_reduction_portable)
+{
+    char *req = read_request("examples/requests/kaplan_45mw_reduction.json");
+    if (req)
+        check_splits("examples/kaplan_45mw.json", req, 21);
+    free(req);
+}
+
+/* The example's bifurcation, shortened (7 speeds, 30 + 20 revolutions) and in parallel
+ * segments. */
+T_TEST(chunk_blob_bifurcation_portable)
+{
+    check_splits_at(__LINE__, "examples/kaplan_45mw.json",
+                    "{ \"type\": \"bifurcation\", \"speed_rpm\": { \"from\": 300, \"to\": 500, "
+                    "\"steps\": 7 }, \"transient_revolutions\": 30, \"sections\": 20, "
+                    "\"initial\": \"static\", \"model\": \"reduced\", \"reduction\": { "
+                    "\"method\": \"iterated_irs\", \"iterations\": 5, \"masters\": { "
+                    "\"nodes\": [1, 8] } }, \"parallel_segments\": true }",
+                    7, 0);
 }
 
 /* ---- refusals ------------------------------------------------------------------------ */

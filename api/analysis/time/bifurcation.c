@@ -246,3 +246,71 @@ core_code api_bifurcation_finish(api_rub_job *job, cJSON **out, core_err *err)
         r->period_tol,  r->reduced};
     return api_rub_result_bifurcation(&o, out, err);
 }
+
+/* ---- chunk blobs (api/chunk_blob.h) -------------------------------------------------- */
+
+void api_bifurcation_save(const api_rub_job *job, size_t k, size_t n_chunks, api_buf *w)
+{
+    size_t i0, i1;
+    api_chunk_range(job->req->n_speeds, k, n_chunks, &i0, &i1);
+    api_blob_u64(w, i0);
+    api_blob_u64(w, i1);
+    for (size_t i = i0; i < i1; i++) {
+        const api_rub_speed *sp = &job->speeds[i];
+        api_blob_u64(w, (uint64_t)sp->period);
+        const double v[5] = {sp->max_contact_force, sp->contact_fraction, sp->backward_fraction,
+                             sp->radius_max, sp->radius_min};
+        api_blob_f64s(w, v, 5);
+        api_blob_u64(w, sp->n_sec);
+        api_blob_f64s(w, sp->sec, 2 * sp->n_sec);
+    }
+}
+
+/* Speed i as api_bifurcation_save wrote it into sp (its sections newly allocated, or NULL on
+ * failure); CORE_E_NOMEM or CORE_OK (a reader failure is r's). */
+static core_code load_speed(api_blob_reader *r, api_rub_speed *sp)
+{
+    static const char what[] = "a speed's sections";
+    memset(sp, 0, sizeof *sp);
+    sp->period = (int)api_blob_get_count(r, what, API_RUB_MAX_PERIOD);
+    double v[5];
+    api_blob_get_f64s(r, v, 5, what);
+    sp->max_contact_force = v[0];
+    sp->contact_fraction = v[1];
+    sp->backward_fraction = v[2];
+    sp->radius_max = v[3];
+    sp->radius_min = v[4];
+    size_t n = api_blob_get_len(r, what, 16); /* two doubles a section */
+    if (r->bad)
+        return CORE_OK;
+    sp->sec = core_malloc((n ? n : 1) * 2 * sizeof *sp->sec);
+    if (!sp->sec)
+        return CORE_E_NOMEM;
+    api_blob_get_f64s(r, sp->sec, 2 * n, what);
+    sp->n_sec = n;
+    sp->done = 1;
+    return CORE_OK;
+}
+
+core_code api_bifurcation_load(
+    api_rub_job *job, size_t k, size_t n_chunks, api_blob_reader *r, int commit, core_err *err)
+{
+    size_t i0, i1;
+    api_chunk_range(job->req->n_speeds, k, n_chunks, &i0, &i1);
+    api_blob_expect(r, "the first speed index", i0);
+    api_blob_expect(r, "the end speed index", i1);
+    for (size_t i = i0; i < i1 && !r->bad; i++) {
+        api_rub_speed sp;
+        if (load_speed(r, &sp) != CORE_OK)
+            return core_err_set(err, CORE_E_NOMEM, "bifurcation", "out of memory");
+        if (commit && !r->bad) {
+            core_free(job->speeds[i].sec);
+            job->speeds[i] = sp;
+        } else {
+            core_free(sp.sec);
+        }
+    }
+    if (commit && !r->bad && i0 < i1)
+        job->seg_start[i0] = 1; /* as run_bifurcation marks its segment */
+    return CORE_OK;
+}

@@ -520,6 +520,69 @@ core_code api_reduction_finish(api_rub_job *job, cJSON **out, core_err *err)
     return api_rub_result_reduction(&o, out, err);
 }
 
+/* ---- reduction chunk blobs (api/chunk_blob.h) ----------------------------------------- */
+
+static void save_modes(api_buf *w, size_t n, const api_rub_mode *m)
+{
+    api_blob_u64(w, n);
+    for (size_t j = 0; j < n; j++) {
+        const double v[3] = {m[j].wd, m[j].wn, m[j].zeta};
+        api_blob_f64s(w, v, 3);
+        api_blob_u64(w, (uint64_t)m[j].whirl);
+    }
+}
+
+static size_t load_modes(api_blob_reader *r, size_t cap, api_rub_mode *m)
+{
+    static const char what[] = "a speed's modes";
+    size_t n = api_blob_get_count(r, what, cap);
+    for (size_t j = 0; j < n && !r->bad; j++) {
+        double v[3];
+        api_blob_get_f64s(r, v, 3, what);
+        m[j].wd = v[0];
+        m[j].wn = v[1];
+        m[j].zeta = v[2];
+        m[j].whirl = (int)api_blob_get_count(r, what, CORE_WHIRL_PLANAR);
+    }
+    return r->bad ? 0 : n;
+}
+
+void api_reduction_save(const api_rub_job *job, size_t k, size_t n_chunks, api_buf *w)
+{
+    size_t i0, i1;
+    api_chunk_range(job->req->n_speeds, k, n_chunks, &i0, &i1);
+    api_blob_u64(w, i0);
+    api_blob_u64(w, i1);
+    for (size_t i = i0; i < i1; i++) {
+        save_modes(w, job->n_full[i], job->full + i * job->cap);
+        save_modes(w, job->n_red[i], job->red + i * job->cap);
+    }
+}
+
+core_code api_reduction_load(
+    api_rub_job *job, size_t k, size_t n_chunks, api_blob_reader *r, int commit, core_err *err)
+{
+    size_t i0, i1, cap = job->cap;
+    api_chunk_range(job->req->n_speeds, k, n_chunks, &i0, &i1);
+    api_blob_expect(r, "the first speed index", i0);
+    api_blob_expect(r, "the end speed index", i1);
+    api_rub_mode *tmp = core_malloc(2 * cap * sizeof *tmp);
+    if (!tmp)
+        return core_err_set(err, CORE_E_NOMEM, "reduction", "out of memory");
+    for (size_t i = i0; i < i1 && !r->bad; i++) {
+        size_t nf = load_modes(r, cap, tmp), nr = load_modes(r, cap, tmp + cap);
+        if (commit && !r->bad) {
+            memcpy(job->full + i * cap, tmp, nf * sizeof *tmp);
+            memcpy(job->red + i * cap, tmp + cap, nr * sizeof *tmp);
+            job->n_full[i] = nf;
+            job->n_red[i] = nr;
+            job->red_done[i] = 1;
+        }
+    }
+    core_free(tmp);
+    return CORE_OK;
+}
+
 core_code api_transient_finish(api_rub_job *job, cJSON **out, core_err *err)
 {
     const api_request *req = job->req;

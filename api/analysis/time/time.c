@@ -44,9 +44,25 @@ static void destroy(void *s)
         return api_##name##_finish(s, out, err);                                                   \
     }
 
+/* The chunk-blob operations of the chunked rows (api/chunk_blob.h). */
+#define TIME_CHUNKS(name)                                                                          \
+    static core_code name##_save_op(const void *s, size_t k, size_t n, api_buf *w, core_err *err)  \
+    {                                                                                              \
+        (void)err;                                                                                 \
+        api_##name##_save(s, k, n, w);                                                             \
+        return CORE_OK;                                                                            \
+    }                                                                                              \
+    static core_code name##_load_op(void *s, size_t k, size_t n, api_blob_reader *r, int commit,   \
+                                    core_err *err)                                                 \
+    {                                                                                              \
+        return api_##name##_load(s, k, n, r, commit, err);                                         \
+    }
+
 TIME_ROW(reduction)
 TIME_ROW(transient)
 TIME_ROW(bifurcation)
+TIME_CHUNKS(reduction)
+TIME_CHUNKS(bifurcation)
 
 static size_t reduction_chunks(const void *s, size_t max)
 {
@@ -68,22 +84,13 @@ static const api_request_shape bifurcation = {
     API_ANALYSIS_BIFURCATION, NULL,  API_SPEEDS_RANGE, 1, api_bifurcation_request_parse,
     request_destroy,          banded};
 
-const api_analysis_ops api_reduction_ops = {&reduction,
-                                            reduction_create_op,
-                                            reduction_chunks,
-                                            reduction_run_op,
-                                            reduction_finish_op,
-                                            destroy,
-                                            NULL,
-                                            NULL};
+const api_analysis_ops api_reduction_ops = {
+    &reduction, reduction_create_op, reduction_chunks, reduction_run_op, reduction_finish_op,
+    destroy,    reduction_save_op,   reduction_load_op};
 const api_analysis_ops api_transient_ops = {
     &transient, transient_create_op, NULL, transient_run_op, transient_finish_op, destroy, NULL,
     NULL};
-const api_analysis_ops api_bifurcation_ops = {&bifurcation,
-                                              bifurcation_create_op,
-                                              bifurcation_chunks,
-                                              bifurcation_run_op,
-                                              bifurcation_finish_op,
-                                              destroy,
-                                              NULL,
-                                              NULL};
+const api_analysis_ops api_bifurcation_ops = {&bifurcation,          bifurcation_create_op,
+                                              bifurcation_chunks,    bifurcation_run_op,
+                                              bifurcation_finish_op, destroy,
+                                              bifurcation_save_op,   bifurcation_load_op};
