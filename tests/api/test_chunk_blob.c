@@ -5,6 +5,7 @@
  * the same request in one job — the independent computation — for 1, 3 and one chunk per work
  * item. Then the refusals: a blob of another analysis, chunk, chunk count, mesh, a truncated
  * or corrupted blob is CORE_E_INVALID with a detail naming it, and the job stays usable. */
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,6 +13,7 @@
 #include <cjson/cJSON.h>
 #include <sodium.h>
 
+#include "api/analysis.h"
 #include "api/job.h"
 #include "tests/api/svg_check.h"
 #include "tests/t.h"
@@ -373,6 +375,79 @@ T_TEST(chunk_blob_not_portable)
         T_CHECK(blob == NULL && strstr(e.detail, "modal") != NULL);
     }
     api_job_destroy(job);
+    free(req);
+    free(unit);
+}
+
+/* Every chunked row is portable (the server may send its chunks to any worker), and only
+ * chunked rows: a one-chunk analysis has nothing to move. */
+T_TEST(chunk_blob_every_chunked_row_portable)
+{
+    size_t n_chunked = 0;
+    for (size_t i = 0; i < api_analysis_count(); i++) {
+        const api_analysis_row *row = api_analysis_at(i);
+        int chunked = (row->flags & API_AN_CHUNKED) != 0;
+        int portable = row->ops->save_chunk && row->ops->load_chunk;
+        if (chunked == portable)
+            t_pass();
+        else
+            t_fail(__FILE__, __LINE__, "portable", "%s: chunked %d, portable %d", row->name,
+                   chunked, portable);
+        n_chunked += chunked;
+    }
+    T_CHECK_EQ(n_chunked, 7u); /* campbell, unbalance_response, reduction, bifurcation, sweep,
+                                  ucs, frf */
+}
+
+typedef struct loader {
+    api_job *job;
+    size_t k, n;
+    const unsigned char *blob;
+    size_t len;
+    core_code rc;
+} loader;
+
+static void *load_thread(void *p)
+{
+    loader *l = p;
+    core_err e;
+    core_err_clear(&e);
+    l->rc = api_job_load_chunk(l->job, l->k, l->n, l->blob, l->len, &e);
+    return NULL;
+}
+
+/* Loads of different chunks run concurrently on one job (as a merging worker may; make tsan
+ * runs it). */
+T_TEST(chunk_blob_tsan_concurrent_loads)
+{
+    char *unit = t_read_file("examples/kaplan_45mw.json", NULL);
+    char *req = read_request("examples/requests/kaplan_45mw_campbell.json");
+    enum { N = 4 };
+    unsigned char *b[N] = {NULL};
+    size_t len[N] = {0};
+    char *ref = unit && req ? one_chunk(unit, req) : NULL;
+    for (size_t k = 0; ref && k < N; k++)
+        b[k] = save_one(unit, req, k, N, &len[k]);
+    api_job *job = ref ? make(unit, req) : NULL;
+    if (job && b[0] && b[1] && b[2] && b[3]) {
+        loader l[N];
+        pthread_t th[N];
+        for (size_t k = 0; k < N; k++) {
+            l[k] = (loader){job, k, N, b[k], len[k], CORE_E_INTERNAL};
+            T_CHECK(pthread_create(&th[k], NULL, load_thread, &l[k]) == 0);
+        }
+        for (size_t k = 0; k < N; k++) {
+            pthread_join(th[k], NULL);
+            T_CHECK_EQ(l[k].rc, CORE_OK);
+        }
+        char *got = finish(job);
+        same_text(__FILE__, __LINE__, got, ref, N);
+        api_free(got);
+    }
+    api_job_destroy(job);
+    for (size_t k = 0; k < N; k++)
+        api_free(b[k]);
+    api_free(ref);
     free(req);
     free(unit);
 }
