@@ -28,46 +28,58 @@
 #define ANN  API_AN_ANNOTATE_BEARINGS
 #define CHK  API_AN_CHUNKED
 #define RECS API_AN_RECORDS
+/* The measurement analyses read only the records (and the unit's sections and bearing names),
+ * never the model's matrices: any mesh the unit parser takes (issue 12). */
+#define BAND API_AN_BANDED
+
+/* What a refused large mesh is told to use (row.large_mesh; api/limits.h API_MAX_DENSE_NODES
+ * says why these keep the cap). */
+#define SOLVER_HINT  "\"solver\": \"auto\" or \"banded\""
+#define REDUCED_HINT "\"model\": \"reduced\""
 
 static const api_analysis_row rows[] = {
     {"modal", "linear", REQ | LIN | ANN | API_AN_BANDED_SOLVER,
-     "damped eigenvalues and mode shapes at one speed", &api_modal_ops},
+     "damped eigenvalues and mode shapes at one speed", &api_modal_ops, SOLVER_HINT},
     {"campbell", "linear", REQ | LIN | ANN | API_AN_BANDED_SOLVER | CHK,
-     "damped eigenvalues over a speed range, modes tracked; separation margins", &api_campbell_ops},
+     "damped eigenvalues over a speed range, modes tracked; separation margins", &api_campbell_ops,
+     SOLVER_HINT},
     {"unbalance_response", "linear", REQ | LIN | ANN | API_AN_BANDED | CHK,
-     "steady unbalance orbits over a speed range", &api_unbalance_ops},
+     "steady unbalance orbits over a speed range", &api_unbalance_ops, NULL},
     {"static", "linear", REQ | ANN | API_AN_BANDED,
-     "stationary point under magnetic pull and constant loads", &api_static_ops},
+     "stationary point under magnetic pull and constant loads", &api_static_ops, NULL},
     {"reduction", "time", REQ | LIN | ANN | API_AN_BANDED | CHK,
-     "full against reduced model eigenvalues (Guyan, IRS)", &api_reduction_ops},
+     "full against reduced model eigenvalues (Guyan, IRS)", &api_reduction_ops, NULL},
     {"transient", "time", REQ | ANN, "nonlinear time simulation with rub on the reduced model",
-     &api_transient_ops},
+     &api_transient_ops, REDUCED_HINT},
     {"bifurcation", "time", REQ | ANN | CHK, "speed-stepped Poincare sections of the rub response",
-     &api_bifurcation_ops},
+     &api_bifurcation_ops, REDUCED_HINT},
     {"bearing_coefficients", "bearing", API_AN_REQUEST | LIN, /* always computed */
-     "fluid-film bearing coefficients of geometry bearings", &api_bearing_coefficients_ops},
+     "fluid-film bearing coefficients of geometry bearings", &api_bearing_coefficients_ops, NULL},
     {"sweep", "sweep", REQ | LIN | CHK, "grid of static or modal analyses over unit parameters",
-     &api_sweep_ops},
-    {"ucs", "design", REQ | LIN | ANN | CHK, "undamped critical speed map", &api_ucs_ops},
+     &api_sweep_ops, "modal or static at the points of interest"},
+    {"ucs", "design", REQ | LIN | ANN | CHK, "undamped critical speed map", &api_ucs_ops, NULL},
     {"frf", "design", REQ | LIN | ANN | API_AN_BANDED | CHK,
-     "frequency response functions between DOFs", &api_frf_ops},
-    {"design_report", "design", REQ | LIN, "the unit's HTML design report", &api_design_report_ops},
+     "frequency response functions between DOFs", &api_frf_ops, NULL},
+    {"design_report", "design", REQ | LIN, "the unit's HTML design report", &api_design_report_ops,
+     NULL},
     {"mass_properties", "design", API_AN_BANDED,
-     "rotor mass, weight, centre of gravity and moments of inertia", &api_mass_properties_ops},
-    {"bearing_load", "measurement", RECS, "guide bearing loads from measured shaft displacements",
-     &api_bearing_load_ops},
-    {"spectrum", "measurement", RECS | API_AN_SERIALIZED, "spectra of measured channels",
-     &api_spectrum_ops},
-    {"shaft_loads", "measurement", RECS, "shaft loads from measured strains", &api_shaft_loads_ops},
-    {"bearing_identification", "measurement", RECS,
-     "bearing stiffness identified from measured loads and orbits",
-     &api_bearing_identification_ops},
+     "rotor mass, weight, centre of gravity and moments of inertia", &api_mass_properties_ops,
+     NULL},
+    {"bearing_load", "measurement", RECS | BAND,
+     "guide bearing loads from measured shaft displacements", &api_bearing_load_ops, NULL},
+    {"spectrum", "measurement", RECS | BAND | API_AN_SERIALIZED, "spectra of measured channels",
+     &api_spectrum_ops, NULL},
+    {"shaft_loads", "measurement", RECS | BAND, "shaft loads from measured strains",
+     &api_shaft_loads_ops, NULL},
+    {"bearing_identification", "measurement", RECS | BAND,
+     "bearing stiffness identified from measured loads and orbits", &api_bearing_identification_ops,
+     NULL},
     {"model_comparison", "calibration", RECS, "model prediction against a measured record",
-     &api_model_comparison_ops},
+     &api_model_comparison_ops, NULL},
     {"calibrate", "calibration", RECS, "least-squares fit of unit parameters to records",
-     &api_calibrate_ops},
+     &api_calibrate_ops, NULL},
     {"pull_separation", "calibration", RECS,
-     "magnetic pull separated from records at several excitations", &api_pull_separation_ops},
+     "magnetic pull separated from records at several excitations", &api_pull_separation_ops, NULL},
 };
 #define N_ROWS (sizeof rows / sizeof rows[0])
 
@@ -101,15 +113,28 @@ const api_analysis_row *api_analysis_find(const char *name)
     return NULL;
 }
 
-void api_analysis_names_join(char *buf, size_t n)
+/* "a, b, ..." of the rows whose flags hold none of `without` (0: every row), cut at n bytes. */
+static void join(char *buf, size_t n, unsigned without)
 {
     size_t len = 0;
     if (n)
         buf[0] = '\0';
     for (size_t i = 0; i < N_ROWS && len < n; i++) {
-        int w = snprintf(buf + len, n - len, "%s%s", i ? ", " : "", rows[i].name);
+        if (rows[i].flags & without)
+            continue;
+        int w = snprintf(buf + len, n - len, "%s%s", len ? ", " : "", rows[i].name);
         if (w < 0)
             break;
         len += (size_t)w;
     }
+}
+
+void api_analysis_names_join(char *buf, size_t n)
+{
+    join(buf, n, 0);
+}
+
+void api_analysis_capped_join(char *buf, size_t n)
+{
+    join(buf, n, API_AN_BANDED);
 }

@@ -125,7 +125,8 @@ core_code api_job_create(const char *unit_json,
 /* Mesh size against what the row stores (api/limits.h): dense n_dof^2 storage up to
  * API_MAX_DENSE_NODES; API_AN_BANDED rows, API_AN_BANDED_SOLVER rows with "solver" auto or
  * banded, and requests the row's shape calls banded (the reduced time analyses) up to
- * API_MAX_NODES (the unit parser's cap). */
+ * API_MAX_NODES (the unit parser's cap). The 422 names the limit, says what to use instead (the
+ * row's large_mesh) and lists the rows that keep the cap (from the table's flags). */
 static core_code check_mesh_size(const api_job *job, api_report *rep)
 {
     size_t nodes = core_model_n_nodes(job->model);
@@ -134,14 +135,17 @@ static core_code check_mesh_size(const api_job *job, api_report *rep)
     int banded = (f & API_AN_BANDED) ||
                  ((f & API_AN_BANDED_SOLVER) && job->req && job->req->solver != CORE_EIG_DENSE) ||
                  (job->req && shape && shape->banded && shape->banded(job->req));
-    if (nodes > API_MAX_DENSE_NODES && !banded)
-        return api_report_add(rep, CORE_E_LIMIT, "/shaft/sections",
-                              "the mesh has %zu nodes; this analysis stores dense matrices and "
-                              "allows at most %d (API_MAX_DENSE_NODES); modal, campbell (not "
-                              "\"dense\"), unbalance_response, reduction, \"model\": "
-                              "\"reduced\" transient and bifurcation, frf and static allow %d",
-                              nodes, API_MAX_DENSE_NODES, API_MAX_NODES);
-    return CORE_OK;
+    if (nodes <= API_MAX_DENSE_NODES || banded)
+        return CORE_OK;
+    char list[API_ANALYSIS_NAMES_MAX];
+    api_analysis_capped_join(list, sizeof list);
+    const char *hint = job->row->large_mesh;
+    return api_report_add(rep, CORE_E_LIMIT, "/shaft/sections",
+                          "the mesh has %zu nodes; %s stores dense matrices and allows at most %d "
+                          "(API_MAX_DENSE_NODES)%s%s; only %s keep that cap, the rest takes %d "
+                          "(API_MAX_NODES)",
+                          nodes, job->row->name, API_MAX_DENSE_NODES, hint ? "; use " : "",
+                          hint ? hint : "", list, API_MAX_NODES);
 }
 
 /* The request's row and, for API_AN_REQUEST rows, the common request; the mesh size. */

@@ -219,7 +219,7 @@ T_TEST(design_frf_large_mesh)
     api_report rep;
     T_CHECK_EQ(api_job_create(u, strlen(u), ucs, strlen(ucs), &job, &rep, NULL), CORE_E_LIMIT);
     T_CHECK(rep.n > 0 && strstr(rep.errors[0].detail, "API_MAX_DENSE_NODES") &&
-            strstr(rep.errors[0].detail, "frf and static allow 2112"));
+            strstr(rep.errors[0].detail, "the rest takes 2112 (API_MAX_NODES)"));
     api_job_destroy(job);
     free(u);
 }

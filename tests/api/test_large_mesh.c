@@ -1,0 +1,244 @@
+/* tests/api/test_large_mesh.c — the analyses that take meshes up to API_MAX_NODES (issue 12,
+ * docs/eigen_banded.md "Which analysis takes which mesh"), on the Porsi-like example unit
+ * (examples/measurements/porsi_unit.json, 9 shaft elements) and the same unit with its shaft
+ * cut into 2000 elements (2004 nodes, 8016 DOFs: beyond API_MAX_DENSE_NODES and every dense
+ * threshold of core/).
+ *
+ * The measurement analyses never touch the model: their results must be the same bytes on
+ * both meshes. The calibration analyses solve the stationary point and the 1x response on it
+ * (band storage beyond 1024 DOFs, core/static.h, core/unbalance.h): the shaft elements are
+ * nodally exact in statics, so the static bearing loads agree to rounding, and the 1x loads
+ * by the discretization only. */
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cjson/cJSON.h>
+
+#include "api/job.h"
+#include "api/limits.h"
+#include "core/mem.h"
+#include "tests/api/job_run.h"
+#include "tests/api/svg_check.h"
+#include "tests/t.h"
+
+#define LM_ELEMENTS "\"elements\":9"
+
+/* porsi_unit.json with its one section cut into `elements` elements; malloc'd. */
+static char *lm_unit(int elements)
+{
+    size_t len = 0;
+    char *u = t_read_file("examples/measurements/porsi_unit.json", &len);
+    const char *at = u ? strstr(u, LM_ELEMENTS) : NULL;
+    T_CHECK(at != NULL);
+    char *out = at ? malloc(len + 32) : NULL;
+    if (out)
+        snprintf(out, len + 32, "%.*s\"elements\":%d%s", (int)(at - u), u, elements,
+                 at + strlen(LM_ELEMENTS));
+    free(u);
+    return out;
+}
+
+/* {"type": type, <members>, "measurement": porsi_operating, "reference": porsi_standstill};
+ * malloc'd. */
+static char *lm_request(const char *type, const char *members)
+{
+    size_t lm = 0, lr = 0;
+    char *m = t_read_file("examples/measurements/porsi_operating.json", &lm);
+    char *r = t_read_file("examples/measurements/porsi_standstill.json", &lr);
+    size_t n = lm + lr + strlen(type) + strlen(members) + 128;
+    char *q = m && r ? malloc(n) : NULL;
+    T_CHECK(q != NULL);
+    if (q)
+        snprintf(q, n, "{\"type\":\"%s\",%s\"measurement\":%s,\"reference\":%s}", type, members, m,
+                 r);
+    free(m);
+    free(r);
+    return q;
+}
+
+/* Number doc[a][b][c] (b, c may be NULL; a digit string indexes an array), or NAN. */
+static double lm_num(const cJSON *doc, const char *a, const char *b, const char *c)
+{
+    const char *key[3] = {a, b, c};
+    const cJSON *o = doc;
+    for (int i = 0; i < 3 && key[i] && o; i++)
+        o = cJSON_IsArray(o) ? cJSON_GetArrayItem(o, atoi(key[i])) : cJSON_GetObjectItem(o, key[i]);
+    return cJSON_IsNumber(o) ? o->valuedouble : NAN;
+}
+
+/* The analysis of req on the 9- and the 2000-element unit: both results (api_free). */
+static void lm_both(const char *req, char **coarse, char **fine)
+{
+    char *u9 = lm_unit(9), *u2k = lm_unit(2000);
+    *coarse = u9 && req ? t_job_run(u9, req, 1, 0, NULL) : NULL;
+    *fine = u2k && req ? t_job_run(u2k, req, 1, 0, NULL) : NULL;
+    free(u9);
+    free(u2k);
+}
+
+/* bearing_load and spectrum read the records only: the 2000-element
+ * unit (refused before issue 12 at API_MAX_DENSE_NODES) gives the 9-element unit's result to
+ * the byte, and that result is the one examples/README.md tabulates (static upper load
+ * (35 464, -16 679) N read back, 0.2 % from the (35 500, -16 700) N put into the record). */
+T_TEST(large_mesh_measurement_rows_ignore_the_mesh)
+{
+    static const char *const reqs[][2] = {
+        {"bearing_load", ""},
+        {"spectrum", "\"channels\":[\"u3\"],"},
+    };
+    for (size_t i = 0; i < sizeof reqs / sizeof reqs[0]; i++) {
+        char *req = lm_request(reqs[i][0], reqs[i][1]), *a = NULL, *b = NULL;
+        lm_both(req, &a, &b);
+        T_CHECK(a && b);
+        if (a && b)
+            T_CHECK_STR(b, a);
+        if (i == 0 && a) {
+            cJSON *doc = cJSON_Parse(a);
+            T_CHECK_REL(lm_num(cJSON_GetArrayItem(cJSON_GetObjectItem(doc, "bearings"), 0), "mean",
+                               "x", NULL),
+                        35500, 2e-3);
+            T_CHECK_REL(lm_num(cJSON_GetArrayItem(cJSON_GetObjectItem(doc, "bearings"), 0), "mean",
+                               "y", NULL),
+                        -16700, 2e-3);
+            cJSON_Delete(doc);
+        }
+        api_free(a);
+        api_free(b);
+        free(req);
+    }
+}
+
+/* A record as JSON text: one channel object per (name, kind, bearing, angle_deg, E, area) and
+ * its samples. */
+typedef struct lm_channel {
+    const char *name, *kind;
+    double angle, e, area;
+    const double *v;
+} lm_channel;
+
+static char *lm_record(double fs, double rpm, const lm_channel *ch, size_t nch, size_t n)
+{
+    cJSON *r = cJSON_CreateObject();
+    cJSON_AddStringToObject(r, "title", "synthetic");
+    cJSON_AddNumberToObject(r, "sample_rate_hz", fs);
+    cJSON_AddNumberToObject(r, "speed_rpm", rpm);
+    cJSON *arr = cJSON_AddArrayToObject(r, "channels");
+    for (size_t i = 0; i < nch; i++) {
+        cJSON *c = cJSON_CreateObject();
+        cJSON_AddItemToArray(arr, c);
+        cJSON_AddStringToObject(c, "name", ch[i].name);
+        cJSON_AddStringToObject(c, "kind", ch[i].kind);
+        if (ch[i].e > 0 || ch[i].angle >= 0)
+            cJSON_AddStringToObject(c, "bearing", "lower guide bearing");
+        if (ch[i].angle >= 0)
+            cJSON_AddNumberToObject(c, "angle_deg", ch[i].angle);
+        if (ch[i].e > 0) {
+            cJSON_AddNumberToObject(c, "E", ch[i].e);
+            cJSON_AddNumberToObject(c, "area", ch[i].area);
+        }
+        cJSON_AddItemToObject(c, "samples", cJSON_CreateDoubleArray(ch[i].v, (int)n));
+    }
+    char *t = cJSON_PrintUnformatted(r);
+    cJSON_Delete(r);
+    return t;
+}
+
+/* shaft_loads reads the unit's first section (not the mesh): an axial strain eps gives
+ * F = eps E A (T 42) on both meshes, to the byte. bearing_identification on a bracket of 18
+ * spokes at the lower bearing, f = k u + c u' over a three-harmonic orbit read by two probes
+ * (tests/api/test_meas_job.c's construction): k on both meshes, to the byte. */
+T_TEST(large_mesh_shaft_loads_and_identification_ignore_the_mesh)
+{
+    const size_t n = 6000, ns = 18;
+    const double fs = 500, rpm = 83.3, k = 2.385e8, c = 1.7e6, E = 2.06e11, A = 0.0273;
+    const double amp[3] = {1.0e-4, 4.0e-5, 2.0e-5}, ord[3] = {1.0, 0.37, 2.7},
+                 ph[3] = {0.0, 0.3, 1.0}, deg = 3.14159265358979323846 / 180;
+    double w = 2 * 3.14159265358979323846 * rpm / 60.0;
+    double *ux = malloc(n * sizeof *ux), *uy = malloc(n * sizeof *uy), *fx = malloc(n * sizeof *fx),
+           *fy = malloc(n * sizeof *fy), *v = malloc((ns + 2) * n * sizeof *v);
+    T_CHECK(ux && uy && fx && fy && v);
+    if (!ux || !uy || !fx || !fy || !v)
+        goto out;
+    /* orbit u = x + i y = sum a_h e^{i (o_h w t + p_h)}, u' = sum i o_h w (...) */
+    for (size_t j = 0; j < n; j++) {
+        double complex u = 0, du = 0;
+        for (int h = 0; h < 3; h++) {
+            double complex z = amp[h] * cexp(I * (ord[h] * w * (double)j / fs + ph[h]));
+            u += z;
+            du += I * ord[h] * w * z;
+        }
+        ux[j] = creal(u);
+        uy[j] = cimag(u);
+        fx[j] = k * creal(u) + c * creal(du);
+        fy[j] = k * cimag(u) + c * cimag(du);
+    }
+    lm_channel ch[20];
+    char names[20][8];
+    for (size_t i = 0; i < ns; i++) {
+        double phi = 20.0 * (double)i;
+        for (size_t j = 0; j < n; j++)
+            v[i * n + j] =
+                -(2.0 / ((double)ns * E * A)) * (fx[j] * cos(phi * deg) + fy[j] * sin(phi * deg));
+        snprintf(names[i], sizeof names[i], "g%zu", i);
+        ch[i] = (lm_channel){names[i], "spoke_strain", phi, E, A, v + i * n};
+    }
+    for (size_t p = 0; p < 2; p++) {
+        double phi = p ? 120 : 30;
+        for (size_t j = 0; j < n; j++)
+            v[(ns + p) * n + j] = ux[j] * cos(phi * deg) + uy[j] * sin(phi * deg);
+        ch[ns + p] = (lm_channel){p ? "p120" : "p30", "displacement", phi, 0, 0, v + (ns + p) * n};
+    }
+    char *rec = lm_record(fs, rpm, ch, ns + 2, n);
+    size_t len = rec ? strlen(rec) + 128 : 0;
+    char *req = rec ? malloc(len) : NULL, *a = NULL, *b = NULL;
+    if (req) {
+        snprintf(req, len,
+                 "{\"type\":\"bearing_identification\",\"bearing\":\"lower guide bearing\","
+                 "\"stride\":7,\"measurement\":%s}",
+                 rec);
+        lm_both(req, &a, &b);
+        T_CHECK(a && b);
+        if (a && b)
+            T_CHECK_STR(b, a);
+        cJSON *doc = a ? cJSON_Parse(a) : NULL;
+        T_CHECK_REL(lm_num(doc, "k", NULL, NULL), k, 5e-3);
+        cJSON_Delete(doc);
+    }
+    api_free(a);
+    api_free(b);
+    free(req);
+    cJSON_free(rec);
+    /* axial strain only: porsi_unit.json's section ro = 0.4 m, ri = 0.1 m, E = 206 GPa */
+    const double eps = 3.1e-5;
+    for (size_t j = 0; j < 400; j++)
+        v[j] = eps;
+    lm_channel ax = {"ax", "shaft_strain_axial", -1, 0, 0, v};
+    rec = lm_record(100, 125, &ax, 1, 400);
+    len = rec ? strlen(rec) + 64 : 0;
+    req = rec ? malloc(len) : NULL;
+    a = b = NULL;
+    if (req) {
+        snprintf(req, len, "{\"type\":\"shaft_loads\",\"measurement\":%s}", rec);
+        lm_both(req, &a, &b);
+        T_CHECK(a && b);
+        if (a && b)
+            T_CHECK_STR(b, a);
+        cJSON *doc = a ? cJSON_Parse(a) : NULL;
+        T_CHECK_REL(lm_num(doc, "axial_force", "mean", NULL),
+                    eps * 2.06e11 * 3.14159265358979323846 * (0.4 * 0.4 - 0.1 * 0.1), 1e-12);
+        cJSON_Delete(doc);
+    }
+    api_free(a);
+    api_free(b);
+    free(req);
+    cJSON_free(rec);
+out:
+    free(ux);
+    free(uy);
+    free(fx);
+    free(fy);
+    free(v);
+}
