@@ -28,8 +28,11 @@
 #define ANN  API_AN_ANNOTATE_BEARINGS
 #define CHK  API_AN_CHUNKED
 #define RECS API_AN_RECORDS
-/* The measurement analyses read only the records (and the unit's sections and bearing names),
- * never the model's matrices: any mesh the unit parser takes (issue 12). */
+/* Rows that take any mesh the unit parser does (issue 12, docs/eigen_banded.md "Which analysis
+ * takes which mesh"): the measurement analyses and pull_separation read only the records and
+ * the unit's sections and bearing names; bearing_coefficients, model_comparison and calibrate
+ * solve stationary points (band LU beyond core/static.h's CORE_STATIC_DENSE_MAX_DOF) and the 1x
+ * response (band LU, core/unbalance.c). */
 #define BAND API_AN_BANDED
 
 /* What a refused large mesh is told to use (row.large_mesh; api/limits.h API_MAX_DENSE_NODES
@@ -53,7 +56,7 @@ static const api_analysis_row rows[] = {
      &api_transient_ops, REDUCED_HINT},
     {"bifurcation", "time", REQ | ANN | CHK, "speed-stepped Poincare sections of the rub response",
      &api_bifurcation_ops, REDUCED_HINT},
-    {"bearing_coefficients", "bearing", API_AN_REQUEST | LIN, /* always computed */
+    {"bearing_coefficients", "bearing", API_AN_REQUEST | LIN | BAND, /* always computed */
      "fluid-film bearing coefficients of geometry bearings", &api_bearing_coefficients_ops, NULL},
     {"sweep", "sweep", REQ | LIN | CHK, "grid of static or modal analyses over unit parameters",
      &api_sweep_ops, "modal or static at the points of interest"},

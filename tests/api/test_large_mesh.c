@@ -242,3 +242,67 @@ out:
     free(fy);
     free(v);
 }
+
+/* Largest |b - a| / |a| over the numbers of array member `key` of every entry of a's and b's
+ * array `list` (nested arrays flattened: k, c matrices per speed), or +inf when the shapes
+ * differ or nothing is compared. */
+static double lm_rel(const cJSON *a, const cJSON *b, int *count)
+{
+    if (cJSON_IsNumber(a) && cJSON_IsNumber(b)) {
+        ++*count;
+        return a->valuedouble != 0 ? fabs(b->valuedouble - a->valuedouble) / fabs(a->valuedouble)
+                                   : fabs(b->valuedouble);
+    }
+    if (!cJSON_IsArray(a) || !cJSON_IsArray(b) || cJSON_GetArraySize(a) != cJSON_GetArraySize(b))
+        return INFINITY;
+    double m = 0;
+    for (int i = 0; i < cJSON_GetArraySize(a); i++)
+        m = fmax(m, lm_rel(cJSON_GetArrayItem(a, i), cJSON_GetArrayItem(b, i), count));
+    return m;
+}
+
+static double lm_max_rel(const cJSON *da, const cJSON *db, const char *list, const char *key)
+{
+    const cJSON *la = cJSON_GetObjectItem(da, list), *lb = cJSON_GetObjectItem(db, list);
+    int count = 0, n = cJSON_GetArraySize(la);
+    double m = n > 0 && n == cJSON_GetArraySize(lb) ? 0 : INFINITY;
+    for (int i = 0; i < n && m < INFINITY; i++)
+        m = fmax(m, lm_rel(cJSON_GetObjectItem(cJSON_GetArrayItem(la, i), key),
+                           cJSON_GetObjectItem(cJSON_GetArrayItem(lb, i), key), &count));
+    return count ? m : INFINITY;
+}
+
+/* bearing_coefficients with "load": {"from": "static"} (examples/kaplan_45mw_static_loads.json):
+ * every coefficient at the rotor's static bearing loads, found by core/bearing_load.c's fixed
+ * point on core_static_solve_point (dense LU at 5 shaft elements, band LU at 2000: beyond
+ * core/static.h's CORE_STATIC_DENSE_MAX_DOF). Statics being nodally exact, the loads and so the
+ * coefficients agree to the fixed point's tolerance (measured 1.0e-8). */
+T_TEST(large_mesh_bearing_coefficients_static_loads)
+{
+    size_t len = 0;
+    char *u = t_read_file("examples/kaplan_45mw_static_loads.json", &len);
+    const char *at = u ? strstr(u, "\"elements\": 5") : NULL;
+    char *big = at ? malloc(len + 16) : NULL;
+    T_CHECK(big != NULL);
+    if (big)
+        snprintf(big, len + 16, "%.*s\"elements\": 2000%s", (int)(at - u), u,
+                 at + strlen("\"elements\": 5"));
+    const char *req = "{\"type\":\"bearing_coefficients\",\"speed_rpm\":{\"from\":50,\"to\":250,"
+                      "\"steps\":3}}";
+    char *ra = u ? t_job_run(u, req, 1, 0, NULL) : NULL;
+    char *rb = big ? t_job_run(big, req, 1, 0, NULL) : NULL;
+    cJSON *da = ra ? cJSON_Parse(ra) : NULL, *db = rb ? cJSON_Parse(rb) : NULL;
+    T_CHECK(da && db);
+    if (da && db) {
+        T_CHECK(lm_max_rel(da, db, "bearings", "load") <= 1e-7);
+        T_CHECK(lm_max_rel(da, db, "bearings", "k") <= 1e-7);
+        T_CHECK(lm_max_rel(da, db, "bearings", "c") <= 1e-7);
+        T_CHECK(lm_max_rel(da, db, "bearings", "eccentricity_ratio") <= 1e-7);
+    }
+    cJSON_Delete(da);
+    cJSON_Delete(db);
+    api_free(ra);
+    api_free(rb);
+    free(big);
+    free(u);
+}
