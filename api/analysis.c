@@ -77,11 +77,11 @@ static const api_analysis_row rows[] = {
     {"bearing_identification", "measurement", RECS | BAND,
      "bearing stiffness identified from measured loads and orbits", &api_bearing_identification_ops,
      NULL},
-    {"model_comparison", "calibration", RECS, "model prediction against a measured record",
+    {"model_comparison", "calibration", RECS | BAND, "model prediction against a measured record",
      &api_model_comparison_ops, NULL},
-    {"calibrate", "calibration", RECS, "least-squares fit of unit parameters to records",
+    {"calibrate", "calibration", RECS | BAND, "least-squares fit of unit parameters to records",
      &api_calibrate_ops, NULL},
-    {"pull_separation", "calibration", RECS,
+    {"pull_separation", "calibration", RECS | BAND,
      "magnetic pull separated from records at several excitations", &api_pull_separation_ops, NULL},
 };
 #define N_ROWS (sizeof rows / sizeof rows[0])

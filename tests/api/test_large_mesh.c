@@ -306,3 +306,88 @@ T_TEST(large_mesh_bearing_coefficients_static_loads)
     free(big);
     free(u);
 }
+
+/* model_comparison and calibrate solve the model's stationary point and 1x response
+ * (api_calib_predict: band LU beyond 1024 DOFs, core/static.h, core/unbalance.h): on the
+ * 2000-element unit the static model loads are the 9-element ones to rounding (nodally exact
+ * statics; measured 4e-10), the measured side to the byte, and the fitted stator eccentricity
+ * and unbalance agree within the 1x discretization (measured 1e-9 and 1e-7). pull_separation
+ * regresses measured loads only: the same bytes. */
+T_TEST(large_mesh_calibration_rows)
+{
+    char *req = lm_request("model_comparison", ""), *a = NULL, *b = NULL;
+    lm_both(req, &a, &b);
+    cJSON *da = a ? cJSON_Parse(a) : NULL, *db = b ? cJSON_Parse(b) : NULL;
+    T_CHECK(da && db);
+    for (int i = 0; da && db && i < 2; i++) {
+        const cJSON *ba = cJSON_GetArrayItem(cJSON_GetObjectItem(da, "bearings"), i);
+        const cJSON *bb = cJSON_GetArrayItem(cJSON_GetObjectItem(db, "bearings"), i);
+        double xa = lm_num(ba, "model", "static", "x"), ya = lm_num(ba, "model", "static", "y");
+        T_CHECK(fabs(xa) > 100);
+        T_CHECK_REL(lm_num(bb, "model", "static", "x"), xa, 1e-8);
+        T_CHECK_REL(lm_num(bb, "model", "static", "y"), ya, 1e-8);
+        char *ma = cJSON_PrintUnformatted(cJSON_GetObjectItem(ba, "measured"));
+        char *mb = cJSON_PrintUnformatted(cJSON_GetObjectItem(bb, "measured"));
+        T_CHECK(ma && mb);
+        if (ma && mb)
+            T_CHECK_STR(mb, ma);
+        cJSON_free(ma);
+        cJSON_free(mb);
+    }
+    cJSON_Delete(da);
+    cJSON_Delete(db);
+    api_free(a);
+    api_free(b);
+    free(req);
+    req = lm_request("calibrate",
+                     "\"parameters\":[\"stator_eccentricity\",\"unbalance\"],\"body\":\"generator "
+                     "rotor\",");
+    lm_both(req, &a, &b);
+    da = a ? cJSON_Parse(a) : NULL;
+    db = b ? cJSON_Parse(b) : NULL;
+    T_CHECK(da && db);
+    if (da && db) {
+        for (int p = 0; p < 4; p++) {
+            char ix[16];
+            snprintf(ix, sizeof ix, "%d", p);
+            double va = lm_num(da, "parameters", ix, "value");
+            T_CHECK(fabs(va) > 1e-6);
+            T_CHECK_REL(lm_num(db, "parameters", ix, "value"), va, p < 2 ? 1e-7 : 1e-5);
+        }
+        T_CHECK_REL(lm_num(db, "residual", "rms", NULL), lm_num(da, "residual", "rms", NULL), 1e-8);
+    }
+    cJSON_Delete(da);
+    cJSON_Delete(db);
+    api_free(a);
+    api_free(b);
+    free(req);
+    /* three excitations inline */
+    static const char *const ex[3] = {"040", "070", "100"};
+    char *rec[3] = {NULL, NULL, NULL};
+    size_t lr[3] = {0, 0, 0};
+    for (int i = 0; i < 3; i++) {
+        char path[96];
+        snprintf(path, sizeof path, "examples/measurements/porsi_excitation_%s.json", ex[i]);
+        rec[i] = t_read_file(path, &lr[i]);
+    }
+    size_t n = lr[0] + lr[1] + lr[2] + 96;
+    req = rec[0] && rec[1] && rec[2] ? malloc(n) : NULL;
+    T_CHECK(req != NULL);
+    if (req) {
+        snprintf(req, n, "{\"type\":\"pull_separation\",\"measurements\":[%s,%s,%s]}", rec[0],
+                 rec[1], rec[2]);
+        lm_both(req, &a, &b);
+        T_CHECK(a && b);
+        if (a && b)
+            T_CHECK_STR(b, a);
+        /* examples/README.md: the intercept, 3 107 N against the 3 100 N put in */
+        da = a ? cJSON_Parse(a) : NULL;
+        T_CHECK_REL(lm_num(da, "bearings", "0", "mechanical"), 3100, 5e-3);
+        cJSON_Delete(da);
+        api_free(a);
+        api_free(b);
+    }
+    free(req);
+    for (int i = 0; i < 3; i++)
+        free(rec[i]);
+}

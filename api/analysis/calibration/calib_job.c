@@ -116,7 +116,9 @@ core_code api_calib_predict(const core_unit *u,
         rc = err && err->code ? err->code : CORE_E_NOMEM;
         goto out;
     }
-    rc = core_static_solve(model, omega, NULL, NULL, ws, NULL, NULL, res, err);
+    /* the stationary point alone: the loads are core_static_solve's bit for bit, without the
+     * eigen-analysis of the linearization that no calibration result reads (core/static.h) */
+    rc = core_static_solve_point(model, omega, NULL, NULL, ws, NULL, NULL, res, err);
     if (rc != CORE_OK)
         goto out;
     if (!res->found) {
