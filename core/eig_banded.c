@@ -348,12 +348,21 @@ static void apply_op(core_eigb_ws *ws, const double *y, double *s)
 
 /* ---- block Krylov–Schur ------------------------------------------------------------------ */
 
+/* Four partial sums: one sum's chain of dependent additions (~4 cycles each) made the norms
+ * of orth ~4 % of a banded Campbell sweep at 128 elements (perf, bench/bench_eig.c). */
 static double dot(size_t n, const double *a, const double *b)
 {
-    double s = 0;
-    for (size_t i = 0; i < n; i++)
-        s += a[i] * b[i];
-    return s;
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    size_t i = 0;
+    for (; i + 4 <= n; i += 4) {
+        s0 += a[i] * b[i];
+        s1 += a[i + 1] * b[i + 1];
+        s2 += a[i + 2] * b[i + 2];
+        s3 += a[i + 3] * b[i + 3];
+    }
+    for (; i < n; i++)
+        s0 += a[i] * b[i];
+    return (s0 + s1) + (s2 + s3);
 }
 
 /* Orthogonalize w against V[:, 0:k] by classical Gram-Schmidt, a second pass only when the
@@ -441,6 +450,155 @@ static size_t mark_largest(size_t m,
     return got;
 }
 
+/* The ntight-th largest |theta| among the selected of the first p Ritz values: those at or
+ * above it are converged to the tight tolerance, the others of the nev to LOOSE_TOL (they only
+ * have to place the count's circle in a gap beyond the tight ones, core_eigb_roots, and the
+ * count checks that placement). Both members of a pair share |theta|. 0 when all are tight. */
+static double tight_threshold(core_eigb_ws *ws, size_t p, size_t ntight)
+{
+    double *ths = ws->res; /* scratch */
+    size_t nt = 0;
+    for (size_t j = 0; j < p; j++)
+        if (ws->sel[j])
+            ths[nt++] = hypot(ws->wr[j], ws->wi[j]);
+    qsort(ths, nt, sizeof *ths, cmp_abs);
+    return ws->exhausted || ntight >= nt ? 0 : ths[nt - ntight];
+}
+
+/* Whether the Ritz pair j with residual^2 r2 and vector norm^2 y2 has converged. */
+static int
+ritz_converged(const core_eigb_ws *ws, size_t j, double r2, double y2, double th_tight, double tol)
+{
+    double th = hypot(ws->wr[j], ws->wi[j]);
+    return sqrt(r2) <= (th >= th_tight ? tol : LOOSE_TOL) * th * sqrt(y2);
+}
+
+/* The converged roots lambda = sigma + 1 / theta of the selected j < p into ws->lam, their
+ * vectors x = V[:, 0:m] Z[:, col[j]] (+ i Z[:, col[j] + 1] for a pair; conjugate for its
+ * second member), displacement rows only, into ws->vec; the other Ritz values of the m into
+ * ws->far (the count's divisors outside its circle; theta ~ 0 is an infinite root). Z is
+ * m x nz. */
+static void ritz_store(core_eigb_ws *ws,
+                       size_t m,
+                       size_t p,
+                       const double *Z,
+                       size_t nz,
+                       const lapack_int *col,
+                       double th_tight,
+                       double thmax)
+{
+    int iN = (int)ws->N, im = (int)m, iz = (int)nz, in = (int)ws->n;
+    double d1 = 1, d0 = 0;
+    double *X = ws->W; /* n x nz */
+    dgemm_("N", "N", &in, &iz, &im, &d1, ws->V, &iN, Z, &im, &d0, X, &in);
+    size_t r = 0, nt = 0;
+    for (size_t j = 0; j < p; j++) {
+        if (!ws->sel[j])
+            continue;
+        double complex th = ws->wr[j] + I * ws->wi[j];
+        ws->lam[r] = ws->sigma + 1.0 / th;
+        if (hypot(ws->wr[j], ws->wi[j]) >= th_tight)
+            nt++;
+        double complex *v = ws->vec + r * ws->n;
+        size_t c = (size_t)col[j];
+        double sgn = ws->wi[j] >= 0 ? 1 : -1; /* conj for the second of a pair */
+        for (size_t d = 0; d < ws->n; d++) {
+            size_t q = ws->pos[d];
+            double re = X[q + c * ws->n];
+            double imv = ws->wi[j] != 0 ? X[q + (c + 1) * ws->n] : 0;
+            v[d] = re + I * sgn * imv;
+        }
+        r++;
+    }
+    ws->n_roots = r;
+    ws->n_tight = nt;
+    ws->n_far = 0;
+    for (size_t j = 0; j < m; j++)
+        if ((j >= p || !ws->sel[j]) && hypot(ws->wr[j], ws->wi[j]) > 1e-9 * thmax)
+            ws->far[ws->n_far++] = ws->sigma + 1.0 / (ws->wr[j] + I * ws->wi[j]);
+}
+
+/* theta ~ 0 among the first p Ritz values are the infinite roots of a singular M: not
+ * wanted, and a sign that the finite spectrum is exhausted (ws->exhausted). Returns the
+ * largest |theta|. */
+static double unselect_infinite(core_eigb_ws *ws, size_t p)
+{
+    double thmax = 0;
+    for (size_t j = 0; j < p; j++)
+        if (hypot(ws->wr[j], ws->wi[j]) > thmax)
+            thmax = hypot(ws->wr[j], ws->wi[j]);
+    ws->exhausted = 0;
+    for (size_t j = 0; j < p; j++)
+        if (ws->sel[j] && hypot(ws->wr[j], ws->wi[j]) <= 1e-9 * thmax) {
+            ws->sel[j] = 0;
+            ws->exhausted = 1;
+        }
+    return thmax;
+}
+
+/* The first run's shortcut (block size 1, no restart yet): H[0:m, 0:m] is upper Hessenberg,
+ * so its eigenvalues come from dhseqr without Schur vectors and only the wanted ones'
+ * eigenvectors from dhsein (inverse iteration on H), instead of dgees + dtrsen + dtrevc on the
+ * whole projection (~3.5x less work on the ~52 x 52 of a sweep's 12 modes, whose Schur form
+ * was ~15 % of a banded Campbell sweep at 128 elements; docs/eigen_banded.md). The Ritz
+ * residual of (theta, y) is |h(m+1, m) y(m)| (Arnoldi relation). Returns 1 with the roots
+ * stored when every wanted Ritz pair has converged, 0 otherwise (then the caller's Schur
+ * form and restart take over from the same H). */
+static int ritz_hessenberg(core_eigb_ws *ws, size_t nev, size_t ntight, size_t m, double tol)
+{
+    size_t mb = ws->mcap + BLOCK;
+    const double *H = ws->H;
+    for (size_t j = 0; j < m; j++)
+        memcpy(ws->S + j * m, H + j * mb, m * sizeof *ws->S);
+    lapack_int info = LAPACKE_dhseqr_work(LAPACK_COL_MAJOR, 'E', 'N', (lapack_int)m, 1,
+                                          (lapack_int)m, ws->S, (lapack_int)m, ws->wr, ws->wi, NULL,
+                                          1, ws->dwork, (lapack_int)ws->ldwork);
+    if (info != 0)
+        return 0;
+    mark_largest(m, ws->wr, ws->wi, nev, ws->sel, ws->res);
+    double thmax = unselect_infinite(ws, m);
+    /* dhsein's selection (one member of a pair stands for both) and column map */
+    lapack_int *hsel = ws->iwork, *col = ws->iwork + m, *ifl = col + m, *ifr = ifl + m;
+    size_t nz = 0;
+    for (size_t j = 0; j < m; j++) {
+        hsel[j] = ws->sel[j];
+        if (ws->wi[j] > 0 && j + 1 < m) {
+            hsel[j] = ws->sel[j] || ws->sel[j + 1];
+            hsel[j + 1] = 0;
+            col[j] = col[j + 1] = (lapack_int)nz;
+            nz += hsel[j] ? 2 : 0;
+            j++;
+        } else {
+            col[j] = (lapack_int)nz;
+            nz += hsel[j] ? 1 : 0;
+        }
+    }
+    double *wr = ws->h; /* dhsein may perturb close eigenvalues: a copy */
+    memcpy(wr, ws->wr, m * sizeof *wr);
+    lapack_int mout = 0;
+    info = LAPACKE_dhsein_work(LAPACK_COL_MAJOR, 'R', 'Q', 'N', hsel, (lapack_int)m, H,
+                               (lapack_int)mb, wr, ws->wi, NULL, 1, ws->Y, (lapack_int)m,
+                               (lapack_int)nz, &mout, ws->dwork, ifl, ifr);
+    if (info != 0 || (size_t)mout != nz)
+        return 0;
+    double th_tight = tight_threshold(ws, m, ntight);
+    double beta = fabs(H[m + (m - 1) * mb]);
+    for (size_t j = 0; j < m; j++) {
+        if (!ws->sel[j])
+            continue;
+        const double *y = ws->Y + (size_t)col[j] * m;
+        double r2 = y[m - 1] * y[m - 1], y2 = dot(m, y, y);
+        if (ws->wi[j] != 0) {
+            r2 += y[2 * m - 1] * y[2 * m - 1];
+            y2 += dot(m, y + m, y + m);
+        }
+        if (!ritz_converged(ws, j, beta * beta * r2, y2, th_tight, tol))
+            return 0;
+    }
+    ritz_store(ws, m, m, ws->Y, nz, col, th_tight, thmax);
+    return 1;
+}
+
 /* Krylov–Schur for the nev largest |theta| of OP with m expanded vectors at most; on
  * CORE_OK, ws->lam / ws->vec / ws->n_roots hold the converged roots lambda = sigma + 1/theta
  * (both members of a complex pair), vectors only for Im lambda >= 0. */
@@ -483,6 +641,8 @@ krylov_schur(core_eigb_ws *ws, size_t nev, size_t ntight, size_t m, double tol, 
                     w[i] /= nrm;
             }
         }
+        if (it == 0 && bs == 1 && ritz_hessenberg(ws, nev, ntight, m, tol))
+            return CORE_OK;
         /* real Schur form S = Q T Q^T of the projected m x m matrix */
         for (size_t j = 0; j < m; j++)
             memcpy(ws->S + j * m, H + j * mb, m * sizeof *ws->S);
@@ -508,18 +668,7 @@ krylov_schur(core_eigb_ws *ws, size_t nev, size_t ntight, size_t m, double tol, 
         (void)nk;
         /* wanted among the leading p: the nev largest again (the order inside is kept) */
         size_t nw = mark_largest(p, ws->wr, ws->wi, nev, ws->sel, ws->res);
-        /* theta ~ 0 are the infinite roots of a singular M: not wanted, and a sign that the
-         * finite spectrum is exhausted */
-        double thmax = 0;
-        for (size_t j = 0; j < p; j++)
-            if (hypot(ws->wr[j], ws->wi[j]) > thmax)
-                thmax = hypot(ws->wr[j], ws->wi[j]);
-        ws->exhausted = 0;
-        for (size_t j = 0; j < p; j++)
-            if (ws->sel[j] && hypot(ws->wr[j], ws->wi[j]) <= 1e-9 * thmax) {
-                ws->sel[j] = 0;
-                ws->exhausted = 1;
-            }
+        double thmax = unselect_infinite(ws, p);
         /* eigenvectors of the leading p x p block of T (upper quasi-triangular) */
         lapack_int mout = 0;
         info = LAPACKE_dtrevc_work(LAPACK_COL_MAJOR, 'R', 'A', NULL, (lapack_int)p, ws->S,
@@ -528,20 +677,7 @@ krylov_schur(core_eigb_ws *ws, size_t nev, size_t ntight, size_t m, double tol, 
         if (info != 0)
             return core_err_set(err, CORE_E_INTERNAL, fn, "dtrevc failed (info %d)", (int)info);
         /* Ritz residuals |B Q y| / |y| with B = H[m:m+B, 0:m] */
-        /* the ntight largest |theta| to tol, the others of the nev to LOOSE_TOL: they only have
-         * to place the count's circle in a gap beyond the tight ones (core_eigb_roots), and the
-         * count checks that placement. Both members of a pair share |theta|. */
-        double th_tight = 0;
-        {
-            double *ths = ws->res; /* scratch */
-            size_t nt = 0;
-            for (size_t j = 0; j < p; j++)
-                if (ws->sel[j])
-                    ths[nt++] = hypot(ws->wr[j], ws->wi[j]);
-            qsort(ths, nt, sizeof *ths, cmp_abs);
-            th_tight = ws->exhausted || ntight >= nt ? 0 : ths[nt - ntight];
-        }
-        size_t nconv = 0;
+        double th_tight = tight_threshold(ws, p, ntight);
         double *QB = ws->dwork; /* bs x p: B Q[:, 0:p] */
         for (size_t j = 0; j < p; j++)
             for (size_t b = 0; b < bs; b++) {
@@ -551,7 +687,7 @@ krylov_schur(core_eigb_ws *ws, size_t nev, size_t ntight, size_t m, double tol, 
                 QB[b + j * bs] = s;
             }
         int all = 1;
-        for (size_t j = 0; j < p; j++) {
+        for (size_t j = 0; j < p && all; j++) {
             if (!ws->sel[j])
                 continue;
             double r2 = 0, y2 = 0;
@@ -576,49 +712,20 @@ krylov_schur(core_eigb_ws *ws, size_t nev, size_t ntight, size_t m, double tol, 
                 y2 = dot(p, ws->Y + c * p, ws->Y + c * p) +
                      dot(p, ws->Y + (c + 1) * p, ws->Y + (c + 1) * p);
             }
-            double th = hypot(ws->wr[j], ws->wi[j]);
-            if (sqrt(r2) <= (th >= th_tight ? tol : LOOSE_TOL) * th * sqrt(y2))
-                nconv++;
-            else
-                all = 0;
+            all = ritz_converged(ws, j, r2, y2, th_tight, tol);
         }
         (void)nw;
         if (all) {
-            /* roots and vectors: x = V[:, 0:m] Q[:, 0:p] y, displacement rows only */
-            int im = (int)m, ip = (int)p, in = (int)ws->n;
+            /* Z = Q[:, 0:p] Y (m x p) over T (no longer needed); the root j's vector is
+             * V Z[:, c], c = j, or j - 1 for the second of a pair */
+            int im = (int)m, ip = (int)p;
             double d1 = 1, d0 = 0;
-            /* Z = Q[:, 0:p] Y (m x p) over T (no longer needed), X = V[0:n, :] Z (n x p) */
             double *Z = ws->S;
             dgemm_("N", "N", &im, &ip, &ip, &d1, ws->Q, &im, ws->Y, &ip, &d0, Z, &im);
-            double *X = ws->W;
-            dgemm_("N", "N", &in, &ip, &im, &d1, V, &iN, Z, &im, &d0, X, &in);
-            size_t r = 0, nt = 0;
-            for (size_t j = 0; j < p; j++) {
-                if (!ws->sel[j])
-                    continue;
-                double complex th = ws->wr[j] + I * ws->wi[j];
-                ws->lam[r] = ws->sigma + 1.0 / th;
-                if (hypot(ws->wr[j], ws->wi[j]) >= th_tight)
-                    nt++;
-                double complex *v = ws->vec + r * ws->n;
-                size_t c = ws->wi[j] >= 0 ? j : j - 1;
-                double sgn = ws->wi[j] >= 0 ? 1 : -1; /* conj for the second of a pair */
-                for (size_t d = 0; d < ws->n; d++) {
-                    size_t q = ws->pos[d];
-                    double re = X[q + c * ws->n];
-                    double imv = ws->wi[j] != 0 ? X[q + (c + 1) * ws->n] : 0;
-                    v[d] = re + I * sgn * imv;
-                }
-                r++;
-            }
-            ws->n_roots = r;
-            ws->n_tight = nt;
-            /* the other Ritz values (the count's divisors outside its circle); theta ~ 0 is an
-             * infinite root */
-            ws->n_far = 0;
-            for (size_t j = 0; j < m; j++)
-                if ((j >= p || !ws->sel[j]) && hypot(ws->wr[j], ws->wi[j]) > 1e-9 * thmax)
-                    ws->far[ws->n_far++] = ws->sigma + 1.0 / (ws->wr[j] + I * ws->wi[j]);
+            lapack_int *col = ws->iwork;
+            for (size_t j = 0; j < p; j++)
+                col[j] = (lapack_int)(ws->wi[j] >= 0 ? j : j - 1);
+            ritz_store(ws, m, p, Z, p, col, th_tight, thmax);
             return CORE_OK;
         }
         /* restart: keep the leading p Schur vectors */
@@ -645,7 +752,6 @@ krylov_schur(core_eigb_ws *ws, size_t nev, size_t ntight, size_t m, double tol, 
             }
             k = p;
         }
-        (void)nconv;
     }
     return core_err_set(err, CORE_E_NOCONV, fn,
                         "the Krylov-Schur iteration did not converge in %d restarts (%zu roots)",
