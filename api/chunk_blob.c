@@ -8,6 +8,7 @@
 
 #include <sodium.h>
 
+#include "api/analysis.h"
 #include "api/limits.h"
 
 /* binary64 in a uint64_t bit for bit (the blob's reals are IEEE-754, whatever writes them) */
@@ -60,6 +61,13 @@ void api_blob_c128s(api_buf *b, const double complex *v, size_t n)
         api_blob_f64(b, creal(v[i]));
         api_blob_f64(b, cimag(v[i]));
     }
+}
+
+void api_blob_range(api_buf *b, size_t n, size_t k, size_t n_chunks, size_t *i0, size_t *i1)
+{
+    api_chunk_range(n, k, n_chunks, i0, i1);
+    api_blob_u64(b, *i0);
+    api_blob_u64(b, *i1);
 }
 
 void api_blob_str(api_buf *b, const char *s)
@@ -259,6 +267,22 @@ uint64_t api_blob_expect(api_blob_reader *r, const char *what, uint64_t want)
         api_blob_fail(r, "%s is %llu in the blob, %llu in this job", what, (unsigned long long)got,
                       (unsigned long long)want);
     return got;
+}
+
+void api_blob_expect_range(api_blob_reader *r,
+                           const char *items,
+                           size_t n,
+                           size_t k,
+                           size_t n_chunks,
+                           size_t *i0,
+                           size_t *i1)
+{
+    char what[64];
+    api_chunk_range(n, k, n_chunks, i0, i1);
+    snprintf(what, sizeof what, "the first %s index", items);
+    api_blob_expect(r, what, *i0);
+    snprintf(what, sizeof what, "the end %s index", items);
+    api_blob_expect(r, what, *i1);
 }
 
 size_t api_blob_get_count(api_blob_reader *r, const char *what, size_t max)

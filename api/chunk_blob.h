@@ -39,6 +39,10 @@ void api_blob_u64(api_buf *b, uint64_t v);
 void api_blob_f64(api_buf *b, double v);
 void api_blob_f64s(api_buf *b, const double *v, size_t n);
 void api_blob_c128s(api_buf *b, const double complex *v, size_t n);
+/* A chunk's share [*i0, *i1) of n work items (api_chunk_range, api/analysis.h), written as
+ * the payload's first two numbers; the reader's twin checks them against the job's
+ * ("the first <items> index is 3 in the blob, 4 in this job"). */
+void api_blob_range(api_buf *b, size_t n, size_t k, size_t n_chunks, size_t *i0, size_t *i1);
 /* A NUL-terminated string: its length, then its bytes. */
 void api_blob_str(api_buf *b, const char *s);
 /* Every member of m that its readers use: each mode (lambda, wd, wn, zeta, logdec, whirl,
@@ -79,6 +83,13 @@ void api_blob_get_c128s(api_blob_reader *r, double complex *v, size_t n, const c
 /* A count that must equal want (e.g. the chunk's first speed index): a mismatch fails r with
  * "<what> is <got> in the blob, <want> in this job". Returns the value read. */
 uint64_t api_blob_expect(api_blob_reader *r, const char *what, uint64_t want);
+void api_blob_expect_range(api_blob_reader *r,
+                           const char *items,
+                           size_t n,
+                           size_t k,
+                           size_t n_chunks,
+                           size_t *i0,
+                           size_t *i1);
 /* A count at most max (e.g. modes found at a speed): larger fails r. Returns it, 0 on failure. */
 size_t api_blob_get_count(api_blob_reader *r, const char *what, size_t max);
 /* A count of items of item_bytes each that the rest of the payload can hold (so the caller may

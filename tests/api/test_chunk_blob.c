@@ -39,15 +39,16 @@ static char *finish(api_job *job)
     return out;
 }
 
-/* The reference: one job, one chunk. */
-static char *one_chunk(const char *unit, const char *req)
+/* The reference: one job runs all n_chunks chunks, one after another (1: the one-chunk run). */
+static char *in_process(const char *unit, const char *req, size_t n_chunks)
 {
     api_job *job = make(unit, req);
     core_err e;
     core_err_clear(&e);
-    char *out = NULL;
-    if (job && api_job_run_chunk(job, 0, 1, NULL, NULL, &e) == CORE_OK)
-        out = finish(job);
+    int ok = job != NULL;
+    for (size_t k = 0; ok && k < n_chunks; k++)
+        ok = api_job_run_chunk(job, k, n_chunks, NULL, NULL, &e) == CORE_OK;
+    char *out = ok ? finish(job) : NULL;
     api_job_destroy(job);
     return out;
 }
@@ -112,20 +113,6 @@ static void same_text(const char *file, int line, const char *got, const char *w
                n, i, strlen(want), got + (i > 20 ? i - 20 : 0));
 }
 
-/* The reference of a split: one job runs all n_chunks chunks, one after another. */
-static char *in_process(const char *unit, const char *req, size_t n_chunks)
-{
-    api_job *job = make(unit, req);
-    core_err e;
-    core_err_clear(&e);
-    int ok = job != NULL;
-    for (size_t k = 0; ok && k < n_chunks; k++)
-        ok = api_job_run_chunk(job, k, n_chunks, NULL, NULL, &e) == CORE_OK;
-    char *out = ok ? finish(job) : NULL;
-    api_job_destroy(job);
-    return out;
-}
-
 /* The request on the example unit, portable in 1, 3 and n_items chunks: byte-equal to a
  * one-chunk run — or, for a bifurcation with parallel segments (split_free 0), whose segments
  * start afresh and so depend on the split by design, to one process running the same split. */
@@ -136,7 +123,7 @@ check_splits_at(int line, const char *unit_file, const char *req, size_t n_items
     T_CHECK(unit != NULL);
     if (!unit)
         return;
-    char *ref = one_chunk(unit, req);
+    char *ref = in_process(unit, req, 1);
     const size_t splits[3] = {1, 3, n_items};
     for (int i = 0; i < 3; i++) {
         char *got = portable(unit, req, splits[i]);
@@ -157,36 +144,35 @@ static char *read_request(const char *rel)
     return req;
 }
 
+/* The example request examples/requests/kaplan_45mw_<what>.json of n_items work items. */
+static void check_example(const char *what, size_t n_items)
+{
+    char rel[96];
+    snprintf(rel, sizeof rel, "examples/requests/kaplan_45mw_%s.json", what);
+    char *req = read_request(rel);
+    if (req)
+        check_splits("examples/kaplan_45mw.json", req, n_items);
+    free(req);
+}
+
 T_TEST(chunk_blob_campbell_portable)
 {
-    char *req = read_request("examples/requests/kaplan_45mw_campbell.json");
-    if (req)
-        check_splits("examples/kaplan_45mw.json", req, 101);
-    free(req);
+    check_example("campbell", 101);
 }
 
 T_TEST(chunk_blob_unbalance_portable)
 {
-    char *req = read_request("examples/requests/kaplan_45mw_unbalance.json");
-    if (req)
-        check_splits("examples/kaplan_45mw.json", req, 50);
-    free(req);
+    check_example("unbalance", 50);
 }
 
 T_TEST(chunk_blob_ucs_portable)
 {
-    char *req = read_request("examples/requests/kaplan_45mw_ucs.json");
-    if (req)
-        check_splits("examples/kaplan_45mw.json", req, 61);
-    free(req);
+    check_example("ucs", 61);
 }
 
 T_TEST(chunk_blob_frf_portable)
 {
-    char *req = read_request("examples/requests/kaplan_45mw_frf.json");
-    if (req)
-        check_splits("examples/kaplan_45mw.json", req, 400);
-    free(req);
+    check_example("frf", 400);
 }
 
 /* A static sweep over the rim offset (4 of its 7 points have no stationary point), and a modal
@@ -211,10 +197,7 @@ T_TEST(chunk_blob_sweep_portable)
 
 T_TEST(chunk_blob_reduction_portable)
 {
-    char *req = read_request("examples/requests/kaplan_45mw_reduction.json");
-    if (req)
-        check_splits("examples/kaplan_45mw.json", req, 21);
-    free(req);
+    check_example("reduction", 21);
 }
 
 /* The example's bifurcation, shortened (7 speeds, 30 + 20 revolutions) and in parallel
@@ -284,7 +267,7 @@ T_TEST(chunk_blob_refusals)
                        "\"modes\":4,\"orders\":[1,2]}";
     const char *req_other = "{\"type\": \"campbell\", \"speed_rpm\": {\"from\": 0, \"to\": 250, "
                             "\"steps\": 9}, \"modes\": 5, \"orders\": [1, 2]}";
-    char *ref = one_chunk(unit, req);
+    char *ref = in_process(unit, req, 1);
     size_t len[3];
     unsigned char *b[3];
     for (size_t k = 0; k < 3; k++)
@@ -425,7 +408,7 @@ T_TEST(chunk_blob_tsan_concurrent_loads)
     enum { N = 4 };
     unsigned char *b[N] = {NULL};
     size_t len[N] = {0};
-    char *ref = unit && req ? one_chunk(unit, req) : NULL;
+    char *ref = unit && req ? in_process(unit, req, 1) : NULL;
     for (size_t k = 0; ref && k < N; k++)
         b[k] = save_one(unit, req, k, N, &len[k]);
     api_job *job = ref ? make(unit, req) : NULL;

@@ -147,9 +147,7 @@ core_code api_frf_load_range(
     {                                                                                              \
         (void)err;                                                                                 \
         size_t i0, i1;                                                                             \
-        api_chunk_range(api_##NAME##_n_items(s), k, n_chunks, &i0, &i1);                           \
-        api_blob_u64(w, i0);                                                                       \
-        api_blob_u64(w, i1);                                                                       \
+        api_blob_range(w, api_##NAME##_n_items(s), k, n_chunks, &i0, &i1);                         \
         api_##NAME##_save_range(s, i0, i1, w);                                                     \
         return CORE_OK;                                                                            \
     }                                                                                              \
@@ -157,9 +155,7 @@ core_code api_frf_load_range(
                                        int commit, core_err *err)                                  \
     {                                                                                              \
         size_t i0, i1;                                                                             \
-        api_chunk_range(api_##NAME##_n_items(s), k, n_chunks, &i0, &i1);                           \
-        api_blob_expect(r, "the first item index", i0);                                            \
-        api_blob_expect(r, "the end item index", i1);                                              \
+        api_blob_expect_range(r, "item", api_##NAME##_n_items(s), k, n_chunks, &i0, &i1);          \
         return api_##NAME##_load_range(s, i0, i1, r, commit, err);                                 \
     }                                                                                              \
     static const api_request_shape NAME##_shape = {                                                \

@@ -80,9 +80,7 @@ static core_code save_chunk(const void *p, size_t k, size_t n_chunks, api_buf *w
     (void)err;
     const campbell_state *s = p;
     size_t i0, i1;
-    api_chunk_range(s->h.req->n_speeds, k, n_chunks, &i0, &i1);
-    api_blob_u64(w, i0);
-    api_blob_u64(w, i1);
+    api_blob_range(w, s->h.req->n_speeds, k, n_chunks, &i0, &i1);
     for (size_t i = i0; i < i1; i++)
         api_blob_modes(w, core_campbell_modes_at(s->cb, i));
     return CORE_OK;
@@ -93,9 +91,7 @@ load_chunk(void *p, size_t k, size_t n_chunks, api_blob_reader *r, int commit, c
 {
     campbell_state *s = p;
     size_t i0, i1;
-    api_chunk_range(s->h.req->n_speeds, k, n_chunks, &i0, &i1);
-    api_blob_expect(r, "the first speed index", i0);
-    api_blob_expect(r, "the end speed index", i1);
+    api_blob_expect_range(r, "speed", s->h.req->n_speeds, k, n_chunks, &i0, &i1);
     const core_modes *slot = core_campbell_modes_at(s->cb, 0);
     core_modes *tmp = core_modes_create(slot->n_dof, slot->n_nodes, slot->max_modes, err);
     if (!tmp)

@@ -114,9 +114,7 @@ static core_code save_chunk(const void *p, size_t k, size_t n_chunks, api_buf *w
     (void)err;
     const unbalance_state *s = p;
     size_t i0, i1, n = core_model_n_dof(s->h.an_model);
-    api_chunk_range(s->h.req->n_speeds, k, n_chunks, &i0, &i1);
-    api_blob_u64(w, i0);
-    api_blob_u64(w, i1);
+    api_blob_range(w, s->h.req->n_speeds, k, n_chunks, &i0, &i1);
     for (size_t i = i0; i < i1; i++)
         api_blob_c128s(w, core_unbalance_export_speed(s->ub, i), n);
     return CORE_OK;
@@ -127,9 +125,7 @@ load_chunk(void *p, size_t k, size_t n_chunks, api_blob_reader *r, int commit, c
 {
     unbalance_state *s = p;
     size_t i0, i1, n = core_model_n_dof(s->h.an_model);
-    api_chunk_range(s->h.req->n_speeds, k, n_chunks, &i0, &i1);
-    api_blob_expect(r, "the first speed index", i0);
-    api_blob_expect(r, "the end speed index", i1);
+    api_blob_expect_range(r, "speed", s->h.req->n_speeds, k, n_chunks, &i0, &i1);
     double complex *q = core_malloc(n * sizeof *q);
     if (!q)
         return core_err_set(err, CORE_E_NOMEM, "unbalance_response", "out of memory");

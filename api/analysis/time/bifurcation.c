@@ -252,9 +252,7 @@ core_code api_bifurcation_finish(api_rub_job *job, cJSON **out, core_err *err)
 void api_bifurcation_save(const api_rub_job *job, size_t k, size_t n_chunks, api_buf *w)
 {
     size_t i0, i1;
-    api_chunk_range(job->req->n_speeds, k, n_chunks, &i0, &i1);
-    api_blob_u64(w, i0);
-    api_blob_u64(w, i1);
+    api_blob_range(w, job->req->n_speeds, k, n_chunks, &i0, &i1);
     for (size_t i = i0; i < i1; i++) {
         const api_rub_speed *sp = &job->speeds[i];
         api_blob_u64(w, (uint64_t)sp->period);
@@ -296,9 +294,7 @@ core_code api_bifurcation_load(
     api_rub_job *job, size_t k, size_t n_chunks, api_blob_reader *r, int commit, core_err *err)
 {
     size_t i0, i1;
-    api_chunk_range(job->req->n_speeds, k, n_chunks, &i0, &i1);
-    api_blob_expect(r, "the first speed index", i0);
-    api_blob_expect(r, "the end speed index", i1);
+    api_blob_expect_range(r, "speed", job->req->n_speeds, k, n_chunks, &i0, &i1);
     for (size_t i = i0; i < i1 && !r->bad; i++) {
         api_rub_speed sp;
         if (load_speed(r, &sp) != CORE_OK)

@@ -550,9 +550,7 @@ static size_t load_modes(api_blob_reader *r, size_t cap, api_rub_mode *m)
 void api_reduction_save(const api_rub_job *job, size_t k, size_t n_chunks, api_buf *w)
 {
     size_t i0, i1;
-    api_chunk_range(job->req->n_speeds, k, n_chunks, &i0, &i1);
-    api_blob_u64(w, i0);
-    api_blob_u64(w, i1);
+    api_blob_range(w, job->req->n_speeds, k, n_chunks, &i0, &i1);
     for (size_t i = i0; i < i1; i++) {
         save_modes(w, job->n_full[i], job->full + i * job->cap);
         save_modes(w, job->n_red[i], job->red + i * job->cap);
@@ -563,9 +561,7 @@ core_code api_reduction_load(
     api_rub_job *job, size_t k, size_t n_chunks, api_blob_reader *r, int commit, core_err *err)
 {
     size_t i0, i1, cap = job->cap;
-    api_chunk_range(job->req->n_speeds, k, n_chunks, &i0, &i1);
-    api_blob_expect(r, "the first speed index", i0);
-    api_blob_expect(r, "the end speed index", i1);
+    api_blob_expect_range(r, "speed", job->req->n_speeds, k, n_chunks, &i0, &i1);
     api_rub_mode *tmp = core_malloc(2 * cap * sizeof *tmp);
     if (!tmp)
         return core_err_set(err, CORE_E_NOMEM, "reduction", "out of memory");
