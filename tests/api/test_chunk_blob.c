@@ -6,6 +6,7 @@
  * item. Then the refusals: a blob of another analysis, chunk, chunk count, mesh, a truncated
  * or corrupted blob is CORE_E_INVALID with a detail naming it, and the job stays usable. */
 #include <pthread.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,6 +16,7 @@
 
 #include "api/analysis.h"
 #include "api/job.h"
+#include "core/mem.h"
 #include "tests/api/svg_check.h"
 #include "tests/t.h"
 
@@ -213,6 +215,22 @@ T_TEST(chunk_blob_bifurcation_portable)
                     7, 0);
 }
 
+/* The three blobs b (len bytes) load into job, which then finishes to ref. */
+static void
+loads_give(int line, api_job *job, unsigned char *const b[3], const size_t len[3], const char *ref)
+{
+    int ok = 1;
+    for (size_t k = 0; k < 3; k++) {
+        core_err e;
+        core_err_clear(&e);
+        ok &= api_job_load_chunk(job, k, 3, b[k], len[k], &e) == CORE_OK;
+    }
+    T_CHECK(ok);
+    char *got = finish(job);
+    same_text(__FILE__, line, got, ref, 3);
+    api_free(got);
+}
+
 /* ---- refusals ------------------------------------------------------------------------ */
 
 /* A load that must fail with CORE_E_INVALID and a detail containing msg. */
@@ -320,14 +338,7 @@ T_TEST(chunk_blob_refusals)
     /* cut inside the payload: the header length and the bytes disagree */
     refused(job, 0, 3, b[0], len[0] - 40, "truncated");
     /* the job is unharmed: the right blobs give the one-chunk result */
-    for (size_t k = 0; k < 3; k++) {
-        core_err e;
-        core_err_clear(&e);
-        T_CHECK(api_job_load_chunk(job, k, 3, b[k], len[k], &e) == CORE_OK);
-    }
-    char *got = finish(job);
-    same_text(__FILE__, __LINE__, got, ref, 3);
-    api_free(got);
+    loads_give(__LINE__, job, b, len, ref);
     api_job_destroy(job);
 out:
     for (size_t k = 0; k < 3; k++)
@@ -433,4 +444,182 @@ T_TEST(chunk_blob_tsan_concurrent_loads)
     api_free(ref);
     free(req);
     free(unit);
+}
+
+/* ---- damaged payloads and out of memory ---------------------------------------------- */
+
+#define HEADER 116 /* api/chunk_blob.h: the fixed header before the payload */
+
+/* blob's header with payload p (m bytes) and a valid checksum, as a writer with a bug (or a
+ * reader of another version) would produce it: only the payload's own checks stand. */
+static unsigned char *
+reseal_payload(const unsigned char *blob, const unsigned char *p, size_t m, size_t *len)
+{
+    *len = HEADER + m + 32;
+    unsigned char *b = malloc(*len);
+    memcpy(b, blob, HEADER);
+    memcpy(b + HEADER, p, m);
+    for (int i = 0; i < 8; i++)
+        b[HEADER - 8 + i] = (unsigned char)((uint64_t)m >> (8 * i));
+    reseal(b, *len);
+    return b;
+}
+
+/* For chunk 1 of 3 of the request: every payload cut short (in steps of `stride` bytes) is
+ * refused with CORE_E_INVALID; payloads with bytes overwritten at pseudo-random places either
+ * load or are refused, never anything else (ASan: no read out of bounds, no leak); after all
+ * of it the right blobs still give the result of one process running the 3 chunks. */
+static void damaged_at(int line, const char *unit, const char *req, size_t stride)
+{
+    char *ref = in_process(unit, req, 3);
+    size_t len[3];
+    unsigned char *b[3];
+    for (size_t k = 0; k < 3; k++)
+        b[k] = save_one(unit, req, k, 3, &len[k]);
+    api_job *job = make(unit, req);
+    if (!ref || !job || !b[0] || !b[1] || !b[2])
+        goto out;
+    size_t m = len[1] - HEADER - 32, n_cut = 0, n_ok = 0, n_bad = 0;
+    for (size_t cut = 0; cut < m; cut += stride) {
+        size_t l;
+        unsigned char *d = reseal_payload(b[1], b[1] + HEADER, cut, &l);
+        core_err e;
+        core_err_clear(&e);
+        n_cut += api_job_load_chunk(job, 1, 3, d, l, &e) == CORE_E_INVALID;
+        free(d);
+    }
+    if (n_cut == (m + stride - 1) / stride)
+        t_pass();
+    else
+        t_fail(__FILE__, line, "cut", "%zu of %zu cut payloads refused", n_cut,
+               (m + stride - 1) / stride);
+    unsigned char *p = malloc(m);
+    uint64_t x = 88172645463325252u; /* xorshift64: the same damage on every run */
+    for (int t = 0; t < 200; t++) {
+        memcpy(p, b[1] + HEADER, m);
+        for (int j = 0; j < 1 + t % 3; j++) {
+            x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+            /* counts and indices live in the first bytes of an item: aim there half the time */
+            size_t at = t % 2 ? (size_t)(x % m) : (size_t)(x % (m < 64 ? m : 64));
+            p[at] = (unsigned char)(x >> 56);
+        }
+        size_t l;
+        unsigned char *d = reseal_payload(b[1], p, m, &l);
+        core_err e;
+        core_err_clear(&e);
+        core_code rc = api_job_load_chunk(job, 1, 3, d, l, &e);
+        n_ok += rc == CORE_OK;
+        n_bad += rc == CORE_E_INVALID;
+        free(d);
+    }
+    free(p);
+    if (n_ok + n_bad == 200 && n_bad > 0)
+        t_pass();
+    else
+        t_fail(__FILE__, line, "damaged", "%zu loaded, %zu refused of 200", n_ok, n_bad);
+    loads_give(line, job, b, len, ref);
+out:
+    api_job_destroy(job);
+    for (size_t k = 0; k < 3; k++)
+        api_free(b[k]);
+    api_free(ref);
+}
+
+/* Chunk 0 of 2 saved and loaded with the n-th allocation failing, n = 1, 2, ...: CORE_E_NOMEM
+ * every time (nothing leaks), and the job then takes the right blobs and finishes to the
+ * result of one process running the 2 chunks. */
+static void oom_at(int line, const char *unit, const char *req)
+{
+    char *ref = in_process(unit, req, 2);
+    size_t len1;
+    unsigned char *b1 = save_one(unit, req, 1, 2, &len1);
+    api_job *a = make(unit, req);
+    core_err e;
+    core_err_clear(&e);
+    if (!ref || !b1 || !a || api_job_run_chunk(a, 0, 2, NULL, NULL, &e) != CORE_OK)
+        goto out;
+    int done = 0;
+    for (long n = 1; n < 100 && !done; n++) {
+        api_job *job = make(unit, req);
+        if (!job)
+            break;
+        unsigned char *b0 = NULL;
+        size_t len0 = 0;
+        core_err_clear(&e);
+        core_fault_arm(n);
+        core_code rc = api_job_save_chunk(a, 0, 2, &b0, &len0, &e);
+        if (rc == CORE_OK)
+            rc = api_job_load_chunk(job, 0, 2, b0, len0, &e);
+        int hit = core_fault_hit();
+        core_fault_arm(0);
+        if (hit && rc != CORE_E_NOMEM)
+            t_fail(__FILE__, line, "oom", "allocation %ld failed: code %d (%s)", n, (int)rc,
+                   e.detail);
+        api_free(b0);
+        b0 = save_one(unit, req, 0, 2, &len0);
+        core_err_clear(&e);
+        int ok = b0 && api_job_load_chunk(job, 0, 2, b0, len0, &e) == CORE_OK &&
+                 api_job_load_chunk(job, 1, 2, b1, len1, &e) == CORE_OK;
+        char *got = ok ? finish(job) : NULL;
+        same_text(__FILE__, line, got, ref, 2);
+        api_free(got);
+        api_free(b0);
+        api_job_destroy(job);
+        done = !hit;
+    }
+    if (done)
+        t_pass();
+    else
+        t_fail(__FILE__, line, "oom", "still allocating after 99 faults");
+out:
+    api_job_destroy(a);
+    api_free(b1);
+    api_free(ref);
+}
+
+static const char small_campbell[] =
+    "{\"type\": \"campbell\", \"speed_rpm\": {\"from\": 0, \"to\": "
+    "250, \"steps\": 6}, \"modes\": 2, \"orders\": [1]}";
+static const char small_bifurcation[] =
+    "{\"type\": \"bifurcation\", \"speed_rpm\": {\"from\": 300, \"to\": 500, \"steps\": 4}, "
+    "\"transient_revolutions\": 10, \"sections\": 8, \"initial\": \"static\", \"model\": "
+    "\"reduced\", \"reduction\": {\"method\": \"guyan\", \"masters\": {\"nodes\": [1, 8]}}}";
+static const char small_sweep[] =
+    "{\"type\": \"sweep\", \"parameters\": [{\"pointer\": \"/generator/hub_z\", \"values\": [1, 2, "
+    "99, 2.5]}], \"analysis\": {\"type\": \"modal\", \"speed_rpm\": 257, \"modes\": 4}}";
+
+T_TEST(chunk_blob_damaged_payloads)
+{
+    char *kaplan = t_read_file("examples/kaplan_45mw.json", NULL);
+    char *gen = t_read_file("examples/generator_74mva.json", NULL);
+    T_CHECK(kaplan && gen);
+    if (kaplan && gen) {
+        damaged_at(__LINE__, kaplan, small_campbell, 97);
+        damaged_at(__LINE__, kaplan, small_bifurcation, 5);
+        damaged_at(__LINE__, gen, small_sweep, 3);
+        damaged_at(__LINE__, kaplan,
+                   "{\"type\": \"reduction\", \"speed_rpm\": {\"from\": 0, \"to\": 500, "
+                   "\"steps\": 5}, \"method\": \"guyan\", \"masters\": {\"nodes\": [1, 8]}, "
+                   "\"modes\": 3}",
+                   3);
+    }
+    free(gen);
+    free(kaplan);
+}
+
+T_TEST(chunk_blob_out_of_memory)
+{
+    char *kaplan = t_read_file("examples/kaplan_45mw.json", NULL);
+    char *gen = t_read_file("examples/generator_74mva.json", NULL);
+    T_CHECK(kaplan && gen);
+    if (kaplan && gen) {
+        oom_at(__LINE__, kaplan, small_campbell);
+        oom_at(__LINE__, kaplan, small_bifurcation);
+        oom_at(__LINE__, gen, small_sweep);
+        oom_at(__LINE__, kaplan,
+               "{\"type\": \"unbalance_response\", \"speed_rpm\": {\"from\": 5, \"to\": 250, "
+               "\"steps\": 4}}");
+    }
+    free(gen);
+    free(kaplan);
 }
