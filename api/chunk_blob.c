@@ -70,6 +70,12 @@ void api_blob_range(api_buf *b, size_t n, size_t k, size_t n_chunks, size_t *i0,
     api_blob_u64(b, *i1);
 }
 
+core_code api_blob_not_run(core_err *err, size_t k, const char *items, size_t i)
+{
+    return core_err_set(err, CORE_E_INVALID, "api_job_save_chunk",
+                        "chunk %zu has not run (%s %zu has no result)", k, items, i);
+}
+
 void api_blob_str(api_buf *b, const char *s)
 {
     size_t n = strlen(s);

@@ -43,6 +43,9 @@ void api_blob_c128s(api_buf *b, const double complex *v, size_t n);
  * the payload's first two numbers; the reader's twin checks them against the job's
  * ("the first <items> index is 3 in the blob, 4 in this job"). */
 void api_blob_range(api_buf *b, size_t n, size_t k, size_t n_chunks, size_t *i0, size_t *i1);
+/* A save_chunk of a chunk whose item i (of `items`) has not run: CORE_E_INVALID, so that no
+ * worker ships empty results as a chunk's. */
+core_code api_blob_not_run(core_err *err, size_t k, const char *items, size_t i);
 /* A NUL-terminated string: its length, then its bytes. */
 void api_blob_str(api_buf *b, const char *s);
 /* Every member of m that its readers use: each mode (lambda, wd, wn, zeta, logdec, whirl,

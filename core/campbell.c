@@ -194,6 +194,11 @@ out:
     return rc;
 }
 
+int core_campbell_speed_done(const core_campbell *cb, size_t speed)
+{
+    return cb && speed < cb->n_speeds && cb->done[speed];
+}
+
 core_code
 core_campbell_import_speed(core_campbell *cb, size_t speed, const core_modes *src, core_err *err)
 {

@@ -47,6 +47,9 @@ void core_campbell_destroy(core_campbell *cb); /* NULL is fine */
 core_code core_campbell_run_range(
     core_campbell *cb, size_t i0, size_t i1, core_progress_fn progress, void *ctx, core_err *err);
 
+/* 1 when speed's eigen-analysis has been run (or imported), else 0 (also out of range). */
+int core_campbell_speed_done(const core_campbell *cb, size_t speed);
+
 /* A speed's stored results taken from elsewhere (a range run in another process, moved as
  * plain arrays by api/chunk_blob.c): src — what core_campbell_modes_at(speed) gave there after
  * run_range — is copied into speed's slot, which then counts as run. src must have the sweep's

@@ -623,3 +623,30 @@ T_TEST(chunk_blob_out_of_memory)
     free(gen);
     free(kaplan);
 }
+
+/* A chunk that has not run is not saved (no worker ships empty results as a chunk's): the
+ * analyses that keep per-item done flags refuse by name. */
+T_TEST(chunk_blob_save_before_run_refused)
+{
+    char *kaplan = t_read_file("examples/kaplan_45mw.json", NULL);
+    char *gen = t_read_file("examples/generator_74mva.json", NULL);
+    const char *reduction = "{\"type\": \"reduction\", \"speed_rpm\": {\"from\": 0, \"to\": 500, "
+                            "\"steps\": 5}, \"method\": \"guyan\", \"masters\": {\"nodes\": [1, "
+                            "8]}, \"modes\": 3}";
+    const char *cases[4][2] = {{kaplan, small_campbell},
+                               {kaplan, small_bifurcation},
+                               {gen, small_sweep},
+                               {kaplan, reduction}};
+    for (int c = 0; kaplan && gen && c < 4; c++) {
+        api_job *job = make(cases[c][0], cases[c][1]);
+        unsigned char *blob = NULL;
+        size_t len = 0;
+        core_err e;
+        core_err_clear(&e);
+        core_code rc = job ? api_job_save_chunk(job, 1, 2, &blob, &len, &e) : CORE_E_INTERNAL;
+        T_CHECK(rc == CORE_E_INVALID && blob == NULL && strstr(e.detail, "chunk 1 has not run"));
+        api_job_destroy(job);
+    }
+    free(gen);
+    free(kaplan);
+}

@@ -654,9 +654,12 @@ T_TEST(campbell_import_speed_bit_identical)
     T_CHECK_EQ(core_campbell_modes_at(b, 0)->n_modes, 0u);
     core_err_clear(&e);
     T_CHECK_EQ(core_campbell_finish(b, &e), CORE_E_INVALID); /* nothing counts as run yet */
+    T_CHECK(!core_campbell_speed_done(b, 0) && core_campbell_speed_done(a, n - 1));
+    T_CHECK(!core_campbell_speed_done(a, n));
     core_err_clear(&e);
     for (size_t s = n; s-- > 0;)
         T_CHECK_EQ(core_campbell_import_speed(b, s, core_campbell_modes_at(a, s), &e), CORE_OK);
+    T_CHECK(core_campbell_speed_done(b, 0));
     T_CHECK_EQ(core_campbell_finish(b, &e), CORE_OK);
     T_CHECK_EQ(core_campbell_n_tracks(a), core_campbell_n_tracks(b));
     int same = 1;

@@ -77,12 +77,14 @@ run_chunk(void *p, size_t k, size_t n_chunks, core_progress_fn progress, void *c
  * them by MAC and refines critical speeds between them). */
 static core_code save_chunk(const void *p, size_t k, size_t n_chunks, api_buf *w, core_err *err)
 {
-    (void)err;
     const campbell_state *s = p;
     size_t i0, i1;
     api_blob_range(w, s->h.req->n_speeds, k, n_chunks, &i0, &i1);
-    for (size_t i = i0; i < i1; i++)
+    for (size_t i = i0; i < i1; i++) {
+        if (!core_campbell_speed_done(s->cb, i))
+            return api_blob_not_run(err, k, "speed", i);
         api_blob_modes(w, core_campbell_modes_at(s->cb, i));
+    }
     return CORE_OK;
 }
 

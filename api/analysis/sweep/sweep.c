@@ -41,9 +41,7 @@ static void destroy(void *s)
 
 static core_code save_chunk(const void *s, size_t k, size_t n_chunks, api_buf *w, core_err *err)
 {
-    (void)err;
-    api_sweep_save_chunk(s, k, n_chunks, w);
-    return CORE_OK;
+    return api_sweep_save_chunk(s, k, n_chunks, w, err);
 }
 
 static core_code

@@ -90,9 +90,10 @@ core_code api_sweep_run_chunk(api_sweep_job *job,
                               void *ctx,
                               core_err *err);
 
-/* Chunk k's points into a chunk blob (after it ran), and back instead of running it
- * (api/analysis.h load_chunk: commit 0 reads and checks only). */
-void api_sweep_save_chunk(const api_sweep_job *job, size_t k, size_t n_chunks, api_buf *w);
+/* Chunk k's points into a chunk blob (CORE_E_INVALID when it has not run), and back instead
+ * of running it (api/analysis.h load_chunk: commit 0 reads and checks only). */
+core_code api_sweep_save_chunk(
+    const api_sweep_job *job, size_t k, size_t n_chunks, api_buf *w, core_err *err);
 core_code api_sweep_load_chunk(
     api_sweep_job *job, size_t k, size_t n_chunks, api_blob_reader *r, int commit, core_err *err);
 

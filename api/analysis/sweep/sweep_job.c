@@ -406,10 +406,14 @@ core_code api_sweep_finish(api_sweep_job *job, cJSON **out, core_err *err)
 
 /* ---- chunk blobs (api/chunk_blob.h) -------------------------------------------------- */
 
-void api_sweep_save_chunk(const api_sweep_job *job, size_t k, size_t n_chunks, api_buf *w)
+core_code
+api_sweep_save_chunk(const api_sweep_job *job, size_t k, size_t n_chunks, api_buf *w, core_err *err)
 {
     size_t p0, p1;
     chunk_points(job, k, n_chunks, &p0, &p1);
+    for (size_t p = p0; p < p1; p++)
+        if (!job->pts[p].done)
+            return api_blob_not_run(err, k, "grid point", p);
     api_blob_u64(w, p0);
     api_blob_u64(w, p1);
     for (size_t p = p0; p < p1; p++) {
@@ -426,6 +430,7 @@ void api_sweep_save_chunk(const api_sweep_job *job, size_t k, size_t n_chunks, a
         api_blob_u64(w, pt->n_brg);
         api_blob_f64s(w, pt->brg_load, pt->n_brg);
     }
+    return CORE_OK;
 }
 
 /* One point as api_sweep_save_chunk wrote it, into pt (the caller's scratch). */

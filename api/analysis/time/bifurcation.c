@@ -249,12 +249,15 @@ core_code api_bifurcation_finish(api_rub_job *job, cJSON **out, core_err *err)
 
 /* ---- chunk blobs (api/chunk_blob.h) -------------------------------------------------- */
 
-void api_bifurcation_save(const api_rub_job *job, size_t k, size_t n_chunks, api_buf *w)
+core_code
+api_bifurcation_save(const api_rub_job *job, size_t k, size_t n_chunks, api_buf *w, core_err *err)
 {
     size_t i0, i1;
     api_blob_range(w, job->req->n_speeds, k, n_chunks, &i0, &i1);
     for (size_t i = i0; i < i1; i++) {
         const api_rub_speed *sp = &job->speeds[i];
+        if (!sp->done)
+            return api_blob_not_run(err, k, "speed", i);
         api_blob_u64(w, (uint64_t)sp->period);
         const double v[5] = {sp->max_contact_force, sp->contact_fraction, sp->backward_fraction,
                              sp->radius_max, sp->radius_min};
@@ -262,6 +265,7 @@ void api_bifurcation_save(const api_rub_job *job, size_t k, size_t n_chunks, api
         api_blob_u64(w, sp->n_sec);
         api_blob_f64s(w, sp->sec, 2 * sp->n_sec);
     }
+    return CORE_OK;
 }
 
 /* Speed i as api_bifurcation_save wrote it into sp (its sections newly allocated, or NULL on
@@ -290,23 +294,32 @@ static core_code load_speed(api_blob_reader *r, api_rub_speed *sp)
     return CORE_OK;
 }
 
+/* All speeds are read into scratch first and swapped in at the end, so that neither a refused
+ * blob nor running out of memory leaves part of a chunk written. */
 core_code api_bifurcation_load(
     api_rub_job *job, size_t k, size_t n_chunks, api_blob_reader *r, int commit, core_err *err)
 {
     size_t i0, i1;
     api_blob_expect_range(r, "speed", job->req->n_speeds, k, n_chunks, &i0, &i1);
-    for (size_t i = i0; i < i1 && !r->bad; i++) {
-        api_rub_speed sp;
-        if (load_speed(r, &sp) != CORE_OK)
-            return core_err_set(err, CORE_E_NOMEM, "bifurcation", "out of memory");
-        if (commit && !r->bad) {
-            core_free(job->speeds[i].sec);
-            job->speeds[i] = sp;
-        } else {
-            core_free(sp.sec);
+    if (r->bad || i0 >= i1)
+        return CORE_OK;
+    api_rub_speed *tmp = core_calloc(i1 - i0, sizeof *tmp);
+    core_code rc = tmp ? CORE_OK : CORE_E_NOMEM;
+    for (size_t i = i0; i < i1 && !r->bad && rc == CORE_OK; i++)
+        rc = load_speed(r, &tmp[i - i0]);
+    int keep = commit && rc == CORE_OK && !r->bad;
+    for (size_t i = i0; tmp && i < i1; i++) {
+        api_rub_speed *sp = &tmp[i - i0];
+        if (keep) { /* swap: the state's old sections are freed below */
+            api_rub_speed old = job->speeds[i];
+            job->speeds[i] = *sp;
+            *sp = old;
         }
+        core_free(sp->sec);
     }
-    if (commit && !r->bad && i0 < i1)
+    core_free(tmp);
+    if (keep)
         job->seg_start[i0] = 1; /* as run_bifurcation marks its segment */
-    return CORE_OK;
+    return rc == CORE_OK ? CORE_OK
+                         : core_err_set(err, CORE_E_NOMEM, "bifurcation", "out of memory");
 }

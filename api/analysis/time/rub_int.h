@@ -143,13 +143,15 @@ core_code api_bifurcation_run(api_rub_job *job,
                               void *ctx,
                               core_err *err);
 core_code api_reduction_finish(api_rub_job *job, cJSON **out, core_err *err);
-/* Chunk k's results into a chunk blob (after it ran), and back instead of running it
- * (api/analysis.h load_chunk: commit 0 reads and checks only): the reduction's per-speed full
- * and reduced modes, the bifurcation's per-speed sections and classification. */
-void api_reduction_save(const api_rub_job *job, size_t k, size_t n_chunks, api_buf *w);
+/* Chunk k's results into a chunk blob (CORE_E_INVALID when it has not run), and back instead
+ * of running it (api/analysis.h load_chunk: commit 0 reads and checks only): the reduction's
+ * per-speed full and reduced modes, the bifurcation's per-speed sections and classification. */
+core_code
+api_reduction_save(const api_rub_job *job, size_t k, size_t n_chunks, api_buf *w, core_err *err);
 core_code api_reduction_load(
     api_rub_job *job, size_t k, size_t n_chunks, api_blob_reader *r, int commit, core_err *err);
-void api_bifurcation_save(const api_rub_job *job, size_t k, size_t n_chunks, api_buf *w);
+core_code
+api_bifurcation_save(const api_rub_job *job, size_t k, size_t n_chunks, api_buf *w, core_err *err);
 core_code api_bifurcation_load(
     api_rub_job *job, size_t k, size_t n_chunks, api_blob_reader *r, int commit, core_err *err);
 core_code api_transient_finish(api_rub_job *job, cJSON **out, core_err *err);

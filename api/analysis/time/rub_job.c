@@ -547,14 +547,18 @@ static size_t load_modes(api_blob_reader *r, size_t cap, api_rub_mode *m)
     return r->bad ? 0 : n;
 }
 
-void api_reduction_save(const api_rub_job *job, size_t k, size_t n_chunks, api_buf *w)
+core_code
+api_reduction_save(const api_rub_job *job, size_t k, size_t n_chunks, api_buf *w, core_err *err)
 {
     size_t i0, i1;
     api_blob_range(w, job->req->n_speeds, k, n_chunks, &i0, &i1);
     for (size_t i = i0; i < i1; i++) {
+        if (!job->red_done[i])
+            return api_blob_not_run(err, k, "speed", i);
         save_modes(w, job->n_full[i], job->full + i * job->cap);
         save_modes(w, job->n_red[i], job->red + i * job->cap);
     }
+    return CORE_OK;
 }
 
 core_code api_reduction_load(

@@ -48,9 +48,7 @@ static void destroy(void *s)
 #define TIME_CHUNKS(name)                                                                          \
     static core_code name##_save_op(const void *s, size_t k, size_t n, api_buf *w, core_err *err)  \
     {                                                                                              \
-        (void)err;                                                                                 \
-        api_##name##_save(s, k, n, w);                                                             \
-        return CORE_OK;                                                                            \
+        return api_##name##_save(s, k, n, w, err);                                                 \
     }                                                                                              \
     static core_code name##_load_op(void *s, size_t k, size_t n, api_blob_reader *r, int commit,   \
                                     core_err *err)                                                 \
