@@ -134,6 +134,25 @@ core_code srv_metrics_text(srv_ctx *ctx, srv_store *db, char **text, size_t *len
               "# TYPE hydrorotor_leases_expired_total counter\n"
               "hydrorotor_leases_expired_total %lld\n",
               (long long)qs.leases_expired);
+    /* chunks as tasks (PostgreSQL, server/chunks.c; 0 on SQLite, whose chunks stay in the
+     * process that runs the job) */
+    tb_printf(&b,
+              "# HELP hydrorotor_chunks Chunk tasks of running jobs by state.\n"
+              "# TYPE hydrorotor_chunks gauge\n"
+              "hydrorotor_chunks{state=\"queued\"} %lld\n"
+              "hydrorotor_chunks{state=\"running\"} %lld\n",
+              (long long)qs.chunks_queued, (long long)qs.chunks_running);
+    tb_printf(&b,
+              "# HELP hydrorotor_chunks_done_total Chunk tasks run and stored.\n"
+              "# TYPE hydrorotor_chunks_done_total counter\n"
+              "hydrorotor_chunks_done_total %lld\n",
+              (long long)qs.chunks_done_total);
+    tb_printf(&b,
+              "# HELP hydrorotor_chunk_leases_expired_total Chunk tasks claimed again after "
+              "their worker's lease ran out.\n"
+              "# TYPE hydrorotor_chunk_leases_expired_total counter\n"
+              "hydrorotor_chunk_leases_expired_total %lld\n",
+              (long long)qs.chunk_leases_expired);
     tb_printf(&b,
               "# HELP hydrorotor_job_run_seconds Wall time of job runs.\n"
               "# TYPE hydrorotor_job_run_seconds summary\n"

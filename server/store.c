@@ -404,3 +404,74 @@ core_code srv_store_meas_delete(srv_store *s, int64_t mid, core_err *err)
 {
     return s->pg ? srv_pg_meas_delete(s, mid, err) : srv_db_meas_delete(s->lite, mid, err);
 }
+
+/* ---- chunks as tasks: PostgreSQL only (store.h) --------------------------------------------- */
+
+static core_code chunks_need_pg(core_err *err)
+{
+    return core_err_set(err, CORE_E_INVALID, "srv_store_chunk",
+                        "chunk tasks need the PostgreSQL engine");
+}
+
+core_code
+srv_store_chunks_open(srv_store *s, int64_t id, int64_t n_chunks, int *held, core_err *err)
+{
+    *held = 0;
+    return s->pg ? srv_pg_chunks_open(s, id, n_chunks, held, err) : chunks_need_pg(err);
+}
+
+core_code srv_store_chunk_claim(
+    srv_store *s, int64_t only_job, double lease_s, srv_chunk_task *out, int *got, core_err *err)
+{
+    *got = 0;
+    return s->pg ? srv_pg_chunk_claim(s, only_job, lease_s, out, got, err) : chunks_need_pg(err);
+}
+
+core_code srv_store_chunk_progress(
+    srv_store *s, int64_t job_id, int64_t k, double fraction, int *stop, core_err *err)
+{
+    *stop = 0;
+    return s->pg ? srv_pg_chunk_progress(s, job_id, k, fraction, stop, err) : chunks_need_pg(err);
+}
+
+core_code srv_store_chunk_done(srv_store *s,
+                               int64_t job_id,
+                               int64_t k,
+                               const unsigned char *blob,
+                               size_t len,
+                               double run_ms,
+                               const core_err *why,
+                               int *stored,
+                               core_err *err)
+{
+    *stored = 0;
+    return s->pg ? srv_pg_chunk_done(s, job_id, k, blob, len, run_ms, why, stored, err)
+                 : chunks_need_pg(err);
+}
+
+core_code srv_store_chunk_release(srv_store *s, int64_t job_id, int64_t k, int mine, core_err *err)
+{
+    return s->pg ? srv_pg_chunk_release(s, job_id, k, mine, err) : chunks_need_pg(err);
+}
+
+core_code srv_store_chunk_heartbeat(srv_store *s,
+                                    const int64_t *job_ids,
+                                    const int64_t *ks,
+                                    size_t n,
+                                    double lease_s,
+                                    core_err *err)
+{
+    return s->pg ? srv_pg_chunk_heartbeat(s, job_ids, ks, n, lease_s, err) : chunks_need_pg(err);
+}
+
+core_code srv_store_chunks_status(srv_store *s, int64_t id, srv_chunk_status *out, core_err *err)
+{
+    memset(out, 0, sizeof *out);
+    return s->pg ? srv_pg_chunks_status(s, id, out, err) : chunks_need_pg(err);
+}
+
+core_code
+srv_store_chunk_results(srv_store *s, int64_t id, srv_chunk_fn fn, void *ctx, core_err *err)
+{
+    return s->pg ? srv_pg_chunk_results(s, id, fn, ctx, err) : chunks_need_pg(err);
+}

@@ -81,12 +81,77 @@ core_code srv_store_worker_gone(srv_store *s, core_err *err);
 typedef struct srv_queue_stats {
     int64_t depth, workers_seen, leases_expired;
     int64_t threads_seen; /* job threads of those workers (the 202's Retry-After hint) */
+    /* chunks as tasks (below): rows queued and running now, chunks stored done and chunk
+     * claims of an expired lease since the database was made (0 on SQLite) */
+    int64_t chunks_queued, chunks_running, chunks_done_total, chunk_leases_expired;
 } srv_queue_stats;
 core_code srv_store_queue_stats(srv_store *s, srv_queue_stats *out, core_err *err);
 /* LISTEN on SRV_PG_NOTIFY (again after a reconnect); then srv_store_wait blocks up to
  * timeout_ms for a notification: 1 when one came, 0 on time-out or error. */
 core_code srv_store_listen(srv_store *s, core_err *err);
 int srv_store_wait(srv_store *s, int timeout_ms);
+
+/* ---- chunks as tasks (PostgreSQL; server/chunks.c) ---------------------------------------
+ * A chunked job's holder writes one row per chunk; any worker process claims a chunk, runs
+ * it and stores its result bytes; the holder loads them and merges. SQLite runs a job's
+ * chunks on its own threads (server/queue.h's chunk lane) and never calls these: there each
+ * returns CORE_E_INVALID ("chunk tasks need the PostgreSQL engine"). */
+
+typedef struct srv_chunk_task {
+    int64_t job_id, k, n_chunks;
+    int64_t attempts; /* claims of this chunk so far, this one included */
+} srv_chunk_task;
+typedef struct srv_chunk_status {
+    int64_t n, queued, done, failed; /* rows of the job */
+    double running;                  /* summed progress fractions of its running chunks */
+    core_err failure;                /* the first failed chunk's error (when failed > 0) */
+} srv_chunk_status;
+
+/* By the holder of running job id (claimed_by this process): rows k = 0..n_chunks-1 queued
+ * unless present (a job claimed again keeps the done chunks of its predecessor; rows of
+ * another n_chunks are dropped first), NOTIFY SRV_PG_NOTIFY; one transaction. *held = 0 when
+ * this process does not hold the job (nothing written). */
+core_code
+srv_store_chunks_open(srv_store *s, int64_t id, int64_t n_chunks, int *held, core_err *err);
+/* Claim the first chunk (by job id, k) that is queued or whose lease ran out, of a running
+ * job without a cancel; only_job > 0: of that job only. *got = 0 when there is none. */
+core_code srv_store_chunk_claim(
+    srv_store *s, int64_t only_job, double lease_s, srv_chunk_task *out, int *got, core_err *err);
+/* A claimed chunk's progress; *stop = 1 when this process no longer holds it (its lease was
+ * taken over, the rows are gone) or the job was cancelled or is not running any more. */
+core_code srv_store_chunk_progress(
+    srv_store *s, int64_t job_id, int64_t k, double fraction, int *stop, core_err *err);
+/* A claimed chunk done with its result bytes (blob, len; run_ms its compute time), or failed
+ * with why (blob NULL): written only while this process holds the chunk: *stored = 0 when it
+ * does not any more (nothing written). */
+core_code srv_store_chunk_done(srv_store *s,
+                               int64_t job_id,
+                               int64_t k,
+                               const unsigned char *blob,
+                               size_t len,
+                               double run_ms,
+                               const core_err *why,
+                               int *stored,
+                               core_err *err);
+/* Back to queued: a chunk this process holds (mine = 1: a run stopped by SIGTERM, at once
+ * rather than after its lease), or any chunk of job job_id (mine = 0, by the job's holder: a
+ * stored result api_job_load_chunk refused). */
+core_code srv_store_chunk_release(srv_store *s, int64_t job_id, int64_t k, int mine, core_err *err);
+/* The heartbeat of the chunks this process runs: (job_ids[i], ks[i]) renewed for lease_s. */
+core_code srv_store_chunk_heartbeat(srv_store *s,
+                                    const int64_t *job_ids,
+                                    const int64_t *ks,
+                                    size_t n,
+                                    double lease_s,
+                                    core_err *err);
+/* Counts of job id's chunk rows (and the first failure). */
+core_code srv_store_chunks_status(srv_store *s, int64_t id, srv_chunk_status *out, core_err *err);
+/* fn(ctx, k, blob, len, err) for every done chunk of job id in the order of k; a code other
+ * than CORE_OK from fn stops the walk and is returned. */
+typedef core_code (*srv_chunk_fn)(
+    void *ctx, int64_t k, const unsigned char *blob, size_t len, core_err *err);
+core_code
+srv_store_chunk_results(srv_store *s, int64_t id, srv_chunk_fn fn, void *ctx, core_err *err);
 
 /* The shared queue's per-client cap (server/handlers_jobs.c): *n = jobs of client (its
  * admission key, srv_req_job_client) queued or running; srv_store_job_client records it on

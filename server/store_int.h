@@ -67,6 +67,33 @@ core_code srv_pg_job_client(srv_store *s, int64_t id, const char *client, core_e
 int srv_pg_wait(srv_store *s, int timeout_ms);
 core_code srv_pg_job_active(srv_store *s, int64_t **ids, int **running, size_t *n, core_err *err);
 core_code srv_pg_ping(srv_store *s, core_err *err);
+/* chunks as tasks (server/store_pg_chunks.c; store.h says what each does) */
+core_code srv_pg_chunks_open(srv_store *s, int64_t id, int64_t n_chunks, int *held, core_err *err);
+core_code srv_pg_chunk_claim(
+    srv_store *s, int64_t only_job, double lease_s, srv_chunk_task *out, int *got, core_err *err);
+core_code srv_pg_chunk_progress(
+    srv_store *s, int64_t job_id, int64_t k, double fraction, int *stop, core_err *err);
+core_code srv_pg_chunk_done(srv_store *s,
+                            int64_t job_id,
+                            int64_t k,
+                            const unsigned char *blob,
+                            size_t len,
+                            double run_ms,
+                            const core_err *why,
+                            int *stored,
+                            core_err *err);
+core_code srv_pg_chunk_release(srv_store *s, int64_t job_id, int64_t k, int mine, core_err *err);
+core_code srv_pg_chunk_heartbeat(srv_store *s,
+                                 const int64_t *job_ids,
+                                 const int64_t *ks,
+                                 size_t n,
+                                 double lease_s,
+                                 core_err *err);
+core_code srv_pg_chunks_status(srv_store *s, int64_t id, srv_chunk_status *out, core_err *err);
+core_code srv_pg_chunk_results(srv_store *s, int64_t id, srv_chunk_fn fn, void *ctx, core_err *err);
+/* The int8[] literal "{1,2,3}" of ids[0..n) (malloc'd; NULL on OOM): our digits, bound as one
+ * parameter. */
+char *srv_pg_int_array(const int64_t *ids, size_t n);
 core_code
 srv_pg_unit_insert(srv_store *s, const char *name, const char *body, int64_t *id, core_err *err);
 core_code srv_pg_unit_update(

@@ -800,6 +800,17 @@ static core_code finish_job(srv_store *s,
         rc = core_err_set(err, SRV_E_NOT_FOUND, "jid", "job %lld is gone", (long long)id);
         goto out;
     }
+    /* a final state ends the job's chunk tasks (server/chunks.c): their rows go, their
+     * counts join the job's totals for /metrics */
+    if ((rc = srv_pg_q(s, NULL, err,
+                       "WITH d AS (DELETE FROM job_chunks WHERE job_id = $1 RETURNING state, "
+                       "attempts, lease_expiries) UPDATE jobs SET chunk_runs = chunk_runs + "
+                       "(SELECT coalesce(sum(attempts), 0) FROM d), chunks_done = chunks_done + "
+                       "(SELECT count(*) FROM d WHERE state = 'done'), chunk_lease_expiries = "
+                       "chunk_lease_expiries + (SELECT coalesce(sum(lease_expiries), 0) FROM d) "
+                       "WHERE id = $1",
+                       "i", id)) != CORE_OK)
+        goto out;
     if (result_json &&
         (rc = srv_pg_q(s, NULL, err,
                        "INSERT INTO results (job_id, body, csv) VALUES ($1, $2, $3) ON CONFLICT "
@@ -919,20 +930,27 @@ core_code srv_pg_job_active(srv_store *s, int64_t **ids, int **running, size_t *
 
 /* ---- the shared queue: heartbeat, workers seen, LISTEN/NOTIFY -------------------------------- */
 
-core_code srv_pg_heartbeat(
-    srv_store *s, const int64_t *ids, size_t n, size_t threads, double lease_s, core_err *err)
+char *srv_pg_int_array(const int64_t *ids, size_t n)
 {
-    /* the ids as one int8[] literal "{1,2,3}": digits we formatted, bound as a parameter */
     size_t cap = 2 + 21 * n + 1;
     char *arr = malloc(cap), *p = arr;
-    core_code rc;
     if (!arr)
-        return core_err_set(err, CORE_E_NOMEM, "srv_pg_heartbeat", "out of memory");
+        return NULL;
     *p++ = '{';
     for (size_t i = 0; i < n; i++)
         p += snprintf(p, cap - (size_t)(p - arr), "%s%lld", i ? "," : "", (long long)ids[i]);
     *p++ = '}';
     *p = '\0';
+    return arr;
+}
+
+core_code srv_pg_heartbeat(
+    srv_store *s, const int64_t *ids, size_t n, size_t threads, double lease_s, core_err *err)
+{
+    char *arr = srv_pg_int_array(ids, n);
+    core_code rc;
+    if (!arr)
+        return core_err_set(err, CORE_E_NOMEM, "srv_pg_heartbeat", "out of memory");
     rc = srv_pg_q(s, NULL, err,
                   "WITH l AS (UPDATE jobs SET lease_until = now() + make_interval(secs => $3) "
                   "WHERE id = ANY ($2::bigint[]) AND status = 'running' AND claimed_by = $1) "
@@ -956,13 +974,21 @@ core_code srv_pg_queue_stats(srv_store *s, srv_queue_stats *out, core_err *err)
         "SELECT (SELECT count(*) FROM jobs WHERE status = 'queued'), (SELECT count(*) FROM "
         "workers WHERE seen_at > now() - interval '1 minute'), (SELECT coalesce(sum("
         "lease_expiries), 0) FROM jobs), (SELECT coalesce(sum(threads), 0) FROM workers WHERE "
-        "seen_at > now() - interval '1 minute')",
+        "seen_at > now() - interval '1 minute'), (SELECT count(*) FROM job_chunks WHERE state = "
+        "'queued'), (SELECT count(*) FROM job_chunks WHERE state = 'running'), (SELECT "
+        "coalesce(sum(chunks_done), 0) FROM jobs) + (SELECT count(*) FROM job_chunks WHERE state "
+        "= 'done'), (SELECT coalesce(sum(chunk_lease_expiries), 0) FROM jobs) + (SELECT "
+        "coalesce(sum(lease_expiries), 0) FROM job_chunks)",
         "");
     if (rc == CORE_OK) {
         out->depth = srv_pg_int(r, 0, 0);
         out->workers_seen = srv_pg_int(r, 0, 1);
         out->leases_expired = srv_pg_int(r, 0, 2);
         out->threads_seen = srv_pg_int(r, 0, 3);
+        out->chunks_queued = srv_pg_int(r, 0, 4);
+        out->chunks_running = srv_pg_int(r, 0, 5);
+        out->chunks_done_total = srv_pg_int(r, 0, 6);
+        out->chunk_leases_expired = srv_pg_int(r, 0, 7);
     }
     PQclear(r);
     return rc;
