@@ -14,6 +14,7 @@
 #include "api/plot.h"
 #include "api/problem.h"
 #include "server/admission.h"
+#include "server/chunks.h"
 #include "server/log.h"
 #include "server/measurements.h"
 #include "server/metrics.h"
@@ -63,6 +64,7 @@ struct srv_pool {
     pthread_cond_t rec_cv; /* wakes the reconciler at shutdown (with reg_mu) */
     pthread_t rec_thread;
     int rec_started;
+    srv_chunks *chunks; /* chunks as tasks (shared queue only; server/chunks.h) */
 };
 
 /* ---- registry of running jobs ----------------------------------------------------------- */
@@ -283,6 +285,40 @@ static void fail_with(srv_store *db, int64_t id, core_code code, const char *det
     api_free(doc);
 }
 
+/* Run r's chunks on this process's threads: the owner pushes all but the first to the
+ * queue's chunk lane, runs the first, takes back what no idle worker started (the owner never
+ * waits on an unclaimed chunk) and waits for the rest. */
+static void run_here(srv_ctx *ctx, run *r, srv_store *db)
+{
+    for (size_t k = 1; k < r->n_chunks; k++)
+        r->chunks[k].pushed = srv_queue_push_chunk(ctx->queue, &r->chunks[k], NULL) == CORE_OK;
+    run_chunk(&r->chunks[0], db);
+    for (size_t k = 1; k < r->n_chunks; k++)
+        if (!r->chunks[k].pushed || srv_queue_take_chunk(ctx->queue, &r->chunks[k]))
+            run_chunk(&r->chunks[k], db);
+    pthread_mutex_lock(&r->mu);
+    while (r->n_done < r->n_chunks)
+        pthread_cond_wait(&r->cv, &r->mu);
+    pthread_mutex_unlock(&r->mu);
+}
+
+/* Run r's n_tasks chunks as tasks of the shared queue (server/chunks.h); its one progress
+ * slot r->chunks[0] gets the job's fraction done and its outcome. A job this process does
+ * not hold any more ends like a cancel (the final write then finds it is not ours). */
+static void run_tasks(srv_pool *p, run *r, srv_store *db, size_t n_tasks)
+{
+    chunk *c = &r->chunks[0];
+    progress_ctx pc = {c, db};
+    core_err_clear(&c->err);
+    c->rc =
+        srv_chunks_run_job(p->chunks, db, r->job_id, r->job, n_tasks, on_progress, &pc, &c->err);
+    if (c->rc == SRV_E_NOT_FOUND) {
+        int expected = CANCEL_NONE;
+        atomic_compare_exchange_strong(&r->cancel, &expected, CANCEL_USER);
+    }
+    r->n_done = 1;
+}
+
 /* Run job id; claimed: it was claimed already (the shared queue's srv_store_job_claim_next). */
 static void run_job(srv_pool *p, srv_store *db, int64_t id, int claimed)
 {
@@ -369,7 +405,12 @@ static void run_job(srv_pool *p, srv_store *db, int64_t id, int claimed)
         finish_failed(db, id, doc);
         goto out_counted;
     }
-    r.n_chunks = api_job_max_chunks(r.job, p->n);
+    /* the shared queue spreads a portable job's chunks over every worker process, in a
+     * count of the job's own (server/chunks.h); else this process's threads run them */
+    size_t n_tasks = p->chunks && api_job_chunks_portable(r.job)
+                         ? api_job_max_chunks(r.job, SRV_CHUNK_TASKS_MAX)
+                         : 0;
+    r.n_chunks = n_tasks > 1 ? 1 : api_job_max_chunks(r.job, p->n);
     if (r.n_chunks < 1)
         r.n_chunks = 1;
     r.chunks = calloc(r.n_chunks, sizeof *r.chunks);
@@ -384,17 +425,10 @@ static void run_job(srv_pool *p, srv_store *db, int64_t id, int claimed)
         r.chunks[k].k = k;
         atomic_init(&r.chunks[k].frac_ppm, 0);
     }
-    for (size_t k = 1; k < r.n_chunks; k++)
-        r.chunks[k].pushed = srv_queue_push_chunk(ctx->queue, &r.chunks[k], NULL) == CORE_OK;
-    run_chunk(&r.chunks[0], db);
-    /* take back what no idle worker started: the owner never waits on an unclaimed chunk */
-    for (size_t k = 1; k < r.n_chunks; k++)
-        if (!r.chunks[k].pushed || srv_queue_take_chunk(ctx->queue, &r.chunks[k]))
-            run_chunk(&r.chunks[k], db);
-    pthread_mutex_lock(&r.mu);
-    while (r.n_done < r.n_chunks)
-        pthread_cond_wait(&r.cv, &r.mu);
-    pthread_mutex_unlock(&r.mu);
+    if (n_tasks > 1)
+        run_tasks(p, &r, db, n_tasks);
+    else
+        run_here(ctx, &r, db);
 
     for (size_t k = 0; k < r.n_chunks && rc == CORE_OK; k++)
         if (r.chunks[k].rc != CORE_OK) {
@@ -584,6 +618,15 @@ static void shared_loop(srv_pool *p, srv_store *db)
     while (!pool_stopping(p)) {
         int64_t id = 0;
         core_err_clear(&err);
+        /* the chunks of started jobs first, on any machine: they finish what is begun */
+        int got = srv_chunks_run_one(p->chunks, db, 0, &err);
+        if (got > 0)
+            continue;
+        if (got < 0 && srv_log_mono_ms() > quiet_until) {
+            srv_log_msg("warn", "worker: cannot claim a chunk: %s", err.detail);
+            quiet_until = srv_log_mono_ms() + 10e3;
+        }
+        core_err_clear(&err);
         if (srv_store_job_claim_next(db, p->ctx->cfg.lease_s, &id, &err) != CORE_OK &&
             srv_log_mono_ms() > quiet_until) {
             srv_log_msg("warn", "worker: cannot claim from the queue: %s", err.detail);
@@ -593,7 +636,7 @@ static void shared_loop(srv_pool *p, srv_store *db)
             run_job(p, db, id, 1);
             continue;
         }
-        int got = srv_queue_pop_wait(p->ctx->queue, &t, SRV_POLL_MS);
+        got = srv_queue_pop_wait(p->ctx->queue, &t, SRV_POLL_MS);
         if (got == 0)
             break;
         if (got == 1 && t.chunk)
@@ -659,6 +702,13 @@ static void *lease_main(void *arg)
             core_err_clear(&err);
             if (srv_store_heartbeat(db, ids, n, p->n, p->ctx->cfg.lease_s, &err) != CORE_OK)
                 srv_log_msg("warn", "heartbeat failed (leases may run out): %s", err.detail);
+            /* and the chunks this process runs for any job's holder */
+            int64_t ks[SRV_HEARTBEAT_MAX];
+            n = srv_chunks_leases(p->chunks, ids, ks, SRV_HEARTBEAT_MAX);
+            core_err_clear(&err);
+            if (n &&
+                srv_store_chunk_heartbeat(db, ids, ks, n, p->ctx->cfg.lease_s, &err) != CORE_OK)
+                srv_log_msg("warn", "chunk heartbeat failed (leases may run out): %s", err.detail);
             next = now + beat_ms;
         }
         double left = next - srv_log_mono_ms();
@@ -684,7 +734,13 @@ srv_pool *srv_pool_create(srv_ctx *ctx, size_t n, core_err *err)
     }
     p->ctx = ctx;
     p->n = n;
+    if (ctx->cfg.shared_queue && !(p->chunks = srv_chunks_create(ctx, err))) {
+        free(p->workers);
+        free(p);
+        return NULL;
+    }
     if (pthread_mutex_init(&p->reg_mu, NULL) != 0) {
+        srv_chunks_destroy(p->chunks);
         free(p->workers);
         free(p);
         core_err_set(err, CORE_E_NOMEM, "srv_pool_create", "cannot create a mutex");
@@ -692,6 +748,7 @@ srv_pool *srv_pool_create(srv_ctx *ctx, size_t n, core_err *err)
     }
     if (pthread_cond_init(&p->rec_cv, NULL) != 0) {
         pthread_mutex_destroy(&p->reg_mu);
+        srv_chunks_destroy(p->chunks);
         free(p->workers);
         free(p);
         core_err_set(err, CORE_E_NOMEM, "srv_pool_create", "cannot create a condition");
@@ -728,6 +785,7 @@ void srv_pool_stop(srv_pool *pool)
         atomic_store(&r->cancel, CANCEL_SHUTDOWN);
     pthread_cond_broadcast(&pool->rec_cv);
     pthread_mutex_unlock(&pool->reg_mu);
+    srv_chunks_stop(pool->chunks); /* running chunks back to the queue now */
     if (pool->rec_started) {
         pthread_join(pool->rec_thread, NULL);
         pool->rec_started = 0;
@@ -747,6 +805,7 @@ void srv_pool_destroy(srv_pool *pool)
         return;
     pthread_cond_destroy(&pool->rec_cv);
     pthread_mutex_destroy(&pool->reg_mu);
+    srv_chunks_destroy(pool->chunks);
     free(pool->workers);
     free(pool);
 }
