@@ -4,8 +4,10 @@
  *  - 200 tiny modal jobs submitted through both front ends all succeed, each exactly once
  *    (one "succeeded" line in all worker logs together, one attempt in the jobs table), with
  *    the result of the one-process CLI to the byte;
- *  - kill -9 of the worker that holds a 600-speed Campbell job mid-run: the lease runs
- *    out, another worker finishes it, and the result equals the CLI's one-chunk run;
+ *  - chunks as tasks (server/chunks.h): a 300-chunk Campbell runs on several workers at once
+ *    with the CLI's result to the byte; kill -9 of a chunk runner or of the job's holder
+ *    mid-run, SIGTERM of a chunk runner and a cancel leave the job right (same bytes,
+ *    done chunks not run again, no lease waited for, no row left);
  *  - the database restarted mid-run (pg_ctl stop -m fast, start): 503 while it is down,
  *    every job accepted before and after succeeds;
  *  - two processes migrating one empty database at once apply each migration once (counted
@@ -15,6 +17,7 @@
 #include <pthread.h>
 #include <signal.h>
 #include <spawn.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -33,10 +36,15 @@ extern char **environ;
 enum { FRONTS = 2, WORKERS = 3 };
 
 static const char modal_req[] = "{\"type\":\"modal\",\"speed_rpm\":150,\"modes\":4}";
-/* 600 speeds: the issue's 300 chunks of two speeds once chunks are queue tasks of their own;
- * today the claiming worker runs all of them on its threads */
+/* 600 speeds: the issue's 300 chunks of two speeds, queue tasks of their own
+ * (server/chunks.h, SRV_CHUNK_TASKS_MAX) that every worker runs */
 static const char campbell_600[] =
     "{\"type\":\"campbell\",\"speed_rpm\":{\"from\":0,\"to\":250,\"steps\":600},\"modes\":4}";
+/* 1000 speeds (API_MAX_SPEEDS 1001): 300 chunks of three or four, a longer job to stop a worker in
+ */
+static const char campbell_1000[] =
+    "{\"type\":\"campbell\",\"speed_rpm\":{\"from\":0,\"to\":250,\"steps\":1000},\"modes\":4}";
+enum { N_TASKS = 300 };
 
 typedef struct fleet_worker {
     pid_t pid;
@@ -302,15 +310,15 @@ static char *cli_result(const char *dir, const char *unit, const char *req)
 }
 
 /* The job's result through port equals the CLI's to the byte (and, when count_key is set,
- * has 600 entries under it). */
-static int
-same_as_cli(const fleet *f, unsigned port, long jid, const char *req, const char *count_key)
+ * has count entries under it). */
+static int same_as_cli(
+    const fleet *f, unsigned port, long jid, const char *req, const char *count_key, int count)
 {
     char *cli = cli_result(f->front[0].dir, f->unit, req), *got = result_of(port, jid);
     int same = cli && got && strcmp(cli, got) == 0;
     if (same && count_key) {
         cJSON *o = cJSON_Parse(got);
-        same = cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(o, count_key)) == 600;
+        same = cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(o, count_key)) == count;
         cJSON_Delete(o);
     }
     if (!same)
@@ -401,20 +409,195 @@ T_TEST(srv_pg_fleet_200_jobs_once)
     for (int i = 0; i < WORKERS; i++)
         T_CHECK(per_worker[i] > 0); /* the queue is shared: every worker took some */
     /* the result through the other front end equals the one-process CLI's, to the byte */
-    T_CHECK(same_as_cli(&f, f.front[1].port, sub[0].ids[0], modal_req, NULL));
+    T_CHECK(same_as_cli(&f, f.front[1].port, sub[0].ids[0], modal_req, NULL, 0));
     fleet_down(&f, 1);
 }
 
-/* ---- kill -9 the worker holding a 600-speed Campbell ---------------------------------------- */
+/* ---- chunks as tasks: one job's chunks on every worker ----------------------------------- */
 
 /* A short lease so the killed worker's job is claimed again within seconds, long enough that a
  * busy ASan worker still renews it in time (heartbeat every third of it). */
 #define KILL_LEASE_S "5"
 
+/* The first row's first column of printf-formatted SQL as a number (-1 on any error). */
+static long sql_long(const pgc_cluster *pg, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+static long sql_long(const pgc_cluster *pg, const char *fmt, ...)
+{
+    char sql[400];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(sql, sizeof sql, fmt, ap);
+    va_end(ap);
+    return pgc_sql_long(pg, sql);
+}
+
+static int worker_index(const fleet *f, const char *name)
+{
+    for (int i = 0; i < WORKERS && name; i++)
+        if (f->w[i].pid > 0 && strcmp(name, f->w[i].name) == 0)
+            return i;
+    return -1;
+}
+
+/* The first worker that the printf-formatted query names, as an index; -1 after timeout_s. */
+static int wait_worker(const fleet *f, double timeout_s, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static int wait_worker(const fleet *f, double timeout_s, const char *fmt, ...)
+{
+    char sql[400];
+    int idx = -1;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(sql, sizeof sql, fmt, ap);
+    va_end(ap);
+    for (double t = 0; t < timeout_s && idx < 0; t += 0.02, nap_ms(20)) {
+        char *name = NULL;
+        if (pgc_sql(&f->pg, sql, &name) == 0)
+            idx = worker_index(f, name);
+        free(name);
+    }
+    return idx;
+}
+
+/* Freeze (SIGSTOP) a worker that is not job jid's lease holder while it runs a chunk of jid:
+ * the frozen process then holds that chunk's lease for certain. Its index, -1 on time-out. */
+static int freeze_chunk_runner(const fleet *f, long jid)
+{
+    for (int tries = 0; tries < 500; tries++) {
+        int v = wait_worker(f, 60,
+                            "SELECT c.claimed_by FROM job_chunks c JOIN jobs j ON j.id = c.job_id "
+                            "WHERE c.job_id = %ld AND c.state = 'running' AND c.claimed_by <> "
+                            "j.claimed_by LIMIT 1",
+                            jid);
+        if (v < 0)
+            return -1;
+        kill(f->w[v].pid, SIGSTOP);
+        char sql[300];
+        snprintf(
+            sql, sizeof sql,
+            "SELECT count(*) FROM job_chunks c JOIN jobs j ON j.id = c.job_id WHERE c.job_id = "
+            "%ld AND c.state = 'running' AND c.claimed_by = '%s' AND j.claimed_by <> '%s'",
+            jid, f->w[v].name, f->w[v].name);
+        if (pgc_sql_long(&f->pg, sql) > 0)
+            return v;
+        kill(f->w[v].pid, SIGCONT); /* it had just finished that chunk: another go */
+    }
+    return -1;
+}
+
+static void kill_9(fleet_worker *w)
+{
+    int wst;
+    kill(w->pid, SIGKILL);
+    waitpid(w->pid, &wst, 0);
+    w->pid = 0;
+}
+
+/* The metric's value in the front end's /metrics (-1 when absent). */
+static long metric(unsigned port, const char *name)
+{
+    char needle[96];
+    long v = -1;
+    char *m = get_body(port, "/metrics");
+    snprintf(needle, sizeof needle, "\n%s ", name);
+    const char *p = m ? strstr(m, needle) : NULL;
+    if (p)
+        v = atol(p + strlen(needle));
+    free(m);
+    return v;
+}
+
+/* Job jid succeeded (seen through port) with the CLI's result for req (count speeds), every
+ * chunk row gone with it. */
+static void check_succeeded(const fleet *f, unsigned port, long jid, const char *req, int count)
+{
+    char st[32];
+    T_CHECK_EQ(wait_db_count(&f->pg, "status IN ('succeeded', 'failed', 'cancelled')", 1, 600), 1);
+    T_CHECK_STR(status_of(port, jid, st, sizeof st), "succeeded");
+    T_CHECK_EQ(sql_long(&f->pg, "SELECT count(*) FROM job_chunks WHERE job_id = %ld", jid), 0);
+    T_CHECK_EQ(sql_long(&f->pg, "SELECT chunks_done FROM jobs WHERE id = %ld", jid), N_TASKS);
+    T_CHECK(same_as_cli(f, port, jid, req, "speed_rpm", count));
+}
+
+/* (a) 300 chunks on three workers: at least two of them run chunks of the one job, each chunk
+ * runs once, the result is the one-process CLI's to the byte. */
+T_TEST(srv_pg_chunks_spread_identical)
+{
+    fleet f;
+    long most = 0, n_rows = 0;
+    if (fleet_skip("srv_pg_chunks_spread_identical"))
+        return;
+    if (fleet_up(&f, 1, WORKERS, NULL) != 0) {
+        T_CHECK(0);
+        fleet_down(&f, 0);
+        return;
+    }
+    unsigned port = f.front[0].port;
+    long unit = post_id(port, "/api/v1/units", f.unit, 201, NULL);
+    long jid = submit(port, unit, campbell_600, NULL);
+    T_CHECK(jid > 0);
+    /* while it runs: how many workers have claimed chunks of it (done rows keep their name) */
+    for (int i = 0; i < 30000; i++, nap_ms(10)) {
+        long d = sql_long(
+            &f.pg, "SELECT count(DISTINCT claimed_by) FROM job_chunks WHERE job_id = %ld", jid);
+        long n = sql_long(&f.pg, "SELECT count(*) FROM job_chunks WHERE job_id = %ld", jid);
+        most = d > most ? d : most;
+        n_rows = n > n_rows ? n : n_rows;
+        if (sql_long(&f.pg,
+                     "SELECT count(*) FROM jobs WHERE id = %ld AND status <> 'running' "
+                     "AND status <> 'queued'",
+                     jid) != 0)
+            break;
+    }
+    printf("job %ld: %ld chunk rows, claimed by %ld workers at most\n", jid, n_rows, most);
+    T_CHECK_EQ(n_rows, N_TASKS);
+    T_CHECK(most >= 2);
+    check_succeeded(&f, port, jid, campbell_600, 600);
+    /* no fault: each chunk claimed once, no lease ran out */
+    T_CHECK_EQ(sql_long(&f.pg, "SELECT chunk_runs FROM jobs WHERE id = %ld", jid), N_TASKS);
+    T_CHECK_EQ(sql_long(&f.pg, "SELECT chunk_lease_expiries FROM jobs WHERE id = %ld", jid), 0);
+    T_CHECK(metric(port, "hydrorotor_chunks_done_total") >= N_TASKS);
+    T_CHECK_EQ(metric(port, "hydrorotor_chunk_leases_expired_total"), 0);
+    fleet_down(&f, 1);
+}
+
+/* (b) kill -9 of a worker while it holds a chunk lease of a job it does not hold: the chunk
+ * is claimed again once its lease runs out, the job succeeds with the same bytes. */
+T_TEST(srv_pg_chunks_kill_chunk_runner)
+{
+    fleet f;
+    if (fleet_skip("srv_pg_chunks_kill_chunk_runner"))
+        return;
+    if (fleet_up(&f, 1, WORKERS, KILL_LEASE_S) != 0) {
+        T_CHECK(0);
+        fleet_down(&f, 0);
+        return;
+    }
+    unsigned port = f.front[0].port;
+    long unit = post_id(port, "/api/v1/units", f.unit, 201, NULL);
+    long jid = submit(port, unit, campbell_1000, NULL);
+    T_CHECK(jid > 0);
+    int v = freeze_chunk_runner(&f, jid);
+    T_CHECK(v >= 0);
+    if (v >= 0) {
+        printf("job %ld: killing chunk runner '%s'\n", jid, f.w[v].name);
+        kill_9(&f.w[v]);
+    }
+    check_succeeded(&f, port, jid, campbell_1000, 1000);
+    /* its chunk came back through the expired lease; the job's own lease never ran out */
+    T_CHECK(sql_long(&f.pg, "SELECT chunk_lease_expiries FROM jobs WHERE id = %ld", jid) >= 1);
+    T_CHECK_EQ(sql_long(&f.pg, "SELECT lease_expiries FROM jobs WHERE id = %ld", jid), 0);
+    T_CHECK(metric(port, "hydrorotor_chunk_leases_expired_total") >= 1);
+    fleet_down(&f, 1);
+}
+
+/* (c) kill -9 of the job's lease holder mid-job: its lease runs out, another worker claims
+ * the job again and keeps the chunks that were done (counted by their attempts: at most the
+ * one chunk the holder was running is run twice), the result is the CLI's. */
 T_TEST(srv_pg_fleet_kill_worker_mid_job)
 {
     fleet f;
-    char st[32], sql[160], *holder = NULL;
     if (fleet_skip("srv_pg_fleet_kill_worker_mid_job"))
         return;
     if (fleet_up(&f, 1, WORKERS, KILL_LEASE_S) != 0) {
@@ -424,43 +607,108 @@ T_TEST(srv_pg_fleet_kill_worker_mid_job)
     }
     unsigned port = f.front[0].port;
     long unit = post_id(port, "/api/v1/units", f.unit, 201, NULL);
-    long jid = submit(port, unit, campbell_600, NULL);
+    long jid = submit(port, unit, campbell_1000, NULL);
     T_CHECK(jid > 0);
-    /* wait until some worker holds it and has made progress, then kill that one */
-    snprintf(
-        sql, sizeof sql,
-        "SELECT claimed_by FROM jobs WHERE id = %ld AND status = 'running' AND progress > 0.05",
-        jid);
-    for (int i = 0; i < 1200 && (!holder || !*holder); i++, nap_ms(100)) {
-        free(holder);
-        holder = NULL;
-        pgc_sql(&f.pg, sql, &holder);
-    }
-    int victim = -1;
-    for (int i = 0; i < WORKERS && holder; i++)
-        if (strcmp(holder, f.w[i].name) == 0)
-            victim = i;
-    printf("job %ld held by '%s'\n", jid, holder ? holder : "(nobody)");
+    /* wait until some worker holds it and chunks are done, then freeze and kill that one */
+    int victim = wait_worker(&f, 600,
+                             "SELECT j.claimed_by FROM jobs j WHERE j.id = %ld AND j.status = "
+                             "'running' AND (SELECT count(*) FROM job_chunks c WHERE c.job_id = "
+                             "j.id AND c.state = 'done') >= 20",
+                             jid);
     T_CHECK(victim >= 0);
-    free(holder);
+    long done_before = -1;
     if (victim >= 0) {
-        int wst;
-        kill(f.w[victim].pid, SIGKILL);
-        waitpid(f.w[victim].pid, &wst, 0);
-        f.w[victim].pid = 0;
+        kill(f.w[victim].pid, SIGSTOP);
+        done_before = sql_long(
+            &f.pg, "SELECT count(*) FROM job_chunks WHERE job_id = %ld AND state = 'done'", jid);
+        printf("job %ld held by '%s', %ld chunks done: kill -9\n", jid, f.w[victim].name,
+               done_before);
+        kill_9(&f.w[victim]);
     }
-    /* the lease runs out, another worker claims the job again and finishes it */
+    T_CHECK(done_before >= 20);
+    check_succeeded(&f, port, jid, campbell_1000, 1000);
+    T_CHECK(sql_long(&f.pg, "SELECT lease_expiries FROM jobs WHERE id = %ld", jid) >= 1);
+    T_CHECK(sql_long(&f.pg, "SELECT attempts FROM jobs WHERE id = %ld", jid) == 2);
+    /* done chunks not run again: one run each, plus at most the one the frozen holder ran */
+    long runs = sql_long(&f.pg, "SELECT chunk_runs FROM jobs WHERE id = %ld", jid);
+    printf("chunk runs: %ld for %d chunks\n", runs, N_TASKS);
+    T_CHECK(runs >= N_TASKS && runs <= N_TASKS + 1);
+    T_CHECK(metric(port, "hydrorotor_leases_expired_total") >= 1);
+    fleet_down(&f, 1);
+}
+
+/* (d) SIGTERM of a chunk runner: its chunk goes back to the queue at once (the lease, 30 s,
+ * never runs out), the worker exits 0, the job succeeds with the same bytes. */
+T_TEST(srv_pg_chunks_sigterm_runner)
+{
+    fleet f;
+    if (fleet_skip("srv_pg_chunks_sigterm_runner"))
+        return;
+    if (fleet_up(&f, 1, WORKERS, "30") != 0) {
+        T_CHECK(0);
+        fleet_down(&f, 0);
+        return;
+    }
+    unsigned port = f.front[0].port;
+    long unit = post_id(port, "/api/v1/units", f.unit, 201, NULL);
+    long jid = submit(port, unit, campbell_1000, NULL);
+    T_CHECK(jid > 0);
+    int v = freeze_chunk_runner(&f, jid);
+    T_CHECK(v >= 0);
+    if (v >= 0) {
+        char name[16];
+        snprintf(name, sizeof name, "%s", f.w[v].name);
+        kill(f.w[v].pid, SIGTERM);
+        kill(f.w[v].pid, SIGCONT);
+        T_CHECK_EQ(worker_stop(&f.w[v]), 0);
+        char sql[200];
+        snprintf(sql, sizeof sql,
+                 "SELECT count(*) FROM job_chunks WHERE claimed_by = '%s' AND state = 'running'",
+                 name);
+        T_CHECK_EQ(pgc_sql_long(&f.pg, sql), 0);
+    }
+    check_succeeded(&f, port, jid, campbell_1000, 1000);
+    T_CHECK_EQ(sql_long(&f.pg, "SELECT chunk_lease_expiries FROM jobs WHERE id = %ld", jid), 0);
+    fleet_down(&f, 1);
+}
+
+/* (e) cancel of a chunked job: cancelled, its chunk rows gone, not every chunk run, and the
+ * workers free for the next job. */
+T_TEST(srv_pg_chunks_cancel)
+{
+    fleet f;
+    char path[64], st[32];
+    if (fleet_skip("srv_pg_chunks_cancel"))
+        return;
+    if (fleet_up(&f, 1, WORKERS, NULL) != 0) {
+        T_CHECK(0);
+        fleet_down(&f, 0);
+        return;
+    }
+    unsigned port = f.front[0].port;
+    long unit = post_id(port, "/api/v1/units", f.unit, 201, NULL);
+    long jid = submit(port, unit, campbell_1000, NULL);
+    T_CHECK(jid > 0);
+    T_CHECK(wait_worker(&f, 600,
+                        "SELECT claimed_by FROM job_chunks WHERE job_id = %ld AND state = 'done' "
+                        "LIMIT 1 OFFSET 9",
+                        jid) >= 0);
+    tc_resp r;
+    snprintf(path, sizeof path, "/api/v1/jobs/%ld", jid);
+    T_CHECK_EQ(tc_request(port, "DELETE", path, NULL, NULL, 0, &r), 0);
+    T_CHECK(r.status == 202 || r.status == 200 || r.status == 204);
+    tc_resp_fini(&r);
+    T_CHECK_EQ(wait_db_count(&f.pg, "status = 'cancelled'", 1, 600), 1);
+    T_CHECK_STR(status_of(port, jid, st, sizeof st), "cancelled");
+    T_CHECK_EQ(sql_long(&f.pg, "SELECT count(*) FROM job_chunks WHERE job_id = %ld", jid), 0);
+    long runs = sql_long(&f.pg, "SELECT chunk_runs FROM jobs WHERE id = %ld", jid);
+    printf("job %ld cancelled after %ld chunk runs of %d\n", jid, runs, N_TASKS);
+    T_CHECK(runs >= 10 && runs < N_TASKS);
+    /* the runners stopped: a new job runs at once and no chunk row is left anywhere */
+    long next = submit(port, unit, modal_req, NULL);
+    T_CHECK(next > 0);
     T_CHECK_EQ(wait_db_count(&f.pg, "status = 'succeeded'", 1, 600), 1);
-    T_CHECK_STR(status_of(port, jid, st, sizeof st), "succeeded");
-    snprintf(sql, sizeof sql, "SELECT lease_expiries FROM jobs WHERE id = %ld", jid);
-    T_CHECK(pgc_sql_long(&f.pg, sql) >= 1);
-    {
-        char *m = get_body(port, "/metrics");
-        const char *p = m ? strstr(m, "\nhydrorotor_leases_expired_total ") : NULL;
-        T_CHECK(p && atol(p + strlen("\nhydrorotor_leases_expired_total ")) >= 1);
-        free(m);
-    }
-    T_CHECK(same_as_cli(&f, port, jid, campbell_600, "speed_rpm"));
+    T_CHECK_EQ(pgc_sql_long(&f.pg, "SELECT count(*) FROM job_chunks"), 0);
     fleet_down(&f, 1);
 }
 
