@@ -270,6 +270,36 @@ static double band_fro(const core_eigb_ws *ws, const double *a)
     return sqrt(s);
 }
 
+/* y[0:len] -= t x[0:len]. The loops of the band passes split so that GCC's -O2 vectorizes them
+ * (its very cheap cost model takes a loop only when the trip count is a multiple of the vector
+ * length and no aliasing check is needed: hence the even count and restrict); elementwise
+ * products and differences in the same order, so the results are bit for bit those of the
+ * plain loop (-std=c11 contracts no multiply-add). The band passes were ~25 % of a banded
+ * Campbell sweep at 128 elements (perf, bench/bench_eig.c). */
+static inline void sub_scaled(size_t len, double *restrict y, const double *restrict x, double t)
+{
+    size_t l2 = len & ~(size_t)1;
+    for (size_t i = 0; i < l2; i++)
+        y[i] -= x[i] * t;
+    if (l2 < len)
+        y[l2] -= x[l2] * t;
+}
+
+/* y[0:len] -= a[0:len] s + b[0:len] t, vectorized as sub_scaled. */
+static inline void sub_scaled2(size_t len,
+                               double *restrict y,
+                               const double *restrict a,
+                               double s,
+                               const double *restrict b,
+                               double t)
+{
+    size_t l2 = len & ~(size_t)1;
+    for (size_t i = 0; i < l2; i++)
+        y[i] -= a[i] * s + b[i] * t;
+    if (l2 < len)
+        y[l2] -= a[l2] * s + b[l2] * t;
+}
+
 /* Factor P(sigma) (real). Returns the dgbtrf info. */
 static lapack_int factor_real(core_eigb_ws *ws, double sigma)
 {
@@ -303,26 +333,38 @@ static void lu_solve(const core_eigb_ws *ws, double *b)
 {
     size_t n = ws->n, kd = ws->kd, ldlu = ws->ldlu, ku = 2 * kd; /* U's superdiagonals */
     const double *ab = ws->lu;
+    const lapack_int *ipiv = ws->ipiv;
+    /* Each step's pivot entry (the next row swapped in, then the next diagonal of U) is also
+     * computed into a register beside the update loop that stores it: the chain from one
+     * step to the next is then a multiply and a subtraction, not a store and a reload
+     * (the same operations, so the same bits). */
+    double bj = n > 1 ? b[ipiv[0] - 1] : b[0];
     for (size_t j = 0; j + 1 < n; j++) {
-        size_t lm = kd < n - 1 - j ? kd : n - 1 - j, l = (size_t)ws->ipiv[j] - 1;
-        double bj = b[l];
-        if (l != j) {
+        size_t lm = kd < n - 1 - j ? kd : n - 1 - j, l = (size_t)ipiv[j] - 1;
+        if (l != j)
             b[l] = b[j];
-            b[j] = bj;
+        b[j] = bj;
+        const double *col = ab + ku + 1 + j * ldlu; /* L's multipliers, rows j + 1 .. j + lm */
+        if (j + 2 < n) {
+            size_t q = (size_t)ipiv[j + 1] - 1 - (j + 1); /* the next pivot row, q <= kd */
+            bj = q < lm ? b[j + 1 + q] - col[q] * bj : b[j + 1 + q];
         }
-        const double *col = ab + ku + 1 + j * ldlu; /* L's multipliers below the diagonal */
-        for (size_t i = 0; i < lm; i++)
-            b[j + 1 + i] -= col[i] * bj;
+        sub_scaled(lm, b + j + 1, col, b[j]);
     }
+    bj = b[n - 1];
     for (size_t j = n; j-- > 0;) {
-        if (b[j] == 0.0)
+        if (bj == 0.0) {
+            b[j] = bj;
+            bj = j > 0 ? b[j - 1] : 0;
             continue;
-        const double *col = ab + j * ldlu; /* U(i, j) at col[ku + i - j] */
-        double t = b[j] * ws->udinv[j];
+        }
+        double t = bj * ws->udinv[j];
         b[j] = t;
+        const double *col = ab + ku - j + j * ldlu; /* U(i, j) at col[i] */
         size_t i0 = j > ku ? j - ku : 0;
-        for (size_t i = i0; i < j; i++)
-            b[i] -= t * col[ku + i - j];
+        if (j > 0)
+            bj = b[j - 1] - t * col[j - 1];
+        sub_scaled(j - i0, b + i0, col + i0, t);
     }
 }
 
@@ -337,9 +379,8 @@ static void apply_op(core_eigb_ws *ws, const double *y, double *s)
     for (size_t j = 0; j < n; j++) {
         double xm = y2[j] + sg * y1[j], xd = y1[j];
         size_t i0 = j > kd ? j - kd : 0, i1 = j + kd < n ? j + kd + 1 : n;
-        const double *cm = ws->M + kd - j + j * ld, *cd = ws->D + kd - j + j * ld;
-        for (size_t i = i0; i < i1; i++)
-            s1[i] -= cm[i] * xm + cd[i] * xd;
+        sub_scaled2(i1 - i0, s1 + i0, ws->M + kd - j + j * ld + i0, xm,
+                    ws->D + kd - j + j * ld + i0, xd);
     }
     lu_solve(ws, s1);
     for (size_t i = 0; i < n; i++)
@@ -637,8 +678,10 @@ krylov_schur(core_eigb_ws *ws, size_t nev, size_t ntight, size_t m, double tol, 
                 random_orth(ws, k + bs, w);
             } else {
                 H[k + bs + k * mb] = nrm;
+                /* times the reciprocal: N divisions were ~3 % of a sweep at 128 elements */
+                double rn = 1 / nrm;
                 for (size_t i = 0; i < N; i++)
-                    w[i] /= nrm;
+                    w[i] *= rn;
             }
         }
         if (it == 0 && bs == 1 && ritz_hessenberg(ws, nev, ntight, m, tol))
@@ -760,6 +803,20 @@ krylov_schur(core_eigb_ws *ws, size_t nev, size_t ntight, size_t m, double tol, 
 
 /* ---- counting roots: the argument principle on det P --------------------------------------- */
 
+/* z *= re + i im, then scaled by a positive real back to |Re| + |Im| = 1: the phase of a
+ * product of many factors with one atan2 at the end instead of one per factor (they were
+ * ~2 % of a banded Campbell sweep at 128 elements). A zero factor is left out (carg(0) = 0). */
+static void phase_mul(double z[2], double re, double im)
+{
+    double zr = z[0] * re - z[1] * im, zi = z[0] * im + z[1] * re;
+    double s = fabs(zr) + fabs(zi);
+    if (s > 0) {
+        double r = 1 / s;
+        z[0] = zr * r;
+        z[1] = zi * r;
+    }
+}
+
 /* arg det of the complex band matrix in ws->zlu (dgbtrf layout, kl = ku = kd, the first kd
  * rows zero) by Gaussian elimination with partial pivoting in place: zgbtf2's algorithm
  * (pivot by |re| + |im| as izamax, row swaps over the columns reached so far, rank-1 update of
@@ -771,7 +828,7 @@ static int zband_lu_arg(core_eigb_ws *ws, double *arg)
 {
     size_t n = ws->n, kl = ws->kd, kv = 2 * ws->kd, ldab = ws->ldlu, ju = 0;
     double complex *ab = ws->zlu;
-    double a = 0;
+    double a = 0, zr = 1, zi = 0; /* a: pi per row swap; z: the pivots' product, rescaled */
     for (size_t j = 0; j < n; j++) {
         size_t km = kl < n - 1 - j ? kl : n - 1 - j, jp = 0;
         double complex *cj = ab + kv + j * ldab; /* cj[i] = A(j + i, j) */
@@ -798,10 +855,19 @@ static int zband_lu_arg(core_eigb_ws *ws, double *arg)
             }
         }
         double complex piv = cj[0];
-        a += carg(piv);
+        /* piv / best, |re| + |im| = 1: z *= it keeps |z| >= 2^(-j/2), rescaled every 64 rows
+         * (phase_mul's division at every row was on z's dependency chain) */
+        double qr = creal(piv) / best, qi = cimag(piv) / best, zt = zr;
+        zr = zt * qr - zi * qi;
+        zi = zt * qi + zi * qr;
+        if (j % 64 == 63) {
+            double rs = 1 / (fabs(zr) + fabs(zi));
+            zr *= rs;
+            zi *= rs;
+        }
         if (km > 0) {
-            /* 1 / piv, scaled by |re| + |im| = best > 0 so that no square overflows */
-            double qr = creal(piv) / best, qi = cimag(piv) / best, q2 = qr * qr + qi * qi;
+            /* 1 / piv, scaled by best > 0 so that no square overflows */
+            double q2 = qr * qr + qi * qi;
             double rr = qr / q2 / best, ri = -qi / q2 / best;
             for (size_t i = 1; i <= km; i++) {
                 double xr = creal(cj[i]), xi = cimag(cj[i]);
@@ -820,7 +886,7 @@ static int zband_lu_arg(core_eigb_ws *ws, double *arg)
             }
         }
     }
-    *arg = a;
+    *arg = a + atan2(zi, zr);
     return 0;
 }
 
@@ -829,11 +895,12 @@ static int zband_lu_arg(core_eigb_ws *ws, double *arg)
 static int arg_det(core_eigb_ws *ws, double complex lam, double *arg)
 {
     /* divided by the found roots' factors (count_roots), so that the phase varies slowly */
-    double known = 0;
+    double z[2] = {1, 0}; /* prod conj(lam - lam_j), rescaled (phase_mul) */
     for (size_t j = 0; j < ws->n_roots; j++)
-        known += carg(lam - ws->lam[j]);
+        phase_mul(z, creal(lam - ws->lam[j]), -cimag(lam - ws->lam[j]));
     for (size_t j = 0; j < ws->n_div; j++)
-        known += carg(lam - ws->far[j]);
+        phase_mul(z, creal(lam - ws->far[j]), -cimag(lam - ws->far[j]));
+    double known = -atan2(z[1], z[0]);
     size_t n = ws->n, kd = ws->kd, ld = ws->ld, ldlu = ws->ldlu;
     for (size_t j = 0; j < n; j++) {
         double complex *dst = ws->zlu + j * ldlu;
