@@ -248,20 +248,6 @@ nomem:
 
 /* ---- band operations ------------------------------------------------------------------ */
 
-/* y += a x for the band matrix a (ld = 2 kd + 1) and a complex vector x. */
-static void
-band_mvz(const core_eigb_ws *ws, const double *a, const double complex *x, double complex *y)
-{
-    size_t n = ws->n, kd = ws->kd, ld = ws->ld;
-    for (size_t j = 0; j < n; j++) {
-        double complex xj = x[j];
-        size_t i0 = j > kd ? j - kd : 0, i1 = j + kd < n ? j + kd + 1 : n;
-        const double *col = a + kd - j + j * ld;
-        for (size_t i = i0; i < i1; i++)
-            y[i] += col[i] * xj;
-    }
-}
-
 static double band_fro(const core_eigb_ws *ws, const double *a)
 {
     double s = 0;
@@ -300,25 +286,31 @@ static inline void sub_scaled2(size_t len,
         y[l2] -= a[l2] * s + b[l2] * t;
 }
 
-/* Factor P(sigma) (real). Returns the dgbtrf info. */
-static lapack_int factor_real(core_eigb_ws *ws, double sigma)
+/* P(x) for a real x into ab (dgbtrf layout, ldlu x n), factored by dgbtrf with the pivots
+ * into ipiv. Returns the dgbtrf info. */
+static lapack_int band_factor(const core_eigb_ws *ws, double x, double *ab, lapack_int *ipiv)
 {
     size_t n = ws->n, kd = ws->kd, ld = ws->ld, ldlu = ws->ldlu;
     for (size_t j = 0; j < n; j++) {
-        double *dst = ws->lu + j * ldlu;
+        double *dst = ab + j * ldlu;
         for (size_t r = 0; r < kd; r++)
             dst[r] = 0;
         for (size_t r = 0; r < ld; r++) {
             size_t q = r + j * ld;
-            dst[kd + r] = ws->K[q] + sigma * (ws->D[q] + sigma * ws->M[q]);
+            dst[kd + r] = ws->K[q] + x * (ws->D[q] + x * ws->M[q]);
         }
     }
-    lapack_int info =
-        LAPACKE_dgbtrf_work(LAPACK_COL_MAJOR, (lapack_int)n, (lapack_int)n, (lapack_int)kd,
-                            (lapack_int)kd, ws->lu, (lapack_int)ldlu, ws->ipiv);
+    return LAPACKE_dgbtrf_work(LAPACK_COL_MAJOR, (lapack_int)n, (lapack_int)n, (lapack_int)kd,
+                               (lapack_int)kd, ab, (lapack_int)ldlu, ipiv);
+}
+
+/* Factor P(sigma) (real). Returns the dgbtrf info. */
+static lapack_int factor_real(core_eigb_ws *ws, double sigma)
+{
+    lapack_int info = band_factor(ws, sigma, ws->lu, ws->ipiv);
     if (info == 0)
-        for (size_t j = 0; j < n; j++)
-            ws->udinv[j] = 1.0 / ws->lu[2 * kd + j * ldlu];
+        for (size_t j = 0; j < ws->n; j++)
+            ws->udinv[j] = 1.0 / ws->lu[2 * ws->kd + j * ws->ldlu];
     return info;
 }
 
@@ -902,6 +894,21 @@ static int arg_det(core_eigb_ws *ws, double complex lam, double *arg)
         phase_mul(z, creal(lam - ws->far[j]), -cimag(lam - ws->far[j]));
     double known = -atan2(z[1], z[0]);
     size_t n = ws->n, kd = ws->kd, ld = ws->ld, ldlu = ws->ldlu;
+    if (cimag(lam) == 0) {
+        /* the circle's two real points: det P is real, its phase 0 or pi from the signs of a
+         * real band LU (dgbtrf, a quarter of the complex elimination's arithmetic; the two
+         * were ~2 % of a sweep at 128 elements), in zlu's storage: the band in its first half,
+         * the pivots after it (factor_real's are still in use) */
+        double *ab = (double *)(void *)ws->zlu;
+        lapack_int *piv = (lapack_int *)(void *)(ab + ldlu * n);
+        if (band_factor(ws, creal(lam), ab, piv) != 0)
+            return -1;
+        size_t neg = 0;
+        for (size_t j = 0; j < n; j++)
+            neg += (ab[2 * kd + j * ldlu] < 0) + (piv[j] != (lapack_int)(j + 1));
+        *arg = CORE_PI * (double)(neg % 2) - known;
+        return 0;
+    }
     for (size_t j = 0; j < n; j++) {
         double complex *dst = ws->zlu + j * ldlu;
         for (size_t r = 0; r < kd; r++)
@@ -951,7 +958,9 @@ static long count_roots(core_eigb_ws *ws, double c0, double R, size_t found_insi
         return -1;
     for (int s = 1; s <= COARSE; s++) {
         double t1 = CORE_PI * s / COARSE, a1;
-        if (arg_det(ws, c0 + R * cexp(I * t1), &a1) != 0)
+        /* the last sample is the real point c0 - R exactly (arg_det's real path) */
+        double complex l1 = s == COARSE ? c0 - R : c0 + R * cexp(I * t1);
+        if (arg_det(ws, l1, &a1) != 0)
             return -1;
         /* bisect [t0, t1] until each step turns the phase by less than pi / 4 */
         double st_t[STACK], st_a[STACK];
@@ -995,26 +1004,51 @@ static long count_roots(core_eigb_ws *ws, double c0, double R, size_t found_insi
 
 /* ---- the solve ----------------------------------------------------------------------------- */
 
+/* y += P(lam) x column by column, y and x split into real and imaginary parts: P's entries
+ * K + lam D + lam^2 M formed on the fly, one pass over the three bands (three complex band
+ * products were ~6 % of a banded Campbell sweep at 128 elements); vectorized as sub_scaled. */
+static inline void residual_col(size_t len,
+                                double *restrict yr,
+                                double *restrict yi,
+                                const double *restrict k,
+                                const double *restrict d,
+                                const double *restrict m,
+                                const double l[4], /* lam, lam^2 */
+                                double xr,
+                                double xi)
+{
+    size_t l2 = len & ~(size_t)1;
+    for (size_t i = 0; i < l2; i++) {
+        double pr = k[i] + l[0] * d[i] + l[2] * m[i], pi = l[1] * d[i] + l[3] * m[i];
+        yr[i] += pr * xr - pi * xi;
+        yi[i] += pr * xi + pi * xr;
+    }
+    if (l2 < len) {
+        double pr = k[l2] + l[0] * d[l2] + l[2] * m[l2], pi = l[1] * d[l2] + l[3] * m[l2];
+        yr[l2] += pr * xr - pi * xi;
+        yi[l2] += pr * xi + pi * xr;
+    }
+}
+
 double core_eigb_residual(core_eigb_ws *ws, double complex lam, const double complex *x)
 {
-    size_t n = ws->n;
-    double complex *xb = (double complex *)(void *)ws->W, *y = xb + n, *t = y + n;
-    for (size_t d = 0; d < n; d++)
-        xb[ws->pos[d]] = x[d];
-    memset(y, 0, n * sizeof *y);
-    memset(t, 0, n * sizeof *t);
-    band_mvz(ws, ws->M, xb, t); /* t = M x */
-    for (size_t i = 0; i < n; i++)
-        t[i] *= lam;
-    band_mvz(ws, ws->D, xb, t); /* t = (lam M + D) x */
-    for (size_t i = 0; i < n; i++)
-        y[i] = lam * t[i];
-    band_mvz(ws, ws->K, xb, y);
-    double ry = 0, rx = 0;
-    for (size_t i = 0; i < n; i++) {
-        ry += creal(y[i]) * creal(y[i]) + cimag(y[i]) * cimag(y[i]);
-        rx += creal(xb[i]) * creal(xb[i]) + cimag(xb[i]) * cimag(xb[i]);
+    size_t n = ws->n, kd = ws->kd, ld = ws->ld;
+    double *yr = ws->W, *yi = yr + n, *xr = yi + n, *xi = xr + n;
+    double rx = 0, ry = 0;
+    for (size_t d = 0; d < n; d++) {
+        xr[ws->pos[d]] = creal(x[d]);
+        xi[ws->pos[d]] = cimag(x[d]);
+        rx += creal(x[d]) * creal(x[d]) + cimag(x[d]) * cimag(x[d]);
     }
+    memset(yr, 0, 2 * n * sizeof *yr);
+    double complex l2 = lam * lam;
+    const double l[4] = {creal(lam), cimag(lam), creal(l2), cimag(l2)};
+    for (size_t j = 0; j < n; j++) {
+        size_t i0 = j > kd ? j - kd : 0, i1 = j + kd < n ? j + kd + 1 : n, q = kd - j + j * ld + i0;
+        residual_col(i1 - i0, yr + i0, yi + i0, ws->K + q, ws->D + q, ws->M + q, l, xr[j], xi[j]);
+    }
+    for (size_t i = 0; i < n; i++)
+        ry += yr[i] * yr[i] + yi[i] * yi[i];
     double a = cabs(lam);
     double nP = a * a * ws->nM + a * ws->nD + ws->nK;
     return nP > 0 && rx > 0 ? sqrt(ry) / (nP * sqrt(rx)) : 0;
