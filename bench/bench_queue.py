@@ -2,6 +2,7 @@
 scripts/bench.sh after bench/run's "queue" part:
 
     bench_queue.py BIN COMPUTE_MS
+    bench_queue.py BIN chunks          (scripts/bench.sh part "chunks"; see main_chunks)
 
 For 1, 2 and 4 workers, PostgreSQL and SQLite side by side in one run:
   * jobs per second: N tiny modal jobs (examples/kaplan_45mw.json, the request of
@@ -29,6 +30,7 @@ BENCH_QUEUE_REPS (default 3).
 """
 import json
 import os
+import resource
 import shutil
 import signal
 import subprocess
@@ -40,7 +42,8 @@ import urllib.error
 import urllib.request
 
 BIN = os.path.abspath(sys.argv[1])
-COMPUTE_MS = float(sys.argv[2])
+CHUNKS_PART = sys.argv[2] == "chunks"
+COMPUTE_MS = 0.0 if CHUNKS_PART else float(sys.argv[2])
 N_JOBS = int(os.environ.get("BENCH_QUEUE_JOBS", "100"))
 REPS = int(os.environ.get("BENCH_QUEUE_REPS", "3"))
 SPEEDS = int(os.environ.get("BENCH_QUEUE_SPEEDS", "600"))
@@ -299,8 +302,94 @@ def main():
     return 1 if failed else 0
 
 
+CHUNK_SPEEDS = int(os.environ.get("BENCH_CHUNK_SPEEDS", "1000"))
+CHUNK_JOB = json.dumps({"type": "campbell", "speed_rpm": {"from": 0, "to": 250,
+                                                           "steps": CHUNK_SPEEDS}, "modes": 4})
+N_CHUNKS = min(CHUNK_SPEEDS, 300)  # api_job_max_chunks(job, SRV_CHUNK_TASKS_MAX) of a Campbell
+
+
+def chunk_run(s):
+    """One Campbell of CHUNK_SPEEDS speeds: (chunks per second from POST to succeeded, CPU ms
+    per chunk of the workers and of the database while it ran)."""
+    before = s.count("succeeded")
+    c0 = s.cpu()
+    t0 = time.monotonic()
+    post(s.port, f"/api/v1/units/{s.unit}/analyses", CHUNK_JOB.encode())
+    wall = s.wait_done(before + 1, t0)
+    c1 = s.cpu()
+    # SQLite: the one serve process is front end and workers
+    work = (c1[1] - c0[1]) if s.cluster else (c1[0] - c0[0])
+    return N_CHUNKS / wall, work / N_CHUNKS, (c1[2] - c0[2]) / N_CHUNKS
+
+
+def cli_cpu_ms():
+    """CPU of the same job in one process, one chunk, no queue (hydrorotor analyze), ms."""
+    req = os.path.join(tmp, "chunk_job.json")
+    open(req, "w").write(CHUNK_JOB)
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    subprocess.run([BIN, "analyze", "examples/kaplan_45mw.json", req, "--chunks", "1"],
+                   stdout=subprocess.DEVNULL, env=ENV, check=True)
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return 1e3 * (r1.ru_utime + r1.ru_stime - r0.ru_utime - r0.ru_stime)
+
+
+def main_chunks():
+    """Chunk throughput of one big chunked job (issue 14, chunks as tasks): a Campbell of
+    CHUNK_SPEEDS speeds in N_CHUNKS chunks, on PostgreSQL with 1, 2 and 4 `hydrorotor worker
+    --threads 1` processes (their chunks are rows of the shared queue, claimed by all), beside
+    SQLite's one `serve --workers W` process (W threads through the in-memory chunk lane). Best
+    of BENCH_QUEUE_REPS runs; CPU per chunk (workers, database) so that a figure can be judged
+    on a machine shared with other load. Target: 2 workers >= 1.8x one on 2 cores."""
+    rows, failed, clusters = {}, False, {}
+    compute = min(cli_cpu_ms() for _ in range(REPS)) / N_CHUNKS
+    for engine, durable in (("postgresql", "1"), ("pg-nosync", "0")):
+        d = os.path.join(tmp, engine)
+        env = dict(os.environ, HYDROROTOR_PG_DURABLE=durable)
+        if subprocess.run(PGC + ["start", d], stdout=subprocess.DEVNULL, env=env).returncode == 0:
+            clusters[engine] = d
+        else:
+            print(f"chunks: no PostgreSQL cluster for {engine} (scripts/pg_cluster.sh start)")
+            failed = True
+    try:
+        for engine in ENGINES:
+            if engine != "sqlite" and engine not in clusters:
+                continue
+            for w in COUNTS:
+                s = None
+                try:
+                    s = Setup(engine, w, clusters.get(engine))
+                    chunk_run(s)  # warm: every worker has built the job once
+                    runs = [chunk_run(s) for _ in range(REPS)]
+                    best = max(runs, key=lambda r: r[0])
+                    rows[engine, w] = (best[0], min(r[1] for r in runs), min(r[2] for r in runs))
+                except (RuntimeError, OSError, ValueError, subprocess.CalledProcessError) as e:
+                    print(f"chunks: {engine} with {w} worker(s) could not be run: {e}")
+                    failed = True
+                finally:
+                    if s:
+                        s.close()
+    finally:
+        for d in clusters.values():
+            subprocess.run(PGC + ["destroy", d])
+    print(f"chunks: one Campbell of {CHUNK_SPEEDS} speeds in {N_CHUNKS} chunks; its compute in one "
+          f"process without a queue: {compute:.2f} ms CPU per chunk")
+    print(f"{'engine':11s} {'workers':>7s} {'chunks/s':>9s} {'x 1':>6s} {'CPU ms/chunk':>13s} "
+          f"{'of it DB':>9s} {'queue CPU/chunk':>16s}")
+    for (engine, w), (cps, wk, db) in sorted(rows.items(),
+                                             key=lambda r: (ENGINES.index(r[0][0]), r[0][1])):
+        one = rows.get((engine, 1))
+        ratio = f"{cps / one[0]:5.2f}x" if one else "  n/a"
+        print(f"{engine:11s} {w:7d} {cps:9.1f} {ratio:>6s} {wk + db:13.2f} {db:9.2f} "
+              f"{wk + db - compute:16.2f}")
+    for engine in ENGINES:
+        one, two = rows.get((engine, 1)), rows.get((engine, 2))
+        if one and two:
+            print(f"chunks: {engine} 2 workers / 1 worker: {two[0] / one[0]:.2f}x (target >= 1.8x)")
+    return 1 if failed else 0
+
+
 try:
-    rc = main()
+    rc = main_chunks() if CHUNKS_PART else main()
 finally:
     for p in procs:
         if p.poll() is None:

@@ -129,17 +129,20 @@ core_code srv_pg_chunk_done(srv_store *s,
 
 core_code srv_pg_chunk_release(srv_store *s, int64_t job_id, int64_t k, int mine, core_err *err)
 {
+    /* the NOTIFY (only when a row went back) wakes idle workers for it at once */
     if (mine)
-        return srv_pg_q(s, NULL, err,
-                        "UPDATE job_chunks SET state = 'queued', claimed_by = NULL, lease_until = "
-                        "NULL, progress = 0 WHERE job_id = $1 AND k = $2 AND claimed_by = $3 AND "
-                        "state = 'running'",
-                        "iit", job_id, k, s->owner);
-    return srv_pg_q(
-        s, NULL, err,
-        "UPDATE job_chunks SET state = 'queued', claimed_by = NULL, lease_until = NULL, "
-        "progress = 0, result = NULL WHERE job_id = $1 AND k = $2",
-        "ii", job_id, k);
+        return srv_pg_q(
+            s, NULL, err,
+            "WITH u AS (UPDATE job_chunks SET state = 'queued', claimed_by = NULL, "
+            "lease_until = NULL, progress = 0 WHERE job_id = $1 AND k = $2 AND "
+            "claimed_by = $3 AND state = 'running' RETURNING k) SELECT pg_notify('" SRV_PG_NOTIFY
+            "', 'chunks') FROM u",
+            "iit", job_id, k, s->owner);
+    return srv_pg_q(s, NULL, err,
+                    "WITH u AS (UPDATE job_chunks SET state = 'queued', claimed_by = NULL, "
+                    "lease_until = NULL, progress = 0, result = NULL WHERE job_id = $1 AND k = $2 "
+                    "RETURNING k) SELECT pg_notify('" SRV_PG_NOTIFY "', 'chunks') FROM u",
+                    "ii", job_id, k);
 }
 
 core_code srv_pg_chunk_heartbeat(srv_store *s,

@@ -712,6 +712,43 @@ T_TEST(srv_pg_chunks_cancel)
     fleet_down(&f, 1);
 }
 
+/* (f) a stored chunk result the holder's api_job_load_chunk refuses (a trigger spoils every
+ * first result): the chunk is queued once more, run again, and the job still gets the CLI's
+ * bytes. */
+T_TEST(srv_pg_chunks_refused_result_rerun)
+{
+    fleet f;
+    if (fleet_skip("srv_pg_chunks_refused_result_rerun"))
+        return;
+    if (fleet_up(&f, 1, WORKERS, NULL) != 0) {
+        T_CHECK(0);
+        fleet_down(&f, 0);
+        return;
+    }
+    unsigned port = f.front[0].port;
+    /* the front end applied the migrations: job_chunks exists */
+    T_CHECK_EQ(pgc_sql(&f.pg,
+                       "CREATE FUNCTION spoil() RETURNS trigger LANGUAGE plpgsql AS $$ BEGIN IF "
+                       "NEW.state = 'done' AND NEW.attempts = 1 THEN NEW.result := "
+                       "'\\x00'::bytea; END IF; RETURN NEW; END $$",
+                       NULL),
+               0);
+    T_CHECK_EQ(pgc_sql(&f.pg,
+                       "CREATE TRIGGER spoil BEFORE UPDATE ON job_chunks FOR EACH ROW EXECUTE "
+                       "FUNCTION spoil()",
+                       NULL),
+               0);
+    long unit = post_id(port, "/api/v1/units", f.unit, 201, NULL);
+    long jid = submit(port, unit, campbell_600, NULL);
+    T_CHECK(jid > 0);
+    check_succeeded(&f, port, jid, campbell_600, 600);
+    /* the holder's own chunks are never loaded, the others' were refused and run again */
+    long runs = sql_long(&f.pg, "SELECT chunk_runs FROM jobs WHERE id = %ld", jid);
+    printf("job %ld: %ld chunk runs for %d chunks\n", jid, runs, N_TASKS);
+    T_CHECK(runs > N_TASKS && runs <= 2 * N_TASKS);
+    fleet_down(&f, 1);
+}
+
 /* ---- the database restarted mid-run ---------------------------------------------------------- */
 
 T_TEST(srv_pg_fleet_database_restart)
