@@ -44,9 +44,10 @@
 int srv_job_error_status(core_code code);
 
 /* Start n (>= 1) workers on ctx->queue; each opens its own connection to ctx->cfg.db_path.
- * With cfg.shared_queue they claim from the database instead (a job's chunks still run on
- * this process's threads, through ctx->queue's chunk lane), beside a lease thread in place
- * of the reconciler. NULL + err on failure (no thread left running). */
+ * With cfg.shared_queue they claim from the database instead, chunk tasks of any worker's
+ * jobs before new jobs (server/chunks.h; a job whose analysis is not portable still runs its
+ * chunks on this process's threads, through ctx->queue's chunk lane), beside a lease thread
+ * in place of the reconciler. NULL + err on failure (no thread left running). */
 srv_pool *srv_pool_create(srv_ctx *ctx, size_t n, core_err *err);
 /* Flag running job job_id for cancellation: 1 when it is running here, else 0. */
 int srv_pool_cancel(srv_pool *pool, int64_t job_id);

@@ -197,3 +197,157 @@ out:
     srv_store_close(b);
     pgc_destroy(&c);
 }
+
+/* Results walked by srv_store_chunk_results: k and first byte of each, in order. */
+typedef struct walk {
+    int n;
+    int64_t k[8];
+    unsigned char first[8];
+    size_t len[8];
+} walk;
+
+static core_code
+walk_one(void *ctx, int64_t k, const unsigned char *blob, size_t len, core_err *err)
+{
+    walk *w = ctx;
+    (void)err;
+    if (w->n < 8) {
+        w->k[w->n] = k;
+        w->first[w->n] = len ? blob[0] : 0;
+        w->len[w->n++] = len;
+    }
+    return CORE_OK;
+}
+
+/* Chunks as tasks (server/store.h): rows made once by the job's holder, claimed by two
+ * "processes" without overlap, results stored only under the chunk's lease, an expired chunk
+ * lease claimed again and counted, a chunk given back, and the job's final write takes the
+ * rows along with their counts into the job. SQLite refuses every chunk call. */
+T_TEST(srv_store_pg_chunk_tasks)
+{
+    pgc_cluster c;
+    srv_store *a = NULL, *b = NULL;
+    int64_t unit = 0, jid = 0, id = 0;
+    int held = 0, got = 0, stored = 0, stop = 0;
+    srv_chunk_task t1, t2, t3;
+    srv_chunk_status st;
+    core_err err;
+    core_err_clear(&err);
+    if (!pgc_skip("srv_store_pg_chunk_tasks"))
+        return;
+    if (pgc_start(&c) != 0) {
+        T_CHECK(0);
+        return;
+    }
+    if (open_two(&c, &a, &b, &unit) != 0) {
+        T_CHECK(0);
+        goto out;
+    }
+    T_CHECK_EQ(srv_store_job_insert(a, unit, 1, "campbell", "{}", &jid, &err), CORE_OK);
+    /* only the job's holder writes the rows */
+    T_CHECK_EQ(srv_store_chunks_open(a, jid, 4, &held, &err), CORE_OK);
+    T_CHECK_EQ(held, 0);
+    T_CHECK_EQ(srv_store_job_claim_next(a, 30, &id, &err), CORE_OK);
+    T_CHECK_EQ(id, jid);
+    T_CHECK_EQ(srv_store_chunks_open(b, jid, 4, &held, &err), CORE_OK);
+    T_CHECK_EQ(held, 0);
+    T_CHECK_EQ(srv_store_chunks_open(a, jid, 4, &held, &err), CORE_OK);
+    T_CHECK_EQ(held, 1);
+    T_CHECK_EQ(srv_store_chunks_status(b, jid, &st, &err), CORE_OK);
+    T_CHECK_EQ(st.n, 4);
+    T_CHECK_EQ(st.queued, 4);
+    /* two claimers: chunks 0 and 1, in order, each once */
+    T_CHECK_EQ(srv_store_chunk_claim(a, 0, 30, &t1, &got, &err), CORE_OK);
+    T_CHECK_EQ(got, 1);
+    T_CHECK_EQ(srv_store_chunk_claim(b, 0, 1, &t2, &got, &err), CORE_OK); /* a 1 s lease */
+    T_CHECK_EQ(got, 1);
+    T_CHECK_EQ(t1.k, 0);
+    T_CHECK_EQ(t2.k, 1);
+    T_CHECK_EQ(t1.n_chunks, 4);
+    T_CHECK_EQ(t1.attempts, 1);
+    /* a result only from the chunk's holder */
+    T_CHECK_EQ(
+        srv_store_chunk_done(b, jid, 0, (const unsigned char *)"B", 1, 1.0, NULL, &stored, &err),
+        CORE_OK);
+    T_CHECK_EQ(stored, 0);
+    T_CHECK_EQ(
+        srv_store_chunk_done(a, jid, 0, (const unsigned char *)"A\0z", 3, 1.0, NULL, &stored, &err),
+        CORE_OK);
+    T_CHECK_EQ(stored, 1);
+    /* chunk 1's lease (1 s) runs out without a heartbeat; w1 claims it again, counted */
+    sleep_s(1.5);
+    T_CHECK_EQ(srv_store_chunk_claim(a, jid, 30, &t3, &got, &err), CORE_OK);
+    T_CHECK_EQ(t3.k, 1);
+    T_CHECK_EQ(t3.attempts, 2);
+    T_CHECK_EQ(srv_store_chunk_progress(b, jid, 1, 0.5, &stop, &err), CORE_OK);
+    T_CHECK_EQ(stop, 1); /* w2 lost it */
+    T_CHECK_EQ(srv_store_chunk_progress(a, jid, 1, 0.5, &stop, &err), CORE_OK);
+    T_CHECK_EQ(stop, 0);
+    T_CHECK_EQ(srv_store_chunk_heartbeat(a, &jid, &t3.k, 1, 30, &err), CORE_OK);
+    /* chunk 2 claimed by w2 and given back (SIGTERM): queued again at once, not after a lease */
+    T_CHECK_EQ(srv_store_chunk_claim(b, 0, 30, &t2, &got, &err), CORE_OK);
+    T_CHECK_EQ(t2.k, 2);
+    T_CHECK_EQ(srv_store_chunk_release(b, jid, 2, 1, &err), CORE_OK);
+    T_CHECK_EQ(srv_store_chunks_status(a, jid, &st, &err), CORE_OK);
+    T_CHECK_EQ(st.done, 1);
+    T_CHECK_EQ(st.queued, 2); /* 2 and 3 */
+    T_CHECK_REL(st.running, 0.5, 0);
+    srv_queue_stats qs;
+    T_CHECK_EQ(srv_store_queue_stats(b, &qs, &err), CORE_OK);
+    T_CHECK_EQ(qs.chunks_queued, 2);
+    T_CHECK_EQ(qs.chunks_running, 1);
+    T_CHECK_EQ(qs.chunks_done_total, 1);
+    T_CHECK_EQ(qs.chunk_leases_expired, 1);
+    /* a failed chunk: its error comes back through the status */
+    T_CHECK_EQ(srv_store_chunk_claim(b, 0, 30, &t2, &got, &err), CORE_OK);
+    T_CHECK_EQ(t2.k, 2);
+    core_err why;
+    core_err_clear(&why);
+    core_err_set(&why, CORE_E_NOCONV, "/speed_rpm", "no convergence at 123 rpm");
+    T_CHECK_EQ(srv_store_chunk_done(b, jid, 2, NULL, 0, 2.0, &why, &stored, &err), CORE_OK);
+    T_CHECK_EQ(stored, 1);
+    T_CHECK_EQ(
+        srv_store_chunk_done(a, jid, 1, (const unsigned char *)"C", 1, 1.0, NULL, &stored, &err),
+        CORE_OK);
+    T_CHECK_EQ(srv_store_chunks_status(a, jid, &st, &err), CORE_OK);
+    T_CHECK_EQ(st.failed, 1);
+    T_CHECK_EQ(st.failure.code, CORE_E_NOCONV);
+    T_CHECK_STR(st.failure.where, "/speed_rpm");
+    T_CHECK_STR(st.failure.detail, "no convergence at 123 rpm");
+    /* the done results, bytes intact (a zero byte inside), in the order of k */
+    walk w = {0};
+    T_CHECK_EQ(srv_store_chunk_results(b, jid, walk_one, &w, &err), CORE_OK);
+    T_CHECK_EQ(w.n, 2);
+    T_CHECK_EQ(w.k[0], 0);
+    T_CHECK_EQ(w.len[0], 3);
+    T_CHECK_EQ(w.first[0], 'A');
+    T_CHECK_EQ(w.k[1], 1);
+    T_CHECK_EQ(w.first[1], 'C');
+    /* a re-opened job keeps its rows (done stays done) */
+    T_CHECK_EQ(srv_store_chunks_open(a, jid, 4, &held, &err), CORE_OK);
+    T_CHECK_EQ(srv_store_chunks_status(a, jid, &st, &err), CORE_OK);
+    T_CHECK_EQ(st.done, 2);
+    /* the job's end: rows gone, their counts kept for /metrics */
+    T_CHECK_EQ(srv_store_job_finish(a, jid, "failed", NULL, "{}", &err), CORE_OK);
+    T_CHECK_EQ(srv_store_chunks_status(a, jid, &st, &err), CORE_OK);
+    T_CHECK_EQ(st.n, 0);
+    T_CHECK_EQ(srv_store_queue_stats(b, &qs, &err), CORE_OK);
+    T_CHECK_EQ(qs.chunks_queued + qs.chunks_running, 0);
+    T_CHECK_EQ(qs.chunks_done_total, 2);
+    T_CHECK_EQ(qs.chunk_leases_expired, 1);
+    T_CHECK_EQ(pgc_sql_long(&c, "SELECT chunk_runs FROM jobs"), 5); /* 0, 1 twice, 2 twice */
+    /* SQLite: never called, refused if it were */
+    {
+        srv_store *lite = srv_store_open(":memory:", "w3", &err);
+        T_CHECK(lite != NULL);
+        core_err_clear(&err);
+        T_CHECK_EQ(srv_store_chunk_claim(lite, 0, 30, &t1, &got, &err), CORE_E_INVALID);
+        T_CHECK_EQ(got, 0);
+        T_CHECK_STR(err.detail, "chunk tasks need the PostgreSQL engine");
+        srv_store_close(lite);
+    }
+out:
+    srv_store_close(a);
+    srv_store_close(b);
+    pgc_destroy(&c);
+}
