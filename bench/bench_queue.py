@@ -308,18 +308,20 @@ CHUNK_JOB = json.dumps({"type": "campbell", "speed_rpm": {"from": 0, "to": 250,
 N_CHUNKS = min(CHUNK_SPEEDS, 300)  # api_job_max_chunks(job, SRV_CHUNK_TASKS_MAX) of a Campbell
 
 
-def chunk_run(s):
+def chunk_run(s, per_poll):
     """One Campbell of CHUNK_SPEEDS speeds: (chunks per second from POST to succeeded, CPU ms
-    per chunk of the workers and of the database while it ran)."""
+    per chunk of the workers and of the database while it ran, the CPU of our own polling,
+    per_poll = Setup.poll_cost(), taken off)."""
     before = s.count("succeeded")
-    c0 = s.cpu()
+    c0, polls0 = s.cpu(), s.polls
     t0 = time.monotonic()
     post(s.port, f"/api/v1/units/{s.unit}/analyses", CHUNK_JOB.encode())
     wall = s.wait_done(before + 1, t0)
-    c1 = s.cpu()
+    c1, polls = s.cpu(), s.polls - polls0
+    used = [max(0.0, b - a - polls * q) for a, b, q in zip(c0, c1, per_poll)]
     # SQLite: the one serve process is front end and workers
-    work = (c1[1] - c0[1]) if s.cluster else (c1[0] - c0[0])
-    return N_CHUNKS / wall, work / N_CHUNKS, (c1[2] - c0[2]) / N_CHUNKS
+    work = used[1] if s.cluster else used[0]
+    return N_CHUNKS / wall, work / N_CHUNKS, used[2] / N_CHUNKS
 
 
 def cli_cpu_ms():
@@ -358,8 +360,9 @@ def main_chunks():
                 s = None
                 try:
                     s = Setup(engine, w, clusters.get(engine))
-                    chunk_run(s)  # warm: every worker has built the job once
-                    runs = [chunk_run(s) for _ in range(REPS)]
+                    per_poll = s.poll_cost()
+                    chunk_run(s, per_poll)  # warm: the first start of every process
+                    runs = [chunk_run(s, per_poll) for _ in range(REPS)]
                     best = max(runs, key=lambda r: r[0])
                     rows[engine, w] = (best[0], min(r[1] for r in runs), min(r[2] for r in runs))
                 except (RuntimeError, OSError, ValueError, subprocess.CalledProcessError) as e:

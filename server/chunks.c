@@ -524,9 +524,12 @@ core_code srv_chunks_run_job(srv_chunks *c,
         /* the holder's thread runs its own job's chunks while others remain */
         int got = srv_chunks_run_one(c, db, id, &ce);
         ran_here += got > 0;
-        if (got > 0 && srv_log_mono_ms() < next_look)
+        /* busy with its own job's chunks, it looks at the rows (and writes progress) as
+         * often as progress is written; idle, every SRV_CHUNK_POLL_MS (below) */
+        double now = srv_log_mono_ms();
+        if (got > 0 && now < next_look)
             continue;
-        next_look = srv_log_mono_ms() + SRV_CHUNK_POLL_MS;
+        next_look = now + SRV_PROGRESS_MS;
         srv_chunk_status st;
         if (srv_store_chunks_status(db, id, &st, &ce) != CORE_OK) {
             /* the database away for a moment: look again; for good: the job's lease runs

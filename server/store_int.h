@@ -199,6 +199,10 @@ core_code srv_pg_meas_delete(srv_store *s, int64_t mid, core_err *err);
  * succeeded; a failure is SRV_E_DB (SRV_STORE_DOWN when the server is unreachable). */
 core_code
 srv_pg_q(srv_store *s, PGresult **res, core_err *err, const char *sql, const char *fmt, ...);
+/* srv_pg_q with every field of the result in binary (bytea as its bytes, int8 as 8 bytes
+ * big-endian): for large bytea, which as text would come as hex of twice the size. */
+core_code
+srv_pg_qbin(srv_store *s, PGresult **res, core_err *err, const char *sql, const char *fmt, ...);
 /* Field (row, col) as int64 / double / a copy into dst / a malloc'd string (NULL for NULL or
  * OOM) / a bytea decoded into a malloc'd NUL-terminated buffer (*len its size). */
 int64_t srv_pg_int(const PGresult *r, int row, int col);

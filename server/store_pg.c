@@ -93,15 +93,20 @@ static core_code ensure_conn(srv_store *s, core_err *err)
     return CORE_OK;
 }
 
-core_code
-srv_pg_q(srv_store *s, PGresult **res, core_err *err, const char *sql, const char *fmt, ...)
+/* srv_pg_q and srv_pg_qbin: the result's fields as text (0) or binary (1). */
+static core_code query(srv_store *s,
+                       PGresult **res,
+                       core_err *err,
+                       int binary,
+                       const char *sql,
+                       const char *fmt,
+                       va_list ap)
 {
     const char *vals[PG_MAX_PARAMS];
     int lens[PG_MAX_PARAMS], fmts[PG_MAX_PARAMS];
     Oid types[PG_MAX_PARAMS];
     char num[PG_MAX_PARAMS][32];
     int n = (int)strlen(fmt);
-    va_list ap;
     if (res)
         *res = NULL;
     if (n > PG_MAX_PARAMS)
@@ -109,7 +114,6 @@ srv_pg_q(srv_store *s, PGresult **res, core_err *err, const char *sql, const cha
     core_code rc = ensure_conn(s, err);
     if (rc != CORE_OK)
         return rc;
-    va_start(ap, fmt);
     for (int i = 0; i < n; i++) {
         lens[i] = 0;
         fmts[i] = 0;
@@ -136,8 +140,7 @@ srv_pg_q(srv_store *s, PGresult **res, core_err *err, const char *sql, const cha
             break;
         }
     }
-    va_end(ap);
-    PGresult *r = PQexecParams(s->pg, sql, n, types, vals, lens, fmts, 0);
+    PGresult *r = PQexecParams(s->pg, sql, n, types, vals, lens, fmts, binary);
     ExecStatusType st = r ? PQresultStatus(r) : PGRES_FATAL_ERROR;
     if (st != PGRES_COMMAND_OK && st != PGRES_TUPLES_OK) {
         rc = fail(s, r, err, "postgresql");
@@ -149,6 +152,26 @@ srv_pg_q(srv_store *s, PGresult **res, core_err *err, const char *sql, const cha
     else
         PQclear(r);
     return CORE_OK;
+}
+
+core_code
+srv_pg_q(srv_store *s, PGresult **res, core_err *err, const char *sql, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    core_code rc = query(s, res, err, 0, sql, fmt, ap);
+    va_end(ap);
+    return rc;
+}
+
+core_code
+srv_pg_qbin(srv_store *s, PGresult **res, core_err *err, const char *sql, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    core_code rc = query(s, res, err, 1, sql, fmt, ap);
+    va_end(ap);
+    return rc;
 }
 
 int64_t srv_pg_int(const PGresult *r, int row, int col)

@@ -202,21 +202,31 @@ core_code srv_pg_chunks_status(srv_store *s, int64_t id, srv_chunk_status *out, 
     return rc;
 }
 
+/* Field (row, col) of a binary result holding an int8: 8 bytes, network order. */
+static int64_t bin_int8(const PGresult *r, int row, int col)
+{
+    const unsigned char *p = (const unsigned char *)PQgetvalue(r, row, col);
+    uint64_t v = 0;
+    for (int i = 0; i < 8; i++)
+        v = v << 8 | p[i];
+    return (int64_t)v;
+}
+
 core_code srv_pg_chunk_results(srv_store *s, int64_t id, srv_chunk_fn fn, void *ctx, core_err *err)
 {
     PGresult *r = NULL;
-    core_code rc = srv_pg_q(s, &r, err,
-                            "SELECT k, result FROM job_chunks WHERE job_id = $1 AND state = "
-                            "'done' ORDER BY k",
-                            "i", id);
+    /* binary: a chunk's result (a Campbell chunk's modes with their shapes, tens of kB) as its
+     * own bytes, not as hex text of twice the size to decode */
+    core_code rc = srv_pg_qbin(s, &r, err,
+                               "SELECT k, result FROM job_chunks WHERE job_id = $1 AND state = "
+                               "'done' AND result IS NOT NULL ORDER BY k",
+                               "i", id);
     for (int i = 0; rc == CORE_OK && i < PQntuples(r); i++) {
-        size_t len = 0;
-        unsigned char *blob = srv_pg_bytea(r, i, 1, &len);
-        if (!blob)
-            rc = core_err_set(err, CORE_E_NOMEM, "srv_pg_chunk_results", "out of memory");
+        if (PQgetlength(r, i, 0) != 8)
+            rc = core_err_set(err, SRV_E_DB, "srv_pg_chunk_results", "k is not an int8");
         else
-            rc = fn(ctx, srv_pg_int(r, i, 0), blob, len, err);
-        free(blob);
+            rc = fn(ctx, bin_int8(r, i, 0), (const unsigned char *)PQgetvalue(r, i, 1),
+                    (size_t)PQgetlength(r, i, 1), err);
     }
     PQclear(r);
     return rc;

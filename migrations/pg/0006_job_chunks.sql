@@ -29,6 +29,9 @@ CREATE TABLE job_chunks (
     run_ms      DOUBLE PRECISION,
     PRIMARY KEY (job_id, k)
 );
+-- a result is float bytes that do not compress: stored out of line as they are, without the
+-- CPU of a compression attempt on every chunk
+ALTER TABLE job_chunks ALTER COLUMN result SET STORAGE EXTERNAL;
 CREATE INDEX job_chunks_claimable ON job_chunks (job_id, k) WHERE state IN ('queued', 'running');
 
 ALTER TABLE jobs ADD COLUMN chunk_runs BIGINT NOT NULL DEFAULT 0;
