@@ -8,6 +8,9 @@
 #   3. the job queue across processes (bench/bench_queue.py): jobs/s and Campbell speeds/s
 #      for 1, 2 and 4 workers, PostgreSQL (throw-away cluster) beside SQLite, and the per-job
 #      queue overhead against a tiny modal's own compute ($RUN's "queue" part).
+#   4. chunks as tasks (bench/bench_queue.py BIN chunks): chunks per second of one 300-chunk
+#      Campbell with 1, 2 and 4 worker processes on PostgreSQL beside SQLite's threads, with
+#      the CPU per chunk (BENCH_ONLY=chunks runs only this part of the queue benchmarks).
 # Prints figures and ratios only — never pass/fail on time. Exits non-zero only when something
 # could not be run. Everything runs on 127.0.0.1 and is cleaned up on exit.
 # Environment: B (build dir, default build), BENCH_SECONDS (default 10), BENCH_THREADS (wrk
@@ -220,3 +223,11 @@ else
     echo "queue: tiny modal compute $compute ms (api_job without any queue, $RUN)"
     "$PY" bench/bench_queue.py "$BIN" "$compute" || echo "bench: queue benchmark incomplete (exit $?)"
 fi
+
+# ---- 4. chunks as tasks: one job's chunks on every worker process ---------------------------------
+echo
+echo "== chunks: one 300-chunk Campbell on 1, 2, 4 worker processes (PostgreSQL) and SQLite threads =="
+case ",${BENCH_ONLY:-chunks}," in
+*,chunks,*) "$PY" bench/bench_queue.py "$BIN" chunks || echo "bench: chunk benchmark incomplete (exit $?)" ;;
+*) echo "(skipped: BENCH_ONLY=$BENCH_ONLY)" ;;
+esac
