@@ -9,13 +9,19 @@
 
 #include "server/store.h"
 
-#define SRV_TOKEN_HASH 32 /* BLAKE2b digest of a token secret (crypto_generichash_BYTES) */
+#define SRV_PG_PREP_MAX 16 /* prepared statements per connection (srv_pg_qprep) */
+#define SRV_TOKEN_HASH  32 /* BLAKE2b digest of a token secret (crypto_generichash_BYTES) */
 
 struct srv_store {
     srv_engine engine;
     sqlite3 *lite; /* SQLITE */
     PGconn *pg;    /* PG */
     int listening; /* LISTEN issued on this connection (renewed after a reset) */
+    /* the statements srv_pg_qprep prepared on this connection, by their SQL's address (string
+     * literals), named "hr<index>"; emptied when the connection is made again */
+    const char *prep[SRV_PG_PREP_MAX];
+    int n_prep;
+    char prep_name[16];
     char owner[SRV_OWNER_MAX];
 };
 
@@ -199,6 +205,11 @@ core_code srv_pg_meas_delete(srv_store *s, int64_t mid, core_err *err);
  * succeeded; a failure is SRV_E_DB (SRV_STORE_DOWN when the server is unreachable). */
 core_code
 srv_pg_q(srv_store *s, PGresult **res, core_err *err, const char *sql, const char *fmt, ...);
+/* srv_pg_q as a statement prepared once per connection (parsed and planned once): for the
+ * statements run per chunk (server/store_pg_chunks.c). sql must be a string literal (it is
+ * known by its address); fmt the same on every call. */
+core_code
+srv_pg_qprep(srv_store *s, PGresult **res, core_err *err, const char *sql, const char *fmt, ...);
 /* srv_pg_q with every field of the result in binary (bytea as its bytes, int8 as 8 bytes
  * big-endian): for large bytea, which as text would come as hex of twice the size. */
 core_code

@@ -83,6 +83,7 @@ static core_code ensure_conn(srv_store *s, core_err *err)
     if (PQstatus(s->pg) == CONNECTION_OK)
         return CORE_OK;
     PQreset(s->pg);
+    s->n_prep = 0; /* a new session: nothing is prepared there */
     if (PQstatus(s->pg) != CONNECTION_OK)
         return fail(s, NULL, err, "reconnect");
     PQsetNoticeProcessor(s->pg, no_notice, NULL);
@@ -93,11 +94,34 @@ static core_code ensure_conn(srv_store *s, core_err *err)
     return CORE_OK;
 }
 
-/* srv_pg_q and srv_pg_qbin: the result's fields as text (0) or binary (1). */
+/* The name of sql prepared on s's connection (PQprepare once, types from the first call), or
+ * NULL when it cannot be (the cache is full, or the prepare failed: then it runs unprepared). */
+static const char *prepared(srv_store *s, const char *sql, int n, const Oid *types)
+{
+    int i = 0;
+    while (i < s->n_prep && s->prep[i] != sql)
+        i++;
+    snprintf(s->prep_name, sizeof s->prep_name, "hr%d", i);
+    if (i < s->n_prep)
+        return s->prep_name;
+    if (i == SRV_PG_PREP_MAX)
+        return NULL;
+    PGresult *r = PQprepare(s->pg, s->prep_name, sql, n, types);
+    int ok = r && PQresultStatus(r) == PGRES_COMMAND_OK;
+    PQclear(r);
+    if (!ok)
+        return NULL;
+    s->prep[s->n_prep++] = sql;
+    return s->prep_name;
+}
+
+/* srv_pg_q, srv_pg_qbin and srv_pg_qprep: the result's fields as text (binary 0) or binary
+ * (1); prep: a prepared statement. */
 static core_code query(srv_store *s,
                        PGresult **res,
                        core_err *err,
                        int binary,
+                       int prep,
                        const char *sql,
                        const char *fmt,
                        va_list ap)
@@ -140,7 +164,9 @@ static core_code query(srv_store *s,
             break;
         }
     }
-    PGresult *r = PQexecParams(s->pg, sql, n, types, vals, lens, fmts, binary);
+    const char *name = prep ? prepared(s, sql, n, types) : NULL;
+    PGresult *r = name ? PQexecPrepared(s->pg, name, n, vals, lens, fmts, binary)
+                       : PQexecParams(s->pg, sql, n, types, vals, lens, fmts, binary);
     ExecStatusType st = r ? PQresultStatus(r) : PGRES_FATAL_ERROR;
     if (st != PGRES_COMMAND_OK && st != PGRES_TUPLES_OK) {
         rc = fail(s, r, err, "postgresql");
@@ -159,7 +185,7 @@ srv_pg_q(srv_store *s, PGresult **res, core_err *err, const char *sql, const cha
 {
     va_list ap;
     va_start(ap, fmt);
-    core_code rc = query(s, res, err, 0, sql, fmt, ap);
+    core_code rc = query(s, res, err, 0, 0, sql, fmt, ap);
     va_end(ap);
     return rc;
 }
@@ -169,7 +195,17 @@ srv_pg_qbin(srv_store *s, PGresult **res, core_err *err, const char *sql, const 
 {
     va_list ap;
     va_start(ap, fmt);
-    core_code rc = query(s, res, err, 1, sql, fmt, ap);
+    core_code rc = query(s, res, err, 1, 0, sql, fmt, ap);
+    va_end(ap);
+    return rc;
+}
+
+core_code
+srv_pg_qprep(srv_store *s, PGresult **res, core_err *err, const char *sql, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    core_code rc = query(s, res, err, 0, 1, sql, fmt, ap);
     va_end(ap);
     return rc;
 }

@@ -50,7 +50,7 @@ core_code srv_pg_chunk_claim(
 {
     PGresult *r = NULL;
     /* OF c: only the chunk row is locked, never the job row its holder keeps writing */
-    core_code rc = srv_pg_q(
+    core_code rc = srv_pg_qprep(
         s, &r, err,
         "WITH o AS (SELECT c.job_id, c.k, c.state FROM job_chunks c JOIN jobs j ON j.id = "
         "c.job_id WHERE (c.state = 'queued' OR (c.state = 'running' AND c.lease_until < now())) "
@@ -84,12 +84,12 @@ core_code srv_pg_chunk_progress(
         fraction = 0;
     if (fraction > 1)
         fraction = 1;
-    core_code rc =
-        srv_pg_q(s, &r, err,
-                 "UPDATE job_chunks c SET progress = greatest(c.progress, $4) FROM jobs j WHERE "
-                 "c.job_id = $1 AND c.k = $2 AND c.claimed_by = $3 AND c.state = 'running' AND "
-                 "j.id = c.job_id RETURNING j.status, j.cancel_requested",
-                 "iitd", job_id, k, s->owner, fraction);
+    core_code rc = srv_pg_qprep(
+        s, &r, err,
+        "UPDATE job_chunks c SET progress = greatest(c.progress, $4) FROM jobs j WHERE "
+        "c.job_id = $1 AND c.k = $2 AND c.claimed_by = $3 AND c.state = 'running' AND "
+        "j.id = c.job_id RETURNING j.status, j.cancel_requested",
+        "iitd", job_id, k, s->owner, fraction);
     /* no row: the chunk went to another worker, or the job ended and took its rows along */
     *stop = rc == CORE_OK && (PQntuples(r) == 0 || strcmp(PQgetvalue(r, 0, 0), "running") != 0 ||
                               srv_pg_int(r, 0, 1) != 0);
@@ -110,18 +110,19 @@ core_code srv_pg_chunk_done(srv_store *s,
     PGresult *r = NULL;
     core_code rc;
     if (blob)
-        rc = srv_pg_q(s, &r, err,
-                      "UPDATE job_chunks SET state = 'done', result = $4, run_ms = $5, progress = "
-                      "1, lease_until = NULL, done_at = now() WHERE job_id = $1 AND k = $2 AND "
-                      "claimed_by = $3 AND state = 'running'",
-                      "iitbd", job_id, k, s->owner, (const char *)blob, len, run_ms);
+        rc = srv_pg_qprep(
+            s, &r, err,
+            "UPDATE job_chunks SET state = 'done', result = $4, run_ms = $5, progress = "
+            "1, lease_until = NULL, done_at = now() WHERE job_id = $1 AND k = $2 AND "
+            "claimed_by = $3 AND state = 'running'",
+            "iitbd", job_id, k, s->owner, (const char *)blob, len, run_ms);
     else
-        rc = srv_pg_q(s, &r, err,
-                      "UPDATE job_chunks SET state = 'failed', error_code = $4, error_where = $5, "
-                      "error_text = $6, run_ms = $7, lease_until = NULL, done_at = now() WHERE "
-                      "job_id = $1 AND k = $2 AND claimed_by = $3 AND state = 'running'",
-                      "iitittd", job_id, k, s->owner, (int64_t)why->code, why->where, why->detail,
-                      run_ms);
+        rc = srv_pg_qprep(
+            s, &r, err,
+            "UPDATE job_chunks SET state = 'failed', error_code = $4, error_where = $5, "
+            "error_text = $6, run_ms = $7, lease_until = NULL, done_at = now() WHERE "
+            "job_id = $1 AND k = $2 AND claimed_by = $3 AND state = 'running'",
+            "iitittd", job_id, k, s->owner, (int64_t)why->code, why->where, why->detail, run_ms);
     *stored = rc == CORE_OK && srv_pg_changes(r) > 0;
     PQclear(r);
     return rc;
@@ -174,12 +175,13 @@ core_code srv_pg_chunk_heartbeat(srv_store *s,
 core_code srv_pg_chunks_status(srv_store *s, int64_t id, srv_chunk_status *out, core_err *err)
 {
     PGresult *r = NULL;
-    core_code rc = srv_pg_q(s, &r, err,
-                            "SELECT count(*), count(*) FILTER (WHERE state = 'queued'), count(*) "
-                            "FILTER (WHERE state = 'done'), count(*) FILTER (WHERE state = "
-                            "'failed'), coalesce(sum(progress) FILTER (WHERE state = 'running'), "
-                            "0) FROM job_chunks WHERE job_id = $1",
-                            "i", id);
+    core_code rc =
+        srv_pg_qprep(s, &r, err,
+                     "SELECT count(*), count(*) FILTER (WHERE state = 'queued'), count(*) "
+                     "FILTER (WHERE state = 'done'), count(*) FILTER (WHERE state = "
+                     "'failed'), coalesce(sum(progress) FILTER (WHERE state = 'running'), "
+                     "0) FROM job_chunks WHERE job_id = $1",
+                     "i", id);
     if (rc == CORE_OK) {
         out->n = srv_pg_int(r, 0, 0);
         out->queued = srv_pg_int(r, 0, 1);

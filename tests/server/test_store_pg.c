@@ -180,6 +180,9 @@ T_TEST(srv_store_pg_down_then_back)
         T_CHECK(0);
         goto out;
     }
+    /* a statement prepared on the old session (srv_pg_qprep) is prepared again on the new */
+    srv_chunk_status st;
+    T_CHECK_EQ(srv_store_chunks_status(a, 1, &st, &err), CORE_OK);
     T_CHECK_EQ(pgc_stop(&c, "fast"), 0);
     T_CHECK_EQ(srv_store_unit_count(a, &n, &err), SRV_E_DB);
     T_CHECK_STR(err.where, SRV_STORE_DOWN);
@@ -192,6 +195,8 @@ T_TEST(srv_store_pg_down_then_back)
     core_err_clear(&err);
     T_CHECK_EQ(srv_store_unit_count(a, &n, &err), CORE_OK);
     T_CHECK_EQ(n, 1);
+    T_CHECK_EQ(srv_store_chunks_status(a, 1, &st, &err), CORE_OK);
+    T_CHECK_EQ(st.n, 0);
 out:
     srv_store_close(a);
     srv_store_close(b);
