@@ -8,6 +8,7 @@
 
 #include <sodium.h>
 
+#include "api/analysis.h"
 #include "api/limits.h"
 
 /* binary64 in a uint64_t bit for bit (the blob's reals are IEEE-754, whatever writes them) */
@@ -60,6 +61,26 @@ void api_blob_c128s(api_buf *b, const double complex *v, size_t n)
         api_blob_f64(b, creal(v[i]));
         api_blob_f64(b, cimag(v[i]));
     }
+}
+
+void api_blob_range(api_buf *b, size_t n, size_t k, size_t n_chunks, size_t *i0, size_t *i1)
+{
+    api_chunk_range(n, k, n_chunks, i0, i1);
+    api_blob_u64(b, *i0);
+    api_blob_u64(b, *i1);
+}
+
+core_code api_blob_not_run(core_err *err, size_t k, const char *items, size_t i)
+{
+    return core_err_set(err, CORE_E_INVALID, "api_job_save_chunk",
+                        "chunk %zu has not run (%s %zu has no result)", k, items, i);
+}
+
+void api_blob_str(api_buf *b, const char *s)
+{
+    size_t n = strlen(s);
+    api_blob_u64(b, n);
+    api_buf_append(b, s, n);
 }
 
 void api_blob_begin(api_buf *b, const api_chunk_id *id)
@@ -254,6 +275,22 @@ uint64_t api_blob_expect(api_blob_reader *r, const char *what, uint64_t want)
     return got;
 }
 
+void api_blob_expect_range(api_blob_reader *r,
+                           const char *items,
+                           size_t n,
+                           size_t k,
+                           size_t n_chunks,
+                           size_t *i0,
+                           size_t *i1)
+{
+    char what[64];
+    api_chunk_range(n, k, n_chunks, i0, i1);
+    snprintf(what, sizeof what, "the first %s index", items);
+    api_blob_expect(r, what, *i0);
+    snprintf(what, sizeof what, "the end %s index", items);
+    api_blob_expect(r, what, *i1);
+}
+
 size_t api_blob_get_count(api_blob_reader *r, const char *what, size_t max)
 {
     uint64_t got = api_blob_get_u64(r, what);
@@ -261,6 +298,24 @@ size_t api_blob_get_count(api_blob_reader *r, const char *what, size_t max)
         api_blob_fail(r, "%s is %llu in the blob, at most %zu here", what, (unsigned long long)got,
                       max);
     return r->bad ? 0 : (size_t)got;
+}
+
+size_t api_blob_get_len(api_blob_reader *r, const char *what, size_t item_bytes)
+{
+    uint64_t got = api_blob_get_u64(r, what);
+    if (!r->bad && got > (r->len - r->pos) / item_bytes)
+        api_blob_fail(r, "%s: %llu items do not fit the %zu bytes left", what,
+                      (unsigned long long)got, r->len - r->pos);
+    return r->bad ? 0 : (size_t)got;
+}
+
+void api_blob_get_str(api_blob_reader *r, char *s, size_t cap, const char *what)
+{
+    size_t n = api_blob_get_count(r, what, cap - 1);
+    const unsigned char *p = take(r, n, what);
+    if (p)
+        memcpy(s, p, n);
+    s[p ? n : 0] = '\0';
 }
 
 void api_blob_get_modes(api_blob_reader *r, core_modes *m, const char *what)

@@ -39,6 +39,15 @@ void api_blob_u64(api_buf *b, uint64_t v);
 void api_blob_f64(api_buf *b, double v);
 void api_blob_f64s(api_buf *b, const double *v, size_t n);
 void api_blob_c128s(api_buf *b, const double complex *v, size_t n);
+/* A chunk's share [*i0, *i1) of n work items (api_chunk_range, api/analysis.h), written as
+ * the payload's first two numbers; the reader's twin checks them against the job's
+ * ("the first <items> index is 3 in the blob, 4 in this job"). */
+void api_blob_range(api_buf *b, size_t n, size_t k, size_t n_chunks, size_t *i0, size_t *i1);
+/* A save_chunk of a chunk whose item i (of `items`) has not run: CORE_E_INVALID, so that no
+ * worker ships empty results as a chunk's. */
+core_code api_blob_not_run(core_err *err, size_t k, const char *items, size_t i);
+/* A NUL-terminated string: its length, then its bytes. */
+void api_blob_str(api_buf *b, const char *s);
 /* Every member of m that its readers use: each mode (lambda, wd, wn, zeta, logdec, whirl,
  * whirl ratio, residual, shape, node whirl ratios), the overdamped roots, stable, max_real,
  * the solver and the spin. */
@@ -77,8 +86,20 @@ void api_blob_get_c128s(api_blob_reader *r, double complex *v, size_t n, const c
 /* A count that must equal want (e.g. the chunk's first speed index): a mismatch fails r with
  * "<what> is <got> in the blob, <want> in this job". Returns the value read. */
 uint64_t api_blob_expect(api_blob_reader *r, const char *what, uint64_t want);
+void api_blob_expect_range(api_blob_reader *r,
+                           const char *items,
+                           size_t n,
+                           size_t k,
+                           size_t n_chunks,
+                           size_t *i0,
+                           size_t *i1);
 /* A count at most max (e.g. modes found at a speed): larger fails r. Returns it, 0 on failure. */
 size_t api_blob_get_count(api_blob_reader *r, const char *what, size_t max);
+/* A count of items of item_bytes each that the rest of the payload can hold (so the caller may
+ * allocate it): more fails r. Returns it, 0 on failure. */
+size_t api_blob_get_len(api_blob_reader *r, const char *what, size_t item_bytes);
+/* A string of at most cap - 1 bytes into s (cap bytes, NUL-terminated; "" on failure). */
+void api_blob_get_str(api_blob_reader *r, char *s, size_t cap, const char *what);
 /* Into m (n_dof, n_nodes and capacity as the blob's job): what api_blob_modes wrote. */
 void api_blob_get_modes(api_blob_reader *r, core_modes *m, const char *what);
 /* Fail r with a detail (printf-style), unless it failed already. */

@@ -5,6 +5,8 @@
  * the same request in one job — the independent computation — for 1, 3 and one chunk per work
  * item. Then the refusals: a blob of another analysis, chunk, chunk count, mesh, a truncated
  * or corrupted blob is CORE_E_INVALID with a detail naming it, and the job stays usable. */
+#include <pthread.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,7 +14,9 @@
 #include <cjson/cJSON.h>
 #include <sodium.h>
 
+#include "api/analysis.h"
 #include "api/job.h"
+#include "core/mem.h"
 #include "tests/api/svg_check.h"
 #include "tests/t.h"
 
@@ -37,15 +41,16 @@ static char *finish(api_job *job)
     return out;
 }
 
-/* The reference: one job, one chunk. */
-static char *one_chunk(const char *unit, const char *req)
+/* The reference: one job runs all n_chunks chunks, one after another (1: the one-chunk run). */
+static char *in_process(const char *unit, const char *req, size_t n_chunks)
 {
     api_job *job = make(unit, req);
     core_err e;
     core_err_clear(&e);
-    char *out = NULL;
-    if (job && api_job_run_chunk(job, 0, 1, NULL, NULL, &e) == CORE_OK)
-        out = finish(job);
+    int ok = job != NULL;
+    for (size_t k = 0; ok && k < n_chunks; k++)
+        ok = api_job_run_chunk(job, k, n_chunks, NULL, NULL, &e) == CORE_OK;
+    char *out = ok ? finish(job) : NULL;
     api_job_destroy(job);
     return out;
 }
@@ -110,23 +115,29 @@ static void same_text(const char *file, int line, const char *got, const char *w
                n, i, strlen(want), got + (i > 20 ? i - 20 : 0));
 }
 
-/* The request on the example unit, portable in 1, 3 and n_items chunks. */
-static void check_splits(const char *unit_file, const char *req, size_t n_items)
+/* The request on the example unit, portable in 1, 3 and n_items chunks: byte-equal to a
+ * one-chunk run — or, for a bifurcation with parallel segments (split_free 0), whose segments
+ * start afresh and so depend on the split by design, to one process running the same split. */
+static void
+check_splits_at(int line, const char *unit_file, const char *req, size_t n_items, int split_free)
 {
     char *unit = t_read_file(unit_file, NULL);
     T_CHECK(unit != NULL);
     if (!unit)
         return;
-    char *ref = one_chunk(unit, req);
+    char *ref = in_process(unit, req, 1);
     const size_t splits[3] = {1, 3, n_items};
     for (int i = 0; i < 3; i++) {
         char *got = portable(unit, req, splits[i]);
-        same_text(__FILE__, __LINE__, got, ref, splits[i]);
+        char *want = split_free ? NULL : in_process(unit, req, splits[i]);
+        same_text(__FILE__, line, got, want ? want : ref, splits[i]);
+        api_free(want);
         api_free(got);
     }
     api_free(ref);
     free(unit);
 }
+#define check_splits(unit_file, req, n_items) check_splits_at(__LINE__, unit_file, req, n_items, 1)
 
 static char *read_request(const char *rel)
 {
@@ -135,20 +146,89 @@ static char *read_request(const char *rel)
     return req;
 }
 
+/* The example request examples/requests/kaplan_45mw_<what>.json of n_items work items. */
+static void check_example(const char *what, size_t n_items)
+{
+    char rel[96];
+    snprintf(rel, sizeof rel, "examples/requests/kaplan_45mw_%s.json", what);
+    char *req = read_request(rel);
+    if (req)
+        check_splits("examples/kaplan_45mw.json", req, n_items);
+    free(req);
+}
+
 T_TEST(chunk_blob_campbell_portable)
 {
-    char *req = read_request("examples/requests/kaplan_45mw_campbell.json");
-    if (req)
-        check_splits("examples/kaplan_45mw.json", req, 101);
-    free(req);
+    check_example("campbell", 101);
 }
 
 T_TEST(chunk_blob_unbalance_portable)
 {
-    char *req = read_request("examples/requests/kaplan_45mw_unbalance.json");
-    if (req)
-        check_splits("examples/kaplan_45mw.json", req, 50);
-    free(req);
+    check_example("unbalance", 50);
+}
+
+T_TEST(chunk_blob_ucs_portable)
+{
+    check_example("ucs", 61);
+}
+
+T_TEST(chunk_blob_frf_portable)
+{
+    check_example("frf", 400);
+}
+
+/* A static sweep over the rim offset (4 of its 7 points have no stationary point), and a modal
+ * sweep on a 5 x 3 grid, chunked by rows, whose hub_z = 99 row is invalid: the reasons travel
+ * in the blob. */
+T_TEST(chunk_blob_sweep_portable)
+{
+    check_splits(
+        "examples/generator_70mw_d_5pct.json",
+        "{\"type\": \"sweep\", \"parameters\": [{\"pointer\": \"/generator/rim_offset\", "
+        "\"from\": -0.9, \"to\": 0.9, \"steps\": 7}], \"analysis\": {\"type\": \"static\", "
+        "\"speed_rpm\": 125, \"modes\": 4}}",
+        7);
+    check_splits(
+        "examples/generator_74mva.json",
+        "{\"type\": \"sweep\", \"parameters\": [{\"pointer\": "
+        "\"/generator/magnetic_pull/k_radial\", \"from\": 0, \"to\": 2.0e8, \"steps\": 5}, "
+        "{\"pointer\": \"/generator/hub_z\", \"values\": [1, 2, 99]}], "
+        "\"analysis\": {\"type\": \"modal\", \"speed_rpm\": 257, \"modes\": 4}}",
+        3);
+}
+
+T_TEST(chunk_blob_reduction_portable)
+{
+    check_example("reduction", 21);
+}
+
+/* The example's bifurcation, shortened (7 speeds, 30 + 20 revolutions) and in parallel
+ * segments. */
+T_TEST(chunk_blob_bifurcation_portable)
+{
+    check_splits_at(__LINE__, "examples/kaplan_45mw.json",
+                    "{ \"type\": \"bifurcation\", \"speed_rpm\": { \"from\": 300, \"to\": 500, "
+                    "\"steps\": 7 }, \"transient_revolutions\": 30, \"sections\": 20, "
+                    "\"initial\": \"static\", \"model\": \"reduced\", \"reduction\": { "
+                    "\"method\": \"iterated_irs\", \"iterations\": 5, \"masters\": { "
+                    "\"nodes\": [1, 8] } }, \"parallel_segments\": true }",
+                    7, 0);
+}
+
+/* The three blobs b (len bytes) load into job, which then finishes to ref. */
+static void
+loads_give(int line, api_job *job, unsigned char *const b[3], const size_t len[3], const char *ref)
+{
+    int ok = 1;
+    for (size_t k = 0; k < 3; k++) {
+        core_err e;
+        core_err_clear(&e);
+        ok &= api_job_load_chunk(job, k, 3, b[k], len[k], &e) == CORE_OK;
+    }
+    T_CHECK(ok);
+    char *got = finish(job);
+    same_text(__FILE__, line, got, ref, 3);
+    api_free(got);
 }
 
 /* ---- refusals ------------------------------------------------------------------------ */
@@ -205,7 +285,7 @@ T_TEST(chunk_blob_refusals)
                        "\"modes\":4,\"orders\":[1,2]}";
     const char *req_other = "{\"type\": \"campbell\", \"speed_rpm\": {\"from\": 0, \"to\": 250, "
                             "\"steps\": 9}, \"modes\": 5, \"orders\": [1, 2]}";
-    char *ref = one_chunk(unit, req);
+    char *ref = in_process(unit, req, 1);
     size_t len[3];
     unsigned char *b[3];
     for (size_t k = 0; k < 3; k++)
@@ -258,14 +338,7 @@ T_TEST(chunk_blob_refusals)
     /* cut inside the payload: the header length and the bytes disagree */
     refused(job, 0, 3, b[0], len[0] - 40, "truncated");
     /* the job is unharmed: the right blobs give the one-chunk result */
-    for (size_t k = 0; k < 3; k++) {
-        core_err e;
-        core_err_clear(&e);
-        T_CHECK(api_job_load_chunk(job, k, 3, b[k], len[k], &e) == CORE_OK);
-    }
-    char *got = finish(job);
-    same_text(__FILE__, __LINE__, got, ref, 3);
-    api_free(got);
+    loads_give(__LINE__, job, b, len, ref);
     api_job_destroy(job);
 out:
     for (size_t k = 0; k < 3; k++)
@@ -298,4 +371,282 @@ T_TEST(chunk_blob_not_portable)
     api_job_destroy(job);
     free(req);
     free(unit);
+}
+
+/* Every chunked row is portable (the server may send its chunks to any worker), and only
+ * chunked rows: a one-chunk analysis has nothing to move. */
+T_TEST(chunk_blob_every_chunked_row_portable)
+{
+    size_t n_chunked = 0;
+    for (size_t i = 0; i < api_analysis_count(); i++) {
+        const api_analysis_row *row = api_analysis_at(i);
+        int chunked = (row->flags & API_AN_CHUNKED) != 0;
+        int portable = row->ops->save_chunk && row->ops->load_chunk;
+        if (chunked == portable)
+            t_pass();
+        else
+            t_fail(__FILE__, __LINE__, "portable", "%s: chunked %d, portable %d", row->name,
+                   chunked, portable);
+        n_chunked += chunked;
+    }
+    T_CHECK_EQ(n_chunked, 7u); /* campbell, unbalance_response, reduction, bifurcation, sweep,
+                                  ucs, frf */
+}
+
+typedef struct loader {
+    api_job *job;
+    size_t k, n;
+    const unsigned char *blob;
+    size_t len;
+    core_code rc;
+} loader;
+
+static void *load_thread(void *p)
+{
+    loader *l = p;
+    core_err e;
+    core_err_clear(&e);
+    l->rc = api_job_load_chunk(l->job, l->k, l->n, l->blob, l->len, &e);
+    return NULL;
+}
+
+/* Loads of different chunks run concurrently on one job (as a merging worker may; make tsan
+ * runs it). */
+T_TEST(chunk_blob_tsan_concurrent_loads)
+{
+    char *unit = t_read_file("examples/kaplan_45mw.json", NULL);
+    char *req = read_request("examples/requests/kaplan_45mw_campbell.json");
+    enum { N = 4 };
+    unsigned char *b[N] = {NULL};
+    size_t len[N] = {0};
+    char *ref = unit && req ? in_process(unit, req, 1) : NULL;
+    for (size_t k = 0; ref && k < N; k++)
+        b[k] = save_one(unit, req, k, N, &len[k]);
+    api_job *job = ref ? make(unit, req) : NULL;
+    if (job && b[0] && b[1] && b[2] && b[3]) {
+        loader l[N];
+        pthread_t th[N];
+        for (size_t k = 0; k < N; k++) {
+            l[k] = (loader){job, k, N, b[k], len[k], CORE_E_INTERNAL};
+            T_CHECK(pthread_create(&th[k], NULL, load_thread, &l[k]) == 0);
+        }
+        for (size_t k = 0; k < N; k++) {
+            pthread_join(th[k], NULL);
+            T_CHECK_EQ(l[k].rc, CORE_OK);
+        }
+        char *got = finish(job);
+        same_text(__FILE__, __LINE__, got, ref, N);
+        api_free(got);
+    }
+    api_job_destroy(job);
+    for (size_t k = 0; k < N; k++)
+        api_free(b[k]);
+    api_free(ref);
+    free(req);
+    free(unit);
+}
+
+/* ---- damaged payloads and out of memory ---------------------------------------------- */
+
+#define HEADER 116 /* api/chunk_blob.h: the fixed header before the payload */
+
+/* blob's header with payload p (m bytes) and a valid checksum, as a writer with a bug (or a
+ * reader of another version) would produce it: only the payload's own checks stand. */
+static unsigned char *
+reseal_payload(const unsigned char *blob, const unsigned char *p, size_t m, size_t *len)
+{
+    *len = HEADER + m + 32;
+    unsigned char *b = malloc(*len);
+    memcpy(b, blob, HEADER);
+    memcpy(b + HEADER, p, m);
+    for (int i = 0; i < 8; i++)
+        b[HEADER - 8 + i] = (unsigned char)((uint64_t)m >> (8 * i));
+    reseal(b, *len);
+    return b;
+}
+
+/* For chunk 1 of 3 of the request: every payload cut short (in steps of `stride` bytes) is
+ * refused with CORE_E_INVALID; payloads with bytes overwritten at pseudo-random places either
+ * load or are refused, never anything else (ASan: no read out of bounds, no leak); after all
+ * of it the right blobs still give the result of one process running the 3 chunks. */
+static void damaged_at(int line, const char *unit, const char *req, size_t stride)
+{
+    char *ref = in_process(unit, req, 3);
+    size_t len[3];
+    unsigned char *b[3];
+    for (size_t k = 0; k < 3; k++)
+        b[k] = save_one(unit, req, k, 3, &len[k]);
+    api_job *job = make(unit, req);
+    if (!ref || !job || !b[0] || !b[1] || !b[2])
+        goto out;
+    size_t m = len[1] - HEADER - 32, n_cut = 0, n_ok = 0, n_bad = 0;
+    for (size_t cut = 0; cut < m; cut += stride) {
+        size_t l;
+        unsigned char *d = reseal_payload(b[1], b[1] + HEADER, cut, &l);
+        core_err e;
+        core_err_clear(&e);
+        n_cut += api_job_load_chunk(job, 1, 3, d, l, &e) == CORE_E_INVALID;
+        free(d);
+    }
+    if (n_cut == (m + stride - 1) / stride)
+        t_pass();
+    else
+        t_fail(__FILE__, line, "cut", "%zu of %zu cut payloads refused", n_cut,
+               (m + stride - 1) / stride);
+    unsigned char *p = malloc(m);
+    uint64_t x = 88172645463325252u; /* xorshift64: the same damage on every run */
+    for (int t = 0; t < 200; t++) {
+        memcpy(p, b[1] + HEADER, m);
+        for (int j = 0; j < 1 + t % 3; j++) {
+            x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+            /* counts and indices live in the first bytes of an item: aim there half the time */
+            size_t at = t % 2 ? (size_t)(x % m) : (size_t)(x % (m < 64 ? m : 64));
+            p[at] = (unsigned char)(x >> 56);
+        }
+        size_t l;
+        unsigned char *d = reseal_payload(b[1], p, m, &l);
+        core_err e;
+        core_err_clear(&e);
+        core_code rc = api_job_load_chunk(job, 1, 3, d, l, &e);
+        n_ok += rc == CORE_OK;
+        n_bad += rc == CORE_E_INVALID;
+        free(d);
+    }
+    free(p);
+    if (n_ok + n_bad == 200 && n_bad > 0)
+        t_pass();
+    else
+        t_fail(__FILE__, line, "damaged", "%zu loaded, %zu refused of 200", n_ok, n_bad);
+    loads_give(line, job, b, len, ref);
+out:
+    api_job_destroy(job);
+    for (size_t k = 0; k < 3; k++)
+        api_free(b[k]);
+    api_free(ref);
+}
+
+/* Chunk 0 of 2 saved and loaded with the n-th allocation failing, n = 1, 2, ...: CORE_E_NOMEM
+ * every time (nothing leaks), and the job then takes the right blobs and finishes to the
+ * result of one process running the 2 chunks. */
+static void oom_at(int line, const char *unit, const char *req)
+{
+    char *ref = in_process(unit, req, 2);
+    size_t len1;
+    unsigned char *b1 = save_one(unit, req, 1, 2, &len1);
+    api_job *a = make(unit, req);
+    core_err e;
+    core_err_clear(&e);
+    if (!ref || !b1 || !a || api_job_run_chunk(a, 0, 2, NULL, NULL, &e) != CORE_OK)
+        goto out;
+    int done = 0;
+    for (long n = 1; n < 100 && !done; n++) {
+        api_job *job = make(unit, req);
+        if (!job)
+            break;
+        unsigned char *b0 = NULL;
+        size_t len0 = 0;
+        core_err_clear(&e);
+        core_fault_arm(n);
+        core_code rc = api_job_save_chunk(a, 0, 2, &b0, &len0, &e);
+        if (rc == CORE_OK)
+            rc = api_job_load_chunk(job, 0, 2, b0, len0, &e);
+        int hit = core_fault_hit();
+        core_fault_arm(0);
+        if (hit && rc != CORE_E_NOMEM)
+            t_fail(__FILE__, line, "oom", "allocation %ld failed: code %d (%s)", n, (int)rc,
+                   e.detail);
+        api_free(b0);
+        b0 = save_one(unit, req, 0, 2, &len0);
+        core_err_clear(&e);
+        int ok = b0 && api_job_load_chunk(job, 0, 2, b0, len0, &e) == CORE_OK &&
+                 api_job_load_chunk(job, 1, 2, b1, len1, &e) == CORE_OK;
+        char *got = ok ? finish(job) : NULL;
+        same_text(__FILE__, line, got, ref, 2);
+        api_free(got);
+        api_free(b0);
+        api_job_destroy(job);
+        done = !hit;
+    }
+    if (done)
+        t_pass();
+    else
+        t_fail(__FILE__, line, "oom", "still allocating after 99 faults");
+out:
+    api_job_destroy(a);
+    api_free(b1);
+    api_free(ref);
+}
+
+static const char small_campbell[] =
+    "{\"type\": \"campbell\", \"speed_rpm\": {\"from\": 0, \"to\": "
+    "250, \"steps\": 6}, \"modes\": 2, \"orders\": [1]}";
+static const char small_bifurcation[] =
+    "{\"type\": \"bifurcation\", \"speed_rpm\": {\"from\": 300, \"to\": 500, \"steps\": 4}, "
+    "\"transient_revolutions\": 10, \"sections\": 8, \"initial\": \"static\", \"model\": "
+    "\"reduced\", \"reduction\": {\"method\": \"guyan\", \"masters\": {\"nodes\": [1, 8]}}}";
+static const char small_sweep[] =
+    "{\"type\": \"sweep\", \"parameters\": [{\"pointer\": \"/generator/hub_z\", \"values\": [1, 2, "
+    "99, 2.5]}], \"analysis\": {\"type\": \"modal\", \"speed_rpm\": 257, \"modes\": 4}}";
+
+T_TEST(chunk_blob_damaged_payloads)
+{
+    char *kaplan = t_read_file("examples/kaplan_45mw.json", NULL);
+    char *gen = t_read_file("examples/generator_74mva.json", NULL);
+    T_CHECK(kaplan && gen);
+    if (kaplan && gen) {
+        damaged_at(__LINE__, kaplan, small_campbell, 97);
+        damaged_at(__LINE__, kaplan, small_bifurcation, 5);
+        damaged_at(__LINE__, gen, small_sweep, 3);
+        damaged_at(__LINE__, kaplan,
+                   "{\"type\": \"reduction\", \"speed_rpm\": {\"from\": 0, \"to\": 500, "
+                   "\"steps\": 5}, \"method\": \"guyan\", \"masters\": {\"nodes\": [1, 8]}, "
+                   "\"modes\": 3}",
+                   3);
+    }
+    free(gen);
+    free(kaplan);
+}
+
+T_TEST(chunk_blob_out_of_memory)
+{
+    char *kaplan = t_read_file("examples/kaplan_45mw.json", NULL);
+    char *gen = t_read_file("examples/generator_74mva.json", NULL);
+    T_CHECK(kaplan && gen);
+    if (kaplan && gen) {
+        oom_at(__LINE__, kaplan, small_campbell);
+        oom_at(__LINE__, kaplan, small_bifurcation);
+        oom_at(__LINE__, gen, small_sweep);
+        oom_at(__LINE__, kaplan,
+               "{\"type\": \"unbalance_response\", \"speed_rpm\": {\"from\": 5, \"to\": 250, "
+               "\"steps\": 4}}");
+    }
+    free(gen);
+    free(kaplan);
+}
+
+/* A chunk that has not run is not saved (no worker ships empty results as a chunk's): the
+ * analyses that keep per-item done flags refuse by name. */
+T_TEST(chunk_blob_save_before_run_refused)
+{
+    char *kaplan = t_read_file("examples/kaplan_45mw.json", NULL);
+    char *gen = t_read_file("examples/generator_74mva.json", NULL);
+    const char *reduction = "{\"type\": \"reduction\", \"speed_rpm\": {\"from\": 0, \"to\": 500, "
+                            "\"steps\": 5}, \"method\": \"guyan\", \"masters\": {\"nodes\": [1, "
+                            "8]}, \"modes\": 3}";
+    const char *cases[4][2] = {{kaplan, small_campbell},
+                               {kaplan, small_bifurcation},
+                               {gen, small_sweep},
+                               {kaplan, reduction}};
+    for (int c = 0; kaplan && gen && c < 4; c++) {
+        api_job *job = make(cases[c][0], cases[c][1]);
+        unsigned char *blob = NULL;
+        size_t len = 0;
+        core_err e;
+        core_err_clear(&e);
+        core_code rc = job ? api_job_save_chunk(job, 1, 2, &blob, &len, &e) : CORE_E_INTERNAL;
+        T_CHECK(rc == CORE_E_INVALID && blob == NULL && strstr(e.detail, "chunk 1 has not run"));
+        api_job_destroy(job);
+    }
+    free(gen);
+    free(kaplan);
 }

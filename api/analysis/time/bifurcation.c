@@ -246,3 +246,80 @@ core_code api_bifurcation_finish(api_rub_job *job, cJSON **out, core_err *err)
         r->period_tol,  r->reduced};
     return api_rub_result_bifurcation(&o, out, err);
 }
+
+/* ---- chunk blobs (api/chunk_blob.h) -------------------------------------------------- */
+
+core_code
+api_bifurcation_save(const api_rub_job *job, size_t k, size_t n_chunks, api_buf *w, core_err *err)
+{
+    size_t i0, i1;
+    api_blob_range(w, job->req->n_speeds, k, n_chunks, &i0, &i1);
+    for (size_t i = i0; i < i1; i++) {
+        const api_rub_speed *sp = &job->speeds[i];
+        if (!sp->done)
+            return api_blob_not_run(err, k, "speed", i);
+        api_blob_u64(w, (uint64_t)sp->period);
+        const double v[5] = {sp->max_contact_force, sp->contact_fraction, sp->backward_fraction,
+                             sp->radius_max, sp->radius_min};
+        api_blob_f64s(w, v, 5);
+        api_blob_u64(w, sp->n_sec);
+        api_blob_f64s(w, sp->sec, 2 * sp->n_sec);
+    }
+    return CORE_OK;
+}
+
+/* Speed i as api_bifurcation_save wrote it into sp (its sections newly allocated, or NULL on
+ * failure); CORE_E_NOMEM or CORE_OK (a reader failure is r's). */
+static core_code load_speed(api_blob_reader *r, api_rub_speed *sp)
+{
+    static const char what[] = "a speed's sections";
+    memset(sp, 0, sizeof *sp);
+    sp->period = (int)api_blob_get_count(r, what, API_RUB_MAX_PERIOD);
+    double v[5];
+    api_blob_get_f64s(r, v, 5, what);
+    sp->max_contact_force = v[0];
+    sp->contact_fraction = v[1];
+    sp->backward_fraction = v[2];
+    sp->radius_max = v[3];
+    sp->radius_min = v[4];
+    size_t n = api_blob_get_len(r, what, 16); /* two doubles a section */
+    if (r->bad)
+        return CORE_OK;
+    sp->sec = core_malloc((n ? n : 1) * 2 * sizeof *sp->sec);
+    if (!sp->sec)
+        return CORE_E_NOMEM;
+    api_blob_get_f64s(r, sp->sec, 2 * n, what);
+    sp->n_sec = n;
+    sp->done = 1;
+    return CORE_OK;
+}
+
+/* All speeds are read into scratch first and swapped in at the end, so that neither a refused
+ * blob nor running out of memory leaves part of a chunk written. */
+core_code api_bifurcation_load(
+    api_rub_job *job, size_t k, size_t n_chunks, api_blob_reader *r, int commit, core_err *err)
+{
+    size_t i0, i1;
+    api_blob_expect_range(r, "speed", job->req->n_speeds, k, n_chunks, &i0, &i1);
+    if (r->bad || i0 >= i1)
+        return CORE_OK;
+    api_rub_speed *tmp = core_calloc(i1 - i0, sizeof *tmp);
+    core_code rc = tmp ? CORE_OK : CORE_E_NOMEM;
+    for (size_t i = i0; i < i1 && !r->bad && rc == CORE_OK; i++)
+        rc = load_speed(r, &tmp[i - i0]);
+    int keep = commit && rc == CORE_OK && !r->bad;
+    for (size_t i = i0; tmp && i < i1; i++) {
+        api_rub_speed *sp = &tmp[i - i0];
+        if (keep) { /* swap: the state's old sections are freed below */
+            api_rub_speed old = job->speeds[i];
+            job->speeds[i] = *sp;
+            *sp = old;
+        }
+        core_free(sp->sec);
+    }
+    core_free(tmp);
+    if (keep)
+        job->seg_start[i0] = 1; /* as run_bifurcation marks its segment */
+    return rc == CORE_OK ? CORE_OK
+                         : core_err_set(err, CORE_E_NOMEM, "bifurcation", "out of memory");
+}
