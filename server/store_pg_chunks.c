@@ -10,6 +10,8 @@
 #include "server/log.h"
 #include "server/store_int.h"
 
+#define SRV_PG_CHUNK_BATCH 8 /* chunk results fetched per statement by the holder */
+
 core_code srv_pg_chunks_open(srv_store *s, int64_t id, int64_t n_chunks, int *held, core_err *err)
 {
     PGresult *r = NULL;
@@ -216,20 +218,29 @@ static int64_t bin_int8(const PGresult *r, int row, int col)
 
 core_code srv_pg_chunk_results(srv_store *s, int64_t id, srv_chunk_fn fn, void *ctx, core_err *err)
 {
-    PGresult *r = NULL;
-    /* binary: a chunk's result (a Campbell chunk's modes with their shapes, tens of kB) as its
-     * own bytes, not as hex text of twice the size to decode */
-    core_code rc = srv_pg_qbin(s, &r, err,
-                               "SELECT k, result FROM job_chunks WHERE job_id = $1 AND state = "
-                               "'done' AND result IS NOT NULL ORDER BY k",
-                               "i", id);
-    for (int i = 0; rc == CORE_OK && i < PQntuples(r); i++) {
-        if (PQgetlength(r, i, 0) != 8)
-            rc = core_err_set(err, SRV_E_DB, "srv_pg_chunk_results", "k is not an int8");
-        else
-            rc = fn(ctx, bin_int8(r, i, 0), (const unsigned char *)PQgetvalue(r, i, 1),
+    core_code rc = CORE_OK;
+    int64_t after = -1;
+    /* SRV_PG_CHUNK_BATCH results at a time: a fine-mesh Campbell's chunk is megabytes
+     * (api/README.md), all 300 in one result would hold them all in memory at once; binary:
+     * a result as its own bytes, not as hex text of twice the size to decode */
+    for (int rows = SRV_PG_CHUNK_BATCH; rc == CORE_OK && rows == SRV_PG_CHUNK_BATCH;) {
+        PGresult *r = NULL;
+        rc =
+            srv_pg_qbin(s, &r, err,
+                        "SELECT k, result FROM job_chunks WHERE job_id = $1 AND state = 'done' AND "
+                        "result IS NOT NULL AND k > $2 ORDER BY k LIMIT $3",
+                        "iii", id, after, (int64_t)SRV_PG_CHUNK_BATCH);
+        rows = rc == CORE_OK ? PQntuples(r) : 0;
+        for (int i = 0; rc == CORE_OK && i < rows; i++) {
+            if (PQgetlength(r, i, 0) != 8) {
+                rc = core_err_set(err, SRV_E_DB, "srv_pg_chunk_results", "k is not an int8");
+                break;
+            }
+            after = bin_int8(r, i, 0);
+            rc = fn(ctx, after, (const unsigned char *)PQgetvalue(r, i, 1),
                     (size_t)PQgetlength(r, i, 1), err);
+        }
+        PQclear(r);
     }
-    PQclear(r);
     return rc;
 }
