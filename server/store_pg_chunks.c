@@ -10,6 +10,8 @@
 #include "server/log.h"
 #include "server/store_int.h"
 
+#define SRV_PG_CHUNK_BATCH 8 /* chunk results fetched per statement by the holder */
+
 core_code srv_pg_chunks_open(srv_store *s, int64_t id, int64_t n_chunks, int *held, core_err *err)
 {
     PGresult *r = NULL;
@@ -50,7 +52,7 @@ core_code srv_pg_chunk_claim(
 {
     PGresult *r = NULL;
     /* OF c: only the chunk row is locked, never the job row its holder keeps writing */
-    core_code rc = srv_pg_q(
+    core_code rc = srv_pg_qprep(
         s, &r, err,
         "WITH o AS (SELECT c.job_id, c.k, c.state FROM job_chunks c JOIN jobs j ON j.id = "
         "c.job_id WHERE (c.state = 'queued' OR (c.state = 'running' AND c.lease_until < now())) "
@@ -84,12 +86,12 @@ core_code srv_pg_chunk_progress(
         fraction = 0;
     if (fraction > 1)
         fraction = 1;
-    core_code rc =
-        srv_pg_q(s, &r, err,
-                 "UPDATE job_chunks c SET progress = greatest(c.progress, $4) FROM jobs j WHERE "
-                 "c.job_id = $1 AND c.k = $2 AND c.claimed_by = $3 AND c.state = 'running' AND "
-                 "j.id = c.job_id RETURNING j.status, j.cancel_requested",
-                 "iitd", job_id, k, s->owner, fraction);
+    core_code rc = srv_pg_qprep(
+        s, &r, err,
+        "UPDATE job_chunks c SET progress = greatest(c.progress, $4) FROM jobs j WHERE "
+        "c.job_id = $1 AND c.k = $2 AND c.claimed_by = $3 AND c.state = 'running' AND "
+        "j.id = c.job_id RETURNING j.status, j.cancel_requested",
+        "iitd", job_id, k, s->owner, fraction);
     /* no row: the chunk went to another worker, or the job ended and took its rows along */
     *stop = rc == CORE_OK && (PQntuples(r) == 0 || strcmp(PQgetvalue(r, 0, 0), "running") != 0 ||
                               srv_pg_int(r, 0, 1) != 0);
@@ -110,18 +112,19 @@ core_code srv_pg_chunk_done(srv_store *s,
     PGresult *r = NULL;
     core_code rc;
     if (blob)
-        rc = srv_pg_q(s, &r, err,
-                      "UPDATE job_chunks SET state = 'done', result = $4, run_ms = $5, progress = "
-                      "1, lease_until = NULL, done_at = now() WHERE job_id = $1 AND k = $2 AND "
-                      "claimed_by = $3 AND state = 'running'",
-                      "iitbd", job_id, k, s->owner, (const char *)blob, len, run_ms);
+        rc = srv_pg_qprep(
+            s, &r, err,
+            "UPDATE job_chunks SET state = 'done', result = $4, run_ms = $5, progress = "
+            "1, lease_until = NULL, done_at = now() WHERE job_id = $1 AND k = $2 AND "
+            "claimed_by = $3 AND state = 'running'",
+            "iitbd", job_id, k, s->owner, (const char *)blob, len, run_ms);
     else
-        rc = srv_pg_q(s, &r, err,
-                      "UPDATE job_chunks SET state = 'failed', error_code = $4, error_where = $5, "
-                      "error_text = $6, run_ms = $7, lease_until = NULL, done_at = now() WHERE "
-                      "job_id = $1 AND k = $2 AND claimed_by = $3 AND state = 'running'",
-                      "iitittd", job_id, k, s->owner, (int64_t)why->code, why->where, why->detail,
-                      run_ms);
+        rc = srv_pg_qprep(
+            s, &r, err,
+            "UPDATE job_chunks SET state = 'failed', error_code = $4, error_where = $5, "
+            "error_text = $6, run_ms = $7, lease_until = NULL, done_at = now() WHERE "
+            "job_id = $1 AND k = $2 AND claimed_by = $3 AND state = 'running'",
+            "iitittd", job_id, k, s->owner, (int64_t)why->code, why->where, why->detail, run_ms);
     *stored = rc == CORE_OK && srv_pg_changes(r) > 0;
     PQclear(r);
     return rc;
@@ -129,17 +132,20 @@ core_code srv_pg_chunk_done(srv_store *s,
 
 core_code srv_pg_chunk_release(srv_store *s, int64_t job_id, int64_t k, int mine, core_err *err)
 {
+    /* the NOTIFY (only when a row went back) wakes idle workers for it at once */
     if (mine)
-        return srv_pg_q(s, NULL, err,
-                        "UPDATE job_chunks SET state = 'queued', claimed_by = NULL, lease_until = "
-                        "NULL, progress = 0 WHERE job_id = $1 AND k = $2 AND claimed_by = $3 AND "
-                        "state = 'running'",
-                        "iit", job_id, k, s->owner);
-    return srv_pg_q(
-        s, NULL, err,
-        "UPDATE job_chunks SET state = 'queued', claimed_by = NULL, lease_until = NULL, "
-        "progress = 0, result = NULL WHERE job_id = $1 AND k = $2",
-        "ii", job_id, k);
+        return srv_pg_q(
+            s, NULL, err,
+            "WITH u AS (UPDATE job_chunks SET state = 'queued', claimed_by = NULL, "
+            "lease_until = NULL, progress = 0 WHERE job_id = $1 AND k = $2 AND "
+            "claimed_by = $3 AND state = 'running' RETURNING k) SELECT pg_notify('" SRV_PG_NOTIFY
+            "', 'chunks') FROM u",
+            "iit", job_id, k, s->owner);
+    return srv_pg_q(s, NULL, err,
+                    "WITH u AS (UPDATE job_chunks SET state = 'queued', claimed_by = NULL, "
+                    "lease_until = NULL, progress = 0, result = NULL WHERE job_id = $1 AND k = $2 "
+                    "RETURNING k) SELECT pg_notify('" SRV_PG_NOTIFY "', 'chunks') FROM u",
+                    "ii", job_id, k);
 }
 
 core_code srv_pg_chunk_heartbeat(srv_store *s,
@@ -171,12 +177,13 @@ core_code srv_pg_chunk_heartbeat(srv_store *s,
 core_code srv_pg_chunks_status(srv_store *s, int64_t id, srv_chunk_status *out, core_err *err)
 {
     PGresult *r = NULL;
-    core_code rc = srv_pg_q(s, &r, err,
-                            "SELECT count(*), count(*) FILTER (WHERE state = 'queued'), count(*) "
-                            "FILTER (WHERE state = 'done'), count(*) FILTER (WHERE state = "
-                            "'failed'), coalesce(sum(progress) FILTER (WHERE state = 'running'), "
-                            "0) FROM job_chunks WHERE job_id = $1",
-                            "i", id);
+    core_code rc =
+        srv_pg_qprep(s, &r, err,
+                     "SELECT count(*), count(*) FILTER (WHERE state = 'queued'), count(*) "
+                     "FILTER (WHERE state = 'done'), count(*) FILTER (WHERE state = "
+                     "'failed'), coalesce(sum(progress) FILTER (WHERE state = 'running'), "
+                     "0) FROM job_chunks WHERE job_id = $1",
+                     "i", id);
     if (rc == CORE_OK) {
         out->n = srv_pg_int(r, 0, 0);
         out->queued = srv_pg_int(r, 0, 1);
@@ -199,22 +206,41 @@ core_code srv_pg_chunks_status(srv_store *s, int64_t id, srv_chunk_status *out, 
     return rc;
 }
 
+/* Field (row, col) of a binary result holding an int8: 8 bytes, network order. */
+static int64_t bin_int8(const PGresult *r, int row, int col)
+{
+    const unsigned char *p = (const unsigned char *)PQgetvalue(r, row, col);
+    uint64_t v = 0;
+    for (int i = 0; i < 8; i++)
+        v = v << 8 | p[i];
+    return (int64_t)v;
+}
+
 core_code srv_pg_chunk_results(srv_store *s, int64_t id, srv_chunk_fn fn, void *ctx, core_err *err)
 {
-    PGresult *r = NULL;
-    core_code rc = srv_pg_q(s, &r, err,
-                            "SELECT k, result FROM job_chunks WHERE job_id = $1 AND state = "
-                            "'done' ORDER BY k",
-                            "i", id);
-    for (int i = 0; rc == CORE_OK && i < PQntuples(r); i++) {
-        size_t len = 0;
-        unsigned char *blob = srv_pg_bytea(r, i, 1, &len);
-        if (!blob)
-            rc = core_err_set(err, CORE_E_NOMEM, "srv_pg_chunk_results", "out of memory");
-        else
-            rc = fn(ctx, srv_pg_int(r, i, 0), blob, len, err);
-        free(blob);
+    core_code rc = CORE_OK;
+    int64_t after = -1;
+    /* SRV_PG_CHUNK_BATCH results at a time: a fine-mesh Campbell's chunk is megabytes
+     * (api/README.md), all 300 in one result would hold them all in memory at once; binary:
+     * a result as its own bytes, not as hex text of twice the size to decode */
+    for (int rows = SRV_PG_CHUNK_BATCH; rc == CORE_OK && rows == SRV_PG_CHUNK_BATCH;) {
+        PGresult *r = NULL;
+        rc =
+            srv_pg_qbin(s, &r, err,
+                        "SELECT k, result FROM job_chunks WHERE job_id = $1 AND state = 'done' AND "
+                        "result IS NOT NULL AND k > $2 ORDER BY k LIMIT $3",
+                        "iii", id, after, (int64_t)SRV_PG_CHUNK_BATCH);
+        rows = rc == CORE_OK ? PQntuples(r) : 0;
+        for (int i = 0; rc == CORE_OK && i < rows; i++) {
+            if (PQgetlength(r, i, 0) != 8) {
+                rc = core_err_set(err, SRV_E_DB, "srv_pg_chunk_results", "k is not an int8");
+                break;
+            }
+            after = bin_int8(r, i, 0);
+            rc = fn(ctx, after, (const unsigned char *)PQgetvalue(r, i, 1),
+                    (size_t)PQgetlength(r, i, 1), err);
+        }
+        PQclear(r);
     }
-    PQclear(r);
     return rc;
 }
