@@ -569,6 +569,147 @@ static double unselect_infinite(core_eigb_ws *ws, size_t p)
     return thmax;
 }
 
+/* Eigenvalues of the upper Hessenberg a (n x n, leading dimension lda; destroyed) by the
+ * Francis double-shift QR iteration without accumulating transformations, EISPACK's hqr
+ * (Wilkinson & Reinsch, Handbook for Automatic Computation II (1971), contribution II/14;
+ * Golub & Van Loan, Matrix Computations, 4th ed., algorithm 7.5.2) with its deflation and
+ * exceptional-shift rules: what LAPACK's dlahqr does for job = 'E', without the calls to
+ * dlarfg / dnrm2 / dlamch in every bulge step, which made dhseqr ~11 % of a banded Campbell
+ * sweep at 128 elements (~240 us per 52 x 52 projection; docs/eigen_banded.md). Each root is
+ * stored at the row where it deflated, a complex pair as (wr, +wi), (wr, -wi) in two
+ * consecutive places, as dhseqr stores them (dhsein relies on it). 0, or -1 when a root
+ * takes more than 30 iterations (the caller then asks dhseqr). */
+static int hqr_eig(size_t n, double *a, size_t lda, double *wr, double *wi)
+{
+#define A_(i, j) a[(i) + (j)*lda]
+    double norm = 0, t = 0;
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = i > 0 ? i - 1 : 0; j < n; j++)
+            norm += fabs(A_(i, j));
+    size_t en = n; /* one past the active block's last row */
+    int its = 0;
+    while (en > 0) {
+        size_t e = en - 1, l;
+        /* a negligible subdiagonal entry: the active block is l .. e */
+        for (l = e; l > 0; l--) {
+            double s = fabs(A_(l - 1, l - 1)) + fabs(A_(l, l));
+            if (s == 0)
+                s = norm;
+            if (s + fabs(A_(l, l - 1)) == s)
+                break;
+        }
+        double x = A_(e, e);
+        if (l == e) { /* one root */
+            wr[e] = x + t;
+            wi[e] = 0;
+            en = e;
+            its = 0;
+            continue;
+        }
+        double y = A_(e - 1, e - 1), w = A_(e, e - 1) * A_(e - 1, e);
+        if (l == e - 1) { /* two roots */
+            double p = 0.5 * (y - x), q = p * p + w, z = sqrt(fabs(q));
+            x += t;
+            if (q >= 0) {
+                z = p + copysign(z, p);
+                wr[e - 1] = wr[e] = x + z;
+                if (z != 0)
+                    wr[e] = x - w / z;
+                wi[e - 1] = wi[e] = 0;
+            } else {
+                wr[e - 1] = wr[e] = x + p;
+                wi[e - 1] = z;
+                wi[e] = -z;
+            }
+            en = e - 1;
+            its = 0;
+            continue;
+        }
+        if (its == 30)
+            return -1;
+        if (its == 10 || its == 20) { /* exceptional shift */
+            t += x;
+            for (size_t i = l; i <= e; i++)
+                A_(i, i) -= x;
+            double s = fabs(A_(e, e - 1)) + fabs(A_(e - 1, e - 2));
+            x = y = 0.75 * s;
+            w = -0.4375 * s * s;
+        }
+        its++;
+        /* two consecutive small subdiagonal entries: the double step starts at m */
+        size_t m;
+        double p = 0, q = 0, r = 0;
+        for (m = e - 2;; m--) {
+            double z = A_(m, m), rr = x - z, ss = y - z;
+            p = (rr * ss - w) / A_(m + 1, m) + A_(m, m + 1);
+            q = A_(m + 1, m + 1) - z - rr - ss;
+            r = A_(m + 2, m + 1);
+            double s = fabs(p) + fabs(q) + fabs(r);
+            p /= s;
+            q /= s;
+            r /= s;
+            if (m == l)
+                break;
+            double t1 = fabs(p) * (fabs(A_(m - 1, m - 1)) + fabs(z) + fabs(A_(m + 1, m + 1)));
+            if (t1 + fabs(A_(m, m - 1)) * (fabs(q) + fabs(r)) == t1)
+                break;
+        }
+        for (size_t i = m + 2; i <= e; i++) {
+            A_(i, i - 2) = 0;
+            if (i != m + 2)
+                A_(i, i - 3) = 0;
+        }
+        /* the double QR step on rows and columns l .. e */
+        for (size_t k = m; k + 1 <= e; k++) {
+            int notlast = k + 1 != e;
+            double xk = 0;
+            if (k != m) {
+                p = A_(k, k - 1);
+                q = A_(k + 1, k - 1);
+                r = notlast ? A_(k + 2, k - 1) : 0;
+                xk = fabs(p) + fabs(q) + fabs(r);
+                if (xk == 0)
+                    continue;
+                p /= xk;
+                q /= xk;
+                r /= xk;
+            }
+            double s = copysign(sqrt(p * p + q * q + r * r), p);
+            if (k == m) {
+                if (l != m)
+                    A_(k, k - 1) = -A_(k, k - 1);
+            } else {
+                A_(k, k - 1) = -s * xk;
+            }
+            p += s;
+            double hx = p / s, hy = q / s, hz = r / s;
+            q /= p;
+            r /= p;
+            for (size_t j = k; j <= e; j++) { /* rows k .. k + 2 */
+                double pp = A_(k, j) + q * A_(k + 1, j);
+                if (notlast) {
+                    pp += r * A_(k + 2, j);
+                    A_(k + 2, j) -= pp * hz;
+                }
+                A_(k + 1, j) -= pp * hy;
+                A_(k, j) -= pp * hx;
+            }
+            size_t imax = e < k + 3 ? e : k + 3;
+            for (size_t i = l; i <= imax; i++) { /* columns k .. k + 2 */
+                double pp = hx * A_(i, k) + hy * A_(i, k + 1);
+                if (notlast) {
+                    pp += hz * A_(i, k + 2);
+                    A_(i, k + 2) -= pp * r;
+                }
+                A_(i, k + 1) -= pp * q;
+                A_(i, k) -= pp;
+            }
+        }
+    }
+    return 0;
+#undef A_
+}
+
 /* The first run's shortcut (block size 1, no restart yet): H[0:m, 0:m] is upper Hessenberg,
  * so its eigenvalues come from dhseqr without Schur vectors and only the wanted ones'
  * eigenvectors from dhsein (inverse iteration on H), instead of dgees + dtrsen + dtrevc on the
@@ -583,11 +724,16 @@ static int ritz_hessenberg(core_eigb_ws *ws, size_t nev, size_t ntight, size_t m
     const double *H = ws->H;
     for (size_t j = 0; j < m; j++)
         memcpy(ws->S + j * m, H + j * mb, m * sizeof *ws->S);
-    lapack_int info = LAPACKE_dhseqr_work(LAPACK_COL_MAJOR, 'E', 'N', (lapack_int)m, 1,
-                                          (lapack_int)m, ws->S, (lapack_int)m, ws->wr, ws->wi, NULL,
-                                          1, ws->dwork, (lapack_int)ws->ldwork);
-    if (info != 0)
-        return 0;
+    lapack_int info = 0;
+    if (hqr_eig(m, ws->S, m, ws->wr, ws->wi) != 0) {
+        for (size_t j = 0; j < m; j++)
+            memcpy(ws->S + j * m, H + j * mb, m * sizeof *ws->S);
+        info = LAPACKE_dhseqr_work(LAPACK_COL_MAJOR, 'E', 'N', (lapack_int)m, 1, (lapack_int)m,
+                                   ws->S, (lapack_int)m, ws->wr, ws->wi, NULL, 1, ws->dwork,
+                                   (lapack_int)ws->ldwork);
+        if (info != 0)
+            return 0;
+    }
     mark_largest(m, ws->wr, ws->wi, nev, ws->sel, ws->res);
     double thmax = unselect_infinite(ws, m);
     /* dhsein's selection (one member of a pair stands for both) and column map */
