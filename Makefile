@@ -105,8 +105,9 @@ $(B)/git-describe: FORCE
 $(foreach v,release asan tsan,$(B)/$(v)/server/version.o): $(B)/git-describe
 $(foreach v,release asan tsan,$(B)/$(v)/server/version.o): CPPFLAGS += -DHYDROROTOR_GIT='"$(GIT_DESCRIBE)"'
 
+# -larpack: bench/bench_eig.c's comparison with ARPACK-NG only (core/ does not use it)
 $(B)/release/bench/run: $(call objs,release,$(BENCH_SRC)) $(B)/release/libsrv.a $(B)/release/libapi.a $(B)/release/libcore.a
-	$(CC) $(CFLAGS_RELEASE) -o $@ $^ $(LDLIBS)
+	$(CC) $(CFLAGS_RELEASE) -o $@ $^ $(LDLIBS) -larpack
 
 # ---- fuzzing: clang's libFuzzer over the JSON and CSV parsers (tests/fuzz/fuzz_*.c), each
 # for FUZZ_SECONDS from the seeds in tests/fuzz/corpus/<name>; new inputs go to

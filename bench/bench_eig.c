@@ -7,8 +7,12 @@
  * (IRS onto the default masters, then the reduced M, C, G, K at one speed) and a reduced
  * transient (setup + 30 revolutions at rated speed) at 128, 512 and 2048 elements (dense
  * matrices at 128, band storage beyond core/reduce.h's CORE_REDUCE_DENSE_MAX_DOF), with their
- * growth from 512 to 2048. Prints figures and ratios
- * only; nonzero only when a run fails. */
+ * growth from 512 to 2048; at 32, 128 and 512 elements the same sweep's eigen-solves by
+ * ARPACK-NG (be_arpack: the measurement behind core/eig_banded.c's choice of its own Krylov
+ * solver), CPU ms per speed, operator applications and the ratio to the banded sweep. Prints
+ * figures and ratios only; nonzero only when a run fails. */
+#include <arpack/arpack.h>
+#include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -203,6 +207,143 @@ out:
     return rc;
 }
 
+/* ---- ARPACK-NG for comparison (issue 12: "ARPACK-NG unless you measure something better") -- */
+
+/* y += A x for A in the band storage of core_model_assemble_band (half-bandwidth kd). */
+static void be_band_mv(size_t n, size_t kd, const double *A, const double *x, double *y)
+{
+    size_t ld = 2 * kd + 1;
+    for (size_t j = 0; j < n; j++) {
+        size_t i0 = j > kd ? j - kd : 0, i1 = j + kd < n ? j + kd + 1 : n;
+        for (size_t i = i0; i < i1; i++)
+            y[i] += A[kd + i - j + j * ld] * x[j];
+    }
+}
+
+/* The banded solver's operator for ARPACK's shift-invert mode 3 (bmat G, sigma = 0) on the
+ * pencil A s = lambda B s of core/eig_banded.c, A = [[0, I], [-K, -D]], B = [[I, 0], [0, M]]:
+ * s = A^-1 r is s1 = -K^-1 (r2 + D r1), s2 = r1, with K factored by dgbtrf and solved by
+ * dgbtrs. Per speed: assembly, factor, dnaupd (nev 2 * 12 roots, the 12 modes the banded
+ * sweep asks for 8 tracks; ncv 2 nev + 1 as scipy's eigs; tol 0 = machine precision) and
+ * dneupd with the vectors. CPU seconds per speed into *t, OP applications per speed into
+ * *nop, the largest relative difference of the 8 lowest wd to the banded sweep cb into *diff;
+ * 0, or -1 on failure. One thread: ARPACK keeps state in Fortran SAVE variables (why core/
+ * does not use it, core/eig_banded.c). */
+static int be_arpack(const core_model *m,
+                     const double *w,
+                     const core_campbell *cb,
+                     double *t,
+                     double *nop,
+                     double *diff)
+{
+    enum { NEV = 24, NCV = 2 * NEV + 1 };
+    size_t n = core_model_n_dof(m), kd = core_model_band_kd(m), ld = 2 * kd + 1, ldab = 3 * kd + 1,
+           N = 2 * n;
+    int lworkl = 3 * NCV * NCV + 6 * NCV, rc = -1;
+    double *band = malloc(5 * ld * n * sizeof *band), *ab = malloc(ldab * n * sizeof *ab);
+    double *v = malloc(N * NCV * sizeof *v), *z = malloc(N * (NEV + 1) * sizeof *z);
+    double *workd = malloc(3 * N * sizeof *workd), *workl = malloc((size_t)lworkl * sizeof *workl);
+    double *resid = malloc(N * sizeof *resid);
+    lapack_int *ipiv = malloc(n * sizeof *ipiv);
+    a_int *sel = calloc(NCV, sizeof *sel);
+    double dr[NEV + 1], di[NEV + 1], workev[3 * NCV], wd[NEV + 1];
+    long ops = 0;
+    *diff = 0;
+    double c0 = be_cpu();
+    if (!band || !ab || !v || !z || !workd || !workl || !resid || !ipiv || !sel)
+        goto out;
+    double *M = band, *C = M + ld * n, *G = C + ld * n, *K = G + ld * n, *D = K + ld * n;
+    for (size_t s = 0; s < BE_SPEEDS; s++) {
+        core_err err;
+        core_err_clear(&err);
+        if (core_model_assemble_band(m, w[s], M, C, G, K, &err) != CORE_OK)
+            goto out;
+        for (size_t i = 0; i < ld * n; i++)
+            D[i] = C[i] + w[s] * G[i];
+        for (size_t j = 0; j < n; j++) {
+            memset(ab + j * ldab, 0, kd * sizeof *ab);
+            memcpy(ab + j * ldab + kd, K + j * ld, ld * sizeof *ab);
+        }
+        if (LAPACKE_dgbtrf_work(LAPACK_COL_MAJOR, (lapack_int)n, (lapack_int)n, (lapack_int)kd,
+                                (lapack_int)kd, ab, (lapack_int)ldab, ipiv) != 0)
+            goto out;
+        a_int ido = 0, info = 0, iparam[11] = {0}, ipntr[14] = {0};
+        iparam[0] = 1;    /* exact shifts */
+        iparam[2] = 1000; /* restarts at most */
+        iparam[6] = 3;    /* shift-invert */
+        for (;;) {
+            dnaupd_c(&ido, "G", (a_int)N, "LM", NEV, 0.0, resid, NCV, v, (a_int)N, iparam, ipntr,
+                     workd, workl, lworkl, &info);
+            double *x = workd + ipntr[0] - 1, *y = workd + ipntr[1] - 1;
+            if (ido == 2) { /* y = B x */
+                memcpy(y, x, n * sizeof *y);
+                memset(y + n, 0, n * sizeof *y);
+                be_band_mv(n, kd, M, x + n, y + n);
+            } else if (ido == -1 || ido == 1) {
+                /* y = A^-1 r, r = B x (ido -1) or given (ido 1): y1 = -K^-1 (r2 + D r1), y2 = r1 */
+                const double *r1 = ido == 1 ? workd + ipntr[2] - 1 : x;
+                if (ido == 1) {
+                    memcpy(y, r1 + n, n * sizeof *y);
+                } else {
+                    memset(y, 0, n * sizeof *y);
+                    be_band_mv(n, kd, M, x + n, y);
+                }
+                be_band_mv(n, kd, D, r1, y);
+                for (size_t i = 0; i < n; i++)
+                    y[i] = -y[i];
+                if (LAPACKE_dgbtrs_work(LAPACK_COL_MAJOR, 'N', (lapack_int)n, (lapack_int)kd,
+                                        (lapack_int)kd, 1, ab, (lapack_int)ldab, ipiv, y,
+                                        (lapack_int)n) != 0)
+                    goto out;
+                memcpy(y + n, r1, n * sizeof *y);
+                ops++;
+            } else {
+                break;
+            }
+        }
+        if (info < 0 || iparam[4] < NEV) {
+            fprintf(stderr, "bench_eig: dnaupd info %d, %d converged\n", (int)info, (int)iparam[4]);
+            goto out;
+        }
+        dneupd_c(1, "A", sel, dr, di, z, (a_int)N, 0.0, 0.0, workev, "G", (a_int)N, "LM", NEV, 0.0,
+                 resid, NCV, v, (a_int)N, iparam, ipntr, workd, workl, lworkl, &info);
+        if (info != 0)
+            goto out;
+        size_t nw = 0;
+        for (size_t j = 0; j < (size_t)iparam[4] && j < NEV + 1; j++)
+            if (di[j] > 0 && -dr[j] / hypot(dr[j], di[j]) < 0.99)
+                wd[nw++] = di[j];
+        for (size_t a = 1; a < nw; a++) /* ascending */
+            for (size_t b = a; b > 0 && wd[b - 1] > wd[b]; b--) {
+                double q = wd[b];
+                wd[b] = wd[b - 1];
+                wd[b - 1] = q;
+            }
+        const core_modes *mb = core_campbell_modes_at(cb, s);
+        for (size_t j = 0; j < BE_MODES && j < mb->n_modes; j++) {
+            double d = j < nw ? fabs(wd[j] - mb->modes[j].wd) / mb->modes[j].wd : 1;
+            if (d > *diff)
+                *diff = d;
+        }
+    }
+    rc = 0;
+out:
+    *t = (be_cpu() - c0) / BE_SPEEDS;
+    *nop = (double)ops / BE_SPEEDS;
+    if (rc != 0)
+        fprintf(stderr, "bench_eig: ARPACK comparison failed\n");
+    free(band);
+    free(ab);
+    free(v);
+    free(z);
+    free(workd);
+    free(workl);
+    free(resid);
+    free(ipiv);
+    free(sel);
+    return rc;
+}
+
 int bench_eig(void)
 {
     static const size_t sizes[] = {8, 32, 128, 512, 2048};
@@ -253,6 +394,16 @@ int bench_eig(void)
             printf("eig: %4zu elements (%5zu DOF): banded %8.3f ms/speed (CPU %7.3f), dense not "
                    "run\n",
                    sizes[k], core_model_n_dof(m), tb[k] * 1e3, tc[k] * 1e3);
+        if (cbb && (sizes[k] == 32 || sizes[k] == 128 || sizes[k] == 512)) {
+            double ta = 0, nop = 0, da = 0;
+            if (be_arpack(m, w, cbb, &ta, &nop, &da) != 0)
+                status = 1;
+            else
+                printf("eig: %4zu elements: ARPACK-NG dnaupd/dneupd (mode 3, the same operator by "
+                       "dgbtrs, nev 24, ncv 49) %8.3f ms/speed CPU, %.0f OP per speed; ARPACK / "
+                       "banded %.2f (CPU); max rel. wd difference %.1e\n",
+                       sizes[k], ta * 1e3, nop, ta / tc[k], da);
+        }
         if (sizes[k] >= 128) {
             if (be_reduced(m, 0.5 * top, &tred[k], &ttr[k]) != 0)
                 status = 1;

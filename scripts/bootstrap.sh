@@ -4,7 +4,8 @@
 #   build: compiler and libraries (make, make run)
 #   test:  build + clang-format, Node.js/npm and Chromium for the browser test, clang with its
 #          libFuzzer runtime (libclang-rt-14-dev) for make fuzz
-#   bench: test + wrk and nginx for the HTTP benchmark, python3-scipy for the paper F one
+#   bench: test + wrk and nginx for the HTTP benchmark, python3-scipy for the paper F one,
+#          libarpack2-dev for bench/bench_eig.c's comparison with ARPACK-NG (bench only)
 # libpq-dev (build) is the PostgreSQL client library of `--db postgresql://…`; postgresql-15
 # (test, bench) only provides the server binaries in /usr/lib/postgresql/15/bin with which
 # tests/server/pg_cluster.c and scripts/pg_cluster.sh start their own throw-away clusters.
@@ -17,7 +18,7 @@ case "$set_name" in
 build) ;;
 test) pkgs="$pkgs clang-format nodejs npm chromium python3-yaml openssl clang libclang-rt-14-dev \
 postgresql-15" ;;
-bench) pkgs="$pkgs wrk nginx python3-scipy postgresql-15" ;;
+bench) pkgs="$pkgs wrk nginx python3-scipy postgresql-15 libarpack2-dev" ;;
 *) echo "bootstrap: unknown set '$set_name' (build, test, bench)" >&2; exit 2 ;;
 esac
 
