@@ -44,6 +44,7 @@
  * dominates either way), not worth results that depend on the worker count. Where the time goes
  * and what each change saved: docs/eigen_banded.md. */
 #include <complex.h>
+#include <float.h>
 #include <lapacke.h>
 #include <limits.h>
 #include <math.h>
@@ -715,6 +716,84 @@ static int hqr_eig(size_t n, double *a, size_t lda, double *wr, double *wi)
 #undef A_
 }
 
+/* A right eigenvector y = yr + i yi of the upper Hessenberg H (m x m, leading dimension ldh)
+ * for its eigenvalue theta = tr + i ti by one step of inverse iteration as LAPACK's dlaein does
+ * it (Hessenberg LU of H - theta I with partial pivoting, a zero pivot replaced by eps3, then
+ * U y = eps3 (1, ..., 1), so that y solves (H - theta I) y = P L e), in real arithmetic with
+ * ar, ai (m x m each) as scratch. 0 when |y|_1 >= 0.1 / sqrt(m) (dlaein's acceptance; y is
+ * then scaled to |y|_1 = 1), -1 otherwise (the caller then asks dhsein). */
+static int hess_invit(size_t m,
+                      const double *H,
+                      size_t ldh,
+                      double tr,
+                      double ti,
+                      double eps3,
+                      double *ar,
+                      double *ai,
+                      double *yr,
+                      double *yi)
+{
+    /* row-major: row i of H - theta I at ar[i m] (the elimination and the substitution run
+     * along rows) */
+    for (size_t i = 0; i < m; i++) {
+        size_t j0 = i > 0 ? i - 1 : 0;
+        for (size_t j = j0; j < m; j++) {
+            ar[j + i * m] = H[i + j * ldh];
+            ai[j + i * m] = 0;
+        }
+        ar[i + i * m] -= tr;
+        ai[i + i * m] -= ti;
+    }
+    for (size_t k = 0; k + 1 < m; k++) {
+        double *r0 = ar + k * m, *i0 = ai + k * m, *r1 = r0 + m, *i1 = i0 + m;
+        if (fabs(r1[k]) + fabs(i1[k]) > fabs(r0[k]) + fabs(i0[k]))
+            for (size_t c = k; c < m; c++) { /* swap rows k and k + 1 */
+                double tr0 = r0[c], ti0 = i0[c];
+                r0[c] = r1[c];
+                i0[c] = i1[c];
+                r1[c] = tr0;
+                i1[c] = ti0;
+            }
+        if (r0[k] == 0 && i0[k] == 0)
+            r0[k] = eps3;
+        /* l = A(k + 1, k) / A(k, k), scaled by |re| + |im| so that no square overflows */
+        double sc = fabs(r0[k]) + fabs(i0[k]), ur = r0[k] / sc, ui = i0[k] / sc;
+        double u2 = ur * ur + ui * ui, xr = r1[k] / sc, xi = i1[k] / sc;
+        double lr = (xr * ur + xi * ui) / u2, li = (xi * ur - xr * ui) / u2;
+        for (size_t c = k + 1; c < m; c++) {
+            double vr = r0[c], vi = i0[c];
+            r1[c] -= lr * vr - li * vi;
+            i1[c] -= lr * vi + li * vr;
+        }
+    }
+    if (ar[m * m - 1] == 0 && ai[m * m - 1] == 0)
+        ar[m * m - 1] = eps3;
+    double n1 = 0;
+    for (size_t i = m; i-- > 0;) {
+        const double *ri = ar + i * m, *ii = ai + i * m;
+        double sr = eps3, si = 0;
+        for (size_t c = i + 1; c < m; c++) {
+            sr -= ri[c] * yr[c] - ii[c] * yi[c];
+            si -= ri[c] * yi[c] + ii[c] * yr[c];
+        }
+        double dr = ri[i], di = ii[i], sc = fabs(dr) + fabs(di);
+        dr /= sc;
+        di /= sc;
+        double d2 = (dr * dr + di * di) * sc;
+        yr[i] = (sr * dr + si * di) / d2;
+        yi[i] = (si * dr - sr * di) / d2;
+        n1 += fabs(yr[i]) + fabs(yi[i]);
+    }
+    if (!(n1 >= 0.1 / sqrt((double)m)) || !isfinite(n1))
+        return -1;
+    double r = 1 / n1;
+    for (size_t i = 0; i < m; i++) {
+        yr[i] *= r;
+        yi[i] *= r;
+    }
+    return 0;
+}
+
 /* The first run's shortcut (block size 1, no restart yet): H[0:m, 0:m] is upper Hessenberg,
  * so its eigenvalues come from dhseqr without Schur vectors and only the wanted ones'
  * eigenvectors from dhsein (inverse iteration on H), instead of dgees + dtrsen + dtrevc on the
@@ -757,14 +836,39 @@ static int ritz_hessenberg(core_eigb_ws *ws, size_t nev, size_t ntight, size_t m
             nz += hsel[j] ? 1 : 0;
         }
     }
-    double *wr = ws->h; /* dhsein may perturb close eigenvalues: a copy */
-    memcpy(wr, ws->wr, m * sizeof *wr);
-    lapack_int mout = 0;
-    info = LAPACKE_dhsein_work(LAPACK_COL_MAJOR, 'R', 'Q', 'N', hsel, (lapack_int)m, H,
-                               (lapack_int)mb, wr, ws->wi, NULL, 1, ws->Y, (lapack_int)m,
-                               (lapack_int)nz, &mout, ws->dwork, ifl, ifr);
-    if (info != 0 || (size_t)mout != nz)
-        return 0;
+    /* the vectors by hess_invit; by dhsein (which perturbs close eigenvalues to get independent
+     * vectors) when two wanted ones lie within 1e-10 of each other or one is not accepted */
+    double hnorm = 0; /* |H|_1 */
+    for (size_t j = 0; j < m; j++) {
+        double cs = 0;
+        for (size_t i = 0; i < m && i <= j + 1; i++)
+            cs += fabs(H[i + j * mb]);
+        hnorm = cs > hnorm ? cs : hnorm;
+    }
+    int own = 1;
+    for (size_t j = 0; j < m && own; j++)
+        for (size_t q = j + 1; q < m && own && hsel[j]; q++)
+            if (hsel[q] && hypot(ws->wr[j] - ws->wr[q], ws->wi[j] - ws->wi[q]) <=
+                               1e-10 * hypot(ws->wr[j], ws->wi[j]))
+                own = 0;
+    for (size_t j = 0; j < m && own; j++) {
+        if (!hsel[j])
+            continue;
+        double *y = ws->Y + (size_t)col[j] * m, *yim = ws->wi[j] > 0 ? y + m : ws->h;
+        if (hess_invit(m, H, mb, ws->wr[j], ws->wi[j], DBL_EPSILON * hnorm, ws->S, ws->Q, y, yim) !=
+            0)
+            own = 0;
+    }
+    if (!own) {
+        double *wr = ws->h; /* dhsein may perturb close eigenvalues: a copy */
+        memcpy(wr, ws->wr, m * sizeof *wr);
+        lapack_int mout = 0;
+        info = LAPACKE_dhsein_work(LAPACK_COL_MAJOR, 'R', 'Q', 'N', hsel, (lapack_int)m, H,
+                                   (lapack_int)mb, wr, ws->wi, NULL, 1, ws->Y, (lapack_int)m,
+                                   (lapack_int)nz, &mout, ws->dwork, ifl, ifr);
+        if (info != 0 || (size_t)mout != nz)
+            return 0;
+    }
     double th_tight = tight_threshold(ws, m, ntight);
     double beta = fabs(H[m + (m - 1) * mb]);
     for (size_t j = 0; j < m; j++) {
