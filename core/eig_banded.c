@@ -14,12 +14,17 @@
  * The Krylov solver is a block Krylov–Schur iteration (Stewart, SIAM J. Matrix Anal. Appl. 23
  * (2001) 601; block size 2 so that the double roots of an isotropic rotor at rest, one per
  * plane, are both found: a single-vector Krylov space holds one vector of a multiple
- * eigenvalue). OP is real, so the whole iteration runs in real arithmetic: the restart keeps
- * a real Schur form (dgees, dtrsen), the Ritz pairs come from dtrevc. ARPACK-NG (the library
- * scipy and ROSS use) is not used: its Fortran SAVE variables make dnaupd/znaupd
- * non-reentrant (opencollab/arpack-ng issue 162; scipy wraps it in a process-wide lock, scipy
- * PR 5848), while core runs Campbell ranges concurrently and may hold no global lock
- * (STYLE T1). The small dense kernels are LAPACK's, the large ones BLAS dgemv/dgemm.
+ * eigenvalue; block size 1 first, 2 after a count shows a missed root). OP is real, so the
+ * whole iteration runs in real arithmetic: the restart keeps a real Schur form (dgees,
+ * dtrsen), the Ritz pairs come from dtrevc. The first run without a restart, where the
+ * projection is upper Hessenberg, takes a shortcut: its eigenvalues by a written-out hqr,
+ * the wanted vectors by inverse iteration (ritz_hessenberg). ARPACK-NG (the library scipy and ROSS
+ * use) is not used: its Fortran SAVE variables make dnaupd/znaupd non-reentrant
+ * (opencollab/arpack-ng issue 162; scipy wraps it in a process-wide lock, scipy PR 5848),
+ * while core runs Campbell ranges concurrently and may hold no global lock (STYLE T1); with
+ * the same operator it takes ~2.6x the CPU time per speed (98 operator applications instead
+ * of 52, bench/bench_eig.c). The small dense kernels are LAPACK's, the large ones BLAS
+ * dgemv/dgemm.
  *
  * Completeness: the converged roots are the ones nearest sigma; the count of roots inside the
  * circle |lambda - sigma| = R (R in a gap of the converged moduli) is checked independently by
@@ -39,6 +44,7 @@
  * dominates either way), not worth results that depend on the worker count. Where the time goes
  * and what each change saved: docs/eigen_banded.md. */
 #include <complex.h>
+#include <float.h>
 #include <lapacke.h>
 #include <limits.h>
 #include <math.h>
@@ -569,6 +575,225 @@ static double unselect_infinite(core_eigb_ws *ws, size_t p)
     return thmax;
 }
 
+/* Eigenvalues of the upper Hessenberg a (n x n, leading dimension lda; destroyed) by the
+ * Francis double-shift QR iteration without accumulating transformations, EISPACK's hqr
+ * (Wilkinson & Reinsch, Handbook for Automatic Computation II (1971), contribution II/14;
+ * Golub & Van Loan, Matrix Computations, 4th ed., algorithm 7.5.2) with its deflation and
+ * exceptional-shift rules: what LAPACK's dlahqr does for job = 'E', without the calls to
+ * dlarfg / dnrm2 / dlamch in every bulge step, which made dhseqr ~11 % of a banded Campbell
+ * sweep at 128 elements (~240 us per 52 x 52 projection; docs/eigen_banded.md). Each root is
+ * stored at the row where it deflated, a complex pair as (wr, +wi), (wr, -wi) in two
+ * consecutive places, as dhseqr stores them (dhsein relies on it). 0, or -1 when a root
+ * takes more than 30 iterations (the caller then asks dhseqr). */
+static int hqr_eig(size_t n, double *a, size_t lda, double *wr, double *wi)
+{
+#define A_(i, j) a[(i) + (j)*lda]
+    double norm = 0, t = 0;
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = i > 0 ? i - 1 : 0; j < n; j++)
+            norm += fabs(A_(i, j));
+    size_t en = n; /* one past the active block's last row */
+    int its = 0;
+    while (en > 0) {
+        size_t e = en - 1, l;
+        /* a negligible subdiagonal entry: the active block is l .. e */
+        for (l = e; l > 0; l--) {
+            double s = fabs(A_(l - 1, l - 1)) + fabs(A_(l, l));
+            if (s == 0)
+                s = norm;
+            if (s + fabs(A_(l, l - 1)) == s)
+                break;
+        }
+        double x = A_(e, e);
+        if (l == e) { /* one root */
+            wr[e] = x + t;
+            wi[e] = 0;
+            en = e;
+            its = 0;
+            continue;
+        }
+        double y = A_(e - 1, e - 1), w = A_(e, e - 1) * A_(e - 1, e);
+        if (l == e - 1) { /* two roots */
+            double p = 0.5 * (y - x), q = p * p + w, z = sqrt(fabs(q));
+            x += t;
+            if (q >= 0) {
+                z = p + copysign(z, p);
+                wr[e - 1] = wr[e] = x + z;
+                if (z != 0)
+                    wr[e] = x - w / z;
+                wi[e - 1] = wi[e] = 0;
+            } else {
+                wr[e - 1] = wr[e] = x + p;
+                wi[e - 1] = z;
+                wi[e] = -z;
+            }
+            en = e - 1;
+            its = 0;
+            continue;
+        }
+        if (its == 30)
+            return -1;
+        if (its == 10 || its == 20) { /* exceptional shift */
+            t += x;
+            for (size_t i = l; i <= e; i++)
+                A_(i, i) -= x;
+            double s = fabs(A_(e, e - 1)) + fabs(A_(e - 1, e - 2));
+            x = y = 0.75 * s;
+            w = -0.4375 * s * s;
+        }
+        its++;
+        /* two consecutive small subdiagonal entries: the double step starts at m */
+        size_t m;
+        double p = 0, q = 0, r = 0;
+        for (m = e - 2;; m--) {
+            double z = A_(m, m), rr = x - z, ss = y - z;
+            p = (rr * ss - w) / A_(m + 1, m) + A_(m, m + 1);
+            q = A_(m + 1, m + 1) - z - rr - ss;
+            r = A_(m + 2, m + 1);
+            double s = fabs(p) + fabs(q) + fabs(r);
+            p /= s;
+            q /= s;
+            r /= s;
+            if (m == l)
+                break;
+            double t1 = fabs(p) * (fabs(A_(m - 1, m - 1)) + fabs(z) + fabs(A_(m + 1, m + 1)));
+            if (t1 + fabs(A_(m, m - 1)) * (fabs(q) + fabs(r)) == t1)
+                break;
+        }
+        for (size_t i = m + 2; i <= e; i++) {
+            A_(i, i - 2) = 0;
+            if (i != m + 2)
+                A_(i, i - 3) = 0;
+        }
+        /* the double QR step on rows and columns l .. e */
+        for (size_t k = m; k + 1 <= e; k++) {
+            int notlast = k + 1 != e;
+            double xk = 0;
+            if (k != m) {
+                p = A_(k, k - 1);
+                q = A_(k + 1, k - 1);
+                r = notlast ? A_(k + 2, k - 1) : 0;
+                xk = fabs(p) + fabs(q) + fabs(r);
+                if (xk == 0)
+                    continue;
+                p /= xk;
+                q /= xk;
+                r /= xk;
+            }
+            double s = copysign(sqrt(p * p + q * q + r * r), p);
+            if (k == m) {
+                if (l != m)
+                    A_(k, k - 1) = -A_(k, k - 1);
+            } else {
+                A_(k, k - 1) = -s * xk;
+            }
+            p += s;
+            double hx = p / s, hy = q / s, hz = r / s;
+            q /= p;
+            r /= p;
+            for (size_t j = k; j <= e; j++) { /* rows k .. k + 2 */
+                double pp = A_(k, j) + q * A_(k + 1, j);
+                if (notlast) {
+                    pp += r * A_(k + 2, j);
+                    A_(k + 2, j) -= pp * hz;
+                }
+                A_(k + 1, j) -= pp * hy;
+                A_(k, j) -= pp * hx;
+            }
+            size_t imax = e < k + 3 ? e : k + 3;
+            for (size_t i = l; i <= imax; i++) { /* columns k .. k + 2 */
+                double pp = hx * A_(i, k) + hy * A_(i, k + 1);
+                if (notlast) {
+                    pp += hz * A_(i, k + 2);
+                    A_(i, k + 2) -= pp * r;
+                }
+                A_(i, k + 1) -= pp * q;
+                A_(i, k) -= pp;
+            }
+        }
+    }
+    return 0;
+#undef A_
+}
+
+/* A right eigenvector y = yr + i yi of the upper Hessenberg H (m x m, leading dimension ldh)
+ * for its eigenvalue theta = tr + i ti by one step of inverse iteration as LAPACK's dlaein does
+ * it (Hessenberg LU of H - theta I with partial pivoting, a zero pivot replaced by eps3, then
+ * U y = eps3 (1, ..., 1), so that y solves (H - theta I) y = P L e), in real arithmetic with
+ * ar, ai (m x m each) as scratch. 0 when |y|_1 >= 0.1 / sqrt(m) (dlaein's acceptance; y is
+ * then scaled to |y|_1 = 1), -1 otherwise (the caller then asks dhsein). */
+static int hess_invit(size_t m,
+                      const double *H,
+                      size_t ldh,
+                      double tr,
+                      double ti,
+                      double eps3,
+                      double *ar,
+                      double *ai,
+                      double *yr,
+                      double *yi)
+{
+    /* row-major: row i of H - theta I at ar[i m] (the elimination and the substitution run
+     * along rows) */
+    for (size_t i = 0; i < m; i++) {
+        size_t j0 = i > 0 ? i - 1 : 0;
+        for (size_t j = j0; j < m; j++) {
+            ar[j + i * m] = H[i + j * ldh];
+            ai[j + i * m] = 0;
+        }
+        ar[i + i * m] -= tr;
+        ai[i + i * m] -= ti;
+    }
+    for (size_t k = 0; k + 1 < m; k++) {
+        double *r0 = ar + k * m, *i0 = ai + k * m, *r1 = r0 + m, *i1 = i0 + m;
+        if (fabs(r1[k]) + fabs(i1[k]) > fabs(r0[k]) + fabs(i0[k]))
+            for (size_t c = k; c < m; c++) { /* swap rows k and k + 1 */
+                double tr0 = r0[c], ti0 = i0[c];
+                r0[c] = r1[c];
+                i0[c] = i1[c];
+                r1[c] = tr0;
+                i1[c] = ti0;
+            }
+        if (r0[k] == 0 && i0[k] == 0)
+            r0[k] = eps3;
+        /* l = A(k + 1, k) / A(k, k), scaled by |re| + |im| so that no square overflows */
+        double sc = fabs(r0[k]) + fabs(i0[k]), ur = r0[k] / sc, ui = i0[k] / sc;
+        double u2 = ur * ur + ui * ui, xr = r1[k] / sc, xi = i1[k] / sc;
+        double lr = (xr * ur + xi * ui) / u2, li = (xi * ur - xr * ui) / u2;
+        for (size_t c = k + 1; c < m; c++) {
+            double vr = r0[c], vi = i0[c];
+            r1[c] -= lr * vr - li * vi;
+            i1[c] -= lr * vi + li * vr;
+        }
+    }
+    if (ar[m * m - 1] == 0 && ai[m * m - 1] == 0)
+        ar[m * m - 1] = eps3;
+    double n1 = 0;
+    for (size_t i = m; i-- > 0;) {
+        const double *ri = ar + i * m, *ii = ai + i * m;
+        double sr = eps3, si = 0;
+        for (size_t c = i + 1; c < m; c++) {
+            sr -= ri[c] * yr[c] - ii[c] * yi[c];
+            si -= ri[c] * yi[c] + ii[c] * yr[c];
+        }
+        double dr = ri[i], di = ii[i], sc = fabs(dr) + fabs(di);
+        dr /= sc;
+        di /= sc;
+        double d2 = (dr * dr + di * di) * sc;
+        yr[i] = (sr * dr + si * di) / d2;
+        yi[i] = (si * dr - sr * di) / d2;
+        n1 += fabs(yr[i]) + fabs(yi[i]);
+    }
+    if (!(n1 >= 0.1 / sqrt((double)m)) || !isfinite(n1))
+        return -1;
+    double r = 1 / n1;
+    for (size_t i = 0; i < m; i++) {
+        yr[i] *= r;
+        yi[i] *= r;
+    }
+    return 0;
+}
+
 /* The first run's shortcut (block size 1, no restart yet): H[0:m, 0:m] is upper Hessenberg,
  * so its eigenvalues come from dhseqr without Schur vectors and only the wanted ones'
  * eigenvectors from dhsein (inverse iteration on H), instead of dgees + dtrsen + dtrevc on the
@@ -583,11 +808,16 @@ static int ritz_hessenberg(core_eigb_ws *ws, size_t nev, size_t ntight, size_t m
     const double *H = ws->H;
     for (size_t j = 0; j < m; j++)
         memcpy(ws->S + j * m, H + j * mb, m * sizeof *ws->S);
-    lapack_int info = LAPACKE_dhseqr_work(LAPACK_COL_MAJOR, 'E', 'N', (lapack_int)m, 1,
-                                          (lapack_int)m, ws->S, (lapack_int)m, ws->wr, ws->wi, NULL,
-                                          1, ws->dwork, (lapack_int)ws->ldwork);
-    if (info != 0)
-        return 0;
+    lapack_int info = 0;
+    if (hqr_eig(m, ws->S, m, ws->wr, ws->wi) != 0) {
+        for (size_t j = 0; j < m; j++)
+            memcpy(ws->S + j * m, H + j * mb, m * sizeof *ws->S);
+        info = LAPACKE_dhseqr_work(LAPACK_COL_MAJOR, 'E', 'N', (lapack_int)m, 1, (lapack_int)m,
+                                   ws->S, (lapack_int)m, ws->wr, ws->wi, NULL, 1, ws->dwork,
+                                   (lapack_int)ws->ldwork);
+        if (info != 0)
+            return 0;
+    }
     mark_largest(m, ws->wr, ws->wi, nev, ws->sel, ws->res);
     double thmax = unselect_infinite(ws, m);
     /* dhsein's selection (one member of a pair stands for both) and column map */
@@ -606,14 +836,39 @@ static int ritz_hessenberg(core_eigb_ws *ws, size_t nev, size_t ntight, size_t m
             nz += hsel[j] ? 1 : 0;
         }
     }
-    double *wr = ws->h; /* dhsein may perturb close eigenvalues: a copy */
-    memcpy(wr, ws->wr, m * sizeof *wr);
-    lapack_int mout = 0;
-    info = LAPACKE_dhsein_work(LAPACK_COL_MAJOR, 'R', 'Q', 'N', hsel, (lapack_int)m, H,
-                               (lapack_int)mb, wr, ws->wi, NULL, 1, ws->Y, (lapack_int)m,
-                               (lapack_int)nz, &mout, ws->dwork, ifl, ifr);
-    if (info != 0 || (size_t)mout != nz)
-        return 0;
+    /* the vectors by hess_invit; by dhsein (which perturbs close eigenvalues to get independent
+     * vectors) when two wanted ones lie within 1e-10 of each other or one is not accepted */
+    double hnorm = 0; /* |H|_1 */
+    for (size_t j = 0; j < m; j++) {
+        double cs = 0;
+        for (size_t i = 0; i < m && i <= j + 1; i++)
+            cs += fabs(H[i + j * mb]);
+        hnorm = cs > hnorm ? cs : hnorm;
+    }
+    int own = 1;
+    for (size_t j = 0; j < m && own; j++)
+        for (size_t q = j + 1; q < m && own && hsel[j]; q++)
+            if (hsel[q] && hypot(ws->wr[j] - ws->wr[q], ws->wi[j] - ws->wi[q]) <=
+                               1e-10 * hypot(ws->wr[j], ws->wi[j]))
+                own = 0;
+    for (size_t j = 0; j < m && own; j++) {
+        if (!hsel[j])
+            continue;
+        double *y = ws->Y + (size_t)col[j] * m, *yim = ws->wi[j] > 0 ? y + m : ws->h;
+        if (hess_invit(m, H, mb, ws->wr[j], ws->wi[j], DBL_EPSILON * hnorm, ws->S, ws->Q, y, yim) !=
+            0)
+            own = 0;
+    }
+    if (!own) {
+        double *wr = ws->h; /* dhsein may perturb close eigenvalues: a copy */
+        memcpy(wr, ws->wr, m * sizeof *wr);
+        lapack_int mout = 0;
+        info = LAPACKE_dhsein_work(LAPACK_COL_MAJOR, 'R', 'Q', 'N', hsel, (lapack_int)m, H,
+                                   (lapack_int)mb, wr, ws->wi, NULL, 1, ws->Y, (lapack_int)m,
+                                   (lapack_int)nz, &mout, ws->dwork, ifl, ifr);
+        if (info != 0 || (size_t)mout != nz)
+            return 0;
+    }
     double th_tight = tight_threshold(ws, m, ntight);
     double beta = fabs(H[m + (m - 1) * mb]);
     for (size_t j = 0; j < m; j++) {
