@@ -80,9 +80,11 @@
 #define API_MAX_MODES 100
 
 /* Design-review analyses (api/analysis/design/design_int.h). ucs: each stiffness is one dense
- * complex generalized eigenproblem of the condensed DOFs (zggev, ~30 n^3 flops: ~3e10 at 1024 DOFs,
- * seconds), so 201 log steps bound a job to minutes; frf: each frequency is one dense complex
- * LU (~3 n^3 flops) and keeps one complex value per output (16 B x 16 outputs). */
+ * complex generalized eigenproblem of the condensed DOFs below 56 DOFs (zggev, ~30 n^3 flops),
+ * beyond that a band Cholesky and a Lanczos basis of at most 8 modes + 64 vectors
+ * (core/ucs_band.c, O(n kd^2 + n m^2): 61 stiffnesses in 3.4 s at 2000 elements, 0.9 s at
+ * 512), so 201 log steps bound a job to a minute; frf: each frequency is one band complex LU
+ * (core/frf.c) and keeps one complex value per output (16 B x 16 outputs). */
 #define API_MAX_UCS_STIFFNESSES 201
 #define API_MAX_FRF_FREQUENCIES 10001
 #define API_MAX_FRF_OUTPUTS     16

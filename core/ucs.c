@@ -11,6 +11,7 @@
 #include "core/condense.h"
 #include "core/fe.h"
 #include "core/mem.h"
+#include "core/ucs_int.h"
 
 /* A root mu = alpha / beta counts as real when |Im mu| <= MU_IMAG_RTOL |mu|: the pencil is
  * Hermitian, so its finite roots are real up to rounding (zggev does not know that). */
@@ -21,16 +22,16 @@
  * the same frequency: gyroscopics do not act on it, any mix of the two is an eigenvector). */
 #define CLUSTER_RTOL 1e-8
 
-struct core_ucs {
-    size_t n_k, n_modes, n_dof, n_nodes;
-    double *k;               /* n_k, N/m */
-    double *crit;            /* n_k x n_modes, rad/s, NaN where none */
-    double *M, *G;           /* n_dof^2, column-major */
-    double *K0;              /* stiffness with every bearing spring 0 */
-    double *Kb;              /* d K / d k: the bearings' unit springs */
-    unsigned char *massless; /* n_dof */
-    size_t n_massless;
-};
+static void free_band(core_ucs *u)
+{
+    core_free(u->Mb);
+    core_free(u->Gb);
+    core_free(u->K0b);
+    core_free(u->Kbb);
+    core_free(u->pos);
+    u->Mb = u->Gb = u->K0b = u->Kbb = NULL;
+    u->pos = NULL;
+}
 
 void core_ucs_destroy(core_ucs *u)
 {
@@ -43,17 +44,15 @@ void core_ucs_destroy(core_ucs *u)
     core_free(u->K0);
     core_free(u->Kb);
     core_free(u->massless);
+    free_band(u);
     core_free(u);
 }
 
 /* unit with bearing springs k (isotropic, no c, no m, no table) and no structural damping. */
-static core_code assemble_with(const core_unit *unit,
-                               core_bearing *brg,
-                               double k,
-                               core_ucs *u,
-                               double *K,
-                               int first,
-                               core_err *err)
+/* unit with bearing springs k (isotropic, no c, no m, no table) and no structural damping,
+ * assembled into the storage the map keeps (first: decides it, M, G and K0; else Kb). */
+static core_code assemble_with(
+    const core_unit *unit, core_bearing *brg, double k, core_ucs *u, int first, core_err *err)
 {
     core_unit v = *unit;
     for (size_t b = 0; b < unit->n_bearings; b++) {
@@ -71,24 +70,64 @@ static core_code assemble_with(const core_unit *unit,
     if (rc != CORE_OK)
         return rc;
     if (first) {
-        u->n_dof = core_model_n_dof(m);
+        size_t n = u->n_dof = core_model_n_dof(m);
         u->n_nodes = core_model_n_nodes(m);
-        size_t nn = u->n_dof * u->n_dof;
-        u->M = core_malloc(nn * sizeof *u->M);
-        u->G = core_malloc(nn * sizeof *u->G);
-        u->K0 = core_malloc(nn * sizeof *u->K0);
-        u->Kb = core_malloc(nn * sizeof *u->Kb);
-        u->massless = core_malloc(u->n_dof);
-        if (!u->M || !u->G || !u->K0 || !u->Kb || !u->massless) {
+        int autos = u->solver == CORE_EIG_AUTO;
+        int band = u->solver == CORE_EIG_BANDED || (autos && n >= CORE_UCS_AUTO_MIN_DOF);
+        int dense = u->solver == CORE_EIG_DENSE || (autos && n <= CORE_UCS_DENSE_MAX_DOF);
+        int ok = 1;
+        if (dense) {
+            u->M = core_malloc(n * n * sizeof *u->M);
+            u->G = core_malloc(n * n * sizeof *u->G);
+            u->K0 = core_malloc(n * n * sizeof *u->K0);
+            u->Kb = core_malloc(n * n * sizeof *u->Kb);
+            u->massless = core_malloc(n);
+            ok = u->M && u->G && u->K0 && u->Kb && u->massless;
+        }
+        if (band) {
+            u->kd = core_model_band_kd(m);
+            size_t nb = (2 * u->kd + 1) * n;
+            u->Mb = core_malloc(nb * sizeof *u->Mb);
+            u->Gb = core_malloc(nb * sizeof *u->Gb);
+            u->K0b = core_malloc(nb * sizeof *u->K0b);
+            u->Kbb = core_malloc(nb * sizeof *u->Kbb);
+            u->pos = core_malloc(n * sizeof *u->pos);
+            ok = ok && u->Mb && u->Gb && u->K0b && u->Kbb && u->pos;
+        }
+        if (!ok) {
             core_model_destroy(m);
             return core_err_set(err, CORE_E_NOMEM, "core_ucs_create", "Out of memory.");
         }
-        K = u->K0;
-        u->n_massless = core_model_massless_dofs(m, u->massless);
+        if (band)
+            core_model_band_order(m, u->pos);
+        if (dense)
+            u->n_massless = core_model_massless_dofs(m, u->massless);
     }
-    rc = core_model_assemble(m, 0.0, first ? u->M : NULL, NULL, first ? u->G : NULL, K, err);
+    if (u->M)
+        rc = core_model_assemble(m, 0.0, first ? u->M : NULL, NULL, first ? u->G : NULL,
+                                 first ? u->K0 : u->Kb, err);
+    if (rc == CORE_OK && u->Mb)
+        rc = core_model_assemble_band(m, 0.0, first ? u->Mb : NULL, NULL, first ? u->Gb : NULL,
+                                      first ? u->K0b : u->Kbb, err);
     core_model_destroy(m);
     return rc;
+}
+
+/* 1 when the band-stored matrix (core/fe.h layout) is symmetric to rounding: the banded map's
+ * Hermitian pencil (core/ucs_band.c) needs it; a tangential pull stiffness is skew. */
+static int band_symmetric(size_t n, size_t kd, const double *a)
+{
+    size_t ld = 2 * kd + 1;
+    double amax = 0, dmax = 0;
+    for (size_t j = 0; j < n; j++)
+        for (size_t d = 1; d <= kd && j + d < n; d++) {
+            double lo = a[kd + d + j * ld], up = a[kd - d + (j + d) * ld]; /* (j+d, j), (j, j+d) */
+            amax = fmax(amax, fmax(fabs(lo), fabs(up)));
+            dmax = fmax(dmax, fabs(lo - up));
+        }
+    for (size_t j = 0; j < n; j++)
+        amax = fmax(amax, fabs(a[kd + j * ld]));
+    return dmax <= 1e-13 * amax;
 }
 
 core_code core_ucs_create(const core_unit *unit,
@@ -97,6 +136,17 @@ core_code core_ucs_create(const core_unit *unit,
                           size_t n_modes,
                           core_ucs **out,
                           core_err *err)
+{
+    return core_ucs_create_solver(unit, k, n_k, n_modes, CORE_EIG_AUTO, out, err);
+}
+
+core_code core_ucs_create_solver(const core_unit *unit,
+                                 const double *k,
+                                 size_t n_k,
+                                 size_t n_modes,
+                                 core_eig_solver solver,
+                                 core_ucs **out,
+                                 core_err *err)
 {
     if (!out || !unit || !k || n_k == 0 || n_modes == 0)
         return core_err_set(err, CORE_E_INVALID, __func__, "Missing unit, stiffnesses or modes.");
@@ -116,6 +166,7 @@ core_code core_ucs_create(const core_unit *unit,
     }
     u->n_k = n_k;
     u->n_modes = n_modes;
+    u->solver = solver;
     u->k = core_malloc(n_k * sizeof *u->k);
     u->crit = core_malloc(n_k * n_modes * sizeof *u->crit);
     if (!u->k || !u->crit) {
@@ -125,15 +176,29 @@ core_code core_ucs_create(const core_unit *unit,
     memcpy(u->k, k, n_k * sizeof *k);
     for (size_t i = 0; i < n_k * n_modes; i++)
         u->crit[i] = NAN;
-    rc = assemble_with(unit, brg, 0.0, u, NULL, 1, err);
-    if (rc == CORE_OK && u->n_dof > 46340)
+    rc = assemble_with(unit, brg, 0.0, u, 1, err);
+    if (rc == CORE_OK && u->M && u->n_dof > 46340)
         rc = core_err_set(err, CORE_E_LIMIT, __func__, "%zu DOFs exceed LAPACK's range.", u->n_dof);
     if (rc == CORE_OK)
-        rc = assemble_with(unit, brg, 1.0, u, u->Kb, 0, err);
+        rc = assemble_with(unit, brg, 1.0, u, 0, err);
     if (rc != CORE_OK)
         goto fail;
-    for (size_t i = 0; i < u->n_dof * u->n_dof; i++)
+    for (size_t i = 0; u->M && i < u->n_dof * u->n_dof; i++)
         u->Kb[i] -= u->K0[i];
+    for (size_t i = 0; u->Mb && i < (2 * u->kd + 1) * u->n_dof; i++)
+        u->Kbb[i] -= u->K0b[i];
+    if (u->Mb && !band_symmetric(u->n_dof, u->kd, u->K0b)) {
+        if (!u->M) {
+            rc = core_err_set(err, CORE_E_INVALID, __func__,
+                              "The banded map needs a symmetric stiffness; the magnetic pull's "
+                              "tangential stiffness (or a cross-coupled support) makes it "
+                              "non-symmetric: the dense map takes at most %d DOFs.",
+                              CORE_UCS_DENSE_MAX_DOF);
+            goto fail;
+        }
+        free_band(u); /* AUTO: the dense map */
+    }
+    u->solver = u->Mb ? CORE_EIG_BANDED : CORE_EIG_DENSE;
     core_free(brg);
     *out = u;
     return CORE_OK;
@@ -246,15 +311,47 @@ static double forward_share(const double complex *const *q, int c, size_t n_node
     return (s + r) / (2.0 * p);
 }
 
-typedef struct root {
-    double mu;
-    size_t col;
-} root;
+typedef core_ucs_root root;
 
 static int root_cmp(const void *a, const void *b)
 {
     double x = ((const root *)a)->mu, y = ((const root *)b)->mu;
     return (x > y) - (x < y);
+}
+
+size_t core_ucs_pick(core_ucs *u,
+                     size_t i,
+                     const core_ucs_root *roots,
+                     size_t nr,
+                     double complex *qb,
+                     core_ucs_shape_fn shape,
+                     void *ctx,
+                     size_t *found_out)
+{
+    size_t n = u->n_dof, found = 0, j = 0;
+    while (j < nr && found < u->n_modes) {
+        size_t c = 1;
+        while (j + c < nr && c < 2 && roots[j + c].mu - roots[j].mu <= CLUSTER_RTOL * roots[j].mu)
+            c++;
+        const double complex *q[2] = {qb, qb + n};
+        for (size_t r = 0; r < c; r++)
+            shape(ctx, roots[j + r].col, qb + r * n);
+        double second;
+        double first = forward_share(q, (int)c, u->n_nodes, &second);
+        int n_fwd = (first > 0.5) + (c == 2 && second > 0.5);
+        for (int r = 0; r < n_fwd && found < u->n_modes; r++)
+            u->crit[i * u->n_modes + found++] = sqrt(roots[j + (size_t)r].mu);
+        j += c;
+    }
+    *found_out = found;
+    return j;
+}
+
+/* core_ucs_shape_fn of the dense path: column col of the condensed eigenvectors, expanded. */
+static void dense_shape(void *ctx, size_t col, double complex *q)
+{
+    const ws *w = ctx;
+    expand(w, w->V + col * w->nm, q);
 }
 
 static core_code solve_one(core_ucs *u, size_t i, ws *w, root *roots, core_err *err)
@@ -298,22 +395,23 @@ static core_code solve_one(core_ucs *u, size_t i, ws *w, root *roots, core_err *
             roots[nr++] = (root){creal(mu), j};
     }
     qsort(roots, nr, sizeof *roots, root_cmp);
-    size_t found = 0;
-    for (size_t j = 0; j < nr && found < u->n_modes;) {
-        size_t c = 1;
-        while (j + c < nr && c < 2 && roots[j + c].mu - roots[j].mu <= CLUSTER_RTOL * roots[j].mu)
-            c++;
-        const double complex *q[2] = {w->q, w->q + n};
-        for (size_t r = 0; r < c; r++)
-            expand(w, w->V + roots[j + r].col * nm, w->q + r * n);
-        double second;
-        double first = forward_share(q, (int)c, u->n_nodes, &second);
-        int n_fwd = (first > 0.5) + (c == 2 && second > 0.5);
-        for (int r = 0; r < n_fwd && found < u->n_modes; r++)
-            u->crit[i * u->n_modes + found++] = sqrt(roots[j + (size_t)r].mu);
-        j += c;
-    }
+    size_t found;
+    core_ucs_pick(u, i, roots, nr, w->q, dense_shape, w, &found);
     return CORE_OK;
+}
+
+core_code core_ucs_dense_one(core_ucs *u, size_t i, core_err *err)
+{
+    ws w;
+    core_code rc = ws_init(u, &w, err);
+    root *roots = core_malloc((w.nm ? w.nm : 1) * sizeof *roots);
+    if (rc == CORE_OK && !roots)
+        rc = core_err_set(err, CORE_E_NOMEM, __func__, "Out of memory.");
+    if (rc == CORE_OK)
+        rc = solve_one(u, i, &w, roots, err);
+    core_free(roots);
+    ws_free(&w);
+    return rc;
 }
 
 core_code core_ucs_run_range(
@@ -324,6 +422,8 @@ core_code core_ucs_run_range(
                             i0, i1);
     if (i0 == i1)
         return CORE_OK;
+    if (u->solver == CORE_EIG_BANDED)
+        return core_ucs_band_run(u, i0, i1, progress, ctx, err);
     ws w;
     core_code rc = ws_init(u, &w, err);
     root *roots = core_malloc((w.nm ? w.nm : 1) * sizeof *roots);
@@ -357,4 +457,9 @@ double core_ucs_stiffness(const core_ucs *u, size_t i)
 double core_ucs_critical(const core_ucs *u, size_t i, size_t mode)
 {
     return i < u->n_k && mode < u->n_modes ? u->crit[i * u->n_modes + mode] : NAN;
+}
+
+core_eig_solver core_ucs_solver(const core_ucs *u)
+{
+    return u->solver;
 }

@@ -17,6 +17,7 @@
 
 #include <stddef.h>
 
+#include "core/eig.h"
 #include "core/err.h"
 #include "core/progress.h"
 #include "core/unit.h"
@@ -33,7 +34,38 @@ core_code core_ucs_create(const core_unit *unit,
                           size_t n_modes,
                           core_ucs **out,
                           core_err *err);
+/* The same with a chosen path (issue 12): DENSE as above; BANDED keeps M, G and K(k) in band
+ * storage (core/fe.h, O(n_dof kd) memory) and finds the lowest roots mu of each pencil by
+ * block Lanczos on L^-1 (M - iG) L^-T, K(k) = L L^T by band Cholesky (dpbtrf): with K(k)
+ * symmetric positive definite that operator is Hermitian and its largest positive eigenvalues
+ * are 1/mu of the lowest positive roots (massless DOFs give 0: no condensation needed). Blocks
+ * of 2 find double roots (forward and backward modes gyroscopics do not split); every reported
+ * root's Ritz residual is below CORE_UCS_BAND_RTOL, and the roots are taken in order up to one
+ * beyond the last used, all converged (core/ucs_band.c). Both paths give the same criticals to
+ * rounding (tests/core/test_ucs_band.c). BANDED refuses a non-symmetric K (a tangential pull
+ * stiffness: CORE_E_INVALID) and a K(k) that is not positive definite (a linear pull outweighing
+ * the springs: CORE_E_SINGULAR naming k at run). AUTO: DENSE below CORE_UCS_AUTO_MIN_DOF DOFs;
+ * from there BANDED, which up to CORE_UCS_DENSE_MAX_DOF keeps dense storage too and solves on
+ * it where BANDED refuses (the whole map for a non-symmetric K, one stiffness for an indefinite
+ * K(k)); beyond that BANDED alone. */
+core_code core_ucs_create_solver(const core_unit *unit,
+                                 const double *k,
+                                 size_t n_k,
+                                 size_t n_modes,
+                                 core_eig_solver solver,
+                                 core_ucs **out,
+                                 core_err *err);
+/* As core/static.h's and core/eig.h's dense fallback: 1024 DOFs (~130 MiB of dense pencils). */
+#define CORE_UCS_DENSE_MAX_DOF CORE_EIG_FALLBACK_MAX_DOF
+/* From this many DOFs on AUTO is BANDED. Measured (make bench's machine, 45 MW example, 61
+ * stiffnesses, 4 modes): 52 DOFs dense 0.039 s / banded 0.047 s, 84 DOFs 0.24 / 0.059 s, 148
+ * DOFs 2.1 / 0.12 s, 276 DOFs 16 / 0.19 s: the crossing lies near core/eig.h's. */
+#define CORE_UCS_AUTO_MIN_DOF CORE_EIG_AUTO_MIN_DOF
+/* Ritz residual |C y - theta y| of a reported root relative to the largest |theta| (above). */
+#define CORE_UCS_BAND_RTOL 1e-12
 void core_ucs_destroy(core_ucs *ucs); /* NULL is fine */
+/* DENSE or BANDED: the path the map runs. */
+core_eig_solver core_ucs_solver(const core_ucs *ucs);
 
 /* Solve stiffness indices [i0, i1). CORE_E_SINGULAR when the condensation fails (a massless
  * part held by nothing), CORE_E_NOCONV (zggev), CORE_E_CANCELLED, CORE_E_NOMEM. */

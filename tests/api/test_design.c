@@ -179,8 +179,7 @@ T_TEST(design_frf_job_closed_form)
  * the disk unit with 300 elements (301 nodes) still gives the closed form (cubic elements on
  * a massless shaft are exact however fine) to the conditioning: 5.3 mm elements are
  * 12EI/L^3 ~ 2e16 N/m stiff against 2e8 N/m bearings, so rounding reaches ~1e-7 (at 1200
- * elements ~1e-4, growing as the element stiffness, as a dense solve would); ucs, dense,
- * refuses the same mesh naming its cap. */
+ * elements ~1e-4, growing as the element stiffness, as a dense solve would). */
 T_TEST(design_frf_large_mesh)
 {
     char *u = malloc(sizeof unit_json + 8), *at;
@@ -217,9 +216,8 @@ T_TEST(design_frf_large_mesh)
                       " \"steps\": 3}}";
     api_job *job = NULL;
     api_report rep;
-    T_CHECK_EQ(api_job_create(u, strlen(u), ucs, strlen(ucs), &job, &rep, NULL), CORE_E_LIMIT);
-    T_CHECK(rep.n > 0 && strstr(rep.errors[0].detail, "API_MAX_DENSE_NODES") &&
-            strstr(rep.errors[0].detail, "the rest takes 2112 (API_MAX_NODES)"));
+    /* ucs takes the mesh too, on band storage (core/ucs_band.c) */
+    T_CHECK_EQ(api_job_create(u, strlen(u), ucs, strlen(ucs), &job, &rep, NULL), CORE_OK);
     api_job_destroy(job);
     free(u);
 }
