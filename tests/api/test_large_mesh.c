@@ -391,3 +391,44 @@ T_TEST(large_mesh_calibration_rows)
     for (int i = 0; i < 3; i++)
         free(rec[i]);
 }
+
+/* design_report runs modal, campbell, ucs, unbalance_response and static as ordinary jobs, each
+ * on band storage for a large mesh: the 45 MW unit with 264 shaft elements (beyond
+ * API_MAX_DENSE_NODES; 2000 elements take 11 s in a release build) gives every section of the
+ * 8-element unit's report, none failed, and the same verdict. */
+T_TEST(large_mesh_design_report)
+{
+    size_t len = 0;
+    char *text = t_read_file("examples/kaplan_45mw.json", &len);
+    cJSON *doc = text ? cJSON_Parse(text) : NULL;
+    const cJSON *sec;
+    cJSON_ArrayForEach(sec, cJSON_GetObjectItem(cJSON_GetObjectItem(doc, "shaft"), "sections"))
+    {
+        cJSON *el = cJSON_GetObjectItem(sec, "elements");
+        cJSON_SetNumberValue(el, el->valuedouble * 33);
+    }
+    char *big = doc ? cJSON_PrintUnformatted(doc) : NULL;
+    cJSON_Delete(doc);
+    const char *req = "{\"type\": \"design_report\"}";
+    char *ra = text ? t_job_run(text, req, 1, 0, NULL) : NULL;
+    char *rb = big ? t_job_run(big, req, 1, 0, NULL) : NULL;
+    cJSON *da = ra ? cJSON_Parse(ra) : NULL, *db = rb ? cJSON_Parse(rb) : NULL;
+    const char *ha = cJSON_GetStringValue(cJSON_GetObjectItem(da, "html"));
+    const char *hb = cJSON_GetStringValue(cJSON_GetObjectItem(db, "html"));
+    T_CHECK(ha && hb);
+    static const char *const heads[] = {
+        "<h2>Natural frequencies at 125 rpm</h2>", "<h2>Campbell diagram and critical speeds</h2>",
+        "<h2>Undamped critical speed map</h2>",    "<h2>Unbalance response and bearing loads</h2>",
+        "<h2>Stationary point at 125 rpm</h2>",    "Verdict: <strong class=\"pass\">"};
+    for (size_t i = 0; ha && hb && i < sizeof heads / sizeof heads[0]; i++) {
+        T_CHECK(strstr(ha, heads[i]) != NULL);
+        T_CHECK(strstr(hb, heads[i]) != NULL);
+    }
+    T_CHECK(hb && !strstr(hb, "analysis failed"));
+    cJSON_Delete(da);
+    cJSON_Delete(db);
+    api_free(ra);
+    api_free(rb);
+    cJSON_free(big);
+    free(text);
+}
