@@ -15,7 +15,12 @@
 
 /* Finite-element nodes of one model (shaft elements + 1, plus one per component position
  * that falls between element ends, plus generator and turbine). What is linear in the mesh
- * may use them all (issue 12): modal and campbell on the banded eigen-solver keep M, C, G, K
+ * may use them all (issue 12; every row with API_AN_BANDED, api/analysis.c; the measurement
+ * analyses and pull_separation never touch the model's matrices; bearing_coefficients,
+ * model_comparison and calibrate solve stationary points and 1x responses on the band; ucs
+ * by band Cholesky and Lanczos, core/ucs_band.c: ~n (8 modes + 64) complex basis, 13 MiB at
+ * 8448 DOFs and 4 modes; design_report runs those): modal and campbell on the banded
+ * eigen-solver keep M, C, G, K
  * in band storage, (2 kd + 1) n_dof doubles each (kd <= 9 + 2 per extra support on a node):
  * ~2.5 MiB per matrix at 8448 DOFs, the Krylov basis ~2 x 16900 x 90 doubles = 24 MiB; the
  * unbalance response solves its band system by zgbtrf (O(n kd) memory, core/unbalance.c), and
@@ -29,18 +34,22 @@
  * n_dof x n_master doubles, 1.6 MiB for 24 masters at 8448 DOFs. */
 #define API_MAX_NODES 2112
 
-/* Nodes of a model for every analysis with dense n_dof x n_dof storage (transient and
- * bifurcation on the full model, sweeps, measurement analyses, modal and campbell with
- * "solver": "dense"): n_dof = 4 * nodes = 1024; one dense real n_dof^2 matrix is
- * 8 MiB, the first-order pencil (2 n_dof)^2 is 32 MiB per matrix, and dggev with A, B, VR and
- * work needs ~4 of them: ~130 MiB per job. The cost is cubic in the mesh (O(n^3) eigen- and
- * linear solves), so the cap stays (api/job.c refuses larger meshes with 422 at
- * /shaft/sections naming it). core's AUTO fallback to dense (CORE_EIG_FALLBACK_MAX_DOF) is the
- * same size. The full-model transient integrates every DOF explicitly: its right-hand side is
- * dense (n_dof^2 per evaluation) and its stable step falls with the highest mode, ~ the
- * element length squared, so its cost is super-linear too; the reduction and the reduced
- * transient and bifurcation keep only the n_master system and take API_MAX_NODES (band
- * storage beyond core/reduce.h's CORE_REDUCE_DENSE_MAX_DOF). */
+/* Nodes of a model for the requests that keep dense n_dof x n_dof storage because their cost
+ * is inherently super-linear in the mesh (issue 12, docs/eigen_banded.md "Which analysis
+ * takes which mesh"): n_dof = 4 * nodes = 1024; one dense real n_dof^2 matrix is 8 MiB, the
+ * first-order pencil (2 n_dof)^2 is 32 MiB per matrix, and dggev with A, B, VR and work needs
+ * ~4 of them: ~130 MiB per job. api/job.c refuses larger meshes with 422 at /shaft/sections
+ * naming this cap and the row's api_analysis_row.large_mesh alternative. Which and why:
+ *  - modal and campbell with "solver": "dense": every root of the state matrix, O(n^3)
+ *    (dgeev/dggev); "auto" or "banded" find the lowest modes on band storage;
+ *  - transient and bifurcation with "model": "full": explicit integration of every DOF with a
+ *    dense right-hand side (n_dof^2 per evaluation) and a stable step that falls with the
+ *    highest mode, ~ the element length squared; "model": "reduced" keeps only the n_master
+ *    system (band storage beyond core/reduce.h's CORE_REDUCE_DENSE_MAX_DOF);
+ *  - sweep: each point's stability (max_real, "stable") needs every root of the state matrix,
+ *    not the lowest few, at every grid point; modal, campbell or static at the points of
+ *    interest take the mesh.
+ * core's AUTO fallback to dense (CORE_EIG_FALLBACK_MAX_DOF) is the same size. */
 #define API_MAX_DENSE_NODES 256
 
 /* A Campbell sweep keeps every speed's modes with shapes: speeds x (modes + 4) x n_dof

@@ -1117,6 +1117,15 @@ components:
         to: { type: number }
         steps: { type: integer, minimum: 2, maximum: 1001, description: "speed points, both ends included" }
     AnalysisRequest:
+      description: |
+        Mesh size: every analysis takes meshes up to API_MAX_NODES (2112 nodes, 2000+ shaft
+        elements) on band storage, except where the cost is inherently super-linear, which keep
+        API_MAX_DENSE_NODES (256 nodes): transient and bifurcation with "model": "full" (explicit
+        integration of every DOF, dense right-hand side, a step falling with the element
+        length: use "model": "reduced"), modal and campbell with "solver": "dense" (every root:
+        use auto or banded) and sweep (each point's stability needs every root of the state
+        matrix: run modal, campbell or static at the points of interest). A larger mesh is
+        refused with 422 at /shaft/sections naming the limit and what to use instead.
       oneOf:
         - { $ref: "#/components/schemas/ModalRequest" }
         - { $ref: "#/components/schemas/CampbellRequest" }
@@ -1199,7 +1208,10 @@ components:
         undamped critical speed map: every bearing replaced by an isotropic spring k (no
         damping, cross-coupling or added mass; supports, shaft, linear magnetic pull kept; a
         nonlinear pull left out), gyroscopics on; the synchronous forward critical speeds of
-        the lowest `modes` at each k. Plot `ucs`.
+        the lowest `modes` at each k. Below 56 DOFs every root of the condensed pencil (zggev);
+        beyond, the lowest roots by band Cholesky and block Lanczos (linear in the mesh, up to
+        API_MAX_NODES); beyond 1024 DOFs a pull with a tangential stiffness, or one that
+        outweighs the springs at some k, fails the job naming why. Plot `ucs`.
       required: [type, stiffness]
       additionalProperties: false
       properties:

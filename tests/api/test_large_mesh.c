@@ -432,3 +432,40 @@ T_TEST(large_mesh_design_report)
     cJSON_free(big);
     free(text);
 }
+
+/* What keeps API_MAX_DENSE_NODES (api/limits.h says why): the full-model transient and
+ * bifurcation, modal and campbell with "solver": "dense", and sweep. The 422 is at
+ * /shaft/sections, names the limit, says what to use instead and which rows keep the cap (from
+ * the table's flags), and fits a problem document's 256-byte message (api/problem.c) whole. */
+T_TEST(large_mesh_capped_rows_say_what_to_use)
+{
+    static const char *const cases[][2] = {
+        {"{\"type\":\"transient\",\"speed_rpm\":430,\"model\":\"full\"}", "\"model\": \"reduced\""},
+        {"{\"type\":\"bifurcation\",\"speed_rpm\":{\"from\":100,\"to\":200,\"steps\":3},"
+         "\"model\":\"full\"}",
+         "\"model\": \"reduced\""},
+        {"{\"type\":\"modal\",\"speed_rpm\":100,\"solver\":\"dense\"}", "\"solver\": \"auto\""},
+        {"{\"type\":\"campbell\",\"speed_rpm\":{\"from\":0,\"to\":100,\"steps\":3},"
+         "\"solver\":\"dense\"}",
+         "\"solver\": \"auto\""},
+        {"{\"type\":\"sweep\",\"parameters\":[{\"pointer\":\"/generator/rim_offset\",\"from\":0,"
+         "\"to\":0.5,\"steps\":2}],\"analysis\":{\"type\":\"modal\",\"speed_rpm\":125}}",
+         "modal or static at the points of interest"},
+    };
+    char *u = lm_unit(2000);
+    for (size_t i = 0; u && i < sizeof cases / sizeof cases[0]; i++) {
+        api_job *job = NULL;
+        api_report rep;
+        const char *q = cases[i][0];
+        T_CHECK_EQ(api_job_create(u, strlen(u), q, strlen(q), &job, &rep, NULL), CORE_E_LIMIT);
+        T_CHECK(job == NULL);
+        const char *d = rep.n ? rep.errors[0].detail : "";
+        T_CHECK_STR(rep.n ? rep.errors[0].where : "", "/shaft/sections");
+        T_CHECK(strstr(d, "at most 256 (API_MAX_DENSE_NODES)") && strstr(d, cases[i][1]));
+        T_CHECK(strstr(d, "only modal, campbell, transient, bifurcation, sweep keep that cap, the "
+                          "rest takes 2112 (API_MAX_NODES)") != NULL);
+        T_CHECK(strlen(d) < 256);
+        api_job_destroy(job);
+    }
+    free(u);
+}
