@@ -34,6 +34,10 @@ int bench_csv(void);
  * banded against dense eigen-solver, ms per speed and growth (issue 12). */
 int bench_eig(void);
 
+/* bench/bench_mesh.c: ucs and calibrate of refined examples at 125, 500 and 2000 elements on
+ * band storage, seconds and growth (issue 12). */
+int bench_mesh(void);
+
 /* bench/bench_queue.c: one tiny modal job's own compute (create + 1 chunk + finish), which
  * bench/bench_queue.py subtracts from a worker's time per queued job (issue 14). */
 int bench_queue(void);

@@ -9,7 +9,7 @@
  *
  * Prints figures and ratios only; the exit status reports errors, never timing.
  * $BENCH_ONLY=part,part (campbell, bifurcation, bearing, sweep, measure, csv, design, eig,
- * queue) runs just those.
+ * mesh, queue) runs just those.
  *   usage: run [UNIT.json] [repetitions]      (run with OPENBLAS_NUM_THREADS=1) */
 #include <lapacke.h>
 #include <math.h>
@@ -329,7 +329,7 @@ static double bare_cross_check(const bare *b, const core_campbell *cb)
 /* ---- main ---------------------------------------------------------------------------- */
 
 /* $BENCH_ONLY (comma-separated part names: campbell, bifurcation, bearing, sweep, measure, csv,
- * design, eig, queue)
+ * design, eig, mesh, queue)
  * restricts the run to those parts; unset or empty runs them all. */
 static int wanted(const char *part)
 {
@@ -468,6 +468,8 @@ parts:
         status |= bench_design();
     if (wanted("eig"))
         status |= bench_eig();
+    if (wanted("mesh"))
+        status |= bench_mesh();
     if (wanted("queue"))
         status |= bench_queue();
 done:

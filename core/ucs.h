@@ -58,8 +58,8 @@ core_code core_ucs_create_solver(const core_unit *unit,
 /* As core/static.h's and core/eig.h's dense fallback: 1024 DOFs (~130 MiB of dense pencils). */
 #define CORE_UCS_DENSE_MAX_DOF CORE_EIG_FALLBACK_MAX_DOF
 /* From this many DOFs on AUTO is BANDED. Measured (make bench's machine, 45 MW example, 61
- * stiffnesses, 4 modes): 52 DOFs dense 0.039 s / banded 0.047 s, 84 DOFs 0.24 / 0.059 s, 148
- * DOFs 2.1 / 0.12 s, 276 DOFs 16 / 0.19 s: the crossing lies near core/eig.h's. */
+ * stiffnesses, 4 modes): 36 DOFs dense 0.039 s / banded 0.047 s, 68 DOFs 0.24 / 0.059 s, 132
+ * DOFs 2.1 / 0.12 s, 260 DOFs 16 / 0.19 s: the crossing lies near core/eig.h's. */
 #define CORE_UCS_AUTO_MIN_DOF CORE_EIG_AUTO_MIN_DOF
 /* Ritz residual |C y - theta y| of a reported root relative to the largest |theta| (above). */
 #define CORE_UCS_BAND_RTOL 1e-12
