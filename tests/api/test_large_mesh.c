@@ -391,3 +391,81 @@ T_TEST(large_mesh_calibration_rows)
     for (int i = 0; i < 3; i++)
         free(rec[i]);
 }
+
+/* design_report runs modal, campbell, ucs, unbalance_response and static as ordinary jobs, each
+ * on band storage for a large mesh: the 45 MW unit with 264 shaft elements (beyond
+ * API_MAX_DENSE_NODES; 2000 elements take 11 s in a release build) gives every section of the
+ * 8-element unit's report, none failed, and the same verdict. */
+T_TEST(large_mesh_design_report)
+{
+    size_t len = 0;
+    char *text = t_read_file("examples/kaplan_45mw.json", &len);
+    cJSON *doc = text ? cJSON_Parse(text) : NULL;
+    const cJSON *sec;
+    cJSON_ArrayForEach(sec, cJSON_GetObjectItem(cJSON_GetObjectItem(doc, "shaft"), "sections"))
+    {
+        cJSON *el = cJSON_GetObjectItem(sec, "elements");
+        cJSON_SetNumberValue(el, el->valuedouble * 33);
+    }
+    char *big = doc ? cJSON_PrintUnformatted(doc) : NULL;
+    cJSON_Delete(doc);
+    const char *req = "{\"type\": \"design_report\"}";
+    char *ra = text ? t_job_run(text, req, 1, 0, NULL) : NULL;
+    char *rb = big ? t_job_run(big, req, 1, 0, NULL) : NULL;
+    cJSON *da = ra ? cJSON_Parse(ra) : NULL, *db = rb ? cJSON_Parse(rb) : NULL;
+    const char *ha = cJSON_GetStringValue(cJSON_GetObjectItem(da, "html"));
+    const char *hb = cJSON_GetStringValue(cJSON_GetObjectItem(db, "html"));
+    T_CHECK(ha && hb);
+    static const char *const heads[] = {
+        "<h2>Natural frequencies at 125 rpm</h2>", "<h2>Campbell diagram and critical speeds</h2>",
+        "<h2>Undamped critical speed map</h2>",    "<h2>Unbalance response and bearing loads</h2>",
+        "<h2>Stationary point at 125 rpm</h2>",    "Verdict: <strong class=\"pass\">"};
+    for (size_t i = 0; ha && hb && i < sizeof heads / sizeof heads[0]; i++) {
+        T_CHECK(strstr(ha, heads[i]) != NULL);
+        T_CHECK(strstr(hb, heads[i]) != NULL);
+    }
+    T_CHECK(hb && !strstr(hb, "analysis failed"));
+    cJSON_Delete(da);
+    cJSON_Delete(db);
+    api_free(ra);
+    api_free(rb);
+    cJSON_free(big);
+    free(text);
+}
+
+/* What keeps API_MAX_DENSE_NODES (api/limits.h says why): the full-model transient and
+ * bifurcation, modal and campbell with "solver": "dense", and sweep. The 422 is at
+ * /shaft/sections, names the limit, says what to use instead and which rows keep the cap (from
+ * the table's flags), and fits a problem document's 256-byte message (api/problem.c) whole. */
+T_TEST(large_mesh_capped_rows_say_what_to_use)
+{
+    static const char *const cases[][2] = {
+        {"{\"type\":\"transient\",\"speed_rpm\":430,\"model\":\"full\"}", "\"model\": \"reduced\""},
+        {"{\"type\":\"bifurcation\",\"speed_rpm\":{\"from\":100,\"to\":200,\"steps\":3},"
+         "\"model\":\"full\"}",
+         "\"model\": \"reduced\""},
+        {"{\"type\":\"modal\",\"speed_rpm\":100,\"solver\":\"dense\"}", "\"solver\": \"auto\""},
+        {"{\"type\":\"campbell\",\"speed_rpm\":{\"from\":0,\"to\":100,\"steps\":3},"
+         "\"solver\":\"dense\"}",
+         "\"solver\": \"auto\""},
+        {"{\"type\":\"sweep\",\"parameters\":[{\"pointer\":\"/generator/rim_offset\",\"from\":0,"
+         "\"to\":0.5,\"steps\":2}],\"analysis\":{\"type\":\"modal\",\"speed_rpm\":125}}",
+         "modal or static at the points of interest"},
+    };
+    char *u = lm_unit(2000);
+    for (size_t i = 0; u && i < sizeof cases / sizeof cases[0]; i++) {
+        api_job *job = NULL;
+        api_report rep;
+        const char *q = cases[i][0];
+        T_CHECK_EQ(api_job_create(u, strlen(u), q, strlen(q), &job, &rep, NULL), CORE_E_LIMIT);
+        T_CHECK(job == NULL);
+        const char *d = rep.n ? rep.errors[0].detail : "";
+        T_CHECK_STR(rep.n ? rep.errors[0].where : "", "/shaft/sections");
+        T_CHECK(strstr(d, "at most 256 (API_MAX_DENSE_NODES)") && strstr(d, cases[i][1]));
+        T_CHECK(strstr(d, "only modal, campbell, transient, bifurcation, sweep keep that cap, the "
+                          "rest takes 2112 (API_MAX_NODES)") != NULL);
+        T_CHECK(strlen(d) < 256);
+        api_job_destroy(job);
+    }
+    free(u);
+}
