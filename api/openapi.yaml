@@ -79,7 +79,9 @@ paths:
       summary: Prometheus text exposition
       description: |
         hydrorotor_http_requests_total{route,status} (counter), hydrorotor_jobs{state} (gauge),
-        hydrorotor_queue_depth (gauge), hydrorotor_job_run_seconds_sum / _count (summary).
+        hydrorotor_queue_depth (gauge), hydrorotor_job_run_seconds_sum / _count (summary);
+        the chunk tasks of the PostgreSQL queue: hydrorotor_chunks{state} (gauge: queued,
+        running), hydrorotor_chunks_done_total, hydrorotor_chunk_leases_expired_total (counters).
         Needs a viewer token once tokens exist, unless the server runs with --metrics-open.
       responses:
         "200":
