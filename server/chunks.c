@@ -496,7 +496,8 @@ core_code srv_chunks_run_job(srv_chunks *c,
     entry *e = entry_new(id, n_chunks);
     load_ctx l = {job, n_chunks, db, id, calloc(n_chunks, 1), calloc(n_chunks, 1), 0};
     core_code rc = CORE_OK;
-    int held = 0, db_fails = 0;
+    int held = 0;
+    double down_since = 0;
     size_t ran_here = 0;
     if (!e || !l.have || !l.refused) {
         entry_free(c, e);
@@ -532,26 +533,34 @@ core_code srv_chunks_run_job(srv_chunks *c,
         next_look = now + SRV_PROGRESS_MS;
         srv_chunk_status st;
         if (srv_store_chunks_status(db, id, &st, &ce) != CORE_OK) {
-            /* the database away for a moment: look again; for good: the job's lease runs
-             * out and another worker takes it over when it is back */
-            if (++db_fails >= SRV_DB_TRIES) {
-                *err = ce;
-                rc = ce.code;
+            /* the database away: look again for as long as the job's lease can last (then
+             * it is another worker's once the database is back: this run ends as a lost
+             * lease, never as a failure of the job) */
+            if (down_since == 0)
+                down_since = srv_log_mono_ms();
+            if (srv_log_mono_ms() - down_since > 1e3 * c->ctx->cfg.lease_s) {
+                rc = core_err_set(err, SRV_E_NOT_FOUND, "",
+                                  "job %lld: the database was away longer than its lease",
+                                  (long long)id);
                 break;
             }
-            nap_ms(SRV_DB_BACKOFF_MS << db_fails);
+            nap_ms((long)SRV_CHUNK_POLL_MS * 10);
             continue;
         }
-        db_fails = 0;
+        down_since = 0;
         if (st.failed > 0) {
             *err = st.failure;
             rc = err->code != CORE_OK ? err->code : CORE_E_INTERNAL;
             break;
         }
-        if (st.n != (int64_t)n_chunks) { /* the job ended elsewhere and took its rows */
-            rc =
-                core_err_set(err, SRV_E_NOT_FOUND, "", "job %lld's chunks are gone", (long long)id);
-            break;
+        if (st.n != (int64_t)n_chunks) {
+            /* rows gone: the job ended elsewhere (then it is not held here), or they were
+             * lost with the database: made again while the job is still this process's */
+            if ((rc = srv_store_chunks_open(db, id, (int64_t)n_chunks, &held, err)) == CORE_OK &&
+                !held)
+                rc = core_err_set(err, SRV_E_NOT_FOUND, "", "job %lld's chunks are gone",
+                                  (long long)id);
+            continue;
         }
         if (st.done == st.n) {
             if ((rc = load_all(c, e, &l, err)) != CORE_OK || l.requeued == 0)

@@ -224,16 +224,23 @@ static long submit(unsigned port, long unit, const char *req, int *status)
     return post_id(port, path, req, 202, status);
 }
 
-/* GET path's body when 200 (caller frees), else NULL. */
+/* GET path's body when 200 (caller frees), else NULL. A 503 is asked again a few times:
+ * after a database restart each HTTP thread's connection fails once before it reconnects. */
 static char *get_body(unsigned port, const char *path)
 {
-    tc_resp r;
     char *b = NULL;
-    if (tc_get(port, path, &r) == 0 && r.status == 200) {
-        b = r.body;
-        r.body = NULL;
+    for (int tries = 0; tries < 20 && !b; tries++) {
+        tc_resp r;
+        int got = tc_get(port, path, &r) == 0 ? r.status : 0;
+        if (got == 200) {
+            b = r.body;
+            r.body = NULL;
+        }
+        tc_resp_fini(&r);
+        if (got != 503)
+            break;
+        nap_ms(100);
     }
-    tc_resp_fini(&r);
     return b;
 }
 
@@ -746,6 +753,35 @@ T_TEST(srv_pg_chunks_refused_result_rerun)
     long runs = sql_long(&f.pg, "SELECT chunk_runs FROM jobs WHERE id = %ld", jid);
     printf("job %ld: %ld chunk runs for %d chunks\n", jid, runs, N_TASKS);
     T_CHECK(runs > N_TASKS && runs <= 2 * N_TASKS);
+    fleet_down(&f, 1);
+}
+
+/* (g) the database restarted while a chunked job runs: the holder waits (up to its lease),
+ * a chunk whose result could not be written runs again after its lease, and the job ends
+ * with the CLI's bytes. */
+T_TEST(srv_pg_chunks_database_restart)
+{
+    fleet f;
+    if (fleet_skip("srv_pg_chunks_database_restart"))
+        return;
+    if (fleet_up(&f, 1, 2, "10") != 0) { /* 10 s: longer than the outage */
+        T_CHECK(0);
+        fleet_down(&f, 0);
+        return;
+    }
+    unsigned port = f.front[0].port;
+    long unit = post_id(port, "/api/v1/units", f.unit, 201, NULL);
+    long jid = submit(port, unit, campbell_1000, NULL);
+    T_CHECK(jid > 0);
+    T_CHECK(wait_worker(&f, 600,
+                        "SELECT claimed_by FROM job_chunks WHERE job_id = %ld AND state = 'done' "
+                        "LIMIT 1 OFFSET 19",
+                        jid) >= 0);
+    T_CHECK_EQ(pgc_stop(&f.pg, "fast"), 0);
+    nap_ms(1500);
+    T_CHECK_EQ(pgc_resume(&f.pg), 0);
+    check_succeeded(&f, port, jid, campbell_1000, 1000);
+    T_CHECK_EQ(sql_long(&f.pg, "SELECT attempts FROM jobs WHERE id = %ld", jid), 1);
     fleet_down(&f, 1);
 }
 
