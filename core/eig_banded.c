@@ -18,12 +18,12 @@
  * whole iteration runs in real arithmetic: the restart keeps a real Schur form (dgees,
  * dtrsen), the Ritz pairs come from dtrevc. The first run without a restart, where the
  * projection is upper Hessenberg, takes a shortcut: its eigenvalues by a written-out hqr,
- * the wanted vectors by inverse iteration (ritz_hessenberg). ARPACK-NG (the library scipy and ROSS
- * use) is not used: its Fortran SAVE variables make dnaupd/znaupd non-reentrant
+ * the wanted vectors by inverse iteration (ritz_hessenberg). ARPACK-NG (the library scipy
+ * and ROSS use) is not used: its Fortran SAVE variables make dnaupd/znaupd non-reentrant
  * (opencollab/arpack-ng issue 162; scipy wraps it in a process-wide lock, scipy PR 5848),
  * while core runs Campbell ranges concurrently and may hold no global lock (STYLE T1); with
  * the same operator it takes ~2.6x the CPU time per speed (98 operator applications instead
- * of 52, bench/bench_eig.c). The small dense kernels are LAPACK's, the large ones BLAS
+ * of 52, bench/bench_eig.c). The other small dense kernels are LAPACK's, the large ones BLAS
  * dgemv/dgemm.
  *
  * Completeness: the converged roots are the ones nearest sigma; the count of roots inside the
