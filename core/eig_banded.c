@@ -585,7 +585,7 @@ static double unselect_infinite(core_eigb_ws *ws, size_t p)
  * stored at the row where it deflated, a complex pair as (wr, +wi), (wr, -wi) in two
  * consecutive places, as dhseqr stores them (dhsein relies on it). 0, or -1 when a root
  * takes more than 30 iterations (the caller then asks dhseqr). */
-static int hqr_eig(size_t n, double *a, size_t lda, double *wr, double *wi)
+int core_eigb_hqr(size_t n, double *a, size_t lda, double *wr, double *wi)
 {
 #define A_(i, j) a[(i) + (j)*lda]
     double norm = 0, t = 0;
@@ -722,16 +722,16 @@ static int hqr_eig(size_t n, double *a, size_t lda, double *wr, double *wi)
  * U y = eps3 (1, ..., 1), so that y solves (H - theta I) y = P L e), in real arithmetic with
  * ar, ai (m x m each) as scratch. 0 when |y|_1 >= 0.1 / sqrt(m) (dlaein's acceptance; y is
  * then scaled to |y|_1 = 1), -1 otherwise (the caller then asks dhsein). */
-static int hess_invit(size_t m,
-                      const double *H,
-                      size_t ldh,
-                      double tr,
-                      double ti,
-                      double eps3,
-                      double *ar,
-                      double *ai,
-                      double *yr,
-                      double *yi)
+int core_eigb_invit(size_t m,
+                    const double *H,
+                    size_t ldh,
+                    double tr,
+                    double ti,
+                    double eps3,
+                    double *ar,
+                    double *ai,
+                    double *yr,
+                    double *yi)
 {
     /* row-major: row i of H - theta I at ar[i m] (the elimination and the substitution run
      * along rows) */
@@ -809,7 +809,7 @@ static int ritz_hessenberg(core_eigb_ws *ws, size_t nev, size_t ntight, size_t m
     for (size_t j = 0; j < m; j++)
         memcpy(ws->S + j * m, H + j * mb, m * sizeof *ws->S);
     lapack_int info = 0;
-    if (hqr_eig(m, ws->S, m, ws->wr, ws->wi) != 0) {
+    if (core_eigb_hqr(m, ws->S, m, ws->wr, ws->wi) != 0) {
         for (size_t j = 0; j < m; j++)
             memcpy(ws->S + j * m, H + j * mb, m * sizeof *ws->S);
         info = LAPACKE_dhseqr_work(LAPACK_COL_MAJOR, 'E', 'N', (lapack_int)m, 1, (lapack_int)m,
@@ -836,8 +836,9 @@ static int ritz_hessenberg(core_eigb_ws *ws, size_t nev, size_t ntight, size_t m
             nz += hsel[j] ? 1 : 0;
         }
     }
-    /* the vectors by hess_invit; by dhsein (which perturbs close eigenvalues to get independent
-     * vectors) when two wanted ones lie within 1e-10 of each other or one is not accepted */
+    /* the vectors by core_eigb_invit; by dhsein (which perturbs close eigenvalues to get
+     * independent vectors) when two wanted ones lie within 1e-10 of each other or one is not
+     * accepted */
     double hnorm = 0; /* |H|_1 */
     for (size_t j = 0; j < m; j++) {
         double cs = 0;
@@ -855,8 +856,8 @@ static int ritz_hessenberg(core_eigb_ws *ws, size_t nev, size_t ntight, size_t m
         if (!hsel[j])
             continue;
         double *y = ws->Y + (size_t)col[j] * m, *yim = ws->wi[j] > 0 ? y + m : ws->h;
-        if (hess_invit(m, H, mb, ws->wr[j], ws->wi[j], DBL_EPSILON * hnorm, ws->S, ws->Q, y, yim) !=
-            0)
+        if (core_eigb_invit(m, H, mb, ws->wr[j], ws->wi[j], DBL_EPSILON * hnorm, ws->S, ws->Q, y,
+                            yim) != 0)
             own = 0;
     }
     if (!own) {

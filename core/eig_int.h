@@ -58,6 +58,26 @@ core_code core_eigb_roots(const core_model *model,
  * matrices of the last core_eigb_roots call. */
 double core_eigb_residual(core_eigb_ws *ws, double complex lambda, const double complex *x);
 
+/* The projection's kernels of the banded solver (core/eig_banded.c, ritz_hessenberg), shown
+ * for their unit test (tests/core/test_eig_banded_hqr.c). core_eigb_hqr: the eigenvalues of
+ * the upper Hessenberg a (n x n, leading dimension lda; destroyed) into wr, wi, each where it
+ * deflated, a complex pair as (wr, +wi), (wr, -wi); 0, or -1 when a root takes more than 30
+ * iterations. core_eigb_invit: a right eigenvector yr + i yi (|y|_1 = 1) of the upper
+ * Hessenberg H (m x m, leading dimension ldh) for its eigenvalue tr + i ti by one
+ * inverse-iteration step, eps3 = eps |H| replacing a zero pivot, ar and ai (m x m) scratch;
+ * 0, or -1 when the vector fails dlaein's growth test. */
+int core_eigb_hqr(size_t n, double *a, size_t lda, double *wr, double *wi);
+int core_eigb_invit(size_t m,
+                    const double *H,
+                    size_t ldh,
+                    double tr,
+                    double ti,
+                    double eps3,
+                    double *ar,
+                    double *ai,
+                    double *yr,
+                    double *yi);
+
 /* Make *m a core_modes over caller storage (no allocation): modes[max_modes],
  * shapes[max_modes * n_dof], ratios[max_modes * n_nodes], overdamped[2 * n_dof]. The storage
  * must outlive *m; core_modes_destroy must not be called on it. */
