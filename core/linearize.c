@@ -37,7 +37,9 @@ core_code core_linearize_pull(const core_model *base,
         rc = err && err->code ? err->code : CORE_E_NOMEM;
         goto out;
     }
-    rc = core_static_solve(base, omega, NULL, par, ws, NULL, NULL, res, err);
+    /* the stationary point alone (core_static_solve's q bit for bit): J needs only q, and the
+     * eigen-analysis of the linearization would cost a solve per assembly (issue 12) */
+    rc = core_static_solve_point(base, omega, NULL, par, ws, NULL, NULL, res, err);
     if (rc != CORE_OK)
         goto out;
     if (!res->found) {
