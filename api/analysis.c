@@ -35,57 +35,70 @@
  * response (band LU, core/unbalance.c). */
 #define BAND API_AN_BANDED
 
-/* What a refused large mesh is told to use (row.large_mesh; api/limits.h API_MAX_DENSE_NODES
- * says why these keep the cap). */
-#define SOLVER_HINT  "\"solver\": \"auto\" or \"banded\""
-#define REDUCED_HINT "\"model\": \"reduced\""
-
 static const api_analysis_row rows[] = {
     {"modal", "linear", REQ | LIN | ANN | API_AN_BANDED_SOLVER,
-     "damped eigenvalues and mode shapes at one speed", &api_modal_ops, SOLVER_HINT},
+     "damped eigenvalues and mode shapes at one speed", &api_modal_ops},
     {"campbell", "linear", REQ | LIN | ANN | API_AN_BANDED_SOLVER | CHK,
-     "damped eigenvalues over a speed range, modes tracked; separation margins", &api_campbell_ops,
-     SOLVER_HINT},
+     "damped eigenvalues over a speed range, modes tracked; separation margins", &api_campbell_ops},
     {"unbalance_response", "linear", REQ | LIN | ANN | API_AN_BANDED | CHK,
-     "steady unbalance orbits over a speed range", &api_unbalance_ops, NULL},
+     "steady unbalance orbits over a speed range", &api_unbalance_ops},
     {"static", "linear", REQ | ANN | API_AN_BANDED,
-     "stationary point under magnetic pull and constant loads", &api_static_ops, NULL},
+     "stationary point under magnetic pull and constant loads", &api_static_ops},
     {"reduction", "time", REQ | LIN | ANN | API_AN_BANDED | CHK,
-     "full against reduced model eigenvalues (Guyan, IRS)", &api_reduction_ops, NULL},
+     "full against reduced model eigenvalues (Guyan, IRS)", &api_reduction_ops},
     {"transient", "time", REQ | ANN, "nonlinear time simulation with rub on the reduced model",
-     &api_transient_ops, REDUCED_HINT},
+     &api_transient_ops},
     {"bifurcation", "time", REQ | ANN | CHK, "speed-stepped Poincare sections of the rub response",
-     &api_bifurcation_ops, REDUCED_HINT},
+     &api_bifurcation_ops},
     {"bearing_coefficients", "bearing", API_AN_REQUEST | LIN | BAND, /* always computed */
-     "fluid-film bearing coefficients of geometry bearings", &api_bearing_coefficients_ops, NULL},
+     "fluid-film bearing coefficients of geometry bearings", &api_bearing_coefficients_ops},
     {"sweep", "sweep", REQ | LIN | CHK, "grid of static or modal analyses over unit parameters",
-     &api_sweep_ops, "modal or static at the points of interest"},
-    {"ucs", "design", REQ | LIN | ANN | BAND | CHK, "undamped critical speed map", &api_ucs_ops,
-     NULL},
+     &api_sweep_ops},
+    {"ucs", "design", REQ | LIN | ANN | BAND | CHK, "undamped critical speed map", &api_ucs_ops},
     {"frf", "design", REQ | LIN | ANN | API_AN_BANDED | CHK,
-     "frequency response functions between DOFs", &api_frf_ops, NULL},
+     "frequency response functions between DOFs", &api_frf_ops},
     {"design_report", "design", REQ | LIN | BAND, "the unit's HTML design report",
-     &api_design_report_ops, NULL},
+     &api_design_report_ops},
     {"mass_properties", "design", API_AN_BANDED,
-     "rotor mass, weight, centre of gravity and moments of inertia", &api_mass_properties_ops,
-     NULL},
+     "rotor mass, weight, centre of gravity and moments of inertia", &api_mass_properties_ops},
     {"bearing_load", "measurement", RECS | BAND,
-     "guide bearing loads from measured shaft displacements", &api_bearing_load_ops, NULL},
+     "guide bearing loads from measured shaft displacements", &api_bearing_load_ops},
     {"spectrum", "measurement", RECS | BAND | API_AN_SERIALIZED, "spectra of measured channels",
-     &api_spectrum_ops, NULL},
+     &api_spectrum_ops},
     {"shaft_loads", "measurement", RECS | BAND, "shaft loads from measured strains",
-     &api_shaft_loads_ops, NULL},
+     &api_shaft_loads_ops},
     {"bearing_identification", "measurement", RECS | BAND,
-     "bearing stiffness identified from measured loads and orbits", &api_bearing_identification_ops,
-     NULL},
+     "bearing stiffness identified from measured loads and orbits",
+     &api_bearing_identification_ops},
     {"model_comparison", "calibration", RECS | BAND, "model prediction against a measured record",
-     &api_model_comparison_ops, NULL},
+     &api_model_comparison_ops},
     {"calibrate", "calibration", RECS | BAND, "least-squares fit of unit parameters to records",
-     &api_calibrate_ops, NULL},
+     &api_calibrate_ops},
     {"pull_separation", "calibration", RECS | BAND,
-     "magnetic pull separated from records at several excitations", &api_pull_separation_ops, NULL},
+     "magnetic pull separated from records at several excitations", &api_pull_separation_ops},
 };
 #define N_ROWS (sizeof rows / sizeof rows[0])
+
+/* What a refused large mesh is told to use (api_analysis_large_mesh; api/limits.h
+ * API_MAX_DENSE_NODES says why these keep the cap). A table beside the rows, not a member of
+ * them, so adding a row stays one line. */
+static const struct {
+    const char *name, *use;
+} large_mesh[] = {
+    {"modal", "\"solver\": \"auto\" or \"banded\""},
+    {"campbell", "\"solver\": \"auto\" or \"banded\""},
+    {"transient", "\"model\": \"reduced\""},
+    {"bifurcation", "\"model\": \"reduced\""},
+    {"sweep", "modal or static at the points of interest"},
+};
+
+const char *api_analysis_large_mesh(const api_analysis_row *row)
+{
+    for (size_t i = 0; row && i < sizeof large_mesh / sizeof large_mesh[0]; i++)
+        if (strcmp(large_mesh[i].name, row->name) == 0)
+            return large_mesh[i].use;
+    return NULL;
+}
 
 void api_chunk_range(size_t n, size_t k, size_t n_chunks, size_t *i0, size_t *i1)
 {

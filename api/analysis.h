@@ -122,10 +122,6 @@ typedef struct api_analysis_row {
     unsigned flags;      /* API_AN_* */
     const char *summary; /* one line, for GET /api/v1/analyses */
     const api_analysis_ops *ops;
-    /* rows whose requests may store dense n_dof^2 matrices: what to use beyond
-     * API_MAX_DENSE_NODES ("use ..."), short (the 422, api/job.c, must fit a problem document's
-     * 256-byte message; api/limits.h says why each keeps the cap). NULL for API_AN_BANDED rows. */
-    const char *large_mesh;
 } api_analysis_row;
 
 /* The one split of a job's n work items (speeds, grid rows, stiffnesses, frequencies) into
@@ -148,6 +144,12 @@ const api_analysis_row *api_analysis_at(size_t i);
  * (n bytes, NUL-terminated, cut when short: API_ANALYSIS_NAMES_MAX is enough). */
 #define API_ANALYSIS_NAMES_MAX 512
 void api_analysis_names_join(char *buf, size_t n);
+
+/* For a row without API_AN_BANDED (some or all of its requests keep dense n_dof^2 matrices):
+ * what to use beyond API_MAX_DENSE_NODES, short, for the mesh-size 422 (api/job.c: it must fit
+ * a problem document's 256-byte message; api/limits.h says why each keeps the cap). NULL for
+ * the other rows. */
+const char *api_analysis_large_mesh(const api_analysis_row *row);
 
 /* The same for the rows without API_AN_BANDED (those that keep API_MAX_DENSE_NODES for some or
  * all of their requests), for the mesh-size 422 (api/job.c): derived from the flags, so the

@@ -125,8 +125,8 @@ core_code api_job_create(const char *unit_json,
 /* Mesh size against what the row stores (api/limits.h): dense n_dof^2 storage up to
  * API_MAX_DENSE_NODES; API_AN_BANDED rows, API_AN_BANDED_SOLVER rows with "solver" auto or
  * banded, and requests the row's shape calls banded (the reduced time analyses) up to
- * API_MAX_NODES (the unit parser's cap). The 422 names the limit, says what to use instead (the
- * row's large_mesh) and lists the rows that keep the cap (from the table's flags). */
+ * API_MAX_NODES (the unit parser's cap). The 422 names the limit, says what to use instead
+ * (api_analysis_large_mesh) and lists the rows that keep the cap (from the table's flags). */
 static core_code check_mesh_size(const api_job *job, api_report *rep)
 {
     size_t nodes = core_model_n_nodes(job->model);
@@ -139,7 +139,7 @@ static core_code check_mesh_size(const api_job *job, api_report *rep)
         return CORE_OK;
     char list[API_ANALYSIS_NAMES_MAX];
     api_analysis_capped_join(list, sizeof list);
-    const char *hint = job->row->large_mesh;
+    const char *hint = api_analysis_large_mesh(job->row);
     return api_report_add(rep, CORE_E_LIMIT, "/shaft/sections",
                           "the mesh has %zu nodes; %s stores dense matrices and allows at most %d "
                           "(API_MAX_DENSE_NODES)%s%s; only %s keep that cap, the rest takes %d "

@@ -39,7 +39,7 @@
  * takes which mesh"): n_dof = 4 * nodes = 1024; one dense real n_dof^2 matrix is 8 MiB, the
  * first-order pencil (2 n_dof)^2 is 32 MiB per matrix, and dggev with A, B, VR and work needs
  * ~4 of them: ~130 MiB per job. api/job.c refuses larger meshes with 422 at /shaft/sections
- * naming this cap and the row's api_analysis_row.large_mesh alternative. Which and why:
+ * naming this cap and what to use instead (api_analysis_large_mesh). Which and why:
  *  - modal and campbell with "solver": "dense": every root of the state matrix, O(n^3)
  *    (dgeev/dggev); "auto" or "banded" find the lowest modes on band storage;
  *  - transient and bifurcation with "model": "full": explicit integration of every DOF with a

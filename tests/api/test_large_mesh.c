@@ -17,6 +17,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "api/analysis.h"
 #include "api/job.h"
 #include "api/limits.h"
 #include "core/mem.h"
@@ -468,4 +469,20 @@ T_TEST(large_mesh_capped_rows_say_what_to_use)
         api_job_destroy(job);
     }
     free(u);
+}
+
+/* Every row that keeps the cap for some request says what to use instead; no banded row does. */
+T_TEST(large_mesh_every_capped_row_has_an_alternative)
+{
+    size_t capped = 0;
+    for (size_t i = 0; i < api_analysis_count(); i++) {
+        const api_analysis_row *row = api_analysis_at(i);
+        int banded = (row->flags & API_AN_BANDED) != 0;
+        T_CHECK((api_analysis_large_mesh(row) != NULL) == !banded);
+        capped += !banded;
+    }
+    T_CHECK_EQ(capped, 5); /* modal, campbell, transient, bifurcation, sweep */
+    char list[API_ANALYSIS_NAMES_MAX];
+    api_analysis_capped_join(list, sizeof list);
+    T_CHECK_STR(list, "modal, campbell, transient, bifurcation, sweep");
 }
