@@ -212,3 +212,18 @@ T_TEST(ucs_band_large_mesh_job)
     free(coarse);
     free(fine);
 }
+
+/* Every allocation of a banded ucs job (kaplan_45mw x4: 132 DOFs, AUTO banded with dense
+ * storage kept) may fail: CORE_E_NOMEM, nothing leaked (ASan), and the fault-free run succeeds
+ * (tests/api/job_run.h). */
+T_TEST(ucs_band_out_of_memory)
+{
+    char *u = ub_refined("examples/kaplan_45mw.json", 4);
+    T_CHECK(u != NULL);
+    if (u)
+        T_CHECK(t_job_oom(u,
+                          "{\"type\": \"ucs\", \"stiffness\": {\"from\": 1e8, \"to\": 1e9, "
+                          "\"steps\": 2}, \"modes\": 2}",
+                          NULL, NULL, 1, 4000) > 0);
+    free(u);
+}
