@@ -1,6 +1,7 @@
 /* core/static.c — stationary point by Newton-Raphson with load continuation (MODEL §5, D §6). */
 #include "core/static.h"
 
+#include <float.h>
 #include <lapacke.h>
 #include <limits.h>
 #include <math.h>
@@ -41,6 +42,8 @@ struct core_static_ws {
     double fe[4];        /* pull at the last evaluation */
     double jac[16];      /* its Jacobian */
     double knorm, fnorm; /* ||K q||_inf, ||F||_inf of the last evaluation */
+    double kabs;         /* || |K| |q| ||_inf of the last evaluation: bounds K q's rounding */
+    double *ra;          /* |K| |q| (scratch, n; band order on the banded path) */
     core_ump_nl nl;
     /* Condensed Newton algebra (nonlinear pull only): the pull acts on the 4 hub DOFs, so
      * K_t = K - E^T J E is solved by Woodbury with K^-1 made once per solve, and
@@ -53,6 +56,16 @@ struct core_static_ws {
     double a4[16]; /* LU of I - J S (row-pivoted, in place) */
     int piv4[4];   /* its pivots (0-based, LAPACK order) */
 };
+
+/* Newton also stops at the rounding floor of its residual: R = K q - ... is computed with an
+ * error up to about sqrt(m) eps || |K| |q| || (m entries a row), and a fine mesh's K q cancels
+ * large terms (EI / l_e^3 grows with refinement), so tol ||K q|| can lie below what the
+ * arithmetic resolves — a 160-element massless shaft under nonlinear pull stalled at a
+ * residual of 0.5-0.6 eps || |K| |q| || against tol ||K q|| = 0.3 of that and failed every
+ * continuation step. 16 ulps lies above that stall and far below a residual Newton is still
+ * reducing (the step before the stall was at 155). Coarse meshes reach tol ||K q|| first, so
+ * their iterates are unchanged. */
+#define STATIC_FLOOR_ULPS 16.0
 
 void core_static_params_default(core_static_params *p)
 {
@@ -170,8 +183,8 @@ core_static_ws_create_solver(const core_model *model, core_eig_solver solver, co
                 goto nomem;
         }
     }
-    double **vecs[6] = {&ws->F, &ws->r, &ws->t, &ws->q_try, &ws->q_back, &ws->y};
-    for (int i = 0; i < 6; i++) {
+    double **vecs[7] = {&ws->F, &ws->r, &ws->t, &ws->q_try, &ws->q_back, &ws->y, &ws->ra};
+    for (int i = 0; i < 7; i++) {
         *vecs[i] = core_calloc(n, sizeof(double));
         if (!*vecs[i])
             goto nomem;
@@ -205,6 +218,7 @@ void core_static_ws_destroy(core_static_ws *ws)
     core_free(ws->Kb);
     core_free(ws->pos);
     core_free(ws->ipiv);
+    core_free(ws->ra);
     core_free(ws->y);
     core_free(ws->Kinv);
     core_free(ws->q_back);
@@ -307,14 +321,16 @@ static void hub_state(const core_static_ws *ws, const double *q, double lambda, 
         u[i] = q[ws->hub + (size_t)i] + lambda * ws->uie[i];
 }
 
-/* r = K q (original DOF order) from the band storage: O(n kd). */
+/* r = K q (original DOF order) from the band storage: O(n kd); ws->ra = |K| |q| in band
+ * order. */
 static void band_mult(core_static_ws *ws, const double *q, double *r)
 {
     size_t n = ws->n, kd = ws->kd, ld = ws->ld;
-    double *xb = ws->xb, *yb = ws->yb;
+    double *xb = ws->xb, *yb = ws->yb, *ra = ws->ra;
     for (size_t i = 0; i < n; i++) {
         xb[ws->pos[i]] = q[i];
         yb[i] = 0.0;
+        ra[i] = 0.0;
     }
     for (size_t j = 0; j < n; j++) {
         double xj = xb[j];
@@ -322,8 +338,11 @@ static void band_mult(core_static_ws *ws, const double *q, double *r)
             continue;
         size_t i0 = j > kd ? j - kd : 0, i1 = j + kd < n ? j + kd + 1 : n;
         const double *col = ws->Kb + kd - j + j * ld;
-        for (size_t i = i0; i < i1; i++)
+        double aj = fabs(xj);
+        for (size_t i = i0; i < i1; i++) {
             yb[i] += col[i] * xj;
+            ra[i] += fabs(col[i]) * aj;
+        }
     }
     for (size_t i = 0; i < n; i++)
         r[i] = yb[ws->pos[i]];
@@ -355,17 +374,21 @@ static core_code evaluate(core_static_ws *ws, const double *q, double lambda, in
         band_mult(ws, q, ws->r);
     } else {
         for (size_t i = 0; i < n; i++)
-            ws->r[i] = 0.0;
+            ws->r[i] = ws->ra[i] = 0.0;
         for (size_t j = 0; j < n; j++) {
             double qj = q[j];
             if (qj == 0.0)
                 continue;
             const double *col = ws->K + j * n;
-            for (size_t i = 0; i < n; i++)
+            double aj = fabs(qj);
+            for (size_t i = 0; i < n; i++) {
                 ws->r[i] += col[i] * qj;
+                ws->ra[i] += fabs(col[i]) * aj;
+            }
         }
     }
     ws->knorm = norm_inf(ws->r, n);
+    ws->kabs = norm_inf(ws->ra, n);
     for (size_t i = 0; i < n; i++)
         ws->r[i] -= lambda * ws->F[i];
     ws->fnorm = 0.0;
@@ -611,8 +634,9 @@ newton(core_static_ws *ws, double *q, double lambda, const core_static_params *p
         if (evaluate(ws, q, lambda, 1) != CORE_OK)
             return 0;
         double rn = norm_inf(ws->r, n);
-        double scale = ws->knorm + lambda * norm_inf(ws->F, n) + ws->fnorm;
-        if (rn <= par->tol * scale)
+        double fn = lambda * norm_inf(ws->F, n) + ws->fnorm;
+        if (rn <= par->tol * (ws->knorm + fn) ||
+            rn <= STATIC_FLOOR_ULPS * DBL_EPSILON * (ws->kabs + fn))
             return 1;
         if (factor(ws) == 0)
             return 0;

@@ -197,3 +197,50 @@ out:
     core_model_destroy(fine);
     core_model_destroy(coarse);
 }
+
+/* The nonlinear pull on a fine massless shaft (generator_70mw_d_5pct: two Euler–Bernoulli
+ * elements, nodally exact) refined x80 (dense path) and x300 (band storage): K q cancels terms
+ * of EI / l_e^3, so Newton's residual test tol ||K q|| falls below the rounding of K q and
+ * the continuation used to give up at load factor 0 ("stator contact"); it stops at the
+ * rounding floor now (core/static.c STATIC_FLOOR_ULPS) and finds the coarse mesh's state, up
+ * to what the fine K's conditioning resolves. */
+T_TEST(static_fine_mesh_nonlinear_pull_rounding_floor)
+{
+    core_model *coarse = sb_model("../../examples/generator_70mw_d_5pct.json", 1);
+    T_CHECK(coarse != NULL);
+    if (!coarse)
+        return;
+    double w = 125 * PI / 30;
+    core_err e;
+    core_err_clear(&e);
+    core_static_ws *wc = core_static_ws_create(coarse, &e);
+    core_static_result *rc = core_static_result_create(coarse, 1, &e);
+    T_CHECK(wc && rc);
+    if (wc && rc) {
+        T_CHECK_EQ(core_static_solve_point(coarse, w, NULL, NULL, wc, NULL, NULL, rc, &e), CORE_OK);
+        T_CHECK(rc->found && rc->ecc_hub > 0.1);
+        static const size_t refine[] = {80, 300};
+        for (size_t i = 0; i < 2 && rc->found; i++) {
+            core_model *fine = sb_model("../../examples/generator_70mw_d_5pct.json", refine[i]);
+            core_static_ws *wf = fine ? core_static_ws_create(fine, &e) : NULL;
+            core_static_result *rf = fine ? core_static_result_create(fine, 1, &e) : NULL;
+            T_CHECK(wf && rf);
+            if (wf && rf) {
+                T_CHECK_EQ(core_static_solve_point(fine, w, NULL, NULL, wf, NULL, NULL, rf, &e),
+                           CORE_OK);
+                T_CHECK(rf->found);
+                T_CHECK_EQ(rf->load_factor, 1.0);
+                T_CHECK_REL(rf->ecc_hub, rc->ecc_hub, 1e-6);
+                if (getenv("SB_VERBOSE"))
+                    fprintf(stderr, "x%zu (%zu DOFs): ecc %.12g / %.12g\n", refine[i],
+                            core_model_n_dof(fine), rf->ecc_hub, rc->ecc_hub);
+            }
+            core_static_result_destroy(rf);
+            core_static_ws_destroy(wf);
+            core_model_destroy(fine);
+        }
+    }
+    core_static_result_destroy(rc);
+    core_static_ws_destroy(wc);
+    core_model_destroy(coarse);
+}
