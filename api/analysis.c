@@ -50,7 +50,7 @@ static const api_analysis_row rows[] = {
      &api_transient_ops},
     {"bifurcation", "time", REQ | ANN | CHK, "speed-stepped Poincare sections of the rub response",
      &api_bifurcation_ops},
-    {"bearing_coefficients", "bearing", API_AN_REQUEST | LIN | BAND, /* always computed */
+    {"bearing_coefficients", "bearing", API_AN_REQUEST | LIN | BAND | CHK, /* always computed */
      "fluid-film bearing coefficients of geometry bearings", &api_bearing_coefficients_ops},
     {"sweep", "sweep", REQ | LIN | CHK, "grid of static or modal analyses over unit parameters",
      &api_sweep_ops},

@@ -80,7 +80,35 @@ int api_bearing_request_parse(const cJSON *root,
 
 /* ---- job (api/job_bearing.c) --------------------------------------------------------- */
 
-typedef struct api_bearing_job api_bearing_job;
+/* The tables of a job, one entry per geometry bearing (api/job_bearing.c builds them;
+ * api/analysis/bearing/bearing_coefficients.c saves and loads a chunk's entries). */
+typedef struct brg_entry {
+    size_t bearing;           /* index in the unit */
+    core_bearing_result *res; /* per speed row */
+    unsigned char *clamped;   /* per speed row: solved at min_speed */
+    unsigned char *solved;    /* per speed row: a film solve (else interpolated / copied) */
+    int done;                 /* bearing_coefficients: every row solved (run or loaded) */
+} brg_entry;
+
+typedef struct brg_film {
+    size_t nt, nz;      /* grid nodes along the arc and the length */
+    double theta0, arc; /* rad */
+    double *p;          /* Pa, p[i + j nt] */
+} brg_film;
+
+typedef struct api_bearing_job {
+    const api_unit *unit; /* borrowed: names and geometries */
+    int analysis;         /* a bearing_coefficients job */
+    int added_mass;       /* frequency_dependent */
+    size_t n_rows;
+    double *omega; /* rad/s, ascending, distinct */
+    double *rpm;   /* the same as requested */
+    size_t n_ent;
+    brg_entry *ent;
+    size_t n_films; /* pressure of entry 0 at the last speed (bearing_coefficients) */
+    brg_film *films;
+    double length; /* m, of entry 0 */
+} api_bearing_job;
 
 /* For every analysis but bearing_coefficients: solve each geometry bearing of unit at req's
  * speeds, install the tables (api_unit_set_bearing_table) and rebuild *model from the unit
@@ -95,10 +123,21 @@ core_code api_bearing_job_create(api_unit *unit,
                                  api_report *rep);
 void api_bearing_job_destroy(api_bearing_job *bj); /* NULL is fine */
 
-/* bearing_coefficients: chunk 0 solves every selected bearing at every speed (later chunks
- * have nothing to do). Returns CORE_OK, CORE_E_CANCELLED, or the solver's error. */
-core_code api_bearing_job_run(
-    api_bearing_job *bj, size_t k, core_progress_fn progress, void *ctx, core_err *err);
+/* bearing_coefficients: chunk k of n_chunks solves its share of the selected bearings
+ * (api_chunk_range over the entries) at every speed; with static-load bearings chunk 0 solves
+ * them all (coupled) and later chunks have nothing to do. Returns CORE_OK, CORE_E_CANCELLED,
+ * or the solver's error. */
+core_code api_bearing_job_run(api_bearing_job *bj,
+                              size_t k,
+                              size_t n_chunks,
+                              core_progress_fn progress,
+                              void *ctx,
+                              core_err *err);
+/* bearing_coefficients: chunks worth running side by side, 1 .. max_chunks — one per bearing
+ * (each runs its speeds in order, warm-started), 1 when static loads couple the bearings. */
+size_t api_bearing_job_max_chunks(const api_bearing_job *bj, size_t max_chunks);
+/* 1 when a bearing_coefficients job has every bearing's rows (run or loaded). */
+int api_bearing_job_complete(const api_bearing_job *bj);
 
 /* bearing_coefficients result document (after run), a tree the caller deletes. */
 core_code api_bearing_job_finish(const api_bearing_job *bj, cJSON **out, core_err *err);

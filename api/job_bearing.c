@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "api/analysis.h"
 #include "api/bearing_int.h"
 #include "api/json_build.h"
 #include "api/json_check.h"
@@ -16,34 +17,6 @@
 #include "api/units.h"
 #include "core/bearing_load.h"
 #include "core/mem.h"
-
-typedef struct brg_entry {
-    size_t bearing;           /* index in the unit */
-    core_bearing_result *res; /* per speed row */
-    unsigned char *clamped;   /* per speed row: solved at min_speed */
-    unsigned char *solved;    /* per speed row: a film solve (else interpolated / copied) */
-} brg_entry;
-
-typedef struct brg_film {
-    size_t nt, nz;      /* grid nodes along the arc and the length */
-    double theta0, arc; /* rad */
-    double *p;          /* Pa, p[i + j nt] */
-} brg_film;
-
-struct api_bearing_job {
-    const api_unit *unit; /* borrowed: names and geometries */
-    int analysis;         /* a bearing_coefficients job */
-    int added_mass;       /* frequency_dependent */
-    size_t n_rows;
-    double *omega; /* rad/s, ascending, distinct */
-    double *rpm;   /* the same as requested */
-    size_t n_ent;
-    brg_entry *ent;
-    int done;
-    size_t n_films; /* pressure of entry 0 at the last speed (bearing_coefficients) */
-    brg_film *films;
-    double length; /* m, of entry 0 */
-};
 
 /* ---- request ------------------------------------------------------------------------- */
 
@@ -497,30 +470,58 @@ fail:
     return rc != CORE_OK ? rc : CORE_E_INTERNAL;
 }
 
-core_code api_bearing_job_run(
-    api_bearing_job *bj, size_t k, core_progress_fn progress, void *ctx, core_err *err)
+size_t api_bearing_job_max_chunks(const api_bearing_job *bj, size_t max_chunks)
+{
+    if (!bj || any_static_load(api_unit_core(bj->unit)))
+        return 1;
+    return api_chunks_clamp(bj->n_ent, max_chunks);
+}
+
+core_code api_bearing_job_run(api_bearing_job *bj,
+                              size_t k,
+                              size_t n_chunks,
+                              core_progress_fn progress,
+                              void *ctx,
+                              core_err *err)
 {
     if (!bj || !bj->analysis)
         return core_err_set(err, CORE_E_INTERNAL, "api_bearing_job_run", "not a bearing job");
-    if (k != 0 || bj->done) /* chunk 0 does the work (warm starts run along the speeds) */
-        return CORE_OK;
-    if (progress && progress(ctx, 0.0))
-        return core_err_set(err, CORE_E_CANCELLED, "job", "the job was cancelled");
     if (any_static_load(api_unit_core(bj->unit))) {
+        if (k != 0 || api_bearing_job_complete(bj)) /* one chunk: the loads couple every
+                                                     * bearing at every speed */
+            return CORE_OK;
+        if (progress && progress(ctx, 0.0))
+            return core_err_set(err, CORE_E_CANCELLED, "job", "the job was cancelled");
         size_t bad = 0;
         core_code rc = solve_coupled(bj, progress, ctx, &bad, err);
-        if (rc == CORE_OK)
-            bj->done = 1;
+        for (size_t e = 0; e < bj->n_ent && rc == CORE_OK; e++)
+            bj->ent[e].done = 1;
         return rc;
     }
-    double share = 1.0 / (double)(bj->n_ent ? bj->n_ent : 1);
-    for (size_t e = 0; e < bj->n_ent; e++) {
-        core_code rc = solve_entry(bj, e, progress, ctx, share * (double)e, share, err);
+    /* chunk k: whole bearings [e0, e1), each warm-started along its own speeds, so a bearing's
+     * rows do not depend on the split */
+    size_t e0, e1;
+    api_chunk_range(bj->n_ent, k, n_chunks, &e0, &e1);
+    if (progress && progress(ctx, 0.0))
+        return core_err_set(err, CORE_E_CANCELLED, "job", "the job was cancelled");
+    double share = 1.0 / (double)(e1 > e0 ? e1 - e0 : 1);
+    for (size_t e = e0; e < e1; e++) {
+        if (bj->ent[e].done)
+            continue;
+        core_code rc = solve_entry(bj, e, progress, ctx, share * (double)(e - e0), share, err);
         if (rc != CORE_OK)
             return rc;
+        bj->ent[e].done = 1;
     }
-    bj->done = 1;
     return CORE_OK;
+}
+
+int api_bearing_job_complete(const api_bearing_job *bj)
+{
+    for (size_t e = 0; e < bj->n_ent; e++)
+        if (!bj->ent[e].done)
+            return 0;
+    return bj->analysis;
 }
 
 /* ---- JSON ---------------------------------------------------------------------------- */
@@ -727,7 +728,7 @@ static void pressure_json(jw *w, const api_bearing_job *bj, cJSON *root)
 core_code api_bearing_job_finish(const api_bearing_job *bj, cJSON **out, core_err *err)
 {
     *out = NULL;
-    if (!bj || !bj->done)
+    if (!bj || !api_bearing_job_complete(bj))
         return core_err_set(err, CORE_E_INTERNAL, "api_job_finish",
                             "the bearing coefficients have not been computed");
     jw w = {0, 0};

@@ -172,6 +172,20 @@ T_TEST(chunk_blob_ucs_portable)
     check_example("ucs", 61);
 }
 
+/* One chunk per geometry bearing (three on this unit, each warm-started along its own
+ * speeds); with static-load bearings (coupled: one chunk does all) the later chunks are empty. */
+T_TEST(chunk_blob_bearing_coefficients_portable)
+{
+    char *req = read_request("examples/requests/kaplan_45mw_computed_bearings_coefficients.json");
+    if (req)
+        check_splits("examples/kaplan_45mw_computed_bearings.json", req, 3);
+    free(req);
+    check_splits("examples/kaplan_45mw_static_loads.json",
+                 "{\"type\": \"bearing_coefficients\", \"speed_rpm\": {\"from\": 50, \"to\": "
+                 "150, \"steps\": 3}}",
+                 2);
+}
+
 T_TEST(chunk_blob_frf_portable)
 {
     check_example("frf", 400);
@@ -389,8 +403,8 @@ T_TEST(chunk_blob_every_chunked_row_portable)
                    chunked, portable);
         n_chunked += chunked;
     }
-    T_CHECK_EQ(n_chunked, 7u); /* campbell, unbalance_response, reduction, bifurcation, sweep,
-                                  ucs, frf */
+    T_CHECK_EQ(n_chunked, 8u); /* campbell, unbalance_response, reduction, bifurcation, sweep,
+                                  ucs, frf, bearing_coefficients */
 }
 
 typedef struct loader {
@@ -633,11 +647,13 @@ T_TEST(chunk_blob_save_before_run_refused)
     const char *reduction = "{\"type\": \"reduction\", \"speed_rpm\": {\"from\": 0, \"to\": 500, "
                             "\"steps\": 5}, \"method\": \"guyan\", \"masters\": {\"nodes\": [1, "
                             "8]}, \"modes\": 3}";
-    const char *cases[4][2] = {{kaplan, small_campbell},
+    char *brg = t_read_file("examples/kaplan_45mw_computed_bearings.json", NULL);
+    const char *cases[5][2] = {{kaplan, small_campbell},
                                {kaplan, small_bifurcation},
                                {gen, small_sweep},
-                               {kaplan, reduction}};
-    for (int c = 0; kaplan && gen && c < 4; c++) {
+                               {kaplan, reduction},
+                               {brg, "{\"type\": \"bearing_coefficients\", \"speed_rpm\": 100}"}};
+    for (int c = 0; kaplan && gen && brg && c < 5; c++) {
         api_job *job = make(cases[c][0], cases[c][1]);
         unsigned char *blob = NULL;
         size_t len = 0;
@@ -647,6 +663,7 @@ T_TEST(chunk_blob_save_before_run_refused)
         T_CHECK(rc == CORE_E_INVALID && blob == NULL && strstr(e.detail, "chunk 1 has not run"));
         api_job_destroy(job);
     }
+    free(brg);
     free(gen);
     free(kaplan);
 }
