@@ -11,12 +11,23 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/time.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
+
+/* In a forked child before exec: be killed when the test process dies (a crashed or killed
+ * test run must not leave servers and workers behind, holding ports and polling a database
+ * that is gone); parent is the test's pid before the fork, in case it died already. */
+static void die_with(pid_t parent)
+{
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent)
+        _exit(127);
+}
 
 static int connect_port(unsigned port)
 {
@@ -342,10 +353,12 @@ int tc_server_start(tc_server *s, const char *const *extra)
         argv[n++] = extra[i];
     argv[n] = NULL;
     fflush(stdout);
+    pid_t parent = getpid();
     s->pid = fork();
     if (s->pid < 0)
         return -1;
     if (s->pid == 0) {
+        die_with(parent);
         int fd = open(s->log, O_WRONLY | O_CREAT | O_APPEND, 0644);
         int nul = open("/dev/null", O_RDWR);
         if (fd >= 0)
@@ -452,10 +465,12 @@ int tc_run(const char *const *args, char **out, size_t *out_len)
     if (pipe(p) != 0)
         return -1;
     fflush(stdout);
+    pid_t parent = getpid();
     pid = fork();
     if (pid < 0)
         return -1;
     if (pid == 0) {
+        die_with(parent);
         int nul = open("/dev/null", O_RDWR);
         dup2(p[1], 1);
         if (nul >= 0)
