@@ -2,7 +2,7 @@
 # scripts/bench.sh — the benchmarks of `make bench` (issues 2 and 3, "Benchmark").
 #   1. $B/release/bench/run: Campbell sweep of examples/kaplan_45mw.json through the core API,
 #      per-speed time against the bare LAPACK eigen-solve, and the two-thread speed-up.
-#   2. HTTP load with wrk on loopback: GET /api/v1/units/{id} and POST of a tiny modal job
+#   2. HTTP load with wrk on loopback: GET /api/v1/units/{id} and POST of a tiny modal job (BENCH_ONLY=http)
 #      against `$B/hydrorotor serve` (temporary database, free 127.0.0.1 port), beside nginx
 #      serving a static file of the same size as the GET response, in the same run.
 #   3. the job queue across processes (bench/bench_queue.py): jobs/s and Campbell speeds/s
@@ -104,6 +104,8 @@ fi
 # ---- 2. HTTP ----------------------------------------------------------------------------------
 echo
 echo "== HTTP: wrk -t$WT -c$WC -d${SECS}s on 127.0.0.1 =="
+# part 2 as a function: BENCH_ONLY without "http" (e.g. BENCH_ONLY=eig) skips it, as parts 3, 4
+http_part() {
 [ -x "$BIN" ] || die "$BIN is missing (make B=$B $BIN)"
 command -v wrk >/dev/null 2>&1 || die "wrk is not installed (sh scripts/bootstrap.sh bench)"
 command -v curl >/dev/null 2>&1 || die "curl is not installed"
@@ -207,6 +209,11 @@ n=$(rps_of "$tmp/nginx.txt")
 awk -v g="$g" -v n="$n" 'BEGIN {
     if (n + 0 > 0) printf "GET/nginx: %.1f %% (target >= 50 %%)\n", 100 * g / n
     else print "GET/nginx: n/a (nginx gave no rate)" }'
+}
+case ",${BENCH_ONLY:-http}," in
+*,http,*) http_part ;;
+*) echo "(skipped: BENCH_ONLY=$BENCH_ONLY)" ;;
+esac
 
 # ---- 3. the job queue across processes ---------------------------------------------------------
 echo
