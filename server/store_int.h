@@ -21,6 +21,7 @@ struct srv_store {
      * literals), named "hr<index>"; emptied when the connection is made again */
     const char *prep[SRV_PG_PREP_MAX];
     int n_prep;
+    int async_commit; /* this session commits without waiting for the WAL flush (chunk work) */
     char prep_name[16];
     char owner[SRV_OWNER_MAX];
 };

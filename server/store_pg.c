@@ -83,7 +83,8 @@ static core_code ensure_conn(srv_store *s, core_err *err)
     if (PQstatus(s->pg) == CONNECTION_OK)
         return CORE_OK;
     PQreset(s->pg);
-    s->n_prep = 0; /* a new session: nothing is prepared there */
+    s->n_prep = 0; /* a new session: nothing is prepared there, commits wait for flushes */
+    s->async_commit = 0;
     if (PQstatus(s->pg) != CONNECTION_OK)
         return fail(s, NULL, err, "reconnect");
     PQsetNoticeProcessor(s->pg, no_notice, NULL);
@@ -847,6 +848,11 @@ static core_code finish_job(srv_store *s,
     srv_log_now_rfc3339(now, sizeof now);
     if ((rc = srv_pg_begin(s, err)) != CORE_OK)
         return rc;
+    /* a session that runs chunks commits without waiting for the flush (store_pg_chunks.c):
+     * a job's end is written durably all the same */
+    if (s->async_commit &&
+        (rc = srv_pg_q(s, NULL, err, "SET LOCAL synchronous_commit = on", "")) != CORE_OK)
+        goto out;
     /* claimed_by: only the lease holder ends the job (a worker that lost its lease to
      * another after a network cut must not write a second result) */
     if ((rc = srv_pg_q(s, &r, err,

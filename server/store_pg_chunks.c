@@ -51,6 +51,14 @@ core_code srv_pg_chunk_claim(
     srv_store *s, int64_t only_job, double lease_s, srv_chunk_task *out, int *got, core_err *err)
 {
     PGresult *r = NULL;
+    /* chunk rows can always be computed again: a claim or a result lost with a crash of the
+     * database only means a chunk runs once more, so this session's commits need not wait
+     * for the WAL flush (two per chunk: on a disk of 3-5 ms fsyncs that, not the compute,
+     * would bound a job's chunks); the job's final write asks for the flush again */
+    core_err e;
+    core_err_clear(&e);
+    if (!s->async_commit && srv_pg_q(s, NULL, &e, "SET synchronous_commit = off", "") == CORE_OK)
+        s->async_commit = 1;
     /* OF c: only the chunk row is locked, never the job row its holder keeps writing */
     core_code rc = srv_pg_qprep(
         s, &r, err,
