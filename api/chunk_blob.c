@@ -260,9 +260,12 @@ void api_blob_get_c128s(api_blob_reader *r, double complex *v, size_t n, const c
     if (n > (r->len - r->pos) / 16)
         api_blob_fail(r, "the payload ends inside %s (%zu complex values)", what, n);
     for (size_t i = 0; i < n && !r->bad; i++) {
-        double re = api_blob_get_f64(r, what);
-        double im = api_blob_get_f64(r, what);
-        v[i] = CMPLX(re, im);
+        /* a complex is an array of two reals (C11 6.2.5): set both parts bit for bit (re + im I
+         * loses a -0 or an infinite part; glibc defines CMPLX for gcc only, not for clang's
+         * fuzz build) */
+        double *part = (double *)&v[i];
+        part[0] = api_blob_get_f64(r, what);
+        part[1] = api_blob_get_f64(r, what);
     }
 }
 
