@@ -5,7 +5,9 @@
  * api_job_run_chunk for every chunk k in [0, n_chunks) — concurrently from different threads
  * for different k — then api_job_finish (merge, track, serialise), api_job_destroy.
  * Sweep types split their speed list into n_chunks contiguous ranges; the merged result is
- * identical to a one-chunk run. */
+ * identical to a one-chunk run — except a bifurcation in parallel segments, whose segments
+ * start afresh by design, so it equals a run of the same n_chunks (api/README.md "Chunk
+ * portability"). */
 #ifndef API_JOB_H
 #define API_JOB_H
 

@@ -17,8 +17,9 @@
 struct core_unbalance {
     const core_model *model;
     size_t n_speeds, n_dof;
-    double *omega;     /* n_speeds, rad/s */
-    double complex *q; /* n_speeds x n_dof responses, speed-major */
+    double *omega;       /* n_speeds, rad/s */
+    double complex *q;   /* n_speeds x n_dof responses, speed-major */
+    unsigned char *done; /* n_speeds: the speed's responses were computed or imported */
 };
 
 core_code core_unbalance_create(const core_model *model,
@@ -49,7 +50,8 @@ core_code core_unbalance_create(const core_model *model,
     ub->n_dof = n;
     ub->omega = core_malloc(n_speeds * sizeof *ub->omega);
     ub->q = core_calloc(n_speeds * n, sizeof *ub->q);
-    if (!ub->omega || !ub->q) {
+    ub->done = core_calloc(n_speeds ? n_speeds : 1, 1);
+    if (!ub->omega || !ub->q || !ub->done) {
         rc = core_err_set(err, CORE_E_NOMEM, __func__, "Out of memory.");
         goto fail;
     }
@@ -66,6 +68,7 @@ void core_unbalance_destroy(core_unbalance *ub)
 {
     if (!ub)
         return;
+    core_free(ub->done);
     core_free(ub->q);
     core_free(ub->omega);
     core_free(ub);
@@ -86,7 +89,13 @@ core_code core_unbalance_import_speed(
                             "Speed %zu of %zu DOFs does not fit [0, %zu) x %zu DOFs.", speed, n_dof,
                             ub->n_speeds, ub->n_dof);
     memcpy(ub->q + speed * n_dof, q, n_dof * sizeof *q);
+    ub->done[speed] = 1;
     return CORE_OK;
+}
+
+int core_unbalance_speed_done(const core_unbalance *ub, size_t speed)
+{
+    return ub && speed < ub->n_speeds && ub->done[speed];
 }
 
 core_code core_unbalance_run_range(
@@ -147,6 +156,7 @@ core_code core_unbalance_run_range(
         }
         for (size_t d = 0; d < n; d++)
             q[d] = f[pos[d]];
+        ub->done[s] = 1;
         if (progress && progress(ctx, (double)(s + 1 - i0) / (double)(i1 - i0))) {
             rc = core_err_set(err, CORE_E_CANCELLED, __func__, "Cancelled.");
             goto out;

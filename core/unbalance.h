@@ -34,6 +34,9 @@ const double complex *core_unbalance_export_speed(const core_unbalance *ub, size
 core_code core_unbalance_import_speed(
     core_unbalance *ub, size_t speed, const double complex *q, size_t n_dof, core_err *err);
 
+/* 1 when speed's responses were computed (run_range) or imported. */
+int core_unbalance_speed_done(const core_unbalance *ub, size_t speed);
+
 size_t core_unbalance_n_speeds(const core_unbalance *ub);
 double core_unbalance_omega(const core_unbalance *ub, size_t speed);
 /* Complex amplitude of DOF dof (core_dof) at a speed. */

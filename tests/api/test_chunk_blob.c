@@ -648,12 +648,15 @@ T_TEST(chunk_blob_save_before_run_refused)
                             "\"steps\": 5}, \"method\": \"guyan\", \"masters\": {\"nodes\": [1, "
                             "8]}, \"modes\": 3}";
     char *brg = t_read_file("examples/kaplan_45mw_computed_bearings.json", NULL);
-    const char *cases[5][2] = {{kaplan, small_campbell},
-                               {kaplan, small_bifurcation},
-                               {gen, small_sweep},
-                               {kaplan, reduction},
-                               {brg, "{\"type\": \"bearing_coefficients\", \"speed_rpm\": 100}"}};
-    for (int c = 0; kaplan && gen && brg && c < 5; c++) {
+    const char *cases[6][2] = {
+        {kaplan, small_campbell},
+        {kaplan, small_bifurcation},
+        {gen, small_sweep},
+        {kaplan, reduction},
+        {brg, "{\"type\": \"bearing_coefficients\", \"speed_rpm\": 100}"},
+        {kaplan, "{\"type\": \"unbalance_response\", \"speed_rpm\": {\"from\": 5, \"to\": 250, "
+                 "\"steps\": 4}}"}};
+    for (int c = 0; kaplan && gen && brg && c < 6; c++) {
         api_job *job = make(cases[c][0], cases[c][1]);
         unsigned char *blob = NULL;
         size_t len = 0;
@@ -665,5 +668,27 @@ T_TEST(chunk_blob_save_before_run_refused)
     }
     free(brg);
     free(gen);
+    free(kaplan);
+}
+
+/* An unbalance response finishes only when every speed ran or was loaded: a job whose chunk 1
+ * of 2 never ran fails naming the first missing speed instead of reporting zero responses. */
+T_TEST(chunk_blob_unbalance_finish_refuses_gap)
+{
+    char *kaplan = t_read_file("examples/kaplan_45mw.json", NULL);
+    api_job *job = kaplan ? make(kaplan, "{\"type\": \"unbalance_response\", \"speed_rpm\": "
+                                         "{\"from\": 5, \"to\": 250, \"steps\": 4}}")
+                          : NULL;
+    T_CHECK(job != NULL);
+    if (job) {
+        core_err e;
+        core_err_clear(&e);
+        char *res = NULL;
+        T_CHECK_EQ(api_job_run_chunk(job, 0, 2, NULL, NULL, &e), CORE_OK);
+        T_CHECK_EQ(api_job_finish(job, &res, &e), CORE_E_INTERNAL);
+        T_CHECK(res == NULL && strstr(e.detail, "speed 2 of 4 has not run") != NULL);
+        api_free(res);
+    }
+    api_job_destroy(job);
     free(kaplan);
 }

@@ -111,12 +111,14 @@ run_chunk(void *p, size_t k, size_t n_chunks, core_progress_fn progress, void *c
  * derives orbits and bearing forces from them). */
 static core_code save_chunk(const void *p, size_t k, size_t n_chunks, api_buf *w, core_err *err)
 {
-    (void)err;
     const unbalance_state *s = p;
     size_t i0, i1, n = core_model_n_dof(s->h.an_model);
     api_blob_range(w, s->h.req->n_speeds, k, n_chunks, &i0, &i1);
-    for (size_t i = i0; i < i1; i++)
+    for (size_t i = i0; i < i1; i++) {
+        if (!core_unbalance_speed_done(s->ub, i))
+            return api_blob_not_run(err, k, "speed", i);
         api_blob_c128s(w, core_unbalance_export_speed(s->ub, i), n);
+    }
     return CORE_OK;
 }
 
@@ -142,6 +144,11 @@ load_chunk(void *p, size_t k, size_t n_chunks, api_blob_reader *r, int commit, c
 static core_code finish(void *p, cJSON **out, core_err *err)
 {
     unbalance_state *s = p;
+    *out = NULL;
+    for (size_t i = 0; i < s->h.req->n_speeds; i++) /* never a result with a silent gap */
+        if (!core_unbalance_speed_done(s->ub, i))
+            return core_err_set(err, CORE_E_INTERNAL, "unbalance_response",
+                                "speed %zu of %zu has not run", i, s->h.req->n_speeds);
     return api_result_unbalance_tree(s->ub, s->h.model, s->h.req->speeds_rpm, s->n_points,
                                      s->points, out, err);
 }
