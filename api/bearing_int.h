@@ -133,6 +133,11 @@ core_code api_bearing_job_run(api_bearing_job *bj,
                               core_progress_fn progress,
                               void *ctx,
                               core_err *err);
+/* bearing_coefficients: chunk k's bearings [*e0, *e1) — api_chunk_range over the entries, or
+ * all of them in chunk 0 (none in the others) when static loads couple them. The one split
+ * api_bearing_job_run and the chunk blobs (api/analysis/bearing/bearing_coefficients.c) use. */
+void api_bearing_job_chunk_entries(
+    const api_bearing_job *bj, size_t k, size_t n_chunks, size_t *e0, size_t *e1);
 /* bearing_coefficients: chunks worth running side by side, 1 .. max_chunks — one per bearing
  * (each runs its speeds in order, warm-started), 1 when static loads couple the bearings. */
 size_t api_bearing_job_max_chunks(const api_bearing_job *bj, size_t max_chunks);

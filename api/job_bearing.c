@@ -477,6 +477,17 @@ size_t api_bearing_job_max_chunks(const api_bearing_job *bj, size_t max_chunks)
     return api_chunks_clamp(bj->n_ent, max_chunks);
 }
 
+void api_bearing_job_chunk_entries(
+    const api_bearing_job *bj, size_t k, size_t n_chunks, size_t *e0, size_t *e1)
+{
+    if (any_static_load(api_unit_core(bj->unit))) { /* the loads couple every bearing */
+        *e0 = k == 0 ? 0 : bj->n_ent;
+        *e1 = bj->n_ent;
+    } else {
+        api_chunk_range(bj->n_ent, k, n_chunks, e0, e1);
+    }
+}
+
 core_code api_bearing_job_run(api_bearing_job *bj,
                               size_t k,
                               size_t n_chunks,
@@ -486,25 +497,23 @@ core_code api_bearing_job_run(api_bearing_job *bj,
 {
     if (!bj || !bj->analysis)
         return core_err_set(err, CORE_E_INTERNAL, "api_bearing_job_run", "not a bearing job");
-    if (any_static_load(api_unit_core(bj->unit))) {
-        if (k != 0 || api_bearing_job_complete(bj)) /* one chunk: the loads couple every
-                                                     * bearing at every speed */
-            return CORE_OK;
-        if (progress && progress(ctx, 0.0))
-            return core_err_set(err, CORE_E_CANCELLED, "job", "the job was cancelled");
+    size_t e0, e1;
+    api_bearing_job_chunk_entries(bj, k, n_chunks, &e0, &e1);
+    int coupled = any_static_load(api_unit_core(bj->unit));
+    if (e0 == e1 || (coupled && api_bearing_job_complete(bj)))
+        return CORE_OK;
+    if (progress && progress(ctx, 0.0))
+        return core_err_set(err, CORE_E_CANCELLED, "job", "the job was cancelled");
+    if (coupled) {
         size_t bad = 0;
         core_code rc = solve_coupled(bj, progress, ctx, &bad, err);
         for (size_t e = 0; e < bj->n_ent && rc == CORE_OK; e++)
             bj->ent[e].done = 1;
         return rc;
     }
-    /* chunk k: whole bearings [e0, e1), each warm-started along its own speeds, so a bearing's
-     * rows do not depend on the split */
-    size_t e0, e1;
-    api_chunk_range(bj->n_ent, k, n_chunks, &e0, &e1);
-    if (progress && progress(ctx, 0.0))
-        return core_err_set(err, CORE_E_CANCELLED, "job", "the job was cancelled");
-    double share = 1.0 / (double)(e1 > e0 ? e1 - e0 : 1);
+    /* whole bearings, each warm-started along its own speeds: no bearing's rows depend on the
+     * split */
+    double share = 1.0 / (double)(e1 - e0);
     for (size_t e = e0; e < e1; e++) {
         if (bj->ent[e].done)
             continue;

@@ -30,19 +30,6 @@ static core_code finish(void *s, cJSON **out, core_err *err)
     return api_bearing_job_finish(s, out, err);
 }
 
-/* Chunk k's bearings [*e0, *e1), as api_bearing_job_run splits them: whole bearings, or all
- * of them in chunk 0 when static loads couple them. */
-static void
-entry_range(const api_bearing_job *bj, size_t k, size_t n_chunks, size_t *e0, size_t *e1)
-{
-    if (api_bearing_job_max_chunks(bj, SIZE_MAX) == 1) {
-        *e0 = k == 0 ? 0 : bj->n_ent;
-        *e1 = bj->n_ent;
-    } else {
-        api_chunk_range(bj->n_ent, k, n_chunks, e0, e1);
-    }
-}
-
 /* The 23 reals of one row, in this order both ways (its 3 counts follow them). */
 #define ROW_REALS 23
 static void row_reals(const core_bearing_result *r, double v[ROW_REALS])
@@ -82,7 +69,7 @@ static core_code save_chunk(const void *p, size_t k, size_t n_chunks, api_buf *w
 {
     const api_bearing_job *bj = p;
     size_t e0, e1;
-    entry_range(bj, k, n_chunks, &e0, &e1);
+    api_bearing_job_chunk_entries(bj, k, n_chunks, &e0, &e1);
     api_blob_u64(w, e0);
     api_blob_u64(w, e1);
     for (size_t e = e0; e < e1; e++) {
@@ -159,7 +146,7 @@ load_chunk(void *p, size_t k, size_t n_chunks, api_blob_reader *r, int commit, c
 {
     api_bearing_job *bj = p;
     size_t e0, e1;
-    entry_range(bj, k, n_chunks, &e0, &e1);
+    api_bearing_job_chunk_entries(bj, k, n_chunks, &e0, &e1);
     api_blob_expect(r, "the chunk's first bearing", e0);
     api_blob_expect(r, "the chunk's end bearing", e1);
     for (size_t e = e0; e < e1 && !r->bad; e++) {
