@@ -341,6 +341,20 @@ static int fleet_skip(const char *test)
     return !pgc_skip(test);
 }
 
+/* A test's fleet, up: 1, or 0 when PostgreSQL is absent (skipped) or the fleet did not start
+ * (a failed check; what started is stopped). */
+static int fleet_start(fleet *f, const char *test, int fronts, int workers, const char *lease)
+{
+    if (fleet_skip(test))
+        return 0;
+    if (fleet_up(f, fronts, workers, lease) != 0) {
+        T_CHECK(0);
+        fleet_down(f, 0);
+        return 0;
+    }
+    return 1;
+}
+
 /* ---- 200 jobs through two front ends, three workers ---------------------------------------- */
 
 enum { N_JOBS = 200, SUBMITTERS = 4 };
@@ -373,13 +387,8 @@ T_TEST(srv_pg_fleet_200_jobs_once)
     submitter sub[SUBMITTERS];
     pthread_t th[SUBMITTERS];
     int accepted = 0, per_worker[WORKERS] = {0}, once = 0, twice = 0, ok_both = 0;
-    if (fleet_skip("srv_pg_fleet_200_jobs_once"))
+    if (!fleet_start(&f, "srv_pg_fleet_200_jobs_once", FRONTS, WORKERS, NULL))
         return;
-    if (fleet_up(&f, FRONTS, WORKERS, NULL) != 0) {
-        T_CHECK(0);
-        fleet_down(&f, 0);
-        return;
-    }
     long unit = post_id(f.front[0].port, "/api/v1/units", f.unit, 201, NULL);
     T_CHECK(unit > 0);
     /* submitters 0, 2 on front end 0, 1, 3 on front end 1 */
@@ -533,13 +542,8 @@ T_TEST(srv_pg_chunks_spread_identical)
 {
     fleet f;
     long most = 0, n_rows = 0;
-    if (fleet_skip("srv_pg_chunks_spread_identical"))
+    if (!fleet_start(&f, "srv_pg_chunks_spread_identical", 1, WORKERS, NULL))
         return;
-    if (fleet_up(&f, 1, WORKERS, NULL) != 0) {
-        T_CHECK(0);
-        fleet_down(&f, 0);
-        return;
-    }
     unsigned port = f.front[0].port;
     long unit = post_id(port, "/api/v1/units", f.unit, 201, NULL);
     long jid = submit(port, unit, campbell_600, NULL);
@@ -574,13 +578,8 @@ T_TEST(srv_pg_chunks_spread_identical)
 T_TEST(srv_pg_chunks_kill_chunk_runner)
 {
     fleet f;
-    if (fleet_skip("srv_pg_chunks_kill_chunk_runner"))
+    if (!fleet_start(&f, "srv_pg_chunks_kill_chunk_runner", 1, WORKERS, KILL_LEASE_S))
         return;
-    if (fleet_up(&f, 1, WORKERS, KILL_LEASE_S) != 0) {
-        T_CHECK(0);
-        fleet_down(&f, 0);
-        return;
-    }
     unsigned port = f.front[0].port;
     long unit = post_id(port, "/api/v1/units", f.unit, 201, NULL);
     long jid = submit(port, unit, campbell_1000, NULL);
@@ -605,13 +604,8 @@ T_TEST(srv_pg_chunks_kill_chunk_runner)
 T_TEST(srv_pg_fleet_kill_worker_mid_job)
 {
     fleet f;
-    if (fleet_skip("srv_pg_fleet_kill_worker_mid_job"))
+    if (!fleet_start(&f, "srv_pg_fleet_kill_worker_mid_job", 1, WORKERS, KILL_LEASE_S))
         return;
-    if (fleet_up(&f, 1, WORKERS, KILL_LEASE_S) != 0) {
-        T_CHECK(0);
-        fleet_down(&f, 0);
-        return;
-    }
     unsigned port = f.front[0].port;
     long unit = post_id(port, "/api/v1/units", f.unit, 201, NULL);
     long jid = submit(port, unit, campbell_1000, NULL);
@@ -649,13 +643,8 @@ T_TEST(srv_pg_fleet_kill_worker_mid_job)
 T_TEST(srv_pg_chunks_sigterm_runner)
 {
     fleet f;
-    if (fleet_skip("srv_pg_chunks_sigterm_runner"))
+    if (!fleet_start(&f, "srv_pg_chunks_sigterm_runner", 1, WORKERS, "30"))
         return;
-    if (fleet_up(&f, 1, WORKERS, "30") != 0) {
-        T_CHECK(0);
-        fleet_down(&f, 0);
-        return;
-    }
     unsigned port = f.front[0].port;
     long unit = post_id(port, "/api/v1/units", f.unit, 201, NULL);
     long jid = submit(port, unit, campbell_1000, NULL);
@@ -685,13 +674,8 @@ T_TEST(srv_pg_chunks_cancel)
 {
     fleet f;
     char path[64], st[32];
-    if (fleet_skip("srv_pg_chunks_cancel"))
+    if (!fleet_start(&f, "srv_pg_chunks_cancel", 1, WORKERS, NULL))
         return;
-    if (fleet_up(&f, 1, WORKERS, NULL) != 0) {
-        T_CHECK(0);
-        fleet_down(&f, 0);
-        return;
-    }
     unsigned port = f.front[0].port;
     long unit = post_id(port, "/api/v1/units", f.unit, 201, NULL);
     long jid = submit(port, unit, campbell_1000, NULL);
@@ -725,13 +709,8 @@ T_TEST(srv_pg_chunks_cancel)
 T_TEST(srv_pg_chunks_refused_result_rerun)
 {
     fleet f;
-    if (fleet_skip("srv_pg_chunks_refused_result_rerun"))
+    if (!fleet_start(&f, "srv_pg_chunks_refused_result_rerun", 1, WORKERS, NULL))
         return;
-    if (fleet_up(&f, 1, WORKERS, NULL) != 0) {
-        T_CHECK(0);
-        fleet_down(&f, 0);
-        return;
-    }
     unsigned port = f.front[0].port;
     /* the front end applied the migrations: job_chunks exists */
     T_CHECK_EQ(pgc_sql(&f.pg,
@@ -762,13 +741,9 @@ T_TEST(srv_pg_chunks_refused_result_rerun)
 T_TEST(srv_pg_chunks_database_restart)
 {
     fleet f;
-    if (fleet_skip("srv_pg_chunks_database_restart"))
+    if (!fleet_start(&f, "srv_pg_chunks_database_restart", 1, 2,
+                     "10")) /* 10 s: longer than the outage */
         return;
-    if (fleet_up(&f, 1, 2, "10") != 0) { /* 10 s: longer than the outage */
-        T_CHECK(0);
-        fleet_down(&f, 0);
-        return;
-    }
     unsigned port = f.front[0].port;
     long unit = post_id(port, "/api/v1/units", f.unit, 201, NULL);
     long jid = submit(port, unit, campbell_1000, NULL);
@@ -794,13 +769,9 @@ T_TEST(srv_pg_fleet_database_restart)
     long ids[BEFORE + AFTER];
     int n = 0, status = 0;
     char st[32], ra[16];
-    if (fleet_skip("srv_pg_fleet_database_restart"))
+    if (!fleet_start(&f, "srv_pg_fleet_database_restart", FRONTS, 2,
+                     "10")) /* 10 s: longer than the outage */
         return;
-    if (fleet_up(&f, FRONTS, 2, "10") != 0) { /* 10 s: longer than the outage */
-        T_CHECK(0);
-        fleet_down(&f, 0);
-        return;
-    }
     long unit = post_id(f.front[0].port, "/api/v1/units", f.unit, 201, NULL);
     for (int i = 0; i < BEFORE; i++)
         if ((ids[n] = submit(f.front[i % FRONTS].port, unit, modal_req, NULL)) > 0)
