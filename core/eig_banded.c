@@ -7,8 +7,9 @@
  * the infinite roots of a singular M (massless DOFs) go to theta = 0, out of the way. OP is
  * applied without forming it: for s = OP y, y = [y1; y2],
  *   P(sigma) s1 = -(M y2 + (D + sigma M) y1),   s2 = y1 + sigma s1,
- * with P(sigma) = sigma^2 M + sigma D + K factored once per speed by LAPACK dgbtrf (real band
- * LU, O(n kd^2); the solves with its factors are written out, lu_solve) and M, D, K kept in
+ * with P(sigma) = sigma^2 M + sigma D + K factored once per speed by a real band LU (dgbtf2's
+ * algorithm written out, band_lu, O(n kd^2); so are the solves with its factors, lu_solve) and
+ * M, D, K kept in
  * band storage (core_model_assemble_band): every step is O(n kd), memory O(n (kd + basis)).
  *
  * The Krylov solver is a block Krylov–Schur iteration (Stewart, SIAM J. Matrix Anal. Appl. 23
@@ -292,8 +293,55 @@ static inline void sub_scaled2(size_t len,
         y[l2] -= a[l2] * s + b[l2] * t;
 }
 
-/* P(x) for a real x into ab (dgbtrf layout, ldlu x n), factored by dgbtrf with the pivots
- * into ipiv. Returns the dgbtrf info. */
+/* The LU factors of the band matrix in ab (dgbtrf layout, kl = ku = kd, the first kd rows
+ * zero) with partial pivoting, in place, and the pivots (1-based) into ipiv: dgbtf2's
+ * algorithm (the first largest |entry| as idamax, row swaps over the columns reached so far,
+ * the multipliers scaled by the reciprocal of the pivot as dscal, the rank-1 update of the
+ * band as dger), written out because dgbtf2's BLAS call per column on ~9 entries (idamax,
+ * dswap, dscal, dger) was ~6 % of a banded Campbell sweep at 128 elements, mostly call
+ * overhead (perf, bench/bench_eig.c); dgbtrf takes dgbtf2 for every kd below its block size
+ * 32. Returns 0, or j + 1 at the first zero pivot j (the factors are then unfinished: every
+ * caller gives up on them, as dgbtrf's info > 0). */
+static lapack_int band_lu(size_t n, size_t kd, double *ab, size_t ldab, lapack_int *ipiv)
+{
+    size_t kv = 2 * kd, ju = 0;
+    for (size_t j = 0; j < n; j++) {
+        size_t km = kd < n - 1 - j ? kd : n - 1 - j, jp = 0;
+        double *cj = ab + kv + j * ldab; /* cj[i] = A(j + i, j) */
+        double best = fabs(cj[0]);
+        for (size_t i = 1; i <= km; i++)
+            if (fabs(cj[i]) > best) {
+                best = fabs(cj[i]);
+                jp = i;
+            }
+        ipiv[j] = (lapack_int)(j + jp + 1);
+        if (cj[jp] == 0)
+            return (lapack_int)(j + 1);
+        size_t jmax = j + kd + jp < n - 1 ? j + kd + jp : n - 1;
+        if (jmax > ju)
+            ju = jmax;
+        if (jp != 0)
+            for (size_t c = j; c <= ju; c++) { /* rows j and j + jp, columns j..ju */
+                double *x = ab + kv + j - c + c * ldab, t = x[0];
+                x[0] = x[jp];
+                x[jp] = t;
+            }
+        if (km == 0)
+            continue;
+        double r = 1 / cj[0];
+        for (size_t i = 1; i <= km; i++)
+            cj[i] *= r;
+        for (size_t c = j + 1; c <= ju; c++) {
+            double *x = ab + kv + j - c + c * ldab; /* x[i] = A(j + i, c) */
+            if (x[0] != 0)
+                sub_scaled(km, x + 1, cj + 1, x[0]);
+        }
+    }
+    return 0;
+}
+
+/* P(x) for a real x into ab (dgbtrf layout, ldlu x n), factored by band_lu with the pivots
+ * into ipiv. Returns band_lu's info. */
 static lapack_int band_factor(const core_eigb_ws *ws, double x, double *ab, lapack_int *ipiv)
 {
     size_t n = ws->n, kd = ws->kd, ld = ws->ld, ldlu = ws->ldlu;
@@ -306,11 +354,10 @@ static lapack_int band_factor(const core_eigb_ws *ws, double x, double *ab, lapa
             dst[kd + r] = ws->K[q] + x * (ws->D[q] + x * ws->M[q]);
         }
     }
-    return LAPACKE_dgbtrf_work(LAPACK_COL_MAJOR, (lapack_int)n, (lapack_int)n, (lapack_int)kd,
-                               (lapack_int)kd, ab, (lapack_int)ldlu, ipiv);
+    return band_lu(n, kd, ab, ldlu, ipiv);
 }
 
-/* Factor P(sigma) (real). Returns the dgbtrf info. */
+/* Factor P(sigma) (real). Returns band_lu's info. */
 static lapack_int factor_real(core_eigb_ws *ws, double sigma)
 {
     lapack_int info = band_factor(ws, sigma, ws->lu, ws->ipiv);
@@ -1152,7 +1199,7 @@ static int arg_det(core_eigb_ws *ws, double complex lam, double *arg)
     size_t n = ws->n, kd = ws->kd, ld = ws->ld, ldlu = ws->ldlu;
     if (cimag(lam) == 0) {
         /* the circle's two real points: det P is real, its phase 0 or pi from the signs of a
-         * real band LU (dgbtrf, a quarter of the complex elimination's arithmetic; the two
+         * real band LU (band_lu, a quarter of the complex elimination's arithmetic; the two
          * were ~2 % of a sweep at 128 elements), in zlu's storage: the band in its first half,
          * the pivots after it (factor_real's are still in use) */
         double *ab = (double *)(void *)ws->zlu;
@@ -1337,10 +1384,7 @@ core_code core_eigb_roots(const core_model *model,
     int ok = 0;
     for (int s = 0; s < 3 && !ok; s++) {
         ws->sigma = shifts[s];
-        lapack_int info = factor_real(ws, ws->sigma);
-        if (info < 0)
-            return core_err_set(err, CORE_E_INTERNAL, fn, "dgbtrf argument %d", (int)-info);
-        ok = info == 0;
+        ok = factor_real(ws, ws->sigma) == 0;
     }
     if (!ok)
         return core_err_set(err, CORE_E_SINGULAR, fn, "the pencil is singular at every shift");
