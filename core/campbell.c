@@ -244,32 +244,47 @@ static const core_mode *track_at(const core_campbell *cb, size_t t, size_t s)
     return j == NONE ? NULL : &cb->speeds[s].modes[j];
 }
 
-/* The track's mode at spin w: the mode of best MAC to shape a or b; NULL when below mac_min
- * (or on a solver failure, reported through *rc). */
+/* The track's mode at spin w: the mode of best MAC to shape a or b among the lowest `want`
+ * (the lowest cb->cap when none of those reaches mac_min); NULL when below mac_min (or on a
+ * solver failure, reported through *rc). The lowest `want` first: a crossing's track is
+ * usually among the lowest few modes, and the banded solver's cost grows with the modes asked
+ * (the 11 refinement solves of bench/bench_eig.c's sweep at 128 elements were ~10 % of it
+ * with all 12). The dense solver computes every root whatever `want`, so its modes, and the
+ * crossings found, are the same bits either way (core/eig.c select_modes). */
 static const core_mode *follow(const core_campbell *cb,
                                double w,
                                const double complex *a,
                                const double complex *b,
+                               size_t want,
                                core_eig_ws *ws,
                                core_modes *tmp,
                                core_code *rc,
                                core_err *err)
 {
-    *rc = core_eig_modes(cb->model, w, ws, tmp, err);
-    if (*rc != CORE_OK)
-        return NULL;
-    const core_mode *best = NULL;
-    double best_mac = -1;
-    for (size_t j = 0; j < tmp->n_modes; j++) {
-        double ma = core_mac(cb->n_dof, a, tmp->modes[j].shape);
-        double mb = core_mac(cb->n_dof, b, tmp->modes[j].shape);
-        double m = ma > mb ? ma : mb;
-        if (m > best_mac) {
-            best_mac = m;
-            best = &tmp->modes[j];
+    for (;;) {
+        core_modes view; /* the first `want` slots of tmp */
+        core_modes_bind(&view, tmp->n_dof, tmp->n_nodes, want, tmp->modes, tmp->modes[0].shape,
+                        tmp->modes[0].node_whirl_ratio, tmp->overdamped);
+        *rc = core_eig_modes(cb->model, w, ws, &view, err);
+        if (*rc != CORE_OK)
+            return NULL;
+        const core_mode *best = NULL;
+        double best_mac = -1;
+        for (size_t j = 0; j < view.n_modes; j++) {
+            double ma = core_mac(cb->n_dof, a, tmp->modes[j].shape);
+            double mb = core_mac(cb->n_dof, b, tmp->modes[j].shape);
+            double m = ma > mb ? ma : mb;
+            if (m > best_mac) {
+                best_mac = m;
+                best = &tmp->modes[j];
+            }
         }
+        if (best_mac >= cb->mac_min)
+            return best;
+        if (want >= tmp->max_modes)
+            return NULL;
+        want = tmp->max_modes;
     }
-    return best_mac >= cb->mac_min ? best : NULL;
 }
 
 /* Refine the crossing of track t with order k in [omega_s, omega_s+1] (Illinois). */
@@ -299,6 +314,11 @@ static core_code locate(const core_campbell *cb,
     double c = b, c_prev = a;
     core_whirl wc = wb;
     int linear_only = 0;
+    /* the track's modes at both ends are the jl-th and jr-th lowest: ask for two beyond */
+    size_t jl = cb->track_mode[t * cb->n_speeds + s], jr = cb->track_mode[t * cb->n_speeds + s + 1];
+    size_t want = (jl > jr ? jl : jr) + 3;
+    if (want > tmp->max_modes)
+        want = tmp->max_modes;
     for (int it = 0; it < CORE_CAMPBELL_MAX_IT; it++) {
         c = b - fb * (b - a) / (fb - fa);
         if (fabs(b - a) <= cb->crit_tol * fabs(c) ||
@@ -306,7 +326,7 @@ static core_code locate(const core_campbell *cb,
             break;
         c_prev = c;
         core_code rc;
-        const core_mode *mc = follow(cb, c, ml->shape, mr->shape, ws, tmp, &rc, err);
+        const core_mode *mc = follow(cb, c, ml->shape, mr->shape, want, ws, tmp, &rc, err);
         if (rc != CORE_OK)
             return rc;
         if (!mc) {
