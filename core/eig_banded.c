@@ -98,6 +98,15 @@ struct core_eigb_ws {
     double *lu;                /* dgbtrf factors of P(sigma), ldlu x n */
     lapack_int *ipiv;
     double *udinv; /* 1 / U_jj of the dgbtrf factors (lu_solve multiplies: no division chain) */
+    /* Where the bands' columns are nonzero (band_profile, factor_real): column j of M, D and K
+     * has its nonzeros in rows mv_lo[j] .. mv_hi[j] - 1, L's column j its last nonzero multiplier
+     * at row j + l_len[j], U's column j its first nonzero above the diagonal at row u_lo[j]. The
+     * band is as wide as the widest column (bearing and support couplings); a shaft element's
+     * column has ~11 of the 15 rows of kd = 7, and with the few row swaps of a stiffness
+     * matrix U's columns reach ~5 of their 14 rows above the diagonal (bench/bench_eig.c's
+     * 45 MW unit): the passes over the zeros were ~half the operator's work. Skipping exact
+     * zeros leaves every result the same bits. */
+    size_t *mv_lo, *mv_hi, *l_len, *u_lo;
     double complex *zlu; /* P(lambda) on the counting circle, eliminated in place (arg_det) */
     double sigma;
     double nM, nD, nK; /* Frobenius norms (residuals) */
@@ -159,6 +168,7 @@ void core_eigb_ws_destroy(core_eigb_ws *ws)
     core_free(ws->V);
     core_free(ws->zlu);
     core_free(ws->udinv);
+    core_free(ws->mv_lo);
     core_free(ws->ipiv);
     core_free(ws->lu);
     core_free(ws->D);
@@ -241,9 +251,13 @@ core_eigb_ws *core_eigb_ws_create(const core_model *model, core_err *err)
     ws->zlu = core_malloc(ws->ldlu * n * sizeof *ws->zlu);
     ws->ipiv = core_malloc(n * sizeof *ws->ipiv);
     ws->udinv = core_malloc(n * sizeof *ws->udinv);
+    ws->mv_lo = core_malloc(4 * n * sizeof *ws->mv_lo);
     if (!ws->pos || !ws->M || !ws->C || !ws->G || !ws->K || !ws->D || !ws->lu || !ws->zlu ||
-        !ws->ipiv || !ws->udinv)
+        !ws->ipiv || !ws->udinv || !ws->mv_lo)
         goto nomem;
+    ws->mv_hi = ws->mv_lo + n;
+    ws->l_len = ws->mv_hi + n;
+    ws->u_lo = ws->l_len + n;
     core_model_band_order(model, ws->pos);
     return ws;
 nomem:
@@ -326,6 +340,8 @@ static lapack_int band_lu(size_t n, size_t kd, double *ab, size_t ldab, lapack_i
                 x[0] = x[jp];
                 x[jp] = t;
             }
+        while (km > 0 && cj[km] == 0) /* the column's zeros below its last entry: no work */
+            km--;
         if (km == 0)
             continue;
         double r = 1 / cj[0];
@@ -357,14 +373,45 @@ static lapack_int band_factor(const core_eigb_ws *ws, double x, double *ab, lapa
     return band_lu(n, kd, ab, ldlu, ipiv);
 }
 
-/* Factor P(sigma) (real). Returns band_lu's info. */
+/* Factor P(sigma) (real), with 1 / U_jj and where L's and U's columns are nonzero (ws->l_len,
+ * ws->u_lo). Returns band_lu's info. */
 static lapack_int factor_real(core_eigb_ws *ws, double sigma)
 {
     lapack_int info = band_factor(ws, sigma, ws->lu, ws->ipiv);
-    if (info == 0)
-        for (size_t j = 0; j < ws->n; j++)
-            ws->udinv[j] = 1.0 / ws->lu[2 * ws->kd + j * ws->ldlu];
-    return info;
+    if (info != 0)
+        return info;
+    size_t n = ws->n, kd = ws->kd, kv = 2 * kd, ldlu = ws->ldlu;
+    for (size_t j = 0; j < n; j++) {
+        const double *col = ws->lu + kv + j * ldlu; /* col[i] = A(j + i, j), i in -kv .. kd */
+        ws->udinv[j] = 1.0 / col[0];
+        size_t lm = kd < n - 1 - j ? kd : n - 1 - j, u = j > kv ? j - kv : 0;
+        while (lm > 0 && col[lm] == 0)
+            lm--;
+        while (u < j && col[(ptrdiff_t)u - (ptrdiff_t)j] == 0)
+            u++;
+        ws->l_len[j] = lm;
+        ws->u_lo[j] = u;
+    }
+    return 0;
+}
+
+/* Rows mv_lo[j] .. mv_hi[j] - 1: where column j of M, D or K is nonzero (the struct's
+ * comment). */
+static void band_profile(core_eigb_ws *ws)
+{
+    size_t n = ws->n, kd = ws->kd, ld = ws->ld;
+    for (size_t j = 0; j < n; j++) {
+        size_t i0 = j > kd ? j - kd : 0, i1 = j + kd < n ? j + kd + 1 : n, lo = i1, hi = i0;
+        for (size_t i = i0; i < i1; i++) {
+            size_t q = kd - j + i + j * ld;
+            if (ws->M[q] != 0 || ws->D[q] != 0 || ws->K[q] != 0) {
+                lo = i < lo ? i : lo;
+                hi = i + 1;
+            }
+        }
+        ws->mv_lo[j] = lo < hi ? lo : j;
+        ws->mv_hi[j] = lo < hi ? hi : j;
+    }
 }
 
 /* P(sigma) x = b in place from dgbtrf's factors: the operations of dgbtrs with one right-hand
@@ -385,7 +432,7 @@ static void lu_solve(const core_eigb_ws *ws, double *b)
      * (the same operations, so the same bits). */
     double bj = n > 1 ? b[ipiv[0] - 1] : b[0];
     for (size_t j = 0; j + 1 < n; j++) {
-        size_t lm = kd < n - 1 - j ? kd : n - 1 - j, l = (size_t)ipiv[j] - 1;
+        size_t lm = ws->l_len[j], l = (size_t)ipiv[j] - 1;
         if (l != j)
             b[l] = b[j];
         b[j] = bj;
@@ -406,7 +453,7 @@ static void lu_solve(const core_eigb_ws *ws, double *b)
         double t = bj * ws->udinv[j];
         b[j] = t;
         const double *col = ab + ku - j + j * ldlu; /* U(i, j) at col[i] */
-        size_t i0 = j > ku ? j - ku : 0;
+        size_t i0 = ws->u_lo[j];
         if (j > 0)
             bj = b[j - 1] - t * col[j - 1];
         sub_scaled(j - i0, b + i0, col + i0, t);
@@ -423,7 +470,7 @@ static void apply_op(core_eigb_ws *ws, const double *y, double *s)
     memset(s1, 0, n * sizeof *s1);
     for (size_t j = 0; j < n; j++) {
         double xm = y2[j] + sg * y1[j], xd = y1[j];
-        size_t i0 = j > kd ? j - kd : 0, i1 = j + kd < n ? j + kd + 1 : n;
+        size_t i0 = ws->mv_lo[j], i1 = ws->mv_hi[j];
         sub_scaled2(i1 - i0, s1 + i0, ws->M + kd - j + j * ld + i0, xm,
                     ws->D + kd - j + j * ld + i0, xd);
     }
@@ -1160,6 +1207,8 @@ static int zband_lu_arg(core_eigb_ws *ws, double *arg)
             zr *= rs;
             zi *= rs;
         }
+        while (km > 0 && cj[km] == 0) /* as band_lu */
+            km--;
         if (km > 0) {
             /* 1 / piv, scaled by best > 0 so that no square overflows */
             double q2 = qr * qr + qi * qi;
@@ -1347,7 +1396,7 @@ double core_eigb_residual(core_eigb_ws *ws, double complex lam, const double com
     double complex l2 = lam * lam;
     const double l[4] = {creal(lam), cimag(lam), creal(l2), cimag(l2)};
     for (size_t j = 0; j < n; j++) {
-        size_t i0 = j > kd ? j - kd : 0, i1 = j + kd < n ? j + kd + 1 : n, q = kd - j + j * ld + i0;
+        size_t i0 = ws->mv_lo[j], i1 = ws->mv_hi[j], q = kd - j + j * ld + i0;
         residual_col(i1 - i0, yr + i0, yi + i0, ws->K + q, ws->D + q, ws->M + q, l, xr[j], xi[j]);
     }
     for (size_t i = 0; i < n; i++)
@@ -1377,6 +1426,7 @@ core_code core_eigb_roots(const core_model *model,
     ws->nM = band_fro(ws, ws->M);
     ws->nD = band_fro(ws, ws->D);
     ws->nK = band_fro(ws, ws->K);
+    band_profile(ws);
     /* the shift: 0 (P(0) = K) unless K is singular (a free rotor), then a small real one
      * below the spectrum's scale */
     double scale = ws->nM > 0 ? sqrt(ws->nK / ws->nM) : 1;
