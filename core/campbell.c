@@ -269,10 +269,12 @@ static const core_mode *follow(const core_campbell *cb,
         if (*rc != CORE_OK)
             return NULL;
         const core_mode *best = NULL;
-        double best_mac = -1;
+        double best_mac = -1, na = core_mac_norm(cb->n_dof, a), nb = core_mac_norm(cb->n_dof, b);
         for (size_t j = 0; j < view.n_modes; j++) {
-            double ma = core_mac(cb->n_dof, a, tmp->modes[j].shape);
-            double mb = core_mac(cb->n_dof, b, tmp->modes[j].shape);
+            const double complex *x = tmp->modes[j].shape;
+            double nx = core_mac_norm(cb->n_dof, x);
+            double ma = core_mac_normed(cb->n_dof, a, x, na, nx);
+            double mb = core_mac_normed(cb->n_dof, b, x, nb, nx);
             double m = ma > mb ? ma : mb;
             if (m > best_mac) {
                 best_mac = m;
@@ -386,12 +388,16 @@ core_code core_campbell_finish(core_campbell *cb, core_err *err)
     pair *pairs = core_malloc(cb->n_modes * cb->cap * sizeof *pairs);
     size_t *ref = core_malloc(2 * cb->n_modes * sizeof *ref); /* last speed, mode of a track */
     unsigned char *used = core_malloc(cb->cap);
+    double *norm = core_malloc(ns * cb->cap * sizeof *norm); /* a^H a of each stored shape */
     core_eig_ws *ws = NULL;
     core_modes *tmp = NULL;
-    if (!pairs || !ref || !used) {
+    if (!pairs || !ref || !used || !norm) {
         rc = core_err_set(err, CORE_E_NOMEM, fn, "out of memory");
         goto out;
     }
+    for (size_t s = 0; s < ns; s++)
+        for (size_t j = 0; j < cb->speeds[s].n_modes; j++)
+            norm[s * cb->cap + j] = core_mac_norm(cb->n_dof, cb->speeds[s].modes[j].shape);
     for (size_t t = 0; t < nt; t++) {
         cb->track_mode[t * ns] = t;
         ref[2 * t] = 0;
@@ -403,8 +409,10 @@ core_code core_campbell_finish(core_campbell *cb, core_err *err)
         for (size_t t = 0; t < nt; t++) {
             cb->track_mode[t * ns + s] = NONE;
             const core_mode *r = &cb->speeds[ref[2 * t]].modes[ref[2 * t + 1]];
+            double nr = norm[ref[2 * t] * cb->cap + ref[2 * t + 1]];
             for (size_t j = 0; j < cur->n_modes; j++) {
-                double mac = core_mac(cb->n_dof, r->shape, cur->modes[j].shape);
+                double mac = core_mac_normed(cb->n_dof, r->shape, cur->modes[j].shape, nr,
+                                             norm[s * cb->cap + j]);
                 if (!(mac >= cb->mac_min))
                     continue;
                 pairs[np].mac = mac;
@@ -478,6 +486,7 @@ out:
     }
     core_modes_destroy(tmp);
     core_eig_ws_destroy(ws);
+    core_free(norm);
     core_free(used);
     core_free(ref);
     core_free(pairs);

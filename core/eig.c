@@ -100,19 +100,29 @@ double core_whirl_ratio(double complex X, double complex Y)
     return r > 1 ? 1 : (r < -1 ? -1 : r);
 }
 
-double core_mac(size_t n, const double complex *a, const double complex *b)
+double core_mac_norm(size_t n, const double complex *a)
 {
-    double complex ab = 0;
-    double aa = 0, bb = 0;
-    for (size_t i = 0; i < n; i++) {
-        ab += conj(a[i]) * b[i];
+    double aa = 0;
+    for (size_t i = 0; i < n; i++)
         aa += creal(a[i]) * creal(a[i]) + cimag(a[i]) * cimag(a[i]);
-        bb += creal(b[i]) * creal(b[i]) + cimag(b[i]) * cimag(b[i]);
-    }
+    return aa;
+}
+
+double
+core_mac_normed(size_t n, const double complex *a, const double complex *b, double aa, double bb)
+{
     if (!(aa > 0) || !(bb > 0))
         return 0;
+    double complex ab = 0;
+    for (size_t i = 0; i < n; i++)
+        ab += conj(a[i]) * b[i];
     double m = (creal(ab) * creal(ab) + cimag(ab) * cimag(ab)) / (aa * bb);
     return m > 1 ? 1 : m;
+}
+
+double core_mac(size_t n, const double complex *a, const double complex *b)
+{
+    return core_mac_normed(n, a, b, core_mac_norm(n, a), core_mac_norm(n, b));
 }
 
 void core_modes_bind(core_modes *m,
@@ -513,22 +523,22 @@ static void finish_mode(core_mode *mode, size_t n, size_t n_nodes)
     int tilt = tmax <= CORE_EIG_TILT_RTOL * rmax;
     /* scale: largest translational (rotational for a tilting mode) entry -> 1, phase 0; among
      * entries equal to roundoff the lowest index, so circular modes scale on x */
-    double big = 0;
+    double big2 = 0; /* the largest squared modulus */
     size_t n_shaft = n_nodes * CORE_DOF_PER_NODE;
     for (size_t i = 0; i < n_shaft; i++) {
         int d = (int)(i % CORE_DOF_PER_NODE);
         int trans = d == CORE_DOF_X || d == CORE_DOF_Y;
         if (trans != !tilt)
             continue;
-        if (cabs(v[i]) > big)
-            big = cabs(v[i]);
+        if (sq(v[i]) > big2)
+            big2 = sq(v[i]); /* squared moduli: a hypot per entry was ~2 % of a banded sweep */
     }
-    if (big > 0) {
+    if (big2 > 0) {
         size_t p = 0;
         for (size_t i = 0; i < n_shaft; i++) {
             int d = (int)(i % CORE_DOF_PER_NODE);
             int trans = d == CORE_DOF_X || d == CORE_DOF_Y;
-            if (trans == !tilt && cabs(v[i]) >= big * (1 - 1e-9)) {
+            if (trans == !tilt && sq(v[i]) >= big2 * ((1 - 1e-9) * (1 - 1e-9))) {
                 p = i;
                 break;
             }

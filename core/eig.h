@@ -132,5 +132,11 @@ double core_whirl_ratio(double complex X, double complex Y);
 
 /* Modal assurance criterion |a^H b|^2 / ((a^H a)(b^H b)) of two complex vectors of length n. */
 double core_mac(size_t n, const double complex *a, const double complex *b);
+/* a^H a as core_mac sums it, and core_mac from the two norms so summed: the same bits as
+ * core_mac, for a tracking that compares one shape with many (core/campbell.c), where the
+ * norms were two thirds of the arithmetic. */
+double core_mac_norm(size_t n, const double complex *a);
+double
+core_mac_normed(size_t n, const double complex *a, const double complex *b, double aa, double bb);
 
 #endif
