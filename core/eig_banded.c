@@ -107,7 +107,9 @@ struct core_eigb_ws {
      * 45 MW unit): the passes over the zeros were ~half the operator's work. Skipping exact
      * zeros leaves every result the same bits. */
     size_t *mv_lo, *mv_hi, *l_len, *u_lo;
-    double complex *zlu; /* P(lambda) on the counting circle, eliminated in place (arg_det) */
+    double *zlu; /* 2 ldlu n: P(lambda) on the counting circle, its real parts, then its
+                    imaginary parts (split, so that the elimination's loops vectorize),
+                    eliminated in place (arg_det) */
     double sigma;
     double nM, nD, nK; /* Frobenius norms (residuals) */
     /* Krylov basis and projected matrices, for up to mcap expanded vectors */
@@ -248,7 +250,7 @@ core_eigb_ws *core_eigb_ws_create(const core_model *model, core_err *err)
     ws->K = core_malloc(band * sizeof *ws->K);
     ws->D = core_malloc(band * sizeof *ws->D);
     ws->lu = core_malloc(ws->ldlu * n * sizeof *ws->lu);
-    ws->zlu = core_malloc(ws->ldlu * n * sizeof *ws->zlu);
+    ws->zlu = core_malloc(2 * ws->ldlu * n * sizeof *ws->zlu);
     ws->ipiv = core_malloc(n * sizeof *ws->ipiv);
     ws->udinv = core_malloc(n * sizeof *ws->udinv);
     ws->mv_lo = core_malloc(4 * n * sizeof *ws->mv_lo);
@@ -1159,24 +1161,48 @@ static void phase_mul(double z[2], double re, double im)
     }
 }
 
-/* arg det of the complex band matrix in ws->zlu (dgbtrf layout, kl = ku = kd, the first kd
- * rows zero) by Gaussian elimination with partial pivoting in place: zgbtf2's algorithm
- * (pivot by |re| + |im| as izamax, row swaps over the columns reached so far, rank-1 update of
- * the band), det = prod U_jj times -1 per swap. Only the determinant's phase is needed, so
- * the factors are not kept; written out because zgbtrf's per-column BLAS calls (izamax,
- * zswap, zscal, zgeru on ~9 entries) were ~25 % of a banded Campbell sweep at 128 elements,
- * mostly call overhead (perf, bench/bench_eig.c). 0, or -1 when a pivot is zero. */
+/* y -= l u for complex l = lr + i li, u = ur + i ui, split into real and imaginary parts:
+ * the complex product's real arithmetic (in C a complex product calls __muldc3, Annex G),
+ * vectorized as sub_scaled. */
+static inline void sub_cscaled(size_t len,
+                               double *restrict yr,
+                               double *restrict yi,
+                               const double *restrict lr,
+                               const double *restrict li,
+                               double ur,
+                               double ui)
+{
+    size_t l2 = len & ~(size_t)1;
+    for (size_t i = 0; i < l2; i++) {
+        yr[i] -= lr[i] * ur - li[i] * ui;
+        yi[i] -= lr[i] * ui + li[i] * ur;
+    }
+    if (l2 < len) {
+        yr[l2] -= lr[l2] * ur - li[l2] * ui;
+        yi[l2] -= lr[l2] * ui + li[l2] * ur;
+    }
+}
+
+/* arg det of the complex band matrix in ws->zlu (real parts, then imaginary parts; dgbtrf
+ * layout, kl = ku = kd, the first kd rows zero) by Gaussian elimination with partial pivoting
+ * in place: zgbtf2's algorithm (pivot by |re| + |im| as izamax, row swaps over the columns
+ * reached so far, rank-1 update of the band), det = prod U_jj times -1 per swap. Only the
+ * determinant's phase is needed, so the factors are not kept; written out because zgbtrf's
+ * per-column BLAS calls (izamax, zswap, zscal, zgeru on ~9 entries) were ~25 % of a banded
+ * Campbell sweep at 128 elements, mostly call overhead (perf, bench/bench_eig.c), and with
+ * the parts split because the interleaved complex update did not vectorize (~7 % of the
+ * sweep). 0, or -1 when a pivot is zero. */
 static int zband_lu_arg(core_eigb_ws *ws, double *arg)
 {
     size_t n = ws->n, kl = ws->kd, kv = 2 * ws->kd, ldab = ws->ldlu, ju = 0;
-    double complex *ab = ws->zlu;
+    double *are = ws->zlu, *aim = ws->zlu + ldab * n;
     double a = 0, zr = 1, zi = 0; /* a: pi per row swap; z: the pivots' product, rescaled */
     for (size_t j = 0; j < n; j++) {
         size_t km = kl < n - 1 - j ? kl : n - 1 - j, jp = 0;
-        double complex *cj = ab + kv + j * ldab; /* cj[i] = A(j + i, j) */
+        double *cr = are + kv + j * ldab, *ci = aim + kv + j * ldab; /* A(j + i, j) at [i] */
         double best = -1;
         for (size_t i = 0; i <= km; i++) {
-            double v = fabs(creal(cj[i])) + fabs(cimag(cj[i]));
+            double v = fabs(cr[i]) + fabs(ci[i]);
             if (v > best) {
                 best = v;
                 jp = i;
@@ -1190,16 +1216,17 @@ static int zband_lu_arg(core_eigb_ws *ws, double *arg)
         if (jp != 0) {
             a += CORE_PI;
             for (size_t c = j; c <= ju; c++) { /* rows j and j + jp, columns j..ju */
-                double complex *x = ab + kv + j - c + c * ldab;
-                double complex t = x[0];
-                x[0] = x[jp];
-                x[jp] = t;
+                size_t q = kv + j - c + c * ldab;
+                double tr = are[q], ti = aim[q];
+                are[q] = are[q + jp];
+                aim[q] = aim[q + jp];
+                are[q + jp] = tr;
+                aim[q + jp] = ti;
             }
         }
-        double complex piv = cj[0];
-        /* piv / best, |re| + |im| = 1: z *= it keeps |z| >= 2^(-j/2), rescaled every 64 rows
-         * (phase_mul's division at every row was on z's dependency chain) */
-        double qr = creal(piv) / best, qi = cimag(piv) / best, zt = zr;
+        /* the pivot / best, |re| + |im| = 1: z *= it keeps |z| >= 2^(-j/2), rescaled every 64
+         * rows (phase_mul's division at every row was on z's dependency chain) */
+        double qr = cr[0] / best, qi = ci[0] / best, zt = zr;
         zr = zt * qr - zi * qi;
         zi = zt * qi + zi * qr;
         if (j % 64 == 63) {
@@ -1207,27 +1234,23 @@ static int zband_lu_arg(core_eigb_ws *ws, double *arg)
             zr *= rs;
             zi *= rs;
         }
-        while (km > 0 && cj[km] == 0) /* as band_lu */
+        while (km > 0 && cr[km] == 0 && ci[km] == 0) /* as band_lu */
             km--;
-        if (km > 0) {
-            /* 1 / piv, scaled by best > 0 so that no square overflows */
-            double q2 = qr * qr + qi * qi;
-            double rr = qr / q2 / best, ri = -qi / q2 / best;
-            for (size_t i = 1; i <= km; i++) {
-                double xr = creal(cj[i]), xi = cimag(cj[i]);
-                cj[i] = (xr * rr - xi * ri) + I * (xr * ri + xi * rr);
-            }
-            for (size_t c = j + 1; c <= ju; c++) {
-                double complex *x = ab + kv + j - c + c * ldab; /* x[i] = A(j + i, c) */
-                double ur = creal(x[0]), ui = cimag(x[0]);
-                if (ur == 0 && ui == 0)
-                    continue;
-                /* real arithmetic: a complex product in C calls __muldc3 (Annex G) */
-                for (size_t i = 1; i <= km; i++) {
-                    double lr = creal(cj[i]), li = cimag(cj[i]);
-                    x[i] -= (lr * ur - li * ui) + I * (lr * ui + li * ur);
-                }
-            }
+        if (km == 0)
+            continue;
+        /* 1 / pivot, scaled by best > 0 so that no square overflows */
+        double q2 = qr * qr + qi * qi;
+        double rr = qr / q2 / best, ri = -qi / q2 / best;
+        for (size_t i = 1; i <= km; i++) {
+            double xr = cr[i], xi = ci[i];
+            cr[i] = xr * rr - xi * ri;
+            ci[i] = xr * ri + xi * rr;
+        }
+        for (size_t c = j + 1; c <= ju; c++) {
+            size_t q = kv + j - c + c * ldab; /* A(j + i, c) at [q + i] */
+            double ur = are[q], ui = aim[q];
+            if (ur != 0 || ui != 0)
+                sub_cscaled(km, are + q + 1, aim + q + 1, cr + 1, ci + 1, ur, ui);
         }
     }
     *arg = a + atan2(zi, zr);
@@ -1251,7 +1274,7 @@ static int arg_det(core_eigb_ws *ws, double complex lam, double *arg)
          * real band LU (band_lu, a quarter of the complex elimination's arithmetic; the two
          * were ~2 % of a sweep at 128 elements), in zlu's storage: the band in its first half,
          * the pivots after it (factor_real's are still in use) */
-        double *ab = (double *)(void *)ws->zlu;
+        double *ab = ws->zlu;
         lapack_int *piv = (lapack_int *)(void *)(ab + ldlu * n);
         if (band_factor(ws, creal(lam), ab, piv) != 0)
             return -1;
@@ -1261,15 +1284,17 @@ static int arg_det(core_eigb_ws *ws, double complex lam, double *arg)
         *arg = CORE_PI * (double)(neg % 2) - known;
         return 0;
     }
-    for (size_t j = 0; j < n; j++) {
-        double complex *dst = ws->zlu + j * ldlu;
-        for (size_t r = 0; r < kd; r++)
-            dst[r] = 0;
-        for (size_t r = 0; r < ld; r++) {
-            size_t q = r + j * ld;
-            dst[kd + r] = ws->K[q] + lam * (ws->D[q] + lam * ws->M[q]);
+    /* K + lam (D + lam M), lam = lr + i li, in the real arithmetic of C's complex product */
+    double lr = creal(lam), li = cimag(lam);
+    double *are = ws->zlu, *aim = ws->zlu + ldlu * n;
+    memset(are, 0, 2 * ldlu * n * sizeof *are);
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = ws->mv_lo[j]; i < ws->mv_hi[j]; i++) {
+            size_t q = kd - j + i + j * ld, r = 2 * kd + i - j + j * ldlu;
+            double x = ws->D[q] + lr * ws->M[q], y = li * ws->M[q];
+            are[r] = ws->K[q] + (lr * x - li * y);
+            aim[r] = lr * y + li * x;
         }
-    }
     double a = 0;
     if (zband_lu_arg(ws, &a) != 0)
         return -1;
