@@ -1478,8 +1478,12 @@ core_code core_eigb_roots(const core_model *model,
         if (last)
             nev = nev_cap;
         /* enough that the tight roots converge without a restart on the bench's meshes
-         * (2 nev + 8 before the loose tolerance) */
-        size_t m = nev + nev * 3 / 4 + 3;
+         * (2 nev + 8 before the loose tolerance), and at least 18 beyond nev: the few modes of
+         * a critical speed's refinement solves (nev 10 - 14, core/campbell.c) restarted in
+         * 19 of 19 solves at 8 - 512 elements with 3 nev / 4 + 3, in none with 18 (a restart's
+         * Schur form costs more than the few vectors) */
+        size_t extra = nev * 3 / 4 + 3 > 18 ? nev * 3 / 4 + 3 : 18;
+        size_t m = nev + extra;
         if (m > N)
             m = N;
         if (m > ws->mcap && !ks_alloc(ws, m + 16 < N ? m + 16 : N))
