@@ -942,12 +942,15 @@ static int ritz_hessenberg(core_eigb_ws *ws, size_t nev, size_t ntight, size_t m
             cs += fabs(H[i + j * mb]);
         hnorm = cs > hnorm ? cs : hnorm;
     }
-    int own = 1;
-    for (size_t j = 0; j < m && own; j++)
-        for (size_t q = j + 1; q < m && own && hsel[j]; q++)
-            if (hsel[q] && hypot(ws->wr[j] - ws->wr[q], ws->wi[j] - ws->wi[q]) <=
-                               1e-10 * hypot(ws->wr[j], ws->wi[j]))
+    int own = 1; /* squared distances: theta is bounded (1 / |lambda - sigma|), no overflow */
+    for (size_t j = 0; j < m && own; j++) {
+        double tj = ws->wr[j] * ws->wr[j] + ws->wi[j] * ws->wi[j];
+        for (size_t q = j + 1; q < m && own && hsel[j]; q++) {
+            double dr = ws->wr[j] - ws->wr[q], di = ws->wi[j] - ws->wi[q];
+            if (hsel[q] && dr * dr + di * di <= 1e-20 * tj)
                 own = 0;
+        }
+    }
     for (size_t j = 0; j < m && own; j++) {
         if (!hsel[j])
             continue;
@@ -1287,14 +1290,20 @@ static int arg_det(core_eigb_ws *ws, double complex lam, double *arg)
     /* K + lam (D + lam M), lam = lr + i li, in the real arithmetic of C's complex product */
     double lr = creal(lam), li = cimag(lam);
     double *are = ws->zlu, *aim = ws->zlu + ldlu * n;
-    memset(are, 0, 2 * ldlu * n * sizeof *are);
-    for (size_t j = 0; j < n; j++)
-        for (size_t i = ws->mv_lo[j]; i < ws->mv_hi[j]; i++) {
-            size_t q = kd - j + i + j * ld, r = 2 * kd + i - j + j * ldlu;
+    for (size_t j = 0; j < n; j++) {
+        double *cr = are + j * ldlu, *ci = aim + j * ldlu;
+        size_t r0 = 2 * kd + ws->mv_lo[j] - j, r1 = 2 * kd + ws->mv_hi[j] - j;
+        memset(cr, 0, r0 * sizeof *cr);
+        memset(ci, 0, r0 * sizeof *ci);
+        for (size_t r = r0; r < r1; r++) {
+            size_t q = r - kd + j * ld; /* band row r - kd of M, D, K */
             double x = ws->D[q] + lr * ws->M[q], y = li * ws->M[q];
-            are[r] = ws->K[q] + (lr * x - li * y);
-            aim[r] = lr * y + li * x;
+            cr[r] = ws->K[q] + (lr * x - li * y);
+            ci[r] = lr * y + li * x;
         }
+        memset(cr + r1, 0, (ldlu - r1) * sizeof *cr);
+        memset(ci + r1, 0, (ldlu - r1) * sizeof *ci);
+    }
     double a = 0;
     if (zband_lu_arg(ws, &a) != 0)
         return -1;
