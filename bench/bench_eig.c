@@ -1,7 +1,10 @@
 /* bench/bench_eig.c — the banded eigen-solver against the dense one (issue 12, "Benchmark"):
  * Campbell sweeps (101 speeds, 8 modes, orders 1 and 2) of examples/kaplan_45mw.json with its
  * shaft refined to 8, 32, 128, 512 and 2048 elements, through the core API on one thread, in
- * ms per speed for the banded and (up to 512 elements) the dense path, the growth
+ * ms per speed (the fastest of 5 banded sweeps, of 3 at 2048 elements, be_sweeps; one dense
+ * sweep) for the banded and (up to 512 elements) the dense
+ * path, the banded sweep also on two threads as a Campbell job runs it on this 2-core machine
+ * (its speeds in two chunks side by side, the result checked to be the same bits), the growth
  * t(2048) / t(128) of the banded one, and the largest relative frequency difference between
  * the two where both ran; the unbalance response (101 speeds) at 2048 elements; the reduction
  * (IRS onto the default masters, then the reduced M, C, G, K at one speed) and a reduced
@@ -14,6 +17,7 @@
 #include <arpack/arpack.h>
 #include <lapacke.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -31,6 +35,7 @@
 
 #define BE_SPEEDS 101
 #define BE_MODES  8
+#define BE_REPS   5 /* banded sweeps per figure, the fastest reported (be_sweeps); 3 at 2048 */
 #define BE_PI     3.14159265358979323846
 
 static double be_now(void)
@@ -103,25 +108,119 @@ static core_model *be_model(const core_unit *base, size_t elements)
     return m;
 }
 
-/* One sweep; seconds, or -1 on failure, and its CPU seconds in *cpu. *out keeps the sweep. */
-static double be_sweep(
-    const core_model *m, const double *w, core_eig_solver solver, core_campbell **out, double *cpu)
+/* One half of a two-thread sweep: speeds [i0, i1) of cb. */
+typedef struct be_range {
+    core_campbell *cb;
+    size_t i0, i1;
+    core_code rc;
+    core_err err;
+} be_range;
+
+static void *be_range_main(void *arg)
+{
+    be_range *r = arg;
+    core_err_clear(&r->err);
+    r->rc = core_campbell_run_range(r->cb, r->i0, r->i1, NULL, NULL, &r->err);
+    return NULL;
+}
+
+/* One sweep on 1 or 2 threads (two halves of the speeds side by side, as a Campbell job's
+ * chunks run on the worker threads of one process, server/worker.c; the tracking and the
+ * critical speeds then on one); seconds, or -1 on failure, and the process's CPU seconds in
+ * *cpu. *out keeps the sweep. */
+static double be_sweep1(const core_model *m,
+                        const double *w,
+                        core_eig_solver solver,
+                        int threads,
+                        core_campbell **out,
+                        double *cpu)
 {
     static const double orders[] = {1.0, 2.0};
     core_campbell_opts o = {BE_MODES, 2, orders, 0, 0};
     core_err err;
     core_err_clear(&err);
     double t0 = be_now(), c0 = be_cpu();
-    if (core_campbell_create(m, w, BE_SPEEDS, &o, out, &err) != CORE_OK ||
-        core_campbell_set_solver(*out, solver, &err) != CORE_OK ||
-        core_campbell_run_range(*out, 0, BE_SPEEDS, NULL, NULL, &err) != CORE_OK ||
-        core_campbell_finish(*out, &err) != CORE_OK) {
+    core_code rc = core_campbell_create(m, w, BE_SPEEDS, &o, out, &err);
+    if (rc == CORE_OK)
+        rc = core_campbell_set_solver(*out, solver, &err);
+    if (rc == CORE_OK && threads == 2) {
+        be_range r[2] = {{*out, 0, BE_SPEEDS / 2, CORE_OK, {0}},
+                         {*out, BE_SPEEDS / 2, BE_SPEEDS, CORE_OK, {0}}};
+        pthread_t th;
+        int started = pthread_create(&th, NULL, be_range_main, &r[1]) == 0;
+        be_range_main(&r[0]);
+        if (started)
+            pthread_join(th, NULL);
+        else
+            be_range_main(&r[1]);
+        for (int k = 0; k < 2 && rc == CORE_OK; k++)
+            if (r[k].rc != CORE_OK) {
+                rc = r[k].rc;
+                err = r[k].err;
+            }
+    } else if (rc == CORE_OK) {
+        rc = core_campbell_run_range(*out, 0, BE_SPEEDS, NULL, NULL, &err);
+    }
+    if (rc == CORE_OK)
+        rc = core_campbell_finish(*out, &err);
+    if (rc != CORE_OK) {
         fprintf(stderr, "bench_eig: %s sweep: %s: %s\n", core_eig_solver_name(solver), err.where,
                 err.detail);
         return -1;
     }
     *cpu = be_cpu() - c0;
     return be_now() - t0;
+}
+
+/* The fastest of reps sweeps on one thread and of reps on two (be_sweep1), run in turn: the
+ * machine of make bench is shared with other virtual machines, and phases of a second or more
+ * at up to half speed (CPU time included) move single runs by 10 - 100 %; the fastest run is
+ * the cost of the work itself. Seconds on one and on two threads (-1 on failure) and the one-
+ * thread run's CPU seconds; *out1 and *out2 keep the last sweeps. */
+static int be_sweeps(const core_model *m,
+                     const double *w,
+                     int reps,
+                     double t[2],
+                     double *cpu,
+                     core_campbell **out1,
+                     core_campbell **out2)
+{
+    core_campbell **out[2] = {out1, out2};
+    t[0] = t[1] = -1;
+    *cpu = -1;
+    for (int r = 0; r < reps; r++)
+        for (int k = 0; k < 2; k++) {
+            core_campbell_destroy(*out[k]);
+            *out[k] = NULL;
+            double c = 0, tk = be_sweep1(m, w, CORE_EIG_BANDED, k + 1, out[k], &c);
+            if (tk < 0)
+                return -1;
+            if (t[k] < 0 || tk < t[k])
+                t[k] = tk;
+            if (k == 0 && (*cpu < 0 || c < *cpu))
+                *cpu = c;
+        }
+    return 0;
+}
+
+/* The largest |difference| of two sweeps' frequencies (0 when every track and speed agrees
+ * bit for bit, as a sweep split into ranges must, core/campbell.h), or -1 when their tracks
+ * differ in number. */
+static double be_sweep_diff(const core_campbell *a, const core_campbell *b)
+{
+    size_t nt = core_campbell_n_tracks(a);
+    if (nt != core_campbell_n_tracks(b))
+        return -1;
+    double d = 0;
+    for (size_t t = 0; t < nt; t++)
+        for (size_t s = 0; s < BE_SPEEDS; s++) {
+            double x = core_campbell_wd(a, t, s), y = core_campbell_wd(b, t, s);
+            if (isnan(x) != isnan(y))
+                return -1;
+            if (!isnan(x) && fabs(x - y) > d)
+                d = fabs(x - y);
+        }
+    return d;
 }
 
 /* Dense modal solves at the speeds w[idx[0..n)] : seconds per speed (-1 on failure), and the
@@ -365,19 +464,20 @@ int bench_eig(void)
         all[s] = s;
     }
     int status = 0;
-    double tb[5] = {0}, tc[5] = {0}, tred[5] = {0}, ttr[5] = {0};
+    double tb[5] = {0}, tc[5] = {0}, tred[5] = {0}, ttr[5] = {0}, tw2[5] = {0};
     for (size_t k = 0; k < 5; k++) {
         core_model *m = be_model(u, sizes[k]);
         if (!m) {
             status = 1;
             continue;
         }
-        core_campbell *cbb = NULL;
-        double t = be_sweep(m, w, CORE_EIG_BANDED, &cbb, &tc[k]);
-        tb[k] = t / BE_SPEEDS;
-        tc[k] /= BE_SPEEDS;
-        if (t < 0)
+        core_campbell *cbb = NULL, *cb2 = NULL;
+        double t[2];
+        if (be_sweeps(m, w, sizes[k] < 2048 ? BE_REPS : 3, t, &tc[k], &cbb, &cb2) != 0)
             status = 1;
+        tb[k] = t[0] / BE_SPEEDS;
+        tw2[k] = t[1] / BE_SPEEDS;
+        tc[k] /= BE_SPEEDS;
         double td = 0, diff = 0;
         if (cbb && sizes[k] <= 512) {
             td = sizes[k] < 512 ? be_dense(m, w, all, BE_SPEEDS, cbb, &diff)
@@ -386,14 +486,32 @@ int bench_eig(void)
                 status = 1;
         }
         if (td > 0)
-            printf("eig: %4zu elements (%5zu DOF): banded %8.3f ms/speed (CPU %7.3f), dense %9.3f "
-                   "ms/speed (%s speeds), dense/banded %.1f, max rel. wd difference %.1e\n",
-                   sizes[k], core_model_n_dof(m), tb[k] * 1e3, tc[k] * 1e3, td * 1e3,
+            printf("eig: %4zu elements (%5zu DOF): banded %8.3f ms/speed (CPU %7.3f, fastest of "
+                   "%d), dense %9.3f ms/speed (%s speeds, one run), dense/banded %.1f, max rel. "
+                   "wd difference %.1e\n",
+                   sizes[k], core_model_n_dof(m), tb[k] * 1e3, tc[k] * 1e3, BE_REPS, td * 1e3,
                    sizes[k] < 512 ? "101" : "1", td / tb[k], diff);
         else
-            printf("eig: %4zu elements (%5zu DOF): banded %8.3f ms/speed (CPU %7.3f), dense not "
-                   "run\n",
-                   sizes[k], core_model_n_dof(m), tb[k] * 1e3, tc[k] * 1e3);
+            printf("eig: %4zu elements (%5zu DOF): banded %8.3f ms/speed (CPU %7.3f, fastest of "
+                   "%d), dense not run\n",
+                   sizes[k], core_model_n_dof(m), tb[k] * 1e3, tc[k] * 1e3,
+                   sizes[k] < 2048 ? BE_REPS : 3);
+        if (cbb && cb2) {
+            /* the same sweep as a Campbell job runs it on this machine: its speeds in two
+             * chunks on two threads (server/worker.c), the result the same bits */
+            if (be_sweep_diff(cbb, cb2) != 0) {
+                fprintf(stderr,
+                        "bench_eig: %zu elements: the two-thread sweep differs from the "
+                        "one-thread sweep\n",
+                        sizes[k]);
+                status = 1;
+            } else {
+                printf("eig: %4zu elements: banded on two threads (a Campbell job's chunks on "
+                       "the 2 cores) %8.3f ms/speed wall, %.2fx one thread, the same bits\n",
+                       sizes[k], tw2[k] * 1e3, tb[k] / tw2[k]);
+            }
+        }
+        core_campbell_destroy(cb2);
         if (cbb && (sizes[k] == 32 || sizes[k] == 128 || sizes[k] == 512)) {
             double ta = 0, nop = 0, da = 0;
             if (be_arpack(m, w, cbb, &ta, &nop, &da) != 0)
@@ -434,8 +552,9 @@ int bench_eig(void)
     }
     if (tb[2] > 0 && tb[4] > 0 && tc[2] > 0 && tc[4] > 0)
         printf("eig: banded growth t(2048)/t(128) = %.1f, CPU %.1f (linear 16, target <= 24); "
-               "targets <= 2 ms/speed at 128, <= 40 ms/speed at 2048\n",
-               tb[4] / tb[2], tc[4] / tc[2]);
+               "targets <= 2 ms/speed at 128 (one thread %.3f, two threads %.3f), <= 40 ms/speed "
+               "at 2048 (one thread %.1f, two threads %.1f)\n",
+               tb[4] / tb[2], tc[4] / tc[2], tb[2] * 1e3, tw2[2] * 1e3, tb[4] * 1e3, tw2[4] * 1e3);
     if (tred[3] > 0 && tred[4] > 0 && ttr[3] > 0 && ttr[4] > 0)
         printf("eig: growth t(2048)/t(512), both on band storage: reduction %.1f, reduced "
                "transient %.2f (linear 4; the integration does not depend on the mesh)\n",
