@@ -260,6 +260,10 @@ core_eigb_ws *core_eigb_ws_create(const core_model *model, core_err *err)
     ws->mv_hi = ws->mv_lo + n;
     ws->l_len = ws->mv_hi + n;
     ws->u_lo = ws->l_len + n;
+    for (size_t j = 0; j < n; j++) { /* the whole band until band_profile runs */
+        ws->mv_lo[j] = j > kd ? j - kd : 0;
+        ws->mv_hi[j] = j + kd < n ? j + kd + 1 : n;
+    }
     core_model_band_order(model, ws->pos);
     return ws;
 nomem:
@@ -271,11 +275,16 @@ nomem:
 
 /* ---- band operations ------------------------------------------------------------------ */
 
+/* The Frobenius norm of a band (M, D or K), over each column's nonzero rows (band_profile,
+ * which must have run): the zeros add nothing, so the same bits as over the whole band. */
 static double band_fro(const core_eigb_ws *ws, const double *a)
 {
     double s = 0;
-    for (size_t i = 0; i < ws->ld * ws->n; i++)
-        s += a[i] * a[i];
+    for (size_t j = 0; j < ws->n; j++)
+        for (size_t i = ws->mv_lo[j]; i < ws->mv_hi[j]; i++) {
+            double x = a[ws->kd - j + i + j * ws->ld];
+            s += x * x;
+        }
     return sqrt(s);
 }
 
@@ -1457,10 +1466,10 @@ core_code core_eigb_roots(const core_model *model,
     size_t band = ws->ld * ws->n;
     for (size_t i = 0; i < band; i++)
         ws->D[i] = ws->C[i] + omega * ws->G[i];
+    band_profile(ws);
     ws->nM = band_fro(ws, ws->M);
     ws->nD = band_fro(ws, ws->D);
     ws->nK = band_fro(ws, ws->K);
-    band_profile(ws);
     /* the shift: 0 (P(0) = K) unless K is singular (a free rotor), then a small real one
      * below the spectrum's scale */
     double scale = ws->nM > 0 ? sqrt(ws->nK / ws->nM) : 1;
