@@ -8,9 +8,9 @@
  * applied without forming it: for s = OP y, y = [y1; y2],
  *   P(sigma) s1 = -(M y2 + (D + sigma M) y1),   s2 = y1 + sigma s1,
  * with P(sigma) = sigma^2 M + sigma D + K factored once per speed by a real band LU (dgbtf2's
- * algorithm written out, band_lu, O(n kd^2); so are the solves with its factors, lu_solve) and
- * M, D, K kept in
- * band storage (core_model_assemble_band): every step is O(n kd), memory O(n (kd + basis)).
+ * algorithm written out, core_eigb_band_lu, O(n kd^2); so are the solves with its factors,
+ * lu_solve) and M, D, K kept in band storage (core_model_assemble_band): every step is O(n kd),
+ * memory O(n (kd + basis)).
  *
  * The Krylov solver is a block Krylov–Schur iteration (Stewart, SIAM J. Matrix Anal. Appl. 23
  * (2001) 601; block size 2 so that the double roots of an isotropic rotor at rest, one per
@@ -327,7 +327,7 @@ static inline void sub_scaled2(size_t len,
  * overhead (perf, bench/bench_eig.c); dgbtrf takes dgbtf2 for every kd below its block size
  * 32. Returns 0, or j + 1 at the first zero pivot j (the factors are then unfinished: every
  * caller gives up on them, as dgbtrf's info > 0). */
-static lapack_int band_lu(size_t n, size_t kd, double *ab, size_t ldab, lapack_int *ipiv)
+int core_eigb_band_lu(size_t n, size_t kd, double *ab, size_t ldab, lapack_int *ipiv)
 {
     size_t kv = 2 * kd, ju = 0;
     for (size_t j = 0; j < n; j++) {
@@ -367,8 +367,8 @@ static lapack_int band_lu(size_t n, size_t kd, double *ab, size_t ldab, lapack_i
     return 0;
 }
 
-/* P(x) for a real x into ab (dgbtrf layout, ldlu x n), factored by band_lu with the pivots
- * into ipiv. Returns band_lu's info. */
+/* P(x) for a real x into ab (dgbtrf layout, ldlu x n), factored by core_eigb_band_lu with the
+ * pivots into ipiv. Returns core_eigb_band_lu's info. */
 static lapack_int band_factor(const core_eigb_ws *ws, double x, double *ab, lapack_int *ipiv)
 {
     size_t n = ws->n, kd = ws->kd, ld = ws->ld, ldlu = ws->ldlu;
@@ -381,11 +381,11 @@ static lapack_int band_factor(const core_eigb_ws *ws, double x, double *ab, lapa
             dst[kd + r] = ws->K[q] + x * (ws->D[q] + x * ws->M[q]);
         }
     }
-    return band_lu(n, kd, ab, ldlu, ipiv);
+    return core_eigb_band_lu(n, kd, ab, ldlu, ipiv);
 }
 
 /* Factor P(sigma) (real), with 1 / U_jj and where L's and U's columns are nonzero (ws->l_len,
- * ws->u_lo). Returns band_lu's info. */
+ * ws->u_lo). Returns core_eigb_band_lu's info. */
 static lapack_int factor_real(core_eigb_ws *ws, double sigma)
 {
     lapack_int info = band_factor(ws, sigma, ws->lu, ws->ipiv);
@@ -1246,7 +1246,7 @@ static int zband_lu_arg(core_eigb_ws *ws, double *arg)
             zr *= rs;
             zi *= rs;
         }
-        while (km > 0 && cr[km] == 0 && ci[km] == 0) /* as band_lu */
+        while (km > 0 && cr[km] == 0 && ci[km] == 0) /* as core_eigb_band_lu */
             km--;
         if (km == 0)
             continue;
@@ -1283,8 +1283,8 @@ static int arg_det(core_eigb_ws *ws, double complex lam, double *arg)
     size_t n = ws->n, kd = ws->kd, ld = ws->ld, ldlu = ws->ldlu;
     if (cimag(lam) == 0) {
         /* the circle's two real points: det P is real, its phase 0 or pi from the signs of a
-         * real band LU (band_lu, a quarter of the complex elimination's arithmetic; the two
-         * were ~2 % of a sweep at 128 elements), in zlu's storage: the band in its first half,
+         * real band LU (core_eigb_band_lu, a quarter of the complex elimination's arithmetic; the
+         * two were ~2 % of a sweep at 128 elements), in zlu's storage: the band in its first half,
          * the pivots after it (factor_real's are still in use) */
         double *ab = ws->zlu;
         lapack_int *piv = (lapack_int *)(void *)(ab + ldlu * n);

@@ -3,6 +3,7 @@
 #define CORE_EIG_INT_H
 
 #include <complex.h>
+#include <lapacke.h>
 #include <stddef.h>
 
 #include "core/eig.h"
@@ -67,6 +68,12 @@ double core_eigb_residual(core_eigb_ws *ws, double complex lambda, const double 
  * inverse-iteration step, eps3 = eps |H| replacing a zero pivot, ar and ai (m x m) scratch;
  * 0, or -1 when the vector fails dlaein's growth test. */
 int core_eigb_hqr(size_t n, double *a, size_t lda, double *wr, double *wi);
+/* The banded solver's real band LU (core/eig_banded.c), shown for its unit test
+ * (tests/core/test_eig_banded_lu.c): ab (n columns, leading dimension ldab >= 3 kd + 1) in
+ * dgbtrf's layout with kl = ku = kd and the first kd rows zero, factored in place with the
+ * pivots (1-based) into ipiv, as dgbtrf; 0, or j + 1 at the first zero pivot j (the factors
+ * then unfinished). */
+int core_eigb_band_lu(size_t n, size_t kd, double *ab, size_t ldab, lapack_int *ipiv);
 int core_eigb_invit(size_t m,
                     const double *H,
                     size_t ldh,
