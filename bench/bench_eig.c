@@ -473,8 +473,13 @@ int bench_eig(void)
         }
         core_campbell *cbb = NULL, *cb2 = NULL;
         double t[2];
-        if (be_sweeps(m, w, sizes[k] < 2048 ? BE_REPS : 3, t, &tc[k], &cbb, &cb2) != 0)
-            status = 1;
+        if (be_sweeps(m, w, sizes[k] < 2048 ? BE_REPS : 3, t, &tc[k], &cbb, &cb2) != 0) {
+            status = 1; /* be_sweep1 said why; nothing of this mesh is reported */
+            core_campbell_destroy(cb2);
+            core_campbell_destroy(cbb);
+            core_model_destroy(m);
+            continue;
+        }
         tb[k] = t[0] / BE_SPEEDS;
         tw2[k] = t[1] / BE_SPEEDS;
         tc[k] /= BE_SPEEDS;
