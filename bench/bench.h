@@ -4,6 +4,36 @@
 #ifndef BENCH_BENCH_H
 #define BENCH_BENCH_H
 
+#include <stddef.h>
+
+#include "core/campbell.h"
+
+/* ---- shared by the benchmarks (bench/main.c) ---- */
+
+/* Monotonic wall clock, seconds. */
+double bench_now(void);
+/* Whole file into a new NUL-terminated buffer (caller frees), its length into *len when len
+ * is not NULL; NULL on failure. */
+char *bench_read_file(const char *path, size_t *len);
+#define BENCH_TRACK_MODES 8 /* the modes bench_campbell_sweep tracks */
+
+/* One Campbell sweep of the bench's tracking (BENCH_TRACK_MODES, orders 1 and 2) on solver: create,
+ * run [0, n) in n_threads contiguous ranges (two pthreads when n_threads > 1, as a Campbell job's
+ * chunks run on the worker threads of one process), finish. *seconds = wall time of all
+ * three; *out keeps the result (NULL on failure). */
+core_code bench_campbell_sweep(const core_model *model,
+                               const double *omegas,
+                               size_t n,
+                               core_eig_solver solver,
+                               int n_threads,
+                               core_campbell **out,
+                               double *seconds,
+                               core_err *err);
+/* Number of (track, speed) entries whose wd, zeta or whirl differ bitwise between a and b
+ * (NaN equal to NaN), plus one when the critical speed counts differ; SIZE_MAX when the track
+ * or speed counts differ. */
+size_t bench_campbell_differences(const core_campbell *a, const core_campbell *b);
+
 /* bench/bench_bifurcation.c: bifurcation diagram of the reduced paper F model (300 speeds x
  * (400 + 200) revolutions) on two pthreads, and the export of one speed's equations for
  * bench/scipy_rub.py (file named by $BENCH_RUB_EXPORT; skipped when unset). */

@@ -17,7 +17,6 @@
 #include <arpack/arpack.h>
 #include <lapacke.h>
 #include <math.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -34,16 +33,8 @@
 #include "core/unbalance.h"
 
 #define BE_SPEEDS 101
-#define BE_MODES  8
 #define BE_REPS   5 /* banded sweeps per figure, the fastest reported (be_sweeps); 3 at 2048 */
 #define BE_PI     3.14159265358979323846
-
-static double be_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* CPU time of this process: on the shared machine of make bench it leaves out the time other
  * processes take the core away (everything here runs on one thread). */
@@ -52,25 +43,6 @@ static double be_cpu(void)
     struct timespec ts;
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static char *be_read(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *s = n >= 0 ? malloc((size_t)n + 1) : NULL;
-    if (s && fread(s, 1, (size_t)n, f) != (size_t)n) {
-        free(s);
-        s = NULL;
-    }
-    if (s)
-        s[n] = '\0';
-    fclose(f);
-    return s;
 }
 
 /* The unit's model with its shaft split into `elements` elements in all (each section gets
@@ -108,75 +80,11 @@ static core_model *be_model(const core_unit *base, size_t elements)
     return m;
 }
 
-/* One half of a two-thread sweep: speeds [i0, i1) of cb. */
-typedef struct be_range {
-    core_campbell *cb;
-    size_t i0, i1;
-    core_code rc;
-    core_err err;
-} be_range;
-
-static void *be_range_main(void *arg)
-{
-    be_range *r = arg;
-    core_err_clear(&r->err);
-    r->rc = core_campbell_run_range(r->cb, r->i0, r->i1, NULL, NULL, &r->err);
-    return NULL;
-}
-
-/* One sweep on 1 or 2 threads (two halves of the speeds side by side, as a Campbell job's
- * chunks run on the worker threads of one process, server/worker.c; the tracking and the
- * critical speeds then on one); seconds, or -1 on failure, and the process's CPU seconds in
- * *cpu. *out keeps the sweep. */
-static double be_sweep1(const core_model *m,
-                        const double *w,
-                        core_eig_solver solver,
-                        int threads,
-                        core_campbell **out,
-                        double *cpu)
-{
-    static const double orders[] = {1.0, 2.0};
-    core_campbell_opts o = {BE_MODES, 2, orders, 0, 0};
-    core_err err;
-    core_err_clear(&err);
-    double t0 = be_now(), c0 = be_cpu();
-    core_code rc = core_campbell_create(m, w, BE_SPEEDS, &o, out, &err);
-    if (rc == CORE_OK)
-        rc = core_campbell_set_solver(*out, solver, &err);
-    if (rc == CORE_OK && threads == 2) {
-        be_range r[2] = {{*out, 0, BE_SPEEDS / 2, CORE_OK, {0}},
-                         {*out, BE_SPEEDS / 2, BE_SPEEDS, CORE_OK, {0}}};
-        pthread_t th;
-        int started = pthread_create(&th, NULL, be_range_main, &r[1]) == 0;
-        be_range_main(&r[0]);
-        if (started)
-            pthread_join(th, NULL);
-        else
-            be_range_main(&r[1]);
-        for (int k = 0; k < 2 && rc == CORE_OK; k++)
-            if (r[k].rc != CORE_OK) {
-                rc = r[k].rc;
-                err = r[k].err;
-            }
-    } else if (rc == CORE_OK) {
-        rc = core_campbell_run_range(*out, 0, BE_SPEEDS, NULL, NULL, &err);
-    }
-    if (rc == CORE_OK)
-        rc = core_campbell_finish(*out, &err);
-    if (rc != CORE_OK) {
-        fprintf(stderr, "bench_eig: %s sweep: %s: %s\n", core_eig_solver_name(solver), err.where,
-                err.detail);
-        return -1;
-    }
-    *cpu = be_cpu() - c0;
-    return be_now() - t0;
-}
-
-/* The fastest of reps sweeps on one thread and of reps on two (be_sweep1), run in turn: the
- * machine of make bench is shared with other virtual machines, and phases of a second or more
- * at up to half speed (CPU time included) move single runs by 10 - 100 %; the fastest run is
- * the cost of the work itself. Seconds on one and on two threads (-1 on failure) and the one-
- * thread run's CPU seconds; *out1 and *out2 keep the last sweeps. */
+/* The fastest of reps banded sweeps on one thread and of reps on two (bench_campbell_sweep),
+ * run in turn: the machine of make bench is shared with other virtual machines, and phases of
+ * a second or more at up to half speed (CPU time included) move single runs by 10 - 100 %; the
+ * fastest run is the cost of the work itself. Seconds on one and on two threads and the
+ * one-thread run's CPU seconds; *out1 and *out2 keep the last sweeps. 0, or -1 on failure. */
 static int be_sweeps(const core_model *m,
                      const double *w,
                      int reps,
@@ -191,36 +99,21 @@ static int be_sweeps(const core_model *m,
     for (int r = 0; r < reps; r++)
         for (int k = 0; k < 2; k++) {
             core_campbell_destroy(*out[k]);
-            *out[k] = NULL;
-            double c = 0, tk = be_sweep1(m, w, CORE_EIG_BANDED, k + 1, out[k], &c);
-            if (tk < 0)
+            core_err err;
+            core_err_clear(&err);
+            double tk = 0, c0 = be_cpu();
+            if (bench_campbell_sweep(m, w, BE_SPEEDS, CORE_EIG_BANDED, k + 1, out[k], &tk, &err) !=
+                CORE_OK) {
+                fprintf(stderr, "bench_eig: banded sweep: %s: %s\n", err.where, err.detail);
                 return -1;
+            }
+            double c = be_cpu() - c0;
             if (t[k] < 0 || tk < t[k])
                 t[k] = tk;
             if (k == 0 && (*cpu < 0 || c < *cpu))
                 *cpu = c;
         }
     return 0;
-}
-
-/* The largest |difference| of two sweeps' frequencies (0 when every track and speed agrees
- * bit for bit, as a sweep split into ranges must, core/campbell.h), or -1 when their tracks
- * differ in number. */
-static double be_sweep_diff(const core_campbell *a, const core_campbell *b)
-{
-    size_t nt = core_campbell_n_tracks(a);
-    if (nt != core_campbell_n_tracks(b))
-        return -1;
-    double d = 0;
-    for (size_t t = 0; t < nt; t++)
-        for (size_t s = 0; s < BE_SPEEDS; s++) {
-            double x = core_campbell_wd(a, t, s), y = core_campbell_wd(b, t, s);
-            if (isnan(x) != isnan(y))
-                return -1;
-            if (!isnan(x) && fabs(x - y) > d)
-                d = fabs(x - y);
-        }
-    return d;
 }
 
 /* Dense modal solves at the speeds w[idx[0..n)] : seconds per speed (-1 on failure), and the
@@ -235,17 +128,18 @@ static double be_dense(const core_model *m,
     core_err err;
     core_err_clear(&err);
     core_eig_ws *ws = core_eig_ws_create_solver(m, CORE_EIG_DENSE, &err);
-    core_modes *md = core_modes_create(core_model_n_dof(m), core_model_n_nodes(m), BE_MODES, &err);
+    core_modes *md =
+        core_modes_create(core_model_n_dof(m), core_model_n_nodes(m), BENCH_TRACK_MODES, &err);
     double t = -1;
     *diff = 0;
     if (ws && md) {
         double sum = 0;
         size_t k;
         for (k = 0; k < n; k++) {
-            double t0 = be_now();
+            double t0 = bench_now();
             if (core_eig_modes(m, w[idx[k]], ws, md, &err) != CORE_OK)
                 break;
-            sum += be_now() - t0;
+            sum += bench_now() - t0;
             const core_modes *mb = core_campbell_modes_at(cb, idx[k]);
             for (size_t j = 0; j < md->n_modes && j < mb->n_modes; j++) {
                 double d = fabs(mb->modes[j].wd - md->modes[j].wd) / md->modes[j].wd;
@@ -419,7 +313,7 @@ static int be_arpack(const core_model *m,
                 wd[b - 1] = q;
             }
         const core_modes *mb = core_campbell_modes_at(cb, s);
-        for (size_t j = 0; j < BE_MODES && j < mb->n_modes; j++) {
+        for (size_t j = 0; j < BENCH_TRACK_MODES && j < mb->n_modes; j++) {
             double d = j < nw ? fabs(wd[j] - mb->modes[j].wd) / mb->modes[j].wd : 1;
             if (d > *diff)
                 *diff = d;
@@ -446,7 +340,7 @@ out:
 int bench_eig(void)
 {
     static const size_t sizes[] = {8, 32, 128, 512, 2048};
-    char *json = be_read("examples/kaplan_45mw.json");
+    char *json = bench_read_file("examples/kaplan_45mw.json", NULL);
     api_unit *unit = NULL;
     api_report rep;
     api_report_init(&rep);
@@ -474,7 +368,7 @@ int bench_eig(void)
         core_campbell *cbb = NULL, *cb2 = NULL;
         double t[2];
         if (be_sweeps(m, w, sizes[k] < 2048 ? BE_REPS : 3, t, &tc[k], &cbb, &cb2) != 0) {
-            status = 1; /* be_sweep1 said why; nothing of this mesh is reported */
+            status = 1; /* be_sweeps said why; nothing of this mesh is reported */
             core_campbell_destroy(cb2);
             core_campbell_destroy(cbb);
             core_model_destroy(m);
@@ -504,7 +398,7 @@ int bench_eig(void)
         if (cbb && cb2) {
             /* the same sweep as a Campbell job runs it on this machine: its speeds in two
              * chunks on two threads (server/worker.c), the result the same bits */
-            if (be_sweep_diff(cbb, cb2) != 0) {
+            if (bench_campbell_differences(cbb, cb2) != 0) {
                 fprintf(stderr,
                         "bench_eig: %zu elements: the two-thread sweep differs from the "
                         "one-thread sweep\n",
@@ -540,14 +434,14 @@ int bench_eig(void)
             core_unbalance *ub = NULL;
             core_err err;
             core_err_clear(&err);
-            double t0 = be_now();
+            double t0 = bench_now();
             if (core_unbalance_create(m, w, BE_SPEEDS, &ub, &err) != CORE_OK ||
                 core_unbalance_run_range(ub, 0, BE_SPEEDS, NULL, NULL, &err) != CORE_OK) {
                 fprintf(stderr, "bench_eig: unbalance: %s\n", err.detail);
                 status = 1;
             } else {
                 printf("eig: unbalance response, %zu elements x %d speeds: %.3f s (target < 1 s)\n",
-                       sizes[k], BE_SPEEDS, be_now() - t0);
+                       sizes[k], BE_SPEEDS, bench_now() - t0);
             }
             core_unbalance_destroy(ub);
         }

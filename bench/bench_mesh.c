@@ -13,7 +13,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include <cjson/cJSON.h>
 
@@ -25,34 +24,11 @@
 
 #define MSH_NK 61
 
-static double msh_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static char *msh_read(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    rewind(f);
-    char *buf = n >= 0 ? malloc((size_t)n + 1) : NULL;
-    size_t got = buf ? fread(buf, 1, (size_t)n, f) : 0;
-    fclose(f);
-    if (buf)
-        buf[got] = '\0';
-    return buf;
-}
-
 /* The unit at path with its sections' elements scaled so the shaft has `elements` in all
  * (proportionally; the last section takes the rest). malloc'd JSON or NULL. */
 static char *msh_refine(const char *path, int elements)
 {
-    char *text = msh_read(path);
+    char *text = bench_read_file(path, NULL);
     cJSON *doc = text ? cJSON_Parse(text) : NULL;
     free(text);
     cJSON *secs = cJSON_GetObjectItem(cJSON_GetObjectItem(doc, "shaft"), "sections");
@@ -84,10 +60,10 @@ static double msh_ucs(const char *unit_json, core_eig_solver solver)
     core_ucs *m = NULL;
     core_err e;
     core_err_clear(&e);
-    double t0 = msh_now();
+    double t0 = bench_now();
     int ok = core_ucs_create_solver(api_unit_core(u), k, MSH_NK, 4, solver, &m, &e) == CORE_OK &&
              core_ucs_run_range(m, 0, MSH_NK, NULL, NULL, &e) == CORE_OK;
-    double t = msh_now() - t0;
+    double t = bench_now() - t0;
     if (!ok)
         printf("mesh: ucs failed: %s\n", e.detail);
     core_ucs_destroy(m);
@@ -103,12 +79,12 @@ static double msh_job(const char *unit, const char *req)
     core_err e;
     core_err_clear(&e);
     char *out = NULL;
-    double t0 = msh_now();
+    double t0 = bench_now();
     int ok = unit && req &&
              api_job_create(unit, strlen(unit), req, strlen(req), &job, &rep, NULL) == CORE_OK &&
              api_job_run_chunk(job, 0, 1, NULL, NULL, &e) == CORE_OK &&
              api_job_finish(job, &out, &e) == CORE_OK;
-    double t = msh_now() - t0;
+    double t = bench_now() - t0;
     if (!ok)
         printf("mesh: job failed: %s\n", rep.n ? rep.errors[0].detail : e.detail);
     api_free(out);
@@ -121,8 +97,8 @@ int bench_mesh(void)
     static const int els[3] = {125, 500, 2000};
     double tu[3], tc[3];
     int status = 0;
-    char *m = msh_read("examples/measurements/porsi_operating.json");
-    char *r = msh_read("examples/measurements/porsi_standstill.json");
+    char *m = bench_read_file("examples/measurements/porsi_operating.json", NULL);
+    char *r = bench_read_file("examples/measurements/porsi_standstill.json", NULL);
     size_t n = m && r ? strlen(m) + strlen(r) + 256 : 0;
     char *req = n ? malloc(n) : NULL;
     if (req)

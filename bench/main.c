@@ -27,15 +27,14 @@
 #include "core/err.h"
 #include "core/fe.h"
 
-#define N_SPEEDS      101
-#define DEFAULT_REPS  5
-#define MAX_REPS      50
-#define N_TRACK_MODES 8
-#define PI            3.14159265358979323846
+#define N_SPEEDS     101
+#define DEFAULT_REPS 5
+#define MAX_REPS     50
+#define PI           3.14159265358979323846
 
 static const double orders[] = {1.0, 2.0};
 
-static double now_s(void)
+double bench_now(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -54,8 +53,7 @@ static double median(double *v, size_t n)
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-/* Whole file into a new buffer (caller frees); NULL on failure. */
-static char *read_file(const char *path, size_t *len)
+char *bench_read_file(const char *path, size_t *len)
 {
     FILE *f = fopen(path, "rb");
     char *buf = NULL;
@@ -67,7 +65,8 @@ static char *read_file(const char *path, size_t *len)
             buf = malloc((size_t)n + 1);
             if (buf && fread(buf, 1, (size_t)n, f) == (size_t)n) {
                 buf[n] = '\0';
-                *len = (size_t)n;
+                if (len)
+                    *len = (size_t)n;
             } else {
                 free(buf);
                 buf = NULL;
@@ -88,7 +87,7 @@ static core_campbell_opts campbell_opts(void)
 {
     core_campbell_opts o;
     memset(&o, 0, sizeof o);
-    o.n_modes = N_TRACK_MODES;
+    o.n_modes = BENCH_TRACK_MODES;
     o.n_orders = sizeof orders / sizeof orders[0];
     o.orders = orders;
     return o;
@@ -111,25 +110,26 @@ static void *chunk_main(void *arg)
     return NULL;
 }
 
-/* One sweep: create, run [0, n) in n_threads contiguous chunks (one pthread each when
- * n_threads > 1), finish. *seconds = wall time of all three. *out keeps the result. */
-static core_code campbell_sweep(const core_model *model,
-                                const double *omegas,
-                                size_t n,
-                                int n_threads,
-                                core_campbell **out,
-                                double *seconds,
-                                core_err *err)
+core_code bench_campbell_sweep(const core_model *model,
+                               const double *omegas,
+                               size_t n,
+                               core_eig_solver solver,
+                               int n_threads,
+                               core_campbell **out,
+                               double *seconds,
+                               core_err *err)
 {
     core_campbell_opts opts = campbell_opts();
     core_campbell *cb = NULL;
     chunk ch[2];
     pthread_t tid[2];
     core_code rc;
-    double t0 = now_s();
+    double t0 = bench_now();
 
     *out = NULL;
     rc = core_campbell_create(model, omegas, n, &opts, &cb, err);
+    if (rc == CORE_OK)
+        rc = core_campbell_set_solver(cb, solver, err);
     if (rc != CORE_OK)
         goto done;
     if (n_threads <= 1) {
@@ -161,7 +161,7 @@ static core_code campbell_sweep(const core_model *model,
         goto done;
     rc = core_campbell_finish(cb, err);
 done:
-    *seconds = now_s() - t0;
+    *seconds = bench_now() - t0;
     if (rc != CORE_OK) {
         core_campbell_destroy(cb);
         return rc;
@@ -170,9 +170,7 @@ done:
     return CORE_OK;
 }
 
-/* Number of (track, speed) entries whose wd, zeta or whirl differ bitwise between a and b
- * (NaN equal to NaN); SIZE_MAX when the track counts differ. */
-static size_t campbell_differences(const core_campbell *a, const core_campbell *b)
+size_t bench_campbell_differences(const core_campbell *a, const core_campbell *b)
 {
     size_t nt = core_campbell_n_tracks(a), ns = core_campbell_n_speeds(a), d = 0;
     if (nt != core_campbell_n_tracks(b) || ns != core_campbell_n_speeds(b))
@@ -293,11 +291,11 @@ static double bare_solve_all(bare *b, size_t n_speeds)
     double t = 0.0;
     memcpy(b->a_work, b->a_all, n_speeds * nn * nn * sizeof *b->a_work);
     for (size_t s = 0; s < n_speeds; s++) {
-        double t0 = now_s();
+        double t0 = bench_now();
         lapack_int info = LAPACKE_dgeev_work(
             LAPACK_COL_MAJOR, 'N', 'V', (lapack_int)nn, b->a_work + s * nn * nn, (lapack_int)nn,
             b->wr + s * nn, b->wi + s * nn, NULL, 1, b->vr, (lapack_int)nn, b->work, b->lwork);
-        t += now_s() - t0;
+        t += bench_now() - t0;
         if (info != 0)
             return -1.0;
     }
@@ -361,7 +359,7 @@ int main(int argc, char **argv)
     memset(&b, 0, sizeof b);
     if (reps < 1 || reps > MAX_REPS)
         reps = DEFAULT_REPS;
-    json = read_file(path, &len);
+    json = bench_read_file(path, &len);
     if (!json) {
         fprintf(stderr, "bench: cannot read %s\n", path);
         goto done;
@@ -386,7 +384,7 @@ int main(int argc, char **argv)
         printf("bench: unit '%s' (%s), %zu DOF, %d speeds 0 ... %.1f rpm, %zu tracked modes, "
                "orders 1, 2; %d repetitions, medians reported\n",
                api_unit_name(unit), path, core_model_n_dof(model), N_SPEEDS, top * 30.0 / PI,
-               (size_t)N_TRACK_MODES, reps);
+               (size_t)BENCH_TRACK_MODES, reps);
     }
 
     if (!wanted("campbell")) {
@@ -407,11 +405,13 @@ int main(int argc, char **argv)
         core_campbell_destroy(cb2);
         cb1 = cb2 = NULL;
         core_err_clear(&err);
-        if (campbell_sweep(model, omegas, N_SPEEDS, 1, &cb1, &s1, &err) != CORE_OK) {
+        if (bench_campbell_sweep(model, omegas, N_SPEEDS, CORE_EIG_AUTO, 1, &cb1, &s1, &err) !=
+            CORE_OK) {
             print_err("campbell (1 thread)", &err);
             goto done;
         }
-        if (campbell_sweep(model, omegas, N_SPEEDS, 2, &cb2, &s2, &err) != CORE_OK) {
+        if (bench_campbell_sweep(model, omegas, N_SPEEDS, CORE_EIG_AUTO, 2, &cb2, &s2, &err) !=
+            CORE_OK) {
             print_err("campbell (2 threads)", &err);
             goto done;
         }
@@ -432,7 +432,7 @@ int main(int argc, char **argv)
     {
         double m1 = median(t1, (size_t)reps) * 1e3 / N_SPEEDS;
         double m2 = median(t2, (size_t)reps) * 1e3 / N_SPEEDS;
-        size_t diff = campbell_differences(cb1, cb2);
+        size_t diff = bench_campbell_differences(cb1, cb2);
         if (bare_status == 0) {
             double mb = median(tb, (size_t)reps) * 1e3 / N_SPEEDS;
             printf("campbell: %.3f ms/speed, bare dgeev: %.3f ms/speed, ratio %.2f "
