@@ -244,7 +244,8 @@ static const core_mode *track_at(const core_campbell *cb, size_t t, size_t s)
     return j == NONE ? NULL : &cb->speeds[s].modes[j];
 }
 
-/* The track's mode at spin w: the mode of best MAC to shape a or b among the lowest `want`
+/* The track's mode at spin w: the mode of best MAC to shape a or b (a^H a = na, b^H b = nb,
+ * core_mac_norm) among the lowest `want`
  * (the lowest cb->cap when none of those reaches mac_min); NULL when below mac_min (or on a
  * solver failure, reported through *rc). The lowest `want` first: a crossing's track is
  * usually among the lowest few modes, and the banded solver's cost grows with the modes asked
@@ -255,6 +256,8 @@ static const core_mode *follow(const core_campbell *cb,
                                double w,
                                const double complex *a,
                                const double complex *b,
+                               double na,
+                               double nb,
                                size_t want,
                                core_eig_ws *ws,
                                core_modes *tmp,
@@ -269,7 +272,7 @@ static const core_mode *follow(const core_campbell *cb,
         if (*rc != CORE_OK)
             return NULL;
         const core_mode *best = NULL;
-        double best_mac = -1, na = core_mac_norm(cb->n_dof, a), nb = core_mac_norm(cb->n_dof, b);
+        double best_mac = -1;
         for (size_t j = 0; j < view.n_modes; j++) {
             const double complex *x = tmp->modes[j].shape;
             double nx = core_mac_norm(cb->n_dof, x);
@@ -321,6 +324,7 @@ static core_code locate(const core_campbell *cb,
     size_t want = (jl > jr ? jl : jr) + 3;
     if (want > tmp->max_modes)
         want = tmp->max_modes;
+    double nl = core_mac_norm(cb->n_dof, ml->shape), nr = core_mac_norm(cb->n_dof, mr->shape);
     for (int it = 0; it < CORE_CAMPBELL_MAX_IT; it++) {
         c = b - fb * (b - a) / (fb - fa);
         if (fabs(b - a) <= cb->crit_tol * fabs(c) ||
@@ -328,7 +332,7 @@ static core_code locate(const core_campbell *cb,
             break;
         c_prev = c;
         core_code rc;
-        const core_mode *mc = follow(cb, c, ml->shape, mr->shape, want, ws, tmp, &rc, err);
+        const core_mode *mc = follow(cb, c, ml->shape, mr->shape, nl, nr, want, ws, tmp, &rc, err);
         if (rc != CORE_OK)
             return rc;
         if (!mc) {
