@@ -36,6 +36,28 @@ static int open_two(pgc_cluster *c, srv_store **a, srv_store **b, int64_t *unit)
     return srv_store_unit_insert(*a, "u", unit_body, unit, &err) == CORE_OK ? 0 : -1;
 }
 
+/* The test's fresh cluster, its two stores and the unit (open_two): 1 to run the test; 0 when
+ * it is skipped (no PostgreSQL here, pgc_skip) or could not start (a failed check, and
+ * everything started is torn down). */
+static int two_stores(const char *name, pgc_cluster *c, srv_store **a, srv_store **b, int64_t *unit)
+{
+    *a = *b = NULL;
+    if (!pgc_skip(name))
+        return 0;
+    if (pgc_start(c) != 0) {
+        T_CHECK(0);
+        return 0;
+    }
+    if (open_two(c, a, b, unit) != 0) {
+        T_CHECK(0);
+        srv_store_close(*a);
+        srv_store_close(*b);
+        pgc_destroy(c);
+        return 0;
+    }
+    return 1;
+}
+
 static void sleep_s(double s)
 {
     struct timespec ts = {(time_t)s, (long)((s - (double)(time_t)s) * 1e9)};
@@ -50,16 +72,8 @@ T_TEST(srv_store_pg_queue_claims_leases_cancel)
     size_t na = 0, nb = 0;
     core_err err;
     core_err_clear(&err);
-    if (!pgc_skip("srv_store_pg_queue_claims_leases_cancel"))
+    if (!two_stores("srv_store_pg_queue_claims_leases_cancel", &c, &a, &b, &unit))
         return;
-    if (pgc_start(&c) != 0) {
-        T_CHECK(0);
-        return;
-    }
-    if (open_two(&c, &a, &b, &unit) != 0) {
-        T_CHECK(0);
-        goto out;
-    }
     for (int i = 0; i < 6; i++)
         T_CHECK_EQ(srv_store_job_insert(a, unit, 1, "modal", "{\"type\":\"modal\"}", &ids[i], &err),
                    CORE_OK);
@@ -155,7 +169,6 @@ T_TEST(srv_store_pg_queue_claims_leases_cancel)
     T_CHECK_EQ(srv_store_worker_gone(b, &err), CORE_OK);
     T_CHECK_EQ(srv_store_queue_stats(a, &qs, &err), CORE_OK);
     T_CHECK_EQ(qs.workers_seen, 0);
-out:
     srv_store_close(a);
     srv_store_close(b);
     pgc_destroy(&c);
@@ -170,16 +183,8 @@ T_TEST(srv_store_pg_down_then_back)
     int64_t unit = 0, n = 0;
     core_err err;
     core_err_clear(&err);
-    if (!pgc_skip("srv_store_pg_down_then_back"))
+    if (!two_stores("srv_store_pg_down_then_back", &c, &a, &b, &unit))
         return;
-    if (pgc_start(&c) != 0) {
-        T_CHECK(0);
-        return;
-    }
-    if (open_two(&c, &a, &b, &unit) != 0) {
-        T_CHECK(0);
-        goto out;
-    }
     /* a statement prepared on the old session (srv_pg_qprep) is prepared again on the new */
     srv_chunk_status st;
     T_CHECK_EQ(srv_store_chunks_status(a, 1, &st, &err), CORE_OK);
@@ -197,7 +202,6 @@ T_TEST(srv_store_pg_down_then_back)
     T_CHECK_EQ(n, 1);
     T_CHECK_EQ(srv_store_chunks_status(a, 1, &st, &err), CORE_OK);
     T_CHECK_EQ(st.n, 0);
-out:
     srv_store_close(a);
     srv_store_close(b);
     pgc_destroy(&c);
@@ -238,16 +242,8 @@ T_TEST(srv_store_pg_chunk_tasks)
     srv_chunk_status st;
     core_err err;
     core_err_clear(&err);
-    if (!pgc_skip("srv_store_pg_chunk_tasks"))
+    if (!two_stores("srv_store_pg_chunk_tasks", &c, &a, &b, &unit))
         return;
-    if (pgc_start(&c) != 0) {
-        T_CHECK(0);
-        return;
-    }
-    if (open_two(&c, &a, &b, &unit) != 0) {
-        T_CHECK(0);
-        goto out;
-    }
     T_CHECK_EQ(srv_store_job_insert(a, unit, 1, "campbell", "{}", &jid, &err), CORE_OK);
     /* only the job's holder writes the rows */
     T_CHECK_EQ(srv_store_chunks_open(a, jid, 4, &held, &err), CORE_OK);
@@ -351,7 +347,6 @@ T_TEST(srv_store_pg_chunk_tasks)
         T_CHECK_STR(err.detail, "chunk tasks need the PostgreSQL engine");
         srv_store_close(lite);
     }
-out:
     srv_store_close(a);
     srv_store_close(b);
     pgc_destroy(&c);
