@@ -232,15 +232,18 @@ def campbell_speeds_per_second(s, jobs):
 ENGINES = ("postgresql", "pg-nosync", "sqlite")
 
 
-def main():
-    rows, cpu, failed, clusters = {}, {}, False, {}
+def each_setup(label, measure):
+    """measure(s, w) for every engine and worker count w (s: its Setup) on throw-away
+    PostgreSQL clusters (durable and not, destroyed after) and SQLite: {(engine, w): its value},
+    and whether a part could not be run (said on stdout after `label`)."""
+    out, failed, clusters = {}, False, {}
     for engine, durable in (("postgresql", "1"), ("pg-nosync", "0")):
         d = os.path.join(tmp, engine)
         env = dict(os.environ, HYDROROTOR_PG_DURABLE=durable)
         if subprocess.run(PGC + ["start", d], stdout=subprocess.DEVNULL, env=env).returncode == 0:
             clusters[engine] = d
         else:
-            print(f"queue: no PostgreSQL cluster for {engine} (scripts/pg_cluster.sh start)")
+            print(f"{label}: no PostgreSQL cluster for {engine} (scripts/pg_cluster.sh start)")
             failed = True
     try:
         for engine in ENGINES:
@@ -250,13 +253,9 @@ def main():
                 s = None
                 try:
                     s = Setup(engine, w, clusters.get(engine))
-                    runs = [jobs_per_second(s) for _ in range(REPS)]
-                    cpu[engine, w] = tuple(min(r[1][i] for r in runs) for i in range(3))
-                    rows[engine, w] = (max(r[0] for r in runs),
-                                       max(campbell_speeds_per_second(s, 1) for _ in range(REPS)),
-                                       max(campbell_speeds_per_second(s, w) for _ in range(REPS)))
+                    out[engine, w] = measure(s, w)
                 except (RuntimeError, OSError, ValueError, subprocess.CalledProcessError) as e:
-                    print(f"queue: {engine} with {w} worker(s) could not be run: {e}")
+                    print(f"{label}: {engine} with {w} worker(s) could not be run: {e}")
                     failed = True
                 finally:
                     if s:
@@ -264,6 +263,19 @@ def main():
     finally:
         for d in clusters.values():
             subprocess.run(PGC + ["destroy", d])
+    return out, failed
+
+
+def main():
+    def measure(s, w):
+        runs = [jobs_per_second(s) for _ in range(REPS)]
+        return ((max(r[0] for r in runs),
+                 max(campbell_speeds_per_second(s, 1) for _ in range(REPS)),
+                 max(campbell_speeds_per_second(s, w) for _ in range(REPS))),
+                tuple(min(r[1][i] for r in runs) for i in range(3)))
+    both, failed = each_setup("queue", measure)
+    rows = {k: v[0] for k, v in both.items()}
+    cpu = {k: v[1] for k, v in both.items()}
     print(f"{'engine':11s} {'workers':>7s} {'jobs/s':>8s} {'ms/job':>7s} {'speeds/s':>9s} "
           f"{'W jobs':>8s}   x 1 worker (jobs, speeds of 1 job, of W jobs)")
     for (engine, w), (jps, sps, spw) in sorted(rows.items(),
@@ -342,38 +354,15 @@ def main_chunks():
     SQLite's one `serve --workers W` process (W threads through the in-memory chunk lane). Best
     of BENCH_QUEUE_REPS runs; CPU per chunk (workers, database) so that a figure can be judged
     on a machine shared with other load. Target: 2 workers >= 1.8x one on 2 cores."""
-    rows, failed, clusters = {}, False, {}
     compute = min(cli_cpu_ms() for _ in range(REPS)) / N_CHUNKS
-    for engine, durable in (("postgresql", "1"), ("pg-nosync", "0")):
-        d = os.path.join(tmp, engine)
-        env = dict(os.environ, HYDROROTOR_PG_DURABLE=durable)
-        if subprocess.run(PGC + ["start", d], stdout=subprocess.DEVNULL, env=env).returncode == 0:
-            clusters[engine] = d
-        else:
-            print(f"chunks: no PostgreSQL cluster for {engine} (scripts/pg_cluster.sh start)")
-            failed = True
-    try:
-        for engine in ENGINES:
-            if engine != "sqlite" and engine not in clusters:
-                continue
-            for w in COUNTS:
-                s = None
-                try:
-                    s = Setup(engine, w, clusters.get(engine))
-                    per_poll = s.poll_cost()
-                    chunk_run(s, per_poll)  # warm: the first start of every process
-                    runs = [chunk_run(s, per_poll) for _ in range(REPS)]
-                    best = max(runs, key=lambda r: r[0])
-                    rows[engine, w] = (best[0], min(r[1] for r in runs), min(r[2] for r in runs))
-                except (RuntimeError, OSError, ValueError, subprocess.CalledProcessError) as e:
-                    print(f"chunks: {engine} with {w} worker(s) could not be run: {e}")
-                    failed = True
-                finally:
-                    if s:
-                        s.close()
-    finally:
-        for d in clusters.values():
-            subprocess.run(PGC + ["destroy", d])
+
+    def measure(s, w):
+        per_poll = s.poll_cost()
+        chunk_run(s, per_poll)  # warm: the first start of every process
+        runs = [chunk_run(s, per_poll) for _ in range(REPS)]
+        best = max(runs, key=lambda r: r[0])
+        return (best[0], min(r[1] for r in runs), min(r[2] for r in runs))
+    rows, failed = each_setup("chunks", measure)
     print(f"chunks: one Campbell of {CHUNK_SPEEDS} speeds in {N_CHUNKS} chunks; its compute in one "
           f"process without a queue: {compute:.2f} ms CPU per chunk")
     print(f"{'engine':11s} {'workers':>7s} {'chunks/s':>9s} {'x 1':>6s} {'CPU ms/chunk':>13s} "
